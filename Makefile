@@ -4,7 +4,7 @@ BUILD ?= build
 SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps configure build sanitize-build demo test oracle bench clean
+.PHONY: all deps configure build sanitize-build demo test oracle bench bench-peers clean
 
 all: build
 
@@ -44,6 +44,16 @@ oracle: build
 # BENCH_RUNS, BENCH_REPEAT, BENCH_THREADS, BENCH_VOLUMES: see bench/run.sh.
 bench: deps
 	BENCH_BUILD=$(abspath $(BUILD))/bench bench/run.sh
+
+# isosurf against VTK (Flying Edges, vtkMarchingCubes) and scikit-image from
+# Debian's python3-vtk9 / python3-skimage, on the same volumes; writes
+# bench/peers.md. PEERS_ARGS: see bench/peers.py (e.g. --volumes gyroid256).
+bench-peers: deps
+	bench/setup.sh
+	cmake -S bench -B $(BUILD)/bench -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+	cmake --build $(BUILD)/bench -j $(JOBS) >/dev/null
+	GLIBC_TUNABLES=glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=68719476736 \
+	    /usr/bin/python3 bench/peers.py --build $(abspath $(BUILD))/bench $(PEERS_ARGS)
 
 clean:
 	rm -rf $(BUILD) $(SANITIZE_BUILD) out

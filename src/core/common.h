@@ -26,6 +26,19 @@
 
 #define ISOSURF_ASSERT(cond) assert(cond)
 
+/* The byte-mask loops of extraction are compiled twice, for AVX2 and for the
+ * x86-64 baseline, and the dynamic loader picks one by CPUID (function
+ * multiversioning). The clones differ in instruction selection only: no FMA
+ * contraction and no reassociation, so their output is bit-identical and a
+ * mesh is the same bytes on every x86-64 machine. Off for sanitizer builds
+ * and other targets. */
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) &&                          \
+    !defined(ISOSURF_NO_CLONES) && !defined(__SANITIZE_ADDRESS__)
+#define ISOSURF_HOT __attribute__((target_clones("avx2", "default")))
+#else
+#define ISOSURF_HOT
+#endif
+
 /* Records `status` and a printf-style message in `err` (if not NULL) and
  * returns `status`, so error paths read `return isosurf_fail(err, ...)`. */
 isosurf_status isosurf_fail(isosurf_error *err, isosurf_status status, const char *fmt, ...)

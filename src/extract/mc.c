@@ -13,12 +13,12 @@
  * in table (or plan) order.
  *
  * Per thread the emit pass keeps, for the two planes of the current layer,
- * a byte mask of inside samples and a vertex id per x, y and z edge (u32, nx*ny
+ * the inside masks as bit rows (bit_rows.h) and a vertex id per x, y and z edge (u32, nx*ny
  * each), so a cell's twelve edge ids are plain array reads. A slab recomputes
  * the ids of the plane above its last layer (owned by the next slab) instead
  * of waiting for it: the ids follow from the pass-1 counts alone.
  */
-#include "cell_rows.h"
+#include "bit_rows.h"
 #include "mc.h"
 #include "methods.h"
 
@@ -26,8 +26,8 @@
 #include <string.h>
 
 typedef struct mc_scratch {
-    uint8_t *col; /* column codes of one cell row, nx + 8 */
-    uint8_t *mask[2];
+    uint8_t *bytes;    /* one row of 0/1 bytes, nx + 8 */
+    uint64_t *bits[2]; /* inside masks of the layer's two planes (bit_rows.h) */
     uint32_t *xid[2], *yid[2], *zid;
 } mc_scratch;
 
@@ -36,25 +36,25 @@ static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
     (void)vctx;
     mc_scratch *s = vs;
     for (int p = 0; p < 2; p++) {
-        isosurf_free(a, s->mask[p]);
+        isosurf_free(a, s->bits[p]);
         isosurf_free(a, s->xid[p]);
         isosurf_free(a, s->yid[p]);
     }
     isosurf_free(a, s->zid);
-    isosurf_free(a, s->col);
+    isosurf_free(a, s->bytes);
     isosurf_free(a, s);
 }
 
 static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
 {
     const mc_ctx *c = vctx;
-    size_t plane = c->nx * c->ny;
+    size_t plane = c->nx * c->ny, words = bit_row_words(c->nx) * c->ny;
     mc_scratch *s = isosurf_calloc(a, 1, sizeof *s);
     if (!s)
         return NULL;
-    int ok = (s->col = isosurf_alloc(a, c->nx + 8)) != NULL;
+    int ok = (s->bytes = isosurf_alloc(a, c->nx + 8)) != NULL;
     for (int p = 0; p < 2; p++) {
-        ok &= (s->mask[p] = isosurf_alloc(a, plane)) != NULL;
+        ok &= (s->bits[p] = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
         ok &= (s->xid[p] = isosurf_alloc(a, plane * sizeof(uint32_t))) != NULL;
         ok &= (s->yid[p] = isosurf_alloc(a, plane * sizeof(uint32_t))) != NULL;
     }
@@ -67,16 +67,35 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
 }
 
 /* Crossed x and y edges of one plane. */
-static size_t count_plane_edges(const mc_ctx *c, const uint8_t *m)
+ISOSURF_HOT static size_t count_plane_edges(const mc_ctx *c, const uint64_t *p)
 {
-    size_t n = 0, nx = c->nx, ny = c->ny;
+    size_t n = 0, nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
     for (size_t j = 0; j < ny; j++) {
-        const uint8_t *r = m + j * nx;
-        n += count_diff(r, r + 1, nx - 1);
+        const uint64_t *r = p + j * rw;
+        for (size_t w = 0; w + 1 < rw; w++)
+            n += bit_count(bit_x_crossings(r, w, bit_cell_mask(nx, w)));
         if (j + 1 < ny)
-            n += count_diff(r, r + nx, nx);
+            for (size_t w = 0; w + 1 < rw; w++)
+                n += bit_count(r[w] ^ r[w + rw]);
     }
     return n;
+}
+
+/* Samples that differ between two planes: the crossed z edges. */
+ISOSURF_HOT static size_t count_plane_diff(const uint64_t *p0, const uint64_t *p1, size_t words)
+{
+    size_t n = 0;
+    for (size_t w = 0; w < words; w++)
+        n += bit_count(p0[w] ^ p1[w]);
+    return n;
+}
+
+/* The sample rows around cell row j of the layer between planes m0, m1. */
+static inline bit_cell_rows cell_rows_at(const uint64_t *m0, const uint64_t *m1, size_t j,
+                                         size_t rw)
+{
+    bit_cell_rows q = {{m0 + j * rw, m0 + (j + 1) * rw, m1 + j * rw, m1 + (j + 1) * rw}};
+    return q;
 }
 
 /* mc33's slow path: the cell's corner values, the topology of their
@@ -137,29 +156,31 @@ static void interior_vertex(const mc_ctx *c, size_t i, size_t j, size_t k, const
     }
 }
 
-static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, slab_counts *counts)
+ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, slab_counts *counts)
 {
     mc_ctx *c = vctx;
     mc_scratch *s = vs;
-    size_t nx = c->nx, ny = c->ny, plane = nx * ny;
-    uint8_t *m0 = s->mask[0], *m1 = s->mask[1];
-    c->kernel->mask_plane(c, k0, m0);
+    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
+    uint64_t *m0 = s->bits[0], *m1 = s->bits[1];
+    c->kernel->mask_bits(c, k0, s->bytes, m0);
     for (size_t k = k0; k < k1; k++) {
-        c->kernel->mask_plane(c, k + 1, m1);
-        size_t xy = count_plane_edges(c, m0), z = count_diff(m0, m1, plane), tris = 0;
+        c->kernel->mask_bits(c, k + 1, s->bytes, m1);
+        size_t xy = count_plane_edges(c, m0), z = count_plane_diff(m0, m1, ny * rw), tris = 0;
         size_t interior = 0;
         for (size_t j = 0; j + 1 < ny; j++) {
-            column_codes(m0, m1, j, nx, s->col);
-            for (size_t i = next_active_cell(s->col, 0, nx - 1); i + 1 < nx;
-                 i = next_active_cell(s->col, i + 1, nx - 1)) {
-                unsigned code = column_pair_code(s->col, i);
-                if (!c->topological || c->simple[code]) {
-                    tris += c->table.triangle_count[code];
-                } else {
-                    mc33_plan plan;
-                    topological_cell(c, i, j, k, code, &plan);
-                    tris += (size_t)plan.triangle_count;
-                    interior += (size_t)plan.interior_count;
+            bit_cell_rows q = cell_rows_at(m0, m1, j, rw);
+            for (size_t w = 0; w + 1 < rw; w++) {
+                for (uint64_t act = bit_active_cells(&q, w, bit_cell_mask(nx, w)); act;
+                     act &= act - 1) {
+                    unsigned b = bit_lowest(act), code = bit_cell_code(&q, w, b);
+                    if (!c->topological || c->simple[code]) {
+                        tris += c->table.triangle_count[code];
+                    } else {
+                        mc33_plan plan;
+                        topological_cell(c, 64 * w + b, j, k, code, &plan);
+                        tris += (size_t)plan.triangle_count;
+                        interior += (size_t)plan.interior_count;
+                    }
                 }
             }
         }
@@ -171,66 +192,65 @@ static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, slab_counts *co
             c->plane_xy[k + 1] = count_plane_edges(c, m1);
             counts[k].vertices += c->plane_xy[k + 1];
         }
-        uint8_t *t = m0;
+        uint64_t *t = m0;
         m0 = m1;
         m1 = t;
     }
 }
 
 /* Numbers the crossed x and y edges of plane k from `first`, in output
- * order, and writes their vertices if `write`. Stretches of eight samples
- * without any crossing are skipped with two word compares. */
-static void plane_ids(const mc_ctx *c, size_t k, const uint8_t *m, uint32_t *xid, uint32_t *yid,
-                      size_t first, int write, isosurf_mesh *mesh)
+ * order (raster order, the x edge before the y edge at each sample), and
+ * writes their vertices if `write`. */
+ISOSURF_HOT static void plane_ids(const mc_ctx *c, size_t k, const uint64_t *m, uint32_t *xid,
+                                  uint32_t *yid, size_t first, int write, isosurf_mesh *mesh)
 {
-    size_t nx = c->nx, ny = c->ny, v = first;
+    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx), v = first;
     for (size_t j = 0; j < ny; j++) {
-        const uint8_t *r = m + j * nx;
+        const uint64_t *r = m + j * rw;
         int has_next_row = j + 1 < ny;
-        for (size_t i = 0; i < nx; i++) {
-            if (i + 9 <= nx && !differ8(r + i, r + i + 1) &&
-                (!has_next_row || !differ8(r + i, r + i + nx))) {
-                i += 7;
-                continue;
-            }
-            size_t at = j * nx + i;
-            if (i + 1 < nx && r[i] != r[i + 1]) {
-                if (write)
-                    c->kernel->vertex(c, i, j, k, 0, v, mesh);
-                xid[at] = (uint32_t)v++;
-            }
-            if (has_next_row && r[i] != r[i + nx]) {
-                if (write)
-                    c->kernel->vertex(c, i, j, k, 1, v, mesh);
-                yid[at] = (uint32_t)v++;
+        for (size_t w = 0; w + 1 < rw; w++) {
+            uint64_t xs = bit_x_crossings(r, w, bit_cell_mask(nx, w));
+            uint64_t ys = has_next_row ? r[w] ^ r[w + rw] : 0;
+            for (uint64_t u = xs | ys; u; u &= u - 1) {
+                unsigned b = bit_lowest(u);
+                size_t i = 64 * w + b, at = j * nx + i;
+                if ((xs >> b) & 1) {
+                    if (write)
+                        c->kernel->vertex(c, i, j, k, 0, v, mesh);
+                    xid[at] = (uint32_t)v++;
+                }
+                if ((ys >> b) & 1) {
+                    if (write)
+                        c->kernel->vertex(c, i, j, k, 1, v, mesh);
+                    yid[at] = (uint32_t)v++;
+                }
             }
         }
     }
 }
 
-static void layer_z_ids(const mc_ctx *c, size_t k, const uint8_t *m0, const uint8_t *m1,
-                        uint32_t *zid, size_t first, isosurf_mesh *mesh)
+ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, size_t k, const uint64_t *m0,
+                                    const uint64_t *m1, uint32_t *zid, size_t first,
+                                    isosurf_mesh *mesh)
 {
-    size_t nx = c->nx, plane = nx * c->ny, v = first;
-    for (size_t at = 0; at < plane; at++) {
-        if (at + 8 <= plane && !differ8(m0 + at, m1 + at)) {
-            at += 7;
-            continue;
-        }
-        if (m0[at] != m1[at]) {
-            c->kernel->vertex(c, at % nx, at / nx, k, 2, v, mesh);
-            zid[at] = (uint32_t)v++;
-        }
-    }
+    size_t nx = c->nx, rw = bit_row_words(nx), v = first;
+    for (size_t j = 0; j < c->ny; j++)
+        for (size_t w = 0; w + 1 < rw; w++)
+            for (uint64_t zs = m0[j * rw + w] ^ m1[j * rw + w]; zs; zs &= zs - 1) {
+                size_t i = 64 * w + bit_lowest(zs);
+                c->kernel->vertex(c, i, j, k, 2, v, mesh);
+                zid[j * nx + i] = (uint32_t)v++;
+            }
 }
 
 /* Emits the triangles of layer k from the edge ids of its two planes. */
-static void layer_triangles(const mc_ctx *c, size_t k, const uint8_t *m0, const uint8_t *m1,
-                            uint32_t *const xid[2], uint32_t *const yid[2], const uint32_t *zid,
-                            uint8_t *col, size_t interior_first, isosurf_mesh *mesh,
-                            uint32_t *out)
+ISOSURF_HOT static void layer_triangles(const mc_ctx *c, size_t k, const uint64_t *m0,
+                                        const uint64_t *m1, uint32_t *const xid[2],
+                                        uint32_t *const yid[2], const uint32_t *zid,
+                                        size_t interior_first, isosurf_mesh *mesh,
+                                        uint32_t *out)
 {
-    size_t nx = c->nx, ny = c->ny;
+    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
     for (size_t j = 0; j + 1 < ny; j++) {
         /* Base of each cell edge's id array for this row (edge numbering of
          * mc_table.h), indexed by i. */
@@ -239,47 +259,50 @@ static void layer_triangles(const mc_ctx *c, size_t k, const uint8_t *m0, const 
             yid[0] + j * nx,     yid[0] + j * nx + 1,       yid[1] + j * nx,     yid[1] + j * nx + 1,
             zid + j * nx,        zid + j * nx + 1,          zid + (j + 1) * nx,  zid + (j + 1) * nx + 1,
         };
-        column_codes(m0, m1, j, nx, col);
-        for (size_t i = next_active_cell(col, 0, nx - 1); i + 1 < nx;
-             i = next_active_cell(col, i + 1, nx - 1)) {
-            unsigned code = column_pair_code(col, i);
-            if (!c->topological || c->simple[code]) {
-                unsigned n = c->table.triangle_count[code];
-                const uint8_t *e = c->table.triangles[code];
-                for (unsigned q = 0; q < 3 * n; q++)
-                    *out++ = base[e[q]][i];
-                continue;
-            }
-            mc33_plan plan;
-            topological_cell(c, i, j, k, code, &plan);
-            size_t first = interior_first;
-            for (int q = 0; q < plan.interior_count; q++)
-                interior_vertex(c, i, j, k, plan.interior[q], interior_first++, mesh);
-            for (int q = 0; q < plan.triangle_count; q++)
-                for (int s = 0; s < 3; s++) {
-                    int ref = plan.triangles[q][s];
-                    *out++ = ref < 12 ? base[ref][i] : (uint32_t)(first + (size_t)(ref - 12));
+        bit_cell_rows q = cell_rows_at(m0, m1, j, rw);
+        for (size_t w = 0; w + 1 < rw; w++) {
+            for (uint64_t act = bit_active_cells(&q, w, bit_cell_mask(nx, w)); act;
+                 act &= act - 1) {
+                unsigned b = bit_lowest(act), code = bit_cell_code(&q, w, b);
+                size_t i = 64 * w + b;
+                if (!c->topological || c->simple[code]) {
+                    unsigned n = c->table.triangle_count[code];
+                    const uint8_t *e = c->table.triangles[code];
+                    for (unsigned t = 0; t < 3 * n; t++)
+                        *out++ = base[e[t]][i];
+                    continue;
                 }
+                mc33_plan plan;
+                topological_cell(c, i, j, k, code, &plan);
+                size_t first = interior_first;
+                for (int t = 0; t < plan.interior_count; t++)
+                    interior_vertex(c, i, j, k, plan.interior[t], interior_first++, mesh);
+                for (int t = 0; t < plan.triangle_count; t++)
+                    for (int v = 0; v < 3; v++) {
+                        int ref = plan.triangles[t][v];
+                        *out++ = ref < 12 ? base[ref][i] : (uint32_t)(first + (size_t)(ref - 12));
+                    }
+            }
         }
     }
 }
 
-static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
-                    const size_t *toff, isosurf_mesh *mesh)
+ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
+                                const size_t *toff, isosurf_mesh *mesh)
 {
     const mc_ctx *c = vctx;
     mc_scratch *s = vs;
-    uint8_t *m[2] = {s->mask[0], s->mask[1]};
+    uint64_t *m[2] = {s->bits[0], s->bits[1]};
     uint32_t *xid[2] = {s->xid[0], s->xid[1]}, *yid[2] = {s->yid[0], s->yid[1]};
 
     /* Pass 1's counts say which planes and layers are empty: their scans
      * are skipped (no triangle can refer to an edge of an empty plane). */
-    c->kernel->mask_plane(c, k0, m[0]);
+    c->kernel->mask_bits(c, k0, s->bytes, m[0]);
     if (c->plane_xy[k0])
         plane_ids(c, k0, m[0], xid[0], yid[0], voff[k0], 1, mesh);
     for (size_t k = k0; k < k1; k++) {
         size_t top = k + 1;
-        c->kernel->mask_plane(c, top, m[1]);
+        c->kernel->mask_bits(c, top, s->bytes, m[1]);
         if (c->layer_z[k])
             layer_z_ids(c, k, m[0], m[1], s->zid, voff[k] + c->plane_xy[k], mesh);
         /* Plane k+1 belongs to layer k+1, or to this layer if it is the last. */
@@ -290,9 +313,9 @@ static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *vo
         size_t interior_first =
             voff[k] + c->plane_xy[k] + c->layer_z[k] + (last ? c->plane_xy[top] : 0);
         if (toff[k + 1] > toff[k])
-            layer_triangles(c, k, m[0], m[1], xid, yid, s->zid, s->col, interior_first, mesh,
+            layer_triangles(c, k, m[0], m[1], xid, yid, s->zid, interior_first, mesh,
                             mesh->indices + 3 * toff[k]);
-        uint8_t *tm = m[0];
+        uint64_t *tm = m[0];
         m[0] = m[1];
         m[1] = tm;
         uint32_t *tx = xid[0], *ty = yid[0];

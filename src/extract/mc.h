@@ -29,6 +29,8 @@ struct mc_ctx;
 typedef struct mc_kernel {
     /* mask[j*nx + i] = 1 if sample (i, j, k) is inside. */
     void (*mask_plane)(const struct mc_ctx *c, size_t k, uint8_t *mask);
+    /* The same mask as bit rows (bit_rows.h); `bytes`: nx + 8 scratch. */
+    void (*mask_bits)(const struct mc_ctx *c, size_t k, uint8_t *bytes, uint64_t *bits);
     /* Writes the vertex of edge (i, j, k) -> +axis to slot `v` of the mesh. */
     void (*vertex)(const struct mc_ctx *c, size_t i, size_t j, size_t k, int axis, size_t v,
                    isosurf_mesh *mesh);

@@ -33,7 +33,7 @@ static void KNAME(mask_row)(const char *restrict row, size_t n, SAMPLE_T thr, in
 }
 
 /* One plane's inside mask: mask[j*nx + i] = 1 if sample (i, j, k) is inside. */
-static void KNAME(mask_plane)(const mc_ctx *c, size_t k, uint8_t *mask)
+ISOSURF_HOT static void KNAME(mask_plane)(const mc_ctx *c, size_t k, uint8_t *mask)
 {
     const SAMPLE_T thr = c->thr.THR;
     for (size_t j = 0; j < c->ny; j++) {
@@ -48,6 +48,29 @@ static void KNAME(mask_plane)(const mc_ctx *c, size_t k, uint8_t *mask)
                 m[i] = c->flip ? v <= thr : v >= thr;
             }
         }
+    }
+}
+
+/* One plane's inside mask as bit rows (bit_rows.h), through one row of 0/1
+ * bytes in `bytes` (nx rounded up to 8, scratch). */
+ISOSURF_HOT static void KNAME(mask_bits)(const mc_ctx *c, size_t k, uint8_t *bytes,
+                                         uint64_t *bits)
+{
+    const SAMPLE_T thr = c->thr.THR;
+    size_t nx = c->nx, rw = bit_row_words(nx);
+    memset(bytes + nx, 0, 8); /* the pad of the last group */
+    for (size_t j = 0; j < c->ny; j++) {
+        const char *row = c->base + (ptrdiff_t)j * c->stride[1] + (ptrdiff_t)k * c->stride[2];
+        const ptrdiff_t s0 = c->stride[0];
+        if (s0 == (ptrdiff_t)sizeof(SAMPLE_T)) {
+            KNAME(mask_row)(row, nx, thr, c->flip, bytes);
+        } else {
+            for (size_t i = 0; i < nx; i++) {
+                SAMPLE_T v = KNAME(load)(row + (ptrdiff_t)i * s0);
+                bytes[i] = c->flip ? v <= thr : v >= thr;
+            }
+        }
+        bit_row_pack(bytes, nx, bits + j * rw, rw);
     }
 }
 
@@ -82,6 +105,15 @@ static void KNAME(gradient)(const mc_ctx *c, size_t i, size_t j, size_t k, doubl
     g[2] = KNAME(diff)(p, c->stride[2], k, c->nz, c->inv_spacing[2]);
 }
 
+/* The same gradient for a sample at least one step from every border (the
+ * same expressions, so the same bits, without the border tests). */
+static inline void KNAME(gradient_inner)(const mc_ctx *c, const char *p, double g[3])
+{
+    for (int q = 0; q < 3; q++)
+        g[q] = ((double)KNAME(load)(p + c->stride[q]) - (double)KNAME(load)(p - c->stride[q])) *
+               (0.5 * c->inv_spacing[q]);
+}
+
 /*
  * Writes vertex `v` of the edge from sample (i, j, k) to (i, j, k) + d, with
  * d = (dir & 1, dir >> 1 & 1, dir >> 2 & 1): grid edges (mc, mc33) and the
@@ -114,8 +146,14 @@ static void KNAME(vertex_dir)(const mc_ctx *c, size_t i, size_t j, size_t k, uns
     if (!c->with_normals)
         return;
     double g0[3], g1[3], n[3], len2 = 0;
-    KNAME(gradient)(c, i, j, k, g0);
-    KNAME(gradient)(c, i + d[0], j + d[1], k + d[2], g1);
+    if (likely(i > 0 && j > 0 && k > 0 && i + d[0] + 1 < c->nx && j + d[1] + 1 < c->ny &&
+               k + d[2] + 1 < c->nz)) {
+        KNAME(gradient_inner)(c, p, g0);
+        KNAME(gradient_inner)(c, p + step, g1);
+    } else {
+        KNAME(gradient)(c, i, j, k, g0);
+        KNAME(gradient)(c, i + d[0], j + d[1], k + d[2], g1);
+    }
     for (int q = 0; q < 3; q++) {
         n[q] = c->normal_sign * (g0[q] + t * (g1[q] - g0[q]));
         len2 += n[q] * n[q];

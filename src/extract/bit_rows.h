@@ -1,0 +1,103 @@
+/*
+ * bit_rows.h - inside masks as bits, 64 samples a word, for the marching
+ * cubes cell loop (mc.c). A plane of ny rows keeps row j in words
+ * [j*rw, j*rw + rw) with rw = bit_row_words(nx): bit i%64 of word i/64 is
+ * sample i, bits from nx on are 0, and the last word is always 0, so the
+ * word after any data word can be read. Crossed edges are then XORs of
+ * words, counted with popcount and walked with count-trailing-zeros; a
+ * cell row's active cells (corners on both sides) are one word expression.
+ */
+#ifndef ISOSURF_BIT_ROWS_H
+#define ISOSURF_BIT_ROWS_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+/* Words per row: the data words plus the zero word. */
+static inline size_t bit_row_words(size_t nx)
+{
+    return (nx + 63) / 64 + 1;
+}
+
+static inline unsigned bit_count(uint64_t w)
+{
+    return (unsigned)__builtin_popcountll(w);
+}
+
+static inline unsigned bit_lowest(uint64_t w)
+{
+    return (unsigned)__builtin_ctzll(w);
+}
+
+/* Packs a row of 0/1 bytes (n of them, zero-padded to a multiple of 8) into
+ * rw words. The multiply gathers bit 0 of the eight bytes of x into its top
+ * byte, in order (each byte's bit lands on its own bit, with no carries). */
+static inline void bit_row_pack(const uint8_t *bytes, size_t n, uint64_t *words, size_t rw)
+{
+    size_t groups = (n + 7) / 8;
+    for (size_t w = 0; w < rw; w++) {
+        uint64_t acc = 0;
+        for (size_t g = 0; g < 8 && 8 * w + g < groups; g++) {
+            uint64_t x;
+            memcpy(&x, bytes + 8 * (8 * w + g), 8);
+            acc |= ((x * 0x0102040810204080ull) >> 56) << (8 * g);
+        }
+        words[w] = acc;
+    }
+}
+
+/* Bits 64w+1 .. 64w+64 of a row: the row shifted down by one sample. */
+static inline uint64_t bit_next(const uint64_t *row, size_t w)
+{
+    return (row[w] >> 1) | (row[w + 1] << 63);
+}
+
+/* The cells (or x edges) of word w that exist: i < nx - 1. */
+static inline uint64_t bit_cell_mask(size_t nx, size_t w)
+{
+    size_t lo = 64 * w, n = nx - 1;
+    if (n >= lo + 64)
+        return ~0ull;
+    return n > lo ? (1ull << (n - lo)) - 1 : 0;
+}
+
+/* x edges of word w with a sign change: samples i and i + 1 differ. */
+static inline uint64_t bit_x_crossings(const uint64_t *row, size_t w, uint64_t cells)
+{
+    return (row[w] ^ bit_next(row, w)) & cells;
+}
+
+/*
+ * The four sample rows around a row of cells: (y, z) = (j, k), (j+1, k),
+ * (j, k+1), (j+1, k+1). Cell i has corners q = x + 2y + 4z at bit i + x of
+ * row (y, z).
+ */
+typedef struct bit_cell_rows {
+    const uint64_t *r[4];
+} bit_cell_rows;
+
+/* Cells of word w with corners on both sides: not all eight 0, not all 1. */
+static inline uint64_t bit_active_cells(const bit_cell_rows *q, size_t w, uint64_t cells)
+{
+    const uint64_t *a = q->r[0], *b = q->r[1], *c = q->r[2], *d = q->r[3];
+    uint64_t any = a[w] | b[w] | c[w] | d[w], any_n = a[w + 1] | b[w + 1] | c[w + 1] | d[w + 1];
+    uint64_t all = a[w] & b[w] & c[w] & d[w], all_n = a[w + 1] & b[w + 1] & c[w + 1] & d[w + 1];
+    uint64_t any1 = (any >> 1) | (any_n << 63), all1 = (all >> 1) | (all_n << 63);
+    return (any | any1) & ~(all & all1) & cells;
+}
+
+/* Case code (bit q = corner q inside) of the cell at bit s of word w. */
+static inline unsigned bit_cell_code(const bit_cell_rows *q, size_t w, unsigned s)
+{
+    unsigned code = 0;
+    for (int y = 0; y < 4; y++) {
+        const uint64_t *r = q->r[y];
+        unsigned pair = s < 63 ? (unsigned)(r[w] >> s) & 3u
+                               : (unsigned)(r[w] >> 63) | ((unsigned)r[w + 1] & 1u) << 1;
+        code |= pair << (2 * y);
+    }
+    return code;
+}
+
+#endif /* ISOSURF_BIT_ROWS_H */
