@@ -216,12 +216,12 @@ ISOSURF_HOT static void plane_ids(const mc_ctx *c, size_t k, const uint64_t *m, 
                 size_t i = 64 * w + b, at = j * nx + i;
                 if ((xs >> b) & 1) {
                     if (write)
-                        c->kernel->vertex(c, i, j, k, 0, v, mesh);
+                        c->kernel->vertex[0](c, i, j, k, v, mesh);
                     xid[at] = (uint32_t)v++;
                 }
                 if ((ys >> b) & 1) {
                     if (write)
-                        c->kernel->vertex(c, i, j, k, 1, v, mesh);
+                        c->kernel->vertex[1](c, i, j, k, v, mesh);
                     yid[at] = (uint32_t)v++;
                 }
             }
@@ -238,7 +238,7 @@ ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, size_t k, const uint64_t *m
         for (size_t w = 0; w + 1 < rw; w++)
             for (uint64_t zs = m0[j * rw + w] ^ m1[j * rw + w]; zs; zs &= zs - 1) {
                 size_t i = 64 * w + bit_lowest(zs);
-                c->kernel->vertex(c, i, j, k, 2, v, mesh);
+                c->kernel->vertex[2](c, i, j, k, v, mesh);
                 zid[j * nx + i] = (uint32_t)v++;
             }
 }

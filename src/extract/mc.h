@@ -31,9 +31,10 @@ typedef struct mc_kernel {
     void (*mask_plane)(const struct mc_ctx *c, size_t k, uint8_t *mask);
     /* The same mask as bit rows (bit_rows.h); `bytes`: nx + 8 scratch. */
     void (*mask_bits)(const struct mc_ctx *c, size_t k, uint8_t *bytes, uint64_t *bits);
-    /* Writes the vertex of edge (i, j, k) -> +axis to slot `v` of the mesh. */
-    void (*vertex)(const struct mc_ctx *c, size_t i, size_t j, size_t k, int axis, size_t v,
-                   isosurf_mesh *mesh);
+    /* Writes the vertex of edge (i, j, k) -> +axis to slot `v` of the mesh,
+     * one function per axis. */
+    void (*vertex[3])(const struct mc_ctx *c, size_t i, size_t j, size_t k, size_t v,
+                      isosurf_mesh *mesh);
     /* Corner values of a cell relative to the level, inside positive (mc33). */
     void (*cell_values)(const struct mc_ctx *c, size_t i, size_t j, size_t k, double r[8]);
     /* Central-difference gradient of sample (i, j, k), raw units per world unit. */

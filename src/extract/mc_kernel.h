@@ -114,37 +114,13 @@ static inline void KNAME(gradient_inner)(const mc_ctx *c, const char *p, double 
                (0.5 * c->inv_spacing[q]);
 }
 
-/*
- * Writes vertex `v` of the edge from sample (i, j, k) to (i, j, k) + d, with
- * d = (dir & 1, dir >> 1 & 1, dir >> 2 & 1): grid edges (mc, mc33) and the
- * diagonals of marching tetrahedra. Linear interpolation along the edge;
- * NaN/Inf samples give a non-finite t and the edge midpoint; samples at the
- * level give t = 0 or 1, and the vertex is kept ISOSURF_EDGE_MARGIN off the
- * sample so that the vertices of neighbouring edges never coincide. Normal:
- * the gradients at both ends interpolated, outward.
- */
-static void KNAME(vertex_dir)(const mc_ctx *c, size_t i, size_t j, size_t k, unsigned dir,
-                              size_t v, isosurf_mesh *mesh)
+/* The outward unit normal at fraction t of the edge from sample (i, j, k)
+ * (at p, value a) to (i, j, k) + d (at p + step): the gradients at both ends
+ * interpolated. Kept out of line so the position-only path stays small. */
+static void KNAME(edge_normal)(const mc_ctx *c, const char *p, ptrdiff_t step, size_t i,
+                               size_t j, size_t k, const size_t d[3], double t, double a,
+                               float *nout)
 {
-    size_t d[3] = {dir & 1u, (dir >> 1) & 1u, (dir >> 2) & 1u};
-    const char *p = c->base + (ptrdiff_t)i * c->stride[0] + (ptrdiff_t)j * c->stride[1] +
-                    (ptrdiff_t)k * c->stride[2];
-    ptrdiff_t step = (ptrdiff_t)d[0] * c->stride[0] + (ptrdiff_t)d[1] * c->stride[1] +
-                     (ptrdiff_t)d[2] * c->stride[2];
-    double a = (double)KNAME(load)(p), b = (double)KNAME(load)(p + step);
-    double t = (c->level - a) / (b - a);
-    if (!(t >= ISOSURF_EDGE_MARGIN))
-        t = t == t ? ISOSURF_EDGE_MARGIN : 0.5;
-    if (t > 1.0 - ISOSURF_EDGE_MARGIN)
-        t = 1.0 - ISOSURF_EDGE_MARGIN;
-
-    size_t at[3] = {i, j, k};
-    float *out = mesh->positions + 3 * v;
-    for (int q = 0; q < 3; q++)
-        out[q] = (float)(c->origin[q] + ((double)at[q] + (d[q] ? t : 0.0)) * c->spacing[q]);
-
-    if (!c->with_normals)
-        return;
     double g0[3], g1[3], n[3], len2 = 0;
     if (likely(i > 0 && j > 0 && k > 0 && i + d[0] + 1 < c->nx && j + d[1] + 1 < c->ny &&
                k + d[2] + 1 < c->nz)) {
@@ -158,7 +134,6 @@ static void KNAME(vertex_dir)(const mc_ctx *c, size_t i, size_t j, size_t k, uns
         n[q] = c->normal_sign * (g0[q] + t * (g1[q] - g0[q]));
         len2 += n[q] * n[q];
     }
-    float *nout = mesh->normals + 3 * v;
     if (len2 > 0 && isfinite(len2)) {
         double inv = 1.0 / sqrt(len2);
         for (int q = 0; q < 3; q++)
@@ -173,11 +148,63 @@ static void KNAME(vertex_dir)(const mc_ctx *c, size_t i, size_t j, size_t k, uns
     }
 }
 
-/* The vertex of the grid edge (i, j, k) -> +axis (mc, mc33). */
-static void KNAME(vertex)(const mc_ctx *c, size_t i, size_t j, size_t k, int axis, size_t v,
-                          isosurf_mesh *mesh)
+/*
+ * Writes vertex `v` of the edge from sample (i, j, k) to (i, j, k) + d, with
+ * d = (dir & 1, dir >> 1 & 1, dir >> 2 & 1): grid edges (mc, mc33) and the
+ * diagonals of marching tetrahedra. Linear interpolation along the edge;
+ * NaN/Inf samples give a non-finite t and the edge midpoint; samples at the
+ * level give t = 0 or 1, and the vertex is kept ISOSURF_EDGE_MARGIN off the
+ * sample so that the vertices of neighbouring edges never coincide. Normal:
+ * the gradients at both ends interpolated, outward. Inlined into one
+ * function per grid axis, where dir is a constant.
+ */
+static inline void KNAME(vertex_at)(const mc_ctx *c, size_t i, size_t j, size_t k,
+                                    unsigned dir, size_t v, isosurf_mesh *mesh)
 {
-    KNAME(vertex_dir)(c, i, j, k, 1u << axis, v, mesh);
+    size_t d[3] = {dir & 1u, (dir >> 1) & 1u, (dir >> 2) & 1u};
+    const char *p = c->base + (ptrdiff_t)i * c->stride[0] + (ptrdiff_t)j * c->stride[1] +
+                    (ptrdiff_t)k * c->stride[2];
+    ptrdiff_t step = (ptrdiff_t)d[0] * c->stride[0] + (ptrdiff_t)d[1] * c->stride[1] +
+                     (ptrdiff_t)d[2] * c->stride[2];
+    double a = (double)KNAME(load)(p), b = (double)KNAME(load)(p + step);
+    double t = (c->level - a) / (b - a);
+    if (!(t >= ISOSURF_EDGE_MARGIN))
+        t = t == t ? ISOSURF_EDGE_MARGIN : 0.5;
+    if (t > 1.0 - ISOSURF_EDGE_MARGIN)
+        t = 1.0 - ISOSURF_EDGE_MARGIN;
+
+    /* Indices as signed: one conversion instruction (they are < 2^63). */
+    ptrdiff_t at[3] = {(ptrdiff_t)i, (ptrdiff_t)j, (ptrdiff_t)k};
+    float *out = mesh->positions + 3 * v;
+    for (int q = 0; q < 3; q++)
+        out[q] = (float)(c->origin[q] + ((double)at[q] + (d[q] ? t : 0.0)) * c->spacing[q]);
+    if (c->with_normals)
+        KNAME(edge_normal)(c, p, step, i, j, k, d, t, a, mesh->normals + 3 * v);
+}
+
+static void KNAME(vertex_dir)(const mc_ctx *c, size_t i, size_t j, size_t k, unsigned dir,
+                              size_t v, isosurf_mesh *mesh)
+{
+    KNAME(vertex_at)(c, i, j, k, dir, v, mesh);
+}
+
+/* The vertex of the grid edge (i, j, k) -> +x, +y or +z (mc, mc33). */
+static void KNAME(vertex_x)(const mc_ctx *c, size_t i, size_t j, size_t k, size_t v,
+                            isosurf_mesh *mesh)
+{
+    KNAME(vertex_at)(c, i, j, k, 1u, v, mesh);
+}
+
+static void KNAME(vertex_y)(const mc_ctx *c, size_t i, size_t j, size_t k, size_t v,
+                            isosurf_mesh *mesh)
+{
+    KNAME(vertex_at)(c, i, j, k, 2u, v, mesh);
+}
+
+static void KNAME(vertex_z)(const mc_ctx *c, size_t i, size_t j, size_t k, size_t v,
+                            isosurf_mesh *mesh)
+{
+    KNAME(vertex_at)(c, i, j, k, 4u, v, mesh);
 }
 
 /* The eight corner values of cell (i, j, k), relative to the level and signed
