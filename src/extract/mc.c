@@ -25,10 +25,35 @@
 #include <math.h>
 #include <string.h>
 
+/*
+ * mc33's slow cells repeat a few hundred configurations: the plan is a
+ * function of the case code and the value-dependent decisions
+ * (mc33_decisions), except for the geometry of interior vertices and of
+ * tunnel bands. A small direct-mapped cache per thread keeps the topology of
+ * each configuration seen, and its triangles when the plan has neither, so
+ * that a repeat costs the decisions only. Reuse is exact: the same input
+ * gives the same plan, so the output does not depend on what was cached.
+ */
+#define PLAN_MEMO_BITS 10
+#define PLAN_MEMO_SIZE (1u << PLAN_MEMO_BITS)
+
+typedef struct plan_memo_entry {
+    mc33_topology topo;
+    uint8_t reusable; /* triangles hold for every cell with this key */
+    uint8_t triangle_count;
+    uint8_t triangles[MC33_MAX_TRIANGLES][3];
+} plan_memo_entry;
+
+typedef struct plan_memo {
+    uint32_t key[PLAN_MEMO_SIZE]; /* 1 + code + 256 * decisions; 0: empty */
+    plan_memo_entry entry[PLAN_MEMO_SIZE];
+} plan_memo;
+
 typedef struct mc_scratch {
     uint8_t *bytes;    /* one row of 0/1 bytes, nx + 8 */
     uint64_t *bits[2]; /* inside masks of the layer's two planes (bit_rows.h) */
     uint32_t *xid[2], *yid[2], *zid;
+    plan_memo *memo;   /* mc33 only */
 } mc_scratch;
 
 static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
@@ -42,6 +67,7 @@ static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
     }
     isosurf_free(a, s->zid);
     isosurf_free(a, s->bytes);
+    isosurf_free(a, s->memo);
     isosurf_free(a, s);
 }
 
@@ -59,6 +85,9 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
         ok &= (s->yid[p] = isosurf_alloc(a, plane * sizeof(uint32_t))) != NULL;
     }
     ok &= (s->zid = isosurf_alloc(a, plane * sizeof(uint32_t))) != NULL;
+    if (c->topological && (s->memo = isosurf_alloc(a, sizeof *s->memo)) != NULL)
+        memset(s->memo->key, 0, sizeof s->memo->key); /* the entries stay untouched */
+    ok &= !c->topological || s->memo != NULL;
     if (!ok) { /* the struct was zeroed, so freeing the NULLs is fine */
         mc_scratch_free(vctx, s, a);
         return NULL;
@@ -99,28 +128,49 @@ static inline bit_cell_rows cell_rows_at(const uint64_t *m0, const uint64_t *m1,
 }
 
 /* mc33's slow path: the cell's corner values, the topology of their
- * trilinear interpolant, and the triangles (mc33_topology.c, mc33_plan.c).
- * Runs identically in both passes, so the counts of pass 1 hold in pass 2. */
-static void topological_cell(const mc_ctx *c, size_t i, size_t j, size_t k, unsigned code,
-                             mc33_plan *plan)
+ * trilinear interpolant, and the triangles (mc33_topology.c, mc33_plan.c),
+ * through the plan cache. Runs identically in both passes, so the counts of
+ * pass 1 hold in pass 2. */
+static void topological_cell(const mc_ctx *c, plan_memo *memo, size_t i, size_t j, size_t k,
+                             unsigned code, mc33_plan *plan)
 {
     double r[8], pos[12][3];
     c->kernel->cell_values(c, i, j, k, r);
-    mc33_topology topo;
-    mc33_topology_compute(r, code, c->ties_inside, &topo);
-    for (int e = 0; e < 12; e++) {
+    unsigned decisions = mc33_decisions(r, code, c->ties_inside);
+    uint32_t key = 1u + code + 256u * decisions;
+    uint32_t slot = (key * 2654435761u) >> (32 - PLAN_MEMO_BITS);
+    plan_memo_entry *e = &memo->entry[slot];
+    int hit = memo->key[slot] == key;
+    if (hit && e->reusable) {
+        plan->triangle_count = e->triangle_count;
+        plan->interior_count = 0;
+        memcpy(plan->triangles, e->triangles, 3 * (size_t)e->triangle_count);
+        return;
+    }
+    if (!hit) {
+        mc33_topology_from_decisions(code, decisions, &e->topo);
+        memo->key[slot] = key;
+        e->reusable = 0;
+    }
+    for (int q = 0; q < 12; q++) {
         int c0, c1;
-        mc_edge_corners(e, &c0, &c1);
+        mc_edge_corners(q, &c0, &c1);
         double t = r[c0] / (r[c0] - r[c1]);
         if (!(t >= ISOSURF_EDGE_MARGIN))
             t = t == t ? ISOSURF_EDGE_MARGIN : 0.5;
         if (t > 1.0 - ISOSURF_EDGE_MARGIN)
             t = 1.0 - ISOSURF_EDGE_MARGIN;
         for (int a = 0; a < 3; a++)
-            pos[e][a] = (double)((c0 >> a) & 1);
-        pos[e][e >> 2] = t;
+            pos[q][a] = (double)((c0 >> a) & 1);
+        pos[q][q >> 2] = t;
     }
-    mc33_plan_build(&topo, r, pos, c->spacing, plan);
+    mc33_plan_build(&e->topo, r, pos, c->spacing, plan);
+    if (!hit && plan->interior_count == 0 && e->topo.piece_count == e->topo.cycles.count) {
+        /* disks only, each triangulated from its cycle alone */
+        e->reusable = 1;
+        e->triangle_count = (uint8_t)plan->triangle_count;
+        memcpy(e->triangles, plan->triangles, 3 * (size_t)plan->triangle_count);
+    }
 }
 
 /* Writes an interior vertex of cell (i, j, k) at local point p: world
@@ -177,7 +227,7 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
                         tris += c->table.triangle_count[code];
                     } else {
                         mc33_plan plan;
-                        topological_cell(c, 64 * w + b, j, k, code, &plan);
+                        topological_cell(c, s->memo, 64 * w + b, j, k, code, &plan);
                         tris += (size_t)plan.triangle_count;
                         interior += (size_t)plan.interior_count;
                     }
@@ -247,7 +297,7 @@ ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, size_t k, const uint64_t *m
 ISOSURF_HOT static void layer_triangles(const mc_ctx *c, size_t k, const uint64_t *m0,
                                         const uint64_t *m1, uint32_t *const xid[2],
                                         uint32_t *const yid[2], const uint32_t *zid,
-                                        size_t interior_first, isosurf_mesh *mesh,
+                                        plan_memo *memo, size_t interior_first, isosurf_mesh *mesh,
                                         uint32_t *out)
 {
     size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
@@ -266,14 +316,17 @@ ISOSURF_HOT static void layer_triangles(const mc_ctx *c, size_t k, const uint64_
                 unsigned b = bit_lowest(act), code = bit_cell_code(&q, w, b);
                 size_t i = 64 * w + b;
                 if (!c->topological || c->simple[code]) {
-                    unsigned n = c->table.triangle_count[code];
                     const uint8_t *e = c->table.triangles[code];
-                    for (unsigned t = 0; t < 3 * n; t++)
-                        *out++ = base[e[t]][i];
+                    for (uint32_t *end = out + 3 * c->table.triangle_count[code]; out < end;
+                         out += 3, e += 3) {
+                        out[0] = base[e[0]][i];
+                        out[1] = base[e[1]][i];
+                        out[2] = base[e[2]][i];
+                    }
                     continue;
                 }
                 mc33_plan plan;
-                topological_cell(c, i, j, k, code, &plan);
+                topological_cell(c, memo, i, j, k, code, &plan);
                 size_t first = interior_first;
                 for (int t = 0; t < plan.interior_count; t++)
                     interior_vertex(c, i, j, k, plan.interior[t], interior_first++, mesh);
@@ -313,7 +366,7 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
         size_t interior_first =
             voff[k] + c->plane_xy[k] + c->layer_z[k] + (last ? c->plane_xy[top] : 0);
         if (toff[k + 1] > toff[k])
-            layer_triangles(c, k, m[0], m[1], xid, yid, s->zid, interior_first, mesh,
+            layer_triangles(c, k, m[0], m[1], xid, yid, s->zid, s->memo, interior_first, mesh,
                             mesh->indices + 3 * toff[k]);
         uint64_t *tm = m[0];
         m[0] = m[1];

@@ -40,6 +40,14 @@ typedef struct mc33_plan {
 void mc33_topology_compute(const double r[8], unsigned code, int ties_inside,
                            mc33_topology *out);
 
+/* The same in two steps, for caching: mc33_decisions returns the value
+ * dependent choices (bits 0-5: the inside joins on the ambiguous faces;
+ * 6-9: the slice deciders of the sweep, inside and outside), a number below
+ * MC33_DECISIONS, and the topology follows from code and decisions alone. */
+#define MC33_DECISIONS 1024u
+unsigned mc33_decisions(const double r[8], unsigned code, int ties_inside);
+void mc33_topology_from_decisions(unsigned code, unsigned decisions, mc33_topology *out);
+
 /* Does the case need the analysis at all? (No ambiguous face and at most one
  * cycle: the plain marching-cubes triangulation is already correct.) */
 int mc33_case_is_simple(unsigned code);

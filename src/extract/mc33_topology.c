@@ -79,17 +79,82 @@ static int find(int *p, int x)
 
 static void join(int *p, int a, int b) { p[find(p, a)] = find(p, b); }
 
+/* z edge r = x + 2y joins corner r (bottom) and r + 4 (top). Diagonal pair
+ * g of the slice square (order 0, 1, 3, 2): (0, 3) with others (1, 2), and
+ * (1, 2) with others (0, 3). */
+static const int diagonals[2][4] = {{0, 3, 1, 2}, {1, 2, 0, 3}};
+
 /*
- * Components of {s > 0 (or >= 0 with ties)} in the cell, by the z sweep.
- * s[c] are the corner values (already signed for this side), in[c] the
- * corner classification, face_join the per-face join bits for this side.
- * label[c] receives a component id for each corner on this side.
+ * The part of the z sweep that depends on the values, not just on the
+ * signs and face decisions: bit g is set when diagonal pair g of z edges
+ * joins in some slice strictly inside the cell (the slice decider q(t) >= 0
+ * between their inside intervals). s[c] are the corner values (already
+ * signed for this side), `in` the corners on this side, face_join the per
+ * face join bits for this side. Pairs already joined on the bottom or top
+ * face are not tested (their bit stays 0: the join is known from face_join).
  */
-static void sweep_components(const double s[8], unsigned in, unsigned face_join, int ties,
-                             int label[8])
+static unsigned diagonal_links(const double s[8], unsigned in, unsigned face_join, int ties)
 {
-    /* z edge r = x + 2y joins corner r (bottom) and r + 4 (top). The square
-     * order around the slice is 0, 1, 3, 2. */
+    unsigned links = 0;
+    for (int g = 0; g < 2; g++) {
+        int a = diagonals[g][0], b = diagonals[g][1], o1 = diagonals[g][2], o2 = diagonals[g][3];
+        int bottom_join = ((in >> a) & 1) && ((in >> b) & 1) && !((in >> o1) & 1) &&
+                          !((in >> o2) & 1) && ((face_join >> 4) & 1);
+        int top_join = ((in >> (a + 4)) & 1) && ((in >> (b + 4)) & 1) &&
+                       !((in >> (o1 + 4)) & 1) && !((in >> (o2 + 4)) & 1) &&
+                       ((face_join >> 5) & 1);
+        if (bottom_join || top_join)
+            continue;
+        /* J_a and J_b as [lo, hi] within [0, 1] */
+        double lo = 0, hi = 1;
+        int ok = 1;
+        int ends[2] = {a, b};
+        for (int w = 0; w < 2; w++) {
+            int r = ends[w];
+            int bot = (in >> r) & 1, top = (in >> (r + 4)) & 1;
+            double v0 = s[r], v1 = s[r + 4];
+            if (bot && top)
+                continue;
+            if (!bot && !top) {
+                ok = 0;
+                break;
+            }
+            double cross = v0 / (v0 - v1);
+            if (!(cross >= 0 && cross <= 1))
+                cross = 0.5;
+            if (bot)
+                hi = cross < hi ? cross : hi;
+            else
+                lo = cross > lo ? cross : lo;
+        }
+        if (ok && lo < hi) {
+            /* q(t) = A t^2 + B t + C from the four z edges */
+            double a0 = s[a], a1 = s[a + 4] - s[a], b0 = s[b], b1 = s[b + 4] - s[b];
+            double c0 = s[o1], c1 = s[o1 + 4] - s[o1], d0 = s[o2], d1 = s[o2 + 4] - s[o2];
+            double A = a1 * b1 - c1 * d1;
+            double B = a0 * b1 + a1 * b0 - c0 * d1 - c1 * d0;
+            double C = a0 * b0 - c0 * d0;
+            if (A < 0) {
+                double tv = -B / (2 * A);
+                if (tv > lo && tv < hi && tv > 0 && tv < 1) {
+                    double q = (A * tv + B) * tv + C;
+                    if (positive(q, ties))
+                        links |= 1u << g;
+                }
+            }
+        }
+    }
+    return links;
+}
+
+/*
+ * Components of this side of the cell ({s > 0}, or >= 0 with ties), by the
+ * z sweep, from the signs (`in`), the face decisions (face_join) and the
+ * diagonal links of diagonal_links. label[c] receives a component id for
+ * each corner on this side, -1 for the others.
+ */
+static void sweep_components(unsigned in, unsigned face_join, unsigned diag_links, int label[8])
+{
     int parent[4] = {0, 1, 2, 3};
     int bottom[4], top[4];
     for (int r = 0; r < 4; r++) {
@@ -112,54 +177,14 @@ static void sweep_components(const double s[8], unsigned in, unsigned face_join,
         if (linked)
             join(parent, a, b);
     }
-    /* diagonals (0, 3) with others (1, 2), and (1, 2) with others (0, 3) */
-    static const int dg[2][4] = {{0, 3, 1, 2}, {1, 2, 0, 3}};
     for (int g = 0; g < 2; g++) {
-        int a = dg[g][0], b = dg[g][1], o1 = dg[g][2], o2 = dg[g][3];
-        int linked = 0;
+        int a = diagonals[g][0], b = diagonals[g][1], o1 = diagonals[g][2], o2 = diagonals[g][3];
+        int linked = (diag_links >> g) & 1;
         /* bottom face (axis 2, side 0) and top face (axis 2, side 1) */
         if (bottom[a] && bottom[b] && !bottom[o1] && !bottom[o2])
             linked |= (face_join >> 4) & 1;
         if (top[a] && top[b] && !top[o1] && !top[o2])
             linked |= (face_join >> 5) & 1;
-        if (!linked) {
-            /* J_a and J_b as [lo, hi] within [0, 1] */
-            double lo = 0, hi = 1;
-            int ok = 1;
-            int ends[2] = {a, b};
-            for (int w = 0; w < 2; w++) {
-                int r = ends[w];
-                double v0 = s[r], v1 = s[r + 4];
-                if (bottom[r] && top[r])
-                    continue;
-                if (!bottom[r] && !top[r]) {
-                    ok = 0;
-                    break;
-                }
-                double cross = v0 / (v0 - v1);
-                if (!(cross >= 0 && cross <= 1))
-                    cross = 0.5;
-                if (bottom[r])
-                    hi = cross < hi ? cross : hi;
-                else
-                    lo = cross > lo ? cross : lo;
-            }
-            if (ok && lo < hi) {
-                /* q(t) = A t^2 + B t + C from the four z edges */
-                double a0 = s[a], a1 = s[a + 4] - s[a], b0 = s[b], b1 = s[b + 4] - s[b];
-                double c0 = s[o1], c1 = s[o1 + 4] - s[o1], d0 = s[o2], d1 = s[o2 + 4] - s[o2];
-                double A = a1 * b1 - c1 * d1;
-                double B = a0 * b1 + a1 * b0 - c0 * d1 - c1 * d0;
-                double C = a0 * b0 - c0 * d0;
-                if (A < 0) {
-                    double tv = -B / (2 * A);
-                    if (tv > lo && tv < hi && tv > 0 && tv < 1) {
-                        double q = (A * tv + B) * tv + C;
-                        linked = positive(q, ties);
-                    }
-                }
-            }
-        }
         if (linked)
             join(parent, a, b);
     }
@@ -167,17 +192,14 @@ static void sweep_components(const double s[8], unsigned in, unsigned face_join,
         label[c] = ((in >> c) & 1) ? find(parent, c & 3) : -1;
 }
 
-void mc33_topology_compute(const double r_in[8], unsigned code, int ties, mc33_topology *t)
+unsigned mc33_decisions(const double r_in[8], unsigned code, int ties)
 {
     double r[8], neg[8];
     for (int c = 0; c < 8; c++) {
         r[c] = sanitise(r_in[c]);
         neg[c] = -r[c];
     }
-    memset(t, 0, sizeof *t);
-    t->code = code;
-    unsigned join_in = 0;
-    unsigned amb = 0;
+    unsigned join_in = 0, amb = 0;
     for (int axis = 0; axis < 3; axis++)
         for (int side = 0; side < 2; side++) {
             if (!mc_face_is_ambiguous(code, axis, side))
@@ -188,6 +210,21 @@ void mc33_topology_compute(const double r_in[8], unsigned code, int ties, mc33_t
             if (decide_face(r, q, code, ties))
                 join_in |= 1u << (2 * axis + side);
         }
+    /* Outside joins on an ambiguous face exactly where the inside does not. */
+    unsigned in_links = diagonal_links(r, code, join_in, ties);
+    unsigned out_links = diagonal_links(neg, ~code & 0xff, amb & ~join_in, !ties);
+    return join_in | in_links << 6 | out_links << 8;
+}
+
+void mc33_topology_from_decisions(unsigned code, unsigned decisions, mc33_topology *t)
+{
+    memset(t, 0, sizeof *t);
+    unsigned join_in = decisions & 63u, amb = 0;
+    for (int axis = 0; axis < 3; axis++)
+        for (int side = 0; side < 2; side++)
+            if (mc_face_is_ambiguous(code, axis, side))
+                amb |= 1u << (2 * axis + side);
+    t->code = code;
     t->face_join = join_in;
     mc_trace_cycles(code, join_in, &t->cycles);
     int ncycles = t->cycles.count;
@@ -197,10 +234,9 @@ void mc33_topology_compute(const double r_in[8], unsigned code, int ties, mc33_t
     t->piece_count = ncycles;
     if (ncycles < 2)
         return;
-    /* Outside joins on an ambiguous face exactly where the inside does not. */
     int in_label[8], out_label[8];
-    sweep_components(r, code, join_in, ties, in_label);
-    sweep_components(neg, ~code & 0xff, amb & ~join_in, !ties, out_label);
+    sweep_components(code, join_in, (decisions >> 6) & 3u, in_label);
+    sweep_components(~code & 0xff, amb & ~join_in, (decisions >> 8) & 3u, out_label);
 
     /* A cycle's piece: (inside component, outside component) at its first
      * edge, whose two corners are one inside and one outside. */
@@ -221,6 +257,11 @@ void mc33_topology_compute(const double r_in[8], unsigned code, int ties, mc33_t
             }
         t->piece_of[c] = p >= 0 ? p : t->piece_count++;
     }
+}
+
+void mc33_topology_compute(const double r[8], unsigned code, int ties, mc33_topology *t)
+{
+    mc33_topology_from_decisions(code, mc33_decisions(r, code, ties), t);
 }
 
 int mc33_case_is_simple(unsigned code)

@@ -60,20 +60,25 @@ int mc_edge_between(int ca, int cb)
  * other two axes in cyclic order (axis, u, v right-handed), the order
  * (0,0) (1,0) (1,1) (0,1) in (u, v) is positive about +axis; reverse it for
  * the side whose normal is -axis. */
+/* Corners of face (axis, side), counter-clockwise seen from outside the
+ * cell: with u = axis + 1, v = axis + 2 (mod 3), side 1 runs (0,0), (1,0),
+ * (1,1), (0,1) in (u, v) and side 0 the reverse from (0,0). A table, as the
+ * cell loops ask for it per ambiguous cell. */
+static const int8_t face_corner_table[3][2][4] = {
+    {{0, 4, 6, 2}, {1, 3, 7, 5}},
+    {{0, 1, 5, 4}, {2, 6, 7, 3}},
+    {{0, 2, 3, 1}, {4, 5, 7, 6}},
+};
+
 void mc_face_corners(int axis, int side, int out[4])
 {
-    int u = (axis + 1) % 3, v = (axis + 2) % 3;
-    static const int uv[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-    for (int q = 0; q < 4; q++) {
-        int idx = side ? q : (4 - q) % 4;
-        out[q] = (side << axis) | (uv[idx][0] << u) | (uv[idx][1] << v);
-    }
+    for (int q = 0; q < 4; q++)
+        out[q] = face_corner_table[axis][side][q];
 }
 
 int mc_face_is_ambiguous(unsigned code, int axis, int side)
 {
-    int q[4];
-    mc_face_corners(axis, side, q);
+    const int8_t *q = face_corner_table[axis][side];
     int s0 = (code >> q[0]) & 1, s1 = (code >> q[1]) & 1;
     int s2 = (code >> q[2]) & 1, s3 = (code >> q[3]) & 1;
     return s0 == s2 && s1 == s3 && s0 != s1;
