@@ -30,21 +30,35 @@ static inline unsigned bit_lowest(uint64_t w)
     return (unsigned)__builtin_ctzll(w);
 }
 
+/* Bit 0 of each of the eight bytes at p, in order. The multiply gathers
+ * byte g's bit 0 onto bit 56 + g (each lands on its own bit, with no
+ * carries into the top byte). */
+static inline uint64_t bit_pack8(const uint8_t *p)
+{
+    uint64_t x;
+    memcpy(&x, p, 8);
+    return (x * 0x0102040810204080ull) >> 56;
+}
+
 /* Packs a row of 0/1 bytes (n of them, zero-padded to a multiple of 8) into
- * rw words. The multiply gathers bit 0 of the eight bytes of x into its top
- * byte, in order (each byte's bit lands on its own bit, with no carries). */
+ * rw words, the words past the data zeroed. */
 static inline void bit_row_pack(const uint8_t *bytes, size_t n, uint64_t *words, size_t rw)
 {
-    size_t groups = (n + 7) / 8;
-    for (size_t w = 0; w < rw; w++) {
-        uint64_t acc = 0;
-        for (size_t g = 0; g < 8 && 8 * w + g < groups; g++) {
-            uint64_t x;
-            memcpy(&x, bytes + 8 * (8 * w + g), 8);
-            acc |= ((x * 0x0102040810204080ull) >> 56) << (8 * g);
-        }
-        words[w] = acc;
+    size_t groups = (n + 7) / 8, full = groups / 8, w = 0;
+    for (; w < full; w++) {
+        const uint8_t *p = bytes + 64 * w;
+        words[w] = bit_pack8(p) | bit_pack8(p + 8) << 8 | bit_pack8(p + 16) << 16 |
+                   bit_pack8(p + 24) << 24 | bit_pack8(p + 32) << 32 | bit_pack8(p + 40) << 40 |
+                   bit_pack8(p + 48) << 48 | bit_pack8(p + 56) << 56;
     }
+    if (groups % 8) {
+        uint64_t acc = 0;
+        for (size_t g = 0; g < groups % 8; g++)
+            acc |= bit_pack8(bytes + 64 * w + 8 * g) << (8 * g);
+        words[w++] = acc;
+    }
+    for (; w < rw; w++)
+        words[w] = 0;
 }
 
 /* Bits 64w+1 .. 64w+64 of a row: the row shifted down by one sample. */
