@@ -4,7 +4,7 @@ BUILD ?= build
 SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps configure build sanitize-build demo test oracle bench bench-peers clean
+.PHONY: all deps configure build sanitize-build demo test oracle bench bench-peers bench-scaling clean
 
 all: build
 
@@ -54,6 +54,15 @@ bench-peers: deps
 	cmake --build $(BUILD)/bench -j $(JOBS) >/dev/null
 	GLIBC_TUNABLES=glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=68719476736 \
 	    /usr/bin/python3 bench/peers.py --build $(abspath $(BUILD))/bench $(PEERS_ARGS)
+
+# Time against grid size (fitted exponent) and scratch memory; writes
+# bench/scaling.md. SCALING_ARGS: see bench/scaling.py.
+bench-scaling: deps
+	bench/setup.sh
+	cmake -S bench -B $(BUILD)/bench -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+	cmake --build $(BUILD)/bench -j $(JOBS) >/dev/null
+	GLIBC_TUNABLES=glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=68719476736 \
+	    python3 bench/scaling.py --build $(abspath $(BUILD))/bench $(SCALING_ARGS)
 
 clean:
 	rm -rf $(BUILD) $(SANITIZE_BUILD) out

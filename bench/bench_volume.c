@@ -10,6 +10,9 @@
  *              exactly when q >= 128, so level 127.5 puts every sample on
  *              the same side as L does in f32 (same signs, same mc topology)
  *         i16: q = floor((f - L) * s), s = 32767 / max|f - L|, level -0.5
+ *   bench_volume dense-gyroid N OUT.raw
+ *       a gyroid with a 16-sample period (level 0; prints 0): the same
+ *       surface per cell at every N, for fitting time against cells
  *   bench_volume convert IN OUT.raw
  *       any volume file isosurf reads, as raw samples of its own type;
  *       prints "NX,NY,NZ TYPE".
@@ -78,6 +81,37 @@ static int field(const char *name, const char *nstr, const char *tname, const ch
     return rc;
 }
 
+/* A gyroid with a period of 16 samples whatever n, so that the share of
+ * cells the surface crosses (and the output per cell) stays the same as the
+ * grid grows: the volume for fitting time against cells. Level 0. */
+static int dense_gyroid(const char *nstr, const char *out)
+{
+    long n = strtol(nstr, NULL, 10);
+    if (n < 2)
+        return fail("dense-gyroid N OUT.raw", NULL);
+    isosurf_error err = {0};
+    isosurf_volume_data d = {0};
+    if (isosurf_volume_data_alloc(&d, ISOSURF_F32, (size_t)n, (size_t)n, (size_t)n, NULL, &err) !=
+        ISOSURF_OK)
+        return fail(out, &err);
+    float *f = d.data;
+    const double w = 2 * 3.14159265358979323846 / 16;
+    for (long z = 0; z < n; z++)
+        for (long y = 0; y < n; y++)
+            for (long x = 0; x < n; x++) {
+                double a = w * x + 0.3, b = w * y + 0.7, c = w * z + 1.1;
+                f[(z * n + y) * n + x] =
+                    (float)(sin(a) * cos(b) + sin(b) * cos(c) + sin(c) * cos(a));
+            }
+    int rc = isosurf_write_volume(out, &d.view, ISOSURF_VOLUME_FORMAT_RAW, 0, &err) != ISOSURF_OK;
+    if (rc)
+        fail(out, &err);
+    else
+        printf("0\n");
+    isosurf_volume_data_free(&d);
+    return rc;
+}
+
 static int convert(const char *in, const char *out)
 {
     isosurf_error err = {0};
@@ -100,7 +134,10 @@ int main(int argc, char **argv)
         return field(argv[2], argv[3], argv[4], argv[5]);
     if (argc == 4 && strcmp(argv[1], "convert") == 0)
         return convert(argv[2], argv[3]);
+    if (argc == 4 && strcmp(argv[1], "dense-gyroid") == 0)
+        return dense_gyroid(argv[2], argv[3]);
     fprintf(stderr, "usage: bench_volume field NAME N f32|u8|i16 OUT.raw\n"
+                    "       bench_volume dense-gyroid N OUT.raw\n"
                     "       bench_volume convert IN OUT.raw\n");
     return 2;
 }

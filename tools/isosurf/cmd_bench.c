@@ -8,7 +8,7 @@
  * pages; its warm form is the median over --runs of malloc + memset, which
  * meets the same allocator behaviour (GLIBC_TUNABLES) as the repeated
  * extractions. Peak memory: getrusage's ru_maxrss for the whole process, and
- * the extraction's own peak above the loaded input from /proc/self/status
+ * the first extraction's own peak above the loaded input from /proc/self/status
  * (VmHWM, reset through /proc/self/clear_refs). Each run frees its mesh. */
 #define _DEFAULT_SOURCE /* MAP_ANONYMOUS with _POSIX_C_SOURCE */
 
@@ -279,12 +279,14 @@ static int run(const bench_args *c, bench_result *r)
     int reset = reset_hwm();
     if ((rc = extract_once(c, r, 1, &r->first)) != 0)
         return rc;
+    /* The first extraction's peak: later runs can place the mesh and the
+     * scratch differently in the heap and so raise the peak without using
+     * more. Without the reset, VmHWM may still be the peak of loading. */
+    double hwm = proc_status_mib("VmHWM");
+    r->rss_delta_mib = hwm < 0 || rss_base < 0 || (!reset && hwm <= hwm_base) ? -1 : hwm - rss_base;
     for (int i = 0; i < c->runs; i++)
         if ((rc = extract_once(c, r, 0, &r->seconds[i])) != 0)
             return rc;
-    double hwm = proc_status_mib("VmHWM");
-    /* Without the reset, VmHWM may still be the peak of loading. */
-    r->rss_delta_mib = hwm < 0 || rss_base < 0 || (!reset && hwm <= hwm_base) ? -1 : hwm - rss_base;
     struct rusage ru;
     r->peak_rss_mib = getrusage(RUSAGE_SELF, &ru) == 0 ? (double)ru.ru_maxrss / 1024.0 : -1;
     double *scratch = malloc((size_t)c->runs * sizeof *scratch);
