@@ -1,7 +1,8 @@
 /*
  * mc_kernel.h - per-sample-type inner loops of marching cubes. Included by
- * mc_kernels.c once per type with SAMPLE_T (the C type), THR (the member of
- * mc_threshold) and KNAME(x) (a name suffix) defined.
+ * mc_kernels.c once per type with SAMPLE_T (the C type), SAMPLE_IS_INTEGER
+ * (0 or 1), THR (the member of mc_threshold) and KNAME(x) (a name suffix)
+ * defined.
  */
 
 static inline SAMPLE_T KNAME(load)(const char *p)
@@ -105,25 +106,38 @@ static void KNAME(gradient)(const mc_ctx *c, size_t i, size_t j, size_t k, doubl
     g[2] = KNAME(diff)(p, c->stride[2], k, c->nz, c->inv_spacing[2]);
 }
 
+/* a - b as a double, exactly as (double)a - (double)b (which is exact for
+ * every integer type here): integer samples subtract in 64-bit integers
+ * first, one conversion instead of two. */
+static inline double KNAME(sub)(const char *pa, const char *pb)
+{
+#if SAMPLE_IS_INTEGER
+    return (double)((int64_t)KNAME(load)(pa) - (int64_t)KNAME(load)(pb));
+#else
+    return (double)KNAME(load)(pa) - (double)KNAME(load)(pb);
+#endif
+}
+
 /* The same gradient for a sample at least one step from every border (the
  * same expressions, so the same bits, without the border tests). */
 static inline void KNAME(gradient_inner)(const mc_ctx *c, const char *p, double g[3])
 {
     for (int q = 0; q < 3; q++)
-        g[q] = ((double)KNAME(load)(p + c->stride[q]) - (double)KNAME(load)(p - c->stride[q])) *
-               (0.5 * c->inv_spacing[q]);
+        g[q] = KNAME(sub)(p + c->stride[q], p - c->stride[q]) * (0.5 * c->inv_spacing[q]);
 }
 
 /* The outward unit normal at fraction t of the edge from sample (i, j, k)
  * (at p, value a) to (i, j, k) + d (at p + step): the gradients at both ends
- * interpolated. Kept out of line so the position-only path stays small. */
-static void KNAME(edge_normal)(const mc_ctx *c, const char *p, ptrdiff_t step, size_t i,
-                               size_t j, size_t k, const size_t d[3], double t, double a,
-                               float *nout)
+ * interpolated. Inlined where d is a constant. */
+static inline void KNAME(edge_normal)(const mc_ctx *c, const char *p, ptrdiff_t step, size_t i,
+                                      size_t j, size_t k, const size_t d[3], double t,
+                                      double a, float *nout)
 {
     double g0[3], g1[3], n[3], len2 = 0;
-    if (likely(i > 0 && j > 0 && k > 0 && i + d[0] + 1 < c->nx && j + d[1] + 1 < c->ny &&
-               k + d[2] + 1 < c->nz)) {
+    /* Both ends at least one sample from every border; i - 1 wraps for
+     * i = 0, so one unsigned compare per axis. */
+    if (likely(i - 1 < c->nx - 2 - d[0] && j - 1 < c->ny - 2 - d[1] &&
+               k - 1 < c->nz - 2 - d[2])) {
         KNAME(gradient_inner)(c, p, g0);
         KNAME(gradient_inner)(c, p + step, g1);
     } else {
@@ -217,5 +231,6 @@ static void KNAME(cell_values)(const mc_ctx *c, size_t i, size_t j, size_t k, do
 }
 
 #undef SAMPLE_T
+#undef SAMPLE_IS_INTEGER
 #undef THR
 #undef KNAME

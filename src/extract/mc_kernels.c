@@ -7,34 +7,42 @@
 #include <string.h>
 
 #define SAMPLE_T uint8_t
+#define SAMPLE_IS_INTEGER 1
 #define THR u8
 #define KNAME(x) x##_u8
 #include "mc_kernel.h"
 #define SAMPLE_T int8_t
+#define SAMPLE_IS_INTEGER 1
 #define THR i8
 #define KNAME(x) x##_i8
 #include "mc_kernel.h"
 #define SAMPLE_T uint16_t
+#define SAMPLE_IS_INTEGER 1
 #define THR u16
 #define KNAME(x) x##_u16
 #include "mc_kernel.h"
 #define SAMPLE_T int16_t
+#define SAMPLE_IS_INTEGER 1
 #define THR i16
 #define KNAME(x) x##_i16
 #include "mc_kernel.h"
 #define SAMPLE_T uint32_t
+#define SAMPLE_IS_INTEGER 1
 #define THR u32
 #define KNAME(x) x##_u32
 #include "mc_kernel.h"
 #define SAMPLE_T int32_t
+#define SAMPLE_IS_INTEGER 1
 #define THR i32
 #define KNAME(x) x##_i32
 #include "mc_kernel.h"
 #define SAMPLE_T float
+#define SAMPLE_IS_INTEGER 0
 #define THR f32
 #define KNAME(x) x##_f32
 #include "mc_kernel.h"
 #define SAMPLE_T double
+#define SAMPLE_IS_INTEGER 0
 #define THR f64
 #define KNAME(x) x##_f64
 #include "mc_kernel.h"
