@@ -51,6 +51,7 @@ typedef struct plan_memo {
 
 typedef struct mc_scratch {
     uint8_t *bytes;    /* one row of 0/1 bytes, nx + 8 */
+    uint32_t *row_i[2], *row_v[2]; /* one row's crossed edges: x and slot */
     uint64_t *bits[2]; /* inside masks of the layer's two planes (bit_rows.h) */
     uint32_t *xid[2], *yid[2], *zid;
     plan_memo *memo;   /* mc33 only */
@@ -67,6 +68,10 @@ static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
     }
     isosurf_free(a, s->zid);
     isosurf_free(a, s->bytes);
+    for (int p = 0; p < 2; p++) {
+        isosurf_free(a, s->row_i[p]);
+        isosurf_free(a, s->row_v[p]);
+    }
     isosurf_free(a, s->memo);
     isosurf_free(a, s);
 }
@@ -80,6 +85,8 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
         return NULL;
     int ok = (s->bytes = isosurf_alloc(a, c->nx + 8)) != NULL;
     for (int p = 0; p < 2; p++) {
+        ok &= (s->row_i[p] = isosurf_alloc(a, c->nx * sizeof(uint32_t))) != NULL;
+        ok &= (s->row_v[p] = isosurf_alloc(a, c->nx * sizeof(uint32_t))) != NULL;
         ok &= (s->bits[p] = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
         ok &= (s->xid[p] = isosurf_alloc(a, plane * sizeof(uint32_t))) != NULL;
         ok &= (s->yid[p] = isosurf_alloc(a, plane * sizeof(uint32_t))) != NULL;
@@ -250,14 +257,16 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
 
 /* Numbers the crossed x and y edges of plane k from `first`, in output
  * order (raster order, the x edge before the y edge at each sample), and
- * writes their vertices if `write`. */
-ISOSURF_HOT static void plane_ids(const mc_ctx *c, size_t k, const uint64_t *m, uint32_t *xid,
-                                  uint32_t *yid, size_t first, int write, isosurf_mesh *mesh)
+ * writes their vertices (a row at a time) if `write`. */
+ISOSURF_HOT static void plane_ids(const mc_ctx *c, mc_scratch *s, size_t k, const uint64_t *m,
+                                  uint32_t *xid, uint32_t *yid, size_t first, int write,
+                                  isosurf_mesh *mesh)
 {
     size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx), v = first;
     for (size_t j = 0; j < ny; j++) {
         const uint64_t *r = m + j * rw;
         int has_next_row = j + 1 < ny;
+        size_t nxs = 0, nys = 0;
         for (size_t w = 0; w + 1 < rw; w++) {
             uint64_t xs = bit_x_crossings(r, w, bit_cell_mask(nx, w));
             uint64_t ys = has_next_row ? r[w] ^ r[w + rw] : 0;
@@ -265,32 +274,43 @@ ISOSURF_HOT static void plane_ids(const mc_ctx *c, size_t k, const uint64_t *m, 
                 unsigned b = bit_lowest(u);
                 size_t i = 64 * w + b, at = j * nx + i;
                 if ((xs >> b) & 1) {
-                    if (write)
-                        c->kernel->vertex[0](c, i, j, k, v, mesh);
+                    s->row_i[0][nxs] = (uint32_t)i;
+                    s->row_v[0][nxs++] = (uint32_t)v;
                     xid[at] = (uint32_t)v++;
                 }
                 if ((ys >> b) & 1) {
-                    if (write)
-                        c->kernel->vertex[1](c, i, j, k, v, mesh);
+                    s->row_i[1][nys] = (uint32_t)i;
+                    s->row_v[1][nys++] = (uint32_t)v;
                     yid[at] = (uint32_t)v++;
                 }
             }
         }
+        if (write) {
+            if (nxs)
+                c->kernel->edge_vertices(c, 0, j, k, s->row_i[0], s->row_v[0], nxs, mesh);
+            if (nys)
+                c->kernel->edge_vertices(c, 1, j, k, s->row_i[1], s->row_v[1], nys, mesh);
+        }
     }
 }
 
-ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, size_t k, const uint64_t *m0,
+ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, mc_scratch *s, size_t k, const uint64_t *m0,
                                     const uint64_t *m1, uint32_t *zid, size_t first,
                                     isosurf_mesh *mesh)
 {
     size_t nx = c->nx, rw = bit_row_words(nx), v = first;
-    for (size_t j = 0; j < c->ny; j++)
+    for (size_t j = 0; j < c->ny; j++) {
+        size_t n = 0;
         for (size_t w = 0; w + 1 < rw; w++)
             for (uint64_t zs = m0[j * rw + w] ^ m1[j * rw + w]; zs; zs &= zs - 1) {
                 size_t i = 64 * w + bit_lowest(zs);
-                c->kernel->vertex[2](c, i, j, k, v, mesh);
+                s->row_i[0][n] = (uint32_t)i;
+                s->row_v[0][n++] = (uint32_t)v;
                 zid[j * nx + i] = (uint32_t)v++;
             }
+        if (n)
+            c->kernel->edge_vertices(c, 2, j, k, s->row_i[0], s->row_v[0], n, mesh);
+    }
 }
 
 /* Emits the triangles of layer k from the edge ids of its two planes. */
@@ -352,17 +372,17 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
      * are skipped (no triangle can refer to an edge of an empty plane). */
     c->kernel->mask_bits(c, k0, s->bytes, m[0]);
     if (c->plane_xy[k0])
-        plane_ids(c, k0, m[0], xid[0], yid[0], voff[k0], 1, mesh);
+        plane_ids(c, s, k0, m[0], xid[0], yid[0], voff[k0], 1, mesh);
     for (size_t k = k0; k < k1; k++) {
         size_t top = k + 1;
         c->kernel->mask_bits(c, top, s->bytes, m[1]);
         if (c->layer_z[k])
-            layer_z_ids(c, k, m[0], m[1], s->zid, voff[k] + c->plane_xy[k], mesh);
+            layer_z_ids(c, s, k, m[0], m[1], s->zid, voff[k] + c->plane_xy[k], mesh);
         /* Plane k+1 belongs to layer k+1, or to this layer if it is the last. */
         int last = top + 1 == c->nz;
         size_t first = last ? voff[k] + c->plane_xy[k] + c->layer_z[k] : voff[top];
         if (c->plane_xy[top])
-            plane_ids(c, top, m[1], xid[1], yid[1], first, last || top < k1, mesh);
+            plane_ids(c, s, top, m[1], xid[1], yid[1], first, last || top < k1, mesh);
         size_t interior_first =
             voff[k] + c->plane_xy[k] + c->layer_z[k] + (last ? c->plane_xy[top] : 0);
         if (toff[k + 1] > toff[k])
@@ -397,6 +417,8 @@ int mc_ctx_setup(mc_ctx *c, const isosurf_volume *v, double level,
     size_t size = isosurf_dtype_size(v->dtype);
     int contiguous = !v->strides[0] && !v->strides[1] && !v->strides[2];
     c->base = v->data;
+    c->dtype = v->dtype;
+    c->avx2 = mc_cpu_has_avx2();
     c->stride[0] = contiguous ? (ptrdiff_t)size : v->strides[0];
     c->stride[1] = contiguous ? (ptrdiff_t)(size * nx) : v->strides[1];
     c->stride[2] = contiguous ? (ptrdiff_t)(size * nx * ny) : v->strides[2];

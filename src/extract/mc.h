@@ -31,10 +31,10 @@ typedef struct mc_kernel {
     void (*mask_plane)(const struct mc_ctx *c, size_t k, uint8_t *mask);
     /* The same mask as bit rows (bit_rows.h); `bytes`: nx + 8 scratch. */
     void (*mask_bits)(const struct mc_ctx *c, size_t k, uint8_t *bytes, uint64_t *bits);
-    /* Writes the vertex of edge (i, j, k) -> +axis to slot `v` of the mesh,
-     * one function per axis. */
-    void (*vertex[3])(const struct mc_ctx *c, size_t i, size_t j, size_t k, size_t v,
-                      isosurf_mesh *mesh);
+    /* Writes the vertices of edges (i[q], j, k) -> +axis, q < n, to slots
+     * v[q] of the mesh. */
+    void (*edge_vertices)(const struct mc_ctx *c, int axis, size_t j, size_t k,
+                          const uint32_t *i, const uint32_t *v, size_t n, isosurf_mesh *mesh);
     /* Corner values of a cell relative to the level, inside positive (mc33). */
     void (*cell_values)(const struct mc_ctx *c, size_t i, size_t j, size_t k, double r[8]);
     /* Central-difference gradient of sample (i, j, k), raw units per world unit. */
@@ -47,6 +47,8 @@ typedef struct mc_kernel {
 
 typedef struct mc_ctx {
     const char *base;    /* sample (0, 0, 0) */
+    isosurf_dtype dtype;
+    int avx2;            /* rows are masked by mask_avx2.c */
     ptrdiff_t stride[3]; /* bytes */
     size_t nx, ny, nz;
     double spacing[3], origin[3];
@@ -69,6 +71,18 @@ typedef struct mc_ctx {
 /* Sets up grid, level, sides and kernel (mc.c); nonzero: one side only. */
 int mc_ctx_setup(mc_ctx *c, const isosurf_volume *v, double level,
                  const isosurf_extract_options *o);
+
+/* mask_avx2.c: x86-64 builds with GCC or clang compile AVX2 row masks,
+ * used when the CPU has AVX2 (mc_cpu_has_avx2). mc_mask_row_avx2 writes the
+ * bit row (bit_rows.h) of the contiguous row at `row` and returns 1, or
+ * returns 0 for a type it does not handle. */
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define ISOSURF_HAVE_AVX2_MASK 1
+#else
+#define ISOSURF_HAVE_AVX2_MASK 0
+#endif
+int mc_cpu_has_avx2(void);
+int mc_mask_row_avx2(const mc_ctx *c, const char *row, uint64_t *words);
 
 /* Kernels for each sample type, defined in mc_kernels.c. */
 extern const mc_kernel mc_kernels[ISOSURF_DTYPE_COUNT];

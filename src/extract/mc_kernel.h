@@ -64,6 +64,8 @@ ISOSURF_HOT static void KNAME(mask_bits)(const mc_ctx *c, size_t k, uint8_t *byt
         const char *row = c->base + (ptrdiff_t)j * c->stride[1] + (ptrdiff_t)k * c->stride[2];
         const ptrdiff_t s0 = c->stride[0];
         if (s0 == (ptrdiff_t)sizeof(SAMPLE_T)) {
+            if (c->avx2 && mc_mask_row_avx2(c, row, bits + j * rw))
+                continue;
             KNAME(mask_row)(row, nx, thr, c->flip, bytes);
         } else {
             for (size_t i = 0; i < nx; i++) {
@@ -169,8 +171,8 @@ static inline void KNAME(edge_normal)(const mc_ctx *c, const char *p, ptrdiff_t 
  * NaN/Inf samples give a non-finite t and the edge midpoint; samples at the
  * level give t = 0 or 1, and the vertex is kept ISOSURF_EDGE_MARGIN off the
  * sample so that the vertices of neighbouring edges never coincide. Normal:
- * the gradients at both ends interpolated, outward. Inlined into one
- * function per grid axis, where dir is a constant.
+ * the gradients at both ends interpolated, outward. Inlined where dir is a
+ * constant.
  */
 static inline void KNAME(vertex_at)(const mc_ctx *c, size_t i, size_t j, size_t k,
                                     unsigned dir, size_t v, isosurf_mesh *mesh)
@@ -202,23 +204,27 @@ static void KNAME(vertex_dir)(const mc_ctx *c, size_t i, size_t j, size_t k, uns
     KNAME(vertex_at)(c, i, j, k, dir, v, mesh);
 }
 
-/* The vertex of the grid edge (i, j, k) -> +x, +y or +z (mc, mc33). */
-static void KNAME(vertex_x)(const mc_ctx *c, size_t i, size_t j, size_t k, size_t v,
-                            isosurf_mesh *mesh)
+/* The vertices of the crossed grid edges (is[q], j, k) -> +axis, q < n, into
+ * slots vs[q] (mc, mc33): a row at a time, so that the loop around the
+ * inlined vertex_at keeps the row's invariants in registers. */
+ISOSURF_HOT static void KNAME(edge_vertices)(const mc_ctx *c, int axis, size_t j, size_t k,
+                                 const uint32_t *is, const uint32_t *vs, size_t n,
+                                 isosurf_mesh *mesh)
 {
-    KNAME(vertex_at)(c, i, j, k, 1u, v, mesh);
-}
-
-static void KNAME(vertex_y)(const mc_ctx *c, size_t i, size_t j, size_t k, size_t v,
-                            isosurf_mesh *mesh)
-{
-    KNAME(vertex_at)(c, i, j, k, 2u, v, mesh);
-}
-
-static void KNAME(vertex_z)(const mc_ctx *c, size_t i, size_t j, size_t k, size_t v,
-                            isosurf_mesh *mesh)
-{
-    KNAME(vertex_at)(c, i, j, k, 4u, v, mesh);
+    switch (axis) {
+    case 0:
+        for (size_t q = 0; q < n; q++)
+            KNAME(vertex_at)(c, is[q], j, k, 1u, vs[q], mesh);
+        break;
+    case 1:
+        for (size_t q = 0; q < n; q++)
+            KNAME(vertex_at)(c, is[q], j, k, 2u, vs[q], mesh);
+        break;
+    default:
+        for (size_t q = 0; q < n; q++)
+            KNAME(vertex_at)(c, is[q], j, k, 4u, vs[q], mesh);
+        break;
+    }
 }
 
 /* The eight corner values of cell (i, j, k), relative to the level and signed

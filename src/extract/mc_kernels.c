@@ -49,21 +49,21 @@
 
 const mc_kernel mc_kernels[ISOSURF_DTYPE_COUNT] = {
     [ISOSURF_U8] = {mask_plane_u8, mask_bits_u8,
-                    {vertex_x_u8, vertex_y_u8, vertex_z_u8}, cell_values_u8, gradient_u8, vertex_dir_u8},
+                    edge_vertices_u8, cell_values_u8, gradient_u8, vertex_dir_u8},
     [ISOSURF_I8] = {mask_plane_i8, mask_bits_i8,
-                    {vertex_x_i8, vertex_y_i8, vertex_z_i8}, cell_values_i8, gradient_i8, vertex_dir_i8},
+                    edge_vertices_i8, cell_values_i8, gradient_i8, vertex_dir_i8},
     [ISOSURF_U16] = {mask_plane_u16, mask_bits_u16,
-                    {vertex_x_u16, vertex_y_u16, vertex_z_u16}, cell_values_u16, gradient_u16, vertex_dir_u16},
+                    edge_vertices_u16, cell_values_u16, gradient_u16, vertex_dir_u16},
     [ISOSURF_I16] = {mask_plane_i16, mask_bits_i16,
-                    {vertex_x_i16, vertex_y_i16, vertex_z_i16}, cell_values_i16, gradient_i16, vertex_dir_i16},
+                    edge_vertices_i16, cell_values_i16, gradient_i16, vertex_dir_i16},
     [ISOSURF_U32] = {mask_plane_u32, mask_bits_u32,
-                    {vertex_x_u32, vertex_y_u32, vertex_z_u32}, cell_values_u32, gradient_u32, vertex_dir_u32},
+                    edge_vertices_u32, cell_values_u32, gradient_u32, vertex_dir_u32},
     [ISOSURF_I32] = {mask_plane_i32, mask_bits_i32,
-                    {vertex_x_i32, vertex_y_i32, vertex_z_i32}, cell_values_i32, gradient_i32, vertex_dir_i32},
+                    edge_vertices_i32, cell_values_i32, gradient_i32, vertex_dir_i32},
     [ISOSURF_F32] = {mask_plane_f32, mask_bits_f32,
-                    {vertex_x_f32, vertex_y_f32, vertex_z_f32}, cell_values_f32, gradient_f32, vertex_dir_f32},
+                    edge_vertices_f32, cell_values_f32, gradient_f32, vertex_dir_f32},
     [ISOSURF_F64] = {mask_plane_f64, mask_bits_f64,
-                    {vertex_x_f64, vertex_y_f64, vertex_z_f64}, cell_values_f64, gradient_f64, vertex_dir_f64},
+                    edge_vertices_f64, cell_values_f64, gradient_f64, vertex_dir_f64},
 };
 
 /*

@@ -13,6 +13,7 @@
 #define _DEFAULT_SOURCE /* MAP_ANONYMOUS with _POSIX_C_SOURCE */
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -116,7 +117,11 @@ static void write_pass(unsigned char *p, size_t bytes, int threads)
 }
 
 /* Cold: the first read pass, and a write into fresh anonymous pages (what a
- * fresh malloc of that size gets in a new process, whatever the tunables). */
+ * fresh allocation of that size gets in a new process, whatever the
+ * tunables), offered as 2 MiB-aligned transparent huge pages as the
+ * library's default allocator does for its large blocks (src/core/alloc.c). */
+#define BENCH_HUGE_PAGE ((size_t)2 << 20)
+
 static int floor_cold(bench_result *r)
 {
     double t0 = cli_now();
@@ -125,12 +130,19 @@ static int floor_cold(bench_result *r)
     if (r->mesh_bytes == 0)
         return 0;
     t0 = cli_now();
-    void *p = mmap(NULL, r->mesh_bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (p == MAP_FAILED)
+    size_t rounded = (r->mesh_bytes + BENCH_HUGE_PAGE - 1) & ~(BENCH_HUGE_PAGE - 1);
+    size_t mapped = rounded + BENCH_HUGE_PAGE;
+    char *m = mmap(NULL, mapped, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (m == MAP_FAILED)
         return cli_fail("bench: cannot map %zu bytes for the floor", r->mesh_bytes);
+    unsigned char *p =
+        (unsigned char *)(((uintptr_t)m + BENCH_HUGE_PAGE - 1) & ~(uintptr_t)(BENCH_HUGE_PAGE - 1));
+#ifdef MADV_HUGEPAGE
+    madvise(p, rounded, MADV_HUGEPAGE); /* a hint: failure is harmless */
+#endif
     write_pass(p, r->mesh_bytes, r->threads);
     r->write_cold = cli_now() - t0;
-    munmap(p, r->mesh_bytes);
+    munmap(m, mapped);
     return 0;
 }
 
