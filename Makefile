@@ -4,7 +4,7 @@ BUILD ?= build
 SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps configure build sanitize-build demo test oracle bench clean
+.PHONY: all deps configure build sanitize-build demo test oracle bench fuzz fuzz-build clean
 
 all: build
 
@@ -45,5 +45,29 @@ oracle: build
 bench: deps
 	BENCH_BUILD=$(abspath $(BUILD))/bench bench/run.sh
 
+# libFuzzer targets (fuzz/, issue 7), built with clang + ASan + UBSan in
+# $(FUZZ_BUILD); each runs FUZZ_SECONDS from its seeds in fuzz/corpus/<name>
+# (new inputs go to $(FUZZ_BUILD)/corpus/<name>, crashes to
+# $(FUZZ_BUILD)/crashes/). A crash stops the run with the input's path.
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?= raw nrrd nifti npy ply obj stl extract
+fuzz-build: deps
+	@cmake -S fuzz -B $(FUZZ_BUILD) -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE= >/dev/null
+	@cmake --build $(FUZZ_BUILD) -j $(JOBS)
+
+fuzz: fuzz-build
+	@mkdir -p $(FUZZ_BUILD)/crashes
+	@for t in $(FUZZ_TARGETS); do \
+	  echo "== fuzz_$$t: $(FUZZ_SECONDS) s"; \
+	  mkdir -p $(FUZZ_BUILD)/corpus/$$t; \
+	  $(FUZZ_BUILD)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	    -max_len=65536 -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/crashes/$$t- \
+	    $(FUZZ_BUILD)/corpus/$$t fuzz/corpus/$$t 2>$(FUZZ_BUILD)/fuzz_$$t.log \
+	    || { tail -n 60 $(FUZZ_BUILD)/fuzz_$$t.log; exit 1; }; \
+	  grep -E '^stat::(number_of_executed_units|new_units_added)' $(FUZZ_BUILD)/fuzz_$$t.log \
+	    | tr '\n' ' '; echo; \
+	done
+
 clean:
-	rm -rf $(BUILD) $(SANITIZE_BUILD) out
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD) out

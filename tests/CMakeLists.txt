@@ -22,3 +22,18 @@ if(ISOSURF_BUILD_CLI)
                                      ${CMAKE_CURRENT_BINARY_DIR}/tmp_cli_${name})
   endforeach()
 endif()
+
+# Fuzz replays: every fuzz target (fuzz/fuzz_*.c), built without libFuzzer,
+# runs its seed corpus and every crash the fuzzers found (fuzz_regressions/).
+file(GLOB ISOSURF_FUZZ_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fuzz/fuzz_*.c)
+foreach(src ${ISOSURF_FUZZ_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  string(REGEX REPLACE "^fuzz_" "" target ${name})
+  add_executable(replay_${name} ${src} ${PROJECT_SOURCE_DIR}/fuzz/replay_main.c)
+  target_include_directories(replay_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/core
+                                                    ${PROJECT_SOURCE_DIR}/src/io)
+  target_link_libraries(replay_${name} PRIVATE isosurf)
+  add_test(NAME replay_${name} COMMAND replay_${name} ${PROJECT_SOURCE_DIR}/fuzz/corpus/${target}
+                                       ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions/${target})
+  set_tests_properties(replay_${name} PROPERTIES ENVIRONMENT "TMPDIR=${CMAKE_CURRENT_BINARY_DIR}")
+endforeach()

@@ -40,18 +40,28 @@ static double trilinear(const double r[8], const double p[3], double g[3])
     return f;
 }
 
-/* Newton steps along the gradient onto f = 0, kept in the cell. */
-static void project_to_level(const double r[8], double p[3])
+/* Newton steps along the gradient onto f = 0, kept in the cell. Corner
+ * values are clamped as the topology's are (NaN outside, |r| <= 1e150), so
+ * infinite samples cannot make inf - inf; a step that still leaves the
+ * finite numbers is not taken (the fuzzer found NaN vertices here). */
+static void project_to_level(const double r_in[8], double p[3])
 {
+    double r[8];
+    for (int c = 0; c < 8; c++)
+        r[c] = r_in[c] != r_in[c] ? -1.0 : fmax(-1e150, fmin(1e150, r_in[c]));
     for (int it = 0; it < 16; it++) {
         double g[3], f = trilinear(r, p, g);
         double g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-        if (!(g2 > 1e-300) || fabs(f) < 1e-12)
+        if (!(g2 > 1e-300) || !isfinite(g2) || !(fabs(f) >= 1e-12))
             break;
+        double next[3];
         for (int a = 0; a < 3; a++) {
-            p[a] -= f * g[a] / g2;
-            p[a] = p[a] < 0.01 ? 0.01 : p[a] > 0.99 ? 0.99 : p[a];
+            next[a] = p[a] - f * g[a] / g2;
+            next[a] = next[a] < 0.01 ? 0.01 : next[a] > 0.99 ? 0.99 : next[a];
         }
+        if (!(isfinite(next[0]) && isfinite(next[1]) && isfinite(next[2])))
+            break;
+        memcpy(p, next, sizeof next);
     }
 }
 

@@ -1,0 +1,40 @@
+# The libFuzzer targets (issue 7): a project of its own, configured with
+# clang, that builds the library sources with the fuzzer's coverage hooks
+# and AddressSanitizer + UBSan, and one program per fuzz/fuzz_*.c.
+#   cmake -S fuzz -B build-fuzz -DCMAKE_C_COMPILER=clang && cmake --build build-fuzz
+# `make fuzz` does this and runs every target (see the Makefile).
+cmake_minimum_required(VERSION 3.18)
+project(isosurf_fuzz LANGUAGES C)
+
+if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "the fuzz targets need clang (libFuzzer): -DCMAKE_C_COMPILER=clang")
+endif()
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(ISOSURF_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
+set(FUZZ_SANITIZERS "address,undefined")
+add_compile_options(-O1 -g -fno-omit-frame-pointer -fsanitize=${FUZZ_SANITIZERS}
+                    -fno-sanitize-recover=undefined -Wall -Wextra -Wno-unused-parameter)
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+
+find_package(ZLIB REQUIRED)
+
+# The library, serial (no OpenMP), with coverage hooks but no fuzzer main.
+file(GLOB ISOSURF_SOURCES CONFIGURE_DEPENDS
+  ${ISOSURF_ROOT}/src/core/*.c ${ISOSURF_ROOT}/src/extract/*.c ${ISOSURF_ROOT}/src/mesh/*.c
+  ${ISOSURF_ROOT}/src/analyze/*.c ${ISOSURF_ROOT}/src/io/*.c ${ISOSURF_ROOT}/src/fields/*.c)
+add_library(isosurf_fuzzlib STATIC ${ISOSURF_SOURCES})
+target_compile_options(isosurf_fuzzlib PRIVATE -fsanitize=fuzzer-no-link)
+target_include_directories(isosurf_fuzzlib PUBLIC ${ISOSURF_ROOT}/include
+                                                  ${ISOSURF_ROOT}/src/core ${ISOSURF_ROOT}/src/io)
+target_link_libraries(isosurf_fuzzlib PUBLIC ZLIB::ZLIB m)
+
+file(GLOB FUZZ_TARGETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.c)
+foreach(src ${FUZZ_TARGETS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,${FUZZ_SANITIZERS})
+  target_link_libraries(${name} PRIVATE isosurf_fuzzlib)
+endforeach()

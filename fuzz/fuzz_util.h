@@ -1,0 +1,135 @@
+/*
+ * fuzz_util.h - shared by the libFuzzer targets in fuzz/. The volume readers
+ * parse files (they read bounded ranges, seek, and open detached data files
+ * beside the header), so the volume targets write each input to a file in a
+ * per-process scratch folder and read it back through the public reader.
+ * Every reader must either succeed or fail with a status and a message;
+ * the sanitizers catch the rest.
+ */
+#ifndef ISOSURF_FUZZ_UTIL_H
+#define ISOSURF_FUZZ_UTIL_H
+
+#include "isosurf.h"
+
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <dirent.h>
+#include <unistd.h>
+#include <zlib.h>
+
+/* Aborts with a message (libFuzzer reports it as a crash with the input). */
+#define FUZZ_ASSERT(cond, ...)                                                                     \
+    do {                                                                                           \
+        if (!(cond)) {                                                                             \
+            fprintf(stderr, "fuzz assertion failed: %s: ", #cond);                                 \
+            fprintf(stderr, __VA_ARGS__);                                                          \
+            fprintf(stderr, "\n");                                                                 \
+            abort();                                                                               \
+        }                                                                                          \
+    } while (0)
+
+static char fuzz_dir_path[256];
+
+/* Removes the scratch folder and the few files in it, at exit. */
+static inline void fuzz_dir_remove(void)
+{
+    DIR *d = opendir(fuzz_dir_path);
+    struct dirent *e;
+    char path[512];
+    while (d && (e = readdir(d)))
+        if (e->d_name[0] != '.') {
+            snprintf(path, sizeof path, "%s/%s", fuzz_dir_path, e->d_name);
+            unlink(path);
+        }
+    if (d)
+        closedir(d);
+    rmdir(fuzz_dir_path);
+}
+
+/* The scratch folder under $TMPDIR, made once per process. */
+static inline const char *fuzz_dir(void)
+{
+    if (!fuzz_dir_path[0]) {
+        const char *t = getenv("TMPDIR");
+        snprintf(fuzz_dir_path, sizeof fuzz_dir_path, "%s/isosurf-fuzz-XXXXXX",
+                 t && *t ? t : "/tmp");
+        if (!mkdtemp(fuzz_dir_path))
+            abort();
+        atexit(fuzz_dir_remove);
+    }
+    return fuzz_dir_path;
+}
+
+/* "<scratch>/<name>" in buf. */
+static inline const char *fuzz_path(char buf[512], const char *name)
+{
+    snprintf(buf, 512, "%s/%s", fuzz_dir(), name);
+    return buf;
+}
+
+static inline void fuzz_write_file(const char *path, const void *data, size_t size)
+{
+    FILE *fp = fopen(path, "wb");
+    if (!fp || (size && fwrite(data, 1, size, fp) != size) || fclose(fp) != 0)
+        abort();
+}
+
+/* Writes data as one gzip member (so the fuzzer mutates the inflated bytes). */
+static inline void fuzz_write_gzip(const char *path, const void *data, size_t size)
+{
+    gzFile gz = gzopen(path, "wb1");
+    if (!gz || (size && gzwrite(gz, data, (unsigned)size) != (int)size) || gzclose(gz) != Z_OK)
+        abort();
+}
+
+/* Every failed read must say something. INVALID_ARGUMENT is the caller's
+ * fault, never a file's, unless the target passed bad options on purpose. */
+static inline void fuzz_check_error(isosurf_status st, const isosurf_error *err, int allow_invalid)
+{
+    if (getenv("ISOSURF_FUZZ_VERBOSE")) /* to see why a seed fails */
+        fprintf(stderr, "isosurf: %s\n", err->message);
+    FUZZ_ASSERT(st == err->status, "status %d but the record says %d", (int)st, (int)err->status);
+    FUZZ_ASSERT(err->message[0] != '\0', "status %d with an empty message", (int)st);
+    FUZZ_ASSERT(allow_invalid || st != ISOSURF_ERR_INVALID_ARGUMENT, "a file gave INVALID_ARGUMENT: %s",
+                err->message);
+}
+
+/* A volume a reader returned must be a valid view of exactly its samples;
+ * every sample is touched so the sanitizers see any short buffer. */
+static inline void fuzz_check_volume(const isosurf_volume_data *v)
+{
+    isosurf_error err;
+    FUZZ_ASSERT(isosurf_volume_validate(&v->view, &err) == ISOSURF_OK, "%s", err.message);
+    size_t n = isosurf_dtype_size(v->view.dtype);
+    for (int a = 0; a < 3; a++)
+        n *= v->view.dims[a];
+    FUZZ_ASSERT(n == v->data_size, "%zu sample bytes but data_size %zu", n, v->data_size);
+    const unsigned char *p = v->data;
+    unsigned sum = 0;
+    for (size_t i = 0; i < n; i++)
+        sum += p[i];
+    (void)sum;
+    isosurf_volume_stats stats;
+    FUZZ_ASSERT(isosurf_volume_stats_compute(&v->view, &stats, &err) == ISOSURF_OK, "%s",
+                err.message);
+}
+
+/* Reads `path` as a volume and checks the outcome. */
+static inline void fuzz_read_volume(const char *path, const isosurf_read_options *options,
+                             int allow_invalid)
+{
+    isosurf_volume_data v;
+    isosurf_error err;
+    isosurf_status st = isosurf_read_volume(path, options, &v, &err);
+    if (st == ISOSURF_OK) {
+        fuzz_check_volume(&v);
+        isosurf_volume_data_free(&v);
+    } else {
+        fuzz_check_error(st, &err, allow_invalid);
+        FUZZ_ASSERT(v.data == NULL, "failed read left data");
+    }
+}
+
+#endif /* ISOSURF_FUZZ_UTIL_H */

@@ -1,0 +1,117 @@
+#!/usr/bin/env bash
+# Regenerates the seed corpora in fuzz/corpus/<target>/ with the project's
+# own writers (isosurf field / extract) and a few hand-made headers. The
+# seeds are committed; run this only to refresh them.
+# Usage: fuzz/make-corpus.sh [PATH_TO_ISOSURF]   (default build/isosurf)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=${1:-build/isosurf}
+C=fuzz/corpus
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+rm -rf "$C"
+mkdir -p "$C"/{raw,nrrd,nifti,npy,ply,obj,stl,extract}
+
+# prefix FILE BYTE...: writes the given bytes (printf escapes), then FILE.
+prefix() { local out=$1 file=$2; shift 2; { printf "$@"; cat "$file"; } >"$out"; }
+
+# Volumes from the writers: a 4^3 sphere and a 3^3 torus, f32.
+"$BIN" field sphere:4 -o "$T/s.nrrd" --quiet
+"$BIN" field sphere:4 -o "$T/sg.nrrd" --gzip --quiet
+"$BIN" field torus:3 -o "$T/t.nii" --quiet
+"$BIN" field torus:3 -o "$T/t.nii.gz" --quiet
+"$BIN" field sphere:4 -o "$T/s.npy" --quiet
+"$BIN" field sphere:4 -o "$T/s.raw" --quiet
+
+# nrrd: mode byte 0 attached, 1 detached header, 2 header + samples to gzip.
+prefix "$C/nrrd/attached_raw" "$T/s.nrrd" '\0'
+prefix "$C/nrrd/attached_gzip" "$T/sg.nrrd" '\0'
+printf '\1NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: raw\ndata file: data.raw\n\n' \
+    >"$C/nrrd/detached_raw"
+printf '\1NRRD0004\ntype: short\ndimension: 3\nsizes: 16 16 8\nendian: big\nencoding: gzip\ndata file: data.raw.gz\nspace directions: (1,0,0) (0,2,0) (0,0,0.5)\nspace origin: (1,2,3)\n\n' \
+    >"$C/nrrd/detached_gzip"
+printf '\1NRRD0005\ntype: float\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: raw\nbyte skip: -1\ndata file: ./data.raw\n\n' \
+    >"$C/nrrd/detached_at_end"
+printf '\2NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 3 3\nendian: little\nencoding: gzip\nspacings: 1 1 2\n\n' \
+    >"$C/nrrd/gzip_payload"
+python3 - "$C/nrrd/gzip_payload" <<'PY'
+import sys
+with open(sys.argv[1], 'ab') as f:
+    f.write(bytes((i * 37) & 0xff for i in range(54)))
+PY
+printf '\0NRRD0004\ntype: double\ndimension: 2\nsizes: 3 2\nencoding: ascii\n\n1 2 3\n4 nan 6\n' \
+    >"$C/nrrd/attached_ascii"
+
+# nifti: mode byte 0 plain .nii, 1 gzipped by the target, 2 .nii.gz as is, 3 no extension.
+prefix "$C/nifti/nifti1" "$T/t.nii" '\0'
+prefix "$C/nifti/nifti1_gzip_payload" "$T/t.nii" '\1'
+prefix "$C/nifti/nifti1_gzip" "$T/t.nii.gz" '\2'
+prefix "$C/nifti/nifti1_sniffed" "$T/t.nii" '\3'
+# A NIfTI-2 header (540 bytes, vox_offset 544), int16 2x2x2, big endian.
+python3 - "$C/nifti/nifti2_big" <<'PY'
+import struct, sys
+h = bytearray(544)
+struct.pack_into('>i', h, 0, 540)
+h[4:12] = b'n+2\0\r\n\x1a\n'
+struct.pack_into('>hh', h, 12, 4, 16)          # datatype int16, bitpix
+struct.pack_into('>8q', h, 16, 3, 2, 2, 2, 1, 1, 1, 1)
+struct.pack_into('>8d', h, 104, 1, 1.5, 2, 0.5, 1, 1, 1, 1)
+struct.pack_into('>q', h, 168, 544)            # vox_offset
+struct.pack_into('>dd', h, 176, 2.0, -1.0)     # scl_slope, scl_inter
+data = struct.pack('>8h', -3, 1, 4, 1, -5, 9, 2, 6)
+open(sys.argv[1], 'wb').write(b'\0' + bytes(h) + data)
+PY
+
+cp "$T/s.npy" "$C/npy/f32_c_order"
+python3 - "$C/npy" <<'PY'
+import struct, sys
+def npy(path, descr, fortran, shape, data):
+    d = "{'descr': '%s', 'fortran_order': %s, 'shape': %s, }" % (descr, fortran, shape)
+    pad = (64 - (10 + len(d) + 1) % 64) % 64
+    head = (d + ' ' * pad + '\n').encode()
+    open(path, 'wb').write(b'\x93NUMPY\x01\x00' + struct.pack('<H', len(head)) + head + data)
+npy(sys.argv[1] + '/i16_big_fortran', '>i2', 'True', '(2, 3, 2)', struct.pack('>12h', *range(-6, 6)))
+npy(sys.argv[1] + '/u8_2d', '|u1', 'False', '(3, 4)', bytes(range(12)))
+npy(sys.argv[1] + '/f64_1d', '<f8', 'False', '(3,)', struct.pack('<3d', 0.5, float('nan'), 2))
+PY
+
+# raw: 24 bytes of options (dims u32 x3, type, endian, 2 unused, offset u64), then the file.
+prefix "$C/raw/f32_4x4x4" "$T/s.raw" '\4\0\0\0\4\0\0\0\4\0\0\0\6\0\0\0\0\0\0\0\0\0\0\0'
+printf '\3\0\0\0\2\0\0\0\2\0\0\0\3\1\0\0\4\0\0\0\0\0\0\0HEAD\0\1\0\2\0\3\0\4\0\5\0\6\0\7\0\10\0\11\0\12\0\13\0\14' \
+    >"$C/raw/i16_big_offset"
+
+# meshes from the writers: a small extracted sphere in every format.
+"$BIN" extract gen:sphere:6 -l 0 -o "$T/m.ply" --quiet
+"$BIN" extract gen:sphere:6 -l 0 -o "$T/ma.ply" --ascii --quiet
+"$BIN" extract gen:sphere:5 -l 0 -o "$T/m.obj" --quiet
+"$BIN" extract gen:sphere:6 -l 0 -o "$T/m.stl" --quiet
+"$BIN" extract gen:sphere:5 -l 0 -o "$T/ma.stl" --ascii --quiet
+cp "$T/m.ply" "$C/ply/binary_le"
+cp "$T/ma.ply" "$C/ply/ascii"
+printf 'ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n' \
+    >"$C/ply/binary_be"
+python3 - "$C/ply/binary_be" <<'PY'
+import struct, sys
+with open(sys.argv[1], 'ab') as f:
+    f.write(struct.pack('>9f', 0, 0, 0, 1, 0, 0, 0, 1, 0) + struct.pack('>B3i', 3, 0, 1, 2))
+PY
+cp "$T/m.obj" "$C/obj/with_normals"
+printf 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1 4/1\nf -1 -2 -3\n' >"$C/obj/quad_negative"
+cp "$T/m.stl" "$C/stl/binary"
+cp "$T/ma.stl" "$C/stl/ascii"
+
+# extract: 8 parameter bytes, then samples (see fuzz_extract.c).
+printf '\2\2\2\0\0\0\0\0\0\200\0\377\200\0\377\200' >"$C/extract/u8_ambiguous"
+printf '\3\3\3\6\2\4\0\1' >"$C/extract/f32_inverted"
+head -c 108 "$T/s.raw" >>"$C/extract/f32_inverted"
+printf '\3\2\3\3\20\1\5\3\1\0\377\377\7\0\0\200\1\1' >"$C/extract/i16_flipped"
+printf '\6\6\6\7\51\0\0\0' >"$C/extract/f64_scaled"
+python3 - "$C/extract/f64_scaled" <<'PY'
+import math, struct, sys
+with open(sys.argv[1], 'ab') as f:
+    for k in range(7):
+        for j in range(7):
+            for i in range(7):
+                f.write(struct.pack('<d', math.sin(i) * math.cos(j) + math.sin(k)))
+PY
+echo "corpus: $(find "$C" -type f | wc -l) files, $(du -sk "$C" | cut -f1) KiB"
