@@ -184,7 +184,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         isosurf_error err;
         isosurf_status st = isosurf_extract(&v, level, &o, &m, &err);
         FUZZ_ASSERT(st == ISOSURF_OK, "%s: %s", name, err.message);
-        FUZZ_ASSERT(!(flags & 1) == (m.normals != NULL || m.vertex_count == 0),
+        FUZZ_ASSERT((flags & 1) ? m.normals == NULL : m.normals != NULL || m.vertex_count == 0,
                     "%s: normals %p with flags %u", name, (void *)m.normals, flags);
         check_mesh(name, &m, closed_expected, strcmp(name, "sn") == 0);
 

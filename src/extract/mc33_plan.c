@@ -72,6 +72,16 @@ static int add_interior(mc33_plan *out, const double p[3], const double r[8])
     double *q = out->interior[out->interior_count];
     memcpy(q, p, sizeof(double) * 3);
     project_to_level(r, q);
+    /* With huge or infinite corners the projection can run two vertices of
+     * a ring into the same clamped corner of the cell (zero-area triangles,
+     * found by the fuzzer); then this one stays where it started. */
+    for (int i = 0; i < out->interior_count; i++) {
+        const double *o = out->interior[i];
+        if (fabs(o[0] - q[0]) + fabs(o[1] - q[1]) + fabs(o[2] - q[2]) < 1e-3) {
+            memcpy(q, p, sizeof(double) * 3);
+            break;
+        }
+    }
     return 12 + out->interior_count++;
 }
 
