@@ -221,6 +221,8 @@ typedef struct isosurf_extract_options {
     isosurf_progress_fn progress;      /* NULL: none */
     void *progress_user;
     unsigned relax_iterations;         /* sn only (others ignore it): 0: none */
+    size_t max_memory;                 /* bytes the call may allocate, mesh included
+                                          (isosurf_extract_estimate_memory): 0: no limit */
 } isosurf_extract_options;
 
 /*
@@ -282,6 +284,36 @@ isosurf_status isosurf_extract(const isosurf_volume *volume, double level,
 /* Fraction of an edge by which a vertex is kept away from the edge's
  * endpoints (see isosurf_extract). */
 #define ISOSURF_EDGE_MARGIN (1.0 / 1024.0)
+
+/* ---- Memory estimate and limit (issue 7) --------------------------------- */
+
+/* What an extraction will allocate. */
+typedef struct isosurf_extract_estimate {
+    size_t vertices;    /* exactly what isosurf_extract returns (may exceed 2^32 - 1,
+                           where isosurf_extract fails with TOO_LARGE) */
+    size_t triangles;   /* exactly what isosurf_extract returns */
+    size_t mesh_bytes;  /* positions, normals (unless NO_NORMALS) and indices */
+    size_t work_bytes;  /* an upper bound on everything else the call allocates:
+                           per-thread plane buffers, per-layer counts, sn relaxation */
+    size_t total_bytes; /* mesh_bytes + work_bytes (SIZE_MAX if that overflows) */
+} isosurf_extract_estimate;
+
+/*
+ * Computes, without building the mesh, what isosurf_extract(volume, level,
+ * options) would allocate: it runs the extraction's first pass (which
+ * counts each layer's vertices and triangles; about a third of the work of
+ * a full extraction) and allocates only that pass's working memory, not the
+ * mesh. The volume itself is not counted. options->max_memory is ignored
+ * here. isosurf_extract does the same count before it allocates the mesh,
+ * and fails with TOO_LARGE ("extract: needs ... more than the memory limit")
+ * when options->max_memory is set and total_bytes exceeds it; a limit below
+ * the working memory alone fails before the first pass.
+ * Errors: those of isosurf_extract except TOO_LARGE, CANCELLED (the progress
+ * callback is called during the count).
+ */
+isosurf_status isosurf_extract_estimate_memory(const isosurf_volume *volume, double level,
+                                               const isosurf_extract_options *options,
+                                               isosurf_extract_estimate *out, isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
 /* Analysis                                                                  */
@@ -433,6 +465,8 @@ typedef struct isosurf_read_options {
     int raw_big_endian;         /* 0: little endian */
     uint64_t raw_offset;        /* bytes skipped before the samples */
     const isosurf_allocator *allocator;
+    size_t max_bytes;           /* 0: no limit; else a file whose samples need more
+                                   fails with TOO_LARGE before anything is allocated */
 } isosurf_read_options;
 
 /* Reads a volume file into library-owned samples converted to native byte

@@ -44,8 +44,10 @@ int isosurf_method_parse(const char *name, isosurf_method *out)
     return 0;
 }
 
-isosurf_status isosurf_extract(const isosurf_volume *volume, double level,
-                               const isosurf_extract_options *options, isosurf_mesh *out,
+/* isosurf_extract, or with `estimate` set the count pass only. */
+static isosurf_status dispatch(const isosurf_volume *volume, double level,
+                               const isosurf_extract_options *options,
+                               isosurf_extract_estimate *estimate, isosurf_mesh *out,
                                isosurf_error *err)
 {
     ISOSURF_REQUIRE(out != NULL, err);
@@ -55,21 +57,45 @@ isosurf_status isosurf_extract(const isosurf_volume *volume, double level,
     if (st != ISOSURF_OK)
         return st;
     ISOSURF_RETURN_IF(isnan(level), err, ISOSURF_ERR_INVALID_ARGUMENT, "extract: level is NaN");
-    isosurf_extract_options o = {0};
+    extract_call call = {{0}, estimate};
+    isosurf_extract_options *o = &call.options;
     if (options)
-        o = *options;
-    ISOSURF_RETURN_IF(o.threads < 0, err, ISOSURF_ERR_INVALID_ARGUMENT,
-                      "extract: threads = %d must be 0 (all cores) or positive", o.threads);
-    isosurf_method m = o.method == ISOSURF_METHOD_DEFAULT ? DEFAULT_METHOD : o.method;
+        *o = *options;
+    ISOSURF_RETURN_IF(o->threads < 0, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "extract: threads = %d must be 0 (all cores) or positive", o->threads);
+    isosurf_method m = o->method == ISOSURF_METHOD_DEFAULT ? DEFAULT_METHOD : o->method;
     for (size_t i = 0; i < sizeof methods / sizeof methods[0]; i++) {
         if (methods[i].method != m)
             continue;
         if (volume->dims[0] < 2 || volume->dims[1] < 2 || volume->dims[2] < 2) {
             /* no cells: an empty, valid mesh, for every method */
-            int with_normals = !(o.flags & ISOSURF_EXTRACT_NO_NORMALS);
-            return isosurf_mesh_alloc(out, 0, 0, with_normals, o.allocator, err);
+            int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
+            return isosurf_mesh_alloc(out, 0, 0, with_normals, o->allocator, err);
         }
-        return methods[i].fn(volume, level, &o, out, err);
+        return methods[i].fn(volume, level, o, out, err);
     }
     return isosurf_fail(err, ISOSURF_ERR_INVALID_ARGUMENT, "extract: unknown method %d", (int)m);
+}
+
+isosurf_status isosurf_extract(const isosurf_volume *volume, double level,
+                               const isosurf_extract_options *options, isosurf_mesh *out,
+                               isosurf_error *err)
+{
+    return dispatch(volume, level, options, NULL, out, err);
+}
+
+isosurf_status isosurf_extract_estimate_memory(const isosurf_volume *volume, double level,
+                                               const isosurf_extract_options *options,
+                                               isosurf_extract_estimate *out, isosurf_error *err)
+{
+    ISOSURF_REQUIRE(out != NULL, err);
+    memset(out, 0, sizeof *out);
+    isosurf_extract_options o = {0};
+    if (options)
+        o = *options;
+    o.max_memory = 0;
+    isosurf_mesh empty; /* allocated only where the mesh is known to be empty */
+    isosurf_status st = dispatch(volume, level, &o, out, &empty, err);
+    isosurf_mesh_free(&empty);
+    return st;
 }

@@ -384,7 +384,9 @@ static void mt_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *vo
     }
 }
 
-static const slab_method mt_slab_method = {mt_scratch_new, mt_scratch_free, mt_count, mt_emit};
+static const slab_method mt_slab_method = {
+    mt_scratch_new, mt_scratch_free, mt_count, mt_emit,
+    42 /* scratch bytes per plane sample, per thread */, sizeof(mt_ctx), NULL};
 
 isosurf_status isosurf_extract_mt(const isosurf_volume *v, double level,
                                   const isosurf_extract_options *o, isosurf_mesh *out,
@@ -408,7 +410,8 @@ isosurf_status isosurf_extract_mt(const isosurf_volume *v, double level,
         if (!c->mc.plane_xy || !c->mc.layer_z)
             st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         else
-            st = slab_run(&mt_slab_method, c, nz - 1, with_normals, o, out, err);
+            st = slab_run(&mt_slab_method, c, nz - 1, v->dims[0] * v->dims[1], with_normals, o,
+                          out, err);
         isosurf_free(&alloc, c->mc.plane_xy);
         isosurf_free(&alloc, c->mc.layer_z);
     }

@@ -303,7 +303,9 @@ static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *vo
     }
 }
 
-static const slab_method mc_slab_method = {mc_scratch_new, mc_scratch_free, mc_count, mc_emit};
+static const slab_method mc_slab_method = {
+    mc_scratch_new, mc_scratch_free, mc_count, mc_emit,
+    22 /* scratch bytes per plane sample, per thread */, sizeof(mc_ctx), NULL};
 
 /*
  * Fills the grid, the level in raw units, the side convention and the
@@ -369,7 +371,8 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
         if (!c->plane_xy || !c->layer_z)
             st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         else
-            st = slab_run(&mc_slab_method, c, nz - 1, with_normals, o, out, err);
+            st = slab_run(&mc_slab_method, c, nz - 1, v->dims[0] * v->dims[1], with_normals, o,
+                          out, err);
         isosurf_free(&alloc, c->plane_xy);
         isosurf_free(&alloc, c->layer_z);
     }

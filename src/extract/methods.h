@@ -8,6 +8,20 @@
 
 #include "common.h"
 
+/* What the dispatcher hands a method: the resolved options, and for
+ * isosurf_extract_estimate_memory a request to stop after the count pass
+ * (slab_run fills `estimate` and leaves the mesh unallocated). Methods get
+ * &call->options; slab_run finds the call around it (extract_call_of). */
+typedef struct extract_call {
+    isosurf_extract_options options; /* first member */
+    isosurf_extract_estimate *estimate;
+} extract_call;
+
+static inline const extract_call *extract_call_of(const isosurf_extract_options *o)
+{
+    return (const extract_call *)(const void *)o;
+}
+
 #define ISOSURF_METHOD_FN(name)                                                                    \
     isosurf_status name(const isosurf_volume *v, double level, const isosurf_extract_options *o,  \
                         isosurf_mesh *out, isosurf_error *err)

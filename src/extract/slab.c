@@ -1,6 +1,8 @@
 /* slab.c - the two-pass, slab-parallel driver described in slab.h. */
 #include "slab.h"
+#include "methods.h"
 
+#include <stdio.h>
 #include <string.h>
 
 #ifdef _OPENMP
@@ -103,9 +105,73 @@ static int run_pass(const pass_args *p)
     return failed;
 }
 
-isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, int with_normals,
-                        const isosurf_extract_options *options, isosurf_mesh *out,
-                        isosurf_error *err)
+/* a + b, or SIZE_MAX when that overflows. */
+static size_t sat_add(size_t a, size_t b) { return b > SIZE_MAX - a ? SIZE_MAX : a + b; }
+
+static size_t sat_mul(size_t a, size_t b)
+{
+    size_t r;
+    return isosurf_mul_size(a, b, &r) ? r : SIZE_MAX;
+}
+
+/* "1.5 GiB" style, for messages. */
+static const char *human_bytes(size_t n, char buf[32])
+{
+    static const char *const unit[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+    double v = (double)n;
+    int u = 0;
+    while (v >= 1024.0 && u < 6) {
+        v /= 1024.0;
+        u++;
+    }
+    if (u == 0)
+        snprintf(buf, 32, "%zu bytes", n);
+    else
+        snprintf(buf, 32, "%.1f %s", v, unit[u]);
+    return buf;
+}
+
+/* Working memory apart from the mesh: every thread's plane buffers, the
+ * per-layer counts and offsets here and in the method's context (at most
+ * 6 words a layer in all), and what the method allocates afterwards. */
+static size_t work_bytes(const slab_method *m, const void *ctx, const isosurf_extract_options *o,
+                         size_t layers, size_t plane, int threads, size_t vertices,
+                         size_t triangles)
+{
+    size_t per_thread = sat_add(sat_mul(m->scratch_per_plane_sample, plane), 4096);
+    size_t w = sat_add(sat_mul((size_t)threads, per_thread),
+                       sat_mul(layers + 2, 6 * sizeof(size_t)));
+    w = sat_add(w, m->ctx_size);
+    if (m->after_bytes)
+        w = sat_add(w, m->after_bytes(ctx, o, vertices, triangles));
+    return w;
+}
+
+static size_t mesh_bytes(size_t vertices, size_t triangles, int with_normals)
+{
+    size_t v = sat_mul(vertices, 3 * sizeof(float) * (with_normals ? 2 : 1));
+    return sat_add(v, sat_mul(triangles, 3 * sizeof(uint32_t)));
+}
+
+static isosurf_status over_limit(isosurf_error *err, size_t need, size_t limit, size_t vertices,
+                                 size_t triangles, size_t mesh)
+{
+    char a[32], b[32], c[32];
+    if (mesh == 0)
+        return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+                            "extract: the working memory alone needs %s, more than the memory "
+                            "limit of %s",
+                            human_bytes(need, a), human_bytes(limit, b));
+    return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+                        "extract: the mesh of %zu vertices and %zu triangles needs %s (%s with "
+                        "working memory), more than the memory limit of %s",
+                        vertices, triangles, human_bytes(mesh, c), human_bytes(need, a),
+                        human_bytes(limit, b));
+}
+
+isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t plane,
+                        int with_normals, const isosurf_extract_options *options,
+                        isosurf_mesh *out, isosurf_error *err)
 {
     isosurf_allocator alloc = isosurf_allocator_resolve(options->allocator);
     int threads = isosurf_thread_count(options->threads);
@@ -113,6 +179,11 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, int with
     size_t slabs = (layers + step - 1) / step;
     if ((size_t)threads > slabs)
         threads = (int)(slabs ? slabs : 1);
+    isosurf_extract_estimate *estimate = extract_call_of(options)->estimate;
+    size_t limit = estimate ? 0 : options->max_memory;
+    size_t work0 = work_bytes(m, ctx, options, layers, plane, threads, 0, 0);
+    if (limit && work0 > limit)
+        return over_limit(err, work0, limit, 0, 0, 0);
 
     isosurf_status st = ISOSURF_OK;
     slab_counts *counts = isosurf_calloc(&alloc, layers + 1, sizeof *counts);
@@ -140,11 +211,26 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, int with
         voff[k + 1] = voff[k] + counts[k].vertices;
         toff[k + 1] = toff[k] + counts[k].triangles;
     }
+    size_t mesh = mesh_bytes(voff[layers], toff[layers], with_normals);
+    size_t work =
+        work_bytes(m, ctx, options, layers, plane, threads, voff[layers], toff[layers]);
+    if (estimate) { /* count only: the mesh is not built */
+        estimate->vertices = voff[layers];
+        estimate->triangles = toff[layers];
+        estimate->mesh_bytes = mesh;
+        estimate->work_bytes = work;
+        estimate->total_bytes = sat_add(mesh, work);
+        goto done;
+    }
     if (voff[layers] > UINT32_MAX) {
         st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
                           "extract: the mesh would have %zu vertices, more than the 2^32-1 that "
                           "32-bit indices address",
                           voff[layers]);
+        goto done;
+    }
+    if (limit && sat_add(mesh, work) > limit) {
+        st = over_limit(err, sat_add(mesh, work), limit, voff[layers], toff[layers], mesh);
         goto done;
     }
     st = isosurf_mesh_alloc(out, voff[layers], toff[layers], with_normals, &alloc, err);

@@ -30,10 +30,22 @@ typedef struct slab_method {
      * first output vertex / triangle of layer k (arrays of layers + 1). */
     void (*emit)(void *ctx, void *scratch, size_t k0, size_t k1, const size_t *vertex_offset,
                  const size_t *triangle_offset, isosurf_mesh *mesh);
+    /* For the memory estimate: scratch bytes per sample of one z-plane (an
+     * upper bound, per thread), and bytes the method allocates after the
+     * mesh is built (NULL: none). */
+    size_t scratch_per_plane_sample;
+    size_t ctx_size; /* the method's context, allocated before slab_run */
+    size_t (*after_bytes)(const void *ctx, const isosurf_extract_options *options,
+                          size_t vertices, size_t triangles);
 } slab_method;
 
-/* Runs both passes over `layers` layers and returns the mesh in `out`. */
-isosurf_status slab_run(const slab_method *method, void *ctx, size_t layers, int with_normals,
+/* Runs both passes over `layers` layers and returns the mesh in `out`.
+ * `options` must be the dispatcher's (extract_call, methods.h): for an
+ * estimate it stops after the count pass, filling the estimate; otherwise
+ * it enforces options->max_memory before each pass's allocations. `plane`
+ * is the number of samples in one z-plane. */
+isosurf_status slab_run(const slab_method *method, void *ctx, size_t layers, size_t plane,
+                        int with_normals,
                         const isosurf_extract_options *options, isosurf_mesh *out,
                         isosurf_error *err);
 

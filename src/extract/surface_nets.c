@@ -567,7 +567,25 @@ done:
 }
 #undef SN_QUAD_EDGES
 
-static const slab_method sn_slab_method = {sn_scratch_new, sn_scratch_free, sn_count, sn_emit};
+/* What sn_relax allocates for a mesh of that size (for the estimate). */
+static size_t sn_after_bytes(const void *vctx, const isosurf_extract_options *o, size_t vertices,
+                             size_t triangles)
+{
+    const sn_ctx *c = vctx;
+    if (o->relax_iterations == 0)
+        return 0;
+    size_t per_vertex = 3 * sizeof(size_t) + 3 * sizeof(float), per_triangle = 4 * sizeof(uint32_t);
+    size_t a, b, total;
+    if (!isosurf_mul_size(vertices + 1, per_vertex, &a) ||
+        !isosurf_mul_size(triangles, per_triangle, &b) || !isosurf_add_size(a, b, &total) ||
+        !isosurf_add_size(total, 2 * c->mc.nx * c->mc.ny + c->mc.nx + 8, &total))
+        return SIZE_MAX;
+    return total;
+}
+
+static const slab_method sn_slab_method = {
+    sn_scratch_new, sn_scratch_free, sn_count, sn_emit,
+    35 /* scratch bytes per plane sample, per thread */, sizeof(sn_ctx), sn_after_bytes};
 
 isosurf_status isosurf_extract_sn(const isosurf_volume *v, double level,
                                   const isosurf_extract_options *o, isosurf_mesh *out,
@@ -586,7 +604,8 @@ isosurf_status isosurf_extract_sn(const isosurf_volume *v, double level,
     if (one_sided)
         st = isosurf_mesh_alloc(out, 0, 0, with_normals, &alloc, err);
     else
-        st = slab_run(&sn_slab_method, sc, nz - 1, with_normals, o, out, err);
+        st = slab_run(&sn_slab_method, sc, nz - 1, v->dims[0] * v->dims[1], with_normals, o,
+                      out, err);
     if (st == ISOSURF_OK && !one_sided && o->relax_iterations > 0) {
         st = sn_relax(sc, o->relax_iterations, isosurf_thread_count(o->threads), &alloc, out,
                       err);

@@ -80,10 +80,11 @@ isosurf_status isosurf_vol_file_read_at(isosurf_vol_file *f, uint64_t offset, vo
                                         size_t *got, isosurf_error *err);
 void isosurf_vol_file_close(isosurf_vol_file *f);
 
-/* Reads the samples a layout describes into `out` (see the top comment). */
+/* Reads the samples a layout describes into `out` (see the top comment);
+ * TOO_LARGE when max_bytes is not 0 and the samples need more. */
 isosurf_status isosurf_vol_load(const isosurf_vol_layout *layout,
-                                const isosurf_allocator *allocator, isosurf_volume_data *out,
-                                isosurf_error *err);
+                                const isosurf_allocator *allocator, size_t max_bytes,
+                                isosurf_volume_data *out, isosurf_error *err);
 
 /* 1 on a big-endian host. */
 int isosurf_vol_host_big_endian(void);

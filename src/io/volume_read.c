@@ -344,7 +344,7 @@ static isosurf_status load_samples(const isosurf_vol_layout *L, isosurf_vol_file
 }
 
 isosurf_status isosurf_vol_load(const isosurf_vol_layout *L, const isosurf_allocator *allocator,
-                                isosurf_volume_data *out, isosurf_error *err)
+                                size_t max_bytes, isosurf_volume_data *out, isosurf_error *err)
 {
     size_t bytes, size = isosurf_dtype_size(L->dtype);
     isosurf_status st =
@@ -367,6 +367,12 @@ isosurf_status isosurf_vol_load(const isosurf_vol_layout *L, const isosurf_alloc
     }
     if (!st)
         st = check_fits(L, &f, pos, bytes, count, err);
+    if (!st && max_bytes && bytes > max_bytes) /* after check_fits: a lying header is FORMAT */
+        st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+                          "%s: dims %zu x %zu x %zu %s: the samples need %zu bytes, more than "
+                          "the memory limit of %zu bytes",
+                          L->header_path, L->dims[0], L->dims[1], L->dims[2],
+                          isosurf_dtype_name(L->dtype), bytes, max_bytes);
     if (st) {
         isosurf_vol_file_close(&f);
         return st;
@@ -518,5 +524,5 @@ isosurf_status isosurf_read_volume(const char *path, const isosurf_read_options 
     }
     if (st)
         return st;
-    return isosurf_vol_load(&layout, o->allocator, out, err);
+    return isosurf_vol_load(&layout, o->allocator, o->max_bytes, out, err);
 }

@@ -10,6 +10,7 @@
 
 #include "cli.h"
 #include "inputs.h"
+#include "memory_limit.h"
 #include "progress.h"
 
 #define EXTRACT_MAX_THREADS 65536
@@ -23,6 +24,8 @@ typedef struct extract_args {
     int threads;
     unsigned relax; /* --relax: surface nets relaxation iterations */
     unsigned flags; /* ISOSURF_EXTRACT_* */
+    size_t max_memory; /* --max-memory, else MemAvailable; 0: unknown, no limit */
+    int max_memory_given;
     int ascii, check, json, quiet;
     isosurf_mesh_format format;
     cli_input_options in;
@@ -95,7 +98,8 @@ static int parse_value_option(extract_args *c, cli_args *a, const char *arg)
     int is_method = strcmp(arg, "-m") == 0 || strcmp(arg, "--method") == 0;
     int is_threads = strcmp(arg, "--threads") == 0;
     int is_relax = strcmp(arg, "--relax") == 0;
-    if (!is_out && !is_level && !is_method && !is_threads && !is_relax)
+    int is_max_memory = strcmp(arg, "--max-memory") == 0;
+    if (!is_out && !is_level && !is_method && !is_threads && !is_relax && !is_max_memory)
         return 1;
     const char *v = cli_args_value(a);
     if (!v)
@@ -109,6 +113,11 @@ static int parse_value_option(extract_args *c, cli_args *a, const char *arg)
         c->have_level = 1;
     } else if (is_method) {
         return parse_method(c, v);
+    } else if (is_max_memory) {
+        if (!cli_parse_size(v, &c->max_memory))
+            return cli_usage_error("extract", "--max-memory: expected a size such as 512M, 8G "
+                                   "or 1500000000, got '%s'", v);
+        c->max_memory_given = 1;
     } else if (is_relax) {
         if (!cli_parse_int(v, 0, EXTRACT_MAX_RELAX, &n))
             return cli_usage_error("extract", "--relax: expected an integer in 0..%d "
@@ -239,6 +248,10 @@ static int run_extract(const extract_args *c, extract_run *r)
     opts.relax_iterations = c->relax;
     if (c->relax > 0 && c->method != ISOSURF_METHOD_SN)
         cli_note(c->quiet, "--relax applies to -m sn only; ignored");
+    /* What the limit leaves after the volume (which is already in memory). */
+    size_t volume_bytes = r->in.data.data_size;
+    if (c->max_memory)
+        opts.max_memory = c->max_memory > volume_bytes ? c->max_memory - volume_bytes : 1;
     opts.progress = cli_progress_callback;
     opts.progress_user = &progress;
     isosurf_error err = {0};
@@ -247,8 +260,12 @@ static int run_extract(const extract_args *c, extract_run *r)
     isosurf_status st = isosurf_extract(&r->in.data.view, r->level, &opts, &r->mesh, &err);
     cli_progress_finish(&progress);
     r->t_extract = cli_now() - t0;
-    if (st != ISOSURF_OK)
-        return cli_fail_error(c->input, &err);
+    if (st != ISOSURF_OK) {
+        int rc = cli_fail_error(c->input, &err);
+        if (st == ISOSURF_ERR_TOO_LARGE && opts.max_memory && strstr(err.message, "limit"))
+            cli_memory_hint(c->max_memory, c->max_memory_given, volume_bytes);
+        return rc;
+    }
     return 0;
 }
 
@@ -257,6 +274,12 @@ static int warn_if_empty(const extract_args *c, extract_run *r)
 {
     if (r->mesh.triangle_count > 0)
         return 0;
+    const size_t *d = r->in.data.view.dims;
+    if (d[0] < 2 || d[1] < 2 || d[2] < 2) {
+        cli_warn("%s: dims %zu x %zu x %zu: a surface needs at least 2 samples along every "
+                 "axis; the mesh is empty", c->input, d[0], d[1], d[2]);
+        return 0;
+    }
     if (!r->have_summary) {
         int rc = cli_summarize_volume(c->input, &r->in.data.view, 0, &r->summary);
         if (rc)
@@ -382,6 +405,10 @@ int cli_cmd_extract(int argc, char **argv)
     int rc = parse_args(&c, argc, argv);
     if (rc >= 0)
         return rc;
+    if (!c.max_memory_given)
+        c.max_memory = cli_available_memory();
+    c.in.max_bytes = c.max_memory;
+    c.in.max_bytes_given = c.max_memory_given;
     extract_run r;
     memset(&r, 0, sizeof r);
     rc = run(&c, &r);

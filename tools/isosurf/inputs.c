@@ -1,5 +1,6 @@
 /* inputs.c - opening INPUT: a volume file or gen:NAME[:N] (see inputs.h). */
 #include "inputs.h"
+#include "memory_limit.h"
 
 #include "cli.h"
 
@@ -190,9 +191,14 @@ static int open_file(const char *path, const cli_input_options *o, cli_input *in
         ro.raw_big_endian = o->big_endian;
         ro.raw_offset = o->offset;
     }
+    ro.max_bytes = o->max_bytes;
     isosurf_error err = {0};
-    if (isosurf_read_volume(path, &ro, &in->data, &err) != ISOSURF_OK)
-        return cli_fail_error(path, &err);
+    if (isosurf_read_volume(path, &ro, &in->data, &err) != ISOSURF_OK) {
+        int rc = cli_fail_error(path, &err);
+        if (err.status == ISOSURF_ERR_TOO_LARGE && o->max_bytes && strstr(err.message, "limit"))
+            cli_memory_hint(o->max_bytes, o->max_bytes_given, 0);
+        return rc;
+    }
     return 0;
 }
 

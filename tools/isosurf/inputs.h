@@ -26,6 +26,9 @@ typedef struct cli_input_options {
     double spacing[3];
     int have_seed;           /* --seed: for gen:metaballs and gen:noise */
     uint64_t seed;
+    size_t max_bytes;        /* set by extract (--max-memory): a file whose samples
+                                need more fails before reading; 0: no limit */
+    int max_bytes_given;     /* max_bytes came from --max-memory (for the message) */
 } cli_input_options;
 
 /* Consumes the current option if it is one of the input options above.

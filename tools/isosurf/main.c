@@ -21,6 +21,7 @@ static const cli_command commands[] = {
     {"extract", cli_cmd_extract, "extract an isosurface from a volume into a mesh file",
      "extract INPUT -o OUT [-l LEVEL] [-m METHOD] [--threads N] [--no-normals]\n"
      "               [--invert] [--spacing SX,SY,SZ] [--ascii] [--check] [--json] [--quiet]\n"
+     "               [--max-memory SIZE]\n"
      "               [raw: --dims NX,NY,NZ --type T [--endian little|big] [--offset BYTES]]\n",
      "  -o, --output OUT     the mesh file; its format from the extension: .stl .obj .ply\n"
      "  -l, --level LEVEL    the isovalue; inside is f >= LEVEL. Default: the field's\n"
@@ -35,6 +36,9 @@ static const cli_command commands[] = {
      "                       for every N\n"
      "  --relax N            surface nets (-m sn): N constrained relaxation iterations\n"
      "                       (0, the default: none)\n"
+     "  --max-memory SIZE    fail with a message, before reading or extracting, when the\n"
+     "                       samples plus the mesh and working memory would need more\n"
+     "                       than SIZE (512M, 8G, ...; default: MemAvailable)\n"
      "  --no-normals         write no vertex normals\n"
      "  --invert             inside is f < LEVEL (e.g. signed distance, negative inside)\n"
      "  --ascii              ASCII STL or PLY instead of binary (OBJ is always text)\n"

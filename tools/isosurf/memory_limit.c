@@ -1,0 +1,76 @@
+/* memory_limit.c - see memory_limit.h. */
+#include "memory_limit.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+int cli_parse_size(const char *s, size_t *out)
+{
+    if (!s || !isdigit((unsigned char)s[0]))
+        return 0;
+    char *end;
+    double v = strtod(s, &end);
+    double unit = 1;
+    const char *units = "KMGTP";
+    const char *u = *end ? strchr(units, toupper((unsigned char)*end)) : NULL;
+    if (*end && u) {
+        unit = pow(1024.0, (double)(u - units + 1));
+        end++;
+        if (strcasecmp(end, "iB") == 0 || strcasecmp(end, "B") == 0)
+            end += strlen(end);
+    } else if (strcasecmp(end, "B") == 0) {
+        end++;
+    }
+    if (*end || !isfinite(v) || v * unit < 1 || v * unit >= 18446744073709551615.0)
+        return 0;
+    *out = (size_t)(v * unit);
+    return 1;
+}
+
+size_t cli_available_memory(void)
+{
+    FILE *fp = fopen("/proc/meminfo", "r");
+    if (!fp)
+        return 0;
+    char line[256];
+    unsigned long long kib = 0;
+    int found = 0;
+    while (!found && fgets(line, sizeof line, fp))
+        found = sscanf(line, "MemAvailable: %llu kB", &kib) == 1;
+    fclose(fp);
+    if (!found || kib == 0 || kib > SIZE_MAX / 1024)
+        return 0;
+    return (size_t)kib * 1024;
+}
+
+const char *cli_human_bytes(size_t n, char buf[32])
+{
+    static const char *const unit[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+    double v = (double)n;
+    int u = 0;
+    while (v >= 1024.0 && u < 6) {
+        v /= 1024.0;
+        u++;
+    }
+    if (u == 0)
+        snprintf(buf, 32, "%zu bytes", n);
+    else
+        snprintf(buf, 32, "%.1f %s", v, unit[u]);
+    return buf;
+}
+
+void cli_memory_hint(size_t limit, int from_option, size_t volume_bytes)
+{
+    char b[32], v[32];
+    fprintf(stderr, "isosurf: the memory limit is %s%s", cli_human_bytes(limit, b),
+            from_option ? " (--max-memory)" : ", the available memory (MemAvailable)");
+    if (volume_bytes)
+        fprintf(stderr, ", of which the volume's samples take %s",
+                cli_human_bytes(volume_bytes, v));
+    fprintf(stderr, "; set it with --max-memory SIZE (e.g. 16G)\n");
+}
