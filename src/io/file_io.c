@@ -2,6 +2,7 @@
 #include "file_io.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +18,27 @@ static char *copy_string(const char *s)
     return d;
 }
 
+/* A device or FIFO target: opened for writing as it is, never created,
+ * truncated or renamed over. */
+static isosurf_status open_direct(isosurf_atomic_file *f, const char *path, isosurf_error *err)
+{
+    f->final_path = copy_string(path);
+    ISOSURF_RETURN_IF(!f->final_path, err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
+    int fd = open(path, O_WRONLY | O_NOCTTY);
+    if (fd >= 0)
+        f->fp = fdopen(fd, "wb");
+    if (!f->fp) {
+        int e = errno;
+        if (fd >= 0)
+            close(fd);
+        free(f->final_path);
+        memset(f, 0, sizeof *f);
+        return isosurf_fail(err, ISOSURF_ERR_IO, "%s: cannot open: %s", path, strerror(e));
+    }
+    f->direct = 1;
+    return ISOSURF_OK;
+}
+
 isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, isosurf_error *err)
 {
     memset(f, 0, sizeof *f);
@@ -25,6 +47,9 @@ isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, iso
     size_t dir_len = slash ? (size_t)(slash - path) + 1 : 0;
     const char *name = path + dir_len;
     ISOSURF_RETURN_IF(*name == '\0', err, ISOSURF_ERR_IO, "%s: not a file name", path);
+    struct stat target;
+    if (stat(path, &target) == 0 && !S_ISREG(target.st_mode) && !S_ISDIR(target.st_mode))
+        return open_direct(f, path, err);
     size_t tmp_len = dir_len + 1 + strlen(name) + sizeof ".tmpXXXXXX";
     f->tmp_path = malloc(tmp_len);
     f->final_path = copy_string(path);
@@ -91,7 +116,7 @@ isosurf_status isosurf_atomic_commit(isosurf_atomic_file *f, isosurf_error *err)
 {
     int ok = !f->failed && fflush(f->fp) == 0 && !ferror(f->fp);
     int e = errno;
-    if (ok && fsync(fileno(f->fp)) != 0 && errno != EINVAL && errno != EROFS) {
+    if (ok && !f->direct && fsync(fileno(f->fp)) != 0 && errno != EINVAL && errno != EROFS) {
         ok = 0;
         e = errno;
     }
@@ -100,13 +125,14 @@ isosurf_status isosurf_atomic_commit(isosurf_atomic_file *f, isosurf_error *err)
         e = errno;
     }
     f->fp = NULL;
-    if (ok && rename(f->tmp_path, f->final_path) != 0) {
+    if (ok && !f->direct && rename(f->tmp_path, f->final_path) != 0) {
         ok = 0;
         e = errno;
     }
     isosurf_status st = ISOSURF_OK;
     if (!ok) {
-        unlink(f->tmp_path);
+        if (f->tmp_path)
+            unlink(f->tmp_path);
         st = isosurf_fail(err, ISOSURF_ERR_IO, "%s: write failed: %s", f->final_path,
                           f->failed ? "earlier write error" : strerror(e));
     }

@@ -16,9 +16,13 @@ typedef struct isosurf_atomic_file {
     char *final_path; /* malloc'ed copies */
     char *tmp_path;
     int failed;       /* a write failed; commit will refuse */
+    int direct;       /* the target is a device or FIFO, written in place */
 } isosurf_atomic_file;
 
-/* Creates "<dir>/.<name>.tmpXXXXXX" beside `path`. */
+/* Creates "<dir>/.<name>.tmpXXXXXX" beside `path`. A `path` that exists and
+ * is neither a regular file nor a folder (/dev/null, /dev/full, /dev/stdout,
+ * a FIFO) is written in place instead: renaming over a device node would
+ * replace it. */
 isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, isosurf_error *err);
 /* Writes bytes; on failure records it, and returns ISOSURF_ERR_IO naming the
  * final path. */
