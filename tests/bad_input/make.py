@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""Writes the bad-input corpus in this folder (tests/bad_input/): small
+hostile volume and mesh files, each named for what is wrong with it. The
+files are committed; expected.txt says what `isosurf` must answer for each,
+and tests/cli/test_bad_input.sh replays them. Run this only to refresh them.
+"""
+import gzip
+import os
+import struct
+import zlib
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def put(name, data):
+    with open(os.path.join(HERE, name), 'wb') as f:
+        f.write(data if isinstance(data, bytes) else data.encode())
+
+
+def nrrd(fields, data=b''):
+    return ('NRRD0004\n' + ''.join('%s: %s\n' % kv for kv in fields) + '\n').encode() + data
+
+
+def nifti1(dims, datatype=16, bitpix=32, vox_offset=352, data=b'', pixdim=(1, 1, 1)):
+    h = bytearray(348)
+    struct.pack_into('<i', h, 0, 348)
+    d = [len(dims)] + list(dims) + [1] * (7 - len(dims))
+    struct.pack_into('<8h', h, 40, *d)
+    struct.pack_into('<hh', h, 70, datatype, bitpix)
+    struct.pack_into('<8f', h, 76, 1, *pixdim, 1, 1, 1, 1)
+    struct.pack_into('<f', h, 108, vox_offset)
+    struct.pack_into('<f', h, 112, 1.0)  # scl_slope
+    h[344:348] = b'n+1\0'
+    return bytes(h) + b'\0' * (vox_offset - 348) + data
+
+
+def npy(descr, shape, data=b'', fortran=False):
+    d = "{'descr': '%s', 'fortran_order': %s, 'shape': %s, }" % (descr, fortran, shape)
+    pad = (64 - (10 + len(d) + 1) % 64) % 64
+    head = (d + ' ' * pad + '\n').encode()
+    return b'\x93NUMPY\x01\x00' + struct.pack('<H', len(head)) + head + data
+
+
+def f32(values):
+    return struct.pack('<%df' % len(values), *values)
+
+
+ramp = bytes(range(64))
+sphere = []
+for k in range(4):
+    for j in range(4):
+        for i in range(4):
+            sphere.append(1.5 - ((i - 1.5) ** 2 + (j - 1.5) ** 2 + (k - 1.5) ** 2) ** 0.5)
+
+base = [('type', 'uchar'), ('dimension', 3), ('encoding', 'raw')]
+put('truncated.nrrd', nrrd(base + [('sizes', '4 4 4')], ramp[:10]))
+put('truncated.nii', nifti1((4, 4, 4), data=f32(sphere)[:100]))
+put('truncated.npy', npy('<f4', '(4, 4, 4)', f32(sphere)[:200]))
+put('zero_dims.nrrd', nrrd(base + [('sizes', '0 4 4')]))
+put('negative_dims.nrrd', nrrd(base + [('sizes', '-3 4 4')], ramp))
+put('negative_dims.nii', nifti1((-2, 4, 4), data=f32(sphere)))
+put('zero_dims.npy', npy('<f4', '(4, 0, 4)'))
+put('overflow_dims.nrrd', nrrd(base + [('sizes', '4294967296 4294967296 4294967296')], ramp))
+put('overflow_dims.npy', npy('<f8', '(3037000500, 3037000500, 3037000500)', ramp))
+put('claims_too_much.nii', nifti1((1000, 1000, 1000), data=f32(sphere)))
+put('claims_too_much.npy', npy('<f4', '(1000, 1000, 1000)', f32(sphere)))
+put('claims_too_much.nrrd', nrrd(base + [('sizes', '1000 1000 1000')], ramp))
+# gzip: 64 bytes declared, 4096 inflated; and 8 GB declared from 60 bytes.
+put('gzip_inflates_past_size.nrrd',
+    nrrd(base + [('sizes', '4 4 4')], b'').replace(b'encoding: raw', b'encoding: gzip')
+    + gzip.compress(bytes(4096)))
+put('gzip_claims_too_much.nrrd',
+    nrrd(base + [('sizes', '2000 2000 2000')], b'').replace(b'encoding: raw', b'encoding: gzip')
+    + gzip.compress(bytes(64)))
+put('gzip_inflates_past_size.nii.gz', gzip.compress(nifti1((4, 4, 4), data=f32(sphere) * 3)))
+put('gzip_corrupt.nii.gz', gzip.compress(nifti1((4, 4, 4), data=f32(sphere)))[:60] + b'\x00' * 40)
+put('unknown_type.nrrd', nrrd([('type', 'quaternion'), ('dimension', 3), ('sizes', '4 4 4'),
+                                ('encoding', 'raw')], ramp))
+put('unknown_type.nii', nifti1((4, 4, 4), datatype=1536, bitpix=128, data=bytes(1024)))
+put('unknown_type.npy', npy('<c8', '(4, 4, 4)', bytes(512)))
+# NaN and infinite samples: outside, never in the mesh; a valid extraction.
+nan_inf = list(sphere)
+nan_inf[21] = float('nan')
+nan_inf[22] = float('inf')
+nan_inf[41] = float('-inf')
+put('nan_inf_samples.nrrd', nrrd([('type', 'float'), ('dimension', 3), ('sizes', '4 4 4'),
+                                   ('endian', 'little'), ('encoding', 'raw')], f32(nan_inf)))
+put('all_nan.nrrd', nrrd([('type', 'float'), ('dimension', 3), ('sizes', '3 3 3'),
+                           ('endian', 'little'), ('encoding', 'raw')], f32([float('nan')] * 27)))
+put('one_voxel.nrrd', nrrd(base + [('sizes', '1 1 1')], b'\x07'))
+put('one_slice.nrrd', nrrd(base + [('sizes', '1 5 5')], bytes(range(25))))
+put('sphere.nrrd', nrrd([('type', 'float'), ('dimension', 3), ('sizes', '4 4 4'),
+                         ('endian', 'little'), ('encoding', 'raw')], f32(sphere)))
+put('bad_spacing.nii', nifti1((4, 4, 4), data=f32(sphere), pixdim=(1, float('nan'), 1)))
+put('not_a_volume.dat', b'hello, this is not a volume\n')
+# Meshes.
+put('truncated.stl', b'\0' * 80 + struct.pack('<I', 1000) + b'\0' * 100)
+put('index_out_of_range.obj', 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n')
+put('claims_too_much.ply', 'ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n'
+    'property float x\nproperty float y\nproperty float z\nend_header\n' + '\0' * 24)
