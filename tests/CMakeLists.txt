@@ -1,4 +1,5 @@
 # One self-contained program per tests/test_*.c, one ctest each.
+find_package(Threads REQUIRED) # test_concurrency runs pthreads
 file(GLOB ISOSURF_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
 foreach(src ${ISOSURF_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
@@ -7,7 +8,7 @@ foreach(src ${ISOSURF_TEST_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/core
                                              ${PROJECT_SOURCE_DIR}/src/extract
                                              ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE isosurf)
+  target_link_libraries(${name} PRIVATE isosurf Threads::Threads)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES
     ENVIRONMENT "ISOSURF_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp_${name}")
