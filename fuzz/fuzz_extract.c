@@ -36,8 +36,8 @@ static int outside_value(isosurf_dtype t, int inside_low, double raw_level, int 
                          double *out)
 {
     static const double lo[] = {0, -128, 0, -32768, 0, -2147483648.0, -INFINITY, -INFINITY};
-    static const double hi[] = {255, 127, 65535, 32767, 4294967295.0, 2147483647.0, INFINITY,
-                                INFINITY};
+    static const double hi[] = {255,          127,          65535,    32767,
+                                4294967295.0, 2147483647.0, INFINITY, INFINITY};
     if ((t == ISOSURF_F32 || t == ISOSURF_F64) && !inf_pad) {
         *out = NAN;
         return 1;
@@ -49,14 +49,44 @@ static int outside_value(isosurf_dtype t, int inside_low, double raw_level, int 
 static void store(unsigned char *p, isosurf_dtype t, double v)
 {
     switch (t) {
-    case ISOSURF_U8: { uint8_t x = (uint8_t)v; memcpy(p, &x, 1); break; }
-    case ISOSURF_I8: { int8_t x = (int8_t)v; memcpy(p, &x, 1); break; }
-    case ISOSURF_U16: { uint16_t x = (uint16_t)v; memcpy(p, &x, 2); break; }
-    case ISOSURF_I16: { int16_t x = (int16_t)v; memcpy(p, &x, 2); break; }
-    case ISOSURF_U32: { uint32_t x = (uint32_t)v; memcpy(p, &x, 4); break; }
-    case ISOSURF_I32: { int32_t x = (int32_t)v; memcpy(p, &x, 4); break; }
-    case ISOSURF_F32: { float x = (float)v; memcpy(p, &x, 4); break; }
-    default: memcpy(p, &v, 8); break;
+    case ISOSURF_U8: {
+        uint8_t x = (uint8_t)v;
+        memcpy(p, &x, 1);
+        break;
+    }
+    case ISOSURF_I8: {
+        int8_t x = (int8_t)v;
+        memcpy(p, &x, 1);
+        break;
+    }
+    case ISOSURF_U16: {
+        uint16_t x = (uint16_t)v;
+        memcpy(p, &x, 2);
+        break;
+    }
+    case ISOSURF_I16: {
+        int16_t x = (int16_t)v;
+        memcpy(p, &x, 2);
+        break;
+    }
+    case ISOSURF_U32: {
+        uint32_t x = (uint32_t)v;
+        memcpy(p, &x, 4);
+        break;
+    }
+    case ISOSURF_I32: {
+        int32_t x = (int32_t)v;
+        memcpy(p, &x, 4);
+        break;
+    }
+    case ISOSURF_F32: {
+        float x = (float)v;
+        memcpy(p, &x, 4);
+        break;
+    }
+    default:
+        memcpy(p, &v, 8);
+        break;
     }
 }
 
@@ -87,8 +117,8 @@ static void check_mesh(const char *name, const isosurf_mesh *m, int closed_expec
     if (is_sn)
         return;
     FUZZ_ASSERT(r.closed && r.nonmanifold_edges == 0 && r.nonmanifold_vertices == 0,
-                "%s: closed %d, %zu non-manifold edges, %zu non-manifold vertices", name,
-                r.closed, r.nonmanifold_edges, r.nonmanifold_vertices);
+                "%s: closed %d, %zu non-manifold edges, %zu non-manifold vertices", name, r.closed,
+                r.nonmanifold_edges, r.nonmanifold_vertices);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -125,8 +155,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     isosurf_volume_init(&v, buf, t, dims[0], dims[1], dims[2]);
     v.value_scale = flags & 32 ? -2.0 : 1.0;
     v.value_offset = flags & 32 ? 3.0 : 0.0;
-    static const double spacings[4][3] = {{1, 1, 1}, {0.5, 0.5, 0.5}, {2.5, 2.5, 2.5},
-                                          {0.7, 1.3, 0.2}};
+    static const double spacings[4][3] = {
+        {1, 1, 1}, {0.5, 0.5, 0.5}, {2.5, 2.5, 2.5}, {0.7, 1.3, 0.2}};
     memcpy(v.spacing, spacings[data[7] % 4], sizeof v.spacing);
 
     /* The level, in physical units. */
@@ -137,8 +167,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         isosurf_volume_init(&tmp, samples, t, in[0], in[1], in[2]);
         tmp.value_scale = v.value_scale;
         tmp.value_offset = v.value_offset;
-        double s = isosurf_volume_sample(&tmp, pick % in[0], pick / in[0] % in[1],
-                                         pick / (in[0] * in[1]));
+        double s =
+            isosurf_volume_sample(&tmp, pick % in[0], pick / in[0] % in[1], pick / (in[0] * in[1]));
         static const double nudge[4] = {0, 0.5, -0.5, 1e-7};
         level = isnan(s) ? 0.0 : s + nudge[data[5] % 4];
     } else {
@@ -176,7 +206,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         isosurf_method parsed;
         FUZZ_ASSERT(isosurf_method_parse(name, &parsed) && parsed == (isosurf_method)id,
                     "method %d (%s) does not parse back", id, name);
-        isosurf_extract_options o = {.method = (isosurf_method)id, .threads = 1,
+        isosurf_extract_options o = {.method = (isosurf_method)id,
+                                     .threads = 1,
                                      .flags = (invert ? ISOSURF_EXTRACT_INVERT : 0) |
                                               (flags & 1 ? ISOSURF_EXTRACT_NO_NORMALS : 0),
                                      .relax_iterations = data[7] >> 6};
@@ -195,8 +226,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                     err.message);
         FUZZ_ASSERT(other.vertex_count == m.vertex_count &&
                         other.triangle_count == m.triangle_count &&
-                        !memcmp(other.positions, m.positions,
-                                3 * sizeof(float) * m.vertex_count) &&
+                        !memcmp(other.positions, m.positions, 3 * sizeof(float) * m.vertex_count) &&
                         !memcmp(other.indices, m.indices, 3 * sizeof(uint32_t) * m.triangle_count),
                     "%s: the mesh differs with and without normals", name);
         isosurf_mesh_free(&other);

@@ -22,7 +22,7 @@ static inline void fuzz_check_mesh_indices(const isosurf_mesh *m)
 }
 
 static inline void fuzz_read_mesh(const char *name, const uint8_t *data, size_t size,
-                           isosurf_mesh_format format)
+                                  isosurf_mesh_format format)
 {
     isosurf_mesh m;
     isosurf_error err;

@@ -92,8 +92,8 @@ static inline void fuzz_check_error(isosurf_status st, const isosurf_error *err,
         fprintf(stderr, "isosurf: %s\n", err->message);
     FUZZ_ASSERT(st == err->status, "status %d but the record says %d", (int)st, (int)err->status);
     FUZZ_ASSERT(err->message[0] != '\0', "status %d with an empty message", (int)st);
-    FUZZ_ASSERT(allow_invalid || st != ISOSURF_ERR_INVALID_ARGUMENT, "a file gave INVALID_ARGUMENT: %s",
-                err->message);
+    FUZZ_ASSERT(allow_invalid || st != ISOSURF_ERR_INVALID_ARGUMENT,
+                "a file gave INVALID_ARGUMENT: %s", err->message);
 }
 
 /* A volume a reader returned must be a valid view of exactly its samples;
@@ -118,7 +118,7 @@ static inline void fuzz_check_volume(const isosurf_volume_data *v)
 
 /* Reads `path` as a volume and checks the outcome. */
 static inline void fuzz_read_volume(const char *path, const isosurf_read_options *options,
-                             int allow_invalid)
+                                    int allow_invalid)
 {
     isosurf_volume_data v;
     isosurf_error err;

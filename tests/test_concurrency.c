@@ -66,8 +66,8 @@ static void run_job(const job *j, int tag, result *r, unsigned char **mesh_file,
     isosurf_volume_data field, read;
     if (isosurf_field_generate(j->field, j->n, 7, &field, NULL, &err) != ISOSURF_OK)
         return;
-    int ok = isosurf_write_volume(vfull, &field.view, ISOSURF_VOLUME_FORMAT_AUTO, 0, &err) ==
-             ISOSURF_OK;
+    int ok =
+        isosurf_write_volume(vfull, &field.view, ISOSURF_VOLUME_FORMAT_AUTO, 0, &err) == ISOSURF_OK;
     isosurf_volume_data_free(&field);
     if (!ok || isosurf_read_volume(vfull, NULL, &read, &err) != ISOSURF_OK)
         return;
@@ -76,8 +76,8 @@ static void run_job(const job *j, int tag, result *r, unsigned char **mesh_file,
     ok = isosurf_extract(&read.view, level, &o, &r->mesh, &err) == ISOSURF_OK;
     isosurf_volume_data_free(&read);
     ok = ok && isosurf_write_mesh(mfull, &r->mesh, ISOSURF_MESH_FORMAT_AUTO, 0, &err) == ISOSURF_OK;
-    ok = ok && isosurf_read_mesh(mfull, ISOSURF_MESH_FORMAT_AUTO, NULL, &r->reread, &err) ==
-                   ISOSURF_OK;
+    ok = ok &&
+         isosurf_read_mesh(mfull, ISOSURF_MESH_FORMAT_AUTO, NULL, &r->reread, &err) == ISOSURF_OK;
     ok = ok && read_whole(mfull, mesh_file, mesh_size);
     if (!ok)
         fprintf(stderr, "job %d: %s\n", tag, err.message);

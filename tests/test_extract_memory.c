@@ -66,8 +66,8 @@ static void check_estimate_exact(const isosurf_volume *v, double level, isosurf_
                                  unsigned flags, int threads, unsigned relax, const char *what)
 {
     const char *name = isosurf_method_name(method);
-    isosurf_extract_options o = {.method = method, .flags = flags, .threads = threads,
-                                 .relax_iterations = relax};
+    isosurf_extract_options o = {
+        .method = method, .flags = flags, .threads = threads, .relax_iterations = relax};
     isosurf_extract_estimate e;
     isosurf_error err;
     CHECK_OK(isosurf_extract_estimate_memory(v, level, &o, &e, &err), &err);
@@ -149,8 +149,8 @@ static void check_estimate_allocation_failures(void)
         for (long budget = 0; budget < 200 && !succeeded; budget++) {
             test_alloc c = {.budget = budget};
             isosurf_allocator a = test_alloc_allocator(&c);
-            isosurf_extract_options o = {.method = all_methods[mi], .threads = 2,
-                                         .allocator = &a, .relax_iterations = 2};
+            isosurf_extract_options o = {
+                .method = all_methods[mi], .threads = 2, .allocator = &a, .relax_iterations = 2};
             isosurf_extract_estimate e;
             isosurf_error err;
             isosurf_status st = isosurf_extract_estimate_memory(&f.view, 0.0, &o, &e, &err);
