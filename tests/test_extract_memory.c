@@ -12,7 +12,8 @@
  *     the count pass;
  *   - the estimate under a failing allocator (every k-th allocation): NO_MEMORY,
  *     nothing leaked;
- *   - grids without cells and one-sided levels estimate an empty mesh.
+ *   - grids without cells and one-sided levels estimate an empty mesh;
+ *   - more than 2^32 - 1 vertices: counted exactly, refused before the mesh.
  */
 #include "extract_util.h"
 #include "test_alloc.h"
@@ -165,6 +166,57 @@ static void check_estimate_allocation_failures(void)
     isosurf_volume_data_free(&f);
 }
 
+/*
+ * More than 2^32 - 1 vertices: a 3-D checkerboard of 0 and 255 crosses the
+ * level on every grid edge, so mc gives exactly one vertex per edge,
+ * 3 n^2 (n - 1) for n^3 samples: 4.3e9 for n = 1130. The volume is a view
+ * whose z stride equals its y stride over a 2n x n plane (sample (i, j, k) =
+ * plane[i + (j + k) n] = (i + j + k) & 1), so it takes 2.5 MB. The estimate
+ * reports the exact count; extract fails with TOO_LARGE after the count
+ * pass, before it allocates the 100 GB mesh. About a second of counting in
+ * an optimised build; left out under the sanitizers (Debug, -O0), where
+ * the same code runs on the smaller grids above.
+ */
+static void check_too_many_vertices(void)
+{
+#if defined(__SANITIZE_ADDRESS__)
+    printf("too-many-vertices case skipped under AddressSanitizer\n");
+#else
+    const size_t n = 1130;
+    unsigned char *plane = malloc(2 * n * n);
+    CHECK(plane != NULL);
+    if (!plane)
+        return;
+    for (size_t j = 0; j < 2 * n; j++)
+        for (size_t i = 0; i < n; i++)
+            plane[i + j * n] = (unsigned char)(((i + j) & 1) * 255);
+    isosurf_volume v;
+    isosurf_volume_init(&v, plane, ISOSURF_U8, n, n, n);
+    v.strides[0] = 1;
+    v.strides[1] = v.strides[2] = (ptrdiff_t)n;
+    isosurf_extract_options o = {.method = ISOSURF_METHOD_MC};
+    isosurf_extract_estimate e;
+    isosurf_error err;
+    CHECK_OK(isosurf_extract_estimate_memory(&v, 100.0, &o, &e, &err), &err);
+    size_t edges = 3 * n * n * (n - 1);
+    CHECK_MSG(e.vertices == edges && e.vertices > UINT32_MAX, "%zu vertices, want %zu",
+              e.vertices, edges);
+    test_alloc c = {.budget = -1};
+    isosurf_allocator a = test_alloc_allocator(&c);
+    o.allocator = &a;
+    isosurf_mesh m;
+    CHECK(isosurf_extract(&v, 100.0, &o, &m, &err) == ISOSURF_ERR_TOO_LARGE);
+    char want[160];
+    snprintf(want, sizeof want,
+             "extract: the mesh would have %zu vertices, more than the 2^32-1 that 32-bit "
+             "indices address",
+             edges);
+    CHECK_MSG(strcmp(err.message, want) == 0, "message '%s'", err.message);
+    CHECK(m.positions == NULL && c.live == 0 && c.allocs < 64);
+    free(plane);
+#endif
+}
+
 int main(void)
 {
     isosurf_volume_data sphere = make_field(ISOSURF_FIELD_SPHERE, 24, 0);
@@ -181,5 +233,6 @@ int main(void)
     isosurf_volume_data_free(&gyroid);
     check_limits_and_empty();
     check_estimate_allocation_failures();
+    check_too_many_vertices();
     return test_finish("test_extract_memory");
 }
