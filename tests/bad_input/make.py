@@ -68,12 +68,14 @@ put('claims_too_much.nrrd', nrrd(base + [('sizes', '1000 1000 1000')], ramp))
 # gzip: 64 bytes declared, 4096 inflated; and 8 GB declared from 60 bytes.
 put('gzip_inflates_past_size.nrrd',
     nrrd(base + [('sizes', '4 4 4')], b'').replace(b'encoding: raw', b'encoding: gzip')
-    + gzip.compress(bytes(4096)))
+    + gzip.compress(bytes(4096), mtime=0))
 put('gzip_claims_too_much.nrrd',
     nrrd(base + [('sizes', '2000 2000 2000')], b'').replace(b'encoding: raw', b'encoding: gzip')
-    + gzip.compress(bytes(64)))
-put('gzip_inflates_past_size.nii.gz', gzip.compress(nifti1((4, 4, 4), data=f32(sphere) * 3)))
-put('gzip_corrupt.nii.gz', gzip.compress(nifti1((4, 4, 4), data=f32(sphere)))[:60] + b'\x00' * 40)
+    + gzip.compress(bytes(64), mtime=0))
+put('gzip_inflates_past_size.nii.gz',
+    gzip.compress(nifti1((4, 4, 4), data=f32(sphere) * 3), mtime=0))
+put('gzip_corrupt.nii.gz',
+    gzip.compress(nifti1((4, 4, 4), data=f32(sphere)), mtime=0)[:60] + b'\x00' * 40)
 put('unknown_type.nrrd', nrrd([('type', 'quaternion'), ('dimension', 3), ('sizes', '4 4 4'),
                                 ('encoding', 'raw')], ramp))
 put('unknown_type.nii', nifti1((4, 4, 4), datatype=1536, bitpix=128, data=bytes(1024)))
