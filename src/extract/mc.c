@@ -399,7 +399,20 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
     }
 }
 
-static const slab_method mc_slab_method = {mc_scratch_new, mc_scratch_free, mc_count, mc_emit};
+/* What mc_scratch_new allocates, with 16 bytes of allocator overhead per
+ * block (the grid is known to fit: the volume exists). */
+static size_t mc_scratch_bytes(const void *vctx)
+{
+    const mc_ctx *c = vctx;
+    size_t plane = c->nx * c->ny, words = bit_row_words(c->nx) * c->ny;
+    size_t bytes = sizeof(mc_scratch) + (c->nx + 8) + 2 * words * sizeof(uint64_t) +
+                   4 * c->nx * sizeof(uint32_t) + 5 * plane * sizeof(uint32_t) + 12 * 16;
+    return bytes + (c->topological ? sizeof(plan_memo) + 16 : 0);
+}
+
+static const slab_method mc_slab_method = {
+    mc_scratch_new, mc_scratch_free, mc_count, mc_emit,
+    22 /* scratch bytes per plane sample, per thread */, sizeof(mc_ctx), NULL, mc_scratch_bytes};
 
 /*
  * Fills the grid, the level in raw units, the side convention and the
@@ -467,7 +480,8 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
         if (!c->plane_xy || !c->layer_z)
             st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         else
-            st = slab_run(&mc_slab_method, c, nz - 1, with_normals, o, out, err);
+            st = slab_run(&mc_slab_method, c, nz - 1, v->dims[0] * v->dims[1], with_normals, o,
+                          out, err);
         isosurf_free(&alloc, c->plane_xy);
         isosurf_free(&alloc, c->layer_z);
     }
