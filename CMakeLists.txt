@@ -5,6 +5,7 @@ option(ISOSURF_BUILD_TESTS "Build the tests" ON)
 option(ISOSURF_BUILD_CLI "Build the isosurf command-line tool" ON)
 option(ISOSURF_OPENMP "Use OpenMP threads when available" ON)
 option(ISOSURF_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(ISOSURF_BUILD_PYTHON "Build the Python module when python3 with numpy headers is found" ON)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -55,4 +56,10 @@ endif()
 if(ISOSURF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# The Python module (python/); not in sanitizer builds, whose library an
+# unsanitized python3 cannot load.
+if(ISOSURF_BUILD_PYTHON AND NOT ISOSURF_SANITIZE)
+  add_subdirectory(python)
 endif()

@@ -1,0 +1,308 @@
+"""isosurf: isosurface extraction from numpy volumes, on the isosurf C library.
+
+Two entry points:
+
+``extract(volume, level, ...)``
+    The library's own interface: returns a :class:`Mesh` in world
+    coordinates, with the library's conventions.
+
+``marching_cubes(volume, level=None, ...)``
+    A drop-in for ``skimage.measure.marching_cubes``: the same arguments and
+    the same ``(verts, faces, normals, values)`` shapes, dtypes, axis order and
+    orientation.
+
+Axis convention of ``extract`` (the library's, and numpy's for images): a
+volume is indexed ``volume[z, y, x]``, so in C order x varies fastest. Mesh
+vertices are ``(x, y, z)``: vertex column 0 runs along numpy axis 2. ``spacing``
+and ``origin`` are given as ``(sx, sy, sz)`` and ``(ox, oy, oz)``, and sample
+``volume[k, j, i]`` sits at ``origin + (i*sx, j*sy, k*sz)``. This is the order
+the CLI uses for the same ``.npy`` file, so a mesh saved from Python and one
+written by ``isosurf extract`` agree. ``marching_cubes`` instead follows
+skimage: vertices and spacing in array index order (axis 0 first), so for
+unit spacing ``marching_cubes(v, l, method='lorensen')[0]`` equals
+``extract(v, l, method='mc').vertices[:, ::-1]``.
+
+Inside is ``f >= level``; triangles wind counter-clockwise seen from outside
+(the ``f < level`` side) in the right-handed ``(x, y, z)`` frame; normals
+point outward, along ``-grad f``. ``invert=True`` swaps the sides.
+
+No copies: any numpy array of a supported dtype (uint8, int8, uint16, int16,
+uint32, int32, float32, float64, and bool read as uint8) in native byte order
+is read through its own strides (slices, transposes, flips, Fortran order).
+Returned arrays share the library's buffers. The GIL is released while the
+library works, so several threads can extract at once.
+"""
+
+import numpy as np
+
+from . import _isosurf
+
+__all__ = ["Mesh", "Volume", "extract", "marching_cubes", "load_volume", "load_mesh",
+           "__version__"]
+
+__version__ = _isosurf.version()
+
+_METHODS = ("mc33", "mc", "sn", "mt")
+
+
+def _triple(value, name):
+    try:
+        t = tuple(float(x) for x in value)
+    except TypeError:
+        raise ValueError(f"{name} must be a sequence of three numbers") from None
+    if len(t) != 3:
+        raise ValueError(f"{name} must have three values, got {len(t)}")
+    return t
+
+
+def _as_view(volume):
+    """The array the library reads: `volume` itself whenever the library can
+    read it in place; a copy only for broadcast (zero-stride) or unaligned
+    arrays, which the library cannot address."""
+    arr = volume if isinstance(volume, np.ndarray) else np.asarray(volume)
+    if arr.ndim != 3:
+        raise ValueError(f"volume: expected a 3-D array, got {arr.ndim} dimensions")
+    if not arr.flags.aligned or any(s == 0 and n > 1 for s, n in zip(arr.strides, arr.shape)):
+        arr = np.ascontiguousarray(arr)
+    return arr
+
+
+class Volume:
+    """Samples with their grid: ``data`` indexed ``[z, y, x]``, ``spacing``
+    ``(sx, sy, sz)``, ``origin`` ``(ox, oy, oz)``; a sample's physical value is
+    ``value_scale * raw + value_offset`` (NIfTI scl_slope / scl_inter)."""
+
+    __slots__ = ("data", "spacing", "origin", "value_scale", "value_offset")
+
+    def __init__(self, data, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), value_scale=1.0,
+                 value_offset=0.0):
+        self.data = data
+        self.spacing = _triple(spacing, "spacing")
+        self.origin = _triple(origin, "origin")
+        self.value_scale = float(value_scale)
+        self.value_offset = float(value_offset)
+
+    @property
+    def shape(self):
+        return self.data.shape
+
+    @property
+    def dtype(self):
+        return self.data.dtype
+
+    def __array__(self, dtype=None):
+        return self.data if dtype is None else self.data.astype(dtype)
+
+    def __repr__(self):
+        return (f"Volume(shape={self.data.shape}, dtype={self.data.dtype}, "
+                f"spacing={self.spacing}, origin={self.origin})")
+
+
+def load_volume(path, *, dims=None, dtype=None, big_endian=False, offset=0):
+    """Reads a volume file (NRRD, NIfTI-1/2 with or without gzip, NumPy .npy,
+    or raw with ``dims=(nx, ny, nz)`` and ``dtype``) into a :class:`Volume`
+    whose ``data`` array (shape ``(nz, ny, nx)``) owns the library's buffer.
+    Raises OSError (cannot read) or ValueError (malformed file) with the
+    library's message, which names the file and the field."""
+    if dims is None and dtype is not None:
+        raise ValueError("dtype is only for raw files; give dims=(nx, ny, nz) as well")
+    if dtype is not None:
+        dtype = np.dtype(dtype).name
+    data, spacing, origin, scale, offs = _isosurf.read_volume(
+        path, None if dims is None else tuple(int(d) for d in dims), dtype, bool(big_endian),
+        int(offset))
+    return Volume(data, spacing, origin, scale, offs)
+
+
+class Mesh:
+    """An indexed triangle mesh: ``vertices`` (N, 3) float32 ``(x, y, z)``,
+    ``faces`` (M, 3) uint32, ``normals`` (N, 3) float32 or None. Arrays from
+    ``extract`` and ``load_mesh`` share the library's buffers."""
+
+    __slots__ = ("vertices", "faces", "normals")
+
+    def __init__(self, vertices, faces, normals=None):
+        self.vertices = vertices
+        self.faces = faces
+        self.normals = normals
+
+    def _arrays(self, with_normals):
+        v = np.ascontiguousarray(self.vertices, dtype=np.float32)
+        f = self.faces
+        if f.dtype != np.uint32:
+            if f.size and (f.min() < 0 or f.max() > 0xFFFFFFFF):
+                raise ValueError("mesh: face indices must be in [0, 2**32 - 1]")
+            f = f.astype(np.uint32)
+        f = np.ascontiguousarray(f)
+        if v.ndim != 2 or v.shape[1:] != (3,) or f.ndim != 2 or f.shape[1:] != (3,):
+            raise ValueError("mesh: vertices must be (N, 3) and faces (M, 3)")
+        n = None
+        if with_normals and self.normals is not None:
+            n = np.ascontiguousarray(self.normals, dtype=np.float32)
+        return v, f, n
+
+    def check(self):
+        """The library's mesh report as a dict: vertices, triangles, edges,
+        boundary_edges, nonmanifold_edges, nonmanifold_vertices, components,
+        degenerate_triangles, oriented, closed, euler, genus (-1 unless closed,
+        oriented and manifold), area, volume (signed; positive for outward
+        winding), bbox_min, bbox_max, unreferenced_vertices."""
+        v, f, _ = self._arrays(False)
+        return _isosurf.mesh_check(v, f)
+
+    def save(self, path, *, ascii=False):
+        """Writes STL, OBJ or PLY, chosen by the extension of `path`
+        (binary unless ``ascii``). The file is written to a temporary name and
+        renamed, so a failed write leaves nothing behind."""
+        v, f, n = self._arrays(True)
+        _isosurf.write_mesh(path, v, f, n, bool(ascii))
+
+    def __repr__(self):
+        return (f"Mesh({len(self.vertices)} vertices, {len(self.faces)} faces, "
+                f"normals={'yes' if self.normals is not None else 'no'})")
+
+
+def load_mesh(path):
+    """Reads an STL, OBJ or PLY file into a :class:`Mesh`."""
+    return Mesh(*_isosurf.read_mesh(path))
+
+
+def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=False,
+            threads=0, normals=True):
+    """Extracts the level set ``f = level`` of `volume` (a numpy array indexed
+    ``[z, y, x]``, or a :class:`Volume`) as a :class:`Mesh` in world
+    coordinates ``(x, y, z)``.
+
+    method    'mc33' (topologically correct marching cubes, default), 'mc',
+              'sn' (surface nets) or 'mt' (marching tetrahedra)
+    spacing   (sx, sy, sz); default the Volume's, else (1, 1, 1)
+    origin    (ox, oy, oz); default the Volume's, else (0, 0, 0)
+    invert    inside is f < level instead of f >= level
+    threads   0: all cores; 1: serial. The output is the same for every count.
+    normals   compute outward vertex normals (else ``Mesh.normals`` is None)
+
+    The volume is read in place through its strides (no copy) for every
+    supported dtype; other dtypes raise TypeError (convert with astype).
+    Raises ValueError with the library's message for a NaN level or a bad
+    spacing.
+    """
+    scale, offset = 1.0, 0.0
+    if isinstance(volume, Volume):
+        spacing = volume.spacing if spacing is None else spacing
+        origin = volume.origin if origin is None else origin
+        scale, offset = volume.value_scale, volume.value_offset
+        volume = volume.data
+    spacing = (1.0, 1.0, 1.0) if spacing is None else _triple(spacing, "spacing")
+    origin = (0.0, 0.0, 0.0) if origin is None else _triple(origin, "origin")
+    if method not in _METHODS:
+        raise ValueError(f"method must be one of {', '.join(_METHODS)}; got {method!r}")
+    arr = _as_view(volume)
+    v, f, n = _isosurf.extract(arr, float(level), method, spacing, origin, scale, offset,
+                               bool(invert), int(threads), bool(normals))
+    return Mesh(v, f, n)
+
+
+# Only dtypes that the library reads natively skip skimage's float32 copy.
+_NATIVE_DTYPES = {np.dtype(t) for t in (np.uint8, np.int8, np.uint16, np.int16, np.uint32,
+                                        np.int32, np.float32, np.float64, np.bool_)}
+
+
+def marching_cubes(volume, level=None, *, spacing=(1.0, 1.0, 1.0), gradient_direction="descent",
+                   step_size=1, allow_degenerate=True, method="lewiner", mask=None, threads=0):
+    """A drop-in for ``skimage.measure.marching_cubes`` (scikit-image 0.19):
+    returns ``(verts, faces, normals, values)`` with skimage's shapes, dtypes,
+    axis order (vertices in array index order, axis 0 first, scaled by
+    `spacing`) and orientation.
+
+    method='lewiner' runs the library's 'mc33' (topologically correct, like
+    Lewiner's), 'lorensen' runs 'mc'. ``level`` defaults to the middle of the
+    volume's range, as in skimage. ``step_size`` > 1 extracts from the strided
+    view ``volume[::s, ::s, ::s]`` (no copy); that is the grid skimage walks.
+    ``mask``: a triangle is kept when the mask is true at its cell's far
+    corner ``(z+s, y+s, x+s)``, the corner skimage's masked loop tests; the
+    rest of the mesh is dropped (the whole volume is still extracted).
+    ``threads`` (an addition): 0 uses all cores.
+
+    Differences from skimage: samples exactly at the level count as inside
+    here (skimage: outside), and a vertex that would fall on a sample is moved
+    1/1024 of the edge along it, so the library never makes zero-area
+    triangles or coincident vertices; ``allow_degenerate`` therefore only
+    picks skimage's output dtypes (True: float32 verts, or float64 with a
+    spacing other than 1, and int32 faces; False: float32 verts and int64
+    faces). Supported dtypes are read as they are (float64 is not rounded to
+    float32 first); others are converted to float32 like skimage does.
+    Normals are the library's gradient normals (pointing to lower values),
+    not skimage's per-cell differences, so they agree in direction but not
+    bit for bit.
+    """
+    if not isinstance(volume, np.ndarray) or volume.ndim != 3:
+        raise ValueError("Input volume should be a 3D numpy array.")
+    if volume.shape[0] < 2 or volume.shape[1] < 2 or volume.shape[2] < 2:
+        raise ValueError("Input array must be at least 2x2x2.")
+    if volume.dtype not in _NATIVE_DTYPES or not volume.dtype.isnative:
+        volume = np.ascontiguousarray(volume, np.float32)
+    # skimage compares against the float32 copy of the volume; the float32
+    # minimum and maximum are the float32 roundings of the native ones.
+    vmin, vmax = np.float32(volume.min()), np.float32(volume.max())
+    if level is None:
+        level = 0.5 * (vmin + vmax)
+    else:
+        level = float(level)
+        if level < vmin or level > vmax:
+            raise ValueError("Surface level must be within volume data range.")
+    if len(spacing) != 3:
+        raise ValueError("`spacing` must consist of three floats.")
+    step_size = int(step_size)
+    if step_size < 1:
+        raise ValueError("step_size must be at least one.")
+    if method == "lewiner":
+        lib_method = "mc33"
+    elif method == "lorensen":
+        lib_method = "mc"
+    else:
+        raise ValueError("method should be one of 'lewiner' or 'lorensen'.")
+    if gradient_direction not in ("descent", "ascent"):
+        raise ValueError("Incorrect input %s in `gradient_direction`, see docstring."
+                         % (gradient_direction,))
+    if mask is not None:
+        if not mask.shape == volume.shape:
+            raise ValueError("volume and mask must have the same shape.")
+        mask = _as_view(mask if mask.dtype == np.bool_ else mask.astype(bool))
+
+    s = step_size
+    view = _as_view(volume if s == 1 else volume[::s, ::s, ::s])
+    mview = None if mask is None or s == 1 else mask[::s, ::s, ::s]
+    if mview is None:
+        mview = mask
+    pos, idx, nrm = _isosurf.extract(view, float(level), lib_method, (1.0, 1.0, 1.0),
+                                     (0.0, 0.0, 0.0), 1.0, 0.0, False, int(threads), True)
+    values, keep = _isosurf.cell_values(view, float(level), pos, idx, mview)
+    if keep is not None:
+        idx = idx[keep]
+        used = np.zeros(len(pos), dtype=bool)
+        used[idx] = True
+        remap = np.cumsum(used, dtype=np.int64) - 1
+        idx = remap[idx].astype(np.uint32)
+        pos, nrm, values = pos[used], nrm[used], values[used]
+    if not len(pos):
+        raise RuntimeError("No surface found at the given iso value.")
+
+    # Library (x, y, z) -> skimage's index order (z, y, x): reversed columns,
+    # a view. Reversing the axes mirrors the frame, which turns the library's
+    # counter-clockwise-from-outside winding into clockwise: that is
+    # skimage's 'descent' winding, and its 'ascent' is the reverse.
+    verts = pos[:, ::-1]
+    normals = nrm[:, ::-1]
+    faces = idx.view(np.int32) if len(pos) < 2**31 else idx.astype(np.int64)
+    if gradient_direction == "ascent":
+        faces = faces[:, ::-1]
+    if s != 1:
+        verts = verts * np.float32(s)
+    if not np.array_equal(spacing, (1, 1, 1)):
+        verts = verts * np.r_[spacing]
+    if not allow_degenerate:
+        # skimage's remove_degenerate_faces returns these dtypes; there is
+        # nothing to remove (see above).
+        verts = np.ascontiguousarray(verts, dtype=np.float32)
+        faces = faces.astype(np.intp)
+    return verts, faces, normals, values
