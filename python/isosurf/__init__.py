@@ -102,6 +102,10 @@ def load_volume(path, *, dims=None, dtype=None, big_endian=False, offset=0):
     """Reads a volume file (NRRD, NIfTI-1/2 with or without gzip, NumPy .npy,
     or raw with ``dims=(nx, ny, nz)`` and ``dtype``) into a :class:`Volume`
     whose ``data`` array (shape ``(nz, ny, nx)``) owns the library's buffer.
+    Axes are the library's (and the CLI's): x is the fastest axis in memory,
+    so a C-order .npy comes back as ``np.load`` gives it and a Fortran-order
+    one transposed, and ``extract(load_volume(p), l)`` is the mesh that
+    ``isosurf extract p -l l`` writes.
     Raises OSError (cannot read) or ValueError (malformed file) with the
     library's message, which names the file and the field."""
     if dims is None and dtype is not None:
