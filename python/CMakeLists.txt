@@ -31,4 +31,8 @@ if(ISOSURF_BUILD_TESTS)
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python PROPERTIES
     ENVIRONMENT "PYTHONPATH=${ISOSURF_PYTHON_DIR};ISOSURF_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  # setup.py builds the extension with the library sources, offline.
+  add_test(NAME python_pip_install
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/pip_install.sh ${Python3_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip_install)
 endif()

@@ -1,0 +1,46 @@
+"""Builds the isosurf package from this checkout: the _isosurf extension is
+compiled together with the C library's sources (../src), so no prior CMake
+build is needed. Offline, against Debian's packages:
+
+    python3 -m pip install ./python --no-build-isolation
+
+(Debian marks its python3 as externally managed: install into a venv made
+with --system-site-packages, with --user --break-system-packages, or with
+--target DIR.)
+"""
+import glob
+import os
+
+import numpy
+from setuptools import Extension, setup
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+library_sources = sorted(
+    glob.glob(os.path.join(ROOT, "src", "*", "*.c")))
+if not library_sources:
+    raise SystemExit("setup.py: the C library sources (../src) are missing; build from a "
+                     "checkout of the isosurf repository")
+
+extension = Extension(
+    "isosurf._isosurf",
+    sources=[os.path.join("isosurf", "_isosurf.c")] + library_sources,
+    include_dirs=[os.path.join(ROOT, "include"), os.path.join(ROOT, "src", "core"),
+                  numpy.get_include()],
+    define_macros=[("_POSIX_C_SOURCE", "200809L")],
+    extra_compile_args=["-std=c11", "-O3", "-fopenmp", "-Wno-unused-parameter"],
+    extra_link_args=["-fopenmp"],
+    libraries=["z", "m"],
+)
+
+setup(
+    name="isosurf",
+    version="0.1.0",
+    description="Isosurface extraction (marching cubes, MC33, surface nets, marching "
+                "tetrahedra) from numpy volumes; a drop-in for skimage.measure.marching_cubes",
+    packages=["isosurf"],
+    ext_modules=[extension],
+    install_requires=["numpy"],
+    python_requires=">=3.8",
+)
