@@ -522,6 +522,22 @@ PyDoc_STRVAR(cell_values_doc,
              "is kept when mask is None or mask is true at its cell's far corner (i+1, j+1,\n"
              "k+1), which is the corner skimage's masked loop tests.");
 
+/* One raw sample; the switch is predictable (one dtype per call). */
+static inline double load_sample(const char *p, isosurf_dtype d)
+{
+    switch (d) {
+    case ISOSURF_U8: return *(const uint8_t *)p;
+    case ISOSURF_I8: return *(const int8_t *)p;
+    case ISOSURF_U16: return *(const uint16_t *)p;
+    case ISOSURF_I16: return *(const int16_t *)p;
+    case ISOSURF_U32: return *(const uint32_t *)p;
+    case ISOSURF_I32: return *(const int32_t *)p;
+    case ISOSURF_F32: return *(const float *)p;
+    case ISOSURF_F64: return *(const double *)p;
+    }
+    return NAN;
+}
+
 static PyObject *py_cell_values(PyObject *self, PyObject *args)
 {
     PyObject *vol_obj, *pos_obj, *idx_obj, *mask_obj;
@@ -560,39 +576,45 @@ static PyObject *py_cell_values(PyObject *self, PyObject *args)
 
     Py_BEGIN_ALLOW_THREADS
     /* Consecutive triangles mostly come from the same cell: keep the last
-     * cell's range instead of reading its eight corners again. */
+     * cell's range instead of reading its eight corners again. Corners are
+     * read through byte offsets from the cell's first sample. */
+    ptrdiff_t corner_off[8];
+    for (int c = 0; c < 8; c++)
+        corner_off[c] = (c & 1) * v.strides[0] + ((c >> 1) & 1) * v.strides[1] +
+                        (c >> 2) * v.strides[2];
     size_t last[3] = {SIZE_MAX, SIZE_MAX, SIZE_MAX};
     double range = 0;
     int inside_mask = 1;
-    for (size_t t = 0; t < m.triangle_count && !bad_index; t++) {
+    const float *pos = m.positions;
+    for (size_t t = 0; t < m.triangle_count; t++) {
         const uint32_t *tri = m.indices + 3 * t;
+        if (tri[0] >= m.vertex_count || tri[1] >= m.vertex_count || tri[2] >= m.vertex_count) {
+            bad_index = 1;
+            break;
+        }
+        const float *p0 = pos + 3 * (size_t)tri[0], *p1 = pos + 3 * (size_t)tri[1],
+                    *p2 = pos + 3 * (size_t)tri[2];
         size_t cell[3];
         for (int a = 0; a < 3; a++) {
-            double c = 0;
-            for (int k = 0; k < 3; k++) {
-                if (tri[k] >= m.vertex_count) {
-                    bad_index = 1;
-                    break;
-                }
-                c += m.positions[3 * tri[k] + a];
-            }
-            double fl = floor(c / 3.0);
+            /* The centroid lies inside the triangle's cell (its corners are on
+             * the cell's edges or inside it, and never all on one face). */
+            double c = ((double)p0[a] + p1[a] + p2[a]) * (1.0 / 3.0);
             size_t hi = v.dims[a] - 2;
-            cell[a] = fl < 0 ? 0 : fl > (double)hi ? hi : (size_t)fl;
+            /* truncation is floor for c >= 0 */
+            cell[a] = !(c > 0) ? 0 : c >= (double)hi ? hi : (size_t)c;
         }
-        if (bad_index)
-            break;
-        if (memcmp(cell, last, sizeof cell) != 0) {
-            memcpy(last, cell, sizeof cell);
+        if (cell[0] != last[0] || cell[1] != last[1] || cell[2] != last[2]) {
+            last[0] = cell[0];
+            last[1] = cell[1];
+            last[2] = cell[2];
+            const char *base = (const char *)v.data + (ptrdiff_t)cell[0] * v.strides[0] +
+                               (ptrdiff_t)cell[1] * v.strides[1] +
+                               (ptrdiff_t)cell[2] * v.strides[2];
             double lo = 0, up = 0;
             for (int c = 0; c < 8; c++) {
-                double s = isosurf_volume_sample(&v, cell[0] + (c & 1), cell[1] + ((c >> 1) & 1),
-                                                 cell[2] + (c >> 2)) -
-                           level;
-                if (s > up)
-                    up = s;
-                if (s < lo)
-                    lo = s;
+                double s = load_sample(base + corner_off[c], v.dtype) - level;
+                up = s > up ? s : up;
+                lo = s < lo ? s : lo;
             }
             range = up - lo;
             if (kp)
