@@ -280,7 +280,7 @@ def marching_cubes(volume, level=None, *, spacing=(1.0, 1.0, 1.0), gradient_dire
         mview = mask
     pos, idx, nrm = _isosurf.extract(view, float(level), lib_method, (1.0, 1.0, 1.0),
                                      (0.0, 0.0, 0.0), 1.0, 0.0, False, int(threads), True)
-    values, keep = _isosurf.cell_values(view, float(level), pos, idx, mview)
+    values, keep = _isosurf.cell_values(view, float(level), pos, idx, mview, int(threads))
     if keep is not None:
         idx = idx[keep]
         used = np.zeros(len(pos), dtype=bool)

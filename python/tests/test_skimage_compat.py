@@ -241,3 +241,18 @@ def test_errors_match_skimage(args, kw):
 def test_unknown_method():
     with pytest.raises(ValueError, match="method should be one of"):
         isosurf.marching_cubes(sphere(8), 0.0, method="_lorensen")
+
+
+def test_same_output_for_every_thread_count():
+    # Above 65536 triangles the values pass runs in parallel chunks.
+    f = smooth_random(96)
+    mask = np.ones(f.shape, dtype=bool)
+    mask[::7] = False
+    for method in ("lorensen", "lewiner"):
+        for m in (None, mask):
+            ref = isosurf.marching_cubes(f, 0.0, method=method, mask=m, threads=1)
+            assert len(ref[1]) > 65536
+            for t in (2, 3, 0):
+                out = isosurf.marching_cubes(f, 0.0, method=method, mask=m, threads=t)
+                for a, b in zip(ref, out):
+                    assert np.array_equal(a, b)
