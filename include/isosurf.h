@@ -355,6 +355,151 @@ isosurf_status isosurf_otsu_levels(const uint64_t *counts, size_t bins, double l
                                    size_t count, double *levels, isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
+/* Mesh processing (src/mesh)                                                */
+/* ------------------------------------------------------------------------ */
+
+/*
+ * Post-processing of an indexed triangle mesh, in place. Every function
+ * keeps the mesh's own allocator for the buffers it replaces and takes an
+ * optional allocator for scratch (NULL: the mesh's allocator). On error the
+ * mesh is left as it was, except where noted. Output is byte-identical for
+ * every thread count. Errors common to all: FORMAT for an index out of
+ * range ("mesh: triangle T has index I but there are N vertices"),
+ * TOO_LARGE past 2^32-1 vertices or 2^31-1 triangles, NO_MEMORY.
+ */
+
+/* Area-weighted vertex normals: each vertex gets the normalised sum of the
+ * (unnormalised) cross products of its triangles, so a triangle counts in
+ * proportion to its area and the normal points to the side from which the
+ * triangles wind counter-clockwise. A vertex with no triangle of nonzero
+ * area gets (0, 0, 0). Allocates mesh->normals (from the mesh's allocator)
+ * when it is NULL. `threads`: 0 all cores, 1 serial. */
+isosurf_status isosurf_mesh_compute_normals(isosurf_mesh *mesh, int threads,
+                                            const isosurf_allocator *allocator,
+                                            isosurf_error *err);
+
+typedef enum isosurf_smooth_method {
+    ISOSURF_SMOOTH_TAUBIN = 0,   /* Taubin 1995 lambda|mu: nearly volume-preserving */
+    ISOSURF_SMOOTH_LAPLACIAN = 1 /* uniform Laplacian: shrinks convex parts */
+} isosurf_smooth_method;
+
+/* All-zero means the defaults. */
+typedef struct isosurf_smooth_options {
+    isosurf_smooth_method method; /* 0: Taubin */
+    unsigned iterations;         /* 0: 10. For Taubin one iteration is a lambda
+                                    step followed by a mu step */
+    double lambda;               /* 0: 0.5; step factor of the (first) step */
+    double mu;                   /* Taubin only; 0: -0.53; must be < -lambda */
+    double max_displacement;     /* > 0: no vertex ends farther than this (world
+                                    units) from where it started; 0: unbounded */
+    int threads;                 /* 0: all cores; 1: serial */
+    const isosurf_allocator *allocator; /* scratch; NULL: the mesh's */
+} isosurf_smooth_options;
+
+/*
+ * Smooths the vertex positions with the umbrella operator of uniform
+ * weights: each step moves every vertex v by factor * (mean of its edge
+ * neighbours - v), all vertices from the previous step's positions (Jacobi),
+ * so the result does not depend on the thread count. Laplacian runs
+ * `iterations` steps of lambda; Taubin runs `iterations` pairs of a lambda
+ * and a mu step, whose low-pass filter keeps the volume of a closed
+ * surface. With max_displacement > 0, after every step a vertex farther
+ * than that from its starting position is pulled back onto the sphere of
+ * that radius around it. Vertices on a boundary or non-manifold edge (used
+ * by one, or by three or more, triangles) stay fixed, so open meshes keep
+ * their rims; unreferenced vertices stay where they are. Triangles are not
+ * changed. If mesh->normals is not NULL they are recomputed afterwards
+ * (isosurf_mesh_compute_normals). Errors: INVALID_ARGUMENT (unknown
+ * method, lambda not in (0, 1], mu not in [-1, -lambda), max_displacement
+ * negative or not finite), and the common ones.
+ */
+isosurf_status isosurf_mesh_smooth(isosurf_mesh *mesh, const isosurf_smooth_options *options,
+                                   isosurf_error *err);
+
+/* What the clean-up functions removed or changed. */
+typedef struct isosurf_clean_report {
+    size_t welded_vertices;        /* vertices merged into another one */
+    size_t degenerate_triangles;   /* repeated index or zero area, removed */
+    size_t duplicate_triangles;    /* same three vertices as an earlier one */
+    size_t flipped_triangles;      /* winding reversed by isosurf_mesh_orient */
+    size_t nonorientable_components; /* components with no consistent winding */
+    size_t removed_components;     /* dropped by isosurf_mesh_filter_components */
+    size_t removed_triangles;      /* triangles of those components */
+    size_t unreferenced_vertices;  /* vertices no triangle uses any more, removed */
+} isosurf_clean_report;
+
+/* Merges vertices closer than `tolerance` (world units, Chebyshev distance:
+ * each coordinate differs by at most tolerance; 0: only identical
+ * positions, with -0 equal to 0). Vertices are taken in index order; each
+ * joins the first kept vertex within the tolerance, else is kept itself, so
+ * kept vertices keep their positions and normals and their order. Triangles
+ * are renumbered; vertices left unused are removed. Triangles that become
+ * degenerate are kept (see isosurf_mesh_remove_degenerate). `report` may be
+ * NULL; its welded_vertices and unreferenced_vertices are added to.
+ * Errors: INVALID_ARGUMENT (tolerance negative or not finite). */
+isosurf_status isosurf_mesh_weld(isosurf_mesh *mesh, double tolerance,
+                                 const isosurf_allocator *allocator,
+                                 isosurf_clean_report *report, isosurf_error *err);
+
+/* Removes triangles with a repeated index or zero area (cross product of two
+ * edges exactly zero in double), and triangles whose three vertices are
+ * those of an earlier triangle, in any order (the first is kept). The
+ * order of the remaining triangles is kept; vertices are unchanged.
+ * `report` may be NULL. */
+isosurf_status isosurf_mesh_remove_degenerate(isosurf_mesh *mesh,
+                                              const isosurf_allocator *allocator,
+                                              isosurf_clean_report *report,
+                                              isosurf_error *err);
+
+/* Makes the winding consistent within each component of triangles joined
+ * through manifold edges (edges of exactly two triangles): a breadth-first
+ * walk from the component's first triangle flips each neighbour that uses
+ * the shared edge in the same direction. Then a component that is closed
+ * (no boundary or non-manifold edge) with a negative signed volume is
+ * flipped as a whole, so closed surfaces wind outward. A component with no
+ * consistent winding (a Moebius strip) keeps the walk's result and is
+ * counted in nonorientable_components. If any triangle was flipped and
+ * mesh->normals is not NULL, the normals are recomputed
+ * (isosurf_mesh_compute_normals). `report` may be NULL. */
+isosurf_status isosurf_mesh_orient(isosurf_mesh *mesh, const isosurf_allocator *allocator,
+                                   isosurf_clean_report *report, isosurf_error *err);
+
+/* Removes components (triangles connected through shared vertices) with
+ * fewer than `min_triangles` triangles and, when keep_largest > 0, all but
+ * the keep_largest components with the most triangles (ties: the one whose
+ * first triangle comes first). Kept triangles keep their order; vertices
+ * left unused are removed (the rest keep their order). `report` may be
+ * NULL. */
+isosurf_status isosurf_mesh_filter_components(isosurf_mesh *mesh, size_t min_triangles,
+                                              size_t keep_largest,
+                                              const isosurf_allocator *allocator,
+                                              isosurf_clean_report *report,
+                                              isosurf_error *err);
+
+/* Pairs of triangles that intersect although they share no vertex. */
+#define ISOSURF_SELF_INTERSECTION_EXAMPLES 8
+typedef struct isosurf_self_intersection_report {
+    size_t count;          /* intersecting pairs */
+    size_t example_count;  /* min(count, ISOSURF_SELF_INTERSECTION_EXAMPLES) */
+    uint32_t examples[ISOSURF_SELF_INTERSECTION_EXAMPLES][2]; /* the smallest
+                              pairs (a < b) in lexicographic order */
+} isosurf_self_intersection_report;
+
+/*
+ * Counts the pairs of triangles that share no vertex and intersect (touching
+ * counts), using a uniform grid over the mesh's bounding box (cell size from
+ * the mean triangle extent) and the triangle-triangle test of Moeller 1997
+ * with double-precision plane tests and a separate 2-D test for coplanar
+ * pairs. Degenerate triangles (zero area) are skipped. The count and the
+ * examples do not depend on `threads` (0: all cores, 1: serial). Scratch
+ * from `allocator` (NULL: malloc). Errors: the common ones.
+ */
+isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int threads,
+                                               const isosurf_allocator *allocator,
+                                               isosurf_self_intersection_report *report,
+                                               isosurf_error *err);
+
+/* ------------------------------------------------------------------------ */
 /* Synthetic fields                                                          */
 /* ------------------------------------------------------------------------ */
 
