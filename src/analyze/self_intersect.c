@@ -1,0 +1,343 @@
+/*
+ * self_intersect.c - pairs of triangles that intersect although they share
+ * no vertex (isosurf_mesh_self_intersections).
+ *
+ * Broad phase: a uniform grid over the mesh's bounding box. The cell size is
+ * the mean of the triangles' largest bounding-box extents, grown until the
+ * grid has at most 2 cells per triangle; each triangle is listed in every
+ * cell its bounding box overlaps (counting sort into CSR, so each cell's
+ * list is in increasing triangle order). A pair is tested only in the cell
+ * holding the low corner of the intersection of the two boxes, so each pair
+ * is tested once however many cells the two share. Narrow phase: boxes
+ * overlap, no shared vertex, then tri_tri.c.
+ *
+ * Threads take cells in chunks; the count is a sum and every thread keeps
+ * its smallest pairs, merged at the end, so the report does not depend on
+ * the thread count. Memory: 24 bytes a triangle for boxes, 4 bytes a cell,
+ * 4 bytes a (triangle, cell) entry.
+ */
+#include "common.h"
+#include "tri_tri.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#define K ISOSURF_SELF_INTERSECTION_EXAMPLES
+#define SI_MAX_TRIANGLES ((size_t)0x7fffffff)
+
+typedef struct si_grid {
+    double lo[3], inv_h;
+    size_t g[3];
+    uint32_t *offsets; /* cells + 1 */
+    uint32_t *items;   /* triangles by cell */
+} si_grid;
+
+static size_t cell_coord(const si_grid *gr, int a, double x)
+{
+    double c = (x - gr->lo[a]) * gr->inv_h;
+    if (!(c > 0))
+        return 0;
+    size_t i = (size_t)c;
+    return i >= gr->g[a] ? gr->g[a] - 1 : i;
+}
+
+/* Boxes of every triangle (min xyz, max xyz); degenerate ones get an empty
+ * box (min > max) so they never overlap anything. Returns the mesh's box and
+ * the sum of largest extents. */
+static double triangle_boxes(const isosurf_mesh *mesh, float *box, double lo[3], double hi[3],
+                             size_t *live)
+{
+    const float *pos = mesh->positions;
+    const uint32_t *idx = mesh->indices;
+    double sum = 0;
+    *live = 0;
+    for (int a = 0; a < 3; a++) {
+        lo[a] = INFINITY;
+        hi[a] = -INFINITY;
+    }
+    for (size_t t = 0; t < mesh->triangle_count; t++) {
+        const float *p[3] = {pos + 3 * (size_t)idx[3 * t], pos + 3 * (size_t)idx[3 * t + 1],
+                             pos + 3 * (size_t)idx[3 * t + 2]};
+        double e1[3], e2[3];
+        for (int a = 0; a < 3; a++) {
+            e1[a] = (double)p[1][a] - p[0][a];
+            e2[a] = (double)p[2][a] - p[0][a];
+        }
+        double nx = e1[1] * e2[2] - e1[2] * e2[1], ny = e1[2] * e2[0] - e1[0] * e2[2],
+               nz = e1[0] * e2[1] - e1[1] * e2[0];
+        float *b = box + 6 * t;
+        int finite = 1;
+        for (int a = 0; a < 3; a++)
+            finite &= isfinite(p[0][a]) && isfinite(p[1][a]) && isfinite(p[2][a]);
+        if ((nx == 0 && ny == 0 && nz == 0) || !finite) {
+            b[0] = b[1] = b[2] = 1;
+            b[3] = b[4] = b[5] = 0;
+            continue;
+        }
+        double ext = 0;
+        for (int a = 0; a < 3; a++) {
+            float mn = fminf(p[0][a], fminf(p[1][a], p[2][a]));
+            float mx = fmaxf(p[0][a], fmaxf(p[1][a], p[2][a]));
+            b[a] = mn;
+            b[3 + a] = mx;
+            lo[a] = mn < lo[a] ? mn : lo[a];
+            hi[a] = mx > hi[a] ? mx : hi[a];
+            ext = fmax(ext, (double)mx - mn);
+        }
+        sum += ext;
+        (*live)++;
+    }
+    return sum;
+}
+
+static int box_empty(const float *b)
+{
+    return b[0] > b[3];
+}
+
+static void choose_cells(si_grid *gr, const double lo[3], const double hi[3], double mean_ext,
+                         size_t live)
+{
+    double h = mean_ext > 0 ? mean_ext : 1;
+    double ext[3];
+    for (int a = 0; a < 3; a++) {
+        gr->lo[a] = lo[a];
+        ext[a] = hi[a] - lo[a];
+    }
+    double budget = 2.0 * (double)live + 1;
+    for (;;) {
+        double cells = 1;
+        for (int a = 0; a < 3; a++)
+            cells *= floor(ext[a] / h) + 1;
+        if (cells <= budget)
+            break;
+        h *= 1.25;
+    }
+    for (int a = 0; a < 3; a++)
+        gr->g[a] = (size_t)floor(ext[a] / h) + 1;
+    gr->inv_h = 1 / h;
+}
+
+static size_t cell_index(const si_grid *gr, size_t i, size_t j, size_t k)
+{
+    return (k * gr->g[1] + j) * gr->g[0] + i;
+}
+
+/* Counting sort of (triangle, cell) entries; entries counted in 64 bits and
+ * rejected past 2^32 - 1. */
+static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_grid *gr,
+                                const isosurf_allocator *al, isosurf_error *err)
+{
+    size_t cells = gr->g[0] * gr->g[1] * gr->g[2], m = mesh->triangle_count;
+    uint64_t *count = isosurf_calloc(al, cells + 1, sizeof *count);
+    ISOSURF_RETURN_IF(!count, err, ISOSURF_ERR_NO_MEMORY,
+                      "self-intersections: cannot allocate a grid of %zu cells", cells);
+    size_t r[6];
+    for (size_t t = 0; t < m; t++) {
+        const float *b = box + 6 * t;
+        if (box_empty(b))
+            continue;
+        for (int a = 0; a < 3; a++) {
+            r[a] = cell_coord(gr, a, b[a]);
+            r[3 + a] = cell_coord(gr, a, b[3 + a]);
+        }
+        for (size_t k = r[2]; k <= r[5]; k++)
+            for (size_t j = r[1]; j <= r[4]; j++)
+                for (size_t i = r[0]; i <= r[3]; i++)
+                    count[cell_index(gr, i, j, k) + 1]++;
+    }
+    for (size_t c = 0; c < cells; c++)
+        count[c + 1] += count[c];
+    if (count[cells] > UINT32_MAX) {
+        isosurf_free(al, count);
+        return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+                            "self-intersections: %llu grid entries exceed 2^32-1",
+                            (unsigned long long)count[cells]);
+    }
+    gr->offsets = isosurf_alloc(al, (cells + 1) * sizeof *gr->offsets);
+    gr->items = isosurf_alloc(al, (count[cells] ? count[cells] : 1) * sizeof *gr->items);
+    if (!gr->offsets || !gr->items) {
+        isosurf_free(al, count);
+        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+                            "self-intersections: cannot allocate %llu grid entries",
+                            (unsigned long long)count[cells]);
+    }
+    for (size_t c = 0; c <= cells; c++)
+        gr->offsets[c] = (uint32_t)count[c];
+    for (size_t t = 0; t < m; t++) {
+        const float *b = box + 6 * t;
+        if (box_empty(b))
+            continue;
+        for (int a = 0; a < 3; a++) {
+            r[a] = cell_coord(gr, a, b[a]);
+            r[3 + a] = cell_coord(gr, a, b[3 + a]);
+        }
+        for (size_t k = r[2]; k <= r[5]; k++)
+            for (size_t j = r[1]; j <= r[4]; j++)
+                for (size_t i = r[0]; i <= r[3]; i++)
+                    gr->items[count[cell_index(gr, i, j, k)]++] = (uint32_t)t;
+    }
+    isosurf_free(al, count);
+    return ISOSURF_OK;
+}
+
+static int share_vertex(const uint32_t *a, const uint32_t *b)
+{
+    for (int i = 0; i < 3; i++)
+        if (a[i] == b[0] || a[i] == b[1] || a[i] == b[2])
+            return 1;
+    return 0;
+}
+
+static int boxes_overlap(const float *a, const float *b)
+{
+    return a[0] <= b[3] && b[0] <= a[3] && a[1] <= b[4] && b[1] <= a[4] && a[2] <= b[5] &&
+           b[2] <= a[5];
+}
+
+static void load_triangle(const isosurf_mesh *mesh, uint32_t t, double out[3][3])
+{
+    for (int c = 0; c < 3; c++)
+        for (int a = 0; a < 3; a++)
+            out[c][a] = mesh->positions[3 * (size_t)mesh->indices[3 * (size_t)t + c] + a];
+}
+
+/* Keeps the K smallest pairs, ascending, in ex[0..*n). */
+static void keep_example(uint64_t *ex, size_t *n, uint64_t pair)
+{
+    if (*n == K && pair >= ex[K - 1])
+        return;
+    size_t i = *n < K ? (*n)++ : K - 1;
+    for (; i > 0 && ex[i - 1] > pair; i--)
+        ex[i] = ex[i - 1];
+    ex[i] = pair;
+}
+
+/* Tests the pairs of one cell; returns how many intersect. */
+static size_t test_cell(const isosurf_mesh *mesh, const float *box, const si_grid *gr, size_t c,
+                        size_t ci, size_t cj, size_t ck, uint64_t *ex, size_t *nex)
+{
+    const uint32_t *list = gr->items + gr->offsets[c];
+    size_t len = gr->offsets[c + 1] - gr->offsets[c], hits = 0;
+    for (size_t x = 0; x < len; x++) {
+        uint32_t a = list[x];
+        const float *ba = box + 6 * (size_t)a;
+        const uint32_t *ta = mesh->indices + 3 * (size_t)a;
+        for (size_t y = x + 1; y < len; y++) {
+            uint32_t b = list[y];
+            const float *bb = box + 6 * (size_t)b;
+            if (!boxes_overlap(ba, bb))
+                continue;
+            /* Test the pair only in the cell of its boxes' common low corner. */
+            if (cell_coord(gr, 0, fmaxf(ba[0], bb[0])) != ci ||
+                cell_coord(gr, 1, fmaxf(ba[1], bb[1])) != cj ||
+                cell_coord(gr, 2, fmaxf(ba[2], bb[2])) != ck)
+                continue;
+            if (share_vertex(ta, mesh->indices + 3 * (size_t)b))
+                continue;
+            double p[3][3], q[3][3];
+            load_triangle(mesh, a, p);
+            load_triangle(mesh, b, q);
+            if (isosurf_tri_tri_intersect(p, q)) {
+                hits++;
+                keep_example(ex, nex, (uint64_t)a << 32 | b);
+            }
+        }
+    }
+    return hits;
+}
+
+static size_t scan_cells(const isosurf_mesh *mesh, const float *box, const si_grid *gr,
+                         int threads, uint64_t *ex_all, size_t *nex_all)
+{
+    size_t total = 0;
+    const long long cells = (long long)(gr->g[0] * gr->g[1] * gr->g[2]);
+    (void)threads;
+#pragma omp parallel num_threads(threads) reduction(+ : total)
+    {
+        int tid = 0;
+#ifdef _OPENMP
+        tid = omp_get_thread_num();
+#endif
+        uint64_t *ex = ex_all + (size_t)tid * K;
+        size_t nex = 0;
+#pragma omp for schedule(dynamic, 256)
+        for (long long c = 0; c < cells; c++) {
+            size_t ci = (size_t)c % gr->g[0], cj = (size_t)c / gr->g[0] % gr->g[1],
+                   ck = (size_t)c / gr->g[0] / gr->g[1];
+            total += test_cell(mesh, box, gr, (size_t)c, ci, cj, ck, ex, &nex);
+        }
+        nex_all[tid] = nex;
+    }
+    return total;
+}
+
+static isosurf_status validate(const isosurf_mesh *mesh, isosurf_error *err)
+{
+    ISOSURF_REQUIRE(mesh->triangle_count == 0 || mesh->indices != NULL, err);
+    ISOSURF_REQUIRE(mesh->vertex_count == 0 || mesh->positions != NULL, err);
+    ISOSURF_RETURN_IF(mesh->triangle_count > SI_MAX_TRIANGLES, err, ISOSURF_ERR_TOO_LARGE,
+                      "mesh: %zu triangles exceed the limit of %zu", mesh->triangle_count,
+                      SI_MAX_TRIANGLES);
+    for (size_t h = 0; h < 3 * mesh->triangle_count; h++)
+        ISOSURF_RETURN_IF(mesh->indices[h] >= mesh->vertex_count, err, ISOSURF_ERR_FORMAT,
+                          "mesh: triangle %zu has index %u but there are %zu vertices", h / 3,
+                          (unsigned)mesh->indices[h], mesh->vertex_count);
+    return ISOSURF_OK;
+}
+
+isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int threads,
+                                               const isosurf_allocator *allocator,
+                                               isosurf_self_intersection_report *report,
+                                               isosurf_error *err)
+{
+    ISOSURF_REQUIRE(mesh != NULL && report != NULL, err);
+    memset(report, 0, sizeof *report);
+    isosurf_status st = validate(mesh, err);
+    if (st != ISOSURF_OK || mesh->triangle_count < 2)
+        return st;
+    isosurf_allocator al = isosurf_allocator_resolve(allocator);
+    int nthreads = isosurf_thread_count(threads);
+    size_t m = mesh->triangle_count, live;
+    si_grid gr;
+    memset(&gr, 0, sizeof gr);
+    float *box = isosurf_alloc(&al, 6 * m * sizeof *box);
+    uint64_t *ex = isosurf_alloc(&al, (size_t)nthreads * K * sizeof *ex);
+    size_t *nex = isosurf_calloc(&al, (size_t)nthreads, sizeof *nex);
+    if (!box || !ex || !nex) {
+        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+                          "self-intersections: cannot allocate boxes for %zu triangles", m);
+        goto done;
+    }
+    double lo[3], hi[3];
+    double sum = triangle_boxes(mesh, box, lo, hi, &live);
+    if (live < 2)
+        goto done;
+    choose_cells(&gr, lo, hi, sum / (double)live, live);
+    if ((st = fill_grid(mesh, box, &gr, &al, err)) != ISOSURF_OK)
+        goto done;
+    report->count = scan_cells(mesh, box, &gr, nthreads, ex, nex);
+    /* Merge the per-thread smallest pairs. */
+    uint64_t best[K];
+    size_t nbest = 0;
+    for (int t = 0; t < nthreads; t++)
+        for (size_t i = 0; i < nex[t]; i++)
+            keep_example(best, &nbest, ex[(size_t)t * K + i]);
+    report->example_count = nbest;
+    for (size_t i = 0; i < nbest; i++) {
+        report->examples[i][0] = (uint32_t)(best[i] >> 32);
+        report->examples[i][1] = (uint32_t)best[i];
+    }
+done:
+    isosurf_free(&al, box);
+    isosurf_free(&al, ex);
+    isosurf_free(&al, nex);
+    isosurf_free(&al, gr.offsets);
+    isosurf_free(&al, gr.items);
+    return st;
+}
