@@ -1,13 +1,14 @@
-/* cmd_check.c - `isosurf check MESH [--json]`: topology and measures of a
- * mesh file, and the report formats extract --check shares. */
+/* cmd_check.c - `isosurf check MESH [--json] [--self-intersections]`:
+ * topology and measures of a mesh file, optionally the pairs of triangles
+ * that cross, and the report formats extract --check shares. */
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
 
-void cli_json_report(cli_json *j, const isosurf_mesh_report *r)
+/* The keys of a report, inside an object the caller opened. */
+static void json_report_fields(cli_json *j, const isosurf_mesh_report *r)
 {
-    cli_json_begin_object(j);
     cli_json_kv_uint(j, "vertices", r->vertices);
     cli_json_kv_uint(j, "unreferenced_vertices", r->unreferenced_vertices);
     cli_json_kv_uint(j, "triangles", r->triangles);
@@ -32,7 +33,37 @@ void cli_json_report(cli_json *j, const isosurf_mesh_report *r)
     cli_json_kv_double3(j, "min", r->bbox_min);
     cli_json_kv_double3(j, "max", r->bbox_max);
     cli_json_end_object(j);
+}
+
+void cli_json_report(cli_json *j, const isosurf_mesh_report *r)
+{
+    cli_json_begin_object(j);
+    json_report_fields(j, r);
     cli_json_end_object(j);
+}
+
+static void json_self_intersections(cli_json *j, const isosurf_self_intersection_report *s,
+                                    double seconds)
+{
+    cli_json_kv_uint(j, "self_intersections", s->count);
+    cli_json_key(j, "self_intersection_examples");
+    cli_json_begin_array(j);
+    for (size_t i = 0; i < s->example_count; i++) {
+        cli_json_begin_array(j);
+        cli_json_uint(j, s->examples[i][0]);
+        cli_json_uint(j, s->examples[i][1]);
+        cli_json_end_array(j);
+    }
+    cli_json_end_array(j);
+    cli_json_kv_double(j, "self_intersection_seconds", seconds);
+}
+
+static void print_self_intersections(const isosurf_self_intersection_report *s, double seconds)
+{
+    printf("%-22s %zu (%.3f s)\n", "self-intersections", s->count, seconds);
+    for (size_t i = 0; i < s->example_count; i++)
+        printf("%-22s triangles %u and %u\n", i == 0 ? "  e.g." : "", (unsigned)s->examples[i][0],
+               (unsigned)s->examples[i][1]);
 }
 
 static int is_manifold(const isosurf_mesh_report *r)
@@ -82,6 +113,7 @@ static void print_table(const char *path, const isosurf_mesh_report *r)
 typedef struct check_args {
     const char *mesh;
     int json;
+    int self_intersections;
 } check_args;
 
 /* Returns -1 to go on, else the exit code. */
@@ -104,6 +136,10 @@ static int parse_args(check_args *c, int argc, char **argv)
             if (!cli_args_flag(&a))
                 return CLI_USAGE;
             c->json = 1;
+        } else if (strcmp(arg, "--self-intersections") == 0) {
+            if (!cli_args_flag(&a))
+                return CLI_USAGE;
+            c->self_intersections = 1;
         } else {
             return cli_usage_error("check", "unknown option '%s'", arg);
         }
@@ -127,16 +163,28 @@ int cli_cmd_check(int argc, char **argv)
     isosurf_mesh_report report;
     memset(&report, 0, sizeof report);
     isosurf_status st = isosurf_mesh_check(&mesh, &report, NULL, &err);
+    isosurf_self_intersection_report si;
+    memset(&si, 0, sizeof si);
+    double t0 = cli_now();
+    if (st == ISOSURF_OK && c.self_intersections)
+        st = isosurf_mesh_self_intersections(&mesh, 0, NULL, &si, &err);
+    double si_seconds = cli_now() - t0;
     isosurf_mesh_free(&mesh);
     if (st != ISOSURF_OK)
         return cli_fail_error(c.mesh, &err);
     if (c.json) {
         cli_json j;
         cli_json_init(&j, stdout);
-        cli_json_report(&j, &report);
+        cli_json_begin_object(&j);
+        json_report_fields(&j, &report);
+        if (c.self_intersections)
+            json_self_intersections(&j, &si, si_seconds);
+        cli_json_end_object(&j);
         cli_json_finish(&j);
     } else {
         print_table(c.mesh, &report);
+        if (c.self_intersections)
+            print_self_intersections(&si, si_seconds);
     }
     return cli_finish_stdout(CLI_OK);
 }

@@ -10,6 +10,7 @@
 
 #include "cli.h"
 #include "inputs.h"
+#include "mesh_steps.h"
 #include "progress.h"
 
 #define EXTRACT_MAX_THREADS 65536
@@ -26,6 +27,7 @@ typedef struct extract_args {
     int ascii, check, json, quiet;
     isosurf_mesh_format format;
     cli_input_options in;
+    cli_mesh_steps steps; /* --smooth, --min-component-triangles, ... */
 } extract_args;
 
 typedef struct extract_run {
@@ -36,6 +38,7 @@ typedef struct extract_run {
     cli_volume_summary summary;
     isosurf_mesh mesh;
     isosurf_mesh_report report;
+    cli_mesh_steps_result steps;
     double t_start, t_load, t_extract, t_check, t_write, t_total;
 } extract_run;
 
@@ -154,6 +157,8 @@ static int parse_option(extract_args *c, cli_args *a, const char *arg)
         return rc;
     if ((rc = parse_flag(c, a, arg)) != 1)
         return rc;
+    if ((rc = cli_mesh_steps_option(&c->steps, a, arg, "extract")) != 1)
+        return rc;
     rc = cli_input_option(&c->in, a, arg);
     if (rc == 1)
         return 0;
@@ -169,6 +174,8 @@ static int check_args(const extract_args *c)
     if (!c->out)
         return cli_usage_error("extract", "missing -o OUT");
     if (cli_input_check("extract", c->input, &c->in))
+        return CLI_USAGE;
+    if (cli_mesh_steps_check(&c->steps, "extract", 1))
         return CLI_USAGE;
     return -1;
 }
@@ -331,6 +338,10 @@ static void print_json(const extract_args *c, const extract_run *r)
         cli_json_key(&j, "check");
         cli_json_report(&j, &r->report);
     }
+    if (cli_mesh_steps_any(&c->steps)) {
+        cli_json_key(&j, "process");
+        cli_mesh_steps_json(&j, &c->steps, &r->steps, &r->mesh);
+    }
     cli_json_end_object(&j);
     cli_json_finish(&j);
 }
@@ -347,8 +358,23 @@ static void print_human(const extract_args *c, const extract_run *r)
                 method ? method : "?", threads, threads == 1 ? "" : "s", r->t_total, r->t_load,
                 r->t_extract, r->t_write);
     }
+    if (cli_mesh_steps_any(&c->steps))
+        cli_mesh_steps_note(c->quiet, &c->steps, &r->steps, &r->mesh);
     if (c->check)
         cli_print_report_line(stdout, &r->report);
+}
+
+/* The mesh processing steps; "vox" bounds are in the smallest spacing. */
+static int run_steps(const extract_args *c, extract_run *r)
+{
+    if (!cli_mesh_steps_any(&c->steps))
+        return 0;
+    const double *sp = r->in.data.view.spacing;
+    double voxel = sp[0] < sp[1] ? sp[0] : sp[1];
+    voxel = sp[2] < voxel ? sp[2] : voxel;
+    if (!(voxel > 0))
+        voxel = 1; /* a zero spacing means 1 (isosurf_volume) */
+    return cli_mesh_steps_run(&c->steps, c->input, voxel, c->threads, &r->mesh, &r->steps);
 }
 
 static int run(const extract_args *c, extract_run *r)
@@ -362,7 +388,8 @@ static int run(const extract_args *c, extract_run *r)
     r->level_source = "option";
     if (!c->have_level && (rc = default_level(c, r)) != 0)
         return rc;
-    if ((rc = run_extract(c, r)) != 0 || (rc = warn_if_empty(c, r)) != 0)
+    if ((rc = run_extract(c, r)) != 0 || (rc = warn_if_empty(c, r)) != 0 ||
+        (rc = run_steps(c, r)) != 0)
         return rc;
     if (c->check && (rc = run_check(c, r)) != 0)
         return rc;

@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "inputs.h"
+#include "mesh_steps.h"
 
 typedef struct cli_command {
     const char *name;
@@ -21,7 +22,9 @@ static const cli_command commands[] = {
     {"extract", cli_cmd_extract, "extract an isosurface from a volume into a mesh file",
      "extract INPUT -o OUT [-l LEVEL] [-m METHOD] [--threads N] [--no-normals]\n"
      "               [--invert] [--spacing SX,SY,SZ] [--ascii] [--check] [--json] [--quiet]\n"
-     "               [raw: --dims NX,NY,NZ --type T [--endian little|big] [--offset BYTES]]\n",
+     "               [raw: --dims NX,NY,NZ --type T [--endian little|big] [--offset BYTES]]\n"
+     "               [mesh processing: --smooth taubin|laplacian[:N] --smooth-bound D[vox]\n"
+     "                --weld TOL --orient --min-component-triangles N --largest-component]\n",
      "  -o, --output OUT     the mesh file; its format from the extension: .stl .obj .ply\n"
      "  -l, --level LEVEL    the isovalue; inside is f >= LEVEL. Default: the field's\n"
      "                       natural level for gen: inputs, else the Otsu level of a\n"
@@ -45,7 +48,9 @@ static const cli_command commands[] = {
      "                       seconds {load, extract, [check,] write, total} and, with\n"
      "                       --check, check (the object `isosurf check --json` prints)\n"
      "  -q, --quiet          no summary, notes or progress bar on stderr (warnings stay)\n"
-     "  A level outside the data range gives an empty mesh, a warning and exit 0.\n",
+     "  A level outside the data range gives an empty mesh, a warning and exit 0.\n"
+     "  With mesh processing options, --json adds process (as in `isosurf process`).\n"
+     CLI_MESH_STEPS_HELP,
      1},
     {"info", cli_cmd_info, "describe a volume: layout, statistics, histogram, levels",
      "info INPUT [--json] [--spacing SX,SY,SZ] [raw: --dims NX,NY,NZ --type T ...]\n",
@@ -60,14 +65,38 @@ static const cli_command commands[] = {
      "                       empty arrays when no level can be suggested)\n",
      1},
     {"check", cli_cmd_check, "check a mesh file: manifold, closed, oriented, Euler, genus",
-     "check MESH [--json]\n",
+     "check MESH [--json] [--self-intersections]\n",
      "  MESH is an .stl, .obj or .ply file (STL triangles are welded by exact position).\n"
+     "  --self-intersections also count the pairs of triangles that share no vertex but\n"
+     "                       intersect, and print up to 8 of them (the smallest pairs)\n"
      "  --json               print one JSON object on stdout: vertices,\n"
      "                       unreferenced_vertices, triangles, edges, boundary_edges,\n"
      "                       nonmanifold_edges, nonmanifold_vertices, components,\n"
      "                       oriented, closed, euler, genus (null unless closed, oriented\n"
      "                       and manifold), degenerate_triangles, area, volume,\n"
-     "                       bbox {min: [x, y, z], max: [x, y, z]}\n",
+     "                       bbox {min: [x, y, z], max: [x, y, z]}; with\n"
+     "                       --self-intersections also self_intersections (the count),\n"
+     "                       self_intersection_examples [[a, b], ...] (triangle indices,\n"
+     "                       a < b) and self_intersection_seconds\n",
+     0},
+    {"process", cli_cmd_process, "process a mesh file: weld, clean, orient, smooth",
+     "process IN -o OUT [mesh processing options] [--threads N] [--normals|--no-normals]\n"
+     "               [--ascii] [--check] [--json] [--quiet]\n",
+     "  IN, OUT              .stl .obj .ply files (formats from the extensions)\n"
+     "  --threads N          0 (the default): all cores; output is identical for every N\n"
+     "  --normals            compute area-weighted normals (else kept only if IN has them)\n"
+     "  --no-normals         write no normals\n"
+     "  --ascii              ASCII STL or PLY\n"
+     "  --check              run the mesh check on the result and print it\n"
+     "  --json               print one JSON object on stdout: input, output, vertices,\n"
+     "                       triangles, normals, process {vertices_before, triangles_before,\n"
+     "                       vertices, triangles, welded_vertices, degenerate_triangles,\n"
+     "                       duplicate_triangles, removed_components, removed_triangles,\n"
+     "                       flipped_triangles, nonorientable_components, smooth {method,\n"
+     "                       iterations, bound} or null, seconds}, seconds {read, process,\n"
+     "                       write, total} and, with --check, check\n"
+     "  -q, --quiet          no summary on stderr\n"
+     CLI_MESH_STEPS_HELP,
      0},
     {"field", cli_cmd_field, "write a synthetic field as a volume file",
      "field NAME[:N] -o OUT [--seed S] [--gzip] [--quiet]\n",

@@ -1,0 +1,195 @@
+/* cmd_process.c - `isosurf process IN -o OUT [steps]`: read a mesh file,
+ * run the mesh processing steps (mesh_steps.c), optionally check, write. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "mesh_steps.h"
+
+typedef struct process_args {
+    const char *input, *out;
+    int ascii, check, json, quiet, normals, no_normals;
+    int threads;
+    isosurf_mesh_format format;
+    cli_mesh_steps steps;
+} process_args;
+
+static int output_format(const char *path, isosurf_mesh_format *out)
+{
+    if (cli_ends_with(path, ".stl"))
+        *out = ISOSURF_MESH_FORMAT_STL;
+    else if (cli_ends_with(path, ".obj"))
+        *out = ISOSURF_MESH_FORMAT_OBJ;
+    else if (cli_ends_with(path, ".ply"))
+        *out = ISOSURF_MESH_FORMAT_PLY;
+    else
+        return 0;
+    return 1;
+}
+
+static int parse_flag(process_args *c, cli_args *a, const char *arg)
+{
+    static const char *const names[] = {"--ascii", "--check", "--json", "--quiet", "-q",
+                                        "--normals", "--no-normals"};
+    size_t n = sizeof names / sizeof names[0], which = n;
+    for (size_t i = 0; i < n; i++)
+        if (strcmp(arg, names[i]) == 0)
+            which = i;
+    if (which == n)
+        return 1;
+    if (!cli_args_flag(a))
+        return CLI_USAGE;
+    switch (which) {
+    case 0: c->ascii = 1; break;
+    case 1: c->check = 1; break;
+    case 2: c->json = 1; break;
+    case 5: c->normals = 1; break;
+    case 6: c->no_normals = 1; break;
+    default: c->quiet = 1; break;
+    }
+    return 0;
+}
+
+static int parse_option(process_args *c, cli_args *a, const char *arg)
+{
+    int rc = parse_flag(c, a, arg);
+    if (rc != 1)
+        return rc;
+    if ((rc = cli_mesh_steps_option(&c->steps, a, arg, "process")) != 1)
+        return rc;
+    int is_out = strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0;
+    int is_threads = strcmp(arg, "--threads") == 0;
+    if (!is_out && !is_threads)
+        return cli_usage_error("process", "unknown option '%s'", arg);
+    const char *v = cli_args_value(a);
+    if (!v)
+        return CLI_USAGE;
+    if (is_out) {
+        c->out = v;
+        return 0;
+    }
+    long long n;
+    if (!cli_parse_int(v, 0, 65536, &n))
+        return cli_usage_error("process", "--threads: expected an integer in 0..65536 "
+                               "(0: all cores), got '%s'", v);
+    c->threads = (int)n;
+    return 0;
+}
+
+/* Returns -1 to go on, else the exit code. */
+static int parse_args(process_args *c, int argc, char **argv)
+{
+    cli_args a;
+    cli_args_init(&a, "process", argc, argv);
+    memset(c, 0, sizeof *c);
+    const char *arg;
+    int is_opt;
+    while ((arg = cli_args_next(&a, &is_opt)) != NULL) {
+        if (!is_opt) {
+            if (c->input)
+                return cli_usage_error("process", "one IN only (got '%s' and '%s')", c->input,
+                                       arg);
+            c->input = arg;
+        } else if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+            return cli_help("process", stdout);
+        } else {
+            int rc = parse_option(c, &a, arg);
+            if (rc)
+                return rc;
+        }
+    }
+    if (!c->input)
+        return cli_usage_error("process", "missing IN");
+    if (!c->out)
+        return cli_usage_error("process", "missing -o OUT");
+    if (c->normals && c->no_normals)
+        return cli_usage_error("process", "--normals and --no-normals exclude each other");
+    if (cli_mesh_steps_check(&c->steps, "process", 0))
+        return CLI_USAGE;
+    if (!output_format(c->out, &c->format))
+        return cli_usage_error("process", "cannot tell the format of '%s' from its extension "
+                               "(.stl .obj .ply)", c->out);
+    return -1;
+}
+
+typedef struct process_run {
+    isosurf_mesh mesh;
+    isosurf_mesh_report report;
+    cli_mesh_steps_result steps;
+    double t_read, t_write, t_total;
+} process_run;
+
+static void print_json(const process_args *c, const process_run *r)
+{
+    cli_json j;
+    cli_json_init(&j, stdout);
+    cli_json_begin_object(&j);
+    cli_json_kv_string(&j, "input", c->input);
+    cli_json_kv_string(&j, "output", c->out);
+    cli_json_kv_uint(&j, "vertices", r->mesh.vertex_count);
+    cli_json_kv_uint(&j, "triangles", r->mesh.triangle_count);
+    cli_json_kv_bool(&j, "normals", r->mesh.normals != NULL && !c->no_normals);
+    cli_json_key(&j, "process");
+    cli_mesh_steps_json(&j, &c->steps, &r->steps, &r->mesh);
+    cli_json_key(&j, "seconds");
+    cli_json_begin_object(&j);
+    cli_json_kv_double(&j, "read", r->t_read);
+    cli_json_kv_double(&j, "process", r->steps.seconds);
+    cli_json_kv_double(&j, "write", r->t_write);
+    cli_json_kv_double(&j, "total", r->t_total);
+    cli_json_end_object(&j);
+    if (c->check) {
+        cli_json_key(&j, "check");
+        cli_json_report(&j, &r->report);
+    }
+    cli_json_end_object(&j);
+    cli_json_finish(&j);
+}
+
+static int run(const process_args *c, process_run *r)
+{
+    double t0 = cli_now();
+    isosurf_error err = {0};
+    if (isosurf_read_mesh(c->input, ISOSURF_MESH_FORMAT_AUTO, NULL, &r->mesh, &err) !=
+        ISOSURF_OK)
+        return cli_fail_error(c->input, &err);
+    r->t_read = cli_now() - t0;
+    int rc = cli_mesh_steps_run(&c->steps, c->input, 0, c->threads, &r->mesh, &r->steps);
+    if (rc)
+        return rc;
+    if (c->normals && isosurf_mesh_compute_normals(&r->mesh, c->threads, NULL, &err))
+        return cli_fail_error(c->input, &err);
+    if (c->check && isosurf_mesh_check(&r->mesh, &r->report, NULL, &err) != ISOSURF_OK)
+        return cli_fail_error(c->input, &err);
+    double tw = cli_now();
+    unsigned flags = c->ascii ? ISOSURF_WRITE_ASCII : 0;
+    /* --no-normals: write a view without them (the mesh still frees them). */
+    isosurf_mesh view = r->mesh;
+    if (c->no_normals)
+        view.normals = NULL;
+    if (isosurf_write_mesh(c->out, &view, c->format, flags, &err) != ISOSURF_OK)
+        return cli_fail_error(c->out, &err);
+    r->t_write = cli_now() - tw;
+    r->t_total = cli_now() - t0;
+    if (c->json) {
+        print_json(c, r);
+        return CLI_OK;
+    }
+    cli_mesh_steps_note(c->quiet, &c->steps, &r->steps, &r->mesh);
+    if (c->check)
+        cli_print_report_line(stdout, &r->report);
+    return CLI_OK;
+}
+
+int cli_cmd_process(int argc, char **argv)
+{
+    process_args c;
+    int rc = parse_args(&c, argc, argv);
+    if (rc >= 0)
+        return rc;
+    process_run r;
+    memset(&r, 0, sizeof r);
+    rc = run(&c, &r);
+    isosurf_mesh_free(&r.mesh);
+    return cli_finish_stdout(rc);
+}

@@ -1,0 +1,186 @@
+/* mesh_steps.c - the shared mesh processing options of extract and process:
+ * parsing, running in a fixed order, summaries. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mesh_steps.h"
+
+#define STEPS_MAX_ITERATIONS 100000
+
+static int parse_smooth(cli_mesh_steps *s, const char *v, const char *cmd)
+{
+    const char *colon = strchr(v, ':');
+    size_t len = colon ? (size_t)(colon - v) : strlen(v);
+    if (len == 6 && strncmp(v, "taubin", 6) == 0)
+        s->smooth_method = ISOSURF_SMOOTH_TAUBIN;
+    else if (len == 9 && strncmp(v, "laplacian", 9) == 0)
+        s->smooth_method = ISOSURF_SMOOTH_LAPLACIAN;
+    else
+        return cli_usage_error(cmd, "--smooth: expected taubin[:N] or laplacian[:N], got '%s'",
+                               v);
+    s->smooth_iterations = 10;
+    if (colon) {
+        long long n;
+        if (!cli_parse_int(colon + 1, 1, STEPS_MAX_ITERATIONS, &n))
+            return cli_usage_error(cmd, "--smooth: expected iterations in 1..%d after ':', got "
+                                   "'%s'", STEPS_MAX_ITERATIONS, colon + 1);
+        s->smooth_iterations = (unsigned)n;
+    }
+    s->smooth = 1;
+    return 0;
+}
+
+static int parse_bound(cli_mesh_steps *s, const char *v, const char *cmd)
+{
+    char buf[64];
+    size_t len = strlen(v);
+    int vox = len > 3 && strcmp(v + len - 3, "vox") == 0;
+    if (len >= sizeof buf)
+        len = sizeof buf - 1;
+    memcpy(buf, v, len);
+    buf[vox ? len - 3 : len] = '\0';
+    double d;
+    if (!cli_parse_double(buf, &d) || d < 0)
+        return cli_usage_error(cmd, "--smooth-bound: expected a distance >= 0 (or Dvox), got "
+                               "'%s'", v);
+    s->smooth_bound = d;
+    s->smooth_bound_voxels = vox;
+    return 0;
+}
+
+int cli_mesh_steps_option(cli_mesh_steps *s, cli_args *a, const char *arg, const char *cmd)
+{
+    if (strcmp(arg, "--orient") == 0 || strcmp(arg, "--largest-component") == 0) {
+        if (!cli_args_flag(a))
+            return CLI_USAGE;
+        if (arg[2] == 'o')
+            s->orient = 1;
+        else
+            s->largest_component = 1;
+        return 0;
+    }
+    int is_weld = strcmp(arg, "--weld") == 0, is_min = strcmp(arg, "--min-component-triangles") == 0;
+    int is_smooth = strcmp(arg, "--smooth") == 0, is_bound = strcmp(arg, "--smooth-bound") == 0;
+    if (!is_weld && !is_min && !is_smooth && !is_bound)
+        return 1;
+    const char *v = cli_args_value(a);
+    if (!v)
+        return CLI_USAGE;
+    if (is_smooth)
+        return parse_smooth(s, v, cmd);
+    if (is_bound)
+        return parse_bound(s, v, cmd);
+    if (is_weld) {
+        if (!cli_parse_double(v, &s->weld_tolerance) || s->weld_tolerance < 0)
+            return cli_usage_error(cmd, "--weld: expected a tolerance >= 0, got '%s'", v);
+        s->weld = 1;
+        return 0;
+    }
+    long long n;
+    if (!cli_parse_int(v, 0, 2147483647LL, &n))
+        return cli_usage_error(cmd, "--min-component-triangles: expected an integer in "
+                               "0..2147483647, got '%s'", v);
+    s->min_component_triangles = (size_t)n;
+    return 0;
+}
+
+int cli_mesh_steps_any(const cli_mesh_steps *s)
+{
+    return s->weld || s->orient || s->min_component_triangles || s->largest_component ||
+           s->smooth;
+}
+
+int cli_mesh_steps_check(const cli_mesh_steps *s, const char *cmd, int have_voxel)
+{
+    if (s->smooth_bound > 0 && !s->smooth)
+        return cli_usage_error(cmd, "--smooth-bound needs --smooth");
+    if (s->smooth_bound_voxels && !have_voxel)
+        return cli_usage_error(cmd, "--smooth-bound: a bound in voxels (vox) needs a volume; "
+                               "give a world distance");
+    return 0;
+}
+
+int cli_mesh_steps_run(const cli_mesh_steps *s, const char *what, double voxel, int threads,
+                       isosurf_mesh *mesh, cli_mesh_steps_result *res)
+{
+    memset(res, 0, sizeof *res);
+    res->vertices_before = mesh->vertex_count;
+    res->triangles_before = mesh->triangle_count;
+    double t0 = cli_now();
+    isosurf_error err = {0};
+    isosurf_status st = ISOSURF_OK;
+    if (s->weld) {
+        st = isosurf_mesh_weld(mesh, s->weld_tolerance, NULL, &res->clean, &err);
+        if (st == ISOSURF_OK)
+            st = isosurf_mesh_remove_degenerate(mesh, NULL, &res->clean, &err);
+    }
+    if (st == ISOSURF_OK && (s->min_component_triangles || s->largest_component))
+        st = isosurf_mesh_filter_components(mesh, s->min_component_triangles,
+                                            s->largest_component ? 1 : 0, NULL, &res->clean,
+                                            &err);
+    if (st == ISOSURF_OK && s->orient)
+        st = isosurf_mesh_orient(mesh, NULL, &res->clean, &err);
+    if (st == ISOSURF_OK && s->smooth) {
+        isosurf_smooth_options o;
+        memset(&o, 0, sizeof o);
+        o.method = s->smooth_method;
+        o.iterations = s->smooth_iterations;
+        o.threads = threads;
+        o.max_displacement = s->smooth_bound * (s->smooth_bound_voxels ? voxel : 1.0);
+        res->smooth_bound_world = o.max_displacement;
+        st = isosurf_mesh_smooth(mesh, &o, &err);
+    }
+    res->seconds = cli_now() - t0;
+    if (st != ISOSURF_OK)
+        return cli_fail_error(what, &err);
+    return 0;
+}
+
+void cli_mesh_steps_json(cli_json *j, const cli_mesh_steps *s, const cli_mesh_steps_result *r,
+                         const isosurf_mesh *mesh)
+{
+    const isosurf_clean_report *c = &r->clean;
+    cli_json_begin_object(j);
+    cli_json_kv_uint(j, "vertices_before", r->vertices_before);
+    cli_json_kv_uint(j, "triangles_before", r->triangles_before);
+    cli_json_kv_uint(j, "vertices", mesh->vertex_count);
+    cli_json_kv_uint(j, "triangles", mesh->triangle_count);
+    cli_json_kv_uint(j, "welded_vertices", c->welded_vertices);
+    cli_json_kv_uint(j, "degenerate_triangles", c->degenerate_triangles);
+    cli_json_kv_uint(j, "duplicate_triangles", c->duplicate_triangles);
+    cli_json_kv_uint(j, "removed_components", c->removed_components);
+    cli_json_kv_uint(j, "removed_triangles", c->removed_triangles);
+    cli_json_kv_uint(j, "flipped_triangles", c->flipped_triangles);
+    cli_json_kv_uint(j, "nonorientable_components", c->nonorientable_components);
+    cli_json_key(j, "smooth");
+    if (s->smooth) {
+        cli_json_begin_object(j);
+        cli_json_kv_string(j, "method",
+                           s->smooth_method == ISOSURF_SMOOTH_TAUBIN ? "taubin" : "laplacian");
+        cli_json_kv_uint(j, "iterations", s->smooth_iterations);
+        cli_json_kv_double(j, "bound", r->smooth_bound_world);
+        cli_json_end_object(j);
+    } else {
+        cli_json_null(j);
+    }
+    cli_json_kv_double(j, "seconds", r->seconds);
+    cli_json_end_object(j);
+}
+
+void cli_mesh_steps_note(int quiet, const cli_mesh_steps *s, const cli_mesh_steps_result *r,
+                         const isosurf_mesh *mesh)
+{
+    const isosurf_clean_report *c = &r->clean;
+    char smooth[96] = "";
+    if (s->smooth)
+        snprintf(smooth, sizeof smooth, "; %s x%u",
+                 s->smooth_method == ISOSURF_SMOOTH_TAUBIN ? "taubin" : "laplacian",
+                 s->smooth_iterations);
+    cli_note(quiet,
+             "processed: %zu -> %zu vertices, %zu -> %zu triangles (welded %zu, degenerate %zu, "
+             "duplicate %zu, components removed %zu, flipped %zu%s); %.3f s",
+             r->vertices_before, mesh->vertex_count, r->triangles_before, mesh->triangle_count,
+             c->welded_vertices, c->degenerate_triangles, c->duplicate_triangles,
+             c->removed_components, c->flipped_triangles, smooth, r->seconds);
+}

@@ -1,0 +1,73 @@
+/*
+ * mesh_steps.h - the mesh processing options `isosurf extract` and
+ * `isosurf process` share (--smooth, --smooth-bound, --weld, --orient,
+ * --min-component-triangles, --largest-component), their parsing, running
+ * them in a fixed order on a mesh, and their JSON / human summary.
+ */
+#ifndef ISOSURF_CLI_MESH_STEPS_H
+#define ISOSURF_CLI_MESH_STEPS_H
+
+#include "cli.h"
+
+typedef struct cli_mesh_steps {
+    int weld;                 /* --weld TOL given */
+    double weld_tolerance;
+    int orient;               /* --orient */
+    size_t min_component_triangles; /* 0: keep all */
+    int largest_component;    /* --largest-component */
+    int smooth;               /* --smooth given */
+    isosurf_smooth_method smooth_method;
+    unsigned smooth_iterations;
+    double smooth_bound;      /* --smooth-bound value (0: none) */
+    int smooth_bound_voxels;  /* the value had the suffix "vox" */
+} cli_mesh_steps;
+
+/* What a run did, for the summaries. */
+typedef struct cli_mesh_steps_result {
+    isosurf_clean_report clean;
+    size_t vertices_before, triangles_before;
+    double smooth_bound_world; /* the bound actually used (world units) */
+    double seconds;
+} cli_mesh_steps_result;
+
+/* Parses one of the options above. Returns 1 if `arg` is not one of them,
+ * 0 when parsed, CLI_USAGE after a message. */
+int cli_mesh_steps_option(cli_mesh_steps *s, cli_args *a, const char *arg, const char *cmd);
+
+/* 1 if any step is asked for. */
+int cli_mesh_steps_any(const cli_mesh_steps *s);
+
+/* Runs the steps in the order weld (+ degenerate/duplicate removal),
+ * component filter, orient, smooth. `voxel` is the grid spacing that a
+ * "vox" bound is measured in (0: none known, which is then a usage error
+ * reported by cli_mesh_steps_check). Returns 0 or CLI_FAIL after a message
+ * naming `what`. */
+int cli_mesh_steps_run(const cli_mesh_steps *s, const char *what, double voxel, int threads,
+                       isosurf_mesh *mesh, cli_mesh_steps_result *res);
+
+/* Usage checks that depend on the command: CLI_USAGE after a message, or 0. */
+int cli_mesh_steps_check(const cli_mesh_steps *s, const char *cmd, int have_voxel);
+
+/* The "process" object of --json: the steps and what they changed. */
+void cli_mesh_steps_json(cli_json *j, const cli_mesh_steps *s, const cli_mesh_steps_result *r,
+                         const isosurf_mesh *mesh);
+/* One human line, to stderr unless quiet. */
+void cli_mesh_steps_note(int quiet, const cli_mesh_steps *s, const cli_mesh_steps_result *r,
+                         const isosurf_mesh *mesh);
+
+/* The help text of these options (a literal, for main.c's command table). */
+#define CLI_MESH_STEPS_HELP                                                                     \
+    "mesh processing, in this order (each optional):\n"                                         \
+    "  --weld TOL           merge vertices within TOL (world units, per coordinate; 0:\n"       \
+    "                       equal positions), then drop degenerate and duplicate triangles\n"  \
+    "  --min-component-triangles N\n"                                                          \
+    "                       drop connected pieces with fewer than N triangles (specks)\n"      \
+    "  --largest-component  keep only the piece with the most triangles\n"                     \
+    "  --orient             make the winding consistent per piece; closed pieces outward\n"    \
+    "  --smooth METHOD[:N]  taubin (lambda 0.5, mu -0.53; keeps the volume) or laplacian\n"    \
+    "                       (shrinks), N iterations (default 10); boundary vertices stay\n"    \
+    "  --smooth-bound D     no vertex moves farther than D (world units) from its start;\n"   \
+    "                       DVOX (e.g. 0.5vox): D grid spacings (extract only)\n"             \
+    "  Normals present in the mesh are recomputed (area-weighted) after smoothing.\n"
+
+#endif /* ISOSURF_CLI_MESH_STEPS_H */
