@@ -476,6 +476,42 @@ isosurf_status isosurf_mesh_filter_components(isosurf_mesh *mesh, size_t min_tri
                                               isosurf_clean_report *report,
                                               isosurf_error *err);
 
+/* Options of isosurf_mesh_decimate. At least one of target_ratio,
+ * target_triangles and max_error must be set; the collapses stop at the
+ * first target reached. */
+typedef struct isosurf_decimate_options {
+    double target_ratio;     /* > 0: stop at ratio * triangle_count triangles (rounded up) */
+    size_t target_triangles; /* > 0: stop at this many triangles */
+    double max_error;        /* > 0: stop before a collapse whose error (below) exceeds
+                                this distance, in world units */
+    const isosurf_allocator *allocator; /* scratch; NULL: the mesh's */
+} isosurf_decimate_options;
+
+/*
+ * Simplifies a mesh in place by quadric-error edge collapse (Garland &
+ * Heckbert 1997). Every vertex carries the area-weighted sum of the plane
+ * quadrics of its original triangles; an edge collapses to the point that
+ * minimises the summed quadric (an endpoint or the midpoint when that point
+ * is ill-conditioned), and edges collapse cheapest first. The error of a
+ * collapse is the square root of the area-weighted mean squared distance of
+ * that point from the planes, a distance in world units.
+ *
+ * A collapse is refused if it would break the topology or the shape: the
+ * two endpoints must share exactly the two vertices opposite the edge (the
+ * link condition, which keeps the mesh manifold and a closed mesh closed with
+ * its genus), no triangle around it may flip (its normal turning by more
+ * than 90 degrees) or become degenerate, and neither endpoint may lie on a
+ * boundary or non-manifold edge, so boundaries are kept exactly. Triangle
+ * winding is kept. The result is deterministic (serial). Unreferenced
+ * vertices are removed; positions are rounded to float once at the end;
+ * normals, if present, are recomputed (isosurf_mesh_compute_normals). The
+ * target may not be reached when no allowed collapse is left.
+ * Errors: INVALID_ARGUMENT (no target, target_ratio not in (0, 1],
+ * max_error negative or not finite), and the common ones.
+ */
+isosurf_status isosurf_mesh_decimate(isosurf_mesh *mesh, const isosurf_decimate_options *options,
+                                     isosurf_error *err);
+
 /* Pairs of triangles that intersect although they share no vertex. */
 #define ISOSURF_SELF_INTERSECTION_EXAMPLES 8
 typedef struct isosurf_self_intersection_report {

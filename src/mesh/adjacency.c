@@ -44,26 +44,33 @@ static isosurf_status no_memory(isosurf_error *err, const char *what, const isos
                         m->vertex_count, m->triangle_count);
 }
 
+void mesh_vertex_triangles_fill(const isosurf_mesh *mesh, mesh_vertex_triangles *vt)
+{
+    size_t n = mesh->vertex_count, corners = 3 * mesh->triangle_count;
+    const uint32_t *idx = mesh->indices;
+    memset(vt->offsets, 0, (n + 1) * sizeof *vt->offsets);
+    for (size_t h = 0; h < corners; h++)
+        vt->offsets[idx[h] + 1]++;
+    for (size_t v = 0; v < n; v++)
+        vt->offsets[v + 1] += vt->offsets[v];
+    /* Scatter with offsets[v] as the cursor, then shift back by one. */
+    for (size_t h = 0; h < corners; h++)
+        vt->tris[vt->offsets[idx[h]]++] = (uint32_t)(h / 3);
+    memmove(vt->offsets + 1, vt->offsets, n * sizeof *vt->offsets);
+    vt->offsets[0] = 0;
+}
+
 isosurf_status mesh_vertex_triangles_build(const isosurf_mesh *mesh, const isosurf_allocator *a,
                                            mesh_vertex_triangles *out, isosurf_error *err)
 {
     size_t n = mesh->vertex_count, corners = 3 * mesh->triangle_count;
-    const uint32_t *idx = mesh->indices;
-    out->offsets = isosurf_calloc(a, n + 1, sizeof *out->offsets);
-    out->tris = isosurf_alloc(a, corners * sizeof *out->tris);
+    out->offsets = isosurf_alloc(a, (n + 1) * sizeof *out->offsets);
+    out->tris = isosurf_alloc(a, (corners ? corners : 1) * sizeof *out->tris);
     if (!out->offsets || !out->tris) {
         mesh_vertex_triangles_free(a, out);
         return no_memory(err, "vertex adjacency", mesh);
     }
-    for (size_t h = 0; h < corners; h++)
-        out->offsets[idx[h] + 1]++;
-    for (size_t v = 0; v < n; v++)
-        out->offsets[v + 1] += out->offsets[v];
-    /* Scatter with offsets[v] as the cursor, then shift back by one. */
-    for (size_t h = 0; h < corners; h++)
-        out->tris[out->offsets[idx[h]]++] = (uint32_t)(h / 3);
-    memmove(out->offsets + 1, out->offsets, n * sizeof *out->offsets);
-    out->offsets[0] = 0;
+    mesh_vertex_triangles_fill(mesh, out);
     return ISOSURF_OK;
 }
 

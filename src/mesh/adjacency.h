@@ -27,6 +27,8 @@ typedef struct mesh_vertex_triangles {
 
 isosurf_status mesh_vertex_triangles_build(const isosurf_mesh *mesh, const isosurf_allocator *a,
                                            mesh_vertex_triangles *out, isosurf_error *err);
+/* Fills arrays allocated for at least this mesh's counts. */
+void mesh_vertex_triangles_fill(const isosurf_mesh *mesh, mesh_vertex_triangles *vt);
 void mesh_vertex_triangles_free(const isosurf_allocator *a, mesh_vertex_triangles *vt);
 
 /* Vertex -> distinct edge neighbours, sorted by index, and a flag per
