@@ -79,6 +79,24 @@ run process "$T/torus_p.ply" -o "$T/torus_p.obj" --no-normals --json --quiet
 jcheck "no normals" 'd["normals"] is False'
 if grep -q '^vn' "$T/torus_p.obj"; then fail "normals written with --no-normals"; else pass; fi
 
+# Decimation: a torus to 10%, still closed with genus 1, area kept; process too.
+run extract gen:torus:64 -o "$T/torus_full.ply" --check --json --quiet
+A0=$(python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(d["check"]["area"], d["triangles"])' "$T/out")
+run extract gen:torus:64 -o "$T/torus_dec.ply" --decimate 0.1 --check --json --quiet
+expect_rc 0 "extract --decimate"
+jcheck "decimated torus" 'd["check"]["closed"] and d["check"]["genus"] == 1 and d["check"]["nonmanifold_vertices"] == 0'
+jcheck "decimated count" "d['triangles'] <= math.ceil(0.1 * ${A0#* }) and d['triangles'] >= math.ceil(0.1 * ${A0#* }) - 2"
+jcheck "decimated area" "abs(d['check']['area'] - ${A0% *}) < 0.03 * ${A0% *}"
+jcheck "decimate json" 'd["process"]["decimate"] == {"ratio": 0.1, "max_error": 0}'
+run process "$T/torus_full.ply" -o "$T/torus_dec2.ply" --decimate 0.1 --json --quiet
+expect_rc 0 "process --decimate"
+if cmp -s "$T/torus_dec.ply" "$T/torus_dec2.ply"; then pass; else fail "process and extract --decimate differ"; fi
+run check "$T/torus_dec.ply" --self-intersections --json
+jcheck "decimated torus clean" 'd["self_intersections"] == 0'
+run extract gen:torus:32 -o "$T/e.ply" --decimate 0
+expect_rc 2 "decimate 0"
+grep_err "decimate 0" "--decimate: expected a ratio in (0, 1], got '0'"
+
 # Usage errors and bad input.
 run extract gen:sphere:16 -o "$T/e.ply" --smooth cubic
 expect_rc 2 "bad smooth method"

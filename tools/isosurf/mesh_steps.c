@@ -62,11 +62,23 @@ int cli_mesh_steps_option(cli_mesh_steps *s, cli_args *a, const char *arg, const
     }
     int is_weld = strcmp(arg, "--weld") == 0, is_min = strcmp(arg, "--min-component-triangles") == 0;
     int is_smooth = strcmp(arg, "--smooth") == 0, is_bound = strcmp(arg, "--smooth-bound") == 0;
-    if (!is_weld && !is_min && !is_smooth && !is_bound)
+    int is_dec = strcmp(arg, "--decimate") == 0, is_dec_err = strcmp(arg, "--decimate-error") == 0;
+    if (!is_weld && !is_min && !is_smooth && !is_bound && !is_dec && !is_dec_err)
         return 1;
     const char *v = cli_args_value(a);
     if (!v)
         return CLI_USAGE;
+    if (is_dec) {
+        if (!cli_parse_double(v, &s->decimate_ratio) || !(s->decimate_ratio > 0) ||
+            s->decimate_ratio > 1)
+            return cli_usage_error(cmd, "--decimate: expected a ratio in (0, 1], got '%s'", v);
+        return 0;
+    }
+    if (is_dec_err) {
+        if (!cli_parse_double(v, &s->decimate_error) || !(s->decimate_error > 0))
+            return cli_usage_error(cmd, "--decimate-error: expected a distance > 0, got '%s'", v);
+        return 0;
+    }
     if (is_smooth)
         return parse_smooth(s, v, cmd);
     if (is_bound)
@@ -88,7 +100,7 @@ int cli_mesh_steps_option(cli_mesh_steps *s, cli_args *a, const char *arg, const
 int cli_mesh_steps_any(const cli_mesh_steps *s)
 {
     return s->weld || s->orient || s->min_component_triangles || s->largest_component ||
-           s->smooth;
+           s->smooth || s->decimate_ratio > 0 || s->decimate_error > 0;
 }
 
 int cli_mesh_steps_check(const cli_mesh_steps *s, const char *cmd, int have_voxel)
@@ -131,6 +143,13 @@ int cli_mesh_steps_run(const cli_mesh_steps *s, const char *what, double voxel, 
         res->smooth_bound_world = o.max_displacement;
         st = isosurf_mesh_smooth(mesh, &o, &err);
     }
+    if (st == ISOSURF_OK && (s->decimate_ratio > 0 || s->decimate_error > 0)) {
+        isosurf_decimate_options o;
+        memset(&o, 0, sizeof o);
+        o.target_ratio = s->decimate_ratio;
+        o.max_error = s->decimate_error;
+        st = isosurf_mesh_decimate(mesh, &o, &err);
+    }
     res->seconds = cli_now() - t0;
     if (st != ISOSURF_OK)
         return cli_fail_error(what, &err);
@@ -160,6 +179,15 @@ void cli_mesh_steps_json(cli_json *j, const cli_mesh_steps *s, const cli_mesh_st
                            s->smooth_method == ISOSURF_SMOOTH_TAUBIN ? "taubin" : "laplacian");
         cli_json_kv_uint(j, "iterations", s->smooth_iterations);
         cli_json_kv_double(j, "bound", r->smooth_bound_world);
+        cli_json_end_object(j);
+    } else {
+        cli_json_null(j);
+    }
+    cli_json_key(j, "decimate");
+    if (s->decimate_ratio > 0 || s->decimate_error > 0) {
+        cli_json_begin_object(j);
+        cli_json_kv_double(j, "ratio", s->decimate_ratio);
+        cli_json_kv_double(j, "max_error", s->decimate_error);
         cli_json_end_object(j);
     } else {
         cli_json_null(j);

@@ -1,7 +1,8 @@
 /*
  * mesh_steps.h - the mesh processing options `isosurf extract` and
  * `isosurf process` share (--smooth, --smooth-bound, --weld, --orient,
- * --min-component-triangles, --largest-component), their parsing, running
+ * --min-component-triangles, --largest-component, --decimate,
+ * --decimate-error), their parsing, running
  * them in a fixed order on a mesh, and their JSON / human summary.
  */
 #ifndef ISOSURF_CLI_MESH_STEPS_H
@@ -20,6 +21,8 @@ typedef struct cli_mesh_steps {
     unsigned smooth_iterations;
     double smooth_bound;      /* --smooth-bound value (0: none) */
     int smooth_bound_voxels;  /* the value had the suffix "vox" */
+    double decimate_ratio;    /* --decimate RATIO (0: none) */
+    double decimate_error;    /* --decimate-error D (0: none) */
 } cli_mesh_steps;
 
 /* What a run did, for the summaries. */
@@ -38,7 +41,7 @@ int cli_mesh_steps_option(cli_mesh_steps *s, cli_args *a, const char *arg, const
 int cli_mesh_steps_any(const cli_mesh_steps *s);
 
 /* Runs the steps in the order weld (+ degenerate/duplicate removal),
- * component filter, orient, smooth. `voxel` is the grid spacing that a
+ * component filter, orient, smooth, decimate. `voxel` is the grid spacing that a
  * "vox" bound is measured in (0: none known, which is then a usage error
  * reported by cli_mesh_steps_check). Returns 0 or CLI_FAIL after a message
  * naming `what`. */
@@ -68,6 +71,10 @@ void cli_mesh_steps_note(int quiet, const cli_mesh_steps *s, const cli_mesh_step
     "                       (shrinks), N iterations (default 10); boundary vertices stay\n"    \
     "  --smooth-bound D     no vertex moves farther than D (world units) from its start;\n"   \
     "                       DVOX (e.g. 0.5vox): D grid spacings (extract only)\n"             \
-    "  Normals present in the mesh are recomputed (area-weighted) after smoothing.\n"
+    "  --decimate RATIO     quadric-error edge collapse to RATIO (0..1] of the triangles;\n"  \
+    "                       keeps the mesh manifold, its genus and its boundary\n"          \
+    "  --decimate-error D   stop collapsing before the error passes D (world units)\n"      \
+    "  Normals present in the mesh are recomputed (area-weighted) after smoothing or\n"     \
+    "  decimation.\n"
 
 #endif /* ISOSURF_CLI_MESH_STEPS_H */
