@@ -492,7 +492,8 @@ typedef struct isosurf_decimate_options {
  * Heckbert 1997). Every vertex carries the area-weighted sum of the plane
  * quadrics of its original triangles; an edge collapses to the point that
  * minimises the summed quadric (an endpoint or the midpoint when that point
- * is ill-conditioned), and edges collapse cheapest first. The error of a
+ * is ill-conditioned), and edges collapse cheapest first, in passes (each
+ * pass sorts the live edges by cost; see src/mesh/decimate.c). The error of a
  * collapse is the square root of the area-weighted mean squared distance of
  * that point from the planes, a distance in world units.
  *

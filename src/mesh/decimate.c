@@ -6,20 +6,25 @@
  * triangles of area * (plane quadric); an edge (u, v) costs the minimum of
  * (Q_u + Q_v) over space (or over u, v and the midpoint when the 3x3 system
  * is ill-conditioned or its solution lies far from the edge), divided by the
- * summed area, so costs are mean squared distances. A binary heap holds
- * candidate collapses; entries are invalidated lazily by per-vertex stamps.
+ * summed area, so costs are mean squared distances.
  *
- * Refused collapses are dropped; when the heap runs dry after a round that
- * collapsed something, all live edges are queued again.
+ * Order: in passes rather than with one global heap (whose cache misses on
+ * stale entries cost more than the collapses). Each pass costs every live
+ * edge, sorts them (radix sort of cost bits), and walks the cheapest third
+ * in order; an edge whose neighbourhood an earlier collapse of the pass
+ * changed is re-costed and taken only if it is still no dearer than the
+ * next edge in line. Passes repeat until the target is reached or a pass
+ * collapses nothing. Ties in cost go to the edge found first (vertex
+ * order), so the result is deterministic.
  *
  * Deviations: only edges are collapsed (no virtual pairs, so no gaps are
  * closed); a collapse must pass the link condition (the endpoints share
  * exactly the two vertices opposite the edge, and the two fans do not both
  * hold a triangle on those two: the tetrahedron case), which
  * keeps the surface manifold and its topology; no triangle may flip (turn by
- * more than 90 degrees) or lose nearly all its area; endpoints on boundary
- * or non-manifold edges are locked. Ties in cost are broken by vertex
- * indices, so the result is deterministic.
+ * more than 90 degrees, or face away from the summed normals of the original
+ * triangles its corners stand for) or lose nearly all its area; endpoints on
+ * boundary or non-manifold edges are locked.
  *
  * Connectivity: per vertex a singly linked list of its corners (corner id =
  * 3 * triangle + slot). Collapsing u into v kills the two triangles of the
@@ -43,8 +48,7 @@ typedef struct quadric {
 typedef struct collapse {
     double cost;
     double p[3];
-    uint32_t u, v;   /* u < v */
-    uint32_t su, sv; /* stamps of u and v when the entry was made */
+    uint32_t u, v; /* u < v */
 } collapse;
 
 typedef struct dec_work {
@@ -54,12 +58,13 @@ typedef struct dec_work {
     uint32_t *idx;   /* working copy of the triangles */
     uint8_t *dead_t; /* per triangle */
     uint8_t *flags;  /* per vertex: 1 locked, 2 dead */
-    uint32_t *stamp;
     uint32_t *head, *next; /* corner lists */
     quadric *q;
     double *rn;      /* per vertex: summed area normals of the original triangles merged in */
-    collapse *heap;
-    size_t heap_len, heap_cap;
+    collapse *cand;  /* the candidate collapses of one pass */
+    uint64_t *keys;  /* float cost bits << 32 | candidate index, sorted */
+    size_t cand_cap;
+    uint32_t *touched; /* per vertex: the last pass that changed its neighbourhood */
     uint32_t *nb;    /* neighbour scratch */
     size_t nb_cap;
 } dec_work;
@@ -137,75 +142,17 @@ static double edge_cost(const dec_work *w, uint32_t u, uint32_t v, double p[3])
     return q.w > 0 ? best / q.w : best;
 }
 
-/* ---- heap: smallest cost first, ties by (u, v) ---- */
-
-static int before(const collapse *a, const collapse *b)
+/* Sort key of a candidate: the cost rounded up to float (whose bits order
+ * like the values for costs >= 0), then the candidate's index, so ties go
+ * to the earlier candidate and the order is deterministic. */
+static uint64_t cand_key(double cost, size_t id)
 {
-    if (a->cost != b->cost)
-        return a->cost < b->cost;
-    if (a->u != b->u)
-        return a->u < b->u;
-    return a->v < b->v;
-}
-
-static int heap_push(dec_work *w, const collapse *c)
-{
-    if (w->heap_len == w->heap_cap) {
-        size_t cap = w->heap_cap * 2;
-        collapse *h = isosurf_alloc(&w->a, cap * sizeof *h);
-        if (!h)
-            return 0;
-        memcpy(h, w->heap, w->heap_len * sizeof *h);
-        isosurf_free(&w->a, w->heap);
-        w->heap = h;
-        w->heap_cap = cap;
-    }
-    size_t i = w->heap_len++;
-    while (i > 0) {
-        size_t parent = (i - 1) / 2;
-        if (!before(c, &w->heap[parent]))
-            break;
-        w->heap[i] = w->heap[parent];
-        i = parent;
-    }
-    w->heap[i] = *c;
-    return 1;
-}
-
-static collapse heap_pop(dec_work *w)
-{
-    collapse top = w->heap[0], last = w->heap[--w->heap_len];
-    size_t i = 0, n = w->heap_len;
-    for (;;) {
-        size_t l = 2 * i + 1, r = l + 1, s = i;
-        const collapse *best = &last;
-        if (l < n && before(&w->heap[l], best)) {
-            s = l;
-            best = &w->heap[l];
-        }
-        if (r < n && before(&w->heap[r], best))
-            s = r;
-        if (s == i)
-            break;
-        w->heap[i] = w->heap[s];
-        i = s;
-    }
-    if (n > 0)
-        w->heap[i] = last;
-    return top;
-}
-
-static int push_edge(dec_work *w, uint32_t a, uint32_t b)
-{
-    if ((w->flags[a] | w->flags[b]) != 0)
-        return 1; /* locked or dead */
-    collapse c;
-    c.u = a < b ? a : b;
-    c.v = a < b ? b : a;
-    c.cost = edge_cost(w, c.u, c.v, c.p);
-    c.su = w->stamp[c.u];
-    c.sv = w->stamp[c.v];
-    return heap_push(w, &c);
+    float f = (float)cost;
+    if ((double)f < cost)
+        f = nextafterf(f, INFINITY);
+    uint32_t bits;
+    memcpy(&bits, &f, sizeof bits);
+    return (uint64_t)bits << 32 | (uint64_t)id;
 }
 
 /* ---- corner lists ---- */
@@ -362,10 +309,17 @@ static int link_ok(dec_work *w, uint32_t u, uint32_t v)
 
 /* ---- the collapse ---- */
 
-/* Merges `gone` into `keep` at p; returns 0 when out of memory. */
-static int do_collapse(dec_work *w, uint32_t keep, uint32_t gone, const double p[3])
+/* Merges `gone` into `keep` at p. */
+static void do_collapse(dec_work *w, uint32_t keep, uint32_t gone, const double p[3])
 {
     memcpy(w->pos + 3 * (size_t)keep, p, 3 * sizeof *p);
+    /* The vertices opposite the edge, whose lists lose a dead triangle. */
+    uint32_t opp[2] = {NIL, NIL}, nopp = 0;
+    for (uint32_t c = w->head[gone]; c != NIL; c = w->next[c])
+        if (tri_has(w, c / 3, keep) && nopp < 2) {
+            uint32_t x = corner_next(w, c);
+            opp[nopp++] = x == keep ? corner_prev(w, c) : x;
+        }
     quadric_sum(&w->q[keep], &w->q[gone], &w->q[keep]);
     for (int a = 0; a < 3; a++)
         w->rn[3 * (size_t)keep + (size_t)a] += w->rn[3 * (size_t)gone + (size_t)a];
@@ -390,21 +344,85 @@ static int do_collapse(dec_work *w, uint32_t keep, uint32_t gone, const double p
     w->head[gone] = NIL;
     prune(w, keep);
     w->flags[gone] = 2;
-    w->stamp[keep]++;
-    w->stamp[gone]++;
-    /* The opposite vertices lost a dead triangle each. */
-    for (c = w->head[keep]; c != NIL; c = w->next[c]) {
-        prune(w, corner_next(w, c));
-        prune(w, corner_prev(w, c));
+    for (uint32_t k = 0; k < nopp; k++)
+        prune(w, opp[k]);
+}
+
+/* v and its neighbours are changed in pass `pass`. */
+static void touch_ring(dec_work *w, uint32_t v, uint32_t pass)
+{
+    w->touched[v] = pass;
+    for (uint32_t c = w->head[v]; c != NIL; c = w->next[c]) {
+        w->touched[corner_next(w, c)] = pass;
+        w->touched[corner_prev(w, c)] = pass;
     }
+}
+
+/* The candidates of a pass: every live edge between unlocked vertices, each
+ * once (from its smaller end), with its best position and cost. Returns the
+ * count, or (size_t)-1 when out of memory. */
+static size_t gather_candidates(dec_work *w)
+{
     size_t count = 0;
-    for (c = w->head[keep]; c != NIL; c = w->next[c])
-        if (!nb_add(w, &count, corner_next(w, c)) || !nb_add(w, &count, corner_prev(w, c)))
-            return 0;
-    for (size_t i = 0; i < count; i++)
-        if (!push_edge(w, keep, w->nb[i]))
-            return 0;
-    return 1;
+    for (uint32_t v = 0; v < w->n; v++) {
+        if (w->flags[v])
+            continue;
+        size_t k = 0;
+        for (uint32_t c = w->head[v]; c != NIL; c = w->next[c])
+            if (!nb_add(w, &k, corner_next(w, c)) || !nb_add(w, &k, corner_prev(w, c)))
+                return (size_t)-1;
+        for (size_t i = 0; i < k; i++) {
+            uint32_t x = w->nb[i];
+            if (x < v || w->flags[x] || count == w->cand_cap)
+                continue;
+            collapse *c = &w->cand[count];
+            c->u = v;
+            c->v = x;
+            c->cost = edge_cost(w, v, x, c->p);
+            w->keys[count] = cand_key(c->cost, count);
+            count++;
+        }
+    }
+    return count;
+}
+
+/* One pass: the cheapest third of the candidates in order of cost, each
+ * applied if allowed and if no earlier collapse of the pass changed its
+ * neighbourhood (so its position and cost are still exact). Returns the
+ * number of collapses, or -1 when out of memory. */
+static long run_pass(dec_work *w, uint32_t pass, size_t target, double max_cost)
+{
+    size_t count = gather_candidates(w);
+    if (count == (size_t)-1 || mesh_sort_u64(w->keys, count, &w->a, NULL) != ISOSURF_OK)
+        return -1;
+    size_t limit = count / 3 + 1;
+    long collapses = 0;
+    for (size_t i = 0; i < count && i < limit && w->live > target; i++) {
+        collapse *c = &w->cand[(uint32_t)w->keys[i]];
+        if (c->cost > max_cost)
+            break;
+        if (w->flags[c->u] || w->flags[c->v])
+            continue;
+        if (w->touched[c->u] == pass || w->touched[c->v] == pass) {
+            /* A collapse of this pass changed the neighbourhood: re-cost the
+             * edge and take it only if it is still no dearer than the next
+             * candidate in line. */
+            c->cost = edge_cost(w, c->u, c->v, c->p);
+            double next = i + 1 < count ? w->cand[(uint32_t)w->keys[i + 1]].cost : INFINITY;
+            if (c->cost > next || c->cost > max_cost)
+                continue;
+        }
+        int link = link_ok(w, c->u, c->v);
+        if (link < 0)
+            return -1;
+        if (!link || !fan_ok(w, c->u, c->v, c->p) || !fan_ok(w, c->v, c->u, c->p))
+            continue;
+        touch_ring(w, c->u, pass);
+        touch_ring(w, c->v, pass);
+        do_collapse(w, c->u, c->v, c->p);
+        collapses++;
+    }
+    return collapses;
 }
 
 static isosurf_status check_options(const isosurf_decimate_options *o, size_t m, size_t *target,
@@ -435,12 +453,13 @@ static void work_free(dec_work *w)
     isosurf_free(&w->a, w->idx);
     isosurf_free(&w->a, w->dead_t);
     isosurf_free(&w->a, w->flags);
-    isosurf_free(&w->a, w->stamp);
     isosurf_free(&w->a, w->head);
     isosurf_free(&w->a, w->next);
     isosurf_free(&w->a, w->q);
     isosurf_free(&w->a, w->rn);
-    isosurf_free(&w->a, w->heap);
+    isosurf_free(&w->a, w->keys);
+    isosurf_free(&w->a, w->cand);
+    isosurf_free(&w->a, w->touched);
     isosurf_free(&w->a, w->nb);
 }
 
@@ -451,17 +470,18 @@ static int work_alloc(dec_work *w)
     w->idx = isosurf_alloc(&w->a, 3 * m * sizeof *w->idx);
     w->dead_t = isosurf_calloc(&w->a, m, 1);
     w->flags = isosurf_calloc(&w->a, n, 1);
-    w->stamp = isosurf_calloc(&w->a, n, sizeof *w->stamp);
     w->head = isosurf_alloc(&w->a, n * sizeof *w->head);
     w->next = isosurf_alloc(&w->a, 3 * m * sizeof *w->next);
     w->q = isosurf_calloc(&w->a, n, sizeof *w->q);
     w->rn = isosurf_calloc(&w->a, 3 * n, sizeof *w->rn);
-    w->heap_cap = 3 * m + 16;
-    w->heap = isosurf_alloc(&w->a, w->heap_cap * sizeof *w->heap);
+    w->cand_cap = 3 * m;
+    w->keys = isosurf_alloc(&w->a, w->cand_cap * sizeof *w->keys);
+    w->cand = isosurf_alloc(&w->a, w->cand_cap * sizeof *w->cand);
+    w->touched = isosurf_calloc(&w->a, n, sizeof *w->touched);
     w->nb_cap = 64;
     w->nb = isosurf_alloc(&w->a, w->nb_cap * sizeof *w->nb);
-    return w->pos && w->idx && w->dead_t && w->flags && w->stamp && w->head && w->next && w->q &&
-           w->rn && w->heap && w->nb;
+    return w->pos && w->idx && w->dead_t && w->flags && w->head && w->next && w->q &&
+           w->rn && w->keys && w->cand && w->touched && w->nb;
 }
 
 static void init_work(dec_work *w, const isosurf_mesh *mesh, const mesh_neighbours *nb)
@@ -543,43 +563,12 @@ isosurf_status isosurf_mesh_decimate(isosurf_mesh *mesh, const isosurf_decimate_
         goto done;
     }
     init_work(&w, mesh, &nb);
-    for (size_t v = 0; v < w.n; v++)
-        for (uint32_t k = nb.offsets[v]; k < nb.offsets[v + 1]; k++)
-            if (v < nb.adj[k] && !push_edge(&w, (uint32_t)v, nb.adj[k]))
-                goto no_memory;
-    /* Refused collapses are dropped; when the heap runs dry after a round
-     * that collapsed something, every live edge is queued again, since the
-     * neighbourhoods of refused edges have changed. */
-    size_t collapsed = 1;
-    while (w.live > target && collapsed > 0) {
-        collapsed = 0;
-        int stop = 0;
-        while (w.live > target && w.heap_len > 0) {
-            collapse c = heap_pop(&w);
-            if (w.flags[c.u] || w.flags[c.v] || w.stamp[c.u] != c.su || w.stamp[c.v] != c.sv)
-                continue;
-            if (c.cost > max_cost) {
-                stop = 1;
-                break;
-            }
-            int link = link_ok(&w, c.u, c.v);
-            if (link < 0)
-                goto no_memory;
-            if (!link || !fan_ok(&w, c.u, c.v, c.p) || !fan_ok(&w, c.v, c.u, c.p))
-                continue;
-            if (!do_collapse(&w, c.u, c.v, c.p))
-                goto no_memory;
-            collapsed++;
-        }
-        if (stop || w.live <= target || collapsed == 0)
+    for (uint32_t pass = 1; w.live > target; pass++) {
+        long done_now = run_pass(&w, pass, target, max_cost);
+        if (done_now < 0)
+            goto no_memory;
+        if (done_now == 0)
             break;
-        w.heap_len = 0;
-        for (uint32_t v = 0; v < w.n; v++)
-            for (uint32_t c = w.head[v]; c != NIL; c = w.next[c]) {
-                uint32_t x = corner_next(&w, c), y = corner_prev(&w, c);
-                if ((v < x && !push_edge(&w, v, x)) || (v < y && !push_edge(&w, v, y)))
-                    goto no_memory;
-            }
     }
     write_back(&w, mesh, nb.offsets);
     if (mesh->normals) {
