@@ -21,3 +21,15 @@ if(VTK_FOUND)
 else()
   message(WARNING "VTK not found: vtk_flying_edges is not built (bench/setup.sh installs libvtk9-dev)")
 endif()
+
+# isosurf_mesh_decimate against meshoptimizer's meshopt_simplify (issue 6).
+find_path(MESHOPTIMIZER_INCLUDE meshoptimizer.h)
+find_library(MESHOPTIMIZER_LIB meshoptimizer)
+if(MESHOPTIMIZER_INCLUDE AND MESHOPTIMIZER_LIB)
+  add_executable(bench_decimate bench_decimate.c hausdorff.c)
+  target_include_directories(bench_decimate PRIVATE ${MESHOPTIMIZER_INCLUDE})
+  # libmeshoptimizer is C++: link its runtime.
+  target_link_libraries(bench_decimate PRIVATE isosurf ${MESHOPTIMIZER_LIB} stdc++ m)
+else()
+  message(WARNING "meshoptimizer not found: bench_decimate is not built (bench/setup.sh installs libmeshoptimizer-dev)")
+endif()

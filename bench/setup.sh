@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # bench/setup.sh - installs what `make bench` needs beyond `make test`'s
-# packages (scripts/setup-deps): a C++ compiler, VTK 9 (vtkFlyingEdges3D) and
-# mricron-data (the ch2.nii.gz MRI template), with apt-get when run as root on
+# packages (scripts/setup-deps): a C++ compiler, VTK 9 (vtkFlyingEdges3D),
+# mricron-data (the ch2.nii.gz MRI template) and libmeshoptimizer-dev (the
+# simplifier bench_decimate compares with), with apt-get when run as root on
 # Debian; otherwise says what is missing. Quiet when all is there.
 set -euo pipefail
 
 need=()
 have_pkg() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q 'install ok installed'; }
-for pkg in gcc g++ make cmake zlib1g-dev python3 libvtk9-dev mricron-data; do
+for pkg in gcc g++ make cmake zlib1g-dev python3 libvtk9-dev mricron-data libmeshoptimizer-dev; do
   have_pkg "$pkg" || need+=("$pkg")
 done
 

@@ -207,6 +207,12 @@ static void load_triangle(const isosurf_mesh *mesh, uint32_t t, double out[3][3]
             out[c][a] = mesh->positions[3 * (size_t)mesh->indices[3 * (size_t)t + c] + a];
 }
 
+/* Boxes hold no NaN, so a plain compare (which inlines, unlike fmaxf). */
+static float max_f(float a, float b)
+{
+    return a > b ? a : b;
+}
+
 /* Keeps the K smallest pairs, ascending, in ex[0..*n). */
 static void keep_example(uint64_t *ex, size_t *n, uint64_t pair)
 {
@@ -234,9 +240,9 @@ static size_t test_cell(const isosurf_mesh *mesh, const float *box, const si_gri
             if (!boxes_overlap(ba, bb))
                 continue;
             /* Test the pair only in the cell of its boxes' common low corner. */
-            if (cell_coord(gr, 0, fmaxf(ba[0], bb[0])) != ci ||
-                cell_coord(gr, 1, fmaxf(ba[1], bb[1])) != cj ||
-                cell_coord(gr, 2, fmaxf(ba[2], bb[2])) != ck)
+            if (cell_coord(gr, 0, max_f(ba[0], bb[0])) != ci ||
+                cell_coord(gr, 1, max_f(ba[1], bb[1])) != cj ||
+                cell_coord(gr, 2, max_f(ba[2], bb[2])) != ck)
                 continue;
             if (share_vertex(ta, mesh->indices + 3 * (size_t)b))
                 continue;
