@@ -358,27 +358,26 @@ static void touch_ring(dec_work *w, uint32_t v, uint32_t pass)
     }
 }
 
-/* The candidates of a pass: every live edge between unlocked vertices, each
- * once (from its smaller end), with its best position and cost. Returns the
- * count, or (size_t)-1 when out of memory. */
+/* The candidates of a pass: every live edge between unlocked vertices, with
+ * its best position and cost, taken from the triangles' directed edges
+ * a -> b with a < b: once per edge on a consistently wound mesh (on an
+ * inconsistent one an edge may come twice, which is harmless, or not at
+ * all, which only leaves it uncollapsed). Returns the count. */
 static size_t gather_candidates(dec_work *w)
 {
     size_t count = 0;
-    for (uint32_t v = 0; v < w->n; v++) {
-        if (w->flags[v])
+    for (size_t t = 0; t < w->m; t++) {
+        if (w->dead_t[t])
             continue;
-        size_t k = 0;
-        for (uint32_t c = w->head[v]; c != NIL; c = w->next[c])
-            if (!nb_add(w, &k, corner_next(w, c)) || !nb_add(w, &k, corner_prev(w, c)))
-                return (size_t)-1;
-        for (size_t i = 0; i < k; i++) {
-            uint32_t x = w->nb[i];
-            if (x < v || w->flags[x] || count == w->cand_cap)
+        const uint32_t *tri = w->idx + 3 * t;
+        for (int e = 0; e < 3; e++) {
+            uint32_t a = tri[e], b = tri[(e + 1) % 3];
+            if (a >= b || (w->flags[a] | w->flags[b]) || count == w->cand_cap)
                 continue;
             collapse *c = &w->cand[count];
-            c->u = v;
-            c->v = x;
-            c->cost = edge_cost(w, v, x, c->p);
+            c->u = a;
+            c->v = b;
+            c->cost = edge_cost(w, a, b, c->p);
             w->keys[count] = cand_key(c->cost, count);
             count++;
         }
@@ -393,7 +392,7 @@ static size_t gather_candidates(dec_work *w)
 static long run_pass(dec_work *w, uint32_t pass, size_t target, double max_cost)
 {
     size_t count = gather_candidates(w);
-    if (count == (size_t)-1 || mesh_sort_u64(w->keys, count, &w->a, NULL) != ISOSURF_OK)
+    if (mesh_sort_u64(w->keys, count, &w->a, NULL) != ISOSURF_OK)
         return -1;
     size_t limit = count / 3 + 1;
     long collapses = 0;
