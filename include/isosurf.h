@@ -370,6 +370,14 @@ isosurf_status isosurf_otsu_levels(const uint64_t *counts, size_t bins, double l
  *   saddle     x^2 - y^2 - z                    level 0: reaches the border
  *   noise      seeded smooth value noise, 8 lattice cells per axis, in [-1, 1]
  *              level 0: reaches the border
+ *   box        minus the signed distance to the box with centre
+ *              (0.0123, -0.0217, 0.0311) and half-widths
+ *              (0.4571, 0.5523, 0.4933)      level 0: sharp edges and corners
+ *   csg        box union sphere: max(box, 0.3 - |p - s|), the sphere centred
+ *              at s = (0.4694, -0.0217, 0.0311), the centre of the box's +x
+ *              face                           level 0: area box + pi 0.3^2,
+ *              volume box + half ball; sharp edges, corners and a concave
+ *              circular crease where sphere and face meet
  */
 typedef enum isosurf_field_kind {
     ISOSURF_FIELD_SPHERE = 0,
@@ -377,10 +385,12 @@ typedef enum isosurf_field_kind {
     ISOSURF_FIELD_GYROID = 2,
     ISOSURF_FIELD_METABALLS = 3,
     ISOSURF_FIELD_SADDLE = 4,
-    ISOSURF_FIELD_NOISE = 5
+    ISOSURF_FIELD_NOISE = 5,
+    ISOSURF_FIELD_BOX = 6,
+    ISOSURF_FIELD_CSG = 7
 } isosurf_field_kind;
 
-#define ISOSURF_FIELD_COUNT 6
+#define ISOSURF_FIELD_COUNT 8
 
 /* Analytic facts of a field at its natural level; NaN where unknown. */
 typedef struct isosurf_field_info {
@@ -411,6 +421,17 @@ const isosurf_field_info *isosurf_field_get_info(isosurf_field_kind kind);
 isosurf_status isosurf_field_generate(isosurf_field_kind kind, size_t n, uint64_t seed,
                                       isosurf_volume_data *out,
                                       const isosurf_allocator *allocator, isosurf_error *err);
+
+/* The exact value of a field at any world point p (the generator samples the
+ * same formula at the grid points, rounded to float) and, when `gradient` is
+ * not NULL, its exact gradient (for Hermite data: see the dc method). Where
+ * the gradient jumps (the box's edges, corners and medial planes, the
+ * sphere's centre) it is one of the one-sided gradients. Reentrant; metaballs
+ * redraw their balls from `seed` on every call. Errors: INVALID_ARGUMENT
+ * (unknown kind, p or value NULL), UNSUPPORTED for noise (a lattice, with no
+ * closed form). */
+isosurf_status isosurf_field_eval(isosurf_field_kind kind, uint64_t seed, const double p[3],
+                                  double *value, double gradient[3], isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
 /* Volume files (src/io)                                                     */

@@ -26,8 +26,8 @@ static float at(const isosurf_volume_data *v, size_t i, size_t j, size_t k)
 
 static void test_info(void)
 {
-    static const char *names[ISOSURF_FIELD_COUNT] = {"sphere",    "torus",  "gyroid",
-                                                     "metaballs", "saddle", "noise"};
+    static const char *names[ISOSURF_FIELD_COUNT] = {"sphere", "torus", "gyroid", "metaballs",
+                                                     "saddle", "noise",  "box",    "csg"};
     for (int k = 0; k < ISOSURF_FIELD_COUNT; k++) {
         const isosurf_field_info *info = isosurf_field_get_info((isosurf_field_kind)k);
         CHECK(info != NULL && strcmp(info->name, names[k]) == 0);

@@ -3,6 +3,12 @@
  * torus, gyroid, metaballs, saddle, seeded value noise) and their analytic
  * facts (isosurf_field_get_info).
  *
+ * box and csg (box union sphere) have sharp edges and corners, for the dual
+ * methods; their box is off-centre with half-widths that are no simple
+ * fraction of the unit, so its faces, edges and corners miss the grid planes
+ * of the usual sizes. isosurf_field_eval gives every closed-form field's
+ * value and exact gradient at any point.
+ *
  * Every field is sampled on an n^3 grid over [-1, 1]^3: sample i sits at
  * p = -1 + 2 i / (n - 1) on each axis (exactly -1, 0 and 1 where the grid has
  * them). Values are computed in double and rounded to float once.
@@ -32,6 +38,17 @@
 #define METABALL_SIGMA_MIN 0.12
 #define METABALL_SIGMA_MAX 0.20
 
+/* The box of box and csg: centre and half-widths; csg adds the sphere
+ * centred on the box's +x face with radius CSG_RADIUS (smaller than the
+ * face, so box and sphere meet along a circle inside the face, and their
+ * union's area is the box's plus pi r^2, its volume the box's plus a half
+ * ball). */
+static const double box_centre[3] = {0.0123, -0.0217, 0.0311};
+static const double box_half[3] = {0.4571, 0.5523, 0.4933};
+#define CSG_RADIUS 0.3
+#define BOX_AREA (8.0 * (0.4571 * 0.5523 + 0.5523 * 0.4933 + 0.4933 * 0.4571))
+#define BOX_VOLUME (8.0 * 0.4571 * 0.5523 * 0.4933)
+
 #define NOISE_CELLS 8 /* lattice cells per axis: NOISE_CELLS + 1 points */
 #define NOISE_POINTS (NOISE_CELLS + 1)
 
@@ -44,6 +61,10 @@ static const isosurf_field_info field_table[ISOSURF_FIELD_COUNT] = {
     [ISOSURF_FIELD_METABALLS] = {"metaballs", 0.5, NAN, NAN, -1, 1},
     [ISOSURF_FIELD_SADDLE] = {"saddle", 0.0, NAN, NAN, -1, 0},
     [ISOSURF_FIELD_NOISE] = {"noise", 0.0, NAN, NAN, -1, 0},
+    [ISOSURF_FIELD_BOX] = {"box", 0.0, BOX_AREA, BOX_VOLUME, 0, 1},
+    [ISOSURF_FIELD_CSG] = {"csg", 0.0, BOX_AREA + FIELD_PI * CSG_RADIUS * CSG_RADIUS,
+                           BOX_VOLUME + 2.0 / 3.0 * FIELD_PI * CSG_RADIUS * CSG_RADIUS * CSG_RADIUS,
+                           0, 1},
 };
 
 int isosurf_field_parse(const char *name, isosurf_field_kind *out)
@@ -113,11 +134,13 @@ static void prepare_gyroid(size_t n, const double *p, double *tab)
     }
 }
 
-static void prepare_metaballs(size_t n, const double *p, uint64_t seed, double *tab)
+/* The balls' centres and 1 / (2 s^2), drawn from the seed. */
+static void draw_metaballs(uint64_t seed, double centre[METABALL_COUNT][3],
+                           double inv[METABALL_COUNT])
 {
     uint64_t state = seed;
     for (int b = 0; b < METABALL_COUNT; b++) {
-        double c[3], r2;
+        double *c = centre[b], r2;
         do { /* uniform in the ball, by rejection from its cube */
             for (int a = 0; a < 3; a++)
                 c[a] = METABALL_MAX_RADIUS * (2.0 * random_unit(&state) - 1.0);
@@ -125,12 +148,20 @@ static void prepare_metaballs(size_t n, const double *p, uint64_t seed, double *
         } while (r2 > METABALL_MAX_RADIUS * METABALL_MAX_RADIUS);
         double s = METABALL_SIGMA_MIN + (METABALL_SIGMA_MAX - METABALL_SIGMA_MIN) *
                                             random_unit(&state);
-        double inv = 1.0 / (2.0 * s * s);
+        inv[b] = 1.0 / (2.0 * s * s);
+    }
+}
+
+static void prepare_metaballs(size_t n, const double *p, uint64_t seed, double *tab)
+{
+    double centre[METABALL_COUNT][3], inv[METABALL_COUNT];
+    draw_metaballs(seed, centre, inv);
+    for (int b = 0; b < METABALL_COUNT; b++) {
         for (int a = 0; a < 3; a++) {
             double *g = tab + (size_t)(3 * b + a) * n;
             for (size_t i = 0; i < n; i++) {
-                double d = p[i] - c[a];
-                g[i] = exp(-d * d * inv);
+                double d = p[i] - centre[b][a];
+                g[i] = exp(-d * d * inv[b]);
             }
         }
     }
@@ -147,6 +178,70 @@ static void prepare_noise(size_t n, uint64_t seed, double *tab, double *lattice)
         double t = u - (double)cell;
         tab[i] = (double)cell;
         tab[n + i] = t * t * t * (t * (6.0 * t - 15.0) + 10.0); /* quintic fade, C2 */
+    }
+}
+
+/* ---- fields with sharp features, point by point ---- */
+
+/* Minus the Euclidean signed distance to the box (positive inside), and its
+ * gradient: outside, away from the nearest point of the box; inside, the
+ * inward normal of the nearest face (the first of equally near ones). */
+static double box_value(const double p[3], double g[3])
+{
+    double q[3], out2 = 0, inner = -INFINITY;
+    int axis = 0;
+    for (int a = 0; a < 3; a++) {
+        q[a] = fabs(p[a] - box_centre[a]) - box_half[a];
+        if (q[a] > 0)
+            out2 += q[a] * q[a];
+        if (q[a] > inner) {
+            inner = q[a];
+            axis = a;
+        }
+    }
+    double out = sqrt(out2);
+    for (int a = 0; a < 3; a++) {
+        double s = p[a] >= box_centre[a] ? 1.0 : -1.0;
+        if (out2 > 0)
+            g[a] = q[a] > 0 ? -s * q[a] / out : 0.0;
+        else
+            g[a] = a == axis ? -s : 0.0;
+    }
+    return out2 > 0 ? -out : -inner;
+}
+
+/* The union of the box and the sphere: the larger of the two values, and
+ * that one's gradient (the box's on a tie). */
+static double csg_value(const double p[3], double g[3])
+{
+    double gb[3], d[3], r2 = 0;
+    double fb = box_value(p, gb);
+    const double centre[3] = {box_centre[0] + box_half[0], box_centre[1], box_centre[2]};
+    for (int a = 0; a < 3; a++) {
+        d[a] = p[a] - centre[a];
+        r2 += d[a] * d[a];
+    }
+    double r = sqrt(r2), fs = CSG_RADIUS - r;
+    for (int a = 0; a < 3; a++)
+        g[a] = fs > fb ? (r > 0 ? -d[a] / r : 0.0) : gb[a];
+    return fs > fb ? fs : fb;
+}
+
+static void row_box(const field_ctx *c, size_t j, size_t k, float *out)
+{
+    double g[3];
+    for (size_t i = 0; i < c->n; i++) {
+        const double p[3] = {c->p[i], c->p[j], c->p[k]};
+        out[i] = (float)box_value(p, g);
+    }
+}
+
+static void row_csg(const field_ctx *c, size_t j, size_t k, float *out)
+{
+    double g[3];
+    for (size_t i = 0; i < c->n; i++) {
+        const double p[3] = {c->p[i], c->p[j], c->p[k]};
+        out[i] = (float)csg_value(p, g);
     }
 }
 
@@ -234,6 +329,8 @@ static row_fn field_row(isosurf_field_kind kind)
     case ISOSURF_FIELD_METABALLS: return row_metaballs;
     case ISOSURF_FIELD_SADDLE: return row_saddle;
     case ISOSURF_FIELD_NOISE: return row_noise;
+    case ISOSURF_FIELD_BOX: return row_box;
+    case ISOSURF_FIELD_CSG: return row_csg;
     }
     return NULL;
 }
@@ -295,5 +392,78 @@ isosurf_status isosurf_field_generate(isosurf_field_kind kind, size_t n, uint64_
         out->view.spacing[a] = h;
         out->view.origin[a] = -1.0;
     }
+    return ISOSURF_OK;
+}
+
+isosurf_status isosurf_field_eval(isosurf_field_kind kind, uint64_t seed, const double p[3],
+                                  double *value, double gradient[3], isosurf_error *err)
+{
+    ISOSURF_REQUIRE(p != NULL && value != NULL, err);
+    ISOSURF_RETURN_IF((unsigned)kind >= ISOSURF_FIELD_COUNT, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "field: unknown kind %d", (int)kind);
+    double g[3] = {0, 0, 0}, f = 0;
+    const double x = p[0], y = p[1], z = p[2];
+    switch (kind) {
+    case ISOSURF_FIELD_SPHERE: {
+        double r = sqrt(x * x + y * y + z * z);
+        f = 0.75 - r;
+        for (int a = 0; a < 3; a++)
+            g[a] = r > 0 ? -p[a] / r : 0.0;
+        break;
+    }
+    case ISOSURF_FIELD_TORUS: {
+        double rho = sqrt(x * x + y * y), q = rho - 0.55, d = sqrt(q * q + z * z);
+        f = 0.25 - d;
+        if (d > 0 && rho > 0) {
+            g[0] = -q / d * x / rho;
+            g[1] = -q / d * y / rho;
+        }
+        g[2] = d > 0 ? -z / d : 0.0;
+        break;
+    }
+    case ISOSURF_FIELD_GYROID: {
+        double w = 4.0 * FIELD_PI, u[3], s[3], c[3];
+        for (int a = 0; a < 3; a++) {
+            u[a] = w * (p[a] + 1.0);
+            s[a] = sin(u[a]);
+            c[a] = cos(u[a]);
+        }
+        f = s[0] * c[1] + s[1] * c[2] + s[2] * c[0];
+        g[0] = w * (c[0] * c[1] - s[2] * s[0]);
+        g[1] = w * (c[1] * c[2] - s[0] * s[1]);
+        g[2] = w * (c[2] * c[0] - s[1] * s[2]);
+        break;
+    }
+    case ISOSURF_FIELD_METABALLS: {
+        double centre[METABALL_COUNT][3], inv[METABALL_COUNT];
+        draw_metaballs(seed, centre, inv);
+        for (int b = 0; b < METABALL_COUNT; b++) {
+            double d[3], r2 = 0;
+            for (int a = 0; a < 3; a++) {
+                d[a] = p[a] - centre[b][a];
+                r2 += d[a] * d[a];
+            }
+            double e = exp(-r2 * inv[b]);
+            f += e;
+            for (int a = 0; a < 3; a++)
+                g[a] -= 2.0 * inv[b] * d[a] * e;
+        }
+        break;
+    }
+    case ISOSURF_FIELD_SADDLE:
+        f = x * x - y * y - z;
+        g[0] = 2 * x;
+        g[1] = -2 * y;
+        g[2] = -1;
+        break;
+    case ISOSURF_FIELD_NOISE:
+        return isosurf_fail(err, ISOSURF_ERR_UNSUPPORTED,
+                            "field noise: no closed form to evaluate (sample it instead)");
+    case ISOSURF_FIELD_BOX: f = box_value(p, g); break;
+    case ISOSURF_FIELD_CSG: f = csg_value(p, g); break;
+    }
+    *value = f;
+    if (gradient)
+        memcpy(gradient, g, sizeof g);
     return ISOSURF_OK;
 }

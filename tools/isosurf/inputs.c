@@ -9,7 +9,7 @@
 const char cli_input_help[] =
     "  INPUT is a volume file (.nrrd .nhdr .nii .nii.gz .npy, or raw) or\n"
     "  gen:NAME[:N], a synthetic field on an N^3 grid (N in 2..2048, default 64;\n"
-    "  NAME: sphere torus gyroid metaballs saddle noise).\n"
+    "  NAME: sphere torus gyroid metaballs saddle noise box csg).\n"
     "  --dims NX,NY,NZ      raw files: the grid size (x fastest)\n"
     "  --type T             raw files: u8 i8 u16 i16 u32 i32 f32 f64\n"
     "  --endian little|big  raw files: byte order (default little)\n"

@@ -71,7 +71,7 @@ static const cli_command commands[] = {
      0},
     {"field", cli_cmd_field, "write a synthetic field as a volume file",
      "field NAME[:N] -o OUT [--seed S] [--gzip] [--quiet]\n",
-     "  NAME: sphere torus gyroid metaballs saddle noise; N^3 samples (2..2048,\n"
+     "  NAME: sphere torus gyroid metaballs saddle noise box csg; N^3 samples (2..2048,\n"
      "  default 64) over [-1, 1]^3.\n"
      "  -o, --output OUT     the volume file; format from the extension:\n"
      "                       .nrrd .nii .nii.gz .npy .raw (raw: f32 samples only)\n"
