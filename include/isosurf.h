@@ -193,12 +193,15 @@ typedef enum isosurf_method {
     ISOSURF_METHOD_SN = 3,      /* surface nets (Gibson 1998): one vertex per cell with a
                                    sign change, at the mean of its edge crossings; one
                                    quad (two triangles) per crossed grid edge */
-    ISOSURF_METHOD_MT = 4       /* marching tetrahedra (Doi & Koide 1991): every cell split
+    ISOSURF_METHOD_MT = 4,      /* marching tetrahedra (Doi & Koide 1991): every cell split
                                    into six tetrahedra around its main diagonal; one
                                    vertex per crossed grid edge or face/body diagonal */
+    ISOSURF_METHOD_DC = 5       /* dual contouring (Ju et al. 2002): one vertex per cell
+                                   with a sign change, at the minimizer of the QEF of its
+                                   Hermite data; the quads of sn. (6 is kept for mdc.) */
 } isosurf_method;
 
-/* "mc", "mc33", "sn", "mt"; NULL for an unknown method. */
+/* "mc", "mc33", "sn", "mt", "dc"; NULL for an unknown method. */
 const char *isosurf_method_name(isosurf_method method);
 /* Parses a method name. Returns 1 on success, 0 if unknown. */
 int isosurf_method_parse(const char *name, isosurf_method *out);
@@ -212,6 +215,13 @@ enum {
  * Return nonzero to cancel (the call then returns ISOSURF_ERR_CANCELLED). */
 typedef int (*isosurf_progress_fn)(void *user, double fraction);
 
+/* An exact field for dual contouring's Hermite data: returns the physical
+ * value f(p) at world point p (the samples' field, not rounded to their
+ * type) and writes its gradient, in physical units per world unit, to
+ * `gradient`. Called from several threads at once; must not fail (return
+ * NaN where it cannot say: that edge then keeps the sampled data). */
+typedef double (*isosurf_field_fn)(void *user, const double p[3], double gradient[3]);
+
 /* All-zero means the defaults. */
 typedef struct isosurf_extract_options {
     isosurf_method method;             /* 0: default method */
@@ -221,6 +231,12 @@ typedef struct isosurf_extract_options {
     isosurf_progress_fn progress;      /* NULL: none */
     void *progress_user;
     unsigned relax_iterations;         /* sn only (others ignore it): 0: none */
+    /* dc only (the others ignore these): */
+    double dc_threshold;               /* QEF singular values below this fraction of
+                                          the largest are dropped, in [0, 1]; 0: 0.1 */
+    int dc_clamp;                      /* nonzero: every vertex kept inside its cell */
+    isosurf_field_fn field;            /* exact Hermite data; NULL: from the samples */
+    void *field_user;                  /* passed to `field` */
 } isosurf_extract_options;
 
 /*

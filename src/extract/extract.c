@@ -19,6 +19,7 @@ static const struct {
     {ISOSURF_METHOD_MC33, "mc33", isosurf_extract_mc33},
     {ISOSURF_METHOD_SN, "sn", isosurf_extract_sn},
     {ISOSURF_METHOD_MT, "mt", isosurf_extract_mt},
+    {ISOSURF_METHOD_DC, "dc", isosurf_extract_dc},
 };
 
 #define DEFAULT_METHOD ISOSURF_METHOD_MC33

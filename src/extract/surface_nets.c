@@ -12,6 +12,9 @@
  * diagonal that maximises the worse triangle's quality (area over the sum of
  * squared sides, a smooth stand-in for the smallest angle).
  *
+ * The cell and quad loops are the dual grid driver (dual_grid.h): dual
+ * contouring (dual_contouring.c) runs them with its own vertex placement.
+ *
  * Constrained relaxation (options->relax_iterations, 0: none) runs after
  * extraction over the whole mesh (sn_relax below): each iteration moves
  * every vertex to the mean of its net neighbours (the vertices it shares a
@@ -47,7 +50,7 @@
  * counts and the samples alone.
  */
 #include "cell_rows.h"
-#include "mc.h"
+#include "dual_grid.h"
 #include "methods.h"
 
 #include <math.h>
@@ -57,9 +60,8 @@
 #include <omp.h>
 #endif
 
-typedef struct sn_ctx {
-    mc_ctx mc; /* grid, threshold, kernel; the mc-only fields stay unused */
-} sn_ctx;
+/* The grid driver (dual_grid.h) lives here; surface nets is its first user. */
+typedef dual_ctx sn_ctx;
 
 /* Per thread: inside masks of three planes (k-1, k, k+1), one row of column
  * codes, and for the cells of two layers (k-1, k) a vertex id and a position
@@ -170,7 +172,8 @@ static void sn_count(void *vctx, void *vs, size_t k0, size_t k1, slab_counts *co
  * strictly inside the cell's box, and so is their mean: if every crossed edge
  * lay on one face, the opposite face's corners and this face's would all be
  * on one side. */
-static void cell_point(const sn_ctx *c, size_t i, size_t j, size_t k, unsigned code, double p[3])
+static void cell_point(const sn_ctx *c, size_t i, size_t j, size_t k, unsigned code,
+                       double p[3])
 {
     double r[8], sum[3] = {0, 0, 0};
     int n = 0;
@@ -241,7 +244,8 @@ static void layer_cells(const sn_ctx *c, size_t k, const uint8_t *m0, const uint
         for (size_t i = next_active_cell(col, 0, cx); i < cx; i = next_active_cell(col, i + 1, cx)) {
             unsigned code = column_pair_code(col, i);
             double p[3];
-            cell_point(c, i, j, k, code, p);
+            float *normal = mesh && c->mc.with_normals ? mesh->normals + 3 * v : NULL;
+            c->place(c, i, j, k, code, p, normal);
             size_t cell = j * cx + i, at[3] = {i, j, k};
             double rel[3];
             for (int a = 0; a < 3; a++) {
@@ -253,8 +257,6 @@ static void layer_cells(const sn_ctx *c, size_t k, const uint8_t *m0, const uint
                 float *out = mesh->positions + 3 * v;
                 for (int a = 0; a < 3; a++)
                     out[a] = (float)(c->mc.origin[a] + rel[a]);
-                if (c->mc.with_normals)
-                    cell_normal(c, i, j, k, p, mesh->normals + 3 * v);
             }
             v++;
         }
@@ -569,25 +571,37 @@ done:
 
 static const slab_method sn_slab_method = {sn_scratch_new, sn_scratch_free, sn_count, sn_emit};
 
+/* Surface nets' vertex: the mean of the edge crossings, with the trilinear
+ * blend of the corners' gradients as normal. */
+static void sn_place(const sn_ctx *c, size_t i, size_t j, size_t k, unsigned code, double p[3],
+                     float normal[3])
+{
+    cell_point(c, i, j, k, code, p);
+    if (normal)
+        cell_normal(c, i, j, k, p, normal);
+}
+
+isosurf_status dual_grid_run(dual_ctx *c, const isosurf_volume *v, double level,
+                             const isosurf_extract_options *o, isosurf_mesh *out,
+                             isosurf_error *err)
+{
+    isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
+    int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
+    if (mc_ctx_setup(&c->mc, v, level, o)) /* the same set-up as mc */
+        return isosurf_mesh_alloc(out, 0, 0, with_normals, &alloc, err);
+    return slab_run(&sn_slab_method, c, v->dims[2] - 1, with_normals, o, out, err);
+}
+
 isosurf_status isosurf_extract_sn(const isosurf_volume *v, double level,
                                   const isosurf_extract_options *o, isosurf_mesh *out,
                                   isosurf_error *err)
 {
     isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
-    int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
-    size_t nz = v->dims[2];
-
     sn_ctx *sc = isosurf_calloc(&alloc, 1, sizeof *sc);
     ISOSURF_RETURN_IF(!sc, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
-    mc_ctx *c = &sc->mc;
-    int one_sided = mc_ctx_setup(c, v, level, o); /* the same set-up as mc */
-
-    isosurf_status st;
-    if (one_sided)
-        st = isosurf_mesh_alloc(out, 0, 0, with_normals, &alloc, err);
-    else
-        st = slab_run(&sn_slab_method, sc, nz - 1, with_normals, o, out, err);
-    if (st == ISOSURF_OK && !one_sided && o->relax_iterations > 0) {
+    sc->place = sn_place;
+    isosurf_status st = dual_grid_run(sc, v, level, o, out, err);
+    if (st == ISOSURF_OK && out->vertex_count > 0 && o->relax_iterations > 0) {
         st = sn_relax(sc, o->relax_iterations, isosurf_thread_count(o->threads), &alloc, out,
                       err);
         if (st != ISOSURF_OK)

@@ -1,0 +1,327 @@
+/*
+ * dual_contouring.c - dual contouring (T. Ju, F. Losasso, S. Schaefer,
+ * J. Warren, "Dual contouring of Hermite data", SIGGRAPH 2002) on the
+ * uniform grid, with the quads and diagonals of surface nets (dual_grid.h).
+ *
+ * Hermite data: every crossed edge of a cell gives a crossing and a unit
+ * outward normal there. Crossings come from linear interpolation of the
+ * samples (kept ISOSURF_EDGE_MARGIN off the samples, as in mc), normals from
+ * the central-difference gradients at the edge's two samples, interpolated
+ * at the crossing. With options->field (an exact field), each crossing is
+ * refined by Illinois regula falsi on the field's values between the edge's
+ * ends and the normal is the field's gradient there: the exact Hermite data
+ * the paper assumes. (A sampled field's linear crossings are exact only where
+ * the field is linear along the edge; near a box's edges and corners the
+ * samples mix faces, which is why exact data matters for sharp features.)
+ * Where the field's values at the ends do not bracket a root (a field that
+ * disagrees with its samples), the edge keeps the sampled data.
+ *
+ * The vertex of a cell minimises the QEF of its Hermite data about the mass
+ * point of its crossings, with singular values below options->dc_threshold
+ * (default 0.1) of the largest dropped (qef.c): on a flat patch the vertex is
+ * the mass point projected onto the plane, on a crease it is on the crease
+ * line, at a corner on the corner. Computed in world units relative to the
+ * cell's first corner, so the result does not depend on the grid's origin.
+ * options->dc_clamp clamps it into its cell (shrunk by ISOSURF_EDGE_MARGIN of
+ * the spacing on each side, as surface nets' relaxation), one axis at a time.
+ * Its normal is the normalised mean of the cell's Hermite normals.
+ *
+ * Deviations from the paper: no octree (a uniform grid, as surface nets);
+ * the QEF is solved from A^T A (qef.c), not by a QR of the rows; clamping is
+ * per axis, not a constrained minimisation. A cell whose surface has several
+ * pieces gets one vertex (as in surface nets), so such meshes can have
+ * non-manifold vertices and edges; manifold dual contouring would split it.
+ */
+#include "dual_grid.h"
+#include "methods.h"
+#include "qef.h"
+
+#include <math.h>
+
+#define DC_DEFAULT_THRESHOLD 0.1
+#define DC_ROOT_ITERATIONS 60
+
+typedef struct dc_state {
+    const isosurf_volume *view; /* for samples along grid lines */
+    double sample_sign; /* inside is sample_sign * (sample - level) >= 0 */
+    double threshold;
+    int clamp;
+    isosurf_field_fn field;
+    void *field_user;
+    double level;      /* physical level, for the field */
+    double field_sign; /* inside is field_sign * (f - level) >= 0 */
+} dc_state;
+
+static int unit(double n[3])
+{
+    double len2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    if (!(len2 > 0) || !isfinite(len2))
+        return 0;
+    double inv = 1.0 / sqrt(len2);
+    for (int a = 0; a < 3; a++)
+        n[a] *= inv;
+    return 1;
+}
+
+/* field_sign * (f(x) - level) at the world point x, and the gradient. */
+static double field_at(const dc_state *d, const double x[3], double g[3])
+{
+    return d->field_sign * (d->field(d->field_user, x, g) - d->level);
+}
+
+/*
+ * Exact Hermite data on the edge from world point a along axis `axis`
+ * (length h): refines *t to the field's root and writes the outward unit
+ * normal. Returns 0 (leaving *t alone) when the field's end values do not
+ * bracket a root or give no usable gradient.
+ */
+static int exact_crossing(const dc_state *d, const double a[3], int axis, double h, double *t,
+                          double n[3])
+{
+    double x[3] = {a[0], a[1], a[2]}, g[3];
+    double g0 = field_at(d, x, g);
+    x[axis] = a[axis] + h;
+    double g1 = field_at(d, x, g);
+    if (!(isfinite(g0) && isfinite(g1)) || (g0 >= 0) == (g1 >= 0))
+        return 0;
+    /* Illinois: regula falsi that halves the end kept twice in a row, so
+     * both ends converge (superlinearly) on a root of a piecewise-smooth f. */
+    double lo = 0, hi = 1, flo = g0, fhi = g1, tm = *t;
+    int kept = 0;
+    for (int it = 0; it < DC_ROOT_ITERATIONS && hi - lo > 1e-13; it++) {
+        tm = (lo * fhi - hi * flo) / (fhi - flo);
+        if (!(tm > lo && tm < hi))
+            tm = 0.5 * (lo + hi);
+        x[axis] = a[axis] + tm * h;
+        double fm = field_at(d, x, g);
+        if (fm == 0 || !isfinite(fm))
+            break;
+        if ((fm >= 0) == (flo >= 0)) {
+            lo = tm;
+            flo = fm;
+            if (kept == -1)
+                fhi *= 0.5;
+            kept = -1;
+        } else {
+            hi = tm;
+            fhi = fm;
+            if (kept == 1)
+                flo *= 0.5;
+            kept = 1;
+        }
+    }
+    x[axis] = a[axis] + tm * h;
+    field_at(d, x, g);
+    for (int b = 0; b < 3; b++)
+        n[b] = -d->field_sign * g[b];
+    if (!unit(n))
+        return 0;
+    *t = tm;
+    return 1;
+}
+
+/* ---- Hermite data from the samples ---- */
+
+/* sample_sign * (f - level) at sample at[] + d * e_axis, or NaN off the grid. */
+static double rel_at(const dc_state *d, const size_t at[3], int axis, long step)
+{
+    size_t q[3] = {at[0], at[1], at[2]};
+    if (step < 0 && (size_t)(-step) > q[axis])
+        return NAN;
+    q[axis] = (size_t)((long)q[axis] + step);
+    if (q[axis] >= d->view->dims[axis])
+        return NAN;
+    return d->sample_sign * (isosurf_volume_sample(d->view, q[0], q[1], q[2]) - d->level);
+}
+
+/* Is there a kink (a jump of the slope, as at a box's edge) in the middle
+ * of the stencil? Second differences c[0..3] centred at samples -1, 0, 1, 2
+ * around the interval (0, 1) (or, for one sample, c[1], c[2] around it).
+ * A smooth field has nearly equal second differences (h^2 f''); a kink makes
+ * those whose stencil spans it large and the others (nearly) zero. Missing
+ * (NaN) differences make no kink. */
+static int kink_between(double inner, double outer)
+{
+    return inner > 4.0 * outer && inner > 0;
+}
+
+/*
+ * One derivative component at a sample, in sample units per cell: central
+ * where the field is smooth there, one-sided (from the side whose own second
+ * difference is smaller) where the central stencil straddles a kink, so that
+ * a face's normal is not mixed with its neighbour's near an edge of a box.
+ */
+static double kink_aware_diff(const dc_state *d, const size_t at[3], int axis)
+{
+    double f0 = rel_at(d, at, axis, 0), fm = rel_at(d, at, axis, -1), fp = rel_at(d, at, axis, 1);
+    if (isnan(fm) || isnan(fp)) /* the border: one-sided */
+        return isnan(fp) ? f0 - fm : fp - f0;
+    double fmm = rel_at(d, at, axis, -2), fpp = rel_at(d, at, axis, 2);
+    double c0 = fabs(fp - 2 * f0 + fm);
+    double cm = isnan(fmm) ? INFINITY : fabs(f0 - 2 * fm + fmm);
+    double cp = isnan(fpp) ? INFINITY : fabs(fpp - 2 * fp + f0);
+    double outer = fmin(cm, cp);
+    if (!kink_between(c0, outer))
+        return 0.5 * (fp - fm);
+    return cm <= cp ? f0 - fm : fp - f0;
+}
+
+/* The gradient (relative value, inside positive, per world unit) at a sample. */
+static void kink_aware_gradient(const dc_state *d, const size_t at[3], const double *s,
+                                double g[3])
+{
+    for (int a = 0; a < 3; a++)
+        g[a] = kink_aware_diff(d, at, a) / s[a];
+}
+
+/*
+ * Hermite data of the edge from sample `at` (inside state f0 = r0) to at +
+ * e_axis (f1) from the samples alone. Linear interpolation of f0, f1 is
+ * exact where f is linear along the edge. Where the second differences say
+ * the slope jumps inside the edge (kink_between), the field is taken as two
+ * lines, through samples -1, 0 and through 1, 2; the root is that of the
+ * line whose own side of their intersection it falls on. The normal is then
+ * the gradient at the edge end on the root's side of the kink (kink-aware
+ * differences), else the two ends' gradients interpolated at t.
+ */
+static int sampled_crossing(const dc_state *d, const size_t at[3], int axis, const double *s,
+                            double *t, double n[3])
+{
+    double f[6]; /* samples -2 .. 3 along the edge's line */
+    for (int q = 0; q < 6; q++)
+        f[q] = rel_at(d, at, axis, q - 2);
+    double c[4];
+    for (int q = 0; q < 4; q++)
+        c[q] = fabs(f[q] - 2 * f[q + 1] + f[q + 2]); /* centred at q - 1 */
+    int side = 0; /* -1: the crossing is on the first end's line, 1: the second's */
+    double outer = fmax(isnan(c[0]) ? 0 : c[0], isnan(c[3]) ? 0 : c[3]);
+    if (!isnan(c[1]) && !isnan(c[2]) && kink_between(c[1] + c[2], 2 * outer)) {
+        double sa = f[2] - f[1], sb = f[4] - f[3]; /* slopes per cell, sides 0 and 1 */
+        double ta = sa != 0 ? -f[2] / sa : NAN;   /* root of f0 + t sa */
+        double tb = sb != 0 ? 1 - f[3] / sb : NAN; /* root of f1 + (t - 1) sb */
+        double tk = sa != sb ? (f[3] - f[2] - sb) / (sa - sb) : NAN; /* where they meet */
+        if (ta >= 0 && ta <= 1 && !(ta > tk)) {
+            *t = ta;
+            side = -1;
+        } else if (tb >= 0 && tb <= 1 && !(tb < tk)) {
+            *t = tb;
+            side = 1;
+        }
+    }
+    size_t b[3] = {at[0], at[1], at[2]};
+    b[axis]++;
+    double ga[3], gb[3];
+    if (side <= 0)
+        kink_aware_gradient(d, at, s, ga);
+    if (side >= 0)
+        kink_aware_gradient(d, b, s, gb);
+    for (int q = 0; q < 3; q++) {
+        double g = side < 0 ? ga[q] : side > 0 ? gb[q] : ga[q] + *t * (gb[q] - ga[q]);
+        n[q] = -g; /* inside is positive: outward is down the gradient */
+    }
+    return unit(n);
+}
+
+static void dc_place(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned code, double p[3],
+                     float normal[3])
+{
+    const dc_state *d = c->method;
+    const double *s = c->mc.spacing;
+    const size_t at[3] = {i, j, k};
+    double r[8], nsum[3] = {0, 0, 0};
+    qef q;
+    qef_init(&q);
+    c->mc.kernel->cell_values(&c->mc, i, j, k, r);
+    for (int q0 = 0; q0 < 8; q0++) {
+        for (int a = 0; a < 3; a++) {
+            int q1 = q0 | 1 << a;
+            if (q1 == q0 || ((code >> q0) & 1) == ((code >> q1) & 1))
+                continue;
+            double t = r[q0] / (r[q0] - r[q1]), n[3];
+            if (!(t >= ISOSURF_EDGE_MARGIN)) /* NaN: the midpoint, as in mc */
+                t = t == t ? ISOSURF_EDGE_MARGIN : 0.5;
+            if (t > 1.0 - ISOSURF_EDGE_MARGIN)
+                t = 1.0 - ISOSURF_EDGE_MARGIN;
+            int have = 0;
+            if (d->field) {
+                double w[3];
+                for (int b = 0; b < 3; b++)
+                    w[b] = c->mc.origin[b] + (double)(at[b] + (size_t)((q0 >> b) & 1)) * s[b];
+                have = exact_crossing(d, w, a, s[a], &t, n);
+                if (have) {
+                    if (t < ISOSURF_EDGE_MARGIN)
+                        t = ISOSURF_EDGE_MARGIN;
+                    if (t > 1.0 - ISOSURF_EDGE_MARGIN)
+                        t = 1.0 - ISOSURF_EDGE_MARGIN;
+                }
+            }
+            if (!have) {
+                size_t e[3] = {i + (q0 & 1), j + ((q0 >> 1) & 1), k + (q0 >> 2)};
+                have = sampled_crossing(d, e, a, s, &t, n);
+                if (t < ISOSURF_EDGE_MARGIN)
+                    t = ISOSURF_EDGE_MARGIN;
+                if (t > 1.0 - ISOSURF_EDGE_MARGIN)
+                    t = 1.0 - ISOSURF_EDGE_MARGIN;
+            }
+            double x[3];
+            for (int b = 0; b < 3; b++)
+                x[b] = (b == a ? t : (double)((q0 >> b) & 1)) * s[b];
+            qef_add(&q, x, have ? n : NULL);
+            if (have)
+                for (int b = 0; b < 3; b++)
+                    nsum[b] += n[b];
+        }
+    }
+    double y[3];
+    qef_solve(&q, d->threshold, y);
+    if (!(isfinite(y[0]) && isfinite(y[1]) && isfinite(y[2])))
+        for (int b = 0; b < 3; b++) /* cannot happen with finite data; be safe */
+            y[b] = q.mass[b] / (double)q.points;
+    for (int b = 0; b < 3; b++) {
+        double v = y[b] / s[b];
+        if (d->clamp) {
+            if (!(v >= ISOSURF_EDGE_MARGIN))
+                v = ISOSURF_EDGE_MARGIN;
+            if (v > 1.0 - ISOSURF_EDGE_MARGIN)
+                v = 1.0 - ISOSURF_EDGE_MARGIN;
+        }
+        p[b] = v;
+    }
+    if (!normal)
+        return;
+    if (unit(nsum)) {
+        for (int b = 0; b < 3; b++)
+            normal[b] = (float)nsum[b];
+    } else { /* no usable gradient (flat, or NaN/Inf nearby): any unit vector */
+        normal[0] = normal[1] = 0.0f;
+        normal[2] = 1.0f;
+    }
+}
+
+isosurf_status isosurf_extract_dc(const isosurf_volume *v, double level,
+                                  const isosurf_extract_options *o, isosurf_mesh *out,
+                                  isosurf_error *err)
+{
+    ISOSURF_RETURN_IF(!(o->dc_threshold >= 0 && o->dc_threshold <= 1), err,
+                      ISOSURF_ERR_INVALID_ARGUMENT,
+                      "extract: dc_threshold = %g must be in [0, 1] (0: the default %g)",
+                      o->dc_threshold, DC_DEFAULT_THRESHOLD);
+    isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
+    dual_ctx *c = isosurf_calloc(&alloc, 1, sizeof *c);
+    ISOSURF_RETURN_IF(!c, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
+    dc_state d = {
+        .view = v,
+        .sample_sign = (o->flags & ISOSURF_EXTRACT_INVERT) ? -1.0 : 1.0,
+        .threshold = o->dc_threshold > 0 ? o->dc_threshold : DC_DEFAULT_THRESHOLD,
+        .clamp = o->dc_clamp != 0,
+        .field = o->field,
+        .field_user = o->field_user,
+        .level = level,
+        .field_sign = (o->flags & ISOSURF_EXTRACT_INVERT) ? -1.0 : 1.0,
+    };
+    c->place = dc_place;
+    c->method = &d;
+    isosurf_status st = dual_grid_run(c, v, level, o, out, err);
+    isosurf_free(&alloc, c);
+    return st;
+}
