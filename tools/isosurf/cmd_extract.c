@@ -22,6 +22,8 @@ typedef struct extract_args {
     isosurf_method method;
     int threads;
     unsigned relax; /* --relax: surface nets relaxation iterations */
+    double dc_threshold; /* --dc-threshold (0: the library's default) */
+    int dc_clamp;        /* --dc-clamp */
     unsigned flags; /* ISOSURF_EXTRACT_* */
     int ascii, check, json, quiet;
     isosurf_mesh_format format;
@@ -34,6 +36,7 @@ typedef struct extract_run {
     const char *level_source; /* "option", "field" or "otsu" */
     int have_summary;
     cli_volume_summary summary;
+    int exact_hermite; /* dc with the generated field's exact Hermite data */
     isosurf_mesh mesh;
     isosurf_mesh_report report;
     double t_start, t_load, t_extract, t_check, t_write, t_total;
@@ -95,7 +98,8 @@ static int parse_value_option(extract_args *c, cli_args *a, const char *arg)
     int is_method = strcmp(arg, "-m") == 0 || strcmp(arg, "--method") == 0;
     int is_threads = strcmp(arg, "--threads") == 0;
     int is_relax = strcmp(arg, "--relax") == 0;
-    if (!is_out && !is_level && !is_method && !is_threads && !is_relax)
+    int is_dc_threshold = strcmp(arg, "--dc-threshold") == 0;
+    if (!is_out && !is_level && !is_method && !is_threads && !is_relax && !is_dc_threshold)
         return 1;
     const char *v = cli_args_value(a);
     if (!v)
@@ -109,6 +113,11 @@ static int parse_value_option(extract_args *c, cli_args *a, const char *arg)
         c->have_level = 1;
     } else if (is_method) {
         return parse_method(c, v);
+    } else if (is_dc_threshold) {
+        if (!cli_parse_double(v, &c->dc_threshold) || !(c->dc_threshold > 0) ||
+            c->dc_threshold > 1)
+            return cli_usage_error("extract", "--dc-threshold: expected a number in (0, 1] "
+                                   "(dc only), got '%s'", v);
     } else if (is_relax) {
         if (!cli_parse_int(v, 0, EXTRACT_MAX_RELAX, &n))
             return cli_usage_error("extract", "--relax: expected an integer in 0..%d "
@@ -127,7 +136,7 @@ static int parse_value_option(extract_args *c, cli_args *a, const char *arg)
 static int parse_flag(extract_args *c, cli_args *a, const char *arg)
 {
     static const char *const names[] = {"--no-normals", "--invert", "--ascii", "--check",
-                                        "--json", "--quiet", "-q"};
+                                        "--json", "--quiet", "-q", "--dc-clamp"};
     size_t n = sizeof names / sizeof names[0], which = n;
     for (size_t i = 0; i < n; i++)
         if (strcmp(arg, names[i]) == 0)
@@ -142,6 +151,7 @@ static int parse_flag(extract_args *c, cli_args *a, const char *arg)
     case 2: c->ascii = 1; break;
     case 3: c->check = 1; break;
     case 4: c->json = 1; break;
+    case 7: c->dc_clamp = 1; break;
     default: c->quiet = 1; break;
     }
     return 0;
@@ -239,6 +249,11 @@ static int run_extract(const extract_args *c, extract_run *r)
     opts.relax_iterations = c->relax;
     if (c->relax > 0 && c->method != ISOSURF_METHOD_SN)
         cli_note(c->quiet, "--relax applies to -m sn only; ignored");
+    opts.dc_threshold = c->dc_threshold;
+    opts.dc_clamp = c->dc_clamp;
+    if ((c->dc_clamp || c->dc_threshold > 0) && c->method != ISOSURF_METHOD_DC)
+        cli_note(c->quiet, "--dc-clamp and --dc-threshold apply to -m dc only; ignored");
+    r->exact_hermite = c->method == ISOSURF_METHOD_DC && cli_input_exact_field(&r->in, &opts);
     opts.progress = cli_progress_callback;
     opts.progress_user = &progress;
     isosurf_error err = {0};
@@ -311,6 +326,11 @@ static void print_json(const extract_args *c, const extract_run *r)
     const char *method = isosurf_method_name(c->method);
     cli_json_kv_string(&j, "method", method);
     cli_json_kv_uint(&j, "relax", c->relax);
+    if (c->method == ISOSURF_METHOD_DC) {
+        cli_json_kv_string(&j, "hermite", r->exact_hermite ? "exact" : "samples");
+        cli_json_kv_bool(&j, "dc_clamp", c->dc_clamp != 0);
+        cli_json_kv_double(&j, "dc_threshold", c->dc_threshold > 0 ? c->dc_threshold : 0.1);
+    }
     cli_json_kv_int(&j, "threads", resolve_threads(c->threads));
     cli_json_kv_bool(&j, "normals", r->mesh.normals != NULL);
     cli_json_kv_bool(&j, "invert", (c->flags & ISOSURF_EXTRACT_INVERT) != 0);

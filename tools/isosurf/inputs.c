@@ -3,6 +3,7 @@
 
 #include "cli.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -173,6 +174,7 @@ static int open_gen(const char *spec, const cli_input_options *o, cli_input *in)
     if (isosurf_field_generate(in->kind, in->gen_n, o->seed, &in->data, NULL, &err) != ISOSURF_OK)
         return cli_fail_error(spec, &err);
     in->is_gen = 1;
+    in->seed = o->seed;
     in->format = "generated";
     return 0;
 }
@@ -204,8 +206,10 @@ int cli_input_open(const char *spec, const cli_input_options *o, cli_input *in)
         cli_input_close(in);
         return rc;
     }
-    if (o->have_spacing)
+    if (o->have_spacing) {
         memcpy(in->data.view.spacing, o->spacing, sizeof o->spacing);
+        in->spacing_overridden = 1;
+    }
     return 0;
 }
 
@@ -213,4 +217,23 @@ void cli_input_close(cli_input *in)
 {
     isosurf_volume_data_free(&in->data);
     memset(in, 0, sizeof *in);
+}
+
+static double exact_field(void *user, const double p[3], double gradient[3])
+{
+    const cli_input *in = user;
+    double f;
+    if (isosurf_field_eval(in->kind, in->seed, p, &f, gradient, NULL) != ISOSURF_OK)
+        return NAN; /* the library then keeps the sampled Hermite data */
+    return f;
+}
+
+int cli_input_exact_field(const cli_input *in, isosurf_extract_options *options)
+{
+    if (!in->is_gen || in->spacing_overridden ||
+        (in->kind != ISOSURF_FIELD_BOX && in->kind != ISOSURF_FIELD_CSG))
+        return 0;
+    options->field = exact_field;
+    options->field_user = (void *)in;
+    return 1;
 }

@@ -42,6 +42,8 @@ typedef struct cli_input {
     int is_gen;
     isosurf_field_kind kind; /* when is_gen */
     size_t gen_n;
+    uint64_t seed;           /* when is_gen */
+    int spacing_overridden;  /* --spacing replaced the input's spacing */
     const char *format;      /* "generated", "raw", "nrrd", "nifti", "npy", or NULL */
 } cli_input;
 
@@ -59,5 +61,11 @@ int cli_input_check(const char *cmd, const char *spec, const cli_input_options *
 int cli_input_open(const char *spec, const cli_input_options *o, cli_input *in);
 
 void cli_input_close(cli_input *in);
+
+/* Sets options->field to the exact field (isosurf_field_eval) for gen:box
+ * and gen:csg, the fields with sharp features, where dual contouring needs
+ * exact Hermite data; nothing for other inputs, or when --spacing moved the
+ * samples off the field. Returns 1 if set. `in` must outlive the call. */
+int cli_input_exact_field(const cli_input *in, isosurf_extract_options *options);
 
 #endif /* ISOSURF_CLI_INPUTS_H */
