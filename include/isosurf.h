@@ -283,13 +283,42 @@ typedef struct isosurf_extract_options {
  * set gives a closed, manifold, consistently oriented mesh, with no
  * ambiguity to resolve (more triangles than mc, of worse shape).
  *
+ * dc (dual contouring, Ju, Losasso, Schaefer & Warren 2002) has the cells,
+ * quads and diagonal rule of sn (so the same triangle count and topology:
+ * closed and consistently oriented on a closed level set, with one
+ * non-manifold edge per cell face whose corners alternate, none elsewhere),
+ * and puts each cell's vertex at the minimiser of the quadratic error
+ * function of its Hermite data: for every crossed edge of the cell, the
+ * plane through the crossing with the surface normal there. The minimiser
+ * is taken about the mass point of the crossings, with singular values
+ * below dc_threshold (default 0.1) of the largest dropped, so vertices land
+ * on sharp edges and corners and stay on flat parts. Hermite data: with
+ * `field` set, exact (each crossing found on the field between the edge's
+ * ends, the normal its gradient there); else from the samples: linear
+ * crossings and central-difference gradients, except where the samples'
+ * second differences show a kink inside the edge (a crease of the field),
+ * where the root and the gradient come from the samples on the crossing's
+ * side of it. Guaranteed (tests/test_dual_contouring.c): on the box and csg
+ * fields, the vertex of every cell holding a box corner is within 1e-3 of
+ * the spacing of the corner, and of every cell crossed by a box edge within
+ * 1e-3 of the edge's line, with exact data; with sampled data within 0.1 of
+ * the spacing on the box (the box is then reproduced to float rounding).
+ * Not guaranteed: a vertex inside its cell (set dc_clamp for that: each
+ * coordinate is clamped into the cell shrunk by ISOSURF_EDGE_MARGIN of the
+ * spacing; on rough data the unclamped minimiser often leaves its cell),
+ * and no self-intersections (a vertex off its cell can fold triangles);
+ * manifold output where a cell holds several pieces of the surface (one
+ * vertex joins them). Normals: the normalised mean of the cell's Hermite
+ * normals. Without `field`, translating the grid moves every vertex and
+ * changes no index.
+ *
  * Samples exactly at the level count as inside. Where a crossing would fall
  * exactly on a sample, the vertex is moved along its edge by at most
  * ISOSURF_EDGE_MARGIN of the edge length, so that no two vertices coincide and
  * no triangle has zero area.
  *
- * Errors: INVALID_ARGUMENT (bad view, NaN level), TOO_LARGE (more than
- * 2^32 - 1 vertices), NO_MEMORY, CANCELLED.
+ * Errors: INVALID_ARGUMENT (bad view, NaN level, dc_threshold outside
+ * [0, 1]), TOO_LARGE (more than 2^32 - 1 vertices), NO_MEMORY, CANCELLED.
  */
 isosurf_status isosurf_extract(const isosurf_volume *volume, double level,
                                const isosurf_extract_options *options, isosurf_mesh *out,
