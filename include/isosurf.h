@@ -196,12 +196,14 @@ typedef enum isosurf_method {
     ISOSURF_METHOD_MT = 4,      /* marching tetrahedra (Doi & Koide 1991): every cell split
                                    into six tetrahedra around its main diagonal; one
                                    vertex per crossed grid edge or face/body diagonal */
-    ISOSURF_METHOD_DC = 5       /* dual contouring (Ju et al. 2002): one vertex per cell
+    ISOSURF_METHOD_DC = 5,      /* dual contouring (Ju et al. 2002): one vertex per cell
                                    with a sign change, at the minimizer of the QEF of its
-                                   Hermite data; the quads of sn. (6 is kept for mdc.) */
+                                   Hermite data; the quads of sn */
+    ISOSURF_METHOD_MDC = 6      /* manifold dual contouring (Schaefer, Ju & Warren 2007):
+                                   dc with one vertex per surface piece of a cell */
 } isosurf_method;
 
-/* "mc", "mc33", "sn", "mt", "dc"; NULL for an unknown method. */
+/* "mc", "mc33", "sn", "mt", "dc", "mdc"; NULL for an unknown method. */
 const char *isosurf_method_name(isosurf_method method);
 /* Parses a method name. Returns 1 on success, 0 if unknown. */
 int isosurf_method_parse(const char *name, isosurf_method *out);
@@ -231,7 +233,7 @@ typedef struct isosurf_extract_options {
     isosurf_progress_fn progress;      /* NULL: none */
     void *progress_user;
     unsigned relax_iterations;         /* sn only (others ignore it): 0: none */
-    /* dc only (the others ignore these): */
+    /* dc and mdc only (the others ignore these): */
     double dc_threshold;               /* QEF singular values below this fraction of
                                           the largest are dropped, in [0, 1]; 0: 0.1 */
     int dc_clamp;                      /* nonzero: every vertex kept inside its cell */
@@ -244,8 +246,8 @@ typedef struct isosurf_extract_options {
  * frees with isosurf_mesh_free; on error it is left zeroed).
  *
  * Guarantees of every method: welded vertices (one per crossed grid edge for
- * mc), world coordinates, outward normals, no zero-area triangles, and output
- * byte-identical for every thread count. For mc, mc33 and mt: a closed level set
+ * mc), world coordinates, outward normals, no zero-area triangles (except dc
+ * and mdc, below), and output byte-identical for every thread count. For mc, mc33 and mt: a closed level set
  * (one that does not reach the grid border) gives a closed, manifold,
  * consistently oriented mesh. mc33 also gives each cell the topology of the
  * trilinear interpolant's level set (tunnels, joined or separated corners),
@@ -306,11 +308,24 @@ typedef struct isosurf_extract_options {
  * Not guaranteed: a vertex inside its cell (set dc_clamp for that: each
  * coordinate is clamped into the cell shrunk by ISOSURF_EDGE_MARGIN of the
  * spacing; on rough data the unclamped minimiser often leaves its cell),
- * and no self-intersections (a vertex off its cell can fold triangles);
- * manifold output where a cell holds several pieces of the surface (one
- * vertex joins them). Normals: the normalised mean of the cell's Hermite
- * normals. Without `field`, translating the grid moves every vertex and
- * changes no index.
+ * no self-intersections (a vertex off its cell can fold triangles), no
+ * zero-area triangles (on integer data with many samples at the level,
+ * neighbouring minimisers can coincide or line up), and manifold output
+ * where a cell holds several pieces of the surface (one vertex joins them).
+ * Normals: the normalised mean of the cell's Hermite normals. Without
+ * `field`, translating the grid moves every vertex and changes no index.
+ *
+ * mdc (manifold dual contouring, Schaefer, Ju & Warren 2007, on the uniform
+ * grid) is dc with one vertex per polygon of the mc table in each cell (the
+ * QEF of that polygon's edges only), and each crossed edge's quad joining
+ * the vertices of the polygons that use it: the dual of the mc mesh, which
+ * is closed and manifold. Where no cell holds two pieces it is dc, byte for
+ * byte. It is manifold except at "doubly joined" faces, cell faces whose
+ * corners alternate and whose four crossed edges lie on one polygon in each
+ * of the two cells: the two polygons share both segments of the face, so
+ * their vertices are joined by one edge of four triangles (one non-manifold
+ * edge per such face; about 1 in 20 of dc's non-manifold edges on noise).
+ * Closed and oriented on a closed level set. Not guaranteed: as dc.
  *
  * Samples exactly at the level count as inside. Where a crossing would fall
  * exactly on a sample, the vertex is moved along its edge by at most

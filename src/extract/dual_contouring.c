@@ -30,7 +30,14 @@
  * the QEF is solved from A^T A (qef.c), not by a QR of the rows; clamping is
  * per axis, not a constrained minimisation. A cell whose surface has several
  * pieces gets one vertex (as in surface nets), so such meshes can have
- * non-manifold vertices and edges; manifold dual contouring would split it.
+ * non-manifold vertices and edges.
+ *
+ * Manifold dual contouring (S. Schaefer, T. Ju, J. Warren, "Manifold dual
+ * contouring", IEEE TVCG 2007), here on the uniform grid only (no octree, so
+ * none of the paper's clustering tests): one vertex per polygon of the mc
+ * table in a cell, placed by the QEF of that polygon's edges alone
+ * (mdc_components, dual_grid.h's components). Not manifold at a face whose
+ * two segments both lie on one polygon in each of its cells (isosurf.h).
  */
 #include "dual_grid.h"
 #include "methods.h"
@@ -222,8 +229,8 @@ static int sampled_crossing(const dc_state *d, const size_t at[3], int axis, con
     return unit(n);
 }
 
-static void dc_place(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned code, double p[3],
-                     float normal[3])
+static void dc_place(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned code,
+                     unsigned edges, double p[3], float normal[3])
 {
     const dc_state *d = c->method;
     const double *s = c->mc.spacing;
@@ -236,6 +243,11 @@ static void dc_place(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned c
         for (int a = 0; a < 3; a++) {
             int q1 = q0 | 1 << a;
             if (q1 == q0 || ((code >> q0) & 1) == ((code >> q1) & 1))
+                continue;
+            /* edge 4 a + r, r from the other two coordinates (mc_table.h) */
+            int lo_axis = a == 0 ? 1 : 0, hi_axis = a == 2 ? 1 : 2;
+            int edge = 4 * a + ((q0 >> lo_axis) & 1) + 2 * ((q0 >> hi_axis) & 1);
+            if (!((edges >> edge) & 1))
                 continue;
             double t = r[q0] / (r[q0] - r[q1]), n[3];
             if (!(t >= ISOSURF_EDGE_MARGIN)) /* NaN: the midpoint, as in mc */
@@ -298,9 +310,29 @@ static void dc_place(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned c
     }
 }
 
-isosurf_status isosurf_extract_dc(const isosurf_volume *v, double level,
-                                  const isosurf_extract_options *o, isosurf_mesh *out,
-                                  isosurf_error *err)
+/*
+ * Manifold dual contouring's pieces per cell: the polygons of the mc table
+ * (mc_case_cycles), one vertex each. The mc table is face-consistent and its
+ * mesh closed and manifold; the mdc mesh is that mesh's dual (a vertex per
+ * polygon, a quad per mc vertex joining the four polygons around its edge).
+ */
+static void mdc_components(dual_components *parts)
+{
+    for (unsigned code = 0; code < 256; code++) {
+        mc_cycles cy;
+        mc_case_cycles(code, &cy);
+        parts->count[code] = (uint8_t)cy.count;
+        for (int q = 0; q < cy.count; q++)
+            for (int e = 0; e < cy.length[q]; e++) {
+                parts->edges[code][q] |= (uint16_t)(1u << cy.edges[q][e]);
+                parts->of_edge[code][cy.edges[q][e]] = (uint8_t)q;
+            }
+    }
+}
+
+static isosurf_status extract_dual_contouring(const isosurf_volume *v, double level,
+                                              const isosurf_extract_options *o, int manifold,
+                                              isosurf_mesh *out, isosurf_error *err)
 {
     ISOSURF_RETURN_IF(!(o->dc_threshold >= 0 && o->dc_threshold <= 1), err,
                       ISOSURF_ERR_INVALID_ARGUMENT,
@@ -309,6 +341,16 @@ isosurf_status isosurf_extract_dc(const isosurf_volume *v, double level,
     isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
     dual_ctx *c = isosurf_calloc(&alloc, 1, sizeof *c);
     ISOSURF_RETURN_IF(!c, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
+    dual_components *parts = NULL;
+    if (manifold) {
+        parts = isosurf_calloc(&alloc, 1, sizeof *parts);
+        if (!parts) {
+            isosurf_free(&alloc, c);
+            return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
+        }
+        mdc_components(parts);
+        c->components = parts;
+    }
     dc_state d = {
         .view = v,
         .sample_sign = (o->flags & ISOSURF_EXTRACT_INVERT) ? -1.0 : 1.0,
@@ -322,6 +364,21 @@ isosurf_status isosurf_extract_dc(const isosurf_volume *v, double level,
     c->place = dc_place;
     c->method = &d;
     isosurf_status st = dual_grid_run(c, v, level, o, out, err);
+    isosurf_free(&alloc, parts);
     isosurf_free(&alloc, c);
     return st;
+}
+
+isosurf_status isosurf_extract_dc(const isosurf_volume *v, double level,
+                                  const isosurf_extract_options *o, isosurf_mesh *out,
+                                  isosurf_error *err)
+{
+    return extract_dual_contouring(v, level, o, 0, out, err);
+}
+
+isosurf_status isosurf_extract_mdc(const isosurf_volume *v, double level,
+                                   const isosurf_extract_options *o, isosurf_mesh *out,
+                                   isosurf_error *err)
+{
+    return extract_dual_contouring(v, level, o, 1, out, err);
 }

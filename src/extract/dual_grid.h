@@ -3,7 +3,8 @@
  * one vertex per active cell, one quad per crossed grid edge whose four
  * cells are in the grid, split along the better diagonal, on the slab
  * driver. A method supplies only where a cell's vertex goes (surface nets:
- * the mean of the edge crossings; dual contouring: the QEF minimizer).
+ * the mean of the edge crossings; dual contouring: the QEF minimizer), and,
+ * optionally, several vertices per cell, one per surface piece (mdc).
  */
 #ifndef ISOSURF_DUAL_GRID_H
 #define ISOSURF_DUAL_GRID_H
@@ -12,18 +13,31 @@
 
 struct dual_ctx;
 
-/* The vertex of active cell (i, j, k) with case code `code` (bit q set when
- * corner q = x + 2y + 4z is inside): p in cell units ([0, 1]^3 is the cell;
- * a method may leave it), and, when `normal` is not NULL, its outward unit
- * normal. Must give the same bits on every call for the same cell (a slab
- * recomputes the layer below it) and may be called from several threads. */
+/* A vertex of active cell (i, j, k) with case code `code` (bit q set when
+ * corner q = x + 2y + 4z is inside), the one that serves the crossed edges
+ * in the mask `edges` (edge numbers of mc_table.h; all of the cell's
+ * crossed edges, 0xfff, with one vertex per cell): p in cell units
+ * ([0, 1]^3 is the cell; a method may leave it), and, when `normal` is not
+ * NULL, its outward unit normal. Must give the same bits on every call for
+ * the same vertex (a slab recomputes the layer below it) and may be called
+ * from several threads. */
 typedef void (*dual_place_fn)(const struct dual_ctx *c, size_t i, size_t j, size_t k,
-                              unsigned code, double p[3], float normal[3]);
+                              unsigned code, unsigned edges, double p[3], float normal[3]);
+
+/* Several vertices per cell (manifold dual contouring): for each case code,
+ * the number of surface pieces in a cell, the crossed edges of each, and the
+ * piece of each crossed edge. The pieces of a cell are numbered in order. */
+typedef struct dual_components {
+    uint8_t count[256];
+    uint16_t edges[256][MC_MAX_CYCLES];
+    uint8_t of_edge[256][12];
+} dual_components;
 
 typedef struct dual_ctx {
     mc_ctx mc; /* grid, threshold, kernel; the mc-only fields stay unused */
     dual_place_fn place;
     const void *method; /* the method's own read-only state */
+    const dual_components *components; /* NULL: one vertex per active cell */
 } dual_ctx;
 
 /* Sets up c->mc from the view (mc_ctx_setup) and runs the driver with

@@ -20,6 +20,7 @@ static const struct {
     {ISOSURF_METHOD_SN, "sn", isosurf_extract_sn},
     {ISOSURF_METHOD_MT, "mt", isosurf_extract_mt},
     {ISOSURF_METHOD_DC, "dc", isosurf_extract_dc},
+    {ISOSURF_METHOD_MDC, "mdc", isosurf_extract_mdc},
 };
 
 #define DEFAULT_METHOD ISOSURF_METHOD_MC33

@@ -17,5 +17,6 @@ ISOSURF_METHOD_FN(isosurf_extract_mc33); /* mc.c with mc33_topology.c, mc33_plan
 ISOSURF_METHOD_FN(isosurf_extract_sn);   /* surface_nets.c */
 ISOSURF_METHOD_FN(isosurf_extract_mt);   /* marching_tetrahedra.c */
 ISOSURF_METHOD_FN(isosurf_extract_dc);   /* dual_contouring.c with qef.c, surface_nets.c */
+ISOSURF_METHOD_FN(isosurf_extract_mdc);  /* dual_contouring.c (manifold) */
 
 #endif /* ISOSURF_METHODS_H */

@@ -63,15 +63,33 @@
 /* The grid driver (dual_grid.h) lives here; surface nets is its first user. */
 typedef dual_ctx sn_ctx;
 
+/* One layer of cells: per vertex slot (cell i + j*(nx-1) times the slots per
+ * cell, plus the component) a vertex id and a position relative to the grid
+ * origin; with components, each cell's case code. */
+typedef struct dual_layer {
+    uint32_t *id;
+    float *pos;
+    uint8_t *code;
+} dual_layer;
+
 /* Per thread: inside masks of three planes (k-1, k, k+1), one row of column
- * codes, and for the cells of two layers (k-1, k) a vertex id and a position
- * (relative to the grid origin) each, indexed by cell (i + j*(nx-1)). */
+ * codes, and two layers of cells (k-1, k). */
 typedef struct sn_scratch {
     uint8_t *col;
     uint8_t *mask[3];
-    uint32_t *id[2];
-    float *pos[2];
+    dual_layer layer[2];
 } sn_scratch;
+
+/* Vertex slots per cell: 1, or MC_MAX_CYCLES with components. */
+static size_t slots_per_cell(const sn_ctx *c) { return c->components ? MC_MAX_CYCLES : 1; }
+
+/* The slot of the vertex that serves edge e of cell `cell` in layer l. */
+static inline size_t slot_of(const sn_ctx *c, const dual_layer *l, size_t cell, int e)
+{
+    if (!c->components)
+        return cell;
+    return cell * MC_MAX_CYCLES + c->components->of_edge[l->code[cell]][e];
+}
 
 static void sn_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
 {
@@ -80,8 +98,9 @@ static void sn_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
     for (int p = 0; p < 3; p++)
         isosurf_free(a, s->mask[p]);
     for (int p = 0; p < 2; p++) {
-        isosurf_free(a, s->id[p]);
-        isosurf_free(a, s->pos[p]);
+        isosurf_free(a, s->layer[p].id);
+        isosurf_free(a, s->layer[p].pos);
+        isosurf_free(a, s->layer[p].code);
     }
     isosurf_free(a, s->col);
     isosurf_free(a, s);
@@ -91,6 +110,7 @@ static void *sn_scratch_new(void *vctx, const isosurf_allocator *a)
 {
     const sn_ctx *c = vctx;
     size_t plane = c->mc.nx * c->mc.ny, cells = (c->mc.nx - 1) * (c->mc.ny - 1);
+    size_t slots = cells * slots_per_cell(c);
     sn_scratch *s = isosurf_calloc(a, 1, sizeof *s);
     if (!s)
         return NULL;
@@ -98,8 +118,10 @@ static void *sn_scratch_new(void *vctx, const isosurf_allocator *a)
     for (int p = 0; p < 3; p++)
         ok &= (s->mask[p] = isosurf_alloc(a, plane)) != NULL;
     for (int p = 0; p < 2; p++) {
-        ok &= (s->id[p] = isosurf_alloc(a, cells * sizeof(uint32_t))) != NULL;
-        ok &= (s->pos[p] = isosurf_alloc(a, cells * 3 * sizeof(float))) != NULL;
+        ok &= (s->layer[p].id = isosurf_alloc(a, slots * sizeof(uint32_t))) != NULL;
+        ok &= (s->layer[p].pos = isosurf_alloc(a, slots * 3 * sizeof(float))) != NULL;
+        if (c->components)
+            ok &= (s->layer[p].code = isosurf_alloc(a, cells)) != NULL;
     }
     if (!ok) { /* the struct was zeroed, so freeing the NULLs is fine */
         sn_scratch_free(vctx, s, a);
@@ -108,14 +130,19 @@ static void *sn_scratch_new(void *vctx, const isosurf_allocator *a)
     return s;
 }
 
-/* Active cells of one layer. */
+/* Vertices of one layer: its active cells (times their components). */
 static size_t count_cells(const sn_ctx *c, const uint8_t *m0, const uint8_t *m1, uint8_t *col)
 {
-    size_t nx = c->mc.nx, ny = c->mc.ny, n = 0;
+    size_t nx = c->mc.nx, ny = c->mc.ny, cx = nx - 1, n = 0;
     for (size_t j = 0; j + 1 < ny; j++) {
         column_codes(m0, m1, j, nx, col);
-        for (size_t i = 0; i + 1 < nx; i++)
-            n += (size_t)cell_is_active(col, i);
+        if (!c->components) {
+            for (size_t i = 0; i < cx; i++)
+                n += (size_t)cell_is_active(col, i);
+            continue;
+        }
+        for (size_t i = next_active_cell(col, 0, cx); i < cx; i = next_active_cell(col, i + 1, cx))
+            n += c->components->count[column_pair_code(col, i)];
     }
     return n;
 }
@@ -236,29 +263,36 @@ static void cell_normal(const sn_ctx *c, size_t i, size_t j, size_t k, const dou
  * the same floats as its owner.
  */
 static void layer_cells(const sn_ctx *c, size_t k, const uint8_t *m0, const uint8_t *m1,
-                        uint8_t *col, size_t first, uint32_t *id, float *pos, isosurf_mesh *mesh)
+                        uint8_t *col, size_t first, dual_layer *l, isosurf_mesh *mesh)
 {
-    size_t nx = c->mc.nx, ny = c->mc.ny, cx = nx - 1, v = first;
+    size_t nx = c->mc.nx, ny = c->mc.ny, cx = nx - 1, v = first, per = slots_per_cell(c);
     for (size_t j = 0; j + 1 < ny; j++) {
         column_codes(m0, m1, j, nx, col);
         for (size_t i = next_active_cell(col, 0, cx); i < cx; i = next_active_cell(col, i + 1, cx)) {
             unsigned code = column_pair_code(col, i);
-            double p[3];
-            float *normal = mesh && c->mc.with_normals ? mesh->normals + 3 * v : NULL;
-            c->place(c, i, j, k, code, p, normal);
             size_t cell = j * cx + i, at[3] = {i, j, k};
-            double rel[3];
-            for (int a = 0; a < 3; a++) {
-                rel[a] = ((double)at[a] + p[a]) * c->mc.spacing[a];
-                pos[3 * cell + (size_t)a] = (float)rel[a];
+            int parts = c->components ? c->components->count[code] : 1;
+            if (c->components)
+                l->code[cell] = (uint8_t)code;
+            for (int part = 0; part < parts; part++) {
+                unsigned edges = c->components ? c->components->edges[code][part] : 0xfffu;
+                double p[3];
+                float *normal = mesh && c->mc.with_normals ? mesh->normals + 3 * v : NULL;
+                c->place(c, i, j, k, code, edges, p, normal);
+                size_t slot = cell * per + (size_t)part;
+                double rel[3];
+                for (int a = 0; a < 3; a++) {
+                    rel[a] = ((double)at[a] + p[a]) * c->mc.spacing[a];
+                    l->pos[3 * slot + (size_t)a] = (float)rel[a];
+                }
+                l->id[slot] = (uint32_t)v;
+                if (mesh) {
+                    float *out = mesh->positions + 3 * v;
+                    for (int a = 0; a < 3; a++)
+                        out[a] = (float)(c->mc.origin[a] + rel[a]);
+                }
+                v++;
             }
-            id[cell] = (uint32_t)v;
-            if (mesh) {
-                float *out = mesh->positions + 3 * v;
-                for (int a = 0; a < 3; a++)
-                    out[a] = (float)(c->mc.origin[a] + rel[a]);
-            }
-            v++;
         }
     }
 }
@@ -316,9 +350,8 @@ static uint32_t *emit_quad(const uint32_t id[4], const float *p[4], int forward,
  * edge's start: counter-clockwise around +a, which is outward when the start
  * sample is inside.
  */
-static uint32_t *plane_quads(const sn_ctx *c, const uint8_t *m, const uint32_t *id0,
-                             const float *pos0, const uint32_t *id1, const float *pos1,
-                             uint32_t *out)
+static uint32_t *plane_quads(const sn_ctx *c, const uint8_t *m, const dual_layer *l0,
+                             const dual_layer *l1, uint32_t *out)
 {
     size_t nx = c->mc.nx, ny = c->mc.ny, cx = nx - 1;
     for (size_t j = 0; j < ny; j++) {
@@ -333,15 +366,23 @@ static uint32_t *plane_quads(const sn_ctx *c, const uint8_t *m, const uint32_t *
             if (j >= 1 && has_next_row && r[i] != r[i + 1]) {
                 /* x edge: (dy, dz) -> cells (i, j-1, k-1), (i, j, k-1), (i, j, k), (i, j-1, k) */
                 size_t lo = (j - 1) * cx + i, hi = j * cx + i;
-                uint32_t id[4] = {id0[lo], id0[hi], id1[hi], id1[lo]};
-                const float *p[4] = {pos0 + 3 * lo, pos0 + 3 * hi, pos1 + 3 * hi, pos1 + 3 * lo};
+                /* the edge is x edge (y, z) = (1,1), (0,1), (0,0), (1,0) of those cells */
+                size_t q[4] = {slot_of(c, l0, lo, 3), slot_of(c, l0, hi, 2), slot_of(c, l1, hi, 0),
+                               slot_of(c, l1, lo, 1)};
+                uint32_t id[4] = {l0->id[q[0]], l0->id[q[1]], l1->id[q[2]], l1->id[q[3]]};
+                const float *p[4] = {l0->pos + 3 * q[0], l0->pos + 3 * q[1], l1->pos + 3 * q[2],
+                                     l1->pos + 3 * q[3]};
                 out = emit_quad(id, p, r[i], out);
             }
             if (i >= 1 && has_next_row && r[i] != r[i + nx]) {
                 /* y edge: (dz, dx) -> cells (i-1, j, k-1), (i-1, j, k), (i, j, k), (i, j, k-1) */
                 size_t lo = j * cx + i - 1, hi = j * cx + i;
-                uint32_t id[4] = {id0[lo], id1[lo], id1[hi], id0[hi]};
-                const float *p[4] = {pos0 + 3 * lo, pos1 + 3 * lo, pos1 + 3 * hi, pos0 + 3 * hi};
+                /* y edge (x, z) = (1,1), (1,0), (0,0), (0,1) of those cells */
+                size_t q[4] = {slot_of(c, l0, lo, 7), slot_of(c, l1, lo, 5), slot_of(c, l1, hi, 4),
+                               slot_of(c, l0, hi, 6)};
+                uint32_t id[4] = {l0->id[q[0]], l1->id[q[1]], l1->id[q[2]], l0->id[q[3]]};
+                const float *p[4] = {l0->pos + 3 * q[0], l1->pos + 3 * q[1], l1->pos + 3 * q[2],
+                                     l0->pos + 3 * q[3]};
                 out = emit_quad(id, p, r[i], out);
             }
         }
@@ -351,8 +392,8 @@ static uint32_t *plane_quads(const sn_ctx *c, const uint8_t *m, const uint32_t *
 
 /* The quads of the z edges between planes k (m0) and k+1 (m1), cells of
  * layer k: (dx, dy) -> (i-1, j-1), (i, j-1), (i, j), (i-1, j). */
-static uint32_t *z_quads(const sn_ctx *c, const uint8_t *m0, const uint8_t *m1, const uint32_t *id,
-                         const float *pos, uint32_t *out)
+static uint32_t *z_quads(const sn_ctx *c, const uint8_t *m0, const uint8_t *m1,
+                         const dual_layer *l, uint32_t *out)
 {
     size_t nx = c->mc.nx, ny = c->mc.ny, cx = nx - 1;
     for (size_t j = 1; j + 1 < ny; j++)
@@ -365,9 +406,13 @@ static uint32_t *z_quads(const sn_ctx *c, const uint8_t *m0, const uint8_t *m1, 
             if (m0[at] == m1[at])
                 continue;
             size_t c00 = (j - 1) * cx + i - 1, c10 = c00 + 1, c01 = c00 + cx, c11 = c01 + 1;
-            uint32_t q[4] = {id[c00], id[c10], id[c11], id[c01]};
-            const float *p[4] = {pos + 3 * c00, pos + 3 * c10, pos + 3 * c11, pos + 3 * c01};
-            out = emit_quad(q, p, m0[at], out);
+            /* z edge (x, y) = (1,1), (0,1), (0,0), (1,0) of those cells */
+            size_t q[4] = {slot_of(c, l, c00, 11), slot_of(c, l, c10, 10), slot_of(c, l, c11, 8),
+                           slot_of(c, l, c01, 9)};
+            uint32_t id[4] = {l->id[q[0]], l->id[q[1]], l->id[q[2]], l->id[q[3]]};
+            const float *p[4] = {l->pos + 3 * q[0], l->pos + 3 * q[1], l->pos + 3 * q[2],
+                                 l->pos + 3 * q[3]};
+            out = emit_quad(id, p, m0[at], out);
         }
     return out;
 }
@@ -377,40 +422,36 @@ static void sn_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *vo
 {
     const sn_ctx *c = vctx;
     sn_scratch *s = vs;
-    /* m[0], m[1], m[2]: planes k-1, k, k+1; id/pos[0], [1]: layers k-1, k. */
+    /* m[0], m[1], m[2]: planes k-1, k, k+1; l[0], l[1]: layers k-1, k. */
     uint8_t *m[3] = {s->mask[0], s->mask[1], s->mask[2]};
-    uint32_t *id[2] = {s->id[0], s->id[1]};
-    float *pos[2] = {s->pos[0], s->pos[1]};
+    dual_layer *l[2] = {&s->layer[0], &s->layer[1]};
 
     c->mc.kernel->mask_plane(&c->mc, k0, m[1]);
     if (k0 > 0) { /* the layer below belongs to the previous slab: recompute it */
         c->mc.kernel->mask_plane(&c->mc, k0 - 1, m[0]);
         if (voff[k0] > voff[k0 - 1])
-            layer_cells(c, k0 - 1, m[0], m[1], s->col, voff[k0 - 1], id[0], pos[0], NULL);
+            layer_cells(c, k0 - 1, m[0], m[1], s->col, voff[k0 - 1], l[0], NULL);
     }
     for (size_t k = k0; k < k1; k++) {
         c->mc.kernel->mask_plane(&c->mc, k + 1, m[2]);
         /* Pass 1's counts say which layers are empty: no quad of an empty
          * layer's triangles can refer to a cell of an empty layer. */
         if (voff[k + 1] > voff[k])
-            layer_cells(c, k, m[1], m[2], s->col, voff[k], id[1], pos[1], mesh);
+            layer_cells(c, k, m[1], m[2], s->col, voff[k], l[1], mesh);
         if (toff[k + 1] > toff[k]) {
             uint32_t *out = mesh->indices + 3 * toff[k];
             if (k >= 1)
-                out = plane_quads(c, m[1], id[0], pos[0], id[1], pos[1], out);
-            out = z_quads(c, m[1], m[2], id[1], pos[1], out);
+                out = plane_quads(c, m[1], l[0], l[1], out);
+            out = z_quads(c, m[1], m[2], l[1], out);
             ISOSURF_ASSERT(out == mesh->indices + 3 * toff[k + 1]);
         }
         uint8_t *tm = m[0];
         m[0] = m[1];
         m[1] = m[2];
         m[2] = tm;
-        uint32_t *ti = id[0];
-        id[0] = id[1];
-        id[1] = ti;
-        float *tp = pos[0];
-        pos[0] = pos[1];
-        pos[1] = tp;
+        dual_layer *tl = l[0];
+        l[0] = l[1];
+        l[1] = tl;
     }
 }
 
@@ -573,9 +614,10 @@ static const slab_method sn_slab_method = {sn_scratch_new, sn_scratch_free, sn_c
 
 /* Surface nets' vertex: the mean of the edge crossings, with the trilinear
  * blend of the corners' gradients as normal. */
-static void sn_place(const sn_ctx *c, size_t i, size_t j, size_t k, unsigned code, double p[3],
-                     float normal[3])
+static void sn_place(const sn_ctx *c, size_t i, size_t j, size_t k, unsigned code,
+                     unsigned edges, double p[3], float normal[3])
 {
+    (void)edges; /* one vertex per cell: all of them */
     cell_point(c, i, j, k, code, p);
     if (normal)
         cell_normal(c, i, j, k, p, normal);

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# CLI tests of `isosurf extract -m dc` (dual contouring): exact Hermite data
+# CLI tests of `isosurf extract -m dc` and `-m mdc` (dual contouring, and its
+# manifold variant): exact Hermite data
 # for gen:box and gen:csg, sampled for files; box corners kept (and rounded
 # off by mc); analytic area and volume; identical bytes for 1-4 threads;
 # --dc-clamp and --dc-threshold.
@@ -88,7 +89,20 @@ expect_rc 2 "unknown method"
 grep_err "known methods list dc" "known: .*dc"
 run extract gen:box:16 -m mc --dc-clamp -o "$T/x.ply"
 expect_rc 0 "--dc-clamp with mc"
-grep_err "--dc-clamp note" "apply to -m dc only"
+grep_err "--dc-clamp note" "apply to -m dc and mdc only"
+
+# mdc: manifold where dc is not (the gyroid has cells with two pieces).
+run extract gen:gyroid:64 -m dc -o "$T/gdc.ply" --check --json --quiet
+jcheck "dc gyroid non-manifold" 'd["check"]["nonmanifold_edges"] > 0'
+run extract gen:gyroid:64 -m mdc -o "$T/gmdc.ply" --check --json --quiet
+expect_rc 0 "mdc gyroid"
+jcheck "mdc gyroid manifold" 'd["method"] == "mdc" and d["check"]["nonmanifold_edges"] == 0 and d["check"]["nonmanifold_vertices"] == 0 and d["check"]["oriented"]'
+run extract gen:box:40 -m mdc -o "$T/box_mdc.ply" --ascii --quiet
+e=$(corner_error "$T/box_mdc.ply")
+if python3 -c "import sys; sys.exit(0 if $e < 1e-3 else 1)"; then pass; else fail "mdc exact box corners off by $e h"; fi
+run extract gen:noise:40 -m mdc -o "$T/n1.ply" --threads 1 --quiet
+run extract gen:noise:40 -m mdc -o "$T/n3.ply" --threads 3 --quiet
+if cmp -s "$T/n1.ply" "$T/n3.ply"; then pass; else fail "mdc noise: --threads 1 and 3 differ"; fi
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

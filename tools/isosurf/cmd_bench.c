@@ -225,7 +225,7 @@ static int extract_once(const bench_args *c, bench_result *r, int first, double 
     opts.method = c->method;
     opts.threads = c->threads;
     opts.flags = c->flags;
-    if (c->method == ISOSURF_METHOD_DC)
+    if (c->method == ISOSURF_METHOD_DC || c->method == ISOSURF_METHOD_MDC)
         cli_input_exact_field(&r->in, &opts); /* as extract does */
     isosurf_mesh mesh = {0};
     isosurf_error err = {0};
@@ -421,7 +421,7 @@ static int parse_value_option(bench_args *c, cli_args *a, const char *arg)
         c->have_level = 1;
     } else if (is_method) {
         if (!isosurf_method_parse(v, &c->method))
-            return cli_usage_error("bench", "-m: unknown method '%s' (known: mc33, mc, sn, mt, dc)", v);
+            return cli_usage_error("bench", "-m: unknown method '%s' (known: mc33, mc, sn, mt, dc, mdc)", v);
     } else if (is_threads) {
         if (!cli_parse_int(v, 0, BENCH_MAX_THREADS, &n))
             return cli_usage_error("bench",

@@ -117,7 +117,7 @@ static int parse_value_option(extract_args *c, cli_args *a, const char *arg)
         if (!cli_parse_double(v, &c->dc_threshold) || !(c->dc_threshold > 0) ||
             c->dc_threshold > 1)
             return cli_usage_error("extract", "--dc-threshold: expected a number in (0, 1] "
-                                   "(dc only), got '%s'", v);
+                                   "(dc, mdc), got '%s'", v);
     } else if (is_relax) {
         if (!cli_parse_int(v, 0, EXTRACT_MAX_RELAX, &n))
             return cli_usage_error("extract", "--relax: expected an integer in 0..%d "
@@ -251,9 +251,11 @@ static int run_extract(const extract_args *c, extract_run *r)
         cli_note(c->quiet, "--relax applies to -m sn only; ignored");
     opts.dc_threshold = c->dc_threshold;
     opts.dc_clamp = c->dc_clamp;
-    if ((c->dc_clamp || c->dc_threshold > 0) && c->method != ISOSURF_METHOD_DC)
-        cli_note(c->quiet, "--dc-clamp and --dc-threshold apply to -m dc only; ignored");
-    r->exact_hermite = c->method == ISOSURF_METHOD_DC && cli_input_exact_field(&r->in, &opts);
+    int dual = c->method == ISOSURF_METHOD_DC || c->method == ISOSURF_METHOD_MDC;
+    if ((c->dc_clamp || c->dc_threshold > 0) && !dual)
+        cli_note(c->quiet,
+                 "--dc-clamp and --dc-threshold apply to -m dc and mdc only; ignored");
+    r->exact_hermite = dual && cli_input_exact_field(&r->in, &opts);
     opts.progress = cli_progress_callback;
     opts.progress_user = &progress;
     isosurf_error err = {0};
@@ -326,7 +328,7 @@ static void print_json(const extract_args *c, const extract_run *r)
     const char *method = isosurf_method_name(c->method);
     cli_json_kv_string(&j, "method", method);
     cli_json_kv_uint(&j, "relax", c->relax);
-    if (c->method == ISOSURF_METHOD_DC) {
+    if (c->method == ISOSURF_METHOD_DC || c->method == ISOSURF_METHOD_MDC) {
         cli_json_kv_string(&j, "hermite", r->exact_hermite ? "exact" : "samples");
         cli_json_kv_bool(&j, "dc_clamp", c->dc_clamp != 0);
         cli_json_kv_double(&j, "dc_threshold", c->dc_threshold > 0 ? c->dc_threshold : 0.1);
