@@ -44,13 +44,15 @@
 #include "qef.h"
 
 #include <math.h>
+#include <string.h>
 
 #define DC_DEFAULT_THRESHOLD 0.1
 #define DC_ROOT_ITERATIONS 60
 
 typedef struct dc_state {
-    const isosurf_volume *view; /* for samples along grid lines */
-    double sample_sign; /* inside is sample_sign * (sample - level) >= 0 */
+    const isosurf_volume *view; /* dims and dtype, for samples along grid lines */
+    double scale, offset;       /* physical value = scale * raw + offset */
+    double sample_sign; /* inside is sample_sign * (physical - level) >= 0 */
     double threshold;
     int clamp;
     isosurf_field_fn field;
@@ -130,23 +132,37 @@ static int exact_crossing(const dc_state *d, const double a[3], int axis, double
 /* ---- Hermite data from the samples ---- */
 
 /* sample_sign * (f - level) at sample at[] + d * e_axis, or NaN off the grid. */
-static double rel_at(const dc_state *d, const size_t at[3], int axis, long step)
+static double rel_at(const dual_ctx *c, const size_t at[3], int axis, long step)
 {
-    size_t q[3] = {at[0], at[1], at[2]};
-    if (step < 0 && (size_t)(-step) > q[axis])
+    const dc_state *d = c->method;
+    size_t q = at[axis];
+    if (step < 0 && (size_t)(-step) > q)
         return NAN;
-    q[axis] = (size_t)((long)q[axis] + step);
-    if (q[axis] >= d->view->dims[axis])
+    q = (size_t)((long)q + step);
+    if (q >= d->view->dims[axis])
         return NAN;
-    return d->sample_sign * (isosurf_volume_sample(d->view, q[0], q[1], q[2]) - d->level);
+    const char *p = c->mc.base + (ptrdiff_t)at[0] * c->mc.stride[0] +
+                    (ptrdiff_t)at[1] * c->mc.stride[1] + (ptrdiff_t)at[2] * c->mc.stride[2] +
+                    (ptrdiff_t)step * c->mc.stride[axis];
+    double raw;
+    switch (d->view->dtype) { /* per sample, but only on crossed edges */
+    case ISOSURF_U8: raw = *(const uint8_t *)p; break;
+    case ISOSURF_I8: raw = *(const int8_t *)p; break;
+    case ISOSURF_U16: { uint16_t x; memcpy(&x, p, 2); raw = x; break; }
+    case ISOSURF_I16: { int16_t x; memcpy(&x, p, 2); raw = x; break; }
+    case ISOSURF_U32: { uint32_t x; memcpy(&x, p, 4); raw = x; break; }
+    case ISOSURF_I32: { int32_t x; memcpy(&x, p, 4); raw = x; break; }
+    case ISOSURF_F32: { float x; memcpy(&x, p, 4); raw = x; break; }
+    default: { double x; memcpy(&x, p, 8); raw = x; break; }
+    }
+    return d->sample_sign * (d->scale * raw + d->offset - d->level);
 }
 
-/* Is there a kink (a jump of the slope, as at a box's edge) in the middle
- * of the stencil? Second differences c[0..3] centred at samples -1, 0, 1, 2
- * around the interval (0, 1) (or, for one sample, c[1], c[2] around it).
- * A smooth field has nearly equal second differences (h^2 f''); a kink makes
- * those whose stencil spans it large and the others (nearly) zero. Missing
- * (NaN) differences make no kink. */
+/* Is there a kink (a jump of the slope, as at a box's edge) in the middle of
+ * a stencil? `inner`: the size of the second differences whose stencils span
+ * the middle; `outer`: of those beside them. A smooth field has nearly equal
+ * second differences everywhere (h^2 f''); a kink makes those that span it
+ * large and the others (nearly) zero. NaN (missing samples) makes no kink. */
 static int kink_between(double inner, double outer)
 {
     return inner > 4.0 * outer && inner > 0;
@@ -158,12 +174,12 @@ static int kink_between(double inner, double outer)
  * difference is smaller) where the central stencil straddles a kink, so that
  * a face's normal is not mixed with its neighbour's near an edge of a box.
  */
-static double kink_aware_diff(const dc_state *d, const size_t at[3], int axis)
+static double kink_aware_diff(const dual_ctx *c, const size_t at[3], int axis)
 {
-    double f0 = rel_at(d, at, axis, 0), fm = rel_at(d, at, axis, -1), fp = rel_at(d, at, axis, 1);
+    double f0 = rel_at(c, at, axis, 0), fm = rel_at(c, at, axis, -1), fp = rel_at(c, at, axis, 1);
     if (isnan(fm) || isnan(fp)) /* the border: one-sided */
         return isnan(fp) ? f0 - fm : fp - f0;
-    double fmm = rel_at(d, at, axis, -2), fpp = rel_at(d, at, axis, 2);
+    double fmm = rel_at(c, at, axis, -2), fpp = rel_at(c, at, axis, 2);
     double c0 = fabs(fp - 2 * f0 + fm);
     double cm = isnan(fmm) ? INFINITY : fabs(f0 - 2 * fm + fmm);
     double cp = isnan(fpp) ? INFINITY : fabs(fpp - 2 * fp + f0);
@@ -174,11 +190,24 @@ static double kink_aware_diff(const dc_state *d, const size_t at[3], int axis)
 }
 
 /* The gradient (relative value, inside positive, per world unit) at a sample. */
-static void kink_aware_gradient(const dc_state *d, const size_t at[3], const double *s,
-                                double g[3])
+/* The kink-aware gradients of a cell's corners, computed once per cell on
+ * demand (a corner serves up to three crossed edges). */
+typedef struct corner_gradients {
+    double g[8][3];
+    unsigned done; /* bit q: g[q] is filled */
+} corner_gradients;
+
+static const double *corner_gradient(const dual_ctx *c, corner_gradients *cg, const size_t cell[3],
+                                     int q)
 {
-    for (int a = 0; a < 3; a++)
-        g[a] = kink_aware_diff(d, at, a) / s[a];
+    if (!((cg->done >> q) & 1)) {
+        size_t at[3] = {cell[0] + (size_t)(q & 1), cell[1] + (size_t)((q >> 1) & 1),
+                        cell[2] + (size_t)(q >> 2)};
+        for (int a = 0; a < 3; a++)
+            cg->g[q][a] = kink_aware_diff(c, at, a) / c->mc.spacing[a];
+        cg->done |= 1u << q;
+    }
+    return cg->g[q];
 }
 
 /*
@@ -191,18 +220,21 @@ static void kink_aware_gradient(const dc_state *d, const size_t at[3], const dou
  * the gradient at the edge end on the root's side of the kink (kink-aware
  * differences), else the two ends' gradients interpolated at t.
  */
-static int sampled_crossing(const dc_state *d, const size_t at[3], int axis, const double *s,
-                            double *t, double n[3])
+static int sampled_crossing(const dual_ctx *c, corner_gradients *cg, const size_t cell[3], int q0,
+                            int axis, double *t, double n[3])
 {
+    int q1 = q0 | 1 << axis;
+    const size_t at[3] = {cell[0] + (size_t)(q0 & 1), cell[1] + (size_t)((q0 >> 1) & 1),
+                          cell[2] + (size_t)(q0 >> 2)};
     double f[6]; /* samples -2 .. 3 along the edge's line */
     for (int q = 0; q < 6; q++)
-        f[q] = rel_at(d, at, axis, q - 2);
-    double c[4];
+        f[q] = rel_at(c, at, axis, q - 2);
+    double d2[4];
     for (int q = 0; q < 4; q++)
-        c[q] = fabs(f[q] - 2 * f[q + 1] + f[q + 2]); /* centred at q - 1 */
+        d2[q] = fabs(f[q] - 2 * f[q + 1] + f[q + 2]); /* centred at q - 1 */
     int side = 0; /* -1: the crossing is on the first end's line, 1: the second's */
-    double outer = fmax(isnan(c[0]) ? 0 : c[0], isnan(c[3]) ? 0 : c[3]);
-    if (!isnan(c[1]) && !isnan(c[2]) && kink_between(c[1] + c[2], 2 * outer)) {
+    double outer = fmax(isnan(d2[0]) ? 0 : d2[0], isnan(d2[3]) ? 0 : d2[3]);
+    if (!isnan(d2[1]) && !isnan(d2[2]) && kink_between(d2[1] + d2[2], 2 * outer)) {
         double sa = f[2] - f[1], sb = f[4] - f[3]; /* slopes per cell, sides 0 and 1 */
         double ta = sa != 0 ? -f[2] / sa : NAN;   /* root of f0 + t sa */
         double tb = sb != 0 ? 1 - f[3] / sb : NAN; /* root of f1 + (t - 1) sb */
@@ -215,13 +247,8 @@ static int sampled_crossing(const dc_state *d, const size_t at[3], int axis, con
             side = 1;
         }
     }
-    size_t b[3] = {at[0], at[1], at[2]};
-    b[axis]++;
-    double ga[3], gb[3];
-    if (side <= 0)
-        kink_aware_gradient(d, at, s, ga);
-    if (side >= 0)
-        kink_aware_gradient(d, b, s, gb);
+    const double *ga = side <= 0 ? corner_gradient(c, cg, cell, q0) : NULL;
+    const double *gb = side >= 0 ? corner_gradient(c, cg, cell, q1) : NULL;
     for (int q = 0; q < 3; q++) {
         double g = side < 0 ? ga[q] : side > 0 ? gb[q] : ga[q] + *t * (gb[q] - ga[q]);
         n[q] = -g; /* inside is positive: outward is down the gradient */
@@ -238,6 +265,8 @@ static void dc_place(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned c
     double r[8], nsum[3] = {0, 0, 0};
     qef q;
     qef_init(&q);
+    corner_gradients cg;
+    cg.done = 0;
     c->mc.kernel->cell_values(&c->mc, i, j, k, r);
     for (int q0 = 0; q0 < 8; q0++) {
         for (int a = 0; a < 3; a++) {
@@ -268,8 +297,7 @@ static void dc_place(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned c
                 }
             }
             if (!have) {
-                size_t e[3] = {i + (q0 & 1), j + ((q0 >> 1) & 1), k + (q0 >> 2)};
-                have = sampled_crossing(d, e, a, s, &t, n);
+                have = sampled_crossing(c, &cg, at, q0, a, &t, n);
                 if (t < ISOSURF_EDGE_MARGIN)
                     t = ISOSURF_EDGE_MARGIN;
                 if (t > 1.0 - ISOSURF_EDGE_MARGIN)
@@ -353,6 +381,8 @@ static isosurf_status extract_dual_contouring(const isosurf_volume *v, double le
     }
     dc_state d = {
         .view = v,
+        .scale = v->value_scale == 0 ? 1.0 : v->value_scale,
+        .offset = v->value_offset,
         .sample_sign = (o->flags & ISOSURF_EXTRACT_INVERT) ? -1.0 : 1.0,
         .threshold = o->dc_threshold > 0 ? o->dc_threshold : DC_DEFAULT_THRESHOLD,
         .clamp = o->dc_clamp != 0,
