@@ -7,7 +7,10 @@
  *   mc, mc33, mt: when the level set cannot reach the grid border (the
  *     volume is padded with a layer of outside samples), a closed, manifold,
  *     consistently oriented mesh;
- *   sn: with the same padding, no boundary edge and consistent orientation.
+ *   sn, dc, mdc (dual methods, which join pieces at ambiguous faces): with
+ *     the same padding, no boundary edge and consistent orientation;
+ *   dc, mdc: their documented exception, zero-area triangles where samples
+ *     sit exactly at the level (integer data), is not counted against them.
  * Methods are found by walking ids from 1 until isosurf_method_name returns
  * NULL, so a new method is fuzzed as soon as it is in the table.
  *
@@ -90,8 +93,10 @@ static void store(unsigned char *p, isosurf_dtype t, double v)
     }
 }
 
-static void check_mesh(const char *name, const isosurf_mesh *m, int closed_expected, int is_sn)
+static void check_mesh(const char *name, const isosurf_mesh *m, int closed_expected)
 {
+    int dual = !strcmp(name, "sn") || !strcmp(name, "dc") || !strcmp(name, "mdc");
+    int zero_area_allowed = !strcmp(name, "dc") || !strcmp(name, "mdc");
     for (size_t i = 0; i < 3 * m->vertex_count; i++)
         FUZZ_ASSERT(isfinite(m->positions[i]), "%s: coordinate %zu is %g", name, i,
                     (double)m->positions[i]);
@@ -107,14 +112,19 @@ static void check_mesh(const char *name, const isosurf_mesh *m, int closed_expec
     isosurf_mesh_report r;
     isosurf_error err;
     FUZZ_ASSERT(isosurf_mesh_check(m, &r, NULL, &err) == ISOSURF_OK, "%s: %s", name, err.message);
-    FUZZ_ASSERT(r.degenerate_triangles == 0, "%s: %zu degenerate triangles", name,
-                r.degenerate_triangles);
+    for (size_t t = 0; t < m->triangle_count; t++) {
+        const uint32_t *q = m->indices + 3 * t;
+        FUZZ_ASSERT(q[0] != q[1] && q[1] != q[2] && q[0] != q[2],
+                    "%s: triangle %zu repeats a vertex", name, t);
+    }
+    FUZZ_ASSERT(zero_area_allowed || r.degenerate_triangles == 0, "%s: %zu degenerate triangles",
+                name, r.degenerate_triangles);
     if (!closed_expected)
         return;
     FUZZ_ASSERT(r.boundary_edges == 0, "%s: %zu boundary edges in a padded volume", name,
                 r.boundary_edges);
     FUZZ_ASSERT(r.oriented, "%s: not consistently oriented", name);
-    if (is_sn)
+    if (dual)
         return;
     FUZZ_ASSERT(r.closed && r.nonmanifold_edges == 0 && r.nonmanifold_vertices == 0,
                 "%s: closed %d, %zu non-manifold edges, %zu non-manifold vertices", name, r.closed,
@@ -217,7 +227,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_ASSERT(st == ISOSURF_OK, "%s: %s", name, err.message);
         FUZZ_ASSERT((flags & 1) ? m.normals == NULL : m.normals != NULL || m.vertex_count == 0,
                     "%s: normals %p with flags %u", name, (void *)m.normals, flags);
-        check_mesh(name, &m, closed_expected, strcmp(name, "sn") == 0);
+        check_mesh(name, &m, closed_expected);
 
         /* Normals never change the geometry. */
         isosurf_mesh other;

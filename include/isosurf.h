@@ -193,12 +193,17 @@ typedef enum isosurf_method {
     ISOSURF_METHOD_SN = 3,      /* surface nets (Gibson 1998): one vertex per cell with a
                                    sign change, at the mean of its edge crossings; one
                                    quad (two triangles) per crossed grid edge */
-    ISOSURF_METHOD_MT = 4       /* marching tetrahedra (Doi & Koide 1991): every cell split
+    ISOSURF_METHOD_MT = 4,      /* marching tetrahedra (Doi & Koide 1991): every cell split
                                    into six tetrahedra around its main diagonal; one
                                    vertex per crossed grid edge or face/body diagonal */
+    ISOSURF_METHOD_DC = 5,      /* dual contouring (Ju et al. 2002): one vertex per cell
+                                   with a sign change, at the minimizer of the QEF of its
+                                   Hermite data; the quads of sn */
+    ISOSURF_METHOD_MDC = 6      /* manifold dual contouring (Schaefer, Ju & Warren 2007):
+                                   dc with one vertex per surface piece of a cell */
 } isosurf_method;
 
-/* "mc", "mc33", "sn", "mt"; NULL for an unknown method. */
+/* "mc", "mc33", "sn", "mt", "dc", "mdc"; NULL for an unknown method. */
 const char *isosurf_method_name(isosurf_method method);
 /* Parses a method name. Returns 1 on success, 0 if unknown. */
 int isosurf_method_parse(const char *name, isosurf_method *out);
@@ -212,6 +217,13 @@ enum {
  * Return nonzero to cancel (the call then returns ISOSURF_ERR_CANCELLED). */
 typedef int (*isosurf_progress_fn)(void *user, double fraction);
 
+/* An exact field for dual contouring's Hermite data: returns the physical
+ * value f(p) at world point p (the samples' field, not rounded to their
+ * type) and writes its gradient, in physical units per world unit, to
+ * `gradient`. Called from several threads at once; must not fail (return
+ * NaN where it cannot say: that edge then keeps the sampled data). */
+typedef double (*isosurf_field_fn)(void *user, const double p[3], double gradient[3]);
+
 /* All-zero means the defaults. */
 typedef struct isosurf_extract_options {
     isosurf_method method;             /* 0: default method */
@@ -223,6 +235,12 @@ typedef struct isosurf_extract_options {
     unsigned relax_iterations;         /* sn only (others ignore it): 0: none */
     size_t max_memory;                 /* bytes the call may allocate, mesh included
                                           (isosurf_extract_estimate_memory): 0: no limit */
+    /* dc and mdc only (the others ignore these): */
+    double dc_threshold;               /* QEF singular values below this fraction of
+                                          the largest are dropped, in [0, 1]; 0: 0.1 */
+    int dc_clamp;                      /* nonzero: every vertex kept inside its cell */
+    isosurf_field_fn field;            /* exact Hermite data; NULL: from the samples */
+    void *field_user;                  /* passed to `field` */
 } isosurf_extract_options;
 
 /*
@@ -230,8 +248,8 @@ typedef struct isosurf_extract_options {
  * frees with isosurf_mesh_free; on error it is left zeroed).
  *
  * Guarantees of every method: welded vertices (one per crossed grid edge for
- * mc), world coordinates, outward normals, no zero-area triangles, and output
- * byte-identical for every thread count. For mc, mc33 and mt: a closed level set
+ * mc), world coordinates, outward normals, no zero-area triangles (except dc
+ * and mdc, below), and output byte-identical for every thread count. For mc, mc33 and mt: a closed level set
  * (one that does not reach the grid border) gives a closed, manifold,
  * consistently oriented mesh. mc33 also gives each cell the topology of the
  * trilinear interpolant's level set (tunnels, joined or separated corners),
@@ -269,13 +287,55 @@ typedef struct isosurf_extract_options {
  * set gives a closed, manifold, consistently oriented mesh, with no
  * ambiguity to resolve (more triangles than mc, of worse shape).
  *
+ * dc (dual contouring, Ju, Losasso, Schaefer & Warren 2002) has the cells,
+ * quads and diagonal rule of sn (so the same triangle count and topology:
+ * closed and consistently oriented on a closed level set, with one
+ * non-manifold edge per cell face whose corners alternate, none elsewhere),
+ * and puts each cell's vertex at the minimiser of the quadratic error
+ * function of its Hermite data: for every crossed edge of the cell, the
+ * plane through the crossing with the surface normal there. The minimiser
+ * is taken about the mass point of the crossings, with singular values
+ * below dc_threshold (default 0.1) of the largest dropped, so vertices land
+ * on sharp edges and corners and stay on flat parts. Hermite data: with
+ * `field` set, exact (each crossing found on the field between the edge's
+ * ends, the normal its gradient there); else from the samples: linear
+ * crossings and central-difference gradients, except where the samples'
+ * second differences show a kink inside the edge (a crease of the field),
+ * where the root and the gradient come from the samples on the crossing's
+ * side of it. Guaranteed (tests/test_dual_contouring.c): on the box and csg
+ * fields, the vertex of every cell holding a box corner is within 1e-3 of
+ * the spacing of the corner, and of every cell crossed by a box edge within
+ * 1e-3 of the edge's line, with exact data; with sampled data within 0.1 of
+ * the spacing on the box (the box is then reproduced to float rounding).
+ * Not guaranteed: a vertex inside its cell (set dc_clamp for that: each
+ * coordinate is clamped into the cell shrunk by ISOSURF_EDGE_MARGIN of the
+ * spacing; on rough data the unclamped minimiser often leaves its cell),
+ * no self-intersections (a vertex off its cell can fold triangles), no
+ * zero-area triangles (on integer data with many samples at the level,
+ * neighbouring minimisers can coincide or line up), and manifold output
+ * where a cell holds several pieces of the surface (one vertex joins them).
+ * Normals: the normalised mean of the cell's Hermite normals. Without
+ * `field`, translating the grid moves every vertex and changes no index.
+ *
+ * mdc (manifold dual contouring, Schaefer, Ju & Warren 2007, on the uniform
+ * grid) is dc with one vertex per polygon of the mc table in each cell (the
+ * QEF of that polygon's edges only), and each crossed edge's quad joining
+ * the vertices of the polygons that use it: the dual of the mc mesh, which
+ * is closed and manifold. Where no cell holds two pieces it is dc, byte for
+ * byte. It is manifold except at "doubly joined" faces, cell faces whose
+ * corners alternate and whose four crossed edges lie on one polygon in each
+ * of the two cells: the two polygons share both segments of the face, so
+ * their vertices are joined by one edge of four triangles (one non-manifold
+ * edge per such face; about 1 in 20 of dc's non-manifold edges on noise).
+ * Closed and oriented on a closed level set. Not guaranteed: as dc.
+ *
  * Samples exactly at the level count as inside. Where a crossing would fall
  * exactly on a sample, the vertex is moved along its edge by at most
  * ISOSURF_EDGE_MARGIN of the edge length, so that no two vertices coincide and
  * no triangle has zero area.
  *
- * Errors: INVALID_ARGUMENT (bad view, NaN level), TOO_LARGE (more than
- * 2^32 - 1 vertices), NO_MEMORY, CANCELLED.
+ * Errors: INVALID_ARGUMENT (bad view, NaN level, dc_threshold outside
+ * [0, 1]), TOO_LARGE (more than 2^32 - 1 vertices), NO_MEMORY, CANCELLED.
  */
 isosurf_status isosurf_extract(const isosurf_volume *volume, double level,
                                const isosurf_extract_options *options, isosurf_mesh *out,
@@ -584,6 +644,14 @@ isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int thr
  *   saddle     x^2 - y^2 - z                    level 0: reaches the border
  *   noise      seeded smooth value noise, 8 lattice cells per axis, in [-1, 1]
  *              level 0: reaches the border
+ *   box        minus the signed distance to the box with centre
+ *              (0.0123, -0.0217, 0.0311) and half-widths
+ *              (0.4571, 0.5523, 0.4933)      level 0: sharp edges and corners
+ *   csg        box union sphere: max(box, 0.3 - |p - s|), the sphere centred
+ *              at s = (0.4694, -0.0217, 0.0311), the centre of the box's +x
+ *              face                           level 0: area box + pi 0.3^2,
+ *              volume box + half ball; sharp edges, corners and a concave
+ *              circular crease where sphere and face meet
  */
 typedef enum isosurf_field_kind {
     ISOSURF_FIELD_SPHERE = 0,
@@ -591,10 +659,12 @@ typedef enum isosurf_field_kind {
     ISOSURF_FIELD_GYROID = 2,
     ISOSURF_FIELD_METABALLS = 3,
     ISOSURF_FIELD_SADDLE = 4,
-    ISOSURF_FIELD_NOISE = 5
+    ISOSURF_FIELD_NOISE = 5,
+    ISOSURF_FIELD_BOX = 6,
+    ISOSURF_FIELD_CSG = 7
 } isosurf_field_kind;
 
-#define ISOSURF_FIELD_COUNT 6
+#define ISOSURF_FIELD_COUNT 8
 
 /* Analytic facts of a field at its natural level; NaN where unknown. */
 typedef struct isosurf_field_info {
@@ -625,6 +695,17 @@ const isosurf_field_info *isosurf_field_get_info(isosurf_field_kind kind);
 isosurf_status isosurf_field_generate(isosurf_field_kind kind, size_t n, uint64_t seed,
                                       isosurf_volume_data *out,
                                       const isosurf_allocator *allocator, isosurf_error *err);
+
+/* The exact value of a field at any world point p (the generator samples the
+ * same formula at the grid points, rounded to float) and, when `gradient` is
+ * not NULL, its exact gradient (for Hermite data: see the dc method). Where
+ * the gradient jumps (the box's edges, corners and medial planes, the
+ * sphere's centre) it is one of the one-sided gradients. Reentrant; metaballs
+ * redraw their balls from `seed` on every call. Errors: INVALID_ARGUMENT
+ * (unknown kind, p or value NULL), UNSUPPORTED for noise (a lattice, with no
+ * closed form). */
+isosurf_status isosurf_field_eval(isosurf_field_kind kind, uint64_t seed, const double p[3],
+                                  double *value, double gradient[3], isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
 /* Volume files (src/io)                                                     */

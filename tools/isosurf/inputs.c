@@ -4,13 +4,14 @@
 
 #include "cli.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 const char cli_input_help[] =
     "  INPUT is a volume file (.nrrd .nhdr .nii .nii.gz .npy, or raw) or\n"
     "  gen:NAME[:N], a synthetic field on an N^3 grid (N in 2..2048, default 64;\n"
-    "  NAME: sphere torus gyroid metaballs saddle noise).\n"
+    "  NAME: sphere torus gyroid metaballs saddle noise box csg).\n"
     "  --dims NX,NY,NZ      raw files: the grid size (x fastest)\n"
     "  --type T             raw files: u8 i8 u16 i16 u32 i32 f32 f64\n"
     "  --endian little|big  raw files: byte order (default little)\n"
@@ -174,6 +175,7 @@ static int open_gen(const char *spec, const cli_input_options *o, cli_input *in)
     if (isosurf_field_generate(in->kind, in->gen_n, o->seed, &in->data, NULL, &err) != ISOSURF_OK)
         return cli_fail_error(spec, &err);
     in->is_gen = 1;
+    in->seed = o->seed;
     in->format = "generated";
     return 0;
 }
@@ -210,8 +212,10 @@ int cli_input_open(const char *spec, const cli_input_options *o, cli_input *in)
         cli_input_close(in);
         return rc;
     }
-    if (o->have_spacing)
+    if (o->have_spacing) {
         memcpy(in->data.view.spacing, o->spacing, sizeof o->spacing);
+        in->spacing_overridden = 1;
+    }
     return 0;
 }
 
@@ -219,4 +223,23 @@ void cli_input_close(cli_input *in)
 {
     isosurf_volume_data_free(&in->data);
     memset(in, 0, sizeof *in);
+}
+
+static double exact_field(void *user, const double p[3], double gradient[3])
+{
+    const cli_input *in = user;
+    double f;
+    if (isosurf_field_eval(in->kind, in->seed, p, &f, gradient, NULL) != ISOSURF_OK)
+        return NAN; /* the library then keeps the sampled Hermite data */
+    return f;
+}
+
+int cli_input_exact_field(const cli_input *in, isosurf_extract_options *options)
+{
+    if (!in->is_gen || in->spacing_overridden ||
+        (in->kind != ISOSURF_FIELD_BOX && in->kind != ISOSURF_FIELD_CSG))
+        return 0;
+    options->field = exact_field;
+    options->field_user = (void *)in;
+    return 1;
 }
