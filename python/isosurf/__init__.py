@@ -43,6 +43,7 @@ __all__ = ["Mesh", "Volume", "extract", "marching_cubes", "load_volume", "load_m
 __version__ = _isosurf.version()
 
 _METHODS = ("mc33", "mc", "sn", "mt")
+_SMOOTH_METHODS = {"taubin": 0, "laplacian": 1}  # isosurf_smooth_method
 
 
 def _triple(value, name):
@@ -121,7 +122,8 @@ def load_volume(path, *, dims=None, dtype=None, big_endian=False, offset=0):
 class Mesh:
     """An indexed triangle mesh: ``vertices`` (N, 3) float32 ``(x, y, z)``,
     ``faces`` (M, 3) uint32, ``normals`` (N, 3) float32 or None. Arrays from
-    ``extract`` and ``load_mesh`` share the library's buffers."""
+    ``extract``, ``load_mesh``, ``smooth`` and ``decimate`` share the library's
+    buffers. Processing returns a new Mesh and never changes this one."""
 
     __slots__ = ("vertices", "faces", "normals")
 
@@ -153,6 +155,96 @@ class Mesh:
         winding), bbox_min, bbox_max, unreferenced_vertices."""
         v, f, _ = self._arrays(False)
         return _isosurf.mesh_check(v, f)
+
+    def smooth(self, method="taubin", iterations=10, lam=0.5, mu=-0.53, max_move=None,
+               threads=0):
+        """A smoothed copy (a new :class:`Mesh`; this one is not changed),
+        with recomputed normals: ``isosurf_mesh_smooth``. Each step moves every
+        vertex by a factor times (mean of its edge neighbours - itself).
+
+        method      'taubin' (default: `iterations` pairs of a `lam` step and
+                    a `mu` step, nearly volume-preserving) or 'laplacian'
+                    (`iterations` steps of `lam`; shrinks convex parts)
+        iterations  >= 1 (default 10)
+        lam         step factor in (0, 1] (default 0.5)
+        mu          Taubin's second factor in [-1, -lam) (default -0.53)
+        max_move    None (unbounded) or a distance > 0: no vertex ends farther
+                    than this (world units) from where it started
+        threads     0: all cores; 1: serial. The result is the same for every
+                    count.
+
+        Vertices on a boundary or non-manifold edge stay fixed; faces are
+        not changed. Raises ValueError with the library's message for bad
+        options. The GIL is released while the library works."""
+        if method not in _SMOOTH_METHODS:
+            raise ValueError(f"smooth: method must be 'taubin' or 'laplacian'; got {method!r}")
+        iterations = int(iterations)
+        lam, mu = float(lam), float(mu)
+        # The library reads 0 as "the default"; here 0 is an error like any
+        # other value out of range, with the library's wording.
+        if iterations < 1:
+            raise ValueError(f"smooth: iterations {iterations} is not >= 1")
+        if lam == 0:
+            raise ValueError("smooth: lambda 0 is not in (0, 1]")
+        if mu == 0 and method == "taubin":
+            raise ValueError(f"smooth: mu 0 is not in [-1, -lambda) = [-1, {-lam:g})")
+        if max_move is None:
+            max_move = 0.0
+        else:
+            max_move = float(max_move)
+            if max_move == 0:
+                raise ValueError("smooth: max_move must be a distance > 0, or None")
+        v, f, _ = self._arrays(False)
+        return Mesh(*_isosurf.mesh_smooth(v, f, _SMOOTH_METHODS[method], iterations, lam,
+                                          mu if method == "taubin" else -0.53, max_move,
+                                          int(threads)))
+
+    def decimate(self, ratio=None, *, triangles=None, max_error=None, threads=0):
+        """A simplified copy (a new :class:`Mesh`; this one is not changed) by
+        quadric-error edge collapse, ``isosurf_mesh_decimate``, with
+        recomputed normals. Collapses stop at the first target reached:
+
+        ratio      in (0, 1]: ratio * len(faces) triangles (rounded up)
+        triangles  >= 1: this many triangles
+        max_error  > 0: before a collapse whose error (a distance in world
+                   units) exceeds this
+
+        At least one target is needed. Collapses that would change the
+        topology (closed, manifold, genus), flip or degenerate a triangle, or
+        move a boundary are refused, so the target may not be reached.
+        Decimation is serial and deterministic; `threads` (0: all cores) is
+        used for the normals. Raises ValueError with the library's message
+        for bad options. The GIL is released while the library works."""
+        if ratio is None and triangles is None and max_error is None:
+            raise ValueError("decimate: no target (target_ratio, target_triangles or max_error)")
+        # The library reads 0 as "unset"; here 0 is out of range, in its wording.
+        if ratio is None:
+            ratio = 0.0
+        else:
+            ratio = float(ratio)
+            if ratio == 0:
+                raise ValueError("decimate: target_ratio 0 is not in (0, 1]")
+        tri = 0
+        if triangles is not None:
+            tri = int(triangles)
+            if tri < 1:
+                raise ValueError(f"decimate: target_triangles {tri} is not >= 1")
+        err = 0.0
+        if max_error is not None:
+            err = float(max_error)
+            if err == 0:
+                raise ValueError("decimate: max_error must be a distance > 0, or None")
+        v, f, _ = self._arrays(False)
+        return Mesh(*_isosurf.mesh_decimate(v, f, ratio, tri, err, int(threads)))
+
+    def self_intersections(self, threads=0):
+        """``(count, examples)``: the number of pairs of triangles that share
+        no vertex and intersect (touching counts), and up to 8 of them as an
+        (K, 2) uint32 array of face indices ``a < b``, the smallest pairs in
+        lexicographic order (``isosurf_mesh_self_intersections``). The same
+        for every thread count."""
+        v, f, _ = self._arrays(False)
+        return _isosurf.mesh_self_intersections(v, f, int(threads))
 
     def save(self, path, *, ascii=False):
         """Writes STL, OBJ or PLY, chosen by the extension of `path`

@@ -23,5 +23,7 @@ z, y, x = np.mgrid[-1:1:32j, -1:1:32j, -1:1:32j]
 m = isosurf.extract((0.75 - np.sqrt(x * x + y * y + z * z)).astype(np.float32), 0.0)
 r = m.check()
 assert r["closed"] and r["genus"] == 0, r
+d = m.smooth().decimate(0.5)  # the mesh-processing sources are built in too
+assert d.check()["closed"] and abs(len(d.faces) - len(m.faces) / 2) <= 2, len(d.faces)
 print("pip-installed isosurf", isosurf.__version__, "from", isosurf.__file__, ":", len(m.faces), "faces")
 PY
