@@ -9,36 +9,76 @@
 #include <sys/mman.h>
 #endif
 
-/* Large buffers (meshes, volumes, from 2 MiB up) are offered to the kernel
- * as transparent huge pages: a first touch then faults once per 2 MiB
- * instead of once per 4 KiB, which dominates a one-shot extraction on a VM
- * (measured here: 5 MiB of fresh 4 KiB pages 150-200 ms under load, the
- * same as 2 MiB-aligned huge pages under 1 ms). The block is 2 MiB-aligned
- * and rounded up to whole huge pages so that all of it qualifies; it comes
- * from posix_memalign, so free() and glibc's reuse of freed blocks work as
- * usual. At most one partly used huge page per block is the cost. */
+/*
+ * Large buffers (meshes, volumes, from 2 MiB up) are mapped directly, 2 MiB-
+ * aligned and rounded up to whole 2 MiB pages, and offered to the kernel as
+ * transparent huge pages: a first touch then faults once per 2 MiB instead
+ * of once per 4 KiB, which dominates a one-shot extraction on a VM (measured
+ * here: 5 MiB of fresh 4 KiB pages 150-200 ms under load, 2 MiB-aligned
+ * huge pages under 1 ms). They do not come from malloc: aligned blocks that
+ * size fragment glibc's heap when it is told to keep freed memory (the
+ * bench's GLIBC_TUNABLES), which then grows on every extraction.
+ *
+ * Every block carries a header just before the pointer saying which kind
+ * it is: the mapping's start and length, or length 0 for a malloc block
+ * (whose start the header is).
+ */
 #define HUGE_PAGE ((size_t)2 << 20)
+
+typedef struct block_header {
+    void *base;    /* the mapping's start (mapped blocks) */
+    size_t mapped; /* the mapping's length; 0: the block is from malloc */
+} block_header;
+
+/* Sanitizer builds take everything from malloc, so that leak reports see
+ * the large blocks too. */
+#if defined(__linux__) && defined(MADV_HUGEPAGE) && defined(MAP_ANONYMOUS) &&                   \
+    !defined(__SANITIZE_ADDRESS__)
+#define ISOSURF_MAP_LARGE 1
+#else
+#define ISOSURF_MAP_LARGE 0
+#endif
 
 static void *default_alloc(void *user, size_t size)
 {
     (void)user;
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (size >= HUGE_PAGE && size <= SIZE_MAX - HUGE_PAGE) {
+#if ISOSURF_MAP_LARGE
+    if (size >= HUGE_PAGE && size <= SIZE_MAX / 2) {
         size_t rounded = (size + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
-        void *p = NULL;
-        if (posix_memalign(&p, HUGE_PAGE, rounded) == 0) {
+        size_t length = rounded + HUGE_PAGE; /* room to align, header included */
+        char *base = mmap(NULL, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+        if (base != MAP_FAILED) {
+            char *p = (char *)(((uintptr_t)base + sizeof(block_header) + HUGE_PAGE - 1) &
+                               ~(uintptr_t)(HUGE_PAGE - 1));
             madvise(p, rounded, MADV_HUGEPAGE); /* a hint: failure is harmless */
+            block_header h = {base, length};
+            memcpy(p - sizeof h, &h, sizeof h);
             return p;
         }
     }
 #endif
-    return malloc(size);
+    if (size > SIZE_MAX - sizeof(block_header))
+        return NULL;
+    char *b = malloc(sizeof(block_header) + size); /* keeps malloc's alignment */
+    if (!b)
+        return NULL;
+    block_header h = {b, 0};
+    memcpy(b, &h, sizeof h);
+    return b + sizeof h;
 }
 
 static void default_free(void *user, void *ptr)
 {
     (void)user;
-    free(ptr);
+    block_header h;
+    memcpy(&h, (char *)ptr - sizeof h, sizeof h);
+#if ISOSURF_MAP_LARGE
+    if (h.mapped) {
+        munmap(h.base, h.mapped);
+        return;
+    }
+#endif
+    free(h.base);
 }
 
 isosurf_allocator isosurf_allocator_resolve(const isosurf_allocator *allocator)
