@@ -179,4 +179,33 @@ static inline void check_threads_identical(const isosurf_volume *v, double level
     isosurf_mesh_free(&ref);
 }
 
+/* Cell faces whose four corners alternate (inside where the sample is >=
+ * level), counting faces inside the grid only: a dual method (sn, dc) joins
+ * the face's two cells into one vertex pair there, so the mesh edge between
+ * their vertices is used by four triangles (one non-manifold edge per face). */
+static inline size_t ambiguous_faces(const isosurf_volume *v, double level)
+{
+    size_t n = 0;
+    for (int a = 0; a < 3; a++) {
+        int u = (a + 1) % 3, w = (a + 2) % 3;
+        size_t p[3];
+        for (p[2] = 0; p[2] < v->dims[2]; p[2]++)
+            for (p[1] = 0; p[1] < v->dims[1]; p[1]++)
+                for (p[0] = 0; p[0] < v->dims[0]; p[0]++) {
+                    if (p[a] < 1 || p[a] + 1 >= v->dims[a] || p[u] + 1 >= v->dims[u] ||
+                        p[w] + 1 >= v->dims[w])
+                        continue;
+                    int in[4];
+                    for (int q = 0; q < 4; q++) {
+                        size_t c[3] = {p[0], p[1], p[2]};
+                        c[u] += q & 1;
+                        c[w] += q >> 1;
+                        in[q] = isosurf_volume_sample(v, c[0], c[1], c[2]) >= level;
+                    }
+                    n += in[0] == in[3] && in[1] == in[2] && in[0] != in[1];
+                }
+    }
+    return n;
+}
+
 #endif /* ISOSURF_EXTRACT_UTIL_H */

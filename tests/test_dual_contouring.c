@@ -303,33 +303,6 @@ static void check_closed_fields(void)
     }
 }
 
-/* Cell faces whose four corners alternate (as in test_surface_nets.c): the
- * quads of their four edges all contain the face's two cells. */
-static size_t ambiguous_faces(const isosurf_volume *v, double level)
-{
-    size_t n = 0;
-    for (int a = 0; a < 3; a++) {
-        int u = (a + 1) % 3, w = (a + 2) % 3;
-        size_t p[3];
-        for (p[2] = 0; p[2] < v->dims[2]; p[2]++)
-            for (p[1] = 0; p[1] < v->dims[1]; p[1]++)
-                for (p[0] = 0; p[0] < v->dims[0]; p[0]++) {
-                    if (p[a] < 1 || p[a] + 1 >= v->dims[a] || p[u] + 1 >= v->dims[u] ||
-                        p[w] + 1 >= v->dims[w])
-                        continue;
-                    int in[4];
-                    for (int q = 0; q < 4; q++) {
-                        size_t c[3] = {p[0], p[1], p[2]};
-                        c[u] += q & 1;
-                        c[w] += q >> 1;
-                        in[q] = isosurf_volume_sample(v, c[0], c[1], c[2]) >= level;
-                    }
-                    n += in[0] == in[3] && in[1] == in[2] && in[0] != in[1];
-                }
-    }
-    return n;
-}
-
 /*
  * Where dc is NOT manifold: it has surface nets' cells and quads, so a cell
  * holding two pieces of the surface gets one vertex joining them. On padded
