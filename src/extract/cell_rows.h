@@ -1,7 +1,8 @@
 /*
- * cell_rows.h - byte-mask helpers shared by the cube methods (mc, mc33, mt,
- * sn): counting differing 0/1 bytes eight at a time, and walking a row of
- * cells through packed column codes, skipping one-sided cells.
+ * cell_rows.h - byte-mask helpers of the methods still on byte masks (mt and
+ * the dual grid of sn, dc, mdc; mc and mc33 use the bit rows of bit_rows.h):
+ * counting differing 0/1 bytes eight at a time, and walking a row of cells
+ * through packed column codes, skipping one-sided cells.
  */
 #ifndef ISOSURF_CELL_ROWS_H
 #define ISOSURF_CELL_ROWS_H
