@@ -50,7 +50,7 @@ typedef struct plan_memo {
 } plan_memo;
 
 typedef struct mc_scratch {
-    uint8_t *bytes;    /* one row of 0/1 bytes, nx + 8 */
+    uint8_t *bytes;    /* one row of 0/1 bytes, nx + 8 (masks without AVX2) */
     uint32_t *row_i[2], *row_v[2]; /* one row's crossed edges: x and slot */
     uint64_t *bits[2]; /* inside masks of the layer's two planes (bit_rows.h) */
     uint32_t *xid[2], *yid[2], *zid;
@@ -62,16 +62,14 @@ static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
     (void)vctx;
     mc_scratch *s = vs;
     for (int p = 0; p < 2; p++) {
+        isosurf_free(a, s->row_i[p]);
+        isosurf_free(a, s->row_v[p]);
         isosurf_free(a, s->bits[p]);
         isosurf_free(a, s->xid[p]);
         isosurf_free(a, s->yid[p]);
     }
     isosurf_free(a, s->zid);
     isosurf_free(a, s->bytes);
-    for (int p = 0; p < 2; p++) {
-        isosurf_free(a, s->row_i[p]);
-        isosurf_free(a, s->row_v[p]);
-    }
     isosurf_free(a, s->memo);
     isosurf_free(a, s);
 }
