@@ -24,6 +24,16 @@ int cli_cmd_process(int argc, char **argv);
  * CLI_USAGE after a message if the command is unknown. (main.c) */
 int cli_help(const char *cmd, FILE *fp);
 
+/* The argument loop the commands share: one positional argument (`what`
+ * names it in the message when there are two, e.g. "INPUT"), --help / -h,
+ * and every other option handed to `option(ctx, a, name)`, which returns 0
+ * when it took it, else the exit code. Returns -1 when the loop went
+ * through (*positional may still be NULL), else the exit code (0 after
+ * --help). (main.c) */
+typedef int (*cli_option_fn)(void *ctx, cli_args *a, const char *arg);
+int cli_parse_command(cli_args *a, const char *what, const char **positional,
+                      cli_option_fn option, void *ctx);
+
 /* "isosurf: <message>" for a failed library call; `what` (the file or
  * input) is prefixed when the message does not already name it. Returns
  * CLI_FAIL. (main.c) */

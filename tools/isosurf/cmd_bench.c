@@ -475,6 +475,11 @@ static int parse_option(bench_args *c, cli_args *a, const char *arg)
     return cli_usage_error("bench", "unknown option '%s'", arg);
 }
 
+static int option_of(void *c, cli_args *a, const char *arg)
+{
+    return parse_option(c, a, arg);
+}
+
 /* Returns -1 to go on, else the exit code. */
 static int parse_args(bench_args *c, int argc, char **argv)
 {
@@ -482,22 +487,9 @@ static int parse_args(bench_args *c, int argc, char **argv)
     cli_args_init(&a, "bench", argc, argv);
     memset(c, 0, sizeof *c);
     c->runs = BENCH_DEFAULT_RUNS;
-    const char *arg;
-    int is_opt;
-    while ((arg = cli_args_next(&a, &is_opt)) != NULL) {
-        if (!is_opt) {
-            if (c->input)
-                return cli_usage_error("bench", "one INPUT only (got '%s' and '%s')", c->input,
-                                       arg);
-            c->input = arg;
-        } else if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            return cli_help("bench", stdout);
-        } else {
-            int rc = parse_option(c, &a, arg);
-            if (rc)
-                return rc;
-        }
-    }
+    int rc = cli_parse_command(&a, "INPUT", &c->input, option_of, c);
+    if (rc >= 0)
+        return rc;
     if (!c->input)
         return cli_usage_error("bench", "missing INPUT");
     if (cli_input_check("bench", c->input, &c->in))

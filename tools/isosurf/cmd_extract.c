@@ -187,6 +187,11 @@ static int parse_option(extract_args *c, cli_args *a, const char *arg)
     return cli_usage_error("extract", "unknown option '%s'", arg);
 }
 
+static int option_of(void *c, cli_args *a, const char *arg)
+{
+    return parse_option(c, a, arg);
+}
+
 static int check_args(const extract_args *c)
 {
     if (!c->input)
@@ -206,23 +211,10 @@ static int parse_args(extract_args *c, int argc, char **argv)
     cli_args a;
     cli_args_init(&a, "extract", argc, argv);
     memset(c, 0, sizeof *c);
-    const char *arg;
-    int is_opt;
-    while ((arg = cli_args_next(&a, &is_opt)) != NULL) {
-        if (!is_opt) {
-            if (c->input)
-                return cli_usage_error("extract", "one INPUT only (got '%s' and '%s')", c->input,
-                                       arg);
-            c->input = arg;
-        } else if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            return cli_help("extract", stdout);
-        } else {
-            int rc = parse_option(c, &a, arg);
-            if (rc)
-                return rc;
-        }
-    }
-    int rc = check_args(c);
+    int rc = cli_parse_command(&a, "INPUT", &c->input, option_of, c);
+    if (rc >= 0)
+        return rc;
+    rc = check_args(c);
     if (rc >= 0)
         return rc;
     if (!mesh_format_of(c->out, &c->format))

@@ -49,27 +49,19 @@ static int parse_option(field_args *c, cli_args *a, const char *arg)
     return 0;
 }
 
+static int option_of(void *c, cli_args *a, const char *arg)
+{
+    return parse_option(c, a, arg);
+}
+
 static int parse_args(field_args *c, int argc, char **argv)
 {
     cli_args a;
     cli_args_init(&a, "field", argc, argv);
     memset(c, 0, sizeof *c);
-    const char *arg;
-    int is_opt;
-    while ((arg = cli_args_next(&a, &is_opt)) != NULL) {
-        if (!is_opt) {
-            if (c->spec)
-                return cli_usage_error("field", "one NAME[:N] only (got '%s' and '%s')", c->spec,
-                                       arg);
-            c->spec = arg;
-        } else if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            return cli_help("field", stdout);
-        } else {
-            int rc = parse_option(c, &a, arg);
-            if (rc)
-                return rc;
-        }
-    }
+    int rc = cli_parse_command(&a, "NAME[:N]", &c->spec, option_of, c);
+    if (rc >= 0)
+        return rc;
     if (!c->spec)
         return cli_usage_error("field", "missing NAME[:N]");
     if (!c->out)

@@ -76,28 +76,20 @@ static int parse_option(process_args *c, cli_args *a, const char *arg)
     return 0;
 }
 
+static int option_of(void *c, cli_args *a, const char *arg)
+{
+    return parse_option(c, a, arg);
+}
+
 /* Returns -1 to go on, else the exit code. */
 static int parse_args(process_args *c, int argc, char **argv)
 {
     cli_args a;
     cli_args_init(&a, "process", argc, argv);
     memset(c, 0, sizeof *c);
-    const char *arg;
-    int is_opt;
-    while ((arg = cli_args_next(&a, &is_opt)) != NULL) {
-        if (!is_opt) {
-            if (c->input)
-                return cli_usage_error("process", "one IN only (got '%s' and '%s')", c->input,
-                                       arg);
-            c->input = arg;
-        } else if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            return cli_help("process", stdout);
-        } else {
-            int rc = parse_option(c, &a, arg);
-            if (rc)
-                return rc;
-        }
-    }
+    int rc = cli_parse_command(&a, "IN", &c->input, option_of, c);
+    if (rc >= 0)
+        return rc;
     if (!c->input)
         return cli_usage_error("process", "missing IN");
     if (!c->out)

@@ -172,6 +172,28 @@ static void print_overview(FILE *fp)
           "Exit status: 0 success, 1 bad input or runtime failure, 2 usage error.\n", fp);
 }
 
+int cli_parse_command(cli_args *a, const char *what, const char **positional,
+                      cli_option_fn option, void *ctx)
+{
+    const char *arg;
+    int is_opt;
+    while ((arg = cli_args_next(a, &is_opt)) != NULL) {
+        if (!is_opt) {
+            if (*positional)
+                return cli_usage_error(a->cmd, "one %s only (got '%s' and '%s')", what,
+                                       *positional, arg);
+            *positional = arg;
+        } else if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+            return cli_help(a->cmd, stdout);
+        } else {
+            int rc = option(ctx, a, arg);
+            if (rc)
+                return rc;
+        }
+    }
+    return -1;
+}
+
 int cli_help(const char *cmd, FILE *fp)
 {
     if (!cmd) {
