@@ -147,7 +147,26 @@ typedef struct isosurf_volume_data {
      * `mapping_size` bytes, which isosurf_volume_data_free unmaps. */
     void *mapping;
     size_t mapping_size;
+    /* Where the grid sits in the scanner's world, for readers that know it
+     * (issue 9: NIfTI sform/qform, NRRD space directions, MetaImage
+     * TransformMatrix, DICOM). With `space` other than ISOSURF_SPACE_UNKNOWN,
+     * sample (i, j, k) sits at the world point
+     *     view.origin + direction * (i*sx, j*sy, k*sz)
+     * in that convention, column a of `direction` (direction[0][a],
+     * direction[1][a], direction[2][a]) being the unit world vector of index
+     * axis a. ISOSURF_SPACE_UNKNOWN (a zeroed struct): no orientation is
+     * known and `direction` is ignored (the grid is axis-aligned). */
+    int space; /* isosurf_space */
+    double direction[3][3];
 } isosurf_volume_data;
+
+/* World conventions: +x, +y, +z point Right, Anterior, Superior (NIfTI,
+ * 3D Slicer's RAS) or Left, Posterior, Superior (DICOM, ITK's LPS). */
+typedef enum isosurf_space {
+    ISOSURF_SPACE_UNKNOWN = 0,
+    ISOSURF_SPACE_RAS = 1,
+    ISOSURF_SPACE_LPS = 2
+} isosurf_space;
 
 /* Allocates zeroed contiguous samples for a volume of the given size and
  * fills `out->view` with isosurf_volume_init's defaults. */
