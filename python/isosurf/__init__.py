@@ -199,7 +199,8 @@ class Mesh:
                                           mu if method == "taubin" else -0.53, max_move,
                                           int(threads)))
 
-    def decimate(self, ratio=None, *, triangles=None, max_error=None, threads=0):
+    def decimate(self, ratio=None, *, triangles=None, max_error=None, boundary=False,
+                 threads=0):
         """A simplified copy (a new :class:`Mesh`; this one is not changed) by
         quadric-error edge collapse, ``isosurf_mesh_decimate``, with
         recomputed normals. Collapses stop at the first target reached:
@@ -211,7 +212,10 @@ class Mesh:
 
         At least one target is needed. Collapses that would change the
         topology (closed, manifold, genus), flip or degenerate a triangle, or
-        move a boundary are refused, so the target may not be reached.
+        move a boundary are refused, so the target may not be reached. With
+        ``boundary=True`` boundary edges may collapse too (along the
+        boundary, never closing or splitting a boundary loop), like the
+        CLI's ``--decimate-boundary``.
         Decimation is serial and deterministic; `threads` (0: all cores) is
         used for the normals. Raises ValueError with the library's message
         for bad options. The GIL is released while the library works."""
@@ -235,7 +239,8 @@ class Mesh:
             if err == 0:
                 raise ValueError("decimate: max_error must be a distance > 0, or None")
         v, f, _ = self._arrays(False)
-        return Mesh(*_isosurf.mesh_decimate(v, f, ratio, tri, err, int(threads)))
+        return Mesh(*_isosurf.mesh_decimate(v, f, ratio, tri, err, int(threads),
+                                            bool(boundary)))
 
     def self_intersections(self, threads=0):
         """``(count, examples)``: the number of pairs of triangles that share

@@ -554,7 +554,8 @@ static PyObject *py_mesh_smooth(PyObject *self, PyObject *args)
 }
 
 PyDoc_STRVAR(mesh_decimate_doc,
-             "mesh_decimate(vertices, faces, target_ratio, target_triangles, max_error, threads)\n"
+             "mesh_decimate(vertices, faces, target_ratio, target_triangles, max_error, threads,\n"
+             "              collapse_boundary)\n"
              "  -> (vertices, faces, normals)\n\n"
              "isosurf_mesh_decimate on a copy (serial); zeros mean unset. Normals are\n"
              "recomputed with `threads`.");
@@ -564,8 +565,9 @@ static PyObject *py_mesh_decimate(PyObject *self, PyObject *args)
     PyObject *pos, *idx;
     double ratio, max_error;
     Py_ssize_t triangles;
-    int threads;
-    if (!PyArg_ParseTuple(args, "OOdndi", &pos, &idx, &ratio, &triangles, &max_error, &threads))
+    int threads, collapse_boundary;
+    if (!PyArg_ParseTuple(args, "OOdndip", &pos, &idx, &ratio, &triangles, &max_error, &threads,
+                          &collapse_boundary))
         return NULL;
     if (triangles < 0) {
         PyErr_Format(PyExc_ValueError, "decimate: target_triangles %zd is negative", triangles);
@@ -575,6 +577,7 @@ static PyObject *py_mesh_decimate(PyObject *self, PyObject *args)
     opt.target_ratio = ratio;
     opt.target_triangles = (size_t)triangles;
     opt.max_error = max_error;
+    opt.collapse_boundary = collapse_boundary;
     return process_copy(pos, idx, op_decimate, &opt, threads);
 }
 

@@ -123,6 +123,39 @@ def test_decimate_other_targets(sphere_mesh):
     assert loose.check()["closed"]
 
 
+def test_decimate_boundary(sphere_mesh):
+    """An open mesh (the sphere cut by the box): boundary edges kept by
+    default, collapsed along the boundary with boundary=True, never closing
+    or splitting a boundary loop (same Euler characteristic and loops)."""
+    vol = sphere(48)[:, :, :30]  # x is the last axis: cut at x = 29
+    m = isosurf.extract(vol, 0.0, spacing=(2 / 47,) * 3, origin=(-1, -1, -1))
+    r0 = m.check()
+    assert r0["boundary_edges"] > 0
+    kept = m.decimate(0.1)
+    freed = m.decimate(0.1, boundary=True)
+    rk, rf = kept.check(), freed.check()
+    assert rk["boundary_edges"] == r0["boundary_edges"]
+    assert 0 < rf["boundary_edges"] < r0["boundary_edges"]
+    for r in (rk, rf):
+        assert r["euler"] == r0["euler"] and r["components"] == r0["components"]
+        assert r["nonmanifold_edges"] == 0 and r["nonmanifold_vertices"] == 0
+    assert len(freed.faces) <= len(kept.faces)
+    # The outline is kept approximately (heavily weighted planes): the
+    # boundary stays within 1% of a voxel of the cut plane x = -1 + 29 h.
+    h = 2 / 47
+    e = boundary_vertices(freed)
+    assert np.abs(freed.vertices[e, 0] - (-1 + 29 * h)).max() < 0.01 * h
+    assert np.abs(kept.vertices[boundary_vertices(kept), 0] - (-1 + 29 * h)).max() < 1e-6
+
+
+def boundary_vertices(m):
+    """Vertices on edges used by one triangle."""
+    f = m.faces.astype(np.int64)
+    edges = np.sort(np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]]), axis=1)
+    uniq, count = np.unique(edges, axis=0, return_counts=True)
+    return np.unique(uniq[count == 1])
+
+
 def test_results_are_the_same_for_every_thread_count(sphere_mesh, torus_mesh):
     for m in (sphere_mesh, torus_mesh):
         assert_same(m.smooth(iterations=20, threads=1), m.smooth(iterations=20, threads=2))

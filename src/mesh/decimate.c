@@ -72,6 +72,7 @@ typedef struct quadric {
 
 typedef struct dec_work {
     isosurf_allocator a;
+    void *block;     /* every array below but nb (work_layout) */
     size_t n, m, live;
     int boundary;    /* boundary edges may collapse */
     double *pos;
@@ -571,49 +572,61 @@ static isosurf_status check_options(const isosurf_decimate_options *o, size_t m,
 
 static void work_free(dec_work *w)
 {
-    isosurf_free(&w->a, w->pos);
-    isosurf_free(&w->a, w->idx);
-    isosurf_free(&w->a, w->dead_t);
-    isosurf_free(&w->a, w->tl);
-    isosurf_free(&w->a, w->flags);
-    isosurf_free(&w->a, w->head);
-    isosurf_free(&w->a, w->next);
-    isosurf_free(&w->a, w->q);
-    isosurf_free(&w->a, w->rn);
-    isosurf_free(&w->a, w->keys);
-    isosurf_free(&w->a, w->keys_tmp);
-    isosurf_free(&w->a, w->hist);
-    isosurf_free(&w->a, w->ccost);
-    isosurf_free(&w->a, w->ctime);
-    isosurf_free(&w->a, w->changed);
-    isosurf_free(&w->a, w->mark);
+    isosurf_free(&w->a, w->block);
     isosurf_free(&w->a, w->nb);
 }
 
+/* Points the work arrays into `base` (64-byte aligned each; the ones that
+ * start zeroed first, so one memset clears them) and returns the bytes they
+ * take, and in *zeroed the bytes of the zeroed group. With base NULL only
+ * the sizes are computed. */
+static size_t work_layout(dec_work *w, char *base, size_t *zeroed)
+{
+    size_t n = w->n ? w->n : 1, m = w->m ? w->m : 1, at = 0;
+#define TAKE(field, count)                                                                         \
+    do {                                                                                           \
+        at = (at + 63) & ~(size_t)63;                                                              \
+        if (base)                                                                                  \
+            w->field = (void *)(base + at);                                                        \
+        at += (count) * sizeof *w->field;                                                          \
+    } while (0)
+    TAKE(q, n);
+    TAKE(rn, 3 * n);
+    TAKE(ctime, 4 * m);
+    TAKE(changed, n);
+    TAKE(mark, n);
+    TAKE(dead_t, m);
+    TAKE(flags, n);
+    *zeroed = at;
+    TAKE(pos, 3 * n);
+    TAKE(idx, 4 * m);
+    TAKE(tl, m);
+    TAKE(head, n);
+    TAKE(next, 4 * m);
+    TAKE(keys, 3 * m);
+    TAKE(keys_tmp, 3 * m);
+    TAKE(hist, 3 * DIGITS);
+    TAKE(ccost, 4 * m);
+#undef TAKE
+    return at;
+}
+
+/* The work arrays come from one block rather than seventeen: from 2 MiB up
+ * the default allocator maps it on transparent huge pages, so its first
+ * touch faults once per 2 MiB instead of once per 4 KiB page (a 30k-triangle
+ * mesh took 1169 faults, a fifth of its time on this VM). */
 static int work_alloc(dec_work *w)
 {
-    size_t n = w->n ? w->n : 1, m = w->m ? w->m : 1;
-    w->pos = isosurf_alloc(&w->a, 3 * n * sizeof *w->pos);
-    w->idx = isosurf_alloc(&w->a, 4 * m * sizeof *w->idx);
-    w->dead_t = isosurf_calloc(&w->a, m, 1);
-    w->tl = isosurf_alloc(&w->a, m * sizeof *w->tl);
-    w->flags = isosurf_calloc(&w->a, n, 1);
-    w->head = isosurf_alloc(&w->a, n * sizeof *w->head);
-    w->next = isosurf_alloc(&w->a, 4 * m * sizeof *w->next);
-    w->q = isosurf_calloc(&w->a, n, sizeof *w->q);
-    w->rn = isosurf_calloc(&w->a, 3 * n, sizeof *w->rn);
-    w->keys = isosurf_alloc(&w->a, 3 * m * sizeof *w->keys);
-    w->keys_tmp = isosurf_alloc(&w->a, 3 * m * sizeof *w->keys_tmp);
-    w->hist = isosurf_alloc(&w->a, 3 * DIGITS * sizeof *w->hist);
-    w->ccost = isosurf_alloc(&w->a, 4 * m * sizeof *w->ccost);
-    w->ctime = isosurf_calloc(&w->a, 4 * m, sizeof *w->ctime);
-    w->changed = isosurf_calloc(&w->a, n, sizeof *w->changed);
-    w->mark = isosurf_calloc(&w->a, n, sizeof *w->mark);
+    size_t zeroed;
+    size_t bytes = work_layout(w, NULL, &zeroed);
+    w->block = isosurf_alloc(&w->a, bytes);
     w->nb_cap = 64;
     w->nb = isosurf_alloc(&w->a, w->nb_cap * sizeof *w->nb);
-    return w->pos && w->idx && w->dead_t && w->tl && w->flags && w->head && w->next && w->q &&
-           w->rn && w->keys && w->keys_tmp && w->hist && w->ccost && w->ctime && w->changed &&
-           w->mark && w->nb;
+    if (!w->block || !w->nb)
+        return 0;
+    work_layout(w, w->block, &zeroed);
+    memset(w->block, 0, zeroed);
+    return 1;
 }
 
 static int cmp_u32(const void *a, const void *b)
