@@ -173,7 +173,7 @@ int main(int argc, char **argv)
             const result *rs[2] = {&ri, &rm};
             const char *tools[2] = {"isosurf", "meshopt_simplify"};
             for (int t = 0; t < 2; t++)
-                printf("| %s | %zu | %g | %s | %zu | %.4f | %.3g | %.3g | %s |\n", specs[s],
+                printf("| %s | %zu | %g | %s | %zu | %.4f | %.4g | %.3g | %s |\n", specs[s],
                        orig.triangle_count, ratios[k], tools[t], rs[t]->triangles,
                        rs[t]->seconds, rs[t]->hmax, rs[t]->hmean,
                        open ? (rs[t]->euler == r0.euler ? "open, same Euler" : "open, Euler changed")
