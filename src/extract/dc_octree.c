@@ -81,387 +81,11 @@
  * nodes reaching past the grid or holding an active cell on its outer
  * faces; the manifold test of a configuration as stated above.
  */
-#include "dc_octree.h"
-#include "methods.h"
+#include "dc_octree_tree.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
-#define OT_MAX_LEVEL 21 /* Morton codes of 3 x 21 bits */
-
-/* The cross-check of the contouring against the grid's crossed edges (the
- * header comment) costs about as much as the contouring: it runs in the
- * sanitizer build that `make test` runs the suite in, or on request. */
-#if defined(__SANITIZE_ADDRESS__) || defined(ISOSURF_DC_OCTREE_CHECK)
-#define OT_CROSS_CHECK 1
-#else
-#define OT_CROSS_CHECK 0
-#endif
-#define OT_NO_VERTEX UINT32_MAX
-
-typedef struct ot_node {
-    uint64_t key;      /* Morton code of `at` */
-    size_t parent;     /* index in the next level, when that was built */
-    size_t first;      /* its first child's index in the level below (level > 0) */
-    uint32_t at[3];    /* coordinates at its level: first cell at[a] << level */
-    uint32_t vid;      /* its vertex, when it is a leaf of the final tree */
-    uint8_t code;      /* inside bits of its corners (corner q = x + 2y + 4z) */
-    uint8_t collapsed; /* one vertex for the whole node (every level-0 node) */
-    uint8_t rim;       /* holds an active cell on the grid's outer faces */
-    uint8_t children;  /* its active children there, consecutive from `first` */
-    qef q;             /* origin at the node's first corner, world units */
-    double nsum[3];    /* sum of the Hermite normals */
-    double rel[3];     /* the vertex relative to sample (0, 0, 0), world units */
-} ot_node;
-
-typedef struct octree {
-    const dual_ctx *c;
-    const dc_octree_params *p;
-    const isosurf_allocator *alloc;
-    size_t n[3];      /* samples per axis */
-    uint64_t *inside; /* bit i + n0 (j + n1 k): sample (i, j, k) is inside */
-    ot_node *node[OT_MAX_LEVEL + 1];
-    size_t count[OT_MAX_LEVEL + 1];
-    int levels;               /* levels built */
-    uint32_t *cell_vid;       /* per level-0 node: its leaf's vertex (the cross-check) */
-    const ot_node **vertex;   /* per vertex: its leaf */
-    size_t vertices;
-    uint8_t manifold[256];    /* configuration test 1 and 2 */
-    size_t work, peak, limit; /* bytes allocated now and at most; the limit (0: none) */
-} octree;
-
-/* ---- helpers ---- */
-
-static int inside_at(const octree *t, size_t i, size_t j, size_t k)
-{
-    size_t b = i + t->n[0] * (j + t->n[1] * k);
-    return (int)((t->inside[b >> 6] >> (b & 63)) & 1);
-}
-
-/* The 21 low bits of x spread to every third bit. */
-static uint64_t spread3(uint64_t x)
-{
-    x &= 0x1fffff;
-    x = (x | x << 32) & 0x1f00000000ffffull;
-    x = (x | x << 16) & 0x1f0000ff0000ffull;
-    x = (x | x << 8) & 0x100f00f00f00f00full;
-    x = (x | x << 4) & 0x10c30c30c30c30c3ull;
-    x = (x | x << 2) & 0x1249249249249249ull;
-    return x;
-}
-
-static uint64_t morton(size_t i, size_t j, size_t k)
-{
-    return spread3(i) | spread3(j) << 1 | spread3(k) << 2;
-}
-
-static int by_key(const void *a, const void *b)
-{
-    uint64_t x = ((const ot_node *)a)->key, y = ((const ot_node *)b)->key;
-    return (x > y) - (x < y);
-}
-
-static void *ot_alloc(octree *t, size_t count, size_t size, isosurf_error *err,
-                      isosurf_status *st)
-{
-    size_t bytes;
-    if (!isosurf_mul_size(count, size, &bytes)) {
-        *st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE, "extract: the adaptive octree of %zu "
-                           "nodes overflows the address space", count);
-        return NULL;
-    }
-    if (t->limit && (bytes > t->limit || t->work > t->limit - bytes)) {
-        *st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
-                           "extract: the adaptive octree needs more than the memory limit of "
-                           "%zu bytes", t->limit);
-        return NULL;
-    }
-    void *p = isosurf_calloc(t->alloc, count, size);
-    if (!p) {
-        *st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory (adaptive "
-                           "octree, %zu bytes)", bytes);
-        return NULL;
-    }
-    t->work += bytes;
-    if (t->work > t->peak)
-        t->peak = t->work;
-    return p;
-}
-
-/* Tests 1 and 2's notion of a manifold configuration (header comment). */
-static int code_is_manifold(unsigned code)
-{
-    mc_cycles cy;
-    mc_case_cycles(code, &cy);
-    if (cy.count > 1)
-        return 0;
-    for (int axis = 0; axis < 3; axis++)
-        for (int side = 0; side < 2; side++)
-            if (mc_face_is_ambiguous(code, axis, side))
-                return 0;
-    return 1;
-}
-
-/* The node's vertex from its QEF (as uniform dc's dc_place, in a node of
- * 2^level cells): writes nd->rel and the point E is measured at, y (node
- * frame). */
-static void node_vertex(const octree *t, ot_node *nd, int level, double y[3])
-{
-    const double *s = t->c->mc.spacing;
-    double size = (double)((size_t)1 << level), x[3];
-    qef_solve(&nd->q, t->p->threshold, x);
-    if (!(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2])))
-        for (int b = 0; b < 3; b++) /* cannot happen with finite data; be safe */
-            x[b] = nd->q.mass[b] / (double)nd->q.points;
-    for (int b = 0; b < 3; b++) {
-        double v = x[b] / s[b];
-        y[b] = x[b];
-        if (t->p->clamp) {
-            if (!(v >= ISOSURF_EDGE_MARGIN))
-                v = ISOSURF_EDGE_MARGIN;
-            if (v > size - ISOSURF_EDGE_MARGIN)
-                v = size - ISOSURF_EDGE_MARGIN;
-            y[b] = v * s[b];
-        }
-        nd->rel[b] = ((double)((size_t)nd->at[b] << level) + v) * s[b];
-    }
-}
-
-/* Tests 3-5 on the 27 samples of the node with first sample g and half
- * size h (in samples): every sample that is not a corner has the sign of a
- * corner of the edge, face or cube it is the centre of. */
-static int signs_safe(const octree *t, const size_t g[3], size_t h)
-{
-    int s[27];
-    for (int z = 0; z < 3; z++)
-        for (int y = 0; y < 3; y++)
-            for (int x = 0; x < 3; x++)
-                s[x + 3 * y + 9 * z] = inside_at(t, g[0] + (size_t)x * h, g[1] + (size_t)y * h,
-                                                 g[2] + (size_t)z * h);
-    for (int q = 0; q < 27; q++) {
-        int c[3] = {q % 3, q / 3 % 3, q / 9}, free[3], nf = 0;
-        for (int a = 0; a < 3; a++)
-            if (c[a] == 1)
-                free[nf++] = a;
-        if (nf == 0)
-            continue; /* a corner */
-        int found = 0;
-        for (int m = 0; m < (1 << nf) && !found; m++) {
-            int d[3] = {c[0], c[1], c[2]};
-            for (int f = 0; f < nf; f++)
-                d[free[f]] = ((m >> f) & 1) ? 2 : 0;
-            found = s[d[0] + 3 * d[1] + 9 * d[2]] == s[q];
-        }
-        if (!found)
-            return 0;
-    }
-    return 1;
-}
-
-/* Decides whether parent P (level l + 1) of the level-l nodes ch[0..n-1]
- * collapses, merging their QEFs into it when it may. */
-static int try_collapse(const octree *t, const ot_node *ch, size_t n, int l, ot_node *P)
-{
-    const double *s = t->c->mc.spacing;
-    size_t size = (size_t)2 << l, h = (size_t)1 << l, g[3];
-    for (size_t q = 0; q < n; q++)
-        P->rim |= ch[q].rim;
-    if (P->rim)
-        return 0; /* keeps an open surface's rim where uniform dc has it */
-    for (size_t q = 0; q < n; q++)
-        if (!ch[q].collapsed || !t->manifold[ch[q].code])
-            return 0;
-    for (int a = 0; a < 3; a++) {
-        g[a] = (size_t)P->at[a] * size;
-        if (g[a] + size > t->n[a] - 1)
-            return 0; /* reaches past the grid */
-    }
-    unsigned code = 0;
-    for (int q = 0; q < 8; q++)
-        code |= (unsigned)inside_at(t, g[0] + (q & 1) * size, g[1] + ((q >> 1) & 1) * size,
-                                    g[2] + (q >> 2) * size)
-                << q;
-    P->code = (uint8_t)code;
-    if (!t->manifold[code] || !signs_safe(t, g, h))
-        return 0;
-    qef_init(&P->q);
-    for (size_t q = 0; q < n; q++) {
-        double shift[3];
-        for (int a = 0; a < 3; a++) {
-            shift[a] = (double)((size_t)ch[q].at[a] * h - g[a]) * s[a];
-            P->nsum[a] += ch[q].nsum[a];
-        }
-        qef_merge(&P->q, &ch[q].q, shift);
-    }
-    double y[3];
-    node_vertex(t, P, l + 1, y);
-    return qef_error(&P->q, y) < t->p->tolerance;
-}
-
-/* ---- building ---- */
-
-/* Inside bits of every sample, and the active cells as level 0 (unsorted
- * yet), in two passes over byte masks of the planes. */
-static isosurf_status build_cells(octree *t, isosurf_error *err)
-{
-    const dual_ctx *c = t->c;
-    size_t nx = t->n[0], ny = t->n[1], nz = t->n[2], plane = nx * ny, words;
-    isosurf_status st = ISOSURF_OK;
-    if (!isosurf_mul_size(plane, nz, &words))
-        return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE, "extract: the grid is too large");
-    words = words / 64 + 1;
-    t->inside = ot_alloc(t, words, sizeof *t->inside, err, &st);
-    uint8_t *m[2] = {NULL, NULL};
-    if (!t->inside)
-        return st;
-    m[0] = ot_alloc(t, plane, 1, err, &st);
-    m[1] = m[0] ? ot_alloc(t, plane, 1, err, &st) : NULL;
-    if (!m[1])
-        goto done;
-    for (int pass = 0; pass < 2; pass++) {
-        size_t n = 0;
-        c->mc.kernel->mask_plane(&c->mc, 0, m[0]);
-        for (size_t k = 0; k < nz; k++) {
-            if (pass == 0)
-                for (size_t q = 0; q < plane; q++)
-                    if (m[0][q]) {
-                        size_t b = q + plane * k;
-                        t->inside[b >> 6] |= (uint64_t)1 << (b & 63);
-                    }
-            if (k + 1 == nz)
-                break;
-            c->mc.kernel->mask_plane(&c->mc, k + 1, m[1]);
-            for (size_t j = 0; j + 1 < ny; j++)
-                for (size_t i = 0; i + 1 < nx; i++) {
-                    unsigned code = 0;
-                    for (int q = 0; q < 8; q++)
-                        code |= (unsigned)m[q >> 2][(j + ((q >> 1) & 1)) * nx + i + (q & 1)] << q;
-                    if (code == 0 || code == 255)
-                        continue;
-                    if (pass == 1) {
-                        ot_node *nd = &t->node[0][n];
-                        nd->at[0] = (uint32_t)i;
-                        nd->at[1] = (uint32_t)j;
-                        nd->at[2] = (uint32_t)k;
-                        nd->key = morton(i, j, k);
-                        nd->code = (uint8_t)code;
-                        nd->collapsed = 1;
-                        nd->rim = i == 0 || j == 0 || k == 0 || i + 2 == nx || j + 2 == ny ||
-                                  k + 2 == nz;
-                        nd->vid = OT_NO_VERTEX;
-                    }
-                    n++;
-                }
-            uint8_t *tm = m[0];
-            m[0] = m[1];
-            m[1] = tm;
-        }
-        if (pass == 0) {
-            t->count[0] = n;
-            if (n > UINT32_MAX) {
-                st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
-                                  "extract: the mesh would have %zu vertices, more than the "
-                                  "2^32-1 that 32-bit indices address", n);
-                goto done;
-            }
-            t->node[0] = ot_alloc(t, n ? n : 1, sizeof(ot_node), err, &st);
-            if (!t->node[0])
-                goto done;
-        }
-    }
-    t->levels = 1;
-done:
-    if (m[0])
-        t->work -= plane;
-    if (m[1])
-        t->work -= plane;
-    isosurf_free(t->alloc, m[0]);
-    isosurf_free(t->alloc, m[1]);
-    return st;
-}
-
-/* Each active cell's QEF and vertex: independent, so in parallel. */
-static void cell_qefs(octree *t, int threads)
-{
-    ptrdiff_t n = (ptrdiff_t)t->count[0];
-    ot_node *nodes = t->node[0];
-    (void)threads;
-#ifdef _OPENMP
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 256)
-#endif
-    for (ptrdiff_t q = 0; q < n; q++) {
-        ot_node *nd = &nodes[q];
-        double y[3];
-        t->p->cell_qef(t->c, nd->at[0], nd->at[1], nd->at[2], nd->code, 0xfffu, &nd->q,
-                       nd->nsum);
-        node_vertex(t, nd, 0, y);
-    }
-}
-
-/* Builds level l + 1 from level l. Returns the number of collapsed nodes
- * in it (the build stops at a level without any). */
-static isosurf_status build_level(octree *t, int l, size_t *collapsed, isosurf_error *err)
-{
-    ot_node *cur = t->node[l];
-    size_t n = t->count[l], parents = 0;
-    isosurf_status st = ISOSURF_OK;
-    for (size_t q = 0; q < n; q++)
-        parents += q == 0 || cur[q].key >> 3 != cur[q - 1].key >> 3;
-    ot_node *next = ot_alloc(t, parents ? parents : 1, sizeof *next, err, &st);
-    if (!next)
-        return st;
-    *collapsed = 0;
-    size_t p = 0;
-    for (size_t q0 = 0; q0 < n;) {
-        size_t q1 = q0 + 1;
-        while (q1 < n && cur[q1].key >> 3 == cur[q0].key >> 3)
-            q1++;
-        ot_node *P = &next[p];
-        P->key = cur[q0].key >> 3;
-        for (int a = 0; a < 3; a++)
-            P->at[a] = cur[q0].at[a] >> 1;
-        P->vid = OT_NO_VERTEX;
-        P->first = q0;
-        P->children = (uint8_t)(q1 - q0);
-        P->collapsed = (uint8_t)try_collapse(t, cur + q0, q1 - q0, l, P);
-        *collapsed += P->collapsed;
-        for (size_t q = q0; q < q1; q++)
-            cur[q].parent = p;
-        p++;
-        q0 = q1;
-    }
-    t->node[l + 1] = next;
-    t->count[l + 1] = parents;
-    t->levels = l + 2;
-    return ISOSURF_OK;
-}
-
-/* Every active cell's leaf (its highest collapsed ancestor: a node collapses
- * only when its children are collapsed, so the collapsed levels of a cell
- * are 0 .. its leaf's), numbered in the order of the cells. */
-static void number_leaves(octree *t)
-{
-    for (size_t q = 0; q < t->count[0]; q++) {
-        int l = 0;
-        size_t at = q;
-        while (l + 1 < t->levels && t->node[l + 1][t->node[l][at].parent].collapsed) {
-            at = t->node[l][at].parent;
-            l++;
-        }
-        ot_node *leaf = &t->node[l][at];
-        if (leaf->vid == OT_NO_VERTEX) {
-            leaf->vid = (uint32_t)t->vertices;
-            t->vertex[t->vertices++] = leaf;
-        }
-        if (t->cell_vid)
-            t->cell_vid[q] = leaf->vid;
-    }
-}
 
 /* Squared quality (area over the sum of squared sides) of triangle abc:
  * surface_nets.c's tri_quality, for the same diagonals. */
@@ -604,9 +228,9 @@ static void process_edge(contour *x, const ot_ref r[4], int a)
         e[b] = (size_t)n->at[b] << r[q].level;
     e[u] += quad_u(q) ? 0 : size; /* the edge is on the node's side facing it */
     e[v] += quad_v(q) ? 0 : size;
-    int in0 = inside_at(t, e[0], e[1], e[2]);
+    int in0 = ot_inside_at(t, e[0], e[1], e[2]);
     e[a] += size;
-    if (inside_at(t, e[0], e[1], e[2]) == in0)
+    if (ot_inside_at(t, e[0], e[1], e[2]) == in0)
         return;
     uint32_t id[4];
     for (int p = 0; p < 4; p++)
@@ -703,7 +327,7 @@ static isosurf_status contour_tree(contour *x)
 /* The vertex of the leaf holding active cell (i, j, k). */
 static uint32_t cell_vertex(const octree *t, size_t i, size_t j, size_t k)
 {
-    uint64_t key = morton(i, j, k);
+    uint64_t key = ot_morton(i, j, k);
     size_t lo = 0, hi = t->count[0];
     while (hi - lo > 1) {
         size_t mid = lo + (hi - lo) / 2;
@@ -730,7 +354,7 @@ static size_t grid_polygons(const octree *t, const float *rel)
         for (size_t j = 0; j < t->n[1]; j++)
             for (size_t i = 0; i < t->n[0]; i++) {
                 size_t s[3] = {i, j, k};
-                int in = inside_at(t, i, j, k);
+                int in = ot_inside_at(t, i, j, k);
                 for (int a = 0; a < 3; a++) {
                     int u = (a + 1) % 3, v = (a + 2) % 3;
                     if (s[a] + 1 >= t->n[a] || s[u] < 1 || s[u] + 1 >= t->n[u] || s[v] < 1 ||
@@ -738,7 +362,7 @@ static size_t grid_polygons(const octree *t, const float *rel)
                         continue;
                     size_t e[3] = {i, j, k};
                     e[a]++;
-                    if (inside_at(t, e[0], e[1], e[2]) == in)
+                    if (ot_inside_at(t, e[0], e[1], e[2]) == in)
                         continue;
                     uint32_t id[4];
                     for (int q = 0; q < 4; q++) {
@@ -754,15 +378,6 @@ static size_t grid_polygons(const octree *t, const float *rel)
 }
 
 #endif
-
-static void octree_free(octree *t)
-{
-    isosurf_free(t->alloc, t->inside);
-    for (int l = 0; l <= OT_MAX_LEVEL; l++)
-        isosurf_free(t->alloc, t->node[l]);
-    isosurf_free(t->alloc, t->cell_vid);
-    isosurf_free(t->alloc, (void *)t->vertex);
-}
 
 /* Reports progress; nonzero: the caller cancelled. */
 static int progress(const isosurf_extract_options *o, double fraction)
@@ -802,20 +417,20 @@ isosurf_status dc_octree_run(dual_ctx *c, const dc_octree_params *p, const isosu
     for (int a = 0; a < 3; a++)
         t.n[a] = v->dims[a];
     for (unsigned code = 0; code < 256; code++)
-        t.manifold[code] = (uint8_t)code_is_manifold(code);
+        t.manifold[code] = (uint8_t)ot_code_is_manifold(code);
 
     float *rel = NULL;
     contour tris = {&t, NULL, NULL, 0, 0, ISOSURF_OK, err};
-    isosurf_status st = build_cells(&t, err);
+    isosurf_status st = ot_build_cells(&t, err);
     if (st != ISOSURF_OK)
         goto done;
-    qsort(t.node[0], t.count[0], sizeof(ot_node), by_key);
-    cell_qefs(&t, isosurf_thread_count(o->threads));
+    qsort(t.node[0], t.count[0], sizeof(ot_node), ot_by_key);
+    ot_cell_qefs(&t, isosurf_thread_count(o->threads));
     if (progress(o, 0.6))
         goto cancelled;
     for (int l = 0; l < OT_MAX_LEVEL && t.count[l] > 1; l++) {
         size_t collapsed = 0;
-        if ((st = build_level(&t, l, &collapsed, err)) != ISOSURF_OK)
+        if ((st = ot_build_level(&t, l, &collapsed, err)) != ISOSURF_OK)
             goto done;
         if (t.count[l + 1] <= 1) /* the root: one node */
             break;
@@ -826,7 +441,7 @@ isosurf_status dc_octree_run(dual_ctx *c, const dc_octree_params *p, const isosu
     t.vertex = ot_alloc(&t, t.count[0] ? t.count[0] : 1, sizeof *t.vertex, err, &st);
     if (!t.vertex)
         goto done;
-    number_leaves(&t);
+    ot_number_leaves(&t);
     rel = ot_alloc(&t, 3 * t.vertices + 1, sizeof *rel, err, &st);
     if (!rel)
         goto done;
@@ -893,6 +508,6 @@ cancelled:
 done:
     isosurf_free(&alloc, tris.out);
     isosurf_free(&alloc, rel);
-    octree_free(&t);
+    ot_free(&t);
     return st;
 }
