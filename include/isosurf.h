@@ -273,6 +273,9 @@ typedef struct isosurf_extract_options {
                                           (isosurf_volume_index_build): skips the
                                           samples of blocks the level does not cross;
                                           NULL: none. Same output either way. */
+    size_t *cap_triangles;             /* if not NULL, set to the number of cap triangles
+                                          (ISOSURF_EXTRACT_CAP: the mesh's last ones;
+                                          0 without it or on error) */
     /* dc and mdc only (the others ignore these): */
     double dc_threshold;               /* QEF singular values below this fraction of
                                           the largest are dropped, in [0, 1]; 0: 0.1 */

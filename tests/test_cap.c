@@ -58,6 +58,36 @@ static void test_gyroid(void)
         CHECK(cap.vertex_count > plain.vertex_count && cap.triangle_count > plain.triangle_count);
         CHECK(memcmp(cap.positions, plain.positions, 12 * plain.vertex_count) == 0);
         CHECK(memcmp(cap.indices, plain.indices, 12 * plain.triangle_count) == 0);
+        /* cap_triangles says where the caps start; each lies on one face. */
+        size_t caps = 7, none = 7;
+        isosurf_extract_options o = {0};
+        o.method = cube_methods[m];
+        o.cap_triangles = &none;
+        isosurf_mesh again;
+        isosurf_error err;
+        CHECK_OK(isosurf_extract(&g.view, 0, &o, &again, &err), &err);
+        CHECK(none == 0);
+        isosurf_mesh_free(&again);
+        o.flags = ISOSURF_EXTRACT_CAP;
+        o.cap_triangles = &caps;
+        CHECK_OK(isosurf_extract(&g.view, 0, &o, &again, &err), &err);
+        CHECK(meshes_identical(&again, &cap));
+        CHECK_MSG(caps == cap.triangle_count - plain.triangle_count, "cap_triangles %zu, want %zu",
+                  caps, cap.triangle_count - plain.triangle_count);
+        size_t off_face = 0;
+        for (size_t t = cap.triangle_count - caps; t < cap.triangle_count; t++) {
+            int on_one = 0;
+            for (int a = 0; a < 3 && !on_one; a++)
+                for (int side = -1; side <= 1; side += 2) {
+                    int all = 1;
+                    for (int q = 0; q < 3; q++)
+                        all &= fabsf(cap.positions[3 * cap.indices[3 * t + q] + a] - side) < 1e-6f;
+                    on_one |= all;
+                }
+            off_face += !on_one;
+        }
+        CHECK_MSG(off_face == 0, "%zu cap triangles off the grid's faces", off_face);
+        isosurf_mesh_free(&again);
         /* Cap vertices carry the outward normal of their face. */
         for (size_t v = plain.vertex_count; v < cap.vertex_count; v++) {
             const float *n = cap.normals + 3 * v, *p = cap.positions + 3 * v;

@@ -64,6 +64,8 @@ static isosurf_status dispatch(const isosurf_volume *volume, double level,
     isosurf_extract_options *o = &call.options;
     if (options)
         *o = *options;
+    if (o->cap_triangles)
+        *o->cap_triangles = 0;
     ISOSURF_RETURN_IF(o->threads < 0, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: threads = %d must be 0 (all cores) or positive", o->threads);
     ISOSURF_RETURN_IF(o->index && !volume_index_matches(o->index, volume), err,

@@ -413,15 +413,18 @@ static const slab_method mc_slab_method = {
     mc_scratch_new, mc_scratch_free, mc_count, mc_emit,
     22 /* scratch bytes per plane sample, per thread */, sizeof(mc_ctx), NULL, mc_scratch_bytes};
 
-/*
- * Fills the grid, the level in raw units, the side convention and the
- * per-type kernel of `c` for extracting `level` from `v` (shared by every
- * method on these kernels). Physical value = scale * raw + offset; inside is
- * physical >= level, or physical < level when inverted; in raw units a
- * negative scale turns the comparison around. Returns nonzero when every
- * sample lies on one side (the mesh is empty). The view is valid and has at
- * least 2 samples along every axis.
- */
+/* mc_cap_mesh, reporting the number of cap triangles to the caller. */
+static isosurf_status cap_counted(const mc_ctx *c, const isosurf_extract_options *o,
+                                  isosurf_mesh *out, const isosurf_allocator *a,
+                                  isosurf_error *err)
+{
+    size_t before = out->triangle_count;
+    isosurf_status st = mc_cap_mesh(c, out, a, err);
+    if (st == ISOSURF_OK && o->cap_triangles)
+        *o->cap_triangles = out->triangle_count - before;
+    return st;
+}
+
 /* The threshold of type `dtype` as a double (every type converts exactly). */
 static double threshold_value(const mc_threshold *t, isosurf_dtype dtype)
 {
@@ -437,6 +440,15 @@ static double threshold_value(const mc_threshold *t, isosurf_dtype dtype)
     }
 }
 
+/*
+ * Fills the grid, the level in raw units, the side convention and the
+ * per-type kernel of `c` for extracting `level` from `v` (shared by every
+ * method on these kernels). Physical value = scale * raw + offset; inside is
+ * physical >= level, or physical < level when inverted; in raw units a
+ * negative scale turns the comparison around. Returns nonzero when every
+ * sample lies on one side (the mesh is empty). The view is valid and has at
+ * least 2 samples along every axis.
+ */
 int mc_ctx_setup(mc_ctx *c, const isosurf_volume *v, double level,
                  const isosurf_extract_options *o)
 {
@@ -494,7 +506,7 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
         st = isosurf_mesh_alloc(out, 0, 0, with_normals, &alloc, err);
         /* every sample inside: the cap is the whole grid's boundary */
         if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !extract_call_of(o)->estimate)
-            st = mc_cap_mesh(c, out, &alloc, err);
+            st = cap_counted(c, o, out, &alloc, err);
     } else {
         c->plane_xy = isosurf_calloc(&alloc, nz, sizeof(size_t));
         c->layer_z = isosurf_calloc(&alloc, nz, sizeof(size_t));
@@ -504,7 +516,7 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
             st = slab_run(&mc_slab_method, c, nz - 1, v->dims[0] * v->dims[1], with_normals, o,
                           out, err);
         if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !extract_call_of(o)->estimate)
-            st = mc_cap_mesh(c, out, &alloc, err);
+            st = cap_counted(c, o, out, &alloc, err);
         isosurf_free(&alloc, c->plane_xy);
         isosurf_free(&alloc, c->layer_z);
     }

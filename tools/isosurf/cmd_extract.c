@@ -59,13 +59,14 @@ typedef struct extract_run {
     char out_buf[EXTRACT_PATH_MAX];
     isosurf_volume_index *index;        /* several levels: built once, shared */
     double t_index;
+    size_t cap_triangles;               /* --cap: the mesh's last ones (before processing) */
 } extract_run;
 
 /* What the JSON report keeps of each level when there are several. */
 typedef struct level_result {
     double level;
     char out[EXTRACT_PATH_MAX];
-    size_t vertices, triangles;
+    size_t vertices, triangles, cap_triangles;
     isosurf_mesh_report report;
     cli_mesh_steps_result steps;
     double t_extract, t_check, t_write;
@@ -368,6 +369,7 @@ static int run_extract(const extract_args *c, extract_run *r)
     opts.progress = cli_progress_callback;
     opts.progress_user = &progress;
     opts.index = r->index;
+    opts.cap_triangles = &r->cap_triangles;
     isosurf_error err = {0};
     double t0 = cli_now();
     cli_progress_start(&progress, !c->quiet && !c->json);
@@ -485,6 +487,8 @@ static void print_json_levels(const extract_args *c, const extract_run *r,
         cli_json_kv_double(&j, "level", l->level);
         cli_json_kv_uint(&j, "vertices", l->vertices);
         cli_json_kv_uint(&j, "triangles", l->triangles);
+        if (c->flags & ISOSURF_EXTRACT_CAP)
+            cli_json_kv_uint(&j, "cap_triangles", l->cap_triangles);
         cli_json_kv_string(&j, "output", l->out);
         cli_json_key(&j, "seconds");
         cli_json_begin_object(&j);
@@ -522,6 +526,8 @@ static void print_json(const extract_args *c, const extract_run *r)
     json_method(&j, c, r, r->mesh.normals != NULL);
     cli_json_kv_uint(&j, "vertices", r->mesh.vertex_count);
     cli_json_kv_uint(&j, "triangles", r->mesh.triangle_count);
+    if (c->flags & ISOSURF_EXTRACT_CAP)
+        cli_json_kv_uint(&j, "cap_triangles", r->cap_triangles);
     cli_json_kv_string(&j, "output", r->out);
     cli_json_kv_string(&j, "format", mesh_format_name(c->format));
     cli_json_key(&j, "seconds");
@@ -628,6 +634,7 @@ static int run_levels(const extract_args *c, extract_run *r)
         snprintf(l->out, sizeof l->out, "%s", r->out);
         l->vertices = r->mesh.vertex_count;
         l->triangles = r->mesh.triangle_count;
+        l->cap_triangles = r->cap_triangles;
         l->report = r->report;
         l->steps = r->steps;
         l->t_extract = r->t_extract;
