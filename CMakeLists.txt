@@ -33,8 +33,16 @@ endif()
 # The library: one source file per algorithm, grouped by stage (DESIGN.md).
 file(GLOB ISOSURF_SOURCES CONFIGURE_DEPENDS
   src/core/*.c src/extract/*.c src/mesh/*.c src/analyze/*.c src/io/*.c src/fields/*.c
-  src/render/*.c)
+  src/render/*.c src/view/*.c)
 add_library(isosurf STATIC ${ISOSURF_SOURCES})
+# The browser viewer's page and script (src/view), compiled in as C arrays.
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/view_assets.c
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/view_assets.c
+          "-DINPUTS=${PROJECT_SOURCE_DIR}/src/view/viewer.html|${PROJECT_SOURCE_DIR}/src/view/viewer.js"
+          "-DSYMBOLS=isosurf_view_template|isosurf_view_script"
+          -P ${PROJECT_SOURCE_DIR}/src/view/embed.cmake
+  DEPENDS src/view/embed.cmake src/view/viewer.html src/view/viewer.js VERBATIM)
+target_sources(isosurf PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/view_assets.c)
 # The extraction loops are written to vectorise (mask and column-code passes);
 # -O3 lets gcc do it (and unrolls the quadric arithmetic of decimate.c).
 # Sanitizer builds keep their own flags.

@@ -985,6 +985,33 @@ void isosurf_image_free(isosurf_image *image);
 isosurf_status isosurf_write_png(const char *path, const isosurf_image *image,
                                  isosurf_error *err);
 
+/* ------------------------------------------------------------------------ */
+/* Browser viewer (src/view, issue 10)                                       */
+/* ------------------------------------------------------------------------ */
+
+typedef struct isosurf_html_view_options {
+    isosurf_view view;   /* the first (and reset) view: iso, front, side or top */
+    isosurf_color color; /* plain or normal, as in isosurf_render */
+    const char *title;   /* the page title and info line, e.g. the file name; NULL: "mesh" */
+} isosurf_html_view_options;
+
+/*
+ * Writes one self-contained HTML page that shows the mesh in a browser with
+ * WebGL: no server, no network, no external scripts or fonts. The mesh is
+ * embedded as base64 of little-endian Float32 positions (and normals, when
+ * the mesh has them; else the page computes area-weighted ones) and Uint32
+ * indices. Drag orbits, the wheel zooms, right- or shift-drag pans,
+ * double-click or R resets; orthographic, framed on the bounding box like
+ * isosurf_render, headlight Lambert plus ambient shading, two-sided.
+ * Written atomically (a temporary file renamed on success). Errors:
+ * INVALID_ARGUMENT (an index out of range, a non-finite position, a bad
+ * enum or ISOSURF_VIEW_ALL), TOO_LARGE (a buffer longer than a browser
+ * string holds: more than 33 554 430 vertices or triangles), IO.
+ */
+isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mesh,
+                                       const isosurf_html_view_options *options,
+                                       isosurf_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -18,7 +18,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
 library_sources = sorted(
-    glob.glob(os.path.join(ROOT, "src", "*", "*.c")))
+    s for s in glob.glob(os.path.join(ROOT, "src", "*", "*.c"))
+    # The browser viewer (src/view) needs its page compiled in by a CMake
+    # step (embed.cmake); the Python module does not offer it.
+    if os.path.basename(os.path.dirname(s)) != "view")
 if not library_sources:
     raise SystemExit("setup.py: the C library sources (../src) are missing; build from a "
                      "checkout of the isosurf repository")

@@ -20,6 +20,7 @@ int cli_cmd_field(int argc, char **argv);
 int cli_cmd_bench(int argc, char **argv);
 int cli_cmd_process(int argc, char **argv);
 int cli_cmd_render(int argc, char **argv);
+int cli_cmd_view(int argc, char **argv);
 
 /* Prints the help of `cmd` (NULL: the overview) to `fp`. Returns 0, or
  * CLI_USAGE after a message if the command is unknown. (main.c) */

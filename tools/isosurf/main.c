@@ -153,6 +153,17 @@ static const cli_command commands[] = {
      "  --color C            plain (default) or normal (the world normal as RGB)\n"
      "  -q, --quiet          no note on stderr\n",
      0},
+    {"view", cli_cmd_view, "write a mesh file into an HTML page that shows it in a browser",
+     "view MESH -o PAGE.html [--view iso|front|side|top] [--color plain|normal] [--quiet]\n",
+     "  One self-contained page (no server, no network): the mesh embedded, drawn with\n"
+     "  WebGL, framed and shaded like `isosurf render`. Drag: orbit; wheel: zoom;\n"
+     "  right- or shift-drag: pan; double-click or R: back to the first view.\n"
+     "  MESH                 an .stl, .obj or .ply file\n"
+     "  -o, --output PAGE.html the page\n"
+     "  --view V             the first view: iso (default), front, side or top\n"
+     "  --color C            plain (default) or normal (the world normal as RGB)\n"
+     "  -q, --quiet          no note on stderr\n",
+     0},
     {"bench", cli_cmd_bench, "time extraction in-process against a read+write floor",
      "bench INPUT [-l LEVEL] [-m METHOD] [--threads N] [--no-normals] [--runs N] [--index]\n"
      "               [--json] [raw: --dims NX,NY,NZ --type T [--endian little|big] [--offset BYTES]]\n",

@@ -1,0 +1,179 @@
+/*
+ * html_view.c - isosurf_write_html_view: one self-contained HTML page that
+ * shows a mesh in the browser (issue 10).
+ *
+ * The page is the template src/view/viewer.html with its @NAME@ fields
+ * filled: the title, a small JSON object about the mesh, the base64 of the
+ * positions, normals and indices (little-endian 32-bit words), and the
+ * viewer script src/view/viewer.js. Both files are compiled in as C arrays
+ * by src/view/embed.cmake, so nothing is read at run time. The page goes
+ * through an atomic file: a failed write leaves nothing behind.
+ */
+#include "../io/file_io.h"
+#include "base64.h"
+
+#include <math.h>
+#include <string.h>
+
+/* view_assets.c, generated at build time (embed.cmake). */
+extern const unsigned char isosurf_view_template[];
+extern const size_t isosurf_view_template_size;
+extern const unsigned char isosurf_view_script[];
+extern const size_t isosurf_view_script_size;
+
+/* V8 (Chromium) strings hold at most 2^29 - 24 characters, and each buffer
+ * is one string in the page: 16 base64 characters per vertex or triangle. */
+#define MAX_ITEMS ((size_t)33554430)
+
+static const char *const view_names[] = {"iso", "front", "side", "top"};
+
+/* Text for an HTML element or attribute. */
+static isosurf_status write_html_text(isosurf_atomic_file *f, const char *s, isosurf_error *err)
+{
+    for (; *s; s++) {
+        const char *entity = *s == '&' ? "&amp;" : *s == '<' ? "&lt;" : *s == '>' ? "&gt;"
+                           : *s == '"' ? "&quot;" : *s == '\'' ? "&#39;" : NULL;
+        isosurf_status st = entity ? isosurf_atomic_write(f, entity, strlen(entity), err)
+                                   : isosurf_atomic_write(f, s, 1, err);
+        if (st)
+            return st;
+    }
+    return ISOSURF_OK;
+}
+
+/* A JSON string that is also safe inside <script>: '<' as \u003c, so no
+ * "</script>" can end the element. */
+static isosurf_status write_json_string(isosurf_atomic_file *f, const char *s,
+                                        isosurf_error *err)
+{
+    isosurf_status st = isosurf_atomic_write(f, "\"", 1, err);
+    for (; !st && *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\')
+            st = isosurf_atomic_printf(f, err, "\\%c", c);
+        else if (c < 0x20 || c == '<' || c == '>' || c == '&' || c == 0x7f)
+            st = isosurf_atomic_printf(f, err, "\\u%04x", c);
+        else
+            st = isosurf_atomic_write(f, s, 1, err);
+    }
+    return st ? st : isosurf_atomic_write(f, "\"", 1, err);
+}
+
+static isosurf_status write_mesh_info(isosurf_atomic_file *f, const isosurf_mesh *mesh,
+                                      const isosurf_html_view_options *o, const char *title,
+                                      isosurf_error *err)
+{
+    isosurf_status st = isosurf_atomic_write(f, "{\"name\": ", 9, err);
+    if (!st)
+        st = write_json_string(f, title, err);
+    if (!st)
+        st = isosurf_atomic_printf(
+            f, err, ", \"vertices\": %zu, \"triangles\": %zu, \"normals\": %s, "
+                    "\"color\": \"%s\", \"view\": \"%s\"}",
+            mesh->vertex_count, mesh->triangle_count, mesh->normals ? "true" : "false",
+            o->color == ISOSURF_COLOR_NORMAL ? "normal" : "plain", view_names[o->view]);
+    return st;
+}
+
+/* Writes the value of the field `name` (the text between two '@'). */
+static isosurf_status write_field(isosurf_atomic_file *f, const char *name, size_t len,
+                                  const isosurf_mesh *mesh, const isosurf_html_view_options *o,
+                                  const char *title, isosurf_error *err)
+{
+#define IS(field) (len == sizeof field - 1 && memcmp(name, field, len) == 0)
+    if (IS("TITLE"))
+        return write_html_text(f, title, err);
+    if (IS("VERSION"))
+        return write_html_text(f, isosurf_version(), err);
+    if (IS("MESH_INFO"))
+        return write_mesh_info(f, mesh, o, title, err);
+    if (IS("POSITIONS"))
+        return isosurf_base64_write_words(f, mesh->positions, 3 * mesh->vertex_count, err);
+    if (IS("NORMALS"))
+        return mesh->normals
+                   ? isosurf_base64_write_words(f, mesh->normals, 3 * mesh->vertex_count, err)
+                   : ISOSURF_OK;
+    if (IS("INDICES"))
+        return isosurf_base64_write_words(f, mesh->indices, 3 * mesh->triangle_count, err);
+    if (IS("VIEWER_JS"))
+        return isosurf_atomic_write(f, isosurf_view_script, isosurf_view_script_size, err);
+#undef IS
+    /* Not a field: the text is written as it is. */
+    isosurf_status st = isosurf_atomic_write(f, "@", 1, err);
+    if (!st)
+        st = isosurf_atomic_write(f, name, len, err);
+    return st ? st : isosurf_atomic_write(f, "@", 1, err);
+}
+
+static isosurf_status check_mesh(const char *path, const isosurf_mesh *mesh, isosurf_error *err)
+{
+    ISOSURF_RETURN_IF(mesh->vertex_count > MAX_ITEMS || mesh->triangle_count > MAX_ITEMS, err,
+                      ISOSURF_ERR_TOO_LARGE,
+                      "%s: %zu vertices and %zu triangles are too many for a browser page (at "
+                      "most %zu each); decimate the mesh first (isosurf process --decimate)",
+                      path, mesh->vertex_count, mesh->triangle_count, MAX_ITEMS);
+    for (size_t i = 0; i < 3 * mesh->triangle_count; i++)
+        ISOSURF_RETURN_IF(mesh->indices[i] >= mesh->vertex_count, err,
+                          ISOSURF_ERR_INVALID_ARGUMENT,
+                          "%s: triangle %zu has index %u but there are %zu vertices", path, i / 3,
+                          (unsigned)mesh->indices[i], mesh->vertex_count);
+    for (size_t i = 0; i < 3 * mesh->vertex_count; i++)
+        ISOSURF_RETURN_IF(!isfinite(mesh->positions[i]), err, ISOSURF_ERR_INVALID_ARGUMENT,
+                          "%s: vertex %zu has a non-finite coordinate", path, i / 3);
+    return ISOSURF_OK;
+}
+
+isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mesh,
+                                       const isosurf_html_view_options *options,
+                                       isosurf_error *err)
+{
+    ISOSURF_REQUIRE(path != NULL, err);
+    ISOSURF_REQUIRE(mesh != NULL, err);
+    ISOSURF_REQUIRE(mesh->positions != NULL || mesh->vertex_count == 0, err);
+    ISOSURF_REQUIRE(mesh->indices != NULL || mesh->triangle_count == 0, err);
+    isosurf_html_view_options o = {0};
+    if (options)
+        o = *options;
+    ISOSURF_RETURN_IF(o.view < ISOSURF_VIEW_ISO || o.view > ISOSURF_VIEW_TOP, err,
+                      ISOSURF_ERR_INVALID_ARGUMENT,
+                      "%s: the page starts from one view (iso, front, side or top), not view %d",
+                      path, (int)o.view);
+    ISOSURF_RETURN_IF(o.color != ISOSURF_COLOR_PLAIN && o.color != ISOSURF_COLOR_NORMAL, err,
+                      ISOSURF_ERR_INVALID_ARGUMENT, "%s: unknown colour mode %d", path,
+                      (int)o.color);
+    isosurf_status st = check_mesh(path, mesh, err);
+    if (st)
+        return st;
+    const char *title = o.title ? o.title : "mesh";
+
+    isosurf_atomic_file f;
+    if ((st = isosurf_atomic_open(&f, path, err)) != ISOSURF_OK)
+        return st;
+    /* Copy the template, replacing each @NAME@ (a name of capitals and '_'). */
+    const char *t = (const char *)isosurf_view_template, *end = t + isosurf_view_template_size;
+    while (!st && t < end) {
+        const char *at = memchr(t, '@', (size_t)(end - t));
+        if (!at) {
+            st = isosurf_atomic_write(&f, t, (size_t)(end - t), err);
+            break;
+        }
+        const char *name = at + 1, *close = name;
+        while (close < end && ((*close >= 'A' && *close <= 'Z') || *close == '_'))
+            close++;
+        st = isosurf_atomic_write(&f, t, (size_t)(at - t), err);
+        if (st)
+            break;
+        if (close < end && *close == '@' && close > name) {
+            st = write_field(&f, name, (size_t)(close - name), mesh, &o, title, err);
+            t = close + 1;
+        } else {
+            st = isosurf_atomic_write(&f, "@", 1, err);
+            t = at + 1;
+        }
+    }
+    if (st) {
+        isosurf_atomic_abort(&f);
+        return st;
+    }
+    return isosurf_atomic_commit(&f, err);
+}
