@@ -27,6 +27,16 @@ if(ISOSURF_BUILD_CLI)
   endforeach()
 endif()
 
+# The browser viewer (isosurf view) in headless Chromium (tests/browser/):
+# skipped with a message, not as root, when node, chromium or playwright-core
+# is missing (scripts/setup-deps installs them).
+if(ISOSURF_BUILD_CLI)
+  add_test(NAME browser_view COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh
+                                     $<TARGET_FILE:isosurf_cli>
+                                     ${CMAKE_CURRENT_BINARY_DIR}/tmp_browser_view)
+  set_tests_properties(browser_view PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # Fuzz replays: every fuzz target (fuzz/fuzz_*.c), built without libFuzzer,
 # runs its seed corpus and every crash the fuzzers found (fuzz_regressions/).
 file(GLOB ISOSURF_FUZZ_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fuzz/fuzz_*.c)

@@ -15,6 +15,7 @@
 #include "mesh_steps.h"
 #include "progress.h"
 #include "render_opts.h"
+#include "view_page.h"
 
 #define EXTRACT_MAX_THREADS 65536
 #define EXTRACT_MAX_RELAX 1000000
@@ -41,6 +42,7 @@ typedef struct extract_args {
     cli_input_options in;
     cli_mesh_steps steps; /* --smooth, --min-component-triangles, ... */
     const char *preview;  /* --preview PNG */
+    const char *view_html; /* --view-html PAGE (view_page.h) */
     isosurf_render_options render; /* --size, --view, --color for the preview */
 } extract_args;
 
@@ -158,15 +160,18 @@ static int parse_value_option(extract_args *c, cli_args *a, const char *arg)
     int is_max_memory = strcmp(arg, "--max-memory") == 0;
     int is_dc_threshold = strcmp(arg, "--dc-threshold") == 0;
     int is_preview = strcmp(arg, "--preview") == 0;
+    int is_view_html = strcmp(arg, "--view-html") == 0;
     int is_adaptive = strcmp(arg, "--adaptive") == 0;
     if (!is_out && !is_level && !is_method && !is_threads && !is_relax && !is_max_memory &&
-        !is_dc_threshold && !is_preview && !is_adaptive)
+        !is_dc_threshold && !is_preview && !is_adaptive && !is_view_html)
         return 1;
     const char *v = cli_args_value(a);
     if (!v)
         return CLI_USAGE;
     long long n;
-    if (is_preview) {
+    if (is_view_html) {
+        c->view_html = v; /* its name is checked with --view (check_args) */
+    } else if (is_preview) {
         if (!cli_ends_with(v, ".png"))
             return cli_usage_error("extract", "--preview: the picture is written as PNG; name "
                                    "it .png, got '%s'", v);
@@ -267,6 +272,9 @@ static int check_args(const extract_args *c)
     if (cli_input_check("extract", c->input, &c->in))
         return CLI_USAGE;
     if (cli_mesh_steps_check(&c->steps, "extract", 1))
+        return CLI_USAGE;
+    if (c->view_html && cli_check_view_html_name("extract", "--view-html", c->view_html,
+                                                 &c->render))
         return CLI_USAGE;
     return -1;
 }
@@ -585,14 +593,26 @@ static int run_level(const extract_args *c, extract_run *r)
         return rc;
     if (c->check && (rc = run_check(c, r)) != 0)
         return rc;
-    if ((rc = run_write(c, r)) != 0 || !c->preview)
+    if ((rc = run_write(c, r)) != 0)
         return rc;
-    /* The preview of each level is named like its mesh: PNG-LEVEL.png. */
-    char png[EXTRACT_PATH_MAX];
-    if (c->level_count > 1 && !level_path(c->preview, r->level, png, sizeof png))
-        return cli_fail("extract: %s: the preview name for level %.6g is too long", c->preview,
-                        r->level);
-    return cli_render_png(&r->mesh, &c->render, c->level_count > 1 ? png : c->preview);
+    /* The preview and the page of each level are named like its mesh:
+     * PNG-LEVEL.png, PAGE-LEVEL.html. */
+    char name[EXTRACT_PATH_MAX];
+    if (c->preview) {
+        if (c->level_count > 1 && !level_path(c->preview, r->level, name, sizeof name))
+            return cli_fail("extract: %s: the preview name for level %.6g is too long",
+                            c->preview, r->level);
+        if ((rc = cli_render_png(&r->mesh, &c->render, c->level_count > 1 ? name : c->preview)))
+            return rc;
+    }
+    if (c->view_html) {
+        if (c->level_count > 1 && !level_path(c->view_html, r->level, name, sizeof name))
+            return cli_fail("extract: %s: the page name for level %.6g is too long",
+                            c->view_html, r->level);
+        return cli_write_view_html(&r->mesh, r->out, &c->render,
+                                   c->level_count > 1 ? name : c->view_html);
+    }
+    return 0;
 }
 
 /*
