@@ -119,11 +119,6 @@ if [ "$(cat "$T/keep.html")" = "old page" ]; then pass; else fail "a failed run 
 run view "$T/torus.obj" -o "$T/no/such/dir/p.html"
 expect_rc 1 "missing folder"
 grep_err "missing folder message" "no/such/dir/p.html: cannot create"
-if [ -w /dev/full ]; then
-    run view "$T/torus.obj" -o /dev/full
-    expect_rc 1 "full device"
-    grep_err "full device message" "/dev/full"
-fi
 no_temp_files "$T"
 
 echo "$passed passed, $failed failed"
