@@ -24,6 +24,7 @@ static const cli_command commands[] = {
      "               [--invert] [--spacing SX,SY,SZ] [--ascii] [--check] [--json] [--quiet]\n"
      "               [--max-memory SIZE] [--cap] [--roi X0:X1,Y0:Y1,Z0:Z1] [--step N]\n"
      "               [--preview OUT.png [--size WxH] [--view V] [--color C]]\n"
+     "               [--view-html PAGE.html]\n"
      "               [sn: --relax N] [dc, mdc: --dc-clamp --dc-threshold T]\n"
      "               [dc: --adaptive TOL]\n"
      "               [raw: --dims NX,NY,NZ --type T [--endian little|big] [--offset BYTES]]\n"
@@ -41,6 +42,8 @@ static const cli_command commands[] = {
      "                       \"levels\" array (level, vertices, triangles, output, ...)\n"
      "  --preview OUT.png    also draw the mesh into a PNG (see `isosurf help render`;\n"
      "                       --size, --view and --color apply)\n"
+     "  --view-html PAGE.html also write the mesh into a page that shows it in a browser\n"
+     "                       (see `isosurf help view`; --view and --color apply)\n"
      "  --cap                mc, mc33: close the surface where it leaves the grid\n"
      "                       (caps on the grid's faces), so the mesh is watertight\n"
      "  -m, --method METHOD  mc33 (the default): marching cubes with the topology of the\n"
@@ -150,6 +153,17 @@ static const cli_command commands[] = {
      "  -o, --output OUT.png the picture\n"
      "  --size WxH           image size in pixels (default 1024x768; 16..16384 each)\n"
      "  --view V             iso (default), front, side, top, or all (a 2x2 sheet)\n"
+     "  --color C            plain (default) or normal (the world normal as RGB)\n"
+     "  -q, --quiet          no note on stderr\n",
+     0},
+    {"view", cli_cmd_view, "write a mesh file into an HTML page that shows it in a browser",
+     "view MESH -o PAGE.html [--view iso|front|side|top] [--color plain|normal] [--quiet]\n",
+     "  One self-contained page (no server, no network): the mesh embedded, drawn with\n"
+     "  WebGL, framed and shaded like `isosurf render`. Drag: orbit; wheel: zoom;\n"
+     "  right- or shift-drag: pan; double-click or R: back to the first view.\n"
+     "  MESH                 an .stl, .obj or .ply file\n"
+     "  -o, --output PAGE.html the page\n"
+     "  --view V             the first view: iso (default), front, side or top\n"
      "  --color C            plain (default) or normal (the world normal as RGB)\n"
      "  -q, --quiet          no note on stderr\n",
      0},
