@@ -155,7 +155,12 @@ typedef struct isosurf_volume_data {
      * in that convention, column a of `direction` (direction[0][a],
      * direction[1][a], direction[2][a]) being the unit world vector of index
      * axis a. ISOSURF_SPACE_UNKNOWN (a zeroed struct): no orientation is
-     * known and `direction` is ignored (the grid is axis-aligned). */
+     * known and `direction` is ignored (the grid is axis-aligned). Readers
+     * give unit columns with a determinant of magnitude above 1e-6 (else a
+     * FORMAT error naming the field); a non-orthogonal (sheared) matrix is
+     * kept as it is, so the file's affine is reproduced exactly. The
+     * extractors ignore these fields: they work in the axis-aligned frame
+     * of `view`; isosurf_mesh_to_world maps their meshes into this world. */
     int space; /* isosurf_space */
     double direction[3][3];
 } isosurf_volume_data;
@@ -165,7 +170,11 @@ typedef struct isosurf_volume_data {
 typedef enum isosurf_space {
     ISOSURF_SPACE_UNKNOWN = 0,
     ISOSURF_SPACE_RAS = 1,
-    ISOSURF_SPACE_LPS = 2
+    ISOSURF_SPACE_LPS = 2,
+    /* Oriented, in a world frame that names no anatomical convention (NRRD
+     * "space dimension: 3" without "space", VTK XML ImageData's Direction):
+     * `direction` applies, but no RAS/LPS conversion is possible. */
+    ISOSURF_SPACE_OTHER = 3
 } isosurf_space;
 
 /* Allocates zeroed contiguous samples for a volume of the given size and
@@ -195,6 +204,10 @@ typedef struct isosurf_mesh {
     size_t vertex_count;
     size_t triangle_count;
     isosurf_allocator allocator;
+    /* isosurf_space of positions and normals: set by isosurf_mesh_to_world;
+     * UNKNOWN (zero) is the extraction frame. The writers name RAS and LPS
+     * in the file where the format allows (isosurf_write_mesh). */
+    int space;
 } isosurf_mesh;
 
 /* Allocates positions, indices and (if with_normals) normals for the given
@@ -545,6 +558,51 @@ isosurf_status isosurf_otsu_levels(const uint64_t *counts, size_t bins, double l
                                    size_t count, double *levels, isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
+/* World coordinates (issue 9, src/mesh/world.c)                             */
+/* ------------------------------------------------------------------------ */
+
+/*
+ * The extractors place sample (i, j, k) at view.origin + (i*sx, j*sy, k*sz):
+ * the axis-aligned extraction frame. A volume read from a file that knows
+ * its orientation (isosurf_volume_data.space and .direction) sits in the
+ * scanner's world at O + D (i*sx, j*sy, k*sz) instead (O = view.origin).
+ *
+ * `target` picks the convention of the result: ISOSURF_SPACE_RAS or
+ * ISOSURF_SPACE_LPS convert between the two (x and y negated: a rotation by
+ * 180 degrees about z) when the volume's space is the other one;
+ * ISOSURF_SPACE_UNKNOWN keeps the volume's own convention. A volume of
+ * space UNKNOWN stays axis-aligned, one of space OTHER gets its direction
+ * and no conversion, whatever the target.
+ */
+
+/* The 4x4 matrix that takes (i, j, k, 1) to the world point of that sample
+ * in the target convention, and the space it is in (the volume's, or
+ * `target` after a conversion). With space UNKNOWN: diag(sx, sy, sz) and
+ * view.origin. Reentrant; no errors (a zero spacing counts as 1). */
+isosurf_space isosurf_volume_world_affine(const isosurf_volume_data *volume, isosurf_space target,
+                                          double affine[4][4]);
+
+/*
+ * Maps a mesh extracted from volume->view into world coordinates in place:
+ * every position p becomes T + M (p - O), M = F D and T = F O, F the
+ * RAS/LPS flip (or the identity); normals become M^-T n normalised (the
+ * outward side stays outward, also for a sheared D); when det M < 0 (a
+ * mirrored grid) every triangle's winding is reversed, so triangles stay
+ * counter-clockwise seen from outside and the signed volume positive.
+ * Rotations keep areas and volumes; a sheared D scales volumes by |det D|.
+ * Positions are computed in double and rounded to float once. Sets
+ * mesh->space to the result's space; an identity map (space UNKNOWN, or D
+ * the identity with no conversion) leaves the arrays untouched. Errors:
+ * INVALID_ARGUMENT (NULL arguments, `target` not UNKNOWN/RAS/LPS, a mesh
+ * already in world space, a direction that is not finite or singular).
+ */
+isosurf_status isosurf_mesh_to_world(isosurf_mesh *mesh, const isosurf_volume_data *volume,
+                                     isosurf_space target, isosurf_error *err);
+
+/* "RAS", "LPS", "other" or "unknown". */
+const char *isosurf_space_name(isosurf_space space);
+
+/* ------------------------------------------------------------------------ */
 /* Mesh processing (src/mesh)                                                */
 /* ------------------------------------------------------------------------ */
 
@@ -862,10 +920,27 @@ enum { ISOSURF_READ_MAP = 1u << 0 };
  * NumPy axis order: a C-order array of shape (a, b, c) is nz = a, ny = b,
  * nx = c (the last axis is x); a Fortran-order one is nx = a, ny = b, nz = c
  * (the first axis is x). 2-D shapes give nz = 1, 1-D shapes ny = nz = 1.
- * MetaImage, VTK legacy and VTK XML: direction cosines (TransformMatrix,
- * Direction) are read but not applied; the grid is placed axis-aligned at
- * its origin. A .vti extent that does not start at 0 moves the origin to
- * the first sample: origin + extent_min * spacing. TIFF: page k is slice
+ * Orientation (out->space, out->direction; view.origin is the world point
+ * of sample (0, 0, 0)):
+ *   NIfTI-1/-2: RAS. The sform when sform_code > 0 (spacing: the norms of
+ *     the columns of its 3x3 part, direction: the columns normalised, so a
+ *     sheared sform is reproduced exactly), else the qform when
+ *     qform_code > 0 (the quaternion's rotation, its third column times
+ *     qfac = pixdim[0] (-1, else 1); spacing |pixdim[1..3]|), else UNKNOWN.
+ *   NRRD: "space" RAS / LPS (and the -time variants) as such, LAS converted
+ *     to RAS (x negated); other spaces, or "space dimension: 3" alone,
+ *     OTHER; spacing and direction from "space directions", origin from
+ *     "space origin". No space field: UNKNOWN, as before.
+ *   MetaImage: LPS (ITK's convention), direction from TransformMatrix
+ *     (aliases Rotation, Orientation; the first NDims numbers are axis 0's
+ *     world vector, as ITK writes them), identity without one;
+ *     AnatomicalOrientation is informative and not applied.
+ *   VTK XML ImageData: OTHER with its Direction (row major, VTK 9) when the
+ *     file has one, else UNKNOWN. A .vti extent that does not start at 0
+ *     moves the origin to the first sample: origin + D (extent_min * spacing).
+ *   VTK legacy, NumPy, raw, TIFF: UNKNOWN.
+ * A direction that is not finite, has a zero column or is singular is a
+ * FORMAT error naming the file and the field. TIFF: page k is slice
  * z = k, spacing 1, origin 0; UNSUPPORTED in builds without libtiff. */
 isosurf_status isosurf_read_volume(const char *path, const isosurf_read_options *options,
                                    isosurf_volume_data *out, isosurf_error *err);

@@ -309,6 +309,9 @@ static bytes build_nifti1_be(void)
     b_set_f32(&b, 280 + 12, 1.5f, 1);
     b_set_f32(&b, 296 + 12, -2.5f, 1);
     b_set_f32(&b, 312 + 12, 4.0f, 1);
+    b_set_f32(&b, 280, 0.5f, 1); /* the sform's 3x3 part: the spacing, axis-aligned */
+    b_set_f32(&b, 296 + 4, 2.0f, 1);
+    b_set_f32(&b, 312 + 8, 3.0f, 1);
     for (int k = 0; k < 2; k++)
         for (int j = 0; j < 2; j++)
             for (int i = 0; i < 3; i++)
@@ -340,6 +343,8 @@ static void check_nifti1_be(const char *path)
     CHECK_NEAR(d.view.origin[0], 1.5, 0);
     CHECK_NEAR(d.view.origin[1], -2.5, 0);
     CHECK_NEAR(d.view.origin[2], 4, 0);
+    CHECK(d.space == ISOSURF_SPACE_RAS && d.direction[0][0] == 1 && d.direction[1][1] == 1 &&
+          d.direction[2][2] == 1 && d.direction[0][1] == 0);
     CHECK_NEAR(d.view.value_scale, 2, 0);
     CHECK_NEAR(d.view.value_offset, 1, 0);
     isosurf_volume_data_free(&d);

@@ -451,8 +451,9 @@ static bytes vti_file(const tvol *v, const vti_opts *o)
         e[2 * a] = o->ext0[a];
         e[2 * a + 1] = o->ext0[a] + (int)v->dims[a] - 1;
     }
-    /* Origin is that of index 0, so the first sample lands on (-3, 4.5, 7). */
-    double org[3] = {-3 - o->ext0[0] * 0.5, 4.5 - o->ext0[1] * 1.25, 7 - o->ext0[2] * 2.0};
+    /* Origin is that of index 0, so the first sample lands on (-3, 4.5, 7):
+     * Origin + D (ext0 * spacing) with D's columns (0 1 0), (1 0 0), (0 0 -1). */
+    double org[3] = {-3 - o->ext0[1] * 1.25, 4.5 - o->ext0[0] * 0.5, 7 + o->ext0[2] * 2.0};
     snprintf(text, sizeof text,
              "<?xml version=\"1.0\"?>\n<!-- made by test_volume_readers -->\n"
              "<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"%s\" header_type=\"%s\"%s>\n"

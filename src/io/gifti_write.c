@@ -5,8 +5,11 @@
  * array of int32 indices and, when the mesh has normals, a
  * NIFTI_INTENT_VECTOR array of float32 normals; each (N, 3), row major,
  * little endian, Base64Binary-encoded (GIfTI 1.0 format specification).
- * Coordinates are the mesh's world coordinates; the coordinate system is
- * written as NIFTI_XFORM_UNKNOWN with an identity matrix.
+ * Coordinates are the mesh's world coordinates. The coordinate system: a
+ * RAS mesh is NIFTI_XFORM_SCANNER_ANAT to itself (the identity); an LPS one
+ * is NIFTI_XFORM_UNKNOWN with the matrix diag(-1, -1, 1, 1) that takes it
+ * to NIFTI_XFORM_SCANNER_ANAT (NIfTI's world is RAS); any other is
+ * NIFTI_XFORM_UNKNOWN with the identity.
  */
 #include "mesh_formats.h"
 
@@ -79,8 +82,15 @@ static isosurf_status b64_le32(b64 *b, const void *values, size_t n)
 }
 
 static isosurf_status data_array(isosurf_out *o, const char *intent, const char *type,
-                                 const void *values, size_t rows, int transform)
+                                 const void *values, size_t rows, int transform, int space)
 {
+    const char *data_space = space == ISOSURF_SPACE_RAS ? "NIFTI_XFORM_SCANNER_ANAT"
+                                                        : "NIFTI_XFORM_UNKNOWN";
+    const char *to_space = space == ISOSURF_SPACE_RAS || space == ISOSURF_SPACE_LPS
+                               ? "NIFTI_XFORM_SCANNER_ANAT"
+                               : "NIFTI_XFORM_UNKNOWN";
+    const char *matrix = space == ISOSURF_SPACE_LPS ? "-1 0 0 0 0 -1 0 0 0 0 1 0 0 0 0 1"
+                                                    : "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1";
     isosurf_status st = isosurf_out_printf(
         o,
         "  <DataArray Intent=\"%s\" DataType=\"%s\" ArrayIndexingOrder=\"RowMajorOrder\" "
@@ -89,12 +99,13 @@ static isosurf_status data_array(isosurf_out *o, const char *intent, const char 
         "    <MetaData/>\n",
         intent, type, rows);
     if (!st && transform)
-        st = isosurf_out_printf(o, "    <CoordinateSystemTransformMatrix>\n"
-                                   "      <DataSpace><![CDATA[NIFTI_XFORM_UNKNOWN]]></DataSpace>\n"
-                                   "      <TransformedSpace><![CDATA[NIFTI_XFORM_UNKNOWN]]>"
-                                   "</TransformedSpace>\n"
-                                   "      <MatrixData>1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1</MatrixData>\n"
-                                   "    </CoordinateSystemTransformMatrix>\n");
+        st = isosurf_out_printf(o,
+                                "    <CoordinateSystemTransformMatrix>\n"
+                                "      <DataSpace><![CDATA[%s]]></DataSpace>\n"
+                                "      <TransformedSpace><![CDATA[%s]]></TransformedSpace>\n"
+                                "      <MatrixData>%s</MatrixData>\n"
+                                "    </CoordinateSystemTransformMatrix>\n",
+                                data_space, to_space, matrix);
     /* An empty array still gets a character of (ignorable) text: readers
      * such as nibabel fail on an empty <Data/> element. */
     if (!st)
@@ -126,13 +137,13 @@ isosurf_status isosurf_gifti_write(isosurf_out *o, const char *path, const isosu
         mesh->normals ? 3 : 2);
     if (!st)
         st = data_array(o, "NIFTI_INTENT_POINTSET", "NIFTI_TYPE_FLOAT32", mesh->positions,
-                        mesh->vertex_count, 1);
+                        mesh->vertex_count, 1, mesh->space);
     if (!st)
         st = data_array(o, "NIFTI_INTENT_TRIANGLE", "NIFTI_TYPE_INT32", mesh->indices,
-                        mesh->triangle_count, 0);
+                        mesh->triangle_count, 0, 0);
     if (!st && mesh->normals)
         st = data_array(o, "NIFTI_INTENT_VECTOR", "NIFTI_TYPE_FLOAT32", mesh->normals,
-                        mesh->vertex_count, 0);
+                        mesh->vertex_count, 0, 0);
     if (!st)
         st = isosurf_out_printf(o, "</GIFTI>\n");
     return st;

@@ -41,10 +41,15 @@ static void bounds(const isosurf_mesh *m, float lo[3], float hi[3])
 /* The JSON chunk's text; returns its length, or 0 if it did not fit. */
 static size_t glb_json(const isosurf_mesh *m, uint64_t bin_bytes, char *js, size_t cap)
 {
+    /* The world convention, when known, as an asset extra: glTF itself is
+     * +Y up, and the coordinates are not turned into it. */
+    const char *space = isosurf_mesh_space_tag(m);
+    char asset[160];
+    snprintf(asset, sizeof asset, "{\"version\":\"2.0\",\"generator\":\"isosurf\"%s%s%s}",
+             space ? ",\"extras\":{\"SPACE\":\"" : "", space ? space : "", space ? "\"}" : "");
     if (m->triangle_count == 0 || m->vertex_count == 0) {
         int n = snprintf(js, cap,
-                         "{\"asset\":{\"version\":\"2.0\",\"generator\":\"isosurf\"},"
-                         "\"scene\":0,\"scenes\":[{}]}");
+                         "{\"asset\":%s,\"scene\":0,\"scenes\":[{}]}", asset);
         return n > 0 && (size_t)n < cap ? (size_t)n : 0;
     }
     float lo[3], hi[3];
@@ -65,7 +70,7 @@ static size_t glb_json(const isosurf_mesh *m, uint64_t bin_bytes, char *js, size
     int idx = normals ? 2 : 1;
     int n = snprintf(
         js, cap,
-        "{\"asset\":{\"version\":\"2.0\",\"generator\":\"isosurf\"},"
+        "{\"asset\":%s,"
         "\"scene\":0,\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0}],"
         "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0%s},\"indices\":%d,"
         "\"mode\":4}]}],"
@@ -75,7 +80,7 @@ static size_t glb_json(const isosurf_mesh *m, uint64_t bin_bytes, char *js, size
         "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":%zu,\"type\":\"VEC3\","
         "\"min\":[%.9g,%.9g,%.9g],\"max\":[%.9g,%.9g,%.9g]},"
         "%s{\"bufferView\":%d,\"componentType\":5125,\"count\":%llu,\"type\":\"SCALAR\"}]}",
-        nrm_attr, idx, (unsigned long long)bin_bytes, (unsigned long long)vbytes, nrm_view,
+        asset, nrm_attr, idx, (unsigned long long)bin_bytes, (unsigned long long)vbytes, nrm_view,
         (unsigned long long)(normals ? 2 * vbytes : vbytes), (unsigned long long)ibytes,
         m->vertex_count, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2], nrm_acc, idx,
         (unsigned long long)(3 * (uint64_t)m->triangle_count));

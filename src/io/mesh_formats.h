@@ -93,6 +93,17 @@ static inline float isosurf_get_f32le(const unsigned char *p)
     return v;
 }
 
+/* "RAS" or "LPS" when the mesh is in that world convention (mesh->space),
+ * else NULL: the writers then name none. Written as Slicer writes and
+ * reads it ("SPACE=LPS": the STL header, a PLY comment, the OBJ's leading
+ * comment, a VTP field data string array named SPACE). */
+static inline const char *isosurf_mesh_space_tag(const isosurf_mesh *mesh)
+{
+    return mesh->space == ISOSURF_SPACE_RAS   ? "RAS"
+           : mesh->space == ISOSURF_SPACE_LPS ? "LPS"
+                                              : NULL;
+}
+
 /* The writers. The mesh was validated by isosurf_write_mesh (indices in
  * range, buffers present); `path` is used in messages. */
 isosurf_status isosurf_stl_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh,

@@ -12,10 +12,13 @@
  * bytes); NDims 1 to 3; ElementType MET_UCHAR MET_CHAR MET_USHORT MET_SHORT
  * MET_UINT MET_INT MET_ULONG MET_LONG (32-bit in MetaIO) MET_FLOAT
  * MET_DOUBLE, one channel. Spacing: ElementSpacing, else ElementSize;
- * origin: Offset (aliases Origin, Position). TransformMatrix (aliases
- * Rotation, Orientation) is parsed and checked to be NDims x NDims numbers
- * but not applied: orientation is a later step, and the samples are placed
- * axis-aligned at the origin. Unknown keys are skipped.
+ * origin: Offset (aliases Origin, Position). Orientation: ITK's LPS world,
+ * TransformMatrix (aliases Rotation, Orientation: NDims x NDims numbers)
+ * listing axis 0's world vector first, then axis 1's, ... (ITK's
+ * MetaImageIO reads and writes it so: the transpose of the direction matrix
+ * read row by row); the identity without one. AnatomicalOrientation only
+ * names the axes ITK derived from that matrix and is not read. Unknown keys
+ * are skipped.
  * Not read: ElementDataFile = LIST or a %d file pattern (one file per
  * slice), 64-bit integers, vector (multi-channel) elements.
  */
@@ -39,6 +42,8 @@ typedef struct mha_header {
     int64_t compressed_size, header_size;
     int have_compressed_size, have_header_size;
     int channels;
+    double transform[9]; /* NDims x NDims, as written */
+    int have_transform;
 } mha_header;
 
 static const struct {
@@ -199,7 +204,8 @@ static isosurf_status parse_line(const char *path, size_t line_no, char *line, m
         st = parse_reals(path, key, v, h->ndims, h->ndims, h->origin, &h->have_origin, err);
     } else if (isosurf_text_ieq(key, "TransformMatrix") || isosurf_text_ieq(key, "Rotation") ||
                isosurf_text_ieq(key, "Orientation")) {
-        st = parse_reals(path, key, v, h->ndims * h->ndims, h->ndims, NULL, NULL, err); /* not applied */
+        st = parse_reals(path, key, v, h->ndims * h->ndims, h->ndims, h->transform,
+                         &h->have_transform, err);
     } else if (isosurf_text_ieq(key, "BinaryData")) {
         st = parse_bool(path, key, v, &h->binary, err);
     } else if (isosurf_text_ieq(key, "BinaryDataByteOrderMSB") ||
@@ -257,6 +263,12 @@ static isosurf_status interpret(const char *path, const mha_header *h, int local
     size_t bytes;
     isosurf_status st = isosurf_vol_byte_count(path, "DimSize", L->dims, L->dtype, &bytes, err);
     if (st)
+        return st;
+    double col[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (int a = 0; a < h->ndims && h->have_transform; a++)
+        for (int c = 0; c < h->ndims; c++)
+            col[a][c] = h->transform[a * h->ndims + c];
+    if ((st = isosurf_vol_orient(path, "TransformMatrix", L, ISOSURF_SPACE_LPS, col, 0, err)))
         return st;
     L->big_endian = h->msb;
     L->encoding = !h->binary       ? ISOSURF_VOL_ENC_ASCII

@@ -12,8 +12,11 @@
  * (0 means 1). value_scale/value_offset from scl_slope/scl_inter, where a
  * slope of 0 or a non-finite slope means no scaling (the standard's rule).
  * Origin: the sform translation (srow_x/y/z[3]) when sform_code > 0, else
- * the qform offsets when qform_code > 0, else 0. The rotation parts of the
- * sform/qform are not kept (future work, like NRRD's direction matrix).
+ * the qform offsets when qform_code > 0, else 0. Orientation (RAS): the
+ * sform's 3x3 part when sform_code > 0 (spacing its column norms, direction
+ * its normalised columns), else the qform's rotation (NIfTI-1 header
+ * comments, method 2: a = sqrt(1 - b^2 - c^2 - d^2), the third column
+ * times qfac = pixdim[0], -1 or else 1), else none (space UNKNOWN).
  *
  * Write: NIfTI-1 (vox_offset 352, little endian, qform and sform code 1 with
  * an axis-aligned transform holding spacing and origin, scl_slope/scl_inter
@@ -43,6 +46,7 @@ typedef struct nifti_header {
     double vox_offset;
     double scl_slope, scl_inter;
     int qform_code, sform_code;
+    double quatern[3]; /* b, c, d */
     double qoffset[3];
     double srow[3][4];
 } nifti_header;
@@ -129,8 +133,10 @@ static void decode_v1(const unsigned char *h, int be, nifti_header *x)
     x->scl_inter = get_f32(h + 116, be);
     x->qform_code = (int)get_i16(h + 252, be);
     x->sform_code = (int)get_i16(h + 254, be);
-    for (int c = 0; c < 3; c++)
+    for (int c = 0; c < 3; c++) {
+        x->quatern[c] = get_f32(h + 256 + 4 * c, be);
         x->qoffset[c] = get_f32(h + 268 + 4 * c, be);
+    }
     for (int r = 0; r < 3; r++)
         for (int c = 0; c < 4; c++)
             x->srow[r][c] = get_f32(h + 280 + 16 * r + 4 * c, be);
@@ -148,8 +154,10 @@ static void decode_v2(const unsigned char *h, int be, nifti_header *x)
     x->scl_inter = get_f64(h + 184, be);
     x->qform_code = (int)get_i32(h + 344, be);
     x->sform_code = (int)get_i32(h + 348, be);
-    for (int c = 0; c < 3; c++)
+    for (int c = 0; c < 3; c++) {
+        x->quatern[c] = get_f64(h + 352 + 8 * c, be);
         x->qoffset[c] = get_f64(h + 376 + 8 * c, be);
+    }
     for (int r = 0; r < 3; r++)
         for (int c = 0; c < 4; c++)
             x->srow[r][c] = get_f64(h + 400 + 32 * r + 8 * c, be);
@@ -242,6 +250,51 @@ static isosurf_status check_dims(const char *path, const nifti_header *x, isosur
     return ISOSURF_OK;
 }
 
+/* The rotation of a unit quaternion (a, b, c, d), column by column. */
+static void quaternion_columns(double a, double b, double c, double d, double col[3][3])
+{
+    double r[3][3] = {
+        {a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c)},
+        {2 * (b * c + a * d), a * a + c * c - b * b - d * d, 2 * (c * d - a * b)},
+        {2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b},
+    };
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < 3; i++)
+            col[k][i] = r[i][k];
+}
+
+/* Space and direction from the sform, else the qform (see the top comment). */
+static isosurf_status orient(const char *path, const nifti_header *x, isosurf_vol_layout *L,
+                             isosurf_error *err)
+{
+    double col[3][3];
+    if (x->sform_code > 0) {
+        for (int k = 0; k < 3; k++)
+            for (int i = 0; i < 3; i++)
+                col[k][i] = x->srow[i][k];
+        return isosurf_vol_orient(path, "sform (srow_x/y/z)", L, ISOSURF_SPACE_RAS, col, 1, err);
+    }
+    if (x->qform_code <= 0)
+        return ISOSURF_OK;
+    double b = x->quatern[0], c = x->quatern[1], d = x->quatern[2];
+    double s = b * b + c * c + d * d;
+    ISOSURF_RETURN_IF(!isfinite(s), err, ISOSURF_ERR_FORMAT,
+                      "%s: qform: quatern_b/c/d = %g %g %g are not finite", path, b, c, d);
+    ISOSURF_RETURN_IF(s > 1 + 1e-5, err, ISOSURF_ERR_FORMAT,
+                      "%s: qform: quatern_b/c/d = %g %g %g: b^2 + c^2 + d^2 = %g exceeds 1", path,
+                      b, c, d, s);
+    double a = s < 1 ? sqrt(1 - s) : 0.0;
+    if (s > 1) { /* within rounding of 1: a 180-degree rotation */
+        double n = sqrt(s);
+        b /= n, c /= n, d /= n;
+    }
+    quaternion_columns(a, b, c, d, col);
+    double qfac = x->pixdim[0] < 0 ? -1.0 : 1.0;
+    for (int i = 0; i < 3; i++)
+        col[2][i] *= qfac;
+    return isosurf_vol_orient(path, "qform (quatern_b/c/d)", L, ISOSURF_SPACE_RAS, col, 0, err);
+}
+
 static isosurf_status check_geometry(const char *path, const nifti_header *x, isosurf_vol_layout *L,
                                      isosurf_error *err)
 {
@@ -267,6 +320,9 @@ static isosurf_status check_geometry(const char *path, const nifti_header *x, is
                           path, name, x->sform_code > 0 ? "[3]" : "", o);
         L->origin[a] = o;
     }
+    isosurf_status st = orient(path, x, L, err);
+    if (st)
+        return st;
     if (x->scl_slope != 0 && isfinite(x->scl_slope)) {
         L->value_scale = x->scl_slope;
         L->value_offset = isfinite(x->scl_inter) ? x->scl_inter : 0.0;

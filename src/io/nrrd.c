@@ -9,8 +9,13 @@
  * dimension 1-3, or more when the extra axes have size 1 (dropped from the
  * front first, then the back); "line skip" then "byte skip" (after
  * decompression for gzip; -1 = the last bytes of the file, raw only).
- * Spacing: the norms of "space directions" (the direction matrix itself is
- * not kept), else "spacings"; origin: "space origin", else "axis mins".
+ * Spacing: the norms of "space directions", else "spacings"; origin: "space
+ * origin", else "axis mins". Orientation: with "space directions" of three
+ * components and a "space" (RAS, LPS, their -time variants and long names
+ * as such; LAS, left-anterior-superior, turned into RAS by negating x; any
+ * other, or "space dimension: 3" alone: ISOSURF_SPACE_OTHER), the
+ * directions of the three kept axes (a missing or "none" one: the cross
+ * product of the other two, in the right-handed order).
  * Comments (#), key:=value pairs and fields this reader does not use are
  * skipped. Deviation: duplicate fields are an error, as in teem.
  *
@@ -34,7 +39,7 @@
 /* The fields the reader uses; aliases ("datafile") share a bit in `seen`. */
 /* clang-format off */
 enum { F_DIMENSION, F_TYPE, F_SIZES, F_ENCODING, F_ENDIAN, F_BYTE_SKIP, F_LINE_SKIP, F_DATA_FILE,
-       F_SPACINGS, F_DIRECTIONS, F_ORIGIN, F_AXIS_MINS };
+       F_SPACINGS, F_DIRECTIONS, F_ORIGIN, F_AXIS_MINS, F_SPACE, F_SPACE_DIMENSION };
 /* clang-format on */
 
 /* The raw text of those fields. */
@@ -42,6 +47,7 @@ typedef struct nrrd_fields {
     char dimension[64], type[64], sizes[1024], encoding[64], endian[64];
     char byte_skip[64], line_skip[64], data_file[ISOSURF_VOL_PATH_MAX];
     char spacings[1024], space_directions[2048], space_origin[512], axis_mins[1024];
+    char space[64], space_dimension[64];
     unsigned seen; /* bit per field */
 } nrrd_fields;
 
@@ -71,6 +77,9 @@ static const struct {
     NRRD_FIELD("space origin", space_origin, F_ORIGIN),
     NRRD_FIELD("axis mins", axis_mins, F_AXIS_MINS),
     NRRD_FIELD("axismins", axis_mins, F_AXIS_MINS),
+    NRRD_FIELD("space", space, F_SPACE),
+    NRRD_FIELD("space dimension", space_dimension, F_SPACE_DIMENSION),
+    NRRD_FIELD("spacedimension", space_dimension, F_SPACE_DIMENSION),
 };
 
 #define NRRD_SEEN(fields, bit) (((fields)->seen >> (bit)) & 1u)
@@ -472,6 +481,84 @@ static isosurf_status parse_origin(const char *path, const nrrd_fields *fl, int 
     return st;
 }
 
+/* The space's convention; *negate_x for LAS (turned into RAS). Returns 0
+ * when the file names no space and no space dimension. */
+static int space_of(const nrrd_fields *fl, int *negate_x)
+{
+    *negate_x = 0;
+    if (!NRRD_SEEN(fl, F_SPACE))
+        return NRRD_SEEN(fl, F_SPACE_DIMENSION) ? ISOSURF_SPACE_OTHER : 0;
+    if (in_list("|ras|rast|right-anterior-superior|right-anterior-superior-time|", fl->space))
+        return ISOSURF_SPACE_RAS;
+    if (in_list("|lps|lpst|left-posterior-superior|left-posterior-superior-time|", fl->space))
+        return ISOSURF_SPACE_LPS;
+    if (in_list("|las|last|left-anterior-superior|left-anterior-superior-time|", fl->space)) {
+        *negate_x = 1;
+        return ISOSURF_SPACE_RAS;
+    }
+    return ISOSURF_SPACE_OTHER;
+}
+
+static isosurf_status parse_orientation(const char *path, const nrrd_fields *fl, int dimension,
+                                        const int axis[3], isosurf_vol_layout *L,
+                                        isosurf_error *err)
+{
+    int negate_x, space = space_of(fl, &negate_x);
+    if (!space || !NRRD_SEEN(fl, F_DIRECTIONS))
+        return ISOSURF_OK;
+    const char *tok[NRRD_AXES_MAX];
+    long len[NRRD_AXES_MAX];
+    isosurf_status st =
+        split_axes(path, "space directions", fl->space_directions, dimension, tok, len, err);
+    if (st)
+        return st;
+    double col[3][3] = {{0}};
+    int known[3] = {0, 0, 0}, count = 0;
+    for (int a = 0; a < 3; a++) {
+        if (axis[a] < 0)
+            continue;
+        const char *t = tok[axis[a]];
+        size_t l = (size_t)len[axis[a]];
+        if (l == 4 && strncasecmp(t, "none", 4) == 0)
+            continue;
+        double v[8];
+        if (parse_vector(t, l, v) != 3)
+            return ISOSURF_OK; /* not a 3-D space: axis-aligned, as before */
+        for (int c = 0; c < 3; c++)
+            col[a][c] = v[c];
+        known[a] = 1;
+        count++;
+    }
+    ISOSURF_RETURN_IF(count < 2 && dimension >= 2, err, ISOSURF_ERR_FORMAT,
+                      "%s: space directions: '%s': fewer than two spatial axes have a vector",
+                      path, fl->space_directions);
+    for (int a = 0; a < 3; a++) {
+        if (known[a])
+            continue;
+        if (count < 2) { /* one axis: complete it with unit axes */
+            col[a][a] = 1.0;
+            continue;
+        }
+        const double *p = col[(a + 1) % 3], *q = col[(a + 2) % 3];
+        double n[3] = {p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2],
+                       p[0] * q[1] - p[1] * q[0]};
+        double m = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        for (int c = 0; c < 3 && m > 0; c++)
+            col[a][c] = n[c] / m * L->spacing[a];
+    }
+    if (negate_x) {
+        for (int a = 0; a < 3; a++)
+            col[a][0] = -col[a][0];
+        L->origin[0] = -L->origin[0];
+    }
+    double spacing[3] = {L->spacing[0], L->spacing[1], L->spacing[2]};
+    st = isosurf_vol_orient(path, "space directions", L, space, col, 1, err);
+    for (int a = 0; a < 3; a++)
+        if (!known[a])
+            L->spacing[a] = spacing[a]; /* the completed axis keeps its spacing */
+    return st;
+}
+
 static isosurf_status parse_skips(const char *path, const nrrd_fields *fl, isosurf_vol_layout *L,
                                   isosurf_error *err)
 {
@@ -557,7 +644,8 @@ static isosurf_status interpret(const char *path, const nrrd_fields *fl, uint64_
         (st = pick_axes(path, fl, dim, sizes, axis, err)) ||
         (st = parse_dims(path, fl, sizes, axis, L->dtype, L, err)) ||
         (st = parse_spacing(path, fl, dim, axis, L, err)) ||
-        (st = parse_origin(path, fl, dim, axis, L, err)))
+        (st = parse_origin(path, fl, dim, axis, L, err)) ||
+        (st = parse_orientation(path, fl, dim, axis, L, err)))
         return st;
     if (NRRD_SEEN(fl, F_DATA_FILE)) {
         if ((st = parse_data_file(path, fl->data_file, L, err)) != ISOSURF_OK)

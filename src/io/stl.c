@@ -52,9 +52,9 @@ static isosurf_status write_binary(isosurf_out *o, const isosurf_mesh *mesh)
     unsigned char *h = isosurf_out_reserve(o, STL_HEADER);
     if (!h)
         return ISOSURF_ERR_IO;
-    static const char title[] = "isosurf binary STL";
+    const char *space = isosurf_mesh_space_tag(mesh);
     memset(h, 0, 80);
-    memcpy(h, title, sizeof title - 1);
+    snprintf((char *)h, 80, "isosurf binary STL%s%s", space ? " SPACE=" : "", space ? space : "");
     isosurf_put_u32le(h + 80, (uint32_t)mesh->triangle_count);
 
     for (size_t t = 0; t < mesh->triangle_count; t++) {
@@ -77,7 +77,10 @@ static isosurf_status write_binary(isosurf_out *o, const isosurf_mesh *mesh)
 
 static isosurf_status write_ascii(isosurf_out *o, const isosurf_mesh *mesh)
 {
-    isosurf_status st = isosurf_out_printf(o, "solid isosurf\n");
+    const char *space = isosurf_mesh_space_tag(mesh);
+    char name[32];
+    snprintf(name, sizeof name, "isosurf%s%s", space ? " SPACE=" : "", space ? space : "");
+    isosurf_status st = isosurf_out_printf(o, "solid %s\n", name);
     for (size_t t = 0; t < mesh->triangle_count && st == ISOSURF_OK; t++) {
         float n[3];
         facet_normal(mesh, t, n);
@@ -90,7 +93,7 @@ static isosurf_status write_ascii(isosurf_out *o, const isosurf_mesh *mesh)
         if (st == ISOSURF_OK)
             st = isosurf_out_printf(o, "    endloop\n  endfacet\n");
     }
-    return st != ISOSURF_OK ? st : isosurf_out_printf(o, "endsolid isosurf\n");
+    return st != ISOSURF_OK ? st : isosurf_out_printf(o, "endsolid %s\n", name);
 }
 
 isosurf_status isosurf_stl_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh,

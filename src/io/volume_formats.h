@@ -46,6 +46,8 @@ typedef struct isosurf_vol_layout {
     double spacing[3];
     double origin[3];
     double value_scale, value_offset;
+    int space;               /* isosurf_space; UNKNOWN: direction unused */
+    double direction[3][3];  /* column a: unit world vector of axis a */
     int big_endian; /* byte order of the stored samples */
     isosurf_vol_encoding encoding;
     uint64_t data_offset;       /* bytes of the data file before the samples
@@ -74,6 +76,17 @@ void isosurf_vol_layout_init(isosurf_vol_layout *layout, const char *path);
 /* nx * ny * nz * sample size, or TOO_LARGE naming `path` and `what`. */
 isosurf_status isosurf_vol_byte_count(const char *path, const char *what, const size_t dims[3],
                                       isosurf_dtype dtype, size_t *bytes, isosurf_error *err);
+
+/* orientation.c: sets L->space and L->direction from `col` (col[a] is the
+ * world vector of index axis a, any length) after checking that every
+ * column is finite and nonzero and that the normalised matrix is not
+ * singular (|det| > 1e-6); with spacing_from_norms, L->spacing[a] becomes
+ * |col[a]|. Errors name `path` and `field`. */
+isosurf_status isosurf_vol_orient(const char *path, const char *field, isosurf_vol_layout *L,
+                                  int space, const double col[3][3], int spacing_from_norms,
+                                  isosurf_error *err);
+/* D * v with L's direction (v itself when L->space is UNKNOWN). */
+void isosurf_vol_direct(const isosurf_vol_layout *L, const double v[3], double out[3]);
 
 /* A bounded reader over one regular file. */
 typedef struct isosurf_vol_file {

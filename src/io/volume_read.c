@@ -393,6 +393,8 @@ static void set_view(const isosurf_vol_layout *L, isosurf_volume_data *out)
     }
     out->view.value_scale = L->value_scale;
     out->view.value_offset = L->value_offset;
+    out->space = L->space;
+    memcpy(out->direction, L->direction, sizeof out->direction);
 }
 
 /* 1 when the samples were mapped in place (ISOSURF_READ_MAP): raw, in the

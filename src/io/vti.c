@@ -5,8 +5,9 @@
  *
  * Read: <VTKFile type="ImageData"> with byte_order LittleEndian/BigEndian,
  * header_type UInt32 (the default) or UInt64, and no compressor or
- * vtkZLibDataCompressor; <ImageData WholeExtent Origin Spacing> (Direction
- * is parsed and checked but not applied: orientation is a later step); one
+ * vtkZLibDataCompressor; <ImageData WholeExtent Origin Spacing Direction>
+ * (Direction, VTK 9: row major, column a the world vector of axis a, in no
+ * named convention: ISOSURF_SPACE_OTHER); one
  * <Piece> covering the whole extent; from its <PointData>, the DataArray
  * named by the Scalars attribute, else the first one: type Int8 UInt8 Int16
  * UInt16 Int32 UInt32 Float32 Float64, one component, format ascii, binary
@@ -162,6 +163,7 @@ typedef struct vti_info {
     int big_endian, header_size, zlib;
     int64_t extent[6];
     double origin[3], spacing[3];
+    double direction[9]; /* row major; NaN when the file has none */
 } vti_info;
 
 static isosurf_status parse_vtkfile(const char *path, const xml_tag *t, vti_info *v,
@@ -247,10 +249,12 @@ static isosurf_status parse_imagedata(const char *path, const xml_tag *t, vti_in
     isosurf_status st;
     for (int a = 0; a < 3; a++)
         v->spacing[a] = 1.0;
+    for (int i = 0; i < 9; i++)
+        v->direction[i] = NAN; /* parse_reals_attr keeps it when absent, never stores NaN */
     if ((st = parse_extent(path, t, "WholeExtent", v->extent, err)) ||
         (st = parse_reals_attr(path, t, "Origin", 3, v->origin, err)) ||
         (st = parse_reals_attr(path, t, "Spacing", 3, v->spacing, err)) ||
-        (st = parse_reals_attr(path, t, "Direction", 9, NULL, err))) /* not applied */
+        (st = parse_reals_attr(path, t, "Direction", 9, v->direction, err)))
         return st;
     for (int a = 0; a < 3; a++)
         ISOSURF_RETURN_IF(!(v->spacing[a] > 0), err,
@@ -487,14 +491,26 @@ isosurf_status isosurf_vti_layout(const char *path, const isosurf_allocator *all
     isosurf_vol_file_close(&s.f);
     if (st)
         return st;
+    if (!isnan(v.direction[0])) {
+        double col[3][3];
+        for (int k = 0; k < 3; k++)
+            for (int r = 0; r < 3; r++)
+                col[k][r] = v.direction[3 * r + k];
+        if ((st = isosurf_vol_orient(path, "Direction", L, ISOSURF_SPACE_OTHER, col, 0, err)))
+            return st;
+    }
+    double shift[3], world_shift[3];
     for (int k = 0; k < 3; k++) {
         uint64_t n = (uint64_t)(v.extent[2 * k + 1] - v.extent[2 * k]) + 1;
         ISOSURF_RETURN_IF(n > SIZE_MAX, err, ISOSURF_ERR_TOO_LARGE,
                           "%s: WholeExtent: the sample count overflows", path);
         L->dims[k] = (size_t)n;
         L->spacing[k] = v.spacing[k];
-        L->origin[k] = v.origin[k] + (double)v.extent[2 * k] * v.spacing[k];
+        shift[k] = (double)v.extent[2 * k] * v.spacing[k];
     }
+    isosurf_vol_direct(L, shift, world_shift);
+    for (int k = 0; k < 3; k++)
+        L->origin[k] = v.origin[k] + world_shift[k];
     size_t bytes;
     return isosurf_vol_byte_count(path, "WholeExtent", L->dims, L->dtype, &bytes, err);
 }

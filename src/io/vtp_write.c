@@ -9,6 +9,8 @@
  */
 #include "mesh_formats.h"
 
+#include <stdio.h>
+
 static isosurf_status put_u64(isosurf_out *o, uint64_t v)
 {
     unsigned char *p = isosurf_out_reserve(o, 8);
@@ -45,19 +47,33 @@ isosurf_status isosurf_vtp_write(isosurf_out *o, const char *path, const isosurf
     uint64_t conn = 24 * nt, offs = 8 * nt;
     uint64_t at_normals = 8 + points, at_conn = at_normals + (mesh->normals ? 8 + normals : 0);
     uint64_t at_offs = at_conn + 8 + conn;
+    /* The convention as Slicer writes it: a one-string array "SPACE" in the
+     * field data (VTK's ascii strings: the character codes, then 0). */
+    const char *space = isosurf_mesh_space_tag(mesh);
+    char field_data[256] = "";
+    if (space)
+        snprintf(field_data, sizeof field_data,
+                 "    <FieldData>\n"
+                 "      <Array type=\"String\" Name=\"SPACE\" NumberOfTuples=\"1\" "
+                 "format=\"ascii\">\n"
+                 "        %d %d %d 0\n"
+                 "      </Array>\n"
+                 "    </FieldData>\n",
+                 space[0], space[1], space[2]);
     isosurf_status st = isosurf_out_printf(
         o,
         "<?xml version=\"1.0\"?>\n"
         "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
         "header_type=\"UInt64\">\n"
         "  <PolyData>\n"
+        "%s"
         "    <Piece NumberOfPoints=\"%llu\" NumberOfVerts=\"0\" NumberOfLines=\"0\" "
         "NumberOfStrips=\"0\" NumberOfPolys=\"%llu\">\n"
         "      <Points>\n"
         "        <DataArray type=\"Float32\" Name=\"Points\" NumberOfComponents=\"3\" "
         "format=\"appended\" offset=\"0\"/>\n"
         "      </Points>\n",
-        (unsigned long long)nv, (unsigned long long)nt);
+        field_data, (unsigned long long)nv, (unsigned long long)nt);
     if (!st && mesh->normals)
         st = isosurf_out_printf(o,
                                 "      <PointData Normals=\"Normals\">\n"

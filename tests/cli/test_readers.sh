@@ -63,9 +63,16 @@ expect_rc 0 "extract .nrrd"
 for f in t.mha t.vtk t.vti; do
     run extract "$T/$f" -l 0 -o "$T/$f.ply" --quiet
     expect_rc 0 "extract $f"
+    [ "$f" = t.mha ] && continue # named LPS: checked below
     if cmp -s "$T/ref.ply" "$T/$f.ply"; then pass; else fail "$f: the mesh differs from the .nrrd's"; fi
 done
 if [ "$(stat -c %s "$T/ref.ply")" -gt 10000 ]; then pass; else fail "the reference mesh is nearly empty"; fi
+# A MetaImage is LPS (ITK's world): the world mesh of the (identity) .mha is
+# the .nrrd's with the convention named; --space index drops the name.
+run extract "$T/t.mha" -l 0 -o "$T/t.mha.index.ply" --quiet --space index
+if cmp -s "$T/ref.ply" "$T/t.mha.index.ply"; then pass; else fail "t.mha --space index differs from the .nrrd's mesh"; fi
+if python3 -c 'import sys; w, r = (open(f, "rb").read() for f in sys.argv[1:]); tag = b"comment SPACE=LPS\n"; sys.exit(not (tag in w and w.replace(tag, b"", 1) == r))' "$T/t.mha.ply" "$T/ref.ply"
+then pass; else fail "t.mha's world mesh is not the .nrrd's plus 'comment SPACE=LPS'"; fi
 
 # Without an extension the readers sniff the first bytes.
 for f in t.mha t.vtk t.vti; do

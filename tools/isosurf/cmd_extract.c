@@ -15,6 +15,7 @@
 #include "mesh_steps.h"
 #include "progress.h"
 #include "render_opts.h"
+#include "world_opts.h"
 
 #define EXTRACT_MAX_THREADS 65536
 #define EXTRACT_MAX_RELAX 1000000
@@ -42,6 +43,7 @@ typedef struct extract_args {
     cli_mesh_steps steps; /* --smooth, --min-component-triangles, ... */
     const char *preview;  /* --preview PNG */
     isosurf_render_options render; /* --size, --view, --color for the preview */
+    cli_world_options world;       /* --space, --world-convention */
 } extract_args;
 
 typedef struct extract_run {
@@ -241,6 +243,8 @@ static int parse_option(extract_args *c, cli_args *a, const char *arg)
     if ((rc = cli_mesh_steps_option(&c->steps, a, arg, "extract")) != 1)
         return rc;
     if ((rc = cli_render_option(&c->render, a, arg)) != 0)
+        return rc == 1 ? 0 : rc;
+    if ((rc = cli_world_option(&c->world, a, arg)) != 0)
         return rc == 1 ? 0 : rc;
     rc = cli_input_option(&c->in, a, arg);
     if (rc == 1)
@@ -457,6 +461,7 @@ static void json_method(cli_json *j, const extract_args *c, const extract_run *r
             cli_json_kv_double(j, "adaptive", c->adaptive);
     }
     cli_json_kv_int(j, "threads", resolve_threads(c->threads));
+    cli_json_kv_string(j, "space", cli_mesh_space_name(&r->mesh, c->world.index));
     cli_json_kv_bool(j, "normals", normals);
     cli_json_kv_bool(j, "invert", (c->flags & ISOSURF_EXTRACT_INVERT) != 0);
 }
@@ -581,6 +586,7 @@ static int run_level(const extract_args *c, extract_run *r)
 {
     int rc;
     if ((rc = run_extract(c, r)) != 0 || (rc = warn_if_empty(c, r)) != 0 ||
+        (rc = cli_world_apply(&c->world, c->format, &r->in.data, c->input, &r->mesh)) != 0 ||
         (rc = run_steps(c, r)) != 0)
         return rc;
     if (c->check && (rc = run_check(c, r)) != 0)

@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "inputs.h"
+#include "world_opts.h"
 
 /* The histogram info prints: CLI_OTSU_BINS bins merged by this factor. */
 #define INFO_BINS 64
@@ -123,6 +124,7 @@ static void print_json(const char *spec, const cli_input *in, const cli_volume_s
     cli_json_kv_string(&j, "dtype", isosurf_dtype_name(v->dtype));
     cli_json_kv_double3(&j, "spacing", v->spacing);
     cli_json_kv_double3(&j, "origin", v->origin);
+    cli_world_json(&j, &in->data);
     cli_json_kv_double(&j, "value_scale", v->value_scale == 0 ? 1.0 : v->value_scale);
     cli_json_kv_double(&j, "value_offset", v->value_offset);
     cli_json_kv_uint(&j, "count", s->stats.count);
@@ -174,6 +176,7 @@ static void print_human(const char *spec, const cli_input *in, const cli_volume_
     printf("%-14s %s\n", "dtype", isosurf_dtype_name(v->dtype));
     printf("%-14s %.9g %.9g %.9g\n", "spacing", v->spacing[0], v->spacing[1], v->spacing[2]);
     printf("%-14s %.9g %.9g %.9g\n", "origin", v->origin[0], v->origin[1], v->origin[2]);
+    cli_world_print(stdout, &in->data);
     printf("%-14s scale %.9g, offset %.9g\n", "values", v->value_scale == 0 ? 1.0 : v->value_scale,
            v->value_offset);
     printf("%-14s %zu finite, %zu NaN, %zu infinite\n", "samples", s->stats.count,

@@ -251,9 +251,13 @@ static int open_file(const char *path, const cli_input_options *o, cli_input *in
 }
 
 /* Narrows the view to --roi and --step: moves the data pointer, scales the
- * strides and the spacing, shifts the origin; the samples stay where they are. */
-static int apply_roi_step(const char *spec, const cli_input_options *o, isosurf_volume *v)
+ * strides and the spacing, shifts the origin (along the file's direction
+ * axes, so the world position of every kept sample is unchanged); the
+ * samples stay where they are. */
+static int apply_roi_step(const char *spec, const cli_input_options *o, isosurf_volume_data *vd)
 {
+    isosurf_volume *v = &vd->view;
+    double shift[3] = {0, 0, 0};
     static const char axis[3] = {'x', 'y', 'z'};
     size_t size = isosurf_dtype_size(v->dtype), step = o->step > 1 ? o->step : 1;
     ptrdiff_t stride[3] = {v->strides[0], v->strides[1], v->strides[2]};
@@ -270,12 +274,16 @@ static int apply_roi_step(const char *spec, const cli_input_options *o, isosurf_
                             axis[d], lo, hi, v->dims[d], axis[d]);
         double sp = v->spacing[d] == 0 ? 1.0 : v->spacing[d];
         data += (ptrdiff_t)lo * stride[d];
-        v->origin[d] += (double)lo * sp;
+        shift[d] = (double)lo * sp;
         v->dims[d] = (hi - lo + step - 1) / step;
         v->spacing[d] = sp * (double)step;
         v->strides[d] = stride[d] * (ptrdiff_t)step;
     }
     v->data = data;
+    for (int r = 0; r < 3; r++)
+        v->origin[r] += vd->space ? vd->direction[r][0] * shift[0] + vd->direction[r][1] * shift[1] +
+                                        vd->direction[r][2] * shift[2]
+                                  : shift[r];
     return 0;
 }
 
@@ -291,7 +299,7 @@ int cli_input_open(const char *spec, const cli_input_options *o, cli_input *in)
         memcpy(in->data.view.spacing, o->spacing, sizeof o->spacing);
         in->spacing_overridden = 1;
     }
-    if ((o->have_roi || o->step > 1) && (rc = apply_roi_step(spec, o, &in->data.view)) != 0) {
+    if ((o->have_roi || o->step > 1) && (rc = apply_roi_step(spec, o, &in->data)) != 0) {
         cli_input_close(in);
         return rc;
     }

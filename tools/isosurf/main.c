@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "inputs.h"
 #include "mesh_steps.h"
+#include "world_opts.h"
 
 typedef struct cli_command {
     const char *name;
@@ -23,6 +24,7 @@ static const cli_command commands[] = {
      "extract INPUT -o OUT [-l LEVEL[,LEVEL...]] [-m METHOD] [--threads N] [--no-normals]\n"
      "               [--invert] [--spacing SX,SY,SZ] [--ascii] [--check] [--json] [--quiet]\n"
      "               [--max-memory SIZE] [--cap] [--roi X0:X1,Y0:Y1,Z0:Z1] [--step N]\n"
+     "               [--space world|index] [--world-convention lps|ras]\n"
      "               [--preview OUT.png [--size WxH] [--view V] [--color C]]\n"
      "               [sn: --relax N] [dc, mdc: --dc-clamp --dc-threshold T]\n"
      "               [dc: --adaptive TOL]\n"
@@ -39,6 +41,7 @@ static const cli_command commands[] = {
      "                       -LEVEL before its extension (bone.ply: bone-80.ply, ...),\n"
      "                       from one load and one volume index; --json then gives a\n"
      "                       \"levels\" array (level, vertices, triangles, output, ...)\n"
+     CLI_WORLD_HELP
      "  --preview OUT.png    also draw the mesh into a PNG (see `isosurf help render`;\n"
      "                       --size, --view and --color apply)\n"
      "  --cap                mc, mc33: close the surface where it leaves the grid\n"
@@ -73,6 +76,8 @@ static const cli_command commands[] = {
      "                       origin, level, level_source (option|field|otsu), method,\n"
      "                       relax, [dc: hermite (exact|samples), dc_clamp,\n"
      "                       dc_threshold, adaptive (dc; 0: uniform),] threads,\n"
+     "                       space (index, LPS, RAS, other: oriented in no named\n"
+     "                       convention, unknown: the file has no orientation),\n"
      "                       normals, invert, vertices,\n"
      "                       triangles, output, format,\n"
      "                       seconds {load, extract, [check,] write, total} and, with\n"
@@ -87,7 +92,10 @@ static const cli_command commands[] = {
      "  --json               print one JSON object on stdout:\n"
      "                       input, format (generated|raw|nrrd|nifti|npy|metaimage|vtk|\n"
      "                       vti|tiff|null), dims,\n"
-     "                       dtype, spacing, origin, value_scale, value_offset,\n"
+     "                       dtype, spacing, origin, space (RAS|LPS|other|unknown),\n"
+     "                       direction (3 rows; column a: axis a's world vector; null\n"
+     "                       when unknown), world_bbox {min, max} (the samples, in the\n"
+     "                       file's convention), value_scale, value_offset,\n"
      "                       count (finite samples), nan_count, inf_count, min, max, mean\n"
      "                       (null without finite samples),\n"
      "                       histogram {lo, hi, bins: 64, counts: [64 counts over [lo, hi]]},\n"
