@@ -68,20 +68,45 @@ def _as_view(volume):
     return arr
 
 
+# isosurf_space values and names.
+_SPACES = {"unknown": 0, "RAS": 1, "LPS": 2, "other": 3}
+_SPACE_NAMES = {v: k for k, v in _SPACES.items()}
+
+
 class Volume:
     """Samples with their grid: ``data`` indexed ``[z, y, x]``, ``spacing``
     ``(sx, sy, sz)``, ``origin`` ``(ox, oy, oz)``; a sample's physical value is
-    ``value_scale * raw + value_offset`` (NIfTI scl_slope / scl_inter)."""
+    ``value_scale * raw + value_offset`` (NIfTI scl_slope / scl_inter).
+    Orientation, as the file gives it: ``space`` ('RAS', 'LPS', 'other':
+    oriented in no named convention, 'unknown': axis-aligned) and
+    ``direction`` (3x3, column a the world unit vector of index axis a);
+    ``affine`` is the 4x4 matrix taking ``(i, j, k, 1)`` to the sample's world
+    point in that convention (``diag(spacing)`` and ``origin`` when unknown)."""
 
-    __slots__ = ("data", "spacing", "origin", "value_scale", "value_offset")
+    __slots__ = ("data", "spacing", "origin", "value_scale", "value_offset", "space",
+                 "direction")
 
     def __init__(self, data, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), value_scale=1.0,
-                 value_offset=0.0):
+                 value_offset=0.0, space="unknown", direction=None):
         self.data = data
         self.spacing = _triple(spacing, "spacing")
         self.origin = _triple(origin, "origin")
         self.value_scale = float(value_scale)
         self.value_offset = float(value_offset)
+        if space not in _SPACES:
+            raise ValueError(f"space must be one of {', '.join(_SPACES)}; got {space!r}")
+        self.space = space
+        self.direction = np.eye(3) if direction is None else np.array(direction, dtype=float)
+        if self.direction.shape != (3, 3):
+            raise ValueError("direction must be a 3x3 matrix")
+
+    @property
+    def affine(self):
+        a = np.eye(4)
+        d = self.direction if self.space != "unknown" else np.eye(3)
+        a[:3, :3] = d * np.asarray(self.spacing)
+        a[:3, 3] = self.origin
+        return a
 
     @property
     def shape(self):
@@ -113,10 +138,11 @@ def load_volume(path, *, dims=None, dtype=None, big_endian=False, offset=0):
         raise ValueError("dtype is only for raw files; give dims=(nx, ny, nz) as well")
     if dtype is not None:
         dtype = np.dtype(dtype).name
-    data, spacing, origin, scale, offs = _isosurf.read_volume(
+    data, spacing, origin, scale, offs, space, direction = _isosurf.read_volume(
         path, None if dims is None else tuple(int(d) for d in dims), dtype, bool(big_endian),
         int(offset))
-    return Volume(data, spacing, origin, scale, offs)
+    return Volume(data, spacing, origin, scale, offs, _SPACE_NAMES.get(space, "unknown"),
+                  direction)
 
 
 class Mesh:
@@ -288,7 +314,7 @@ class VolumeIndex:
 
 
 def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=False,
-            threads=0, normals=True, index=None, cap=False):
+            threads=0, normals=True, index=None, cap=False, space="world", convention="LPS"):
     """Extracts the level set ``f = level`` of `volume` (a numpy array indexed
     ``[z, y, x]``, or a :class:`Volume`) as a :class:`Mesh` in world
     coordinates ``(x, y, z)``.
@@ -305,6 +331,13 @@ def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=F
               built from another array
     cap       'mc' and 'mc33' only: close the surface where it leaves the grid
               (caps on the grid's faces), so the mesh is watertight
+    space     'world' (default): a :class:`Volume` with an orientation gives
+              vertices in its world (``isosurf_mesh_to_world``: rotated about
+              the origin, normals too, winding kept outward), as the CLI does;
+              'index': the axis-aligned frame ``origin + (i*sx, j*sy, k*sz)``.
+              Arrays and unoriented volumes give the same mesh either way.
+    convention  'LPS' (default) or 'RAS': the world convention of the output
+              (x and y negated when the volume's is the other one)
 
     The volume is read in place through its strides (no copy) for every
     supported dtype; other dtypes raise TypeError (convert with astype).
@@ -312,6 +345,14 @@ def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=F
     spacing.
     """
     scale, offset = 1.0, 0.0
+    if space not in ("world", "index"):
+        raise ValueError(f"space must be 'world' or 'index'; got {space!r}")
+    if convention not in ("LPS", "RAS"):
+        raise ValueError(f"convention must be 'LPS' or 'RAS'; got {convention!r}")
+    world = None
+    if isinstance(volume, Volume) and space == "world" and volume.space != "unknown":
+        world = (_SPACES[volume.space], tuple(float(x) for x in volume.direction.ravel()),
+                 _SPACES[convention])
     if isinstance(volume, Volume):
         spacing = volume.spacing if spacing is None else spacing
         origin = volume.origin if origin is None else origin
@@ -326,7 +367,7 @@ def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=F
         raise TypeError(f"index must be a VolumeIndex, not {type(index).__name__}")
     v, f, n = _isosurf.extract(arr, float(level), method, spacing, origin, scale, offset,
                                bool(invert), int(threads), bool(normals),
-                               None if index is None else index._capsule, bool(cap))
+                               None if index is None else index._capsule, bool(cap), world)
     return Mesh(v, f, n)
 
 

@@ -241,8 +241,11 @@ static int read_triple(PyObject *seq, double out[3], const char *name)
 
 PyDoc_STRVAR(extract_doc,
              "extract(volume, level, method, spacing_xyz, origin_xyz, value_scale, value_offset,\n"
-             "        invert, threads, normals[, index]) -> (positions, indices, normals or None)\n\n"
-             "isosurf_extract on a volume[z, y, x] array; spacing and origin in x, y, z order.");
+             "        invert, threads, normals[, index, cap, world])\n"
+             "  -> (positions, indices, normals or None)\n\n"
+             "isosurf_extract on a volume[z, y, x] array; spacing and origin in x, y, z order.\n"
+             "world: None, or (space, direction rows (9 numbers), target): the mesh is then\n"
+             "mapped by isosurf_mesh_to_world (spaces as isosurf_space values).");
 
 #define INDEX_CAPSULE "isosurf_volume_index"
 
@@ -298,13 +301,20 @@ static PyObject *py_volume_index_range(PyObject *self, PyObject *args)
 
 static PyObject *py_extract(PyObject *self, PyObject *args)
 {
-    PyObject *vol_obj, *spacing_obj, *origin_obj, *index_obj = Py_None;
+    PyObject *vol_obj, *spacing_obj, *origin_obj, *index_obj = Py_None, *world_obj = Py_None;
     double level, scale, offset;
     const char *method_name;
     int invert, threads, normals, cap = 0;
-    if (!PyArg_ParseTuple(args, "OdsOOddpip|Op", &vol_obj, &level, &method_name, &spacing_obj,
+    if (!PyArg_ParseTuple(args, "OdsOOddpip|OpO", &vol_obj, &level, &method_name, &spacing_obj,
                           &origin_obj, &scale, &offset, &invert, &threads, &normals, &index_obj,
-                          &cap))
+                          &cap, &world_obj))
+        return NULL;
+    isosurf_volume_data world = {0};
+    int target = 0;
+    double *d = &world.direction[0][0];
+    if (world_obj != Py_None &&
+        !PyArg_ParseTuple(world_obj, "i(ddddddddd)i", &world.space, d, d + 1, d + 2, d + 3,
+                          d + 4, d + 5, d + 6, d + 7, d + 8, &target))
         return NULL;
     isosurf_volume v;
     if (!view_of(vol_obj, &v) || !read_triple(spacing_obj, v.spacing, "spacing") ||
@@ -336,6 +346,12 @@ static PyObject *py_extract(PyObject *self, PyObject *args)
     /* The array stays referenced by the caller's arguments for the whole call. */
     Py_BEGIN_ALLOW_THREADS
     st = isosurf_extract(&v, level, &opt, mesh, &err);
+    if (st == ISOSURF_OK && world_obj != Py_None) {
+        world.view = v;
+        st = isosurf_mesh_to_world(mesh, &world, (isosurf_space)target, &err);
+        if (st != ISOSURF_OK)
+            isosurf_mesh_free(mesh);
+    }
     Py_END_ALLOW_THREADS
     if (st != ISOSURF_OK) {
         free(mesh);
@@ -635,7 +651,9 @@ static int numpy_type_of(isosurf_dtype d)
 
 PyDoc_STRVAR(read_volume_doc,
              "read_volume(path, raw_dims_xyz or None, raw_dtype or None, big_endian, offset)\n"
-             "  -> (array[z, y, x], spacing_xyz, origin_xyz, value_scale, value_offset)");
+             "  -> (array[z, y, x], spacing_xyz, origin_xyz, value_scale, value_offset,\n"
+             "      space (isosurf_space), direction (3 rows of 3: column a is axis a's\n"
+             "      world vector))");
 
 static PyObject *py_read_volume(PyObject *self, PyObject *args)
 {
@@ -713,8 +731,11 @@ static PyObject *py_read_volume(PyObject *self, PyObject *args)
     Py_DECREF(owner);
     if (!arr)
         return NULL;
-    return Py_BuildValue("(N(ddd)(ddd)dd)", arr, spacing[0], spacing[1], spacing[2], origin[0],
-                         origin[1], origin[2], scale, offs);
+    const double(*dir)[3] = vol->direction;
+    return Py_BuildValue("(N(ddd)(ddd)ddi((ddd)(ddd)(ddd)))", arr, spacing[0], spacing[1],
+                         spacing[2], origin[0], origin[1], origin[2], scale, offs, vol->space,
+                         dir[0][0], dir[0][1], dir[0][2], dir[1][0], dir[1][1], dir[1][2],
+                         dir[2][0], dir[2][1], dir[2][2]);
 }
 
 /* ------------------------------------------------------------------------ */
