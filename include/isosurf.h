@@ -986,7 +986,14 @@ const char *isosurf_mesh_format_name(isosurf_mesh_format format);
  * normals from the triangle), OBJ (v, vn if normals, f with v//vn), PLY
  * (binary little endian, or ASCII; nx ny nz if normals). Atomic like
  * isosurf_write_volume. ASCII floats are printed with "%.9g" and read back
- * bit-exact. Errors: UNSUPPORTED (unknown extension with FORMAT_AUTO, or
+ * bit-exact. A mesh whose `space` is RAS or LPS names it as 3D Slicer
+ * reads it: "SPACE=LPS" in the STL header (after "solid" in ASCII),
+ * "comment SPACE=LPS" in PLY, "# SPACE=LPS" in the OBJ's first comment
+ * lines, a field data string array SPACE in VTP, asset.extras.SPACE in GLB,
+ * GIfTI's CoordinateSystemTransformMatrix (RAS: NIFTI_XFORM_SCANNER_ANAT;
+ * LPS: NIFTI_XFORM_UNKNOWN with diag(-1, -1, 1, 1) to scanner space);
+ * other meshes are written exactly as before.
+ * Errors: UNSUPPORTED (unknown extension with FORMAT_AUTO, or
  * ISOSURF_WRITE_GZIP), FORMAT (an index >= vertex_count; checked before any
  * file is created), TOO_LARGE (STL with more than 2^32-1 triangles), IO,
  * NO_MEMORY (the output buffer comes from mesh->allocator). */
