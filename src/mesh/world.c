@@ -28,12 +28,14 @@ const char *isosurf_space_name(isosurf_space space)
     }
 }
 
-/* M and the space of the result; returns 0 for the identity map. */
+/* M, the space of the result and whether x and y are negated (*flip);
+ * returns 0 for the identity map. */
 static int world_matrix(const isosurf_volume_data *v, isosurf_space target, double m[3][3],
-                        isosurf_space *space)
+                        isosurf_space *space, int *flip_out)
 {
     int s = v->space;
     *space = (isosurf_space)s;
+    *flip_out = 0;
     memset(m, 0, 9 * sizeof m[0][0]);
     if (s != ISOSURF_SPACE_RAS && s != ISOSURF_SPACE_LPS && s != ISOSURF_SPACE_OTHER) {
         *space = ISOSURF_SPACE_UNKNOWN;
@@ -44,6 +46,7 @@ static int world_matrix(const isosurf_volume_data *v, isosurf_space target, doub
                (s == ISOSURF_SPACE_LPS && target == ISOSURF_SPACE_RAS);
     if (flip)
         *space = target;
+    *flip_out = flip;
     int identity = !flip;
     for (int r = 0; r < 3; r++)
         for (int c = 0; c < 3; c++) {
@@ -65,9 +68,9 @@ isosurf_space isosurf_volume_world_affine(const isosurf_volume_data *volume, iso
 {
     double m[3][3];
     isosurf_space space;
-    world_matrix(volume, target, m, &space);
+    int flip;
+    world_matrix(volume, target, m, &space, &flip);
     const isosurf_volume *view = &volume->view;
-    int flip = space != (isosurf_space)volume->space;
     for (int r = 0; r < 4; r++)
         for (int c = 0; c < 4; c++)
             affine[r][c] = r == 3 && c == 3 ? 1.0 : 0.0;
@@ -94,7 +97,8 @@ isosurf_status isosurf_mesh_to_world(isosurf_mesh *mesh, const isosurf_volume_da
                       isosurf_space_name((isosurf_space)mesh->space));
     double m[3][3];
     isosurf_space space;
-    int active = world_matrix(volume, target, m, &space);
+    int flip;
+    int active = world_matrix(volume, target, m, &space, &flip);
     double det = det3(m);
     ISOSURF_RETURN_IF(!(fabs(det) > 1e-6) || !isfinite(det), err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "mesh to world: the volume's direction matrix is singular or not finite "
@@ -105,7 +109,6 @@ isosurf_status isosurf_mesh_to_world(isosurf_mesh *mesh, const isosurf_volume_da
         return ISOSURF_OK;
     }
     const double *o = volume->view.origin;
-    int flip = space != (isosurf_space)volume->space;
     double t[3];
     for (int r = 0; r < 3; r++)
         t[r] = (flip && r < 2 ? -1.0 : 1.0) * o[r];
