@@ -280,10 +280,10 @@ static int apply_roi_step(const char *spec, const cli_input_options *o, isosurf_
         v->strides[d] = stride[d] * (ptrdiff_t)step;
     }
     v->data = data;
-    for (int r = 0; r < 3; r++)
-        v->origin[r] += vd->space ? vd->direction[r][0] * shift[0] + vd->direction[r][1] * shift[1] +
-                                        vd->direction[r][2] * shift[2]
-                                  : shift[r];
+    for (int r = 0; r < 3; r++) {
+        const double *d = vd->direction[r];
+        v->origin[r] += vd->space ? d[0] * shift[0] + d[1] * shift[1] + d[2] * shift[2] : shift[r];
+    }
     return 0;
 }
 

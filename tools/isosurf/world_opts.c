@@ -71,8 +71,8 @@ void cli_world_print(FILE *fp, const isosurf_volume_data *v)
     fprintf(fp, "%-14s %s\n", "space", isosurf_space_name((isosurf_space)v->space));
     if (v->space)
         for (int r = 0; r < 3; r++)
-            fprintf(fp, "%-14s %12.9f %12.9f %12.9f\n", r == 0 ? "direction" : "", v->direction[r][0],
-                    v->direction[r][1], v->direction[r][2]);
+            fprintf(fp, "%-14s %12.9f %12.9f %12.9f\n", r == 0 ? "direction" : "",
+                    v->direction[r][0], v->direction[r][1], v->direction[r][2]);
     double lo[3], hi[3];
     world_bbox(v, lo, hi);
     fprintf(fp, "%-14s %.9g %.9g %.9g to %.9g %.9g %.9g\n", "world bbox", lo[0], lo[1], lo[2],
