@@ -827,7 +827,10 @@ typedef enum isosurf_volume_format {
     ISOSURF_VOLUME_FORMAT_METAIMAGE = 5, /* .mha, .mhd (MetaImage) */
     ISOSURF_VOLUME_FORMAT_VTK = 6,       /* .vtk (VTK legacy STRUCTURED_POINTS) */
     ISOSURF_VOLUME_FORMAT_VTI = 7,       /* .vti (VTK XML ImageData) */
-    ISOSURF_VOLUME_FORMAT_TIFF = 8       /* .tif, .tiff (multi-page stack; needs libtiff) */
+    ISOSURF_VOLUME_FORMAT_TIFF = 8,      /* .tif, .tiff (multi-page stack, or a folder of
+                                            slices; needs libtiff) */
+    ISOSURF_VOLUME_FORMAT_DICOM = 9      /* a folder of DICOM slices, or one .dcm file
+                                            (needs DCMTK) */
 } isosurf_volume_format;
 
 /* Options for raw files (ignored by self-describing formats unless noted).

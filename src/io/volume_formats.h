@@ -128,6 +128,12 @@ isosurf_status isosurf_vti_layout(const char *path, const isosurf_allocator *all
 isosurf_status isosurf_tiff_read(const char *path, const isosurf_read_options *options,
                                  isosurf_volume_data *out, isosurf_error *err);
 
+/* DICOM series (dicom.c): a folder of slices or one file; UNSUPPORTED in
+ * builds without DCMTK. _sniff: 1 when head[0..n) has "DICM" at byte 128. */
+isosurf_status isosurf_dicom_read(const char *path, const isosurf_read_options *options,
+                                  isosurf_volume_data *out, isosurf_error *err);
+int isosurf_dicom_sniff(const unsigned char *head, size_t n);
+
 /* VTK XML binary arrays (ISOSURF_VOL_ENC_VTK), for the loader: _check reads
  * the array's header at `pos` and checks it against `bytes` (the samples'
  * size) and the file before anything large is allocated; _read fills buf. */

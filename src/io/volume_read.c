@@ -6,6 +6,7 @@
  * Every size is checked against the file and for overflow before the sample
  * buffer is allocated.
  */
+#include "slice_folder.h"
 #include "volume_formats.h"
 #include "zlib_blocks.h"
 
@@ -500,6 +501,8 @@ isosurf_volume_format isosurf_vol_format_from_path(const char *path)
         return ISOSURF_VOLUME_FORMAT_VTI;
     if (isosurf_vol_ends_with(path, ".tif") || isosurf_vol_ends_with(path, ".tiff"))
         return ISOSURF_VOLUME_FORMAT_TIFF;
+    if (isosurf_vol_ends_with(path, ".dcm"))
+        return ISOSURF_VOLUME_FORMAT_DICOM;
     return ISOSURF_VOLUME_FORMAT_AUTO;
 }
 
@@ -520,6 +523,44 @@ static isosurf_status sniff_gzip_nifti(isosurf_vol_file *f, const isosurf_alloca
     return st == ISOSURF_ERR_NO_MEMORY ? isosurf_fail(err, st, "%s", inner.message) : ISOSURF_OK;
 }
 
+static int tiff_magic(const unsigned char *head, size_t got)
+{
+    return got >= 4 && (memcmp(head, "II*\0", 4) == 0 || memcmp(head, "MM\0*", 4) == 0 ||
+                        memcmp(head, "II+\0", 4) == 0 || memcmp(head, "MM\0+", 4) == 0);
+}
+
+/* A folder is a DICOM series or a TIFF stack, as its first file (in natural
+ * order) says; the reader then checks every file. */
+static isosurf_status sniff_folder(const char *path, const isosurf_allocator *allocator,
+                                   isosurf_volume_format *format, isosurf_error *err)
+{
+    isosurf_slice_list list;
+    isosurf_status st = isosurf_slice_folder_list(path, allocator, &list, err);
+    if (st)
+        return st;
+    isosurf_vol_file f;
+    unsigned char head[132];
+    size_t got = 0;
+    st = isosurf_vol_file_open(&f, list.paths[0], err);
+    if (!st) {
+        st = isosurf_vol_file_read_at(&f, 0, head, sizeof head, &got, err);
+        isosurf_vol_file_close(&f);
+    }
+    if (!st) {
+        if (isosurf_dicom_sniff(head, got))
+            *format = ISOSURF_VOLUME_FORMAT_DICOM;
+        else if (tiff_magic(head, got))
+            *format = ISOSURF_VOLUME_FORMAT_TIFF;
+        else
+            st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+                              "%s: a folder is read as DICOM or TIFF slices, but its first file "
+                              "%s is neither (no \"DICM\" at byte 128, no TIFF magic)",
+                              path, list.paths[0]);
+    }
+    isosurf_slice_list_free(&list);
+    return st;
+}
+
 /* 1 if head[0..n) starts with `word`, ignoring ASCII case. */
 static int starts_with_word(const unsigned char *head, size_t n, const char *word)
 {
@@ -534,7 +575,7 @@ static isosurf_status sniff_format(const char *path, const isosurf_allocator *al
     isosurf_status st = isosurf_vol_file_open(&f, path, err);
     if (st)
         return st;
-    unsigned char head[32];
+    unsigned char head[132];
     size_t got = 0;
     int gz_nifti = 0;
     st = isosurf_vol_file_read_at(&f, 0, head, sizeof head, &got, err);
@@ -553,13 +594,14 @@ static isosurf_status sniff_format(const char *path, const isosurf_allocator *al
             *format = ISOSURF_VOLUME_FORMAT_VTK;
         else if (starts_with_word(head, got, "<?xml") || starts_with_word(head, got, "<VTKFile"))
             *format = ISOSURF_VOLUME_FORMAT_VTI;
-        else if (got >= 4 && (memcmp(head, "II*\0", 4) == 0 || memcmp(head, "MM\0*", 4) == 0 ||
-                              memcmp(head, "II+\0", 4) == 0 || memcmp(head, "MM\0+", 4) == 0))
+        else if (tiff_magic(head, got))
             *format = ISOSURF_VOLUME_FORMAT_TIFF;
+        else if (isosurf_dicom_sniff(head, got))
+            *format = ISOSURF_VOLUME_FORMAT_DICOM;
         else
             st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
                               "%s: unknown volume format: the extension is none of .nrrd .nhdr "
-                              ".nii .nii.gz .npy .mha .mhd .vtk .vti .tif .raw and the first bytes "
+                              ".nii .nii.gz .npy .mha .mhd .vtk .vti .tif .dcm .raw and the first bytes "
                               "match no known format "
                               "(raw samples need their dims: raw_dims, --dims on the command "
                               "line)",
@@ -572,6 +614,8 @@ static isosurf_status sniff_format(const char *path, const isosurf_allocator *al
 static isosurf_status detect_format(const char *path, const isosurf_read_options *o,
                                     isosurf_volume_format *format, isosurf_error *err)
 {
+    if (isosurf_is_directory(path))
+        return sniff_folder(path, o->allocator, format, err);
     *format = isosurf_vol_format_from_path(path);
     if (*format != ISOSURF_VOLUME_FORMAT_AUTO)
         return ISOSURF_OK;
@@ -622,6 +666,8 @@ isosurf_status isosurf_read_volume(const char *path, const isosurf_read_options 
         break;
     case ISOSURF_VOLUME_FORMAT_TIFF:
         return isosurf_tiff_read(path, o, out, err);
+    case ISOSURF_VOLUME_FORMAT_DICOM:
+        return isosurf_dicom_read(path, o, out, err);
     default:
         return isosurf_fail(err, ISOSURF_ERR_INVALID_ARGUMENT, "%s: unknown volume format %d", path,
                             (int)format);
