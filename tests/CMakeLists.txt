@@ -12,6 +12,10 @@ foreach(src ${ISOSURF_TEST_SOURCES})
   if(TIFF_FOUND) # test_volume_tiff writes its stacks with libtiff
     target_compile_definitions(${name} PRIVATE ISOSURF_HAVE_TIFF=1)
   endif()
+  if(ISOSURF_DICOM_FOUND) # test_dicom_read runs tests/dicom/make_series.py
+    target_compile_definitions(${name} PRIVATE ISOSURF_HAVE_DICOM=1
+                                               ISOSURF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES
     ENVIRONMENT "ISOSURF_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp_${name}")
