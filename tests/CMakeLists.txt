@@ -21,6 +21,9 @@ foreach(src ${ISOSURF_TEST_SOURCES})
     ENVIRONMENT "ISOSURF_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp_${name}")
 endforeach()
 
+# test_dicom_series tests the DICOM slice rules through their internal header.
+target_include_directories(test_dicom_series PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
+
 # CLI tests: shell scripts run against the built tool.
 if(ISOSURF_BUILD_CLI)
   file(GLOB ISOSURF_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_*.sh)
