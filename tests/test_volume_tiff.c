@@ -5,8 +5,9 @@
  * byte orders) read back sample for sample; extraction from a TIFF stack
  * equal, byte for byte, to extraction from the .nrrd of the same samples;
  * and bad stacks (pages that differ, RGB pages, a truncated file, a file
- * that only starts like a TIFF) failing with their message. Skipped in
- * builds without libtiff.
+ * that only starts like a TIFF) failing with their message; a folder of
+ * slices in natural name order, and folders with a slice of another size,
+ * a file that is not a TIFF, no files. Skipped in builds without libtiff.
  */
 #include "test_bytes.h"
 #include "test_util.h"
@@ -288,11 +289,65 @@ static void test_bad(void)
     free(b.p);
 }
 
+/* A folder of slices: s1, s2, s10 (natural order, not byte order), s10
+ * holding two pages, beside a hidden file that is skipped; then folders
+ * with a slice of another size, and with a file that is not a TIFF. */
+static void test_folder(void)
+{
+    const char *dir = test_path("slices");
+    mkdir(dir, 0755);
+    size_t page = (size_t)W * H * 2;
+    unsigned char *s = ramp(ISOSURF_U16, (size_t)W * H * 4);
+    stack_opts o = {COMPRESSION_LZW, 5, 0};
+    char path[1400];
+    static const char *names[3] = {"s1.tif", "s2.tif", "s10.tif"};
+    for (int i = 0; i < 3; i++) {
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        CHECK(write_stack(path, ISOSURF_U16, s + i * page, W, H, i == 2 ? 2 : 1, &o));
+    }
+    snprintf(path, sizeof path, "%s/.DS_Store", dir);
+    test_write_file(path, "junk", 4);
+    isosurf_volume_data d;
+    isosurf_error err;
+    CHECK_OK(isosurf_read_volume(dir, NULL, &d, &err), &err);
+    if (d.data) {
+        CHECK(d.view.dtype == ISOSURF_U16 && d.view.dims[0] == W && d.view.dims[1] == H &&
+              d.view.dims[2] == 4);
+        CHECK_MSG(memcmp(d.data, s, 4 * page) == 0, "folder slices out of order");
+        isosurf_volume_data_free(&d);
+    }
+    /* With the format named, and with a trailing slash. */
+    isosurf_read_options ro = {0};
+    ro.format = ISOSURF_VOLUME_FORMAT_TIFF;
+    snprintf(path, sizeof path, "%s/", dir);
+    CHECK_OK(isosurf_read_volume(path, &ro, &d, &err), &err);
+    CHECK(d.view.dims[2] == 4);
+    isosurf_volume_data_free(&d);
+
+    const char *odd = test_path("slices_odd");
+    mkdir(odd, 0755);
+    snprintf(path, sizeof path, "%s/a1.tif", odd);
+    CHECK(write_stack(path, ISOSURF_U16, s, W, H, 1, &o));
+    snprintf(path, sizeof path, "%s/a2.tif", odd);
+    CHECK(write_stack(path, ISOSURF_U16, s, W, H - 1, 1, &o));
+    expect_fail(odd, ISOSURF_ERR_FORMAT, "a2.tif: 20 x 17 u16 slices, but");
+    snprintf(path, sizeof path, "%s/a3.txt", odd);
+    test_write_file(path, "notes", 5);
+    snprintf(path, sizeof path, "%s/a2.tif", odd);
+    CHECK(write_stack(path, ISOSURF_U16, s, W, H, 1, &o));
+    expect_fail(odd, ISOSURF_ERR_FORMAT, "a3.txt: not a readable TIFF file");
+    const char *empty = test_path("slices_empty");
+    mkdir(empty, 0755);
+    expect_fail(empty, ISOSURF_ERR_FORMAT, "the folder has no slice files");
+    free(s);
+}
+
 int main(void)
 {
     test_round_trips();
     test_extract_equal();
     test_bad();
+    test_folder();
     return test_finish("test_volume_tiff");
 }
 #endif

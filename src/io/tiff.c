@@ -9,6 +9,11 @@
  * libtiff decodes, strips or tiles. Spacing 1 and origin 0 (TIFF keeps no
  * voxel size a reader can trust; set it with --spacing).
  *
+ * A folder is a stack saved one file per slice (or a few pages per file):
+ * its files (slice_folder.c: hidden files and subfolders skipped) in the
+ * natural order of their names, slice2.tif before slice10.tif, each file's
+ * pages in turn; every page the first one's size and type.
+ *
  * TIFF does not fit the header-parser/loader split of the other formats
  * (its samples are strips or tiles, each compressed on its own), so this
  * file reads the whole volume itself. Sizes are still checked before the
@@ -32,6 +37,8 @@ isosurf_status isosurf_tiff_read(const char *path, const isosurf_read_options *o
 }
 
 #else
+
+#include "slice_folder.h"
 
 #include <stdarg.h>
 #include <string.h>
@@ -212,31 +219,16 @@ static isosurf_status scan_pages(const char *path, TIFF *t, uint64_t file_size,
     return ISOSURF_OK;
 }
 
-static isosurf_status read_all(const char *path, TIFF *t, uint64_t file_size,
-                               const isosurf_read_options *o, const tiff_errors *e,
-                               isosurf_volume_data *out, isosurf_error *err)
+/* Decodes `pages` pages, from the first, into buf (page_bytes each). */
+static isosurf_status read_pages(const char *path, TIFF *t, size_t pages, size_t size,
+                                 size_t page_bytes, unsigned char *buf, const tiff_errors *e,
+                                 const isosurf_allocator *a, isosurf_error *err)
 {
-    tiff_page first;
-    isosurf_dtype dtype = ISOSURF_U8;
-    size_t dims[3], bytes;
-    isosurf_status st = scan_pages(path, t, file_size, &first, &dtype, dims, err);
-    if (!st)
-        st = isosurf_vol_byte_count(path, "TIFF pages", dims, dtype, &bytes, err);
-    if (st)
-        return st;
-    ISOSURF_RETURN_IF(o->max_bytes && bytes > o->max_bytes, err, ISOSURF_ERR_TOO_LARGE,
-                      "%s: dims %zu x %zu x %zu %s: the samples need %zu bytes, more than the "
-                      "memory limit of %zu bytes",
-                      path, dims[0], dims[1], dims[2], isosurf_dtype_name(dtype), bytes,
-                      o->max_bytes);
-    isosurf_allocator a = isosurf_allocator_resolve(o->allocator);
-    size_t size = isosurf_dtype_size(dtype), page_bytes = bytes / dims[2];
-    unsigned char *buf = isosurf_alloc(&a, bytes), *scratch = NULL;
+    isosurf_status st = ISOSURF_OK;
+    unsigned char *scratch = NULL;
     size_t scratch_cap = 0;
-    ISOSURF_RETURN_IF(!buf, err, ISOSURF_ERR_NO_MEMORY,
-                      "%s: cannot allocate %zu bytes for the samples", path, bytes);
     /* Back to the first page, then page by page (linear in the page count). */
-    for (unsigned page = 0; !st && page < dims[2]; page++) {
+    for (unsigned page = 0; !st && page < pages; page++) {
         if (page == 0 ? !TIFFSetDirectory(t, 0) : !TIFFReadDirectory(t)) {
             st = isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: TIFF page %u cannot be reopened%s%s",
                               path, page, e->first[0] ? ": " : "", e->first);
@@ -248,9 +240,9 @@ static isosurf_status read_all(const char *path, TIFF *t, uint64_t file_size,
         /* Pages may tile differently: the scratch tile grows to each one's size. */
         tmsize_t ts = TIFFIsTiled(t) ? TIFFTileSize(t) : 0;
         if (TIFFIsTiled(t) && (ts <= 0 || (size_t)ts > scratch_cap)) {
-            isosurf_free(&a, scratch);
+            isosurf_free(a, scratch);
             scratch_cap = ts > 0 ? (size_t)ts : 0;
-            scratch = scratch_cap ? isosurf_alloc(&a, scratch_cap) : NULL;
+            scratch = scratch_cap ? isosurf_alloc(a, scratch_cap) : NULL;
             if (!scratch) {
                 st = isosurf_fail(err, ts > 0 ? ISOSURF_ERR_NO_MEMORY : ISOSURF_ERR_FORMAT,
                                   "%s: TIFF page %u: bad tile size, or no memory for a tile",
@@ -260,39 +252,181 @@ static isosurf_status read_all(const char *path, TIFF *t, uint64_t file_size,
         }
         st = read_page(path, t, page, &p, size, buf + page * page_bytes, scratch, e, err);
     }
-    isosurf_free(&a, scratch);
+    isosurf_free(a, scratch);
+    return st;
+}
+
+static isosurf_status check_memory(const char *path, const size_t dims[3], isosurf_dtype dtype,
+                                   size_t bytes, size_t max_bytes, isosurf_error *err)
+{
+    ISOSURF_RETURN_IF(max_bytes && bytes > max_bytes, err, ISOSURF_ERR_TOO_LARGE,
+                      "%s: dims %zu x %zu x %zu %s: the samples need %zu bytes, more than the "
+                      "memory limit of %zu bytes",
+                      path, dims[0], dims[1], dims[2], isosurf_dtype_name(dtype), bytes,
+                      max_bytes);
+    return ISOSURF_OK;
+}
+
+static void set_volume(isosurf_volume_data *out, unsigned char *buf, size_t bytes,
+                       const isosurf_allocator *a, isosurf_dtype dtype, const size_t dims[3])
+{
+    out->data = buf;
+    out->data_size = bytes;
+    out->allocator = *a;
+    isosurf_volume_init(&out->view, buf, dtype, dims[0], dims[1], dims[2]);
+}
+
+static isosurf_status read_all(const char *path, TIFF *t, uint64_t file_size,
+                               const isosurf_read_options *o, const tiff_errors *e,
+                               isosurf_volume_data *out, isosurf_error *err)
+{
+    tiff_page first;
+    isosurf_dtype dtype = ISOSURF_U8;
+    size_t dims[3], bytes;
+    isosurf_status st = scan_pages(path, t, file_size, &first, &dtype, dims, err);
+    if (!st)
+        st = isosurf_vol_byte_count(path, "TIFF pages", dims, dtype, &bytes, err);
+    if (!st)
+        st = check_memory(path, dims, dtype, bytes, o->max_bytes, err);
+    if (st)
+        return st;
+    isosurf_allocator a = isosurf_allocator_resolve(o->allocator);
+    unsigned char *buf = isosurf_alloc(&a, bytes);
+    ISOSURF_RETURN_IF(!buf, err, ISOSURF_ERR_NO_MEMORY,
+                      "%s: cannot allocate %zu bytes for the samples", path, bytes);
+    st = read_pages(path, t, dims[2], isosurf_dtype_size(dtype), bytes / dims[2], buf, e, &a, err);
     if (st) {
         isosurf_free(&a, buf);
         return st;
     }
-    out->data = buf;
-    out->data_size = bytes;
-    out->allocator = a;
-    isosurf_volume_init(&out->view, buf, dtype, dims[0], dims[1], dims[2]);
+    set_volume(out, buf, bytes, &a, dtype, dims);
+    return ISOSURF_OK;
+}
+
+/* Opens a TIFF with the per-file error handler `e`; *file_size its size. */
+static isosurf_status open_tiff(const char *path, tiff_errors *e, uint64_t *file_size, TIFF **t,
+                                isosurf_error *err)
+{
+    isosurf_vol_file f; /* a regular file, and its size */
+    isosurf_status st = isosurf_vol_file_open(&f, path, err);
+    if (st)
+        return st;
+    *file_size = f.size;
+    isosurf_vol_file_close(&f);
+    memset(e, 0, sizeof *e);
+    TIFFOpenOptions *opts = TIFFOpenOptionsAlloc();
+    ISOSURF_RETURN_IF(!opts, err, ISOSURF_ERR_NO_MEMORY, "%s: TIFF: out of memory", path);
+    TIFFOpenOptionsSetErrorHandlerExtR(opts, on_error, e);
+    TIFFOpenOptionsSetWarningHandlerExtR(opts, on_warning, NULL);
+    /* libtiff's own buffers (strips, tiles, directories): 256 MiB each at most. */
+    TIFFOpenOptionsSetMaxSingleMemAlloc(opts, (tmsize_t)256 << 20);
+    *t = TIFFOpenExt(path, "r", opts);
+    TIFFOpenOptionsFree(opts);
+    ISOSURF_RETURN_IF(!*t, err, ISOSURF_ERR_FORMAT, "%s: not a readable TIFF file%s%s", path,
+                      e->first[0] ? ": " : "", e->first);
+    return ISOSURF_OK;
+}
+
+/* A folder of TIFF files, each one slice or several (pages), stacked in the
+ * natural order of their names. Every page of every file must have the
+ * first file's size and sample type. Two passes: the page counts and sizes
+ * of every file, then the samples. */
+static isosurf_status read_folder(const char *path, const isosurf_read_options *o,
+                                  isosurf_volume_data *out, isosurf_error *err)
+{
+    isosurf_slice_list list;
+    isosurf_status st = isosurf_slice_folder_list(path, o->allocator, &list, err);
+    if (st)
+        return st;
+    isosurf_allocator a = isosurf_allocator_resolve(o->allocator);
+    size_t *pages = isosurf_calloc(&a, list.count, sizeof *pages);
+    unsigned char *buf = NULL;
+    tiff_page page0;
+    isosurf_dtype dtype0 = ISOSURF_U8;
+    size_t dims[3] = {0, 0, 0}, bytes = 0;
+    if (!pages)
+        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
+    for (size_t i = 0; !st && i < list.count; i++) {
+        tiff_errors e;
+        uint64_t size;
+        TIFF *t;
+        if ((st = open_tiff(list.paths[i], &e, &size, &t, err)))
+            break;
+        tiff_page first;
+        isosurf_dtype dtype;
+        size_t d[3];
+        st = scan_pages(list.paths[i], t, size, &first, &dtype, d, err);
+        TIFFClose(t);
+        if (st)
+            break;
+        if (i == 0) {
+            page0 = first;
+            dtype0 = dtype;
+            dims[0] = d[0];
+            dims[1] = d[1];
+        } else if (d[0] != dims[0] || d[1] != dims[1] || dtype != dtype0) {
+            st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+                              "%s: %zu x %zu %s slices, but %s has %u x %u %s: every slice must "
+                              "be the same size and type",
+                              list.paths[i], d[0], d[1], isosurf_dtype_name(dtype), list.paths[0],
+                              page0.width, page0.height, isosurf_dtype_name(dtype0));
+            break;
+        }
+        pages[i] = d[2];
+        dims[2] += d[2]; /* each d[2] <= TIFF_MAX_PAGES: no overflow */
+        if (dims[2] > TIFF_MAX_PAGES)
+            st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE, "%s: more than %u TIFF pages", path,
+                              TIFF_MAX_PAGES);
+    }
+    if (!st)
+        st = isosurf_vol_byte_count(path, "TIFF slices", dims, dtype0, &bytes, err);
+    if (!st)
+        st = check_memory(path, dims, dtype0, bytes, o->max_bytes, err);
+    if (!st && !(buf = isosurf_alloc(&a, bytes)))
+        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+                          "%s: cannot allocate %zu bytes for the samples", path, bytes);
+    size_t page_bytes = st ? 0 : bytes / dims[2], z = 0;
+    for (size_t i = 0; !st && i < list.count; i++) {
+        tiff_errors e;
+        uint64_t size;
+        TIFF *t;
+        if ((st = open_tiff(list.paths[i], &e, &size, &t, err)))
+            break;
+        /* The file may have changed since the first pass: count again. */
+        tiff_page first;
+        isosurf_dtype dtype;
+        size_t d[3];
+        st = scan_pages(list.paths[i], t, size, &first, &dtype, d, err);
+        if (!st && (d[0] != dims[0] || d[1] != dims[1] || dtype != dtype0 || d[2] != pages[i]))
+            st = isosurf_fail(err, ISOSURF_ERR_IO, "%s: the file changed while it was read",
+                              list.paths[i]);
+        if (!st)
+            st = read_pages(list.paths[i], t, d[2], isosurf_dtype_size(dtype0), page_bytes,
+                            buf + z * page_bytes, &e, &a, err);
+        TIFFClose(t);
+        z += pages[i];
+    }
+    isosurf_free(&a, pages);
+    isosurf_slice_list_free(&list);
+    if (st) {
+        isosurf_free(&a, buf);
+        return st;
+    }
+    set_volume(out, buf, bytes, &a, dtype0, dims);
     return ISOSURF_OK;
 }
 
 isosurf_status isosurf_tiff_read(const char *path, const isosurf_read_options *o,
                                  isosurf_volume_data *out, isosurf_error *err)
 {
-    isosurf_vol_file f; /* a regular file, and its size */
-    isosurf_status st = isosurf_vol_file_open(&f, path, err);
+    if (isosurf_is_directory(path))
+        return read_folder(path, o, out, err);
+    tiff_errors e;
+    uint64_t file_size;
+    TIFF *t;
+    isosurf_status st = open_tiff(path, &e, &file_size, &t, err);
     if (st)
         return st;
-    uint64_t file_size = f.size;
-    isosurf_vol_file_close(&f);
-    tiff_errors e;
-    memset(&e, 0, sizeof e);
-    TIFFOpenOptions *opts = TIFFOpenOptionsAlloc();
-    ISOSURF_RETURN_IF(!opts, err, ISOSURF_ERR_NO_MEMORY, "%s: TIFF: out of memory", path);
-    TIFFOpenOptionsSetErrorHandlerExtR(opts, on_error, &e);
-    TIFFOpenOptionsSetWarningHandlerExtR(opts, on_warning, NULL);
-    /* libtiff's own buffers (strips, tiles, directories): 256 MiB each at most. */
-    TIFFOpenOptionsSetMaxSingleMemAlloc(opts, (tmsize_t)256 << 20);
-    TIFF *t = TIFFOpenExt(path, "r", opts);
-    TIFFOpenOptionsFree(opts);
-    ISOSURF_RETURN_IF(!t, err, ISOSURF_ERR_FORMAT, "%s: not a readable TIFF file%s%s", path,
-                      e.first[0] ? ": " : "", e.first);
     st = read_all(path, t, file_size, o, &e, out, err);
     TIFFClose(t);
     return st;
