@@ -43,7 +43,7 @@ isosurf_status isosurf_dicom_read(const char *path, const isosurf_read_options *
 #else
 
 /* FORMAT naming the file unless it starts with the preamble and "DICM". */
-static isosurf_status check_magic(const char *path, isosurf_error *err)
+static isosurf_status check_magic(const char *path, int in_folder, isosurf_error *err)
 {
     isosurf_vol_file f;
     isosurf_status st = isosurf_vol_file_open(&f, path, err);
@@ -56,8 +56,9 @@ static isosurf_status check_magic(const char *path, isosurf_error *err)
     if (st)
         return st;
     ISOSURF_RETURN_IF(!isosurf_dicom_sniff(head, got), err, ISOSURF_ERR_FORMAT,
-                      "%s: not a DICOM file (no \"DICM\" after the 128-byte preamble)%s", path,
-                      got < 132 ? ": the file is shorter than 132 bytes" : "");
+                      "%s: not a DICOM file (no \"DICM\" after the 128-byte preamble%s)%s", path,
+                      got < 132 ? ": the file is shorter than 132 bytes" : "",
+                      in_folder ? "; a folder is read whole: move other files out of it" : "");
     return ISOSURF_OK;
 }
 
@@ -132,6 +133,7 @@ static isosurf_status list_files(const char *path, const isosurf_allocator *allo
 /* Reads every header; drops DICOMDIR files found by their content. */
 static isosurf_status read_headers(const char *path, dicom_files *f, isosurf_error *err)
 {
+    int in_folder = isosurf_is_directory(path);
     isosurf_slice_list *l = &f->list;
     f->headers = isosurf_calloc(&l->allocator, l->count, sizeof *f->headers);
     f->order = isosurf_calloc(&l->allocator, l->count, sizeof *f->order);
@@ -139,7 +141,7 @@ static isosurf_status read_headers(const char *path, dicom_files *f, isosurf_err
                       "%s: out of memory for %zu DICOM headers", path, l->count);
     size_t kept = 0;
     for (size_t i = 0; i < l->count; i++) {
-        isosurf_status st = check_magic(l->paths[i], err);
+        isosurf_status st = check_magic(l->paths[i], in_folder, err);
         if (st)
             return st;
         char msg[384];

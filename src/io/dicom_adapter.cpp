@@ -84,7 +84,8 @@ isosurf_status load(DcmFileFormat &ff, const char *path, char *msg, size_t msg_s
     OFCondition c =
         ff.loadFile(path, EXS_Unknown, EGL_noChange, DCM_MaxReadLength, ERM_fileOnly);
     if (c.bad()) {
-        say(msg, msg_size, "not a readable DICOM file: %s", c.text());
+        say(msg, msg_size, "DCMTK cannot parse it (%s): the file is truncated or damaged",
+            c.text());
         return ISOSURF_ERR_FORMAT;
     }
     return ISOSURF_OK;

@@ -215,7 +215,7 @@ static isosurf_status stack(const isosurf_dicom_header *h, const char *const *na
             if (gap > 1.5 * median)
                 st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
                                   "%s: missing slice(s): %s and %s are %.6g mm apart along the "
-                                  "normal, the series' slice step is %.6g mm (about %.0f slices "
+                                  "normal, the series' slice step is %.6g mm (about %.0f slice(s) "
                                   "missing)",
                                   hi, lo, hi, gap, median, gap / median - 1);
             else

@@ -529,8 +529,9 @@ static int tiff_magic(const unsigned char *head, size_t got)
                         memcmp(head, "II+\0", 4) == 0 || memcmp(head, "MM\0+", 4) == 0);
 }
 
-/* A folder is a DICOM series or a TIFF stack, as its first file (in natural
- * order) says; the reader then checks every file. */
+/* A folder is a DICOM series or a TIFF stack, as its first DICOM or TIFF
+ * file (in natural order) says; the reader then checks every file, so a
+ * stray README is named by the reader's error. */
 static isosurf_status sniff_folder(const char *path, const isosurf_allocator *allocator,
                                    isosurf_volume_format *format, isosurf_error *err)
 {
@@ -538,25 +539,26 @@ static isosurf_status sniff_folder(const char *path, const isosurf_allocator *al
     isosurf_status st = isosurf_slice_folder_list(path, allocator, &list, err);
     if (st)
         return st;
-    isosurf_vol_file f;
-    unsigned char head[132];
-    size_t got = 0;
-    st = isosurf_vol_file_open(&f, list.paths[0], err);
-    if (!st) {
-        st = isosurf_vol_file_read_at(&f, 0, head, sizeof head, &got, err);
-        isosurf_vol_file_close(&f);
-    }
-    if (!st) {
-        if (isosurf_dicom_sniff(head, got))
+    *format = ISOSURF_VOLUME_FORMAT_AUTO;
+    for (size_t i = 0; !st && i < list.count && !*format; i++) {
+        isosurf_vol_file f;
+        unsigned char head[132];
+        size_t got = 0;
+        st = isosurf_vol_file_open(&f, list.paths[i], err);
+        if (!st) {
+            st = isosurf_vol_file_read_at(&f, 0, head, sizeof head, &got, err);
+            isosurf_vol_file_close(&f);
+        }
+        if (!st && isosurf_dicom_sniff(head, got))
             *format = ISOSURF_VOLUME_FORMAT_DICOM;
-        else if (tiff_magic(head, got))
+        else if (!st && tiff_magic(head, got))
             *format = ISOSURF_VOLUME_FORMAT_TIFF;
-        else
-            st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
-                              "%s: a folder is read as DICOM or TIFF slices, but its first file "
-                              "%s is neither (no \"DICM\" at byte 128, no TIFF magic)",
-                              path, list.paths[0]);
     }
+    if (!st && !*format)
+        st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+                          "%s: a folder is read as DICOM or TIFF slices, but none of its %zu "
+                          "files is either (no \"DICM\" at byte 128, no TIFF magic)",
+                          path, list.count);
     isosurf_slice_list_free(&list);
     return st;
 }

@@ -242,3 +242,69 @@ put('truncated.stl', b'\0' * 80 + struct.pack('<I', 1000) + b'\0' * 100)
 put('index_out_of_range.obj', 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n')
 put('claims_too_much.ply', 'ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n'
     'property float x\nproperty float y\nproperty float z\nend_header\n' + '\0' * 24)
+
+# DICOM series (folders of slices; DCMTK). A hand-made writer: preamble,
+# "DICM", the file meta group, then the data set, explicit VR little endian.
+def dicom_element(group, elem, vr, value):
+    if isinstance(value, str):
+        value = value.encode()
+        value += (b'\0' if vr == 'UI' else b' ') * (len(value) % 2)
+    if vr in ('OB', 'OW', 'SQ', 'UN', 'UT'):
+        return struct.pack('<HH2sHI', group, elem, vr.encode(), 0, len(value)) + value
+    return struct.pack('<HH2sH', group, elem, vr.encode(), len(value)) + value
+
+
+def dicom_slice(z, rows=4, cols=4, series='1.2.826.0.1.3680043.8.498.9', pixels=None,
+                cut=0):
+    us = lambda v: struct.pack('<H', v)
+    meta = (dicom_element(2, 1, 'OB', b'\0\1') +
+            dicom_element(2, 2, 'UI', '1.2.840.10008.5.1.4.1.1.2') +
+            dicom_element(2, 3, 'UI', '1.2.3.%d' % int(z * 10)) +
+            dicom_element(2, 0x10, 'UI', '1.2.840.10008.1.2.1'))
+    if pixels is None:  # a ball of value 100 in 0, its centre at z = 1.5
+        pixels = [100 if (i - 1.5) ** 2 + (j - 1.5) ** 2 + (z - 1.5) ** 2 < 2.5 else 0
+                  for j in range(rows) for i in range(cols)]
+    data = (dicom_element(8, 0x16, 'UI', '1.2.840.10008.5.1.4.1.1.2') +
+            dicom_element(8, 0x18, 'UI', '1.2.3.%d' % int(z * 10)) +
+            dicom_element(0x20, 0xE, 'UI', series) +
+            dicom_element(0x20, 0x32, 'DS', '0\\0\\%g' % z) +
+            dicom_element(0x20, 0x37, 'DS', '1\\0\\0\\0\\1\\0') +
+            dicom_element(0x28, 2, 'US', us(1)) +
+            dicom_element(0x28, 4, 'CS', 'MONOCHROME2') +
+            dicom_element(0x28, 0x10, 'US', us(rows)) +
+            dicom_element(0x28, 0x11, 'US', us(cols)) +
+            dicom_element(0x28, 0x30, 'DS', '1\\1') +
+            dicom_element(0x28, 0x100, 'US', us(16)) +
+            dicom_element(0x28, 0x101, 'US', us(16)) +
+            dicom_element(0x28, 0x102, 'US', us(15)) +
+            dicom_element(0x28, 0x103, 'US', us(1)) +
+            dicom_element(0x7FE0, 0x10, 'OW', struct.pack('<%dh' % len(pixels), *pixels)))
+    out = (b'\0' * 128 + b'DICM' + dicom_element(2, 0, 'UL', struct.pack('<I', len(meta))) +
+           meta + data)
+    return out[:len(out) - cut] if cut else out
+
+
+def dicom_folder(name, slices):
+    folder = os.path.join(HERE, name)
+    os.makedirs(folder, exist_ok=True)
+    for f in os.listdir(folder):
+        os.remove(os.path.join(folder, f))
+    for file_name, data in slices:
+        put(os.path.join(name, file_name), data)
+
+
+dicom_folder('dicom_ok', [('s%d.dcm' % k, dicom_slice(k)) for k in (3, 0, 2, 1)])
+dicom_folder('dicom_other_size', [('s0.dcm', dicom_slice(0)), ('s1.dcm', dicom_slice(1)),
+                                  ('s2.dcm', dicom_slice(2, cols=5))])
+dicom_folder('dicom_duplicate', [('s0.dcm', dicom_slice(0)), ('s1.dcm', dicom_slice(1)),
+                                 ('s1_copy.dcm', dicom_slice(1)), ('s2.dcm', dicom_slice(2))])
+dicom_folder('dicom_missing', [('s%d.dcm' % k, dicom_slice(k)) for k in (0, 1, 3, 4)])
+dicom_folder('dicom_truncated', [('s0.dcm', dicom_slice(0)), ('s1.dcm', dicom_slice(1, cut=9)),
+                                 ('s2.dcm', dicom_slice(2))])
+dicom_folder('dicom_not_dicom', [('s0.dcm', dicom_slice(0)), ('s1.dcm', dicom_slice(1)),
+                                 ('README.txt', 'slices of a test ball\n')])
+dicom_folder('dicom_two_series', [('a0.dcm', dicom_slice(0)), ('a1.dcm', dicom_slice(1)),
+                                  ('b0.dcm', dicom_slice(0, series='1.2.826.0.1.3680043.8.498.10'))])
+dicom_folder('dicom_empty', [('.keep', '')])  # git keeps the folder; hidden files are skipped
+put('truncated.dcm', dicom_slice(0, cut=9))
+put('not_dicom.dcm', 'DICOM? no: a text file with a .dcm name\n')

@@ -16,11 +16,18 @@ if (cd "$DIR" && "$BIN" info sphere.tif 2>&1 | grep -q "has no libtiff"); then
     no_tiff=1
     echo "note: this isosurf has no libtiff; the .tif cases are skipped"
 fi
+# A build without DCMTK answers every DICOM input with UNSUPPORTED: skip those.
+no_dicom=0
+if (cd "$DIR" && "$BIN" info dicom_ok 2>&1 | grep -q "has no DCMTK"); then
+    no_dicom=1
+    echo "note: this isosurf has no DCMTK; the DICOM cases are skipped"
+fi
 cases=0
 while IFS='|' read -r file cmd want msg; do
     file=$(echo "$file" | xargs)
     case "$file" in '' | '#'*) continue ;; esac
     case "$file" in *.tif) [ "$no_tiff" -eq 1 ] && continue ;; esac
+    case "$file" in *.dcm | dicom_*) [ "$no_dicom" -eq 1 ] && continue ;; esac
     cmd=$(echo "$cmd" | xargs)
     want=$(echo "$want" | xargs)
     msg=$(echo "$msg" | sed 's/^ *//; s/ *$//')
