@@ -70,7 +70,7 @@ bench-scaling: deps
 # $(FUZZ_BUILD)/crashes/). A crash stops the run with the input's path.
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS ?= raw nrrd nifti npy metaimage vtk vti tiff ply obj stl extract
+FUZZ_TARGETS ?= raw nrrd nifti npy metaimage vtk vti tiff dicom dicom_series ply obj stl extract
 fuzz-build: deps
 	@cmake -S fuzz -B $(FUZZ_BUILD) -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE= >/dev/null
 	@cmake --build $(FUZZ_BUILD) -j $(JOBS)

@@ -20,6 +20,12 @@ add_compile_definitions(_POSIX_C_SOURCE=200809L)
 
 find_package(ZLIB REQUIRED)
 find_package(TIFF)
+# DICOM: the one C++ file (src/io/dicom_adapter.cpp) builds with clang++ and
+# the same instrumentation; DCMTK itself is not instrumented.
+if(NOT CMAKE_CXX_COMPILER)
+  set(CMAKE_CXX_COMPILER clang++)
+endif()
+include(${ISOSURF_ROOT}/cmake/dcmtk.cmake)
 
 # The library, serial (no OpenMP), with coverage hooks but no fuzzer main.
 file(GLOB ISOSURF_SOURCES CONFIGURE_DEPENDS
@@ -33,6 +39,12 @@ target_link_libraries(isosurf_fuzzlib PUBLIC ZLIB::ZLIB m)
 if(TIFF_FOUND)
   target_compile_definitions(isosurf_fuzzlib PRIVATE ISOSURF_HAVE_TIFF=1)
   target_link_libraries(isosurf_fuzzlib PUBLIC TIFF::TIFF)
+endif()
+if(ISOSURF_DICOM_FOUND)
+  target_sources(isosurf_fuzzlib PRIVATE ${ISOSURF_ROOT}/src/io/dicom_adapter.cpp)
+  target_compile_definitions(isosurf_fuzzlib PRIVATE ISOSURF_HAVE_DICOM=1)
+  target_include_directories(isosurf_fuzzlib PRIVATE ${ISOSURF_DCMTK_INCLUDE_DIR})
+  target_link_libraries(isosurf_fuzzlib PUBLIC ${ISOSURF_DCMTK_LIBRARIES})
 endif()
 
 file(GLOB FUZZ_TARGETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.c)

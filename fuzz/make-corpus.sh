@@ -10,7 +10,7 @@ C=fuzz/corpus
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 rm -rf "$C"
-mkdir -p "$C"/{raw,nrrd,nifti,npy,metaimage,vtk,vti,tiff,ply,obj,stl,extract}
+mkdir -p "$C"/{raw,nrrd,nifti,npy,metaimage,vtk,vti,tiff,dicom,dicom_series,ply,obj,stl,extract}
 
 # prefix FILE BYTE...: writes the given bytes (printf escapes), then FILE.
 prefix() { local out=$1 file=$2; shift 2; { printf "$@"; cat "$file"; } >"$out"; }
@@ -185,5 +185,33 @@ with open(sys.argv[1], 'ab') as f:
         for j in range(7):
             for i in range(7):
                 f.write(struct.pack('<d', math.sin(i) * math.cos(j) + math.sin(k)))
+PY
+# dicom: mode byte 0 .dcm, 1 no extension. Slices from tests/bad_input (made
+# by hand in make.py) and from tests/dicom/make_series.py (pydicom, dcmtk):
+# JPEG lossless (.70, .57), JPEG-LS, signed 12-bit.
+prefix "$C/dicom/explicit_le" tests/bad_input/dicom_ok/s1.dcm '\0'
+prefix "$C/dicom/sniffed" tests/bad_input/dicom_ok/s2.dcm '\1'
+PY3=python3
+[ -x /usr/bin/python3 ] && PY3=/usr/bin/python3
+"$PY3" tests/dicom/make_series.py "$T/dicom" >/dev/null
+prefix "$C/dicom/jpeg_lossless_sv1" "$T/dicom/ct_jpeg70/img0.dcm" '\0'
+prefix "$C/dicom/jpeg_lossless" "$T/dicom/ct_jpeg57/img0.dcm" '\0'
+prefix "$C/dicom/jpeg_ls" "$T/dicom/ct_jpegls/img0.dcm" '\0'
+prefix "$C/dicom/signed_12bit" "$T/dicom/i12/s1.dcm" '\0'
+# dicom_series: a count byte, then per header the fields fuzz_dicom_series.c
+# reads (positions and cosines as small integers around 64).
+python3 - "$C/dicom_series" <<'PY'
+import os, sys
+def header(z, orient=(96, 64, 64, 64, 96, 64), pos=None):
+    return bytes([0, 3, 3, 1, 12, 11, 1, 1, 0] + list(pos or (64, 64, 64 + 2 * z)) +
+                 list(orient) + [68, 66, 64, 64])
+def put(name, hs):
+    open(os.path.join(sys.argv[1], name), 'wb').write(bytes([len(hs) - 1]) + b''.join(hs))
+put('axial', [header(z) for z in (2, 0, 3, 1)])
+put('oblique', [header(z, (96, 64, 64, 64, 64, 32), (64, 64 + 2 * z, 64)) for z in (1, 0, 2)])
+put('not_unit', [header(z, (83, 91, 64, 64, 64, 32)) for z in (1, 0, 2)])
+put('missing', [header(z) for z in (0, 1, 3)])
+put('duplicate', [header(z) for z in (0, 1, 1)])
+put('single', [header(0)])
 PY
 echo "corpus: $(find "$C" -type f | wc -l) files, $(du -sk "$C" | cut -f1) KiB"

@@ -869,7 +869,13 @@ enum { ISOSURF_READ_MAP = 1u << 0 };
  * Direction) are read but not applied; the grid is placed axis-aligned at
  * its origin. A .vti extent that does not start at 0 moves the origin to
  * the first sample: origin + extent_min * spacing. TIFF: page k is slice
- * z = k, spacing 1, origin 0; UNSUPPORTED in builds without libtiff. */
+ * z = k, spacing 1, origin 0; UNSUPPORTED in builds without libtiff.
+ * A folder `path` is a stack of slice files, DICOM or TIFF by its files'
+ * magic bytes: TIFF files in the natural order of their names; DICOM
+ * slices sorted by ImagePositionPatient along their normal (README:
+ * Formats), with space LPS, `direction` from ImageOrientationPatient and
+ * RescaleSlope/Intercept as value_scale/value_offset; UNSUPPORTED in builds
+ * without DCMTK. Errors name the offending file. */
 isosurf_status isosurf_read_volume(const char *path, const isosurf_read_options *options,
                                    isosurf_volume_data *out, isosurf_error *err);
 

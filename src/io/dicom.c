@@ -21,7 +21,11 @@
 #include "dicom_series.h"
 #include "slice_folder.h"
 
+#include <limits.h>
 #include <string.h>
+
+/* Compressed pixel data may decode to at most this many bytes per file byte. */
+#define DICOM_MAX_RATIO 4096u
 
 /* 1 when the file has the DICOM preamble and "DICM" at byte 128. */
 int isosurf_dicom_sniff(const unsigned char *head, size_t n)
@@ -43,12 +47,14 @@ isosurf_status isosurf_dicom_read(const char *path, const isosurf_read_options *
 #else
 
 /* FORMAT naming the file unless it starts with the preamble and "DICM". */
-static isosurf_status check_magic(const char *path, int in_folder, isosurf_error *err)
+static isosurf_status check_magic(const char *path, int in_folder, unsigned long long *size,
+                                  isosurf_error *err)
 {
     isosurf_vol_file f;
     isosurf_status st = isosurf_vol_file_open(&f, path, err);
     if (st)
         return st;
+    *size = f.size;
     unsigned char head[132];
     size_t got = 0;
     st = isosurf_vol_file_read_at(&f, 0, head, sizeof head, &got, err);
@@ -141,12 +147,14 @@ static isosurf_status read_headers(const char *path, dicom_files *f, isosurf_err
                       "%s: out of memory for %zu DICOM headers", path, l->count);
     size_t kept = 0;
     for (size_t i = 0; i < l->count; i++) {
-        isosurf_status st = check_magic(l->paths[i], in_folder, err);
+        unsigned long long size = 0;
+        isosurf_status st = check_magic(l->paths[i], in_folder, &size, err);
         if (st)
             return st;
         char msg[384];
         st = isosurf_dicom_read_header(l->paths[i], &f->headers[kept], msg, sizeof msg);
         ISOSURF_RETURN_IF(st, err, st, "%s: %s", l->paths[i], msg);
+        f->headers[kept].file_size = size;
         if (f->headers[kept].is_dicomdir && l->count > 1) {
             isosurf_free(&l->allocator, l->paths[i]);
             l->paths[i] = NULL;
@@ -181,6 +189,20 @@ static isosurf_status read_samples(const char *path, const isosurf_read_options 
                       "memory limit of %zu bytes",
                       path, g->dims[0], g->dims[1], g->dims[2], isosurf_dtype_name(g->dtype),
                       bytes, o->max_bytes);
+    /* Before allocating: uncompressed frames must fit in their files, and
+     * compressed ones within DICOM_MAX_RATIO (run-length and JPEG-LS codes
+     * shrink flat images far, but not without bound). */
+    for (size_t i = 0; i < f->list.count; i++) {
+        const isosurf_dicom_header *h = &f->headers[i];
+        unsigned long long need = bytes / f->list.count, room = h->file_size;
+        if (h->compressed)
+            room = room > ULLONG_MAX / DICOM_MAX_RATIO ? ULLONG_MAX : room * DICOM_MAX_RATIO;
+        ISOSURF_RETURN_IF(need > room, err, ISOSURF_ERR_FORMAT,
+                          "%s: %u x %u x %ld frame(s) of %u bits need %llu bytes, more than a "
+                          "%sfile of %llu bytes can hold",
+                          f->list.paths[i], h->columns, h->rows, h->frames, h->bits_allocated,
+                          need, h->compressed ? "compressed " : "", h->file_size);
+    }
     isosurf_allocator a = isosurf_allocator_resolve(o->allocator);
     unsigned char *buf = isosurf_alloc(&a, bytes);
     ISOSURF_RETURN_IF(!buf, err, ISOSURF_ERR_NO_MEMORY,

@@ -109,6 +109,7 @@ extern "C" isosurf_status isosurf_dicom_read_header(const char *path, isosurf_di
         h->is_dicomdir = std::strcmp(media_class, UID_MediaStorageDirectoryStorage) == 0;
         get_string(meta, DCM_TransferSyntaxUID, h->transfer_syntax, sizeof h->transfer_syntax);
         DcmXfer xfer(ds->getOriginalXfer());
+        h->compressed = xfer.isEncapsulated() || xfer.getStreamCompression() != ESC_none;
         std::snprintf(h->transfer_syntax_name, sizeof h->transfer_syntax_name, "%s",
                       xfer.getXferName());
         h->rows = get_us(ds, DCM_Rows);

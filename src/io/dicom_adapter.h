@@ -38,6 +38,8 @@ typedef struct isosurf_dicom_header {
     double slice_thickness, spacing_between_slices; /* 0 when absent */
     long instance_number;  /* 0 when absent */
     int is_dicomdir;       /* a DICOMDIR (media directory), not an image */
+    int compressed;        /* an encapsulated (or deflated) transfer syntax */
+    unsigned long long file_size; /* bytes; filled by dicom.c, not the adapter */
     int has_pixel_data;
     char series_uid[68];
     char transfer_syntax[68];

@@ -201,17 +201,24 @@ static isosurf_status stack(const isosurf_dicom_header *h, const char *const *na
     for (size_t k = 0; k + 1 < count; k++)
         gaps[k] = keys[k + 1].d - keys[k].d;
     qsort(gaps, count - 1, sizeof *gaps, compare_doubles);
-    double median = gaps[(count - 1) / 2];
+    /* The lower median: missing slices only widen gaps, so with few slices
+     * the smaller of two middle gaps is the step. */
+    double median = gaps[(count - 2) / 2];
+    /* Duplicates first: the median below is then of positive gaps. */
+    for (size_t k = 0; k + 1 < count && !st; k++) {
+        const double *p = h[keys[k].index].position;
+        if (keys[k + 1].d - keys[k].d <= 1e-4 + 1e-9 * fabs(keys[k].d))
+            st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+                              "%s: two slices at one position: %s and %s are both %.6g mm along "
+                              "the slice normal (ImagePositionPatient %g\\%g\\%g)",
+                              names[keys[k + 1].index], names[keys[k].index],
+                              names[keys[k + 1].index], keys[k].d, p[0], p[1], p[2]);
+    }
     for (size_t k = 0; k + 1 < count && !st; k++) {
         const char *lo = names[keys[k].index], *hi = names[keys[k + 1].index];
         double gap = keys[k + 1].d - keys[k].d;
         const double *p = h[keys[k].index].position, *q = h[keys[k + 1].index].position;
-        if (gap <= 1e-4 + 1e-9 * fabs(keys[k].d)) {
-            st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
-                              "%s: two slices at one position: %s and %s are both %.6g mm along "
-                              "the slice normal (ImagePositionPatient %g\\%g\\%g)",
-                              hi, lo, hi, keys[k].d, p[0], p[1], p[2]);
-        } else if (fabs(gap - median) > ISOSURF_DICOM_SPACING_TOL * median) {
+        if (fabs(gap - median) > ISOSURF_DICOM_SPACING_TOL * median) {
             if (gap > 1.5 * median)
                 st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
                                   "%s: missing slice(s): %s and %s are %.6g mm apart along the "
