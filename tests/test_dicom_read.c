@@ -5,9 +5,10 @@
  * units with its files shuffled reads back with the dims, spacing, origin,
  * direction cosines, LPS space, rescale and the very samples written
  * (numpy's copy), uncompressed and through JPEG lossless (.70, .57) and
- * JPEG-LS; its level-0 surface is closed and manifold with the sphere's area
- * within 2%; 12-bit signed samples with junk in the top bits come back
- * sign-extended; a single file reads as one slice. In builds without DCMTK a
+ * JPEG-LS, implicit VR and big endian; its level-0 surface is closed and
+ * manifold with the sphere's area within 2%; 12-bit signed samples with junk
+ * in the top bits come back sign-extended, also from one multi-frame file;
+ * a single file reads as one slice. In builds without DCMTK a
  * DICOM folder is UNSUPPORTED with its message.
  */
 #include "extract_util.h"
@@ -140,6 +141,21 @@ static void check_i12(void)
     isosurf_volume_data_free(&v);
 }
 
+/* The i12 samples as one multi-frame file. */
+static void check_frames(void)
+{
+    isosurf_volume_data v;
+    isosurf_error err;
+    CHECK_OK(isosurf_read_volume(test_path("frames.dcm"), NULL, &v, &err), &err);
+    if (!v.data)
+        return;
+    CHECK(v.view.dtype == ISOSURF_I16);
+    CHECK(v.view.dims[0] == 7 && v.view.dims[1] == 5 && v.view.dims[2] == 4);
+    CHECK_NEAR(v.view.spacing[2], 2.0, 0); /* SpacingBetweenSlices */
+    CHECK_MSG(same_samples(&v, test_path("i12.npy")), "frames.dcm: samples differ from i12.npy");
+    isosurf_volume_data_free(&v);
+}
+
 static void check_one_file(void)
 {
     isosurf_volume_data v;
@@ -172,8 +188,11 @@ int main(void)
     check_ct("ct_jpeg70", "1.2.840.10008.1.2.4.70", &e);
     check_ct("ct_jpeg57", "1.2.840.10008.1.2.4.57", &e);
     check_ct("ct_jpegls", "1.2.840.10008.1.2.4.80", &e);
+    check_ct("ct_implicit", "1.2.840.10008.1.2\0", &e); /* implicit VR little endian */
+    check_ct("ct_big", "1.2.840.10008.1.2.2", &e);       /* explicit VR big endian */
     check_i12();
     check_one_file();
+    check_frames();
     return test_finish("test_dicom_read");
 }
 #endif

@@ -616,9 +616,13 @@ static isosurf_status sniff_format(const char *path, const isosurf_allocator *al
 static isosurf_status detect_format(const char *path, const isosurf_read_options *o,
                                     isosurf_volume_format *format, isosurf_error *err)
 {
-    if (isosurf_is_directory(path))
-        return sniff_folder(path, o->allocator, format, err);
     *format = isosurf_vol_format_from_path(path);
+    /* A folder is slices, unless its name says it is a one-file format
+     * (a folder "x.nrrd" is then "not a regular file"). */
+    if ((*format == ISOSURF_VOLUME_FORMAT_AUTO || *format == ISOSURF_VOLUME_FORMAT_TIFF ||
+         *format == ISOSURF_VOLUME_FORMAT_DICOM) &&
+        isosurf_is_directory(path))
+        return sniff_folder(path, o->allocator, format, err);
     if (*format != ISOSURF_VOLUME_FORMAT_AUTO)
         return ISOSURF_OK;
     if (o->raw_dims[0] || o->raw_dims[1] || o->raw_dims[2]) {

@@ -18,7 +18,12 @@ committed):
   i12/           signed 12-bit samples (BitsStored 12, HighBit 11,
                  PixelRepresentation 1) in 16-bit words whose top 4 bits hold
                  junk, axis-aligned, 4 slices; i12.npy the values sign-extended
+  ct_implicit/   ct/ through `dcmconv +ti` (implicit VR little endian)
+  ct_big/        ct/ through `dcmconv +tb` (explicit VR big endian)
   one.dcm        one slice of ct/ on its own
+  frames.dcm     the i12 samples as one multi-frame file (NumberOfFrames 4,
+                 SpacingBetweenSlices 2, its position and orientation at the
+                 top level)
 
 Needs python3-pydicom and numpy; dcmtk's dcmcjpeg and dcmcjpls for the
 compressed copies.
@@ -140,6 +145,14 @@ def make_i12(out):
                     ["0", "0", "%g" % (2.0 * k)], ["1", "0", "0", "0", "1", "0"], ["1", "1"],
                     "1.2.826.0.1.3680043.8.498.3", k + 1, 12, True, "0")
     np.save(os.path.join(out, "i12.npy"), values)
+    path = os.path.join(out, "frames.dcm")
+    write_slice(path, words[0].astype(np.uint16), ["0", "0", "0"], ["1", "0", "0", "0", "1", "0"],
+                ["1", "1"], "1.2.826.0.1.3680043.8.498.4", 1, 12, True, "0")
+    ds = pydicom.dcmread(path)
+    ds.NumberOfFrames = nz
+    ds.SpacingBetweenSlices = "2"
+    ds.PixelData = words.astype("<u2").tobytes()
+    ds.save_as(path, write_like_original=False)
 
 
 def compress(out, name, tool, *flags):
@@ -157,6 +170,8 @@ def main():
     compress(out, "ct_jpeg70", "dcmcjpeg", "+e1")
     compress(out, "ct_jpeg57", "dcmcjpeg", "+el")
     compress(out, "ct_jpegls", "dcmcjpls")
+    compress(out, "ct_implicit", "dcmconv", "+ti")
+    compress(out, "ct_big", "dcmconv", "+tb")
 
 
 if __name__ == "__main__":
