@@ -888,7 +888,10 @@ typedef enum isosurf_volume_format {
     ISOSURF_VOLUME_FORMAT_METAIMAGE = 5, /* .mha, .mhd (MetaImage) */
     ISOSURF_VOLUME_FORMAT_VTK = 6,       /* .vtk (VTK legacy STRUCTURED_POINTS) */
     ISOSURF_VOLUME_FORMAT_VTI = 7,       /* .vti (VTK XML ImageData) */
-    ISOSURF_VOLUME_FORMAT_TIFF = 8       /* .tif, .tiff (multi-page stack; needs libtiff) */
+    ISOSURF_VOLUME_FORMAT_TIFF = 8,      /* .tif, .tiff (multi-page stack, or a folder of
+                                            slices; needs libtiff) */
+    ISOSURF_VOLUME_FORMAT_DICOM = 9      /* a folder of DICOM slices, or one .dcm file
+                                            (needs DCMTK) */
 } isosurf_volume_format;
 
 /* Options for raw files (ignored by self-describing formats unless noted).
@@ -941,10 +944,17 @@ enum { ISOSURF_READ_MAP = 1u << 0 };
  *   VTK XML ImageData: OTHER with its Direction (row major, VTK 9) when the
  *     file has one, else UNKNOWN. A .vti extent that does not start at 0
  *     moves the origin to the first sample: origin + D (extent_min * spacing).
+ *   DICOM: LPS, direction from ImageOrientationPatient (below).
  *   VTK legacy, NumPy, raw, TIFF: UNKNOWN.
  * A direction that is not finite, has a zero column or is singular is a
  * FORMAT error naming the file and the field. TIFF: page k is slice
- * z = k, spacing 1, origin 0; UNSUPPORTED in builds without libtiff. */
+ * z = k, spacing 1, origin 0; UNSUPPORTED in builds without libtiff.
+ * A folder `path` is a stack of slice files, DICOM or TIFF by its files'
+ * magic bytes: TIFF files in the natural order of their names; DICOM
+ * slices sorted by ImagePositionPatient along their normal (README:
+ * Formats), with space LPS, `direction` from ImageOrientationPatient and
+ * RescaleSlope/Intercept as value_scale/value_offset; UNSUPPORTED in builds
+ * without DCMTK. Errors name the offending file. */
 isosurf_status isosurf_read_volume(const char *path, const isosurf_read_options *options,
                                    isosurf_volume_data *out, isosurf_error *err);
 
