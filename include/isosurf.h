@@ -473,80 +473,6 @@ size_t isosurf_volume_index_bytes(const isosurf_volume_index *index);
 /* Frees the index; NULL is fine. */
 void isosurf_volume_index_free(isosurf_volume_index *index);
 
-/* ---- Label maps (issue 9) ------------------------------------------------ */
-
-/* All-zero means the defaults. */
-typedef struct isosurf_label_options {
-    int threads;                        /* accepted for symmetry; the extraction is serial */
-    const isosurf_allocator *allocator; /* NULL: malloc/free */
-    int32_t background;                 /* the label that is no object; 0 by default */
-    const int32_t *labels;              /* only these labels (others count as background);
-                                           NULL: every label but the background */
-    size_t label_count;                 /* entries of `labels` */
-} isosurf_label_options;
-
-/* One welded mesh of every interface of a label map. `mesh` has no normals.
- * triangle_labels holds 2 labels per triangle: [2t] the label in front of
- * triangle t (on the side its normal points to, the counter-clockwise
- * side) and [2t + 1] the label behind it (inside). Against the background
- * the background is in front; between two labels the smaller one is behind.
- * `labels` lists the labels that have a surface, ascending (the background
- * never). Free with isosurf_label_mesh_free. */
-typedef struct isosurf_label_mesh {
-    isosurf_mesh mesh;
-    int32_t *triangle_labels;
-    int32_t *labels;
-    size_t label_count;
-} isosurf_label_mesh;
-
-/*
- * Extracts the surfaces of an integer label volume (u8, i8, u16, i16, u32,
- * i32; raw values, value_scale and value_offset ignored) by multi-label
- * surface nets: one polygon per grid edge whose two samples carry different
- * labels, around the edge, joining dual vertices of the four cells around
- * it. Outside the grid counts as background, so labels touching the border
- * are closed there too. Guarantees (tests/test_labels.c):
- *   - the surface of a label L (the triangles whose pair holds L, flipped
- *     where L is in front; isosurf_label_surface) is closed, manifold (no
- *     non-manifold edge) and oriented outward;
- *   - neighbouring labels share their interface: one triangle serves both,
- *     so their surfaces have the same vertices there, with no gap or
- *     overlap; no triangle has two equal labels;
- *   - output is the same bytes for every thread count.
- * Construction: in each cell the crossed edges are grouped into vertices by
- * joining, on each of the six faces, the crossed sides of the face, except
- * where two diagonal corners carry the same label and the two others do not
- * (the face's crossings then form two pairs, each around one of the other
- * corners, so the diagonal label stays connected through the face; where
- * both diagonals qualify, the diagonal of the smaller label wins, and a
- * foreground label always wins against the background). A cell gets one
- * vertex per group, at the mean of the midpoints of its edges; a face split
- * into two pairs gets one vertex per pair on the face (the mean of its two
- * sides' midpoints), inserted into the polygons that cross the face, and a
- * polygon with such face vertices is fanned around the midpoint of its
- * grid edge. Other polygons are quads, cut along the diagonal giving the
- * better-shaped pair of triangles. Not guaranteed: no non-manifold vertex
- * (a cell vertex may join two pieces of one label's surface at one point).
- * Errors: INVALID_ARGUMENT (a bad view, a float sample type, a u32 label
- * above 2147483647), TOO_LARGE (more than 2^32 - 1 vertices), NO_MEMORY.
- */
-isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
-                                      const isosurf_label_options *options,
-                                      isosurf_label_mesh *out, isosurf_error *err);
-/* Frees the buffers and zeroes the struct; NULL and zeroed structs are fine. */
-void isosurf_label_mesh_free(isosurf_label_mesh *mesh);
-
-/* The surface of one label from any mesh with per-triangle label pairs (2
- * per triangle, [front, back] as above): the triangles whose pair holds
- * `label`, flipped where it is the front label, so the result winds outward
- * from the label; its vertices are those the triangles use, in their order
- * in `mesh`. Normals are not copied. `out` (from `allocator`, NULL: malloc)
- * is zeroed on error. An absent label gives an empty mesh. Errors: FORMAT
- * (an index out of range), NO_MEMORY. */
-isosurf_status isosurf_label_surface(const isosurf_mesh *mesh, const int32_t *triangle_labels,
-                                     int32_t label, const isosurf_allocator *allocator,
-                                     isosurf_mesh *out, isosurf_error *err);
-
 /* ------------------------------------------------------------------------ */
 /* Analysis                                                                  */
 /* ------------------------------------------------------------------------ */
@@ -1008,6 +934,100 @@ isosurf_status isosurf_read_mesh(const char *path, isosurf_mesh_format format,
                                  isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
+/* Label maps (issue 9)                                                      */
+/* ------------------------------------------------------------------------ */
+
+/* All-zero means the defaults. */
+typedef struct isosurf_label_options {
+    int threads;                        /* accepted for symmetry; the extraction is serial */
+    const isosurf_allocator *allocator; /* NULL: malloc/free */
+    int32_t background;                 /* the label that is no object; 0 by default */
+    const int32_t *labels;              /* only these labels (others count as background);
+                                           NULL: every label but the background */
+    size_t label_count;                 /* entries of `labels` */
+} isosurf_label_options;
+
+/* One welded mesh of every interface of a label map. `mesh` has no normals.
+ * triangle_labels holds 2 labels per triangle: [2t] the label in front of
+ * triangle t (on the side its normal points to, the counter-clockwise
+ * side) and [2t + 1] the label behind it (inside). Against the background
+ * the background is in front; between two labels the smaller one is behind.
+ * `labels` lists the labels that have a surface, ascending (the background
+ * never). Free with isosurf_label_mesh_free. */
+typedef struct isosurf_label_mesh {
+    isosurf_mesh mesh;
+    int32_t *triangle_labels;
+    int32_t *labels;
+    size_t label_count;
+} isosurf_label_mesh;
+
+/*
+ * Extracts the surfaces of an integer label volume (u8, i8, u16, i16, u32,
+ * i32; raw values, value_scale and value_offset ignored) by multi-label
+ * surface nets: one polygon per grid edge whose two samples carry different
+ * labels, around the edge, joining dual vertices of the four cells around
+ * it. Outside the grid counts as background, so labels touching the border
+ * are closed there too. Guarantees (tests/test_labels.c):
+ *   - the surface of a label L (the triangles whose pair holds L, flipped
+ *     where L is in front; isosurf_label_surface) is closed, manifold (no
+ *     non-manifold edge) and oriented outward;
+ *   - neighbouring labels share their interface: one triangle serves both,
+ *     so their surfaces have the same vertices there, with no gap or
+ *     overlap; no triangle has two equal labels;
+ *   - output is the same bytes for every thread count.
+ * Construction: in each cell the crossed edges are grouped into vertices by
+ * joining, on each of the six faces, the crossed sides of the face, except
+ * where two diagonal corners carry the same label and the two others do not
+ * (the face's crossings then form two pairs, each around one of the other
+ * corners, so the diagonal label stays connected through the face; where
+ * both diagonals qualify, the diagonal of the smaller label wins, and a
+ * foreground label always wins against the background). A cell gets one
+ * vertex per group, at the mean of the midpoints of its edges; a face split
+ * into two pairs gets one vertex per pair on the face (the mean of its two
+ * sides' midpoints), inserted into the polygons that cross the face, and a
+ * polygon with such face vertices is fanned around the midpoint of its
+ * grid edge. Other polygons are quads, cut along the diagonal giving the
+ * better-shaped pair of triangles. Not guaranteed: no non-manifold vertex
+ * (a cell vertex may join two pieces of one label's surface at one point).
+ * Errors: INVALID_ARGUMENT (a bad view, a float sample type, a u32 label
+ * above 2147483647), TOO_LARGE (more than 2^32 - 1 vertices), NO_MEMORY.
+ */
+isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
+                                      const isosurf_label_options *options,
+                                      isosurf_label_mesh *out, isosurf_error *err);
+/* Frees the buffers and zeroes the struct; NULL and zeroed structs are fine. */
+void isosurf_label_mesh_free(isosurf_label_mesh *mesh);
+
+/* The surface of one label from any mesh with per-triangle label pairs (2
+ * per triangle, [front, back] as above): the triangles whose pair holds
+ * `label`, flipped where it is the front label, so the result winds outward
+ * from the label; its vertices are those the triangles use, in their order
+ * in `mesh`. Normals are not copied. `out` (from `allocator`, NULL: malloc)
+ * is zeroed on error. An absent label gives an empty mesh. Errors: FORMAT
+ * (an index out of range), NO_MEMORY. */
+isosurf_status isosurf_label_surface(const isosurf_mesh *mesh, const int32_t *triangle_labels,
+                                     int32_t label, const isosurf_allocator *allocator,
+                                     isosurf_mesh *out, isosurf_error *err);
+
+/* Writes a label mesh: PLY (binary or ASCII with ISOSURF_WRITE_ASCII) with
+ * face properties "int label_front" and "int label_back" after the indices;
+ * VTP with CellData Int32 arrays label_front and label_back; the other
+ * formats (STL, OBJ, GLB, GIfTI) hold the geometry only, written as
+ * isosurf_write_mesh does. Atomic, errors as isosurf_write_mesh. */
+isosurf_status isosurf_write_label_mesh(const char *path, const isosurf_label_mesh *mesh,
+                                        isosurf_mesh_format format, unsigned flags,
+                                        isosurf_error *err);
+
+/* Reads a mesh as isosurf_read_mesh does and, from a PLY whose face element
+ * has integer properties label_front and label_back, the label pairs:
+ * triangle_labels (a polygon's pair on each of its triangles) and `labels`,
+ * every distinct label of the file ascending (the file does not say which
+ * one is the background). Without them triangle_labels and labels are NULL.
+ * Free with isosurf_label_mesh_free. Errors: those of isosurf_read_mesh. */
+isosurf_status isosurf_read_label_mesh(const char *path, const isosurf_allocator *allocator,
+                                       isosurf_label_mesh *out, isosurf_error *err);
+
+/* ------------------------------------------------------------------------ */
 /* Rendering (src/render)                                                    */
 /* ------------------------------------------------------------------------ */
 
@@ -1021,7 +1041,10 @@ typedef enum isosurf_view {
 
 typedef enum isosurf_color {
     ISOSURF_COLOR_PLAIN = 0, /* one colour, shaded */
-    ISOSURF_COLOR_NORMAL = 1 /* the world normal as RGB (0.5 + 0.5 n), shaded */
+    ISOSURF_COLOR_NORMAL = 1, /* the world normal as RGB (0.5 + 0.5 n), shaded */
+    ISOSURF_COLOR_LABEL = 2   /* issue 10: each triangle in the colour of the label behind
+                                 it (triangle_labels[2t + 1]; isosurf_label_colour), shaded
+                                 flat with the face normal */
 } isosurf_color;
 
 typedef struct isosurf_render_options {
@@ -1029,7 +1052,15 @@ typedef struct isosurf_render_options {
     isosurf_view view;
     isosurf_color color;
     const isosurf_allocator *allocator; /* NULL: malloc/free */
+    const int32_t *triangle_labels;     /* 2 per triangle, [front, back] (isosurf_label_mesh);
+                                           needed by ISOSURF_COLOR_LABEL; NULL: none */
 } isosurf_render_options;
+
+/* The colour ISOSURF_COLOR_LABEL gives a label, before shading: a fixed
+ * palette walking the hue by the golden ratio (hue = frac(0.1 + 0.618034
+ * label), saturation 0.6, value 0.95), so neighbouring label numbers get
+ * distinct colours and a label the same colour in every picture. */
+void isosurf_label_colour(int32_t label, uint8_t rgb[3]);
 
 /* An RGB image, rows top to bottom, 3 bytes a pixel. `scale` and
  * `centre` say where the framing put the world (single views): a world
@@ -1049,7 +1080,8 @@ typedef struct isosurf_image {
  * ambient light (two-sided), vertex normals interpolated when the mesh has
  * them (else face normals), 2x2 supersampling, white background. The same
  * mesh and options give the same bytes. Errors: INVALID_ARGUMENT (sizes
- * outside 16..16384, bad enums), NO_MEMORY.
+ * outside 16..16384, bad enums, ISOSURF_COLOR_LABEL without
+ * triangle_labels), NO_MEMORY.
  */
 isosurf_status isosurf_render(const isosurf_mesh *mesh, const isosurf_render_options *options,
                               isosurf_image *out, isosurf_error *err);

@@ -103,6 +103,13 @@ isosurf_status isosurf_ply_write(isosurf_out *o, const char *path, const isosurf
 isosurf_status isosurf_glb_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh);
 isosurf_status isosurf_vtp_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh);
 isosurf_status isosurf_gifti_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh);
+/* PLY and VTP with per-triangle label pairs (2 per triangle, [front, back];
+ * NULL: none, as the writers above). */
+isosurf_status isosurf_ply_write_labeled(isosurf_out *o, const char *path,
+                                         const isosurf_mesh *mesh, int ascii,
+                                         const int32_t *labels);
+isosurf_status isosurf_vtp_write_labeled(isosurf_out *o, const char *path,
+                                         const isosurf_mesh *mesh, const int32_t *labels);
 
 /* ---- input ------------------------------------------------------------- */
 
@@ -159,6 +166,14 @@ isosurf_status isosurf_obj_read(const char *name, const unsigned char *data, siz
 isosurf_status isosurf_ply_read(const char *name, const unsigned char *data, size_t size,
                                 const isosurf_allocator *allocator, isosurf_mesh *out,
                                 isosurf_error *err);
+
+/* isosurf_ply_read that also returns, when the face element has int-like
+ * scalar properties label_front and label_back, their values (2 per
+ * triangle, a polygon's pair copied to each of its triangles) in *labels
+ * (from `allocator`); else *labels is NULL. */
+isosurf_status isosurf_ply_read_labeled(const char *name, const unsigned char *data, size_t size,
+                                        const isosurf_allocator *allocator, isosurf_mesh *out,
+                                        int32_t **labels, isosurf_error *err);
 
 /* 1 if the bytes look like a binary or ASCII STL, for sniffing files whose
  * extension says nothing. */

@@ -10,7 +10,9 @@
  * Reading: the vertex element's x y z (any scalar type, any position; nx ny
  * nz when all three are present) and the face element's vertex_indices or
  * vertex_index list (any integer count and index type), polygons
- * fan-triangulated (0, i, i+1). Every other property and element is walked
+ * fan-triangulated (0, i, i+1), and, for isosurf_ply_read_labeled, the face
+ * element's scalar label_front and label_back (a label mesh's pairs, given
+ * to every triangle of the face). Every other property and element is walked
  * past: by size in binary files (lists by their counts), by tokens in ASCII.
  * Each element's count is checked against the bytes left before anything is
  * allocated for it, each list's length before it is read.
@@ -37,7 +39,19 @@ typedef enum ply_type {
 typedef enum ply_encoding { PLY_ASCII, PLY_LITTLE, PLY_BIG } ply_encoding;
 
 /* What a property means to the reader. */
-enum { ROLE_OTHER, ROLE_X, ROLE_Y, ROLE_Z, ROLE_NX, ROLE_NY, ROLE_NZ, ROLE_INDICES, ROLE_COUNT };
+enum {
+    ROLE_OTHER,
+    ROLE_X,
+    ROLE_Y,
+    ROLE_Z,
+    ROLE_NX,
+    ROLE_NY,
+    ROLE_NZ,
+    ROLE_INDICES,
+    ROLE_LABEL_FRONT,
+    ROLE_LABEL_BACK,
+    ROLE_COUNT
+};
 enum { KIND_OTHER, KIND_VERTEX, KIND_FACE };
 
 typedef struct ply_property {
@@ -68,6 +82,8 @@ typedef struct ply_reader {
     bool with_normals;
     float *positions, *normals;
     isosurf_growbuf indices;
+    bool with_labels;       /* asked for, and both label properties present */
+    isosurf_growbuf labels;        /* int32 pairs, one per triangle */
 } ply_reader;
 
 static const struct {
@@ -213,6 +229,10 @@ static int property_role(int kind, const char *name, size_t len)
     if (kind == KIND_FACE && (isosurf_token_is(name, len, "vertex_indices") ||
                               isosurf_token_is(name, len, "vertex_index")))
         return ROLE_INDICES;
+    if (kind == KIND_FACE && isosurf_token_is(name, len, "label_front"))
+        return ROLE_LABEL_FRONT;
+    if (kind == KIND_FACE && isosurf_token_is(name, len, "label_back"))
+        return ROLE_LABEL_BACK;
     return ROLE_OTHER;
 }
 
@@ -249,6 +269,9 @@ static isosurf_status parse_property(ply_reader *r, const char *line, size_t end
     p.role = property_role(e->kind, name, nlen);
     if (p.role == ROLE_INDICES && (p.count_type == PLY_NONE || !type_is_integer(p.type)))
         return header_fail(r, ISOSURF_ERR_FORMAT, "face property %s must be a list of integers", q);
+    if ((p.role == ROLE_LABEL_FRONT || p.role == ROLE_LABEL_BACK) &&
+        (p.count_type != PLY_NONE || !type_is_integer(p.type)))
+        p.role = ROLE_OTHER; /* not a label mesh's: walked past like any other */
     if (p.role != ROLE_OTHER && p.role != ROLE_INDICES && p.count_type != PLY_NONE)
         return header_fail(r, ISOSURF_ERR_FORMAT, "vertex property %s is a list", q);
     for (size_t i = 0; p.role != ROLE_OTHER && i < e->prop_count; i++)
@@ -548,6 +571,7 @@ static isosurf_status read_item(ply_reader *r, const ply_where *w)
 {
     const ply_element *e = w->element;
     double value[ROLE_COUNT] = {0};
+    size_t triangles_before = r->indices.len / (3 * sizeof(uint32_t));
     for (size_t i = 0; i < e->prop_count; i++) {
         const ply_property *p = property_at(r, e->first_prop + i);
         isosurf_status st;
@@ -570,6 +594,18 @@ static isosurf_status read_item(ply_reader *r, const ply_where *w)
             r->positions[3 * w->item + k] = (float)value[ROLE_X + k];
         for (int k = 0; r->normals && k < 3; k++)
             r->normals[3 * w->item + k] = (float)value[ROLE_NX + k];
+    }
+    if (e->kind == KIND_FACE && r->with_labels) {
+        int32_t pair[2];
+        for (int k = 0; k < 2; k++) {
+            double v = value[ROLE_LABEL_FRONT + k];
+            if (!(v >= INT32_MIN && v <= INT32_MAX))
+                return body_fail(r, w, "label %.0f does not fit in 32 bits", v);
+            pair[k] = (int32_t)v;
+        }
+        for (size_t t = triangles_before; t < r->indices.len / (3 * sizeof(uint32_t)); t++)
+            if (!isosurf_growbuf_push(&r->labels, pair, sizeof pair))
+                return isosurf_fail(r->err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", r->name);
     }
     return ISOSURF_OK;
 }
@@ -628,9 +664,30 @@ static isosurf_status build_mesh(ply_reader *r, isosurf_mesh *out)
     return ISOSURF_OK;
 }
 
+/* Whether the face element has both label properties. */
+static bool has_labels(const ply_reader *r)
+{
+    if (r->face_elem == SIZE_MAX)
+        return false;
+    const ply_element *e = element_at(r, r->face_elem);
+    int seen = 0;
+    for (size_t i = 0; i < e->prop_count; i++) {
+        int role = property_at(r, e->first_prop + i)->role;
+        seen |= (role == ROLE_LABEL_FRONT) | (role == ROLE_LABEL_BACK) << 1;
+    }
+    return seen == 3;
+}
+
 isosurf_status isosurf_ply_read(const char *name, const unsigned char *data, size_t size,
                                 const isosurf_allocator *allocator, isosurf_mesh *out,
                                 isosurf_error *err)
+{
+    return isosurf_ply_read_labeled(name, data, size, allocator, out, NULL, err);
+}
+
+isosurf_status isosurf_ply_read_labeled(const char *name, const unsigned char *data, size_t size,
+                                        const isosurf_allocator *allocator, isosurf_mesh *out,
+                                        int32_t **labels, isosurf_error *err)
 {
     ply_reader r;
     memset(&r, 0, sizeof r);
@@ -643,9 +700,13 @@ isosurf_status isosurf_ply_read(const char *name, const unsigned char *data, siz
     isosurf_growbuf_init(&r.elements, allocator);
     isosurf_growbuf_init(&r.properties, allocator);
     isosurf_growbuf_init(&r.indices, allocator);
+    isosurf_growbuf_init(&r.labels, allocator);
+    if (labels)
+        *labels = NULL;
     isosurf_status st = parse_header(&r);
     if (st == ISOSURF_OK)
         st = check_roles(&r);
+    r.with_labels = labels && st == ISOSURF_OK && has_labels(&r);
     if (st == ISOSURF_OK)
         st = check_counts(&r);
     if (st == ISOSURF_OK)
@@ -654,6 +715,14 @@ isosurf_status isosurf_ply_read(const char *name, const unsigned char *data, siz
         st = read_body(&r);
     if (st == ISOSURF_OK)
         st = build_mesh(&r, out);
+    if (st == ISOSURF_OK && r.with_labels) {
+        *labels = isosurf_growbuf_take(&r.labels);
+        if (!*labels) {
+            isosurf_mesh_free(out);
+            st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", name);
+        }
+    }
+    isosurf_growbuf_free(&r.labels);
     isosurf_free(allocator, r.positions);
     isosurf_free(allocator, r.normals);
     isosurf_growbuf_free(&r.elements);

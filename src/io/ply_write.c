@@ -5,11 +5,14 @@
  * A text header ("ply", "format ascii|binary_little_endian 1.0", then
  * element vertex with float x y z (and float nx ny nz when the mesh has
  * normals), element face with "list uchar uint vertex_indices",
- * "end_header") and then the vertices and the triangles.
+ * "end_header") and then the vertices and the triangles. A label mesh
+ * (isosurf_write_label_mesh) adds "property int label_front" and "property
+ * int label_back" to the face element, after the indices.
  */
 #include "mesh_formats.h"
 
-static isosurf_status write_header(isosurf_out *o, const isosurf_mesh *mesh, int ascii)
+static isosurf_status write_header(isosurf_out *o, const isosurf_mesh *mesh, int ascii,
+                                   const int32_t *labels)
 {
     isosurf_status st =
         isosurf_out_printf(o,
@@ -19,10 +22,12 @@ static isosurf_status write_header(isosurf_out *o, const isosurf_mesh *mesh, int
     if (st == ISOSURF_OK && mesh->normals)
         st = isosurf_out_printf(o, "property float nx\nproperty float ny\nproperty float nz\n");
     if (st == ISOSURF_OK)
-        st = isosurf_out_printf(o,
-                                "element face %zu\nproperty list uchar uint vertex_indices\n"
-                                "end_header\n",
+        st = isosurf_out_printf(o, "element face %zu\nproperty list uchar uint vertex_indices\n",
                                 mesh->triangle_count);
+    if (st == ISOSURF_OK && labels)
+        st = isosurf_out_printf(o, "property int label_front\nproperty int label_back\n");
+    if (st == ISOSURF_OK)
+        st = isosurf_out_printf(o, "end_header\n");
     return st;
 }
 
@@ -49,9 +54,10 @@ static isosurf_status write_binary_vertices(isosurf_out *o, const isosurf_mesh *
     return ISOSURF_OK;
 }
 
-static isosurf_status write_binary_faces(isosurf_out *o, const isosurf_mesh *mesh)
+static isosurf_status write_binary_faces(isosurf_out *o, const isosurf_mesh *mesh,
+                                         const int32_t *labels)
 {
-    const size_t record = 13, batch = ISOSURF_OUT_CHUNK / 13;
+    const size_t record = labels ? 21 : 13, batch = ISOSURF_OUT_CHUNK / record;
     int little = isosurf_host_little_endian();
     for (size_t t = 0; t < mesh->triangle_count; t += batch) {
         size_t n = mesh->triangle_count - t < batch ? mesh->triangle_count - t : batch;
@@ -67,18 +73,22 @@ static isosurf_status write_binary_faces(isosurf_out *o, const isosurf_mesh *mes
                 for (int k = 0; k < 3; k++)
                     isosurf_put_u32le(p + 1 + 4 * k, v[k]);
             }
+            for (int k = 0; labels && k < 2; k++)
+                isosurf_put_u32le(p + 13 + 4 * k, (uint32_t)labels[2 * (t + f) + k]);
         }
     }
     return ISOSURF_OK;
 }
 
-static isosurf_status write_binary_body(isosurf_out *o, const isosurf_mesh *mesh)
+static isosurf_status write_binary_body(isosurf_out *o, const isosurf_mesh *mesh,
+                                        const int32_t *labels)
 {
     isosurf_status st = write_binary_vertices(o, mesh);
-    return st != ISOSURF_OK ? st : write_binary_faces(o, mesh);
+    return st != ISOSURF_OK ? st : write_binary_faces(o, mesh, labels);
 }
 
-static isosurf_status write_ascii_body(isosurf_out *o, const isosurf_mesh *mesh)
+static isosurf_status write_ascii_body(isosurf_out *o, const isosurf_mesh *mesh,
+                                       const int32_t *labels)
 {
     isosurf_status st = ISOSURF_OK;
     for (size_t i = 0; i < mesh->vertex_count && st == ISOSURF_OK; i++) {
@@ -93,17 +103,29 @@ static isosurf_status write_ascii_body(isosurf_out *o, const isosurf_mesh *mesh)
     }
     for (size_t t = 0; t < mesh->triangle_count && st == ISOSURF_OK; t++) {
         const uint32_t *v = mesh->indices + 3 * t;
-        st = isosurf_out_printf(o, "3 %u %u %u\n", (unsigned)v[0], (unsigned)v[1], (unsigned)v[2]);
+        if (labels)
+            st = isosurf_out_printf(o, "3 %u %u %u %d %d\n", (unsigned)v[0], (unsigned)v[1],
+                                    (unsigned)v[2], (int)labels[2 * t], (int)labels[2 * t + 1]);
+        else
+            st = isosurf_out_printf(o, "3 %u %u %u\n", (unsigned)v[0], (unsigned)v[1],
+                                    (unsigned)v[2]);
     }
     return st;
+}
+
+isosurf_status isosurf_ply_write_labeled(isosurf_out *o, const char *path,
+                                         const isosurf_mesh *mesh, int ascii,
+                                         const int32_t *labels)
+{
+    (void)path;
+    isosurf_status st = write_header(o, mesh, ascii, labels);
+    if (st != ISOSURF_OK)
+        return st;
+    return ascii ? write_ascii_body(o, mesh, labels) : write_binary_body(o, mesh, labels);
 }
 
 isosurf_status isosurf_ply_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
                                  int ascii)
 {
-    (void)path;
-    isosurf_status st = write_header(o, mesh, ascii);
-    if (st != ISOSURF_OK)
-        return st;
-    return ascii ? write_ascii_body(o, mesh) : write_binary_body(o, mesh);
+    return isosurf_ply_write_labeled(o, path, mesh, ascii, NULL);
 }

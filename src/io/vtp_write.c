@@ -5,7 +5,8 @@
  * "AppendedData encoding=raw"): each array is a UInt64 byte count followed
  * by its bytes, the DataArray's offset counting from the byte after the '_'
  * marker. Little endian; connectivity and offsets are Int64, so any vertex
- * and triangle count fits.
+ * and triangle count fits. A label mesh (isosurf_write_label_mesh) adds
+ * CellData: Int32 arrays label_front and label_back, one value per triangle.
  */
 #include "mesh_formats.h"
 
@@ -37,14 +38,36 @@ static isosurf_status put_i64s(isosurf_out *o, const uint32_t *index, size_t n)
     return ISOSURF_OK;
 }
 
+/* One of the two labels of every triangle, Int32 little endian. */
+static isosurf_status put_labels(isosurf_out *o, const int32_t *labels, size_t nt, int which)
+{
+    const size_t batch = ISOSURF_OUT_CHUNK / 4;
+    for (size_t i = 0; i < nt; i += batch) {
+        size_t k = nt - i < batch ? nt - i : batch;
+        unsigned char *p = isosurf_out_reserve(o, 4 * k);
+        if (!p)
+            return ISOSURF_ERR_IO;
+        for (size_t q = 0; q < k; q++)
+            isosurf_put_u32le(p + 4 * q, (uint32_t)labels[2 * (i + q) + which]);
+    }
+    return ISOSURF_OK;
+}
+
 isosurf_status isosurf_vtp_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh)
+{
+    return isosurf_vtp_write_labeled(o, path, mesh, NULL);
+}
+
+isosurf_status isosurf_vtp_write_labeled(isosurf_out *o, const char *path,
+                                         const isosurf_mesh *mesh, const int32_t *labels)
 {
     (void)path;
     uint64_t nv = mesh->vertex_count, nt = mesh->triangle_count;
     uint64_t points = 12 * nv, normals = mesh->normals ? 12 * nv : 0;
     uint64_t conn = 24 * nt, offs = 8 * nt;
     uint64_t at_normals = 8 + points, at_conn = at_normals + (mesh->normals ? 8 + normals : 0);
-    uint64_t at_offs = at_conn + 8 + conn;
+    uint64_t at_offs = at_conn + 8 + conn, at_front = at_offs + 8 + offs;
+    uint64_t at_back = at_front + 8 + 4 * nt;
     isosurf_status st = isosurf_out_printf(
         o,
         "<?xml version=\"1.0\"?>\n"
@@ -72,11 +95,22 @@ isosurf_status isosurf_vtp_write(isosurf_out *o, const char *path, const isosurf
                                 "format=\"appended\" offset=\"%llu\"/>\n"
                                 "        <DataArray type=\"Int64\" Name=\"offsets\" "
                                 "format=\"appended\" offset=\"%llu\"/>\n"
-                                "      </Polys>\n"
+                                "      </Polys>\n",
+                                (unsigned long long)at_conn, (unsigned long long)at_offs);
+    if (!st && labels)
+        st = isosurf_out_printf(o,
+                                "      <CellData Scalars=\"label_back\">\n"
+                                "        <DataArray type=\"Int32\" Name=\"label_front\" "
+                                "format=\"appended\" offset=\"%llu\"/>\n"
+                                "        <DataArray type=\"Int32\" Name=\"label_back\" "
+                                "format=\"appended\" offset=\"%llu\"/>\n"
+                                "      </CellData>\n",
+                                (unsigned long long)at_front, (unsigned long long)at_back);
+    if (!st)
+        st = isosurf_out_printf(o,
                                 "    </Piece>\n"
                                 "  </PolyData>\n"
-                                "  <AppendedData encoding=\"raw\">\n   _",
-                                (unsigned long long)at_conn, (unsigned long long)at_offs);
+                                "  <AppendedData encoding=\"raw\">\n   _");
     if (!st) st = put_u64(o, points);
     if (!st) st = isosurf_out_le32(o, mesh->positions, 3 * mesh->vertex_count);
     if (!st && mesh->normals) {
@@ -88,6 +122,11 @@ isosurf_status isosurf_vtp_write(isosurf_out *o, const char *path, const isosurf
     if (!st) st = put_i64s(o, mesh->indices, 3 * mesh->triangle_count);
     if (!st) st = put_u64(o, offs);
     if (!st) st = put_i64s(o, NULL, mesh->triangle_count);
+    for (int which = 0; labels && which < 2 && !st; which++) {
+        st = put_u64(o, 4 * nt);
+        if (!st)
+            st = put_labels(o, labels, mesh->triangle_count, which);
+    }
     if (!st)
         st = isosurf_out_printf(o, "\n  </AppendedData>\n</VTKFile>\n");
     return st;

@@ -58,6 +58,7 @@ typedef struct projection {
     double centre_world[3];
     double scale;     /* supersampled pixels per world unit */
     double cx, cy;    /* supersampled pixel of the centre */
+    const int32_t *labels; /* ISOSURF_COLOR_LABEL: the triangles' label pairs */
 } projection;
 
 static void project(const projection *p, const float *v, double out[3])
@@ -71,7 +72,7 @@ static void project(const projection *p, const float *v, double out[3])
 
 static projection frame(const isosurf_mesh *m, camera cam, int w, int h)
 {
-    projection p = {cam, {0, 0, 0}, 1.0, w / 2.0, h / 2.0};
+    projection p = {cam, {0, 0, 0}, 1.0, w / 2.0, h / 2.0, NULL};
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t v = 0; v < m->vertex_count; v++)
         for (int a = 0; a < 3; a++) {
@@ -123,6 +124,26 @@ static void base_colour(isosurf_color mode, const double n[3], double rgb[3])
     rgb[0] = 0.80;
     rgb[1] = 0.82;
     rgb[2] = 0.90;
+}
+
+void isosurf_label_colour(int32_t label, uint8_t rgb[3])
+{
+    double h = 0.1 + 0.6180339887498949 * (double)label;
+    h = 6.0 * (h - floor(h));
+    const double s = 0.6, v = 0.95;
+    int sector = (int)h % 6;
+    double f = h - floor(h), p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+    double c[3];
+    switch (sector) {
+    case 0: c[0] = v, c[1] = t, c[2] = p; break;
+    case 1: c[0] = q, c[1] = v, c[2] = p; break;
+    case 2: c[0] = p, c[1] = v, c[2] = t; break;
+    case 3: c[0] = p, c[1] = q, c[2] = v; break;
+    case 4: c[0] = t, c[1] = p, c[2] = v; break;
+    default: c[0] = v, c[1] = p, c[2] = q; break;
+    }
+    for (int a = 0; a < 3; a++)
+        rgb[a] = (uint8_t)(255.0 * c[a] + 0.5);
 }
 
 /* The shaded colour of a vertex (Gouraud: colours are interpolated). */
@@ -208,6 +229,20 @@ static void shade_sample(const projection *p, const isosurf_mesh *m, const verte
                          isosurf_color mode, uint32_t t, double px, double py, double rgb[3])
 {
     const uint32_t *idx = m->indices + 3 * t;
+    if (mode == ISOSURF_COLOR_LABEL) { /* flat: the label's colour, face normal shading */
+        const float *p0 = m->positions + 3 * idx[0], *p1 = m->positions + 3 * idx[1],
+                    *p2 = m->positions + 3 * idx[2];
+        double e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+        double e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]}, n[3];
+        vec3_cross(e1, e2, n);
+        vec3_normalise(n);
+        double shade = AMBIENT + (1 - AMBIENT) * fabs(vec3_dot(n, p->cam.dir));
+        uint8_t c[3];
+        isosurf_label_colour(p->labels[2 * (size_t)t + 1], c);
+        for (int q = 0; q < 3; q++)
+            rgb[q] = shade * c[q];
+        return;
+    }
     if (!vc->rgb) { /* the face normal */
         const float *p0 = m->positions + 3 * idx[0], *p1 = m->positions + 3 * idx[1],
                     *p2 = m->positions + 3 * idx[2];
@@ -231,8 +266,9 @@ static void shade_sample(const projection *p, const isosurf_mesh *m, const verte
 }
 
 /* Renders one view into the w x h block of `out` at (ox, oy). */
-static void render_view(const isosurf_mesh *m, isosurf_view view, isosurf_color mode,
-                        raster *r, isosurf_image *out, int ox, int oy, int w, int h)
+static void render_view(const isosurf_mesh *m, const int32_t *labels, isosurf_view view,
+                        isosurf_color mode, raster *r, isosurf_image *out, int ox, int oy, int w,
+                        int h)
 {
     r->w = SUPERSAMPLE * w;
     r->h = SUPERSAMPLE * h;
@@ -242,6 +278,7 @@ static void render_view(const isosurf_mesh *m, isosurf_view view, isosurf_color 
         r->tri[i] = NO_TRIANGLE;
     }
     projection p = frame(m, camera_for(view), r->w, r->h);
+    p.labels = labels;
     vertex_cache vc = {r->xyz, m->normals ? r->vrgb : NULL};
     cache_vertices(&p, m, mode, &vc);
     for (size_t t = 0; t < m->triangle_count; t++)
@@ -288,9 +325,15 @@ isosurf_status isosurf_render(const isosurf_mesh *mesh, const isosurf_render_opt
                       "render: size %d x %d must be within 16..16384 each way", w, h);
     ISOSURF_RETURN_IF(o.view < ISOSURF_VIEW_ISO || o.view > ISOSURF_VIEW_ALL, err,
                       ISOSURF_ERR_INVALID_ARGUMENT, "render: unknown view %d", (int)o.view);
-    ISOSURF_RETURN_IF(o.color != ISOSURF_COLOR_PLAIN && o.color != ISOSURF_COLOR_NORMAL, err,
-                      ISOSURF_ERR_INVALID_ARGUMENT, "render: unknown colour mode %d",
+    ISOSURF_RETURN_IF(o.color != ISOSURF_COLOR_PLAIN && o.color != ISOSURF_COLOR_NORMAL &&
+                          o.color != ISOSURF_COLOR_LABEL,
+                      err, ISOSURF_ERR_INVALID_ARGUMENT, "render: unknown colour mode %d",
                       (int)o.color);
+    ISOSURF_RETURN_IF(o.color == ISOSURF_COLOR_LABEL && !o.triangle_labels &&
+                          mesh->triangle_count > 0,
+                      err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "render: colour by label needs the triangles' labels (a label mesh: "
+                      "extract --labels, or a PLY with label_front and label_back)");
     for (size_t i = 0; i < 3 * mesh->triangle_count; i++)
         ISOSURF_RETURN_IF(mesh->indices[i] >= mesh->vertex_count, err,
                           ISOSURF_ERR_INVALID_ARGUMENT,
@@ -322,9 +365,10 @@ isosurf_status isosurf_render(const isosurf_mesh *mesh, const isosurf_render_opt
         static const isosurf_view views[4] = {ISOSURF_VIEW_ISO, ISOSURF_VIEW_FRONT,
                                               ISOSURF_VIEW_SIDE, ISOSURF_VIEW_TOP};
         for (int v = 0; v < 4; v++)
-            render_view(mesh, views[v], o.color, &r, out, (v % 2) * vw, (v / 2) * vh, vw, vh);
+            render_view(mesh, o.triangle_labels, views[v], o.color, &r, out, (v % 2) * vw,
+                        (v / 2) * vh, vw, vh);
     } else {
-        render_view(mesh, o.view, o.color, &r, out, 0, 0, w, h);
+        render_view(mesh, o.triangle_labels, o.view, o.color, &r, out, 0, 0, w, h);
     }
     isosurf_free(&a, r.depth);
     isosurf_free(&a, r.tri);

@@ -10,6 +10,7 @@
 #endif
 
 #include "cli.h"
+#include "extract_labels.h"
 #include "inputs.h"
 #include "memory_limit.h"
 #include "mesh_steps.h"
@@ -42,6 +43,8 @@ typedef struct extract_args {
     cli_mesh_steps steps; /* --smooth, --min-component-triangles, ... */
     const char *preview;  /* --preview PNG */
     isosurf_render_options render; /* --size, --view, --color for the preview */
+    int labels;           /* --labels (or --labels-only, --split-labels): a label map */
+    cli_labels_args lab;  /* its options: --labels-only, --split-labels, --background */
 } extract_args;
 
 typedef struct extract_run {
@@ -159,14 +162,24 @@ static int parse_value_option(extract_args *c, cli_args *a, const char *arg)
     int is_dc_threshold = strcmp(arg, "--dc-threshold") == 0;
     int is_preview = strcmp(arg, "--preview") == 0;
     int is_adaptive = strcmp(arg, "--adaptive") == 0;
+    int is_only = strcmp(arg, "--labels-only") == 0;
+    int is_background = strcmp(arg, "--background") == 0;
     if (!is_out && !is_level && !is_method && !is_threads && !is_relax && !is_max_memory &&
-        !is_dc_threshold && !is_preview && !is_adaptive)
+        !is_dc_threshold && !is_preview && !is_adaptive && !is_only && !is_background)
         return 1;
     const char *v = cli_args_value(a);
     if (!v)
         return CLI_USAGE;
     long long n;
-    if (is_preview) {
+    if (is_only) {
+        c->labels = 1;
+        return cli_labels_parse_only(&c->lab, v);
+    } else if (is_background) {
+        if (!cli_parse_int(v, INT32_MIN, INT32_MAX, &n))
+            return cli_usage_error("extract", "--background: expected an integer label, got "
+                                   "'%s'", v);
+        c->lab.background = (int32_t)n;
+    } else if (is_preview) {
         if (!cli_ends_with(v, ".png"))
             return cli_usage_error("extract", "--preview: the picture is written as PNG; name "
                                    "it .png, got '%s'", v);
@@ -209,7 +222,8 @@ static int parse_value_option(extract_args *c, cli_args *a, const char *arg)
 static int parse_flag(extract_args *c, cli_args *a, const char *arg)
 {
     static const char *const names[] = {"--no-normals", "--invert", "--ascii", "--check",
-                                        "--json", "--quiet", "-q", "--dc-clamp", "--cap"};
+                                        "--json", "--quiet", "-q", "--dc-clamp", "--cap",
+                                        "--labels", "--split-labels"};
     size_t n = sizeof names / sizeof names[0], which = n;
     for (size_t i = 0; i < n; i++)
         if (strcmp(arg, names[i]) == 0)
@@ -226,6 +240,8 @@ static int parse_flag(extract_args *c, cli_args *a, const char *arg)
     case 4: c->json = 1; break;
     case 7: c->dc_clamp = 1; break;
     case 8: c->flags |= ISOSURF_EXTRACT_CAP; break;
+    case 9: c->labels = 1; break;
+    case 10: c->labels = c->lab.split = 1; break;
     default: c->quiet = 1; break;
     }
     return 0;
@@ -255,8 +271,27 @@ static int option_of(void *c, cli_args *a, const char *arg)
     return parse_option(c, a, arg);
 }
 
+/* A label map takes none of the isosurface options. */
+static int check_label_args(const extract_args *c)
+{
+    if (c->have_level || c->level_count)
+        return cli_usage_error("extract", "--labels extracts every label; it takes no -l");
+    if (c->method || c->relax || c->flags || c->dc_clamp || c->dc_threshold > 0 ||
+        c->adaptive > 0)
+        return cli_usage_error("extract", "--labels has its own construction; -m, --relax, "
+                               "--cap, --invert, --no-normals and the dc options do not apply");
+    if (cli_mesh_steps_any(&c->steps))
+        return cli_usage_error("extract", "--labels: the mesh processing options would break "
+                               "the shared interfaces; run them on the --split-labels files");
+    return -1;
+}
+
 static int check_args(const extract_args *c)
 {
+    if (c->labels && check_label_args(c) >= 0)
+        return CLI_USAGE;
+    if (!c->labels && (c->lab.background || c->lab.split))
+        return cli_usage_error("extract", "--background applies to --labels only");
     if (c->adaptive > 0 && c->method != ISOSURF_METHOD_DC)
         return cli_usage_error("extract", "--adaptive applies to -m dc only (method %s)",
                                isosurf_method_name(c->method));
@@ -653,6 +688,20 @@ static int run(const extract_args *c, extract_run *r)
     if (rc)
         return rc;
     r->t_load = cli_now() - r->t_start;
+    if (c->labels) {
+        cli_labels_args la = c->lab;
+        la.input = c->input;
+        la.out = c->out;
+        la.format = c->format;
+        la.ascii = c->ascii;
+        la.check = c->check;
+        la.json = c->json;
+        la.quiet = c->quiet;
+        la.threads = c->threads;
+        la.preview = c->preview;
+        la.render = c->render;
+        return cli_extract_labels(&la, &r->in.data.view, r->t_load);
+    }
     if (c->level_count > 1)
         return run_levels(c, r);
     r->level = c->level;

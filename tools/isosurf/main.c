@@ -26,6 +26,8 @@ static const cli_command commands[] = {
      "               [--preview OUT.png [--size WxH] [--view V] [--color C]]\n"
      "               [sn: --relax N] [dc, mdc: --dc-clamp --dc-threshold T]\n"
      "               [dc: --adaptive TOL]\n"
+     "               [label maps: --labels [--labels-only L1,L2,...] [--split-labels]\n"
+     "                [--background N]]\n"
      "               [raw: --dims NX,NY,NZ --type T [--endian little|big] [--offset BYTES]]\n"
      "               [mesh processing: --smooth taubin|laplacian[:N] --smooth-bound D[vox]\n"
      "                --weld TOL --orient --min-component-triangles N --largest-component\n"
@@ -41,6 +43,17 @@ static const cli_command commands[] = {
      "                       \"levels\" array (level, vertices, triangles, output, ...)\n"
      "  --preview OUT.png    also draw the mesh into a PNG (see `isosurf help render`;\n"
      "                       --size, --view and --color apply)\n"
+     "  --labels             INPUT is a label map (integer samples): one welded mesh of\n"
+     "                       every interface, each label's own surface closed and\n"
+     "                       manifold, neighbours sharing their triangles; .ply and\n"
+     "                       .vtp store each triangle's label_front and label_back\n"
+     "                       (the label outside and inside its normal), other formats\n"
+     "                       the geometry only. --check --json adds a \"labels\" array\n"
+     "                       (label, triangles, closed, nonmanifold_edges, ...)\n"
+     "  --labels-only LIST   only these labels (the others count as background)\n"
+     "  --split-labels       one closed file per label, OUT with -LABEL before its\n"
+     "                       extension (brain.ply: brain-7.ply, ...)\n"
+     "  --background N       the label that is no object (default 0)\n"
      "  --cap                mc, mc33: close the surface where it leaves the grid\n"
      "                       (caps on the grid's faces), so the mesh is watertight\n"
      "  -m, --method METHOD  mc33 (the default): marching cubes with the topology of the\n"
@@ -142,7 +155,8 @@ static const cli_command commands[] = {
      "  -q, --quiet          no note on stderr\n",
      0},
     {"render", cli_cmd_render, "draw a mesh file into a PNG picture",
-     "render MESH -o OUT.png [--size WxH] [--view iso|front|side|top|all] [--color plain|normal]\n"
+     "render MESH -o OUT.png [--size WxH] [--view iso|front|side|top|all]\n"
+     "               [--color plain|normal|label]\n"
      "               [--quiet]\n",
      "  Orthographic, framed on the bounding box, Lambert shading with a headlight, 2x2\n"
      "  supersampling, white background; the same mesh gives the same bytes.\n"

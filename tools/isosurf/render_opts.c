@@ -9,7 +9,9 @@
 const char cli_render_help[] =
     "  --size WxH           image size in pixels (default 1024x768; 16..16384 each)\n"
     "  --view V             iso (default), front, side, top, or all (a 2x2 sheet)\n"
-    "  --color C            plain (default) or normal (the world normal as RGB)\n";
+    "  --color C            plain (default), normal (the world normal as RGB) or label\n"
+    "                       (each label its own colour, by the label inside each\n"
+    "                       triangle: extract --labels, or a PLY it wrote)\n";
 
 int cli_render_option(isosurf_render_options *o, cli_args *a, const char *opt)
 {
@@ -43,8 +45,10 @@ int cli_render_option(isosurf_render_options *o, cli_args *a, const char *opt)
         o->color = ISOSURF_COLOR_PLAIN;
     else if (strcmp(v, "normal") == 0)
         o->color = ISOSURF_COLOR_NORMAL;
+    else if (strcmp(v, "label") == 0)
+        o->color = ISOSURF_COLOR_LABEL;
     else
-        return cli_usage_error(a->cmd, "--color: expected plain or normal, got '%s'", v);
+        return cli_usage_error(a->cmd, "--color: expected plain, normal or label, got '%s'", v);
     return 1;
 }
 

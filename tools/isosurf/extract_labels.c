@@ -1,0 +1,236 @@
+/* extract_labels.c - the label map mode of `isosurf extract` (extract_labels.h). */
+#include "extract_labels.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "render_opts.h"
+
+#define LABELS_PATH_MAX 4096
+
+int cli_labels_parse_only(cli_labels_args *a, const char *list)
+{
+    const char *s = list;
+    a->only_count = 0;
+    for (;;) {
+        const char *end = strchr(s, ',');
+        size_t len = end ? (size_t)(end - s) : strlen(s);
+        char item[32];
+        long long v;
+        if (len == 0 || len >= sizeof item)
+            return cli_usage_error("extract", "--labels-only: expected a comma-separated list "
+                                   "of integer labels, got '%s'", list);
+        memcpy(item, s, len);
+        item[len] = '\0';
+        if (!cli_parse_int(item, INT32_MIN, INT32_MAX, &v))
+            return cli_usage_error("extract", "--labels-only: '%s' is not a label (an integer "
+                                   "in %d..%d)", item, INT32_MIN, INT32_MAX);
+        if (a->only_count == CLI_LABELS_MAX_ONLY)
+            return cli_usage_error("extract", "--labels-only: at most %d labels",
+                                   CLI_LABELS_MAX_ONLY);
+        a->only[a->only_count++] = (int32_t)v;
+        if (!end)
+            return 0;
+        s = end + 1;
+    }
+}
+
+/* OUT with "-LABEL" before its extension: brain.ply, label 7: brain-7.ply. */
+static int label_path(const char *out, int32_t label, char *buf, size_t size)
+{
+    const char *slash = strrchr(out, '/');
+    const char *dot = strrchr(slash ? slash + 1 : out, '.');
+    int stem = (int)(dot - out);
+    int n = snprintf(buf, size, "%.*s-%d%s", stem, out, (int)label, dot);
+    return n > 0 && (size_t)n < size;
+}
+
+/* What --check measured of one label's own surface. */
+typedef struct label_result {
+    int32_t label;
+    size_t triangles;
+    isosurf_mesh_report report;
+} label_result;
+
+static int check_labels(const cli_labels_args *a, const isosurf_label_mesh *m,
+                        label_result *res)
+{
+    isosurf_error err = {0};
+    for (size_t i = 0; i < m->label_count; i++) {
+        isosurf_mesh s;
+        if (isosurf_label_surface(&m->mesh, m->triangle_labels, m->labels[i], NULL, &s, &err) ||
+            isosurf_mesh_check(&s, &res[i].report, NULL, &err)) {
+            isosurf_mesh_free(&s);
+            return cli_fail_error(a->input, &err);
+        }
+        res[i].label = m->labels[i];
+        res[i].triangles = s.triangle_count;
+        isosurf_mesh_free(&s);
+    }
+    return 0;
+}
+
+/* --split-labels: one closed surface per label, OUT-LABEL.EXT. */
+static int write_split(const cli_labels_args *a, const isosurf_label_mesh *m)
+{
+    char path[LABELS_PATH_MAX];
+    isosurf_error err = {0};
+    unsigned flags = a->ascii ? ISOSURF_WRITE_ASCII : 0;
+    for (size_t i = 0; i < m->label_count; i++) {
+        if (!label_path(a->out, m->labels[i], path, sizeof path))
+            return cli_fail("extract: %s: the output name for label %d is too long", a->out,
+                            (int)m->labels[i]);
+        isosurf_mesh s;
+        if (isosurf_label_surface(&m->mesh, m->triangle_labels, m->labels[i], NULL, &s, &err))
+            return cli_fail_error(a->input, &err);
+        isosurf_status st = isosurf_write_mesh(path, &s, a->format, flags, &err);
+        isosurf_mesh_free(&s);
+        if (st != ISOSURF_OK)
+            return cli_fail_error(path, &err);
+    }
+    return 0;
+}
+
+static void print_json(const cli_labels_args *a, const isosurf_volume *v,
+                       const isosurf_label_mesh *m, const isosurf_mesh_report *whole,
+                       const label_result *res, const double t[4])
+{
+    cli_json j;
+    cli_json_init(&j, stdout);
+    cli_json_begin_object(&j);
+    cli_json_kv_string(&j, "input", a->input);
+    cli_json_kv_size3(&j, "dims", v->dims);
+    cli_json_kv_string(&j, "dtype", isosurf_dtype_name(v->dtype));
+    cli_json_kv_double3(&j, "spacing", v->spacing);
+    cli_json_kv_double3(&j, "origin", v->origin);
+    cli_json_kv_string(&j, "method", "labels");
+    cli_json_kv_int(&j, "background", a->background);
+    cli_json_kv_uint(&j, "label_count", m->label_count);
+    cli_json_kv_uint(&j, "vertices", m->mesh.vertex_count);
+    cli_json_kv_uint(&j, "triangles", m->mesh.triangle_count);
+    cli_json_kv_string(&j, "output", a->out);
+    cli_json_kv_string(&j, "format", isosurf_mesh_format_name(a->format));
+    cli_json_kv_bool(&j, "split", a->split);
+    cli_json_kv_bool(&j, "label_attributes", !a->split && (a->format == ISOSURF_MESH_FORMAT_PLY ||
+                                                           a->format == ISOSURF_MESH_FORMAT_VTP));
+    cli_json_key(&j, "seconds");
+    cli_json_begin_object(&j);
+    cli_json_kv_double(&j, "load", t[0]);
+    cli_json_kv_double(&j, "extract", t[1]);
+    if (a->check)
+        cli_json_kv_double(&j, "check", t[2]);
+    cli_json_kv_double(&j, "write", t[3]);
+    cli_json_end_object(&j);
+    if (a->check) {
+        cli_json_key(&j, "check");
+        cli_json_report(&j, whole);
+        cli_json_key(&j, "labels");
+        cli_json_begin_array(&j);
+        for (size_t i = 0; i < m->label_count; i++) {
+            const isosurf_mesh_report *r = &res[i].report;
+            cli_json_begin_object(&j);
+            cli_json_kv_int(&j, "label", res[i].label);
+            cli_json_kv_uint(&j, "triangles", res[i].triangles);
+            cli_json_kv_bool(&j, "closed", r->closed);
+            cli_json_kv_uint(&j, "nonmanifold_edges", r->nonmanifold_edges);
+            cli_json_kv_uint(&j, "nonmanifold_vertices", r->nonmanifold_vertices);
+            cli_json_kv_bool(&j, "oriented", r->oriented);
+            cli_json_kv_int(&j, "euler", r->euler);
+            cli_json_kv_uint(&j, "components", r->components);
+            cli_json_kv_double(&j, "area", r->area);
+            cli_json_kv_double(&j, "volume", r->volume);
+            cli_json_end_object(&j);
+        }
+        cli_json_end_array(&j);
+    }
+    cli_json_end_object(&j);
+    cli_json_finish(&j);
+}
+
+static void print_human(const cli_labels_args *a, const isosurf_label_mesh *m,
+                        const label_result *res, const double t[4])
+{
+    if (!a->quiet)
+        fprintf(stderr,
+                "isosurf: %s -> %s%s: %zu vertices, %zu triangles, %zu labels (label map); "
+                "%.3f s (load %.3f, extract %.3f, write %.3f)\n",
+                a->input, a->out, a->split ? " (one file per label)" : "",
+                m->mesh.vertex_count, m->mesh.triangle_count, m->label_count,
+                t[0] + t[1] + t[2] + t[3], t[0], t[1], t[3]);
+    if (!a->check)
+        return;
+    size_t good = 0;
+    for (size_t i = 0; i < m->label_count; i++) {
+        const isosurf_mesh_report *r = &res[i].report;
+        if (r->closed && r->nonmanifold_edges == 0)
+            good++;
+        else
+            printf("label %d: %zu triangles, %s, %zu non-manifold edges\n", (int)res[i].label,
+                   res[i].triangles, r->closed ? "closed" : "open", r->nonmanifold_edges);
+    }
+    printf("labels: %zu of %zu closed and manifold\n", good, m->label_count);
+}
+
+int cli_extract_labels(const cli_labels_args *a, const isosurf_volume *volume, double t_load)
+{
+    isosurf_label_options o;
+    memset(&o, 0, sizeof o);
+    o.threads = a->threads;
+    o.background = a->background;
+    if (a->only_count) {
+        o.labels = a->only;
+        o.label_count = a->only_count;
+    }
+    isosurf_label_mesh m;
+    isosurf_error err = {0};
+    double t[4] = {t_load, 0, 0, 0}, t0 = cli_now();
+    if (isosurf_extract_labels(volume, &o, &m, &err) != ISOSURF_OK)
+        return cli_fail_error(a->input, &err);
+    t[1] = cli_now() - t0;
+    if (m.label_count == 0)
+        cli_warn("%s: no label but the background %d%s; the mesh is empty", a->input,
+                 (int)a->background, a->only_count ? " among --labels-only" : "");
+    int rc = 0;
+    isosurf_mesh_report whole;
+    memset(&whole, 0, sizeof whole);
+    label_result *res = calloc(m.label_count ? m.label_count : 1, sizeof *res);
+    if (!res)
+        rc = cli_fail("extract: out of memory");
+    t0 = cli_now();
+    if (!rc && a->check) {
+        if (isosurf_mesh_check(&m.mesh, &whole, NULL, &err) != ISOSURF_OK)
+            rc = cli_fail_error(a->input, &err);
+        else
+            rc = check_labels(a, &m, res);
+    }
+    t[2] = cli_now() - t0;
+    t0 = cli_now();
+    if (!rc && a->split) {
+        rc = write_split(a, &m);
+    } else if (!rc) {
+        unsigned flags = a->ascii ? ISOSURF_WRITE_ASCII : 0;
+        if (a->format != ISOSURF_MESH_FORMAT_PLY && a->format != ISOSURF_MESH_FORMAT_VTP)
+            cli_note(a->quiet || a->json,
+                     "%s: .%s holds the geometry only; the label pairs need .ply or .vtp",
+                     a->out, isosurf_mesh_format_name(a->format));
+        if (isosurf_write_label_mesh(a->out, &m, a->format, flags, &err) != ISOSURF_OK)
+            rc = cli_fail_error(a->out, &err);
+    }
+    t[3] = cli_now() - t0;
+    if (!rc && a->preview) {
+        isosurf_render_options ro = a->render;
+        ro.triangle_labels = m.triangle_labels;
+        rc = cli_render_png(&m.mesh, &ro, a->preview);
+    }
+    if (!rc) {
+        if (a->json)
+            print_json(a, volume, &m, &whole, res, t);
+        else
+            print_human(a, &m, res, t);
+    }
+    free(res);
+    isosurf_label_mesh_free(&m);
+    return rc;
+}
