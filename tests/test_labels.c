@@ -367,6 +367,57 @@ static void test_types_and_errors(void)
               "%s", err.message);
 }
 
+/* PLY (binary and ASCII) keeps the label pairs through a write and a read;
+ * the plain mesh reader still reads such a file; VTP carries them as cell
+ * data; STL gets the geometry. */
+static void test_files(void)
+{
+    labels_vol v = vol_new(6, 5, 4);
+    fill_box(&v, (size_t[]){1, 1, 1}, (size_t[]){2, 3, 2}, 4);
+    fill_box(&v, (size_t[]){3, 1, 1}, (size_t[]){4, 3, 2}, -3);
+    isosurf_label_mesh m = extract(&v, NULL);
+    CHECK(m.label_count == 2 && m.labels[0] == -3 && m.labels[1] == 4);
+    isosurf_error err;
+    for (int ascii = 0; ascii < 2; ascii++) {
+        const char *path = test_path(ascii ? "labels_ascii.ply" : "labels.ply");
+        CHECK_OK(isosurf_write_label_mesh(path, &m, ISOSURF_MESH_FORMAT_AUTO,
+                                          ascii ? ISOSURF_WRITE_ASCII : 0, &err),
+                 &err);
+        isosurf_label_mesh back;
+        CHECK_OK(isosurf_read_label_mesh(path, NULL, &back, &err), &err);
+        CHECK(same_mesh(&m, &back));
+        /* the file does not say which label is the background */
+        CHECK(back.label_count == 3 && back.labels[0] == -3 && back.labels[1] == 0 &&
+              back.labels[2] == 4);
+        isosurf_label_mesh_free(&back);
+        isosurf_mesh plain;
+        CHECK_OK(isosurf_read_mesh(path, ISOSURF_MESH_FORMAT_AUTO, NULL, &plain, &err), &err);
+        CHECK(plain.triangle_count == m.mesh.triangle_count &&
+              !memcmp(plain.indices, m.mesh.indices, 12 * plain.triangle_count));
+        isosurf_mesh_free(&plain);
+    }
+    const char *vtp = test_path("labels.vtp");
+    CHECK_OK(isosurf_write_label_mesh(vtp, &m, ISOSURF_MESH_FORMAT_AUTO, 0, &err), &err);
+    FILE *fp = fopen(vtp, "rb");
+    char head[4096] = "";
+    if (fp) {
+        size_t n = fread(head, 1, sizeof head - 1, fp);
+        head[n] = '\0';
+        fclose(fp);
+    }
+    CHECK(strstr(head, "<CellData Scalars=\"label_back\">") != NULL &&
+          strstr(head, "Name=\"label_front\"") != NULL);
+    /* an STL holds the geometry only; reading it back gives no labels */
+    const char *stl = test_path("labels.stl");
+    CHECK_OK(isosurf_write_label_mesh(stl, &m, ISOSURF_MESH_FORMAT_AUTO, 0, &err), &err);
+    isosurf_label_mesh back;
+    CHECK_OK(isosurf_read_label_mesh(stl, NULL, &back, &err), &err);
+    CHECK(back.triangle_labels == NULL && back.mesh.triangle_count == m.mesh.triangle_count);
+    isosurf_label_mesh_free(&back);
+    isosurf_label_mesh_free(&m);
+    free(v.l);
+}
+
 /* The AAL atlas (Debian's mricron-data): all 116 labels closed and manifold,
  * interfaces shared. */
 static void test_aal(void)
@@ -402,6 +453,7 @@ int main(void)
     test_checkerboard();
     test_random();
     test_types_and_errors();
+    test_files();
     test_aal();
     return test_finish("test_labels");
 }

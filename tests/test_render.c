@@ -3,8 +3,9 @@
  * silhouette is the analytic disc within one pixel, its centre is lit
  * brighter than its rim (headlight), a torus seen from the top shows its
  * hole, the 2x2 sheet has a picture in each panel, the same call gives the
- * same bytes, the PNG reads back (libpng) to the same pixels, bad options are
- * refused with exact messages.
+ * same bytes, the PNG reads back (libpng) to the same pixels, two labels of a
+ * label map render in their two palette colours, bad options are refused
+ * with exact messages.
  */
 #include "extract_util.h"
 #include "mesh_util.h"
@@ -164,8 +165,59 @@ static void test_bad_options(void)
     isosurf_mesh_free(&m);
 }
 
+/* Two boxes of a label map side by side along x, seen from the front: the
+ * middle of each box's front face (facing the headlight, so unshaded) is
+ * its label's palette colour; without labels colour by label is refused. */
+static void test_label_colours(void)
+{
+    enum { NX = 14, NY = 6, NZ = 6 };
+    static uint8_t l[NX * NY * NZ];
+    for (int k = 1; k < NZ - 1; k++)
+        for (int j = 1; j < NY - 1; j++)
+            for (int i = 1; i < NX - 1; i++)
+                l[i + NX * (j + NY * k)] = i < NX / 2 ? 3 : 8;
+    isosurf_volume v;
+    isosurf_volume_init(&v, l, ISOSURF_U8, NX, NY, NZ);
+    isosurf_label_mesh m;
+    isosurf_error err;
+    CHECK_OK(isosurf_extract_labels(&v, NULL, &m, &err), &err);
+    isosurf_render_options o = {0};
+    o.width = 320;
+    o.height = 160;
+    o.view = ISOSURF_VIEW_FRONT;
+    o.color = ISOSURF_COLOR_LABEL;
+    o.triangle_labels = m.triangle_labels;
+    isosurf_image im;
+    CHECK_OK(isosurf_render(&m.mesh, &o, &im, &err), &err);
+    /* world x of the two faces' middles: 3.5 and 9.5; the box centre is 6.5, z 2.5 */
+    const int32_t labels[2] = {3, 8};
+    const double x[2] = {3.5, 9.5};
+    uint8_t c[2][3];
+    for (int b = 0; b < 2; b++) {
+        isosurf_label_colour(labels[b], c[b]);
+        int px = (int)(im.centre[0] + im.scale * (x[b] - 6.5)), py = (int)im.centre[1];
+        const uint8_t *p = pixel(&im, px, py);
+        int near = 1;
+        for (int q = 0; q < 3; q++)
+            near &= abs((int)p[q] - (int)c[b][q]) <= 1;
+        CHECK_MSG(near, "label %d at (%d, %d): %d %d %d, palette %d %d %d", (int)labels[b], px,
+                  py, p[0], p[1], p[2], c[b][0], c[b][1], c[b][2]);
+    }
+    CHECK(memcmp(c[0], c[1], 3) != 0); /* distinct colours */
+    isosurf_image_free(&im);
+    o.triangle_labels = NULL;
+    CHECK(isosurf_render(&m.mesh, &o, &im, &err) == ISOSURF_ERR_INVALID_ARGUMENT);
+    CHECK_MSG(strcmp(err.message, "render: colour by label needs the triangles' labels (a label "
+                                  "mesh: extract --labels, or a PLY with label_front and "
+                                  "label_back)") == 0,
+              "%s", err.message);
+    CHECK(im.rgb == NULL);
+    isosurf_label_mesh_free(&m);
+}
+
 int main(void)
 {
+    test_label_colours();
     test_sphere_silhouette();
     test_torus_hole();
     test_sheet_and_determinism();
