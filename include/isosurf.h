@@ -945,6 +945,7 @@ typedef struct isosurf_label_options {
     const int32_t *labels;              /* only these labels (others count as background);
                                            NULL: every label but the background */
     size_t label_count;                 /* entries of `labels` */
+    unsigned relax_iterations;          /* constrained relaxation (below); 0: none */
 } isosurf_label_options;
 
 /* One welded mesh of every interface of a label map. `mesh` has no normals.
@@ -987,7 +988,13 @@ typedef struct isosurf_label_mesh {
  * sides' midpoints), inserted into the polygons that cross the face, and a
  * polygon with such face vertices is fanned around the midpoint of its
  * grid edge. Other polygons are quads, cut along the diagonal giving the
- * better-shaped pair of triangles. Not guaranteed: no non-manifold vertex
+ * better-shaped pair of triangles. With relax_iterations > 0, that many
+ * iterations of constrained relaxation follow (as sn's: every vertex to the
+ * mean of its neighbours along triangle edges, from the previous iteration's
+ * positions, then a cell vertex clamped into its cell shrunk by
+ * ISOSURF_EDGE_MARGIN, a face vertex onto its face, an edge midpoint onto its
+ * edge), smoothing the terraces; the triangles stay the same, so do the
+ * guarantees. Not guaranteed: no non-manifold vertex
  * (a cell vertex may join two pieces of one label's surface at one point).
  * Errors: INVALID_ARGUMENT (a bad view, a float sample type, a u32 label
  * above 2147483647), TOO_LARGE (more than 2^32 - 1 vertices), NO_MEMORY.

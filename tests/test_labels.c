@@ -136,6 +136,7 @@ static void test_two_boxes(void)
     CHECK(m.label_count == 2 && m.labels[0] == 1 && m.labels[1] == 2);
     label_facts f[2];
     check_invariants("two boxes", &m, 0, f, 2, NULL);
+    const double box1_volume = f[0].r.volume;
     for (int x = 0; x < 2; x++) {
         CHECK_MSG(f[x].r.euler == 2 && f[x].r.components == 1, "box %d: euler %lld", x + 1,
                   f[x].r.euler);
@@ -174,6 +175,27 @@ static void test_two_boxes(void)
     check_invariants("labels-only", &m2, 0, f, 1, NULL);
     CHECK(f[0].r.euler == 2);
     isosurf_label_mesh_free(&m2);
+    /* relaxed: the same triangles, the terraces and corners rounded off (less
+     * volume, but every vertex stays in its cell, outside the 3 x 5 x 5 box
+     * through the outer samples), the interface still between the boxes'
+     * samples (x in [5, 6]) */
+    isosurf_label_options r = {.relax_iterations = 10};
+    isosurf_label_mesh m3 = extract(&v, &r);
+    CHECK(m3.mesh.triangle_count == m.mesh.triangle_count &&
+          !memcmp(m3.mesh.indices, m.mesh.indices, 12 * m.mesh.triangle_count));
+    label_facts g[2];
+    check_invariants("relaxed boxes", &m3, 0, g, 2, NULL);
+    CHECK_MSG(g[0].r.volume < box1_volume && g[0].r.volume > 75,
+              "relaxed box 1: volume %g, unrelaxed %g", g[0].r.volume, box1_volume);
+    size_t outside = 0;
+    for (size_t t = 0; t < m3.mesh.triangle_count; t++)
+        if (m3.triangle_labels[2 * t] == 2 && m3.triangle_labels[2 * t + 1] == 1)
+            for (int c = 0; c < 3; c++) {
+                float x = m3.mesh.positions[3 * (size_t)m3.mesh.indices[3 * t + c]];
+                outside += x < 5 || x > 6;
+            }
+    CHECK(outside == 0);
+    isosurf_label_mesh_free(&m3);
     isosurf_label_mesh_free(&m);
     free(v.l);
 }
@@ -281,7 +303,7 @@ static void test_random(void)
             for (size_t x = 1; x < n[0] * n[1] * n[2]; x++)
                 if (splitmix(&s) % 3)
                     v.l[x] = v.l[x - 1];
-        isosurf_label_options o = {.threads = 1};
+        isosurf_label_options o = {.threads = 1, .relax_iterations = (unsigned)(seed % 4)};
         int32_t only[2] = {0, 2};
         if (seed % 3 == 0)
             o.background = -1;

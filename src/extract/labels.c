@@ -34,6 +34,10 @@
 
 #define NO_VERTEX UINT32_MAX
 
+/* Where a vertex may go when relaxed: anywhere in its cell; on its face
+ * (normal to axis a); on its grid edge (along axis a). */
+enum { VERTEX_CELL = 0, VERTEX_FACE = 1, VERTEX_EDGE = 4 };
+
 /* Corner c of a cell is at offset (c & 1, c >> 1 & 1, c >> 2). Edge numbers:
  * 4 * axis + u + 2 v, (u, v) the offsets along the two other axes in
  * increasing order. */
@@ -125,6 +129,7 @@ typedef struct label_ctx {
     vec pos;          /* float x 3 */
     vec tri;          /* uint32 x 3 */
     vec tl;           /* int32 x 2 */
+    vec kind;         /* uint8 per vertex: VERTEX_CELL, VERTEX_FACE + a, VERTEX_EDGE + a */
     size_t vertices;
     int too_large;
 } label_ctx;
@@ -141,7 +146,7 @@ static inline cell_rec *rec_at(const label_ctx *c, size_t i, size_t j, size_t k)
 }
 
 /* Appends a vertex at padded grid coordinates g (world: origin + (g - 1) s). */
-static uint32_t add_vertex(label_ctx *c, const double g[3])
+static uint32_t add_vertex(label_ctx *c, const double g[3], uint8_t kind)
 {
     if (c->vertices >= UINT32_MAX) {
         c->too_large = 1;
@@ -151,6 +156,7 @@ static uint32_t add_vertex(label_ctx *c, const double g[3])
     for (int a = 0; a < 3; a++)
         p[a] = (float)(c->origin[a] + (g[a] - 1.0) * c->spacing[a]);
     c->pos.count++;
+    ((uint8_t *)c->kind.data)[c->kind.count++] = kind;
     return (uint32_t)c->vertices++;
 }
 
@@ -191,7 +197,7 @@ static int build_cell(label_ctx *c, size_t i, size_t j, size_t k)
         uniform &= l[q] == l[0];
     if (uniform)
         return 1;
-    if (!vec_reserve(&c->pos, c->a, 18))
+    if (!vec_reserve(&c->pos, c->a, 18) || !vec_reserve(&c->kind, c->a, 18))
         return 0;
 
     unsigned crossed = 0;
@@ -253,7 +259,7 @@ static int build_cell(label_ctx *c, size_t i, size_t j, size_t k)
         double g[3];
         for (int a = 0; a < 3; a++)
             g[a] = base[a] + sum[v][a] / members[v];
-        uint32_t id = add_vertex(c, g);
+        uint32_t id = add_vertex(c, g, VERTEX_CELL);
         if (v == 0)
             r->vbase = id;
     }
@@ -274,7 +280,7 @@ static int build_cell(label_ctx *c, size_t i, size_t j, size_t k)
             }
             for (int x = 0; x < 3; x++)
                 p[x] += base[x];
-            uint32_t id = add_vertex(c, p);
+            uint32_t id = add_vertex(c, p, (uint8_t)(VERTEX_FACE + a));
             if (g == 0)
                 r->fbase[a] = id;
         }
@@ -383,7 +389,7 @@ static int emit_polygon(label_ctx *c, int a, const size_t g[3], int32_t la, int3
             ring[n_ring - 1 - n] = t;
         }
     if (!vec_reserve(&c->tri, c->a, 8) || !vec_reserve(&c->tl, c->a, 8) ||
-        !vec_reserve(&c->pos, c->a, 1))
+        !vec_reserve(&c->pos, c->a, 1) || !vec_reserve(&c->kind, c->a, 1))
         return 0;
     if (!with_faces) {
         const float *p = (const float *)c->pos.data;
@@ -403,7 +409,7 @@ static int emit_polygon(label_ctx *c, int a, const size_t g[3], int32_t la, int3
     /* a fan around the edge's midpoint */
     double m[3] = {(double)g[0], (double)g[1], (double)g[2]};
     m[a] += 0.5;
-    uint32_t centre = add_vertex(c, m);
+    uint32_t centre = add_vertex(c, m, (uint8_t)(VERTEX_EDGE + a));
     for (int n = 0; n < n_ring; n++)
         add_tri(c, centre, ring[n], ring[(n + 1) % n_ring], front, back);
     return 1;
@@ -429,6 +435,86 @@ static int emit_layer(label_ctx *c, size_t k)
                     return 0;
             }
     }
+    return 1;
+}
+
+/*
+ * Constrained relaxation (Gibson 1998, as sn's): each iteration moves every
+ * vertex to the mean of its neighbours along triangle edges (an edge of k
+ * triangles counted k times), all from the previous iteration's positions,
+ * then clamps it back: a cell vertex into its cell shrunk by
+ * ISOSURF_EDGE_MARGIN on each side, a face vertex onto its face (inside the
+ * face, shrunk alike), an edge midpoint onto its grid edge. Triangles stay
+ * those of the unrelaxed mesh. Works in padded grid coordinates, in double,
+ * serially: the same bytes every time.
+ */
+static int relax(label_ctx *c, unsigned iterations)
+{
+    size_t nv = c->vertices;
+    if (iterations == 0 || nv == 0)
+        return 1;
+    double *g = isosurf_alloc(c->a, nv * 3 * sizeof(double));
+    double *sum = isosurf_alloc(c->a, nv * 3 * sizeof(double));
+    double *lo = isosurf_alloc(c->a, nv * 3 * sizeof(double));
+    uint32_t *count = isosurf_alloc(c->a, nv * sizeof(uint32_t));
+    if (!g || !sum || !lo || !count) {
+        isosurf_free(c->a, g);
+        isosurf_free(c->a, sum);
+        isosurf_free(c->a, lo);
+        isosurf_free(c->a, count);
+        return 0;
+    }
+    float *pos = c->pos.data;
+    const uint8_t *kind = c->kind.data;
+    const uint32_t *tri = c->tri.data;
+    /* the cell (face, edge) of each vertex: its lowest corner; NAN along an
+     * axis the vertex may not leave */
+    for (size_t v = 0; v < nv; v++)
+        for (int a = 0; a < 3; a++) {
+            g[3 * v + a] = ((double)pos[3 * v + a] - c->origin[a]) / c->spacing[a] + 1.0;
+            int fixed = kind[v] >= VERTEX_EDGE ? a != kind[v] - VERTEX_EDGE
+                                               : kind[v] >= VERTEX_FACE && a == kind[v] - 1;
+            lo[3 * v + a] = fixed ? NAN : floor(g[3 * v + a]);
+            if (fixed)
+                g[3 * v + a] = round(g[3 * v + a]);
+        }
+    const double m = ISOSURF_EDGE_MARGIN;
+    for (unsigned it = 0; it < iterations; it++) {
+        memset(sum, 0, nv * 3 * sizeof(double));
+        memset(count, 0, nv * sizeof(uint32_t));
+        for (size_t t = 0; t < c->tri.count; t++)
+            for (int e = 0; e < 3; e++) {
+                uint32_t a = tri[3 * t + e], b = tri[3 * t + (e + 1) % 3];
+                for (int x = 0; x < 3; x++) {
+                    sum[3 * (size_t)a + x] += g[3 * (size_t)b + x];
+                    sum[3 * (size_t)b + x] += g[3 * (size_t)a + x];
+                }
+                count[a]++;
+                count[b]++;
+            }
+        for (size_t v = 0; v < nv; v++) {
+            if (!count[v])
+                continue;
+            for (int a = 0; a < 3; a++) {
+                double l = lo[3 * v + a];
+                if (isnan(l))
+                    continue;
+                double x = sum[3 * v + a] / count[v];
+                sum[3 * v + a] = x < l + m ? l + m : x > l + 1 - m ? l + 1 - m : x;
+            }
+        }
+        for (size_t v = 0; v < nv; v++)
+            for (int a = 0; a < 3; a++)
+                if (count[v] && !isnan(lo[3 * v + a]))
+                    g[3 * v + a] = sum[3 * v + a];
+    }
+    for (size_t v = 0; v < nv; v++)
+        for (int a = 0; a < 3; a++)
+            pos[3 * v + a] = (float)(c->origin[a] + (g[3 * v + a] - 1.0) * c->spacing[a]);
+    isosurf_free(c->a, g);
+    isosurf_free(c->a, sum);
+    isosurf_free(c->a, lo);
+    isosurf_free(c->a, count);
     return 1;
 }
 
@@ -575,6 +661,7 @@ isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
     c.pos.item = 3 * sizeof(float);
     c.tri.item = 3 * sizeof(uint32_t);
     c.tl.item = 2 * sizeof(int32_t);
+    c.kind.item = 1;
     size_t n_pad, n_ring;
     ISOSURF_RETURN_IF(!isosurf_mul_size(c.p[0], c.p[1], &n_pad) ||
                           !isosurf_mul_size(n_pad, c.p[2], &n_pad) ||
@@ -614,6 +701,10 @@ isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
         }
     }
 
+    if (!relax(&c, o.relax_iterations)) {
+        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory for relaxation");
+        goto done;
+    }
     st = list_labels(&c, out, err);
     if (st != ISOSURF_OK)
         goto done;
@@ -643,6 +734,7 @@ done:
     isosurf_free(&alloc, c.pos.data);
     isosurf_free(&alloc, c.tri.data);
     isosurf_free(&alloc, c.tl.data);
+    isosurf_free(&alloc, c.kind.data);
     return st;
 }
 

@@ -52,6 +52,11 @@ run extract "$T/boxes.raw" "${RAW[@]}" --labels --background 1 -o "$T/bg.ply" --
 expect_rc 0 "background 1"
 jcheck "background 1" '[l["label"] for l in d["labels"]] == [0, 2] and all(l["closed"] for l in d["labels"])'
 
+# --relax: the same triangles, every label still closed.
+run extract "$T/boxes.raw" "${RAW[@]}" --labels --relax 5 -o "$T/relaxed.ply" --check --json
+expect_rc 0 "relaxed labels"
+jcheck "relaxed" 'd["relax"] == 5 and all(l["closed"] and l["nonmanifold_edges"] == 0 for l in d["labels"])'
+
 # STL holds no labels: said so; VTP holds them as cell data.
 run extract "$T/boxes.raw" "${RAW[@]}" --labels -o "$T/boxes.stl"
 expect_rc 0 "labels to STL"

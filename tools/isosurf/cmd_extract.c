@@ -276,10 +276,9 @@ static int check_label_args(const extract_args *c)
 {
     if (c->have_level || c->level_count)
         return cli_usage_error("extract", "--labels extracts every label; it takes no -l");
-    if (c->method || c->relax || c->flags || c->dc_clamp || c->dc_threshold > 0 ||
-        c->adaptive > 0)
-        return cli_usage_error("extract", "--labels has its own construction; -m, --relax, "
-                               "--cap, --invert, --no-normals and the dc options do not apply");
+    if (c->method || c->flags || c->dc_clamp || c->dc_threshold > 0 || c->adaptive > 0)
+        return cli_usage_error("extract", "--labels has its own construction; -m, --cap, "
+                               "--invert, --no-normals and the dc options do not apply");
     if (cli_mesh_steps_any(&c->steps))
         return cli_usage_error("extract", "--labels: the mesh processing options would break "
                                "the shared interfaces; run them on the --split-labels files");
@@ -698,6 +697,7 @@ static int run(const extract_args *c, extract_run *r)
         la.json = c->json;
         la.quiet = c->quiet;
         la.threads = c->threads;
+        la.relax = c->relax;
         la.preview = c->preview;
         la.render = c->render;
         return cli_extract_labels(&la, &r->in.data.view, r->t_load);

@@ -107,6 +107,7 @@ static void print_json(const cli_labels_args *a, const isosurf_volume *v,
     cli_json_kv_double3(&j, "origin", v->origin);
     cli_json_kv_string(&j, "method", "labels");
     cli_json_kv_int(&j, "background", a->background);
+    cli_json_kv_uint(&j, "relax", a->relax);
     cli_json_kv_uint(&j, "label_count", m->label_count);
     cli_json_kv_uint(&j, "vertices", m->mesh.vertex_count);
     cli_json_kv_uint(&j, "triangles", m->mesh.triangle_count);
@@ -179,6 +180,7 @@ int cli_extract_labels(const cli_labels_args *a, const isosurf_volume *volume, d
     memset(&o, 0, sizeof o);
     o.threads = a->threads;
     o.background = a->background;
+    o.relax_iterations = a->relax;
     if (a->only_count) {
         o.labels = a->only;
         o.label_count = a->only_count;

@@ -15,6 +15,7 @@ typedef struct cli_labels_args {
     int ascii, check, json, quiet, threads;
     int split;                          /* --split-labels: one file per label */
     int32_t background;                 /* --background N (default 0) */
+    unsigned relax;                     /* --relax N: relaxation iterations */
     int32_t only[CLI_LABELS_MAX_ONLY];  /* --labels-only L1,L2,...: only_count of them */
     size_t only_count;
     const char *preview;                /* --preview PNG */
