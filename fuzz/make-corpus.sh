@@ -160,6 +160,12 @@ fi
 "$BIN" extract gen:sphere:5 -l 0 -o "$T/ma.stl" --ascii --quiet
 cp "$T/m.ply" "$C/ply/binary_le"
 cp "$T/ma.ply" "$C/ply/ascii"
+# a label mesh (extract --labels): one voxel of label 7, with label_front/label_back
+printf '\0\0\0\0\0\0\0\0\0\0\0\0\0\7\0\0\0\0\0\0\0\0\0\0\0\0\0' >"$T/vox.raw"
+"$BIN" extract "$T/vox.raw" --dims 3,3,3 --type u8 --labels -o "$T/l.ply" --quiet
+"$BIN" extract "$T/vox.raw" --dims 3,3,3 --type u8 --labels -o "$T/la.ply" --ascii --quiet
+cp "$T/l.ply" "$C/ply/labels_le"
+cp "$T/la.ply" "$C/ply/labels_ascii"
 printf 'ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n' \
     >"$C/ply/binary_be"
 python3 - "$C/ply/binary_be" <<'PY'

@@ -939,7 +939,7 @@ isosurf_status isosurf_read_mesh(const char *path, isosurf_mesh_format format,
 
 /* All-zero means the defaults. */
 typedef struct isosurf_label_options {
-    int threads;                        /* accepted for symmetry; the extraction is serial */
+    int threads;                        /* accepted; the extraction is serial */
     const isosurf_allocator *allocator; /* NULL: malloc/free */
     int32_t background;                 /* the label that is no object; 0 by default */
     const int32_t *labels;              /* only these labels (others count as background);
@@ -996,6 +996,9 @@ typedef struct isosurf_label_mesh {
  * edge), smoothing the terraces; the triangles stay the same, so do the
  * guarantees. Not guaranteed: no non-manifold vertex
  * (a cell vertex may join two pieces of one label's surface at one point).
+ * Memory: an int32 copy of the labels with its padding (4 bytes a sample),
+ * two layers of cell records, and the mesh. Serial: `threads` is accepted
+ * and does not change the output.
  * Errors: INVALID_ARGUMENT (a bad view, a float sample type, a u32 label
  * above 2147483647), TOO_LARGE (more than 2^32 - 1 vertices), NO_MEMORY.
  */

@@ -44,6 +44,10 @@ typedef struct label_facts {
 
 /* Checks the invariants every label mesh keeps and returns, per label of
  * out->labels, its report (facts[] has room for max entries). */
+/* Vertices of all the labels' own surfaces, summed by check_invariants
+ * (for the report of non-manifold vertices). */
+static size_t label_vertices_seen = 0;
+
 static void check_invariants(const char *what, const isosurf_label_mesh *m, int32_t background,
                              label_facts *facts, size_t max, size_t *nonmanifold_vertices)
 {
@@ -92,6 +96,7 @@ static void check_invariants(const char *what, const isosurf_label_mesh *m, int3
             CHECK_MSG(r.oriented && r.volume > 0, "%s: label %d: oriented %d, volume %g", what,
                       (int)label, r.oriented, r.volume);
             nmv += r.nonmanifold_vertices;
+            label_vertices_seen += r.vertices;
             if (x < max) {
                 facts[x].r = r;
                 facts[x].triangles = s.triangle_count;
@@ -288,7 +293,7 @@ static uint64_t splitmix(uint64_t *s)
  * threads. */
 static void test_random(void)
 {
-    size_t nmv_total = 0, triangles = 0;
+    size_t nmv_total = 0, triangles = 0, seen_before = label_vertices_seen;
     for (uint64_t seed = 1; seed <= 300; seed++) {
         uint64_t s = seed;
         size_t n[3];
@@ -327,8 +332,8 @@ static void test_random(void)
         isosurf_label_mesh_free(&m);
         free(v.l);
     }
-    printf("random maps: %zu triangles, %zu non-manifold vertices over all labels\n", triangles,
-           nmv_total);
+    printf("random maps: %zu triangles, %zu non-manifold vertices of %zu over all labels\n",
+           triangles, nmv_total, label_vertices_seen - seen_before);
 }
 
 /* Each sample type gives the same mesh; floats and oversized u32 labels are
@@ -454,15 +459,16 @@ static void test_aal(void)
     CHECK_OK(isosurf_extract_labels(&v.view, NULL, &m, &err), &err);
     CHECK_MSG(m.label_count == 116, "AAL: %zu labels", m.label_count);
     label_facts *f = calloc(116, sizeof *f);
-    size_t nmv = 0;
+    size_t nmv = 0, seen_before = label_vertices_seen;
     check_invariants("AAL", &m, 0, f, 116, &nmv);
     size_t shared = 0;
     for (size_t t = 0; t < m.mesh.triangle_count; t++)
         shared += m.triangle_labels[2 * t] != 0;
     CHECK(shared > 0);
     printf("AAL: %zu vertices, %zu triangles (%zu between two labels), %zu labels, "
-           "%zu non-manifold vertices over all labels\n",
-           m.mesh.vertex_count, m.mesh.triangle_count, shared, m.label_count, nmv);
+           "%zu non-manifold vertices of %zu over all labels\n",
+           m.mesh.vertex_count, m.mesh.triangle_count, shared, m.label_count, nmv,
+           label_vertices_seen - seen_before);
     free(f);
     isosurf_label_mesh_free(&m);
     isosurf_volume_data_free(&v);
