@@ -10,6 +10,7 @@
 #endif
 
 #include "cli.h"
+#include "extract_labels.h"
 #include "inputs.h"
 #include "memory_limit.h"
 #include "mesh_steps.h"
@@ -46,6 +47,8 @@ typedef struct extract_args {
     const char *view_html; /* --view-html PAGE (view_page.h) */
     isosurf_render_options render; /* --size, --view, --color for the preview */
     cli_world_options world;       /* --space, --world-convention */
+    int labels;           /* --labels (or --labels-only, --split-labels): a label map */
+    cli_labels_args lab;  /* its options: --labels-only, --split-labels, --background */
 } extract_args;
 
 typedef struct extract_run {
@@ -165,8 +168,11 @@ static int parse_value_option(extract_args *c, cli_args *a, const char *arg)
     int is_preview = strcmp(arg, "--preview") == 0;
     int is_view_html = strcmp(arg, "--view-html") == 0;
     int is_adaptive = strcmp(arg, "--adaptive") == 0;
+    int is_only = strcmp(arg, "--labels-only") == 0;
+    int is_background = strcmp(arg, "--background") == 0;
     if (!is_out && !is_level && !is_method && !is_threads && !is_relax && !is_max_memory &&
-        !is_dc_threshold && !is_preview && !is_adaptive && !is_view_html)
+        !is_dc_threshold && !is_preview && !is_adaptive && !is_view_html && !is_only &&
+        !is_background)
         return 1;
     const char *v = cli_args_value(a);
     if (!v)
@@ -174,6 +180,14 @@ static int parse_value_option(extract_args *c, cli_args *a, const char *arg)
     long long n;
     if (is_view_html) {
         c->view_html = v; /* its name is checked with --view (check_args) */
+    } else if (is_only) {
+        c->labels = 1;
+        return cli_labels_parse_only(&c->lab, v);
+    } else if (is_background) {
+        if (!cli_parse_int(v, INT32_MIN, INT32_MAX, &n))
+            return cli_usage_error("extract", "--background: expected an integer label, got "
+                                   "'%s'", v);
+        c->lab.background = (int32_t)n;
     } else if (is_preview) {
         if (!cli_ends_with(v, ".png"))
             return cli_usage_error("extract", "--preview: the picture is written as PNG; name "
@@ -217,7 +231,8 @@ static int parse_value_option(extract_args *c, cli_args *a, const char *arg)
 static int parse_flag(extract_args *c, cli_args *a, const char *arg)
 {
     static const char *const names[] = {"--no-normals", "--invert", "--ascii", "--check",
-                                        "--json", "--quiet", "-q", "--dc-clamp", "--cap"};
+                                        "--json", "--quiet", "-q", "--dc-clamp", "--cap",
+                                        "--labels", "--split-labels"};
     size_t n = sizeof names / sizeof names[0], which = n;
     for (size_t i = 0; i < n; i++)
         if (strcmp(arg, names[i]) == 0)
@@ -234,6 +249,8 @@ static int parse_flag(extract_args *c, cli_args *a, const char *arg)
     case 4: c->json = 1; break;
     case 7: c->dc_clamp = 1; break;
     case 8: c->flags |= ISOSURF_EXTRACT_CAP; break;
+    case 9: c->labels = 1; break;
+    case 10: c->labels = c->lab.split = 1; break;
     default: c->quiet = 1; break;
     }
     return 0;
@@ -265,8 +282,29 @@ static int option_of(void *c, cli_args *a, const char *arg)
     return parse_option(c, a, arg);
 }
 
+/* A label map takes none of the isosurface options. */
+static int check_label_args(const extract_args *c)
+{
+    if (c->have_level || c->level_count)
+        return cli_usage_error("extract", "--labels extracts every label; it takes no -l");
+    if (c->method || c->flags || c->dc_clamp || c->dc_threshold > 0 || c->adaptive > 0)
+        return cli_usage_error("extract", "--labels has its own construction; -m, --cap, "
+                               "--invert, --no-normals and the dc options do not apply");
+    if (cli_mesh_steps_any(&c->steps))
+        return cli_usage_error("extract", "--labels: the mesh processing options would break "
+                               "the shared interfaces; run them on the --split-labels files");
+    if (c->view_html)
+        return cli_usage_error("extract", "--labels: --view-html shows plain meshes; run "
+                               "`isosurf view` on a --split-labels file");
+    return -1;
+}
+
 static int check_args(const extract_args *c)
 {
+    if (c->labels && check_label_args(c) >= 0)
+        return CLI_USAGE;
+    if (!c->labels && (c->lab.background || c->lab.split))
+        return cli_usage_error("extract", "--background applies to --labels only");
     if (c->adaptive > 0 && c->method != ISOSURF_METHOD_DC)
         return cli_usage_error("extract", "--adaptive applies to -m dc only (method %s)",
                                isosurf_method_name(c->method));
@@ -686,6 +724,22 @@ static int run(const extract_args *c, extract_run *r)
     if (rc)
         return rc;
     r->t_load = cli_now() - r->t_start;
+    if (c->labels) {
+        cli_labels_args la = c->lab;
+        la.input = c->input;
+        la.out = c->out;
+        la.format = c->format;
+        la.ascii = c->ascii;
+        la.check = c->check;
+        la.json = c->json;
+        la.quiet = c->quiet;
+        la.threads = c->threads;
+        la.relax = c->relax;
+        la.preview = c->preview;
+        la.render = c->render;
+        la.world = c->world;
+        return cli_extract_labels(&la, &r->in.data, r->t_load);
+    }
     if (c->level_count > 1)
         return run_levels(c, r);
     r->level = c->level;
