@@ -227,3 +227,18 @@ double cli_now(void)
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
+
+int cli_output_option(cli_args *a, const char *opt, const char **out, int *quiet)
+{
+    if (strcmp(opt, "-o") == 0 || strcmp(opt, "--output") == 0) {
+        *out = cli_args_value(a);
+        return *out ? 0 : CLI_USAGE;
+    }
+    if (strcmp(opt, "-q") == 0 || strcmp(opt, "--quiet") == 0) {
+        if (!cli_args_flag(a))
+            return CLI_USAGE;
+        *quiet = 1;
+        return 0;
+    }
+    return 1;
+}

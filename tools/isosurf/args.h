@@ -45,6 +45,10 @@ const char *cli_args_value(cli_args *a);
  * error for "--flag=VALUE". */
 int cli_args_flag(cli_args *a);
 
+/* The -o/--output FILE and -q/--quiet options every writing command takes:
+ * 0 if `opt` was one of them (stored), 1 if not, CLI_USAGE after printing. */
+int cli_output_option(cli_args *a, const char *opt, const char **out, int *quiet);
+
 /* Strict parsers: the whole string must be consumed, no leading space, no
  * sign on unsigned values; 1 on success, 0 otherwise. */
 int cli_parse_double(const char *s, double *out);  /* finite values only */

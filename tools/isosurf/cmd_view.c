@@ -23,17 +23,8 @@ static int option_of(void *vc, cli_args *a, const char *arg)
     int rc = cli_render_option(&c->render, a, arg);
     if (rc)
         return rc == 1 ? 0 : rc;
-    if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
-        if (!(c->out = cli_args_value(a)))
-            return CLI_USAGE;
-        return 0;
-    }
-    if (strcmp(arg, "-q") == 0 || strcmp(arg, "--quiet") == 0) {
-        if (!cli_args_flag(a))
-            return CLI_USAGE;
-        c->quiet = 1;
-        return 0;
-    }
+    if ((rc = cli_output_option(a, arg, &c->out, &c->quiet)) != 1)
+        return rc;
     return cli_usage_error("view", "unknown option '%s'", arg);
 }
 
