@@ -82,27 +82,11 @@
  * faces; the manifold test of a configuration as stated above.
  */
 #include "dc_octree_tree.h"
+#include "tri_quality.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* Squared quality (area over the sum of squared sides) of triangle abc:
- * surface_nets.c's tri_quality, for the same diagonals. */
-static double tri_quality(const float *a, const float *b, const float *c)
-{
-    double u[3], w[3], x[3], l2 = 0;
-    for (int d = 0; d < 3; d++) {
-        u[d] = (double)b[d] - a[d];
-        w[d] = (double)c[d] - a[d];
-        x[d] = (double)c[d] - b[d];
-        l2 += u[d] * u[d] + w[d] * w[d] + x[d] * x[d];
-    }
-    double n0 = u[1] * w[2] - u[2] * w[1], n1 = u[2] * w[0] - u[0] * w[2],
-           n2 = u[0] * w[1] - u[1] * w[0];
-    double area2sq = n0 * n0 + n1 * n1 + n2 * n2;
-    return l2 > 0 ? area2sq / (l2 * l2) : 0.0;
-}
 
 /* The polygon of the crossed edge whose cells' leaves are id[0..3] (counter-
  * clockwise around the edge's axis): written to `out` unless NULL; returns

@@ -27,6 +27,7 @@
  * on any thread count.
  */
 #include "common.h"
+#include "tri_quality.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -310,23 +311,6 @@ static uint32_t face_vertex(const cell_rec *owner, int axis, int e)
         if (FACE_SIDES[2 * axis][t] == e)
             return owner->fbase[axis] + (uint32_t)split_group(split, t);
     return NO_VERTEX; /* not reached: the edge lies on the face */
-}
-
-static double tri_quality(const float *p0, const float *p1, const float *p2)
-{
-    double u[3], v[3], w[3], n[3];
-    for (int a = 0; a < 3; a++) {
-        u[a] = (double)p1[a] - p0[a];
-        v[a] = (double)p2[a] - p0[a];
-        w[a] = (double)p2[a] - p1[a];
-    }
-    n[0] = u[1] * v[2] - u[2] * v[1];
-    n[1] = u[2] * v[0] - u[0] * v[2];
-    n[2] = u[0] * v[1] - u[1] * v[0];
-    double area2 = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    double l2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2] + v[0] * v[0] + v[1] * v[1] +
-                v[2] * v[2] + w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-    return l2 > 0 ? area2 / l2 : 0;
 }
 
 static void add_tri(label_ctx *c, uint32_t a, uint32_t b, uint32_t d, int32_t front,

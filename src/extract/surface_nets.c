@@ -53,6 +53,7 @@
 #include "cell_rows.h"
 #include "dual_grid.h"
 #include "methods.h"
+#include "tri_quality.h"
 
 #include <math.h>
 #include <string.h>
@@ -343,24 +344,6 @@ static void layer_cells(const sn_ctx *c, size_t k, const uint8_t *m0, const uint
             }
         }
     }
-}
-
-/* Squared quality of triangle abc, the quality being area over the sum of
- * squared sides (0 when degenerate, largest for an equilateral triangle);
- * squared to save the square root, which keeps the order. */
-static double tri_quality(const float *a, const float *b, const float *c)
-{
-    double u[3], w[3], x[3], l2 = 0;
-    for (int d = 0; d < 3; d++) {
-        u[d] = (double)b[d] - a[d];
-        w[d] = (double)c[d] - a[d];
-        x[d] = (double)c[d] - b[d];
-        l2 += u[d] * u[d] + w[d] * w[d] + x[d] * x[d];
-    }
-    double n0 = u[1] * w[2] - u[2] * w[1], n1 = u[2] * w[0] - u[0] * w[2],
-           n2 = u[0] * w[1] - u[1] * w[0];
-    double area2sq = n0 * n0 + n1 * n1 + n2 * n2;
-    return l2 > 0 ? area2sq / (l2 * l2) : 0.0;
 }
 
 /* Writes the two triangles of quad (q0, q1, q2, q3), counter-clockwise seen
