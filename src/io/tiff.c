@@ -327,6 +327,21 @@ static isosurf_status open_tiff(const char *path, tiff_errors *e, uint64_t *file
     return ISOSURF_OK;
 }
 
+/* Opens one slice file and counts its pages (scan_pages); on success the
+ * caller closes *t. `e` must outlive the handle (libtiff reports into it). */
+static isosurf_status open_scanned(const char *path, tiff_errors *e, TIFF **t, tiff_page *first,
+                                   isosurf_dtype *dtype, size_t dims[3], isosurf_error *err)
+{
+    uint64_t size;
+    isosurf_status st = open_tiff(path, e, &size, t, err);
+    if (st)
+        return st;
+    st = scan_pages(path, *t, size, first, dtype, dims, err);
+    if (st)
+        TIFFClose(*t);
+    return st;
+}
+
 /* A folder of TIFF files, each one slice or several (pages), stacked in the
  * natural order of their names. Every page of every file must have the
  * first file's size and sample type. Two passes: the page counts and sizes
@@ -348,17 +363,13 @@ static isosurf_status read_folder(const char *path, const isosurf_read_options *
         st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
     for (size_t i = 0; !st && i < list.count; i++) {
         tiff_errors e;
-        uint64_t size;
         TIFF *t;
-        if ((st = open_tiff(list.paths[i], &e, &size, &t, err)))
-            break;
         tiff_page first;
         isosurf_dtype dtype;
         size_t d[3];
-        st = scan_pages(list.paths[i], t, size, &first, &dtype, d, err);
-        TIFFClose(t);
-        if (st)
+        if ((st = open_scanned(list.paths[i], &e, &t, &first, &dtype, d, err)))
             break;
+        TIFFClose(t);
         if (i == 0) {
             page0 = first;
             dtype0 = dtype;
@@ -388,16 +399,14 @@ static isosurf_status read_folder(const char *path, const isosurf_read_options *
     size_t page_bytes = st ? 0 : bytes / dims[2], z = 0;
     for (size_t i = 0; !st && i < list.count; i++) {
         tiff_errors e;
-        uint64_t size;
         TIFF *t;
-        if ((st = open_tiff(list.paths[i], &e, &size, &t, err)))
-            break;
-        /* The file may have changed since the first pass: count again. */
         tiff_page first;
         isosurf_dtype dtype;
         size_t d[3];
-        st = scan_pages(list.paths[i], t, size, &first, &dtype, d, err);
-        if (!st && (d[0] != dims[0] || d[1] != dims[1] || dtype != dtype0 || d[2] != pages[i]))
+        /* The file may have changed since the first pass: count again. */
+        if ((st = open_scanned(list.paths[i], &e, &t, &first, &dtype, d, err)))
+            break;
+        if (d[0] != dims[0] || d[1] != dims[1] || dtype != dtype0 || d[2] != pages[i])
             st = isosurf_fail(err, ISOSURF_ERR_IO, "%s: the file changed while it was read",
                               list.paths[i]);
         if (!st)
