@@ -45,11 +45,13 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/view_assets.c
   DEPENDS src/view/embed.cmake src/view/viewer.html src/view/viewer.js VERBATIM)
 target_sources(isosurf PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/view_assets.c)
 # The extraction loops are written to vectorise (mask and column-code passes);
-# -O3 lets gcc do it (and unrolls the quadric arithmetic of decimate.c).
+# -O3 lets gcc do it (and unrolls the quadric arithmetic of decimate.c);
+# -fno-math-errno -fno-trapping-math let it vectorise sqrt and selects
+# (nothing here reads errno or the FP flags; no value changes).
 # Sanitizer builds keep their own flags.
 if(NOT ISOSURF_SANITIZE)
   file(GLOB ISOSURF_HOT_SOURCES CONFIGURE_DEPENDS src/extract/*.c src/mesh/decimate.c)
-  set_source_files_properties(${ISOSURF_HOT_SOURCES} PROPERTIES COMPILE_OPTIONS "-O3")
+  set_source_files_properties(${ISOSURF_HOT_SOURCES} PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
 endif()
 target_include_directories(isosurf PUBLIC include PRIVATE src/core)
 target_link_libraries(isosurf PRIVATE ZLIB::ZLIB PNG::PNG m)

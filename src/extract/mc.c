@@ -50,9 +50,17 @@ typedef struct plan_memo {
     plan_memo_entry entry[PLAN_MEMO_SIZE];
 } plan_memo;
 
+/* Crossed edges along one axis waiting for their vertices, handed to the
+ * kernel a batch at a time (a batch spans rows, so the kernel's vector
+ * loops run long). */
+typedef struct edge_list {
+    uint32_t i[MC_EDGE_BATCH], j[MC_EDGE_BATCH], v[MC_EDGE_BATCH];
+    size_t n;
+} edge_list;
+
 typedef struct mc_scratch {
     uint8_t *bytes;    /* one row of 0/1 bytes, nx + 8 (masks without AVX2) */
-    uint32_t *row_i[2], *row_v[2]; /* one row's crossed edges: x and slot */
+    edge_list pending[2]; /* x and y edges of a plane, or z edges of a layer */
     uint64_t *bits[2]; /* inside masks of the layer's two planes (bit_rows.h) */
     uint32_t *xid[2], *yid[2], *zid;
     plan_memo *memo;   /* mc33 only */
@@ -63,8 +71,6 @@ static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
     (void)vctx;
     mc_scratch *s = vs;
     for (int p = 0; p < 2; p++) {
-        isosurf_free(a, s->row_i[p]);
-        isosurf_free(a, s->row_v[p]);
         isosurf_free(a, s->bits[p]);
         isosurf_free(a, s->xid[p]);
         isosurf_free(a, s->yid[p]);
@@ -84,8 +90,6 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
         return NULL;
     int ok = (s->bytes = isosurf_alloc(a, c->nx + 8)) != NULL;
     for (int p = 0; p < 2; p++) {
-        ok &= (s->row_i[p] = isosurf_alloc(a, c->nx * sizeof(uint32_t))) != NULL;
-        ok &= (s->row_v[p] = isosurf_alloc(a, c->nx * sizeof(uint32_t))) != NULL;
         ok &= (s->bits[p] = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
         ok &= (s->xid[p] = isosurf_alloc(a, plane * sizeof(uint32_t))) != NULL;
         ok &= (s->yid[p] = isosurf_alloc(a, plane * sizeof(uint32_t))) != NULL;
@@ -254,18 +258,36 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
     }
 }
 
+static void edge_list_flush(const mc_ctx *c, edge_list *l, int axis, size_t k,
+                            isosurf_mesh *mesh)
+{
+    if (l->n)
+        c->kernel->edge_vertices(c, axis, k, l->i, l->j, l->v, l->n, mesh);
+    l->n = 0;
+}
+
+static inline void edge_list_push(const mc_ctx *c, edge_list *l, int axis, size_t k, size_t i,
+                                  size_t j, size_t v, isosurf_mesh *mesh)
+{
+    l->i[l->n] = (uint32_t)i;
+    l->j[l->n] = (uint32_t)j;
+    l->v[l->n] = (uint32_t)v;
+    if (++l->n == MC_EDGE_BATCH)
+        edge_list_flush(c, l, axis, k, mesh);
+}
+
 /* Numbers the crossed x and y edges of plane k from `first`, in output
  * order (raster order, the x edge before the y edge at each sample), and
- * writes their vertices (a row at a time) if `write`. */
+ * writes their vertices (a batch at a time) if `write`. */
 ISOSURF_HOT static void plane_ids(const mc_ctx *c, mc_scratch *s, size_t k, const uint64_t *m,
                                   uint32_t *xid, uint32_t *yid, size_t first, int write,
                                   isosurf_mesh *mesh)
 {
     size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx), v = first;
+    edge_list *xs_out = &s->pending[0], *ys_out = &s->pending[1];
     for (size_t j = 0; j < ny; j++) {
         const uint64_t *r = m + j * rw;
         int has_next_row = j + 1 < ny;
-        size_t nxs = 0, nys = 0;
         for (size_t w = 0; w + 1 < rw; w++) {
             uint64_t xs = bit_x_crossings(r, w, bit_cell_mask(nx, w));
             uint64_t ys = has_next_row ? r[w] ^ r[w + rw] : 0;
@@ -273,24 +295,20 @@ ISOSURF_HOT static void plane_ids(const mc_ctx *c, mc_scratch *s, size_t k, cons
                 unsigned b = bit_lowest(u);
                 size_t i = 64 * w + b, at = j * nx + i;
                 if ((xs >> b) & 1) {
-                    s->row_i[0][nxs] = (uint32_t)i;
-                    s->row_v[0][nxs++] = (uint32_t)v;
+                    if (write)
+                        edge_list_push(c, xs_out, 0, k, i, j, v, mesh);
                     xid[at] = (uint32_t)v++;
                 }
                 if ((ys >> b) & 1) {
-                    s->row_i[1][nys] = (uint32_t)i;
-                    s->row_v[1][nys++] = (uint32_t)v;
+                    if (write)
+                        edge_list_push(c, ys_out, 1, k, i, j, v, mesh);
                     yid[at] = (uint32_t)v++;
                 }
             }
         }
-        if (write) {
-            if (nxs)
-                c->kernel->edge_vertices(c, 0, j, k, s->row_i[0], s->row_v[0], nxs, mesh);
-            if (nys)
-                c->kernel->edge_vertices(c, 1, j, k, s->row_i[1], s->row_v[1], nys, mesh);
-        }
     }
+    edge_list_flush(c, xs_out, 0, k, mesh);
+    edge_list_flush(c, ys_out, 1, k, mesh);
 }
 
 ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, mc_scratch *s, size_t k, const uint64_t *m0,
@@ -298,18 +316,15 @@ ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, mc_scratch *s, size_t k, co
                                     isosurf_mesh *mesh)
 {
     size_t nx = c->nx, rw = bit_row_words(nx), v = first;
-    for (size_t j = 0; j < c->ny; j++) {
-        size_t n = 0;
+    edge_list *out = &s->pending[0];
+    for (size_t j = 0; j < c->ny; j++)
         for (size_t w = 0; w + 1 < rw; w++)
             for (uint64_t zs = m0[j * rw + w] ^ m1[j * rw + w]; zs; zs &= zs - 1) {
                 size_t i = 64 * w + bit_lowest(zs);
-                s->row_i[0][n] = (uint32_t)i;
-                s->row_v[0][n++] = (uint32_t)v;
+                edge_list_push(c, out, 2, k, i, j, v, mesh);
                 zid[j * nx + i] = (uint32_t)v++;
             }
-        if (n)
-            c->kernel->edge_vertices(c, 2, j, k, s->row_i[0], s->row_v[0], n, mesh);
-    }
+    edge_list_flush(c, out, 2, k, mesh);
 }
 
 /* Emits the triangles of layer k from the edge ids of its two planes. */
@@ -359,6 +374,28 @@ ISOSURF_HOT static void layer_triangles(const mc_ctx *c, size_t k, const uint64_
     }
 }
 
+/* The normals of the vertices of plane k - 1 and layer k - 1 read plane k
+ * (central differences), before the cell loop has touched it: fetched in
+ * order ahead of them, its lines arrive as a stream instead of one miss
+ * per vertex. */
+static void prefetch_plane(const mc_ctx *c, size_t k)
+{
+    const ptrdiff_t s0 = c->stride[0];
+    size_t step = (size_t)(s0 < 0 ? -s0 : s0);
+    for (size_t j = 0; j < c->ny; j++) {
+        const char *row = c->base + (ptrdiff_t)j * c->stride[1] + (ptrdiff_t)k * c->stride[2];
+        if (step > 64) { /* a line per sample */
+            for (size_t i = 0; i < c->nx; i++)
+                __builtin_prefetch(row + (ptrdiff_t)i * s0, 0, 2);
+            continue;
+        }
+        const char *lo = s0 < 0 ? row + (ptrdiff_t)(c->nx - 1) * s0 : row;
+        for (size_t b = 0; b < c->nx * step; b += 64)
+            __builtin_prefetch(lo + b, 0, 2);
+        __builtin_prefetch(lo + (c->nx * step - 1), 0, 2); /* the row's last line */
+    }
+}
+
 ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
                                 const size_t *toff, isosurf_mesh *mesh)
 {
@@ -375,6 +412,8 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
     for (size_t k = k0; k < k1; k++) {
         size_t top = k + 1;
         c->kernel->mask_bits(c, top, s->bytes, m[1]);
+        if (c->with_normals && top + 1 < c->nz)
+            prefetch_plane(c, top + 1);
         if (c->layer_z[k])
             layer_z_ids(c, s, k, m[0], m[1], s->zid, voff[k] + c->plane_xy[k], mesh);
         /* Plane k+1 belongs to layer k+1, or to this layer if it is the last. */
@@ -405,7 +444,7 @@ static size_t mc_scratch_bytes(const void *vctx)
     const mc_ctx *c = vctx;
     size_t plane = c->nx * c->ny, words = bit_row_words(c->nx) * c->ny;
     size_t bytes = sizeof(mc_scratch) + (c->nx + 8) + 2 * words * sizeof(uint64_t) +
-                   4 * c->nx * sizeof(uint32_t) + 5 * plane * sizeof(uint32_t) + 12 * 16;
+                   5 * plane * sizeof(uint32_t) + 8 * 16;
     return bytes + (c->topological ? sizeof(plan_memo) + 16 : 0);
 }
 

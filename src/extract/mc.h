@@ -32,10 +32,10 @@ typedef struct mc_kernel {
     void (*mask_plane)(const struct mc_ctx *c, size_t k, uint8_t *mask);
     /* The same mask as bit rows (bit_rows.h); `bytes`: nx + 8 scratch. */
     void (*mask_bits)(const struct mc_ctx *c, size_t k, uint8_t *bytes, uint64_t *bits);
-    /* Writes the vertices of edges (i[q], j, k) -> +axis, q < n, to slots
+    /* Writes the vertices of edges (i[q], j[q], k) -> +axis, q < n, to slots
      * v[q] of the mesh. */
-    void (*edge_vertices)(const struct mc_ctx *c, int axis, size_t j, size_t k,
-                          const uint32_t *i, const uint32_t *v, size_t n, isosurf_mesh *mesh);
+    void (*edge_vertices)(const struct mc_ctx *c, int axis, size_t k, const uint32_t *i,
+                          const uint32_t *j, const uint32_t *v, size_t n, isosurf_mesh *mesh);
     /* Corner values of a cell relative to the level, inside positive (mc33). */
     void (*cell_values)(const struct mc_ctx *c, size_t i, size_t j, size_t k, double r[8]);
     /* Central-difference gradient of sample (i, j, k), raw units per world unit. */
@@ -89,6 +89,29 @@ int mc_mask_row_avx2(const mc_ctx *c, const char *row, uint64_t *words);
 /* The same for the n >= 1 contiguous samples at `p`: writes (n + 63) / 64
  * words, the bits past n in the last one 0. */
 int mc_mask_run_avx2(const mc_ctx *c, const char *p, size_t n, uint64_t *words);
+
+/*
+ * A batch of crossed grid edges of one plane, all along one axis, between the
+ * per-type loads (mc_kernel.h) and the shared arithmetic
+ * (mc_vertex_batch.c): the samples at both ends and, with normals, the
+ * gradients there, in arrays per quantity, so the interpolation, the
+ * normalisation (a square root and a division per vertex) and the
+ * conversions run as vector loops instead of one dependent chain per vertex.
+ * The arithmetic is the scalar one, operation for operation, so the output
+ * does not depend on the vector width.
+ */
+#define MC_EDGE_BATCH 64
+
+typedef struct mc_edge_batch {
+    double a[MC_EDGE_BATCH], b[MC_EDGE_BATCH]; /* samples at the edge's ends */
+    double g0[3][MC_EDGE_BATCH], g1[3][MC_EDGE_BATCH]; /* gradients there */
+} mc_edge_batch;
+
+/* Writes the vertices (and normals, if c->with_normals) of the n <= MC_EDGE_BATCH
+ * edges (is[q], js[q], k) -> +axis to slots vs[q], from the loaded batch. */
+void mc_edge_batch_write(const mc_ctx *c, int axis, size_t k, const uint32_t *is,
+                         const uint32_t *js, const uint32_t *vs, size_t n,
+                         const mc_edge_batch *b, isosurf_mesh *mesh);
 
 /* Kernels for each sample type, defined in mc_kernels.c. */
 extern const mc_kernel mc_kernels[ISOSURF_DTYPE_COUNT];

@@ -280,26 +280,62 @@ static void KNAME(vertex_dir)(const mc_ctx *c, size_t i, size_t j, size_t k, uns
     KNAME(vertex_at)(c, i, j, k, dir, v, mesh);
 }
 
-/* The vertices of the crossed grid edges (is[q], j, k) -> +axis, q < n, into
- * slots vs[q] (mc, mc33): a row at a time, so that the loop around the
- * inlined vertex_at keeps the row's invariants in registers. */
-ISOSURF_HOT static void KNAME(edge_vertices)(const mc_ctx *c, int axis, size_t j, size_t k,
-                                 const uint32_t *is, const uint32_t *vs, size_t n,
-                                 isosurf_mesh *mesh)
+/* Loads the batch (mc.h) of the n <= MC_EDGE_BATCH edges (is[q], js[q], k)
+ * -> + d: both end samples and, with normals, the gradients there, as
+ * edge_normal computes them. Inlined per axis, d constant. */
+static ISOSURF_ALWAYS_INLINE void KNAME(edge_batch_load)(const mc_ctx *c, unsigned dir, size_t k,
+                                                         const uint32_t *is, const uint32_t *js,
+                                                         size_t n, mc_edge_batch *b)
 {
-    switch (axis) {
-    case 0:
-        for (size_t q = 0; q < n; q++)
-            KNAME(vertex_at)(c, is[q], j, k, 1u, vs[q], mesh);
-        break;
-    case 1:
-        for (size_t q = 0; q < n; q++)
-            KNAME(vertex_at)(c, is[q], j, k, 2u, vs[q], mesh);
-        break;
-    default:
-        for (size_t q = 0; q < n; q++)
-            KNAME(vertex_at)(c, is[q], j, k, 4u, vs[q], mesh);
-        break;
+    const size_t d[3] = {dir & 1u, (dir >> 1) & 1u, (dir >> 2) & 1u};
+    const ptrdiff_t s0 = c->stride[0], s1 = c->stride[1];
+    const char *plane = c->base + (ptrdiff_t)k * c->stride[2];
+    const ptrdiff_t step =
+        (ptrdiff_t)d[0] * s0 + (ptrdiff_t)d[1] * s1 + (ptrdiff_t)d[2] * c->stride[2];
+    for (size_t q = 0; q < n; q++) {
+        const char *p = plane + (ptrdiff_t)js[q] * s1 + (ptrdiff_t)is[q] * s0;
+        b->a[q] = (double)KNAME(load)(p);
+        b->b[q] = (double)KNAME(load)(p + step);
+    }
+    if (!c->with_normals)
+        return;
+    /* Both ends at least one sample from every border (edge_normal's test:
+     * i - 1 wraps for i = 0, so one unsigned compare per axis). */
+    const int inner_k = k - 1 < c->nz - 2 - d[2];
+    const size_t inner_i = c->nx - 2 - d[0], inner_j = c->ny - 2 - d[1];
+    for (size_t q = 0; q < n; q++) {
+        size_t i = is[q], j = js[q];
+        const char *p = plane + (ptrdiff_t)j * s1 + (ptrdiff_t)i * s0;
+        double g0[3], g1[3];
+        if (likely(inner_k && i - 1 < inner_i && j - 1 < inner_j)) {
+            KNAME(gradient_inner)(c, p, g0);
+            KNAME(gradient_inner)(c, p + step, g1);
+        } else {
+            KNAME(gradient)(c, i, j, k, g0);
+            KNAME(gradient)(c, i + d[0], j + d[1], k + d[2], g1);
+        }
+        for (int a = 0; a < 3; a++) {
+            b->g0[a][q] = g0[a];
+            b->g1[a][q] = g1[a];
+        }
+    }
+}
+
+/* The vertices of the crossed grid edges (is[q], js[q], k) -> +axis, q < n,
+ * into slots vs[q] (mc, mc33, caps), in batches (mc.h). */
+ISOSURF_HOT static void KNAME(edge_vertices)(const mc_ctx *c, int axis, size_t k,
+                                             const uint32_t *is, const uint32_t *js,
+                                             const uint32_t *vs, size_t n, isosurf_mesh *mesh)
+{
+    mc_edge_batch b;
+    for (size_t q = 0; q < n; q += MC_EDGE_BATCH) {
+        size_t m = n - q < MC_EDGE_BATCH ? n - q : MC_EDGE_BATCH;
+        switch (axis) {
+        case 0: KNAME(edge_batch_load)(c, 1u, k, is + q, js + q, m, &b); break;
+        case 1: KNAME(edge_batch_load)(c, 2u, k, is + q, js + q, m, &b); break;
+        default: KNAME(edge_batch_load)(c, 4u, k, is + q, js + q, m, &b); break;
+        }
+        mc_edge_batch_write(c, axis, k, is + q, js + q, vs + q, m, &b, mesh);
     }
 }
 
