@@ -374,28 +374,6 @@ ISOSURF_HOT static void layer_triangles(const mc_ctx *c, size_t k, const uint64_
     }
 }
 
-/* The normals of the vertices of plane k - 1 and layer k - 1 read plane k
- * (central differences), before the cell loop has touched it: fetched in
- * order ahead of them, its lines arrive as a stream instead of one miss
- * per vertex. */
-static void prefetch_plane(const mc_ctx *c, size_t k)
-{
-    const ptrdiff_t s0 = c->stride[0];
-    size_t step = (size_t)(s0 < 0 ? -s0 : s0);
-    for (size_t j = 0; j < c->ny; j++) {
-        const char *row = c->base + (ptrdiff_t)j * c->stride[1] + (ptrdiff_t)k * c->stride[2];
-        if (step > 64) { /* a line per sample */
-            for (size_t i = 0; i < c->nx; i++)
-                __builtin_prefetch(row + (ptrdiff_t)i * s0, 0, 2);
-            continue;
-        }
-        const char *lo = s0 < 0 ? row + (ptrdiff_t)(c->nx - 1) * s0 : row;
-        for (size_t b = 0; b < c->nx * step; b += 64)
-            __builtin_prefetch(lo + b, 0, 2);
-        __builtin_prefetch(lo + (c->nx * step - 1), 0, 2); /* the row's last line */
-    }
-}
-
 ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
                                 const size_t *toff, isosurf_mesh *mesh)
 {
@@ -412,8 +390,6 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
     for (size_t k = k0; k < k1; k++) {
         size_t top = k + 1;
         c->kernel->mask_bits(c, top, s->bytes, m[1]);
-        if (c->with_normals && top + 1 < c->nz)
-            prefetch_plane(c, top + 1);
         if (c->layer_z[k])
             layer_z_ids(c, s, k, m[0], m[1], s->zid, voff[k] + c->plane_xy[k], mesh);
         /* Plane k+1 belongs to layer k+1, or to this layer if it is the last. */
