@@ -57,7 +57,7 @@ typedef struct mc_ctx {
     double level;        /* level in raw sample units, for interpolation */
     mc_threshold thr;    /* inside: flip ? v <= thr : v >= thr */
     int flip;
-    double thr_value;    /* thr as a double (exact), for the volume index's test */
+    double thr_value;    /* thr as a double (exact): the inside test on a double sample */
     const struct isosurf_volume_index *index; /* NULL: none (volume_index.h) */
     double normal_sign;  /* outward normal = normal_sign * grad(raw) */
     int with_normals;

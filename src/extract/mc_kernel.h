@@ -233,7 +233,7 @@ static inline void KNAME(edge_normal)(const mc_ctx *c, const char *p, ptrdiff_t 
     } else {
         /* No usable gradient: along the edge (in index space), from its
          * inside end to its outside end. */
-        int first_inside = c->flip ? a <= c->level : a >= c->level;
+        int first_inside = c->flip ? a <= c->thr_value : a >= c->thr_value;
         float u = (float)(1.0 / sqrt((double)(d[0] + d[1] + d[2])));
         for (int q = 0; q < 3; q++)
             nout[q] = d[q] ? (first_inside ? u : -u) : 0.0f;

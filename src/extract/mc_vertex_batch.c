@@ -76,7 +76,7 @@ ISOSURF_HOT void mc_edge_batch_write(const mc_ctx *c, int axis, size_t k, const 
         } else {
             /* No usable gradient: along the edge, from its inside end to its
              * outside end. */
-            int first_inside = c->flip ? b->a[q] <= c->level : b->a[q] >= c->level;
+            int first_inside = c->flip ? b->a[q] <= c->thr_value : b->a[q] >= c->thr_value;
             p[0] = p[1] = p[2] = 0.0f;
             p[axis] = first_inside ? 1.0f : -1.0f;
         }
