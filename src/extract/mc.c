@@ -272,6 +272,19 @@ static inline void edge_list_push(const mc_ctx *c, edge_list *l, int axis, size_
     l->i[l->n] = (uint32_t)i;
     l->j[l->n] = (uint32_t)j;
     l->v[l->n] = (uint32_t)v;
+    /* The normal's gradients will read the planes on both sides of the
+     * edge's ends, which the cell loop has not touched for a layer or more
+     * (out of L1 and L2): their lines are requested now, a batch ahead of
+     * the reads, so the misses overlap. */
+    if (c->with_normals) {
+        const char *p = c->base + (ptrdiff_t)i * c->stride[0] + (ptrdiff_t)j * c->stride[1] +
+                        (ptrdiff_t)k * c->stride[2];
+        ptrdiff_t s2 = c->stride[2], e = c->stride[axis];
+        __builtin_prefetch(p - s2);
+        __builtin_prefetch(p + s2);
+        __builtin_prefetch(p + e - s2);
+        __builtin_prefetch(p + e + s2);
+    }
     if (++l->n == MC_EDGE_BATCH)
         edge_list_flush(c, l, axis, k, mesh);
 }

@@ -292,18 +292,6 @@ static ISOSURF_ALWAYS_INLINE void KNAME(edge_batch_load)(const mc_ctx *c, unsign
     const char *plane = c->base + (ptrdiff_t)k * c->stride[2];
     const ptrdiff_t step =
         (ptrdiff_t)d[0] * s0 + (ptrdiff_t)d[1] * s1 + (ptrdiff_t)d[2] * c->stride[2];
-    const ptrdiff_t s2 = c->stride[2];
-    /* The gradients read the planes on both sides, which the cell loop has
-     * not touched for a layer or more (out of L1 and L2): their lines for the
-     * whole batch are requested first, so the misses overlap. */
-    if (c->with_normals)
-        for (size_t q = 0; q < n; q++) {
-            const char *p = plane + (ptrdiff_t)js[q] * s1 + (ptrdiff_t)is[q] * s0;
-            __builtin_prefetch(p - s2);
-            __builtin_prefetch(p + s2);
-            __builtin_prefetch(p + step - s2);
-            __builtin_prefetch(p + step + s2);
-        }
     for (size_t q = 0; q < n; q++) {
         const char *p = plane + (ptrdiff_t)js[q] * s1 + (ptrdiff_t)is[q] * s0;
         b->a[q] = (double)KNAME(load)(p);
