@@ -114,4 +114,47 @@ static inline unsigned bit_cell_code(const bit_cell_rows *q, size_t w, unsigned 
     return code;
 }
 
+/*
+ * Pair rows, for the case codes of the cell loop (mc.c). Pair row j of a
+ * plane interleaves rows j and j + 1: sample i of row j at bit 2i, of row
+ * j + 1 at bit 2i + 1, in bit_pair_words(nx) words (the last two 0). The
+ * four corners of cell i in the plane are then the nibble at bit 2i, in the
+ * order (x, y) = (0, 0), (0, 1), (1, 0), (1, 1): one unaligned load from byte
+ * i / 4 (little-endian: x86-64 only, where the pairs are made) and a shift.
+ * The interleave is made with BMI2's pdep (pairs_bmi2.c), once per plane;
+ * bit_pair_row is the same in portable C, for the tests.
+ */
+static inline size_t bit_pair_words(size_t nx)
+{
+    return 2 * bit_row_words(nx);
+}
+
+/* Bits 0..31 of x spread to the even bits. */
+static inline uint64_t bit_spread_even(uint64_t x)
+{
+    x &= 0xffffffffull;
+    x = (x | x << 16) & 0x0000ffff0000ffffull;
+    x = (x | x << 8) & 0x00ff00ff00ff00ffull;
+    x = (x | x << 4) & 0x0f0f0f0f0f0f0f0full;
+    x = (x | x << 2) & 0x3333333333333333ull;
+    return (x | x << 1) & 0x5555555555555555ull;
+}
+
+/* Pair row of rows a and b (rw words each) into 2 * rw words. */
+static inline void bit_pair_row(const uint64_t *a, const uint64_t *b, size_t rw, uint64_t *out)
+{
+    for (size_t w = 0; w < rw; w++) {
+        out[2 * w] = bit_spread_even(a[w]) | bit_spread_even(b[w]) << 1;
+        out[2 * w + 1] = bit_spread_even(a[w] >> 32) | bit_spread_even(b[w] >> 32) << 1;
+    }
+}
+
+/* The corners of cell i in a pair row: bits (x, y) at bit 2x + y. */
+static inline unsigned bit_pair_nibble(const uint64_t *pair_row, size_t i)
+{
+    uint64_t x;
+    memcpy(&x, (const unsigned char *)pair_row + (i >> 2), 8);
+    return (unsigned)(x >> (2 * (i & 3))) & 15u;
+}
+
 #endif /* ISOSURF_BIT_ROWS_H */

@@ -13,13 +13,25 @@
  * in table (or plan) order.
  *
  * Per thread the emit pass keeps, for the two planes of the current layer,
- * the inside masks as bit rows (bit_rows.h) and a vertex id per x, y and z edge (u32, nx*ny
- * each), so a cell's twelve edge ids are plain array reads. A slab recomputes
- * the ids of the plane above its last layer (owned by the next slab) instead
- * of waiting for it: the ids follow from the pass-1 counts alone.
+ * the inside masks as bit rows (bit_rows.h) and a vertex id per x, y and z
+ * edge (u32, in one block of MC_ID_STRIDE ids per plane sample, mc_cells.h),
+ * so a cell's twelve edge ids sit at fixed offsets from its sample's ids. A
+ * slab recomputes the ids of the plane above its last layer (owned by the
+ * next slab) instead of waiting for it: the ids follow from the pass-1
+ * counts alone.
+ *
+ * The cell loop (both passes): a cell row's active cells are one word
+ * expression of the four sample rows around it (bit_active_cells), and an
+ * active cell's case code, in pair order (mc_cells.h), is two nibbles of the
+ * pair rows of its planes (bit_rows.h: rows j and j + 1 interleaved, made
+ * once per plane with pdep where it is fast), or else gathered from the
+ * four bit rows and permuted. The table in pair order gives the triangle
+ * count, and each triangle corner as an offset into the id block. Layers
+ * without a crossed edge are skipped.
  */
 #include "bit_rows.h"
 #include "mc.h"
+#include "mc_cells.h"
 #include "cap.h"
 #include "methods.h"
 
@@ -50,11 +62,20 @@ typedef struct plan_memo {
     plan_memo_entry entry[PLAN_MEMO_SIZE];
 } plan_memo;
 
+/* mc and mc33's context: the kernels' (first, so that the kernels and the
+ * cap take it as an mc_ctx) and the cell loop's tables. */
+typedef struct cube_ctx {
+    mc_ctx mc;
+    int pair_rows; /* case codes from pair rows (pdep), else per cell */
+    mc_cells cells;
+} cube_ctx;
+
 typedef struct mc_scratch {
     uint8_t *bytes;    /* one row of 0/1 bytes, nx + 8 (masks without AVX2) */
     uint32_t *row_i[2], *row_v[2]; /* one row's crossed edges: x and slot */
     uint64_t *bits[2]; /* inside masks of the layer's two planes (bit_rows.h) */
-    uint32_t *xid[2], *yid[2], *zid;
+    uint64_t *pairs[2]; /* their pair rows (bit_rows.h), with pair_rows */
+    uint32_t *ids;     /* vertex ids, MC_ID_STRIDE per plane sample (mc_cells.h) */
     plan_memo *memo;   /* mc33 only */
 } mc_scratch;
 
@@ -66,10 +87,9 @@ static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
         isosurf_free(a, s->row_i[p]);
         isosurf_free(a, s->row_v[p]);
         isosurf_free(a, s->bits[p]);
-        isosurf_free(a, s->xid[p]);
-        isosurf_free(a, s->yid[p]);
+        isosurf_free(a, s->pairs[p]);
     }
-    isosurf_free(a, s->zid);
+    isosurf_free(a, s->ids);
     isosurf_free(a, s->bytes);
     isosurf_free(a, s->memo);
     isosurf_free(a, s);
@@ -77,8 +97,10 @@ static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
 
 static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
 {
-    const mc_ctx *c = vctx;
+    const cube_ctx *x = vctx;
+    const mc_ctx *c = &x->mc;
     size_t plane = c->nx * c->ny, words = bit_row_words(c->nx) * c->ny;
+    size_t pair_words = bit_pair_words(c->nx) * c->ny;
     mc_scratch *s = isosurf_calloc(a, 1, sizeof *s);
     if (!s)
         return NULL;
@@ -87,10 +109,10 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
         ok &= (s->row_i[p] = isosurf_alloc(a, c->nx * sizeof(uint32_t))) != NULL;
         ok &= (s->row_v[p] = isosurf_alloc(a, c->nx * sizeof(uint32_t))) != NULL;
         ok &= (s->bits[p] = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
-        ok &= (s->xid[p] = isosurf_alloc(a, plane * sizeof(uint32_t))) != NULL;
-        ok &= (s->yid[p] = isosurf_alloc(a, plane * sizeof(uint32_t))) != NULL;
+        if (x->pair_rows)
+            ok &= (s->pairs[p] = isosurf_alloc(a, pair_words * sizeof(uint64_t))) != NULL;
     }
-    ok &= (s->zid = isosurf_alloc(a, plane * sizeof(uint32_t))) != NULL;
+    ok &= (s->ids = isosurf_alloc(a, MC_ID_STRIDE * plane * sizeof(uint32_t))) != NULL;
     if (c->topological && (s->memo = isosurf_alloc(a, sizeof *s->memo)) != NULL)
         memset(s->memo->key, 0, sizeof s->memo->key); /* the entries stay untouched */
     ok &= !c->topological || s->memo != NULL;
@@ -212,33 +234,99 @@ static void interior_vertex(const mc_ctx *c, size_t i, size_t j, size_t k, const
     }
 }
 
-ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, slab_counts *counts)
+/* Makes the pair rows of buffer b's plane unless they are made. */
+static void make_pairs(const mc_ctx *c, mc_scratch *s, int b, int made[2])
 {
-    mc_ctx *c = vctx;
-    mc_scratch *s = vs;
-    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
-    uint64_t *m0 = s->bits[0], *m1 = s->bits[1];
-    c->kernel->mask_bits(c, k0, s->bytes, m0);
-    for (size_t k = k0; k < k1; k++) {
-        c->kernel->mask_bits(c, k + 1, s->bytes, m1);
-        size_t xy = count_plane_edges(c, m0), z = count_plane_diff(m0, m1, ny * rw), tris = 0;
-        size_t interior = 0;
-        for (size_t j = 0; j + 1 < ny; j++) {
-            bit_cell_rows q = cell_rows_at(m0, m1, j, rw);
-            for (size_t w = 0; w + 1 < rw; w++) {
-                for (uint64_t act = bit_active_cells(&q, w, bit_cell_mask(nx, w)); act;
-                     act &= act - 1) {
-                    unsigned b = bit_lowest(act), code = bit_cell_code(&q, w, b);
-                    if (!c->topological || c->simple[code]) {
-                        tris += c->table.triangle_count[code];
-                    } else {
-                        mc33_plan plan;
-                        topological_cell(c, s->memo, 64 * w + b, j, k, code, &plan);
-                        tris += (size_t)plan.triangle_count;
-                        interior += (size_t)plan.interior_count;
-                    }
+    if (!made[b])
+        mc_pair_plane_bmi2(s->bits[b], c->nx, c->ny, s->pairs[b]);
+    made[b] = 1;
+}
+
+/* The pair-order case code of the active cell at bit b of word w of a cell
+ * row: from the pair rows of its planes (pw0, pw1: their bytes of word w),
+ * or from its bit rows q. */
+static ISOSURF_ALWAYS_INLINE unsigned cell_code(int pairs, const bit_cell_rows *q,
+                                                const uint8_t *pw0, const uint8_t *pw1, size_t w,
+                                                unsigned b)
+{
+    if (pairs) {
+        uint64_t n0, n1;
+        memcpy(&n0, pw0 + (b >> 2), 8);
+        memcpy(&n1, pw1 + (b >> 2), 8);
+        unsigned sh = 2 * (b & 3);
+        return ((unsigned)(n0 >> sh) & 15u) | ((unsigned)(n1 >> sh) & 15u) << 4;
+    }
+    return mc_pair_order(bit_cell_code(q, w, b));
+}
+
+/* Byte of pair row pr at the start of word w's cells. */
+static inline const uint8_t *pair_bytes(const uint64_t *pr, size_t w)
+{
+    return (const uint8_t *)pr + 16 * w;
+}
+
+/* Pass 1's cell loop of layer k (planes in buffers lo and lo ^ 1): the
+ * triangles, and mc33's interior vertices in *interior. `pairs` and
+ * `topological` are constants where it is inlined. */
+static ISOSURF_ALWAYS_INLINE size_t count_cells(const cube_ctx *x, mc_scratch *s, size_t k,
+                                                int lo, int pairs, int topological,
+                                                size_t *interior)
+{
+    const mc_ctx *c = &x->mc;
+    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx), pw = bit_pair_words(nx), tris = 0;
+    const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
+    const uint8_t *count = x->cells.triangle_count, *simple = x->cells.simple;
+    for (size_t j = 0; j + 1 < ny; j++) {
+        bit_cell_rows q = cell_rows_at(m0, m1, j, rw);
+        const uint64_t *pr0 = pairs ? s->pairs[lo] + j * pw : NULL;
+        const uint64_t *pr1 = pairs ? s->pairs[lo ^ 1] + j * pw : NULL;
+        for (size_t w = 0; w + 1 < rw; w++) {
+            uint64_t act = bit_active_cells(&q, w, bit_cell_mask(nx, w));
+            if (!act)
+                continue;
+            const uint8_t *pw0 = pairs ? pair_bytes(pr0, w) : NULL;
+            const uint8_t *pw1 = pairs ? pair_bytes(pr1, w) : NULL;
+            for (; act; act &= act - 1) {
+                unsigned b = bit_lowest(act), code = cell_code(pairs, &q, pw0, pw1, w, b);
+                if (!topological || simple[code]) {
+                    tris += count[code];
+                } else {
+                    mc33_plan plan;
+                    topological_cell(c, s->memo, 64 * w + b, j, k, mc_pair_order(code), &plan);
+                    tris += (size_t)plan.triangle_count;
+                    *interior += (size_t)plan.interior_count;
                 }
             }
+        }
+    }
+    return tris;
+}
+
+ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, slab_counts *counts)
+{
+    cube_ctx *x = vctx;
+    mc_ctx *c = &x->mc;
+    mc_scratch *s = vs;
+    size_t ny = c->ny, rw = bit_row_words(c->nx);
+    int lo = 0, made[2] = {0, 0}; /* buffer of plane k; pair rows made */
+    c->kernel->mask_bits(c, k0, s->bytes, s->bits[lo]);
+    for (size_t k = k0; k < k1; k++) {
+        int hi = lo ^ 1;
+        c->kernel->mask_bits(c, k + 1, s->bytes, s->bits[hi]);
+        made[hi] = 0;
+        const uint64_t *m0 = s->bits[lo], *m1 = s->bits[hi];
+        size_t xy = count_plane_edges(c, m0), z = count_plane_diff(m0, m1, ny * rw), tris = 0;
+        size_t interior = 0;
+        /* No crossed edge in plane k nor between k and k + 1 (so none in
+         * k + 1 either): every cell is on one side. */
+        if (xy + z && x->pair_rows) {
+            make_pairs(c, s, lo, made);
+            make_pairs(c, s, hi, made);
+            tris = c->topological ? count_cells(x, s, k, lo, 1, 1, &interior)
+                                  : count_cells(x, s, k, lo, 1, 0, &interior);
+        } else if (xy + z) {
+            tris = c->topological ? count_cells(x, s, k, lo, 0, 1, &interior)
+                                  : count_cells(x, s, k, lo, 0, 0, &interior);
         }
         c->plane_xy[k] = xy;
         c->layer_z[k] = z;
@@ -248,15 +336,14 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
             c->plane_xy[k + 1] = count_plane_edges(c, m1);
             counts[k].vertices += c->plane_xy[k + 1];
         }
-        uint64_t *t = m0;
-        m0 = m1;
-        m1 = t;
+        lo = hi;
     }
 }
 
 /* Numbers the crossed x and y edges of plane k from `first`, in output
  * order (raster order, the x edge before the y edge at each sample), and
- * writes their vertices (a row at a time) if `write`. */
+ * writes their vertices (a row at a time) if `write`. The id of sample
+ * (i, j)'s edges goes to xid / yid[MC_ID_STRIDE * (j * nx + i)]. */
 ISOSURF_HOT static void plane_ids(const mc_ctx *c, mc_scratch *s, size_t k, const uint64_t *m,
                                   uint32_t *xid, uint32_t *yid, size_t first, int write,
                                   isosurf_mesh *mesh)
@@ -271,7 +358,7 @@ ISOSURF_HOT static void plane_ids(const mc_ctx *c, mc_scratch *s, size_t k, cons
             uint64_t ys = has_next_row ? r[w] ^ r[w + rw] : 0;
             for (uint64_t u = xs | ys; u; u &= u - 1) {
                 unsigned b = bit_lowest(u);
-                size_t i = 64 * w + b, at = j * nx + i;
+                size_t i = 64 * w + b, at = MC_ID_STRIDE * (j * nx + i);
                 if ((xs >> b) & 1) {
                     s->row_i[0][nxs] = (uint32_t)i;
                     s->row_v[0][nxs++] = (uint32_t)v;
@@ -293,6 +380,7 @@ ISOSURF_HOT static void plane_ids(const mc_ctx *c, mc_scratch *s, size_t k, cons
     }
 }
 
+/* The same for the z edges of layer k, into zid[MC_ID_STRIDE * (j * nx + i)]. */
 ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, mc_scratch *s, size_t k, const uint64_t *m0,
                                     const uint64_t *m1, uint32_t *zid, size_t first,
                                     isosurf_mesh *mesh)
@@ -305,96 +393,123 @@ ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, mc_scratch *s, size_t k, co
                 size_t i = 64 * w + bit_lowest(zs);
                 s->row_i[0][n] = (uint32_t)i;
                 s->row_v[0][n++] = (uint32_t)v;
-                zid[j * nx + i] = (uint32_t)v++;
+                zid[MC_ID_STRIDE * (j * nx + i)] = (uint32_t)v++;
             }
         if (n)
             c->kernel->edge_vertices(c, 2, j, k, s->row_i[0], s->row_v[0], n, mesh);
     }
 }
 
-/* Emits the triangles of layer k from the edge ids of its two planes. */
-ISOSURF_HOT static void layer_triangles(const mc_ctx *c, size_t k, const uint64_t *m0,
-                                        const uint64_t *m1, uint32_t *const xid[2],
-                                        uint32_t *const yid[2], const uint32_t *zid,
-                                        plan_memo *memo, size_t interior_first, isosurf_mesh *mesh,
-                                        uint32_t *out)
+/* Emits the triangles of layer k (planes in buffers lo and lo ^ 1) from the
+ * id block. `pairs` and `topological` are constants where it is inlined. */
+static ISOSURF_ALWAYS_INLINE void emit_cells(const cube_ctx *x, mc_scratch *s, size_t k, int lo,
+                                             int pairs, int topological, size_t interior_first,
+                                             isosurf_mesh *mesh, uint32_t *out)
 {
-    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
+    const mc_ctx *c = &x->mc;
+    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx), pw = bit_pair_words(nx);
+    const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
+    const mc_cell_ids *table = x->cells.ids[k & 1];
+    const ptrdiff_t *edge = x->cells.edge[k & 1];
+    const uint8_t *simple = x->cells.simple;
     for (size_t j = 0; j + 1 < ny; j++) {
-        /* Base of each cell edge's id array for this row (edge numbering of
-         * mc_table.h), indexed by i. */
-        const uint32_t *base[12] = {
-            xid[0] + j * nx,     xid[0] + (j + 1) * nx,     xid[1] + j * nx,     xid[1] + (j + 1) * nx,
-            yid[0] + j * nx,     yid[0] + j * nx + 1,       yid[1] + j * nx,     yid[1] + j * nx + 1,
-            zid + j * nx,        zid + j * nx + 1,          zid + (j + 1) * nx,  zid + (j + 1) * nx + 1,
-        };
+        const uint32_t *row = s->ids + MC_ID_STRIDE * j * nx;
         bit_cell_rows q = cell_rows_at(m0, m1, j, rw);
+        const uint64_t *pr0 = pairs ? s->pairs[lo] + j * pw : NULL;
+        const uint64_t *pr1 = pairs ? s->pairs[lo ^ 1] + j * pw : NULL;
         for (size_t w = 0; w + 1 < rw; w++) {
-            for (uint64_t act = bit_active_cells(&q, w, bit_cell_mask(nx, w)); act;
-                 act &= act - 1) {
-                unsigned b = bit_lowest(act), code = bit_cell_code(&q, w, b);
-                size_t i = 64 * w + b;
-                if (!c->topological || c->simple[code]) {
-                    const uint8_t *e = c->table.triangles[code];
-                    for (uint32_t *end = out + 3 * c->table.triangle_count[code]; out < end;
-                         out += 3, e += 3) {
-                        out[0] = base[e[0]][i];
-                        out[1] = base[e[1]][i];
-                        out[2] = base[e[2]][i];
-                    }
+            uint64_t act = bit_active_cells(&q, w, bit_cell_mask(nx, w));
+            if (!act)
+                continue;
+            const uint8_t *pw0 = pairs ? pair_bytes(pr0, w) : NULL;
+            const uint8_t *pw1 = pairs ? pair_bytes(pr1, w) : NULL;
+            const uint32_t *word_ids = row + MC_ID_STRIDE * 64 * w;
+            for (; act; act &= act - 1) {
+                unsigned b = bit_lowest(act), code = cell_code(pairs, &q, pw0, pw1, w, b);
+                const uint32_t *at = word_ids + MC_ID_STRIDE * b;
+                if (!topological || simple[code]) {
+                    /* an active cell has at least one triangle */
+                    const mc_cell_ids *t = &table[code];
+                    const ptrdiff_t *e = t->off;
+                    uint32_t *end = out + t->count;
+                    do {
+                        out[0] = at[e[0]];
+                        out[1] = at[e[1]];
+                        out[2] = at[e[2]];
+                        out += 3;
+                        e += 3;
+                    } while (out < end);
                     continue;
                 }
+                size_t i = 64 * w + b;
                 mc33_plan plan;
-                topological_cell(c, memo, i, j, k, code, &plan);
+                topological_cell(c, s->memo, i, j, k, mc_pair_order(code), &plan);
                 size_t first = interior_first;
                 for (int t = 0; t < plan.interior_count; t++)
                     interior_vertex(c, i, j, k, plan.interior[t], interior_first++, mesh);
                 for (int t = 0; t < plan.triangle_count; t++)
                     for (int v = 0; v < 3; v++) {
                         int ref = plan.triangles[t][v];
-                        *out++ = ref < 12 ? base[ref][i] : (uint32_t)(first + (size_t)(ref - 12));
+                        *out++ = ref < 12 ? at[edge[ref]] : (uint32_t)(first + (size_t)(ref - 12));
                     }
             }
         }
     }
 }
 
+ISOSURF_HOT static void layer_triangles(const cube_ctx *x, mc_scratch *s, size_t k, int lo,
+                                        int made[2], size_t interior_first, isosurf_mesh *mesh,
+                                        uint32_t *out)
+{
+    if (x->pair_rows) {
+        make_pairs(&x->mc, s, lo, made);
+        make_pairs(&x->mc, s, lo ^ 1, made);
+        if (x->mc.topological)
+            emit_cells(x, s, k, lo, 1, 1, interior_first, mesh, out);
+        else
+            emit_cells(x, s, k, lo, 1, 0, interior_first, mesh, out);
+    } else if (x->mc.topological) {
+        emit_cells(x, s, k, lo, 0, 1, interior_first, mesh, out);
+    } else {
+        emit_cells(x, s, k, lo, 0, 0, interior_first, mesh, out);
+    }
+}
+
 ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
                                 const size_t *toff, isosurf_mesh *mesh)
 {
-    const mc_ctx *c = vctx;
+    const cube_ctx *x = vctx;
+    const mc_ctx *c = &x->mc;
     mc_scratch *s = vs;
-    uint64_t *m[2] = {s->bits[0], s->bits[1]};
-    uint32_t *xid[2] = {s->xid[0], s->xid[1]}, *yid[2] = {s->yid[0], s->yid[1]};
+    int lo = 0, made[2] = {0, 0}; /* buffer of plane k; pair rows made */
+    /* Plane k's x and y ids are in slot k & 1 of the id block. */
+    uint32_t *ids = s->ids;
 
     /* Pass 1's counts say which planes and layers are empty: their scans
      * are skipped (no triangle can refer to an edge of an empty plane). */
-    c->kernel->mask_bits(c, k0, s->bytes, m[0]);
+    c->kernel->mask_bits(c, k0, s->bytes, s->bits[lo]);
     if (c->plane_xy[k0])
-        plane_ids(c, s, k0, m[0], xid[0], yid[0], voff[k0], 1, mesh);
+        plane_ids(c, s, k0, s->bits[lo], ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0],
+                  1, mesh);
     for (size_t k = k0; k < k1; k++) {
         size_t top = k + 1;
-        c->kernel->mask_bits(c, top, s->bytes, m[1]);
+        int hi = lo ^ 1;
+        c->kernel->mask_bits(c, top, s->bytes, s->bits[hi]);
+        made[hi] = 0;
         if (c->layer_z[k])
-            layer_z_ids(c, s, k, m[0], m[1], s->zid, voff[k] + c->plane_xy[k], mesh);
+            layer_z_ids(c, s, k, s->bits[lo], s->bits[hi], ids + MC_ID_Z,
+                        voff[k] + c->plane_xy[k], mesh);
         /* Plane k+1 belongs to layer k+1, or to this layer if it is the last. */
         int last = top + 1 == c->nz;
         size_t first = last ? voff[k] + c->plane_xy[k] + c->layer_z[k] : voff[top];
         if (c->plane_xy[top])
-            plane_ids(c, s, top, m[1], xid[1], yid[1], first, last || top < k1, mesh);
+            plane_ids(c, s, top, s->bits[hi], ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1),
+                      first, last || top < k1, mesh);
         size_t interior_first =
             voff[k] + c->plane_xy[k] + c->layer_z[k] + (last ? c->plane_xy[top] : 0);
         if (toff[k + 1] > toff[k])
-            layer_triangles(c, k, m[0], m[1], xid, yid, s->zid, s->memo, interior_first, mesh,
-                            mesh->indices + 3 * toff[k]);
-        uint64_t *tm = m[0];
-        m[0] = m[1];
-        m[1] = tm;
-        uint32_t *tx = xid[0], *ty = yid[0];
-        xid[0] = xid[1];
-        yid[0] = yid[1];
-        xid[1] = tx;
-        yid[1] = ty;
+            layer_triangles(x, s, k, lo, made, interior_first, mesh, mesh->indices + 3 * toff[k]);
+        lo = hi;
     }
 }
 
@@ -402,16 +517,19 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
  * block (the grid is known to fit: the volume exists). */
 static size_t mc_scratch_bytes(const void *vctx)
 {
-    const mc_ctx *c = vctx;
+    const cube_ctx *x = vctx;
+    const mc_ctx *c = &x->mc;
     size_t plane = c->nx * c->ny, words = bit_row_words(c->nx) * c->ny;
-    size_t bytes = sizeof(mc_scratch) + (c->nx + 8) + 2 * words * sizeof(uint64_t) +
-                   4 * c->nx * sizeof(uint32_t) + 5 * plane * sizeof(uint32_t) + 12 * 16;
+    size_t pair_words = x->pair_rows ? bit_pair_words(c->nx) * c->ny : 0;
+    size_t bytes = sizeof(mc_scratch) + (c->nx + 8) + 2 * (words + pair_words) * sizeof(uint64_t) +
+                   4 * c->nx * sizeof(uint32_t) + MC_ID_STRIDE * plane * sizeof(uint32_t) +
+                   10 * 16;
     return bytes + (c->topological ? sizeof(plan_memo) + 16 : 0);
 }
 
 static const slab_method mc_slab_method = {
     mc_scratch_new, mc_scratch_free, mc_count, mc_emit,
-    22 /* scratch bytes per plane sample, per thread */, sizeof(mc_ctx), NULL, mc_scratch_bytes};
+    23 /* scratch bytes per plane sample, per thread */, sizeof(cube_ctx), NULL, mc_scratch_bytes};
 
 /* mc_cap_mesh, reporting the number of cap triangles to the caller. */
 static isosurf_status cap_counted(const mc_ctx *c, const isosurf_extract_options *o,
@@ -492,14 +610,14 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
     int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
     size_t nz = v->dims[2];
 
-    mc_ctx *c = isosurf_calloc(&alloc, 1, sizeof *c);
-    ISOSURF_RETURN_IF(!c, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
+    cube_ctx *x = isosurf_calloc(&alloc, 1, sizeof *x);
+    ISOSURF_RETURN_IF(!x, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
+    mc_ctx *c = &x->mc;
     int one_sided = mc_ctx_setup(c, v, level, o);
     mc_table_build(&c->table);
     c->topological = topological;
-    if (topological)
-        for (unsigned code = 0; code < 256; code++)
-            c->simple[code] = (uint8_t)mc33_case_is_simple(code);
+    mc_cells_build(&x->cells, &c->table, v->dims[0], topological);
+    x->pair_rows = !extract_call_of(o)->portable_cells && mc_cpu_has_fast_pdep();
 
     isosurf_status st;
     if (one_sided) {
@@ -513,14 +631,14 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
         if (!c->plane_xy || !c->layer_z)
             st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         else
-            st = slab_run(&mc_slab_method, c, nz - 1, v->dims[0] * v->dims[1], with_normals, o,
+            st = slab_run(&mc_slab_method, x, nz - 1, v->dims[0] * v->dims[1], with_normals, o,
                           out, err);
         if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !extract_call_of(o)->estimate)
             st = cap_counted(c, o, out, &alloc, err);
         isosurf_free(&alloc, c->plane_xy);
         isosurf_free(&alloc, c->layer_z);
     }
-    isosurf_free(&alloc, c);
+    isosurf_free(&alloc, x);
     return st;
 }
 

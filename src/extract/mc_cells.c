@@ -1,0 +1,45 @@
+/*
+ * mc_cells.c - the cell loop's form of the marching-cubes table (mc_cells.h).
+ */
+#include "mc_cells.h"
+#include "common.h"
+#include "mc33.h"
+
+#include <string.h>
+
+void mc_cells_build(mc_cells *cells, const mc_table *table, size_t nx, int topological)
+{
+    memset(cells, 0, sizeof *cells);
+    ptrdiff_t row = (ptrdiff_t)(MC_ID_STRIDE * nx), next = MC_ID_STRIDE;
+    for (int parity = 0; parity < 2; parity++) {
+        int z0 = parity, z1 = 1 - parity; /* slots of the layer's planes k, k + 1 */
+        ptrdiff_t *e = cells->edge[parity];
+        /* edge numbering of mc_table.h: 4 * axis + r */
+        e[0] = MC_ID_X(z0);
+        e[1] = row + MC_ID_X(z0);
+        e[2] = MC_ID_X(z1);
+        e[3] = row + MC_ID_X(z1);
+        e[4] = MC_ID_Y(z0);
+        e[5] = next + MC_ID_Y(z0);
+        e[6] = MC_ID_Y(z1);
+        e[7] = next + MC_ID_Y(z1);
+        e[8] = MC_ID_Z;
+        e[9] = next + MC_ID_Z;
+        e[10] = row + MC_ID_Z;
+        e[11] = row + next + MC_ID_Z;
+    }
+    for (unsigned code = 0; code < 256; code++) {
+        unsigned pc = mc_pair_order(code), n = 3u * table->triangle_count[code];
+        ISOSURF_ASSERT(n <= MC_CELL_IDS);
+        if (n > MC_CELL_IDS)
+            n = MC_CELL_IDS; /* cannot happen: tests/test_mc_table.c checks the bound */
+        cells->triangle_count[pc] = (uint8_t)(n / 3);
+        cells->simple[pc] = (uint8_t)(topological && mc33_case_is_simple(code));
+        for (int parity = 0; parity < 2; parity++) {
+            mc_cell_ids *t = &cells->ids[parity][pc];
+            t->count = (ptrdiff_t)n;
+            for (unsigned v = 0; v < n; v++)
+                t->off[v] = cells->edge[parity][table->triangles[code][v]];
+        }
+    }
+}
