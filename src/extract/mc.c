@@ -21,7 +21,8 @@
  * counts alone.
  *
  * The cell loop (both passes): a cell row's active cells are one word
- * expression of the four sample rows around it (bit_active_cells), and an
+ * expression of the four sample rows around it (bit_active_cells, for a
+ * whole layer at once in layer_active), and an
  * active cell's case code, in pair order (mc_cells.h), is two nibbles of the
  * pair rows of its planes (bit_rows.h: rows j and j + 1 interleaved, made
  * once per plane with pdep where it is fast), or else gathered from the
@@ -75,6 +76,7 @@ typedef struct mc_scratch {
     uint32_t *row_i[2], *row_v[2]; /* one row's crossed edges: x and slot */
     uint64_t *bits[2]; /* inside masks of the layer's two planes (bit_rows.h) */
     uint64_t *pairs[2]; /* their pair rows (bit_rows.h), with pair_rows */
+    uint64_t *active;  /* the layer's active cells (layer_active) */
     uint32_t *ids;     /* vertex ids, MC_ID_STRIDE per plane sample (mc_cells.h) */
     plan_memo *memo;   /* mc33 only */
 } mc_scratch;
@@ -89,6 +91,7 @@ static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
         isosurf_free(a, s->bits[p]);
         isosurf_free(a, s->pairs[p]);
     }
+    isosurf_free(a, s->active);
     isosurf_free(a, s->ids);
     isosurf_free(a, s->bytes);
     isosurf_free(a, s->memo);
@@ -108,11 +111,15 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
     for (int p = 0; p < 2; p++) {
         ok &= (s->row_i[p] = isosurf_alloc(a, c->nx * sizeof(uint32_t))) != NULL;
         ok &= (s->row_v[p] = isosurf_alloc(a, c->nx * sizeof(uint32_t))) != NULL;
-        ok &= (s->bits[p] = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
+        /* one word past the plane, 0, read by layer_active */
+        ok &= (s->bits[p] = isosurf_alloc(a, (words + 1) * sizeof(uint64_t))) != NULL;
+        if (s->bits[p])
+            s->bits[p][words] = 0;
         if (x->pair_rows)
             ok &= (s->pairs[p] = isosurf_alloc(a, pair_words * sizeof(uint64_t))) != NULL;
     }
     ok &= (s->ids = isosurf_alloc(a, MC_ID_STRIDE * plane * sizeof(uint32_t))) != NULL;
+    ok &= (s->active = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
     if (c->topological && (s->memo = isosurf_alloc(a, sizeof *s->memo)) != NULL)
         memset(s->memo->key, 0, sizeof s->memo->key); /* the entries stay untouched */
     ok &= !c->topological || s->memo != NULL;
@@ -234,6 +241,28 @@ static void interior_vertex(const mc_ctx *c, size_t i, size_t j, size_t k, const
     }
 }
 
+/* bit_active_cells of every cell row of the layer between planes m0 and m1
+ * into act[j * rw + w]: one flat pass over the planes (x fastest, across the
+ * row ends) that vectorises, then the words past each row's cells cleared.
+ * Reads the zero word after each plane. */
+ISOSURF_HOT static void layer_active(const mc_ctx *c, const uint64_t *restrict m0,
+                                     const uint64_t *restrict m1, uint64_t *restrict act)
+{
+    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx), n = (ny - 1) * rw;
+    const uint64_t *a = m0, *b = m0 + rw, *d = m1, *e = m1 + rw;
+    for (size_t f = 0; f < n; f++) {
+        uint64_t any = a[f] | b[f] | d[f] | e[f], all = a[f] & b[f] & d[f] & e[f];
+        uint64_t any_n = a[f + 1] | b[f + 1] | d[f + 1] | e[f + 1];
+        uint64_t all_n = a[f + 1] & b[f + 1] & d[f + 1] & e[f + 1];
+        act[f] = (any | (any >> 1) | (any_n << 63)) & ~(all & ((all >> 1) | (all_n << 63)));
+    }
+    uint64_t last = bit_cell_mask(nx, rw - 2);
+    for (size_t j = 0; j + 1 < ny; j++) {
+        act[j * rw + rw - 2] &= last;
+        act[j * rw + rw - 1] = 0;
+    }
+}
+
 /* Makes the pair rows of buffer b's plane unless they are made. */
 static void make_pairs(const mc_ctx *c, mc_scratch *s, int b, int made[2])
 {
@@ -281,21 +310,30 @@ static ISOSURF_ALWAYS_INLINE size_t count_cells(const cube_ctx *x, mc_scratch *s
         const uint64_t *pr0 = pairs ? s->pairs[lo] + j * pw : NULL;
         const uint64_t *pr1 = pairs ? s->pairs[lo ^ 1] + j * pw : NULL;
         for (size_t w = 0; w + 1 < rw; w++) {
-            uint64_t act = bit_active_cells(&q, w, bit_cell_mask(nx, w));
+            uint64_t act = s->active[j * rw + w];
             if (!act)
                 continue;
             const uint8_t *pw0 = pairs ? pair_bytes(pr0, w) : NULL;
             const uint8_t *pw1 = pairs ? pair_bytes(pr1, w) : NULL;
-            for (; act; act &= act - 1) {
-                unsigned b = bit_lowest(act), code = cell_code(pairs, &q, pw0, pw1, w, b);
-                if (!topological || simple[code]) {
+            while (act) {
+                unsigned b, code;
+                /* The cells the table is right for, in a loop without calls
+                 * (so that its values can stay in registers). */
+                do {
+                    b = bit_lowest(act);
+                    code = cell_code(pairs, &q, pw0, pw1, w, b);
+                    if (topological && !simple[code])
+                        break;
                     tris += count[code];
-                } else {
-                    mc33_plan plan;
-                    topological_cell(c, s->memo, 64 * w + b, j, k, mc_pair_order(code), &plan);
-                    tris += (size_t)plan.triangle_count;
-                    *interior += (size_t)plan.interior_count;
-                }
+                    act &= act - 1;
+                } while (act);
+                if (!act)
+                    break;
+                mc33_plan plan;
+                topological_cell(c, s->memo, 64 * w + b, j, k, mc_pair_order(code), &plan);
+                tris += (size_t)plan.triangle_count;
+                *interior += (size_t)plan.interior_count;
+                act &= act - 1;
             }
         }
     }
@@ -319,6 +357,8 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
         size_t interior = 0;
         /* No crossed edge in plane k nor between k and k + 1 (so none in
          * k + 1 either): every cell is on one side. */
+        if (xy + z)
+            layer_active(c, m0, m1, s->active);
         if (xy + z && x->pair_rows) {
             make_pairs(c, s, lo, made);
             make_pairs(c, s, hi, made);
@@ -418,17 +458,23 @@ static ISOSURF_ALWAYS_INLINE void emit_cells(const cube_ctx *x, mc_scratch *s, s
         const uint64_t *pr0 = pairs ? s->pairs[lo] + j * pw : NULL;
         const uint64_t *pr1 = pairs ? s->pairs[lo ^ 1] + j * pw : NULL;
         for (size_t w = 0; w + 1 < rw; w++) {
-            uint64_t act = bit_active_cells(&q, w, bit_cell_mask(nx, w));
+            uint64_t act = s->active[j * rw + w];
             if (!act)
                 continue;
             const uint8_t *pw0 = pairs ? pair_bytes(pr0, w) : NULL;
             const uint8_t *pw1 = pairs ? pair_bytes(pr1, w) : NULL;
             const uint32_t *word_ids = row + MC_ID_STRIDE * 64 * w;
-            for (; act; act &= act - 1) {
-                unsigned b = bit_lowest(act), code = cell_code(pairs, &q, pw0, pw1, w, b);
-                const uint32_t *at = word_ids + MC_ID_STRIDE * b;
-                if (!topological || simple[code]) {
+            while (act) {
+                unsigned b, code;
+                /* The cells the table is right for, in a loop without calls
+                 * (so that its values can stay in registers). */
+                do {
+                    b = bit_lowest(act);
+                    code = cell_code(pairs, &q, pw0, pw1, w, b);
+                    if (topological && !simple[code])
+                        break;
                     /* an active cell has at least one triangle */
+                    const uint32_t *at = word_ids + MC_ID_STRIDE * b;
                     const mc_cell_ids *t = &table[code];
                     const ptrdiff_t *e = t->off;
                     uint32_t *end = out + t->count;
@@ -439,8 +485,11 @@ static ISOSURF_ALWAYS_INLINE void emit_cells(const cube_ctx *x, mc_scratch *s, s
                         out += 3;
                         e += 3;
                     } while (out < end);
-                    continue;
-                }
+                    act &= act - 1;
+                } while (act);
+                if (!act)
+                    break;
+                const uint32_t *at = word_ids + MC_ID_STRIDE * b;
                 size_t i = 64 * w + b;
                 mc33_plan plan;
                 topological_cell(c, s->memo, i, j, k, mc_pair_order(code), &plan);
@@ -452,6 +501,7 @@ static ISOSURF_ALWAYS_INLINE void emit_cells(const cube_ctx *x, mc_scratch *s, s
                         int ref = plan.triangles[t][v];
                         *out++ = ref < 12 ? at[edge[ref]] : (uint32_t)(first + (size_t)(ref - 12));
                     }
+                act &= act - 1;
             }
         }
     }
@@ -461,6 +511,7 @@ ISOSURF_HOT static void layer_triangles(const cube_ctx *x, mc_scratch *s, size_t
                                         int made[2], size_t interior_first, isosurf_mesh *mesh,
                                         uint32_t *out)
 {
+    layer_active(&x->mc, s->bits[lo], s->bits[lo ^ 1], s->active);
     if (x->pair_rows) {
         make_pairs(&x->mc, s, lo, made);
         make_pairs(&x->mc, s, lo ^ 1, made);
@@ -521,15 +572,16 @@ static size_t mc_scratch_bytes(const void *vctx)
     const mc_ctx *c = &x->mc;
     size_t plane = c->nx * c->ny, words = bit_row_words(c->nx) * c->ny;
     size_t pair_words = x->pair_rows ? bit_pair_words(c->nx) * c->ny : 0;
-    size_t bytes = sizeof(mc_scratch) + (c->nx + 8) + 2 * (words + pair_words) * sizeof(uint64_t) +
+    size_t bytes = sizeof(mc_scratch) + (c->nx + 8) +
+                   (2 * (words + 1 + pair_words) + words) * sizeof(uint64_t) +
                    4 * c->nx * sizeof(uint32_t) + MC_ID_STRIDE * plane * sizeof(uint32_t) +
-                   10 * 16;
+                   11 * 16;
     return bytes + (c->topological ? sizeof(plan_memo) + 16 : 0);
 }
 
 static const slab_method mc_slab_method = {
     mc_scratch_new, mc_scratch_free, mc_count, mc_emit,
-    23 /* scratch bytes per plane sample, per thread */, sizeof(cube_ctx), NULL, mc_scratch_bytes};
+    24 /* scratch bytes per plane sample, per thread */, sizeof(cube_ctx), NULL, mc_scratch_bytes};
 
 /* mc_cap_mesh, reporting the number of cap triangles to the caller. */
 static isosurf_status cap_counted(const mc_ctx *c, const isosurf_extract_options *o,
