@@ -145,7 +145,7 @@ static void check_pair_rows(void)
             bit_pair_row(plane + j * rw, plane + (j + 1) * rw, rw, want);
             CHECK_MSG(!memcmp(got + j * pw, want, pw * 8), "nx %zu: pair row %zu differs", nx, j);
             for (size_t i = 0; i + 1 < nx; i++) {
-                unsigned nib = bit_pair_nibble(want, i), expect = 0;
+                unsigned nib = bit_pair_nibble((const uint8_t *)want, i), expect = 0;
                 for (unsigned x = 0; x < 2; x++)
                     for (unsigned y = 0; y < 2; y++)
                         expect |= (unsigned)(plane[(j + y) * rw + (i + x) / 64] >>

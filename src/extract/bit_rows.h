@@ -149,11 +149,12 @@ static inline void bit_pair_row(const uint64_t *a, const uint64_t *b, size_t rw,
     }
 }
 
-/* The corners of cell i in a pair row: bits (x, y) at bit 2x + y. */
-static inline unsigned bit_pair_nibble(const uint64_t *pair_row, size_t i)
+/* The corners of cell i of a pair row (as bytes, from any multiple of 4
+ * cells on): corner (x, y) at bit 2x + y. */
+static inline unsigned bit_pair_nibble(const uint8_t *pair_bytes, size_t i)
 {
     uint64_t x;
-    memcpy(&x, (const unsigned char *)pair_row + (i >> 2), 8);
+    memcpy(&x, pair_bytes + (i >> 2), 8);
     return (unsigned)(x >> (2 * (i & 3))) & 15u;
 }
 

@@ -21,14 +21,14 @@
  * counts alone.
  *
  * The cell loop (both passes): a cell row's active cells are one word
- * expression of the four sample rows around it (bit_active_cells, for a
- * whole layer at once in layer_active), and an
- * active cell's case code, in pair order (mc_cells.h), is two nibbles of the
- * pair rows of its planes (bit_rows.h: rows j and j + 1 interleaved, made
- * once per plane with pdep where it is fast), or else gathered from the
- * four bit rows and permuted. The table in pair order gives the triangle
- * count, and each triangle corner as an offset into the id block. Layers
- * without a crossed edge are skipped.
+ * expression of the four sample rows around it (bit_active_cells, made for
+ * a whole layer at once by layer_active), and an active cell's case code,
+ * in pair order (mc_cells.h), is two nibbles of the pair rows of its planes
+ * (bit_rows.h: rows j and j + 1 interleaved, made once per plane with pdep
+ * where it is fast), or else gathered from the four bit rows and permuted.
+ * The table in pair order gives the triangle count, and each triangle
+ * corner as an offset into the id block. Layers without a crossed edge are
+ * skipped.
  */
 #include "bit_rows.h"
 #include "mc.h"
@@ -278,13 +278,8 @@ static ISOSURF_ALWAYS_INLINE unsigned cell_code(int pairs, const bit_cell_rows *
                                                 const uint8_t *pw0, const uint8_t *pw1, size_t w,
                                                 unsigned b)
 {
-    if (pairs) {
-        uint64_t n0, n1;
-        memcpy(&n0, pw0 + (b >> 2), 8);
-        memcpy(&n1, pw1 + (b >> 2), 8);
-        unsigned sh = 2 * (b & 3);
-        return ((unsigned)(n0 >> sh) & 15u) | ((unsigned)(n1 >> sh) & 15u) << 4;
-    }
+    if (pairs)
+        return bit_pair_nibble(pw0, b) | bit_pair_nibble(pw1, b) << 4;
     return mc_pair_order(bit_cell_code(q, w, b));
 }
 
