@@ -278,8 +278,13 @@ static ISOSURF_ALWAYS_INLINE unsigned cell_code(int pairs, const bit_cell_rows *
                                                 const uint8_t *pw0, const uint8_t *pw1, size_t w,
                                                 unsigned b)
 {
-    if (pairs)
-        return bit_pair_nibble(pw0, b) | bit_pair_nibble(pw1, b) << 4;
+    if (pairs) { /* bit_pair_nibble of both, with the shift shared */
+        uint64_t n0, n1;
+        memcpy(&n0, pw0 + (b >> 2), 8);
+        memcpy(&n1, pw1 + (b >> 2), 8);
+        unsigned sh = 2 * (b & 3);
+        return ((unsigned)(n0 >> sh) & 15u) | ((unsigned)(n1 >> sh) & 15u) << 4;
+    }
     return mc_pair_order(bit_cell_code(q, w, b));
 }
 
