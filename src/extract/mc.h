@@ -68,7 +68,6 @@ typedef struct mc_ctx {
     /* mc33 only */
     int topological;     /* resolve ambiguities by the trilinear interpolant */
     int ties_inside;     /* samples exactly at the level are inside */
-    uint8_t simple[256]; /* case needs no analysis: the table is correct */
 } mc_ctx;
 
 /* Sets up grid, level, sides and kernel (mc.c); nonzero: one side only. */
