@@ -3,7 +3,10 @@
  * same bits as the plain comparison, for every sample type, both sides
  * (flip), thresholds at and around the extremes of each type, NaN for the
  * float types, and row lengths around the 64-sample word and the vector
- * widths (tails included). Skipped (and said so) on a CPU without AVX2.
+ * widths (tails included); and a block of rows in one call
+ * (mc_mask_rows_avx2: row stride, wider bit rows with their extra words
+ * zeroed) the same as row by row. Skipped (and said so) on a CPU without
+ * AVX2.
  */
 #include "bit_rows.h"
 #include "mc.h"
@@ -132,5 +135,40 @@ int main(void)
             }
         }
     }
+    /* Several rows in one call: rows 3 samples apart beyond their length,
+     * bit rows two words wider than needed (those must come back 0). */
+    enum { ROWS = 5, GAP = 3 };
+    static const size_t block_lengths[] = {1, 63, 64, 65, 130, 256};
+    static unsigned char block[ROWS * (256 + GAP) * 8];
+    uint64_t rows_got[ROWS * 8], row_want[8];
+    for (int t = 0; t < ISOSURF_DTYPE_COUNT; t++)
+        for (size_t li = 0; li < sizeof block_lengths / sizeof *block_lengths; li++)
+            for (int flip = 0; flip < 2; flip++) {
+                size_t n = block_lengths[li], size = isosurf_dtype_size((isosurf_dtype)t);
+                size_t rw = (n + 63) / 64 + 2, stride = (n + GAP) * size;
+                mc_ctx c;
+                memset(&c, 0, sizeof c);
+                c.dtype = (isosurf_dtype)t;
+                c.nx = n;
+                c.flip = flip;
+                set_thr(&c, 1.0);
+                for (int r = 0; r < ROWS; r++)
+                    fill_row(c.dtype, block + r * stride, n + GAP, thr_of(&c));
+                memset(rows_got, 0xa5, sizeof rows_got);
+                CHECK(mc_mask_rows_avx2(&c, (const char *)block, (ptrdiff_t)stride, ROWS, n,
+                                        rows_got, rw) == 1);
+                int same = 1;
+                for (int r = 0; r < ROWS; r++) {
+                    memset(row_want, 0, sizeof row_want);
+                    for (size_t i = 0; i < n; i++) {
+                        double v = sample_at(c.dtype, block + r * stride, i);
+                        if (flip ? v <= thr_of(&c) : v >= thr_of(&c))
+                            row_want[i / 64] |= 1ull << (i % 64);
+                    }
+                    for (size_t w = 0; w < rw; w++)
+                        same &= rows_got[r * rw + w] == row_want[w];
+                }
+                CHECK_MSG(same, "rows: %s n %zu flip %d", isosurf_dtype_name(c.dtype), n, flip);
+            }
     return test_finish("test_mask_avx2");
 }

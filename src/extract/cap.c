@@ -151,8 +151,8 @@ static uint32_t crossing_ref(cap_state *s, const size_t p[3], int axis)
     float *pos = buf_push(&s->cross_pos, 1, s->a);
     if (!pos)
         return s->failed = 1, 0;
-    const uint32_t i = (uint32_t)p[0], j = (uint32_t)p[1], slot0 = 0;
-    s->c->kernel->edge_vertices(s->c, axis, p[2], &i, &j, &slot0, 1, &s->scratch);
+    const uint32_t i = (uint32_t)p[0], j = (uint32_t)p[1];
+    s->c->kernel->edge_vertices(s->c, axis, p[2], &i, &j, 0, 1, &s->scratch);
     memcpy(pos, s->scratch.positions, 3 * sizeof(float));
     s->crossings.keys[slot] = key + 1;
     s->crossings.values[slot] = id;

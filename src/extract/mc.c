@@ -5,8 +5,8 @@
  * cycles are analysed (mc33_topology.c, mc33_plan.c) instead of looked up.
  *
  * Output order (what makes it thread-count independent): vertices of plane
- * k's x and y edges in raster order (x edge before y edge at each sample),
- * then the z edges between planes k and k+1 in raster order, then (mc33) the
+ * k's x edges in raster order, then its y edges in raster order, then the z
+ * edges between planes k and k+1 in raster order, then (mc33) the
  * vertices inside the cells of layer k in cell order, for k = 0, 1, ...; the
  * last layer also owns the x and y edges of the last plane, before its
  * interior vertices. Triangles follow the cells in raster order, each cell's
@@ -65,10 +65,12 @@ typedef struct plan_memo {
 
 /* Crossed edges along one axis waiting for their vertices, handed to the
  * kernel a batch at a time (a batch spans rows, so the kernel's vector
- * loops run long). */
+ * loops run long). The list numbers its edges: they take consecutive ids
+ * from `next`, so a batch's vertices are one run of slots. */
 typedef struct edge_list {
-    uint32_t i[MC_EDGE_BATCH], j[MC_EDGE_BATCH], v[MC_EDGE_BATCH];
+    uint32_t i[MC_EDGE_BATCH], j[MC_EDGE_BATCH];
     size_t n;
+    size_t next; /* id of the next edge pushed */
 } edge_list;
 
 /* mc and mc33's context: the kernels' (first, so that the kernels and the
@@ -134,19 +136,20 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
     return s;
 }
 
-/* Crossed x and y edges of one plane. */
-ISOSURF_HOT static size_t count_plane_edges(const mc_ctx *c, const uint64_t *p)
+/* Crossed x and y edges of one plane; the x edges alone in *x_count. */
+ISOSURF_HOT static size_t count_plane_edges(const mc_ctx *c, const uint64_t *p, size_t *x_count)
 {
-    size_t n = 0, nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
+    size_t nx_edges = 0, ny_edges = 0, nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
     for (size_t j = 0; j < ny; j++) {
         const uint64_t *r = p + j * rw;
         for (size_t w = 0; w + 1 < rw; w++)
-            n += bit_count(bit_x_crossings(r, w, bit_cell_mask(nx, w)));
+            nx_edges += bit_count(bit_x_crossings(r, w, bit_cell_mask(nx, w)));
         if (j + 1 < ny)
             for (size_t w = 0; w + 1 < rw; w++)
-                n += bit_count(r[w] ^ r[w + rw]);
+                ny_edges += bit_count(r[w] ^ r[w + rw]);
     }
-    return n;
+    *x_count = nx_edges;
+    return nx_edges + ny_edges;
 }
 
 /* Samples that differ between two planes: the crossed z edges. */
@@ -357,7 +360,8 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
         c->kernel->mask_bits(c, k + 1, s->bytes, s->bits[hi]);
         made[hi] = 0;
         const uint64_t *m0 = s->bits[lo], *m1 = s->bits[hi];
-        size_t xy = count_plane_edges(c, m0), z = count_plane_diff(m0, m1, ny * rw), tris = 0;
+        size_t xy = count_plane_edges(c, m0, &c->plane_x[k]);
+        size_t z = count_plane_diff(m0, m1, ny * rw), tris = 0;
         size_t interior = 0;
         /* No crossed edge in plane k nor between k and k + 1 (so none in
          * k + 1 either): every cell is on one side. */
@@ -377,7 +381,7 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
         counts[k].vertices = xy + z + interior;
         counts[k].triangles = tris;
         if (k + 2 == c->nz) { /* the last layer also owns the top plane */
-            c->plane_xy[k + 1] = count_plane_edges(c, m1);
+            c->plane_xy[k + 1] = count_plane_edges(c, m1, &c->plane_x[k + 1]);
             counts[k].vertices += c->plane_xy[k + 1];
         }
         lo = hi;
@@ -388,21 +392,23 @@ static void edge_list_flush(const mc_ctx *c, edge_list *l, int axis, size_t k,
                             isosurf_mesh *mesh)
 {
     if (l->n)
-        c->kernel->edge_vertices(c, axis, k, l->i, l->j, l->v, l->n, mesh);
+        c->kernel->edge_vertices(c, axis, k, l->i, l->j, l->next - l->n, l->n, mesh);
     l->n = 0;
 }
 
-static inline void edge_list_push(const mc_ctx *c, edge_list *l, int axis, size_t k, size_t i,
-                                  size_t j, size_t v, isosurf_mesh *mesh)
+/* Appends edge (i, j, k) -> +axis and returns its vertex id. `normals` is a
+ * constant where it is inlined. */
+static ISOSURF_ALWAYS_INLINE uint32_t edge_list_push(const mc_ctx *c, edge_list *l, int axis,
+                                                     size_t k, size_t i, size_t j, int normals,
+                                                     isosurf_mesh *mesh)
 {
     l->i[l->n] = (uint32_t)i;
     l->j[l->n] = (uint32_t)j;
-    l->v[l->n] = (uint32_t)v;
     /* The normal's gradients will read the planes on both sides of the
      * edge's ends, which the cell loop has not touched for a layer or more
      * (out of L1 and L2): their lines are requested now, a batch ahead of
      * the reads, so the misses overlap. */
-    if (c->with_normals) {
+    if (normals) {
         const char *p = c->base + (ptrdiff_t)i * c->stride[0] + (ptrdiff_t)j * c->stride[1] +
                         (ptrdiff_t)k * c->stride[2];
         ptrdiff_t s2 = c->stride[2], e = c->stride[axis];
@@ -411,61 +417,88 @@ static inline void edge_list_push(const mc_ctx *c, edge_list *l, int axis, size_
         __builtin_prefetch(p + e - s2);
         __builtin_prefetch(p + e + s2);
     }
+    uint32_t id = (uint32_t)l->next++;
     if (++l->n == MC_EDGE_BATCH)
         edge_list_flush(c, l, axis, k, mesh);
+    return id;
 }
 
-/* Numbers the crossed x and y edges of plane k from `first`, in output
- * order (raster order, the x edge before the y edge at each sample), and
- * writes their vertices (a batch at a time) if `write`. The id of sample
- * (i, j)'s edges goes to xid / yid[MC_ID_STRIDE * (j * nx + i)]. */
+/* The ids of the crossed edges along `axis` (0: x, 1: y) of plane k, from
+ * l->next on in raster order, into ids[MC_ID_STRIDE * (j * nx + i)]; their
+ * vertices are written (a batch at a time) if `write`. `write` and
+ * `normals` are constants where it is inlined. */
+static ISOSURF_ALWAYS_INLINE void number_plane_edges(const mc_ctx *c, edge_list *l, int axis,
+                                                     size_t k, const uint64_t *m, uint32_t *ids,
+                                                     int write, int normals, isosurf_mesh *mesh)
+{
+    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
+    for (size_t j = 0; j + (size_t)axis < ny; j++) {
+        const uint64_t *r = m + j * rw;
+        uint32_t *row = ids + MC_ID_STRIDE * j * nx;
+        for (size_t w = 0; w + 1 < rw; w++) {
+            uint64_t e = axis == 0 ? bit_x_crossings(r, w, bit_cell_mask(nx, w)) : r[w] ^ r[w + rw];
+            for (; e; e &= e - 1) {
+                size_t i = 64 * w + bit_lowest(e);
+                row[MC_ID_STRIDE * i] = write ? edge_list_push(c, l, axis, k, i, j, normals, mesh)
+                                              : (uint32_t)l->next++;
+            }
+        }
+    }
+    edge_list_flush(c, l, axis, k, mesh);
+}
+
+/* Numbers the crossed x edges of plane k from `first` and then its y edges,
+ * each in raster order, and writes their vertices if `write`. The id of
+ * sample (i, j)'s edges goes to xid / yid[MC_ID_STRIDE * (j * nx + i)]. */
 ISOSURF_HOT static void plane_ids(const mc_ctx *c, mc_scratch *s, size_t k, const uint64_t *m,
                                   uint32_t *xid, uint32_t *yid, size_t first, int write,
                                   isosurf_mesh *mesh)
 {
-    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx), v = first;
-    edge_list *xs_out = &s->pending[0], *ys_out = &s->pending[1];
-    for (size_t j = 0; j < ny; j++) {
-        const uint64_t *r = m + j * rw;
-        int has_next_row = j + 1 < ny;
-        for (size_t w = 0; w + 1 < rw; w++) {
-            uint64_t xs = bit_x_crossings(r, w, bit_cell_mask(nx, w));
-            uint64_t ys = has_next_row ? r[w] ^ r[w + rw] : 0;
-            for (uint64_t u = xs | ys; u; u &= u - 1) {
-                unsigned b = bit_lowest(u);
-                size_t i = 64 * w + b, at = MC_ID_STRIDE * (j * nx + i);
-                if ((xs >> b) & 1) {
-                    if (write)
-                        edge_list_push(c, xs_out, 0, k, i, j, v, mesh);
-                    xid[at] = (uint32_t)v++;
-                }
-                if ((ys >> b) & 1) {
-                    if (write)
-                        edge_list_push(c, ys_out, 1, k, i, j, v, mesh);
-                    yid[at] = (uint32_t)v++;
-                }
-            }
-        }
+    edge_list *xs = &s->pending[0], *ys = &s->pending[1];
+    xs->next = first;
+    ys->next = first + c->plane_x[k];
+    if (!write) {
+        number_plane_edges(c, xs, 0, k, m, xid, 0, 0, mesh);
+        number_plane_edges(c, ys, 1, k, m, yid, 0, 0, mesh);
+    } else if (c->with_normals) {
+        number_plane_edges(c, xs, 0, k, m, xid, 1, 1, mesh);
+        number_plane_edges(c, ys, 1, k, m, yid, 1, 1, mesh);
+    } else {
+        number_plane_edges(c, xs, 0, k, m, xid, 1, 0, mesh);
+        number_plane_edges(c, ys, 1, k, m, yid, 1, 0, mesh);
     }
-    edge_list_flush(c, xs_out, 0, k, mesh);
-    edge_list_flush(c, ys_out, 1, k, mesh);
 }
 
-/* The same for the z edges of layer k, into zid[MC_ID_STRIDE * (j * nx + i)]. */
+/* The z edges of layer k (samples that differ between planes k and k + 1)
+ * from out->next on in raster order: their vertices, and their ids into
+ * zid[MC_ID_STRIDE * (j * nx + i)]. `normals` is a constant where it is
+ * inlined. */
+static ISOSURF_ALWAYS_INLINE void number_layer_z(const mc_ctx *c, edge_list *out, size_t k,
+                                                 const uint64_t *m0, const uint64_t *m1,
+                                                 uint32_t *zid, int normals, isosurf_mesh *mesh)
+{
+    size_t nx = c->nx, rw = bit_row_words(nx);
+    for (size_t j = 0; j < c->ny; j++) {
+        uint32_t *row = zid + MC_ID_STRIDE * j * nx;
+        for (size_t w = 0; w + 1 < rw; w++)
+            for (uint64_t zs = m0[j * rw + w] ^ m1[j * rw + w]; zs; zs &= zs - 1) {
+                size_t i = 64 * w + bit_lowest(zs);
+                row[MC_ID_STRIDE * i] = edge_list_push(c, out, 2, k, i, j, normals, mesh);
+            }
+    }
+    edge_list_flush(c, out, 2, k, mesh);
+}
+
 ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, mc_scratch *s, size_t k, const uint64_t *m0,
                                     const uint64_t *m1, uint32_t *zid, size_t first,
                                     isosurf_mesh *mesh)
 {
-    size_t nx = c->nx, rw = bit_row_words(nx), v = first;
     edge_list *out = &s->pending[0];
-    for (size_t j = 0; j < c->ny; j++)
-        for (size_t w = 0; w + 1 < rw; w++)
-            for (uint64_t zs = m0[j * rw + w] ^ m1[j * rw + w]; zs; zs &= zs - 1) {
-                size_t i = 64 * w + bit_lowest(zs);
-                edge_list_push(c, out, 2, k, i, j, v, mesh);
-                zid[MC_ID_STRIDE * (j * nx + i)] = (uint32_t)v++;
-            }
-    edge_list_flush(c, out, 2, k, mesh);
+    out->next = first;
+    if (c->with_normals)
+        number_layer_z(c, out, k, m0, m1, zid, 1, mesh);
+    else
+        number_layer_z(c, out, k, m0, m1, zid, 0, mesh);
 }
 
 /* Emits the triangles of layer k (planes in buffers lo and lo ^ 1) from the
@@ -706,8 +739,9 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
             st = cap_counted(c, o, out, &alloc, err);
     } else {
         c->plane_xy = isosurf_calloc(&alloc, nz, sizeof(size_t));
+        c->plane_x = isosurf_calloc(&alloc, nz, sizeof(size_t));
         c->layer_z = isosurf_calloc(&alloc, nz, sizeof(size_t));
-        if (!c->plane_xy || !c->layer_z)
+        if (!c->plane_xy || !c->plane_x || !c->layer_z)
             st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         else
             st = slab_run(&mc_slab_method, x, nz - 1, v->dims[0] * v->dims[1], with_normals, o,
@@ -715,6 +749,7 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
         if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !extract_call_of(o)->estimate)
             st = cap_counted(c, o, out, &alloc, err);
         isosurf_free(&alloc, c->plane_xy);
+        isosurf_free(&alloc, c->plane_x);
         isosurf_free(&alloc, c->layer_z);
     }
     isosurf_free(&alloc, x);

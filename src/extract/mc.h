@@ -33,9 +33,9 @@ typedef struct mc_kernel {
     /* The same mask as bit rows (bit_rows.h); `bytes`: nx + 8 scratch. */
     void (*mask_bits)(const struct mc_ctx *c, size_t k, uint8_t *bytes, uint64_t *bits);
     /* Writes the vertices of edges (i[q], j[q], k) -> +axis, q < n, to slots
-     * v[q] of the mesh. */
+     * first + q of the mesh. */
     void (*edge_vertices)(const struct mc_ctx *c, int axis, size_t k, const uint32_t *i,
-                          const uint32_t *j, const uint32_t *v, size_t n, isosurf_mesh *mesh);
+                          const uint32_t *j, size_t first, size_t n, isosurf_mesh *mesh);
     /* Corner values of a cell relative to the level, inside positive (mc33). */
     void (*cell_values)(const struct mc_ctx *c, size_t i, size_t j, size_t k, double r[8]);
     /* Central-difference gradient of sample (i, j, k), raw units per world unit. */
@@ -64,6 +64,7 @@ typedef struct mc_ctx {
     const mc_kernel *kernel;
     mc_table table;
     size_t *plane_xy;    /* per plane: crossed x and y edges (pass 1) */
+    size_t *plane_x;     /* per plane: crossed x edges (pass 1; mc and mc33) */
     size_t *layer_z;     /* per layer: crossed z edges (pass 1) */
     /* mc33 only */
     int topological;     /* resolve ambiguities by the trilinear interpolant */
@@ -88,6 +89,11 @@ int mc_mask_row_avx2(const mc_ctx *c, const char *row, uint64_t *words);
 /* The same for the n >= 1 contiguous samples at `p`: writes (n + 63) / 64
  * words, the bits past n in the last one 0. */
 int mc_mask_run_avx2(const mc_ctx *c, const char *p, size_t n, uint64_t *words);
+/* The same for `rows` contiguous rows of n samples from `row`, row_stride
+ * bytes apart, into bit rows of rw >= (n + 63) / 64 words from `words` (the
+ * words past each row's samples 0): a plane in one call. */
+int mc_mask_rows_avx2(const mc_ctx *c, const char *row, ptrdiff_t row_stride, size_t rows,
+                      size_t n, uint64_t *words, size_t rw);
 
 /*
  * A batch of crossed grid edges of one plane, all along one axis, between the
@@ -107,9 +113,9 @@ typedef struct mc_edge_batch {
 } mc_edge_batch;
 
 /* Writes the vertices (and normals, if c->with_normals) of the n <= MC_EDGE_BATCH
- * edges (is[q], js[q], k) -> +axis to slots vs[q], from the loaded batch. */
+ * edges (is[q], js[q], k) -> +axis to slots first + q, from the loaded batch. */
 void mc_edge_batch_write(const mc_ctx *c, int axis, size_t k, const uint32_t *is,
-                         const uint32_t *js, const uint32_t *vs, size_t n,
+                         const uint32_t *js, size_t first, size_t n,
                          const mc_edge_batch *b, isosurf_mesh *mesh);
 
 /* Kernels for each sample type, defined in mc_kernels.c. */

@@ -131,6 +131,10 @@ ISOSURF_HOT static void KNAME(mask_bits)(const mc_ctx *c, size_t k, uint8_t *byt
 {
     const SAMPLE_T thr = c->thr.THR;
     size_t nx = c->nx, rw = bit_row_words(nx);
+    const char *plane = c->base + (ptrdiff_t)k * c->stride[2];
+    if (!c->index && c->avx2 && c->stride[0] == (ptrdiff_t)sizeof(SAMPLE_T) &&
+        mc_mask_rows_avx2(c, plane, c->stride[1], c->ny, nx, bits, rw))
+        return;
     memset(bytes + nx, 0, 8); /* the pad of the last group */
     for (size_t j = 0; j < c->ny; j++) {
         const char *row = c->base + (ptrdiff_t)j * c->stride[1] + (ptrdiff_t)k * c->stride[2];
@@ -322,10 +326,10 @@ static ISOSURF_ALWAYS_INLINE void KNAME(edge_batch_load)(const mc_ctx *c, unsign
 }
 
 /* The vertices of the crossed grid edges (is[q], js[q], k) -> +axis, q < n,
- * into slots vs[q] (mc, mc33, caps), in batches (mc.h). */
+ * into slots first + q (mc, mc33, caps), in batches (mc.h). */
 ISOSURF_HOT static void KNAME(edge_vertices)(const mc_ctx *c, int axis, size_t k,
                                              const uint32_t *is, const uint32_t *js,
-                                             const uint32_t *vs, size_t n, isosurf_mesh *mesh)
+                                             size_t first, size_t n, isosurf_mesh *mesh)
 {
     mc_edge_batch b;
     for (size_t q = 0; q < n; q += MC_EDGE_BATCH) {
@@ -335,7 +339,7 @@ ISOSURF_HOT static void KNAME(edge_vertices)(const mc_ctx *c, int axis, size_t k
         case 1: KNAME(edge_batch_load)(c, 2u, k, is + q, js + q, m, &b); break;
         default: KNAME(edge_batch_load)(c, 4u, k, is + q, js + q, m, &b); break;
         }
-        mc_edge_batch_write(c, axis, k, is + q, js + q, vs + q, m, &b, mesh);
+        mc_edge_batch_write(c, axis, k, is + q, js + q, first + q, m, &b, mesh);
     }
 }
 

@@ -17,9 +17,9 @@
 #include <float.h>
 #include <math.h>
 
-ISOSURF_HOT void mc_edge_batch_write(const mc_ctx *c, int axis, size_t k, const uint32_t *is,
-                                     const uint32_t *js, const uint32_t *vs, size_t n,
-                                     const mc_edge_batch *b, isosurf_mesh *mesh)
+ISOSURF_HOT static void edge_batch_write(const mc_ctx *c, int axis, size_t k, const uint32_t *is,
+                                         const uint32_t *js, size_t first, size_t n,
+                                         const mc_edge_batch *b, isosurf_mesh *mesh)
 {
     const double lo = ISOSURF_EDGE_MARGIN, hi = 1.0 - ISOSURF_EDGE_MARGIN;
     double t[MC_EDGE_BATCH];
@@ -44,8 +44,9 @@ ISOSURF_HOT void mc_edge_batch_write(const mc_ctx *c, int axis, size_t k, const 
         for (size_t q = 0; q < n; q++)
             z[q] = (float)(o2 + (kd + t[q]) * h2);
     const float z_plane = (float)(o2 + kd * h2);
+    float *pos = mesh->positions + 3 * first;
     for (size_t q = 0; q < n; q++) {
-        float *p = mesh->positions + 3 * (size_t)vs[q];
+        float *p = pos + 3 * q;
         p[0] = x[q];
         p[1] = y[q];
         p[2] = axis == 2 ? z[q] : z_plane;
@@ -67,8 +68,9 @@ ISOSURF_HOT void mc_edge_batch_write(const mc_ctx *c, int axis, size_t k, const 
             nrm[a][q] = (float)(v[a] * inv);
         flat[q] = (unsigned char)!usable;
     }
+    float *out = mesh->normals + 3 * first;
     for (size_t q = 0; q < n; q++) {
-        float *p = mesh->normals + 3 * (size_t)vs[q];
+        float *p = out + 3 * q;
         if (likely(!flat[q])) {
             p[0] = nrm[0][q];
             p[1] = nrm[1][q];
@@ -81,4 +83,13 @@ ISOSURF_HOT void mc_edge_batch_write(const mc_ctx *c, int axis, size_t k, const 
             p[axis] = first_inside ? 1.0f : -1.0f;
         }
     }
+}
+
+/* The clones are static and called from here: clang does not resolve a call
+ * from another file to a function with target_clones (fuzz/ builds with it). */
+void mc_edge_batch_write(const mc_ctx *c, int axis, size_t k, const uint32_t *is,
+                         const uint32_t *js, size_t first, size_t n, const mc_edge_batch *b,
+                         isosurf_mesh *mesh)
+{
+    edge_batch_write(c, axis, k, is, js, first, n, b, mesh);
 }
