@@ -29,6 +29,10 @@
  * The table in pair order gives the triangle count, and each triangle
  * corner as an offset into the id block. Layers without a crossed edge are
  * skipped.
+ *
+ * Pass 1 also notes which plane rows lie wholly on one side (row_kind,
+ * ny bytes per plane), so pass 2 masks those without reading the volume
+ * again: like Flying Edges' trimmed rows, it pays where the surface is small.
  */
 #include "bit_rows.h"
 #include "mc.h"
@@ -134,6 +138,63 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
         return NULL;
     }
     return s;
+}
+
+/* What pass 1 learns of each plane row (mc_ctx.row_kind), so that pass 2
+ * reads only the rows the level crosses. */
+enum { ROW_OUTSIDE = 0, ROW_INSIDE = 1, ROW_MIXED = 2 };
+
+/* The ROW_* of each row of a plane's mask. */
+static void classify_rows(const mc_ctx *c, const uint64_t *bits, uint8_t *kind)
+{
+    size_t nx = c->nx, rw = bit_row_words(nx), nw = (nx + 63) / 64;
+    uint64_t last = nx % 64 ? (1ull << (nx % 64)) - 1 : ~0ull;
+    for (size_t j = 0; j < c->ny; j++) {
+        const uint64_t *r = bits + j * rw;
+        uint64_t any = r[nw - 1], all = ~0ull;
+        for (size_t w = 0; w + 1 < nw; w++) {
+            any |= r[w];
+            all &= r[w];
+        }
+        kind[j] = !any ? ROW_OUTSIDE : all == ~0ull && r[nw - 1] == last ? ROW_INSIDE : ROW_MIXED;
+    }
+}
+
+/* Plane k's mask in pass 2, from its row kinds: rows on one side are set
+ * without reading the volume, each run of crossed rows is masked in one
+ * call. The same bits as pass 1's. */
+static void mask_known_plane(const mc_ctx *c, mc_scratch *s, size_t k, uint64_t *bits)
+{
+    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx), nw = (nx + 63) / 64;
+    const uint8_t *kind = c->row_kind + k * ny;
+    uint64_t last = nx % 64 ? (1ull << (nx % 64)) - 1 : ~0ull;
+    for (size_t j = 0; j < ny;) {
+        if (kind[j] == ROW_MIXED) {
+            size_t end = j + 1;
+            while (end < ny && kind[end] == ROW_MIXED)
+                end++;
+            c->kernel->mask_bits(c, k, j, end, s->bytes, bits);
+            j = end;
+            continue;
+        }
+        uint64_t *r = bits + j * rw, fill = kind[j] == ROW_INSIDE ? ~0ull : 0;
+        for (size_t w = 0; w + 1 < nw; w++)
+            r[w] = fill;
+        r[nw - 1] = fill & last;
+        for (size_t w = nw; w < rw; w++)
+            r[w] = 0;
+        j++;
+    }
+}
+
+/* Pass 1's mask of plane k, with its row kinds if this slab owns the plane
+ * (`owned`: each plane's kinds are written by one slab only). */
+static void mask_counted_plane(const mc_ctx *c, mc_scratch *s, size_t k, int owned,
+                               uint64_t *bits)
+{
+    c->kernel->mask_bits(c, k, 0, c->ny, s->bytes, bits);
+    if (owned)
+        classify_rows(c, bits, c->row_kind + k * c->ny);
 }
 
 /* Crossed x and y edges of one plane; the x edges alone in *x_count. */
@@ -354,10 +415,11 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
     mc_scratch *s = vs;
     size_t ny = c->ny, rw = bit_row_words(c->nx);
     int lo = 0, made[2] = {0, 0}; /* buffer of plane k; pair rows made */
-    c->kernel->mask_bits(c, k0, s->bytes, s->bits[lo]);
+    /* this slab owns planes k0 .. k1 - 1, and the last plane if it has it */
+    mask_counted_plane(c, s, k0, 1, s->bits[lo]);
     for (size_t k = k0; k < k1; k++) {
         int hi = lo ^ 1;
-        c->kernel->mask_bits(c, k + 1, s->bytes, s->bits[hi]);
+        mask_counted_plane(c, s, k + 1, k + 1 < k1 || k + 2 == c->nz, s->bits[hi]);
         made[hi] = 0;
         const uint64_t *m0 = s->bits[lo], *m1 = s->bits[hi];
         size_t xy = count_plane_edges(c, m0, &c->plane_x[k]);
@@ -599,14 +661,14 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
 
     /* Pass 1's counts say which planes and layers are empty: their scans
      * are skipped (no triangle can refer to an edge of an empty plane). */
-    c->kernel->mask_bits(c, k0, s->bytes, s->bits[lo]);
+    mask_known_plane(c, s, k0, s->bits[lo]);
     if (c->plane_xy[k0])
         plane_ids(c, s, k0, s->bits[lo], ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0],
                   1, mesh);
     for (size_t k = k0; k < k1; k++) {
         size_t top = k + 1;
         int hi = lo ^ 1;
-        c->kernel->mask_bits(c, top, s->bytes, s->bits[hi]);
+        mask_known_plane(c, s, top, s->bits[hi]);
         made[hi] = 0;
         if (c->layer_z[k])
             layer_z_ids(c, s, k, s->bits[lo], s->bits[hi], ids + MC_ID_Z,
@@ -741,7 +803,8 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
         c->plane_xy = isosurf_calloc(&alloc, nz, sizeof(size_t));
         c->plane_x = isosurf_calloc(&alloc, nz, sizeof(size_t));
         c->layer_z = isosurf_calloc(&alloc, nz, sizeof(size_t));
-        if (!c->plane_xy || !c->plane_x || !c->layer_z)
+        c->row_kind = isosurf_alloc(&alloc, nz * v->dims[1]);
+        if (!c->plane_xy || !c->plane_x || !c->layer_z || !c->row_kind)
             st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         else
             st = slab_run(&mc_slab_method, x, nz - 1, v->dims[0] * v->dims[1], with_normals, o,
@@ -751,6 +814,7 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
         isosurf_free(&alloc, c->plane_xy);
         isosurf_free(&alloc, c->plane_x);
         isosurf_free(&alloc, c->layer_z);
+        isosurf_free(&alloc, c->row_kind);
     }
     isosurf_free(&alloc, x);
     return st;

@@ -30,8 +30,10 @@ struct mc_ctx;
 typedef struct mc_kernel {
     /* mask[j*nx + i] = 1 if sample (i, j, k) is inside. */
     void (*mask_plane)(const struct mc_ctx *c, size_t k, uint8_t *mask);
-    /* The same mask as bit rows (bit_rows.h); `bytes`: nx + 8 scratch. */
-    void (*mask_bits)(const struct mc_ctx *c, size_t k, uint8_t *bytes, uint64_t *bits);
+    /* Rows j0..j1-1 of the same mask as bit rows (bit_rows.h) at bits + j *
+     * bit_row_words(nx); `bytes`: nx + 8 scratch. */
+    void (*mask_bits)(const struct mc_ctx *c, size_t k, size_t j0, size_t j1, uint8_t *bytes,
+                      uint64_t *bits);
     /* Writes the vertices of edges (i[q], j[q], k) -> +axis, q < n, to slots
      * first + q of the mesh. */
     void (*edge_vertices)(const struct mc_ctx *c, int axis, size_t k, const uint32_t *i,
@@ -66,6 +68,7 @@ typedef struct mc_ctx {
     size_t *plane_xy;    /* per plane: crossed x and y edges (pass 1) */
     size_t *plane_x;     /* per plane: crossed x edges (pass 1; mc and mc33) */
     size_t *layer_z;     /* per layer: crossed z edges (pass 1) */
+    uint8_t *row_kind;   /* per plane row (k * ny + j), pass 1: a ROW_* of mc.c */
     /* mc33 only */
     int topological;     /* resolve ambiguities by the trilinear interpolant */
     int ties_inside;     /* samples exactly at the level are inside */

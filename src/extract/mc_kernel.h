@@ -124,20 +124,22 @@ ISOSURF_HOT static void KNAME(mask_plane)(const mc_ctx *c, size_t k, uint8_t *ma
     }
 }
 
-/* One plane's inside mask as bit rows (bit_rows.h), through one row of 0/1
- * bytes in `bytes` (nx rounded up to 8, scratch). */
-ISOSURF_HOT static void KNAME(mask_bits)(const mc_ctx *c, size_t k, uint8_t *bytes,
-                                         uint64_t *bits)
+/* Rows j0 <= j < j1 of plane k's inside mask as bit rows (bit_rows.h) at
+ * bits + j * rw, through one row of 0/1 bytes in `bytes` (nx rounded up to
+ * 8, scratch). */
+ISOSURF_HOT static void KNAME(mask_bits)(const mc_ctx *c, size_t k, size_t j0, size_t j1,
+                                         uint8_t *bytes, uint64_t *bits)
 {
     const SAMPLE_T thr = c->thr.THR;
     size_t nx = c->nx, rw = bit_row_words(nx);
     const char *plane = c->base + (ptrdiff_t)k * c->stride[2];
     if (!c->index && c->avx2 && c->stride[0] == (ptrdiff_t)sizeof(SAMPLE_T) &&
-        mc_mask_rows_avx2(c, plane, c->stride[1], c->ny, nx, bits, rw))
+        mc_mask_rows_avx2(c, plane + (ptrdiff_t)j0 * c->stride[1], c->stride[1], j1 - j0, nx,
+                          bits + j0 * rw, rw))
         return;
     memset(bytes + nx, 0, 8); /* the pad of the last group */
-    for (size_t j = 0; j < c->ny; j++) {
-        const char *row = c->base + (ptrdiff_t)j * c->stride[1] + (ptrdiff_t)k * c->stride[2];
+    for (size_t j = j0; j < j1; j++) {
+        const char *row = plane + (ptrdiff_t)j * c->stride[1];
         const ptrdiff_t s0 = c->stride[0];
         if (c->index) {
             KNAME(mask_bits_indexed)(c, j, k, row, bytes, bits + j * rw);
