@@ -35,9 +35,12 @@ def main(src, out, header):
     t1 = ["| volume | thr | mc first | mc median | mc33 first | mc33 median | FE first | FE median "
           "| FE/mc median | FE/mc first | FE/mc33 median | FE/mc33 first |",
           "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    # The floor of each ratio is the one its own processes measured (mc's for
+    # mc and FE, mc33's for mc33); the floor columns show mc's.
     t2 = ["| volume | thr | triangles mc | mc33 | FE | floor cold (read+write) | floor warm (read+write) "
-          "| mc33/floor first | mc33/floor median | FE/floor first | FE/floor median | peak RSS MiB mc33 / FE |",
-          "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+          "| mc/floor first | mc/floor median | mc33/floor median | FE/floor first | FE/floor median "
+          "| peak RSS MiB mc / mc33 / FE |",
+          "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for (vol, thr), tools in runs.items():
         mc, mc33, fe = tools.get("mc", []), tools.get("mc33", []), tools.get("fe", [])
         t = {name: (med(rs, "first"), med(rs, "median")) for name, rs in
@@ -49,13 +52,15 @@ def main(src, out, header):
         t1.append(f"| {vol} | {thr} | {ms(mcf)} | {ms(mcm)} | {ms(m3f)} | {ms(m3m)} | {ms(fef)} | {ms(fem)} "
                   f"| {ratio(fem, mcm)} | {ratio(fef, mcf)} | {ratio(fem, m3m)} | {ratio(fef, m3f)} |")
         tri = lambda rs: str(rs[0]["triangles"]) if rs else "-"
-        cr, cw = med(mc33, "floor", "cold_read"), med(mc33, "floor", "cold_write")
-        wr, ww = med(mc33, "floor", "read"), med(mc33, "floor", "write")
-        cold, warm = med(mc33, "floor", "cold_total"), med(mc33, "floor", "total")
+        cr, cw = med(mc, "floor", "cold_read"), med(mc, "floor", "cold_write")
+        wr, ww = med(mc, "floor", "read"), med(mc, "floor", "write")
+        cold, warm = med(mc, "floor", "cold_total"), med(mc, "floor", "total")
+        warm33 = med(mc33, "floor", "total")
         t2.append(f"| {vol} | {thr} | {tri(mc)} | {tri(mc33)} | {tri(fe)} "
                   f"| {ms(cold)} ({ms(cr)}+{ms(cw)}) | {ms(warm)} ({ms(wr)}+{ms(ww)}) "
-                  f"| {ratio(m3f, cold)} | {ratio(m3m, warm)} | {ratio(fef, cold)} | {ratio(fem, warm)} "
-                  f"| {mib(mc33)} / {mib(fe)} |")
+                  f"| {ratio(mcf, cold)} | {ratio(mcm, warm)} | {ratio(m3m, warm33)} "
+                  f"| {ratio(fef, cold)} | {ratio(fem, warm)} "
+                  f"| {mib(mc)} / {mib(mc33)} / {mib(fe)} |")
     with open(out, "w") as fp:
         fp.write(open(header).read())
         fp.write("\n## Times (ms)\n\n" + "\n".join(t1) + "\n")
