@@ -2,6 +2,7 @@
 mesh processing (src/mesh): volumes, topology, targets, the library's error
 messages, thread-count independence, and that the original Mesh is kept."""
 
+import math
 import sys
 import threading
 import time
@@ -139,7 +140,12 @@ def test_decimate_boundary(sphere_mesh):
     for r in (rk, rf):
         assert r["euler"] == r0["euler"] and r["components"] == r0["components"]
         assert r["nonmanifold_edges"] == 0 and r["nonmanifold_vertices"] == 0
-    assert len(freed.faces) <= len(kept.faces)
+    # Both reach the target (the first count at or under ceil(0.1 n)): an
+    # interior collapse removes two triangles, a boundary collapse one, so
+    # either may end one under the other.
+    target = math.ceil(0.1 * len(m.faces))  # as isosurf_mesh_decimate rounds
+    assert len(kept.faces) <= target and len(freed.faces) <= target
+    assert len(freed.faces) >= target - 1 and len(kept.faces) >= target - 1
     # The outline is kept approximately (heavily weighted planes): the
     # boundary stays within 1% of a voxel of the cut plane x = -1 + 29 h.
     h = 2 / 47
