@@ -91,6 +91,9 @@ typedef struct mc_scratch {
     uint64_t *bits[2]; /* inside masks of the layer's two planes (bit_rows.h) */
     uint64_t *pairs[2]; /* their pair rows (bit_rows.h), with pair_rows */
     uint64_t *active;  /* the layer's active cells (layer_active) */
+    const uint8_t *kind[2]; /* the ROW_* of each row of the two planes */
+    uint8_t *own_kind[2];   /* where pass 1 keeps those of a plane it does not own */
+    uint8_t *live;     /* per cell row of the layer: can hold an active cell */
     uint32_t *ids;     /* vertex ids, MC_ID_STRIDE per plane sample (mc_cells.h) */
     plan_memo *memo;   /* mc33 only */
 } mc_scratch;
@@ -104,6 +107,9 @@ static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
         isosurf_free(a, s->pairs[p]);
     }
     isosurf_free(a, s->active);
+    for (int p = 0; p < 2; p++)
+        isosurf_free(a, s->own_kind[p]);
+    isosurf_free(a, s->live);
     isosurf_free(a, s->ids);
     isosurf_free(a, s->bytes);
     isosurf_free(a, s->memo);
@@ -127,7 +133,9 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
             s->bits[p][words] = 0;
         if (x->pair_rows)
             ok &= (s->pairs[p] = isosurf_alloc(a, pair_words * sizeof(uint64_t))) != NULL;
+        ok &= (s->own_kind[p] = isosurf_alloc(a, c->ny)) != NULL;
     }
+    ok &= (s->live = isosurf_alloc(a, c->ny)) != NULL;
     ok &= (s->ids = isosurf_alloc(a, MC_ID_STRIDE * plane * sizeof(uint32_t))) != NULL;
     ok &= (s->active = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
     if (c->topological && (s->memo = isosurf_alloc(a, sizeof *s->memo)) != NULL)
@@ -163,10 +171,12 @@ static void classify_rows(const mc_ctx *c, const uint64_t *bits, uint8_t *kind)
 /* Plane k's mask in pass 2, from its row kinds: rows on one side are set
  * without reading the volume, each run of crossed rows is masked in one
  * call. The same bits as pass 1's. */
-static void mask_known_plane(const mc_ctx *c, mc_scratch *s, size_t k, uint64_t *bits)
+static void mask_known_plane(const mc_ctx *c, mc_scratch *s, size_t k, int b)
 {
     size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx), nw = (nx + 63) / 64;
     const uint8_t *kind = c->row_kind + k * ny;
+    uint64_t *bits = s->bits[b];
+    s->kind[b] = kind;
     uint64_t last = nx % 64 ? (1ull << (nx % 64)) - 1 : ~0ull;
     for (size_t j = 0; j < ny;) {
         if (kind[j] == ROW_MIXED) {
@@ -187,25 +197,45 @@ static void mask_known_plane(const mc_ctx *c, mc_scratch *s, size_t k, uint64_t 
     }
 }
 
-/* Pass 1's mask of plane k, with its row kinds if this slab owns the plane
- * (`owned`: each plane's kinds are written by one slab only). */
-static void mask_counted_plane(const mc_ctx *c, mc_scratch *s, size_t k, int owned,
-                               uint64_t *bits)
+/* Pass 1's mask of plane k into buffer b, and its row kinds: into row_kind
+ * if this slab owns the plane (`owned`: each plane's kinds are written by
+ * one slab only), else into the scratch. */
+static void mask_counted_plane(const mc_ctx *c, mc_scratch *s, size_t k, int owned, int b)
 {
-    c->kernel->mask_bits(c, k, 0, c->ny, s->bytes, bits);
-    if (owned)
-        classify_rows(c, bits, c->row_kind + k * c->ny);
+    uint8_t *kind = owned ? c->row_kind + k * c->ny : s->own_kind[b];
+    c->kernel->mask_bits(c, k, 0, c->ny, s->bytes, s->bits[b]);
+    classify_rows(c, s->bits[b], kind);
+    s->kind[b] = kind;
 }
 
-/* Crossed x and y edges of one plane; the x edges alone in *x_count. */
-ISOSURF_HOT static size_t count_plane_edges(const mc_ctx *c, const uint64_t *p, size_t *x_count)
+/* A row pair of the same ROW_OUTSIDE or ROW_INSIDE: no edge between them is
+ * crossed. */
+static inline int rows_same_side(unsigned a, unsigned b)
+{
+    return a == b && a != ROW_MIXED;
+}
+
+/* live[j] = 0 where the cells between rows j and j + 1 of planes with row
+ * kinds k0 and k1 all lie on one side (all four rows on the same side). */
+static void layer_live(const mc_ctx *c, const uint8_t *k0, const uint8_t *k1, uint8_t *live)
+{
+    for (size_t j = 0; j + 1 < c->ny; j++)
+        live[j] = !(rows_same_side(k0[j], k0[j + 1]) && rows_same_side(k0[j], k1[j]) &&
+                    rows_same_side(k1[j], k1[j + 1]));
+}
+
+/* Crossed x and y edges of one plane (rows of kinds `kind`); the x edges
+ * alone in *x_count. */
+ISOSURF_HOT static size_t count_plane_edges(const mc_ctx *c, const uint64_t *p,
+                                            const uint8_t *kind, size_t *x_count)
 {
     size_t nx_edges = 0, ny_edges = 0, nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
     for (size_t j = 0; j < ny; j++) {
         const uint64_t *r = p + j * rw;
-        for (size_t w = 0; w + 1 < rw; w++)
-            nx_edges += bit_count(bit_x_crossings(r, w, bit_cell_mask(nx, w)));
-        if (j + 1 < ny)
+        if (kind[j] == ROW_MIXED)
+            for (size_t w = 0; w + 1 < rw; w++)
+                nx_edges += bit_count(bit_x_crossings(r, w, bit_cell_mask(nx, w)));
+        if (j + 1 < ny && !rows_same_side(kind[j], kind[j + 1]))
             for (size_t w = 0; w + 1 < rw; w++)
                 ny_edges += bit_count(r[w] ^ r[w + rw]);
     }
@@ -213,12 +243,16 @@ ISOSURF_HOT static size_t count_plane_edges(const mc_ctx *c, const uint64_t *p, 
     return nx_edges + ny_edges;
 }
 
-/* Samples that differ between two planes: the crossed z edges. */
-ISOSURF_HOT static size_t count_plane_diff(const uint64_t *p0, const uint64_t *p1, size_t words)
+/* Samples that differ between two planes (rows of kinds k0, k1): the
+ * crossed z edges. */
+ISOSURF_HOT static size_t count_plane_diff(const mc_ctx *c, const uint64_t *p0, const uint64_t *p1,
+                                           const uint8_t *k0, const uint8_t *k1)
 {
-    size_t n = 0;
-    for (size_t w = 0; w < words; w++)
-        n += bit_count(p0[w] ^ p1[w]);
+    size_t n = 0, rw = bit_row_words(c->nx);
+    for (size_t j = 0; j < c->ny; j++)
+        if (!rows_same_side(k0[j], k1[j]))
+            for (size_t w = j * rw; w < (j + 1) * rw; w++)
+                n += bit_count(p0[w] ^ p1[w]);
     return n;
 }
 
@@ -374,6 +408,8 @@ static ISOSURF_ALWAYS_INLINE size_t count_cells(const cube_ctx *x, mc_scratch *s
     const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
     const uint8_t *count = x->cells.triangle_count, *simple = x->cells.simple;
     for (size_t j = 0; j + 1 < ny; j++) {
+        if (!s->live[j])
+            continue;
         bit_cell_rows q = cell_rows_at(m0, m1, j, rw);
         const uint64_t *pr0 = pairs ? s->pairs[lo] + j * pw : NULL;
         const uint64_t *pr1 = pairs ? s->pairs[lo ^ 1] + j * pw : NULL;
@@ -413,22 +449,23 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
     cube_ctx *x = vctx;
     mc_ctx *c = &x->mc;
     mc_scratch *s = vs;
-    size_t ny = c->ny, rw = bit_row_words(c->nx);
     int lo = 0, made[2] = {0, 0}; /* buffer of plane k; pair rows made */
     /* this slab owns planes k0 .. k1 - 1, and the last plane if it has it */
-    mask_counted_plane(c, s, k0, 1, s->bits[lo]);
+    mask_counted_plane(c, s, k0, 1, lo);
     for (size_t k = k0; k < k1; k++) {
         int hi = lo ^ 1;
-        mask_counted_plane(c, s, k + 1, k + 1 < k1 || k + 2 == c->nz, s->bits[hi]);
+        mask_counted_plane(c, s, k + 1, k + 1 < k1 || k + 2 == c->nz, hi);
         made[hi] = 0;
         const uint64_t *m0 = s->bits[lo], *m1 = s->bits[hi];
-        size_t xy = count_plane_edges(c, m0, &c->plane_x[k]);
-        size_t z = count_plane_diff(m0, m1, ny * rw), tris = 0;
+        size_t xy = count_plane_edges(c, m0, s->kind[lo], &c->plane_x[k]);
+        size_t z = count_plane_diff(c, m0, m1, s->kind[lo], s->kind[hi]), tris = 0;
         size_t interior = 0;
         /* No crossed edge in plane k nor between k and k + 1 (so none in
          * k + 1 either): every cell is on one side. */
-        if (xy + z)
+        if (xy + z) {
             layer_active(c, m0, m1, s->active);
+            layer_live(c, s->kind[lo], s->kind[hi], s->live);
+        }
         if (xy + z && x->pair_rows) {
             make_pairs(c, s, lo, made);
             make_pairs(c, s, hi, made);
@@ -443,7 +480,7 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
         counts[k].vertices = xy + z + interior;
         counts[k].triangles = tris;
         if (k + 2 == c->nz) { /* the last layer also owns the top plane */
-            c->plane_xy[k + 1] = count_plane_edges(c, m1, &c->plane_x[k + 1]);
+            c->plane_xy[k + 1] = count_plane_edges(c, m1, s->kind[hi], &c->plane_x[k + 1]);
             counts[k].vertices += c->plane_xy[k + 1];
         }
         lo = hi;
@@ -490,11 +527,14 @@ static ISOSURF_ALWAYS_INLINE uint32_t edge_list_push(const mc_ctx *c, edge_list 
  * vertices are written (a batch at a time) if `write`. `write` and
  * `normals` are constants where it is inlined. */
 static ISOSURF_ALWAYS_INLINE void number_plane_edges(const mc_ctx *c, edge_list *l, int axis,
-                                                     size_t k, const uint64_t *m, uint32_t *ids,
+                                                     size_t k, const uint64_t *m,
+                                                     const uint8_t *kind, uint32_t *ids,
                                                      int write, int normals, isosurf_mesh *mesh)
 {
     size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
     for (size_t j = 0; j + (size_t)axis < ny; j++) {
+        if (axis == 0 ? kind[j] != ROW_MIXED : rows_same_side(kind[j], kind[j + 1]))
+            continue; /* nothing crossed */
         const uint64_t *r = m + j * rw;
         uint32_t *row = ids + MC_ID_STRIDE * j * nx;
         for (size_t w = 0; w + 1 < rw; w++) {
@@ -512,22 +552,23 @@ static ISOSURF_ALWAYS_INLINE void number_plane_edges(const mc_ctx *c, edge_list 
 /* Numbers the crossed x edges of plane k from `first` and then its y edges,
  * each in raster order, and writes their vertices if `write`. The id of
  * sample (i, j)'s edges goes to xid / yid[MC_ID_STRIDE * (j * nx + i)]. */
-ISOSURF_HOT static void plane_ids(const mc_ctx *c, mc_scratch *s, size_t k, const uint64_t *m,
-                                  uint32_t *xid, uint32_t *yid, size_t first, int write,
-                                  isosurf_mesh *mesh)
+ISOSURF_HOT static void plane_ids(const mc_ctx *c, mc_scratch *s, size_t k, int b, uint32_t *xid,
+                                  uint32_t *yid, size_t first, int write, isosurf_mesh *mesh)
 {
+    const uint64_t *m = s->bits[b];
+    const uint8_t *kind = s->kind[b];
     edge_list *xs = &s->pending[0], *ys = &s->pending[1];
     xs->next = first;
     ys->next = first + c->plane_x[k];
     if (!write) {
-        number_plane_edges(c, xs, 0, k, m, xid, 0, 0, mesh);
-        number_plane_edges(c, ys, 1, k, m, yid, 0, 0, mesh);
+        number_plane_edges(c, xs, 0, k, m, kind, xid, 0, 0, mesh);
+        number_plane_edges(c, ys, 1, k, m, kind, yid, 0, 0, mesh);
     } else if (c->with_normals) {
-        number_plane_edges(c, xs, 0, k, m, xid, 1, 1, mesh);
-        number_plane_edges(c, ys, 1, k, m, yid, 1, 1, mesh);
+        number_plane_edges(c, xs, 0, k, m, kind, xid, 1, 1, mesh);
+        number_plane_edges(c, ys, 1, k, m, kind, yid, 1, 1, mesh);
     } else {
-        number_plane_edges(c, xs, 0, k, m, xid, 1, 0, mesh);
-        number_plane_edges(c, ys, 1, k, m, yid, 1, 0, mesh);
+        number_plane_edges(c, xs, 0, k, m, kind, xid, 1, 0, mesh);
+        number_plane_edges(c, ys, 1, k, m, kind, yid, 1, 0, mesh);
     }
 }
 
@@ -537,10 +578,13 @@ ISOSURF_HOT static void plane_ids(const mc_ctx *c, mc_scratch *s, size_t k, cons
  * inlined. */
 static ISOSURF_ALWAYS_INLINE void number_layer_z(const mc_ctx *c, edge_list *out, size_t k,
                                                  const uint64_t *m0, const uint64_t *m1,
+                                                 const uint8_t *k0, const uint8_t *k1,
                                                  uint32_t *zid, int normals, isosurf_mesh *mesh)
 {
     size_t nx = c->nx, rw = bit_row_words(nx);
     for (size_t j = 0; j < c->ny; j++) {
+        if (rows_same_side(k0[j], k1[j]))
+            continue;
         uint32_t *row = zid + MC_ID_STRIDE * j * nx;
         for (size_t w = 0; w + 1 < rw; w++)
             for (uint64_t zs = m0[j * rw + w] ^ m1[j * rw + w]; zs; zs &= zs - 1) {
@@ -551,16 +595,17 @@ static ISOSURF_ALWAYS_INLINE void number_layer_z(const mc_ctx *c, edge_list *out
     edge_list_flush(c, out, 2, k, mesh);
 }
 
-ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, mc_scratch *s, size_t k, const uint64_t *m0,
-                                    const uint64_t *m1, uint32_t *zid, size_t first,
-                                    isosurf_mesh *mesh)
+ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, mc_scratch *s, size_t k, int lo,
+                                    uint32_t *zid, size_t first, isosurf_mesh *mesh)
 {
+    const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
+    const uint8_t *k0 = s->kind[lo], *k1 = s->kind[lo ^ 1];
     edge_list *out = &s->pending[0];
     out->next = first;
     if (c->with_normals)
-        number_layer_z(c, out, k, m0, m1, zid, 1, mesh);
+        number_layer_z(c, out, k, m0, m1, k0, k1, zid, 1, mesh);
     else
-        number_layer_z(c, out, k, m0, m1, zid, 0, mesh);
+        number_layer_z(c, out, k, m0, m1, k0, k1, zid, 0, mesh);
 }
 
 /* Emits the triangles of layer k (planes in buffers lo and lo ^ 1) from the
@@ -576,6 +621,8 @@ static ISOSURF_ALWAYS_INLINE void emit_cells(const cube_ctx *x, mc_scratch *s, s
     const ptrdiff_t *edge = x->cells.edge[k & 1];
     const uint8_t *simple = x->cells.simple;
     for (size_t j = 0; j + 1 < ny; j++) {
+        if (!s->live[j])
+            continue;
         const uint32_t *row = s->ids + MC_ID_STRIDE * j * nx;
         bit_cell_rows q = cell_rows_at(m0, m1, j, rw);
         const uint64_t *pr0 = pairs ? s->pairs[lo] + j * pw : NULL;
@@ -635,6 +682,7 @@ ISOSURF_HOT static void layer_triangles(const cube_ctx *x, mc_scratch *s, size_t
                                         uint32_t *out)
 {
     layer_active(&x->mc, s->bits[lo], s->bits[lo ^ 1], s->active);
+    layer_live(&x->mc, s->kind[lo], s->kind[lo ^ 1], s->live);
     if (x->pair_rows) {
         make_pairs(&x->mc, s, lo, made);
         make_pairs(&x->mc, s, lo ^ 1, made);
@@ -661,23 +709,23 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
 
     /* Pass 1's counts say which planes and layers are empty: their scans
      * are skipped (no triangle can refer to an edge of an empty plane). */
-    mask_known_plane(c, s, k0, s->bits[lo]);
+    mask_known_plane(c, s, k0, lo);
     if (c->plane_xy[k0])
-        plane_ids(c, s, k0, s->bits[lo], ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0],
+        plane_ids(c, s, k0, lo, ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0],
                   1, mesh);
     for (size_t k = k0; k < k1; k++) {
         size_t top = k + 1;
         int hi = lo ^ 1;
-        mask_known_plane(c, s, top, s->bits[hi]);
+        mask_known_plane(c, s, top, hi);
         made[hi] = 0;
         if (c->layer_z[k])
-            layer_z_ids(c, s, k, s->bits[lo], s->bits[hi], ids + MC_ID_Z,
+            layer_z_ids(c, s, k, lo, ids + MC_ID_Z,
                         voff[k] + c->plane_xy[k], mesh);
         /* Plane k+1 belongs to layer k+1, or to this layer if it is the last. */
         int last = top + 1 == c->nz;
         size_t first = last ? voff[k] + c->plane_xy[k] + c->layer_z[k] : voff[top];
         if (c->plane_xy[top])
-            plane_ids(c, s, top, s->bits[hi], ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1),
+            plane_ids(c, s, top, hi, ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1),
                       first, last || top < k1, mesh);
         size_t interior_first =
             voff[k] + c->plane_xy[k] + c->layer_z[k] + (last ? c->plane_xy[top] : 0);
@@ -697,7 +745,7 @@ static size_t mc_scratch_bytes(const void *vctx)
     size_t pair_words = x->pair_rows ? bit_pair_words(c->nx) * c->ny : 0;
     size_t bytes = sizeof(mc_scratch) + (c->nx + 8) +
                    (2 * (words + 1 + pair_words) + words) * sizeof(uint64_t) +
-                   MC_ID_STRIDE * plane * sizeof(uint32_t) + 7 * 16;
+                   MC_ID_STRIDE * plane * sizeof(uint32_t) + 3 * c->ny + 10 * 16;
     return bytes + (c->topological ? sizeof(plan_memo) + 16 : 0);
 }
 
