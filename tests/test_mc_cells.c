@@ -140,7 +140,7 @@ static void check_pair_rows(void)
         for (size_t j = 0; j < ny; j++)
             for (size_t w = 0; w + 1 < rw; w++)
                 plane[j * rw + w] = rng() & bit_cell_mask(nx + 1, w); /* bits < nx */
-        mc_pair_plane_bmi2(plane, nx, ny, got);
+        mc_pair_plane_bmi2(plane, NULL, nx, ny, got);
         for (size_t j = 0; j + 1 < ny; j++) {
             bit_pair_row(plane + j * rw, plane + (j + 1) * rw, rw, want);
             CHECK_MSG(!memcmp(got + j * pw, want, pw * 8), "nx %zu: pair row %zu differs", nx, j);
@@ -155,6 +155,17 @@ static void check_pair_rows(void)
                           nib, expect);
             }
         }
+        /* With row kinds: rows 1 and 2 cleared and marked ROW_OUTSIDE, the
+         * others ROW_MIXED; the pair rows are the same as without kinds,
+         * the buffer's old contents overwritten with zeros. */
+        uint8_t kind[5] = {ROW_MIXED, ROW_OUTSIDE, ROW_OUTSIDE, ROW_MIXED, ROW_MIXED};
+        memset(plane + 1 * rw, 0, 2 * rw * 8);
+        uint64_t *plain = calloc(pw * ny, 8);
+        mc_pair_plane_bmi2(plane, NULL, nx, ny, plain);
+        memset(got, 0xa5, pw * ny * 8);
+        mc_pair_plane_bmi2(plane, kind, nx, ny, got);
+        CHECK_MSG(!memcmp(got, plain, pw * (ny - 1) * 8), "nx %zu: pair rows with kinds differ", nx);
+        free(plain);
         free(plane);
         free(got);
         free(want);

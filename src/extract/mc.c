@@ -148,10 +148,6 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
     return s;
 }
 
-/* What pass 1 learns of each plane row (mc_ctx.row_kind), so that pass 2
- * reads only the rows the level crosses. */
-enum { ROW_OUTSIDE = 0, ROW_INSIDE = 1, ROW_MIXED = 2 };
-
 /* The ROW_* of each row of a plane's mask. */
 static void classify_rows(const mc_ctx *c, const uint64_t *bits, uint8_t *kind)
 {
@@ -369,7 +365,7 @@ ISOSURF_HOT static void layer_active(const mc_ctx *c, const uint64_t *restrict m
 static void make_pairs(const mc_ctx *c, mc_scratch *s, int b, int made[2])
 {
     if (!made[b])
-        mc_pair_plane_bmi2(s->bits[b], c->nx, c->ny, s->pairs[b]);
+        mc_pair_plane_bmi2(s->bits[b], s->kind[b], c->nx, c->ny, s->pairs[b]);
     made[b] = 1;
 }
 

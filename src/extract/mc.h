@@ -68,11 +68,16 @@ typedef struct mc_ctx {
     size_t *plane_xy;    /* per plane: crossed x and y edges (pass 1) */
     size_t *plane_x;     /* per plane: crossed x edges (pass 1; mc and mc33) */
     size_t *layer_z;     /* per layer: crossed z edges (pass 1) */
-    uint8_t *row_kind;   /* per plane row (k * ny + j), pass 1: a ROW_* of mc.c */
+    uint8_t *row_kind;   /* per plane row (k * ny + j), pass 1: a ROW_* below */
     /* mc33 only */
     int topological;     /* resolve ambiguities by the trilinear interpolant */
     int ties_inside;     /* samples exactly at the level are inside */
 } mc_ctx;
+
+/* What pass 1 of mc and mc33 learns of each plane row (mc_ctx.row_kind),
+ * so that pass 2 reads only the rows the level crosses and the per-row loops
+ * skip the rows on one side. */
+enum { ROW_OUTSIDE = 0, ROW_INSIDE = 1, ROW_MIXED = 2 };
 
 /* Sets up grid, level, sides and kernel (mc.c); nonzero: one side only. */
 int mc_ctx_setup(mc_ctx *c, const isosurf_volume *v, double level,

@@ -59,7 +59,10 @@ static inline unsigned mc_pair_order(unsigned code)
 #define ISOSURF_HAVE_PAIR_ROWS 0
 #endif
 int mc_cpu_has_fast_pdep(void);
-void mc_pair_plane_bmi2(const uint64_t *plane, size_t nx, size_t ny, uint64_t *pairs);
+/* kind: the plane's row kinds (ROW_* of mc.h; a pair row of two
+ * ROW_OUTSIDE rows is 0 without pdep), or NULL. */
+void mc_pair_plane_bmi2(const uint64_t *plane, const uint8_t *kind, size_t nx, size_t ny,
+                        uint64_t *pairs);
 
 /* Fills `cells` from the table for rows of nx samples; `topological`: also
  * the mc33 simple flags. */

@@ -39,7 +39,8 @@ int mc_cpu_has_fast_pdep(void)
     return (b >> 8) & 1u; /* BMI2 */
 }
 
-__attribute__((target("bmi2"))) void mc_pair_plane_bmi2(const uint64_t *plane, size_t nx,
+__attribute__((target("bmi2"))) void mc_pair_plane_bmi2(const uint64_t *plane,
+                                                        const uint8_t *kind, size_t nx,
                                                         size_t ny, uint64_t *pairs)
 {
     const uint64_t even = 0x5555555555555555ull, odd = 0xaaaaaaaaaaaaaaaaull;
@@ -47,6 +48,10 @@ __attribute__((target("bmi2"))) void mc_pair_plane_bmi2(const uint64_t *plane, s
     for (size_t j = 0; j + 1 < ny; j++) {
         const uint64_t *a = plane + j * rw, *b = a + rw;
         uint64_t *o = pairs + j * pw;
+        if (kind && kind[j] == 0 && kind[j + 1] == 0) { /* both ROW_OUTSIDE */
+            memset(o, 0, pw * sizeof *o);
+            continue;
+        }
         for (size_t w = 0; w + 1 < rw; w++) {
             o[2 * w] = _pdep_u64(a[w], even) | _pdep_u64(b[w], odd);
             o[2 * w + 1] = _pdep_u64(a[w] >> 32, even) | _pdep_u64(b[w] >> 32, odd);
@@ -62,8 +67,10 @@ int mc_cpu_has_fast_pdep(void)
     return 0;
 }
 
-void mc_pair_plane_bmi2(const uint64_t *plane, size_t nx, size_t ny, uint64_t *pairs)
+void mc_pair_plane_bmi2(const uint64_t *plane, const uint8_t *kind, size_t nx, size_t ny,
+                        uint64_t *pairs)
 {
+    (void)kind;
     (void)plane;
     (void)nx;
     (void)ny;
