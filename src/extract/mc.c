@@ -32,7 +32,9 @@
  *
  * Pass 1 also notes which plane rows lie wholly on one side (row_kind,
  * ny bytes per plane), so pass 2 masks those without reading the volume
- * again: like Flying Edges' trimmed rows, it pays where the surface is small.
+ * again, and the per-row loops of both passes (edge counts and ids, pair
+ * rows, cells) skip the rows and cell rows with nothing crossed: like Flying
+ * Edges' trimmed rows, it pays where the surface is small.
  */
 #include "bit_rows.h"
 #include "mc.h"
@@ -152,7 +154,7 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
 static void classify_rows(const mc_ctx *c, const uint64_t *bits, uint8_t *kind)
 {
     size_t nx = c->nx, rw = bit_row_words(nx), nw = (nx + 63) / 64;
-    uint64_t last = nx % 64 ? (1ull << (nx % 64)) - 1 : ~0ull;
+    uint64_t last = bit_cell_mask(nx + 1, nw - 1); /* the samples of the last word */
     for (size_t j = 0; j < c->ny; j++) {
         const uint64_t *r = bits + j * rw;
         uint64_t any = r[nw - 1], all = ~0ull;
@@ -173,7 +175,7 @@ static void mask_known_plane(const mc_ctx *c, mc_scratch *s, size_t k, int b)
     const uint8_t *kind = c->row_kind + k * ny;
     uint64_t *bits = s->bits[b];
     s->kind[b] = kind;
-    uint64_t last = nx % 64 ? (1ull << (nx % 64)) - 1 : ~0ull;
+    uint64_t last = bit_cell_mask(nx + 1, nw - 1); /* the samples of the last word */
     for (size_t j = 0; j < ny;) {
         if (kind[j] == ROW_MIXED) {
             size_t end = j + 1;
