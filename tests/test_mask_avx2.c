@@ -126,7 +126,7 @@ int main(void)
                         want[i / 64] |= 1ull << (i % 64);
                 }
                 memset(got, 0xa5, sizeof got);
-                CHECK(mc_mask_row_avx2(&c, (const char *)row, got) == 1);
+                CHECK(mc_mask_rows_avx2(&c, (const char *)row, 0, 1, n, got, rw) == 1);
                 int same = 1;
                 for (size_t w = 0; w < rw; w++)
                     same &= got[w] == want[w];

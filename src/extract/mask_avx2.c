@@ -2,7 +2,7 @@
  * mask_avx2.c - the inside mask of one contiguous row straight into bit
  * words (bit_rows.h) with AVX2 compares and movemask: 8 to 32 samples per
  * instruction pair instead of a byte per sample and a pack. Chosen at run
- * time where the CPU has AVX2 (mc_mask_row_avx2); elsewhere, and for
+ * time where the CPU has AVX2 (mc_mask_rows_avx2); elsewhere, and for
  * strided rows, mc_kernel.h's portable loop gives the same bits.
  *
  * Inside is v >= thr, or v <= thr with `flip`; NaN is never inside. A row's
@@ -228,11 +228,6 @@ int mc_mask_run_avx2(const mc_ctx *c, const char *p, size_t n, uint64_t *words)
     return mc_mask_rows_avx2(c, p, 0, 1, n, words, (n + 63) / 64);
 }
 
-int mc_mask_row_avx2(const mc_ctx *c, const char *row, uint64_t *words)
-{
-    return mc_mask_rows_avx2(c, row, 0, 1, c->nx, words, bit_row_words(c->nx));
-}
-
 int mc_cpu_has_avx2(void)
 {
     __builtin_cpu_init();
@@ -240,14 +235,6 @@ int mc_cpu_has_avx2(void)
 }
 
 #else
-
-int mc_mask_row_avx2(const mc_ctx *c, const char *row, uint64_t *words)
-{
-    (void)c;
-    (void)row;
-    (void)words;
-    return 0;
-}
 
 int mc_mask_run_avx2(const mc_ctx *c, const char *p, size_t n, uint64_t *words)
 {

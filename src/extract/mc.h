@@ -84,24 +84,21 @@ int mc_ctx_setup(mc_ctx *c, const isosurf_volume *v, double level,
                  const isosurf_extract_options *o);
 
 /* mask_avx2.c: x86-64 builds with GCC or clang compile AVX2 row masks,
- * used when the CPU has AVX2 (mc_cpu_has_avx2). mc_mask_row_avx2 writes the
- * bit row (bit_rows.h) of the contiguous row at `row` and returns 1, or
- * returns 0 for a type it does not handle. */
+ * used when the CPU has AVX2 (mc_cpu_has_avx2). mc_mask_rows_avx2 writes the
+ * bit rows (bit_rows.h) of `rows` contiguous rows of n samples from `row`,
+ * row_stride bytes apart, into rows of rw >= (n + 63) / 64 words from
+ * `words` (the bits past n 0): a plane in one call. Both return 1, or 0 for
+ * a type they do not handle. */
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define ISOSURF_HAVE_AVX2_MASK 1
 #else
 #define ISOSURF_HAVE_AVX2_MASK 0
 #endif
 int mc_cpu_has_avx2(void);
-int mc_mask_row_avx2(const mc_ctx *c, const char *row, uint64_t *words);
-/* The same for the n >= 1 contiguous samples at `p`: writes (n + 63) / 64
- * words, the bits past n in the last one 0. */
-int mc_mask_run_avx2(const mc_ctx *c, const char *p, size_t n, uint64_t *words);
-/* The same for `rows` contiguous rows of n samples from `row`, row_stride
- * bytes apart, into bit rows of rw >= (n + 63) / 64 words from `words` (the
- * words past each row's samples 0): a plane in one call. */
 int mc_mask_rows_avx2(const mc_ctx *c, const char *row, ptrdiff_t row_stride, size_t rows,
                       size_t n, uint64_t *words, size_t rw);
+/* One run: the n >= 1 contiguous samples at `p` into (n + 63) / 64 words. */
+int mc_mask_run_avx2(const mc_ctx *c, const char *p, size_t n, uint64_t *words);
 
 /*
  * A batch of crossed grid edges of one plane, all along one axis, between the

@@ -59,8 +59,8 @@ static inline unsigned mc_pair_order(unsigned code)
 #define ISOSURF_HAVE_PAIR_ROWS 0
 #endif
 int mc_cpu_has_fast_pdep(void);
-/* kind: the plane's row kinds (ROW_* of mc.h; a pair row of two
- * ROW_OUTSIDE rows is 0 without pdep), or NULL. */
+/* kind: the plane's row kinds (ROW_* of mc.h: a pair row of two
+ * ROW_OUTSIDE rows is set to 0 without pdep), or NULL. */
 void mc_pair_plane_bmi2(const uint64_t *plane, const uint8_t *kind, size_t nx, size_t ny,
                         uint64_t *pairs);
 

@@ -146,8 +146,6 @@ ISOSURF_HOT static void KNAME(mask_bits)(const mc_ctx *c, size_t k, size_t j0, s
             continue;
         }
         if (s0 == (ptrdiff_t)sizeof(SAMPLE_T)) {
-            if (c->avx2 && mc_mask_row_avx2(c, row, bits + j * rw))
-                continue;
             KNAME(mask_row)(row, nx, thr, c->flip, bytes);
         } else {
             for (size_t i = 0; i < nx; i++) {

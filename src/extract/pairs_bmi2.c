@@ -8,6 +8,7 @@
  * are no pair rows.
  */
 #include "bit_rows.h"
+#include "mc.h"
 #include "mc_cells.h"
 
 #if ISOSURF_HAVE_PAIR_ROWS
@@ -48,7 +49,7 @@ __attribute__((target("bmi2"))) void mc_pair_plane_bmi2(const uint64_t *plane,
     for (size_t j = 0; j + 1 < ny; j++) {
         const uint64_t *a = plane + j * rw, *b = a + rw;
         uint64_t *o = pairs + j * pw;
-        if (kind && kind[j] == 0 && kind[j + 1] == 0) { /* both ROW_OUTSIDE */
+        if (kind && kind[j] == ROW_OUTSIDE && kind[j + 1] == ROW_OUTSIDE) {
             memset(o, 0, pw * sizeof *o);
             continue;
         }
