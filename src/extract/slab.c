@@ -9,13 +9,59 @@
 #include <omp.h>
 #endif
 
-/* Layers per slab: enough slabs for dynamic load balance (4 per thread), but
- * each slab redoes one boundary plane, so not too thin. */
-static size_t slab_size(size_t layers, int threads)
+/* Layers per slab with one thread: a few slabs, for progress and cancel
+ * checks, but each slab redoes one boundary plane, so not too thin. */
+static size_t serial_slab_size(size_t layers)
 {
-    size_t want = (size_t)threads * 4;
-    size_t size = (layers + want - 1) / want;
+    size_t size = (layers + 3) / 4;
     return size < 4 ? 4 : size;
+}
+
+/*
+ * The slabs of one pass as layer boundaries: slab s is layers
+ * [bounds[s], bounds[s + 1]), and the number of slabs is returned (bounds
+ * holds layers + 1 entries at most). weight[k] is layer k's share of the
+ * pass's work (NULL: equal shares).
+ *
+ * With several threads the slabs are "guided": each takes 1/(2T) of the
+ * work still left, but at least 1/(16T) of the whole and two layers, so the
+ * slabs handed out last are small. Handed out in order to whichever thread
+ * is free (run_pass), they let threads that run at different speeds, or
+ * layers that cost different amounts, finish together: with equal slabs of
+ * 1/(4T) one thread waited for the other's last slab, 5-28% of a pass on
+ * the bench volumes. The split does not change the output (slab.h).
+ */
+static size_t plan_slabs(const double *weight, size_t layers, int threads, size_t *bounds)
+{
+    size_t n = 0;
+    bounds[0] = 0;
+    if (threads <= 1) {
+        size_t size = serial_slab_size(layers);
+        for (size_t k = 0; k < layers; k += size)
+            bounds[++n] = k + size < layers ? k + size : layers;
+        return n;
+    }
+    double total = 0;
+    for (size_t k = 0; k < layers; k++)
+        total += weight ? weight[k] : 1.0;
+    double left = total, least = total / (16.0 * threads);
+    for (size_t k = 0; k < layers;) {
+        double want = left / (2.0 * threads), got = 0;
+        if (want < least)
+            want = least;
+        size_t k1 = k;
+        while (k1 < layers && (got < want || k1 - k < 2)) {
+            got += weight ? weight[k1] : 1.0;
+            k1++;
+        }
+        /* A remainder thinner than two layers joins this slab. */
+        if (layers - k1 < 2)
+            k1 = layers;
+        left -= got;
+        bounds[++n] = k1;
+        k = k1;
+    }
+    return n;
 }
 
 typedef struct progress_state {
@@ -58,7 +104,8 @@ static int progress_step(progress_state *p, size_t n)
 typedef struct pass_args {
     const slab_method *m;
     void *ctx;
-    size_t layers, step, slabs;
+    const size_t *bounds; /* plan_slabs */
+    size_t slabs;
     int threads;
     const isosurf_allocator *alloc;
     progress_state *prog;
@@ -90,7 +137,7 @@ static int run_pass(const pass_args *p)
 #pragma omp for schedule(dynamic, 1)
 #endif
         for (size_t s = 0; s < p->slabs; s++) {
-            size_t k0 = s * p->step, k1 = k0 + p->step < p->layers ? k0 + p->step : p->layers;
+            size_t k0 = p->bounds[s], k1 = p->bounds[s + 1];
             if (usable && !progress_step(p->prog, 0)) {
                 if (p->out)
                     m->emit(p->ctx, scratch, k0, k1, p->voff, p->toff, p->out);
@@ -132,8 +179,9 @@ static const char *human_bytes(size_t n, char buf[32])
 }
 
 /* Working memory apart from the mesh: every thread's plane buffers, the
- * per-layer counts and offsets here and in the method's context (at most
- * 6 words a layer in all), and what the method allocates afterwards. */
+ * per-layer counts, offsets, weights and slab bounds here and in the
+ * method's context (at most 8 words a layer in all), and what the method
+ * allocates afterwards. */
 static size_t work_bytes(const slab_method *m, const void *ctx, const isosurf_extract_options *o,
                          size_t layers, size_t plane, int threads, size_t vertices,
                          size_t triangles)
@@ -142,7 +190,7 @@ static size_t work_bytes(const slab_method *m, const void *ctx, const isosurf_ex
                                                  : sat_mul(m->scratch_per_plane_sample, plane),
                                 4096);
     size_t w = sat_add(sat_mul((size_t)threads, per_thread),
-                       sat_mul(layers + 2, 6 * sizeof(size_t)));
+                       sat_mul(layers + 2, 8 * sizeof(size_t)));
     w = sat_add(w, m->ctx_size);
     if (m->after_bytes)
         w = sat_add(w, m->after_bytes(ctx, o, vertices, triangles));
@@ -177,29 +225,35 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
 {
     isosurf_allocator alloc = isosurf_allocator_resolve(options->allocator);
     int threads = isosurf_thread_count(options->threads);
-    size_t step = slab_size(layers, threads);
-    size_t slabs = (layers + step - 1) / step;
+    size_t *bounds = isosurf_alloc(&alloc, (layers + 1) * sizeof *bounds);
+    if (!bounds)
+        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
+                            layers);
+    size_t slabs = plan_slabs(NULL, layers, threads, bounds);
     if ((size_t)threads > slabs)
         threads = (int)(slabs ? slabs : 1);
     isosurf_extract_estimate *estimate = extract_call_of(options)->estimate;
     size_t limit = estimate ? 0 : options->max_memory;
     size_t work0 = work_bytes(m, ctx, options, layers, plane, threads, 0, 0);
-    if (limit && work0 > limit)
+    if (limit && work0 > limit) {
+        isosurf_free(&alloc, bounds);
         return over_limit(err, work0, limit, 0, 0, 0);
+    }
 
     isosurf_status st = ISOSURF_OK;
     slab_counts *counts = isosurf_calloc(&alloc, layers + 1, sizeof *counts);
     size_t *voff = isosurf_calloc(&alloc, layers + 1, sizeof *voff);
     size_t *toff = isosurf_calloc(&alloc, layers + 1, sizeof *toff);
+    double *weight = isosurf_alloc(&alloc, (layers + 1) * sizeof *weight);
     progress_state prog = {options->progress, options->progress_user, 2 * layers, 0, 0};
-    if (!counts || !voff || !toff) {
+    if (!counts || !voff || !toff || !weight) {
         st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
                           layers);
         goto done;
     }
 
     /* Pass 1: count. */
-    pass_args pass = {m, ctx, layers, step, slabs, threads, &alloc, &prog, counts, voff, toff, NULL};
+    pass_args pass = {m, ctx, bounds, slabs, threads, &alloc, &prog, counts, voff, toff, NULL};
     if (run_pass(&pass)) {
         st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate thread scratch");
         goto done;
@@ -239,7 +293,12 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     if (st != ISOSURF_OK)
         goto done;
 
-    /* Pass 2: emit. */
+    /* Pass 2: emit, in slabs of about equal work by pass 1's counts: a
+     * layer costs about one unit per vertex and per triangle it writes,
+     * plus one per 64 samples of its planes (masks, cell loops). */
+    for (size_t k = 0; k < layers; k++)
+        weight[k] = (double)counts[k].vertices + (double)counts[k].triangles + (double)plane / 64;
+    pass.slabs = plan_slabs(weight, layers, threads, bounds);
     pass.out = out;
     if (run_pass(&pass)) {
         isosurf_mesh_free(out);
@@ -250,6 +309,8 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     }
 
 done:
+    isosurf_free(&alloc, bounds);
+    isosurf_free(&alloc, weight);
     isosurf_free(&alloc, counts);
     isosurf_free(&alloc, voff);
     isosurf_free(&alloc, toff);
