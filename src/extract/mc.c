@@ -54,7 +54,7 @@
  * that a repeat costs the decisions only. Reuse is exact: the same input
  * gives the same plan, so the output does not depend on what was cached.
  */
-#define PLAN_MEMO_BITS 10
+#define PLAN_MEMO_BITS 11
 #define PLAN_MEMO_SIZE (1u << PLAN_MEMO_BITS)
 
 typedef struct plan_memo_entry {

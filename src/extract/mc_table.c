@@ -31,18 +31,6 @@
 /* Corner coordinate along axis a. */
 static int corner_bit(int corner, int axis) { return (corner >> axis) & 1; }
 
-void mc_edge_corners(int edge, int *c0, int *c1)
-{
-    int axis = edge >> 2, r = edge & 3;
-    int other[2], n = 0;
-    for (int a = 0; a < 3; a++)
-        if (a != axis)
-            other[n++] = a;
-    int base = ((r & 1) << other[0]) | ((r >> 1) << other[1]);
-    *c0 = base;
-    *c1 = base | (1 << axis);
-}
-
 int mc_edge_between(int ca, int cb)
 {
     int diff = ca ^ cb, axis = diff == 1 ? 0 : diff == 2 ? 1 : 2;
@@ -53,35 +41,6 @@ int mc_edge_between(int ca, int cb)
         r |= corner_bit(low, a) << n++;
     }
     return 4 * axis + r;
-}
-
-/* The four corners of face (axis, side) in counter-clockwise order seen from
- * outside, i.e. positively about the face's outward normal. With u, v the
- * other two axes in cyclic order (axis, u, v right-handed), the order
- * (0,0) (1,0) (1,1) (0,1) in (u, v) is positive about +axis; reverse it for
- * the side whose normal is -axis. */
-/* Corners of face (axis, side), counter-clockwise seen from outside the
- * cell: with u = axis + 1, v = axis + 2 (mod 3), side 1 runs (0,0), (1,0),
- * (1,1), (0,1) in (u, v) and side 0 the reverse from (0,0). A table, as the
- * cell loops ask for it per ambiguous cell. */
-static const int8_t face_corner_table[3][2][4] = {
-    {{0, 4, 6, 2}, {1, 3, 7, 5}},
-    {{0, 1, 5, 4}, {2, 6, 7, 3}},
-    {{0, 2, 3, 1}, {4, 5, 7, 6}},
-};
-
-void mc_face_corners(int axis, int side, int out[4])
-{
-    for (int q = 0; q < 4; q++)
-        out[q] = face_corner_table[axis][side][q];
-}
-
-int mc_face_is_ambiguous(unsigned code, int axis, int side)
-{
-    const int8_t *q = face_corner_table[axis][side];
-    int s0 = (code >> q[0]) & 1, s1 = (code >> q[1]) & 1;
-    int s2 = (code >> q[2]) & 1, s3 = (code >> q[3]) & 1;
-    return s0 == s2 && s1 == s3 && s0 != s1;
 }
 
 void mc_trace_cycles(unsigned code, unsigned join, mc_cycles *out)

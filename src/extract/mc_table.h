@@ -30,16 +30,46 @@ typedef struct mc_cycles {
     uint8_t edges[MC_MAX_CYCLES][12];
 } mc_cycles;
 
-/* The two corners of edge e (corner 0 has the smaller coordinate). */
-void mc_edge_corners(int edge, int *c0, int *c1);
+/* Inline, with their tables, because mc33's slow cells (mc33_topology.c)
+ * ask for them many times per cell. */
 
-/* The corners of face (axis, side) in counter-clockwise order seen from
- * outside the cube. Face number f = 2 * axis + side. */
-void mc_face_corners(int axis, int side, int out[4]);
+/* The two corners of edge e (corner 0 has the smaller coordinate): edge
+ * 4 * axis + r has its other two coordinates, in increasing axis order, at
+ * (r & 1, r >> 1). */
+static inline void mc_edge_corners(int edge, int *c0, int *c1)
+{
+    static const int8_t low[12] = {0, 2, 4, 6, 0, 1, 4, 5, 0, 1, 2, 3};
+    *c0 = low[edge];
+    *c1 = low[edge] | 1 << (edge >> 2);
+}
+
+/* Corners of face (axis, side), counter-clockwise seen from outside the
+ * cell: with u = axis + 1, v = axis + 2 (mod 3), side 1 runs (0,0), (1,0),
+ * (1,1), (0,1) in (u, v) and side 0 the reverse from (0,0). Face number
+ * f = 2 * axis + side. */
+static const int8_t mc_face_corner_table[3][2][4] = {
+    {{0, 4, 6, 2}, {1, 3, 7, 5}},
+    {{0, 1, 5, 4}, {2, 6, 7, 3}},
+    {{0, 2, 3, 1}, {4, 5, 7, 6}},
+};
+
+static inline void mc_face_corners(int axis, int side, int out[4])
+{
+    for (int q = 0; q < 4; q++)
+        out[q] = mc_face_corner_table[axis][side][q];
+}
+
 /* The edge joining two corners that differ in exactly one coordinate. */
 int mc_edge_between(int ca, int cb);
+
 /* Does face (axis, side) have two diagonal corners inside, two outside? */
-int mc_face_is_ambiguous(unsigned code, int axis, int side);
+static inline int mc_face_is_ambiguous(unsigned code, int axis, int side)
+{
+    const int8_t *q = mc_face_corner_table[axis][side];
+    unsigned s0 = (code >> q[0]) & 1, s1 = (code >> q[1]) & 1;
+    unsigned s2 = (code >> q[2]) & 1, s3 = (code >> q[3]) & 1;
+    return s0 == s2 && s1 == s3 && s0 != s1;
+}
 
 /* Traces the polygons of case `code`. On an ambiguous face f whose bit is
  * set in `join` the inside corners are joined (its outside corners cut off);
