@@ -18,20 +18,15 @@ static size_t serial_slab_size(size_t layers)
 }
 
 /*
- * The slabs of one pass as layer boundaries: slab s is layers
- * [bounds[s], bounds[s + 1]), and the number of slabs is returned (bounds
- * holds layers + 1 entries at most). weight[k] is layer k's share of the
- * pass's work (NULL: equal shares).
- *
- * With several threads the slabs are "guided": each takes 1/(2T) of the
- * work still left, but at least 1/(16T) of the whole and two layers, so the
- * slabs handed out last are small. Handed out in order to whichever thread
+ * slab_plan (slab.h). With several threads the slabs are "guided": each
+ * takes 1/(2T) of the work still left, but at least 1/(16T) of the whole
+ * and two layers, so the slabs handed out last are small. Handed out in order to whichever thread
  * is free (run_pass), they let threads that run at different speeds, or
  * layers that cost different amounts, finish together: with equal slabs of
  * 1/(4T) one thread waited for the other's last slab, 5-28% of a pass on
  * the bench volumes. The split does not change the output (slab.h).
  */
-static size_t plan_slabs(const double *weight, size_t layers, int threads, size_t *bounds)
+size_t slab_plan(const double *weight, size_t layers, int threads, size_t *bounds)
 {
     size_t n = 0;
     bounds[0] = 0;
@@ -104,7 +99,7 @@ static int progress_step(progress_state *p, size_t n)
 typedef struct pass_args {
     const slab_method *m;
     void *ctx;
-    const size_t *bounds; /* plan_slabs */
+    const size_t *bounds; /* slab_plan */
     size_t slabs;
     int threads;
     const isosurf_allocator *alloc;
@@ -229,7 +224,7 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     if (!bounds)
         return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
                             layers);
-    size_t slabs = plan_slabs(NULL, layers, threads, bounds);
+    size_t slabs = slab_plan(NULL, layers, threads, bounds);
     if ((size_t)threads > slabs)
         threads = (int)(slabs ? slabs : 1);
     isosurf_extract_estimate *estimate = extract_call_of(options)->estimate;
@@ -298,7 +293,7 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
      * plus one per 64 samples of its planes (masks, cell loops). */
     for (size_t k = 0; k < layers; k++)
         weight[k] = (double)counts[k].vertices + (double)counts[k].triangles + (double)plane / 64;
-    pass.slabs = plan_slabs(weight, layers, threads, bounds);
+    pass.slabs = slab_plan(weight, layers, threads, bounds);
     pass.out = out;
     if (run_pass(&pass)) {
         isosurf_mesh_free(out);

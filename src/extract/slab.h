@@ -42,6 +42,15 @@ typedef struct slab_method {
     size_t (*scratch_bytes)(const void *ctx);
 } slab_method;
 
+/* The slabs of one pass as layer bounds: slab s is layers
+ * [bounds[s], bounds[s + 1]) (bounds holds layers + 1 entries at most);
+ * returns the number of slabs. weight[k] is layer k's share of the pass's
+ * work (NULL: equal shares). One thread: slabs of max(4, ceil(layers / 4))
+ * layers, the last one shorter. Several: guided, each slab 1/(2T) of the
+ * work left but at least 1/(16T) of the whole and two layers (slab.c says
+ * why). */
+size_t slab_plan(const double *weight, size_t layers, int threads, size_t *bounds);
+
 /* Runs both passes over `layers` layers and returns the mesh in `out`.
  * `options` must be the dispatcher's (extract_call, methods.h): for an
  * estimate it stops after the count pass, filling the estimate; otherwise
