@@ -20,11 +20,12 @@ static size_t serial_slab_size(size_t layers)
 /*
  * slab_plan (slab.h). With several threads the slabs are "guided": each
  * takes 1/(2T) of the work still left, but at least 1/(16T) of the whole
- * and two layers, so the slabs handed out last are small. Handed out in order to whichever thread
- * is free (run_pass), they let threads that run at different speeds, or
- * layers that cost different amounts, finish together: with equal slabs of
- * 1/(4T) one thread waited for the other's last slab, 5-28% of a pass on
- * the bench volumes. The split does not change the output (slab.h).
+ * and two layers, so the slabs handed out last are small. Handed out in
+ * order to whichever thread is free (run_pass), they let threads that run
+ * at different speeds, or layers that cost different amounts, finish
+ * together: with equal slabs of 1/(4T) one thread waited for the other's
+ * last slab, 5-28% of a pass on the bench volumes. The split does not
+ * change the output (slab.h).
  */
 size_t slab_plan(const double *weight, size_t layers, int threads, size_t *bounds)
 {
