@@ -21,7 +21,10 @@ static double rng_unit(void)
     return (double)(rng_state >> 11) / 9007199254740992.0;
 }
 
-static double weight_of(const double *w, size_t k) { return w ? w[k] : 1.0; }
+static double weight_of(const double *w, size_t k)
+{
+    return w ? w[k] : 1.0;
+}
 
 static void check_plan(const double *w, size_t layers, int threads, const char *what)
 {
@@ -29,11 +32,10 @@ static void check_plan(const double *w, size_t layers, int threads, const char *
     size_t n = slab_plan(w, layers, threads, bounds);
 
     /* The slabs tile [0, layers) in order. */
-    CHECK_MSG(n >= 1 && n <= layers, "%s: %zu layers, %d threads: %zu slabs", what, layers,
-              threads, n);
+    CHECK_MSG(n >= 1 && n <= layers, "%s: %zu layers, %d threads: %zu slabs", what, layers, threads,
+              n);
     CHECK(bounds[0] == 0);
-    CHECK_MSG(bounds[n] == layers, "%s: the last slab ends at %zu of %zu", what, bounds[n],
-              layers);
+    CHECK_MSG(bounds[n] == layers, "%s: the last slab ends at %zu of %zu", what, bounds[n], layers);
     for (size_t s = 0; s < n; s++)
         CHECK_MSG(bounds[s] < bounds[s + 1], "%s: slab %zu is empty", what, s);
 
