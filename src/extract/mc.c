@@ -509,10 +509,14 @@ static ISOSURF_ALWAYS_INLINE uint32_t edge_list_push(const mc_ctx *c, edge_list 
         const char *p = c->base + (ptrdiff_t)i * c->stride[0] + (ptrdiff_t)j * c->stride[1] +
                         (ptrdiff_t)k * c->stride[2];
         ptrdiff_t s2 = c->stride[2], e = c->stride[axis];
+        /* an x edge's far end is (nearly always) on the same lines, a z
+         * edge's far end is on plane k + 1 and reads k and k + 2 */
         __builtin_prefetch(p - s2);
-        __builtin_prefetch(p + s2);
-        __builtin_prefetch(p + e - s2);
-        __builtin_prefetch(p + e + s2);
+        __builtin_prefetch(axis == 2 ? p + 2 * s2 : p + s2);
+        if (axis == 1) {
+            __builtin_prefetch(p + e - s2);
+            __builtin_prefetch(p + e + s2);
+        }
     }
     uint32_t id = (uint32_t)l->next++;
     if (++l->n == MC_EDGE_BATCH)

@@ -286,38 +286,67 @@ static void KNAME(vertex_dir)(const mc_ctx *c, size_t i, size_t j, size_t k, uns
 
 /* Loads the batch (mc.h) of the n <= MC_EDGE_BATCH edges (is[q], js[q], k)
  * -> + d: both end samples and, with normals, the gradients there, as
- * edge_normal computes them. Inlined per axis, d constant. */
-static ISOSURF_ALWAYS_INLINE void KNAME(edge_batch_load)(const mc_ctx *c, unsigned dir, size_t k,
+ * edge_normal computes them. Inlined per axis, d constant.
+ *
+ * The gradients come in two loops: one gathers the raw samples around the
+ * two ends (ten per edge: along the edge's own axis, the ends are each
+ * other's neighbours), the other converts and differences them as vectors,
+ * in gradient_inner's operations, so the bits are the same. Edges with an
+ * end on the border are noted and redone by gradient() afterwards. */
+static ISOSURF_ALWAYS_INLINE void KNAME(edge_batch_load)(const mc_ctx *c, unsigned dir,
+                                                         int contiguous, size_t k,
                                                          const uint32_t *is, const uint32_t *js,
                                                          size_t n, mc_edge_batch *b)
 {
     const size_t d[3] = {dir & 1u, (dir >> 1) & 1u, (dir >> 2) & 1u};
-    const ptrdiff_t s0 = c->stride[0], s1 = c->stride[1];
-    const char *plane = c->base + (ptrdiff_t)k * c->stride[2];
-    const ptrdiff_t step =
-        (ptrdiff_t)d[0] * s0 + (ptrdiff_t)d[1] * s1 + (ptrdiff_t)d[2] * c->stride[2];
-    for (size_t q = 0; q < n; q++) {
-        const char *p = plane + (ptrdiff_t)js[q] * s1 + (ptrdiff_t)is[q] * s0;
-        b->a[q] = (double)KNAME(load)(p);
-        b->b[q] = (double)KNAME(load)(p + step);
-    }
-    if (!c->with_normals)
+    const int ax = dir == 1u ? 0 : dir == 2u ? 1 : 2;
+    /* With `contiguous` a constant, the x stride is one too: fewer live
+     * registers in the gather loop. */
+    const ptrdiff_t stride[3] = {contiguous ? (ptrdiff_t)sizeof(SAMPLE_T) : c->stride[0],
+                                 c->stride[1], c->stride[2]};
+    const char *plane = c->base + (ptrdiff_t)k * stride[2];
+    const ptrdiff_t step = stride[ax];
+    if (!c->with_normals) {
+        for (size_t q = 0; q < n; q++) {
+            const char *p = plane + (ptrdiff_t)js[q] * stride[1] + (ptrdiff_t)is[q] * stride[0];
+            b->a[q] = (double)KNAME(load)(p);
+            b->b[q] = (double)KNAME(load)(p + step);
+        }
         return;
-    /* Both ends at least one sample from every border (edge_normal's test:
-     * i - 1 wraps for i = 0, so one unsigned compare per axis). */
+    }
+    /* The two other axes o0, o1, and the samples: end e's neighbours at -/+
+     * axis o_u in side[2 * (2 * e + u) + 0/1]; behind end 0 and beyond end
+     * 1 on the edge's axis in back, ahead. */
+    const int o0 = ax == 0 ? 1 : 0, o1 = ax == 2 ? 1 : 2;
+    const ptrdiff_t so0 = stride[o0], so1 = stride[o1];
+    uint8_t border[MC_EDGE_BATCH];
+    size_t borders = 0;
     const int inner_k = k - 1 < c->nz - 2 - d[2];
     const size_t inner_i = c->nx - 2 - d[0], inner_j = c->ny - 2 - d[1];
+    const double h_ax = 0.5 * c->inv_spacing[ax];
+    const double h0 = 0.5 * c->inv_spacing[o0], h1 = 0.5 * c->inv_spacing[o1];
     for (size_t q = 0; q < n; q++) {
         size_t i = is[q], j = js[q];
-        const char *p = plane + (ptrdiff_t)j * s1 + (ptrdiff_t)i * s0;
-        double g0[3], g1[3];
-        if (likely(inner_k && i - 1 < inner_i && j - 1 < inner_j)) {
-            KNAME(gradient_inner)(c, p, g0);
-            KNAME(gradient_inner)(c, p + step, g1);
+        const char *p = plane + (ptrdiff_t)j * stride[1] + (ptrdiff_t)i * stride[0];
+        double a = (double)KNAME(load)(p), v = (double)KNAME(load)(p + step);
+        b->a[q] = a;
+        b->b[q] = v;
+        if (likely(inner_k & (i - 1 < inner_i) & (j - 1 < inner_j))) {
+            b->g0[ax][q] = (v - (double)KNAME(load)(p - step)) * h_ax;
+            b->g1[ax][q] = ((double)KNAME(load)(p + 2 * step) - a) * h_ax;
+            b->g0[o0][q] = KNAME(sub)(p + so0, p - so0) * h0;
+            b->g0[o1][q] = KNAME(sub)(p + so1, p - so1) * h1;
+            b->g1[o0][q] = KNAME(sub)(p + step + so0, p + step - so0) * h0;
+            b->g1[o1][q] = KNAME(sub)(p + step + so1, p + step - so1) * h1;
         } else {
-            KNAME(gradient)(c, i, j, k, g0);
-            KNAME(gradient)(c, i + d[0], j + d[1], k + d[2], g1);
+            border[borders++] = (uint8_t)q;
         }
+    }
+    for (size_t r = 0; r < borders; r++) {
+        size_t q = border[r], i = is[q], j = js[q];
+        double g0[3], g1[3];
+        KNAME(gradient)(c, i, j, k, g0);
+        KNAME(gradient)(c, i + d[0], j + d[1], k + d[2], g1);
         for (int a = 0; a < 3; a++) {
             b->g0[a][q] = g0[a];
             b->g1[a][q] = g1[a];
@@ -332,14 +361,19 @@ ISOSURF_HOT static void KNAME(edge_vertices)(const mc_ctx *c, int axis, size_t k
                                              size_t first, size_t n, isosurf_mesh *mesh)
 {
     mc_edge_batch b;
+    const int contiguous = c->stride[0] == (ptrdiff_t)sizeof(SAMPLE_T);
     for (size_t q = 0; q < n; q += MC_EDGE_BATCH) {
         size_t m = n - q < MC_EDGE_BATCH ? n - q : MC_EDGE_BATCH;
-        switch (axis) {
-        case 0: KNAME(edge_batch_load)(c, 1u, k, is + q, js + q, m, &b); break;
-        case 1: KNAME(edge_batch_load)(c, 2u, k, is + q, js + q, m, &b); break;
-        default: KNAME(edge_batch_load)(c, 4u, k, is + q, js + q, m, &b); break;
+        const uint32_t *iq = is + q, *jq = js + q;
+        switch (axis + 3 * contiguous) {
+        case 0: KNAME(edge_batch_load)(c, 1u, 0, k, iq, jq, m, &b); break;
+        case 1: KNAME(edge_batch_load)(c, 2u, 0, k, iq, jq, m, &b); break;
+        case 2: KNAME(edge_batch_load)(c, 4u, 0, k, iq, jq, m, &b); break;
+        case 3: KNAME(edge_batch_load)(c, 1u, 1, k, iq, jq, m, &b); break;
+        case 4: KNAME(edge_batch_load)(c, 2u, 1, k, iq, jq, m, &b); break;
+        default: KNAME(edge_batch_load)(c, 4u, 1, k, iq, jq, m, &b); break;
         }
-        mc_edge_batch_write(c, axis, k, is + q, js + q, first + q, m, &b, mesh);
+        mc_edge_batch_write(c, axis, k, iq, jq, first + q, m, &b, mesh);
     }
 }
 

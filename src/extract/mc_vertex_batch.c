@@ -68,20 +68,26 @@ ISOSURF_HOT static void edge_batch_write(const mc_ctx *c, int axis, size_t k, co
             nrm[a][q] = (float)(v[a] * inv);
         flat[q] = (unsigned char)!usable;
     }
+    /* Written without a test per vertex; the rare flat ones are redone. */
     float *out = mesh->normals + 3 * first;
+    size_t flats = 0;
     for (size_t q = 0; q < n; q++) {
         float *p = out + 3 * q;
-        if (likely(!flat[q])) {
-            p[0] = nrm[0][q];
-            p[1] = nrm[1][q];
-            p[2] = nrm[2][q];
-        } else {
-            /* No usable gradient: along the edge, from its inside end to its
-             * outside end. */
-            int first_inside = c->flip ? b->a[q] <= c->thr_value : b->a[q] >= c->thr_value;
-            p[0] = p[1] = p[2] = 0.0f;
-            p[axis] = first_inside ? 1.0f : -1.0f;
-        }
+        p[0] = nrm[0][q];
+        p[1] = nrm[1][q];
+        p[2] = nrm[2][q];
+        flats += flat[q];
+    }
+    for (size_t q = 0; flats && q < n; q++) {
+        if (!flat[q])
+            continue;
+        /* No usable gradient: along the edge, from its inside end to its
+         * outside end. */
+        float *p = out + 3 * q;
+        int first_inside = c->flip ? b->a[q] <= c->thr_value : b->a[q] >= c->thr_value;
+        p[0] = p[1] = p[2] = 0.0f;
+        p[axis] = first_inside ? 1.0f : -1.0f;
+        flats--;
     }
 }
 
