@@ -288,11 +288,12 @@ static void KNAME(vertex_dir)(const mc_ctx *c, size_t i, size_t j, size_t k, uns
  * -> + d: both end samples and, with normals, the gradients there, as
  * edge_normal computes them. Inlined per axis, d constant.
  *
- * The gradients come in two loops: one gathers the raw samples around the
- * two ends (ten per edge: along the edge's own axis, the ends are each
- * other's neighbours), the other converts and differences them as vectors,
- * in gradient_inner's operations, so the bits are the same. Edges with an
- * end on the border are noted and redone by gradient() afterwards. */
+ * Ten loads per edge give both gradients: along the edge's own axis the
+ * ends are each other's neighbours. The differences are gradient_inner's
+ * operations, so the bits are the same. Edges with an end on the border
+ * are noted and done by gradient() afterwards. (Gathering the samples into
+ * per-type arrays first and differencing them in a vector loop ran fewer
+ * instructions than the old code but more than this, and no faster.) */
 static ISOSURF_ALWAYS_INLINE void KNAME(edge_batch_load)(const mc_ctx *c, unsigned dir,
                                                          int contiguous, size_t k,
                                                          const uint32_t *is, const uint32_t *js,
@@ -314,13 +315,13 @@ static ISOSURF_ALWAYS_INLINE void KNAME(edge_batch_load)(const mc_ctx *c, unsign
         }
         return;
     }
-    /* The two other axes o0, o1, and the samples: end e's neighbours at -/+
-     * axis o_u in side[2 * (2 * e + u) + 0/1]; behind end 0 and beyond end
-     * 1 on the edge's axis in back, ahead. */
+    /* The two other axes. */
     const int o0 = ax == 0 ? 1 : 0, o1 = ax == 2 ? 1 : 2;
     const ptrdiff_t so0 = stride[o0], so1 = stride[o1];
     uint8_t border[MC_EDGE_BATCH];
     size_t borders = 0;
+    /* Both ends at least one sample from every border (i - 1 wraps for
+     * i = 0, so one unsigned compare per axis). */
     const int inner_k = k - 1 < c->nz - 2 - d[2];
     const size_t inner_i = c->nx - 2 - d[0], inner_j = c->ny - 2 - d[1];
     const double h_ax = 0.5 * c->inv_spacing[ax];
