@@ -178,9 +178,10 @@ static void check_pair_tables(void)
 {
     mc_table table;
     mc_table_build(&table);
-    static mc_cells cells;
+    static mc_cells cells, plain;
     size_t nx = 37;
     mc_cells_build(&cells, &table, nx, 1);
+    mc_cells_build(&plain, &table, nx, 0); /* mc: every case as the table */
     for (unsigned code = 0; code < 256; code++) {
         unsigned pc = 0;
         for (unsigned q = 0; q < 8; q++)
@@ -189,11 +190,14 @@ static void check_pair_tables(void)
         CHECK(mc_pair_order(code) == pc);
         CHECK(mc_pair_order(pc) == code);
         CHECK(table.triangle_count[code] <= MC_CELL_IDS / 3);
-        CHECK(cells.triangle_count[pc] == table.triangle_count[code]);
-        CHECK(cells.simple[pc] == mc33_case_is_simple(code));
+        /* mc33's slow cases read as none, the others as the table */
+        unsigned want = mc33_case_is_simple(code) ? table.triangle_count[code] : 0;
+        CHECK(cells.triangle_count[pc] == want);
+        CHECK(plain.triangle_count[pc] == table.triangle_count[code]);
+        CHECK(plain.ids[code & 1][pc].count == 3 * (ptrdiff_t)table.triangle_count[code]);
         for (int parity = 0; parity < 2; parity++) {
             const mc_cell_ids *t = &cells.ids[parity][pc];
-            CHECK(t->count == 3 * table.triangle_count[code]);
+            CHECK(t->count == 3 * (ptrdiff_t)want);
             for (ptrdiff_t v = 0; v < t->count && v < MC_CELL_IDS; v++)
                 CHECK(t->off[v] == cells.edge[parity][table.triangles[code][v]]);
         }

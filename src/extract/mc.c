@@ -404,7 +404,7 @@ static ISOSURF_ALWAYS_INLINE size_t count_cells(const cube_ctx *x, mc_scratch *s
     const mc_ctx *c = &x->mc;
     size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx), pw = bit_pair_words(nx), tris = 0;
     const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
-    const uint8_t *count = x->cells.triangle_count, *simple = x->cells.simple;
+    const uint8_t *count = x->cells.triangle_count;
     for (size_t j = 0; j + 1 < ny; j++) {
         if (!s->live[j])
             continue;
@@ -424,9 +424,10 @@ static ISOSURF_ALWAYS_INLINE size_t count_cells(const cube_ctx *x, mc_scratch *s
                 do {
                     b = bit_lowest(act);
                     code = cell_code(pairs, &q, pw0, pw1, w, b);
-                    if (topological && !simple[code])
-                        break;
-                    tris += count[code];
+                    unsigned n = count[code];
+                    if (topological && !n)
+                        break; /* a case the table is not right for */
+                    tris += n;
                     act &= act - 1;
                 } while (act);
                 if (!act)
@@ -621,7 +622,6 @@ static ISOSURF_ALWAYS_INLINE void emit_cells(const cube_ctx *x, mc_scratch *s, s
     const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
     const mc_cell_ids *table = x->cells.ids[k & 1];
     const ptrdiff_t *edge = x->cells.edge[k & 1];
-    const uint8_t *simple = x->cells.simple;
     for (size_t j = 0; j + 1 < ny; j++) {
         if (!s->live[j])
             continue;
@@ -643,11 +643,11 @@ static ISOSURF_ALWAYS_INLINE void emit_cells(const cube_ctx *x, mc_scratch *s, s
                 do {
                     b = bit_lowest(act);
                     code = cell_code(pairs, &q, pw0, pw1, w, b);
-                    if (topological && !simple[code])
-                        break;
+                    const mc_cell_ids *t = &table[code];
+                    if (topological && !t->count)
+                        break; /* a case the table is not right for */
                     /* an active cell has at least one triangle */
                     const uint32_t *at = word_ids + MC_ID_STRIDE * b;
-                    const mc_cell_ids *t = &table[code];
                     const ptrdiff_t *e = t->off;
                     uint32_t *end = out + t->count;
                     do {

@@ -33,8 +33,10 @@ void mc_cells_build(mc_cells *cells, const mc_table *table, size_t nx, int topol
         ISOSURF_ASSERT(n <= MC_CELL_IDS);
         if (n > MC_CELL_IDS)
             n = MC_CELL_IDS; /* cannot happen: tests/test_mc_table.c checks the bound */
+        /* mc33: a case the table is not right for reads as no triangles */
+        if (topological && !mc33_case_is_simple(code))
+            n = 0;
         cells->triangle_count[pc] = (uint8_t)(n / 3);
-        cells->simple[pc] = (uint8_t)(topological && mc33_case_is_simple(code));
         for (int parity = 0; parity < 2; parity++) {
             mc_cell_ids *t = &cells->ids[parity][pc];
             t->count = (ptrdiff_t)n;

@@ -38,8 +38,10 @@ typedef struct mc_cell_ids {
 } mc_cell_ids;
 
 typedef struct mc_cells {
-    uint8_t triangle_count[256]; /* by pair-order code */
-    uint8_t simple[256];         /* mc33: the table is right for the case (mc33.h) */
+    /* By pair-order code. For mc33 the cases the table is not right for
+     * (mc33_case_is_simple, mc33.h) have no triangles here and in ids: an
+     * active cell always has some, so 0 sends it to the slow path. */
+    uint8_t triangle_count[256];
     ptrdiff_t edge[2][12];       /* id offset of each cell edge, by parity of k */
     mc_cell_ids ids[2][256];     /* by parity of k, then pair-order code */
 } mc_cells;
@@ -64,8 +66,8 @@ int mc_cpu_has_fast_pdep(void);
 void mc_pair_plane_bmi2(const uint64_t *plane, const uint8_t *kind, size_t nx, size_t ny,
                         uint64_t *pairs);
 
-/* Fills `cells` from the table for rows of nx samples; `topological`: also
- * the mc33 simple flags. */
+/* Fills `cells` from the table for rows of nx samples; `topological`: with
+ * mc33's slow cases at 0 triangles. */
 void mc_cells_build(mc_cells *cells, const mc_table *table, size_t nx, int topological);
 
 #endif /* ISOSURF_MC_CELLS_H */
