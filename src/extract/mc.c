@@ -443,17 +443,49 @@ static ISOSURF_ALWAYS_INLINE size_t count_cells(const cube_ctx *x, mc_scratch *s
     return tris;
 }
 
+/* With the index's slab classes: the ROW_* of every row of layer k's two
+ * planes if both lie in slabs of blocks wholly on one side, the same side
+ * (nothing in the layer is crossed), else -1. */
+static int uniform_layer(const mc_ctx *c, size_t k)
+{
+    if (!c->slab_class)
+        return -1;
+    int a = c->slab_class[k / VOLUME_INDEX_BZ], b = c->slab_class[(k + 1) / VOLUME_INDEX_BZ];
+    if (a != b || a == BLOCK_MIXED)
+        return -1;
+    return a == BLOCK_INSIDE ? ROW_INSIDE : ROW_OUTSIDE;
+}
+
 ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, slab_counts *counts)
 {
     cube_ctx *x = vctx;
     mc_ctx *c = &x->mc;
     mc_scratch *s = vs;
-    int lo = 0, made[2] = {0, 0}; /* buffer of plane k; pair rows made */
+    int lo = 0, made[2] = {0, 0};           /* buffer of plane k; pair rows made */
+    size_t held[2] = {SIZE_MAX, SIZE_MAX}; /* the plane in each buffer */
     /* this slab owns planes k0 .. k1 - 1, and the last plane if it has it */
-    mask_counted_plane(c, s, k0, 1, lo);
     for (size_t k = k0; k < k1; k++) {
+        int last = k + 2 == c->nz, top_owned = k + 1 < k1 || last;
+        int side = uniform_layer(c, k);
+        if (side >= 0) { /* nothing to mask or count: the row kinds are known */
+            if (k == k0)
+                memset(c->row_kind + k * c->ny, side, c->ny);
+            if (top_owned)
+                memset(c->row_kind + (k + 1) * c->ny, side, c->ny);
+            c->plane_xy[k] = c->plane_x[k] = c->layer_z[k] = 0;
+            counts[k].vertices = counts[k].triangles = 0;
+            if (last)
+                c->plane_xy[k + 1] = c->plane_x[k + 1] = 0;
+            continue;
+        }
+        if (held[lo] != k) { /* the first layer, or one after skipped layers */
+            mask_counted_plane(c, s, k, 1, lo);
+            held[lo] = k;
+            made[lo] = 0;
+        }
         int hi = lo ^ 1;
-        mask_counted_plane(c, s, k + 1, k + 1 < k1 || k + 2 == c->nz, hi);
+        mask_counted_plane(c, s, k + 1, top_owned, hi);
+        held[hi] = k + 1;
         made[hi] = 0;
         const uint64_t *m0 = s->bits[lo], *m1 = s->bits[hi];
         size_t xy = count_plane_edges(c, m0, s->kind[lo], &c->plane_x[k]);
@@ -478,7 +510,7 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
         c->layer_z[k] = z;
         counts[k].vertices = xy + z + interior;
         counts[k].triangles = tris;
-        if (k + 2 == c->nz) { /* the last layer also owns the top plane */
+        if (last) { /* the last layer also owns the top plane */
             c->plane_xy[k + 1] = count_plane_edges(c, m1, s->kind[hi], &c->plane_x[k + 1]);
             counts[k].vertices += c->plane_xy[k + 1];
         }
@@ -705,30 +737,41 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
     const cube_ctx *x = vctx;
     const mc_ctx *c = &x->mc;
     mc_scratch *s = vs;
-    int lo = 0, made[2] = {0, 0}; /* buffer of plane k; pair rows made */
+    int lo = 0, made[2] = {0, 0};           /* buffer of plane k; pair rows made */
+    size_t held[2] = {SIZE_MAX, SIZE_MAX}; /* the plane in each buffer */
     /* Plane k's x and y ids are in slot k & 1 of the id block. */
     uint32_t *ids = s->ids;
 
     /* Pass 1's counts say which planes and layers are empty: their scans
-     * are skipped (no triangle can refer to an edge of an empty plane). */
-    mask_known_plane(c, s, k0, lo);
-    if (c->plane_xy[k0])
-        plane_ids(c, s, k0, lo, ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0],
-                  1, mesh);
+     * are skipped (no triangle can refer to an edge of an empty plane), and
+     * a layer with nothing of its own is not even masked. */
+    if (c->plane_xy[k0]) {
+        mask_known_plane(c, s, k0, lo);
+        held[lo] = k0;
+        plane_ids(c, s, k0, lo, ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0], 1,
+                  mesh);
+    }
     for (size_t k = k0; k < k1; k++) {
         size_t top = k + 1;
+        if (!c->layer_z[k] && !c->plane_xy[top] && toff[k + 1] == toff[k])
+            continue; /* no vertex nor triangle of layer k, no id of plane k + 1 */
+        if (held[lo] != k) {
+            mask_known_plane(c, s, k, lo);
+            held[lo] = k;
+            made[lo] = 0;
+        }
         int hi = lo ^ 1;
         mask_known_plane(c, s, top, hi);
+        held[hi] = top;
         made[hi] = 0;
         if (c->layer_z[k])
-            layer_z_ids(c, s, k, lo, ids + MC_ID_Z,
-                        voff[k] + c->plane_xy[k], mesh);
+            layer_z_ids(c, s, k, lo, ids + MC_ID_Z, voff[k] + c->plane_xy[k], mesh);
         /* Plane k+1 belongs to layer k+1, or to this layer if it is the last. */
         int last = top + 1 == c->nz;
         size_t first = last ? voff[k] + c->plane_xy[k] + c->layer_z[k] : voff[top];
         if (c->plane_xy[top])
-            plane_ids(c, s, top, hi, ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1),
-                      first, last || top < k1, mesh);
+            plane_ids(c, s, top, hi, ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1), first,
+                      last || top < k1, mesh);
         size_t interior_first =
             voff[k] + c->plane_xy[k] + c->layer_z[k] + (last ? c->plane_xy[top] : 0);
         if (toff[k + 1] > toff[k])
@@ -820,6 +863,7 @@ int mc_ctx_setup(mc_ctx *c, const isosurf_volume *v, double level,
     c->ties_inside = !invert;
     c->kernel = &mc_kernels[v->dtype];
     c->index = o->index;
+    c->band_class = c->slab_class = NULL; /* mc and mc33 fill them */
     if (!isfinite(c->level) || mc_set_threshold(c, v->dtype, c->level, low, invert))
         return 1;
     c->thr_value = threshold_value(&c->thr, v->dtype);
@@ -854,11 +898,25 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
         c->plane_x = isosurf_calloc(&alloc, nz, sizeof(size_t));
         c->layer_z = isosurf_calloc(&alloc, nz, sizeof(size_t));
         c->row_kind = isosurf_alloc(&alloc, nz * v->dims[1]);
-        if (!c->plane_xy || !c->plane_x || !c->layer_z || !c->row_kind)
+        uint8_t *bands = NULL;
+        if (c->index) { /* the classes of the index's bands, then of its slabs */
+            size_t nby = c->index->blocks[1], nbz = c->index->blocks[2];
+            bands = isosurf_alloc(&alloc, nbz * (nby + 1));
+            if (bands) {
+                double t;
+                const double *keys = volume_index_keys(c->index, c->flip, c->thr_value, &t);
+                volume_index_bands(c->index, keys, t, bands, bands + nbz * nby);
+                c->band_class = bands;
+                c->slab_class = bands + nbz * nby;
+            }
+        }
+        if (!c->plane_xy || !c->plane_x || !c->layer_z || !c->row_kind || (c->index && !bands))
             st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         else
             st = slab_run(&mc_slab_method, x, nz - 1, v->dims[0] * v->dims[1], with_normals, o,
                           out, err);
+        c->band_class = c->slab_class = NULL;
+        isosurf_free(&alloc, bands);
         if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !extract_call_of(o)->estimate)
             st = cap_counted(c, o, out, &alloc, err);
         isosurf_free(&alloc, c->plane_xy);

@@ -61,6 +61,10 @@ typedef struct mc_ctx {
     int flip;
     double thr_value;    /* thr as a double (exact): the inside test on a double sample */
     const struct isosurf_volume_index *index; /* NULL: none (volume_index.h) */
+    /* With an index, mc and mc33 fill these per extraction
+     * (volume_index_bands): the class of each band of blocks (a block row
+     * across x) and of each slab of blocks (a block plane), or NULL. */
+    const uint8_t *band_class, *slab_class;
     double normal_sign;  /* outward normal = normal_sign * grad(raw) */
     int with_normals;
     const mc_kernel *kernel;

@@ -80,6 +80,16 @@ static void KNAME(mask_bits_indexed)(const mc_ctx *c, size_t j, size_t k, const 
     size_t nx = c->nx, rw = bit_row_words(nx), b = volume_index_row(c->index, j, k);
     size_t nw = (nx + 63) / 64;
     const ptrdiff_t s0 = c->stride[0];
+    int band = c->band_class ? volume_index_band_of(c->index, c->band_class, j, k) : BLOCK_MIXED;
+    if (band != BLOCK_MIXED) { /* the whole row is on one side */
+        uint64_t fill = band == BLOCK_INSIDE ? ~0ull : 0;
+        for (size_t w = 0; w + 1 < nw; w++)
+            words[w] = fill;
+        words[nw - 1] = fill & bit_cell_mask(nx + 1, nw - 1);
+        for (size_t w = nw; w < rw; w++)
+            words[w] = 0;
+        return;
+    }
     for (size_t w = 0; w < nw;) {
         int cls = volume_index_class(keys, b + w, t);
         if (cls != BLOCK_MIXED) {

@@ -75,6 +75,25 @@ static void view_strides(const isosurf_volume *v, ptrdiff_t s[3])
     }
 }
 
+void volume_index_bands(const struct isosurf_volume_index *x, const double *keys, double t,
+                        uint8_t *band, uint8_t *slab)
+{
+    size_t nbx = x->blocks[0], nby = x->blocks[1], nbz = x->blocks[2];
+    for (size_t bz = 0; bz < nbz; bz++) {
+        int whole = -1; /* the slab's class so far; -1: no band yet */
+        for (size_t by = 0; by < nby; by++) {
+            size_t b = (bz * nby + by) * nbx;
+            int cls = volume_index_class(keys, b, t);
+            for (size_t w = 1; w < nbx && cls != BLOCK_MIXED; w++)
+                if (volume_index_class(keys, b + w, t) != cls)
+                    cls = BLOCK_MIXED;
+            band[bz * nby + by] = (uint8_t)cls;
+            whole = whole < 0 || whole == cls ? cls : BLOCK_MIXED;
+        }
+        slab[bz] = (uint8_t)whole;
+    }
+}
+
 int volume_index_matches(const struct isosurf_volume_index *x, const isosurf_volume *v)
 {
     ptrdiff_t s[3];

@@ -60,6 +60,23 @@ static inline size_t volume_index_row(const struct isosurf_volume_index *x, size
     return ((k / VOLUME_INDEX_BZ) * x->blocks[1] + j / VOLUME_INDEX_BY) * x->blocks[0];
 }
 
+/* The class of every band (the blocks w = 0 .. of one (by, bz): 4 rows of
+ * a 4-plane slab) into band[bz * blocks[1] + by], and of every slab (all
+ * blocks of one bz) into slab[bz], for keys and t from volume_index_keys:
+ * BLOCK_OUTSIDE or BLOCK_INSIDE where every block is, else BLOCK_MIXED.
+ * One pass over the keys; a mask row or a layer in a band or slab on one
+ * side is then set without a test per block. */
+void volume_index_bands(const struct isosurf_volume_index *x, const double *keys, double t,
+                        uint8_t *band, uint8_t *slab);
+
+/* The class of band (j / 4, k / 4), row j of plane k, from
+ * volume_index_bands's array. */
+static inline int volume_index_band_of(const struct isosurf_volume_index *x,
+                                       const uint8_t *band, size_t j, size_t k)
+{
+    return band[(k / VOLUME_INDEX_BZ) * x->blocks[1] + j / VOLUME_INDEX_BY];
+}
+
 /* 1 if `x` was built from a view with v's data, dims, strides and type. */
 int volume_index_matches(const struct isosurf_volume_index *x, const isosurf_volume *v);
 
