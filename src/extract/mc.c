@@ -87,6 +87,11 @@ typedef struct cube_ctx {
     mc_cells cells;
 } cube_ctx;
 
+/* Rows [lo, hi) (empty: lo == hi). */
+typedef struct row_range {
+    size_t lo, hi;
+} row_range;
+
 typedef struct mc_scratch {
     uint8_t *bytes;    /* one row of 0/1 bytes, nx + 8 (masks without AVX2) */
     edge_list pending[2]; /* x and y edges of a plane, or z edges of a layer */
@@ -96,6 +101,7 @@ typedef struct mc_scratch {
     const uint8_t *kind[2]; /* the ROW_* of each row of the two planes */
     uint8_t *own_kind[2];   /* where pass 1 keeps those of a plane it does not own */
     uint8_t *live;     /* per cell row of the layer: can hold an active cell */
+    row_range span;    /* the cell rows from the first live one to the last */
     uint32_t *ids;     /* vertex ids, MC_ID_STRIDE per plane sample (mc_cells.h) */
     plan_memo *memo;   /* mc33 only */
 } mc_scratch;
@@ -214,12 +220,21 @@ static inline int rows_same_side(unsigned a, unsigned b)
 }
 
 /* live[j] = 0 where the cells between rows j and j + 1 of planes with row
- * kinds k0 and k1 all lie on one side (all four rows on the same side). */
-static void layer_live(const mc_ctx *c, const uint8_t *k0, const uint8_t *k1, uint8_t *live)
+ * kinds k0 and k1 all lie on one side (all four rows on the same side);
+ * returns the cell rows from the first live one to the last. */
+static row_range layer_live(const mc_ctx *c, const uint8_t *k0, const uint8_t *k1,
+                            uint8_t *live)
 {
-    for (size_t j = 0; j + 1 < c->ny; j++)
+    row_range span = {0, 0};
+    for (size_t j = 0; j + 1 < c->ny; j++) {
         live[j] = !(rows_same_side(k0[j], k0[j + 1]) && rows_same_side(k0[j], k1[j]) &&
                     rows_same_side(k1[j], k1[j + 1]));
+        if (live[j]) {
+            span.lo = span.hi ? span.lo : j;
+            span.hi = j + 1;
+        }
+    }
+    return span;
 }
 
 /* Crossed x and y edges of one plane (rows of kinds `kind`); the x edges
@@ -341,15 +356,17 @@ static void interior_vertex(const mc_ctx *c, size_t i, size_t j, size_t k, const
     }
 }
 
-/* bit_active_cells of every cell row of the layer between planes m0 and m1
- * into act[j * rw + w]: one flat pass over the planes (x fastest, across the
- * row ends) that vectorises, then the words past each row's cells cleared.
- * Reads the zero word after each plane. */
+/* bit_active_cells of the cell rows `span` of the layer between planes m0
+ * and m1 into act[j * rw + w]: one flat pass over the planes (x fastest,
+ * across the row ends) that vectorises, then the words past each row's
+ * cells cleared. Reads the zero word after each plane. */
 ISOSURF_HOT static void layer_active(const mc_ctx *c, const uint64_t *restrict m0,
-                                     const uint64_t *restrict m1, uint64_t *restrict act)
+                                     const uint64_t *restrict m1, row_range span,
+                                     uint64_t *restrict act)
 {
-    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx), n = (ny - 1) * rw;
-    const uint64_t *a = m0, *b = m0 + rw, *d = m1, *e = m1 + rw;
+    size_t nx = c->nx, rw = bit_row_words(nx), n = (span.hi - span.lo) * rw;
+    const uint64_t *a = m0 + span.lo * rw, *b = a + rw, *d = m1 + span.lo * rw, *e = d + rw;
+    act += span.lo * rw;
     for (size_t f = 0; f < n; f++) {
         uint64_t any = a[f] | b[f] | d[f] | e[f], all = a[f] & b[f] & d[f] & e[f];
         uint64_t any_n = a[f + 1] | b[f + 1] | d[f + 1] | e[f + 1];
@@ -357,18 +374,38 @@ ISOSURF_HOT static void layer_active(const mc_ctx *c, const uint64_t *restrict m
         act[f] = (any | (any >> 1) | (any_n << 63)) & ~(all & ((all >> 1) | (all_n << 63)));
     }
     uint64_t last = bit_cell_mask(nx, rw - 2);
-    for (size_t j = 0; j + 1 < ny; j++) {
+    for (size_t j = 0; j < span.hi - span.lo; j++) {
         act[j * rw + rw - 2] &= last;
         act[j * rw + rw - 1] = 0;
     }
 }
 
-/* Makes the pair rows of buffer b's plane unless they are made. */
-static void make_pairs(const mc_ctx *c, mc_scratch *s, int b, int made[2])
+/* Pair rows [lo, hi) of buffer b's plane. */
+static void pair_rows(const mc_ctx *c, mc_scratch *s, int b, size_t lo, size_t hi)
 {
-    if (!made[b])
-        mc_pair_plane_bmi2(s->bits[b], s->kind[b], c->nx, c->ny, s->pairs[b]);
-    made[b] = 1;
+    size_t rw = bit_row_words(c->nx), pw = bit_pair_words(c->nx);
+    if (lo < hi)
+        mc_pair_plane_bmi2(s->bits[b] + lo * rw, s->kind[b] + lo, c->nx, hi - lo + 1,
+                           s->pairs[b] + lo * pw);
+}
+
+/* Makes the pair rows of buffer b's plane for the layer's span, those of
+ * made[b] being made (the span of the other layer the plane is in). */
+static void make_pairs(const mc_ctx *c, mc_scratch *s, int b, row_range made[2])
+{
+    row_range want = s->span, *have = &made[b];
+    if (have->lo == have->hi) {
+        pair_rows(c, s, b, want.lo, want.hi);
+        *have = want;
+        return;
+    }
+    /* the rows below and above what is made (both ranges, and any gap) */
+    if (want.lo < have->lo)
+        pair_rows(c, s, b, want.lo, have->lo);
+    if (want.hi > have->hi)
+        pair_rows(c, s, b, have->hi, want.hi);
+    have->lo = want.lo < have->lo ? want.lo : have->lo;
+    have->hi = want.hi > have->hi ? want.hi : have->hi;
 }
 
 /* The pair-order case code of the active cell at bit b of word w of a cell
@@ -402,10 +439,10 @@ static ISOSURF_ALWAYS_INLINE size_t count_cells(const cube_ctx *x, mc_scratch *s
                                                 size_t *interior)
 {
     const mc_ctx *c = &x->mc;
-    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx), pw = bit_pair_words(nx), tris = 0;
+    size_t nx = c->nx, rw = bit_row_words(nx), pw = bit_pair_words(nx), tris = 0;
     const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
     const uint8_t *count = x->cells.triangle_count;
-    for (size_t j = 0; j + 1 < ny; j++) {
+    for (size_t j = s->span.lo; j < s->span.hi; j++) {
         if (!s->live[j])
             continue;
         bit_cell_rows q = cell_rows_at(m0, m1, j, rw);
@@ -461,7 +498,8 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
     cube_ctx *x = vctx;
     mc_ctx *c = &x->mc;
     mc_scratch *s = vs;
-    int lo = 0, made[2] = {0, 0};           /* buffer of plane k; pair rows made */
+    int lo = 0;                             /* buffer of plane k */
+    row_range made[2] = {{0, 0}, {0, 0}};   /* pair rows made, per buffer */
     size_t held[2] = {SIZE_MAX, SIZE_MAX}; /* the plane in each buffer */
     /* this slab owns planes k0 .. k1 - 1, and the last plane if it has it */
     for (size_t k = k0; k < k1; k++) {
@@ -481,12 +519,12 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
         if (held[lo] != k) { /* the first layer, or one after skipped layers */
             mask_counted_plane(c, s, k, 1, lo);
             held[lo] = k;
-            made[lo] = 0;
+            made[lo].lo = made[lo].hi = 0;
         }
         int hi = lo ^ 1;
         mask_counted_plane(c, s, k + 1, top_owned, hi);
         held[hi] = k + 1;
-        made[hi] = 0;
+        made[hi].lo = made[hi].hi = 0;
         const uint64_t *m0 = s->bits[lo], *m1 = s->bits[hi];
         size_t xy = count_plane_edges(c, m0, s->kind[lo], &c->plane_x[k]);
         size_t z = count_plane_diff(c, m0, m1, s->kind[lo], s->kind[hi]), tris = 0;
@@ -494,8 +532,8 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
         /* No crossed edge in plane k nor between k and k + 1 (so none in
          * k + 1 either): every cell is on one side. */
         if (xy + z) {
-            layer_active(c, m0, m1, s->active);
-            layer_live(c, s->kind[lo], s->kind[hi], s->live);
+            s->span = layer_live(c, s->kind[lo], s->kind[hi], s->live);
+            layer_active(c, m0, m1, s->span, s->active);
         }
         if (xy + z && x->pair_rows) {
             make_pairs(c, s, lo, made);
@@ -650,11 +688,11 @@ static ISOSURF_ALWAYS_INLINE void emit_cells(const cube_ctx *x, mc_scratch *s, s
                                              isosurf_mesh *mesh, uint32_t *out)
 {
     const mc_ctx *c = &x->mc;
-    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx), pw = bit_pair_words(nx);
+    size_t nx = c->nx, rw = bit_row_words(nx), pw = bit_pair_words(nx);
     const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
     const mc_cell_ids *table = x->cells.ids[k & 1];
     const ptrdiff_t *edge = x->cells.edge[k & 1];
-    for (size_t j = 0; j + 1 < ny; j++) {
+    for (size_t j = s->span.lo; j < s->span.hi; j++) {
         if (!s->live[j])
             continue;
         const uint32_t *row = s->ids + MC_ID_STRIDE * j * nx;
@@ -712,11 +750,11 @@ static ISOSURF_ALWAYS_INLINE void emit_cells(const cube_ctx *x, mc_scratch *s, s
 }
 
 ISOSURF_HOT static void layer_triangles(const cube_ctx *x, mc_scratch *s, size_t k, int lo,
-                                        int made[2], size_t interior_first, isosurf_mesh *mesh,
-                                        uint32_t *out)
+                                        row_range made[2], size_t interior_first,
+                                        isosurf_mesh *mesh, uint32_t *out)
 {
-    layer_active(&x->mc, s->bits[lo], s->bits[lo ^ 1], s->active);
-    layer_live(&x->mc, s->kind[lo], s->kind[lo ^ 1], s->live);
+    s->span = layer_live(&x->mc, s->kind[lo], s->kind[lo ^ 1], s->live);
+    layer_active(&x->mc, s->bits[lo], s->bits[lo ^ 1], s->span, s->active);
     if (x->pair_rows) {
         make_pairs(&x->mc, s, lo, made);
         make_pairs(&x->mc, s, lo ^ 1, made);
@@ -737,7 +775,8 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
     const cube_ctx *x = vctx;
     const mc_ctx *c = &x->mc;
     mc_scratch *s = vs;
-    int lo = 0, made[2] = {0, 0};           /* buffer of plane k; pair rows made */
+    int lo = 0;                             /* buffer of plane k */
+    row_range made[2] = {{0, 0}, {0, 0}};   /* pair rows made, per buffer */
     size_t held[2] = {SIZE_MAX, SIZE_MAX}; /* the plane in each buffer */
     /* Plane k's x and y ids are in slot k & 1 of the id block. */
     uint32_t *ids = s->ids;
@@ -758,12 +797,12 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
         if (held[lo] != k) {
             mask_known_plane(c, s, k, lo);
             held[lo] = k;
-            made[lo] = 0;
+            made[lo].lo = made[lo].hi = 0;
         }
         int hi = lo ^ 1;
         mask_known_plane(c, s, top, hi);
         held[hi] = top;
-        made[hi] = 0;
+        made[hi].lo = made[hi].hi = 0;
         if (c->layer_z[k])
             layer_z_ids(c, s, k, lo, ids + MC_ID_Z, voff[k] + c->plane_xy[k], mesh);
         /* Plane k+1 belongs to layer k+1, or to this layer if it is the last. */
