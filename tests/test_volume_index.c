@@ -240,10 +240,58 @@ static void test_other_view_refused(void)
     free(b);
 }
 
+/* A small off-centre ball in a grid with partial blocks, at levels that
+ * shrink and grow it: most slabs and bands of blocks lie wholly on one
+ * side, so mc and mc33 skip whole layers and fill whole mask rows from the
+ * index, at slab boundaries that fall anywhere for 1 to 3 threads. */
+static void test_sparse_levels(void)
+{
+    const size_t n[3] = {67, 45, 83};
+    float *f = malloc(n[0] * n[1] * n[2] * sizeof *f);
+    for (size_t k = 0; k < n[2]; k++)
+        for (size_t j = 0; j < n[1]; j++)
+            for (size_t i = 0; i < n[0]; i++) {
+                double x = 2.0 * i / (n[0] - 1) - 1.3, y = 2.0 * j / (n[1] - 1) - 0.8,
+                       z = 2.0 * k / (n[2] - 1) - 1.1;
+                f[(k * n[1] + j) * n[0] + i] = (float)(0.3 - sqrt(x * x + y * y + z * z));
+            }
+    isosurf_volume v;
+    isosurf_volume_init(&v, f, ISOSURF_F32, n[0], n[1], n[2]);
+    isosurf_volume_index *x = NULL;
+    isosurf_error err;
+    CHECK_OK(isosurf_volume_index_build(&v, 1, NULL, &x, &err), &err);
+    const double levels[] = {0.25, 0.1, 0, -0.2, -0.6};
+    for (size_t l = 0; x && l < sizeof levels / sizeof levels[0]; l++)
+        for (int m = 0; m < 2; m++)
+            for (int threads = 1; threads <= 3; threads++)
+                for (int invert = 0; invert < 2; invert++) {
+                    isosurf_extract_options o = {0};
+                    o.method = m ? ISOSURF_METHOD_MC33 : ISOSURF_METHOD_MC;
+                    o.threads = threads;
+                    o.flags = invert ? ISOSURF_EXTRACT_INVERT : 0;
+                    isosurf_mesh plain, indexed;
+                    CHECK_OK(isosurf_extract(&v, levels[l], &o, &plain, &err), &err);
+                    o.index = x;
+                    CHECK_OK(isosurf_extract(&v, levels[l], &o, &indexed, &err), &err);
+                    CHECK_MSG(plain.triangle_count > 0, "level %g: no surface", levels[l]);
+                    CHECK_MSG(meshes_identical(&plain, &indexed),
+                              "sparse ball, %s, level %g, %d threads%s: the index changed the "
+                              "mesh (%zu/%zu triangles)",
+                              isosurf_method_name(o.method), levels[l], threads,
+                              invert ? ", inverted" : "", plain.triangle_count,
+                              indexed.triangle_count);
+                    isosurf_mesh_free(&plain);
+                    isosurf_mesh_free(&indexed);
+                }
+    isosurf_volume_index_free(x);
+    free(f);
+}
+
 int main(void)
 {
     test_types();
     test_strided_and_nan();
+    test_sparse_levels();
     test_other_view_refused();
     return test_finish("test_volume_index");
 }

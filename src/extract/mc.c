@@ -222,8 +222,7 @@ static inline int rows_same_side(unsigned a, unsigned b)
 /* live[j] = 0 where the cells between rows j and j + 1 of planes with row
  * kinds k0 and k1 all lie on one side (all four rows on the same side);
  * returns the cell rows from the first live one to the last. */
-static row_range layer_live(const mc_ctx *c, const uint8_t *k0, const uint8_t *k1,
-                            uint8_t *live)
+static row_range layer_live(const mc_ctx *c, const uint8_t *k0, const uint8_t *k1, uint8_t *live)
 {
     row_range span = {0, 0};
     for (size_t j = 0; j + 1 < c->ny; j++) {
@@ -498,8 +497,8 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
     cube_ctx *x = vctx;
     mc_ctx *c = &x->mc;
     mc_scratch *s = vs;
-    int lo = 0;                             /* buffer of plane k */
-    row_range made[2] = {{0, 0}, {0, 0}};   /* pair rows made, per buffer */
+    int lo = 0;                            /* buffer of plane k */
+    row_range made[2] = {{0, 0}, {0, 0}};  /* pair rows made, per buffer */
     size_t held[2] = {SIZE_MAX, SIZE_MAX}; /* the plane in each buffer */
     /* this slab owns planes k0 .. k1 - 1, and the last plane if it has it */
     for (size_t k = k0; k < k1; k++) {
@@ -775,8 +774,8 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
     const cube_ctx *x = vctx;
     const mc_ctx *c = &x->mc;
     mc_scratch *s = vs;
-    int lo = 0;                             /* buffer of plane k */
-    row_range made[2] = {{0, 0}, {0, 0}};   /* pair rows made, per buffer */
+    int lo = 0;                            /* buffer of plane k */
+    row_range made[2] = {{0, 0}, {0, 0}};  /* pair rows made, per buffer */
     size_t held[2] = {SIZE_MAX, SIZE_MAX}; /* the plane in each buffer */
     /* Plane k's x and y ids are in slot k & 1 of the id block. */
     uint32_t *ids = s->ids;
@@ -787,8 +786,7 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
     if (c->plane_xy[k0]) {
         mask_known_plane(c, s, k0, lo);
         held[lo] = k0;
-        plane_ids(c, s, k0, lo, ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0], 1,
-                  mesh);
+        plane_ids(c, s, k0, lo, ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0], 1, mesh);
     }
     for (size_t k = k0; k < k1; k++) {
         size_t top = k + 1;

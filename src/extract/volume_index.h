@@ -71,8 +71,8 @@ void volume_index_bands(const struct isosurf_volume_index *x, const double *keys
 
 /* The class of band (j / 4, k / 4), row j of plane k, from
  * volume_index_bands's array. */
-static inline int volume_index_band_of(const struct isosurf_volume_index *x,
-                                       const uint8_t *band, size_t j, size_t k)
+static inline int volume_index_band_of(const struct isosurf_volume_index *x, const uint8_t *band,
+                                       size_t j, size_t k)
 {
     return band[(k / VOLUME_INDEX_BZ) * x->blocks[1] + j / VOLUME_INDEX_BY];
 }
