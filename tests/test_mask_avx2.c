@@ -141,9 +141,12 @@ int main(void)
     static const size_t block_lengths[] = {1, 63, 64, 65, 130, 256};
     static unsigned char block[ROWS * (256 + GAP) * 8];
     uint64_t rows_got[ROWS * 8], row_want[8];
+    /* in_place: the block is the volume (mc_ctx.end), so the partial words
+     * of all but the last rows are read past their row's end */
     for (int t = 0; t < ISOSURF_DTYPE_COUNT; t++)
         for (size_t li = 0; li < sizeof block_lengths / sizeof *block_lengths; li++)
-            for (int flip = 0; flip < 2; flip++) {
+            for (int variant = 0; variant < 4; variant++) {
+                int flip = variant & 1, in_place = variant >> 1;
                 size_t n = block_lengths[li], size = isosurf_dtype_size((isosurf_dtype)t);
                 size_t rw = (n + 63) / 64 + 2, stride = (n + GAP) * size;
                 mc_ctx c;
@@ -151,6 +154,7 @@ int main(void)
                 c.dtype = (isosurf_dtype)t;
                 c.nx = n;
                 c.flip = flip;
+                c.end = in_place ? (const char *)block + ROWS * stride : NULL;
                 set_thr(&c, 1.0);
                 for (int r = 0; r < ROWS; r++)
                     fill_row(c.dtype, block + r * stride, n + GAP, thr_of(&c));
@@ -168,7 +172,8 @@ int main(void)
                     for (size_t w = 0; w < rw; w++)
                         same &= rows_got[r * rw + w] == row_want[w];
                 }
-                CHECK_MSG(same, "rows: %s n %zu flip %d", isosurf_dtype_name(c.dtype), n, flip);
+                CHECK_MSG(same, "rows: %s n %zu flip %d in place %d", isosurf_dtype_name(c.dtype),
+                          n, flip, in_place);
             }
     return test_finish("test_mask_avx2");
 }

@@ -6,7 +6,9 @@
  * strided rows, mc_kernel.h's portable loop gives the same bits.
  *
  * Inside is v >= thr, or v <= thr with `flip`; NaN is never inside. A row's
- * last partial word goes through the same code from a padded copy. Signed
+ * last partial word is read in place, past the row's end, where the volume
+ * goes on for a whole word (mc_ctx.end), its extra bits then cleared; else
+ * it goes through the same code from a padded copy. Signed
  * integers compare with cmpgt (v >= t is !(t > v)); unsigned ones are moved
  * to signed order by flipping the sign bit first.
  */
@@ -212,13 +214,37 @@ static void mask_tail(const mc_ctx *c, const char *p, size_t n, uint64_t *word)
 int mc_mask_rows_avx2(const mc_ctx *c, const char *row, ptrdiff_t row_stride, size_t rows,
                       size_t n, uint64_t *words, size_t rw)
 {
-    size_t full = n / 64;
-    /* the tails' words are zeroed here and set below */
-    mask_rows r = {row, row_stride, rows, full, words, rw, c->flip};
+    size_t full = n / 64, rest = n % 64, size = isosurf_dtype_size(c->dtype);
+    /* The rows whose partial word is read in place: the first `direct`
+     * ones, rows going up in memory, whose last word's 64 samples lie in
+     * the volume. */
+    size_t direct = 0;
+    if (rest && c->end && row_stride >= 0) {
+        size_t need = (full + 1) * 64 * size;
+        direct = rows;
+        while (direct > 0) {
+            const char *p = row + (ptrdiff_t)(direct - 1) * row_stride;
+            if (p <= c->end && (size_t)(c->end - p) >= need)
+                break;
+            direct--;
+        }
+    }
+    if (direct) {
+        mask_rows d = {row, row_stride, direct, full + 1, words, rw, c->flip};
+        if (!rows_words(c, &d))
+            return 0;
+        for (size_t q = 0; q < direct; q++)
+            words[q * rw + full] &= (1ull << rest) - 1;
+    }
+    if (direct == rows)
+        return 1;
+    /* the others' partial words are zeroed here and set below */
+    mask_rows r = {row + (ptrdiff_t)direct * row_stride, row_stride, rows - direct, full,
+                   words + direct * rw, rw, c->flip};
     if (!rows_words(c, &r))
         return 0;
-    if (n % 64)
-        for (size_t q = 0; q < rows; q++)
+    if (rest)
+        for (size_t q = direct; q < rows; q++)
             mask_tail(c, row + (ptrdiff_t)q * row_stride, n, words + q * rw + full);
     return 1;
 }

@@ -862,6 +862,11 @@ static double threshold_value(const mc_threshold *t, isosurf_dtype dtype)
     }
 }
 
+static size_t magnitude(ptrdiff_t s)
+{
+    return s < 0 ? (size_t)0 - (size_t)s : (size_t)s;
+}
+
 /*
  * Fills the grid, the level in raw units, the side convention and the
  * per-type kernel of `c` for extracting `level` from `v` (shared by every
@@ -883,6 +888,18 @@ int mc_ctx_setup(mc_ctx *c, const isosurf_volume *v, double level,
     c->stride[0] = contiguous ? (ptrdiff_t)size : v->strides[0];
     c->stride[1] = contiguous ? (ptrdiff_t)(size * nx) : v->strides[1];
     c->stride[2] = contiguous ? (ptrdiff_t)(size * nx * ny) : v->strides[2];
+    /* A dense block, its axes flipped or not (as readers leave a file's
+     * orientation): its bytes end past the highest sample. */
+    c->end = NULL;
+    if (magnitude(c->stride[0]) == size && magnitude(c->stride[1]) == size * nx &&
+        magnitude(c->stride[2]) == size * nx * ny) {
+        const char *top = c->base;
+        const size_t n[3] = {nx, ny, nz};
+        for (int a = 0; a < 3; a++)
+            if (c->stride[a] > 0)
+                top += (ptrdiff_t)(n[a] - 1) * c->stride[a];
+        c->end = top + size;
+    }
     c->nx = nx;
     c->ny = ny;
     c->nz = nz;

@@ -50,6 +50,8 @@ typedef struct mc_kernel {
 
 typedef struct mc_ctx {
     const char *base;    /* sample (0, 0, 0) */
+    const char *end;     /* past the highest sample of a dense volume, else NULL
+                          * (how far mask_avx2.c may read beyond a row) */
     isosurf_dtype dtype;
     int avx2;            /* rows are masked by mask_avx2.c */
     ptrdiff_t stride[3]; /* bytes */
