@@ -6,14 +6,16 @@ lorensen) through python3-skimage, on the same raw volumes as bench/run.sh,
 in one run. isosurf is timed by `isosurf bench` on the same bytes.
 
 usage: bench/peers.py --build DIR [--volumes V ...] [--threads 1 2] [--runs N]
-                      [--peer-runs N] [--out FILE.md]
+                      [--peer-runs N] [--repeat N] [--out FILE.md]
   DIR is the bench build (bench/CMakeLists.txt: isosurf/isosurf and
   bench_volume). Needs Debian's /usr/bin/python3 with numpy, vtk and skimage
   (bench/setup.sh installs them). `make bench-peers` runs it.
 
-Every (volume, peer, threads, normals) runs in a fresh process: `first` is
-that process's first extraction (cold: fresh pages, thread pools started),
-`median` the median of the following runs (warm). VTK's threads are set with
+Every (volume, peer, threads, normals) runs in --repeat fresh processes
+(3), the tools taking turns: `first` is a process's first extraction (cold:
+fresh pages, thread pools started), `median` the median of the following
+runs (warm); each table cell is the median over the processes (one process
+alone moves by up to 2x on this shared machine). VTK's threads are set with
 vtkSMPTools.Initialize; vtkMarchingCubes and skimage are serial, so they run
 at 1 thread only. skimage always computes normals, so it is compared with
 isosurf with normals. Ratios are peer time / isosurf time (> 1: isosurf is
@@ -184,20 +186,23 @@ def driver(args):
         print(f"peers: {vol} ({dims} {type_name}, level {level:g})", file=sys.stderr)
         for thr in args.threads:
             for normals in (False, True):
-                r = {}
-                for m in ("mc", "mc33"):
-                    r[m] = run_isosurf(args.build, raw, dims, type_name, level, m, thr,
-                                       args.runs, normals)
                 peers = ["fe", "vtkmc"]
                 if normals:  # skimage always makes normals
                     peers += ["skimage-lorensen", "skimage-lewiner"]
-                for p in peers:
-                    if p in SERIAL and thr != 1:
-                        continue
-                    if p.startswith("skimage") and vol in args.skip_skimage:
-                        continue
-                    runs = args.peer_runs if p in SERIAL else args.runs
-                    r[p] = run_peer(raw, dims, type_name, level, p, thr, runs, normals)
+                peers = [p for p in peers if not (p in SERIAL and thr != 1) and
+                         not (p.startswith("skimage") and vol in args.skip_skimage)]
+                got = {}  # tool -> one result per process
+                for _ in range(args.repeat):  # the tools take turns
+                    for m in ("mc", "mc33"):
+                        got.setdefault(m, []).append(run_isosurf(
+                            args.build, raw, dims, type_name, level, m, thr, args.runs, normals))
+                    for p in peers:
+                        runs = args.peer_runs if p in SERIAL else args.runs
+                        got.setdefault(p, []).append(
+                            run_peer(raw, dims, type_name, level, p, thr, runs, normals))
+                r = {k: dict(v[0], first=statistics.median(x["first"] for x in v),
+                             median=statistics.median(x["median"] for x in v))
+                     for k, v in got.items()}
                 rows[(vol, thr, normals)] = r
                 triangles.append(f"| {vol} | {thr} | {'on' if normals else 'off'} | "
                                  + " | ".join(str(r[k]["triangles"]) if k in r else "-" for k in
@@ -218,9 +223,9 @@ def driver(args):
         f"{' '.join(load_end)} at the end. VTK {vtk.vtkVersion.GetVTKVersion()} (SMP backend {backend}), "
         f"scikit-image {skimage.__version__}, numpy {numpy.__version__}. GLIBC_TUNABLES="
         f"`{os.environ.get('GLIBC_TUNABLES', '')}`.", "",
-        "Each cell is one fresh process per (volume, tool, threads, normals): **warm** is the median "
-        f"of {args.runs} extractions after the first ({args.peer_runs} for the serial peers), "
-        "**cold** the first. Times in ms; ratios are peer / isosurf, > 1 means isosurf is faster. "
+        f"Each cell is the median over {args.repeat} fresh processes per (volume, tool, threads, "
+        f"normals), the tools taking turns, of: **warm**, the median of {args.runs} extractions "
+        f"after the first ({args.peer_runs} for the serial peers), and **cold**, the first. Times in ms; ratios are peer / isosurf, > 1 means isosurf is faster. "
         "VTK runs without gradients or scalars; skimage always computes normals, so it appears in "
         "the normals-on rows only; vtkMarchingCubes and skimage are serial (1 thread).", "",
         "| volume | dims | type | level |", "|---|---|---|---:|", *volinfo, "",
@@ -246,6 +251,7 @@ def main():
     p.add_argument("--threads", nargs="+", type=int, default=[1, 2])
     p.add_argument("--runs", type=int, default=9)
     p.add_argument("--peer-runs", type=int, default=3)
+    p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--skip-skimage", nargs="*", default=["gyroid512"],
                    help="volumes too slow for skimage (default: gyroid512)")
     p.add_argument("--out", default=os.path.join(ROOT, "bench", "peers.md"))
