@@ -81,7 +81,13 @@ static void KNAME(mask_bits_indexed)(const mc_ctx *c, size_t j, size_t k, const 
     size_t nw = (nx + 63) / 64;
     const ptrdiff_t s0 = c->stride[0];
     int band = c->band_class ? volume_index_band_of(c->index, c->band_class, j, k) : BLOCK_MIXED;
-    if (band != BLOCK_MIXED) { /* the whole row is on one side */
+    if (band == BAND_DENSE && s0 == (ptrdiff_t)sizeof(SAMPLE_T) && c->avx2 &&
+        mc_mask_run_avx2(c, row, nx, words)) { /* mostly mixed: the row in one go */
+        for (size_t w = nw; w < rw; w++)
+            words[w] = 0;
+        return;
+    }
+    if (band == BLOCK_OUTSIDE || band == BLOCK_INSIDE) { /* the whole row is on one side */
         uint64_t fill = band == BLOCK_INSIDE ? ~0ull : 0;
         for (size_t w = 0; w + 1 < nw; w++)
             words[w] = fill;

@@ -82,12 +82,17 @@ void volume_index_bands(const struct isosurf_volume_index *x, const double *keys
     for (size_t bz = 0; bz < nbz; bz++) {
         int whole = -1; /* the slab's class so far; -1: no band yet */
         for (size_t by = 0; by < nby; by++) {
-            size_t b = (bz * nby + by) * nbx;
-            int cls = volume_index_class(keys, b, t);
-            for (size_t w = 1; w < nbx && cls != BLOCK_MIXED; w++)
-                if (volume_index_class(keys, b + w, t) != cls)
-                    cls = BLOCK_MIXED;
+            size_t b = (bz * nby + by) * nbx, mixed = 0;
+            int first = volume_index_class(keys, b, t), cls = first;
+            for (size_t w = 0; w < nbx; w++) {
+                int here = volume_index_class(keys, b + w, t);
+                mixed += here == BLOCK_MIXED;
+                cls = here == first ? cls : BLOCK_MIXED;
+            }
+            if (mixed && 2 * mixed >= nbx)
+                cls = BAND_DENSE;
             band[bz * nby + by] = (uint8_t)cls;
+            cls = cls == BAND_DENSE ? BLOCK_MIXED : cls; /* a slab is one of the three */
             whole = whole < 0 || whole == cls ? cls : BLOCK_MIXED;
         }
         slab[bz] = (uint8_t)whole;

@@ -36,6 +36,9 @@ struct isosurf_volume_index {
 /* What a block is for one threshold: every sample outside, every sample
  * inside, or some of each (its samples must be read). */
 enum { BLOCK_OUTSIDE = 0, BLOCK_INSIDE = 1, BLOCK_MIXED = 2 };
+/* A band (volume_index_bands) at least half of whose blocks are mixed: its
+ * rows are cheaper masked whole than block by block. */
+enum { BAND_DENSE = 3 };
 
 /* The keys of one extraction's side convention (inside is v >= thr, or
  * v <= thr with flip), and the threshold to test them against. */
@@ -63,7 +66,8 @@ static inline size_t volume_index_row(const struct isosurf_volume_index *x, size
 /* The class of every band (the blocks w = 0 .. of one (by, bz): 4 rows of
  * a 4-plane slab) into band[bz * blocks[1] + by], and of every slab (all
  * blocks of one bz) into slab[bz], for keys and t from volume_index_keys:
- * BLOCK_OUTSIDE or BLOCK_INSIDE where every block is, else BLOCK_MIXED.
+ * BLOCK_OUTSIDE or BLOCK_INSIDE where every block is, else BLOCK_MIXED (a
+ * band BAND_DENSE where at least half of its blocks are mixed).
  * One pass over the keys; a mask row or a layer in a band or slab on one
  * side is then set without a test per block. */
 void volume_index_bands(const struct isosurf_volume_index *x, const double *keys, double t,
