@@ -3,6 +3,7 @@
 #define _DEFAULT_SOURCE /* madvise */
 #include "common.h"
 
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #ifdef __linux__
@@ -22,6 +23,14 @@
  * Every block carries a header just before the pointer saying which kind
  * it is: the mapping's start and length, or length 0 for a malloc block
  * (whose start the header is).
+ *
+ * A freed mapping is kept for the next large block that fits it (at most
+ * MAP_CACHE_SLOTS of them, MAP_CACHE_BYTES in all): a level slider, a
+ * Python loop or a viewer re-extracting then writes its mesh into pages
+ * that are already faulted in, instead of the kernel zeroing fresh ones on
+ * every extraction (measured here: 4-5 ms of a 31 ms extraction of the
+ * gyroid 256³ u8, and more with two threads faulting at once). A request
+ * takes the smallest kept mapping at least its size and at most twice it.
  */
 #define HUGE_PAGE ((size_t)2 << 20)
 
@@ -39,6 +48,68 @@ typedef struct block_header {
 #define ISOSURF_MAP_LARGE 0
 #endif
 
+#if ISOSURF_MAP_LARGE
+#define MAP_CACHE_SLOTS 4
+#define MAP_CACHE_BYTES ((size_t)1 << 30)
+
+static struct {
+    char *base;
+    size_t length;
+} map_cache[MAP_CACHE_SLOTS];
+static size_t map_cache_bytes;
+static atomic_flag map_cache_lock = ATOMIC_FLAG_INIT;
+
+static void map_cache_enter(void)
+{
+    while (atomic_flag_test_and_set_explicit(&map_cache_lock, memory_order_acquire))
+        ;
+}
+
+static void map_cache_leave(void)
+{
+    atomic_flag_clear_explicit(&map_cache_lock, memory_order_release);
+}
+
+/* A kept mapping of `length` to `2 * length` bytes, taken out of the cache,
+ * or NULL. */
+static char *map_cache_take(size_t length, size_t *got)
+{
+    char *base = NULL;
+    map_cache_enter();
+    int best = -1;
+    for (int i = 0; i < MAP_CACHE_SLOTS; i++)
+        if (map_cache[i].base && map_cache[i].length >= length &&
+            map_cache[i].length / 2 <= length &&
+            (best < 0 || map_cache[i].length < map_cache[best].length))
+            best = i;
+    if (best >= 0) {
+        base = map_cache[best].base;
+        *got = map_cache[best].length;
+        map_cache[best].base = NULL;
+        map_cache_bytes -= *got;
+    }
+    map_cache_leave();
+    return base;
+}
+
+/* Keeps a freed mapping if there is room; returns 0 if it must be unmapped. */
+static int map_cache_put(char *base, size_t length)
+{
+    int kept = 0;
+    map_cache_enter();
+    if (length <= MAP_CACHE_BYTES - map_cache_bytes)
+        for (int i = 0; i < MAP_CACHE_SLOTS && !kept; i++)
+            if (!map_cache[i].base) {
+                map_cache[i].base = base;
+                map_cache[i].length = length;
+                map_cache_bytes += length;
+                kept = 1;
+            }
+    map_cache_leave();
+    return kept;
+}
+#endif
+
 static void *default_alloc(void *user, size_t size)
 {
     (void)user;
@@ -46,7 +117,9 @@ static void *default_alloc(void *user, size_t size)
     if (size >= HUGE_PAGE && size <= SIZE_MAX / 2) {
         size_t rounded = (size + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
         size_t length = rounded + HUGE_PAGE; /* room to align, header included */
-        char *base = mmap(NULL, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+        char *base = map_cache_take(length, &length);
+        if (!base)
+            base = mmap(NULL, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
         if (base != MAP_FAILED) {
             char *p = (char *)(((uintptr_t)base + sizeof(block_header) + HUGE_PAGE - 1) &
                                ~(uintptr_t)(HUGE_PAGE - 1));
@@ -74,7 +147,8 @@ static void default_free(void *user, void *ptr)
     memcpy(&h, (char *)ptr - sizeof h, sizeof h);
 #if ISOSURF_MAP_LARGE
     if (h.mapped) {
-        munmap(h.base, h.mapped);
+        if (!map_cache_put(h.base, h.mapped))
+            munmap(h.base, h.mapped);
         return;
     }
 #endif
