@@ -76,6 +76,19 @@ static inline uint64_t bit_cell_mask(size_t nx, size_t w)
     return n > lo ? (1ull << (n - lo)) - 1 : 0;
 }
 
+/* A bit row of nx samples all inside (or all outside): its rw words, the
+ * bits past nx and the words past the row's 0. */
+static inline void bit_row_fill(uint64_t *words, size_t nx, size_t rw, int inside)
+{
+    size_t nw = (nx + 63) / 64;
+    uint64_t fill = inside ? ~0ull : 0;
+    for (size_t w = 0; w + 1 < nw; w++)
+        words[w] = fill;
+    words[nw - 1] = fill & bit_cell_mask(nx + 1, nw - 1);
+    for (size_t w = nw; w < rw; w++)
+        words[w] = 0;
+}
+
 /* x edges of word w with a sign change: samples i and i + 1 differ. */
 static inline uint64_t bit_x_crossings(const uint64_t *row, size_t w, uint64_t cells)
 {

@@ -177,11 +177,10 @@ static void classify_rows(const mc_ctx *c, const uint64_t *bits, uint8_t *kind)
  * call. The same bits as pass 1's. */
 static void mask_known_plane(const mc_ctx *c, mc_scratch *s, size_t k, int b)
 {
-    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx), nw = (nx + 63) / 64;
+    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
     const uint8_t *kind = c->row_kind + k * ny;
     uint64_t *bits = s->bits[b];
     s->kind[b] = kind;
-    uint64_t last = bit_cell_mask(nx + 1, nw - 1); /* the samples of the last word */
     for (size_t j = 0; j < ny;) {
         if (kind[j] == ROW_MIXED) {
             size_t end = j + 1;
@@ -191,12 +190,7 @@ static void mask_known_plane(const mc_ctx *c, mc_scratch *s, size_t k, int b)
             j = end;
             continue;
         }
-        uint64_t *r = bits + j * rw, fill = kind[j] == ROW_INSIDE ? ~0ull : 0;
-        for (size_t w = 0; w + 1 < nw; w++)
-            r[w] = fill;
-        r[nw - 1] = fill & last;
-        for (size_t w = nw; w < rw; w++)
-            r[w] = 0;
+        bit_row_fill(bits + j * rw, nx, rw, kind[j] == ROW_INSIDE);
         j++;
     }
 }

@@ -88,12 +88,7 @@ static void KNAME(mask_bits_indexed)(const mc_ctx *c, size_t j, size_t k, const 
         return;
     }
     if (band == BLOCK_OUTSIDE || band == BLOCK_INSIDE) { /* the whole row is on one side */
-        uint64_t fill = band == BLOCK_INSIDE ? ~0ull : 0;
-        for (size_t w = 0; w + 1 < nw; w++)
-            words[w] = fill;
-        words[nw - 1] = fill & bit_cell_mask(nx + 1, nw - 1);
-        for (size_t w = nw; w < rw; w++)
-            words[w] = 0;
+        bit_row_fill(words, nx, rw, band == BLOCK_INSIDE);
         return;
     }
     for (size_t w = 0; w < nw;) {
