@@ -84,7 +84,7 @@ static isosurf_status extract(const isosurf_volume *v, int mc33, unsigned flags,
                               const isosurf_volume_index *index, int portable, isosurf_mesh *m,
                               isosurf_error *err)
 {
-    extract_call call = {{0}, NULL, portable};
+    extract_call call = {{0}, NULL, portable, 0};
     call.options.threads = threads;
     call.options.flags = flags;
     call.options.index = index;

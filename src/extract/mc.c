@@ -43,6 +43,7 @@
 #include "methods.h"
 
 #include <math.h>
+#include <stdatomic.h>
 #include <string.h>
 
 /*
@@ -69,6 +70,44 @@ typedef struct plan_memo {
     plan_memo_entry entry[PLAN_MEMO_SIZE];
 } plan_memo;
 
+/*
+ * Pass 1 works out each slow cell's plan to count its triangles, and pass 2
+ * needs the same plans again. A layer's plans are kept, in the order of its
+ * cells, as records (plan_record_put) in one block of at most `cap` bytes, a
+ * few bytes a plane sample, so the working memory stays O(nx * ny); a layer
+ * whose records do not fit is worked out again in pass 2. Which layers are
+ * kept can depend on the threads' timing, but not the output: a kept plan is
+ * the one pass 2 would compute.
+ */
+typedef struct slow_cache {
+    uint8_t *block;     /* NULL: nothing kept (mc, or the estimate) */
+    size_t cap;
+    atomic_size_t used; /* bytes of the block handed out */
+    size_t *at;         /* per layer: offset + 1 of its records, 0 if not kept */
+} slow_cache;
+
+/* The block, and each thread's records of one layer, in bytes a plane
+ * sample: ch2's layers need about 0.05 (bench/), a noisy volume whose every
+ * cell is ambiguous about 10. */
+#define SLOW_CACHE_PER_SAMPLE 8
+#define SLOW_LAYER_PER_SAMPLE 2
+
+/* A plan's record: the triangle and interior vertex counts (a byte each),
+ * the triangles' corner refs, the interior vertices' doubles. */
+static size_t plan_record_size(const mc33_plan *p)
+{
+    return 2 + 3 * (size_t)p->triangle_count + 3 * sizeof(double) * (size_t)p->interior_count;
+}
+
+static void plan_record_put(const mc33_plan *p, uint8_t *r)
+{
+    r[0] = (uint8_t)p->triangle_count;
+    r[1] = (uint8_t)p->interior_count;
+    memcpy(r + 2, p->triangles, 3 * (size_t)p->triangle_count);
+    memcpy(r + 2 + 3 * (size_t)p->triangle_count, p->interior,
+           3 * sizeof(double) * (size_t)p->interior_count);
+}
+
 /* Crossed edges along one axis waiting for their vertices, handed to the
  * kernel a batch at a time (a batch spans rows, so the kernel's vector
  * loops run long). The list numbers its edges: they take consecutive ids
@@ -85,6 +124,7 @@ typedef struct cube_ctx {
     mc_ctx mc;
     int pair_rows; /* case codes from pair rows (pdep), else per cell */
     mc_cells cells;
+    slow_cache slow; /* mc33 */
 } cube_ctx;
 
 /* Rows [lo, hi) (empty: lo == hi). */
@@ -104,6 +144,11 @@ typedef struct mc_scratch {
     row_range span;    /* the cell rows from the first live one to the last */
     uint32_t *ids;     /* vertex ids, MC_ID_STRIDE per plane sample (mc_cells.h) */
     plan_memo *memo;   /* mc33 only */
+    /* mc33, pass 1: the records of the layer being counted (slow_cache) */
+    uint8_t *rec;      /* allocated at the first slow cell */
+    size_t rec_len;
+    int rec_ok;        /* every record of the layer is in rec */
+    const isosurf_allocator *alloc;
 } mc_scratch;
 
 static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
@@ -121,6 +166,7 @@ static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
     isosurf_free(a, s->ids);
     isosurf_free(a, s->bytes);
     isosurf_free(a, s->memo);
+    isosurf_free(a, s->rec);
     isosurf_free(a, s);
 }
 
@@ -133,6 +179,7 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
     mc_scratch *s = isosurf_calloc(a, 1, sizeof *s);
     if (!s)
         return NULL;
+    s->alloc = a;
     int ok = (s->bytes = isosurf_alloc(a, c->nx + 8)) != NULL;
     for (int p = 0; p < 2; p++) {
         /* one word past the plane, 0, read by layer_active */
@@ -316,6 +363,36 @@ static void topological_cell(const mc_ctx *c, plan_memo *memo, size_t i, size_t 
     }
 }
 
+/* Pass 1: the plan of the layer's next slow cell onto the layer's records,
+ * while they fit. */
+static void record_plan(const cube_ctx *x, mc_scratch *s, const mc33_plan *p)
+{
+    size_t n = plan_record_size(p), cap = SLOW_LAYER_PER_SAMPLE * x->mc.nx * x->mc.ny;
+    if (!s->rec && !(s->rec = isosurf_alloc(s->alloc, cap))) {
+        s->rec_ok = 0;
+        return;
+    }
+    if (n > cap - s->rec_len) {
+        s->rec_ok = 0;
+        return;
+    }
+    plan_record_put(p, s->rec + s->rec_len);
+    s->rec_len += n;
+}
+
+/* Pass 1, after layer k's cells: its records into the block, if they fit. */
+static void keep_records(cube_ctx *x, mc_scratch *s, size_t k)
+{
+    slow_cache *sc = &x->slow;
+    if (!s->rec_ok || !s->rec_len)
+        return;
+    size_t at = atomic_fetch_add(&sc->used, s->rec_len);
+    if (at > sc->cap || s->rec_len > sc->cap - at)
+        return;
+    memcpy(sc->block + at, s->rec, s->rec_len);
+    sc->at[k] = at + 1;
+}
+
 /* Writes an interior vertex of cell (i, j, k) at local point p: world
  * position, and the trilinear blend of the corners' gradient normals. */
 static void interior_vertex(const mc_ctx *c, size_t i, size_t j, size_t k, const double p[3],
@@ -464,6 +541,8 @@ static ISOSURF_ALWAYS_INLINE size_t count_cells(const cube_ctx *x, mc_scratch *s
                     break;
                 mc33_plan plan;
                 topological_cell(c, s->memo, 64 * w + b, j, k, mc_pair_order(code), &plan);
+                if (s->rec_ok)
+                    record_plan(x, s, &plan);
                 tris += (size_t)plan.triangle_count;
                 *interior += (size_t)plan.interior_count;
                 act &= act - 1;
@@ -528,6 +607,8 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
             s->span = layer_live(c, s->kind[lo], s->kind[hi], s->live);
             layer_active(c, m0, m1, s->span, s->active);
         }
+        s->rec_len = 0;
+        s->rec_ok = x->slow.block != NULL;
         if (xy + z && x->pair_rows) {
             make_pairs(c, s, lo, made);
             make_pairs(c, s, hi, made);
@@ -537,6 +618,8 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
             tris = c->topological ? count_cells(x, s, k, lo, 0, 1, &interior)
                                   : count_cells(x, s, k, lo, 0, 0, &interior);
         }
+        if (s->rec_ok)
+            keep_records(x, s, k);
         c->plane_xy[k] = xy;
         c->layer_z[k] = z;
         counts[k].vertices = xy + z + interior;
@@ -685,6 +768,10 @@ static ISOSURF_ALWAYS_INLINE void emit_cells(const cube_ctx *x, mc_scratch *s, s
     const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
     const mc_cell_ids *table = x->cells.ids[k & 1];
     const ptrdiff_t *edge = x->cells.edge[k & 1];
+    /* pass 1's plans of this layer's slow cells, if kept (slow_cache) */
+    const uint8_t *rec = topological && x->slow.at && x->slow.at[k]
+                             ? x->slow.block + x->slow.at[k] - 1
+                             : NULL;
     for (size_t j = s->span.lo; j < s->span.hi; j++) {
         if (!s->live[j])
             continue;
@@ -727,15 +814,27 @@ static ISOSURF_ALWAYS_INLINE void emit_cells(const cube_ctx *x, mc_scratch *s, s
                 const uint32_t *at = word_ids + MC_ID_STRIDE * b;
                 size_t i = 64 * w + b;
                 mc33_plan plan;
-                topological_cell(c, s->memo, i, j, k, mc_pair_order(code), &plan);
+                const uint8_t *tri; /* 3 refs a triangle */
+                unsigned nt, ni;
+                if (rec) {
+                    nt = rec[0];
+                    ni = rec[1];
+                    tri = rec + 2;
+                    memcpy(plan.interior, tri + 3 * nt, 3 * sizeof(double) * ni);
+                    rec = tri + 3 * nt + 3 * sizeof(double) * ni;
+                } else {
+                    topological_cell(c, s->memo, i, j, k, mc_pair_order(code), &plan);
+                    nt = (unsigned)plan.triangle_count;
+                    ni = (unsigned)plan.interior_count;
+                    tri = plan.triangles[0];
+                }
                 size_t first = interior_first;
-                for (int t = 0; t < plan.interior_count; t++)
+                for (unsigned t = 0; t < ni; t++)
                     interior_vertex(c, i, j, k, plan.interior[t], interior_first++, mesh);
-                for (int t = 0; t < plan.triangle_count; t++)
-                    for (int v = 0; v < 3; v++) {
-                        int ref = plan.triangles[t][v];
-                        *out++ = ref < 12 ? at[edge[ref]] : (uint32_t)(first + (size_t)(ref - 12));
-                    }
+                for (unsigned t = 0; t < 3 * nt; t++) {
+                    unsigned ref = tri[t];
+                    *out++ = ref < 12 ? at[edge[ref]] : (uint32_t)(first + (ref - 12));
+                }
                 act &= act - 1;
             }
         }
@@ -822,12 +921,25 @@ static size_t mc_scratch_bytes(const void *vctx)
     size_t bytes = sizeof(mc_scratch) + (c->nx + 8) +
                    (2 * (words + 1 + pair_words) + words) * sizeof(uint64_t) +
                    MC_ID_STRIDE * plane * sizeof(uint32_t) + 3 * c->ny + 10 * 16;
-    return bytes + (c->topological ? sizeof(plan_memo) + 16 : 0);
+    return bytes + (c->topological ? sizeof(plan_memo) + SLOW_LAYER_PER_SAMPLE * plane + 32 : 0);
+}
+
+/* mc33's slow_cache: the block and its per-layer offsets. */
+static size_t mc_after_bytes(const void *vctx, const isosurf_extract_options *o, size_t vertices,
+                             size_t triangles)
+{
+    (void)o, (void)vertices, (void)triangles;
+    const cube_ctx *x = vctx;
+    const mc_ctx *c = &x->mc;
+    if (!c->topological)
+        return 0;
+    return SLOW_CACHE_PER_SAMPLE * c->nx * c->ny + c->nz * sizeof(size_t) + 32;
 }
 
 static const slab_method mc_slab_method = {
     mc_scratch_new, mc_scratch_free, mc_count, mc_emit,
-    24 /* scratch bytes per plane sample, per thread */, sizeof(cube_ctx), NULL, mc_scratch_bytes};
+    24 /* scratch bytes per plane sample, per thread */, sizeof(cube_ctx), mc_after_bytes,
+    mc_scratch_bytes};
 
 /* mc_cap_mesh, reporting the number of cap triangles to the caller. */
 static isosurf_status cap_counted(const mc_ctx *c, const isosurf_extract_options *o,
@@ -958,11 +1070,26 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
                 c->slab_class = bands + nbz * nby;
             }
         }
+        slow_cache *sc = &x->slow;
+        atomic_init(&sc->used, 0);
+        if (topological && !extract_call_of(o)->estimate && !extract_call_of(o)->fresh_plans) {
+            sc->cap = SLOW_CACHE_PER_SAMPLE * v->dims[0] * v->dims[1];
+            sc->block = isosurf_alloc(&alloc, sc->cap);
+            sc->at = isosurf_calloc(&alloc, nz, sizeof(size_t));
+            if (!sc->block || !sc->at) {
+                isosurf_free(&alloc, sc->block);
+                isosurf_free(&alloc, sc->at);
+                sc->block = NULL;
+                sc->at = NULL;
+            }
+        }
         if (!c->plane_xy || !c->plane_x || !c->layer_z || !c->row_kind || (c->index && !bands))
             st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         else
             st = slab_run(&mc_slab_method, x, nz - 1, v->dims[0] * v->dims[1], with_normals, o,
                           out, err);
+        isosurf_free(&alloc, sc->block);
+        isosurf_free(&alloc, sc->at);
         c->band_class = c->slab_class = NULL;
         isosurf_free(&alloc, bands);
         if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !extract_call_of(o)->estimate)
