@@ -87,8 +87,8 @@ typedef struct slow_cache {
 } slow_cache;
 
 /* The block, and each thread's records of one layer, in bytes a plane
- * sample: ch2's layers need about 0.05 (bench/), a noisy volume whose every
- * cell is ambiguous about 10. */
+ * sample. Measured: a ch2 layer needs at most 0.1 (170-180 KB for the whole
+ * MRI, 0.03 a sample of one plane), noise in every cell about 9 a layer. */
 #define SLOW_CACHE_PER_SAMPLE 8
 #define SLOW_LAYER_PER_SAMPLE 2
 
