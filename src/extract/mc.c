@@ -88,7 +88,7 @@ typedef struct slow_cache {
 
 /* The block, and each thread's records of one layer, in bytes a plane
  * sample. Measured: a ch2 layer needs at most 0.1 (170-180 KB for the whole
- * MRI, 0.03 a sample of one plane), noise in every cell about 9 a layer. */
+ * MRI, 0.025 a layer on average), noise in every cell about 9. */
 #define SLOW_CACHE_PER_SAMPLE 8
 #define SLOW_LAYER_PER_SAMPLE 2
 
