@@ -67,6 +67,9 @@ typedef struct plan_memo_entry {
 
 typedef struct plan_memo {
     uint32_t key[PLAN_MEMO_SIZE]; /* 1 + code + 256 * decisions; 0: empty */
+    /* 1 + the number of cycles of each code with each set of face joins
+     * (those of its ambiguous faces, below 64); 0: not traced yet */
+    uint8_t cycles[256][64];
     plan_memo_entry entry[PLAN_MEMO_SIZE];
 } plan_memo;
 
@@ -125,6 +128,7 @@ typedef struct cube_ctx {
     int pair_rows; /* case codes from pair rows (pdep), else per cell */
     mc_cells cells;
     slow_cache slow; /* mc33 */
+    mc33_case cases[256]; /* mc33: what each code's decisions need (mc33.h) */
 } cube_ctx;
 
 /* Rows [lo, hi) (empty: lo == hi). */
@@ -193,8 +197,10 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
     ok &= (s->live = isosurf_alloc(a, c->ny)) != NULL;
     ok &= (s->ids = isosurf_alloc(a, MC_ID_STRIDE * plane * sizeof(uint32_t))) != NULL;
     ok &= (s->active = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
-    if (c->topological && (s->memo = isosurf_alloc(a, sizeof *s->memo)) != NULL)
+    if (c->topological && (s->memo = isosurf_alloc(a, sizeof *s->memo)) != NULL) {
         memset(s->memo->key, 0, sizeof s->memo->key); /* the entries stay untouched */
+        memset(s->memo->cycles, 0, sizeof s->memo->cycles);
+    }
     ok &= !c->topological || s->memo != NULL;
     if (!ok) { /* the struct was zeroed, so freeing the NULLs is fine */
         mc_scratch_free(vctx, s, a);
@@ -321,12 +327,23 @@ static inline bit_cell_rows cell_rows_at(const uint64_t *m0, const uint64_t *m1,
  * trilinear interpolant, and the triangles (mc33_topology.c, mc33_plan.c),
  * through the plan cache. Runs identically in both passes, so the counts of
  * pass 1 hold in pass 2. */
-static void topological_cell(const mc_ctx *c, plan_memo *memo, size_t i, size_t j, size_t k,
-                             unsigned code, mc33_plan *plan)
+static void topological_cell(const mc_ctx *c, const mc33_case *cases, plan_memo *memo, size_t i,
+                             size_t j, size_t k, unsigned code, mc33_plan *plan)
 {
     double r[8], pos[12][3];
     c->kernel->cell_values(c, i, j, k, r);
-    unsigned decisions = mc33_decisions(r, code, c->ties_inside);
+    /* The slice deciders only where the face joins leave two cycles or
+     * more (the topology does not look at them otherwise). */
+    double rs[8];
+    unsigned joins = mc33_joins_for(&cases[code], r, c->ties_inside, rs);
+    uint8_t *cycles = &memo->cycles[code][joins];
+    if (!*cycles) {
+        mc_cycles traced;
+        mc_trace_cycles(code, joins, &traced);
+        *cycles = (uint8_t)(1 + traced.count);
+    }
+    unsigned decisions =
+        joins | (*cycles > 2 ? mc33_links_for(&cases[code], rs, joins, c->ties_inside) : 0);
     uint32_t key = 1u + code + 256u * decisions;
     uint32_t slot = (key * 2654435761u) >> (32 - PLAN_MEMO_BITS);
     plan_memo_entry *e = &memo->entry[slot];
@@ -540,7 +557,8 @@ static ISOSURF_ALWAYS_INLINE size_t count_cells(const cube_ctx *x, mc_scratch *s
                 if (!act)
                     break;
                 mc33_plan plan;
-                topological_cell(c, s->memo, 64 * w + b, j, k, mc_pair_order(code), &plan);
+                topological_cell(c, x->cases, s->memo, 64 * w + b, j, k, mc_pair_order(code),
+                                 &plan);
                 if (s->rec_ok)
                     record_plan(x, s, &plan);
                 tris += (size_t)plan.triangle_count;
@@ -823,7 +841,7 @@ static ISOSURF_ALWAYS_INLINE void emit_cells(const cube_ctx *x, mc_scratch *s, s
                     memcpy(plan.interior, tri + 3 * nt, 3 * sizeof(double) * ni);
                     rec = tri + 3 * nt + 3 * sizeof(double) * ni;
                 } else {
-                    topological_cell(c, s->memo, i, j, k, mc_pair_order(code), &plan);
+                    topological_cell(c, x->cases, s->memo, i, j, k, mc_pair_order(code), &plan);
                     nt = (unsigned)plan.triangle_count;
                     ni = (unsigned)plan.interior_count;
                     tri = plan.triangles[0];
@@ -1045,6 +1063,8 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
     mc_table_build(&c->table);
     c->topological = topological;
     mc_cells_build(&x->cells, &c->table, v->dims[0], topological);
+    for (unsigned code = 0; topological && code < 256; code++)
+        mc33_case_build(code, &x->cases[code]);
     x->pair_rows = !extract_call_of(o)->portable_cells && mc_cpu_has_fast_pdep();
 
     isosurf_status st;

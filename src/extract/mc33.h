@@ -46,6 +46,36 @@ void mc33_topology_compute(const double r[8], unsigned code, int ties_inside,
  * MC33_DECISIONS, and the topology follows from code and decisions alone. */
 #define MC33_DECISIONS 1024u
 unsigned mc33_decisions(const double r[8], unsigned code, int ties_inside);
+
+/* What the decisions of a case need from its code alone, worked out once
+ * (mc33_case_build) so that mc33_decisions_for is left with the arithmetic:
+ * the ambiguous faces (number, and corners a, c inside, b, d outside) and,
+ * per side (inside, outside), the diagonal pairs of z edges that a slice
+ * decider can join. */
+typedef struct mc33_case_pair {
+    uint8_t g;           /* pair of the sweep: (0, 3) or (1, 2) */
+    uint8_t on_bottom;   /* joined already if the bottom face joins */
+    uint8_t on_top;      /* ... or the top face */
+    uint8_t end_kind[2]; /* per end: 0 on this side at both ends, 1 at the bottom only, 2 top */
+} mc33_case_pair;
+
+typedef struct mc33_case {
+    uint8_t amb;         /* bit f: face f is ambiguous */
+    uint8_t face_count;
+    uint8_t face[6][5];  /* f, a, c, b, d */
+    uint8_t pair_count[2];
+    mc33_case_pair pair[2][2];
+} mc33_case;
+
+void mc33_case_build(unsigned code, mc33_case *out);
+/* mc33_decisions(r, code, ties_inside) for the case built from `code`. */
+unsigned mc33_decisions_for(const mc33_case *cs, const double r[8], int ties_inside);
+/* The same in two parts: the face joins (bits 0-5), with the sanitised
+ * values in `rs`, and from those the slice deciders (bits 6-9). The latter
+ * only matter where the face joins leave two cycles or more
+ * (mc33_topology_from_decisions ignores them otherwise). */
+unsigned mc33_joins_for(const mc33_case *cs, const double r[8], int ties_inside, double rs[8]);
+unsigned mc33_links_for(const mc33_case *cs, const double rs[8], unsigned joins, int ties_inside);
 void mc33_topology_from_decisions(unsigned code, unsigned decisions, mc33_topology *out);
 
 /* On ambiguous face (axis, side) of a cell with values r and inside bits

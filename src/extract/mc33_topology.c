@@ -99,45 +99,37 @@ static const int diagonals[2][4] = {{0, 3, 1, 2}, {1, 2, 0, 3}};
  * signs and face decisions: bit g is set when diagonal pair g of z edges
  * joins in some slice strictly inside the cell (the slice decider q(t) >= 0
  * between their inside intervals). s[c] are the corner values (already
- * signed for this side), `in` the corners on this side, face_join the per
- * face join bits for this side. Pairs already joined on the bottom or top
- * face are not tested (their bit stays 0: the join is known from face_join).
+ * signed for this side), `pairs` this side's pairs of mc33_case (those with
+ * no end wholly on the other side), face_join the per face join bits for
+ * this side. Pairs already joined on the bottom or top face are not tested
+ * (their bit stays 0: the join is known from face_join).
  */
-static unsigned diagonal_links(const double s[8], unsigned in, unsigned face_join, int ties)
+static unsigned diagonal_links(const double s[8], const mc33_case_pair *pairs, int count,
+                               unsigned face_join, int ties)
 {
     unsigned links = 0;
-    for (int g = 0; g < 2; g++) {
-        int a = diagonals[g][0], b = diagonals[g][1], o1 = diagonals[g][2], o2 = diagonals[g][3];
-        int bottom_join = ((in >> a) & 1) && ((in >> b) & 1) && !((in >> o1) & 1) &&
-                          !((in >> o2) & 1) && ((face_join >> 4) & 1);
-        int top_join = ((in >> (a + 4)) & 1) && ((in >> (b + 4)) & 1) &&
-                       !((in >> (o1 + 4)) & 1) && !((in >> (o2 + 4)) & 1) &&
-                       ((face_join >> 5) & 1);
-        if (bottom_join || top_join)
+    for (int n = 0; n < count; n++) {
+        const mc33_case_pair *p = &pairs[n];
+        if ((p->on_bottom && ((face_join >> 4) & 1)) || (p->on_top && ((face_join >> 5) & 1)))
             continue;
+        int g = p->g;
+        int a = diagonals[g][0], b = diagonals[g][1], o1 = diagonals[g][2], o2 = diagonals[g][3];
         /* J_a and J_b as [lo, hi] within [0, 1] */
         double lo = 0, hi = 1;
-        int ok = 1;
-        int ends[2] = {a, b};
         for (int w = 0; w < 2; w++) {
-            int r = ends[w];
-            int bot = (in >> r) & 1, top = (in >> (r + 4)) & 1;
-            double v0 = s[r], v1 = s[r + 4];
-            if (bot && top)
+            int r = w ? b : a, kind = p->end_kind[w];
+            if (!kind)
                 continue;
-            if (!bot && !top) {
-                ok = 0;
-                break;
-            }
+            double v0 = s[r], v1 = s[r + 4];
             double cross = v0 / (v0 - v1);
             if (!(cross >= 0 && cross <= 1))
                 cross = 0.5;
-            if (bot)
+            if (kind == 1)
                 hi = cross < hi ? cross : hi;
             else
                 lo = cross > lo ? cross : lo;
         }
-        if (ok && lo < hi) {
+        if (lo < hi) {
             /* q(t) = A t^2 + B t + C from the four z edges */
             double a0 = s[a], a1 = s[a + 4] - s[a], b0 = s[b], b1 = s[b + 4] - s[b];
             double c0 = s[o1], c1 = s[o1 + 4] - s[o1], d0 = s[o2], d1 = s[o2 + 4] - s[o2];
@@ -202,28 +194,83 @@ static void sweep_components(unsigned in, unsigned face_join, unsigned diag_link
         label[c] = ((in >> c) & 1) ? find(parent, c & 3) : -1;
 }
 
-unsigned mc33_decisions(const double r_in[8], unsigned code, int ties)
+void mc33_case_build(unsigned code, mc33_case *out)
 {
-    double r[8], neg[8];
-    for (int c = 0; c < 8; c++) {
-        r[c] = sanitise(r_in[c]);
-        neg[c] = -r[c];
-    }
-    unsigned join_in = 0, amb = 0;
+    memset(out, 0, sizeof *out);
     for (int axis = 0; axis < 3; axis++)
         for (int side = 0; side < 2; side++) {
             if (!mc_face_is_ambiguous(code, axis, side))
                 continue;
             int q[4];
             mc_face_corners(axis, side, q);
-            amb |= 1u << (2 * axis + side);
-            if (decide_face(r, q, code, ties))
-                join_in |= 1u << (2 * axis + side);
+            int in0 = (code >> q[0]) & 1, f = 2 * axis + side;
+            uint8_t *e = out->face[out->face_count++];
+            e[0] = (uint8_t)f;
+            e[1] = (uint8_t)(in0 ? q[0] : q[1]); /* a, c inside (decide_face) */
+            e[2] = (uint8_t)(in0 ? q[2] : q[3]);
+            e[3] = (uint8_t)(in0 ? q[1] : q[0]); /* b, d outside */
+            e[4] = (uint8_t)(in0 ? q[3] : q[2]);
+            out->amb |= (uint8_t)(1u << f);
         }
+    for (int sd = 0; sd < 2; sd++) {
+        unsigned in = sd ? ~code & 0xffu : code;
+        for (int g = 0; g < 2; g++) {
+            int a = diagonals[g][0], b = diagonals[g][1], o1 = diagonals[g][2], o2 = diagonals[g][3];
+            mc33_case_pair p = {(uint8_t)g, 0, 0, {0, 0}};
+            int ok = 1;
+            for (int w = 0; w < 2; w++) {
+                int r = w ? b : a, bot = (in >> r) & 1, top = (in >> (r + 4)) & 1;
+                ok &= bot || top;
+                p.end_kind[w] = (uint8_t)(bot && top ? 0 : bot ? 1 : 2);
+            }
+            if (!ok)
+                continue; /* an end wholly on the other side: never joined in a slice */
+            p.on_bottom = ((in >> a) & 1) && ((in >> b) & 1) && !((in >> o1) & 1) &&
+                          !((in >> o2) & 1);
+            p.on_top = ((in >> (a + 4)) & 1) && ((in >> (b + 4)) & 1) &&
+                       !((in >> (o1 + 4)) & 1) && !((in >> (o2 + 4)) & 1);
+            out->pair[sd][out->pair_count[sd]++] = p;
+        }
+    }
+}
+
+unsigned mc33_joins_for(const mc33_case *cs, const double r_in[8], int ties, double r[8])
+{
+    for (int c = 0; c < 8; c++)
+        r[c] = sanitise(r_in[c]);
+    unsigned join_in = 0;
+    for (int n = 0; n < cs->face_count; n++) {
+        const uint8_t *e = cs->face[n];
+        if (positive(r[e[1]] * r[e[2]] - r[e[3]] * r[e[4]], ties))
+            join_in |= 1u << e[0];
+    }
+    return join_in;
+}
+
+unsigned mc33_links_for(const mc33_case *cs, const double r[8], unsigned join_in, int ties)
+{
+    double neg[8];
+    for (int c = 0; c < 8; c++)
+        neg[c] = -r[c];
     /* Outside joins on an ambiguous face exactly where the inside does not. */
-    unsigned in_links = diagonal_links(r, code, join_in, ties);
-    unsigned out_links = diagonal_links(neg, ~code & 0xff, amb & ~join_in, !ties);
-    return join_in | in_links << 6 | out_links << 8;
+    unsigned in_links = diagonal_links(r, cs->pair[0], cs->pair_count[0], join_in, ties);
+    unsigned out_links =
+        diagonal_links(neg, cs->pair[1], cs->pair_count[1], cs->amb & ~join_in, !ties);
+    return in_links << 6 | out_links << 8;
+}
+
+unsigned mc33_decisions_for(const mc33_case *cs, const double r_in[8], int ties)
+{
+    double r[8];
+    unsigned join_in = mc33_joins_for(cs, r_in, ties, r);
+    return join_in | mc33_links_for(cs, r, join_in, ties);
+}
+
+unsigned mc33_decisions(const double r_in[8], unsigned code, int ties)
+{
+    mc33_case cs;
+    mc33_case_build(code, &cs);
+    return mc33_decisions_for(&cs, r_in, ties);
 }
 
 void mc33_topology_from_decisions(unsigned code, unsigned decisions, mc33_topology *t)
