@@ -50,13 +50,15 @@
  * mc33's slow cells repeat a few hundred configurations: the plan is a
  * function of the case code and the value-dependent decisions
  * (mc33_decisions), except for the geometry of interior vertices and of
- * tunnel bands. A small direct-mapped cache per thread keeps the topology of
- * each configuration seen, and its triangles when the plan has neither, so
- * that a repeat costs the decisions only. Reuse is exact: the same input
+ * tunnel bands. A small two-way cache per thread keeps the topology of each
+ * configuration seen, and its triangles when the plan has neither, so that
+ * a repeat costs the decisions only (direct-mapped, the same 2048 entries
+ * worked out ch2's topologies 2120 times, two ways 1262 times, a table of
+ * 16384 slots 1166 times). Reuse is exact: the same input
  * gives the same plan, so the output does not depend on what was cached.
  */
-#define PLAN_MEMO_BITS 11
-#define PLAN_MEMO_SIZE (1u << PLAN_MEMO_BITS)
+#define PLAN_MEMO_BITS 10 /* sets of two entries */
+#define PLAN_MEMO_SIZE (2u << PLAN_MEMO_BITS)
 
 typedef struct plan_memo_entry {
     mc33_topology topo;
@@ -67,6 +69,7 @@ typedef struct plan_memo_entry {
 
 typedef struct plan_memo {
     uint32_t key[PLAN_MEMO_SIZE]; /* 1 + code + 256 * decisions; 0: empty */
+    uint8_t recent[PLAN_MEMO_SIZE / 2]; /* per set: the way used last */
     /* 1 + the number of cycles of each code with each set of face joins
      * (those of its ambiguous faces, below 64); 0: not traced yet */
     uint8_t cycles[256][64];
@@ -199,6 +202,7 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
     ok &= (s->active = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
     if (c->topological && (s->memo = isosurf_alloc(a, sizeof *s->memo)) != NULL) {
         memset(s->memo->key, 0, sizeof s->memo->key); /* the entries stay untouched */
+        memset(s->memo->recent, 0, sizeof s->memo->recent);
         memset(s->memo->cycles, 0, sizeof s->memo->cycles);
     }
     ok &= !c->topological || s->memo != NULL;
@@ -345,7 +349,11 @@ static void topological_cell(const mc_ctx *c, const mc33_case *cases, plan_memo 
     unsigned decisions =
         joins | (*cycles > 2 ? mc33_links_for(&cases[code], rs, joins, c->ties_inside) : 0);
     uint32_t key = 1u + code + 256u * decisions;
-    uint32_t slot = (key * 2654435761u) >> (32 - PLAN_MEMO_BITS);
+    uint32_t set = (key * 2654435761u) >> (32 - PLAN_MEMO_BITS);
+    uint32_t way = memo->key[2 * set + 1] == key ? 1 : memo->key[2 * set] == key ? 0
+                                                                                : !memo->recent[set];
+    uint32_t slot = 2 * set + way;
+    memo->recent[set] = (uint8_t)way;
     plan_memo_entry *e = &memo->entry[slot];
     int hit = memo->key[slot] == key;
     if (hit && e->reusable) {
