@@ -31,8 +31,9 @@ typedef struct slab_method {
     void (*emit)(void *ctx, void *scratch, size_t k0, size_t k1, const size_t *vertex_offset,
                  const size_t *triangle_offset, isosurf_mesh *mesh);
     /* For the memory estimate: scratch bytes per sample of one z-plane (an
-     * upper bound, per thread), and bytes the method allocates after the
-     * mesh is built (NULL: none). */
+     * upper bound, per thread), and bytes the method holds besides it for
+     * the whole run (mc33's kept plans) or allocates after the mesh is built
+     * (NULL: none). */
     size_t scratch_per_plane_sample;
     size_t ctx_size; /* the method's context, allocated before slab_run */
     size_t (*after_bytes)(const void *ctx, const isosurf_extract_options *options,
