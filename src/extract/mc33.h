@@ -48,7 +48,8 @@ void mc33_topology_compute(const double r[8], unsigned code, int ties_inside,
 unsigned mc33_decisions(const double r[8], unsigned code, int ties_inside);
 
 /* What the decisions of a case need from its code alone, worked out once
- * (mc33_case_build) so that mc33_decisions_for is left with the arithmetic:
+ * (mc33_case_build) so that mc33_joins_for and mc33_links_for are left with
+ * the arithmetic:
  * the ambiguous faces (number, and corners a, c inside, b, d outside) and,
  * per side (inside, outside), the diagonal pairs of z edges that a slice
  * decider can join. */
@@ -68,12 +69,11 @@ typedef struct mc33_case {
 } mc33_case;
 
 void mc33_case_build(unsigned code, mc33_case *out);
-/* mc33_decisions(r, code, ties_inside) for the case built from `code`. */
-unsigned mc33_decisions_for(const mc33_case *cs, const double r[8], int ties_inside);
-/* The same in two parts: the face joins (bits 0-5), with the sanitised
- * values in `rs`, and from those the slice deciders (bits 6-9). The latter
- * only matter where the face joins leave two cycles or more
- * (mc33_topology_from_decisions ignores them otherwise). */
+/* mc33_decisions for the case built from its code, in two parts: the face
+ * joins (bits 0-5), with the sanitised values in `rs`, and from those the
+ * slice deciders (bits 6-9). The latter only matter where the face joins
+ * leave two cycles or more (mc33_topology_from_decisions ignores them
+ * otherwise). */
 unsigned mc33_joins_for(const mc33_case *cs, const double r[8], int ties_inside, double rs[8]);
 unsigned mc33_links_for(const mc33_case *cs, const double rs[8], unsigned joins, int ties_inside);
 void mc33_topology_from_decisions(unsigned code, unsigned decisions, mc33_topology *out);

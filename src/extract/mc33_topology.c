@@ -59,26 +59,6 @@ static double sanitise(double x)
 /* Is `x` inside under the tie rule? */
 static int positive(double x, int ties) { return x > 0 || (x == 0 && ties); }
 
-/* Decides whether the inside diagonal pair joins on an ambiguous face. */
-static int decide_face(const double r[8], const int q[4], unsigned code, int ties)
-{
-    int in0 = (code >> q[0]) & 1;
-    int a = in0 ? q[0] : q[1], c = in0 ? q[2] : q[3];
-    int b = in0 ? q[1] : q[0], d = in0 ? q[3] : q[2];
-    double p_in = r[a] * r[c], p_out = r[b] * r[d];
-    return positive(p_in - p_out, ties);
-}
-
-int mc33_face_joins(const double r_in[8], unsigned code, int axis, int side, int ties)
-{
-    double r[8];
-    for (int c = 0; c < 8; c++)
-        r[c] = sanitise(r_in[c]);
-    int q[4];
-    mc_face_corners(axis, side, q);
-    return decide_face(r, q, code, ties);
-}
-
 /* Union-find over the four z edges. */
 static int find(int *p, int x)
 {
@@ -206,7 +186,7 @@ void mc33_case_build(unsigned code, mc33_case *out)
             int in0 = (code >> q[0]) & 1, f = 2 * axis + side;
             uint8_t *e = out->face[out->face_count++];
             e[0] = (uint8_t)f;
-            e[1] = (uint8_t)(in0 ? q[0] : q[1]); /* a, c inside (decide_face) */
+            e[1] = (uint8_t)(in0 ? q[0] : q[1]); /* a, c inside */
             e[2] = (uint8_t)(in0 ? q[2] : q[3]);
             e[3] = (uint8_t)(in0 ? q[1] : q[0]); /* b, d outside */
             e[4] = (uint8_t)(in0 ? q[3] : q[2]);
@@ -259,18 +239,22 @@ unsigned mc33_links_for(const mc33_case *cs, const double r[8], unsigned join_in
     return in_links << 6 | out_links << 8;
 }
 
-unsigned mc33_decisions_for(const mc33_case *cs, const double r_in[8], int ties)
-{
-    double r[8];
-    unsigned join_in = mc33_joins_for(cs, r_in, ties, r);
-    return join_in | mc33_links_for(cs, r, join_in, ties);
-}
-
 unsigned mc33_decisions(const double r_in[8], unsigned code, int ties)
 {
     mc33_case cs;
+    double r[8];
     mc33_case_build(code, &cs);
-    return mc33_decisions_for(&cs, r_in, ties);
+    unsigned join_in = mc33_joins_for(&cs, r_in, ties, r);
+    return join_in | mc33_links_for(&cs, r, join_in, ties);
+}
+
+/* The cap's decision (cap.c) is the surface's: the same face rule. */
+int mc33_face_joins(const double r_in[8], unsigned code, int axis, int side, int ties)
+{
+    mc33_case cs;
+    double r[8];
+    mc33_case_build(code, &cs);
+    return (int)((mc33_joins_for(&cs, r_in, ties, r) >> (2 * axis + side)) & 1u);
 }
 
 void mc33_topology_from_decisions(unsigned code, unsigned decisions, mc33_topology *t)
