@@ -721,6 +721,44 @@ static void test_raw(void)
     CHECK(d.data == NULL);
 }
 
+/* A mapping of 2 MiB or more is placed so that its address and its file
+ * offset agree modulo 2 MiB (volume_map.c: whole huge folios can then be
+ * mapped), here at an offset that is not a page multiple; the samples are
+ * the file's either way, and the mapping is wholly freed. */
+static void test_large_mapping(void)
+{
+    const size_t nx = 160, ny = 128, nz = 32, offset = 3 * 4096 + 8;
+    const uintptr_t huge = (uintptr_t)2 << 20;
+    float *samples = make_samples(ISOSURF_F32, nx, ny, nz);
+    bytes b = {0};
+    b_fill(&b, 0, offset);
+    for (size_t n = 0; n < nx * ny * nz; n++)
+        b_f32(&b, samples[n], 0);
+    test_write_file(test_path("large_map.raw"), b.p, b.n);
+    b_free(&b);
+    isosurf_volume v;
+    isosurf_volume_init(&v, samples, ISOSURF_F32, nx, ny, nz);
+    isosurf_read_options o = {0};
+    o.raw_dims[0] = nx, o.raw_dims[1] = ny, o.raw_dims[2] = nz;
+    o.raw_dtype = ISOSURF_F32;
+    o.raw_offset = offset;
+    o.flags = ISOSURF_READ_MAP;
+    isosurf_volume_data d;
+    isosurf_error err;
+    CHECK_OK(isosurf_read_volume(test_path("large_map.raw"), &o, &d, &err), &err);
+    CHECK_MSG(d.mapping != NULL, "a %zu-byte raw volume was not mapped", d.data_size);
+    if (d.mapping) {
+        CHECK_MSG((uintptr_t)d.data % huge == offset % huge,
+                  "samples at %p for file offset %zu: not congruent modulo 2 MiB", d.data,
+                  offset);
+        CHECK(same_samples(&v, &d.view));
+        CHECK(d.mapping_size >= d.data_size);
+    }
+    isosurf_volume_data_free(&d);
+    CHECK(d.mapping == NULL && d.data == NULL);
+    free(samples);
+}
+
 /* ---- allocators ----------------------------------------------------------- */
 
 static void test_allocators(void)
@@ -861,6 +899,7 @@ int main(void)
     test_hand_nrrd();
     test_hand_npy();
     test_raw();
+    test_large_mapping();
     test_allocators();
     test_write_failures();
     test_nifti2_write();
