@@ -27,7 +27,10 @@
 
 /* ---- output ------------------------------------------------------------ */
 
-#define ISOSURF_OUT_CHUNK ((size_t)64 * 1024)
+/* The writers' staging buffer: 1 MiB, measured against 64 KiB on a 192 MB
+ * binary PLY here, cut the write and fsync from 0.175-0.188 s to 0.141-0.162
+ * s (medians of 8). */
+#define ISOSURF_OUT_CHUNK ((size_t)1024 * 1024)
 
 typedef struct isosurf_out {
     isosurf_atomic_file *file;
