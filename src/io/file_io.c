@@ -40,8 +40,6 @@ static isosurf_status open_direct(isosurf_atomic_file *f, const char *path, isos
     return ISOSURF_OK;
 }
 
-#define ATOMIC_STDIO_BUFFER ((size_t)1 << 20)
-
 isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, isosurf_error *err)
 {
     memset(f, 0, sizeof *f);
@@ -76,8 +74,6 @@ isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, iso
     umask(mask);
     fchmod(fd, 0666 & ~mask);
     f->fp = fdopen(fd, "wb");
-    if (f->fp) /* fewer, larger writes: stdio's default 4 KiB split every 64 KiB chunk in two */
-        setvbuf(f->fp, NULL, _IOFBF, ATOMIC_STDIO_BUFFER);
     if (!f->fp) {
         int e = errno;
         close(fd);

@@ -27,9 +27,10 @@
 
 /* ---- output ------------------------------------------------------------ */
 
-/* The writers' staging buffer: 1 MiB, measured against 64 KiB on a 192 MB
- * binary PLY here, cut the write and fsync from 0.175-0.188 s to 0.141-0.162
- * s (medians of 8). */
+/* The writers' staging buffer. A chunk this size goes past stdio's 4 KiB
+ * buffer in one write; 1 MiB against 64 KiB cut a 192 MB binary PLY's write
+ * and fsync from 0.175-0.188 s to 0.141-0.162 s here (medians of 8). A 2 MiB
+ * stdio buffer on top (2 MiB writes) measured no faster. */
 #define ISOSURF_OUT_CHUNK ((size_t)1024 * 1024)
 
 typedef struct isosurf_out {
