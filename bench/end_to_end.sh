@@ -27,9 +27,9 @@ MESH=$DATA/end_to_end.ply
 ARGS=("$VOL" --dims "$N,$N,$N" --type f32 -l 0 -m "$METHOD" --threads "$THREADS" --no-normals)
 # The input in the page cache as a read from disk leaves it: dropped, then
 # read back, so readahead caches it in large folios that a mapping can take
-# whole (volume_map.c). A file just written in 1 MiB pieces, as bench_volume
-# writes it, would be cached in 1 MiB folios and mapped 4 KiB at a time,
-# which costs this VM ~0.15 s more of page faults inside the extraction.
+# whole (volume_map.c). The file as bench_volume leaves it (written through
+# stdio, 4 KiB a call) is cached in small folios and mapped 4 KiB at a
+# time, which costs this VM ~0.15 s more of page faults in the extraction.
 python3 -c 'import os, sys
 fd = os.open(sys.argv[1], os.O_RDONLY)
 os.fsync(fd)
