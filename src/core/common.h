@@ -34,7 +34,7 @@
  * and other targets. */
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) &&                          \
     !defined(ISOSURF_NO_CLONES) && !defined(__SANITIZE_ADDRESS__)
-#define ISOSURF_HOT __attribute__((target_clones("avx2", "default")))
+#define ISOSURF_HOT __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #else
 #define ISOSURF_HOT
 #endif
