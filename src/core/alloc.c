@@ -31,6 +31,10 @@
  * every extraction (measured here: 4-5 ms of a 31 ms extraction of the
  * gyroid 256³ u8, and more with two threads faulting at once). A request
  * takes the smallest kept mapping at least its size and at most twice it.
+ * An extraction frees several such blocks at once: the mesh's arrays, and
+ * per thread its scratch (mc33 at two threads on a 512^3 volume: six, so
+ * with four slots one was mapped afresh on every extraction, which made it
+ * 8% slower there than mc). The slots are many, the bytes are capped.
  */
 #define HUGE_PAGE ((size_t)2 << 20)
 
@@ -49,7 +53,7 @@ typedef struct block_header {
 #endif
 
 #if ISOSURF_MAP_LARGE
-#define MAP_CACHE_SLOTS 4
+#define MAP_CACHE_SLOTS 64
 #define MAP_CACHE_BYTES ((size_t)1 << 30)
 
 static struct {
