@@ -3,7 +3,9 @@
  * freed mapping is reused by the next large block it fits (at least the
  * request, at most twice it), never by one it is too small or too big for,
  * and blocks taken and given back by several threads at once never overlap
- * (each thread's pattern survives). Sanitizer builds take every block from
+ * (each thread's pattern survives), and a dozen blocks freed together are
+ * all kept (an extraction frees its mesh and every thread's scratch at
+ * once). Sanitizer builds take every block from
  * malloc, so there only the integrity half runs.
  */
 #include "test_util.h"
@@ -62,6 +64,34 @@ static void test_reuse(void)
     isosurf_free(&a, tiny);
 }
 
+/* Runs first, while nothing is kept: twelve blocks freed one after another
+ * all come back, with their bytes, for the next twelve requests of their
+ * size (a fresh mapping reads as zeros; an address alone proves nothing, as
+ * the kernel hands an unmapped range out again). */
+static void test_many_kept(void)
+{
+    enum { BLOCKS = 12 };
+    char *block[BLOCKS];
+    for (int i = 0; i < BLOCKS; i++) {
+        block[i] = isosurf_alloc(&a, 3 * MIB);
+        CHECK(block[i] != NULL);
+        if (block[i])
+            block[i][0] = 1; /* one page touched */
+    }
+    for (int i = 0; i < BLOCKS; i++)
+        isosurf_free(&a, block[i]);
+    int reused = 0;
+    for (int i = 0; i < BLOCKS; i++) {
+        block[i] = isosurf_alloc(&a, 3 * MIB);
+        CHECK(block[i] != NULL);
+        reused += block[i] && block[i][0] == 1;
+    }
+    if (MAPS_LARGE)
+        CHECK_MSG(reused == BLOCKS, "%d of %d freed blocks were kept", reused, (int)BLOCKS);
+    for (int i = 0; i < BLOCKS; i++)
+        isosurf_free(&a, block[i]);
+}
+
 typedef struct worker_arg {
     unsigned id;
     int bad;
@@ -107,6 +137,7 @@ static void test_threads(void)
 int main(void)
 {
     a = isosurf_allocator_resolve(NULL);
+    test_many_kept();
     test_reuse();
     test_threads();
     return test_finish("test_alloc_cache");
