@@ -724,7 +724,7 @@ static void test_raw(void)
 /* A mapping of 2 MiB or more is placed so that its address and its file
  * offset agree modulo 2 MiB (volume_map.c: whole huge folios can then be
  * mapped), here at an offset that is not a page multiple; the samples are
- * the file's either way, and the mapping is wholly freed. */
+ * the file's either way. */
 static void test_large_mapping(void)
 {
     const size_t nx = 160, ny = 128, nz = 32, offset = 3 * 4096 + 8;

@@ -33,8 +33,9 @@
  * takes the smallest kept mapping at least its size and at most twice it.
  * An extraction frees several such blocks at once: the mesh's arrays, and
  * per thread its scratch (mc33 at two threads on a 512^3 volume: six, so
- * with four slots one was mapped afresh on every extraction, which made it
- * 8% slower there than mc). The slots are many, the bytes are capped.
+ * with four slots one was mapped afresh on every extraction: 92.6-94.4 ms
+ * against 81.7-86.5 with more slots). The slots are many, the bytes are
+ * capped.
  */
 #define HUGE_PAGE ((size_t)2 << 20)
 
