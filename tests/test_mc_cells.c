@@ -6,7 +6,9 @@
  * random fields with samples at the level and NaN, row lengths around the
  * 64-sample word, 1 and 3 threads, with and without the volume index. Also:
  * the pdep pair rows equal bit_pair_row's, mc_pair_order is the documented
- * swap, and the table in pair order keeps each case's triangles.
+ * swap, the table in pair order keeps each case's triangles, and pass 1's
+ * count (crossed edges less two a cell, but at bit_slow_cells) holds for
+ * every case.
  */
 #include "bit_rows.h"
 #include "mc.h"
@@ -201,6 +203,28 @@ static void check_pair_tables(void)
             for (ptrdiff_t v = 0; v < t->count && v < MC_CELL_IDS; v++)
                 CHECK(t->off[v] == cells.edge[parity][table.triangles[code][v]]);
         }
+    }
+    /* Pass 1's count (mc.c's count_cells): bit_slow_cells marks exactly
+     * mc33's slow cases, and every other case with corners on both sides
+     * has its crossed edges less two triangles in the table. */
+    for (unsigned code = 0; code < 256; code++) {
+        uint64_t v[2][4];
+        for (unsigned q = 0; q < 8; q++)
+            v[q & 1][q >> 1] = (code >> q) & 1u;
+        unsigned crossed = 0, pc = mc_pair_order(code);
+        for (int e = 0; e < 12; e++) {
+            int c0, c1;
+            mc_edge_corners(e, &c0, &c1);
+            crossed += ((code >> c0) ^ (code >> c1)) & 1u;
+        }
+        int active = code != 0 && code != 255, slow = (int)(bit_slow_cells(v) & 1u);
+        CHECK(plain.edge_count[pc] == crossed && cells.edge_count[pc] == crossed);
+        CHECK_MSG(slow == (active && !mc33_case_is_simple(code)),
+                  "case %02x: bit_slow_cells says %d", code, slow);
+        if (active && !slow)
+            CHECK_MSG(table.triangle_count[code] + 2u == crossed,
+                      "case %02x: %d triangles for %u crossed edges", code,
+                      table.triangle_count[code], crossed);
     }
     /* Edge offsets: the id of edge 4 * axis + r of layer k's cell (0, 0) is
      * in slot (k + z) & 1 (x, y edges) or the z field, at sample (x, y). */

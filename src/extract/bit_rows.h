@@ -114,6 +114,43 @@ static inline uint64_t bit_active_cells(const bit_cell_rows *q, size_t w, uint64
     return (any | any1) & ~(all & all1) & cells;
 }
 
+/*
+ * The cells of a word whose triangles are not simply their crossed edges
+ * less two (mc.c's count): those with an ambiguous face, which is a face
+ * with all four edges crossed, and those with two opposite corners each cut
+ * off alone (case 4 and its complement). Every other active cell's surface
+ * is one polygon: an inside set and an outside set split into several
+ * pieces must meet diagonally on a face, unless each is a lone corner
+ * opposite the other. The same cells as !mc33_case_is_simple.
+ *
+ * v[x][y + 2z]: the word of corner (x, y, z) of 64 cells. Inactive cells
+ * have no crossed edge, so they are never in the result.
+ */
+static inline uint64_t bit_slow_cells(const uint64_t v[2][4])
+{
+    uint64_t ex[4], ey[2][2], ez[2][2]; /* crossed edges: ex[y + 2z], ey[x][z], ez[x][y] */
+    for (int r = 0; r < 4; r++)
+        ex[r] = v[0][r] ^ v[1][r];
+    for (int x = 0; x < 2; x++)
+        for (int u = 0; u < 2; u++) {
+            ey[x][u] = v[x][2 * u] ^ v[x][2 * u + 1];
+            ez[x][u] = v[x][u] ^ v[x][u + 2];
+        }
+    uint64_t faces = 0;
+    for (int s = 0; s < 2; s++) {
+        faces |= ey[s][0] & ey[s][1] & ez[s][0] & ez[s][1];     /* x = s */
+        faces |= ex[s] & ex[s + 2] & ez[0][s] & ez[1][s];       /* y = s */
+        faces |= ex[2 * s] & ex[2 * s + 1] & ey[0][s] & ey[1][s]; /* z = s */
+    }
+    /* corner (0, y, z) alone, and the opposite one (1, 1 - y, 1 - z) */
+    uint64_t opposite = 0;
+    for (int y = 0; y < 2; y++)
+        for (int z = 0; z < 2; z++)
+            opposite |= ex[y + 2 * z] & ey[0][z] & ez[0][y] & ex[(1 - y) + 2 * (1 - z)] &
+                        ey[1][1 - z] & ez[1][1 - y];
+    return faces | opposite;
+}
+
 /* Case code (bit q = corner q inside) of the cell at bit s of word w. */
 static inline unsigned bit_cell_code(const bit_cell_rows *q, size_t w, unsigned s)
 {

@@ -20,7 +20,14 @@
  * next slab) instead of waiting for it: the ids follow from the pass-1
  * counts alone.
  *
- * The cell loop (both passes): a cell row's active cells are one word
+ * Pass 1 counts a layer's triangles without visiting its cells: a cell
+ * with no ambiguous face and not two lone opposite corners has its crossed
+ * edges less two triangles, so the layer's count is the sum of its cells'
+ * crossed edges (from the edge counts) less two per active cell, corrected
+ * at the few other cells (bit_slow_cells, one word expression per 64 cells),
+ * which mc33 works out there.
+ *
+ * Pass 2's cell loop: a cell row's active cells are one word
  * expression of the four sample rows around it (bit_active_cells, made for
  * a whole layer at once by layer_active), and an active cell's case code,
  * in pair order (mc_cells.h), is two nibbles of the pair rows of its planes
@@ -145,6 +152,7 @@ typedef struct mc_scratch {
     uint64_t *bits[2]; /* inside masks of the layer's two planes (bit_rows.h) */
     uint64_t *pairs[2]; /* their pair rows (bit_rows.h), with pair_rows */
     uint64_t *active;  /* the layer's active cells (layer_active) */
+    uint64_t *slow;    /* pass 1: its slow cells (bit_slow_cells) */
     const uint8_t *kind[2]; /* the ROW_* of each row of the two planes */
     uint8_t *own_kind[2];   /* where pass 1 keeps those of a plane it does not own */
     uint8_t *live;     /* per cell row of the layer: can hold an active cell */
@@ -167,6 +175,7 @@ static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
         isosurf_free(a, s->pairs[p]);
     }
     isosurf_free(a, s->active);
+    isosurf_free(a, s->slow);
     for (int p = 0; p < 2; p++)
         isosurf_free(a, s->own_kind[p]);
     isosurf_free(a, s->live);
@@ -200,6 +209,7 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
     ok &= (s->live = isosurf_alloc(a, c->ny)) != NULL;
     ok &= (s->ids = isosurf_alloc(a, MC_ID_STRIDE * plane * sizeof(uint32_t))) != NULL;
     ok &= (s->active = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
+    ok &= (s->slow = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
     if (c->topological && (s->memo = isosurf_alloc(a, sizeof *s->memo)) != NULL) {
         memset(s->memo->key, 0, sizeof s->memo->key); /* the entries stay untouched */
         memset(s->memo->recent, 0, sizeof s->memo->recent);
@@ -287,36 +297,77 @@ static row_range layer_live(const mc_ctx *c, const uint8_t *k0, const uint8_t *k
     return span;
 }
 
-/* Crossed x and y edges of one plane (rows of kinds `kind`); the x edges
- * alone in *x_count. */
-ISOSURF_HOT static size_t count_plane_edges(const mc_ctx *c, const uint64_t *p,
-                                            const uint8_t *kind, size_t *x_count)
+/* Crossed edges of row d = a ^ b (the samples that differ) at its two ends:
+ * sample 0 and sample nx - 1 (the same one, twice, if nx = 1). */
+static inline size_t row_end_bits(const uint64_t *a, const uint64_t *b, size_t nx)
 {
-    size_t nx_edges = 0, ny_edges = 0, nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
+    size_t last = nx - 1;
+    return ((a[0] ^ b[0]) & 1u) + (((a[last / 64] ^ b[last / 64]) >> (last % 64)) & 1u);
+}
+
+/* The crossed x and y edges of one plane, and those on its border: x edges
+ * of rows 0 and ny - 1, y edges of columns 0 and nx - 1 (a row or column
+ * that is both counts twice). Pass 1 needs the border ones for
+ * layer_edge_incidences. */
+typedef struct plane_edges {
+    size_t x, y, x_border, y_border;
+} plane_edges;
+
+/* The plane_edges of a plane (rows of kinds `kind`). */
+ISOSURF_HOT static plane_edges count_plane_edges(const mc_ctx *c, const uint64_t *p,
+                                                 const uint8_t *kind)
+{
+    plane_edges e = {0, 0, 0, 0};
+    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
     for (size_t j = 0; j < ny; j++) {
         const uint64_t *r = p + j * rw;
-        if (kind[j] == ROW_MIXED)
+        if (kind[j] == ROW_MIXED) {
+            size_t n = 0;
             for (size_t w = 0; w + 1 < rw; w++)
-                nx_edges += bit_count(bit_x_crossings(r, w, bit_cell_mask(nx, w)));
-        if (j + 1 < ny && !rows_same_side(kind[j], kind[j + 1]))
+                n += bit_count(bit_x_crossings(r, w, bit_cell_mask(nx, w)));
+            e.x += n;
+            e.x_border += n * ((size_t)(j == 0) + (size_t)(j + 1 == ny));
+        }
+        if (j + 1 < ny && !rows_same_side(kind[j], kind[j + 1])) {
             for (size_t w = 0; w + 1 < rw; w++)
-                ny_edges += bit_count(r[w] ^ r[w + rw]);
+                e.y += bit_count(r[w] ^ r[w + rw]);
+            e.y_border += row_end_bits(r, r + rw, nx);
+        }
     }
-    *x_count = nx_edges;
-    return nx_edges + ny_edges;
+    return e;
 }
 
 /* Samples that differ between two planes (rows of kinds k0, k1): the
- * crossed z edges. */
+ * crossed z edges, and in *cell_sum the sum over the layer's cells of the
+ * z edges that each has (cells i - 1 and i of cell rows j - 1 and j). */
 ISOSURF_HOT static size_t count_plane_diff(const mc_ctx *c, const uint64_t *p0, const uint64_t *p1,
-                                           const uint8_t *k0, const uint8_t *k1)
+                                           const uint8_t *k0, const uint8_t *k1,
+                                           size_t *cell_sum)
 {
-    size_t n = 0, rw = bit_row_words(c->nx);
-    for (size_t j = 0; j < c->ny; j++)
-        if (!rows_same_side(k0[j], k1[j]))
-            for (size_t w = j * rw; w < (j + 1) * rw; w++)
-                n += bit_count(p0[w] ^ p1[w]);
+    size_t n = 0, sum = 0, nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
+    for (size_t j = 0; j < ny; j++) {
+        if (rows_same_side(k0[j], k1[j]))
+            continue;
+        size_t row = 0;
+        for (size_t w = j * rw; w < (j + 1) * rw; w++)
+            row += bit_count(p0[w] ^ p1[w]);
+        n += row;
+        size_t cell_rows = (size_t)(j > 0) + (size_t)(j + 1 < ny);
+        sum += cell_rows * (2 * row - row_end_bits(p0 + j * rw, p1 + j * rw, nx));
+    }
+    *cell_sum = sum;
     return n;
+}
+
+/* The sum over the cells of a layer of their crossed edges, each crossed
+ * edge once per cell of the layer that it bounds: an x edge of row j is in
+ * cell rows j - 1 and j, a y edge of column i in cells i - 1 and i, so
+ * twice each but on the border (z edges: z_cell_sum of count_plane_diff). */
+static size_t layer_edge_incidences(const plane_edges *e0, const plane_edges *e1,
+                                    size_t z_cell_sum)
+{
+    return 2 * (e0->x + e0->y + e1->x + e1->y) - e0->x_border - e0->y_border - e1->x_border -
+           e1->y_border + z_cell_sum;
 }
 
 /* The sample rows around cell row j of the layer between planes m0, m1. */
@@ -452,27 +503,55 @@ static void interior_vertex(const mc_ctx *c, size_t i, size_t j, size_t k, const
 }
 
 /* bit_active_cells of the cell rows `span` of the layer between planes m0
- * and m1 into act[j * rw + w]: one flat pass over the planes (x fastest,
- * across the row ends) that vectorises, then the words past each row's
- * cells cleared. Reads the zero word after each plane. */
-ISOSURF_HOT static void layer_active(const mc_ctx *c, const uint64_t *restrict m0,
-                                     const uint64_t *restrict m1, row_range span,
-                                     uint64_t *restrict act)
+ * and m1 into act[j * rw + w], and with `slow` (a constant where it is
+ * inlined) bit_slow_cells into slow[j * rw + w]: one flat pass over the
+ * planes (x fastest, across the row ends) that vectorises, then the words
+ * past each row's cells cleared. Reads the zero word after each plane. */
+static ISOSURF_ALWAYS_INLINE void layer_cells(const mc_ctx *c, const uint64_t *restrict m0,
+                                              const uint64_t *restrict m1, row_range span,
+                                              uint64_t *restrict act, uint64_t *restrict slow)
 {
     size_t nx = c->nx, rw = bit_row_words(nx), n = (span.hi - span.lo) * rw;
     const uint64_t *a = m0 + span.lo * rw, *b = a + rw, *d = m1 + span.lo * rw, *e = d + rw;
     act += span.lo * rw;
+    if (slow)
+        slow += span.lo * rw;
     for (size_t f = 0; f < n; f++) {
         uint64_t any = a[f] | b[f] | d[f] | e[f], all = a[f] & b[f] & d[f] & e[f];
         uint64_t any_n = a[f + 1] | b[f + 1] | d[f + 1] | e[f + 1];
         uint64_t all_n = a[f + 1] & b[f + 1] & d[f + 1] & e[f + 1];
         act[f] = (any | (any >> 1) | (any_n << 63)) & ~(all & ((all >> 1) | (all_n << 63)));
+        if (slow) {
+            const uint64_t v[2][4] = {
+                {a[f], b[f], d[f], e[f]},
+                {(a[f] >> 1) | (a[f + 1] << 63), (b[f] >> 1) | (b[f + 1] << 63),
+                 (d[f] >> 1) | (d[f + 1] << 63), (e[f] >> 1) | (e[f + 1] << 63)}};
+            slow[f] = bit_slow_cells(v);
+        }
     }
     uint64_t last = bit_cell_mask(nx, rw - 2);
     for (size_t j = 0; j < span.hi - span.lo; j++) {
         act[j * rw + rw - 2] &= last;
         act[j * rw + rw - 1] = 0;
+        if (slow) {
+            slow[j * rw + rw - 2] &= last;
+            slow[j * rw + rw - 1] = 0;
+        }
     }
+}
+
+ISOSURF_HOT static void layer_active(const mc_ctx *c, const uint64_t *restrict m0,
+                                     const uint64_t *restrict m1, row_range span,
+                                     uint64_t *restrict act)
+{
+    layer_cells(c, m0, m1, span, act, NULL);
+}
+
+ISOSURF_HOT static void layer_active_slow(const mc_ctx *c, const uint64_t *restrict m0,
+                                          const uint64_t *restrict m1, row_range span,
+                                          uint64_t *restrict act, uint64_t *restrict slow)
+{
+    layer_cells(c, m0, m1, span, act, slow);
 }
 
 /* Pair rows [lo, hi) of buffer b's plane. */
@@ -526,56 +605,55 @@ static inline const uint8_t *pair_bytes(const uint64_t *pr, size_t w)
     return (const uint8_t *)pr + 16 * w;
 }
 
-/* Pass 1's cell loop of layer k (planes in buffers lo and lo ^ 1): the
- * triangles, and mc33's interior vertices in *interior. `pairs` and
- * `topological` are constants where it is inlined. */
+/*
+ * Pass 1's triangle count of layer k (planes in buffers lo and lo ^ 1), from
+ * the layer's edge `incidences` (layer_edge_incidences), and mc33's
+ * interior vertices in *interior. Without an ambiguous face or two
+ * lone opposite corners (bit_slow_cells), a cell's surface is one polygon
+ * through its crossed edges, so the table gives it those edges less two
+ * triangles (test_mc_cells checks every case of both tables). The layer's
+ * count is then the sum over its cells of their crossed edges, less two per
+ * active cell, corrected at the few slow cells: no loop over the active
+ * cells. Slow cells are visited in raster order, so mc33's plans are
+ * recorded in the order pass 2 reads them (their codes from the bit rows:
+ * pass 1 makes no pair rows). `topological` is a constant where it is
+ * inlined.
+ */
 static ISOSURF_ALWAYS_INLINE size_t count_cells(const cube_ctx *x, mc_scratch *s, size_t k,
-                                                int lo, int pairs, int topological,
+                                                int lo, int topological, size_t incidences,
                                                 size_t *interior)
 {
     const mc_ctx *c = &x->mc;
-    size_t nx = c->nx, rw = bit_row_words(nx), pw = bit_pair_words(nx), tris = 0;
+    size_t nx = c->nx, rw = bit_row_words(nx), active = 0;
     const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
-    const uint8_t *count = x->cells.triangle_count;
+    for (size_t f = s->span.lo * rw; f < s->span.hi * rw; f++)
+        active += bit_count(s->active[f]);
+    /* the slow cells' triangles less their (edges - 2), counted below */
+    ptrdiff_t excess = 0;
+    const uint8_t *count = x->cells.triangle_count, *edges = x->cells.edge_count;
     for (size_t j = s->span.lo; j < s->span.hi; j++) {
         if (!s->live[j])
             continue;
         bit_cell_rows q = cell_rows_at(m0, m1, j, rw);
-        const uint64_t *pr0 = pairs ? s->pairs[lo] + j * pw : NULL;
-        const uint64_t *pr1 = pairs ? s->pairs[lo ^ 1] + j * pw : NULL;
         for (size_t w = 0; w + 1 < rw; w++) {
-            uint64_t act = s->active[j * rw + w];
-            if (!act)
-                continue;
-            const uint8_t *pw0 = pairs ? pair_bytes(pr0, w) : NULL;
-            const uint8_t *pw1 = pairs ? pair_bytes(pr1, w) : NULL;
-            while (act) {
-                unsigned b, code;
-                /* The cells the table is right for, in a loop without calls
-                 * (so that its values can stay in registers). */
-                do {
-                    b = bit_lowest(act);
-                    code = cell_code(pairs, &q, pw0, pw1, w, b);
-                    unsigned n = count[code];
-                    if (topological && !n)
-                        break; /* a case the table is not right for */
-                    tris += n;
-                    act &= act - 1;
-                } while (act);
-                if (!act)
-                    break;
-                mc33_plan plan;
-                topological_cell(c, x->cases, s->memo, 64 * w + b, j, k, mc_pair_order(code),
-                                 &plan);
-                if (s->rec_ok)
-                    record_plan(x, s, &plan);
-                tris += (size_t)plan.triangle_count;
-                *interior += (size_t)plan.interior_count;
-                act &= act - 1;
+            for (uint64_t slow = s->slow[j * rw + w]; slow; slow &= slow - 1) {
+                unsigned b = bit_lowest(slow);
+                unsigned code = mc_pair_order(bit_cell_code(&q, w, b));
+                ptrdiff_t n = count[code];
+                if (topological && !n) {
+                    mc33_plan plan;
+                    topological_cell(c, x->cases, s->memo, 64 * w + b, j, k,
+                                     mc_pair_order(code), &plan);
+                    if (s->rec_ok)
+                        record_plan(x, s, &plan);
+                    n = plan.triangle_count;
+                    *interior += (size_t)plan.interior_count;
+                }
+                excess += n - ((ptrdiff_t)edges[code] - 2);
             }
         }
     }
-    return tris;
+    return (size_t)((ptrdiff_t)(incidences - 2 * active) + excess);
 }
 
 /* With the index's slab classes: the ROW_* of every row of layer k's two
@@ -597,8 +675,8 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
     mc_ctx *c = &x->mc;
     mc_scratch *s = vs;
     int lo = 0;                            /* buffer of plane k */
-    row_range made[2] = {{0, 0}, {0, 0}};  /* pair rows made, per buffer */
     size_t held[2] = {SIZE_MAX, SIZE_MAX}; /* the plane in each buffer */
+    plane_edges edges[2];                  /* and its crossed edges */
     /* this slab owns planes k0 .. k1 - 1, and the last plane if it has it */
     for (size_t k = k0; k < k1; k++) {
         int last = k + 2 == c->nz, top_owned = k + 1 < k1 || last;
@@ -616,42 +694,39 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
         }
         if (held[lo] != k) { /* the first layer, or one after skipped layers */
             mask_counted_plane(c, s, k, 1, lo);
+            edges[lo] = count_plane_edges(c, s->bits[lo], s->kind[lo]);
             held[lo] = k;
-            made[lo].lo = made[lo].hi = 0;
         }
         int hi = lo ^ 1;
         mask_counted_plane(c, s, k + 1, top_owned, hi);
+        edges[hi] = count_plane_edges(c, s->bits[hi], s->kind[hi]);
         held[hi] = k + 1;
-        made[hi].lo = made[hi].hi = 0;
         const uint64_t *m0 = s->bits[lo], *m1 = s->bits[hi];
-        size_t xy = count_plane_edges(c, m0, s->kind[lo], &c->plane_x[k]);
-        size_t z = count_plane_diff(c, m0, m1, s->kind[lo], s->kind[hi]), tris = 0;
-        size_t interior = 0;
+        size_t xy = edges[lo].x + edges[lo].y, z_cells, tris = 0, interior = 0;
+        size_t z = count_plane_diff(c, m0, m1, s->kind[lo], s->kind[hi], &z_cells);
         /* No crossed edge in plane k nor between k and k + 1 (so none in
          * k + 1 either): every cell is on one side. */
         if (xy + z) {
             s->span = layer_live(c, s->kind[lo], s->kind[hi], s->live);
-            layer_active(c, m0, m1, s->span, s->active);
+            layer_active_slow(c, m0, m1, s->span, s->active, s->slow);
         }
         s->rec_len = 0;
         s->rec_ok = x->slow.block != NULL;
-        if (xy + z && x->pair_rows) {
-            make_pairs(c, s, lo, made);
-            make_pairs(c, s, hi, made);
-            tris = c->topological ? count_cells(x, s, k, lo, 1, 1, &interior)
-                                  : count_cells(x, s, k, lo, 1, 0, &interior);
-        } else if (xy + z) {
-            tris = c->topological ? count_cells(x, s, k, lo, 0, 1, &interior)
-                                  : count_cells(x, s, k, lo, 0, 0, &interior);
+        if (xy + z) {
+            size_t incidences = layer_edge_incidences(&edges[lo], &edges[hi], z_cells);
+            tris = c->topological ? count_cells(x, s, k, lo, 1, incidences, &interior)
+                                  : count_cells(x, s, k, lo, 0, incidences, &interior);
         }
         if (s->rec_ok)
             keep_records(x, s, k);
+        c->plane_x[k] = edges[lo].x;
         c->plane_xy[k] = xy;
         c->layer_z[k] = z;
         counts[k].vertices = xy + z + interior;
         counts[k].triangles = tris;
         if (last) { /* the last layer also owns the top plane */
-            c->plane_xy[k + 1] = count_plane_edges(c, m1, s->kind[hi], &c->plane_x[k + 1]);
+            c->plane_x[k + 1] = edges[hi].x;
+            c->plane_xy[k + 1] = edges[hi].x + edges[hi].y;
             counts[k].vertices += c->plane_xy[k + 1];
         }
         lo = hi;
@@ -784,10 +859,12 @@ ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, mc_scratch *s, size_t k, in
 }
 
 /* Emits the triangles of layer k (planes in buffers lo and lo ^ 1) from the
- * id block. `pairs` and `topological` are constants where it is inlined. */
-static ISOSURF_ALWAYS_INLINE void emit_cells(const cube_ctx *x, mc_scratch *s, size_t k, int lo,
-                                             int pairs, int topological, size_t interior_first,
-                                             isosurf_mesh *mesh, uint32_t *out)
+ * id block from `out` on, and returns the end of what it wrote. `pairs` and
+ * `topological` are constants where it is inlined. */
+static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch *s, size_t k,
+                                                  int lo, int pairs, int topological,
+                                                  size_t interior_first, isosurf_mesh *mesh,
+                                                  uint32_t *out)
 {
     const mc_ctx *c = &x->mc;
     size_t nx = c->nx, rw = bit_row_words(nx), pw = bit_pair_words(nx);
@@ -865,11 +942,12 @@ static ISOSURF_ALWAYS_INLINE void emit_cells(const cube_ctx *x, mc_scratch *s, s
             }
         }
     }
+    return out;
 }
 
-ISOSURF_HOT static void layer_triangles(const cube_ctx *x, mc_scratch *s, size_t k, int lo,
-                                        row_range made[2], size_t interior_first,
-                                        isosurf_mesh *mesh, uint32_t *out)
+ISOSURF_HOT static uint32_t *layer_triangles(const cube_ctx *x, mc_scratch *s, size_t k, int lo,
+                                             row_range made[2], size_t interior_first,
+                                             isosurf_mesh *mesh, uint32_t *out)
 {
     s->span = layer_live(&x->mc, s->kind[lo], s->kind[lo ^ 1], s->live);
     layer_active(&x->mc, s->bits[lo], s->bits[lo ^ 1], s->span, s->active);
@@ -877,14 +955,12 @@ ISOSURF_HOT static void layer_triangles(const cube_ctx *x, mc_scratch *s, size_t
         make_pairs(&x->mc, s, lo, made);
         make_pairs(&x->mc, s, lo ^ 1, made);
         if (x->mc.topological)
-            emit_cells(x, s, k, lo, 1, 1, interior_first, mesh, out);
-        else
-            emit_cells(x, s, k, lo, 1, 0, interior_first, mesh, out);
-    } else if (x->mc.topological) {
-        emit_cells(x, s, k, lo, 0, 1, interior_first, mesh, out);
-    } else {
-        emit_cells(x, s, k, lo, 0, 0, interior_first, mesh, out);
+            return emit_cells(x, s, k, lo, 1, 1, interior_first, mesh, out);
+        return emit_cells(x, s, k, lo, 1, 0, interior_first, mesh, out);
     }
+    if (x->mc.topological)
+        return emit_cells(x, s, k, lo, 0, 1, interior_first, mesh, out);
+    return emit_cells(x, s, k, lo, 0, 0, interior_first, mesh, out);
 }
 
 ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
@@ -930,8 +1006,12 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
                       last || top < k1, mesh);
         size_t interior_first =
             voff[k] + c->plane_xy[k] + c->layer_z[k] + (last ? c->plane_xy[top] : 0);
-        if (toff[k + 1] > toff[k])
-            layer_triangles(x, s, k, lo, made, interior_first, mesh, mesh->indices + 3 * toff[k]);
+        if (toff[k + 1] > toff[k]) {
+            uint32_t *end = layer_triangles(x, s, k, lo, made, interior_first, mesh,
+                                            mesh->indices + 3 * toff[k]);
+            ISOSURF_ASSERT(end == mesh->indices + 3 * toff[k + 1]); /* pass 1's count */
+            (void)end;
+        }
         lo = hi;
     }
 }
@@ -945,7 +1025,7 @@ static size_t mc_scratch_bytes(const void *vctx)
     size_t plane = c->nx * c->ny, words = bit_row_words(c->nx) * c->ny;
     size_t pair_words = x->pair_rows ? bit_pair_words(c->nx) * c->ny : 0;
     size_t bytes = sizeof(mc_scratch) + (c->nx + 8) +
-                   (2 * (words + 1 + pair_words) + words) * sizeof(uint64_t) +
+                   (2 * (words + 1 + pair_words) + 2 * words) * sizeof(uint64_t) +
                    MC_ID_STRIDE * plane * sizeof(uint32_t) + 3 * c->ny + 10 * 16;
     return bytes + (c->topological ? sizeof(plan_memo) + SLOW_LAYER_PER_SAMPLE * plane + 32 : 0);
 }

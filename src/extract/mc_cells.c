@@ -37,6 +37,13 @@ void mc_cells_build(mc_cells *cells, const mc_table *table, size_t nx, int topol
         if (topological && !mc33_case_is_simple(code))
             n = 0;
         cells->triangle_count[pc] = (uint8_t)(n / 3);
+        unsigned crossed = 0;
+        for (int e = 0; e < 12; e++) {
+            int c0, c1;
+            mc_edge_corners(e, &c0, &c1);
+            crossed += ((code >> c0) ^ (code >> c1)) & 1u;
+        }
+        cells->edge_count[pc] = (uint8_t)crossed;
         for (int parity = 0; parity < 2; parity++) {
             mc_cell_ids *t = &cells->ids[parity][pc];
             t->count = (ptrdiff_t)n;

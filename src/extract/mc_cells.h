@@ -42,6 +42,7 @@ typedef struct mc_cells {
      * (mc33_case_is_simple, mc33.h) have no triangles here and in ids: an
      * active cell always has some, so 0 sends it to the slow path. */
     uint8_t triangle_count[256];
+    uint8_t edge_count[256];     /* crossed edges, by pair-order code */
     ptrdiff_t edge[2][12];       /* id offset of each cell edge, by parity of k */
     mc_cell_ids ids[2][256];     /* by parity of k, then pair-order code */
 } mc_cells;
