@@ -1,8 +1,10 @@
 /*
  * test_mc_cells.c - marching cubes' cell loop (src/extract/mc.c) gives the
  * same bytes with the pair rows made by pdep (pairs_bmi2.c, where the CPU
- * has fast pdep) as with its portable path (per-cell codes, forced through
- * extract_call.portable_cells): mc and mc33, every sample type, both sides,
+ * has fast pdep), both with the AVX-512 emit (emit_avx512.c, where the CPU
+ * has it) and without (extract_call.scalar_emit), as with its portable path
+ * (per-cell codes, forced through extract_call.portable_cells): mc and
+ * mc33, every sample type, both sides,
  * random fields with samples at the level and NaN, row lengths around the
  * 64-sample word, 1 and 3 threads, with and without the volume index. Also:
  * the pdep pair rows equal bit_pair_row's, mc_pair_order is the documented
@@ -82,11 +84,13 @@ static int mesh_equal(const isosurf_mesh *a, const isosurf_mesh *b)
            (!t || !memcmp(a->indices, b->indices, t));
 }
 
+/* path: 0 as extraction runs (pair rows and emit_avx512.c where the CPU
+ * has them), 1 pair rows with the scalar emit, 2 per-cell codes. */
 static isosurf_status extract(const isosurf_volume *v, int mc33, unsigned flags, int threads,
-                              const isosurf_volume_index *index, int portable, isosurf_mesh *m,
+                              const isosurf_volume_index *index, int path, isosurf_mesh *m,
                               isosurf_error *err)
 {
-    extract_call call = {{0}, NULL, portable, 0};
+    extract_call call = {{0}, NULL, path == 2, 0, path == 1};
     call.options.threads = threads;
     call.options.flags = flags;
     call.options.index = index;
@@ -111,17 +115,21 @@ static void check_paths_agree(isosurf_dtype t, const size_t n[3])
                                  (threads == 3 ? ISOSURF_EXTRACT_NO_NORMALS : 0);
                 const isosurf_volume_index *ix = threads == 3 ? index : NULL;
                 isosurf_mesh fast = {0}, portable = {0};
-                CHECK_OK(extract(&v, mc33, flags, threads, ix, 0, &fast, &err), &err);
-                CHECK_OK(extract(&v, mc33, flags, threads, ix, 1, &portable, &err), &err);
-                CHECK_MSG(fast.triangle_count > 0, "%s %zux%zux%zu: an empty mesh tests nothing",
-                          isosurf_dtype_name(t), n[0], n[1], n[2]);
-                CHECK_MSG(mesh_equal(&fast, &portable),
-                          "%s %zux%zux%zu %s side %d threads %d: pair rows and per-cell codes "
-                          "give different meshes (%zu/%zu vs %zu/%zu)",
-                          isosurf_dtype_name(t), n[0], n[1], n[2], mc33 ? "mc33" : "mc", side,
-                          threads, fast.vertex_count, fast.triangle_count, portable.vertex_count,
-                          portable.triangle_count);
-                isosurf_mesh_free(&fast);
+                CHECK_OK(extract(&v, mc33, flags, threads, ix, 2, &portable, &err), &err);
+                CHECK_MSG(portable.triangle_count > 0,
+                          "%s %zux%zux%zu: an empty mesh tests nothing", isosurf_dtype_name(t),
+                          n[0], n[1], n[2]);
+                for (int path = 0; path < 2; path++) {
+                    CHECK_OK(extract(&v, mc33, flags, threads, ix, path, &fast, &err), &err);
+                    CHECK_MSG(mesh_equal(&fast, &portable),
+                              "%s %zux%zux%zu %s side %d threads %d: pair rows (%s emit) and "
+                              "per-cell codes give different meshes (%zu/%zu vs %zu/%zu)",
+                              isosurf_dtype_name(t), n[0], n[1], n[2], mc33 ? "mc33" : "mc",
+                              side, threads, path ? "scalar" : "AVX-512", fast.vertex_count,
+                              fast.triangle_count, portable.vertex_count,
+                              portable.triangle_count);
+                    isosurf_mesh_free(&fast);
+                }
                 isosurf_mesh_free(&portable);
             }
     isosurf_volume_index_free(index);
@@ -200,8 +208,12 @@ static void check_pair_tables(void)
         for (int parity = 0; parity < 2; parity++) {
             const mc_cell_ids *t = &cells.ids[parity][pc];
             CHECK(t->count == 3 * (ptrdiff_t)want);
-            for (ptrdiff_t v = 0; v < t->count && v < MC_CELL_IDS; v++)
+            for (ptrdiff_t v = 0; v < t->count && v < MC_CELL_IDS; v++) {
                 CHECK(t->off[v] == cells.edge[parity][table.triangles[code][v]]);
+                /* emit_avx512.c's lane: of row j's 16 ids or row j + 1's */
+                ptrdiff_t lane = cells.lanes[parity][pc][v], row = MC_ID_STRIDE * (ptrdiff_t)nx;
+                CHECK(t->off[v] == (lane < 16 ? lane : row + lane - 16));
+            }
         }
     }
     /* Pass 1's count (mc.c's count_cells): bit_slow_cells marks exactly
@@ -253,6 +265,8 @@ int main(void)
         for (size_t s = 0; s < sizeof shapes / sizeof shapes[0]; s++)
             check_paths_agree((isosurf_dtype)t, shapes[s]);
     if (!mc_cpu_has_fast_pdep())
-        printf("test_mc_cells: both runs took the portable path on this CPU\n");
+        printf("test_mc_cells: every run took the portable path on this CPU\n");
+    else if (!mc_cpu_has_avx512())
+        printf("test_mc_cells: no AVX-512 on this CPU: its emit not run\n");
     return test_finish("test_mc_cells");
 }

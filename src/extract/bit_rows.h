@@ -208,4 +208,16 @@ static inline unsigned bit_pair_nibble(const uint8_t *pair_bytes, size_t i)
     return (unsigned)(x >> (2 * (i & 3))) & 15u;
 }
 
+/* The pair-order case code of cell b of a word from the pair bytes of the
+ * word in its two planes (pw0: plane k, pw1: plane k + 1): both nibbles,
+ * with the shift shared. */
+static inline unsigned bit_pair_code(const uint8_t *pw0, const uint8_t *pw1, unsigned b)
+{
+    uint64_t n0, n1;
+    memcpy(&n0, pw0 + (b >> 2), 8);
+    memcpy(&n1, pw1 + (b >> 2), 8);
+    unsigned sh = 2 * (b & 3);
+    return ((unsigned)(n0 >> sh) & 15u) | ((unsigned)(n1 >> sh) & 15u) << 4;
+}
+
 #endif /* ISOSURF_BIT_ROWS_H */

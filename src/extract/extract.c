@@ -60,7 +60,7 @@ static isosurf_status dispatch(const isosurf_volume *volume, double level,
     if (st != ISOSURF_OK)
         return st;
     ISOSURF_RETURN_IF(isnan(level), err, ISOSURF_ERR_INVALID_ARGUMENT, "extract: level is NaN");
-    extract_call call = {{0}, estimate, 0, 0};
+    extract_call call = {{0}, estimate, 0, 0, 0};
     isosurf_extract_options *o = &call.options;
     if (options)
         *o = *options;

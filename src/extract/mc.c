@@ -136,6 +136,7 @@ typedef struct edge_list {
 typedef struct cube_ctx {
     mc_ctx mc;
     int pair_rows; /* case codes from pair rows (pdep), else per cell */
+    int emit_avx512; /* with pair rows: table cells by emit_avx512.c */
     mc_cells cells;
     slow_cache slow; /* mc33 */
     mc33_case cases[256]; /* mc33: what each code's decisions need (mc33.h) */
@@ -207,7 +208,8 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
         ok &= (s->own_kind[p] = isosurf_alloc(a, c->ny)) != NULL;
     }
     ok &= (s->live = isosurf_alloc(a, c->ny)) != NULL;
-    ok &= (s->ids = isosurf_alloc(a, MC_ID_STRIDE * plane * sizeof(uint32_t))) != NULL;
+    /* emit_avx512.c loads 16 ids from a cell's sample in row j + 1 */
+    ok &= (s->ids = isosurf_alloc(a, (MC_ID_STRIDE * plane + 16) * sizeof(uint32_t))) != NULL;
     ok &= (s->active = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
     ok &= (s->slow = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
     if (c->topological && (s->memo = isosurf_alloc(a, sizeof *s->memo)) != NULL) {
@@ -589,13 +591,8 @@ static ISOSURF_ALWAYS_INLINE unsigned cell_code(int pairs, const bit_cell_rows *
                                                 const uint8_t *pw0, const uint8_t *pw1, size_t w,
                                                 unsigned b)
 {
-    if (pairs) { /* bit_pair_nibble of both, with the shift shared */
-        uint64_t n0, n1;
-        memcpy(&n0, pw0 + (b >> 2), 8);
-        memcpy(&n1, pw1 + (b >> 2), 8);
-        unsigned sh = 2 * (b & 3);
-        return ((unsigned)(n0 >> sh) & 15u) | ((unsigned)(n1 >> sh) & 15u) << 4;
-    }
+    if (pairs)
+        return bit_pair_code(pw0, pw1, b);
     return mc_pair_order(bit_cell_code(q, w, b));
 }
 
@@ -862,9 +859,9 @@ ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, mc_scratch *s, size_t k, in
  * id block from `out` on, and returns the end of what it wrote. `pairs` and
  * `topological` are constants where it is inlined. */
 static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch *s, size_t k,
-                                                  int lo, int pairs, int topological,
+                                                  int lo, int pairs, int simd, int topological,
                                                   size_t interior_first, isosurf_mesh *mesh,
-                                                  uint32_t *out)
+                                                  uint32_t *out, const uint32_t *end)
 {
     const mc_ctx *c = &x->mc;
     size_t nx = c->nx, rw = bit_row_words(nx), pw = bit_pair_words(nx);
@@ -891,6 +888,14 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
             const uint32_t *word_ids = row + MC_ID_STRIDE * 64 * w;
             while (act) {
                 unsigned b, code;
+                if (simd) { /* the table's cells up to the next slow one */
+                    act = mc_emit_word_avx512(&x->cells, (int)(k & 1), word_ids,
+                                              MC_ID_STRIDE * nx, pw0, pw1, act, &out, end);
+                    if (!act)
+                        break;
+                    b = bit_lowest(act);
+                    code = cell_code(pairs, &q, pw0, pw1, w, b);
+                } else {
                 /* The cells the table is right for, in a loop without calls
                  * (so that its values can stay in registers). */
                 do {
@@ -902,18 +907,19 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
                     /* an active cell has at least one triangle */
                     const uint32_t *at = word_ids + MC_ID_STRIDE * b;
                     const ptrdiff_t *e = t->off;
-                    uint32_t *end = out + t->count;
+                    uint32_t *stop = out + t->count;
                     do {
                         out[0] = at[e[0]];
                         out[1] = at[e[1]];
                         out[2] = at[e[2]];
                         out += 3;
                         e += 3;
-                    } while (out < end);
+                    } while (out < stop);
                     act &= act - 1;
                 } while (act);
                 if (!act)
                     break;
+                }
                 const uint32_t *at = word_ids + MC_ID_STRIDE * b;
                 size_t i = 64 * w + b;
                 mc33_plan plan;
@@ -947,20 +953,23 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
 
 ISOSURF_HOT static uint32_t *layer_triangles(const cube_ctx *x, mc_scratch *s, size_t k, int lo,
                                              row_range made[2], size_t interior_first,
-                                             isosurf_mesh *mesh, uint32_t *out)
+                                             isosurf_mesh *mesh, uint32_t *out,
+                                             const uint32_t *end)
 {
     s->span = layer_live(&x->mc, s->kind[lo], s->kind[lo ^ 1], s->live);
     layer_active(&x->mc, s->bits[lo], s->bits[lo ^ 1], s->span, s->active);
+    int topological = x->mc.topological;
     if (x->pair_rows) {
         make_pairs(&x->mc, s, lo, made);
         make_pairs(&x->mc, s, lo ^ 1, made);
-        if (x->mc.topological)
-            return emit_cells(x, s, k, lo, 1, 1, interior_first, mesh, out);
-        return emit_cells(x, s, k, lo, 1, 0, interior_first, mesh, out);
+        if (x->emit_avx512)
+            return topological ? emit_cells(x, s, k, lo, 1, 1, 1, interior_first, mesh, out, end)
+                               : emit_cells(x, s, k, lo, 1, 1, 0, interior_first, mesh, out, end);
+        return topological ? emit_cells(x, s, k, lo, 1, 0, 1, interior_first, mesh, out, end)
+                           : emit_cells(x, s, k, lo, 1, 0, 0, interior_first, mesh, out, end);
     }
-    if (x->mc.topological)
-        return emit_cells(x, s, k, lo, 0, 1, interior_first, mesh, out);
-    return emit_cells(x, s, k, lo, 0, 0, interior_first, mesh, out);
+    return topological ? emit_cells(x, s, k, lo, 0, 0, 1, interior_first, mesh, out, end)
+                       : emit_cells(x, s, k, lo, 0, 0, 0, interior_first, mesh, out, end);
 }
 
 ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
@@ -1007,10 +1016,11 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
         size_t interior_first =
             voff[k] + c->plane_xy[k] + c->layer_z[k] + (last ? c->plane_xy[top] : 0);
         if (toff[k + 1] > toff[k]) {
-            uint32_t *end = layer_triangles(x, s, k, lo, made, interior_first, mesh,
-                                            mesh->indices + 3 * toff[k]);
-            ISOSURF_ASSERT(end == mesh->indices + 3 * toff[k + 1]); /* pass 1's count */
-            (void)end;
+            uint32_t *end = mesh->indices + 3 * toff[k + 1];
+            uint32_t *done =
+                layer_triangles(x, s, k, lo, made, interior_first, mesh, end - 3 * (toff[k + 1] - toff[k]), end);
+            ISOSURF_ASSERT(done == end); /* pass 1's count */
+            (void)done;
         }
         lo = hi;
     }
@@ -1026,7 +1036,7 @@ static size_t mc_scratch_bytes(const void *vctx)
     size_t pair_words = x->pair_rows ? bit_pair_words(c->nx) * c->ny : 0;
     size_t bytes = sizeof(mc_scratch) + (c->nx + 8) +
                    (2 * (words + 1 + pair_words) + 2 * words) * sizeof(uint64_t) +
-                   MC_ID_STRIDE * plane * sizeof(uint32_t) + 3 * c->ny + 10 * 16;
+                   (MC_ID_STRIDE * plane + 16) * sizeof(uint32_t) + 3 * c->ny + 10 * 16;
     return bytes + (c->topological ? sizeof(plan_memo) + SLOW_LAYER_PER_SAMPLE * plane + 32 : 0);
 }
 
@@ -1154,6 +1164,7 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
     for (unsigned code = 0; topological && code < 256; code++)
         mc33_case_build(code, &x->cases[code]);
     x->pair_rows = !extract_call_of(o)->portable_cells && mc_cpu_has_fast_pdep();
+    x->emit_avx512 = x->pair_rows && !extract_call_of(o)->scalar_emit && mc_cpu_has_avx512();
 
     isosurf_status st;
     if (one_sided) {

@@ -47,8 +47,13 @@ void mc_cells_build(mc_cells *cells, const mc_table *table, size_t nx, int topol
         for (int parity = 0; parity < 2; parity++) {
             mc_cell_ids *t = &cells->ids[parity][pc];
             t->count = (ptrdiff_t)n;
-            for (unsigned v = 0; v < n; v++)
-                t->off[v] = cells->edge[parity][table->triangles[code][v]];
+            for (unsigned v = 0; v < n; v++) {
+                ptrdiff_t o = cells->edge[parity][table->triangles[code][v]];
+                t->off[v] = o;
+                /* sample i's ids and i + 1's are the first ten of each row */
+                ISOSURF_ASSERT((o >= 0 && o < 16) || (o >= row && o < row + 16));
+                cells->lanes[parity][pc][v] = (uint8_t)(o < row ? o : o - row + 16);
+            }
         }
     }
 }

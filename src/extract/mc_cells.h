@@ -45,6 +45,10 @@ typedef struct mc_cells {
     uint8_t edge_count[256];     /* crossed edges, by pair-order code */
     ptrdiff_t edge[2][12];       /* id offset of each cell edge, by parity of k */
     mc_cell_ids ids[2][256];     /* by parity of k, then pair-order code */
+    /* The same corners as lanes of the two 16-id vectors at the cell's
+     * sample in rows j (lanes 0-15) and j + 1 (16-31), for emit_avx512.c;
+     * unused lanes 0. */
+    uint8_t lanes[2][256][16];
 } mc_cells;
 
 /* Case code <-> pair order (the same swap both ways). */
@@ -66,6 +70,18 @@ int mc_cpu_has_fast_pdep(void);
  * ROW_OUTSIDE rows is set to 0 without pdep), or NULL. */
 void mc_pair_plane_bmi2(const uint64_t *plane, const uint8_t *kind, size_t nx, size_t ny,
                         uint64_t *pairs);
+
+/* emit_avx512.c: the triangles of the cells of `act` (a word of a cell
+ * row, in pair-order codes from its pair bytes pw0 and pw1) from *out on,
+ * in order, while the table is right for them (triangle_count > 0); `ids`:
+ * the word's first sample in the id block (16 ids readable past any
+ * sample of row j + 1), `row` the id block's row stride, `end` the end of
+ * the layer's triangles (nothing is written past it). Returns the cells
+ * left: none, or a slow one first. Only where mc_cpu_has_avx512 says so. */
+int mc_cpu_has_avx512(void);
+uint64_t mc_emit_word_avx512(const mc_cells *cells, int parity, const uint32_t *ids, size_t row,
+                             const uint8_t *pw0, const uint8_t *pw1, uint64_t act,
+                             uint32_t **out, const uint32_t *end);
 
 /* Fills `cells` from the table for rows of nx samples; `topological`: with
  * mc33's slow cases at 0 triangles. */

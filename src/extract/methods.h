@@ -17,6 +17,7 @@ typedef struct extract_call {
     isosurf_extract_estimate *estimate;
     int portable_cells; /* tests only: mc's cell loop without CPU-specific code */
     int fresh_plans;    /* tests only: mc33 works out its slow cells again in pass 2 */
+    int scalar_emit;    /* tests only: pair rows, but not emit_avx512.c */
 } extract_call;
 
 static inline const extract_call *extract_call_of(const isosurf_extract_options *o)
