@@ -856,8 +856,9 @@ ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, mc_scratch *s, size_t k, in
 }
 
 /* Emits the triangles of layer k (planes in buffers lo and lo ^ 1) from the
- * id block from `out` on, and returns the end of what it wrote. `pairs` and
- * `topological` are constants where it is inlined. */
+ * id block from `out` on, up to `end` (the layer's last), and returns the
+ * end of what it wrote. `pairs`, `simd` (table cells by emit_avx512.c; with
+ * pairs only) and `topological` are constants where it is inlined. */
 static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch *s, size_t k,
                                                   int lo, int pairs, int simd, int topological,
                                                   size_t interior_first, isosurf_mesh *mesh,
@@ -887,39 +888,35 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
             const uint8_t *pw1 = pairs ? pair_bytes(pr1, w) : NULL;
             const uint32_t *word_ids = row + MC_ID_STRIDE * 64 * w;
             while (act) {
-                unsigned b, code;
                 if (simd) { /* the table's cells up to the next slow one */
                     act = mc_emit_word_avx512(&x->cells, (int)(k & 1), word_ids,
                                               MC_ID_STRIDE * nx, pw0, pw1, act, &out, end);
-                    if (!act)
-                        break;
-                    b = bit_lowest(act);
-                    code = cell_code(pairs, &q, pw0, pw1, w, b);
                 } else {
-                /* The cells the table is right for, in a loop without calls
-                 * (so that its values can stay in registers). */
-                do {
-                    b = bit_lowest(act);
-                    code = cell_code(pairs, &q, pw0, pw1, w, b);
-                    const mc_cell_ids *t = &table[code];
-                    if (topological && !t->count)
-                        break; /* a case the table is not right for */
-                    /* an active cell has at least one triangle */
-                    const uint32_t *at = word_ids + MC_ID_STRIDE * b;
-                    const ptrdiff_t *e = t->off;
-                    uint32_t *stop = out + t->count;
+                    /* The cells the table is right for, in a loop without
+                     * calls (so that its values can stay in registers). */
                     do {
-                        out[0] = at[e[0]];
-                        out[1] = at[e[1]];
-                        out[2] = at[e[2]];
-                        out += 3;
-                        e += 3;
-                    } while (out < stop);
-                    act &= act - 1;
-                } while (act);
+                        unsigned b = bit_lowest(act), code = cell_code(pairs, &q, pw0, pw1, w, b);
+                        const mc_cell_ids *t = &table[code];
+                        if (topological && !t->count)
+                            break; /* a case the table is not right for */
+                        /* an active cell has at least one triangle */
+                        const uint32_t *at = word_ids + MC_ID_STRIDE * b;
+                        const ptrdiff_t *e = t->off;
+                        uint32_t *stop = out + t->count;
+                        do {
+                            out[0] = at[e[0]];
+                            out[1] = at[e[1]];
+                            out[2] = at[e[2]];
+                            out += 3;
+                            e += 3;
+                        } while (out < stop);
+                        act &= act - 1;
+                    } while (act);
+                }
                 if (!act)
                     break;
-                }
+                /* a slow cell (mc33) */
+                unsigned b = bit_lowest(act), code = cell_code(pairs, &q, pw0, pw1, w, b);
                 const uint32_t *at = word_ids + MC_ID_STRIDE * b;
                 size_t i = 64 * w + b;
                 mc33_plan plan;
@@ -1016,9 +1013,10 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
         size_t interior_first =
             voff[k] + c->plane_xy[k] + c->layer_z[k] + (last ? c->plane_xy[top] : 0);
         if (toff[k + 1] > toff[k]) {
+            uint32_t *first_tri = mesh->indices + 3 * toff[k];
             uint32_t *end = mesh->indices + 3 * toff[k + 1];
             uint32_t *done =
-                layer_triangles(x, s, k, lo, made, interior_first, mesh, end - 3 * (toff[k + 1] - toff[k]), end);
+                layer_triangles(x, s, k, lo, made, interior_first, mesh, first_tri, end);
             ISOSURF_ASSERT(done == end); /* pass 1's count */
             (void)done;
         }
