@@ -16,10 +16,6 @@ target_link_libraries(bench_volume PRIVATE isosurf)
 add_executable(bench_render bench_render.c)
 target_link_libraries(bench_render PRIVATE isosurf)
 
-# Durable writes of a mesh-sized file by write(2) and by shared mappings
-# (issue 4's end to end): bench_write_paths DIR [MIB] [ROUNDS].
-add_executable(bench_write_paths bench_write_paths.c)
-
 # One row per extraction method on one volume: bench/methods.sh (issue 5).
 add_executable(methods methods.c)
 target_link_libraries(methods PRIVATE isosurf m)
