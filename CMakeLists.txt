@@ -30,6 +30,9 @@ include(cmake/dcmtk.cmake)
 if(ISOSURF_OPENMP)
   find_package(OpenMP COMPONENTS C)
 endif()
+# C11 threads: the writer and flusher of src/io/mesh_stream.c.
+set(THREADS_PREFER_PTHREAD_FLAG ON)
+find_package(Threads REQUIRED)
 
 # The library: one source file per algorithm, grouped by stage (DESIGN.md).
 file(GLOB ISOSURF_SOURCES CONFIGURE_DEPENDS
@@ -55,6 +58,7 @@ if(NOT ISOSURF_SANITIZE)
 endif()
 target_include_directories(isosurf PUBLIC include PRIVATE src/core)
 target_link_libraries(isosurf PRIVATE ZLIB::ZLIB PNG::PNG m)
+target_link_libraries(isosurf PUBLIC Threads::Threads)
 set_target_properties(isosurf PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(OpenMP_C_FOUND)
   target_link_libraries(isosurf PUBLIC OpenMP::OpenMP_C)

@@ -271,6 +271,30 @@ typedef int (*isosurf_progress_fn)(void *user, double fraction);
  * NaN where it cannot say: that edge then keeps the sampled data). */
 typedef double (*isosurf_field_fn)(void *user, const double p[3], double gradient[3]);
 
+/*
+ * Hooks that see the mesh while it is built, so that a writer can start on
+ * it before the extraction ends (isosurf_mesh_stream_open). `begin` is
+ * called once, from the calling thread, when the mesh is allocated at its
+ * final counts and before any `ready`: for mc, mc33 and mt without
+ * ISOSURF_EXTRACT_CAP right after their count pass, for the others (and an
+ * empty mesh) when it is complete. A nonzero return cancels the call
+ * (ISOSURF_ERR_CANCELLED). `ready` is then called, from any of the
+ * extraction's threads and possibly from several at once, each time
+ * vertices [v0, v1) (positions and normals) and triangles [t0, t1) hold
+ * their final values; the ranges of all calls are disjoint and cover the
+ * mesh by the time isosurf_extract returns ISOSURF_OK. It may change the
+ * values in its ranges in place (a map to world coordinates, say) but must
+ * not read or write others. When the call fails after `begin`, `abandon`
+ * is called before the mesh's memory is released and must end every use of
+ * it before it returns. isosurf_extract_estimate_memory calls none of them.
+ */
+typedef struct isosurf_extract_stream {
+    int (*begin)(void *user, const isosurf_mesh *mesh);
+    void (*ready)(void *user, isosurf_mesh *mesh, size_t v0, size_t v1, size_t t0, size_t t1);
+    void (*abandon)(void *user);
+    void *user;
+} isosurf_extract_stream;
+
 /* All-zero means the defaults. */
 typedef struct isosurf_extract_options {
     isosurf_method method;             /* 0: default method */
@@ -298,6 +322,7 @@ typedef struct isosurf_extract_options {
     double dc_adaptive_tolerance;      /* dc only (mdc ignores it): >0 builds the octree
                                           and collapses nodes whose QEF residual is below
                                           it, in world units squared; 0: uniform grid */
+    const isosurf_extract_stream *stream; /* NULL: none */
 } isosurf_extract_options;
 
 /*
@@ -601,6 +626,24 @@ isosurf_space isosurf_volume_world_affine(const isosurf_volume_data *volume, iso
  */
 isosurf_status isosurf_mesh_to_world(isosurf_mesh *mesh, const isosurf_volume_data *volume,
                                      isosurf_space target, isosurf_error *err);
+
+/* isosurf_mesh_to_world in parts: init checks `target` and the direction
+ * (the same errors) and fixes the map, apply maps vertices [v0, v1) and
+ * triangles [t0, t1) in place (the parts of a mesh in any order, from any
+ * threads, give the bytes isosurf_mesh_to_world gives); the caller then
+ * sets mesh->space to map.space. For meshes mapped while they are
+ * extracted (isosurf_extract_stream). */
+typedef struct isosurf_world_map {
+    double m[3][3], o[3], t[3]; /* positions: p -> t + m (p - o) */
+    double normal[3][3];        /* normals: n -> normal n, normalised */
+    int moves;                  /* 0: the arrays stay as they are */
+    int reverse;                /* mirrored: every triangle's winding reversed */
+    int space;                  /* isosurf_space of the result */
+} isosurf_world_map;
+isosurf_status isosurf_world_map_init(isosurf_world_map *map, const isosurf_volume_data *volume,
+                                      isosurf_space target, isosurf_error *err);
+void isosurf_world_map_apply(const isosurf_world_map *map, isosurf_mesh *mesh, size_t v0,
+                             size_t v1, size_t t0, size_t t1);
 
 /* "RAS", "LPS", "other" or "unknown". */
 const char *isosurf_space_name(isosurf_space space);
@@ -1012,6 +1055,42 @@ const char *isosurf_mesh_format_name(isosurf_mesh_format format);
  * NO_MEMORY (the output buffer comes from mesh->allocator). */
 isosurf_status isosurf_write_mesh(const char *path, const isosurf_mesh *mesh,
                                   isosurf_mesh_format format, unsigned flags, isosurf_error *err);
+
+/*
+ * A mesh written while it is extracted: binary PLY with the bytes
+ * isosurf_write_mesh gives the finished mesh, put in place as the
+ * extraction reports its parts, so that writing overlaps the extraction
+ * and the wait after it is for the last part only. Open it, pass
+ * isosurf_mesh_stream_hooks(stream) as isosurf_extract_options.stream (or
+ * call begin and ready from hooks of your own, after a map to world
+ * coordinates say), then commit once isosurf_extract has returned
+ * ISOSURF_OK, or abort. Atomic like isosurf_write_mesh: a temporary file
+ * beside `path`, renamed over it at the commit; an abort or a failed commit
+ * removes it and leaves `path` as it was. Two threads of its own write
+ * and flush to the disk as they go.
+ * open: format PLY or AUTO with a .ply path; flags 0. Errors: UNSUPPORTED
+ * (another format, ISOSURF_WRITE_ASCII or GZIP, a path that is a device or
+ * FIFO: write those with isosurf_write_mesh), IO, NO_MEMORY.
+ * begin: the mesh at its final counts, `space` as the file should name it
+ * (isosurf_write_mesh); its arrays must stay in place until the commit.
+ * Returns nonzero if the writer cannot start (the commit then fails).
+ * ready: vertices [v0, v1) and triangles [t0, t1) are final; any thread.
+ * abandon: stop using the mesh at once (the commit then fails).
+ * commit: waits for the writes, syncs, renames. Errors: IO (naming the
+ * path and the cause), INVALID_ARGUMENT (parts of the mesh never
+ * reported). Frees the stream either way; so does abort (NULL is a no-op).
+ */
+typedef struct isosurf_mesh_stream isosurf_mesh_stream;
+isosurf_status isosurf_mesh_stream_open(const char *path, isosurf_mesh_format format,
+                                        unsigned flags, isosurf_mesh_stream **out,
+                                        isosurf_error *err);
+int isosurf_mesh_stream_begin(isosurf_mesh_stream *stream, const isosurf_mesh *mesh);
+void isosurf_mesh_stream_ready(isosurf_mesh_stream *stream, size_t v0, size_t v1, size_t t0,
+                               size_t t1);
+void isosurf_mesh_stream_abandon(isosurf_mesh_stream *stream);
+isosurf_extract_stream isosurf_mesh_stream_hooks(isosurf_mesh_stream *stream);
+isosurf_status isosurf_mesh_stream_commit(isosurf_mesh_stream *stream, isosurf_error *err);
+void isosurf_mesh_stream_abort(isosurf_mesh_stream *stream);
 
 /* Reads an STL (binary or ASCII; the triangle soup is welded by exact
  * position), OBJ (v/vt/vn forms, polygons fan-triangulated, negative indices)

@@ -21,6 +21,9 @@ foreach(src ${ISOSURF_TEST_SOURCES})
     ENVIRONMENT "ISOSURF_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp_${name}")
 endforeach()
 
+# test_mesh_stream sets the stream writer's small-chunk flag (mesh_formats.h).
+target_include_directories(test_mesh_stream PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
+
 # test_dicom_series tests the DICOM slice rules through their internal header.
 target_include_directories(test_dicom_series PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
 

@@ -3,8 +3,10 @@
  * (slab_plan, src/extract/slab.c): the slabs tile the layers in order; one
  * thread gets up to four equal slabs; several get guided slabs, each about
  * 1/(2T) of the work still left but at least 1/(16T) of the whole and two
- * layers, so there are at most 16T + 1 of them and the last ones are small.
- * Checked for 1-8 threads, 1-300 layers, equal, random and spiky weights.
+ * layers, so there are at most 16T + 1 of them and the last ones are small;
+ * with a cap (max_share, for a stream that writes slabs as they finish)
+ * none is more than that share of the whole. Checked for 1-8 threads,
+ * 1-300 layers, equal, random and spiky weights, with and without the cap.
  * (That the split never changes the output is checked by every method's
  * thread-count identity tests.)
  */
@@ -26,10 +28,10 @@ static double weight_of(const double *w, size_t k)
     return w ? w[k] : 1.0;
 }
 
-static void check_plan(const double *w, size_t layers, int threads, const char *what)
+static void check_plan(const double *w, size_t layers, int threads, double cap, const char *what)
 {
     size_t *bounds = malloc((layers + 1) * sizeof *bounds);
-    size_t n = slab_plan(w, layers, threads, bounds);
+    size_t n = slab_plan(w, layers, threads, cap, bounds);
 
     /* The slabs tile [0, layers) in order. */
     CHECK_MSG(n >= 1 && n <= layers, "%s: %zu layers, %d threads: %zu slabs", what, layers, threads,
@@ -41,6 +43,8 @@ static void check_plan(const double *w, size_t layers, int threads, const char *
 
     if (threads <= 1) {
         size_t size = (layers + 3) / 4 < 4 ? 4 : (layers + 3) / 4;
+        if (cap > 0 && (double)size > cap * (double)layers)
+            size = cap * (double)layers > 4 ? (size_t)(cap * (double)layers) : 4;
         CHECK_MSG(n == (layers + size - 1) / size, "%s: %zu serial slabs", what, n);
         for (size_t s = 0; s + 1 < n; s++)
             CHECK(bounds[s + 1] - bounds[s] == size);
@@ -55,12 +59,16 @@ static void check_plan(const double *w, size_t layers, int threads, const char *
             heaviest = weight_of(w, k);
     }
     double least = total / (16.0 * threads), left = total;
-    CHECK_MSG(n <= (size_t)(16 * threads + 1), "%s: %zu slabs for %d threads", what, n, threads);
+    if (cap == 0)
+        CHECK_MSG(n <= (size_t)(16 * threads + 1), "%s: %zu slabs for %d threads", what, n,
+                  threads);
     for (size_t s = 0; s < n; s++) {
         double got = 0;
         for (size_t k = bounds[s]; k < bounds[s + 1]; k++)
             got += weight_of(w, k);
         double want = left / (2.0 * threads) > least ? left / (2.0 * threads) : least;
+        if (cap > 0 && want > cap * total)
+            want = cap * total;
         size_t thick = bounds[s + 1] - bounds[s];
         if (layers >= 2)
             CHECK_MSG(thick >= 2, "%s: slab %zu has %zu layer", what, s, thick);
@@ -84,26 +92,33 @@ int main(void)
     double *w = malloc(MAX_LAYERS * sizeof *w);
     for (int threads = 1; threads <= 8; threads++) {
         for (size_t layers = 1; layers <= MAX_LAYERS; layers++) {
-            check_plan(NULL, layers, threads, "equal");
-            for (size_t k = 0; k < layers; k++)
-                w[k] = 0.1 + 10 * rng_unit();
-            check_plan(w, layers, threads, "random");
-            /* One heavy layer among light ones, as a small object in a big
-             * volume: the slab holding it is thin. */
-            for (size_t k = 0; k < layers; k++)
-                w[k] = k == layers / 3 ? 1000.0 : 1.0;
-            check_plan(w, layers, threads, "spike");
+            for (int capped = 0; capped < 2; capped++) {
+                double cap = capped ? 1.0 / (8.0 * threads) : 0;
+                check_plan(NULL, layers, threads, cap, "equal");
+                for (size_t k = 0; k < layers; k++)
+                    w[k] = 0.1 + 10 * rng_unit();
+                check_plan(w, layers, threads, cap, "random");
+                /* One heavy layer among light ones, as a small object in a
+                 * big volume: the slab holding it is thin. */
+                for (size_t k = 0; k < layers; k++)
+                    w[k] = k == layers / 3 ? 1000.0 : 1.0;
+                check_plan(w, layers, threads, cap, "spike");
+            }
         }
     }
 
     /* The guided split on a 255-layer pass with 2 threads: a quarter of the
      * work first, then smaller slabs, the last ones 1/32 of it. */
     size_t bounds[256];
-    size_t n = slab_plan(NULL, 255, 2, bounds);
+    size_t n = slab_plan(NULL, 255, 2, 0, bounds);
     CHECK_MSG(bounds[1] == 64, "the first of 255 equal layers' slabs ends at %zu", bounds[1]);
     CHECK_MSG(n > 8 && n <= 33, "%zu slabs for 255 layers and 2 threads", n);
     CHECK_MSG(bounds[n] - bounds[n - 1] <= 9, "the last slab has %zu layers",
               bounds[n] - bounds[n - 1]);
+    /* Capped at 1/16: the first slab is 16 layers, not 64. */
+    n = slab_plan(NULL, 255, 2, 1.0 / 16, bounds);
+    CHECK_MSG(bounds[1] == 16, "capped: the first slab ends at %zu", bounds[1]);
+    CHECK_MSG(n >= 16, "capped: %zu slabs for 255 layers", n);
     free(w);
     return test_finish("test_slab_plan");
 }

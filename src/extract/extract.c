@@ -47,6 +47,32 @@ int isosurf_method_parse(const char *name, isosurf_method *out)
     return 0;
 }
 
+/* The stream of a method whose mesh slab_run did not hand it: the whole
+ * finished mesh at once (isosurf_extract_stream). */
+static isosurf_status stream_finished_mesh(const isosurf_extract_stream *stream,
+                                           isosurf_mesh *out, isosurf_error *err)
+{
+    if (stream->begin && stream->begin(stream->user, out)) {
+        if (stream->abandon)
+            stream->abandon(stream->user);
+        isosurf_mesh_free(out);
+        return isosurf_fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled by the stream");
+    }
+    if (stream->ready)
+        stream->ready(stream->user, out, 0, out->vertex_count, 0, out->triangle_count);
+    return ISOSURF_OK;
+}
+
+/* A method's result, with the stream told of it where slab_run was not. */
+static isosurf_status finish_call(isosurf_status st, const extract_call *call, isosurf_mesh *out,
+                                  isosurf_error *err)
+{
+    const isosurf_extract_stream *stream = call->options.stream;
+    if (st != ISOSURF_OK || !stream || call->estimate || *call->stream_begun)
+        return st;
+    return stream_finished_mesh(stream, out, err);
+}
+
 /* isosurf_extract, or with `estimate` set the count pass only. */
 static isosurf_status dispatch(const isosurf_volume *volume, double level,
                                const isosurf_extract_options *options,
@@ -60,7 +86,8 @@ static isosurf_status dispatch(const isosurf_volume *volume, double level,
     if (st != ISOSURF_OK)
         return st;
     ISOSURF_RETURN_IF(isnan(level), err, ISOSURF_ERR_INVALID_ARGUMENT, "extract: level is NaN");
-    extract_call call = {{0}, estimate, 0, 0, 0};
+    int stream_begun = 0;
+    extract_call call = {{0}, estimate, 0, 0, 0, NULL, &stream_begun};
     isosurf_extract_options *o = &call.options;
     if (options)
         *o = *options;
@@ -73,6 +100,11 @@ static isosurf_status dispatch(const isosurf_volume *volume, double level,
                       "extract: the volume index was built for another view (data, dims, "
                       "strides or sample type differ)");
     isosurf_method m = o->method == ISOSURF_METHOD_DEFAULT ? DEFAULT_METHOD : o->method;
+    int final_in_slabs = (m == ISOSURF_METHOD_MC || m == ISOSURF_METHOD_MC33 ||
+                          m == ISOSURF_METHOD_MT) &&
+                         !(o->flags & ISOSURF_EXTRACT_CAP);
+    if (o->stream && final_in_slabs && !estimate)
+        call.slab_stream = o->stream;
     ISOSURF_RETURN_IF((o->flags & ISOSURF_EXTRACT_CAP) && m != ISOSURF_METHOD_MC &&
                           m != ISOSURF_METHOD_MC33,
                       err, ISOSURF_ERR_UNSUPPORTED,
@@ -84,9 +116,11 @@ static isosurf_status dispatch(const isosurf_volume *volume, double level,
         if (volume->dims[0] < 2 || volume->dims[1] < 2 || volume->dims[2] < 2) {
             /* no cells: an empty, valid mesh, for every method */
             int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
-            return isosurf_mesh_alloc(out, 0, 0, with_normals, o->allocator, err);
+            st = isosurf_mesh_alloc(out, 0, 0, with_normals, o->allocator, err);
+        } else {
+            st = methods[i].fn(volume, level, o, out, err);
         }
-        return methods[i].fn(volume, level, o, out, err);
+        return finish_call(st, &call, out, err);
     }
     return isosurf_fail(err, ISOSURF_ERR_INVALID_ARGUMENT, "extract: unknown method %d", (int)m);
 }

@@ -18,6 +18,12 @@ typedef struct extract_call {
     int portable_cells; /* tests only: mc's cell loop without CPU-specific code */
     int fresh_plans;    /* tests only: mc33 works out its slow cells again in pass 2 */
     int scalar_emit;    /* tests only: pair rows, but not emit_avx512.c */
+    /* The caller's stream where slab_run calls it as slabs finish (mc, mc33
+     * and mt without a cap: their meshes are final there), else NULL and
+     * the dispatcher calls it on the finished mesh. slab_run sets
+     * *stream_begun once it has called begin. */
+    const isosurf_extract_stream *slab_stream;
+    int *stream_begun;
 } extract_call;
 
 static inline const extract_call *extract_call_of(const isosurf_extract_options *o)

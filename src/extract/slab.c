@@ -27,12 +27,16 @@ static size_t serial_slab_size(size_t layers)
  * last slab, 5-28% of a pass on the bench volumes. The split does not
  * change the output (slab.h).
  */
-size_t slab_plan(const double *weight, size_t layers, int threads, size_t *bounds)
+size_t slab_plan(const double *weight, size_t layers, int threads, double max_share,
+                 size_t *bounds)
 {
     size_t n = 0;
     bounds[0] = 0;
     if (threads <= 1) {
         size_t size = serial_slab_size(layers);
+        if (max_share > 0 && (double)size > max_share * (double)layers)
+            size = (size_t)(max_share * (double)layers) > 4 ? (size_t)(max_share * (double)layers)
+                                                            : 4;
         for (size_t k = 0; k < layers; k += size)
             bounds[++n] = k + size < layers ? k + size : layers;
         return n;
@@ -45,6 +49,8 @@ size_t slab_plan(const double *weight, size_t layers, int threads, size_t *bound
         double want = left / (2.0 * threads), got = 0;
         if (want < least)
             want = least;
+        if (max_share > 0 && want > max_share * total)
+            want = max_share * total;
         size_t k1 = k;
         while (k1 < layers && (got < want || k1 - k < 2)) {
             got += weight ? weight[k1] : 1.0;
@@ -108,6 +114,7 @@ typedef struct pass_args {
     slab_counts *counts;        /* pass 1 output */
     const size_t *voff, *toff;  /* pass 2 input */
     isosurf_mesh *out;          /* pass 2 output; NULL in pass 1 */
+    const isosurf_extract_stream *stream; /* pass 2: told of each finished slab; NULL: none */
 } pass_args;
 
 /* One pass over all slabs. Every thread must reach the worksharing loop
@@ -135,9 +142,12 @@ static int run_pass(const pass_args *p)
         for (size_t s = 0; s < p->slabs; s++) {
             size_t k0 = p->bounds[s], k1 = p->bounds[s + 1];
             if (usable && !progress_step(p->prog, 0)) {
-                if (p->out)
+                if (p->out) {
                     m->emit(p->ctx, scratch, k0, k1, p->voff, p->toff, p->out);
-                else
+                    if (p->stream)
+                        p->stream->ready(p->stream->user, p->out, p->voff[k0], p->voff[k1],
+                                         p->toff[k0], p->toff[k1]);
+                } else
                     m->count(p->ctx, scratch, k0, k1, p->counts);
             }
             progress_step(p->prog, k1 - k0);
@@ -225,7 +235,7 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     if (!bounds)
         return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
                             layers);
-    size_t slabs = slab_plan(NULL, layers, threads, bounds);
+    size_t slabs = slab_plan(NULL, layers, threads, 0, bounds);
     if ((size_t)threads > slabs)
         threads = (int)(slabs ? slabs : 1);
     isosurf_extract_estimate *estimate = extract_call_of(options)->estimate;
@@ -249,7 +259,8 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     }
 
     /* Pass 1: count. */
-    pass_args pass = {m, ctx, bounds, slabs, threads, &alloc, &prog, counts, voff, toff, NULL};
+    pass_args pass = {m,   ctx,    bounds, slabs, threads, &alloc,
+                      &prog, counts, voff, toff,  NULL,    NULL};
     if (run_pass(&pass)) {
         st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate thread scratch");
         goto done;
@@ -288,20 +299,38 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     st = isosurf_mesh_alloc(out, voff[layers], toff[layers], with_normals, &alloc, err);
     if (st != ISOSURF_OK)
         goto done;
+    /* The mesh has its final size: a stream can place every slab's part. */
+    const extract_call *call = extract_call_of(options);
+    const isosurf_extract_stream *stream = call->slab_stream;
+    if (stream) {
+        *call->stream_begun = 1;
+        if (stream->begin && stream->begin(stream->user, out)) {
+            if (stream->abandon)
+                stream->abandon(stream->user);
+            isosurf_mesh_free(out);
+            st = isosurf_fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled by the stream");
+            goto done;
+        }
+    }
 
     /* Pass 2: emit, in slabs of about equal work by pass 1's counts: a
      * layer costs about one unit per vertex and per triangle it writes,
      * plus one per 64 samples of its planes (masks, cell loops). */
     for (size_t k = 0; k < layers; k++)
         weight[k] = (double)counts[k].vertices + (double)counts[k].triangles + (double)plane / 64;
-    pass.slabs = slab_plan(weight, layers, threads, bounds);
+    /* A stream writes a slab's part once it and those before it are done:
+     * slabs of at most 1/(8T) of the work let it start sooner. */
+    pass.slabs = slab_plan(weight, layers, threads, stream ? 1.0 / (8.0 * threads) : 0, bounds);
     pass.out = out;
-    if (run_pass(&pass)) {
+    pass.stream = stream && stream->ready ? stream : NULL;
+    int failed = run_pass(&pass);
+    if (failed || prog.cancelled) {
+        if (stream && stream->abandon)
+            stream->abandon(stream->user);
         isosurf_mesh_free(out);
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate thread scratch");
-    } else if (prog.cancelled) {
-        isosurf_mesh_free(out);
-        st = isosurf_fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled");
+        st = failed ? isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+                                   "extract: cannot allocate thread scratch")
+                    : isosurf_fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled");
     }
 
 done:

@@ -49,8 +49,10 @@ typedef struct slab_method {
  * work (NULL: equal shares). One thread: slabs of max(4, ceil(layers / 4))
  * layers, the last one shorter. Several: guided, each slab 1/(2T) of the
  * work left but at least 1/(16T) of the whole and two layers (slab.c says
- * why). */
-size_t slab_plan(const double *weight, size_t layers, int threads, size_t *bounds);
+ * why). max_share > 0 caps a slab at that share of the whole (of the
+ * layers with one thread, but at least 4); 0: no cap. */
+size_t slab_plan(const double *weight, size_t layers, int threads, double max_share,
+                 size_t *bounds);
 
 /* Runs both passes over `layers` layers and returns the mesh in `out`.
  * `options` must be the dispatcher's (extract_call, methods.h): for an

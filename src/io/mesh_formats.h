@@ -118,6 +118,12 @@ isosurf_status isosurf_ply_write(isosurf_out *o, const char *path, const isosurf
 isosurf_status isosurf_glb_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh);
 isosurf_status isosurf_vtp_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh);
 isosurf_status isosurf_gifti_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh);
+/* The PLY header of `mesh` (format, vertex and face elements with the
+ * properties the writer gives them, labels when not NULL) into buf, NUL
+ * ended; returns its length, which is less than ISOSURF_PLY_HEADER_MAX. */
+#define ISOSURF_PLY_HEADER_MAX 512
+size_t isosurf_ply_header(char *buf, size_t size, const isosurf_mesh *mesh, int ascii,
+                          const int32_t *labels);
 /* PLY and VTP with per-triangle label pairs (2 per triangle, [front, back];
  * NULL: none, as the writers above). */
 isosurf_status isosurf_ply_write_labeled(isosurf_out *o, const char *path,
@@ -125,6 +131,11 @@ isosurf_status isosurf_ply_write_labeled(isosurf_out *o, const char *path,
                                          const int32_t *labels);
 isosurf_status isosurf_vtp_write_labeled(isosurf_out *o, const char *path,
                                          const isosurf_mesh *mesh, const int32_t *labels);
+
+/* isosurf_mesh_stream_open flag, for tests: chunks of a few KiB (cutting
+ * records at many offsets) instead of STREAM_CHUNK, so that small meshes
+ * are written in many chunks while they are extracted. */
+#define ISOSURF_WRITE_STREAM_SMALL_CHUNKS (1u << 30)
 
 /* ---- input ------------------------------------------------------------- */
 

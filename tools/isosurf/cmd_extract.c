@@ -11,6 +11,7 @@
 
 #include "cli.h"
 #include "extract_labels.h"
+#include "extract_stream.h"
 #include "inputs.h"
 #include "memory_limit.h"
 #include "mesh_steps.h"
@@ -393,7 +394,8 @@ static int level_path(const char *out, double level, char *buf, size_t size)
     return n > 0 && (size_t)n < size;
 }
 
-static int run_extract(const extract_args *c, extract_run *r)
+/* `stream`: the mesh's parts go to it as they are made (NULL: none). */
+static int run_extract(const extract_args *c, extract_run *r, const isosurf_extract_stream *stream)
 {
     cli_progress progress;
     isosurf_extract_options opts;
@@ -420,6 +422,7 @@ static int run_extract(const extract_args *c, extract_run *r)
     opts.progress_user = &progress;
     opts.index = r->index;
     opts.cap_triangles = &r->cap_triangles;
+    opts.stream = stream;
     isosurf_error err = {0};
     double t0 = cli_now();
     cli_progress_start(&progress, !c->quiet && !c->json);
@@ -473,9 +476,15 @@ static int run_check(const extract_args *c, extract_run *r)
     return 0;
 }
 
-static int run_write(const extract_args *c, extract_run *r)
+/* The whole mesh, or the wait for a stream's last parts. */
+static int run_write(const extract_args *c, extract_run *r, cli_extract_stream *stream)
 {
     double t0 = cli_now();
+    if (stream->writer) {
+        int rc = cli_extract_stream_commit(stream, r->out);
+        r->t_write = cli_now() - t0;
+        return rc;
+    }
     isosurf_error err = {0};
     unsigned flags = c->ascii ? ISOSURF_WRITE_ASCII : 0;
     if (isosurf_write_mesh(r->out, &r->mesh, c->format, flags, &err) != ISOSURF_OK)
@@ -633,17 +642,38 @@ static int run_steps(const extract_args *c, extract_run *r)
     return cli_mesh_steps_run(&c->steps, c->input, voxel, c->threads, &r->mesh, &r->steps);
 }
 
+/* Extract, map to world, process and check the mesh of one level. A mesh
+ * that is not processed further is written while it is extracted, where
+ * the output allows (extract_stream.h). */
+static int make_mesh(const extract_args *c, extract_run *r, cli_extract_stream *stream)
+{
+    int rc;
+    if (!cli_mesh_steps_any(&c->steps) &&
+        (rc = cli_extract_stream_open(stream, r->out, c->format, c->ascii, &c->world,
+                                      &r->in.data)) != 0)
+        return rc;
+    if ((rc = run_extract(c, r, stream->writer ? &stream->hooks : NULL)) != 0 ||
+        (rc = warn_if_empty(c, r)) != 0)
+        return rc;
+    if (stream->writer)
+        cli_extract_stream_finished(stream, &r->mesh);
+    else if ((rc = cli_world_apply(&c->world, c->format, &r->in.data, c->input, &r->mesh)) !=
+                 0 ||
+             (rc = run_steps(c, r)) != 0)
+        return rc;
+    return c->check ? run_check(c, r) : 0;
+}
+
 /* Extract, process, check and write one level into r->out. */
 static int run_level(const extract_args *c, extract_run *r)
 {
-    int rc;
-    if ((rc = run_extract(c, r)) != 0 || (rc = warn_if_empty(c, r)) != 0 ||
-        (rc = cli_world_apply(&c->world, c->format, &r->in.data, c->input, &r->mesh)) != 0 ||
-        (rc = run_steps(c, r)) != 0)
+    cli_extract_stream stream = {0};
+    int rc = make_mesh(c, r, &stream);
+    if (rc) {
+        cli_extract_stream_abort(&stream);
         return rc;
-    if (c->check && (rc = run_check(c, r)) != 0)
-        return rc;
-    if ((rc = run_write(c, r)) != 0)
+    }
+    if ((rc = run_write(c, r, &stream)) != 0)
         return rc;
     /* The preview and the page of each level are named like its mesh:
      * PNG-LEVEL.png, PAGE-LEVEL.html. */
