@@ -1012,7 +1012,17 @@ isosurf_status isosurf_read_volume(const char *path, const isosurf_read_options 
  * origin; .nrrd with ISOSURF_WRITE_ASCII writes ascii samples; .mha is
  * MetaImage with LOCAL raw data (.mhd, .vtk, .vti and TIFF are read only:
  * UNSUPPORTED). */
-enum { ISOSURF_WRITE_GZIP = 1u << 0, ISOSURF_WRITE_ASCII = 1u << 1 };
+enum {
+    ISOSURF_WRITE_GZIP = 1u << 0,
+    ISOSURF_WRITE_ASCII = 1u << 1,
+    /* isosurf_mesh_stream_open only: the mesh's memory is given back to the
+     * system as its parts are written (whole 2 MiB pages of its arrays,
+     * madvise MADV_DONTNEED), for a caller that needs no more of the mesh
+     * than its counts: the arrays' contents are undefined afterwards. The
+     * page cache then reuses that memory, which on a VM is cheaper than
+     * memory touched for the first time. */
+    ISOSURF_WRITE_RELEASE_MESH = 1u << 2
+};
 
 isosurf_status isosurf_write_volume(const char *path, const isosurf_volume *volume,
                                     isosurf_volume_format format, unsigned flags,
@@ -1068,7 +1078,8 @@ isosurf_status isosurf_write_mesh(const char *path, const isosurf_mesh *mesh,
  * beside `path`, renamed over it at the commit; an abort or a failed commit
  * removes it and leaves `path` as it was. Two threads of its own write
  * and flush to the disk as they go.
- * open: format PLY or AUTO with a .ply path; flags 0. Errors: UNSUPPORTED
+ * open: format PLY or AUTO with a .ply path; flags 0 or
+ * ISOSURF_WRITE_RELEASE_MESH. Errors: UNSUPPORTED
  * (another format, ISOSURF_WRITE_ASCII or GZIP, a path that is a device or
  * FIFO: write those with isosurf_write_mesh), IO, NO_MEMORY.
  * begin: the mesh at its final counts, `space` as the file should name it

@@ -9,8 +9,9 @@
  * isosurf_mesh_stream: the file is byte for byte the one isosurf_write_mesh
  * gives the finished mesh, for every method, with and without normals, at
  * 1 and 3 threads, empty meshes and meshes mapped to a mirrored world in
- * the hooks included; the extraction's mesh is the one it gives without a
- * stream. Failures leave the target as it was and no temporary file: a
+ * the hooks included, and with ISOSURF_WRITE_RELEASE_MESH (whose mesh then
+ * reads as zeros where its pages went back); the extraction's mesh is the
+ * one it gives without a stream. Failures leave the target as it was and no temporary file: a
  * cancelled extraction, a file size limit hit while writing (RLIMIT_FSIZE:
  * "write failed: File too large"), parts never reported; open refuses what
  * it cannot stream (another format, ASCII, a device) and names a folder
@@ -252,10 +253,22 @@ static void check_file_chunks(const isosurf_volume *v, double level, isosurf_met
     isosurf_mesh m;
     CHECK_OK(isosurf_extract(v, level, &o, &m, &err), &err);
     CHECK_OK(isosurf_mesh_stream_commit(s, &err), &err);
+    if (write_flags & ISOSURF_WRITE_RELEASE_MESH) {
+        /* The mesh's pages went back as they were written: most of its
+         * indices read as zeros now; the file is made from a mesh kept. */
+        size_t zero = 0, n = 3 * m.triangle_count;
+        for (size_t i = 0; i < n; i++)
+            zero += m.indices[i] == 0;
+        CHECK_MSG(zero > n / 2, "%s: %zu of %zu indices released", what, zero, n);
+        isosurf_mesh_free(&m);
+        o.stream = NULL;
+        CHECK_OK(isosurf_extract(v, level, &o, &m, &err), &err);
+    }
     CHECK_OK(isosurf_write_mesh(whole, &m, ISOSURF_MESH_FORMAT_PLY, 0, &err), &err);
     CHECK_MSG(same_file(streamed, whole),
               "%s%s: the streamed file differs (%zu against %zu bytes)", what,
-              write_flags ? ", small chunks" : "", test_file_size(streamed),
+              write_flags & ISOSURF_WRITE_STREAM_SMALL_CHUNKS ? ", small chunks" : "",
+              test_file_size(streamed),
               test_file_size(whole));
     isosurf_mesh_free(&m);
 }
@@ -430,6 +443,10 @@ int main(void)
     check_file_chunks(&big.view, 0.0, ISOSURF_METHOD_MC, 0, 2, 0, "gyroid 160, normals");
     check_file_chunks(&big.view, 0.0, ISOSURF_METHOD_MC, ISOSURF_EXTRACT_NO_NORMALS, 2, 0,
                       "gyroid 160, no normals");
+    check_file_chunks(&big.view, 0.0, ISOSURF_METHOD_MC, 0, 2, ISOSURF_WRITE_RELEASE_MESH,
+                      "gyroid 160, normals, released");
+    check_file_chunks(&big.view, 0.0, ISOSURF_METHOD_MC33, ISOSURF_EXTRACT_NO_NORMALS, 3,
+                      ISOSURF_WRITE_RELEASE_MESH, "gyroid 160, no normals, released");
     isosurf_volume_data_free(&big);
     check_world_file(&gyroid);
     check_cancels(&gyroid.view);

@@ -33,10 +33,12 @@
 #include <string.h>
 #include <threads.h>
 #include <unistd.h>
+#include <sys/mman.h>
 
 #define STREAM_PAGE ((uint64_t)4096)
 #define STREAM_CHUNK ((size_t)4 << 20)
 #define STREAM_SMALL_CHUNK ((size_t)4099) /* ISOSURF_WRITE_STREAM_SMALL_CHUNKS */
+#define RELEASE_PAGE ((uintptr_t)2 << 20)  /* a transparent huge page */
 #define FACE_RECORD 13
 
 /* One `ready` report; its vertex and triangle parts join the written
@@ -53,6 +55,8 @@ struct isosurf_mesh_stream {
     char header[ISOSURF_PLY_HEADER_MAX];
     uint64_t header_len, vertex_record, faces_at, split, size;
     size_t chunk; /* STREAM_CHUNK, or STREAM_SMALL_CHUNK for tests */
+    int release;  /* ISOSURF_WRITE_RELEASE_MESH */
+    uint64_t released[3]; /* bytes of positions, normals, indices given back */
 
     mtx_t lock;
     cnd_t wake;          /* the writer: a report, the end, a stop */
@@ -220,6 +224,39 @@ static int write_all(int fd, const unsigned char *p, size_t n, uint64_t at)
     return 0;
 }
 
+/* Gives back the whole 2 MiB pages of `array` from *done up to byte `end`
+ * (ISOSURF_WRITE_RELEASE_MESH); *done becomes the end of the last one. */
+static void release_pages(const void *array, uint64_t *done, uint64_t end)
+{
+    const uintptr_t page = RELEASE_PAGE, base = (uintptr_t)array;
+    uintptr_t lo = (base + *done + page - 1) / page * page, hi = (base + end) / page * page;
+    if (hi > lo) {
+        madvise((void *)lo, hi - lo, MADV_DONTNEED);
+        *done = hi - base;
+    }
+}
+
+/* After file bytes [at, at + n) are written: the arrays' pages that hold
+ * only records written so far. The chunks of each region are written in
+ * order, so what lies before the end of this one is written too, but for
+ * the faces' first bytes, which region 0 writes last: the release of the
+ * indices starts after their triangles. */
+static void release_written(isosurf_mesh_stream *s, uint64_t at, size_t n)
+{
+    uint64_t end = at + n;
+    if (at < s->faces_at) {
+        uint64_t vend = end < s->faces_at ? end : s->faces_at;
+        size_t v = vend > s->header_len ? (size_t)((vend - s->header_len) / s->vertex_record) : 0;
+        release_pages(s->mesh.positions, &s->released[0], 12 * (uint64_t)v);
+        if (s->mesh.normals)
+            release_pages(s->mesh.normals, &s->released[1], 12 * (uint64_t)v);
+    }
+    if (at >= s->split) {
+        uint64_t t = (end - s->faces_at) / FACE_RECORD;
+        release_pages(s->mesh.indices, &s->released[2], 12 * t);
+    }
+}
+
 /* Bytes [at, at + n) of the file, from the stage or, where they are the
  * positions array as it is, from there; then on to the disk. */
 static int write_chunk(isosurf_mesh_stream *s, uint64_t at, size_t n)
@@ -235,6 +272,8 @@ static int write_chunk(isosurf_mesh_stream *s, uint64_t at, size_t n)
     if (!e)
         sync_file_range(s->fd, (off_t)at, (off_t)n, SYNC_FILE_RANGE_WRITE);
 #endif
+    if (!e && s->release)
+        release_written(s, at, n);
     return e;
 }
 
@@ -344,6 +383,7 @@ isosurf_status isosurf_mesh_stream_open(const char *path, isosurf_mesh_format fo
     }
     s->fd = fileno(s->file.fp);
     s->chunk = flags & ISOSURF_WRITE_STREAM_SMALL_CHUNKS ? STREAM_SMALL_CHUNK : STREAM_CHUNK;
+    s->release = (flags & ISOSURF_WRITE_RELEASE_MESH) != 0;
     *out = s;
     return ISOSURF_OK;
 }
@@ -362,6 +402,8 @@ int isosurf_mesh_stream_begin(isosurf_mesh_stream *s, const isosurf_mesh *mesh)
     s->split = page_up(s->faces_at) < s->size ? page_up(s->faces_at) : s->size;
     s->region_pos[0] = 0;
     s->region_pos[1] = s->split;
+    /* The triangles that region 0 writes (the faces' first bytes). */
+    s->released[2] = 12 * ((s->split - s->faces_at + FACE_RECORD - 1) / FACE_RECORD);
     if (thrd_create(&s->writer, writer_main, s) != thrd_success)
         return 1;
     if (thrd_create(&s->flusher, flusher_main, s) != thrd_success) {

@@ -648,8 +648,11 @@ static int run_steps(const extract_args *c, extract_run *r)
 static int make_mesh(const extract_args *c, extract_run *r, cli_extract_stream *stream)
 {
     int rc;
+    /* Only --check, --preview and --view-html look at the mesh after it
+     * is written; without them its memory goes back as it is written. */
+    int release = !c->check && !c->preview && !c->view_html;
     if (!cli_mesh_steps_any(&c->steps) &&
-        (rc = cli_extract_stream_open(stream, r->out, c->format, c->ascii, &c->world,
+        (rc = cli_extract_stream_open(stream, r->out, c->format, c->ascii, release, &c->world,
                                       &r->in.data)) != 0)
         return rc;
     if ((rc = run_extract(c, r, stream->writer ? &stream->hooks : NULL)) != 0 ||

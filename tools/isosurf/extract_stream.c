@@ -29,7 +29,7 @@ static void stream_abandon(void *user)
 }
 
 int cli_extract_stream_open(cli_extract_stream *s, const char *path, isosurf_mesh_format format,
-                            int ascii, const cli_world_options *world,
+                            int ascii, int release, const cli_world_options *world,
                             const isosurf_volume_data *volume)
 {
     memset(s, 0, sizeof *s);
@@ -42,7 +42,8 @@ int cli_extract_stream_open(cli_extract_stream *s, const char *path, isosurf_mes
         isosurf_world_map_init(&s->map, volume, cli_world_convention(world, format), &err) !=
             ISOSURF_OK)
         return 0;
-    isosurf_status st = isosurf_mesh_stream_open(path, format, 0, &s->writer, &err);
+    unsigned flags = release ? ISOSURF_WRITE_RELEASE_MESH : 0;
+    isosurf_status st = isosurf_mesh_stream_open(path, format, flags, &s->writer, &err);
     if (st == ISOSURF_ERR_UNSUPPORTED)
         return 0;
     if (st != ISOSURF_OK)
