@@ -7,7 +7,9 @@
 # run, so no run pays for deleting the previous one (a user who overwrites an
 # output pays that too: printed apart as "overwrite").
 # Environment: BENCH_BUILD (build/bench), BENCH_REPEAT (7), BENCH_THREADS (2),
-# BENCH_N (512), BENCH_METHOD (mc), BENCH_OUT (bench/end_to_end.md).
+# BENCH_N (512), BENCH_METHOD (mc), BENCH_OUT (bench/end_to_end.md),
+# BENCH_BASELINE (another isosurf binary, say an older commit's: its
+# `extract` to a new file joins the rotation as a row of its own).
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BUILD=${BENCH_BUILD:-$ROOT/build/bench}
@@ -46,6 +48,11 @@ for ((r = 0; r < REPEAT; r++)); do
         python3 -c 'import json,sys; d=json.load(sys.stdin); s=d["seconds"]; s["kind"]="extract"; print(json.dumps(s))' >>"$JSONL"
     "$ISOSURF" extract "${ARGS[@]}" -o "$MESH" --json |
         python3 -c 'import json,sys; d=json.load(sys.stdin); s=d["seconds"]; s["kind"]="overwrite"; print(json.dumps(s))' >>"$JSONL"
+    if [ -n "${BENCH_BASELINE:-}" ]; then
+        rm -f "$MESH"
+        "$BENCH_BASELINE" extract "${ARGS[@]}" -o "$MESH" --json |
+            python3 -c 'import json,sys; d=json.load(sys.stdin); s=d["seconds"]; s["kind"]="baseline"; print(json.dumps(s))' >>"$JSONL"
+    fi
 done
 rm -f "$MESH"
 python3 - "$JSONL" "$OUT" "$N" "$METHOD" "$THREADS" "$REPEAT" "$(git -C "$ROOT" rev-parse --short HEAD)" <<'PY'
@@ -64,7 +71,10 @@ lines = [
     "|---|---|---|---|---|---|",
     f"| extraction alone (`isosurf bench`, first) | | {first:.3f} | | | 1.00 |",
 ]
-for kind, label in (("extract", "`isosurf extract` to a new file"), ("overwrite", "`isosurf extract` over an existing file")):
+kinds = [("extract", "`isosurf extract` to a new file"), ("overwrite", "`isosurf extract` over an existing file")]
+if any(r["kind"] == "baseline" for r in rows):
+    kinds.append(("baseline", "baseline (`BENCH_BASELINE`) to a new file"))
+for kind, label in kinds:
     t = med(kind, "total")
     lines.append(f"| {label} | {med(kind, 'load'):.3f} | {med(kind, 'extract'):.3f} | "
                  f"{med(kind, 'write'):.3f} | {t:.3f} | {t / first:.2f} |")
