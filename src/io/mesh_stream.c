@@ -18,12 +18,15 @@
  * chunk is handed to the disk at once (sync_file_range), and a flusher
  * thread calls fdatasync whenever chunks were written since its last one,
  * so the disk's own cache drains during the extraction and the commit waits
- * for the tail only. Measured on the 2-core bench VM, 512^3 gyroid (190 MB):
- * that left 0.03-0.09 s of writing after the extraction against 0.14 s for
- * the whole-mesh writer. O_DIRECT writes (no page-cache copy) were tried
- * and were slower there: one request at a time, 2.5 ms per 4 MiB, and the
- * flushes held them up further (0.17-0.23 s left after the extraction, with
- * 1 to 3 writer threads).
+ * for the tail only. With ISOSURF_WRITE_RELEASE_MESH the arrays' pages that
+ * hold only written records go back to the system, and the page cache of
+ * the chunks after them reuses that memory.
+ *
+ * Measured on the 2-core bench VM, 512^3 gyroid (190 MB, README's
+ * Benchmarks): 0.03-0.06 s left to write after the extraction, against
+ * 0.14 s for the whole-mesh writer after it. O_DIRECT writes (no page-cache
+ * copy) were slower there: one 4 MiB request at a time at 2.5-5 ms each,
+ * 0.17-0.21 s left after the extraction with 1 or 3 writer threads.
  */
 #define _GNU_SOURCE /* sync_file_range */
 #include "mesh_formats.h"
