@@ -13,21 +13,26 @@
  * reads as zeros where its pages went back); the extraction's mesh is the
  * one it gives without a stream. Failures leave the target as it was and no temporary file: a
  * cancelled extraction, a file size limit hit while writing (RLIMIT_FSIZE:
- * "write failed: File too large"), parts never reported; open refuses what
- * it cannot stream (another format, ASCII, a device) and names a folder
- * that does not exist.
+ * "write failed: File too large"), parts never reported, a process killed
+ * while it writes (the temporary is an O_TMPFILE); open refuses what it
+ * cannot stream (another format, ASCII, a device) and names a folder that
+ * does not exist.
  */
+#define _GNU_SOURCE /* O_TMPFILE */
 #include "extract_util.h"
 #include "mesh_formats.h" /* ISOSURF_WRITE_STREAM_SMALL_CHUNKS */
 
 #include <isosurf.h>
 
 #include <dirent.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 static isosurf_volume_data field(isosurf_field_kind kind, size_t n)
 {
@@ -72,6 +77,20 @@ static int leftover_temporaries(void)
     if (d)
         closedir(d);
     return n;
+}
+
+/* Temporaries an earlier run left (one killed, or built with a bug), so that
+ * this run counts its own only. */
+static void remove_old_temporaries(void)
+{
+    DIR *d = opendir(test_tmp_dir());
+    char path[1400];
+    for (struct dirent *e; d && (e = readdir(d));)
+        if (e->d_name[0] == '.' && strstr(e->d_name, ".tmp") != NULL &&
+            snprintf(path, sizeof path, "%s/%s", test_tmp_dir(), e->d_name) < (int)sizeof path)
+            remove(path);
+    if (d)
+        closedir(d);
 }
 
 /* ---- the extraction's side: what the hooks are told -------------------- */
@@ -180,10 +199,14 @@ static void check_reports(const isosurf_volume *v, isosurf_method method, unsign
     rec_free(&r);
 }
 
+/* Cancels in the emit pass. Run with one thread: the calling thread then
+ * reports after every slab and checks before the next, so the cancel always
+ * lands while slabs are left (with several, a busy host can let the other
+ * threads finish the pass before the caller's thread reports). */
 static int cancel_late(void *user, double fraction)
 {
     (void)user;
-    return fraction > 0.75; /* in the emit pass */
+    return fraction > 0.75;
 }
 
 static void check_cancels(const isosurf_volume *v)
@@ -207,7 +230,7 @@ static void check_cancels(const isosurf_volume *v)
     /* Cancelled from the progress callback in the emit pass. */
     memset(&r, 0, sizeof r);
     o.progress = cancel_late;
-    o.threads = 2;
+    o.threads = 1;
     st = isosurf_extract(v, 0.0, &o, &m, &err);
     CHECK_MSG(st == ISOSURF_ERR_CANCELLED && r.begins == 1 && r.abandons == 1,
               "cancel in pass 2: status %d, %d begins, %d abandons", (int)st, r.begins,
@@ -354,7 +377,7 @@ static void check_failures(const isosurf_volume *v)
     isosurf_extract_stream hooks = isosurf_mesh_stream_hooks(s);
     isosurf_extract_options o = {0};
     o.method = ISOSURF_METHOD_MC;
-    o.threads = 2;
+    o.threads = 1;
     o.progress = cancel_late;
     o.stream = &hooks;
     CHECK(isosurf_extract(v, 0.0, &o, &m, &err) == ISOSURF_ERR_CANCELLED);
@@ -365,6 +388,7 @@ static void check_failures(const isosurf_volume *v)
     CHECK_OK(isosurf_mesh_stream_open(target, ISOSURF_MESH_FORMAT_PLY, 0, &s, &err), &err);
     o.progress = NULL;
     o.stream = NULL;
+    o.threads = 2;
     CHECK_OK(isosurf_extract(v, 0.0, &o, &m, &err), &err);
     CHECK(isosurf_mesh_stream_begin(s, &m) == 0);
     isosurf_mesh_stream_ready(s, 0, m.vertex_count / 2, 0, m.triangle_count);
@@ -416,8 +440,59 @@ static void check_failures(const isosurf_volume *v)
     CHECK(leftover_temporaries() == 0);
 }
 
+static int kill_self_late(void *user, double fraction)
+{
+    (void)user;
+    if (fraction > 0.75)
+        raise(SIGKILL);
+    return 0;
+}
+
+/* A process killed while it writes (here in the emit pass, the writer
+ * running) leaves the target as it was and, where the folder takes
+ * O_TMPFILE, no temporary file: it has no name until the commit. Run
+ * before any OpenMP team exists, so the child's fork is safe. */
+static void check_killed_writer(void)
+{
+    int fd = open(test_tmp_dir(), O_TMPFILE | O_WRONLY, 0600);
+    if (fd < 0) {
+        printf("test_mesh_stream: no O_TMPFILE in %s; the killed-writer check is skipped\n",
+               test_tmp_dir());
+        return;
+    }
+    close(fd);
+    const char *target = test_path("killed.ply");
+    test_write_file(target, "old contents", 12);
+    pid_t pid = fork();
+    if (pid == 0) {
+        isosurf_volume_data g = field(ISOSURF_FIELD_GYROID, 64);
+        isosurf_error err;
+        isosurf_mesh_stream *s;
+        if (isosurf_mesh_stream_open(target, ISOSURF_MESH_FORMAT_PLY,
+                                     ISOSURF_WRITE_STREAM_SMALL_CHUNKS, &s, &err))
+            _exit(3);
+        isosurf_extract_stream hooks = isosurf_mesh_stream_hooks(s);
+        isosurf_extract_options o = {0};
+        o.method = ISOSURF_METHOD_MC;
+        o.threads = 1;
+        o.progress = kill_self_late;
+        o.stream = &hooks;
+        isosurf_mesh m;
+        isosurf_extract(&g.view, 0.0, &o, &m, &err);
+        _exit(4); /* not reached: killed in the emit pass */
+    }
+    int status = 0;
+    CHECK(pid > 0 && waitpid(pid, &status, 0) == pid);
+    CHECK_MSG(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL, "the child ended with %d",
+              status);
+    CHECK(test_file_size(target) == 12);
+    CHECK_MSG(leftover_temporaries() == 0, "a killed writer left a temporary file");
+}
+
 int main(void)
 {
+    remove_old_temporaries();
+    check_killed_writer();
     isosurf_volume_data gyroid = field(ISOSURF_FIELD_GYROID, 40);
     isosurf_volume_data noise = field(ISOSURF_FIELD_NOISE, 24);
     isosurf_volume_data sphere = field(ISOSURF_FIELD_SPHERE, 33);

@@ -1,5 +1,5 @@
 /* file_io.c - whole-file reads and atomic (temporary file + rename) output. */
-#define _GNU_SOURCE /* sync_file_range */
+#define _GNU_SOURCE /* sync_file_range, O_TMPFILE, linkat */
 #include "file_io.h"
 
 #include <errno.h>
@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 static char *copy_string(const char *s)
@@ -40,6 +41,64 @@ static isosurf_status open_direct(isosurf_atomic_file *f, const char *path, isos
     return ISOSURF_OK;
 }
 
+/*
+ * An unnamed file (O_TMPFILE, mode 0666 less the umask) in the folder of
+ * `path` (its first dir_len bytes), or -1 where there is none to be had:
+ * no O_TMPFILE in this file system or kernel, or no /proc/self/fd to link
+ * it by at the commit (AT_EMPTY_PATH needs a privilege). The caller then
+ * makes a named one, which also gives the error message if the folder
+ * cannot be written.
+ */
+static int open_unnamed(const char *path, size_t dir_len)
+{
+#if defined(O_TMPFILE) && defined(AT_SYMLINK_FOLLOW)
+    if (access("/proc/self/fd", X_OK) != 0)
+        return -1;
+    char dir[4096];
+    if (dir_len >= sizeof dir)
+        return -1;
+    if (dir_len) {
+        memcpy(dir, path, dir_len);
+        dir[dir_len] = '\0';
+    } else {
+        strcpy(dir, ".");
+    }
+    return open(dir, O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666);
+#else
+    (void)path;
+    (void)dir_len;
+    return -1;
+#endif
+}
+
+/* Gives the unnamed temporary its name (f->tmp_path with the XXXXXX made
+ * unique) so that the commit can rename it over the target. */
+static int link_unnamed(isosurf_atomic_file *f)
+{
+#if defined(O_TMPFILE) && defined(AT_SYMLINK_FOLLOW)
+    char proc[64];
+    snprintf(proc, sizeof proc, "/proc/self/fd/%d", fileno(f->fp));
+    size_t len = strlen(f->tmp_path);
+    static const char digits[] = "abcdefghijklmnopqrstuvwxyz0123456789";
+    uint64_t seed = (uint64_t)time(NULL) ^ ((uint64_t)getpid() << 20) ^ (uintptr_t)f;
+    for (int attempt = 0; attempt < 100; attempt++) {
+        for (size_t i = len - 6; i < len; i++) {
+            seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+            f->tmp_path[i] = digits[(seed >> 33) % 36];
+        }
+        if (linkat(AT_FDCWD, proc, AT_FDCWD, f->tmp_path, AT_SYMLINK_FOLLOW) == 0)
+            return 0;
+        if (errno != EEXIST)
+            return -1;
+    }
+    errno = EEXIST;
+#else
+    (void)f;
+    errno = ENOTSUP;
+#endif
+    return -1;
+}
+
 isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, isosurf_error *err)
 {
     memset(f, 0, sizeof *f);
@@ -61,7 +120,10 @@ isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, iso
         return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
     }
     snprintf(f->tmp_path, tmp_len, "%.*s.%s.tmpXXXXXX", (int)dir_len, path, name);
-    int fd = mkstemp(f->tmp_path);
+    int fd = open_unnamed(path, dir_len);
+    f->unnamed = fd >= 0;
+    if (fd < 0)
+        fd = mkstemp(f->tmp_path);
     if (fd < 0) {
         int e = errno;
         free(f->tmp_path);
@@ -69,10 +131,12 @@ isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, iso
         memset(f, 0, sizeof *f);
         return isosurf_fail(err, ISOSURF_ERR_IO, "%s: cannot create: %s", path, strerror(e));
     }
-    /* mkstemp makes 0600; give the output the usual umask-derived mode. */
-    mode_t mask = umask(0);
-    umask(mask);
-    fchmod(fd, 0666 & ~mask);
+    if (!f->unnamed) {
+        /* mkstemp makes 0600; give the output the usual umask-derived mode. */
+        mode_t mask = umask(0);
+        umask(mask);
+        fchmod(fd, 0666 & ~mask);
+    }
     f->fp = fdopen(fd, "wb");
     if (!f->fp) {
         int e = errno;
@@ -144,6 +208,14 @@ isosurf_status isosurf_atomic_commit(isosurf_atomic_file *f, isosurf_error *err)
         ok = 0;
         e = errno;
     }
+    if (ok && f->unnamed) {
+        if (link_unnamed(f) != 0) {
+            ok = 0;
+            e = errno;
+        } else {
+            f->unnamed = 0; /* named now: removed below if the rename fails */
+        }
+    }
     if (fclose(f->fp) != 0 && ok) {
         ok = 0;
         e = errno;
@@ -155,7 +227,7 @@ isosurf_status isosurf_atomic_commit(isosurf_atomic_file *f, isosurf_error *err)
     }
     isosurf_status st = ISOSURF_OK;
     if (!ok) {
-        if (f->tmp_path)
+        if (f->tmp_path && !f->unnamed)
             unlink(f->tmp_path);
         st = isosurf_fail(err, ISOSURF_ERR_IO, "%s: write failed: %s", f->final_path,
                           f->failed ? "earlier write error" : strerror(e));
@@ -170,7 +242,7 @@ void isosurf_atomic_abort(isosurf_atomic_file *f)
 {
     if (f->fp)
         fclose(f->fp);
-    if (f->tmp_path)
+    if (f->tmp_path && !f->unnamed)
         unlink(f->tmp_path);
     free(f->tmp_path);
     free(f->final_path);

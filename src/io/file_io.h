@@ -14,17 +14,21 @@
 typedef struct isosurf_atomic_file {
     FILE *fp;
     char *final_path; /* malloc'ed copies */
-    char *tmp_path;
+    char *tmp_path;   /* the temporary's name (O_TMPFILE: the name it is linked to at commit) */
+    int unnamed;      /* an O_TMPFILE: no name until the commit links it */
     int failed;       /* a write failed; commit will refuse */
     int direct;       /* the target is a device or FIFO, written in place */
     uint64_t written;    /* bytes handed to fp */
     uint64_t writeback;  /* bytes before this offset have been sent to the disk */
 } isosurf_atomic_file;
 
-/* Creates "<dir>/.<name>.tmpXXXXXX" beside `path`. A `path` that exists and
- * is neither a regular file nor a folder (/dev/null, /dev/full, /dev/stdout,
- * a FIFO) is written in place instead: renaming over a device node would
- * replace it. */
+/* Creates the output's temporary file in the folder of `path`: where the
+ * file system takes O_TMPFILE, an unnamed one (a process that dies before
+ * the commit leaves nothing behind), linked at the commit as
+ * "<dir>/.<name>.tmpXXXXXX" and renamed at once; else that name itself. A
+ * `path` that exists and is neither a regular file nor a folder (/dev/null,
+ * /dev/full, /dev/stdout, a FIFO) is written in place instead: renaming over
+ * a device node would replace it. */
 isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, isosurf_error *err);
 /* Writes bytes; on failure records it, and returns ISOSURF_ERR_IO naming the
  * final path. */
