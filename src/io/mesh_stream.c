@@ -41,6 +41,7 @@
 #define STREAM_PAGE ((uint64_t)4096)
 #define STREAM_CHUNK ((size_t)4 << 20)
 #define STREAM_SMALL_CHUNK ((size_t)4099) /* ISOSURF_WRITE_STREAM_SMALL_CHUNKS */
+#define STREAM_STAGE ((size_t)256 << 10) /* bytes converted per pwrite */
 #define RELEASE_PAGE ((uintptr_t)2 << 20)  /* a transparent huge page */
 #define FACE_RECORD 13
 
@@ -72,7 +73,7 @@ struct isosurf_mesh_stream {
     int begun, threads_started, closing, stop, writer_done;
     int error; /* errno of the first failure; 0: none */
     thrd_t writer, flusher;
-    unsigned char *stage; /* STREAM_CHUNK bytes */
+    unsigned char *stage; /* STREAM_STAGE bytes */
 };
 
 static uint64_t page_up(uint64_t n) { return (n + STREAM_PAGE - 1) / STREAM_PAGE * STREAM_PAGE; }
@@ -260,17 +261,44 @@ static void release_written(isosurf_mesh_stream *s, uint64_t at, size_t n)
     }
 }
 
-/* Bytes [at, at + n) of the file, from the stage or, where they are the
- * positions array as it is, from there; then on to the disk. */
+/* Where the file's bytes from `at` (before `end`) are the positions array
+ * as it is: a pointer to them, and *n how many run on; NULL where they are
+ * not (the header, faces, normals, a big-endian host), and *n how many
+ * bytes up to the next that are. */
+static const unsigned char *direct_bytes(const isosurf_mesh_stream *s, uint64_t at, uint64_t end,
+                                         size_t *n)
+{
+    int direct = !s->mesh.normals && isosurf_host_little_endian();
+    if (direct && at >= s->header_len && at < s->faces_at) {
+        *n = (size_t)((end < s->faces_at ? end : s->faces_at) - at);
+        return (const unsigned char *)s->mesh.positions + (at - s->header_len);
+    }
+    *n = (size_t)(end - at);
+    if (direct && at < s->header_len && end > s->header_len)
+        *n = (size_t)(s->header_len - at);
+    return NULL;
+}
+
+/* Bytes [at, at + n) of the file onto the disk: what the positions array
+ * holds as it is straight from there, the rest through the stage, a piece
+ * of STREAM_STAGE at a time. A stage this small stays in the core's cache
+ * from the conversion to the kernel's copy, and its first touch is cheap:
+ * a 4 MiB stage took the bench VM 18-23 ms to fill the first time, while
+ * the disk waited. */
 static int write_chunk(isosurf_mesh_stream *s, uint64_t at, size_t n)
 {
-    const unsigned char *p = s->stage;
-    if (at >= s->header_len && at + n <= s->faces_at && !s->mesh.normals &&
-        isosurf_host_little_endian())
-        p = (const unsigned char *)s->mesh.positions + (at - s->header_len);
-    else
-        file_bytes(s, at, n, s->stage);
-    int e = write_all(s->fd, p, n, at);
+    int e = 0;
+    for (uint64_t pos = at, end = at + n; pos < end && !e;) {
+        size_t k;
+        const unsigned char *p = direct_bytes(s, pos, end, &k);
+        if (!p) {
+            k = k < STREAM_STAGE ? k : STREAM_STAGE;
+            file_bytes(s, pos, k, s->stage);
+            p = s->stage;
+        }
+        e = write_all(s->fd, p, k, pos);
+        pos += k;
+    }
 #ifdef SYNC_FILE_RANGE_WRITE
     if (!e)
         sync_file_range(s->fd, (off_t)at, (off_t)n, SYNC_FILE_RANGE_WRITE);
@@ -356,7 +384,7 @@ isosurf_status isosurf_mesh_stream_open(const char *path, isosurf_mesh_format fo
                       ISOSURF_ERR_UNSUPPORTED,
                       "%s: only binary PLY is written while extracting (not ASCII or gzip)", path);
     isosurf_mesh_stream *s = calloc(1, sizeof *s);
-    unsigned char *stage = malloc(STREAM_CHUNK);
+    unsigned char *stage = malloc(STREAM_STAGE);
     if (!s || !stage || mtx_init(&s->lock, mtx_plain) != thrd_success) {
         free(s);
         free(stage);
