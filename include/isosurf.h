@@ -1021,7 +1021,14 @@ enum {
      * than its counts: the arrays' contents are undefined afterwards. The
      * page cache then reuses that memory, which on a VM is cheaper than
      * memory touched for the first time. */
-    ISOSURF_WRITE_RELEASE_MESH = 1u << 2
+    ISOSURF_WRITE_RELEASE_MESH = 1u << 2,
+    /* Mesh, label mesh and volume writers and isosurf_mesh_stream_open: the
+     * commit does not wait for the disk (no fsync, no early writeback). The
+     * file is still renamed into place only once the system has all of its
+     * bytes, so a failed or killed writer leaves no partial file; but a
+     * crash of the system soon after may leave it empty or cut short. For
+     * output that can be made again, on disks where the wait is long. */
+    ISOSURF_WRITE_NO_SYNC = 1u << 3
 };
 
 isosurf_status isosurf_write_volume(const char *path, const isosurf_volume *volume,
@@ -1078,8 +1085,8 @@ isosurf_status isosurf_write_mesh(const char *path, const isosurf_mesh *mesh,
  * beside `path`, renamed over it at the commit; an abort or a failed commit
  * removes it and leaves `path` as it was. Two threads of its own write
  * and flush to the disk as they go.
- * open: format PLY or AUTO with a .ply path; flags 0 or
- * ISOSURF_WRITE_RELEASE_MESH. Errors: UNSUPPORTED
+ * open: format PLY or AUTO with a .ply path; flags 0,
+ * ISOSURF_WRITE_RELEASE_MESH, ISOSURF_WRITE_NO_SYNC. Errors: UNSUPPORTED
  * (another format, ISOSURF_WRITE_ASCII or GZIP, a path that is a device or
  * FIFO: write those with isosurf_write_mesh), IO, NO_MEMORY.
  * begin: the mesh at its final counts, `space` as the file should name it

@@ -50,23 +50,6 @@ static int same_mesh(const isosurf_mesh *a, const isosurf_mesh *b)
            memcmp(a->indices, b->indices, t) == 0;
 }
 
-static int same_file(const char *a, const char *b)
-{
-    size_t na = test_file_size(a), nb = test_file_size(b);
-    if (na == (size_t)-1 || na != nb)
-        return 0;
-    FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
-    int same = fa && fb;
-    char x[65536], y[65536];
-    for (size_t n; same && (n = fread(x, 1, sizeof x, fa)) > 0;)
-        same = fread(y, 1, n, fb) == n && memcmp(x, y, n) == 0;
-    if (fa)
-        fclose(fa);
-    if (fb)
-        fclose(fb);
-    return same;
-}
-
 /* Temporary files of the atomic writers left in the test folder. */
 static int leftover_temporaries(void)
 {
@@ -288,7 +271,7 @@ static void check_file_chunks(const isosurf_volume *v, double level, isosurf_met
         CHECK_OK(isosurf_extract(v, level, &o, &m, &err), &err);
     }
     CHECK_OK(isosurf_write_mesh(whole, &m, ISOSURF_MESH_FORMAT_PLY, 0, &err), &err);
-    CHECK_MSG(same_file(streamed, whole),
+    CHECK_MSG(test_same_file(streamed, whole),
               "%s%s: the streamed file differs (%zu against %zu bytes)", what,
               write_flags & ISOSURF_WRITE_STREAM_SMALL_CHUNKS ? ", small chunks" : "",
               test_file_size(streamed),
@@ -358,7 +341,7 @@ static void check_world_file(isosurf_volume_data *vol)
     CHECK_OK(isosurf_mesh_to_world(&plain, vol, ISOSURF_SPACE_LPS, &err), &err);
     CHECK_MSG(same_mesh(&m, &plain), "world: the parts mapped differ from the mesh mapped");
     CHECK_OK(isosurf_write_mesh(whole, &plain, ISOSURF_MESH_FORMAT_PLY, 0, &err), &err);
-    CHECK_MSG(same_file(streamed, whole), "world: the streamed file differs");
+    CHECK_MSG(test_same_file(streamed, whole), "world: the streamed file differs");
     isosurf_mesh_free(&m);
     isosurf_mesh_free(&plain);
     vol->space = ISOSURF_SPACE_UNKNOWN;

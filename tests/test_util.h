@@ -114,6 +114,24 @@ static inline int test_file_exists(const char *path)
     return test_file_size(path) != (size_t)-1;
 }
 
+/* 1 when both files exist and hold the same bytes. */
+static inline int test_same_file(const char *a, const char *b)
+{
+    size_t na = test_file_size(a), nb = test_file_size(b);
+    if (na == (size_t)-1 || na != nb)
+        return 0;
+    FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
+    int same = fa && fb;
+    char x[65536], y[65536];
+    for (size_t n; same && (n = fread(x, 1, sizeof x, fa)) > 0;)
+        same = fread(y, 1, n, fb) == n && memcmp(x, y, n) == 0;
+    if (fa)
+        fclose(fa);
+    if (fb)
+        fclose(fb);
+    return same;
+}
+
 /* Prints the summary and returns the process exit status. */
 static inline int test_finish(const char *name)
 {

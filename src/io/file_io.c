@@ -158,7 +158,7 @@ isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, iso
 static void start_writeback(isosurf_atomic_file *f)
 {
 #ifdef SYNC_FILE_RANGE_WRITE
-    if (f->direct || f->written - f->writeback < WRITEBACK_STEP)
+    if (f->direct || f->no_sync || f->written - f->writeback < WRITEBACK_STEP)
         return;
     sync_file_range(fileno(f->fp), (off_t)f->writeback, (off_t)(f->written - f->writeback),
                     SYNC_FILE_RANGE_WRITE);
@@ -204,7 +204,7 @@ isosurf_status isosurf_atomic_commit(isosurf_atomic_file *f, isosurf_error *err)
 {
     int ok = !f->failed && fflush(f->fp) == 0 && !ferror(f->fp);
     int e = errno;
-    if (ok && !f->direct && fsync(fileno(f->fp)) != 0 && errno != EINVAL && errno != EROFS) {
+    if (ok && !f->direct && !f->no_sync && fsync(fileno(f->fp)) != 0 && errno != EINVAL && errno != EROFS) {
         ok = 0;
         e = errno;
     }

@@ -18,6 +18,7 @@ typedef struct isosurf_atomic_file {
     int unnamed;      /* an O_TMPFILE: no name until the commit links it */
     int failed;       /* a write failed; commit will refuse */
     int direct;       /* the target is a device or FIFO, written in place */
+    int no_sync;      /* ISOSURF_WRITE_NO_SYNC: the commit does not wait for the disk */
     uint64_t written;    /* bytes handed to fp */
     uint64_t writeback;  /* bytes before this offset have been sent to the disk */
 } isosurf_atomic_file;
@@ -37,7 +38,8 @@ isosurf_status isosurf_atomic_write(isosurf_atomic_file *f, const void *data, si
 /* printf into the file (same error handling as isosurf_atomic_write). */
 isosurf_status isosurf_atomic_printf(isosurf_atomic_file *f, isosurf_error *err, const char *fmt,
                                      ...) ISOSURF_PRINTF(3, 4);
-/* Flushes, syncs, closes and renames onto the final path. On any failure
+/* Flushes, syncs (unless no_sync, which a writer sets after the open),
+ * closes and renames onto the final path. On any failure
  * the temporary file is removed, the final path is untouched, and IO is
  * returned. The struct is released either way. */
 isosurf_status isosurf_atomic_commit(isosurf_atomic_file *f, isosurf_error *err);

@@ -70,7 +70,7 @@ struct isosurf_mesh_stream {
     size_t vertices_ready, triangles_ready; /* the reported prefixes */
     uint64_t region_pos[2]; /* next offset each region writes (writer's) */
     uint64_t written, synced; /* bytes handed to the file and flushed */
-    int begun, threads_started, closing, stop, writer_done;
+    int begun, threads_started, flusher_started, closing, stop, writer_done;
     int error; /* errno of the first failure; 0: none */
     thrd_t writer, flusher;
     unsigned char *stage; /* STREAM_STAGE bytes */
@@ -300,7 +300,7 @@ static int write_chunk(isosurf_mesh_stream *s, uint64_t at, size_t n)
         pos += k;
     }
 #ifdef SYNC_FILE_RANGE_WRITE
-    if (!e)
+    if (!e && !s->file.no_sync)
         sync_file_range(s->fd, (off_t)at, (off_t)n, SYNC_FILE_RANGE_WRITE);
 #endif
     if (!e && s->release)
@@ -415,6 +415,7 @@ isosurf_status isosurf_mesh_stream_open(const char *path, isosurf_mesh_format fo
     s->fd = fileno(s->file.fp);
     s->chunk = flags & ISOSURF_WRITE_STREAM_SMALL_CHUNKS ? STREAM_SMALL_CHUNK : STREAM_CHUNK;
     s->release = (flags & ISOSURF_WRITE_RELEASE_MESH) != 0;
+    s->file.no_sync = (flags & ISOSURF_WRITE_NO_SYNC) != 0;
     *out = s;
     return ISOSURF_OK;
 }
@@ -437,7 +438,9 @@ int isosurf_mesh_stream_begin(isosurf_mesh_stream *s, const isosurf_mesh *mesh)
     s->released[2] = 12 * ((s->split - s->faces_at + FACE_RECORD - 1) / FACE_RECORD);
     if (thrd_create(&s->writer, writer_main, s) != thrd_success)
         return 1;
-    if (thrd_create(&s->flusher, flusher_main, s) != thrd_success) {
+    /* ISOSURF_WRITE_NO_SYNC: no flusher; the writer only fills the page cache. */
+    s->flusher_started = !s->file.no_sync;
+    if (s->flusher_started && thrd_create(&s->flusher, flusher_main, s) != thrd_success) {
         mtx_lock(&s->lock);
         s->stop = 1;
         cnd_broadcast(&s->wake);
@@ -483,8 +486,9 @@ static void end_threads(isosurf_mesh_stream *s, int stop)
     cnd_broadcast(&s->flush_wake);
     mtx_unlock(&s->lock);
     thrd_join(s->writer, NULL);
-    thrd_join(s->flusher, NULL);
-    s->threads_started = 0;
+    if (s->flusher_started)
+        thrd_join(s->flusher, NULL);
+    s->threads_started = s->flusher_started = 0;
 }
 
 void isosurf_mesh_stream_abandon(isosurf_mesh_stream *s)

@@ -37,6 +37,19 @@ done
 run extract gen:gyroid:40 -o "$T/g1.ply" --threads 1 --quiet
 run extract gen:gyroid:40 -o "$T/g3.ply" --threads 3 --quiet
 if cmp -s "$T/g1.ply" "$T/g3.ply"; then pass; else fail "gyroid --threads 1 and 3 differ"; fi
+# --no-sync writes the same bytes (streamed .ply, whole-mesh .stl, several levels;
+# tests/test_write_sync.c checks what it leaves to the disk.
+for ext in ply stl; do
+    run extract gen:torus:40 -o "$T/ns.$ext" --threads 2 --no-sync --quiet
+    expect_rc 0 "--no-sync .$ext"
+    if cmp -s "$T/t2.$ext" "$T/ns.$ext"; then pass; else fail "--no-sync differs (.$ext)"; fi
+done
+run extract gen:torus:40 -o "$T/ns-levels.ply" -l 0.2,0.4 --no-sync --quiet
+expect_rc 0 "--no-sync with several levels"
+run extract gen:torus:40 -o "$T/s-levels.ply" -l 0.2,0.4 --quiet
+for l in 0.2 0.4; do
+    if cmp -s "$T/s-levels-$l.ply" "$T/ns-levels-$l.ply"; then pass; else fail "--no-sync differs (level $l)"; fi
+done
 run extract gen:sphere:24 -o "$T/th.ply" --threads 3 --json
 jcheck "threads reported" 'd["threads"] in (1, 3)'
 

@@ -34,6 +34,9 @@ expect_rc 0 "check reads a label PLY"
 jcheck "label PLY read" 'd["triangles"] > 0 and d["boundary_edges"] == 0'
 
 # One closed file per label.
+run extract "$T/boxes.raw" "${RAW[@]}" --labels -o "$T/boxes_ns.ply" --no-sync
+expect_rc 0 "labels --no-sync"
+if cmp -s "$T/boxes.ply" "$T/boxes_ns.ply"; then pass; else fail "labels --no-sync differs"; fi
 run extract "$T/boxes.raw" "${RAW[@]}" --split-labels -o "$T/split.ply"
 expect_rc 0 "split labels"
 for l in 1 2; do

@@ -75,6 +75,9 @@ run extract gen:torus:40 -o "$T/torus.stl" --quiet
 run process "$T/torus.stl" -o "$T/torus_p.ply" --weld 0 --orient --smooth taubin:10 --normals --check --json --quiet
 expect_rc 0 "process torus"
 jcheck "torus processed" 'd["check"]["closed"] and d["check"]["genus"] == 1 and d["normals"] and d["process"]["flipped_triangles"] == 0'
+run process "$T/torus.stl" -o "$T/torus_ns.ply" --weld 0 --orient --smooth taubin:10 --normals --no-sync --quiet
+expect_rc 0 "process --no-sync"
+if cmp -s "$T/torus_p.ply" "$T/torus_ns.ply"; then pass; else fail "process --no-sync differs"; fi
 run process "$T/torus_p.ply" -o "$T/torus_p.obj" --no-normals --json --quiet
 jcheck "no normals" 'd["normals"] is False'
 if grep -q '^vn' "$T/torus_p.obj"; then fail "normals written with --no-normals"; else pass; fi

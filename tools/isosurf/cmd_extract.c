@@ -40,7 +40,8 @@ typedef struct extract_args {
     unsigned flags; /* ISOSURF_EXTRACT_* */
     size_t max_memory; /* --max-memory, else MemAvailable; 0: unknown, no limit */
     int max_memory_given;
-    int ascii, check, json, quiet;
+    unsigned write_flags; /* --ascii, --no-sync: ISOSURF_WRITE_* */
+    int check, json, quiet;
     isosurf_mesh_format format;
     cli_input_options in;
     cli_mesh_steps steps; /* --smooth, --min-component-triangles, ... */
@@ -233,7 +234,7 @@ static int parse_flag(extract_args *c, cli_args *a, const char *arg)
 {
     static const char *const names[] = {"--no-normals", "--invert", "--ascii", "--check",
                                         "--json", "--quiet", "-q", "--dc-clamp", "--cap",
-                                        "--labels", "--split-labels"};
+                                        "--labels", "--split-labels", "--no-sync"};
     size_t n = sizeof names / sizeof names[0], which = n;
     for (size_t i = 0; i < n; i++)
         if (strcmp(arg, names[i]) == 0)
@@ -245,13 +246,14 @@ static int parse_flag(extract_args *c, cli_args *a, const char *arg)
     switch (which) {
     case 0: c->flags |= ISOSURF_EXTRACT_NO_NORMALS; break;
     case 1: c->flags |= ISOSURF_EXTRACT_INVERT; break;
-    case 2: c->ascii = 1; break;
+    case 2: c->write_flags |= ISOSURF_WRITE_ASCII; break;
     case 3: c->check = 1; break;
     case 4: c->json = 1; break;
     case 7: c->dc_clamp = 1; break;
     case 8: c->flags |= ISOSURF_EXTRACT_CAP; break;
     case 9: c->labels = 1; break;
     case 10: c->labels = c->lab.split = 1; break;
+    case 11: c->write_flags |= ISOSURF_WRITE_NO_SYNC; break;
     default: c->quiet = 1; break;
     }
     return 0;
@@ -486,8 +488,7 @@ static int run_write(const extract_args *c, extract_run *r, cli_extract_stream *
         return rc;
     }
     isosurf_error err = {0};
-    unsigned flags = c->ascii ? ISOSURF_WRITE_ASCII : 0;
-    if (isosurf_write_mesh(r->out, &r->mesh, c->format, flags, &err) != ISOSURF_OK)
+    if (isosurf_write_mesh(r->out, &r->mesh, c->format, c->write_flags, &err) != ISOSURF_OK)
         return cli_fail_error(r->out, &err);
     r->t_write = cli_now() - t0;
     return 0;
@@ -650,9 +651,11 @@ static int make_mesh(const extract_args *c, extract_run *r, cli_extract_stream *
     int rc;
     /* Only --check, --preview and --view-html look at the mesh after it
      * is written; without them its memory goes back as it is written. */
-    int release = !c->check && !c->preview && !c->view_html;
+    unsigned flags = c->write_flags;
+    if (!c->check && !c->preview && !c->view_html)
+        flags |= ISOSURF_WRITE_RELEASE_MESH;
     if (!cli_mesh_steps_any(&c->steps) &&
-        (rc = cli_extract_stream_open(stream, r->out, c->format, c->ascii, release, &c->world,
+        (rc = cli_extract_stream_open(stream, r->out, c->format, flags, &c->world,
                                       &r->in.data)) != 0)
         return rc;
     if ((rc = run_extract(c, r, stream->writer ? &stream->hooks : NULL)) != 0 ||
@@ -762,7 +765,7 @@ static int run(const extract_args *c, extract_run *r)
         la.input = c->input;
         la.out = c->out;
         la.format = c->format;
-        la.ascii = c->ascii;
+        la.write_flags = c->write_flags;
         la.check = c->check;
         la.json = c->json;
         la.quiet = c->quiet;

@@ -8,7 +8,8 @@
 
 typedef struct process_args {
     const char *input, *out;
-    int ascii, check, json, quiet, normals, no_normals;
+    unsigned write_flags; /* --ascii, --no-sync: ISOSURF_WRITE_* */
+    int check, json, quiet, normals, no_normals;
     int threads;
     isosurf_mesh_format format;
     cli_mesh_steps steps;
@@ -23,7 +24,7 @@ static int output_format(const char *path, isosurf_mesh_format *out)
 static int parse_flag(process_args *c, cli_args *a, const char *arg)
 {
     static const char *const names[] = {"--ascii", "--check", "--json", "--quiet", "-q",
-                                        "--normals", "--no-normals"};
+                                        "--normals", "--no-normals", "--no-sync"};
     size_t n = sizeof names / sizeof names[0], which = n;
     for (size_t i = 0; i < n; i++)
         if (strcmp(arg, names[i]) == 0)
@@ -33,11 +34,12 @@ static int parse_flag(process_args *c, cli_args *a, const char *arg)
     if (!cli_args_flag(a))
         return CLI_USAGE;
     switch (which) {
-    case 0: c->ascii = 1; break;
+    case 0: c->write_flags |= ISOSURF_WRITE_ASCII; break;
     case 1: c->check = 1; break;
     case 2: c->json = 1; break;
     case 5: c->normals = 1; break;
     case 6: c->no_normals = 1; break;
+    case 7: c->write_flags |= ISOSURF_WRITE_NO_SYNC; break;
     default: c->quiet = 1; break;
     }
     return 0;
@@ -147,7 +149,7 @@ static int run(const process_args *c, process_run *r)
     if (c->check && isosurf_mesh_check(&r->mesh, &r->report, NULL, &err) != ISOSURF_OK)
         return cli_fail_error(c->input, &err);
     double tw = cli_now();
-    unsigned flags = c->ascii ? ISOSURF_WRITE_ASCII : 0;
+    unsigned flags = c->write_flags;
     /* --no-normals: write a view without them (the mesh still frees them). */
     isosurf_mesh view = r->mesh;
     if (c->no_normals)

@@ -77,7 +77,7 @@ static int write_split(const cli_labels_args *a, const isosurf_label_mesh *m)
 {
     char path[LABELS_PATH_MAX];
     isosurf_error err = {0};
-    unsigned flags = a->ascii ? ISOSURF_WRITE_ASCII : 0;
+    unsigned flags = a->write_flags;
     for (size_t i = 0; i < m->label_count; i++) {
         if (!label_path(a->out, m->labels[i], path, sizeof path))
             return cli_fail("extract: %s: the output name for label %d is too long", a->out,
@@ -220,7 +220,7 @@ int cli_extract_labels(const cli_labels_args *a, const isosurf_volume_data *volu
     if (!rc && a->split) {
         rc = write_split(a, &m);
     } else if (!rc) {
-        unsigned flags = a->ascii ? ISOSURF_WRITE_ASCII : 0;
+        unsigned flags = a->write_flags;
         if (a->format != ISOSURF_MESH_FORMAT_PLY && a->format != ISOSURF_MESH_FORMAT_VTP)
             cli_note(a->quiet || a->json,
                      "%s: .%s holds the geometry only; the label pairs need .ply or .vtp",

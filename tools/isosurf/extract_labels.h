@@ -14,7 +14,8 @@
 typedef struct cli_labels_args {
     const char *input, *out;
     isosurf_mesh_format format;
-    int ascii, check, json, quiet, threads;
+    unsigned write_flags; /* --ascii, --no-sync: ISOSURF_WRITE_* */
+    int check, json, quiet, threads;
     int split;                          /* --split-labels: one file per label */
     int32_t background;                 /* --background N (default 0) */
     unsigned relax;                     /* --relax N: relaxation iterations */

@@ -29,11 +29,11 @@ static void stream_abandon(void *user)
 }
 
 int cli_extract_stream_open(cli_extract_stream *s, const char *path, isosurf_mesh_format format,
-                            int ascii, int release, const cli_world_options *world,
+                            unsigned flags, const cli_world_options *world,
                             const isosurf_volume_data *volume)
 {
     memset(s, 0, sizeof *s);
-    if (format != ISOSURF_MESH_FORMAT_PLY || ascii)
+    if (format != ISOSURF_MESH_FORMAT_PLY || (flags & ISOSURF_WRITE_ASCII))
         return 0;
     isosurf_error err = {0};
     /* A map that cannot be made fails after the extraction, as it does
@@ -42,8 +42,9 @@ int cli_extract_stream_open(cli_extract_stream *s, const char *path, isosurf_mes
         isosurf_world_map_init(&s->map, volume, cli_world_convention(world, format), &err) !=
             ISOSURF_OK)
         return 0;
-    unsigned flags = release ? ISOSURF_WRITE_RELEASE_MESH : 0;
-    isosurf_status st = isosurf_mesh_stream_open(path, format, flags, &s->writer, &err);
+    isosurf_status st = isosurf_mesh_stream_open(
+        path, format, flags & (ISOSURF_WRITE_RELEASE_MESH | ISOSURF_WRITE_NO_SYNC), &s->writer,
+        &err);
     if (st == ISOSURF_ERR_UNSUPPORTED)
         return 0;
     if (st != ISOSURF_OK)

@@ -19,13 +19,13 @@ typedef struct cli_extract_stream {
 } cli_extract_stream;
 
 /* Opens the stream for `path` when this output can be written so: binary
- * PLY to a regular file, with the world map the volume has. `release`: the
- * mesh is not used after it is written, beyond its counts
- * (ISOSURF_WRITE_RELEASE_MESH). Returns 0 with s->writer set, 0 with
+ * PLY to a regular file, with the world map the volume has. `flags`:
+ * ISOSURF_WRITE_* (ASCII: no stream; RELEASE_MESH: the mesh is not used
+ * after it is written, beyond its counts; NO_SYNC). Returns 0 with s->writer set, 0 with
  * s->writer NULL (write the mesh afterwards, as usual), or CLI_FAIL after
  * printing (the file cannot be created). */
 int cli_extract_stream_open(cli_extract_stream *s, const char *path, isosurf_mesh_format format,
-                            int ascii, int release, const cli_world_options *world,
+                            unsigned flags, const cli_world_options *world,
                             const isosurf_volume_data *volume);
 
 /* After a successful extraction: the mesh's space as the stream wrote it,

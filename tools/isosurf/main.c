@@ -22,8 +22,8 @@ typedef struct cli_command {
 static const cli_command commands[] = {
     {"extract", cli_cmd_extract, "extract an isosurface from a volume into a mesh file",
      "extract INPUT -o OUT [-l LEVEL[,LEVEL...]] [-m METHOD] [--threads N] [--no-normals]\n"
-     "               [--invert] [--spacing SX,SY,SZ] [--ascii] [--check] [--json] [--quiet]\n"
-     "               [--max-memory SIZE] [--cap] [--roi X0:X1,Y0:Y1,Z0:Z1] [--step N]\n"
+     "               [--invert] [--spacing SX,SY,SZ] [--ascii] [--no-sync] [--check] [--json]\n"
+     "               [--quiet] [--max-memory SIZE] [--cap] [--roi X0:X1,Y0:Y1,Z0:Z1] [--step N]\n"
      "               [--space world|index] [--world-convention lps|ras]\n"
      "               [--preview OUT.png [--size WxH] [--view V] [--color C]]\n"
      "               [--view-html PAGE.html]\n"
@@ -87,6 +87,10 @@ static const cli_command commands[] = {
      "  --no-normals         write no vertex normals\n"
      "  --invert             inside is f < LEVEL (e.g. signed distance, negative inside)\n"
      "  --ascii              ASCII STL or PLY instead of binary (OBJ is always text)\n"
+     "  --no-sync            do not wait for the disk: the output is renamed into place\n"
+     "                       once the system has all of it (never partial if isosurf\n"
+     "                       fails), without the fsync that keeps it through a power\n"
+     "                       loss. For output that can be made again\n"
      "  --check              run the mesh check on the result and print it\n"
      "  --json               print one JSON object on stdout: input, dims, dtype, spacing,\n"
      "                       origin, level, level_source (option|field|otsu), method,\n"
@@ -136,13 +140,14 @@ static const cli_command commands[] = {
      0},
     {"process", cli_cmd_process, "process a mesh file: weld, clean, orient, smooth, decimate",
      "process IN -o OUT [mesh processing options] [--threads N] [--normals|--no-normals]\n"
-     "               [--ascii] [--check] [--json] [--quiet]\n",
+     "               [--ascii] [--no-sync] [--check] [--json] [--quiet]\n",
      "  IN, OUT              .stl .obj .ply files; OUT also .glb .vtp .gii (formats from\n"
      "                       the extensions)\n"
      "  --threads N          0 (the default): all cores; output is identical for every N\n"
      "  --normals            compute area-weighted normals (else kept only if IN has them)\n"
      "  --no-normals         write no normals\n"
      "  --ascii              ASCII STL or PLY\n"
+     "  --no-sync            do not wait for the disk (see `isosurf help extract`)\n"
      "  --check              run the mesh check on the result and print it\n"
      "  --json               print one JSON object on stdout: input, output, vertices,\n"
      "                       triangles, normals, process {vertices_before, triangles_before,\n"
