@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # bench/end_to_end.sh - issue 4's end-to-end target: `isosurf extract` on a
 # 512^3 file (read, extract, write the PLY, durably) against the extraction
-# alone (`isosurf bench`'s first extraction: a fresh process, like the CLI's).
+# alone (`isosurf bench`'s first extraction: a fresh process, like the CLI's),
+# and with --no-sync (the same file, not waited for on the disk).
 # Alternates the two BENCH_REPEAT times and prints the medians, the CLI's own
 # phase times (--json) and the ratio. The output file is removed before each
 # run, so no run pays for deleting the previous one (a user who overwrites an
@@ -48,6 +49,9 @@ for ((r = 0; r < REPEAT; r++)); do
         python3 -c 'import json,sys; d=json.load(sys.stdin); s=d["seconds"]; s["kind"]="extract"; print(json.dumps(s))' >>"$JSONL"
     "$ISOSURF" extract "${ARGS[@]}" -o "$MESH" --json |
         python3 -c 'import json,sys; d=json.load(sys.stdin); s=d["seconds"]; s["kind"]="overwrite"; print(json.dumps(s))' >>"$JSONL"
+    rm -f "$MESH"
+    "$ISOSURF" extract "${ARGS[@]}" -o "$MESH" --no-sync --json |
+        python3 -c 'import json,sys; d=json.load(sys.stdin); s=d["seconds"]; s["kind"]="no_sync"; print(json.dumps(s))' >>"$JSONL"
     if [ -n "${BENCH_BASELINE:-}" ]; then
         rm -f "$MESH"
         "$BENCH_BASELINE" extract "${ARGS[@]}" -o "$MESH" --json |
@@ -71,7 +75,8 @@ lines = [
     "|---|---|---|---|---|---|",
     f"| extraction alone (`isosurf bench`, first) | | {first:.3f} | | | 1.00 |",
 ]
-kinds = [("extract", "`isosurf extract` to a new file"), ("overwrite", "`isosurf extract` over an existing file")]
+kinds = [("extract", "`isosurf extract` to a new file"), ("overwrite", "`isosurf extract` over an existing file"),
+         ("no_sync", "`isosurf extract --no-sync` to a new file")]
 if any(r["kind"] == "baseline" for r in rows):
     kinds.append(("baseline", "baseline (`BENCH_BASELINE`) to a new file"))
 for kind, label in kinds:
