@@ -70,10 +70,18 @@ if(TIFF_FOUND)
   target_link_libraries(isosurf PUBLIC TIFF::TIFF)
 endif()
 if(ISOSURF_DICOM_FOUND)
-  target_sources(isosurf PRIVATE src/io/dicom_adapter.cpp)
-  target_compile_definitions(isosurf PRIVATE ISOSURF_HAVE_DICOM=1)
-  target_include_directories(isosurf PRIVATE ${ISOSURF_DCMTK_INCLUDE_DIR})
-  target_link_libraries(isosurf PUBLIC ${ISOSURF_DCMTK_LIBRARIES})
+  # DCMTK lives in a module of its own, loaded on the first DICOM read
+  # (src/io/dicom_module.c), so that other runs never load it (about 5 ms
+  # of every start). It is put beside the CLI, which looks there first.
+  add_library(isosurf_dicom MODULE src/io/dicom_adapter.cpp)
+  target_include_directories(isosurf_dicom PRIVATE include src/core ${ISOSURF_DCMTK_INCLUDE_DIR})
+  target_link_libraries(isosurf_dicom PRIVATE ${ISOSURF_DCMTK_LIBRARIES})
+  set_target_properties(isosurf_dicom PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
+  target_compile_definitions(isosurf PRIVATE ISOSURF_HAVE_DICOM=1
+    ISOSURF_DICOM_MODULE_PATH="$<TARGET_FILE:isosurf_dicom>")
+  target_link_libraries(isosurf PUBLIC ${CMAKE_DL_LIBS})
+  add_dependencies(isosurf isosurf_dicom)
 endif()
 
 if(ISOSURF_BUILD_CLI)

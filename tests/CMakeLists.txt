@@ -24,8 +24,10 @@ endforeach()
 # test_mesh_stream sets the stream writer's small-chunk flag (mesh_formats.h).
 target_include_directories(test_mesh_stream PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
 
-# test_dicom_series tests the DICOM slice rules through their internal header.
+# test_dicom_series tests the DICOM slice rules through their internal header;
+# test_dicom_read asks it whether the DICOM module is loaded.
 target_include_directories(test_dicom_series PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
+target_include_directories(test_dicom_read PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
 
 # CLI tests: shell scripts run against the built tool.
 if(ISOSURF_BUILD_CLI)

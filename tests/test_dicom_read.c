@@ -8,11 +8,16 @@
  * JPEG-LS, implicit VR and big endian; its level-0 surface is closed and
  * manifold with the sphere's area within 2%; 12-bit signed samples with junk
  * in the top bits come back sign-extended, also from one multi-frame file;
- * a single file reads as one slice. In builds without DCMTK a
+ * a single file reads as one slice. DCMTK is loaded with the module
+ * (libisosurf_dicom.so) on the first DICOM read, not before: a NIfTI read
+ * leaves it out of the process's mappings. In builds without DCMTK a
  * DICOM folder is UNSUPPORTED with its message.
  */
 #include "extract_util.h"
 #include "test_util.h"
+#ifdef ISOSURF_HAVE_DICOM
+#include "dicom_adapter.h" /* isosurf_dicom_module_loaded */
+#endif
 
 #include <unistd.h>
 
@@ -171,8 +176,36 @@ static void check_one_file(void)
     isosurf_volume_data_free(&v);
 }
 
+/* 1 when a file whose name contains `name` is mapped into this process. */
+static int mapped(const char *name)
+{
+    FILE *fp = fopen("/proc/self/maps", "r");
+    char line[4096];
+    int found = 0;
+    while (fp && !found && fgets(line, sizeof line, fp))
+        found = strstr(line, name) != NULL;
+    if (fp)
+        fclose(fp);
+    return found;
+}
+
+/* Reading other formats does not load the module, and so not DCMTK. */
+static void check_not_loaded(void)
+{
+    isosurf_volume_data f = make_field(ISOSURF_FIELD_SPHERE, 12, 1), back;
+    isosurf_error err;
+    const char *nii = test_path("sphere.nii");
+    CHECK_OK(isosurf_write_volume(nii, &f.view, ISOSURF_VOLUME_FORMAT_AUTO, 0, &err), &err);
+    CHECK_OK(isosurf_read_volume(nii, NULL, &back, &err), &err);
+    CHECK_MSG(!isosurf_dicom_module_loaded() && !mapped("libdcmdata"),
+              "DCMTK loaded before any DICOM read");
+    isosurf_volume_data_free(&back);
+    isosurf_volume_data_free(&f);
+}
+
 int main(void)
 {
+    check_not_loaded();
     const char *py = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
     char cmd[4096];
     snprintf(cmd, sizeof cmd, "%s %s/tests/dicom/make_series.py %s", py, ISOSURF_SOURCE_DIR,
@@ -185,6 +218,9 @@ int main(void)
     if (rc != 0 || test_failures)
         return test_finish("test_dicom_read");
     check_ct("ct", "1.2.840.10008.1.2.1", &e); /* explicit VR little endian */
+    CHECK_MSG(isosurf_dicom_module_loaded() && mapped("libisosurf_dicom.so") &&
+                  mapped("libdcmdata"),
+              "the first DICOM read did not load the module");
     check_ct("ct_jpeg70", "1.2.840.10008.1.2.4.70", &e);
     check_ct("ct_jpeg57", "1.2.840.10008.1.2.4.57", &e);
     check_ct("ct_jpegls", "1.2.840.10008.1.2.4.80", &e);

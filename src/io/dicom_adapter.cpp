@@ -4,7 +4,9 @@
 // DcmElement::getUncompressedFrame copies or decodes one frame at a time
 // straight into the caller's buffer, through the decoders registered once
 // per process (dcmjpeg: JPEG lossless processes 14 and 14 SV1, baseline,
-// extended; dcmjpls: JPEG-LS; dcmdata: RLE).
+// extended; dcmjpls: JPEG-LS; dcmdata: RLE). Built as its own module,
+// libisosurf_dicom.so, whose one export is isosurf_dicom_module() (loaded
+// by dicom_module.c on the first DICOM read).
 #include "dicom_adapter.h"
 
 #include <dcmtk/config/osconfig.h>
@@ -35,6 +37,14 @@ struct dcmtk_setup {
         DJDecoderRegistration::registerCodecs();
         DJLSDecoderRegistration::registerCodecs();
         DcmRLEDecoderRegistration::registerCodecs();
+    }
+    // At exit, before DCMTK's codec list is destroyed: the codecs in it are
+    // allocations that LeakSanitizer reports once the list is gone.
+    ~dcmtk_setup()
+    {
+        DcmRLEDecoderRegistration::cleanup();
+        DJLSDecoderRegistration::cleanup();
+        DJDecoderRegistration::cleanup();
     }
 };
 
@@ -93,8 +103,8 @@ isosurf_status load(DcmFileFormat &ff, const char *path, char *msg, size_t msg_s
 
 } // namespace
 
-extern "C" isosurf_status isosurf_dicom_read_header(const char *path, isosurf_dicom_header *h,
-                                                    char *msg, size_t msg_size)
+static isosurf_status read_header(const char *path, isosurf_dicom_header *h, char *msg,
+                                  size_t msg_size)
 {
     std::memset(h, 0, sizeof *h);
     try {
@@ -155,8 +165,8 @@ extern "C" isosurf_status isosurf_dicom_read_header(const char *path, isosurf_di
     }
 }
 
-extern "C" isosurf_status isosurf_dicom_read_pixels(const char *path, void *dst, size_t dst_size,
-                                                    char *msg, size_t msg_size)
+static isosurf_status read_pixels(const char *path, void *dst, size_t dst_size, char *msg,
+                                  size_t msg_size)
 {
     try {
         DcmFileFormat ff;
@@ -209,4 +219,14 @@ extern "C" isosurf_status isosurf_dicom_read_pixels(const char *path, void *dst,
         say(msg, msg_size, "DCMTK failed decoding the pixel data");
         return ISOSURF_ERR_FORMAT;
     }
+}
+
+// The module's one export (the rest is hidden: CXX_VISIBILITY_PRESET).
+extern "C" __attribute__((visibility("default"))) const isosurf_dicom_module_api *
+isosurf_dicom_module(void)
+{
+    static const isosurf_dicom_module_api api = {ISOSURF_DICOM_MODULE_VERSION,
+                                                 sizeof(isosurf_dicom_header), read_header,
+                                                 read_pixels};
+    return &api;
 }

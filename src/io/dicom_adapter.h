@@ -5,6 +5,13 @@
  * checking them against each other, building the volume, rescale) is C, in
  * dicom.c. Built only when CMake finds DCMTK (ISOSURF_HAVE_DICOM).
  *
+ * The adapter is a module of its own (libisosurf_dicom.so, linked with
+ * DCMTK), loaded by dicom_module.c on the first call, so that a process
+ * that reads no DICOM never loads DCMTK: its libraries took about 5 ms of
+ * every start of the CLI on the bench VM. Set ISOSURF_DICOM_MODULE to the
+ * module's path to use another; else it is looked for beside the program,
+ * then where the build put it.
+ *
  * Both calls are reentrant. They leave DCMTK's process-wide state as they
  * found it except for two things done once per process: the JPEG and
  * JPEG-LS decoders are registered with DCMTK's codec list, and DCMTK's
@@ -50,7 +57,8 @@ typedef struct isosurf_dicom_header {
 /* Reads the meta header and data set of `path` up to the pixel data (which
  * is not loaded). Files without the 128-byte preamble and "DICM" are not
  * read. Returns ISOSURF_OK, or IO / FORMAT with a message in msg (not
- * naming the file: the caller prefixes it). */
+ * naming the file: the caller prefixes it); UNSUPPORTED when the module
+ * does not load. */
 isosurf_status isosurf_dicom_read_header(const char *path, isosurf_dicom_header *header,
                                          char *msg, size_t msg_size);
 
@@ -63,6 +71,24 @@ isosurf_status isosurf_dicom_read_header(const char *path, isosurf_dicom_header 
  * and extended, JPEG-LS and RLE; others are UNSUPPORTED. */
 isosurf_status isosurf_dicom_read_pixels(const char *path, void *dst, size_t dst_size, char *msg,
                                          size_t msg_size);
+
+/* What the module exports, through its one symbol ISOSURF_DICOM_MODULE_SYMBOL
+ * (isosurf_dicom_module). header_size guards against a module built with
+ * another layout of isosurf_dicom_header. */
+#define ISOSURF_DICOM_MODULE_VERSION 1
+#define ISOSURF_DICOM_MODULE_SYMBOL "isosurf_dicom_module"
+typedef struct isosurf_dicom_module_api {
+    int version;
+    size_t header_size;
+    isosurf_status (*read_header)(const char *path, isosurf_dicom_header *header, char *msg,
+                                  size_t msg_size);
+    isosurf_status (*read_pixels)(const char *path, void *dst, size_t dst_size, char *msg,
+                                  size_t msg_size);
+} isosurf_dicom_module_api;
+const isosurf_dicom_module_api *isosurf_dicom_module(void);
+
+/* 1 when this process has loaded the module (for the tests). */
+int isosurf_dicom_module_loaded(void);
 
 #ifdef __cplusplus
 }

@@ -45,6 +45,19 @@ run info "$T/series/ct/img0.dcm" --json
 expect_rc 0 "info one slice"
 jcheck "one slice" 'd["dims"] == [40, 36, 1]'
 
+# DCMTK is a module loaded on the first DICOM read: other inputs never load
+# it; a module that cannot be loaded is an error naming the reason.
+run info gen:sphere:8
+if LD_DEBUG=files "$BIN" info gen:sphere:8 2>&1 | grep -q 'libdcmdata'; then
+    fail "a run without DICOM loaded DCMTK"
+else pass; fi
+if LD_DEBUG=files "$BIN" info "$T/series/one.dcm" 2>&1 | grep -q 'file=.*libdcmdata'; then pass
+else fail "reading DICOM did not load DCMTK"; fi
+ISOSURF_DICOM_MODULE="$T/no-such-module.so" run extract "$T/series/ct" -l 0 -o "$T/nomodule.ply"
+expect_rc 1 "no DICOM module"
+grep_err "no module named" "DICOM support did not load ($T/no-such-module.so: cannot open shared object file"
+no_file "$T/nomodule.ply" "no DICOM module"
+
 # A folder with the series and a README is refused, naming the README.
 cp -r "$T/series/ct" "$T/ct_readme" && echo "notes" >"$T/ct_readme/README"
 run extract "$T/ct_readme" -l 0 -o "$T/readme.ply"
