@@ -66,8 +66,31 @@ endif()
 # Link consumers against zlib and libm too (static library).
 target_link_libraries(isosurf INTERFACE ZLIB::ZLIB PNG::PNG m)
 if(TIFF_FOUND)
+  # libtiff is loaded on the first TIFF read, by the SONAME of the library
+  # found here (src/io/tiff_lib.c), so that other runs never load it and
+  # the codecs it pulls in; linked as before where no SONAME can be read.
   target_compile_definitions(isosurf PRIVATE ISOSURF_HAVE_TIFF=1)
-  target_link_libraries(isosurf PUBLIC TIFF::TIFF)
+  target_include_directories(isosurf PRIVATE ${TIFF_INCLUDE_DIRS})
+  set(ISOSURF_TIFF_SONAME "")
+  set(_isosurf_tiff_file "${TIFF_LIBRARY_RELEASE}")
+  if(NOT _isosurf_tiff_file)
+    set(_isosurf_tiff_file "${TIFF_LIBRARY}")
+  endif()
+  if(CMAKE_OBJDUMP AND EXISTS "${_isosurf_tiff_file}")
+    execute_process(COMMAND ${CMAKE_OBJDUMP} -p "${_isosurf_tiff_file}"
+                    OUTPUT_VARIABLE _isosurf_tiff_dump ERROR_QUIET)
+    if(_isosurf_tiff_dump MATCHES "SONAME +([^ \t\r\n]+)")
+      set(ISOSURF_TIFF_SONAME "${CMAKE_MATCH_1}")
+    endif()
+  endif()
+  if(ISOSURF_TIFF_SONAME)
+    target_compile_definitions(isosurf PRIVATE ISOSURF_TIFF_SONAME="${ISOSURF_TIFF_SONAME}")
+    target_link_libraries(isosurf PUBLIC ${CMAKE_DL_LIBS})
+    message(STATUS "isosurf: TIFF through ${ISOSURF_TIFF_SONAME}, loaded on the first TIFF read")
+  else()
+    target_compile_definitions(isosurf PRIVATE ISOSURF_TIFF_LINKED=1)
+    target_link_libraries(isosurf PUBLIC TIFF::TIFF)
+  endif()
 endif()
 if(ISOSURF_DICOM_FOUND)
   # DCMTK lives in a module of its own, loaded on the first DICOM read

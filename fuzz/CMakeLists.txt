@@ -37,7 +37,7 @@ target_include_directories(isosurf_fuzzlib PUBLIC ${ISOSURF_ROOT}/include
                                                   ${ISOSURF_ROOT}/src/core ${ISOSURF_ROOT}/src/io)
 target_link_libraries(isosurf_fuzzlib PUBLIC ZLIB::ZLIB m)
 if(TIFF_FOUND)
-  target_compile_definitions(isosurf_fuzzlib PRIVATE ISOSURF_HAVE_TIFF=1)
+  target_compile_definitions(isosurf_fuzzlib PRIVATE ISOSURF_HAVE_TIFF=1 ISOSURF_TIFF_LINKED=1)
   target_link_libraries(isosurf_fuzzlib PUBLIC TIFF::TIFF)
 endif()
 if(ISOSURF_DICOM_FOUND)

@@ -9,7 +9,7 @@ foreach(src ${ISOSURF_TEST_SOURCES})
                                              ${PROJECT_SOURCE_DIR}/src/extract
                                              ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE isosurf Threads::Threads)
-  if(TIFF_FOUND) # test_volume_tiff writes its stacks with libtiff
+  if(TIFF_FOUND)
     target_compile_definitions(${name} PRIVATE ISOSURF_HAVE_TIFF=1)
   endif()
   if(ISOSURF_DICOM_FOUND) # test_dicom_read runs tests/dicom/make_series.py
@@ -20,6 +20,13 @@ foreach(src ${ISOSURF_TEST_SOURCES})
   set_tests_properties(${name} PROPERTIES
     ENVIRONMENT "ISOSURF_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp_${name}")
 endforeach()
+
+# test_volume_tiff writes its stacks with libtiff (the library loads its own
+# on the first read: src/io/tiff_lib.c) and asks tiff_lib.h whether it did.
+if(TIFF_FOUND)
+  target_link_libraries(test_volume_tiff PRIVATE TIFF::TIFF)
+  target_include_directories(test_volume_tiff PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
+endif()
 
 # test_mesh_stream sets the stream writer's small-chunk flag (mesh_formats.h).
 target_include_directories(test_mesh_stream PRIVATE ${PROJECT_SOURCE_DIR}/src/io)

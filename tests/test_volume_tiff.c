@@ -7,7 +7,8 @@
  * and bad stacks (pages that differ, RGB pages, a truncated file, a file
  * that only starts like a TIFF) failing with their message; a folder of
  * slices in natural name order, and folders with a slice of another size,
- * a file that is not a TIFF, no files. Skipped in builds without libtiff.
+ * a file that is not a TIFF, no files; libtiff loaded by the library on its
+ * first TIFF read, not before. Skipped in builds without libtiff.
  */
 #include "test_bytes.h"
 #include "test_util.h"
@@ -21,6 +22,8 @@ int main(void)
 #else
 
 #include <tiffio.h>
+#define ISOSURF_TIFF_KEEP_NAMES /* libtiff's own names: the stacks are written with it */
+#include "tiff_lib.h" /* isosurf_tiff_loaded */
 
 enum { W = 20, H = 18, PAGES = 3 };
 
@@ -344,7 +347,10 @@ static void test_folder(void)
 
 int main(void)
 {
+    /* The library loads libtiff on its first TIFF read, not before. */
+    CHECK(!isosurf_tiff_loaded());
     test_round_trips();
+    CHECK(isosurf_tiff_loaded());
     test_extract_equal();
     test_bad();
     test_folder();

@@ -39,10 +39,10 @@ isosurf_status isosurf_tiff_read(const char *path, const isosurf_read_options *o
 #else
 
 #include "slice_folder.h"
+#include "tiff_lib.h" /* libtiff's functions, loaded on the first read */
 
 #include <stdarg.h>
 #include <string.h>
-#include <tiffio.h>
 
 /* Compressed pages may hold at most this many bytes per file byte. */
 #define TIFF_MAX_RATIO 4096u
@@ -428,6 +428,9 @@ static isosurf_status read_folder(const char *path, const isosurf_read_options *
 isosurf_status isosurf_tiff_read(const char *path, const isosurf_read_options *o,
                                  isosurf_volume_data *out, isosurf_error *err)
 {
+    char why[256];
+    ISOSURF_RETURN_IF(!isosurf_tiff_load(why, sizeof why), err, ISOSURF_ERR_UNSUPPORTED,
+                      "%s: TIFF: libtiff did not load (%s)", path, why);
     if (isosurf_is_directory(path))
         return read_folder(path, o, out, err);
     tiff_errors e;

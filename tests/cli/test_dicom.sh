@@ -45,12 +45,8 @@ run info "$T/series/ct/img0.dcm" --json
 expect_rc 0 "info one slice"
 jcheck "one slice" 'd["dims"] == [40, 36, 1]'
 
-# DCMTK is a module loaded on the first DICOM read: other inputs never load
-# it; a module that cannot be loaded is an error naming the reason.
-run info gen:sphere:8
-if LD_DEBUG=files "$BIN" info gen:sphere:8 2>&1 | grep -q 'libdcmdata'; then
-    fail "a run without DICOM loaded DCMTK"
-else pass; fi
+# DCMTK is a module loaded on the first DICOM read (test_lazy_libraries.sh:
+# not before); a module that cannot be loaded is an error naming the reason.
 if LD_DEBUG=files "$BIN" info "$T/series/one.dcm" 2>&1 | grep -q 'file=.*libdcmdata'; then pass
 else fail "reading DICOM did not load DCMTK"; fi
 ISOSURF_DICOM_MODULE="$T/no-such-module.so" run extract "$T/series/ct" -l 0 -o "$T/nomodule.ply"
