@@ -204,7 +204,8 @@ isosurf_status isosurf_atomic_commit(isosurf_atomic_file *f, isosurf_error *err)
 {
     int ok = !f->failed && fflush(f->fp) == 0 && !ferror(f->fp);
     int e = errno;
-    if (ok && !f->direct && !f->no_sync && fsync(fileno(f->fp)) != 0 && errno != EINVAL && errno != EROFS) {
+    if (ok && !f->direct && !f->no_sync && fsync(fileno(f->fp)) != 0 && errno != EINVAL &&
+        errno != EROFS) {
         ok = 0;
         e = errno;
     }

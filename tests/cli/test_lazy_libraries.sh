@@ -27,7 +27,8 @@ if grep -q "has no libtiff" "$T/err"; then
     echo "note: this isosurf has no libtiff; the TIFF case is skipped"
 else
     expect_rc 0 "info sphere.tif"
-    if loads libtiff info "$CORPUS/sphere.tif"; then pass; else fail "reading a TIFF did not load libtiff"; fi
+    if loads libtiff info "$CORPUS/sphere.tif"; then pass
+    else fail "reading a TIFF did not load libtiff"; fi
     if loads 'libisosurf_dicom\|libdcmdata' info "$CORPUS/sphere.tif"; then
         fail "reading a TIFF loaded DCMTK"
     else pass; fi
