@@ -94,7 +94,7 @@ static void test_base64_padding(void)
         const char *path = test_path("b64.txt");
         isosurf_atomic_file f;
         isosurf_error err;
-        CHECK_OK(isosurf_atomic_open(&f, path, &err), &err);
+        CHECK_OK(isosurf_atomic_open(&f, path, 0, &err), &err);
         CHECK_OK(isosurf_base64_write_words(&f, words, n, &err), &err);
         CHECK_OK(isosurf_atomic_commit(&f, &err), &err);
         char *text = read_text(path);

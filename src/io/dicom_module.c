@@ -15,7 +15,6 @@
 
 #ifdef ISOSURF_HAVE_DICOM
 
-#include <dlfcn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,6 +26,9 @@
 static once_flag load_once = ONCE_FLAG_INIT;
 static const isosurf_dicom_module_api *module_api;
 static char load_error[512];
+
+#ifndef ISOSURF_DICOM_STATIC
+#include <dlfcn.h>
 
 /* The module beside the running program, or "" when /proc says nothing. */
 static void beside_program(char *path, size_t size)
@@ -67,12 +69,12 @@ static int try_load(const char *path)
     return 1;
 }
 
+#endif
+
 static void load_module(void)
 {
 #ifdef ISOSURF_DICOM_STATIC
     module_api = isosurf_dicom_module();
-    (void)try_load;
-    (void)beside_program;
 #else
     const char *env = getenv("ISOSURF_DICOM_MODULE");
     if (env && *env) {

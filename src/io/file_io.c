@@ -99,9 +99,11 @@ static int link_unnamed(isosurf_atomic_file *f)
     return -1;
 }
 
-isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, isosurf_error *err)
+isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, unsigned flags,
+                                   isosurf_error *err)
 {
     memset(f, 0, sizeof *f);
+    f->no_sync = (flags & ISOSURF_WRITE_NO_SYNC) != 0;
     ISOSURF_REQUIRE(path != NULL, err);
     const char *slash = strrchr(path, '/');
     size_t dir_len = slash ? (size_t)(slash - path) + 1 : 0;

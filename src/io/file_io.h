@@ -29,8 +29,11 @@ typedef struct isosurf_atomic_file {
  * "<dir>/.<name>.tmpXXXXXX" and renamed at once; else that name itself. A
  * `path` that exists and is neither a regular file nor a folder (/dev/null,
  * /dev/full, /dev/stdout, a FIFO) is written in place instead: renaming over
- * a device node would replace it. */
-isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, isosurf_error *err);
+ * a device node would replace it. `flags`: the writer's ISOSURF_WRITE_*, of
+ * which the file honours ISOSURF_WRITE_NO_SYNC (no early writeback, no
+ * fsync at the commit). */
+isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, unsigned flags,
+                                   isosurf_error *err);
 /* Writes bytes; on failure records it, and returns ISOSURF_ERR_IO naming the
  * final path. */
 isosurf_status isosurf_atomic_write(isosurf_atomic_file *f, const void *data, size_t size,
@@ -38,8 +41,8 @@ isosurf_status isosurf_atomic_write(isosurf_atomic_file *f, const void *data, si
 /* printf into the file (same error handling as isosurf_atomic_write). */
 isosurf_status isosurf_atomic_printf(isosurf_atomic_file *f, isosurf_error *err, const char *fmt,
                                      ...) ISOSURF_PRINTF(3, 4);
-/* Flushes, syncs (unless no_sync, which a writer sets after the open),
- * closes and renames onto the final path. On any failure
+/* Flushes, syncs (unless ISOSURF_WRITE_NO_SYNC was among the open's
+ * flags), closes and renames onto the final path. On any failure
  * the temporary file is removed, the final path is untouched, and IO is
  * returned. The struct is released either way. */
 isosurf_status isosurf_atomic_commit(isosurf_atomic_file *f, isosurf_error *err);

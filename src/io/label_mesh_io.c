@@ -34,9 +34,8 @@ isosurf_status isosurf_write_label_mesh(const char *path, const isosurf_label_me
     ISOSURF_RETURN_IF(!buf, err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %zu bytes", path,
                       ISOSURF_OUT_CHUNK);
     isosurf_atomic_file file;
-    isosurf_status st = isosurf_atomic_open(&file, path, err);
+    isosurf_status st = isosurf_atomic_open(&file, path, flags, err);
     if (st == ISOSURF_OK) {
-        file.no_sync = (flags & ISOSURF_WRITE_NO_SYNC) != 0;
         isosurf_out o = {&file, buf, 0, err};
         st = fmt == ISOSURF_MESH_FORMAT_PLY
                  ? isosurf_ply_write_labeled(&o, path, m, (flags & ISOSURF_WRITE_ASCII) != 0,

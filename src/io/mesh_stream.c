@@ -397,7 +397,7 @@ isosurf_status isosurf_mesh_stream_open(const char *path, isosurf_mesh_format fo
         free(s);
         return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
     }
-    isosurf_status st = isosurf_atomic_open(&s->file, path, err);
+    isosurf_status st = isosurf_atomic_open(&s->file, path, flags, err);
     if (st == ISOSURF_OK && s->file.direct) {
         isosurf_atomic_abort(&s->file);
         st = isosurf_fail(err, ISOSURF_ERR_UNSUPPORTED,
@@ -415,7 +415,6 @@ isosurf_status isosurf_mesh_stream_open(const char *path, isosurf_mesh_format fo
     s->fd = fileno(s->file.fp);
     s->chunk = flags & ISOSURF_WRITE_STREAM_SMALL_CHUNKS ? STREAM_SMALL_CHUNK : STREAM_CHUNK;
     s->release = (flags & ISOSURF_WRITE_RELEASE_MESH) != 0;
-    s->file.no_sync = (flags & ISOSURF_WRITE_NO_SYNC) != 0;
     *out = s;
     return ISOSURF_OK;
 }

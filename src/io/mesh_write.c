@@ -218,9 +218,8 @@ isosurf_status isosurf_write_mesh(const char *path, const isosurf_mesh *mesh,
     ISOSURF_RETURN_IF(!buf, err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %zu bytes", path,
                       ISOSURF_OUT_CHUNK);
     isosurf_atomic_file file;
-    st = isosurf_atomic_open(&file, path, err);
+    st = isosurf_atomic_open(&file, path, flags, err);
     if (st == ISOSURF_OK) {
-        file.no_sync = (flags & ISOSURF_WRITE_NO_SYNC) != 0;
         isosurf_out o = {&file, buf, 0, err};
         st = run_writer(&o, path, mesh, fmt, (flags & ISOSURF_WRITE_ASCII) != 0);
         if (st == ISOSURF_OK)

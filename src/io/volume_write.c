@@ -215,9 +215,8 @@ isosurf_status isosurf_write_volume(const char *path, const isosurf_volume *volu
     if ((st = check_writable(path, volume, format, flags, err)) != ISOSURF_OK)
         return st;
     isosurf_atomic_file f;
-    if ((st = isosurf_atomic_open(&f, path, err)) != ISOSURF_OK)
+    if ((st = isosurf_atomic_open(&f, path, flags, err)) != ISOSURF_OK)
         return st;
-    f.no_sync = (flags & ISOSURF_WRITE_NO_SYNC) != 0;
     st = write_format(&f, volume, format, flags, err);
     if (st) {
         isosurf_atomic_abort(&f);

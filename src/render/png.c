@@ -30,7 +30,7 @@ isosurf_status isosurf_write_png(const char *path, const isosurf_image *image,
     ISOSURF_REQUIRE(image != NULL && image->rgb != NULL && image->width > 0 && image->height > 0,
                     err);
     isosurf_atomic_file f;
-    isosurf_status st = isosurf_atomic_open(&f, path, err);
+    isosurf_status st = isosurf_atomic_open(&f, path, 0, err);
     if (st)
         return st;
     char message[256] = "";

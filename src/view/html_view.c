@@ -147,7 +147,7 @@ isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mes
     const char *title = o.title ? o.title : "mesh";
 
     isosurf_atomic_file f;
-    if ((st = isosurf_atomic_open(&f, path, err)) != ISOSURF_OK)
+    if ((st = isosurf_atomic_open(&f, path, 0, err)) != ISOSURF_OK)
         return st;
     /* Copy the template, replacing each @NAME@ (a name of capitals and '_'). */
     const char *t = (const char *)isosurf_view_template, *end = t + isosurf_view_template_size;
