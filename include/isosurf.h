@@ -1320,6 +1320,134 @@ isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mes
                                        const isosurf_html_view_options *options,
                                        isosurf_error *err);
 
+/* ------------------------------------------------------------------------ */
+/* Extraction in parts (issue 25): one mesh from many processes             */
+/* ------------------------------------------------------------------------ */
+
+/*
+ * The grid methods run in two passes over the z-layers of cells (layer k:
+ * the cells between sample planes k and k + 1; a grid of nz planes has
+ * nz - 1 layers), and the whole mesh is the concatenation of the layers'
+ * vertices and triangles in layer order. A part is a range of layers
+ * [z0, z1); the parts of a split of [0, nz - 1) into consecutive ranges,
+ * extracted anywhere (other processes, other machines: the library knows
+ * no transport) and concatenated in order, give byte for byte the mesh
+ * isosurf_extract gives for the whole grid, with the same options and any
+ * thread counts.
+ *
+ *   nz        samples along z of the whole grid
+ *   view_z    the whole grid's plane number of the view's first plane
+ *   z0, z1    the part's layers, 0 <= z0 <= z1 <= nz - 1 (z0 == z1: empty)
+ *   vertex_offset
+ *             added to every index of the part's triangles: the number of
+ *             vertices of all parts before this one (0: indices relative
+ *             to the part's first vertex)
+ */
+typedef struct isosurf_part {
+    size_t nz;
+    size_t view_z;
+    size_t z0, z1;
+    size_t vertex_offset;
+} isosurf_part;
+
+/*
+ * The sample planes [*p0, *p1) of the whole grid that the view of a part
+ * must hold: the part's planes, those of the layer after it (whose vertex
+ * numbers its triangles refer to), and one more on each side where the
+ * normals' central differences reach (with or without normals: one rule).
+ * Methods ISOSURF_METHOD_DEFAULT, MC, MC33 and MT; others UNSUPPORTED.
+ */
+isosurf_status isosurf_part_planes(isosurf_method method, const isosurf_part *part, size_t *p0,
+                                   size_t *p1, isosurf_error *err);
+
+/*
+ * Extracts one part. `view` holds planes [view_z, view_z + view->dims[2])
+ * of the whole grid, at least isosurf_part_planes' range; its dims[0],
+ * dims[1], strides, sample type and values are the whole grid's, and its
+ * spacing and origin too: origin is the world point of the WHOLE grid's
+ * sample (0, 0, 0), not of the view's first sample, so that every part
+ * computes the positions the whole extraction computes. Only planes in the
+ * view are read; the grid's borders (one-sided gradients) are at planes 0
+ * and nz - 1 of the whole grid. An empty part (z0 == z1) reads nothing:
+ * `view` may then be NULL.
+ *
+ * `out` gets the vertices the part owns (positions, normals unless
+ * NO_NORMALS) and the triangles its layers emit. A triangle of the part's
+ * last layer may use vertices of the next part: its index is then
+ * vertex_offset + the part's vertex count + that vertex's number in the
+ * next part, which is that vertex's index in the whole mesh when
+ * vertex_offset is right. So out->indices may exceed out->vertex_count:
+ * the mesh is a piece of another one, for writers that place it
+ * (isosurf_ply_part_records), not for isosurf_write_mesh.
+ *
+ * Options as for isosurf_extract, except: method mc, mc33 or mt (0: mc33),
+ * no index, no stream and no ISOSURF_EXTRACT_CAP (INVALID_ARGUMENT, or
+ * UNSUPPORTED for another method). Errors also: INVALID_ARGUMENT for a
+ * part outside the grid or a view that does not hold its planes,
+ * TOO_LARGE when an index would pass 2^32 - 1.
+ */
+isosurf_status isosurf_extract_part(const isosurf_volume *view, double level,
+                                    const isosurf_extract_options *options,
+                                    const isosurf_part *part, isosurf_mesh *out,
+                                    isosurf_error *err);
+
+/*
+ * The part's counts without its mesh (the first pass only, as
+ * isosurf_extract_estimate_memory): out->vertices and out->triangles are
+ * exactly isosurf_extract_part's, so a caller can place every part before
+ * extracting any (sum the counts of the parts before it).
+ */
+isosurf_status isosurf_extract_part_estimate(const isosurf_volume *view, double level,
+                                             const isosurf_extract_options *options,
+                                             const isosurf_part *part,
+                                             isosurf_extract_estimate *out, isosurf_error *err);
+
+/*
+ * Planes [p0, p1) of a volume file, for the process that extracts a part:
+ * `dims` gets the whole grid's dims, out->view holds the planes (dims
+ * {nx, ny, p1 - p0}) with the whole grid's spacing, origin (the world point
+ * of the whole grid's sample (0, 0, 0)), values and orientation, as
+ * isosurf_extract_part wants them. Only those planes' bytes are read (or
+ * mapped, with ISOSURF_READ_MAP), and only they are checked against the
+ * file's size: a file cut short fails (FORMAT) where the planes are
+ * missing. p0 == p1 reads the header only (out->view.data NULL).
+ * Formats: raw, NRRD with raw encoding (attached or detached, without
+ * "line skip"), uncompressed NIfTI and .npy; others, and compressed or
+ * text samples, UNSUPPORTED with a message that names these. The format
+ * comes from options->format, the extension, or raw_dims (raw).
+ */
+isosurf_status isosurf_read_volume_planes(const char *path, const isosurf_read_options *options,
+                                          size_t p0, size_t p1, size_t dims[3],
+                                          isosurf_volume_data *out, isosurf_error *err);
+
+/* Planes [k0, k1) of isosurf_field_generate(kind, n, seed), the same bytes,
+ * with the whole grid's spacing and origin (as isosurf_read_volume_planes). */
+isosurf_status isosurf_field_generate_planes(isosurf_field_kind kind, size_t n, uint64_t seed,
+                                             size_t k0, size_t k1, isosurf_volume_data *out,
+                                             const isosurf_allocator *allocator,
+                                             isosurf_error *err);
+
+/*
+ * The pieces of the binary little-endian PLY file isosurf_write_mesh (and
+ * the mesh stream) write, for writers that put each part's records at
+ * their place in one file: the header, then vertex_count vertex records of
+ * isosurf_ply_part_vertex_bytes(mesh) bytes (x y z, and nx ny nz with
+ * normals, float32), then triangle_count face records of
+ * ISOSURF_PLY_PART_FACE_BYTES (a count byte 3, three uint32 indices).
+ * _header writes the text (NUL-terminated, less than 512 bytes) into buf
+ * and returns its length; `space` is the isosurf_space the header names
+ * (mesh->space). _vertices writes the records of vertices [v0, v1) of the
+ * mesh, _faces those of triangles [t0, t1) with index_offset added to every
+ * index (a part's vertex offset), into `out`.
+ */
+#define ISOSURF_PLY_PART_FACE_BYTES 13
+size_t isosurf_ply_part_header(char *buf, size_t size, size_t vertex_count, size_t triangle_count,
+                               int with_normals, int space);
+size_t isosurf_ply_part_vertex_bytes(const isosurf_mesh *mesh);
+void isosurf_ply_part_vertices(const isosurf_mesh *mesh, size_t v0, size_t v1, void *out);
+void isosurf_ply_part_faces(const isosurf_mesh *mesh, size_t t0, size_t t1, uint32_t index_offset,
+                            void *out);
+
 #ifdef __cplusplus
 }
 #endif

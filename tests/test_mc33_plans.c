@@ -29,7 +29,7 @@ static double uniform(void)
 static isosurf_status extract(const isosurf_volume *v, unsigned flags, int threads, int fresh,
                               isosurf_mesh *m, isosurf_error *err)
 {
-    extract_call call = {{0}, NULL, 0, fresh, 0, NULL, NULL};
+    extract_call call = {{0}, NULL, 0, fresh, 0, NULL, NULL, NULL};
     call.options.threads = threads;
     call.options.flags = flags;
     call.options.method = ISOSURF_METHOD_MC33;

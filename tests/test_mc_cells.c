@@ -90,7 +90,7 @@ static isosurf_status extract(const isosurf_volume *v, int mc33, unsigned flags,
                               const isosurf_volume_index *index, int path, isosurf_mesh *m,
                               isosurf_error *err)
 {
-    extract_call call = {{0}, NULL, path == 2, 0, path == 1, NULL, NULL};
+    extract_call call = {{0}, NULL, path == 2, 0, path == 1, NULL, NULL, NULL};
     call.options.threads = threads;
     call.options.flags = flags;
     call.options.index = index;

@@ -87,7 +87,7 @@ static isosurf_status dispatch(const isosurf_volume *volume, double level,
         return st;
     ISOSURF_RETURN_IF(isnan(level), err, ISOSURF_ERR_INVALID_ARGUMENT, "extract: level is NaN");
     int stream_begun = 0;
-    extract_call call = {{0}, estimate, 0, 0, 0, NULL, &stream_begun};
+    extract_call call = {{0}, estimate, 0, 0, 0, NULL, &stream_begun, NULL};
     isosurf_extract_options *o = &call.options;
     if (options)
         *o = *options;

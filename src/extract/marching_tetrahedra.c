@@ -399,6 +399,7 @@ isosurf_status isosurf_extract_mt(const isosurf_volume *v, double level,
     mt_ctx *c = isosurf_calloc(&alloc, 1, sizeof *c);
     ISOSURF_RETURN_IF(!c, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
     int one_sided = mc_ctx_setup(&c->mc, v, level, o); /* the same set-up as mc */
+    nz = c->mc.nz; /* a part's: the whole grid's */
     build_table(c);
 
     isosurf_status st;

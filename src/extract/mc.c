@@ -1123,6 +1123,16 @@ int mc_ctx_setup(mc_ctx *c, const isosurf_volume *v, double level,
     c->nx = nx;
     c->ny = ny;
     c->nz = nz;
+    /* A part (isosurf_extract_part): the kernels index the whole grid, so
+     * positions, gradients and the grid's borders are those of the whole
+     * extraction; only the planes the view holds are read (c->end stays
+     * the view's). */
+    const isosurf_part *part = extract_call_of(o)->part;
+    if (part) {
+        c->base = (const char *)((uintptr_t)c->base -
+                                 (uintptr_t)((ptrdiff_t)part->view_z * c->stride[2]));
+        c->nz = part->nz;
+    }
     for (int a = 0; a < 3; a++) {
         c->spacing[a] = v->spacing[a] == 0 ? 1.0 : v->spacing[a];
         c->inv_spacing[a] = 1.0 / c->spacing[a];
@@ -1156,6 +1166,7 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
     ISOSURF_RETURN_IF(!x, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
     mc_ctx *c = &x->mc;
     int one_sided = mc_ctx_setup(c, v, level, o);
+    nz = c->nz; /* a part's: the whole grid's */
     mc_table_build(&c->table);
     c->topological = topological;
     mc_cells_build(&x->cells, &c->table, v->dims[0], topological);

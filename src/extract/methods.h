@@ -24,6 +24,9 @@ typedef struct extract_call {
      * *stream_begun once it has called begin. */
     const isosurf_extract_stream *slab_stream;
     int *stream_begun;
+    /* isosurf_extract_part (part.c): the view is a window of a larger grid
+     * and slab_run works on this part's layers only; NULL: the whole view. */
+    const isosurf_part *part;
 } extract_call;
 
 static inline const extract_call *extract_call_of(const isosurf_extract_options *o)

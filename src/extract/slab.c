@@ -225,6 +225,17 @@ static isosurf_status over_limit(isosurf_error *err, size_t need, size_t limit, 
                         human_bytes(limit, b));
 }
 
+/* slab_plan over layers [lo, hi) (all of them but for a part): the bounds
+ * are layer numbers. */
+static size_t part_plan(const double *weight, size_t lo, size_t hi, int threads,
+                        double max_share, size_t *bounds)
+{
+    size_t n = slab_plan(weight ? weight + lo : NULL, hi - lo, threads, max_share, bounds);
+    for (size_t s = 0; lo && s <= n; s++)
+        bounds[s] += lo;
+    return n;
+}
+
 isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t plane,
                         int with_normals, const isosurf_extract_options *options,
                         isosurf_mesh *out, isosurf_error *err)
@@ -235,7 +246,13 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     if (!bounds)
         return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
                             layers);
-    size_t slabs = slab_plan(NULL, layers, threads, 0, bounds);
+    /* A part (isosurf_extract_part) emits layers [lo, hi) only, but counts
+     * layer hi too: its plane's vertex numbers are those its triangles
+     * refer to. Its offsets start at 0 at layer lo. */
+    const isosurf_part *part = extract_call_of(options)->part;
+    size_t lo = part ? part->z0 : 0, hi = part ? part->z1 : layers;
+    size_t counted = part && hi < layers ? hi + 1 : hi;
+    size_t slabs = part_plan(NULL, lo, counted, threads, 0, bounds);
     if ((size_t)threads > slabs)
         threads = (int)(slabs ? slabs : 1);
     isosurf_extract_estimate *estimate = extract_call_of(options)->estimate;
@@ -251,7 +268,8 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     size_t *voff = isosurf_calloc(&alloc, layers + 1, sizeof *voff);
     size_t *toff = isosurf_calloc(&alloc, layers + 1, sizeof *toff);
     double *weight = isosurf_alloc(&alloc, (layers + 1) * sizeof *weight);
-    progress_state prog = {options->progress, options->progress_user, 2 * layers, 0, 0};
+    progress_state prog = {options->progress, options->progress_user, (counted - lo) + (hi - lo),
+                           0, 0};
     if (!counts || !voff || !toff || !weight) {
         st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
                           layers);
@@ -270,33 +288,32 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
         goto done;
     }
 
-    for (size_t k = 0; k < layers; k++) {
+    for (size_t k = lo; k < counted; k++) {
         voff[k + 1] = voff[k] + counts[k].vertices;
         toff[k + 1] = toff[k] + counts[k].triangles;
     }
-    size_t mesh = mesh_bytes(voff[layers], toff[layers], with_normals);
-    size_t work =
-        work_bytes(m, ctx, options, layers, plane, threads, voff[layers], toff[layers]);
+    size_t mesh = mesh_bytes(voff[hi], toff[hi], with_normals);
+    size_t work = work_bytes(m, ctx, options, layers, plane, threads, voff[hi], toff[hi]);
     if (estimate) { /* count only: the mesh is not built */
-        estimate->vertices = voff[layers];
-        estimate->triangles = toff[layers];
+        estimate->vertices = voff[hi];
+        estimate->triangles = toff[hi];
         estimate->mesh_bytes = mesh;
         estimate->work_bytes = work;
         estimate->total_bytes = sat_add(mesh, work);
         goto done;
     }
-    if (voff[layers] > UINT32_MAX) {
+    if (voff[counted] > UINT32_MAX) {
         st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
                           "extract: the mesh would have %zu vertices, more than the 2^32-1 that "
                           "32-bit indices address",
-                          voff[layers]);
+                          voff[counted]);
         goto done;
     }
     if (limit && sat_add(mesh, work) > limit) {
-        st = over_limit(err, sat_add(mesh, work), limit, voff[layers], toff[layers], mesh);
+        st = over_limit(err, sat_add(mesh, work), limit, voff[hi], toff[hi], mesh);
         goto done;
     }
-    st = isosurf_mesh_alloc(out, voff[layers], toff[layers], with_normals, &alloc, err);
+    st = isosurf_mesh_alloc(out, voff[hi], toff[hi], with_normals, &alloc, err);
     if (st != ISOSURF_OK)
         goto done;
     /* The mesh has its final size: a stream can place every slab's part. */
@@ -316,11 +333,11 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     /* Pass 2: emit, in slabs of about equal work by pass 1's counts: a
      * layer costs about one unit per vertex and per triangle it writes,
      * plus one per 64 samples of its planes (masks, cell loops). */
-    for (size_t k = 0; k < layers; k++)
+    for (size_t k = lo; k < hi; k++)
         weight[k] = (double)counts[k].vertices + (double)counts[k].triangles + (double)plane / 64;
     /* A stream writes a slab's part once it and those before it are done:
      * slabs of at most 1/(8T) of the work let it start sooner. */
-    pass.slabs = slab_plan(weight, layers, threads, stream ? 1.0 / (8.0 * threads) : 0, bounds);
+    pass.slabs = part_plan(weight, lo, hi, threads, stream ? 1.0 / (8.0 * threads) : 0, bounds);
     pass.out = out;
     pass.stream = stream && stream->ready ? stream : NULL;
     int failed = run_pass(&pass);

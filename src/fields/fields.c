@@ -336,20 +336,21 @@ static row_fn field_row(isosurf_field_kind kind)
 }
 
 /* One function-pointer call per row of n samples, not per sample. */
-static void fill_volume(const field_ctx *c, float *data)
+static void fill_volume(const field_ctx *c, size_t k0, size_t k1, float *data)
 {
     row_fn row = field_row(c->kind);
-    ptrdiff_t n = (ptrdiff_t)c->n;
+    ptrdiff_t n = (ptrdiff_t)c->n, lo = (ptrdiff_t)k0, hi = (ptrdiff_t)k1;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) if (n >= 32)
 #endif
-    for (ptrdiff_t k = 0; k < n; k++)
+    for (ptrdiff_t k = lo; k < hi; k++)
         for (ptrdiff_t j = 0; j < n; j++)
-            row(c, (size_t)j, (size_t)k, data + ((size_t)k * c->n + (size_t)j) * c->n);
+            row(c, (size_t)j, (size_t)k, data + ((size_t)(k - lo) * c->n + (size_t)j) * c->n);
 }
 
-isosurf_status isosurf_field_generate(isosurf_field_kind kind, size_t n, uint64_t seed,
-                                      isosurf_volume_data *out,
+/* isosurf_field_generate_planes; isosurf_field_generate is planes [0, n). */
+static isosurf_status generate_planes(isosurf_field_kind kind, size_t n, uint64_t seed, size_t k0,
+                                      size_t k1, isosurf_volume_data *out,
                                       const isosurf_allocator *allocator, isosurf_error *err)
 {
     ISOSURF_REQUIRE(out != NULL, err);
@@ -359,7 +360,10 @@ isosurf_status isosurf_field_generate(isosurf_field_kind kind, size_t n, uint64_
     ISOSURF_RETURN_IF(n < 2, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "field %s: n = %zu, need at least 2 samples per axis",
                       field_table[kind].name, n);
-    isosurf_status st = isosurf_volume_data_alloc(out, ISOSURF_F32, n, n, n, allocator, err);
+    ISOSURF_RETURN_IF(k0 >= k1 || k1 > n, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "field %s: planes [%zu, %zu) are not a part of the %zu planes",
+                      field_table[kind].name, k0, k1, n);
+    isosurf_status st = isosurf_volume_data_alloc(out, ISOSURF_F32, n, n, k1 - k0, allocator, err);
     if (st != ISOSURF_OK)
         return st;
 
@@ -384,7 +388,7 @@ isosurf_status isosurf_field_generate(isosurf_field_kind kind, size_t n, uint64_
         prepare_noise(n, seed, tab, lattice);
 
     field_ctx ctx = {kind, n, p, tab, lattice};
-    fill_volume(&ctx, out->data);
+    fill_volume(&ctx, k0, k1, out->data);
     isosurf_free(&out->allocator, scratch);
 
     double h = 2.0 / (double)(n - 1);
@@ -393,6 +397,21 @@ isosurf_status isosurf_field_generate(isosurf_field_kind kind, size_t n, uint64_
         out->view.origin[a] = -1.0;
     }
     return ISOSURF_OK;
+}
+
+isosurf_status isosurf_field_generate(isosurf_field_kind kind, size_t n, uint64_t seed,
+                                      isosurf_volume_data *out,
+                                      const isosurf_allocator *allocator, isosurf_error *err)
+{
+    return generate_planes(kind, n, seed, 0, n, out, allocator, err);
+}
+
+isosurf_status isosurf_field_generate_planes(isosurf_field_kind kind, size_t n, uint64_t seed,
+                                             size_t k0, size_t k1, isosurf_volume_data *out,
+                                             const isosurf_allocator *allocator,
+                                             isosurf_error *err)
+{
+    return generate_planes(kind, n, seed, k0, k1, out, allocator, err);
 }
 
 isosurf_status isosurf_field_eval(isosurf_field_kind kind, uint64_t seed, const double p[3],

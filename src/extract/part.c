@@ -1,0 +1,169 @@
+/*
+ * part.c - isosurf_extract_part: one range of z-layers of a larger grid,
+ * for extraction split across processes (isosurf.h, issue 25).
+ *
+ * The grid methods already split their work into layers: pass 1 counts each
+ * layer's vertices and triangles, a prefix sum places every layer, pass 2
+ * emits each layer at its place (slab.h), and the output does not depend on
+ * the split. A part is that split across processes. The method sees the
+ * whole grid (mc_ctx_setup shifts the view's base back to the whole grid's
+ * plane 0 and takes its nz), so positions, gradients and the grid's true
+ * borders are those of the whole extraction; slab_run counts and emits the
+ * part's layers only, numbering vertices from the part's first one. The
+ * part's offsets are added to the indices here, after pass 2, so the
+ * method's emit code is the whole extraction's, unchanged.
+ */
+#include "methods.h"
+
+#include <math.h>
+#include <string.h>
+
+/* The methods a part can use: those whose layers own their vertices (a
+ * layer's triangles refer to its own vertices and the next layer's). */
+static int part_method(isosurf_method m)
+{
+    return m == ISOSURF_METHOD_DEFAULT || m == ISOSURF_METHOD_MC || m == ISOSURF_METHOD_MC33 ||
+           m == ISOSURF_METHOD_MT;
+}
+
+isosurf_status isosurf_part_planes(isosurf_method method, const isosurf_part *part, size_t *p0,
+                                   size_t *p1, isosurf_error *err)
+{
+    ISOSURF_REQUIRE(part != NULL && p0 != NULL && p1 != NULL, err);
+    ISOSURF_RETURN_IF(!part_method(method), err, ISOSURF_ERR_UNSUPPORTED,
+                      "extract part: method %s is not split into parts (mc, mc33, mt are)",
+                      isosurf_method_name(method) ? isosurf_method_name(method) : "?");
+    size_t layers = part->nz > 0 ? part->nz - 1 : 0;
+    ISOSURF_RETURN_IF(part->z0 > part->z1 || part->z1 > layers, err,
+                      ISOSURF_ERR_INVALID_ARGUMENT,
+                      "extract part: layers [%zu, %zu) are not within the %zu layers of a grid "
+                      "of %zu planes",
+                      part->z0, part->z1, layers, part->nz);
+    if (part->z0 == part->z1) {
+        *p0 = *p1 = part->z0;
+        return ISOSURF_OK;
+    }
+    /* Layers z0 .. z1 read planes z0 .. z1 + 1 (pass 1 counts layer z1
+     * too); a vertex's normal reads one plane beyond its edge's ends. */
+    *p0 = part->z0 > 0 ? part->z0 - 1 : 0;
+    *p1 = part->z1 + 2 < part->nz ? part->z1 + 2 : part->nz;
+    return ISOSURF_OK;
+}
+
+/* Checks the call; fills *call (options resolved, the part attached). */
+static isosurf_status part_setup(const isosurf_volume *view, double level,
+                                 const isosurf_extract_options *options, const isosurf_part *part,
+                                 extract_call *call, isosurf_error *err)
+{
+    ISOSURF_REQUIRE(part != NULL, err);
+    /* An empty part reads nothing: a process without layers has no view. */
+    int empty = part->z0 == part->z1;
+    ISOSURF_REQUIRE(view != NULL || empty, err);
+    isosurf_status st = empty ? ISOSURF_OK : isosurf_volume_validate(view, err);
+    if (st != ISOSURF_OK)
+        return st;
+    ISOSURF_RETURN_IF(isnan(level), err, ISOSURF_ERR_INVALID_ARGUMENT, "extract: level is NaN");
+    isosurf_extract_options *o = &call->options;
+    if (options)
+        *o = *options;
+    if (o->cap_triangles)
+        *o->cap_triangles = 0;
+    if (o->method == ISOSURF_METHOD_DEFAULT)
+        o->method = ISOSURF_METHOD_MC33;
+    ISOSURF_RETURN_IF(o->threads < 0, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "extract: threads = %d must be 0 (all cores) or positive", o->threads);
+    ISOSURF_RETURN_IF(o->index || o->stream || (o->flags & ISOSURF_EXTRACT_CAP), err,
+                      ISOSURF_ERR_INVALID_ARGUMENT,
+                      "extract part: a volume index, a stream and ISOSURF_EXTRACT_CAP are not "
+                      "available for parts");
+    size_t p0, p1;
+    if ((st = isosurf_part_planes(o->method, part, &p0, &p1, err)) != ISOSURF_OK)
+        return st;
+    ISOSURF_RETURN_IF(!empty && (part->view_z > p0 || view->dims[2] > part->nz - part->view_z ||
+                          part->view_z + view->dims[2] < p1),
+                      err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "extract part: the view holds planes [%zu, %zu) of the grid, but layers "
+                      "[%zu, %zu) need planes [%zu, %zu)",
+                      part->view_z, part->view_z + view->dims[2], part->z0, part->z1, p0, p1);
+    call->part = part;
+    return ISOSURF_OK;
+}
+
+/* Runs the method on the part, or fills an empty mesh where it has no
+ * layers or the grid no cells. */
+static isosurf_status part_run(const isosurf_volume *view, double level, const extract_call *call,
+                               isosurf_mesh *out, isosurf_error *err)
+{
+    const isosurf_extract_options *o = &call->options;
+    const isosurf_part *part = call->part;
+    if (part->z0 == part->z1 || view->dims[0] < 2 || view->dims[1] < 2 || part->nz < 2)
+        return isosurf_mesh_alloc(out, 0, 0, !(o->flags & ISOSURF_EXTRACT_NO_NORMALS),
+                                  o->allocator, err);
+    switch (o->method) {
+    case ISOSURF_METHOD_MC: return isosurf_extract_mc(view, level, o, out, err);
+    case ISOSURF_METHOD_MT: return isosurf_extract_mt(view, level, o, out, err);
+    default: return isosurf_extract_mc33(view, level, o, out, err);
+    }
+}
+
+/* The part's indices from its first vertex to the whole mesh's. */
+static isosurf_status offset_indices(isosurf_mesh *mesh, size_t offset, int threads,
+                                     isosurf_error *err)
+{
+    size_t n = 3 * mesh->triangle_count;
+    uint32_t *ix = mesh->indices;
+    if (!offset || !n)
+        return ISOSURF_OK;
+    uint32_t top = 0;
+    for (size_t i = 0; i < n; i++)
+        top = ix[i] > top ? ix[i] : top;
+    if (offset > UINT32_MAX - (size_t)top) {
+        isosurf_mesh_free(mesh);
+        return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+                            "extract part: vertex %zu is past the 2^32-1 that 32-bit indices "
+                            "address",
+                            offset + top);
+    }
+    uint32_t add = (uint32_t)offset;
+    (void)threads;
+    for (size_t i = 0; i < n; i++)
+        ix[i] += add;
+    return ISOSURF_OK;
+}
+
+isosurf_status isosurf_extract_part(const isosurf_volume *view, double level,
+                                    const isosurf_extract_options *options,
+                                    const isosurf_part *part, isosurf_mesh *out,
+                                    isosurf_error *err)
+{
+    ISOSURF_REQUIRE(out != NULL, err);
+    memset(out, 0, sizeof *out);
+    int stream_begun = 0;
+    extract_call call = {{0}, NULL, 0, 0, 0, NULL, &stream_begun, NULL};
+    isosurf_status st = part_setup(view, level, options, part, &call, err);
+    if (st == ISOSURF_OK)
+        st = part_run(view, level, &call, out, err);
+    if (st == ISOSURF_OK)
+        st = offset_indices(out, part->vertex_offset, call.options.threads, err);
+    return st;
+}
+
+isosurf_status isosurf_extract_part_estimate(const isosurf_volume *view, double level,
+                                             const isosurf_extract_options *options,
+                                             const isosurf_part *part,
+                                             isosurf_extract_estimate *out, isosurf_error *err)
+{
+    ISOSURF_REQUIRE(out != NULL, err);
+    memset(out, 0, sizeof *out);
+    int stream_begun = 0;
+    extract_call call = {{0}, out, 0, 0, 0, NULL, &stream_begun, NULL};
+    isosurf_status st = part_setup(view, level, options, part, &call, err);
+    if (st != ISOSURF_OK)
+        return st;
+    call.options.max_memory = 0;
+    isosurf_mesh empty; /* allocated only where the part is known to be empty */
+    memset(&empty, 0, sizeof empty);
+    st = part_run(view, level, &call, &empty, err);
+    isosurf_mesh_free(&empty);
+    return st;
+}
