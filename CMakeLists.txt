@@ -119,6 +119,13 @@ if(ISOSURF_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# isosurf-mpi and libisosurf_mpi (issue 25), where CMake finds MPI; the core
+# library stays free of MPI.
+option(ISOSURF_BUILD_MPI "Build isosurf-mpi when MPI is found" ON)
+if(ISOSURF_BUILD_MPI AND ISOSURF_BUILD_CLI)
+  add_subdirectory(tools/isosurf-mpi)
+endif()
+
 # The Python module (python/); not in sanitizer builds, whose library an
 # unsanitized python3 cannot load.
 if(ISOSURF_BUILD_PYTHON AND NOT ISOSURF_SANITIZE)

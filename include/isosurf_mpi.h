@@ -1,0 +1,71 @@
+/*
+ * isosurf_mpi.h - distributed extraction on MPI (issue 25): libisosurf_mpi,
+ * beside libisosurf, for programs that already run on MPI. The core library
+ * knows no MPI (isosurf.h: isosurf_extract_part and its helpers); this one
+ * adds the collective steps: the split of a grid's layers over the ranks of
+ * a communicator, agreement on failure, and one binary PLY file written by
+ * every rank at its records' final offsets (MPI-IO).
+ *
+ * Every function here is collective over `comm`: every rank calls it, in
+ * the same order, or the ones that did wait forever. Each one agrees on
+ * failure before it returns (an MPI_Allreduce), so a rank that failed
+ * still takes part and every rank returns the same status.
+ */
+#ifndef ISOSURF_MPI_H
+#define ISOSURF_MPI_H
+
+#include <mpi.h>
+
+#include "isosurf.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The layers [*z0, *z1) of rank `rank` of `size` for a grid of nz planes
+ * (nz - 1 layers): consecutive ranges of as equal lengths as can be, rank 0
+ * first; ranks past the number of layers get none (z0 == z1). Not
+ * collective. */
+void isosurf_mpi_layers(size_t nz, int rank, int size, size_t *z0, size_t *z1);
+
+/*
+ * Agrees on the outcome of a step: `status` is this rank's, `err` its
+ * message. Returns ISOSURF_OK on every rank when every rank passed
+ * ISOSURF_OK; otherwise the status of the lowest failing rank, on every
+ * rank, with that rank's message in `err` (when not NULL) and its number in
+ * *failed_rank (when not NULL; -1 when none failed).
+ */
+isosurf_status isosurf_mpi_agree(MPI_Comm comm, isosurf_status status, isosurf_error *err,
+                                 int *failed_rank);
+
+/* What the writer placed: this rank's first vertex and triangle in the
+ * whole mesh, and the whole mesh's counts. */
+typedef struct isosurf_mpi_placement {
+    size_t vertex_offset, triangle_offset;
+    size_t vertices, triangles;
+} isosurf_mpi_placement;
+
+/*
+ * Writes one binary little-endian PLY file at `path` from every rank's
+ * part (isosurf_extract_part with vertex_offset 0, ranks in layer order):
+ * the counts are placed by an exclusive scan, rank 0 writes the header
+ * (naming `space`, an isosurf_space, as isosurf_write_mesh names
+ * mesh->space), every rank its vertex and face records at their final
+ * offsets (MPI_File_write_at_all), with its vertex offset added to its
+ * indices. The bytes are those isosurf_write_mesh writes for the whole
+ * mesh. The file is written to a temporary name in the target's folder,
+ * synced (unless ISOSURF_WRITE_NO_SYNC is in `flags`) and renamed by rank
+ * 0 once every rank has written; on any failure the temporary file is
+ * removed and nothing is left at `path`. `placed` (may be NULL) gets the
+ * placement. Errors: IO (naming the file and the failing rank),
+ * TOO_LARGE (more than 2^32 - 1 vertices), NO_MEMORY.
+ */
+isosurf_status isosurf_mpi_write_ply(MPI_Comm comm, const char *path, const isosurf_mesh *part,
+                                     int space, unsigned flags, isosurf_mpi_placement *placed,
+                                     isosurf_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ISOSURF_MPI_H */

@@ -1,0 +1,30 @@
+# isosurf-mpi: distributed extraction on MPI (issue 25). libisosurf_mpi
+# (src/mpi, include/isosurf_mpi.h) holds the collective steps; the tool
+# parses the options and runs them. Built only where MPI is found.
+find_package(MPI COMPONENTS C)
+if(NOT MPI_C_FOUND)
+  message(STATUS "isosurf-mpi: MPI not found; not built (scripts/setup-deps installs Open MPI)")
+  return()
+endif()
+
+file(GLOB ISOSURF_MPI_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/mpi/*.c)
+add_library(isosurf_mpi STATIC ${ISOSURF_MPI_LIB_SOURCES})
+target_include_directories(isosurf_mpi PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(isosurf_mpi PUBLIC isosurf MPI::MPI_C)
+
+file(GLOB ISOSURF_MPI_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+add_executable(isosurf_mpi_cli ${ISOSURF_MPI_CLI_SOURCES})
+set_target_properties(isosurf_mpi_cli PROPERTIES OUTPUT_NAME isosurf-mpi
+                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(isosurf_mpi_cli PRIVATE isosurf_mpi)
+
+# tests/mpi/test_*.sh: mpirun -n 1, 2, 3, 4, 7 against `isosurf extract`.
+if(ISOSURF_BUILD_TESTS)
+  file(GLOB ISOSURF_MPI_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/mpi/test_*.sh)
+  foreach(script ${ISOSURF_MPI_TESTS})
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME mpi_${name}
+             COMMAND bash ${script} $<TARGET_FILE:isosurf_mpi_cli> $<TARGET_FILE:isosurf_cli>
+                     ${MPIEXEC_EXECUTABLE} ${PROJECT_BINARY_DIR}/tests/tmp_mpi_${name})
+  endforeach()
+endif()

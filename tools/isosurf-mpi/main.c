@@ -1,0 +1,217 @@
+/*
+ * main.c - `mpirun -n N isosurf-mpi extract INPUT -o OUT.ply ...`: the
+ * grid's layers split along z over the ranks (isosurf_mpi_layers), each
+ * rank reading only its planes and the halo its method needs
+ * (isosurf_part_planes, isosurf_read_volume_planes) or generating them,
+ * extracting its part (isosurf_extract_part), mapping it to the world as
+ * `isosurf extract` does, and all writing one PLY file in parallel
+ * (isosurf_mpi_write_ply): the bytes `isosurf extract` writes.
+ *
+ * Exit codes as `isosurf extract`: 0, 1 (bad input or a failure on any
+ * rank: every rank exits 1, rank 0 prints one message naming the file and
+ * the failing rank), 2 (usage, before anything is read). Every stage ends
+ * in isosurf_mpi_agree, so no rank waits for one that failed.
+ */
+#include "isosurf_mpi.h"
+#include "mpi_cli.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+
+typedef struct rank_report {
+    unsigned long long z0, z1, vertices, triangles, peak_bytes;
+    double seconds;
+} rank_report;
+
+typedef struct mpi_run {
+    MPI_Comm comm;
+    int rank, size;
+    isosurf_volume_data planes; /* this rank's planes (none for an empty part) */
+    size_t dims[3];             /* the whole grid's */
+    isosurf_part part;
+    double level;
+    isosurf_mesh mesh;
+    int space;
+    isosurf_mpi_placement placed;
+    double t0;
+} mpi_run;
+
+static unsigned long long peak_bytes(void)
+{
+    struct rusage u;
+    if (getrusage(RUSAGE_SELF, &u) != 0)
+        return 0;
+    return (unsigned long long)u.ru_maxrss * 1024ull; /* Linux: KiB */
+}
+
+/* Agrees on a stage; on failure rank 0 prints the one message. */
+static int agree(mpi_run *r, const mpi_extract_args *a, isosurf_status st, isosurf_error *err)
+{
+    int failed;
+    if (isosurf_mpi_agree(r->comm, st, err, &failed) == ISOSURF_OK)
+        return 0;
+    if (r->rank == 0) {
+        const char *msg = err->message[0] ? err->message : isosurf_status_name(err->status);
+        if (strstr(msg, a->input) || strstr(msg, a->out))
+            fprintf(stderr, "isosurf-mpi: rank %d: %s\n", failed, msg);
+        else
+            fprintf(stderr, "isosurf-mpi: %s: rank %d: %s\n", a->input, failed, msg);
+    }
+    return MPI_CLI_FAIL;
+}
+
+/* The whole grid's dims, from the generator's size or the file's header. */
+static isosurf_status grid_dims(mpi_run *r, const mpi_extract_args *a, isosurf_error *err)
+{
+    if (a->is_gen) {
+        r->dims[0] = r->dims[1] = r->dims[2] = a->n;
+        return ISOSURF_OK;
+    }
+    isosurf_volume_data header;
+    isosurf_status st = isosurf_read_volume_planes(a->input, &a->read, 0, 0, r->dims, &header, err);
+    isosurf_volume_data_free(&header);
+    return st;
+}
+
+/* This rank's planes: its layers and the halo. */
+static isosurf_status read_planes(mpi_run *r, const mpi_extract_args *a, isosurf_error *err)
+{
+    isosurf_mpi_layers(r->dims[2], r->rank, r->size, &r->part.z0, &r->part.z1);
+    r->part.nz = r->dims[2];
+    size_t p0, p1;
+    isosurf_status st = isosurf_part_planes(a->method, &r->part, &p0, &p1, err);
+    if (st != ISOSURF_OK)
+        return st;
+    r->part.view_z = p0;
+    if (a->is_gen) {
+        if (p0 == p1) { /* no layers: only the geometry, for the world map */
+            st = isosurf_field_generate_planes(a->kind, a->n, a->seed, 0, 1, &r->planes, NULL,
+                                               err);
+            r->part.view_z = 0;
+            return st;
+        }
+        return isosurf_field_generate_planes(a->kind, a->n, a->seed, p0, p1, &r->planes, NULL,
+                                             err);
+    }
+    isosurf_read_options ro = a->read;
+    ro.flags |= ISOSURF_READ_MAP;
+    size_t dims[3];
+    return isosurf_read_volume_planes(a->input, &ro, p0, p1, dims, &r->planes, err);
+}
+
+static isosurf_status extract(mpi_run *r, const mpi_extract_args *a, isosurf_error *err)
+{
+    r->level = a->is_gen && !a->have_level ? isosurf_field_get_info(a->kind)->level : a->level;
+    isosurf_extract_options o = {0};
+    o.method = a->method;
+    o.threads = a->threads;
+    o.flags = a->flags;
+    const isosurf_volume *view = r->part.z0 < r->part.z1 ? &r->planes.view : NULL;
+    isosurf_status st = isosurf_extract_part(view, r->level, &o, &r->part, &r->mesh, err);
+    if (st != ISOSURF_OK)
+        return st;
+    /* The world map of `isosurf extract` (PLY: LPS unless told), per part:
+     * it maps each vertex on its own, and reverses each triangle alike. */
+    if (a->space_index)
+        return ISOSURF_OK;
+    isosurf_world_map map;
+    isosurf_space target = a->convention ? a->convention : ISOSURF_SPACE_LPS;
+    if ((st = isosurf_world_map_init(&map, &r->planes, target, err)) != ISOSURF_OK)
+        return st;
+    isosurf_world_map_apply(&map, &r->mesh, 0, r->mesh.vertex_count, 0, r->mesh.triangle_count);
+    r->space = map.space;
+    return ISOSURF_OK;
+}
+
+static void print_json(const mpi_run *r, const mpi_extract_args *a, const rank_report *all,
+                       double total)
+{
+    printf("{\"input\": \"%s\", \"dims\": [%zu, %zu, %zu], \"level\": %.17g, \"method\": \"%s\", "
+           "\"ranks_count\": %d, \"threads\": %d, \"normals\": %s, \"space\": \"%s\", "
+           "\"vertices\": %zu, \"triangles\": %zu, \"output\": \"%s\", \"format\": \"ply\", "
+           "\"seconds\": {\"total\": %.6f}, \"ranks\": [",
+           a->input, r->dims[0], r->dims[1], r->dims[2], r->level, isosurf_method_name(a->method),
+           r->size, a->threads, (a->flags & ISOSURF_EXTRACT_NO_NORMALS) ? "false" : "true",
+           a->space_index ? "index" : isosurf_space_name((isosurf_space)r->space),
+           r->placed.vertices, r->placed.triangles, a->out, total);
+    for (int i = 0; i < r->size; i++)
+        printf("%s{\"rank\": %d, \"layers\": [%llu, %llu], \"vertices\": %llu, \"triangles\": "
+               "%llu, \"peak_bytes\": %llu, \"seconds\": %.6f}",
+               i ? ", " : "", i, all[i].z0, all[i].z1, all[i].vertices, all[i].triangles,
+               all[i].peak_bytes, all[i].seconds);
+    printf("]}\n");
+}
+
+/* Rank 0 reports what every rank did (MPI_Gather of their reports). */
+static void report(mpi_run *r, const mpi_extract_args *a)
+{
+    double total = MPI_Wtime() - r->t0;
+    rank_report mine = {r->part.z0, r->part.z1, r->mesh.vertex_count, r->mesh.triangle_count,
+                        peak_bytes(), total};
+    rank_report *all = r->rank == 0 ? calloc((size_t)r->size, sizeof *all) : NULL;
+    MPI_Gather(&mine, (int)sizeof mine, MPI_BYTE, all, (int)sizeof mine, MPI_BYTE, 0, r->comm);
+    if (r->rank != 0)
+        return;
+    if (all && a->json)
+        print_json(r, a, all, total);
+    else if (!a->quiet)
+        fprintf(stderr,
+                "isosurf-mpi: %s -> %s: %zu vertices, %zu triangles (level %.6g, %s, %d ranks x "
+                "%d thread%s); %.3f s\n",
+                a->input, a->out, r->placed.vertices, r->placed.triangles, r->level,
+                isosurf_method_name(a->method), r->size, a->threads, a->threads == 1 ? "" : "s",
+                total);
+    free(all);
+}
+
+static int run(mpi_run *r, const mpi_extract_args *a)
+{
+    isosurf_error err = {0};
+    int rc;
+    if ((rc = agree(r, a, grid_dims(r, a, &err), &err)) != 0 ||
+        (rc = agree(r, a, read_planes(r, a, &err), &err)) != 0 ||
+        (rc = agree(r, a, extract(r, a, &err), &err)) != 0)
+        return rc;
+    /* The planes are not needed once the part is extracted. */
+    isosurf_volume_data_free(&r->planes);
+    isosurf_status st = isosurf_mpi_write_ply(r->comm, a->out, &r->mesh, r->space,
+                                              a->write_flags, &r->placed, &err);
+    if ((rc = agree(r, a, st, &err)) != 0)
+        return rc;
+    report(r, a);
+    return MPI_CLI_OK;
+}
+
+int main(int argc, char **argv)
+{
+    MPI_Init(&argc, &argv);
+    mpi_run r;
+    memset(&r, 0, sizeof r);
+    r.comm = MPI_COMM_WORLD;
+    r.t0 = MPI_Wtime();
+    MPI_Comm_rank(r.comm, &r.rank);
+    MPI_Comm_size(r.comm, &r.size);
+    int rc;
+    if (argc < 2 || strcmp(argv[1], "extract") != 0) {
+        if (r.rank == 0) {
+            if (argc >= 2 && strcmp(argv[1], "--help") != 0 && strcmp(argv[1], "-h") != 0)
+                fprintf(stderr, "isosurf-mpi: unknown command '%s'\n", argv[1]);
+            mpi_cli_usage(argc >= 2 ? stdout : stderr);
+        }
+        rc = argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)
+                 ? MPI_CLI_OK
+                 : MPI_CLI_USAGE;
+    } else {
+        mpi_extract_args a;
+        rc = mpi_cli_parse(&a, argc - 1, argv + 1, r.rank == 0);
+        if (rc < 0)
+            rc = run(&r, &a);
+    }
+    isosurf_mesh_free(&r.mesh);
+    isosurf_volume_data_free(&r.planes);
+    fflush(stdout);
+    MPI_Finalize();
+    return rc;
+}

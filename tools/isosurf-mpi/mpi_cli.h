@@ -1,0 +1,45 @@
+/*
+ * mpi_cli.h - isosurf-mpi: `isosurf extract` on MPI ranks (issue 25). The
+ * options (args.c) and the run (extract.c).
+ */
+#ifndef ISOSURF_MPI_CLI_H
+#define ISOSURF_MPI_CLI_H
+
+#include "isosurf.h"
+
+#include <stdint.h>
+#include <stdio.h>
+
+#define MPI_CLI_OK 0
+#define MPI_CLI_FAIL 1
+#define MPI_CLI_USAGE 2
+
+typedef struct mpi_extract_args {
+    const char *input, *out;
+    int have_level;
+    double level;
+    isosurf_method method;
+    int threads;
+    unsigned flags;       /* ISOSURF_EXTRACT_* */
+    unsigned write_flags; /* ISOSURF_WRITE_NO_SYNC */
+    int json, quiet;
+    int space_index;            /* --space index */
+    isosurf_space convention;   /* --world-convention; UNKNOWN: LPS (PLY's default) */
+    /* gen:NAME[:N] */
+    int is_gen;
+    isosurf_field_kind kind;
+    size_t n;
+    uint64_t seed;
+    /* raw: --dims, --type, --endian, --offset */
+    isosurf_read_options read;
+    int have_raw;
+} mpi_extract_args;
+
+/* Parses `isosurf-mpi extract ...` (argv[0] is "extract"). Returns -1 to
+ * go on, else the exit code; messages only where `loud` (rank 0). */
+int mpi_cli_parse(mpi_extract_args *a, int argc, char **argv, int loud);
+
+/* The usage text. */
+void mpi_cli_usage(FILE *fp);
+
+#endif /* ISOSURF_MPI_CLI_H */
