@@ -1325,9 +1325,9 @@ isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mes
 /* ------------------------------------------------------------------------ */
 
 /*
- * The grid methods run in two passes over the z-layers of cells (layer k:
- * the cells between sample planes k and k + 1; a grid of nz planes has
- * nz - 1 layers), and the whole mesh is the concatenation of the layers'
+ * Every method but dc's adaptive octree runs in two passes over the
+ * z-layers of cells (layer k: the cells between sample planes k and k + 1;
+ * a grid of nz planes has nz - 1 layers), and the whole mesh is the concatenation of the layers'
  * vertices and triangles in layer order. A part is a range of layers
  * [z0, z1); the parts of a split of [0, nz - 1) into consecutive ranges,
  * extracted anywhere (other processes, other machines: the library knows
@@ -1352,10 +1352,13 @@ typedef struct isosurf_part {
 
 /*
  * The sample planes [*p0, *p1) of the whole grid that the view of a part
- * must hold: the part's planes, those of the layer after it (whose vertex
- * numbers its triangles refer to), and one more on each side where the
- * normals' central differences reach (with or without normals: one rule).
- * Methods ISOSURF_METHOD_DEFAULT, MC, MC33 and MT; others UNSUPPORTED.
+ * must hold (with or without normals: one rule). mc, mc33, mt: the part's
+ * planes, those of the layer after it (whose vertex numbers its triangles
+ * refer to), and one more on each side for the normals' central
+ * differences: [z0 - 1, z1 + 2). sn, dc, mdc: the layer before the part
+ * too (its triangles join the previous part's vertices), and the planes
+ * dc's gradients reach: [z0 - 3, z1 + 3). Clamped to [0, nz). An unknown
+ * method: UNSUPPORTED.
  */
 isosurf_status isosurf_part_planes(isosurf_method method, const isosurf_part *part, size_t *p0,
                                    size_t *p1, isosurf_error *err);
@@ -1372,19 +1375,22 @@ isosurf_status isosurf_part_planes(isosurf_method method, const isosurf_part *pa
  * `view` may then be NULL.
  *
  * `out` gets the vertices the part owns (positions, normals unless
- * NO_NORMALS) and the triangles its layers emit. A triangle of the part's
- * last layer may use vertices of the next part: its index is then
- * vertex_offset + the part's vertex count + that vertex's number in the
- * next part, which is that vertex's index in the whole mesh when
- * vertex_offset is right. So out->indices may exceed out->vertex_count:
- * the mesh is a piece of another one, for writers that place it
- * (isosurf_ply_part_records), not for isosurf_write_mesh.
+ * NO_NORMALS) and the triangles its layers emit, with every index that of
+ * the whole mesh when vertex_offset is right: a triangle may use vertices
+ * of the next part (mc, mc33, mt: its last layer's) or of the previous one
+ * (sn, dc, mdc: its first layer's). So the indices may exceed
+ * out->vertex_count: the mesh is a piece of another one, for writers that
+ * place it (isosurf_ply_part_faces), not for isosurf_write_mesh. With
+ * vertex_offset 0, indices of the previous part's vertices are negative,
+ * kept modulo 2^32: adding the offset later, modulo 2^32, gives the whole
+ * mesh's; a nonzero vertex_offset smaller than they need is
+ * INVALID_ARGUMENT.
  *
- * Options as for isosurf_extract, except: method mc, mc33 or mt (0: mc33),
- * no index, no stream and no ISOSURF_EXTRACT_CAP (INVALID_ARGUMENT, or
- * UNSUPPORTED for another method). Errors also: INVALID_ARGUMENT for a
- * part outside the grid or a view that does not hold its planes,
- * TOO_LARGE when an index would pass 2^32 - 1.
+ * Options as for isosurf_extract, except: no index, no stream and no
+ * ISOSURF_EXTRACT_CAP (INVALID_ARGUMENT); sn's relaxation and dc's
+ * adaptive octree, which work on the whole mesh, are UNSUPPORTED. Errors
+ * also: INVALID_ARGUMENT for a part outside the grid or a view that does
+ * not hold its planes, TOO_LARGE when an index would pass 2^32 - 1.
  */
 isosurf_status isosurf_extract_part(const isosurf_volume *view, double level,
                                     const isosurf_extract_options *options,

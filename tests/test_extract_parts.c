@@ -3,7 +3,7 @@
  * into parts of z-layers, each part extracted from a copy of only the
  * planes isosurf_part_planes names, concatenated in order, is byte for byte
  * the mesh isosurf_extract makes of the whole grid: positions, normals and
- * indices, for mc, mc33 and mt, with and without normals, for one and two
+ * indices, for mc33, mc, mt, sn, dc and mdc, with and without normals, for one and two
  * threads, and for splits into 1..7 parts, uneven and random splits with
  * empty parts, and more parts than layers. The volumes: the gyroid, seeded
  * noise, random {0, 1, 2} grids (mc33's ambiguous faces and ties
@@ -127,9 +127,10 @@ static void check_volume(const char *what, const isosurf_volume *v, double level
                          int copy)
 {
     static const isosurf_method methods[] = {ISOSURF_METHOD_MC33, ISOSURF_METHOD_MC,
-                                             ISOSURF_METHOD_MT};
+                                             ISOSURF_METHOD_MT,   ISOSURF_METHOD_SN,
+                                             ISOSURF_METHOD_DC,   ISOSURF_METHOD_MDC};
     size_t layers = v->dims[2] - 1;
-    for (int mi = 0; mi < 3; mi++)
+    for (int mi = 0; mi < 6; mi++)
         for (int normals = 0; normals < 2; normals++)
             for (int threads = 1; threads <= max_threads; threads++) {
                 isosurf_extract_options o = {0};
@@ -199,8 +200,16 @@ static void check_contract(void)
     CHECK(isosurf_part_planes(ISOSURF_METHOD_MC, &part, &p0, &p1, &err) ==
           ISOSURF_ERR_INVALID_ARGUMENT);
     part.z1 = 4;
-    CHECK(isosurf_part_planes(ISOSURF_METHOD_SN, &part, &p0, &p1, &err) ==
+    CHECK(isosurf_part_planes((isosurf_method)99, &part, &p0, &p1, &err) ==
           ISOSURF_ERR_UNSUPPORTED);
+    /* the dual methods: three planes on each side (dc's kink-aware
+     * gradients at the corners of the layer before the part) */
+    part.z0 = 5;
+    part.z1 = 9;
+    CHECK_OK(isosurf_part_planes(ISOSURF_METHOD_DC, &part, &p0, &p1, &err), &err);
+    CHECK(p0 == 2 && p1 == 12);
+    part.z0 = 0;
+    part.z1 = 4;
     /* a view that lacks the planes the part needs */
     isosurf_volume v = d.view;
     v.dims[2] = 4; /* planes 0..3, the part needs 0..5 */
@@ -214,7 +223,13 @@ static void check_contract(void)
     CHECK(isosurf_extract_part(&v, 0.5, &o, &part, &m, &err) == ISOSURF_ERR_INVALID_ARGUMENT);
     o.flags = 0;
     o.method = ISOSURF_METHOD_DC;
+    o.dc_adaptive_tolerance = 1e-3;
     CHECK(isosurf_extract_part(&v, 0.5, &o, &part, &m, &err) == ISOSURF_ERR_UNSUPPORTED);
+    o.dc_adaptive_tolerance = 0;
+    o.method = ISOSURF_METHOD_SN;
+    o.relax_iterations = 2;
+    CHECK(isosurf_extract_part(&v, 0.5, &o, &part, &m, &err) == ISOSURF_ERR_UNSUPPORTED);
+    o.relax_iterations = 0;
     o.method = ISOSURF_METHOD_MC;
     /* an index past 2^32 - 1 (the sphere crosses layers 4..12) */
     double level = isosurf_field_get_info(ISOSURF_FIELD_SPHERE)->level;

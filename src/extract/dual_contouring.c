@@ -144,7 +144,8 @@ static double rel_at(const dual_ctx *c, const size_t at[3], int axis, long step)
     if (step < 0 && (size_t)(-step) > q)
         return NAN;
     q = (size_t)((long)q + step);
-    if (q >= d->view->dims[axis])
+    const size_t grid[3] = {c->mc.nx, c->mc.ny, c->mc.nz}; /* a part's: the whole grid's */
+    if (q >= grid[axis])
         return NAN;
     const char *p = c->mc.base + (ptrdiff_t)at[0] * c->mc.stride[0] +
                     (ptrdiff_t)at[1] * c->mc.stride[1] + (ptrdiff_t)at[2] * c->mc.stride[2] +

@@ -1127,11 +1127,11 @@ int mc_ctx_setup(mc_ctx *c, const isosurf_volume *v, double level,
      * positions, gradients and the grid's borders are those of the whole
      * extraction; only the planes the view holds are read (c->end stays
      * the view's). */
-    const isosurf_part *part = extract_call_of(o)->part;
+    const extract_part *part = extract_call_of(o)->part;
     if (part) {
         c->base = (const char *)((uintptr_t)c->base -
-                                 (uintptr_t)((ptrdiff_t)part->view_z * c->stride[2]));
-        c->nz = part->nz;
+                                 (uintptr_t)((ptrdiff_t)part->part.view_z * c->stride[2]));
+        c->nz = part->part.nz;
     }
     for (int a = 0; a < 3; a++) {
         c->spacing[a] = v->spacing[a] == 0 ? 1.0 : v->spacing[a];

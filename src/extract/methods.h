@@ -26,8 +26,19 @@ typedef struct extract_call {
     int *stream_begun;
     /* isosurf_extract_part (part.c): the view is a window of a larger grid
      * and slab_run works on this part's layers only; NULL: the whole view. */
-    const isosurf_part *part;
+    struct extract_part *part;
 } extract_call;
+
+/* A part as slab_run sees it. The cube methods' triangles refer to their
+ * own layer's vertices and the next layer's (slab_run counts layer z1
+ * too); the dual methods' to their own and the previous layer's
+ * (refers_back: slab_run counts layer z0 - 1 too, numbers the vertices
+ * from that layer's first, and reports its vertex count as `lead`). */
+typedef struct extract_part {
+    isosurf_part part;
+    int refers_back;
+    size_t lead;
+} extract_part;
 
 static inline const extract_call *extract_call_of(const isosurf_extract_options *o)
 {

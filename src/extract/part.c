@@ -18,12 +18,18 @@
 #include <math.h>
 #include <string.h>
 
-/* The methods a part can use: those whose layers own their vertices (a
- * layer's triangles refer to its own vertices and the next layer's). */
+/* The methods on the slab driver: every one but dc's adaptive octree.
+ * The cube methods' triangles refer to their own layer's vertices and the
+ * next layer's; the dual methods' (sn, dc, mdc) to their own and the
+ * previous layer's. */
 static int part_method(isosurf_method m)
 {
-    return m == ISOSURF_METHOD_DEFAULT || m == ISOSURF_METHOD_MC || m == ISOSURF_METHOD_MC33 ||
-           m == ISOSURF_METHOD_MT;
+    return m >= ISOSURF_METHOD_DEFAULT && m <= ISOSURF_METHOD_MDC;
+}
+
+static int refers_back(isosurf_method m)
+{
+    return m == ISOSURF_METHOD_SN || m == ISOSURF_METHOD_DC || m == ISOSURF_METHOD_MDC;
 }
 
 isosurf_status isosurf_part_planes(isosurf_method method, const isosurf_part *part, size_t *p0,
@@ -31,7 +37,7 @@ isosurf_status isosurf_part_planes(isosurf_method method, const isosurf_part *pa
 {
     ISOSURF_REQUIRE(part != NULL && p0 != NULL && p1 != NULL, err);
     ISOSURF_RETURN_IF(!part_method(method), err, ISOSURF_ERR_UNSUPPORTED,
-                      "extract part: method %s is not split into parts (mc, mc33, mt are)",
+                      "extract part: unknown method %d (%s)", (int)method,
                       isosurf_method_name(method) ? isosurf_method_name(method) : "?");
     size_t layers = part->nz > 0 ? part->nz - 1 : 0;
     ISOSURF_RETURN_IF(part->z0 > part->z1 || part->z1 > layers, err,
@@ -43,17 +49,21 @@ isosurf_status isosurf_part_planes(isosurf_method method, const isosurf_part *pa
         *p0 = *p1 = part->z0;
         return ISOSURF_OK;
     }
-    /* Layers z0 .. z1 read planes z0 .. z1 + 1 (pass 1 counts layer z1
-     * too); a vertex's normal reads one plane beyond its edge's ends. */
-    *p0 = part->z0 > 0 ? part->z0 - 1 : 0;
-    *p1 = part->z1 + 2 < part->nz ? part->z1 + 2 : part->nz;
+    /* Cube methods: layers z0 .. z1 read planes z0 .. z1 + 1 (pass 1
+     * counts layer z1 too); a vertex's normal reads one plane beyond its
+     * edge's ends. Dual methods: layers z0 - 1 .. z1 - 1, whose vertices
+     * and normals come from gradients at their cells' corners, which dc
+     * takes from up to two samples on each side (kink-aware differences). */
+    size_t below = refers_back(method) ? 3 : 1, above = refers_back(method) ? 3 : 2;
+    *p0 = part->z0 > below ? part->z0 - below : 0;
+    *p1 = part->z1 + above < part->nz ? part->z1 + above : part->nz;
     return ISOSURF_OK;
 }
 
 /* Checks the call; fills *call (options resolved, the part attached). */
 static isosurf_status part_setup(const isosurf_volume *view, double level,
                                  const isosurf_extract_options *options, const isosurf_part *part,
-                                 extract_call *call, isosurf_error *err)
+                                 extract_call *call, extract_part *xp, isosurf_error *err)
 {
     ISOSURF_REQUIRE(part != NULL, err);
     /* An empty part reads nothing: a process without layers has no view. */
@@ -76,6 +86,12 @@ static isosurf_status part_setup(const isosurf_volume *view, double level,
                       ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract part: a volume index, a stream and ISOSURF_EXTRACT_CAP are not "
                       "available for parts");
+    /* Both work on the whole mesh after the slab driver. */
+    ISOSURF_RETURN_IF((o->method == ISOSURF_METHOD_SN && o->relax_iterations > 0) ||
+                          (o->method == ISOSURF_METHOD_DC && o->dc_adaptive_tolerance != 0),
+                      err, ISOSURF_ERR_UNSUPPORTED,
+                      "extract part: sn's relaxation and dc's adaptive octree work on the whole "
+                      "mesh, not on parts");
     size_t p0, p1;
     if ((st = isosurf_part_planes(o->method, part, &p0, &p1, err)) != ISOSURF_OK)
         return st;
@@ -85,7 +101,10 @@ static isosurf_status part_setup(const isosurf_volume *view, double level,
                       "extract part: the view holds planes [%zu, %zu) of the grid, but layers "
                       "[%zu, %zu) need planes [%zu, %zu)",
                       part->view_z, part->view_z + view->dims[2], part->z0, part->z1, p0, p1);
-    call->part = part;
+    xp->part = *part;
+    xp->refers_back = refers_back(o->method);
+    xp->lead = 0;
+    call->part = xp;
     return ISOSURF_OK;
 }
 
@@ -95,37 +114,50 @@ static isosurf_status part_run(const isosurf_volume *view, double level, const e
                                isosurf_mesh *out, isosurf_error *err)
 {
     const isosurf_extract_options *o = &call->options;
-    const isosurf_part *part = call->part;
+    const isosurf_part *part = &call->part->part;
     if (part->z0 == part->z1 || view->dims[0] < 2 || view->dims[1] < 2 || part->nz < 2)
         return isosurf_mesh_alloc(out, 0, 0, !(o->flags & ISOSURF_EXTRACT_NO_NORMALS),
                                   o->allocator, err);
     switch (o->method) {
     case ISOSURF_METHOD_MC: return isosurf_extract_mc(view, level, o, out, err);
     case ISOSURF_METHOD_MT: return isosurf_extract_mt(view, level, o, out, err);
+    case ISOSURF_METHOD_SN: return isosurf_extract_sn(view, level, o, out, err);
+    case ISOSURF_METHOD_DC: return isosurf_extract_dc(view, level, o, out, err);
+    case ISOSURF_METHOD_MDC: return isosurf_extract_mdc(view, level, o, out, err);
     default: return isosurf_extract_mc33(view, level, o, out, err);
     }
 }
 
-/* The part's indices from its first vertex to the whole mesh's. */
-static isosurf_status offset_indices(isosurf_mesh *mesh, size_t offset, int threads,
+/* The part's indices to the whole mesh's: slab_run numbered them from the
+ * first vertex of layer z0 (cube methods) or of the `lead` vertices of
+ * layer z0 - 1 before it (dual methods, which the previous part stores).
+ * The whole mesh's index is then offset - lead + index; with offset 0 the
+ * previous part's vertices get negative indices, kept modulo 2^32 (the
+ * caller adds its offset later, modulo 2^32 too). */
+static isosurf_status offset_indices(isosurf_mesh *mesh, size_t offset, size_t lead,
                                      isosurf_error *err)
 {
     size_t n = 3 * mesh->triangle_count;
     uint32_t *ix = mesh->indices;
-    if (!offset || !n)
+    if (offset == lead || !n)
         return ISOSURF_OK;
-    uint32_t top = 0;
-    for (size_t i = 0; i < n; i++)
-        top = ix[i] > top ? ix[i] : top;
-    if (offset > UINT32_MAX - (size_t)top) {
-        isosurf_mesh_free(mesh);
-        return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
-                            "extract part: vertex %zu is past the 2^32-1 that 32-bit indices "
-                            "address",
-                            offset + top);
+    if (offset) {
+        uint32_t top = 0;
+        for (size_t i = 0; i < n; i++)
+            top = ix[i] > top ? ix[i] : top;
+        ISOSURF_RETURN_IF(offset < lead, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                          "extract part: vertex_offset %zu is less than the %zu vertices of the "
+                          "layer before the part",
+                          offset, lead);
+        if (offset - lead > UINT32_MAX - (size_t)top) {
+            isosurf_mesh_free(mesh);
+            return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+                                "extract part: vertex %zu is past the 2^32-1 that 32-bit "
+                                "indices address",
+                                offset - lead + top);
+        }
     }
-    uint32_t add = (uint32_t)offset;
-    (void)threads;
+    uint32_t add = (uint32_t)(offset - lead); /* modulo 2^32 */
     for (size_t i = 0; i < n; i++)
         ix[i] += add;
     return ISOSURF_OK;
@@ -140,11 +172,14 @@ isosurf_status isosurf_extract_part(const isosurf_volume *view, double level,
     memset(out, 0, sizeof *out);
     int stream_begun = 0;
     extract_call call = {{0}, NULL, 0, 0, 0, NULL, &stream_begun, NULL};
-    isosurf_status st = part_setup(view, level, options, part, &call, err);
+    extract_part xp;
+    isosurf_status st = part_setup(view, level, options, part, &call, &xp, err);
     if (st == ISOSURF_OK)
         st = part_run(view, level, &call, out, err);
     if (st == ISOSURF_OK)
-        st = offset_indices(out, part->vertex_offset, call.options.threads, err);
+        st = offset_indices(out, part->vertex_offset, xp.lead, err);
+    if (st != ISOSURF_OK)
+        isosurf_mesh_free(out);
     return st;
 }
 
@@ -157,7 +192,8 @@ isosurf_status isosurf_extract_part_estimate(const isosurf_volume *view, double 
     memset(out, 0, sizeof *out);
     int stream_begun = 0;
     extract_call call = {{0}, out, 0, 0, 0, NULL, &stream_begun, NULL};
-    isosurf_status st = part_setup(view, level, options, part, &call, err);
+    extract_part xp;
+    isosurf_status st = part_setup(view, level, options, part, &call, &xp, err);
     if (st != ISOSURF_OK)
         return st;
     call.options.max_memory = 0;

@@ -246,13 +246,16 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     if (!bounds)
         return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
                             layers);
-    /* A part (isosurf_extract_part) emits layers [lo, hi) only, but counts
-     * layer hi too: its plane's vertex numbers are those its triangles
-     * refer to. Its offsets start at 0 at layer lo. */
-    const isosurf_part *part = extract_call_of(options)->part;
-    size_t lo = part ? part->z0 : 0, hi = part ? part->z1 : layers;
-    size_t counted = part && hi < layers ? hi + 1 : hi;
-    size_t slabs = part_plan(NULL, lo, counted, threads, 0, bounds);
+    /* A part (isosurf_extract_part, methods.h) emits layers [lo, hi) only,
+     * but counts [first, counted): also the layer whose vertex numbers its
+     * triangles refer to, the next (cube methods) or the previous (dual
+     * methods). Its triangles start at 0 at layer lo, its vertex numbers at
+     * layer `first`; the `lead` vertices before lo are not stored. */
+    extract_part *part = extract_call_of(options)->part;
+    size_t lo = part ? part->part.z0 : 0, hi = part ? part->part.z1 : layers;
+    size_t first = part && part->refers_back && lo > 0 ? lo - 1 : lo;
+    size_t counted = part && !part->refers_back && hi < layers ? hi + 1 : hi;
+    size_t slabs = part_plan(NULL, first, counted, threads, 0, bounds);
     if ((size_t)threads > slabs)
         threads = (int)(slabs ? slabs : 1);
     isosurf_extract_estimate *estimate = extract_call_of(options)->estimate;
@@ -268,7 +271,7 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     size_t *voff = isosurf_calloc(&alloc, layers + 1, sizeof *voff);
     size_t *toff = isosurf_calloc(&alloc, layers + 1, sizeof *toff);
     double *weight = isosurf_alloc(&alloc, (layers + 1) * sizeof *weight);
-    progress_state prog = {options->progress, options->progress_user, (counted - lo) + (hi - lo),
+    progress_state prog = {options->progress, options->progress_user, (counted - first) + (hi - lo),
                            0, 0};
     if (!counts || !voff || !toff || !weight) {
         st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
@@ -288,14 +291,15 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
         goto done;
     }
 
-    for (size_t k = lo; k < counted; k++) {
+    for (size_t k = first; k < counted; k++) {
         voff[k + 1] = voff[k] + counts[k].vertices;
-        toff[k + 1] = toff[k] + counts[k].triangles;
+        toff[k + 1] = k < lo ? 0 : toff[k] + counts[k].triangles;
     }
-    size_t mesh = mesh_bytes(voff[hi], toff[hi], with_normals);
-    size_t work = work_bytes(m, ctx, options, layers, plane, threads, voff[hi], toff[hi]);
+    size_t lead = voff[lo], own = voff[hi] - lead;
+    size_t mesh = mesh_bytes(own, toff[hi], with_normals);
+    size_t work = work_bytes(m, ctx, options, layers, plane, threads, own, toff[hi]);
     if (estimate) { /* count only: the mesh is not built */
-        estimate->vertices = voff[hi];
+        estimate->vertices = own;
         estimate->triangles = toff[hi];
         estimate->mesh_bytes = mesh;
         estimate->work_bytes = work;
@@ -313,7 +317,7 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
         st = over_limit(err, sat_add(mesh, work), limit, voff[hi], toff[hi], mesh);
         goto done;
     }
-    st = isosurf_mesh_alloc(out, voff[hi], toff[hi], with_normals, &alloc, err);
+    st = isosurf_mesh_alloc(out, own, toff[hi], with_normals, &alloc, err);
     if (st != ISOSURF_OK)
         goto done;
     /* The mesh has its final size: a stream can place every slab's part. */
@@ -338,7 +342,16 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     /* A stream writes a slab's part once it and those before it are done:
      * slabs of at most 1/(8T) of the work let it start sooner. */
     pass.slabs = part_plan(weight, lo, hi, threads, stream ? 1.0 / (8.0 * threads) : 0, bounds);
-    pass.out = out;
+    /* A dual part's vertex v is stored at v - lead (pass 2 writes only
+     * vertices of layers lo.., numbered from `first`). */
+    isosurf_mesh shifted = *out;
+    if (lead) {
+        shifted.positions = out->positions - 3 * lead;
+        shifted.normals = out->normals ? out->normals - 3 * lead : NULL;
+    }
+    if (part)
+        part->lead = lead;
+    pass.out = lead ? &shifted : out;
     pass.stream = stream && stream->ready ? stream : NULL;
     int failed = run_pass(&pass);
     if (failed || prog.cancelled) {

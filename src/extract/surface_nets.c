@@ -737,7 +737,7 @@ isosurf_status dual_grid_run(dual_ctx *c, const isosurf_volume *v, double level,
     int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
     if (mc_ctx_setup(&c->mc, v, level, o)) /* the same set-up as mc */
         return isosurf_mesh_alloc(out, 0, 0, with_normals, &alloc, err);
-    return slab_run(&sn_slab_method, c, v->dims[2] - 1, v->dims[0] * v->dims[1], with_normals, o,
+    return slab_run(&sn_slab_method, c, c->mc.nz - 1, v->dims[0] * v->dims[1], with_normals, o,
                     out, err);
 }
 

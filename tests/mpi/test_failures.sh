@@ -58,7 +58,8 @@ fi
 
 expect 2 "no -o" "missing -o" gen:sphere:20
 expect 2 "not .ply" "binary PLY" gen:sphere:20 -o out.stl
-expect 2 "method not split" "-m sn: not split" gen:sphere:20 -m sn -o out.ply
+expect 2 "unknown method" "-m: unknown method 'marching'" gen:sphere:20 -m marching -o out.ply
+expect 2 "sn's relaxation" "unknown option '--relax'" gen:sphere:20 -m sn --relax 2 -o out.ply
 expect 2 "bad threads" "--threads: expected" gen:sphere:20 --threads x -o out.ply
 expect 2 "no level for a file" "-l is required" torus.raw --dims 33,33,33 --type f32 -o out.ply
 expect 2 "raw without type" "needs --type" torus.raw --dims 33,33,33 -l 0 -o out.ply

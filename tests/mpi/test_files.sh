@@ -36,6 +36,9 @@ for m in mc33 mc mt; do
     same "tunnels.npy -l 0 -m $m --threads 1" "1 2 3 4 7"
     same "tunnels.npy -l 0.3 -m $m --threads 2 --no-normals" "3"
 done
+for m in sn dc mdc; do
+    same "tunnels.npy -l 0 -m $m --threads 1" "2 3 7"
+done
 same "balls.nrrd -l 0.5 --threads 1" "2 4"
 same "gyroid.raw --dims 31,31,31 --type f32 -l 0 --threads 1 -m mt" "3"
 same "tunnels_be.raw --dims 24,20,29 --type f32 --endian big --offset 40 -l 0 --threads 1" "2 7"
@@ -44,6 +47,9 @@ if [ -f ch2.nii ]; then
     same "ch2.nii -l 80 -m mc --threads 1" "3 7"
     same "ch2.nii -l 80 -m mt --threads 1" "2 4"
     same "ch2.nii -l 80 --threads 2" "2"
+    same "ch2.nii -l 80 -m sn --threads 1" "3"
+    same "ch2.nii -l 80 -m dc --threads 1" "2 7"
+    same "ch2.nii -l 80 -m mdc --threads 2" "4"
     same "ch2.nii -l 80 --threads 1 --no-normals --world-convention ras" "3"
     same "ch2.nii -l 80 --threads 1 --space index" "3"
 else

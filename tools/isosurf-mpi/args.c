@@ -38,7 +38,9 @@ void mpi_cli_usage(FILE *fp)
           "         planes)\n"
           "  -o, --output OUT.ply   binary PLY, the bytes `isosurf extract` writes\n"
           "  -l, --level L          the level (required for files; gen: the field's)\n"
-          "  -m, --method M         mc33 (default), mc or mt\n"
+          "  -m, --method M         mc33 (default), mc, mt, sn, dc or mdc (no sn --relax,\n"
+          "                         no dc --adaptive: they work on the whole mesh)\n"
+          "  --dc-threshold X, --dc-clamp   dc and mdc\n"
           "  --threads T            threads per rank (0: all cores)\n"
           "  --no-normals, --invert, --no-sync, --json, --quiet (-q)\n"
           "  --space world|index, --world-convention lps|ras\n"
@@ -113,7 +115,8 @@ static int parse_value(mpi_extract_args *a, const char *opt, const char *v)
 {
     static const char *const names[] = {"-o", "--output", "-l", "--level", "-m", "--method",
                                         "--threads", "--space", "--world-convention", "--dims",
-                                        "--type", "--endian", "--offset", "--seed"};
+                                        "--type", "--endian", "--offset", "--seed",
+                                        "--dc-threshold"};
     size_t which = 0, n = sizeof names / sizeof names[0];
     while (which < n && strcmp(opt, names[which]) != 0)
         which++;
@@ -133,10 +136,7 @@ static int parse_value(mpi_extract_args *a, const char *opt, const char *v)
         return -1;
     case 4: case 5:
         if (!isosurf_method_parse(v, &a->method))
-            return usage_error("-m: unknown method '%s' (known: mc33, mc, mt)", v);
-        if (a->method != ISOSURF_METHOD_MC && a->method != ISOSURF_METHOD_MC33 &&
-            a->method != ISOSURF_METHOD_MT)
-            return usage_error("-m %s: not split across ranks yet; mc33, mc and mt are", v);
+            return usage_error("-m: unknown method '%s' (known: mc33, mc, mt, sn, dc, mdc)", v);
         return -1;
     case 6:
         if (!parse_ull(v, 65536, &u))
@@ -176,10 +176,16 @@ static int parse_value(mpi_extract_args *a, const char *opt, const char *v)
         a->read.raw_offset = u;
         a->have_raw |= 4;
         return -1;
-    default:
+    case 13:
         if (!parse_ull(v, UINT64_MAX, &u))
             return usage_error("--seed: expected an unsigned integer, got '%s'", v);
         a->seed = u;
+        return -1;
+    default:
+        a->dc_threshold = strtod(v, &end);
+        if (!*v || *end || !(a->dc_threshold > 0) || a->dc_threshold > 1)
+            return usage_error("--dc-threshold: expected a number in (0, 1] (dc, mdc), got "
+                               "'%s'", v);
         return -1;
     }
 }
@@ -190,6 +196,8 @@ static int parse_flag(mpi_extract_args *a, const char *opt)
         a->flags |= ISOSURF_EXTRACT_NO_NORMALS;
     else if (strcmp(opt, "--invert") == 0)
         a->flags |= ISOSURF_EXTRACT_INVERT;
+    else if (strcmp(opt, "--dc-clamp") == 0)
+        a->dc_clamp = 1;
     else if (strcmp(opt, "--no-sync") == 0)
         a->write_flags |= ISOSURF_WRITE_NO_SYNC;
     else if (strcmp(opt, "--json") == 0)

@@ -15,6 +15,7 @@
 #include "isosurf_mpi.h"
 #include "mpi_cli.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -101,6 +102,17 @@ static isosurf_status read_planes(mpi_run *r, const mpi_extract_args *a, isosurf
     return isosurf_read_volume_planes(a->input, &ro, p0, p1, dims, &r->planes, err);
 }
 
+/* dc and mdc on gen:box and gen:csg take the exact field's Hermite data,
+ * as `isosurf extract` does (its inputs.c). */
+static double exact_field(void *user, const double p[3], double gradient[3])
+{
+    const mpi_extract_args *a = user;
+    double f;
+    if (isosurf_field_eval(a->kind, a->seed, p, &f, gradient, NULL) != ISOSURF_OK)
+        return NAN; /* the library then keeps the sampled Hermite data */
+    return f;
+}
+
 static isosurf_status extract(mpi_run *r, const mpi_extract_args *a, isosurf_error *err)
 {
     r->level = a->is_gen && !a->have_level ? isosurf_field_get_info(a->kind)->level : a->level;
@@ -108,6 +120,13 @@ static isosurf_status extract(mpi_run *r, const mpi_extract_args *a, isosurf_err
     o.method = a->method;
     o.threads = a->threads;
     o.flags = a->flags;
+    o.dc_threshold = a->dc_threshold;
+    o.dc_clamp = a->dc_clamp;
+    int dual = a->method == ISOSURF_METHOD_DC || a->method == ISOSURF_METHOD_MDC;
+    if (dual && a->is_gen && (a->kind == ISOSURF_FIELD_BOX || a->kind == ISOSURF_FIELD_CSG)) {
+        o.field = exact_field;
+        o.field_user = (void *)a;
+    }
     const isosurf_volume *view = r->part.z0 < r->part.z1 ? &r->planes.view : NULL;
     isosurf_status st = isosurf_extract_part(view, r->level, &o, &r->part, &r->mesh, err);
     if (st != ISOSURF_OK)

@@ -20,6 +20,8 @@ typedef struct mpi_extract_args {
     double level;
     isosurf_method method;
     int threads;
+    double dc_threshold; /* --dc-threshold (0: the library's default) */
+    int dc_clamp;        /* --dc-clamp */
     unsigned flags;       /* ISOSURF_EXTRACT_* */
     unsigned write_flags; /* ISOSURF_WRITE_NO_SYNC */
     int json, quiet;
