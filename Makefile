@@ -4,7 +4,7 @@ BUILD ?= build
 SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps configure build sanitize-build demo test oracle bench bench-peers bench-scaling \
+.PHONY: all deps configure build sanitize-build demo test oracle bench bench-mpi bench-peers bench-scaling \
         fuzz fuzz-build clean
 
 all: build
@@ -49,6 +49,11 @@ bench: deps
 # isosurf against VTK (Flying Edges, vtkMarchingCubes) and scikit-image from
 # Debian's python3-vtk9 / python3-skimage, on the same volumes; writes
 # bench/peers.md. PEERS_ARGS: see bench/peers.py (e.g. --volumes gyroid256).
+# isosurf-mpi against isosurf extract on the gyroid 512^3 (bench/mpi.sh):
+# 1 and 2 ranks, time and per-rank peak memory. Not a test.
+bench-mpi: build
+	BUILD=$(abspath $(BUILD)) bench/mpi.sh $(BENCH_MPI_SIZES)
+
 bench-peers: deps
 	bench/setup.sh
 	cmake -S bench -B $(BUILD)/bench -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
