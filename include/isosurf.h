@@ -1386,7 +1386,12 @@ isosurf_status isosurf_part_planes(isosurf_method method, const isosurf_part *pa
  * mesh's; a nonzero vertex_offset smaller than they need is
  * INVALID_ARGUMENT.
  *
- * Options as for isosurf_extract, except: no index, no stream and no
+ * A stream (options->stream) sees the part's mesh as isosurf_extract's
+ * stream sees the whole one (mc, mc33, mt: each slab as it is emitted;
+ * others: the finished part), begin being called exactly once when the
+ * call succeeds; vertex_offset must then be 0.
+ *
+ * Options as for isosurf_extract, except: no index and no
  * ISOSURF_EXTRACT_CAP (INVALID_ARGUMENT); sn's relaxation and dc's
  * adaptive octree, which work on the whole mesh, are UNSUPPORTED. Errors
  * also: INVALID_ARGUMENT for a part outside the grid or a view that does

@@ -82,10 +82,18 @@ static isosurf_status part_setup(const isosurf_volume *view, double level,
         o->method = ISOSURF_METHOD_MC33;
     ISOSURF_RETURN_IF(o->threads < 0, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: threads = %d must be 0 (all cores) or positive", o->threads);
-    ISOSURF_RETURN_IF(o->index || o->stream || (o->flags & ISOSURF_EXTRACT_CAP), err,
+    ISOSURF_RETURN_IF(o->index || (o->flags & ISOSURF_EXTRACT_CAP), err,
                       ISOSURF_ERR_INVALID_ARGUMENT,
-                      "extract part: a volume index, a stream and ISOSURF_EXTRACT_CAP are not "
-                      "available for parts");
+                      "extract part: a volume index and ISOSURF_EXTRACT_CAP are not available "
+                      "for parts");
+    ISOSURF_RETURN_IF(o->stream && part->vertex_offset, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "extract part: with a stream, vertex_offset must be 0 (the stream places "
+                      "the part)");
+    /* mc, mc33 and mt: the stream sees each slab as it is emitted (their
+     * parts' meshes are final there); the others, the finished part. */
+    int cube = o->method == ISOSURF_METHOD_MC || o->method == ISOSURF_METHOD_MC33 ||
+               o->method == ISOSURF_METHOD_MT;
+    call->slab_stream = cube && !call->estimate ? o->stream : NULL;
     /* Both work on the whole mesh after the slab driver. */
     ISOSURF_RETURN_IF((o->method == ISOSURF_METHOD_SN && o->relax_iterations > 0) ||
                           (o->method == ISOSURF_METHOD_DC && o->dc_adaptive_tolerance != 0),
@@ -178,6 +186,16 @@ isosurf_status isosurf_extract_part(const isosurf_volume *view, double level,
         st = part_run(view, level, &call, out, err);
     if (st == ISOSURF_OK)
         st = offset_indices(out, part->vertex_offset, xp.lead, err);
+    const isosurf_extract_stream *stream = call.options.stream;
+    if (st == ISOSURF_OK && stream && !stream_begun) { /* the whole part at once */
+        if (stream->begin && stream->begin(stream->user, out)) {
+            if (stream->abandon)
+                stream->abandon(stream->user);
+            st = isosurf_fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled by the stream");
+        } else if (stream->ready) {
+            stream->ready(stream->user, out, 0, out->vertex_count, 0, out->triangle_count);
+        }
+    }
     if (st != ISOSURF_OK)
         isosurf_mesh_free(out);
     return st;
