@@ -1320,6 +1320,16 @@ isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mes
                                        const isosurf_html_view_options *options,
                                        isosurf_error *err);
 
+/* Threads */
+
+/*
+ * The number of threads the library runs for a `threads` option of
+ * `requested`: `requested` itself when it is positive; for 0 or a negative
+ * value, every processor OpenMP sees (omp_get_num_procs(), at least 1). A
+ * build without OpenMP always runs one thread and returns 1. Thread safe.
+ */
+int isosurf_thread_count(int requested);
+
 #ifdef __cplusplus
 }
 #endif

@@ -895,7 +895,7 @@ static PyObject *py_cell_values(PyObject *self, PyObject *args)
     /* Chunks of triangles in parallel: values[] only grows (an atomic max),
      * so the result is the same for every thread count. */
 #ifdef _OPENMP
-    int nthreads = threads > 0 ? threads : omp_get_num_procs();
+    int nthreads = isosurf_thread_count(threads);
     if (nt < 65536)
         nthreads = 1;
     size_t chunk = (nt + (size_t)nthreads * 8 - 1) / ((size_t)nthreads * 8);

@@ -20,10 +20,6 @@
 #include <sys/mman.h>
 #include <sys/resource.h>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 #include "cli.h"
 #include "inputs.h"
 
@@ -219,19 +215,6 @@ static int reset_hwm(void)
 
 /* ---- the runs ---------------------------------------------------------- */
 
-static int resolve_threads(int requested)
-{
-#ifdef _OPENMP
-    if (requested > 0)
-        return requested;
-    int n = omp_get_num_procs();
-    return n > 0 ? n : 1;
-#else
-    (void)requested;
-    return 1;
-#endif
-}
-
 /* One timed extraction; later runs must give the first run's counts. */
 static int extract_once(const bench_args *c, bench_result *r, int first, double *seconds)
 {
@@ -290,7 +273,7 @@ static int run(const bench_args *c, bench_result *r)
     r->level = c->level;
     if (!c->have_level && (rc = default_level(c, r)) != 0)
         return rc;
-    r->threads = resolve_threads(c->threads);
+    r->threads = isosurf_thread_count(c->threads);
     if (c->index) {
         isosurf_error err = {0};
         double ti = cli_now();

@@ -5,10 +5,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 #include "cli.h"
 #include "extract_labels.h"
 #include "extract_stream.h"
@@ -80,21 +76,6 @@ typedef struct level_result {
     cli_mesh_steps_result steps;
     double t_extract, t_check, t_write;
 } level_result;
-
-/* The thread count the library resolves `requested` to (threads.c: 0 means
- * every processor OpenMP sees; a serial build always runs one). */
-static int resolve_threads(int requested)
-{
-#ifdef _OPENMP
-    if (requested > 0)
-        return requested;
-    int n = omp_get_num_procs();
-    return n > 0 ? n : 1;
-#else
-    (void)requested;
-    return 1;
-#endif
-}
 
 static const char *mesh_format_name(isosurf_mesh_format f)
 {
@@ -518,7 +499,7 @@ static void json_method(cli_json *j, const extract_args *c, const extract_run *r
         if (c->method == ISOSURF_METHOD_DC)
             cli_json_kv_double(j, "adaptive", c->adaptive);
     }
-    cli_json_kv_int(j, "threads", resolve_threads(c->threads));
+    cli_json_kv_int(j, "threads", isosurf_thread_count(c->threads));
     cli_json_kv_string(j, "space", cli_mesh_space_name(&r->mesh, c->world.index));
     cli_json_kv_bool(j, "normals", normals);
     cli_json_kv_bool(j, "invert", (c->flags & ISOSURF_EXTRACT_INVERT) != 0);
@@ -616,7 +597,7 @@ static void print_human(const extract_args *c, const extract_run *r)
 {
     if (!c->quiet) {
         const char *method = isosurf_method_name(c->method);
-        int threads = resolve_threads(c->threads);
+        int threads = isosurf_thread_count(c->threads);
         fprintf(stderr,
                 "isosurf: %s -> %s: %zu vertices, %zu triangles (level %.6g, %s, %d thread%s); "
                 "%.3f s (load %.3f, extract %.3f, write %.3f)\n",
