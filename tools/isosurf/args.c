@@ -113,6 +113,16 @@ int cli_parse_int(const char *s, long long lo, long long hi, long long *out)
     return 1;
 }
 
+int cli_parse_threads(cli_args *a, const char *s, int *threads)
+{
+    long long n;
+    if (!cli_parse_int(s, 0, CLI_MAX_THREADS, &n))
+        return cli_usage_error(a->cmd, "--threads: expected an integer in 0..%d (0: all cores), "
+                               "got '%s'", CLI_MAX_THREADS, s);
+    *threads = (int)n;
+    return 0;
+}
+
 /* Splits "A,B,C" into three NUL-terminated parts inside `buf`. */
 static int split3(const char *s, char *buf, size_t cap, char *parts[3])
 {
@@ -228,17 +238,52 @@ double cli_now(void)
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
-int cli_output_option(cli_args *a, const char *opt, const char **out, int *quiet)
+static int option_named(const cli_option *o, const char *opt)
 {
-    if (strcmp(opt, "-o") == 0 || strcmp(opt, "--output") == 0) {
-        *out = cli_args_value(a);
-        return *out ? 0 : CLI_USAGE;
-    }
-    if (strcmp(opt, "-q") == 0 || strcmp(opt, "--quiet") == 0) {
-        if (!cli_args_flag(a))
+    return strcmp(opt, o->name) == 0 || (o->short_name && strcmp(opt, o->short_name) == 0);
+}
+
+/* Applies one row to `target`. */
+static int apply_row(const cli_option *o, void *target, cli_args *a)
+{
+    char *field = (char *)target + o->offset;
+    const char *value = NULL;
+    switch (o->kind) {
+    case CLI_OPTION_REFUSE:
+        return o->parse(target, a, NULL);
+    case CLI_OPTION_STRING:
+    case CLI_OPTION_VALUE:
+        if (!(value = cli_args_value(a)))
             return CLI_USAGE;
-        *quiet = 1;
+        if (o->kind == CLI_OPTION_VALUE)
+            return o->parse(target, a, value);
+        memcpy(field, &value, sizeof value);
         return 0;
+    default:
+        break;
     }
+    if (!cli_args_flag(a))
+        return CLI_USAGE;
+    if (o->kind == CLI_OPTION_FLAG)
+        return o->parse(target, a, NULL);
+    if (o->kind == CLI_OPTION_BITS) {
+        unsigned bits;
+        memcpy(&bits, field, sizeof bits);
+        bits |= o->bits;
+        memcpy(field, &bits, sizeof bits);
+    } else {
+        int one = 1;
+        memcpy(field, &one, sizeof one);
+    }
+    return 0;
+}
+
+int cli_options_apply(const cli_option_table *tables, size_t count, cli_args *a,
+                      const char *opt)
+{
+    for (size_t t = 0; t < count; t++)
+        for (size_t i = 0; i < tables[t].count; i++)
+            if (option_named(&tables[t].options[i], opt))
+                return apply_row(&tables[t].options[i], tables[t].target, a);
     return 1;
 }

@@ -28,13 +28,16 @@ int cli_help(const char *cmd, FILE *fp);
 
 /* The argument loop the commands share: one positional argument (`what`
  * names it in the message when there are two, e.g. "INPUT"), --help / -h,
- * and every other option handed to `option(ctx, a, name)`, which returns 0
- * when it took it, else the exit code. Returns -1 when the loop went
- * through (*positional may still be NULL), else the exit code (0 after
- * --help). (main.c) */
-typedef int (*cli_option_fn)(void *ctx, cli_args *a, const char *arg);
+ * and every other option looked up in `tables` (args.h); one that none of
+ * them has is an "unknown option". Returns -1 when the loop went through
+ * (*positional may still be NULL), else the exit code (0 after --help).
+ * (main.c) */
 int cli_parse_command(cli_args *a, const char *what, const char **positional,
-                      cli_option_fn option, void *ctx);
+                      const cli_option_table *tables, size_t count);
+
+/* The mesh format of an output file from its extension: 0, or CLI_USAGE
+ * after printing that `cmd` cannot tell it. (main.c) */
+int cli_mesh_output_format(const char *cmd, const char *path, isosurf_mesh_format *format);
 
 /* "isosurf: <message>" for a failed library call; `what` (the file or
  * input) is prefixed when the message does not already name it. Returns

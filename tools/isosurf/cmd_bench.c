@@ -23,7 +23,6 @@
 #include "cli.h"
 #include "inputs.h"
 
-#define BENCH_MAX_THREADS 65536
 #define BENCH_MAX_RUNS 100000
 #define BENCH_DEFAULT_RUNS 5
 #define BENCH_CHUNK ((size_t)1 << 20) /* floor write: bytes per parallel task */
@@ -424,70 +423,53 @@ static void print_human(const bench_args *c, const bench_result *r)
 
 /* ---- arguments --------------------------------------------------------- */
 
-static int parse_value_option(bench_args *c, cli_args *a, const char *arg)
+static int parse_level(void *target, cli_args *a, const char *v)
 {
-    int is_level = strcmp(arg, "-l") == 0 || strcmp(arg, "--level") == 0;
-    int is_method = strcmp(arg, "-m") == 0 || strcmp(arg, "--method") == 0;
-    int is_threads = strcmp(arg, "--threads") == 0, is_runs = strcmp(arg, "--runs") == 0;
-    if (!is_level && !is_method && !is_threads && !is_runs)
-        return 1;
-    const char *v = cli_args_value(a);
-    if (!v)
-        return CLI_USAGE;
-    long long n;
-    if (is_level) {
-        if (!cli_parse_double(v, &c->level))
-            return cli_usage_error("bench", "-l: expected a finite number, got '%s'", v);
-        c->have_level = 1;
-    } else if (is_method) {
-        if (!isosurf_method_parse(v, &c->method))
-            return cli_usage_error("bench", "-m: unknown method '%s' (known: mc33, mc, sn, mt, dc, mdc)", v);
-    } else if (is_threads) {
-        if (!cli_parse_int(v, 0, BENCH_MAX_THREADS, &n))
-            return cli_usage_error("bench",
-                                   "--threads: expected an integer in 0..%d "
-                                   "(0: all cores), got '%s'",
-                                   BENCH_MAX_THREADS, v);
-        c->threads = (int)n;
-    } else {
-        if (!cli_parse_int(v, 1, BENCH_MAX_RUNS, &n))
-            return cli_usage_error("bench", "--runs: expected an integer in 1..%d, got '%s'",
-                                   BENCH_MAX_RUNS, v);
-        c->runs = (int)n;
-    }
+    bench_args *c = target;
+    (void)a;
+    if (!cli_parse_double(v, &c->level))
+        return cli_usage_error("bench", "-l: expected a finite number, got '%s'", v);
+    c->have_level = 1;
     return 0;
 }
 
-static int parse_option(bench_args *c, cli_args *a, const char *arg)
+static int parse_method(void *target, cli_args *a, const char *v)
 {
-    int rc = parse_value_option(c, a, arg);
-    if (rc != 1)
-        return rc;
-    int no_normals = strcmp(arg, "--no-normals") == 0, json = strcmp(arg, "--json") == 0;
-    int index = strcmp(arg, "--index") == 0;
-    if (no_normals || json || index) {
-        if (!cli_args_flag(a))
-            return CLI_USAGE;
-        if (no_normals)
-            c->flags |= ISOSURF_EXTRACT_NO_NORMALS;
-        else if (json)
-            c->json = 1;
-        else
-            c->index = 1;
-        return 0;
-    }
-    rc = cli_input_option(&c->in, a, arg);
-    if (rc == 1)
-        return 0;
-    if (rc != 0)
-        return rc;
-    return cli_usage_error("bench", "unknown option '%s'", arg);
+    bench_args *c = target;
+    (void)a;
+    if (!isosurf_method_parse(v, &c->method))
+        return cli_usage_error("bench", "-m: unknown method '%s' (known: mc33, mc, sn, mt, dc, "
+                               "mdc)", v);
+    return 0;
 }
 
-static int option_of(void *c, cli_args *a, const char *arg)
+static int parse_threads(void *target, cli_args *a, const char *v)
 {
-    return parse_option(c, a, arg);
+    bench_args *c = target;
+    return cli_parse_threads(a, v, &c->threads);
 }
+
+static int parse_runs(void *target, cli_args *a, const char *v)
+{
+    bench_args *c = target;
+    long long n;
+    (void)a;
+    if (!cli_parse_int(v, 1, BENCH_MAX_RUNS, &n))
+        return cli_usage_error("bench", "--runs: expected an integer in 1..%d, got '%s'",
+                               BENCH_MAX_RUNS, v);
+    c->runs = (int)n;
+    return 0;
+}
+
+static const cli_option bench_options[] = {
+    CLI_OPT_VALUE("--level", "-l", parse_level),
+    CLI_OPT_VALUE("--method", "-m", parse_method),
+    CLI_OPT_VALUE("--threads", NULL, parse_threads),
+    CLI_OPT_VALUE("--runs", NULL, parse_runs),
+    CLI_OPT_BITS("--no-normals", NULL, bench_args, flags, ISOSURF_EXTRACT_NO_NORMALS),
+    CLI_OPT_SET("--json", NULL, bench_args, json),
+    CLI_OPT_SET("--index", NULL, bench_args, index),
+};
 
 /* Returns -1 to go on, else the exit code. */
 static int parse_args(bench_args *c, int argc, char **argv)
@@ -496,7 +478,9 @@ static int parse_args(bench_args *c, int argc, char **argv)
     cli_args_init(&a, "bench", argc, argv);
     memset(c, 0, sizeof *c);
     c->runs = BENCH_DEFAULT_RUNS;
-    int rc = cli_parse_command(&a, "INPUT", &c->input, option_of, c);
+    cli_option_table tables[] = {CLI_OPTION_TABLE(bench_options, c),
+                                 cli_input_option_table(&c->in)};
+    int rc = cli_parse_command(&a, "INPUT", &c->input, tables, sizeof tables / sizeof tables[0]);
     if (rc >= 0)
         return rc;
     if (!c->input)

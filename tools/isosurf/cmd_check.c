@@ -116,34 +116,21 @@ typedef struct check_args {
     int self_intersections;
 } check_args;
 
+static const cli_option check_options[] = {
+    CLI_OPT_SET("--json", NULL, check_args, json),
+    CLI_OPT_SET("--self-intersections", NULL, check_args, self_intersections),
+};
+
 /* Returns -1 to go on, else the exit code. */
 static int parse_args(check_args *c, int argc, char **argv)
 {
     cli_args a;
     cli_args_init(&a, "check", argc, argv);
     memset(c, 0, sizeof *c);
-    const char *arg;
-    int is_opt;
-    while ((arg = cli_args_next(&a, &is_opt)) != NULL) {
-        if (!is_opt) {
-            if (c->mesh)
-                return cli_usage_error("check", "one MESH only (got '%s' and '%s')", c->mesh,
-                                       arg);
-            c->mesh = arg;
-        } else if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            return cli_help("check", stdout);
-        } else if (strcmp(arg, "--json") == 0) {
-            if (!cli_args_flag(&a))
-                return CLI_USAGE;
-            c->json = 1;
-        } else if (strcmp(arg, "--self-intersections") == 0) {
-            if (!cli_args_flag(&a))
-                return CLI_USAGE;
-            c->self_intersections = 1;
-        } else {
-            return cli_usage_error("check", "unknown option '%s'", arg);
-        }
-    }
+    cli_option_table table = CLI_OPTION_TABLE(check_options, c);
+    int rc = cli_parse_command(&a, "MESH", &c->mesh, &table, 1);
+    if (rc >= 0)
+        return rc;
     if (!c->mesh)
         return cli_usage_error("check", "missing MESH");
     return -1;

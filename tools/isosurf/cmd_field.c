@@ -24,42 +24,26 @@ static int known_volume_extension(const char *path)
     return 0;
 }
 
-static int parse_option(field_args *c, cli_args *a, const char *arg)
+static int parse_seed(void *target, cli_args *a, const char *v)
 {
-    if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
-        if (!(c->out = cli_args_value(a)))
-            return CLI_USAGE;
-    } else if (strcmp(arg, "--seed") == 0) {
-        const char *v = cli_args_value(a);
-        if (!v)
-            return CLI_USAGE;
-        if (!cli_parse_u64(v, &c->seed))
-            return cli_usage_error("field", "--seed: expected an unsigned integer, got '%s'", v);
-    } else if (strcmp(arg, "--gzip") == 0 || strcmp(arg, "--quiet") == 0 ||
-               strcmp(arg, "-q") == 0) {
-        if (!cli_args_flag(a))
-            return CLI_USAGE;
-        if (arg[2] == 'g')
-            c->gzip = 1;
-        else
-            c->quiet = 1;
-    } else {
-        return cli_usage_error("field", "unknown option '%s'", arg);
-    }
-    return 0;
+    field_args *c = target;
+    return cli_parse_seed(a, v, &c->seed);
 }
 
-static int option_of(void *c, cli_args *a, const char *arg)
-{
-    return parse_option(c, a, arg);
-}
+static const cli_option field_options[] = {
+    CLI_OPT_OUTPUT(field_args),
+    CLI_OPT_VALUE("--seed", NULL, parse_seed),
+    CLI_OPT_SET("--gzip", NULL, field_args, gzip),
+    CLI_OPT_QUIET(field_args),
+};
 
 static int parse_args(field_args *c, int argc, char **argv)
 {
     cli_args a;
     cli_args_init(&a, "field", argc, argv);
     memset(c, 0, sizeof *c);
-    int rc = cli_parse_command(&a, "NAME[:N]", &c->spec, option_of, c);
+    cli_option_table table = CLI_OPTION_TABLE(field_options, c);
+    int rc = cli_parse_command(&a, "NAME[:N]", &c->spec, &table, 1);
     if (rc >= 0)
         return rc;
     if (!c->spec)

@@ -204,32 +204,20 @@ typedef struct info_args {
     cli_input_options in;
 } info_args;
 
+static const cli_option info_options[] = {
+    CLI_OPT_SET("--json", NULL, info_args, json),
+};
+
 static int parse_args(info_args *c, int argc, char **argv)
 {
     cli_args a;
     cli_args_init(&a, "info", argc, argv);
     memset(c, 0, sizeof *c);
-    const char *arg;
-    int is_opt, rc;
-    while ((arg = cli_args_next(&a, &is_opt)) != NULL) {
-        if (!is_opt) {
-            if (c->input)
-                return cli_usage_error("info", "one INPUT only (got '%s' and '%s')", c->input,
-                                       arg);
-            c->input = arg;
-        } else if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            return cli_help("info", stdout);
-        } else if (strcmp(arg, "--json") == 0) {
-            if (!cli_args_flag(&a))
-                return CLI_USAGE;
-            c->json = 1;
-        } else if ((rc = cli_input_option(&c->in, &a, arg)) != 0) {
-            if (rc != 1)
-                return rc;
-        } else {
-            return cli_usage_error("info", "unknown option '%s'", arg);
-        }
-    }
+    cli_option_table tables[] = {CLI_OPTION_TABLE(info_options, c),
+                                 cli_input_option_table(&c->in)};
+    int rc = cli_parse_command(&a, "INPUT", &c->input, tables, sizeof tables / sizeof tables[0]);
+    if (rc >= 0)
+        return rc;
     if (!c->input)
         return cli_usage_error("info", "missing INPUT");
     return cli_input_check("info", c->input, &c->in) ? CLI_USAGE : -1;

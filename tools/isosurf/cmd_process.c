@@ -15,66 +15,23 @@ typedef struct process_args {
     cli_mesh_steps steps;
 } process_args;
 
-static int output_format(const char *path, isosurf_mesh_format *out)
+static int parse_threads(void *target, cli_args *a, const char *v)
 {
-    *out = isosurf_mesh_format_from_path(path);
-    return *out != ISOSURF_MESH_FORMAT_AUTO;
+    process_args *c = target;
+    return cli_parse_threads(a, v, &c->threads);
 }
 
-static int parse_flag(process_args *c, cli_args *a, const char *arg)
-{
-    static const char *const names[] = {"--ascii", "--check", "--json", "--quiet", "-q",
-                                        "--normals", "--no-normals", "--no-sync"};
-    size_t n = sizeof names / sizeof names[0], which = n;
-    for (size_t i = 0; i < n; i++)
-        if (strcmp(arg, names[i]) == 0)
-            which = i;
-    if (which == n)
-        return 1;
-    if (!cli_args_flag(a))
-        return CLI_USAGE;
-    switch (which) {
-    case 0: c->write_flags |= ISOSURF_WRITE_ASCII; break;
-    case 1: c->check = 1; break;
-    case 2: c->json = 1; break;
-    case 5: c->normals = 1; break;
-    case 6: c->no_normals = 1; break;
-    case 7: c->write_flags |= ISOSURF_WRITE_NO_SYNC; break;
-    default: c->quiet = 1; break;
-    }
-    return 0;
-}
-
-static int parse_option(process_args *c, cli_args *a, const char *arg)
-{
-    int rc = parse_flag(c, a, arg);
-    if (rc != 1)
-        return rc;
-    if ((rc = cli_mesh_steps_option(&c->steps, a, arg, "process")) != 1)
-        return rc;
-    int is_out = strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0;
-    int is_threads = strcmp(arg, "--threads") == 0;
-    if (!is_out && !is_threads)
-        return cli_usage_error("process", "unknown option '%s'", arg);
-    const char *v = cli_args_value(a);
-    if (!v)
-        return CLI_USAGE;
-    if (is_out) {
-        c->out = v;
-        return 0;
-    }
-    long long n;
-    if (!cli_parse_int(v, 0, 65536, &n))
-        return cli_usage_error("process", "--threads: expected an integer in 0..65536 "
-                               "(0: all cores), got '%s'", v);
-    c->threads = (int)n;
-    return 0;
-}
-
-static int option_of(void *c, cli_args *a, const char *arg)
-{
-    return parse_option(c, a, arg);
-}
+static const cli_option process_options[] = {
+    CLI_OPT_BITS("--ascii", NULL, process_args, write_flags, ISOSURF_WRITE_ASCII),
+    CLI_OPT_SET("--check", NULL, process_args, check),
+    CLI_OPT_SET("--json", NULL, process_args, json),
+    CLI_OPT_QUIET(process_args),
+    CLI_OPT_SET("--normals", NULL, process_args, normals),
+    CLI_OPT_SET("--no-normals", NULL, process_args, no_normals),
+    CLI_OPT_BITS("--no-sync", NULL, process_args, write_flags, ISOSURF_WRITE_NO_SYNC),
+    CLI_OPT_OUTPUT(process_args),
+    CLI_OPT_VALUE("--threads", NULL, parse_threads),
+};
 
 /* Returns -1 to go on, else the exit code. */
 static int parse_args(process_args *c, int argc, char **argv)
@@ -82,7 +39,9 @@ static int parse_args(process_args *c, int argc, char **argv)
     cli_args a;
     cli_args_init(&a, "process", argc, argv);
     memset(c, 0, sizeof *c);
-    int rc = cli_parse_command(&a, "IN", &c->input, option_of, c);
+    cli_option_table tables[] = {CLI_OPTION_TABLE(process_options, c),
+                                 cli_mesh_steps_option_table(&c->steps)};
+    int rc = cli_parse_command(&a, "IN", &c->input, tables, sizeof tables / sizeof tables[0]);
     if (rc >= 0)
         return rc;
     if (!c->input)
@@ -93,10 +52,7 @@ static int parse_args(process_args *c, int argc, char **argv)
         return cli_usage_error("process", "--normals and --no-normals exclude each other");
     if (cli_mesh_steps_check(&c->steps, "process", 0))
         return CLI_USAGE;
-    if (!output_format(c->out, &c->format))
-        return cli_usage_error("process", "cannot tell the format of '%s' from its extension "
-                               "(.stl .obj .ply .glb .vtp .gii)", c->out);
-    return -1;
+    return cli_mesh_output_format("process", c->out, &c->format) ? CLI_USAGE : -1;
 }
 
 typedef struct process_run {

@@ -6,36 +6,12 @@
 #include "cli.h"
 #include "render_opts.h"
 
-typedef struct render_args {
-    const char *mesh, *out;
-    int quiet;
-    isosurf_render_options render;
-} render_args;
-
-static int option_of(void *vc, cli_args *a, const char *arg)
-{
-    render_args *c = vc;
-    int rc = cli_render_option(&c->render, a, arg);
-    if (rc)
-        return rc == 1 ? 0 : rc;
-    if ((rc = cli_output_option(a, arg, &c->out, &c->quiet)) != 1)
-        return rc;
-    return cli_usage_error("render", "unknown option '%s'", arg);
-}
-
 int cli_cmd_render(int argc, char **argv)
 {
-    render_args c;
-    memset(&c, 0, sizeof c);
-    cli_args a;
-    cli_args_init(&a, "render", argc, argv);
-    int rc = cli_parse_command(&a, "MESH", &c.mesh, option_of, &c);
+    cli_picture_args c;
+    int rc = cli_parse_picture_args("render", argc, argv, "OUT.png", NULL, &c);
     if (rc >= 0)
         return rc;
-    if (!c.mesh)
-        return cli_usage_error("render", "missing MESH");
-    if (!c.out)
-        return cli_usage_error("render", "missing -o OUT.png");
     if (!cli_ends_with(c.out, ".png"))
         return cli_usage_error("render", "-o: the picture is written as PNG; name it .png, got "
                                "'%s'", c.out);

@@ -8,39 +8,27 @@
 #include "render_opts.h"
 #include "view_page.h"
 
-typedef struct view_args {
-    const char *mesh, *out;
-    int quiet;
-    isosurf_render_options render; /* --view and --color; --size is refused */
-} view_args;
-
-static int option_of(void *vc, cli_args *a, const char *arg)
+/* --size is refused before its value is read: the page has no fixed size. */
+static int refuse_size(void *target, cli_args *a, const char *v)
 {
-    view_args *c = vc;
-    if (strcmp(arg, "--size") == 0)
-        return cli_usage_error("view", "--size: the page fills the browser window; "
-                               "--size is for PNG pictures");
-    int rc = cli_render_option(&c->render, a, arg);
-    if (rc)
-        return rc == 1 ? 0 : rc;
-    if ((rc = cli_output_option(a, arg, &c->out, &c->quiet)) != 1)
-        return rc;
-    return cli_usage_error("view", "unknown option '%s'", arg);
+    (void)target;
+    (void)a;
+    (void)v;
+    return cli_usage_error("view", "--size: the page fills the browser window; "
+                           "--size is for PNG pictures");
 }
+
+static const cli_option view_options[] = {
+    CLI_OPT_REFUSE("--size", refuse_size),
+};
 
 int cli_cmd_view(int argc, char **argv)
 {
-    view_args c;
-    memset(&c, 0, sizeof c);
-    cli_args a;
-    cli_args_init(&a, "view", argc, argv);
-    int rc = cli_parse_command(&a, "MESH", &c.mesh, option_of, &c);
+    cli_picture_args c; /* --view and --color; --size is refused */
+    cli_option_table own = CLI_OPTION_TABLE(view_options, NULL);
+    int rc = cli_parse_picture_args("view", argc, argv, "PAGE.html", &own, &c);
     if (rc >= 0)
         return rc;
-    if (!c.mesh)
-        return cli_usage_error("view", "missing MESH");
-    if (!c.out)
-        return cli_usage_error("view", "missing -o PAGE.html");
     if ((rc = cli_check_view_html_name("view", "-o", c.out, &c.render)) != 0)
         return rc;
     isosurf_mesh mesh;

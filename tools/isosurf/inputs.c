@@ -24,25 +24,28 @@ const char cli_input_help[] =
     "  --step N             every Nth sample along each axis (like scikit-image's\n"
     "                       step_size; for quick previews of big volumes)\n";
 
-static int parse_dims(cli_input_options *o, cli_args *a, const char *v)
+static int parse_dims(void *target, cli_args *a, const char *v)
 {
+    cli_input_options *o = target;
     if (!cli_parse_size3(v, o->raw_dims))
         return cli_usage_error(a->cmd, "--dims: expected NX,NY,NZ (integers >= 1), got '%s'", v);
     o->have_dims = 1;
-    return 1;
+    return 0;
 }
 
-static int parse_type(cli_input_options *o, cli_args *a, const char *v)
+static int parse_type(void *target, cli_args *a, const char *v)
 {
+    cli_input_options *o = target;
     if (!isosurf_dtype_parse(v, &o->raw_dtype))
         return cli_usage_error(a->cmd, "--type: unknown sample type '%s' "
                                "(u8, i8, u16, i16, u32, i32, f32, f64)", v);
     o->have_type = 1;
-    return 1;
+    return 0;
 }
 
-static int parse_endian(cli_input_options *o, cli_args *a, const char *v)
+static int parse_endian(void *target, cli_args *a, const char *v)
 {
+    cli_input_options *o = target;
     if (strcmp(v, "little") == 0)
         o->big_endian = 0;
     else if (strcmp(v, "big") == 0)
@@ -50,22 +53,24 @@ static int parse_endian(cli_input_options *o, cli_args *a, const char *v)
     else
         return cli_usage_error(a->cmd, "--endian: expected little or big, got '%s'", v);
     o->have_endian = 1;
-    return 1;
+    return 0;
 }
 
-static int parse_spacing(cli_input_options *o, cli_args *a, const char *v)
+static int parse_spacing(void *target, cli_args *a, const char *v)
 {
+    cli_input_options *o = target;
     if (!cli_parse_double3(v, o->spacing) || !(o->spacing[0] > 0) || !(o->spacing[1] > 0) ||
         !(o->spacing[2] > 0))
         return cli_usage_error(a->cmd, "--spacing: expected SX,SY,SZ (positive numbers), got '%s'",
                                v);
     o->have_spacing = 1;
-    return 1;
+    return 0;
 }
 
 /* X0:X1,Y0:Y1,Z0:Z1 with X0 < X1 (integers). */
-static int parse_roi(cli_input_options *o, cli_args *a, const char *v)
+static int parse_roi(void *target, cli_args *a, const char *v)
 {
+    cli_input_options *o = target;
     const char *p = v;
     for (int d = 0; d < 3; d++) {
         unsigned long long lo, hi;
@@ -83,47 +88,53 @@ static int parse_roi(cli_input_options *o, cli_args *a, const char *v)
         p++;
     }
     o->have_roi = 1;
-    return 1;
+    return 0;
 }
 
-int cli_input_option(cli_input_options *o, cli_args *a, const char *opt)
+static int parse_offset(void *target, cli_args *a, const char *v)
 {
-    static const char *const names[] = {"--dims", "--type",  "--endian", "--offset",
-                                        "--spacing", "--seed", "--roi", "--step"};
-    size_t which = sizeof names / sizeof names[0];
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
-        if (strcmp(opt, names[i]) == 0)
-            which = i;
-    if (which == sizeof names / sizeof names[0])
-        return 0;
-    const char *v = cli_args_value(a);
-    if (!v)
-        return CLI_USAGE;
-    switch (which) {
-    case 0: return parse_dims(o, a, v);
-    case 1: return parse_type(o, a, v);
-    case 2: return parse_endian(o, a, v);
-    case 3:
-        if (!cli_parse_u64(v, &o->offset))
-            return cli_usage_error(a->cmd, "--offset: expected a byte count, got '%s'", v);
-        o->have_offset = 1;
-        return 1;
-    case 4: return parse_spacing(o, a, v);
-    case 6: return parse_roi(o, a, v);
-    case 7: {
-        long long n;
-        if (!cli_parse_int(v, 1, 1 << 20, &n))
-            return cli_usage_error(a->cmd, "--step: expected an integer in 1..%d, got '%s'",
-                                   1 << 20, v);
-        o->step = (size_t)n;
-        return 1;
-    }
-    default:
-        if (!cli_parse_u64(v, &o->seed))
-            return cli_usage_error(a->cmd, "--seed: expected an unsigned integer, got '%s'", v);
-        o->have_seed = 1;
-        return 1;
-    }
+    cli_input_options *o = target;
+    if (!cli_parse_u64(v, &o->offset))
+        return cli_usage_error(a->cmd, "--offset: expected a byte count, got '%s'", v);
+    o->have_offset = 1;
+    return 0;
+}
+static int parse_step(void *target, cli_args *a, const char *v)
+{
+    cli_input_options *o = target;
+    long long n;
+    if (!cli_parse_int(v, 1, 1 << 20, &n))
+        return cli_usage_error(a->cmd, "--step: expected an integer in 1..%d, got '%s'", 1 << 20,
+                               v);
+    o->step = (size_t)n;
+    return 0;
+}
+int cli_parse_seed(cli_args *a, const char *v, uint64_t *seed)
+{
+    if (!cli_parse_u64(v, seed))
+        return cli_usage_error(a->cmd, "--seed: expected an unsigned integer, got '%s'", v);
+    return 0;
+}
+static int parse_seed(void *target, cli_args *a, const char *v)
+{
+    cli_input_options *o = target;
+    o->have_seed = 1;
+    return cli_parse_seed(a, v, &o->seed);
+}
+static const cli_option input_options[] = {
+    CLI_OPT_VALUE("--dims", NULL, parse_dims),
+    CLI_OPT_VALUE("--type", NULL, parse_type),
+    CLI_OPT_VALUE("--endian", NULL, parse_endian),
+    CLI_OPT_VALUE("--offset", NULL, parse_offset),
+    CLI_OPT_VALUE("--spacing", NULL, parse_spacing),
+    CLI_OPT_VALUE("--seed", NULL, parse_seed),
+    CLI_OPT_VALUE("--roi", NULL, parse_roi),
+    CLI_OPT_VALUE("--step", NULL, parse_step),
+};
+cli_option_table cli_input_option_table(cli_input_options *o)
+{
+    cli_option_table t = CLI_OPTION_TABLE(input_options, o);
+    return t;
 }
 
 static void field_names(char *buf, size_t cap)

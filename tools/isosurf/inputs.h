@@ -37,10 +37,12 @@ typedef struct cli_input_options {
                                 from memory */
 } cli_input_options;
 
-/* Consumes the current option if it is one of the input options above.
- * Returns 1 if consumed, 0 if `opt` is not an input option, CLI_USAGE (2)
- * after printing a usage error for a bad value. */
-int cli_input_option(cli_input_options *o, cli_args *a, const char *opt);
+/* The input options above as an option table writing into `o`. */
+cli_option_table cli_input_option_table(cli_input_options *o);
+
+/* --seed S (an unsigned integer) into *seed: 0, or CLI_USAGE after printing;
+ * `field` takes the same option. */
+int cli_parse_seed(cli_args *a, const char *v, uint64_t *seed);
 
 /* The input options' text for help screens. */
 extern const char cli_input_help[];

@@ -246,7 +246,7 @@ static void print_overview(FILE *fp)
 }
 
 int cli_parse_command(cli_args *a, const char *what, const char **positional,
-                      cli_option_fn option, void *ctx)
+                      const cli_option_table *tables, size_t count)
 {
     const char *arg;
     int is_opt;
@@ -259,7 +259,9 @@ int cli_parse_command(cli_args *a, const char *what, const char **positional,
         } else if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
             return cli_help(a->cmd, stdout);
         } else {
-            int rc = option(ctx, a, arg);
+            int rc = cli_options_apply(tables, count, a, arg);
+            if (rc == 1)
+                return cli_usage_error(a->cmd, "unknown option '%s'", arg);
             if (rc)
                 return rc;
         }
@@ -329,4 +331,13 @@ int main(int argc, char **argv)
         return cli_usage_error(NULL, "unknown command '%s'", cmd);
     }
     return c->run(argc - 1, argv + 1);
+}
+
+int cli_mesh_output_format(const char *cmd, const char *path, isosurf_mesh_format *format)
+{
+    *format = isosurf_mesh_format_from_path(path);
+    if (*format != ISOSURF_MESH_FORMAT_AUTO)
+        return 0;
+    return cli_usage_error(cmd, "cannot tell the format of '%s' from its extension (.stl .obj "
+                           ".ply .glb .vtp .gii)", path);
 }

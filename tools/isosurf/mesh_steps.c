@@ -8,8 +8,10 @@
 
 #define STEPS_MAX_ITERATIONS 100000
 
-static int parse_smooth(cli_mesh_steps *s, const char *v, const char *cmd)
+static int parse_smooth(void *target, cli_args *a, const char *v)
 {
+    cli_mesh_steps *s = target;
+    const char *cmd = a->cmd;
     const char *colon = strchr(v, ':');
     size_t len = colon ? (size_t)(colon - v) : strlen(v);
     if (len == 6 && strncmp(v, "taubin", 6) == 0)
@@ -31,8 +33,10 @@ static int parse_smooth(cli_mesh_steps *s, const char *v, const char *cmd)
     return 0;
 }
 
-static int parse_bound(cli_mesh_steps *s, const char *v, const char *cmd)
+static int parse_bound(void *target, cli_args *a, const char *v)
 {
+    cli_mesh_steps *s = target;
+    const char *cmd = a->cmd;
     char buf[64];
     size_t len = strlen(v);
     int vox = len > 3 && strcmp(v + len - 3, "vox") == 0;
@@ -49,58 +53,59 @@ static int parse_bound(cli_mesh_steps *s, const char *v, const char *cmd)
     return 0;
 }
 
-int cli_mesh_steps_option(cli_mesh_steps *s, cli_args *a, const char *arg, const char *cmd)
+static int parse_decimate(void *target, cli_args *a, const char *v)
 {
-    if (strcmp(arg, "--orient") == 0 || strcmp(arg, "--largest-component") == 0) {
-        if (!cli_args_flag(a))
-            return CLI_USAGE;
-        if (arg[2] == 'o')
-            s->orient = 1;
-        else
-            s->largest_component = 1;
-        return 0;
-    }
-    if (strcmp(arg, "--decimate-boundary") == 0) {
-        if (!cli_args_flag(a))
-            return CLI_USAGE;
-        s->decimate_boundary = 1;
-        return 0;
-    }
-    int is_weld = strcmp(arg, "--weld") == 0, is_min = strcmp(arg, "--min-component-triangles") == 0;
-    int is_smooth = strcmp(arg, "--smooth") == 0, is_bound = strcmp(arg, "--smooth-bound") == 0;
-    int is_dec = strcmp(arg, "--decimate") == 0, is_dec_err = strcmp(arg, "--decimate-error") == 0;
-    if (!is_weld && !is_min && !is_smooth && !is_bound && !is_dec && !is_dec_err)
-        return 1;
-    const char *v = cli_args_value(a);
-    if (!v)
-        return CLI_USAGE;
-    if (is_dec) {
-        if (!cli_parse_double(v, &s->decimate_ratio) || !(s->decimate_ratio > 0) ||
-            s->decimate_ratio > 1)
-            return cli_usage_error(cmd, "--decimate: expected a ratio in (0, 1], got '%s'", v);
-        return 0;
-    }
-    if (is_dec_err) {
-        if (!cli_parse_double(v, &s->decimate_error) || !(s->decimate_error > 0))
-            return cli_usage_error(cmd, "--decimate-error: expected a distance > 0, got '%s'", v);
-        return 0;
-    }
-    if (is_smooth)
-        return parse_smooth(s, v, cmd);
-    if (is_bound)
-        return parse_bound(s, v, cmd);
-    if (is_weld) {
-        if (!cli_parse_double(v, &s->weld_tolerance) || s->weld_tolerance < 0)
-            return cli_usage_error(cmd, "--weld: expected a tolerance >= 0, got '%s'", v);
-        s->weld = 1;
-        return 0;
-    }
+    cli_mesh_steps *s = target;
+    if (!cli_parse_double(v, &s->decimate_ratio) || !(s->decimate_ratio > 0) ||
+        s->decimate_ratio > 1)
+        return cli_usage_error(a->cmd, "--decimate: expected a ratio in (0, 1], got '%s'", v);
+    return 0;
+}
+
+static int parse_decimate_error(void *target, cli_args *a, const char *v)
+{
+    cli_mesh_steps *s = target;
+    if (!cli_parse_double(v, &s->decimate_error) || !(s->decimate_error > 0))
+        return cli_usage_error(a->cmd, "--decimate-error: expected a distance > 0, got '%s'", v);
+    return 0;
+}
+
+static int parse_weld(void *target, cli_args *a, const char *v)
+{
+    cli_mesh_steps *s = target;
+    if (!cli_parse_double(v, &s->weld_tolerance) || s->weld_tolerance < 0)
+        return cli_usage_error(a->cmd, "--weld: expected a tolerance >= 0, got '%s'", v);
+    s->weld = 1;
+    return 0;
+}
+
+static int parse_min_component(void *target, cli_args *a, const char *v)
+{
+    cli_mesh_steps *s = target;
     long long n;
     if (!cli_parse_int(v, 0, 2147483647LL, &n))
-        return cli_usage_error(cmd, "--min-component-triangles: expected an integer in "
+        return cli_usage_error(a->cmd, "--min-component-triangles: expected an integer in "
                                "0..2147483647, got '%s'", v);
     s->min_component_triangles = (size_t)n;
     return 0;
+}
+
+static const cli_option steps_options[] = {
+    CLI_OPT_SET("--orient", NULL, cli_mesh_steps, orient),
+    CLI_OPT_SET("--largest-component", NULL, cli_mesh_steps, largest_component),
+    CLI_OPT_SET("--decimate-boundary", NULL, cli_mesh_steps, decimate_boundary),
+    CLI_OPT_VALUE("--weld", NULL, parse_weld),
+    CLI_OPT_VALUE("--min-component-triangles", NULL, parse_min_component),
+    CLI_OPT_VALUE("--smooth", NULL, parse_smooth),
+    CLI_OPT_VALUE("--smooth-bound", NULL, parse_bound),
+    CLI_OPT_VALUE("--decimate", NULL, parse_decimate),
+    CLI_OPT_VALUE("--decimate-error", NULL, parse_decimate_error),
+};
+
+cli_option_table cli_mesh_steps_option_table(cli_mesh_steps *s)
+{
+    cli_option_table t = CLI_OPTION_TABLE(steps_options, s);
+    return t;
 }
 
 int cli_mesh_steps_any(const cli_mesh_steps *s)

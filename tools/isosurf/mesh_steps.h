@@ -34,9 +34,8 @@ typedef struct cli_mesh_steps_result {
     double seconds;
 } cli_mesh_steps_result;
 
-/* Parses one of the options above. Returns 1 if `arg` is not one of them,
- * 0 when parsed, CLI_USAGE after a message. */
-int cli_mesh_steps_option(cli_mesh_steps *s, cli_args *a, const char *arg, const char *cmd);
+/* The options above as an option table writing into `s`. */
+cli_option_table cli_mesh_steps_option_table(cli_mesh_steps *s);
 
 /* 1 if any step is asked for. */
 int cli_mesh_steps_any(const cli_mesh_steps *s);

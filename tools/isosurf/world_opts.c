@@ -6,26 +6,36 @@
 
 #include <string.h>
 
-int cli_world_option(cli_world_options *o, cli_args *a, const char *opt)
+static int parse_space(void *target, cli_args *a, const char *v)
 {
-    int is_space = strcmp(opt, "--space") == 0;
-    if (!is_space && strcmp(opt, "--world-convention") != 0)
-        return 0;
-    const char *v = cli_args_value(a);
-    if (!v)
-        return CLI_USAGE;
-    if (is_space) {
-        if (strcmp(v, "world") != 0 && strcmp(v, "index") != 0)
-            return cli_usage_error(a->cmd, "--space: expected world or index, got '%s'", v);
-        o->index = strcmp(v, "index") == 0;
-    } else if (strcmp(v, "lps") == 0 || strcmp(v, "LPS") == 0) {
+    cli_world_options *o = target;
+    if (strcmp(v, "world") != 0 && strcmp(v, "index") != 0)
+        return cli_usage_error(a->cmd, "--space: expected world or index, got '%s'", v);
+    o->index = strcmp(v, "index") == 0;
+    return 0;
+}
+
+static int parse_convention(void *target, cli_args *a, const char *v)
+{
+    cli_world_options *o = target;
+    if (strcmp(v, "lps") == 0 || strcmp(v, "LPS") == 0)
         o->convention = ISOSURF_SPACE_LPS;
-    } else if (strcmp(v, "ras") == 0 || strcmp(v, "RAS") == 0) {
+    else if (strcmp(v, "ras") == 0 || strcmp(v, "RAS") == 0)
         o->convention = ISOSURF_SPACE_RAS;
-    } else {
+    else
         return cli_usage_error(a->cmd, "--world-convention: expected lps or ras, got '%s'", v);
-    }
-    return 1;
+    return 0;
+}
+
+static const cli_option world_options[] = {
+    CLI_OPT_VALUE("--space", NULL, parse_space),
+    CLI_OPT_VALUE("--world-convention", NULL, parse_convention),
+};
+
+cli_option_table cli_world_option_table(cli_world_options *o)
+{
+    cli_option_table t = CLI_OPTION_TABLE(world_options, o);
+    return t;
 }
 
 isosurf_space cli_world_convention(const cli_world_options *o, isosurf_mesh_format format)

@@ -16,9 +16,8 @@ typedef struct cli_world_options {
     isosurf_space convention; /* --world-convention; UNKNOWN: LPS (RAS for .gii) */
 } cli_world_options;
 
-/* Consumes `opt` if it is --space or --world-convention: 1 consumed, 0 not
- * one, CLI_USAGE after printing a usage error. */
-int cli_world_option(cli_world_options *o, cli_args *a, const char *opt);
+/* --space and --world-convention as an option table writing into `o`. */
+cli_option_table cli_world_option_table(cli_world_options *o);
 
 /* The convention a mesh written to `format` gets. */
 isosurf_space cli_world_convention(const cli_world_options *o, isosurf_mesh_format format);
