@@ -28,7 +28,9 @@ if not library_sources:
 
 extension = Extension(
     "isosurf._isosurf",
-    sources=[os.path.join("isosurf", "_isosurf.c")] + library_sources,
+    # The thin wrappers, and the marching_cubes values/mask algorithm beside them.
+    sources=[os.path.join("isosurf", "_isosurf.c"), os.path.join("isosurf", "_cell_values.c")] +
+    library_sources,
     include_dirs=[os.path.join(ROOT, "include"), os.path.join(ROOT, "src", "core"),
                   numpy.get_include()],
     define_macros=[("_POSIX_C_SOURCE", "200809L")],

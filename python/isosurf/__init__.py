@@ -56,6 +56,17 @@ def _triple(value, name):
     return t
 
 
+def _unset_or_nonzero(value, message):
+    """An optional float for the library, where 0 means "unset": None gives
+    0.0, and an explicit 0 is out of range (ValueError with `message`)."""
+    if value is None:
+        return 0.0
+    value = float(value)
+    if value == 0:
+        raise ValueError(message)
+    return value
+
+
 def _as_view(volume):
     """The array the library reads: `volume` itself whenever the library can
     read it in place; a copy only for broadcast (zero-stride) or unaligned
@@ -214,12 +225,8 @@ class Mesh:
             raise ValueError("smooth: lambda 0 is not in (0, 1]")
         if mu == 0 and method == "taubin":
             raise ValueError(f"smooth: mu 0 is not in [-1, -lambda) = [-1, {-lam:g})")
-        if max_move is None:
-            max_move = 0.0
-        else:
-            max_move = float(max_move)
-            if max_move == 0:
-                raise ValueError("smooth: max_move must be a distance > 0, or None")
+        max_move = _unset_or_nonzero(max_move,
+                                     "smooth: max_move must be a distance > 0, or None")
         v, f, _ = self._arrays(False)
         return Mesh(*_isosurf.mesh_smooth(v, f, _SMOOTH_METHODS[method], iterations, lam,
                                           mu if method == "taubin" else -0.53, max_move,
@@ -248,22 +255,13 @@ class Mesh:
         if ratio is None and triangles is None and max_error is None:
             raise ValueError("decimate: no target (target_ratio, target_triangles or max_error)")
         # The library reads 0 as "unset"; here 0 is out of range, in its wording.
-        if ratio is None:
-            ratio = 0.0
-        else:
-            ratio = float(ratio)
-            if ratio == 0:
-                raise ValueError("decimate: target_ratio 0 is not in (0, 1]")
+        ratio = _unset_or_nonzero(ratio, "decimate: target_ratio 0 is not in (0, 1]")
         tri = 0
         if triangles is not None:
             tri = int(triangles)
             if tri < 1:
                 raise ValueError(f"decimate: target_triangles {tri} is not >= 1")
-        err = 0.0
-        if max_error is not None:
-            err = float(max_error)
-            if err == 0:
-                raise ValueError("decimate: max_error must be a distance > 0, or None")
+        err = _unset_or_nonzero(max_error, "decimate: max_error must be a distance > 0, or None")
         v, f, _ = self._arrays(False)
         return Mesh(*_isosurf.mesh_decimate(v, f, ratio, tri, err, int(threads),
                                             bool(boundary)))

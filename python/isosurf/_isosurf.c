@@ -24,10 +24,7 @@
 #include <string.h>
 
 #include "isosurf.h"
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include "_cell_values.h"
 
 /* ------------------------------------------------------------------------ */
 /* Errors                                                                    */
@@ -128,6 +125,28 @@ static PyObject *mesh_to_arrays(isosurf_mesh *mesh)
         return NULL;
     }
     return Py_BuildValue("(NNN)", p, f, n);
+}
+
+/* The end of a call that filled the heap mesh `mesh` (status `st`): its
+ * arrays, or the error after freeing the struct (the library has already
+ * freed the mesh's buffers on failure). */
+static PyObject *mesh_result(isosurf_mesh *mesh, isosurf_status st, const isosurf_error *err)
+{
+    if (st != ISOSURF_OK) {
+        free(mesh);
+        return raise_status(err);
+    }
+    return mesh_to_arrays(mesh);
+}
+
+/* 1 if `threads` is a valid thread count (0: all cores), else 0 with a
+ * ValueError set. */
+static int threads_ok(int threads)
+{
+    if (threads >= 0)
+        return 1;
+    PyErr_SetString(PyExc_ValueError, "threads must be >= 0 (0: all cores)");
+    return 0;
 }
 
 /* ------------------------------------------------------------------------ */
@@ -268,10 +287,8 @@ static PyObject *py_volume_index(PyObject *self, PyObject *args)
     isosurf_volume v;
     if (!view_of(vol_obj, &v))
         return NULL;
-    if (threads < 0) {
-        PyErr_SetString(PyExc_ValueError, "threads must be >= 0 (0: all cores)");
+    if (!threads_ok(threads))
         return NULL;
-    }
     isosurf_volume_index *index = NULL;
     isosurf_error err;
     isosurf_status st;
@@ -328,10 +345,8 @@ static PyObject *py_extract(PyObject *self, PyObject *args)
                      method_name);
         return NULL;
     }
-    if (threads < 0) {
-        PyErr_SetString(PyExc_ValueError, "threads must be >= 0 (0: all cores)");
+    if (!threads_ok(threads))
         return NULL;
-    }
     opt.threads = threads;
     opt.flags = (invert ? ISOSURF_EXTRACT_INVERT : 0u) | (normals ? 0u : ISOSURF_EXTRACT_NO_NORMALS) |
                 (cap ? ISOSURF_EXTRACT_CAP : 0u);
@@ -353,11 +368,7 @@ static PyObject *py_extract(PyObject *self, PyObject *args)
             isosurf_mesh_free(mesh);
     }
     Py_END_ALLOW_THREADS
-    if (st != ISOSURF_OK) {
-        free(mesh);
-        return raise_status(&err);
-    }
-    return mesh_to_arrays(mesh);
+    return mesh_result(mesh, st, &err);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -475,11 +486,7 @@ static PyObject *py_read_mesh(PyObject *self, PyObject *args)
     st = isosurf_read_mesh(path, ISOSURF_MESH_FORMAT_AUTO, NULL, mesh, &err);
     Py_END_ALLOW_THREADS
     Py_DECREF(path_obj);
-    if (st != ISOSURF_OK) {
-        free(mesh);
-        return raise_status(&err);
-    }
-    return mesh_to_arrays(mesh);
+    return mesh_result(mesh, st, &err);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -507,10 +514,8 @@ static isosurf_status op_decimate(isosurf_mesh *mesh, const void *opt, isosurf_e
 static PyObject *process_copy(PyObject *pos, PyObject *idx, mesh_op op, const void *opt,
                               int threads)
 {
-    if (threads < 0) {
-        PyErr_SetString(PyExc_ValueError, "threads must be >= 0 (0: all cores)");
+    if (!threads_ok(threads))
         return NULL;
-    }
     isosurf_mesh src;
     if (!mesh_view(pos, idx, Py_None, &src))
         return NULL;
@@ -532,11 +537,7 @@ static PyObject *process_copy(PyObject *pos, PyObject *idx, mesh_op op, const vo
     if (st != ISOSURF_OK)
         isosurf_mesh_free(mesh);
     Py_END_ALLOW_THREADS
-    if (st != ISOSURF_OK) {
-        free(mesh);
-        return raise_status(&err);
-    }
-    return mesh_to_arrays(mesh);
+    return mesh_result(mesh, st, &err);
 }
 
 PyDoc_STRVAR(mesh_smooth_doc,
@@ -608,10 +609,8 @@ static PyObject *py_mesh_self_intersections(PyObject *self, PyObject *args)
     int threads;
     if (!PyArg_ParseTuple(args, "OOi", &pos, &idx, &threads))
         return NULL;
-    if (threads < 0) {
-        PyErr_SetString(PyExc_ValueError, "threads must be >= 0 (0: all cores)");
+    if (!threads_ok(threads))
         return NULL;
-    }
     isosurf_mesh m;
     if (!mesh_view(pos, idx, Py_None, &m))
         return NULL;
@@ -755,102 +754,6 @@ PyDoc_STRVAR(cell_values_doc,
              "is kept when mask is None or mask is true at its cell's far corner (i+1, j+1,\n"
              "k+1), which is the corner skimage's masked loop tests.");
 
-/* One raw sample; the switch is predictable (one dtype per call). */
-static inline double load_sample(const char *p, isosurf_dtype d)
-{
-    switch (d) {
-    case ISOSURF_U8: return *(const uint8_t *)p;
-    case ISOSURF_I8: return *(const int8_t *)p;
-    case ISOSURF_U16: return *(const uint16_t *)p;
-    case ISOSURF_I16: return *(const int16_t *)p;
-    case ISOSURF_U32: return *(const uint32_t *)p;
-    case ISOSURF_I32: return *(const int32_t *)p;
-    case ISOSURF_F32: return *(const float *)p;
-    case ISOSURF_F64: return *(const double *)p;
-    }
-    return NAN;
-}
-
-/* The work of cell_values over triangles [t0, t1); returns 1 on an index
- * out of range. */
-typedef struct cv_job {
-    const isosurf_volume *v, *mask;
-    const isosurf_mesh *m;
-    double level;
-    uint32_t *values; /* float bits */
-    npy_bool *keep;
-} cv_job;
-
-static int cell_values_range(const cv_job *job, size_t t0, size_t t1)
-{
-    const isosurf_volume *v = job->v;
-    const isosurf_mesh *m = job->m;
-    double level = job->level;
-    npy_bool *kp = job->keep;
-    /* Consecutive triangles mostly come from the same cell: keep the last
-     * cell's range instead of reading its eight corners again. Corners are
-     * read through byte offsets from the cell's first sample. */
-    ptrdiff_t corner_off[8];
-    for (int c = 0; c < 8; c++)
-        corner_off[c] = (c & 1) * v->strides[0] + ((c >> 1) & 1) * v->strides[1] +
-                        (c >> 2) * v->strides[2];
-    size_t last[3] = {SIZE_MAX, SIZE_MAX, SIZE_MAX};
-    double range = 0;
-    int inside_mask = 1;
-    const float *pos = m->positions;
-    for (size_t t = t0; t < t1; t++) {
-        const uint32_t *tri = m->indices + 3 * t;
-        if (tri[0] >= m->vertex_count || tri[1] >= m->vertex_count || tri[2] >= m->vertex_count) {
-            return 1;
-        }
-        const float *p0 = pos + 3 * (size_t)tri[0], *p1 = pos + 3 * (size_t)tri[1],
-                    *p2 = pos + 3 * (size_t)tri[2];
-        size_t cell[3];
-        for (int a = 0; a < 3; a++) {
-            /* The centroid lies inside the triangle's cell (its corners are on
-             * the cell's edges or inside it, and never all on one face). */
-            double c = ((double)p0[a] + p1[a] + p2[a]) * (1.0 / 3.0);
-            size_t hi = v->dims[a] - 2;
-            /* truncation is floor for c >= 0 */
-            cell[a] = !(c > 0) ? 0 : c >= (double)hi ? hi : (size_t)c;
-        }
-        if (cell[0] != last[0] || cell[1] != last[1] || cell[2] != last[2]) {
-            last[0] = cell[0];
-            last[1] = cell[1];
-            last[2] = cell[2];
-            const char *base = (const char *)v->data + (ptrdiff_t)cell[0] * v->strides[0] +
-                               (ptrdiff_t)cell[1] * v->strides[1] +
-                               (ptrdiff_t)cell[2] * v->strides[2];
-            double lo = 0, up = 0;
-            for (int c = 0; c < 8; c++) {
-                double s = load_sample(base + corner_off[c], v->dtype) - level;
-                up = s > up ? s : up;
-                lo = s < lo ? s : lo;
-            }
-            range = up - lo;
-            if (kp)
-                inside_mask = isosurf_volume_sample(job->mask, cell[0] + 1, cell[1] + 1, cell[2] + 1) != 0;
-        }
-        if (kp)
-            kp[t] = (npy_bool)inside_mask;
-        if (!inside_mask)
-            continue;
-        /* Ranges are >= 0, and non-negative floats order like their bits. */
-        float rf = (float)range;
-        uint32_t r;
-        memcpy(&r, &rf, sizeof r);
-        for (int k = 0; k < 3; k++) {
-            uint32_t *slot = job->values + tri[k];
-            uint32_t cur = __atomic_load_n(slot, __ATOMIC_RELAXED);
-            while (r > cur &&
-                   !__atomic_compare_exchange_n(slot, &cur, r, 1, __ATOMIC_RELAXED,
-                                                __ATOMIC_RELAXED)) {
-            }
-        }
-    }
-    return 0;
-}
-
 static PyObject *py_cell_values(PyObject *self, PyObject *args)
 {
     PyObject *vol_obj, *pos_obj, *idx_obj, *mask_obj;
@@ -889,27 +792,8 @@ static PyObject *py_cell_values(PyObject *self, PyObject *args)
     npy_bool *kp = keep != Py_None ? PyArray_DATA((PyArrayObject *)keep) : NULL;
     int bad_index = 0;
 
-    cv_job job = {&v, kp ? &mv : NULL, &m, level, (uint32_t *)val, kp};
-    size_t nt = m.triangle_count;
     Py_BEGIN_ALLOW_THREADS
-    /* Chunks of triangles in parallel: values[] only grows (an atomic max),
-     * so the result is the same for every thread count. */
-#ifdef _OPENMP
-    int nthreads = isosurf_thread_count(threads);
-    if (nt < 65536)
-        nthreads = 1;
-    size_t chunk = (nt + (size_t)nthreads * 8 - 1) / ((size_t)nthreads * 8);
-    if (chunk == 0)
-        chunk = 1;
-    long nchunks = (long)((nt + chunk - 1) / chunk);
-#pragma omp parallel for num_threads(nthreads) schedule(dynamic, 1) reduction(| : bad_index)
-    for (long c = 0; c < nchunks; c++) {
-        size_t t0 = (size_t)c * chunk, t1 = t0 + chunk < nt ? t0 + chunk : nt;
-        bad_index |= cell_values_range(&job, t0, t1);
-    }
-#else
-    bad_index = cell_values_range(&job, 0, nt);
-#endif
+    bad_index = cell_values_compute(&v, kp ? &mv : NULL, &m, level, val, kp, threads);
     Py_END_ALLOW_THREADS
 
     if (bad_index) {

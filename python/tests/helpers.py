@@ -1,9 +1,14 @@
-"""Shared test helpers: fields made with numpy, mesh measures, vertex matching
-and a small independent PLY parser."""
+"""Shared test helpers: fields made with numpy, mesh measures, vertex matching,
+a small independent PLY parser, the CLI's path and a GIL-release probe."""
 
+import os
 import struct
+import sys
+import threading
+import time
 
 import numpy as np
+import pytest
 
 
 def grid(n):
@@ -113,43 +118,37 @@ def parse_ply(path):
     codes = {"char": "b", "uchar": "B", "int8": "b", "uint8": "B", "short": "h", "ushort": "H",
              "int16": "h", "uint16": "H", "int": "i", "uint": "I", "int32": "i", "uint32": "I",
              "float": "f", "float32": "f", "double": "d", "float64": "d"}
-    out = {}
     if fmt == "ascii":
         tokens = data[end:].split()
-        pos = 0
-        for el in elements:
-            rows = []
-            for _ in range(el["count"]):
-                row = []
-                for p in el["props"]:
-                    if p[0] == "list":
-                        k = int(tokens[pos]); pos += 1
-                        row.append([int(t) for t in tokens[pos:pos + k]]); pos += k
-                    else:
-                        row.append(float(tokens[pos])); pos += 1
-                rows.append(row)
-            out[el["name"]] = (el["props"], rows)
+        pos = [0]
+
+        def scalar(code, integer):
+            t = tokens[pos[0]]
+            pos[0] += 1
+            return int(t) if integer else float(t)
     else:
         assert fmt == "binary_little_endian", fmt
-        pos = end
-        for el in elements:
-            rows = []
-            for _ in range(el["count"]):
-                row = []
-                for p in el["props"]:
-                    if p[0] == "list":
-                        (k,) = struct.unpack_from("<" + codes[p[1]], data, pos)
-                        pos += struct.calcsize(codes[p[1]])
-                        c = codes[p[2]]
-                        row.append(list(struct.unpack_from("<%d%s" % (k, c), data, pos)))
-                        pos += k * struct.calcsize(c)
-                    else:
-                        (x,) = struct.unpack_from("<" + codes[p[0]], data, pos)
-                        pos += struct.calcsize(codes[p[0]])
-                        row.append(x)
-                rows.append(row)
-            out[el["name"]] = (el["props"], rows)
-        assert pos == len(data), "trailing bytes after the last element"
+        pos = [end]
+
+        def scalar(code, integer):
+            (x,) = struct.unpack_from("<" + code, data, pos[0])
+            pos[0] += struct.calcsize(code)
+            return x
+    out = {}
+    for el in elements:
+        rows = []
+        for _ in range(el["count"]):
+            row = []
+            for p in el["props"]:
+                if p[0] == "list":
+                    k = scalar(codes[p[1]], True)
+                    row.append([scalar(codes[p[2]], True) for _ in range(k)])
+                else:
+                    row.append(scalar(codes[p[0]], False))
+            rows.append(row)
+        out[el["name"]] = (el["props"], rows)
+    if fmt != "ascii":
+        assert pos[0] == len(data), "trailing bytes after the last element"
     vprops, vrows = out["vertex"]
     names = [p[-1] for p in vprops]
     varr = np.array(vrows, dtype=np.float64).reshape(-1, len(names))
@@ -161,3 +160,41 @@ def parse_ply(path):
     assert all(len(r[0]) == 3 for r in frows)
     faces = np.array([r[0] for r in frows], dtype=np.int64).reshape(-1, 3)
     return verts, faces, normals
+
+
+def cli():
+    """The isosurf CLI of the build under test; skips the test without it."""
+    path = os.path.join(os.environ.get("ISOSURF_BUILD_DIR", ""), "isosurf")
+    if not os.access(path, os.X_OK):
+        pytest.skip("the isosurf CLI is not built (ISOSURF_BUILD_DIR)")
+    return path
+
+
+def releases_the_gil(work):
+    """True when `work()` gives up the GIL: with a 5 s switch interval (far
+    longer than one call) a counting thread only runs while the main thread
+    lets it, so the count moves during a call only if the call releases the
+    GIL. Tries up to 20 calls."""
+    count = [0]
+    stop = threading.Event()
+
+    def counter():
+        while not stop.is_set():
+            count[0] += 1
+            time.sleep(1e-6)  # releases the GIL: the main thread takes it back
+
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(5.0)
+    t = threading.Thread(target=counter)
+    t.start()
+    try:
+        for _ in range(20):
+            before = count[0]
+            work()
+            if count[0] > before:
+                return True
+        return False
+    finally:
+        stop.set()
+        t.join()
+        sys.setswitchinterval(old)

@@ -4,15 +4,14 @@ views, dtypes, threads and the GIL, files."""
 import math
 import os
 import subprocess
-import sys
 import threading
-import time
 
 import numpy as np
 import pytest
 
 import isosurf
-from helpers import area, parse_ply, signed_volume, smooth_random, sphere, torus
+from helpers import (area, cli, parse_ply, releases_the_gil, signed_volume, smooth_random,
+                     sphere, torus)
 
 REPORT_KEYS = {"vertices", "unreferenced_vertices", "triangles", "edges", "boundary_edges",
                "nonmanifold_edges", "nonmanifold_vertices", "components",
@@ -154,31 +153,7 @@ def test_gil_is_released_while_extracting():
     # counts while it can run; if extract held
     # the GIL, the counter could not move during the call.
     f = smooth_random(96, seed=2)
-    count = [0]
-    stop = threading.Event()
-
-    def counter():
-        while not stop.is_set():
-            count[0] += 1
-            time.sleep(1e-6)  # releases the GIL: the main thread takes it back
-
-    old = sys.getswitchinterval()
-    sys.setswitchinterval(5.0)
-    t = threading.Thread(target=counter)
-    t.start()
-    try:
-        moved = False
-        for _ in range(20):
-            before = count[0]
-            isosurf.extract(f, 0.0, threads=1)
-            if count[0] > before:
-                moved = True
-                break
-    finally:
-        stop.set()
-        t.join()
-        sys.setswitchinterval(old)
-    assert moved
+    assert releases_the_gil(lambda: isosurf.extract(f, 0.0, threads=1))
 
 
 def test_concurrent_extractions_agree():
@@ -264,13 +239,6 @@ def test_load_raw(tmp_path):
     vol = isosurf.load_volume(tmp_path / "v.raw", dims=(10, 20, 24), dtype="int16",
                               big_endian=True)
     assert vol.data.dtype == np.int16 and np.array_equal(vol.data, a.astype(np.int16))
-
-
-def cli():
-    path = os.path.join(os.environ.get("ISOSURF_BUILD_DIR", ""), "isosurf")
-    if not os.access(path, os.X_OK):
-        pytest.skip("the isosurf CLI is not built (ISOSURF_BUILD_DIR)")
-    return path
 
 
 def test_extract_of_a_file_matches_the_cli(tmp_path):

@@ -3,15 +3,12 @@ mesh processing (src/mesh): volumes, topology, targets, the library's error
 messages, thread-count independence, and that the original Mesh is kept."""
 
 import math
-import sys
-import threading
-import time
 
 import numpy as np
 import pytest
 
 import isosurf
-from helpers import signed_volume, sphere, torus
+from helpers import releases_the_gil, signed_volume, sphere, torus
 
 
 @pytest.fixture(scope="module")
@@ -264,28 +261,4 @@ def test_gil_is_released_while_processing(sphere_mesh, op):
     # runs when the main thread gives up the GIL, which the call must do.
     work = {"smooth": lambda: sphere_mesh.smooth(iterations=50, threads=1),
             "decimate": lambda: sphere_mesh.decimate(0.1, threads=1)}[op]
-    count = [0]
-    stop = threading.Event()
-
-    def counter():
-        while not stop.is_set():
-            count[0] += 1
-            time.sleep(1e-6)
-
-    old = sys.getswitchinterval()
-    sys.setswitchinterval(5.0)
-    t = threading.Thread(target=counter)
-    t.start()
-    try:
-        moved = False
-        for _ in range(20):
-            before = count[0]
-            work()
-            if count[0] > before:
-                moved = True
-                break
-    finally:
-        stop.set()
-        t.join()
-        sys.setswitchinterval(old)
-    assert moved
+    assert releases_the_gil(work)

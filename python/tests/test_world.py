@@ -6,13 +6,13 @@ the writer's affine, and each world vertex is affine @ [i j k 1] of its
 index-frame vertex (in RAS, and negated x and y in LPS)."""
 
 import math
-import os
 import subprocess
 
 import numpy as np
 import pytest
 
 import isosurf
+from helpers import cli
 
 NX, NY, NZ = 36, 28, 20
 SPACING = np.array([0.7, 1.1, 1.9])
@@ -130,13 +130,6 @@ def test_vti_direction_against_vtk(tmp_path):
     ijk = (index.vertices.astype(float) - vol.origin) / vol.spacing
     assert np.abs(world.vertices - (ijk @ affine[:3, :3].T + affine[:3, 3])).max() < 1e-4
     assert np.abs(np.linalg.norm(world.vertices - centre, axis=1) - RADIUS).max() < 0.1
-
-
-def cli():
-    path = os.path.join(os.environ.get("ISOSURF_BUILD_DIR", ""), "isosurf")
-    if not os.access(path, os.X_OK):
-        pytest.skip("the isosurf CLI is not built (ISOSURF_BUILD_DIR)")
-    return path
 
 
 def test_cli_world_files_read_back(tmp_path):
