@@ -127,6 +127,16 @@ static PyObject *mesh_to_arrays(isosurf_mesh *mesh)
     return Py_BuildValue("(NNN)", p, f, n);
 }
 
+/* An empty heap mesh for a call to fill (mesh_result hands it on), or NULL
+ * with MemoryError set. */
+static isosurf_mesh *new_mesh(void)
+{
+    isosurf_mesh *mesh = calloc(1, sizeof *mesh);
+    if (!mesh)
+        PyErr_NoMemory();
+    return mesh;
+}
+
 /* The end of a call that filled the heap mesh `mesh` (status `st`): its
  * arrays, or the error after freeing the struct (the library has already
  * freed the mesh's buffers on failure). */
@@ -353,9 +363,9 @@ static PyObject *py_extract(PyObject *self, PyObject *args)
     if (index_obj != Py_None && !(opt.index = PyCapsule_GetPointer(index_obj, INDEX_CAPSULE)))
         return NULL;
 
-    isosurf_mesh *mesh = calloc(1, sizeof *mesh);
+    isosurf_mesh *mesh = new_mesh();
     if (!mesh)
-        return PyErr_NoMemory();
+        return NULL;
     isosurf_error err;
     isosurf_status st;
     /* The array stays referenced by the caller's arguments for the whole call. */
@@ -474,10 +484,10 @@ static PyObject *py_read_mesh(PyObject *self, PyObject *args)
     PyObject *path_obj;
     if (!PyArg_ParseTuple(args, "O&", PyUnicode_FSConverter, &path_obj))
         return NULL;
-    isosurf_mesh *mesh = calloc(1, sizeof *mesh);
+    isosurf_mesh *mesh = new_mesh();
     if (!mesh) {
         Py_DECREF(path_obj);
-        return PyErr_NoMemory();
+        return NULL;
     }
     isosurf_error err;
     isosurf_status st;
@@ -519,9 +529,9 @@ static PyObject *process_copy(PyObject *pos, PyObject *idx, mesh_op op, const vo
     isosurf_mesh src;
     if (!mesh_view(pos, idx, Py_None, &src))
         return NULL;
-    isosurf_mesh *mesh = calloc(1, sizeof *mesh);
+    isosurf_mesh *mesh = new_mesh();
     if (!mesh)
-        return PyErr_NoMemory();
+        return NULL;
     isosurf_error err;
     isosurf_status st;
     /* The arrays stay referenced by the caller's arguments for the whole call. */

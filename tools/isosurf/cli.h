@@ -53,7 +53,7 @@ int cli_finish_stdout(int rc);
 /* Statistics and suggested levels of a volume (cmd_info.c). */
 typedef struct cli_volume_summary {
     isosurf_volume_stats stats;
-    double lo, hi;                   /* histogram range: [min, max] */
+    double histogram_min, histogram_max; /* the histogram's range: the data's [min, max] */
     uint64_t counts[CLI_OTSU_BINS];  /* histogram over [lo, hi] */
     int have_otsu1, have_otsu2;      /* 0 when there are no finite samples */
     double otsu1, otsu2[2];

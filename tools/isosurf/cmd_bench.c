@@ -1,5 +1,5 @@
 /* cmd_bench.c - `isosurf bench INPUT ...`: times isosurf_extract in this
- * process (issue 4). `first` is the first extraction of the process (page
+ * process. `first` is the first extraction of the process (page
  * faults on fresh output and scratch memory, thread start-up); `median` is
  * the median of --runs more. The "floor" is what any extractor must at least
  * do with the same input and thread count: one parallel read of every sample
@@ -246,20 +246,9 @@ static int extract_once(const bench_args *c, bench_result *r, int first, double 
 
 static int default_level(const bench_args *c, bench_result *r)
 {
-    if (r->in.is_gen) {
-        const isosurf_field_info *info = isosurf_field_get_info(r->in.kind);
-        r->level = info ? info->level : 0.0;
-        return 0;
-    }
     cli_volume_summary s;
-    int rc = cli_summarize_volume(c->input, &r->in.data.view, 1, &s);
-    if (rc)
-        return rc;
-    if (!s.have_otsu1)
-        return cli_fail("%s: cannot suggest a level (%s); give one with -l", c->input,
-                        s.otsu_error.message);
-    r->level = s.otsu1;
-    return 0;
+    const char *source;
+    return cli_default_level(c->input, &r->in, &s, &r->level, &source);
 }
 
 static int run(const bench_args *c, bench_result *r)

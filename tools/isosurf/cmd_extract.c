@@ -17,24 +17,17 @@
 /* The level when -l is absent: the field's own, or Otsu over the data. */
 static int default_level(const extract_args *c, extract_run *r)
 {
-    if (r->in.is_gen) {
-        const isosurf_field_info *info = isosurf_field_get_info(r->in.kind);
-        r->level = info ? info->level : 0.0;
-        r->level_source = "field";
-        cli_note(c->quiet, "level not given; using the %s field's level %.6g",
-                 info && info->name ? info->name : "generated", r->level);
-        return 0;
-    }
-    int rc = cli_summarize_volume(c->input, &r->in.data.view, 1, &r->summary);
+    int rc = cli_default_level(c->input, &r->in, &r->summary, &r->level, &r->level_source);
     if (rc)
         return rc;
-    r->have_summary = 1;
-    if (!r->summary.have_otsu1)
-        return cli_fail("%s: cannot suggest a level (%s); give one with -l", c->input,
-                        r->summary.otsu_error.message);
-    r->level = r->summary.otsu1;
-    r->level_source = "otsu";
-    cli_note(c->quiet, "level not given; using Otsu level %.6g", r->level);
+    r->have_summary = !r->in.is_gen;
+    if (r->in.is_gen) {
+        const isosurf_field_info *info = isosurf_field_get_info(r->in.kind);
+        cli_note(c->quiet, "level not given; using the %s field's level %.6g",
+                 info && info->name ? info->name : "generated", r->level);
+    } else {
+        cli_note(c->quiet, "level not given; using Otsu level %.6g", r->level);
+    }
     return 0;
 }
 
@@ -176,6 +169,20 @@ static int make_mesh(const extract_args *c, extract_run *r, cli_extract_stream *
     return c->check ? run_check(c, r) : 0;
 }
 
+/* The file `path` (the preview or the page, `what`) of this level: `path`
+ * itself for one level, else PATH-LEVEL.EXT in `buf` like the mesh's name.
+ * NULL after printing when that name does not fit. */
+static const char *level_file(const extract_args *c, const extract_run *r, const char *path,
+                              const char *what, char *buf, size_t size)
+{
+    if (c->level_count <= 1)
+        return path;
+    if (extract_level_path(path, r->level, buf, size))
+        return buf;
+    cli_fail("extract: %s: the %s name for level %.6g is too long", path, what, r->level);
+    return NULL;
+}
+
 /* Extract, process, check and write one level into r->out. */
 static int run_level(const extract_args *c, extract_run *r)
 {
@@ -187,22 +194,18 @@ static int run_level(const extract_args *c, extract_run *r)
     }
     if ((rc = run_write(c, r, &stream)) != 0)
         return rc;
-    /* The preview and the page of each level are named like its mesh:
-     * PNG-LEVEL.png, PAGE-LEVEL.html. */
     char name[EXTRACT_PATH_MAX];
+    const char *file;
     if (c->preview) {
-        if (c->level_count > 1 && !extract_level_path(c->preview, r->level, name, sizeof name))
-            return cli_fail("extract: %s: the preview name for level %.6g is too long",
-                            c->preview, r->level);
-        if ((rc = cli_render_png(&r->mesh, &c->render, c->level_count > 1 ? name : c->preview)))
+        if (!(file = level_file(c, r, c->preview, "preview", name, sizeof name)))
+            return CLI_FAIL;
+        if ((rc = cli_render_png(&r->mesh, &c->render, file)) != 0)
             return rc;
     }
     if (c->view_html) {
-        if (c->level_count > 1 && !extract_level_path(c->view_html, r->level, name, sizeof name))
-            return cli_fail("extract: %s: the page name for level %.6g is too long",
-                            c->view_html, r->level);
-        return cli_write_view_html(&r->mesh, r->out, &c->render,
-                                   c->level_count > 1 ? name : c->view_html);
+        if (!(file = level_file(c, r, c->view_html, "page", name, sizeof name)))
+            return CLI_FAIL;
+        return cli_write_view_html(&r->mesh, r->out, &c->render, file);
     }
     return 0;
 }

@@ -27,10 +27,10 @@ static void suggest_levels(cli_volume_summary *s, int levels)
         s->otsu1 = s->otsu2[0] = s->otsu2[1] = st->min;
         return;
     }
-    s->have_otsu1 = isosurf_otsu_levels(s->counts, CLI_OTSU_BINS, s->lo, s->hi, 1, &s->otsu1,
+    s->have_otsu1 = isosurf_otsu_levels(s->counts, CLI_OTSU_BINS, s->histogram_min, s->histogram_max, 1, &s->otsu1,
                                         &s->otsu_error) == ISOSURF_OK;
     if (levels >= 2)
-        s->have_otsu2 = isosurf_otsu_levels(s->counts, CLI_OTSU_BINS, s->lo, s->hi, 2, s->otsu2,
+        s->have_otsu2 = isosurf_otsu_levels(s->counts, CLI_OTSU_BINS, s->histogram_min, s->histogram_max, 2, s->otsu2,
                                             &s->otsu_error) == ISOSURF_OK;
 }
 
@@ -41,10 +41,10 @@ int cli_summarize_volume(const char *what, const isosurf_volume *v, int levels,
     isosurf_error err = {0};
     if (isosurf_volume_stats_compute(v, &s->stats, &err) != ISOSURF_OK)
         return cli_fail_error(what, &err);
-    s->lo = s->stats.count ? s->stats.min : NAN;
-    s->hi = s->stats.count ? s->stats.max : NAN;
+    s->histogram_min = s->stats.count ? s->stats.min : NAN;
+    s->histogram_max = s->stats.count ? s->stats.max : NAN;
     if (s->stats.count > 0 && s->stats.max > s->stats.min) {
-        if (isosurf_volume_histogram(v, s->lo, s->hi, CLI_OTSU_BINS, s->counts, &err) !=
+        if (isosurf_volume_histogram(v, s->histogram_min, s->histogram_max, CLI_OTSU_BINS, s->counts, &err) !=
             ISOSURF_OK)
             return cli_fail_error(what, &err);
     } else {
@@ -135,8 +135,8 @@ static void print_json(const char *spec, const cli_input *in, const cli_volume_s
     cli_json_kv_double(&j, "mean", s->stats.count ? s->stats.mean : NAN);
     cli_json_key(&j, "histogram");
     cli_json_begin_object(&j);
-    cli_json_kv_double(&j, "lo", s->lo);
-    cli_json_kv_double(&j, "hi", s->hi);
+    cli_json_kv_double(&j, "lo", s->histogram_min);
+    cli_json_kv_double(&j, "hi", s->histogram_max);
     cli_json_kv_uint(&j, "bins", INFO_BINS);
     cli_json_key(&j, "counts");
     cli_json_begin_array(&j);
@@ -155,14 +155,14 @@ static void print_histogram(const cli_volume_summary *s)
     merged_counts(s, INFO_ROWS, counts);
     for (size_t b = 0; b < INFO_ROWS; b++)
         peak = counts[b] > peak ? counts[b] : peak;
-    double width = (s->hi - s->lo) / INFO_ROWS;
+    double width = (s->histogram_max - s->histogram_min) / INFO_ROWS;
     printf("histogram (%d of the %d bins over [min, max] merged per row):\n", INFO_ROWS,
            INFO_BINS);
     for (size_t b = 0; b < INFO_ROWS; b++) {
         int bar = peak ? (int)((double)counts[b] * 40.0 / (double)peak + 0.5) : 0;
         if (bar == 0 && counts[b] > 0)
             bar = 1;
-        printf("  %12.6g %12llu  %.*s\n", s->lo + width * (double)b, (unsigned long long)counts[b],
+        printf("  %12.6g %12llu  %.*s\n", s->histogram_min + width * (double)b, (unsigned long long)counts[b],
                bar, "########################################");
     }
 }
@@ -243,4 +243,24 @@ int cli_cmd_info(int argc, char **argv)
     }
     cli_input_close(&in);
     return cli_finish_stdout(rc);
+}
+
+int cli_default_level(const char *input, const cli_input *in, cli_volume_summary *summary,
+                      double *level, const char **source)
+{
+    if (in->is_gen) {
+        const isosurf_field_info *info = isosurf_field_get_info(in->kind);
+        *level = info ? info->level : 0.0;
+        *source = "field";
+        return 0;
+    }
+    int rc = cli_summarize_volume(input, &in->data.view, 1, summary);
+    if (rc)
+        return rc;
+    *source = "otsu";
+    if (!summary->have_otsu1)
+        return cli_fail("%s: cannot suggest a level (%s); give one with -l", input,
+                        summary->otsu_error.message);
+    *level = summary->otsu1;
+    return 0;
 }

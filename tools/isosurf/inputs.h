@@ -79,4 +79,12 @@ void cli_input_close(cli_input *in);
  * samples off the field. Returns 1 if set. `in` must outlive the call. */
 int cli_input_exact_field(const cli_input *in, isosurf_extract_options *options);
 
+/* The level of `in` when -l is absent: the generated field's own level
+ * (*source "field"), else the Otsu level over the data (*source "otsu"),
+ * for which `summary` is filled. Returns 0, or CLI_FAIL after printing that
+ * no level can be suggested. (cmd_info.c, beside cli_summarize_volume) */
+struct cli_volume_summary;
+int cli_default_level(const char *input, const cli_input *in, struct cli_volume_summary *summary,
+                      double *level, const char **source);
+
 #endif /* ISOSURF_CLI_INPUTS_H */
