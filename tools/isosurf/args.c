@@ -278,8 +278,7 @@ static int apply_row(const cli_option *o, void *target, cli_args *a)
     return 0;
 }
 
-int cli_options_apply(const cli_option_table *tables, size_t count, cli_args *a,
-                      const char *opt)
+int cli_options_apply(const cli_option_table *tables, size_t count, cli_args *a, const char *opt)
 {
     for (size_t t = 0; t < count; t++)
         for (size_t i = 0; i < tables[t].count; i++)

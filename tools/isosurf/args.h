@@ -67,11 +67,11 @@ typedef enum cli_option_kind {
 typedef int (*cli_option_parse_fn)(void *target, cli_args *a, const char *value);
 
 typedef struct cli_option {
-    const char *name;       /* "--level" */
-    const char *short_name; /* "-l", or NULL */
+    const char *name;          /* "--level" */
+    const char *short_name;    /* "-l", or NULL */
     cli_option_kind kind;
-    size_t offset;          /* SET, BITS, STRING: the field inside the target */
-    unsigned bits;          /* BITS */
+    size_t offset;             /* SET, BITS, STRING: the field inside the target */
+    unsigned bits;             /* BITS */
     cli_option_parse_fn parse; /* FLAG, VALUE, REFUSE */
 } cli_option;
 
@@ -97,8 +97,7 @@ typedef struct cli_option_table {
 
 /* Looks `opt` up in `tables` (in order) and applies its row: 0 when taken,
  * 1 when no table has it, else the exit code after printing. */
-int cli_options_apply(const cli_option_table *tables, size_t count, cli_args *a,
-                      const char *opt);
+int cli_options_apply(const cli_option_table *tables, size_t count, cli_args *a, const char *opt);
 
 /* The -o/--output FILE and -q/--quiet options of the writing commands, for
  * a target struct that has `const char *out` and `int quiet`. */
