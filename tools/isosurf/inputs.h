@@ -37,10 +37,12 @@ typedef struct cli_input_options {
                                 from memory */
 } cli_input_options;
 
-/* Consumes the current option if it is one of the input options above.
- * Returns 1 if consumed, 0 if `opt` is not an input option, CLI_USAGE (2)
- * after printing a usage error for a bad value. */
-int cli_input_option(cli_input_options *o, cli_args *a, const char *opt);
+/* The input options above as an option table writing into `o`. */
+cli_option_table cli_input_option_table(cli_input_options *o);
+
+/* --seed S (an unsigned integer) into *seed: 0, or CLI_USAGE after printing;
+ * `field` takes the same option. */
+int cli_parse_seed(cli_args *a, const char *v, uint64_t *seed);
 
 /* The input options' text for help screens. */
 extern const char cli_input_help[];
@@ -76,5 +78,13 @@ void cli_input_close(cli_input *in);
  * exact Hermite data; nothing for other inputs, or when --spacing moved the
  * samples off the field. Returns 1 if set. `in` must outlive the call. */
 int cli_input_exact_field(const cli_input *in, isosurf_extract_options *options);
+
+/* The level of `in` when -l is absent: the generated field's own level
+ * (*source "field"), else the Otsu level over the data (*source "otsu"),
+ * for which `summary` is filled. Returns 0, or CLI_FAIL after printing that
+ * no level can be suggested. (cmd_info.c, beside cli_summarize_volume) */
+struct cli_volume_summary;
+int cli_default_level(const char *input, const cli_input *in, struct cli_volume_summary *summary,
+                      double *level, const char **source);
 
 #endif /* ISOSURF_CLI_INPUTS_H */
