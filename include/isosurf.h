@@ -63,14 +63,38 @@ typedef struct isosurf_error {
 } isosurf_error;
 
 /* Custom allocator. `alloc` returns NULL on failure; `free` accepts NULL.
- * Either function NULL, or the whole allocator pointer NULL, means the C
- * library's malloc/free. The allocator must be thread safe when a call runs
- * with several threads. */
+ * Either function NULL, or the whole allocator pointer NULL, means the
+ * library's default allocator: malloc/free for blocks under 2 MiB; larger
+ * blocks are mapped directly (on Linux: 2 MiB-aligned anonymous mappings
+ * offered as transparent huge pages), and a freed one is kept in the
+ * process-wide mapping cache below for the next large block it fits. The
+ * allocator must be thread safe when a call runs with several threads. */
 typedef struct isosurf_allocator {
     void *(*alloc)(void *user, size_t size);
     void (*free)(void *user, void *ptr);
     void *user;
 } isosurf_allocator;
+
+/*
+ * The mapping cache: the default allocator's freed large mappings, kept so
+ * that a repeated extraction (a level slider, a loop) writes into pages
+ * already faulted in instead of fresh ones the kernel must zero. It is the
+ * library's only process-wide state: it holds memory the process no longer
+ * uses, up to 64 mappings and a byte limit (1 GiB by default) in all; a
+ * request takes the smallest kept mapping of its size to twice it.
+ * A caller's own allocator never sees it. Both functions are thread safe
+ * and may run while other threads allocate.
+ *
+ * isosurf_set_mapping_cache sets the byte limit (0: off, every freed large
+ * block is unmapped at once; SIZE_MAX: only the 64 slots limit it), unmaps
+ * kept mappings until the cache is within the new limit, and returns the
+ * previous limit. isosurf_release_cached_memory unmaps every kept mapping
+ * now (the limit stays) and returns the bytes given back. Builds without
+ * the large mappings (other systems, sanitizer builds) have no cache: both
+ * return 0 and do nothing.
+ */
+size_t isosurf_set_mapping_cache(size_t max_bytes);
+size_t isosurf_release_cached_memory(void);
 
 /* ------------------------------------------------------------------------ */
 /* Volume view                                                               */

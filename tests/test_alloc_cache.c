@@ -5,16 +5,24 @@
  * and blocks taken and given back by several threads at once never overlap
  * (each thread's pattern survives), and a dozen blocks freed together are
  * all kept (an extraction frees its mesh and every thread's scratch at
- * once). Sanitizer builds take every block from
- * malloc, so there only the integrity half runs.
+ * once). The cache's switch (isosurf_set_mapping_cache,
+ * isosurf_release_cached_memory): switched off, a freed large block is
+ * unmapped at once; switched on, it is kept and reused; a lower limit
+ * unmaps the largest kept blocks first. Sanitizer builds take every block
+ * from malloc, so there only the integrity half runs.
  */
+#define _DEFAULT_SOURCE /* mincore */
 #include "test_util.h"
 
 #include <isosurf.h>
 
+#include <errno.h>
 #include <pthread.h>
 #include <stdint.h>
 #include <string.h>
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 #include "common.h"
 
@@ -92,6 +100,66 @@ static void test_many_kept(void)
         isosurf_free(&a, block[i]);
 }
 
+/* 1 if the page holding p is mapped in this process (mincore fails with
+ * ENOMEM on an unmapped range). */
+static int is_mapped(const void *p)
+{
+#ifdef __linux__
+    unsigned char vec;
+    uintptr_t page = (uintptr_t)p & ~(uintptr_t)4095;
+    if (mincore((void *)page, 4096, &vec) == 0)
+        return 1;
+    return errno == ENOMEM ? 0 : -1;
+#else
+    (void)p;
+    return 1;
+#endif
+}
+
+static void test_switch(void)
+{
+    size_t previous = isosurf_set_mapping_cache(0); /* off: also empties the cache */
+    if (MAPS_LARGE)
+        CHECK_MSG(previous == (size_t)1 << 30, "the default limit is %zu, not 1 GiB", previous);
+    char *off = isosurf_alloc(&a, 3 * MIB);
+    CHECK(off != NULL);
+    memset(off, 0x77, 3 * MIB);
+    isosurf_free(&a, off);
+    if (MAPS_LARGE)
+        CHECK_MSG(is_mapped(off) == 0, "with the cache off a freed 3 MiB block stays mapped");
+
+    CHECK(isosurf_set_mapping_cache(previous) == 0); /* the limit was 0 */
+    char *on = isosurf_alloc(&a, 3 * MIB);
+    CHECK(on != NULL);
+    memset(on, 0x77, 3 * MIB);
+    isosurf_free(&a, on);
+    if (MAPS_LARGE)
+        CHECK_MSG(is_mapped(on) == 1, "with the cache on a freed 3 MiB block was unmapped");
+    char *again = isosurf_alloc(&a, 3 * MIB);
+    CHECK(again != NULL);
+    if (MAPS_LARGE)
+        CHECK_MSG(again == on && again[0] == 0x77, "the kept 3 MiB block was not reused");
+    isosurf_free(&a, again);
+    size_t released = isosurf_release_cached_memory();
+    if (MAPS_LARGE) {
+        CHECK_MSG(released >= 3 * MIB, "released %zu bytes, not the kept 3 MiB block", released);
+        CHECK_MSG(is_mapped(again) == 0, "a released block stays mapped");
+    }
+    CHECK(isosurf_release_cached_memory() == 0);
+
+    /* A lower limit unmaps the largest kept blocks first. */
+    char *small = isosurf_alloc(&a, 3 * MIB), *big = isosurf_alloc(&a, 10 * MIB);
+    CHECK(small != NULL && big != NULL);
+    small[0] = big[0] = 1;
+    isosurf_free(&a, small);
+    isosurf_free(&a, big);
+    CHECK(isosurf_set_mapping_cache(8 * MIB) == (MAPS_LARGE ? previous : 0));
+    if (MAPS_LARGE)
+        CHECK_MSG(is_mapped(big) == 0 && is_mapped(small) == 1,
+                  "an 8 MiB limit did not keep the 3 MiB block and unmap the 10 MiB one");
+    isosurf_set_mapping_cache(previous);
+}
+
 typedef struct worker_arg {
     unsigned id;
     int bad;
@@ -140,5 +208,6 @@ int main(void)
     test_many_kept();
     test_reuse();
     test_threads();
+    test_switch();
     return test_finish("test_alloc_cache");
 }

@@ -14,28 +14,26 @@
  * Large buffers (meshes, volumes, from 2 MiB up) are mapped directly, 2 MiB-
  * aligned and rounded up to whole 2 MiB pages, and offered to the kernel as
  * transparent huge pages: a first touch then faults once per 2 MiB instead
- * of once per 4 KiB, which dominates a one-shot extraction on a VM (measured
- * here: 5 MiB of fresh 4 KiB pages 150-200 ms under load, 2 MiB-aligned
- * huge pages under 1 ms). They do not come from malloc: aligned blocks that
- * size fragment glibc's heap when it is told to keep freed memory (the
- * bench's GLIBC_TUNABLES), which then grows on every extraction.
+ * of once per 4 KiB, and on a VM those faults dominate a one-shot
+ * extraction. They do not come from malloc: aligned blocks that size
+ * fragment glibc's heap when it is told to keep freed memory (the bench's
+ * GLIBC_TUNABLES), which then grows on every extraction.
  *
  * Every block carries a header just before the pointer saying which kind
  * it is: the mapping's start and length, or length 0 for a malloc block
  * (whose start the header is).
  *
  * A freed mapping is kept for the next large block that fits it (at most
- * MAP_CACHE_SLOTS of them, MAP_CACHE_BYTES in all): a level slider, a
- * Python loop or a viewer re-extracting then writes its mesh into pages
- * that are already faulted in, instead of the kernel zeroing fresh ones on
- * every extraction (measured here: 4-5 ms of a 31 ms extraction of the
- * gyroid 256³ u8, and more with two threads faulting at once). A request
- * takes the smallest kept mapping at least its size and at most twice it.
- * An extraction frees several such blocks at once: the mesh's arrays, and
- * per thread its scratch (mc33 at two threads on a 512^3 volume: six, so
- * with four slots one was mapped afresh on every extraction: 92.6-94.4 ms
- * against 81.7-86.5 with more slots). The slots are many, the bytes are
- * capped.
+ * MAP_CACHE_SLOTS of them, map_cache_limit bytes in all, 1 GiB unless the
+ * caller sets another limit with isosurf_set_mapping_cache): a level
+ * slider, a Python loop or a viewer re-extracting then writes its mesh
+ * into pages that are already faulted in, instead of the kernel zeroing
+ * fresh ones on every extraction. A request takes the smallest kept
+ * mapping at least its size and at most twice it. An extraction frees
+ * several such blocks at once (the mesh's arrays, and per thread its
+ * scratch: six for mc33 at two threads), so the slots are many and the
+ * bytes are capped. This cache is the library's only process-wide state;
+ * a spin lock guards it (every use is a short scan of the slots).
  */
 #define HUGE_PAGE ((size_t)2 << 20)
 
@@ -55,13 +53,14 @@ typedef struct block_header {
 
 #if ISOSURF_MAP_LARGE
 #define MAP_CACHE_SLOTS 64
-#define MAP_CACHE_BYTES ((size_t)1 << 30)
+#define MAP_CACHE_DEFAULT_BYTES ((size_t)1 << 30)
 
 static struct {
     char *base;
     size_t length;
 } map_cache[MAP_CACHE_SLOTS];
 static size_t map_cache_bytes;
+static size_t map_cache_limit = MAP_CACHE_DEFAULT_BYTES; /* guarded by the lock */
 static atomic_flag map_cache_lock = ATOMIC_FLAG_INIT;
 
 static void map_cache_enter(void)
@@ -102,7 +101,7 @@ static int map_cache_put(char *base, size_t length)
 {
     int kept = 0;
     map_cache_enter();
-    if (length <= MAP_CACHE_BYTES - map_cache_bytes)
+    if (length <= map_cache_limit - map_cache_bytes)
         for (int i = 0; i < MAP_CACHE_SLOTS && !kept; i++)
             if (!map_cache[i].base) {
                 map_cache[i].base = base;
@@ -113,7 +112,63 @@ static int map_cache_put(char *base, size_t length)
     map_cache_leave();
     return kept;
 }
+
+/* With set_limit, sets the limit to `limit` (*previous gets the old one);
+ * then unmaps kept mappings, largest first, until the kept bytes are within
+ * the limit (with all: until none is kept). Returns the bytes unmapped.
+ * The unmapping runs outside the lock. */
+static size_t map_cache_trim(int set_limit, size_t limit, int all, size_t *previous)
+{
+    struct {
+        char *base;
+        size_t length;
+    } drop[MAP_CACHE_SLOTS];
+    int drops = 0;
+    map_cache_enter();
+    *previous = map_cache_limit;
+    if (set_limit)
+        map_cache_limit = limit;
+    while (map_cache_bytes > (all ? 0 : map_cache_limit)) {
+        int big = -1;
+        for (int i = 0; i < MAP_CACHE_SLOTS; i++)
+            if (map_cache[i].base && (big < 0 || map_cache[i].length > map_cache[big].length))
+                big = i;
+        drop[drops].base = map_cache[big].base;
+        drop[drops++].length = map_cache[big].length;
+        map_cache_bytes -= map_cache[big].length;
+        map_cache[big].base = NULL;
+    }
+    map_cache_leave();
+    size_t released = 0;
+    for (int i = 0; i < drops; i++) {
+        munmap(drop[i].base, drop[i].length);
+        released += drop[i].length;
+    }
+    return released;
+}
 #endif
+
+size_t isosurf_set_mapping_cache(size_t max_bytes)
+{
+#if ISOSURF_MAP_LARGE
+    size_t previous;
+    map_cache_trim(1, max_bytes, 0, &previous);
+    return previous;
+#else
+    (void)max_bytes;
+    return 0;
+#endif
+}
+
+size_t isosurf_release_cached_memory(void)
+{
+#if ISOSURF_MAP_LARGE
+    size_t limit;
+    return map_cache_trim(0, 0, 1, &limit);
+#else
+    return 0;
+#endif
+}
 
 static void *default_alloc(void *user, size_t size)
 {
