@@ -38,7 +38,7 @@ extern "C" {
 const char *isosurf_version(void);
 
 /* ------------------------------------------------------------------------ */
-/* Status, errors, allocator                                                 */
+/* Status, errors, allocator                                                */
 /* ------------------------------------------------------------------------ */
 
 /* Values are never renumbered; new ones are added at the end. */
@@ -97,7 +97,7 @@ size_t isosurf_set_mapping_cache(size_t max_bytes);
 size_t isosurf_release_cached_memory(void);
 
 /* ------------------------------------------------------------------------ */
-/* Volume view                                                               */
+/* Volume view                                                              */
 /* ------------------------------------------------------------------------ */
 
 typedef enum isosurf_dtype {
@@ -159,6 +159,18 @@ isosurf_status isosurf_volume_validate(const isosurf_volume *volume, isosurf_err
 /* The physical value of sample (i, j, k) as a double (no bounds check). */
 double isosurf_volume_sample(const isosurf_volume *volume, size_t i, size_t j, size_t k);
 
+/* World conventions: +x, +y, +z point Right, Anterior, Superior (NIfTI,
+ * 3D Slicer's RAS) or Left, Posterior, Superior (DICOM, ITK's LPS). */
+typedef enum isosurf_space {
+    ISOSURF_SPACE_UNKNOWN = 0,
+    ISOSURF_SPACE_RAS = 1,
+    ISOSURF_SPACE_LPS = 2,
+    /* Oriented, in a world frame that names no anatomical convention (NRRD
+     * "space dimension: 3" without "space", VTK XML ImageData's Direction):
+     * `direction` applies, but no RAS/LPS conversion is possible. */
+    ISOSURF_SPACE_OTHER = 3
+} isosurf_space;
+
 /* A volume whose samples the library owns (readers and generators return
  * these). `view` points into `data`. Free with isosurf_volume_data_free. */
 typedef struct isosurf_volume_data {
@@ -172,8 +184,8 @@ typedef struct isosurf_volume_data {
     void *mapping;
     size_t mapping_size;
     /* Where the grid sits in the scanner's world, for readers that know it
-     * (issue 9: NIfTI sform/qform, NRRD space directions, MetaImage
-     * TransformMatrix, DICOM). With `space` other than ISOSURF_SPACE_UNKNOWN,
+     * (NIfTI sform/qform, NRRD space directions, MetaImage TransformMatrix,
+     * DICOM). With `space` other than ISOSURF_SPACE_UNKNOWN,
      * sample (i, j, k) sits at the world point
      *     view.origin + direction * (i*sx, j*sy, k*sz)
      * in that convention, column a of `direction` (direction[0][a],
@@ -185,21 +197,9 @@ typedef struct isosurf_volume_data {
      * kept as it is, so the file's affine is reproduced exactly. The
      * extractors ignore these fields: they work in the axis-aligned frame
      * of `view`; isosurf_mesh_to_world maps their meshes into this world. */
-    int space; /* isosurf_space */
+    isosurf_space space;
     double direction[3][3];
 } isosurf_volume_data;
-
-/* World conventions: +x, +y, +z point Right, Anterior, Superior (NIfTI,
- * 3D Slicer's RAS) or Left, Posterior, Superior (DICOM, ITK's LPS). */
-typedef enum isosurf_space {
-    ISOSURF_SPACE_UNKNOWN = 0,
-    ISOSURF_SPACE_RAS = 1,
-    ISOSURF_SPACE_LPS = 2,
-    /* Oriented, in a world frame that names no anatomical convention (NRRD
-     * "space dimension: 3" without "space", VTK XML ImageData's Direction):
-     * `direction` applies, but no RAS/LPS conversion is possible. */
-    ISOSURF_SPACE_OTHER = 3
-} isosurf_space;
 
 /* Allocates zeroed contiguous samples for a volume of the given size and
  * fills `out->view` with isosurf_volume_init's defaults. */
@@ -210,7 +210,7 @@ isosurf_status isosurf_volume_data_alloc(isosurf_volume_data *out, isosurf_dtype
 void isosurf_volume_data_free(isosurf_volume_data *volume);
 
 /* ------------------------------------------------------------------------ */
-/* Mesh                                                                      */
+/* Mesh                                                                     */
 /* ------------------------------------------------------------------------ */
 
 /*
@@ -219,6 +219,11 @@ void isosurf_volume_data_free(isosurf_volume_data *volume);
  *   normals    3 * vertex_count floats, unit length, outward; NULL if absent
  *   indices    3 * triangle_count vertex indices; counter-clockwise seen from
  *              outside
+ * Limits: indices are uint32_t, so vertex_count is at most 2^32 - 1 (every
+ * producer fails with TOO_LARGE past it). triangle_count is bounded only by
+ * memory, but the mesh processing and isosurf_mesh_check take at most
+ * 715827882 = (2^31 - 1) / 3 triangles, isosurf_mesh_self_intersections
+ * 2^31 - 1, binary STL 2^32 - 1 (TOO_LARGE past them).
  * Free with isosurf_mesh_free.
  */
 typedef struct isosurf_mesh {
@@ -228,14 +233,15 @@ typedef struct isosurf_mesh {
     size_t vertex_count;
     size_t triangle_count;
     isosurf_allocator allocator;
-    /* isosurf_space of positions and normals: set by isosurf_mesh_to_world;
+    /* The space of positions and normals: set by isosurf_mesh_to_world;
      * UNKNOWN (zero) is the extraction frame. The writers name RAS and LPS
      * in the file where the format allows (isosurf_write_mesh). */
-    int space;
+    isosurf_space space;
 } isosurf_mesh;
 
 /* Allocates positions, indices and (if with_normals) normals for the given
- * counts. Contents are uninitialised. vertex_count must fit in uint32_t. */
+ * counts. Contents are uninitialised. Errors: TOO_LARGE (vertex_count above
+ * 2^32 - 1, or a byte size that overflows), NO_MEMORY. */
 isosurf_status isosurf_mesh_alloc(isosurf_mesh *out, size_t vertex_count, size_t triangle_count,
                                   int with_normals, const isosurf_allocator *allocator,
                                   isosurf_error *err);
@@ -243,7 +249,7 @@ isosurf_status isosurf_mesh_alloc(isosurf_mesh *out, size_t vertex_count, size_t
 void isosurf_mesh_free(isosurf_mesh *mesh);
 
 /* ------------------------------------------------------------------------ */
-/* Extraction                                                                */
+/* Extraction                                                               */
 /* ------------------------------------------------------------------------ */
 
 typedef enum isosurf_method {
@@ -476,7 +482,7 @@ isosurf_status isosurf_extract(const isosurf_volume *volume, double level,
  * endpoints (see isosurf_extract). */
 #define ISOSURF_EDGE_MARGIN (1.0 / 1024.0)
 
-/* ---- Memory estimate and limit (issue 7) --------------------------------- */
+/* ---- Memory estimate and limit, volume index --------------------------- */
 
 /* What an extraction will allocate. */
 typedef struct isosurf_extract_estimate {
@@ -539,7 +545,7 @@ size_t isosurf_volume_index_bytes(const isosurf_volume_index *index);
 void isosurf_volume_index_free(isosurf_volume_index *index);
 
 /* ------------------------------------------------------------------------ */
-/* Analysis                                                                  */
+/* Analysis                                                                 */
 /* ------------------------------------------------------------------------ */
 
 /* What isosurf_mesh_check measures. Counts refer to referenced vertices and
@@ -600,7 +606,7 @@ isosurf_status isosurf_volume_histogram(const isosurf_volume *volume, double lo,
                                         size_t bins, uint64_t *counts, isosurf_error *err);
 
 /* Suggests `count` (1 to 8) isovalues by multi-level Otsu thresholding of a
- * histogram with `bins` bins over [lo, hi] (bin centres are used as values);
+ * histogram with `bins` bins over [lo, hi] (bin centers are used as values);
  * levels ascending. The optimum is exact; a threshold between bins b and b+1
  * is the level lo + (b+1) * (hi - lo) / bins, and one inside a run of empty
  * bins is put in the middle of the run. Time O(count * bins * log bins);
@@ -610,7 +616,7 @@ isosurf_status isosurf_otsu_levels(const uint64_t *counts, size_t bins, double l
                                    size_t count, double *levels, isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* World coordinates (issue 9, src/mesh/world.c)                             */
+/* World coordinates                                                        */
 /* ------------------------------------------------------------------------ */
 
 /*
@@ -662,7 +668,7 @@ typedef struct isosurf_world_map {
     double normal[3][3];        /* normals: n -> normal n, normalised */
     int moves;                  /* 0: the arrays stay as they are */
     int reverse;                /* mirrored: every triangle's winding reversed */
-    int space;                  /* isosurf_space of the result */
+    isosurf_space space;        /* the space of the result */
 } isosurf_world_map;
 isosurf_status isosurf_world_map_init(isosurf_world_map *map, const isosurf_volume_data *volume,
                                       isosurf_space target, isosurf_error *err);
@@ -673,7 +679,7 @@ void isosurf_world_map_apply(const isosurf_world_map *map, isosurf_mesh *mesh, s
 const char *isosurf_space_name(isosurf_space space);
 
 /* ------------------------------------------------------------------------ */
-/* Mesh processing (src/mesh)                                                */
+/* Mesh processing                                                          */
 /* ------------------------------------------------------------------------ */
 
 /*
@@ -683,7 +689,8 @@ const char *isosurf_space_name(isosurf_space space);
  * mesh is left as it was, except where noted. Output is byte-identical for
  * every thread count. Errors common to all: FORMAT for an index out of
  * range ("mesh: triangle T has index I but there are N vertices"),
- * TOO_LARGE past 2^32-1 vertices or 2^31-1 triangles, NO_MEMORY.
+ * TOO_LARGE past 2^32-1 vertices or 715827882 triangles ((2^31-1)/3, so
+ * that the 3 corners of every triangle have 31-bit ids), NO_MEMORY.
  */
 
 /* Area-weighted vertex normals: each vertex gets the normalised sum of the
@@ -855,7 +862,9 @@ typedef struct isosurf_self_intersection_report {
  * with double-precision plane tests and a separate 2-D test for coplanar
  * pairs. Degenerate triangles (zero area) are skipped. The count and the
  * examples do not depend on `threads` (0: all cores, 1: serial). Scratch
- * from `allocator` (NULL: malloc). Errors: the common ones.
+ * from `allocator` (NULL: malloc). Errors: FORMAT (an index out of range),
+ * TOO_LARGE past 2^31-1 triangles or 2^32-1 triangle-cell entries of the
+ * grid, NO_MEMORY.
  */
 isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int threads,
                                                const isosurf_allocator *allocator,
@@ -863,7 +872,7 @@ isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int thr
                                                isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* Synthetic fields                                                          */
+/* Synthetic fields                                                         */
 /* ------------------------------------------------------------------------ */
 
 /*
@@ -878,11 +887,11 @@ isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int thr
  *   saddle     x^2 - y^2 - z                    level 0: reaches the border
  *   noise      seeded smooth value noise, 8 lattice cells per axis, in [-1, 1]
  *              level 0: reaches the border
- *   box        minus the signed distance to the box with centre
+ *   box        minus the signed distance to the box with center
  *              (0.0123, -0.0217, 0.0311) and half-widths
  *              (0.4571, 0.5523, 0.4933)      level 0: sharp edges and corners
- *   csg        box union sphere: max(box, 0.3 - |p - s|), the sphere centred
- *              at s = (0.4694, -0.0217, 0.0311), the centre of the box's +x
+ *   csg        box union sphere: max(box, 0.3 - |p - s|), the sphere centered
+ *              at s = (0.4694, -0.0217, 0.0311), the center of the box's +x
  *              face                           level 0: area box + pi 0.3^2,
  *              volume box + half ball; sharp edges, corners and a concave
  *              circular crease where sphere and face meet
@@ -918,7 +927,7 @@ const isosurf_field_info *isosurf_field_get_info(isosurf_field_kind kind);
 /* Samples a field on an n^3 grid (n >= 2). `seed` varies metaballs and noise
  * (0 is a valid seed). Output is the same bytes for the same kind, n and seed
  * (any thread count).
- *   metaballs: exp(-|p - c|^2 / (2 s^2)) summed over 6 balls with centres c
+ *   metaballs: exp(-|p - c|^2 / (2 s^2)) summed over 6 balls with centers c
  *              uniform in |c| <= 0.45 and s uniform in [0.12, 0.2], drawn from
  *              splitmix64(seed); the sum is below 0.14 on the border.
  *   noise:     9^3 lattice values uniform in [-1, 1) from splitmix64, on the
@@ -934,7 +943,7 @@ isosurf_status isosurf_field_generate(isosurf_field_kind kind, size_t n, uint64_
  * same formula at the grid points, rounded to float) and, when `gradient` is
  * not NULL, its exact gradient (for Hermite data: see the dc method). Where
  * the gradient jumps (the box's edges, corners and medial planes, the
- * sphere's centre) it is one of the one-sided gradients. Reentrant; metaballs
+ * sphere's center) it is one of the one-sided gradients. Reentrant; metaballs
  * redraw their balls from `seed` on every call. Errors: INVALID_ARGUMENT
  * (unknown kind, p or value NULL), UNSUPPORTED for noise (a lattice, with no
  * closed form). */
@@ -942,7 +951,7 @@ isosurf_status isosurf_field_eval(isosurf_field_kind kind, uint64_t seed, const 
                                   double *value, double gradient[3], isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* Volume files (src/io)                                                     */
+/* Volume files                                                             */
 /* ------------------------------------------------------------------------ */
 
 typedef enum isosurf_volume_format {
@@ -951,7 +960,7 @@ typedef enum isosurf_volume_format {
     ISOSURF_VOLUME_FORMAT_NRRD = 2, /* .nrrd, .nhdr */
     ISOSURF_VOLUME_FORMAT_NIFTI = 3, /* .nii, .nii.gz (NIfTI-1 and -2) */
     ISOSURF_VOLUME_FORMAT_NPY = 4,  /* .npy */
-    /* Readers of issue 9 (read; writing: .mha only). */
+    /* Read only, except .mha, which is also written. */
     ISOSURF_VOLUME_FORMAT_METAIMAGE = 5, /* .mha, .mhd (MetaImage) */
     ISOSURF_VOLUME_FORMAT_VTK = 6,       /* .vtk (VTK legacy STRUCTURED_POINTS) */
     ISOSURF_VOLUME_FORMAT_VTI = 7,       /* .vti (VTK XML ImageData) */
@@ -1060,7 +1069,7 @@ isosurf_status isosurf_write_volume(const char *path, const isosurf_volume *volu
                                     isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* Mesh files (src/io)                                                       */
+/* Mesh files                                                               */
 /* ------------------------------------------------------------------------ */
 
 typedef enum isosurf_mesh_format {
@@ -1150,7 +1159,7 @@ isosurf_status isosurf_read_mesh(const char *path, isosurf_mesh_format format,
                                  isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* Label maps (issue 9)                                                      */
+/* Label maps                                                               */
 /* ------------------------------------------------------------------------ */
 
 /* All-zero means the defaults. */
@@ -1254,7 +1263,7 @@ isosurf_status isosurf_read_label_mesh(const char *path, const isosurf_allocator
                                        isosurf_label_mesh *out, isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* Rendering (src/render)                                                    */
+/* Rendering                                                                */
 /* ------------------------------------------------------------------------ */
 
 typedef enum isosurf_view {
@@ -1266,10 +1275,10 @@ typedef enum isosurf_view {
 } isosurf_view;
 
 typedef enum isosurf_color {
-    ISOSURF_COLOR_PLAIN = 0, /* one colour, shaded */
+    ISOSURF_COLOR_PLAIN = 0, /* one color, shaded */
     ISOSURF_COLOR_NORMAL = 1, /* the world normal as RGB (0.5 + 0.5 n), shaded */
-    ISOSURF_COLOR_LABEL = 2   /* issue 10: each triangle in the colour of the label behind
-                                 it (triangle_labels[2t + 1]; isosurf_label_colour), shaded
+    ISOSURF_COLOR_LABEL = 2   /* each triangle in the color of the label behind it
+                                 (triangle_labels[2t + 1]; isosurf_label_color), shaded
                                  flat with the face normal */
 } isosurf_color;
 
@@ -1282,21 +1291,21 @@ typedef struct isosurf_render_options {
                                            needed by ISOSURF_COLOR_LABEL; NULL: none */
 } isosurf_render_options;
 
-/* The colour ISOSURF_COLOR_LABEL gives a label, before shading: a fixed
+/* The color ISOSURF_COLOR_LABEL gives a label, before shading: a fixed
  * palette walking the hue by the golden ratio (hue = frac(0.1 + 0.618034
  * label), saturation 0.6, value 0.95), so neighbouring label numbers get
- * distinct colours and a label the same colour in every picture. */
-void isosurf_label_colour(int32_t label, uint8_t rgb[3]);
+ * distinct colors and a label the same color in every picture. */
+void isosurf_label_color(int32_t label, uint8_t rgb[3]);
 
 /* An RGB image, rows top to bottom, 3 bytes a pixel. `scale` and
- * `centre` say where the framing put the world (single views): a world
- * point p maps to pixel coordinates centre + scale * (p . right, -p . up)
- * relative to the bounding box's centre. */
+ * `center` say where the framing put the world (single views): a world
+ * point p maps to pixel coordinates center + scale * (p . right, -p . up)
+ * relative to the bounding box's center. */
 typedef struct isosurf_image {
     int width, height;
     uint8_t *rgb;
     double scale;      /* pixels per world unit */
-    double centre[2];  /* pixel coordinates of the bounding box's centre */
+    double center[2];  /* pixel coordinates of the bounding box's center */
     isosurf_allocator allocator;
 } isosurf_image;
 
@@ -1318,7 +1327,7 @@ isosurf_status isosurf_write_png(const char *path, const isosurf_image *image,
                                  isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* Browser viewer (src/view, issue 10)                                       */
+/* Browser viewer                                                           */
 /* ------------------------------------------------------------------------ */
 
 typedef struct isosurf_html_view_options {

@@ -52,14 +52,14 @@ static void test_sphere_silhouette(void)
         size_t wrong = 0;
         for (int y = 0; y < im.height; y++)
             for (int x = 0; x < im.width; x++) {
-                double d = hypot(x + 0.5 - im.centre[0], y + 0.5 - im.centre[1]);
+                double d = hypot(x + 0.5 - im.center[0], y + 0.5 - im.center[1]);
                 int white = is_white(pixel(&im, x, y));
                 wrong += (d < r - 1 && white) || (d > r + 1 && !white);
             }
         CHECK_MSG(wrong == 0, "view %d: %zu pixels off the disc of radius %.2f", view, wrong, r);
         /* Headlight: the middle faces the viewer, the rim is grazing. */
-        const uint8_t *mid = pixel(&im, (int)im.centre[0], (int)im.centre[1]);
-        const uint8_t *rim = pixel(&im, (int)(im.centre[0] + r - 3), (int)im.centre[1]);
+        const uint8_t *mid = pixel(&im, (int)im.center[0], (int)im.center[1]);
+        const uint8_t *rim = pixel(&im, (int)(im.center[0] + r - 3), (int)im.center[1]);
         CHECK_MSG(mid[0] > rim[0] + 60, "view %d: centre %d, rim %d", view, mid[0], rim[0]);
         isosurf_image_free(&im);
     }
@@ -72,7 +72,7 @@ static void test_torus_hole(void)
 {
     isosurf_mesh m = field_mesh(ISOSURF_FIELD_TORUS, 80);
     isosurf_image top = render(&m, 300, 300, ISOSURF_VIEW_TOP, ISOSURF_COLOR_NORMAL);
-    int cx = (int)top.centre[0], cy = (int)top.centre[1];
+    int cx = (int)top.center[0], cy = (int)top.center[1];
     double s = top.scale;
     CHECK(is_white(pixel(&top, cx, cy)));
     CHECK(is_white(pixel(&top, cx + (int)(0.2 * s), cy)));
@@ -80,7 +80,7 @@ static void test_torus_hole(void)
     CHECK(!is_white(pixel(&top, cx, cy - (int)(0.55 * s))));
     CHECK(is_white(pixel(&top, cx + (int)(0.9 * s), cy)));
     isosurf_image side = render(&m, 300, 300, ISOSURF_VIEW_SIDE, ISOSURF_COLOR_PLAIN);
-    CHECK(!is_white(pixel(&side, (int)side.centre[0], (int)side.centre[1])));
+    CHECK(!is_white(pixel(&side, (int)side.center[0], (int)side.center[1])));
     isosurf_image_free(&top);
     isosurf_image_free(&side);
     isosurf_mesh_free(&m);
@@ -194,8 +194,8 @@ static void test_label_colours(void)
     const double x[2] = {3.5, 9.5};
     uint8_t c[2][3];
     for (int b = 0; b < 2; b++) {
-        isosurf_label_colour(labels[b], c[b]);
-        int px = (int)(im.centre[0] + im.scale * (x[b] - 6.5)), py = (int)im.centre[1];
+        isosurf_label_color(labels[b], c[b]);
+        int px = (int)(im.center[0] + im.scale * (x[b] - 6.5)), py = (int)im.center[1];
         const uint8_t *p = pixel(&im, px, py);
         int near = 1;
         for (int q = 0; q < 3; q++)

@@ -329,7 +329,7 @@ static void check_case(const world_case *wc, const geometry *g, isosurf_mesh *re
     CHECK_MSG(st == ISOSURF_OK, "%s: %s", wc->file, err.message);
     if (st)
         return;
-    CHECK_MSG(vol.space == wc->space, "%s: space %d, want %d", wc->file, vol.space, wc->space);
+    CHECK_MSG((int)vol.space == wc->space, "%s: space %d, want %d", wc->file, vol.space, wc->space);
     double flip = wc->lps ? -1 : 1;
     for (int r = 0; r < 3; r++) {
         double m = r < 2 ? flip : 1;
@@ -358,7 +358,7 @@ static void check_case(const world_case *wc, const geometry *g, isosurf_mesh *re
     CHECK_OK(isosurf_extract(&vol.view, 0.0, &opt, &index, &err), &err);
     CHECK_OK(isosurf_extract(&vol.view, 0.0, &opt, &world, &err), &err);
     CHECK_OK(isosurf_mesh_to_world(&world, &vol, ISOSURF_SPACE_LPS, &err), &err);
-    CHECK(world.space == (int)s);
+    CHECK((int)world.space == (int)s);
     double lps_centre[3] = {-CENTRE[0], -CENTRE[1], CENTRE[2]};
     char what[128];
     snprintf(what, sizeof what, "%s (LPS)", wc->file);

@@ -310,12 +310,13 @@ static PyObject *py_extract(PyObject *self, PyObject *args)
                           &cap, &world_obj))
         return NULL;
     isosurf_volume_data world = {0};
-    int target = 0;
+    int target = 0, space = 0;
     double *d = &world.direction[0][0];
     if (world_obj != Py_None &&
-        !PyArg_ParseTuple(world_obj, "i(ddddddddd)i", &world.space, d, d + 1, d + 2, d + 3,
+        !PyArg_ParseTuple(world_obj, "i(ddddddddd)i", &space, d, d + 1, d + 2, d + 3,
                           d + 4, d + 5, d + 6, d + 7, d + 8, &target))
         return NULL;
+    world.space = (isosurf_space)space;
     isosurf_volume v;
     if (!view_of(vol_obj, &v) || !read_triple(spacing_obj, v.spacing, "spacing") ||
         !read_triple(origin_obj, v.origin, "origin"))
@@ -736,7 +737,7 @@ static PyObject *py_read_volume(PyObject *self, PyObject *args)
         return NULL;
     const double(*dir)[3] = vol->direction;
     return Py_BuildValue("(N(ddd)(ddd)ddi((ddd)(ddd)(ddd)))", arr, spacing[0], spacing[1],
-                         spacing[2], origin[0], origin[1], origin[2], scale, offs, vol->space,
+                         spacing[2], origin[0], origin[1], origin[2], scale, offs, (int)vol->space,
                          dir[0][0], dir[0][1], dir[0][2], dir[1][0], dir[1][1], dir[1][2],
                          dir[2][0], dir[2][1], dir[2][2]);
 }

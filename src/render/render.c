@@ -126,7 +126,7 @@ static void base_colour(isosurf_color mode, const double n[3], double rgb[3])
     rgb[2] = 0.90;
 }
 
-void isosurf_label_colour(int32_t label, uint8_t rgb[3])
+void isosurf_label_color(int32_t label, uint8_t rgb[3])
 {
     double h = 0.1 + 0.6180339887498949 * (double)label;
     h = 6.0 * (h - floor(h));
@@ -238,7 +238,7 @@ static void shade_sample(const projection *p, const isosurf_mesh *m, const verte
         vec3_normalise(n);
         double shade = AMBIENT + (1 - AMBIENT) * fabs(vec3_dot(n, p->cam.dir));
         uint8_t c[3];
-        isosurf_label_colour(p->labels[2 * (size_t)t + 1], c);
+        isosurf_label_color(p->labels[2 * (size_t)t + 1], c);
         for (int q = 0; q < 3; q++)
             rgb[q] = shade * c[q];
         return;
@@ -304,8 +304,8 @@ static void render_view(const isosurf_mesh *m, const int32_t *labels, isosurf_vi
             }
         }
     out->scale = p.scale / SUPERSAMPLE;
-    out->centre[0] = ox + p.cx / SUPERSAMPLE;
-    out->centre[1] = oy + p.cy / SUPERSAMPLE;
+    out->center[0] = ox + p.cx / SUPERSAMPLE;
+    out->center[1] = oy + p.cy / SUPERSAMPLE;
 }
 
 isosurf_status isosurf_render(const isosurf_mesh *mesh, const isosurf_render_options *options,
