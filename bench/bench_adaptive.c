@@ -1,5 +1,5 @@
 /*
- * bench_adaptive.c - adaptive dual contouring (dc_adaptive_tolerance, the
+ * bench_adaptive.c - adaptive dual contouring (dc.adaptive_tolerance, the
  * octree of src/extract/dc_octree.c) against uniform dc on the synthetic
  * fields: triangles, wall time (best of --runs, --threads threads), the
  * sampled symmetric Hausdorff distance and the mean distance to the uniform
@@ -129,8 +129,8 @@ int main(int argc, char **argv)
         exact_user user = {kind};
         isosurf_extract_options o = {.method = ISOSURF_METHOD_DC, .threads = threads};
         if (kind == ISOSURF_FIELD_BOX || kind == ISOSURF_FIELD_CSG) {
-            o.field = exact_field;
-            o.field_user = &user;
+            o.dc.field = exact_field;
+            o.dc.field_user = &user;
         }
         isosurf_mesh uni;
         double tu = timed(&v.view, level, &o, runs, &uni);
@@ -142,7 +142,7 @@ int main(int argc, char **argv)
                uni.triangle_count, tu, ur.closed ? "yes" : "no", ur.euler);
         for (int t = 0; t < ntol; t++) {
             isosurf_extract_options ao = o;
-            ao.dc_adaptive_tolerance = tol[t];
+            ao.dc.adaptive_tolerance = tol[t];
             isosurf_mesh m;
             double ta = timed(&v.view, level, &ao, runs, &m);
             isosurf_mesh_report r;

@@ -129,7 +129,7 @@ int main(int argc, char **argv)
     for (size_t r = 0; r < sizeof rows / sizeof rows[0]; r++) {
         isosurf_extract_options o = {0};
         o.method = rows[r].method;
-        o.relax_iterations = rows[r].relax;
+        o.sn.relax_iterations = rows[r].relax;
         o.threads = threads;
         double t[99];
         isosurf_mesh m;

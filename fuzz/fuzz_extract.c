@@ -220,7 +220,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                                      .threads = 1,
                                      .flags = (invert ? ISOSURF_EXTRACT_INVERT : 0) |
                                               (flags & 1 ? ISOSURF_EXTRACT_NO_NORMALS : 0),
-                                     .relax_iterations = data[7] >> 6};
+                                     .sn.relax_iterations = data[7] >> 6};
         isosurf_mesh m;
         isosurf_error err;
         isosurf_status st = isosurf_extract(&v, level, &o, &m, &err);

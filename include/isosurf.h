@@ -325,15 +325,33 @@ typedef struct isosurf_extract_stream {
     void *user;
 } isosurf_extract_stream;
 
+/* Options of surface nets (ISOSURF_METHOD_SN; the other methods ignore
+ * them). All-zero means the defaults. */
+typedef struct isosurf_sn_options {
+    unsigned relax_iterations; /* Gibson's constrained relaxation; 0: none */
+} isosurf_sn_options;
+
+/* Options of dual contouring (ISOSURF_METHOD_DC and MDC; the other methods
+ * ignore them). All-zero means the defaults. */
+typedef struct isosurf_dc_options {
+    double threshold;          /* QEF singular values below this fraction of the
+                                  largest are dropped, in [0, 1]; 0: 0.1 */
+    int clamp;                 /* nonzero: every vertex kept inside its cell */
+    double adaptive_tolerance; /* dc only (mdc ignores it): > 0 builds the octree
+                                  and collapses nodes whose QEF residual is below
+                                  it, in world units squared; 0: uniform grid */
+    isosurf_field_fn field;    /* exact Hermite data; NULL: from the samples */
+    void *field_user;          /* passed to `field` */
+} isosurf_dc_options;
+
 /* All-zero means the defaults. */
 typedef struct isosurf_extract_options {
     isosurf_method method;             /* 0: default method */
     int threads;                       /* 0: all cores; 1: serial */
     unsigned flags;                    /* ISOSURF_EXTRACT_* */
-    const isosurf_allocator *allocator; /* NULL: malloc/free */
+    const isosurf_allocator *allocator; /* NULL: the default allocator */
     isosurf_progress_fn progress;      /* NULL: none */
     void *progress_user;
-    unsigned relax_iterations;         /* sn only (others ignore it): 0: none */
     size_t max_memory;                 /* bytes the call may allocate, mesh included
                                           (isosurf_extract_estimate_memory): 0: no limit */
     const struct isosurf_volume_index *index; /* built from this volume
@@ -343,16 +361,9 @@ typedef struct isosurf_extract_options {
     size_t *cap_triangles;             /* if not NULL, set to the number of cap triangles
                                           (ISOSURF_EXTRACT_CAP: the mesh's last ones;
                                           0 without it or on error) */
-    /* dc and mdc only (the others ignore these): */
-    double dc_threshold;               /* QEF singular values below this fraction of
-                                          the largest are dropped, in [0, 1]; 0: 0.1 */
-    int dc_clamp;                      /* nonzero: every vertex kept inside its cell */
-    isosurf_field_fn field;            /* exact Hermite data; NULL: from the samples */
-    void *field_user;                  /* passed to `field` */
-    double dc_adaptive_tolerance;      /* dc only (mdc ignores it): >0 builds the octree
-                                          and collapses nodes whose QEF residual is below
-                                          it, in world units squared; 0: uniform grid */
     const isosurf_extract_stream *stream; /* NULL: none */
+    isosurf_sn_options sn;             /* sn only */
+    isosurf_dc_options dc;             /* dc and mdc only */
 } isosurf_extract_options;
 
 /*

@@ -1,5 +1,5 @@
 /*
- * test_dc_adaptive.c - adaptive dual contouring (dc_adaptive_tolerance,
+ * test_dc_adaptive.c - adaptive dual contouring (dc.adaptive_tolerance,
  * src/extract/dc_octree.c): on closed fields (sphere, torus, box, csg, with
  * exact and with sampled Hermite data) the octree's mesh is closed (every
  * edge in exactly two triangles: no cracks between levels), consistently
@@ -33,10 +33,10 @@ static double exact_field(void *user, const double p[3], double g[3])
 static isosurf_extract_options dc_opts(field_user *u, double tol, int threads)
 {
     isosurf_extract_options o = {.method = ISOSURF_METHOD_DC, .threads = threads};
-    o.dc_adaptive_tolerance = tol;
+    o.dc.adaptive_tolerance = tol;
     if (u) {
-        o.field = exact_field;
-        o.field_user = u;
+        o.dc.field = exact_field;
+        o.dc.field_user = u;
     }
     return o;
 }
@@ -497,11 +497,11 @@ static void check_options(void)
     CHECK_MSG(strcmp(err.message, "extract: dc_adaptive_tolerance = -1 must be finite and >= 0 "
                                   "(0: no octree)") == 0,
               "%s", err.message);
-    o.dc_adaptive_tolerance = NAN;
+    o.dc.adaptive_tolerance = NAN;
     CHECK(isosurf_extract(&v.view, 0.0, &o, &m, &err) == ISOSURF_ERR_INVALID_ARGUMENT);
     /* mdc ignores the option */
     isosurf_extract_options a = {.method = ISOSURF_METHOD_MDC}, b = a;
-    b.dc_adaptive_tolerance = 1e-3;
+    b.dc.adaptive_tolerance = 1e-3;
     isosurf_mesh ma = extract(&v.view, 0.0, &a), mb = extract(&v.view, 0.0, &b);
     CHECK(meshes_identical(&ma, &mb));
     isosurf_mesh_free(&ma);

@@ -35,8 +35,8 @@ static isosurf_extract_options dc_opts(field_user *u)
 {
     isosurf_extract_options o = {.method = ISOSURF_METHOD_DC};
     if (u) {
-        o.field = exact_field;
-        o.field_user = u;
+        o.dc.field = exact_field;
+        o.dc.field_user = u;
     }
     return o;
 }
@@ -319,7 +319,7 @@ static void check_nonmanifold_where_expected(void)
         isosurf_volume_data p = pad_field(&f, -10.0f);
         for (int clamp = 0; clamp < 2; clamp++) {
             isosurf_extract_options o = dc_opts(NULL);
-            o.dc_clamp = clamp;
+            o.dc.clamp = clamp;
             isosurf_mesh m;
             isosurf_mesh_report r = mesh_and_check(&p.view, 0.0, &o, &m);
             size_t amb = ambiguous_faces(&p.view, 0.0);
@@ -367,7 +367,7 @@ static void check_determinism(void)
     check_threads_identical(&g.view, 0.0, &o, 4, "dc exact gyroid 64");
     isosurf_volume thin = g.view;
     thin.dims[2] = 21;
-    o.dc_clamp = 1;
+    o.dc.clamp = 1;
     check_threads_identical(&thin, 0.0, &o, 4, "dc exact clamped gyroid 64x64x21");
     isosurf_volume_data_free(&g);
 
@@ -379,8 +379,8 @@ static void check_determinism(void)
     isosurf_volume_data r = random_volume(99);
     o = dc_opts(NULL);
     check_threads_identical(&r.view, 0.1, &o, 4, "dc random f32");
-    o.dc_clamp = 1;
-    o.dc_threshold = 0.01;
+    o.dc.clamp = 1;
+    o.dc.threshold = 0.01;
     check_threads_identical(&r.view, 0.1, &o, 4, "dc clamped random f32");
     isosurf_volume_data_free(&r);
 }
@@ -407,7 +407,7 @@ static size_t vertices_outside_cells(const isosurf_mesh *m, const isosurf_volume
     return out;
 }
 
-/* dc_clamp keeps every vertex in its cell; without it, random data puts some
+/* dc.clamp keeps every vertex in its cell; without it, random data puts some
  * QEF minimisers outside (so the option is doing something), and the
  * threshold matters: a smaller one keeps more directions, moving more out. */
 static void check_clamp_and_threshold(void)
@@ -418,16 +418,16 @@ static void check_clamp_and_threshold(void)
     mesh_and_check(&r.view, 0.1, &o, &m);
     size_t free_default = vertices_outside_cells(&m, &r.view, 0.1), vertices = m.vertex_count;
     isosurf_mesh_free(&m);
-    o.dc_threshold = 0.001;
+    o.dc.threshold = 0.001;
     mesh_and_check(&r.view, 0.1, &o, &m);
     size_t free_small = vertices_outside_cells(&m, &r.view, 0.1);
     isosurf_mesh_free(&m);
-    o.dc_clamp = 1;
+    o.dc.clamp = 1;
     mesh_and_check(&r.view, 0.1, &o, &m);
     size_t clamped = vertices_outside_cells(&m, &r.view, 0.1);
     CHECK(m.vertex_count == vertices);
     isosurf_mesh_free(&m);
-    o.dc_threshold = 1.0; /* only the largest direction: still in the cell when clamped */
+    o.dc.threshold = 1.0; /* only the largest direction: still in the cell when clamped */
     mesh_and_check(&r.view, 0.1, &o, &m);
     clamped += vertices_outside_cells(&m, &r.view, 0.1);
     isosurf_mesh_free(&m);
@@ -439,7 +439,7 @@ static void check_clamp_and_threshold(void)
     /* Sphere: clamped, still closed and manifold. */
     isosurf_volume_data f = make_field(ISOSURF_FIELD_SPHERE, 40, 0);
     o = dc_opts(NULL);
-    o.dc_clamp = 1;
+    o.dc.clamp = 1;
     isosurf_mesh_report rep = mesh_and_check(&f.view, 0.0, &o, &m);
     CHECK_CLOSED_MANIFOLD(rep, "dc clamped sphere");
     CHECK(vertices_outside_cells(&m, &f.view, 0.0) == 0);
@@ -589,15 +589,15 @@ static void check_errors(void)
     isosurf_error err;
     const double bad[] = {-0.1, 1.5, NAN, INFINITY};
     for (int b = 0; b < 4; b++) {
-        o.dc_threshold = bad[b];
+        o.dc.threshold = bad[b];
         CHECK(isosurf_extract(&f.view, 0.0, &o, &m, &err) == ISOSURF_ERR_INVALID_ARGUMENT);
         CHECK_MSG(strstr(err.message, "dc_threshold") && strstr(err.message, "[0, 1]"),
                   "message: %s", err.message);
         CHECK(m.positions == NULL);
     }
-    o.dc_threshold = 0;
+    o.dc.threshold = 0;
     mesh_and_check(&f.view, 0.0, &o, &ref);
-    o.field = nan_field;
+    o.dc.field = nan_field;
     mesh_and_check(&f.view, 0.0, &o, &m);
     CHECK(meshes_identical(&ref, &m));
     isosurf_mesh_free(&m);

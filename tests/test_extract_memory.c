@@ -68,7 +68,7 @@ static void check_estimate_exact(const isosurf_volume *v, double level, isosurf_
 {
     const char *name = isosurf_method_name(method);
     isosurf_extract_options o = {
-        .method = method, .flags = flags, .threads = threads, .relax_iterations = relax};
+        .method = method, .flags = flags, .threads = threads, .sn.relax_iterations = relax};
     isosurf_extract_estimate e;
     isosurf_error err;
     CHECK_OK(isosurf_extract_estimate_memory(v, level, &o, &e, &err), &err);
@@ -151,7 +151,7 @@ static void check_estimate_allocation_failures(void)
             test_alloc c = {.budget = budget};
             isosurf_allocator a = test_alloc_allocator(&c);
             isosurf_extract_options o = {
-                .method = all_methods[mi], .threads = 2, .allocator = &a, .relax_iterations = 2};
+                .method = all_methods[mi], .threads = 2, .allocator = &a, .sn.relax_iterations = 2};
             isosurf_extract_estimate e;
             isosurf_error err;
             isosurf_status st = isosurf_extract_estimate_memory(&f.view, 0.0, &o, &e, &err);

@@ -287,7 +287,7 @@ static void check_determinism(void)
     isosurf_volume thin = g.view;
     thin.dims[2] = 21;
     isosurf_extract_options o = mdc_opts;
-    o.dc_clamp = 1;
+    o.dc.clamp = 1;
     check_threads_identical(&thin, 0.0, &o, 4, "mdc clamped noise 64x64x21");
     isosurf_volume_data_free(&g);
     /* Many split polygons, across slab boundaries (slabs of 4 layers). */

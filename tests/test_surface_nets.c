@@ -355,7 +355,7 @@ static void check_relax(void)
     isosurf_extract_options o = sn_opts;
     isosurf_mesh m0, m1, m3, z;
     isosurf_mesh_report r0 = mesh_and_check(v, 0.0, &o, &m0);
-    o.relax_iterations = 10;
+    o.sn.relax_iterations = 10;
     o.threads = 1;
     isosurf_mesh_report r1 = mesh_and_check(v, 0.0, &o, &m1);
     o.threads = 3;
@@ -393,7 +393,7 @@ static void check_relax(void)
               "relax 10: area err %.4g, unrelaxed %.4g", e1, e0);
 
     /* relax 0 is no relaxation; other methods ignore the field. */
-    o.relax_iterations = 0;
+    o.sn.relax_iterations = 0;
     o.threads = 2;
     mesh_and_check(v, 0.0, &o, &z);
     CHECK(meshes_identical(&z, &m0));
@@ -401,7 +401,7 @@ static void check_relax(void)
     isosurf_mesh a, b;
     isosurf_extract_options mo = {.method = ISOSURF_METHOD_MC};
     mesh_and_check(v, 0.0, &mo, &a);
-    mo.relax_iterations = 5;
+    mo.sn.relax_iterations = 5;
     mesh_and_check(v, 0.0, &mo, &b);
     CHECK(meshes_identical(&a, &b));
     isosurf_mesh_free(&a);
@@ -411,9 +411,9 @@ static void check_relax(void)
     float cube[8] = {1, -1, -1, -1, -1, -1, -1, -1};
     isosurf_volume tiny;
     isosurf_volume_init(&tiny, cube, ISOSURF_F32, 2, 2, 2);
-    o.relax_iterations = 3;
+    o.sn.relax_iterations = 3;
     mesh_and_check(&tiny, 0.0, &o, &a);
-    o.relax_iterations = 0;
+    o.sn.relax_iterations = 0;
     mesh_and_check(&tiny, 0.0, &o, &b);
     CHECK(a.vertex_count == 1 && meshes_identical(&a, &b));
     isosurf_mesh_free(&a);
@@ -430,7 +430,7 @@ static void check_relax(void)
     isosurf_volume_data pg = pad_field(&g, -10.0f);
     pg.view.spacing[0] = 0.5;
     pg.view.spacing[2] = 2.0;
-    o.relax_iterations = 4;
+    o.sn.relax_iterations = 4;
     o.threads = 1;
     mesh_and_check(&pg.view, 0.0, &o, &a);
     for (int t = 2; t <= 4; t++) {
@@ -474,7 +474,7 @@ static void check_allocation_failures(void)
         test_alloc c = {.budget = budget};
         isosurf_allocator a = test_alloc_allocator(&c);
         isosurf_extract_options o = {.method = ISOSURF_METHOD_SN, .threads = 2, .allocator = &a,
-                                     .relax_iterations = 2};
+                                     .sn.relax_iterations = 2};
         isosurf_mesh m;
         isosurf_error err;
         isosurf_status st = isosurf_extract(&f.view, 0.0, &o, &m, &err);

@@ -24,7 +24,7 @@
  * its children's QEFs (qef_merge: A^T A, A^T b, b^T b and the mass point
  * add) at its vertex x is below the tolerance. x is the truncated-SVD
  * minimiser about the mass point, as in uniform dc (clamped into the node
- * with dc_clamp, E then taken at the clamped point). E is the sum over the
+ * with dc.clamp, E then taken at the clamped point). E is the sum over the
  * node's Hermite samples of the squared distance from x to their planes,
  * so the tolerance is in world units squared and grows with the number of
  * samples a node merges, not an average: a flat patch (E = 0 up to

@@ -4,7 +4,7 @@
  * over the grid's cells whose nodes collapse into one vertex where the
  * summed QEF fits well and the topology-safety test allows, contoured
  * without cracks between levels. dual_contouring.c calls it for dc when
- * options->dc_adaptive_tolerance is set (see dc_octree.c).
+ * options->dc.adaptive_tolerance is set (see dc_octree.c).
  */
 #ifndef ISOSURF_DC_OCTREE_H
 #define ISOSURF_DC_OCTREE_H

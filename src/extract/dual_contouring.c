@@ -7,7 +7,7 @@
  * outward normal there. Crossings come from linear interpolation of the
  * samples (kept ISOSURF_EDGE_MARGIN off the samples, as in mc), normals from
  * the central-difference gradients at the edge's two samples, interpolated
- * at the crossing. With options->field (an exact field), each crossing is
+ * at the crossing. With options->dc.field (an exact field), each crossing is
  * refined by Illinois regula falsi on the field's values between the edge's
  * ends and the normal is the field's gradient there: the exact Hermite data
  * the paper assumes. (A sampled field's linear crossings are exact only where
@@ -17,17 +17,17 @@
  * disagrees with its samples), the edge keeps the sampled data.
  *
  * The vertex of a cell minimises the QEF of its Hermite data about the mass
- * point of its crossings, with singular values below options->dc_threshold
+ * point of its crossings, with singular values below options->dc.threshold
  * (default 0.1) of the largest dropped (qef.c): on a flat patch the vertex is
  * the mass point projected onto the plane, on a crease it is on the crease
  * line, at a corner on the corner. Computed in world units relative to the
  * cell's first corner, so the result does not depend on the grid's origin.
- * options->dc_clamp clamps it into its cell (shrunk by ISOSURF_EDGE_MARGIN of
+ * options->dc.clamp clamps it into its cell (shrunk by ISOSURF_EDGE_MARGIN of
  * the spacing on each side, as surface nets' relaxation), one axis at a time.
  * Its normal is the normalised mean of the cell's Hermite normals.
  *
  * Deviations from the paper: a uniform grid, as surface nets, unless
- * options->dc_adaptive_tolerance asks for the octree (dc_octree.c);
+ * options->dc.adaptive_tolerance asks for the octree (dc_octree.c);
  * the QEF is solved from A^T A (qef.c), not by a QR of the rows; clamping is
  * per axis, not a constrained minimisation. A cell whose surface has several
  * pieces gets one vertex (as in surface nets), so such meshes can have
@@ -511,10 +511,10 @@ static isosurf_status extract_dual_contouring(const isosurf_volume *v, double le
                                               const isosurf_extract_options *o, int manifold,
                                               isosurf_mesh *out, isosurf_error *err)
 {
-    ISOSURF_RETURN_IF(!(o->dc_threshold >= 0 && o->dc_threshold <= 1), err,
+    ISOSURF_RETURN_IF(!(o->dc.threshold >= 0 && o->dc.threshold <= 1), err,
                       ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: dc_threshold = %g must be in [0, 1] (0: the default %g)",
-                      o->dc_threshold, DC_DEFAULT_THRESHOLD);
+                      o->dc.threshold, DC_DEFAULT_THRESHOLD);
     isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
     dual_ctx *c = isosurf_calloc(&alloc, 1, sizeof *c);
     ISOSURF_RETURN_IF(!c, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
@@ -533,18 +533,18 @@ static isosurf_status extract_dual_contouring(const isosurf_volume *v, double le
         .scale = v->value_scale == 0 ? 1.0 : v->value_scale,
         .offset = v->value_offset,
         .sample_sign = (o->flags & ISOSURF_EXTRACT_INVERT) ? -1.0 : 1.0,
-        .threshold = o->dc_threshold > 0 ? o->dc_threshold : DC_DEFAULT_THRESHOLD,
-        .clamp = o->dc_clamp != 0,
-        .field = o->field,
-        .field_user = o->field_user,
+        .threshold = o->dc.threshold > 0 ? o->dc.threshold : DC_DEFAULT_THRESHOLD,
+        .clamp = o->dc.clamp != 0,
+        .field = o->dc.field,
+        .field_user = o->dc.field_user,
         .level = level,
         .field_sign = (o->flags & ISOSURF_EXTRACT_INVERT) ? -1.0 : 1.0,
     };
     c->place = dc_place;
     c->method = &d;
     isosurf_status st;
-    if (!manifold && o->dc_adaptive_tolerance != 0) { /* the adaptive octree (dc_octree.h) */
-        dc_octree_params p = {o->dc_adaptive_tolerance, d.threshold, d.clamp, dc_cell_qef};
+    if (!manifold && o->dc.adaptive_tolerance != 0) { /* the adaptive octree (dc_octree.h) */
+        dc_octree_params p = {o->dc.adaptive_tolerance, d.threshold, d.clamp, dc_cell_qef};
         st = dc_octree_run(c, &p, v, level, o, out, err);
     } else {
         st = dual_grid_run(c, v, level, o, out, err);

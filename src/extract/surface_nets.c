@@ -15,7 +15,7 @@
  * The cell and quad loops are the dual grid driver (dual_grid.h): dual
  * contouring (dual_contouring.c) runs them with its own vertex placement.
  *
- * Constrained relaxation (options->relax_iterations, 0: none) runs after
+ * Constrained relaxation (options->sn.relax_iterations, 0: none) runs after
  * extraction over the whole mesh (sn_relax below): each iteration moves
  * every vertex to the mean of its net neighbours (the vertices it shares a
  * quad edge with: the cells face-adjacent to its own whose vertices a quad
@@ -703,7 +703,7 @@ static size_t sn_after_bytes(const void *vctx, const isosurf_extract_options *o,
                              size_t triangles)
 {
     const sn_ctx *c = vctx;
-    if (o->relax_iterations == 0)
+    if (o->sn.relax_iterations == 0)
         return 0;
     size_t per_vertex = 3 * sizeof(size_t) + 3 * sizeof(float), per_triangle = 4 * sizeof(uint32_t);
     size_t a, b, total;
@@ -750,8 +750,8 @@ isosurf_status isosurf_extract_sn(const isosurf_volume *v, double level,
     ISOSURF_RETURN_IF(!sc, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
     sc->place = sn_place;
     isosurf_status st = dual_grid_run(sc, v, level, o, out, err);
-    if (st == ISOSURF_OK && out->vertex_count > 0 && o->relax_iterations > 0) {
-        st = sn_relax(sc, o->relax_iterations, isosurf_thread_count(o->threads), &alloc, out,
+    if (st == ISOSURF_OK && out->vertex_count > 0 && o->sn.relax_iterations > 0) {
+        st = sn_relax(sc, o->sn.relax_iterations, isosurf_thread_count(o->threads), &alloc, out,
                       err);
         if (st != ISOSURF_OK)
             isosurf_mesh_free(out);

@@ -405,16 +405,16 @@ static int run_extract(const extract_args *c, extract_run *r, const isosurf_extr
     opts.method = c->method;
     opts.threads = c->threads;
     opts.flags = c->flags;
-    opts.relax_iterations = c->relax;
+    opts.sn.relax_iterations = c->relax;
     if (c->relax > 0 && c->method != ISOSURF_METHOD_SN)
         cli_note(c->quiet, "--relax applies to -m sn only; ignored");
     /* What the limit leaves after the volume (which is already in memory). */
     size_t volume_bytes = r->in.data.data_size;
     if (c->max_memory)
         opts.max_memory = c->max_memory > volume_bytes ? c->max_memory - volume_bytes : 1;
-    opts.dc_threshold = c->dc_threshold;
-    opts.dc_clamp = c->dc_clamp;
-    opts.dc_adaptive_tolerance = c->adaptive;
+    opts.dc.threshold = c->dc_threshold;
+    opts.dc.clamp = c->dc_clamp;
+    opts.dc.adaptive_tolerance = c->adaptive;
     int dual = c->method == ISOSURF_METHOD_DC || c->method == ISOSURF_METHOD_MDC;
     if ((c->dc_clamp || c->dc_threshold > 0) && !dual)
         cli_note(c->quiet,

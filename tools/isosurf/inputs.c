@@ -326,7 +326,7 @@ int cli_input_exact_field(const cli_input *in, isosurf_extract_options *options)
     if (!in->is_gen || in->spacing_overridden ||
         (in->kind != ISOSURF_FIELD_BOX && in->kind != ISOSURF_FIELD_CSG))
         return 0;
-    options->field = exact_field;
-    options->field_user = (void *)in;
+    options->dc.field = exact_field;
+    options->dc.field_user = (void *)in;
     return 1;
 }

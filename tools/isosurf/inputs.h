@@ -71,7 +71,7 @@ int cli_input_open(const char *spec, const cli_input_options *o, cli_input *in);
 
 void cli_input_close(cli_input *in);
 
-/* Sets options->field to the exact field (isosurf_field_eval) for gen:box
+/* Sets options->dc.field to the exact field (isosurf_field_eval) for gen:box
  * and gen:csg, the fields with sharp features, where dual contouring needs
  * exact Hermite data; nothing for other inputs, or when --spacing moved the
  * samples off the field. Returns 1 if set. `in` must outlive the call. */
