@@ -15,9 +15,95 @@
  *     and, when `err` is not NULL, fills it with a message that names the
  *     file, the field and the value.
  *   - Memory: every call that allocates takes an optional allocator; NULL
- *     means malloc/free. Each object has one *_free.
- *   - Threads: no global mutable state; every entry point is reentrant and
- *     may be called from several threads at once on different outputs.
+ *     means the default allocator (malloc/free, and direct mappings for
+ *     large blocks: isosurf_allocator). Each object has one *_free.
+ *   - Threads: every entry point is reentrant and may be called from several
+ *     threads at once on different outputs. The one process-wide state is
+ *     the default allocator's cache of freed mappings, which is thread safe
+ *     (isosurf_set_mapping_cache).
+ *
+ * Index of the entry points, by section:
+ *
+ *   Version, status, allocator
+ *     isosurf_version                   the runtime version string
+ *     isosurf_status_name               a status's short name
+ *     isosurf_set_mapping_cache         limit (0: off) the cache of freed mappings
+ *     isosurf_release_cached_memory     unmap every cached mapping now
+ *   Volume view
+ *     isosurf_dtype_size                bytes per sample of a dtype
+ *     isosurf_dtype_name                "u8", "f32", ...
+ *     isosurf_dtype_parse               a dtype from its name
+ *     isosurf_volume_init               a contiguous view with default geometry
+ *     isosurf_volume_validate           check a view
+ *     isosurf_volume_sample             the physical value of one sample
+ *     isosurf_volume_data_alloc         zeroed library-owned samples
+ *     isosurf_volume_data_free          free them
+ *   Mesh
+ *     isosurf_mesh_alloc                a mesh's arrays for given counts
+ *     isosurf_mesh_free                 free them
+ *   Extraction
+ *     isosurf_method_name               "mc", "mc33", "sn", "mt", "dc", "mdc"
+ *     isosurf_method_parse              a method from its name
+ *     isosurf_extract                   the level set as a mesh (docs/methods.md)
+ *     isosurf_extract_estimate_memory   what isosurf_extract will allocate
+ *     isosurf_volume_index_build        per-block min/max for repeated extraction
+ *     isosurf_volume_index_range        the smallest and largest sample
+ *     isosurf_volume_index_bytes        the index's size
+ *     isosurf_volume_index_free         free it
+ *   Analysis
+ *     isosurf_mesh_check                topology, area, volume, bounding box
+ *     isosurf_volume_stats_compute      count, min, max, mean of a volume
+ *     isosurf_volume_histogram          a histogram of physical values
+ *     isosurf_otsu_levels               isovalues by multi-level Otsu
+ *   World coordinates
+ *     isosurf_volume_world_affine       the index-to-world 4x4 matrix
+ *     isosurf_mesh_to_world             map a mesh into the scanner's world
+ *     isosurf_world_map_init            the same map, for parts of a mesh
+ *     isosurf_world_map_apply           apply it to vertex and triangle ranges
+ *     isosurf_space_name                "RAS", "LPS", "other", "unknown"
+ *   Mesh processing
+ *     isosurf_mesh_compute_normals      area-weighted vertex normals
+ *     isosurf_mesh_smooth               Taubin or Laplacian smoothing
+ *     isosurf_mesh_weld                 merge vertices within a tolerance
+ *     isosurf_mesh_remove_degenerate    drop degenerate and duplicate triangles
+ *     isosurf_mesh_orient               consistent, outward winding
+ *     isosurf_mesh_filter_components    drop small or all but the largest parts
+ *     isosurf_mesh_decimate             quadric-error edge collapse
+ *     isosurf_mesh_self_intersections   count intersecting triangle pairs
+ *   Synthetic fields
+ *     isosurf_field_parse               a field kind from its name
+ *     isosurf_field_get_info            a field's analytic facts
+ *     isosurf_field_generate            sample a field on an n^3 grid
+ *     isosurf_field_eval                a field's exact value and gradient
+ *   Volume files
+ *     isosurf_read_volume               raw, NRRD, NIfTI, NumPy, MetaImage, VTK,
+ *                                       TIFF, DICOM
+ *     isosurf_write_volume              raw, NRRD, NIfTI, NumPy, MetaImage
+ *   Mesh files
+ *     isosurf_mesh_format_from_path     a mesh format from an extension
+ *     isosurf_mesh_format_name          "stl", "obj", "ply", ...
+ *     isosurf_write_mesh                STL, OBJ, PLY, GLB, VTP, GIfTI
+ *     isosurf_mesh_stream_open          a PLY written while the mesh is extracted
+ *     isosurf_mesh_stream_begin         its writer starts on a mesh
+ *     isosurf_mesh_stream_ready         vertex and triangle ranges are final
+ *     isosurf_mesh_stream_abandon       stop using the mesh
+ *     isosurf_mesh_stream_hooks         the hooks for isosurf_extract_options
+ *     isosurf_mesh_stream_commit        wait, sync, rename into place
+ *     isosurf_mesh_stream_abort         discard the file
+ *     isosurf_read_mesh                 STL, OBJ, PLY
+ *   Label maps
+ *     isosurf_extract_labels            every interface of a label volume
+ *     isosurf_label_mesh_free           free a label mesh
+ *     isosurf_label_surface             one label's closed surface
+ *     isosurf_write_label_mesh          a mesh with per-triangle label pairs
+ *     isosurf_read_label_mesh           read one back
+ *   Rendering
+ *     isosurf_label_color               the palette color of a label
+ *     isosurf_render                    a shaded RGB image of a mesh
+ *     isosurf_image_free                free it
+ *     isosurf_write_png                 write it as PNG
+ *   Browser viewer
+ *     isosurf_write_html_view           a self-contained WebGL page of a mesh
  */
 #ifndef ISOSURF_H
 #define ISOSURF_H
@@ -29,6 +115,10 @@
 extern "C" {
 #endif
 
+/* ------------------------------------------------------------------------ */
+/* Version, status, allocator                                               */
+/* ------------------------------------------------------------------------ */
+
 #define ISOSURF_VERSION_MAJOR 0
 #define ISOSURF_VERSION_MINOR 1
 #define ISOSURF_VERSION_PATCH 0
@@ -36,10 +126,6 @@ extern "C" {
 
 /* The runtime version, "MAJOR.MINOR.PATCH". */
 const char *isosurf_version(void);
-
-/* ------------------------------------------------------------------------ */
-/* Status, errors, allocator                                                */
-/* ------------------------------------------------------------------------ */
 
 /* Values are never renumbered; new ones are added at the end. */
 typedef enum isosurf_status {
@@ -370,120 +456,42 @@ typedef struct isosurf_extract_options {
  * Extracts the level set f = level of `volume` into `out` (which the caller
  * frees with isosurf_mesh_free; on error it is left zeroed).
  *
- * Guarantees of every method: welded vertices (one per crossed grid edge for
- * mc), world coordinates, outward normals, no zero-area triangles (except dc
- * and mdc, below), and output byte-identical for every thread count. For mc, mc33 and mt: a closed level set
- * (one that does not reach the grid border) gives a closed, manifold,
- * consistently oriented mesh. mc33 also gives each cell the topology of the
- * trilinear interpolant's level set (tunnels, joined or separated corners),
- * adding vertices inside a cell where a piece needs them (placed on the
- * interpolant's level set, with gradient normals).
+ * docs/methods.md describes each method, what it guarantees, its options and
+ * the paper it implements; this is the short form.
  *
- * sn (surface nets) gives one vertex per cell whose corners are not all on
- * one side (welded: one per such cell), at the mean of the crossings on the
- * cell's crossed edges, with the trilinear blend of the corners' gradient
- * normals; each crossed grid edge whose four surrounding cells lie in the
- * grid gives a quad of those cells' vertices, split into two triangles along
- * the diagonal that gives the better-shaped pair. Edges on the grid's outer
- * faces give no quad, so a level set that reaches the border leaves an open
- * mesh there. A closed level set gives a closed, consistently oriented mesh
- * when no cell holds two separate pieces of the surface (a face or cell whose
- * corners alternate); where one does, its single vertex joins the pieces and
- * the mesh can have non-manifold vertices and edges there. With
- * relax_iterations > 0, sn then runs that many iterations of Gibson's
- * constrained relaxation: every vertex moves to the mean of its neighbours
- * along quad edges (from the previous iteration's positions, so the result
- * is the same for every thread count), clamped into its own cell shrunk by
- * ISOSURF_EDGE_MARGIN of the spacing on each side. The triangles (diagonals
- * included) and the gradient normals stay those of the unrelaxed mesh.
- * Relaxing smooths terracing but shrinks convex parts (towards the cells'
- * inner walls), so on smooth fields it lowers accuracy. The other methods
- * ignore relax_iterations.
+ * Every method: welded vertices, world coordinates, outward normals, samples
+ * at the level inside, output byte-identical for every thread count. The
+ * table is said of a closed level set (one that does not reach the grid
+ * border; where it does the mesh is open there, unless ISOSURF_EXTRACT_CAP
+ * closes it: mc and mc33 only); closed: no boundary edge, and consistently
+ * oriented; sharp: vertices on sharp edges and corners of the field.
  *
- * mt (marching tetrahedra) splits every cell into the six tetrahedra around
- * its diagonal from corner (0,0,0) to (1,1,1), the same way in every cell, so
- * it also uses the face diagonals (0,0,0)-(1,1,0), (0,0,0)-(1,0,1),
- * (0,0,0)-(0,1,1) and the body diagonal of every cell as edges: one welded
- * vertex per crossed edge of that tetrahedral grid (linear interpolation,
- * gradient normals interpolated along the edge), one triangle per
- * tetrahedron with one or three corners inside, two with two. A closed level
- * set gives a closed, manifold, consistently oriented mesh, with no
- * ambiguity to resolve (more triangles than mc, of worse shape).
+ *   method  closed  manifold          topology             vertices          sharp  0-area
+ *   mc      yes     yes               face-consistent      1 per crossed     no     none
+ *                                     table                grid edge
+ *   mc33    yes     yes               each cell's is the   mc's, plus some   no     none
+ *                                     trilinear one's      in cell interiors
+ *   mt      yes     yes               6 tetrahedra a cell  1 per crossed     no     none
+ *                                                          tetrahedron edge
+ *   sn      yes     no, where a cell  1 vertex joins a     1 per cell with   no     none
+ *                   has 2 pieces      cell's pieces        a sign change
+ *   dc      yes     as sn             as sn                as sn             yes    possible
+ *   dc with yes     as dc             as dc, no cracks     1 per merged      yes    possible
+ *   adaptive_tolerance > 0                                 octree node
+ *   mdc     yes     yes, at the       the dual of mc's     1 per mc polygon  yes    possible
+ *                   border too        mesh                 piece in a cell
  *
- * dc (dual contouring, Ju, Losasso, Schaefer & Warren 2002) has the cells,
- * quads and diagonal rule of sn (so the same triangle count and topology:
- * closed and consistently oriented on a closed level set, with one
- * non-manifold edge per cell face whose corners alternate, none elsewhere),
- * and puts each cell's vertex at the minimiser of the quadratic error
- * function of its Hermite data: for every crossed edge of the cell, the
- * plane through the crossing with the surface normal there. The minimiser
- * is taken about the mass point of the crossings, with singular values
- * below dc_threshold (default 0.1) of the largest dropped, so vertices land
- * on sharp edges and corners and stay on flat parts. Hermite data: with
- * `field` set, exact (each crossing found on the field between the edge's
- * ends, the normal its gradient there); else from the samples: linear
- * crossings and central-difference gradients, except where the samples'
- * second differences show a kink inside the edge (a crease of the field),
- * where the root and the gradient come from the samples on the crossing's
- * side of it. Guaranteed (tests/test_dual_contouring.c): on the box and csg
- * fields, the vertex of every cell holding a box corner is within 1e-3 of
- * the spacing of the corner, and of every cell crossed by a box edge within
- * 1e-3 of the edge's line, with exact data; with sampled data within 0.1 of
- * the spacing on the box (the box is then reproduced to float rounding).
- * Not guaranteed: a vertex inside its cell (set dc_clamp for that: each
- * coordinate is clamped into the cell shrunk by ISOSURF_EDGE_MARGIN of the
- * spacing; on rough data the unclamped minimiser often leaves its cell),
- * no self-intersections (a vertex off its cell can fold triangles), no
- * zero-area triangles (on integer data with many samples at the level,
- * neighbouring minimisers can coincide or line up), and manifold output
- * where a cell holds several pieces of the surface (one vertex joins them).
- * Normals: the normalised mean of the cell's Hermite normals. Without
- * `field`, translating the grid moves every vertex and changes no index.
+ * dc and mdc: a vertex may leave its cell (dc.clamp keeps it in) and
+ * triangles may fold (self-intersect). sn.relax_iterations moves sn's
+ * vertices and keeps its triangles. Where a crossing would fall exactly on
+ * a sample, the vertex is moved along its edge by at most
+ * ISOSURF_EDGE_MARGIN of the edge length, so that no two vertices coincide.
  *
- * dc with dc_adaptive_tolerance > 0 (Ju et al. 2002, section 4) builds an
- * octree over the cells: a node merges its children into one vertex where
- * the residual of their summed QEF at that vertex (the sum of squared
- * distances to the node's tangent planes, world units squared) is below the
- * tolerance and the paper's topology-safety test allows; nodes reaching past
- * the grid or holding an active cell on its outer faces never merge. The
- * octree is contoured with the paper's recursion (a polygon per minimal
- * edge with a sign change), so a closed level set still gives a closed,
- * consistently oriented mesh with dc's Euler characteristic (no cracks
- * between levels); nodes around an ambiguous cell never merge (on padded
- * noise the mesh keeps exactly dc's non-manifold edges and vertices:
- * tests/test_dc_adaptive.c). Not guaranteed: as for dc, and triangles can
- * fold where a large node's vertex sits far from its neighbours'. Deterministic for every thread count (the tree
- * is built serially). Negative or NaN: INVALID_ARGUMENT.
- *
- * mdc (manifold dual contouring, Schaefer, Ju & Warren 2007, on the uniform
- * grid) is dc with one vertex per piece of the mc table's polygons in each
- * cell (the QEF of that piece's edges only), and each crossed edge's polygon
- * joining the vertices of the pieces that use its crossing: the dual of the
- * (closed, manifold) mc mesh. A polygon that holds both segments of an
- * ambiguous face (36 of the 256 cases) is cut in two along a chord, so the
- * two crossed edges at the chord's ends get a pentagon (three triangles)
- * instead of a quad; without the cut, two such polygons facing each other
- * would be joined by one edge of four triangles. Guaranteed
- * (tests/test_manifold_dual_contouring.c): on a closed level set, closed,
- * manifold (no non-manifold edge or vertex), consistently oriented, with the
- * mc mesh's Euler characteristic and components, and one vertex per mc
- * polygon plus one per cut polygon; where no cell holds two pieces it is dc,
- * byte for byte. Where the level set reaches the grid border the mesh has a
- * boundary there and is still manifold (no non-manifold edge or vertex, no
- * unreferenced vertex): a piece of a border cell whose crossings off the
- * border fall into several runs gets one vertex per run, one with none gets
- * none.
- * Not guaranteed: as dc (vertices off their cells without dc_clamp,
- * self-intersections, zero-area triangles on data with samples at the
- * level).
- *
- * Samples exactly at the level count as inside. Where a crossing would fall
- * exactly on a sample, the vertex is moved along its edge by at most
- * ISOSURF_EDGE_MARGIN of the edge length, so that no two vertices coincide and
- * no triangle has zero area.
- *
- * Errors: INVALID_ARGUMENT (bad view, NaN level, dc_threshold outside
- * [0, 1]), TOO_LARGE (more than 2^32 - 1 vertices), NO_MEMORY, CANCELLED.
+ * Errors: INVALID_ARGUMENT (bad view, NaN level, dc.threshold outside
+ * [0, 1], dc.adaptive_tolerance negative or NaN, an index of another view),
+ * UNSUPPORTED (ISOSURF_EXTRACT_CAP with another method than mc or mc33),
+ * TOO_LARGE (more than 2^32 - 1 vertices, the most uint32 indices address;
+ * max_memory exceeded), NO_MEMORY, CANCELLED.
  */
 isosurf_status isosurf_extract(const isosurf_volume *volume, double level,
                                const isosurf_extract_options *options, isosurf_mesh *out,
@@ -542,8 +550,8 @@ isosurf_status isosurf_extract_estimate_memory(const isosurf_volume *volume, dou
 typedef struct isosurf_volume_index isosurf_volume_index;
 
 /* Builds the index of `volume` with `threads` threads (0: all cores),
- * allocating with `allocator` (NULL: malloc). Errors: INVALID_ARGUMENT (a
- * bad view), NO_MEMORY. */
+ * allocating with `allocator` (NULL: the default allocator). Errors:
+ * INVALID_ARGUMENT (a bad view), NO_MEMORY. */
 isosurf_status isosurf_volume_index_build(const isosurf_volume *volume, int threads,
                                           const isosurf_allocator *allocator,
                                           isosurf_volume_index **out, isosurf_error *err);
@@ -587,7 +595,8 @@ typedef struct isosurf_mesh_report {
 /* Measures a mesh in O(V + F) time (plus sorting each vertex's link).
  * An edge between a vertex and itself (a triangle with a repeated index) is
  * not counted; an empty mesh is closed and oriented with euler 0, genus 0 and
- * 0 components. `allocator` (NULL: malloc) provides O(V + F) scratch.
+ * 0 components. `allocator` (NULL: the default allocator) provides O(V + F)
+ * scratch.
  * Errors: FORMAT for an index out of range ("mesh: triangle T has index I but
  * there are N vertices"), TOO_LARGE past 2^32-1 vertices or 715827882
  * triangles, NO_MEMORY. */
@@ -621,8 +630,8 @@ isosurf_status isosurf_volume_histogram(const isosurf_volume *volume, double lo,
  * levels ascending. The optimum is exact; a threshold between bins b and b+1
  * is the level lo + (b+1) * (hi - lo) / bins, and one inside a run of empty
  * bins is put in the middle of the run. Time O(count * bins * log bins);
- * scratch from malloc. Errors: INVALID_ARGUMENT (count not 1..8, bins <
- * count + 1, bad range, empty histogram), NO_MEMORY. */
+ * scratch from the default allocator. Errors: INVALID_ARGUMENT (count not
+ * 1..8, bins < count + 1, bad range, empty histogram), NO_MEMORY. */
 isosurf_status isosurf_otsu_levels(const uint64_t *counts, size_t bins, double lo, double hi,
                                    size_t count, double *levels, isosurf_error *err);
 
@@ -847,10 +856,11 @@ typedef struct isosurf_decimate_options {
  * is kept approximately; an interior edge joining two boundary vertices
  * never collapses, no boundary loop shrinks below three edges, and the
  * number of boundary loops stays the same (vertices where two boundary
- * loops touch stay locked). Triangle winding is kept. The result is deterministic (serial). Unreferenced
- * vertices are removed; positions are rounded to float once at the end;
- * normals, if present, are recomputed (isosurf_mesh_compute_normals). The
- * target may not be reached when no allowed collapse is left.
+ * loops touch stay locked). Triangle winding is kept. The result is
+ * deterministic (serial). Unreferenced vertices are removed; positions are
+ * rounded to float once at the end; normals, if present, are recomputed
+ * (isosurf_mesh_compute_normals). The target may not be reached when no
+ * allowed collapse is left.
  * Errors: INVALID_ARGUMENT (no target, target_ratio not in (0, 1],
  * max_error negative or not finite), and the common ones.
  */
@@ -873,9 +883,9 @@ typedef struct isosurf_self_intersection_report {
  * with double-precision plane tests and a separate 2-D test for coplanar
  * pairs. Degenerate triangles (zero area) are skipped. The count and the
  * examples do not depend on `threads` (0: all cores, 1: serial). Scratch
- * from `allocator` (NULL: malloc). Errors: FORMAT (an index out of range),
- * TOO_LARGE past 2^31-1 triangles or 2^32-1 triangle-cell entries of the
- * grid, NO_MEMORY.
+ * from `allocator` (NULL: the default allocator). Errors: FORMAT (an index
+ * out of range), TOO_LARGE past 2^31-1 triangles or 2^32-1 triangle-cell
+ * entries of the grid, NO_MEMORY.
  */
 isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int threads,
                                                const isosurf_allocator *allocator,
@@ -1176,7 +1186,7 @@ isosurf_status isosurf_read_mesh(const char *path, isosurf_mesh_format format,
 /* All-zero means the defaults. */
 typedef struct isosurf_label_options {
     int threads;                        /* accepted; the extraction is serial */
-    const isosurf_allocator *allocator; /* NULL: malloc/free */
+    const isosurf_allocator *allocator; /* NULL: the default allocator */
     int32_t background;                 /* the label that is no object; 0 by default */
     const int32_t *labels;              /* only these labels (others count as background);
                                            NULL: every label but the background */
@@ -1248,8 +1258,8 @@ void isosurf_label_mesh_free(isosurf_label_mesh *mesh);
  * per triangle, [front, back] as above): the triangles whose pair holds
  * `label`, flipped where it is the front label, so the result winds outward
  * from the label; its vertices are those the triangles use, in their order
- * in `mesh`. Normals are not copied. `out` (from `allocator`, NULL: malloc)
- * is zeroed on error. An absent label gives an empty mesh. Errors: FORMAT
+ * in `mesh`. Normals are not copied. `out` (from `allocator`, NULL: the
+ * default allocator) is zeroed on error. An absent label gives an empty mesh. Errors: FORMAT
  * (an index out of range), NO_MEMORY. */
 isosurf_status isosurf_label_surface(const isosurf_mesh *mesh, const int32_t *triangle_labels,
                                      int32_t label, const isosurf_allocator *allocator,
@@ -1297,7 +1307,7 @@ typedef struct isosurf_render_options {
     int width, height;                  /* pixels; 0: 1024 x 768 */
     isosurf_view view;
     isosurf_color color;
-    const isosurf_allocator *allocator; /* NULL: malloc/free */
+    const isosurf_allocator *allocator; /* NULL: the default allocator */
     const int32_t *triangle_labels;     /* 2 per triangle, [front, back] (isosurf_label_mesh);
                                            needed by ISOSURF_COLOR_LABEL; NULL: none */
 } isosurf_render_options;
