@@ -31,6 +31,9 @@
  *     oriented mesh with no non-manifold vertex; otherwise -1.
  */
 #include "common.h"
+#include "index_check.h"
+#include "sort.h"
+#include "union_find.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -58,21 +61,6 @@ static void work_free(check_work *w)
     isosurf_free(&w->alloc, w->parent);
     isosurf_free(&w->alloc, w->links);
     isosurf_free(&w->alloc, w->local);
-}
-
-static isosurf_status validate_indices(const isosurf_mesh *mesh, isosurf_error *err)
-{
-    const uint32_t *idx = mesh->indices;
-    size_t n = mesh->vertex_count;
-    for (size_t t = 0; t < mesh->triangle_count; t++) {
-        for (int c = 0; c < 3; c++) {
-            uint32_t i = idx[3 * t + (size_t)c];
-            ISOSURF_RETURN_IF(i >= n, err, ISOSURF_ERR_FORMAT,
-                              "mesh: triangle %zu has index %u but there are %zu vertices", t,
-                              (unsigned)i, n);
-        }
-    }
-    return ISOSURF_OK;
 }
 
 /* Step 1: offsets[v] = first corner of v; corners[] = corner ids by vertex.
@@ -156,28 +144,6 @@ static void measure_triangles(const isosurf_mesh *mesh, isosurf_mesh_report *r)
     r->volume = volume / 6.0;
 }
 
-static uint32_t uf_find(uint32_t *parent, uint32_t x)
-{
-    while (parent[x] != x) {
-        parent[x] = parent[parent[x]]; /* path halving */
-        x = parent[x];
-    }
-    return x;
-}
-
-/* Links the larger root under the smaller, so roots are deterministic. */
-static void uf_union(uint32_t *parent, uint32_t a, uint32_t b)
-{
-    a = uf_find(parent, a);
-    b = uf_find(parent, b);
-    if (a < b)
-        parent[b] = a;
-    else if (b < a)
-        parent[a] = b;
-}
-
-static void sort_links(uint64_t *links, size_t count);
-
 /* Link entry: other vertex w in the high 32 bits, then the corner's position
  * within v's fan (31 bits) and the direction bit (1: v -> w). */
 static size_t gather_link(const uint32_t *idx, uint32_t v, const uint32_t *fan, uint32_t degree,
@@ -208,7 +174,7 @@ static int analyse_vertex(const isosurf_mesh *mesh, check_work *w, uint32_t v,
     uint32_t *local = w->local;
     uint64_t *links = w->links;
     size_t count = gather_link(mesh->indices, v, w->corners + begin, degree, links, local);
-    sort_links(links, count);
+    isosurf_sort_small_u64(links, count);
     int nonmanifold = 0;
     for (size_t g = 0; g < count;) {
         uint32_t other = (uint32_t)(links[g] >> 32);
@@ -228,13 +194,13 @@ static int analyse_vertex(const isosurf_mesh *mesh, check_work *w, uint32_t v,
         if (uses >= 3)
             nonmanifold = 1;
         else if (uses == 2)
-            uf_union(local, (uint32_t)(links[g] >> 1) & 0x7fffffffu,
+            isosurf_uf_union(local, (uint32_t)(links[g] >> 1) & 0x7fffffffu,
                      (uint32_t)(links[g + 1] >> 1) & 0x7fffffffu);
         g = end;
     }
     uint32_t fans = 0;
     for (uint32_t l = 0; l < degree; l++)
-        fans += uf_find(local, l) == l;
+        fans += isosurf_uf_find(local, l) == l;
     return nonmanifold || fans > 1;
 }
 
@@ -255,36 +221,13 @@ static size_t count_components(const isosurf_mesh *mesh, check_work *w)
     for (size_t v = 0; v < mesh->vertex_count; v++)
         parent[v] = (uint32_t)v;
     for (size_t t = 0; t < mesh->triangle_count; t++) {
-        uf_union(parent, idx[3 * t], idx[3 * t + 1]);
-        uf_union(parent, idx[3 * t], idx[3 * t + 2]);
+        isosurf_uf_union(parent, idx[3 * t], idx[3 * t + 1]);
+        isosurf_uf_union(parent, idx[3 * t], idx[3 * t + 2]);
     }
     size_t components = 0;
     for (size_t v = 0; v < mesh->vertex_count; v++)
         components += w->offsets[v + 1] != w->offsets[v] && parent[v] == v;
     return components;
-}
-
-static int cmp_u64(const void *a, const void *b)
-{
-    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-    return (x > y) - (x < y);
-}
-
-/* Links are short (6 to 12 entries on typical meshes): insertion sort, with
- * qsort for the rare high-valence vertex. */
-static void sort_links(uint64_t *links, size_t count)
-{
-    if (count > 32) {
-        qsort(links, count, sizeof *links, cmp_u64);
-        return;
-    }
-    for (size_t i = 1; i < count; i++) {
-        uint64_t x = links[i];
-        size_t j = i;
-        for (; j > 0 && links[j - 1] > x; j--)
-            links[j] = links[j - 1];
-        links[j] = x;
-    }
 }
 
 static void finish_report(isosurf_mesh_report *r)
@@ -309,7 +252,7 @@ isosurf_status isosurf_mesh_check(const isosurf_mesh *mesh, isosurf_mesh_report 
     ISOSURF_RETURN_IF(mesh->triangle_count > CHECK_MAX_TRIANGLES, err, ISOSURF_ERR_TOO_LARGE,
                       "mesh: %zu triangles exceed the checker's limit of %zu",
                       mesh->triangle_count, CHECK_MAX_TRIANGLES);
-    isosurf_status st = validate_indices(mesh, err);
+    isosurf_status st = isosurf_check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
     if (st != ISOSURF_OK)
         return st;
 

@@ -17,6 +17,7 @@
  * 4 bytes a (triangle, cell) entry.
  */
 #include "common.h"
+#include "index_check.h"
 #include "tri_tri.h"
 
 #include <math.h>
@@ -290,11 +291,7 @@ static isosurf_status validate(const isosurf_mesh *mesh, isosurf_error *err)
     ISOSURF_RETURN_IF(mesh->triangle_count > SI_MAX_TRIANGLES, err, ISOSURF_ERR_TOO_LARGE,
                       "mesh: %zu triangles exceed the limit of %zu", mesh->triangle_count,
                       SI_MAX_TRIANGLES);
-    for (size_t h = 0; h < 3 * mesh->triangle_count; h++)
-        ISOSURF_RETURN_IF(mesh->indices[h] >= mesh->vertex_count, err, ISOSURF_ERR_FORMAT,
-                          "mesh: triangle %zu has index %u but there are %zu vertices", h / 3,
-                          (unsigned)mesh->indices[h], mesh->vertex_count);
-    return ISOSURF_OK;
+    return isosurf_check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
 }
 
 isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int threads,

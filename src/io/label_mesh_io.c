@@ -3,6 +3,7 @@
  * PLY with face properties label_front and label_back, VTP with cell data
  * arrays of the same names; the other formats get the geometry only.
  */
+#include "index_check.h"
 #include "mesh_formats.h"
 
 #include <stdlib.h>
@@ -24,10 +25,9 @@ isosurf_status isosurf_write_label_mesh(const char *path, const isosurf_label_me
     ISOSURF_RETURN_IF(m->vertex_count > UINT32_MAX, err, ISOSURF_ERR_TOO_LARGE,
                       "%s: %zu vertices exceed the 2^32-1 that 32-bit indices address", path,
                       m->vertex_count);
-    for (size_t i = 0; i < 3 * m->triangle_count; i++)
-        ISOSURF_RETURN_IF(m->indices[i] >= m->vertex_count, err, ISOSURF_ERR_FORMAT,
-                          "%s: triangle %zu has index %u but there are %zu vertices", path, i / 3,
-                          (unsigned)m->indices[i], m->vertex_count);
+    isosurf_status valid = isosurf_check_indices(m, ISOSURF_ERR_FORMAT, path, err);
+    if (valid != ISOSURF_OK)
+        return valid;
 
     isosurf_allocator alloc = isosurf_allocator_resolve(&m->allocator);
     unsigned char *buf = isosurf_alloc(&alloc, ISOSURF_OUT_CHUNK);

@@ -4,6 +4,7 @@
  * STL, OBJ or PLY writer over a buffered stream into an atomic file
  * (temporary name, renamed only when every byte was written).
  */
+#include "index_check.h"
 #include "mesh_formats.h"
 
 #include <stdarg.h>
@@ -160,11 +161,7 @@ static isosurf_status validate_mesh(const char *path, const isosurf_mesh *mesh, 
     size_t n;
     ISOSURF_RETURN_IF(!isosurf_mul_size(mesh->triangle_count, 3, &n), err, ISOSURF_ERR_TOO_LARGE,
                       "%s: %zu triangles overflow", path, mesh->triangle_count);
-    for (size_t i = 0; i < n; i++)
-        ISOSURF_RETURN_IF(mesh->indices[i] >= mesh->vertex_count, err, ISOSURF_ERR_FORMAT,
-                          "%s: triangle %zu has index %u but there are %zu vertices", path, i / 3,
-                          (unsigned)mesh->indices[i], mesh->vertex_count);
-    return ISOSURF_OK;
+    return isosurf_check_indices(mesh, ISOSURF_ERR_FORMAT, path, err);
 }
 
 static isosurf_status run_writer(isosurf_out *o, const char *path, const isosurf_mesh *mesh,

@@ -5,6 +5,8 @@
  * radix sort of 64-bit keys. Everything here is serial and deterministic.
  */
 #include "adjacency.h"
+#include "index_check.h"
+#include "sort.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -19,16 +21,7 @@ isosurf_status mesh_validate(const isosurf_mesh *mesh, isosurf_error *err)
     ISOSURF_RETURN_IF(mesh->triangle_count > MESH_MAX_TRIANGLES, err, ISOSURF_ERR_TOO_LARGE,
                       "mesh: %zu triangles exceed the limit of %zu", mesh->triangle_count,
                       MESH_MAX_TRIANGLES);
-    const uint32_t *idx = mesh->indices;
-    size_t n = mesh->vertex_count;
-    for (size_t t = 0; t < mesh->triangle_count; t++)
-        for (int c = 0; c < 3; c++) {
-            uint32_t i = idx[3 * t + (size_t)c];
-            ISOSURF_RETURN_IF(i >= n, err, ISOSURF_ERR_FORMAT,
-                              "mesh: triangle %zu has index %u but there are %zu vertices", t,
-                              (unsigned)i, n);
-        }
-    return ISOSURF_OK;
+    return isosurf_check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
 }
 
 isosurf_allocator mesh_scratch_allocator(const isosurf_mesh *mesh,
@@ -81,28 +74,6 @@ void mesh_vertex_triangles_free(const isosurf_allocator *a, mesh_vertex_triangle
     vt->offsets = vt->tris = NULL;
 }
 
-static int cmp_u32(const void *a, const void *b)
-{
-    uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
-    return (x > y) - (x < y);
-}
-
-/* Lists are short (about 12 entries); qsort for the rare high valence. */
-static void sort_small_u32(uint32_t *x, size_t n)
-{
-    if (n > 32) {
-        qsort(x, n, sizeof *x, cmp_u32);
-        return;
-    }
-    for (size_t i = 1; i < n; i++) {
-        uint32_t v = x[i];
-        size_t j = i;
-        for (; j > 0 && x[j - 1] > v; j--)
-            x[j] = x[j - 1];
-        x[j] = v;
-    }
-}
-
 /*
  * Every triangle (a, b, c) lists b and c at a, and so on: 2 entries per
  * corner. After sorting each vertex's list, a neighbour w appears once per
@@ -146,7 +117,7 @@ isosurf_status mesh_neighbours_build(const isosurf_mesh *mesh, const isosurf_all
     uint32_t w = 0;
     for (size_t v = 0; v < n; v++) {
         uint32_t begin = off[v], end = off[v + 1];
-        sort_small_u32(adj + begin, end - begin);
+        isosurf_sort_small_u32(adj + begin, end - begin);
         off[v] = w;
         for (uint32_t g = begin; g < end;) {
             uint32_t e = g;

@@ -5,6 +5,7 @@
  * triple; triangles are visited in order, so the first copy is kept.
  */
 #include "adjacency.h"
+#include "sort.h"
 
 #include <string.h>
 
@@ -18,17 +19,6 @@ static int zero_area(const float *pos, const uint32_t *t)
     double c1 = e1[2] * e2[0] - e1[0] * e2[2];
     double c2 = e1[0] * e2[1] - e1[1] * e2[0];
     return c0 == 0 && c1 == 0 && c2 == 0;
-}
-
-static void sorted_triple(const uint32_t *t, uint32_t s[3])
-{
-    uint32_t a = t[0], b = t[1], c = t[2], x;
-    if (a > b) { x = a; a = b; b = x; }
-    if (b > c) { x = b; b = c; c = x; }
-    if (a > b) { x = a; a = b; b = x; }
-    s[0] = a;
-    s[1] = b;
-    s[2] = c;
 }
 
 static uint64_t hash_triple(const uint32_t s[3])
@@ -63,12 +53,12 @@ isosurf_status isosurf_mesh_remove_degenerate(isosurf_mesh *mesh,
             degenerate++;
             continue;
         }
-        sorted_triple(tri, s);
+        isosurf_sorted_triple(tri, s);
         size_t i = (size_t)hash_triple(s) & (cap - 1);
         int dup = 0;
         for (; slots[i]; i = (i + 1) & (cap - 1)) {
             uint32_t o[3];
-            sorted_triple(idx + 3 * (size_t)(slots[i] - 1), o);
+            isosurf_sorted_triple(idx + 3 * (size_t)(slots[i] - 1), o);
             if (o[0] == s[0] && o[1] == s[1] && o[2] == s[2]) {
                 dup = 1;
                 break;

@@ -5,28 +5,10 @@
  * vertices whose roots are the smallest vertex of each set.
  */
 #include "adjacency.h"
+#include "union_find.h"
 
 #include <stdlib.h>
 #include <string.h>
-
-static uint32_t uf_find(uint32_t *parent, uint32_t x)
-{
-    while (parent[x] != x) {
-        parent[x] = parent[parent[x]];
-        x = parent[x];
-    }
-    return x;
-}
-
-static void uf_union(uint32_t *parent, uint32_t a, uint32_t b)
-{
-    a = uf_find(parent, a);
-    b = uf_find(parent, b);
-    if (a < b)
-        parent[b] = a;
-    else if (b < a)
-        parent[a] = b;
-}
 
 typedef struct component {
     uint32_t root, first; /* root vertex, first triangle */
@@ -67,14 +49,14 @@ isosurf_status isosurf_mesh_filter_components(isosurf_mesh *mesh, size_t min_tri
     for (size_t v = 0; v < n; v++)
         parent[v] = (uint32_t)v;
     for (size_t t = 0; t < m; t++) {
-        uf_union(parent, idx[3 * t], idx[3 * t + 1]);
-        uf_union(parent, idx[3 * t], idx[3 * t + 2]);
+        isosurf_uf_union(parent, idx[3 * t], idx[3 * t + 1]);
+        isosurf_uf_union(parent, idx[3 * t], idx[3 * t + 2]);
     }
     size_t count = 0;
     for (size_t v = 0; v < n; v++)
         slot[v] = UINT32_MAX;
     for (size_t t = 0; t < m; t++) {
-        uint32_t r = uf_find(parent, idx[3 * t]);
+        uint32_t r = isosurf_uf_find(parent, idx[3 * t]);
         if (slot[r] == UINT32_MAX) {
             slot[r] = (uint32_t)count;
             comps[count++] = (component){.root = r, .first = (uint32_t)t, .triangles = 0};
@@ -94,7 +76,7 @@ isosurf_status isosurf_mesh_filter_components(isosurf_mesh *mesh, size_t min_tri
     }
     size_t kept = 0;
     for (size_t t = 0; t < m; t++)
-        if (slot[uf_find(parent, idx[3 * t])])
+        if (slot[isosurf_uf_find(parent, idx[3 * t])])
             memmove(idx + 3 * kept++, idx + 3 * t, 3 * sizeof *idx);
     mesh->triangle_count = kept;
     size_t unused = mesh_drop_unreferenced(mesh, parent);

@@ -42,6 +42,7 @@
  * corners are unlinked whenever a list is walked.
  */
 #include "adjacency.h"
+#include "sort.h"
 
 #include <float.h>
 #include <math.h>
@@ -629,12 +630,6 @@ static int work_alloc(dec_work *w)
     return 1;
 }
 
-static int cmp_u32(const void *a, const void *b)
-{
-    uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
-    return (x > y) - (x < y);
-}
-
 /* The boundary plane of the edge a -> b of a triangle with normal n (not
  * unit), added to both endpoints. */
 static void add_boundary_plane(dec_work *w, uint32_t a, uint32_t b, const double n[3])
@@ -689,17 +684,7 @@ static int classify_vertices(dec_work *w)
             w->nb[k++] = corner_prev(w, c);
         }
         uint32_t *x = w->nb;
-        if (k > 32) {
-            qsort(x, k, sizeof *x, cmp_u32);
-        } else {
-            for (size_t i = 1; i < k; i++) {
-                uint32_t y = x[i];
-                size_t j = i;
-                for (; j > 0 && x[j - 1] > y; j--)
-                    x[j] = x[j - 1];
-                x[j] = y;
-            }
-        }
+        isosurf_sort_small_u32(x, k);
         unsigned once = 0, many = 0;
         for (size_t g = 0; g < k;) {
             size_t e = g;

@@ -1,6 +1,7 @@
 /* label_surface.c - the surface of one label out of a mesh whose triangles
  * carry label pairs (isosurf_extract_labels, or a PLY read back). */
 #include "common.h"
+#include "index_check.h"
 
 #include <string.h>
 
@@ -12,15 +13,12 @@ isosurf_status isosurf_label_surface(const isosurf_mesh *mesh, const int32_t *tr
     ISOSURF_REQUIRE(triangle_labels != NULL || mesh->triangle_count == 0, err);
     memset(out, 0, sizeof *out);
     isosurf_allocator a = isosurf_allocator_resolve(allocator);
+    isosurf_status valid = isosurf_check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
+    if (valid != ISOSURF_OK)
+        return valid;
     size_t nt = 0;
-    for (size_t t = 0; t < mesh->triangle_count; t++) {
-        const uint32_t *tri = mesh->indices + 3 * t;
-        for (int c = 0; c < 3; c++)
-            ISOSURF_RETURN_IF(tri[c] >= mesh->vertex_count, err, ISOSURF_ERR_FORMAT,
-                              "mesh: triangle %zu has index %u but there are %zu vertices", t,
-                              tri[c], mesh->vertex_count);
+    for (size_t t = 0; t < mesh->triangle_count; t++)
         nt += triangle_labels[2 * t] == label || triangle_labels[2 * t + 1] == label;
-    }
     uint32_t *remap = isosurf_alloc(&a, (mesh->vertex_count ? mesh->vertex_count : 1) *
                                             sizeof *remap);
     ISOSURF_RETURN_IF(!remap, err, ISOSURF_ERR_NO_MEMORY, "label surface: out of memory");

@@ -12,6 +12,7 @@
  * interpolated across the triangle (Gouraud), averaged 2x2 into the output.
  */
 #include "common.h"
+#include "index_check.h"
 #include "vec3.h"
 
 #include <math.h>
@@ -334,11 +335,10 @@ isosurf_status isosurf_render(const isosurf_mesh *mesh, const isosurf_render_opt
                       err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "render: colour by label needs the triangles' labels (a label mesh: "
                       "extract --labels, or a PLY with label_front and label_back)");
-    for (size_t i = 0; i < 3 * mesh->triangle_count; i++)
-        ISOSURF_RETURN_IF(mesh->indices[i] >= mesh->vertex_count, err,
-                          ISOSURF_ERR_INVALID_ARGUMENT,
-                          "render: triangle %zu has index %u but there are %zu vertices", i / 3,
-                          (unsigned)mesh->indices[i], mesh->vertex_count);
+    isosurf_status valid =
+        isosurf_check_indices(mesh, ISOSURF_ERR_INVALID_ARGUMENT, "render", err);
+    if (valid != ISOSURF_OK)
+        return valid;
     isosurf_allocator a = isosurf_allocator_resolve(o.allocator);
     int sheet = o.view == ISOSURF_VIEW_ALL;
     int vw = sheet ? w / 2 : w, vh = sheet ? h / 2 : h;

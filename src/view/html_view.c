@@ -11,6 +11,7 @@
  */
 #include "../io/file_io.h"
 #include "base64.h"
+#include "index_check.h"
 
 #include <math.h>
 #include <string.h>
@@ -112,11 +113,9 @@ static isosurf_status check_mesh(const char *path, const isosurf_mesh *mesh, iso
                       "%s: %zu vertices and %zu triangles are too many for a browser page (at "
                       "most %zu each); decimate the mesh first (isosurf process --decimate)",
                       path, mesh->vertex_count, mesh->triangle_count, MAX_ITEMS);
-    for (size_t i = 0; i < 3 * mesh->triangle_count; i++)
-        ISOSURF_RETURN_IF(mesh->indices[i] >= mesh->vertex_count, err,
-                          ISOSURF_ERR_INVALID_ARGUMENT,
-                          "%s: triangle %zu has index %u but there are %zu vertices", path, i / 3,
-                          (unsigned)mesh->indices[i], mesh->vertex_count);
+    isosurf_status valid = isosurf_check_indices(mesh, ISOSURF_ERR_INVALID_ARGUMENT, path, err);
+    if (valid != ISOSURF_OK)
+        return valid;
     for (size_t i = 0; i < 3 * mesh->vertex_count; i++)
         ISOSURF_RETURN_IF(!isfinite(mesh->positions[i]), err, ISOSURF_ERR_INVALID_ARGUMENT,
                           "%s: vertex %zu has a non-finite coordinate", path, i / 3);
