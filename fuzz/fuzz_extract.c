@@ -25,6 +25,7 @@
  *   b7      spacing: 1, 0.5, 2.5 or (0.7, 1.3, 0.2)
  */
 #include "fuzz_util.h"
+#include "sample_store.h"
 
 #include <float.h>
 #include <math.h>
@@ -47,50 +48,6 @@ static int outside_value(isosurf_dtype t, int inside_low, double raw_level, int 
     }
     *out = inside_low ? hi[t] : lo[t];
     return inside_low ? raw_level < *out : raw_level > *out;
-}
-
-static void store(unsigned char *p, isosurf_dtype t, double v)
-{
-    switch (t) {
-    case ISOSURF_U8: {
-        uint8_t x = (uint8_t)v;
-        memcpy(p, &x, 1);
-        break;
-    }
-    case ISOSURF_I8: {
-        int8_t x = (int8_t)v;
-        memcpy(p, &x, 1);
-        break;
-    }
-    case ISOSURF_U16: {
-        uint16_t x = (uint16_t)v;
-        memcpy(p, &x, 2);
-        break;
-    }
-    case ISOSURF_I16: {
-        int16_t x = (int16_t)v;
-        memcpy(p, &x, 2);
-        break;
-    }
-    case ISOSURF_U32: {
-        uint32_t x = (uint32_t)v;
-        memcpy(p, &x, 4);
-        break;
-    }
-    case ISOSURF_I32: {
-        int32_t x = (int32_t)v;
-        memcpy(p, &x, 4);
-        break;
-    }
-    case ISOSURF_F32: {
-        float x = (float)v;
-        memcpy(p, &x, 4);
-        break;
-    }
-    default:
-        memcpy(p, &v, 8);
-        break;
-    }
 }
 
 static void check_mesh(const char *name, const isosurf_mesh *m, int closed_expected)
@@ -198,7 +155,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 int border = pad && (i == 0 || j == 0 || k == 0 || i + 1 == dims[0] ||
                                      j + 1 == dims[1] || k + 1 == dims[2]);
                 if (border)
-                    store(p, t, closed_expected ? outside : 0.0);
+                    isosurf_store_sample(t, p, closed_expected ? outside : 0.0);
                 else if (pad)
                     memcpy(p, samples + ts * ((i - 1) + in[0] * ((j - 1) + in[1] * (k - 1))), ts);
                 else

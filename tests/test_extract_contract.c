@@ -6,6 +6,7 @@
  * and cancellation.
  */
 #include "extract_util.h"
+#include "sample_store.h"
 #include "test_alloc.h"
 
 #include <stdint.h>
@@ -31,17 +32,8 @@ static void check_native_types(void)
                           types[t] == ISOSURF_I32 || types[t] == ISOSURF_F32 ||
                           types[t] == ISOSURF_F64;
             double val = isigned ? q : q + 100; /* unsigned types: offset by 100 */
-            char *p = (char *)v.data + s * isosurf_dtype_size(types[t]);
-            switch (types[t]) {
-            case ISOSURF_U8: *(uint8_t *)p = (uint8_t)val; break;
-            case ISOSURF_I8: *(int8_t *)p = (int8_t)val; break;
-            case ISOSURF_U16: *(uint16_t *)p = (uint16_t)val; break;
-            case ISOSURF_I16: *(int16_t *)p = (int16_t)val; break;
-            case ISOSURF_U32: *(uint32_t *)p = (uint32_t)val; break;
-            case ISOSURF_I32: *(int32_t *)p = (int32_t)val; break;
-            case ISOSURF_F32: *(float *)p = (float)val; break;
-            case ISOSURF_F64: *(double *)p = val; break;
-            }
+            isosurf_store_sample(types[t], (char *)v.data + s * isosurf_dtype_size(types[t]),
+                                 val);
             if (!isigned)
                 v.view.value_offset = -100; /* physical values equal the signed ones */
         }

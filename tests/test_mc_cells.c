@@ -16,6 +16,7 @@
 #include "mc.h"
 #include "mc_cells.h"
 #include "methods.h"
+#include "sample_store.h"
 #include "test_util.h"
 
 #include <math.h>
@@ -31,21 +32,6 @@ static uint64_t rng(void)
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
     return z ^ (z >> 31);
-}
-
-/* Stores v (a small integer or, for the float types, any value) as type t. */
-static void put(isosurf_dtype t, void *data, size_t i, double v)
-{
-    switch (t) {
-    case ISOSURF_U8: ((uint8_t *)data)[i] = (uint8_t)v; break;
-    case ISOSURF_I8: ((int8_t *)data)[i] = (int8_t)v; break;
-    case ISOSURF_U16: ((uint16_t *)data)[i] = (uint16_t)v; break;
-    case ISOSURF_I16: ((int16_t *)data)[i] = (int16_t)v; break;
-    case ISOSURF_U32: ((uint32_t *)data)[i] = (uint32_t)v; break;
-    case ISOSURF_I32: ((int32_t *)data)[i] = (int32_t)v; break;
-    case ISOSURF_F32: ((float *)data)[i] = (float)v; break;
-    default: ((double *)data)[i] = v; break;
-    }
 }
 
 /* Samples 10 +- a few around the level 10 (a quarter exactly at it), a
@@ -68,7 +54,8 @@ static void fill(isosurf_dtype t, void *data, const size_t n[3])
                     v = 10 + 6 * sin(0.3 * (double)i + 0.5 * (double)j - 0.4 * (double)k);
                 if (is_float && r % 97 == 3)
                     v = NAN;
-                put(t, data, q, is_float ? v : floor(v));
+                isosurf_store_sample(t, (char *)data + q * isosurf_dtype_size(t),
+                                     is_float ? v : floor(v));
             }
 }
 

@@ -15,6 +15,7 @@
  * inside above and below the level, strided views, and stripes whose
  * gradients all vanish (the fallback normal, also with ties inverted).
  */
+#include "sample_store.h"
 #include "test_util.h"
 
 #include <isosurf.h>
@@ -152,17 +153,7 @@ static void *random_field(isosurf_dtype dtype, const size_t n[3], unsigned seed,
         double x = mid + spread * ((double)rand() / RAND_MAX - 0.5);
         if (s % 97 < 9)
             x = mid; /* flat patch at the level */
-        char *p = data + s * size;
-        switch (dtype) {
-        case ISOSURF_U8: { uint8_t y = (uint8_t)x; memcpy(p, &y, 1); break; }
-        case ISOSURF_I8: { int8_t y = (int8_t)x; memcpy(p, &y, 1); break; }
-        case ISOSURF_U16: { uint16_t y = (uint16_t)x; memcpy(p, &y, 2); break; }
-        case ISOSURF_I16: { int16_t y = (int16_t)x; memcpy(p, &y, 2); break; }
-        case ISOSURF_U32: { uint32_t y = (uint32_t)x; memcpy(p, &y, 4); break; }
-        case ISOSURF_I32: { int32_t y = (int32_t)x; memcpy(p, &y, 4); break; }
-        case ISOSURF_F32: { float y = (float)x; memcpy(p, &y, 4); break; }
-        default: memcpy(p, &x, 8); break;
-        }
+        isosurf_store_sample(dtype, data + s * size, x);
     }
     return data;
 }

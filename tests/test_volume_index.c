@@ -6,6 +6,7 @@
  * an index of another view is refused.
  */
 #include "extract_util.h"
+#include "sample_store.h"
 #include "volume_index.h"
 
 #include <math.h>
@@ -31,30 +32,14 @@ static void *make_samples(isosurf_dtype dtype, const size_t n[3])
                 double v = dtype == ISOSURF_F32 || dtype == ISOSURF_F64 ? f : 100 * f + 120;
                 if (dtype == ISOSURF_I8 || dtype == ISOSURF_I16 || dtype == ISOSURF_I32)
                     v -= 120;
+                if (dtype == ISOSURF_F32)
+                    v = (i == 5 && j == 5 && k == 5) || (i == 40 && j == 33 && k == 30) ? NAN : v;
+                else if (dtype == ISOSURF_F64)
+                    v = i == 7 && j == 2 && k == 9 ? NAN : v;
+                else
+                    v = (double)lround(v);
                 size_t at = (k * n[1] + j) * n[0] + i;
-                unsigned char *dst = p + at * size;
-                switch (dtype) {
-                case ISOSURF_U8: { uint8_t u = (uint8_t)lround(v); memcpy(dst, &u, 1); break; }
-                case ISOSURF_I8: { int8_t u = (int8_t)lround(v); memcpy(dst, &u, 1); break; }
-                case ISOSURF_U16: { uint16_t u = (uint16_t)lround(v); memcpy(dst, &u, 2); break; }
-                case ISOSURF_I16: { int16_t u = (int16_t)lround(v); memcpy(dst, &u, 2); break; }
-                case ISOSURF_U32: { uint32_t u = (uint32_t)lround(v); memcpy(dst, &u, 4); break; }
-                case ISOSURF_I32: { int32_t u = (int32_t)lround(v); memcpy(dst, &u, 4); break; }
-                case ISOSURF_F32: {
-                    float u = (float)v;
-                    if ((i == 5 && j == 5 && k == 5) || (i == 40 && j == 33 && k == 30))
-                        u = NAN;
-                    memcpy(dst, &u, 4);
-                    break;
-                }
-                default: {
-                    double u = v;
-                    if (i == 7 && j == 2 && k == 9)
-                        u = NAN;
-                    memcpy(dst, &u, 8);
-                    break;
-                }
-                }
+                isosurf_store_sample(dtype, p + at * size, v);
             }
     return p;
 }

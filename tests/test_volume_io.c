@@ -8,6 +8,7 @@
  * big-endian npy, npy 2.0/3.0, raw with offset and big endian. Also format
  * sniffing, custom and failing allocators, and failed writes.
  */
+#include "sample_store.h"
 #include "test_alloc.h"
 #include "test_bytes.h"
 #include "test_util.h"
@@ -42,50 +43,6 @@ static double test_value(isosurf_dtype t, size_t i, size_t j, size_t k)
     return 0;
 }
 
-static void store(isosurf_dtype t, void *p, double v)
-{
-    switch (t) {
-    case ISOSURF_U8: {
-        uint8_t x = (uint8_t)v;
-        memcpy(p, &x, 1);
-        break;
-    }
-    case ISOSURF_I8: {
-        int8_t x = (int8_t)v;
-        memcpy(p, &x, 1);
-        break;
-    }
-    case ISOSURF_U16: {
-        uint16_t x = (uint16_t)v;
-        memcpy(p, &x, 2);
-        break;
-    }
-    case ISOSURF_I16: {
-        int16_t x = (int16_t)v;
-        memcpy(p, &x, 2);
-        break;
-    }
-    case ISOSURF_U32: {
-        uint32_t x = (uint32_t)v;
-        memcpy(p, &x, 4);
-        break;
-    }
-    case ISOSURF_I32: {
-        int32_t x = (int32_t)v;
-        memcpy(p, &x, 4);
-        break;
-    }
-    case ISOSURF_F32: {
-        float x = (float)v;
-        memcpy(p, &x, 4);
-        break;
-    }
-    case ISOSURF_F64:
-        memcpy(p, &v, 8);
-        break;
-    }
-}
-
 static void *make_samples(isosurf_dtype t, size_t nx, size_t ny, size_t nz)
 {
     size_t s = isosurf_dtype_size(t);
@@ -93,7 +50,7 @@ static void *make_samples(isosurf_dtype t, size_t nx, size_t ny, size_t nz)
     for (size_t k = 0; k < nz; k++)
         for (size_t j = 0; j < ny; j++)
             for (size_t i = 0; i < nx; i++)
-                store(t, p + ((k * ny + j) * nx + i) * s, test_value(t, i, j, k));
+                isosurf_store_sample(t, p + ((k * ny + j) * nx + i) * s, test_value(t, i, j, k));
     return p;
 }
 

@@ -9,6 +9,7 @@
  * of the same samples; the .mha writer's round trip; and hostile headers
  * failing with their exact message.
  */
+#include "sample_store.h"
 #include "test_bytes.h"
 #include "test_util.h"
 
@@ -44,48 +45,6 @@ static double test_value(isosurf_dtype t, size_t i)
     return 0;
 }
 
-/* The native bytes of sample value v. */
-static void store(isosurf_dtype t, unsigned char *p, double v)
-{
-    union {
-        uint8_t u8;
-        int8_t i8;
-        uint16_t u16;
-        int16_t i16;
-        uint32_t u32;
-        int32_t i32;
-        float f;
-        double d;
-    } u;
-    switch (t) {
-    case ISOSURF_U8:
-        u.u8 = (uint8_t)v;
-        break;
-    case ISOSURF_I8:
-        u.i8 = (int8_t)v;
-        break;
-    case ISOSURF_U16:
-        u.u16 = (uint16_t)v;
-        break;
-    case ISOSURF_I16:
-        u.i16 = (int16_t)v;
-        break;
-    case ISOSURF_U32:
-        u.u32 = (uint32_t)v;
-        break;
-    case ISOSURF_I32:
-        u.i32 = (int32_t)v;
-        break;
-    case ISOSURF_F32:
-        u.f = (float)v;
-        break;
-    case ISOSURF_F64:
-        u.d = v;
-        break;
-    }
-    memcpy(p, &u, isosurf_dtype_size(t));
-}
-
 typedef struct tvol {
     isosurf_dtype dtype;
     size_t dims[3];
@@ -98,7 +57,7 @@ static tvol tvol_ramp(isosurf_dtype t)
     tvol v = {t, {NX, NY, NZ}, COUNT, isosurf_dtype_size(t), NULL};
     v.native = malloc(v.count * v.size);
     for (size_t i = 0; i < v.count; i++)
-        store(t, v.native + i * v.size, test_value(t, i));
+        isosurf_store_sample(t, v.native + i * v.size, test_value(t, i));
     return v;
 }
 
