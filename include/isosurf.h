@@ -1320,6 +1320,15 @@ isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mes
                                        const isosurf_html_view_options *options,
                                        isosurf_error *err);
 
+/* Small utilities */
+
+/*
+ * Writes `bytes` for a message into buf, in binary units: "512 bytes",
+ * "1.5 KiB", "2.0 GiB" (one decimal above 1023 bytes). Returns buf. Thread
+ * safe; never fails.
+ */
+const char *isosurf_format_bytes(size_t bytes, char buf[32]);
+
 #ifdef __cplusplus
 }
 #endif

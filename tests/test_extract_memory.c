@@ -217,8 +217,26 @@ static void check_too_many_vertices(void)
 #endif
 }
 
+/* The byte counts of the memory-limit messages (isosurf_format_bytes). */
+static void check_format_bytes(void)
+{
+    static const struct {
+        size_t bytes;
+        const char *text;
+    } cases[] = {{0, "0 bytes"},          {1023, "1023 bytes"},       {1024, "1.0 KiB"},
+                 {1536, "1.5 KiB"},       {100u << 20, "100.0 MiB"}, {(size_t)3 << 30, "3.0 GiB"},
+                 {SIZE_MAX, "16.0 EiB"}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char buf[32];
+        const char *got = isosurf_format_bytes(cases[i].bytes, buf);
+        CHECK_MSG(got == buf && strcmp(buf, cases[i].text) == 0, "%zu: '%s', want '%s'",
+                  cases[i].bytes, buf, cases[i].text);
+    }
+}
+
 int main(void)
 {
+    check_format_bytes();
     isosurf_volume_data sphere = make_field(ISOSURF_FIELD_SPHERE, 24, 0);
     isosurf_volume_data gyroid = make_field(ISOSURF_FIELD_GYROID, 20, 0);
     for (size_t mi = 0; mi < METHOD_COUNT; mi++)

@@ -2,7 +2,6 @@
 #include "slab.h"
 #include "methods.h"
 
-#include <stdio.h>
 #include <string.h>
 
 #ifdef _OPENMP
@@ -167,23 +166,6 @@ static size_t sat_mul(size_t a, size_t b)
     return isosurf_mul_size(a, b, &r) ? r : SIZE_MAX;
 }
 
-/* "1.5 GiB" style, for messages. */
-static const char *human_bytes(size_t n, char buf[32])
-{
-    static const char *const unit[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
-    double v = (double)n;
-    int u = 0;
-    while (v >= 1024.0 && u < 6) {
-        v /= 1024.0;
-        u++;
-    }
-    if (u == 0)
-        snprintf(buf, 32, "%zu bytes", n);
-    else
-        snprintf(buf, 32, "%.1f %s", v, unit[u]);
-    return buf;
-}
-
 /* Working memory apart from the mesh: every thread's plane buffers, the
  * per-layer counts, offsets, weights and slab bounds here and in the
  * method's context (at most 8 words a layer in all), and what the method
@@ -217,12 +199,12 @@ static isosurf_status over_limit(isosurf_error *err, size_t need, size_t limit, 
         return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
                             "extract: the working memory alone needs %s, more than the memory "
                             "limit of %s",
-                            human_bytes(need, a), human_bytes(limit, b));
+                            isosurf_format_bytes(need, a), isosurf_format_bytes(limit, b));
     return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
                         "extract: the mesh of %zu vertices and %zu triangles needs %s (%s with "
                         "working memory), more than the memory limit of %s",
-                        vertices, triangles, human_bytes(mesh, c), human_bytes(need, a),
-                        human_bytes(limit, b));
+                        vertices, triangles, isosurf_format_bytes(mesh, c),
+                        isosurf_format_bytes(need, a), isosurf_format_bytes(limit, b));
 }
 
 isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t plane,

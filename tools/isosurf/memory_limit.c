@@ -1,6 +1,8 @@
 /* memory_limit.c - see memory_limit.h. */
 #include "memory_limit.h"
 
+#include <isosurf.h>
+
 #include <ctype.h>
 #include <math.h>
 #include <stdint.h>
@@ -48,29 +50,13 @@ size_t cli_available_memory(void)
     return (size_t)kib * 1024;
 }
 
-const char *cli_human_bytes(size_t n, char buf[32])
-{
-    static const char *const unit[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
-    double v = (double)n;
-    int u = 0;
-    while (v >= 1024.0 && u < 6) {
-        v /= 1024.0;
-        u++;
-    }
-    if (u == 0)
-        snprintf(buf, 32, "%zu bytes", n);
-    else
-        snprintf(buf, 32, "%.1f %s", v, unit[u]);
-    return buf;
-}
-
 void cli_memory_hint(size_t limit, int from_option, size_t volume_bytes)
 {
     char b[32], v[32];
-    fprintf(stderr, "isosurf: the memory limit is %s%s", cli_human_bytes(limit, b),
+    fprintf(stderr, "isosurf: the memory limit is %s%s", isosurf_format_bytes(limit, b),
             from_option ? " (--max-memory)" : ", the available memory (MemAvailable)");
     if (volume_bytes)
         fprintf(stderr, ", of which the volume's samples take %s",
-                cli_human_bytes(volume_bytes, v));
+                isosurf_format_bytes(volume_bytes, v));
     fprintf(stderr, "; set it with --max-memory SIZE (e.g. 16G)\n");
 }

@@ -15,9 +15,6 @@ int cli_parse_size(const char *s, size_t *out);
 /* MemAvailable from /proc/meminfo in bytes; 0 when unknown (no limit). */
 size_t cli_available_memory(void);
 
-/* "1.5 GiB" style into buf (32 bytes). */
-const char *cli_human_bytes(size_t n, char buf[32]);
-
 /* After a TOO_LARGE "memory limit" failure: one stderr line saying where the
  * limit came from, how much of it the volume takes, and how to change it. */
 void cli_memory_hint(size_t limit, int from_option, size_t volume_bytes);
