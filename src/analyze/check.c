@@ -6,9 +6,8 @@
  * genus, surface area, signed volume and bounding box.
  *
  * Method, linear in the mesh size apart from sorting each vertex's small link
- * (5 M triangles in about 0.4 s on one core when triangles come in grid order
- * as extraction writes them; about 4x slower when triangles and vertices are
- * shuffled, from cache misses on the corner -> triangle lookups):
+ * (fastest when triangles come in grid order as extraction writes them: the
+ * corner -> triangle lookups then stay in cache):
  *   1. Vertex -> corner adjacency as offset + data arrays (CSR), built by a
  *      counting sort of the 3m corners (corner id = 3 * triangle + slot).
  *   2. For each vertex v, its link: for every corner of v, the two other

@@ -37,9 +37,10 @@
  *
  * Connectivity: per vertex a singly linked list of its corners (corner id =
  * 4 * triangle + slot; slot 3 repeats slot 0, so the next corner's vertex
- * is always at c + 1 and no corner arithmetic divides by 3). Collapsing v into u kills the triangles of the
- * edge, renames v's corners to u and splices them into u's list; dead
- * corners are unlinked whenever a list is walked.
+ * is always at c + 1 and no corner arithmetic divides by 3). Collapsing v
+ * into u kills the triangles of the edge, renames v's corners to u and
+ * splices them into u's list; dead corners are unlinked whenever a list is
+ * walked.
  */
 #include "adjacency.h"
 #include "sort.h"
@@ -72,29 +73,33 @@ typedef struct quadric {
 } quadric;
 
 typedef struct dec_work {
-    isosurf_allocator a;
-    void *block;     /* every array below but nb (work_layout) */
-    size_t n, m, live;
-    int boundary;    /* boundary edges may collapse */
+    isosurf_allocator alloc;
+    void *block;                 /* every array below but neighbours (work_layout) */
+    size_t vertex_count, triangle_count;
+    size_t live;                 /* triangles not yet collapsed away */
+    int boundary;                /* boundary edges may collapse */
     double *pos;
-    uint32_t *idx;   /* working copy of the triangles, 4 slots each (a b c a) */
-    uint8_t *dead_t; /* per triangle */
-    uint32_t *tl;    /* the triangles live at the last gather, in order */
-    size_t nt;
-    uint8_t *flags;  /* per vertex: FLAG_* */
-    uint32_t *head, *next; /* corner lists */
-    quadric *q;
-    double *rn;      /* per vertex: summed area normals of the original triangles merged in */
-    uint64_t *keys, *keys_tmp; /* cost bits << 32 | corner, 3m each */
-    uint32_t *hist;  /* 3 * DIGITS counters */
-    uint32_t clock;  /* collapses so far */
-    uint32_t *ccost; /* per corner: its edge's cost bits, computed at clock ctime - 1 */
-    uint32_t *ctime; /* per corner: 0 (none) or 1 + the clock when its cost was computed */
-    uint32_t *changed; /* per vertex: the clock when a collapse last moved it */
-    uint32_t *mark;  /* per vertex: link-condition marks (stamps) */
+    uint32_t *idx;               /* working copy of the triangles, 4 slots each (a b c a) */
+    uint8_t *dead_t;             /* per triangle */
+    uint32_t *live_triangles;    /* the triangles live at the last gather, in order */
+    size_t live_triangle_count;
+    uint8_t *flags;              /* per vertex: FLAG_* */
+    uint32_t *head, *next;       /* corner lists */
+    quadric *quadrics;           /* per vertex */
+    double *normal_sums;         /* per vertex: summed area normals of the original triangles
+                                    merged in */
+    uint64_t *keys, *keys_tmp;   /* cost bits << 32 | corner, 3m each */
+    uint32_t *histogram;         /* 3 * DIGITS counters */
+    uint32_t clock;              /* collapses so far */
+    uint32_t *corner_cost;       /* per corner: its edge's cost bits, computed at clock
+                                    corner_cost_time - 1 */
+    uint32_t *corner_cost_time;  /* per corner: 0 (none) or 1 + the clock when its cost was
+                                    computed */
+    uint32_t *changed;           /* per vertex: the clock when a collapse last moved it */
+    uint32_t *mark;              /* per vertex: link-condition marks (stamps) */
     uint32_t stamp;
-    uint32_t *nb;    /* neighbour scratch */
-    size_t nb_cap;
+    uint32_t *neighbours;        /* neighbour scratch of classify_vertices */
+    size_t neighbour_capacity;
 } dec_work;
 
 /* Adds w * the plane's products (xx xy xz xw yy yz yw zz zw ww) and `area`. */
@@ -124,11 +129,11 @@ static double dist2(const double a[3], const double b[3])
  * x.A x + 2 b.x + c; at the minimiser (A x = -b) its value is c + b.x. */
 static double edge_cost(const dec_work *w, uint32_t u, uint32_t v, double p[3])
 {
-    const double *qu = w->q[u].q, *qv = w->q[v].q;
+    const double *qu = w->quadrics[u].q, *qv = w->quadrics[v].q;
     double c[10];
     for (int k = 0; k < 10; k++)
         c[k] = qu[k] + qv[k];
-    double area = w->q[u].w + w->q[v].w;
+    double area = w->quadrics[u].w + w->quadrics[v].w;
     double a00 = c[0], a01 = c[1], a02 = c[2], a11 = c[4], a12 = c[5], a22 = c[7];
     double b0 = c[3], b1 = c[6], b2 = c[8];
     const double *pu = w->pos + 3 * (size_t)u, *pv = w->pos + 3 * (size_t)v;
@@ -210,18 +215,18 @@ static void prune(dec_work *w, uint32_t v)
 }
 
 /* Room for `need` entries in the neighbour scratch; 0 when out of memory. */
-static int nb_reserve(dec_work *w, size_t need)
+static int neighbours_reserve(dec_work *w, size_t need)
 {
-    if (need <= w->nb_cap)
+    if (need <= w->neighbour_capacity)
         return 1;
-    size_t cap = w->nb_cap * 2 > need ? w->nb_cap * 2 : need;
-    uint32_t *nb = isosurf_alloc(&w->a, cap * sizeof *nb);
+    size_t cap = w->neighbour_capacity * 2 > need ? w->neighbour_capacity * 2 : need;
+    uint32_t *nb = isosurf_alloc(&w->alloc, cap * sizeof *nb);
     if (!nb)
         return 0;
-    memcpy(nb, w->nb, w->nb_cap * sizeof *nb);
-    isosurf_free(&w->a, w->nb);
-    w->nb = nb;
-    w->nb_cap = cap;
+    memcpy(nb, w->neighbours, w->neighbour_capacity * sizeof *nb);
+    isosurf_free(&w->alloc, w->neighbours);
+    w->neighbours = nb;
+    w->neighbour_capacity = cap;
     return 1;
 }
 
@@ -273,14 +278,14 @@ static int fan_ok(const dec_work *w, uint32_t x, uint32_t other, const double p[
     const double *px = w->pos + 3 * (size_t)x;
     double rx[3], dl[3] = {p[0] - px[0], p[1] - px[1], p[2] - px[2]};
     for (int a = 0; a < 3; a++)
-        rx[a] = w->rn[3 * (size_t)x + a] + w->rn[3 * (size_t)other + a];
+        rx[a] = w->normal_sums[3 * (size_t)x + a] + w->normal_sums[3 * (size_t)other + a];
     for (uint32_t c = w->head[x]; c != NIL; c = w->next[c]) {
         uint32_t t = TRI_OF(c);
         if (tri_has(w, t, other))
             continue;
         uint32_t ib = corner_next(w, c), id = corner_prev(w, c);
         const double *b = w->pos + 3 * (size_t)ib, *d = w->pos + 3 * (size_t)id;
-        const double *rb = w->rn + 3 * (size_t)ib, *rd = w->rn + 3 * (size_t)id;
+        const double *rb = w->normal_sums + 3 * (size_t)ib, *rd = w->normal_sums + 3 * (size_t)id;
         double n0[3], e[3] = {b[0] - d[0], b[1] - d[1], b[2] - d[2]};
         tri_normal(px, b, d, n0);
         double n1[3] = {n0[0] + dl[1] * e[2] - dl[2] * e[1], n0[1] + dl[2] * e[0] - dl[0] * e[2],
@@ -300,7 +305,7 @@ static int fan_ok(const dec_work *w, uint32_t x, uint32_t other, const double p[
 static uint32_t next_stamp(dec_work *w)
 {
     if (w->stamp >= UINT32_MAX - 2) {
-        memset(w->mark, 0, w->n * sizeof *w->mark);
+        memset(w->mark, 0, w->vertex_count * sizeof *w->mark);
         w->stamp = 0;
     }
     w->stamp += 2;
@@ -377,13 +382,14 @@ static void do_collapse(dec_work *w, uint32_t keep, uint32_t gone, const double 
             w->dead_t[TRI_OF(c)] = 1;
             w->live--;
         }
-    quadric *qk = &w->q[keep];
-    const quadric *qg = &w->q[gone];
+    quadric *qk = &w->quadrics[keep];
+    const quadric *qg = &w->quadrics[gone];
     for (int k = 0; k < 10; k++)
         qk->q[k] += qg->q[k];
     qk->w += qg->w;
     for (int a = 0; a < 3; a++)
-        w->rn[3 * (size_t)keep + (size_t)a] += w->rn[3 * (size_t)gone + (size_t)a];
+        w->normal_sums[3 * (size_t)keep + (size_t)a] +=
+            w->normal_sums[3 * (size_t)gone + (size_t)a];
     w->changed[keep] = ++w->clock;
     w->flags[keep] |= w->flags[gone] & FLAG_BORDER;
     /* Rename gone's live corners and splice them in front of keep's list. */
@@ -415,11 +421,11 @@ static void do_collapse(dec_work *w, uint32_t keep, uint32_t gone, const double 
 static size_t gather_candidates(dec_work *w)
 {
     size_t count = 0, kept = 0;
-    for (size_t i = 0; i < w->nt; i++) {
-        uint32_t t = w->tl[i];
+    for (size_t i = 0; i < w->live_triangle_count; i++) {
+        uint32_t t = w->live_triangles[i];
         if (w->dead_t[t])
             continue;
-        w->tl[kept++] = t;
+        w->live_triangles[kept++] = t;
         const uint32_t *tri = w->idx + 4 * (size_t)t;
         for (int e = 0; e < 3; e++) {
             uint32_t a = tri[e], b = tri[e + 1];
@@ -431,16 +437,17 @@ static size_t gather_candidates(dec_work *w)
             if (a > b && !((fa & fb & FLAG_BORDER) && edge_is_boundary(w, a, b)))
                 continue;
             size_t c = 4 * (size_t)t + (size_t)e;
-            uint32_t ct = w->ctime[c];
+            uint32_t ct = w->corner_cost_time[c];
             if (!(ct > w->changed[a] && ct > w->changed[b])) {
                 double p[3];
-                w->ccost[c] = cost_bits(a < b ? edge_cost(w, a, b, p) : edge_cost(w, b, a, p));
-                w->ctime[c] = w->clock + 1;
+                w->corner_cost[c] =
+                    cost_bits(a < b ? edge_cost(w, a, b, p) : edge_cost(w, b, a, p));
+                w->corner_cost_time[c] = w->clock + 1;
             }
-            w->keys[count++] = (uint64_t)w->ccost[c] << 32 | (uint64_t)c;
+            w->keys[count++] = (uint64_t)w->corner_cost[c] << 32 | (uint64_t)c;
         }
     }
-    w->nt = kept;
+    w->live_triangle_count = kept;
     return count;
 }
 
@@ -451,7 +458,7 @@ static size_t sort_cheapest(dec_work *w, size_t count, size_t want)
 {
     uint64_t *src = w->keys, *dst = w->keys_tmp;
     size_t n = count;
-    uint32_t *h = w->hist;
+    uint32_t *h = w->histogram;
     if (want < count) {
         /* Keep the keys whose top digit (cost bits 20..30) is at most that
          * of the want-th smallest. */
@@ -520,12 +527,12 @@ static size_t run_pass(dec_work *w, size_t target, double max_cost)
         if ((w->flags[u] | w->flags[v]) & (FLAG_LOCKED | FLAG_DEAD))
             continue;
         double p[3], cost;
-        if (!(w->ctime[c] > w->changed[u] && w->ctime[c] > w->changed[v])) {
+        if (!(w->corner_cost_time[c] > w->changed[u] && w->corner_cost_time[c] > w->changed[v])) {
             /* A collapse of this pass moved an endpoint: take the edge only
              * if it is still no dearer than the next in line. */
             cost = edge_cost(w, u, v, p);
-            w->ccost[c] = cost_bits(cost);
-            w->ctime[c] = w->clock + 1;
+            w->corner_cost[c] = cost_bits(cost);
+            w->corner_cost_time[c] = w->clock + 1;
             double next = i + 1 < sorted ? key_cost(w->keys[i + 1]) : INFINITY;
             if (cost > next || cost > max_cost || !link_ok(w, u, v))
                 continue;
@@ -573,8 +580,8 @@ static isosurf_status check_options(const isosurf_decimate_options *o, size_t m,
 
 static void work_free(dec_work *w)
 {
-    isosurf_free(&w->a, w->block);
-    isosurf_free(&w->a, w->nb);
+    isosurf_free(&w->alloc, w->block);
+    isosurf_free(&w->alloc, w->neighbours);
 }
 
 /* Points the work arrays into `base` (64-byte aligned each; the ones that
@@ -583,7 +590,8 @@ static void work_free(dec_work *w)
  * the sizes are computed. */
 static size_t work_layout(dec_work *w, char *base, size_t *zeroed)
 {
-    size_t n = w->n ? w->n : 1, m = w->m ? w->m : 1, at = 0;
+    size_t n = w->vertex_count ? w->vertex_count : 1;
+    size_t m = w->triangle_count ? w->triangle_count : 1, at = 0;
 #define TAKE(field, count)                                                                         \
     do {                                                                                           \
         at = (at + 63) & ~(size_t)63;                                                              \
@@ -591,9 +599,9 @@ static size_t work_layout(dec_work *w, char *base, size_t *zeroed)
             w->field = (void *)(base + at);                                                        \
         at += (count) * sizeof *w->field;                                                          \
     } while (0)
-    TAKE(q, n);
-    TAKE(rn, 3 * n);
-    TAKE(ctime, 4 * m);
+    TAKE(quadrics, n);
+    TAKE(normal_sums, 3 * n);
+    TAKE(corner_cost_time, 4 * m);
     TAKE(changed, n);
     TAKE(mark, n);
     TAKE(dead_t, m);
@@ -601,29 +609,28 @@ static size_t work_layout(dec_work *w, char *base, size_t *zeroed)
     *zeroed = at;
     TAKE(pos, 3 * n);
     TAKE(idx, 4 * m);
-    TAKE(tl, m);
+    TAKE(live_triangles, m);
     TAKE(head, n);
     TAKE(next, 4 * m);
     TAKE(keys, 3 * m);
     TAKE(keys_tmp, 3 * m);
-    TAKE(hist, 3 * DIGITS);
-    TAKE(ccost, 4 * m);
+    TAKE(histogram, 3 * DIGITS);
+    TAKE(corner_cost, 4 * m);
 #undef TAKE
     return at;
 }
 
 /* The work arrays come from one block rather than seventeen: from 2 MiB up
  * the default allocator maps it on transparent huge pages, so its first
- * touch faults once per 2 MiB instead of once per 4 KiB page (a 30k-triangle
- * mesh took 1169 faults, a fifth of its time on this VM). */
+ * touch faults once per 2 MiB instead of once per 4 KiB page. */
 static int work_alloc(dec_work *w)
 {
     size_t zeroed;
     size_t bytes = work_layout(w, NULL, &zeroed);
-    w->block = isosurf_alloc(&w->a, bytes);
-    w->nb_cap = 64;
-    w->nb = isosurf_alloc(&w->a, w->nb_cap * sizeof *w->nb);
-    if (!w->block || !w->nb)
+    w->block = isosurf_alloc(&w->alloc, bytes);
+    w->neighbour_capacity = 64;
+    w->neighbours = isosurf_alloc(&w->alloc, w->neighbour_capacity * sizeof *w->neighbours);
+    if (!w->block || !w->neighbours)
         return 0;
     work_layout(w, w->block, &zeroed);
     memset(w->block, 0, zeroed);
@@ -646,8 +653,8 @@ static void add_boundary_plane(dec_work *w, uint32_t a, uint32_t b, const double
     double pl[10];
     plane_products(m, -(m[0] * pa[0] + m[1] * pa[1] + m[2] * pa[2]), pl);
     double wt = BOUNDARY_WEIGHT * (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
-    quadric_add(&w->q[a], pl, wt, 0);
-    quadric_add(&w->q[b], pl, wt, 0);
+    quadric_add(&w->quadrics[a], pl, wt, 0);
+    quadric_add(&w->quadrics[b], pl, wt, 0);
 }
 
 /* Each edge (v, x) is used by as many triangles as x appears among the
@@ -658,7 +665,7 @@ static void add_boundary_plane(dec_work *w, uint32_t a, uint32_t b, const double
  * smaller endpoint's side, so once each). Returns 0 when out of memory. */
 static int classify_vertices(dec_work *w)
 {
-    for (uint32_t v = 0; v < w->n; v++) {
+    for (uint32_t v = 0; v < w->vertex_count; v++) {
         /* Fast path, the common interior vertex: the next corners are
          * distinct and the previous corners are the same vertices, so every
          * edge is used exactly twice. */
@@ -678,12 +685,12 @@ static int classify_vertices(dec_work *w)
             continue;
         size_t k = 0;
         for (uint32_t c = w->head[v]; c != NIL; c = w->next[c]) {
-            if (!nb_reserve(w, k + 2))
+            if (!neighbours_reserve(w, k + 2))
                 return 0;
-            w->nb[k++] = corner_next(w, c);
-            w->nb[k++] = corner_prev(w, c);
+            w->neighbours[k++] = corner_next(w, c);
+            w->neighbours[k++] = corner_prev(w, c);
         }
-        uint32_t *x = w->nb;
+        uint32_t *x = w->neighbours;
         isosurf_sort_small_u32(x, k);
         unsigned once = 0, many = 0;
         for (size_t g = 0; g < k;) {
@@ -701,7 +708,7 @@ static int classify_vertices(dec_work *w)
     }
     if (!w->boundary)
         return 1;
-    for (size_t t = 0; t < w->m; t++) {
+    for (size_t t = 0; t < w->triangle_count; t++) {
         const uint32_t *i = w->idx + 4 * t;
         for (int e = 0; e < 3; e++) {
             uint32_t a = i[e], b = i[e + 1];
@@ -720,23 +727,23 @@ static int classify_vertices(dec_work *w)
  * of memory. */
 static int init_work(dec_work *w, const isosurf_mesh *mesh)
 {
-    for (size_t i = 0; i < 3 * w->n; i++)
+    for (size_t i = 0; i < 3 * w->vertex_count; i++)
         w->pos[i] = mesh->positions[i];
-    for (size_t t = 0; t < w->m; t++) {
+    for (size_t t = 0; t < w->triangle_count; t++) {
         memcpy(w->idx + 4 * t, mesh->indices + 3 * t, 3 * sizeof *w->idx);
         w->idx[4 * t + 3] = w->idx[4 * t];
     }
-    for (size_t v = 0; v < w->n; v++)
+    for (size_t v = 0; v < w->vertex_count; v++)
         w->head[v] = NIL;
-    for (size_t c = 4 * w->m; c-- > 0;) {
+    for (size_t c = 4 * w->triangle_count; c-- > 0;) {
         if ((c & 3) == 3)
             continue;
         w->next[c] = w->head[w->idx[c]];
         w->head[w->idx[c]] = (uint32_t)c;
     }
-    w->live = w->nt = w->m;
-    for (size_t t = 0; t < w->m; t++) {
-        w->tl[t] = (uint32_t)t;
+    w->live = w->live_triangle_count = w->triangle_count;
+    for (size_t t = 0; t < w->triangle_count; t++) {
+        w->live_triangles[t] = (uint32_t)t;
         const uint32_t *i = w->idx + 4 * t;
         double n[3];
         tri_normal(w->pos + 3 * (size_t)i[0], w->pos + 3 * (size_t)i[1],
@@ -753,9 +760,9 @@ static int init_work(dec_work *w, const isosurf_mesh *mesh)
         const double *p0 = w->pos + 3 * (size_t)i[0];
         plane_products(u, -(u[0] * p0[0] + u[1] * p0[1] + u[2] * p0[2]), pl);
         for (int k = 0; k < 3; k++) {
-            quadric_add(&w->q[i[k]], pl, 0.5 * len, 0.5 * len);
+            quadric_add(&w->quadrics[i[k]], pl, 0.5 * len, 0.5 * len);
             for (int a = 0; a < 3; a++)
-                w->rn[3 * (size_t)i[k] + (size_t)a] += n[a];
+                w->normal_sums[3 * (size_t)i[k] + (size_t)a] += n[a];
         }
     }
     return classify_vertices(w);
@@ -764,10 +771,10 @@ static int init_work(dec_work *w, const isosurf_mesh *mesh)
 /* Writes the result back into the mesh (whose buffers are large enough). */
 static void write_back(dec_work *w, isosurf_mesh *mesh, uint32_t *scratch)
 {
-    for (size_t i = 0; i < 3 * w->n; i++)
+    for (size_t i = 0; i < 3 * w->vertex_count; i++)
         mesh->positions[i] = (float)w->pos[i];
     size_t k = 0;
-    for (size_t t = 0; t < w->m; t++)
+    for (size_t t = 0; t < w->triangle_count; t++)
         if (!w->dead_t[t])
             memcpy(mesh->indices + 3 * k++, w->idx + 4 * t, 3 * sizeof *w->idx);
     mesh->triangle_count = k;
@@ -788,16 +795,17 @@ isosurf_status isosurf_mesh_decimate(isosurf_mesh *mesh, const isosurf_decimate_
         return ISOSURF_OK;
     dec_work w;
     memset(&w, 0, sizeof w);
-    w.a = mesh_scratch_allocator(mesh, options->allocator);
-    w.n = mesh->vertex_count;
-    w.m = mesh->triangle_count;
+    w.alloc = mesh_scratch_allocator(mesh, options->allocator);
+    w.vertex_count = mesh->vertex_count;
+    w.triangle_count = mesh->triangle_count;
     w.boundary = options->collapse_boundary != 0;
     mesh_vertex_triangles vt = {0};
-    if (!work_alloc(&w) || (mesh->normals && mesh_vertex_triangles_build(mesh, &w.a, &vt, err)) ||
+    if (!work_alloc(&w) ||
+        (mesh->normals && mesh_vertex_triangles_build(mesh, &w.alloc, &vt, err)) ||
         !init_work(&w, mesh)) {
         st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
                           "decimate: cannot allocate work space for %zu vertices, %zu triangles",
-                          w.n, w.m);
+                          w.vertex_count, w.triangle_count);
         goto done;
     }
     while (w.live > target)
@@ -809,7 +817,7 @@ isosurf_status isosurf_mesh_decimate(isosurf_mesh *mesh, const isosurf_decimate_
         mesh_normals_from_adjacency(mesh, &vt, 1);
     }
 done:
-    mesh_vertex_triangles_free(&w.a, &vt);
+    mesh_vertex_triangles_free(&w.alloc, &vt);
     work_free(&w);
     return st;
 }
