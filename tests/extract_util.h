@@ -1,11 +1,14 @@
 /*
  * extract_util.h - helpers for the extraction tests: fields as plain float
  * arrays, padding with an outside layer so open level sets close, meshing a
- * view and checking it in one call.
+ * view and checking it in one call, and the checks that every method's test
+ * runs the same way (sphere and torus against the analytic values, random
+ * volumes, allocation failures, cancelling, the method's name).
  */
 #ifndef ISOSURF_EXTRACT_UTIL_H
 #define ISOSURF_EXTRACT_UTIL_H
 
+#include "test_alloc.h"
 #include "test_util.h"
 
 /* Copies an n^3 f32 field into an (n+2)^3 one whose border samples are
@@ -206,6 +209,155 @@ static inline size_t ambiguous_faces(const isosurf_volume *v, double level)
                 }
     }
     return n;
+}
+
+/* make_field's sphere (radius 0.75) or torus (radii 0.55 and 0.25): the
+ * relative errors of a mesh's area and volume against the analytic values,
+ * below 5% at every size and halving (or below 1e-3) from the coarsest grid
+ * to the finest; normals unit and outward (away from the centre, or from the
+ * tube's core circle). One call per mesh, the coarsest first. */
+typedef struct shape_errors {
+    double first_area, first_volume, last_area, last_volume;
+} shape_errors;
+
+static inline void check_shape_mesh(const char *what, int torus, const isosurf_mesh_report *r,
+                                    const isosurf_mesh *m, int coarsest, shape_errors *e)
+{
+    double area, vol;
+    if (!torus) {
+        area = 4 * M_PI * 0.75 * 0.75;
+        vol = 4.0 / 3.0 * M_PI * 0.75 * 0.75 * 0.75;
+    } else {
+        area = 4 * M_PI * M_PI * 0.55 * 0.25;
+        vol = 2 * M_PI * M_PI * 0.55 * 0.25 * 0.25;
+    }
+    double ae = fabs(r->area - area) / area, ve = fabs(r->volume - vol) / vol;
+    printf("%s: V %zu F %zu area err %.4f volume err %.4f\n", what, m->vertex_count,
+           m->triangle_count, ae, ve);
+    CHECK_MSG(ae < 0.05 && ve < 0.05, "%s: area err %.3g volume err %.3g", what, ae, ve);
+    if (coarsest) {
+        e->first_area = ae;
+        e->first_volume = ve;
+    }
+    e->last_area = ae;
+    e->last_volume = ve;
+
+    size_t bad = 0;
+    for (size_t p = 0; p < m->vertex_count; p++) {
+        const float *x = m->positions + 3 * p, *nv = m->normals + 3 * p;
+        double len = sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
+        double d[3] = {x[0], x[1], x[2]};
+        if (torus) {
+            double rho = sqrt(x[0] * x[0] + x[1] * x[1]);
+            d[0] = x[0] - 0.55 * x[0] / rho;
+            d[1] = x[1] - 0.55 * x[1] / rho;
+        }
+        double dot = nv[0] * d[0] + nv[1] * d[1] + nv[2] * d[2];
+        bad += fabs(len - 1) > 1e-5 || !(dot > 0);
+    }
+    CHECK_MSG(bad == 0, "%s: %zu bad normals", what, bad);
+}
+
+static inline void check_shape_convergence(int torus, const shape_errors *e)
+{
+    CHECK_MSG(e->last_area < e->first_area * 0.5 || e->last_area < 1e-3,
+              "shape %d: area err %.3g at the finest, %.3g at the coarsest", torus, e->last_area,
+              e->first_area);
+    CHECK_MSG(e->last_volume < e->first_volume * 0.5 || e->last_volume < 1e-3,
+              "shape %d: volume err %.3g at the finest, %.3g at the coarsest", torus,
+              e->last_volume, e->first_volume);
+}
+
+/* A random f32 volume of 37 x 29 x 45 samples in [-1, 1] from the stream s,
+ * with anisotropic spacing and an offset origin. */
+static inline isosurf_volume_data random_volume_f32(uint64_t *s)
+{
+    isosurf_volume_data r;
+    isosurf_error err;
+    CHECK_OK(isosurf_volume_data_alloc(&r, ISOSURF_F32, 37, 29, 45, NULL, &err), &err);
+    float *d = r.data;
+    for (size_t q = 0; q < 37 * 29 * 45; q++)
+        d[q] = (float)(rng_next(s) % 2001) / 1000.0f - 1.0f;
+    r.view.spacing[0] = 0.5;
+    r.view.spacing[2] = 2.0;
+    r.view.origin[1] = -3.0;
+    return r;
+}
+
+/* Coordinates and normals of m that are NaN or infinite. */
+static inline size_t nonfinite_values(const isosurf_mesh *m)
+{
+    size_t bad = 0;
+    for (size_t q = 0; q < 3 * m->vertex_count; q++)
+        bad += !isfinite(m->positions[q]) || (m->normals && !isfinite(m->normals[q]));
+    return bad;
+}
+
+/* Extracts v at `level` with *base (threads 2) under allocators that fail
+ * after 0, 1, 2, ... allocations, up to 200, until one run succeeds: every
+ * failed run returns NO_MEMORY with no mesh, no run leaks, and the run that
+ * succeeds has triangles. Returns the number of failed runs. */
+static inline long check_extract_allocation_failures(const isosurf_volume *v, double level,
+                                                     const isosurf_extract_options *base,
+                                                     const char *what)
+{
+    int succeeded = 0;
+    long failures = 0;
+    for (long budget = 0; budget < 200 && !succeeded; budget++) {
+        test_alloc c = {.budget = budget};
+        isosurf_allocator a = test_alloc_allocator(&c);
+        isosurf_extract_options o = *base;
+        o.threads = 2;
+        o.allocator = &a;
+        isosurf_mesh m;
+        isosurf_error err;
+        isosurf_status st = isosurf_extract(v, level, &o, &m, &err);
+        if (st == ISOSURF_OK) {
+            succeeded = 1;
+            CHECK_MSG(m.triangle_count > 0, "%s: empty mesh", what);
+            isosurf_mesh_free(&m);
+        } else {
+            failures++;
+            CHECK_MSG(st == ISOSURF_ERR_NO_MEMORY, "%s budget %ld: %s", what, budget, err.message);
+            CHECK(m.positions == NULL && m.vertex_count == 0);
+        }
+        CHECK_MSG(c.live == 0, "%s budget %ld: %ld allocations leaked", what, budget, c.live);
+    }
+    CHECK_MSG(succeeded, "%s: no budget under 200 allocations succeeded", what);
+    return failures;
+}
+
+static inline int cancel_at_half(void *user, double fraction)
+{
+    if (user)
+        ++*(int *)user;
+    return fraction >= 0.5;
+}
+
+/* A progress callback that asks to stop halfway cancels the extraction of an
+ * n^3 sphere with *base (one thread): CANCELLED, no mesh, and the callback
+ * was called. */
+static inline void check_extract_cancel(const isosurf_extract_options *base, size_t n)
+{
+    isosurf_volume_data f = make_field(ISOSURF_FIELD_SPHERE, n, 0);
+    int calls = 0;
+    isosurf_extract_options o = *base;
+    o.threads = 1;
+    o.progress = cancel_at_half;
+    o.progress_user = &calls;
+    isosurf_mesh m;
+    isosurf_error err;
+    CHECK(isosurf_extract(&f.view, 0.0, &o, &m, &err) == ISOSURF_ERR_CANCELLED);
+    CHECK(calls > 0 && m.positions == NULL);
+    isosurf_volume_data_free(&f);
+}
+
+/* The method's name parses back to it and is what isosurf_method_name says. */
+static inline void check_method_name(isosurf_method method, const char *name)
+{
+    isosurf_method parsed = ISOSURF_METHOD_DEFAULT;
+    CHECK_MSG(isosurf_method_parse(name, &parsed) && parsed == method, "parse '%s'", name);
+    CHECK_MSG(strcmp(isosurf_method_name(method), name) == 0, "name of '%s'", name);
 }
 
 #endif /* ISOSURF_EXTRACT_UTIL_H */

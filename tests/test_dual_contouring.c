@@ -11,7 +11,6 @@
  */
 #include "extract_util.h"
 #include "qef.h"
-#include "test_alloc.h"
 
 static const double box_c[3] = {0.0123, -0.0217, 0.0311};
 static const double box_h[3] = {0.4571, 0.5523, 0.4933};
@@ -343,16 +342,7 @@ static void check_nonmanifold_where_expected(void)
 /* A random f32 volume with anisotropic spacing and an offset origin. */
 static isosurf_volume_data random_volume(uint64_t seed)
 {
-    isosurf_volume_data r;
-    isosurf_error err;
-    CHECK_OK(isosurf_volume_data_alloc(&r, ISOSURF_F32, 37, 29, 45, NULL, &err), &err);
-    float *d = r.data;
-    for (size_t q = 0; q < 37 * 29 * 45; q++)
-        d[q] = (float)(rng_next(&seed) % 2001) / 1000.0f - 1.0f;
-    r.view.spacing[0] = 0.5;
-    r.view.spacing[2] = 2.0;
-    r.view.origin[1] = -3.0;
-    return r;
+    return random_volume_f32(&seed);
 }
 
 /* The same bytes for 1 to 4 threads: sampled and exact Hermite data,
@@ -563,9 +553,7 @@ static void check_flags_translation_nan(void)
     isosurf_mesh m;
     isosurf_mesh_report r = mesh_and_check(&mb.view, 0.5, &o, &m);
     CHECK(r.boundary_edges == 0 && r.oriented && m.triangle_count > 0);
-    size_t bad = 0;
-    for (size_t q = 0; q < 3 * m.vertex_count; q++)
-        bad += !isfinite(m.positions[q]) || !isfinite(m.normals[q]);
+    size_t bad = nonfinite_values(&m);
     CHECK_MSG(bad == 0, "%zu non-finite coordinates", bad);
     isosurf_mesh_free(&m);
     isosurf_volume_data_free(&mb);
@@ -602,27 +590,10 @@ static void check_errors(void)
     CHECK(meshes_identical(&ref, &m));
     isosurf_mesh_free(&m);
     isosurf_mesh_free(&ref);
-    CHECK(strcmp(isosurf_method_name(ISOSURF_METHOD_DC), "dc") == 0);
-    isosurf_method parsed;
-    CHECK(isosurf_method_parse("dc", &parsed) && parsed == ISOSURF_METHOD_DC);
-
-    int succeeded = 0;
-    for (long budget = 0; budget < 200 && !succeeded; budget++) {
-        test_alloc c = {.budget = budget};
-        isosurf_allocator a = test_alloc_allocator(&c);
-        isosurf_extract_options oa = {.method = ISOSURF_METHOD_DC, .threads = 2, .allocator = &a};
-        isosurf_status st = isosurf_extract(&f.view, 0.0, &oa, &m, &err);
-        if (st == ISOSURF_OK) {
-            succeeded = 1;
-            CHECK(m.triangle_count > 0);
-            isosurf_mesh_free(&m);
-        } else {
-            CHECK_MSG(st == ISOSURF_ERR_NO_MEMORY, "budget %ld: %s", budget, err.message);
-            CHECK(m.positions == NULL);
-        }
-        CHECK_MSG(c.live == 0, "budget %ld: %ld allocations leaked", budget, c.live);
-    }
-    CHECK(succeeded);
+    check_method_name(ISOSURF_METHOD_DC, "dc");
+    check_extract_allocation_failures(&f.view, 0.0,
+                                      &(isosurf_extract_options){.method = ISOSURF_METHOD_DC},
+                                      "dc");
     isosurf_volume_data_free(&f);
 }
 

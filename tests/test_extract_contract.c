@@ -7,7 +7,6 @@
  */
 #include "extract_util.h"
 #include "sample_store.h"
-#include "test_alloc.h"
 
 #include <stdint.h>
 
@@ -250,10 +249,7 @@ static void check_nan_samples(void)
     isosurf_mesh m;
     isosurf_mesh_report r = mesh_and_check(&f.view, 0.5, NULL, &m);
     CHECK_CLOSED_MANIFOLD(r, "metaballs with NaN and Inf");
-    int finite = 1;
-    for (size_t q = 0; q < 3 * m.vertex_count; q++)
-        finite &= isfinite(m.positions[q]) && isfinite(m.normals[q]);
-    CHECK(finite);
+    CHECK(nonfinite_values(&m) == 0);
     isosurf_mesh_free(&m);
     isosurf_volume_data_free(&f);
 }
@@ -318,45 +314,8 @@ static void check_empty_and_errors(void)
 static void check_allocation_failures(void)
 {
     isosurf_volume_data f = make_field(ISOSURF_FIELD_SPHERE, 24, 0);
-    int succeeded = 0;
-    for (long budget = 0; budget < 200 && !succeeded; budget++) {
-        test_alloc c = {.budget = budget};
-        isosurf_allocator a = test_alloc_allocator(&c);
-        isosurf_extract_options o = {.threads = 2, .allocator = &a, .method = test_method};
-        isosurf_mesh m;
-        isosurf_error err;
-        isosurf_status st = isosurf_extract(&f.view, 0.0, &o, &m, &err);
-        if (st == ISOSURF_OK) {
-            succeeded = 1;
-            CHECK(m.triangle_count > 0);
-            isosurf_mesh_free(&m);
-        } else {
-            CHECK_MSG(st == ISOSURF_ERR_NO_MEMORY, "budget %ld: %s", budget, err.message);
-            CHECK(m.positions == NULL);
-        }
-        CHECK_MSG(c.live == 0, "budget %ld: %ld allocations leaked", budget, c.live);
-    }
-    CHECK(succeeded);
-    isosurf_volume_data_free(&f);
-}
-
-static int cancel_at_half(void *user, double fraction)
-{
-    int *calls = user;
-    ++*calls;
-    return fraction >= 0.5;
-}
-
-static void check_cancel(void)
-{
-    isosurf_volume_data f = make_field(ISOSURF_FIELD_SPHERE, 64, 0);
-    int calls = 0;
-    isosurf_extract_options o = {.threads = 1, .progress = cancel_at_half, .progress_user = &calls,
-                                 .method = test_method};
-    isosurf_mesh m;
-    isosurf_error err;
-    CHECK(isosurf_extract(&f.view, 0.0, &o, &m, &err) == ISOSURF_ERR_CANCELLED);
-    CHECK(calls > 0 && m.positions == NULL);
+    isosurf_extract_options o = {.method = test_method};
+    check_extract_allocation_failures(&f.view, 0.0, &o, isosurf_method_name(test_method));
     isosurf_volume_data_free(&f);
 }
 
@@ -375,7 +334,7 @@ int main(void)
         check_nan_samples();
         check_empty_and_errors();
         check_allocation_failures();
-        check_cancel();
+        check_extract_cancel(&(isosurf_extract_options){.method = test_method}, 64);
     }
     return test_finish("test_extract_contract");
 }

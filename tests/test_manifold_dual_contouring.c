@@ -297,9 +297,7 @@ static void check_determinism(void)
     check_threads_identical(&p.view, 0.15, &mdc_opts, 4, "mdc padded noise 14");
     isosurf_volume_data_free(&p);
     isosurf_volume_data_free(&f);
-    CHECK(strcmp(isosurf_method_name(ISOSURF_METHOD_MDC), "mdc") == 0);
-    isosurf_method parsed;
-    CHECK(isosurf_method_parse("mdc", &parsed) && parsed == ISOSURF_METHOD_MDC);
+    check_method_name(ISOSURF_METHOD_MDC, "mdc");
 }
 
 int main(void)

@@ -5,7 +5,6 @@
  * thread count, outward normals, and integer volumes at integer levels.
  */
 #include "extract_util.h"
-#include "test_alloc.h"
 
 static const isosurf_extract_options sn_opts = {.method = ISOSURF_METHOD_SN};
 
@@ -45,7 +44,7 @@ static void check_sphere_torus(void)
 {
     static const size_t sizes[] = {24, 32, 48, 64, 96};
     for (int shape = 0; shape < 2; shape++) {
-        double first_area_err = 0, last_area_err = 0, first_vol_err = 0, last_vol_err = 0;
+        shape_errors e = {0};
         for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
             size_t n = sizes[si];
             isosurf_field_kind kind = shape ? ISOSURF_FIELD_TORUS : ISOSURF_FIELD_SPHERE;
@@ -62,50 +61,11 @@ static void check_sphere_torus(void)
             CHECK_MSG(m.vertex_count == cells, "%s: %zu vertices, %zu active cells", what,
                       m.vertex_count, cells);
             CHECK(vertices_in_grid(&m, &f.view));
-            double area, vol;
-            if (!shape) {
-                area = 4 * M_PI * 0.75 * 0.75;
-                vol = 4.0 / 3.0 * M_PI * 0.75 * 0.75 * 0.75;
-            } else {
-                area = 4 * M_PI * M_PI * 0.55 * 0.25;
-                vol = 2 * M_PI * M_PI * 0.55 * 0.25 * 0.25;
-            }
-            double ae = fabs(r.area - area) / area, ve = fabs(r.volume - vol) / vol;
-            printf("%s: V %zu F %zu area err %.4f volume err %.4f\n", what, m.vertex_count,
-                   m.triangle_count, ae, ve);
-            CHECK_MSG(ae < 0.05 && ve < 0.05, "%s: area err %.3g volume err %.3g", what, ae, ve);
-            if (si == 0) {
-                first_area_err = ae;
-                first_vol_err = ve;
-            }
-            last_area_err = ae;
-            last_vol_err = ve;
-
-            /* Normals: unit, and outward (away from the centre for the
-             * sphere; away from the tube's core circle for the torus). */
-            size_t bad = 0;
-            for (size_t p = 0; p < m.vertex_count; p++) {
-                const float *x = m.positions + 3 * p, *nv = m.normals + 3 * p;
-                double len = sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
-                double d[3] = {x[0], x[1], x[2]};
-                if (shape) {
-                    double rho = sqrt(x[0] * x[0] + x[1] * x[1]);
-                    d[0] = x[0] - 0.55 * x[0] / rho;
-                    d[1] = x[1] - 0.55 * x[1] / rho;
-                }
-                double dot = nv[0] * d[0] + nv[1] * d[1] + nv[2] * d[2];
-                bad += fabs(len - 1) > 1e-5 || !(dot > 0);
-            }
-            CHECK_MSG(bad == 0, "%s: %zu bad normals", what, bad);
+            check_shape_mesh(what, shape, &r, &m, si == 0, &e);
             isosurf_mesh_free(&m);
             isosurf_volume_data_free(&f);
         }
-        CHECK_MSG(last_area_err < first_area_err * 0.5 || last_area_err < 1e-3,
-                  "shape %d: area err %.3g at the finest, %.3g at the coarsest", shape,
-                  last_area_err, first_area_err);
-        CHECK_MSG(last_vol_err < first_vol_err * 0.5 || last_vol_err < 1e-3,
-                  "shape %d: volume err %.3g at the finest, %.3g at the coarsest", shape,
-                  last_vol_err, first_vol_err);
+        check_shape_convergence(shape, &e);
     }
 }
 
@@ -225,16 +185,8 @@ static void check_determinism(void)
     check_threads_identical(&thin, 0.0, &sn_opts, 4, "gyroid 64x64x21");
     isosurf_volume_data_free(&g);
 
-    isosurf_volume_data r;
-    isosurf_error err;
-    CHECK_OK(isosurf_volume_data_alloc(&r, ISOSURF_F32, 37, 29, 45, NULL, &err), &err);
     uint64_t s = 99;
-    float *d = r.data;
-    for (size_t q = 0; q < 37 * 29 * 45; q++)
-        d[q] = (float)(rng_next(&s) % 2001) / 1000.0f - 1.0f;
-    r.view.spacing[0] = 0.5;
-    r.view.spacing[2] = 2.0;
-    r.view.origin[1] = -3.0;
+    isosurf_volume_data r = random_volume_f32(&s);
     check_threads_identical(&r.view, 0.1, &sn_opts, 4, "random f32");
     isosurf_volume_data_free(&r);
 }
@@ -334,9 +286,7 @@ static void check_nan_samples(void)
     isosurf_mesh_report r = mesh_and_check(&f.view, 0.5, &sn_opts, &m);
     CHECK(r.boundary_edges == 0 && r.oriented && r.degenerate_triangles == 0 &&
           r.unreferenced_vertices == 0 && m.triangle_count > 0);
-    size_t bad = 0;
-    for (size_t q = 0; q < 3 * m.vertex_count; q++)
-        bad += !isfinite(m.positions[q]) || !isfinite(m.normals[q]);
+    size_t bad = nonfinite_values(&m);
     CHECK_MSG(bad == 0, "%zu non-finite coordinates", bad);
     isosurf_mesh_free(&m);
     isosurf_volume_data_free(&f);
@@ -446,79 +396,20 @@ static void check_relax(void)
     isosurf_volume_data_free(&g);
 }
 
+/* The relaxation's own allocations fail cleanly too. */
 static void check_allocation_failures(void)
 {
     isosurf_volume_data f = make_field(ISOSURF_FIELD_SPHERE, 24, 0);
-    int succeeded = 0;
-    for (long budget = 0; budget < 200 && !succeeded; budget++) {
-        test_alloc c = {.budget = budget};
-        isosurf_allocator a = test_alloc_allocator(&c);
-        isosurf_extract_options o = {.method = ISOSURF_METHOD_SN, .threads = 2, .allocator = &a};
-        isosurf_mesh m;
-        isosurf_error err;
-        isosurf_status st = isosurf_extract(&f.view, 0.0, &o, &m, &err);
-        if (st == ISOSURF_OK) {
-            succeeded = 1;
-            CHECK(m.triangle_count > 0);
-            isosurf_mesh_free(&m);
-        } else {
-            CHECK_MSG(st == ISOSURF_ERR_NO_MEMORY, "budget %ld: %s", budget, err.message);
-            CHECK(m.positions == NULL);
-        }
-        CHECK_MSG(c.live == 0, "budget %ld: %ld allocations leaked", budget, c.live);
-    }
-    CHECK(succeeded);
-    /* The relaxation's own allocations fail cleanly too. */
-    succeeded = 0;
-    for (long budget = 0; budget < 200 && !succeeded; budget++) {
-        test_alloc c = {.budget = budget};
-        isosurf_allocator a = test_alloc_allocator(&c);
-        isosurf_extract_options o = {.method = ISOSURF_METHOD_SN, .threads = 2, .allocator = &a,
-                                     .relax_iterations = 2};
-        isosurf_mesh m;
-        isosurf_error err;
-        isosurf_status st = isosurf_extract(&f.view, 0.0, &o, &m, &err);
-        if (st == ISOSURF_OK) {
-            succeeded = 1;
-            isosurf_mesh_free(&m);
-        } else {
-            CHECK_MSG(st == ISOSURF_ERR_NO_MEMORY, "relax budget %ld: %s", budget, err.message);
-            CHECK(m.positions == NULL && m.vertex_count == 0);
-        }
-        CHECK_MSG(c.live == 0, "relax budget %ld: %ld allocations leaked", budget, c.live);
-    }
-    CHECK(succeeded);
+    check_extract_allocation_failures(&f.view, 0.0, &sn_opts, "sn");
+    isosurf_extract_options relax = sn_opts;
+    relax.relax_iterations = 2;
+    check_extract_allocation_failures(&f.view, 0.0, &relax, "sn relax");
     isosurf_volume_data_free(&f);
-}
-
-static int cancel_at_half(void *user, double fraction)
-{
-    (void)user;
-    return fraction >= 0.5;
-}
-
-static void check_cancel(void)
-{
-    isosurf_volume_data f = make_field(ISOSURF_FIELD_SPHERE, 48, 0);
-    isosurf_extract_options o = {.method = ISOSURF_METHOD_SN, .threads = 1,
-                                 .progress = cancel_at_half};
-    isosurf_mesh m;
-    isosurf_error err;
-    CHECK(isosurf_extract(&f.view, 0.0, &o, &m, &err) == ISOSURF_ERR_CANCELLED);
-    CHECK(m.positions == NULL);
-    isosurf_volume_data_free(&f);
-}
-
-static void check_names(void)
-{
-    isosurf_method m = ISOSURF_METHOD_DEFAULT;
-    CHECK(isosurf_method_parse("sn", &m) && m == ISOSURF_METHOD_SN);
-    CHECK(strcmp(isosurf_method_name(ISOSURF_METHOD_SN), "sn") == 0);
 }
 
 int main(void)
 {
-    check_names();
+    check_method_name(ISOSURF_METHOD_SN, "sn");
     check_sphere_torus();
     check_flags();
     check_gyroid_noise();
@@ -528,6 +419,6 @@ int main(void)
     check_nan_samples();
     check_relax();
     check_allocation_failures();
-    check_cancel();
+    check_extract_cancel(&sn_opts, 48);
     return test_finish("test_surface_nets");
 }
