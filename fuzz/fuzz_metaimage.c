@@ -11,33 +11,20 @@
  */
 #include "fuzz_util.h"
 
-static void write_detached_data(void)
-{
-    static int done;
-    if (done)
-        return;
-    unsigned char ramp[4096];
-    for (size_t i = 0; i < sizeof ramp; i++)
-        ramp[i] = (unsigned char)(i * 5 + (i >> 8));
-    char path[512];
-    fuzz_write_file(fuzz_path(path, "data.raw"), ramp, sizeof ramp);
-    fuzz_write_with_zlib(fuzz_path(path, "data.zraw"), NULL, 0, ramp, sizeof ramp);
-    done = 1;
-}
-
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    if (size < 1)
+    unsigned mode;
+    const uint8_t *rest;
+    size_t n;
+    if (!fuzz_split_mode(data, size, 4, &mode, &rest, &n))
         return 0;
-    const uint8_t *rest = data + 1;
-    size_t n = size - 1;
     char path[512];
-    switch (data[0] % 4) {
+    switch (mode) {
     case 0:
         fuzz_write_file(fuzz_path(path, "input.mha"), rest, n);
         break;
     case 1:
-        write_detached_data();
+        fuzz_write_detached_ramp("data.raw", "data.zraw", 5, 0);
         fuzz_write_file(fuzz_path(path, "input.mhd"), rest, n);
         break;
     case 2: {

@@ -9,12 +9,13 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    if (size < 1)
+    unsigned mode;
+    const uint8_t *rest;
+    size_t n;
+    if (!fuzz_split_mode(data, size, 4, &mode, &rest, &n))
         return 0;
-    const uint8_t *rest = data + 1;
-    size_t n = size - 1;
     char path[512];
-    switch (data[0] % 4) {
+    switch (mode) {
     case 0:
         fuzz_write_file(fuzz_path(path, "input.nii"), rest, n);
         break;

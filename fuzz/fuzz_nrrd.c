@@ -10,55 +10,20 @@
  */
 #include "fuzz_util.h"
 
-static void write_detached_data(void)
-{
-    static int done;
-    if (done)
-        return;
-    unsigned char ramp[4096];
-    for (size_t i = 0; i < sizeof ramp; i++)
-        ramp[i] = (unsigned char)(i * 7 + (i >> 8));
-    char path[512];
-    fuzz_write_file(fuzz_path(path, "data.raw"), ramp, sizeof ramp);
-    fuzz_write_gzip(fuzz_path(path, "data.raw.gz"), ramp, sizeof ramp);
-    done = 1;
-}
-
-/* Header bytes, then a gzip member of `payload`, into one file. */
-static void write_attached_gzip(const char *path, const uint8_t *head, size_t head_size,
-                                const uint8_t *payload, size_t payload_size)
-{
-    char gz_path[512];
-    fuzz_write_gzip(fuzz_path(gz_path, "payload.gz"), payload, payload_size);
-    FILE *in = fopen(gz_path, "rb");
-    FILE *out = fopen(path, "wb");
-    if (!in || !out)
-        abort();
-    if (head_size && fwrite(head, 1, head_size, out) != head_size)
-        abort();
-    unsigned char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, in)) > 0)
-        if (fwrite(buf, 1, n, out) != n)
-            abort();
-    fclose(in);
-    if (fclose(out) != 0)
-        abort();
-}
-
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    if (size < 1)
+    unsigned mode;
+    const uint8_t *rest;
+    size_t n;
+    if (!fuzz_split_mode(data, size, 3, &mode, &rest, &n))
         return 0;
-    const uint8_t *rest = data + 1;
-    size_t n = size - 1;
     char path[512];
-    switch (data[0] % 3) {
+    switch (mode) {
     case 0:
         fuzz_write_file(fuzz_path(path, "input.nrrd"), rest, n);
         break;
     case 1:
-        write_detached_data();
+        fuzz_write_detached_ramp("data.raw", "data.raw.gz", 7, 1);
         fuzz_write_file(fuzz_path(path, "input.nhdr"), rest, n);
         break;
     default: {
@@ -66,7 +31,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         while (head + 1 < n && !(rest[head] == '\n' && rest[head + 1] == '\n'))
             head++;
         head = head + 2 <= n ? head + 2 : n;
-        write_attached_gzip(fuzz_path(path, "input.nrrd"), rest, head, rest + head, n - head);
+        fuzz_write_with_gzip(fuzz_path(path, "input.nrrd"), rest, head, rest + head, n - head);
         break;
     }
     }

@@ -100,6 +100,63 @@ static inline void fuzz_write_with_zlib(const char *path, const void *head, size
     free(z);
 }
 
+/* Writes head[0..head_n) and then one gzip member of payload into one file
+ * (formats whose header is followed by gzipped samples). */
+static inline void fuzz_write_with_gzip(const char *path, const void *head, size_t head_n,
+                                        const void *payload, size_t payload_n)
+{
+    char gz_path[512];
+    fuzz_write_gzip(fuzz_path(gz_path, "payload.gz"), payload, payload_n);
+    FILE *in = fopen(gz_path, "rb");
+    FILE *out = fopen(path, "wb");
+    if (!in || !out)
+        abort();
+    if (head_n && fwrite(head, 1, head_n, out) != head_n)
+        abort();
+    unsigned char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, in)) > 0)
+        if (fwrite(buf, 1, n, out) != n)
+            abort();
+    fclose(in);
+    if (fclose(out) != 0)
+        abort();
+}
+
+/* The detached data files a fuzzed header may name, written once per
+ * process: `plain` holds a fixed ramp of 4096 bytes (i * step + (i >> 8)),
+ * `packed` the same ramp gzipped (gzip = 1) or as a zlib stream. */
+static inline void fuzz_write_detached_ramp(const char *plain, const char *packed, unsigned step,
+                                            int gzip)
+{
+    static int done;
+    if (done)
+        return;
+    unsigned char ramp[4096];
+    for (size_t i = 0; i < sizeof ramp; i++)
+        ramp[i] = (unsigned char)(i * step + (i >> 8));
+    char path[512];
+    fuzz_write_file(fuzz_path(path, plain), ramp, sizeof ramp);
+    if (gzip)
+        fuzz_write_gzip(fuzz_path(path, packed), ramp, sizeof ramp);
+    else
+        fuzz_write_with_zlib(fuzz_path(path, packed), NULL, 0, ramp, sizeof ramp);
+    done = 1;
+}
+
+/* Splits a target's input into its mode (the first byte modulo `modes`) and
+ * the rest. Returns 0 for an empty input (nothing to run). */
+static inline int fuzz_split_mode(const uint8_t *data, size_t size, unsigned modes,
+                                  unsigned *mode, const uint8_t **rest, size_t *n)
+{
+    if (size < 1)
+        return 0;
+    *mode = data[0] % modes;
+    *rest = data + 1;
+    *n = size - 1;
+    return 1;
+}
+
 /* Offset just after the first line of data[0..n) that contains `word`
  * (n when none does). */
 static inline size_t fuzz_after_line_with(const uint8_t *data, size_t n, const char *word)
@@ -162,6 +219,22 @@ static inline void fuzz_read_volume(const char *path, const isosurf_read_options
         fuzz_check_error(st, &err, allow_invalid);
         FUZZ_ASSERT(v.data == NULL, "failed read left data");
     }
+}
+
+/* The target of a one-file format: the first byte's low bit picks whether the
+ * rest is written as `name` or with no extension (the reader must sniff the
+ * format), then it is read back. */
+static inline int fuzz_read_named_or_sniffed(const uint8_t *data, size_t size, const char *name)
+{
+    unsigned mode;
+    const uint8_t *rest;
+    size_t n;
+    if (!fuzz_split_mode(data, size, 2, &mode, &rest, &n))
+        return 0;
+    char path[512];
+    fuzz_write_file(fuzz_path(path, mode ? "input" : name), rest, n);
+    fuzz_read_volume(path, NULL, 0);
+    return 0;
 }
 
 #endif /* ISOSURF_FUZZ_UTIL_H */

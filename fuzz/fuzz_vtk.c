@@ -7,10 +7,5 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    if (size < 1)
-        return 0;
-    char path[512];
-    fuzz_write_file(fuzz_path(path, data[0] % 2 ? "input" : "input.vtk"), data + 1, size - 1);
-    fuzz_read_volume(path, NULL, 0);
-    return 0;
+    return fuzz_read_named_or_sniffed(data, size, "input.vtk");
 }
