@@ -22,6 +22,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "../tests/field_callback.h"
 #include "hausdorff.h"
 #include "isosurf.h"
 
@@ -36,19 +37,6 @@ static void die(const char *what, const isosurf_error *err)
 {
     fprintf(stderr, "bench_adaptive: %s: %s\n", what, err->message);
     exit(1);
-}
-
-typedef struct exact_user {
-    isosurf_field_kind kind;
-} exact_user;
-
-static double exact_field(void *user, const double p[3], double g[3])
-{
-    const exact_user *u = user;
-    double f;
-    if (isosurf_field_eval(u->kind, 0, p, &f, g, NULL) != ISOSURF_OK)
-        return NAN;
-    return f;
 }
 
 /* Best wall time of `runs` extractions; the last mesh kept in *out. */
@@ -126,7 +114,7 @@ int main(int argc, char **argv)
         if (isosurf_field_generate(kind, n, 0, &v, NULL, &err))
             die("field", &err);
         double level = isosurf_field_get_info(kind)->level, h = v.view.spacing[0];
-        exact_user user = {kind};
+        field_user user = {kind};
         isosurf_extract_options o = {.method = ISOSURF_METHOD_DC, .threads = threads};
         if (kind == ISOSURF_FIELD_BOX || kind == ISOSURF_FIELD_CSG) {
             o.field = exact_field;

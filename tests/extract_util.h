@@ -8,6 +8,7 @@
 #ifndef ISOSURF_EXTRACT_UTIL_H
 #define ISOSURF_EXTRACT_UTIL_H
 
+#include "field_callback.h"
 #include "test_alloc.h"
 #include "test_util.h"
 

@@ -17,19 +17,6 @@
  */
 #include "extract_util.h"
 
-typedef struct field_user {
-    isosurf_field_kind kind;
-} field_user;
-
-static double exact_field(void *user, const double p[3], double g[3])
-{
-    const field_user *u = user;
-    double f;
-    if (isosurf_field_eval(u->kind, 0, p, &f, g, NULL) != ISOSURF_OK)
-        return NAN;
-    return f;
-}
-
 static isosurf_extract_options dc_opts(field_user *u, double tol, int threads)
 {
     isosurf_extract_options o = {.method = ISOSURF_METHOD_DC, .threads = threads};

@@ -15,20 +15,6 @@
 static const double box_c[3] = {0.0123, -0.0217, 0.0311};
 static const double box_h[3] = {0.4571, 0.5523, 0.4933};
 
-typedef struct field_user {
-    isosurf_field_kind kind;
-} field_user;
-
-/* isosurf_field_eval as an extraction callback. */
-static double exact_field(void *user, const double p[3], double g[3])
-{
-    const field_user *u = user;
-    double f;
-    if (isosurf_field_eval(u->kind, 0, p, &f, g, NULL) != ISOSURF_OK)
-        return NAN;
-    return f;
-}
-
 /* dc options with (exact) or without the exact field. */
 static isosurf_extract_options dc_opts(field_user *u)
 {
