@@ -353,6 +353,69 @@ static inline void check_extract_cancel(const isosurf_extract_options *base, siz
     isosurf_volume_data_free(&f);
 }
 
+/* With *base plus ISOSURF_EXTRACT_NO_NORMALS, v at `level` gives the mesh
+ * `with` (extracted with *base) without normals: the same positions and
+ * triangles, normals NULL. */
+static inline void check_no_normals_same(const isosurf_volume *v, double level,
+                                         const isosurf_extract_options *base,
+                                         const isosurf_mesh *with)
+{
+    isosurf_extract_options o = *base;
+    o.flags |= ISOSURF_EXTRACT_NO_NORMALS;
+    isosurf_mesh b;
+    mesh_and_check(v, level, &o, &b);
+    CHECK(b.normals == NULL && b.vertex_count == with->vertex_count);
+    CHECK(memcmp(with->positions, b.positions, 3 * sizeof(float) * with->vertex_count) == 0);
+    CHECK(memcmp(with->indices, b.indices, 3 * sizeof(uint32_t) * with->triangle_count) == 0);
+    isosurf_mesh_free(&b);
+}
+
+/* A negative value_scale swaps the sides of the closed surface of v: a
+ * closed mesh of negative volume. */
+static inline void check_negative_scale(const isosurf_volume *v, double level,
+                                        const isosurf_extract_options *o)
+{
+    isosurf_volume neg = *v;
+    neg.value_scale = -1.0;
+    isosurf_mesh b;
+    isosurf_mesh_report r = mesh_and_check(&neg, level, o, &b);
+    CHECK(r.volume < 0 && r.closed);
+    isosurf_mesh_free(&b);
+}
+
+/* Moving v's origin by a fixed shift moves every vertex of `at_origin` (v's
+ * mesh at `level` with *o) by the shift, within 2e-5, and changes no index. */
+static inline void check_translation_of(const isosurf_volume *v, double level,
+                                        const isosurf_extract_options *o,
+                                        const isosurf_mesh *at_origin)
+{
+    const isosurf_mesh *a = at_origin;
+    isosurf_volume moved = *v;
+    const double shift[3] = {100.5, -20.25, 3.0};
+    for (int d = 0; d < 3; d++)
+        moved.origin[d] = v->origin[d] + shift[d];
+    isosurf_mesh b;
+    mesh_and_check(&moved, level, o, &b);
+    CHECK(a->vertex_count == b.vertex_count && a->triangle_count == b.triangle_count);
+    CHECK(memcmp(a->indices, b.indices, a->triangle_count * 3 * sizeof(uint32_t)) == 0);
+    double worst = 0;
+    for (size_t q = 0; q < 3 * a->vertex_count; q++)
+        worst = fmax(worst, fabs(b.positions[q] - (a->positions[q] + shift[q % 3])));
+    CHECK_MSG(worst < 2e-5, "translated vertices off by %g", worst);
+    isosurf_mesh_free(&b);
+}
+
+/* One layer of samples (no cell) gives an empty mesh. */
+static inline void check_flat_empty(const isosurf_volume *v, const isosurf_extract_options *o)
+{
+    isosurf_volume flat = *v;
+    flat.dims[2] = 1;
+    isosurf_mesh b;
+    mesh_and_check(&flat, 0.0, o, &b);
+    CHECK(b.vertex_count == 0 && b.triangle_count == 0);
+    isosurf_mesh_free(&b);
+}
+
 /* The method's name parses back to it and is what isosurf_method_name says. */
 static inline void check_method_name(isosurf_method method, const char *name)
 {

@@ -508,27 +508,10 @@ static void check_flags_translation_nan(void)
         CHECK(rb.closed && rb.oriented && ra.closed);
         CHECK_NEAR(rb.volume, -ra.volume, 1e-3 * ra.volume);
         isosurf_mesh_free(&b);
-        o.flags = ISOSURF_EXTRACT_NO_NORMALS;
-        mesh_and_check(&f.view, 0.0, &o, &b);
-        CHECK(b.normals == NULL && b.vertex_count == a.vertex_count);
-        CHECK(memcmp(a.positions, b.positions, 3 * sizeof(float) * a.vertex_count) == 0);
-        CHECK(memcmp(a.indices, b.indices, 3 * sizeof(uint32_t) * a.triangle_count) == 0);
-        isosurf_mesh_free(&b);
-        if (!exact) { /* the exact field is fixed in space: no translation */
-            isosurf_volume moved = f.view;
-            const double shift[3] = {100.5, -20.25, 3.0};
-            for (int d = 0; d < 3; d++)
-                moved.origin[d] += shift[d];
-            o.flags = 0;
-            mesh_and_check(&moved, 0.0, &o, &b);
-            CHECK(b.triangle_count == a.triangle_count &&
-                  memcmp(a.indices, b.indices, 3 * sizeof(uint32_t) * a.triangle_count) == 0);
-            double worst = 0;
-            for (size_t v = 0; v < 3 * a.vertex_count; v++)
-                worst = fmax(worst, fabs(b.positions[v] - (a.positions[v] + shift[v % 3])));
-            CHECK_MSG(worst < 2e-5, "translated vertices off by %g", worst);
-            isosurf_mesh_free(&b);
-        }
+        o.flags = 0;
+        check_no_normals_same(&f.view, 0.0, &o, &a);
+        if (!exact) /* the exact field is fixed in space: no translation */
+            check_translation_of(&f.view, 0.0, &o, &a);
         isosurf_mesh_free(&a);
     }
     isosurf_volume_data_free(&f);

@@ -123,26 +123,11 @@ static void check_flags(void)
     CHECK(flipped == 3 * a.vertex_count);
     isosurf_mesh_free(&b);
 
-    isosurf_volume neg = f.view;
-    neg.value_scale = -1.0;
-    o.flags = 0;
-    rb = mesh_and_check(&neg, 0.0, &o, &b);
-    CHECK(rb.volume < 0 && rb.closed);
-    isosurf_mesh_free(&b);
-
-    o.flags = ISOSURF_EXTRACT_NO_NORMALS;
-    mesh_and_check(&f.view, 0.0, &o, &b);
-    CHECK(b.normals == NULL && b.vertex_count == a.vertex_count);
-    CHECK(memcmp(a.positions, b.positions, 3 * sizeof(float) * a.vertex_count) == 0);
-    CHECK(memcmp(a.indices, b.indices, 3 * sizeof(uint32_t) * a.triangle_count) == 0);
-    isosurf_mesh_free(&b);
+    check_negative_scale(&f.view, 0.0, &mt_opts);
+    check_no_normals_same(&f.view, 0.0, &mt_opts, &a);
     isosurf_mesh_free(&a);
 
-    isosurf_volume flat = f.view;
-    flat.dims[2] = 1;
-    mesh_and_check(&flat, 0.0, &mt_opts, &b);
-    CHECK(b.vertex_count == 0 && b.triangle_count == 0);
-    isosurf_mesh_free(&b);
+    check_flat_empty(&f.view, &mt_opts);
     for (int corner = 0; corner < 8; corner++) {
         float cube[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
         cube[corner] = 1;

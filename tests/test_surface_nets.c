@@ -84,27 +84,12 @@ static void check_flags(void)
     CHECK(b.vertex_count == active_cells(&f.view, 0.0, 1));
     isosurf_mesh_free(&b);
 
-    isosurf_volume neg = f.view;
-    neg.value_scale = -1.0;
-    o.flags = 0;
-    rb = mesh_and_check(&neg, 0.0, &o, &b);
-    CHECK(rb.volume < 0 && rb.closed);
-    isosurf_mesh_free(&b);
-
-    o.flags = ISOSURF_EXTRACT_NO_NORMALS;
-    mesh_and_check(&f.view, 0.0, &o, &b);
-    CHECK(b.normals == NULL && b.vertex_count == a.vertex_count);
-    CHECK(memcmp(a.positions, b.positions, 3 * sizeof(float) * a.vertex_count) == 0);
-    CHECK(memcmp(a.indices, b.indices, 3 * sizeof(uint32_t) * a.triangle_count) == 0);
-    isosurf_mesh_free(&b);
+    check_negative_scale(&f.view, 0.0, &sn_opts);
+    check_no_normals_same(&f.view, 0.0, &sn_opts, &a);
     isosurf_mesh_free(&a);
 
     /* Too few samples for a cell, or for a quad. */
-    isosurf_volume flat = f.view;
-    flat.dims[2] = 1;
-    mesh_and_check(&flat, 0.0, &sn_opts, &b);
-    CHECK(b.vertex_count == 0 && b.triangle_count == 0);
-    isosurf_mesh_free(&b);
+    check_flat_empty(&f.view, &sn_opts);
     float cube[8] = {1, -1, -1, -1, -1, -1, -1, -1};
     isosurf_volume tiny;
     isosurf_volume_init(&tiny, cube, ISOSURF_F32, 2, 2, 2);
@@ -255,24 +240,10 @@ static void check_integer(void)
 static void check_translation(void)
 {
     isosurf_volume_data f = make_field(ISOSURF_FIELD_TORUS, 41, 0);
-    isosurf_mesh a, b;
+    isosurf_mesh a;
     mesh_and_check(&f.view, 0.0, &sn_opts, &a);
-    isosurf_volume moved = f.view;
-    const double shift[3] = {100.5, -20.25, 3.0};
-    for (int d = 0; d < 3; d++)
-        moved.origin[d] = f.view.origin[d] + shift[d];
-    mesh_and_check(&moved, 0.0, &sn_opts, &b);
-    CHECK(a.vertex_count == b.vertex_count && a.triangle_count == b.triangle_count);
-    CHECK(memcmp(a.indices, b.indices, a.triangle_count * 3 * sizeof(uint32_t)) == 0);
-    double worst = 0;
-    for (size_t v = 0; v < a.vertex_count; v++)
-        for (int d = 0; d < 3; d++) {
-            double e = fabs(b.positions[3 * v + d] - (a.positions[3 * v + d] + shift[d]));
-            worst = e > worst ? e : worst;
-        }
-    CHECK_MSG(worst < 2e-5, "translated vertices off by %g", worst);
+    check_translation_of(&f.view, 0.0, &sn_opts, &a);
     isosurf_mesh_free(&a);
-    isosurf_mesh_free(&b);
     isosurf_volume_data_free(&f);
 }
 
