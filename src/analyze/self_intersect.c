@@ -131,6 +131,20 @@ static size_t cell_index(const si_grid *gr, size_t i, size_t j, size_t k)
 
 /* Counting sort of (triangle, cell) entries; entries counted in 64 bits and
  * rejected past 2^32 - 1. */
+/* The cells r[0..2] to r[3..5] (inclusive) that triangle box b covers;
+ * 0 for an empty box (a degenerate triangle, or one with a non-finite
+ * corner, which takes part in no test). */
+static int box_cells(const si_grid *gr, const float *b, size_t r[6])
+{
+    if (box_empty(b))
+        return 0;
+    for (int a = 0; a < 3; a++) {
+        r[a] = cell_coord(gr, a, b[a]);
+        r[3 + a] = cell_coord(gr, a, b[3 + a]);
+    }
+    return 1;
+}
+
 static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_grid *gr,
                                 const isosurf_allocator *al, isosurf_error *err)
 {
@@ -140,13 +154,8 @@ static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_g
                       "self-intersections: cannot allocate a grid of %zu cells", cells);
     size_t r[6];
     for (size_t t = 0; t < m; t++) {
-        const float *b = box + 6 * t;
-        if (box_empty(b))
+        if (!box_cells(gr, box + 6 * t, r))
             continue;
-        for (int a = 0; a < 3; a++) {
-            r[a] = cell_coord(gr, a, b[a]);
-            r[3 + a] = cell_coord(gr, a, b[3 + a]);
-        }
         for (size_t k = r[2]; k <= r[5]; k++)
             for (size_t j = r[1]; j <= r[4]; j++)
                 for (size_t i = r[0]; i <= r[3]; i++)
@@ -171,13 +180,8 @@ static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_g
     for (size_t c = 0; c <= cells; c++)
         gr->offsets[c] = (uint32_t)count[c];
     for (size_t t = 0; t < m; t++) {
-        const float *b = box + 6 * t;
-        if (box_empty(b))
+        if (!box_cells(gr, box + 6 * t, r))
             continue;
-        for (int a = 0; a < 3; a++) {
-            r[a] = cell_coord(gr, a, b[a]);
-            r[3 + a] = cell_coord(gr, a, b[3 + a]);
-        }
         for (size_t k = r[2]; k <= r[5]; k++)
             for (size_t j = r[1]; j <= r[4]; j++)
                 for (size_t i = r[0]; i <= r[3]; i++)
