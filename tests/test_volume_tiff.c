@@ -10,6 +10,7 @@
  * a file that is not a TIFF, no files; libtiff loaded by the library on its
  * first TIFF read, not before. Skipped in builds without libtiff.
  */
+#include "sample_store.h"
 #include "test_bytes.h"
 #include "test_util.h"
 
@@ -95,43 +96,19 @@ static unsigned char *ramp(isosurf_dtype t, size_t n)
     size_t size = isosurf_dtype_size(t);
     unsigned char *p = malloc(n * size);
     for (size_t i = 0; i < n; i++) {
-        union {
-            uint8_t u8;
-            int8_t i8;
-            uint16_t u16;
-            int16_t i16;
-            uint32_t u32;
-            int32_t i32;
-            float f;
-            double d;
-        } u;
+        /* Each value is exact in a double and in range for its type. */
+        double v = 0;
         switch (t) {
-        case ISOSURF_U8:
-            u.u8 = (uint8_t)(i * 7);
-            break;
-        case ISOSURF_I8:
-            u.i8 = (int8_t)((int)(i % 251) - 125);
-            break;
-        case ISOSURF_U16:
-            u.u16 = (uint16_t)(i * 61);
-            break;
-        case ISOSURF_I16:
-            u.i16 = (int16_t)((int)(i * 29) - 16000);
-            break;
-        case ISOSURF_U32:
-            u.u32 = (uint32_t)(i * 3000017u);
-            break;
-        case ISOSURF_I32:
-            u.i32 = (int32_t)(i * 1500007) - 2000000000;
-            break;
-        case ISOSURF_F32:
-            u.f = (float)i * 0.125f - 30.0f;
-            break;
-        case ISOSURF_F64:
-            u.d = (double)i * 1e-3 - 0.5 + 1e-14 * (double)i;
-            break;
+        case ISOSURF_U8: v = (uint8_t)(i * 7); break;
+        case ISOSURF_I8: v = (int8_t)((int)(i % 251) - 125); break;
+        case ISOSURF_U16: v = (uint16_t)(i * 61); break;
+        case ISOSURF_I16: v = (int16_t)((int)(i * 29) - 16000); break;
+        case ISOSURF_U32: v = (uint32_t)(i * 3000017u); break;
+        case ISOSURF_I32: v = (int32_t)(i * 1500007) - 2000000000; break;
+        case ISOSURF_F32: v = (float)i * 0.125f - 30.0f; break;
+        case ISOSURF_F64: v = (double)i * 1e-3 - 0.5 + 1e-14 * (double)i; break;
         }
-        memcpy(p + i * size, &u, size);
+        isosurf_store_sample(t, p + i * size, v);
     }
     return p;
 }
