@@ -38,20 +38,6 @@ typedef struct result {
     int ok;
 } result;
 
-static int read_whole(const char *path, unsigned char **data, size_t *size)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return 0;
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    *data = malloc(n > 0 ? (size_t)n : 1);
-    *size = *data && n >= 0 ? fread(*data, 1, (size_t)n, fp) : 0;
-    fclose(fp);
-    return *data && *size == (size_t)n;
-}
-
 static const char *tmp_dir; /* set once before the threads start */
 
 /* Runs job j with files tagged `tag`; the result's meshes are the caller's. */
@@ -78,7 +64,7 @@ static void run_job(const job *j, int tag, result *r, unsigned char **mesh_file,
     ok = ok && isosurf_write_mesh(mfull, &r->mesh, ISOSURF_MESH_FORMAT_AUTO, 0, &err) == ISOSURF_OK;
     ok = ok &&
          isosurf_read_mesh(mfull, ISOSURF_MESH_FORMAT_AUTO, NULL, &r->reread, &err) == ISOSURF_OK;
-    ok = ok && read_whole(mfull, mesh_file, mesh_size);
+    ok = ok && (*mesh_file = test_read_file(mfull, mesh_size)) != NULL;
     if (!ok)
         fprintf(stderr, "job %d: %s\n", tag, err.message);
     r->ok = ok;

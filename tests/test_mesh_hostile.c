@@ -13,23 +13,6 @@
 
 static isosurf_error err_, *err = &err_;
 
-/* A file's bytes, malloc'ed; NULL if it cannot be read. */
-static unsigned char *slurp(const char *path, size_t *n)
-{
-    FILE *fp = fopen(path, "rb");
-    *n = 0;
-    if (!fp)
-        return NULL;
-    fseek(fp, 0, SEEK_END);
-    long size = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    unsigned char *buf = malloc(size > 0 ? (size_t)size : 1);
-    if (buf)
-        *n = fread(buf, 1, (size_t)size, fp);
-    fclose(fp);
-    return buf;
-}
-
 /* No ".name.tmp*" left beside a failed write. */
 static int temp_files_left(const char *name)
 {
@@ -340,7 +323,7 @@ static void test_truncations(const isosurf_mesh *oct)
         const char *path = test_path(samples[s].name);
         CHECK_OK(isosurf_write_mesh(path, oct, samples[s].format, samples[s].flags, err), err);
         size_t n;
-        unsigned char *full = slurp(path, &n);
+        unsigned char *full = test_read_file(path, &n);
         CHECK(full != NULL && n > 0);
         char cut[64];
         snprintf(cut, sizeof cut, "cut_%s", samples[s].name);
@@ -373,7 +356,7 @@ static void test_mutations(void)
     static const char digits[] = "0123456789-9 \n/";
     for (size_t s = 0; s < sizeof samples / sizeof samples[0]; s++) {
         size_t n;
-        unsigned char *full = slurp(test_path(samples[s].name), &n);
+        unsigned char *full = test_read_file(test_path(samples[s].name), &n);
         if (!full)
             continue;
         unsigned char *buf = malloc(n + 8);
@@ -472,7 +455,7 @@ static void test_failed_writes(const isosurf_mesh *oct)
         CHECK_MSG(strstr(err->message, "triangle 5 has index 6 but there are 6 vertices") != NULL,
                   "%s", err->message);
         size_t n;
-        unsigned char *got = slurp(path, &n);
+        unsigned char *got = test_read_file(path, &n);
         CHECK(got && n == sizeof keep - 1 && memcmp(got, keep, n) == 0);
         free(got);
         CHECK(!temp_files_left(names[i]));

@@ -1,7 +1,7 @@
 /*
  * test_util.h - the few helpers every test program uses: CHECK macros that
- * report file:line and keep going, a temporary folder, writing and sizing
- * files in it, and the exit status.
+ * report file:line and keep going, a temporary folder, writing, reading and
+ * sizing files in it, and the exit status.
  */
 #ifndef ISOSURF_TEST_UTIL_H
 #define ISOSURF_TEST_UTIL_H
@@ -100,6 +100,31 @@ static inline void test_write_file(const char *path, const void *data, size_t n)
         CHECK_MSG(n == 0 || fwrite(data, 1, n, fp) == n, "short write to %s", path);
         fclose(fp);
     }
+}
+
+/* A file's bytes, malloc'ed with a NUL after them (text reads as a string),
+ * and their count in *n; NULL and *n = 0 when the file cannot be read whole.
+ * No CHECK inside, so threads may call it. */
+static inline unsigned char *test_read_file(const char *path, size_t *n)
+{
+    *n = 0;
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return NULL;
+    unsigned char *buf = NULL;
+    long size = fseek(fp, 0, SEEK_END) == 0 ? ftell(fp) : -1;
+    if (size >= 0 && fseek(fp, 0, SEEK_SET) == 0)
+        buf = malloc((size_t)size + 1);
+    if (buf && fread(buf, 1, (size_t)size, fp) != (size_t)size) {
+        free(buf);
+        buf = NULL;
+    }
+    fclose(fp);
+    if (buf) {
+        buf[size] = '\0';
+        *n = (size_t)size;
+    }
+    return buf;
 }
 
 /* A file's size in bytes, (size_t)-1 when it does not exist. */
