@@ -25,7 +25,7 @@
  *   b7      spacing: 1, 0.5, 2.5 or (0.7, 1.3, 0.2)
  */
 #include "fuzz_util.h"
-#include "sample_store.h"
+#include "sample.h"
 
 #include <float.h>
 #include <math.h>

@@ -6,7 +6,7 @@
  * and cancellation.
  */
 #include "extract_util.h"
-#include "sample_store.h"
+#include "sample.h"
 
 #include <stdint.h>
 

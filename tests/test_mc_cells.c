@@ -16,7 +16,7 @@
 #include "mc.h"
 #include "mc_cells.h"
 #include "methods.h"
-#include "sample_store.h"
+#include "sample.h"
 #include "test_util.h"
 
 #include <math.h>

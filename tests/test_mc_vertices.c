@@ -15,7 +15,7 @@
  * inside above and below the level, strided views, and stripes whose
  * gradients all vanish (the fallback normal, also with ties inverted).
  */
-#include "sample_store.h"
+#include "sample.h"
 #include "test_util.h"
 
 #include <isosurf.h>

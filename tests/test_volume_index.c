@@ -6,7 +6,7 @@
  * an index of another view is refused.
  */
 #include "extract_util.h"
-#include "sample_store.h"
+#include "sample.h"
 #include "volume_index.h"
 
 #include <math.h>

@@ -8,7 +8,7 @@
  * big-endian npy, npy 2.0/3.0, raw with offset and big endian. Also format
  * sniffing, custom and failing allocators, and failed writes.
  */
-#include "sample_store.h"
+#include "sample.h"
 #include "test_alloc.h"
 #include "test_bytes.h"
 #include "test_util.h"

@@ -9,7 +9,7 @@
  * of the same samples; the .mha writer's round trip; and hostile headers
  * failing with their exact message.
  */
-#include "sample_store.h"
+#include "sample.h"
 #include "test_bytes.h"
 #include "test_util.h"
 

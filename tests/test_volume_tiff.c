@@ -10,7 +10,7 @@
  * a file that is not a TIFF, no files; libtiff loaded by the library on its
  * first TIFF read, not before. Skipped in builds without libtiff.
  */
-#include "sample_store.h"
+#include "sample.h"
 #include "test_bytes.h"
 #include "test_util.h"
 

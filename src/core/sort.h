@@ -26,35 +26,26 @@ static inline int isosurf_cmp_u64(const void *a, const void *b)
 /* Lists longer than this go to qsort. */
 #define ISOSURF_SORT_SMALL_MAX 32
 
-static inline void isosurf_sort_small_u32(uint32_t *x, size_t n)
-{
-    if (n > ISOSURF_SORT_SMALL_MAX) {
-        qsort(x, n, sizeof *x, isosurf_cmp_u32);
-        return;
+/* Defines `name(type *x, size_t n)`, the ascending sort of x[0, n): one
+ * body for every key type. */
+#define ISOSURF_DEFINE_SORT_SMALL(name, type, cmp)                                                 \
+    static inline void name(type *x, size_t n)                                                     \
+    {                                                                                              \
+        if (n > ISOSURF_SORT_SMALL_MAX) {                                                          \
+            qsort(x, n, sizeof *x, cmp);                                                           \
+            return;                                                                                \
+        }                                                                                          \
+        for (size_t i = 1; i < n; i++) {                                                           \
+            type v = x[i];                                                                         \
+            size_t j = i;                                                                          \
+            for (; j > 0 && x[j - 1] > v; j--)                                                     \
+                x[j] = x[j - 1];                                                                   \
+            x[j] = v;                                                                              \
+        }                                                                                          \
     }
-    for (size_t i = 1; i < n; i++) {
-        uint32_t v = x[i];
-        size_t j = i;
-        for (; j > 0 && x[j - 1] > v; j--)
-            x[j] = x[j - 1];
-        x[j] = v;
-    }
-}
 
-static inline void isosurf_sort_small_u64(uint64_t *x, size_t n)
-{
-    if (n > ISOSURF_SORT_SMALL_MAX) {
-        qsort(x, n, sizeof *x, isosurf_cmp_u64);
-        return;
-    }
-    for (size_t i = 1; i < n; i++) {
-        uint64_t v = x[i];
-        size_t j = i;
-        for (; j > 0 && x[j - 1] > v; j--)
-            x[j] = x[j - 1];
-        x[j] = v;
-    }
-}
+ISOSURF_DEFINE_SORT_SMALL(isosurf_sort_small_u32, uint32_t, isosurf_cmp_u32)
+ISOSURF_DEFINE_SORT_SMALL(isosurf_sort_small_u64, uint64_t, isosurf_cmp_u64)
 
 /* s = the three indices of triangle t in ascending order (a sorting network). */
 static inline void isosurf_sorted_triple(const uint32_t *t, uint32_t s[3])

@@ -1,5 +1,6 @@
 /* volume.c - sample types, volume views and library-owned volumes. */
 #include "common.h"
+#include "sample.h"
 
 #include <math.h>
 #include <string.h>
@@ -119,18 +120,7 @@ double isosurf_volume_sample(const isosurf_volume *v, size_t i, size_t j, size_t
     }
     const char *p = (const char *)v->data + (ptrdiff_t)i * s0 + (ptrdiff_t)j * s1 +
                     (ptrdiff_t)k * s2;
-    double raw;
-    switch (v->dtype) {
-    case ISOSURF_U8: raw = *(const uint8_t *)p; break;
-    case ISOSURF_I8: raw = *(const int8_t *)p; break;
-    case ISOSURF_U16: { uint16_t x; memcpy(&x, p, 2); raw = x; break; }
-    case ISOSURF_I16: { int16_t x; memcpy(&x, p, 2); raw = x; break; }
-    case ISOSURF_U32: { uint32_t x; memcpy(&x, p, 4); raw = x; break; }
-    case ISOSURF_I32: { int32_t x; memcpy(&x, p, 4); raw = x; break; }
-    case ISOSURF_F32: { float x; memcpy(&x, p, 4); raw = x; break; }
-    case ISOSURF_F64: { double x; memcpy(&x, p, 8); raw = x; break; }
-    default: return NAN;
-    }
+    double raw = isosurf_load_sample(v->dtype, p);
     double scale = v->value_scale == 0 ? 1.0 : v->value_scale;
     return scale * raw + v->value_offset;
 }
