@@ -17,6 +17,7 @@
  * 4 bytes a (triangle, cell) entry.
  */
 #include "common.h"
+#include "index_check.h"
 #include "tri_tri.h"
 
 #include <math.h>
@@ -130,6 +131,20 @@ static size_t cell_index(const si_grid *gr, size_t i, size_t j, size_t k)
 
 /* Counting sort of (triangle, cell) entries; entries counted in 64 bits and
  * rejected past 2^32 - 1. */
+/* The cells r[0..2] to r[3..5] (inclusive) that triangle box b covers;
+ * 0 for an empty box (a degenerate triangle, or one with a non-finite
+ * corner, which takes part in no test). */
+static int box_cells(const si_grid *gr, const float *b, size_t r[6])
+{
+    if (box_empty(b))
+        return 0;
+    for (int a = 0; a < 3; a++) {
+        r[a] = cell_coord(gr, a, b[a]);
+        r[3 + a] = cell_coord(gr, a, b[3 + a]);
+    }
+    return 1;
+}
+
 static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_grid *gr,
                                 const isosurf_allocator *al, isosurf_error *err)
 {
@@ -139,13 +154,8 @@ static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_g
                       "self-intersections: cannot allocate a grid of %zu cells", cells);
     size_t r[6];
     for (size_t t = 0; t < m; t++) {
-        const float *b = box + 6 * t;
-        if (box_empty(b))
+        if (!box_cells(gr, box + 6 * t, r))
             continue;
-        for (int a = 0; a < 3; a++) {
-            r[a] = cell_coord(gr, a, b[a]);
-            r[3 + a] = cell_coord(gr, a, b[3 + a]);
-        }
         for (size_t k = r[2]; k <= r[5]; k++)
             for (size_t j = r[1]; j <= r[4]; j++)
                 for (size_t i = r[0]; i <= r[3]; i++)
@@ -170,13 +180,8 @@ static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_g
     for (size_t c = 0; c <= cells; c++)
         gr->offsets[c] = (uint32_t)count[c];
     for (size_t t = 0; t < m; t++) {
-        const float *b = box + 6 * t;
-        if (box_empty(b))
+        if (!box_cells(gr, box + 6 * t, r))
             continue;
-        for (int a = 0; a < 3; a++) {
-            r[a] = cell_coord(gr, a, b[a]);
-            r[3 + a] = cell_coord(gr, a, b[3 + a]);
-        }
         for (size_t k = r[2]; k <= r[5]; k++)
             for (size_t j = r[1]; j <= r[4]; j++)
                 for (size_t i = r[0]; i <= r[3]; i++)
@@ -290,11 +295,7 @@ static isosurf_status validate(const isosurf_mesh *mesh, isosurf_error *err)
     ISOSURF_RETURN_IF(mesh->triangle_count > SI_MAX_TRIANGLES, err, ISOSURF_ERR_TOO_LARGE,
                       "mesh: %zu triangles exceed the limit of %zu", mesh->triangle_count,
                       SI_MAX_TRIANGLES);
-    for (size_t h = 0; h < 3 * mesh->triangle_count; h++)
-        ISOSURF_RETURN_IF(mesh->indices[h] >= mesh->vertex_count, err, ISOSURF_ERR_FORMAT,
-                          "mesh: triangle %zu has index %u but there are %zu vertices", h / 3,
-                          (unsigned)mesh->indices[h], mesh->vertex_count);
-    return ISOSURF_OK;
+    return isosurf_check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
 }
 
 isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int threads,
