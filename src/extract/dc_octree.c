@@ -387,7 +387,7 @@ isosurf_status dc_octree_run(dual_ctx *c, const dc_octree_params *p, const isosu
     isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
     int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
     isosurf_extract_estimate *estimate = extract_call_of(o)->estimate;
-    if (mc_ctx_setup(&c->mc, v, level, o)) { /* one side only */
+    if (grid_setup(&c->mc, v, level, o)) { /* one side only */
         if (estimate)
             return ISOSURF_OK;
         return isosurf_mesh_alloc(out, 0, 0, with_normals, &alloc, err);

@@ -287,31 +287,19 @@ static void dc_cell_qef(const dual_ctx *c, size_t i, size_t j, size_t k, unsigne
             int edge = 4 * a + ((q0 >> lo_axis) & 1) + 2 * ((q0 >> hi_axis) & 1);
             if (!((edges >> edge) & 1))
                 continue;
-            double t = r[q0] / (r[q0] - r[q1]), n[3];
-            if (!(t >= ISOSURF_EDGE_MARGIN)) /* NaN: the midpoint, as in mc */
-                t = t == t ? ISOSURF_EDGE_MARGIN : 0.5;
-            if (t > 1.0 - ISOSURF_EDGE_MARGIN)
-                t = 1.0 - ISOSURF_EDGE_MARGIN;
+            double t = grid_edge_clamp(r[q0] / (r[q0] - r[q1])), n[3];
             int have = 0;
             if (d->field) {
                 double w[3];
                 for (int b = 0; b < 3; b++)
                     w[b] = c->mc.origin[b] + (double)(at[b] + (size_t)((q0 >> b) & 1)) * s[b];
                 have = exact_crossing(d, w, a, s[a], &t, n);
-                if (have) {
-                    if (t < ISOSURF_EDGE_MARGIN)
-                        t = ISOSURF_EDGE_MARGIN;
-                    if (t > 1.0 - ISOSURF_EDGE_MARGIN)
-                        t = 1.0 - ISOSURF_EDGE_MARGIN;
-                }
             }
-            if (!have) {
+            if (!have)
                 have = sampled_crossing(c, &cg, at, q0, a, &t, n);
-                if (t < ISOSURF_EDGE_MARGIN)
-                    t = ISOSURF_EDGE_MARGIN;
-                if (t > 1.0 - ISOSURF_EDGE_MARGIN)
-                    t = 1.0 - ISOSURF_EDGE_MARGIN;
-            }
+            /* a refined crossing is finite: the clamp keeps it off the
+             * samples again */
+            t = grid_edge_clamp(t);
             double x[3];
             for (int b = 0; b < 3; b++)
                 x[b] = (b == a ? t : (double)((q0 >> b) & 1)) * s[b];

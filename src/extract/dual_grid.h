@@ -90,7 +90,7 @@ int dual_cell_vertex_count(const dual_ctx *c, size_t i, size_t j, size_t k, unsi
 void dual_count_split_edges(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned code,
                             size_t *here, size_t *above);
 
-/* Sets up c->mc from the view (mc_ctx_setup) and runs the driver with
+/* Sets up c->mc from the view (grid_setup) and runs the driver with
  * c->place; an empty mesh when every sample is on one side. */
 isosurf_status dual_grid_run(dual_ctx *c, const isosurf_volume *v, double level,
                              const isosurf_extract_options *o, isosurf_mesh *out,

@@ -25,7 +25,7 @@
  * vertex lies strictly inside its edge, the three vertices of a one-corner
  * triangle lie on three edges from one corner, and any three of a quad's
  * four vertices include two on one face of the tetrahedron and one off it.
- * Inside is f >= level (mc's threshold and tie convention, mc_ctx_setup).
+ * Inside is f >= level (mc's threshold and tie convention, grid_setup).
  *
  * The split is a choice, not the paper's prescription: splits into five
  * tetrahedra give fewer triangles but need mirrored neighbouring cells to
@@ -398,7 +398,7 @@ isosurf_status isosurf_extract_mt(const isosurf_volume *v, double level,
 
     mt_ctx *c = isosurf_calloc(&alloc, 1, sizeof *c);
     ISOSURF_RETURN_IF(!c, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
-    int one_sided = mc_ctx_setup(&c->mc, v, level, o); /* the same set-up as mc */
+    int one_sided = grid_setup(&c->mc, v, level, o);
     build_table(c);
 
     isosurf_status st;

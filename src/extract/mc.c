@@ -44,82 +44,12 @@
  * Edges' trimmed rows, it pays where the surface is small.
  */
 #include "bit_rows.h"
-#include "mc.h"
-#include "mc_cells.h"
 #include "cap.h"
+#include "mc33_cells.h"
+#include "mc_cells.h"
 #include "methods.h"
 
-#include <math.h>
-#include <stdatomic.h>
 #include <string.h>
-
-/*
- * mc33's slow cells repeat a few hundred configurations: the plan is a
- * function of the case code and the value-dependent decisions
- * (mc33_decisions), except for the geometry of interior vertices and of
- * tunnel bands. A small two-way cache per thread keeps the topology of each
- * configuration seen, and its triangles when the plan has neither, so that
- * a repeat costs the decisions only (direct-mapped, the same 2048 entries
- * worked out ch2's topologies 2120 times, two ways 1262 times, a table of
- * 16384 slots 1166 times). Reuse is exact: the same input
- * gives the same plan, so the output does not depend on what was cached.
- */
-#define PLAN_MEMO_BITS 10 /* sets of two entries */
-#define PLAN_MEMO_SIZE (2u << PLAN_MEMO_BITS)
-
-typedef struct plan_memo_entry {
-    mc33_topology topo;
-    uint8_t reusable; /* triangles hold for every cell with this key */
-    uint8_t triangle_count;
-    uint8_t triangles[MC33_MAX_TRIANGLES][3];
-} plan_memo_entry;
-
-typedef struct plan_memo {
-    uint32_t key[PLAN_MEMO_SIZE]; /* 1 + code + 256 * decisions; 0: empty */
-    uint8_t recent[PLAN_MEMO_SIZE / 2]; /* per set: the way used last */
-    /* 1 + the number of cycles of each code with each set of face joins
-     * (those of its ambiguous faces, below 64); 0: not traced yet */
-    uint8_t cycles[256][64];
-    plan_memo_entry entry[PLAN_MEMO_SIZE];
-} plan_memo;
-
-/*
- * Pass 1 works out each slow cell's plan to count its triangles, and pass 2
- * needs the same plans again. A layer's plans are kept, in the order of its
- * cells, as records (plan_record_put) in one block of at most `cap` bytes, a
- * few bytes a plane sample, so the working memory stays O(nx * ny); a layer
- * whose records do not fit is worked out again in pass 2. Which layers are
- * kept can depend on the threads' timing, but not the output: a kept plan is
- * the one pass 2 would compute.
- */
-typedef struct slow_cache {
-    uint8_t *block;     /* NULL: nothing kept (mc, or the estimate) */
-    size_t cap;
-    atomic_size_t used; /* bytes of the block handed out */
-    size_t *at;         /* per layer: offset + 1 of its records, 0 if not kept */
-} slow_cache;
-
-/* The block, and each thread's records of one layer, in bytes a plane
- * sample. Measured: a ch2 layer needs at most 0.1 (170-180 KB for the whole
- * MRI, 0.025 a layer on average), noise in every cell about 9. */
-#define SLOW_CACHE_PER_SAMPLE 8
-#define SLOW_LAYER_PER_SAMPLE 2
-
-/* A plan's record: the triangle and interior vertex counts (a byte each),
- * the triangles' corner refs, the interior vertices' doubles. */
-static size_t plan_record_size(const mc33_plan *p)
-{
-    return 2 + 3 * (size_t)p->triangle_count + 3 * sizeof(double) * (size_t)p->interior_count;
-}
-
-static void plan_record_put(const mc33_plan *p, uint8_t *r)
-{
-    r[0] = (uint8_t)p->triangle_count;
-    r[1] = (uint8_t)p->interior_count;
-    memcpy(r + 2, p->triangles, 3 * (size_t)p->triangle_count);
-    memcpy(r + 2 + 3 * (size_t)p->triangle_count, p->interior,
-           3 * sizeof(double) * (size_t)p->interior_count);
-}
 
 /* Crossed edges along one axis waiting for their vertices, handed to the
  * kernel a batch at a time (a batch spans rows, so the kernel's vector
@@ -161,9 +91,7 @@ typedef struct mc_scratch {
     uint32_t *ids;     /* vertex ids, MC_ID_STRIDE per plane sample (mc_cells.h) */
     plan_memo *memo;   /* mc33 only */
     /* mc33, pass 1: the records of the layer being counted (slow_cache) */
-    uint8_t *rec;      /* allocated at the first slow cell */
-    size_t rec_len;
-    int rec_ok;        /* every record of the layer is in rec */
+    layer_records records;
     const isosurf_allocator *alloc;
 } mc_scratch;
 
@@ -183,7 +111,7 @@ static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
     isosurf_free(a, s->ids);
     isosurf_free(a, s->bytes);
     isosurf_free(a, s->memo);
-    isosurf_free(a, s->rec);
+    isosurf_free(a, s->records.bytes);
     isosurf_free(a, s);
 }
 
@@ -212,12 +140,8 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
     ok &= (s->ids = isosurf_alloc(a, (MC_ID_STRIDE * plane + 16) * sizeof(uint32_t))) != NULL;
     ok &= (s->active = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
     ok &= (s->slow = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
-    if (c->topological && (s->memo = isosurf_alloc(a, sizeof *s->memo)) != NULL) {
-        memset(s->memo->key, 0, sizeof s->memo->key); /* the entries stay untouched */
-        memset(s->memo->recent, 0, sizeof s->memo->recent);
-        memset(s->memo->cycles, 0, sizeof s->memo->cycles);
-    }
-    ok &= !c->topological || s->memo != NULL;
+    if (c->topological)
+        ok &= (s->memo = mc33_memo_new(a)) != NULL;
     if (!ok) { /* the struct was zeroed, so freeing the NULLs is fine */
         mc_scratch_free(vctx, s, a);
         return NULL;
@@ -380,130 +304,6 @@ static inline bit_cell_rows cell_rows_at(const uint64_t *m0, const uint64_t *m1,
     return q;
 }
 
-/* mc33's slow path: the cell's corner values, the topology of their
- * trilinear interpolant, and the triangles (mc33_topology.c, mc33_plan.c),
- * through the plan cache. Runs identically in both passes, so the counts of
- * pass 1 hold in pass 2. */
-static void topological_cell(const mc_ctx *c, const mc33_case *cases, plan_memo *memo, size_t i,
-                             size_t j, size_t k, unsigned code, mc33_plan *plan)
-{
-    double r[8], pos[12][3];
-    c->kernel->cell_values(c, i, j, k, r);
-    /* The slice deciders only where the face joins leave two cycles or
-     * more (the topology does not look at them otherwise). */
-    double rs[8];
-    unsigned joins = mc33_joins_for(&cases[code], r, c->ties_inside, rs);
-    uint8_t *cycles = &memo->cycles[code][joins];
-    if (!*cycles) {
-        mc_cycles traced;
-        mc_trace_cycles(code, joins, &traced);
-        *cycles = (uint8_t)(1 + traced.count);
-    }
-    unsigned decisions =
-        joins | (*cycles > 2 ? mc33_links_for(&cases[code], rs, joins, c->ties_inside) : 0);
-    uint32_t key = 1u + code + 256u * decisions;
-    uint32_t set = (key * 2654435761u) >> (32 - PLAN_MEMO_BITS);
-    uint32_t way = memo->key[2 * set + 1] == key ? 1 : memo->key[2 * set] == key ? 0
-                                                                                : !memo->recent[set];
-    uint32_t slot = 2 * set + way;
-    memo->recent[set] = (uint8_t)way;
-    plan_memo_entry *e = &memo->entry[slot];
-    int hit = memo->key[slot] == key;
-    if (hit && e->reusable) {
-        plan->triangle_count = e->triangle_count;
-        plan->interior_count = 0;
-        memcpy(plan->triangles, e->triangles, 3 * (size_t)e->triangle_count);
-        return;
-    }
-    if (!hit) {
-        mc33_topology_from_decisions(code, decisions, &e->topo);
-        memo->key[slot] = key;
-        e->reusable = 0;
-    }
-    for (int q = 0; q < 12; q++) {
-        int c0, c1;
-        mc_edge_corners(q, &c0, &c1);
-        double t = r[c0] / (r[c0] - r[c1]);
-        if (!(t >= ISOSURF_EDGE_MARGIN))
-            t = t == t ? ISOSURF_EDGE_MARGIN : 0.5;
-        if (t > 1.0 - ISOSURF_EDGE_MARGIN)
-            t = 1.0 - ISOSURF_EDGE_MARGIN;
-        for (int a = 0; a < 3; a++)
-            pos[q][a] = (double)((c0 >> a) & 1);
-        pos[q][q >> 2] = t;
-    }
-    mc33_plan_build(&e->topo, r, pos, c->spacing, plan);
-    if (!hit && plan->interior_count == 0 && e->topo.piece_count == e->topo.cycles.count) {
-        /* disks only, each triangulated from its cycle alone */
-        e->reusable = 1;
-        e->triangle_count = (uint8_t)plan->triangle_count;
-        memcpy(e->triangles, plan->triangles, 3 * (size_t)plan->triangle_count);
-    }
-}
-
-/* Pass 1: the plan of the layer's next slow cell onto the layer's records,
- * while they fit. */
-static void record_plan(const cube_ctx *x, mc_scratch *s, const mc33_plan *p)
-{
-    size_t n = plan_record_size(p), cap = SLOW_LAYER_PER_SAMPLE * x->mc.nx * x->mc.ny;
-    if (!s->rec && !(s->rec = isosurf_alloc(s->alloc, cap))) {
-        s->rec_ok = 0;
-        return;
-    }
-    if (n > cap - s->rec_len) {
-        s->rec_ok = 0;
-        return;
-    }
-    plan_record_put(p, s->rec + s->rec_len);
-    s->rec_len += n;
-}
-
-/* Pass 1, after layer k's cells: its records into the block, if they fit. */
-static void keep_records(cube_ctx *x, mc_scratch *s, size_t k)
-{
-    slow_cache *sc = &x->slow;
-    if (!s->rec_ok || !s->rec_len)
-        return;
-    size_t at = atomic_fetch_add(&sc->used, s->rec_len);
-    if (at > sc->cap || s->rec_len > sc->cap - at)
-        return;
-    memcpy(sc->block + at, s->rec, s->rec_len);
-    sc->at[k] = at + 1;
-}
-
-/* Writes an interior vertex of cell (i, j, k) at local point p: world
- * position, and the trilinear blend of the corners' gradient normals. */
-static void interior_vertex(const mc_ctx *c, size_t i, size_t j, size_t k, const double p[3],
-                            size_t v, isosurf_mesh *mesh)
-{
-    size_t cell[3] = {i, j, k};
-    float *out = mesh->positions + 3 * v;
-    for (int a = 0; a < 3; a++)
-        out[a] = (float)(c->origin[a] + ((double)cell[a] + p[a]) * c->spacing[a]);
-    if (!c->with_normals)
-        return;
-    double n[3] = {0, 0, 0}, len2 = 0;
-    for (int q = 0; q < 8; q++) {
-        double g[3], w = 1;
-        for (int a = 0; a < 3; a++)
-            w *= ((q >> a) & 1) ? p[a] : 1 - p[a];
-        c->kernel->gradient(c, i + (q & 1), j + ((q >> 1) & 1), k + (q >> 2), g);
-        for (int a = 0; a < 3; a++)
-            n[a] += w * c->normal_sign * g[a];
-    }
-    for (int a = 0; a < 3; a++)
-        len2 += n[a] * n[a];
-    float *nout = mesh->normals + 3 * v;
-    if (len2 > 0 && isfinite(len2)) {
-        double inv = 1.0 / sqrt(len2);
-        for (int a = 0; a < 3; a++)
-            nout[a] = (float)(n[a] * inv);
-    } else { /* no usable gradient (flat, NaN or Inf around): any unit vector */
-        nout[0] = nout[1] = 0.0f;
-        nout[2] = 1.0f;
-    }
-}
-
 /* bit_active_cells of the cell rows `span` of the layer between planes m0
  * and m1 into act[j * rw + w], and with `slow` (a constant where it is
  * inlined) bit_slow_cells into slow[j * rw + w]: one flat pass over the
@@ -639,10 +439,10 @@ static ISOSURF_ALWAYS_INLINE size_t count_cells(const cube_ctx *x, mc_scratch *s
                 ptrdiff_t n = count[code];
                 if (topological && !n) {
                     mc33_plan plan;
-                    topological_cell(c, x->cases, s->memo, 64 * w + b, j, k,
-                                     mc_pair_order(code), &plan);
-                    if (s->rec_ok)
-                        record_plan(x, s, &plan);
+                    mc33_cell_plan(c, x->cases, s->memo, 64 * w + b, j, k, mc_pair_order(code),
+                                   &plan);
+                    if (s->records.complete)
+                        mc33_record_plan(&s->records, s->alloc, nx * c->ny, &plan);
                     n = plan.triangle_count;
                     *interior += (size_t)plan.interior_count;
                 }
@@ -707,15 +507,15 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
             s->span = layer_live(c, s->kind[lo], s->kind[hi], s->live);
             layer_active_slow(c, m0, m1, s->span, s->active, s->slow);
         }
-        s->rec_len = 0;
-        s->rec_ok = x->slow.block != NULL;
+        s->records.length = 0;
+        s->records.complete = x->slow.block != NULL;
         if (xy + z) {
             size_t incidences = layer_edge_incidences(&edges[lo], &edges[hi], z_cells);
             tris = c->topological ? count_cells(x, s, k, lo, 1, incidences, &interior)
                                   : count_cells(x, s, k, lo, 0, incidences, &interior);
         }
-        if (s->rec_ok)
-            keep_records(x, s, k);
+        if (s->records.complete)
+            mc33_keep_records(&x->slow, &s->records, k);
         c->plane_x[k] = edges[lo].x;
         c->plane_xy[k] = xy;
         c->layer_z[k] = z;
@@ -870,9 +670,7 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
     const mc_cell_ids *table = x->cells.ids[k & 1];
     const ptrdiff_t *edge = x->cells.edge[k & 1];
     /* pass 1's plans of this layer's slow cells, if kept (slow_cache) */
-    const uint8_t *rec = topological && x->slow.at && x->slow.at[k]
-                             ? x->slow.block + x->slow.at[k] - 1
-                             : NULL;
+    const uint8_t *rec = topological ? mc33_kept_records(&x->slow, k) : NULL;
     for (size_t j = s->span.lo; j < s->span.hi; j++) {
         if (!s->live[j])
             continue;
@@ -923,20 +721,16 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
                 const uint8_t *tri; /* 3 refs a triangle */
                 unsigned nt, ni;
                 if (rec) {
-                    nt = rec[0];
-                    ni = rec[1];
-                    tri = rec + 2;
-                    memcpy(plan.interior, tri + 3 * nt, 3 * sizeof(double) * ni);
-                    rec = tri + 3 * nt + 3 * sizeof(double) * ni;
+                    rec = mc33_record_read(rec, &plan, &nt, &ni, &tri);
                 } else {
-                    topological_cell(c, x->cases, s->memo, i, j, k, mc_pair_order(code), &plan);
+                    mc33_cell_plan(c, x->cases, s->memo, i, j, k, mc_pair_order(code), &plan);
                     nt = (unsigned)plan.triangle_count;
                     ni = (unsigned)plan.interior_count;
                     tri = plan.triangles[0];
                 }
                 size_t first = interior_first;
                 for (unsigned t = 0; t < ni; t++)
-                    interior_vertex(c, i, j, k, plan.interior[t], interior_first++, mesh);
+                    mc33_interior_vertex(c, i, j, k, plan.interior[t], interior_first++, mesh);
                 for (unsigned t = 0; t < 3 * nt; t++) {
                     unsigned ref = tri[t];
                     *out++ = ref < 12 ? at[edge[ref]] : (uint32_t)(first + (ref - 12));
@@ -1035,7 +829,9 @@ static size_t mc_scratch_bytes(const void *vctx)
     size_t bytes = sizeof(mc_scratch) + (c->nx + 8) +
                    (2 * (words + 1 + pair_words) + 2 * words) * sizeof(uint64_t) +
                    (MC_ID_STRIDE * plane + 16) * sizeof(uint32_t) + 3 * c->ny + 10 * 16;
-    return bytes + (c->topological ? sizeof(plan_memo) + SLOW_LAYER_PER_SAMPLE * plane + 32 : 0);
+    return bytes + (c->topological
+                        ? mc33_memo_bytes() + MC33_LAYER_RECORDS_PER_SAMPLE * plane + 32
+                        : 0);
 }
 
 /* mc33's slow_cache: the block and its per-layer offsets. */
@@ -1047,7 +843,7 @@ static size_t mc_after_bytes(const void *vctx, const isosurf_extract_options *o,
     const mc_ctx *c = &x->mc;
     if (!c->topological)
         return 0;
-    return SLOW_CACHE_PER_SAMPLE * c->nx * c->ny + c->nz * sizeof(size_t) + 32;
+    return mc33_slow_cache_bytes(c->nx, c->ny, c->nz);
 }
 
 static const slab_method mc_slab_method = {
@@ -1067,83 +863,6 @@ static isosurf_status cap_counted(const mc_ctx *c, const isosurf_extract_options
     return st;
 }
 
-/* The threshold of type `dtype` as a double (every type converts exactly). */
-static double threshold_value(const mc_threshold *t, isosurf_dtype dtype)
-{
-    switch (dtype) {
-    case ISOSURF_U8: return t->u8;
-    case ISOSURF_I8: return t->i8;
-    case ISOSURF_U16: return t->u16;
-    case ISOSURF_I16: return t->i16;
-    case ISOSURF_U32: return t->u32;
-    case ISOSURF_I32: return t->i32;
-    case ISOSURF_F32: return t->f32;
-    default: return t->f64;
-    }
-}
-
-static size_t magnitude(ptrdiff_t s)
-{
-    return s < 0 ? (size_t)0 - (size_t)s : (size_t)s;
-}
-
-/*
- * Fills the grid, the level in raw units, the side convention and the
- * per-type kernel of `c` for extracting `level` from `v` (shared by every
- * method on these kernels). Physical value = scale * raw + offset; inside is
- * physical >= level, or physical < level when inverted; in raw units a
- * negative scale turns the comparison around. Returns nonzero when every
- * sample lies on one side (the mesh is empty). The view is valid and has at
- * least 2 samples along every axis.
- */
-int mc_ctx_setup(mc_ctx *c, const isosurf_volume *v, double level,
-                 const isosurf_extract_options *o)
-{
-    size_t nx = v->dims[0], ny = v->dims[1], nz = v->dims[2];
-    size_t size = isosurf_dtype_size(v->dtype);
-    int contiguous = !v->strides[0] && !v->strides[1] && !v->strides[2];
-    c->base = v->data;
-    c->dtype = v->dtype;
-    c->avx2 = mc_cpu_has_avx2();
-    c->stride[0] = contiguous ? (ptrdiff_t)size : v->strides[0];
-    c->stride[1] = contiguous ? (ptrdiff_t)(size * nx) : v->strides[1];
-    c->stride[2] = contiguous ? (ptrdiff_t)(size * nx * ny) : v->strides[2];
-    /* A dense block, its axes flipped or not (as readers leave a file's
-     * orientation): its bytes end past the highest sample. */
-    c->end = NULL;
-    if (magnitude(c->stride[0]) == size && magnitude(c->stride[1]) == size * nx &&
-        magnitude(c->stride[2]) == size * nx * ny) {
-        const char *top = c->base;
-        const size_t n[3] = {nx, ny, nz};
-        for (int a = 0; a < 3; a++)
-            if (c->stride[a] > 0)
-                top += (ptrdiff_t)(n[a] - 1) * c->stride[a];
-        c->end = top + size;
-    }
-    c->nx = nx;
-    c->ny = ny;
-    c->nz = nz;
-    for (int a = 0; a < 3; a++) {
-        c->spacing[a] = v->spacing[a] == 0 ? 1.0 : v->spacing[a];
-        c->inv_spacing[a] = 1.0 / c->spacing[a];
-        c->origin[a] = v->origin[a];
-    }
-    double scale = v->value_scale == 0 ? 1.0 : v->value_scale;
-    int invert = (o->flags & ISOSURF_EXTRACT_INVERT) != 0;
-    int low = (scale < 0) != invert; /* inside is raw below the level */
-    c->level = (level - v->value_offset) / scale;
-    c->normal_sign = low ? 1.0 : -1.0;
-    c->with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
-    c->ties_inside = !invert;
-    c->kernel = &mc_kernels[v->dtype];
-    c->index = o->index;
-    c->band_class = c->slab_class = NULL; /* mc and mc33 fill them */
-    if (!isfinite(c->level) || mc_set_threshold(c, v->dtype, c->level, low, invert))
-        return 1;
-    c->thr_value = threshold_value(&c->thr, v->dtype);
-    return 0;
-}
-
 static isosurf_status extract_cubes(const isosurf_volume *v, double level,
                                     const isosurf_extract_options *o, int topological,
                                     isosurf_mesh *out, isosurf_error *err)
@@ -1155,7 +874,7 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
     cube_ctx *x = isosurf_calloc(&alloc, 1, sizeof *x);
     ISOSURF_RETURN_IF(!x, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
     mc_ctx *c = &x->mc;
-    int one_sided = mc_ctx_setup(c, v, level, o);
+    int one_sided = grid_setup(c, v, level, o);
     mc_table_build(&c->table);
     c->topological = topological;
     mc_cells_build(&x->cells, &c->table, v->dims[0], topological);
@@ -1190,23 +909,14 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
         slow_cache *sc = &x->slow;
         atomic_init(&sc->used, 0);
         if (topological && !extract_call_of(o)->estimate && !extract_call_of(o)->fresh_plans) {
-            sc->cap = SLOW_CACHE_PER_SAMPLE * v->dims[0] * v->dims[1];
-            sc->block = isosurf_alloc(&alloc, sc->cap);
-            sc->at = isosurf_calloc(&alloc, nz, sizeof(size_t));
-            if (!sc->block || !sc->at) {
-                isosurf_free(&alloc, sc->block);
-                isosurf_free(&alloc, sc->at);
-                sc->block = NULL;
-                sc->at = NULL;
-            }
+            mc33_slow_cache_alloc(sc, &alloc, v->dims[0], v->dims[1], nz);
         }
         if (!c->plane_xy || !c->plane_x || !c->layer_z || !c->row_kind || (c->index && !bands))
             st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         else
             st = slab_run(&mc_slab_method, x, nz - 1, v->dims[0] * v->dims[1], with_normals, o,
                           out, err);
-        isosurf_free(&alloc, sc->block);
-        isosurf_free(&alloc, sc->at);
+        mc33_slow_cache_free(sc, &alloc);
         c->band_class = c->slab_class = NULL;
         isosurf_free(&alloc, bands);
         if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !extract_call_of(o)->estimate)

@@ -274,11 +274,7 @@ static ISOSURF_ALWAYS_INLINE void KNAME(vertex_at)(const mc_ctx *c, size_t i, si
     ptrdiff_t step = (ptrdiff_t)d[0] * c->stride[0] + (ptrdiff_t)d[1] * c->stride[1] +
                      (ptrdiff_t)d[2] * c->stride[2];
     double a = (double)KNAME(load)(p), b = (double)KNAME(load)(p + step);
-    double t = (c->level - a) / (b - a);
-    if (!(t >= ISOSURF_EDGE_MARGIN))
-        t = t == t ? ISOSURF_EDGE_MARGIN : 0.5;
-    if (t > 1.0 - ISOSURF_EDGE_MARGIN)
-        t = 1.0 - ISOSURF_EDGE_MARGIN;
+    double t = grid_edge_clamp((c->level - a) / (b - a));
 
     /* Indices as signed: one conversion instruction (they are < 2^63). */
     ptrdiff_t at[3] = {(ptrdiff_t)i, (ptrdiff_t)j, (ptrdiff_t)k};

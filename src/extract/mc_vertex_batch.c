@@ -21,16 +21,11 @@ ISOSURF_HOT static void edge_batch_write(const mc_ctx *c, int axis, size_t k, co
                                          const uint32_t *js, size_t first, size_t n,
                                          const mc_edge_batch *b, isosurf_mesh *mesh)
 {
-    const double lo = ISOSURF_EDGE_MARGIN, hi = 1.0 - ISOSURF_EDGE_MARGIN;
     double t[MC_EDGE_BATCH];
 
-    /* Fraction of the way from a to b: NaN/Inf ends give the midpoint, ends
-     * at the level are kept the margin off the sample. */
-    for (size_t q = 0; q < n; q++) {
-        double f = (c->level - b->a[q]) / (b->b[q] - b->a[q]);
-        f = f >= lo ? f : f == f ? lo : 0.5;
-        t[q] = f > hi ? hi : f;
-    }
+    /* Fraction of the way from a to b (grid_edge_clamp). */
+    for (size_t q = 0; q < n; q++)
+        t[q] = grid_edge_clamp((c->level - b->a[q]) / (b->b[q] - b->a[q]));
     /* x and y vary per edge, z is the plane's; the edge's axis adds t. */
     float x[MC_EDGE_BATCH], y[MC_EDGE_BATCH];
     const double o0 = c->origin[0], h0 = c->spacing[0], o1 = c->origin[1], h1 = c->spacing[1];

@@ -23,8 +23,8 @@ static size_t serial_slab_size(size_t layers)
  * and two layers, so the slabs handed out last are small. Handed out in
  * order to whichever thread is free (run_pass), they let threads that run
  * at different speeds, or layers that cost different amounts, finish
- * together: with equal slabs of 1/(4T) one thread waited for the other's
- * last slab, 5-28% of a pass on the bench volumes. The split does not
+ * together, where equal slabs leave one thread waiting for another's last
+ * slab (bench/NOTES-extract.md). The split does not
  * change the output (slab.h).
  */
 size_t slab_plan(const double *weight, size_t layers, int threads, double max_share,

@@ -249,13 +249,7 @@ static void cell_point(const sn_ctx *c, size_t i, size_t j, size_t k, unsigned c
             int q1 = q | 1 << a;
             if (q1 == q || ((code >> q) & 1) == ((code >> q1) & 1))
                 continue;
-            double t = r[q] / (r[q] - r[q1]);
-            /* as in mc's vertices: NaN samples give the midpoint, and the
-             * crossing stays off the samples */
-            if (!(t >= ISOSURF_EDGE_MARGIN))
-                t = t == t ? ISOSURF_EDGE_MARGIN : 0.5;
-            if (t > 1.0 - ISOSURF_EDGE_MARGIN)
-                t = 1.0 - ISOSURF_EDGE_MARGIN;
+            double t = grid_edge_clamp(r[q] / (r[q] - r[q1]));
             for (int b = 0; b < 3; b++)
                 sum[b] += b == a ? t : (double)((q >> b) & 1);
             n++;
@@ -263,32 +257,6 @@ static void cell_point(const sn_ctx *c, size_t i, size_t j, size_t k, unsigned c
     }
     for (int b = 0; b < 3; b++)
         p[b] = sum[b] / n;
-}
-
-/* Outward normal at local point p of cell (i, j, k): the trilinear blend of
- * the corners' central-difference gradients (as mc33's interior vertices). */
-static void cell_normal(const sn_ctx *c, size_t i, size_t j, size_t k, const double p[3],
-                        float out[3])
-{
-    double n[3] = {0, 0, 0}, len2 = 0;
-    for (int q = 0; q < 8; q++) {
-        double g[3], w = 1;
-        for (int a = 0; a < 3; a++)
-            w *= ((q >> a) & 1) ? p[a] : 1 - p[a];
-        c->mc.kernel->gradient(&c->mc, i + (q & 1), j + ((q >> 1) & 1), k + (q >> 2), g);
-        for (int a = 0; a < 3; a++)
-            n[a] += w * c->mc.normal_sign * g[a];
-    }
-    for (int a = 0; a < 3; a++)
-        len2 += n[a] * n[a];
-    if (len2 > 0 && isfinite(len2)) {
-        double inv = 1.0 / sqrt(len2);
-        for (int a = 0; a < 3; a++)
-            out[a] = (float)(n[a] * inv);
-    } else { /* no usable gradient (flat, or NaN/Inf nearby): any unit vector */
-        out[0] = out[1] = 0.0f;
-        out[2] = 1.0f;
-    }
 }
 
 /*
@@ -726,7 +694,7 @@ static void sn_place(const sn_ctx *c, size_t i, size_t j, size_t k, unsigned cod
     (void)edges; /* one vertex per cell: all of them */
     cell_point(c, i, j, k, code, p);
     if (normal)
-        cell_normal(c, i, j, k, p, normal);
+        grid_cell_normal(&c->mc, i, j, k, p, normal);
 }
 
 isosurf_status dual_grid_run(dual_ctx *c, const isosurf_volume *v, double level,
@@ -735,7 +703,7 @@ isosurf_status dual_grid_run(dual_ctx *c, const isosurf_volume *v, double level,
 {
     isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
     int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
-    if (mc_ctx_setup(&c->mc, v, level, o)) /* the same set-up as mc */
+    if (grid_setup(&c->mc, v, level, o))
         return isosurf_mesh_alloc(out, 0, 0, with_normals, &alloc, err);
     return slab_run(&sn_slab_method, c, v->dims[2] - 1, v->dims[0] * v->dims[1], with_normals, o,
                     out, err);
