@@ -1,5 +1,5 @@
 /*
- * dual_grid.h - the grid driver the dual methods share (surface_nets.c):
+ * dual_grid.h - the grid driver the dual methods share (dual_grid.c):
  * one vertex per active cell, one quad per crossed grid edge whose four
  * cells are in the grid, split along the better diagonal, on the slab
  * driver. A method supplies only where a cell's vertex goes (surface nets:
@@ -91,9 +91,15 @@ void dual_count_split_edges(const dual_ctx *c, size_t i, size_t j, size_t k, uns
                             size_t *here, size_t *above);
 
 /* Sets up c->mc from the view (grid_setup) and runs the driver with
- * c->place; an empty mesh when every sample is on one side. */
+ * c->place; an empty mesh when every sample is on one side (dual_grid.c). */
 isosurf_status dual_grid_run(dual_ctx *c, const isosurf_volume *v, double level,
                              const isosurf_extract_options *o, isosurf_mesh *out,
                              isosurf_error *err);
+
+/* What surface nets' relaxation allocates after the driver for a mesh of
+ * that size, 0 without relaxation (surface_nets.c; the driver's after_bytes,
+ * slab.h). */
+size_t sn_relax_bytes(const void *ctx, const isosurf_extract_options *o, size_t vertices,
+                      size_t triangles);
 
 #endif /* ISOSURF_DUAL_GRID_H */

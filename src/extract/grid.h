@@ -89,13 +89,15 @@ int grid_setup(mc_ctx *c, const isosurf_volume *v, double level, const isosurf_e
  * first sample, kept ISOSURF_EDGE_MARGIN off both samples (isosurf.h) so
  * that the vertices of neighbouring edges never coincide, and the edge's
  * midpoint where t is NaN (a NaN or infinite sample). Every method places
- * its edge crossings through this one clamp. Written as selects, so that it
- * vectorises where it is inlined into a loop (mc_vertex_batch.c).
+ * its edge crossings through this one clamp.
  */
 static inline double grid_edge_clamp(double t)
 {
-    t = t >= ISOSURF_EDGE_MARGIN ? t : t == t ? ISOSURF_EDGE_MARGIN : 0.5;
-    return t > 1.0 - ISOSURF_EDGE_MARGIN ? 1.0 - ISOSURF_EDGE_MARGIN : t;
+    if (!(t >= ISOSURF_EDGE_MARGIN))
+        t = t == t ? ISOSURF_EDGE_MARGIN : 0.5;
+    if (t > 1.0 - ISOSURF_EDGE_MARGIN)
+        t = 1.0 - ISOSURF_EDGE_MARGIN;
+    return t;
 }
 
 /* The outward unit normal at local point p ([0, 1]^3) of cell (i, j, k):
