@@ -29,11 +29,11 @@ static double uniform(void)
 static isosurf_status extract(const isosurf_volume *v, unsigned flags, int threads, int fresh,
                               isosurf_mesh *m, isosurf_error *err)
 {
-    extract_call call = {{0}, NULL, 0, fresh, 0, NULL, NULL};
+    extract_call call = {.fresh_plans = fresh};
     call.options.threads = threads;
     call.options.flags = flags;
     call.options.method = ISOSURF_METHOD_MC33;
-    return isosurf_extract_mc33(v, 0.0, &call.options, m, err);
+    return isosurf_extract_mc33(v, 0.0, &call, m, err);
 }
 
 static int mesh_equal(const isosurf_mesh *a, const isosurf_mesh *b)

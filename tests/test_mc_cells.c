@@ -90,12 +90,12 @@ static isosurf_status extract(const isosurf_volume *v, int mc33, unsigned flags,
                               const isosurf_volume_index *index, int path, isosurf_mesh *m,
                               isosurf_error *err)
 {
-    extract_call call = {{0}, NULL, path == 2, 0, path == 1, NULL, NULL};
+    extract_call call = {.portable_cells = path == 2, .scalar_emit = path == 1};
     call.options.threads = threads;
     call.options.flags = flags;
     call.options.index = index;
-    return mc33 ? isosurf_extract_mc33(v, 10.0, &call.options, m, err)
-                : isosurf_extract_mc(v, 10.0, &call.options, m, err);
+    return mc33 ? isosurf_extract_mc33(v, 10.0, &call, m, err)
+                : isosurf_extract_mc(v, 10.0, &call, m, err);
 }
 
 static void check_paths_agree(isosurf_dtype t, const size_t n[3])

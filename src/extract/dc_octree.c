@@ -372,9 +372,10 @@ static int progress(const isosurf_extract_options *o, double fraction)
 static size_t sat_add(size_t a, size_t b) { return b > SIZE_MAX - a ? SIZE_MAX : a + b; }
 
 isosurf_status dc_octree_run(dual_ctx *c, const dc_octree_params *p, const isosurf_volume *v,
-                             double level, const isosurf_extract_options *o, isosurf_mesh *out,
+                             double level, const extract_call *call, isosurf_mesh *out,
                              isosurf_error *err)
 {
+    const isosurf_extract_options *o = &call->options;
     ISOSURF_RETURN_IF(!(p->tolerance >= 0) || !isfinite(p->tolerance), err,
                       ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: dc_adaptive_tolerance = %g must be finite and >= 0 (0: no "
@@ -386,7 +387,7 @@ isosurf_status dc_octree_run(dual_ctx *c, const dc_octree_params *p, const isosu
                           "dims[%d] = %zu", (size_t)1 << OT_MAX_LEVEL, a, v->dims[a]);
     isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
     int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
-    isosurf_extract_estimate *estimate = extract_call_of(o)->estimate;
+    isosurf_extract_estimate *estimate = call->estimate;
     if (grid_setup(&c->mc, v, level, o)) { /* one side only */
         if (estimate)
             return ISOSURF_OK;

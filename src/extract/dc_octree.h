@@ -26,10 +26,10 @@ typedef struct dc_octree_params {
 } dc_octree_params;
 
 /* Extracts with the octree: c->method and c->place set up by the caller
- * (c->mc is set up here). `o` is the dispatcher's (extract_call): for an
- * estimate it fills the estimate and leaves `out` zeroed. */
+ * (c->mc is set up here). For an estimate (call->estimate) it fills the
+ * estimate and leaves `out` zeroed. */
 isosurf_status dc_octree_run(dual_ctx *c, const dc_octree_params *p, const isosurf_volume *v,
-                             double level, const isosurf_extract_options *o, isosurf_mesh *out,
+                             double level, const extract_call *call, isosurf_mesh *out,
                              isosurf_error *err);
 
 #endif /* ISOSURF_DC_OCTREE_H */

@@ -496,9 +496,10 @@ static void mdc_components(dual_components *parts)
 }
 
 static isosurf_status extract_dual_contouring(const isosurf_volume *v, double level,
-                                              const isosurf_extract_options *o, int manifold,
+                                              const extract_call *call, int manifold,
                                               isosurf_mesh *out, isosurf_error *err)
 {
+    const isosurf_extract_options *o = &call->options;
     ISOSURF_RETURN_IF(!(o->dc_threshold >= 0 && o->dc_threshold <= 1), err,
                       ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: dc_threshold = %g must be in [0, 1] (0: the default %g)",
@@ -533,25 +534,23 @@ static isosurf_status extract_dual_contouring(const isosurf_volume *v, double le
     isosurf_status st;
     if (!manifold && o->dc_adaptive_tolerance != 0) { /* the adaptive octree (dc_octree.h) */
         dc_octree_params p = {o->dc_adaptive_tolerance, d.threshold, d.clamp, dc_cell_qef};
-        st = dc_octree_run(c, &p, v, level, o, out, err);
+        st = dc_octree_run(c, &p, v, level, call, out, err);
     } else {
-        st = dual_grid_run(c, v, level, o, out, err);
+        st = dual_grid_run(c, v, level, call, out, err);
     }
     isosurf_free(&alloc, parts);
     isosurf_free(&alloc, c);
     return st;
 }
 
-isosurf_status isosurf_extract_dc(const isosurf_volume *v, double level,
-                                  const isosurf_extract_options *o, isosurf_mesh *out,
-                                  isosurf_error *err)
+isosurf_status isosurf_extract_dc(const isosurf_volume *v, double level, const extract_call *call,
+                                  isosurf_mesh *out, isosurf_error *err)
 {
-    return extract_dual_contouring(v, level, o, 0, out, err);
+    return extract_dual_contouring(v, level, call, 0, out, err);
 }
 
 isosurf_status isosurf_extract_mdc(const isosurf_volume *v, double level,
-                                   const isosurf_extract_options *o, isosurf_mesh *out,
-                                   isosurf_error *err)
+                                   const extract_call *call, isosurf_mesh *out, isosurf_error *err)
 {
-    return extract_dual_contouring(v, level, o, 1, out, err);
+    return extract_dual_contouring(v, level, call, 1, out, err);
 }

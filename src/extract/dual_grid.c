@@ -459,14 +459,14 @@ static const slab_method dual_slab_method = {
 };
 
 isosurf_status dual_grid_run(dual_ctx *c, const isosurf_volume *v, double level,
-                             const isosurf_extract_options *o, isosurf_mesh *out,
-                             isosurf_error *err)
+                             const extract_call *call, isosurf_mesh *out, isosurf_error *err)
 {
+    const isosurf_extract_options *o = &call->options;
     isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
     int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
     if (grid_setup(&c->mc, v, level, o))
         return isosurf_mesh_alloc(out, 0, 0, with_normals, &alloc, err);
-    return slab_run(&dual_slab_method, c, v->dims[2] - 1, v->dims[0] * v->dims[1], with_normals, o,
-                    out, err);
+    return slab_run(&dual_slab_method, c, v->dims[2] - 1, v->dims[0] * v->dims[1], with_normals,
+                    call, out, err);
 }
 

@@ -93,8 +93,7 @@ void dual_count_split_edges(const dual_ctx *c, size_t i, size_t j, size_t k, uns
 /* Sets up c->mc from the view (grid_setup) and runs the driver with
  * c->place; an empty mesh when every sample is on one side (dual_grid.c). */
 isosurf_status dual_grid_run(dual_ctx *c, const isosurf_volume *v, double level,
-                             const isosurf_extract_options *o, isosurf_mesh *out,
-                             isosurf_error *err);
+                             const extract_call *call, isosurf_mesh *out, isosurf_error *err);
 
 /* What surface nets' relaxation allocates after the driver for a mesh of
  * that size, 0 without relaxation (surface_nets.c; the driver's after_bytes,

@@ -4,41 +4,77 @@
 #include "volume_index.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
-typedef isosurf_status (*extract_fn)(const isosurf_volume *, double,
-                                     const isosurf_extract_options *, isosurf_mesh *,
-                                     isosurf_error *);
+typedef isosurf_status (*extract_fn)(const isosurf_volume *, double, const extract_call *,
+                                     isosurf_mesh *, isosurf_error *);
 
-
-static const struct {
+/* One row per method. What the dispatcher needs to know of a method is a
+ * column here, never its name in code. */
+typedef struct method_row {
     isosurf_method method;
     const char *name;
     extract_fn fn;
-} methods[] = {
-    {ISOSURF_METHOD_MC, "mc", isosurf_extract_mc},
-    {ISOSURF_METHOD_MC33, "mc33", isosurf_extract_mc33},
-    {ISOSURF_METHOD_SN, "sn", isosurf_extract_sn},
-    {ISOSURF_METHOD_MT, "mt", isosurf_extract_mt},
-    {ISOSURF_METHOD_DC, "dc", isosurf_extract_dc},
-    {ISOSURF_METHOD_MDC, "mdc", isosurf_extract_mdc},
+    /* Its mesh is final as slab_run's slabs finish (nothing runs after the
+     * driver unless it caps), so a stream can take it slab by slab. */
+    unsigned final_in_slabs : 1;
+    /* It closes the mesh at the grid's faces (ISOSURF_EXTRACT_CAP). */
+    unsigned caps : 1;
+} method_row;
+
+static const method_row methods[] = {
+    {.method = ISOSURF_METHOD_MC, .name = "mc", .fn = isosurf_extract_mc, .final_in_slabs = 1,
+     .caps = 1},
+    {.method = ISOSURF_METHOD_MC33, .name = "mc33", .fn = isosurf_extract_mc33,
+     .final_in_slabs = 1, .caps = 1},
+    {.method = ISOSURF_METHOD_SN, .name = "sn", .fn = isosurf_extract_sn},
+    {.method = ISOSURF_METHOD_MT, .name = "mt", .fn = isosurf_extract_mt, .final_in_slabs = 1},
+    {.method = ISOSURF_METHOD_DC, .name = "dc", .fn = isosurf_extract_dc},
+    {.method = ISOSURF_METHOD_MDC, .name = "mdc", .fn = isosurf_extract_mdc},
 };
 
+#define METHOD_COUNT (sizeof methods / sizeof methods[0])
+
 #define DEFAULT_METHOD ISOSURF_METHOD_MC33
+
+static const method_row *method_row_of(isosurf_method method)
+{
+    for (size_t i = 0; i < METHOD_COUNT; i++)
+        if (methods[i].method == method)
+            return &methods[i];
+    return NULL;
+}
 
 const char *isosurf_method_name(isosurf_method method)
 {
     if (method == ISOSURF_METHOD_DEFAULT)
         method = DEFAULT_METHOD;
-    for (size_t i = 0; i < sizeof methods / sizeof methods[0]; i++)
-        if (methods[i].method == method)
-            return methods[i].name;
-    return NULL;
+    const method_row *row = method_row_of(method);
+    return row ? row->name : NULL;
+}
+
+/* The names of the methods that cap, "mc and mc33" style, for messages. */
+static const char *capping_methods(char buf[64])
+{
+    size_t n = 0, len = 0, total = 0;
+    for (size_t i = 0; i < METHOD_COUNT; i++)
+        total += methods[i].caps;
+    buf[0] = 0;
+    for (size_t i = 0; i < METHOD_COUNT && len < 64; i++) {
+        if (!methods[i].caps)
+            continue;
+        const char *sep = n == 0 ? "" : n + 1 == total ? " and " : ", ";
+        int w = snprintf(buf + len, 64 - len, "%s%s", sep, methods[i].name);
+        len += w > 0 ? (size_t)w : 0;
+        n++;
+    }
+    return buf;
 }
 
 int isosurf_method_parse(const char *name, isosurf_method *out)
 {
-    for (size_t i = 0; name && i < sizeof methods / sizeof methods[0]; i++) {
+    for (size_t i = 0; name && i < METHOD_COUNT; i++) {
         if (strcmp(methods[i].name, name) == 0) {
             *out = methods[i].method;
             return 1;
@@ -87,7 +123,7 @@ static isosurf_status dispatch(const isosurf_volume *volume, double level,
         return st;
     ISOSURF_RETURN_IF(isnan(level), err, ISOSURF_ERR_INVALID_ARGUMENT, "extract: level is NaN");
     int stream_begun = 0;
-    extract_call call = {{0}, estimate, 0, 0, 0, NULL, &stream_begun};
+    extract_call call = {.estimate = estimate, .stream_begun = &stream_begun};
     isosurf_extract_options *o = &call.options;
     if (options)
         *o = *options;
@@ -100,29 +136,24 @@ static isosurf_status dispatch(const isosurf_volume *volume, double level,
                       "extract: the volume index was built for another view (data, dims, "
                       "strides or sample type differ)");
     isosurf_method m = o->method == ISOSURF_METHOD_DEFAULT ? DEFAULT_METHOD : o->method;
-    int final_in_slabs = (m == ISOSURF_METHOD_MC || m == ISOSURF_METHOD_MC33 ||
-                          m == ISOSURF_METHOD_MT) &&
-                         !(o->flags & ISOSURF_EXTRACT_CAP);
-    if (o->stream && final_in_slabs && !estimate)
+    const method_row *row = method_row_of(m);
+    int cap = (o->flags & ISOSURF_EXTRACT_CAP) != 0;
+    if (row && o->stream && row->final_in_slabs && !cap && !estimate)
         call.slab_stream = o->stream;
-    ISOSURF_RETURN_IF((o->flags & ISOSURF_EXTRACT_CAP) && m != ISOSURF_METHOD_MC &&
-                          m != ISOSURF_METHOD_MC33,
-                      err, ISOSURF_ERR_UNSUPPORTED,
-                      "extract: capping works with mc and mc33, not %s",
-                      isosurf_method_name(m) ? isosurf_method_name(m) : "this method");
-    for (size_t i = 0; i < sizeof methods / sizeof methods[0]; i++) {
-        if (methods[i].method != m)
-            continue;
-        if (volume->dims[0] < 2 || volume->dims[1] < 2 || volume->dims[2] < 2) {
-            /* no cells: an empty, valid mesh, for every method */
-            int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
-            st = isosurf_mesh_alloc(out, 0, 0, with_normals, o->allocator, err);
-        } else {
-            st = methods[i].fn(volume, level, o, out, err);
-        }
-        return finish_call(st, &call, out, err);
+    char names[64];
+    ISOSURF_RETURN_IF(cap && !(row && row->caps), err, ISOSURF_ERR_UNSUPPORTED,
+                      "extract: capping works with %s, not %s", capping_methods(names),
+                      row ? row->name : "this method");
+    ISOSURF_RETURN_IF(!row, err, ISOSURF_ERR_INVALID_ARGUMENT, "extract: unknown method %d",
+                      (int)m);
+    if (volume->dims[0] < 2 || volume->dims[1] < 2 || volume->dims[2] < 2) {
+        /* no cells: an empty, valid mesh, for every method */
+        int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
+        st = isosurf_mesh_alloc(out, 0, 0, with_normals, o->allocator, err);
+    } else {
+        st = row->fn(volume, level, &call, out, err);
     }
-    return isosurf_fail(err, ISOSURF_ERR_INVALID_ARGUMENT, "extract: unknown method %d", (int)m);
+    return finish_call(st, &call, out, err);
 }
 
 isosurf_status isosurf_extract(const isosurf_volume *volume, double level,

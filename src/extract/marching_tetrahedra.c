@@ -385,13 +385,18 @@ static void mt_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *vo
 }
 
 static const slab_method mt_slab_method = {
-    mt_scratch_new, mt_scratch_free, mt_count, mt_emit,
-    42 /* scratch bytes per plane sample, per thread */, sizeof(mt_ctx), NULL, NULL};
+    .scratch_new = mt_scratch_new,
+    .scratch_free = mt_scratch_free,
+    .count = mt_count,
+    .emit = mt_emit,
+    .scratch_per_plane_sample = 42,
+    .ctx_size = sizeof(mt_ctx),
+};
 
-isosurf_status isosurf_extract_mt(const isosurf_volume *v, double level,
-                                  const isosurf_extract_options *o, isosurf_mesh *out,
-                                  isosurf_error *err)
+isosurf_status isosurf_extract_mt(const isosurf_volume *v, double level, const extract_call *call,
+                                  isosurf_mesh *out, isosurf_error *err)
 {
+    const isosurf_extract_options *o = &call->options;
     isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
     int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
     size_t nz = v->dims[2];
@@ -410,8 +415,8 @@ isosurf_status isosurf_extract_mt(const isosurf_volume *v, double level,
         if (!c->mc.plane_xy || !c->mc.layer_z)
             st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         else
-            st = slab_run(&mt_slab_method, c, nz - 1, v->dims[0] * v->dims[1], with_normals, o,
-                          out, err);
+            st = slab_run(&mt_slab_method, c, nz - 1, v->dims[0] * v->dims[1], with_normals,
+                          call, out, err);
         isosurf_free(&alloc, c->mc.plane_xy);
         isosurf_free(&alloc, c->mc.layer_z);
     }

@@ -847,9 +847,15 @@ static size_t mc_after_bytes(const void *vctx, const isosurf_extract_options *o,
 }
 
 static const slab_method mc_slab_method = {
-    mc_scratch_new, mc_scratch_free, mc_count, mc_emit,
-    24 /* scratch bytes per plane sample, per thread */, sizeof(cube_ctx), mc_after_bytes,
-    mc_scratch_bytes};
+    .scratch_new = mc_scratch_new,
+    .scratch_free = mc_scratch_free,
+    .count = mc_count,
+    .emit = mc_emit,
+    .scratch_per_plane_sample = 24,
+    .ctx_size = sizeof(cube_ctx),
+    .after_bytes = mc_after_bytes,
+    .scratch_bytes = mc_scratch_bytes,
+};
 
 /* mc_cap_mesh, reporting the number of cap triangles to the caller. */
 static isosurf_status cap_counted(const mc_ctx *c, const isosurf_extract_options *o,
@@ -864,9 +870,10 @@ static isosurf_status cap_counted(const mc_ctx *c, const isosurf_extract_options
 }
 
 static isosurf_status extract_cubes(const isosurf_volume *v, double level,
-                                    const isosurf_extract_options *o, int topological,
-                                    isosurf_mesh *out, isosurf_error *err)
+                                    const extract_call *call, int topological, isosurf_mesh *out,
+                                    isosurf_error *err)
 {
+    const isosurf_extract_options *o = &call->options;
     isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
     int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
     size_t nz = v->dims[2];
@@ -880,14 +887,14 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
     mc_cells_build(&x->cells, &c->table, v->dims[0], topological);
     for (unsigned code = 0; topological && code < 256; code++)
         mc33_case_build(code, &x->cases[code]);
-    x->pair_rows = !extract_call_of(o)->portable_cells && mc_cpu_has_fast_pdep();
-    x->emit_avx512 = x->pair_rows && !extract_call_of(o)->scalar_emit && mc_cpu_has_avx512();
+    x->pair_rows = !call->portable_cells && mc_cpu_has_fast_pdep();
+    x->emit_avx512 = x->pair_rows && !call->scalar_emit && mc_cpu_has_avx512();
 
     isosurf_status st;
     if (one_sided) {
         st = isosurf_mesh_alloc(out, 0, 0, with_normals, &alloc, err);
         /* every sample inside: the cap is the whole grid's boundary */
-        if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !extract_call_of(o)->estimate)
+        if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !call->estimate)
             st = cap_counted(c, o, out, &alloc, err);
     } else {
         c->plane_xy = isosurf_calloc(&alloc, nz, sizeof(size_t));
@@ -908,18 +915,18 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
         }
         slow_cache *sc = &x->slow;
         atomic_init(&sc->used, 0);
-        if (topological && !extract_call_of(o)->estimate && !extract_call_of(o)->fresh_plans) {
+        if (topological && !call->estimate && !call->fresh_plans) {
             mc33_slow_cache_alloc(sc, &alloc, v->dims[0], v->dims[1], nz);
         }
         if (!c->plane_xy || !c->plane_x || !c->layer_z || !c->row_kind || (c->index && !bands))
             st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         else
-            st = slab_run(&mc_slab_method, x, nz - 1, v->dims[0] * v->dims[1], with_normals, o,
-                          out, err);
+            st = slab_run(&mc_slab_method, x, nz - 1, v->dims[0] * v->dims[1], with_normals,
+                          call, out, err);
         mc33_slow_cache_free(sc, &alloc);
         c->band_class = c->slab_class = NULL;
         isosurf_free(&alloc, bands);
-        if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !extract_call_of(o)->estimate)
+        if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !call->estimate)
             st = cap_counted(c, o, out, &alloc, err);
         isosurf_free(&alloc, c->plane_xy);
         isosurf_free(&alloc, c->plane_x);
@@ -930,16 +937,15 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
     return st;
 }
 
-isosurf_status isosurf_extract_mc(const isosurf_volume *v, double level,
-                                  const isosurf_extract_options *o, isosurf_mesh *out,
-                                  isosurf_error *err)
+isosurf_status isosurf_extract_mc(const isosurf_volume *v, double level, const extract_call *call,
+                                  isosurf_mesh *out, isosurf_error *err)
 {
-    return extract_cubes(v, level, o, 0, out, err);
+    return extract_cubes(v, level, call, 0, out, err);
 }
 
 isosurf_status isosurf_extract_mc33(const isosurf_volume *v, double level,
-                                    const isosurf_extract_options *o, isosurf_mesh *out,
+                                    const extract_call *call, isosurf_mesh *out,
                                     isosurf_error *err)
 {
-    return extract_cubes(v, level, o, 1, out, err);
+    return extract_cubes(v, level, call, 1, out, err);
 }

@@ -226,9 +226,10 @@ static isosurf_status over_limit(isosurf_error *err, size_t need, size_t limit, 
 }
 
 isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t plane,
-                        int with_normals, const isosurf_extract_options *options,
-                        isosurf_mesh *out, isosurf_error *err)
+                        int with_normals, const extract_call *call, isosurf_mesh *out,
+                        isosurf_error *err)
 {
+    const isosurf_extract_options *options = &call->options;
     isosurf_allocator alloc = isosurf_allocator_resolve(options->allocator);
     int threads = isosurf_thread_count(options->threads);
     size_t *bounds = isosurf_alloc(&alloc, (layers + 1) * sizeof *bounds);
@@ -238,7 +239,7 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     size_t slabs = slab_plan(NULL, layers, threads, 0, bounds);
     if ((size_t)threads > slabs)
         threads = (int)(slabs ? slabs : 1);
-    isosurf_extract_estimate *estimate = extract_call_of(options)->estimate;
+    isosurf_extract_estimate *estimate = call->estimate;
     size_t limit = estimate ? 0 : options->max_memory;
     size_t work0 = work_bytes(m, ctx, options, layers, plane, threads, 0, 0);
     if (limit && work0 > limit) {
@@ -300,7 +301,6 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     if (st != ISOSURF_OK)
         goto done;
     /* The mesh has its final size: a stream can place every slab's part. */
-    const extract_call *call = extract_call_of(options);
     const isosurf_extract_stream *stream = call->slab_stream;
     if (stream) {
         *call->stream_begun = 1;

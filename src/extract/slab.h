@@ -13,7 +13,7 @@
 #ifndef ISOSURF_SLAB_H
 #define ISOSURF_SLAB_H
 
-#include "common.h"
+#include "methods.h"
 
 typedef struct slab_counts {
     size_t vertices;
@@ -55,13 +55,12 @@ size_t slab_plan(const double *weight, size_t layers, int threads, double max_sh
                  size_t *bounds);
 
 /* Runs both passes over `layers` layers and returns the mesh in `out`.
- * `options` must be the dispatcher's (extract_call, methods.h): for an
- * estimate it stops after the count pass, filling the estimate; otherwise
- * it enforces options->max_memory before each pass's allocations. `plane`
- * is the number of samples in one z-plane. */
+ * For an estimate (call->estimate) it stops after the count pass, filling
+ * the estimate; otherwise it enforces call->options.max_memory before each
+ * pass's allocations and tells call->slab_stream of each finished slab.
+ * `plane` is the number of samples in one z-plane. */
 isosurf_status slab_run(const slab_method *method, void *ctx, size_t layers, size_t plane,
-                        int with_normals,
-                        const isosurf_extract_options *options, isosurf_mesh *out,
+                        int with_normals, const extract_call *call, isosurf_mesh *out,
                         isosurf_error *err);
 
 #endif /* ISOSURF_SLAB_H */

@@ -253,15 +253,15 @@ static void sn_place(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned c
         grid_cell_normal(&c->mc, i, j, k, p, normal);
 }
 
-isosurf_status isosurf_extract_sn(const isosurf_volume *v, double level,
-                                  const isosurf_extract_options *o, isosurf_mesh *out,
-                                  isosurf_error *err)
+isosurf_status isosurf_extract_sn(const isosurf_volume *v, double level, const extract_call *call,
+                                  isosurf_mesh *out, isosurf_error *err)
 {
+    const isosurf_extract_options *o = &call->options;
     isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
     dual_ctx *sc = isosurf_calloc(&alloc, 1, sizeof *sc);
     ISOSURF_RETURN_IF(!sc, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
     sc->place = sn_place;
-    isosurf_status st = dual_grid_run(sc, v, level, o, out, err);
+    isosurf_status st = dual_grid_run(sc, v, level, call, out, err);
     if (st == ISOSURF_OK && out->vertex_count > 0 && o->relax_iterations > 0) {
         st = sn_relax(sc, o->relax_iterations, isosurf_thread_count(o->threads), &alloc, out,
                       err);
