@@ -4,10 +4,12 @@
  * dual contouring (dual_contouring.c) supply only where a cell's vertices go.
  *
  * One vertex per active cell (a cell whose eight corners are not all on one
- * side), or with components one per vertex slot of the cell. Every crossed grid edge whose four surrounding cells are in the grid gives
- * a quad of those cells' vertices, split into two triangles along the
- * diagonal that maximises the worse triangle's quality (area over the sum of
- * squared sides, a smooth stand-in for the smallest angle).
+ * side), or with components one per vertex slot of the cell. Every crossed
+ * grid edge whose four surrounding cells are in the grid gives a quad of
+ * those cells' vertices, split into two triangles along the diagonal that
+ * maximises the worse triangle's quality (area over the sum of squared
+ * sides, a smooth stand-in for the smallest angle), or with components a
+ * fan of the dual polygon (emit_fan).
  *
  * Output order (what makes it thread-count independent): the vertices of
  * layer k (cells between planes k and k+1) are its active cells in raster

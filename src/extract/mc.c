@@ -72,9 +72,20 @@ typedef struct cube_ctx {
     mc33_case cases[256]; /* mc33: what each code's decisions need (mc33.h) */
 } cube_ctx;
 
-/* Rows [lo, hi) (empty: lo == hi). */
+/* What the cell and edge loops below are specialised for: each is inlined
+ * once per combination, with the flags a constant there, so the tests fold
+ * away. */
+enum loop_flags {
+    LOOP_TOPOLOGICAL = 1u, /* mc33: slow cells get their plans (mc33_cells.h) */
+    LOOP_PAIR_ROWS = 2u,   /* case codes from the pair rows (bit_rows.h) */
+    LOOP_AVX512 = 4u,      /* table cells by emit_avx512.c (with pair rows only) */
+    LOOP_WRITE = 8u,       /* edge loops: write the vertices, not only number them */
+    LOOP_NORMALS = 16u,    /* edge loops: the vertices have normals */
+};
+
+/* Rows [first, end) (empty: first == end). */
 typedef struct row_range {
-    size_t lo, hi;
+    size_t first, end;
 } row_range;
 
 typedef struct mc_scratch {
@@ -216,8 +227,8 @@ static row_range layer_live(const mc_ctx *c, const uint8_t *k0, const uint8_t *k
         live[j] = !(rows_same_side(k0[j], k0[j + 1]) && rows_same_side(k0[j], k1[j]) &&
                     rows_same_side(k1[j], k1[j + 1]));
         if (live[j]) {
-            span.lo = span.hi ? span.lo : j;
-            span.hi = j + 1;
+            span.first = span.end ? span.first : j;
+            span.end = j + 1;
         }
     }
     return span;
@@ -313,11 +324,11 @@ static ISOSURF_ALWAYS_INLINE void layer_cells(const mc_ctx *c, const uint64_t *r
                                               const uint64_t *restrict m1, row_range span,
                                               uint64_t *restrict act, uint64_t *restrict slow)
 {
-    size_t nx = c->nx, rw = bit_row_words(nx), n = (span.hi - span.lo) * rw;
-    const uint64_t *a = m0 + span.lo * rw, *b = a + rw, *d = m1 + span.lo * rw, *e = d + rw;
-    act += span.lo * rw;
+    size_t nx = c->nx, rw = bit_row_words(nx), n = (span.end - span.first) * rw;
+    const uint64_t *a = m0 + span.first * rw, *b = a + rw, *d = m1 + span.first * rw, *e = d + rw;
+    act += span.first * rw;
     if (slow)
-        slow += span.lo * rw;
+        slow += span.first * rw;
     for (size_t f = 0; f < n; f++) {
         uint64_t any = a[f] | b[f] | d[f] | e[f], all = a[f] & b[f] & d[f] & e[f];
         uint64_t any_n = a[f + 1] | b[f + 1] | d[f + 1] | e[f + 1];
@@ -332,7 +343,7 @@ static ISOSURF_ALWAYS_INLINE void layer_cells(const mc_ctx *c, const uint64_t *r
         }
     }
     uint64_t last = bit_cell_mask(nx, rw - 2);
-    for (size_t j = 0; j < span.hi - span.lo; j++) {
+    for (size_t j = 0; j < span.end - span.first; j++) {
         act[j * rw + rw - 2] &= last;
         act[j * rw + rw - 1] = 0;
         if (slow) {
@@ -356,13 +367,13 @@ ISOSURF_HOT static void layer_active_slow(const mc_ctx *c, const uint64_t *restr
     layer_cells(c, m0, m1, span, act, slow);
 }
 
-/* Pair rows [lo, hi) of buffer b's plane. */
-static void pair_rows(const mc_ctx *c, mc_scratch *s, int b, size_t lo, size_t hi)
+/* Pair rows [first, end) of buffer b's plane. */
+static void pair_rows(const mc_ctx *c, mc_scratch *s, int b, size_t first, size_t end)
 {
     size_t rw = bit_row_words(c->nx), pw = bit_pair_words(c->nx);
-    if (lo < hi)
-        mc_pair_plane_bmi2(s->bits[b] + lo * rw, s->kind[b] + lo, c->nx, hi - lo + 1,
-                           s->pairs[b] + lo * pw);
+    if (first < end)
+        mc_pair_plane_bmi2(s->bits[b] + first * rw, s->kind[b] + first, c->nx, end - first + 1,
+                           s->pairs[b] + first * pw);
 }
 
 /* Makes the pair rows of buffer b's plane for the layer's span, those of
@@ -370,18 +381,18 @@ static void pair_rows(const mc_ctx *c, mc_scratch *s, int b, size_t lo, size_t h
 static void make_pairs(const mc_ctx *c, mc_scratch *s, int b, row_range made[2])
 {
     row_range want = s->span, *have = &made[b];
-    if (have->lo == have->hi) {
-        pair_rows(c, s, b, want.lo, want.hi);
+    if (have->first == have->end) {
+        pair_rows(c, s, b, want.first, want.end);
         *have = want;
         return;
     }
     /* the rows below and above what is made (both ranges, and any gap) */
-    if (want.lo < have->lo)
-        pair_rows(c, s, b, want.lo, have->lo);
-    if (want.hi > have->hi)
-        pair_rows(c, s, b, have->hi, want.hi);
-    have->lo = want.lo < have->lo ? want.lo : have->lo;
-    have->hi = want.hi > have->hi ? want.hi : have->hi;
+    if (want.first < have->first)
+        pair_rows(c, s, b, want.first, have->first);
+    if (want.end > have->end)
+        pair_rows(c, s, b, have->end, want.end);
+    have->first = want.first < have->first ? want.first : have->first;
+    have->end = want.end > have->end ? want.end : have->end;
 }
 
 /* The pair-order case code of the active cell at bit b of word w of a cell
@@ -403,7 +414,7 @@ static inline const uint8_t *pair_bytes(const uint64_t *pr, size_t w)
 }
 
 /*
- * Pass 1's triangle count of layer k (planes in buffers lo and lo ^ 1), from
+ * Pass 1's triangle count of layer k (planes in buffers below and below ^ 1), from
  * the layer's edge `incidences` (layer_edge_incidences), and mc33's
  * interior vertices in *interior. Without an ambiguous face or two
  * lone opposite corners (bit_slow_cells), a cell's surface is one polygon
@@ -413,22 +424,22 @@ static inline const uint8_t *pair_bytes(const uint64_t *pr, size_t w)
  * active cell, corrected at the few slow cells: no loop over the active
  * cells. Slow cells are visited in raster order, so mc33's plans are
  * recorded in the order pass 2 reads them (their codes from the bit rows:
- * pass 1 makes no pair rows). `topological` is a constant where it is
- * inlined.
+ * pass 1 makes no pair rows). `flags`: LOOP_TOPOLOGICAL or 0.
  */
 static ISOSURF_ALWAYS_INLINE size_t count_cells(const cube_ctx *x, mc_scratch *s, size_t k,
-                                                int lo, int topological, size_t incidences,
+                                                int below, unsigned flags, size_t incidences,
                                                 size_t *interior)
 {
+    const int topological = (flags & LOOP_TOPOLOGICAL) != 0;
     const mc_ctx *c = &x->mc;
     size_t nx = c->nx, rw = bit_row_words(nx), active = 0;
-    const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
-    for (size_t f = s->span.lo * rw; f < s->span.hi * rw; f++)
+    const uint64_t *m0 = s->bits[below], *m1 = s->bits[below ^ 1];
+    for (size_t f = s->span.first * rw; f < s->span.end * rw; f++)
         active += bit_count(s->active[f]);
     /* the slow cells' triangles less their (edges - 2), counted below */
     ptrdiff_t excess = 0;
     const uint8_t *count = x->cells.triangle_count, *edges = x->cells.edge_count;
-    for (size_t j = s->span.lo; j < s->span.hi; j++) {
+    for (size_t j = s->span.first; j < s->span.end; j++) {
         if (!s->live[j])
             continue;
         bit_cell_rows q = cell_rows_at(m0, m1, j, rw);
@@ -471,7 +482,7 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
     cube_ctx *x = vctx;
     mc_ctx *c = &x->mc;
     mc_scratch *s = vs;
-    int lo = 0;                            /* buffer of plane k */
+    int below = 0;                            /* buffer of plane k */
     size_t held[2] = {SIZE_MAX, SIZE_MAX}; /* the plane in each buffer */
     plane_edges edges[2];                  /* and its crossed edges */
     /* this slab owns planes k0 .. k1 - 1, and the last plane if it has it */
@@ -489,44 +500,45 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
                 c->plane_xy[k + 1] = c->plane_x[k + 1] = 0;
             continue;
         }
-        if (held[lo] != k) { /* the first layer, or one after skipped layers */
-            mask_counted_plane(c, s, k, 1, lo);
-            edges[lo] = count_plane_edges(c, s->bits[lo], s->kind[lo]);
-            held[lo] = k;
+        if (held[below] != k) { /* the first layer, or one after skipped layers */
+            mask_counted_plane(c, s, k, 1, below);
+            edges[below] = count_plane_edges(c, s->bits[below], s->kind[below]);
+            held[below] = k;
         }
-        int hi = lo ^ 1;
-        mask_counted_plane(c, s, k + 1, top_owned, hi);
-        edges[hi] = count_plane_edges(c, s->bits[hi], s->kind[hi]);
-        held[hi] = k + 1;
-        const uint64_t *m0 = s->bits[lo], *m1 = s->bits[hi];
-        size_t xy = edges[lo].x + edges[lo].y, z_cells, tris = 0, interior = 0;
-        size_t z = count_plane_diff(c, m0, m1, s->kind[lo], s->kind[hi], &z_cells);
+        int above = below ^ 1;
+        mask_counted_plane(c, s, k + 1, top_owned, above);
+        edges[above] = count_plane_edges(c, s->bits[above], s->kind[above]);
+        held[above] = k + 1;
+        const uint64_t *m0 = s->bits[below], *m1 = s->bits[above];
+        size_t xy = edges[below].x + edges[below].y, z_cells, tris = 0, interior = 0;
+        size_t z = count_plane_diff(c, m0, m1, s->kind[below], s->kind[above], &z_cells);
         /* No crossed edge in plane k nor between k and k + 1 (so none in
          * k + 1 either): every cell is on one side. */
         if (xy + z) {
-            s->span = layer_live(c, s->kind[lo], s->kind[hi], s->live);
+            s->span = layer_live(c, s->kind[below], s->kind[above], s->live);
             layer_active_slow(c, m0, m1, s->span, s->active, s->slow);
         }
         s->records.length = 0;
         s->records.complete = x->slow.block != NULL;
         if (xy + z) {
-            size_t incidences = layer_edge_incidences(&edges[lo], &edges[hi], z_cells);
-            tris = c->topological ? count_cells(x, s, k, lo, 1, incidences, &interior)
-                                  : count_cells(x, s, k, lo, 0, incidences, &interior);
+            size_t incidences = layer_edge_incidences(&edges[below], &edges[above], z_cells);
+            tris = c->topological
+                       ? count_cells(x, s, k, below, LOOP_TOPOLOGICAL, incidences, &interior)
+                       : count_cells(x, s, k, below, 0, incidences, &interior);
         }
         if (s->records.complete)
             mc33_keep_records(&x->slow, &s->records, k);
-        c->plane_x[k] = edges[lo].x;
+        c->plane_x[k] = edges[below].x;
         c->plane_xy[k] = xy;
         c->layer_z[k] = z;
         counts[k].vertices = xy + z + interior;
         counts[k].triangles = tris;
         if (last) { /* the last layer also owns the top plane */
-            c->plane_x[k + 1] = edges[hi].x;
-            c->plane_xy[k + 1] = edges[hi].x + edges[hi].y;
+            c->plane_x[k + 1] = edges[above].x;
+            c->plane_xy[k + 1] = edges[above].x + edges[above].y;
             counts[k].vertices += c->plane_xy[k + 1];
         }
-        lo = hi;
+        below = above;
     }
 }
 
@@ -571,13 +583,14 @@ static ISOSURF_ALWAYS_INLINE uint32_t edge_list_push(const mc_ctx *c, edge_list 
 
 /* The ids of the crossed edges along `axis` (0: x, 1: y) of plane k, from
  * l->next on in raster order, into ids[MC_ID_STRIDE * (j * nx + i)]; their
- * vertices are written (a batch at a time) if `write`. `write` and
- * `normals` are constants where it is inlined. */
+ * vertices are written (a batch at a time) with LOOP_WRITE in `flags`, with
+ * normals if LOOP_NORMALS too. */
 static ISOSURF_ALWAYS_INLINE void number_plane_edges(const mc_ctx *c, edge_list *l, int axis,
                                                      size_t k, const uint64_t *m,
                                                      const uint8_t *kind, uint32_t *ids,
-                                                     int write, int normals, isosurf_mesh *mesh)
+                                                     unsigned flags, isosurf_mesh *mesh)
 {
+    const int write = (flags & LOOP_WRITE) != 0, normals = (flags & LOOP_NORMALS) != 0;
     size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
     for (size_t j = 0; j + (size_t)axis < ny; j++) {
         if (axis == 0 ? kind[j] != ROW_MIXED : rows_same_side(kind[j], kind[j + 1]))
@@ -608,26 +621,26 @@ ISOSURF_HOT static void plane_ids(const mc_ctx *c, mc_scratch *s, size_t k, int 
     xs->next = first;
     ys->next = first + c->plane_x[k];
     if (!write) {
-        number_plane_edges(c, xs, 0, k, m, kind, xid, 0, 0, mesh);
-        number_plane_edges(c, ys, 1, k, m, kind, yid, 0, 0, mesh);
+        number_plane_edges(c, xs, 0, k, m, kind, xid, 0, mesh);
+        number_plane_edges(c, ys, 1, k, m, kind, yid, 0, mesh);
     } else if (c->with_normals) {
-        number_plane_edges(c, xs, 0, k, m, kind, xid, 1, 1, mesh);
-        number_plane_edges(c, ys, 1, k, m, kind, yid, 1, 1, mesh);
+        number_plane_edges(c, xs, 0, k, m, kind, xid, LOOP_WRITE | LOOP_NORMALS, mesh);
+        number_plane_edges(c, ys, 1, k, m, kind, yid, LOOP_WRITE | LOOP_NORMALS, mesh);
     } else {
-        number_plane_edges(c, xs, 0, k, m, kind, xid, 1, 0, mesh);
-        number_plane_edges(c, ys, 1, k, m, kind, yid, 1, 0, mesh);
+        number_plane_edges(c, xs, 0, k, m, kind, xid, LOOP_WRITE, mesh);
+        number_plane_edges(c, ys, 1, k, m, kind, yid, LOOP_WRITE, mesh);
     }
 }
 
 /* The z edges of layer k (samples that differ between planes k and k + 1)
  * from out->next on in raster order: their vertices, and their ids into
- * zid[MC_ID_STRIDE * (j * nx + i)]. `normals` is a constant where it is
- * inlined. */
+ * zid[MC_ID_STRIDE * (j * nx + i)]. `flags`: LOOP_NORMALS or 0. */
 static ISOSURF_ALWAYS_INLINE void number_layer_z(const mc_ctx *c, edge_list *out, size_t k,
                                                  const uint64_t *m0, const uint64_t *m1,
                                                  const uint8_t *k0, const uint8_t *k1,
-                                                 uint32_t *zid, int normals, isosurf_mesh *mesh)
+                                                 uint32_t *zid, unsigned flags, isosurf_mesh *mesh)
 {
+    const int normals = (flags & LOOP_NORMALS) != 0;
     size_t nx = c->nx, rw = bit_row_words(nx);
     for (size_t j = 0; j < c->ny; j++) {
         if (rows_same_side(k0[j], k1[j]))
@@ -642,42 +655,44 @@ static ISOSURF_ALWAYS_INLINE void number_layer_z(const mc_ctx *c, edge_list *out
     edge_list_flush(c, out, 2, k, mesh);
 }
 
-ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, mc_scratch *s, size_t k, int lo,
+ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, mc_scratch *s, size_t k, int below,
                                     uint32_t *zid, size_t first, isosurf_mesh *mesh)
 {
-    const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
-    const uint8_t *k0 = s->kind[lo], *k1 = s->kind[lo ^ 1];
+    const uint64_t *m0 = s->bits[below], *m1 = s->bits[below ^ 1];
+    const uint8_t *k0 = s->kind[below], *k1 = s->kind[below ^ 1];
     edge_list *out = &s->pending[0];
     out->next = first;
     if (c->with_normals)
-        number_layer_z(c, out, k, m0, m1, k0, k1, zid, 1, mesh);
+        number_layer_z(c, out, k, m0, m1, k0, k1, zid, LOOP_NORMALS, mesh);
     else
         number_layer_z(c, out, k, m0, m1, k0, k1, zid, 0, mesh);
 }
 
-/* Emits the triangles of layer k (planes in buffers lo and lo ^ 1) from the
- * id block from `out` on, up to `end` (the layer's last), and returns the
- * end of what it wrote. `pairs`, `simd` (table cells by emit_avx512.c; with
- * pairs only) and `topological` are constants where it is inlined. */
+/* Emits the triangles of layer k (planes in buffers below and below ^ 1)
+ * from the id block from `out` on, up to `end` (the layer's last), and
+ * returns the end of what it wrote. `flags`: LOOP_PAIR_ROWS, LOOP_AVX512
+ * and LOOP_TOPOLOGICAL. */
 static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch *s, size_t k,
-                                                  int lo, int pairs, int simd, int topological,
+                                                  int below, unsigned flags,
                                                   size_t interior_first, isosurf_mesh *mesh,
                                                   uint32_t *out, const uint32_t *end)
 {
+    const int pairs = (flags & LOOP_PAIR_ROWS) != 0, simd = (flags & LOOP_AVX512) != 0;
+    const int topological = (flags & LOOP_TOPOLOGICAL) != 0;
     const mc_ctx *c = &x->mc;
     size_t nx = c->nx, rw = bit_row_words(nx), pw = bit_pair_words(nx);
-    const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
+    const uint64_t *m0 = s->bits[below], *m1 = s->bits[below ^ 1];
     const mc_cell_ids *table = x->cells.ids[k & 1];
     const ptrdiff_t *edge = x->cells.edge[k & 1];
     /* pass 1's plans of this layer's slow cells, if kept (slow_cache) */
     const uint8_t *rec = topological ? mc33_kept_records(&x->slow, k) : NULL;
-    for (size_t j = s->span.lo; j < s->span.hi; j++) {
+    for (size_t j = s->span.first; j < s->span.end; j++) {
         if (!s->live[j])
             continue;
         const uint32_t *row = s->ids + MC_ID_STRIDE * j * nx;
         bit_cell_rows q = cell_rows_at(m0, m1, j, rw);
-        const uint64_t *pr0 = pairs ? s->pairs[lo] + j * pw : NULL;
-        const uint64_t *pr1 = pairs ? s->pairs[lo ^ 1] + j * pw : NULL;
+        const uint64_t *pr0 = pairs ? s->pairs[below] + j * pw : NULL;
+        const uint64_t *pr1 = pairs ? s->pairs[below ^ 1] + j * pw : NULL;
         for (size_t w = 0; w + 1 < rw; w++) {
             uint64_t act = s->active[j * rw + w];
             if (!act)
@@ -742,25 +757,31 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
     return out;
 }
 
-ISOSURF_HOT static uint32_t *layer_triangles(const cube_ctx *x, mc_scratch *s, size_t k, int lo,
+ISOSURF_HOT static uint32_t *layer_triangles(const cube_ctx *x, mc_scratch *s, size_t k, int below,
                                              row_range made[2], size_t interior_first,
                                              isosurf_mesh *mesh, uint32_t *out,
                                              const uint32_t *end)
 {
-    s->span = layer_live(&x->mc, s->kind[lo], s->kind[lo ^ 1], s->live);
-    layer_active(&x->mc, s->bits[lo], s->bits[lo ^ 1], s->span, s->active);
-    int topological = x->mc.topological;
+    s->span = layer_live(&x->mc, s->kind[below], s->kind[below ^ 1], s->live);
+    layer_active(&x->mc, s->bits[below], s->bits[below ^ 1], s->span, s->active);
+    /* one inlined loop per combination (loop_flags) */
+    const unsigned topological = x->mc.topological ? LOOP_TOPOLOGICAL : 0;
+    const unsigned pairs = LOOP_PAIR_ROWS, avx512 = LOOP_AVX512 | LOOP_PAIR_ROWS;
     if (x->pair_rows) {
-        make_pairs(&x->mc, s, lo, made);
-        make_pairs(&x->mc, s, lo ^ 1, made);
+        make_pairs(&x->mc, s, below, made);
+        make_pairs(&x->mc, s, below ^ 1, made);
         if (x->emit_avx512)
-            return topological ? emit_cells(x, s, k, lo, 1, 1, 1, interior_first, mesh, out, end)
-                               : emit_cells(x, s, k, lo, 1, 1, 0, interior_first, mesh, out, end);
-        return topological ? emit_cells(x, s, k, lo, 1, 0, 1, interior_first, mesh, out, end)
-                           : emit_cells(x, s, k, lo, 1, 0, 0, interior_first, mesh, out, end);
+            return topological
+                       ? emit_cells(x, s, k, below, avx512 | LOOP_TOPOLOGICAL, interior_first,
+                                    mesh, out, end)
+                       : emit_cells(x, s, k, below, avx512, interior_first, mesh, out, end);
+        return topological ? emit_cells(x, s, k, below, pairs | LOOP_TOPOLOGICAL, interior_first,
+                                        mesh, out, end)
+                           : emit_cells(x, s, k, below, pairs, interior_first, mesh, out, end);
     }
-    return topological ? emit_cells(x, s, k, lo, 0, 0, 1, interior_first, mesh, out, end)
-                       : emit_cells(x, s, k, lo, 0, 0, 0, interior_first, mesh, out, end);
+    return topological
+               ? emit_cells(x, s, k, below, LOOP_TOPOLOGICAL, interior_first, mesh, out, end)
+               : emit_cells(x, s, k, below, 0, interior_first, mesh, out, end);
 }
 
 ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
@@ -769,7 +790,7 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
     const cube_ctx *x = vctx;
     const mc_ctx *c = &x->mc;
     mc_scratch *s = vs;
-    int lo = 0;                            /* buffer of plane k */
+    int below = 0;                            /* buffer of plane k */
     row_range made[2] = {{0, 0}, {0, 0}};  /* pair rows made, per buffer */
     size_t held[2] = {SIZE_MAX, SIZE_MAX}; /* the plane in each buffer */
     /* Plane k's x and y ids are in slot k & 1 of the id block. */
@@ -779,30 +800,30 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
      * are skipped (no triangle can refer to an edge of an empty plane), and
      * a layer with nothing of its own is not even masked. */
     if (c->plane_xy[k0]) {
-        mask_known_plane(c, s, k0, lo);
-        held[lo] = k0;
-        plane_ids(c, s, k0, lo, ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0], 1, mesh);
+        mask_known_plane(c, s, k0, below);
+        held[below] = k0;
+        plane_ids(c, s, k0, below, ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0], 1, mesh);
     }
     for (size_t k = k0; k < k1; k++) {
         size_t top = k + 1;
         if (!c->layer_z[k] && !c->plane_xy[top] && toff[k + 1] == toff[k])
             continue; /* no vertex nor triangle of layer k, no id of plane k + 1 */
-        if (held[lo] != k) {
-            mask_known_plane(c, s, k, lo);
-            held[lo] = k;
-            made[lo].lo = made[lo].hi = 0;
+        if (held[below] != k) {
+            mask_known_plane(c, s, k, below);
+            held[below] = k;
+            made[below].first = made[below].end = 0;
         }
-        int hi = lo ^ 1;
-        mask_known_plane(c, s, top, hi);
-        held[hi] = top;
-        made[hi].lo = made[hi].hi = 0;
+        int above = below ^ 1;
+        mask_known_plane(c, s, top, above);
+        held[above] = top;
+        made[above].first = made[above].end = 0;
         if (c->layer_z[k])
-            layer_z_ids(c, s, k, lo, ids + MC_ID_Z, voff[k] + c->plane_xy[k], mesh);
+            layer_z_ids(c, s, k, below, ids + MC_ID_Z, voff[k] + c->plane_xy[k], mesh);
         /* Plane k+1 belongs to layer k+1, or to this layer if it is the last. */
         int last = top + 1 == c->nz;
         size_t first = last ? voff[k] + c->plane_xy[k] + c->layer_z[k] : voff[top];
         if (c->plane_xy[top])
-            plane_ids(c, s, top, hi, ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1), first,
+            plane_ids(c, s, top, above, ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1), first,
                       last || top < k1, mesh);
         size_t interior_first =
             voff[k] + c->plane_xy[k] + c->layer_z[k] + (last ? c->plane_xy[top] : 0);
@@ -810,11 +831,11 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
             uint32_t *first_tri = mesh->indices + 3 * toff[k];
             uint32_t *end = mesh->indices + 3 * toff[k + 1];
             uint32_t *done =
-                layer_triangles(x, s, k, lo, made, interior_first, mesh, first_tri, end);
+                layer_triangles(x, s, k, below, made, interior_first, mesh, first_tri, end);
             ISOSURF_ASSERT(done == end); /* pass 1's count */
             (void)done;
         }
-        lo = hi;
+        below = above;
     }
 }
 

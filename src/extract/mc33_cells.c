@@ -18,8 +18,9 @@
  * configuration seen, and its triangles when the plan has neither, so that
  * a repeat costs the decisions only. Two ways per set, the one not used
  * last replaced: fewer plans are worked out again than direct-mapped or
- * with a much larger table (bench/NOTES-extract.md). Reuse is exact: the same input gives the same plan, so the
- * output does not depend on what was cached.
+ * with a much larger table (bench/NOTES-extract.md). Reuse is exact: the
+ * same input gives the same plan, so the output does not depend on what
+ * was cached.
  */
 #define PLAN_MEMO_BITS 10 /* sets of two entries */
 #define PLAN_MEMO_SIZE (2u << PLAN_MEMO_BITS)
