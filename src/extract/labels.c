@@ -121,15 +121,15 @@ static int vec_reserve(vec *v, const isosurf_allocator *a, size_t extra)
 }
 
 typedef struct label_ctx {
-    const isosurf_allocator *a;
-    int32_t *lab;     /* padded labels, (nx + 2) (ny + 2) (nz + 2) */
-    size_t p[3];      /* padded dims */
+    const isosurf_allocator *alloc;
+    int32_t *labels;  /* padded labels, (nx + 2) (ny + 2) (nz + 2) */
+    size_t padded[3]; /* padded dims */
     int32_t background;
     double origin[3], spacing[3];
     cell_rec *ring;   /* two layers of (p0 - 1) (p1 - 1) cells */
     vec pos;          /* float x 3 */
     vec tri;          /* uint32 x 3 */
-    vec tl;           /* int32 x 2 */
+    vec triangle_labels; /* int32 x 2: the labels in front of and behind each triangle */
     vec kind;         /* uint8 per vertex: VERTEX_CELL, VERTEX_FACE + a, VERTEX_EDGE + a */
     size_t vertices;
     int too_large;
@@ -137,12 +137,12 @@ typedef struct label_ctx {
 
 static inline int32_t lab_at(const label_ctx *c, size_t i, size_t j, size_t k)
 {
-    return c->lab[i + c->p[0] * (j + c->p[1] * k)];
+    return c->labels[i + c->padded[0] * (j + c->padded[1] * k)];
 }
 
 static inline cell_rec *rec_at(const label_ctx *c, size_t i, size_t j, size_t k)
 {
-    size_t cx = c->p[0] - 1, cy = c->p[1] - 1;
+    size_t cx = c->padded[0] - 1, cy = c->padded[1] - 1;
     return &c->ring[(k & 1) * cx * cy + i + cx * j];
 }
 
@@ -198,7 +198,7 @@ static int build_cell(label_ctx *c, size_t i, size_t j, size_t k)
         uniform &= l[q] == l[0];
     if (uniform)
         return 1;
-    if (!vec_reserve(&c->pos, c->a, 18) || !vec_reserve(&c->kind, c->a, 18))
+    if (!vec_reserve(&c->pos, c->alloc, 18) || !vec_reserve(&c->kind, c->alloc, 18))
         return 0;
 
     unsigned crossed = 0;
@@ -320,7 +320,7 @@ static void add_tri(label_ctx *c, uint32_t a, uint32_t b, uint32_t d, int32_t fr
     t[0] = a;
     t[1] = b;
     t[2] = d;
-    int32_t *l = (int32_t *)c->tl.data + 2 * c->tl.count++;
+    int32_t *l = (int32_t *)c->triangle_labels.data + 2 * c->triangle_labels.count++;
     l[0] = front;
     l[1] = back;
 }
@@ -372,8 +372,8 @@ static int emit_polygon(label_ctx *c, int a, const size_t g[3], int32_t la, int3
             ring[n] = ring[n_ring - 1 - n];
             ring[n_ring - 1 - n] = t;
         }
-    if (!vec_reserve(&c->tri, c->a, 8) || !vec_reserve(&c->tl, c->a, 8) ||
-        !vec_reserve(&c->pos, c->a, 1) || !vec_reserve(&c->kind, c->a, 1))
+    if (!vec_reserve(&c->tri, c->alloc, 8) || !vec_reserve(&c->triangle_labels, c->alloc, 8) ||
+        !vec_reserve(&c->pos, c->alloc, 1) || !vec_reserve(&c->kind, c->alloc, 1))
         return 0;
     if (!with_faces) {
         const float *p = (const float *)c->pos.data;
@@ -410,8 +410,8 @@ static int emit_layer(label_ctx *c, size_t k)
         /* along a from the padding (its far end may be a sample), across it
          * only over samples (an edge in the padding is never crossed) */
         size_t i0 = a == 0 ? 0 : 1, j0 = a == 1 ? 0 : 1;
-        for (size_t j = j0; j + 1 < c->p[1]; j++)
-            for (size_t i = i0; i + 1 < c->p[0]; i++) {
+        for (size_t j = j0; j + 1 < c->padded[1]; j++)
+            for (size_t i = i0; i + 1 < c->padded[0]; i++) {
                 size_t g[3] = {i, j, k}, h[3] = {i, j, k};
                 h[a]++;
                 int32_t la = lab_at(c, i, j, k), lb = lab_at(c, h[0], h[1], h[2]);
@@ -437,15 +437,15 @@ static int relax(label_ctx *c, unsigned iterations)
     size_t nv = c->vertices;
     if (iterations == 0 || nv == 0)
         return 1;
-    double *g = isosurf_alloc(c->a, nv * 3 * sizeof(double));
-    double *sum = isosurf_alloc(c->a, nv * 3 * sizeof(double));
-    double *lo = isosurf_alloc(c->a, nv * 3 * sizeof(double));
-    uint32_t *count = isosurf_alloc(c->a, nv * sizeof(uint32_t));
+    double *g = isosurf_alloc(c->alloc, nv * 3 * sizeof(double));
+    double *sum = isosurf_alloc(c->alloc, nv * 3 * sizeof(double));
+    double *lo = isosurf_alloc(c->alloc, nv * 3 * sizeof(double));
+    uint32_t *count = isosurf_alloc(c->alloc, nv * sizeof(uint32_t));
     if (!g || !sum || !lo || !count) {
-        isosurf_free(c->a, g);
-        isosurf_free(c->a, sum);
-        isosurf_free(c->a, lo);
-        isosurf_free(c->a, count);
+        isosurf_free(c->alloc, g);
+        isosurf_free(c->alloc, sum);
+        isosurf_free(c->alloc, lo);
+        isosurf_free(c->alloc, count);
         return 0;
     }
     float *pos = c->pos.data;
@@ -495,10 +495,10 @@ static int relax(label_ctx *c, unsigned iterations)
     for (size_t v = 0; v < nv; v++)
         for (int a = 0; a < 3; a++)
             pos[3 * v + a] = (float)(c->origin[a] + (g[3 * v + a] - 1.0) * c->spacing[a]);
-    isosurf_free(c->a, g);
-    isosurf_free(c->a, sum);
-    isosurf_free(c->a, lo);
-    isosurf_free(c->a, count);
+    isosurf_free(c->alloc, g);
+    isosurf_free(c->alloc, sum);
+    isosurf_free(c->alloc, lo);
+    isosurf_free(c->alloc, count);
     return 1;
 }
 
@@ -540,15 +540,15 @@ static isosurf_status fill_padded(label_ctx *c, const isosurf_volume *v,
     int32_t *wanted = NULL;
     size_t n_wanted = 0;
     if (o->labels) {
-        wanted = isosurf_alloc(c->a, (o->label_count ? o->label_count : 1) * sizeof *wanted);
+        wanted = isosurf_alloc(c->alloc, (o->label_count ? o->label_count : 1) * sizeof *wanted);
         ISOSURF_RETURN_IF(!wanted, err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
         memcpy(wanted, o->labels, o->label_count * sizeof *wanted);
         n_wanted = o->label_count;
         qsort(wanted, n_wanted, sizeof *wanted, cmp_i32);
     }
-    size_t n = c->p[0] * c->p[1] * c->p[2];
+    size_t n = c->padded[0] * c->padded[1] * c->padded[2];
     for (size_t x = 0; x < n; x++)
-        c->lab[x] = c->background;
+        c->labels[x] = c->background;
     int32_t last = c->background, last_mapped = c->background;
     for (size_t k = 0; k < v->dims[2]; k++)
         for (size_t j = 0; j < v->dims[1]; j++)
@@ -556,7 +556,7 @@ static isosurf_status fill_padded(label_ctx *c, const isosurf_volume *v,
                 int over = 0;
                 int32_t l = read_label(v, i, j, k, &over);
                 if (over) {
-                    isosurf_free(c->a, wanted);
+                    isosurf_free(c->alloc, wanted);
                     uint32_t raw;
                     memcpy(&raw,
                            (const char *)v->data + (ptrdiff_t)i * v->strides[0] +
@@ -576,9 +576,9 @@ static isosurf_status fill_padded(label_ctx *c, const isosurf_volume *v,
                     }
                     l = last_mapped;
                 }
-                c->lab[(i + 1) + c->p[0] * ((j + 1) + c->p[1] * (k + 1))] = l;
+                c->labels[(i + 1) + c->padded[0] * ((j + 1) + c->padded[1] * (k + 1))] = l;
             }
-    isosurf_free(c->a, wanted);
+    isosurf_free(c->alloc, wanted);
     return ISOSURF_OK;
 }
 
@@ -586,9 +586,9 @@ static isosurf_status fill_padded(label_ctx *c, const isosurf_volume *v,
  * background, ascending, each once. */
 static isosurf_status list_labels(label_ctx *c, isosurf_label_mesh *out, isosurf_error *err)
 {
-    size_t n = 2 * c->tl.count;
-    const int32_t *tl = c->tl.data;
-    int32_t *all = isosurf_alloc(c->a, (n ? n : 1) * sizeof *all);
+    size_t n = 2 * c->triangle_labels.count;
+    const int32_t *tl = c->triangle_labels.data;
+    int32_t *all = isosurf_alloc(c->alloc, (n ? n : 1) * sizeof *all);
     ISOSURF_RETURN_IF(!all, err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
     size_t m = 0;
     for (size_t x = 0; x < n; x++)
@@ -635,28 +635,28 @@ isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
     isosurf_allocator alloc = isosurf_allocator_resolve(o.allocator);
     label_ctx c;
     memset(&c, 0, sizeof c);
-    c.a = &alloc;
+    c.alloc = &alloc;
     c.background = o.background;
     for (int a = 0; a < 3; a++) {
-        c.p[a] = v.dims[a] + 2;
+        c.padded[a] = v.dims[a] + 2;
         c.origin[a] = v.origin[a];
         c.spacing[a] = v.spacing[a] != 0 ? v.spacing[a] : 1.0;
     }
     c.pos.item = 3 * sizeof(float);
     c.tri.item = 3 * sizeof(uint32_t);
-    c.tl.item = 2 * sizeof(int32_t);
+    c.triangle_labels.item = 2 * sizeof(int32_t);
     c.kind.item = 1;
     size_t n_pad, n_ring;
-    ISOSURF_RETURN_IF(!isosurf_mul_size(c.p[0], c.p[1], &n_pad) ||
-                          !isosurf_mul_size(n_pad, c.p[2], &n_pad) ||
+    ISOSURF_RETURN_IF(!isosurf_mul_size(c.padded[0], c.padded[1], &n_pad) ||
+                          !isosurf_mul_size(n_pad, c.padded[2], &n_pad) ||
                           !isosurf_mul_size(n_pad, sizeof(int32_t), &n_pad) ||
-                          !isosurf_mul_size((c.p[0] - 1) * (c.p[1] - 1), 2 * sizeof(cell_rec),
+                          !isosurf_mul_size((c.padded[0] - 1) * (c.padded[1] - 1), 2 * sizeof(cell_rec),
                                             &n_ring),
                       err, ISOSURF_ERR_TOO_LARGE, "labels: %zu x %zu x %zu samples overflow",
                       v.dims[0], v.dims[1], v.dims[2]);
-    c.lab = isosurf_alloc(&alloc, n_pad);
+    c.labels = isosurf_alloc(&alloc, n_pad);
     c.ring = isosurf_alloc(&alloc, n_ring);
-    if (!c.lab || !c.ring) {
+    if (!c.labels || !c.ring) {
         st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
                           "labels: cannot allocate the padded labels of %zu x %zu x %zu samples",
                           v.dims[0], v.dims[1], v.dims[2]);
@@ -666,10 +666,10 @@ isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
     if (st != ISOSURF_OK)
         goto done;
 
-    for (size_t k = 0; k + 1 < c.p[2]; k++) {
+    for (size_t k = 0; k + 1 < c.padded[2]; k++) {
         int ok = 1;
-        for (size_t j = 0; ok && j + 1 < c.p[1]; j++)
-            for (size_t i = 0; ok && i + 1 < c.p[0]; i++)
+        for (size_t j = 0; ok && j + 1 < c.padded[1]; j++)
+            for (size_t i = 0; ok && i + 1 < c.padded[0]; i++)
                 ok = build_cell(&c, i, j, k);
         if (ok)
             ok = emit_layer(&c, k);
@@ -695,7 +695,7 @@ isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
     st = isosurf_mesh_alloc(&out->mesh, c.vertices, c.tri.count, 0, &alloc, err);
     if (st != ISOSURF_OK)
         goto done;
-    out->triangle_labels = isosurf_alloc(&alloc, (c.tl.count ? c.tl.count : 1) * c.tl.item);
+    out->triangle_labels = isosurf_alloc(&alloc, (c.triangle_labels.count ? c.triangle_labels.count : 1) * c.triangle_labels.item);
     if (!out->triangle_labels) {
         st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
         goto done;
@@ -704,7 +704,7 @@ isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
         memcpy(out->mesh.positions, c.pos.data, c.vertices * c.pos.item);
     if (c.tri.count) {
         memcpy(out->mesh.indices, c.tri.data, c.tri.count * c.tri.item);
-        memcpy(out->triangle_labels, c.tl.data, c.tl.count * c.tl.item);
+        memcpy(out->triangle_labels, c.triangle_labels.data, c.triangle_labels.count * c.triangle_labels.item);
     }
 done:
     if (st != ISOSURF_OK) { /* the mesh's allocator may be unset yet: free with the call's */
@@ -713,11 +713,11 @@ done:
         isosurf_mesh_free(&out->mesh);
         memset(out, 0, sizeof *out);
     }
-    isosurf_free(&alloc, c.lab);
+    isosurf_free(&alloc, c.labels);
     isosurf_free(&alloc, c.ring);
     isosurf_free(&alloc, c.pos.data);
     isosurf_free(&alloc, c.tri.data);
-    isosurf_free(&alloc, c.tl.data);
+    isosurf_free(&alloc, c.triangle_labels.data);
     isosurf_free(&alloc, c.kind.data);
     return st;
 }

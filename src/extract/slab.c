@@ -104,15 +104,15 @@ static int progress_step(progress_state *p, size_t n)
 }
 
 typedef struct pass_args {
-    const slab_method *m;
+    const slab_method *method;
     void *ctx;
     const size_t *bounds; /* slab_plan */
     size_t slabs;
     int threads;
     const isosurf_allocator *alloc;
-    progress_state *prog;
+    progress_state *progress;
     slab_counts *counts;        /* pass 1 output */
-    const size_t *voff, *toff;  /* pass 2 input */
+    const size_t *vertex_offset, *triangle_offset; /* pass 2 input */
     isosurf_mesh *out;          /* pass 2 output; NULL in pass 1 */
     const isosurf_extract_stream *stream; /* pass 2: told of each finished slab; NULL: none */
 } pass_args;
@@ -127,7 +127,7 @@ static int run_pass(const pass_args *p)
 #pragma omp parallel num_threads(p->threads)
 #endif
     {
-        const slab_method *m = p->m;
+        const slab_method *m = p->method;
         void *scratch = m->scratch_new ? m->scratch_new(p->ctx, p->alloc) : NULL;
         int usable = !m->scratch_new || scratch;
         if (!usable) {
@@ -141,16 +141,17 @@ static int run_pass(const pass_args *p)
 #endif
         for (size_t s = 0; s < p->slabs; s++) {
             size_t k0 = p->bounds[s], k1 = p->bounds[s + 1];
-            if (usable && !progress_step(p->prog, 0)) {
+            if (usable && !progress_step(p->progress, 0)) {
                 if (p->out) {
-                    m->emit(p->ctx, scratch, k0, k1, p->voff, p->toff, p->out);
+                    const size_t *voff = p->vertex_offset, *toff = p->triangle_offset;
+                    m->emit(p->ctx, scratch, k0, k1, voff, toff, p->out);
                     if (p->stream)
-                        p->stream->ready(p->stream->user, p->out, p->voff[k0], p->voff[k1],
-                                         p->toff[k0], p->toff[k1]);
+                        p->stream->ready(p->stream->user, p->out, voff[k0], voff[k1], toff[k0],
+                                         toff[k1]);
                 } else
                     m->count(p->ctx, scratch, k0, k1, p->counts);
             }
-            progress_step(p->prog, k1 - k0);
+            progress_step(p->progress, k1 - k0);
         }
         if (scratch)
             m->scratch_free(p->ctx, scratch, p->alloc);
@@ -260,8 +261,16 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     }
 
     /* Pass 1: count. */
-    pass_args pass = {m,   ctx,    bounds, slabs, threads, &alloc,
-                      &prog, counts, voff, toff,  NULL,    NULL};
+    pass_args pass = {.method = m,
+                      .ctx = ctx,
+                      .bounds = bounds,
+                      .slabs = slabs,
+                      .threads = threads,
+                      .alloc = &alloc,
+                      .progress = &prog,
+                      .counts = counts,
+                      .vertex_offset = voff,
+                      .triangle_offset = toff};
     if (run_pass(&pass)) {
         st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate thread scratch");
         goto done;
