@@ -1,7 +1,9 @@
 /*
  * dual_grid.c - the grid driver of the dual methods (dual_grid.h) on the
- * slab driver: surface nets (surface_nets.c), dual contouring and manifold
- * dual contouring (dual_contouring.c) supply only where a cell's vertices go.
+ * slab driver: the polygons dual to the crossed grid edges, as in surface
+ * nets (Gibson 1998) and dual contouring (Ju et al. 2002). Surface nets
+ * (surface_nets.c), dual contouring and manifold dual contouring
+ * (dual_contouring.c) supply only where a cell's vertices go.
  *
  * One vertex per active cell (a cell whose eight corners are not all on one
  * side), or with components one per vertex slot of the cell. Every crossed

@@ -8,8 +8,8 @@
  * mispredicted about once a cell. The store is all 16 lanes, the ones past
  * the cell's triangles overwritten by the next cells', except within 16
  * ids of the layer's end (`end`: the next slab's may be past it), where it
- * is masked; a masked store for every cell measured 5-7% slower (the
- * gyroid, ch2 mc33). Chosen at run time where the CPU has AVX-512
+ * is masked, because a masked store for every cell is slower
+ * (bench/NOTES-extract.md). Chosen at run time where the CPU has AVX-512
  * (mc_cpu_has_avx512); the same ids in the same order as the scalar copy,
  * so the same bytes.
  */

@@ -47,19 +47,10 @@
 #include "cap.h"
 #include "mc33_cells.h"
 #include "mc_cells.h"
+#include "mc_edges.h"
 #include "methods.h"
 
 #include <string.h>
-
-/* Crossed edges along one axis waiting for their vertices, handed to the
- * kernel a batch at a time (a batch spans rows, so the kernel's vector
- * loops run long). The list numbers its edges: they take consecutive ids
- * from `next`, so a batch's vertices are one run of slots. */
-typedef struct edge_list {
-    uint32_t i[MC_EDGE_BATCH], j[MC_EDGE_BATCH];
-    size_t n;
-    size_t next; /* id of the next edge pushed */
-} edge_list;
 
 /* mc and mc33's context: the kernels' (first, so that the kernels and the
  * cap take it as an mc_ctx) and the cell loop's tables. */
@@ -72,15 +63,13 @@ typedef struct cube_ctx {
     mc33_case cases[256]; /* mc33: what each code's decisions need (mc33.h) */
 } cube_ctx;
 
-/* What the cell and edge loops below are specialised for: each is inlined
+/* What the cell loops below are specialised for: each is inlined
  * once per combination, with the flags a constant there, so the tests fold
  * away. */
 enum loop_flags {
     LOOP_TOPOLOGICAL = 1u, /* mc33: slow cells get their plans (mc33_cells.h) */
     LOOP_PAIR_ROWS = 2u,   /* case codes from the pair rows (bit_rows.h) */
     LOOP_AVX512 = 4u,      /* table cells by emit_avx512.c (with pair rows only) */
-    LOOP_WRITE = 8u,       /* edge loops: write the vertices, not only number them */
-    LOOP_NORMALS = 16u,    /* edge loops: the vertices have normals */
 };
 
 /* Rows [first, end) (empty: first == end). */
@@ -208,13 +197,6 @@ static void mask_counted_plane(const mc_ctx *c, mc_scratch *s, size_t k, int own
     c->kernel->mask_bits(c, k, 0, c->ny, s->bytes, s->bits[b]);
     classify_rows(c, s->bits[b], kind);
     s->kind[b] = kind;
-}
-
-/* A row pair of the same ROW_OUTSIDE or ROW_INSIDE: no edge between them is
- * crossed. */
-static inline int rows_same_side(unsigned a, unsigned b)
-{
-    return a == b && a != ROW_MIXED;
 }
 
 /* live[j] = 0 where the cells between rows j and j + 1 of planes with row
@@ -542,132 +524,6 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
     }
 }
 
-static void edge_list_flush(const mc_ctx *c, edge_list *l, int axis, size_t k,
-                            isosurf_mesh *mesh)
-{
-    if (l->n)
-        c->kernel->edge_vertices(c, axis, k, l->i, l->j, l->next - l->n, l->n, mesh);
-    l->n = 0;
-}
-
-/* Appends edge (i, j, k) -> +axis and returns its vertex id. `normals` is a
- * constant where it is inlined. */
-static ISOSURF_ALWAYS_INLINE uint32_t edge_list_push(const mc_ctx *c, edge_list *l, int axis,
-                                                     size_t k, size_t i, size_t j, int normals,
-                                                     isosurf_mesh *mesh)
-{
-    l->i[l->n] = (uint32_t)i;
-    l->j[l->n] = (uint32_t)j;
-    /* The normal's gradients will read the planes on both sides of the
-     * edge's ends, which the cell loop has not touched for a layer or more
-     * (out of L1 and L2): their lines are requested now, a batch ahead of
-     * the reads, so the misses overlap. */
-    if (normals) {
-        const char *p = c->base + (ptrdiff_t)i * c->stride[0] + (ptrdiff_t)j * c->stride[1] +
-                        (ptrdiff_t)k * c->stride[2];
-        ptrdiff_t s2 = c->stride[2], e = c->stride[axis];
-        /* an x edge's far end is (nearly always) on the same lines, a z
-         * edge's far end is on plane k + 1 and reads k and k + 2 */
-        __builtin_prefetch(p - s2);
-        __builtin_prefetch(axis == 2 ? p + 2 * s2 : p + s2);
-        if (axis == 1) {
-            __builtin_prefetch(p + e - s2);
-            __builtin_prefetch(p + e + s2);
-        }
-    }
-    uint32_t id = (uint32_t)l->next++;
-    if (++l->n == MC_EDGE_BATCH)
-        edge_list_flush(c, l, axis, k, mesh);
-    return id;
-}
-
-/* The ids of the crossed edges along `axis` (0: x, 1: y) of plane k, from
- * l->next on in raster order, into ids[MC_ID_STRIDE * (j * nx + i)]; their
- * vertices are written (a batch at a time) with LOOP_WRITE in `flags`, with
- * normals if LOOP_NORMALS too. */
-static ISOSURF_ALWAYS_INLINE void number_plane_edges(const mc_ctx *c, edge_list *l, int axis,
-                                                     size_t k, const uint64_t *m,
-                                                     const uint8_t *kind, uint32_t *ids,
-                                                     unsigned flags, isosurf_mesh *mesh)
-{
-    const int write = (flags & LOOP_WRITE) != 0, normals = (flags & LOOP_NORMALS) != 0;
-    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
-    for (size_t j = 0; j + (size_t)axis < ny; j++) {
-        if (axis == 0 ? kind[j] != ROW_MIXED : rows_same_side(kind[j], kind[j + 1]))
-            continue; /* nothing crossed */
-        const uint64_t *r = m + j * rw;
-        uint32_t *row = ids + MC_ID_STRIDE * j * nx;
-        for (size_t w = 0; w + 1 < rw; w++) {
-            uint64_t e = axis == 0 ? bit_x_crossings(r, w, bit_cell_mask(nx, w)) : r[w] ^ r[w + rw];
-            for (; e; e &= e - 1) {
-                size_t i = 64 * w + bit_lowest(e);
-                row[MC_ID_STRIDE * i] = write ? edge_list_push(c, l, axis, k, i, j, normals, mesh)
-                                              : (uint32_t)l->next++;
-            }
-        }
-    }
-    edge_list_flush(c, l, axis, k, mesh);
-}
-
-/* Numbers the crossed x edges of plane k from `first` and then its y edges,
- * each in raster order, and writes their vertices if `write`. The id of
- * sample (i, j)'s edges goes to xid / yid[MC_ID_STRIDE * (j * nx + i)]. */
-ISOSURF_HOT static void plane_ids(const mc_ctx *c, mc_scratch *s, size_t k, int b, uint32_t *xid,
-                                  uint32_t *yid, size_t first, int write, isosurf_mesh *mesh)
-{
-    const uint64_t *m = s->bits[b];
-    const uint8_t *kind = s->kind[b];
-    edge_list *xs = &s->pending[0], *ys = &s->pending[1];
-    xs->next = first;
-    ys->next = first + c->plane_x[k];
-    if (!write) {
-        number_plane_edges(c, xs, 0, k, m, kind, xid, 0, mesh);
-        number_plane_edges(c, ys, 1, k, m, kind, yid, 0, mesh);
-    } else if (c->with_normals) {
-        number_plane_edges(c, xs, 0, k, m, kind, xid, LOOP_WRITE | LOOP_NORMALS, mesh);
-        number_plane_edges(c, ys, 1, k, m, kind, yid, LOOP_WRITE | LOOP_NORMALS, mesh);
-    } else {
-        number_plane_edges(c, xs, 0, k, m, kind, xid, LOOP_WRITE, mesh);
-        number_plane_edges(c, ys, 1, k, m, kind, yid, LOOP_WRITE, mesh);
-    }
-}
-
-/* The z edges of layer k (samples that differ between planes k and k + 1)
- * from out->next on in raster order: their vertices, and their ids into
- * zid[MC_ID_STRIDE * (j * nx + i)]. `flags`: LOOP_NORMALS or 0. */
-static ISOSURF_ALWAYS_INLINE void number_layer_z(const mc_ctx *c, edge_list *out, size_t k,
-                                                 const uint64_t *m0, const uint64_t *m1,
-                                                 const uint8_t *k0, const uint8_t *k1,
-                                                 uint32_t *zid, unsigned flags, isosurf_mesh *mesh)
-{
-    const int normals = (flags & LOOP_NORMALS) != 0;
-    size_t nx = c->nx, rw = bit_row_words(nx);
-    for (size_t j = 0; j < c->ny; j++) {
-        if (rows_same_side(k0[j], k1[j]))
-            continue;
-        uint32_t *row = zid + MC_ID_STRIDE * j * nx;
-        for (size_t w = 0; w + 1 < rw; w++)
-            for (uint64_t zs = m0[j * rw + w] ^ m1[j * rw + w]; zs; zs &= zs - 1) {
-                size_t i = 64 * w + bit_lowest(zs);
-                row[MC_ID_STRIDE * i] = edge_list_push(c, out, 2, k, i, j, normals, mesh);
-            }
-    }
-    edge_list_flush(c, out, 2, k, mesh);
-}
-
-ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, mc_scratch *s, size_t k, int below,
-                                    uint32_t *zid, size_t first, isosurf_mesh *mesh)
-{
-    const uint64_t *m0 = s->bits[below], *m1 = s->bits[below ^ 1];
-    const uint8_t *k0 = s->kind[below], *k1 = s->kind[below ^ 1];
-    edge_list *out = &s->pending[0];
-    out->next = first;
-    if (c->with_normals)
-        number_layer_z(c, out, k, m0, m1, k0, k1, zid, LOOP_NORMALS, mesh);
-    else
-        number_layer_z(c, out, k, m0, m1, k0, k1, zid, 0, mesh);
-}
-
 /* Emits the triangles of layer k (planes in buffers below and below ^ 1)
  * from the id block from `out` on, up to `end` (the layer's last), and
  * returns the end of what it wrote. `flags`: LOOP_PAIR_ROWS, LOOP_AVX512
@@ -802,7 +658,8 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
     if (c->plane_xy[k0]) {
         mask_known_plane(c, s, k0, below);
         held[below] = k0;
-        plane_ids(c, s, k0, below, ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0], 1, mesh);
+        mc_plane_edge_ids(c, s->bits[below], s->kind[below], s->pending, k0,
+                          ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0], 1, mesh);
     }
     for (size_t k = k0; k < k1; k++) {
         size_t top = k + 1;
@@ -818,13 +675,15 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
         held[above] = top;
         made[above].first = made[above].end = 0;
         if (c->layer_z[k])
-            layer_z_ids(c, s, k, below, ids + MC_ID_Z, voff[k] + c->plane_xy[k], mesh);
+            mc_layer_edge_ids(c, s->bits[below], s->bits[above], s->kind[below], s->kind[above],
+                              &s->pending[0], k, ids + MC_ID_Z, voff[k] + c->plane_xy[k], mesh);
         /* Plane k+1 belongs to layer k+1, or to this layer if it is the last. */
         int last = top + 1 == c->nz;
         size_t first = last ? voff[k] + c->plane_xy[k] + c->layer_z[k] : voff[top];
         if (c->plane_xy[top])
-            plane_ids(c, s, top, above, ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1), first,
-                      last || top < k1, mesh);
+            mc_plane_edge_ids(c, s->bits[above], s->kind[above], s->pending, top,
+                              ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1), first,
+                              last || top < k1, mesh);
         size_t interior_first =
             voff[k] + c->plane_xy[k] + c->layer_z[k] + (last ? c->plane_xy[top] : 0);
         if (toff[k + 1] > toff[k]) {

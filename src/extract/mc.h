@@ -17,6 +17,14 @@
  * skip the rows on one side. */
 enum { ROW_OUTSIDE = 0, ROW_INSIDE = 1, ROW_MIXED = 2 };
 
+/* A row pair of the same ROW_OUTSIDE or ROW_INSIDE: no edge between them is
+ * crossed. */
+static inline int rows_same_side(unsigned a, unsigned b)
+{
+    return a == b && a != ROW_MIXED;
+}
+
+
 /* mask_avx2.c: x86-64 builds with GCC or clang compile AVX2 row masks,
  * used when the CPU has AVX2 (mc_cpu_has_avx2). mc_mask_rows_avx2 writes the
  * bit rows (bit_rows.h) of `rows` contiguous rows of n samples from `row`,

@@ -299,8 +299,8 @@ static void KNAME(vertex_dir)(const mc_ctx *c, size_t i, size_t j, size_t k, uns
  * ends are each other's neighbours. The differences are gradient_inner's
  * operations, so the bits are the same. Edges with an end on the border
  * are noted and done by gradient() afterwards. (Gathering the samples into
- * per-type arrays first and differencing them in a vector loop ran fewer
- * instructions than the old code but more than this, and no faster.) */
+ * per-type arrays first and differencing them in a vector loop was tried:
+ * more instructions than this, and no faster.) */
 static ISOSURF_ALWAYS_INLINE void KNAME(edge_batch_load)(const mc_ctx *c, unsigned dir,
                                                          int contiguous, size_t k,
                                                          const uint32_t *is, const uint32_t *js,
