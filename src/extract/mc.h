@@ -24,7 +24,6 @@ static inline int rows_same_side(unsigned a, unsigned b)
     return a == b && a != ROW_MIXED;
 }
 
-
 /* mask_avx2.c: x86-64 builds with GCC or clang compile AVX2 row masks,
  * used when the CPU has AVX2 (mc_cpu_has_avx2). mc_mask_rows_avx2 writes the
  * bit rows (bit_rows.h) of `rows` contiguous rows of n samples from `row`,
