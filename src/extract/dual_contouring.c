@@ -287,31 +287,19 @@ static void dc_cell_qef(const dual_ctx *c, size_t i, size_t j, size_t k, unsigne
             int edge = 4 * a + ((q0 >> lo_axis) & 1) + 2 * ((q0 >> hi_axis) & 1);
             if (!((edges >> edge) & 1))
                 continue;
-            double t = r[q0] / (r[q0] - r[q1]), n[3];
-            if (!(t >= ISOSURF_EDGE_MARGIN)) /* NaN: the midpoint, as in mc */
-                t = t == t ? ISOSURF_EDGE_MARGIN : 0.5;
-            if (t > 1.0 - ISOSURF_EDGE_MARGIN)
-                t = 1.0 - ISOSURF_EDGE_MARGIN;
+            double t = grid_edge_clamp(r[q0] / (r[q0] - r[q1])), n[3];
             int have = 0;
             if (d->field) {
                 double w[3];
                 for (int b = 0; b < 3; b++)
                     w[b] = c->mc.origin[b] + (double)(at[b] + (size_t)((q0 >> b) & 1)) * s[b];
                 have = exact_crossing(d, w, a, s[a], &t, n);
-                if (have) {
-                    if (t < ISOSURF_EDGE_MARGIN)
-                        t = ISOSURF_EDGE_MARGIN;
-                    if (t > 1.0 - ISOSURF_EDGE_MARGIN)
-                        t = 1.0 - ISOSURF_EDGE_MARGIN;
-                }
             }
-            if (!have) {
+            if (!have)
                 have = sampled_crossing(c, &cg, at, q0, a, &t, n);
-                if (t < ISOSURF_EDGE_MARGIN)
-                    t = ISOSURF_EDGE_MARGIN;
-                if (t > 1.0 - ISOSURF_EDGE_MARGIN)
-                    t = 1.0 - ISOSURF_EDGE_MARGIN;
-            }
+            /* a refined crossing is finite: the clamp keeps it off the
+             * samples again */
+            t = grid_edge_clamp(t);
             double x[3];
             for (int b = 0; b < 3; b++)
                 x[b] = (b == a ? t : (double)((q0 >> b) & 1)) * s[b];
@@ -508,9 +496,10 @@ static void mdc_components(dual_components *parts)
 }
 
 static isosurf_status extract_dual_contouring(const isosurf_volume *v, double level,
-                                              const isosurf_extract_options *o, int manifold,
+                                              const extract_call *call, int manifold,
                                               isosurf_mesh *out, isosurf_error *err)
 {
+    const isosurf_extract_options *o = &call->options;
     ISOSURF_RETURN_IF(!(o->dc.threshold >= 0 && o->dc.threshold <= 1), err,
                       ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: dc_threshold = %g must be in [0, 1] (0: the default %g)",
@@ -545,25 +534,23 @@ static isosurf_status extract_dual_contouring(const isosurf_volume *v, double le
     isosurf_status st;
     if (!manifold && o->dc.adaptive_tolerance != 0) { /* the adaptive octree (dc_octree.h) */
         dc_octree_params p = {o->dc.adaptive_tolerance, d.threshold, d.clamp, dc_cell_qef};
-        st = dc_octree_run(c, &p, v, level, o, out, err);
+        st = dc_octree_run(c, &p, v, level, call, out, err);
     } else {
-        st = dual_grid_run(c, v, level, o, out, err);
+        st = dual_grid_run(c, v, level, call, out, err);
     }
     isosurf_free(&alloc, parts);
     isosurf_free(&alloc, c);
     return st;
 }
 
-isosurf_status isosurf_extract_dc(const isosurf_volume *v, double level,
-                                  const isosurf_extract_options *o, isosurf_mesh *out,
-                                  isosurf_error *err)
+isosurf_status isosurf_extract_dc(const isosurf_volume *v, double level, const extract_call *call,
+                                  isosurf_mesh *out, isosurf_error *err)
 {
-    return extract_dual_contouring(v, level, o, 0, out, err);
+    return extract_dual_contouring(v, level, call, 0, out, err);
 }
 
 isosurf_status isosurf_extract_mdc(const isosurf_volume *v, double level,
-                                   const isosurf_extract_options *o, isosurf_mesh *out,
-                                   isosurf_error *err)
+                                   const extract_call *call, isosurf_mesh *out, isosurf_error *err)
 {
-    return extract_dual_contouring(v, level, o, 1, out, err);
+    return extract_dual_contouring(v, level, call, 1, out, err);
 }

@@ -22,8 +22,8 @@ static size_t serial_slab_size(size_t layers)
  * and two layers, so the slabs handed out last are small. Handed out in
  * order to whichever thread is free (run_pass), they let threads that run
  * at different speeds, or layers that cost different amounts, finish
- * together: with equal slabs of 1/(4T) one thread waited for the other's
- * last slab, 5-28% of a pass on the bench volumes. The split does not
+ * together, where equal slabs leave one thread waiting for another's last
+ * slab (bench/NOTES-extract.md). The split does not
  * change the output (slab.h).
  */
 size_t slab_plan(const double *weight, size_t layers, int threads, double max_share,
@@ -103,15 +103,15 @@ static int progress_step(progress_state *p, size_t n)
 }
 
 typedef struct pass_args {
-    const slab_method *m;
+    const slab_method *method;
     void *ctx;
     const size_t *bounds; /* slab_plan */
     size_t slabs;
     int threads;
     const isosurf_allocator *alloc;
-    progress_state *prog;
+    progress_state *progress;
     slab_counts *counts;        /* pass 1 output */
-    const size_t *voff, *toff;  /* pass 2 input */
+    const size_t *vertex_offset, *triangle_offset; /* pass 2 input */
     isosurf_mesh *out;          /* pass 2 output; NULL in pass 1 */
     const isosurf_extract_stream *stream; /* pass 2: told of each finished slab; NULL: none */
 } pass_args;
@@ -126,7 +126,7 @@ static int run_pass(const pass_args *p)
 #pragma omp parallel num_threads(p->threads)
 #endif
     {
-        const slab_method *m = p->m;
+        const slab_method *m = p->method;
         void *scratch = m->scratch_new ? m->scratch_new(p->ctx, p->alloc) : NULL;
         int usable = !m->scratch_new || scratch;
         if (!usable) {
@@ -140,16 +140,17 @@ static int run_pass(const pass_args *p)
 #endif
         for (size_t s = 0; s < p->slabs; s++) {
             size_t k0 = p->bounds[s], k1 = p->bounds[s + 1];
-            if (usable && !progress_step(p->prog, 0)) {
+            if (usable && !progress_step(p->progress, 0)) {
                 if (p->out) {
-                    m->emit(p->ctx, scratch, k0, k1, p->voff, p->toff, p->out);
+                    const size_t *voff = p->vertex_offset, *toff = p->triangle_offset;
+                    m->emit(p->ctx, scratch, k0, k1, voff, toff, p->out);
                     if (p->stream)
-                        p->stream->ready(p->stream->user, p->out, p->voff[k0], p->voff[k1],
-                                         p->toff[k0], p->toff[k1]);
+                        p->stream->ready(p->stream->user, p->out, voff[k0], voff[k1], toff[k0],
+                                         toff[k1]);
                 } else
                     m->count(p->ctx, scratch, k0, k1, p->counts);
             }
-            progress_step(p->prog, k1 - k0);
+            progress_step(p->progress, k1 - k0);
         }
         if (scratch)
             m->scratch_free(p->ctx, scratch, p->alloc);
@@ -208,9 +209,10 @@ static isosurf_status over_limit(isosurf_error *err, size_t need, size_t limit, 
 }
 
 isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t plane,
-                        int with_normals, const isosurf_extract_options *options,
-                        isosurf_mesh *out, isosurf_error *err)
+                        int with_normals, const extract_call *call, isosurf_mesh *out,
+                        isosurf_error *err)
 {
+    const isosurf_extract_options *options = &call->options;
     isosurf_allocator alloc = isosurf_allocator_resolve(options->allocator);
     int threads = isosurf_thread_count(options->threads);
     size_t *bounds = isosurf_alloc(&alloc, (layers + 1) * sizeof *bounds);
@@ -220,7 +222,7 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     size_t slabs = slab_plan(NULL, layers, threads, 0, bounds);
     if ((size_t)threads > slabs)
         threads = (int)(slabs ? slabs : 1);
-    isosurf_extract_estimate *estimate = extract_call_of(options)->estimate;
+    isosurf_extract_estimate *estimate = call->estimate;
     size_t limit = estimate ? 0 : options->max_memory;
     size_t work0 = work_bytes(m, ctx, options, layers, plane, threads, 0, 0);
     if (limit && work0 > limit) {
@@ -241,8 +243,16 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     }
 
     /* Pass 1: count. */
-    pass_args pass = {m,   ctx,    bounds, slabs, threads, &alloc,
-                      &prog, counts, voff, toff,  NULL,    NULL};
+    pass_args pass = {.method = m,
+                      .ctx = ctx,
+                      .bounds = bounds,
+                      .slabs = slabs,
+                      .threads = threads,
+                      .alloc = &alloc,
+                      .progress = &prog,
+                      .counts = counts,
+                      .vertex_offset = voff,
+                      .triangle_offset = toff};
     if (run_pass(&pass)) {
         st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate thread scratch");
         goto done;
@@ -282,7 +292,6 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     if (st != ISOSURF_OK)
         goto done;
     /* The mesh has its final size: a stream can place every slab's part. */
-    const extract_call *call = extract_call_of(options);
     const isosurf_extract_stream *stream = call->slab_stream;
     if (stream) {
         *call->stream_begun = 1;
