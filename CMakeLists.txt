@@ -24,19 +24,19 @@ endif()
 
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED) # isosurf_write_png (src/render)
-# TIFF stacks (src/io/tiff.c); without libtiff, reading a TIFF is UNSUPPORTED.
+# TIFF stacks (src/io/volume/tiff.c); without libtiff, reading a TIFF is UNSUPPORTED.
 find_package(TIFF)
 include(cmake/dcmtk.cmake)
 if(ISOSURF_OPENMP)
   find_package(OpenMP COMPONENTS C)
 endif()
-# C11 threads: the writer and flusher of src/io/mesh_stream.c.
+# C11 threads: the writer and flusher of src/io/mesh/mesh_stream.c.
 set(THREADS_PREFER_PTHREAD_FLAG ON)
 find_package(Threads REQUIRED)
 
 # The library: one source file per algorithm, grouped by stage (DESIGN.md).
 file(GLOB ISOSURF_SOURCES CONFIGURE_DEPENDS
-  src/core/*.c src/extract/*.c src/mesh/*.c src/analyze/*.c src/io/*.c src/fields/*.c
+  src/core/*.c src/extract/*.c src/mesh/*.c src/analyze/*.c src/io/*/*.c src/fields/*.c
   src/render/*.c src/view/*.c)
 add_library(isosurf STATIC ${ISOSURF_SOURCES})
 # The browser viewer's page and script (src/view), compiled in as C arrays.
@@ -56,7 +56,8 @@ if(NOT ISOSURF_SANITIZE)
   file(GLOB ISOSURF_HOT_SOURCES CONFIGURE_DEPENDS src/extract/*.c src/mesh/decimate.c)
   set_source_files_properties(${ISOSURF_HOT_SOURCES} PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
 endif()
-target_include_directories(isosurf PUBLIC include PRIVATE src/core)
+target_include_directories(isosurf PUBLIC include
+                           PRIVATE src/core src/io/common src/io/volume src/io/mesh)
 target_link_libraries(isosurf PRIVATE ZLIB::ZLIB PNG::PNG m)
 target_link_libraries(isosurf PUBLIC Threads::Threads)
 set_target_properties(isosurf PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -67,7 +68,7 @@ endif()
 target_link_libraries(isosurf INTERFACE ZLIB::ZLIB PNG::PNG m)
 if(TIFF_FOUND)
   # libtiff is loaded on the first TIFF read, by the SONAME of the library
-  # found here (src/io/tiff_lib.c), so that other runs never load it and
+  # found here (src/io/volume/tiff_lib.c), so that other runs never load it and
   # the codecs it pulls in; linked as before where no SONAME can be read.
   target_compile_definitions(isosurf PRIVATE ISOSURF_HAVE_TIFF=1)
   target_include_directories(isosurf PRIVATE ${TIFF_INCLUDE_DIRS})
@@ -94,10 +95,11 @@ if(TIFF_FOUND)
 endif()
 if(ISOSURF_DICOM_FOUND)
   # DCMTK lives in a module of its own, loaded on the first DICOM read
-  # (src/io/dicom_module.c), so that other runs never load it (about 5 ms
+  # (src/io/volume/dicom_module.c), so that other runs never load it (about 5 ms
   # of every start). It is put beside the CLI, which looks there first.
-  add_library(isosurf_dicom MODULE src/io/dicom_adapter.cpp)
-  target_include_directories(isosurf_dicom PRIVATE include src/core ${ISOSURF_DCMTK_INCLUDE_DIR})
+  add_library(isosurf_dicom MODULE src/io/volume/dicom_adapter.cpp)
+  target_include_directories(isosurf_dicom PRIVATE include src/core src/io/volume
+                                                 ${ISOSURF_DCMTK_INCLUDE_DIR})
   target_link_libraries(isosurf_dicom PRIVATE ${ISOSURF_DCMTK_LIBRARIES})
   set_target_properties(isosurf_dicom PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)

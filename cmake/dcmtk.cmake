@@ -1,5 +1,5 @@
-# DCMTK for the DICOM reader (src/io/dicom.c through src/io/dicom_adapter.cpp,
-# the one C++ file of the library). Sets ISOSURF_DICOM_FOUND,
+# DCMTK for the DICOM reader (src/io/volume/dicom.c through
+# src/io/volume/dicom_adapter.cpp, the one C++ file of the library). Sets ISOSURF_DICOM_FOUND,
 # ISOSURF_DCMTK_INCLUDE_DIR and ISOSURF_DCMTK_LIBRARIES, and enables C++ when
 # found. Debian: libdcmtk-dev. Without it, reading DICOM is UNSUPPORTED.
 option(ISOSURF_DICOM "Read DICOM series when DCMTK is found" ON)

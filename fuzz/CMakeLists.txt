@@ -20,7 +20,7 @@ add_compile_definitions(_POSIX_C_SOURCE=200809L)
 
 find_package(ZLIB REQUIRED)
 find_package(TIFF)
-# DICOM: the one C++ file (src/io/dicom_adapter.cpp) builds with clang++ and
+# DICOM: the one C++ file (src/io/volume/dicom_adapter.cpp) builds with clang++ and
 # the same instrumentation; DCMTK itself is not instrumented.
 if(NOT CMAKE_CXX_COMPILER)
   set(CMAKE_CXX_COMPILER clang++)
@@ -30,19 +30,20 @@ include(${ISOSURF_ROOT}/cmake/dcmtk.cmake)
 # The library, serial (no OpenMP), with coverage hooks but no fuzzer main.
 file(GLOB ISOSURF_SOURCES CONFIGURE_DEPENDS
   ${ISOSURF_ROOT}/src/core/*.c ${ISOSURF_ROOT}/src/extract/*.c ${ISOSURF_ROOT}/src/mesh/*.c
-  ${ISOSURF_ROOT}/src/analyze/*.c ${ISOSURF_ROOT}/src/io/*.c ${ISOSURF_ROOT}/src/fields/*.c)
+  ${ISOSURF_ROOT}/src/analyze/*.c ${ISOSURF_ROOT}/src/io/*/*.c ${ISOSURF_ROOT}/src/fields/*.c)
 add_library(isosurf_fuzzlib STATIC ${ISOSURF_SOURCES})
 target_compile_options(isosurf_fuzzlib PRIVATE -fsanitize=fuzzer-no-link)
 target_include_directories(isosurf_fuzzlib PUBLIC ${ISOSURF_ROOT}/include
-                                                  ${ISOSURF_ROOT}/src/core ${ISOSURF_ROOT}/src/io)
+                                                  ${ISOSURF_ROOT}/src/core ${ISOSURF_ROOT}/src/io/common
+                                                  ${ISOSURF_ROOT}/src/io/volume ${ISOSURF_ROOT}/src/io/mesh)
 target_link_libraries(isosurf_fuzzlib PUBLIC ZLIB::ZLIB m)
 if(TIFF_FOUND)
   target_compile_definitions(isosurf_fuzzlib PRIVATE ISOSURF_HAVE_TIFF=1 ISOSURF_TIFF_LINKED=1)
   target_link_libraries(isosurf_fuzzlib PUBLIC TIFF::TIFF)
 endif()
 if(ISOSURF_DICOM_FOUND)
-  target_sources(isosurf_fuzzlib PRIVATE ${ISOSURF_ROOT}/src/io/dicom_adapter.cpp)
-  # Linked in, not loaded as the module (src/io/dicom_module.c).
+  target_sources(isosurf_fuzzlib PRIVATE ${ISOSURF_ROOT}/src/io/volume/dicom_adapter.cpp)
+  # Linked in, not loaded as the module (src/io/volume/dicom_module.c).
   target_compile_definitions(isosurf_fuzzlib PRIVATE ISOSURF_HAVE_DICOM=1 ISOSURF_DICOM_STATIC=1)
   target_include_directories(isosurf_fuzzlib PRIVATE ${ISOSURF_DCMTK_INCLUDE_DIR})
   target_link_libraries(isosurf_fuzzlib PUBLIC ${ISOSURF_DCMTK_LIBRARIES})

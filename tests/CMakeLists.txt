@@ -22,19 +22,20 @@ foreach(src ${ISOSURF_TEST_SOURCES})
 endforeach()
 
 # test_volume_tiff writes its stacks with libtiff (the library loads its own
-# on the first read: src/io/tiff_lib.c) and asks tiff_lib.h whether it did.
+# on the first read: src/io/volume/tiff_lib.c) and asks tiff_lib.h whether it did.
 if(TIFF_FOUND)
   target_link_libraries(test_volume_tiff PRIVATE TIFF::TIFF)
-  target_include_directories(test_volume_tiff PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
+  target_include_directories(test_volume_tiff PRIVATE ${PROJECT_SOURCE_DIR}/src/io/volume)
 endif()
 
 # test_mesh_stream sets the stream writer's small-chunk flag (mesh_formats.h).
-target_include_directories(test_mesh_stream PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
+target_include_directories(test_mesh_stream PRIVATE ${PROJECT_SOURCE_DIR}/src/io/common
+                                                ${PROJECT_SOURCE_DIR}/src/io/mesh)
 
 # test_dicom_series tests the DICOM slice rules through their internal header;
 # test_dicom_read asks it whether the DICOM module is loaded.
-target_include_directories(test_dicom_series PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
-target_include_directories(test_dicom_read PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
+target_include_directories(test_dicom_series PRIVATE ${PROJECT_SOURCE_DIR}/src/io/volume)
+target_include_directories(test_dicom_read PRIVATE ${PROJECT_SOURCE_DIR}/src/io/volume)
 
 # CLI tests: shell scripts run against the built tool.
 if(ISOSURF_BUILD_CLI)
@@ -64,7 +65,9 @@ foreach(src ${ISOSURF_FUZZ_SOURCES})
   string(REGEX REPLACE "^fuzz_" "" target ${name})
   add_executable(replay_${name} ${src} ${PROJECT_SOURCE_DIR}/fuzz/replay_main.c)
   target_include_directories(replay_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/core
-                                                    ${PROJECT_SOURCE_DIR}/src/io)
+                                                    ${PROJECT_SOURCE_DIR}/src/io/common
+                                                    ${PROJECT_SOURCE_DIR}/src/io/volume
+                                                    ${PROJECT_SOURCE_DIR}/src/io/mesh)
   target_link_libraries(replay_${name} PRIVATE isosurf)
   add_test(NAME replay_${name} COMMAND replay_${name} ${PROJECT_SOURCE_DIR}/fuzz/corpus/${target}
                                        ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions/${target})

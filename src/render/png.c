@@ -4,7 +4,7 @@
  * leaves nothing behind. libpng reports errors by longjmp; nothing between
  * the setjmp and the end owns memory that the jump would leak.
  */
-#include "../io/file_io.h"
+#include "../io/common/file_io.h"
 
 #include <png.h>
 #include <setjmp.h>

@@ -6,7 +6,7 @@
 #ifndef ISOSURF_VIEW_BASE64_H
 #define ISOSURF_VIEW_BASE64_H
 
-#include "../io/file_io.h"
+#include "../io/common/file_io.h"
 
 /* The encoded length of `count` words: 4 characters per 3 bytes, padded. */
 size_t isosurf_base64_length(size_t count);

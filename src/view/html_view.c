@@ -9,7 +9,7 @@
  * by src/view/embed.cmake, so nothing is read at run time. The page goes
  * through an atomic file: a failed write leaves nothing behind.
  */
-#include "../io/file_io.h"
+#include "../io/common/file_io.h"
 #include "base64.h"
 
 #include <math.h>

@@ -2,8 +2,8 @@
  * weld.h - welding of a triangle soup by exact position, for readers of
  * formats that store every triangle's corners separately (STL).
  */
-#ifndef ISOSURF_IO_WELD_H
-#define ISOSURF_IO_WELD_H
+#ifndef ISOSURF_CORE_EXACT_WELD_H
+#define ISOSURF_CORE_EXACT_WELD_H
 
 #include "common.h"
 
@@ -19,4 +19,4 @@ isosurf_status isosurf_weld_soup(const char *name, float *points, size_t count,
                                  const isosurf_allocator *allocator, uint32_t *remap,
                                  size_t *unique_count, isosurf_error *err);
 
-#endif /* ISOSURF_IO_WELD_H */
+#endif /* ISOSURF_CORE_EXACT_WELD_H */

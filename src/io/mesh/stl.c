@@ -15,7 +15,7 @@
  * normals are ignored and the mesh has no normals.
  */
 #include "mesh_formats.h"
-#include "weld.h"
+#include "exact_weld.h"
 
 #include <math.h>
 #include <stdarg.h>

@@ -8,7 +8,7 @@
  * full, doubling as distinct points arrive, so probes stay short and always
  * end at a free slot.
  */
-#include "weld.h"
+#include "exact_weld.h"
 
 #include <string.h>
 
