@@ -1,15 +1,16 @@
 /*
- * weld.c - exact-position welding of a triangle soup (STL readers).
+ * exact_weld.c - exact-position welding (isosurf_weld_exact).
  *
  * An open-addressed hash table over a power of two holds, per slot, the index
- * of a distinct point (UINT32_MAX = empty); linear probing. Keys are the three
- * coordinates' bit patterns with -0.0 folded into +0.0 (so the two zeros weld,
- * as in meshoptimizer's vertex remapper). The table is kept at most half
- * full, doubling as distinct points arrive, so probes stay short and always
- * end at a free slot.
+ * of the first occurrence of a distinct point (UINT32_MAX = empty); linear
+ * probing. Keys are the three coordinates' bit patterns with -0.0 folded into
+ * +0.0 (so the two zeros weld, as in meshoptimizer's vertex remapper). The
+ * table is kept at most half full, doubling as distinct points arrive, so
+ * probes stay short and always end at a free slot.
  */
 #include "exact_weld.h"
 
+#include <math.h>
 #include <string.h>
 
 #define WELD_EMPTY UINT32_MAX
@@ -39,6 +40,11 @@ static bool same_point(const float *a, const float *b)
            key_bits(a[2]) == key_bits(b[2]);
 }
 
+static bool has_nonfinite(const float *p)
+{
+    return !isfinite(p[0]) || !isfinite(p[1]) || !isfinite(p[2]);
+}
+
 /* A table of `slots` (a power of two) empty slots. */
 static uint32_t *table_alloc(const isosurf_allocator *allocator, size_t slots)
 {
@@ -51,19 +57,21 @@ static uint32_t *table_alloc(const isosurf_allocator *allocator, size_t slots)
     return table;
 }
 
-/* Doubles the table and re-inserts the `unique` distinct points (no
- * comparisons needed: they are distinct). */
+/* Doubles the table and re-inserts its distinct points (no comparisons
+ * needed: they are distinct). */
 static uint32_t *table_grow(const isosurf_allocator *allocator, uint32_t *table, size_t *slots,
-                            const float *points, size_t unique)
+                            const float *points)
 {
     size_t bigger = *slots * 2, mask = bigger - 1;
     uint32_t *t = table_alloc(allocator, bigger);
     if (t) {
-        for (size_t u = 0; u < unique; u++) {
-            size_t s = hash_point(points + 3 * u) & mask;
+        for (size_t old = 0; old < *slots; old++) {
+            if (table[old] == WELD_EMPTY)
+                continue;
+            size_t s = hash_point(points + 3 * (size_t)table[old]) & mask;
             while (t[s] != WELD_EMPTY)
                 s = (s + 1) & mask;
-            t[s] = (uint32_t)u;
+            t[s] = table[old];
         }
         *slots = bigger;
     }
@@ -71,14 +79,14 @@ static uint32_t *table_grow(const isosurf_allocator *allocator, uint32_t *table,
     return t;
 }
 
-isosurf_status isosurf_weld_soup(const char *name, float *points, size_t count,
-                                 const isosurf_allocator *allocator, uint32_t *remap,
-                                 size_t *unique_count, isosurf_error *err)
+isosurf_status isosurf_weld_exact(const float *points, size_t count, unsigned flags,
+                                  const isosurf_allocator *allocator, uint32_t *first,
+                                  size_t *unique_count)
 {
     *unique_count = 0;
-    ISOSURF_RETURN_IF(count >= WELD_EMPTY, err, ISOSURF_ERR_TOO_LARGE,
-                      "%s: %zu triangle corners are too many to weld with 32-bit indices", name,
-                      count);
+    if (count >= WELD_EMPTY)
+        return ISOSURF_ERR_TOO_LARGE;
+    bool nonfinite_apart = (flags & ISOSURF_WELD_NONFINITE_APART) != 0;
     /* A closed triangle soup has about count / 6 distinct points; start with
      * room for count / 6 at a load of 1/2 and double when half full, so the
      * table stays small (fewer page faults and cache misses) yet every probe
@@ -87,27 +95,31 @@ isosurf_status isosurf_weld_soup(const char *name, float *points, size_t count,
     while (slots < count / 3)
         slots *= 2;
     uint32_t *table = table_alloc(allocator, slots);
-    ISOSURF_RETURN_IF(!table, err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate a weld table", name);
+    if (!table)
+        return ISOSURF_ERR_NO_MEMORY;
 
-    /* The distinct points are compacted into the front of `points`; point i
-     * is read before slot `unique` <= i is written, so in place is safe. */
     size_t unique = 0;
     for (size_t i = 0; i < count; i++) {
         const float *p = points + 3 * i;
+        if (nonfinite_apart && has_nonfinite(p)) { /* equal to nothing: not in the table */
+            first[i] = (uint32_t)i;
+            unique++;
+            continue;
+        }
         size_t mask = slots - 1, s = hash_point(p) & mask;
         while (table[s] != WELD_EMPTY && !same_point(points + 3 * (size_t)table[s], p))
             s = (s + 1) & mask;
         if (table[s] == WELD_EMPTY) {
-            float x = p[0], y = p[1], z = p[2];
-            float *dst = points + 3 * unique;
-            dst[0] = x, dst[1] = y, dst[2] = z;
-            table[s] = (uint32_t)unique++;
+            table[s] = (uint32_t)i;
+            unique++;
         }
-        remap[i] = table[s];
+        first[i] = table[s];
         if (unique * 2 > slots) {
-            table = table_grow(allocator, table, &slots, points, unique);
-            ISOSURF_RETURN_IF(!table, err, ISOSURF_ERR_NO_MEMORY,
-                              "%s: cannot grow the weld table to %zu vertices", name, unique);
+            table = table_grow(allocator, table, &slots, points);
+            if (!table) {
+                *unique_count = unique;
+                return ISOSURF_ERR_NO_MEMORY;
+            }
         }
     }
     isosurf_free(allocator, table);

@@ -1,14 +1,17 @@
 /*
  * weld.c - merging coincident vertices (isosurf_mesh_weld).
  *
- * Vertices are bucketed in a uniform grid of cells `tolerance` wide (for
- * tolerance 0: one bucket per exact position, -0 folded into 0), held in an
- * open-addressed hash table over a power of two. A vertex within the
- * tolerance (Chebyshev) of a kept vertex lies in one of the 27 cells around
- * its own; it joins the lowest-numbered such kept vertex, else it is kept.
- * Serial, one pass in index order, so the result is deterministic.
+ * Tolerance 0 is exact welding (src/core/exact_weld.c: -0 folded into 0,
+ * non-finite coordinates never weld): a vertex joins the first vertex at its
+ * position. Otherwise vertices are bucketed in a uniform grid of cells
+ * `tolerance` wide, held in an open-addressed hash table over a power of two.
+ * A vertex within the tolerance (Chebyshev) of a kept vertex lies in one of
+ * the 27 cells around its own; it joins the lowest-numbered such kept vertex,
+ * else it is kept. Serial, one pass in index order, so the result is
+ * deterministic.
  */
 #include "adjacency.h"
+#include "exact_weld.h"
 
 #include <math.h>
 #include <string.h>
@@ -44,15 +47,6 @@ static weld_slot *find_slot(const weld_table *t, const int64_t k[3])
     }
 }
 
-static int64_t float_key(float x)
-{
-    if (x == 0)
-        x = 0; /* folds -0 */
-    uint32_t b;
-    memcpy(&b, &x, sizeof b);
-    return (int64_t)b;
-}
-
 /* Grid cell of a coordinate; coordinates too far out for the tolerance (or
  * not finite) are reported by returning 0. */
 static int cell_of(float x, double tol, int64_t *out)
@@ -77,10 +71,9 @@ static uint32_t find_partner(const weld_table *t, const float *pos, uint32_t v,
                              const int64_t cell[3], double tol)
 {
     uint32_t best = UINT32_MAX;
-    int r = tol > 0 ? 1 : 0;
-    for (int dz = -r; dz <= r; dz++)
-        for (int dy = -r; dy <= r; dy++)
-            for (int dx = -r; dx <= r; dx++) {
+    for (int dz = -1; dz <= 1; dz++)
+        for (int dy = -1; dy <= 1; dy++)
+            for (int dx = -1; dx <= 1; dx++) {
                 int64_t k[3] = {cell[0] + dx, cell[1] + dy, cell[2] + dz};
                 const weld_slot *s = find_slot(t, k);
                 for (uint32_t u = s->head; u != UINT32_MAX; u = t->next[u])
@@ -111,41 +104,50 @@ isosurf_status isosurf_mesh_weld(isosurf_mesh *mesh, double tolerance,
                               "tolerance %g", v / 3, (double)pos[v], tolerance);
         }
     isosurf_allocator a = mesh_scratch_allocator(mesh, allocator);
-    size_t cap = 16;
-    while (cap < 2 * n)
-        cap *= 2;
-    weld_table t = {.mask = cap - 1};
-    t.slots = isosurf_alloc(&a, cap * sizeof *t.slots);
-    t.next = isosurf_alloc(&a, (n ? n : 1) * sizeof *t.next);
+    weld_table t = {0};
     uint32_t *remap = isosurf_alloc(&a, (n ? n : 1) * sizeof *remap);
-    if (!t.slots || !t.next || !remap) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
-                          "weld: cannot allocate a table for %zu vertices", n);
-        goto done;
-    }
-    for (size_t i = 0; i < cap; i++)
-        t.slots[i].head = UINT32_MAX;
     size_t welded = 0;
-    for (size_t v = 0; v < n; v++) {
-        int64_t cell[3];
-        for (int k = 0; k < 3; k++) {
-            if (tolerance > 0)
+    if (tolerance == 0) {
+        size_t unique = 0;
+        st = remap ? isosurf_weld_exact(pos, n, ISOSURF_WELD_NONFINITE_APART, &a, remap, &unique)
+                   : ISOSURF_ERR_NO_MEMORY;
+        if (st != ISOSURF_OK) {
+            st = isosurf_fail(err, st,
+                              "weld: cannot allocate a table for %zu vertices", n);
+            goto done;
+        }
+        welded = n - unique;
+    } else {
+        size_t cap = 16;
+        while (cap < 2 * n)
+            cap *= 2;
+        t.mask = cap - 1;
+        t.slots = isosurf_alloc(&a, cap * sizeof *t.slots);
+        t.next = isosurf_alloc(&a, (n ? n : 1) * sizeof *t.next);
+        if (!t.slots || !t.next || !remap) {
+            st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+                              "weld: cannot allocate a table for %zu vertices", n);
+            goto done;
+        }
+        for (size_t i = 0; i < cap; i++)
+            t.slots[i].head = UINT32_MAX;
+        for (size_t v = 0; v < n; v++) {
+            int64_t cell[3];
+            for (int k = 0; k < 3; k++)
                 cell_of(pos[3 * v + (size_t)k], tolerance, &cell[k]);
-            else
-                cell[k] = float_key(pos[3 * v + (size_t)k]);
+            uint32_t u = find_partner(&t, pos, (uint32_t)v, cell, tolerance);
+            if (u != UINT32_MAX) {
+                remap[v] = u;
+                welded++;
+                continue;
+            }
+            remap[v] = (uint32_t)v;
+            weld_slot *s = find_slot(&t, cell);
+            if (s->head == UINT32_MAX)
+                memcpy(s->key, cell, sizeof cell);
+            t.next[v] = s->head;
+            s->head = (uint32_t)v;
         }
-        uint32_t u = find_partner(&t, pos, (uint32_t)v, cell, tolerance);
-        if (u != UINT32_MAX) {
-            remap[v] = u;
-            welded++;
-            continue;
-        }
-        remap[v] = (uint32_t)v;
-        weld_slot *s = find_slot(&t, cell);
-        if (s->head == UINT32_MAX)
-            memcpy(s->key, cell, sizeof cell);
-        t.next[v] = s->head;
-        s->head = (uint32_t)v;
     }
     for (size_t h = 0; h < 3 * mesh->triangle_count; h++)
         mesh->indices[h] = remap[mesh->indices[h]];

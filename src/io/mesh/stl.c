@@ -11,8 +11,8 @@
  * degenerate one); the mesh's vertex normals are not stored. Reading: a file
  * is binary when its size is exactly 84 + 50 * count (even if its header
  * starts with "solid", as many exporters write), else ASCII when it starts
- * with "solid". The soup is welded by exact position (weld.c); stored facet
- * normals are ignored and the mesh has no normals.
+ * with "solid". The soup is welded by exact position (src/core/exact_weld.c);
+ * stored facet normals are ignored and the mesh has no normals.
  */
 #include "mesh_formats.h"
 #include "exact_weld.h"
@@ -130,8 +130,9 @@ int isosurf_stl_sniff(const unsigned char *data, size_t size)
 
 /* ---- reading: soup to mesh ---------------------------------------------------- */
 
-/* Welds `soup` (9 floats per triangle) into `out`. */
-static isosurf_status weld_into_mesh(const char *name, float *soup, size_t triangles,
+/* Welds `soup` (9 floats per triangle) into `out`: the distinct corners in
+ * order of first appearance, each with the bits of its first occurrence. */
+static isosurf_status weld_into_mesh(const char *name, const float *soup, size_t triangles,
                                      const isosurf_allocator *allocator, isosurf_mesh *out,
                                      isosurf_error *err)
 {
@@ -140,19 +141,35 @@ static isosurf_status weld_into_mesh(const char *name, float *soup, size_t trian
     out->indices = isosurf_alloc(allocator, corners * sizeof(uint32_t));
     ISOSURF_RETURN_IF(!out->indices, err, ISOSURF_ERR_NO_MEMORY,
                       "%s: cannot allocate %zu triangles", name, triangles);
-    isosurf_status st =
-        isosurf_weld_soup(name, soup, corners, allocator, out->indices, &unique, err);
+    isosurf_status st = isosurf_weld_exact(soup, corners, 0, allocator, out->indices, &unique);
+    if (st == ISOSURF_ERR_TOO_LARGE)
+        st = isosurf_fail(err, st,
+                          "%s: %zu triangle corners are too many to weld with 32-bit indices",
+                          name, corners);
+    else if (st != ISOSURF_OK && unique == 0)
+        st = isosurf_fail(err, st, "%s: cannot allocate a weld table", name);
+    else if (st != ISOSURF_OK)
+        st = isosurf_fail(err, st, "%s: cannot grow the weld table to %zu vertices", name, unique);
     if (st == ISOSURF_OK) {
         out->positions = isosurf_alloc(allocator, unique * 3 * sizeof(float));
         if (!out->positions)
             st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %zu vertices", name,
                               unique);
-        else if (unique > 0) /* soup is NULL for an empty ASCII file */
-            memcpy(out->positions, soup, unique * 3 * sizeof(float));
     }
     if (st != ISOSURF_OK) {
         isosurf_mesh_free(out);
         return st;
+    }
+    /* indices[c] holds the first corner equal to c (<= c, so already
+     * renumbered): first occurrences take the next vertex number. */
+    uint32_t next = 0;
+    for (size_t c = 0; c < corners; c++) {
+        if (out->indices[c] == c) {
+            memcpy(out->positions + 3 * (size_t)next, soup + 3 * c, 3 * sizeof(float));
+            out->indices[c] = next++;
+        } else {
+            out->indices[c] = out->indices[out->indices[c]];
+        }
     }
     out->vertex_count = unique;
     out->triangle_count = triangles;
