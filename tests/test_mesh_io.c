@@ -230,6 +230,35 @@ static void test_sniffing(void)
     isosurf_mesh_free(&oct);
 }
 
+/* A format outside the table is an error for every writer and reader, and
+ * leaves no file: no writer runs as a default. */
+static void test_unknown_format(void)
+{
+    isosurf_mesh oct = {0}, got = {0};
+    isosurf_error err = {0};
+    make_octahedron(&oct, 0);
+    const char *path = test_path("unknown_format.ply");
+    char want[1024];
+    snprintf(want, sizeof want, "%s: unknown mesh format 99", path);
+    CHECK(isosurf_write_mesh(path, &oct, (isosurf_mesh_format)99, 0, &err) ==
+          ISOSURF_ERR_INVALID_ARGUMENT);
+    CHECK_MSG(strcmp(err.message, want) == 0, "write: %s", err.message);
+    CHECK(!test_file_exists(path));
+    int32_t labels[16] = {0};
+    isosurf_label_mesh lm = {.mesh = oct, .triangle_labels = labels};
+    err.message[0] = '\0';
+    CHECK(isosurf_write_label_mesh(path, &lm, (isosurf_mesh_format)99, 0, &err) ==
+          ISOSURF_ERR_INVALID_ARGUMENT);
+    CHECK_MSG(strcmp(err.message, want) == 0, "label write: %s", err.message);
+    CHECK(!test_file_exists(path));
+    CHECK_OK(isosurf_write_mesh(path, &oct, ISOSURF_MESH_FORMAT_PLY, 0, &err), &err);
+    err.message[0] = '\0';
+    CHECK(isosurf_read_mesh(path, (isosurf_mesh_format)99, NULL, &got, &err) ==
+          ISOSURF_ERR_INVALID_ARGUMENT);
+    CHECK_MSG(strcmp(err.message, want) == 0, "read: %s", err.message);
+    isosurf_mesh_free(&oct);
+}
+
 /* ---- golden output -------------------------------------------------------------- */
 
 static void make_triangle(isosurf_mesh *m, int with_normals)
@@ -629,6 +658,7 @@ int main(void)
 {
     test_round_trips();
     test_sniffing();
+    test_unknown_format();
     test_golden();
     test_ply_big_endian_doubles();
     test_ply_quads();

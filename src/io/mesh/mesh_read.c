@@ -1,183 +1,45 @@
 /*
- * mesh_read.c - isosurf_read_mesh: reads the whole file, picks STL, OBJ or
- * PLY (argument, extension, then magic bytes) and runs that reader on the
- * bytes in memory. Also the helpers the readers share: a growable buffer
- * through the caller's allocator and token/number parsing for the text
- * formats.
+ * mesh_read.c - isosurf_read_mesh: reads the whole file, picks the format
+ * (argument, extension, then magic bytes) and runs that reader on the bytes
+ * in memory.
  *
- * Numbers are parsed with the C library (strtof, strtod), so a program that
- * sets a locale with a decimal comma must keep LC_NUMERIC at "C".
+ * The formats come from the table of mesh_format_table.c: per format its
+ * name, extension, sniffer (tried in table order on files whose extension
+ * says nothing), reader (NULL for formats that are written only) and
+ * writer. An unknown format is an error. A new format is one row there
+ * (and its own file); nothing here changes.
  */
 #include "mesh_formats.h"
 
-#include <stdlib.h>
-#include <strings.h>
-
-/* ---- growable buffer --------------------------------------------------------- */
-
-bool isosurf_growbuf_reserve(isosurf_growbuf *b, size_t n)
-{
-    if (n <= b->cap - b->len)
-        return true;
-    size_t need, cap = b->cap ? b->cap : 256;
-    if (!isosurf_add_size(b->len, n, &need))
-        return false;
-    while (cap < need) {
-        if (cap > SIZE_MAX / 2)
-            return false;
-        cap *= 2;
-    }
-    unsigned char *p = isosurf_alloc(b->allocator, cap);
-    if (!p)
-        return false;
-    if (b->len)
-        memcpy(p, b->data, b->len);
-    isosurf_free(b->allocator, b->data);
-    b->data = p;
-    b->cap = cap;
-    return true;
-}
-
-bool isosurf_growbuf_push(isosurf_growbuf *b, const void *src, size_t n)
-{
-    if (!isosurf_growbuf_reserve(b, n))
-        return false;
-    memcpy(b->data + b->len, src, n);
-    b->len += n;
-    return true;
-}
-
-void *isosurf_growbuf_take(isosurf_growbuf *b)
-{
-    void *p = b->data ? b->data : isosurf_alloc(b->allocator, 1);
-    b->data = NULL;
-    b->len = b->cap = 0;
-    return p;
-}
-
-void isosurf_growbuf_free(isosurf_growbuf *b)
-{
-    isosurf_free(b->allocator, b->data);
-    b->data = NULL;
-    b->len = b->cap = 0;
-}
-
-/* ---- tokens and numbers -------------------------------------------------------- */
-
-bool isosurf_next_token(const char *data, size_t end, size_t *pos, const char **tok, size_t *len)
-{
-    size_t p = *pos;
-    while (p < end && isosurf_is_space((unsigned char)data[p]))
-        p++;
-    size_t start = p;
-    while (p < end && !isosurf_is_space((unsigned char)data[p]))
-        p++;
-    *pos = p;
-    *tok = data + start;
-    *len = p - start;
-    return p > start;
-}
-
-bool isosurf_token_is(const char *tok, size_t len, const char *word)
-{
-    return strlen(word) == len && strncasecmp(tok, word, len) == 0;
-}
-
-/* Copies a token into a NUL-terminated buffer for the C library; tokens too
- * long to be a sensible number are refused. */
-static bool token_copy(const char *tok, size_t len, char buf[128])
-{
-    if (len == 0 || len >= 128 || memchr(tok, 0, len))
-        return false;
-    memcpy(buf, tok, len);
-    buf[len] = '\0';
-    return true;
-}
-
-bool isosurf_parse_float(const char *tok, size_t len, float *out)
-{
-    char buf[128], *end;
-    if (!token_copy(tok, len, buf))
-        return false;
-    *out = strtof(buf, &end);
-    return end == buf + len;
-}
-
-bool isosurf_parse_double(const char *tok, size_t len, double *out)
-{
-    char buf[128], *end;
-    if (!token_copy(tok, len, buf))
-        return false;
-    *out = strtod(buf, &end);
-    return end == buf + len;
-}
-
-bool isosurf_parse_int64(const char *tok, size_t len, int64_t *out)
-{
-    size_t i = 0;
-    bool neg = false;
-    if (i < len && (tok[i] == '+' || tok[i] == '-'))
-        neg = tok[i++] == '-';
-    if (i == len)
-        return false;
-    uint64_t v = 0, limit = neg ? (uint64_t)INT64_MAX + 1 : (uint64_t)INT64_MAX;
-    for (; i < len; i++) {
-        unsigned d = (unsigned)(unsigned char)tok[i] - '0';
-        if (d > 9 || v > (limit - d) / 10)
-            return false;
-        v = v * 10 + d;
-    }
-    *out = neg ? (v == (uint64_t)INT64_MAX + 1 ? INT64_MIN : -(int64_t)v) : (int64_t)v;
-    return true;
-}
-
-const char *isosurf_token_quote(const char *tok, size_t len, char buf[48])
-{
-    size_t n = len > 40 ? 40 : len;
-    for (size_t i = 0; i < n; i++) {
-        unsigned char c = (unsigned char)tok[i];
-        buf[i] = c >= 0x20 && c < 0x7f ? (char)c : '?';
-    }
-    if (len > n) {
-        memcpy(buf + n, "...", 3);
-        n += 3;
-    }
-    buf[n] = '\0';
-    return buf;
-}
+#include <string.h>
 
 /* ---- dispatch ------------------------------------------------------------------- */
 
-static bool is_ply_magic(const unsigned char *data, size_t size)
-{
-    return size >= 4 && memcmp(data, "ply", 3) == 0 && (data[3] == '\n' || data[3] == '\r');
-}
-
 static isosurf_status choose_format(const char *name, const unsigned char *data, size_t size,
-                                    isosurf_mesh_format format, isosurf_mesh_format *out,
-                                    isosurf_error *err)
+                                    isosurf_mesh_format format,
+                                    const isosurf_mesh_format_entry **out, isosurf_error *err)
 {
-    *out = format;
-    if (format == ISOSURF_MESH_FORMAT_STL || format == ISOSURF_MESH_FORMAT_OBJ ||
-        format == ISOSURF_MESH_FORMAT_PLY)
+    *out = NULL;
+    if (format != ISOSURF_MESH_FORMAT_AUTO) {
+        const isosurf_mesh_format_entry *e = isosurf_mesh_format_find(format);
+        ISOSURF_RETURN_IF(e == NULL || e->read == NULL, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                          "%s: unknown mesh format %d", name, (int)format);
+        *out = e;
         return ISOSURF_OK;
-    ISOSURF_RETURN_IF(format != ISOSURF_MESH_FORMAT_AUTO, err, ISOSURF_ERR_INVALID_ARGUMENT,
-                      "%s: unknown mesh format %d", name, (int)format);
-    *out = isosurf_mesh_format_from_path(name);
-    ISOSURF_RETURN_IF(*out == ISOSURF_MESH_FORMAT_GLB || *out == ISOSURF_MESH_FORMAT_VTP ||
-                          *out == ISOSURF_MESH_FORMAT_GIFTI,
-                      err, ISOSURF_ERR_UNSUPPORTED,
-                      "%s: .%s files are written, not read (readable: %s)", name,
-                      isosurf_mesh_format_name(*out), ISOSURF_MESH_EXTENSIONS);
-    if (*out != ISOSURF_MESH_FORMAT_AUTO)
-        return ISOSURF_OK;
-    if (is_ply_magic(data, size))
-        *out = ISOSURF_MESH_FORMAT_PLY;
-    else if (isosurf_stl_sniff(data, size))
-        *out = ISOSURF_MESH_FORMAT_STL;
-    ISOSURF_RETURN_IF(*out == ISOSURF_MESH_FORMAT_AUTO, err, ISOSURF_ERR_UNSUPPORTED,
+    }
+    const isosurf_mesh_format_entry *e =
+        isosurf_mesh_format_find(isosurf_mesh_format_from_path(name));
+    ISOSURF_RETURN_IF(e != NULL && e->read == NULL, err, ISOSURF_ERR_UNSUPPORTED,
+                      "%s: .%s files are written, not read (readable: %s)", name, e->name,
+                      ISOSURF_MESH_EXTENSIONS);
+    for (size_t i = 0; !e && i < isosurf_mesh_format_count; i++)
+        if (isosurf_mesh_formats[i].sniff && isosurf_mesh_formats[i].read &&
+            isosurf_mesh_formats[i].sniff(data, size))
+            e = &isosurf_mesh_formats[i];
+    ISOSURF_RETURN_IF(e == NULL, err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: unknown mesh file extension and contents (supported: %s)", name,
                       ISOSURF_MESH_EXTENSIONS);
+    *out = e;
     return ISOSURF_OK;
 }
 
@@ -193,21 +55,11 @@ isosurf_status isosurf_read_mesh_memory(const char *name, const void *data, size
     static const unsigned char empty[1] = {0};
     const unsigned char *bytes = data ? data : empty;
     isosurf_allocator alloc = isosurf_allocator_resolve(allocator);
-    isosurf_mesh_format fmt = ISOSURF_MESH_FORMAT_AUTO;
+    const isosurf_mesh_format_entry *fmt = NULL;
     isosurf_status st = choose_format(name, bytes, size, format, &fmt, err);
     if (st != ISOSURF_OK)
         return st;
-    switch (fmt) {
-    case ISOSURF_MESH_FORMAT_STL:
-        st = isosurf_stl_read(name, bytes, size, &alloc, out, err);
-        break;
-    case ISOSURF_MESH_FORMAT_OBJ:
-        st = isosurf_obj_read(name, bytes, size, &alloc, out, err);
-        break;
-    default:
-        st = isosurf_ply_read(name, bytes, size, &alloc, out, err);
-        break;
-    }
+    st = fmt->read(name, bytes, size, &alloc, out, err);
     if (st != ISOSURF_OK)
         isosurf_mesh_free(out);
     return st;

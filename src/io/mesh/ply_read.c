@@ -730,3 +730,8 @@ isosurf_status isosurf_ply_read_labeled(const char *name, const unsigned char *d
     isosurf_growbuf_free(&r.indices);
     return st;
 }
+
+int isosurf_ply_sniff(const unsigned char *data, size_t size)
+{
+    return size >= 4 && memcmp(data, "ply", 3) == 0 && (data[3] == '\n' || data[3] == '\r');
+}

@@ -130,9 +130,3 @@ isosurf_status isosurf_ply_write_labeled(isosurf_out *o, const char *path,
         return st;
     return ascii ? write_ascii_body(o, mesh, labels) : write_binary_body(o, mesh, labels);
 }
-
-isosurf_status isosurf_ply_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
-                                 int ascii)
-{
-    return isosurf_ply_write_labeled(o, path, mesh, ascii, NULL);
-}

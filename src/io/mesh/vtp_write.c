@@ -55,11 +55,6 @@ static isosurf_status put_labels(isosurf_out *o, const int32_t *labels, size_t n
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_vtp_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh)
-{
-    return isosurf_vtp_write_labeled(o, path, mesh, NULL);
-}
-
 isosurf_status isosurf_vtp_write_labeled(isosurf_out *o, const char *path,
                                          const isosurf_mesh *mesh, const int32_t *labels)
 {

@@ -1,0 +1,94 @@
+/*
+ * mesh_format_table.c - the mesh formats, one row each: the format's enum
+ * value, its name (isosurf_mesh_format_name), the file extension that picks
+ * it, a sniffer for files whose extension says nothing, its reader (NULL:
+ * written only) and its writer, and what the writer can store (per-triangle
+ * labels, a triangle count above 2^32-1). isosurf_read_mesh, isosurf_write_mesh
+ * and isosurf_write_label_mesh (mesh_read.c, mesh_write.c) only walk this
+ * table. The rows are in sniffing order: PLY's magic line before STL's
+ * size test, which a PLY file may happen to pass.
+ *
+ * To add a format: write its reader and/or writer in a file of its own (with
+ * the signatures of mesh_formats.h), add its enum value to isosurf.h, add one
+ * row here, and add its extension to ISOSURF_MESH_(WRITE_)EXTENSIONS.
+ */
+#include "mesh_formats.h"
+
+#include <strings.h>
+
+/* The writers without labels or without a text variant, to the table's
+ * writer signature. */
+static isosurf_status write_stl(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
+                                int ascii, const int32_t *labels)
+{
+    (void)labels;
+    return isosurf_stl_write(o, path, mesh, ascii);
+}
+
+static isosurf_status write_obj(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
+                                int ascii, const int32_t *labels)
+{
+    (void)ascii, (void)labels;
+    return isosurf_obj_write(o, path, mesh);
+}
+
+static isosurf_status write_glb(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
+                                int ascii, const int32_t *labels)
+{
+    (void)ascii, (void)labels;
+    return isosurf_glb_write(o, path, mesh);
+}
+
+static isosurf_status write_vtp(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
+                                int ascii, const int32_t *labels)
+{
+    (void)ascii;
+    return isosurf_vtp_write_labeled(o, path, mesh, labels);
+}
+
+static isosurf_status write_gifti(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
+                                  int ascii, const int32_t *labels)
+{
+    (void)ascii, (void)labels;
+    return isosurf_gifti_write(o, path, mesh);
+}
+
+const isosurf_mesh_format_entry isosurf_mesh_formats[] = {
+    {ISOSURF_MESH_FORMAT_PLY, "ply", ".ply", isosurf_ply_sniff, isosurf_ply_read,
+     isosurf_ply_write_labeled, true, false},
+    {ISOSURF_MESH_FORMAT_STL, "stl", ".stl", isosurf_stl_sniff, isosurf_stl_read, write_stl, false,
+     true},
+    {ISOSURF_MESH_FORMAT_OBJ, "obj", ".obj", NULL, isosurf_obj_read, write_obj, false, false},
+    {ISOSURF_MESH_FORMAT_GLB, "glb", ".glb", NULL, NULL, write_glb, false, false},
+    {ISOSURF_MESH_FORMAT_VTP, "vtp", ".vtp", NULL, NULL, write_vtp, true, false},
+    {ISOSURF_MESH_FORMAT_GIFTI, "gii", ".gii", NULL, NULL, write_gifti, false, false},
+};
+const size_t isosurf_mesh_format_count =
+    sizeof isosurf_mesh_formats / sizeof isosurf_mesh_formats[0];
+
+const isosurf_mesh_format_entry *isosurf_mesh_format_find(isosurf_mesh_format format)
+{
+    for (size_t i = 0; i < isosurf_mesh_format_count; i++)
+        if (isosurf_mesh_formats[i].format == format)
+            return &isosurf_mesh_formats[i];
+    return NULL;
+}
+
+const char *isosurf_mesh_format_name(isosurf_mesh_format format)
+{
+    const isosurf_mesh_format_entry *e = isosurf_mesh_format_find(format);
+    return e ? e->name : NULL;
+}
+
+isosurf_mesh_format isosurf_mesh_format_from_path(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    const char *base = slash ? slash + 1 : path;
+    const char *dot = strrchr(base, '.');
+    if (!dot)
+        return ISOSURF_MESH_FORMAT_AUTO;
+    for (size_t i = 0; i < isosurf_mesh_format_count; i++)
+        if (strcasecmp(dot, isosurf_mesh_formats[i].extension) == 0)
+            return isosurf_mesh_formats[i].format;
+    return ISOSURF_MESH_FORMAT_AUTO;
+}
