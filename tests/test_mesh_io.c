@@ -238,6 +238,7 @@ static void test_unknown_format(void)
     isosurf_error err = {0};
     make_octahedron(&oct, 0);
     const char *path = test_path("unknown_format.ply");
+    remove(path);
     char want[1024];
     snprintf(want, sizeof want, "%s: unknown mesh format 99", path);
     CHECK(isosurf_write_mesh(path, &oct, (isosurf_mesh_format)99, 0, &err) ==

@@ -845,6 +845,25 @@ static void test_write_failures(void)
     CHECK(isosurf_write_volume(test_path("x.raw"), &v, 0, ISOSURF_WRITE_GZIP, e) ==
           ISOSURF_ERR_UNSUPPORTED);
     CHECK(isosurf_write_volume(test_path("x.nhdr"), &v, 0, 0, e) == ISOSURF_ERR_UNSUPPORTED);
+    CHECK(strcmp(err.message + strlen(err.message) - 48,
+                 "detached NRRD headers are not written; use .nrrd") == 0);
+    CHECK(isosurf_write_volume(test_path("x.mhd"), &v, 0, 0, e) == ISOSURF_ERR_UNSUPPORTED);
+    CHECK(strstr(err.message, "detached MetaImage headers are not written; use .mha") != NULL);
+    CHECK(isosurf_write_volume(test_path("x.vti"), &v, 0, 0, e) == ISOSURF_ERR_UNSUPPORTED);
+    CHECK(strstr(err.message, ": VTK XML ImageData files are read but not written") != NULL);
+    /* A format outside the table is an error for the writer and the reader,
+     * and leaves no file. */
+    const char *unknown = test_path("unknown_format.nrrd");
+    remove(unknown);
+    CHECK(isosurf_write_volume(unknown, &v, (isosurf_volume_format)99, 0, e) ==
+          ISOSURF_ERR_INVALID_ARGUMENT);
+    CHECK(strstr(err.message, "unknown_format.nrrd: unknown volume format 99") != NULL);
+    CHECK(test_file_size(unknown) == (size_t)-1);
+    CHECK_OK(isosurf_write_volume(unknown, &v, 0, 0, e), e);
+    isosurf_read_options ro = {.format = (isosurf_volume_format)99};
+    isosurf_volume_data vd;
+    CHECK(isosurf_read_volume(unknown, &ro, &vd, e) == ISOSURF_ERR_INVALID_ARGUMENT);
+    CHECK(strstr(err.message, "unknown_format.nrrd: unknown volume format 99") != NULL);
     isosurf_volume bad = v;
     bad.data = NULL;
     CHECK(isosurf_write_volume(test_path("x.nrrd"), &bad, 0, 0, e) == ISOSURF_ERR_INVALID_ARGUMENT);

@@ -159,6 +159,7 @@ isosurf_status isosurf_vtk_data_read(isosurf_vol_file *f, uint64_t pos,
 
 /* Magic-byte tests on the first bytes of a file (n of them available). */
 int isosurf_nifti_sniff(const unsigned char *head, size_t n);
+int isosurf_tiff_sniff(const unsigned char *head, size_t n);
 
 /* Writes the samples of `volume` (any strides) as little-endian bytes, row
  * by row, through `gz` when not NULL, else straight to `f`. */
@@ -186,5 +187,43 @@ isosurf_status isosurf_npy_write(isosurf_atomic_file *f, const isosurf_volume *v
                                  isosurf_error *err);
 isosurf_status isosurf_mha_write(isosurf_atomic_file *f, const isosurf_volume *volume,
                                  isosurf_error *err);
+
+/* ---- the format table (volume_format_table.c) --------------------------------- */
+
+/* The first bytes of a file for the sniffers, and when it is a gzip stream
+ * its first inflated bytes (inflated_got 0 otherwise). */
+typedef struct isosurf_vol_head {
+    const unsigned char *head, *inflated;
+    size_t got, inflated_got;
+} isosurf_vol_head;
+
+/* What a writer can store beyond plain binary samples. */
+#define ISOSURF_VOL_WRITES_GZIP 1u  /* ISOSURF_WRITE_GZIP */
+#define ISOSURF_VOL_WRITES_ASCII 2u /* ISOSURF_WRITE_ASCII */
+#define ISOSURF_VOL_WRITES_SCALE 4u /* value_scale / value_offset */
+#define ISOSURF_VOL_WRITES_GZ_NAME 8u /* a path ending in .gz asks for gzip (.nii.gz) */
+
+typedef struct isosurf_volume_format_entry {
+    isosurf_volume_format format;
+    const char *name;          /* in messages */
+    const char *extensions[2]; /* matched ignoring case; [0] is the one written */
+    int (*sniff)(const isosurf_vol_head *head); /* NULL: by extension (or raw_dims) only */
+    /* One of the two readers: a header parser for the shared loader, or a
+     * reader of its own (strips, tiles and slices do not fit a layout). */
+    isosurf_status (*layout)(const char *path, const isosurf_read_options *options,
+                             isosurf_vol_layout *layout, isosurf_error *err);
+    isosurf_status (*read)(const char *path, const isosurf_read_options *options,
+                           isosurf_volume_data *out, isosurf_error *err);
+    isosurf_status (*write)(isosurf_atomic_file *f, const isosurf_volume *volume, unsigned flags,
+                            isosurf_error *err); /* NULL: read, not written */
+    unsigned writes;             /* ISOSURF_VOL_WRITES_* */
+    const char *detached_header; /* an extension of a detached header, not written */
+    bool folders;                /* also read from a folder of slices */
+} isosurf_volume_format_entry;
+
+/* The rows, in sniffing order; the row of a format, or NULL. */
+extern const isosurf_volume_format_entry isosurf_volume_formats[];
+extern const size_t isosurf_volume_format_count;
+const isosurf_volume_format_entry *isosurf_volume_format_find(isosurf_volume_format format);
 
 #endif /* ISOSURF_VOLUME_FORMATS_H */

@@ -1,534 +1,37 @@
 /*
  * volume_read.c - isosurf_read_volume: picks the format (options, extension,
- * magic bytes), runs that format's header parser, then loads the samples the
- * parsed layout describes: bounded reads of just the needed byte range for
- * raw data, capped inflation for gzip, a checked number parser for ASCII.
- * Every size is checked against the file and for overflow before the sample
- * buffer is allocated.
+ * folder, raw_dims, magic bytes), then runs that format's reader: a header
+ * parser whose layout the shared loader reads (volume_load.c), or the
+ * format's own reader (TIFF, DICOM).
+ *
+ * The formats come from the table of volume_format_table.c: per format its
+ * name, extensions, sniffer (tried in row order), header parser or reader,
+ * writer and what the writer stores. An unknown format is an error. A new
+ * format is a file of its own with a header parser (or reader) and perhaps a
+ * writer, and one row there; nothing here changes.
  */
 #include "slice_folder.h"
 #include "volume_formats.h"
-#include "zlib_blocks.h"
 
-#include <errno.h>
-#include <fcntl.h>
-#include <math.h>
-#include <stdlib.h>
 #include <string.h>
-#include <strings.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-/* ---- small shared helpers ----------------------------------------------- */
-
-void isosurf_vol_layout_init(isosurf_vol_layout *layout, const char *path)
-{
-    memset(layout, 0, sizeof *layout);
-    layout->header_path = path;
-    snprintf(layout->data_path, sizeof layout->data_path, "%s", path);
-    for (int a = 0; a < 3; a++) {
-        layout->dims[a] = 1;
-        layout->spacing[a] = 1.0;
-    }
-    layout->value_scale = 1.0;
-}
-
-isosurf_status isosurf_vol_byte_count(const char *path, const char *what, const size_t dims[3],
-                                      isosurf_dtype dtype, size_t *bytes, isosurf_error *err)
-{
-    size_t n = isosurf_dtype_size(dtype);
-    ISOSURF_RETURN_IF(n == 0, err, ISOSURF_ERR_INVALID_ARGUMENT, "%s: unknown sample type %d", path,
-                      (int)dtype);
-    for (int a = 0; a < 3; a++)
-        ISOSURF_RETURN_IF(!isosurf_mul_size(n, dims[a], &n), err, ISOSURF_ERR_TOO_LARGE,
-                          "%s: %s %zu x %zu x %zu: the byte count overflows", path, what, dims[0],
-                          dims[1], dims[2]);
-    ISOSURF_RETURN_IF(n > (size_t)PTRDIFF_MAX, err, ISOSURF_ERR_TOO_LARGE,
-                      "%s: %s %zu x %zu x %zu: %zu bytes is too large", path, what, dims[0],
-                      dims[1], dims[2], n);
-    *bytes = n;
-    return ISOSURF_OK;
-}
-
-int isosurf_vol_host_big_endian(void)
-{
-    const uint16_t one = 1;
-    unsigned char first;
-    memcpy(&first, &one, 1);
-    return first == 0;
-}
-
-void isosurf_vol_swap(void *data, size_t count, size_t size)
-{
-    unsigned char *p = data;
-    for (size_t i = 0; i < count; i++, p += size) {
-        for (size_t a = 0, b = size - 1; a < b; a++, b--) {
-            unsigned char t = p[a];
-            p[a] = p[b];
-            p[b] = t;
-        }
-    }
-}
-
-/* ---- bounded file access -------------------------------------------------- */
-
-isosurf_status isosurf_vol_file_open(isosurf_vol_file *f, const char *path, isosurf_error *err)
-{
-    memset(f, 0, sizeof *f);
-    f->path = path;
-    /* O_NONBLOCK so that a FIFO never blocks the open; regular files only. */
-    int fd = open(path, O_RDONLY | O_NONBLOCK);
-    ISOSURF_RETURN_IF(fd < 0, err, ISOSURF_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    struct stat st;
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        close(fd);
-        return isosurf_fail(err, ISOSURF_ERR_IO, "%s: not a regular file", path);
-    }
-    int flags = fcntl(fd, F_GETFL);
-    if (flags >= 0)
-        fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
-    f->fp = fdopen(fd, "rb");
-    if (!f->fp) {
-        int e = errno;
-        close(fd);
-        return isosurf_fail(err, ISOSURF_ERR_IO, "%s: cannot open: %s", path, strerror(e));
-    }
-    f->size = (uint64_t)st.st_size;
-    return ISOSURF_OK;
-}
-
-isosurf_status isosurf_vol_file_read_at(isosurf_vol_file *f, uint64_t offset, void *buf, size_t n,
-                                        size_t *got, isosurf_error *err)
-{
-    *got = 0;
-    if (n == 0 || offset >= f->size)
-        return ISOSURF_OK;
-    ISOSURF_RETURN_IF(offset > (uint64_t)INT64_MAX || fseeko(f->fp, (off_t)offset, SEEK_SET) != 0,
-                      err, ISOSURF_ERR_IO, "%s: cannot seek to byte %llu: %s", f->path,
-                      (unsigned long long)offset, strerror(errno));
-    *got = fread(buf, 1, n, f->fp);
-    ISOSURF_RETURN_IF(ferror(f->fp), err, ISOSURF_ERR_IO, "%s: read failed at byte %llu: %s",
-                      f->path, (unsigned long long)offset, strerror(errno));
-    return ISOSURF_OK;
-}
-
-void isosurf_vol_file_close(isosurf_vol_file *f)
-{
-    if (f->fp)
-        fclose(f->fp);
-    memset(f, 0, sizeof *f);
-}
-
-/* ---- the loader ----------------------------------------------------------- */
-
-/* Advances *pos past `lines` newline characters. */
-static isosurf_status skip_lines(isosurf_vol_file *f, uint64_t *pos, uint64_t lines,
-                                 isosurf_error *err)
-{
-    unsigned char buf[4096];
-    uint64_t seen = 0;
-    while (seen < lines) {
-        size_t got;
-        isosurf_status st = isosurf_vol_file_read_at(f, *pos, buf, sizeof buf, &got, err);
-        if (st)
-            return st;
-        ISOSURF_RETURN_IF(got == 0, err, ISOSURF_ERR_FORMAT,
-                          "%s: line skip: %llu lines, but the file has only %llu", f->path,
-                          (unsigned long long)lines, (unsigned long long)seen);
-        size_t i = 0;
-        for (; i < got && seen < lines; i++)
-            seen += buf[i] == '\n';
-        *pos += i;
-    }
-    return ISOSURF_OK;
-}
-
-/* Where raw samples start; checks that they fit in the file. */
-static isosurf_status raw_start(const isosurf_vol_layout *L, const isosurf_vol_file *f,
-                                uint64_t pos, size_t bytes, uint64_t *start, isosurf_error *err)
-{
-    if (L->data_at_end) {
-        ISOSURF_RETURN_IF(f->size < pos || f->size - pos < bytes, err, ISOSURF_ERR_FORMAT,
-                          "%s: data needs %zu bytes at the end of the file but it has %llu after "
-                          "byte %llu",
-                          f->path, bytes, (unsigned long long)(f->size > pos ? f->size - pos : 0),
-                          (unsigned long long)pos);
-        *start = f->size - bytes;
-        return ISOSURF_OK;
-    }
-    ISOSURF_RETURN_IF(f->size < pos || f->size - pos < bytes, err, ISOSURF_ERR_FORMAT,
-                      "%s: data needs %zu bytes at offset %llu but the file has %llu bytes",
-                      f->path, bytes, (unsigned long long)pos, (unsigned long long)f->size);
-    *start = pos;
-    return ISOSURF_OK;
-}
-
-static isosurf_status read_raw(isosurf_vol_file *f, uint64_t start, void *buf, size_t bytes,
-                               isosurf_error *err)
-{
-    size_t got;
-    isosurf_status st = isosurf_vol_file_read_at(f, start, buf, bytes, &got, err);
-    if (st)
-        return st;
-    ISOSURF_RETURN_IF(got != bytes, err, ISOSURF_ERR_IO,
-                      "%s: read ended after %zu of %zu bytes (file changed?)", f->path, got, bytes);
-    return ISOSURF_OK;
-}
-
-static isosurf_status read_gzip(isosurf_vol_file *f, const isosurf_vol_layout *L, uint64_t pos,
-                                void *buf, size_t bytes, const isosurf_allocator *allocator,
-                                isosurf_error *err)
-{
-    uint64_t declared = L->skip_after_decode + bytes;
-    isosurf_gzip_reader r;
-    isosurf_status st = isosurf_gzip_reader_open(&r, f->fp, pos, f->path, allocator, err);
-    if (!st)
-        st = isosurf_gzip_skip(&r, L->skip_after_decode, declared, err);
-    if (!st)
-        st = isosurf_gzip_read_exact(&r, buf, bytes, declared, err);
-    if (!st)
-        st = isosurf_gzip_expect_end(&r, declared, err);
-    isosurf_gzip_reader_close(&r);
-    return st;
-}
-
-/* Converts one parsed number to a sample; integers must be whole and in range. */
-static int store_ascii(double v, isosurf_dtype dtype, unsigned char *dst)
-{
-    static const double lo[] = {0, -128, 0, -32768, 0, -2147483648.0};
-    static const double hi[] = {255, 127, 65535, 32767, 4294967295.0, 2147483647.0};
-    if (dtype == ISOSURF_F32) {
-        float x = (float)v;
-        memcpy(dst, &x, 4);
-        return 1;
-    }
-    if (dtype == ISOSURF_F64) {
-        memcpy(dst, &v, 8);
-        return 1;
-    }
-    if (!(v >= lo[dtype] && v <= hi[dtype]) || v != floor(v))
-        return 0;
-    union {
-        uint8_t u8;
-        int8_t i8;
-        uint16_t u16;
-        int16_t i16;
-        uint32_t u32;
-        int32_t i32;
-    } u;
-    switch (dtype) {
-    case ISOSURF_U8:
-        u.u8 = (uint8_t)v;
-        break;
-    case ISOSURF_I8:
-        u.i8 = (int8_t)v;
-        break;
-    case ISOSURF_U16:
-        u.u16 = (uint16_t)v;
-        break;
-    case ISOSURF_I16:
-        u.i16 = (int16_t)v;
-        break;
-    case ISOSURF_U32:
-        u.u32 = (uint32_t)v;
-        break;
-    case ISOSURF_I32:
-        u.i32 = (int32_t)v;
-        break;
-    default:
-        return 0;
-    }
-    memcpy(dst, &u, isosurf_dtype_size(dtype));
-    return 1;
-}
-
-/* Parses `count` numbers from text[0..n) (NUL at text[n]) into native samples. */
-static isosurf_status parse_ascii(const char *path, const char *text, size_t n, isosurf_dtype dtype,
-                                  size_t count, unsigned char *out, isosurf_error *err)
-{
-    size_t size = isosurf_dtype_size(dtype), pos = 0;
-    for (size_t i = 0; i < count; i++) {
-        while (pos < n &&
-               (text[pos] == ' ' || text[pos] == '\t' || text[pos] == '\n' || text[pos] == '\r' ||
-                text[pos] == ',' || text[pos] == '\f' || text[pos] == '\v'))
-            pos++;
-        ISOSURF_RETURN_IF(pos >= n, err, ISOSURF_ERR_FORMAT,
-                          "%s: ascii data ends after %zu of %zu samples", path, i, count);
-        char *end = NULL;
-        double v = strtod(text + pos, &end);
-        ISOSURF_RETURN_IF(end == text + pos, err, ISOSURF_ERR_FORMAT,
-                          "%s: ascii sample %zu: cannot parse '%.20s'", path, i, text + pos);
-        ISOSURF_RETURN_IF(!store_ascii(v, dtype, out + i * size), err, ISOSURF_ERR_FORMAT,
-                          "%s: ascii sample %zu: '%.*s' is not a %s value", path, i,
-                          (int)(end - (text + pos) < 40 ? end - (text + pos) : 40), text + pos,
-                          isosurf_dtype_name(dtype));
-        pos = (size_t)(end - text);
-    }
-    return ISOSURF_OK;
-}
-
-static isosurf_status read_ascii(isosurf_vol_file *f, uint64_t pos, const isosurf_vol_layout *L,
-                                 void *buf, size_t count, const isosurf_allocator *allocator,
-                                 isosurf_error *err)
-{
-    uint64_t left = f->size > pos ? f->size - pos : 0;
-    ISOSURF_RETURN_IF(left >= SIZE_MAX, err, ISOSURF_ERR_TOO_LARGE, "%s: ascii data too large",
-                      f->path);
-    char *text = isosurf_alloc(allocator, (size_t)left + 1);
-    ISOSURF_RETURN_IF(!text, err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %llu bytes", f->path,
-                      (unsigned long long)left + 1);
-    size_t got = 0;
-    isosurf_status st = isosurf_vol_file_read_at(f, pos, text, (size_t)left, &got, err);
-    if (!st) {
-        text[got] = '\0';
-        st = parse_ascii(f->path, text, got, L->dtype, count, buf, err);
-    }
-    isosurf_free(allocator, text);
-    return st;
-}
-
-/* One zlib stream of L->compressed_size bytes (or the rest of the file). */
-static isosurf_status read_zlib(isosurf_vol_file *f, const isosurf_vol_layout *L, uint64_t pos,
-                                void *buf, size_t bytes, const isosurf_allocator *allocator,
-                                isosurf_error *err)
-{
-    uint64_t left = f->size > pos ? f->size - pos : 0;
-    isosurf_byte_source src;
-    isosurf_byte_source_init(&src, f, pos, 0);
-    return isosurf_zlib_inflate_exact(&src, L->compressed_size ? L->compressed_size : left, buf,
-                                      bytes, L->compressed_size == 0, "compressed data",
-                                      allocator, err);
-}
-
-static isosurf_status check_zlib(const isosurf_vol_layout *L, const isosurf_vol_file *f,
-                                 uint64_t pos, size_t bytes, isosurf_error *err)
-{
-    uint64_t left = f->size > pos ? f->size - pos : 0;
-    ISOSURF_RETURN_IF(L->compressed_size > left, err, ISOSURF_ERR_FORMAT,
-                      "%s: the header declares %llu compressed bytes but the file has %llu after "
-                      "byte %llu",
-                      f->path, (unsigned long long)L->compressed_size, (unsigned long long)left,
-                      (unsigned long long)pos);
-    uint64_t comp = L->compressed_size ? L->compressed_size : left;
-    ISOSURF_RETURN_IF(bytes > isosurf_zlib_max_inflated(comp), err, ISOSURF_ERR_FORMAT,
-                      "%s: the header declares %zu bytes, far more than %llu bytes of zlib data "
-                      "can hold",
-                      f->path, bytes, (unsigned long long)comp);
-    return ISOSURF_OK;
-}
-
-/* Checks, before anything is allocated, that the data can be in the file. */
-static isosurf_status check_fits(const isosurf_vol_layout *L, isosurf_vol_file *f, uint64_t pos,
-                                 size_t bytes, size_t count, const isosurf_allocator *allocator,
-                                 isosurf_error *err)
-{
-    uint64_t left = f->size > pos ? f->size - pos : 0;
-    uint64_t start;
-    switch (L->encoding) {
-    case ISOSURF_VOL_ENC_RAW:
-        return raw_start(L, f, pos, bytes, &start, err);
-    case ISOSURF_VOL_ENC_GZIP: {
-        uint64_t declared = L->skip_after_decode + bytes;
-        ISOSURF_RETURN_IF(declared < bytes || declared > isosurf_gzip_max_inflated(left), err,
-                          ISOSURF_ERR_FORMAT,
-                          "%s: the header declares %llu bytes, far more than %llu bytes of gzip "
-                          "data can hold",
-                          f->path, (unsigned long long)declared, (unsigned long long)left);
-        return ISOSURF_OK;
-    }
-    case ISOSURF_VOL_ENC_ASCII:
-        /* Every sample takes at least one digit and one separator. */
-        ISOSURF_RETURN_IF(count > left / 2 + 1, err, ISOSURF_ERR_FORMAT,
-                          "%s: ascii data of %llu bytes cannot hold %zu samples", f->path,
-                          (unsigned long long)left, count);
-        return ISOSURF_OK;
-    case ISOSURF_VOL_ENC_ZLIB:
-        return check_zlib(L, f, pos, bytes, err);
-    case ISOSURF_VOL_ENC_VTK:
-        return isosurf_vtk_data_check(f, pos, L, bytes, allocator, err);
-    }
-    return isosurf_fail(err, ISOSURF_ERR_INVALID_ARGUMENT, "%s: unknown encoding", f->path);
-}
-
-static isosurf_status open_data(const isosurf_vol_layout *L, isosurf_vol_file *f,
-                                isosurf_error *err)
-{
-    if (strcmp(L->data_path, L->header_path) == 0)
-        return isosurf_vol_file_open(f, L->data_path, err);
-    isosurf_error inner;
-    isosurf_status st = isosurf_vol_file_open(f, L->data_path, &inner);
-    if (st)
-        return isosurf_fail(err, st, "%s: data file: %s", L->header_path, inner.message);
-    return ISOSURF_OK;
-}
-
-static isosurf_status load_samples(const isosurf_vol_layout *L, isosurf_vol_file *f, void *buf,
-                                   size_t bytes, size_t count, uint64_t pos,
-                                   const isosurf_allocator *allocator, isosurf_error *err)
-{
-    uint64_t start;
-    isosurf_status st;
-    switch (L->encoding) {
-    case ISOSURF_VOL_ENC_RAW:
-        st = raw_start(L, f, pos, bytes, &start, err);
-        return st ? st : read_raw(f, start, buf, bytes, err);
-    case ISOSURF_VOL_ENC_GZIP:
-        return read_gzip(f, L, pos, buf, bytes, allocator, err);
-    case ISOSURF_VOL_ENC_ASCII:
-        return read_ascii(f, pos, L, buf, count, allocator, err);
-    case ISOSURF_VOL_ENC_ZLIB:
-        return read_zlib(f, L, pos, buf, bytes, allocator, err);
-    case ISOSURF_VOL_ENC_VTK:
-        return isosurf_vtk_data_read(f, pos, L, buf, bytes, allocator, err);
-    }
-    return isosurf_fail(err, ISOSURF_ERR_INVALID_ARGUMENT, "%s: unknown encoding", f->path);
-}
-
-/* Fills out->view from the layout once out->data holds the samples. */
-static void set_view(const isosurf_vol_layout *L, isosurf_volume_data *out)
-{
-    isosurf_volume_init(&out->view, out->data, L->dtype, L->dims[0], L->dims[1], L->dims[2]);
-    for (int i = 0; i < 3; i++) {
-        out->view.spacing[i] = L->spacing[i];
-        out->view.origin[i] = L->origin[i];
-    }
-    out->view.value_scale = L->value_scale;
-    out->view.value_offset = L->value_offset;
-    out->space = L->space;
-    memcpy(out->direction, L->direction, sizeof out->direction);
-}
-
-/* 1 when the samples were mapped in place (ISOSURF_READ_MAP): raw, in the
- * host's byte order, at an offset aligned for the sample type. */
-static int try_map(const isosurf_vol_layout *L, isosurf_vol_file *f, uint64_t pos, size_t bytes,
-                   isosurf_volume_data *out)
-{
-    size_t size = isosurf_dtype_size(L->dtype);
-    uint64_t start;
-    isosurf_error ignored;
-    if (L->encoding != ISOSURF_VOL_ENC_RAW ||
-        (size > 1 && L->big_endian != isosurf_vol_host_big_endian()) ||
-        raw_start(L, f, pos, bytes, &start, &ignored) != ISOSURF_OK || start % size != 0)
-        return 0;
-    return isosurf_vol_map(f->fp, start, bytes, out);
-}
-
-isosurf_status isosurf_vol_load(const isosurf_vol_layout *L, const isosurf_allocator *allocator,
-                                size_t max_bytes, unsigned flags, isosurf_volume_data *out,
-                                isosurf_error *err)
-{
-    size_t bytes, size = isosurf_dtype_size(L->dtype);
-    isosurf_status st =
-        isosurf_vol_byte_count(L->header_path, "dims", L->dims, L->dtype, &bytes, err);
-    if (st)
-        return st;
-    size_t count = bytes / size;
-    isosurf_vol_file f;
-    if ((st = open_data(L, &f, err)) != ISOSURF_OK)
-        return st;
-    uint64_t pos = L->data_offset;
-    if (L->line_skip)
-        st = skip_lines(&f, &pos, L->line_skip, err);
-    if (!st && L->encoding != ISOSURF_VOL_ENC_GZIP) {
-        if (L->byte_skip > UINT64_MAX - pos)
-            st = isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: byte skip %llu is too large", f.path,
-                              (unsigned long long)L->byte_skip);
-        else
-            pos += L->byte_skip;
-    }
-    if (!st)
-        st = check_fits(L, &f, pos, bytes, count, allocator, err);
-    if (!st && max_bytes && bytes > max_bytes) /* after check_fits: a lying header is FORMAT */
-        st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
-                          "%s: dims %zu x %zu x %zu %s: the samples need %zu bytes, more than "
-                          "the memory limit of %zu bytes",
-                          L->header_path, L->dims[0], L->dims[1], L->dims[2],
-                          isosurf_dtype_name(L->dtype), bytes, max_bytes);
-    if (st) {
-        isosurf_vol_file_close(&f);
-        return st;
-    }
-    isosurf_allocator a = isosurf_allocator_resolve(allocator);
-    if ((flags & ISOSURF_READ_MAP) && try_map(L, &f, pos, bytes, out)) {
-        isosurf_vol_file_close(&f);
-        out->allocator = a;
-        set_view(L, out);
-        return ISOSURF_OK;
-    }
-    void *buf = isosurf_alloc(&a, bytes);
-    if (!buf) {
-        isosurf_vol_file_close(&f);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
-                            "%s: cannot allocate %zu bytes for the samples", L->header_path, bytes);
-    }
-    st = load_samples(L, &f, buf, bytes, count, pos, &a, err);
-    isosurf_vol_file_close(&f);
-    if (st) {
-        isosurf_free(&a, buf);
-        return st;
-    }
-    if (L->encoding != ISOSURF_VOL_ENC_ASCII && size > 1 &&
-        L->big_endian != isosurf_vol_host_big_endian())
-        isosurf_vol_swap(buf, count, size);
-    out->data = buf;
-    out->data_size = bytes;
-    out->allocator = a;
-    set_view(L, out);
-    return ISOSURF_OK;
-}
 
 /* ---- format detection ----------------------------------------------------- */
 
-int isosurf_vol_ends_with(const char *path, const char *suffix)
-{
-    size_t n = strlen(path), m = strlen(suffix);
-    return n >= m && strcasecmp(path + n - m, suffix) == 0;
-}
-
-isosurf_volume_format isosurf_vol_format_from_path(const char *path)
-{
-    if (isosurf_vol_ends_with(path, ".nrrd") || isosurf_vol_ends_with(path, ".nhdr"))
-        return ISOSURF_VOLUME_FORMAT_NRRD;
-    if (isosurf_vol_ends_with(path, ".nii") || isosurf_vol_ends_with(path, ".nii.gz"))
-        return ISOSURF_VOLUME_FORMAT_NIFTI;
-    if (isosurf_vol_ends_with(path, ".npy"))
-        return ISOSURF_VOLUME_FORMAT_NPY;
-    if (isosurf_vol_ends_with(path, ".raw"))
-        return ISOSURF_VOLUME_FORMAT_RAW;
-    if (isosurf_vol_ends_with(path, ".mha") || isosurf_vol_ends_with(path, ".mhd"))
-        return ISOSURF_VOLUME_FORMAT_METAIMAGE;
-    if (isosurf_vol_ends_with(path, ".vtk"))
-        return ISOSURF_VOLUME_FORMAT_VTK;
-    if (isosurf_vol_ends_with(path, ".vti"))
-        return ISOSURF_VOLUME_FORMAT_VTI;
-    if (isosurf_vol_ends_with(path, ".tif") || isosurf_vol_ends_with(path, ".tiff"))
-        return ISOSURF_VOLUME_FORMAT_TIFF;
-    if (isosurf_vol_ends_with(path, ".dcm"))
-        return ISOSURF_VOLUME_FORMAT_DICOM;
-    return ISOSURF_VOLUME_FORMAT_AUTO;
-}
-
-/* *yes = 1 if the file is a gzip stream whose first inflated bytes are a
- * NIfTI header. Only running out of memory is an error. */
-static isosurf_status sniff_gzip_nifti(isosurf_vol_file *f, const isosurf_allocator *allocator,
-                                       int *yes, isosurf_error *err)
+/* The first inflated bytes of a gzip stream, in h->inflated. Only running
+ * out of memory is an error; a stream that does not inflate gives none. */
+static isosurf_status inflate_head(isosurf_vol_file *f, const isosurf_allocator *allocator,
+                                   unsigned char buf[4], isosurf_vol_head *h, isosurf_error *err)
 {
     isosurf_gzip_reader r;
     isosurf_error inner;
-    unsigned char head[4];
     size_t got = 0;
     isosurf_status st = isosurf_gzip_reader_open(&r, f->fp, 0, f->path, allocator, &inner);
     if (!st)
-        st = isosurf_gzip_read(&r, head, sizeof head, &got, &inner);
+        st = isosurf_gzip_read(&r, buf, 4, &got, &inner);
     isosurf_gzip_reader_close(&r);
-    *yes = st == ISOSURF_OK && isosurf_nifti_sniff(head, got);
+    h->inflated = buf;
+    h->inflated_got = st == ISOSURF_OK ? got : 0;
     return st == ISOSURF_ERR_NO_MEMORY ? isosurf_fail(err, st, "%s", inner.message) : ISOSURF_OK;
-}
-
-static int tiff_magic(const unsigned char *head, size_t got)
-{
-    return got >= 4 && (memcmp(head, "II*\0", 4) == 0 || memcmp(head, "MM\0*", 4) == 0 ||
-                        memcmp(head, "II+\0", 4) == 0 || memcmp(head, "MM\0+", 4) == 0);
 }
 
 /* A folder is a DICOM series or a TIFF stack, as its first DICOM or TIFF
@@ -553,7 +56,7 @@ static isosurf_status sniff_folder(const char *path, const isosurf_allocator *al
         }
         if (!st && isosurf_dicom_sniff(head, got))
             *format = ISOSURF_VOLUME_FORMAT_DICOM;
-        else if (!st && tiff_magic(head, got))
+        else if (!st && isosurf_tiff_sniff(head, got))
             *format = ISOSURF_VOLUME_FORMAT_TIFF;
     }
     if (!st && !*format)
@@ -565,13 +68,6 @@ static isosurf_status sniff_folder(const char *path, const isosurf_allocator *al
     return st;
 }
 
-/* 1 if head[0..n) starts with `word`, ignoring ASCII case. */
-static int starts_with_word(const unsigned char *head, size_t n, const char *word)
-{
-    size_t m = strlen(word);
-    return n >= m && strncasecmp((const char *)head, word, m) == 0;
-}
-
 static isosurf_status sniff_format(const char *path, const isosurf_allocator *allocator,
                                    isosurf_volume_format *format, isosurf_error *err)
 {
@@ -579,38 +75,22 @@ static isosurf_status sniff_format(const char *path, const isosurf_allocator *al
     isosurf_status st = isosurf_vol_file_open(&f, path, err);
     if (st)
         return st;
-    unsigned char head[132];
-    size_t got = 0;
-    int gz_nifti = 0;
-    st = isosurf_vol_file_read_at(&f, 0, head, sizeof head, &got, err);
-    if (!st && isosurf_gzip_magic(head, got))
-        st = sniff_gzip_nifti(&f, allocator, &gz_nifti, err);
-    if (!st) {
-        if (got >= 4 && memcmp(head, "NRRD", 4) == 0)
-            *format = ISOSURF_VOLUME_FORMAT_NRRD;
-        else if (got >= 6 && memcmp(head, "\x93NUMPY", 6) == 0)
-            *format = ISOSURF_VOLUME_FORMAT_NPY;
-        else if (isosurf_nifti_sniff(head, got) || gz_nifti)
-            *format = ISOSURF_VOLUME_FORMAT_NIFTI;
-        else if (starts_with_word(head, got, "ObjectType") || starts_with_word(head, got, "NDims"))
-            *format = ISOSURF_VOLUME_FORMAT_METAIMAGE;
-        else if (starts_with_word(head, got, "# vtk DataFile"))
-            *format = ISOSURF_VOLUME_FORMAT_VTK;
-        else if (starts_with_word(head, got, "<?xml") || starts_with_word(head, got, "<VTKFile"))
-            *format = ISOSURF_VOLUME_FORMAT_VTI;
-        else if (tiff_magic(head, got))
-            *format = ISOSURF_VOLUME_FORMAT_TIFF;
-        else if (isosurf_dicom_sniff(head, got))
-            *format = ISOSURF_VOLUME_FORMAT_DICOM;
-        else
-            st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
-                              "%s: unknown volume format: the extension is none of .nrrd .nhdr "
-                              ".nii .nii.gz .npy .mha .mhd .vtk .vti .tif .dcm .raw and the first bytes "
-                              "match no known format "
-                              "(raw samples need their dims: raw_dims, --dims on the command "
-                              "line)",
-                              path);
-    }
+    unsigned char head[132], inflated[4];
+    isosurf_vol_head h = {head, inflated, 0, 0};
+    st = isosurf_vol_file_read_at(&f, 0, head, sizeof head, &h.got, err);
+    if (!st && isosurf_gzip_magic(head, h.got))
+        st = inflate_head(&f, allocator, inflated, &h, err);
+    for (size_t i = 0; !st && i < isosurf_volume_format_count && !*format; i++)
+        if (isosurf_volume_formats[i].sniff && isosurf_volume_formats[i].sniff(&h))
+            *format = isosurf_volume_formats[i].format;
+    if (!st && !*format)
+        st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+                          "%s: unknown volume format: the extension is none of .nrrd .nhdr "
+                          ".nii .nii.gz .npy .mha .mhd .vtk .vti .tif .dcm .raw and the first bytes "
+                          "match no known format "
+                          "(raw samples need their dims: raw_dims, --dims on the command "
+                          "line)",
+                          path);
     isosurf_vol_file_close(&f);
     return st;
 }
@@ -619,11 +99,10 @@ static isosurf_status detect_format(const char *path, const isosurf_read_options
                                     isosurf_volume_format *format, isosurf_error *err)
 {
     *format = isosurf_vol_format_from_path(path);
+    const isosurf_volume_format_entry *e = isosurf_volume_format_find(*format);
     /* A folder is slices, unless its name says it is a one-file format
      * (a folder "x.nrrd" is then "not a regular file"). */
-    if ((*format == ISOSURF_VOLUME_FORMAT_AUTO || *format == ISOSURF_VOLUME_FORMAT_TIFF ||
-         *format == ISOSURF_VOLUME_FORMAT_DICOM) &&
-        isosurf_is_directory(path))
+    if ((*format == ISOSURF_VOLUME_FORMAT_AUTO || (e && e->folders)) && isosurf_is_directory(path))
         return sniff_folder(path, o->allocator, format, err);
     if (*format != ISOSURF_VOLUME_FORMAT_AUTO)
         return ISOSURF_OK;
@@ -646,41 +125,16 @@ isosurf_status isosurf_read_volume(const char *path, const isosurf_read_options 
     isosurf_status st = ISOSURF_OK;
     if (format == ISOSURF_VOLUME_FORMAT_AUTO && (st = detect_format(path, o, &format, err)))
         return st;
+    const isosurf_volume_format_entry *fmt = isosurf_volume_format_find(format);
     ISOSURF_RETURN_IF(strlen(path) >= ISOSURF_VOL_PATH_MAX, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "%.200s...: path longer than %d bytes", path, ISOSURF_VOL_PATH_MAX - 1);
+    ISOSURF_RETURN_IF(fmt == NULL, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "%s: unknown volume format %d", path, (int)format);
+    if (fmt->read)
+        return fmt->read(path, o, out, err);
     isosurf_vol_layout layout;
     isosurf_vol_layout_init(&layout, path);
-    switch (format) {
-    case ISOSURF_VOLUME_FORMAT_RAW:
-        st = isosurf_raw_layout(path, o, &layout, err);
-        break;
-    case ISOSURF_VOLUME_FORMAT_NRRD:
-        st = isosurf_nrrd_layout(path, o->allocator, &layout, err);
-        break;
-    case ISOSURF_VOLUME_FORMAT_NIFTI:
-        st = isosurf_nifti_layout(path, o->allocator, &layout, err);
-        break;
-    case ISOSURF_VOLUME_FORMAT_NPY:
-        st = isosurf_npy_layout(path, o->allocator, &layout, err);
-        break;
-    case ISOSURF_VOLUME_FORMAT_METAIMAGE:
-        st = isosurf_mha_layout(path, o->allocator, &layout, err);
-        break;
-    case ISOSURF_VOLUME_FORMAT_VTK:
-        st = isosurf_vtk_layout(path, o->allocator, &layout, err);
-        break;
-    case ISOSURF_VOLUME_FORMAT_VTI:
-        st = isosurf_vti_layout(path, o->allocator, &layout, err);
-        break;
-    case ISOSURF_VOLUME_FORMAT_TIFF:
-        return isosurf_tiff_read(path, o, out, err);
-    case ISOSURF_VOLUME_FORMAT_DICOM:
-        return isosurf_dicom_read(path, o, out, err);
-    default:
-        return isosurf_fail(err, ISOSURF_ERR_INVALID_ARGUMENT, "%s: unknown volume format %d", path,
-                            (int)format);
-    }
-    if (st)
+    if ((st = fmt->layout(path, o, &layout, err)))
         return st;
     return isosurf_vol_load(&layout, o->allocator, o->max_bytes, o->flags, out, err);
 }

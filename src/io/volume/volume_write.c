@@ -2,147 +2,27 @@
  * volume_write.c - isosurf_write_volume: validates the view, picks the
  * format from the argument or the extension, refuses what the format cannot
  * store, and runs the format's writer on an atomic output file (temporary
- * name + rename), aborting it on any failure. Also the shared sample writer,
- * which walks any view (strides of any sign) and emits little-endian rows.
+ * name + rename), aborting it on any failure.
+ *
+ * The formats come from the table of volume_format_table.c: per format its
+ * name, extensions ([0] is the one written), writer (NULL: read only), what
+ * the writer stores (gzip, ascii samples, value_scale/value_offset) and the
+ * extension of a detached header it does not write. An unknown format is an
+ * error. A new writer is a function in the format's file and its row's
+ * columns there; nothing here changes.
  */
 #include "volume_formats.h"
 
 #include <string.h>
 
-/* Samples gathered per write; bounds the row buffer for very wide volumes. */
-#define SAMPLE_CHUNK ((size_t)1 << 16)
-
-isosurf_status isosurf_vol_write_bytes(isosurf_atomic_file *f, isosurf_gzip_writer *gz,
-                                       const void *data, size_t size, isosurf_error *err)
-{
-    return gz ? isosurf_gzip_writer_write(gz, data, size, err)
-              : isosurf_atomic_write(f, data, size, err);
-}
-
-static void view_strides(const isosurf_volume *v, ptrdiff_t s[3])
-{
-    size_t size = isosurf_dtype_size(v->dtype);
-    if (v->strides[0] == 0 && v->strides[1] == 0 && v->strides[2] == 0) {
-        s[0] = (ptrdiff_t)size;
-        s[1] = (ptrdiff_t)(size * v->dims[0]);
-        s[2] = (ptrdiff_t)(size * v->dims[0] * v->dims[1]);
-    } else {
-        for (int a = 0; a < 3; a++)
-            s[a] = v->strides[a];
-    }
-}
-
-/* Copies n samples starting at src with step `step` into dst, little endian. */
-static void gather(unsigned char *dst, const unsigned char *src, ptrdiff_t step, size_t n,
-                   size_t size, int swap)
-{
-    if (step == (ptrdiff_t)size) {
-        memcpy(dst, src, n * size);
-    } else {
-        for (size_t i = 0; i < n; i++)
-            memcpy(dst + i * size, src + (ptrdiff_t)i * step, size);
-    }
-    if (swap && size > 1)
-        isosurf_vol_swap(dst, n, size);
-}
-
-isosurf_status isosurf_vol_write_samples(isosurf_atomic_file *f, isosurf_gzip_writer *gz,
-                                         const isosurf_volume *v, isosurf_error *err)
-{
-    size_t size = isosurf_dtype_size(v->dtype), nx = v->dims[0];
-    size_t chunk = nx < SAMPLE_CHUNK ? nx : SAMPLE_CHUNK;
-    ptrdiff_t s[3];
-    view_strides(v, s);
-    int swap = isosurf_vol_host_big_endian();
-    isosurf_allocator a = isosurf_allocator_resolve(NULL);
-    unsigned char *row = isosurf_alloc(&a, chunk * size);
-    ISOSURF_RETURN_IF(!row, err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", f->final_path);
-    const unsigned char *base = v->data;
-    isosurf_status st = ISOSURF_OK;
-    for (size_t k = 0; k < v->dims[2] && !st; k++) {
-        for (size_t j = 0; j < v->dims[1] && !st; j++) {
-            const unsigned char *line = base + (ptrdiff_t)j * s[1] + (ptrdiff_t)k * s[2];
-            for (size_t i = 0; i < nx && !st; i += chunk) {
-                size_t n = nx - i < chunk ? nx - i : chunk;
-                gather(row, line + (ptrdiff_t)i * s[0], s[0], n, size, swap);
-                st = isosurf_vol_write_bytes(f, gz, row, n * size, err);
-            }
-        }
-    }
-    isosurf_free(&a, row);
-    return st;
-}
-
-isosurf_status isosurf_vol_write_gzip(isosurf_atomic_file *f, const void *head, size_t head_size,
-                                      const isosurf_volume *v, isosurf_error *err)
-{
-    isosurf_gzip_writer gz;
-    isosurf_status st = isosurf_gzip_writer_open(&gz, f, err);
-    if (!st)
-        st = isosurf_gzip_writer_write(&gz, head, head_size, err);
-    if (!st)
-        st = isosurf_vol_write_samples(f, &gz, v, err);
-    if (st) {
-        isosurf_gzip_writer_abort(&gz);
-        return st;
-    }
-    return isosurf_gzip_writer_finish(&gz, err);
-}
-
-isosurf_status isosurf_vol_write_ascii(isosurf_atomic_file *f, const isosurf_volume *v,
-                                       isosurf_error *err)
-{
-    /* value_scale is 1 and value_offset 0 here, so samples are raw values;
-     * %.9g and %.17g are the shortest formats that round-trip f32 and f64. */
-    const char *fmt = v->dtype == ISOSURF_F64 ? "%.17g" : v->dtype == ISOSURF_F32 ? "%.9g" : "%.0f";
-    isosurf_status st = ISOSURF_OK;
-    for (size_t k = 0; k < v->dims[2] && !st; k++) {
-        for (size_t j = 0; j < v->dims[1] && !st; j++) {
-            for (size_t i = 0; i < v->dims[0] && !st; i++) {
-                if (i)
-                    st = isosurf_atomic_write(f, " ", 1, err);
-                if (!st)
-                    st = isosurf_atomic_printf(f, err, fmt, isosurf_volume_sample(v, i, j, k));
-            }
-            if (!st)
-                st = isosurf_atomic_write(f, "\n", 1, err);
-        }
-    }
-    return st;
-}
-
-static const char *format_name(isosurf_volume_format format)
-{
-    switch (format) {
-    case ISOSURF_VOLUME_FORMAT_RAW:
-        return "raw";
-    case ISOSURF_VOLUME_FORMAT_NRRD:
-        return "NRRD";
-    case ISOSURF_VOLUME_FORMAT_NIFTI:
-        return "NIfTI";
-    case ISOSURF_VOLUME_FORMAT_NPY:
-        return "npy";
-    case ISOSURF_VOLUME_FORMAT_METAIMAGE:
-        return "MetaImage";
-    case ISOSURF_VOLUME_FORMAT_VTK:
-        return "VTK legacy";
-    case ISOSURF_VOLUME_FORMAT_VTI:
-        return "VTK XML ImageData";
-    case ISOSURF_VOLUME_FORMAT_TIFF:
-        return "TIFF";
-    default:
-        return "?";
-    }
-}
-
 /* Refuses combinations the format cannot store, before any file is touched. */
 static isosurf_status check_writable(const char *path, const isosurf_volume *v,
-                                     isosurf_volume_format format, unsigned flags,
+                                     const isosurf_volume_format_entry *fmt, unsigned flags,
                                      isosurf_error *err)
 {
-    const char *name = format_name(format);
+    const char *name = fmt->name;
     double scale = v->value_scale == 0 ? 1.0 : v->value_scale;
-    ISOSURF_RETURN_IF(format != ISOSURF_VOLUME_FORMAT_NIFTI &&
+    ISOSURF_RETURN_IF(!(fmt->writes & ISOSURF_VOL_WRITES_SCALE) &&
                           (scale != 1.0 || v->value_offset != 0.0),
                       err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: %s files cannot store value_scale %g / value_offset %g (NIfTI can)",
@@ -150,46 +30,19 @@ static isosurf_status check_writable(const char *path, const isosurf_volume *v,
     ISOSURF_RETURN_IF((flags & ISOSURF_WRITE_GZIP) && (flags & ISOSURF_WRITE_ASCII), err,
                       ISOSURF_ERR_UNSUPPORTED, "%s: gzip and ascii encodings exclude each other",
                       path);
-    ISOSURF_RETURN_IF((flags & ISOSURF_WRITE_GZIP) && format != ISOSURF_VOLUME_FORMAT_NRRD &&
-                          format != ISOSURF_VOLUME_FORMAT_NIFTI,
+    ISOSURF_RETURN_IF((flags & ISOSURF_WRITE_GZIP) && !(fmt->writes & ISOSURF_VOL_WRITES_GZIP),
                       err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: %s files cannot be gzip-compressed (NRRD and NIfTI can)", path, name);
-    ISOSURF_RETURN_IF((flags & ISOSURF_WRITE_ASCII) && format != ISOSURF_VOLUME_FORMAT_NRRD, err,
-                      ISOSURF_ERR_UNSUPPORTED, "%s: %s files cannot hold ascii samples (NRRD can)",
-                      path, name);
-    ISOSURF_RETURN_IF(format == ISOSURF_VOLUME_FORMAT_NRRD && isosurf_vol_ends_with(path, ".nhdr"),
+    ISOSURF_RETURN_IF((flags & ISOSURF_WRITE_ASCII) && !(fmt->writes & ISOSURF_VOL_WRITES_ASCII),
                       err, ISOSURF_ERR_UNSUPPORTED,
-                      "%s: detached NRRD headers are not written; use .nrrd", path);
-    ISOSURF_RETURN_IF(format == ISOSURF_VOLUME_FORMAT_METAIMAGE &&
-                          isosurf_vol_ends_with(path, ".mhd"),
+                      "%s: %s files cannot hold ascii samples (NRRD can)", path, name);
+    ISOSURF_RETURN_IF(fmt->detached_header && isosurf_vol_ends_with(path, fmt->detached_header),
                       err, ISOSURF_ERR_UNSUPPORTED,
-                      "%s: detached MetaImage headers are not written; use .mha", path);
-    ISOSURF_RETURN_IF(format == ISOSURF_VOLUME_FORMAT_VTK || format == ISOSURF_VOLUME_FORMAT_VTI ||
-                          format == ISOSURF_VOLUME_FORMAT_TIFF,
-                      err, ISOSURF_ERR_UNSUPPORTED, "%s: %s files are read but not written", path,
-                      name);
+                      "%s: detached %s headers are not written; use %s", path, name,
+                      fmt->extensions[0]);
+    ISOSURF_RETURN_IF(fmt->write == NULL, err, ISOSURF_ERR_UNSUPPORTED,
+                      "%s: %s files are read but not written", path, name);
     return ISOSURF_OK;
-}
-
-static isosurf_status write_format(isosurf_atomic_file *f, const isosurf_volume *v,
-                                   isosurf_volume_format format, unsigned flags, isosurf_error *err)
-{
-    switch (format) {
-    case ISOSURF_VOLUME_FORMAT_RAW:
-        return isosurf_raw_write(f, v, err);
-    case ISOSURF_VOLUME_FORMAT_NRRD:
-        return isosurf_nrrd_write(f, v, flags, err);
-    case ISOSURF_VOLUME_FORMAT_NIFTI:
-        return isosurf_nifti_write(f, v, flags, err);
-    case ISOSURF_VOLUME_FORMAT_NPY:
-        return isosurf_npy_write(f, v, err);
-    case ISOSURF_VOLUME_FORMAT_METAIMAGE:
-        return isosurf_mha_write(f, v, err);
-    default:
-        break;
-    }
-    return isosurf_fail(err, ISOSURF_ERR_INVALID_ARGUMENT, "%s: unknown volume format %d",
-                        f->final_path, (int)format);
 }
 
 isosurf_status isosurf_write_volume(const char *path, const isosurf_volume *volume,
@@ -207,17 +60,17 @@ isosurf_status isosurf_write_volume(const char *path, const isosurf_volume *volu
                       "%s: cannot tell the volume format from the extension (use .nrrd, .nii, "
                       ".nii.gz, .npy, .mha or .raw)",
                       path);
-    ISOSURF_RETURN_IF((unsigned)format > ISOSURF_VOLUME_FORMAT_TIFF, err,
-                      ISOSURF_ERR_INVALID_ARGUMENT, "%s: unknown volume format %d", path,
-                      (int)format);
-    if (format == ISOSURF_VOLUME_FORMAT_NIFTI && isosurf_vol_ends_with(path, ".gz"))
+    const isosurf_volume_format_entry *fmt = isosurf_volume_format_find(format);
+    ISOSURF_RETURN_IF(fmt == NULL, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "%s: unknown volume format %d", path, (int)format);
+    if ((fmt->writes & ISOSURF_VOL_WRITES_GZ_NAME) && isosurf_vol_ends_with(path, ".gz"))
         flags |= ISOSURF_WRITE_GZIP;
-    if ((st = check_writable(path, volume, format, flags, err)) != ISOSURF_OK)
+    if ((st = check_writable(path, volume, fmt, flags, err)) != ISOSURF_OK)
         return st;
     isosurf_atomic_file f;
     if ((st = isosurf_atomic_open(&f, path, flags, err)) != ISOSURF_OK)
         return st;
-    st = write_format(&f, volume, format, flags, err);
+    st = fmt->write(&f, volume, flags, err);
     if (st) {
         isosurf_atomic_abort(&f);
         return st;
