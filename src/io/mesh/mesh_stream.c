@@ -22,11 +22,8 @@
  * hold only written records go back to the system, and the page cache of
  * the chunks after them reuses that memory.
  *
- * Measured on the 2-core bench VM, 512^3 gyroid (190 MB, README's
- * Benchmarks): 0.03-0.06 s left to write after the extraction, against
- * 0.14 s for the whole-mesh writer after it. O_DIRECT writes (no page-cache
- * copy) were slower there: one 4 MiB request at a time at 2.5-5 ms each,
- * 0.17-0.21 s left after the extraction with 1 or 3 writer threads.
+ * Writes go through the page cache: O_DIRECT (no page-cache copy) was
+ * slower, one request at a time (bench/NOTES-io.md).
  */
 #define _GNU_SOURCE /* sync_file_range */
 #include "mesh_formats.h"
@@ -282,9 +279,8 @@ static const unsigned char *direct_bytes(const isosurf_mesh_stream *s, uint64_t 
 /* Bytes [at, at + n) of the file onto the disk: what the positions array
  * holds as it is straight from there, the rest through the stage, a piece
  * of STREAM_STAGE at a time. A stage this small stays in the core's cache
- * from the conversion to the kernel's copy, and its first touch is cheap:
- * a 4 MiB stage took the bench VM 18-23 ms to fill the first time, while
- * the disk waited. */
+ * from the conversion to the kernel's copy, and its first touch is cheap
+ * (a large stage's first fill keeps the disk waiting). */
 static int write_chunk(isosurf_mesh_stream *s, uint64_t at, size_t n)
 {
     int e = 0;

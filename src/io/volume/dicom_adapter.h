@@ -7,8 +7,8 @@
  *
  * The adapter is a module of its own (libisosurf_dicom.so, linked with
  * DCMTK), loaded by dicom_module.c on the first call, so that a process
- * that reads no DICOM never loads DCMTK: its libraries took about 5 ms of
- * every start of the CLI on the bench VM. Set ISOSURF_DICOM_MODULE to the
+ * that reads no DICOM never loads DCMTK's libraries (their cost at every
+ * start: bench/NOTES-io.md). Set ISOSURF_DICOM_MODULE to the
  * module's path to use another; else it is looked for beside the program,
  * then where the build put it.
  *

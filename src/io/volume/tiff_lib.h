@@ -2,7 +2,7 @@
  * tiff_lib.h - libtiff for tiff.c, loaded on the first TIFF read
  * (tiff_lib.c) rather than at every start of every program: linked, it and
  * the libraries it pulls in (jpeg, webp, zstd, lzma, jbig, deflate, Lerc)
- * took about 2.5 ms of each start of the CLI on the bench VM.
+ * would be loaded by every start of the CLI (bench/NOTES-io.md).
  *
  * tiff.c calls libtiff by libtiff's own names: after this header each name
  * is the loaded library's function, through isosurf_tiff_fns, which

@@ -3,8 +3,8 @@
  *
  * A raw read of a large volume costs twice: the copy out of the page cache,
  * and, before it, the kernel zeroing every fresh page of the destination
- * (measured on a 512^3 f32 volume here: zeroing took more time than the copy
- * and more than the extraction). Mapping the file's pages costs neither.
+ * (on a large volume, more than the copy; bench/NOTES-io.md). Mapping the
+ * file's pages costs neither.
  *
  * The mapping is made read-only with MAP_POPULATE, so its page tables are
  * filled in one call (a private writable mapping would be populated by
@@ -15,9 +15,7 @@
  * so that the page cache's 2 MiB folios (what readahead and large writes
  * make) are mapped whole, one page-table entry each. Mapped 4 KiB at a time,
  * every page costs a fault of the hypervisor's on first touch on a VM with
- * shadow page tables such as this one: measured here, a first pass over a
- * populated 512^3 f32 mapping took 0.19-0.25 s that way and 0.02-0.04 s
- * aligned, and the second pass 0.015 s either way.
+ * shadow page tables (bench/NOTES-io.md).
  */
 #define _DEFAULT_SOURCE /* MAP_POPULATE, madvise */
 #include "volume_formats.h"
