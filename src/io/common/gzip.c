@@ -28,7 +28,7 @@ int isosurf_gzip_magic(const unsigned char *p, size_t n)
     return n >= 2 && p[0] == 0x1f && p[1] == 0x8b;
 }
 
-static voidpf gz_alloc(voidpf opaque, uInt items, uInt size)
+voidpf isosurf_zlib_alloc(voidpf opaque, uInt items, uInt size)
 {
     size_t bytes;
     if (!isosurf_mul_size(items, size, &bytes))
@@ -36,7 +36,7 @@ static voidpf gz_alloc(voidpf opaque, uInt items, uInt size)
     return isosurf_alloc((const isosurf_allocator *)opaque, bytes);
 }
 
-static void gz_free(voidpf opaque, voidpf ptr)
+void isosurf_zlib_free(voidpf opaque, voidpf ptr)
 {
     isosurf_free((const isosurf_allocator *)opaque, ptr);
 }
@@ -57,8 +57,8 @@ isosurf_status isosurf_gzip_reader_open(isosurf_gzip_reader *r, FILE *fp, uint64
     r->in_cap = GZ_IN_CAP;
     r->in = isosurf_alloc(&r->allocator, r->in_cap);
     ISOSURF_RETURN_IF(!r->in, err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for gzip input", path);
-    r->zs.zalloc = gz_alloc;
-    r->zs.zfree = gz_free;
+    r->zs.zalloc = isosurf_zlib_alloc;
+    r->zs.zfree = isosurf_zlib_free;
     r->zs.opaque = &r->allocator;
     r->zs.next_in = r->in;
     r->zs.avail_in = 0;
@@ -215,8 +215,8 @@ isosurf_status isosurf_gzip_writer_open(isosurf_gzip_writer *w, isosurf_atomic_f
     w->out = isosurf_alloc(&w->allocator, w->out_cap);
     ISOSURF_RETURN_IF(!w->out, err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for gzip output",
                       f->final_path);
-    w->zs.zalloc = gz_alloc;
-    w->zs.zfree = gz_free;
+    w->zs.zalloc = isosurf_zlib_alloc;
+    w->zs.zfree = isosurf_zlib_free;
     w->zs.opaque = &w->allocator;
     int ret = deflateInit2(&w->zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
     ISOSURF_RETURN_IF(ret != Z_OK, err, ret == Z_MEM_ERROR ? ISOSURF_ERR_NO_MEMORY : ISOSURF_ERR_IO,

@@ -26,6 +26,11 @@ uint64_t isosurf_gzip_max_inflated(uint64_t compressed);
 /* 1 if p[0..n) starts with the gzip magic 1f 8b. */
 int isosurf_gzip_magic(const unsigned char *p, size_t n);
 
+/* zlib's zalloc/zfree over an isosurf_allocator (the `opaque` pointer, resolved),
+ * for every z_stream of src/io (gzip.c, zlib_blocks.c). */
+voidpf isosurf_zlib_alloc(voidpf opaque, uInt items, uInt size);
+void isosurf_zlib_free(voidpf opaque, voidpf ptr);
+
 typedef struct isosurf_gzip_reader {
     z_stream zs;
     FILE *fp;

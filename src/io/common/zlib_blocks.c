@@ -3,6 +3,7 @@
  * zlib_blocks.h), through zlib's inflate with the caller's allocator.
  */
 #include "zlib_blocks.h"
+#include "gzip.h"
 
 #include <string.h>
 #include <zlib.h>
@@ -12,19 +13,6 @@
 uint64_t isosurf_zlib_max_inflated(uint64_t compressed)
 {
     return isosurf_gzip_max_inflated(compressed);
-}
-
-static voidpf zb_alloc(voidpf opaque, uInt items, uInt size)
-{
-    size_t bytes;
-    if (!isosurf_mul_size(items, size, &bytes))
-        return Z_NULL;
-    return isosurf_alloc((const isosurf_allocator *)opaque, bytes);
-}
-
-static void zb_free(voidpf opaque, voidpf ptr)
-{
-    isosurf_free((const isosurf_allocator *)opaque, ptr);
 }
 
 /* The inflate loop. The output goes into `out` in pieces of at most 1 GiB
@@ -101,8 +89,8 @@ isosurf_status isosurf_zlib_inflate_exact(isosurf_byte_source *src, uint64_t com
                       path, what);
     z_stream zs;
     memset(&zs, 0, sizeof zs);
-    zs.zalloc = zb_alloc;
-    zs.zfree = zb_free;
+    zs.zalloc = isosurf_zlib_alloc;
+    zs.zfree = isosurf_zlib_free;
     zs.opaque = &a;
     int ret = inflateInit(&zs);
     if (ret != Z_OK) {

@@ -54,14 +54,19 @@ static isosurf_status write_gifti(isosurf_out *o, const char *path, const isosur
 }
 
 const isosurf_mesh_format_entry isosurf_mesh_formats[] = {
-    {ISOSURF_MESH_FORMAT_PLY, "ply", ".ply", isosurf_ply_sniff, isosurf_ply_read,
-     isosurf_ply_write_labeled, true, false},
-    {ISOSURF_MESH_FORMAT_STL, "stl", ".stl", isosurf_stl_sniff, isosurf_stl_read, write_stl, false,
-     true},
-    {ISOSURF_MESH_FORMAT_OBJ, "obj", ".obj", NULL, isosurf_obj_read, write_obj, false, false},
-    {ISOSURF_MESH_FORMAT_GLB, "glb", ".glb", NULL, NULL, write_glb, false, false},
-    {ISOSURF_MESH_FORMAT_VTP, "vtp", ".vtp", NULL, NULL, write_vtp, true, false},
-    {ISOSURF_MESH_FORMAT_GIFTI, "gii", ".gii", NULL, NULL, write_gifti, false, false},
+    {.format = ISOSURF_MESH_FORMAT_PLY, .name = "ply", .extension = ".ply",
+     .sniff = isosurf_ply_sniff, .read = isosurf_ply_read, .write = isosurf_ply_write_labeled,
+     .stores_labels = true},
+    {.format = ISOSURF_MESH_FORMAT_STL, .name = "stl", .extension = ".stl",
+     .sniff = isosurf_stl_sniff, .read = isosurf_stl_read, .write = write_stl,
+     .u32_triangles = true},
+    {.format = ISOSURF_MESH_FORMAT_OBJ, .name = "obj", .extension = ".obj",
+     .read = isosurf_obj_read, .write = write_obj},
+    {.format = ISOSURF_MESH_FORMAT_GLB, .name = "glb", .extension = ".glb", .write = write_glb},
+    {.format = ISOSURF_MESH_FORMAT_VTP, .name = "vtp", .extension = ".vtp", .write = write_vtp,
+     .stores_labels = true},
+    {.format = ISOSURF_MESH_FORMAT_GIFTI, .name = "gii", .extension = ".gii",
+     .write = write_gifti},
 };
 const size_t isosurf_mesh_format_count =
     sizeof isosurf_mesh_formats / sizeof isosurf_mesh_formats[0];

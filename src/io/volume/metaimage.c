@@ -289,9 +289,10 @@ static isosurf_status interpret(const char *path, const mha_header *h, int local
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_mha_layout(const char *path, const isosurf_allocator *allocator,
+isosurf_status isosurf_mha_layout(const char *path, const isosurf_read_options *options,
                                   isosurf_vol_layout *L, isosurf_error *err)
 {
+    const isosurf_allocator *allocator = options->allocator;
     isosurf_allocator a = isosurf_allocator_resolve(allocator);
     char *text;
     size_t n;

@@ -383,9 +383,10 @@ static isosurf_status read_head(isosurf_vol_file *f, const isosurf_allocator *al
     return st;
 }
 
-isosurf_status isosurf_nifti_layout(const char *path, const isosurf_allocator *allocator,
+isosurf_status isosurf_nifti_layout(const char *path, const isosurf_read_options *options,
                                     isosurf_vol_layout *L, isosurf_error *err)
 {
+    const isosurf_allocator *allocator = options->allocator;
     isosurf_vol_file f;
     isosurf_status st = isosurf_vol_file_open(&f, path, err);
     if (st)

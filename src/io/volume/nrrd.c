@@ -661,9 +661,10 @@ static isosurf_status interpret(const char *path, const nrrd_fields *fl, uint64_
     return parse_skips(path, fl, L, err);
 }
 
-isosurf_status isosurf_nrrd_layout(const char *path, const isosurf_allocator *allocator,
+isosurf_status isosurf_nrrd_layout(const char *path, const isosurf_read_options *options,
                                    isosurf_vol_layout *L, isosurf_error *err)
 {
+    const isosurf_allocator *allocator = options->allocator;
     isosurf_vol_file f;
     isosurf_status st = isosurf_vol_file_open(&f, path, err);
     if (st)

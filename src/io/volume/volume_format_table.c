@@ -31,7 +31,8 @@ static int sniff_npy(const isosurf_vol_head *h)
 
 static int sniff_nifti(const isosurf_vol_head *h)
 {
-    return isosurf_nifti_sniff(h->head, h->got) || isosurf_nifti_sniff(h->inflated, h->inflated_got);
+    return isosurf_nifti_sniff(h->head, h->got) ||
+           isosurf_nifti_sniff(h->inflated, h->inflated_got);
 }
 
 static int sniff_mha(const isosurf_vol_head *h)
@@ -67,43 +68,7 @@ static int sniff_dicom(const isosurf_vol_head *h)
     return isosurf_dicom_sniff(h->head, h->got);
 }
 
-/* ---- header parsers and writers, to the table's signatures ---------------------- */
-
-static isosurf_status layout_nrrd(const char *path, const isosurf_read_options *o,
-                                  isosurf_vol_layout *layout, isosurf_error *err)
-{
-    return isosurf_nrrd_layout(path, o->allocator, layout, err);
-}
-
-static isosurf_status layout_nifti(const char *path, const isosurf_read_options *o,
-                                   isosurf_vol_layout *layout, isosurf_error *err)
-{
-    return isosurf_nifti_layout(path, o->allocator, layout, err);
-}
-
-static isosurf_status layout_npy(const char *path, const isosurf_read_options *o,
-                                 isosurf_vol_layout *layout, isosurf_error *err)
-{
-    return isosurf_npy_layout(path, o->allocator, layout, err);
-}
-
-static isosurf_status layout_mha(const char *path, const isosurf_read_options *o,
-                                 isosurf_vol_layout *layout, isosurf_error *err)
-{
-    return isosurf_mha_layout(path, o->allocator, layout, err);
-}
-
-static isosurf_status layout_vtk(const char *path, const isosurf_read_options *o,
-                                 isosurf_vol_layout *layout, isosurf_error *err)
-{
-    return isosurf_vtk_layout(path, o->allocator, layout, err);
-}
-
-static isosurf_status layout_vti(const char *path, const isosurf_read_options *o,
-                                 isosurf_vol_layout *layout, isosurf_error *err)
-{
-    return isosurf_vti_layout(path, o->allocator, layout, err);
-}
+/* ---- writers, to the table's signature ---------------------- */
 
 static isosurf_status write_raw(isosurf_atomic_file *f, const isosurf_volume *v, unsigned flags,
                                 isosurf_error *err)
@@ -128,30 +93,34 @@ static isosurf_status write_mha(isosurf_atomic_file *f, const isosurf_volume *v,
 
 /* ---- the table ---------------------------------------------------------------- */
 
-#define WRITES_GZIP ISOSURF_VOL_WRITES_GZIP
-#define WRITES_ASCII ISOSURF_VOL_WRITES_ASCII
-#define WRITES_SCALE ISOSURF_VOL_WRITES_SCALE
+#define GZIP ISOSURF_VOL_WRITES_GZIP
+#define ASCII ISOSURF_VOL_WRITES_ASCII
+#define SCALE ISOSURF_VOL_WRITES_SCALE
+#define GZ_NAME ISOSURF_VOL_WRITES_GZ_NAME
 
 const isosurf_volume_format_entry isosurf_volume_formats[] = {
-    {ISOSURF_VOLUME_FORMAT_NRRD, "NRRD", {".nrrd", ".nhdr"}, sniff_nrrd, layout_nrrd, NULL,
-     isosurf_nrrd_write, WRITES_GZIP | WRITES_ASCII, ".nhdr", false},
-    {ISOSURF_VOLUME_FORMAT_NPY, "npy", {".npy"}, sniff_npy, layout_npy, NULL, write_npy, 0, NULL,
-     false},
-    {ISOSURF_VOLUME_FORMAT_NIFTI, "NIfTI", {".nii", ".nii.gz"}, sniff_nifti, layout_nifti, NULL,
-     isosurf_nifti_write, WRITES_GZIP | ISOSURF_VOL_WRITES_GZ_NAME | WRITES_SCALE, NULL,
-     false},
-    {ISOSURF_VOLUME_FORMAT_METAIMAGE, "MetaImage", {".mha", ".mhd"}, sniff_mha, layout_mha, NULL,
-     write_mha, 0, ".mhd", false},
-    {ISOSURF_VOLUME_FORMAT_VTK, "VTK legacy", {".vtk"}, sniff_vtk, layout_vtk, NULL, NULL, 0, NULL,
-     false},
-    {ISOSURF_VOLUME_FORMAT_VTI, "VTK XML ImageData", {".vti"}, sniff_vti, layout_vti, NULL, NULL, 0,
-     NULL, false},
-    {ISOSURF_VOLUME_FORMAT_TIFF, "TIFF", {".tif", ".tiff"}, sniff_tiff, NULL, isosurf_tiff_read,
-     NULL, 0, NULL, true},
-    {ISOSURF_VOLUME_FORMAT_DICOM, "DICOM", {".dcm"}, sniff_dicom, NULL, isosurf_dicom_read, NULL, 0,
-     NULL, true},
-    {ISOSURF_VOLUME_FORMAT_RAW, "raw", {".raw"}, NULL, isosurf_raw_layout, NULL, write_raw, 0, NULL,
-     false},
+    {.format = ISOSURF_VOLUME_FORMAT_NRRD, .name = "NRRD", .extensions = {".nrrd", ".nhdr"},
+     .sniff = sniff_nrrd, .layout = isosurf_nrrd_layout, .write = isosurf_nrrd_write,
+     .writes = GZIP | ASCII, .detached_header = ".nhdr"},
+    {.format = ISOSURF_VOLUME_FORMAT_NPY, .name = "npy", .extensions = {".npy"},
+     .sniff = sniff_npy, .layout = isosurf_npy_layout, .write = write_npy},
+    {.format = ISOSURF_VOLUME_FORMAT_NIFTI, .name = "NIfTI", .extensions = {".nii", ".nii.gz"},
+     .sniff = sniff_nifti, .layout = isosurf_nifti_layout, .write = isosurf_nifti_write,
+     .writes = GZIP | GZ_NAME | SCALE},
+    {.format = ISOSURF_VOLUME_FORMAT_METAIMAGE, .name = "MetaImage", .extensions = {".mha", ".mhd"},
+     .sniff = sniff_mha, .layout = isosurf_mha_layout, .write = write_mha,
+     .detached_header = ".mhd"},
+    {.format = ISOSURF_VOLUME_FORMAT_VTK, .name = "VTK legacy", .extensions = {".vtk"},
+     .sniff = sniff_vtk, .layout = isosurf_vtk_layout},
+    {.format = ISOSURF_VOLUME_FORMAT_VTI, .name = "VTK XML ImageData", .extensions = {".vti"},
+     .sniff = sniff_vti, .layout = isosurf_vti_layout},
+    {.format = ISOSURF_VOLUME_FORMAT_TIFF, .name = "TIFF", .extensions = {".tif", ".tiff"},
+     .sniff = sniff_tiff, .read = isosurf_tiff_read, .folders = true},
+    {.format = ISOSURF_VOLUME_FORMAT_DICOM, .name = "DICOM", .extensions = {".dcm"},
+     .sniff = sniff_dicom, .read = isosurf_dicom_read, .folders = true},
+    /* raw samples have no magic: picked by extension or by raw_dims */
+    {.format = ISOSURF_VOLUME_FORMAT_RAW, .name = "raw", .extensions = {".raw"},
+     .layout = isosurf_raw_layout, .write = write_raw},
 };
 const size_t isosurf_volume_format_count =
     sizeof isosurf_volume_formats / sizeof isosurf_volume_formats[0];

@@ -1,7 +1,11 @@
 /*
  * volume_formats.h - internal interface between the volume file front ends
- * (volume_read.c, volume_write.c) and the per-format files (raw.c, nrrd.c,
- * nifti.c, npy.c, metaimage.c, vtk_legacy.c, vti.c).
+ * (volume_read.c, volume_write.c, through the table of
+ * volume_format_table.c) and the per-format files (raw.c, nrrd.c, nifti.c,
+ * npy.c, metaimage.c, vtk_legacy.c, vti.c, tiff.c, dicom.c), and the helpers
+ * the format files share: volume_file.c (layout defaults, byte order, a
+ * bounded file reader), volume_load.c (the loader), sample_write.c (sample
+ * output), orientation.c, volume_map.c.
  *
  * Reading is two steps. A format's header parser checks every field and
  * fills an isosurf_vol_layout: what the samples are, where they lie and how
@@ -65,8 +69,8 @@ typedef struct isosurf_vol_layout {
 
 /* 1 if `path` ends with `suffix`, ignoring ASCII case. */
 int isosurf_vol_ends_with(const char *path, const char *suffix);
-/* The format named by a path's extension (.nrrd .nhdr .nii .nii.gz .npy
- * .raw .mha .mhd .vtk .vti .tif .tiff, any case); ISOSURF_VOLUME_FORMAT_AUTO when it is none of them. */
+/* The format named by a path's extension (the table's extensions, any
+ * case); ISOSURF_VOLUME_FORMAT_AUTO when it is none of them. */
 isosurf_volume_format isosurf_vol_format_from_path(const char *path);
 
 /* Sets defaults: spacing 1, origin 0, scale 1, offset 0, raw encoding, data
@@ -101,9 +105,9 @@ isosurf_status isosurf_vol_file_read_at(isosurf_vol_file *f, uint64_t offset, vo
                                         size_t *got, isosurf_error *err);
 void isosurf_vol_file_close(isosurf_vol_file *f);
 
-/* Reads the samples a layout describes into `out` (see the top comment);
- * TOO_LARGE when max_bytes is not 0 and the samples need more. With
- * ISOSURF_READ_MAP in `flags`, raw samples in native order are mapped. */
+/* volume_load.c: reads the samples a layout describes into `out` (see the
+ * top comment); TOO_LARGE when max_bytes is not 0 and the samples need more.
+ * With ISOSURF_READ_MAP in `flags`, raw samples in native order are mapped. */
 isosurf_status isosurf_vol_load(const isosurf_vol_layout *layout,
                                 const isosurf_allocator *allocator, size_t max_bytes,
                                 unsigned flags, isosurf_volume_data *out, isosurf_error *err);
@@ -120,22 +124,11 @@ int isosurf_vol_host_big_endian(void);
 void isosurf_vol_swap(void *data, size_t count, size_t size);
 
 /* Header parsers; each fills `layout` or fails naming the file and field.
- * Temporary buffers come from `allocator` (NULL: malloc). */
-isosurf_status isosurf_raw_layout(const char *path, const isosurf_read_options *options,
-                                  isosurf_vol_layout *layout, isosurf_error *err);
-isosurf_status isosurf_nrrd_layout(const char *path, const isosurf_allocator *allocator,
-                                   isosurf_vol_layout *layout, isosurf_error *err);
-isosurf_status isosurf_nifti_layout(const char *path, const isosurf_allocator *allocator,
-                                    isosurf_vol_layout *layout, isosurf_error *err);
-isosurf_status isosurf_npy_layout(const char *path, const isosurf_allocator *allocator,
-                                  isosurf_vol_layout *layout, isosurf_error *err);
-
-isosurf_status isosurf_mha_layout(const char *path, const isosurf_allocator *allocator,
-                                  isosurf_vol_layout *layout, isosurf_error *err);
-isosurf_status isosurf_vtk_layout(const char *path, const isosurf_allocator *allocator,
-                                  isosurf_vol_layout *layout, isosurf_error *err);
-isosurf_status isosurf_vti_layout(const char *path, const isosurf_allocator *allocator,
-                                  isosurf_vol_layout *layout, isosurf_error *err);
+ * Temporary buffers come from options->allocator (NULL: malloc). */
+typedef isosurf_status isosurf_vol_layout_fn(const char *path, const isosurf_read_options *options,
+                                             isosurf_vol_layout *layout, isosurf_error *err);
+isosurf_vol_layout_fn isosurf_raw_layout, isosurf_nrrd_layout, isosurf_nifti_layout,
+    isosurf_npy_layout, isosurf_mha_layout, isosurf_vtk_layout, isosurf_vti_layout;
 
 /* TIFF stacks are read whole by tiff.c (strips and tiles do not fit a layout). */
 isosurf_status isosurf_tiff_read(const char *path, const isosurf_read_options *options,
@@ -210,8 +203,7 @@ typedef struct isosurf_volume_format_entry {
     int (*sniff)(const isosurf_vol_head *head); /* NULL: by extension (or raw_dims) only */
     /* One of the two readers: a header parser for the shared loader, or a
      * reader of its own (strips, tiles and slices do not fit a layout). */
-    isosurf_status (*layout)(const char *path, const isosurf_read_options *options,
-                             isosurf_vol_layout *layout, isosurf_error *err);
+    isosurf_vol_layout_fn *layout;
     isosurf_status (*read)(const char *path, const isosurf_read_options *options,
                            isosurf_volume_data *out, isosurf_error *err);
     isosurf_status (*write)(isosurf_atomic_file *f, const isosurf_volume *volume, unsigned flags,

@@ -471,9 +471,10 @@ static isosurf_status scan(vti_scan *s, isosurf_vol_layout *L, vti_info *v, isos
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_vti_layout(const char *path, const isosurf_allocator *allocator,
+isosurf_status isosurf_vti_layout(const char *path, const isosurf_read_options *options,
                                   isosurf_vol_layout *L, isosurf_error *err)
 {
+    const isosurf_allocator *allocator = options->allocator;
     isosurf_allocator a = isosurf_allocator_resolve(allocator);
     vti_scan s;
     memset(&s, 0, sizeof s);

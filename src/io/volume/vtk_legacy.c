@@ -235,9 +235,10 @@ static isosurf_status parse_body(const char *path, const char *text, size_t n, s
     }
 }
 
-isosurf_status isosurf_vtk_layout(const char *path, const isosurf_allocator *allocator,
+isosurf_status isosurf_vtk_layout(const char *path, const isosurf_read_options *options,
                                   isosurf_vol_layout *L, isosurf_error *err)
 {
+    const isosurf_allocator *allocator = options->allocator;
     isosurf_allocator a = isosurf_allocator_resolve(allocator);
     char *text, *line = NULL;
     size_t n, pos = 0;
