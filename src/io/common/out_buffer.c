@@ -77,10 +77,8 @@ isosurf_status isosurf_out_le32(isosurf_out *o, const void *values, size_t n)
     if (isosurf_host_little_endian())
         return isosurf_out_write(o, values, 4 * n);
     const unsigned char *src = values;
-    const size_t batch = ISOSURF_OUT_CHUNK / 4;
-    for (size_t i = 0; i < n; i += batch) {
-        size_t k = n - i < batch ? n - i : batch;
-        unsigned char *p = isosurf_out_reserve(o, 4 * k);
+    for (size_t i = 0, k; i < n; i += k) {
+        unsigned char *p = isosurf_out_records(o, n - i, 4, &k);
         if (!p)
             return ISOSURF_ERR_IO;
         for (size_t q = 0; q < k; q++) {

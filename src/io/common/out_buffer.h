@@ -27,6 +27,15 @@ typedef struct isosurf_out {
  * first if needed; the caller fills all n. NULL after a write error (err
  * filled). */
 unsigned char *isosurf_out_reserve(isosurf_out *o, size_t n);
+/* Room for the next k = min(left, a chunk's worth) records of `record`
+ * bytes each, in *k; the caller fills them all. NULL after a write error. */
+static inline unsigned char *isosurf_out_records(isosurf_out *o, size_t left, size_t record,
+                                                 size_t *k)
+{
+    size_t batch = ISOSURF_OUT_CHUNK / record;
+    *k = left < batch ? left : batch;
+    return isosurf_out_reserve(o, *k * record);
+}
 /* Appends bytes; any size. */
 isosurf_status isosurf_out_write(isosurf_out *o, const void *data, size_t n);
 /* Appends formatted text (one call must produce less than a chunk). */
@@ -58,6 +67,12 @@ static inline void isosurf_put_u32le(unsigned char *p, uint32_t v)
     p[1] = (unsigned char)(v >> 8);
     p[2] = (unsigned char)(v >> 16);
     p[3] = (unsigned char)(v >> 24);
+}
+
+static inline void isosurf_put_u64le(unsigned char *p, uint64_t v)
+{
+    for (int i = 0; i < 8; i++)
+        p[i] = (unsigned char)(v >> (8 * i));
 }
 
 static inline void isosurf_put_f32le(unsigned char *p, float v)

@@ -19,23 +19,9 @@ isosurf_status isosurf_read_label_mesh(const char *path, const isosurf_allocator
 {
     ISOSURF_REQUIRE(out != NULL, err);
     memset(out, 0, sizeof *out);
-    ISOSURF_REQUIRE(path != NULL, err);
     isosurf_allocator alloc = isosurf_allocator_resolve(allocator);
-    void *data;
-    size_t size;
-    isosurf_status st = isosurf_read_file(path, SIZE_MAX, &alloc, &data, &size, err);
-    if (st != ISOSURF_OK)
-        return st;
-    int ply = isosurf_mesh_format_from_path(path) == ISOSURF_MESH_FORMAT_PLY ||
-              (isosurf_mesh_format_from_path(path) == ISOSURF_MESH_FORMAT_AUTO && size >= 4 &&
-               memcmp(data, "ply", 3) == 0);
-    if (ply)
-        st = isosurf_ply_read_labeled(path, data, size, &alloc, &out->mesh,
-                                      &out->triangle_labels, err);
-    else
-        st = isosurf_read_mesh_memory(path, data, size, ISOSURF_MESH_FORMAT_AUTO, &alloc,
-                                      &out->mesh, err);
-    isosurf_free(&alloc, data);
+    isosurf_status st = isosurf_read_mesh_file(path, ISOSURF_MESH_FORMAT_AUTO, allocator,
+                                               &out->mesh, &out->triangle_labels, err);
     if (st != ISOSURF_OK || !out->triangle_labels)
         return st;
     /* every label of the file, ascending */

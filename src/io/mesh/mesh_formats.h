@@ -109,6 +109,13 @@ extern const isosurf_mesh_format_entry isosurf_mesh_formats[];
 extern const size_t isosurf_mesh_format_count;
 const isosurf_mesh_format_entry *isosurf_mesh_format_find(isosurf_mesh_format format);
 
+/* isosurf_read_mesh, and with `labels` not NULL the label reader's: a PLY
+ * file (by extension, or "ply" at the start) through
+ * isosurf_ply_read_labeled, any other through isosurf_read_mesh_memory. */
+isosurf_status isosurf_read_mesh_file(const char *path, isosurf_mesh_format format,
+                                      const isosurf_allocator *allocator, isosurf_mesh *out,
+                                      int32_t **labels, isosurf_error *err);
+
 /* isosurf_read_mesh on a file already in memory (for fuzzers): `name` gives
  * the messages and, with ISOSURF_MESH_FORMAT_AUTO, the extension. */
 isosurf_status isosurf_read_mesh_memory(const char *name, const void *data, size_t size,

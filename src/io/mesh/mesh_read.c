@@ -65,9 +65,18 @@ isosurf_status isosurf_read_mesh_memory(const char *name, const void *data, size
     return st;
 }
 
-isosurf_status isosurf_read_mesh(const char *path, isosurf_mesh_format format,
-                                 const isosurf_allocator *allocator, isosurf_mesh *out,
-                                 isosurf_error *err)
+/* A PLY file for the label reader: by extension, or by "ply" at the start
+ * when the extension says nothing. */
+static bool label_ply(const char *path, const void *data, size_t size)
+{
+    isosurf_mesh_format by_name = isosurf_mesh_format_from_path(path);
+    return by_name == ISOSURF_MESH_FORMAT_PLY ||
+           (by_name == ISOSURF_MESH_FORMAT_AUTO && size >= 4 && memcmp(data, "ply", 3) == 0);
+}
+
+isosurf_status isosurf_read_mesh_file(const char *path, isosurf_mesh_format format,
+                                      const isosurf_allocator *allocator, isosurf_mesh *out,
+                                      int32_t **labels, isosurf_error *err)
 {
     ISOSURF_REQUIRE(out != NULL, err);
     memset(out, 0, sizeof *out);
@@ -78,7 +87,17 @@ isosurf_status isosurf_read_mesh(const char *path, isosurf_mesh_format format,
     isosurf_status st = isosurf_read_file(path, SIZE_MAX, &alloc, &data, &size, err);
     if (st != ISOSURF_OK)
         return st;
-    st = isosurf_read_mesh_memory(path, data, size, format, &alloc, out, err);
+    if (labels && label_ply(path, data, size))
+        st = isosurf_ply_read_labeled(path, data, size, &alloc, out, labels, err);
+    else
+        st = isosurf_read_mesh_memory(path, data, size, format, &alloc, out, err);
     isosurf_free(&alloc, data);
     return st;
+}
+
+isosurf_status isosurf_read_mesh(const char *path, isosurf_mesh_format format,
+                                 const isosurf_allocator *allocator, isosurf_mesh *out,
+                                 isosurf_error *err)
+{
+    return isosurf_read_mesh_file(path, format, allocator, out, NULL, err);
 }

@@ -45,10 +45,8 @@ static isosurf_status write_binary_vertices(isosurf_out *o, const isosurf_mesh *
     if (!mesh->normals && isosurf_host_little_endian())
         return isosurf_out_write(o, mesh->positions, 12 * mesh->vertex_count);
     size_t floats = mesh->normals ? 6 : 3, record = 4 * floats;
-    size_t batch = ISOSURF_OUT_CHUNK / record;
-    for (size_t i = 0; i < mesh->vertex_count; i += batch) {
-        size_t n = mesh->vertex_count - i < batch ? mesh->vertex_count - i : batch;
-        unsigned char *p = isosurf_out_reserve(o, n * record);
+    for (size_t i = 0, n; i < mesh->vertex_count; i += n) {
+        unsigned char *p = isosurf_out_records(o, mesh->vertex_count - i, record, &n);
         if (!p)
             return ISOSURF_ERR_IO;
         for (size_t v = i; v < i + n; v++, p += record) {
@@ -64,11 +62,10 @@ static isosurf_status write_binary_vertices(isosurf_out *o, const isosurf_mesh *
 static isosurf_status write_binary_faces(isosurf_out *o, const isosurf_mesh *mesh,
                                          const int32_t *labels)
 {
-    const size_t record = labels ? 21 : 13, batch = ISOSURF_OUT_CHUNK / record;
+    const size_t record = labels ? 21 : 13;
     int little = isosurf_host_little_endian();
-    for (size_t t = 0; t < mesh->triangle_count; t += batch) {
-        size_t n = mesh->triangle_count - t < batch ? mesh->triangle_count - t : batch;
-        unsigned char *p = isosurf_out_reserve(o, n * record);
+    for (size_t t = 0, n; t < mesh->triangle_count; t += n) {
+        unsigned char *p = isosurf_out_records(o, mesh->triangle_count - t, record, &n);
         if (!p)
             return ISOSURF_ERR_IO;
         const uint32_t *v = mesh->indices + 3 * t;

@@ -17,25 +17,19 @@ static isosurf_status put_u64(isosurf_out *o, uint64_t v)
     unsigned char *p = isosurf_out_reserve(o, 8);
     if (!p)
         return ISOSURF_ERR_IO;
-    for (int i = 0; i < 8; i++)
-        p[i] = (unsigned char)(v >> (8 * i));
+    isosurf_put_u64le(p, v);
     return ISOSURF_OK;
 }
 
 /* n Int64 values: index[i], or (i + 1) * 3 for the offsets (index NULL). */
 static isosurf_status put_i64s(isosurf_out *o, const uint32_t *index, size_t n)
 {
-    const size_t batch = ISOSURF_OUT_CHUNK / 8;
-    for (size_t i = 0; i < n; i += batch) {
-        size_t k = n - i < batch ? n - i : batch;
-        unsigned char *p = isosurf_out_reserve(o, 8 * k);
+    for (size_t i = 0, k; i < n; i += k) {
+        unsigned char *p = isosurf_out_records(o, n - i, 8, &k);
         if (!p)
             return ISOSURF_ERR_IO;
-        for (size_t q = 0; q < k; q++, p += 8) {
-            uint64_t v = index ? index[i + q] : 3 * (uint64_t)(i + q + 1);
-            for (int b = 0; b < 8; b++)
-                p[b] = (unsigned char)(v >> (8 * b));
-        }
+        for (size_t q = 0; q < k; q++, p += 8)
+            isosurf_put_u64le(p, index ? index[i + q] : 3 * (uint64_t)(i + q + 1));
     }
     return ISOSURF_OK;
 }
@@ -43,10 +37,8 @@ static isosurf_status put_i64s(isosurf_out *o, const uint32_t *index, size_t n)
 /* One of the two labels of every triangle, Int32 little endian. */
 static isosurf_status put_labels(isosurf_out *o, const int32_t *labels, size_t nt, int which)
 {
-    const size_t batch = ISOSURF_OUT_CHUNK / 4;
-    for (size_t i = 0; i < nt; i += batch) {
-        size_t k = nt - i < batch ? nt - i : batch;
-        unsigned char *p = isosurf_out_reserve(o, 4 * k);
+    for (size_t i = 0, k; i < nt; i += k) {
+        unsigned char *p = isosurf_out_records(o, nt - i, 4, &k);
         if (!p)
             return ISOSURF_ERR_IO;
         for (size_t q = 0; q < k; q++)

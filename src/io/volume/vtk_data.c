@@ -119,32 +119,21 @@ static isosurf_status read_header(isosurf_byte_source *s, const isosurf_vol_layo
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_vtk_data_check(isosurf_vol_file *f, uint64_t pos,
-                                      const isosurf_vol_layout *L, size_t bytes,
-                                      const isosurf_allocator *allocator, isosurf_error *err)
+/* Reads and checks the array's header; then, when buf is not NULL, the
+ * samples into buf. */
+static isosurf_status vtk_data(isosurf_vol_file *f, uint64_t pos, const isosurf_vol_layout *L,
+                               void *buf, size_t bytes, const isosurf_allocator *allocator,
+                               isosurf_error *err)
 {
     isosurf_allocator a = isosurf_allocator_resolve(allocator);
     isosurf_byte_source s;
     isosurf_byte_source_init(&s, f, pos, L->vtk_base64);
     vtk_header h;
     isosurf_status st = read_header(&s, L, bytes, &a, &h, err);
-    isosurf_free(&a, h.compressed);
-    return st;
-}
-
-isosurf_status isosurf_vtk_data_read(isosurf_vol_file *f, uint64_t pos,
-                                     const isosurf_vol_layout *L, void *buf, size_t bytes,
-                                     const isosurf_allocator *allocator, isosurf_error *err)
-{
-    isosurf_allocator a = isosurf_allocator_resolve(allocator);
-    isosurf_byte_source s;
-    isosurf_byte_source_init(&s, f, pos, L->vtk_base64);
-    vtk_header h;
-    isosurf_status st = read_header(&s, L, bytes, &a, &h, err);
-    if (!st && !L->vtk_zlib)
+    if (!st && buf && !L->vtk_zlib)
         st = isosurf_byte_source_read_exact(&s, buf, bytes, "data array", err);
     unsigned char *out = buf;
-    for (uint64_t b = 0; !st && L->vtk_zlib && b < h.blocks; b++) {
+    for (uint64_t b = 0; !st && buf && L->vtk_zlib && b < h.blocks; b++) {
         size_t size = b + 1 == h.blocks && h.last_size ? (size_t)h.last_size : (size_t)h.block_size;
         char what[48];
         snprintf(what, sizeof what, "zlib block %llu", (unsigned long long)b);
@@ -153,4 +142,18 @@ isosurf_status isosurf_vtk_data_read(isosurf_vol_file *f, uint64_t pos,
     }
     isosurf_free(&a, h.compressed);
     return st;
+}
+
+isosurf_status isosurf_vtk_data_check(isosurf_vol_file *f, uint64_t pos,
+                                      const isosurf_vol_layout *L, size_t bytes,
+                                      const isosurf_allocator *allocator, isosurf_error *err)
+{
+    return vtk_data(f, pos, L, NULL, bytes, allocator, err);
+}
+
+isosurf_status isosurf_vtk_data_read(isosurf_vol_file *f, uint64_t pos,
+                                     const isosurf_vol_layout *L, void *buf, size_t bytes,
+                                     const isosurf_allocator *allocator, isosurf_error *err)
+{
+    return vtk_data(f, pos, L, buf, bytes, allocator, err);
 }
