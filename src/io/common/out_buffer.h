@@ -95,4 +95,23 @@ static inline float isosurf_get_f32le(const unsigned char *p)
     return v;
 }
 
+/* Appends one little-endian 32- or 64-bit value. */
+static inline isosurf_status isosurf_out_u32le(isosurf_out *o, uint32_t v)
+{
+    unsigned char *p = isosurf_out_reserve(o, 4);
+    if (!p)
+        return ISOSURF_ERR_IO;
+    isosurf_put_u32le(p, v);
+    return ISOSURF_OK;
+}
+
+static inline isosurf_status isosurf_out_u64le(isosurf_out *o, uint64_t v)
+{
+    unsigned char *p = isosurf_out_reserve(o, 8);
+    if (!p)
+        return ISOSURF_ERR_IO;
+    isosurf_put_u64le(p, v);
+    return ISOSURF_OK;
+}
+
 #endif /* ISOSURF_OUT_BUFFER_H */

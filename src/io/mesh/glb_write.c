@@ -87,15 +87,6 @@ static size_t glb_json(const isosurf_mesh *m, uint64_t bin_bytes, char *js, size
     return n > 0 && (size_t)n < cap ? (size_t)n : 0;
 }
 
-static isosurf_status put_u32(isosurf_out *o, uint32_t v)
-{
-    unsigned char *p = isosurf_out_reserve(o, 4);
-    if (!p)
-        return ISOSURF_ERR_IO;
-    isosurf_put_u32le(p, v);
-    return ISOSURF_OK;
-}
-
 isosurf_status isosurf_glb_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh)
 {
     int empty = mesh->triangle_count == 0 || mesh->vertex_count == 0;
@@ -111,17 +102,17 @@ isosurf_status isosurf_glb_write(isosurf_out *o, const char *path, const isosurf
                       "%s: %llu bytes exceed the 4 GiB a GLB file can hold", path,
                       (unsigned long long)total);
     isosurf_status st = ISOSURF_OK;
-    if (!st) st = put_u32(o, GLB_MAGIC);
-    if (!st) st = put_u32(o, 2);
-    if (!st) st = put_u32(o, (uint32_t)total);
-    if (!st) st = put_u32(o, (uint32_t)(jlen + jpad));
-    if (!st) st = put_u32(o, GLB_CHUNK_JSON);
+    if (!st) st = isosurf_out_u32le(o, GLB_MAGIC);
+    if (!st) st = isosurf_out_u32le(o, 2);
+    if (!st) st = isosurf_out_u32le(o, (uint32_t)total);
+    if (!st) st = isosurf_out_u32le(o, (uint32_t)(jlen + jpad));
+    if (!st) st = isosurf_out_u32le(o, GLB_CHUNK_JSON);
     if (!st) st = isosurf_out_write(o, js, jlen);
     if (!st) st = isosurf_out_write(o, "   ", jpad);
     if (empty || st)
         return st;
-    if (!st) st = put_u32(o, (uint32_t)bin);
-    if (!st) st = put_u32(o, GLB_CHUNK_BIN);
+    if (!st) st = isosurf_out_u32le(o, (uint32_t)bin);
+    if (!st) st = isosurf_out_u32le(o, GLB_CHUNK_BIN);
     if (!st) st = isosurf_out_le32(o, mesh->positions, 3 * mesh->vertex_count);
     if (!st && mesh->normals)
         st = isosurf_out_le32(o, mesh->normals, 3 * mesh->vertex_count);

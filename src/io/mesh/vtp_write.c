@@ -12,15 +12,6 @@
 
 #include <stdio.h>
 
-static isosurf_status put_u64(isosurf_out *o, uint64_t v)
-{
-    unsigned char *p = isosurf_out_reserve(o, 8);
-    if (!p)
-        return ISOSURF_ERR_IO;
-    isosurf_put_u64le(p, v);
-    return ISOSURF_OK;
-}
-
 /* n Int64 values: index[i], or (i + 1) * 3 for the offsets (index NULL). */
 static isosurf_status put_i64s(isosurf_out *o, const uint32_t *index, size_t n)
 {
@@ -114,19 +105,19 @@ isosurf_status isosurf_vtp_write_labeled(isosurf_out *o, const char *path,
                                 "    </Piece>\n"
                                 "  </PolyData>\n"
                                 "  <AppendedData encoding=\"raw\">\n   _");
-    if (!st) st = put_u64(o, points);
+    if (!st) st = isosurf_out_u64le(o, points);
     if (!st) st = isosurf_out_le32(o, mesh->positions, 3 * mesh->vertex_count);
     if (!st && mesh->normals) {
-        st = put_u64(o, normals);
+        st = isosurf_out_u64le(o, normals);
         if (!st)
             st = isosurf_out_le32(o, mesh->normals, 3 * mesh->vertex_count);
     }
-    if (!st) st = put_u64(o, conn);
+    if (!st) st = isosurf_out_u64le(o, conn);
     if (!st) st = put_i64s(o, mesh->indices, 3 * mesh->triangle_count);
-    if (!st) st = put_u64(o, offs);
+    if (!st) st = isosurf_out_u64le(o, offs);
     if (!st) st = put_i64s(o, NULL, mesh->triangle_count);
     for (int which = 0; labels && which < 2 && !st; which++) {
-        st = put_u64(o, 4 * nt);
+        st = isosurf_out_u64le(o, 4 * nt);
         if (!st)
             st = put_labels(o, labels, mesh->triangle_count, which);
     }

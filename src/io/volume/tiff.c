@@ -327,18 +327,28 @@ static isosurf_status open_tiff(const char *path, tiff_errors *e, uint64_t *file
     return ISOSURF_OK;
 }
 
+/* One slice file of a folder, opened and scanned: its handle (`e` lives as
+ * long, libtiff reports into it), first page, sample type and dims (pages in
+ * dims[2]). */
+typedef struct tiff_slice {
+    tiff_errors e;
+    TIFF *t;
+    tiff_page first;
+    isosurf_dtype dtype;
+    size_t dims[3];
+} tiff_slice;
+
 /* Opens one slice file and counts its pages (scan_pages); on success the
- * caller closes *t. `e` must outlive the handle (libtiff reports into it). */
-static isosurf_status open_scanned(const char *path, tiff_errors *e, TIFF **t, tiff_page *first,
-                                   isosurf_dtype *dtype, size_t dims[3], isosurf_error *err)
+ * caller closes s->t. */
+static isosurf_status open_scanned(const char *path, tiff_slice *s, isosurf_error *err)
 {
     uint64_t size;
-    isosurf_status st = open_tiff(path, e, &size, t, err);
+    isosurf_status st = open_tiff(path, &s->e, &size, &s->t, err);
     if (st)
         return st;
-    st = scan_pages(path, *t, size, first, dtype, dims, err);
+    st = scan_pages(path, s->t, size, &s->first, &s->dtype, s->dims, err);
     if (st)
-        TIFFClose(*t);
+        TIFFClose(s->t);
     return st;
 }
 
@@ -362,16 +372,14 @@ static isosurf_status read_folder(const char *path, const isosurf_read_options *
     if (!pages)
         st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
     for (size_t i = 0; !st && i < list.count; i++) {
-        tiff_errors e;
-        TIFF *t;
-        tiff_page first;
-        isosurf_dtype dtype;
-        size_t d[3];
-        if ((st = open_scanned(list.paths[i], &e, &t, &first, &dtype, d, err)))
+        tiff_slice sl;
+        if ((st = open_scanned(list.paths[i], &sl, err)))
             break;
-        TIFFClose(t);
+        TIFFClose(sl.t);
+        const size_t *d = sl.dims;
+        isosurf_dtype dtype = sl.dtype;
         if (i == 0) {
-            page0 = first;
+            page0 = sl.first;
             dtype0 = dtype;
             dims[0] = d[0];
             dims[1] = d[1];
@@ -398,21 +406,18 @@ static isosurf_status read_folder(const char *path, const isosurf_read_options *
                           "%s: cannot allocate %zu bytes for the samples", path, bytes);
     size_t page_bytes = st ? 0 : bytes / dims[2], z = 0;
     for (size_t i = 0; !st && i < list.count; i++) {
-        tiff_errors e;
-        TIFF *t;
-        tiff_page first;
-        isosurf_dtype dtype;
-        size_t d[3];
+        tiff_slice sl;
         /* The file may have changed since the first pass: count again. */
-        if ((st = open_scanned(list.paths[i], &e, &t, &first, &dtype, d, err)))
+        if ((st = open_scanned(list.paths[i], &sl, err)))
             break;
-        if (d[0] != dims[0] || d[1] != dims[1] || dtype != dtype0 || d[2] != pages[i])
+        const size_t *d = sl.dims;
+        if (d[0] != dims[0] || d[1] != dims[1] || sl.dtype != dtype0 || d[2] != pages[i])
             st = isosurf_fail(err, ISOSURF_ERR_IO, "%s: the file changed while it was read",
                               list.paths[i]);
         if (!st)
-            st = read_pages(list.paths[i], t, d[2], isosurf_dtype_size(dtype0), page_bytes,
-                            buf + z * page_bytes, &e, &a, err);
-        TIFFClose(t);
+            st = read_pages(list.paths[i], sl.t, d[2], isosurf_dtype_size(dtype0), page_bytes,
+                            buf + z * page_bytes, &sl.e, &a, err);
+        TIFFClose(sl.t);
         z += pages[i];
     }
     isosurf_free(&a, pages);
