@@ -19,6 +19,7 @@ ROOT = os.path.dirname(HERE)
 
 library_sources = sorted(
     s for s in glob.glob(os.path.join(ROOT, "src", "*", "*.c"))
+    + glob.glob(os.path.join(ROOT, "src", "io", "*", "*.c"))
     # The browser viewer (src/view) needs its page compiled in by a CMake
     # step (embed.cmake); the Python module does not offer it.
     if os.path.basename(os.path.dirname(s)) != "view")
@@ -29,8 +30,9 @@ if not library_sources:
 extension = Extension(
     "isosurf._isosurf",
     sources=[os.path.join("isosurf", "_isosurf.c")] + library_sources,
-    include_dirs=[os.path.join(ROOT, "include"), os.path.join(ROOT, "src", "core"),
-                  numpy.get_include()],
+    include_dirs=[os.path.join(ROOT, "include"), os.path.join(ROOT, "src", "core")]
+    + [os.path.join(ROOT, "src", "io", d) for d in ("common", "volume", "mesh")]
+    + [numpy.get_include()],
     define_macros=[("_POSIX_C_SOURCE", "200809L")],
     extra_compile_args=["-std=c11", "-O3", "-fopenmp", "-Wno-unused-parameter"],
     extra_link_args=["-fopenmp"],
