@@ -43,7 +43,7 @@ add_library(isosurf STATIC ${ISOSURF_SOURCES})
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/view_assets.c
   COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/view_assets.c
           "-DINPUTS=${PROJECT_SOURCE_DIR}/src/view/viewer.html|${PROJECT_SOURCE_DIR}/src/view/viewer.js"
-          "-DSYMBOLS=isosurf_view_template|isosurf_view_script"
+          "-DSYMBOLS=isosurf__view_template|isosurf__view_script"
           -P ${PROJECT_SOURCE_DIR}/src/view/embed.cmake
   DEPENDS src/view/embed.cmake src/view/viewer.html src/view/viewer.js VERBATIM)
 target_sources(isosurf PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/view_assets.c)

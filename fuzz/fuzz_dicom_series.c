@@ -84,7 +84,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     size_t order[8];
     isosurf_dicom_geometry g;
     isosurf_error err;
-    isosurf_status st = isosurf_dicom_assemble(h, names, count, NULL, order, &g, &err);
+    isosurf_status st = isosurf__dicom_assemble(h, names, count, NULL, order, &g, &err);
     if (st) {
         fuzz_check_error(st, &err, 0);
         return 0;

@@ -1,6 +1,6 @@
 /*
  * fuzz_mesh.h - the mesh readers' targets: the input is a whole file in
- * memory, read through isosurf_read_mesh_memory (the same code path as
+ * memory, read through isosurf__read_mesh_memory (the same code path as
  * isosurf_read_mesh after its bounded whole-file read). A mesh that comes
  * back must have every index in range and must be measurable.
  */
@@ -26,7 +26,7 @@ static inline void fuzz_read_mesh(const char *name, const uint8_t *data, size_t 
 {
     isosurf_mesh m;
     isosurf_error err;
-    isosurf_status st = isosurf_read_mesh_memory(name, data, size, format, NULL, &m, &err);
+    isosurf_status st = isosurf__read_mesh_memory(name, data, size, format, NULL, &m, &err);
     if (st != ISOSURF_OK) {
         fuzz_check_error(st, &err, 0);
         FUZZ_ASSERT(m.positions == NULL && m.indices == NULL, "failed read left buffers");

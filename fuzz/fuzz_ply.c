@@ -9,8 +9,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int32_t *labels = NULL;
     isosurf_error err;
     memset(&m, 0, sizeof m);
-    isosurf_allocator a = isosurf_allocator_resolve(NULL);
-    isosurf_status st = isosurf_ply_read_labeled("input.ply", data, size, &a, &m, &labels, &err);
+    isosurf_allocator a = isosurf__allocator_resolve(NULL);
+    isosurf_status st = isosurf__ply_read_labeled("input.ply", data, size, &a, &m, &labels, &err);
     if (st != ISOSURF_OK) {
         fuzz_check_error(st, &err, 0);
         FUZZ_ASSERT(m.positions == NULL && labels == NULL, "failed read left buffers");
@@ -21,7 +21,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (size_t i = 0; labels && i < 2 * m.triangle_count; i++)
         sum += labels[i]; /* every triangle has its pair */
     (void)sum;
-    isosurf_free(&a, labels);
+    isosurf__free(&a, labels);
     isosurf_mesh_free(&m);
     return 0;
 }

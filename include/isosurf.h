@@ -104,6 +104,9 @@
  *     isosurf_write_png                 write it as PNG
  *   Browser viewer
  *     isosurf_write_html_view           a self-contained WebGL page of a mesh
+ *   Threads and small utilities
+ *     isosurf_thread_count              the threads a `threads` option runs
+ *     isosurf_format_bytes              a byte count for a message ("1.5 GiB")
  */
 #ifndef ISOSURF_H
 #define ISOSURF_H
@@ -1374,7 +1377,9 @@ isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mes
                                        const isosurf_html_view_options *options,
                                        isosurf_error *err);
 
-/* Threads */
+/* ------------------------------------------------------------------------ */
+/* Threads and small utilities                                              */
+/* ------------------------------------------------------------------------ */
 
 /*
  * The number of threads the library runs for a `threads` option of
@@ -1383,8 +1388,6 @@ isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mes
  * build without OpenMP always runs one thread and returns 1. Thread safe.
  */
 int isosurf_thread_count(int requested);
-
-/* Small utilities */
 
 /*
  * Writes `bytes` for a message into buf, in binary units: "512 bytes",

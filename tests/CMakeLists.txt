@@ -37,6 +37,11 @@ target_include_directories(test_mesh_stream PRIVATE ${PROJECT_SOURCE_DIR}/src/io
 target_include_directories(test_dicom_series PRIVATE ${PROJECT_SOURCE_DIR}/src/io/volume)
 target_include_directories(test_dicom_read PRIVATE ${PROJECT_SOURCE_DIR}/src/io/volume)
 
+# Every global symbol of the library is public (declared in include/) or
+# carries the private prefix isosurf__.
+add_test(NAME library_symbols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/library_symbols.sh
+                                      $<TARGET_FILE:isosurf> ${PROJECT_SOURCE_DIR}/include)
+
 # CLI tests: shell scripts run against the built tool.
 if(ISOSURF_BUILD_CLI)
   file(GLOB ISOSURF_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_*.sh)

@@ -38,38 +38,38 @@ static isosurf_allocator a;
 
 static void test_reuse(void)
 {
-    char *small = isosurf_alloc(&a, 3 * MIB);
+    char *small = isosurf__alloc(&a, 3 * MIB);
     CHECK(small != NULL);
     memset(small, 0x11, 3 * MIB);
-    isosurf_free(&a, small);
-    char *again = isosurf_alloc(&a, 3 * MIB);
+    isosurf__free(&a, small);
+    char *again = isosurf__alloc(&a, 3 * MIB);
     CHECK(again != NULL);
     if (MAPS_LARGE)
         CHECK_MSG(again == small, "a freed 3 MiB block was not reused for 3 MiB");
     memset(again, 0x22, 3 * MIB);
 
-    char *big = isosurf_alloc(&a, 64 * MIB); /* the 3 MiB one is in use */
+    char *big = isosurf__alloc(&a, 64 * MIB); /* the 3 MiB one is in use */
     CHECK(big != NULL);
     memset(big, 0x33, 64 * MIB);
-    isosurf_free(&a, again);
-    isosurf_free(&a, big);
+    isosurf__free(&a, again);
+    isosurf__free(&a, big);
 
-    char *mid = isosurf_alloc(&a, 40 * MIB); /* fits the 64 MiB one, not the 3 */
+    char *mid = isosurf__alloc(&a, 40 * MIB); /* fits the 64 MiB one, not the 3 */
     CHECK(mid != NULL);
     if (MAPS_LARGE)
         CHECK_MSG(mid == big, "40 MiB did not reuse the freed 64 MiB block");
     memset(mid, 0x44, 40 * MIB);
-    char *ten = isosurf_alloc(&a, 10 * MIB); /* the 3 is too small, the 64 in use */
+    char *ten = isosurf__alloc(&a, 10 * MIB); /* the 3 is too small, the 64 in use */
     CHECK(ten != NULL && ten != mid && ten != small);
     memset(ten, 0x55, 10 * MIB);
     CHECK(mid[0] == 0x44 && mid[40 * MIB - 1] == 0x44);
-    isosurf_free(&a, ten);
-    isosurf_free(&a, mid);
+    isosurf__free(&a, ten);
+    isosurf__free(&a, mid);
 
-    char *tiny = isosurf_alloc(&a, 2 * MIB + 1); /* far under the 64 MiB one */
+    char *tiny = isosurf__alloc(&a, 2 * MIB + 1); /* far under the 64 MiB one */
     CHECK(tiny != NULL && tiny != big);
     memset(tiny, 0x66, 2 * MIB + 1);
-    isosurf_free(&a, tiny);
+    isosurf__free(&a, tiny);
 }
 
 /* Runs first, while nothing is kept: twelve blocks freed one after another
@@ -81,23 +81,23 @@ static void test_many_kept(void)
     enum { BLOCKS = 12 };
     char *block[BLOCKS];
     for (int i = 0; i < BLOCKS; i++) {
-        block[i] = isosurf_alloc(&a, 3 * MIB);
+        block[i] = isosurf__alloc(&a, 3 * MIB);
         CHECK(block[i] != NULL);
         if (block[i])
             block[i][0] = 1; /* one page touched */
     }
     for (int i = 0; i < BLOCKS; i++)
-        isosurf_free(&a, block[i]);
+        isosurf__free(&a, block[i]);
     int reused = 0;
     for (int i = 0; i < BLOCKS; i++) {
-        block[i] = isosurf_alloc(&a, 3 * MIB);
+        block[i] = isosurf__alloc(&a, 3 * MIB);
         CHECK(block[i] != NULL);
         reused += block[i] && block[i][0] == 1;
     }
     if (MAPS_LARGE)
         CHECK_MSG(reused == BLOCKS, "%d of %d freed blocks were kept", reused, (int)BLOCKS);
     for (int i = 0; i < BLOCKS; i++)
-        isosurf_free(&a, block[i]);
+        isosurf__free(&a, block[i]);
 }
 
 /* 1 if the page holding p is mapped in this process (mincore fails with
@@ -121,25 +121,25 @@ static void test_switch(void)
     size_t previous = isosurf_set_mapping_cache(0); /* off: also empties the cache */
     if (MAPS_LARGE)
         CHECK_MSG(previous == (size_t)1 << 30, "the default limit is %zu, not 1 GiB", previous);
-    char *off = isosurf_alloc(&a, 3 * MIB);
+    char *off = isosurf__alloc(&a, 3 * MIB);
     CHECK(off != NULL);
     memset(off, 0x77, 3 * MIB);
-    isosurf_free(&a, off);
+    isosurf__free(&a, off);
     if (MAPS_LARGE)
         CHECK_MSG(is_mapped(off) == 0, "with the cache off a freed 3 MiB block stays mapped");
 
     CHECK(isosurf_set_mapping_cache(previous) == 0); /* the limit was 0 */
-    char *on = isosurf_alloc(&a, 3 * MIB);
+    char *on = isosurf__alloc(&a, 3 * MIB);
     CHECK(on != NULL);
     memset(on, 0x77, 3 * MIB);
-    isosurf_free(&a, on);
+    isosurf__free(&a, on);
     if (MAPS_LARGE)
         CHECK_MSG(is_mapped(on) == 1, "with the cache on a freed 3 MiB block was unmapped");
-    char *again = isosurf_alloc(&a, 3 * MIB);
+    char *again = isosurf__alloc(&a, 3 * MIB);
     CHECK(again != NULL);
     if (MAPS_LARGE)
         CHECK_MSG(again == on && again[0] == 0x77, "the kept 3 MiB block was not reused");
-    isosurf_free(&a, again);
+    isosurf__free(&a, again);
     size_t released = isosurf_release_cached_memory();
     if (MAPS_LARGE) {
         CHECK_MSG(released >= 3 * MIB, "released %zu bytes, not the kept 3 MiB block", released);
@@ -148,11 +148,11 @@ static void test_switch(void)
     CHECK(isosurf_release_cached_memory() == 0);
 
     /* A lower limit unmaps the largest kept blocks first. */
-    char *small = isosurf_alloc(&a, 3 * MIB), *big = isosurf_alloc(&a, 10 * MIB);
+    char *small = isosurf__alloc(&a, 3 * MIB), *big = isosurf__alloc(&a, 10 * MIB);
     CHECK(small != NULL && big != NULL);
     small[0] = big[0] = 1;
-    isosurf_free(&a, small);
-    isosurf_free(&a, big);
+    isosurf__free(&a, small);
+    isosurf__free(&a, big);
     CHECK(isosurf_set_mapping_cache(8 * MIB) == (MAPS_LARGE ? previous : 0));
     if (MAPS_LARGE)
         CHECK_MSG(is_mapped(big) == 0 && is_mapped(small) == 1,
@@ -172,7 +172,7 @@ static void *worker(void *p)
     for (int it = 0; it < 60; it++) {
         x ^= x << 13, x ^= x >> 17, x ^= x << 5;
         size_t n = (2 + x % 24) * MIB + x % 4096;
-        unsigned char *b = isosurf_alloc(&a, n);
+        unsigned char *b = isosurf__alloc(&a, n);
         if (!b) {
             w->bad = 1;
             break;
@@ -182,7 +182,7 @@ static void *worker(void *p)
         for (volatile int spin = 0; spin < 1000; spin++)
             ;
         w->bad |= b[0] != tag || b[n / 2] != tag || b[n - 1] != tag;
-        isosurf_free(&a, b);
+        isosurf__free(&a, b);
     }
     return NULL;
 }
@@ -204,7 +204,7 @@ static void test_threads(void)
 
 int main(void)
 {
-    a = isosurf_allocator_resolve(NULL);
+    a = isosurf__allocator_resolve(NULL);
     test_many_kept();
     test_reuse();
     test_threads();

@@ -16,7 +16,7 @@
 #include "extract_util.h"
 #include "test_util.h"
 #ifdef ISOSURF_HAVE_DICOM
-#include "dicom_adapter.h" /* isosurf_dicom_module_loaded */
+#include "dicom_adapter.h" /* isosurf__dicom_module_loaded */
 #endif
 
 #include <unistd.h>
@@ -197,7 +197,7 @@ static void check_not_loaded(void)
     const char *nii = test_path("sphere.nii");
     CHECK_OK(isosurf_write_volume(nii, &f.view, ISOSURF_VOLUME_FORMAT_AUTO, 0, &err), &err);
     CHECK_OK(isosurf_read_volume(nii, NULL, &back, &err), &err);
-    CHECK_MSG(!isosurf_dicom_module_loaded() && !mapped("libdcmdata"),
+    CHECK_MSG(!isosurf__dicom_module_loaded() && !mapped("libdcmdata"),
               "DCMTK loaded before any DICOM read");
     isosurf_volume_data_free(&back);
     isosurf_volume_data_free(&f);
@@ -218,7 +218,7 @@ int main(void)
     if (rc != 0 || test_failures)
         return test_finish("test_dicom_read");
     check_ct("ct", "1.2.840.10008.1.2.1", &e); /* explicit VR little endian */
-    CHECK_MSG(isosurf_dicom_module_loaded() && mapped("libisosurf_dicom.so") &&
+    CHECK_MSG(isosurf__dicom_module_loaded() && mapped("libisosurf_dicom.so") &&
                   mapped("libdcmdata"),
               "the first DICOM read did not load the module");
     check_ct("ct_jpeg70", "1.2.840.10008.1.2.4.70", &e);

@@ -58,7 +58,7 @@ static const int perm[N] = {3, 0, 5, 1, 4, 2}; /* file f is slice perm[f] */
 static isosurf_status assemble(isosurf_dicom_header *h, const char **names, size_t *order,
                                isosurf_dicom_geometry *g, isosurf_error *err)
 {
-    return isosurf_dicom_assemble(h, (const char *const *)names, N, NULL, order, g, err);
+    return isosurf__dicom_assemble(h, (const char *const *)names, N, NULL, order, g, err);
 }
 
 static void test_good_series(void)
@@ -176,14 +176,14 @@ static void not_unit(isosurf_dicom_header *h)
 
 static void test_natural_order(void)
 {
-    CHECK(isosurf_natural_compare("slice2.tif", "slice10.tif") < 0);
-    CHECK(isosurf_natural_compare("slice10.tif", "slice2.tif") > 0);
-    CHECK(isosurf_natural_compare("a09", "a10") < 0);
-    CHECK(isosurf_natural_compare("a010", "a9") > 0);
-    CHECK(isosurf_natural_compare("a01", "a1") != 0); /* total: strcmp breaks the tie */
-    CHECK(isosurf_natural_compare("a1", "a1") == 0);
-    CHECK(isosurf_natural_compare("b1", "a2") > 0);
-    CHECK(isosurf_natural_compare("img", "img1") < 0);
+    CHECK(isosurf__natural_compare("slice2.tif", "slice10.tif") < 0);
+    CHECK(isosurf__natural_compare("slice10.tif", "slice2.tif") > 0);
+    CHECK(isosurf__natural_compare("a09", "a10") < 0);
+    CHECK(isosurf__natural_compare("a010", "a9") > 0);
+    CHECK(isosurf__natural_compare("a01", "a1") != 0); /* total: strcmp breaks the tie */
+    CHECK(isosurf__natural_compare("a1", "a1") == 0);
+    CHECK(isosurf__natural_compare("b1", "a2") > 0);
+    CHECK(isosurf__natural_compare("img", "img1") < 0);
 }
 
 int main(void)

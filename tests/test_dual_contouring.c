@@ -433,7 +433,7 @@ static void check_qef(void)
             a[q] = (double)(rng_next(&s) % 2001) / 1000.0 - 1.0;
         if (t % 4 == 0)
             a[1] = a[2] = a[4] = 0; /* already diagonal */
-        qef_eigen_sym3(a, w, v);
+        isosurf__qef_eigen_sym3(a, w, v);
         const int idx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
         double worst = 0;
         for (int r = 0; r < 3; r++)
@@ -453,42 +453,42 @@ static void check_qef(void)
      * mass point. One: the mass point projected onto it. */
     const double corner[3] = {0.3, 0.7, 0.2};
     qef q;
-    qef_init(&q);
+    isosurf__qef_init(&q);
     const double nx[3] = {1, 0, 0}, ny[3] = {0, 1, 0}, nz[3] = {0, 0, 1};
     const double px[3] = {0.3, 0.1, 0.9}, py[3] = {0.9, 0.7, 0.5}, pz[3] = {0.5, 0.4, 0.2};
     double x[3];
-    qef_add(&q, px, nx);
-    CHECK(qef_solve(&q, 0.1, x) == 1);
+    isosurf__qef_add(&q, px, nx);
+    CHECK(isosurf__qef_solve(&q, 0.1, x) == 1);
     CHECK_NEAR(x[0], 0.3, 1e-15);
     CHECK_NEAR(x[1], 0.1, 1e-15);
-    qef_add(&q, py, ny);
-    CHECK(qef_solve(&q, 0.1, x) == 2);
+    isosurf__qef_add(&q, py, ny);
+    CHECK(isosurf__qef_solve(&q, 0.1, x) == 2);
     CHECK_NEAR(x[0], 0.3, 1e-15);
     CHECK_NEAR(x[1], 0.7, 1e-15);
     CHECK_NEAR(x[2], 0.7, 1e-15); /* the mass point's z */
-    qef_add(&q, pz, nz);
-    CHECK(qef_solve(&q, 0.1, x) == 3);
+    isosurf__qef_add(&q, pz, nz);
+    CHECK(isosurf__qef_solve(&q, 0.1, x) == 3);
     for (int a = 0; a < 3; a++)
         CHECK_NEAR(x[a], corner[a], 1e-14);
 
     /* Two nearly parallel planes: their singular values differ by more
      * than the threshold, so the weak direction is dropped and the vertex
      * stays near the mass point instead of flying to the far intersection. */
-    qef_init(&q);
+    isosurf__qef_init(&q);
     double n1[3] = {1, 0, 0}, n2[3] = {cos(0.01), sin(0.01), 0};
     const double p1[3] = {0.5, 0.5, 0.5}, p2[3] = {0.51, 0.5, 0.5};
-    qef_add(&q, p1, n1);
-    qef_add(&q, p2, n2);
-    CHECK(qef_solve(&q, 0.1, x) == 1);
+    isosurf__qef_add(&q, p1, n1);
+    isosurf__qef_add(&q, p2, n2);
+    CHECK(isosurf__qef_solve(&q, 0.1, x) == 1);
     CHECK_MSG(fabs(x[1] - 0.5) < 0.01, "near-parallel planes: y %g", x[1]);
-    CHECK(qef_solve(&q, 1e-4, x) == 2); /* kept: the exact intersection, y far off */
+    CHECK(isosurf__qef_solve(&q, 1e-4, x) == 2); /* kept: the exact intersection, y far off */
     CHECK_MSG(fabs(x[1] - 0.5) > 0.3, "near-parallel planes, tiny threshold: y %g", x[1]);
 
     /* No planes (no usable normal): the mass point. */
-    qef_init(&q);
-    qef_add(&q, p1, NULL);
-    qef_add(&q, p2, NULL);
-    CHECK(qef_solve(&q, 0.1, x) == 0);
+    isosurf__qef_init(&q);
+    isosurf__qef_add(&q, p1, NULL);
+    isosurf__qef_add(&q, p2, NULL);
+    CHECK(isosurf__qef_solve(&q, 0.1, x) == 0);
     CHECK_NEAR(x[0], 0.505, 1e-15);
 }
 

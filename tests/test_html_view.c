@@ -81,13 +81,13 @@ static void test_base64_padding(void)
         const char *path = test_path("b64.txt");
         isosurf_atomic_file f;
         isosurf_error err;
-        CHECK_OK(isosurf_atomic_open(&f, path, 0, &err), &err);
-        CHECK_OK(isosurf_base64_write_words(&f, words, n, &err), &err);
-        CHECK_OK(isosurf_atomic_commit(&f, &err), &err);
+        CHECK_OK(isosurf__atomic_open(&f, path, 0, &err), &err);
+        CHECK_OK(isosurf__base64_write_words(&f, words, n, &err), &err);
+        CHECK_OK(isosurf__atomic_commit(&f, &err), &err);
         char *text = read_text(path);
         CHECK_MSG(text && strcmp(text, want[n]) == 0, "%zu words: '%s', want '%s'", n,
                   text ? text : "(none)", want[n]);
-        CHECK(isosurf_base64_length(n) == strlen(want[n]));
+        CHECK(isosurf__base64_length(n) == strlen(want[n]));
         free(text);
     }
 }

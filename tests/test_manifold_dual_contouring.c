@@ -34,7 +34,7 @@ static unsigned cell_code(const isosurf_volume *v, double level, const size_t at
 static void edge_cycles(unsigned code, int of_edge[12])
 {
     mc_cycles cy;
-    mc_case_cycles(code, &cy);
+    isosurf__mc_case_cycles(code, &cy);
     for (int e = 0; e < 12; e++)
         of_edge[e] = -1;
     for (int q = 0; q < cy.count; q++)
@@ -48,7 +48,7 @@ static void face_edges(int a, int s, int out[4])
     int corners[4], n = 0;
     mc_face_corners(a, s, corners);
     for (int q = 0; q < 4; q++)
-        out[n++] = mc_edge_between(corners[q], corners[(q + 1) % 4]);
+        out[n++] = isosurf__mc_edge_between(corners[q], corners[(q + 1) % 4]);
 }
 
 /* Does polygon q of case `code` hold both segments of an ambiguous face? */
@@ -89,7 +89,7 @@ static mc_census census(const isosurf_volume *v, double level)
                 size_t at[3] = {i, j, k};
                 unsigned code = cell_code(v, level, at);
                 mc_cycles cyc;
-                mc_case_cycles(code, &cyc);
+                isosurf__mc_case_cycles(code, &cyc);
                 n.polygons += (size_t)cyc.count;
                 int mine[12];
                 edge_cycles(code, mine);

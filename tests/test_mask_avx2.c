@@ -4,7 +4,7 @@
  * (flip), thresholds at and around the extremes of each type, NaN for the
  * float types, and row lengths around the 64-sample word and the vector
  * widths (tails included); and a block of rows in one call
- * (mc_mask_rows_avx2: row stride, wider bit rows with their extra words
+ * (isosurf__mc_mask_rows_avx2: row stride, wider bit rows with their extra words
  * zeroed) the same as row by row. Skipped (and said so) on a CPU without
  * AVX2.
  */
@@ -98,7 +98,7 @@ static void fill_row(isosurf_dtype t, unsigned char *row, size_t n, double thr)
 
 int main(void)
 {
-    if (!mc_cpu_has_avx2()) {
+    if (!isosurf__mc_cpu_has_avx2()) {
         printf("test_mask_avx2: this CPU has no AVX2; the portable masks are tested elsewhere\n");
         return test_finish("test_mask_avx2");
     }
@@ -126,7 +126,7 @@ int main(void)
                         want[i / 64] |= 1ull << (i % 64);
                 }
                 memset(got, 0xa5, sizeof got);
-                CHECK(mc_mask_rows_avx2(&c, (const char *)row, 0, 1, n, got, rw) == 1);
+                CHECK(isosurf__mc_mask_rows_avx2(&c, (const char *)row, 0, 1, n, got, rw) == 1);
                 int same = 1;
                 for (size_t w = 0; w < rw; w++)
                     same &= got[w] == want[w];
@@ -159,7 +159,7 @@ int main(void)
                 for (int r = 0; r < ROWS; r++)
                     fill_row(c.dtype, block + r * stride, n + GAP, thr_of(&c));
                 memset(rows_got, 0xa5, sizeof rows_got);
-                CHECK(mc_mask_rows_avx2(&c, (const char *)block, (ptrdiff_t)stride, ROWS, n,
+                CHECK(isosurf__mc_mask_rows_avx2(&c, (const char *)block, (ptrdiff_t)stride, ROWS, n,
                                         rows_got, rw) == 1);
                 int same = 1;
                 for (int r = 0; r < ROWS; r++) {

@@ -36,7 +36,7 @@ static int shares_face(int a, int b)
 {
     if (a >= 12 || b >= 12)
         return 0;
-    return mc_edges_share_face(a, b);
+    return isosurf__mc_edges_share_face(a, b);
 }
 
 typedef struct case_stats {
@@ -46,7 +46,7 @@ typedef struct case_stats {
 static void check_cell(const double r[8], unsigned code, int ties, case_stats *st)
 {
     mc33_topology t;
-    mc33_topology_compute(r, code, ties, &t);
+    isosurf__mc33_topology_compute(r, code, ties, &t);
     double pos[12][3];
     for (int e = 0; e < 12; e++) {
         int c0, c1;
@@ -59,7 +59,7 @@ static void check_cell(const double r[8], unsigned code, int ties, case_stats *s
     }
     const double sp[3] = {1, 1, 1};
     mc33_plan plan;
-    mc33_plan_build(&t, r, pos, sp, &plan);
+    isosurf__mc33_plan_build(&t, r, pos, sp, &plan);
     st->cells++;
 
     /* directed edge uses among refs 0..11 + interior */
@@ -152,7 +152,7 @@ static void check_face_decider(void)
             code |= (unsigned)(r[c] >= 0) << c;
         }
         mc33_topology t;
-        mc33_topology_compute(r, code, 1, &t);
+        isosurf__mc33_topology_compute(r, code, 1, &t);
         /* bottom face z = 0: corners 0, 1, 3, 2 around it */
         double a = r[0], b = r[1], c = r[3], d = r[2];
         int amb = ((a >= 0) == (c >= 0)) && ((b >= 0) == (d >= 0)) && ((a >= 0) != (b >= 0));

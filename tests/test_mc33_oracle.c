@@ -191,7 +191,7 @@ static void run_set(int set, long count, const mc_table *t, oracle_stats *total)
 int main(void)
 {
     mc_table table;
-    mc_table_build(&table);
+    isosurf__mc_table_build(&table);
     const char *env = getenv("ISOSURF_ORACLE_GRIDS");
     long count = env && *env ? atol(env) : 2000;
     oracle_stats total = {0};

@@ -33,7 +33,7 @@ static isosurf_status extract(const isosurf_volume *v, unsigned flags, int threa
     call.options.threads = threads;
     call.options.flags = flags;
     call.options.method = ISOSURF_METHOD_MC33;
-    return isosurf_extract_mc33(v, 0.0, &call, m, err);
+    return isosurf__extract_mc33(v, 0.0, &call, m, err);
 }
 
 static int mesh_equal(const isosurf_mesh *a, const isosurf_mesh *b)

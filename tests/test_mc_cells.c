@@ -81,8 +81,8 @@ static isosurf_status extract(const isosurf_volume *v, int mc33, unsigned flags,
     call.options.threads = threads;
     call.options.flags = flags;
     call.options.index = index;
-    return mc33 ? isosurf_extract_mc33(v, 10.0, &call, m, err)
-                : isosurf_extract_mc(v, 10.0, &call, m, err);
+    return mc33 ? isosurf__extract_mc33(v, 10.0, &call, m, err)
+                : isosurf__extract_mc(v, 10.0, &call, m, err);
 }
 
 static void check_paths_agree(isosurf_dtype t, const size_t n[3])
@@ -126,7 +126,7 @@ static void check_paths_agree(isosurf_dtype t, const size_t n[3])
 /* The pdep pair rows of random planes against the portable interleave. */
 static void check_pair_rows(void)
 {
-    if (!mc_cpu_has_fast_pdep()) {
+    if (!isosurf__mc_cpu_has_fast_pdep()) {
         printf("test_mc_cells: no fast pdep on this CPU: pdep pair rows not run\n");
         return;
     }
@@ -137,7 +137,7 @@ static void check_pair_rows(void)
         for (size_t j = 0; j < ny; j++)
             for (size_t w = 0; w + 1 < rw; w++)
                 plane[j * rw + w] = rng() & bit_cell_mask(nx + 1, w); /* bits < nx */
-        mc_pair_plane_bmi2(plane, NULL, nx, ny, got);
+        isosurf__mc_pair_plane_bmi2(plane, NULL, nx, ny, got);
         for (size_t j = 0; j + 1 < ny; j++) {
             bit_pair_row(plane + j * rw, plane + (j + 1) * rw, rw, want);
             CHECK_MSG(!memcmp(got + j * pw, want, pw * 8), "nx %zu: pair row %zu differs", nx, j);
@@ -158,9 +158,9 @@ static void check_pair_rows(void)
         uint8_t kind[5] = {ROW_MIXED, ROW_OUTSIDE, ROW_OUTSIDE, ROW_MIXED, ROW_MIXED};
         memset(plane + 1 * rw, 0, 2 * rw * 8);
         uint64_t *plain = calloc(pw * ny, 8);
-        mc_pair_plane_bmi2(plane, NULL, nx, ny, plain);
+        isosurf__mc_pair_plane_bmi2(plane, NULL, nx, ny, plain);
         memset(got, 0xa5, pw * ny * 8);
-        mc_pair_plane_bmi2(plane, kind, nx, ny, got);
+        isosurf__mc_pair_plane_bmi2(plane, kind, nx, ny, got);
         CHECK_MSG(!memcmp(got, plain, pw * (ny - 1) * 8), "nx %zu: pair rows with kinds differ", nx);
         free(plain);
         free(plane);
@@ -174,11 +174,11 @@ static void check_pair_rows(void)
 static void check_pair_tables(void)
 {
     mc_table table;
-    mc_table_build(&table);
+    isosurf__mc_table_build(&table);
     static mc_cells cells, plain;
     size_t nx = 37;
-    mc_cells_build(&cells, &table, nx, 1);
-    mc_cells_build(&plain, &table, nx, 0); /* mc: every case as the table */
+    isosurf__mc_cells_build(&cells, &table, nx, 1);
+    isosurf__mc_cells_build(&plain, &table, nx, 0); /* mc: every case as the table */
     for (unsigned code = 0; code < 256; code++) {
         unsigned pc = 0;
         for (unsigned q = 0; q < 8; q++)
@@ -188,7 +188,7 @@ static void check_pair_tables(void)
         CHECK(mc_pair_order(pc) == code);
         CHECK(table.triangle_count[code] <= MC_CELL_IDS / 3);
         /* mc33's slow cases read as none, the others as the table */
-        unsigned want = mc33_case_is_simple(code) ? table.triangle_count[code] : 0;
+        unsigned want = isosurf__mc33_case_is_simple(code) ? table.triangle_count[code] : 0;
         CHECK(cells.triangle_count[pc] == want);
         CHECK(plain.triangle_count[pc] == table.triangle_count[code]);
         CHECK(plain.ids[code & 1][pc].count == 3 * (ptrdiff_t)table.triangle_count[code]);
@@ -218,7 +218,7 @@ static void check_pair_tables(void)
         }
         int active = code != 0 && code != 255, slow = (int)(bit_slow_cells(v) & 1u);
         CHECK(plain.edge_count[pc] == crossed && cells.edge_count[pc] == crossed);
-        CHECK_MSG(slow == (active && !mc33_case_is_simple(code)),
+        CHECK_MSG(slow == (active && !isosurf__mc33_case_is_simple(code)),
                   "case %02x: bit_slow_cells says %d", code, slow);
         if (active && !slow)
             CHECK_MSG(table.triangle_count[code] + 2u == crossed,
@@ -251,9 +251,9 @@ int main(void)
     for (int t = 0; t < ISOSURF_DTYPE_COUNT; t++)
         for (size_t s = 0; s < sizeof shapes / sizeof shapes[0]; s++)
             check_paths_agree((isosurf_dtype)t, shapes[s]);
-    if (!mc_cpu_has_fast_pdep())
+    if (!isosurf__mc_cpu_has_fast_pdep())
         printf("test_mc_cells: every run took the portable path on this CPU\n");
-    else if (!mc_cpu_has_avx512())
+    else if (!isosurf__mc_cpu_has_avx512())
         printf("test_mc_cells: no AVX-512 on this CPU: its emit not run\n");
     return test_finish("test_mc_cells");
 }

@@ -230,8 +230,8 @@ static void check_symmetry(void)
                     if ((code >> c) & 1)
                         image |= 1u << map_corner(c, perms[p], flip);
                 mc_cycles a, b;
-                mc_case_cycles(code, &a);
-                mc_case_cycles(image, &b);
+                isosurf__mc_case_cycles(code, &a);
+                isosurf__mc_case_cycles(image, &b);
                 if (a.count != b.count) {
                     bad++;
                     continue;
@@ -305,7 +305,7 @@ static void check_outward(const mc_table *t)
 int main(void)
 {
     mc_table t;
-    mc_table_build(&t);
+    isosurf__mc_table_build(&t);
     int max = 0;
     for (int c = 0; c < 256; c++)
         if (t.triangle_count[c] > max)

@@ -11,7 +11,7 @@
 
 static int tt(const double p[3][3], const double q[3][3])
 {
-    int r = isosurf_tri_tri_intersect(p, q);
+    int r = isosurf__tri_tri_intersect(p, q);
     /* Symmetric and independent of the vertex order. */
     double p2[3][3], q2[3][3];
     memcpy(p2[0], p[2], sizeof p2[0]);
@@ -20,8 +20,8 @@ static int tt(const double p[3][3], const double q[3][3])
     memcpy(q2[0], q[1], sizeof q2[0]);
     memcpy(q2[1], q[0], sizeof q2[0]);
     memcpy(q2[2], q[2], sizeof q2[0]);
-    CHECK(isosurf_tri_tri_intersect(q, p) == r);
-    CHECK(isosurf_tri_tri_intersect(p2, q2) == r);
+    CHECK(isosurf__tri_tri_intersect(q, p) == r);
+    CHECK(isosurf__tri_tri_intersect(p2, q2) == r);
     return r;
 }
 
@@ -104,7 +104,7 @@ static void test_random_pairs(void)
                 p[i][k] = (double)(rng_next(&s) % 100000) / 50000.0;
                 q[i][k] = (double)(rng_next(&s) % 100000) / 50000.0 + 0.5;
             }
-        int r = isosurf_tri_tri_intersect(p, q);
+        int r = isosurf__tri_tri_intersect(p, q);
         hits += r;
         mismatches += r != reference(p, q);
     }
@@ -139,7 +139,7 @@ static size_t brute_force(const isosurf_mesh *m)
                     p[c][k] = m->positions[3 * (size_t)ta[c] + k];
                     q[c][k] = m->positions[3 * (size_t)tb[c] + k];
                 }
-            count += (size_t)isosurf_tri_tri_intersect(p, q);
+            count += (size_t)isosurf__tri_tri_intersect(p, q);
         }
     return count;
 }

@@ -1,6 +1,6 @@
 /*
  * test_slab_plan.c - the slab split of the grid methods' driver
- * (slab_plan, src/extract/slab.c): the slabs tile the layers in order; one
+ * (isosurf__slab_plan, src/extract/slab.c): the slabs tile the layers in order; one
  * thread gets up to four equal slabs; several get guided slabs, each about
  * 1/(2T) of the work still left but at least 1/(16T) of the whole and two
  * layers, so there are at most 16T + 1 of them and the last ones are small;
@@ -31,7 +31,7 @@ static double weight_of(const double *w, size_t k)
 static void check_plan(const double *w, size_t layers, int threads, double cap, const char *what)
 {
     size_t *bounds = malloc((layers + 1) * sizeof *bounds);
-    size_t n = slab_plan(w, layers, threads, cap, bounds);
+    size_t n = isosurf__slab_plan(w, layers, threads, cap, bounds);
 
     /* The slabs tile [0, layers) in order. */
     CHECK_MSG(n >= 1 && n <= layers, "%s: %zu layers, %d threads: %zu slabs", what, layers, threads,
@@ -110,13 +110,13 @@ int main(void)
     /* The guided split on a 255-layer pass with 2 threads: a quarter of the
      * work first, then smaller slabs, the last ones 1/32 of it. */
     size_t bounds[256];
-    size_t n = slab_plan(NULL, 255, 2, 0, bounds);
+    size_t n = isosurf__slab_plan(NULL, 255, 2, 0, bounds);
     CHECK_MSG(bounds[1] == 64, "the first of 255 equal layers' slabs ends at %zu", bounds[1]);
     CHECK_MSG(n > 8 && n <= 33, "%zu slabs for 255 layers and 2 threads", n);
     CHECK_MSG(bounds[n] - bounds[n - 1] <= 9, "the last slab has %zu layers",
               bounds[n] - bounds[n - 1]);
     /* Capped at 1/16: the first slab is 16 layers, not 64. */
-    n = slab_plan(NULL, 255, 2, 1.0 / 16, bounds);
+    n = isosurf__slab_plan(NULL, 255, 2, 1.0 / 16, bounds);
     CHECK_MSG(bounds[1] == 16, "capped: the first slab ends at %zu", bounds[1]);
     CHECK_MSG(n >= 16, "capped: %zu slabs for 255 layers", n);
     free(w);

@@ -24,7 +24,7 @@ int main(void)
 
 #include <tiffio.h>
 #define ISOSURF_TIFF_KEEP_NAMES /* libtiff's own names: the stacks are written with it */
-#include "tiff_lib.h" /* isosurf_tiff_loaded */
+#include "tiff_lib.h" /* isosurf__tiff_loaded */
 
 enum { W = 20, H = 18, PAGES = 3 };
 
@@ -325,9 +325,9 @@ static void test_folder(void)
 int main(void)
 {
     /* The library loads libtiff on its first TIFF read, not before. */
-    CHECK(!isosurf_tiff_loaded());
+    CHECK(!isosurf__tiff_loaded());
     test_round_trips();
-    CHECK(isosurf_tiff_loaded());
+    CHECK(isosurf__tiff_loaded());
     test_extract_equal();
     test_bad();
     test_folder();

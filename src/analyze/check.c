@@ -55,11 +55,11 @@ typedef struct check_work {
 
 static void work_free(check_work *w)
 {
-    isosurf_free(&w->alloc, w->offsets);
-    isosurf_free(&w->alloc, w->corners);
-    isosurf_free(&w->alloc, w->parent);
-    isosurf_free(&w->alloc, w->links);
-    isosurf_free(&w->alloc, w->local);
+    isosurf__free(&w->alloc, w->offsets);
+    isosurf__free(&w->alloc, w->corners);
+    isosurf__free(&w->alloc, w->parent);
+    isosurf__free(&w->alloc, w->links);
+    isosurf__free(&w->alloc, w->local);
 }
 
 /* Step 1: offsets[v] = first corner of v; corners[] = corner ids by vertex.
@@ -251,7 +251,7 @@ isosurf_status isosurf_mesh_check(const isosurf_mesh *mesh, isosurf_mesh_report 
     ISOSURF_RETURN_IF(mesh->triangle_count > CHECK_MAX_TRIANGLES, err, ISOSURF_ERR_TOO_LARGE,
                       "mesh: %zu triangles exceed the checker's limit of %zu",
                       mesh->triangle_count, CHECK_MAX_TRIANGLES);
-    isosurf_status st = isosurf_check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
+    isosurf_status st = isosurf__check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
     if (st != ISOSURF_OK)
         return st;
 
@@ -262,16 +262,16 @@ isosurf_status isosurf_mesh_check(const isosurf_mesh *mesh, isosurf_mesh_report 
     if (mesh->triangle_count == 0)
         return ISOSURF_OK;
 
-    check_work w = {.alloc = isosurf_allocator_resolve(allocator)};
+    check_work w = {.alloc = isosurf__allocator_resolve(allocator)};
     size_t n = mesh->vertex_count, m = mesh->triangle_count;
-    w.offsets = isosurf_alloc(&w.alloc, (n + 1) * sizeof *w.offsets);
-    w.corners = isosurf_alloc(&w.alloc, 3 * m * sizeof *w.corners);
-    w.parent = isosurf_alloc(&w.alloc, n * sizeof *w.parent);
+    w.offsets = isosurf__alloc(&w.alloc, (n + 1) * sizeof *w.offsets);
+    w.corners = isosurf__alloc(&w.alloc, 3 * m * sizeof *w.corners);
+    w.parent = isosurf__alloc(&w.alloc, n * sizeof *w.parent);
     if (!w.offsets || !w.corners || !w.parent)
         goto no_memory;
     w.max_degree = build_vertex_corners(mesh, w.offsets, w.corners);
-    w.links = isosurf_alloc(&w.alloc, 2 * (size_t)w.max_degree * sizeof *w.links);
-    w.local = isosurf_alloc(&w.alloc, (size_t)w.max_degree * sizeof *w.local);
+    w.links = isosurf__alloc(&w.alloc, 2 * (size_t)w.max_degree * sizeof *w.links);
+    w.local = isosurf__alloc(&w.alloc, (size_t)w.max_degree * sizeof *w.local);
     if (!w.links || !w.local)
         goto no_memory;
 
@@ -286,7 +286,7 @@ isosurf_status isosurf_mesh_check(const isosurf_mesh *mesh, isosurf_mesh_report 
 no_memory:
     work_free(&w);
     memset(report, 0, sizeof *report);
-    return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+    return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                         "mesh check: cannot allocate work space for %zu vertices, %zu triangles",
                         n, m);
 }

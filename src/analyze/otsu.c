@@ -160,13 +160,13 @@ isosurf_status isosurf_otsu_levels(const uint64_t *counts, size_t bins, double l
                       err, ISOSURF_ERR_TOO_LARGE, "otsu: %zu bins are too many", bins);
 
     /* The public call takes no allocator: scratch comes from malloc. */
-    isosurf_allocator alloc = isosurf_allocator_resolve(NULL);
-    double *P = isosurf_alloc(&alloc, doubles);
-    size_t *args = isosurf_alloc(&alloc, sizes);
+    isosurf_allocator alloc = isosurf__allocator_resolve(NULL);
+    double *P = isosurf__alloc(&alloc, doubles);
+    size_t *args = isosurf__alloc(&alloc, sizes);
     if (!P || !args) {
-        isosurf_free(&alloc, P);
-        isosurf_free(&alloc, args);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "otsu: cannot allocate for %zu bins",
+        isosurf__free(&alloc, P);
+        isosurf__free(&alloc, args);
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "otsu: cannot allocate for %zu bins",
                             bins);
     }
     double *S = P + (bins + 1), *layer_a = S + (bins + 1), *layer_b = layer_a + (bins + 1);
@@ -179,9 +179,9 @@ isosurf_status isosurf_otsu_levels(const uint64_t *counts, size_t bins, double l
         for (size_t j = 0; j < count; j++)
             levels[j] = lo + pos[j] * (hi - lo) / (double)bins;
     } else {
-        st = isosurf_fail(err, ISOSURF_ERR_INVALID_ARGUMENT, "otsu: the histogram is empty");
+        st = isosurf__fail(err, ISOSURF_ERR_INVALID_ARGUMENT, "otsu: the histogram is empty");
     }
-    isosurf_free(&alloc, P);
-    isosurf_free(&alloc, args);
+    isosurf__free(&alloc, P);
+    isosurf__free(&alloc, args);
     return st;
 }

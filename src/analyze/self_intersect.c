@@ -149,7 +149,7 @@ static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_g
                                 const isosurf_allocator *al, isosurf_error *err)
 {
     size_t cells = gr->g[0] * gr->g[1] * gr->g[2], m = mesh->triangle_count;
-    uint64_t *count = isosurf_calloc(al, cells + 1, sizeof *count);
+    uint64_t *count = isosurf__calloc(al, cells + 1, sizeof *count);
     ISOSURF_RETURN_IF(!count, err, ISOSURF_ERR_NO_MEMORY,
                       "self-intersections: cannot allocate a grid of %zu cells", cells);
     size_t r[6];
@@ -164,16 +164,16 @@ static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_g
     for (size_t c = 0; c < cells; c++)
         count[c + 1] += count[c];
     if (count[cells] > UINT32_MAX) {
-        isosurf_free(al, count);
-        return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+        isosurf__free(al, count);
+        return isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                             "self-intersections: %llu grid entries exceed 2^32-1",
                             (unsigned long long)count[cells]);
     }
-    gr->offsets = isosurf_alloc(al, (cells + 1) * sizeof *gr->offsets);
-    gr->items = isosurf_alloc(al, (count[cells] ? count[cells] : 1) * sizeof *gr->items);
+    gr->offsets = isosurf__alloc(al, (cells + 1) * sizeof *gr->offsets);
+    gr->items = isosurf__alloc(al, (count[cells] ? count[cells] : 1) * sizeof *gr->items);
     if (!gr->offsets || !gr->items) {
-        isosurf_free(al, count);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+        isosurf__free(al, count);
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                             "self-intersections: cannot allocate %llu grid entries",
                             (unsigned long long)count[cells]);
     }
@@ -187,7 +187,7 @@ static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_g
                 for (size_t i = r[0]; i <= r[3]; i++)
                     gr->items[count[cell_index(gr, i, j, k)]++] = (uint32_t)t;
     }
-    isosurf_free(al, count);
+    isosurf__free(al, count);
     return ISOSURF_OK;
 }
 
@@ -254,7 +254,7 @@ static size_t test_cell(const isosurf_mesh *mesh, const float *box, const si_gri
             double p[3][3], q[3][3];
             load_triangle(mesh, a, p);
             load_triangle(mesh, b, q);
-            if (isosurf_tri_tri_intersect(p, q)) {
+            if (isosurf__tri_tri_intersect(p, q)) {
                 hits++;
                 keep_example(ex, nex, (uint64_t)a << 32 | b);
             }
@@ -295,7 +295,7 @@ static isosurf_status validate(const isosurf_mesh *mesh, isosurf_error *err)
     ISOSURF_RETURN_IF(mesh->triangle_count > SI_MAX_TRIANGLES, err, ISOSURF_ERR_TOO_LARGE,
                       "mesh: %zu triangles exceed the limit of %zu", mesh->triangle_count,
                       SI_MAX_TRIANGLES);
-    return isosurf_check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
+    return isosurf__check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
 }
 
 isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int threads,
@@ -308,16 +308,16 @@ isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int thr
     isosurf_status st = validate(mesh, err);
     if (st != ISOSURF_OK || mesh->triangle_count < 2)
         return st;
-    isosurf_allocator al = isosurf_allocator_resolve(allocator);
+    isosurf_allocator al = isosurf__allocator_resolve(allocator);
     int nthreads = isosurf_thread_count(threads);
     size_t m = mesh->triangle_count, live;
     si_grid gr;
     memset(&gr, 0, sizeof gr);
-    float *box = isosurf_alloc(&al, 6 * m * sizeof *box);
-    uint64_t *ex = isosurf_alloc(&al, (size_t)nthreads * K * sizeof *ex);
-    size_t *nex = isosurf_calloc(&al, (size_t)nthreads, sizeof *nex);
+    float *box = isosurf__alloc(&al, 6 * m * sizeof *box);
+    uint64_t *ex = isosurf__alloc(&al, (size_t)nthreads * K * sizeof *ex);
+    size_t *nex = isosurf__calloc(&al, (size_t)nthreads, sizeof *nex);
     if (!box || !ex || !nex) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                           "self-intersections: cannot allocate boxes for %zu triangles", m);
         goto done;
     }
@@ -341,10 +341,10 @@ isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int thr
         report->examples[i][1] = (uint32_t)best[i];
     }
 done:
-    isosurf_free(&al, box);
-    isosurf_free(&al, ex);
-    isosurf_free(&al, nex);
-    isosurf_free(&al, gr.offsets);
-    isosurf_free(&al, gr.items);
+    isosurf__free(&al, box);
+    isosurf__free(&al, ex);
+    isosurf__free(&al, nex);
+    isosurf__free(&al, gr.offsets);
+    isosurf__free(&al, gr.items);
     return st;
 }

@@ -119,7 +119,7 @@ static int coplanar(const double p[3][3], const double q[3][3], const double n[3
     return point_in_triangle(a, b[0]) || point_in_triangle(b, a[0]);
 }
 
-int isosurf_tri_tri_intersect(const double p_in[3][3], const double q_in[3][3])
+int isosurf__tri_tri_intersect(const double p_in[3][3], const double q_in[3][3])
 {
     /* Everything relative to p[0]: smaller numbers, smaller rounding. */
     double p[3][3], q[3][3];

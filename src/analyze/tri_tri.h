@@ -7,6 +7,6 @@
 
 /* 1 if the closed triangles p and q (three points each) share a point. Both
  * must have nonzero area. */
-int isosurf_tri_tri_intersect(const double p[3][3], const double q[3][3]);
+int isosurf__tri_tri_intersect(const double p[3][3], const double q[3][3]);
 
 #endif /* ISOSURF_TRI_TRI_H */

@@ -215,7 +215,7 @@ static void default_free(void *user, void *ptr)
     free(h.base);
 }
 
-isosurf_allocator isosurf_allocator_resolve(const isosurf_allocator *allocator)
+isosurf_allocator isosurf__allocator_resolve(const isosurf_allocator *allocator)
 {
     isosurf_allocator a = {default_alloc, default_free, NULL};
     if (allocator && allocator->alloc && allocator->free)
@@ -223,23 +223,23 @@ isosurf_allocator isosurf_allocator_resolve(const isosurf_allocator *allocator)
     return a;
 }
 
-void *isosurf_alloc(const isosurf_allocator *allocator, size_t size)
+void *isosurf__alloc(const isosurf_allocator *allocator, size_t size)
 {
     return allocator->alloc(allocator->user, size ? size : 1);
 }
 
-void *isosurf_calloc(const isosurf_allocator *allocator, size_t count, size_t size)
+void *isosurf__calloc(const isosurf_allocator *allocator, size_t count, size_t size)
 {
     size_t bytes;
     if (!isosurf_mul_size(count, size, &bytes))
         return NULL;
-    void *p = isosurf_alloc(allocator, bytes);
+    void *p = isosurf__alloc(allocator, bytes);
     if (p)
         memset(p, 0, bytes);
     return p;
 }
 
-void isosurf_free(const isosurf_allocator *allocator, void *ptr)
+void isosurf__free(const isosurf_allocator *allocator, void *ptr)
 {
     if (ptr)
         allocator->free(allocator->user, ptr);

@@ -48,18 +48,18 @@
 #endif
 
 /* Records `status` and a printf-style message in `err` (if not NULL) and
- * returns `status`, so error paths read `return isosurf_fail(err, ...)`. */
-isosurf_status isosurf_fail(isosurf_error *err, isosurf_status status, const char *fmt, ...)
+ * returns `status`, so error paths read `return isosurf__fail(err, ...)`. */
+isosurf_status isosurf__fail(isosurf_error *err, isosurf_status status, const char *fmt, ...)
     ISOSURF_PRINTF(3, 4);
 
 /* Clears `err` to ISOSURF_OK with an empty message. */
-void isosurf_error_clear(isosurf_error *err);
+void isosurf__error_clear(isosurf_error *err);
 
 /* Returns from the enclosing function with an error if `cond` holds. */
 #define ISOSURF_RETURN_IF(cond, err, status, ...)                                                  \
     do {                                                                                           \
         if (unlikely(cond))                                                                        \
-            return isosurf_fail((err), (status), __VA_ARGS__);                                     \
+            return isosurf__fail((err), (status), __VA_ARGS__);                                     \
     } while (0)
 
 /* A contract violation (NULL where a pointer is required): asserts in debug
@@ -68,19 +68,19 @@ void isosurf_error_clear(isosurf_error *err);
     do {                                                                                           \
         if (unlikely(!(cond))) {                                                                   \
             assert(!"contract violated: " #cond);                                                 \
-            return isosurf_fail((err), ISOSURF_ERR_INVALID_ARGUMENT, "%s: %s", __func__,           \
+            return isosurf__fail((err), ISOSURF_ERR_INVALID_ARGUMENT, "%s: %s", __func__,           \
                                 "invalid argument: " #cond);                                       \
         }                                                                                          \
     } while (0)
 
 /* The allocator actually used: the caller's, completed with malloc/free. */
-isosurf_allocator isosurf_allocator_resolve(const isosurf_allocator *allocator);
+isosurf_allocator isosurf__allocator_resolve(const isosurf_allocator *allocator);
 
 /* Allocation through a resolved allocator. A zero size allocates 1 byte so
  * that NULL always means failure. */
-void *isosurf_alloc(const isosurf_allocator *allocator, size_t size);
-void *isosurf_calloc(const isosurf_allocator *allocator, size_t count, size_t size);
-void isosurf_free(const isosurf_allocator *allocator, void *ptr);
+void *isosurf__alloc(const isosurf_allocator *allocator, size_t size);
+void *isosurf__calloc(const isosurf_allocator *allocator, size_t count, size_t size);
+void isosurf__free(const isosurf_allocator *allocator, void *ptr);
 
 /* Overflow-checked arithmetic: return false on overflow. */
 static inline bool isosurf_mul_size(size_t a, size_t b, size_t *out)
@@ -102,8 +102,5 @@ static inline bool isosurf_add_size(size_t a, size_t b, size_t *out)
     *out = a + b;
     return true;
 }
-
-/* Number of threads to use for `requested` (0 = all cores); 1 without OpenMP. */
-int isosurf_thread_count(int requested);
 
 #endif /* ISOSURF_COMMON_H */

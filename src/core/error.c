@@ -21,7 +21,7 @@ const char *isosurf_status_name(isosurf_status status)
     return "unknown status";
 }
 
-void isosurf_error_clear(isosurf_error *err)
+void isosurf__error_clear(isosurf_error *err)
 {
     if (err) {
         err->status = ISOSURF_OK;
@@ -29,7 +29,7 @@ void isosurf_error_clear(isosurf_error *err)
     }
 }
 
-isosurf_status isosurf_fail(isosurf_error *err, isosurf_status status, const char *fmt, ...)
+isosurf_status isosurf__fail(isosurf_error *err, isosurf_status status, const char *fmt, ...)
 {
     if (err) {
         va_list ap;

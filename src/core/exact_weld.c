@@ -1,5 +1,5 @@
 /*
- * exact_weld.c - exact-position welding (isosurf_weld_exact).
+ * exact_weld.c - exact-position welding (isosurf__weld_exact).
  *
  * An open-addressed hash table over a power of two holds, per slot, the index
  * of the first occurrence of a distinct point (UINT32_MAX = empty); linear
@@ -51,7 +51,7 @@ static uint32_t *table_alloc(const isosurf_allocator *allocator, size_t slots)
     size_t bytes;
     if (!isosurf_mul_size(slots, sizeof(uint32_t), &bytes))
         return NULL;
-    uint32_t *table = isosurf_alloc(allocator, bytes);
+    uint32_t *table = isosurf__alloc(allocator, bytes);
     if (table)
         memset(table, 0xff, bytes);
     return table;
@@ -75,11 +75,11 @@ static uint32_t *table_grow(const isosurf_allocator *allocator, uint32_t *table,
         }
         *slots = bigger;
     }
-    isosurf_free(allocator, table);
+    isosurf__free(allocator, table);
     return t;
 }
 
-isosurf_status isosurf_weld_exact(const float *points, size_t count, unsigned flags,
+isosurf_status isosurf__weld_exact(const float *points, size_t count, unsigned flags,
                                   const isosurf_allocator *allocator, uint32_t *first,
                                   size_t *unique_count)
 {
@@ -122,7 +122,7 @@ isosurf_status isosurf_weld_exact(const float *points, size_t count, unsigned fl
             }
         }
     }
-    isosurf_free(allocator, table);
+    isosurf__free(allocator, table);
     *unique_count = unique;
     return ISOSURF_OK;
 }

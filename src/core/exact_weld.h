@@ -22,7 +22,7 @@
  * first table cannot be allocated, else the distinct points found before a
  * larger table could not be (callers word their own messages).
  */
-isosurf_status isosurf_weld_exact(const float *points, size_t count, unsigned flags,
+isosurf_status isosurf__weld_exact(const float *points, size_t count, unsigned flags,
                                   const isosurf_allocator *allocator, uint32_t *first,
                                   size_t *unique_count);
 

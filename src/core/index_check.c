@@ -1,7 +1,7 @@
 /* index_check.c - see index_check.h. */
 #include "index_check.h"
 
-isosurf_status isosurf_check_indices(const isosurf_mesh *mesh, isosurf_status status,
+isosurf_status isosurf__check_indices(const isosurf_mesh *mesh, isosurf_status status,
                                      const char *what, isosurf_error *err)
 {
     const uint32_t *idx = mesh->indices;

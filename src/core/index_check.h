@@ -17,7 +17,7 @@
  * data that may come from a file (the checks, processing, the mesh writers);
  * ISOSURF_ERR_INVALID_ARGUMENT where a mesh is only ever built by the caller
  * (render, the HTML viewer). Both are what the tests assert. */
-isosurf_status isosurf_check_indices(const isosurf_mesh *mesh, isosurf_status status,
+isosurf_status isosurf__check_indices(const isosurf_mesh *mesh, isosurf_status status,
                                      const char *what, isosurf_error *err);
 
 #endif /* ISOSURF_INDEX_CHECK_H */

@@ -17,14 +17,14 @@ isosurf_status isosurf_mesh_alloc(isosurf_mesh *out, size_t vertex_count, size_t
                           !isosurf_mul_size(triangle_count, 3 * sizeof(uint32_t), &tbytes),
                       err, ISOSURF_ERR_TOO_LARGE, "mesh: %zu vertices, %zu triangles overflow",
                       vertex_count, triangle_count);
-    out->allocator = isosurf_allocator_resolve(allocator);
-    out->positions = isosurf_alloc(&out->allocator, vbytes);
-    out->indices = isosurf_alloc(&out->allocator, tbytes);
+    out->allocator = isosurf__allocator_resolve(allocator);
+    out->positions = isosurf__alloc(&out->allocator, vbytes);
+    out->indices = isosurf__alloc(&out->allocator, tbytes);
     if (with_normals)
-        out->normals = isosurf_alloc(&out->allocator, vbytes);
+        out->normals = isosurf__alloc(&out->allocator, vbytes);
     if (!out->positions || !out->indices || (with_normals && !out->normals)) {
         isosurf_mesh_free(out);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                             "mesh: cannot allocate %zu vertices and %zu triangles", vertex_count,
                             triangle_count);
     }
@@ -37,9 +37,9 @@ void isosurf_mesh_free(isosurf_mesh *mesh)
 {
     if (!mesh)
         return;
-    isosurf_allocator a = isosurf_allocator_resolve(&mesh->allocator);
-    isosurf_free(&a, mesh->positions);
-    isosurf_free(&a, mesh->normals);
-    isosurf_free(&a, mesh->indices);
+    isosurf_allocator a = isosurf__allocator_resolve(&mesh->allocator);
+    isosurf__free(&a, mesh->positions);
+    isosurf__free(&a, mesh->normals);
+    isosurf__free(&a, mesh->indices);
     memset(mesh, 0, sizeof *mesh);
 }

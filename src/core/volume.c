@@ -141,8 +141,8 @@ isosurf_status isosurf_volume_data_alloc(isosurf_volume_data *out, isosurf_dtype
                           !isosurf_mul_size(bytes, size, &bytes) || bytes > (size_t)PTRDIFF_MAX,
                       err, ISOSURF_ERR_TOO_LARGE, "volume dims %zu x %zu x %zu (%s) overflow", nx,
                       ny, nz, isosurf_dtype_name(dtype));
-    out->allocator = isosurf_allocator_resolve(allocator);
-    out->data = isosurf_calloc(&out->allocator, bytes, 1);
+    out->allocator = isosurf__allocator_resolve(allocator);
+    out->data = isosurf__calloc(&out->allocator, bytes, 1);
     ISOSURF_RETURN_IF(!out->data, err, ISOSURF_ERR_NO_MEMORY,
                       "cannot allocate %zu bytes for a %zu x %zu x %zu volume", bytes, nx, ny, nz);
     out->data_size = bytes;
@@ -167,6 +167,6 @@ void isosurf_volume_data_free(isosurf_volume_data *volume)
     if (volume->mapping)
         unmap_samples(volume->mapping, volume->mapping_size);
     else if (volume->data)
-        isosurf_free(&volume->allocator, volume->data);
+        isosurf__free(&volume->allocator, volume->data);
     memset(volume, 0, sizeof *volume);
 }

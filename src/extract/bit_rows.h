@@ -121,7 +121,7 @@ static inline uint64_t bit_active_cells(const bit_cell_rows *q, size_t w, uint64
  * off alone (case 4 and its complement). Every other active cell's surface
  * is one polygon: an inside set and an outside set split into several
  * pieces must meet diagonally on a face, unless each is a lone corner
- * opposite the other. The same cells as !mc33_case_is_simple.
+ * opposite the other. The same cells as !isosurf__mc33_case_is_simple.
  *
  * v[x][y + 2z]: the word of corner (x, y, z) of 64 cells. Inactive cells
  * have no crossed edge, so they are never in the result.

@@ -9,7 +9,7 @@
  * there, so its position is bit-identical and the cap reuses that vertex
  * (found by position); an ambiguous face square is cut as the method cut it
  * (mc: the inside corners separated, mc_table.c's face rule; mc33: the
- * asymptotic decider of the border cell, mc33_face_joins). Inside samples
+ * asymptotic decider of the border cell, isosurf__mc33_face_joins). Inside samples
  * on the faces become new vertices, shared along the grid's edges by the
  * caps of both faces. Cap polygons wind counter-clockwise seen from outside
  * the grid (their normal points out of the box), like the rest of the mesh
@@ -42,8 +42,8 @@ static int map_init(cap_map *m, size_t want, const isosurf_allocator *a)
     size_t cap = 64;
     while (cap < 2 * want + 2)
         cap *= 2;
-    m->keys = isosurf_calloc(a, cap, sizeof *m->keys);
-    m->values = isosurf_alloc(a, cap * sizeof *m->values);
+    m->keys = isosurf__calloc(a, cap, sizeof *m->keys);
+    m->values = isosurf__alloc(a, cap * sizeof *m->values);
     m->mask = cap - 1;
     m->count = 0;
     return m->keys && m->values;
@@ -51,8 +51,8 @@ static int map_init(cap_map *m, size_t want, const isosurf_allocator *a)
 
 static void map_free(cap_map *m, const isosurf_allocator *a)
 {
-    isosurf_free(a, m->keys);
-    isosurf_free(a, m->values);
+    isosurf__free(a, m->keys);
+    isosurf__free(a, m->values);
 }
 
 /* The slot of `key`: found (*found = 1) or where it goes. */
@@ -83,12 +83,12 @@ static void *buf_push(cap_buf *b, size_t n, const isosurf_allocator *a)
         size_t cap = b->cap ? 2 * b->cap : 1024;
         while (cap < b->count + n)
             cap *= 2;
-        void *d = isosurf_alloc(a, cap * b->size);
+        void *d = isosurf__alloc(a, cap * b->size);
         if (!d)
             return NULL;
         if (b->count)
             memcpy(d, b->data, b->count * b->size);
-        isosurf_free(a, b->data);
+        isosurf__free(a, b->data);
         b->data = d;
         b->cap = cap;
     }
@@ -242,7 +242,7 @@ static void cap_square(cap_state *s, int axis, int side, int ua, int va, size_t 
         cross[k] = crossing_ref(s, low, along);
     }
     int ambiguous = count == 2 && in[0] == in[2];
-    int join = ambiguous && c->topological && mc33_face_joins(r, code, axis, side, c->ties_inside);
+    int join = ambiguous && c->topological && isosurf__mc33_face_joins(r, code, axis, side, c->ties_inside);
     if (ambiguous && !join) {
         for (int k = 0; k < 4; k++)
             if (in[k]) { /* corner k cut off: k, crossing after it, crossing before it */
@@ -295,7 +295,7 @@ static int resolve_crossings(cap_state *s, const isosurf_mesh *mesh, uint32_t *v
     return 1;
 }
 
-isosurf_status mc_cap_mesh(const mc_ctx *c, isosurf_mesh *mesh, const isosurf_allocator *a,
+isosurf_status isosurf__mc_cap_mesh(const mc_ctx *c, isosurf_mesh *mesh, const isosurf_allocator *a,
                            isosurf_error *err)
 {
     cap_state s = {c, a, {0}, {0}, {0, 0, 0, 3 * sizeof(float)}, {0, 0, 0, 6 * sizeof(float)},
@@ -308,7 +308,7 @@ isosurf_status mc_cap_mesh(const mc_ctx *c, isosurf_mesh *mesh, const isosurf_al
     uint32_t *vertex_of = NULL;
     isosurf_mesh out = {0};
     if (!map_init(&s.crossings, 1024, a) || !map_init(&s.corners, 1024, a)) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cap: out of memory");
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cap: out of memory");
         goto done;
     }
     const size_t n[3] = {c->nx, c->ny, c->nz};
@@ -322,22 +322,22 @@ isosurf_status mc_cap_mesh(const mc_ctx *c, isosurf_mesh *mesh, const isosurf_al
     size_t ncross = s.cross_pos.count, ncorner = s.corner_pos.count;
     size_t ntri = s.triangles.count / 3;
     if (!s.failed && ncross)
-        s.failed = !(vertex_of = isosurf_alloc(a, ncross * sizeof *vertex_of)) ||
+        s.failed = !(vertex_of = isosurf__alloc(a, ncross * sizeof *vertex_of)) ||
                    !resolve_crossings(&s, mesh, vertex_of);
     if (s.failed) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cap: out of memory");
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cap: out of memory");
         goto done;
     }
     for (size_t i = 0; i < ncross; i++)
         if (vertex_of[i] == UINT32_MAX) {
-            st = isosurf_fail(err, ISOSURF_ERR_UNSUPPORTED,
+            st = isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED,
                               "extract: cap: a crossing on the grid's faces has no mesh vertex "
                               "(a bug: please report it)");
             goto done;
         }
     size_t nv = mesh->vertex_count + ncorner;
     if (nv > UINT32_MAX) {
-        st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+        st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                           "extract: cap: %zu vertices exceed 32-bit indices", nv);
         goto done;
     }
@@ -364,9 +364,9 @@ isosurf_status mc_cap_mesh(const mc_ctx *c, isosurf_mesh *mesh, const isosurf_al
 done:
     map_free(&s.crossings, a);
     map_free(&s.corners, a);
-    isosurf_free(a, s.cross_pos.data);
-    isosurf_free(a, s.corner_pos.data);
-    isosurf_free(a, s.triangles.data);
-    isosurf_free(a, vertex_of);
+    isosurf__free(a, s.cross_pos.data);
+    isosurf__free(a, s.corner_pos.data);
+    isosurf__free(a, s.triangles.data);
+    isosurf__free(a, vertex_of);
     return st;
 }

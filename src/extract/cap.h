@@ -9,7 +9,7 @@
 /* Appends the caps of `mesh`, extracted by mc or mc33 with context `c`
  * (c->topological tells which), replacing it by a mesh with the new
  * vertices after its own and the cap triangles after its own. */
-isosurf_status mc_cap_mesh(const mc_ctx *c, isosurf_mesh *mesh, const isosurf_allocator *a,
+isosurf_status isosurf__mc_cap_mesh(const mc_ctx *c, isosurf_mesh *mesh, const isosurf_allocator *a,
                            isosurf_error *err);
 
 #endif /* ISOSURF_CAP_H */

@@ -21,7 +21,7 @@
  * no active cell on the grid's outer faces (so where a surface reaches the
  * border, its open rim is uniform dc's, made of single cells), it
  * passes the topology-safety test below, and the residual E(x) of the sum of
- * its children's QEFs (qef_merge: A^T A, A^T b, b^T b and the mass point
+ * its children's QEFs (isosurf__qef_merge: A^T A, A^T b, b^T b and the mass point
  * add) at its vertex x is below the tolerance. x is the truncated-SVD
  * minimiser about the mass point, as in uniform dc (clamped into the node
  * with dc.clamp, E then taken at the clamped point). E is the sum over the
@@ -40,7 +40,7 @@
  *      least) of the edge's ends;
  *   4. the sign at the centre of each face equals that of one of its corners;
  *   5. the sign at the centre equals that of one of the eight corners.
- * "Manifold" here: the mc table traces one polygon (mc_case_cycles) and no
+ * "Manifold" here: the mc table traces one polygon (isosurf__mc_case_cycles) and no
  * face has its corners alternating (mc_face_is_ambiguous), the cases where
  * one dc vertex stands for one disc of surface. Together with the children's
  * own tests this makes the samples along every edge of a leaf change sign at
@@ -152,12 +152,12 @@ static int reserve(contour *x)
     if (x->st != ISOSURF_OK)
         return 0;
     size_t room = x->room ? 2 * x->room : 4096;
-    uint32_t *grown = ot_alloc(x->t, room, 3 * sizeof *grown, x->err, &x->st);
+    uint32_t *grown = isosurf__ot_alloc(x->t, room, 3 * sizeof *grown, x->err, &x->st);
     if (!grown)
         return 0;
     if (x->out) {
         memcpy(grown, x->out, x->triangles * 3 * sizeof *grown);
-        isosurf_free(x->t->alloc, x->out);
+        isosurf__free(x->t->alloc, x->out);
         x->t->work -= x->room * 3 * sizeof *grown;
     }
     x->out = grown;
@@ -371,7 +371,7 @@ static int progress(const isosurf_extract_options *o, double fraction)
 
 static size_t sat_add(size_t a, size_t b) { return b > SIZE_MAX - a ? SIZE_MAX : a + b; }
 
-isosurf_status dc_octree_run(dual_ctx *c, const dc_octree_params *p, const isosurf_volume *v,
+isosurf_status isosurf__dc_octree_run(dual_ctx *c, const dc_octree_params *p, const isosurf_volume *v,
                              double level, const extract_call *call, isosurf_mesh *out,
                              isosurf_error *err)
 {
@@ -385,10 +385,10 @@ isosurf_status dc_octree_run(dual_ctx *c, const dc_octree_params *p, const isosu
                           ISOSURF_ERR_TOO_LARGE,
                           "extract: the adaptive octree takes at most %zu cells per axis, "
                           "dims[%d] = %zu", (size_t)1 << OT_MAX_LEVEL, a, v->dims[a]);
-    isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
+    isosurf_allocator alloc = isosurf__allocator_resolve(o->allocator);
     int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
     isosurf_extract_estimate *estimate = call->estimate;
-    if (grid_setup(&c->mc, v, level, o)) { /* one side only */
+    if (isosurf__grid_setup(&c->mc, v, level, o)) { /* one side only */
         if (estimate)
             return ISOSURF_OK;
         return isosurf_mesh_alloc(out, 0, 0, with_normals, &alloc, err);
@@ -402,32 +402,32 @@ isosurf_status dc_octree_run(dual_ctx *c, const dc_octree_params *p, const isosu
     for (int a = 0; a < 3; a++)
         t.n[a] = v->dims[a];
     for (unsigned code = 0; code < 256; code++)
-        t.manifold[code] = (uint8_t)ot_code_is_manifold(code);
+        t.manifold[code] = (uint8_t)isosurf__ot_code_is_manifold(code);
 
     float *rel = NULL;
     contour tris = {&t, NULL, NULL, 0, 0, ISOSURF_OK, err};
-    isosurf_status st = ot_build_cells(&t, err);
+    isosurf_status st = isosurf__ot_build_cells(&t, err);
     if (st != ISOSURF_OK)
         goto done;
-    qsort(t.node[0], t.count[0], sizeof(ot_node), ot_by_key);
-    ot_cell_qefs(&t, isosurf_thread_count(o->threads));
+    qsort(t.node[0], t.count[0], sizeof(ot_node), isosurf__ot_by_key);
+    isosurf__ot_cell_qefs(&t, isosurf_thread_count(o->threads));
     if (progress(o, 0.6))
         goto cancelled;
     for (int l = 0; l < OT_MAX_LEVEL && t.count[l] > 1; l++) {
         size_t collapsed = 0;
-        if ((st = ot_build_level(&t, l, &collapsed, err)) != ISOSURF_OK)
+        if ((st = isosurf__ot_build_level(&t, l, &collapsed, err)) != ISOSURF_OK)
             goto done;
         if (t.count[l + 1] <= 1) /* the root: one node */
             break;
     }
     if (OT_CROSS_CHECK &&
-        !(t.cell_vid = ot_alloc(&t, t.count[0] ? t.count[0] : 1, sizeof *t.cell_vid, err, &st)))
+        !(t.cell_vid = isosurf__ot_alloc(&t, t.count[0] ? t.count[0] : 1, sizeof *t.cell_vid, err, &st)))
         goto done;
-    t.vertex = ot_alloc(&t, t.count[0] ? t.count[0] : 1, sizeof *t.vertex, err, &st);
+    t.vertex = isosurf__ot_alloc(&t, t.count[0] ? t.count[0] : 1, sizeof *t.vertex, err, &st);
     if (!t.vertex)
         goto done;
-    ot_number_leaves(&t);
-    rel = ot_alloc(&t, 3 * t.vertices + 1, sizeof *rel, err, &st);
+    isosurf__ot_number_leaves(&t);
+    rel = isosurf__ot_alloc(&t, 3 * t.vertices + 1, sizeof *rel, err, &st);
     if (!rel)
         goto done;
     for (size_t q = 0; q < t.vertices; q++)
@@ -453,7 +453,7 @@ isosurf_status dc_octree_run(dual_ctx *c, const dc_octree_params *p, const isosu
         goto done;
     }
     if (t.limit && sat_add(mesh, t.peak) > t.limit) {
-        st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+        st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                           "extract: the mesh of %zu vertices and %zu triangles needs %zu bytes "
                           "(%zu with the adaptive octree), more than the memory limit of %zu "
                           "bytes",
@@ -489,10 +489,10 @@ isosurf_status dc_octree_run(dual_ctx *c, const dc_octree_params *p, const isosu
     }
     goto done;
 cancelled:
-    st = isosurf_fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled");
+    st = isosurf__fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled");
 done:
-    isosurf_free(&alloc, tris.out);
-    isosurf_free(&alloc, rel);
-    ot_free(&t);
+    isosurf__free(&alloc, tris.out);
+    isosurf__free(&alloc, rel);
+    isosurf__ot_free(&t);
     return st;
 }

@@ -20,7 +20,7 @@ typedef void (*dc_cell_qef_fn)(const dual_ctx *c, size_t i, size_t j, size_t k, 
 
 typedef struct dc_octree_params {
     double tolerance; /* collapse where the merged QEF's residual is below it (world units^2) */
-    double threshold; /* qef_solve's relative singular-value threshold */
+    double threshold; /* isosurf__qef_solve's relative singular-value threshold */
     int clamp;        /* keep each vertex inside its node (shrunk by ISOSURF_EDGE_MARGIN) */
     dc_cell_qef_fn cell_qef;
 } dc_octree_params;
@@ -28,7 +28,7 @@ typedef struct dc_octree_params {
 /* Extracts with the octree: c->method and c->place set up by the caller
  * (c->mc is set up here). For an estimate (call->estimate) it fills the
  * estimate and leaves `out` zeroed. */
-isosurf_status dc_octree_run(dual_ctx *c, const dc_octree_params *p, const isosurf_volume *v,
+isosurf_status isosurf__dc_octree_run(dual_ctx *c, const dc_octree_params *p, const isosurf_volume *v,
                              double level, const extract_call *call, isosurf_mesh *out,
                              isosurf_error *err);
 

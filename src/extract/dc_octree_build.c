@@ -15,32 +15,32 @@
 
 /* ---- helpers ---- */
 
-int ot_by_key(const void *a, const void *b)
+int isosurf__ot_by_key(const void *a, const void *b)
 {
     uint64_t x = ((const ot_node *)a)->key, y = ((const ot_node *)b)->key;
     return (x > y) - (x < y);
 }
 
-void *ot_alloc(octree *t, size_t count, size_t size, isosurf_error *err, isosurf_status *st)
+void *isosurf__ot_alloc(octree *t, size_t count, size_t size, isosurf_error *err, isosurf_status *st)
 {
     size_t bytes;
     if (!isosurf_mul_size(count, size, &bytes)) {
-        *st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+        *st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                            "extract: the adaptive octree of %zu "
                            "nodes overflows the address space",
                            count);
         return NULL;
     }
     if (t->limit && (bytes > t->limit || t->work > t->limit - bytes)) {
-        *st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+        *st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                            "extract: the adaptive octree needs more than the memory limit of "
                            "%zu bytes",
                            t->limit);
         return NULL;
     }
-    void *p = isosurf_calloc(t->alloc, count, size);
+    void *p = isosurf__calloc(t->alloc, count, size);
     if (!p) {
-        *st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+        *st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                            "extract: out of memory (adaptive "
                            "octree, %zu bytes)",
                            bytes);
@@ -53,10 +53,10 @@ void *ot_alloc(octree *t, size_t count, size_t size, isosurf_error *err, isosurf
 }
 
 /* Tests 1 and 2's notion of a manifold configuration (header comment). */
-int ot_code_is_manifold(unsigned code)
+int isosurf__ot_code_is_manifold(unsigned code)
 {
     mc_cycles cy;
-    mc_case_cycles(code, &cy);
+    isosurf__mc_case_cycles(code, &cy);
     if (cy.count > 1)
         return 0;
     for (int axis = 0; axis < 3; axis++)
@@ -73,7 +73,7 @@ static void node_vertex(const octree *t, ot_node *nd, int level, double y[3])
 {
     const double *s = t->c->mc.spacing;
     double size = (double)((size_t)1 << level), x[3];
-    qef_solve(&nd->q, t->p->threshold, x);
+    isosurf__qef_solve(&nd->q, t->p->threshold, x);
     if (!(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2])))
         for (int b = 0; b < 3; b++) /* cannot happen with finite data; be safe */
             x[b] = nd->q.mass[b] / (double)nd->q.points;
@@ -148,38 +148,38 @@ static int try_collapse(const octree *t, const ot_node *ch, size_t n, int l, ot_
     P->code = (uint8_t)code;
     if (!t->manifold[code] || !signs_safe(t, g, h))
         return 0;
-    qef_init(&P->q);
+    isosurf__qef_init(&P->q);
     for (size_t q = 0; q < n; q++) {
         double shift[3];
         for (int a = 0; a < 3; a++) {
             shift[a] = (double)((size_t)ch[q].at[a] * h - g[a]) * s[a];
             P->nsum[a] += ch[q].nsum[a];
         }
-        qef_merge(&P->q, &ch[q].q, shift);
+        isosurf__qef_merge(&P->q, &ch[q].q, shift);
     }
     double y[3];
     node_vertex(t, P, l + 1, y);
-    return qef_error(&P->q, y) < t->p->tolerance;
+    return isosurf__qef_error(&P->q, y) < t->p->tolerance;
 }
 
 /* ---- building ---- */
 
 /* Inside bits of every sample, and the active cells as level 0 (unsorted
  * yet), in two passes over byte masks of the planes. */
-isosurf_status ot_build_cells(octree *t, isosurf_error *err)
+isosurf_status isosurf__ot_build_cells(octree *t, isosurf_error *err)
 {
     const dual_ctx *c = t->c;
     size_t nx = t->n[0], ny = t->n[1], nz = t->n[2], plane = nx * ny, words;
     isosurf_status st = ISOSURF_OK;
     if (!isosurf_mul_size(plane, nz, &words))
-        return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE, "extract: the grid is too large");
+        return isosurf__fail(err, ISOSURF_ERR_TOO_LARGE, "extract: the grid is too large");
     words = words / 64 + 1;
-    t->inside = ot_alloc(t, words, sizeof *t->inside, err, &st);
+    t->inside = isosurf__ot_alloc(t, words, sizeof *t->inside, err, &st);
     uint8_t *m[2] = {NULL, NULL};
     if (!t->inside)
         return st;
-    m[0] = ot_alloc(t, plane, 1, err, &st);
-    m[1] = m[0] ? ot_alloc(t, plane, 1, err, &st) : NULL;
+    m[0] = isosurf__ot_alloc(t, plane, 1, err, &st);
+    m[1] = m[0] ? isosurf__ot_alloc(t, plane, 1, err, &st) : NULL;
     if (!m[1])
         goto done;
     for (int pass = 0; pass < 2; pass++) {
@@ -223,13 +223,13 @@ isosurf_status ot_build_cells(octree *t, isosurf_error *err)
         if (pass == 0) {
             t->count[0] = n;
             if (n > UINT32_MAX) {
-                st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+                st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                                   "extract: the mesh would have %zu vertices, more than the "
                                   "2^32-1 that 32-bit indices address",
                                   n);
                 goto done;
             }
-            t->node[0] = ot_alloc(t, n ? n : 1, sizeof(ot_node), err, &st);
+            t->node[0] = isosurf__ot_alloc(t, n ? n : 1, sizeof(ot_node), err, &st);
             if (!t->node[0])
                 goto done;
         }
@@ -240,13 +240,13 @@ done:
         t->work -= plane;
     if (m[1])
         t->work -= plane;
-    isosurf_free(t->alloc, m[0]);
-    isosurf_free(t->alloc, m[1]);
+    isosurf__free(t->alloc, m[0]);
+    isosurf__free(t->alloc, m[1]);
     return st;
 }
 
 /* Each active cell's QEF and vertex: independent, so in parallel. */
-void ot_cell_qefs(octree *t, int threads)
+void isosurf__ot_cell_qefs(octree *t, int threads)
 {
     ptrdiff_t n = (ptrdiff_t)t->count[0];
     ot_node *nodes = t->node[0];
@@ -264,14 +264,14 @@ void ot_cell_qefs(octree *t, int threads)
 
 /* Builds level l + 1 from level l. Returns the number of collapsed nodes
  * in it (the build stops at a level without any). */
-isosurf_status ot_build_level(octree *t, int l, size_t *collapsed, isosurf_error *err)
+isosurf_status isosurf__ot_build_level(octree *t, int l, size_t *collapsed, isosurf_error *err)
 {
     ot_node *cur = t->node[l];
     size_t n = t->count[l], parents = 0;
     isosurf_status st = ISOSURF_OK;
     for (size_t q = 0; q < n; q++)
         parents += q == 0 || cur[q].key >> 3 != cur[q - 1].key >> 3;
-    ot_node *next = ot_alloc(t, parents ? parents : 1, sizeof *next, err, &st);
+    ot_node *next = isosurf__ot_alloc(t, parents ? parents : 1, sizeof *next, err, &st);
     if (!next)
         return st;
     *collapsed = 0;
@@ -303,7 +303,7 @@ isosurf_status ot_build_level(octree *t, int l, size_t *collapsed, isosurf_error
 /* Every active cell's leaf (its highest collapsed ancestor: a node collapses
  * only when its children are collapsed, so the collapsed levels of a cell
  * are 0 .. its leaf's), numbered in the order of the cells. */
-void ot_number_leaves(octree *t)
+void isosurf__ot_number_leaves(octree *t)
 {
     for (size_t q = 0; q < t->count[0]; q++) {
         int l = 0;
@@ -322,11 +322,11 @@ void ot_number_leaves(octree *t)
     }
 }
 
-void ot_free(octree *t)
+void isosurf__ot_free(octree *t)
 {
-    isosurf_free(t->alloc, t->inside);
+    isosurf__free(t->alloc, t->inside);
     for (int l = 0; l <= OT_MAX_LEVEL; l++)
-        isosurf_free(t->alloc, t->node[l]);
-    isosurf_free(t->alloc, t->cell_vid);
-    isosurf_free(t->alloc, (void *)t->vertex);
+        isosurf__free(t->alloc, t->node[l]);
+    isosurf__free(t->alloc, t->cell_vid);
+    isosurf__free(t->alloc, (void *)t->vertex);
 }

@@ -84,20 +84,20 @@ static inline uint64_t ot_morton(size_t i, size_t j, size_t k)
 }
 
 /* qsort order of nodes: by Morton code. */
-int ot_by_key(const void *a, const void *b);
+int isosurf__ot_by_key(const void *a, const void *b);
 /* `count` zeroed items of `size` bytes, counted against t->limit; NULL with
  * *st and err set (TOO_LARGE or NO_MEMORY). */
-void *ot_alloc(octree *t, size_t count, size_t size, isosurf_error *err, isosurf_status *st);
+void *isosurf__ot_alloc(octree *t, size_t count, size_t size, isosurf_error *err, isosurf_status *st);
 /* Tests 1 and 2 of the topology-safety test: one polygon, no ambiguous face. */
-int ot_code_is_manifold(unsigned code);
+int isosurf__ot_code_is_manifold(unsigned code);
 /* Level 0: the grid's active cells (unsorted) and the inside bits. */
-isosurf_status ot_build_cells(octree *t, isosurf_error *err);
+isosurf_status isosurf__ot_build_cells(octree *t, isosurf_error *err);
 /* The level-0 nodes' QEFs, in parallel (each cell alone). */
-void ot_cell_qefs(octree *t, int threads);
+void isosurf__ot_cell_qefs(octree *t, int threads);
 /* Level l + 1 from level l, collapsing the nodes that pass; counts them. */
-isosurf_status ot_build_level(octree *t, int l, size_t *collapsed, isosurf_error *err);
+isosurf_status isosurf__ot_build_level(octree *t, int l, size_t *collapsed, isosurf_error *err);
 /* Numbers the leaves of the final tree (t->vertex, leaf->vid). */
-void ot_number_leaves(octree *t);
-void ot_free(octree *t);
+void isosurf__ot_number_leaves(octree *t);
+void isosurf__ot_free(octree *t);
 
 #endif /* ISOSURF_DC_OCTREE_TREE_H */

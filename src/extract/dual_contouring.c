@@ -272,7 +272,7 @@ static void dc_cell_qef(const dual_ctx *c, size_t i, size_t j, size_t k, unsigne
     const size_t at[3] = {i, j, k};
     double r[8];
     qef q;
-    qef_init(&q);
+    isosurf__qef_init(&q);
     nsum[0] = nsum[1] = nsum[2] = 0;
     corner_gradients cg;
     cg.done = 0;
@@ -303,7 +303,7 @@ static void dc_cell_qef(const dual_ctx *c, size_t i, size_t j, size_t k, unsigne
             double x[3];
             for (int b = 0; b < 3; b++)
                 x[b] = (b == a ? t : (double)((q0 >> b) & 1)) * s[b];
-            qef_add(&q, x, have ? n : NULL);
+            isosurf__qef_add(&q, x, have ? n : NULL);
             if (have)
                 for (int b = 0; b < 3; b++)
                     nsum[b] += n[b];
@@ -321,7 +321,7 @@ static void dc_place(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned c
     qef q;
     dc_cell_qef(c, i, j, k, code, edges, &q, nsum);
     double y[3];
-    qef_solve(&q, d->threshold, y);
+    isosurf__qef_solve(&q, d->threshold, y);
     if (!(isfinite(y[0]) && isfinite(y[1]) && isfinite(y[2])))
         for (int b = 0; b < 3; b++) /* cannot happen with finite data; be safe */
             y[b] = q.mass[b] / (double)q.points;
@@ -348,7 +348,7 @@ static void dc_place(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned c
 
 /*
  * Manifold dual contouring's pieces per cell. Start from the polygons of the
- * mc table (mc_case_cycles): face-consistent, closed and manifold; the dual
+ * mc table (isosurf__mc_case_cycles): face-consistent, closed and manifold; the dual
  * mesh has a vertex per polygon and, per crossing, a polygon of the pieces
  * around its grid edge. That dual is manifold exactly when any two polygons
  * meet in nothing, one crossing or one segment (each vertex's link is then a
@@ -463,7 +463,7 @@ static void mdc_components(dual_components *parts)
     memset(parts, 0, sizeof *parts);
     for (unsigned code = 0; code < 256; code++) {
         mc_cycles cy;
-        mc_case_cycles(code, &cy);
+        isosurf__mc_case_cycles(code, &cy);
         int pieces = 0;
         for (int q = 0; q < cy.count; q++) {
             const uint8_t *e = cy.edges[q];
@@ -504,15 +504,15 @@ static isosurf_status extract_dual_contouring(const isosurf_volume *v, double le
                       ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: dc_threshold = %g must be in [0, 1] (0: the default %g)",
                       o->dc.threshold, DC_DEFAULT_THRESHOLD);
-    isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
-    dual_ctx *c = isosurf_calloc(&alloc, 1, sizeof *c);
+    isosurf_allocator alloc = isosurf__allocator_resolve(o->allocator);
+    dual_ctx *c = isosurf__calloc(&alloc, 1, sizeof *c);
     ISOSURF_RETURN_IF(!c, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
     dual_components *parts = NULL;
     if (manifold) {
-        parts = isosurf_calloc(&alloc, 1, sizeof *parts);
+        parts = isosurf__calloc(&alloc, 1, sizeof *parts);
         if (!parts) {
-            isosurf_free(&alloc, c);
-            return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
+            isosurf__free(&alloc, c);
+            return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         }
         mdc_components(parts);
         c->components = parts;
@@ -534,22 +534,22 @@ static isosurf_status extract_dual_contouring(const isosurf_volume *v, double le
     isosurf_status st;
     if (!manifold && o->dc.adaptive_tolerance != 0) { /* the adaptive octree (dc_octree.h) */
         dc_octree_params p = {o->dc.adaptive_tolerance, d.threshold, d.clamp, dc_cell_qef};
-        st = dc_octree_run(c, &p, v, level, call, out, err);
+        st = isosurf__dc_octree_run(c, &p, v, level, call, out, err);
     } else {
-        st = dual_grid_run(c, v, level, call, out, err);
+        st = isosurf__dual_grid_run(c, v, level, call, out, err);
     }
-    isosurf_free(&alloc, parts);
-    isosurf_free(&alloc, c);
+    isosurf__free(&alloc, parts);
+    isosurf__free(&alloc, c);
     return st;
 }
 
-isosurf_status isosurf_extract_dc(const isosurf_volume *v, double level, const extract_call *call,
+isosurf_status isosurf__extract_dc(const isosurf_volume *v, double level, const extract_call *call,
                                   isosurf_mesh *out, isosurf_error *err)
 {
     return extract_dual_contouring(v, level, call, 0, out, err);
 }
 
-isosurf_status isosurf_extract_mdc(const isosurf_volume *v, double level,
+isosurf_status isosurf__extract_mdc(const isosurf_volume *v, double level,
                                    const extract_call *call, isosurf_mesh *out, isosurf_error *err)
 {
     return extract_dual_contouring(v, level, call, 1, out, err);

@@ -15,7 +15,7 @@
  *
  * Output order (what makes it thread-count independent): the vertices of
  * layer k (cells between planes k and k+1) are its active cells in raster
- * order (with components, each cell's slots in order: dual_cell_slots_of).
+ * order (with components, each cell's slots in order: isosurf__dual_cell_slots_of).
  * Layer k's triangles are those of the quads of plane k's crossed x and y
  * edges (cells of layers k-1 and k; x edge before y edge at each sample,
  * samples in raster order), then of the crossed z edges between planes k and
@@ -70,10 +70,10 @@ static inline int ring_slots(const dual_ctx *c, const dual_layer *l, size_t cell
     unsigned code = l->code[cell];
     size_t base = cell * DUAL_MAX_SLOTS, cx = c->mc.nx - 1;
     size_t pu = base + d->of_edge_u[code][e], pv = base + d->of_edge_v[code][e];
-    unsigned b = dual_border_mask(c, cell % cx, cell / cx, l->k);
+    unsigned b = isosurf__dual_border_mask(c, cell % cx, cell / cx, l->k);
     if (b) {
         dual_cell_slots s;
-        dual_cell_slots_of(d, code, b, &s);
+        isosurf__dual_cell_slots_of(d, code, b, &s);
         pu = base + s.slot_u[e];
         pv = base + s.slot_v[e];
     }
@@ -87,14 +87,14 @@ static void dual_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
     (void)vctx;
     dual_scratch *s = vs;
     for (int p = 0; p < 3; p++)
-        isosurf_free(a, s->mask[p]);
+        isosurf__free(a, s->mask[p]);
     for (int p = 0; p < 2; p++) {
-        isosurf_free(a, s->layer[p].id);
-        isosurf_free(a, s->layer[p].pos);
-        isosurf_free(a, s->layer[p].code);
+        isosurf__free(a, s->layer[p].id);
+        isosurf__free(a, s->layer[p].pos);
+        isosurf__free(a, s->layer[p].code);
     }
-    isosurf_free(a, s->col);
-    isosurf_free(a, s);
+    isosurf__free(a, s->col);
+    isosurf__free(a, s);
 }
 
 static void *dual_scratch_new(void *vctx, const isosurf_allocator *a)
@@ -102,17 +102,17 @@ static void *dual_scratch_new(void *vctx, const isosurf_allocator *a)
     const dual_ctx *c = vctx;
     size_t plane = c->mc.nx * c->mc.ny, cells = (c->mc.nx - 1) * (c->mc.ny - 1);
     size_t slots = cells * slots_per_cell(c);
-    dual_scratch *s = isosurf_calloc(a, 1, sizeof *s);
+    dual_scratch *s = isosurf__calloc(a, 1, sizeof *s);
     if (!s)
         return NULL;
-    int ok = (s->col = isosurf_alloc(a, c->mc.nx + 8)) != NULL;
+    int ok = (s->col = isosurf__alloc(a, c->mc.nx + 8)) != NULL;
     for (int p = 0; p < 3; p++)
-        ok &= (s->mask[p] = isosurf_alloc(a, plane)) != NULL;
+        ok &= (s->mask[p] = isosurf__alloc(a, plane)) != NULL;
     for (int p = 0; p < 2; p++) {
-        ok &= (s->layer[p].id = isosurf_alloc(a, slots * sizeof(uint32_t))) != NULL;
-        ok &= (s->layer[p].pos = isosurf_alloc(a, slots * 3 * sizeof(float))) != NULL;
+        ok &= (s->layer[p].id = isosurf__alloc(a, slots * sizeof(uint32_t))) != NULL;
+        ok &= (s->layer[p].pos = isosurf__alloc(a, slots * 3 * sizeof(float))) != NULL;
         if (c->components)
-            ok &= (s->layer[p].code = isosurf_alloc(a, cells)) != NULL;
+            ok &= (s->layer[p].code = isosurf__alloc(a, cells)) != NULL;
     }
     if (!ok) { /* the struct was zeroed, so freeing the NULLs is fine */
         dual_scratch_free(vctx, s, a);
@@ -136,9 +136,9 @@ static size_t count_cells(const dual_ctx *c, size_t k, const uint8_t *m0, const 
         }
         for (size_t i = next_active_cell(col, 0, cx); i < cx; i = next_active_cell(col, i + 1, cx)) {
             unsigned code = column_pair_code(col, i);
-            n += (size_t)dual_cell_vertex_count(c, i, j, k, code);
+            n += (size_t)isosurf__dual_cell_vertex_count(c, i, j, k, code);
             if (c->components->two_pieces[code])
-                dual_count_split_edges(c, i, j, k, code, here, above);
+                isosurf__dual_count_split_edges(c, i, j, k, code, here, above);
         }
     }
     return n;
@@ -220,13 +220,13 @@ static void layer_cells(const dual_ctx *c, size_t k, const uint8_t *m0, const ui
             size_t cell = j * cx + i, at[3] = {i, j, k};
             int parts = 1;
             dual_cell_slots border; /* filled where b != 0 */
-            unsigned b = c->components ? dual_border_mask(c, i, j, k) : 0;
+            unsigned b = c->components ? isosurf__dual_border_mask(c, i, j, k) : 0;
             if (c->components) {
                 l->code[cell] = (uint8_t)code;
                 parts = c->components->count[code];
             }
             if (b) {
-                dual_cell_slots_of(c->components, code, b, &border);
+                isosurf__dual_cell_slots_of(c->components, code, b, &border);
                 parts = border.count;
             }
             for (int part = 0; part < parts; part++) {
@@ -459,18 +459,18 @@ static const slab_method dual_slab_method = {
     .ctx_size = sizeof(dual_ctx),
     /* surface nets' relaxation, where the options ask for it (dc and mdc
      * ignore relax_iterations, but their estimate has always counted it) */
-    .after_bytes = sn_relax_bytes,
+    .after_bytes = isosurf__sn_relax_bytes,
 };
 
-isosurf_status dual_grid_run(dual_ctx *c, const isosurf_volume *v, double level,
+isosurf_status isosurf__dual_grid_run(dual_ctx *c, const isosurf_volume *v, double level,
                              const extract_call *call, isosurf_mesh *out, isosurf_error *err)
 {
     const isosurf_extract_options *o = &call->options;
-    isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
+    isosurf_allocator alloc = isosurf__allocator_resolve(o->allocator);
     int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
-    if (grid_setup(&c->mc, v, level, o))
+    if (isosurf__grid_setup(&c->mc, v, level, o))
         return isosurf_mesh_alloc(out, 0, 0, with_normals, &alloc, err);
-    return slab_run(&dual_slab_method, c, v->dims[2] - 1, v->dims[0] * v->dims[1], with_normals,
+    return isosurf__slab_run(&dual_slab_method, c, v->dims[2] - 1, v->dims[0] * v->dims[1], with_normals,
                     call, out, err);
 }
 

@@ -67,7 +67,7 @@ typedef struct dual_ctx {
 
 /* Which grid boundaries cell (i, j, k) touches: bit 2a at the low end of
  * axis a, bit 2a + 1 at the high end; 0 for an interior cell. */
-unsigned dual_border_mask(const dual_ctx *c, size_t i, size_t j, size_t k);
+unsigned isosurf__dual_border_mask(const dual_ctx *c, size_t i, size_t j, size_t k);
 
 /* The vertex slots of one cell: their crossed edges (for placement) and, per
  * crossed edge with a dual polygon, the slot on its u and v side
@@ -80,25 +80,25 @@ typedef struct dual_cell_slots {
 
 /* The slots of a cell with case `code` and border mask `border`: for an
  * interior cell (border 0) one per piece, in order. */
-void dual_cell_slots_of(const dual_components *d, unsigned code, unsigned border,
+void isosurf__dual_cell_slots_of(const dual_components *d, unsigned code, unsigned border,
                         dual_cell_slots *s);
 /* The number of vertex slots of cell (i, j, k) with case `code`. */
-int dual_cell_vertex_count(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned code);
+int isosurf__dual_cell_vertex_count(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned code);
 /* Extra triangles (beyond two per crossed edge) from the crossings of cell
  * (i, j, k) that lie in two pieces: added to *here for the edges whose
  * triangles are layer k's, to *above for layer k+1's. */
-void dual_count_split_edges(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned code,
+void isosurf__dual_count_split_edges(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned code,
                             size_t *here, size_t *above);
 
-/* Sets up c->mc from the view (grid_setup) and runs the driver with
+/* Sets up c->mc from the view (isosurf__grid_setup) and runs the driver with
  * c->place; an empty mesh when every sample is on one side (dual_grid.c). */
-isosurf_status dual_grid_run(dual_ctx *c, const isosurf_volume *v, double level,
+isosurf_status isosurf__dual_grid_run(dual_ctx *c, const isosurf_volume *v, double level,
                              const extract_call *call, isosurf_mesh *out, isosurf_error *err);
 
 /* What surface nets' relaxation allocates after the driver for a mesh of
  * that size, 0 without relaxation (surface_nets.c; the driver's after_bytes,
  * slab.h). */
-size_t sn_relax_bytes(const void *ctx, const isosurf_extract_options *o, size_t vertices,
+size_t isosurf__sn_relax_bytes(const void *ctx, const isosurf_extract_options *o, size_t vertices,
                       size_t triangles);
 
 #endif /* ISOSURF_DUAL_GRID_H */

@@ -8,7 +8,7 @@
 
 /* Which grid boundaries cell (i, j, k) touches: bit 2a at the low end of
  * axis a, bit 2a + 1 at the high end; 0 for an interior cell. */
-unsigned dual_border_mask(const dual_ctx *c, size_t i, size_t j, size_t k)
+unsigned isosurf__dual_border_mask(const dual_ctx *c, size_t i, size_t j, size_t k)
 {
     const size_t at[3] = {i, j, k}, n[3] = {c->mc.nx, c->mc.ny, c->mc.nz};
     unsigned b = 0;
@@ -49,7 +49,7 @@ static unsigned crossed_edges(const dual_components *d, unsigned code)
  * an interior cell); else one per run of consecutive crossings with a dual
  * polygon around the piece, or none for a piece with no such crossing.
  */
-void dual_cell_slots_of(const dual_components *d, unsigned code, unsigned border,
+void isosurf__dual_cell_slots_of(const dual_components *d, unsigned code, unsigned border,
                         dual_cell_slots *s)
 {
     unsigned ringed = ringed_edges(border) & crossed_edges(d, code);
@@ -94,13 +94,13 @@ void dual_cell_slots_of(const dual_components *d, unsigned code, unsigned border
 }
 
 /* Vertices of cell (i, j, k) with case `code` (with components). */
-int dual_cell_vertex_count(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned code)
+int isosurf__dual_cell_vertex_count(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned code)
 {
-    unsigned b = dual_border_mask(c, i, j, k);
+    unsigned b = isosurf__dual_border_mask(c, i, j, k);
     if (!b)
         return c->components->count[code];
     dual_cell_slots s;
-    dual_cell_slots_of(c->components, code, b, &s);
+    isosurf__dual_cell_slots_of(c->components, code, b, &s);
     return s.count;
 }
 
@@ -108,7 +108,7 @@ int dual_cell_vertex_count(const dual_ctx *c, size_t i, size_t j, size_t k, unsi
  * lie in two pieces: one for each such crossed edge that has a ring (its four
  * cells in the grid), added to *here when the edge's triangles are layer k's
  * (an edge in plane k, or along z) and to *above when they are layer k+1's. */
-void dual_count_split_edges(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned code,
+void isosurf__dual_count_split_edges(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned code,
                             size_t *here, size_t *above)
 {
     const size_t at[3] = {i, j, k}, n[3] = {c->mc.nx, c->mc.ny, c->mc.nz};

@@ -9,8 +9,8 @@
  * the cell's triangles overwritten by the next cells', except within 16
  * ids of the layer's end (`end`: the next slab's may be past it), where it
  * is masked, because a masked store for every cell is slower
- * (bench/NOTES-extract.md). Chosen at run time where the CPU has AVX-512
- * (mc_cpu_has_avx512); the same ids in the same order as the scalar copy,
+ * (bench/README.md). Chosen at run time where the CPU has AVX-512
+ * (isosurf__mc_cpu_has_avx512); the same ids in the same order as the scalar copy,
  * so the same bytes.
  */
 #include "bit_rows.h"
@@ -20,13 +20,13 @@
 
 #include <immintrin.h>
 
-int mc_cpu_has_avx512(void)
+int isosurf__mc_cpu_has_avx512(void)
 {
     return __builtin_cpu_supports("avx512f");
 }
 
 __attribute__((target("avx512f,bmi,bmi2"))) uint64_t
-mc_emit_word_avx512(const mc_cells *cells, int parity, const uint32_t *ids, size_t row,
+isosurf__mc_emit_word_avx512(const mc_cells *cells, int parity, const uint32_t *ids, size_t row,
                     const uint8_t *pw0, const uint8_t *pw1, uint64_t act, uint32_t **out,
                     const uint32_t *end)
 {
@@ -54,12 +54,12 @@ mc_emit_word_avx512(const mc_cells *cells, int parity, const uint32_t *ids, size
 
 #else
 
-int mc_cpu_has_avx512(void)
+int isosurf__mc_cpu_has_avx512(void)
 {
     return 0;
 }
 
-uint64_t mc_emit_word_avx512(const mc_cells *cells, int parity, const uint32_t *ids, size_t row,
+uint64_t isosurf__mc_emit_word_avx512(const mc_cells *cells, int parity, const uint32_t *ids, size_t row,
                              const uint8_t *pw0, const uint8_t *pw1, uint64_t act,
                              uint32_t **out, const uint32_t *end)
 {

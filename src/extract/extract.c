@@ -16,7 +16,7 @@ typedef struct method_row {
     isosurf_method method;
     const char *name;
     extract_fn fn;
-    /* Its mesh is final as slab_run's slabs finish (nothing runs after the
+    /* Its mesh is final as isosurf__slab_run's slabs finish (nothing runs after the
      * driver unless it caps), so a stream can take it slab by slab. */
     unsigned final_in_slabs : 1;
     /* It closes the mesh at the grid's faces (ISOSURF_EXTRACT_CAP). */
@@ -24,14 +24,14 @@ typedef struct method_row {
 } method_row;
 
 static const method_row methods[] = {
-    {.method = ISOSURF_METHOD_MC, .name = "mc", .fn = isosurf_extract_mc, .final_in_slabs = 1,
+    {.method = ISOSURF_METHOD_MC, .name = "mc", .fn = isosurf__extract_mc, .final_in_slabs = 1,
      .caps = 1},
-    {.method = ISOSURF_METHOD_MC33, .name = "mc33", .fn = isosurf_extract_mc33,
+    {.method = ISOSURF_METHOD_MC33, .name = "mc33", .fn = isosurf__extract_mc33,
      .final_in_slabs = 1, .caps = 1},
-    {.method = ISOSURF_METHOD_SN, .name = "sn", .fn = isosurf_extract_sn},
-    {.method = ISOSURF_METHOD_MT, .name = "mt", .fn = isosurf_extract_mt, .final_in_slabs = 1},
-    {.method = ISOSURF_METHOD_DC, .name = "dc", .fn = isosurf_extract_dc},
-    {.method = ISOSURF_METHOD_MDC, .name = "mdc", .fn = isosurf_extract_mdc},
+    {.method = ISOSURF_METHOD_SN, .name = "sn", .fn = isosurf__extract_sn},
+    {.method = ISOSURF_METHOD_MT, .name = "mt", .fn = isosurf__extract_mt, .final_in_slabs = 1},
+    {.method = ISOSURF_METHOD_DC, .name = "dc", .fn = isosurf__extract_dc},
+    {.method = ISOSURF_METHOD_MDC, .name = "mdc", .fn = isosurf__extract_mdc},
 };
 
 #define METHOD_COUNT (sizeof methods / sizeof methods[0])
@@ -83,7 +83,7 @@ int isosurf_method_parse(const char *name, isosurf_method *out)
     return 0;
 }
 
-/* The stream of a method whose mesh slab_run did not hand it: the whole
+/* The stream of a method whose mesh isosurf__slab_run did not hand it: the whole
  * finished mesh at once (isosurf_extract_stream). */
 static isosurf_status stream_finished_mesh(const isosurf_extract_stream *stream,
                                            isosurf_mesh *out, isosurf_error *err)
@@ -92,14 +92,14 @@ static isosurf_status stream_finished_mesh(const isosurf_extract_stream *stream,
         if (stream->abandon)
             stream->abandon(stream->user);
         isosurf_mesh_free(out);
-        return isosurf_fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled by the stream");
+        return isosurf__fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled by the stream");
     }
     if (stream->ready)
         stream->ready(stream->user, out, 0, out->vertex_count, 0, out->triangle_count);
     return ISOSURF_OK;
 }
 
-/* A method's result, with the stream told of it where slab_run was not. */
+/* A method's result, with the stream told of it where isosurf__slab_run was not. */
 static isosurf_status finish_call(isosurf_status st, const extract_call *call, isosurf_mesh *out,
                                   isosurf_error *err)
 {
@@ -131,7 +131,7 @@ static isosurf_status dispatch(const isosurf_volume *volume, double level,
         *o->cap_triangles = 0;
     ISOSURF_RETURN_IF(o->threads < 0, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: threads = %d must be 0 (all cores) or positive", o->threads);
-    ISOSURF_RETURN_IF(o->index && !volume_index_matches(o->index, volume), err,
+    ISOSURF_RETURN_IF(o->index && !isosurf__volume_index_matches(o->index, volume), err,
                       ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: the volume index was built for another view (data, dims, "
                       "strides or sample type differ)");

@@ -26,21 +26,21 @@ static size_t magnitude(ptrdiff_t s)
 }
 
 /*
- * grid_setup (grid.h): the grid, the level in raw units, the side convention
+ * isosurf__grid_setup (grid.h): the grid, the level in raw units, the side convention
  * and the per-type kernel. Physical value = scale * raw + offset; inside is
  * physical >= level, or physical < level when inverted; in raw units a
  * negative scale turns the comparison around. Returns nonzero when every
  * sample lies on one side (the mesh is empty). The view is valid and has at
  * least 2 samples along every axis.
  */
-int grid_setup(mc_ctx *c, const isosurf_volume *v, double level, const isosurf_extract_options *o)
+int isosurf__grid_setup(mc_ctx *c, const isosurf_volume *v, double level, const isosurf_extract_options *o)
 {
     size_t nx = v->dims[0], ny = v->dims[1], nz = v->dims[2];
     size_t size = isosurf_dtype_size(v->dtype);
     int contiguous = !v->strides[0] && !v->strides[1] && !v->strides[2];
     c->base = v->data;
     c->dtype = v->dtype;
-    c->avx2 = mc_cpu_has_avx2();
+    c->avx2 = isosurf__mc_cpu_has_avx2();
     c->stride[0] = contiguous ? (ptrdiff_t)size : v->strides[0];
     c->stride[1] = contiguous ? (ptrdiff_t)(size * nx) : v->strides[1];
     c->stride[2] = contiguous ? (ptrdiff_t)(size * nx * ny) : v->strides[2];
@@ -71,16 +71,16 @@ int grid_setup(mc_ctx *c, const isosurf_volume *v, double level, const isosurf_e
     c->normal_sign = low ? 1.0 : -1.0;
     c->with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
     c->ties_inside = !invert;
-    c->kernel = &mc_kernels[v->dtype];
+    c->kernel = &isosurf__mc_kernels[v->dtype];
     c->index = o->index;
     c->band_class = c->slab_class = NULL; /* mc and mc33 fill them */
-    if (!isfinite(c->level) || mc_set_threshold(c, v->dtype, c->level, low, invert))
+    if (!isfinite(c->level) || isosurf__mc_set_threshold(c, v->dtype, c->level, low, invert))
         return 1;
     c->thr_value = threshold_value(&c->thr, v->dtype);
     return 0;
 }
 
-void grid_cell_normal(const mc_ctx *c, size_t i, size_t j, size_t k, const double p[3],
+void isosurf__grid_cell_normal(const mc_ctx *c, size_t i, size_t j, size_t k, const double p[3],
                       float out[3])
 {
     double n[3] = {0, 0, 0}, len2 = 0;

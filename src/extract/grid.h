@@ -63,7 +63,7 @@ typedef struct mc_ctx {
     double thr_value;    /* thr as a double (exact): the inside test on a double sample */
     const struct isosurf_volume_index *index; /* NULL: none (volume_index.h) */
     /* With an index, mc and mc33 fill these per extraction
-     * (volume_index_bands): the class of each band of blocks (a block row
+     * (isosurf__volume_index_bands): the class of each band of blocks (a block row
      * across x) and of each slab of blocks (a block plane), or NULL. */
     const uint8_t *band_class, *slab_class;
     double normal_sign;  /* outward normal = normal_sign * grad(raw) */
@@ -82,7 +82,7 @@ typedef struct mc_ctx {
 /* Sets up the grid, the level, the sides and the kernel of `c` for
  * extracting `level` from `v` (grid.c); returns nonzero when every sample
  * lies on one side (the mesh is empty). */
-int grid_setup(mc_ctx *c, const isosurf_volume *v, double level, const isosurf_extract_options *o);
+int isosurf__grid_setup(mc_ctx *c, const isosurf_volume *v, double level, const isosurf_extract_options *o);
 
 /*
  * Where the level crosses an edge, as the fraction t of the way from its
@@ -103,7 +103,7 @@ static inline double grid_edge_clamp(double t)
 /* The outward unit normal at local point p ([0, 1]^3) of cell (i, j, k):
  * the trilinear blend of its corners' central-difference gradients, or
  * (0, 0, 1) where they give none (flat, NaN or Inf around) (grid.c). */
-void grid_cell_normal(const mc_ctx *c, size_t i, size_t j, size_t k, const double p[3],
+void isosurf__grid_cell_normal(const mc_ctx *c, size_t i, size_t j, size_t k, const double p[3],
                       float out[3]);
 
 #endif /* ISOSURF_GRID_H */

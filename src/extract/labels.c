@@ -109,12 +109,12 @@ static int vec_reserve(vec *v, const isosurf_allocator *a, size_t extra)
     }
     if (!isosurf_mul_size(cap, v->item, &bytes))
         return 0;
-    void *p = isosurf_alloc(a, bytes);
+    void *p = isosurf__alloc(a, bytes);
     if (!p)
         return 0;
     if (v->count)
         memcpy(p, v->data, v->count * v->item);
-    isosurf_free(a, v->data);
+    isosurf__free(a, v->data);
     v->data = p;
     v->capacity = cap;
     return 1;
@@ -437,15 +437,15 @@ static int relax(label_ctx *c, unsigned iterations)
     size_t nv = c->vertices;
     if (iterations == 0 || nv == 0)
         return 1;
-    double *g = isosurf_alloc(c->alloc, nv * 3 * sizeof(double));
-    double *sum = isosurf_alloc(c->alloc, nv * 3 * sizeof(double));
-    double *lo = isosurf_alloc(c->alloc, nv * 3 * sizeof(double));
-    uint32_t *count = isosurf_alloc(c->alloc, nv * sizeof(uint32_t));
+    double *g = isosurf__alloc(c->alloc, nv * 3 * sizeof(double));
+    double *sum = isosurf__alloc(c->alloc, nv * 3 * sizeof(double));
+    double *lo = isosurf__alloc(c->alloc, nv * 3 * sizeof(double));
+    uint32_t *count = isosurf__alloc(c->alloc, nv * sizeof(uint32_t));
     if (!g || !sum || !lo || !count) {
-        isosurf_free(c->alloc, g);
-        isosurf_free(c->alloc, sum);
-        isosurf_free(c->alloc, lo);
-        isosurf_free(c->alloc, count);
+        isosurf__free(c->alloc, g);
+        isosurf__free(c->alloc, sum);
+        isosurf__free(c->alloc, lo);
+        isosurf__free(c->alloc, count);
         return 0;
     }
     float *pos = c->pos.data;
@@ -495,10 +495,10 @@ static int relax(label_ctx *c, unsigned iterations)
     for (size_t v = 0; v < nv; v++)
         for (int a = 0; a < 3; a++)
             pos[3 * v + a] = (float)(c->origin[a] + (g[3 * v + a] - 1.0) * c->spacing[a]);
-    isosurf_free(c->alloc, g);
-    isosurf_free(c->alloc, sum);
-    isosurf_free(c->alloc, lo);
-    isosurf_free(c->alloc, count);
+    isosurf__free(c->alloc, g);
+    isosurf__free(c->alloc, sum);
+    isosurf__free(c->alloc, lo);
+    isosurf__free(c->alloc, count);
     return 1;
 }
 
@@ -540,7 +540,7 @@ static isosurf_status fill_padded(label_ctx *c, const isosurf_volume *v,
     int32_t *wanted = NULL;
     size_t n_wanted = 0;
     if (o->labels) {
-        wanted = isosurf_alloc(c->alloc, (o->label_count ? o->label_count : 1) * sizeof *wanted);
+        wanted = isosurf__alloc(c->alloc, (o->label_count ? o->label_count : 1) * sizeof *wanted);
         ISOSURF_RETURN_IF(!wanted, err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
         memcpy(wanted, o->labels, o->label_count * sizeof *wanted);
         n_wanted = o->label_count;
@@ -556,13 +556,13 @@ static isosurf_status fill_padded(label_ctx *c, const isosurf_volume *v,
                 int over = 0;
                 int32_t l = read_label(v, i, j, k, &over);
                 if (over) {
-                    isosurf_free(c->alloc, wanted);
+                    isosurf__free(c->alloc, wanted);
                     uint32_t raw;
                     memcpy(&raw,
                            (const char *)v->data + (ptrdiff_t)i * v->strides[0] +
                                (ptrdiff_t)j * v->strides[1] + (ptrdiff_t)k * v->strides[2],
                            4);
-                    return isosurf_fail(err, ISOSURF_ERR_INVALID_ARGUMENT,
+                    return isosurf__fail(err, ISOSURF_ERR_INVALID_ARGUMENT,
                                         "labels: sample (%zu, %zu, %zu) has label %u, above "
                                         "the largest supported label 2147483647",
                                         i, j, k, raw);
@@ -578,7 +578,7 @@ static isosurf_status fill_padded(label_ctx *c, const isosurf_volume *v,
                 }
                 c->labels[(i + 1) + c->padded[0] * ((j + 1) + c->padded[1] * (k + 1))] = l;
             }
-    isosurf_free(c->alloc, wanted);
+    isosurf__free(c->alloc, wanted);
     return ISOSURF_OK;
 }
 
@@ -588,7 +588,7 @@ static isosurf_status list_labels(label_ctx *c, isosurf_label_mesh *out, isosurf
 {
     size_t n = 2 * c->triangle_labels.count;
     const int32_t *tl = c->triangle_labels.data;
-    int32_t *all = isosurf_alloc(c->alloc, (n ? n : 1) * sizeof *all);
+    int32_t *all = isosurf__alloc(c->alloc, (n ? n : 1) * sizeof *all);
     ISOSURF_RETURN_IF(!all, err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
     size_t m = 0;
     for (size_t x = 0; x < n; x++)
@@ -632,7 +632,7 @@ isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
         v.strides[2] = (ptrdiff_t)(size * v.dims[0] * v.dims[1]);
     }
 
-    isosurf_allocator alloc = isosurf_allocator_resolve(o.allocator);
+    isosurf_allocator alloc = isosurf__allocator_resolve(o.allocator);
     label_ctx c;
     memset(&c, 0, sizeof c);
     c.alloc = &alloc;
@@ -654,10 +654,10 @@ isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
                                             &n_ring),
                       err, ISOSURF_ERR_TOO_LARGE, "labels: %zu x %zu x %zu samples overflow",
                       v.dims[0], v.dims[1], v.dims[2]);
-    c.labels = isosurf_alloc(&alloc, n_pad);
-    c.ring = isosurf_alloc(&alloc, n_ring);
+    c.labels = isosurf__alloc(&alloc, n_pad);
+    c.ring = isosurf__alloc(&alloc, n_ring);
     if (!c.labels || !c.ring) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                           "labels: cannot allocate the padded labels of %zu x %zu x %zu samples",
                           v.dims[0], v.dims[1], v.dims[2]);
         goto done;
@@ -674,19 +674,19 @@ isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
         if (ok)
             ok = emit_layer(&c, k);
         if (c.too_large) {
-            st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+            st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                               "labels: more than 2^32 - 1 vertices");
             goto done;
         }
         if (!ok) {
-            st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory at layer %zu",
+            st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory at layer %zu",
                               k);
             goto done;
         }
     }
 
     if (!relax(&c, o.relax_iterations)) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory for relaxation");
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory for relaxation");
         goto done;
     }
     st = list_labels(&c, out, err);
@@ -695,9 +695,9 @@ isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
     st = isosurf_mesh_alloc(&out->mesh, c.vertices, c.tri.count, 0, &alloc, err);
     if (st != ISOSURF_OK)
         goto done;
-    out->triangle_labels = isosurf_alloc(&alloc, (c.triangle_labels.count ? c.triangle_labels.count : 1) * c.triangle_labels.item);
+    out->triangle_labels = isosurf__alloc(&alloc, (c.triangle_labels.count ? c.triangle_labels.count : 1) * c.triangle_labels.item);
     if (!out->triangle_labels) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
         goto done;
     }
     if (c.vertices)
@@ -708,17 +708,17 @@ isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
     }
 done:
     if (st != ISOSURF_OK) { /* the mesh's allocator may be unset yet: free with the call's */
-        isosurf_free(&alloc, out->triangle_labels);
-        isosurf_free(&alloc, out->labels);
+        isosurf__free(&alloc, out->triangle_labels);
+        isosurf__free(&alloc, out->labels);
         isosurf_mesh_free(&out->mesh);
         memset(out, 0, sizeof *out);
     }
-    isosurf_free(&alloc, c.labels);
-    isosurf_free(&alloc, c.ring);
-    isosurf_free(&alloc, c.pos.data);
-    isosurf_free(&alloc, c.tri.data);
-    isosurf_free(&alloc, c.triangle_labels.data);
-    isosurf_free(&alloc, c.kind.data);
+    isosurf__free(&alloc, c.labels);
+    isosurf__free(&alloc, c.ring);
+    isosurf__free(&alloc, c.pos.data);
+    isosurf__free(&alloc, c.tri.data);
+    isosurf__free(&alloc, c.triangle_labels.data);
+    isosurf__free(&alloc, c.kind.data);
     return st;
 }
 
@@ -726,9 +726,9 @@ void isosurf_label_mesh_free(isosurf_label_mesh *mesh)
 {
     if (!mesh)
         return;
-    isosurf_allocator a = isosurf_allocator_resolve(&mesh->mesh.allocator);
-    isosurf_free(&a, mesh->triangle_labels);
-    isosurf_free(&a, mesh->labels);
+    isosurf_allocator a = isosurf__allocator_resolve(&mesh->mesh.allocator);
+    isosurf__free(&a, mesh->triangle_labels);
+    isosurf__free(&a, mesh->labels);
     isosurf_mesh_free(&mesh->mesh);
     memset(mesh, 0, sizeof *mesh);
 }

@@ -25,7 +25,7 @@
  * vertex lies strictly inside its edge, the three vertices of a one-corner
  * triangle lie on three edges from one corner, and any three of a quad's
  * four vertices include two on one face of the tetrahedron and one off it.
- * Inside is f >= level (mc's threshold and tie convention, grid_setup).
+ * Inside is f >= level (mc's threshold and tie convention, isosurf__grid_setup).
  *
  * The split is a choice, not the paper's prescription: splits into five
  * tetrahedra give fewer triangles but need mirrored neighbouring cells to
@@ -146,31 +146,31 @@ static void mt_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
     (void)vctx;
     mt_scratch *s = vs;
     for (int p = 0; p < 2; p++) {
-        isosurf_free(a, s->mask[p]);
+        isosurf__free(a, s->mask[p]);
         for (int d = 0; d < 3; d++)
-            isosurf_free(a, s->in_id[p][d]);
+            isosurf__free(a, s->in_id[p][d]);
     }
     for (int d = 0; d < 4; d++)
-        isosurf_free(a, s->up_id[d]);
-    isosurf_free(a, s->col);
-    isosurf_free(a, s);
+        isosurf__free(a, s->up_id[d]);
+    isosurf__free(a, s->col);
+    isosurf__free(a, s);
 }
 
 static void *mt_scratch_new(void *vctx, const isosurf_allocator *a)
 {
     const mt_ctx *c = vctx;
     size_t plane = c->mc.nx * c->mc.ny;
-    mt_scratch *s = isosurf_calloc(a, 1, sizeof *s);
+    mt_scratch *s = isosurf__calloc(a, 1, sizeof *s);
     if (!s)
         return NULL;
-    int ok = (s->col = isosurf_alloc(a, c->mc.nx + 8)) != NULL;
+    int ok = (s->col = isosurf__alloc(a, c->mc.nx + 8)) != NULL;
     for (int p = 0; p < 2; p++) {
-        ok &= (s->mask[p] = isosurf_alloc(a, plane)) != NULL;
+        ok &= (s->mask[p] = isosurf__alloc(a, plane)) != NULL;
         for (int d = 0; d < 3; d++)
-            ok &= (s->in_id[p][d] = isosurf_alloc(a, plane * sizeof(uint32_t))) != NULL;
+            ok &= (s->in_id[p][d] = isosurf__alloc(a, plane * sizeof(uint32_t))) != NULL;
     }
     for (int d = 0; d < 4; d++)
-        ok &= (s->up_id[d] = isosurf_alloc(a, plane * sizeof(uint32_t))) != NULL;
+        ok &= (s->up_id[d] = isosurf__alloc(a, plane * sizeof(uint32_t))) != NULL;
     if (!ok) { /* the struct was zeroed, so freeing the NULLs is fine */
         mt_scratch_free(vctx, s, a);
         return NULL;
@@ -393,33 +393,33 @@ static const slab_method mt_slab_method = {
     .ctx_size = sizeof(mt_ctx),
 };
 
-isosurf_status isosurf_extract_mt(const isosurf_volume *v, double level, const extract_call *call,
+isosurf_status isosurf__extract_mt(const isosurf_volume *v, double level, const extract_call *call,
                                   isosurf_mesh *out, isosurf_error *err)
 {
     const isosurf_extract_options *o = &call->options;
-    isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
+    isosurf_allocator alloc = isosurf__allocator_resolve(o->allocator);
     int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
     size_t nz = v->dims[2];
 
-    mt_ctx *c = isosurf_calloc(&alloc, 1, sizeof *c);
+    mt_ctx *c = isosurf__calloc(&alloc, 1, sizeof *c);
     ISOSURF_RETURN_IF(!c, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
-    int one_sided = grid_setup(&c->mc, v, level, o);
+    int one_sided = isosurf__grid_setup(&c->mc, v, level, o);
     build_table(c);
 
     isosurf_status st;
     if (one_sided) {
         st = isosurf_mesh_alloc(out, 0, 0, with_normals, &alloc, err);
     } else {
-        c->mc.plane_xy = isosurf_calloc(&alloc, nz, sizeof(size_t));
-        c->mc.layer_z = isosurf_calloc(&alloc, nz, sizeof(size_t));
+        c->mc.plane_xy = isosurf__calloc(&alloc, nz, sizeof(size_t));
+        c->mc.layer_z = isosurf__calloc(&alloc, nz, sizeof(size_t));
         if (!c->mc.plane_xy || !c->mc.layer_z)
-            st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
+            st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         else
-            st = slab_run(&mt_slab_method, c, nz - 1, v->dims[0] * v->dims[1], with_normals,
+            st = isosurf__slab_run(&mt_slab_method, c, nz - 1, v->dims[0] * v->dims[1], with_normals,
                           call, out, err);
-        isosurf_free(&alloc, c->mc.plane_xy);
-        isosurf_free(&alloc, c->mc.layer_z);
+        isosurf__free(&alloc, c->mc.plane_xy);
+        isosurf__free(&alloc, c->mc.layer_z);
     }
-    isosurf_free(&alloc, c);
+    isosurf__free(&alloc, c);
     return st;
 }

@@ -2,7 +2,7 @@
  * mask_avx2.c - the inside mask of one contiguous row straight into bit
  * words (bit_rows.h) with AVX2 compares and movemask: 8 to 32 samples per
  * instruction pair instead of a byte per sample and a pack. Chosen at run
- * time where the CPU has AVX2 (mc_mask_rows_avx2); elsewhere, and for
+ * time where the CPU has AVX2 (isosurf__mc_mask_rows_avx2); elsewhere, and for
  * strided rows, mc_kernel.h's portable loop gives the same bits.
  *
  * Inside is v >= thr, or v <= thr with `flip`; NaN is never inside. A row's
@@ -211,7 +211,7 @@ static void mask_tail(const mc_ctx *c, const char *p, size_t n, uint64_t *word)
     *word = last & ((1ull << rest) - 1);
 }
 
-int mc_mask_rows_avx2(const mc_ctx *c, const char *row, ptrdiff_t row_stride, size_t rows,
+int isosurf__mc_mask_rows_avx2(const mc_ctx *c, const char *row, ptrdiff_t row_stride, size_t rows,
                       size_t n, uint64_t *words, size_t rw)
 {
     size_t full = n / 64, rest = n % 64, size = isosurf_dtype_size(c->dtype);
@@ -249,12 +249,12 @@ int mc_mask_rows_avx2(const mc_ctx *c, const char *row, ptrdiff_t row_stride, si
     return 1;
 }
 
-int mc_mask_run_avx2(const mc_ctx *c, const char *p, size_t n, uint64_t *words)
+int isosurf__mc_mask_run_avx2(const mc_ctx *c, const char *p, size_t n, uint64_t *words)
 {
-    return mc_mask_rows_avx2(c, p, 0, 1, n, words, (n + 63) / 64);
+    return isosurf__mc_mask_rows_avx2(c, p, 0, 1, n, words, (n + 63) / 64);
 }
 
-int mc_cpu_has_avx2(void)
+int isosurf__mc_cpu_has_avx2(void)
 {
     __builtin_cpu_init();
     return __builtin_cpu_supports("avx2");
@@ -262,7 +262,7 @@ int mc_cpu_has_avx2(void)
 
 #else
 
-int mc_mask_run_avx2(const mc_ctx *c, const char *p, size_t n, uint64_t *words)
+int isosurf__mc_mask_run_avx2(const mc_ctx *c, const char *p, size_t n, uint64_t *words)
 {
     (void)c;
     (void)p;
@@ -271,7 +271,7 @@ int mc_mask_run_avx2(const mc_ctx *c, const char *p, size_t n, uint64_t *words)
     return 0;
 }
 
-int mc_mask_rows_avx2(const mc_ctx *c, const char *row, ptrdiff_t row_stride, size_t rows,
+int isosurf__mc_mask_rows_avx2(const mc_ctx *c, const char *row, ptrdiff_t row_stride, size_t rows,
                       size_t n, uint64_t *words, size_t rw)
 {
     (void)c;
@@ -284,7 +284,7 @@ int mc_mask_rows_avx2(const mc_ctx *c, const char *row, ptrdiff_t row_stride, si
     return 0;
 }
 
-int mc_cpu_has_avx2(void)
+int isosurf__mc_cpu_has_avx2(void)
 {
     return 0;
 }

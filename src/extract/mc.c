@@ -100,19 +100,19 @@ static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
     (void)vctx;
     mc_scratch *s = vs;
     for (int p = 0; p < 2; p++) {
-        isosurf_free(a, s->bits[p]);
-        isosurf_free(a, s->pairs[p]);
+        isosurf__free(a, s->bits[p]);
+        isosurf__free(a, s->pairs[p]);
     }
-    isosurf_free(a, s->active);
-    isosurf_free(a, s->slow);
+    isosurf__free(a, s->active);
+    isosurf__free(a, s->slow);
     for (int p = 0; p < 2; p++)
-        isosurf_free(a, s->own_kind[p]);
-    isosurf_free(a, s->live);
-    isosurf_free(a, s->ids);
-    isosurf_free(a, s->bytes);
-    isosurf_free(a, s->memo);
-    isosurf_free(a, s->records.bytes);
-    isosurf_free(a, s);
+        isosurf__free(a, s->own_kind[p]);
+    isosurf__free(a, s->live);
+    isosurf__free(a, s->ids);
+    isosurf__free(a, s->bytes);
+    isosurf__free(a, s->memo);
+    isosurf__free(a, s->records.bytes);
+    isosurf__free(a, s);
 }
 
 static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
@@ -121,27 +121,27 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
     const mc_ctx *c = &x->mc;
     size_t plane = c->nx * c->ny, words = bit_row_words(c->nx) * c->ny;
     size_t pair_words = bit_pair_words(c->nx) * c->ny;
-    mc_scratch *s = isosurf_calloc(a, 1, sizeof *s);
+    mc_scratch *s = isosurf__calloc(a, 1, sizeof *s);
     if (!s)
         return NULL;
     s->alloc = a;
-    int ok = (s->bytes = isosurf_alloc(a, c->nx + 8)) != NULL;
+    int ok = (s->bytes = isosurf__alloc(a, c->nx + 8)) != NULL;
     for (int p = 0; p < 2; p++) {
         /* one word past the plane, 0, read by layer_active */
-        ok &= (s->bits[p] = isosurf_alloc(a, (words + 1) * sizeof(uint64_t))) != NULL;
+        ok &= (s->bits[p] = isosurf__alloc(a, (words + 1) * sizeof(uint64_t))) != NULL;
         if (s->bits[p])
             s->bits[p][words] = 0;
         if (x->pair_rows)
-            ok &= (s->pairs[p] = isosurf_alloc(a, pair_words * sizeof(uint64_t))) != NULL;
-        ok &= (s->own_kind[p] = isosurf_alloc(a, c->ny)) != NULL;
+            ok &= (s->pairs[p] = isosurf__alloc(a, pair_words * sizeof(uint64_t))) != NULL;
+        ok &= (s->own_kind[p] = isosurf__alloc(a, c->ny)) != NULL;
     }
-    ok &= (s->live = isosurf_alloc(a, c->ny)) != NULL;
+    ok &= (s->live = isosurf__alloc(a, c->ny)) != NULL;
     /* emit_avx512.c loads 16 ids from a cell's sample in row j + 1 */
-    ok &= (s->ids = isosurf_alloc(a, (MC_ID_STRIDE * plane + 16) * sizeof(uint32_t))) != NULL;
-    ok &= (s->active = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
-    ok &= (s->slow = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
+    ok &= (s->ids = isosurf__alloc(a, (MC_ID_STRIDE * plane + 16) * sizeof(uint32_t))) != NULL;
+    ok &= (s->active = isosurf__alloc(a, words * sizeof(uint64_t))) != NULL;
+    ok &= (s->slow = isosurf__alloc(a, words * sizeof(uint64_t))) != NULL;
     if (c->topological)
-        ok &= (s->memo = mc33_memo_new(a)) != NULL;
+        ok &= (s->memo = isosurf__mc33_memo_new(a)) != NULL;
     if (!ok) { /* the struct was zeroed, so freeing the NULLs is fine */
         mc_scratch_free(vctx, s, a);
         return NULL;
@@ -354,7 +354,7 @@ static void pair_rows(const mc_ctx *c, mc_scratch *s, int b, size_t first, size_
 {
     size_t rw = bit_row_words(c->nx), pw = bit_pair_words(c->nx);
     if (first < end)
-        mc_pair_plane_bmi2(s->bits[b] + first * rw, s->kind[b] + first, c->nx, end - first + 1,
+        isosurf__mc_pair_plane_bmi2(s->bits[b] + first * rw, s->kind[b] + first, c->nx, end - first + 1,
                            s->pairs[b] + first * pw);
 }
 
@@ -432,10 +432,10 @@ static ISOSURF_ALWAYS_INLINE size_t count_cells(const cube_ctx *x, mc_scratch *s
                 ptrdiff_t n = count[code];
                 if (topological && !n) {
                     mc33_plan plan;
-                    mc33_cell_plan(c, x->cases, s->memo, 64 * w + b, j, k, mc_pair_order(code),
+                    isosurf__mc33_cell_plan(c, x->cases, s->memo, 64 * w + b, j, k, mc_pair_order(code),
                                    &plan);
                     if (s->records.complete)
-                        mc33_record_plan(&s->records, s->alloc, nx * c->ny, &plan);
+                        isosurf__mc33_record_plan(&s->records, s->alloc, nx * c->ny, &plan);
                     n = plan.triangle_count;
                     *interior += (size_t)plan.interior_count;
                 }
@@ -509,7 +509,7 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
                        : count_cells(x, s, k, below, 0, incidences, &interior);
         }
         if (s->records.complete)
-            mc33_keep_records(&x->slow, &s->records, k);
+            isosurf__mc33_keep_records(&x->slow, &s->records, k);
         c->plane_x[k] = edges[below].x;
         c->plane_xy[k] = xy;
         c->layer_z[k] = z;
@@ -558,7 +558,7 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
             const uint32_t *word_ids = row + MC_ID_STRIDE * 64 * w;
             while (act) {
                 if (simd) { /* the table's cells up to the next slow one */
-                    act = mc_emit_word_avx512(&x->cells, (int)(k & 1), word_ids,
+                    act = isosurf__mc_emit_word_avx512(&x->cells, (int)(k & 1), word_ids,
                                               MC_ID_STRIDE * nx, pw0, pw1, act, &out, end);
                 } else {
                     /* The cells the table is right for, in a loop without
@@ -594,14 +594,14 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
                 if (rec) {
                     rec = mc33_record_read(rec, &plan, &nt, &ni, &tri);
                 } else {
-                    mc33_cell_plan(c, x->cases, s->memo, i, j, k, mc_pair_order(code), &plan);
+                    isosurf__mc33_cell_plan(c, x->cases, s->memo, i, j, k, mc_pair_order(code), &plan);
                     nt = (unsigned)plan.triangle_count;
                     ni = (unsigned)plan.interior_count;
                     tri = plan.triangles[0];
                 }
                 size_t first = interior_first;
                 for (unsigned t = 0; t < ni; t++)
-                    mc33_interior_vertex(c, i, j, k, plan.interior[t], interior_first++, mesh);
+                    isosurf__mc33_interior_vertex(c, i, j, k, plan.interior[t], interior_first++, mesh);
                 for (unsigned t = 0; t < 3 * nt; t++) {
                     unsigned ref = tri[t];
                     *out++ = ref < 12 ? at[edge[ref]] : (uint32_t)(first + (ref - 12));
@@ -658,7 +658,7 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
     if (c->plane_xy[k0]) {
         mask_known_plane(c, s, k0, below);
         held[below] = k0;
-        mc_plane_edge_ids(c, s->bits[below], s->kind[below], s->pending, k0,
+        isosurf__mc_plane_edge_ids(c, s->bits[below], s->kind[below], s->pending, k0,
                           ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0], 1, mesh);
     }
     for (size_t k = k0; k < k1; k++) {
@@ -675,13 +675,13 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
         held[above] = top;
         made[above].first = made[above].end = 0;
         if (c->layer_z[k])
-            mc_layer_edge_ids(c, s->bits[below], s->bits[above], s->kind[below], s->kind[above],
+            isosurf__mc_layer_edge_ids(c, s->bits[below], s->bits[above], s->kind[below], s->kind[above],
                               &s->pending[0], k, ids + MC_ID_Z, voff[k] + c->plane_xy[k], mesh);
         /* Plane k+1 belongs to layer k+1, or to this layer if it is the last. */
         int last = top + 1 == c->nz;
         size_t first = last ? voff[k] + c->plane_xy[k] + c->layer_z[k] : voff[top];
         if (c->plane_xy[top])
-            mc_plane_edge_ids(c, s->bits[above], s->kind[above], s->pending, top,
+            isosurf__mc_plane_edge_ids(c, s->bits[above], s->kind[above], s->pending, top,
                               ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1), first,
                               last || top < k1, mesh);
         size_t interior_first =
@@ -710,7 +710,7 @@ static size_t mc_scratch_bytes(const void *vctx)
                    (2 * (words + 1 + pair_words) + 2 * words) * sizeof(uint64_t) +
                    (MC_ID_STRIDE * plane + 16) * sizeof(uint32_t) + 3 * c->ny + 10 * 16;
     return bytes + (c->topological
-                        ? mc33_memo_bytes() + MC33_LAYER_RECORDS_PER_SAMPLE * plane + 32
+                        ? isosurf__mc33_memo_bytes() + MC33_LAYER_RECORDS_PER_SAMPLE * plane + 32
                         : 0);
 }
 
@@ -723,7 +723,7 @@ static size_t mc_after_bytes(const void *vctx, const isosurf_extract_options *o,
     const mc_ctx *c = &x->mc;
     if (!c->topological)
         return 0;
-    return mc33_slow_cache_bytes(c->nx, c->ny, c->nz);
+    return isosurf__mc33_slow_cache_bytes(c->nx, c->ny, c->nz);
 }
 
 static const slab_method mc_slab_method = {
@@ -737,13 +737,13 @@ static const slab_method mc_slab_method = {
     .scratch_bytes = mc_scratch_bytes,
 };
 
-/* mc_cap_mesh, reporting the number of cap triangles to the caller. */
+/* isosurf__mc_cap_mesh, reporting the number of cap triangles to the caller. */
 static isosurf_status cap_counted(const mc_ctx *c, const isosurf_extract_options *o,
                                   isosurf_mesh *out, const isosurf_allocator *a,
                                   isosurf_error *err)
 {
     size_t before = out->triangle_count;
-    isosurf_status st = mc_cap_mesh(c, out, a, err);
+    isosurf_status st = isosurf__mc_cap_mesh(c, out, a, err);
     if (st == ISOSURF_OK && o->cap_triangles)
         *o->cap_triangles = out->triangle_count - before;
     return st;
@@ -754,21 +754,21 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
                                     isosurf_error *err)
 {
     const isosurf_extract_options *o = &call->options;
-    isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
+    isosurf_allocator alloc = isosurf__allocator_resolve(o->allocator);
     int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
     size_t nz = v->dims[2];
 
-    cube_ctx *x = isosurf_calloc(&alloc, 1, sizeof *x);
+    cube_ctx *x = isosurf__calloc(&alloc, 1, sizeof *x);
     ISOSURF_RETURN_IF(!x, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
     mc_ctx *c = &x->mc;
-    int one_sided = grid_setup(c, v, level, o);
-    mc_table_build(&c->table);
+    int one_sided = isosurf__grid_setup(c, v, level, o);
+    isosurf__mc_table_build(&c->table);
     c->topological = topological;
-    mc_cells_build(&x->cells, &c->table, v->dims[0], topological);
+    isosurf__mc_cells_build(&x->cells, &c->table, v->dims[0], topological);
     for (unsigned code = 0; topological && code < 256; code++)
-        mc33_case_build(code, &x->cases[code]);
-    x->pair_rows = !call->portable_cells && mc_cpu_has_fast_pdep();
-    x->emit_avx512 = x->pair_rows && !call->scalar_emit && mc_cpu_has_avx512();
+        isosurf__mc33_case_build(code, &x->cases[code]);
+    x->pair_rows = !call->portable_cells && isosurf__mc_cpu_has_fast_pdep();
+    x->emit_avx512 = x->pair_rows && !call->scalar_emit && isosurf__mc_cpu_has_avx512();
 
     isosurf_status st;
     if (one_sided) {
@@ -777,18 +777,18 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
         if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !call->estimate)
             st = cap_counted(c, o, out, &alloc, err);
     } else {
-        c->plane_xy = isosurf_calloc(&alloc, nz, sizeof(size_t));
-        c->plane_x = isosurf_calloc(&alloc, nz, sizeof(size_t));
-        c->layer_z = isosurf_calloc(&alloc, nz, sizeof(size_t));
-        c->row_kind = isosurf_alloc(&alloc, nz * v->dims[1]);
+        c->plane_xy = isosurf__calloc(&alloc, nz, sizeof(size_t));
+        c->plane_x = isosurf__calloc(&alloc, nz, sizeof(size_t));
+        c->layer_z = isosurf__calloc(&alloc, nz, sizeof(size_t));
+        c->row_kind = isosurf__alloc(&alloc, nz * v->dims[1]);
         uint8_t *bands = NULL;
         if (c->index) { /* the classes of the index's bands, then of its slabs */
             size_t nby = c->index->blocks[1], nbz = c->index->blocks[2];
-            bands = isosurf_alloc(&alloc, nbz * (nby + 1));
+            bands = isosurf__alloc(&alloc, nbz * (nby + 1));
             if (bands) {
                 double t;
                 const double *keys = volume_index_keys(c->index, c->flip, c->thr_value, &t);
-                volume_index_bands(c->index, keys, t, bands, bands + nbz * nby);
+                isosurf__volume_index_bands(c->index, keys, t, bands, bands + nbz * nby);
                 c->band_class = bands;
                 c->slab_class = bands + nbz * nby;
             }
@@ -796,34 +796,34 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
         slow_cache *sc = &x->slow;
         atomic_init(&sc->used, 0);
         if (topological && !call->estimate && !call->fresh_plans) {
-            mc33_slow_cache_alloc(sc, &alloc, v->dims[0], v->dims[1], nz);
+            isosurf__mc33_slow_cache_alloc(sc, &alloc, v->dims[0], v->dims[1], nz);
         }
         if (!c->plane_xy || !c->plane_x || !c->layer_z || !c->row_kind || (c->index && !bands))
-            st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
+            st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         else
-            st = slab_run(&mc_slab_method, x, nz - 1, v->dims[0] * v->dims[1], with_normals,
+            st = isosurf__slab_run(&mc_slab_method, x, nz - 1, v->dims[0] * v->dims[1], with_normals,
                           call, out, err);
-        mc33_slow_cache_free(sc, &alloc);
+        isosurf__mc33_slow_cache_free(sc, &alloc);
         c->band_class = c->slab_class = NULL;
-        isosurf_free(&alloc, bands);
+        isosurf__free(&alloc, bands);
         if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !call->estimate)
             st = cap_counted(c, o, out, &alloc, err);
-        isosurf_free(&alloc, c->plane_xy);
-        isosurf_free(&alloc, c->plane_x);
-        isosurf_free(&alloc, c->layer_z);
-        isosurf_free(&alloc, c->row_kind);
+        isosurf__free(&alloc, c->plane_xy);
+        isosurf__free(&alloc, c->plane_x);
+        isosurf__free(&alloc, c->layer_z);
+        isosurf__free(&alloc, c->row_kind);
     }
-    isosurf_free(&alloc, x);
+    isosurf__free(&alloc, x);
     return st;
 }
 
-isosurf_status isosurf_extract_mc(const isosurf_volume *v, double level, const extract_call *call,
+isosurf_status isosurf__extract_mc(const isosurf_volume *v, double level, const extract_call *call,
                                   isosurf_mesh *out, isosurf_error *err)
 {
     return extract_cubes(v, level, call, 0, out, err);
 }
 
-isosurf_status isosurf_extract_mc33(const isosurf_volume *v, double level,
+isosurf_status isosurf__extract_mc33(const isosurf_volume *v, double level,
                                     const extract_call *call, isosurf_mesh *out,
                                     isosurf_error *err)
 {

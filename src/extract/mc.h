@@ -25,7 +25,7 @@ static inline int rows_same_side(unsigned a, unsigned b)
 }
 
 /* mask_avx2.c: x86-64 builds with GCC or clang compile AVX2 row masks,
- * used when the CPU has AVX2 (mc_cpu_has_avx2). mc_mask_rows_avx2 writes the
+ * used when the CPU has AVX2 (isosurf__mc_cpu_has_avx2). isosurf__mc_mask_rows_avx2 writes the
  * bit rows (bit_rows.h) of `rows` contiguous rows of n samples from `row`,
  * row_stride bytes apart, into rows of rw >= (n + 63) / 64 words from
  * `words` (the bits past n 0): a plane in one call. Both return 1, or 0 for
@@ -35,11 +35,11 @@ static inline int rows_same_side(unsigned a, unsigned b)
 #else
 #define ISOSURF_HAVE_AVX2_MASK 0
 #endif
-int mc_cpu_has_avx2(void);
-int mc_mask_rows_avx2(const mc_ctx *c, const char *row, ptrdiff_t row_stride, size_t rows,
+int isosurf__mc_cpu_has_avx2(void);
+int isosurf__mc_mask_rows_avx2(const mc_ctx *c, const char *row, ptrdiff_t row_stride, size_t rows,
                       size_t n, uint64_t *words, size_t rw);
 /* One run: the n >= 1 contiguous samples at `p` into (n + 63) / 64 words. */
-int mc_mask_run_avx2(const mc_ctx *c, const char *p, size_t n, uint64_t *words);
+int isosurf__mc_mask_run_avx2(const mc_ctx *c, const char *p, size_t n, uint64_t *words);
 
 /*
  * A batch of crossed grid edges of one plane, all along one axis, between the
@@ -60,17 +60,17 @@ typedef struct mc_edge_batch {
 
 /* Writes the vertices (and normals, if c->with_normals) of the n <= MC_EDGE_BATCH
  * edges (is[q], js[q], k) -> +axis to slots first + q, from the loaded batch. */
-void mc_edge_batch_write(const mc_ctx *c, int axis, size_t k, const uint32_t *is,
+void isosurf__mc_edge_batch_write(const mc_ctx *c, int axis, size_t k, const uint32_t *is,
                          const uint32_t *js, size_t first, size_t n,
                          const mc_edge_batch *b, isosurf_mesh *mesh);
 
 /* Kernels for each sample type, defined in mc_kernels.c. */
-extern const mc_kernel mc_kernels[ISOSURF_DTYPE_COUNT];
+extern const mc_kernel isosurf__mc_kernels[ISOSURF_DTYPE_COUNT];
 
 /* Sets ctx->thr and ctx->flip for `raw_level` and the side convention.
  * Returns 0 when samples can be on both sides, or nonzero when every sample
  * of this type is on the same side (the mesh is empty). */
-int mc_set_threshold(mc_ctx *ctx, isosurf_dtype dtype, double raw_level, int inside_is_low,
+int isosurf__mc_set_threshold(mc_ctx *ctx, isosurf_dtype dtype, double raw_level, int inside_is_low,
                      int strict);
 
 #endif /* ISOSURF_MC_H */

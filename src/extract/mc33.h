@@ -37,18 +37,18 @@ typedef struct mc33_plan {
  * inside is r > 0, and r == 0 inside iff `ties_inside`. `code` must be the
  * inside bits. Values are sanitised (NaN outside, infinities clamped).
  */
-void mc33_topology_compute(const double r[8], unsigned code, int ties_inside,
+void isosurf__mc33_topology_compute(const double r[8], unsigned code, int ties_inside,
                            mc33_topology *out);
 
-/* The same in two steps, for caching: mc33_decisions returns the value
+/* The same in two steps, for caching: isosurf__mc33_decisions returns the value
  * dependent choices (bits 0-5: the inside joins on the ambiguous faces;
  * 6-9: the slice deciders of the sweep, inside and outside), a number below
  * MC33_DECISIONS, and the topology follows from code and decisions alone. */
 #define MC33_DECISIONS 1024u
-unsigned mc33_decisions(const double r[8], unsigned code, int ties_inside);
+unsigned isosurf__mc33_decisions(const double r[8], unsigned code, int ties_inside);
 
 /* What the decisions of a case need from its code alone, worked out once
- * (mc33_case_build) so that mc33_joins_for and mc33_links_for are left with
+ * (isosurf__mc33_case_build) so that isosurf__mc33_joins_for and isosurf__mc33_links_for are left with
  * the arithmetic:
  * the ambiguous faces (number, and corners a, c inside, b, d outside) and,
  * per side (inside, outside), the diagonal pairs of z edges that a slice
@@ -68,28 +68,28 @@ typedef struct mc33_case {
     mc33_case_pair pair[2][2];
 } mc33_case;
 
-void mc33_case_build(unsigned code, mc33_case *out);
-/* mc33_decisions for the case built from its code, in two parts: the face
+void isosurf__mc33_case_build(unsigned code, mc33_case *out);
+/* isosurf__mc33_decisions for the case built from its code, in two parts: the face
  * joins (bits 0-5), with the sanitised values in `rs`, and from those the
  * slice deciders (bits 6-9). The latter only matter where the face joins
- * leave two cycles or more (mc33_topology_from_decisions ignores them
+ * leave two cycles or more (isosurf__mc33_topology_from_decisions ignores them
  * otherwise). */
-unsigned mc33_joins_for(const mc33_case *cs, const double r[8], int ties_inside, double rs[8]);
-unsigned mc33_links_for(const mc33_case *cs, const double rs[8], unsigned joins, int ties_inside);
-void mc33_topology_from_decisions(unsigned code, unsigned decisions, mc33_topology *out);
+unsigned isosurf__mc33_joins_for(const mc33_case *cs, const double r[8], int ties_inside, double rs[8]);
+unsigned isosurf__mc33_links_for(const mc33_case *cs, const double rs[8], unsigned joins, int ties_inside);
+void isosurf__mc33_topology_from_decisions(unsigned code, unsigned decisions, mc33_topology *out);
 
 /* On ambiguous face (axis, side) of a cell with values r and inside bits
- * `code`: 1 if the inside corners join, as mc33_decisions decides it. */
-int mc33_face_joins(const double r[8], unsigned code, int axis, int side, int ties);
+ * `code`: 1 if the inside corners join, as isosurf__mc33_decisions decides it. */
+int isosurf__mc33_face_joins(const double r[8], unsigned code, int axis, int side, int ties);
 
 /* Does the case need the analysis at all? (No ambiguous face and at most one
  * cycle: the plain marching-cubes triangulation is already correct.) */
-int mc33_case_is_simple(unsigned code);
+int isosurf__mc33_case_is_simple(unsigned code);
 
 /* Builds the triangles for a topology. `edge_pos[e]` is edge e's vertex in
  * local cell coordinates scaled by the spacing (used to pick short diagonals
  * and to place interior vertices); `spacing` scales local to world lengths. */
-void mc33_plan_build(const mc33_topology *t, const double r[8], const double edge_pos[12][3],
+void isosurf__mc33_plan_build(const mc33_topology *t, const double r[8], const double edge_pos[12][3],
                      const double spacing[3], mc33_plan *out);
 
 #endif /* ISOSURF_MC33_H */

@@ -13,12 +13,12 @@
 /*
  * mc33's slow cells repeat a few hundred configurations: the plan is a
  * function of the case code and the value-dependent decisions
- * (mc33_decisions), except for the geometry of interior vertices and of
+ * (isosurf__mc33_decisions), except for the geometry of interior vertices and of
  * tunnel bands. A small two-way cache per thread keeps the topology of each
  * configuration seen, and its triangles when the plan has neither, so that
  * a repeat costs the decisions only. Two ways per set, the one not used
  * last replaced: fewer plans are worked out again than direct-mapped or
- * with a much larger table (bench/NOTES-extract.md). Reuse is exact: the
+ * with a much larger table (bench/README.md). Reuse is exact: the
  * same input gives the same plan, so the output does not depend on what
  * was cached.
  */
@@ -41,9 +41,9 @@ struct plan_memo {
     plan_memo_entry entry[PLAN_MEMO_SIZE];
 };
 
-plan_memo *mc33_memo_new(const isosurf_allocator *a)
+plan_memo *isosurf__mc33_memo_new(const isosurf_allocator *a)
 {
-    plan_memo *m = isosurf_alloc(a, sizeof *m);
+    plan_memo *m = isosurf__alloc(a, sizeof *m);
     if (m) {
         memset(m->key, 0, sizeof m->key); /* the entries stay untouched */
         memset(m->recent, 0, sizeof m->recent);
@@ -52,10 +52,10 @@ plan_memo *mc33_memo_new(const isosurf_allocator *a)
     return m;
 }
 
-size_t mc33_memo_bytes(void) { return sizeof(plan_memo); }
+size_t isosurf__mc33_memo_bytes(void) { return sizeof(plan_memo); }
 
-/* mc33_cell_plan (mc33_cells.h). */
-void mc33_cell_plan(const mc_ctx *c, const mc33_case *cases, plan_memo *memo, size_t i, size_t j,
+/* isosurf__mc33_cell_plan (mc33_cells.h). */
+void isosurf__mc33_cell_plan(const mc_ctx *c, const mc33_case *cases, plan_memo *memo, size_t i, size_t j,
                     size_t k, unsigned code, mc33_plan *plan)
 {
     double r[8], pos[12][3];
@@ -63,15 +63,15 @@ void mc33_cell_plan(const mc_ctx *c, const mc33_case *cases, plan_memo *memo, si
     /* The slice deciders only where the face joins leave two cycles or
      * more (the topology does not look at them otherwise). */
     double rs[8];
-    unsigned joins = mc33_joins_for(&cases[code], r, c->ties_inside, rs);
+    unsigned joins = isosurf__mc33_joins_for(&cases[code], r, c->ties_inside, rs);
     uint8_t *cycles = &memo->cycles[code][joins];
     if (!*cycles) {
         mc_cycles traced;
-        mc_trace_cycles(code, joins, &traced);
+        isosurf__mc_trace_cycles(code, joins, &traced);
         *cycles = (uint8_t)(1 + traced.count);
     }
     unsigned decisions =
-        joins | (*cycles > 2 ? mc33_links_for(&cases[code], rs, joins, c->ties_inside) : 0);
+        joins | (*cycles > 2 ? isosurf__mc33_links_for(&cases[code], rs, joins, c->ties_inside) : 0);
     uint32_t key = 1u + code + 256u * decisions;
     uint32_t set = (key * 2654435761u) >> (32 - PLAN_MEMO_BITS);
     uint32_t way = memo->key[2 * set + 1] == key ? 1 : memo->key[2 * set] == key ? 0
@@ -87,7 +87,7 @@ void mc33_cell_plan(const mc_ctx *c, const mc33_case *cases, plan_memo *memo, si
         return;
     }
     if (!hit) {
-        mc33_topology_from_decisions(code, decisions, &e->topo);
+        isosurf__mc33_topology_from_decisions(code, decisions, &e->topo);
         memo->key[slot] = key;
         e->reusable = 0;
     }
@@ -99,7 +99,7 @@ void mc33_cell_plan(const mc_ctx *c, const mc33_case *cases, plan_memo *memo, si
             pos[q][a] = (double)((c0 >> a) & 1);
         pos[q][q >> 2] = t;
     }
-    mc33_plan_build(&e->topo, r, pos, c->spacing, plan);
+    isosurf__mc33_plan_build(&e->topo, r, pos, c->spacing, plan);
     if (!hit && plan->interior_count == 0 && e->topo.piece_count == e->topo.cycles.count) {
         /* disks only, each triangulated from its cycle alone */
         e->reusable = 1;
@@ -114,25 +114,25 @@ void mc33_cell_plan(const mc_ctx *c, const mc33_case *cases, plan_memo *memo, si
  * cell, is worked out again in pass 2. */
 #define SLOW_CACHE_PER_SAMPLE 8
 
-void mc33_slow_cache_alloc(slow_cache *sc, const isosurf_allocator *a, size_t nx, size_t ny,
+void isosurf__mc33_slow_cache_alloc(slow_cache *sc, const isosurf_allocator *a, size_t nx, size_t ny,
                            size_t nz)
 {
     sc->capacity = SLOW_CACHE_PER_SAMPLE * nx * ny;
-    sc->block = isosurf_alloc(a, sc->capacity);
-    sc->layer_offset = isosurf_calloc(a, nz, sizeof(size_t));
+    sc->block = isosurf__alloc(a, sc->capacity);
+    sc->layer_offset = isosurf__calloc(a, nz, sizeof(size_t));
     if (!sc->block || !sc->layer_offset)
-        mc33_slow_cache_free(sc, a);
+        isosurf__mc33_slow_cache_free(sc, a);
 }
 
-void mc33_slow_cache_free(slow_cache *sc, const isosurf_allocator *a)
+void isosurf__mc33_slow_cache_free(slow_cache *sc, const isosurf_allocator *a)
 {
-    isosurf_free(a, sc->block);
-    isosurf_free(a, sc->layer_offset);
+    isosurf__free(a, sc->block);
+    isosurf__free(a, sc->layer_offset);
     sc->block = NULL;
     sc->layer_offset = NULL;
 }
 
-size_t mc33_slow_cache_bytes(size_t nx, size_t ny, size_t nz)
+size_t isosurf__mc33_slow_cache_bytes(size_t nx, size_t ny, size_t nz)
 {
     return SLOW_CACHE_PER_SAMPLE * nx * ny + nz * sizeof(size_t) + 32;
 }
@@ -152,11 +152,11 @@ static void plan_record_put(const mc33_plan *p, uint8_t *r)
            3 * sizeof(double) * (size_t)p->interior_count);
 }
 
-void mc33_record_plan(layer_records *r, const isosurf_allocator *a, size_t plane,
+void isosurf__mc33_record_plan(layer_records *r, const isosurf_allocator *a, size_t plane,
                       const mc33_plan *p)
 {
     size_t n = plan_record_size(p), cap = MC33_LAYER_RECORDS_PER_SAMPLE * plane;
-    if (!r->bytes && !(r->bytes = isosurf_alloc(a, cap))) {
+    if (!r->bytes && !(r->bytes = isosurf__alloc(a, cap))) {
         r->complete = 0;
         return;
     }
@@ -168,7 +168,7 @@ void mc33_record_plan(layer_records *r, const isosurf_allocator *a, size_t plane
     r->length += n;
 }
 
-void mc33_keep_records(slow_cache *sc, const layer_records *r, size_t k)
+void isosurf__mc33_keep_records(slow_cache *sc, const layer_records *r, size_t k)
 {
     if (!r->complete || !r->length)
         return;
@@ -179,7 +179,7 @@ void mc33_keep_records(slow_cache *sc, const layer_records *r, size_t k)
     sc->layer_offset[k] = at + 1;
 }
 
-void mc33_interior_vertex(const mc_ctx *c, size_t i, size_t j, size_t k, const double p[3],
+void isosurf__mc33_interior_vertex(const mc_ctx *c, size_t i, size_t j, size_t k, const double p[3],
                           size_t v, isosurf_mesh *mesh)
 {
     size_t cell[3] = {i, j, k};
@@ -187,6 +187,6 @@ void mc33_interior_vertex(const mc_ctx *c, size_t i, size_t j, size_t k, const d
     for (int a = 0; a < 3; a++)
         out[a] = (float)(c->origin[a] + ((double)cell[a] + p[a]) * c->spacing[a]);
     if (c->with_normals)
-        grid_cell_normal(c, i, j, k, p, mesh->normals + 3 * v);
+        isosurf__grid_cell_normal(c, i, j, k, p, mesh->normals + 3 * v);
 }
 

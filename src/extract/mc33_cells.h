@@ -16,20 +16,20 @@
 /* Per thread: the plans of the configurations seen (mc33_cells.c). */
 typedef struct plan_memo plan_memo;
 
-/* A zeroed memo, or NULL when out of memory (freed with isosurf_free). */
-plan_memo *mc33_memo_new(const isosurf_allocator *a);
-size_t mc33_memo_bytes(void);
+/* A zeroed memo, or NULL when out of memory (freed with isosurf__free). */
+plan_memo *isosurf__mc33_memo_new(const isosurf_allocator *a);
+size_t isosurf__mc33_memo_bytes(void);
 
 /* The plan of slow cell (i, j, k) with case `code` (corner order): its
  * corner values, the topology of their trilinear interpolant and the
  * triangles, through `memo`. The same plan for the same cell in either
  * pass, whatever the memo held, so the counts of pass 1 hold in pass 2. */
-void mc33_cell_plan(const mc_ctx *c, const mc33_case *cases, plan_memo *memo, size_t i, size_t j,
+void isosurf__mc33_cell_plan(const mc_ctx *c, const mc33_case *cases, plan_memo *memo, size_t i, size_t j,
                     size_t k, unsigned code, mc33_plan *plan);
 
 /* Writes interior vertex p (local to cell (i, j, k)) of a plan to slot v:
- * its world position and, with normals, grid_cell_normal. */
-void mc33_interior_vertex(const mc_ctx *c, size_t i, size_t j, size_t k, const double p[3],
+ * its world position and, with normals, isosurf__grid_cell_normal. */
+void isosurf__mc33_interior_vertex(const mc_ctx *c, size_t i, size_t j, size_t k, const double p[3],
                           size_t v, isosurf_mesh *mesh);
 
 /*
@@ -53,12 +53,12 @@ typedef struct slow_cache {
 } slow_cache;
 
 /* Allocates the cache of a grid of nx * ny * nz samples, or leaves it empty
- * (nothing is kept) when out of memory; mc33_slow_cache_free frees it. */
-void mc33_slow_cache_alloc(slow_cache *sc, const isosurf_allocator *a, size_t nx, size_t ny,
+ * (nothing is kept) when out of memory; isosurf__mc33_slow_cache_free frees it. */
+void isosurf__mc33_slow_cache_alloc(slow_cache *sc, const isosurf_allocator *a, size_t nx, size_t ny,
                            size_t nz);
-void mc33_slow_cache_free(slow_cache *sc, const isosurf_allocator *a);
-/* What mc33_slow_cache_alloc allocates (for the estimate). */
-size_t mc33_slow_cache_bytes(size_t nx, size_t ny, size_t nz);
+void isosurf__mc33_slow_cache_free(slow_cache *sc, const isosurf_allocator *a);
+/* What isosurf__mc33_slow_cache_alloc allocates (for the estimate). */
+size_t isosurf__mc33_slow_cache_bytes(size_t nx, size_t ny, size_t nz);
 
 /* Pass 1's records of the layer being counted, per thread. */
 typedef struct layer_records {
@@ -72,10 +72,10 @@ typedef struct layer_records {
 
 /* Appends plan p to the records of a layer of `plane` samples while they
  * fit (else marks them incomplete). */
-void mc33_record_plan(layer_records *r, const isosurf_allocator *a, size_t plane,
+void isosurf__mc33_record_plan(layer_records *r, const isosurf_allocator *a, size_t plane,
                       const mc33_plan *p);
 /* After layer k's cells: its complete records into the cache, if they fit. */
-void mc33_keep_records(slow_cache *sc, const layer_records *r, size_t k);
+void isosurf__mc33_keep_records(slow_cache *sc, const layer_records *r, size_t k);
 
 /* The first record of layer k, or NULL where pass 1 did not keep them. */
 static inline const uint8_t *mc33_kept_records(const slow_cache *sc, size_t k)

@@ -3,7 +3,7 @@
  * cubes, from the pieces that mc33_topology.c found.
  *
  * A piece bounded by one cycle is a disk: the cycle is triangulated without
- * diagonals in a cube face (mc_triangulate_polygon), or, where that is
+ * diagonals in a cube face (isosurf__mc_triangulate_polygon), or, where that is
  * impossible, fanned around one interior vertex. A piece bounded by two
  * cycles is a tunnel: a band of triangles zips the two cycles together,
  * again without any chord in a cube face, choosing the shortest band; where
@@ -107,7 +107,7 @@ static void build_disk(const uint8_t *cyc, int m, const double r[8], const doubl
                        mc33_plan *out)
 {
     uint8_t tri[36];
-    int n = mc_triangulate_polygon(cyc, m, tri);
+    int n = isosurf__mc_triangulate_polygon(cyc, m, tri);
     if (n >= 0) {
         for (int q = 0; q < n; q++)
             add_triangle(out, tri[3 * q], tri[3 * q + 1], tri[3 * q + 2]);
@@ -155,7 +155,7 @@ static int band_dp(const int *A, int m, const int *B, int n, int s, const double
     for (int i = 0; i <= m; i++)
         for (int j = 0; j <= n; j++) {
             int a = A[i % m], b = B[((s - j) % n + n) % n];
-            int allowed = !banned[i][j] && (a >= 12 || b >= 12 || !mc_edges_share_face(a, b));
+            int allowed = !banned[i][j] && (a >= 12 || b >= 12 || !isosurf__mc_edges_share_face(a, b));
             double here = allowed ? dist(ref_pos(a, pos, out), ref_pos(b, pos, out), sp)
                                   : INFINITY;
             if (i == 0 && j == 0) {
@@ -286,7 +286,7 @@ static void build_tube(const uint8_t *ca, int m, const uint8_t *cb, int n, const
     build_band(R, m, B, n, pos, sp, out);
 }
 
-void mc33_plan_build(const mc33_topology *t, const double r[8], const double pos[12][3],
+void isosurf__mc33_plan_build(const mc33_topology *t, const double r[8], const double pos[12][3],
                      const double sp[3], mc33_plan *out)
 {
     memset(out, 0, sizeof *out);

@@ -174,7 +174,7 @@ static void sweep_components(unsigned in, unsigned face_join, unsigned diag_link
         label[c] = ((in >> c) & 1) ? find(parent, c & 3) : -1;
 }
 
-void mc33_case_build(unsigned code, mc33_case *out)
+void isosurf__mc33_case_build(unsigned code, mc33_case *out)
 {
     memset(out, 0, sizeof *out);
     for (int axis = 0; axis < 3; axis++)
@@ -214,7 +214,7 @@ void mc33_case_build(unsigned code, mc33_case *out)
     }
 }
 
-unsigned mc33_joins_for(const mc33_case *cs, const double r_in[8], int ties, double r[8])
+unsigned isosurf__mc33_joins_for(const mc33_case *cs, const double r_in[8], int ties, double r[8])
 {
     for (int c = 0; c < 8; c++)
         r[c] = sanitise(r_in[c]);
@@ -227,7 +227,7 @@ unsigned mc33_joins_for(const mc33_case *cs, const double r_in[8], int ties, dou
     return join_in;
 }
 
-unsigned mc33_links_for(const mc33_case *cs, const double r[8], unsigned join_in, int ties)
+unsigned isosurf__mc33_links_for(const mc33_case *cs, const double r[8], unsigned join_in, int ties)
 {
     double neg[8];
     for (int c = 0; c < 8; c++)
@@ -239,25 +239,25 @@ unsigned mc33_links_for(const mc33_case *cs, const double r[8], unsigned join_in
     return in_links << 6 | out_links << 8;
 }
 
-unsigned mc33_decisions(const double r_in[8], unsigned code, int ties)
+unsigned isosurf__mc33_decisions(const double r_in[8], unsigned code, int ties)
 {
     mc33_case cs;
     double r[8];
-    mc33_case_build(code, &cs);
-    unsigned join_in = mc33_joins_for(&cs, r_in, ties, r);
-    return join_in | mc33_links_for(&cs, r, join_in, ties);
+    isosurf__mc33_case_build(code, &cs);
+    unsigned join_in = isosurf__mc33_joins_for(&cs, r_in, ties, r);
+    return join_in | isosurf__mc33_links_for(&cs, r, join_in, ties);
 }
 
 /* The cap's decision (cap.c) is the surface's: the same face rule. */
-int mc33_face_joins(const double r_in[8], unsigned code, int axis, int side, int ties)
+int isosurf__mc33_face_joins(const double r_in[8], unsigned code, int axis, int side, int ties)
 {
     mc33_case cs;
     double r[8];
-    mc33_case_build(code, &cs);
-    return (int)((mc33_joins_for(&cs, r_in, ties, r) >> (2 * axis + side)) & 1u);
+    isosurf__mc33_case_build(code, &cs);
+    return (int)((isosurf__mc33_joins_for(&cs, r_in, ties, r) >> (2 * axis + side)) & 1u);
 }
 
-void mc33_topology_from_decisions(unsigned code, unsigned decisions, mc33_topology *t)
+void isosurf__mc33_topology_from_decisions(unsigned code, unsigned decisions, mc33_topology *t)
 {
     memset(t, 0, sizeof *t);
     unsigned join_in = decisions & 63u, amb = 0;
@@ -267,7 +267,7 @@ void mc33_topology_from_decisions(unsigned code, unsigned decisions, mc33_topolo
                 amb |= 1u << (2 * axis + side);
     t->code = code;
     t->face_join = join_in;
-    mc_trace_cycles(code, join_in, &t->cycles);
+    isosurf__mc_trace_cycles(code, join_in, &t->cycles);
     int ncycles = t->cycles.count;
 
     for (int c = 0; c < ncycles; c++)
@@ -300,18 +300,18 @@ void mc33_topology_from_decisions(unsigned code, unsigned decisions, mc33_topolo
     }
 }
 
-void mc33_topology_compute(const double r[8], unsigned code, int ties, mc33_topology *t)
+void isosurf__mc33_topology_compute(const double r[8], unsigned code, int ties, mc33_topology *t)
 {
-    mc33_topology_from_decisions(code, mc33_decisions(r, code, ties), t);
+    isosurf__mc33_topology_from_decisions(code, isosurf__mc33_decisions(r, code, ties), t);
 }
 
-int mc33_case_is_simple(unsigned code)
+int isosurf__mc33_case_is_simple(unsigned code)
 {
     for (int axis = 0; axis < 3; axis++)
         for (int side = 0; side < 2; side++)
             if (mc_face_is_ambiguous(code, axis, side))
                 return 0;
     mc_cycles cyc;
-    mc_case_cycles(code, &cyc);
+    isosurf__mc_case_cycles(code, &cyc);
     return cyc.count <= 1;
 }

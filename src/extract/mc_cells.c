@@ -7,7 +7,7 @@
 
 #include <string.h>
 
-void mc_cells_build(mc_cells *cells, const mc_table *table, size_t nx, int topological)
+void isosurf__mc_cells_build(mc_cells *cells, const mc_table *table, size_t nx, int topological)
 {
     memset(cells, 0, sizeof *cells);
     ptrdiff_t row = (ptrdiff_t)(MC_ID_STRIDE * nx), next = MC_ID_STRIDE;
@@ -34,7 +34,7 @@ void mc_cells_build(mc_cells *cells, const mc_table *table, size_t nx, int topol
         if (n > MC_CELL_IDS)
             n = MC_CELL_IDS; /* cannot happen: tests/test_mc_table.c checks the bound */
         /* mc33: a case the table is not right for reads as no triangles */
-        if (topological && !mc33_case_is_simple(code))
+        if (topological && !isosurf__mc33_case_is_simple(code))
             n = 0;
         cells->triangle_count[pc] = (uint8_t)(n / 3);
         unsigned crossed = 0;

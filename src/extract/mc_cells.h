@@ -39,7 +39,7 @@ typedef struct mc_cell_ids {
 
 typedef struct mc_cells {
     /* By pair-order code. For mc33 the cases the table is not right for
-     * (mc33_case_is_simple, mc33.h) have no triangles here and in ids: an
+     * (isosurf__mc33_case_is_simple, mc33.h) have no triangles here and in ids: an
      * active cell always has some, so 0 sends it to the slow path. */
     uint8_t triangle_count[256];
     uint8_t edge_count[256];     /* crossed edges, by pair-order code */
@@ -58,17 +58,17 @@ static inline unsigned mc_pair_order(unsigned code)
 }
 
 /* pairs_bmi2.c: the pair rows of a plane of bit rows (bit_rows.h), rows
- * 0 .. ny - 2, with pdep, where mc_cpu_has_fast_pdep says it pays (never
+ * 0 .. ny - 2, with pdep, where isosurf__mc_cpu_has_fast_pdep says it pays (never
  * off x86-64 with GCC or clang). */
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define ISOSURF_HAVE_PAIR_ROWS 1
 #else
 #define ISOSURF_HAVE_PAIR_ROWS 0
 #endif
-int mc_cpu_has_fast_pdep(void);
+int isosurf__mc_cpu_has_fast_pdep(void);
 /* kind: the plane's row kinds (ROW_* of mc.h: a pair row of two
  * ROW_OUTSIDE rows is set to 0 without pdep), or NULL. */
-void mc_pair_plane_bmi2(const uint64_t *plane, const uint8_t *kind, size_t nx, size_t ny,
+void isosurf__mc_pair_plane_bmi2(const uint64_t *plane, const uint8_t *kind, size_t nx, size_t ny,
                         uint64_t *pairs);
 
 /* emit_avx512.c: the triangles of the cells of `act` (a word of a cell
@@ -77,14 +77,14 @@ void mc_pair_plane_bmi2(const uint64_t *plane, const uint8_t *kind, size_t nx, s
  * the word's first sample in the id block (16 ids readable past any
  * sample of row j + 1), `row` the id block's row stride, `end` the end of
  * the layer's triangles (nothing is written past it). Returns the cells
- * left: none, or a slow one first. Only where mc_cpu_has_avx512 says so. */
-int mc_cpu_has_avx512(void);
-uint64_t mc_emit_word_avx512(const mc_cells *cells, int parity, const uint32_t *ids, size_t row,
+ * left: none, or a slow one first. Only where isosurf__mc_cpu_has_avx512 says so. */
+int isosurf__mc_cpu_has_avx512(void);
+uint64_t isosurf__mc_emit_word_avx512(const mc_cells *cells, int parity, const uint32_t *ids, size_t row,
                              const uint8_t *pw0, const uint8_t *pw1, uint64_t act,
                              uint32_t **out, const uint32_t *end);
 
 /* Fills `cells` from the table for rows of nx samples; `topological`: with
  * mc33's slow cases at 0 triangles. */
-void mc_cells_build(mc_cells *cells, const mc_table *table, size_t nx, int topological);
+void isosurf__mc_cells_build(mc_cells *cells, const mc_table *table, size_t nx, int topological);
 
 #endif /* ISOSURF_MC_CELLS_H */

@@ -82,8 +82,8 @@ static ISOSURF_ALWAYS_INLINE void number_plane_edges(const mc_ctx *c, edge_list 
     edge_list_flush(c, l, axis, k, mesh);
 }
 
-/* mc_plane_edge_ids (mc_edges.h). */
-ISOSURF_HOT void mc_plane_edge_ids(const mc_ctx *c, const uint64_t *m, const uint8_t *kind,
+/* isosurf__mc_plane_edge_ids (mc_edges.h). */
+ISOSURF_HOT void isosurf__mc_plane_edge_ids(const mc_ctx *c, const uint64_t *m, const uint8_t *kind,
                                    edge_list pending[2], size_t k, uint32_t *xid, uint32_t *yid,
                                    size_t first, int write, isosurf_mesh *mesh)
 {
@@ -125,8 +125,8 @@ static ISOSURF_ALWAYS_INLINE void number_layer_z(const mc_ctx *c, edge_list *out
     edge_list_flush(c, out, 2, k, mesh);
 }
 
-/* mc_layer_edge_ids (mc_edges.h). */
-ISOSURF_HOT void mc_layer_edge_ids(const mc_ctx *c, const uint64_t *m0, const uint64_t *m1,
+/* isosurf__mc_layer_edge_ids (mc_edges.h). */
+ISOSURF_HOT void isosurf__mc_layer_edge_ids(const mc_ctx *c, const uint64_t *m0, const uint64_t *m1,
                                    const uint8_t *k0, const uint8_t *k1, edge_list *out, size_t k,
                                    uint32_t *zid, size_t first, isosurf_mesh *mesh)
 {

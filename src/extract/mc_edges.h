@@ -21,14 +21,14 @@ typedef struct edge_list {
  * and writes their vertices if `write`. The id of sample (i, j)'s edges
  * goes to xid / yid[MC_ID_STRIDE * (j * nx + i)]; pending[0] and [1] are
  * the x and y edges' lists. */
-void mc_plane_edge_ids(const mc_ctx *c, const uint64_t *m, const uint8_t *kind,
+void isosurf__mc_plane_edge_ids(const mc_ctx *c, const uint64_t *m, const uint8_t *kind,
                        edge_list pending[2], size_t k, uint32_t *xid, uint32_t *yid,
                        size_t first, int write, isosurf_mesh *mesh);
 
 /* The z edges of layer k (samples that differ between planes k and k + 1,
  * masks m0, m1 with row kinds k0, k1) from `first` on in raster order:
  * their vertices, and their ids into zid[MC_ID_STRIDE * (j * nx + i)]. */
-void mc_layer_edge_ids(const mc_ctx *c, const uint64_t *m0, const uint64_t *m1,
+void isosurf__mc_layer_edge_ids(const mc_ctx *c, const uint64_t *m0, const uint64_t *m1,
                        const uint8_t *k0, const uint8_t *k1, edge_list *out, size_t k,
                        uint32_t *zid, size_t first, isosurf_mesh *mesh);
 

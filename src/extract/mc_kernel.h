@@ -82,7 +82,7 @@ static void KNAME(mask_bits_indexed)(const mc_ctx *c, size_t j, size_t k, const 
     const ptrdiff_t s0 = c->stride[0];
     int band = c->band_class ? volume_index_band_of(c->index, c->band_class, j, k) : BLOCK_MIXED;
     if (band == BAND_DENSE && s0 == (ptrdiff_t)sizeof(SAMPLE_T) && c->avx2 &&
-        mc_mask_run_avx2(c, row, nx, words)) { /* mostly mixed: the row in one go */
+        isosurf__mc_mask_run_avx2(c, row, nx, words)) { /* mostly mixed: the row in one go */
         for (size_t w = nw; w < rw; w++)
             words[w] = 0;
         return;
@@ -103,7 +103,7 @@ static void KNAME(mask_bits_indexed)(const mc_ctx *c, size_t j, size_t k, const 
             end++;
         size_t i = 64 * w, n = (end * 64 < nx ? end * 64 : nx) - i;
         const char *p = row + (ptrdiff_t)i * s0;
-        if (!(s0 == (ptrdiff_t)sizeof(SAMPLE_T) && c->avx2 && mc_mask_run_avx2(c, p, n, words + w))) {
+        if (!(s0 == (ptrdiff_t)sizeof(SAMPLE_T) && c->avx2 && isosurf__mc_mask_run_avx2(c, p, n, words + w))) {
             KNAME(mask_span)(c, p, s0, n, bytes);
             memset(bytes + n, 0, 8);
             bit_row_pack(bytes, n, words + w, end - w);
@@ -145,7 +145,7 @@ ISOSURF_HOT static void KNAME(mask_bits)(const mc_ctx *c, size_t k, size_t j0, s
     size_t nx = c->nx, rw = bit_row_words(nx);
     const char *plane = c->base + (ptrdiff_t)k * c->stride[2];
     if (!c->index && c->avx2 && c->stride[0] == (ptrdiff_t)sizeof(SAMPLE_T) &&
-        mc_mask_rows_avx2(c, plane + (ptrdiff_t)j0 * c->stride[1], c->stride[1], j1 - j0, nx,
+        isosurf__mc_mask_rows_avx2(c, plane + (ptrdiff_t)j0 * c->stride[1], c->stride[1], j1 - j0, nx,
                           bits + j0 * rw, rw))
         return;
     memset(bytes + nx, 0, 8); /* the pad of the last group */
@@ -381,7 +381,7 @@ ISOSURF_HOT static void KNAME(edge_vertices)(const mc_ctx *c, int axis, size_t k
         case 4: KNAME(edge_batch_load)(c, 2u, 1, k, iq, jq, m, &b); break;
         default: KNAME(edge_batch_load)(c, 4u, 1, k, iq, jq, m, &b); break;
         }
-        mc_edge_batch_write(c, axis, k, iq, jq, first + q, m, &b, mesh);
+        isosurf__mc_edge_batch_write(c, axis, k, iq, jq, first + q, m, &b, mesh);
     }
 }
 

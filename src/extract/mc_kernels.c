@@ -47,7 +47,7 @@
 #define KNAME(x) x##_f64
 #include "mc_kernel.h"
 
-const mc_kernel mc_kernels[ISOSURF_DTYPE_COUNT] = {
+const mc_kernel isosurf__mc_kernels[ISOSURF_DTYPE_COUNT] = {
     [ISOSURF_U8] = {mask_plane_u8, mask_bits_u8,
                     edge_vertices_u8, cell_values_u8, gradient_u8, vertex_dir_u8},
     [ISOSURF_I8] = {mask_plane_i8, mask_bits_i8,
@@ -109,7 +109,7 @@ static double double_threshold(double level, int low, int strict)
     return nextafter(level, low ? -INFINITY : INFINITY);
 }
 
-int mc_set_threshold(mc_ctx *ctx, isosurf_dtype dtype, double raw_level, int low, int strict)
+int isosurf__mc_set_threshold(mc_ctx *ctx, isosurf_dtype dtype, double raw_level, int low, int strict)
 {
     double t = 0;
     ctx->flip = low;

@@ -21,7 +21,7 @@
  * counter-clockwise seen from the outside (f < level) side.
  *
  * Triangulation: each cycle is split into triangles without any diagonal that
- * lies in a cube face (see mc_triangulate_polygon()), so no triangle edge can coincide
+ * lies in a cube face (see isosurf__mc_triangulate_polygon()), so no triangle edge can coincide
  * with one of the neighbouring cell.
  */
 #include "mc_table.h"
@@ -31,7 +31,7 @@
 /* Corner coordinate along axis a. */
 static int corner_bit(int corner, int axis) { return (corner >> axis) & 1; }
 
-int mc_edge_between(int ca, int cb)
+int isosurf__mc_edge_between(int ca, int cb)
 {
     int diff = ca ^ cb, axis = diff == 1 ? 0 : diff == 2 ? 1 : 2;
     int low = ca & cb, r = 0, n = 0;
@@ -43,7 +43,7 @@ int mc_edge_between(int ca, int cb)
     return 4 * axis + r;
 }
 
-void mc_trace_cycles(unsigned code, unsigned join, mc_cycles *out)
+void isosurf__mc_trace_cycles(unsigned code, unsigned join, mc_cycles *out)
 {
     int next[12];
     for (int e = 0; e < 12; e++)
@@ -62,18 +62,18 @@ void mc_trace_cycles(unsigned code, unsigned join, mc_cycles *out)
                      * leaving edge */
                     if (prev_in || !cur_in)
                         continue;
-                    int enter = mc_edge_between(prev, cur);
+                    int enter = isosurf__mc_edge_between(prev, cur);
                     int t = s;
                     while ((code >> q[(t + 1) % 4]) & 1)
                         t = (t + 1) % 4;
-                    next[enter] = mc_edge_between(q[t], q[(t + 1) % 4]);
+                    next[enter] = isosurf__mc_edge_between(q[t], q[(t + 1) % 4]);
                 } else {
                     /* an outside corner s is cut off instead: the edge that
                      * enters the inside after it leads to the one that left
                      * the inside before it */
                     if (!prev_in || cur_in)
                         continue;
-                    next[mc_edge_between(cur, q[(s + 1) % 4])] = mc_edge_between(prev, cur);
+                    next[isosurf__mc_edge_between(cur, q[(s + 1) % 4])] = isosurf__mc_edge_between(prev, cur);
                 }
             }
         }
@@ -96,10 +96,10 @@ void mc_trace_cycles(unsigned code, unsigned join, mc_cycles *out)
     }
 }
 
-void mc_case_cycles(unsigned code, mc_cycles *out) { mc_trace_cycles(code, 0, out); }
+void isosurf__mc_case_cycles(unsigned code, mc_cycles *out) { isosurf__mc_trace_cycles(code, 0, out); }
 
 /* Do edges a and b lie on a common cube face? */
-int mc_edges_share_face(int a, int b)
+int isosurf__mc_edges_share_face(int a, int b)
 {
     int a0, a1, b0, b1;
     mc_edge_corners(a, &a0, &a1);
@@ -120,7 +120,7 @@ int mc_edges_share_face(int a, int b)
  * vertices i..j (a sub-chain closed by the chord i-j) can be triangulated;
  * apex[i][j] records the choice. Polygons have at most 12 vertices.
  */
-int mc_triangulate_polygon(const uint8_t *p, int m, uint8_t *out)
+int isosurf__mc_triangulate_polygon(const uint8_t *p, int m, uint8_t *out)
 {
     int ok[12][12] = {{0}}, apex[12][12] = {{0}};
     for (int i = 0; i + 1 < m; i++)
@@ -129,7 +129,7 @@ int mc_triangulate_polygon(const uint8_t *p, int m, uint8_t *out)
         for (int i = 0; i + len < m; i++) {
             int j = i + len;
             /* the chord i-j is a diagonal unless it closes the polygon */
-            if (!(i == 0 && j == m - 1) && mc_edges_share_face(p[i], p[j]))
+            if (!(i == 0 && j == m - 1) && isosurf__mc_edges_share_face(p[i], p[j]))
                 continue;
             for (int k = i + 1; k < j && !ok[i][j]; k++) {
                 if (ok[i][k] && ok[k][j]) {
@@ -162,18 +162,18 @@ int mc_triangulate_polygon(const uint8_t *p, int m, uint8_t *out)
     return n;
 }
 
-void mc_table_build(mc_table *table)
+void isosurf__mc_table_build(mc_table *table)
 {
     memset(table, 0, sizeof *table);
     for (unsigned code = 0; code < 256; code++) {
         mc_cycles cyc;
-        mc_case_cycles(code, &cyc);
+        isosurf__mc_case_cycles(code, &cyc);
         int n = 0;
         uint16_t crossed = 0;
         for (int c = 0; c < cyc.count; c++) {
             for (int i = 0; i < cyc.length[c]; i++)
                 crossed |= (uint16_t)(1u << cyc.edges[c][i]);
-            int got = mc_triangulate_polygon(cyc.edges[c], cyc.length[c], table->triangles[code] + 3 * n);
+            int got = isosurf__mc_triangulate_polygon(cyc.edges[c], cyc.length[c], table->triangles[code] + 3 * n);
             n += got > 0 ? got : 0; /* got < 0 cannot happen: tests check every case */
         }
         table->triangle_count[code] = (uint8_t)n;

@@ -60,7 +60,7 @@ static inline void mc_face_corners(int axis, int side, int out[4])
 }
 
 /* The edge joining two corners that differ in exactly one coordinate. */
-int mc_edge_between(int ca, int cb);
+int isosurf__mc_edge_between(int ca, int cb);
 
 /* Does face (axis, side) have two diagonal corners inside, two outside? */
 static inline int mc_face_is_ambiguous(unsigned code, int axis, int side)
@@ -74,20 +74,20 @@ static inline int mc_face_is_ambiguous(unsigned code, int axis, int side)
 /* Traces the polygons of case `code`. On an ambiguous face f whose bit is
  * set in `join` the inside corners are joined (its outside corners cut off);
  * elsewhere the inside corners are cut off, the rule of the mc table. */
-void mc_trace_cycles(unsigned code, unsigned join, mc_cycles *out);
-/* mc_trace_cycles with no joins: the polygons of the mc table. */
-void mc_case_cycles(unsigned code, mc_cycles *out);
+void isosurf__mc_trace_cycles(unsigned code, unsigned join, mc_cycles *out);
+/* isosurf__mc_trace_cycles with no joins: the polygons of the mc table. */
+void isosurf__mc_case_cycles(unsigned code, mc_cycles *out);
 
 /* Do edges a and b lie on a common cube face? */
-int mc_edges_share_face(int a, int b);
+int isosurf__mc_edges_share_face(int a, int b);
 
 /* Triangulates the polygon p[0..m-1] (edge numbers, m <= 12) without any
  * diagonal joining two edges of one cube face, keeping the polygon's
  * winding. Writes 3 * (m - 2) edge numbers and returns m - 2, or returns -1
  * if no such triangulation exists. */
-int mc_triangulate_polygon(const uint8_t *p, int m, uint8_t *out);
+int isosurf__mc_triangulate_polygon(const uint8_t *p, int m, uint8_t *out);
 
 /* Fills the whole table (256 cases); takes a few microseconds. */
-void mc_table_build(mc_table *table);
+void isosurf__mc_table_build(mc_table *table);
 
 #endif /* ISOSURF_MC_TABLE_H */

@@ -88,7 +88,7 @@ ISOSURF_HOT static void edge_batch_write(const mc_ctx *c, int axis, size_t k, co
 
 /* The clones are static and called from here: clang does not resolve a call
  * from another file to a function with target_clones (fuzz/ builds with it). */
-void mc_edge_batch_write(const mc_ctx *c, int axis, size_t k, const uint32_t *is,
+void isosurf__mc_edge_batch_write(const mc_ctx *c, int axis, size_t k, const uint32_t *is,
                          const uint32_t *js, size_t first, size_t n, const mc_edge_batch *b,
                          isosurf_mesh *mesh)
 {

@@ -10,17 +10,17 @@
 
 /* What the dispatcher hands a method: the resolved options, and for
  * isosurf_extract_estimate_memory a request to stop after the count pass
- * (slab_run fills `estimate` and leaves the mesh unallocated). Methods read
- * call->options and pass the call on to slab_run. */
+ * (isosurf__slab_run fills `estimate` and leaves the mesh unallocated). Methods read
+ * call->options and pass the call on to isosurf__slab_run. */
 typedef struct extract_call {
     isosurf_extract_options options;
     isosurf_extract_estimate *estimate;
     int portable_cells; /* tests only: mc's cell loop without CPU-specific code */
     int fresh_plans;    /* tests only: mc33 works out its slow cells again in pass 2 */
     int scalar_emit;    /* tests only: pair rows, but not emit_avx512.c */
-    /* The caller's stream where slab_run calls it as slabs finish (the
+    /* The caller's stream where isosurf__slab_run calls it as slabs finish (the
      * methods whose meshes are final there, extract.c's method table), else
-     * NULL and the dispatcher calls it on the finished mesh. slab_run sets
+     * NULL and the dispatcher calls it on the finished mesh. isosurf__slab_run sets
      * *stream_begun once it has called begin. */
     const isosurf_extract_stream *slab_stream;
     int *stream_begun;
@@ -30,11 +30,11 @@ typedef struct extract_call {
     isosurf_status name(const isosurf_volume *v, double level, const extract_call *call,          \
                         isosurf_mesh *out, isosurf_error *err)
 
-ISOSURF_METHOD_FN(isosurf_extract_mc);   /* mc.c */
-ISOSURF_METHOD_FN(isosurf_extract_mc33); /* mc.c with mc33_cells.c, mc33_topology.c, mc33_plan.c */
-ISOSURF_METHOD_FN(isosurf_extract_sn);   /* surface_nets.c on dual_grid.c */
-ISOSURF_METHOD_FN(isosurf_extract_mt);   /* marching_tetrahedra.c */
-ISOSURF_METHOD_FN(isosurf_extract_dc);   /* dual_contouring.c with qef.c, on dual_grid.c */
-ISOSURF_METHOD_FN(isosurf_extract_mdc);  /* dual_contouring.c (manifold) */
+ISOSURF_METHOD_FN(isosurf__extract_mc);   /* mc.c */
+ISOSURF_METHOD_FN(isosurf__extract_mc33); /* mc.c with mc33_cells.c, mc33_topology.c, mc33_plan.c */
+ISOSURF_METHOD_FN(isosurf__extract_sn);   /* surface_nets.c on dual_grid.c */
+ISOSURF_METHOD_FN(isosurf__extract_mt);   /* marching_tetrahedra.c */
+ISOSURF_METHOD_FN(isosurf__extract_dc);   /* dual_contouring.c with qef.c, on dual_grid.c */
+ISOSURF_METHOD_FN(isosurf__extract_mdc);  /* dual_contouring.c (manifold) */
 
 #endif /* ISOSURF_METHODS_H */

@@ -2,7 +2,7 @@
  * pairs_bmi2.c - a plane's pair rows (bit_rows.h) with BMI2's pdep: each
  * 32 bits of a row deposited on the even or odd bits of a word, four pdeps
  * per 64 samples of a row pair. Chosen at run time where pdep is fast
- * (mc_cpu_has_fast_pdep): Intel since Haswell and AMD since Zen 3; AMD
+ * (isosurf__mc_cpu_has_fast_pdep): Intel since Haswell and AMD since Zen 3; AMD
  * before that (and Hygon) runs it in microcode, tens of cycles each, and
  * keeps the per-cell codes. Elsewhere (other compilers and targets) there
  * are no pair rows.
@@ -17,7 +17,7 @@
 #include <immintrin.h>
 #include <string.h>
 
-int mc_cpu_has_fast_pdep(void)
+int isosurf__mc_cpu_has_fast_pdep(void)
 {
     unsigned a, b, c, d;
     if (!__get_cpuid(0, &a, &b, &c, &d) || a < 7)
@@ -40,7 +40,7 @@ int mc_cpu_has_fast_pdep(void)
     return (b >> 8) & 1u; /* BMI2 */
 }
 
-__attribute__((target("bmi2"))) void mc_pair_plane_bmi2(const uint64_t *plane,
+__attribute__((target("bmi2"))) void isosurf__mc_pair_plane_bmi2(const uint64_t *plane,
                                                         const uint8_t *kind, size_t nx,
                                                         size_t ny, uint64_t *pairs)
 {
@@ -63,12 +63,12 @@ __attribute__((target("bmi2"))) void mc_pair_plane_bmi2(const uint64_t *plane,
 
 #else
 
-int mc_cpu_has_fast_pdep(void)
+int isosurf__mc_cpu_has_fast_pdep(void)
 {
     return 0;
 }
 
-void mc_pair_plane_bmi2(const uint64_t *plane, const uint8_t *kind, size_t nx, size_t ny,
+void isosurf__mc_pair_plane_bmi2(const uint64_t *plane, const uint8_t *kind, size_t nx, size_t ny,
                         uint64_t *pairs)
 {
     (void)kind;

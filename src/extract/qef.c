@@ -17,9 +17,9 @@
 #include <math.h>
 #include <string.h>
 
-void qef_init(qef *q) { memset(q, 0, sizeof *q); }
+void isosurf__qef_init(qef *q) { memset(q, 0, sizeof *q); }
 
-void qef_add(qef *q, const double p[3], const double n[3])
+void isosurf__qef_add(qef *q, const double p[3], const double n[3])
 {
     for (int a = 0; a < 3; a++)
         q->mass[a] += p[a];
@@ -46,7 +46,7 @@ static void ata_times(const double s[6], const double x[3], double y[3])
     y[2] = s[2] * x[0] + s[4] * x[1] + s[5] * x[2];
 }
 
-void qef_merge(qef *q, const qef *r, const double t[3])
+void isosurf__qef_merge(qef *q, const qef *r, const double t[3])
 {
     double st[3];
     ata_times(r->ata, t, st);
@@ -61,7 +61,7 @@ void qef_merge(qef *q, const qef *r, const double t[3])
     q->points += r->points;
 }
 
-double qef_error(const qef *q, const double x[3])
+double isosurf__qef_error(const qef *q, const double x[3])
 {
     double sx[3];
     ata_times(q->ata, x, sx);
@@ -70,7 +70,7 @@ double qef_error(const qef *q, const double x[3])
     return e > 0 ? e : 0.0; /* rounding can take a zero residual below 0 */
 }
 
-void qef_eigen_sym3(const double ata[6], double w[3], double v[3][3])
+void isosurf__qef_eigen_sym3(const double ata[6], double w[3], double v[3][3])
 {
     double m[3][3] = {{ata[0], ata[1], ata[2]}, {ata[1], ata[3], ata[4]}, {ata[2], ata[4], ata[5]}};
     for (int r = 0; r < 3; r++)
@@ -111,7 +111,7 @@ void qef_eigen_sym3(const double ata[6], double w[3], double v[3][3])
         w[a] = m[a][a];
 }
 
-int qef_solve(const qef *q, double threshold, double x[3])
+int isosurf__qef_solve(const qef *q, double threshold, double x[3])
 {
     double m[3];
     for (int a = 0; a < 3; a++)
@@ -122,7 +122,7 @@ int qef_solve(const qef *q, double threshold, double x[3])
                    q->atb[1] - (s[1] * m[0] + s[3] * m[1] + s[4] * m[2]),
                    q->atb[2] - (s[2] * m[0] + s[4] * m[1] + s[5] * m[2])};
     double w[3], v[3][3];
-    qef_eigen_sym3(q->ata, w, v);
+    isosurf__qef_eigen_sym3(q->ata, w, v);
     double wmax = fmax(fmax(w[0], w[1]), w[2]);
     double cut = threshold * threshold * wmax;
     int rank = 0;

@@ -17,16 +17,16 @@ static size_t serial_slab_size(size_t layers)
 }
 
 /*
- * slab_plan (slab.h). With several threads the slabs are "guided": each
+ * isosurf__slab_plan (slab.h). With several threads the slabs are "guided": each
  * takes 1/(2T) of the work still left, but at least 1/(16T) of the whole
  * and two layers, so the slabs handed out last are small. Handed out in
  * order to whichever thread is free (run_pass), they let threads that run
  * at different speeds, or layers that cost different amounts, finish
  * together, where equal slabs leave one thread waiting for another's last
- * slab (bench/NOTES-extract.md). The split does not
+ * slab (bench/README.md). The split does not
  * change the output (slab.h).
  */
-size_t slab_plan(const double *weight, size_t layers, int threads, double max_share,
+size_t isosurf__slab_plan(const double *weight, size_t layers, int threads, double max_share,
                  size_t *bounds)
 {
     size_t n = 0;
@@ -105,7 +105,7 @@ static int progress_step(progress_state *p, size_t n)
 typedef struct pass_args {
     const slab_method *method;
     void *ctx;
-    const size_t *bounds; /* slab_plan */
+    const size_t *bounds; /* isosurf__slab_plan */
     size_t slabs;
     int threads;
     const isosurf_allocator *alloc;
@@ -197,47 +197,47 @@ static isosurf_status over_limit(isosurf_error *err, size_t need, size_t limit, 
 {
     char a[32], b[32], c[32];
     if (mesh == 0)
-        return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+        return isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                             "extract: the working memory alone needs %s, more than the memory "
                             "limit of %s",
                             isosurf_format_bytes(need, a), isosurf_format_bytes(limit, b));
-    return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+    return isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                         "extract: the mesh of %zu vertices and %zu triangles needs %s (%s with "
                         "working memory), more than the memory limit of %s",
                         vertices, triangles, isosurf_format_bytes(mesh, c),
                         isosurf_format_bytes(need, a), isosurf_format_bytes(limit, b));
 }
 
-isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t plane,
+isosurf_status isosurf__slab_run(const slab_method *m, void *ctx, size_t layers, size_t plane,
                         int with_normals, const extract_call *call, isosurf_mesh *out,
                         isosurf_error *err)
 {
     const isosurf_extract_options *options = &call->options;
-    isosurf_allocator alloc = isosurf_allocator_resolve(options->allocator);
+    isosurf_allocator alloc = isosurf__allocator_resolve(options->allocator);
     int threads = isosurf_thread_count(options->threads);
-    size_t *bounds = isosurf_alloc(&alloc, (layers + 1) * sizeof *bounds);
+    size_t *bounds = isosurf__alloc(&alloc, (layers + 1) * sizeof *bounds);
     if (!bounds)
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
                             layers);
-    size_t slabs = slab_plan(NULL, layers, threads, 0, bounds);
+    size_t slabs = isosurf__slab_plan(NULL, layers, threads, 0, bounds);
     if ((size_t)threads > slabs)
         threads = (int)(slabs ? slabs : 1);
     isosurf_extract_estimate *estimate = call->estimate;
     size_t limit = estimate ? 0 : options->max_memory;
     size_t work0 = work_bytes(m, ctx, options, layers, plane, threads, 0, 0);
     if (limit && work0 > limit) {
-        isosurf_free(&alloc, bounds);
+        isosurf__free(&alloc, bounds);
         return over_limit(err, work0, limit, 0, 0, 0);
     }
 
     isosurf_status st = ISOSURF_OK;
-    slab_counts *counts = isosurf_calloc(&alloc, layers + 1, sizeof *counts);
-    size_t *voff = isosurf_calloc(&alloc, layers + 1, sizeof *voff);
-    size_t *toff = isosurf_calloc(&alloc, layers + 1, sizeof *toff);
-    double *weight = isosurf_alloc(&alloc, (layers + 1) * sizeof *weight);
+    slab_counts *counts = isosurf__calloc(&alloc, layers + 1, sizeof *counts);
+    size_t *voff = isosurf__calloc(&alloc, layers + 1, sizeof *voff);
+    size_t *toff = isosurf__calloc(&alloc, layers + 1, sizeof *toff);
+    double *weight = isosurf__alloc(&alloc, (layers + 1) * sizeof *weight);
     progress_state prog = {options->progress, options->progress_user, 2 * layers, 0, 0};
     if (!counts || !voff || !toff || !weight) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
                           layers);
         goto done;
     }
@@ -254,11 +254,11 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
                       .vertex_offset = voff,
                       .triangle_offset = toff};
     if (run_pass(&pass)) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate thread scratch");
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate thread scratch");
         goto done;
     }
     if (prog.cancelled) {
-        st = isosurf_fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled");
+        st = isosurf__fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled");
         goto done;
     }
 
@@ -278,7 +278,7 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
         goto done;
     }
     if (voff[layers] > UINT32_MAX) {
-        st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+        st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                           "extract: the mesh would have %zu vertices, more than the 2^32-1 that "
                           "32-bit indices address",
                           voff[layers]);
@@ -299,7 +299,7 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
             if (stream->abandon)
                 stream->abandon(stream->user);
             isosurf_mesh_free(out);
-            st = isosurf_fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled by the stream");
+            st = isosurf__fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled by the stream");
             goto done;
         }
     }
@@ -311,7 +311,7 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
         weight[k] = (double)counts[k].vertices + (double)counts[k].triangles + (double)plane / 64;
     /* A stream writes a slab's part once it and those before it are done:
      * slabs of at most 1/(8T) of the work let it start sooner. */
-    pass.slabs = slab_plan(weight, layers, threads, stream ? 1.0 / (8.0 * threads) : 0, bounds);
+    pass.slabs = isosurf__slab_plan(weight, layers, threads, stream ? 1.0 / (8.0 * threads) : 0, bounds);
     pass.out = out;
     pass.stream = stream && stream->ready ? stream : NULL;
     int failed = run_pass(&pass);
@@ -319,16 +319,16 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
         if (stream && stream->abandon)
             stream->abandon(stream->user);
         isosurf_mesh_free(out);
-        st = failed ? isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+        st = failed ? isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                                    "extract: cannot allocate thread scratch")
-                    : isosurf_fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled");
+                    : isosurf__fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled");
     }
 
 done:
-    isosurf_free(&alloc, bounds);
-    isosurf_free(&alloc, weight);
-    isosurf_free(&alloc, counts);
-    isosurf_free(&alloc, voff);
-    isosurf_free(&alloc, toff);
+    isosurf__free(&alloc, bounds);
+    isosurf__free(&alloc, weight);
+    isosurf__free(&alloc, counts);
+    isosurf__free(&alloc, voff);
+    isosurf__free(&alloc, toff);
     return st;
 }

@@ -35,7 +35,7 @@ typedef struct slab_method {
      * the whole run (mc33's kept plans) or allocates after the mesh is built
      * (NULL: none). */
     size_t scratch_per_plane_sample;
-    size_t ctx_size; /* the method's context, allocated before slab_run */
+    size_t ctx_size; /* the method's context, allocated before isosurf__slab_run */
     size_t (*after_bytes)(const void *ctx, const isosurf_extract_options *options,
                           size_t vertices, size_t triangles);
     /* The exact scratch of one thread, where the method knows it (NULL: the
@@ -51,7 +51,7 @@ typedef struct slab_method {
  * work left but at least 1/(16T) of the whole and two layers (slab.c says
  * why). max_share > 0 caps a slab at that share of the whole (of the
  * layers with one thread, but at least 4); 0: no cap. */
-size_t slab_plan(const double *weight, size_t layers, int threads, double max_share,
+size_t isosurf__slab_plan(const double *weight, size_t layers, int threads, double max_share,
                  size_t *bounds);
 
 /* Runs both passes over `layers` layers and returns the mesh in `out`.
@@ -59,7 +59,7 @@ size_t slab_plan(const double *weight, size_t layers, int threads, double max_sh
  * the estimate; otherwise it enforces call->options.max_memory before each
  * pass's allocations and tells call->slab_stream of each finished slab.
  * `plane` is the number of samples in one z-plane. */
-isosurf_status slab_run(const slab_method *method, void *ctx, size_t layers, size_t plane,
+isosurf_status isosurf__slab_run(const slab_method *method, void *ctx, size_t layers, size_t plane,
                         int with_normals, const extract_call *call, isosurf_mesh *out,
                         isosurf_error *err);
 

@@ -132,16 +132,16 @@ static isosurf_status sn_relax(const dual_ctx *c, unsigned iterations, int threa
         return ISOSURF_OK;
     ISOSURF_ASSERT(m->triangle_count % 2 == 0);
     size_t nx = c->mc.nx, cx = nx - 1, cy = c->mc.ny - 1, plane = nx * c->mc.ny;
-    size_t *cell = isosurf_alloc(alloc, nv * sizeof *cell);
-    size_t *off = isosurf_calloc(alloc, nv + 1, sizeof *off);
-    uint32_t *adj = isosurf_alloc(alloc, 8 * quads * sizeof *adj);
-    size_t *fill = isosurf_alloc(alloc, nv * sizeof *fill);
-    float *buf = isosurf_alloc(alloc, 3 * nv * sizeof *buf);
-    uint8_t *m0 = isosurf_alloc(alloc, plane), *m1 = isosurf_alloc(alloc, plane);
-    uint8_t *col = isosurf_alloc(alloc, nx + 8);
+    size_t *cell = isosurf__alloc(alloc, nv * sizeof *cell);
+    size_t *off = isosurf__calloc(alloc, nv + 1, sizeof *off);
+    uint32_t *adj = isosurf__alloc(alloc, 8 * quads * sizeof *adj);
+    size_t *fill = isosurf__alloc(alloc, nv * sizeof *fill);
+    float *buf = isosurf__alloc(alloc, 3 * nv * sizeof *buf);
+    uint8_t *m0 = isosurf__alloc(alloc, plane), *m1 = isosurf__alloc(alloc, plane);
+    uint8_t *col = isosurf__alloc(alloc, nx + 8);
     isosurf_status st = ISOSURF_OK;
     if (!cell || !off || !adj || !fill || !buf || !m0 || !m1 || !col) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory (relaxation)");
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory (relaxation)");
         goto done;
     }
     size_t found = sn_vertex_cells(c, m0, m1, col, cell, nv);
@@ -214,20 +214,20 @@ static isosurf_status sn_relax(const dual_ctx *c, unsigned iterations, int threa
     if (cur != m->positions)
         memcpy(m->positions, cur, 3 * nv * sizeof *cur);
 done:
-    isosurf_free(alloc, cell);
-    isosurf_free(alloc, off);
-    isosurf_free(alloc, adj);
-    isosurf_free(alloc, fill);
-    isosurf_free(alloc, buf);
-    isosurf_free(alloc, m0);
-    isosurf_free(alloc, m1);
-    isosurf_free(alloc, col);
+    isosurf__free(alloc, cell);
+    isosurf__free(alloc, off);
+    isosurf__free(alloc, adj);
+    isosurf__free(alloc, fill);
+    isosurf__free(alloc, buf);
+    isosurf__free(alloc, m0);
+    isosurf__free(alloc, m1);
+    isosurf__free(alloc, col);
     return st;
 }
 #undef SN_QUAD_EDGES
 
 /* What sn_relax allocates for a mesh of that size (dual_grid.h). */
-size_t sn_relax_bytes(const void *vctx, const isosurf_extract_options *o, size_t vertices,
+size_t isosurf__sn_relax_bytes(const void *vctx, const isosurf_extract_options *o, size_t vertices,
                       size_t triangles)
 {
     const dual_ctx *c = vctx;
@@ -250,24 +250,24 @@ static void sn_place(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned c
     (void)edges; /* one vertex per cell: all of them */
     cell_point(c, i, j, k, code, p);
     if (normal)
-        grid_cell_normal(&c->mc, i, j, k, p, normal);
+        isosurf__grid_cell_normal(&c->mc, i, j, k, p, normal);
 }
 
-isosurf_status isosurf_extract_sn(const isosurf_volume *v, double level, const extract_call *call,
+isosurf_status isosurf__extract_sn(const isosurf_volume *v, double level, const extract_call *call,
                                   isosurf_mesh *out, isosurf_error *err)
 {
     const isosurf_extract_options *o = &call->options;
-    isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
-    dual_ctx *sc = isosurf_calloc(&alloc, 1, sizeof *sc);
+    isosurf_allocator alloc = isosurf__allocator_resolve(o->allocator);
+    dual_ctx *sc = isosurf__calloc(&alloc, 1, sizeof *sc);
     ISOSURF_RETURN_IF(!sc, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
     sc->place = sn_place;
-    isosurf_status st = dual_grid_run(sc, v, level, call, out, err);
+    isosurf_status st = isosurf__dual_grid_run(sc, v, level, call, out, err);
     if (st == ISOSURF_OK && out->vertex_count > 0 && o->sn.relax_iterations > 0) {
         st = sn_relax(sc, o->sn.relax_iterations, isosurf_thread_count(o->threads), &alloc, out,
                       err);
         if (st != ISOSURF_OK)
             isosurf_mesh_free(out);
     }
-    isosurf_free(&alloc, sc);
+    isosurf__free(&alloc, sc);
     return st;
 }

@@ -75,7 +75,7 @@ static void view_strides(const isosurf_volume *v, ptrdiff_t s[3])
     }
 }
 
-void volume_index_bands(const struct isosurf_volume_index *x, const double *keys, double t,
+void isosurf__volume_index_bands(const struct isosurf_volume_index *x, const double *keys, double t,
                         uint8_t *band, uint8_t *slab)
 {
     size_t nbx = x->blocks[0], nby = x->blocks[1], nbz = x->blocks[2];
@@ -99,7 +99,7 @@ void volume_index_bands(const struct isosurf_volume_index *x, const double *keys
     }
 }
 
-int volume_index_matches(const struct isosurf_volume_index *x, const isosurf_volume *v)
+int isosurf__volume_index_matches(const struct isosurf_volume_index *x, const isosurf_volume *v)
 {
     ptrdiff_t s[3];
     view_strides(v, s);
@@ -148,8 +148,8 @@ isosurf_status isosurf_volume_index_build(const isosurf_volume *volume, int thre
         return st;
     ISOSURF_RETURN_IF(threads < 0, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "volume index: threads = %d must be 0 (all cores) or positive", threads);
-    isosurf_allocator a = isosurf_allocator_resolve(allocator);
-    isosurf_volume_index *x = isosurf_calloc(&a, 1, sizeof *x);
+    isosurf_allocator a = isosurf__allocator_resolve(allocator);
+    isosurf_volume_index *x = isosurf__calloc(&a, 1, sizeof *x);
     ISOSURF_RETURN_IF(!x, err, ISOSURF_ERR_NO_MEMORY, "volume index: out of memory");
     x->allocator = a;
     x->data = volume->data;
@@ -161,11 +161,11 @@ isosurf_status isosurf_volume_index_build(const isosurf_volume *volume, int thre
         x->blocks[d] = (x->dims[d] + size[d] - 1) / size[d];
     size_t count = x->blocks[0] * x->blocks[1] * x->blocks[2]; /* <= samples: no overflow */
     size_t plane = x->blocks[0] * x->blocks[1];
-    x->up = isosurf_alloc(&a, 2 * count * sizeof *x->up);
-    x->down = isosurf_alloc(&a, 2 * count * sizeof *x->down);
+    x->up = isosurf__alloc(&a, 2 * count * sizeof *x->up);
+    x->down = isosurf__alloc(&a, 2 * count * sizeof *x->down);
     if (!x->up || !x->down) {
         isosurf_volume_index_free(x);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "volume index: cannot allocate %zu blocks",
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "volume index: cannot allocate %zu blocks",
                             count);
     }
     long planes = (long)x->blocks[2];
@@ -178,9 +178,9 @@ isosurf_status isosurf_volume_index_build(const isosurf_volume *volume, int thre
 #endif
     {
         /* per-thread ranges of one block plane */
-        double *lo = isosurf_alloc(&a, plane * sizeof *lo);
-        double *hi = isosurf_alloc(&a, plane * sizeof *hi);
-        uint8_t *nan = isosurf_alloc(&a, plane);
+        double *lo = isosurf__alloc(&a, plane * sizeof *lo);
+        double *hi = isosurf__alloc(&a, plane * sizeof *hi);
+        uint8_t *nan = isosurf__alloc(&a, plane);
         failed = !lo || !hi || !nan;
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
@@ -188,13 +188,13 @@ isosurf_status isosurf_volume_index_build(const isosurf_volume *volume, int thre
         for (long bz = 0; bz < planes; bz++)
             if (!failed)
                 index_block_plane(x, (size_t)bz, lo, hi, nan);
-        isosurf_free(&a, lo);
-        isosurf_free(&a, hi);
-        isosurf_free(&a, nan);
+        isosurf__free(&a, lo);
+        isosurf__free(&a, hi);
+        isosurf__free(&a, nan);
     }
     if (failed) {
         isosurf_volume_index_free(x);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "volume index: out of memory");
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "volume index: out of memory");
     }
     x->min = INFINITY;
     x->max = -INFINITY;
@@ -228,7 +228,7 @@ void isosurf_volume_index_free(isosurf_volume_index *index)
     if (!index)
         return;
     isosurf_allocator a = index->allocator;
-    isosurf_free(&a, index->up);
-    isosurf_free(&a, index->down);
-    isosurf_free(&a, index);
+    isosurf__free(&a, index->up);
+    isosurf__free(&a, index->down);
+    isosurf__free(&a, index);
 }

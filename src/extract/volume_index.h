@@ -36,7 +36,7 @@ struct isosurf_volume_index {
 /* What a block is for one threshold: every sample outside, every sample
  * inside, or some of each (its samples must be read). */
 enum { BLOCK_OUTSIDE = 0, BLOCK_INSIDE = 1, BLOCK_MIXED = 2 };
-/* A band (volume_index_bands) at least half of whose blocks are mixed: its
+/* A band (isosurf__volume_index_bands) at least half of whose blocks are mixed: its
  * rows are cheaper masked whole than block by block. */
 enum { BAND_DENSE = 3 };
 
@@ -70,11 +70,11 @@ static inline size_t volume_index_row(const struct isosurf_volume_index *x, size
  * band BAND_DENSE where at least half of its blocks are mixed).
  * One pass over the keys; a mask row or a layer in a band or slab on one
  * side is then set without a test per block. */
-void volume_index_bands(const struct isosurf_volume_index *x, const double *keys, double t,
+void isosurf__volume_index_bands(const struct isosurf_volume_index *x, const double *keys, double t,
                         uint8_t *band, uint8_t *slab);
 
 /* The class of band (j / 4, k / 4), row j of plane k, from
- * volume_index_bands's array. */
+ * isosurf__volume_index_bands's array. */
 static inline int volume_index_band_of(const struct isosurf_volume_index *x, const uint8_t *band,
                                        size_t j, size_t k)
 {
@@ -82,6 +82,6 @@ static inline int volume_index_band_of(const struct isosurf_volume_index *x, con
 }
 
 /* 1 if `x` was built from a view with v's data, dims, strides and type. */
-int volume_index_matches(const struct isosurf_volume_index *x, const isosurf_volume *v);
+int isosurf__volume_index_matches(const struct isosurf_volume_index *x, const isosurf_volume *v);
 
 #endif /* ISOSURF_VOLUME_INDEX_H */

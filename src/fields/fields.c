@@ -366,10 +366,10 @@ isosurf_status isosurf_field_generate(isosurf_field_kind kind, size_t n, uint64_
     /* n^3 floats fit, so (1 + tables) * n doubles plus the lattice do too. */
     size_t tables = table_count(kind);
     size_t scratch_count = (1 + tables) * n + NOISE_POINTS * NOISE_POINTS * NOISE_POINTS;
-    double *scratch = isosurf_alloc(&out->allocator, scratch_count * sizeof *scratch);
+    double *scratch = isosurf__alloc(&out->allocator, scratch_count * sizeof *scratch);
     if (!scratch) {
         isosurf_volume_data_free(out);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                             "field %s: cannot allocate tables for n = %zu", field_table[kind].name,
                             n);
     }
@@ -385,7 +385,7 @@ isosurf_status isosurf_field_generate(isosurf_field_kind kind, size_t n, uint64_
 
     field_ctx ctx = {kind, n, p, tab, lattice};
     fill_volume(&ctx, out->data);
-    isosurf_free(&out->allocator, scratch);
+    isosurf__free(&out->allocator, scratch);
 
     double h = 2.0 / (double)(n - 1);
     for (int a = 0; a < 3; a++) {
@@ -457,7 +457,7 @@ isosurf_status isosurf_field_eval(isosurf_field_kind kind, uint64_t seed, const 
         g[2] = -1;
         break;
     case ISOSURF_FIELD_NOISE:
-        return isosurf_fail(err, ISOSURF_ERR_UNSUPPORTED,
+        return isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED,
                             "field noise: no closed form to evaluate (sample it instead)");
     case ISOSURF_FIELD_BOX: f = box_value(p, g); break;
     case ISOSURF_FIELD_CSG: f = csg_value(p, g); break;

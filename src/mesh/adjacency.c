@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-isosurf_status mesh_validate(const isosurf_mesh *mesh, isosurf_error *err)
+isosurf_status isosurf__mesh_validate(const isosurf_mesh *mesh, isosurf_error *err)
 {
     ISOSURF_REQUIRE(mesh != NULL, err);
     ISOSURF_REQUIRE(mesh->triangle_count == 0 || mesh->indices != NULL, err);
@@ -21,23 +21,23 @@ isosurf_status mesh_validate(const isosurf_mesh *mesh, isosurf_error *err)
     ISOSURF_RETURN_IF(mesh->triangle_count > MESH_MAX_TRIANGLES, err, ISOSURF_ERR_TOO_LARGE,
                       "mesh: %zu triangles exceed the limit of %zu", mesh->triangle_count,
                       MESH_MAX_TRIANGLES);
-    return isosurf_check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
+    return isosurf__check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
 }
 
-isosurf_allocator mesh_scratch_allocator(const isosurf_mesh *mesh,
+isosurf_allocator isosurf__mesh_scratch_allocator(const isosurf_mesh *mesh,
                                          const isosurf_allocator *allocator)
 {
-    return isosurf_allocator_resolve(allocator ? allocator : &mesh->allocator);
+    return isosurf__allocator_resolve(allocator ? allocator : &mesh->allocator);
 }
 
 static isosurf_status no_memory(isosurf_error *err, const char *what, const isosurf_mesh *m)
 {
-    return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+    return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                         "mesh: cannot allocate %s for %zu vertices, %zu triangles", what,
                         m->vertex_count, m->triangle_count);
 }
 
-void mesh_vertex_triangles_fill(const isosurf_mesh *mesh, mesh_vertex_triangles *vt)
+void isosurf__mesh_vertex_triangles_fill(const isosurf_mesh *mesh, mesh_vertex_triangles *vt)
 {
     size_t n = mesh->vertex_count, corners = 3 * mesh->triangle_count;
     const uint32_t *idx = mesh->indices;
@@ -53,24 +53,24 @@ void mesh_vertex_triangles_fill(const isosurf_mesh *mesh, mesh_vertex_triangles 
     vt->offsets[0] = 0;
 }
 
-isosurf_status mesh_vertex_triangles_build(const isosurf_mesh *mesh, const isosurf_allocator *a,
+isosurf_status isosurf__mesh_vertex_triangles_build(const isosurf_mesh *mesh, const isosurf_allocator *a,
                                            mesh_vertex_triangles *out, isosurf_error *err)
 {
     size_t n = mesh->vertex_count, corners = 3 * mesh->triangle_count;
-    out->offsets = isosurf_alloc(a, (n + 1) * sizeof *out->offsets);
-    out->tris = isosurf_alloc(a, (corners ? corners : 1) * sizeof *out->tris);
+    out->offsets = isosurf__alloc(a, (n + 1) * sizeof *out->offsets);
+    out->tris = isosurf__alloc(a, (corners ? corners : 1) * sizeof *out->tris);
     if (!out->offsets || !out->tris) {
-        mesh_vertex_triangles_free(a, out);
+        isosurf__mesh_vertex_triangles_free(a, out);
         return no_memory(err, "vertex adjacency", mesh);
     }
-    mesh_vertex_triangles_fill(mesh, out);
+    isosurf__mesh_vertex_triangles_fill(mesh, out);
     return ISOSURF_OK;
 }
 
-void mesh_vertex_triangles_free(const isosurf_allocator *a, mesh_vertex_triangles *vt)
+void isosurf__mesh_vertex_triangles_free(const isosurf_allocator *a, mesh_vertex_triangles *vt)
 {
-    isosurf_free(a, vt->offsets);
-    isosurf_free(a, vt->tris);
+    isosurf__free(a, vt->offsets);
+    isosurf__free(a, vt->tris);
     vt->offsets = vt->tris = NULL;
 }
 
@@ -80,17 +80,17 @@ void mesh_vertex_triangles_free(const isosurf_allocator *a, mesh_vertex_triangle
  * triangle that has the edge {v, w}; a run of length 1 or >= 3 marks a rim
  * edge. The runs are then compacted to distinct neighbours in place.
  */
-isosurf_status mesh_neighbours_build(const isosurf_mesh *mesh, const isosurf_allocator *a,
+isosurf_status isosurf__mesh_neighbours_build(const isosurf_mesh *mesh, const isosurf_allocator *a,
                                      mesh_neighbours *out, isosurf_error *err)
 {
     size_t n = mesh->vertex_count, m = mesh->triangle_count;
     const uint32_t *idx = mesh->indices;
     memset(out, 0, sizeof *out);
-    out->offsets = isosurf_calloc(a, n + 1, sizeof *out->offsets);
-    out->adj = isosurf_alloc(a, 6 * m * sizeof *out->adj);
-    out->on_rim = isosurf_calloc(a, n ? n : 1, 1);
+    out->offsets = isosurf__calloc(a, n + 1, sizeof *out->offsets);
+    out->adj = isosurf__alloc(a, 6 * m * sizeof *out->adj);
+    out->on_rim = isosurf__calloc(a, n ? n : 1, 1);
     if (!out->offsets || !out->adj || !out->on_rim) {
-        mesh_neighbours_free(a, out);
+        isosurf__mesh_neighbours_free(a, out);
         return no_memory(err, "neighbour lists", mesh);
     }
     uint32_t *off = out->offsets, *adj = out->adj;
@@ -135,15 +135,15 @@ isosurf_status mesh_neighbours_build(const isosurf_mesh *mesh, const isosurf_all
     return ISOSURF_OK;
 }
 
-void mesh_neighbours_free(const isosurf_allocator *a, mesh_neighbours *nb)
+void isosurf__mesh_neighbours_free(const isosurf_allocator *a, mesh_neighbours *nb)
 {
-    isosurf_free(a, nb->offsets);
-    isosurf_free(a, nb->adj);
-    isosurf_free(a, nb->on_rim);
+    isosurf__free(a, nb->offsets);
+    isosurf__free(a, nb->adj);
+    isosurf__free(a, nb->on_rim);
     memset(nb, 0, sizeof *nb);
 }
 
-size_t mesh_drop_unreferenced(isosurf_mesh *mesh, uint32_t *remap)
+size_t isosurf__mesh_drop_unreferenced(isosurf_mesh *mesh, uint32_t *remap)
 {
     size_t n = mesh->vertex_count, corners = 3 * mesh->triangle_count;
     for (size_t v = 0; v < n; v++)
@@ -168,13 +168,13 @@ size_t mesh_drop_unreferenced(isosurf_mesh *mesh, uint32_t *remap)
     return n - kept;
 }
 
-isosurf_status mesh_sort_u64(uint64_t *keys, size_t n, const isosurf_allocator *a,
+isosurf_status isosurf__mesh_sort_u64(uint64_t *keys, size_t n, const isosurf_allocator *a,
                              isosurf_error *err)
 {
     if (n < 2)
         return ISOSURF_OK;
     /* n keys of scratch, then the 65537 digit counters. */
-    uint64_t *tmp = isosurf_alloc(a, (n + 65537) * sizeof *tmp);
+    uint64_t *tmp = isosurf__alloc(a, (n + 65537) * sizeof *tmp);
     ISOSURF_RETURN_IF(!tmp, err, ISOSURF_ERR_NO_MEMORY, "mesh: cannot allocate %zu sort keys", n);
     uint64_t *src = keys, *dst = tmp, *count = tmp + n;
     for (int shift = 0; shift < 64; shift += 16) {
@@ -193,6 +193,6 @@ isosurf_status mesh_sort_u64(uint64_t *keys, size_t n, const isosurf_allocator *
     }
     if (src != keys)
         memcpy(keys, src, n * sizeof *keys);
-    isosurf_free(a, tmp);
+    isosurf__free(a, tmp);
     return ISOSURF_OK;
 }

@@ -32,16 +32,16 @@ isosurf_status isosurf_mesh_remove_degenerate(isosurf_mesh *mesh,
                                               const isosurf_allocator *allocator,
                                               isosurf_clean_report *report, isosurf_error *err)
 {
-    isosurf_status st = mesh_validate(mesh, err);
+    isosurf_status st = isosurf__mesh_validate(mesh, err);
     if (st != ISOSURF_OK)
         return st;
     size_t m = mesh->triangle_count;
-    isosurf_allocator a = mesh_scratch_allocator(mesh, allocator);
+    isosurf_allocator a = isosurf__mesh_scratch_allocator(mesh, allocator);
     size_t cap = 16;
     while (cap < 2 * m)
         cap *= 2;
     /* slot: 1 + index of the kept triangle (in the compacted array); 0 empty */
-    uint32_t *slots = isosurf_calloc(&a, cap, sizeof *slots);
+    uint32_t *slots = isosurf__calloc(&a, cap, sizeof *slots);
     ISOSURF_RETURN_IF(!slots, err, ISOSURF_ERR_NO_MEMORY,
                       "mesh: cannot allocate a table for %zu triangles", m);
     uint32_t *idx = mesh->indices;
@@ -72,7 +72,7 @@ isosurf_status isosurf_mesh_remove_degenerate(isosurf_mesh *mesh,
         slots[i] = (uint32_t)kept + 1;
         kept++;
     }
-    isosurf_free(&a, slots);
+    isosurf__free(&a, slots);
     mesh->triangle_count = kept;
     if (report) {
         report->degenerate_triangles += degenerate;

@@ -29,18 +29,18 @@ isosurf_status isosurf_mesh_filter_components(isosurf_mesh *mesh, size_t min_tri
                                               const isosurf_allocator *allocator,
                                               isosurf_clean_report *report, isosurf_error *err)
 {
-    isosurf_status st = mesh_validate(mesh, err);
+    isosurf_status st = isosurf__mesh_validate(mesh, err);
     if (st != ISOSURF_OK)
         return st;
     size_t n = mesh->vertex_count, m = mesh->triangle_count;
     if (m == 0)
         return ISOSURF_OK;
-    isosurf_allocator a = mesh_scratch_allocator(mesh, allocator);
-    uint32_t *parent = isosurf_alloc(&a, n * sizeof *parent);
-    uint32_t *slot = isosurf_alloc(&a, n * sizeof *slot); /* root -> component */
-    component *comps = isosurf_alloc(&a, m * sizeof *comps);
+    isosurf_allocator a = isosurf__mesh_scratch_allocator(mesh, allocator);
+    uint32_t *parent = isosurf__alloc(&a, n * sizeof *parent);
+    uint32_t *slot = isosurf__alloc(&a, n * sizeof *slot); /* root -> component */
+    component *comps = isosurf__alloc(&a, m * sizeof *comps);
     if (!parent || !slot || !comps) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                           "mesh: cannot allocate components for %zu vertices, %zu triangles", n,
                           m);
         goto done;
@@ -79,15 +79,15 @@ isosurf_status isosurf_mesh_filter_components(isosurf_mesh *mesh, size_t min_tri
         if (slot[isosurf_uf_find(parent, idx[3 * t])])
             memmove(idx + 3 * kept++, idx + 3 * t, 3 * sizeof *idx);
     mesh->triangle_count = kept;
-    size_t unused = mesh_drop_unreferenced(mesh, parent);
+    size_t unused = isosurf__mesh_drop_unreferenced(mesh, parent);
     if (report) {
         report->removed_components += removed;
         report->removed_triangles += removed_tris;
         report->unreferenced_vertices += unused;
     }
 done:
-    isosurf_free(&a, parent);
-    isosurf_free(&a, slot);
-    isosurf_free(&a, comps);
+    isosurf__free(&a, parent);
+    isosurf__free(&a, slot);
+    isosurf__free(&a, comps);
     return st;
 }

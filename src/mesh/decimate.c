@@ -220,11 +220,11 @@ static int neighbours_reserve(dec_work *w, size_t need)
     if (need <= w->neighbour_capacity)
         return 1;
     size_t cap = w->neighbour_capacity * 2 > need ? w->neighbour_capacity * 2 : need;
-    uint32_t *nb = isosurf_alloc(&w->alloc, cap * sizeof *nb);
+    uint32_t *nb = isosurf__alloc(&w->alloc, cap * sizeof *nb);
     if (!nb)
         return 0;
     memcpy(nb, w->neighbours, w->neighbour_capacity * sizeof *nb);
-    isosurf_free(&w->alloc, w->neighbours);
+    isosurf__free(&w->alloc, w->neighbours);
     w->neighbours = nb;
     w->neighbour_capacity = cap;
     return 1;
@@ -580,8 +580,8 @@ static isosurf_status check_options(const isosurf_decimate_options *o, size_t m,
 
 static void work_free(dec_work *w)
 {
-    isosurf_free(&w->alloc, w->block);
-    isosurf_free(&w->alloc, w->neighbours);
+    isosurf__free(&w->alloc, w->block);
+    isosurf__free(&w->alloc, w->neighbours);
 }
 
 /* Points the work arrays into `base` (64-byte aligned each; the ones that
@@ -627,9 +627,9 @@ static int work_alloc(dec_work *w)
 {
     size_t zeroed;
     size_t bytes = work_layout(w, NULL, &zeroed);
-    w->block = isosurf_alloc(&w->alloc, bytes);
+    w->block = isosurf__alloc(&w->alloc, bytes);
     w->neighbour_capacity = 64;
-    w->neighbours = isosurf_alloc(&w->alloc, w->neighbour_capacity * sizeof *w->neighbours);
+    w->neighbours = isosurf__alloc(&w->alloc, w->neighbour_capacity * sizeof *w->neighbours);
     if (!w->block || !w->neighbours)
         return 0;
     work_layout(w, w->block, &zeroed);
@@ -778,13 +778,13 @@ static void write_back(dec_work *w, isosurf_mesh *mesh, uint32_t *scratch)
         if (!w->dead_t[t])
             memcpy(mesh->indices + 3 * k++, w->idx + 4 * t, 3 * sizeof *w->idx);
     mesh->triangle_count = k;
-    mesh_drop_unreferenced(mesh, scratch);
+    isosurf__mesh_drop_unreferenced(mesh, scratch);
 }
 
 isosurf_status isosurf_mesh_decimate(isosurf_mesh *mesh, const isosurf_decimate_options *options,
                                      isosurf_error *err)
 {
-    isosurf_status st = mesh_validate(mesh, err);
+    isosurf_status st = isosurf__mesh_validate(mesh, err);
     if (st != ISOSURF_OK)
         return st;
     size_t target = 0;
@@ -795,15 +795,15 @@ isosurf_status isosurf_mesh_decimate(isosurf_mesh *mesh, const isosurf_decimate_
         return ISOSURF_OK;
     dec_work w;
     memset(&w, 0, sizeof w);
-    w.alloc = mesh_scratch_allocator(mesh, options->allocator);
+    w.alloc = isosurf__mesh_scratch_allocator(mesh, options->allocator);
     w.vertex_count = mesh->vertex_count;
     w.triangle_count = mesh->triangle_count;
     w.boundary = options->collapse_boundary != 0;
     mesh_vertex_triangles vt = {0};
     if (!work_alloc(&w) ||
-        (mesh->normals && mesh_vertex_triangles_build(mesh, &w.alloc, &vt, err)) ||
+        (mesh->normals && isosurf__mesh_vertex_triangles_build(mesh, &w.alloc, &vt, err)) ||
         !init_work(&w, mesh)) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                           "decimate: cannot allocate work space for %zu vertices, %zu triangles",
                           w.vertex_count, w.triangle_count);
         goto done;
@@ -813,11 +813,11 @@ isosurf_status isosurf_mesh_decimate(isosurf_mesh *mesh, const isosurf_decimate_
             break;
     write_back(&w, mesh, w.mark);
     if (mesh->normals) {
-        mesh_vertex_triangles_fill(mesh, &vt);
-        mesh_normals_from_adjacency(mesh, &vt, 1);
+        isosurf__mesh_vertex_triangles_fill(mesh, &vt);
+        isosurf__mesh_normals_from_adjacency(mesh, &vt, 1);
     }
 done:
-    mesh_vertex_triangles_free(&w.alloc, &vt);
+    isosurf__mesh_vertex_triangles_free(&w.alloc, &vt);
     work_free(&w);
     return st;
 }

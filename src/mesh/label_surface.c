@@ -12,14 +12,14 @@ isosurf_status isosurf_label_surface(const isosurf_mesh *mesh, const int32_t *tr
     ISOSURF_REQUIRE(mesh != NULL && out != NULL, err);
     ISOSURF_REQUIRE(triangle_labels != NULL || mesh->triangle_count == 0, err);
     memset(out, 0, sizeof *out);
-    isosurf_allocator a = isosurf_allocator_resolve(allocator);
-    isosurf_status valid = isosurf_check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
+    isosurf_allocator a = isosurf__allocator_resolve(allocator);
+    isosurf_status valid = isosurf__check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
     if (valid != ISOSURF_OK)
         return valid;
     size_t nt = 0;
     for (size_t t = 0; t < mesh->triangle_count; t++)
         nt += triangle_labels[2 * t] == label || triangle_labels[2 * t + 1] == label;
-    uint32_t *remap = isosurf_alloc(&a, (mesh->vertex_count ? mesh->vertex_count : 1) *
+    uint32_t *remap = isosurf__alloc(&a, (mesh->vertex_count ? mesh->vertex_count : 1) *
                                             sizeof *remap);
     ISOSURF_RETURN_IF(!remap, err, ISOSURF_ERR_NO_MEMORY, "label surface: out of memory");
     for (size_t v = 0; v < mesh->vertex_count; v++)
@@ -34,7 +34,7 @@ isosurf_status isosurf_label_surface(const isosurf_mesh *mesh, const int32_t *tr
             remap[v] = (uint32_t)nv++;
     isosurf_status st = isosurf_mesh_alloc(out, nv, nt, 0, &a, err);
     if (st != ISOSURF_OK) {
-        isosurf_free(&a, remap);
+        isosurf__free(&a, remap);
         return st;
     }
     for (size_t v = 0; v < mesh->vertex_count; v++)
@@ -52,6 +52,6 @@ isosurf_status isosurf_label_surface(const isosurf_mesh *mesh, const int32_t *tr
         dst[1] = remap[front && !back ? tri[2] : tri[1]];
         dst[2] = remap[front && !back ? tri[1] : tri[2]];
     }
-    isosurf_free(&a, remap);
+    isosurf__free(&a, remap);
     return ISOSURF_OK;
 }

@@ -19,7 +19,7 @@ static void triangle_cross(const float *pos, const uint32_t *tri, double n[3])
     n[2] = e1[0] * e2[1] - e1[1] * e2[0];
 }
 
-void mesh_normals_from_adjacency(isosurf_mesh *mesh, const mesh_vertex_triangles *vt,
+void isosurf__mesh_normals_from_adjacency(isosurf_mesh *mesh, const mesh_vertex_triangles *vt,
                                  int threads)
 {
     const long long n = (long long)mesh->vertex_count;
@@ -53,25 +53,25 @@ isosurf_status isosurf_mesh_compute_normals(isosurf_mesh *mesh, int threads,
                                             const isosurf_allocator *allocator,
                                             isosurf_error *err)
 {
-    isosurf_status st = mesh_validate(mesh, err);
+    isosurf_status st = isosurf__mesh_validate(mesh, err);
     if (st != ISOSURF_OK)
         return st;
-    isosurf_allocator a = mesh_scratch_allocator(mesh, allocator);
+    isosurf_allocator a = isosurf__mesh_scratch_allocator(mesh, allocator);
     mesh_vertex_triangles vt = {0};
-    if ((st = mesh_vertex_triangles_build(mesh, &a, &vt, err)) != ISOSURF_OK)
+    if ((st = isosurf__mesh_vertex_triangles_build(mesh, &a, &vt, err)) != ISOSURF_OK)
         return st;
     if (!mesh->normals) {
-        isosurf_allocator own = isosurf_allocator_resolve(&mesh->allocator);
-        mesh->normals = isosurf_alloc(&own, (mesh->vertex_count ? mesh->vertex_count : 1) * 3 *
+        isosurf_allocator own = isosurf__allocator_resolve(&mesh->allocator);
+        mesh->normals = isosurf__alloc(&own, (mesh->vertex_count ? mesh->vertex_count : 1) * 3 *
                                                 sizeof(float));
         if (!mesh->normals) {
-            mesh_vertex_triangles_free(&a, &vt);
-            return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+            isosurf__mesh_vertex_triangles_free(&a, &vt);
+            return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                                 "mesh: cannot allocate normals for %zu vertices",
                                 mesh->vertex_count);
         }
     }
-    mesh_normals_from_adjacency(mesh, &vt, isosurf_thread_count(threads));
-    mesh_vertex_triangles_free(&a, &vt);
+    isosurf__mesh_normals_from_adjacency(mesh, &vt, isosurf_thread_count(threads));
+    isosurf__mesh_vertex_triangles_free(&a, &vt);
     return ISOSURF_OK;
 }

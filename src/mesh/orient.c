@@ -115,23 +115,23 @@ static size_t walk(isosurf_mesh *mesh, orient_work *w, uint32_t seed, int *close
 isosurf_status isosurf_mesh_orient(isosurf_mesh *mesh, const isosurf_allocator *allocator,
                                    isosurf_clean_report *report, isosurf_error *err)
 {
-    isosurf_status st = mesh_validate(mesh, err);
+    isosurf_status st = isosurf__mesh_validate(mesh, err);
     if (st != ISOSURF_OK)
         return st;
     size_t m = mesh->triangle_count;
     if (m == 0)
         return ISOSURF_OK;
-    isosurf_allocator a = mesh_scratch_allocator(mesh, allocator);
+    isosurf_allocator a = isosurf__mesh_scratch_allocator(mesh, allocator);
     orient_work w;
     memset(&w, 0, sizeof w);
-    w.queue = isosurf_alloc(&a, m * sizeof *w.queue);
-    w.state = isosurf_calloc(&a, m, 1);
+    w.queue = isosurf__alloc(&a, m * sizeof *w.queue);
+    w.state = isosurf__calloc(&a, m, 1);
     if (!w.queue || !w.state) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                           "orient: cannot allocate work space for %zu triangles", m);
         goto done;
     }
-    if ((st = mesh_vertex_triangles_build(mesh, &a, &w.vt, err)) != ISOSURF_OK)
+    if ((st = isosurf__mesh_vertex_triangles_build(mesh, &a, &w.vt, err)) != ISOSURF_OK)
         goto done;
     size_t nonorientable = 0, flipped = 0;
     for (size_t s = 0; s < m; s++) {
@@ -155,14 +155,14 @@ isosurf_status isosurf_mesh_orient(isosurf_mesh *mesh, const isosurf_allocator *
     for (size_t t = 0; t < m; t++)
         flipped += (w.state[t] >> 1) & 1;
     if (flipped && mesh->normals)
-        mesh_normals_from_adjacency(mesh, &w.vt, 1);
+        isosurf__mesh_normals_from_adjacency(mesh, &w.vt, 1);
     if (report) {
         report->flipped_triangles += flipped;
         report->nonorientable_components += nonorientable;
     }
 done:
-    mesh_vertex_triangles_free(&a, &w.vt);
-    isosurf_free(&a, w.queue);
-    isosurf_free(&a, w.state);
+    isosurf__mesh_vertex_triangles_free(&a, &w.vt);
+    isosurf__free(&a, w.queue);
+    isosurf__free(&a, w.state);
     return st;
 }

@@ -105,24 +105,24 @@ isosurf_status isosurf_mesh_smooth(isosurf_mesh *mesh, const isosurf_smooth_opti
                                    isosurf_error *err)
 {
     smooth_params p = {0};
-    isosurf_status st = mesh_validate(mesh, err);
+    isosurf_status st = isosurf__mesh_validate(mesh, err);
     if (st != ISOSURF_OK || (st = resolve_params(options, &p, err)) != ISOSURF_OK)
         return st;
     if (mesh->triangle_count == 0)
         return ISOSURF_OK;
-    isosurf_allocator a = mesh_scratch_allocator(mesh, options ? options->allocator : NULL);
+    isosurf_allocator a = isosurf__mesh_scratch_allocator(mesh, options ? options->allocator : NULL);
     size_t n = mesh->vertex_count;
     mesh_neighbours nb;
     mesh_vertex_triangles vt = {0};
-    if ((st = mesh_neighbours_build(mesh, &a, &nb, err)) != ISOSURF_OK)
+    if ((st = isosurf__mesh_neighbours_build(mesh, &a, &nb, err)) != ISOSURF_OK)
         return st;
-    double *x = isosurf_alloc(&a, 3 * n * sizeof *x), *y = isosurf_alloc(&a, 3 * n * sizeof *y);
+    double *x = isosurf__alloc(&a, 3 * n * sizeof *x), *y = isosurf__alloc(&a, 3 * n * sizeof *y);
     if (!x || !y) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                           "smooth: cannot allocate positions for %zu vertices", n);
         goto done;
     }
-    if (mesh->normals && (st = mesh_vertex_triangles_build(mesh, &a, &vt, err)) != ISOSURF_OK)
+    if (mesh->normals && (st = isosurf__mesh_vertex_triangles_build(mesh, &a, &vt, err)) != ISOSURF_OK)
         goto done;
     for (size_t i = 0; i < 3 * n; i++)
         x[i] = mesh->positions[i];
@@ -141,11 +141,11 @@ isosurf_status isosurf_mesh_smooth(isosurf_mesh *mesh, const isosurf_smooth_opti
     for (size_t i = 0; i < 3 * n; i++)
         mesh->positions[i] = (float)x[i];
     if (mesh->normals)
-        mesh_normals_from_adjacency(mesh, &vt, p.threads);
+        isosurf__mesh_normals_from_adjacency(mesh, &vt, p.threads);
 done:
-    isosurf_free(&a, x);
-    isosurf_free(&a, y);
-    mesh_neighbours_free(&a, &nb);
-    mesh_vertex_triangles_free(&a, &vt);
+    isosurf__free(&a, x);
+    isosurf__free(&a, y);
+    isosurf__mesh_neighbours_free(&a, &nb);
+    isosurf__mesh_vertex_triangles_free(&a, &vt);
     return st;
 }

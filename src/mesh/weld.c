@@ -87,7 +87,7 @@ isosurf_status isosurf_mesh_weld(isosurf_mesh *mesh, double tolerance,
                                  const isosurf_allocator *allocator,
                                  isosurf_clean_report *report, isosurf_error *err)
 {
-    isosurf_status st = mesh_validate(mesh, err);
+    isosurf_status st = isosurf__mesh_validate(mesh, err);
     if (st != ISOSURF_OK)
         return st;
     ISOSURF_RETURN_IF(!(tolerance >= 0 && isfinite(tolerance)), err,
@@ -103,16 +103,16 @@ isosurf_status isosurf_mesh_weld(isosurf_mesh *mesh, double tolerance,
                               "weld: vertex %zu coordinate %g is not finite or too large for "
                               "tolerance %g", v / 3, (double)pos[v], tolerance);
         }
-    isosurf_allocator a = mesh_scratch_allocator(mesh, allocator);
+    isosurf_allocator a = isosurf__mesh_scratch_allocator(mesh, allocator);
     weld_table t = {0};
-    uint32_t *remap = isosurf_alloc(&a, (n ? n : 1) * sizeof *remap);
+    uint32_t *remap = isosurf__alloc(&a, (n ? n : 1) * sizeof *remap);
     size_t welded = 0;
     if (tolerance == 0) {
         size_t unique = 0;
-        st = remap ? isosurf_weld_exact(pos, n, ISOSURF_WELD_NONFINITE_APART, &a, remap, &unique)
+        st = remap ? isosurf__weld_exact(pos, n, ISOSURF_WELD_NONFINITE_APART, &a, remap, &unique)
                    : ISOSURF_ERR_NO_MEMORY;
         if (st != ISOSURF_OK) {
-            st = isosurf_fail(err, st,
+            st = isosurf__fail(err, st,
                               "weld: cannot allocate a table for %zu vertices", n);
             goto done;
         }
@@ -122,10 +122,10 @@ isosurf_status isosurf_mesh_weld(isosurf_mesh *mesh, double tolerance,
         while (cap < 2 * n)
             cap *= 2;
         t.mask = cap - 1;
-        t.slots = isosurf_alloc(&a, cap * sizeof *t.slots);
-        t.next = isosurf_alloc(&a, (n ? n : 1) * sizeof *t.next);
+        t.slots = isosurf__alloc(&a, cap * sizeof *t.slots);
+        t.next = isosurf__alloc(&a, (n ? n : 1) * sizeof *t.next);
         if (!t.slots || !t.next || !remap) {
-            st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+            st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                               "weld: cannot allocate a table for %zu vertices", n);
             goto done;
         }
@@ -153,14 +153,14 @@ isosurf_status isosurf_mesh_weld(isosurf_mesh *mesh, double tolerance,
         mesh->indices[h] = remap[mesh->indices[h]];
     /* Every merged vertex is now unused; the rest of `unused` were unused
      * before. */
-    size_t unused = mesh_drop_unreferenced(mesh, remap);
+    size_t unused = isosurf__mesh_drop_unreferenced(mesh, remap);
     if (report) {
         report->welded_vertices += welded;
         report->unreferenced_vertices += unused - welded;
     }
 done:
-    isosurf_free(&a, t.slots);
-    isosurf_free(&a, t.next);
-    isosurf_free(&a, remap);
+    isosurf__free(&a, t.slots);
+    isosurf__free(&a, t.next);
+    isosurf__free(&a, remap);
     return st;
 }

@@ -30,7 +30,7 @@ isosurf_status isosurf_write_png(const char *path, const isosurf_image *image,
     ISOSURF_REQUIRE(image != NULL && image->rgb != NULL && image->width > 0 && image->height > 0,
                     err);
     isosurf_atomic_file f;
-    isosurf_status st = isosurf_atomic_open(&f, path, 0, err);
+    isosurf_status st = isosurf__atomic_open(&f, path, 0, err);
     if (st)
         return st;
     char message[256] = "";
@@ -39,13 +39,13 @@ isosurf_status isosurf_write_png(const char *path, const isosurf_image *image,
     png_infop info = png ? png_create_info_struct(png) : NULL;
     if (!png || !info) {
         png_destroy_write_struct(&png, &info);
-        isosurf_atomic_abort(&f);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: cannot start libpng", path);
+        isosurf__atomic_abort(&f);
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: cannot start libpng", path);
     }
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
-        isosurf_atomic_abort(&f);
-        return isosurf_fail(err, ISOSURF_ERR_IO, "%s: PNG write failed: %s", path, message);
+        isosurf__atomic_abort(&f);
+        return isosurf__fail(err, ISOSURF_ERR_IO, "%s: PNG write failed: %s", path, message);
     }
     png_init_io(png, f.fp);
     png_set_IHDR(png, info, (png_uint_32)image->width, (png_uint_32)image->height, 8,
@@ -56,5 +56,5 @@ isosurf_status isosurf_write_png(const char *path, const isosurf_image *image,
         png_write_row(png, image->rgb + 3 * (size_t)y * (size_t)image->width);
     png_write_end(png, info);
     png_destroy_write_struct(&png, &info);
-    return isosurf_atomic_commit(&f, err);
+    return isosurf__atomic_commit(&f, err);
 }

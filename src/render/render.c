@@ -336,26 +336,26 @@ isosurf_status isosurf_render(const isosurf_mesh *mesh, const isosurf_render_opt
                       "render: colour by label needs the triangles' labels (a label mesh: "
                       "extract --labels, or a PLY with label_front and label_back)");
     isosurf_status valid =
-        isosurf_check_indices(mesh, ISOSURF_ERR_INVALID_ARGUMENT, "render", err);
+        isosurf__check_indices(mesh, ISOSURF_ERR_INVALID_ARGUMENT, "render", err);
     if (valid != ISOSURF_OK)
         return valid;
-    isosurf_allocator a = isosurf_allocator_resolve(o.allocator);
+    isosurf_allocator a = isosurf__allocator_resolve(o.allocator);
     int sheet = o.view == ISOSURF_VIEW_ALL;
     int vw = sheet ? w / 2 : w, vh = sheet ? h / 2 : h;
     size_t samples = (size_t)(SUPERSAMPLE * vw) * (size_t)(SUPERSAMPLE * vh);
     size_t nv = mesh->vertex_count ? mesh->vertex_count : 1;
-    raster r = {0, 0, isosurf_alloc(&a, samples * sizeof(float)),
-                isosurf_alloc(&a, samples * sizeof(uint32_t)),
-                isosurf_calloc(&a, 3 * nv, sizeof(double)), isosurf_calloc(&a, 3 * nv, sizeof(float))};
-    out->rgb = isosurf_alloc(&a, 3 * (size_t)w * (size_t)h);
+    raster r = {0, 0, isosurf__alloc(&a, samples * sizeof(float)),
+                isosurf__alloc(&a, samples * sizeof(uint32_t)),
+                isosurf__calloc(&a, 3 * nv, sizeof(double)), isosurf__calloc(&a, 3 * nv, sizeof(float))};
+    out->rgb = isosurf__alloc(&a, 3 * (size_t)w * (size_t)h);
     if (!r.depth || !r.tri || !r.xyz || !r.vrgb || !out->rgb) {
-        isosurf_free(&a, r.depth);
-        isosurf_free(&a, r.tri);
-        isosurf_free(&a, r.xyz);
-        isosurf_free(&a, r.vrgb);
-        isosurf_free(&a, out->rgb);
+        isosurf__free(&a, r.depth);
+        isosurf__free(&a, r.tri);
+        isosurf__free(&a, r.xyz);
+        isosurf__free(&a, r.vrgb);
+        isosurf__free(&a, out->rgb);
         memset(out, 0, sizeof *out);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "render: cannot allocate %d x %d", w, h);
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "render: cannot allocate %d x %d", w, h);
     }
     memset(out->rgb, 255, 3 * (size_t)w * (size_t)h);
     out->width = w;
@@ -370,10 +370,10 @@ isosurf_status isosurf_render(const isosurf_mesh *mesh, const isosurf_render_opt
     } else {
         render_view(mesh, o.triangle_labels, o.view, o.color, &r, out, 0, 0, w, h);
     }
-    isosurf_free(&a, r.depth);
-    isosurf_free(&a, r.tri);
-    isosurf_free(&a, r.xyz);
-    isosurf_free(&a, r.vrgb);
+    isosurf__free(&a, r.depth);
+    isosurf__free(&a, r.tri);
+    isosurf__free(&a, r.xyz);
+    isosurf__free(&a, r.vrgb);
     return ISOSURF_OK;
 }
 
@@ -382,6 +382,6 @@ void isosurf_image_free(isosurf_image *image)
     if (!image)
         return;
     if (image->rgb)
-        isosurf_free(&image->allocator, image->rgb);
+        isosurf__free(&image->allocator, image->rgb);
     memset(image, 0, sizeof *image);
 }

@@ -6,7 +6,7 @@
 static const char alphabet[] =
     "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
 
-size_t isosurf_base64_length(size_t count)
+size_t isosurf__base64_length(size_t count)
 {
     return (4 * count + 2) / 3 * 4;
 }
@@ -32,7 +32,7 @@ static size_t encode(const uint8_t *in, size_t n, char *out)
     return o;
 }
 
-isosurf_status isosurf_base64_write_words(isosurf_atomic_file *f, const void *words,
+isosurf_status isosurf__base64_write_words(isosurf_atomic_file *f, const void *words,
                                           size_t count, isosurf_error *err)
 {
     /* 3072 words are 12288 bytes, a multiple of 3, so only the last chunk
@@ -50,7 +50,7 @@ isosurf_status isosurf_base64_write_words(isosurf_atomic_file *f, const void *wo
             bytes[4 * i + 2] = (uint8_t)(w >> 16);
             bytes[4 * i + 3] = (uint8_t)(w >> 24);
         }
-        isosurf_status st = isosurf_atomic_write(f, text, encode(bytes, 4 * n, text), err);
+        isosurf_status st = isosurf__atomic_write(f, text, encode(bytes, 4 * n, text), err);
         if (st)
             return st;
     }

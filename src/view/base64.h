@@ -9,12 +9,12 @@
 #include "../io/common/file_io.h"
 
 /* The encoded length of `count` words: 4 characters per 3 bytes, padded. */
-size_t isosurf_base64_length(size_t count);
+size_t isosurf__base64_length(size_t count);
 
 /* Writes the base64 of `count` 32-bit words at `words` (floats or
  * uint32_t), each as 4 little-endian bytes whatever the host's byte order,
  * into `f`. */
-isosurf_status isosurf_base64_write_words(isosurf_atomic_file *f, const void *words,
+isosurf_status isosurf__base64_write_words(isosurf_atomic_file *f, const void *words,
                                           size_t count, isosurf_error *err);
 
 #endif /* ISOSURF_VIEW_BASE64_H */

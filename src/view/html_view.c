@@ -17,10 +17,10 @@
 #include <string.h>
 
 /* view_assets.c, generated at build time (embed.cmake). */
-extern const unsigned char isosurf_view_template[];
-extern const size_t isosurf_view_template_size;
-extern const unsigned char isosurf_view_script[];
-extern const size_t isosurf_view_script_size;
+extern const unsigned char isosurf__view_template[];
+extern const size_t isosurf__view_template_size;
+extern const unsigned char isosurf__view_script[];
+extern const size_t isosurf__view_script_size;
 
 /* V8 (Chromium) strings hold at most 2^29 - 24 characters, and each buffer
  * is one string in the page: 16 base64 characters per vertex or triangle. */
@@ -34,8 +34,8 @@ static isosurf_status write_html_text(isosurf_atomic_file *f, const char *s, iso
     for (; *s; s++) {
         const char *entity = *s == '&' ? "&amp;" : *s == '<' ? "&lt;" : *s == '>' ? "&gt;"
                            : *s == '"' ? "&quot;" : *s == '\'' ? "&#39;" : NULL;
-        isosurf_status st = entity ? isosurf_atomic_write(f, entity, strlen(entity), err)
-                                   : isosurf_atomic_write(f, s, 1, err);
+        isosurf_status st = entity ? isosurf__atomic_write(f, entity, strlen(entity), err)
+                                   : isosurf__atomic_write(f, s, 1, err);
         if (st)
             return st;
     }
@@ -47,28 +47,28 @@ static isosurf_status write_html_text(isosurf_atomic_file *f, const char *s, iso
 static isosurf_status write_json_string(isosurf_atomic_file *f, const char *s,
                                         isosurf_error *err)
 {
-    isosurf_status st = isosurf_atomic_write(f, "\"", 1, err);
+    isosurf_status st = isosurf__atomic_write(f, "\"", 1, err);
     for (; !st && *s; s++) {
         unsigned char c = (unsigned char)*s;
         if (c == '"' || c == '\\')
-            st = isosurf_atomic_printf(f, err, "\\%c", c);
+            st = isosurf__atomic_printf(f, err, "\\%c", c);
         else if (c < 0x20 || c == '<' || c == '>' || c == '&' || c == 0x7f)
-            st = isosurf_atomic_printf(f, err, "\\u%04x", c);
+            st = isosurf__atomic_printf(f, err, "\\u%04x", c);
         else
-            st = isosurf_atomic_write(f, s, 1, err);
+            st = isosurf__atomic_write(f, s, 1, err);
     }
-    return st ? st : isosurf_atomic_write(f, "\"", 1, err);
+    return st ? st : isosurf__atomic_write(f, "\"", 1, err);
 }
 
 static isosurf_status write_mesh_info(isosurf_atomic_file *f, const isosurf_mesh *mesh,
                                       const isosurf_html_view_options *o, const char *title,
                                       isosurf_error *err)
 {
-    isosurf_status st = isosurf_atomic_write(f, "{\"name\": ", 9, err);
+    isosurf_status st = isosurf__atomic_write(f, "{\"name\": ", 9, err);
     if (!st)
         st = write_json_string(f, title, err);
     if (!st)
-        st = isosurf_atomic_printf(
+        st = isosurf__atomic_printf(
             f, err, ", \"vertices\": %zu, \"triangles\": %zu, \"normals\": %s, "
                     "\"color\": \"%s\", \"view\": \"%s\"}",
             mesh->vertex_count, mesh->triangle_count, mesh->normals ? "true" : "false",
@@ -89,21 +89,21 @@ static isosurf_status write_field(isosurf_atomic_file *f, const char *name, size
     if (IS("MESH_INFO"))
         return write_mesh_info(f, mesh, o, title, err);
     if (IS("POSITIONS"))
-        return isosurf_base64_write_words(f, mesh->positions, 3 * mesh->vertex_count, err);
+        return isosurf__base64_write_words(f, mesh->positions, 3 * mesh->vertex_count, err);
     if (IS("NORMALS"))
         return mesh->normals
-                   ? isosurf_base64_write_words(f, mesh->normals, 3 * mesh->vertex_count, err)
+                   ? isosurf__base64_write_words(f, mesh->normals, 3 * mesh->vertex_count, err)
                    : ISOSURF_OK;
     if (IS("INDICES"))
-        return isosurf_base64_write_words(f, mesh->indices, 3 * mesh->triangle_count, err);
+        return isosurf__base64_write_words(f, mesh->indices, 3 * mesh->triangle_count, err);
     if (IS("VIEWER_JS"))
-        return isosurf_atomic_write(f, isosurf_view_script, isosurf_view_script_size, err);
+        return isosurf__atomic_write(f, isosurf__view_script, isosurf__view_script_size, err);
 #undef IS
     /* Not a field: the text is written as it is. */
-    isosurf_status st = isosurf_atomic_write(f, "@", 1, err);
+    isosurf_status st = isosurf__atomic_write(f, "@", 1, err);
     if (!st)
-        st = isosurf_atomic_write(f, name, len, err);
-    return st ? st : isosurf_atomic_write(f, "@", 1, err);
+        st = isosurf__atomic_write(f, name, len, err);
+    return st ? st : isosurf__atomic_write(f, "@", 1, err);
 }
 
 static isosurf_status check_mesh(const char *path, const isosurf_mesh *mesh, isosurf_error *err)
@@ -113,7 +113,7 @@ static isosurf_status check_mesh(const char *path, const isosurf_mesh *mesh, iso
                       "%s: %zu vertices and %zu triangles are too many for a browser page (at "
                       "most %zu each); decimate the mesh first (isosurf process --decimate)",
                       path, mesh->vertex_count, mesh->triangle_count, MAX_ITEMS);
-    isosurf_status valid = isosurf_check_indices(mesh, ISOSURF_ERR_INVALID_ARGUMENT, path, err);
+    isosurf_status valid = isosurf__check_indices(mesh, ISOSURF_ERR_INVALID_ARGUMENT, path, err);
     if (valid != ISOSURF_OK)
         return valid;
     for (size_t i = 0; i < 3 * mesh->vertex_count; i++)
@@ -146,33 +146,33 @@ isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mes
     const char *title = o.title ? o.title : "mesh";
 
     isosurf_atomic_file f;
-    if ((st = isosurf_atomic_open(&f, path, 0, err)) != ISOSURF_OK)
+    if ((st = isosurf__atomic_open(&f, path, 0, err)) != ISOSURF_OK)
         return st;
     /* Copy the template, replacing each @NAME@ (a name of capitals and '_'). */
-    const char *t = (const char *)isosurf_view_template, *end = t + isosurf_view_template_size;
+    const char *t = (const char *)isosurf__view_template, *end = t + isosurf__view_template_size;
     while (!st && t < end) {
         const char *at = memchr(t, '@', (size_t)(end - t));
         if (!at) {
-            st = isosurf_atomic_write(&f, t, (size_t)(end - t), err);
+            st = isosurf__atomic_write(&f, t, (size_t)(end - t), err);
             break;
         }
         const char *name = at + 1, *close = name;
         while (close < end && ((*close >= 'A' && *close <= 'Z') || *close == '_'))
             close++;
-        st = isosurf_atomic_write(&f, t, (size_t)(at - t), err);
+        st = isosurf__atomic_write(&f, t, (size_t)(at - t), err);
         if (st)
             break;
         if (close < end && *close == '@' && close > name) {
             st = write_field(&f, name, (size_t)(close - name), mesh, &o, title, err);
             t = close + 1;
         } else {
-            st = isosurf_atomic_write(&f, "@", 1, err);
+            st = isosurf__atomic_write(&f, "@", 1, err);
             t = at + 1;
         }
     }
     if (st) {
-        isosurf_atomic_abort(&f);
+        isosurf__atomic_abort(&f);
         return st;
     }
-    return isosurf_atomic_commit(&f, err);
+    return isosurf__atomic_commit(&f, err);
 }

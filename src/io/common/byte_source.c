@@ -49,7 +49,7 @@ static unsigned b64_group(const unsigned v[4], unsigned n, unsigned char out[3])
     return n - 1;
 }
 
-void isosurf_byte_source_init(isosurf_byte_source *s, isosurf_vol_file *f, uint64_t pos,
+void isosurf__byte_source_init(isosurf_byte_source *s, isosurf_vol_file *f, uint64_t pos,
                               int base64)
 {
     memset(s, 0, sizeof *s);
@@ -58,7 +58,7 @@ void isosurf_byte_source_init(isosurf_byte_source *s, isosurf_vol_file *f, uint6
     s->base64 = base64;
 }
 
-uint64_t isosurf_byte_source_capacity(int base64, uint64_t text_bytes)
+uint64_t isosurf__byte_source_capacity(int base64, uint64_t text_bytes)
 {
     return base64 ? text_bytes / 4 * 3 + 2 : text_bytes;
 }
@@ -68,7 +68,7 @@ static isosurf_status next_char(isosurf_byte_source *s, int *c, uint64_t *at, is
 {
     if (s->text_i == s->text_n) {
         size_t got;
-        isosurf_status st = isosurf_vol_file_read_at(s->f, s->pos, s->text, sizeof s->text, &got,
+        isosurf_status st = isosurf__vol_file_read_at(s->f, s->pos, s->text, sizeof s->text, &got,
                                                      err);
         if (st)
             return st;
@@ -128,12 +128,12 @@ static isosurf_status decode_group(isosurf_byte_source *s, isosurf_error *err)
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_byte_source_read(isosurf_byte_source *s, void *dst, size_t n, size_t *got,
+isosurf_status isosurf__byte_source_read(isosurf_byte_source *s, void *dst, size_t n, size_t *got,
                                         isosurf_error *err)
 {
     *got = 0;
     if (!s->base64) {
-        isosurf_status st = isosurf_vol_file_read_at(s->f, s->pos, dst, n, got, err);
+        isosurf_status st = isosurf__vol_file_read_at(s->f, s->pos, dst, n, got, err);
         s->pos += *got;
         s->produced += *got;
         return st;
@@ -160,11 +160,11 @@ isosurf_status isosurf_byte_source_read(isosurf_byte_source *s, void *dst, size_
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_byte_source_read_exact(isosurf_byte_source *s, void *dst, size_t n,
+isosurf_status isosurf__byte_source_read_exact(isosurf_byte_source *s, void *dst, size_t n,
                                               const char *what, isosurf_error *err)
 {
     size_t got;
-    isosurf_status st = isosurf_byte_source_read(s, dst, n, &got, err);
+    isosurf_status st = isosurf__byte_source_read(s, dst, n, &got, err);
     if (st)
         return st;
     ISOSURF_RETURN_IF(got != n, err, ISOSURF_ERR_FORMAT,
@@ -172,7 +172,7 @@ isosurf_status isosurf_byte_source_read_exact(isosurf_byte_source *s, void *dst,
     return ISOSURF_OK;
 }
 
-int isosurf_base64_decode(const char *in, size_t n_in, unsigned char *out, size_t cap,
+int isosurf__base64_decode(const char *in, size_t n_in, unsigned char *out, size_t cap,
                           size_t *n_out)
 {
     unsigned v[4], n = 0, pad = 0;

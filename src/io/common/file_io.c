@@ -35,7 +35,7 @@ static isosurf_status open_direct(isosurf_atomic_file *f, const char *path, isos
             close(fd);
         free(f->final_path);
         memset(f, 0, sizeof *f);
-        return isosurf_fail(err, ISOSURF_ERR_IO, "%s: cannot open: %s", path, strerror(e));
+        return isosurf__fail(err, ISOSURF_ERR_IO, "%s: cannot open: %s", path, strerror(e));
     }
     f->direct = 1;
     return ISOSURF_OK;
@@ -99,7 +99,7 @@ static int link_unnamed(isosurf_atomic_file *f)
     return -1;
 }
 
-isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, unsigned flags,
+isosurf_status isosurf__atomic_open(isosurf_atomic_file *f, const char *path, unsigned flags,
                                    isosurf_error *err)
 {
     memset(f, 0, sizeof *f);
@@ -119,7 +119,7 @@ isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, uns
         free(f->tmp_path);
         free(f->final_path);
         memset(f, 0, sizeof *f);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
     }
     snprintf(f->tmp_path, tmp_len, "%.*s.%s.tmpXXXXXX", (int)dir_len, path, name);
     int fd = open_unnamed(path, dir_len);
@@ -131,7 +131,7 @@ isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, uns
         free(f->tmp_path);
         free(f->final_path);
         memset(f, 0, sizeof *f);
-        return isosurf_fail(err, ISOSURF_ERR_IO, "%s: cannot create: %s", path, strerror(e));
+        return isosurf__fail(err, ISOSURF_ERR_IO, "%s: cannot create: %s", path, strerror(e));
     }
     if (!f->unnamed) {
         /* mkstemp makes 0600; give the output the usual umask-derived mode. */
@@ -143,8 +143,8 @@ isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, uns
     if (!f->fp) {
         int e = errno;
         close(fd);
-        isosurf_atomic_abort(f);
-        return isosurf_fail(err, ISOSURF_ERR_IO, "%s: cannot open: %s", path, strerror(e));
+        isosurf__atomic_abort(f);
+        return isosurf__fail(err, ISOSURF_ERR_IO, "%s: cannot open: %s", path, strerror(e));
     }
     return ISOSURF_OK;
 }
@@ -170,14 +170,14 @@ static void start_writeback(isosurf_atomic_file *f)
 #endif
 }
 
-isosurf_status isosurf_atomic_write(isosurf_atomic_file *f, const void *data, size_t size,
+isosurf_status isosurf__atomic_write(isosurf_atomic_file *f, const void *data, size_t size,
                                     isosurf_error *err)
 {
     if (f->failed)
-        return isosurf_fail(err, ISOSURF_ERR_IO, "%s: write failed", f->final_path);
+        return isosurf__fail(err, ISOSURF_ERR_IO, "%s: write failed", f->final_path);
     if (size && fwrite(data, 1, size, f->fp) != size) {
         f->failed = 1;
-        return isosurf_fail(err, ISOSURF_ERR_IO, "%s: write failed: %s", f->final_path,
+        return isosurf__fail(err, ISOSURF_ERR_IO, "%s: write failed: %s", f->final_path,
                             strerror(errno));
     }
     f->written += size;
@@ -185,24 +185,24 @@ isosurf_status isosurf_atomic_write(isosurf_atomic_file *f, const void *data, si
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_atomic_printf(isosurf_atomic_file *f, isosurf_error *err, const char *fmt,
+isosurf_status isosurf__atomic_printf(isosurf_atomic_file *f, isosurf_error *err, const char *fmt,
                                      ...)
 {
     if (f->failed)
-        return isosurf_fail(err, ISOSURF_ERR_IO, "%s: write failed", f->final_path);
+        return isosurf__fail(err, ISOSURF_ERR_IO, "%s: write failed", f->final_path);
     va_list ap;
     va_start(ap, fmt);
     int n = vfprintf(f->fp, fmt, ap);
     va_end(ap);
     if (n < 0) {
         f->failed = 1;
-        return isosurf_fail(err, ISOSURF_ERR_IO, "%s: write failed: %s", f->final_path,
+        return isosurf__fail(err, ISOSURF_ERR_IO, "%s: write failed: %s", f->final_path,
                             strerror(errno));
     }
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_atomic_commit(isosurf_atomic_file *f, isosurf_error *err)
+isosurf_status isosurf__atomic_commit(isosurf_atomic_file *f, isosurf_error *err)
 {
     int ok = !f->failed && fflush(f->fp) == 0 && !ferror(f->fp);
     int e = errno;
@@ -232,7 +232,7 @@ isosurf_status isosurf_atomic_commit(isosurf_atomic_file *f, isosurf_error *err)
     if (!ok) {
         if (f->tmp_path && !f->unnamed)
             unlink(f->tmp_path);
-        st = isosurf_fail(err, ISOSURF_ERR_IO, "%s: write failed: %s", f->final_path,
+        st = isosurf__fail(err, ISOSURF_ERR_IO, "%s: write failed: %s", f->final_path,
                           f->failed ? "earlier write error" : strerror(e));
     }
     free(f->tmp_path);
@@ -241,7 +241,7 @@ isosurf_status isosurf_atomic_commit(isosurf_atomic_file *f, isosurf_error *err)
     return st;
 }
 
-void isosurf_atomic_abort(isosurf_atomic_file *f)
+void isosurf__atomic_abort(isosurf_atomic_file *f)
 {
     if (f->fp)
         fclose(f->fp);
@@ -252,7 +252,7 @@ void isosurf_atomic_abort(isosurf_atomic_file *f)
     memset(f, 0, sizeof *f);
 }
 
-isosurf_status isosurf_read_file(const char *path, size_t max_size,
+isosurf_status isosurf__read_file(const char *path, size_t max_size,
                                  const isosurf_allocator *allocator, void **data, size_t *size,
                                  isosurf_error *err)
 {
@@ -263,25 +263,25 @@ isosurf_status isosurf_read_file(const char *path, size_t max_size,
     struct stat st;
     if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode)) {
         fclose(fp);
-        return isosurf_fail(err, ISOSURF_ERR_IO, "%s: not a regular file", path);
+        return isosurf__fail(err, ISOSURF_ERR_IO, "%s: not a regular file", path);
     }
     if ((uint64_t)st.st_size > max_size) {
         fclose(fp);
-        return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE, "%s: file size %lld exceeds the limit %zu",
+        return isosurf__fail(err, ISOSURF_ERR_TOO_LARGE, "%s: file size %lld exceeds the limit %zu",
                             path, (long long)st.st_size, max_size);
     }
     size_t n = (size_t)st.st_size;
-    void *buf = isosurf_alloc(allocator, n);
+    void *buf = isosurf__alloc(allocator, n);
     if (!buf) {
         fclose(fp);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %zu bytes", path, n);
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %zu bytes", path, n);
     }
     size_t got = fread(buf, 1, n, fp);
     int bad = ferror(fp);
     fclose(fp);
     if (got != n || bad) {
-        isosurf_free(allocator, buf);
-        return isosurf_fail(err, ISOSURF_ERR_IO, "%s: read failed after %zu of %zu bytes", path,
+        isosurf__free(allocator, buf);
+        return isosurf__fail(err, ISOSURF_ERR_IO, "%s: read failed after %zu of %zu bytes", path,
                             got, n);
     }
     *data = buf;

@@ -32,26 +32,26 @@ typedef struct isosurf_atomic_file {
  * a device node would replace it. `flags`: the writer's ISOSURF_WRITE_*, of
  * which the file honours ISOSURF_WRITE_NO_SYNC (no early writeback, no
  * fsync at the commit). */
-isosurf_status isosurf_atomic_open(isosurf_atomic_file *f, const char *path, unsigned flags,
+isosurf_status isosurf__atomic_open(isosurf_atomic_file *f, const char *path, unsigned flags,
                                    isosurf_error *err);
 /* Writes bytes; on failure records it, and returns ISOSURF_ERR_IO naming the
  * final path. */
-isosurf_status isosurf_atomic_write(isosurf_atomic_file *f, const void *data, size_t size,
+isosurf_status isosurf__atomic_write(isosurf_atomic_file *f, const void *data, size_t size,
                                     isosurf_error *err);
-/* printf into the file (same error handling as isosurf_atomic_write). */
-isosurf_status isosurf_atomic_printf(isosurf_atomic_file *f, isosurf_error *err, const char *fmt,
+/* printf into the file (same error handling as isosurf__atomic_write). */
+isosurf_status isosurf__atomic_printf(isosurf_atomic_file *f, isosurf_error *err, const char *fmt,
                                      ...) ISOSURF_PRINTF(3, 4);
 /* Flushes, syncs (unless ISOSURF_WRITE_NO_SYNC was among the open's
  * flags), closes and renames onto the final path. On any failure
  * the temporary file is removed, the final path is untouched, and IO is
  * returned. The struct is released either way. */
-isosurf_status isosurf_atomic_commit(isosurf_atomic_file *f, isosurf_error *err);
+isosurf_status isosurf__atomic_commit(isosurf_atomic_file *f, isosurf_error *err);
 /* Closes and removes the temporary file; the final path is untouched. */
-void isosurf_atomic_abort(isosurf_atomic_file *f);
+void isosurf__atomic_abort(isosurf_atomic_file *f);
 
 /* Reads a whole file (at most max_size bytes, else TOO_LARGE) into memory
  * allocated with `allocator`. */
-isosurf_status isosurf_read_file(const char *path, size_t max_size,
+isosurf_status isosurf__read_file(const char *path, size_t max_size,
                                  const isosurf_allocator *allocator, void **data, size_t *size,
                                  isosurf_error *err);
 

@@ -16,49 +16,49 @@
 #define GZ_OUT_CAP ((size_t)1 << 16)
 #define GZ_CHUNK_MAX ((size_t)1 << 30) /* zlib counts in uInt */
 
-uint64_t isosurf_gzip_max_inflated(uint64_t compressed)
+uint64_t isosurf__gzip_max_inflated(uint64_t compressed)
 {
     if (compressed > UINT64_MAX / 1100)
         return UINT64_MAX;
     return compressed * 1032 + 1024;
 }
 
-int isosurf_gzip_magic(const unsigned char *p, size_t n)
+int isosurf__gzip_magic(const unsigned char *p, size_t n)
 {
     return n >= 2 && p[0] == 0x1f && p[1] == 0x8b;
 }
 
-voidpf isosurf_zlib_alloc(voidpf opaque, uInt items, uInt size)
+voidpf isosurf__zlib_alloc(voidpf opaque, uInt items, uInt size)
 {
     size_t bytes;
     if (!isosurf_mul_size(items, size, &bytes))
         return Z_NULL;
-    return isosurf_alloc((const isosurf_allocator *)opaque, bytes);
+    return isosurf__alloc((const isosurf_allocator *)opaque, bytes);
 }
 
-void isosurf_zlib_free(voidpf opaque, voidpf ptr)
+void isosurf__zlib_free(voidpf opaque, voidpf ptr)
 {
-    isosurf_free((const isosurf_allocator *)opaque, ptr);
+    isosurf__free((const isosurf_allocator *)opaque, ptr);
 }
 
 /* ---- reading ------------------------------------------------------------ */
 
-isosurf_status isosurf_gzip_reader_open(isosurf_gzip_reader *r, FILE *fp, uint64_t offset,
+isosurf_status isosurf__gzip_reader_open(isosurf_gzip_reader *r, FILE *fp, uint64_t offset,
                                         const char *path, const isosurf_allocator *allocator,
                                         isosurf_error *err)
 {
     memset(r, 0, sizeof *r);
     r->fp = fp;
     r->path = path;
-    r->allocator = isosurf_allocator_resolve(allocator);
+    r->allocator = isosurf__allocator_resolve(allocator);
     ISOSURF_RETURN_IF(offset > (uint64_t)INT64_MAX || fseeko(fp, (off_t)offset, SEEK_SET) != 0, err,
                       ISOSURF_ERR_IO, "%s: cannot seek to byte %llu: %s", path,
                       (unsigned long long)offset, strerror(errno));
     r->in_cap = GZ_IN_CAP;
-    r->in = isosurf_alloc(&r->allocator, r->in_cap);
+    r->in = isosurf__alloc(&r->allocator, r->in_cap);
     ISOSURF_RETURN_IF(!r->in, err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for gzip input", path);
-    r->zs.zalloc = isosurf_zlib_alloc;
-    r->zs.zfree = isosurf_zlib_free;
+    r->zs.zalloc = isosurf__zlib_alloc;
+    r->zs.zfree = isosurf__zlib_free;
     r->zs.opaque = &r->allocator;
     r->zs.next_in = r->in;
     r->zs.avail_in = 0;
@@ -95,7 +95,7 @@ static isosurf_status gz_next_member(isosurf_gzip_reader *r, isosurf_error *err)
         if (st)
             return st;
     }
-    if (!isosurf_gzip_magic(r->zs.next_in, r->zs.avail_in)) {
+    if (!isosurf__gzip_magic(r->zs.next_in, r->zs.avail_in)) {
         r->stream_end = 1;
         return ISOSURF_OK;
     }
@@ -108,14 +108,14 @@ static isosurf_status gz_next_member(isosurf_gzip_reader *r, isosurf_error *err)
 static isosurf_status gz_error(isosurf_gzip_reader *r, int ret, isosurf_error *err)
 {
     if (ret == Z_MEM_ERROR)
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory while inflating",
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory while inflating",
                             r->path);
-    return isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: gzip data is corrupt after %llu bytes: %s",
+    return isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: gzip data is corrupt after %llu bytes: %s",
                         r->path, (unsigned long long)r->produced,
                         r->zs.msg ? r->zs.msg : "invalid stream");
 }
 
-isosurf_status isosurf_gzip_read(isosurf_gzip_reader *r, void *out, size_t n, size_t *got,
+isosurf_status isosurf__gzip_read(isosurf_gzip_reader *r, void *out, size_t n, size_t *got,
                                  isosurf_error *err)
 {
     unsigned char *dst = out;
@@ -149,11 +149,11 @@ isosurf_status isosurf_gzip_read(isosurf_gzip_reader *r, void *out, size_t n, si
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_gzip_read_exact(isosurf_gzip_reader *r, void *out, size_t n,
+isosurf_status isosurf__gzip_read_exact(isosurf_gzip_reader *r, void *out, size_t n,
                                        uint64_t declared, isosurf_error *err)
 {
     size_t got = 0;
-    isosurf_status st = isosurf_gzip_read(r, out, n, &got, err);
+    isosurf_status st = isosurf__gzip_read(r, out, n, &got, err);
     if (st)
         return st;
     ISOSURF_RETURN_IF(got < n, err, ISOSURF_ERR_FORMAT,
@@ -162,13 +162,13 @@ isosurf_status isosurf_gzip_read_exact(isosurf_gzip_reader *r, void *out, size_t
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_gzip_skip(isosurf_gzip_reader *r, uint64_t n, uint64_t declared,
+isosurf_status isosurf__gzip_skip(isosurf_gzip_reader *r, uint64_t n, uint64_t declared,
                                  isosurf_error *err)
 {
     unsigned char scratch[4096];
     while (n > 0) {
         size_t step = n < sizeof scratch ? (size_t)n : sizeof scratch;
-        isosurf_status st = isosurf_gzip_read_exact(r, scratch, step, declared, err);
+        isosurf_status st = isosurf__gzip_read_exact(r, scratch, step, declared, err);
         if (st)
             return st;
         n -= step;
@@ -176,12 +176,12 @@ isosurf_status isosurf_gzip_skip(isosurf_gzip_reader *r, uint64_t n, uint64_t de
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_gzip_expect_end(isosurf_gzip_reader *r, uint64_t declared,
+isosurf_status isosurf__gzip_expect_end(isosurf_gzip_reader *r, uint64_t declared,
                                        isosurf_error *err)
 {
     unsigned char extra;
     size_t got = 0;
-    isosurf_status st = isosurf_gzip_read(r, &extra, 1, &got, err);
+    isosurf_status st = isosurf__gzip_read(r, &extra, 1, &got, err);
     if (st)
         return st;
     ISOSURF_RETURN_IF(got != 0, err, ISOSURF_ERR_FORMAT,
@@ -194,29 +194,29 @@ isosurf_status isosurf_gzip_expect_end(isosurf_gzip_reader *r, uint64_t declared
     return ISOSURF_OK;
 }
 
-void isosurf_gzip_reader_close(isosurf_gzip_reader *r)
+void isosurf__gzip_reader_close(isosurf_gzip_reader *r)
 {
     if (r->zinit)
         inflateEnd(&r->zs);
     if (r->in)
-        isosurf_free(&r->allocator, r->in);
+        isosurf__free(&r->allocator, r->in);
     memset(r, 0, sizeof *r);
 }
 
 /* ---- writing ------------------------------------------------------------ */
 
-isosurf_status isosurf_gzip_writer_open(isosurf_gzip_writer *w, isosurf_atomic_file *f,
+isosurf_status isosurf__gzip_writer_open(isosurf_gzip_writer *w, isosurf_atomic_file *f,
                                         isosurf_error *err)
 {
     memset(w, 0, sizeof *w);
     w->f = f;
-    w->allocator = isosurf_allocator_resolve(NULL);
+    w->allocator = isosurf__allocator_resolve(NULL);
     w->out_cap = GZ_OUT_CAP;
-    w->out = isosurf_alloc(&w->allocator, w->out_cap);
+    w->out = isosurf__alloc(&w->allocator, w->out_cap);
     ISOSURF_RETURN_IF(!w->out, err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for gzip output",
                       f->final_path);
-    w->zs.zalloc = isosurf_zlib_alloc;
-    w->zs.zfree = isosurf_zlib_free;
+    w->zs.zalloc = isosurf__zlib_alloc;
+    w->zs.zfree = isosurf__zlib_free;
     w->zs.opaque = &w->allocator;
     int ret = deflateInit2(&w->zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
     ISOSURF_RETURN_IF(ret != Z_OK, err, ret == Z_MEM_ERROR ? ISOSURF_ERR_NO_MEMORY : ISOSURF_ERR_IO,
@@ -235,14 +235,14 @@ static isosurf_status gz_deflate(isosurf_gzip_writer *w, int flush, isosurf_erro
         ret = deflate(&w->zs, flush);
         ISOSURF_RETURN_IF(ret == Z_STREAM_ERROR, err, ISOSURF_ERR_IO, "%s: deflate failed",
                           w->f->final_path);
-        isosurf_status st = isosurf_atomic_write(w->f, w->out, w->out_cap - w->zs.avail_out, err);
+        isosurf_status st = isosurf__atomic_write(w->f, w->out, w->out_cap - w->zs.avail_out, err);
         if (st)
             return st;
     } while (w->zs.avail_out == 0 || (flush == Z_FINISH && ret != Z_STREAM_END));
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_gzip_writer_write(isosurf_gzip_writer *w, const void *data, size_t n,
+isosurf_status isosurf__gzip_writer_write(isosurf_gzip_writer *w, const void *data, size_t n,
                                          isosurf_error *err)
 {
     const unsigned char *p = data;
@@ -259,20 +259,20 @@ isosurf_status isosurf_gzip_writer_write(isosurf_gzip_writer *w, const void *dat
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_gzip_writer_finish(isosurf_gzip_writer *w, isosurf_error *err)
+isosurf_status isosurf__gzip_writer_finish(isosurf_gzip_writer *w, isosurf_error *err)
 {
     w->zs.next_in = Z_NULL;
     w->zs.avail_in = 0;
     isosurf_status st = gz_deflate(w, Z_FINISH, err);
-    isosurf_gzip_writer_abort(w);
+    isosurf__gzip_writer_abort(w);
     return st;
 }
 
-void isosurf_gzip_writer_abort(isosurf_gzip_writer *w)
+void isosurf__gzip_writer_abort(isosurf_gzip_writer *w)
 {
     if (w->zinit)
         deflateEnd(&w->zs);
     if (w->out)
-        isosurf_free(&w->allocator, w->out);
+        isosurf__free(&w->allocator, w->out);
     memset(w, 0, sizeof *w);
 }

@@ -5,7 +5,7 @@
  * The reader inflates from a file into caller buffers and never produces a
  * byte more than asked for, so a reader that knows how many bytes a header
  * declared can hold the stream to exactly that size: it reads the declared
- * bytes, then asks isosurf_gzip_expect_end whether anything follows.
+ * bytes, then asks isosurf__gzip_expect_end whether anything follows.
  * Concatenated members are read as one stream; bytes after the last member
  * that do not start a new member are ignored, as gzip(1) does.
  */
@@ -21,15 +21,15 @@
 /* Deflate cannot expand data by more than about 1032:1; a header that claims
  * more than this from `compressed` bytes is lying (checked before any large
  * allocation). */
-uint64_t isosurf_gzip_max_inflated(uint64_t compressed);
+uint64_t isosurf__gzip_max_inflated(uint64_t compressed);
 
 /* 1 if p[0..n) starts with the gzip magic 1f 8b. */
-int isosurf_gzip_magic(const unsigned char *p, size_t n);
+int isosurf__gzip_magic(const unsigned char *p, size_t n);
 
 /* zlib's zalloc/zfree over an isosurf_allocator (the `opaque` pointer, resolved),
  * for every z_stream of src/io (gzip.c, zlib_blocks.c). */
-voidpf isosurf_zlib_alloc(voidpf opaque, uInt items, uInt size);
-void isosurf_zlib_free(voidpf opaque, voidpf ptr);
+voidpf isosurf__zlib_alloc(voidpf opaque, uInt items, uInt size);
+void isosurf__zlib_free(voidpf opaque, voidpf ptr);
 
 typedef struct isosurf_gzip_reader {
     z_stream zs;
@@ -45,27 +45,27 @@ typedef struct isosurf_gzip_reader {
 } isosurf_gzip_reader;
 
 /* Starts inflating the file from `offset` to its end. */
-isosurf_status isosurf_gzip_reader_open(isosurf_gzip_reader *r, FILE *fp, uint64_t offset,
+isosurf_status isosurf__gzip_reader_open(isosurf_gzip_reader *r, FILE *fp, uint64_t offset,
                                         const char *path, const isosurf_allocator *allocator,
                                         isosurf_error *err);
 /* Inflates up to n bytes into out; *got < n only when the stream ended or
  * the input ran out. Corrupt data is FORMAT naming the file. */
-isosurf_status isosurf_gzip_read(isosurf_gzip_reader *r, void *out, size_t n, size_t *got,
+isosurf_status isosurf__gzip_read(isosurf_gzip_reader *r, void *out, size_t n, size_t *got,
                                  isosurf_error *err);
 /* Inflates exactly n bytes, or fails with FORMAT "gzip data ends after N of
  * M bytes", where M is `declared` (the total the header promised). */
-isosurf_status isosurf_gzip_read_exact(isosurf_gzip_reader *r, void *out, size_t n,
+isosurf_status isosurf__gzip_read_exact(isosurf_gzip_reader *r, void *out, size_t n,
                                        uint64_t declared, isosurf_error *err);
-/* Skips n inflated bytes (same errors as isosurf_gzip_read_exact). */
-isosurf_status isosurf_gzip_skip(isosurf_gzip_reader *r, uint64_t n, uint64_t declared,
+/* Skips n inflated bytes (same errors as isosurf__gzip_read_exact). */
+isosurf_status isosurf__gzip_skip(isosurf_gzip_reader *r, uint64_t n, uint64_t declared,
                                  isosurf_error *err);
 /* Succeeds only if the stream ends cleanly here: FORMAT "gzip data inflates
  * past the declared M bytes" if more data follows, or a truncation error if
  * the stream stops before its end-of-stream marker and checksum. */
-isosurf_status isosurf_gzip_expect_end(isosurf_gzip_reader *r, uint64_t declared,
+isosurf_status isosurf__gzip_expect_end(isosurf_gzip_reader *r, uint64_t declared,
                                        isosurf_error *err);
 /* Releases the reader (not the FILE); safe after a failed open. */
-void isosurf_gzip_reader_close(isosurf_gzip_reader *r);
+void isosurf__gzip_reader_close(isosurf_gzip_reader *r);
 
 /* A gzip member written into an atomic output file. */
 typedef struct isosurf_gzip_writer {
@@ -77,13 +77,13 @@ typedef struct isosurf_gzip_writer {
     int zinit;
 } isosurf_gzip_writer;
 
-isosurf_status isosurf_gzip_writer_open(isosurf_gzip_writer *w, isosurf_atomic_file *f,
+isosurf_status isosurf__gzip_writer_open(isosurf_gzip_writer *w, isosurf_atomic_file *f,
                                         isosurf_error *err);
-isosurf_status isosurf_gzip_writer_write(isosurf_gzip_writer *w, const void *data, size_t n,
+isosurf_status isosurf__gzip_writer_write(isosurf_gzip_writer *w, const void *data, size_t n,
                                          isosurf_error *err);
 /* Ends the member and releases the writer, whether it fails or not. */
-isosurf_status isosurf_gzip_writer_finish(isosurf_gzip_writer *w, isosurf_error *err);
+isosurf_status isosurf__gzip_writer_finish(isosurf_gzip_writer *w, isosurf_error *err);
 /* Releases the writer without ending the member; safe after a failed open. */
-void isosurf_gzip_writer_abort(isosurf_gzip_writer *w);
+void isosurf__gzip_writer_abort(isosurf_gzip_writer *w);
 
 #endif /* ISOSURF_GZIP_H */

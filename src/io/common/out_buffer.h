@@ -13,7 +13,7 @@
 #include <string.h>
 
 /* The writers' staging buffer: large enough that a big mesh goes to the file
- * in a few large writes, far past stdio's 4 KiB buffer (bench/NOTES-io.md). */
+ * in a few large writes, far past stdio's 4 KiB buffer (bench/README.md). */
 #define ISOSURF_OUT_CHUNK ((size_t)1024 * 1024)
 
 typedef struct isosurf_out {
@@ -26,7 +26,7 @@ typedef struct isosurf_out {
 /* Room for n (<= ISOSURF_OUT_CHUNK) bytes at the end of the chunk, flushing
  * first if needed; the caller fills all n. NULL after a write error (err
  * filled). */
-unsigned char *isosurf_out_reserve(isosurf_out *o, size_t n);
+unsigned char *isosurf__out_reserve(isosurf_out *o, size_t n);
 /* Room for the next k = min(left, a chunk's worth) records of `record`
  * bytes each, in *k; the caller fills them all. NULL after a write error. */
 static inline unsigned char *isosurf_out_records(isosurf_out *o, size_t left, size_t record,
@@ -34,16 +34,16 @@ static inline unsigned char *isosurf_out_records(isosurf_out *o, size_t left, si
 {
     size_t batch = ISOSURF_OUT_CHUNK / record;
     *k = left < batch ? left : batch;
-    return isosurf_out_reserve(o, *k * record);
+    return isosurf__out_reserve(o, *k * record);
 }
 /* Appends bytes; any size. */
-isosurf_status isosurf_out_write(isosurf_out *o, const void *data, size_t n);
+isosurf_status isosurf__out_write(isosurf_out *o, const void *data, size_t n);
 /* Appends formatted text (one call must produce less than a chunk). */
-isosurf_status isosurf_out_printf(isosurf_out *o, const char *fmt, ...) ISOSURF_PRINTF(2, 3);
+isosurf_status isosurf__out_printf(isosurf_out *o, const char *fmt, ...) ISOSURF_PRINTF(2, 3);
 /* Hands the buffered bytes to the file. */
-isosurf_status isosurf_out_flush(isosurf_out *o);
+isosurf_status isosurf__out_flush(isosurf_out *o);
 /* Appends n 32-bit values (floats or integers) little endian. */
-isosurf_status isosurf_out_le32(isosurf_out *o, const void *values, size_t n);
+isosurf_status isosurf__out_le32(isosurf_out *o, const void *values, size_t n);
 
 static inline void isosurf_put_u16le(unsigned char *p, uint16_t v)
 {
@@ -98,7 +98,7 @@ static inline float isosurf_get_f32le(const unsigned char *p)
 /* Appends one little-endian 32- or 64-bit value. */
 static inline isosurf_status isosurf_out_u32le(isosurf_out *o, uint32_t v)
 {
-    unsigned char *p = isosurf_out_reserve(o, 4);
+    unsigned char *p = isosurf__out_reserve(o, 4);
     if (!p)
         return ISOSURF_ERR_IO;
     isosurf_put_u32le(p, v);
@@ -107,7 +107,7 @@ static inline isosurf_status isosurf_out_u32le(isosurf_out *o, uint32_t v)
 
 static inline isosurf_status isosurf_out_u64le(isosurf_out *o, uint64_t v)
 {
-    unsigned char *p = isosurf_out_reserve(o, 8);
+    unsigned char *p = isosurf__out_reserve(o, 8);
     if (!p)
         return ISOSURF_ERR_IO;
     isosurf_put_u64le(p, v);

@@ -10,7 +10,7 @@
 
 /* ---- growable buffer --------------------------------------------------------- */
 
-bool isosurf_growbuf_reserve(isosurf_growbuf *b, size_t n)
+bool isosurf__growbuf_reserve(isosurf_growbuf *b, size_t n)
 {
     if (n <= b->cap - b->len)
         return true;
@@ -22,44 +22,44 @@ bool isosurf_growbuf_reserve(isosurf_growbuf *b, size_t n)
             return false;
         cap *= 2;
     }
-    unsigned char *p = isosurf_alloc(b->allocator, cap);
+    unsigned char *p = isosurf__alloc(b->allocator, cap);
     if (!p)
         return false;
     if (b->len)
         memcpy(p, b->data, b->len);
-    isosurf_free(b->allocator, b->data);
+    isosurf__free(b->allocator, b->data);
     b->data = p;
     b->cap = cap;
     return true;
 }
 
-bool isosurf_growbuf_push(isosurf_growbuf *b, const void *src, size_t n)
+bool isosurf__growbuf_push(isosurf_growbuf *b, const void *src, size_t n)
 {
-    if (!isosurf_growbuf_reserve(b, n))
+    if (!isosurf__growbuf_reserve(b, n))
         return false;
     memcpy(b->data + b->len, src, n);
     b->len += n;
     return true;
 }
 
-void *isosurf_growbuf_take(isosurf_growbuf *b)
+void *isosurf__growbuf_take(isosurf_growbuf *b)
 {
-    void *p = b->data ? b->data : isosurf_alloc(b->allocator, 1);
+    void *p = b->data ? b->data : isosurf__alloc(b->allocator, 1);
     b->data = NULL;
     b->len = b->cap = 0;
     return p;
 }
 
-void isosurf_growbuf_free(isosurf_growbuf *b)
+void isosurf__growbuf_free(isosurf_growbuf *b)
 {
-    isosurf_free(b->allocator, b->data);
+    isosurf__free(b->allocator, b->data);
     b->data = NULL;
     b->len = b->cap = 0;
 }
 
 /* ---- tokens and numbers -------------------------------------------------------- */
 
-bool isosurf_next_token(const char *data, size_t end, size_t *pos, const char **tok, size_t *len)
+bool isosurf__next_token(const char *data, size_t end, size_t *pos, const char **tok, size_t *len)
 {
     size_t p = *pos;
     while (p < end && isosurf_is_space((unsigned char)data[p]))
@@ -73,7 +73,7 @@ bool isosurf_next_token(const char *data, size_t end, size_t *pos, const char **
     return p > start;
 }
 
-bool isosurf_token_is(const char *tok, size_t len, const char *word)
+bool isosurf__token_is(const char *tok, size_t len, const char *word)
 {
     return strlen(word) == len && strncasecmp(tok, word, len) == 0;
 }
@@ -89,7 +89,7 @@ static bool token_copy(const char *tok, size_t len, char buf[128])
     return true;
 }
 
-bool isosurf_parse_float(const char *tok, size_t len, float *out)
+bool isosurf__parse_float(const char *tok, size_t len, float *out)
 {
     char buf[128], *end;
     if (!token_copy(tok, len, buf))
@@ -98,7 +98,7 @@ bool isosurf_parse_float(const char *tok, size_t len, float *out)
     return end == buf + len;
 }
 
-bool isosurf_parse_double(const char *tok, size_t len, double *out)
+bool isosurf__parse_double(const char *tok, size_t len, double *out)
 {
     char buf[128], *end;
     if (!token_copy(tok, len, buf))
@@ -107,7 +107,7 @@ bool isosurf_parse_double(const char *tok, size_t len, double *out)
     return end == buf + len;
 }
 
-bool isosurf_parse_int64(const char *tok, size_t len, int64_t *out)
+bool isosurf__parse_int64(const char *tok, size_t len, int64_t *out)
 {
     size_t i = 0;
     bool neg = false;
@@ -126,7 +126,7 @@ bool isosurf_parse_int64(const char *tok, size_t len, int64_t *out)
     return true;
 }
 
-const char *isosurf_token_quote(const char *tok, size_t len, char buf[48])
+const char *isosurf__token_quote(const char *tok, size_t len, char buf[48])
 {
     size_t n = len > 40 ? 40 : len;
     for (size_t i = 0; i < n; i++) {

@@ -28,13 +28,13 @@ static inline void isosurf_growbuf_init(isosurf_growbuf *b, const isosurf_alloca
 
 /* Makes room for n more bytes without a later copy; false when out of
  * memory or on size overflow. */
-bool isosurf_growbuf_reserve(isosurf_growbuf *b, size_t n);
+bool isosurf__growbuf_reserve(isosurf_growbuf *b, size_t n);
 /* Appends n bytes; false when out of memory or on size overflow. */
-bool isosurf_growbuf_push(isosurf_growbuf *b, const void *src, size_t n);
+bool isosurf__growbuf_push(isosurf_growbuf *b, const void *src, size_t n);
 /* Gives the buffer to the caller (never NULL unless out of memory: an empty
  * buffer becomes a 1-byte allocation) and resets b. */
-void *isosurf_growbuf_take(isosurf_growbuf *b);
-void isosurf_growbuf_free(isosurf_growbuf *b);
+void *isosurf__growbuf_take(isosurf_growbuf *b);
+void isosurf__growbuf_free(isosurf_growbuf *b);
 
 /* Text helpers. Whitespace is space, tab, CR, LF, VT, FF. */
 static inline bool isosurf_is_space(unsigned char c)
@@ -44,15 +44,15 @@ static inline bool isosurf_is_space(unsigned char c)
 
 /* The next whitespace-separated token in [*pos, end): sets *tok and *len and
  * advances *pos past it. Returns false at the end of the data. */
-bool isosurf_next_token(const char *data, size_t end, size_t *pos, const char **tok, size_t *len);
+bool isosurf__next_token(const char *data, size_t end, size_t *pos, const char **tok, size_t *len);
 /* Case-insensitive comparison of a token with a NUL-terminated word. */
-bool isosurf_token_is(const char *tok, size_t len, const char *word);
+bool isosurf__token_is(const char *tok, size_t len, const char *word);
 /* Parse a whole token as a number; false if it is not one (or has trailing
  * characters). Floats use strtof so "%.9g" output round-trips exactly. */
-bool isosurf_parse_float(const char *tok, size_t len, float *out);
-bool isosurf_parse_double(const char *tok, size_t len, double *out);
-bool isosurf_parse_int64(const char *tok, size_t len, int64_t *out);
+bool isosurf__parse_float(const char *tok, size_t len, float *out);
+bool isosurf__parse_double(const char *tok, size_t len, double *out);
+bool isosurf__parse_int64(const char *tok, size_t len, int64_t *out);
 /* A token shortened for messages: writes at most 40 characters to buf. */
-const char *isosurf_token_quote(const char *tok, size_t len, char buf[48]);
+const char *isosurf__token_quote(const char *tok, size_t len, char buf[48]);
 
 #endif /* ISOSURF_TEXT_TOKENS_H */

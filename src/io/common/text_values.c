@@ -16,7 +16,7 @@ static const char *skip_space(const char *s)
     return s;
 }
 
-int isosurf_text_reals(const char *s, double *v, int max)
+int isosurf__text_reals(const char *s, double *v, int max)
 {
     int n = 0;
     for (s = skip_space(s); *s; s = skip_space(s)) {
@@ -38,7 +38,7 @@ int isosurf_text_reals(const char *s, double *v, int max)
     return n;
 }
 
-int isosurf_text_ints(const char *s, int64_t *v, int max)
+int isosurf__text_ints(const char *s, int64_t *v, int max)
 {
     int n = 0;
     for (s = skip_space(s); *s; s = skip_space(s)) {
@@ -65,7 +65,7 @@ int isosurf_text_ints(const char *s, int64_t *v, int max)
     return n;
 }
 
-void isosurf_text_trim_copy(char *out, size_t cap, const char *s, size_t n)
+void isosurf__text_trim_copy(char *out, size_t cap, const char *s, size_t n)
 {
     while (n > 0 && isspace((unsigned char)*s))
         s++, n--;
@@ -77,12 +77,12 @@ void isosurf_text_trim_copy(char *out, size_t cap, const char *s, size_t n)
     out[n] = '\0';
 }
 
-int isosurf_text_ieq(const char *a, const char *b)
+int isosurf__text_ieq(const char *a, const char *b)
 {
     return strcasecmp(a, b) == 0;
 }
 
-long isosurf_text_next_line(const char *text, size_t n, size_t *pos, char *line, size_t cap)
+long isosurf__text_next_line(const char *text, size_t n, size_t *pos, char *line, size_t cap)
 {
     if (*pos >= n)
         return -1;
@@ -99,26 +99,26 @@ long isosurf_text_next_line(const char *text, size_t n, size_t *pos, char *line,
     return (long)len;
 }
 
-isosurf_status isosurf_text_read_head(const char *path, const isosurf_allocator *allocator,
+isosurf_status isosurf__text_read_head(const char *path, const isosurf_allocator *allocator,
                                       size_t max, char **text, size_t *n, int *whole,
                                       isosurf_error *err)
 {
     *text = NULL;
     *n = 0;
     isosurf_vol_file f;
-    isosurf_status st = isosurf_vol_file_open(&f, path, err);
+    isosurf_status st = isosurf__vol_file_open(&f, path, err);
     if (st)
         return st;
     size_t want = f.size < max ? (size_t)f.size : max;
     *whole = f.size <= max;
-    *text = isosurf_alloc(allocator, want + 1);
+    *text = isosurf__alloc(allocator, want + 1);
     if (!*text)
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for the header", path);
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for the header", path);
     else
-        st = isosurf_vol_file_read_at(&f, 0, *text, want, n, err);
-    isosurf_vol_file_close(&f);
+        st = isosurf__vol_file_read_at(&f, 0, *text, want, n, err);
+    isosurf__vol_file_close(&f);
     if (st) {
-        isosurf_free(allocator, *text);
+        isosurf__free(allocator, *text);
         *text = NULL;
         return st;
     }

@@ -10,9 +10,9 @@
 
 #define ZB_IN_CAP 16384
 
-uint64_t isosurf_zlib_max_inflated(uint64_t compressed)
+uint64_t isosurf__zlib_max_inflated(uint64_t compressed)
 {
-    return isosurf_gzip_max_inflated(compressed);
+    return isosurf__gzip_max_inflated(compressed);
 }
 
 /* The inflate loop. The output goes into `out` in pieces of at most 1 GiB
@@ -29,7 +29,7 @@ static isosurf_status inflate_all(isosurf_byte_source *src, z_stream *zs, unsign
     for (;;) {
         if (zs->avail_in == 0 && left > 0) {
             size_t want = left < ZB_IN_CAP ? (size_t)left : ZB_IN_CAP, got;
-            isosurf_status st = isosurf_byte_source_read(src, in, want, &got, err);
+            isosurf_status st = isosurf__byte_source_read(src, in, want, &got, err);
             if (st)
                 return st;
             ISOSURF_RETURN_IF(got < want, err, ISOSURF_ERR_FORMAT,
@@ -77,30 +77,30 @@ static isosurf_status inflate_all(isosurf_byte_source *src, z_stream *zs, unsign
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_zlib_inflate_exact(isosurf_byte_source *src, uint64_t compressed,
+isosurf_status isosurf__zlib_inflate_exact(isosurf_byte_source *src, uint64_t compressed,
                                           void *out, size_t out_size, int allow_trailing,
                                           const char *what, const isosurf_allocator *allocator,
                                           isosurf_error *err)
 {
     const char *path = src->f->path;
-    isosurf_allocator a = isosurf_allocator_resolve(allocator);
-    unsigned char *in = isosurf_alloc(&a, ZB_IN_CAP);
+    isosurf_allocator a = isosurf__allocator_resolve(allocator);
+    unsigned char *in = isosurf__alloc(&a, ZB_IN_CAP);
     ISOSURF_RETURN_IF(!in, err, ISOSURF_ERR_NO_MEMORY, "%s: %s: out of memory for zlib input",
                       path, what);
     z_stream zs;
     memset(&zs, 0, sizeof zs);
-    zs.zalloc = isosurf_zlib_alloc;
-    zs.zfree = isosurf_zlib_free;
+    zs.zalloc = isosurf__zlib_alloc;
+    zs.zfree = isosurf__zlib_free;
     zs.opaque = &a;
     int ret = inflateInit(&zs);
     if (ret != Z_OK) {
-        isosurf_free(&a, in);
-        return isosurf_fail(err, ret == Z_MEM_ERROR ? ISOSURF_ERR_NO_MEMORY : ISOSURF_ERR_IO,
+        isosurf__free(&a, in);
+        return isosurf__fail(err, ret == Z_MEM_ERROR ? ISOSURF_ERR_NO_MEMORY : ISOSURF_ERR_IO,
                             "%s: %s: cannot start inflating: zlib error %d", path, what, ret);
     }
     isosurf_status st =
         inflate_all(src, &zs, in, compressed, out, out_size, allow_trailing, what, err);
     inflateEnd(&zs);
-    isosurf_free(&a, in);
+    isosurf__free(&a, in);
     return st;
 }

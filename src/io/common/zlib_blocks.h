@@ -19,13 +19,13 @@
  * stream in messages ("block 3"). With `allow_trailing`, bytes after the
  * stream's end within `compressed` are ignored. Scratch memory (zlib's
  * state, a 16 KiB input buffer) comes from `allocator`. */
-isosurf_status isosurf_zlib_inflate_exact(isosurf_byte_source *src, uint64_t compressed,
+isosurf_status isosurf__zlib_inflate_exact(isosurf_byte_source *src, uint64_t compressed,
                                           void *out, size_t out_size, int allow_trailing,
                                           const char *what, const isosurf_allocator *allocator,
                                           isosurf_error *err);
 
 /* Deflate's largest expansion (about 1032:1, the same bound as gzip's):
  * a header claiming more than this from `compressed` bytes is lying. */
-uint64_t isosurf_zlib_max_inflated(uint64_t compressed);
+uint64_t isosurf__zlib_max_inflated(uint64_t compressed);
 
 #endif /* ISOSURF_ZLIB_BLOCKS_H */

@@ -26,7 +26,7 @@ static const char B64_ALPHABET[] =
 
 static int b64_group(b64 *b, const unsigned char in[3], int n)
 {
-    unsigned char *p = isosurf_out_reserve(b->o, 5);
+    unsigned char *p = isosurf__out_reserve(b->o, 5);
     if (!p)
         return 0;
     uint32_t v = (uint32_t)in[0] << 16 | (uint32_t)(n > 1 ? in[1] : 0) << 8 | (n > 2 ? in[2] : 0);
@@ -91,7 +91,7 @@ static isosurf_status data_array(isosurf_out *o, const char *intent, const char 
                                : "NIFTI_XFORM_UNKNOWN";
     const char *matrix = space == ISOSURF_SPACE_LPS ? "-1 0 0 0 0 -1 0 0 0 0 1 0 0 0 0 1"
                                                     : "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1";
-    isosurf_status st = isosurf_out_printf(
+    isosurf_status st = isosurf__out_printf(
         o,
         "  <DataArray Intent=\"%s\" DataType=\"%s\" ArrayIndexingOrder=\"RowMajorOrder\" "
         "Dimensionality=\"2\" Dim0=\"%zu\" Dim1=\"3\" Encoding=\"Base64Binary\" "
@@ -99,7 +99,7 @@ static isosurf_status data_array(isosurf_out *o, const char *intent, const char 
         "    <MetaData/>\n",
         intent, type, rows);
     if (!st && transform)
-        st = isosurf_out_printf(o,
+        st = isosurf__out_printf(o,
                                 "    <CoordinateSystemTransformMatrix>\n"
                                 "      <DataSpace><![CDATA[%s]]></DataSpace>\n"
                                 "      <TransformedSpace><![CDATA[%s]]></TransformedSpace>\n"
@@ -109,23 +109,23 @@ static isosurf_status data_array(isosurf_out *o, const char *intent, const char 
     /* An empty array still gets a character of (ignorable) text: readers
      * such as nibabel fail on an empty <Data/> element. */
     if (!st)
-        st = isosurf_out_printf(o, rows ? "    <Data>" : "    <Data>\n");
+        st = isosurf__out_printf(o, rows ? "    <Data>" : "    <Data>\n");
     b64 b = {o, {0}, 0, 0};
     if (!st)
         st = b64_le32(&b, values, 3 * rows);
     if (!st)
         st = b64_finish(&b);
     if (!st)
-        st = isosurf_out_printf(o, "</Data>\n  </DataArray>\n");
+        st = isosurf__out_printf(o, "</Data>\n  </DataArray>\n");
     return st;
 }
 
-isosurf_status isosurf_gifti_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh)
+isosurf_status isosurf__gifti_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh)
 {
     ISOSURF_RETURN_IF(mesh->vertex_count > INT32_MAX, o->err, ISOSURF_ERR_TOO_LARGE,
                       "%s: %zu vertices exceed the 2^31-1 that GIfTI's int32 indices address",
                       path, mesh->vertex_count);
-    isosurf_status st = isosurf_out_printf(
+    isosurf_status st = isosurf__out_printf(
         o,
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
         "<!DOCTYPE GIFTI SYSTEM \"http://www.nitrc.org/frs/download.php/115/gifti.dtd\">\n"
@@ -145,6 +145,6 @@ isosurf_status isosurf_gifti_write(isosurf_out *o, const char *path, const isosu
         st = data_array(o, "NIFTI_INTENT_VECTOR", "NIFTI_TYPE_FLOAT32", mesh->normals,
                         mesh->vertex_count, 0, 0);
     if (!st)
-        st = isosurf_out_printf(o, "</GIFTI>\n");
+        st = isosurf__out_printf(o, "</GIFTI>\n");
     return st;
 }

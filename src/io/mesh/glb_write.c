@@ -87,7 +87,7 @@ static size_t glb_json(const isosurf_mesh *m, uint64_t bin_bytes, char *js, size
     return n > 0 && (size_t)n < cap ? (size_t)n : 0;
 }
 
-isosurf_status isosurf_glb_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh)
+isosurf_status isosurf__glb_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh)
 {
     int empty = mesh->triangle_count == 0 || mesh->vertex_count == 0;
     uint64_t bin = empty ? 0
@@ -107,15 +107,15 @@ isosurf_status isosurf_glb_write(isosurf_out *o, const char *path, const isosurf
     if (!st) st = isosurf_out_u32le(o, (uint32_t)total);
     if (!st) st = isosurf_out_u32le(o, (uint32_t)(jlen + jpad));
     if (!st) st = isosurf_out_u32le(o, GLB_CHUNK_JSON);
-    if (!st) st = isosurf_out_write(o, js, jlen);
-    if (!st) st = isosurf_out_write(o, "   ", jpad);
+    if (!st) st = isosurf__out_write(o, js, jlen);
+    if (!st) st = isosurf__out_write(o, "   ", jpad);
     if (empty || st)
         return st;
     if (!st) st = isosurf_out_u32le(o, (uint32_t)bin);
     if (!st) st = isosurf_out_u32le(o, GLB_CHUNK_BIN);
-    if (!st) st = isosurf_out_le32(o, mesh->positions, 3 * mesh->vertex_count);
+    if (!st) st = isosurf__out_le32(o, mesh->positions, 3 * mesh->vertex_count);
     if (!st && mesh->normals)
-        st = isosurf_out_le32(o, mesh->normals, 3 * mesh->vertex_count);
-    if (!st) st = isosurf_out_le32(o, mesh->indices, 3 * mesh->triangle_count);
+        st = isosurf__out_le32(o, mesh->normals, 3 * mesh->vertex_count);
+    if (!st) st = isosurf__out_le32(o, mesh->indices, 3 * mesh->triangle_count);
     return st;
 }

@@ -19,17 +19,17 @@ isosurf_status isosurf_read_label_mesh(const char *path, const isosurf_allocator
 {
     ISOSURF_REQUIRE(out != NULL, err);
     memset(out, 0, sizeof *out);
-    isosurf_allocator alloc = isosurf_allocator_resolve(allocator);
-    isosurf_status st = isosurf_read_mesh_file(path, ISOSURF_MESH_FORMAT_AUTO, allocator,
+    isosurf_allocator alloc = isosurf__allocator_resolve(allocator);
+    isosurf_status st = isosurf__read_mesh_file(path, ISOSURF_MESH_FORMAT_AUTO, allocator,
                                                &out->mesh, &out->triangle_labels, err);
     if (st != ISOSURF_OK || !out->triangle_labels)
         return st;
     /* every label of the file, ascending */
     size_t n = 2 * out->mesh.triangle_count, u = 0;
-    int32_t *all = isosurf_alloc(&alloc, (n ? n : 1) * sizeof *all);
+    int32_t *all = isosurf__alloc(&alloc, (n ? n : 1) * sizeof *all);
     if (!all) {
         isosurf_label_mesh_free(out);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
     }
     memcpy(all, out->triangle_labels, n * sizeof *all);
     qsort(all, n, sizeof *all, cmp_i32);

@@ -22,66 +22,66 @@ static isosurf_status write_stl(isosurf_out *o, const char *path, const isosurf_
                                 int ascii, const int32_t *labels)
 {
     (void)labels;
-    return isosurf_stl_write(o, path, mesh, ascii);
+    return isosurf__stl_write(o, path, mesh, ascii);
 }
 
 static isosurf_status write_obj(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
                                 int ascii, const int32_t *labels)
 {
     (void)ascii, (void)labels;
-    return isosurf_obj_write(o, path, mesh);
+    return isosurf__obj_write(o, path, mesh);
 }
 
 static isosurf_status write_glb(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
                                 int ascii, const int32_t *labels)
 {
     (void)ascii, (void)labels;
-    return isosurf_glb_write(o, path, mesh);
+    return isosurf__glb_write(o, path, mesh);
 }
 
 static isosurf_status write_vtp(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
                                 int ascii, const int32_t *labels)
 {
     (void)ascii;
-    return isosurf_vtp_write_labeled(o, path, mesh, labels);
+    return isosurf__vtp_write_labeled(o, path, mesh, labels);
 }
 
 static isosurf_status write_gifti(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
                                   int ascii, const int32_t *labels)
 {
     (void)ascii, (void)labels;
-    return isosurf_gifti_write(o, path, mesh);
+    return isosurf__gifti_write(o, path, mesh);
 }
 
-const isosurf_mesh_format_entry isosurf_mesh_formats[] = {
+const isosurf_mesh_format_entry isosurf__mesh_formats[] = {
     {.format = ISOSURF_MESH_FORMAT_PLY, .name = "ply", .extension = ".ply",
-     .sniff = isosurf_ply_sniff, .read = isosurf_ply_read, .write = isosurf_ply_write_labeled,
+     .sniff = isosurf__ply_sniff, .read = isosurf__ply_read, .write = isosurf__ply_write_labeled,
      .stores_labels = true},
     {.format = ISOSURF_MESH_FORMAT_STL, .name = "stl", .extension = ".stl",
-     .sniff = isosurf_stl_sniff, .read = isosurf_stl_read, .write = write_stl,
+     .sniff = isosurf__stl_sniff, .read = isosurf__stl_read, .write = write_stl,
      .u32_triangles = true},
     {.format = ISOSURF_MESH_FORMAT_OBJ, .name = "obj", .extension = ".obj",
-     .read = isosurf_obj_read, .write = write_obj},
+     .read = isosurf__obj_read, .write = write_obj},
     {.format = ISOSURF_MESH_FORMAT_GLB, .name = "glb", .extension = ".glb", .write = write_glb},
     {.format = ISOSURF_MESH_FORMAT_VTP, .name = "vtp", .extension = ".vtp", .write = write_vtp,
      .stores_labels = true},
     {.format = ISOSURF_MESH_FORMAT_GIFTI, .name = "gii", .extension = ".gii",
      .write = write_gifti},
 };
-const size_t isosurf_mesh_format_count =
-    sizeof isosurf_mesh_formats / sizeof isosurf_mesh_formats[0];
+const size_t isosurf__mesh_format_count =
+    sizeof isosurf__mesh_formats / sizeof isosurf__mesh_formats[0];
 
-const isosurf_mesh_format_entry *isosurf_mesh_format_find(isosurf_mesh_format format)
+const isosurf_mesh_format_entry *isosurf__mesh_format_find(isosurf_mesh_format format)
 {
-    for (size_t i = 0; i < isosurf_mesh_format_count; i++)
-        if (isosurf_mesh_formats[i].format == format)
-            return &isosurf_mesh_formats[i];
+    for (size_t i = 0; i < isosurf__mesh_format_count; i++)
+        if (isosurf__mesh_formats[i].format == format)
+            return &isosurf__mesh_formats[i];
     return NULL;
 }
 
 const char *isosurf_mesh_format_name(isosurf_mesh_format format)
 {
-    const isosurf_mesh_format_entry *e = isosurf_mesh_format_find(format);
+    const isosurf_mesh_format_entry *e = isosurf__mesh_format_find(format);
     return e ? e->name : NULL;
 }
 
@@ -92,8 +92,8 @@ isosurf_mesh_format isosurf_mesh_format_from_path(const char *path)
     const char *dot = strrchr(base, '.');
     if (!dot)
         return ISOSURF_MESH_FORMAT_AUTO;
-    for (size_t i = 0; i < isosurf_mesh_format_count; i++)
-        if (strcasecmp(dot, isosurf_mesh_formats[i].extension) == 0)
-            return isosurf_mesh_formats[i].format;
+    for (size_t i = 0; i < isosurf__mesh_format_count; i++)
+        if (strcasecmp(dot, isosurf__mesh_formats[i].extension) == 0)
+            return isosurf__mesh_formats[i].format;
     return ISOSURF_MESH_FORMAT_AUTO;
 }

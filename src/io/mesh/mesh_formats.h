@@ -31,23 +31,23 @@ static inline const char *isosurf_mesh_space_tag(const isosurf_mesh *mesh)
 
 /* The writers. The mesh was validated by isosurf_write_mesh (indices in
  * range, buffers present); `path` is used in messages. */
-isosurf_status isosurf_stl_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
+isosurf_status isosurf__stl_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
                                  int ascii);
-isosurf_status isosurf_obj_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh);
-isosurf_status isosurf_glb_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh);
-isosurf_status isosurf_gifti_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh);
+isosurf_status isosurf__obj_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh);
+isosurf_status isosurf__glb_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh);
+isosurf_status isosurf__gifti_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh);
 /* The PLY header of `mesh` (format, vertex and face elements with the
  * properties the writer gives them, labels when not NULL) into buf, NUL
  * ended; returns its length, which is less than ISOSURF_PLY_HEADER_MAX. */
 #define ISOSURF_PLY_HEADER_MAX 512
-size_t isosurf_ply_header(char *buf, size_t size, const isosurf_mesh *mesh, int ascii,
+size_t isosurf__ply_header(char *buf, size_t size, const isosurf_mesh *mesh, int ascii,
                           const int32_t *labels);
 /* PLY and VTP, with per-triangle label pairs (2 per triangle, [front, back])
  * or without (labels NULL). */
-isosurf_status isosurf_ply_write_labeled(isosurf_out *o, const char *path,
+isosurf_status isosurf__ply_write_labeled(isosurf_out *o, const char *path,
                                          const isosurf_mesh *mesh, int ascii,
                                          const int32_t *labels);
-isosurf_status isosurf_vtp_write_labeled(isosurf_out *o, const char *path,
+isosurf_status isosurf__vtp_write_labeled(isosurf_out *o, const char *path,
                                          const isosurf_mesh *mesh, const int32_t *labels);
 
 /* isosurf_mesh_stream_open flag, for tests: chunks of a few KiB (cutting
@@ -59,28 +59,28 @@ isosurf_status isosurf_vtp_write_labeled(isosurf_out *o, const char *path,
 
 /* The readers: `name` is the path for messages, `allocator` resolved, `out`
  * zeroed by the caller and left zeroed on error. */
-isosurf_status isosurf_stl_read(const char *name, const unsigned char *data, size_t size,
+isosurf_status isosurf__stl_read(const char *name, const unsigned char *data, size_t size,
                                 const isosurf_allocator *allocator, isosurf_mesh *out,
                                 isosurf_error *err);
-isosurf_status isosurf_obj_read(const char *name, const unsigned char *data, size_t size,
+isosurf_status isosurf__obj_read(const char *name, const unsigned char *data, size_t size,
                                 const isosurf_allocator *allocator, isosurf_mesh *out,
                                 isosurf_error *err);
-isosurf_status isosurf_ply_read(const char *name, const unsigned char *data, size_t size,
+isosurf_status isosurf__ply_read(const char *name, const unsigned char *data, size_t size,
                                 const isosurf_allocator *allocator, isosurf_mesh *out,
                                 isosurf_error *err);
 
-/* isosurf_ply_read that also returns, when the face element has int-like
+/* isosurf__ply_read that also returns, when the face element has int-like
  * scalar properties label_front and label_back, their values (2 per
  * triangle, a polygon's pair copied to each of its triangles) in *labels
  * (from `allocator`); else *labels is NULL. */
-isosurf_status isosurf_ply_read_labeled(const char *name, const unsigned char *data, size_t size,
+isosurf_status isosurf__ply_read_labeled(const char *name, const unsigned char *data, size_t size,
                                         const isosurf_allocator *allocator, isosurf_mesh *out,
                                         int32_t **labels, isosurf_error *err);
 
 /* 1 if the bytes look like a binary or ASCII STL, or start with PLY's magic
  * line, for sniffing files whose extension says nothing. */
-int isosurf_stl_sniff(const unsigned char *data, size_t size);
-int isosurf_ply_sniff(const unsigned char *data, size_t size);
+int isosurf__stl_sniff(const unsigned char *data, size_t size);
+int isosurf__ply_sniff(const unsigned char *data, size_t size);
 
 /* ---- the format table (mesh_format_table.c) ------------------------------ */
 
@@ -105,20 +105,20 @@ typedef struct isosurf_mesh_format_entry {
 } isosurf_mesh_format_entry;
 
 /* The rows, in sniffing order; the row of a format, or NULL. */
-extern const isosurf_mesh_format_entry isosurf_mesh_formats[];
-extern const size_t isosurf_mesh_format_count;
-const isosurf_mesh_format_entry *isosurf_mesh_format_find(isosurf_mesh_format format);
+extern const isosurf_mesh_format_entry isosurf__mesh_formats[];
+extern const size_t isosurf__mesh_format_count;
+const isosurf_mesh_format_entry *isosurf__mesh_format_find(isosurf_mesh_format format);
 
 /* isosurf_read_mesh, and with `labels` not NULL the label reader's: a PLY
  * file (by extension, or "ply" at the start) through
- * isosurf_ply_read_labeled, any other through isosurf_read_mesh_memory. */
-isosurf_status isosurf_read_mesh_file(const char *path, isosurf_mesh_format format,
+ * isosurf__ply_read_labeled, any other through isosurf__read_mesh_memory. */
+isosurf_status isosurf__read_mesh_file(const char *path, isosurf_mesh_format format,
                                       const isosurf_allocator *allocator, isosurf_mesh *out,
                                       int32_t **labels, isosurf_error *err);
 
 /* isosurf_read_mesh on a file already in memory (for fuzzers): `name` gives
  * the messages and, with ISOSURF_MESH_FORMAT_AUTO, the extension. */
-isosurf_status isosurf_read_mesh_memory(const char *name, const void *data, size_t size,
+isosurf_status isosurf__read_mesh_memory(const char *name, const void *data, size_t size,
                                         isosurf_mesh_format format,
                                         const isosurf_allocator *allocator, isosurf_mesh *out,
                                         isosurf_error *err);

@@ -21,21 +21,21 @@ static isosurf_status choose_format(const char *name, const unsigned char *data,
 {
     *out = NULL;
     if (format != ISOSURF_MESH_FORMAT_AUTO) {
-        const isosurf_mesh_format_entry *e = isosurf_mesh_format_find(format);
+        const isosurf_mesh_format_entry *e = isosurf__mesh_format_find(format);
         ISOSURF_RETURN_IF(e == NULL || e->read == NULL, err, ISOSURF_ERR_INVALID_ARGUMENT,
                           "%s: unknown mesh format %d", name, (int)format);
         *out = e;
         return ISOSURF_OK;
     }
     const isosurf_mesh_format_entry *e =
-        isosurf_mesh_format_find(isosurf_mesh_format_from_path(name));
+        isosurf__mesh_format_find(isosurf_mesh_format_from_path(name));
     ISOSURF_RETURN_IF(e != NULL && e->read == NULL, err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: .%s files are written, not read (readable: %s)", name, e->name,
                       ISOSURF_MESH_EXTENSIONS);
-    for (size_t i = 0; !e && i < isosurf_mesh_format_count; i++)
-        if (isosurf_mesh_formats[i].sniff && isosurf_mesh_formats[i].read &&
-            isosurf_mesh_formats[i].sniff(data, size))
-            e = &isosurf_mesh_formats[i];
+    for (size_t i = 0; !e && i < isosurf__mesh_format_count; i++)
+        if (isosurf__mesh_formats[i].sniff && isosurf__mesh_formats[i].read &&
+            isosurf__mesh_formats[i].sniff(data, size))
+            e = &isosurf__mesh_formats[i];
     ISOSURF_RETURN_IF(e == NULL, err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: unknown mesh file extension and contents (supported: %s)", name,
                       ISOSURF_MESH_EXTENSIONS);
@@ -43,7 +43,7 @@ static isosurf_status choose_format(const char *name, const unsigned char *data,
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_read_mesh_memory(const char *name, const void *data, size_t size,
+isosurf_status isosurf__read_mesh_memory(const char *name, const void *data, size_t size,
                                         isosurf_mesh_format format,
                                         const isosurf_allocator *allocator, isosurf_mesh *out,
                                         isosurf_error *err)
@@ -54,7 +54,7 @@ isosurf_status isosurf_read_mesh_memory(const char *name, const void *data, size
     ISOSURF_REQUIRE(data != NULL || size == 0, err);
     static const unsigned char empty[1] = {0};
     const unsigned char *bytes = data ? data : empty;
-    isosurf_allocator alloc = isosurf_allocator_resolve(allocator);
+    isosurf_allocator alloc = isosurf__allocator_resolve(allocator);
     const isosurf_mesh_format_entry *fmt = NULL;
     isosurf_status st = choose_format(name, bytes, size, format, &fmt, err);
     if (st != ISOSURF_OK)
@@ -74,24 +74,24 @@ static bool label_ply(const char *path, const void *data, size_t size)
            (by_name == ISOSURF_MESH_FORMAT_AUTO && size >= 4 && memcmp(data, "ply", 3) == 0);
 }
 
-isosurf_status isosurf_read_mesh_file(const char *path, isosurf_mesh_format format,
+isosurf_status isosurf__read_mesh_file(const char *path, isosurf_mesh_format format,
                                       const isosurf_allocator *allocator, isosurf_mesh *out,
                                       int32_t **labels, isosurf_error *err)
 {
     ISOSURF_REQUIRE(out != NULL, err);
     memset(out, 0, sizeof *out);
     ISOSURF_REQUIRE(path != NULL, err);
-    isosurf_allocator alloc = isosurf_allocator_resolve(allocator);
+    isosurf_allocator alloc = isosurf__allocator_resolve(allocator);
     void *data;
     size_t size;
-    isosurf_status st = isosurf_read_file(path, SIZE_MAX, &alloc, &data, &size, err);
+    isosurf_status st = isosurf__read_file(path, SIZE_MAX, &alloc, &data, &size, err);
     if (st != ISOSURF_OK)
         return st;
     if (labels && label_ply(path, data, size))
-        st = isosurf_ply_read_labeled(path, data, size, &alloc, out, labels, err);
+        st = isosurf__ply_read_labeled(path, data, size, &alloc, out, labels, err);
     else
-        st = isosurf_read_mesh_memory(path, data, size, format, &alloc, out, err);
-    isosurf_free(&alloc, data);
+        st = isosurf__read_mesh_memory(path, data, size, format, &alloc, out, err);
+    isosurf__free(&alloc, data);
     return st;
 }
 
@@ -99,5 +99,5 @@ isosurf_status isosurf_read_mesh(const char *path, isosurf_mesh_format format,
                                  const isosurf_allocator *allocator, isosurf_mesh *out,
                                  isosurf_error *err)
 {
-    return isosurf_read_mesh_file(path, format, allocator, out, NULL, err);
+    return isosurf__read_mesh_file(path, format, allocator, out, NULL, err);
 }

@@ -23,7 +23,7 @@
  * the chunks after them reuses that memory.
  *
  * Writes go through the page cache: O_DIRECT (no page-cache copy) was
- * slower, one request at a time (bench/NOTES-io.md).
+ * slower, one request at a time (bench/README.md).
  */
 #define _GNU_SOURCE /* sync_file_range */
 #include "mesh_formats.h"
@@ -384,19 +384,19 @@ isosurf_status isosurf_mesh_stream_open(const char *path, isosurf_mesh_format fo
     if (!s || !stage || mtx_init(&s->lock, mtx_plain) != thrd_success) {
         free(s);
         free(stage);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
     }
     s->stage = stage;
     if (cnd_init(&s->wake) != thrd_success || cnd_init(&s->flush_wake) != thrd_success) {
         mtx_destroy(&s->lock);
         free(stage);
         free(s);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
     }
-    isosurf_status st = isosurf_atomic_open(&s->file, path, flags, err);
+    isosurf_status st = isosurf__atomic_open(&s->file, path, flags, err);
     if (st == ISOSURF_OK && s->file.direct) {
-        isosurf_atomic_abort(&s->file);
-        st = isosurf_fail(err, ISOSURF_ERR_UNSUPPORTED,
+        isosurf__atomic_abort(&s->file);
+        st = isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED,
                           "%s: not a regular file; it is written whole, not while extracting",
                           path);
     }
@@ -422,7 +422,7 @@ int isosurf_mesh_stream_begin(isosurf_mesh_stream *s, const isosurf_mesh *mesh)
         return 1;
     s->begun = 1;
     s->mesh = *mesh;
-    s->header_len = isosurf_ply_header(s->header, sizeof s->header, mesh, 0, NULL);
+    s->header_len = isosurf__ply_header(s->header, sizeof s->header, mesh, 0, NULL);
     s->vertex_record = mesh->normals ? 24 : 12;
     s->faces_at = s->header_len + s->vertex_record * (uint64_t)mesh->vertex_count;
     s->size = s->faces_at + FACE_RECORD * (uint64_t)mesh->triangle_count;
@@ -507,7 +507,7 @@ void isosurf_mesh_stream_abort(isosurf_mesh_stream *s)
     if (!s)
         return;
     end_threads(s, 1);
-    isosurf_atomic_abort(&s->file);
+    isosurf__atomic_abort(&s->file);
     stream_free(s);
 }
 
@@ -518,21 +518,21 @@ isosurf_status isosurf_mesh_stream_commit(isosurf_mesh_stream *s, isosurf_error 
     const char *path = s->file.final_path;
     isosurf_status st = ISOSURF_OK;
     if (s->error) {
-        st = isosurf_fail(err, ISOSURF_ERR_IO, "%s: write failed: %s", path, strerror(s->error));
+        st = isosurf__fail(err, ISOSURF_ERR_IO, "%s: write failed: %s", path, strerror(s->error));
     } else if (!s->begun || s->stop || s->region_pos[0] < s->split ||
                s->region_pos[1] < s->size) {
-        st = isosurf_fail(err, ISOSURF_ERR_INVALID_ARGUMENT,
+        st = isosurf__fail(err, ISOSURF_ERR_INVALID_ARGUMENT,
                           "%s: the extraction did not report the whole mesh (%zu of %zu "
                           "vertices, %zu of %zu triangles)",
                           path, s->vertices_ready, s->mesh.vertex_count, s->triangles_ready,
                           s->mesh.triangle_count);
     }
     if (st != ISOSURF_OK) {
-        isosurf_atomic_abort(&s->file);
+        isosurf__atomic_abort(&s->file);
         stream_free(s);
         return st;
     }
-    st = isosurf_atomic_commit(&s->file, err);
+    st = isosurf__atomic_commit(&s->file, err);
     stream_free(s);
     return st;
 }

@@ -26,7 +26,7 @@ static isosurf_status resolve_format(const char *path, isosurf_mesh_format forma
                           "%s: unknown mesh file extension (supported: %s)", path,
                           ISOSURF_MESH_WRITE_EXTENSIONS);
     }
-    *out = isosurf_mesh_format_find(format);
+    *out = isosurf__mesh_format_find(format);
     ISOSURF_RETURN_IF(*out == NULL, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "%s: unknown mesh format %d", path, (int)format);
     return ISOSURF_OK;
@@ -43,7 +43,7 @@ static isosurf_status validate_mesh(const char *path, const isosurf_mesh *mesh, 
     size_t n;
     ISOSURF_RETURN_IF(!isosurf_mul_size(mesh->triangle_count, 3, &n), err, ISOSURF_ERR_TOO_LARGE,
                       "%s: %zu triangles overflow", path, mesh->triangle_count);
-    return isosurf_check_indices(mesh, ISOSURF_ERR_FORMAT, path, err);
+    return isosurf__check_indices(mesh, ISOSURF_ERR_FORMAT, path, err);
 }
 
 /* The front end of both writers: `labels` (2 per triangle) go to the
@@ -66,24 +66,24 @@ static isosurf_status write_mesh_file(const char *path, const isosurf_mesh *mesh
     if (st != ISOSURF_OK)
         return st;
 
-    isosurf_allocator alloc = isosurf_allocator_resolve(&mesh->allocator);
-    unsigned char *buf = isosurf_alloc(&alloc, ISOSURF_OUT_CHUNK);
+    isosurf_allocator alloc = isosurf__allocator_resolve(&mesh->allocator);
+    unsigned char *buf = isosurf__alloc(&alloc, ISOSURF_OUT_CHUNK);
     ISOSURF_RETURN_IF(!buf, err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %zu bytes", path,
                       ISOSURF_OUT_CHUNK);
     isosurf_atomic_file file;
-    st = isosurf_atomic_open(&file, path, flags, err);
+    st = isosurf__atomic_open(&file, path, flags, err);
     if (st == ISOSURF_OK) {
         isosurf_out o = {&file, buf, 0, err};
         st = fmt->write(&o, path, mesh, (flags & ISOSURF_WRITE_ASCII) != 0,
                         fmt->stores_labels ? labels : NULL);
         if (st == ISOSURF_OK)
-            st = isosurf_out_flush(&o);
+            st = isosurf__out_flush(&o);
         if (st == ISOSURF_OK)
-            st = isosurf_atomic_commit(&file, err);
+            st = isosurf__atomic_commit(&file, err);
         else
-            isosurf_atomic_abort(&file);
+            isosurf__atomic_abort(&file);
     }
-    isosurf_free(&alloc, buf);
+    isosurf__free(&alloc, buf);
     return st;
 }
 

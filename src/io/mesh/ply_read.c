@@ -10,7 +10,7 @@
  * Reading: the vertex element's x y z (any scalar type, any position; nx ny
  * nz when all three are present) and the face element's vertex_indices or
  * vertex_index list (any integer count and index type), polygons
- * fan-triangulated (0, i, i+1), and, for isosurf_ply_read_labeled, the face
+ * fan-triangulated (0, i, i+1), and, for isosurf__ply_read_labeled, the face
  * element's scalar label_front and label_back (a label mesh's pairs, given
  * to every triangle of the face). Every other property and element is walked
  * past: by size in binary files (lists by their counts), by tokens in ASCII.
@@ -124,22 +124,22 @@ static isosurf_status header_fail(const ply_reader *r, isosurf_status status, co
     va_start(ap, fmt);
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
-    return isosurf_fail(r->err, status, "%s: PLY header line %zu: %s", r->name, r->line, what);
+    return isosurf__fail(r->err, status, "%s: PLY header line %zu: %s", r->name, r->line, what);
 }
 
 static isosurf_status parse_type(const ply_reader *r, const char *tok, size_t len, ply_type *out)
 {
     char q[48];
     for (size_t i = 0; i < sizeof type_names / sizeof type_names[0]; i++)
-        if (isosurf_token_is(tok, len, type_names[i].name)) {
+        if (isosurf__token_is(tok, len, type_names[i].name)) {
             *out = type_names[i].type;
             return ISOSURF_OK;
         }
-    if (isosurf_token_is(tok, len, "int64") || isosurf_token_is(tok, len, "uint64"))
+    if (isosurf__token_is(tok, len, "int64") || isosurf__token_is(tok, len, "uint64"))
         return header_fail(r, ISOSURF_ERR_UNSUPPORTED, "property type %s is not supported",
-                           isosurf_token_quote(tok, len, q));
+                           isosurf__token_quote(tok, len, q));
     return header_fail(r, ISOSURF_ERR_FORMAT, "unknown property type '%s'",
-                       isosurf_token_quote(tok, len, q));
+                       isosurf__token_quote(tok, len, q));
 }
 
 static ply_element *element_at(const ply_reader *r, size_t i)
@@ -163,21 +163,21 @@ static isosurf_status parse_format(ply_reader *r, const char *line, size_t end, 
     const char *enc, *ver;
     size_t elen, vlen;
     char q[48];
-    if (!isosurf_next_token(line, end, pos, &enc, &elen) ||
-        !isosurf_next_token(line, end, pos, &ver, &vlen))
+    if (!isosurf__next_token(line, end, pos, &enc, &elen) ||
+        !isosurf__next_token(line, end, pos, &ver, &vlen))
         return header_fail(r, ISOSURF_ERR_FORMAT, "format line needs an encoding and a version");
-    if (isosurf_token_is(enc, elen, "ascii"))
+    if (isosurf__token_is(enc, elen, "ascii"))
         r->encoding = PLY_ASCII;
-    else if (isosurf_token_is(enc, elen, "binary_little_endian"))
+    else if (isosurf__token_is(enc, elen, "binary_little_endian"))
         r->encoding = PLY_LITTLE;
-    else if (isosurf_token_is(enc, elen, "binary_big_endian"))
+    else if (isosurf__token_is(enc, elen, "binary_big_endian"))
         r->encoding = PLY_BIG;
     else
         return header_fail(r, ISOSURF_ERR_UNSUPPORTED, "unknown PLY format '%s'",
-                           isosurf_token_quote(enc, elen, q));
-    if (!isosurf_token_is(ver, vlen, "1.0") && !isosurf_token_is(ver, vlen, "1"))
+                           isosurf__token_quote(enc, elen, q));
+    if (!isosurf__token_is(ver, vlen, "1.0") && !isosurf__token_is(ver, vlen, "1"))
         return header_fail(r, ISOSURF_ERR_UNSUPPORTED, "PLY version %s is not supported",
-                           isosurf_token_quote(ver, vlen, q));
+                           isosurf__token_quote(ver, vlen, q));
     r->has_format = true;
     return ISOSURF_OK;
 }
@@ -189,22 +189,22 @@ static isosurf_status parse_element(ply_reader *r, const char *line, size_t end,
     size_t nlen, clen;
     int64_t n;
     char q[48];
-    if (!isosurf_next_token(line, end, pos, &name, &nlen) ||
-        !isosurf_next_token(line, end, pos, &count, &clen))
+    if (!isosurf__next_token(line, end, pos, &name, &nlen) ||
+        !isosurf__next_token(line, end, pos, &count, &clen))
         return header_fail(r, ISOSURF_ERR_FORMAT, "element line needs a name and a count");
-    if (!isosurf_parse_int64(count, clen, &n) || n < 0)
+    if (!isosurf__parse_int64(count, clen, &n) || n < 0)
         return header_fail(r, ISOSURF_ERR_FORMAT, "element count '%s' is not a count",
-                           isosurf_token_quote(count, clen, q));
+                           isosurf__token_quote(count, clen, q));
     if ((uint64_t)n > SIZE_MAX)
         return header_fail(r, ISOSURF_ERR_TOO_LARGE, "element count %lld is too large",
                            (long long)n);
     ply_element e;
     memset(&e, 0, sizeof e);
-    snprintf(e.name, sizeof e.name, "%s", isosurf_token_quote(name, nlen, q));
+    snprintf(e.name, sizeof e.name, "%s", isosurf__token_quote(name, nlen, q));
     e.count = (size_t)n;
     e.first_prop = r->properties.len / sizeof(ply_property);
-    e.kind = isosurf_token_is(name, nlen, "vertex") ? KIND_VERTEX
-             : isosurf_token_is(name, nlen, "face") ? KIND_FACE
+    e.kind = isosurf__token_is(name, nlen, "vertex") ? KIND_VERTEX
+             : isosurf__token_is(name, nlen, "face") ? KIND_FACE
                                                     : KIND_OTHER;
     size_t index = element_count(r);
     size_t *slot = e.kind == KIND_VERTEX ? &r->vertex_elem
@@ -214,7 +214,7 @@ static isosurf_status parse_element(ply_reader *r, const char *line, size_t end,
         return header_fail(r, ISOSURF_ERR_FORMAT, "a second %s element", e.name);
     if (slot)
         *slot = index;
-    if (!isosurf_growbuf_push(&r->elements, &e, sizeof e))
+    if (!isosurf__growbuf_push(&r->elements, &e, sizeof e))
         return header_fail(r, ISOSURF_ERR_NO_MEMORY, "out of memory");
     return ISOSURF_OK;
 }
@@ -224,14 +224,14 @@ static int property_role(int kind, const char *name, size_t len)
     static const char *vertex_names[] = {"x", "y", "z", "nx", "ny", "nz"};
     if (kind == KIND_VERTEX)
         for (int i = 0; i < 6; i++)
-            if (isosurf_token_is(name, len, vertex_names[i]))
+            if (isosurf__token_is(name, len, vertex_names[i]))
                 return ROLE_X + i;
-    if (kind == KIND_FACE && (isosurf_token_is(name, len, "vertex_indices") ||
-                              isosurf_token_is(name, len, "vertex_index")))
+    if (kind == KIND_FACE && (isosurf__token_is(name, len, "vertex_indices") ||
+                              isosurf__token_is(name, len, "vertex_index")))
         return ROLE_INDICES;
-    if (kind == KIND_FACE && isosurf_token_is(name, len, "label_front"))
+    if (kind == KIND_FACE && isosurf__token_is(name, len, "label_front"))
         return ROLE_LABEL_FRONT;
-    if (kind == KIND_FACE && isosurf_token_is(name, len, "label_back"))
+    if (kind == KIND_FACE && isosurf__token_is(name, len, "label_back"))
         return ROLE_LABEL_BACK;
     return ROLE_OTHER;
 }
@@ -246,26 +246,26 @@ static isosurf_status parse_property(ply_reader *r, const char *line, size_t end
     const char *tok, *name;
     size_t len, nlen;
     isosurf_status st = ISOSURF_OK;
-    if (!isosurf_next_token(line, end, pos, &tok, &len))
+    if (!isosurf__next_token(line, end, pos, &tok, &len))
         return header_fail(r, ISOSURF_ERR_FORMAT, "property line needs a type and a name");
-    if (isosurf_token_is(tok, len, "list")) {
-        if (!isosurf_next_token(line, end, pos, &tok, &len))
+    if (isosurf__token_is(tok, len, "list")) {
+        if (!isosurf__next_token(line, end, pos, &tok, &len))
             return header_fail(r, ISOSURF_ERR_FORMAT, "list property needs a count type");
         st = parse_type(r, tok, len, &p.count_type);
         if (st == ISOSURF_OK && !type_is_integer(p.count_type))
             return header_fail(r, ISOSURF_ERR_FORMAT, "list count type %s is not an integer",
                                type_name(p.count_type));
-        if (st == ISOSURF_OK && !isosurf_next_token(line, end, pos, &tok, &len))
+        if (st == ISOSURF_OK && !isosurf__next_token(line, end, pos, &tok, &len))
             return header_fail(r, ISOSURF_ERR_FORMAT, "list property needs an item type");
     }
     if (st == ISOSURF_OK)
         st = parse_type(r, tok, len, &p.type);
     if (st != ISOSURF_OK)
         return st;
-    if (!isosurf_next_token(line, end, pos, &name, &nlen))
+    if (!isosurf__next_token(line, end, pos, &name, &nlen))
         return header_fail(r, ISOSURF_ERR_FORMAT, "property line needs a name");
     char q[48];
-    isosurf_token_quote(name, nlen, q);
+    isosurf__token_quote(name, nlen, q);
     p.role = property_role(e->kind, name, nlen);
     if (p.role == ROLE_INDICES && (p.count_type == PLY_NONE || !type_is_integer(p.type)))
         return header_fail(r, ISOSURF_ERR_FORMAT, "face property %s must be a list of integers", q);
@@ -277,7 +277,7 @@ static isosurf_status parse_property(ply_reader *r, const char *line, size_t end
     for (size_t i = 0; p.role != ROLE_OTHER && i < e->prop_count; i++)
         if (property_at(r, e->first_prop + i)->role == p.role)
             return header_fail(r, ISOSURF_ERR_FORMAT, "%s property %s appears twice", e->name, q);
-    if (!isosurf_growbuf_push(&r->properties, &p, sizeof p))
+    if (!isosurf__growbuf_push(&r->properties, &p, sizeof p))
         return header_fail(r, ISOSURF_ERR_NO_MEMORY, "out of memory");
     e->prop_count++; /* e lives in the element array, which did not move */
     return ISOSURF_OK;
@@ -291,22 +291,22 @@ static isosurf_status parse_header_line(ply_reader *r, size_t start, size_t end,
     const char *kw;
     size_t len;
     char q[48];
-    if (!isosurf_next_token(line, end, &pos, &kw, &len))
+    if (!isosurf__next_token(line, end, &pos, &kw, &len))
         return ISOSURF_OK; /* blank line */
-    if (isosurf_token_is(kw, len, "comment") || isosurf_token_is(kw, len, "obj_info"))
+    if (isosurf__token_is(kw, len, "comment") || isosurf__token_is(kw, len, "obj_info"))
         return ISOSURF_OK;
-    if (isosurf_token_is(kw, len, "format"))
+    if (isosurf__token_is(kw, len, "format"))
         return parse_format(r, line, end, &pos);
-    if (isosurf_token_is(kw, len, "element"))
+    if (isosurf__token_is(kw, len, "element"))
         return parse_element(r, line, end, &pos);
-    if (isosurf_token_is(kw, len, "property"))
+    if (isosurf__token_is(kw, len, "property"))
         return parse_property(r, line, end, &pos);
-    if (isosurf_token_is(kw, len, "end_header")) {
+    if (isosurf__token_is(kw, len, "end_header")) {
         *done = true;
         return ISOSURF_OK;
     }
     return header_fail(r, ISOSURF_ERR_FORMAT, "unknown header keyword '%s'",
-                       isosurf_token_quote(kw, len, q));
+                       isosurf__token_quote(kw, len, q));
 }
 
 static isosurf_status parse_header(ply_reader *r)
@@ -321,9 +321,9 @@ static isosurf_status parse_header(ply_reader *r)
         if (r->line == 1) {
             const char *tok;
             size_t len;
-            ISOSURF_RETURN_IF(!isosurf_next_token(text, end, &pos, &tok, &len) ||
-                                  !isosurf_token_is(tok, len, "ply") ||
-                                  isosurf_next_token(text, end, &pos, &tok, &len),
+            ISOSURF_RETURN_IF(!isosurf__next_token(text, end, &pos, &tok, &len) ||
+                                  !isosurf__token_is(tok, len, "ply") ||
+                                  isosurf__next_token(text, end, &pos, &tok, &len),
                               r->err, ISOSURF_ERR_FORMAT,
                               "%s: not a PLY file (the first line is not 'ply')", r->name);
         } else {
@@ -411,7 +411,7 @@ static isosurf_status body_fail(const ply_reader *r, const ply_where *w, const c
     va_start(ap, fmt);
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
-    return isosurf_fail(r->err, ISOSURF_ERR_FORMAT, "%s: %s %zu: %s", r->name, w->element->name,
+    return isosurf__fail(r->err, ISOSURF_ERR_FORMAT, "%s: %s %zu: %s", r->name, w->element->name,
                         w->item, what);
 }
 
@@ -461,22 +461,22 @@ static isosurf_status read_ascii_value(ply_reader *r, const ply_where *w, ply_ty
     const char *tok;
     size_t len;
     char q[48];
-    if (!isosurf_next_token((const char *)r->data, r->size, &r->pos, &tok, &len))
+    if (!isosurf__next_token((const char *)r->data, r->size, &r->pos, &tok, &len))
         return body_fail(r, w, "unexpected end of the file");
     bool ok;
     if (t == PLY_F32) {
         float f = 0.0f;
-        ok = isosurf_parse_float(tok, len, &f);
+        ok = isosurf__parse_float(tok, len, &f);
         *out = f;
     } else if (t == PLY_F64) {
-        ok = isosurf_parse_double(tok, len, out);
+        ok = isosurf__parse_double(tok, len, out);
     } else {
         int64_t v = 0;
-        ok = isosurf_parse_int64(tok, len, &v) && integer_in_range(v, t);
+        ok = isosurf__parse_int64(tok, len, &v) && integer_in_range(v, t);
         *out = (double)v;
     }
     if (!ok)
-        return body_fail(r, w, "'%s' is not a valid %s", isosurf_token_quote(tok, len, q),
+        return body_fail(r, w, "'%s' is not a valid %s", isosurf__token_quote(tok, len, q),
                          type_name(t));
     return ISOSURF_OK;
 }
@@ -549,7 +549,7 @@ static isosurf_status read_polygon(ply_reader *r, const ply_where *w, const ply_
         if ((st = read_value(r, w, p->type, &v)) != ISOSURF_OK)
             return st;
         if (!(v >= 0 && v < (double)nv))
-            return isosurf_fail(r->err, ISOSURF_ERR_FORMAT,
+            return isosurf__fail(r->err, ISOSURF_ERR_FORMAT,
                                 "%s: %s %zu has index %.0f but there are %zu vertices", r->name,
                                 w->element->name, w->item, v, nv);
         uint32_t cur = (uint32_t)v;
@@ -557,8 +557,8 @@ static isosurf_status read_polygon(ply_reader *r, const ply_where *w, const ply_
             first = cur;
         if (i >= 2) {
             uint32_t tri[3] = {first, prev, cur};
-            if (!isosurf_growbuf_push(&r->indices, tri, sizeof tri))
-                return isosurf_fail(r->err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", r->name);
+            if (!isosurf__growbuf_push(&r->indices, tri, sizeof tri))
+                return isosurf__fail(r->err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", r->name);
         }
         prev = cur;
     }
@@ -604,8 +604,8 @@ static isosurf_status read_item(ply_reader *r, const ply_where *w)
             pair[k] = (int32_t)v;
         }
         for (size_t t = triangles_before; t < r->indices.len / (3 * sizeof(uint32_t)); t++)
-            if (!isosurf_growbuf_push(&r->labels, pair, sizeof pair))
-                return isosurf_fail(r->err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", r->name);
+            if (!isosurf__growbuf_push(&r->labels, pair, sizeof pair))
+                return isosurf__fail(r->err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", r->name);
     }
     return ISOSURF_OK;
 }
@@ -632,9 +632,9 @@ static isosurf_status alloc_vertices(ply_reader *r)
                       ISOSURF_ERR_TOO_LARGE,
                       "%s: %zu vertices exceed the 2^32-1 that 32-bit indices address", r->name,
                       nv);
-    r->positions = isosurf_alloc(r->allocator, bytes);
+    r->positions = isosurf__alloc(r->allocator, bytes);
     if (r->positions && r->with_normals)
-        r->normals = isosurf_alloc(r->allocator, bytes);
+        r->normals = isosurf__alloc(r->allocator, bytes);
     ISOSURF_RETURN_IF(!r->positions || (r->with_normals && !r->normals), r->err,
                       ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %zu vertices", r->name, nv);
     /* Room for one triangle per face, the common case, so the index buffer
@@ -642,7 +642,7 @@ static isosurf_status alloc_vertices(ply_reader *r)
      * encoding, which bounds the reservation by the file size. */
     if (r->face_elem != SIZE_MAX) {
         size_t faces = element_at(r, r->face_elem)->count, cap = (r->size - r->pos) / 4;
-        ISOSURF_RETURN_IF(!isosurf_growbuf_reserve(&r->indices, (faces < cap ? faces : cap) * 3 *
+        ISOSURF_RETURN_IF(!isosurf__growbuf_reserve(&r->indices, (faces < cap ? faces : cap) * 3 *
                                                                     sizeof(uint32_t)),
                           r->err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %zu faces", r->name,
                           faces);
@@ -653,7 +653,7 @@ static isosurf_status alloc_vertices(ply_reader *r)
 static isosurf_status build_mesh(ply_reader *r, isosurf_mesh *out)
 {
     size_t triangles = r->indices.len / (3 * sizeof(uint32_t));
-    out->indices = isosurf_growbuf_take(&r->indices);
+    out->indices = isosurf__growbuf_take(&r->indices);
     ISOSURF_RETURN_IF(!out->indices, r->err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", r->name);
     out->allocator = *r->allocator;
     out->positions = r->positions;
@@ -678,14 +678,14 @@ static bool has_labels(const ply_reader *r)
     return seen == 3;
 }
 
-isosurf_status isosurf_ply_read(const char *name, const unsigned char *data, size_t size,
+isosurf_status isosurf__ply_read(const char *name, const unsigned char *data, size_t size,
                                 const isosurf_allocator *allocator, isosurf_mesh *out,
                                 isosurf_error *err)
 {
-    return isosurf_ply_read_labeled(name, data, size, allocator, out, NULL, err);
+    return isosurf__ply_read_labeled(name, data, size, allocator, out, NULL, err);
 }
 
-isosurf_status isosurf_ply_read_labeled(const char *name, const unsigned char *data, size_t size,
+isosurf_status isosurf__ply_read_labeled(const char *name, const unsigned char *data, size_t size,
                                         const isosurf_allocator *allocator, isosurf_mesh *out,
                                         int32_t **labels, isosurf_error *err)
 {
@@ -716,22 +716,22 @@ isosurf_status isosurf_ply_read_labeled(const char *name, const unsigned char *d
     if (st == ISOSURF_OK)
         st = build_mesh(&r, out);
     if (st == ISOSURF_OK && r.with_labels) {
-        *labels = isosurf_growbuf_take(&r.labels);
+        *labels = isosurf__growbuf_take(&r.labels);
         if (!*labels) {
             isosurf_mesh_free(out);
-            st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", name);
+            st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", name);
         }
     }
-    isosurf_growbuf_free(&r.labels);
-    isosurf_free(allocator, r.positions);
-    isosurf_free(allocator, r.normals);
-    isosurf_growbuf_free(&r.elements);
-    isosurf_growbuf_free(&r.properties);
-    isosurf_growbuf_free(&r.indices);
+    isosurf__growbuf_free(&r.labels);
+    isosurf__free(allocator, r.positions);
+    isosurf__free(allocator, r.normals);
+    isosurf__growbuf_free(&r.elements);
+    isosurf__growbuf_free(&r.properties);
+    isosurf__growbuf_free(&r.indices);
     return st;
 }
 
-int isosurf_ply_sniff(const unsigned char *data, size_t size)
+int isosurf__ply_sniff(const unsigned char *data, size_t size)
 {
     return size >= 4 && memcmp(data, "ply", 3) == 0 && (data[3] == '\n' || data[3] == '\r');
 }

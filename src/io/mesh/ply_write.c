@@ -11,7 +11,7 @@
  */
 #include "mesh_formats.h"
 
-size_t isosurf_ply_header(char *buf, size_t size, const isosurf_mesh *mesh, int ascii,
+size_t isosurf__ply_header(char *buf, size_t size, const isosurf_mesh *mesh, int ascii,
                           const int32_t *labels)
 {
     const char *space = isosurf_mesh_space_tag(mesh);
@@ -34,8 +34,8 @@ static isosurf_status write_header(isosurf_out *o, const isosurf_mesh *mesh, int
                                    const int32_t *labels)
 {
     char text[ISOSURF_PLY_HEADER_MAX];
-    size_t n = isosurf_ply_header(text, sizeof text, mesh, ascii, labels);
-    return isosurf_out_write(o, text, n);
+    size_t n = isosurf__ply_header(text, sizeof text, mesh, ascii, labels);
+    return isosurf__out_write(o, text, n);
 }
 
 /* Binary records are written a chunk's worth at a time; on a little-endian
@@ -43,7 +43,7 @@ static isosurf_status write_header(isosurf_out *o, const isosurf_mesh *mesh, int
 static isosurf_status write_binary_vertices(isosurf_out *o, const isosurf_mesh *mesh)
 {
     if (!mesh->normals && isosurf_host_little_endian())
-        return isosurf_out_write(o, mesh->positions, 12 * mesh->vertex_count);
+        return isosurf__out_write(o, mesh->positions, 12 * mesh->vertex_count);
     size_t floats = mesh->normals ? 6 : 3, record = 4 * floats;
     for (size_t i = 0, n; i < mesh->vertex_count; i += n) {
         unsigned char *p = isosurf_out_records(o, mesh->vertex_count - i, record, &n);
@@ -99,25 +99,25 @@ static isosurf_status write_ascii_body(isosurf_out *o, const isosurf_mesh *mesh,
         const float *p = mesh->positions + 3 * i;
         if (mesh->normals) {
             const float *n = mesh->normals + 3 * i;
-            st = isosurf_out_printf(o, "%.9g %.9g %.9g %.9g %.9g %.9g\n", p[0], p[1], p[2], n[0],
+            st = isosurf__out_printf(o, "%.9g %.9g %.9g %.9g %.9g %.9g\n", p[0], p[1], p[2], n[0],
                                     n[1], n[2]);
         } else {
-            st = isosurf_out_printf(o, "%.9g %.9g %.9g\n", p[0], p[1], p[2]);
+            st = isosurf__out_printf(o, "%.9g %.9g %.9g\n", p[0], p[1], p[2]);
         }
     }
     for (size_t t = 0; t < mesh->triangle_count && st == ISOSURF_OK; t++) {
         const uint32_t *v = mesh->indices + 3 * t;
         if (labels)
-            st = isosurf_out_printf(o, "3 %u %u %u %d %d\n", (unsigned)v[0], (unsigned)v[1],
+            st = isosurf__out_printf(o, "3 %u %u %u %d %d\n", (unsigned)v[0], (unsigned)v[1],
                                     (unsigned)v[2], (int)labels[2 * t], (int)labels[2 * t + 1]);
         else
-            st = isosurf_out_printf(o, "3 %u %u %u\n", (unsigned)v[0], (unsigned)v[1],
+            st = isosurf__out_printf(o, "3 %u %u %u\n", (unsigned)v[0], (unsigned)v[1],
                                     (unsigned)v[2]);
     }
     return st;
 }
 
-isosurf_status isosurf_ply_write_labeled(isosurf_out *o, const char *path,
+isosurf_status isosurf__ply_write_labeled(isosurf_out *o, const char *path,
                                          const isosurf_mesh *mesh, int ascii,
                                          const int32_t *labels)
 {

@@ -49,7 +49,7 @@ static void facet_normal(const isosurf_mesh *mesh, size_t t, float n[3])
 
 static isosurf_status write_binary(isosurf_out *o, const isosurf_mesh *mesh)
 {
-    unsigned char *h = isosurf_out_reserve(o, STL_HEADER);
+    unsigned char *h = isosurf__out_reserve(o, STL_HEADER);
     if (!h)
         return ISOSURF_ERR_IO;
     const char *space = isosurf_mesh_space_tag(mesh);
@@ -58,7 +58,7 @@ static isosurf_status write_binary(isosurf_out *o, const isosurf_mesh *mesh)
     isosurf_put_u32le(h + 80, (uint32_t)mesh->triangle_count);
 
     for (size_t t = 0; t < mesh->triangle_count; t++) {
-        unsigned char *r = isosurf_out_reserve(o, STL_RECORD);
+        unsigned char *r = isosurf__out_reserve(o, STL_RECORD);
         if (!r)
             return ISOSURF_ERR_IO;
         float n[3];
@@ -80,23 +80,23 @@ static isosurf_status write_ascii(isosurf_out *o, const isosurf_mesh *mesh)
     const char *space = isosurf_mesh_space_tag(mesh);
     char name[32];
     snprintf(name, sizeof name, "isosurf%s%s", space ? " SPACE=" : "", space ? space : "");
-    isosurf_status st = isosurf_out_printf(o, "solid %s\n", name);
+    isosurf_status st = isosurf__out_printf(o, "solid %s\n", name);
     for (size_t t = 0; t < mesh->triangle_count && st == ISOSURF_OK; t++) {
         float n[3];
         facet_normal(mesh, t, n);
-        st = isosurf_out_printf(o, "  facet normal %.9g %.9g %.9g\n    outer loop\n", n[0], n[1],
+        st = isosurf__out_printf(o, "  facet normal %.9g %.9g %.9g\n    outer loop\n", n[0], n[1],
                                 n[2]);
         for (int c = 0; c < 3 && st == ISOSURF_OK; c++) {
             const float *p = mesh->positions + 3 * (size_t)mesh->indices[3 * t + c];
-            st = isosurf_out_printf(o, "      vertex %.9g %.9g %.9g\n", p[0], p[1], p[2]);
+            st = isosurf__out_printf(o, "      vertex %.9g %.9g %.9g\n", p[0], p[1], p[2]);
         }
         if (st == ISOSURF_OK)
-            st = isosurf_out_printf(o, "    endloop\n  endfacet\n");
+            st = isosurf__out_printf(o, "    endloop\n  endfacet\n");
     }
-    return st != ISOSURF_OK ? st : isosurf_out_printf(o, "endsolid %s\n", name);
+    return st != ISOSURF_OK ? st : isosurf__out_printf(o, "endsolid %s\n", name);
 }
 
-isosurf_status isosurf_stl_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
+isosurf_status isosurf__stl_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
                                  int ascii)
 {
     (void)path;
@@ -118,12 +118,12 @@ static bool starts_with_solid(const unsigned char *data, size_t size)
     size_t pos = 0;
     const char *tok;
     size_t len;
-    if (!isosurf_next_token((const char *)data, size, &pos, &tok, &len))
+    if (!isosurf__next_token((const char *)data, size, &pos, &tok, &len))
         return false;
-    return isosurf_token_is(tok, len, "solid");
+    return isosurf__token_is(tok, len, "solid");
 }
 
-int isosurf_stl_sniff(const unsigned char *data, size_t size)
+int isosurf__stl_sniff(const unsigned char *data, size_t size)
 {
     return binary_size_matches(data, size) || starts_with_solid(data, size);
 }
@@ -138,22 +138,22 @@ static isosurf_status weld_into_mesh(const char *name, const float *soup, size_t
 {
     size_t corners = 3 * triangles, unique;
     out->allocator = *allocator;
-    out->indices = isosurf_alloc(allocator, corners * sizeof(uint32_t));
+    out->indices = isosurf__alloc(allocator, corners * sizeof(uint32_t));
     ISOSURF_RETURN_IF(!out->indices, err, ISOSURF_ERR_NO_MEMORY,
                       "%s: cannot allocate %zu triangles", name, triangles);
-    isosurf_status st = isosurf_weld_exact(soup, corners, 0, allocator, out->indices, &unique);
+    isosurf_status st = isosurf__weld_exact(soup, corners, 0, allocator, out->indices, &unique);
     if (st == ISOSURF_ERR_TOO_LARGE)
-        st = isosurf_fail(err, st,
+        st = isosurf__fail(err, st,
                           "%s: %zu triangle corners are too many to weld with 32-bit indices",
                           name, corners);
     else if (st != ISOSURF_OK && unique == 0)
-        st = isosurf_fail(err, st, "%s: cannot allocate a weld table", name);
+        st = isosurf__fail(err, st, "%s: cannot allocate a weld table", name);
     else if (st != ISOSURF_OK)
-        st = isosurf_fail(err, st, "%s: cannot grow the weld table to %zu vertices", name, unique);
+        st = isosurf__fail(err, st, "%s: cannot grow the weld table to %zu vertices", name, unique);
     if (st == ISOSURF_OK) {
-        out->positions = isosurf_alloc(allocator, unique * 3 * sizeof(float));
+        out->positions = isosurf__alloc(allocator, unique * 3 * sizeof(float));
         if (!out->positions)
-            st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %zu vertices", name,
+            st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %zu vertices", name,
                               unique);
     }
     if (st != ISOSURF_OK) {
@@ -186,7 +186,7 @@ static isosurf_status read_binary(const char *name, const unsigned char *data, s
     /* The size check bounds the count by the file size, so none of these
      * products overflow. */
     ISOSURF_ASSERT(STL_HEADER + STL_RECORD * (uint64_t)triangles == size);
-    float *soup = isosurf_alloc(allocator, triangles * 9 * sizeof(float));
+    float *soup = isosurf__alloc(allocator, triangles * 9 * sizeof(float));
     ISOSURF_RETURN_IF(!soup, err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %zu triangles", name,
                       triangles);
     for (size_t t = 0; t < triangles; t++) {
@@ -195,7 +195,7 @@ static isosurf_status read_binary(const char *name, const unsigned char *data, s
             soup[9 * t + k] = isosurf_get_f32le(r + 4 * k);
     }
     isosurf_status st = weld_into_mesh(name, soup, triangles, allocator, out, err);
-    isosurf_free(allocator, soup);
+    isosurf__free(allocator, soup);
     return st;
 }
 
@@ -226,7 +226,7 @@ static isosurf_status text_fail(const stl_text *t, size_t pos, const char *fmt, 
     va_start(ap, fmt);
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
-    return isosurf_fail(t->err, ISOSURF_ERR_FORMAT, "%s: ASCII STL line %zu: %s", t->name,
+    return isosurf__fail(t->err, ISOSURF_ERR_FORMAT, "%s: ASCII STL line %zu: %s", t->name,
                         line_of(t, pos), what);
 }
 
@@ -241,11 +241,11 @@ static isosurf_status expect_word(stl_text *t, const char *word)
     const char *tok;
     size_t len;
     char q[48];
-    if (!isosurf_next_token(t->data, t->size, &t->pos, &tok, &len))
+    if (!isosurf__next_token(t->data, t->size, &t->pos, &tok, &len))
         return text_fail(t, t->pos, "expected '%s', found the end of the file", word);
-    if (!isosurf_token_is(tok, len, word))
+    if (!isosurf__token_is(tok, len, word))
         return text_fail(t, t->pos, "expected '%s', found '%s'", word,
-                         isosurf_token_quote(tok, len, q));
+                         isosurf__token_quote(tok, len, q));
     return ISOSURF_OK;
 }
 
@@ -255,10 +255,10 @@ static isosurf_status read_numbers(stl_text *t, float v[3])
         const char *tok;
         size_t len;
         char q[48];
-        if (!isosurf_next_token(t->data, t->size, &t->pos, &tok, &len))
+        if (!isosurf__next_token(t->data, t->size, &t->pos, &tok, &len))
             return text_fail(t, t->pos, "expected a number, found the end of the file");
-        if (!isosurf_parse_float(tok, len, &v[k]))
-            return text_fail(t, t->pos, "'%s' is not a number", isosurf_token_quote(tok, len, q));
+        if (!isosurf__parse_float(tok, len, &v[k]))
+            return text_fail(t, t->pos, "'%s' is not a number", isosurf__token_quote(tok, len, q));
     }
     return ISOSURF_OK;
 }
@@ -284,8 +284,8 @@ static isosurf_status read_facet(stl_text *t, isosurf_growbuf *soup)
         st = expect_word(t, "endloop");
     if (st == ISOSURF_OK)
         st = expect_word(t, "endfacet");
-    if (st == ISOSURF_OK && !isosurf_growbuf_push(soup, v, sizeof v))
-        st = isosurf_fail(t->err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory after %zu triangles",
+    if (st == ISOSURF_OK && !isosurf__growbuf_push(soup, v, sizeof v))
+        st = isosurf__fail(t->err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory after %zu triangles",
                           t->name, soup->len / sizeof v);
     return st;
 }
@@ -301,24 +301,24 @@ static isosurf_status parse_ascii(stl_text *t, isosurf_growbuf *soup)
         const char *tok;
         size_t len;
         char q[48];
-        if (!isosurf_next_token(t->data, t->size, &t->pos, &tok, &len))
+        if (!isosurf__next_token(t->data, t->size, &t->pos, &tok, &len))
             return text_fail(t, t->pos, "missing 'endsolid'");
-        if (isosurf_token_is(tok, len, "facet")) {
+        if (isosurf__token_is(tok, len, "facet")) {
             st = read_facet(t, soup);
             if (st != ISOSURF_OK)
                 return st;
-        } else if (isosurf_token_is(tok, len, "endsolid")) {
+        } else if (isosurf__token_is(tok, len, "endsolid")) {
             skip_line(t);
-            if (!isosurf_next_token(t->data, t->size, &t->pos, &tok, &len))
+            if (!isosurf__next_token(t->data, t->size, &t->pos, &tok, &len))
                 return ISOSURF_OK;
-            if (!isosurf_token_is(tok, len, "solid"))
+            if (!isosurf__token_is(tok, len, "solid"))
                 return text_fail(t, t->pos,
                                  "expected 'solid' or the end after 'endsolid', found '%s'",
-                                 isosurf_token_quote(tok, len, q));
+                                 isosurf__token_quote(tok, len, q));
             skip_line(t);
         } else {
             return text_fail(t, t->pos, "expected 'facet' or 'endsolid', found '%s'",
-                             isosurf_token_quote(tok, len, q));
+                             isosurf__token_quote(tok, len, q));
         }
     }
 }
@@ -334,7 +334,7 @@ static isosurf_status read_ascii(const char *name, const unsigned char *data, si
     if (st == ISOSURF_OK)
         st = weld_into_mesh(name, (float *)soup.data, soup.len / (9 * sizeof(float)), allocator,
                             out, err);
-    isosurf_growbuf_free(&soup);
+    isosurf__growbuf_free(&soup);
     return st;
 }
 
@@ -351,16 +351,16 @@ static isosurf_status size_mismatch(const char *name, const unsigned char *data,
     uint32_t declared = isosurf_get_u32le(data + 80);
     size_t held = (size - STL_HEADER) / STL_RECORD, stray = (size - STL_HEADER) % STL_RECORD;
     if (stray)
-        return isosurf_fail(err, ISOSURF_ERR_FORMAT,
+        return isosurf__fail(err, ISOSURF_ERR_FORMAT,
                             "%s: binary STL declares %u triangles but the file holds %zu "
                             "(and %zu stray bytes)",
                             name, (unsigned)declared, held, stray);
-    return isosurf_fail(err, ISOSURF_ERR_FORMAT,
+    return isosurf__fail(err, ISOSURF_ERR_FORMAT,
                         "%s: binary STL declares %u triangles but the file holds %zu", name,
                         (unsigned)declared, held);
 }
 
-isosurf_status isosurf_stl_read(const char *name, const unsigned char *data, size_t size,
+isosurf_status isosurf__stl_read(const char *name, const unsigned char *data, size_t size,
                                 const isosurf_allocator *allocator, isosurf_mesh *out,
                                 isosurf_error *err)
 {

@@ -38,7 +38,7 @@ static isosurf_status put_labels(isosurf_out *o, const int32_t *labels, size_t n
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_vtp_write_labeled(isosurf_out *o, const char *path,
+isosurf_status isosurf__vtp_write_labeled(isosurf_out *o, const char *path,
                                          const isosurf_mesh *mesh, const int32_t *labels)
 {
     (void)path;
@@ -61,7 +61,7 @@ isosurf_status isosurf_vtp_write_labeled(isosurf_out *o, const char *path,
                  "      </Array>\n"
                  "    </FieldData>\n",
                  space[0], space[1], space[2]);
-    isosurf_status st = isosurf_out_printf(
+    isosurf_status st = isosurf__out_printf(
         o,
         "<?xml version=\"1.0\"?>\n"
         "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
@@ -76,14 +76,14 @@ isosurf_status isosurf_vtp_write_labeled(isosurf_out *o, const char *path,
         "      </Points>\n",
         field_data, (unsigned long long)nv, (unsigned long long)nt);
     if (!st && mesh->normals)
-        st = isosurf_out_printf(o,
+        st = isosurf__out_printf(o,
                                 "      <PointData Normals=\"Normals\">\n"
                                 "        <DataArray type=\"Float32\" Name=\"Normals\" "
                                 "NumberOfComponents=\"3\" format=\"appended\" offset=\"%llu\"/>\n"
                                 "      </PointData>\n",
                                 (unsigned long long)at_normals);
     if (!st)
-        st = isosurf_out_printf(o,
+        st = isosurf__out_printf(o,
                                 "      <Polys>\n"
                                 "        <DataArray type=\"Int64\" Name=\"connectivity\" "
                                 "format=\"appended\" offset=\"%llu\"/>\n"
@@ -92,7 +92,7 @@ isosurf_status isosurf_vtp_write_labeled(isosurf_out *o, const char *path,
                                 "      </Polys>\n",
                                 (unsigned long long)at_conn, (unsigned long long)at_offs);
     if (!st && labels)
-        st = isosurf_out_printf(o,
+        st = isosurf__out_printf(o,
                                 "      <CellData Scalars=\"label_back\">\n"
                                 "        <DataArray type=\"Int32\" Name=\"label_front\" "
                                 "format=\"appended\" offset=\"%llu\"/>\n"
@@ -101,16 +101,16 @@ isosurf_status isosurf_vtp_write_labeled(isosurf_out *o, const char *path,
                                 "      </CellData>\n",
                                 (unsigned long long)at_front, (unsigned long long)at_back);
     if (!st)
-        st = isosurf_out_printf(o,
+        st = isosurf__out_printf(o,
                                 "    </Piece>\n"
                                 "  </PolyData>\n"
                                 "  <AppendedData encoding=\"raw\">\n   _");
     if (!st) st = isosurf_out_u64le(o, points);
-    if (!st) st = isosurf_out_le32(o, mesh->positions, 3 * mesh->vertex_count);
+    if (!st) st = isosurf__out_le32(o, mesh->positions, 3 * mesh->vertex_count);
     if (!st && mesh->normals) {
         st = isosurf_out_u64le(o, normals);
         if (!st)
-            st = isosurf_out_le32(o, mesh->normals, 3 * mesh->vertex_count);
+            st = isosurf__out_le32(o, mesh->normals, 3 * mesh->vertex_count);
     }
     if (!st) st = isosurf_out_u64le(o, conn);
     if (!st) st = put_i64s(o, mesh->indices, 3 * mesh->triangle_count);
@@ -122,6 +122,6 @@ isosurf_status isosurf_vtp_write_labeled(isosurf_out *o, const char *path,
             st = put_labels(o, labels, mesh->triangle_count, which);
     }
     if (!st)
-        st = isosurf_out_printf(o, "\n  </AppendedData>\n</VTKFile>\n");
+        st = isosurf__out_printf(o, "\n  </AppendedData>\n</VTKFile>\n");
     return st;
 }

@@ -28,19 +28,19 @@
 #define DICOM_MAX_RATIO 4096u
 
 /* 1 when the file has the DICOM preamble and "DICM" at byte 128. */
-int isosurf_dicom_sniff(const unsigned char *head, size_t n)
+int isosurf__dicom_sniff(const unsigned char *head, size_t n)
 {
     return n >= 132 && memcmp(head + 128, "DICM", 4) == 0;
 }
 
 #ifndef ISOSURF_HAVE_DICOM
 
-isosurf_status isosurf_dicom_read(const char *path, const isosurf_read_options *options,
+isosurf_status isosurf__dicom_read(const char *path, const isosurf_read_options *options,
                                   isosurf_volume_data *out, isosurf_error *err)
 {
     (void)options;
     (void)out;
-    return isosurf_fail(err, ISOSURF_ERR_UNSUPPORTED,
+    return isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED,
                         "%s: DICOM: this build of isosurf has no DCMTK (libdcmtk-dev)", path);
 }
 
@@ -51,17 +51,17 @@ static isosurf_status check_magic(const char *path, int in_folder, unsigned long
                                   isosurf_error *err)
 {
     isosurf_vol_file f;
-    isosurf_status st = isosurf_vol_file_open(&f, path, err);
+    isosurf_status st = isosurf__vol_file_open(&f, path, err);
     if (st)
         return st;
     *size = f.size;
     unsigned char head[132];
     size_t got = 0;
-    st = isosurf_vol_file_read_at(&f, 0, head, sizeof head, &got, err);
-    isosurf_vol_file_close(&f);
+    st = isosurf__vol_file_read_at(&f, 0, head, sizeof head, &got, err);
+    isosurf__vol_file_close(&f);
     if (st)
         return st;
-    ISOSURF_RETURN_IF(!isosurf_dicom_sniff(head, got), err, ISOSURF_ERR_FORMAT,
+    ISOSURF_RETURN_IF(!isosurf__dicom_sniff(head, got), err, ISOSURF_ERR_FORMAT,
                       "%s: not a DICOM file (no \"DICM\" after the 128-byte preamble%s)%s", path,
                       got < 132 ? ": the file is shorter than 132 bytes" : "",
                       in_folder ? "; a folder is read whole: move other files out of it" : "");
@@ -109,26 +109,26 @@ typedef struct dicom_files {
 
 static void files_free(dicom_files *f)
 {
-    isosurf_free(&f->list.allocator, f->headers);
-    isosurf_free(&f->list.allocator, f->order);
-    isosurf_slice_list_free(&f->list);
+    isosurf__free(&f->list.allocator, f->headers);
+    isosurf__free(&f->list.allocator, f->order);
+    isosurf__slice_list_free(&f->list);
 }
 
 /* The list of files: the folder's, or `path` alone. */
 static isosurf_status list_files(const char *path, const isosurf_allocator *allocator,
                                  isosurf_slice_list *l, isosurf_error *err)
 {
-    if (isosurf_is_directory(path))
-        return isosurf_slice_folder_list(path, allocator, l, err);
+    if (isosurf__is_directory(path))
+        return isosurf__slice_folder_list(path, allocator, l, err);
     memset(l, 0, sizeof *l);
-    l->allocator = isosurf_allocator_resolve(allocator);
-    l->paths = isosurf_alloc(&l->allocator, sizeof *l->paths);
+    l->allocator = isosurf__allocator_resolve(allocator);
+    l->paths = isosurf__alloc(&l->allocator, sizeof *l->paths);
     size_t n = strlen(path) + 1;
-    char *s = l->paths ? isosurf_alloc(&l->allocator, n) : NULL;
+    char *s = l->paths ? isosurf__alloc(&l->allocator, n) : NULL;
     if (!s) {
-        isosurf_free(&l->allocator, l->paths);
+        isosurf__free(&l->allocator, l->paths);
         l->paths = NULL;
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
     }
     memcpy(s, path, n);
     l->paths[0] = s;
@@ -139,10 +139,10 @@ static isosurf_status list_files(const char *path, const isosurf_allocator *allo
 /* Reads every header; drops DICOMDIR files found by their content. */
 static isosurf_status read_headers(const char *path, dicom_files *f, isosurf_error *err)
 {
-    int in_folder = isosurf_is_directory(path);
+    int in_folder = isosurf__is_directory(path);
     isosurf_slice_list *l = &f->list;
-    f->headers = isosurf_calloc(&l->allocator, l->count, sizeof *f->headers);
-    f->order = isosurf_calloc(&l->allocator, l->count, sizeof *f->order);
+    f->headers = isosurf__calloc(&l->allocator, l->count, sizeof *f->headers);
+    f->order = isosurf__calloc(&l->allocator, l->count, sizeof *f->order);
     ISOSURF_RETURN_IF(!f->headers || !f->order, err, ISOSURF_ERR_NO_MEMORY,
                       "%s: out of memory for %zu DICOM headers", path, l->count);
     size_t kept = 0;
@@ -152,11 +152,11 @@ static isosurf_status read_headers(const char *path, dicom_files *f, isosurf_err
         if (st)
             return st;
         char msg[384];
-        st = isosurf_dicom_read_header(l->paths[i], &f->headers[kept], msg, sizeof msg);
+        st = isosurf__dicom_read_header(l->paths[i], &f->headers[kept], msg, sizeof msg);
         ISOSURF_RETURN_IF(st, err, st, "%s: %s", l->paths[i], msg);
         f->headers[kept].file_size = size;
         if (f->headers[kept].is_dicomdir && l->count > 1) {
-            isosurf_free(&l->allocator, l->paths[i]);
+            isosurf__free(&l->allocator, l->paths[i]);
             l->paths[i] = NULL;
             continue;
         }
@@ -181,7 +181,7 @@ static isosurf_status read_samples(const char *path, const isosurf_read_options 
                                    isosurf_volume_data *out, isosurf_error *err)
 {
     size_t bytes;
-    isosurf_status st = isosurf_vol_byte_count(path, "DICOM dims", g->dims, g->dtype, &bytes, err);
+    isosurf_status st = isosurf__vol_byte_count(path, "DICOM dims", g->dims, g->dtype, &bytes, err);
     if (st)
         return st;
     ISOSURF_RETURN_IF(o->max_bytes && bytes > o->max_bytes, err, ISOSURF_ERR_TOO_LARGE,
@@ -203,20 +203,20 @@ static isosurf_status read_samples(const char *path, const isosurf_read_options 
                           f->list.paths[i], h->columns, h->rows, h->frames, h->bits_allocated,
                           need, h->compressed ? "compressed " : "", h->file_size);
     }
-    isosurf_allocator a = isosurf_allocator_resolve(o->allocator);
-    unsigned char *buf = isosurf_alloc(&a, bytes);
+    isosurf_allocator a = isosurf__allocator_resolve(o->allocator);
+    unsigned char *buf = isosurf__alloc(&a, bytes);
     ISOSURF_RETURN_IF(!buf, err, ISOSURF_ERR_NO_MEMORY,
                       "%s: cannot allocate %zu bytes for the samples", path, bytes);
     size_t files = f->list.count, per_file = bytes / files;
     for (size_t k = 0; k < files && !st; k++) {
         const char *name = f->list.paths[f->order[k]];
         char msg[384];
-        st = isosurf_dicom_read_pixels(name, buf + k * per_file, per_file, msg, sizeof msg);
+        st = isosurf__dicom_read_pixels(name, buf + k * per_file, per_file, msg, sizeof msg);
         if (st)
-            st = isosurf_fail(err, st, "%s: %s", name, msg);
+            st = isosurf__fail(err, st, "%s: %s", name, msg);
     }
     if (st) {
-        isosurf_free(&a, buf);
+        isosurf__free(&a, buf);
         return st;
     }
     fix_bits(buf, bytes / isosurf_dtype_size(g->dtype), g);
@@ -236,7 +236,7 @@ static isosurf_status read_samples(const char *path, const isosurf_read_options 
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_dicom_read(const char *path, const isosurf_read_options *o,
+isosurf_status isosurf__dicom_read(const char *path, const isosurf_read_options *o,
                                   isosurf_volume_data *out, isosurf_error *err)
 {
     dicom_files f;
@@ -247,7 +247,7 @@ isosurf_status isosurf_dicom_read(const char *path, const isosurf_read_options *
     isosurf_dicom_geometry g;
     st = read_headers(path, &f, err);
     if (!st)
-        st = isosurf_dicom_assemble(f.headers, (const char *const *)f.list.paths, f.list.count,
+        st = isosurf__dicom_assemble(f.headers, (const char *const *)f.list.paths, f.list.count,
                                     o->allocator, f.order, &g, err);
     if (!st)
         st = read_samples(path, o, &f, &g, out, err);

@@ -8,7 +8,7 @@
  * The adapter is a module of its own (libisosurf_dicom.so, linked with
  * DCMTK), loaded by dicom_module.c on the first call, so that a process
  * that reads no DICOM never loads DCMTK's libraries (their cost at every
- * start: bench/NOTES-io.md). Set ISOSURF_DICOM_MODULE to the
+ * start: bench/README.md). Set ISOSURF_DICOM_MODULE to the
  * module's path to use another; else it is looked for beside the program,
  * then where the build put it.
  *
@@ -59,7 +59,7 @@ typedef struct isosurf_dicom_header {
  * read. Returns ISOSURF_OK, or IO / FORMAT with a message in msg (not
  * naming the file: the caller prefixes it); UNSUPPORTED when the module
  * does not load. */
-isosurf_status isosurf_dicom_read_header(const char *path, isosurf_dicom_header *header,
+isosurf_status isosurf__dicom_read_header(const char *path, isosurf_dicom_header *header,
                                          char *msg, size_t msg_size);
 
 /* Decodes every frame of `path` into dst, frame after frame, rows of
@@ -69,7 +69,7 @@ isosurf_status isosurf_dicom_read_header(const char *path, isosurf_dicom_header 
  * Uncompressed transfer syntaxes (implicit and explicit VR little endian,
  * explicit big endian, deflated), JPEG lossless (.57, .70), JPEG baseline
  * and extended, JPEG-LS and RLE; others are UNSUPPORTED. */
-isosurf_status isosurf_dicom_read_pixels(const char *path, void *dst, size_t dst_size, char *msg,
+isosurf_status isosurf__dicom_read_pixels(const char *path, void *dst, size_t dst_size, char *msg,
                                          size_t msg_size);
 
 /* What the module exports, through its one symbol ISOSURF_DICOM_MODULE_SYMBOL
@@ -88,7 +88,7 @@ typedef struct isosurf_dicom_module_api {
 const isosurf_dicom_module_api *isosurf_dicom_module(void);
 
 /* 1 when this process has loaded the module (for the tests). */
-int isosurf_dicom_module_loaded(void);
+int isosurf__dicom_module_loaded(void);
 
 #ifdef __cplusplus
 }

@@ -1,5 +1,5 @@
 /*
- * dicom_module.c - isosurf_dicom_read_header and _read_pixels
+ * dicom_module.c - isosurf__dicom_read_header and _read_pixels
  * (dicom_adapter.h) through libisosurf_dicom.so, the module that holds
  * dicom_adapter.cpp and links DCMTK, loaded on the first call.
  *
@@ -97,19 +97,19 @@ static const isosurf_dicom_module_api *module(char *msg, size_t msg_size)
     return module_api;
 }
 
-int isosurf_dicom_module_loaded(void)
+int isosurf__dicom_module_loaded(void)
 {
     return module_api != NULL;
 }
 
-isosurf_status isosurf_dicom_read_header(const char *path, isosurf_dicom_header *header,
+isosurf_status isosurf__dicom_read_header(const char *path, isosurf_dicom_header *header,
                                          char *msg, size_t msg_size)
 {
     const isosurf_dicom_module_api *api = module(msg, msg_size);
     return api ? api->read_header(path, header, msg, msg_size) : ISOSURF_ERR_UNSUPPORTED;
 }
 
-isosurf_status isosurf_dicom_read_pixels(const char *path, void *dst, size_t dst_size, char *msg,
+isosurf_status isosurf__dicom_read_pixels(const char *path, void *dst, size_t dst_size, char *msg,
                                          size_t msg_size)
 {
     const isosurf_dicom_module_api *api = module(msg, msg_size);

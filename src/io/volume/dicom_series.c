@@ -183,11 +183,11 @@ static isosurf_status stack(const isosurf_dicom_header *h, const char *const *na
                             const isosurf_allocator *a, const double n[3], size_t *order,
                             double *step, isosurf_error *err)
 {
-    slice_key *keys = isosurf_alloc(a, count * sizeof *keys);
-    double *gaps = isosurf_alloc(a, count * sizeof *gaps);
+    slice_key *keys = isosurf__alloc(a, count * sizeof *keys);
+    double *gaps = isosurf__alloc(a, count * sizeof *gaps);
     isosurf_status st = ISOSURF_OK;
     if (!keys || !gaps) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory sorting %zu slices",
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory sorting %zu slices",
                           names[0], count);
         goto done;
     }
@@ -208,7 +208,7 @@ static isosurf_status stack(const isosurf_dicom_header *h, const char *const *na
     for (size_t k = 0; k + 1 < count && !st; k++) {
         const double *p = h[keys[k].index].position;
         if (keys[k + 1].d - keys[k].d <= 1e-4 + 1e-9 * fabs(keys[k].d))
-            st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+            st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
                               "%s: two slices at one position: %s and %s are both %.6g mm along "
                               "the slice normal (ImagePositionPatient %g\\%g\\%g)",
                               names[keys[k + 1].index], names[keys[k].index],
@@ -220,13 +220,13 @@ static isosurf_status stack(const isosurf_dicom_header *h, const char *const *na
         const double *p = h[keys[k].index].position, *q = h[keys[k + 1].index].position;
         if (fabs(gap - median) > ISOSURF_DICOM_SPACING_TOL * median) {
             if (gap > 1.5 * median)
-                st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+                st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
                                   "%s: missing slice(s): %s and %s are %.6g mm apart along the "
                                   "normal, the series' slice step is %.6g mm (about %.0f slice(s) "
                                   "missing)",
                                   hi, lo, hi, gap, median, gap / median - 1);
             else
-                st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+                st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
                                   "%s: uneven slice spacing: %s and %s are %.6g mm apart along "
                                   "the normal, the series' slice step is %.6g mm (more than %g%% "
                                   "apart); unevenly spaced series are not read",
@@ -238,7 +238,7 @@ static isosurf_status stack(const isosurf_dicom_header *h, const char *const *na
                 in_plane[c] = s[c] - gap * n[c];
             double shear = sqrt(dot3(in_plane, in_plane));
             if (shear > ISOSURF_DICOM_SHEAR_TOL * gap + 1e-4)
-                st = isosurf_fail(err, ISOSURF_ERR_UNSUPPORTED,
+                st = isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED,
                                   "%s: sheared stack: from %s to %s the position moves %.4g mm "
                                   "within the slice plane for %.4g mm along its normal (gantry "
                                   "tilt of %.2f degrees); only slices stacked perpendicular to "
@@ -248,19 +248,19 @@ static isosurf_status stack(const isosurf_dicom_header *h, const char *const *na
     }
     *step = (keys[count - 1].d - keys[0].d) / (double)(count - 1);
 done:
-    isosurf_free(a, keys);
-    isosurf_free(a, gaps);
+    isosurf__free(a, keys);
+    isosurf__free(a, gaps);
     return st;
 }
 
-isosurf_status isosurf_dicom_assemble(const isosurf_dicom_header *h, const char *const *names,
+isosurf_status isosurf__dicom_assemble(const isosurf_dicom_header *h, const char *const *names,
                                       size_t count, const isosurf_allocator *allocator,
                                       size_t *order, isosurf_dicom_geometry *g,
                                       isosurf_error *err)
 {
     memset(g, 0, sizeof *g);
     ISOSURF_REQUIRE(h && names && order && count > 0, err);
-    isosurf_allocator a = isosurf_allocator_resolve(allocator);
+    isosurf_allocator a = isosurf__allocator_resolve(allocator);
     isosurf_status st;
     for (size_t i = 0; i < count; i++)
         if ((st = check_pixels(&h[i], names[i], err)))

@@ -41,7 +41,7 @@ typedef struct isosurf_dicom_geometry {
  * one position, missing slices, uneven spacing; UNSUPPORTED for colour
  * images, sheared stacks (gantry tilt), enhanced multi-frame files.
  * Allocates scratch from `allocator`. */
-isosurf_status isosurf_dicom_assemble(const isosurf_dicom_header *h, const char *const *names,
+isosurf_status isosurf__dicom_assemble(const isosurf_dicom_header *h, const char *const *names,
                                       size_t count, const isosurf_allocator *allocator,
                                       size_t *order, isosurf_dicom_geometry *geometry,
                                       isosurf_error *err);

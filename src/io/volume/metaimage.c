@@ -61,12 +61,12 @@ static const struct {
 static isosurf_status parse_bool(const char *path, const char *key, const char *v, int *out,
                                  isosurf_error *err)
 {
-    if (isosurf_text_ieq(v, "True") || strcmp(v, "1") == 0)
+    if (isosurf__text_ieq(v, "True") || strcmp(v, "1") == 0)
         *out = 1;
-    else if (isosurf_text_ieq(v, "False") || strcmp(v, "0") == 0)
+    else if (isosurf__text_ieq(v, "False") || strcmp(v, "0") == 0)
         *out = 0;
     else
-        return isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: %s: '%s' is not True or False", path,
+        return isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: %s: '%s' is not True or False", path,
                             key, v);
     return ISOSURF_OK;
 }
@@ -76,7 +76,7 @@ static isosurf_status parse_reals(const char *path, const char *key, const char 
                                   int ndims, double *out, int *seen, isosurf_error *err)
 {
     double tmp[16];
-    int n = isosurf_text_reals(v, tmp, 16);
+    int n = isosurf__text_reals(v, tmp, 16);
     ISOSURF_RETURN_IF(n != want, err, ISOSURF_ERR_FORMAT,
                       "%s: %s: '%.80s' is not %d numbers (NDims = %d)", path, key, v, want, ndims);
     for (int i = 0; i < n; i++)
@@ -93,7 +93,7 @@ static isosurf_status parse_type(const char *path, const char *v, isosurf_vol_la
                                  isosurf_error *err)
 {
     for (size_t i = 0; i < sizeof mha_types / sizeof mha_types[0]; i++) {
-        if (!isosurf_text_ieq(v, mha_types[i].name))
+        if (!isosurf__text_ieq(v, mha_types[i].name))
             continue;
         ISOSURF_RETURN_IF(mha_types[i].dtype < 0, err, ISOSURF_ERR_UNSUPPORTED,
                           "%s: ElementType: '%s': 64-bit integer samples are not supported", path,
@@ -106,14 +106,14 @@ static isosurf_status parse_type(const char *path, const char *v, isosurf_vol_la
                       "%s: ElementType: '%s': vector elements are not supported (one channel "
                       "only)",
                       path, v);
-    return isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: ElementType: '%s' is not a MetaImage type",
+    return isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: ElementType: '%s' is not a MetaImage type",
                         path, v);
 }
 
 static isosurf_status parse_int_value(const char *path, const char *key, const char *v,
                                       int64_t *out, isosurf_error *err)
 {
-    int n = isosurf_text_ints(v, out, 1);
+    int n = isosurf__text_ints(v, out, 1);
     ISOSURF_RETURN_IF(n != 1, err, ISOSURF_ERR_FORMAT, "%s: %s: '%.80s' is not an integer", path,
                       key, v);
     return ISOSURF_OK;
@@ -150,30 +150,30 @@ static isosurf_status parse_line(const char *path, size_t line_no, char *line, m
     ISOSURF_RETURN_IF(!eq, err, ISOSURF_ERR_FORMAT,
                       "%s: header line %zu: '%.60s' is not 'Key = Value'", path, line_no, line);
     char key[128], v[MHA_LINE_MAX];
-    isosurf_text_trim_copy(key, sizeof key, line, (size_t)(eq - line));
-    isosurf_text_trim_copy(v, sizeof v, eq + 1, strlen(eq + 1));
-    int per_axis = isosurf_text_ieq(key, "DimSize") || isosurf_text_ieq(key, "ElementSpacing") ||
-                   isosurf_text_ieq(key, "ElementSize") || isosurf_text_ieq(key, "Offset") ||
-                   isosurf_text_ieq(key, "Origin") || isosurf_text_ieq(key, "Position") ||
-                   isosurf_text_ieq(key, "TransformMatrix") ||
-                   isosurf_text_ieq(key, "Rotation") || isosurf_text_ieq(key, "Orientation");
+    isosurf__text_trim_copy(key, sizeof key, line, (size_t)(eq - line));
+    isosurf__text_trim_copy(v, sizeof v, eq + 1, strlen(eq + 1));
+    int per_axis = isosurf__text_ieq(key, "DimSize") || isosurf__text_ieq(key, "ElementSpacing") ||
+                   isosurf__text_ieq(key, "ElementSize") || isosurf__text_ieq(key, "Offset") ||
+                   isosurf__text_ieq(key, "Origin") || isosurf__text_ieq(key, "Position") ||
+                   isosurf__text_ieq(key, "TransformMatrix") ||
+                   isosurf__text_ieq(key, "Rotation") || isosurf__text_ieq(key, "Orientation");
     ISOSURF_RETURN_IF(per_axis && h->ndims == 0, err, ISOSURF_ERR_FORMAT,
                       "%s: header line %zu: %s before NDims", path, line_no, key);
     isosurf_status st = ISOSURF_OK;
     int64_t x;
-    if (isosurf_text_ieq(key, "ObjectType")) {
-        ISOSURF_RETURN_IF(!isosurf_text_ieq(v, "Image"), err, ISOSURF_ERR_UNSUPPORTED,
+    if (isosurf__text_ieq(key, "ObjectType")) {
+        ISOSURF_RETURN_IF(!isosurf__text_ieq(v, "Image"), err, ISOSURF_ERR_UNSUPPORTED,
                           "%s: ObjectType: '%s': only Image objects are volumes", path, v);
-    } else if (isosurf_text_ieq(key, "NDims")) {
+    } else if (isosurf__text_ieq(key, "NDims")) {
         ISOSURF_RETURN_IF(h->ndims != 0, err, ISOSURF_ERR_FORMAT, "%s: NDims appears twice", path);
         if ((st = parse_int_value(path, key, v, &x, err)))
             return st;
         ISOSURF_RETURN_IF(x < 1 || x > 3, err, x > 3 ? ISOSURF_ERR_UNSUPPORTED : ISOSURF_ERR_FORMAT,
                           "%s: NDims: %s: only 1 to 3 dimensions are read", path, v);
         h->ndims = (int)x;
-    } else if (isosurf_text_ieq(key, "DimSize")) {
+    } else if (isosurf__text_ieq(key, "DimSize")) {
         int64_t d[4];
-        int n = isosurf_text_ints(v, d, 4);
+        int n = isosurf__text_ints(v, d, 4);
         ISOSURF_RETURN_IF(n == -2, err, ISOSURF_ERR_TOO_LARGE, "%s: DimSize: '%s': a size is too large",
                           path, v);
         ISOSURF_RETURN_IF(n != h->ndims, err, ISOSURF_ERR_FORMAT,
@@ -185,49 +185,49 @@ static isosurf_status parse_line(const char *path, size_t line_no, char *line, m
             h->dims[a] = d[a];
         }
         h->have_dims = 1;
-    } else if (isosurf_text_ieq(key, "ElementType")) {
+    } else if (isosurf__text_ieq(key, "ElementType")) {
         if ((st = parse_type(path, v, L, err)))
             return st;
         h->have_type = 1;
-    } else if (isosurf_text_ieq(key, "ElementNumberOfChannels")) {
+    } else if (isosurf__text_ieq(key, "ElementNumberOfChannels")) {
         if ((st = parse_int_value(path, key, v, &x, err)))
             return st;
         ISOSURF_RETURN_IF(x != 1, err, ISOSURF_ERR_UNSUPPORTED,
                           "%s: ElementNumberOfChannels: %s: only one channel is supported", path,
                           v);
-    } else if (isosurf_text_ieq(key, "ElementSpacing")) {
+    } else if (isosurf__text_ieq(key, "ElementSpacing")) {
         st = parse_reals(path, key, v, h->ndims, h->ndims, h->spacing, &h->have_spacing, err);
-    } else if (isosurf_text_ieq(key, "ElementSize")) {
+    } else if (isosurf__text_ieq(key, "ElementSize")) {
         st = parse_reals(path, key, v, h->ndims, h->ndims, h->size, &h->have_size, err);
-    } else if (isosurf_text_ieq(key, "Offset") || isosurf_text_ieq(key, "Origin") ||
-               isosurf_text_ieq(key, "Position")) {
+    } else if (isosurf__text_ieq(key, "Offset") || isosurf__text_ieq(key, "Origin") ||
+               isosurf__text_ieq(key, "Position")) {
         st = parse_reals(path, key, v, h->ndims, h->ndims, h->origin, &h->have_origin, err);
-    } else if (isosurf_text_ieq(key, "TransformMatrix") || isosurf_text_ieq(key, "Rotation") ||
-               isosurf_text_ieq(key, "Orientation")) {
+    } else if (isosurf__text_ieq(key, "TransformMatrix") || isosurf__text_ieq(key, "Rotation") ||
+               isosurf__text_ieq(key, "Orientation")) {
         st = parse_reals(path, key, v, h->ndims * h->ndims, h->ndims, h->transform,
                          &h->have_transform, err);
-    } else if (isosurf_text_ieq(key, "BinaryData")) {
+    } else if (isosurf__text_ieq(key, "BinaryData")) {
         st = parse_bool(path, key, v, &h->binary, err);
-    } else if (isosurf_text_ieq(key, "BinaryDataByteOrderMSB") ||
-               isosurf_text_ieq(key, "ElementByteOrderMSB")) {
+    } else if (isosurf__text_ieq(key, "BinaryDataByteOrderMSB") ||
+               isosurf__text_ieq(key, "ElementByteOrderMSB")) {
         st = parse_bool(path, key, v, &h->msb, err);
-    } else if (isosurf_text_ieq(key, "CompressedData")) {
+    } else if (isosurf__text_ieq(key, "CompressedData")) {
         st = parse_bool(path, key, v, &h->compressed, err);
-    } else if (isosurf_text_ieq(key, "CompressedDataSize")) {
+    } else if (isosurf__text_ieq(key, "CompressedDataSize")) {
         if ((st = parse_int_value(path, key, v, &h->compressed_size, err)))
             return st;
         ISOSURF_RETURN_IF(h->compressed_size < 1, err, ISOSURF_ERR_FORMAT,
                           "%s: CompressedDataSize: %s must be positive", path, v);
         h->have_compressed_size = 1;
-    } else if (isosurf_text_ieq(key, "HeaderSize")) {
+    } else if (isosurf__text_ieq(key, "HeaderSize")) {
         if ((st = parse_int_value(path, key, v, &h->header_size, err)))
             return st;
         ISOSURF_RETURN_IF(h->header_size < -1, err, ISOSURF_ERR_FORMAT,
                           "%s: HeaderSize: %s must be -1 or at least 0", path, v);
         h->have_header_size = 1;
-    } else if (isosurf_text_ieq(key, "ElementDataFile")) {
+    } else if (isosurf__text_ieq(key, "ElementDataFile")) {
         h->have_data_file = 1;
-        if (!isosurf_text_ieq(v, "LOCAL"))
+        if (!isosurf__text_ieq(v, "LOCAL"))
             st = parse_data_file(path, v, L, err);
     }
     return st;
@@ -261,14 +261,14 @@ static isosurf_status interpret(const char *path, const mha_header *h, int local
         L->origin[a] = h->origin[a];
     }
     size_t bytes;
-    isosurf_status st = isosurf_vol_byte_count(path, "DimSize", L->dims, L->dtype, &bytes, err);
+    isosurf_status st = isosurf__vol_byte_count(path, "DimSize", L->dims, L->dtype, &bytes, err);
     if (st)
         return st;
     double col[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     for (int a = 0; a < h->ndims && h->have_transform; a++)
         for (int c = 0; c < h->ndims; c++)
             col[a][c] = h->transform[a * h->ndims + c];
-    if ((st = isosurf_vol_orient(path, "TransformMatrix", L, ISOSURF_SPACE_LPS, col, 0, err)))
+    if ((st = isosurf__vol_orient(path, "TransformMatrix", L, ISOSURF_SPACE_LPS, col, 0, err)))
         return st;
     L->big_endian = h->msb;
     L->encoding = !h->binary       ? ISOSURF_VOL_ENC_ASCII
@@ -289,36 +289,36 @@ static isosurf_status interpret(const char *path, const mha_header *h, int local
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_mha_layout(const char *path, const isosurf_read_options *options,
+isosurf_status isosurf__mha_layout(const char *path, const isosurf_read_options *options,
                                   isosurf_vol_layout *L, isosurf_error *err)
 {
     const isosurf_allocator *allocator = options->allocator;
-    isosurf_allocator a = isosurf_allocator_resolve(allocator);
+    isosurf_allocator a = isosurf__allocator_resolve(allocator);
     char *text;
     size_t n;
     int whole;
-    isosurf_status st = isosurf_text_read_head(path, &a, MHA_HEADER_MAX, &text, &n, &whole, err);
+    isosurf_status st = isosurf__text_read_head(path, &a, MHA_HEADER_MAX, &text, &n, &whole, err);
     if (st)
         return st;
-    char *line = isosurf_alloc(&a, MHA_LINE_MAX);
+    char *line = isosurf__alloc(&a, MHA_LINE_MAX);
     mha_header h;
     memset(&h, 0, sizeof h);
     if (!line)
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for the header", path);
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for the header", path);
     size_t pos = 0, line_no = 0;
     int local = 0;
     while (!st) {
-        long len = isosurf_text_next_line(text, n, &pos, line, MHA_LINE_MAX);
+        long len = isosurf__text_next_line(text, n, &pos, line, MHA_LINE_MAX);
         line_no++;
         if (len == -1) {
-            st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+            st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
                               whole ? "%s: missing ElementDataFile (the last header line)"
                                     : "%s: no ElementDataFile line in the first %zu bytes",
                               path, MHA_HEADER_MAX);
             break;
         }
         if (len == -2) {
-            st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+            st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
                               "%s: header line %zu is longer than %d bytes or holds a NUL byte",
                               path, line_no, MHA_LINE_MAX - 1);
             break;
@@ -333,15 +333,15 @@ isosurf_status isosurf_mha_layout(const char *path, const isosurf_read_options *
         if (h.have_data_file) {
             local = strcmp(L->data_path, path) == 0;
             if (local && !whole && pos >= n)
-                st = isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: the header is longer than %zu bytes",
+                st = isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: the header is longer than %zu bytes",
                                   path, MHA_HEADER_MAX);
             break;
         }
     }
     if (!st)
         st = interpret(path, &h, local, pos, L, err);
-    isosurf_free(&a, line);
-    isosurf_free(&a, text);
+    isosurf__free(&a, line);
+    isosurf__free(&a, text);
     return st;
 }
 
@@ -355,13 +355,13 @@ static const char *mha_type_name(isosurf_dtype t)
     return names[t];
 }
 
-isosurf_status isosurf_mha_write(isosurf_atomic_file *f, const isosurf_volume *v,
+isosurf_status isosurf__mha_write(isosurf_atomic_file *f, const isosurf_volume *v,
                                  isosurf_error *err)
 {
     double s[3];
     for (int a = 0; a < 3; a++)
         s[a] = v->spacing[a] == 0 ? 1.0 : v->spacing[a];
-    isosurf_status st = isosurf_atomic_printf(
+    isosurf_status st = isosurf__atomic_printf(
         f, err,
         "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = False\n"
         "CompressedData = False\nTransformMatrix = 1 0 0 0 1 0 0 0 1\n"
@@ -369,5 +369,5 @@ isosurf_status isosurf_mha_write(isosurf_atomic_file *f, const isosurf_volume *v
         "DimSize = %zu %zu %zu\nElementType = %s\nElementDataFile = LOCAL\n",
         v->origin[0], v->origin[1], v->origin[2], s[0], s[1], s[2], v->dims[0], v->dims[1],
         v->dims[2], mha_type_name(v->dtype));
-    return st ? st : isosurf_vol_write_samples(f, NULL, v, err);
+    return st ? st : isosurf__vol_write_samples(f, NULL, v, err);
 }

@@ -111,7 +111,7 @@ static void put_f64(unsigned char *p, double v)
     put_uint(p, u, 8);
 }
 
-int isosurf_nifti_sniff(const unsigned char *head, size_t n)
+int isosurf__nifti_sniff(const unsigned char *head, size_t n)
 {
     if (n < 4)
         return 0;
@@ -221,7 +221,7 @@ static isosurf_status map_datatype(const char *path, int code, isosurf_dtype *dt
         *dtype = (isosurf_dtype)codes[i].dtype;
         return ISOSURF_OK;
     }
-    return isosurf_fail(err, ISOSURF_ERR_UNSUPPORTED, "%s: datatype %d is not a supported code",
+    return isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED, "%s: datatype %d is not a supported code",
                         path, code);
 }
 
@@ -272,7 +272,7 @@ static isosurf_status orient(const char *path, const nifti_header *x, isosurf_vo
         for (int k = 0; k < 3; k++)
             for (int i = 0; i < 3; i++)
                 col[k][i] = x->srow[i][k];
-        return isosurf_vol_orient(path, "sform (srow_x/y/z)", L, ISOSURF_SPACE_RAS, col, 1, err);
+        return isosurf__vol_orient(path, "sform (srow_x/y/z)", L, ISOSURF_SPACE_RAS, col, 1, err);
     }
     if (x->qform_code <= 0)
         return ISOSURF_OK;
@@ -292,7 +292,7 @@ static isosurf_status orient(const char *path, const nifti_header *x, isosurf_vo
     double qfac = x->pixdim[0] < 0 ? -1.0 : 1.0;
     for (int i = 0; i < 3; i++)
         col[2][i] *= qfac;
-    return isosurf_vol_orient(path, "qform (quatern_b/c/d)", L, ISOSURF_SPACE_RAS, col, 0, err);
+    return isosurf__vol_orient(path, "qform (quatern_b/c/d)", L, ISOSURF_SPACE_RAS, col, 0, err);
 }
 
 static isosurf_status check_geometry(const char *path, const nifti_header *x, isosurf_vol_layout *L,
@@ -334,7 +334,7 @@ static isosurf_status check_geometry(const char *path, const nifti_header *x, is
 static isosurf_status detached_path(const char *path, isosurf_vol_layout *L, isosurf_error *err)
 {
     size_t n = strlen(path);
-    ISOSURF_RETURN_IF(!isosurf_vol_ends_with(path, ".hdr"), err, ISOSURF_ERR_UNSUPPORTED,
+    ISOSURF_RETURN_IF(!isosurf__vol_ends_with(path, ".hdr"), err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: magic \"ni1\" (samples in a separate .img) is only read from a .hdr "
                       "file",
                       path);
@@ -371,24 +371,24 @@ static isosurf_status check_offset(const char *path, const nifti_header *x, int 
 static isosurf_status read_head(isosurf_vol_file *f, const isosurf_allocator *allocator,
                                 unsigned char *h, size_t *n, int *gz, isosurf_error *err)
 {
-    isosurf_status st = isosurf_vol_file_read_at(f, 0, h, NIFTI2_SIZE, n, err);
-    *gz = st == ISOSURF_OK && isosurf_gzip_magic(h, *n);
+    isosurf_status st = isosurf__vol_file_read_at(f, 0, h, NIFTI2_SIZE, n, err);
+    *gz = st == ISOSURF_OK && isosurf__gzip_magic(h, *n);
     if (st || !*gz)
         return st;
     isosurf_gzip_reader r;
-    st = isosurf_gzip_reader_open(&r, f->fp, 0, f->path, allocator, err);
+    st = isosurf__gzip_reader_open(&r, f->fp, 0, f->path, allocator, err);
     if (!st)
-        st = isosurf_gzip_read(&r, h, NIFTI2_SIZE, n, err);
-    isosurf_gzip_reader_close(&r);
+        st = isosurf__gzip_read(&r, h, NIFTI2_SIZE, n, err);
+    isosurf__gzip_reader_close(&r);
     return st;
 }
 
-isosurf_status isosurf_nifti_layout(const char *path, const isosurf_read_options *options,
+isosurf_status isosurf__nifti_layout(const char *path, const isosurf_read_options *options,
                                     isosurf_vol_layout *L, isosurf_error *err)
 {
     const isosurf_allocator *allocator = options->allocator;
     isosurf_vol_file f;
-    isosurf_status st = isosurf_vol_file_open(&f, path, err);
+    isosurf_status st = isosurf__vol_file_open(&f, path, err);
     if (st)
         return st;
     unsigned char h[NIFTI2_SIZE];
@@ -396,13 +396,13 @@ isosurf_status isosurf_nifti_layout(const char *path, const isosurf_read_options
     int gz = 0;
     st = read_head(&f, allocator, h, &n, &gz, err);
     uint64_t file_size = f.size;
-    isosurf_vol_file_close(&f);
+    isosurf__vol_file_close(&f);
     if (st)
         return st;
     nifti_header x;
     if ((st = decode(path, h, n, &x, err)) || (st = check_dims(path, &x, L, err)) ||
         (st = map_datatype(path, x.datatype, &L->dtype, err)) ||
-        (st = isosurf_vol_byte_count(path, "dim", L->dims, L->dtype, &bytes, err)) ||
+        (st = isosurf__vol_byte_count(path, "dim", L->dims, L->dtype, &bytes, err)) ||
         (st = check_geometry(path, &x, L, err)))
         return st;
     ISOSURF_RETURN_IF(gz && x.detached, err, ISOSURF_ERR_UNSUPPORTED,
@@ -485,7 +485,7 @@ static void build_v2(unsigned char *h, const isosurf_volume *v, const double s[3
     }
 }
 
-isosurf_status isosurf_nifti_write(isosurf_atomic_file *f, const isosurf_volume *v, unsigned flags,
+isosurf_status isosurf__nifti_write(isosurf_atomic_file *f, const isosurf_volume *v, unsigned flags,
                                    isosurf_error *err)
 {
     unsigned char h[NIFTI2_VOX_OFFSET] = {0}; /* header + 4 zero extension bytes */
@@ -500,7 +500,7 @@ isosurf_status isosurf_nifti_write(isosurf_atomic_file *f, const isosurf_volume 
         header_size = NIFTI2_VOX_OFFSET;
     }
     if (flags & ISOSURF_WRITE_GZIP)
-        return isosurf_vol_write_gzip(f, h, header_size, v, err);
-    isosurf_status st = isosurf_atomic_write(f, h, header_size, err);
-    return st ? st : isosurf_vol_write_samples(f, NULL, v, err);
+        return isosurf__vol_write_gzip(f, h, header_size, v, err);
+    isosurf_status st = isosurf__atomic_write(f, h, header_size, err);
+    return st ? st : isosurf__vol_write_samples(f, NULL, v, err);
 }

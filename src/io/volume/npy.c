@@ -95,7 +95,7 @@ static isosurf_status parse_bool(npy_cursor *c, int *out, isosurf_error *err)
         *out = 0;
         c->p += 5;
     } else {
-        return isosurf_fail(err, ISOSURF_ERR_FORMAT,
+        return isosurf__fail(err, ISOSURF_ERR_FORMAT,
                             "%s: fortran_order: '%.10s' is not True or False", c->path, c->p);
     }
     return ISOSURF_OK;
@@ -134,7 +134,7 @@ static isosurf_status parse_shape(npy_cursor *c, npy_dict *d, isosurf_error *err
         if (peek(c) == ',')
             c->p++;
         else if (peek(c) != ')')
-            return isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: shape: expected ',' or ')'", c->path);
+            return isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: shape: expected ',' or ')'", c->path);
     }
     return st ? st : expect(c, ')', err);
 }
@@ -161,7 +161,7 @@ static isosurf_status parse_entry(npy_cursor *c, npy_dict *d, isosurf_error *err
         d->have_shape = 1;
         return parse_shape(c, d, err);
     }
-    return isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: header: unexpected key '%s'", c->path, key);
+    return isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: header: unexpected key '%s'", c->path, key);
 }
 
 static isosurf_status parse_dict(const char *path, const char *text, size_t n, npy_dict *d,
@@ -176,7 +176,7 @@ static isosurf_status parse_dict(const char *path, const char *text, size_t n, n
         if (peek(&c) == ',')
             c.p++;
         else if (peek(&c) != '}')
-            return isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: header: expected ',' or '}'", path);
+            return isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: header: expected ',' or '}'", path);
     }
     if (st || (st = expect(&c, '}', err)))
         return st;
@@ -195,7 +195,7 @@ static isosurf_status parse_descr(const char *path, const char *descr, isosurf_d
     const char *p = descr;
     *big_endian = 0;
     if (*p == '<' || *p == '>' || *p == '|' || *p == '=') {
-        *big_endian = *p == '>' || (*p == '=' && isosurf_vol_host_big_endian());
+        *big_endian = *p == '>' || (*p == '=' && isosurf__vol_host_big_endian());
         p++;
     }
     if (strcmp(p, "?") == 0 || strcmp(p, "b1") == 0) {
@@ -214,7 +214,7 @@ static isosurf_status parse_descr(const char *path, const char *descr, isosurf_d
             return ISOSURF_OK;
         }
     }
-    return isosurf_fail(err, ISOSURF_ERR_UNSUPPORTED,
+    return isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED,
                         "%s: descr: '%s' is not supported (u1 i1 u2 i2 u4 i4 f4 f8 and b1 are)",
                         path, descr);
 }
@@ -258,7 +258,7 @@ static isosurf_status read_preamble(isosurf_vol_file *f, const isosurf_allocator
 {
     unsigned char pre[12];
     size_t got = 0;
-    isosurf_status st = isosurf_vol_file_read_at(f, 0, pre, sizeof pre, &got, err);
+    isosurf_status st = isosurf__vol_file_read_at(f, 0, pre, sizeof pre, &got, err);
     if (st)
         return st;
     ISOSURF_RETURN_IF(got < 6 || memcmp(pre, "\x93NUMPY", 6) != 0, err, ISOSURF_ERR_FORMAT,
@@ -280,10 +280,10 @@ static isosurf_status read_preamble(isosurf_vol_file *f, const isosurf_allocator
     ISOSURF_RETURN_IF(len > NPY_HEADER_MAX, err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: header_len %llu is larger than %zu bytes", f->path,
                       (unsigned long long)len, NPY_HEADER_MAX);
-    *text = isosurf_alloc(a, (size_t)len + 1);
+    *text = isosurf__alloc(a, (size_t)len + 1);
     ISOSURF_RETURN_IF(!*text, err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for the header",
                       f->path);
-    st = isosurf_vol_file_read_at(f, prefix, *text, (size_t)len, &got, err);
+    st = isosurf__vol_file_read_at(f, prefix, *text, (size_t)len, &got, err);
     ISOSURF_RETURN_IF(!st && got != len, err, ISOSURF_ERR_IO, "%s: header read failed", f->path);
     (*text)[len] = '\0'; /* message snippets stop here */
     *text_len = (size_t)len;
@@ -291,27 +291,27 @@ static isosurf_status read_preamble(isosurf_vol_file *f, const isosurf_allocator
     return st;
 }
 
-isosurf_status isosurf_npy_layout(const char *path, const isosurf_read_options *options,
+isosurf_status isosurf__npy_layout(const char *path, const isosurf_read_options *options,
                                   isosurf_vol_layout *L, isosurf_error *err)
 {
     const isosurf_allocator *allocator = options->allocator;
     isosurf_vol_file f;
-    isosurf_status st = isosurf_vol_file_open(&f, path, err);
+    isosurf_status st = isosurf__vol_file_open(&f, path, err);
     if (st)
         return st;
-    isosurf_allocator a = isosurf_allocator_resolve(allocator);
+    isosurf_allocator a = isosurf__allocator_resolve(allocator);
     char *text = NULL;
     size_t text_len = 0, bytes = 0;
     uint64_t start = 0, size = f.size;
     st = read_preamble(&f, &a, &text, &text_len, &start, err);
-    isosurf_vol_file_close(&f);
+    isosurf__vol_file_close(&f);
     npy_dict d = {0};
     if (!st)
         st = parse_dict(path, text, text_len, &d, err);
-    isosurf_free(&a, text);
+    isosurf__free(&a, text);
     if (st || (st = parse_descr(path, d.descr, &L->dtype, &L->big_endian, err)) ||
         (st = map_shape(path, &d, L, err)) ||
-        (st = isosurf_vol_byte_count(path, "shape", L->dims, L->dtype, &bytes, err)))
+        (st = isosurf__vol_byte_count(path, "shape", L->dims, L->dtype, &bytes, err)))
         return st;
     ISOSURF_RETURN_IF(size - start < bytes, err, ISOSURF_ERR_FORMAT,
                       "%s: data needs %zu bytes but the file has %llu after the header", path,
@@ -322,7 +322,7 @@ isosurf_status isosurf_npy_layout(const char *path, const isosurf_read_options *
 
 /* ---- writing -------------------------------------------------------------- */
 
-isosurf_status isosurf_npy_write(isosurf_atomic_file *f, const isosurf_volume *v,
+isosurf_status isosurf__npy_write(isosurf_atomic_file *f, const isosurf_volume *v,
                                  isosurf_error *err)
 {
     static const char *descr[ISOSURF_DTYPE_COUNT] = {"|u1", "|i1", "<u2", "<i2",
@@ -347,8 +347,8 @@ isosurf_status isosurf_npy_write(isosurf_atomic_file *f, const isosurf_volume *v
                              0,
                              (unsigned char)(len & 0xff),
                              (unsigned char)(len >> 8)};
-    isosurf_status st = isosurf_atomic_write(f, pre, sizeof pre, err);
+    isosurf_status st = isosurf__atomic_write(f, pre, sizeof pre, err);
     if (!st)
-        st = isosurf_atomic_write(f, header, len, err);
-    return st ? st : isosurf_vol_write_samples(f, NULL, v, err);
+        st = isosurf__atomic_write(f, header, len, err);
+    return st ? st : isosurf__vol_write_samples(f, NULL, v, err);
 }

@@ -311,7 +311,7 @@ static isosurf_status parse_type(const char *path, const char *name, isosurf_dty
                       "%s: type: '%s': 64-bit integer samples are not supported", path, name);
     ISOSURF_RETURN_IF(in_list("|block|", name), err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: type: 'block' samples are not supported", path);
-    return isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: type: '%s' is not a NRRD type", path, name);
+    return isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: type: '%s' is not a NRRD type", path, name);
 }
 
 static isosurf_status parse_encoding(const char *path, const char *name, isosurf_vol_encoding *enc,
@@ -324,7 +324,7 @@ static isosurf_status parse_encoding(const char *path, const char *name, isosurf
         return ISOSURF_OK;
     ISOSURF_RETURN_IF(in_list("|hex|bzip2|bz2|zrl|", name), err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: encoding: '%s' is not supported (raw, gzip and ascii are)", path, name);
-    return isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: encoding: '%s' is not a NRRD encoding", path,
+    return isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: encoding: '%s' is not a NRRD encoding", path,
                         name);
 }
 
@@ -401,7 +401,7 @@ static isosurf_status parse_dims(const char *path, const nrrd_fields *fl, const 
                           path, fl->sizes);
         L->dims[a] = (size_t)n;
     }
-    return isosurf_vol_byte_count(path, "sizes", L->dims, dtype, &bytes, err);
+    return isosurf__vol_byte_count(path, "sizes", L->dims, dtype, &bytes, err);
 }
 
 static isosurf_status parse_spacing(const char *path, const nrrd_fields *fl, int dimension,
@@ -552,7 +552,7 @@ static isosurf_status parse_orientation(const char *path, const nrrd_fields *fl,
         L->origin[0] = -L->origin[0];
     }
     double spacing[3] = {L->spacing[0], L->spacing[1], L->spacing[2]};
-    st = isosurf_vol_orient(path, "space directions", L, space, col, 1, err);
+    st = isosurf__vol_orient(path, "space directions", L, space, col, 1, err);
     for (int a = 0; a < 3; a++)
         if (!known[a])
             L->spacing[a] = spacing[a]; /* the completed axis keeps its spacing */
@@ -661,32 +661,32 @@ static isosurf_status interpret(const char *path, const nrrd_fields *fl, uint64_
     return parse_skips(path, fl, L, err);
 }
 
-isosurf_status isosurf_nrrd_layout(const char *path, const isosurf_read_options *options,
+isosurf_status isosurf__nrrd_layout(const char *path, const isosurf_read_options *options,
                                    isosurf_vol_layout *L, isosurf_error *err)
 {
     const isosurf_allocator *allocator = options->allocator;
     isosurf_vol_file f;
-    isosurf_status st = isosurf_vol_file_open(&f, path, err);
+    isosurf_status st = isosurf__vol_file_open(&f, path, err);
     if (st)
         return st;
     size_t n = f.size < NRRD_HEADER_MAX ? (size_t)f.size : NRRD_HEADER_MAX, got = 0;
     int whole = f.size <= NRRD_HEADER_MAX;
-    isosurf_allocator a = isosurf_allocator_resolve(allocator);
-    char *text = isosurf_alloc(&a, n + 1);
-    nrrd_fields *fl = isosurf_calloc(&a, 1, sizeof *fl);
+    isosurf_allocator a = isosurf__allocator_resolve(allocator);
+    char *text = isosurf__alloc(&a, n + 1);
+    nrrd_fields *fl = isosurf__calloc(&a, 1, sizeof *fl);
     if (!text || !fl)
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for the header", path);
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for the header", path);
     else
-        st = isosurf_vol_file_read_at(&f, 0, text, n, &got, err);
-    isosurf_vol_file_close(&f);
+        st = isosurf__vol_file_read_at(&f, 0, text, n, &got, err);
+    isosurf__vol_file_close(&f);
     uint64_t data_start = 0;
     int blank = 0;
     if (!st)
         st = scan_header(path, text, got, whole && got == n, fl, &data_start, &blank, err);
     if (!st)
         st = interpret(path, fl, data_start, blank, L, err);
-    isosurf_free(&a, text);
-    isosurf_free(&a, fl);
+    isosurf__free(&a, text);
+    isosurf__free(&a, fl);
     return st;
 }
 
@@ -705,7 +705,7 @@ static isosurf_status write_header(isosurf_atomic_file *f, const isosurf_volume 
     double s[3];
     for (int a = 0; a < 3; a++)
         s[a] = v->spacing[a] == 0 ? 1.0 : v->spacing[a];
-    return isosurf_atomic_printf(
+    return isosurf__atomic_printf(
         f, err,
         "NRRD0004\n# written by isosurf %s\ntype: %s\ndimension: 3\nspace dimension: 3\n"
         "sizes: %zu %zu %zu\nspace directions: (%.17g,0,0) (0,%.17g,0) (0,0,%.17g)\n"
@@ -714,7 +714,7 @@ static isosurf_status write_header(isosurf_atomic_file *f, const isosurf_volume 
         s[1], s[2], v->origin[0], v->origin[1], v->origin[2], encoding);
 }
 
-isosurf_status isosurf_nrrd_write(isosurf_atomic_file *f, const isosurf_volume *v, unsigned flags,
+isosurf_status isosurf__nrrd_write(isosurf_atomic_file *f, const isosurf_volume *v, unsigned flags,
                                   isosurf_error *err)
 {
     const char *encoding = (flags & ISOSURF_WRITE_GZIP)    ? "gzip"
@@ -724,8 +724,8 @@ isosurf_status isosurf_nrrd_write(isosurf_atomic_file *f, const isosurf_volume *
     if (st)
         return st;
     if (flags & ISOSURF_WRITE_ASCII)
-        return isosurf_vol_write_ascii(f, v, err);
+        return isosurf__vol_write_ascii(f, v, err);
     if (flags & ISOSURF_WRITE_GZIP)
-        return isosurf_vol_write_gzip(f, NULL, 0, v, err);
-    return isosurf_vol_write_samples(f, NULL, v, err);
+        return isosurf__vol_write_gzip(f, NULL, 0, v, err);
+    return isosurf__vol_write_samples(f, NULL, v, err);
 }

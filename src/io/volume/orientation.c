@@ -13,7 +13,7 @@
  * singular (axes within about 0.06 degrees of a plane). */
 #define ORIENT_MIN_DET 1e-6
 
-isosurf_status isosurf_vol_orient(const char *path, const char *field, isosurf_vol_layout *L,
+isosurf_status isosurf__vol_orient(const char *path, const char *field, isosurf_vol_layout *L,
                                   int space, const double col[3][3], int spacing_from_norms,
                                   isosurf_error *err)
 {
@@ -44,7 +44,7 @@ isosurf_status isosurf_vol_orient(const char *path, const char *field, isosurf_v
     return ISOSURF_OK;
 }
 
-void isosurf_vol_direct(const isosurf_vol_layout *L, const double v[3], double out[3])
+void isosurf__vol_direct(const isosurf_vol_layout *L, const double v[3], double out[3])
 {
     for (int r = 0; r < 3; r++)
         out[r] = L->space ? L->direction[r][0] * v[0] + L->direction[r][1] * v[1] +

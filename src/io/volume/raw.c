@@ -7,7 +7,7 @@
  */
 #include "volume_formats.h"
 
-isosurf_status isosurf_raw_layout(const char *path, const isosurf_read_options *o,
+isosurf_status isosurf__raw_layout(const char *path, const isosurf_read_options *o,
                                   isosurf_vol_layout *layout, isosurf_error *err)
 {
     ISOSURF_RETURN_IF(!o->raw_dims[0] && !o->raw_dims[1] && !o->raw_dims[2], err,
@@ -22,14 +22,14 @@ isosurf_status isosurf_raw_layout(const char *path, const isosurf_read_options *
                       "%s: raw_dtype %d is not a sample type", path, (int)o->raw_dtype);
     size_t bytes;
     isosurf_status st =
-        isosurf_vol_byte_count(path, "raw dims", o->raw_dims, o->raw_dtype, &bytes, err);
+        isosurf__vol_byte_count(path, "raw dims", o->raw_dims, o->raw_dtype, &bytes, err);
     if (st)
         return st;
     isosurf_vol_file f;
-    if ((st = isosurf_vol_file_open(&f, path, err)) != ISOSURF_OK)
+    if ((st = isosurf__vol_file_open(&f, path, err)) != ISOSURF_OK)
         return st;
     uint64_t size = f.size;
-    isosurf_vol_file_close(&f);
+    isosurf__vol_file_close(&f);
     ISOSURF_RETURN_IF(o->raw_offset > size || size - o->raw_offset < bytes, err, ISOSURF_ERR_FORMAT,
                       "%s: raw data needs %zu bytes (%zu x %zu x %zu %s) at offset %llu but the "
                       "file has %llu bytes",
@@ -44,8 +44,8 @@ isosurf_status isosurf_raw_layout(const char *path, const isosurf_read_options *
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_raw_write(isosurf_atomic_file *f, const isosurf_volume *volume,
+isosurf_status isosurf__raw_write(isosurf_atomic_file *f, const isosurf_volume *volume,
                                  isosurf_error *err)
 {
-    return isosurf_vol_write_samples(f, NULL, volume, err);
+    return isosurf__vol_write_samples(f, NULL, volume, err);
 }

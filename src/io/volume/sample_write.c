@@ -10,11 +10,11 @@
 /* Samples gathered per write; bounds the row buffer for very wide volumes. */
 #define SAMPLE_CHUNK ((size_t)1 << 16)
 
-isosurf_status isosurf_vol_write_bytes(isosurf_atomic_file *f, isosurf_gzip_writer *gz,
+isosurf_status isosurf__vol_write_bytes(isosurf_atomic_file *f, isosurf_gzip_writer *gz,
                                        const void *data, size_t size, isosurf_error *err)
 {
-    return gz ? isosurf_gzip_writer_write(gz, data, size, err)
-              : isosurf_atomic_write(f, data, size, err);
+    return gz ? isosurf__gzip_writer_write(gz, data, size, err)
+              : isosurf__atomic_write(f, data, size, err);
 }
 
 static void view_strides(const isosurf_volume *v, ptrdiff_t s[3])
@@ -41,19 +41,19 @@ static void gather(unsigned char *dst, const unsigned char *src, ptrdiff_t step,
             memcpy(dst + i * size, src + (ptrdiff_t)i * step, size);
     }
     if (swap && size > 1)
-        isosurf_vol_swap(dst, n, size);
+        isosurf__vol_swap(dst, n, size);
 }
 
-isosurf_status isosurf_vol_write_samples(isosurf_atomic_file *f, isosurf_gzip_writer *gz,
+isosurf_status isosurf__vol_write_samples(isosurf_atomic_file *f, isosurf_gzip_writer *gz,
                                          const isosurf_volume *v, isosurf_error *err)
 {
     size_t size = isosurf_dtype_size(v->dtype), nx = v->dims[0];
     size_t chunk = nx < SAMPLE_CHUNK ? nx : SAMPLE_CHUNK;
     ptrdiff_t s[3];
     view_strides(v, s);
-    int swap = isosurf_vol_host_big_endian();
-    isosurf_allocator a = isosurf_allocator_resolve(NULL);
-    unsigned char *row = isosurf_alloc(&a, chunk * size);
+    int swap = isosurf__vol_host_big_endian();
+    isosurf_allocator a = isosurf__allocator_resolve(NULL);
+    unsigned char *row = isosurf__alloc(&a, chunk * size);
     ISOSURF_RETURN_IF(!row, err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", f->final_path);
     const unsigned char *base = v->data;
     isosurf_status st = ISOSURF_OK;
@@ -63,31 +63,31 @@ isosurf_status isosurf_vol_write_samples(isosurf_atomic_file *f, isosurf_gzip_wr
             for (size_t i = 0; i < nx && !st; i += chunk) {
                 size_t n = nx - i < chunk ? nx - i : chunk;
                 gather(row, line + (ptrdiff_t)i * s[0], s[0], n, size, swap);
-                st = isosurf_vol_write_bytes(f, gz, row, n * size, err);
+                st = isosurf__vol_write_bytes(f, gz, row, n * size, err);
             }
         }
     }
-    isosurf_free(&a, row);
+    isosurf__free(&a, row);
     return st;
 }
 
-isosurf_status isosurf_vol_write_gzip(isosurf_atomic_file *f, const void *head, size_t head_size,
+isosurf_status isosurf__vol_write_gzip(isosurf_atomic_file *f, const void *head, size_t head_size,
                                       const isosurf_volume *v, isosurf_error *err)
 {
     isosurf_gzip_writer gz;
-    isosurf_status st = isosurf_gzip_writer_open(&gz, f, err);
+    isosurf_status st = isosurf__gzip_writer_open(&gz, f, err);
     if (!st)
-        st = isosurf_gzip_writer_write(&gz, head, head_size, err);
+        st = isosurf__gzip_writer_write(&gz, head, head_size, err);
     if (!st)
-        st = isosurf_vol_write_samples(f, &gz, v, err);
+        st = isosurf__vol_write_samples(f, &gz, v, err);
     if (st) {
-        isosurf_gzip_writer_abort(&gz);
+        isosurf__gzip_writer_abort(&gz);
         return st;
     }
-    return isosurf_gzip_writer_finish(&gz, err);
+    return isosurf__gzip_writer_finish(&gz, err);
 }
 
-isosurf_status isosurf_vol_write_ascii(isosurf_atomic_file *f, const isosurf_volume *v,
+isosurf_status isosurf__vol_write_ascii(isosurf_atomic_file *f, const isosurf_volume *v,
                                        isosurf_error *err)
 {
     /* value_scale is 1 and value_offset 0 here, so samples are raw values;
@@ -98,12 +98,12 @@ isosurf_status isosurf_vol_write_ascii(isosurf_atomic_file *f, const isosurf_vol
         for (size_t j = 0; j < v->dims[1] && !st; j++) {
             for (size_t i = 0; i < v->dims[0] && !st; i++) {
                 if (i)
-                    st = isosurf_atomic_write(f, " ", 1, err);
+                    st = isosurf__atomic_write(f, " ", 1, err);
                 if (!st)
-                    st = isosurf_atomic_printf(f, err, fmt, isosurf_volume_sample(v, i, j, k));
+                    st = isosurf__atomic_printf(f, err, fmt, isosurf_volume_sample(v, i, j, k));
             }
             if (!st)
-                st = isosurf_atomic_write(f, "\n", 1, err);
+                st = isosurf__atomic_write(f, "\n", 1, err);
         }
     }
     return st;

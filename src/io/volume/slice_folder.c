@@ -13,7 +13,7 @@
 #include <strings.h>
 #include <sys/stat.h>
 
-int isosurf_is_directory(const char *path)
+int isosurf__is_directory(const char *path)
 {
     struct stat st;
     return path && stat(path, &st) == 0 && S_ISDIR(st.st_mode);
@@ -54,7 +54,7 @@ static int natural_order(const char *a, const char *b)
     return *a ? 1 : *b ? -1 : 0;
 }
 
-int isosurf_natural_compare(const char *a, const char *b)
+int isosurf__natural_compare(const char *a, const char *b)
 {
     int c = natural_order(a, b);
     return c ? c : strcmp(a, b);
@@ -64,16 +64,16 @@ static int compare_paths(const void *x, const void *y)
 {
     const char *a = *(const char *const *)x, *b = *(const char *const *)y;
     const char *sa = strrchr(a, '/'), *sb = strrchr(b, '/');
-    return isosurf_natural_compare(sa ? sa + 1 : a, sb ? sb + 1 : b);
+    return isosurf__natural_compare(sa ? sa + 1 : a, sb ? sb + 1 : b);
 }
 
-void isosurf_slice_list_free(isosurf_slice_list *list)
+void isosurf__slice_list_free(isosurf_slice_list *list)
 {
     if (!list)
         return;
     for (size_t i = 0; i < list->count; i++)
-        isosurf_free(&list->allocator, list->paths[i]);
-    isosurf_free(&list->allocator, list->paths);
+        isosurf__free(&list->allocator, list->paths[i]);
+    isosurf__free(&list->allocator, list->paths);
     memset(list, 0, sizeof *list);
 }
 
@@ -83,17 +83,17 @@ static isosurf_status add_path(isosurf_slice_list *l, size_t *cap, const char *f
 {
     if (l->count == *cap) {
         size_t n = *cap ? *cap * 2 : 64;
-        char **p = isosurf_alloc(&l->allocator, n * sizeof *p);
+        char **p = isosurf__alloc(&l->allocator, n * sizeof *p);
         ISOSURF_RETURN_IF(!p, err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory listing the folder",
                           folder);
         if (l->count)
             memcpy(p, l->paths, l->count * sizeof *p);
-        isosurf_free(&l->allocator, l->paths);
+        isosurf__free(&l->allocator, l->paths);
         l->paths = p;
         *cap = n;
     }
     size_t len = strlen(folder) + 1 + strlen(name) + 1;
-    char *s = isosurf_alloc(&l->allocator, len);
+    char *s = isosurf__alloc(&l->allocator, len);
     ISOSURF_RETURN_IF(!s, err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory listing the folder",
                       folder);
     size_t fl = strlen(folder);
@@ -102,11 +102,11 @@ static isosurf_status add_path(isosurf_slice_list *l, size_t *cap, const char *f
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_slice_folder_list(const char *folder, const isosurf_allocator *allocator,
+isosurf_status isosurf__slice_folder_list(const char *folder, const isosurf_allocator *allocator,
                                          isosurf_slice_list *out, isosurf_error *err)
 {
     memset(out, 0, sizeof *out);
-    out->allocator = isosurf_allocator_resolve(allocator);
+    out->allocator = isosurf__allocator_resolve(allocator);
     DIR *d = opendir(folder);
     ISOSURF_RETURN_IF(!d, err, ISOSURF_ERR_IO, "%s: cannot open the folder: %s", folder,
                       strerror(errno));
@@ -117,7 +117,7 @@ isosurf_status isosurf_slice_folder_list(const char *folder, const isosurf_alloc
         if (e->d_name[0] == '.' || strcasecmp(e->d_name, "DICOMDIR") == 0)
             continue;
         if (out->count >= ISOSURF_SLICE_FOLDER_MAX) {
-            st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE, "%s: more than %u files in the folder",
+            st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE, "%s: more than %u files in the folder",
                               folder, ISOSURF_SLICE_FOLDER_MAX);
             break;
         }
@@ -127,16 +127,16 @@ isosurf_status isosurf_slice_folder_list(const char *folder, const isosurf_alloc
         struct stat sb;
         /* Subfolders (and anything that is not a regular file) are left out. */
         if (stat(out->paths[out->count - 1], &sb) != 0 || !S_ISREG(sb.st_mode))
-            isosurf_free(&out->allocator, out->paths[--out->count]);
+            isosurf__free(&out->allocator, out->paths[--out->count]);
     }
     closedir(d);
     if (!st && out->count == 0)
-        st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+        st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
                           "%s: the folder has no slice files (hidden files, DICOMDIR and "
                           "subfolders are not read)",
                           folder);
     if (st) {
-        isosurf_slice_list_free(out);
+        isosurf__slice_list_free(out);
         return st;
     }
     qsort(out->paths, out->count, sizeof *out->paths, compare_paths);

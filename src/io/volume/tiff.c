@@ -27,12 +27,12 @@
 
 #ifndef ISOSURF_HAVE_TIFF
 
-isosurf_status isosurf_tiff_read(const char *path, const isosurf_read_options *options,
+isosurf_status isosurf__tiff_read(const char *path, const isosurf_read_options *options,
                                  isosurf_volume_data *out, isosurf_error *err)
 {
     (void)options;
     (void)out;
-    return isosurf_fail(err, ISOSURF_ERR_UNSUPPORTED,
+    return isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED,
                         "%s: TIFF: this build of isosurf has no libtiff", path);
 }
 
@@ -208,7 +208,7 @@ static isosurf_status scan_pages(const char *path, TIFF *t, uint64_t file_size,
     dims[1] = first->height;
     dims[2] = pages;
     size_t bytes;
-    if ((st = isosurf_vol_byte_count(path, "TIFF pages", dims, *dtype, &bytes, err)))
+    if ((st = isosurf__vol_byte_count(path, "TIFF pages", dims, *dtype, &bytes, err)))
         return st;
     uint64_t room = all_raw ? file_size : file_size * TIFF_MAX_RATIO;
     ISOSURF_RETURN_IF(bytes > room, err, ISOSURF_ERR_FORMAT,
@@ -230,7 +230,7 @@ static isosurf_status read_pages(const char *path, TIFF *t, size_t pages, size_t
     /* Back to the first page, then page by page (linear in the page count). */
     for (unsigned page = 0; !st && page < pages; page++) {
         if (page == 0 ? !TIFFSetDirectory(t, 0) : !TIFFReadDirectory(t)) {
-            st = isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: TIFF page %u cannot be reopened%s%s",
+            st = isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: TIFF page %u cannot be reopened%s%s",
                               path, page, e->first[0] ? ": " : "", e->first);
             break;
         }
@@ -240,11 +240,11 @@ static isosurf_status read_pages(const char *path, TIFF *t, size_t pages, size_t
         /* Pages may tile differently: the scratch tile grows to each one's size. */
         tmsize_t ts = TIFFIsTiled(t) ? TIFFTileSize(t) : 0;
         if (TIFFIsTiled(t) && (ts <= 0 || (size_t)ts > scratch_cap)) {
-            isosurf_free(a, scratch);
+            isosurf__free(a, scratch);
             scratch_cap = ts > 0 ? (size_t)ts : 0;
-            scratch = scratch_cap ? isosurf_alloc(a, scratch_cap) : NULL;
+            scratch = scratch_cap ? isosurf__alloc(a, scratch_cap) : NULL;
             if (!scratch) {
-                st = isosurf_fail(err, ts > 0 ? ISOSURF_ERR_NO_MEMORY : ISOSURF_ERR_FORMAT,
+                st = isosurf__fail(err, ts > 0 ? ISOSURF_ERR_NO_MEMORY : ISOSURF_ERR_FORMAT,
                                   "%s: TIFF page %u: bad tile size, or no memory for a tile",
                                   path, page);
                 break;
@@ -252,7 +252,7 @@ static isosurf_status read_pages(const char *path, TIFF *t, size_t pages, size_t
         }
         st = read_page(path, t, page, &p, size, buf + page * page_bytes, scratch, e, err);
     }
-    isosurf_free(a, scratch);
+    isosurf__free(a, scratch);
     return st;
 }
 
@@ -285,18 +285,18 @@ static isosurf_status read_all(const char *path, TIFF *t, uint64_t file_size,
     size_t dims[3], bytes;
     isosurf_status st = scan_pages(path, t, file_size, &first, &dtype, dims, err);
     if (!st)
-        st = isosurf_vol_byte_count(path, "TIFF pages", dims, dtype, &bytes, err);
+        st = isosurf__vol_byte_count(path, "TIFF pages", dims, dtype, &bytes, err);
     if (!st)
         st = check_memory(path, dims, dtype, bytes, o->max_bytes, err);
     if (st)
         return st;
-    isosurf_allocator a = isosurf_allocator_resolve(o->allocator);
-    unsigned char *buf = isosurf_alloc(&a, bytes);
+    isosurf_allocator a = isosurf__allocator_resolve(o->allocator);
+    unsigned char *buf = isosurf__alloc(&a, bytes);
     ISOSURF_RETURN_IF(!buf, err, ISOSURF_ERR_NO_MEMORY,
                       "%s: cannot allocate %zu bytes for the samples", path, bytes);
     st = read_pages(path, t, dims[2], isosurf_dtype_size(dtype), bytes / dims[2], buf, e, &a, err);
     if (st) {
-        isosurf_free(&a, buf);
+        isosurf__free(&a, buf);
         return st;
     }
     set_volume(out, buf, bytes, &a, dtype, dims);
@@ -308,11 +308,11 @@ static isosurf_status open_tiff(const char *path, tiff_errors *e, uint64_t *file
                                 isosurf_error *err)
 {
     isosurf_vol_file f; /* a regular file, and its size */
-    isosurf_status st = isosurf_vol_file_open(&f, path, err);
+    isosurf_status st = isosurf__vol_file_open(&f, path, err);
     if (st)
         return st;
     *file_size = f.size;
-    isosurf_vol_file_close(&f);
+    isosurf__vol_file_close(&f);
     memset(e, 0, sizeof *e);
     TIFFOpenOptions *opts = TIFFOpenOptionsAlloc();
     ISOSURF_RETURN_IF(!opts, err, ISOSURF_ERR_NO_MEMORY, "%s: TIFF: out of memory", path);
@@ -360,17 +360,17 @@ static isosurf_status read_folder(const char *path, const isosurf_read_options *
                                   isosurf_volume_data *out, isosurf_error *err)
 {
     isosurf_slice_list list;
-    isosurf_status st = isosurf_slice_folder_list(path, o->allocator, &list, err);
+    isosurf_status st = isosurf__slice_folder_list(path, o->allocator, &list, err);
     if (st)
         return st;
-    isosurf_allocator a = isosurf_allocator_resolve(o->allocator);
-    size_t *pages = isosurf_calloc(&a, list.count, sizeof *pages);
+    isosurf_allocator a = isosurf__allocator_resolve(o->allocator);
+    size_t *pages = isosurf__calloc(&a, list.count, sizeof *pages);
     unsigned char *buf = NULL;
     tiff_page page0;
     isosurf_dtype dtype0 = ISOSURF_U8;
     size_t dims[3] = {0, 0, 0}, bytes = 0;
     if (!pages)
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
     for (size_t i = 0; !st && i < list.count; i++) {
         tiff_slice sl;
         if ((st = open_scanned(list.paths[i], &sl, err)))
@@ -384,7 +384,7 @@ static isosurf_status read_folder(const char *path, const isosurf_read_options *
             dims[0] = d[0];
             dims[1] = d[1];
         } else if (d[0] != dims[0] || d[1] != dims[1] || dtype != dtype0) {
-            st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+            st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
                               "%s: %zu x %zu %s slices, but %s has %u x %u %s: every slice must "
                               "be the same size and type",
                               list.paths[i], d[0], d[1], isosurf_dtype_name(dtype), list.paths[0],
@@ -394,15 +394,15 @@ static isosurf_status read_folder(const char *path, const isosurf_read_options *
         pages[i] = d[2];
         dims[2] += d[2]; /* each d[2] <= TIFF_MAX_PAGES: no overflow */
         if (dims[2] > TIFF_MAX_PAGES)
-            st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE, "%s: more than %u TIFF pages", path,
+            st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE, "%s: more than %u TIFF pages", path,
                               TIFF_MAX_PAGES);
     }
     if (!st)
-        st = isosurf_vol_byte_count(path, "TIFF slices", dims, dtype0, &bytes, err);
+        st = isosurf__vol_byte_count(path, "TIFF slices", dims, dtype0, &bytes, err);
     if (!st)
         st = check_memory(path, dims, dtype0, bytes, o->max_bytes, err);
-    if (!st && !(buf = isosurf_alloc(&a, bytes)))
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+    if (!st && !(buf = isosurf__alloc(&a, bytes)))
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                           "%s: cannot allocate %zu bytes for the samples", path, bytes);
     size_t page_bytes = st ? 0 : bytes / dims[2], z = 0;
     for (size_t i = 0; !st && i < list.count; i++) {
@@ -412,7 +412,7 @@ static isosurf_status read_folder(const char *path, const isosurf_read_options *
             break;
         const size_t *d = sl.dims;
         if (d[0] != dims[0] || d[1] != dims[1] || sl.dtype != dtype0 || d[2] != pages[i])
-            st = isosurf_fail(err, ISOSURF_ERR_IO, "%s: the file changed while it was read",
+            st = isosurf__fail(err, ISOSURF_ERR_IO, "%s: the file changed while it was read",
                               list.paths[i]);
         if (!st)
             st = read_pages(list.paths[i], sl.t, d[2], isosurf_dtype_size(dtype0), page_bytes,
@@ -420,23 +420,23 @@ static isosurf_status read_folder(const char *path, const isosurf_read_options *
         TIFFClose(sl.t);
         z += pages[i];
     }
-    isosurf_free(&a, pages);
-    isosurf_slice_list_free(&list);
+    isosurf__free(&a, pages);
+    isosurf__slice_list_free(&list);
     if (st) {
-        isosurf_free(&a, buf);
+        isosurf__free(&a, buf);
         return st;
     }
     set_volume(out, buf, bytes, &a, dtype0, dims);
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_tiff_read(const char *path, const isosurf_read_options *o,
+isosurf_status isosurf__tiff_read(const char *path, const isosurf_read_options *o,
                                  isosurf_volume_data *out, isosurf_error *err)
 {
     char why[256];
-    ISOSURF_RETURN_IF(!isosurf_tiff_load(why, sizeof why), err, ISOSURF_ERR_UNSUPPORTED,
+    ISOSURF_RETURN_IF(!isosurf__tiff_load(why, sizeof why), err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: TIFF: libtiff did not load (%s)", path, why);
-    if (isosurf_is_directory(path))
+    if (isosurf__is_directory(path))
         return read_folder(path, o, out, err);
     tiff_errors e;
     uint64_t file_size;

@@ -1,5 +1,5 @@
 /*
- * tiff_lib.c - isosurf_tiff_load (tiff_lib.h): libtiff by its SONAME
+ * tiff_lib.c - isosurf__tiff_load (tiff_lib.h): libtiff by its SONAME
  * (ISOSURF_TIFF_SONAME, read from the library CMake found), or, built with
  * ISOSURF_TIFF_LINKED, the linked library's own functions.
  */
@@ -14,7 +14,7 @@
 #include <dlfcn.h>
 #endif
 
-isosurf_tiff_api isosurf_tiff_fns;
+isosurf_tiff_api isosurf__tiff_fns;
 
 static once_flag load_once = ONCE_FLAG_INIT;
 static int loaded;
@@ -29,7 +29,7 @@ static void load(void)
         TIFFOpenOptionsSetWarningHandlerExtR, TIFFOpenOptionsSetMaxSingleMemAlloc, TIFFOpenExt,
         TIFFClose, TIFFGetField, TIFFGetFieldDefaulted, TIFFIsTiled, TIFFStripSize,
         TIFFTileSize, TIFFReadEncodedStrip, TIFFReadTile, TIFFReadDirectory, TIFFSetDirectory};
-    isosurf_tiff_fns = f;
+    isosurf__tiff_fns = f;
     loaded = 1;
 }
 
@@ -75,13 +75,13 @@ static void load(void)
         dlclose(lib);
         return;
     }
-    isosurf_tiff_fns = f; /* the library stays loaded for the rest of the process */
+    isosurf__tiff_fns = f; /* the library stays loaded for the rest of the process */
     loaded = 1;
 }
 
 #endif
 
-int isosurf_tiff_load(char *why, size_t why_size)
+int isosurf__tiff_load(char *why, size_t why_size)
 {
     call_once(&load_once, load);
     if (!loaded && why && why_size)
@@ -89,7 +89,7 @@ int isosurf_tiff_load(char *why, size_t why_size)
     return loaded;
 }
 
-int isosurf_tiff_loaded(void)
+int isosurf__tiff_loaded(void)
 {
     return loaded;
 }

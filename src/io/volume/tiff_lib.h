@@ -2,11 +2,11 @@
  * tiff_lib.h - libtiff for tiff.c, loaded on the first TIFF read
  * (tiff_lib.c) rather than at every start of every program: linked, it and
  * the libraries it pulls in (jpeg, webp, zstd, lzma, jbig, deflate, Lerc)
- * would be loaded by every start of the CLI (bench/NOTES-io.md).
+ * would be loaded by every start of the CLI (bench/README.md).
  *
  * tiff.c calls libtiff by libtiff's own names: after this header each name
- * is the loaded library's function, through isosurf_tiff_fns, which
- * isosurf_tiff_load fills once (define ISOSURF_TIFF_KEEP_NAMES before this
+ * is the loaded library's function, through isosurf__tiff_fns, which
+ * isosurf__tiff_load fills once (define ISOSURF_TIFF_KEEP_NAMES before this
  * header to call a linked libtiff by its names instead, as tiff_lib.c and
  * test_volume_tiff do). Builds that define ISOSURF_TIFF_LINKED
  * (no SONAME found at configure time; the fuzz targets) link libtiff as
@@ -37,32 +37,32 @@ typedef struct isosurf_tiff_api {
     __typeof__(TIFFSetDirectory) *SetDirectory;
 } isosurf_tiff_api;
 
-extern isosurf_tiff_api isosurf_tiff_fns;
+extern isosurf_tiff_api isosurf__tiff_fns;
 
-/* Loads libtiff once per process (any thread). 1 when isosurf_tiff_fns is
+/* Loads libtiff once per process (any thread). 1 when isosurf__tiff_fns is
  * filled; else 0, and the reason in why. */
-int isosurf_tiff_load(char *why, size_t why_size);
+int isosurf__tiff_load(char *why, size_t why_size);
 
-/* 1 when this process has loaded libtiff through isosurf_tiff_load. */
-int isosurf_tiff_loaded(void);
+/* 1 when this process has loaded libtiff through isosurf__tiff_load. */
+int isosurf__tiff_loaded(void);
 
 #ifndef ISOSURF_TIFF_KEEP_NAMES
-#define TIFFOpenOptionsAlloc (isosurf_tiff_fns.OpenOptionsAlloc)
-#define TIFFOpenOptionsFree (isosurf_tiff_fns.OpenOptionsFree)
-#define TIFFOpenOptionsSetErrorHandlerExtR (isosurf_tiff_fns.OpenOptionsSetErrorHandlerExtR)
-#define TIFFOpenOptionsSetWarningHandlerExtR (isosurf_tiff_fns.OpenOptionsSetWarningHandlerExtR)
-#define TIFFOpenOptionsSetMaxSingleMemAlloc (isosurf_tiff_fns.OpenOptionsSetMaxSingleMemAlloc)
-#define TIFFOpenExt (isosurf_tiff_fns.OpenExt)
-#define TIFFClose (isosurf_tiff_fns.Close)
-#define TIFFGetField (isosurf_tiff_fns.GetField)
-#define TIFFGetFieldDefaulted (isosurf_tiff_fns.GetFieldDefaulted)
-#define TIFFIsTiled (isosurf_tiff_fns.IsTiled)
-#define TIFFStripSize (isosurf_tiff_fns.StripSize)
-#define TIFFTileSize (isosurf_tiff_fns.TileSize)
-#define TIFFReadEncodedStrip (isosurf_tiff_fns.ReadEncodedStrip)
-#define TIFFReadTile (isosurf_tiff_fns.ReadTile)
-#define TIFFReadDirectory (isosurf_tiff_fns.ReadDirectory)
-#define TIFFSetDirectory (isosurf_tiff_fns.SetDirectory)
+#define TIFFOpenOptionsAlloc (isosurf__tiff_fns.OpenOptionsAlloc)
+#define TIFFOpenOptionsFree (isosurf__tiff_fns.OpenOptionsFree)
+#define TIFFOpenOptionsSetErrorHandlerExtR (isosurf__tiff_fns.OpenOptionsSetErrorHandlerExtR)
+#define TIFFOpenOptionsSetWarningHandlerExtR (isosurf__tiff_fns.OpenOptionsSetWarningHandlerExtR)
+#define TIFFOpenOptionsSetMaxSingleMemAlloc (isosurf__tiff_fns.OpenOptionsSetMaxSingleMemAlloc)
+#define TIFFOpenExt (isosurf__tiff_fns.OpenExt)
+#define TIFFClose (isosurf__tiff_fns.Close)
+#define TIFFGetField (isosurf__tiff_fns.GetField)
+#define TIFFGetFieldDefaulted (isosurf__tiff_fns.GetFieldDefaulted)
+#define TIFFIsTiled (isosurf__tiff_fns.IsTiled)
+#define TIFFStripSize (isosurf__tiff_fns.StripSize)
+#define TIFFTileSize (isosurf__tiff_fns.TileSize)
+#define TIFFReadEncodedStrip (isosurf__tiff_fns.ReadEncodedStrip)
+#define TIFFReadTile (isosurf__tiff_fns.ReadTile)
+#define TIFFReadDirectory (isosurf__tiff_fns.ReadDirectory)
+#define TIFFSetDirectory (isosurf__tiff_fns.SetDirectory)
 #endif
 
 #endif /* ISOSURF_TIFF_LIB_H */

@@ -14,7 +14,7 @@
 
 /* ---- small shared helpers ----------------------------------------------- */
 
-void isosurf_vol_layout_init(isosurf_vol_layout *layout, const char *path)
+void isosurf__vol_layout_init(isosurf_vol_layout *layout, const char *path)
 {
     memset(layout, 0, sizeof *layout);
     layout->header_path = path;
@@ -26,7 +26,7 @@ void isosurf_vol_layout_init(isosurf_vol_layout *layout, const char *path)
     layout->value_scale = 1.0;
 }
 
-isosurf_status isosurf_vol_byte_count(const char *path, const char *what, const size_t dims[3],
+isosurf_status isosurf__vol_byte_count(const char *path, const char *what, const size_t dims[3],
                                       isosurf_dtype dtype, size_t *bytes, isosurf_error *err)
 {
     size_t n = isosurf_dtype_size(dtype);
@@ -43,7 +43,7 @@ isosurf_status isosurf_vol_byte_count(const char *path, const char *what, const 
     return ISOSURF_OK;
 }
 
-int isosurf_vol_host_big_endian(void)
+int isosurf__vol_host_big_endian(void)
 {
     const uint16_t one = 1;
     unsigned char first;
@@ -51,7 +51,7 @@ int isosurf_vol_host_big_endian(void)
     return first == 0;
 }
 
-void isosurf_vol_swap(void *data, size_t count, size_t size)
+void isosurf__vol_swap(void *data, size_t count, size_t size)
 {
     unsigned char *p = data;
     for (size_t i = 0; i < count; i++, p += size) {
@@ -65,7 +65,7 @@ void isosurf_vol_swap(void *data, size_t count, size_t size)
 
 /* ---- bounded file access -------------------------------------------------- */
 
-isosurf_status isosurf_vol_file_open(isosurf_vol_file *f, const char *path, isosurf_error *err)
+isosurf_status isosurf__vol_file_open(isosurf_vol_file *f, const char *path, isosurf_error *err)
 {
     memset(f, 0, sizeof *f);
     f->path = path;
@@ -75,7 +75,7 @@ isosurf_status isosurf_vol_file_open(isosurf_vol_file *f, const char *path, isos
     struct stat st;
     if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
         close(fd);
-        return isosurf_fail(err, ISOSURF_ERR_IO, "%s: not a regular file", path);
+        return isosurf__fail(err, ISOSURF_ERR_IO, "%s: not a regular file", path);
     }
     int flags = fcntl(fd, F_GETFL);
     if (flags >= 0)
@@ -84,13 +84,13 @@ isosurf_status isosurf_vol_file_open(isosurf_vol_file *f, const char *path, isos
     if (!f->fp) {
         int e = errno;
         close(fd);
-        return isosurf_fail(err, ISOSURF_ERR_IO, "%s: cannot open: %s", path, strerror(e));
+        return isosurf__fail(err, ISOSURF_ERR_IO, "%s: cannot open: %s", path, strerror(e));
     }
     f->size = (uint64_t)st.st_size;
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_vol_file_read_at(isosurf_vol_file *f, uint64_t offset, void *buf, size_t n,
+isosurf_status isosurf__vol_file_read_at(isosurf_vol_file *f, uint64_t offset, void *buf, size_t n,
                                         size_t *got, isosurf_error *err)
 {
     *got = 0;
@@ -105,14 +105,14 @@ isosurf_status isosurf_vol_file_read_at(isosurf_vol_file *f, uint64_t offset, vo
     return ISOSURF_OK;
 }
 
-void isosurf_vol_file_close(isosurf_vol_file *f)
+void isosurf__vol_file_close(isosurf_vol_file *f)
 {
     if (f->fp)
         fclose(f->fp);
     memset(f, 0, sizeof *f);
 }
 
-int isosurf_vol_ends_with(const char *path, const char *suffix)
+int isosurf__vol_ends_with(const char *path, const char *suffix)
 {
     size_t n = strlen(path), m = strlen(suffix);
     return n >= m && strcasecmp(path + n - m, suffix) == 0;

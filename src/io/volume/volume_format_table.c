@@ -31,8 +31,8 @@ static int sniff_npy(const isosurf_vol_head *h)
 
 static int sniff_nifti(const isosurf_vol_head *h)
 {
-    return isosurf_nifti_sniff(h->head, h->got) ||
-           isosurf_nifti_sniff(h->inflated, h->inflated_got);
+    return isosurf__nifti_sniff(h->head, h->got) ||
+           isosurf__nifti_sniff(h->inflated, h->inflated_got);
 }
 
 static int sniff_mha(const isosurf_vol_head *h)
@@ -52,7 +52,7 @@ static int sniff_vti(const isosurf_vol_head *h)
            starts_with_word(h->head, h->got, "<VTKFile");
 }
 
-int isosurf_tiff_sniff(const unsigned char *head, size_t got)
+int isosurf__tiff_sniff(const unsigned char *head, size_t got)
 {
     return got >= 4 && (memcmp(head, "II*\0", 4) == 0 || memcmp(head, "MM\0*", 4) == 0 ||
                         memcmp(head, "II+\0", 4) == 0 || memcmp(head, "MM\0+", 4) == 0);
@@ -60,12 +60,12 @@ int isosurf_tiff_sniff(const unsigned char *head, size_t got)
 
 static int sniff_tiff(const isosurf_vol_head *h)
 {
-    return isosurf_tiff_sniff(h->head, h->got);
+    return isosurf__tiff_sniff(h->head, h->got);
 }
 
 static int sniff_dicom(const isosurf_vol_head *h)
 {
-    return isosurf_dicom_sniff(h->head, h->got);
+    return isosurf__dicom_sniff(h->head, h->got);
 }
 
 /* ---- writers, to the table's signature ---------------------- */
@@ -74,21 +74,21 @@ static isosurf_status write_raw(isosurf_atomic_file *f, const isosurf_volume *v,
                                 isosurf_error *err)
 {
     (void)flags;
-    return isosurf_raw_write(f, v, err);
+    return isosurf__raw_write(f, v, err);
 }
 
 static isosurf_status write_npy(isosurf_atomic_file *f, const isosurf_volume *v, unsigned flags,
                                 isosurf_error *err)
 {
     (void)flags;
-    return isosurf_npy_write(f, v, err);
+    return isosurf__npy_write(f, v, err);
 }
 
 static isosurf_status write_mha(isosurf_atomic_file *f, const isosurf_volume *v, unsigned flags,
                                 isosurf_error *err)
 {
     (void)flags;
-    return isosurf_mha_write(f, v, err);
+    return isosurf__mha_write(f, v, err);
 }
 
 /* ---- the table ---------------------------------------------------------------- */
@@ -98,46 +98,46 @@ static isosurf_status write_mha(isosurf_atomic_file *f, const isosurf_volume *v,
 #define SCALE ISOSURF_VOL_WRITES_SCALE
 #define GZ_NAME ISOSURF_VOL_WRITES_GZ_NAME
 
-const isosurf_volume_format_entry isosurf_volume_formats[] = {
+const isosurf_volume_format_entry isosurf__volume_formats[] = {
     {.format = ISOSURF_VOLUME_FORMAT_NRRD, .name = "NRRD", .extensions = {".nrrd", ".nhdr"},
-     .sniff = sniff_nrrd, .layout = isosurf_nrrd_layout, .write = isosurf_nrrd_write,
+     .sniff = sniff_nrrd, .layout = isosurf__nrrd_layout, .write = isosurf__nrrd_write,
      .writes = GZIP | ASCII, .detached_header = ".nhdr"},
     {.format = ISOSURF_VOLUME_FORMAT_NPY, .name = "npy", .extensions = {".npy"},
-     .sniff = sniff_npy, .layout = isosurf_npy_layout, .write = write_npy},
+     .sniff = sniff_npy, .layout = isosurf__npy_layout, .write = write_npy},
     {.format = ISOSURF_VOLUME_FORMAT_NIFTI, .name = "NIfTI", .extensions = {".nii", ".nii.gz"},
-     .sniff = sniff_nifti, .layout = isosurf_nifti_layout, .write = isosurf_nifti_write,
+     .sniff = sniff_nifti, .layout = isosurf__nifti_layout, .write = isosurf__nifti_write,
      .writes = GZIP | GZ_NAME | SCALE},
     {.format = ISOSURF_VOLUME_FORMAT_METAIMAGE, .name = "MetaImage", .extensions = {".mha", ".mhd"},
-     .sniff = sniff_mha, .layout = isosurf_mha_layout, .write = write_mha,
+     .sniff = sniff_mha, .layout = isosurf__mha_layout, .write = write_mha,
      .detached_header = ".mhd"},
     {.format = ISOSURF_VOLUME_FORMAT_VTK, .name = "VTK legacy", .extensions = {".vtk"},
-     .sniff = sniff_vtk, .layout = isosurf_vtk_layout},
+     .sniff = sniff_vtk, .layout = isosurf__vtk_layout},
     {.format = ISOSURF_VOLUME_FORMAT_VTI, .name = "VTK XML ImageData", .extensions = {".vti"},
-     .sniff = sniff_vti, .layout = isosurf_vti_layout},
+     .sniff = sniff_vti, .layout = isosurf__vti_layout},
     {.format = ISOSURF_VOLUME_FORMAT_TIFF, .name = "TIFF", .extensions = {".tif", ".tiff"},
-     .sniff = sniff_tiff, .read = isosurf_tiff_read, .folders = true},
+     .sniff = sniff_tiff, .read = isosurf__tiff_read, .folders = true},
     {.format = ISOSURF_VOLUME_FORMAT_DICOM, .name = "DICOM", .extensions = {".dcm"},
-     .sniff = sniff_dicom, .read = isosurf_dicom_read, .folders = true},
+     .sniff = sniff_dicom, .read = isosurf__dicom_read, .folders = true},
     /* raw samples have no magic: picked by extension or by raw_dims */
     {.format = ISOSURF_VOLUME_FORMAT_RAW, .name = "raw", .extensions = {".raw"},
-     .layout = isosurf_raw_layout, .write = write_raw},
+     .layout = isosurf__raw_layout, .write = write_raw},
 };
-const size_t isosurf_volume_format_count =
-    sizeof isosurf_volume_formats / sizeof isosurf_volume_formats[0];
+const size_t isosurf__volume_format_count =
+    sizeof isosurf__volume_formats / sizeof isosurf__volume_formats[0];
 
-const isosurf_volume_format_entry *isosurf_volume_format_find(isosurf_volume_format format)
+const isosurf_volume_format_entry *isosurf__volume_format_find(isosurf_volume_format format)
 {
-    for (size_t i = 0; i < isosurf_volume_format_count; i++)
-        if (isosurf_volume_formats[i].format == format)
-            return &isosurf_volume_formats[i];
+    for (size_t i = 0; i < isosurf__volume_format_count; i++)
+        if (isosurf__volume_formats[i].format == format)
+            return &isosurf__volume_formats[i];
     return NULL;
 }
 
-isosurf_volume_format isosurf_vol_format_from_path(const char *path)
+isosurf_volume_format isosurf__vol_format_from_path(const char *path)
 {
-    for (size_t i = 0; i < isosurf_volume_format_count; i++)
-        for (int e = 0; e < 2 && isosurf_volume_formats[i].extensions[e]; e++)
-            if (isosurf_vol_ends_with(path, isosurf_volume_formats[i].extensions[e]))
-                return isosurf_volume_formats[i].format;
+    for (size_t i = 0; i < isosurf__volume_format_count; i++)
+        for (int e = 0; e < 2 && isosurf__volume_formats[i].extensions[e]; e++)
+            if (isosurf__vol_ends_with(path, isosurf__volume_formats[i].extensions[e]))
+                return isosurf__volume_formats[i].format;
     return ISOSURF_VOLUME_FORMAT_AUTO;
 }

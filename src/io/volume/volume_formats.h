@@ -10,13 +10,13 @@
  * Reading is two steps. A format's header parser checks every field and
  * fills an isosurf_vol_layout: what the samples are, where they lie and how
  * they are encoded; it allocates nothing but small fixed buffers. Then the
- * shared loader (isosurf_vol_load) checks the layout against the data file,
+ * shared loader (isosurf__vol_load) checks the layout against the data file,
  * allocates the samples with the caller's allocator, reads or inflates them
  * and swaps them to native byte order.
  *
  * Writing: volume_write.c validates the view, picks the format and opens the
  * atomic output; the format's writer emits its header and calls
- * isosurf_vol_write_samples for the samples (always little endian).
+ * isosurf__vol_write_samples for the samples (always little endian).
  */
 #ifndef ISOSURF_VOLUME_FORMATS_H
 #define ISOSURF_VOLUME_FORMATS_H
@@ -68,17 +68,17 @@ typedef struct isosurf_vol_layout {
 } isosurf_vol_layout;
 
 /* 1 if `path` ends with `suffix`, ignoring ASCII case. */
-int isosurf_vol_ends_with(const char *path, const char *suffix);
+int isosurf__vol_ends_with(const char *path, const char *suffix);
 /* The format named by a path's extension (the table's extensions, any
  * case); ISOSURF_VOLUME_FORMAT_AUTO when it is none of them. */
-isosurf_volume_format isosurf_vol_format_from_path(const char *path);
+isosurf_volume_format isosurf__vol_format_from_path(const char *path);
 
 /* Sets defaults: spacing 1, origin 0, scale 1, offset 0, raw encoding, data
  * in `path` at offset 0. */
-void isosurf_vol_layout_init(isosurf_vol_layout *layout, const char *path);
+void isosurf__vol_layout_init(isosurf_vol_layout *layout, const char *path);
 
 /* nx * ny * nz * sample size, or TOO_LARGE naming `path` and `what`. */
-isosurf_status isosurf_vol_byte_count(const char *path, const char *what, const size_t dims[3],
+isosurf_status isosurf__vol_byte_count(const char *path, const char *what, const size_t dims[3],
                                       isosurf_dtype dtype, size_t *bytes, isosurf_error *err);
 
 /* orientation.c: sets L->space and L->direction from `col` (col[a] is the
@@ -86,11 +86,11 @@ isosurf_status isosurf_vol_byte_count(const char *path, const char *what, const 
  * column is finite and nonzero and that the normalised matrix is not
  * singular (|det| > 1e-6); with spacing_from_norms, L->spacing[a] becomes
  * |col[a]|. Errors name `path` and `field`. */
-isosurf_status isosurf_vol_orient(const char *path, const char *field, isosurf_vol_layout *L,
+isosurf_status isosurf__vol_orient(const char *path, const char *field, isosurf_vol_layout *L,
                                   int space, const double col[3][3], int spacing_from_norms,
                                   isosurf_error *err);
 /* D * v with L's direction (v itself when L->space is UNKNOWN). */
-void isosurf_vol_direct(const isosurf_vol_layout *L, const double v[3], double out[3]);
+void isosurf__vol_direct(const isosurf_vol_layout *L, const double v[3], double out[3]);
 
 /* A bounded reader over one regular file. */
 typedef struct isosurf_vol_file {
@@ -99,16 +99,16 @@ typedef struct isosurf_vol_file {
     const char *path;
 } isosurf_vol_file;
 
-isosurf_status isosurf_vol_file_open(isosurf_vol_file *f, const char *path, isosurf_error *err);
+isosurf_status isosurf__vol_file_open(isosurf_vol_file *f, const char *path, isosurf_error *err);
 /* Reads up to n bytes at `offset`; *got < n only at the end of the file. */
-isosurf_status isosurf_vol_file_read_at(isosurf_vol_file *f, uint64_t offset, void *buf, size_t n,
+isosurf_status isosurf__vol_file_read_at(isosurf_vol_file *f, uint64_t offset, void *buf, size_t n,
                                         size_t *got, isosurf_error *err);
-void isosurf_vol_file_close(isosurf_vol_file *f);
+void isosurf__vol_file_close(isosurf_vol_file *f);
 
 /* volume_load.c: reads the samples a layout describes into `out` (see the
  * top comment); TOO_LARGE when max_bytes is not 0 and the samples need more.
  * With ISOSURF_READ_MAP in `flags`, raw samples in native order are mapped. */
-isosurf_status isosurf_vol_load(const isosurf_vol_layout *layout,
+isosurf_status isosurf__vol_load(const isosurf_vol_layout *layout,
                                 const isosurf_allocator *allocator, size_t max_bytes,
                                 unsigned flags, isosurf_volume_data *out, isosurf_error *err);
 
@@ -116,69 +116,69 @@ isosurf_status isosurf_vol_load(const isosurf_vol_layout *layout,
  * sample size) into out->mapping / out->data (isosurf_volume_data_free
  * unmaps it); 1 on success, 0 when the
  * system cannot (the caller then reads the samples). */
-int isosurf_vol_map(FILE *fp, uint64_t start, size_t bytes, isosurf_volume_data *out);
+int isosurf__vol_map(FILE *fp, uint64_t start, size_t bytes, isosurf_volume_data *out);
 
 /* 1 on a big-endian host. */
-int isosurf_vol_host_big_endian(void);
+int isosurf__vol_host_big_endian(void);
 /* Reverses the bytes of each of `count` samples of `size` bytes in place. */
-void isosurf_vol_swap(void *data, size_t count, size_t size);
+void isosurf__vol_swap(void *data, size_t count, size_t size);
 
 /* Header parsers; each fills `layout` or fails naming the file and field.
  * Temporary buffers come from options->allocator (NULL: malloc). */
 typedef isosurf_status isosurf_vol_layout_fn(const char *path, const isosurf_read_options *options,
                                              isosurf_vol_layout *layout, isosurf_error *err);
-isosurf_vol_layout_fn isosurf_raw_layout, isosurf_nrrd_layout, isosurf_nifti_layout,
-    isosurf_npy_layout, isosurf_mha_layout, isosurf_vtk_layout, isosurf_vti_layout;
+isosurf_vol_layout_fn isosurf__raw_layout, isosurf__nrrd_layout, isosurf__nifti_layout,
+    isosurf__npy_layout, isosurf__mha_layout, isosurf__vtk_layout, isosurf__vti_layout;
 
 /* TIFF stacks are read whole by tiff.c (strips and tiles do not fit a layout). */
-isosurf_status isosurf_tiff_read(const char *path, const isosurf_read_options *options,
+isosurf_status isosurf__tiff_read(const char *path, const isosurf_read_options *options,
                                  isosurf_volume_data *out, isosurf_error *err);
 
 /* DICOM series (dicom.c): a folder of slices or one file; UNSUPPORTED in
  * builds without DCMTK. _sniff: 1 when head[0..n) has "DICM" at byte 128. */
-isosurf_status isosurf_dicom_read(const char *path, const isosurf_read_options *options,
+isosurf_status isosurf__dicom_read(const char *path, const isosurf_read_options *options,
                                   isosurf_volume_data *out, isosurf_error *err);
-int isosurf_dicom_sniff(const unsigned char *head, size_t n);
+int isosurf__dicom_sniff(const unsigned char *head, size_t n);
 
 /* VTK XML binary arrays (ISOSURF_VOL_ENC_VTK), for the loader: _check reads
  * the array's header at `pos` and checks it against `bytes` (the samples'
  * size) and the file before anything large is allocated; _read fills buf. */
-isosurf_status isosurf_vtk_data_check(isosurf_vol_file *f, uint64_t pos,
+isosurf_status isosurf__vtk_data_check(isosurf_vol_file *f, uint64_t pos,
                                       const isosurf_vol_layout *layout, size_t bytes,
                                       const isosurf_allocator *allocator, isosurf_error *err);
-isosurf_status isosurf_vtk_data_read(isosurf_vol_file *f, uint64_t pos,
+isosurf_status isosurf__vtk_data_read(isosurf_vol_file *f, uint64_t pos,
                                      const isosurf_vol_layout *layout, void *buf, size_t bytes,
                                      const isosurf_allocator *allocator, isosurf_error *err);
 
 /* Magic-byte tests on the first bytes of a file (n of them available). */
-int isosurf_nifti_sniff(const unsigned char *head, size_t n);
-int isosurf_tiff_sniff(const unsigned char *head, size_t n);
+int isosurf__nifti_sniff(const unsigned char *head, size_t n);
+int isosurf__tiff_sniff(const unsigned char *head, size_t n);
 
 /* Writes the samples of `volume` (any strides) as little-endian bytes, row
  * by row, through `gz` when not NULL, else straight to `f`. */
-isosurf_status isosurf_vol_write_samples(isosurf_atomic_file *f, isosurf_gzip_writer *gz,
+isosurf_status isosurf__vol_write_samples(isosurf_atomic_file *f, isosurf_gzip_writer *gz,
                                          const isosurf_volume *volume, isosurf_error *err);
 /* One gzip member holding head[0..head_size) and then the samples. */
-isosurf_status isosurf_vol_write_gzip(isosurf_atomic_file *f, const void *head, size_t head_size,
+isosurf_status isosurf__vol_write_gzip(isosurf_atomic_file *f, const void *head, size_t head_size,
                                       const isosurf_volume *volume, isosurf_error *err);
 /* The samples as text, one x row per line (value_scale 1, value_offset 0). */
-isosurf_status isosurf_vol_write_ascii(isosurf_atomic_file *f, const isosurf_volume *volume,
+isosurf_status isosurf__vol_write_ascii(isosurf_atomic_file *f, const isosurf_volume *volume,
                                        isosurf_error *err);
 /* Bytes through `gz` when not NULL, else straight to `f`. */
-isosurf_status isosurf_vol_write_bytes(isosurf_atomic_file *f, isosurf_gzip_writer *gz,
+isosurf_status isosurf__vol_write_bytes(isosurf_atomic_file *f, isosurf_gzip_writer *gz,
                                        const void *data, size_t size, isosurf_error *err);
 
 /* Format writers: header and samples into an opened atomic file. The front
  * end has validated the view and checked value_scale/value_offset. */
-isosurf_status isosurf_raw_write(isosurf_atomic_file *f, const isosurf_volume *volume,
+isosurf_status isosurf__raw_write(isosurf_atomic_file *f, const isosurf_volume *volume,
                                  isosurf_error *err);
-isosurf_status isosurf_nrrd_write(isosurf_atomic_file *f, const isosurf_volume *volume,
+isosurf_status isosurf__nrrd_write(isosurf_atomic_file *f, const isosurf_volume *volume,
                                   unsigned flags, isosurf_error *err);
-isosurf_status isosurf_nifti_write(isosurf_atomic_file *f, const isosurf_volume *volume,
+isosurf_status isosurf__nifti_write(isosurf_atomic_file *f, const isosurf_volume *volume,
                                    unsigned flags, isosurf_error *err);
-isosurf_status isosurf_npy_write(isosurf_atomic_file *f, const isosurf_volume *volume,
+isosurf_status isosurf__npy_write(isosurf_atomic_file *f, const isosurf_volume *volume,
                                  isosurf_error *err);
-isosurf_status isosurf_mha_write(isosurf_atomic_file *f, const isosurf_volume *volume,
+isosurf_status isosurf__mha_write(isosurf_atomic_file *f, const isosurf_volume *volume,
                                  isosurf_error *err);
 
 /* ---- the format table (volume_format_table.c) --------------------------------- */
@@ -214,8 +214,8 @@ typedef struct isosurf_volume_format_entry {
 } isosurf_volume_format_entry;
 
 /* The rows, in sniffing order; the row of a format, or NULL. */
-extern const isosurf_volume_format_entry isosurf_volume_formats[];
-extern const size_t isosurf_volume_format_count;
-const isosurf_volume_format_entry *isosurf_volume_format_find(isosurf_volume_format format);
+extern const isosurf_volume_format_entry isosurf__volume_formats[];
+extern const size_t isosurf__volume_format_count;
+const isosurf_volume_format_entry *isosurf__volume_format_find(isosurf_volume_format format);
 
 #endif /* ISOSURF_VOLUME_FORMATS_H */

@@ -1,5 +1,5 @@
 /*
- * volume_load.c - the shared sample loader (isosurf_vol_load): loads the
+ * volume_load.c - the shared sample loader (isosurf__vol_load): loads the
  * samples a parsed layout describes: bounded reads of just the needed byte
  * range for raw data, capped inflation for gzip, a checked number parser for
  * ASCII, zlib and VTK XML blocks. Every size is checked against the file and
@@ -23,7 +23,7 @@ static isosurf_status skip_lines(isosurf_vol_file *f, uint64_t *pos, uint64_t li
     uint64_t seen = 0;
     while (seen < lines) {
         size_t got;
-        isosurf_status st = isosurf_vol_file_read_at(f, *pos, buf, sizeof buf, &got, err);
+        isosurf_status st = isosurf__vol_file_read_at(f, *pos, buf, sizeof buf, &got, err);
         if (st)
             return st;
         ISOSURF_RETURN_IF(got == 0, err, ISOSURF_ERR_FORMAT,
@@ -61,7 +61,7 @@ static isosurf_status read_raw(isosurf_vol_file *f, uint64_t start, void *buf, s
                                isosurf_error *err)
 {
     size_t got;
-    isosurf_status st = isosurf_vol_file_read_at(f, start, buf, bytes, &got, err);
+    isosurf_status st = isosurf__vol_file_read_at(f, start, buf, bytes, &got, err);
     if (st)
         return st;
     ISOSURF_RETURN_IF(got != bytes, err, ISOSURF_ERR_IO,
@@ -75,14 +75,14 @@ static isosurf_status read_gzip(isosurf_vol_file *f, const isosurf_vol_layout *L
 {
     uint64_t declared = L->skip_after_decode + bytes;
     isosurf_gzip_reader r;
-    isosurf_status st = isosurf_gzip_reader_open(&r, f->fp, pos, f->path, allocator, err);
+    isosurf_status st = isosurf__gzip_reader_open(&r, f->fp, pos, f->path, allocator, err);
     if (!st)
-        st = isosurf_gzip_skip(&r, L->skip_after_decode, declared, err);
+        st = isosurf__gzip_skip(&r, L->skip_after_decode, declared, err);
     if (!st)
-        st = isosurf_gzip_read_exact(&r, buf, bytes, declared, err);
+        st = isosurf__gzip_read_exact(&r, buf, bytes, declared, err);
     if (!st)
-        st = isosurf_gzip_expect_end(&r, declared, err);
-    isosurf_gzip_reader_close(&r);
+        st = isosurf__gzip_expect_end(&r, declared, err);
+    isosurf__gzip_reader_close(&r);
     return st;
 }
 
@@ -168,16 +168,16 @@ static isosurf_status read_ascii(isosurf_vol_file *f, uint64_t pos, const isosur
     uint64_t left = f->size > pos ? f->size - pos : 0;
     ISOSURF_RETURN_IF(left >= SIZE_MAX, err, ISOSURF_ERR_TOO_LARGE, "%s: ascii data too large",
                       f->path);
-    char *text = isosurf_alloc(allocator, (size_t)left + 1);
+    char *text = isosurf__alloc(allocator, (size_t)left + 1);
     ISOSURF_RETURN_IF(!text, err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %llu bytes", f->path,
                       (unsigned long long)left + 1);
     size_t got = 0;
-    isosurf_status st = isosurf_vol_file_read_at(f, pos, text, (size_t)left, &got, err);
+    isosurf_status st = isosurf__vol_file_read_at(f, pos, text, (size_t)left, &got, err);
     if (!st) {
         text[got] = '\0';
         st = parse_ascii(f->path, text, got, L->dtype, count, buf, err);
     }
-    isosurf_free(allocator, text);
+    isosurf__free(allocator, text);
     return st;
 }
 
@@ -188,8 +188,8 @@ static isosurf_status read_zlib(isosurf_vol_file *f, const isosurf_vol_layout *L
 {
     uint64_t left = f->size > pos ? f->size - pos : 0;
     isosurf_byte_source src;
-    isosurf_byte_source_init(&src, f, pos, 0);
-    return isosurf_zlib_inflate_exact(&src, L->compressed_size ? L->compressed_size : left, buf,
+    isosurf__byte_source_init(&src, f, pos, 0);
+    return isosurf__zlib_inflate_exact(&src, L->compressed_size ? L->compressed_size : left, buf,
                                       bytes, L->compressed_size == 0, "compressed data",
                                       allocator, err);
 }
@@ -204,7 +204,7 @@ static isosurf_status check_zlib(const isosurf_vol_layout *L, const isosurf_vol_
                       f->path, (unsigned long long)L->compressed_size, (unsigned long long)left,
                       (unsigned long long)pos);
     uint64_t comp = L->compressed_size ? L->compressed_size : left;
-    ISOSURF_RETURN_IF(bytes > isosurf_zlib_max_inflated(comp), err, ISOSURF_ERR_FORMAT,
+    ISOSURF_RETURN_IF(bytes > isosurf__zlib_max_inflated(comp), err, ISOSURF_ERR_FORMAT,
                       "%s: the header declares %zu bytes, far more than %llu bytes of zlib data "
                       "can hold",
                       f->path, bytes, (unsigned long long)comp);
@@ -223,7 +223,7 @@ static isosurf_status check_fits(const isosurf_vol_layout *L, isosurf_vol_file *
         return raw_start(L, f, pos, bytes, &start, err);
     case ISOSURF_VOL_ENC_GZIP: {
         uint64_t declared = L->skip_after_decode + bytes;
-        ISOSURF_RETURN_IF(declared < bytes || declared > isosurf_gzip_max_inflated(left), err,
+        ISOSURF_RETURN_IF(declared < bytes || declared > isosurf__gzip_max_inflated(left), err,
                           ISOSURF_ERR_FORMAT,
                           "%s: the header declares %llu bytes, far more than %llu bytes of gzip "
                           "data can hold",
@@ -239,20 +239,20 @@ static isosurf_status check_fits(const isosurf_vol_layout *L, isosurf_vol_file *
     case ISOSURF_VOL_ENC_ZLIB:
         return check_zlib(L, f, pos, bytes, err);
     case ISOSURF_VOL_ENC_VTK:
-        return isosurf_vtk_data_check(f, pos, L, bytes, allocator, err);
+        return isosurf__vtk_data_check(f, pos, L, bytes, allocator, err);
     }
-    return isosurf_fail(err, ISOSURF_ERR_INVALID_ARGUMENT, "%s: unknown encoding", f->path);
+    return isosurf__fail(err, ISOSURF_ERR_INVALID_ARGUMENT, "%s: unknown encoding", f->path);
 }
 
 static isosurf_status open_data(const isosurf_vol_layout *L, isosurf_vol_file *f,
                                 isosurf_error *err)
 {
     if (strcmp(L->data_path, L->header_path) == 0)
-        return isosurf_vol_file_open(f, L->data_path, err);
+        return isosurf__vol_file_open(f, L->data_path, err);
     isosurf_error inner;
-    isosurf_status st = isosurf_vol_file_open(f, L->data_path, &inner);
+    isosurf_status st = isosurf__vol_file_open(f, L->data_path, &inner);
     if (st)
-        return isosurf_fail(err, st, "%s: data file: %s", L->header_path, inner.message);
+        return isosurf__fail(err, st, "%s: data file: %s", L->header_path, inner.message);
     return ISOSURF_OK;
 }
 
@@ -273,9 +273,9 @@ static isosurf_status load_samples(const isosurf_vol_layout *L, isosurf_vol_file
     case ISOSURF_VOL_ENC_ZLIB:
         return read_zlib(f, L, pos, buf, bytes, allocator, err);
     case ISOSURF_VOL_ENC_VTK:
-        return isosurf_vtk_data_read(f, pos, L, buf, bytes, allocator, err);
+        return isosurf__vtk_data_read(f, pos, L, buf, bytes, allocator, err);
     }
-    return isosurf_fail(err, ISOSURF_ERR_INVALID_ARGUMENT, "%s: unknown encoding", f->path);
+    return isosurf__fail(err, ISOSURF_ERR_INVALID_ARGUMENT, "%s: unknown encoding", f->path);
 }
 
 /* Fills out->view from the layout once out->data holds the samples. */
@@ -301,19 +301,19 @@ static int try_map(const isosurf_vol_layout *L, isosurf_vol_file *f, uint64_t po
     uint64_t start;
     isosurf_error ignored;
     if (L->encoding != ISOSURF_VOL_ENC_RAW ||
-        (size > 1 && L->big_endian != isosurf_vol_host_big_endian()) ||
+        (size > 1 && L->big_endian != isosurf__vol_host_big_endian()) ||
         raw_start(L, f, pos, bytes, &start, &ignored) != ISOSURF_OK || start % size != 0)
         return 0;
-    return isosurf_vol_map(f->fp, start, bytes, out);
+    return isosurf__vol_map(f->fp, start, bytes, out);
 }
 
-isosurf_status isosurf_vol_load(const isosurf_vol_layout *L, const isosurf_allocator *allocator,
+isosurf_status isosurf__vol_load(const isosurf_vol_layout *L, const isosurf_allocator *allocator,
                                 size_t max_bytes, unsigned flags, isosurf_volume_data *out,
                                 isosurf_error *err)
 {
     size_t bytes, size = isosurf_dtype_size(L->dtype);
     isosurf_status st =
-        isosurf_vol_byte_count(L->header_path, "dims", L->dims, L->dtype, &bytes, err);
+        isosurf__vol_byte_count(L->header_path, "dims", L->dims, L->dtype, &bytes, err);
     if (st)
         return st;
     size_t count = bytes / size;
@@ -325,7 +325,7 @@ isosurf_status isosurf_vol_load(const isosurf_vol_layout *L, const isosurf_alloc
         st = skip_lines(&f, &pos, L->line_skip, err);
     if (!st && L->encoding != ISOSURF_VOL_ENC_GZIP) {
         if (L->byte_skip > UINT64_MAX - pos)
-            st = isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: byte skip %llu is too large", f.path,
+            st = isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: byte skip %llu is too large", f.path,
                               (unsigned long long)L->byte_skip);
         else
             pos += L->byte_skip;
@@ -333,37 +333,37 @@ isosurf_status isosurf_vol_load(const isosurf_vol_layout *L, const isosurf_alloc
     if (!st)
         st = check_fits(L, &f, pos, bytes, count, allocator, err);
     if (!st && max_bytes && bytes > max_bytes) /* after check_fits: a lying header is FORMAT */
-        st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+        st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                           "%s: dims %zu x %zu x %zu %s: the samples need %zu bytes, more than "
                           "the memory limit of %zu bytes",
                           L->header_path, L->dims[0], L->dims[1], L->dims[2],
                           isosurf_dtype_name(L->dtype), bytes, max_bytes);
     if (st) {
-        isosurf_vol_file_close(&f);
+        isosurf__vol_file_close(&f);
         return st;
     }
-    isosurf_allocator a = isosurf_allocator_resolve(allocator);
+    isosurf_allocator a = isosurf__allocator_resolve(allocator);
     if ((flags & ISOSURF_READ_MAP) && try_map(L, &f, pos, bytes, out)) {
-        isosurf_vol_file_close(&f);
+        isosurf__vol_file_close(&f);
         out->allocator = a;
         set_view(L, out);
         return ISOSURF_OK;
     }
-    void *buf = isosurf_alloc(&a, bytes);
+    void *buf = isosurf__alloc(&a, bytes);
     if (!buf) {
-        isosurf_vol_file_close(&f);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+        isosurf__vol_file_close(&f);
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                             "%s: cannot allocate %zu bytes for the samples", L->header_path, bytes);
     }
     st = load_samples(L, &f, buf, bytes, count, pos, &a, err);
-    isosurf_vol_file_close(&f);
+    isosurf__vol_file_close(&f);
     if (st) {
-        isosurf_free(&a, buf);
+        isosurf__free(&a, buf);
         return st;
     }
     if (L->encoding != ISOSURF_VOL_ENC_ASCII && size > 1 &&
-        L->big_endian != isosurf_vol_host_big_endian())
-        isosurf_vol_swap(buf, count, size);
+        L->big_endian != isosurf__vol_host_big_endian())
+        isosurf__vol_swap(buf, count, size);
     out->data = buf;
     out->data_size = bytes;
     out->allocator = a;

@@ -3,7 +3,7 @@
  *
  * A raw read of a large volume costs twice: the copy out of the page cache,
  * and, before it, the kernel zeroing every fresh page of the destination
- * (on a large volume, more than the copy; bench/NOTES-io.md). Mapping the
+ * (on a large volume, more than the copy; bench/README.md). Mapping the
  * file's pages costs neither.
  *
  * The mapping is made read-only with MAP_POPULATE, so its page tables are
@@ -15,7 +15,7 @@
  * so that the page cache's 2 MiB folios (what readahead and large writes
  * make) are mapped whole, one page-table entry each. Mapped 4 KiB at a time,
  * every page costs a fault of the hypervisor's on first touch on a VM with
- * shadow page tables (bench/NOTES-io.md).
+ * shadow page tables (bench/README.md).
  */
 #define _DEFAULT_SOURCE /* MAP_POPULATE, madvise */
 #include "volume_formats.h"
@@ -63,7 +63,7 @@ static void *map_huge_aligned(int fd, uint64_t base, size_t length, size_t page)
     return map;
 }
 
-int isosurf_vol_map(FILE *fp, uint64_t start, size_t bytes, isosurf_volume_data *out)
+int isosurf__vol_map(FILE *fp, uint64_t start, size_t bytes, isosurf_volume_data *out)
 {
 #if ISOSURF_HAVE_MMAP
     long page = sysconf(_SC_PAGESIZE);

@@ -25,13 +25,13 @@ static isosurf_status inflate_head(isosurf_vol_file *f, const isosurf_allocator 
     isosurf_gzip_reader r;
     isosurf_error inner;
     size_t got = 0;
-    isosurf_status st = isosurf_gzip_reader_open(&r, f->fp, 0, f->path, allocator, &inner);
+    isosurf_status st = isosurf__gzip_reader_open(&r, f->fp, 0, f->path, allocator, &inner);
     if (!st)
-        st = isosurf_gzip_read(&r, buf, 4, &got, &inner);
-    isosurf_gzip_reader_close(&r);
+        st = isosurf__gzip_read(&r, buf, 4, &got, &inner);
+    isosurf__gzip_reader_close(&r);
     h->inflated = buf;
     h->inflated_got = st == ISOSURF_OK ? got : 0;
-    return st == ISOSURF_ERR_NO_MEMORY ? isosurf_fail(err, st, "%s", inner.message) : ISOSURF_OK;
+    return st == ISOSURF_ERR_NO_MEMORY ? isosurf__fail(err, st, "%s", inner.message) : ISOSURF_OK;
 }
 
 /* A folder is a DICOM series or a TIFF stack, as its first DICOM or TIFF
@@ -41,7 +41,7 @@ static isosurf_status sniff_folder(const char *path, const isosurf_allocator *al
                                    isosurf_volume_format *format, isosurf_error *err)
 {
     isosurf_slice_list list;
-    isosurf_status st = isosurf_slice_folder_list(path, allocator, &list, err);
+    isosurf_status st = isosurf__slice_folder_list(path, allocator, &list, err);
     if (st)
         return st;
     *format = ISOSURF_VOLUME_FORMAT_AUTO;
@@ -49,22 +49,22 @@ static isosurf_status sniff_folder(const char *path, const isosurf_allocator *al
         isosurf_vol_file f;
         unsigned char head[132];
         size_t got = 0;
-        st = isosurf_vol_file_open(&f, list.paths[i], err);
+        st = isosurf__vol_file_open(&f, list.paths[i], err);
         if (!st) {
-            st = isosurf_vol_file_read_at(&f, 0, head, sizeof head, &got, err);
-            isosurf_vol_file_close(&f);
+            st = isosurf__vol_file_read_at(&f, 0, head, sizeof head, &got, err);
+            isosurf__vol_file_close(&f);
         }
-        if (!st && isosurf_dicom_sniff(head, got))
+        if (!st && isosurf__dicom_sniff(head, got))
             *format = ISOSURF_VOLUME_FORMAT_DICOM;
-        else if (!st && isosurf_tiff_sniff(head, got))
+        else if (!st && isosurf__tiff_sniff(head, got))
             *format = ISOSURF_VOLUME_FORMAT_TIFF;
     }
     if (!st && !*format)
-        st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+        st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
                           "%s: a folder is read as DICOM or TIFF slices, but none of its %zu "
                           "files is either (no \"DICM\" at byte 128, no TIFF magic)",
                           path, list.count);
-    isosurf_slice_list_free(&list);
+    isosurf__slice_list_free(&list);
     return st;
 }
 
@@ -72,37 +72,37 @@ static isosurf_status sniff_format(const char *path, const isosurf_allocator *al
                                    isosurf_volume_format *format, isosurf_error *err)
 {
     isosurf_vol_file f;
-    isosurf_status st = isosurf_vol_file_open(&f, path, err);
+    isosurf_status st = isosurf__vol_file_open(&f, path, err);
     if (st)
         return st;
     unsigned char head[132], inflated[4];
     isosurf_vol_head h = {head, inflated, 0, 0};
-    st = isosurf_vol_file_read_at(&f, 0, head, sizeof head, &h.got, err);
-    if (!st && isosurf_gzip_magic(head, h.got))
+    st = isosurf__vol_file_read_at(&f, 0, head, sizeof head, &h.got, err);
+    if (!st && isosurf__gzip_magic(head, h.got))
         st = inflate_head(&f, allocator, inflated, &h, err);
-    for (size_t i = 0; !st && i < isosurf_volume_format_count && !*format; i++)
-        if (isosurf_volume_formats[i].sniff && isosurf_volume_formats[i].sniff(&h))
-            *format = isosurf_volume_formats[i].format;
+    for (size_t i = 0; !st && i < isosurf__volume_format_count && !*format; i++)
+        if (isosurf__volume_formats[i].sniff && isosurf__volume_formats[i].sniff(&h))
+            *format = isosurf__volume_formats[i].format;
     if (!st && !*format)
-        st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+        st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
                           "%s: unknown volume format: the extension is none of .nrrd .nhdr "
                           ".nii .nii.gz .npy .mha .mhd .vtk .vti .tif .dcm .raw and the first bytes "
                           "match no known format "
                           "(raw samples need their dims: raw_dims, --dims on the command "
                           "line)",
                           path);
-    isosurf_vol_file_close(&f);
+    isosurf__vol_file_close(&f);
     return st;
 }
 
 static isosurf_status detect_format(const char *path, const isosurf_read_options *o,
                                     isosurf_volume_format *format, isosurf_error *err)
 {
-    *format = isosurf_vol_format_from_path(path);
-    const isosurf_volume_format_entry *e = isosurf_volume_format_find(*format);
+    *format = isosurf__vol_format_from_path(path);
+    const isosurf_volume_format_entry *e = isosurf__volume_format_find(*format);
     /* A folder is slices, unless its name says it is a one-file format
      * (a folder "x.nrrd" is then "not a regular file"). */
-    if ((*format == ISOSURF_VOLUME_FORMAT_AUTO || (e && e->folders)) && isosurf_is_directory(path))
+    if ((*format == ISOSURF_VOLUME_FORMAT_AUTO || (e && e->folders)) && isosurf__is_directory(path))
         return sniff_folder(path, o->allocator, format, err);
     if (*format != ISOSURF_VOLUME_FORMAT_AUTO)
         return ISOSURF_OK;
@@ -125,7 +125,7 @@ isosurf_status isosurf_read_volume(const char *path, const isosurf_read_options 
     isosurf_status st = ISOSURF_OK;
     if (format == ISOSURF_VOLUME_FORMAT_AUTO && (st = detect_format(path, o, &format, err)))
         return st;
-    const isosurf_volume_format_entry *fmt = isosurf_volume_format_find(format);
+    const isosurf_volume_format_entry *fmt = isosurf__volume_format_find(format);
     ISOSURF_RETURN_IF(strlen(path) >= ISOSURF_VOL_PATH_MAX, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "%.200s...: path longer than %d bytes", path, ISOSURF_VOL_PATH_MAX - 1);
     ISOSURF_RETURN_IF(fmt == NULL, err, ISOSURF_ERR_INVALID_ARGUMENT,
@@ -133,8 +133,8 @@ isosurf_status isosurf_read_volume(const char *path, const isosurf_read_options 
     if (fmt->read)
         return fmt->read(path, o, out, err);
     isosurf_vol_layout layout;
-    isosurf_vol_layout_init(&layout, path);
+    isosurf__vol_layout_init(&layout, path);
     if ((st = fmt->layout(path, o, &layout, err)))
         return st;
-    return isosurf_vol_load(&layout, o->allocator, o->max_bytes, o->flags, out, err);
+    return isosurf__vol_load(&layout, o->allocator, o->max_bytes, o->flags, out, err);
 }

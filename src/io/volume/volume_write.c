@@ -36,7 +36,7 @@ static isosurf_status check_writable(const char *path, const isosurf_volume *v,
     ISOSURF_RETURN_IF((flags & ISOSURF_WRITE_ASCII) && !(fmt->writes & ISOSURF_VOL_WRITES_ASCII),
                       err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: %s files cannot hold ascii samples (NRRD can)", path, name);
-    ISOSURF_RETURN_IF(fmt->detached_header && isosurf_vol_ends_with(path, fmt->detached_header),
+    ISOSURF_RETURN_IF(fmt->detached_header && isosurf__vol_ends_with(path, fmt->detached_header),
                       err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: detached %s headers are not written; use %s", path, name,
                       fmt->extensions[0]);
@@ -55,25 +55,25 @@ isosurf_status isosurf_write_volume(const char *path, const isosurf_volume *volu
     if (st)
         return st;
     if (format == ISOSURF_VOLUME_FORMAT_AUTO)
-        format = isosurf_vol_format_from_path(path);
+        format = isosurf__vol_format_from_path(path);
     ISOSURF_RETURN_IF(format == ISOSURF_VOLUME_FORMAT_AUTO, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "%s: cannot tell the volume format from the extension (use .nrrd, .nii, "
                       ".nii.gz, .npy, .mha or .raw)",
                       path);
-    const isosurf_volume_format_entry *fmt = isosurf_volume_format_find(format);
+    const isosurf_volume_format_entry *fmt = isosurf__volume_format_find(format);
     ISOSURF_RETURN_IF(fmt == NULL, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "%s: unknown volume format %d", path, (int)format);
-    if ((fmt->writes & ISOSURF_VOL_WRITES_GZ_NAME) && isosurf_vol_ends_with(path, ".gz"))
+    if ((fmt->writes & ISOSURF_VOL_WRITES_GZ_NAME) && isosurf__vol_ends_with(path, ".gz"))
         flags |= ISOSURF_WRITE_GZIP;
     if ((st = check_writable(path, volume, fmt, flags, err)) != ISOSURF_OK)
         return st;
     isosurf_atomic_file f;
-    if ((st = isosurf_atomic_open(&f, path, flags, err)) != ISOSURF_OK)
+    if ((st = isosurf__atomic_open(&f, path, flags, err)) != ISOSURF_OK)
         return st;
     st = fmt->write(&f, volume, flags, err);
     if (st) {
-        isosurf_atomic_abort(&f);
+        isosurf__atomic_abort(&f);
         return st;
     }
-    return isosurf_atomic_commit(&f, err);
+    return isosurf__atomic_commit(&f, err);
 }

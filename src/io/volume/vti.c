@@ -47,7 +47,7 @@ static isosurf_status find_char(vti_scan *s, char c, uint64_t *at, isosurf_error
     uint64_t p = s->pos;
     for (;;) {
         size_t got;
-        isosurf_status st = isosurf_vol_file_read_at(&s->f, p, s->buf, 4096, &got, err);
+        isosurf_status st = isosurf__vol_file_read_at(&s->f, p, s->buf, 4096, &got, err);
         if (st)
             return st;
         if (got == 0) {
@@ -77,7 +77,7 @@ static isosurf_status next_tag(vti_scan *s, xml_tag *t, isosurf_error *err)
         if (at >= s->f.size)
             return ISOSURF_OK;
         size_t got;
-        if ((st = isosurf_vol_file_read_at(&s->f, at, s->buf, VTI_TAG_MAX, &got, err)))
+        if ((st = isosurf__vol_file_read_at(&s->f, at, s->buf, VTI_TAG_MAX, &got, err)))
             return st;
         s->buf[got] = '\0';
         const char *close_seq = strncmp(s->buf, "<!--", 4) == 0 ? "-->"
@@ -210,7 +210,7 @@ static isosurf_status parse_extent(const char *path, const xml_tag *t, const cha
     if (st)
         return st;
     ISOSURF_RETURN_IF(!have, err, ISOSURF_ERR_FORMAT, "%s: <%s> has no %s", path, t->name, name);
-    int n = isosurf_text_ints(val, e, 6);
+    int n = isosurf__text_ints(val, e, 6);
     ISOSURF_RETURN_IF(n != 6, err, n == -2 ? ISOSURF_ERR_TOO_LARGE : ISOSURF_ERR_FORMAT,
                       "%s: %s '%.80s' is not 6 integers", path, name, val);
     for (int a = 0; a < 3; a++) {
@@ -232,7 +232,7 @@ static isosurf_status parse_reals_attr(const char *path, const xml_tag *t, const
     if (st || !have)
         return st;
     double tmp[9];
-    int k = isosurf_text_reals(val, tmp, 9);
+    int k = isosurf__text_reals(val, tmp, 9);
     ISOSURF_RETURN_IF(k != n, err, ISOSURF_ERR_FORMAT, "%s: %s '%.80s' is not %d numbers", path,
                       name, val, n);
     for (int i = 0; i < n; i++)
@@ -305,7 +305,7 @@ static isosurf_status parse_array(const char *path, const xml_tag *t, const vti_
     if ((st = attr(path, t, "NumberOfComponents", val, sizeof val, &have, err)))
         return st;
     int64_t comps = 1;
-    ISOSURF_RETURN_IF(have && (isosurf_text_ints(val, &comps, 1) != 1 || comps < 1), err,
+    ISOSURF_RETURN_IF(have && (isosurf__text_ints(val, &comps, 1) != 1 || comps < 1), err,
                       ISOSURF_ERR_FORMAT, "%s: DataArray '%s': NumberOfComponents '%s' is not a "
                       "positive integer", path, name, val);
     ISOSURF_RETURN_IF(comps != 1, err, ISOSURF_ERR_UNSUPPORTED,
@@ -332,14 +332,14 @@ static isosurf_status parse_array(const char *path, const xml_tag *t, const vti_
         if ((st = attr(path, t, "offset", val, sizeof val, &have, err)))
             return st;
         int64_t off;
-        ISOSURF_RETURN_IF(!have || isosurf_text_ints(val, &off, 1) != 1 || off < 0, err,
+        ISOSURF_RETURN_IF(!have || isosurf__text_ints(val, &off, 1) != 1 || off < 0, err,
                           ISOSURF_ERR_FORMAT,
                           "%s: DataArray '%s': appended data needs a non-negative offset (got "
                           "'%s')",
                           path, name, val);
         *offset = (uint64_t)off;
     } else {
-        return isosurf_fail(err, ISOSURF_ERR_FORMAT,
+        return isosurf__fail(err, ISOSURF_ERR_FORMAT,
                             "%s: DataArray '%s': format '%s' is not ascii, binary or appended",
                             path, name, fmt);
     }
@@ -375,7 +375,7 @@ static isosurf_status find_array(vti_scan *s, const vti_info *v, isosurf_vol_lay
         ISOSURF_RETURN_IF(!t.name[0], err, ISOSURF_ERR_FORMAT,
                           "%s: the file ends inside <Piece>", path);
         if (!in_point && strcmp(t.name, "Piece") == 0 && t.closing)
-            return isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: the Piece has no PointData", path);
+            return isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: the Piece has no PointData", path);
         if (!in_point && !t.closing && strcmp(t.name, "PointData") == 0) {
             if ((st = attr(path, &t, "Scalars", scalars, sizeof scalars, &have_scalars, err)))
                 return st;
@@ -385,10 +385,10 @@ static isosurf_status find_array(vti_scan *s, const vti_info *v, isosurf_vol_lay
         if (!in_point)
             continue; /* CellData and its arrays */
         if (t.closing && strcmp(t.name, "PointData") == 0)
-            return have_scalars ? isosurf_fail(err, ISOSURF_ERR_FORMAT,
+            return have_scalars ? isosurf__fail(err, ISOSURF_ERR_FORMAT,
                                                "%s: PointData Scalars='%s' names no DataArray",
                                                path, scalars)
-                                : isosurf_fail(err, ISOSURF_ERR_FORMAT,
+                                : isosurf__fail(err, ISOSURF_ERR_FORMAT,
                                                "%s: PointData holds no DataArray", path);
         if (t.closing || strcmp(t.name, "DataArray") != 0)
             continue;
@@ -424,7 +424,7 @@ static isosurf_status find_appended(vti_scan *s, isosurf_vol_layout *L, uint64_t
                       "%s: AppendedData encoding '%s' is not raw or base64", path, enc);
     unsigned char c[64];
     size_t got;
-    if ((st = isosurf_vol_file_read_at(&s->f, t.end, c, sizeof c, &got, err)))
+    if ((st = isosurf__vol_file_read_at(&s->f, t.end, c, sizeof c, &got, err)))
         return st;
     size_t i = 0;
     while (i < got && (c[i] == ' ' || c[i] == '\t' || c[i] == '\r' || c[i] == '\n'))
@@ -471,25 +471,25 @@ static isosurf_status scan(vti_scan *s, isosurf_vol_layout *L, vti_info *v, isos
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_vti_layout(const char *path, const isosurf_read_options *options,
+isosurf_status isosurf__vti_layout(const char *path, const isosurf_read_options *options,
                                   isosurf_vol_layout *L, isosurf_error *err)
 {
     const isosurf_allocator *allocator = options->allocator;
-    isosurf_allocator a = isosurf_allocator_resolve(allocator);
+    isosurf_allocator a = isosurf__allocator_resolve(allocator);
     vti_scan s;
     memset(&s, 0, sizeof s);
-    isosurf_status st = isosurf_vol_file_open(&s.f, path, err);
+    isosurf_status st = isosurf__vol_file_open(&s.f, path, err);
     if (st)
         return st;
-    s.buf = isosurf_alloc(&a, VTI_TAG_MAX + 1);
+    s.buf = isosurf__alloc(&a, VTI_TAG_MAX + 1);
     vti_info v;
     memset(&v, 0, sizeof v);
     if (!s.buf)
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for the XML", path);
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for the XML", path);
     else
         st = scan(&s, L, &v, err);
-    isosurf_free(&a, s.buf);
-    isosurf_vol_file_close(&s.f);
+    isosurf__free(&a, s.buf);
+    isosurf__vol_file_close(&s.f);
     if (st)
         return st;
     if (!isnan(v.direction[0])) {
@@ -497,7 +497,7 @@ isosurf_status isosurf_vti_layout(const char *path, const isosurf_read_options *
         for (int k = 0; k < 3; k++)
             for (int r = 0; r < 3; r++)
                 col[k][r] = v.direction[3 * r + k];
-        if ((st = isosurf_vol_orient(path, "Direction", L, ISOSURF_SPACE_OTHER, col, 0, err)))
+        if ((st = isosurf__vol_orient(path, "Direction", L, ISOSURF_SPACE_OTHER, col, 0, err)))
             return st;
     }
     double shift[3], world_shift[3];
@@ -509,9 +509,9 @@ isosurf_status isosurf_vti_layout(const char *path, const isosurf_read_options *
         L->spacing[k] = v.spacing[k];
         shift[k] = (double)v.extent[2 * k] * v.spacing[k];
     }
-    isosurf_vol_direct(L, shift, world_shift);
+    isosurf__vol_direct(L, shift, world_shift);
     for (int k = 0; k < 3; k++)
         L->origin[k] = v.origin[k] + world_shift[k];
     size_t bytes;
-    return isosurf_vol_byte_count(path, "WholeExtent", L->dims, L->dtype, &bytes, err);
+    return isosurf__vol_byte_count(path, "WholeExtent", L->dims, L->dtype, &bytes, err);
 }

@@ -30,7 +30,7 @@ static uint64_t source_left(const isosurf_byte_source *s)
 {
     uint64_t text_pos = s->base64 ? s->pos - (s->text_n - s->text_i) : s->pos;
     uint64_t text_left = s->f->size > text_pos ? s->f->size - text_pos : 0;
-    return isosurf_byte_source_capacity(s->base64, text_left) + (s->out_n - s->out_i);
+    return isosurf__byte_source_capacity(s->base64, text_left) + (s->out_n - s->out_i);
 }
 
 static isosurf_status read_word(isosurf_byte_source *s, const isosurf_vol_layout *L, uint64_t *v,
@@ -38,7 +38,7 @@ static isosurf_status read_word(isosurf_byte_source *s, const isosurf_vol_layout
 {
     unsigned char b[8];
     int n = L->vtk_header_size;
-    isosurf_status st = isosurf_byte_source_read_exact(s, b, (size_t)n, what, err);
+    isosurf_status st = isosurf__byte_source_read_exact(s, b, (size_t)n, what, err);
     if (st)
         return st;
     *v = 0;
@@ -93,7 +93,7 @@ static isosurf_status read_header(isosurf_byte_source *s, const isosurf_vol_layo
                       ISOSURF_ERR_FORMAT,
                       "%s: zlib block header: %llu blocks, more than the file can list", path,
                       (unsigned long long)h->blocks);
-    h->compressed = isosurf_alloc(a, (size_t)h->blocks * sizeof *h->compressed);
+    h->compressed = isosurf__alloc(a, (size_t)h->blocks * sizeof *h->compressed);
     ISOSURF_RETURN_IF(!h->compressed, err, ISOSURF_ERR_NO_MEMORY,
                       "%s: out of memory for %llu zlib block sizes", path,
                       (unsigned long long)h->blocks);
@@ -101,7 +101,7 @@ static isosurf_status read_header(isosurf_byte_source *s, const isosurf_vol_layo
         if ((st = read_word(s, L, &h->compressed[b], "zlib block header", err)))
             return st;
         uint64_t out = b + 1 == h->blocks ? last : h->block_size;
-        ISOSURF_RETURN_IF(out > isosurf_zlib_max_inflated(h->compressed[b]), err,
+        ISOSURF_RETURN_IF(out > isosurf__zlib_max_inflated(h->compressed[b]), err,
                           ISOSURF_ERR_FORMAT,
                           "%s: zlib block %llu: %llu bytes cannot inflate from %llu compressed "
                           "bytes",
@@ -125,33 +125,33 @@ static isosurf_status vtk_data(isosurf_vol_file *f, uint64_t pos, const isosurf_
                                void *buf, size_t bytes, const isosurf_allocator *allocator,
                                isosurf_error *err)
 {
-    isosurf_allocator a = isosurf_allocator_resolve(allocator);
+    isosurf_allocator a = isosurf__allocator_resolve(allocator);
     isosurf_byte_source s;
-    isosurf_byte_source_init(&s, f, pos, L->vtk_base64);
+    isosurf__byte_source_init(&s, f, pos, L->vtk_base64);
     vtk_header h;
     isosurf_status st = read_header(&s, L, bytes, &a, &h, err);
     if (!st && buf && !L->vtk_zlib)
-        st = isosurf_byte_source_read_exact(&s, buf, bytes, "data array", err);
+        st = isosurf__byte_source_read_exact(&s, buf, bytes, "data array", err);
     unsigned char *out = buf;
     for (uint64_t b = 0; !st && buf && L->vtk_zlib && b < h.blocks; b++) {
         size_t size = b + 1 == h.blocks && h.last_size ? (size_t)h.last_size : (size_t)h.block_size;
         char what[48];
         snprintf(what, sizeof what, "zlib block %llu", (unsigned long long)b);
-        st = isosurf_zlib_inflate_exact(&s, h.compressed[b], out, size, 0, what, &a, err);
+        st = isosurf__zlib_inflate_exact(&s, h.compressed[b], out, size, 0, what, &a, err);
         out += size;
     }
-    isosurf_free(&a, h.compressed);
+    isosurf__free(&a, h.compressed);
     return st;
 }
 
-isosurf_status isosurf_vtk_data_check(isosurf_vol_file *f, uint64_t pos,
+isosurf_status isosurf__vtk_data_check(isosurf_vol_file *f, uint64_t pos,
                                       const isosurf_vol_layout *L, size_t bytes,
                                       const isosurf_allocator *allocator, isosurf_error *err)
 {
     return vtk_data(f, pos, L, NULL, bytes, allocator, err);
 }
 
-isosurf_status isosurf_vtk_data_read(isosurf_vol_file *f, uint64_t pos,
+isosurf_status isosurf__vtk_data_read(isosurf_vol_file *f, uint64_t pos,
                                      const isosurf_vol_layout *L, void *buf, size_t bytes,
                                      const isosurf_allocator *allocator, isosurf_error *err)
 {

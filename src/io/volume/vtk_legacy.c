@@ -71,7 +71,7 @@ static char *split_keyword(char *line, char **rest)
 static isosurf_status three_reals(const char *path, const char *key, const char *v, double out[3],
                                   isosurf_error *err)
 {
-    int n = isosurf_text_reals(v, out, 3);
+    int n = isosurf__text_reals(v, out, 3);
     ISOSURF_RETURN_IF(n != 3, err, ISOSURF_ERR_FORMAT, "%s: %s: '%.80s' is not 3 numbers", path,
                       key, v);
     for (int a = 0; a < 3; a++)
@@ -83,8 +83,8 @@ static isosurf_status three_reals(const char *path, const char *key, const char 
 static isosurf_status parse_geometry(const char *path, const char *key, const char *v,
                                      vtk_header *h, isosurf_error *err)
 {
-    if (isosurf_text_ieq(key, "DIMENSIONS")) {
-        int n = isosurf_text_ints(v, h->dims, 3);
+    if (isosurf__text_ieq(key, "DIMENSIONS")) {
+        int n = isosurf__text_ints(v, h->dims, 3);
         ISOSURF_RETURN_IF(n == -2, err, ISOSURF_ERR_TOO_LARGE,
                           "%s: DIMENSIONS: '%s': a size is too large", path, v);
         ISOSURF_RETURN_IF(n != 3, err, ISOSURF_ERR_FORMAT,
@@ -102,7 +102,7 @@ static isosurf_status parse_geometry(const char *path, const char *key, const ch
         h->have_dims = 1;
         return ISOSURF_OK;
     }
-    if (isosurf_text_ieq(key, "SPACING") || isosurf_text_ieq(key, "ASPECT_RATIO")) {
+    if (isosurf__text_ieq(key, "SPACING") || isosurf__text_ieq(key, "ASPECT_RATIO")) {
         isosurf_status st = three_reals(path, key, v, h->spacing, err);
         if (st)
             return st;
@@ -131,14 +131,14 @@ static isosurf_status parse_scalars(const char *path, const char *v, isosurf_vol
                       "%s: SCALARS: '%.80s' is not 'SCALARS name type [components]'", path, v);
     if (v[used]) {
         int64_t c;
-        ISOSURF_RETURN_IF(isosurf_text_ints(v + used, &c, 1) != 1 || c < 1 || c > 4, err,
+        ISOSURF_RETURN_IF(isosurf__text_ints(v + used, &c, 1) != 1 || c < 1 || c > 4, err,
                           ISOSURF_ERR_FORMAT, "%s: SCALARS: '%.80s': the component count must be "
                           "1 to 4", path, v);
         ncomp = (int)c;
     }
     int dtype = -2;
     for (size_t i = 0; i < sizeof vtk_types / sizeof vtk_types[0]; i++)
-        if (isosurf_text_ieq(type, vtk_types[i].name))
+        if (isosurf__text_ieq(type, vtk_types[i].name))
             dtype = vtk_types[i].dtype;
     ISOSURF_RETURN_IF(dtype == -2, err, ISOSURF_ERR_FORMAT,
                       "%s: SCALARS %s: '%s' is not a VTK data type", path, name, type);
@@ -163,7 +163,7 @@ static isosurf_status parse_body(const char *path, const char *text, size_t n, s
     int64_t points = 0;
     for (;;) {
         size_t line_start = pos;
-        long len = isosurf_text_next_line(text, n, &pos, line, VTK_LINE_MAX);
+        long len = isosurf__text_next_line(text, n, &pos, line, VTK_LINE_MAX);
         ISOSURF_RETURN_IF(len == -2, err, ISOSURF_ERR_FORMAT,
                           "%s: a header line is longer than %d bytes or holds a NUL byte", path,
                           VTK_LINE_MAX - 1);
@@ -181,39 +181,39 @@ static isosurf_status parse_body(const char *path, const char *text, size_t n, s
             continue;
         if (scalars) {
             /* The line after SCALARS: a LOOKUP_TABLE line, or already the samples. */
-            *data_start = isosurf_text_ieq(key, "LOOKUP_TABLE") ? pos : line_start;
-            ISOSURF_RETURN_IF(h->binary && !isosurf_text_ieq(key, "LOOKUP_TABLE"), err,
+            *data_start = isosurf__text_ieq(key, "LOOKUP_TABLE") ? pos : line_start;
+            ISOSURF_RETURN_IF(h->binary && !isosurf__text_ieq(key, "LOOKUP_TABLE"), err,
                               ISOSURF_ERR_FORMAT,
                               "%s: binary SCALARS must be followed by a LOOKUP_TABLE line", path);
             return ISOSURF_OK;
         }
-        if (isosurf_text_ieq(key, "DATASET")) {
-            ISOSURF_RETURN_IF(!isosurf_text_ieq(rest, "STRUCTURED_POINTS"), err,
+        if (isosurf__text_ieq(key, "DATASET")) {
+            ISOSURF_RETURN_IF(!isosurf__text_ieq(rest, "STRUCTURED_POINTS"), err,
                               ISOSURF_ERR_UNSUPPORTED,
                               "%s: DATASET %.40s: only STRUCTURED_POINTS (an image) is a volume",
                               path, rest);
             dataset = 1;
         } else if (!dataset) {
-            return isosurf_fail(err, ISOSURF_ERR_FORMAT,
+            return isosurf__fail(err, ISOSURF_ERR_FORMAT,
                                 "%s: '%.40s' before DATASET STRUCTURED_POINTS", path, key);
-        } else if (isosurf_text_ieq(key, "DIMENSIONS") || isosurf_text_ieq(key, "SPACING") ||
-                   isosurf_text_ieq(key, "ASPECT_RATIO") || isosurf_text_ieq(key, "ORIGIN")) {
+        } else if (isosurf__text_ieq(key, "DIMENSIONS") || isosurf__text_ieq(key, "SPACING") ||
+                   isosurf__text_ieq(key, "ASPECT_RATIO") || isosurf__text_ieq(key, "ORIGIN")) {
             ISOSURF_RETURN_IF(point_data, err, ISOSURF_ERR_FORMAT, "%s: %s after POINT_DATA",
                               path, key);
             isosurf_status st = parse_geometry(path, key, rest, h, err);
             if (st)
                 return st;
-        } else if (isosurf_text_ieq(key, "POINT_DATA")) {
+        } else if (isosurf__text_ieq(key, "POINT_DATA")) {
             ISOSURF_RETURN_IF(!h->have_dims, err, ISOSURF_ERR_FORMAT,
                               "%s: POINT_DATA before DIMENSIONS", path);
-            int k = isosurf_text_ints(rest, &points, 1);
+            int k = isosurf__text_ints(rest, &points, 1);
             ISOSURF_RETURN_IF(k != 1 || points < 1, err, ISOSURF_ERR_FORMAT,
                               "%s: POINT_DATA: '%.40s' is not a positive integer", path, rest);
             point_data = 1;
-        } else if (isosurf_text_ieq(key, "CELL_DATA") || isosurf_text_ieq(key, "FIELD")) {
-            return isosurf_fail(err, ISOSURF_ERR_UNSUPPORTED,
+        } else if (isosurf__text_ieq(key, "CELL_DATA") || isosurf__text_ieq(key, "FIELD")) {
+            return isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED,
                                 "%s: %s before the point SCALARS is not supported", path, key);
-        } else if (point_data && isosurf_text_ieq(key, "SCALARS")) {
+        } else if (point_data && isosurf__text_ieq(key, "SCALARS")) {
             isosurf_status st = parse_scalars(path, rest, L, err);
             if (st)
                 return st;
@@ -226,55 +226,55 @@ static isosurf_status parse_body(const char *path, const char *text, size_t n, s
                               (unsigned long long)grid);
             scalars = 1;
         } else if (point_data) {
-            return isosurf_fail(err, ISOSURF_ERR_UNSUPPORTED,
+            return isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED,
                                 "%s: point data '%s': only SCALARS point data is read", path, key);
         } else {
-            return isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: unknown keyword '%.40s'", path,
+            return isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: unknown keyword '%.40s'", path,
                                 key);
         }
     }
 }
 
-isosurf_status isosurf_vtk_layout(const char *path, const isosurf_read_options *options,
+isosurf_status isosurf__vtk_layout(const char *path, const isosurf_read_options *options,
                                   isosurf_vol_layout *L, isosurf_error *err)
 {
     const isosurf_allocator *allocator = options->allocator;
-    isosurf_allocator a = isosurf_allocator_resolve(allocator);
+    isosurf_allocator a = isosurf__allocator_resolve(allocator);
     char *text, *line = NULL;
     size_t n, pos = 0;
     int whole;
-    isosurf_status st = isosurf_text_read_head(path, &a, VTK_HEADER_MAX, &text, &n, &whole, err);
+    isosurf_status st = isosurf__text_read_head(path, &a, VTK_HEADER_MAX, &text, &n, &whole, err);
     if (st)
         return st;
     vtk_header h;
     memset(&h, 0, sizeof h);
     uint64_t data_start = 0;
-    line = isosurf_alloc(&a, VTK_LINE_MAX);
+    line = isosurf__alloc(&a, VTK_LINE_MAX);
     if (!line)
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for the header", path);
-    long len = st ? -1 : isosurf_text_next_line(text, n, &pos, line, VTK_LINE_MAX);
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for the header", path);
+    long len = st ? -1 : isosurf__text_next_line(text, n, &pos, line, VTK_LINE_MAX);
     if (!st && (len < 0 || strncasecmp(line, "# vtk DataFile Version", 22) != 0))
-        st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+        st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
                           "%s: not a VTK legacy file (no '# vtk DataFile Version' first line)",
                           path);
-    if (!st && isosurf_text_next_line(text, n, &pos, line, VTK_LINE_MAX) < 0)
-        st = isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: missing the title line", path);
+    if (!st && isosurf__text_next_line(text, n, &pos, line, VTK_LINE_MAX) < 0)
+        st = isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: missing the title line", path);
     if (!st) {
-        len = isosurf_text_next_line(text, n, &pos, line, VTK_LINE_MAX);
+        len = isosurf__text_next_line(text, n, &pos, line, VTK_LINE_MAX);
         char *rest, *key = len >= 0 ? split_keyword(line, &rest) : "";
-        h.binary = isosurf_text_ieq(key, "BINARY");
-        if (!h.binary && !isosurf_text_ieq(key, "ASCII"))
-            st = isosurf_fail(err, ISOSURF_ERR_FORMAT,
+        h.binary = isosurf__text_ieq(key, "BINARY");
+        if (!h.binary && !isosurf__text_ieq(key, "ASCII"))
+            st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
                               "%s: line 3: '%.40s' is not ASCII or BINARY", path,
                               len >= 0 ? key : "");
     }
     if (!st)
         st = parse_body(path, text, n, pos, line, &h, L, &data_start, err);
     if (!st && !whole && data_start >= n)
-        st = isosurf_fail(err, ISOSURF_ERR_FORMAT, "%s: the header is longer than %zu bytes",
+        st = isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: the header is longer than %zu bytes",
                           path, VTK_HEADER_MAX);
-    isosurf_free(&a, line);
-    isosurf_free(&a, text);
+    isosurf__free(&a, line);
+    isosurf__free(&a, text);
     if (st)
         return st;
     for (int k = 0; k < 3; k++) {
@@ -286,7 +286,7 @@ isosurf_status isosurf_vtk_layout(const char *path, const isosurf_read_options *
         L->origin[k] = h.origin[k];
     }
     size_t bytes;
-    if ((st = isosurf_vol_byte_count(path, "DIMENSIONS", L->dims, L->dtype, &bytes, err)))
+    if ((st = isosurf__vol_byte_count(path, "DIMENSIONS", L->dims, L->dtype, &bytes, err)))
         return st;
     L->encoding = h.binary ? ISOSURF_VOL_ENC_RAW : ISOSURF_VOL_ENC_ASCII;
     L->big_endian = 1;
