@@ -1,5 +1,5 @@
 /*
- * bench_adaptive.c - adaptive dual contouring (dc_adaptive_tolerance, the
+ * bench_adaptive.c - adaptive dual contouring (dc.adaptive_tolerance, the
  * octree of src/extract/dc_octree.c) against uniform dc on the synthetic
  * fields: triangles, wall time (best of --runs, --threads threads), the
  * sampled symmetric Hausdorff distance and the mean distance to the uniform
@@ -22,6 +22,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "../tests/field_callback.h"
 #include "hausdorff.h"
 #include "isosurf.h"
 
@@ -36,19 +37,6 @@ static void die(const char *what, const isosurf_error *err)
 {
     fprintf(stderr, "bench_adaptive: %s: %s\n", what, err->message);
     exit(1);
-}
-
-typedef struct exact_user {
-    isosurf_field_kind kind;
-} exact_user;
-
-static double exact_field(void *user, const double p[3], double g[3])
-{
-    const exact_user *u = user;
-    double f;
-    if (isosurf_field_eval(u->kind, 0, p, &f, g, NULL) != ISOSURF_OK)
-        return NAN;
-    return f;
 }
 
 /* Best wall time of `runs` extractions; the last mesh kept in *out. */
@@ -126,11 +114,11 @@ int main(int argc, char **argv)
         if (isosurf_field_generate(kind, n, 0, &v, NULL, &err))
             die("field", &err);
         double level = isosurf_field_get_info(kind)->level, h = v.view.spacing[0];
-        exact_user user = {kind};
+        field_user user = {kind};
         isosurf_extract_options o = {.method = ISOSURF_METHOD_DC, .threads = threads};
         if (kind == ISOSURF_FIELD_BOX || kind == ISOSURF_FIELD_CSG) {
-            o.field = exact_field;
-            o.field_user = &user;
+            o.dc.field = exact_field;
+            o.dc.field_user = &user;
         }
         isosurf_mesh uni;
         double tu = timed(&v.view, level, &o, runs, &uni);
@@ -142,7 +130,7 @@ int main(int argc, char **argv)
                uni.triangle_count, tu, ur.closed ? "yes" : "no", ur.euler);
         for (int t = 0; t < ntol; t++) {
             isosurf_extract_options ao = o;
-            ao.dc_adaptive_tolerance = tol[t];
+            ao.dc.adaptive_tolerance = tol[t];
             isosurf_mesh m;
             double ta = timed(&v.view, level, &ao, runs, &m);
             isosurf_mesh_report r;

@@ -15,9 +15,108 @@
  *     and, when `err` is not NULL, fills it with a message that names the
  *     file, the field and the value.
  *   - Memory: every call that allocates takes an optional allocator; NULL
- *     means malloc/free. Each object has one *_free.
- *   - Threads: no global mutable state; every entry point is reentrant and
- *     may be called from several threads at once on different outputs.
+ *     means the default allocator (malloc/free, and direct mappings for
+ *     large blocks: isosurf_allocator). Each object has one *_free.
+ *   - Threads: every entry point is reentrant and may be called from several
+ *     threads at once on different outputs. The one process-wide state is
+ *     the default allocator's cache of freed mappings, which is thread safe
+ *     (isosurf_set_mapping_cache).
+ *
+ * Index of the entry points, by section:
+ *
+ *   Version, status, allocator
+ *     isosurf_version                   the runtime version string
+ *     isosurf_status_name               a status's short name
+ *     isosurf_set_mapping_cache         limit (0: off) the cache of freed mappings
+ *     isosurf_release_cached_memory     unmap every cached mapping now
+ *   Volume view
+ *     isosurf_dtype_size                bytes per sample of a dtype
+ *     isosurf_dtype_name                "u8", "f32", ...
+ *     isosurf_dtype_parse               a dtype from its name
+ *     isosurf_volume_init               a contiguous view with default geometry
+ *     isosurf_volume_validate           check a view
+ *     isosurf_volume_sample             the physical value of one sample
+ *     isosurf_volume_data_alloc         zeroed library-owned samples
+ *     isosurf_volume_data_free          free them
+ *   Mesh
+ *     isosurf_mesh_alloc                a mesh's arrays for given counts
+ *     isosurf_mesh_free                 free them
+ *   Extraction
+ *     isosurf_method_name               "mc", "mc33", "sn", "mt", "dc", "mdc"
+ *     isosurf_method_parse              a method from its name
+ *     isosurf_extract                   the level set as a mesh (docs/methods.md)
+ *     isosurf_extract_estimate_memory   what isosurf_extract will allocate
+ *     isosurf_volume_index_build        per-block min/max for repeated extraction
+ *     isosurf_volume_index_range        the smallest and largest sample
+ *     isosurf_volume_index_bytes        the index's size
+ *     isosurf_volume_index_free         free it
+ *   Analysis
+ *     isosurf_mesh_check                topology, area, volume, bounding box
+ *     isosurf_volume_stats_compute      count, min, max, mean of a volume
+ *     isosurf_volume_histogram          a histogram of physical values
+ *     isosurf_otsu_levels               isovalues by multi-level Otsu
+ *   World coordinates
+ *     isosurf_volume_world_affine       the index-to-world 4x4 matrix
+ *     isosurf_mesh_to_world             map a mesh into the scanner's world
+ *     isosurf_world_map_init            the same map, for parts of a mesh
+ *     isosurf_world_map_apply           apply it to vertex and triangle ranges
+ *     isosurf_space_name                "RAS", "LPS", "other", "unknown"
+ *   Mesh processing
+ *     isosurf_mesh_compute_normals      area-weighted vertex normals
+ *     isosurf_mesh_smooth               Taubin or Laplacian smoothing
+ *     isosurf_mesh_weld                 merge vertices within a tolerance
+ *     isosurf_mesh_remove_degenerate    drop degenerate and duplicate triangles
+ *     isosurf_mesh_orient               consistent, outward winding
+ *     isosurf_mesh_filter_components    drop small or all but the largest parts
+ *     isosurf_mesh_decimate             quadric-error edge collapse
+ *     isosurf_mesh_self_intersections   count intersecting triangle pairs
+ *   Synthetic fields
+ *     isosurf_field_parse               a field kind from its name
+ *     isosurf_field_get_info            a field's analytic facts
+ *     isosurf_field_generate            sample a field on an n^3 grid
+ *     isosurf_field_eval                a field's exact value and gradient
+ *   Volume files
+ *     isosurf_read_volume               raw, NRRD, NIfTI, NumPy, MetaImage, VTK,
+ *                                       TIFF, DICOM
+ *     isosurf_write_volume              raw, NRRD, NIfTI, NumPy, MetaImage
+ *   Mesh files
+ *     isosurf_mesh_format_from_path     a mesh format from an extension
+ *     isosurf_mesh_format_name          "stl", "obj", "ply", ...
+ *     isosurf_write_mesh                STL, OBJ, PLY, GLB, VTP, GIfTI
+ *     isosurf_mesh_stream_open          a PLY written while the mesh is extracted
+ *     isosurf_mesh_stream_begin         its writer starts on a mesh
+ *     isosurf_mesh_stream_ready         vertex and triangle ranges are final
+ *     isosurf_mesh_stream_abandon       stop using the mesh
+ *     isosurf_mesh_stream_hooks         the hooks for isosurf_extract_options
+ *     isosurf_mesh_stream_commit        wait, sync, rename into place
+ *     isosurf_mesh_stream_abort         discard the file
+ *     isosurf_read_mesh                 STL, OBJ, PLY
+ *   Label maps
+ *     isosurf_extract_labels            every interface of a label volume
+ *     isosurf_label_mesh_free           free a label mesh
+ *     isosurf_label_surface             one label's closed surface
+ *     isosurf_write_label_mesh          a mesh with per-triangle label pairs
+ *     isosurf_read_label_mesh           read one back
+ *   Rendering
+ *     isosurf_label_color               the palette color of a label
+ *     isosurf_render                    a shaded RGB image of a mesh
+ *     isosurf_image_free                free it
+ *     isosurf_write_png                 write it as PNG
+ *   Browser viewer
+ *     isosurf_write_html_view           a self-contained WebGL page of a mesh
+ *   Threads and small utilities
+ *     isosurf_thread_count              the threads a `threads` option runs
+ *     isosurf_format_bytes              a byte count for a message ("1.5 GiB")
+ *   Extraction in parts (one mesh from many processes; docs/mpi.md)
+ *     isosurf_part_planes               the planes a part's view must hold
+ *     isosurf_extract_part              one range of z-layers of a larger grid
+ *     isosurf_extract_part_estimate     its counts, without the mesh
+ *     isosurf_read_volume_planes        some z-planes of a volume file
+ *     isosurf_field_generate_planes     some z-planes of a synthetic field
+ *     isosurf_ply_part_header           the PLY header of the whole mesh
+ *     isosurf_ply_part_vertex_bytes     bytes per vertex record
+ *     isosurf_ply_part_vertices         a part's vertex records
+ *     isosurf_ply_part_faces            a part's face records, indices offset
  */
 #ifndef ISOSURF_H
 #define ISOSURF_H
@@ -29,6 +128,10 @@
 extern "C" {
 #endif
 
+/* ------------------------------------------------------------------------ */
+/* Version, status, allocator                                               */
+/* ------------------------------------------------------------------------ */
+
 #define ISOSURF_VERSION_MAJOR 0
 #define ISOSURF_VERSION_MINOR 1
 #define ISOSURF_VERSION_PATCH 0
@@ -36,10 +139,6 @@ extern "C" {
 
 /* The runtime version, "MAJOR.MINOR.PATCH". */
 const char *isosurf_version(void);
-
-/* ------------------------------------------------------------------------ */
-/* Status, errors, allocator                                                 */
-/* ------------------------------------------------------------------------ */
 
 /* Values are never renumbered; new ones are added at the end. */
 typedef enum isosurf_status {
@@ -63,17 +162,41 @@ typedef struct isosurf_error {
 } isosurf_error;
 
 /* Custom allocator. `alloc` returns NULL on failure; `free` accepts NULL.
- * Either function NULL, or the whole allocator pointer NULL, means the C
- * library's malloc/free. The allocator must be thread safe when a call runs
- * with several threads. */
+ * Either function NULL, or the whole allocator pointer NULL, means the
+ * library's default allocator: malloc/free for blocks under 2 MiB; larger
+ * blocks are mapped directly (on Linux: 2 MiB-aligned anonymous mappings
+ * offered as transparent huge pages), and a freed one is kept in the
+ * process-wide mapping cache below for the next large block it fits. The
+ * allocator must be thread safe when a call runs with several threads. */
 typedef struct isosurf_allocator {
     void *(*alloc)(void *user, size_t size);
     void (*free)(void *user, void *ptr);
     void *user;
 } isosurf_allocator;
 
+/*
+ * The mapping cache: the default allocator's freed large mappings, kept so
+ * that a repeated extraction (a level slider, a loop) writes into pages
+ * already faulted in instead of fresh ones the kernel must zero. It is the
+ * library's only process-wide state: it holds memory the process no longer
+ * uses, up to 64 mappings and a byte limit (1 GiB by default) in all; a
+ * request takes the smallest kept mapping of its size to twice it.
+ * A caller's own allocator never sees it. Both functions are thread safe
+ * and may run while other threads allocate.
+ *
+ * isosurf_set_mapping_cache sets the byte limit (0: off, every freed large
+ * block is unmapped at once; SIZE_MAX: only the 64 slots limit it), unmaps
+ * kept mappings until the cache is within the new limit, and returns the
+ * previous limit. isosurf_release_cached_memory unmaps every kept mapping
+ * now (the limit stays) and returns the bytes given back. Builds without
+ * the large mappings (other systems, sanitizer builds) have no cache: both
+ * return 0 and do nothing.
+ */
+size_t isosurf_set_mapping_cache(size_t max_bytes);
+size_t isosurf_release_cached_memory(void);
+
 /* ------------------------------------------------------------------------ */
-/* Volume view                                                               */
+/* Volume view                                                              */
 /* ------------------------------------------------------------------------ */
 
 typedef enum isosurf_dtype {
@@ -135,6 +258,18 @@ isosurf_status isosurf_volume_validate(const isosurf_volume *volume, isosurf_err
 /* The physical value of sample (i, j, k) as a double (no bounds check). */
 double isosurf_volume_sample(const isosurf_volume *volume, size_t i, size_t j, size_t k);
 
+/* World conventions: +x, +y, +z point Right, Anterior, Superior (NIfTI,
+ * 3D Slicer's RAS) or Left, Posterior, Superior (DICOM, ITK's LPS). */
+typedef enum isosurf_space {
+    ISOSURF_SPACE_UNKNOWN = 0,
+    ISOSURF_SPACE_RAS = 1,
+    ISOSURF_SPACE_LPS = 2,
+    /* Oriented, in a world frame that names no anatomical convention (NRRD
+     * "space dimension: 3" without "space", VTK XML ImageData's Direction):
+     * `direction` applies, but no RAS/LPS conversion is possible. */
+    ISOSURF_SPACE_OTHER = 3
+} isosurf_space;
+
 /* A volume whose samples the library owns (readers and generators return
  * these). `view` points into `data`. Free with isosurf_volume_data_free. */
 typedef struct isosurf_volume_data {
@@ -148,8 +283,8 @@ typedef struct isosurf_volume_data {
     void *mapping;
     size_t mapping_size;
     /* Where the grid sits in the scanner's world, for readers that know it
-     * (issue 9: NIfTI sform/qform, NRRD space directions, MetaImage
-     * TransformMatrix, DICOM). With `space` other than ISOSURF_SPACE_UNKNOWN,
+     * (NIfTI sform/qform, NRRD space directions, MetaImage TransformMatrix,
+     * DICOM). With `space` other than ISOSURF_SPACE_UNKNOWN,
      * sample (i, j, k) sits at the world point
      *     view.origin + direction * (i*sx, j*sy, k*sz)
      * in that convention, column a of `direction` (direction[0][a],
@@ -161,21 +296,9 @@ typedef struct isosurf_volume_data {
      * kept as it is, so the file's affine is reproduced exactly. The
      * extractors ignore these fields: they work in the axis-aligned frame
      * of `view`; isosurf_mesh_to_world maps their meshes into this world. */
-    int space; /* isosurf_space */
+    isosurf_space space;
     double direction[3][3];
 } isosurf_volume_data;
-
-/* World conventions: +x, +y, +z point Right, Anterior, Superior (NIfTI,
- * 3D Slicer's RAS) or Left, Posterior, Superior (DICOM, ITK's LPS). */
-typedef enum isosurf_space {
-    ISOSURF_SPACE_UNKNOWN = 0,
-    ISOSURF_SPACE_RAS = 1,
-    ISOSURF_SPACE_LPS = 2,
-    /* Oriented, in a world frame that names no anatomical convention (NRRD
-     * "space dimension: 3" without "space", VTK XML ImageData's Direction):
-     * `direction` applies, but no RAS/LPS conversion is possible. */
-    ISOSURF_SPACE_OTHER = 3
-} isosurf_space;
 
 /* Allocates zeroed contiguous samples for a volume of the given size and
  * fills `out->view` with isosurf_volume_init's defaults. */
@@ -186,7 +309,7 @@ isosurf_status isosurf_volume_data_alloc(isosurf_volume_data *out, isosurf_dtype
 void isosurf_volume_data_free(isosurf_volume_data *volume);
 
 /* ------------------------------------------------------------------------ */
-/* Mesh                                                                      */
+/* Mesh                                                                     */
 /* ------------------------------------------------------------------------ */
 
 /*
@@ -195,6 +318,11 @@ void isosurf_volume_data_free(isosurf_volume_data *volume);
  *   normals    3 * vertex_count floats, unit length, outward; NULL if absent
  *   indices    3 * triangle_count vertex indices; counter-clockwise seen from
  *              outside
+ * Limits: indices are uint32_t, so vertex_count is at most 2^32 - 1 (every
+ * producer fails with TOO_LARGE past it). triangle_count is bounded only by
+ * memory, but the mesh processing and isosurf_mesh_check take at most
+ * 715827882 = (2^31 - 1) / 3 triangles, isosurf_mesh_self_intersections
+ * 2^31 - 1, binary STL 2^32 - 1 (TOO_LARGE past them).
  * Free with isosurf_mesh_free.
  */
 typedef struct isosurf_mesh {
@@ -204,14 +332,15 @@ typedef struct isosurf_mesh {
     size_t vertex_count;
     size_t triangle_count;
     isosurf_allocator allocator;
-    /* isosurf_space of positions and normals: set by isosurf_mesh_to_world;
+    /* The space of positions and normals: set by isosurf_mesh_to_world;
      * UNKNOWN (zero) is the extraction frame. The writers name RAS and LPS
      * in the file where the format allows (isosurf_write_mesh). */
-    int space;
+    isosurf_space space;
 } isosurf_mesh;
 
 /* Allocates positions, indices and (if with_normals) normals for the given
- * counts. Contents are uninitialised. vertex_count must fit in uint32_t. */
+ * counts. Contents are uninitialised. Errors: TOO_LARGE (vertex_count above
+ * 2^32 - 1, or a byte size that overflows), NO_MEMORY. */
 isosurf_status isosurf_mesh_alloc(isosurf_mesh *out, size_t vertex_count, size_t triangle_count,
                                   int with_normals, const isosurf_allocator *allocator,
                                   isosurf_error *err);
@@ -219,7 +348,7 @@ isosurf_status isosurf_mesh_alloc(isosurf_mesh *out, size_t vertex_count, size_t
 void isosurf_mesh_free(isosurf_mesh *mesh);
 
 /* ------------------------------------------------------------------------ */
-/* Extraction                                                                */
+/* Extraction                                                               */
 /* ------------------------------------------------------------------------ */
 
 typedef enum isosurf_method {
@@ -295,15 +424,33 @@ typedef struct isosurf_extract_stream {
     void *user;
 } isosurf_extract_stream;
 
+/* Options of surface nets (ISOSURF_METHOD_SN; the other methods ignore
+ * them). All-zero means the defaults. */
+typedef struct isosurf_sn_options {
+    unsigned relax_iterations; /* Gibson's constrained relaxation; 0: none */
+} isosurf_sn_options;
+
+/* Options of dual contouring (ISOSURF_METHOD_DC and MDC; the other methods
+ * ignore them). All-zero means the defaults. */
+typedef struct isosurf_dc_options {
+    double threshold;          /* QEF singular values below this fraction of the
+                                  largest are dropped, in [0, 1]; 0: 0.1 */
+    int clamp;                 /* nonzero: every vertex kept inside its cell */
+    double adaptive_tolerance; /* dc only (mdc ignores it): > 0 builds the octree
+                                  and collapses nodes whose QEF residual is below
+                                  it, in world units squared; 0: uniform grid */
+    isosurf_field_fn field;    /* exact Hermite data; NULL: from the samples */
+    void *field_user;          /* passed to `field` */
+} isosurf_dc_options;
+
 /* All-zero means the defaults. */
 typedef struct isosurf_extract_options {
     isosurf_method method;             /* 0: default method */
     int threads;                       /* 0: all cores; 1: serial */
     unsigned flags;                    /* ISOSURF_EXTRACT_* */
-    const isosurf_allocator *allocator; /* NULL: malloc/free */
+    const isosurf_allocator *allocator; /* NULL: the default allocator */
     isosurf_progress_fn progress;      /* NULL: none */
     void *progress_user;
-    unsigned relax_iterations;         /* sn only (others ignore it): 0: none */
     size_t max_memory;                 /* bytes the call may allocate, mesh included
                                           (isosurf_extract_estimate_memory): 0: no limit */
     const struct isosurf_volume_index *index; /* built from this volume
@@ -313,136 +460,51 @@ typedef struct isosurf_extract_options {
     size_t *cap_triangles;             /* if not NULL, set to the number of cap triangles
                                           (ISOSURF_EXTRACT_CAP: the mesh's last ones;
                                           0 without it or on error) */
-    /* dc and mdc only (the others ignore these): */
-    double dc_threshold;               /* QEF singular values below this fraction of
-                                          the largest are dropped, in [0, 1]; 0: 0.1 */
-    int dc_clamp;                      /* nonzero: every vertex kept inside its cell */
-    isosurf_field_fn field;            /* exact Hermite data; NULL: from the samples */
-    void *field_user;                  /* passed to `field` */
-    double dc_adaptive_tolerance;      /* dc only (mdc ignores it): >0 builds the octree
-                                          and collapses nodes whose QEF residual is below
-                                          it, in world units squared; 0: uniform grid */
     const isosurf_extract_stream *stream; /* NULL: none */
+    isosurf_sn_options sn;             /* sn only */
+    isosurf_dc_options dc;             /* dc and mdc only */
 } isosurf_extract_options;
 
 /*
  * Extracts the level set f = level of `volume` into `out` (which the caller
  * frees with isosurf_mesh_free; on error it is left zeroed).
  *
- * Guarantees of every method: welded vertices (one per crossed grid edge for
- * mc), world coordinates, outward normals, no zero-area triangles (except dc
- * and mdc, below), and output byte-identical for every thread count. For mc, mc33 and mt: a closed level set
- * (one that does not reach the grid border) gives a closed, manifold,
- * consistently oriented mesh. mc33 also gives each cell the topology of the
- * trilinear interpolant's level set (tunnels, joined or separated corners),
- * adding vertices inside a cell where a piece needs them (placed on the
- * interpolant's level set, with gradient normals).
+ * docs/methods.md describes each method, what it guarantees, its options and
+ * the paper it implements; this is the short form.
  *
- * sn (surface nets) gives one vertex per cell whose corners are not all on
- * one side (welded: one per such cell), at the mean of the crossings on the
- * cell's crossed edges, with the trilinear blend of the corners' gradient
- * normals; each crossed grid edge whose four surrounding cells lie in the
- * grid gives a quad of those cells' vertices, split into two triangles along
- * the diagonal that gives the better-shaped pair. Edges on the grid's outer
- * faces give no quad, so a level set that reaches the border leaves an open
- * mesh there. A closed level set gives a closed, consistently oriented mesh
- * when no cell holds two separate pieces of the surface (a face or cell whose
- * corners alternate); where one does, its single vertex joins the pieces and
- * the mesh can have non-manifold vertices and edges there. With
- * relax_iterations > 0, sn then runs that many iterations of Gibson's
- * constrained relaxation: every vertex moves to the mean of its neighbours
- * along quad edges (from the previous iteration's positions, so the result
- * is the same for every thread count), clamped into its own cell shrunk by
- * ISOSURF_EDGE_MARGIN of the spacing on each side. The triangles (diagonals
- * included) and the gradient normals stay those of the unrelaxed mesh.
- * Relaxing smooths terracing but shrinks convex parts (towards the cells'
- * inner walls), so on smooth fields it lowers accuracy. The other methods
- * ignore relax_iterations.
+ * Every method: welded vertices, world coordinates, outward normals, samples
+ * at the level inside, output byte-identical for every thread count. The
+ * table is said of a closed level set (one that does not reach the grid
+ * border; where it does the mesh is open there, unless ISOSURF_EXTRACT_CAP
+ * closes it: mc and mc33 only); closed: no boundary edge, and consistently
+ * oriented; sharp: vertices on sharp edges and corners of the field.
  *
- * mt (marching tetrahedra) splits every cell into the six tetrahedra around
- * its diagonal from corner (0,0,0) to (1,1,1), the same way in every cell, so
- * it also uses the face diagonals (0,0,0)-(1,1,0), (0,0,0)-(1,0,1),
- * (0,0,0)-(0,1,1) and the body diagonal of every cell as edges: one welded
- * vertex per crossed edge of that tetrahedral grid (linear interpolation,
- * gradient normals interpolated along the edge), one triangle per
- * tetrahedron with one or three corners inside, two with two. A closed level
- * set gives a closed, manifold, consistently oriented mesh, with no
- * ambiguity to resolve (more triangles than mc, of worse shape).
+ *   method  closed  manifold          topology             vertices          sharp  0-area
+ *   mc      yes     yes               face-consistent      1 per crossed     no     none
+ *                                     table                grid edge
+ *   mc33    yes     yes               each cell's is the   mc's, plus some   no     none
+ *                                     trilinear one's      in cell interiors
+ *   mt      yes     yes               6 tetrahedra a cell  1 per crossed     no     none
+ *                                                          tetrahedron edge
+ *   sn      yes     no, where a cell  1 vertex joins a     1 per cell with   no     none
+ *                   has 2 pieces      cell's pieces        a sign change
+ *   dc      yes     as sn             as sn                as sn             yes    possible
+ *   dc with yes     as dc             as dc, no cracks     1 per merged      yes    possible
+ *   adaptive_tolerance > 0                                 octree node
+ *   mdc     yes     yes, at the       the dual of mc's     1 per mc polygon  yes    possible
+ *                   border too        mesh                 piece in a cell
  *
- * dc (dual contouring, Ju, Losasso, Schaefer & Warren 2002) has the cells,
- * quads and diagonal rule of sn (so the same triangle count and topology:
- * closed and consistently oriented on a closed level set, with one
- * non-manifold edge per cell face whose corners alternate, none elsewhere),
- * and puts each cell's vertex at the minimiser of the quadratic error
- * function of its Hermite data: for every crossed edge of the cell, the
- * plane through the crossing with the surface normal there. The minimiser
- * is taken about the mass point of the crossings, with singular values
- * below dc_threshold (default 0.1) of the largest dropped, so vertices land
- * on sharp edges and corners and stay on flat parts. Hermite data: with
- * `field` set, exact (each crossing found on the field between the edge's
- * ends, the normal its gradient there); else from the samples: linear
- * crossings and central-difference gradients, except where the samples'
- * second differences show a kink inside the edge (a crease of the field),
- * where the root and the gradient come from the samples on the crossing's
- * side of it. Guaranteed (tests/test_dual_contouring.c): on the box and csg
- * fields, the vertex of every cell holding a box corner is within 1e-3 of
- * the spacing of the corner, and of every cell crossed by a box edge within
- * 1e-3 of the edge's line, with exact data; with sampled data within 0.1 of
- * the spacing on the box (the box is then reproduced to float rounding).
- * Not guaranteed: a vertex inside its cell (set dc_clamp for that: each
- * coordinate is clamped into the cell shrunk by ISOSURF_EDGE_MARGIN of the
- * spacing; on rough data the unclamped minimiser often leaves its cell),
- * no self-intersections (a vertex off its cell can fold triangles), no
- * zero-area triangles (on integer data with many samples at the level,
- * neighbouring minimisers can coincide or line up), and manifold output
- * where a cell holds several pieces of the surface (one vertex joins them).
- * Normals: the normalised mean of the cell's Hermite normals. Without
- * `field`, translating the grid moves every vertex and changes no index.
+ * dc and mdc: a vertex may leave its cell (dc.clamp keeps it in) and
+ * triangles may fold (self-intersect). sn.relax_iterations moves sn's
+ * vertices and keeps its triangles. Where a crossing would fall exactly on
+ * a sample, the vertex is moved along its edge by at most
+ * ISOSURF_EDGE_MARGIN of the edge length, so that no two vertices coincide.
  *
- * dc with dc_adaptive_tolerance > 0 (Ju et al. 2002, section 4) builds an
- * octree over the cells: a node merges its children into one vertex where
- * the residual of their summed QEF at that vertex (the sum of squared
- * distances to the node's tangent planes, world units squared) is below the
- * tolerance and the paper's topology-safety test allows; nodes reaching past
- * the grid or holding an active cell on its outer faces never merge. The
- * octree is contoured with the paper's recursion (a polygon per minimal
- * edge with a sign change), so a closed level set still gives a closed,
- * consistently oriented mesh with dc's Euler characteristic (no cracks
- * between levels); nodes around an ambiguous cell never merge (on padded
- * noise the mesh keeps exactly dc's non-manifold edges and vertices:
- * tests/test_dc_adaptive.c). Not guaranteed: as for dc, and triangles can
- * fold where a large node's vertex sits far from its neighbours'. Deterministic for every thread count (the tree
- * is built serially). Negative or NaN: INVALID_ARGUMENT.
- *
- * mdc (manifold dual contouring, Schaefer, Ju & Warren 2007, on the uniform
- * grid) is dc with one vertex per piece of the mc table's polygons in each
- * cell (the QEF of that piece's edges only), and each crossed edge's polygon
- * joining the vertices of the pieces that use its crossing: the dual of the
- * (closed, manifold) mc mesh. A polygon that holds both segments of an
- * ambiguous face (36 of the 256 cases) is cut in two along a chord, so the
- * two crossed edges at the chord's ends get a pentagon (three triangles)
- * instead of a quad; without the cut, two such polygons facing each other
- * would be joined by one edge of four triangles. Guaranteed
- * (tests/test_manifold_dual_contouring.c): on a closed level set, closed,
- * manifold (no non-manifold edge or vertex), consistently oriented, with the
- * mc mesh's Euler characteristic and components, and one vertex per mc
- * polygon plus one per cut polygon; where no cell holds two pieces it is dc,
- * byte for byte. Where the level set reaches the grid border the mesh has a
- * boundary there and is still manifold (no non-manifold edge or vertex, no
- * unreferenced vertex): a piece of a border cell whose crossings off the
- * border fall into several runs gets one vertex per run, one with none gets
- * none.
- * Not guaranteed: as dc (vertices off their cells without dc_clamp,
- * self-intersections, zero-area triangles on data with samples at the
- * level).
- *
- * Samples exactly at the level count as inside. Where a crossing would fall
- * exactly on a sample, the vertex is moved along its edge by at most
- * ISOSURF_EDGE_MARGIN of the edge length, so that no two vertices coincide and
- * no triangle has zero area.
- *
- * Errors: INVALID_ARGUMENT (bad view, NaN level, dc_threshold outside
- * [0, 1]), TOO_LARGE (more than 2^32 - 1 vertices), NO_MEMORY, CANCELLED.
+ * Errors: INVALID_ARGUMENT (bad view, NaN level, dc.threshold outside
+ * [0, 1], dc.adaptive_tolerance negative or NaN, an index of another view),
+ * UNSUPPORTED (ISOSURF_EXTRACT_CAP with another method than mc or mc33),
+ * TOO_LARGE (more than 2^32 - 1 vertices, the most uint32 indices address;
+ * max_memory exceeded), NO_MEMORY, CANCELLED.
  */
 isosurf_status isosurf_extract(const isosurf_volume *volume, double level,
                                const isosurf_extract_options *options, isosurf_mesh *out,
@@ -452,7 +514,7 @@ isosurf_status isosurf_extract(const isosurf_volume *volume, double level,
  * endpoints (see isosurf_extract). */
 #define ISOSURF_EDGE_MARGIN (1.0 / 1024.0)
 
-/* ---- Memory estimate and limit (issue 7) --------------------------------- */
+/* ---- Memory estimate and limit, volume index --------------------------- */
 
 /* What an extraction will allocate. */
 typedef struct isosurf_extract_estimate {
@@ -501,8 +563,8 @@ isosurf_status isosurf_extract_estimate_memory(const isosurf_volume *volume, dou
 typedef struct isosurf_volume_index isosurf_volume_index;
 
 /* Builds the index of `volume` with `threads` threads (0: all cores),
- * allocating with `allocator` (NULL: malloc). Errors: INVALID_ARGUMENT (a
- * bad view), NO_MEMORY. */
+ * allocating with `allocator` (NULL: the default allocator). Errors:
+ * INVALID_ARGUMENT (a bad view), NO_MEMORY. */
 isosurf_status isosurf_volume_index_build(const isosurf_volume *volume, int threads,
                                           const isosurf_allocator *allocator,
                                           isosurf_volume_index **out, isosurf_error *err);
@@ -515,7 +577,7 @@ size_t isosurf_volume_index_bytes(const isosurf_volume_index *index);
 void isosurf_volume_index_free(isosurf_volume_index *index);
 
 /* ------------------------------------------------------------------------ */
-/* Analysis                                                                  */
+/* Analysis                                                                 */
 /* ------------------------------------------------------------------------ */
 
 /* What isosurf_mesh_check measures. Counts refer to referenced vertices and
@@ -546,7 +608,8 @@ typedef struct isosurf_mesh_report {
 /* Measures a mesh in O(V + F) time (plus sorting each vertex's link).
  * An edge between a vertex and itself (a triangle with a repeated index) is
  * not counted; an empty mesh is closed and oriented with euler 0, genus 0 and
- * 0 components. `allocator` (NULL: malloc) provides O(V + F) scratch.
+ * 0 components. `allocator` (NULL: the default allocator) provides O(V + F)
+ * scratch.
  * Errors: FORMAT for an index out of range ("mesh: triangle T has index I but
  * there are N vertices"), TOO_LARGE past 2^32-1 vertices or 715827882
  * triangles, NO_MEMORY. */
@@ -576,17 +639,17 @@ isosurf_status isosurf_volume_histogram(const isosurf_volume *volume, double lo,
                                         size_t bins, uint64_t *counts, isosurf_error *err);
 
 /* Suggests `count` (1 to 8) isovalues by multi-level Otsu thresholding of a
- * histogram with `bins` bins over [lo, hi] (bin centres are used as values);
+ * histogram with `bins` bins over [lo, hi] (bin centers are used as values);
  * levels ascending. The optimum is exact; a threshold between bins b and b+1
  * is the level lo + (b+1) * (hi - lo) / bins, and one inside a run of empty
  * bins is put in the middle of the run. Time O(count * bins * log bins);
- * scratch from malloc. Errors: INVALID_ARGUMENT (count not 1..8, bins <
- * count + 1, bad range, empty histogram), NO_MEMORY. */
+ * scratch from the default allocator. Errors: INVALID_ARGUMENT (count not
+ * 1..8, bins < count + 1, bad range, empty histogram), NO_MEMORY. */
 isosurf_status isosurf_otsu_levels(const uint64_t *counts, size_t bins, double lo, double hi,
                                    size_t count, double *levels, isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* World coordinates (issue 9, src/mesh/world.c)                             */
+/* World coordinates                                                        */
 /* ------------------------------------------------------------------------ */
 
 /*
@@ -638,7 +701,7 @@ typedef struct isosurf_world_map {
     double normal[3][3];        /* normals: n -> normal n, normalised */
     int moves;                  /* 0: the arrays stay as they are */
     int reverse;                /* mirrored: every triangle's winding reversed */
-    int space;                  /* isosurf_space of the result */
+    isosurf_space space;        /* the space of the result */
 } isosurf_world_map;
 isosurf_status isosurf_world_map_init(isosurf_world_map *map, const isosurf_volume_data *volume,
                                       isosurf_space target, isosurf_error *err);
@@ -649,7 +712,7 @@ void isosurf_world_map_apply(const isosurf_world_map *map, isosurf_mesh *mesh, s
 const char *isosurf_space_name(isosurf_space space);
 
 /* ------------------------------------------------------------------------ */
-/* Mesh processing (src/mesh)                                                */
+/* Mesh processing                                                          */
 /* ------------------------------------------------------------------------ */
 
 /*
@@ -659,7 +722,8 @@ const char *isosurf_space_name(isosurf_space space);
  * mesh is left as it was, except where noted. Output is byte-identical for
  * every thread count. Errors common to all: FORMAT for an index out of
  * range ("mesh: triangle T has index I but there are N vertices"),
- * TOO_LARGE past 2^32-1 vertices or 2^31-1 triangles, NO_MEMORY.
+ * TOO_LARGE past 2^32-1 vertices or 715827882 triangles ((2^31-1)/3, so
+ * that the 3 corners of every triangle have 31-bit ids), NO_MEMORY.
  */
 
 /* Area-weighted vertex normals: each vertex gets the normalised sum of the
@@ -805,10 +869,11 @@ typedef struct isosurf_decimate_options {
  * is kept approximately; an interior edge joining two boundary vertices
  * never collapses, no boundary loop shrinks below three edges, and the
  * number of boundary loops stays the same (vertices where two boundary
- * loops touch stay locked). Triangle winding is kept. The result is deterministic (serial). Unreferenced
- * vertices are removed; positions are rounded to float once at the end;
- * normals, if present, are recomputed (isosurf_mesh_compute_normals). The
- * target may not be reached when no allowed collapse is left.
+ * loops touch stay locked). Triangle winding is kept. The result is
+ * deterministic (serial). Unreferenced vertices are removed; positions are
+ * rounded to float once at the end; normals, if present, are recomputed
+ * (isosurf_mesh_compute_normals). The target may not be reached when no
+ * allowed collapse is left.
  * Errors: INVALID_ARGUMENT (no target, target_ratio not in (0, 1],
  * max_error negative or not finite), and the common ones.
  */
@@ -831,7 +896,9 @@ typedef struct isosurf_self_intersection_report {
  * with double-precision plane tests and a separate 2-D test for coplanar
  * pairs. Degenerate triangles (zero area) are skipped. The count and the
  * examples do not depend on `threads` (0: all cores, 1: serial). Scratch
- * from `allocator` (NULL: malloc). Errors: the common ones.
+ * from `allocator` (NULL: the default allocator). Errors: FORMAT (an index
+ * out of range), TOO_LARGE past 2^31-1 triangles or 2^32-1 triangle-cell
+ * entries of the grid, NO_MEMORY.
  */
 isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int threads,
                                                const isosurf_allocator *allocator,
@@ -839,7 +906,7 @@ isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int thr
                                                isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* Synthetic fields                                                          */
+/* Synthetic fields                                                         */
 /* ------------------------------------------------------------------------ */
 
 /*
@@ -854,11 +921,11 @@ isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int thr
  *   saddle     x^2 - y^2 - z                    level 0: reaches the border
  *   noise      seeded smooth value noise, 8 lattice cells per axis, in [-1, 1]
  *              level 0: reaches the border
- *   box        minus the signed distance to the box with centre
+ *   box        minus the signed distance to the box with center
  *              (0.0123, -0.0217, 0.0311) and half-widths
  *              (0.4571, 0.5523, 0.4933)      level 0: sharp edges and corners
- *   csg        box union sphere: max(box, 0.3 - |p - s|), the sphere centred
- *              at s = (0.4694, -0.0217, 0.0311), the centre of the box's +x
+ *   csg        box union sphere: max(box, 0.3 - |p - s|), the sphere centered
+ *              at s = (0.4694, -0.0217, 0.0311), the center of the box's +x
  *              face                           level 0: area box + pi 0.3^2,
  *              volume box + half ball; sharp edges, corners and a concave
  *              circular crease where sphere and face meet
@@ -894,7 +961,7 @@ const isosurf_field_info *isosurf_field_get_info(isosurf_field_kind kind);
 /* Samples a field on an n^3 grid (n >= 2). `seed` varies metaballs and noise
  * (0 is a valid seed). Output is the same bytes for the same kind, n and seed
  * (any thread count).
- *   metaballs: exp(-|p - c|^2 / (2 s^2)) summed over 6 balls with centres c
+ *   metaballs: exp(-|p - c|^2 / (2 s^2)) summed over 6 balls with centers c
  *              uniform in |c| <= 0.45 and s uniform in [0.12, 0.2], drawn from
  *              splitmix64(seed); the sum is below 0.14 on the border.
  *   noise:     9^3 lattice values uniform in [-1, 1) from splitmix64, on the
@@ -910,7 +977,7 @@ isosurf_status isosurf_field_generate(isosurf_field_kind kind, size_t n, uint64_
  * same formula at the grid points, rounded to float) and, when `gradient` is
  * not NULL, its exact gradient (for Hermite data: see the dc method). Where
  * the gradient jumps (the box's edges, corners and medial planes, the
- * sphere's centre) it is one of the one-sided gradients. Reentrant; metaballs
+ * sphere's center) it is one of the one-sided gradients. Reentrant; metaballs
  * redraw their balls from `seed` on every call. Errors: INVALID_ARGUMENT
  * (unknown kind, p or value NULL), UNSUPPORTED for noise (a lattice, with no
  * closed form). */
@@ -918,7 +985,7 @@ isosurf_status isosurf_field_eval(isosurf_field_kind kind, uint64_t seed, const 
                                   double *value, double gradient[3], isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* Volume files (src/io)                                                     */
+/* Volume files                                                             */
 /* ------------------------------------------------------------------------ */
 
 typedef enum isosurf_volume_format {
@@ -927,7 +994,7 @@ typedef enum isosurf_volume_format {
     ISOSURF_VOLUME_FORMAT_NRRD = 2, /* .nrrd, .nhdr */
     ISOSURF_VOLUME_FORMAT_NIFTI = 3, /* .nii, .nii.gz (NIfTI-1 and -2) */
     ISOSURF_VOLUME_FORMAT_NPY = 4,  /* .npy */
-    /* Readers of issue 9 (read; writing: .mha only). */
+    /* Read only, except .mha, which is also written. */
     ISOSURF_VOLUME_FORMAT_METAIMAGE = 5, /* .mha, .mhd (MetaImage) */
     ISOSURF_VOLUME_FORMAT_VTK = 6,       /* .vtk (VTK legacy STRUCTURED_POINTS) */
     ISOSURF_VOLUME_FORMAT_VTI = 7,       /* .vti (VTK XML ImageData) */
@@ -1036,7 +1103,7 @@ isosurf_status isosurf_write_volume(const char *path, const isosurf_volume *volu
                                     isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* Mesh files (src/io)                                                       */
+/* Mesh files                                                               */
 /* ------------------------------------------------------------------------ */
 
 typedef enum isosurf_mesh_format {
@@ -1126,13 +1193,13 @@ isosurf_status isosurf_read_mesh(const char *path, isosurf_mesh_format format,
                                  isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* Label maps (issue 9)                                                      */
+/* Label maps                                                               */
 /* ------------------------------------------------------------------------ */
 
 /* All-zero means the defaults. */
 typedef struct isosurf_label_options {
     int threads;                        /* accepted; the extraction is serial */
-    const isosurf_allocator *allocator; /* NULL: malloc/free */
+    const isosurf_allocator *allocator; /* NULL: the default allocator */
     int32_t background;                 /* the label that is no object; 0 by default */
     const int32_t *labels;              /* only these labels (others count as background);
                                            NULL: every label but the background */
@@ -1204,8 +1271,8 @@ void isosurf_label_mesh_free(isosurf_label_mesh *mesh);
  * per triangle, [front, back] as above): the triangles whose pair holds
  * `label`, flipped where it is the front label, so the result winds outward
  * from the label; its vertices are those the triangles use, in their order
- * in `mesh`. Normals are not copied. `out` (from `allocator`, NULL: malloc)
- * is zeroed on error. An absent label gives an empty mesh. Errors: FORMAT
+ * in `mesh`. Normals are not copied. `out` (from `allocator`, NULL: the
+ * default allocator) is zeroed on error. An absent label gives an empty mesh. Errors: FORMAT
  * (an index out of range), NO_MEMORY. */
 isosurf_status isosurf_label_surface(const isosurf_mesh *mesh, const int32_t *triangle_labels,
                                      int32_t label, const isosurf_allocator *allocator,
@@ -1230,7 +1297,7 @@ isosurf_status isosurf_read_label_mesh(const char *path, const isosurf_allocator
                                        isosurf_label_mesh *out, isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* Rendering (src/render)                                                    */
+/* Rendering                                                                */
 /* ------------------------------------------------------------------------ */
 
 typedef enum isosurf_view {
@@ -1242,10 +1309,10 @@ typedef enum isosurf_view {
 } isosurf_view;
 
 typedef enum isosurf_color {
-    ISOSURF_COLOR_PLAIN = 0, /* one colour, shaded */
+    ISOSURF_COLOR_PLAIN = 0, /* one color, shaded */
     ISOSURF_COLOR_NORMAL = 1, /* the world normal as RGB (0.5 + 0.5 n), shaded */
-    ISOSURF_COLOR_LABEL = 2   /* issue 10: each triangle in the colour of the label behind
-                                 it (triangle_labels[2t + 1]; isosurf_label_colour), shaded
+    ISOSURF_COLOR_LABEL = 2   /* each triangle in the color of the label behind it
+                                 (triangle_labels[2t + 1]; isosurf_label_color), shaded
                                  flat with the face normal */
 } isosurf_color;
 
@@ -1253,26 +1320,26 @@ typedef struct isosurf_render_options {
     int width, height;                  /* pixels; 0: 1024 x 768 */
     isosurf_view view;
     isosurf_color color;
-    const isosurf_allocator *allocator; /* NULL: malloc/free */
+    const isosurf_allocator *allocator; /* NULL: the default allocator */
     const int32_t *triangle_labels;     /* 2 per triangle, [front, back] (isosurf_label_mesh);
                                            needed by ISOSURF_COLOR_LABEL; NULL: none */
 } isosurf_render_options;
 
-/* The colour ISOSURF_COLOR_LABEL gives a label, before shading: a fixed
+/* The color ISOSURF_COLOR_LABEL gives a label, before shading: a fixed
  * palette walking the hue by the golden ratio (hue = frac(0.1 + 0.618034
  * label), saturation 0.6, value 0.95), so neighbouring label numbers get
- * distinct colours and a label the same colour in every picture. */
-void isosurf_label_colour(int32_t label, uint8_t rgb[3]);
+ * distinct colors and a label the same color in every picture. */
+void isosurf_label_color(int32_t label, uint8_t rgb[3]);
 
 /* An RGB image, rows top to bottom, 3 bytes a pixel. `scale` and
- * `centre` say where the framing put the world (single views): a world
- * point p maps to pixel coordinates centre + scale * (p . right, -p . up)
- * relative to the bounding box's centre. */
+ * `center` say where the framing put the world (single views): a world
+ * point p maps to pixel coordinates center + scale * (p . right, -p . up)
+ * relative to the bounding box's center. */
 typedef struct isosurf_image {
     int width, height;
     uint8_t *rgb;
     double scale;      /* pixels per world unit */
-    double centre[2];  /* pixel coordinates of the bounding box's centre */
+    double center[2];  /* pixel coordinates of the bounding box's center */
     isosurf_allocator allocator;
 } isosurf_image;
 
@@ -1294,7 +1361,7 @@ isosurf_status isosurf_write_png(const char *path, const isosurf_image *image,
                                  isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* Browser viewer (src/view, issue 10)                                       */
+/* Browser viewer                                                           */
 /* ------------------------------------------------------------------------ */
 
 typedef struct isosurf_html_view_options {
@@ -1321,14 +1388,33 @@ isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mes
                                        isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
+/* Threads and small utilities                                              */
+/* ------------------------------------------------------------------------ */
+
+/*
+ * The number of threads the library runs for a `threads` option of
+ * `requested`: `requested` itself when it is positive; for 0 or a negative
+ * value, every processor OpenMP sees (omp_get_num_procs(), at least 1). A
+ * build without OpenMP always runs one thread and returns 1. Thread safe.
+ */
+int isosurf_thread_count(int requested);
+
+/*
+ * Writes `bytes` for a message into buf, in binary units: "512 bytes",
+ * "1.5 KiB", "2.0 GiB" (one decimal above 1023 bytes). Returns buf. Thread
+ * safe; never fails.
+ */
+const char *isosurf_format_bytes(size_t bytes, char buf[32]);
+
+/* ------------------------------------------------------------------------ */
 /* Extraction in parts (issue 25): one mesh from many processes             */
 /* ------------------------------------------------------------------------ */
 
 /*
  * Every method but dc's adaptive octree runs in two passes over the
  * z-layers of cells (layer k: the cells between sample planes k and k + 1;
- * a grid of nz planes has nz - 1 layers), and the whole mesh is the concatenation of the layers'
- * vertices and triangles in layer order. A part is a range of layers
+ * a grid of nz planes has nz - 1 layers), and the whole mesh is the
+ * concatenation of the layers' vertices and triangles in layer order. A part is a range of layers
  * [z0, z1); the parts of a split of [0, nz - 1) into consecutive ranges,
  * extracted anywhere (other processes, other machines: the library knows
  * no transport) and concatenated in order, give byte for byte the mesh

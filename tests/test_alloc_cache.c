@@ -5,16 +5,24 @@
  * and blocks taken and given back by several threads at once never overlap
  * (each thread's pattern survives), and a dozen blocks freed together are
  * all kept (an extraction frees its mesh and every thread's scratch at
- * once). Sanitizer builds take every block from
- * malloc, so there only the integrity half runs.
+ * once). The cache's switch (isosurf_set_mapping_cache,
+ * isosurf_release_cached_memory): switched off, a freed large block is
+ * unmapped at once; switched on, it is kept and reused; a lower limit
+ * unmaps the largest kept blocks first. Sanitizer builds take every block
+ * from malloc, so there only the integrity half runs.
  */
+#define _DEFAULT_SOURCE /* mincore */
 #include "test_util.h"
 
 #include <isosurf.h>
 
+#include <errno.h>
 #include <pthread.h>
 #include <stdint.h>
 #include <string.h>
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 #include "common.h"
 
@@ -30,38 +38,38 @@ static isosurf_allocator a;
 
 static void test_reuse(void)
 {
-    char *small = isosurf_alloc(&a, 3 * MIB);
+    char *small = isosurf__alloc(&a, 3 * MIB);
     CHECK(small != NULL);
     memset(small, 0x11, 3 * MIB);
-    isosurf_free(&a, small);
-    char *again = isosurf_alloc(&a, 3 * MIB);
+    isosurf__free(&a, small);
+    char *again = isosurf__alloc(&a, 3 * MIB);
     CHECK(again != NULL);
     if (MAPS_LARGE)
         CHECK_MSG(again == small, "a freed 3 MiB block was not reused for 3 MiB");
     memset(again, 0x22, 3 * MIB);
 
-    char *big = isosurf_alloc(&a, 64 * MIB); /* the 3 MiB one is in use */
+    char *big = isosurf__alloc(&a, 64 * MIB); /* the 3 MiB one is in use */
     CHECK(big != NULL);
     memset(big, 0x33, 64 * MIB);
-    isosurf_free(&a, again);
-    isosurf_free(&a, big);
+    isosurf__free(&a, again);
+    isosurf__free(&a, big);
 
-    char *mid = isosurf_alloc(&a, 40 * MIB); /* fits the 64 MiB one, not the 3 */
+    char *mid = isosurf__alloc(&a, 40 * MIB); /* fits the 64 MiB one, not the 3 */
     CHECK(mid != NULL);
     if (MAPS_LARGE)
         CHECK_MSG(mid == big, "40 MiB did not reuse the freed 64 MiB block");
     memset(mid, 0x44, 40 * MIB);
-    char *ten = isosurf_alloc(&a, 10 * MIB); /* the 3 is too small, the 64 in use */
+    char *ten = isosurf__alloc(&a, 10 * MIB); /* the 3 is too small, the 64 in use */
     CHECK(ten != NULL && ten != mid && ten != small);
     memset(ten, 0x55, 10 * MIB);
     CHECK(mid[0] == 0x44 && mid[40 * MIB - 1] == 0x44);
-    isosurf_free(&a, ten);
-    isosurf_free(&a, mid);
+    isosurf__free(&a, ten);
+    isosurf__free(&a, mid);
 
-    char *tiny = isosurf_alloc(&a, 2 * MIB + 1); /* far under the 64 MiB one */
+    char *tiny = isosurf__alloc(&a, 2 * MIB + 1); /* far under the 64 MiB one */
     CHECK(tiny != NULL && tiny != big);
     memset(tiny, 0x66, 2 * MIB + 1);
-    isosurf_free(&a, tiny);
+    isosurf__free(&a, tiny);
 }
 
 /* Runs first, while nothing is kept: twelve blocks freed one after another
@@ -73,23 +81,83 @@ static void test_many_kept(void)
     enum { BLOCKS = 12 };
     char *block[BLOCKS];
     for (int i = 0; i < BLOCKS; i++) {
-        block[i] = isosurf_alloc(&a, 3 * MIB);
+        block[i] = isosurf__alloc(&a, 3 * MIB);
         CHECK(block[i] != NULL);
         if (block[i])
             block[i][0] = 1; /* one page touched */
     }
     for (int i = 0; i < BLOCKS; i++)
-        isosurf_free(&a, block[i]);
+        isosurf__free(&a, block[i]);
     int reused = 0;
     for (int i = 0; i < BLOCKS; i++) {
-        block[i] = isosurf_alloc(&a, 3 * MIB);
+        block[i] = isosurf__alloc(&a, 3 * MIB);
         CHECK(block[i] != NULL);
         reused += block[i] && block[i][0] == 1;
     }
     if (MAPS_LARGE)
         CHECK_MSG(reused == BLOCKS, "%d of %d freed blocks were kept", reused, (int)BLOCKS);
     for (int i = 0; i < BLOCKS; i++)
-        isosurf_free(&a, block[i]);
+        isosurf__free(&a, block[i]);
+}
+
+/* 1 if the page holding p is mapped in this process (mincore fails with
+ * ENOMEM on an unmapped range). */
+static int is_mapped(const void *p)
+{
+#ifdef __linux__
+    unsigned char vec;
+    uintptr_t page = (uintptr_t)p & ~(uintptr_t)4095;
+    if (mincore((void *)page, 4096, &vec) == 0)
+        return 1;
+    return errno == ENOMEM ? 0 : -1;
+#else
+    (void)p;
+    return 1;
+#endif
+}
+
+static void test_switch(void)
+{
+    size_t previous = isosurf_set_mapping_cache(0); /* off: also empties the cache */
+    if (MAPS_LARGE)
+        CHECK_MSG(previous == (size_t)1 << 30, "the default limit is %zu, not 1 GiB", previous);
+    char *off = isosurf__alloc(&a, 3 * MIB);
+    CHECK(off != NULL);
+    memset(off, 0x77, 3 * MIB);
+    isosurf__free(&a, off);
+    if (MAPS_LARGE)
+        CHECK_MSG(is_mapped(off) == 0, "with the cache off a freed 3 MiB block stays mapped");
+
+    CHECK(isosurf_set_mapping_cache(previous) == 0); /* the limit was 0 */
+    char *on = isosurf__alloc(&a, 3 * MIB);
+    CHECK(on != NULL);
+    memset(on, 0x77, 3 * MIB);
+    isosurf__free(&a, on);
+    if (MAPS_LARGE)
+        CHECK_MSG(is_mapped(on) == 1, "with the cache on a freed 3 MiB block was unmapped");
+    char *again = isosurf__alloc(&a, 3 * MIB);
+    CHECK(again != NULL);
+    if (MAPS_LARGE)
+        CHECK_MSG(again == on && again[0] == 0x77, "the kept 3 MiB block was not reused");
+    isosurf__free(&a, again);
+    size_t released = isosurf_release_cached_memory();
+    if (MAPS_LARGE) {
+        CHECK_MSG(released >= 3 * MIB, "released %zu bytes, not the kept 3 MiB block", released);
+        CHECK_MSG(is_mapped(again) == 0, "a released block stays mapped");
+    }
+    CHECK(isosurf_release_cached_memory() == 0);
+
+    /* A lower limit unmaps the largest kept blocks first. */
+    char *small = isosurf__alloc(&a, 3 * MIB), *big = isosurf__alloc(&a, 10 * MIB);
+    CHECK(small != NULL && big != NULL);
+    small[0] = big[0] = 1;
+    isosurf__free(&a, small);
+    isosurf__free(&a, big);
+    CHECK(isosurf_set_mapping_cache(8 * MIB) == (MAPS_LARGE ? previous : 0));
+    if (MAPS_LARGE)
+        CHECK_MSG(is_mapped(big) == 0 && is_mapped(small) == 1,
+                  "an 8 MiB limit did not keep the 3 MiB block and unmap the 10 MiB one");
+    isosurf_set_mapping_cache(previous);
 }
 
 typedef struct worker_arg {
@@ -104,7 +172,7 @@ static void *worker(void *p)
     for (int it = 0; it < 60; it++) {
         x ^= x << 13, x ^= x >> 17, x ^= x << 5;
         size_t n = (2 + x % 24) * MIB + x % 4096;
-        unsigned char *b = isosurf_alloc(&a, n);
+        unsigned char *b = isosurf__alloc(&a, n);
         if (!b) {
             w->bad = 1;
             break;
@@ -114,7 +182,7 @@ static void *worker(void *p)
         for (volatile int spin = 0; spin < 1000; spin++)
             ;
         w->bad |= b[0] != tag || b[n / 2] != tag || b[n - 1] != tag;
-        isosurf_free(&a, b);
+        isosurf__free(&a, b);
     }
     return NULL;
 }
@@ -136,9 +204,10 @@ static void test_threads(void)
 
 int main(void)
 {
-    a = isosurf_allocator_resolve(NULL);
+    a = isosurf__allocator_resolve(NULL);
     test_many_kept();
     test_reuse();
     test_threads();
+    test_switch();
     return test_finish("test_alloc_cache");
 }

@@ -11,32 +11,17 @@
  */
 #include "extract_util.h"
 #include "qef.h"
-#include "test_alloc.h"
 
 static const double box_c[3] = {0.0123, -0.0217, 0.0311};
 static const double box_h[3] = {0.4571, 0.5523, 0.4933};
-
-typedef struct field_user {
-    isosurf_field_kind kind;
-} field_user;
-
-/* isosurf_field_eval as an extraction callback. */
-static double exact_field(void *user, const double p[3], double g[3])
-{
-    const field_user *u = user;
-    double f;
-    if (isosurf_field_eval(u->kind, 0, p, &f, g, NULL) != ISOSURF_OK)
-        return NAN;
-    return f;
-}
 
 /* dc options with (exact) or without the exact field. */
 static isosurf_extract_options dc_opts(field_user *u)
 {
     isosurf_extract_options o = {.method = ISOSURF_METHOD_DC};
     if (u) {
-        o.field = exact_field;
-        o.field_user = u;
+        o.dc.field = exact_field;
+        o.dc.field_user = u;
     }
     return o;
 }
@@ -319,7 +304,7 @@ static void check_nonmanifold_where_expected(void)
         isosurf_volume_data p = pad_field(&f, -10.0f);
         for (int clamp = 0; clamp < 2; clamp++) {
             isosurf_extract_options o = dc_opts(NULL);
-            o.dc_clamp = clamp;
+            o.dc.clamp = clamp;
             isosurf_mesh m;
             isosurf_mesh_report r = mesh_and_check(&p.view, 0.0, &o, &m);
             size_t amb = ambiguous_faces(&p.view, 0.0);
@@ -343,16 +328,7 @@ static void check_nonmanifold_where_expected(void)
 /* A random f32 volume with anisotropic spacing and an offset origin. */
 static isosurf_volume_data random_volume(uint64_t seed)
 {
-    isosurf_volume_data r;
-    isosurf_error err;
-    CHECK_OK(isosurf_volume_data_alloc(&r, ISOSURF_F32, 37, 29, 45, NULL, &err), &err);
-    float *d = r.data;
-    for (size_t q = 0; q < 37 * 29 * 45; q++)
-        d[q] = (float)(rng_next(&seed) % 2001) / 1000.0f - 1.0f;
-    r.view.spacing[0] = 0.5;
-    r.view.spacing[2] = 2.0;
-    r.view.origin[1] = -3.0;
-    return r;
+    return random_volume_f32(&seed);
 }
 
 /* The same bytes for 1 to 4 threads: sampled and exact Hermite data,
@@ -367,7 +343,7 @@ static void check_determinism(void)
     check_threads_identical(&g.view, 0.0, &o, 4, "dc exact gyroid 64");
     isosurf_volume thin = g.view;
     thin.dims[2] = 21;
-    o.dc_clamp = 1;
+    o.dc.clamp = 1;
     check_threads_identical(&thin, 0.0, &o, 4, "dc exact clamped gyroid 64x64x21");
     isosurf_volume_data_free(&g);
 
@@ -379,8 +355,8 @@ static void check_determinism(void)
     isosurf_volume_data r = random_volume(99);
     o = dc_opts(NULL);
     check_threads_identical(&r.view, 0.1, &o, 4, "dc random f32");
-    o.dc_clamp = 1;
-    o.dc_threshold = 0.01;
+    o.dc.clamp = 1;
+    o.dc.threshold = 0.01;
     check_threads_identical(&r.view, 0.1, &o, 4, "dc clamped random f32");
     isosurf_volume_data_free(&r);
 }
@@ -407,7 +383,7 @@ static size_t vertices_outside_cells(const isosurf_mesh *m, const isosurf_volume
     return out;
 }
 
-/* dc_clamp keeps every vertex in its cell; without it, random data puts some
+/* dc.clamp keeps every vertex in its cell; without it, random data puts some
  * QEF minimisers outside (so the option is doing something), and the
  * threshold matters: a smaller one keeps more directions, moving more out. */
 static void check_clamp_and_threshold(void)
@@ -418,16 +394,16 @@ static void check_clamp_and_threshold(void)
     mesh_and_check(&r.view, 0.1, &o, &m);
     size_t free_default = vertices_outside_cells(&m, &r.view, 0.1), vertices = m.vertex_count;
     isosurf_mesh_free(&m);
-    o.dc_threshold = 0.001;
+    o.dc.threshold = 0.001;
     mesh_and_check(&r.view, 0.1, &o, &m);
     size_t free_small = vertices_outside_cells(&m, &r.view, 0.1);
     isosurf_mesh_free(&m);
-    o.dc_clamp = 1;
+    o.dc.clamp = 1;
     mesh_and_check(&r.view, 0.1, &o, &m);
     size_t clamped = vertices_outside_cells(&m, &r.view, 0.1);
     CHECK(m.vertex_count == vertices);
     isosurf_mesh_free(&m);
-    o.dc_threshold = 1.0; /* only the largest direction: still in the cell when clamped */
+    o.dc.threshold = 1.0; /* only the largest direction: still in the cell when clamped */
     mesh_and_check(&r.view, 0.1, &o, &m);
     clamped += vertices_outside_cells(&m, &r.view, 0.1);
     isosurf_mesh_free(&m);
@@ -439,7 +415,7 @@ static void check_clamp_and_threshold(void)
     /* Sphere: clamped, still closed and manifold. */
     isosurf_volume_data f = make_field(ISOSURF_FIELD_SPHERE, 40, 0);
     o = dc_opts(NULL);
-    o.dc_clamp = 1;
+    o.dc.clamp = 1;
     isosurf_mesh_report rep = mesh_and_check(&f.view, 0.0, &o, &m);
     CHECK_CLOSED_MANIFOLD(rep, "dc clamped sphere");
     CHECK(vertices_outside_cells(&m, &f.view, 0.0) == 0);
@@ -457,7 +433,7 @@ static void check_qef(void)
             a[q] = (double)(rng_next(&s) % 2001) / 1000.0 - 1.0;
         if (t % 4 == 0)
             a[1] = a[2] = a[4] = 0; /* already diagonal */
-        qef_eigen_sym3(a, w, v);
+        isosurf__qef_eigen_sym3(a, w, v);
         const int idx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
         double worst = 0;
         for (int r = 0; r < 3; r++)
@@ -477,42 +453,42 @@ static void check_qef(void)
      * mass point. One: the mass point projected onto it. */
     const double corner[3] = {0.3, 0.7, 0.2};
     qef q;
-    qef_init(&q);
+    isosurf__qef_init(&q);
     const double nx[3] = {1, 0, 0}, ny[3] = {0, 1, 0}, nz[3] = {0, 0, 1};
     const double px[3] = {0.3, 0.1, 0.9}, py[3] = {0.9, 0.7, 0.5}, pz[3] = {0.5, 0.4, 0.2};
     double x[3];
-    qef_add(&q, px, nx);
-    CHECK(qef_solve(&q, 0.1, x) == 1);
+    isosurf__qef_add(&q, px, nx);
+    CHECK(isosurf__qef_solve(&q, 0.1, x) == 1);
     CHECK_NEAR(x[0], 0.3, 1e-15);
     CHECK_NEAR(x[1], 0.1, 1e-15);
-    qef_add(&q, py, ny);
-    CHECK(qef_solve(&q, 0.1, x) == 2);
+    isosurf__qef_add(&q, py, ny);
+    CHECK(isosurf__qef_solve(&q, 0.1, x) == 2);
     CHECK_NEAR(x[0], 0.3, 1e-15);
     CHECK_NEAR(x[1], 0.7, 1e-15);
     CHECK_NEAR(x[2], 0.7, 1e-15); /* the mass point's z */
-    qef_add(&q, pz, nz);
-    CHECK(qef_solve(&q, 0.1, x) == 3);
+    isosurf__qef_add(&q, pz, nz);
+    CHECK(isosurf__qef_solve(&q, 0.1, x) == 3);
     for (int a = 0; a < 3; a++)
         CHECK_NEAR(x[a], corner[a], 1e-14);
 
     /* Two nearly parallel planes: their singular values differ by more
      * than the threshold, so the weak direction is dropped and the vertex
      * stays near the mass point instead of flying to the far intersection. */
-    qef_init(&q);
+    isosurf__qef_init(&q);
     double n1[3] = {1, 0, 0}, n2[3] = {cos(0.01), sin(0.01), 0};
     const double p1[3] = {0.5, 0.5, 0.5}, p2[3] = {0.51, 0.5, 0.5};
-    qef_add(&q, p1, n1);
-    qef_add(&q, p2, n2);
-    CHECK(qef_solve(&q, 0.1, x) == 1);
+    isosurf__qef_add(&q, p1, n1);
+    isosurf__qef_add(&q, p2, n2);
+    CHECK(isosurf__qef_solve(&q, 0.1, x) == 1);
     CHECK_MSG(fabs(x[1] - 0.5) < 0.01, "near-parallel planes: y %g", x[1]);
-    CHECK(qef_solve(&q, 1e-4, x) == 2); /* kept: the exact intersection, y far off */
+    CHECK(isosurf__qef_solve(&q, 1e-4, x) == 2); /* kept: the exact intersection, y far off */
     CHECK_MSG(fabs(x[1] - 0.5) > 0.3, "near-parallel planes, tiny threshold: y %g", x[1]);
 
     /* No planes (no usable normal): the mass point. */
-    qef_init(&q);
-    qef_add(&q, p1, NULL);
-    qef_add(&q, p2, NULL);
-    CHECK(qef_solve(&q, 0.1, x) == 0);
+    isosurf__qef_init(&q);
+    isosurf__qef_add(&q, p1, NULL);
+    isosurf__qef_add(&q, p2, NULL);
+    CHECK(isosurf__qef_solve(&q, 0.1, x) == 0);
     CHECK_NEAR(x[0], 0.505, 1e-15);
 }
 
@@ -532,27 +508,10 @@ static void check_flags_translation_nan(void)
         CHECK(rb.closed && rb.oriented && ra.closed);
         CHECK_NEAR(rb.volume, -ra.volume, 1e-3 * ra.volume);
         isosurf_mesh_free(&b);
-        o.flags = ISOSURF_EXTRACT_NO_NORMALS;
-        mesh_and_check(&f.view, 0.0, &o, &b);
-        CHECK(b.normals == NULL && b.vertex_count == a.vertex_count);
-        CHECK(memcmp(a.positions, b.positions, 3 * sizeof(float) * a.vertex_count) == 0);
-        CHECK(memcmp(a.indices, b.indices, 3 * sizeof(uint32_t) * a.triangle_count) == 0);
-        isosurf_mesh_free(&b);
-        if (!exact) { /* the exact field is fixed in space: no translation */
-            isosurf_volume moved = f.view;
-            const double shift[3] = {100.5, -20.25, 3.0};
-            for (int d = 0; d < 3; d++)
-                moved.origin[d] += shift[d];
-            o.flags = 0;
-            mesh_and_check(&moved, 0.0, &o, &b);
-            CHECK(b.triangle_count == a.triangle_count &&
-                  memcmp(a.indices, b.indices, 3 * sizeof(uint32_t) * a.triangle_count) == 0);
-            double worst = 0;
-            for (size_t v = 0; v < 3 * a.vertex_count; v++)
-                worst = fmax(worst, fabs(b.positions[v] - (a.positions[v] + shift[v % 3])));
-            CHECK_MSG(worst < 2e-5, "translated vertices off by %g", worst);
-            isosurf_mesh_free(&b);
-        }
+        o.flags = 0;
+        check_no_normals_same(&f.view, 0.0, &o, &a);
+        if (!exact) /* the exact field is fixed in space: no translation */
+            check_translation_of(&f.view, 0.0, &o, &a);
         isosurf_mesh_free(&a);
     }
     isosurf_volume_data_free(&f);
@@ -563,9 +522,7 @@ static void check_flags_translation_nan(void)
     isosurf_mesh m;
     isosurf_mesh_report r = mesh_and_check(&mb.view, 0.5, &o, &m);
     CHECK(r.boundary_edges == 0 && r.oriented && m.triangle_count > 0);
-    size_t bad = 0;
-    for (size_t q = 0; q < 3 * m.vertex_count; q++)
-        bad += !isfinite(m.positions[q]) || !isfinite(m.normals[q]);
+    size_t bad = nonfinite_values(&m);
     CHECK_MSG(bad == 0, "%zu non-finite coordinates", bad);
     isosurf_mesh_free(&m);
     isosurf_volume_data_free(&mb);
@@ -589,40 +546,23 @@ static void check_errors(void)
     isosurf_error err;
     const double bad[] = {-0.1, 1.5, NAN, INFINITY};
     for (int b = 0; b < 4; b++) {
-        o.dc_threshold = bad[b];
+        o.dc.threshold = bad[b];
         CHECK(isosurf_extract(&f.view, 0.0, &o, &m, &err) == ISOSURF_ERR_INVALID_ARGUMENT);
         CHECK_MSG(strstr(err.message, "dc_threshold") && strstr(err.message, "[0, 1]"),
                   "message: %s", err.message);
         CHECK(m.positions == NULL);
     }
-    o.dc_threshold = 0;
+    o.dc.threshold = 0;
     mesh_and_check(&f.view, 0.0, &o, &ref);
-    o.field = nan_field;
+    o.dc.field = nan_field;
     mesh_and_check(&f.view, 0.0, &o, &m);
     CHECK(meshes_identical(&ref, &m));
     isosurf_mesh_free(&m);
     isosurf_mesh_free(&ref);
-    CHECK(strcmp(isosurf_method_name(ISOSURF_METHOD_DC), "dc") == 0);
-    isosurf_method parsed;
-    CHECK(isosurf_method_parse("dc", &parsed) && parsed == ISOSURF_METHOD_DC);
-
-    int succeeded = 0;
-    for (long budget = 0; budget < 200 && !succeeded; budget++) {
-        test_alloc c = {.budget = budget};
-        isosurf_allocator a = test_alloc_allocator(&c);
-        isosurf_extract_options oa = {.method = ISOSURF_METHOD_DC, .threads = 2, .allocator = &a};
-        isosurf_status st = isosurf_extract(&f.view, 0.0, &oa, &m, &err);
-        if (st == ISOSURF_OK) {
-            succeeded = 1;
-            CHECK(m.triangle_count > 0);
-            isosurf_mesh_free(&m);
-        } else {
-            CHECK_MSG(st == ISOSURF_ERR_NO_MEMORY, "budget %ld: %s", budget, err.message);
-            CHECK(m.positions == NULL);
-        }
-        CHECK_MSG(c.live == 0, "budget %ld: %ld allocations leaked", budget, c.live);
-    }
-    CHECK(succeeded);
+    check_method_name(ISOSURF_METHOD_DC, "dc");
+    check_extract_allocation_failures(&f.view, 0.0,
+                                      &(isosurf_extract_options){.method = ISOSURF_METHOD_DC},
+                                      "dc");
     isosurf_volume_data_free(&f);
 }
 

@@ -223,13 +223,13 @@ static void check_contract(void)
     CHECK(isosurf_extract_part(&v, 0.5, &o, &part, &m, &err) == ISOSURF_ERR_INVALID_ARGUMENT);
     o.flags = 0;
     o.method = ISOSURF_METHOD_DC;
-    o.dc_adaptive_tolerance = 1e-3;
+    o.dc.adaptive_tolerance = 1e-3;
     CHECK(isosurf_extract_part(&v, 0.5, &o, &part, &m, &err) == ISOSURF_ERR_UNSUPPORTED);
-    o.dc_adaptive_tolerance = 0;
+    o.dc.adaptive_tolerance = 0;
     o.method = ISOSURF_METHOD_SN;
-    o.relax_iterations = 2;
+    o.sn.relax_iterations = 2;
     CHECK(isosurf_extract_part(&v, 0.5, &o, &part, &m, &err) == ISOSURF_ERR_UNSUPPORTED);
-    o.relax_iterations = 0;
+    o.sn.relax_iterations = 0;
     o.method = ISOSURF_METHOD_MC;
     /* an index past 2^32 - 1 (the sphere crosses layers 4..12) */
     double level = isosurf_field_get_info(ISOSURF_FIELD_SPHERE)->level;

@@ -15,21 +15,8 @@
 
 static char *read_text(const char *path)
 {
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    if (s && fread(s, 1, (size_t)n, fp) != (size_t)n) {
-        free(s);
-        s = NULL;
-    }
-    if (s)
-        s[n] = '\0';
-    fclose(fp);
-    return s;
+    size_t n;
+    return (char *)test_read_file(path, &n);
 }
 
 static int b64_value(char c)
@@ -94,13 +81,13 @@ static void test_base64_padding(void)
         const char *path = test_path("b64.txt");
         isosurf_atomic_file f;
         isosurf_error err;
-        CHECK_OK(isosurf_atomic_open(&f, path, 0, &err), &err);
-        CHECK_OK(isosurf_base64_write_words(&f, words, n, &err), &err);
-        CHECK_OK(isosurf_atomic_commit(&f, &err), &err);
+        CHECK_OK(isosurf__atomic_open(&f, path, 0, &err), &err);
+        CHECK_OK(isosurf__base64_write_words(&f, words, n, &err), &err);
+        CHECK_OK(isosurf__atomic_commit(&f, &err), &err);
         char *text = read_text(path);
         CHECK_MSG(text && strcmp(text, want[n]) == 0, "%zu words: '%s', want '%s'", n,
                   text ? text : "(none)", want[n]);
-        CHECK(isosurf_base64_length(n) == strlen(want[n]));
+        CHECK(isosurf__base64_length(n) == strlen(want[n]));
         free(text);
     }
 }

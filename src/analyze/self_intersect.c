@@ -17,6 +17,7 @@
  * 4 bytes a (triangle, cell) entry.
  */
 #include "common.h"
+#include "index_check.h"
 #include "tri_tri.h"
 
 #include <math.h>
@@ -130,22 +131,31 @@ static size_t cell_index(const si_grid *gr, size_t i, size_t j, size_t k)
 
 /* Counting sort of (triangle, cell) entries; entries counted in 64 bits and
  * rejected past 2^32 - 1. */
+/* The cells r[0..2] to r[3..5] (inclusive) that triangle box b covers;
+ * 0 for an empty box (a degenerate triangle, or one with a non-finite
+ * corner, which takes part in no test). */
+static int box_cells(const si_grid *gr, const float *b, size_t r[6])
+{
+    if (box_empty(b))
+        return 0;
+    for (int a = 0; a < 3; a++) {
+        r[a] = cell_coord(gr, a, b[a]);
+        r[3 + a] = cell_coord(gr, a, b[3 + a]);
+    }
+    return 1;
+}
+
 static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_grid *gr,
                                 const isosurf_allocator *al, isosurf_error *err)
 {
     size_t cells = gr->g[0] * gr->g[1] * gr->g[2], m = mesh->triangle_count;
-    uint64_t *count = isosurf_calloc(al, cells + 1, sizeof *count);
+    uint64_t *count = isosurf__calloc(al, cells + 1, sizeof *count);
     ISOSURF_RETURN_IF(!count, err, ISOSURF_ERR_NO_MEMORY,
                       "self-intersections: cannot allocate a grid of %zu cells", cells);
     size_t r[6];
     for (size_t t = 0; t < m; t++) {
-        const float *b = box + 6 * t;
-        if (box_empty(b))
+        if (!box_cells(gr, box + 6 * t, r))
             continue;
-        for (int a = 0; a < 3; a++) {
-            r[a] = cell_coord(gr, a, b[a]);
-            r[3 + a] = cell_coord(gr, a, b[3 + a]);
-        }
         for (size_t k = r[2]; k <= r[5]; k++)
             for (size_t j = r[1]; j <= r[4]; j++)
                 for (size_t i = r[0]; i <= r[3]; i++)
@@ -154,35 +164,30 @@ static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_g
     for (size_t c = 0; c < cells; c++)
         count[c + 1] += count[c];
     if (count[cells] > UINT32_MAX) {
-        isosurf_free(al, count);
-        return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+        isosurf__free(al, count);
+        return isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                             "self-intersections: %llu grid entries exceed 2^32-1",
                             (unsigned long long)count[cells]);
     }
-    gr->offsets = isosurf_alloc(al, (cells + 1) * sizeof *gr->offsets);
-    gr->items = isosurf_alloc(al, (count[cells] ? count[cells] : 1) * sizeof *gr->items);
+    gr->offsets = isosurf__alloc(al, (cells + 1) * sizeof *gr->offsets);
+    gr->items = isosurf__alloc(al, (count[cells] ? count[cells] : 1) * sizeof *gr->items);
     if (!gr->offsets || !gr->items) {
-        isosurf_free(al, count);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+        isosurf__free(al, count);
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                             "self-intersections: cannot allocate %llu grid entries",
                             (unsigned long long)count[cells]);
     }
     for (size_t c = 0; c <= cells; c++)
         gr->offsets[c] = (uint32_t)count[c];
     for (size_t t = 0; t < m; t++) {
-        const float *b = box + 6 * t;
-        if (box_empty(b))
+        if (!box_cells(gr, box + 6 * t, r))
             continue;
-        for (int a = 0; a < 3; a++) {
-            r[a] = cell_coord(gr, a, b[a]);
-            r[3 + a] = cell_coord(gr, a, b[3 + a]);
-        }
         for (size_t k = r[2]; k <= r[5]; k++)
             for (size_t j = r[1]; j <= r[4]; j++)
                 for (size_t i = r[0]; i <= r[3]; i++)
                     gr->items[count[cell_index(gr, i, j, k)]++] = (uint32_t)t;
     }
-    isosurf_free(al, count);
+    isosurf__free(al, count);
     return ISOSURF_OK;
 }
 
@@ -249,7 +254,7 @@ static size_t test_cell(const isosurf_mesh *mesh, const float *box, const si_gri
             double p[3][3], q[3][3];
             load_triangle(mesh, a, p);
             load_triangle(mesh, b, q);
-            if (isosurf_tri_tri_intersect(p, q)) {
+            if (isosurf__tri_tri_intersect(p, q)) {
                 hits++;
                 keep_example(ex, nex, (uint64_t)a << 32 | b);
             }
@@ -290,11 +295,7 @@ static isosurf_status validate(const isosurf_mesh *mesh, isosurf_error *err)
     ISOSURF_RETURN_IF(mesh->triangle_count > SI_MAX_TRIANGLES, err, ISOSURF_ERR_TOO_LARGE,
                       "mesh: %zu triangles exceed the limit of %zu", mesh->triangle_count,
                       SI_MAX_TRIANGLES);
-    for (size_t h = 0; h < 3 * mesh->triangle_count; h++)
-        ISOSURF_RETURN_IF(mesh->indices[h] >= mesh->vertex_count, err, ISOSURF_ERR_FORMAT,
-                          "mesh: triangle %zu has index %u but there are %zu vertices", h / 3,
-                          (unsigned)mesh->indices[h], mesh->vertex_count);
-    return ISOSURF_OK;
+    return isosurf__check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
 }
 
 isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int threads,
@@ -307,16 +308,16 @@ isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int thr
     isosurf_status st = validate(mesh, err);
     if (st != ISOSURF_OK || mesh->triangle_count < 2)
         return st;
-    isosurf_allocator al = isosurf_allocator_resolve(allocator);
+    isosurf_allocator al = isosurf__allocator_resolve(allocator);
     int nthreads = isosurf_thread_count(threads);
     size_t m = mesh->triangle_count, live;
     si_grid gr;
     memset(&gr, 0, sizeof gr);
-    float *box = isosurf_alloc(&al, 6 * m * sizeof *box);
-    uint64_t *ex = isosurf_alloc(&al, (size_t)nthreads * K * sizeof *ex);
-    size_t *nex = isosurf_calloc(&al, (size_t)nthreads, sizeof *nex);
+    float *box = isosurf__alloc(&al, 6 * m * sizeof *box);
+    uint64_t *ex = isosurf__alloc(&al, (size_t)nthreads * K * sizeof *ex);
+    size_t *nex = isosurf__calloc(&al, (size_t)nthreads, sizeof *nex);
     if (!box || !ex || !nex) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                           "self-intersections: cannot allocate boxes for %zu triangles", m);
         goto done;
     }
@@ -340,10 +341,10 @@ isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int thr
         report->examples[i][1] = (uint32_t)best[i];
     }
 done:
-    isosurf_free(&al, box);
-    isosurf_free(&al, ex);
-    isosurf_free(&al, nex);
-    isosurf_free(&al, gr.offsets);
-    isosurf_free(&al, gr.items);
+    isosurf__free(&al, box);
+    isosurf__free(&al, ex);
+    isosurf__free(&al, nex);
+    isosurf__free(&al, gr.offsets);
+    isosurf__free(&al, gr.items);
     return st;
 }

@@ -7,7 +7,7 @@
  * outward normal there. Crossings come from linear interpolation of the
  * samples (kept ISOSURF_EDGE_MARGIN off the samples, as in mc), normals from
  * the central-difference gradients at the edge's two samples, interpolated
- * at the crossing. With options->field (an exact field), each crossing is
+ * at the crossing. With options->dc.field (an exact field), each crossing is
  * refined by Illinois regula falsi on the field's values between the edge's
  * ends and the normal is the field's gradient there: the exact Hermite data
  * the paper assumes. (A sampled field's linear crossings are exact only where
@@ -17,17 +17,17 @@
  * disagrees with its samples), the edge keeps the sampled data.
  *
  * The vertex of a cell minimises the QEF of its Hermite data about the mass
- * point of its crossings, with singular values below options->dc_threshold
+ * point of its crossings, with singular values below options->dc.threshold
  * (default 0.1) of the largest dropped (qef.c): on a flat patch the vertex is
  * the mass point projected onto the plane, on a crease it is on the crease
  * line, at a corner on the corner. Computed in world units relative to the
  * cell's first corner, so the result does not depend on the grid's origin.
- * options->dc_clamp clamps it into its cell (shrunk by ISOSURF_EDGE_MARGIN of
+ * options->dc.clamp clamps it into its cell (shrunk by ISOSURF_EDGE_MARGIN of
  * the spacing on each side, as surface nets' relaxation), one axis at a time.
  * Its normal is the normalised mean of the cell's Hermite normals.
  *
  * Deviations from the paper: a uniform grid, as surface nets, unless
- * options->dc_adaptive_tolerance asks for the octree (dc_octree.c);
+ * options->dc.adaptive_tolerance asks for the octree (dc_octree.c);
  * the QEF is solved from A^T A (qef.c), not by a QR of the rows; clamping is
  * per axis, not a constrained minimisation. A cell whose surface has several
  * pieces gets one vertex (as in surface nets), so such meshes can have
@@ -273,7 +273,7 @@ static void dc_cell_qef(const dual_ctx *c, size_t i, size_t j, size_t k, unsigne
     const size_t at[3] = {i, j, k};
     double r[8];
     qef q;
-    qef_init(&q);
+    isosurf__qef_init(&q);
     nsum[0] = nsum[1] = nsum[2] = 0;
     corner_gradients cg;
     cg.done = 0;
@@ -288,35 +288,23 @@ static void dc_cell_qef(const dual_ctx *c, size_t i, size_t j, size_t k, unsigne
             int edge = 4 * a + ((q0 >> lo_axis) & 1) + 2 * ((q0 >> hi_axis) & 1);
             if (!((edges >> edge) & 1))
                 continue;
-            double t = r[q0] / (r[q0] - r[q1]), n[3];
-            if (!(t >= ISOSURF_EDGE_MARGIN)) /* NaN: the midpoint, as in mc */
-                t = t == t ? ISOSURF_EDGE_MARGIN : 0.5;
-            if (t > 1.0 - ISOSURF_EDGE_MARGIN)
-                t = 1.0 - ISOSURF_EDGE_MARGIN;
+            double t = grid_edge_clamp(r[q0] / (r[q0] - r[q1])), n[3];
             int have = 0;
             if (d->field) {
                 double w[3];
                 for (int b = 0; b < 3; b++)
                     w[b] = c->mc.origin[b] + (double)(at[b] + (size_t)((q0 >> b) & 1)) * s[b];
                 have = exact_crossing(d, w, a, s[a], &t, n);
-                if (have) {
-                    if (t < ISOSURF_EDGE_MARGIN)
-                        t = ISOSURF_EDGE_MARGIN;
-                    if (t > 1.0 - ISOSURF_EDGE_MARGIN)
-                        t = 1.0 - ISOSURF_EDGE_MARGIN;
-                }
             }
-            if (!have) {
+            if (!have)
                 have = sampled_crossing(c, &cg, at, q0, a, &t, n);
-                if (t < ISOSURF_EDGE_MARGIN)
-                    t = ISOSURF_EDGE_MARGIN;
-                if (t > 1.0 - ISOSURF_EDGE_MARGIN)
-                    t = 1.0 - ISOSURF_EDGE_MARGIN;
-            }
+            /* a refined crossing is finite: the clamp keeps it off the
+             * samples again */
+            t = grid_edge_clamp(t);
             double x[3];
             for (int b = 0; b < 3; b++)
                 x[b] = (b == a ? t : (double)((q0 >> b) & 1)) * s[b];
-            qef_add(&q, x, have ? n : NULL);
+            isosurf__qef_add(&q, x, have ? n : NULL);
             if (have)
                 for (int b = 0; b < 3; b++)
                     nsum[b] += n[b];
@@ -334,7 +322,7 @@ static void dc_place(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned c
     qef q;
     dc_cell_qef(c, i, j, k, code, edges, &q, nsum);
     double y[3];
-    qef_solve(&q, d->threshold, y);
+    isosurf__qef_solve(&q, d->threshold, y);
     if (!(isfinite(y[0]) && isfinite(y[1]) && isfinite(y[2])))
         for (int b = 0; b < 3; b++) /* cannot happen with finite data; be safe */
             y[b] = q.mass[b] / (double)q.points;
@@ -361,7 +349,7 @@ static void dc_place(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned c
 
 /*
  * Manifold dual contouring's pieces per cell. Start from the polygons of the
- * mc table (mc_case_cycles): face-consistent, closed and manifold; the dual
+ * mc table (isosurf__mc_case_cycles): face-consistent, closed and manifold; the dual
  * mesh has a vertex per polygon and, per crossing, a polygon of the pieces
  * around its grid edge. That dual is manifold exactly when any two polygons
  * meet in nothing, one crossing or one segment (each vertex's link is then a
@@ -476,7 +464,7 @@ static void mdc_components(dual_components *parts)
     memset(parts, 0, sizeof *parts);
     for (unsigned code = 0; code < 256; code++) {
         mc_cycles cy;
-        mc_case_cycles(code, &cy);
+        isosurf__mc_case_cycles(code, &cy);
         int pieces = 0;
         for (int q = 0; q < cy.count; q++) {
             const uint8_t *e = cy.edges[q];
@@ -509,22 +497,23 @@ static void mdc_components(dual_components *parts)
 }
 
 static isosurf_status extract_dual_contouring(const isosurf_volume *v, double level,
-                                              const isosurf_extract_options *o, int manifold,
+                                              const extract_call *call, int manifold,
                                               isosurf_mesh *out, isosurf_error *err)
 {
-    ISOSURF_RETURN_IF(!(o->dc_threshold >= 0 && o->dc_threshold <= 1), err,
+    const isosurf_extract_options *o = &call->options;
+    ISOSURF_RETURN_IF(!(o->dc.threshold >= 0 && o->dc.threshold <= 1), err,
                       ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: dc_threshold = %g must be in [0, 1] (0: the default %g)",
-                      o->dc_threshold, DC_DEFAULT_THRESHOLD);
-    isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
-    dual_ctx *c = isosurf_calloc(&alloc, 1, sizeof *c);
+                      o->dc.threshold, DC_DEFAULT_THRESHOLD);
+    isosurf_allocator alloc = isosurf__allocator_resolve(o->allocator);
+    dual_ctx *c = isosurf__calloc(&alloc, 1, sizeof *c);
     ISOSURF_RETURN_IF(!c, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
     dual_components *parts = NULL;
     if (manifold) {
-        parts = isosurf_calloc(&alloc, 1, sizeof *parts);
+        parts = isosurf__calloc(&alloc, 1, sizeof *parts);
         if (!parts) {
-            isosurf_free(&alloc, c);
-            return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
+            isosurf__free(&alloc, c);
+            return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         }
         mdc_components(parts);
         c->components = parts;
@@ -534,37 +523,35 @@ static isosurf_status extract_dual_contouring(const isosurf_volume *v, double le
         .scale = v->value_scale == 0 ? 1.0 : v->value_scale,
         .offset = v->value_offset,
         .sample_sign = (o->flags & ISOSURF_EXTRACT_INVERT) ? -1.0 : 1.0,
-        .threshold = o->dc_threshold > 0 ? o->dc_threshold : DC_DEFAULT_THRESHOLD,
-        .clamp = o->dc_clamp != 0,
-        .field = o->field,
-        .field_user = o->field_user,
+        .threshold = o->dc.threshold > 0 ? o->dc.threshold : DC_DEFAULT_THRESHOLD,
+        .clamp = o->dc.clamp != 0,
+        .field = o->dc.field,
+        .field_user = o->dc.field_user,
         .level = level,
         .field_sign = (o->flags & ISOSURF_EXTRACT_INVERT) ? -1.0 : 1.0,
     };
     c->place = dc_place;
     c->method = &d;
     isosurf_status st;
-    if (!manifold && o->dc_adaptive_tolerance != 0) { /* the adaptive octree (dc_octree.h) */
-        dc_octree_params p = {o->dc_adaptive_tolerance, d.threshold, d.clamp, dc_cell_qef};
-        st = dc_octree_run(c, &p, v, level, o, out, err);
+    if (!manifold && o->dc.adaptive_tolerance != 0) { /* the adaptive octree (dc_octree.h) */
+        dc_octree_params p = {o->dc.adaptive_tolerance, d.threshold, d.clamp, dc_cell_qef};
+        st = isosurf__dc_octree_run(c, &p, v, level, call, out, err);
     } else {
-        st = dual_grid_run(c, v, level, o, out, err);
+        st = isosurf__dual_grid_run(c, v, level, call, out, err);
     }
-    isosurf_free(&alloc, parts);
-    isosurf_free(&alloc, c);
+    isosurf__free(&alloc, parts);
+    isosurf__free(&alloc, c);
     return st;
 }
 
-isosurf_status isosurf_extract_dc(const isosurf_volume *v, double level,
-                                  const isosurf_extract_options *o, isosurf_mesh *out,
-                                  isosurf_error *err)
+isosurf_status isosurf__extract_dc(const isosurf_volume *v, double level, const extract_call *call,
+                                  isosurf_mesh *out, isosurf_error *err)
 {
-    return extract_dual_contouring(v, level, o, 0, out, err);
+    return extract_dual_contouring(v, level, call, 0, out, err);
 }
 
-isosurf_status isosurf_extract_mdc(const isosurf_volume *v, double level,
-                                   const isosurf_extract_options *o, isosurf_mesh *out,
-                                   isosurf_error *err)
+isosurf_status isosurf__extract_mdc(const isosurf_volume *v, double level,
+                                   const extract_call *call, isosurf_mesh *out, isosurf_error *err)
 {
-    return extract_dual_contouring(v, level, o, 1, out, err);
+    return extract_dual_contouring(v, level, call, 1, out, err);
 }

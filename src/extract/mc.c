@@ -44,92 +44,13 @@
  * Edges' trimmed rows, it pays where the surface is small.
  */
 #include "bit_rows.h"
-#include "mc.h"
-#include "mc_cells.h"
 #include "cap.h"
+#include "mc33_cells.h"
+#include "mc_cells.h"
+#include "mc_edges.h"
 #include "methods.h"
 
-#include <math.h>
-#include <stdatomic.h>
 #include <string.h>
-
-/*
- * mc33's slow cells repeat a few hundred configurations: the plan is a
- * function of the case code and the value-dependent decisions
- * (mc33_decisions), except for the geometry of interior vertices and of
- * tunnel bands. A small two-way cache per thread keeps the topology of each
- * configuration seen, and its triangles when the plan has neither, so that
- * a repeat costs the decisions only (direct-mapped, the same 2048 entries
- * worked out ch2's topologies 2120 times, two ways 1262 times, a table of
- * 16384 slots 1166 times). Reuse is exact: the same input
- * gives the same plan, so the output does not depend on what was cached.
- */
-#define PLAN_MEMO_BITS 10 /* sets of two entries */
-#define PLAN_MEMO_SIZE (2u << PLAN_MEMO_BITS)
-
-typedef struct plan_memo_entry {
-    mc33_topology topo;
-    uint8_t reusable; /* triangles hold for every cell with this key */
-    uint8_t triangle_count;
-    uint8_t triangles[MC33_MAX_TRIANGLES][3];
-} plan_memo_entry;
-
-typedef struct plan_memo {
-    uint32_t key[PLAN_MEMO_SIZE]; /* 1 + code + 256 * decisions; 0: empty */
-    uint8_t recent[PLAN_MEMO_SIZE / 2]; /* per set: the way used last */
-    /* 1 + the number of cycles of each code with each set of face joins
-     * (those of its ambiguous faces, below 64); 0: not traced yet */
-    uint8_t cycles[256][64];
-    plan_memo_entry entry[PLAN_MEMO_SIZE];
-} plan_memo;
-
-/*
- * Pass 1 works out each slow cell's plan to count its triangles, and pass 2
- * needs the same plans again. A layer's plans are kept, in the order of its
- * cells, as records (plan_record_put) in one block of at most `cap` bytes, a
- * few bytes a plane sample, so the working memory stays O(nx * ny); a layer
- * whose records do not fit is worked out again in pass 2. Which layers are
- * kept can depend on the threads' timing, but not the output: a kept plan is
- * the one pass 2 would compute.
- */
-typedef struct slow_cache {
-    uint8_t *block;     /* NULL: nothing kept (mc, or the estimate) */
-    size_t cap;
-    atomic_size_t used; /* bytes of the block handed out */
-    size_t *at;         /* per layer: offset + 1 of its records, 0 if not kept */
-} slow_cache;
-
-/* The block, and each thread's records of one layer, in bytes a plane
- * sample. Measured: a ch2 layer needs at most 0.1 (170-180 KB for the whole
- * MRI, 0.025 a layer on average), noise in every cell about 9. */
-#define SLOW_CACHE_PER_SAMPLE 8
-#define SLOW_LAYER_PER_SAMPLE 2
-
-/* A plan's record: the triangle and interior vertex counts (a byte each),
- * the triangles' corner refs, the interior vertices' doubles. */
-static size_t plan_record_size(const mc33_plan *p)
-{
-    return 2 + 3 * (size_t)p->triangle_count + 3 * sizeof(double) * (size_t)p->interior_count;
-}
-
-static void plan_record_put(const mc33_plan *p, uint8_t *r)
-{
-    r[0] = (uint8_t)p->triangle_count;
-    r[1] = (uint8_t)p->interior_count;
-    memcpy(r + 2, p->triangles, 3 * (size_t)p->triangle_count);
-    memcpy(r + 2 + 3 * (size_t)p->triangle_count, p->interior,
-           3 * sizeof(double) * (size_t)p->interior_count);
-}
-
-/* Crossed edges along one axis waiting for their vertices, handed to the
- * kernel a batch at a time (a batch spans rows, so the kernel's vector
- * loops run long). The list numbers its edges: they take consecutive ids
- * from `next`, so a batch's vertices are one run of slots. */
-typedef struct edge_list {
-    uint32_t i[MC_EDGE_BATCH], j[MC_EDGE_BATCH];
-    size_t n;
-    size_t next; /* id of the next edge pushed */
-} edge_list;
 
 /* mc and mc33's context: the kernels' (first, so that the kernels and the
  * cap take it as an mc_ctx) and the cell loop's tables. */
@@ -142,9 +63,18 @@ typedef struct cube_ctx {
     mc33_case cases[256]; /* mc33: what each code's decisions need (mc33.h) */
 } cube_ctx;
 
-/* Rows [lo, hi) (empty: lo == hi). */
+/* What the cell loops below are specialised for: each is inlined
+ * once per combination, with the flags a constant there, so the tests fold
+ * away. */
+enum loop_flags {
+    LOOP_TOPOLOGICAL = 1u, /* mc33: slow cells get their plans (mc33_cells.h) */
+    LOOP_PAIR_ROWS = 2u,   /* case codes from the pair rows (bit_rows.h) */
+    LOOP_AVX512 = 4u,      /* table cells by emit_avx512.c (with pair rows only) */
+};
+
+/* Rows [first, end) (empty: first == end). */
 typedef struct row_range {
-    size_t lo, hi;
+    size_t first, end;
 } row_range;
 
 typedef struct mc_scratch {
@@ -161,9 +91,7 @@ typedef struct mc_scratch {
     uint32_t *ids;     /* vertex ids, MC_ID_STRIDE per plane sample (mc_cells.h) */
     plan_memo *memo;   /* mc33 only */
     /* mc33, pass 1: the records of the layer being counted (slow_cache) */
-    uint8_t *rec;      /* allocated at the first slow cell */
-    size_t rec_len;
-    int rec_ok;        /* every record of the layer is in rec */
+    layer_records records;
     const isosurf_allocator *alloc;
 } mc_scratch;
 
@@ -172,19 +100,19 @@ static void mc_scratch_free(void *vctx, void *vs, const isosurf_allocator *a)
     (void)vctx;
     mc_scratch *s = vs;
     for (int p = 0; p < 2; p++) {
-        isosurf_free(a, s->bits[p]);
-        isosurf_free(a, s->pairs[p]);
+        isosurf__free(a, s->bits[p]);
+        isosurf__free(a, s->pairs[p]);
     }
-    isosurf_free(a, s->active);
-    isosurf_free(a, s->slow);
+    isosurf__free(a, s->active);
+    isosurf__free(a, s->slow);
     for (int p = 0; p < 2; p++)
-        isosurf_free(a, s->own_kind[p]);
-    isosurf_free(a, s->live);
-    isosurf_free(a, s->ids);
-    isosurf_free(a, s->bytes);
-    isosurf_free(a, s->memo);
-    isosurf_free(a, s->rec);
-    isosurf_free(a, s);
+        isosurf__free(a, s->own_kind[p]);
+    isosurf__free(a, s->live);
+    isosurf__free(a, s->ids);
+    isosurf__free(a, s->bytes);
+    isosurf__free(a, s->memo);
+    isosurf__free(a, s->records.bytes);
+    isosurf__free(a, s);
 }
 
 static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
@@ -193,31 +121,27 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
     const mc_ctx *c = &x->mc;
     size_t plane = c->nx * c->ny, words = bit_row_words(c->nx) * c->ny;
     size_t pair_words = bit_pair_words(c->nx) * c->ny;
-    mc_scratch *s = isosurf_calloc(a, 1, sizeof *s);
+    mc_scratch *s = isosurf__calloc(a, 1, sizeof *s);
     if (!s)
         return NULL;
     s->alloc = a;
-    int ok = (s->bytes = isosurf_alloc(a, c->nx + 8)) != NULL;
+    int ok = (s->bytes = isosurf__alloc(a, c->nx + 8)) != NULL;
     for (int p = 0; p < 2; p++) {
         /* one word past the plane, 0, read by layer_active */
-        ok &= (s->bits[p] = isosurf_alloc(a, (words + 1) * sizeof(uint64_t))) != NULL;
+        ok &= (s->bits[p] = isosurf__alloc(a, (words + 1) * sizeof(uint64_t))) != NULL;
         if (s->bits[p])
             s->bits[p][words] = 0;
         if (x->pair_rows)
-            ok &= (s->pairs[p] = isosurf_alloc(a, pair_words * sizeof(uint64_t))) != NULL;
-        ok &= (s->own_kind[p] = isosurf_alloc(a, c->ny)) != NULL;
+            ok &= (s->pairs[p] = isosurf__alloc(a, pair_words * sizeof(uint64_t))) != NULL;
+        ok &= (s->own_kind[p] = isosurf__alloc(a, c->ny)) != NULL;
     }
-    ok &= (s->live = isosurf_alloc(a, c->ny)) != NULL;
+    ok &= (s->live = isosurf__alloc(a, c->ny)) != NULL;
     /* emit_avx512.c loads 16 ids from a cell's sample in row j + 1 */
-    ok &= (s->ids = isosurf_alloc(a, (MC_ID_STRIDE * plane + 16) * sizeof(uint32_t))) != NULL;
-    ok &= (s->active = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
-    ok &= (s->slow = isosurf_alloc(a, words * sizeof(uint64_t))) != NULL;
-    if (c->topological && (s->memo = isosurf_alloc(a, sizeof *s->memo)) != NULL) {
-        memset(s->memo->key, 0, sizeof s->memo->key); /* the entries stay untouched */
-        memset(s->memo->recent, 0, sizeof s->memo->recent);
-        memset(s->memo->cycles, 0, sizeof s->memo->cycles);
-    }
-    ok &= !c->topological || s->memo != NULL;
+    ok &= (s->ids = isosurf__alloc(a, (MC_ID_STRIDE * plane + 16) * sizeof(uint32_t))) != NULL;
+    ok &= (s->active = isosurf__alloc(a, words * sizeof(uint64_t))) != NULL;
+    ok &= (s->slow = isosurf__alloc(a, words * sizeof(uint64_t))) != NULL;
+    if (c->topological)
+        ok &= (s->memo = isosurf__mc33_memo_new(a)) != NULL;
     if (!ok) { /* the struct was zeroed, so freeing the NULLs is fine */
         mc_scratch_free(vctx, s, a);
         return NULL;
@@ -275,13 +199,6 @@ static void mask_counted_plane(const mc_ctx *c, mc_scratch *s, size_t k, int own
     s->kind[b] = kind;
 }
 
-/* A row pair of the same ROW_OUTSIDE or ROW_INSIDE: no edge between them is
- * crossed. */
-static inline int rows_same_side(unsigned a, unsigned b)
-{
-    return a == b && a != ROW_MIXED;
-}
-
 /* live[j] = 0 where the cells between rows j and j + 1 of planes with row
  * kinds k0 and k1 all lie on one side (all four rows on the same side);
  * returns the cell rows from the first live one to the last. */
@@ -292,8 +209,8 @@ static row_range layer_live(const mc_ctx *c, const uint8_t *k0, const uint8_t *k
         live[j] = !(rows_same_side(k0[j], k0[j + 1]) && rows_same_side(k0[j], k1[j]) &&
                     rows_same_side(k1[j], k1[j + 1]));
         if (live[j]) {
-            span.lo = span.hi ? span.lo : j;
-            span.hi = j + 1;
+            span.first = span.end ? span.first : j;
+            span.end = j + 1;
         }
     }
     return span;
@@ -380,130 +297,6 @@ static inline bit_cell_rows cell_rows_at(const uint64_t *m0, const uint64_t *m1,
     return q;
 }
 
-/* mc33's slow path: the cell's corner values, the topology of their
- * trilinear interpolant, and the triangles (mc33_topology.c, mc33_plan.c),
- * through the plan cache. Runs identically in both passes, so the counts of
- * pass 1 hold in pass 2. */
-static void topological_cell(const mc_ctx *c, const mc33_case *cases, plan_memo *memo, size_t i,
-                             size_t j, size_t k, unsigned code, mc33_plan *plan)
-{
-    double r[8], pos[12][3];
-    c->kernel->cell_values(c, i, j, k, r);
-    /* The slice deciders only where the face joins leave two cycles or
-     * more (the topology does not look at them otherwise). */
-    double rs[8];
-    unsigned joins = mc33_joins_for(&cases[code], r, c->ties_inside, rs);
-    uint8_t *cycles = &memo->cycles[code][joins];
-    if (!*cycles) {
-        mc_cycles traced;
-        mc_trace_cycles(code, joins, &traced);
-        *cycles = (uint8_t)(1 + traced.count);
-    }
-    unsigned decisions =
-        joins | (*cycles > 2 ? mc33_links_for(&cases[code], rs, joins, c->ties_inside) : 0);
-    uint32_t key = 1u + code + 256u * decisions;
-    uint32_t set = (key * 2654435761u) >> (32 - PLAN_MEMO_BITS);
-    uint32_t way = memo->key[2 * set + 1] == key ? 1 : memo->key[2 * set] == key ? 0
-                                                                                : !memo->recent[set];
-    uint32_t slot = 2 * set + way;
-    memo->recent[set] = (uint8_t)way;
-    plan_memo_entry *e = &memo->entry[slot];
-    int hit = memo->key[slot] == key;
-    if (hit && e->reusable) {
-        plan->triangle_count = e->triangle_count;
-        plan->interior_count = 0;
-        memcpy(plan->triangles, e->triangles, 3 * (size_t)e->triangle_count);
-        return;
-    }
-    if (!hit) {
-        mc33_topology_from_decisions(code, decisions, &e->topo);
-        memo->key[slot] = key;
-        e->reusable = 0;
-    }
-    for (int q = 0; q < 12; q++) {
-        int c0, c1;
-        mc_edge_corners(q, &c0, &c1);
-        double t = r[c0] / (r[c0] - r[c1]);
-        if (!(t >= ISOSURF_EDGE_MARGIN))
-            t = t == t ? ISOSURF_EDGE_MARGIN : 0.5;
-        if (t > 1.0 - ISOSURF_EDGE_MARGIN)
-            t = 1.0 - ISOSURF_EDGE_MARGIN;
-        for (int a = 0; a < 3; a++)
-            pos[q][a] = (double)((c0 >> a) & 1);
-        pos[q][q >> 2] = t;
-    }
-    mc33_plan_build(&e->topo, r, pos, c->spacing, plan);
-    if (!hit && plan->interior_count == 0 && e->topo.piece_count == e->topo.cycles.count) {
-        /* disks only, each triangulated from its cycle alone */
-        e->reusable = 1;
-        e->triangle_count = (uint8_t)plan->triangle_count;
-        memcpy(e->triangles, plan->triangles, 3 * (size_t)plan->triangle_count);
-    }
-}
-
-/* Pass 1: the plan of the layer's next slow cell onto the layer's records,
- * while they fit. */
-static void record_plan(const cube_ctx *x, mc_scratch *s, const mc33_plan *p)
-{
-    size_t n = plan_record_size(p), cap = SLOW_LAYER_PER_SAMPLE * x->mc.nx * x->mc.ny;
-    if (!s->rec && !(s->rec = isosurf_alloc(s->alloc, cap))) {
-        s->rec_ok = 0;
-        return;
-    }
-    if (n > cap - s->rec_len) {
-        s->rec_ok = 0;
-        return;
-    }
-    plan_record_put(p, s->rec + s->rec_len);
-    s->rec_len += n;
-}
-
-/* Pass 1, after layer k's cells: its records into the block, if they fit. */
-static void keep_records(cube_ctx *x, mc_scratch *s, size_t k)
-{
-    slow_cache *sc = &x->slow;
-    if (!s->rec_ok || !s->rec_len)
-        return;
-    size_t at = atomic_fetch_add(&sc->used, s->rec_len);
-    if (at > sc->cap || s->rec_len > sc->cap - at)
-        return;
-    memcpy(sc->block + at, s->rec, s->rec_len);
-    sc->at[k] = at + 1;
-}
-
-/* Writes an interior vertex of cell (i, j, k) at local point p: world
- * position, and the trilinear blend of the corners' gradient normals. */
-static void interior_vertex(const mc_ctx *c, size_t i, size_t j, size_t k, const double p[3],
-                            size_t v, isosurf_mesh *mesh)
-{
-    size_t cell[3] = {i, j, k};
-    float *out = mesh->positions + 3 * v;
-    for (int a = 0; a < 3; a++)
-        out[a] = (float)(c->origin[a] + ((double)cell[a] + p[a]) * c->spacing[a]);
-    if (!c->with_normals)
-        return;
-    double n[3] = {0, 0, 0}, len2 = 0;
-    for (int q = 0; q < 8; q++) {
-        double g[3], w = 1;
-        for (int a = 0; a < 3; a++)
-            w *= ((q >> a) & 1) ? p[a] : 1 - p[a];
-        c->kernel->gradient(c, i + (q & 1), j + ((q >> 1) & 1), k + (q >> 2), g);
-        for (int a = 0; a < 3; a++)
-            n[a] += w * c->normal_sign * g[a];
-    }
-    for (int a = 0; a < 3; a++)
-        len2 += n[a] * n[a];
-    float *nout = mesh->normals + 3 * v;
-    if (len2 > 0 && isfinite(len2)) {
-        double inv = 1.0 / sqrt(len2);
-        for (int a = 0; a < 3; a++)
-            nout[a] = (float)(n[a] * inv);
-    } else { /* no usable gradient (flat, NaN or Inf around): any unit vector */
-        nout[0] = nout[1] = 0.0f;
-        nout[2] = 1.0f;
-    }
-}
-
 /* bit_active_cells of the cell rows `span` of the layer between planes m0
  * and m1 into act[j * rw + w], and with `slow` (a constant where it is
  * inlined) bit_slow_cells into slow[j * rw + w]: one flat pass over the
@@ -513,11 +306,11 @@ static ISOSURF_ALWAYS_INLINE void layer_cells(const mc_ctx *c, const uint64_t *r
                                               const uint64_t *restrict m1, row_range span,
                                               uint64_t *restrict act, uint64_t *restrict slow)
 {
-    size_t nx = c->nx, rw = bit_row_words(nx), n = (span.hi - span.lo) * rw;
-    const uint64_t *a = m0 + span.lo * rw, *b = a + rw, *d = m1 + span.lo * rw, *e = d + rw;
-    act += span.lo * rw;
+    size_t nx = c->nx, rw = bit_row_words(nx), n = (span.end - span.first) * rw;
+    const uint64_t *a = m0 + span.first * rw, *b = a + rw, *d = m1 + span.first * rw, *e = d + rw;
+    act += span.first * rw;
     if (slow)
-        slow += span.lo * rw;
+        slow += span.first * rw;
     for (size_t f = 0; f < n; f++) {
         uint64_t any = a[f] | b[f] | d[f] | e[f], all = a[f] & b[f] & d[f] & e[f];
         uint64_t any_n = a[f + 1] | b[f + 1] | d[f + 1] | e[f + 1];
@@ -532,7 +325,7 @@ static ISOSURF_ALWAYS_INLINE void layer_cells(const mc_ctx *c, const uint64_t *r
         }
     }
     uint64_t last = bit_cell_mask(nx, rw - 2);
-    for (size_t j = 0; j < span.hi - span.lo; j++) {
+    for (size_t j = 0; j < span.end - span.first; j++) {
         act[j * rw + rw - 2] &= last;
         act[j * rw + rw - 1] = 0;
         if (slow) {
@@ -556,13 +349,13 @@ ISOSURF_HOT static void layer_active_slow(const mc_ctx *c, const uint64_t *restr
     layer_cells(c, m0, m1, span, act, slow);
 }
 
-/* Pair rows [lo, hi) of buffer b's plane. */
-static void pair_rows(const mc_ctx *c, mc_scratch *s, int b, size_t lo, size_t hi)
+/* Pair rows [first, end) of buffer b's plane. */
+static void pair_rows(const mc_ctx *c, mc_scratch *s, int b, size_t first, size_t end)
 {
     size_t rw = bit_row_words(c->nx), pw = bit_pair_words(c->nx);
-    if (lo < hi)
-        mc_pair_plane_bmi2(s->bits[b] + lo * rw, s->kind[b] + lo, c->nx, hi - lo + 1,
-                           s->pairs[b] + lo * pw);
+    if (first < end)
+        isosurf__mc_pair_plane_bmi2(s->bits[b] + first * rw, s->kind[b] + first, c->nx, end - first + 1,
+                           s->pairs[b] + first * pw);
 }
 
 /* Makes the pair rows of buffer b's plane for the layer's span, those of
@@ -570,18 +363,18 @@ static void pair_rows(const mc_ctx *c, mc_scratch *s, int b, size_t lo, size_t h
 static void make_pairs(const mc_ctx *c, mc_scratch *s, int b, row_range made[2])
 {
     row_range want = s->span, *have = &made[b];
-    if (have->lo == have->hi) {
-        pair_rows(c, s, b, want.lo, want.hi);
+    if (have->first == have->end) {
+        pair_rows(c, s, b, want.first, want.end);
         *have = want;
         return;
     }
     /* the rows below and above what is made (both ranges, and any gap) */
-    if (want.lo < have->lo)
-        pair_rows(c, s, b, want.lo, have->lo);
-    if (want.hi > have->hi)
-        pair_rows(c, s, b, have->hi, want.hi);
-    have->lo = want.lo < have->lo ? want.lo : have->lo;
-    have->hi = want.hi > have->hi ? want.hi : have->hi;
+    if (want.first < have->first)
+        pair_rows(c, s, b, want.first, have->first);
+    if (want.end > have->end)
+        pair_rows(c, s, b, have->end, want.end);
+    have->first = want.first < have->first ? want.first : have->first;
+    have->end = want.end > have->end ? want.end : have->end;
 }
 
 /* The pair-order case code of the active cell at bit b of word w of a cell
@@ -603,7 +396,7 @@ static inline const uint8_t *pair_bytes(const uint64_t *pr, size_t w)
 }
 
 /*
- * Pass 1's triangle count of layer k (planes in buffers lo and lo ^ 1), from
+ * Pass 1's triangle count of layer k (planes in buffers below and below ^ 1), from
  * the layer's edge `incidences` (layer_edge_incidences), and mc33's
  * interior vertices in *interior. Without an ambiguous face or two
  * lone opposite corners (bit_slow_cells), a cell's surface is one polygon
@@ -613,22 +406,22 @@ static inline const uint8_t *pair_bytes(const uint64_t *pr, size_t w)
  * active cell, corrected at the few slow cells: no loop over the active
  * cells. Slow cells are visited in raster order, so mc33's plans are
  * recorded in the order pass 2 reads them (their codes from the bit rows:
- * pass 1 makes no pair rows). `topological` is a constant where it is
- * inlined.
+ * pass 1 makes no pair rows). `flags`: LOOP_TOPOLOGICAL or 0.
  */
 static ISOSURF_ALWAYS_INLINE size_t count_cells(const cube_ctx *x, mc_scratch *s, size_t k,
-                                                int lo, int topological, size_t incidences,
+                                                int below, unsigned flags, size_t incidences,
                                                 size_t *interior)
 {
+    const int topological = (flags & LOOP_TOPOLOGICAL) != 0;
     const mc_ctx *c = &x->mc;
     size_t nx = c->nx, rw = bit_row_words(nx), active = 0;
-    const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
-    for (size_t f = s->span.lo * rw; f < s->span.hi * rw; f++)
+    const uint64_t *m0 = s->bits[below], *m1 = s->bits[below ^ 1];
+    for (size_t f = s->span.first * rw; f < s->span.end * rw; f++)
         active += bit_count(s->active[f]);
     /* the slow cells' triangles less their (edges - 2), counted below */
     ptrdiff_t excess = 0;
     const uint8_t *count = x->cells.triangle_count, *edges = x->cells.edge_count;
-    for (size_t j = s->span.lo; j < s->span.hi; j++) {
+    for (size_t j = s->span.first; j < s->span.end; j++) {
         if (!s->live[j])
             continue;
         bit_cell_rows q = cell_rows_at(m0, m1, j, rw);
@@ -639,10 +432,10 @@ static ISOSURF_ALWAYS_INLINE size_t count_cells(const cube_ctx *x, mc_scratch *s
                 ptrdiff_t n = count[code];
                 if (topological && !n) {
                     mc33_plan plan;
-                    topological_cell(c, x->cases, s->memo, 64 * w + b, j, k,
-                                     mc_pair_order(code), &plan);
-                    if (s->rec_ok)
-                        record_plan(x, s, &plan);
+                    isosurf__mc33_cell_plan(c, x->cases, s->memo, 64 * w + b, j, k, mc_pair_order(code),
+                                   &plan);
+                    if (s->records.complete)
+                        isosurf__mc33_record_plan(&s->records, s->alloc, nx * c->ny, &plan);
                     n = plan.triangle_count;
                     *interior += (size_t)plan.interior_count;
                 }
@@ -671,7 +464,7 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
     cube_ctx *x = vctx;
     mc_ctx *c = &x->mc;
     mc_scratch *s = vs;
-    int lo = 0;                            /* buffer of plane k */
+    int below = 0;                            /* buffer of plane k */
     size_t held[2] = {SIZE_MAX, SIZE_MAX}; /* the plane in each buffer */
     plane_edges edges[2];                  /* and its crossed edges */
     /* this slab owns planes k0 .. k1 - 1, and the last plane if it has it */
@@ -689,197 +482,73 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
                 c->plane_xy[k + 1] = c->plane_x[k + 1] = 0;
             continue;
         }
-        if (held[lo] != k) { /* the first layer, or one after skipped layers */
-            mask_counted_plane(c, s, k, 1, lo);
-            edges[lo] = count_plane_edges(c, s->bits[lo], s->kind[lo]);
-            held[lo] = k;
+        if (held[below] != k) { /* the first layer, or one after skipped layers */
+            mask_counted_plane(c, s, k, 1, below);
+            edges[below] = count_plane_edges(c, s->bits[below], s->kind[below]);
+            held[below] = k;
         }
-        int hi = lo ^ 1;
-        mask_counted_plane(c, s, k + 1, top_owned, hi);
-        edges[hi] = count_plane_edges(c, s->bits[hi], s->kind[hi]);
-        held[hi] = k + 1;
-        const uint64_t *m0 = s->bits[lo], *m1 = s->bits[hi];
-        size_t xy = edges[lo].x + edges[lo].y, z_cells, tris = 0, interior = 0;
-        size_t z = count_plane_diff(c, m0, m1, s->kind[lo], s->kind[hi], &z_cells);
+        int above = below ^ 1;
+        mask_counted_plane(c, s, k + 1, top_owned, above);
+        edges[above] = count_plane_edges(c, s->bits[above], s->kind[above]);
+        held[above] = k + 1;
+        const uint64_t *m0 = s->bits[below], *m1 = s->bits[above];
+        size_t xy = edges[below].x + edges[below].y, z_cells, tris = 0, interior = 0;
+        size_t z = count_plane_diff(c, m0, m1, s->kind[below], s->kind[above], &z_cells);
         /* No crossed edge in plane k nor between k and k + 1 (so none in
          * k + 1 either): every cell is on one side. */
         if (xy + z) {
-            s->span = layer_live(c, s->kind[lo], s->kind[hi], s->live);
+            s->span = layer_live(c, s->kind[below], s->kind[above], s->live);
             layer_active_slow(c, m0, m1, s->span, s->active, s->slow);
         }
-        s->rec_len = 0;
-        s->rec_ok = x->slow.block != NULL;
+        s->records.length = 0;
+        s->records.complete = x->slow.block != NULL;
         if (xy + z) {
-            size_t incidences = layer_edge_incidences(&edges[lo], &edges[hi], z_cells);
-            tris = c->topological ? count_cells(x, s, k, lo, 1, incidences, &interior)
-                                  : count_cells(x, s, k, lo, 0, incidences, &interior);
+            size_t incidences = layer_edge_incidences(&edges[below], &edges[above], z_cells);
+            tris = c->topological
+                       ? count_cells(x, s, k, below, LOOP_TOPOLOGICAL, incidences, &interior)
+                       : count_cells(x, s, k, below, 0, incidences, &interior);
         }
-        if (s->rec_ok)
-            keep_records(x, s, k);
-        c->plane_x[k] = edges[lo].x;
+        if (s->records.complete)
+            isosurf__mc33_keep_records(&x->slow, &s->records, k);
+        c->plane_x[k] = edges[below].x;
         c->plane_xy[k] = xy;
         c->layer_z[k] = z;
         counts[k].vertices = xy + z + interior;
         counts[k].triangles = tris;
         if (last) { /* the last layer also owns the top plane */
-            c->plane_x[k + 1] = edges[hi].x;
-            c->plane_xy[k + 1] = edges[hi].x + edges[hi].y;
+            c->plane_x[k + 1] = edges[above].x;
+            c->plane_xy[k + 1] = edges[above].x + edges[above].y;
             counts[k].vertices += c->plane_xy[k + 1];
         }
-        lo = hi;
+        below = above;
     }
 }
 
-static void edge_list_flush(const mc_ctx *c, edge_list *l, int axis, size_t k,
-                            isosurf_mesh *mesh)
-{
-    if (l->n)
-        c->kernel->edge_vertices(c, axis, k, l->i, l->j, l->next - l->n, l->n, mesh);
-    l->n = 0;
-}
-
-/* Appends edge (i, j, k) -> +axis and returns its vertex id. `normals` is a
- * constant where it is inlined. */
-static ISOSURF_ALWAYS_INLINE uint32_t edge_list_push(const mc_ctx *c, edge_list *l, int axis,
-                                                     size_t k, size_t i, size_t j, int normals,
-                                                     isosurf_mesh *mesh)
-{
-    l->i[l->n] = (uint32_t)i;
-    l->j[l->n] = (uint32_t)j;
-    /* The normal's gradients will read the planes on both sides of the
-     * edge's ends, which the cell loop has not touched for a layer or more
-     * (out of L1 and L2): their lines are requested now, a batch ahead of
-     * the reads, so the misses overlap. */
-    if (normals) {
-        const char *p = c->base + (ptrdiff_t)i * c->stride[0] + (ptrdiff_t)j * c->stride[1] +
-                        (ptrdiff_t)k * c->stride[2];
-        ptrdiff_t s2 = c->stride[2], e = c->stride[axis];
-        /* an x edge's far end is (nearly always) on the same lines, a z
-         * edge's far end is on plane k + 1 and reads k and k + 2 */
-        __builtin_prefetch(p - s2);
-        __builtin_prefetch(axis == 2 ? p + 2 * s2 : p + s2);
-        if (axis == 1) {
-            __builtin_prefetch(p + e - s2);
-            __builtin_prefetch(p + e + s2);
-        }
-    }
-    uint32_t id = (uint32_t)l->next++;
-    if (++l->n == MC_EDGE_BATCH)
-        edge_list_flush(c, l, axis, k, mesh);
-    return id;
-}
-
-/* The ids of the crossed edges along `axis` (0: x, 1: y) of plane k, from
- * l->next on in raster order, into ids[MC_ID_STRIDE * (j * nx + i)]; their
- * vertices are written (a batch at a time) if `write`. `write` and
- * `normals` are constants where it is inlined. */
-static ISOSURF_ALWAYS_INLINE void number_plane_edges(const mc_ctx *c, edge_list *l, int axis,
-                                                     size_t k, const uint64_t *m,
-                                                     const uint8_t *kind, uint32_t *ids,
-                                                     int write, int normals, isosurf_mesh *mesh)
-{
-    size_t nx = c->nx, ny = c->ny, rw = bit_row_words(nx);
-    for (size_t j = 0; j + (size_t)axis < ny; j++) {
-        if (axis == 0 ? kind[j] != ROW_MIXED : rows_same_side(kind[j], kind[j + 1]))
-            continue; /* nothing crossed */
-        const uint64_t *r = m + j * rw;
-        uint32_t *row = ids + MC_ID_STRIDE * j * nx;
-        for (size_t w = 0; w + 1 < rw; w++) {
-            uint64_t e = axis == 0 ? bit_x_crossings(r, w, bit_cell_mask(nx, w)) : r[w] ^ r[w + rw];
-            for (; e; e &= e - 1) {
-                size_t i = 64 * w + bit_lowest(e);
-                row[MC_ID_STRIDE * i] = write ? edge_list_push(c, l, axis, k, i, j, normals, mesh)
-                                              : (uint32_t)l->next++;
-            }
-        }
-    }
-    edge_list_flush(c, l, axis, k, mesh);
-}
-
-/* Numbers the crossed x edges of plane k from `first` and then its y edges,
- * each in raster order, and writes their vertices if `write`. The id of
- * sample (i, j)'s edges goes to xid / yid[MC_ID_STRIDE * (j * nx + i)]. */
-ISOSURF_HOT static void plane_ids(const mc_ctx *c, mc_scratch *s, size_t k, int b, uint32_t *xid,
-                                  uint32_t *yid, size_t first, int write, isosurf_mesh *mesh)
-{
-    const uint64_t *m = s->bits[b];
-    const uint8_t *kind = s->kind[b];
-    edge_list *xs = &s->pending[0], *ys = &s->pending[1];
-    xs->next = first;
-    ys->next = first + c->plane_x[k];
-    if (!write) {
-        number_plane_edges(c, xs, 0, k, m, kind, xid, 0, 0, mesh);
-        number_plane_edges(c, ys, 1, k, m, kind, yid, 0, 0, mesh);
-    } else if (c->with_normals) {
-        number_plane_edges(c, xs, 0, k, m, kind, xid, 1, 1, mesh);
-        number_plane_edges(c, ys, 1, k, m, kind, yid, 1, 1, mesh);
-    } else {
-        number_plane_edges(c, xs, 0, k, m, kind, xid, 1, 0, mesh);
-        number_plane_edges(c, ys, 1, k, m, kind, yid, 1, 0, mesh);
-    }
-}
-
-/* The z edges of layer k (samples that differ between planes k and k + 1)
- * from out->next on in raster order: their vertices, and their ids into
- * zid[MC_ID_STRIDE * (j * nx + i)]. `normals` is a constant where it is
- * inlined. */
-static ISOSURF_ALWAYS_INLINE void number_layer_z(const mc_ctx *c, edge_list *out, size_t k,
-                                                 const uint64_t *m0, const uint64_t *m1,
-                                                 const uint8_t *k0, const uint8_t *k1,
-                                                 uint32_t *zid, int normals, isosurf_mesh *mesh)
-{
-    size_t nx = c->nx, rw = bit_row_words(nx);
-    for (size_t j = 0; j < c->ny; j++) {
-        if (rows_same_side(k0[j], k1[j]))
-            continue;
-        uint32_t *row = zid + MC_ID_STRIDE * j * nx;
-        for (size_t w = 0; w + 1 < rw; w++)
-            for (uint64_t zs = m0[j * rw + w] ^ m1[j * rw + w]; zs; zs &= zs - 1) {
-                size_t i = 64 * w + bit_lowest(zs);
-                row[MC_ID_STRIDE * i] = edge_list_push(c, out, 2, k, i, j, normals, mesh);
-            }
-    }
-    edge_list_flush(c, out, 2, k, mesh);
-}
-
-ISOSURF_HOT static void layer_z_ids(const mc_ctx *c, mc_scratch *s, size_t k, int lo,
-                                    uint32_t *zid, size_t first, isosurf_mesh *mesh)
-{
-    const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
-    const uint8_t *k0 = s->kind[lo], *k1 = s->kind[lo ^ 1];
-    edge_list *out = &s->pending[0];
-    out->next = first;
-    if (c->with_normals)
-        number_layer_z(c, out, k, m0, m1, k0, k1, zid, 1, mesh);
-    else
-        number_layer_z(c, out, k, m0, m1, k0, k1, zid, 0, mesh);
-}
-
-/* Emits the triangles of layer k (planes in buffers lo and lo ^ 1) from the
- * id block from `out` on, up to `end` (the layer's last), and returns the
- * end of what it wrote. `pairs`, `simd` (table cells by emit_avx512.c; with
- * pairs only) and `topological` are constants where it is inlined. */
+/* Emits the triangles of layer k (planes in buffers below and below ^ 1)
+ * from the id block from `out` on, up to `end` (the layer's last), and
+ * returns the end of what it wrote. `flags`: LOOP_PAIR_ROWS, LOOP_AVX512
+ * and LOOP_TOPOLOGICAL. */
 static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch *s, size_t k,
-                                                  int lo, int pairs, int simd, int topological,
+                                                  int below, unsigned flags,
                                                   size_t interior_first, isosurf_mesh *mesh,
                                                   uint32_t *out, const uint32_t *end)
 {
+    const int pairs = (flags & LOOP_PAIR_ROWS) != 0, simd = (flags & LOOP_AVX512) != 0;
+    const int topological = (flags & LOOP_TOPOLOGICAL) != 0;
     const mc_ctx *c = &x->mc;
     size_t nx = c->nx, rw = bit_row_words(nx), pw = bit_pair_words(nx);
-    const uint64_t *m0 = s->bits[lo], *m1 = s->bits[lo ^ 1];
+    const uint64_t *m0 = s->bits[below], *m1 = s->bits[below ^ 1];
     const mc_cell_ids *table = x->cells.ids[k & 1];
     const ptrdiff_t *edge = x->cells.edge[k & 1];
     /* pass 1's plans of this layer's slow cells, if kept (slow_cache) */
-    const uint8_t *rec = topological && x->slow.at && x->slow.at[k]
-                             ? x->slow.block + x->slow.at[k] - 1
-                             : NULL;
-    for (size_t j = s->span.lo; j < s->span.hi; j++) {
+    const uint8_t *rec = topological ? mc33_kept_records(&x->slow, k) : NULL;
+    for (size_t j = s->span.first; j < s->span.end; j++) {
         if (!s->live[j])
             continue;
         const uint32_t *row = s->ids + MC_ID_STRIDE * j * nx;
         bit_cell_rows q = cell_rows_at(m0, m1, j, rw);
-        const uint64_t *pr0 = pairs ? s->pairs[lo] + j * pw : NULL;
-        const uint64_t *pr1 = pairs ? s->pairs[lo ^ 1] + j * pw : NULL;
+        const uint64_t *pr0 = pairs ? s->pairs[below] + j * pw : NULL;
+        const uint64_t *pr1 = pairs ? s->pairs[below ^ 1] + j * pw : NULL;
         for (size_t w = 0; w + 1 < rw; w++) {
             uint64_t act = s->active[j * rw + w];
             if (!act)
@@ -889,7 +558,7 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
             const uint32_t *word_ids = row + MC_ID_STRIDE * 64 * w;
             while (act) {
                 if (simd) { /* the table's cells up to the next slow one */
-                    act = mc_emit_word_avx512(&x->cells, (int)(k & 1), word_ids,
+                    act = isosurf__mc_emit_word_avx512(&x->cells, (int)(k & 1), word_ids,
                                               MC_ID_STRIDE * nx, pw0, pw1, act, &out, end);
                 } else {
                     /* The cells the table is right for, in a loop without
@@ -923,20 +592,16 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
                 const uint8_t *tri; /* 3 refs a triangle */
                 unsigned nt, ni;
                 if (rec) {
-                    nt = rec[0];
-                    ni = rec[1];
-                    tri = rec + 2;
-                    memcpy(plan.interior, tri + 3 * nt, 3 * sizeof(double) * ni);
-                    rec = tri + 3 * nt + 3 * sizeof(double) * ni;
+                    rec = mc33_record_read(rec, &plan, &nt, &ni, &tri);
                 } else {
-                    topological_cell(c, x->cases, s->memo, i, j, k, mc_pair_order(code), &plan);
+                    isosurf__mc33_cell_plan(c, x->cases, s->memo, i, j, k, mc_pair_order(code), &plan);
                     nt = (unsigned)plan.triangle_count;
                     ni = (unsigned)plan.interior_count;
                     tri = plan.triangles[0];
                 }
                 size_t first = interior_first;
                 for (unsigned t = 0; t < ni; t++)
-                    interior_vertex(c, i, j, k, plan.interior[t], interior_first++, mesh);
+                    isosurf__mc33_interior_vertex(c, i, j, k, plan.interior[t], interior_first++, mesh);
                 for (unsigned t = 0; t < 3 * nt; t++) {
                     unsigned ref = tri[t];
                     *out++ = ref < 12 ? at[edge[ref]] : (uint32_t)(first + (ref - 12));
@@ -948,25 +613,31 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
     return out;
 }
 
-ISOSURF_HOT static uint32_t *layer_triangles(const cube_ctx *x, mc_scratch *s, size_t k, int lo,
+ISOSURF_HOT static uint32_t *layer_triangles(const cube_ctx *x, mc_scratch *s, size_t k, int below,
                                              row_range made[2], size_t interior_first,
                                              isosurf_mesh *mesh, uint32_t *out,
                                              const uint32_t *end)
 {
-    s->span = layer_live(&x->mc, s->kind[lo], s->kind[lo ^ 1], s->live);
-    layer_active(&x->mc, s->bits[lo], s->bits[lo ^ 1], s->span, s->active);
-    int topological = x->mc.topological;
+    s->span = layer_live(&x->mc, s->kind[below], s->kind[below ^ 1], s->live);
+    layer_active(&x->mc, s->bits[below], s->bits[below ^ 1], s->span, s->active);
+    /* one inlined loop per combination (loop_flags) */
+    const unsigned topological = x->mc.topological ? LOOP_TOPOLOGICAL : 0;
+    const unsigned pairs = LOOP_PAIR_ROWS, avx512 = LOOP_AVX512 | LOOP_PAIR_ROWS;
     if (x->pair_rows) {
-        make_pairs(&x->mc, s, lo, made);
-        make_pairs(&x->mc, s, lo ^ 1, made);
+        make_pairs(&x->mc, s, below, made);
+        make_pairs(&x->mc, s, below ^ 1, made);
         if (x->emit_avx512)
-            return topological ? emit_cells(x, s, k, lo, 1, 1, 1, interior_first, mesh, out, end)
-                               : emit_cells(x, s, k, lo, 1, 1, 0, interior_first, mesh, out, end);
-        return topological ? emit_cells(x, s, k, lo, 1, 0, 1, interior_first, mesh, out, end)
-                           : emit_cells(x, s, k, lo, 1, 0, 0, interior_first, mesh, out, end);
+            return topological
+                       ? emit_cells(x, s, k, below, avx512 | LOOP_TOPOLOGICAL, interior_first,
+                                    mesh, out, end)
+                       : emit_cells(x, s, k, below, avx512, interior_first, mesh, out, end);
+        return topological ? emit_cells(x, s, k, below, pairs | LOOP_TOPOLOGICAL, interior_first,
+                                        mesh, out, end)
+                           : emit_cells(x, s, k, below, pairs, interior_first, mesh, out, end);
     }
-    return topological ? emit_cells(x, s, k, lo, 0, 0, 1, interior_first, mesh, out, end)
-                       : emit_cells(x, s, k, lo, 0, 0, 0, interior_first, mesh, out, end);
+    return topological
+               ? emit_cells(x, s, k, below, LOOP_TOPOLOGICAL, interior_first, mesh, out, end)
+               : emit_cells(x, s, k, below, 0, interior_first, mesh, out, end);
 }
 
 ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
@@ -975,7 +646,7 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
     const cube_ctx *x = vctx;
     const mc_ctx *c = &x->mc;
     mc_scratch *s = vs;
-    int lo = 0;                            /* buffer of plane k */
+    int below = 0;                            /* buffer of plane k */
     row_range made[2] = {{0, 0}, {0, 0}};  /* pair rows made, per buffer */
     size_t held[2] = {SIZE_MAX, SIZE_MAX}; /* the plane in each buffer */
     /* Plane k's x and y ids are in slot k & 1 of the id block. */
@@ -985,42 +656,45 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
      * are skipped (no triangle can refer to an edge of an empty plane), and
      * a layer with nothing of its own is not even masked. */
     if (c->plane_xy[k0]) {
-        mask_known_plane(c, s, k0, lo);
-        held[lo] = k0;
-        plane_ids(c, s, k0, lo, ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0], 1, mesh);
+        mask_known_plane(c, s, k0, below);
+        held[below] = k0;
+        isosurf__mc_plane_edge_ids(c, s->bits[below], s->kind[below], s->pending, k0,
+                          ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0], 1, mesh);
     }
     for (size_t k = k0; k < k1; k++) {
         size_t top = k + 1;
         if (!c->layer_z[k] && !c->plane_xy[top] && toff[k + 1] == toff[k])
             continue; /* no vertex nor triangle of layer k, no id of plane k + 1 */
-        if (held[lo] != k) {
-            mask_known_plane(c, s, k, lo);
-            held[lo] = k;
-            made[lo].lo = made[lo].hi = 0;
+        if (held[below] != k) {
+            mask_known_plane(c, s, k, below);
+            held[below] = k;
+            made[below].first = made[below].end = 0;
         }
-        int hi = lo ^ 1;
-        mask_known_plane(c, s, top, hi);
-        held[hi] = top;
-        made[hi].lo = made[hi].hi = 0;
+        int above = below ^ 1;
+        mask_known_plane(c, s, top, above);
+        held[above] = top;
+        made[above].first = made[above].end = 0;
         if (c->layer_z[k])
-            layer_z_ids(c, s, k, lo, ids + MC_ID_Z, voff[k] + c->plane_xy[k], mesh);
+            isosurf__mc_layer_edge_ids(c, s->bits[below], s->bits[above], s->kind[below], s->kind[above],
+                              &s->pending[0], k, ids + MC_ID_Z, voff[k] + c->plane_xy[k], mesh);
         /* Plane k+1 belongs to layer k+1, or to this layer if it is the last. */
         int last = top + 1 == c->nz;
         size_t first = last ? voff[k] + c->plane_xy[k] + c->layer_z[k] : voff[top];
         if (c->plane_xy[top])
-            plane_ids(c, s, top, hi, ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1), first,
-                      last || top < k1, mesh);
+            isosurf__mc_plane_edge_ids(c, s->bits[above], s->kind[above], s->pending, top,
+                              ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1), first,
+                              last || top < k1, mesh);
         size_t interior_first =
             voff[k] + c->plane_xy[k] + c->layer_z[k] + (last ? c->plane_xy[top] : 0);
         if (toff[k + 1] > toff[k]) {
             uint32_t *first_tri = mesh->indices + 3 * toff[k];
             uint32_t *end = mesh->indices + 3 * toff[k + 1];
             uint32_t *done =
-                layer_triangles(x, s, k, lo, made, interior_first, mesh, first_tri, end);
+                layer_triangles(x, s, k, below, made, interior_first, mesh, first_tri, end);
             ISOSURF_ASSERT(done == end); /* pass 1's count */
             (void)done;
         }
-        lo = hi;
+        below = above;
     }
 }
 
@@ -1035,7 +709,9 @@ static size_t mc_scratch_bytes(const void *vctx)
     size_t bytes = sizeof(mc_scratch) + (c->nx + 8) +
                    (2 * (words + 1 + pair_words) + 2 * words) * sizeof(uint64_t) +
                    (MC_ID_STRIDE * plane + 16) * sizeof(uint32_t) + 3 * c->ny + 10 * 16;
-    return bytes + (c->topological ? sizeof(plan_memo) + SLOW_LAYER_PER_SAMPLE * plane + 32 : 0);
+    return bytes + (c->topological
+                        ? isosurf__mc33_memo_bytes() + MC33_LAYER_RECORDS_PER_SAMPLE * plane + 32
+                        : 0);
 }
 
 /* mc33's slow_cache: the block and its per-layer offsets. */
@@ -1047,200 +723,111 @@ static size_t mc_after_bytes(const void *vctx, const isosurf_extract_options *o,
     const mc_ctx *c = &x->mc;
     if (!c->topological)
         return 0;
-    return SLOW_CACHE_PER_SAMPLE * c->nx * c->ny + c->nz * sizeof(size_t) + 32;
+    return isosurf__mc33_slow_cache_bytes(c->nx, c->ny, c->nz);
 }
 
 static const slab_method mc_slab_method = {
-    mc_scratch_new, mc_scratch_free, mc_count, mc_emit,
-    24 /* scratch bytes per plane sample, per thread */, sizeof(cube_ctx), mc_after_bytes,
-    mc_scratch_bytes};
+    .scratch_new = mc_scratch_new,
+    .scratch_free = mc_scratch_free,
+    .count = mc_count,
+    .emit = mc_emit,
+    .scratch_per_plane_sample = 24,
+    .ctx_size = sizeof(cube_ctx),
+    .after_bytes = mc_after_bytes,
+    .scratch_bytes = mc_scratch_bytes,
+};
 
-/* mc_cap_mesh, reporting the number of cap triangles to the caller. */
+/* isosurf__mc_cap_mesh, reporting the number of cap triangles to the caller. */
 static isosurf_status cap_counted(const mc_ctx *c, const isosurf_extract_options *o,
                                   isosurf_mesh *out, const isosurf_allocator *a,
                                   isosurf_error *err)
 {
     size_t before = out->triangle_count;
-    isosurf_status st = mc_cap_mesh(c, out, a, err);
+    isosurf_status st = isosurf__mc_cap_mesh(c, out, a, err);
     if (st == ISOSURF_OK && o->cap_triangles)
         *o->cap_triangles = out->triangle_count - before;
     return st;
 }
 
-/* The threshold of type `dtype` as a double (every type converts exactly). */
-static double threshold_value(const mc_threshold *t, isosurf_dtype dtype)
-{
-    switch (dtype) {
-    case ISOSURF_U8: return t->u8;
-    case ISOSURF_I8: return t->i8;
-    case ISOSURF_U16: return t->u16;
-    case ISOSURF_I16: return t->i16;
-    case ISOSURF_U32: return t->u32;
-    case ISOSURF_I32: return t->i32;
-    case ISOSURF_F32: return t->f32;
-    default: return t->f64;
-    }
-}
-
-static size_t magnitude(ptrdiff_t s)
-{
-    return s < 0 ? (size_t)0 - (size_t)s : (size_t)s;
-}
-
-/*
- * Fills the grid, the level in raw units, the side convention and the
- * per-type kernel of `c` for extracting `level` from `v` (shared by every
- * method on these kernels). Physical value = scale * raw + offset; inside is
- * physical >= level, or physical < level when inverted; in raw units a
- * negative scale turns the comparison around. Returns nonzero when every
- * sample lies on one side (the mesh is empty). The view is valid and has at
- * least 2 samples along every axis.
- */
-int mc_ctx_setup(mc_ctx *c, const isosurf_volume *v, double level,
-                 const isosurf_extract_options *o)
-{
-    size_t nx = v->dims[0], ny = v->dims[1], nz = v->dims[2];
-    size_t size = isosurf_dtype_size(v->dtype);
-    int contiguous = !v->strides[0] && !v->strides[1] && !v->strides[2];
-    c->base = v->data;
-    c->dtype = v->dtype;
-    c->avx2 = mc_cpu_has_avx2();
-    c->stride[0] = contiguous ? (ptrdiff_t)size : v->strides[0];
-    c->stride[1] = contiguous ? (ptrdiff_t)(size * nx) : v->strides[1];
-    c->stride[2] = contiguous ? (ptrdiff_t)(size * nx * ny) : v->strides[2];
-    /* A dense block, its axes flipped or not (as readers leave a file's
-     * orientation): its bytes end past the highest sample. */
-    c->end = NULL;
-    if (magnitude(c->stride[0]) == size && magnitude(c->stride[1]) == size * nx &&
-        magnitude(c->stride[2]) == size * nx * ny) {
-        const char *top = c->base;
-        const size_t n[3] = {nx, ny, nz};
-        for (int a = 0; a < 3; a++)
-            if (c->stride[a] > 0)
-                top += (ptrdiff_t)(n[a] - 1) * c->stride[a];
-        c->end = top + size;
-    }
-    c->nx = nx;
-    c->ny = ny;
-    c->nz = nz;
-    /* A part (isosurf_extract_part): the kernels index the whole grid, so
-     * positions, gradients and the grid's borders are those of the whole
-     * extraction; only the planes the view holds are read (c->end stays
-     * the view's). */
-    const extract_part *part = extract_call_of(o)->part;
-    if (part) {
-        c->base = (const char *)((uintptr_t)c->base -
-                                 (uintptr_t)((ptrdiff_t)part->part.view_z * c->stride[2]));
-        c->nz = part->part.nz;
-    }
-    for (int a = 0; a < 3; a++) {
-        c->spacing[a] = v->spacing[a] == 0 ? 1.0 : v->spacing[a];
-        c->inv_spacing[a] = 1.0 / c->spacing[a];
-        c->origin[a] = v->origin[a];
-    }
-    double scale = v->value_scale == 0 ? 1.0 : v->value_scale;
-    int invert = (o->flags & ISOSURF_EXTRACT_INVERT) != 0;
-    int low = (scale < 0) != invert; /* inside is raw below the level */
-    c->level = (level - v->value_offset) / scale;
-    c->normal_sign = low ? 1.0 : -1.0;
-    c->with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
-    c->ties_inside = !invert;
-    c->kernel = &mc_kernels[v->dtype];
-    c->index = o->index;
-    c->band_class = c->slab_class = NULL; /* mc and mc33 fill them */
-    if (!isfinite(c->level) || mc_set_threshold(c, v->dtype, c->level, low, invert))
-        return 1;
-    c->thr_value = threshold_value(&c->thr, v->dtype);
-    return 0;
-}
-
 static isosurf_status extract_cubes(const isosurf_volume *v, double level,
-                                    const isosurf_extract_options *o, int topological,
-                                    isosurf_mesh *out, isosurf_error *err)
+                                    const extract_call *call, int topological, isosurf_mesh *out,
+                                    isosurf_error *err)
 {
-    isosurf_allocator alloc = isosurf_allocator_resolve(o->allocator);
+    const isosurf_extract_options *o = &call->options;
+    isosurf_allocator alloc = isosurf__allocator_resolve(o->allocator);
     int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
     size_t nz = v->dims[2];
 
-    cube_ctx *x = isosurf_calloc(&alloc, 1, sizeof *x);
+    cube_ctx *x = isosurf__calloc(&alloc, 1, sizeof *x);
     ISOSURF_RETURN_IF(!x, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
     mc_ctx *c = &x->mc;
-    int one_sided = mc_ctx_setup(c, v, level, o);
+    int one_sided = isosurf__grid_setup(c, v, level, o);
+    isosurf__grid_part(c, call);
     nz = c->nz; /* a part's: the whole grid's */
-    mc_table_build(&c->table);
+    isosurf__mc_table_build(&c->table);
     c->topological = topological;
-    mc_cells_build(&x->cells, &c->table, v->dims[0], topological);
+    isosurf__mc_cells_build(&x->cells, &c->table, v->dims[0], topological);
     for (unsigned code = 0; topological && code < 256; code++)
-        mc33_case_build(code, &x->cases[code]);
-    x->pair_rows = !extract_call_of(o)->portable_cells && mc_cpu_has_fast_pdep();
-    x->emit_avx512 = x->pair_rows && !extract_call_of(o)->scalar_emit && mc_cpu_has_avx512();
+        isosurf__mc33_case_build(code, &x->cases[code]);
+    x->pair_rows = !call->portable_cells && isosurf__mc_cpu_has_fast_pdep();
+    x->emit_avx512 = x->pair_rows && !call->scalar_emit && isosurf__mc_cpu_has_avx512();
 
     isosurf_status st;
     if (one_sided) {
         st = isosurf_mesh_alloc(out, 0, 0, with_normals, &alloc, err);
         /* every sample inside: the cap is the whole grid's boundary */
-        if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !extract_call_of(o)->estimate)
+        if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !call->estimate)
             st = cap_counted(c, o, out, &alloc, err);
     } else {
-        c->plane_xy = isosurf_calloc(&alloc, nz, sizeof(size_t));
-        c->plane_x = isosurf_calloc(&alloc, nz, sizeof(size_t));
-        c->layer_z = isosurf_calloc(&alloc, nz, sizeof(size_t));
-        c->row_kind = isosurf_alloc(&alloc, nz * v->dims[1]);
+        c->plane_xy = isosurf__calloc(&alloc, nz, sizeof(size_t));
+        c->plane_x = isosurf__calloc(&alloc, nz, sizeof(size_t));
+        c->layer_z = isosurf__calloc(&alloc, nz, sizeof(size_t));
+        c->row_kind = isosurf__alloc(&alloc, nz * v->dims[1]);
         uint8_t *bands = NULL;
         if (c->index) { /* the classes of the index's bands, then of its slabs */
             size_t nby = c->index->blocks[1], nbz = c->index->blocks[2];
-            bands = isosurf_alloc(&alloc, nbz * (nby + 1));
+            bands = isosurf__alloc(&alloc, nbz * (nby + 1));
             if (bands) {
                 double t;
                 const double *keys = volume_index_keys(c->index, c->flip, c->thr_value, &t);
-                volume_index_bands(c->index, keys, t, bands, bands + nbz * nby);
+                isosurf__volume_index_bands(c->index, keys, t, bands, bands + nbz * nby);
                 c->band_class = bands;
                 c->slab_class = bands + nbz * nby;
             }
         }
         slow_cache *sc = &x->slow;
         atomic_init(&sc->used, 0);
-        if (topological && !extract_call_of(o)->estimate && !extract_call_of(o)->fresh_plans) {
-            sc->cap = SLOW_CACHE_PER_SAMPLE * v->dims[0] * v->dims[1];
-            sc->block = isosurf_alloc(&alloc, sc->cap);
-            sc->at = isosurf_calloc(&alloc, nz, sizeof(size_t));
-            if (!sc->block || !sc->at) {
-                isosurf_free(&alloc, sc->block);
-                isosurf_free(&alloc, sc->at);
-                sc->block = NULL;
-                sc->at = NULL;
-            }
+        if (topological && !call->estimate && !call->fresh_plans) {
+            isosurf__mc33_slow_cache_alloc(sc, &alloc, v->dims[0], v->dims[1], nz);
         }
         if (!c->plane_xy || !c->plane_x || !c->layer_z || !c->row_kind || (c->index && !bands))
-            st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
+            st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
         else
-            st = slab_run(&mc_slab_method, x, nz - 1, v->dims[0] * v->dims[1], with_normals, o,
-                          out, err);
-        isosurf_free(&alloc, sc->block);
-        isosurf_free(&alloc, sc->at);
+            st = isosurf__slab_run(&mc_slab_method, x, nz - 1, v->dims[0] * v->dims[1], with_normals,
+                          call, out, err);
+        isosurf__mc33_slow_cache_free(sc, &alloc);
         c->band_class = c->slab_class = NULL;
-        isosurf_free(&alloc, bands);
-        if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !extract_call_of(o)->estimate)
+        isosurf__free(&alloc, bands);
+        if (st == ISOSURF_OK && (o->flags & ISOSURF_EXTRACT_CAP) && !call->estimate)
             st = cap_counted(c, o, out, &alloc, err);
-        isosurf_free(&alloc, c->plane_xy);
-        isosurf_free(&alloc, c->plane_x);
-        isosurf_free(&alloc, c->layer_z);
-        isosurf_free(&alloc, c->row_kind);
+        isosurf__free(&alloc, c->plane_xy);
+        isosurf__free(&alloc, c->plane_x);
+        isosurf__free(&alloc, c->layer_z);
+        isosurf__free(&alloc, c->row_kind);
     }
-    isosurf_free(&alloc, x);
+    isosurf__free(&alloc, x);
     return st;
 }
 
-isosurf_status isosurf_extract_mc(const isosurf_volume *v, double level,
-                                  const isosurf_extract_options *o, isosurf_mesh *out,
-                                  isosurf_error *err)
+isosurf_status isosurf__extract_mc(const isosurf_volume *v, double level, const extract_call *call,
+                                  isosurf_mesh *out, isosurf_error *err)
 {
-    return extract_cubes(v, level, o, 0, out, err);
+    return extract_cubes(v, level, call, 0, out, err);
 }
 
-isosurf_status isosurf_extract_mc33(const isosurf_volume *v, double level,
-                                    const isosurf_extract_options *o, isosurf_mesh *out,
+isosurf_status isosurf__extract_mc33(const isosurf_volume *v, double level,
+                                    const extract_call *call, isosurf_mesh *out,
                                     isosurf_error *err)
 {
-    return extract_cubes(v, level, o, 1, out, err);
+    return extract_cubes(v, level, call, 1, out, err);
 }

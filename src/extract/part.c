@@ -6,13 +6,14 @@
  * layer's vertices and triangles, a prefix sum places every layer, pass 2
  * emits each layer at its place (slab.h), and the output does not depend on
  * the split. A part is that split across processes. The method sees the
- * whole grid (mc_ctx_setup shifts the view's base back to the whole grid's
- * plane 0 and takes its nz), so positions, gradients and the grid's true
+ * whole grid (isosurf__grid_part shifts the view's base back to the whole
+ * grid's plane 0 and takes its nz), so positions, gradients and the grid's true
  * borders are those of the whole extraction; slab_run counts and emits the
  * part's layers only, numbering vertices from the part's first one. The
  * part's offsets are added to the indices here, after pass 2, so the
  * method's emit code is the whole extraction's, unchanged.
  */
+#include "grid.h"
 #include "methods.h"
 
 #include <math.h>
@@ -95,8 +96,8 @@ static isosurf_status part_setup(const isosurf_volume *view, double level,
                o->method == ISOSURF_METHOD_MT;
     call->slab_stream = cube && !call->estimate ? o->stream : NULL;
     /* Both work on the whole mesh after the slab driver. */
-    ISOSURF_RETURN_IF((o->method == ISOSURF_METHOD_SN && o->relax_iterations > 0) ||
-                          (o->method == ISOSURF_METHOD_DC && o->dc_adaptive_tolerance != 0),
+    ISOSURF_RETURN_IF((o->method == ISOSURF_METHOD_SN && o->sn.relax_iterations > 0) ||
+                          (o->method == ISOSURF_METHOD_DC && o->dc.adaptive_tolerance != 0),
                       err, ISOSURF_ERR_UNSUPPORTED,
                       "extract part: sn's relaxation and dc's adaptive octree work on the whole "
                       "mesh, not on parts");
@@ -127,12 +128,12 @@ static isosurf_status part_run(const isosurf_volume *view, double level, const e
         return isosurf_mesh_alloc(out, 0, 0, !(o->flags & ISOSURF_EXTRACT_NO_NORMALS),
                                   o->allocator, err);
     switch (o->method) {
-    case ISOSURF_METHOD_MC: return isosurf_extract_mc(view, level, o, out, err);
-    case ISOSURF_METHOD_MT: return isosurf_extract_mt(view, level, o, out, err);
-    case ISOSURF_METHOD_SN: return isosurf_extract_sn(view, level, o, out, err);
-    case ISOSURF_METHOD_DC: return isosurf_extract_dc(view, level, o, out, err);
-    case ISOSURF_METHOD_MDC: return isosurf_extract_mdc(view, level, o, out, err);
-    default: return isosurf_extract_mc33(view, level, o, out, err);
+    case ISOSURF_METHOD_MC: return isosurf__extract_mc(view, level, call, out, err);
+    case ISOSURF_METHOD_MT: return isosurf__extract_mt(view, level, call, out, err);
+    case ISOSURF_METHOD_SN: return isosurf__extract_sn(view, level, call, out, err);
+    case ISOSURF_METHOD_DC: return isosurf__extract_dc(view, level, call, out, err);
+    case ISOSURF_METHOD_MDC: return isosurf__extract_mdc(view, level, call, out, err);
+    default: return isosurf__extract_mc33(view, level, call, out, err);
     }
 }
 
@@ -159,7 +160,7 @@ static isosurf_status offset_indices(isosurf_mesh *mesh, size_t offset, size_t l
                           offset, lead);
         if (offset - lead > UINT32_MAX - (size_t)top) {
             isosurf_mesh_free(mesh);
-            return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+            return isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                                 "extract part: vertex %zu is past the 2^32-1 that 32-bit "
                                 "indices address",
                                 offset - lead + top);
@@ -179,7 +180,7 @@ isosurf_status isosurf_extract_part(const isosurf_volume *view, double level,
     ISOSURF_REQUIRE(out != NULL, err);
     memset(out, 0, sizeof *out);
     int stream_begun = 0;
-    extract_call call = {{0}, NULL, 0, 0, 0, NULL, &stream_begun, NULL};
+    extract_call call = {.stream_begun = &stream_begun};
     extract_part xp;
     isosurf_status st = part_setup(view, level, options, part, &call, &xp, err);
     if (st == ISOSURF_OK)
@@ -191,7 +192,7 @@ isosurf_status isosurf_extract_part(const isosurf_volume *view, double level,
         if (stream->begin && stream->begin(stream->user, out)) {
             if (stream->abandon)
                 stream->abandon(stream->user);
-            st = isosurf_fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled by the stream");
+            st = isosurf__fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled by the stream");
         } else if (stream->ready) {
             stream->ready(stream->user, out, 0, out->vertex_count, 0, out->triangle_count);
         }
@@ -209,7 +210,7 @@ isosurf_status isosurf_extract_part_estimate(const isosurf_volume *view, double 
     ISOSURF_REQUIRE(out != NULL, err);
     memset(out, 0, sizeof *out);
     int stream_begun = 0;
-    extract_call call = {{0}, out, 0, 0, 0, NULL, &stream_begun, NULL};
+    extract_call call = {.estimate = out, .stream_begun = &stream_begun};
     extract_part xp;
     isosurf_status st = part_setup(view, level, options, part, &call, &xp, err);
     if (st != ISOSURF_OK)
@@ -220,4 +221,18 @@ isosurf_status isosurf_extract_part_estimate(const isosurf_volume *view, double 
     st = part_run(view, level, &call, &empty, err);
     isosurf_mesh_free(&empty);
     return st;
+}
+
+void isosurf__grid_part(mc_ctx *c, const extract_call *call)
+{
+    const extract_part *part = call->part;
+    if (!part)
+        return;
+    /* Sample (i, j, k) of the whole grid sits at base + k * stride[2]: the
+     * view's first plane is the whole grid's view_z. Only planes the view
+     * holds are read, and c->end stays the view's (how far a row read may
+     * reach). */
+    c->base = (const char *)((uintptr_t)c->base -
+                             (uintptr_t)((ptrdiff_t)part->part.view_z * c->stride[2]));
+    c->nz = part->part.nz;
 }

@@ -2,7 +2,6 @@
 #include "slab.h"
 #include "methods.h"
 
-#include <stdio.h>
 #include <string.h>
 
 #ifdef _OPENMP
@@ -18,16 +17,16 @@ static size_t serial_slab_size(size_t layers)
 }
 
 /*
- * slab_plan (slab.h). With several threads the slabs are "guided": each
+ * isosurf__slab_plan (slab.h). With several threads the slabs are "guided": each
  * takes 1/(2T) of the work still left, but at least 1/(16T) of the whole
  * and two layers, so the slabs handed out last are small. Handed out in
  * order to whichever thread is free (run_pass), they let threads that run
  * at different speeds, or layers that cost different amounts, finish
- * together: with equal slabs of 1/(4T) one thread waited for the other's
- * last slab, 5-28% of a pass on the bench volumes. The split does not
+ * together, where equal slabs leave one thread waiting for another's last
+ * slab (bench/README.md). The split does not
  * change the output (slab.h).
  */
-size_t slab_plan(const double *weight, size_t layers, int threads, double max_share,
+size_t isosurf__slab_plan(const double *weight, size_t layers, int threads, double max_share,
                  size_t *bounds)
 {
     size_t n = 0;
@@ -104,15 +103,15 @@ static int progress_step(progress_state *p, size_t n)
 }
 
 typedef struct pass_args {
-    const slab_method *m;
+    const slab_method *method;
     void *ctx;
-    const size_t *bounds; /* slab_plan */
+    const size_t *bounds; /* isosurf__slab_plan */
     size_t slabs;
     int threads;
     const isosurf_allocator *alloc;
-    progress_state *prog;
+    progress_state *progress;
     slab_counts *counts;        /* pass 1 output */
-    const size_t *voff, *toff;  /* pass 2 input */
+    const size_t *vertex_offset, *triangle_offset; /* pass 2 input */
     isosurf_mesh *out;          /* pass 2 output; NULL in pass 1 */
     const isosurf_extract_stream *stream; /* pass 2: told of each finished slab; NULL: none */
 } pass_args;
@@ -127,7 +126,7 @@ static int run_pass(const pass_args *p)
 #pragma omp parallel num_threads(p->threads)
 #endif
     {
-        const slab_method *m = p->m;
+        const slab_method *m = p->method;
         void *scratch = m->scratch_new ? m->scratch_new(p->ctx, p->alloc) : NULL;
         int usable = !m->scratch_new || scratch;
         if (!usable) {
@@ -141,16 +140,17 @@ static int run_pass(const pass_args *p)
 #endif
         for (size_t s = 0; s < p->slabs; s++) {
             size_t k0 = p->bounds[s], k1 = p->bounds[s + 1];
-            if (usable && !progress_step(p->prog, 0)) {
+            if (usable && !progress_step(p->progress, 0)) {
                 if (p->out) {
-                    m->emit(p->ctx, scratch, k0, k1, p->voff, p->toff, p->out);
+                    const size_t *voff = p->vertex_offset, *toff = p->triangle_offset;
+                    m->emit(p->ctx, scratch, k0, k1, voff, toff, p->out);
                     if (p->stream)
-                        p->stream->ready(p->stream->user, p->out, p->voff[k0], p->voff[k1],
-                                         p->toff[k0], p->toff[k1]);
+                        p->stream->ready(p->stream->user, p->out, voff[k0], voff[k1], toff[k0],
+                                         toff[k1]);
                 } else
                     m->count(p->ctx, scratch, k0, k1, p->counts);
             }
-            progress_step(p->prog, k1 - k0);
+            progress_step(p->progress, k1 - k0);
         }
         if (scratch)
             m->scratch_free(p->ctx, scratch, p->alloc);
@@ -165,23 +165,6 @@ static size_t sat_mul(size_t a, size_t b)
 {
     size_t r;
     return isosurf_mul_size(a, b, &r) ? r : SIZE_MAX;
-}
-
-/* "1.5 GiB" style, for messages. */
-static const char *human_bytes(size_t n, char buf[32])
-{
-    static const char *const unit[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
-    double v = (double)n;
-    int u = 0;
-    while (v >= 1024.0 && u < 6) {
-        v /= 1024.0;
-        u++;
-    }
-    if (u == 0)
-        snprintf(buf, 32, "%zu bytes", n);
-    else
-        snprintf(buf, 32, "%.1f %s", v, unit[u]);
-    return buf;
 }
 
 /* Working memory apart from the mesh: every thread's plane buffers, the
@@ -214,80 +197,89 @@ static isosurf_status over_limit(isosurf_error *err, size_t need, size_t limit, 
 {
     char a[32], b[32], c[32];
     if (mesh == 0)
-        return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+        return isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                             "extract: the working memory alone needs %s, more than the memory "
                             "limit of %s",
-                            human_bytes(need, a), human_bytes(limit, b));
-    return isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+                            isosurf_format_bytes(need, a), isosurf_format_bytes(limit, b));
+    return isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                         "extract: the mesh of %zu vertices and %zu triangles needs %s (%s with "
                         "working memory), more than the memory limit of %s",
-                        vertices, triangles, human_bytes(mesh, c), human_bytes(need, a),
-                        human_bytes(limit, b));
+                        vertices, triangles, isosurf_format_bytes(mesh, c),
+                        isosurf_format_bytes(need, a), isosurf_format_bytes(limit, b));
 }
 
-/* slab_plan over layers [lo, hi) (all of them but for a part): the bounds
- * are layer numbers. */
+/* isosurf__slab_plan over layers [lo, hi) (all of them but for a part):
+ * the bounds are layer numbers. */
 static size_t part_plan(const double *weight, size_t lo, size_t hi, int threads,
                         double max_share, size_t *bounds)
 {
-    size_t n = slab_plan(weight ? weight + lo : NULL, hi - lo, threads, max_share, bounds);
+    size_t n = isosurf__slab_plan(weight ? weight + lo : NULL, hi - lo, threads, max_share, bounds);
     for (size_t s = 0; lo && s <= n; s++)
         bounds[s] += lo;
     return n;
 }
 
-isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t plane,
-                        int with_normals, const isosurf_extract_options *options,
-                        isosurf_mesh *out, isosurf_error *err)
+isosurf_status isosurf__slab_run(const slab_method *m, void *ctx, size_t layers, size_t plane,
+                        int with_normals, const extract_call *call, isosurf_mesh *out,
+                        isosurf_error *err)
 {
-    isosurf_allocator alloc = isosurf_allocator_resolve(options->allocator);
+    const isosurf_extract_options *options = &call->options;
+    isosurf_allocator alloc = isosurf__allocator_resolve(options->allocator);
     int threads = isosurf_thread_count(options->threads);
-    size_t *bounds = isosurf_alloc(&alloc, (layers + 1) * sizeof *bounds);
+    size_t *bounds = isosurf__alloc(&alloc, (layers + 1) * sizeof *bounds);
     if (!bounds)
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
                             layers);
     /* A part (isosurf_extract_part, methods.h) emits layers [lo, hi) only,
      * but counts [first, counted): also the layer whose vertex numbers its
      * triangles refer to, the next (cube methods) or the previous (dual
      * methods). Its triangles start at 0 at layer lo, its vertex numbers at
      * layer `first`; the `lead` vertices before lo are not stored. */
-    extract_part *part = extract_call_of(options)->part;
+    extract_part *part = call->part;
     size_t lo = part ? part->part.z0 : 0, hi = part ? part->part.z1 : layers;
     size_t first = part && part->refers_back && lo > 0 ? lo - 1 : lo;
     size_t counted = part && !part->refers_back && hi < layers ? hi + 1 : hi;
     size_t slabs = part_plan(NULL, first, counted, threads, 0, bounds);
     if ((size_t)threads > slabs)
         threads = (int)(slabs ? slabs : 1);
-    isosurf_extract_estimate *estimate = extract_call_of(options)->estimate;
+    isosurf_extract_estimate *estimate = call->estimate;
     size_t limit = estimate ? 0 : options->max_memory;
     size_t work0 = work_bytes(m, ctx, options, layers, plane, threads, 0, 0);
     if (limit && work0 > limit) {
-        isosurf_free(&alloc, bounds);
+        isosurf__free(&alloc, bounds);
         return over_limit(err, work0, limit, 0, 0, 0);
     }
 
     isosurf_status st = ISOSURF_OK;
-    slab_counts *counts = isosurf_calloc(&alloc, layers + 1, sizeof *counts);
-    size_t *voff = isosurf_calloc(&alloc, layers + 1, sizeof *voff);
-    size_t *toff = isosurf_calloc(&alloc, layers + 1, sizeof *toff);
-    double *weight = isosurf_alloc(&alloc, (layers + 1) * sizeof *weight);
+    slab_counts *counts = isosurf__calloc(&alloc, layers + 1, sizeof *counts);
+    size_t *voff = isosurf__calloc(&alloc, layers + 1, sizeof *voff);
+    size_t *toff = isosurf__calloc(&alloc, layers + 1, sizeof *toff);
+    double *weight = isosurf__alloc(&alloc, (layers + 1) * sizeof *weight);
     progress_state prog = {options->progress, options->progress_user, (counted - first) + (hi - lo),
                            0, 0};
     if (!counts || !voff || !toff || !weight) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
                           layers);
         goto done;
     }
 
     /* Pass 1: count. */
-    pass_args pass = {m,   ctx,    bounds, slabs, threads, &alloc,
-                      &prog, counts, voff, toff,  NULL,    NULL};
+    pass_args pass = {.method = m,
+                      .ctx = ctx,
+                      .bounds = bounds,
+                      .slabs = slabs,
+                      .threads = threads,
+                      .alloc = &alloc,
+                      .progress = &prog,
+                      .counts = counts,
+                      .vertex_offset = voff,
+                      .triangle_offset = toff};
     if (run_pass(&pass)) {
-        st = isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate thread scratch");
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate thread scratch");
         goto done;
     }
     if (prog.cancelled) {
-        st = isosurf_fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled");
+        st = isosurf__fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled");
         goto done;
     }
 
@@ -307,7 +299,7 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
         goto done;
     }
     if (voff[counted] > UINT32_MAX) {
-        st = isosurf_fail(err, ISOSURF_ERR_TOO_LARGE,
+        st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                           "extract: the mesh would have %zu vertices, more than the 2^32-1 that "
                           "32-bit indices address",
                           voff[counted]);
@@ -321,7 +313,6 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
     if (st != ISOSURF_OK)
         goto done;
     /* The mesh has its final size: a stream can place every slab's part. */
-    const extract_call *call = extract_call_of(options);
     const isosurf_extract_stream *stream = call->slab_stream;
     if (stream) {
         *call->stream_begun = 1;
@@ -329,7 +320,7 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
             if (stream->abandon)
                 stream->abandon(stream->user);
             isosurf_mesh_free(out);
-            st = isosurf_fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled by the stream");
+            st = isosurf__fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled by the stream");
             goto done;
         }
     }
@@ -358,16 +349,16 @@ isosurf_status slab_run(const slab_method *m, void *ctx, size_t layers, size_t p
         if (stream && stream->abandon)
             stream->abandon(stream->user);
         isosurf_mesh_free(out);
-        st = failed ? isosurf_fail(err, ISOSURF_ERR_NO_MEMORY,
+        st = failed ? isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                                    "extract: cannot allocate thread scratch")
-                    : isosurf_fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled");
+                    : isosurf__fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled");
     }
 
 done:
-    isosurf_free(&alloc, bounds);
-    isosurf_free(&alloc, weight);
-    isosurf_free(&alloc, counts);
-    isosurf_free(&alloc, voff);
-    isosurf_free(&alloc, toff);
+    isosurf__free(&alloc, bounds);
+    isosurf__free(&alloc, weight);
+    isosurf__free(&alloc, counts);
+    isosurf__free(&alloc, voff);
+    isosurf__free(&alloc, toff);
     return st;
 }

@@ -5,6 +5,7 @@
  * triple; triangles are visited in order, so the first copy is kept.
  */
 #include "adjacency.h"
+#include "sort.h"
 
 #include <string.h>
 
@@ -20,17 +21,6 @@ static int zero_area(const float *pos, const uint32_t *t)
     return c0 == 0 && c1 == 0 && c2 == 0;
 }
 
-static void sorted_triple(const uint32_t *t, uint32_t s[3])
-{
-    uint32_t a = t[0], b = t[1], c = t[2], x;
-    if (a > b) { x = a; a = b; b = x; }
-    if (b > c) { x = b; b = c; c = x; }
-    if (a > b) { x = a; a = b; b = x; }
-    s[0] = a;
-    s[1] = b;
-    s[2] = c;
-}
-
 static uint64_t hash_triple(const uint32_t s[3])
 {
     uint64_t h = (uint64_t)s[0] * 0x9E3779B97F4A7C15ull;
@@ -42,16 +32,16 @@ isosurf_status isosurf_mesh_remove_degenerate(isosurf_mesh *mesh,
                                               const isosurf_allocator *allocator,
                                               isosurf_clean_report *report, isosurf_error *err)
 {
-    isosurf_status st = mesh_validate(mesh, err);
+    isosurf_status st = isosurf__mesh_validate(mesh, err);
     if (st != ISOSURF_OK)
         return st;
     size_t m = mesh->triangle_count;
-    isosurf_allocator a = mesh_scratch_allocator(mesh, allocator);
+    isosurf_allocator a = isosurf__mesh_scratch_allocator(mesh, allocator);
     size_t cap = 16;
     while (cap < 2 * m)
         cap *= 2;
     /* slot: 1 + index of the kept triangle (in the compacted array); 0 empty */
-    uint32_t *slots = isosurf_calloc(&a, cap, sizeof *slots);
+    uint32_t *slots = isosurf__calloc(&a, cap, sizeof *slots);
     ISOSURF_RETURN_IF(!slots, err, ISOSURF_ERR_NO_MEMORY,
                       "mesh: cannot allocate a table for %zu triangles", m);
     uint32_t *idx = mesh->indices;
@@ -63,12 +53,12 @@ isosurf_status isosurf_mesh_remove_degenerate(isosurf_mesh *mesh,
             degenerate++;
             continue;
         }
-        sorted_triple(tri, s);
+        isosurf_sorted_triple(tri, s);
         size_t i = (size_t)hash_triple(s) & (cap - 1);
         int dup = 0;
         for (; slots[i]; i = (i + 1) & (cap - 1)) {
             uint32_t o[3];
-            sorted_triple(idx + 3 * (size_t)(slots[i] - 1), o);
+            isosurf_sorted_triple(idx + 3 * (size_t)(slots[i] - 1), o);
             if (o[0] == s[0] && o[1] == s[1] && o[2] == s[2]) {
                 dup = 1;
                 break;
@@ -82,7 +72,7 @@ isosurf_status isosurf_mesh_remove_degenerate(isosurf_mesh *mesh,
         slots[i] = (uint32_t)kept + 1;
         kept++;
     }
-    isosurf_free(&a, slots);
+    isosurf__free(&a, slots);
     mesh->triangle_count = kept;
     if (report) {
         report->degenerate_triangles += degenerate;

@@ -12,6 +12,7 @@
  * interpolated across the triangle (Gouraud), averaged 2x2 into the output.
  */
 #include "common.h"
+#include "index_check.h"
 #include "vec3.h"
 
 #include <math.h>
@@ -126,7 +127,7 @@ static void base_colour(isosurf_color mode, const double n[3], double rgb[3])
     rgb[2] = 0.90;
 }
 
-void isosurf_label_colour(int32_t label, uint8_t rgb[3])
+void isosurf_label_color(int32_t label, uint8_t rgb[3])
 {
     double h = 0.1 + 0.6180339887498949 * (double)label;
     h = 6.0 * (h - floor(h));
@@ -238,7 +239,7 @@ static void shade_sample(const projection *p, const isosurf_mesh *m, const verte
         vec3_normalise(n);
         double shade = AMBIENT + (1 - AMBIENT) * fabs(vec3_dot(n, p->cam.dir));
         uint8_t c[3];
-        isosurf_label_colour(p->labels[2 * (size_t)t + 1], c);
+        isosurf_label_color(p->labels[2 * (size_t)t + 1], c);
         for (int q = 0; q < 3; q++)
             rgb[q] = shade * c[q];
         return;
@@ -304,8 +305,8 @@ static void render_view(const isosurf_mesh *m, const int32_t *labels, isosurf_vi
             }
         }
     out->scale = p.scale / SUPERSAMPLE;
-    out->centre[0] = ox + p.cx / SUPERSAMPLE;
-    out->centre[1] = oy + p.cy / SUPERSAMPLE;
+    out->center[0] = ox + p.cx / SUPERSAMPLE;
+    out->center[1] = oy + p.cy / SUPERSAMPLE;
 }
 
 isosurf_status isosurf_render(const isosurf_mesh *mesh, const isosurf_render_options *options,
@@ -334,28 +335,27 @@ isosurf_status isosurf_render(const isosurf_mesh *mesh, const isosurf_render_opt
                       err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "render: colour by label needs the triangles' labels (a label mesh: "
                       "extract --labels, or a PLY with label_front and label_back)");
-    for (size_t i = 0; i < 3 * mesh->triangle_count; i++)
-        ISOSURF_RETURN_IF(mesh->indices[i] >= mesh->vertex_count, err,
-                          ISOSURF_ERR_INVALID_ARGUMENT,
-                          "render: triangle %zu has index %u but there are %zu vertices", i / 3,
-                          (unsigned)mesh->indices[i], mesh->vertex_count);
-    isosurf_allocator a = isosurf_allocator_resolve(o.allocator);
+    isosurf_status valid =
+        isosurf__check_indices(mesh, ISOSURF_ERR_INVALID_ARGUMENT, "render", err);
+    if (valid != ISOSURF_OK)
+        return valid;
+    isosurf_allocator a = isosurf__allocator_resolve(o.allocator);
     int sheet = o.view == ISOSURF_VIEW_ALL;
     int vw = sheet ? w / 2 : w, vh = sheet ? h / 2 : h;
     size_t samples = (size_t)(SUPERSAMPLE * vw) * (size_t)(SUPERSAMPLE * vh);
     size_t nv = mesh->vertex_count ? mesh->vertex_count : 1;
-    raster r = {0, 0, isosurf_alloc(&a, samples * sizeof(float)),
-                isosurf_alloc(&a, samples * sizeof(uint32_t)),
-                isosurf_calloc(&a, 3 * nv, sizeof(double)), isosurf_calloc(&a, 3 * nv, sizeof(float))};
-    out->rgb = isosurf_alloc(&a, 3 * (size_t)w * (size_t)h);
+    raster r = {0, 0, isosurf__alloc(&a, samples * sizeof(float)),
+                isosurf__alloc(&a, samples * sizeof(uint32_t)),
+                isosurf__calloc(&a, 3 * nv, sizeof(double)), isosurf__calloc(&a, 3 * nv, sizeof(float))};
+    out->rgb = isosurf__alloc(&a, 3 * (size_t)w * (size_t)h);
     if (!r.depth || !r.tri || !r.xyz || !r.vrgb || !out->rgb) {
-        isosurf_free(&a, r.depth);
-        isosurf_free(&a, r.tri);
-        isosurf_free(&a, r.xyz);
-        isosurf_free(&a, r.vrgb);
-        isosurf_free(&a, out->rgb);
+        isosurf__free(&a, r.depth);
+        isosurf__free(&a, r.tri);
+        isosurf__free(&a, r.xyz);
+        isosurf__free(&a, r.vrgb);
+        isosurf__free(&a, out->rgb);
         memset(out, 0, sizeof *out);
-        return isosurf_fail(err, ISOSURF_ERR_NO_MEMORY, "render: cannot allocate %d x %d", w, h);
+        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "render: cannot allocate %d x %d", w, h);
     }
     memset(out->rgb, 255, 3 * (size_t)w * (size_t)h);
     out->width = w;
@@ -370,10 +370,10 @@ isosurf_status isosurf_render(const isosurf_mesh *mesh, const isosurf_render_opt
     } else {
         render_view(mesh, o.triangle_labels, o.view, o.color, &r, out, 0, 0, w, h);
     }
-    isosurf_free(&a, r.depth);
-    isosurf_free(&a, r.tri);
-    isosurf_free(&a, r.xyz);
-    isosurf_free(&a, r.vrgb);
+    isosurf__free(&a, r.depth);
+    isosurf__free(&a, r.tri);
+    isosurf__free(&a, r.xyz);
+    isosurf__free(&a, r.vrgb);
     return ISOSURF_OK;
 }
 
@@ -382,6 +382,6 @@ void isosurf_image_free(isosurf_image *image)
     if (!image)
         return;
     if (image->rgb)
-        isosurf_free(&image->allocator, image->rgb);
+        isosurf__free(&image->allocator, image->rgb);
     memset(image, 0, sizeof *image);
 }

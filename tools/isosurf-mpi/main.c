@@ -120,12 +120,12 @@ static isosurf_status extract(mpi_run *r, const mpi_extract_args *a, isosurf_err
     o.method = a->method;
     o.threads = a->threads;
     o.flags = a->flags;
-    o.dc_threshold = a->dc_threshold;
-    o.dc_clamp = a->dc_clamp;
+    o.dc.threshold = a->dc_threshold;
+    o.dc.clamp = a->dc_clamp;
     int dual = a->method == ISOSURF_METHOD_DC || a->method == ISOSURF_METHOD_MDC;
     if (dual && a->is_gen && (a->kind == ISOSURF_FIELD_BOX || a->kind == ISOSURF_FIELD_CSG)) {
-        o.field = exact_field;
-        o.field_user = (void *)a;
+        o.dc.field = exact_field;
+        o.dc.field_user = (void *)a;
     }
     const isosurf_volume *view = r->part.z0 < r->part.z1 ? &r->planes.view : NULL;
     isosurf_status st = isosurf_extract_part(view, r->level, &o, &r->part, &r->mesh, err);
