@@ -21,8 +21,9 @@ library_sources = sorted(
     s for s in glob.glob(os.path.join(ROOT, "src", "*", "*.c"))
     + glob.glob(os.path.join(ROOT, "src", "io", "*", "*.c"))
     # The browser viewer (src/view) needs its page compiled in by a CMake
-    # step (embed.cmake); the Python module does not offer it.
-    if os.path.basename(os.path.dirname(s)) != "view")
+    # step (embed.cmake); the Python module does not offer it. src/mpi is
+    # libisosurf_mpi (isosurf-mpi), which needs MPI.
+    if os.path.basename(os.path.dirname(s)) not in ("view", "mpi"))
 if not library_sources:
     raise SystemExit("setup.py: the C library sources (../src) are missing; build from a "
                      "checkout of the isosurf repository")
