@@ -32,7 +32,8 @@ void isosurf_mpi_layers(size_t nz, int rank, int size, size_t *z0, size_t *z1);
  * Agrees on the outcome of a step: `status` is this rank's, `err` its
  * message. Returns ISOSURF_OK on every rank when every rank passed
  * ISOSURF_OK; otherwise the status of the lowest failing rank, on every
- * rank, with that rank's message in `err` (when not NULL) and its number in
+ * rank, with that rank's message in `err` (when not NULL), prefixed
+ * "rank R: " unless it already names a rank, and its number in
  * *failed_rank (when not NULL; -1 when none failed).
  */
 isosurf_status isosurf_mpi_agree(MPI_Comm comm, isosurf_status status, isosurf_error *err,
@@ -63,6 +64,27 @@ typedef struct isosurf_mpi_placement {
 isosurf_status isosurf_mpi_write_ply(MPI_Comm comm, const char *path, const isosurf_mesh *part,
                                      int space, unsigned flags, isosurf_mpi_placement *placed,
                                      isosurf_error *err);
+
+/*
+ * Extracts this rank's part (isosurf_extract_part; part->vertex_offset is
+ * ignored) and writes it into the one PLY file at `path` while it is
+ * extracted: the same file isosurf_mpi_write_ply writes from the finished
+ * parts, with each slab's records written as soon as the slab is final and
+ * its mesh pages given back, so a rank never holds its whole part of the
+ * mesh. `map` (NULL: none) maps each slab to the world first, as
+ * isosurf_world_map_apply; the header names map->space. With a thread
+ * level below MPI_THREAD_SERIALIZED (the writes come from the extraction's
+ * threads) it extracts first and then writes. `counts` gets this rank's
+ * vertex and triangle counts, `placed` (may be NULL) the placement.
+ * Errors: those of isosurf_extract_part and isosurf_mpi_write_ply, agreed
+ * on every rank.
+ */
+isosurf_status isosurf_mpi_extract_ply(MPI_Comm comm, const isosurf_volume *view, double level,
+                                       const isosurf_extract_options *options,
+                                       const isosurf_part *part, const isosurf_world_map *map,
+                                       const char *path, unsigned flags,
+                                       isosurf_mpi_placement *placed, size_t counts[2],
+                                       isosurf_error *err);
 
 #ifdef __cplusplus
 }

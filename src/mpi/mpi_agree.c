@@ -43,8 +43,14 @@ isosurf_status isosurf_mpi_agree(MPI_Comm comm, isosurf_status status, isosurf_e
     } what;
     memset(&what, 0, sizeof what);
     if (rank == first) {
+        /* "rank R: " once, by the first agreement that sees the failure
+         * (a later one, where every rank fails alike, keeps it) */
+        const char *msg = err && err->message[0] ? err->message : isosurf_status_name(status);
         what.status = (int)status;
-        snprintf(what.message, sizeof what.message, "%s", err ? err->message : "failed");
+        if (strncmp(msg, "rank ", 5) == 0)
+            snprintf(what.message, sizeof what.message, "%s", msg);
+        else /* a message cut at the end rather than no message */
+            snprintf(what.message, sizeof what.message, "rank %d: %.480s", rank, msg);
     }
     MPI_Bcast(&what, (int)sizeof what, MPI_BYTE, first, comm);
     if (err) {

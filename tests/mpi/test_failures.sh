@@ -6,14 +6,14 @@
 # rank left waiting for a failed one would fail the test, not hang it.
 . "$(dirname "$0")/lib.sh"
 
-# expect CODE WHAT PATTERN ARGS...: isosurf-mpi on 3 ranks exits CODE with
+# expect CODE WHAT PATTERN ARGS...: isosurf-mpi on 7 ranks exits CODE with
 # one isosurf-mpi line on stderr that matches PATTERN; no out.ply, no temp.
 expect() {
     local code=$1 what=$2 pattern=$3
     shift 3
     checks=$((checks + 1))
     rm -f out.ply
-    mpi 3 extract "$@" 2>err.txt >/dev/null
+    mpi 7 extract "$@" 2>err.txt >/dev/null
     local rc=$?
     local lines
     lines=$(grep -c '^isosurf-mpi:' err.txt)
@@ -43,9 +43,9 @@ expect 1 "compressed NIfTI" "not read in parts; raw, NRRD" gyroid.nii.gz -l 0 -o
 expect 1 "MetaImage" "mha: this format is not read in parts" gyroid.mha -l 0 -o out.ply
 expect 1 "raw shorter than its dims" "rank 0: cut.raw: raw data needs 143748 bytes" \
     cut.raw --dims 33,33,33 --type f32 -l 0 -o out.ply
-# The data file ends inside rank 1's planes: ranks 1 and 2 fail, rank 0
-# does not; the message names the lowest failing rank.
-expect 1 "detached NRRD cut in rank 1's planes" "rank 1: cut.nhdr: planes 10..23" \
+# The data file ends inside rank 4's planes: ranks 4..6 fail, ranks 0..3
+# do not; the message names the lowest failing rank.
+expect 1 "detached NRRD cut in rank 4's planes" "rank 4: cut.nhdr: planes 19..25" \
     cut.nhdr -l 0 -o out.ply
 expect 1 "output folder missing" "cannot create a temporary file in nofolder" \
     gen:sphere:20 -o nofolder/out.ply
@@ -56,6 +56,12 @@ if [ "$(id -u)" -ne 0 ]; then
     expect 1 "read-only folder" "cannot create a temporary file in ro" gen:sphere:20 -o ro/out.ply
 fi
 
+# A memory limit that the ranks with layers exceed before their count pass,
+# while the ranks without layers go on to place their (empty) parts: every
+# rank still exits 1 (the lowest failing rank named), none waits.
+expect 1 "memory limit on some ranks" "rank 0: extract: the working memory alone" \
+    gen:sphere:5 --max-memory 1K -o out.ply
+expect 2 "bad --max-memory" "--max-memory: expected a size" gen:sphere:5 --max-memory lots -o out.ply
 expect 2 "no -o" "missing -o" gen:sphere:20
 expect 2 "not .ply" "binary PLY" gen:sphere:20 -o out.stl
 expect 2 "unknown method" "-m: unknown method 'marching'" gen:sphere:20 -m marching -o out.ply

@@ -42,6 +42,7 @@ void mpi_cli_usage(FILE *fp)
           "                         no dc --adaptive: they work on the whole mesh)\n"
           "  --dc-threshold X, --dc-clamp   dc and mdc\n"
           "  --threads T            threads per rank (0: all cores)\n"
+          "  --max-memory SIZE      per rank, its planes included (512M, 8G); 0: none\n"
           "  --no-normals, --invert, --no-sync, --json, --quiet (-q)\n"
           "  --space world|index, --world-convention lps|ras\n"
           "  --dims NX,NY,NZ --type T [--endian little|big] [--offset BYTES]   raw files\n"
@@ -116,7 +117,7 @@ static int parse_value(mpi_extract_args *a, const char *opt, const char *v)
     static const char *const names[] = {"-o", "--output", "-l", "--level", "-m", "--method",
                                         "--threads", "--space", "--world-convention", "--dims",
                                         "--type", "--endian", "--offset", "--seed",
-                                        "--dc-threshold"};
+                                        "--dc-threshold", "--max-memory"};
     size_t which = 0, n = sizeof names / sizeof names[0];
     while (which < n && strcmp(opt, names[which]) != 0)
         which++;
@@ -181,6 +182,23 @@ static int parse_value(mpi_extract_args *a, const char *opt, const char *v)
             return usage_error("--seed: expected an unsigned integer, got '%s'", v);
         a->seed = u;
         return -1;
+    case 15: {
+        /* 512M, 8G, 1500000000 */
+        unsigned long long size = strtoull(v, &end, 10), unit = 1;
+        if (*end == 'K' || *end == 'k')
+            unit = 1ull << 10;
+        else if (*end == 'M' || *end == 'm')
+            unit = 1ull << 20;
+        else if (*end == 'G' || *end == 'g')
+            unit = 1ull << 30;
+        if (unit > 1)
+            end++;
+        if (!*v || *v == '-' || *end || size == 0 || size > SIZE_MAX / unit)
+            return usage_error("--max-memory: expected a size such as 512M, 8G or 1500000000, "
+                               "got '%s'", v);
+        a->max_memory = (size_t)(size * unit);
+        return -1;
+    }
     default:
         a->dc_threshold = strtod(v, &end);
         if (!*v || *end || !(a->dc_threshold > 0) || a->dc_threshold > 1)

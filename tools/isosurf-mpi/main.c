@@ -4,8 +4,8 @@
  * rank reading only its planes and the halo its method needs
  * (isosurf_part_planes, isosurf_read_volume_planes) or generating them,
  * extracting its part (isosurf_extract_part), mapping it to the world as
- * `isosurf extract` does, and all writing one PLY file in parallel
- * (isosurf_mpi_write_ply): the bytes `isosurf extract` writes.
+ * `isosurf extract` does, and all writing one PLY file in parallel as they
+ * extract (isosurf_mpi_extract_ply): the bytes `isosurf extract` writes.
  *
  * Exit codes as `isosurf extract`: 0, 1 (bad input or a failure on any
  * rank: every rank exits 1, rank 0 prints one message naming the file and
@@ -33,7 +33,7 @@ typedef struct mpi_run {
     size_t dims[3];             /* the whole grid's */
     isosurf_part part;
     double level;
-    isosurf_mesh mesh;
+    size_t counts[2]; /* this rank's vertices and triangles */
     int space;
     isosurf_mpi_placement placed;
     double t0;
@@ -50,15 +50,14 @@ static unsigned long long peak_bytes(void)
 /* Agrees on a stage; on failure rank 0 prints the one message. */
 static int agree(mpi_run *r, const mpi_extract_args *a, isosurf_status st, isosurf_error *err)
 {
-    int failed;
-    if (isosurf_mpi_agree(r->comm, st, err, &failed) == ISOSURF_OK)
+    if (isosurf_mpi_agree(r->comm, st, err, NULL) == ISOSURF_OK)
         return 0;
-    if (r->rank == 0) {
-        const char *msg = err->message[0] ? err->message : isosurf_status_name(err->status);
+    if (r->rank == 0) { /* the message starts "rank R: " (isosurf_mpi_agree) */
+        const char *msg = err->message;
         if (strstr(msg, a->input) || strstr(msg, a->out))
-            fprintf(stderr, "isosurf-mpi: rank %d: %s\n", failed, msg);
+            fprintf(stderr, "isosurf-mpi: %s\n", msg);
         else
-            fprintf(stderr, "isosurf-mpi: %s: rank %d: %s\n", a->input, failed, msg);
+            fprintf(stderr, "isosurf-mpi: %s: %s\n", a->input, msg);
     }
     return MPI_CLI_FAIL;
 }
@@ -113,13 +112,21 @@ static double exact_field(void *user, const double p[3], double gradient[3])
     return f;
 }
 
-static isosurf_status extract(mpi_run *r, const mpi_extract_args *a, isosurf_error *err)
+/* Extracts this rank's part and writes it into the one file as it goes
+ * (isosurf_mpi_extract_ply), mapped to the world as `isosurf extract` maps
+ * its mesh (PLY: LPS unless told; --space index: not at all). */
+static isosurf_status extract_write(mpi_run *r, const mpi_extract_args *a, isosurf_error *err)
 {
     r->level = a->is_gen && !a->have_level ? isosurf_field_get_info(a->kind)->level : a->level;
     isosurf_extract_options o = {0};
     o.method = a->method;
     o.threads = a->threads;
     o.flags = a->flags;
+    /* What the limit leaves after the rank's planes, as `isosurf extract`
+     * counts its volume. */
+    if (a->max_memory)
+        o.max_memory = a->max_memory > r->planes.data_size ? a->max_memory - r->planes.data_size
+                                                           : 1;
     o.dc.threshold = a->dc_threshold;
     o.dc.clamp = a->dc_clamp;
     int dual = a->method == ISOSURF_METHOD_DC || a->method == ISOSURF_METHOD_MDC;
@@ -127,21 +134,19 @@ static isosurf_status extract(mpi_run *r, const mpi_extract_args *a, isosurf_err
         o.dc.field = exact_field;
         o.dc.field_user = (void *)a;
     }
-    const isosurf_volume *view = r->part.z0 < r->part.z1 ? &r->planes.view : NULL;
-    isosurf_status st = isosurf_extract_part(view, r->level, &o, &r->part, &r->mesh, err);
-    if (st != ISOSURF_OK)
-        return st;
-    /* The world map of `isosurf extract` (PLY: LPS unless told), per part:
-     * it maps each vertex on its own, and reverses each triangle alike. */
-    if (a->space_index)
-        return ISOSURF_OK;
     isosurf_world_map map;
-    isosurf_space target = a->convention ? a->convention : ISOSURF_SPACE_LPS;
-    if ((st = isosurf_world_map_init(&map, &r->planes, target, err)) != ISOSURF_OK)
+    isosurf_status st = ISOSURF_OK;
+    if (!a->space_index) {
+        isosurf_space target = a->convention ? a->convention : ISOSURF_SPACE_LPS;
+        st = isosurf_world_map_init(&map, &r->planes, target, err);
+    }
+    if ((st = isosurf_mpi_agree(r->comm, st, err, NULL)) != ISOSURF_OK)
         return st;
-    isosurf_world_map_apply(&map, &r->mesh, 0, r->mesh.vertex_count, 0, r->mesh.triangle_count);
-    r->space = map.space;
-    return ISOSURF_OK;
+    r->space = a->space_index ? 0 : map.space;
+    const isosurf_volume *view = r->part.z0 < r->part.z1 ? &r->planes.view : NULL;
+    return isosurf_mpi_extract_ply(r->comm, view, r->level, &o, &r->part,
+                                   a->space_index ? NULL : &map, a->out, a->write_flags,
+                                   &r->placed, r->counts, err);
 }
 
 static void print_json(const mpi_run *r, const mpi_extract_args *a, const rank_report *all,
@@ -167,8 +172,7 @@ static void print_json(const mpi_run *r, const mpi_extract_args *a, const rank_r
 static void report(mpi_run *r, const mpi_extract_args *a)
 {
     double total = MPI_Wtime() - r->t0;
-    rank_report mine = {r->part.z0, r->part.z1, r->mesh.vertex_count, r->mesh.triangle_count,
-                        peak_bytes(), total};
+    rank_report mine = {r->part.z0, r->part.z1, r->counts[0], r->counts[1], peak_bytes(), total};
     rank_report *all = r->rank == 0 ? calloc((size_t)r->size, sizeof *all) : NULL;
     MPI_Gather(&mine, (int)sizeof mine, MPI_BYTE, all, (int)sizeof mine, MPI_BYTE, 0, r->comm);
     if (r->rank != 0)
@@ -191,21 +195,19 @@ static int run(mpi_run *r, const mpi_extract_args *a)
     int rc;
     if ((rc = agree(r, a, grid_dims(r, a, &err), &err)) != 0 ||
         (rc = agree(r, a, read_planes(r, a, &err), &err)) != 0 ||
-        (rc = agree(r, a, extract(r, a, &err), &err)) != 0)
+        (rc = agree(r, a, extract_write(r, a, &err), &err)) != 0)
         return rc;
-    /* The planes are not needed once the part is extracted. */
     isosurf_volume_data_free(&r->planes);
-    isosurf_status st = isosurf_mpi_write_ply(r->comm, a->out, &r->mesh, r->space,
-                                              a->write_flags, &r->placed, &err);
-    if ((rc = agree(r, a, st, &err)) != 0)
-        return rc;
     report(r, a);
     return MPI_CLI_OK;
 }
 
 int main(int argc, char **argv)
 {
-    MPI_Init(&argc, &argv);
+    /* The part's records are written from the extraction's threads, one
+     * at a time (isosurf_mpi_extract_ply). */
+    int provided;
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided);
     mpi_run r;
     memset(&r, 0, sizeof r);
     r.comm = MPI_COMM_WORLD;
@@ -228,7 +230,6 @@ int main(int argc, char **argv)
         if (rc < 0)
             rc = run(&r, &a);
     }
-    isosurf_mesh_free(&r.mesh);
     isosurf_volume_data_free(&r.planes);
     fflush(stdout);
     MPI_Finalize();
