@@ -4,7 +4,9 @@
  * knows no MPI (isosurf.h: isosurf_extract_part and its helpers); this one
  * adds the collective steps: the split of a grid's layers over the ranks of
  * a communicator, agreement on failure, and one binary PLY file written by
- * every rank at its records' final offsets (MPI-IO).
+ * every rank at its records' final offsets (MPI-IO), while it extracts
+ * (isosurf_mpi_extract_ply) or from its finished part
+ * (isosurf_mpi_write_ply).
  *
  * Every function here is collective over `comm`: every rank calls it, in
  * the same order, or the ones that did wait forever. Each one agrees on
