@@ -41,8 +41,7 @@ static part_view view_of_planes(const isosurf_volume *v, size_t p0, size_t p1, i
         exit(2);
     }
     for (size_t k = p0; k < p1; k++)
-        memcpy((char *)p.buf + (k - p0) * plane, (const char *)v->data + (ptrdiff_t)k * sz,
-               plane);
+        memcpy((char *)p.buf + (k - p0) * plane, (const char *)v->data + (ptrdiff_t)k * sz, plane);
     p.view.data = p.buf;
     p.view.strides[0] = p.view.strides[1] = p.view.strides[2] = 0;
     return p;
@@ -64,8 +63,7 @@ static int extract_split(const isosurf_volume *v, double level, const isosurf_ex
         part.view_z = p0;
         part_view pv = view_of_planes(v, p0, p1, copy);
         isosurf_status st = isosurf_extract_part(&pv.view, level, o, &part, &m[p], &err);
-        CHECK_MSG(st == ISOSURF_OK, "part %zu [%zu, %zu): %s", p, part.z0, part.z1,
-                  err.message);
+        CHECK_MSG(st == ISOSURF_OK, "part %zu [%zu, %zu): %s", p, part.z0, part.z1, err.message);
         isosurf_extract_estimate e;
         part.vertex_offset = 0;
         CHECK_OK(isosurf_extract_part_estimate(&pv.view, level, o, &part, &e, &err), &err);
@@ -157,9 +155,9 @@ static void check_volume(const char *what, const isosurf_volume *v, double level
                     CHECK_MSG(same,
                               "%s %s normals %d threads %d: %zu parts (split %zu): %zu/%zu "
                               "vertices %zu/%zu triangles",
-                              what, isosurf_method_name(o.method), normals, threads, parts,
-                              trial, joined.vertex_count, whole.vertex_count,
-                              joined.triangle_count, whole.triangle_count);
+                              what, isosurf_method_name(o.method), normals, threads, parts, trial,
+                              joined.vertex_count, whole.vertex_count, joined.triangle_count,
+                              whole.triangle_count);
                     compared++;
                     isosurf_mesh_free(&joined);
                 }

@@ -36,8 +36,7 @@ static void check_planes_of(const char *path, const isosurf_read_options *ro)
                 CHECK(memcmp(part.view.data, (const char *)whole.view.data + p0 * plane,
                              (p1 - p0) * plane) == 0);
                 CHECK(memcmp(part.view.origin, whole.view.origin, sizeof part.view.origin) == 0);
-                CHECK(memcmp(part.view.spacing, whole.view.spacing, sizeof part.view.spacing) ==
-                      0);
+                CHECK(memcmp(part.view.spacing, whole.view.spacing, sizeof part.view.spacing) == 0);
                 CHECK(part.space == whole.space &&
                       memcmp(part.direction, whole.direction, sizeof part.direction) == 0);
                 CHECK(part.view.value_scale == whole.view.value_scale);
@@ -100,16 +99,14 @@ static void check_reader(void)
     /* compressed and unsupported formats */
     const char *gz = test_path("v.nii.gz");
     CHECK_OK(isosurf_write_volume(gz, &f.view, ISOSURF_VOLUME_FORMAT_AUTO, 0, &err), &err);
-    CHECK(isosurf_read_volume_planes(gz, NULL, 0, 2, dims, &part, &err) ==
-          ISOSURF_ERR_UNSUPPORTED);
+    CHECK(isosurf_read_volume_planes(gz, NULL, 0, 2, dims, &part, &err) == ISOSURF_ERR_UNSUPPORTED);
     CHECK(strstr(err.message, "raw, NRRD") != NULL);
     const char *mha = test_path("v.mha");
     CHECK_OK(isosurf_write_volume(mha, &f.view, ISOSURF_VOLUME_FORMAT_AUTO, 0, &err), &err);
     CHECK(isosurf_read_volume_planes(mha, NULL, 0, 2, dims, &part, &err) ==
           ISOSURF_ERR_UNSUPPORTED);
     /* the header only */
-    CHECK_OK(isosurf_read_volume_planes(test_path("v.nii"), NULL, 4, 4, dims, &part, &err),
-             &err);
+    CHECK_OK(isosurf_read_volume_planes(test_path("v.nii"), NULL, 4, 4, dims, &part, &err), &err);
     CHECK(dims[2] == 13 && part.view.data == NULL && part.view.spacing[2] == 2.5);
     CHECK(isosurf_read_volume_planes(test_path("v.nii"), NULL, 4, 14, dims, &part, &err) ==
           ISOSURF_ERR_INVALID_ARGUMENT);
@@ -123,12 +120,12 @@ static void check_field_planes(void)
     size_t plane = 21 * 21 * sizeof(float);
     for (size_t k0 = 0; k0 < 21; k0 += 5) {
         isosurf_volume_data p;
-        CHECK_OK(isosurf_field_generate_planes(ISOSURF_FIELD_METABALLS, 21, 3, k0, 21, &p, NULL,
-                                               &err),
-                 &err);
+        CHECK_OK(
+            isosurf_field_generate_planes(ISOSURF_FIELD_METABALLS, 21, 3, k0, 21, &p, NULL, &err),
+            &err);
         CHECK(p.view.dims[2] == 21 - k0);
-        CHECK(memcmp(p.view.data, (const char *)whole.view.data + k0 * plane,
-                     (21 - k0) * plane) == 0);
+        CHECK(memcmp(p.view.data, (const char *)whole.view.data + k0 * plane, (21 - k0) * plane) ==
+              0);
         CHECK(memcmp(p.view.origin, whole.view.origin, sizeof p.view.origin) == 0);
         isosurf_volume_data_free(&p);
     }

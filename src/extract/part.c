@@ -41,8 +41,7 @@ isosurf_status isosurf_part_planes(isosurf_method method, const isosurf_part *pa
                       "extract part: unknown method %d (%s)", (int)method,
                       isosurf_method_name(method) ? isosurf_method_name(method) : "?");
     size_t layers = part->nz > 0 ? part->nz - 1 : 0;
-    ISOSURF_RETURN_IF(part->z0 > part->z1 || part->z1 > layers, err,
-                      ISOSURF_ERR_INVALID_ARGUMENT,
+    ISOSURF_RETURN_IF(part->z0 > part->z1 || part->z1 > layers, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract part: layers [%zu, %zu) are not within the %zu layers of a grid "
                       "of %zu planes",
                       part->z0, part->z1, layers, part->nz);
@@ -105,7 +104,7 @@ static isosurf_status part_setup(const isosurf_volume *view, double level,
     if ((st = isosurf_part_planes(o->method, part, &p0, &p1, err)) != ISOSURF_OK)
         return st;
     ISOSURF_RETURN_IF(!empty && (part->view_z > p0 || view->dims[2] > part->nz - part->view_z ||
-                          part->view_z + view->dims[2] < p1),
+                                 part->view_z + view->dims[2] < p1),
                       err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract part: the view holds planes [%zu, %zu) of the grid, but layers "
                       "[%zu, %zu) need planes [%zu, %zu)",
@@ -125,15 +124,21 @@ static isosurf_status part_run(const isosurf_volume *view, double level, const e
     const isosurf_extract_options *o = &call->options;
     const isosurf_part *part = &call->part->part;
     if (part->z0 == part->z1 || view->dims[0] < 2 || view->dims[1] < 2 || part->nz < 2)
-        return isosurf_mesh_alloc(out, 0, 0, !(o->flags & ISOSURF_EXTRACT_NO_NORMALS),
-                                  o->allocator, err);
+        return isosurf_mesh_alloc(out, 0, 0, !(o->flags & ISOSURF_EXTRACT_NO_NORMALS), o->allocator,
+                                  err);
     switch (o->method) {
-    case ISOSURF_METHOD_MC: return isosurf__extract_mc(view, level, call, out, err);
-    case ISOSURF_METHOD_MT: return isosurf__extract_mt(view, level, call, out, err);
-    case ISOSURF_METHOD_SN: return isosurf__extract_sn(view, level, call, out, err);
-    case ISOSURF_METHOD_DC: return isosurf__extract_dc(view, level, call, out, err);
-    case ISOSURF_METHOD_MDC: return isosurf__extract_mdc(view, level, call, out, err);
-    default: return isosurf__extract_mc33(view, level, call, out, err);
+    case ISOSURF_METHOD_MC:
+        return isosurf__extract_mc(view, level, call, out, err);
+    case ISOSURF_METHOD_MT:
+        return isosurf__extract_mt(view, level, call, out, err);
+    case ISOSURF_METHOD_SN:
+        return isosurf__extract_sn(view, level, call, out, err);
+    case ISOSURF_METHOD_DC:
+        return isosurf__extract_dc(view, level, call, out, err);
+    case ISOSURF_METHOD_MDC:
+        return isosurf__extract_mdc(view, level, call, out, err);
+    default:
+        return isosurf__extract_mc33(view, level, call, out, err);
     }
 }
 
@@ -161,9 +166,9 @@ static isosurf_status offset_indices(isosurf_mesh *mesh, size_t offset, size_t l
         if (offset - lead > UINT32_MAX - (size_t)top) {
             isosurf_mesh_free(mesh);
             return isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
-                                "extract part: vertex %zu is past the 2^32-1 that 32-bit "
-                                "indices address",
-                                offset - lead + top);
+                                 "extract part: vertex %zu is past the 2^32-1 that 32-bit "
+                                 "indices address",
+                                 offset - lead + top);
         }
     }
     uint32_t add = (uint32_t)(offset - lead); /* modulo 2^32 */
@@ -174,8 +179,7 @@ static isosurf_status offset_indices(isosurf_mesh *mesh, size_t offset, size_t l
 
 isosurf_status isosurf_extract_part(const isosurf_volume *view, double level,
                                     const isosurf_extract_options *options,
-                                    const isosurf_part *part, isosurf_mesh *out,
-                                    isosurf_error *err)
+                                    const isosurf_part *part, isosurf_mesh *out, isosurf_error *err)
 {
     ISOSURF_REQUIRE(out != NULL, err);
     memset(out, 0, sizeof *out);

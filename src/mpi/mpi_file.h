@@ -40,8 +40,7 @@ void mpi_out_write_at(mpi_out *o, MPI_Offset at, const void *buf, size_t n);
 /* Collective: agrees on `status` (this rank's outcome so far, its message
  * in err) and on the writes, syncs (unless ISOSURF_WRITE_NO_SYNC), closes,
  * and renames the file into place (rank 0) or removes it. */
-isosurf_status mpi_out_close(mpi_out *o, isosurf_status status, unsigned flags,
-                             isosurf_error *err);
+isosurf_status mpi_out_close(mpi_out *o, isosurf_status status, unsigned flags, isosurf_error *err);
 
 /* err's message from a format, with its status (also returned). */
 isosurf_status mpi_fail(isosurf_error *err, isosurf_status st, const char *fmt, ...)

@@ -69,8 +69,8 @@ static isosurf_status make_temp(const char *path, char *tmp, isosurf_error *err)
     int fd = mkstemp(tmp);
     if (fd < 0) {
         tmp[0] = '\0';
-        return mpi_fail(err, ISOSURF_ERR_IO, "%s: cannot create a temporary file in %s: %s",
-                        path, dir, strerror(errno));
+        return mpi_fail(err, ISOSURF_ERR_IO, "%s: cannot create a temporary file in %s: %s", path,
+                        dir, strerror(errno));
     }
     mode_t mask = umask(0);
     umask(mask);
@@ -150,8 +150,7 @@ void mpi_out_write_at(mpi_out *o, MPI_Offset at, const void *buf, size_t n)
 }
 
 /* Rank 0: the temporary file renamed over `path`, the folder synced. */
-static isosurf_status commit(const char *tmp, const char *path, unsigned flags,
-                             isosurf_error *err)
+static isosurf_status commit(const char *tmp, const char *path, unsigned flags, isosurf_error *err)
 {
     if (rename(tmp, path) != 0)
         return mpi_fail(err, ISOSURF_ERR_IO, "%s: cannot rename the written file into place: %s",
@@ -168,8 +167,7 @@ static isosurf_status commit(const char *tmp, const char *path, unsigned flags,
     return ISOSURF_OK;
 }
 
-isosurf_status mpi_out_close(mpi_out *o, isosurf_status status, unsigned flags,
-                             isosurf_error *err)
+isosurf_status mpi_out_close(mpi_out *o, isosurf_status status, unsigned flags, isosurf_error *err)
 {
     isosurf_status st = isosurf_mpi_agree(o->comm, status, err, NULL);
     if (st == ISOSURF_OK && !(flags & ISOSURF_WRITE_NO_SYNC)) {

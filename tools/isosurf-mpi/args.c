@@ -114,10 +114,12 @@ static int parse_dims(mpi_extract_args *a, const char *v)
 /* The options with a value; 1: `opt` is none of them. */
 static int parse_value(mpi_extract_args *a, const char *opt, const char *v)
 {
-    static const char *const names[] = {"-o", "--output", "-l", "--level", "-m", "--method",
-                                        "--threads", "--space", "--world-convention", "--dims",
-                                        "--type", "--endian", "--offset", "--seed",
-                                        "--dc-threshold", "--max-memory"};
+    static const char *const names[] = {"-o",          "--output", "-l",
+                                        "--level",     "-m",       "--method",
+                                        "--threads",   "--space",  "--world-convention",
+                                        "--dims",      "--type",   "--endian",
+                                        "--offset",    "--seed",   "--dc-threshold",
+                                        "--max-memory"};
     size_t which = 0, n = sizeof names / sizeof names[0];
     while (which < n && strcmp(opt, names[which]) != 0)
         which++;
@@ -128,21 +130,27 @@ static int parse_value(mpi_extract_args *a, const char *opt, const char *v)
     unsigned long long u;
     char *end;
     switch (which) {
-    case 0: case 1: a->out = v; return -1;
-    case 2: case 3:
+    case 0:
+    case 1:
+        a->out = v;
+        return -1;
+    case 2:
+    case 3:
         a->level = strtod(v, &end);
         if (!*v || *end || !isfinite(a->level))
             return usage_error("-l: expected a finite number, got '%s'", v);
         a->have_level = 1;
         return -1;
-    case 4: case 5:
+    case 4:
+    case 5:
         if (!isosurf_method_parse(v, &a->method))
             return usage_error("-m: unknown method '%s' (known: mc33, mc, mt, sn, dc, mdc)", v);
         return -1;
     case 6:
         if (!parse_ull(v, 65536, &u))
             return usage_error("--threads: expected an integer in 0..65536 (0: all cores), "
-                               "got '%s'", v);
+                               "got '%s'",
+                               v);
         a->threads = (int)u;
         return -1;
     case 7:
@@ -158,11 +166,13 @@ static int parse_value(mpi_extract_args *a, const char *opt, const char *v)
         else
             return usage_error("--world-convention: expected lps or ras, got '%s'", v);
         return -1;
-    case 9: return parse_dims(a, v);
+    case 9:
+        return parse_dims(a, v);
     case 10:
         if (!isosurf_dtype_parse(v, &a->read.raw_dtype))
             return usage_error("--type: unknown sample type '%s' (u8, i8, u16, i16, u32, i32, "
-                               "f32, f64)", v);
+                               "f32, f64)",
+                               v);
         a->have_raw |= 2;
         return -1;
     case 11:
@@ -195,7 +205,8 @@ static int parse_value(mpi_extract_args *a, const char *opt, const char *v)
             end++;
         if (!*v || *v == '-' || *end || size == 0 || size > SIZE_MAX / unit)
             return usage_error("--max-memory: expected a size such as 512M, 8G or 1500000000, "
-                               "got '%s'", v);
+                               "got '%s'",
+                               v);
         a->max_memory = (size_t)(size * unit);
         return -1;
     }
@@ -203,7 +214,8 @@ static int parse_value(mpi_extract_args *a, const char *opt, const char *v)
         a->dc_threshold = strtod(v, &end);
         if (!*v || *end || !(a->dc_threshold > 0) || a->dc_threshold > 1)
             return usage_error("--dc-threshold: expected a number in (0, 1] (dc, mdc), got "
-                               "'%s'", v);
+                               "'%s'",
+                               v);
         return -1;
     }
 }
@@ -239,7 +251,8 @@ static int check(mpi_extract_args *a)
     if (strncmp(a->input, "gen:", 4) == 0) {
         if (a->have_raw)
             return usage_error("--dims, --type, --endian and --offset are for raw files, not "
-                               "%s", a->input);
+                               "%s",
+                               a->input);
         return parse_gen(a, a->input);
     }
     if (a->have_raw && !(a->have_raw & 1))

@@ -87,13 +87,11 @@ static isosurf_status read_planes(mpi_run *r, const mpi_extract_args *a, isosurf
     r->part.view_z = p0;
     if (a->is_gen) {
         if (p0 == p1) { /* no layers: only the geometry, for the world map */
-            st = isosurf_field_generate_planes(a->kind, a->n, a->seed, 0, 1, &r->planes, NULL,
-                                               err);
+            st = isosurf_field_generate_planes(a->kind, a->n, a->seed, 0, 1, &r->planes, NULL, err);
             r->part.view_z = 0;
             return st;
         }
-        return isosurf_field_generate_planes(a->kind, a->n, a->seed, p0, p1, &r->planes, NULL,
-                                             err);
+        return isosurf_field_generate_planes(a->kind, a->n, a->seed, p0, p1, &r->planes, NULL, err);
     }
     isosurf_read_options ro = a->read;
     ro.flags |= ISOSURF_READ_MAP;
@@ -125,8 +123,8 @@ static isosurf_status extract_write(mpi_run *r, const mpi_extract_args *a, isosu
     /* What the limit leaves after the rank's planes, as `isosurf extract`
      * counts its volume. */
     if (a->max_memory)
-        o.max_memory = a->max_memory > r->planes.data_size ? a->max_memory - r->planes.data_size
-                                                           : 1;
+        o.max_memory =
+            a->max_memory > r->planes.data_size ? a->max_memory - r->planes.data_size : 1;
     o.dc.threshold = a->dc_threshold;
     o.dc.clamp = a->dc_clamp;
     int dual = a->method == ISOSURF_METHOD_DC || a->method == ISOSURF_METHOD_MDC;
@@ -145,8 +143,8 @@ static isosurf_status extract_write(mpi_run *r, const mpi_extract_args *a, isosu
     r->space = a->space_index ? 0 : map.space;
     const isosurf_volume *view = r->part.z0 < r->part.z1 ? &r->planes.view : NULL;
     return isosurf_mpi_extract_ply(r->comm, view, r->level, &o, &r->part,
-                                   a->space_index ? NULL : &map, a->out, a->write_flags,
-                                   &r->placed, r->counts, err);
+                                   a->space_index ? NULL : &map, a->out, a->write_flags, &r->placed,
+                                   r->counts, err);
 }
 
 static void print_json(const mpi_run *r, const mpi_extract_args *a, const rank_report *all,

@@ -20,14 +20,14 @@ typedef struct mpi_extract_args {
     double level;
     isosurf_method method;
     int threads;
-    double dc_threshold; /* --dc-threshold (0: the library's default) */
-    int dc_clamp;        /* --dc-clamp */
-    size_t max_memory;   /* --max-memory: per rank, its planes included; 0: no limit */
+    double dc_threshold;  /* --dc-threshold (0: the library's default) */
+    int dc_clamp;         /* --dc-clamp */
+    size_t max_memory;    /* --max-memory: per rank, its planes included; 0: no limit */
     unsigned flags;       /* ISOSURF_EXTRACT_* */
     unsigned write_flags; /* ISOSURF_WRITE_NO_SYNC */
     int json, quiet;
-    int space_index;            /* --space index */
-    isosurf_space convention;   /* --world-convention; UNKNOWN: LPS (PLY's default) */
+    int space_index;          /* --space index */
+    isosurf_space convention; /* --world-convention; UNKNOWN: LPS (PLY's default) */
     /* gen:NAME[:N] */
     int is_gen;
     isosurf_field_kind kind;

@@ -35,14 +35,17 @@ static isosurf_status planes_layout(const char *path, const isosurf_read_options
 {
     isosurf__vol_layout_init(L, path);
     switch (planes_format(path, o)) {
-    case ISOSURF_VOLUME_FORMAT_RAW: return isosurf__raw_layout(path, o, L, err);
-    case ISOSURF_VOLUME_FORMAT_NRRD: return isosurf__nrrd_layout(path, o, L, err);
-    case ISOSURF_VOLUME_FORMAT_NIFTI: return isosurf__nifti_layout(path, o, L, err);
-    case ISOSURF_VOLUME_FORMAT_NPY: return isosurf__npy_layout(path, o, L, err);
+    case ISOSURF_VOLUME_FORMAT_RAW:
+        return isosurf__raw_layout(path, o, L, err);
+    case ISOSURF_VOLUME_FORMAT_NRRD:
+        return isosurf__nrrd_layout(path, o, L, err);
+    case ISOSURF_VOLUME_FORMAT_NIFTI:
+        return isosurf__nifti_layout(path, o, L, err);
+    case ISOSURF_VOLUME_FORMAT_NPY:
+        return isosurf__npy_layout(path, o, L, err);
     default:
         return isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED,
-                            "%s: this format is not read in parts; " PLANES_FORMATS " are",
-                            path);
+                             "%s: this format is not read in parts; " PLANES_FORMATS " are", path);
     }
 }
 
@@ -58,8 +61,7 @@ static isosurf_status planes_start(const isosurf_vol_layout *L, const isosurf_vo
                       "%s: a NRRD \"line skip\" is not read in parts", L->header_path);
     uint64_t pos = L->data_offset;
     ISOSURF_RETURN_IF(L->byte_skip > UINT64_MAX - pos, err, ISOSURF_ERR_FORMAT,
-                      "%s: byte skip %llu is too large", f->path,
-                      (unsigned long long)L->byte_skip);
+                      "%s: byte skip %llu is too large", f->path, (unsigned long long)L->byte_skip);
     pos += L->byte_skip;
     if (L->data_at_end) {
         ISOSURF_RETURN_IF(f->size < pos || f->size - pos < bytes, err, ISOSURF_ERR_FORMAT,
@@ -73,8 +75,7 @@ static isosurf_status planes_start(const isosurf_vol_layout *L, const isosurf_vo
 
 /* Fills the view of planes [p0, p1) once out->data holds them: the whole
  * grid's origin and spacing (isosurf_extract_part's convention). */
-static void planes_view(const isosurf_vol_layout *L, size_t p0, size_t p1,
-                        isosurf_volume_data *out)
+static void planes_view(const isosurf_vol_layout *L, size_t p0, size_t p1, isosurf_volume_data *out)
 {
     (void)p0;
     isosurf_volume_init(&out->view, out->data, L->dtype, L->dims[0], L->dims[1], p1 - p0);
@@ -107,16 +108,16 @@ static isosurf_status read_planes(const isosurf_vol_layout *L, size_t p0, size_t
     uint64_t from = start + (uint64_t)plane * p0, to = from + want;
     if (to > f.size) {
         st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
-                          "%s: planes %zu..%zu need bytes up to %llu, but the file has %llu "
-                          "bytes (cut short?)",
-                          L->header_path, p0, p1 - 1, (unsigned long long)to,
-                          (unsigned long long)f.size);
+                           "%s: planes %zu..%zu need bytes up to %llu, but the file has %llu "
+                           "bytes (cut short?)",
+                           L->header_path, p0, p1 - 1, (unsigned long long)to,
+                           (unsigned long long)f.size);
         goto done;
     }
     if (o->max_bytes && want > o->max_bytes) {
         st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
-                          "%s: planes %zu..%zu need %zu bytes, more than the memory limit of %zu",
-                          L->header_path, p0, p1 - 1, want, o->max_bytes);
+                           "%s: planes %zu..%zu need %zu bytes, more than the memory limit of %zu",
+                           L->header_path, p0, p1 - 1, want, o->max_bytes);
         goto done;
     }
     int native = size == 1 || L->big_endian == isosurf__vol_host_big_endian();
@@ -127,8 +128,10 @@ static isosurf_status read_planes(const isosurf_vol_layout *L, size_t p0, size_t
         goto view;
     out->data = isosurf__alloc(&a, want ? want : 1);
     if (!out->data) {
-        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %zu bytes for planes "
-                          "%zu..%zu", L->header_path, want, p0, p1 - 1);
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
+                           "%s: cannot allocate %zu bytes for planes "
+                           "%zu..%zu",
+                           L->header_path, want, p0, p1 - 1);
         goto done;
     }
     out->data_size = want;
@@ -136,7 +139,7 @@ static isosurf_status read_planes(const isosurf_vol_layout *L, size_t p0, size_t
     st = isosurf__vol_file_read_at(&f, from, out->data, want, &got, err);
     if (!st && got < want)
         st = isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: planes %zu..%zu: the file ended early",
-                          L->header_path, p0, p1 - 1);
+                           L->header_path, p0, p1 - 1);
     if (st) {
         isosurf_volume_data_free(out);
         goto done;
