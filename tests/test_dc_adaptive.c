@@ -481,7 +481,7 @@ static void check_options(void)
     isosurf_error err;
     isosurf_extract_options o = dc_opts(NULL, -1, 1);
     CHECK(isosurf_extract(&v.view, 0.0, &o, &m, &err) == ISOSURF_ERR_INVALID_ARGUMENT);
-    CHECK_MSG(strcmp(err.message, "extract: dc_adaptive_tolerance = -1 must be finite and >= 0 "
+    CHECK_MSG(strcmp(err.message, "extract: dc.adaptive_tolerance = -1 must be finite and >= 0 "
                                   "(0: no octree)") == 0,
               "%s", err.message);
     o.dc.adaptive_tolerance = NAN;

@@ -548,7 +548,7 @@ static void check_errors(void)
     for (int b = 0; b < 4; b++) {
         o.dc.threshold = bad[b];
         CHECK(isosurf_extract(&f.view, 0.0, &o, &m, &err) == ISOSURF_ERR_INVALID_ARGUMENT);
-        CHECK_MSG(strstr(err.message, "dc_threshold") && strstr(err.message, "[0, 1]"),
+        CHECK_MSG(strstr(err.message, "dc.threshold") && strstr(err.message, "[0, 1]"),
                   "message: %s", err.message);
         CHECK(m.positions == NULL);
     }

@@ -378,7 +378,7 @@ isosurf_status isosurf__dc_octree_run(dual_ctx *c, const dc_octree_params *p, co
     const isosurf_extract_options *o = &call->options;
     ISOSURF_RETURN_IF(!(p->tolerance >= 0) || !isfinite(p->tolerance), err,
                       ISOSURF_ERR_INVALID_ARGUMENT,
-                      "extract: dc_adaptive_tolerance = %g must be finite and >= 0 (0: no "
+                      "extract: dc.adaptive_tolerance = %g must be finite and >= 0 (0: no "
                       "octree)", p->tolerance);
     for (int a = 0; a < 3; a++)
         ISOSURF_RETURN_IF(v->dims[a] - 1 > ((size_t)1 << OT_MAX_LEVEL), err,

@@ -502,7 +502,7 @@ static isosurf_status extract_dual_contouring(const isosurf_volume *v, double le
     const isosurf_extract_options *o = &call->options;
     ISOSURF_RETURN_IF(!(o->dc.threshold >= 0 && o->dc.threshold <= 1), err,
                       ISOSURF_ERR_INVALID_ARGUMENT,
-                      "extract: dc_threshold = %g must be in [0, 1] (0: the default %g)",
+                      "extract: dc.threshold = %g must be in [0, 1] (0: the default %g)",
                       o->dc.threshold, DC_DEFAULT_THRESHOLD);
     isosurf_allocator alloc = isosurf__allocator_resolve(o->allocator);
     dual_ctx *c = isosurf__calloc(&alloc, 1, sizeof *c);
