@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.18)
-project(isosurf VERSION 0.1.0 LANGUAGES C)
+include(cmake/version.cmake) # ISOSURF_VERSION, from include/isosurf.h
+project(isosurf VERSION ${ISOSURF_VERSION} LANGUAGES C)
 
 option(ISOSURF_BUILD_TESTS "Build the tests" ON)
 option(ISOSURF_BUILD_CLI "Build the isosurf command-line tool" ON)
@@ -126,3 +127,7 @@ endif()
 if(ISOSURF_BUILD_PYTHON AND NOT ISOSURF_SANITIZE)
   add_subdirectory(python)
 endif()
+
+# Install rules, the shared library, isosurf.pc and the CMake package, with
+# their tests (issue 29): all in cmake/install.cmake.
+include(cmake/install.cmake)

@@ -4,8 +4,8 @@ BUILD ?= build
 SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps configure build sanitize-build demo test oracle bench bench-peers bench-scaling \
-        fuzz fuzz-build clean
+.PHONY: all deps configure build install sanitize-build demo test oracle bench bench-peers \
+        bench-scaling fuzz fuzz-build clean
 
 all: build
 
@@ -17,6 +17,12 @@ configure: deps
 
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
+
+# The header, libisosurf.a and .so, the CLI, the DICOM module, isosurf.pc and
+# the CMake package into PREFIX (cmake/install.cmake); DESTDIR for staging.
+PREFIX ?= /usr/local
+install: build
+	@DESTDIR=$(DESTDIR) cmake --install $(BUILD) --prefix $(PREFIX)
 
 demo: build
 	@mkdir -p out

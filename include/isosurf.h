@@ -125,7 +125,13 @@ extern "C" {
 #define ISOSURF_VERSION_MAJOR 0
 #define ISOSURF_VERSION_MINOR 1
 #define ISOSURF_VERSION_PATCH 0
-#define ISOSURF_VERSION_STRING "0.1.0"
+/* The one place the version is written: CMake (cmake/version.cmake) and the
+ * Python package (python/setup.py) read the three numbers above. */
+#define ISOSURF__STRINGIFY(x) #x
+#define ISOSURF__VERSION_TEXT(a, b, c)                                                       \
+    ISOSURF__STRINGIFY(a) "." ISOSURF__STRINGIFY(b) "." ISOSURF__STRINGIFY(c)
+#define ISOSURF_VERSION_STRING                                                               \
+    ISOSURF__VERSION_TEXT(ISOSURF_VERSION_MAJOR, ISOSURF_VERSION_MINOR, ISOSURF_VERSION_PATCH)
 
 /* The runtime version, "MAJOR.MINOR.PATCH". */
 const char *isosurf_version(void);

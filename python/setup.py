@@ -10,6 +10,7 @@ with --system-site-packages, with --user --break-system-packages, or with
 """
 import glob
 import os
+import re
 
 import numpy
 from setuptools import Extension, setup
@@ -23,6 +24,19 @@ library_sources = sorted(
     # The browser viewer (src/view) needs its page compiled in by a CMake
     # step (embed.cmake); the Python module does not offer it.
     if os.path.basename(os.path.dirname(s)) != "view")
+
+
+def header_version():
+    """MAJOR.MINOR.PATCH from include/isosurf.h, the version's one source."""
+    with open(os.path.join(ROOT, "include", "isosurf.h")) as f:
+        text = f.read()
+    parts = [re.search(r"^#define ISOSURF_VERSION_%s +([0-9]+)" % p, text, re.M)
+             for p in ("MAJOR", "MINOR", "PATCH")]
+    if not all(parts):
+        raise SystemExit("setup.py: include/isosurf.h has no ISOSURF_VERSION_* macros")
+    return ".".join(m.group(1) for m in parts)
+
+
 if not library_sources:
     raise SystemExit("setup.py: the C library sources (../src) are missing; build from a "
                      "checkout of the isosurf repository")
@@ -43,7 +57,7 @@ extension = Extension(
 
 setup(
     name="isosurf",
-    version="0.1.0",
+    version=header_version(),
     description="Isosurface extraction (marching cubes, MC33, surface nets, marching "
                 "tetrahedra) from numpy volumes; a drop-in for skimage.measure.marching_cubes",
     packages=["isosurf"],

@@ -4,8 +4,13 @@
  * dicom_adapter.cpp and links DCMTK, loaded on the first call.
  *
  * The module is the first of: $ISOSURF_DICOM_MODULE; libisosurf_dicom.so
- * in the folder of the running program (/proc/self/exe); the path the
- * build gave it (ISOSURF_DICOM_MODULE_PATH). A module that does not load
+ * in the folder of the running program (/proc/self/exe); the installed
+ * module relative to that folder (ISOSURF_DICOM_MODULE_RELATIVE, e.g.
+ * ../lib/isosurf/libisosurf_dicom.so for an installed CLI); the path the
+ * build gave it (ISOSURF_DICOM_MODULE_PATH); the installed module at the
+ * configured prefix (ISOSURF_DICOM_MODULE_INSTALLED, for other programs
+ * linking an installed libisosurf). The three after $ISOSURF_DICOM_MODULE
+ * count only where the file exists. A module that does not load
  * makes every DICOM read UNSUPPORTED, with the reason. Builds that link
  * dicom_adapter.cpp into the program instead (the fuzz targets, for their
  * coverage) define ISOSURF_DICOM_STATIC.
@@ -30,8 +35,9 @@ static char load_error[512];
 #ifndef ISOSURF_DICOM_STATIC
 #include <dlfcn.h>
 
-/* The module beside the running program, or "" when /proc says nothing. */
-static void beside_program(char *path, size_t size)
+/* `name` in the folder of the running program, or "" when /proc says
+ * nothing. */
+static void beside_program(char *path, size_t size, const char *name)
 {
     char exe[4096];
     ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
@@ -43,7 +49,7 @@ static void beside_program(char *path, size_t size)
     if (!slash)
         return;
     slash[1] = '\0';
-    snprintf(path, size, "%s%s", exe, MODULE_FILE);
+    snprintf(path, size, "%s%s", exe, name);
 }
 
 /* Opens `path` and takes its table; 1 on success, else the reason in
@@ -82,9 +88,19 @@ static void load_module(void)
         return;
     }
     char path[4200];
-    beside_program(path, sizeof path);
+    beside_program(path, sizeof path, MODULE_FILE);
     if (path[0] && access(path, F_OK) == 0 && try_load(path))
         return;
+#ifdef ISOSURF_DICOM_MODULE_RELATIVE
+    beside_program(path, sizeof path, ISOSURF_DICOM_MODULE_RELATIVE);
+    if (path[0] && access(path, F_OK) == 0 && try_load(path))
+        return;
+#endif
+#ifdef ISOSURF_DICOM_MODULE_INSTALLED
+    if (access(ISOSURF_DICOM_MODULE_PATH, F_OK) != 0 &&
+        access(ISOSURF_DICOM_MODULE_INSTALLED, F_OK) == 0 && try_load(ISOSURF_DICOM_MODULE_INSTALLED))
+        return;
+#endif
     try_load(ISOSURF_DICOM_MODULE_PATH);
 #endif
 }

@@ -1,0 +1,127 @@
+# Install (issue 29): `cmake --install BUILD [--prefix P]`, or `make install
+# PREFIX=P`, puts in the prefix
+#   include/isosurf.h
+#   lib/libisosurf.a, lib/libisosurf.so.0.1.0 (SONAME libisosurf.so.0)
+#   lib/isosurf/libisosurf_dicom.so   the DICOM module, private to isosurf
+#   lib/pkgconfig/isosurf.pc
+#   lib/cmake/isosurf/                find_package(isosurf): isosurf::isosurf
+#                                     (static) and isosurf::isosurf_shared
+#   bin/isosurf
+# (lib being GNUInstallDirs' CMAKE_INSTALL_LIBDIR). Included at the end of
+# the top CMakeLists.txt, once the targets are complete.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(ISOSURF_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/isosurf)
+set(ISOSURF_INSTALL_PRIVATE_LIBDIR ${CMAKE_INSTALL_LIBDIR}/isosurf)
+
+# The shared library: the static library's objects (built PIC), linked with
+# its dependencies. Only the header's functions are exported, by a version
+# script listed from include/isosurf.h (every declaration starts a line);
+# the internal globals (isosurf__*) stay local. tests/install/exports.sh
+# checks the two lists agree.
+file(STRINGS ${PROJECT_SOURCE_DIR}/include/isosurf.h _isosurf_decls
+     REGEX "^[A-Za-z_].*[ *]isosurf_[a-z0-9_]+\\(")
+set(_isosurf_exports "")
+foreach(_line IN LISTS _isosurf_decls)
+  string(REGEX MATCH "[ *](isosurf_[a-z0-9_]+)\\(" _match "${_line}")
+  string(APPEND _isosurf_exports "    ${CMAKE_MATCH_1};\n")
+endforeach()
+set(ISOSURF_VERSION_SCRIPT ${CMAKE_CURRENT_BINARY_DIR}/isosurf.map)
+file(CONFIGURE OUTPUT ${ISOSURF_VERSION_SCRIPT}
+     CONTENT "/* made by cmake/install.cmake from include/isosurf.h */\n{\n  global:\n${_isosurf_exports}  local:\n    *;\n};\n")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/isosurf.h)
+
+add_library(isosurf_shared SHARED $<TARGET_OBJECTS:isosurf>)
+get_target_property(_isosurf_link_libraries isosurf LINK_LIBRARIES)
+target_link_libraries(isosurf_shared PRIVATE ${_isosurf_link_libraries})
+target_link_options(isosurf_shared PRIVATE "LINKER:--version-script=${ISOSURF_VERSION_SCRIPT}"
+                                           "LINKER:--no-undefined")
+set_target_properties(isosurf_shared PROPERTIES
+  OUTPUT_NAME isosurf VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  EXPORT_NAME isosurf_shared LINK_DEPENDS ${ISOSURF_VERSION_SCRIPT})
+target_include_directories(isosurf_shared INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+
+# The static target's include folder, in the build tree and once installed.
+set_target_properties(isosurf PROPERTIES
+  INTERFACE_INCLUDE_DIRECTORIES $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  EXPORT_NAME isosurf)
+
+install(FILES include/isosurf.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/isosurf)
+install(TARGETS isosurf isosurf_shared EXPORT isosurfTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(ISOSURF_BUILD_CLI)
+  install(TARGETS isosurf_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+if(ISOSURF_DICOM_FOUND)
+  # Found from the installed program by the path below, relative to its
+  # folder (relocatable), then at the configured prefix (a program of the
+  # user's linking libisosurf): src/io/volume/dicom_module.c.
+  install(TARGETS isosurf_dicom LIBRARY DESTINATION ${ISOSURF_INSTALL_PRIVATE_LIBDIR})
+  file(RELATIVE_PATH _isosurf_dicom_relative /p/${CMAKE_INSTALL_BINDIR}
+       /p/${ISOSURF_INSTALL_PRIVATE_LIBDIR}/libisosurf_dicom.so)
+  target_compile_definitions(isosurf PRIVATE
+    ISOSURF_DICOM_MODULE_RELATIVE="${_isosurf_dicom_relative}"
+    ISOSURF_DICOM_MODULE_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/isosurf/libisosurf_dicom.so")
+endif()
+
+# pkg-config: prefix found from the .pc file's own folder, so that
+# `cmake --install --prefix` anywhere gives a working file.
+file(RELATIVE_PATH ISOSURF_PC_TO_PREFIX /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
+string(REGEX REPLACE "/$" "" ISOSURF_PC_TO_PREFIX "${ISOSURF_PC_TO_PREFIX}")
+set(ISOSURF_PC_LIBS_PRIVATE "-lz -lpng -lm -lpthread -ldl")
+if(OpenMP_C_FOUND)
+  set(ISOSURF_PC_LIBS_PRIVATE "${OpenMP_C_FLAGS} ${ISOSURF_PC_LIBS_PRIVATE}")
+endif()
+if(TIFF_FOUND AND NOT ISOSURF_TIFF_SONAME)
+  string(APPEND ISOSURF_PC_LIBS_PRIVATE " -ltiff")
+endif()
+configure_file(cmake/install/isosurf.pc.in ${CMAKE_CURRENT_BINARY_DIR}/isosurf.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/isosurf.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# The CMake package.
+set(ISOSURF_CONFIG_NEEDS_OPENMP ${OpenMP_C_FOUND})
+set(ISOSURF_CONFIG_NEEDS_TIFF OFF)
+if(TIFF_FOUND AND NOT ISOSURF_TIFF_SONAME)
+  set(ISOSURF_CONFIG_NEEDS_TIFF ON)
+endif()
+install(EXPORT isosurfTargets NAMESPACE isosurf:: DESTINATION ${ISOSURF_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/install/isosurfConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/isosurfConfig.cmake INSTALL_DESTINATION ${ISOSURF_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/isosurfConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/isosurfConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/isosurfConfigVersion.cmake
+        DESTINATION ${ISOSURF_INSTALL_CMAKEDIR})
+
+if(ISOSURF_BUILD_TESTS)
+  # The version in one place.
+  set(_isosurf_python "")
+  set(_isosurf_pythonpath "")
+  if(TARGET isosurf_python)
+    get_directory_property(_isosurf_python DIRECTORY python DEFINITION Python3_EXECUTABLE)
+    set(_isosurf_pythonpath ${CMAKE_BINARY_DIR}/python)
+  endif()
+  if(ISOSURF_BUILD_CLI)
+    add_test(NAME version COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/version.sh
+             ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION} $<TARGET_FILE:isosurf_cli>
+             "${_isosurf_python}" "${_isosurf_pythonpath}")
+  endif()
+  # Every symbol libisosurf.so exports is declared in the header, and back.
+  add_test(NAME shared_exports COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/exports.sh
+           $<TARGET_FILE:isosurf_shared> ${PROJECT_SOURCE_DIR}/include/isosurf.h)
+  # The header as C++ (g++ -Wall -Wextra -Werror).
+  add_test(NAME header_cxx COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/header_cxx.sh
+           ${PROJECT_SOURCE_DIR})
+  # Install into a temporary prefix and use it from another folder.
+  if(ISOSURF_BUILD_CLI)
+    add_test(NAME install COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/install.sh
+             ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/tmp_install)
+    set_tests_properties(install PROPERTIES TIMEOUT 600)
+  endif()
+endif()

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# tests/install/install.sh BUILD_DIR SOURCE_DIR TMP - installs the build into
+# TMP/prefix with `cmake --install`, then, from TMP/user with a bare
+# environment (no build tree on PATH, no LD_LIBRARY_PATH, no
+# CMAKE_PREFIX_PATH but the prefix), checks that:
+#   - a C program builds and runs through pkg-config, with libisosurf.so
+#     (SONAME libisosurf.so.0) and with libisosurf.a;
+#   - a CMake project builds and runs through find_package(isosurf), with
+#     isosurf::isosurf (static) and isosurf::isosurf_shared;
+#   - the installed CLI runs (--version; extract gen:sphere:32 writes the
+#     same bytes as the build's CLI) and loads the installed DICOM module.
+set -euo pipefail
+build=$(cd "$1" && pwd) src=$(cd "$2" && pwd) tmp=$3
+rm -rf "$tmp"
+mkdir -p "$tmp/user"
+tmp=$(cd "$tmp" && pwd)
+prefix=$tmp/prefix user=$tmp/user
+fail() { echo "install: $*" >&2; exit 1; }
+
+cmake --install "$build" --prefix "$prefix" >"$tmp/install.log" ||
+    { cat "$tmp/install.log" >&2; fail "cmake --install failed"; }
+
+pc=$(find "$prefix" -name isosurf.pc)
+[ -n "$pc" ] || fail "no isosurf.pc under $prefix"
+libdir=$(dirname "$(dirname "$pc")")
+version=$(sed -n 's/^Version: //p' "$pc")
+for f in include/isosurf.h bin/isosurf; do
+    [ -f "$prefix/$f" ] || fail "$f not installed"
+done
+for f in libisosurf.a libisosurf.so "libisosurf.so.${version%%.*}" "libisosurf.so.$version" \
+         cmake/isosurf/isosurfConfig.cmake cmake/isosurf/isosurfConfigVersion.cmake; do
+    [ -e "$libdir/$f" ] || fail "$libdir/$f not installed"
+done
+soname=$(readelf -d "$libdir/libisosurf.so" | sed -n 's/.*(SONAME).*\[\(.*\)\]/\1/p')
+[ "$soname" = "libisosurf.so.${version%%.*}" ] || fail "SONAME '$soname'"
+if [ -f "$build/libisosurf_dicom.so" ]; then
+    [ -f "$libdir/isosurf/libisosurf_dicom.so" ] || fail "the DICOM module is not in $libdir/isosurf"
+fi
+
+# From here on nothing of the build tree: a bare environment in another folder.
+cp "$src/tests/install/consumer.c" "$user/"
+cp -r "$src/tests/install/consumer" "$user/cmake_project"
+bare() { (cd "$user" && env -i HOME="$user" PATH=/usr/local/bin:/usr/bin:/bin \
+                             PKG_CONFIG_PATH="$libdir/pkgconfig" "$@"); }
+needed() { readelf -d "$1" | grep -c "NEEDED.*libisosurf" || true; }
+
+# pkg-config, shared.
+bare sh -c 'cc -Wall -Werror consumer.c $(pkg-config --cflags --libs isosurf) \
+            -Wl,-rpath,'"$libdir"' -o consumer_shared'
+[ "$(needed "$user/consumer_shared")" = 1 ] || fail "consumer_shared does not link libisosurf.so"
+bare ./consumer_shared || fail "consumer_shared failed"
+# pkg-config, static: libisosurf.a by name, its dependencies from Libs.private.
+bare sh -c 'cc -Wall -Werror consumer.c $(pkg-config --cflags isosurf) \
+            $(pkg-config --static --libs isosurf | sed "s/-lisosurf\b/-l:libisosurf.a/") \
+            -o consumer_static'
+[ "$(needed "$user/consumer_static")" = 0 ] || fail "consumer_static links libisosurf.so"
+bare ./consumer_static || fail "consumer_static failed"
+
+# find_package.
+bare cmake -S cmake_project -B cmake_build -DCMAKE_PREFIX_PATH="$prefix" \
+    -DCMAKE_BUILD_RPATH="$libdir" >"$tmp/cmake_project.log" 2>&1 ||
+    { cat "$tmp/cmake_project.log" >&2; fail "find_package project: configure failed"; }
+bare cmake --build cmake_build >>"$tmp/cmake_project.log" 2>&1 ||
+    { cat "$tmp/cmake_project.log" >&2; fail "find_package project: build failed"; }
+[ "$(needed "$user/cmake_build/consumer_static")" = 0 ] || fail "isosurf::isosurf is not static"
+[ "$(needed "$user/cmake_build/consumer_shared")" = 1 ] || fail "isosurf::isosurf_shared is not shared"
+bare cmake_build/consumer_static || fail "find_package consumer_static failed"
+bare cmake_build/consumer_shared || fail "find_package consumer_shared failed"
+
+# The installed CLI.
+cli=$prefix/bin/isosurf
+[ "$(bare "$cli" --version)" = "isosurf $version" ] || fail "isosurf --version: $(bare "$cli" --version)"
+bare "$cli" extract gen:sphere:32 -o sphere.ply >/dev/null || fail "installed isosurf extract failed"
+"$build/isosurf" extract gen:sphere:32 -o "$tmp/sphere_build.ply" >/dev/null
+cmp "$user/sphere.ply" "$tmp/sphere_build.ply" || fail "the installed CLI writes other bytes"
+if [ -f "$libdir/isosurf/libisosurf_dicom.so" ]; then
+    # A file with DICOM's magic loads the module (and then fails to parse).
+    { head -c 128 /dev/zero; printf 'DICM'; head -c 64 /dev/zero; } >"$user/fake.dcm"
+    loaded=$(bare env LD_DEBUG=files "$cli" info fake.dcm 2>&1 |
+             sed -n 's/.*file=\([^ ]*libisosurf_dicom\.so\) .*/\1/p' | head -1) || true
+    [ "$(realpath "${loaded:-/nonexistent}" 2>/dev/null)" = "$(realpath "$libdir/isosurf/libisosurf_dicom.so")" ] ||
+        fail "the installed CLI loads the DICOM module from '${loaded:-nowhere}'"
+fi
+echo "install: $prefix works through pkg-config (shared, static), find_package and the CLI"
