@@ -8,7 +8,9 @@
 #   - a CMake project builds and runs through find_package(isosurf), with
 #     isosurf::isosurf (static) and isosurf::isosurf_shared;
 #   - the installed CLI runs (--version; extract gen:sphere:32 writes the
-#     same bytes as the build's CLI) and loads the installed DICOM module.
+#     same bytes as the build's CLI) and loads the installed DICOM module;
+#   - the examples (examples/) build both ways and write the bytes of
+#     `isosurf extract` and `isosurf process`.
 set -euo pipefail
 build=$(cd "$1" && pwd) src=$(cd "$2" && pwd) tmp=$3
 rm -rf "$tmp"
@@ -81,4 +83,27 @@ if [ -f "$libdir/isosurf/libisosurf_dicom.so" ]; then
     [ "$(realpath "${loaded:-/nonexistent}" 2>/dev/null)" = "$(realpath "$libdir/isosurf/libisosurf_dicom.so")" ] ||
         fail "the installed CLI loads the DICOM module from '${loaded:-nowhere}'"
 fi
+# The examples (examples/), through pkg-config and through find_package: the
+# NIfTI one writes the CLI's bytes, the smoothing one those of `process`.
+cp -r "$src/examples" "$user/examples"
+for example in nifti_to_ply smooth_decimate; do
+    bare sh -c "cc -Wall -Wextra -Werror examples/$example.c \$(pkg-config --cflags --libs isosurf) \
+                -Wl,-rpath,$libdir -o $example" || fail "examples/$example.c: pkg-config build failed"
+done
+bare cmake -S examples -B examples_build -DCMAKE_PREFIX_PATH="$prefix" >"$tmp/examples.log" 2>&1 &&
+    bare cmake --build examples_build >>"$tmp/examples.log" 2>&1 ||
+    { cat "$tmp/examples.log" >&2; fail "examples/CMakeLists.txt: find_package build failed"; }
+bare "$cli" field torus:40 -o torus.nii.gz -q || fail "isosurf field failed"
+bare "$cli" extract torus.nii.gz -l 0.1 -o torus_cli.ply -q || fail "isosurf extract torus.nii.gz failed"
+bare "$cli" process torus_cli.ply --smooth taubin --decimate 0.5 -o torus_cli_small.ply -q ||
+    fail "isosurf process failed"
+for built in . examples_build; do
+    bare "$built/nifti_to_ply" torus.nii.gz 0.1 torus.ply >/dev/null || fail "$built/nifti_to_ply failed"
+    cmp "$user/torus.ply" "$user/torus_cli.ply" || fail "$built/nifti_to_ply writes other bytes than the CLI"
+    bare "$built/smooth_decimate" torus_cli.ply torus_small.ply >/dev/null ||
+        fail "$built/smooth_decimate failed"
+    cmp "$user/torus_small.ply" "$user/torus_cli_small.ply" ||
+        fail "$built/smooth_decimate writes other bytes than isosurf process"
+done
+
 echo "install: $prefix works through pkg-config (shared, static), find_package and the CLI"
