@@ -12,6 +12,14 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
+# Off by default where isosurf is another project's add_subdirectory (bench/,
+# a user's tree), whose `cmake --install` should not carry isosurf along.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  option(ISOSURF_INSTALL "Install rules for the library, the CLI and the packages" ON)
+else()
+  option(ISOSURF_INSTALL "Install rules for the library, the CLI and the packages" OFF)
+endif()
+
 set(ISOSURF_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/isosurf)
 set(ISOSURF_INSTALL_PRIVATE_LIBDIR ${CMAKE_INSTALL_LIBDIR}/isosurf)
 
@@ -48,56 +56,58 @@ set_target_properties(isosurf PROPERTIES
   INTERFACE_INCLUDE_DIRECTORIES $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   EXPORT_NAME isosurf)
 
-install(FILES include/isosurf.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/isosurf)
-install(TARGETS isosurf isosurf_shared EXPORT isosurfTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-if(ISOSURF_BUILD_CLI)
-  install(TARGETS isosurf_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()
-if(ISOSURF_DICOM_FOUND)
-  # Found from the installed program by the path below, relative to its
-  # folder (relocatable), then at the configured prefix (a program of the
-  # user's linking libisosurf): src/io/volume/dicom_module.c.
-  install(TARGETS isosurf_dicom LIBRARY DESTINATION ${ISOSURF_INSTALL_PRIVATE_LIBDIR})
-  file(RELATIVE_PATH _isosurf_dicom_relative /p/${CMAKE_INSTALL_BINDIR}
-       /p/${ISOSURF_INSTALL_PRIVATE_LIBDIR}/libisosurf_dicom.so)
-  target_compile_definitions(isosurf PRIVATE
-    ISOSURF_DICOM_MODULE_RELATIVE="${_isosurf_dicom_relative}"
-    ISOSURF_DICOM_MODULE_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/isosurf/libisosurf_dicom.so")
-endif()
+if(ISOSURF_INSTALL)
+  install(FILES include/isosurf.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/isosurf)
+  install(TARGETS isosurf isosurf_shared EXPORT isosurfTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  if(ISOSURF_BUILD_CLI)
+    install(TARGETS isosurf_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+  if(ISOSURF_DICOM_FOUND)
+    # Found from the installed program by the path below, relative to its
+    # folder (relocatable), then at the configured prefix (a program of the
+    # user's linking libisosurf): src/io/volume/dicom_module.c.
+    install(TARGETS isosurf_dicom LIBRARY DESTINATION ${ISOSURF_INSTALL_PRIVATE_LIBDIR})
+    file(RELATIVE_PATH _isosurf_dicom_relative /p/${CMAKE_INSTALL_BINDIR}
+         /p/${ISOSURF_INSTALL_PRIVATE_LIBDIR}/libisosurf_dicom.so)
+    target_compile_definitions(isosurf PRIVATE
+      ISOSURF_DICOM_MODULE_RELATIVE="${_isosurf_dicom_relative}"
+      ISOSURF_DICOM_MODULE_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/isosurf/libisosurf_dicom.so")
+  endif()
 
-# pkg-config: prefix found from the .pc file's own folder, so that
-# `cmake --install --prefix` anywhere gives a working file.
-file(RELATIVE_PATH ISOSURF_PC_TO_PREFIX /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
-string(REGEX REPLACE "/$" "" ISOSURF_PC_TO_PREFIX "${ISOSURF_PC_TO_PREFIX}")
-set(ISOSURF_PC_LIBS_PRIVATE "-lz -lpng -lm -lpthread -ldl")
-if(OpenMP_C_FOUND)
-  set(ISOSURF_PC_LIBS_PRIVATE "${OpenMP_C_FLAGS} ${ISOSURF_PC_LIBS_PRIVATE}")
-endif()
-if(TIFF_FOUND AND NOT ISOSURF_TIFF_SONAME)
-  string(APPEND ISOSURF_PC_LIBS_PRIVATE " -ltiff")
-endif()
-configure_file(cmake/install/isosurf.pc.in ${CMAKE_CURRENT_BINARY_DIR}/isosurf.pc @ONLY)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/isosurf.pc
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+  # pkg-config: prefix found from the .pc file's own folder, so that
+  # `cmake --install --prefix` anywhere gives a working file.
+  file(RELATIVE_PATH ISOSURF_PC_TO_PREFIX /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
+  string(REGEX REPLACE "/$" "" ISOSURF_PC_TO_PREFIX "${ISOSURF_PC_TO_PREFIX}")
+  set(ISOSURF_PC_LIBS_PRIVATE "-lz -lpng -lm -lpthread -ldl")
+  if(OpenMP_C_FOUND)
+    set(ISOSURF_PC_LIBS_PRIVATE "${OpenMP_C_FLAGS} ${ISOSURF_PC_LIBS_PRIVATE}")
+  endif()
+  if(TIFF_FOUND AND NOT ISOSURF_TIFF_SONAME)
+    string(APPEND ISOSURF_PC_LIBS_PRIVATE " -ltiff")
+  endif()
+  configure_file(cmake/install/isosurf.pc.in ${CMAKE_CURRENT_BINARY_DIR}/isosurf.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/isosurf.pc
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
-# The CMake package.
-set(ISOSURF_CONFIG_NEEDS_OPENMP ${OpenMP_C_FOUND})
-set(ISOSURF_CONFIG_NEEDS_TIFF OFF)
-if(TIFF_FOUND AND NOT ISOSURF_TIFF_SONAME)
-  set(ISOSURF_CONFIG_NEEDS_TIFF ON)
+  # The CMake package.
+  set(ISOSURF_CONFIG_NEEDS_OPENMP ${OpenMP_C_FOUND})
+  set(ISOSURF_CONFIG_NEEDS_TIFF OFF)
+  if(TIFF_FOUND AND NOT ISOSURF_TIFF_SONAME)
+    set(ISOSURF_CONFIG_NEEDS_TIFF ON)
+  endif()
+  install(EXPORT isosurfTargets NAMESPACE isosurf:: DESTINATION ${ISOSURF_INSTALL_CMAKEDIR})
+  configure_package_config_file(cmake/install/isosurfConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/isosurfConfig.cmake INSTALL_DESTINATION ${ISOSURF_INSTALL_CMAKEDIR})
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/isosurfConfigVersion.cmake
+    VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/isosurfConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/isosurfConfigVersion.cmake
+          DESTINATION ${ISOSURF_INSTALL_CMAKEDIR})
 endif()
-install(EXPORT isosurfTargets NAMESPACE isosurf:: DESTINATION ${ISOSURF_INSTALL_CMAKEDIR})
-configure_package_config_file(cmake/install/isosurfConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/isosurfConfig.cmake INSTALL_DESTINATION ${ISOSURF_INSTALL_CMAKEDIR})
-write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/isosurfConfigVersion.cmake
-  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/isosurfConfig.cmake
-              ${CMAKE_CURRENT_BINARY_DIR}/isosurfConfigVersion.cmake
-        DESTINATION ${ISOSURF_INSTALL_CMAKEDIR})
 
 if(ISOSURF_BUILD_TESTS)
   # The version in one place.
@@ -118,8 +128,9 @@ if(ISOSURF_BUILD_TESTS)
   # The header as C++ (g++ -Wall -Wextra -Werror).
   add_test(NAME header_cxx COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/header_cxx.sh
            ${PROJECT_SOURCE_DIR})
-  # Install into a temporary prefix and use it from another folder.
-  if(ISOSURF_BUILD_CLI)
+  # Install into a temporary prefix and use it from another folder (not in
+  # sanitizer builds, whose library needs the sanitizer runtime linked first).
+  if(ISOSURF_INSTALL AND ISOSURF_BUILD_CLI AND NOT ISOSURF_SANITIZE)
     add_test(NAME install COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/install.sh
              ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/tmp_install)
     set_tests_properties(install PROPERTIES TIMEOUT 600)
