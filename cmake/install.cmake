@@ -36,9 +36,16 @@ foreach(_line IN LISTS _isosurf_decls)
   string(APPEND _isosurf_exports "    ${CMAKE_MATCH_1};\n")
 endforeach()
 set(ISOSURF_VERSION_SCRIPT ${CMAKE_CURRENT_BINARY_DIR}/isosurf.map)
-file(CONFIGURE OUTPUT ${ISOSURF_VERSION_SCRIPT}
-     CONTENT "/* made by cmake/install.cmake from include/isosurf.h */\n{\n  global:\n${_isosurf_exports}  local:\n    *;\n};\n")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/isosurf.h)
+file(CONFIGURE OUTPUT ${ISOSURF_VERSION_SCRIPT} CONTENT
+     "/* made by cmake/install.cmake from include/isosurf.h */
+{
+  global:
+${_isosurf_exports}  local:
+    *;
+};
+")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/include/isosurf.h)
 
 add_library(isosurf_shared SHARED $<TARGET_OBJECTS:isosurf>)
 get_target_property(_isosurf_link_libraries isosurf LINK_LIBRARIES)
