@@ -103,4 +103,10 @@ static inline bool isosurf_add_size(size_t a, size_t b, size_t *out)
     return true;
 }
 
+/* a + b, or SIZE_MAX when that overflows (sizes that only grow toward a limit). */
+static inline size_t isosurf_add_size_sat(size_t a, size_t b)
+{
+    return b > SIZE_MAX - a ? SIZE_MAX : a + b;
+}
+
 #endif /* ISOSURF_COMMON_H */

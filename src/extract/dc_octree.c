@@ -369,8 +369,6 @@ static int progress(const isosurf_extract_options *o, double fraction)
     return o->progress && o->progress(o->progress_user, fraction);
 }
 
-static size_t sat_add(size_t a, size_t b) { return b > SIZE_MAX - a ? SIZE_MAX : a + b; }
-
 isosurf_status isosurf__dc_octree_run(dual_ctx *c, const dc_octree_params *p, const isosurf_volume *v,
                              double level, const extract_call *call, isosurf_mesh *out,
                              isosurf_error *err)
@@ -442,22 +440,23 @@ isosurf_status isosurf__dc_octree_run(dual_ctx *c, const dc_octree_params *p, co
 #if OT_CROSS_CHECK /* the claim of the header comment */
     ISOSURF_ASSERT(grid_polygons(&t, rel) == triangles);
 #endif
-    size_t mesh = sat_add(t.vertices * 3 * sizeof(float) * (with_normals ? 2 : 1),
-                          triangles * 3 * sizeof(uint32_t));
+    size_t mesh = isosurf_add_size_sat(t.vertices * 3 * sizeof(float) * (with_normals ? 2 : 1),
+                                       triangles * 3 * sizeof(uint32_t));
     if (estimate) {
         estimate->vertices = t.vertices;
         estimate->triangles = triangles;
         estimate->mesh_bytes = mesh;
         estimate->work_bytes = t.peak;
-        estimate->total_bytes = sat_add(mesh, t.peak);
+        estimate->total_bytes = isosurf_add_size_sat(mesh, t.peak);
         goto done;
     }
-    if (t.limit && sat_add(mesh, t.peak) > t.limit) {
+    if (t.limit && isosurf_add_size_sat(mesh, t.peak) > t.limit) {
         st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                           "extract: the mesh of %zu vertices and %zu triangles needs %zu bytes "
                           "(%zu with the adaptive octree), more than the memory limit of %zu "
                           "bytes",
-                          t.vertices, triangles, mesh, sat_add(mesh, t.peak), t.limit);
+                          t.vertices, triangles, mesh, isosurf_add_size_sat(mesh, t.peak),
+                          t.limit);
         goto done;
     }
     st = isosurf_mesh_alloc(out, t.vertices, triangles, with_normals, &alloc, err);

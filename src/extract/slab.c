@@ -158,9 +158,6 @@ static int run_pass(const pass_args *p)
     return failed;
 }
 
-/* a + b, or SIZE_MAX when that overflows. */
-static size_t sat_add(size_t a, size_t b) { return b > SIZE_MAX - a ? SIZE_MAX : a + b; }
-
 static size_t sat_mul(size_t a, size_t b)
 {
     size_t r;
@@ -175,21 +172,21 @@ static size_t work_bytes(const slab_method *m, const void *ctx, const isosurf_ex
                          size_t layers, size_t plane, int threads, size_t vertices,
                          size_t triangles)
 {
-    size_t per_thread = sat_add(m->scratch_bytes ? m->scratch_bytes(ctx)
-                                                 : sat_mul(m->scratch_per_plane_sample, plane),
-                                4096);
-    size_t w = sat_add(sat_mul((size_t)threads, per_thread),
-                       sat_mul(layers + 2, 8 * sizeof(size_t)));
-    w = sat_add(w, m->ctx_size);
+    size_t per_thread = isosurf_add_size_sat(
+        m->scratch_bytes ? m->scratch_bytes(ctx) : sat_mul(m->scratch_per_plane_sample, plane),
+        4096);
+    size_t w = isosurf_add_size_sat(sat_mul((size_t)threads, per_thread),
+                                    sat_mul(layers + 2, 8 * sizeof(size_t)));
+    w = isosurf_add_size_sat(w, m->ctx_size);
     if (m->after_bytes)
-        w = sat_add(w, m->after_bytes(ctx, o, vertices, triangles));
+        w = isosurf_add_size_sat(w, m->after_bytes(ctx, o, vertices, triangles));
     return w;
 }
 
 static size_t mesh_bytes(size_t vertices, size_t triangles, int with_normals)
 {
     size_t v = sat_mul(vertices, 3 * sizeof(float) * (with_normals ? 2 : 1));
-    return sat_add(v, sat_mul(triangles, 3 * sizeof(uint32_t)));
+    return isosurf_add_size_sat(v, sat_mul(triangles, 3 * sizeof(uint32_t)));
 }
 
 static isosurf_status over_limit(isosurf_error *err, size_t need, size_t limit, size_t vertices,
@@ -274,7 +271,7 @@ isosurf_status isosurf__slab_run(const slab_method *m, void *ctx, size_t layers,
         estimate->triangles = toff[layers];
         estimate->mesh_bytes = mesh;
         estimate->work_bytes = work;
-        estimate->total_bytes = sat_add(mesh, work);
+        estimate->total_bytes = isosurf_add_size_sat(mesh, work);
         goto done;
     }
     if (voff[layers] > UINT32_MAX) {
@@ -284,8 +281,9 @@ isosurf_status isosurf__slab_run(const slab_method *m, void *ctx, size_t layers,
                           voff[layers]);
         goto done;
     }
-    if (limit && sat_add(mesh, work) > limit) {
-        st = over_limit(err, sat_add(mesh, work), limit, voff[layers], toff[layers], mesh);
+    if (limit && isosurf_add_size_sat(mesh, work) > limit) {
+        st = over_limit(err, isosurf_add_size_sat(mesh, work), limit, voff[layers], toff[layers],
+                        mesh);
         goto done;
     }
     st = isosurf_mesh_alloc(out, voff[layers], toff[layers], with_normals, &alloc, err);

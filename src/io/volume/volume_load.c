@@ -5,6 +5,7 @@
  * ASCII, zlib and VTK XML blocks. Every size is checked against the file and
  * for overflow before the sample buffer is allocated.
  */
+#include "sample.h"
 #include "volume_formats.h"
 #include "zlib_blocks.h"
 
@@ -91,48 +92,11 @@ static int store_ascii(double v, isosurf_dtype dtype, unsigned char *dst)
 {
     static const double lo[] = {0, -128, 0, -32768, 0, -2147483648.0};
     static const double hi[] = {255, 127, 65535, 32767, 4294967295.0, 2147483647.0};
-    if (dtype == ISOSURF_F32) {
-        float x = (float)v;
-        memcpy(dst, &x, 4);
-        return 1;
+    if (dtype != ISOSURF_F32 && dtype != ISOSURF_F64) {
+        if ((unsigned)dtype > ISOSURF_I32 || !(v >= lo[dtype] && v <= hi[dtype]) || v != floor(v))
+            return 0;
     }
-    if (dtype == ISOSURF_F64) {
-        memcpy(dst, &v, 8);
-        return 1;
-    }
-    if (!(v >= lo[dtype] && v <= hi[dtype]) || v != floor(v))
-        return 0;
-    union {
-        uint8_t u8;
-        int8_t i8;
-        uint16_t u16;
-        int16_t i16;
-        uint32_t u32;
-        int32_t i32;
-    } u;
-    switch (dtype) {
-    case ISOSURF_U8:
-        u.u8 = (uint8_t)v;
-        break;
-    case ISOSURF_I8:
-        u.i8 = (int8_t)v;
-        break;
-    case ISOSURF_U16:
-        u.u16 = (uint16_t)v;
-        break;
-    case ISOSURF_I16:
-        u.i16 = (int16_t)v;
-        break;
-    case ISOSURF_U32:
-        u.u32 = (uint32_t)v;
-        break;
-    case ISOSURF_I32:
-        u.i32 = (int32_t)v;
-        break;
-    default:
-        return 0;
-    }
-    memcpy(dst, &u, isosurf_dtype_size(dtype));
+    isosurf_store_sample(dtype, dst, v);
     return 1;
 }
 
