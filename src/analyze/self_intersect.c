@@ -129,8 +129,6 @@ static size_t cell_index(const si_grid *gr, size_t i, size_t j, size_t k)
     return (k * gr->g[1] + j) * gr->g[0] + i;
 }
 
-/* Counting sort of (triangle, cell) entries; entries counted in 64 bits and
- * rejected past 2^32 - 1. */
 /* The cells r[0..2] to r[3..5] (inclusive) that triangle box b covers;
  * 0 for an empty box (a degenerate triangle, or one with a non-finite
  * corner, which takes part in no test). */
@@ -145,6 +143,30 @@ static int box_cells(const si_grid *gr, const float *b, size_t r[6])
     return 1;
 }
 
+/* One pass of the counting sort over every (triangle, cell) entry: with
+ * items NULL, counts each cell's entries into count[cell + 1]; otherwise
+ * files triangle t at items[count[cell]++]. */
+static void bin_triangles(const si_grid *gr, const float *box, size_t m, uint64_t *count,
+                          uint32_t *items)
+{
+    size_t r[6];
+    for (size_t t = 0; t < m; t++) {
+        if (!box_cells(gr, box + 6 * t, r))
+            continue;
+        for (size_t k = r[2]; k <= r[5]; k++)
+            for (size_t j = r[1]; j <= r[4]; j++)
+                for (size_t i = r[0]; i <= r[3]; i++) {
+                    size_t c = cell_index(gr, i, j, k);
+                    if (items)
+                        items[count[c]++] = (uint32_t)t;
+                    else
+                        count[c + 1]++;
+                }
+    }
+}
+
+/* Counting sort of (triangle, cell) entries; entries counted in 64 bits and
+ * rejected past 2^32 - 1. */
 static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_grid *gr,
                                 const isosurf_allocator *al, isosurf_error *err)
 {
@@ -152,15 +174,7 @@ static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_g
     uint64_t *count = isosurf__calloc(al, cells + 1, sizeof *count);
     ISOSURF_RETURN_IF(!count, err, ISOSURF_ERR_NO_MEMORY,
                       "self-intersections: cannot allocate a grid of %zu cells", cells);
-    size_t r[6];
-    for (size_t t = 0; t < m; t++) {
-        if (!box_cells(gr, box + 6 * t, r))
-            continue;
-        for (size_t k = r[2]; k <= r[5]; k++)
-            for (size_t j = r[1]; j <= r[4]; j++)
-                for (size_t i = r[0]; i <= r[3]; i++)
-                    count[cell_index(gr, i, j, k) + 1]++;
-    }
+    bin_triangles(gr, box, m, count, NULL);
     for (size_t c = 0; c < cells; c++)
         count[c + 1] += count[c];
     if (count[cells] > UINT32_MAX) {
@@ -179,14 +193,7 @@ static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_g
     }
     for (size_t c = 0; c <= cells; c++)
         gr->offsets[c] = (uint32_t)count[c];
-    for (size_t t = 0; t < m; t++) {
-        if (!box_cells(gr, box + 6 * t, r))
-            continue;
-        for (size_t k = r[2]; k <= r[5]; k++)
-            for (size_t j = r[1]; j <= r[4]; j++)
-                for (size_t i = r[0]; i <= r[3]; i++)
-                    gr->items[count[cell_index(gr, i, j, k)]++] = (uint32_t)t;
-    }
+    bin_triangles(gr, box, m, count, gr->items);
     isosurf__free(al, count);
     return ISOSURF_OK;
 }
