@@ -285,6 +285,25 @@ static inline isosurf_volume_data random_volume_f32(uint64_t *s)
     return r;
 }
 
+/* check_threads_identical on the volumes every grid method is run on: the
+ * gyroid at n = 64; the same cut to 21 layers (slabs of the minimum size, so
+ * most layers are a slab's first); and random_volume_f32 from the stream s
+ * (left where it ended, for the caller's further volumes). */
+static inline void check_threads_identical_standard(const isosurf_extract_options *o,
+                                                    uint64_t *s)
+{
+    isosurf_volume_data g = make_field(ISOSURF_FIELD_GYROID, 64, 0);
+    check_threads_identical(&g.view, 0.0, o, 4, "gyroid 64");
+    isosurf_volume thin = g.view;
+    thin.dims[2] = 21;
+    check_threads_identical(&thin, 0.0, o, 4, "gyroid 64x64x21");
+    isosurf_volume_data_free(&g);
+
+    isosurf_volume_data r = random_volume_f32(s);
+    check_threads_identical(&r.view, 0.1, o, 4, "random f32");
+    isosurf_volume_data_free(&r);
+}
+
 /* Coordinates and normals of m that are NaN or infinite. */
 static inline size_t nonfinite_values(const isosurf_mesh *m)
 {
@@ -292,6 +311,22 @@ static inline size_t nonfinite_values(const isosurf_mesh *m)
     for (size_t q = 0; q < 3 * m->vertex_count; q++)
         bad += !isfinite(m->positions[q]) || (m->normals && !isfinite(m->normals[q]));
     return bad;
+}
+
+/* The metaballs field (n = 48, seed 1) with NaN and Inf sprinkled inside
+ * (sprinkle_nan_inf) meshed at level 0.5 with o into m: no coordinate or
+ * normal of m is NaN or infinite. Returns m's report, for the method's own
+ * topology checks. */
+static inline isosurf_mesh_report mesh_nan_metaballs(const isosurf_extract_options *o,
+                                                     isosurf_mesh *m)
+{
+    isosurf_volume_data f = make_field(ISOSURF_FIELD_METABALLS, 48, 1);
+    sprinkle_nan_inf(&f);
+    isosurf_mesh_report r = mesh_and_check(&f.view, 0.5, o, m);
+    size_t bad = nonfinite_values(m);
+    CHECK_MSG(bad == 0, "%zu non-finite coordinates", bad);
+    isosurf_volume_data_free(&f);
+    return r;
 }
 
 /* Extracts v at `level` with *base (threads 2) under allocators that fail

@@ -516,16 +516,11 @@ static void check_flags_translation_nan(void)
     }
     isosurf_volume_data_free(&f);
 
-    isosurf_volume_data mb = make_field(ISOSURF_FIELD_METABALLS, 48, 1);
-    sprinkle_nan_inf(&mb);
     isosurf_extract_options o = dc_opts(NULL);
     isosurf_mesh m;
-    isosurf_mesh_report r = mesh_and_check(&mb.view, 0.5, &o, &m);
+    isosurf_mesh_report r = mesh_nan_metaballs(&o, &m);
     CHECK(r.boundary_edges == 0 && r.oriented && m.triangle_count > 0);
-    size_t bad = nonfinite_values(&m);
-    CHECK_MSG(bad == 0, "%zu non-finite coordinates", bad);
     isosurf_mesh_free(&m);
-    isosurf_volume_data_free(&mb);
 }
 
 /* A field callback that returns NaN (or disagrees with the samples) leaves

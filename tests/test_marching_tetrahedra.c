@@ -215,19 +215,10 @@ static void check_gyroid_noise(void)
 
 static void check_determinism(void)
 {
-    isosurf_volume_data g = make_field(ISOSURF_FIELD_GYROID, 64, 0);
-    check_threads_identical(&g.view, 0.0, &mt_opts, 4, "gyroid 64");
-    /* Thin: slabs of the minimum size, so most layers are a slab's first. */
-    isosurf_volume thin = g.view;
-    thin.dims[2] = 21;
-    check_threads_identical(&thin, 0.0, &mt_opts, 4, "gyroid 64x64x21");
-    isosurf_volume_data_free(&g);
-
     uint64_t s = 99;
-    isosurf_volume_data r = random_volume_f32(&s);
-    check_threads_identical(&r.view, 0.1, &mt_opts, 4, "random f32");
-    isosurf_volume_data_free(&r);
+    check_threads_identical_standard(&mt_opts, &s);
 
+    isosurf_volume_data r;
     isosurf_error err;
     CHECK_OK(isosurf_volume_data_alloc(&r, ISOSURF_U8, 33, 40, 27, NULL, &err), &err);
     uint8_t *u = r.data;
@@ -319,16 +310,11 @@ static void check_linear(void)
  * inside mask's alone). */
 static void check_nan_samples(void)
 {
-    isosurf_volume_data f = make_field(ISOSURF_FIELD_METABALLS, 48, 1);
-    sprinkle_nan_inf(&f);
     isosurf_mesh m;
-    isosurf_mesh_report r = mesh_and_check(&f.view, 0.5, &mt_opts, &m);
+    isosurf_mesh_report r = mesh_nan_metaballs(&mt_opts, &m);
     CHECK_CLOSED_MANIFOLD(r, "mt metaballs with NaN and Inf");
     CHECK(m.triangle_count > 0);
-    size_t bad = nonfinite_values(&m);
-    CHECK_MSG(bad == 0, "%zu non-finite coordinates", bad);
     isosurf_mesh_free(&m);
-    isosurf_volume_data_free(&f);
 }
 
 static void check_allocation_failures(void)
