@@ -20,6 +20,8 @@ set_target_properties(isosurf_python PROPERTIES
   OUTPUT_NAME _isosurf
   LIBRARY_OUTPUT_DIRECTORY ${ISOSURF_PYTHON_DIR}/isosurf)
 target_link_libraries(isosurf_python PRIVATE isosurf Python3::NumPy)
+# index_check.h: the library's triangle-index range check (isosurf__check_indices).
+target_include_directories(isosurf_python PRIVATE ${PROJECT_SOURCE_DIR}/src/core)
 
 file(GLOB ISOSURF_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/isosurf/*.py)
 foreach(py ${ISOSURF_PYTHON_SOURCES})

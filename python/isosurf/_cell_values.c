@@ -35,8 +35,8 @@ typedef struct cell_values_job {
     unsigned char *keep; /* NULL: no mask */
 } cell_values_job;
 
-/* The work over triangles [t0, t1); returns 1 on an index out of range. */
-static int cell_values_range(const cell_values_job *job, size_t t0, size_t t1)
+/* The work over triangles [t0, t1). */
+static void cell_values_range(const cell_values_job *job, size_t t0, size_t t1)
 {
     const isosurf_volume *v = job->v;
     const isosurf_mesh *m = job->m;
@@ -55,9 +55,6 @@ static int cell_values_range(const cell_values_job *job, size_t t0, size_t t1)
     const float *pos = m->positions;
     for (size_t t = t0; t < t1; t++) {
         const uint32_t *tri = m->indices + 3 * t;
-        if (tri[0] >= m->vertex_count || tri[1] >= m->vertex_count || tri[2] >= m->vertex_count) {
-            return 1;
-        }
         const float *p0 = pos + 3 * (size_t)tri[0], *p1 = pos + 3 * (size_t)tri[1],
                     *p2 = pos + 3 * (size_t)tri[2];
         size_t cell[3];
@@ -103,16 +100,14 @@ static int cell_values_range(const cell_values_job *job, size_t t0, size_t t1)
             }
         }
     }
-    return 0;
 }
 
-int cell_values_compute(const isosurf_volume *volume, const isosurf_volume *mask,
+void cell_values_compute(const isosurf_volume *volume, const isosurf_volume *mask,
                         const isosurf_mesh *mesh, double level, float *values,
                         unsigned char *keep, int threads)
 {
     cell_values_job job = {volume, mask, mesh, level, (uint32_t *)values, mask ? keep : NULL};
     size_t nt = mesh->triangle_count;
-    int bad_index = 0;
     /* Chunks of triangles in parallel: values[] only grows (an atomic max),
      * so the result is the same for every thread count. Below 65536
      * triangles one thread does it all: starting the others costs more. */
@@ -124,14 +119,13 @@ int cell_values_compute(const isosurf_volume *volume, const isosurf_volume *mask
     if (chunk == 0)
         chunk = 1;
     long nchunks = (long)((nt + chunk - 1) / chunk);
-#pragma omp parallel for num_threads(nthreads) schedule(dynamic, 1) reduction(| : bad_index)
+#pragma omp parallel for num_threads(nthreads) schedule(dynamic, 1)
     for (long c = 0; c < nchunks; c++) {
         size_t t0 = (size_t)c * chunk, t1 = t0 + chunk < nt ? t0 + chunk : nt;
-        bad_index |= cell_values_range(&job, t0, t1);
+        cell_values_range(&job, t0, t1);
     }
 #else
     (void)threads;
-    bad_index = cell_values_range(&job, 0, nt);
+    cell_values_range(&job, 0, nt);
 #endif
-    return bad_index;
 }

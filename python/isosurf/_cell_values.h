@@ -17,10 +17,11 @@
  * `volume`), keep[t] says whether the mask is set at the cell's far corner
  * (i+1, j+1, k+1) and only kept triangles count; without it, keep is unused
  * and may be NULL. `threads` as isosurf_thread_count resolves it. The result
- * is the same for every thread count. Returns 1 when a triangle index is out
- * of range (values are then partial), else 0. Runs without the GIL.
+ * is the same for every thread count. Every triangle index must be below the
+ * mesh's vertex count (the caller checks it: isosurf__check_indices). Runs
+ * without the GIL.
  */
-int cell_values_compute(const isosurf_volume *volume, const isosurf_volume *mask,
+void cell_values_compute(const isosurf_volume *volume, const isosurf_volume *mask,
                         const isosurf_mesh *mesh, double level, float *values,
                         unsigned char *keep, int threads);
 

@@ -25,6 +25,7 @@
 
 #include "isosurf.h"
 #include "_cell_values.h"
+#include "index_check.h"
 
 /* ------------------------------------------------------------------------ */
 /* Errors                                                                    */
@@ -777,6 +778,9 @@ static PyObject *py_cell_values(PyObject *self, PyObject *args)
     isosurf_mesh m;
     if (!view_of(vol_obj, &v) || !mesh_view(pos_obj, idx_obj, Py_None, &m))
         return NULL;
+    isosurf_error err;
+    if (isosurf__check_indices(&m, ISOSURF_ERR_FORMAT, "mesh", &err))
+        return raise_status(&err);
     isosurf_volume mv;
     if (mask_obj != Py_None) {
         if (!view_of(mask_obj, &mv))
@@ -801,18 +805,11 @@ static PyObject *py_cell_values(PyObject *self, PyObject *args)
     }
     float *val = PyArray_DATA((PyArrayObject *)values);
     npy_bool *kp = keep != Py_None ? PyArray_DATA((PyArrayObject *)keep) : NULL;
-    int bad_index = 0;
 
     Py_BEGIN_ALLOW_THREADS
-    bad_index = cell_values_compute(&v, kp ? &mv : NULL, &m, level, val, kp, threads);
+    cell_values_compute(&v, kp ? &mv : NULL, &m, level, val, kp, threads);
     Py_END_ALLOW_THREADS
 
-    if (bad_index) {
-        Py_DECREF(values);
-        Py_DECREF(keep);
-        PyErr_SetString(PyExc_ValueError, "mesh: a face index is out of range");
-        return NULL;
-    }
     return Py_BuildValue("(NN)", values, keep);
 }
 
