@@ -91,6 +91,44 @@ static inline void b_free(bytes *b)
     memset(b, 0, sizeof *b);
 }
 
+/* A NIfTI-1 header (348 bytes + 4 extension bytes) in byte order `be`; the
+ * fields not named here stay zero. */
+static inline bytes b_nifti1_header(int be, int datatype, int bitpix, const int dim[8],
+                                    const float pixdim[8], float vox_offset)
+{
+    bytes b = {0};
+    b_fill(&b, 0, 352);
+    b_set_uint(&b, 0, 348, 4, be);
+    for (int i = 0; i < 8; i++) {
+        b_set_uint(&b, 40 + 2 * (size_t)i, (uint64_t)(int64_t)dim[i], 2, be);
+        b_set_f32(&b, 76 + 4 * (size_t)i, pixdim[i], be);
+    }
+    b_set_uint(&b, 70, (uint64_t)datatype, 2, be);
+    b_set_uint(&b, 72, (uint64_t)bitpix, 2, be);
+    b_set_f32(&b, 108, vox_offset, be);
+    memcpy(b.p + 344, "n+1", 4);
+    return b;
+}
+
+/* A NIfTI-2 header (540 bytes + 4 extension bytes) in byte order `be`, the
+ * samples at vox_offset 544; the fields not named here stay zero. */
+static inline bytes b_nifti2_header(int be, int datatype, int bitpix, const int64_t dim[8],
+                                    const double pixdim[8])
+{
+    bytes b = {0};
+    b_fill(&b, 0, 544);
+    b_set_uint(&b, 0, 540, 4, be);
+    memcpy(b.p + 4, "n+2\0\r\n\032\n", 8);
+    b_set_uint(&b, 12, (uint64_t)datatype, 2, be);
+    b_set_uint(&b, 14, (uint64_t)bitpix, 2, be);
+    for (int i = 0; i < 8; i++) {
+        b_set_uint(&b, 16 + 8 * (size_t)i, (uint64_t)dim[i], 8, be);
+        b_set_f64(&b, 104 + 8 * (size_t)i, pixdim[i], be);
+    }
+    b_set_uint(&b, 168, 544, 8, be);
+    return b;
+}
+
 /* A gzip member of data[0..n). */
 static inline bytes gzip_of(const void *data, size_t n)
 {

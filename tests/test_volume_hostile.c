@@ -55,18 +55,9 @@ static bytes ushort_data(size_t n)
 /* NIfTI-1, little endian, int16 4x3x2, vox_offset 352, then `extra` samples. */
 static bytes valid_nifti1(long extra)
 {
-    bytes b = {0};
-    b_fill(&b, 0, 352);
-    b_set_uint(&b, 0, 348, 4, 0);
     const int dim[8] = {3, 4, 3, 2, 1, 1, 1, 1};
-    for (int i = 0; i < 8; i++) {
-        b_set_uint(&b, 40 + 2 * (size_t)i, (uint64_t)dim[i], 2, 0);
-        b_set_f32(&b, 76 + 4 * (size_t)i, 1.0f, 0);
-    }
-    b_set_uint(&b, 70, 4, 2, 0);
-    b_set_uint(&b, 72, 16, 2, 0);
-    b_set_f32(&b, 108, 352.0f, 0);
-    memcpy(b.p + 344, "n+1", 4);
+    const float pixdim[8] = {1, 1, 1, 1, 1, 1, 1, 1};
+    bytes b = b_nifti1_header(0, 4, 16, dim, pixdim, 352.0f);
     bytes d = ushort_data((size_t)(24 + extra));
     b_put(&b, d.p, d.n);
     free(d.p);
@@ -75,18 +66,9 @@ static bytes valid_nifti1(long extra)
 
 static bytes valid_nifti2(void)
 {
-    bytes b = {0};
-    b_fill(&b, 0, 544);
-    b_set_uint(&b, 0, 540, 4, 0);
-    memcpy(b.p + 4, "n+2\0\r\n\032\n", 8);
-    b_set_uint(&b, 12, 16, 2, 0);
-    b_set_uint(&b, 14, 32, 2, 0);
-    const int dim[8] = {3, 2, 2, 2, 1, 1, 1, 1};
-    for (int i = 0; i < 8; i++) {
-        b_set_uint(&b, 16 + 8 * (size_t)i, (uint64_t)dim[i], 8, 0);
-        b_set_f64(&b, 104 + 8 * (size_t)i, 1.0, 0);
-    }
-    b_set_uint(&b, 168, 544, 8, 0);
+    const int64_t dim[8] = {3, 2, 2, 2, 1, 1, 1, 1};
+    const double pixdim[8] = {1, 1, 1, 1, 1, 1, 1, 1};
+    bytes b = b_nifti2_header(0, 16, 32, dim, pixdim);
     for (int i = 0; i < 8; i++) {
         unsigned char t[4] = {0, 0, (unsigned char)(i * 16), 0x3f};
         b_put(&b, t, 4);

@@ -234,30 +234,12 @@ static void test_strided_views(void)
 
 /* ---- hand-built NIfTI ----------------------------------------------------- */
 
-/* A NIfTI-1 header (348 bytes + 4 extension bytes) in byte order `be`. */
-static bytes nifti1_header(int be, int datatype, int bitpix, const int dim[8],
-                           const float pixdim[8], float vox_offset)
-{
-    bytes b = {0};
-    b_fill(&b, 0, 352);
-    b_set_uint(&b, 0, 348, 4, be);
-    for (int i = 0; i < 8; i++) {
-        b_set_uint(&b, 40 + 2 * (size_t)i, (uint64_t)(int64_t)dim[i], 2, be);
-        b_set_f32(&b, 76 + 4 * (size_t)i, pixdim[i], be);
-    }
-    b_set_uint(&b, 70, (uint64_t)datatype, 2, be);
-    b_set_uint(&b, 72, (uint64_t)bitpix, 2, be);
-    b_set_f32(&b, 108, vox_offset, be);
-    memcpy(b.p + 344, "n+1", 4);
-    return b;
-}
-
 /* Big-endian NIfTI-1, dim[0] 4 with one time point, sform origin, scaling. */
 static bytes build_nifti1_be(void)
 {
     const int dim[8] = {4, 3, 2, 2, 1, 1, 1, 1};
     const float pixdim[8] = {1, 0.5f, -2, 3, 1, 0, 0, 0};
-    bytes b = nifti1_header(1, 4, 16, dim, pixdim, 352);
+    bytes b = b_nifti1_header(1, 4, 16, dim, pixdim, 352);
     b_set_f32(&b, 112, 2.0f, 1);  /* scl_slope */
     b_set_f32(&b, 116, 1.0f, 1);  /* scl_inter */
     b_set_uint(&b, 252, 1, 2, 1); /* qform_code (offsets ignored: sform wins) */
@@ -310,19 +292,9 @@ static void check_nifti1_be(const char *path)
 /* NIfTI-2 in byte order `be`: f64 2x3x2, qform origin, slope 0 (= none). */
 static bytes build_nifti2(int be)
 {
-    bytes b = {0};
-    b_fill(&b, 0, 544);
-    b_set_uint(&b, 0, 540, 4, be);
-    memcpy(b.p + 4, "n+2\0\r\n\032\n", 8);
-    b_set_uint(&b, 12, 64, 2, be);
-    b_set_uint(&b, 14, 64, 2, be);
     const int64_t dim[8] = {3, 2, 3, 2, 1, 1, 1, 1};
     const double pixdim[8] = {1, 0.25, 0.75, 1.5, 0, 0, 0, 0};
-    for (int i = 0; i < 8; i++) {
-        b_set_uint(&b, 16 + 8 * (size_t)i, (uint64_t)dim[i], 8, be);
-        b_set_f64(&b, 104 + 8 * (size_t)i, pixdim[i], be);
-    }
-    b_set_uint(&b, 168, 544, 8, be);
+    bytes b = b_nifti2_header(be, 64, 64, dim, pixdim);
     b_set_f64(&b, 176, 0.0, be); /* scl_slope 0: no scaling */
     b_set_f64(&b, 184, 5.0, be);
     b_set_uint(&b, 344, 1, 4, be); /* qform_code */
@@ -393,7 +365,7 @@ static void test_hand_nifti(void)
     /* A 2-D image: dim[0] = 2 gives nz = 1. */
     const int dim[8] = {2, 4, 3, 7, 7, 7, 7, 7};
     const float pixdim[8] = {1, 1, 1, 0, 0, 0, 0, 0};
-    bytes i2 = nifti1_header(0, 2, 8, dim, pixdim, 352);
+    bytes i2 = b_nifti1_header(0, 2, 8, dim, pixdim, 352);
     for (int n = 0; n < 12; n++)
         b_uint(&i2, (uint64_t)n, 1, 0);
     test_write_file(test_path("hand_2d.nii"), i2.p, i2.n);

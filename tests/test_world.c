@@ -93,20 +93,9 @@ static void put_samples(bytes *b, const float *f)
 
 static bytes nifti1_base(const float pixdim0)
 {
-    bytes b = {0};
-    b_fill(&b, 0, 352);
-    b_set_uint(&b, 0, 348, 4, 0);
     const int dim[8] = {3, NX, NY, NZ, 1, 1, 1, 1};
-    for (int i = 0; i < 8; i++)
-        b_set_uint(&b, 40 + 2 * (size_t)i, (uint64_t)dim[i], 2, 0);
-    b_set_f32(&b, 76, pixdim0, 0);
-    for (int a = 0; a < 3; a++)
-        b_set_f32(&b, 80 + 4 * (size_t)a, (float)SP[a], 0);
-    b_set_uint(&b, 70, 16, 2, 0); /* float32 */
-    b_set_uint(&b, 72, 32, 2, 0);
-    b_set_f32(&b, 108, 352, 0);
-    memcpy(b.p + 344, "n+1", 4);
-    return b;
+    const float pixdim[8] = {pixdim0, (float)SP[0], (float)SP[1], (float)SP[2], 0, 0, 0, 0};
+    return b_nifti1_header(0, 16, 32, dim, pixdim, 352); /* float32 */
 }
 
 /* srow = [D diag(SP) | O]; `poison` (if not NULL) overrides srow_y[0]. */
@@ -159,19 +148,9 @@ static void write_nifti_qform(const char *path, const double o[3], float qfac, c
 
 static void write_nifti2_sform(const char *path, const geometry *g, const float *f)
 {
-    bytes b = {0};
-    b_fill(&b, 0, 544);
-    b_set_uint(&b, 0, 540, 4, 0);
-    memcpy(b.p + 4, "n+2\0\r\n\032\n", 8);
-    b_set_uint(&b, 12, 16, 2, 0);
-    b_set_uint(&b, 14, 32, 2, 0);
     const int64_t dim[8] = {3, NX, NY, NZ, 1, 1, 1, 1};
-    for (int i = 0; i < 8; i++)
-        b_set_uint(&b, 16 + 8 * (size_t)i, (uint64_t)dim[i], 8, 0);
-    b_set_f64(&b, 104, 1, 0);
-    for (int a = 0; a < 3; a++)
-        b_set_f64(&b, 112 + 8 * (size_t)a, SP[a], 0);
-    b_set_uint(&b, 168, 544, 8, 0);
+    const double pixdim[8] = {1, SP[0], SP[1], SP[2], 0, 0, 0, 0};
+    bytes b = b_nifti2_header(0, 16, 32, dim, pixdim);
     b_set_uint(&b, 348, 1, 4, 0); /* sform_code */
     for (int r = 0; r < 3; r++) {
         for (int c = 0; c < 3; c++)
