@@ -269,6 +269,40 @@ static inline void check_shape_convergence(int torus, const shape_errors *e)
               e->last_volume, e->first_volume);
 }
 
+/* The method's own checks of one mesh of check_sphere_torus_with. */
+typedef void (*shape_method_check)(const char *what, const isosurf_volume *v,
+                                   const isosurf_mesh_report *r, const isosurf_mesh *m);
+
+/* The sphere and the torus at n = 24 .. 96, meshed at level 0 with o: closed
+ * and manifold, one component of Euler characteristic 2 (sphere) or 0
+ * (torus), then `method_check` (the method's own), then check_shape_mesh;
+ * and check_shape_convergence over the sizes. `name` starts each message. */
+static inline void check_sphere_torus_with(const isosurf_extract_options *o, const char *name,
+                                           shape_method_check method_check)
+{
+    static const size_t sizes[] = {24, 32, 48, 64, 96};
+    for (int shape = 0; shape < 2; shape++) {
+        shape_errors e = {0};
+        for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
+            size_t n = sizes[si];
+            isosurf_field_kind kind = shape ? ISOSURF_FIELD_TORUS : ISOSURF_FIELD_SPHERE;
+            isosurf_volume_data f = make_field(kind, n, 0);
+            isosurf_mesh m;
+            isosurf_mesh_report r = mesh_and_check(&f.view, 0.0, o, &m);
+            char what[64];
+            snprintf(what, sizeof what, "%s %s n=%zu", name, shape ? "torus" : "sphere", n);
+            CHECK_CLOSED_MANIFOLD(r, what);
+            CHECK_MSG(r.euler == (shape ? 0 : 2) && r.components == 1, "%s: euler %lld comps %zu",
+                      what, r.euler, r.components);
+            method_check(what, &f.view, &r, &m);
+            check_shape_mesh(what, shape, &r, &m, si == 0, &e);
+            isosurf_mesh_free(&m);
+            isosurf_volume_data_free(&f);
+        }
+        check_shape_convergence(shape, &e);
+    }
+}
+
 /* A random f32 volume of 37 x 29 x 45 samples in [-1, 1] from the stream s,
  * with anisotropic spacing and an offset origin. */
 static inline isosurf_volume_data random_volume_f32(uint64_t *s)

@@ -33,29 +33,16 @@ static size_t crossed_edges(const isosurf_volume *v, double level, int invert)
     return n;
 }
 
+static void mt_shape_check(const char *what, const isosurf_volume *v,
+                           const isosurf_mesh_report *r, const isosurf_mesh *m)
+{
+    (void)r;
+    CHECK_MSG(m->vertex_count == crossed_edges(v, 0.0, 0), "%s: vertex count", what);
+}
+
 static void check_sphere_torus(void)
 {
-    static const size_t sizes[] = {24, 32, 48, 64, 96};
-    for (int shape = 0; shape < 2; shape++) {
-        shape_errors e = {0};
-        for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
-            size_t n = sizes[si];
-            isosurf_field_kind kind = shape ? ISOSURF_FIELD_TORUS : ISOSURF_FIELD_SPHERE;
-            isosurf_volume_data f = make_field(kind, n, 0);
-            isosurf_mesh m;
-            isosurf_mesh_report r = mesh_and_check(&f.view, 0.0, &mt_opts, &m);
-            char what[64];
-            snprintf(what, sizeof what, "mt %s n=%zu", shape ? "torus" : "sphere", n);
-            CHECK_CLOSED_MANIFOLD(r, what);
-            CHECK_MSG(r.euler == (shape ? 0 : 2) && r.components == 1, "%s: euler %lld comps %zu",
-                      what, r.euler, r.components);
-            CHECK_MSG(m.vertex_count == crossed_edges(&f.view, 0.0, 0), "%s: vertex count", what);
-            check_shape_mesh(what, shape, &r, &m, si == 0, &e);
-            isosurf_mesh_free(&m);
-            isosurf_volume_data_free(&f);
-        }
-        check_shape_convergence(shape, &e);
-    }
+    check_sphere_torus_with(&mt_opts, "mt", mt_shape_check);
 }
 
 /* Triangle (x, y, z) rotated so that its smallest index comes first. */
