@@ -269,16 +269,17 @@ static inline void check_shape_convergence(int torus, const shape_errors *e)
               e->last_volume, e->first_volume);
 }
 
-/* The method's own checks of one mesh of check_sphere_torus_with. */
-typedef void (*shape_method_check)(const char *what, const isosurf_volume *v,
-                                   const isosurf_mesh_report *r, const isosurf_mesh *m);
+/* A method's own checks of one mesh (check_sphere_torus_with,
+ * check_padded_with): the volume it was meshed from, its report, the mesh. */
+typedef void (*mesh_method_check)(const char *what, const isosurf_volume *v,
+                                  const isosurf_mesh_report *r, const isosurf_mesh *m);
 
 /* The sphere and the torus at n = 24 .. 96, meshed at level 0 with o: closed
  * and manifold, one component of Euler characteristic 2 (sphere) or 0
  * (torus), then `method_check` (the method's own), then check_shape_mesh;
  * and check_shape_convergence over the sizes. `name` starts each message. */
 static inline void check_sphere_torus_with(const isosurf_extract_options *o, const char *name,
-                                           shape_method_check method_check)
+                                           mesh_method_check method_check)
 {
     static const size_t sizes[] = {24, 32, 48, 64, 96};
     for (int shape = 0; shape < 2; shape++) {
@@ -301,6 +302,22 @@ static inline void check_sphere_torus_with(const isosurf_extract_options *o, con
         }
         check_shape_convergence(shape, &e);
     }
+}
+
+/* make_field(kind, n, seed) padded with -10 (pad_field: a closed level set
+ * at 0), meshed at level 0 with o and checked by `check`. */
+static inline void check_padded_with(isosurf_field_kind kind, size_t n, uint64_t seed,
+                                     const isosurf_extract_options *o, const char *what,
+                                     mesh_method_check check)
+{
+    isosurf_volume_data f = make_field(kind, n, seed);
+    isosurf_volume_data p = pad_field(&f, -10.0f);
+    isosurf_mesh m;
+    isosurf_mesh_report r = mesh_and_check(&p.view, 0.0, o, &m);
+    check(what, &p.view, &r, &m);
+    isosurf_mesh_free(&m);
+    isosurf_volume_data_free(&p);
+    isosurf_volume_data_free(&f);
 }
 
 /* A random f32 volume of 37 x 29 x 45 samples in [-1, 1] from the stream s,

@@ -150,39 +150,39 @@ static void check_flags(void)
     isosurf_volume_data_free(&f);
 }
 
+static void mt_padded_gyroid_check(const char *what, const isosurf_volume *v,
+                                   const isosurf_mesh_report *r, const isosurf_mesh *m)
+{
+    CHECK_CLOSED_MANIFOLD(*r, what);
+    CHECK(m->vertex_count == crossed_edges(v, 0.0, 0));
+    CHECK(r->volume > 0);
+    printf("%s: V %zu F %zu euler %lld\n", what, m->vertex_count, m->triangle_count, r->euler);
+}
+
+static void mt_padded_noise_check(const char *what, const isosurf_volume *v,
+                                  const isosurf_mesh_report *r, const isosurf_mesh *m)
+{
+    (void)v;
+    CHECK_CLOSED_MANIFOLD(*r, what);
+    CHECK(m->triangle_count == 0 || r->volume > 0);
+}
+
 /* Padded gyroid and seeded noise: closed level sets of rich topology, with
  * saddles that sn joins into non-manifold edges; mt has none. */
 static void check_gyroid_noise(void)
 {
     static const size_t sizes[] = {32, 48, 64};
     for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
-        isosurf_volume_data f = make_field(ISOSURF_FIELD_GYROID, sizes[si], 0);
-        isosurf_volume_data p = pad_field(&f, -10.0f);
-        isosurf_mesh m;
-        isosurf_mesh_report r = mesh_and_check(&p.view, 0.0, &mt_opts, &m);
         char what[64];
         snprintf(what, sizeof what, "mt padded gyroid n=%zu", sizes[si]);
-        CHECK_CLOSED_MANIFOLD(r, what);
-        CHECK(m.vertex_count == crossed_edges(&p.view, 0.0, 0));
-        CHECK(r.volume > 0);
-        printf("%s: V %zu F %zu euler %lld\n", what, m.vertex_count, m.triangle_count, r.euler);
-        isosurf_mesh_free(&m);
-        isosurf_volume_data_free(&p);
-        isosurf_volume_data_free(&f);
+        check_padded_with(ISOSURF_FIELD_GYROID, sizes[si], 0, &mt_opts, what,
+                          mt_padded_gyroid_check);
     }
     for (uint64_t seed = 1; seed <= 6; seed++) {
         size_t n = 24 + 8 * (size_t)seed;
-        isosurf_volume_data f = make_field(ISOSURF_FIELD_NOISE, n, seed);
-        isosurf_volume_data p = pad_field(&f, -10.0f);
-        isosurf_mesh m;
-        isosurf_mesh_report r = mesh_and_check(&p.view, 0.0, &mt_opts, &m);
         char what[64];
         snprintf(what, sizeof what, "mt padded noise seed %llu n=%zu", (unsigned long long)seed, n);
-        CHECK_CLOSED_MANIFOLD(r, what);
-        CHECK(m.triangle_count == 0 || r.volume > 0);
-        isosurf_mesh_free(&m);
-        isosurf_volume_data_free(&p);
-        isosurf_volume_data_free(&f);
+        check_padded_with(ISOSURF_FIELD_NOISE, n, seed, &mt_opts, what, mt_padded_noise_check);
     }
     for (uint64_t seed = 0; seed < 4; seed++) {
         isosurf_volume_data f = make_field(ISOSURF_FIELD_METABALLS, 40, seed);

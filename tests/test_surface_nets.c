@@ -113,36 +113,35 @@ static void check_flags(void)
  * CHECK_SN_CLOSED. Splitting such vertices (manifold dual contouring) would
  * be a later option.
  */
+static void sn_padded_gyroid_check(const char *what, const isosurf_volume *v,
+                                   const isosurf_mesh_report *r, const isosurf_mesh *m)
+{
+    CHECK_SN_CLOSED(*r, *m, v, 0.0, what);
+    printf("%s: V %zu F %zu nm-edges %zu nm-verts %zu\n", what, m->vertex_count,
+           m->triangle_count, r->nonmanifold_edges, r->nonmanifold_vertices);
+}
+
+static void sn_padded_noise_check(const char *what, const isosurf_volume *v,
+                                  const isosurf_mesh_report *r, const isosurf_mesh *m)
+{
+    CHECK_SN_CLOSED(*r, *m, v, 0.0, what);
+}
+
 static void check_gyroid_noise(void)
 {
     static const size_t sizes[] = {32, 48, 64};
     for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
-        isosurf_volume_data f = make_field(ISOSURF_FIELD_GYROID, sizes[si], 0);
-        isosurf_volume_data p = pad_field(&f, -10.0f);
-        isosurf_mesh m;
-        isosurf_mesh_report r = mesh_and_check(&p.view, 0.0, &sn_opts, &m);
         char what[64];
         snprintf(what, sizeof what, "sn padded gyroid n=%zu", sizes[si]);
-        CHECK_SN_CLOSED(r, m, &p.view, 0.0, what);
-        printf("%s: V %zu F %zu nm-edges %zu nm-verts %zu\n", what, m.vertex_count,
-               m.triangle_count, r.nonmanifold_edges, r.nonmanifold_vertices);
-        isosurf_mesh_free(&m);
-        isosurf_volume_data_free(&p);
-        isosurf_volume_data_free(&f);
+        check_padded_with(ISOSURF_FIELD_GYROID, sizes[si], 0, &sn_opts, what,
+                          sn_padded_gyroid_check);
     }
     for (uint64_t seed = 1; seed <= 6; seed++) {
         size_t n = 24 + 8 * (size_t)seed;
-        isosurf_volume_data f = make_field(ISOSURF_FIELD_NOISE, n, seed);
-        isosurf_volume_data p = pad_field(&f, -10.0f);
-        isosurf_mesh m;
-        isosurf_mesh_report r = mesh_and_check(&p.view, 0.0, &sn_opts, &m);
         char what[64];
         snprintf(what, sizeof what, "sn padded noise seed %llu n=%zu", (unsigned long long)seed,
                  n);
-        CHECK_SN_CLOSED(r, m, &p.view, 0.0, what);
-        isosurf_mesh_free(&m);
-        isosurf_volume_data_free(&p);
-        isosurf_volume_data_free(&f);
+        check_padded_with(ISOSURF_FIELD_NOISE, n, seed, &sn_opts, what, sn_padded_noise_check);
     }
 }
 
