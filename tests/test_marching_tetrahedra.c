@@ -33,29 +33,16 @@ static size_t crossed_edges(const isosurf_volume *v, double level, int invert)
     return n;
 }
 
+static void mt_shape_check(const char *what, const isosurf_volume *v,
+                           const isosurf_mesh_report *r, const isosurf_mesh *m)
+{
+    (void)r;
+    CHECK_MSG(m->vertex_count == crossed_edges(v, 0.0, 0), "%s: vertex count", what);
+}
+
 static void check_sphere_torus(void)
 {
-    static const size_t sizes[] = {24, 32, 48, 64, 96};
-    for (int shape = 0; shape < 2; shape++) {
-        shape_errors e = {0};
-        for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
-            size_t n = sizes[si];
-            isosurf_field_kind kind = shape ? ISOSURF_FIELD_TORUS : ISOSURF_FIELD_SPHERE;
-            isosurf_volume_data f = make_field(kind, n, 0);
-            isosurf_mesh m;
-            isosurf_mesh_report r = mesh_and_check(&f.view, 0.0, &mt_opts, &m);
-            char what[64];
-            snprintf(what, sizeof what, "mt %s n=%zu", shape ? "torus" : "sphere", n);
-            CHECK_CLOSED_MANIFOLD(r, what);
-            CHECK_MSG(r.euler == (shape ? 0 : 2) && r.components == 1, "%s: euler %lld comps %zu",
-                      what, r.euler, r.components);
-            CHECK_MSG(m.vertex_count == crossed_edges(&f.view, 0.0, 0), "%s: vertex count", what);
-            check_shape_mesh(what, shape, &r, &m, si == 0, &e);
-            isosurf_mesh_free(&m);
-            isosurf_volume_data_free(&f);
-        }
-        check_shape_convergence(shape, &e);
-    }
+    check_sphere_torus_with(&mt_opts, "mt", mt_shape_check);
 }
 
 /* Triangle (x, y, z) rotated so that its smallest index comes first. */
@@ -163,39 +150,39 @@ static void check_flags(void)
     isosurf_volume_data_free(&f);
 }
 
+static void mt_padded_gyroid_check(const char *what, const isosurf_volume *v,
+                                   const isosurf_mesh_report *r, const isosurf_mesh *m)
+{
+    CHECK_CLOSED_MANIFOLD(*r, what);
+    CHECK(m->vertex_count == crossed_edges(v, 0.0, 0));
+    CHECK(r->volume > 0);
+    printf("%s: V %zu F %zu euler %lld\n", what, m->vertex_count, m->triangle_count, r->euler);
+}
+
+static void mt_padded_noise_check(const char *what, const isosurf_volume *v,
+                                  const isosurf_mesh_report *r, const isosurf_mesh *m)
+{
+    (void)v;
+    CHECK_CLOSED_MANIFOLD(*r, what);
+    CHECK(m->triangle_count == 0 || r->volume > 0);
+}
+
 /* Padded gyroid and seeded noise: closed level sets of rich topology, with
  * saddles that sn joins into non-manifold edges; mt has none. */
 static void check_gyroid_noise(void)
 {
     static const size_t sizes[] = {32, 48, 64};
     for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
-        isosurf_volume_data f = make_field(ISOSURF_FIELD_GYROID, sizes[si], 0);
-        isosurf_volume_data p = pad_field(&f, -10.0f);
-        isosurf_mesh m;
-        isosurf_mesh_report r = mesh_and_check(&p.view, 0.0, &mt_opts, &m);
         char what[64];
         snprintf(what, sizeof what, "mt padded gyroid n=%zu", sizes[si]);
-        CHECK_CLOSED_MANIFOLD(r, what);
-        CHECK(m.vertex_count == crossed_edges(&p.view, 0.0, 0));
-        CHECK(r.volume > 0);
-        printf("%s: V %zu F %zu euler %lld\n", what, m.vertex_count, m.triangle_count, r.euler);
-        isosurf_mesh_free(&m);
-        isosurf_volume_data_free(&p);
-        isosurf_volume_data_free(&f);
+        check_padded_with(ISOSURF_FIELD_GYROID, sizes[si], 0, &mt_opts, what,
+                          mt_padded_gyroid_check);
     }
     for (uint64_t seed = 1; seed <= 6; seed++) {
         size_t n = 24 + 8 * (size_t)seed;
-        isosurf_volume_data f = make_field(ISOSURF_FIELD_NOISE, n, seed);
-        isosurf_volume_data p = pad_field(&f, -10.0f);
-        isosurf_mesh m;
-        isosurf_mesh_report r = mesh_and_check(&p.view, 0.0, &mt_opts, &m);
         char what[64];
         snprintf(what, sizeof what, "mt padded noise seed %llu n=%zu", (unsigned long long)seed, n);
-        CHECK_CLOSED_MANIFOLD(r, what);
-        CHECK(m.triangle_count == 0 || r.volume > 0);
-        isosurf_mesh_free(&m);
-        isosurf_volume_data_free(&p);
-        isosurf_volume_data_free(&f);
+        check_padded_with(ISOSURF_FIELD_NOISE, n, seed, &mt_opts, what, mt_padded_noise_check);
     }
     for (uint64_t seed = 0; seed < 4; seed++) {
         isosurf_volume_data f = make_field(ISOSURF_FIELD_METABALLS, 40, seed);
@@ -215,19 +202,10 @@ static void check_gyroid_noise(void)
 
 static void check_determinism(void)
 {
-    isosurf_volume_data g = make_field(ISOSURF_FIELD_GYROID, 64, 0);
-    check_threads_identical(&g.view, 0.0, &mt_opts, 4, "gyroid 64");
-    /* Thin: slabs of the minimum size, so most layers are a slab's first. */
-    isosurf_volume thin = g.view;
-    thin.dims[2] = 21;
-    check_threads_identical(&thin, 0.0, &mt_opts, 4, "gyroid 64x64x21");
-    isosurf_volume_data_free(&g);
-
     uint64_t s = 99;
-    isosurf_volume_data r = random_volume_f32(&s);
-    check_threads_identical(&r.view, 0.1, &mt_opts, 4, "random f32");
-    isosurf_volume_data_free(&r);
+    check_threads_identical_standard(&mt_opts, &s);
 
+    isosurf_volume_data r;
     isosurf_error err;
     CHECK_OK(isosurf_volume_data_alloc(&r, ISOSURF_U8, 33, 40, 27, NULL, &err), &err);
     uint8_t *u = r.data;
@@ -319,16 +297,11 @@ static void check_linear(void)
  * inside mask's alone). */
 static void check_nan_samples(void)
 {
-    isosurf_volume_data f = make_field(ISOSURF_FIELD_METABALLS, 48, 1);
-    sprinkle_nan_inf(&f);
     isosurf_mesh m;
-    isosurf_mesh_report r = mesh_and_check(&f.view, 0.5, &mt_opts, &m);
+    isosurf_mesh_report r = mesh_nan_metaballs(&mt_opts, &m);
     CHECK_CLOSED_MANIFOLD(r, "mt metaballs with NaN and Inf");
     CHECK(m.triangle_count > 0);
-    size_t bad = nonfinite_values(&m);
-    CHECK_MSG(bad == 0, "%zu non-finite coordinates", bad);
     isosurf_mesh_free(&m);
-    isosurf_volume_data_free(&f);
 }
 
 static void check_allocation_failures(void)

@@ -40,33 +40,19 @@ static int vertices_in_grid(const isosurf_mesh *m, const isosurf_volume *v)
     return 1;
 }
 
+static void sn_shape_check(const char *what, const isosurf_volume *v,
+                           const isosurf_mesh_report *r, const isosurf_mesh *m)
+{
+    CHECK_MSG(r->volume > 0, "%s: volume %g", what, r->volume);
+    size_t cells = active_cells(v, 0.0, 0);
+    CHECK_MSG(m->vertex_count == cells, "%s: %zu vertices, %zu active cells", what,
+              m->vertex_count, cells);
+    CHECK(vertices_in_grid(m, v));
+}
+
 static void check_sphere_torus(void)
 {
-    static const size_t sizes[] = {24, 32, 48, 64, 96};
-    for (int shape = 0; shape < 2; shape++) {
-        shape_errors e = {0};
-        for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
-            size_t n = sizes[si];
-            isosurf_field_kind kind = shape ? ISOSURF_FIELD_TORUS : ISOSURF_FIELD_SPHERE;
-            isosurf_volume_data f = make_field(kind, n, 0);
-            isosurf_mesh m;
-            isosurf_mesh_report r = mesh_and_check(&f.view, 0.0, &sn_opts, &m);
-            char what[64];
-            snprintf(what, sizeof what, "sn %s n=%zu", shape ? "torus" : "sphere", n);
-            CHECK_CLOSED_MANIFOLD(r, what);
-            CHECK_MSG(r.euler == (shape ? 0 : 2) && r.components == 1, "%s: euler %lld comps %zu",
-                      what, r.euler, r.components);
-            CHECK_MSG(r.volume > 0, "%s: volume %g", what, r.volume);
-            size_t cells = active_cells(&f.view, 0.0, 0);
-            CHECK_MSG(m.vertex_count == cells, "%s: %zu vertices, %zu active cells", what,
-                      m.vertex_count, cells);
-            CHECK(vertices_in_grid(&m, &f.view));
-            check_shape_mesh(what, shape, &r, &m, si == 0, &e);
-            isosurf_mesh_free(&m);
-            isosurf_volume_data_free(&f);
-        }
-        check_shape_convergence(shape, &e);
-    }
+    check_sphere_torus_with(&sn_opts, "sn", sn_shape_check);
 }
 
 /* Inverting swaps the sides: the same surface, reversed winding. A negative
@@ -127,53 +113,42 @@ static void check_flags(void)
  * CHECK_SN_CLOSED. Splitting such vertices (manifold dual contouring) would
  * be a later option.
  */
+static void sn_padded_gyroid_check(const char *what, const isosurf_volume *v,
+                                   const isosurf_mesh_report *r, const isosurf_mesh *m)
+{
+    CHECK_SN_CLOSED(*r, *m, v, 0.0, what);
+    printf("%s: V %zu F %zu nm-edges %zu nm-verts %zu\n", what, m->vertex_count,
+           m->triangle_count, r->nonmanifold_edges, r->nonmanifold_vertices);
+}
+
+static void sn_padded_noise_check(const char *what, const isosurf_volume *v,
+                                  const isosurf_mesh_report *r, const isosurf_mesh *m)
+{
+    CHECK_SN_CLOSED(*r, *m, v, 0.0, what);
+}
+
 static void check_gyroid_noise(void)
 {
     static const size_t sizes[] = {32, 48, 64};
     for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
-        isosurf_volume_data f = make_field(ISOSURF_FIELD_GYROID, sizes[si], 0);
-        isosurf_volume_data p = pad_field(&f, -10.0f);
-        isosurf_mesh m;
-        isosurf_mesh_report r = mesh_and_check(&p.view, 0.0, &sn_opts, &m);
         char what[64];
         snprintf(what, sizeof what, "sn padded gyroid n=%zu", sizes[si]);
-        CHECK_SN_CLOSED(r, m, &p.view, 0.0, what);
-        printf("%s: V %zu F %zu nm-edges %zu nm-verts %zu\n", what, m.vertex_count,
-               m.triangle_count, r.nonmanifold_edges, r.nonmanifold_vertices);
-        isosurf_mesh_free(&m);
-        isosurf_volume_data_free(&p);
-        isosurf_volume_data_free(&f);
+        check_padded_with(ISOSURF_FIELD_GYROID, sizes[si], 0, &sn_opts, what,
+                          sn_padded_gyroid_check);
     }
     for (uint64_t seed = 1; seed <= 6; seed++) {
         size_t n = 24 + 8 * (size_t)seed;
-        isosurf_volume_data f = make_field(ISOSURF_FIELD_NOISE, n, seed);
-        isosurf_volume_data p = pad_field(&f, -10.0f);
-        isosurf_mesh m;
-        isosurf_mesh_report r = mesh_and_check(&p.view, 0.0, &sn_opts, &m);
         char what[64];
         snprintf(what, sizeof what, "sn padded noise seed %llu n=%zu", (unsigned long long)seed,
                  n);
-        CHECK_SN_CLOSED(r, m, &p.view, 0.0, what);
-        isosurf_mesh_free(&m);
-        isosurf_volume_data_free(&p);
-        isosurf_volume_data_free(&f);
+        check_padded_with(ISOSURF_FIELD_NOISE, n, seed, &sn_opts, what, sn_padded_noise_check);
     }
 }
 
 static void check_determinism(void)
 {
-    isosurf_volume_data g = make_field(ISOSURF_FIELD_GYROID, 64, 0);
-    check_threads_identical(&g.view, 0.0, &sn_opts, 4, "gyroid 64");
-    /* Thin: slabs of the minimum size, so most layers are a slab's first. */
-    isosurf_volume thin = g.view;
-    thin.dims[2] = 21;
-    check_threads_identical(&thin, 0.0, &sn_opts, 4, "gyroid 64x64x21");
-    isosurf_volume_data_free(&g);
-
     uint64_t s = 99;
-    isosurf_volume_data r = random_volume_f32(&s);
-    check_threads_identical(&r.view, 0.1, &sn_opts, 4, "random f32");
-    isosurf_volume_data_free(&r);
+    check_threads_identical_standard(&sn_opts, &s);
 }
 
 /*
@@ -251,16 +226,11 @@ static void check_translation(void)
  * normals. (They make ambiguous faces, hence CHECK_SN_CLOSED.) */
 static void check_nan_samples(void)
 {
-    isosurf_volume_data f = make_field(ISOSURF_FIELD_METABALLS, 48, 1);
-    sprinkle_nan_inf(&f);
     isosurf_mesh m;
-    isosurf_mesh_report r = mesh_and_check(&f.view, 0.5, &sn_opts, &m);
+    isosurf_mesh_report r = mesh_nan_metaballs(&sn_opts, &m);
     CHECK(r.boundary_edges == 0 && r.oriented && r.degenerate_triangles == 0 &&
           r.unreferenced_vertices == 0 && m.triangle_count > 0);
-    size_t bad = nonfinite_values(&m);
-    CHECK_MSG(bad == 0, "%zu non-finite coordinates", bad);
     isosurf_mesh_free(&m);
-    isosurf_volume_data_free(&f);
 }
 
 /*
