@@ -269,6 +269,57 @@ static inline void check_shape_convergence(int torus, const shape_errors *e)
               e->last_volume, e->first_volume);
 }
 
+/* A method's own checks of one mesh (check_sphere_torus_with,
+ * check_padded_with): the volume it was meshed from, its report, the mesh. */
+typedef void (*mesh_method_check)(const char *what, const isosurf_volume *v,
+                                  const isosurf_mesh_report *r, const isosurf_mesh *m);
+
+/* The sphere and the torus at n = 24 .. 96, meshed at level 0 with o: closed
+ * and manifold, one component of Euler characteristic 2 (sphere) or 0
+ * (torus), then `method_check` (the method's own), then check_shape_mesh;
+ * and check_shape_convergence over the sizes. `name` starts each message. */
+static inline void check_sphere_torus_with(const isosurf_extract_options *o, const char *name,
+                                           mesh_method_check method_check)
+{
+    static const size_t sizes[] = {24, 32, 48, 64, 96};
+    for (int shape = 0; shape < 2; shape++) {
+        shape_errors e = {0};
+        for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
+            size_t n = sizes[si];
+            isosurf_field_kind kind = shape ? ISOSURF_FIELD_TORUS : ISOSURF_FIELD_SPHERE;
+            isosurf_volume_data f = make_field(kind, n, 0);
+            isosurf_mesh m;
+            isosurf_mesh_report r = mesh_and_check(&f.view, 0.0, o, &m);
+            char what[64];
+            snprintf(what, sizeof what, "%s %s n=%zu", name, shape ? "torus" : "sphere", n);
+            CHECK_CLOSED_MANIFOLD(r, what);
+            CHECK_MSG(r.euler == (shape ? 0 : 2) && r.components == 1, "%s: euler %lld comps %zu",
+                      what, r.euler, r.components);
+            method_check(what, &f.view, &r, &m);
+            check_shape_mesh(what, shape, &r, &m, si == 0, &e);
+            isosurf_mesh_free(&m);
+            isosurf_volume_data_free(&f);
+        }
+        check_shape_convergence(shape, &e);
+    }
+}
+
+/* make_field(kind, n, seed) padded with -10 (pad_field: a closed level set
+ * at 0), meshed at level 0 with o and checked by `check`. */
+static inline void check_padded_with(isosurf_field_kind kind, size_t n, uint64_t seed,
+                                     const isosurf_extract_options *o, const char *what,
+                                     mesh_method_check check)
+{
+    isosurf_volume_data f = make_field(kind, n, seed);
+    isosurf_volume_data p = pad_field(&f, -10.0f);
+    isosurf_mesh m;
+    isosurf_mesh_report r = mesh_and_check(&p.view, 0.0, o, &m);
+    check(what, &p.view, &r, &m);
+    isosurf_mesh_free(&m);
+    isosurf_volume_data_free(&p);
+    isosurf_volume_data_free(&f);
+}
+
 /* A random f32 volume of 37 x 29 x 45 samples in [-1, 1] from the stream s,
  * with anisotropic spacing and an offset origin. */
 static inline isosurf_volume_data random_volume_f32(uint64_t *s)
@@ -285,6 +336,25 @@ static inline isosurf_volume_data random_volume_f32(uint64_t *s)
     return r;
 }
 
+/* check_threads_identical on the volumes every grid method is run on: the
+ * gyroid at n = 64; the same cut to 21 layers (slabs of the minimum size, so
+ * most layers are a slab's first); and random_volume_f32 from the stream s
+ * (left where it ended, for the caller's further volumes). */
+static inline void check_threads_identical_standard(const isosurf_extract_options *o,
+                                                    uint64_t *s)
+{
+    isosurf_volume_data g = make_field(ISOSURF_FIELD_GYROID, 64, 0);
+    check_threads_identical(&g.view, 0.0, o, 4, "gyroid 64");
+    isosurf_volume thin = g.view;
+    thin.dims[2] = 21;
+    check_threads_identical(&thin, 0.0, o, 4, "gyroid 64x64x21");
+    isosurf_volume_data_free(&g);
+
+    isosurf_volume_data r = random_volume_f32(s);
+    check_threads_identical(&r.view, 0.1, o, 4, "random f32");
+    isosurf_volume_data_free(&r);
+}
+
 /* Coordinates and normals of m that are NaN or infinite. */
 static inline size_t nonfinite_values(const isosurf_mesh *m)
 {
@@ -292,6 +362,22 @@ static inline size_t nonfinite_values(const isosurf_mesh *m)
     for (size_t q = 0; q < 3 * m->vertex_count; q++)
         bad += !isfinite(m->positions[q]) || (m->normals && !isfinite(m->normals[q]));
     return bad;
+}
+
+/* The metaballs field (n = 48, seed 1) with NaN and Inf sprinkled inside
+ * (sprinkle_nan_inf) meshed at level 0.5 with o into m: no coordinate or
+ * normal of m is NaN or infinite. Returns m's report, for the method's own
+ * topology checks. */
+static inline isosurf_mesh_report mesh_nan_metaballs(const isosurf_extract_options *o,
+                                                     isosurf_mesh *m)
+{
+    isosurf_volume_data f = make_field(ISOSURF_FIELD_METABALLS, 48, 1);
+    sprinkle_nan_inf(&f);
+    isosurf_mesh_report r = mesh_and_check(&f.view, 0.5, o, m);
+    size_t bad = nonfinite_values(m);
+    CHECK_MSG(bad == 0, "%zu non-finite coordinates", bad);
+    isosurf_volume_data_free(&f);
+    return r;
 }
 
 /* Extracts v at `level` with *base (threads 2) under allocators that fail
