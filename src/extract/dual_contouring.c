@@ -55,7 +55,8 @@
 #define DC_ROOT_ITERATIONS 60
 
 typedef struct dc_state {
-    const isosurf_volume *view; /* dims and dtype, for samples along grid lines */
+    const isosurf_volume *view; /* the dtype, for samples along grid lines */
+    size_t dims[3];             /* the grid's (a part's: the whole grid's) */
     double scale, offset;       /* physical value = scale * raw + offset */
     double sample_sign; /* inside is sample_sign * (physical - level) >= 0 */
     double threshold;
@@ -144,8 +145,7 @@ static double rel_at(const dual_ctx *c, const size_t at[3], int axis, long step)
     if (step < 0 && (size_t)(-step) > q)
         return NAN;
     q = (size_t)((long)q + step);
-    const size_t grid[3] = {c->mc.nx, c->mc.ny, c->mc.nz}; /* a part's: the whole grid's */
-    if (q >= grid[axis])
+    if (q >= d->dims[axis])
         return NAN;
     const char *p = c->mc.base + (ptrdiff_t)at[0] * c->mc.stride[0] +
                     (ptrdiff_t)at[1] * c->mc.stride[1] + (ptrdiff_t)at[2] * c->mc.stride[2] +
@@ -520,6 +520,7 @@ static isosurf_status extract_dual_contouring(const isosurf_volume *v, double le
     }
     dc_state d = {
         .view = v,
+        .dims = {v->dims[0], v->dims[1], call->part ? call->part->part.nz : v->dims[2]},
         .scale = v->value_scale == 0 ? 1.0 : v->value_scale,
         .offset = v->value_offset,
         .sample_sign = (o->flags & ISOSURF_EXTRACT_INVERT) ? -1.0 : 1.0,
