@@ -470,7 +470,8 @@ isosurf_status isosurf__dual_grid_run(dual_ctx *c, const isosurf_volume *v, doub
     int with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
     if (isosurf__grid_setup(&c->mc, v, level, o))
         return isosurf_mesh_alloc(out, 0, 0, with_normals, &alloc, err);
-    return isosurf__slab_run(&dual_slab_method, c, v->dims[2] - 1, v->dims[0] * v->dims[1], with_normals,
+    isosurf__grid_part(&c->mc, call);
+    return isosurf__slab_run(&dual_slab_method, c, c->mc.nz - 1, v->dims[0] * v->dims[1], with_normals,
                     call, out, err);
 }
 

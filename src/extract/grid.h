@@ -84,6 +84,12 @@ typedef struct mc_ctx {
  * lies on one side (the mesh is empty). */
 int isosurf__grid_setup(mc_ctx *c, const isosurf_volume *v, double level, const isosurf_extract_options *o);
 
+struct extract_call;
+/* For a part (isosurf_extract_part, part.c; nothing otherwise), right after
+ * isosurf__grid_setup: the whole grid's plane 0 and nz, so the kernels index
+ * the whole grid while reading only the view's planes. */
+void isosurf__grid_part(mc_ctx *c, const struct extract_call *call);
+
 /*
  * Where the level crosses an edge, as the fraction t of the way from its
  * first sample, kept ISOSURF_EDGE_MARGIN off both samples (isosurf.h) so

@@ -404,6 +404,8 @@ isosurf_status isosurf__extract_mt(const isosurf_volume *v, double level, const 
     mt_ctx *c = isosurf__calloc(&alloc, 1, sizeof *c);
     ISOSURF_RETURN_IF(!c, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
     int one_sided = isosurf__grid_setup(&c->mc, v, level, o);
+    isosurf__grid_part(&c->mc, call);
+    nz = c->mc.nz; /* a part's: the whole grid's */
     build_table(c);
 
     isosurf_status st;

@@ -762,6 +762,8 @@ static isosurf_status extract_cubes(const isosurf_volume *v, double level,
     ISOSURF_RETURN_IF(!x, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
     mc_ctx *c = &x->mc;
     int one_sided = isosurf__grid_setup(c, v, level, o);
+    isosurf__grid_part(c, call);
+    nz = c->nz; /* a part's: the whole grid's */
     isosurf__mc_table_build(&c->table);
     c->topological = topological;
     isosurf__mc_cells_build(&x->cells, &c->table, v->dims[0], topological);

@@ -205,6 +205,17 @@ static isosurf_status over_limit(isosurf_error *err, size_t need, size_t limit, 
                         isosurf_format_bytes(need, a), isosurf_format_bytes(limit, b));
 }
 
+/* isosurf__slab_plan over layers [lo, hi) (all of them but for a part):
+ * the bounds are layer numbers. */
+static size_t part_plan(const double *weight, size_t lo, size_t hi, int threads,
+                        double max_share, size_t *bounds)
+{
+    size_t n = isosurf__slab_plan(weight ? weight + lo : NULL, hi - lo, threads, max_share, bounds);
+    for (size_t s = 0; lo && s <= n; s++)
+        bounds[s] += lo;
+    return n;
+}
+
 isosurf_status isosurf__slab_run(const slab_method *m, void *ctx, size_t layers, size_t plane,
                         int with_normals, const extract_call *call, isosurf_mesh *out,
                         isosurf_error *err)
@@ -216,7 +227,16 @@ isosurf_status isosurf__slab_run(const slab_method *m, void *ctx, size_t layers,
     if (!bounds)
         return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
                             layers);
-    size_t slabs = isosurf__slab_plan(NULL, layers, threads, 0, bounds);
+    /* A part (isosurf_extract_part, methods.h) emits layers [lo, hi) only,
+     * but counts [first, counted): also the layer whose vertex numbers its
+     * triangles refer to, the next (cube methods) or the previous (dual
+     * methods). Its triangles start at 0 at layer lo, its vertex numbers at
+     * layer `first`; the `lead` vertices before lo are not stored. */
+    extract_part *part = call->part;
+    size_t lo = part ? part->part.z0 : 0, hi = part ? part->part.z1 : layers;
+    size_t first = part && part->refers_back && lo > 0 ? lo - 1 : lo;
+    size_t counted = part && !part->refers_back && hi < layers ? hi + 1 : hi;
+    size_t slabs = part_plan(NULL, first, counted, threads, 0, bounds);
     if ((size_t)threads > slabs)
         threads = (int)(slabs ? slabs : 1);
     isosurf_extract_estimate *estimate = call->estimate;
@@ -232,7 +252,8 @@ isosurf_status isosurf__slab_run(const slab_method *m, void *ctx, size_t layers,
     size_t *voff = isosurf__calloc(&alloc, layers + 1, sizeof *voff);
     size_t *toff = isosurf__calloc(&alloc, layers + 1, sizeof *toff);
     double *weight = isosurf__alloc(&alloc, (layers + 1) * sizeof *weight);
-    progress_state prog = {options->progress, options->progress_user, 2 * layers, 0, 0};
+    progress_state prog = {options->progress, options->progress_user, (counted - first) + (hi - lo),
+                           0, 0};
     if (!counts || !voff || !toff || !weight) {
         st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract: cannot allocate %zu layer counts",
                           layers);
@@ -259,34 +280,33 @@ isosurf_status isosurf__slab_run(const slab_method *m, void *ctx, size_t layers,
         goto done;
     }
 
-    for (size_t k = 0; k < layers; k++) {
+    for (size_t k = first; k < counted; k++) {
         voff[k + 1] = voff[k] + counts[k].vertices;
-        toff[k + 1] = toff[k] + counts[k].triangles;
+        toff[k + 1] = k < lo ? 0 : toff[k] + counts[k].triangles;
     }
-    size_t mesh = mesh_bytes(voff[layers], toff[layers], with_normals);
-    size_t work =
-        work_bytes(m, ctx, options, layers, plane, threads, voff[layers], toff[layers]);
+    size_t lead = voff[lo], own = voff[hi] - lead;
+    size_t mesh = mesh_bytes(own, toff[hi], with_normals);
+    size_t work = work_bytes(m, ctx, options, layers, plane, threads, own, toff[hi]);
     if (estimate) { /* count only: the mesh is not built */
-        estimate->vertices = voff[layers];
-        estimate->triangles = toff[layers];
+        estimate->vertices = own;
+        estimate->triangles = toff[hi];
         estimate->mesh_bytes = mesh;
         estimate->work_bytes = work;
         estimate->total_bytes = isosurf_add_size_sat(mesh, work);
         goto done;
     }
-    if (voff[layers] > UINT32_MAX) {
+    if (voff[counted] > UINT32_MAX) {
         st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
                           "extract: the mesh would have %zu vertices, more than the 2^32-1 that "
                           "32-bit indices address",
-                          voff[layers]);
+                          voff[counted]);
         goto done;
     }
     if (limit && isosurf_add_size_sat(mesh, work) > limit) {
-        st = over_limit(err, isosurf_add_size_sat(mesh, work), limit, voff[layers], toff[layers],
-                        mesh);
+        st = over_limit(err, isosurf_add_size_sat(mesh, work), limit, voff[hi], toff[hi], mesh);
         goto done;
     }
-    st = isosurf_mesh_alloc(out, voff[layers], toff[layers], with_normals, &alloc, err);
+    st = isosurf_mesh_alloc(out, own, toff[hi], with_normals, &alloc, err);
     if (st != ISOSURF_OK)
         goto done;
     /* The mesh has its final size: a stream can place every slab's part. */
@@ -305,12 +325,21 @@ isosurf_status isosurf__slab_run(const slab_method *m, void *ctx, size_t layers,
     /* Pass 2: emit, in slabs of about equal work by pass 1's counts: a
      * layer costs about one unit per vertex and per triangle it writes,
      * plus one per 64 samples of its planes (masks, cell loops). */
-    for (size_t k = 0; k < layers; k++)
+    for (size_t k = lo; k < hi; k++)
         weight[k] = (double)counts[k].vertices + (double)counts[k].triangles + (double)plane / 64;
     /* A stream writes a slab's part once it and those before it are done:
      * slabs of at most 1/(8T) of the work let it start sooner. */
-    pass.slabs = isosurf__slab_plan(weight, layers, threads, stream ? 1.0 / (8.0 * threads) : 0, bounds);
-    pass.out = out;
+    pass.slabs = part_plan(weight, lo, hi, threads, stream ? 1.0 / (8.0 * threads) : 0, bounds);
+    /* A dual part's vertex v is stored at v - lead (pass 2 writes only
+     * vertices of layers lo.., numbered from `first`). */
+    isosurf_mesh shifted = *out;
+    if (lead) {
+        shifted.positions = out->positions - 3 * lead;
+        shifted.normals = out->normals ? out->normals - 3 * lead : NULL;
+    }
+    if (part)
+        part->lead = lead;
+    pass.out = lead ? &shifted : out;
     pass.stream = stream && stream->ready ? stream : NULL;
     int failed = run_pass(&pass);
     if (failed || prog.cancelled) {
