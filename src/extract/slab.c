@@ -303,7 +303,7 @@ isosurf_status isosurf__slab_run(const slab_method *m, void *ctx, size_t layers,
         goto done;
     }
     if (limit && isosurf_add_size_sat(mesh, work) > limit) {
-        st = over_limit(err, isosurf_add_size_sat(mesh, work), limit, voff[hi], toff[hi], mesh);
+        st = over_limit(err, isosurf_add_size_sat(mesh, work), limit, own, toff[hi], mesh);
         goto done;
     }
     st = isosurf_mesh_alloc(out, own, toff[hi], with_normals, &alloc, err);
