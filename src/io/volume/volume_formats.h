@@ -77,6 +77,12 @@ isosurf_volume_format isosurf__vol_format_from_path(const char *path);
  * in `path` at offset 0. */
 void isosurf__vol_layout_init(isosurf_vol_layout *layout, const char *path);
 
+/* Fills out->view from the layout once out->data holds the samples: the
+ * layout's x and y, `planes` z-planes (the whole grid's L->dims[2], or a
+ * part's planes, isosurf_read_volume_planes), the whole grid's spacing,
+ * origin, value scale and orientation. */
+void isosurf__vol_set_view(const isosurf_vol_layout *L, size_t planes, isosurf_volume_data *out);
+
 /* nx * ny * nz * sample size, or TOO_LARGE naming `path` and `what`. */
 isosurf_status isosurf__vol_byte_count(const char *path, const char *what, const size_t dims[3],
                                       isosurf_dtype dtype, size_t *bytes, isosurf_error *err);

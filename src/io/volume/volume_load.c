@@ -242,10 +242,10 @@ static isosurf_status load_samples(const isosurf_vol_layout *L, isosurf_vol_file
     return isosurf__fail(err, ISOSURF_ERR_INVALID_ARGUMENT, "%s: unknown encoding", f->path);
 }
 
-/* Fills out->view from the layout once out->data holds the samples. */
-static void set_view(const isosurf_vol_layout *L, isosurf_volume_data *out)
+/* volume_formats.h */
+void isosurf__vol_set_view(const isosurf_vol_layout *L, size_t planes, isosurf_volume_data *out)
 {
-    isosurf_volume_init(&out->view, out->data, L->dtype, L->dims[0], L->dims[1], L->dims[2]);
+    isosurf_volume_init(&out->view, out->data, L->dtype, L->dims[0], L->dims[1], planes);
     for (int i = 0; i < 3; i++) {
         out->view.spacing[i] = L->spacing[i];
         out->view.origin[i] = L->origin[i];
@@ -310,7 +310,7 @@ isosurf_status isosurf__vol_load(const isosurf_vol_layout *L, const isosurf_allo
     if ((flags & ISOSURF_READ_MAP) && try_map(L, &f, pos, bytes, out)) {
         isosurf__vol_file_close(&f);
         out->allocator = a;
-        set_view(L, out);
+        isosurf__vol_set_view(L, L->dims[2], out);
         return ISOSURF_OK;
     }
     void *buf = isosurf__alloc(&a, bytes);
@@ -331,6 +331,6 @@ isosurf_status isosurf__vol_load(const isosurf_vol_layout *L, const isosurf_allo
     out->data = buf;
     out->data_size = bytes;
     out->allocator = a;
-    set_view(L, out);
+    isosurf__vol_set_view(L, L->dims[2], out);
     return ISOSURF_OK;
 }

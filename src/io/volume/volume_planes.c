@@ -73,22 +73,6 @@ static isosurf_status planes_start(const isosurf_vol_layout *L, const isosurf_vo
     return ISOSURF_OK;
 }
 
-/* Fills the view of planes [p0, p1) once out->data holds them: the whole
- * grid's origin and spacing (isosurf_extract_part's convention). */
-static void planes_view(const isosurf_vol_layout *L, size_t p0, size_t p1, isosurf_volume_data *out)
-{
-    (void)p0;
-    isosurf_volume_init(&out->view, out->data, L->dtype, L->dims[0], L->dims[1], p1 - p0);
-    for (int a = 0; a < 3; a++) {
-        out->view.spacing[a] = L->spacing[a];
-        out->view.origin[a] = L->origin[a];
-    }
-    out->view.value_scale = L->value_scale;
-    out->view.value_offset = L->value_offset;
-    out->space = L->space;
-    memcpy(out->direction, L->direction, sizeof out->direction);
-}
-
 static isosurf_status read_planes(const isosurf_vol_layout *L, size_t p0, size_t p1,
                                   const isosurf_read_options *o, isosurf_volume_data *out,
                                   isosurf_error *err)
@@ -147,7 +131,7 @@ static isosurf_status read_planes(const isosurf_vol_layout *L, size_t p0, size_t
     if (!native)
         isosurf__vol_swap(out->data, want / size, size);
 view:
-    planes_view(L, p0, p1, out);
+    isosurf__vol_set_view(L, p1 - p0, out);
 done:
     isosurf__vol_file_close(&f);
     return st;
@@ -173,7 +157,7 @@ isosurf_status isosurf_read_volume_planes(const char *path, const isosurf_read_o
                       "%s: planes [%zu, %zu) are not within its %zu planes", path, p0, p1,
                       L.dims[2]);
     if (p0 == p1) { /* the header only: the geometry, no samples */
-        planes_view(&L, p0, p1, out);
+        isosurf__vol_set_view(&L, p1 - p0, out);
         out->view.data = NULL;
         return ISOSURF_OK;
     }
