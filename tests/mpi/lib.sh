@@ -12,6 +12,11 @@ cd "$TMP"
 # Open MPI refuses root without these; --oversubscribe: more ranks than cores.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1
+# In the sanitizer build, LeakSanitizer reports Open MPI's own allocations
+# at exit (its components are dlopen'd and unloaded, so no suppression can
+# name them) and turns every exit code into 1. The library's leaks are
+# checked by the C tests; here only AddressSanitizer's errors count.
+export ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0
 fails=0
 checks=0
 
