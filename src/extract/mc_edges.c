@@ -82,10 +82,12 @@ static ISOSURF_ALWAYS_INLINE void number_plane_edges(const mc_ctx *c, edge_list 
     edge_list_flush(c, l, axis, k, mesh);
 }
 
-/* isosurf__mc_plane_edge_ids (mc_edges.h). */
-ISOSURF_HOT void isosurf__mc_plane_edge_ids(const mc_ctx *c, const uint64_t *m, const uint8_t *kind,
-                                   edge_list pending[2], size_t k, uint32_t *xid, uint32_t *yid,
-                                   size_t first, int write, isosurf_mesh *mesh)
+/* The clones below are static and called through the plain functions at
+ * the end of the file: clang does not resolve a call from another file to a
+ * function with target_clones (fuzz/ builds with it). */
+ISOSURF_HOT static void plane_edge_ids(const mc_ctx *c, const uint64_t *m, const uint8_t *kind,
+                                       edge_list pending[2], size_t k, uint32_t *xid,
+                                       uint32_t *yid, size_t first, int write, isosurf_mesh *mesh)
 {
     edge_list *xs = &pending[0], *ys = &pending[1];
     xs->next = first;
@@ -125,10 +127,9 @@ static ISOSURF_ALWAYS_INLINE void number_layer_z(const mc_ctx *c, edge_list *out
     edge_list_flush(c, out, 2, k, mesh);
 }
 
-/* isosurf__mc_layer_edge_ids (mc_edges.h). */
-ISOSURF_HOT void isosurf__mc_layer_edge_ids(const mc_ctx *c, const uint64_t *m0, const uint64_t *m1,
-                                   const uint8_t *k0, const uint8_t *k1, edge_list *out, size_t k,
-                                   uint32_t *zid, size_t first, isosurf_mesh *mesh)
+ISOSURF_HOT static void layer_edge_ids(const mc_ctx *c, const uint64_t *m0, const uint64_t *m1,
+                                       const uint8_t *k0, const uint8_t *k1, edge_list *out,
+                                       size_t k, uint32_t *zid, size_t first, isosurf_mesh *mesh)
 {
     out->next = first;
     if (c->with_normals)
@@ -137,3 +138,18 @@ ISOSURF_HOT void isosurf__mc_layer_edge_ids(const mc_ctx *c, const uint64_t *m0,
         number_layer_z(c, out, k, m0, m1, k0, k1, zid, 0, mesh);
 }
 
+/* isosurf__mc_plane_edge_ids (mc_edges.h). */
+void isosurf__mc_plane_edge_ids(const mc_ctx *c, const uint64_t *m, const uint8_t *kind,
+                                edge_list pending[2], size_t k, uint32_t *xid, uint32_t *yid,
+                                size_t first, int write, isosurf_mesh *mesh)
+{
+    plane_edge_ids(c, m, kind, pending, k, xid, yid, first, write, mesh);
+}
+
+/* isosurf__mc_layer_edge_ids (mc_edges.h). */
+void isosurf__mc_layer_edge_ids(const mc_ctx *c, const uint64_t *m0, const uint64_t *m1,
+                                const uint8_t *k0, const uint8_t *k1, edge_list *out, size_t k,
+                                uint32_t *zid, size_t first, isosurf_mesh *mesh)
+{
+    layer_edge_ids(c, m0, m1, k0, k1, out, k, zid, first, mesh);
+}
