@@ -257,8 +257,16 @@ typedef struct isosurf_volume {
 void isosurf_volume_init(isosurf_volume *volume, const void *data, isosurf_dtype dtype,
                          size_t nx, size_t ny, size_t nz);
 
+/* The grid geometry the library accepts (isosurf_volume_validate): world
+ * coordinates at most ISOSURF_MAX_COORDINATE in magnitude, every spacing at
+ * least ISOSURF_MIN_SPACING and at least 2^-20 of the largest coordinate, so
+ * that vertices stay finite and distinct in the mesh's float32. */
+#define ISOSURF_MAX_COORDINATE 1e30
+#define ISOSURF_MIN_SPACING 1e-18
+
 /* Checks a view: data not NULL, known dtype, every dim >= 1, sample count
- * and byte extent representable, spacing finite and positive. */
+ * and byte extent representable, spacing finite and positive, and the
+ * geometry above (origin + (dims - 1) * spacing). */
 isosurf_status isosurf_volume_validate(const isosurf_volume *volume, isosurf_error *err);
 
 /* The physical value of sample (i, j, k) as a double (no bounds check). */
@@ -1397,10 +1405,15 @@ isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mes
 /* Threads and small utilities                                              */
 /* ------------------------------------------------------------------------ */
 
+/* The most threads one call runs; a larger `threads` option runs this many
+ * (output is the same for every thread count, so nothing else changes). */
+#define ISOSURF_MAX_THREADS 1024
+
 /*
  * The number of threads the library runs for a `threads` option of
- * `requested`: `requested` itself when it is positive; for 0 or a negative
- * value, every processor OpenMP sees (omp_get_num_procs(), at least 1). A
+ * `requested`: `requested` itself when it is positive, at most
+ * ISOSURF_MAX_THREADS; for 0 or a negative value, every processor OpenMP
+ * sees (omp_get_num_procs(), at least 1, at most ISOSURF_MAX_THREADS). A
  * build without OpenMP always runs one thread and returns 1. Thread safe.
  */
 int isosurf_thread_count(int requested);

@@ -154,9 +154,10 @@ static PyObject *mesh_result(isosurf_mesh *mesh, isosurf_status st, const isosur
  * ValueError set. */
 static int threads_ok(int threads)
 {
-    if (threads >= 0)
+    if (threads >= 0 && threads <= ISOSURF_MAX_THREADS)
         return 1;
-    PyErr_SetString(PyExc_ValueError, "threads must be >= 0 (0: all cores)");
+    PyErr_Format(PyExc_ValueError, "threads must be in 0..%d (0: all cores), got %d",
+                 ISOSURF_MAX_THREADS, threads);
     return 0;
 }
 

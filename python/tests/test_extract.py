@@ -285,6 +285,22 @@ def test_argument_errors():
         isosurf.extract(f[0], 0.0)
     with pytest.raises(ValueError, match="threads"):
         isosurf.extract(f, 0.0, threads=-1)
+    with pytest.raises(ValueError, match=r"^threads must be in 0\.\.1024 \(0: all cores\), got 65536$"):
+        isosurf.extract(f, 0.0, threads=65536)
+
+
+@pytest.mark.parametrize("geometry, message", [
+    (dict(spacing=(1e300, 1, 1)), "spacing[0] = 1e+300 puts world coordinates at"),
+    (dict(origin=(0, -1e38, 0)), "origin[1] = -1e+38 puts world coordinates at 1e+38, beyond 1e+30"),
+    (dict(spacing=(1, 1, 1e-45)), "spacing[2] = 1e-45 is below 1e-18"),
+    (dict(origin=(1e7, 0, 0)), "spacing[0] = 1 is too fine for coordinates as large as"),
+])
+def test_geometry_float32_cannot_hold_is_refused(geometry, message):
+    # Infinite or collapsed vertices are never written: the call refuses.
+    f = np.random.default_rng(3).random((6, 6, 6)).astype(np.float32)
+    with pytest.raises(ValueError) as e:
+        isosurf.extract(f, 0.5, **geometry)
+    assert message in str(e.value)
 
 
 def test_empty_result():

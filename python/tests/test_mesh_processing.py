@@ -180,7 +180,10 @@ def test_results_are_the_same_for_every_thread_count(sphere_mesh, torus_mesh):
     (lambda m: m.smooth(iterations=0), "smooth: iterations 0 is not >= 1"),
     (lambda m: m.smooth(method="gauss"),
      "smooth: method must be 'taubin' or 'laplacian'; got 'gauss'"),
-    (lambda m: m.smooth(threads=-1), "threads must be >= 0 (0: all cores)"),
+    (lambda m: m.smooth(threads=-1), "threads must be in 0..1024 (0: all cores), got -1"),
+    (lambda m: m.smooth(threads=65536), "threads must be in 0..1024 (0: all cores), got 65536"),
+    (lambda m: m.self_intersections(threads=2**31 - 1),
+     "threads must be in 0..1024 (0: all cores), got 2147483647"),
     (lambda m: m.decimate(), "decimate: no target (target_ratio, target_triangles or max_error)"),
     (lambda m: m.decimate(1.5), "decimate: target_ratio 1.5 is not in (0, 1]"),
     (lambda m: m.decimate(-0.1), "decimate: target_ratio -0.1 is not in (0, 1]"),
@@ -190,7 +193,9 @@ def test_results_are_the_same_for_every_thread_count(sphere_mesh, torus_mesh):
     (lambda m: m.decimate(max_error=float("nan")),
      "decimate: max_error nan is not a finite distance >= 0"),
     (lambda m: m.decimate(triangles=0), "decimate: target_triangles 0 is not >= 1"),
-    (lambda m: m.decimate(0.5, threads=-2), "threads must be >= 0 (0: all cores)"),
+    (lambda m: m.decimate(0.5, threads=-2), "threads must be in 0..1024 (0: all cores), got -2"),
+    (lambda m: m.decimate(0.5, threads=65536),
+     "threads must be in 0..1024 (0: all cores), got 65536"),
 ])
 def test_bad_options_raise_with_the_librarys_message(sphere_mesh, call, message):
     snap = snapshot(sphere_mesh)

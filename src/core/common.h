@@ -73,6 +73,12 @@ void isosurf__error_clear(isosurf_error *err);
         }                                                                                          \
     } while (0)
 
+/* 1 with a phrase in `why` when world coordinates of a grid with these dims,
+ * spacing and origin would not be finite or distinct in float32
+ * (grid_geometry.c), else 0. */
+int isosurf__grid_geometry_problem(const size_t dims[3], const double spacing[3],
+                                   const double origin[3], char *why, size_t why_size);
+
 /* The allocator actually used: the caller's, completed with malloc/free. */
 isosurf_allocator isosurf__allocator_resolve(const isosurf_allocator *allocator);
 

@@ -96,6 +96,9 @@ isosurf_status isosurf_volume_validate(const isosurf_volume *v, isosurf_error *e
     }
     ISOSURF_RETURN_IF(!isfinite(v->value_scale) || !isfinite(v->value_offset), err,
                       ISOSURF_ERR_INVALID_ARGUMENT, "volume: value_scale/value_offset not finite");
+    char why[200];
+    ISOSURF_RETURN_IF(isosurf__grid_geometry_problem(v->dims, v->spacing, v->origin, why, sizeof why),
+                      err, ISOSURF_ERR_INVALID_ARGUMENT, "volume: %s", why);
     /* The byte extent along each axis must be representable. */
     for (int a = 0; a < 3; a++) {
         ptrdiff_t st = v->strides[a];

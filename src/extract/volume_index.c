@@ -171,7 +171,7 @@ isosurf_status isosurf_volume_index_build(const isosurf_volume *volume, int thre
     long planes = (long)x->blocks[2];
     int failed = 0;
 #ifdef _OPENMP
-    int n = threads ? threads : omp_get_max_threads();
+    int n = isosurf_thread_count(threads);
 #pragma omp parallel num_threads(n) reduction(| : failed)
 #else
     (void)threads;

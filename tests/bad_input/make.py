@@ -198,6 +198,24 @@ put('sphere.vti', vti((0, 3, 0, 3, 0, 3), array(
     'Float32', 'appended', extra=' offset="0"'), struct.pack('<4I', 1, 256, 0, len(zc)) + zc,
     attrs=zlib_attrs))
 
+# World geometry float32 cannot hold (issue 34): coordinates beyond 1e30, or
+# steps too small for distinct vertices. Each is a FORMAT error naming the file.
+fbase = [('type', 'float'), ('dimension', 3), ('sizes', '4 4 4'), ('endian', 'little'),
+         ('encoding', 'raw')]
+put('huge_spacing.nrrd', nrrd(fbase + [('spacings', '1e39 1 1')], f32(sphere)))
+put('huge_direction.nrrd', nrrd(fbase + [('space', 'RAS'),
+                                         ('space directions', '(1e150,0,0) (0,1,0) (0,0,1)')],
+                                f32(sphere)))
+put('tiny_spacing.nrrd', nrrd(fbase + [('spacings', '1e-45 1 1')], f32(sphere)))
+put('far_origin.nrrd', nrrd(fbase + [('space', 'RAS'), ('space origin', '(1e7,0,0)'),
+                                     ('space directions', '(1,0,0) (0,1,0) (0,0,1)')],
+                            f32(sphere)))
+put('huge_pixdim.nii', nifti1((4, 4, 4), data=f32(sphere), pixdim=(3e38, 1, 1)))
+sform = bytearray(nifti1((4, 4, 4), data=f32(sphere)))
+struct.pack_into('<h', sform, 254, 1)  # sform_code: scanner
+struct.pack_into('<12f', sform, 280, 3e37, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0)
+put('huge_sform.nii', bytes(sform))
+
 # TIFF stacks, built by hand (one strip per page, uncompressed, little endian).
 def tiff(pages, strip_bytes=None, strip_offset=None):
     """pages: list of (width, height, bits, sample_format, samples_per_pixel, data)."""
@@ -308,3 +326,16 @@ dicom_folder('dicom_two_series', [('a0.dcm', dicom_slice(0)), ('a1.dcm', dicom_s
 dicom_folder('dicom_empty', [('.keep', '')])  # git keeps the folder; hidden files are skipped
 put('truncated.dcm', dicom_slice(0, cut=9))
 put('not_dicom.dcm', 'DICOM? no: a text file with a .dcm name\n')
+
+
+# World geometry, continued (MetaImage, legacy VTK, VTK XML, DICOM).
+put('huge_spacing.mha', mha([('DimSize', '4 4 4'), ('ElementType', 'MET_FLOAT'),
+                             ('BinaryData', 'True'), ('ElementSpacing', '1e300 1 1')],
+                            f32(sphere)))
+put('huge_spacing.vtk', vtk((4, 4, 4), 'v float', f32be(sphere)).replace(
+    b'SPACING 1 1 1', b'SPACING 1 1e300 1'))
+put('huge_spacing.vti', vti((0, 3, 0, 3, 0, 3), array(
+    'Float32', 'appended', extra=' offset="0"'), struct.pack('<4I', 1, 256, 0, len(zc)) + zc,
+    attrs=zlib_attrs).replace(b'Spacing="1 1 1"', b'Spacing="1 1 1e300"'))
+dicom_folder('dicom_huge_positions', [('s%d.dcm' % k, dicom_slice(k * 1e30, pixels=[100] * 16))
+                                      for k in range(3)])

@@ -52,7 +52,9 @@ while IFS='|' read -r file cmd want msg; do
     fi
     if [ "$want" -ne 0 ]; then
         grep_err "$what prefix" "^isosurf: "
-        if grep -qF -- "$file" "$T/err"; then pass; else fail "$what: message does not name the file"; fi
+        # A usage error (exit 2) names the option; a failure names the file.
+        if [ "$want" -eq 2 ] || grep -qF -- "$file" "$T/err"; then pass
+        else fail "$what: message does not name the file"; fi
         [ "$verb" = extract ] && no_file "$out" "$what"
     elif [ "$verb" = extract ]; then
         if [ -s "$out" ]; then pass; else fail "$what: no output file"; fi

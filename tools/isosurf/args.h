@@ -9,6 +9,8 @@
 #include <stddef.h> /* offsetof, for the option rows */
 #include <stdint.h>
 
+#include "isosurf.h" /* ISOSURF_MAX_THREADS */
+
 /* Exit codes (DESIGN.md): success, bad input or runtime failure, usage. */
 enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2 };
 
@@ -111,7 +113,7 @@ int cli_parse_u64(const char *s, uint64_t *out);
 int cli_parse_int(const char *s, long long lo, long long hi, long long *out);
 /* --threads N: an integer in 0..CLI_MAX_THREADS (0: all cores) into
  * *threads; 0, or CLI_USAGE after printing a message that names a->cmd. */
-#define CLI_MAX_THREADS 65536
+#define CLI_MAX_THREADS ISOSURF_MAX_THREADS
 int cli_parse_threads(cli_args *a, const char *s, int *threads);
 /* "A,B,C" forms. */
 int cli_parse_size3(const char *s, size_t out[3]);   /* each >= 1 */

@@ -309,6 +309,14 @@ int cli_input_open(const char *spec, const cli_input_options *o, cli_input *in)
     if (o->have_spacing) {
         memcpy(in->data.view.spacing, o->spacing, sizeof o->spacing);
         in->spacing_overridden = 1;
+        isosurf_error err = {0};
+        if (isosurf_volume_validate(&in->data.view, &err) != ISOSURF_OK) {
+            const char *why = strncmp(err.message, "volume: ", 8) ? err.message : err.message + 8;
+            fprintf(stderr, "isosurf: --spacing %g,%g,%g: %s\n", o->spacing[0], o->spacing[1],
+                    o->spacing[2], why);
+            cli_input_close(in);
+            return CLI_USAGE;
+        }
     }
     if ((o->have_roi || o->step > 1) && (rc = apply_roi_step(spec, o, &in->data)) != 0) {
         cli_input_close(in);

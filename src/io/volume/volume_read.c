@@ -113,8 +113,8 @@ static isosurf_status detect_format(const char *path, const isosurf_read_options
     return sniff_format(path, o->allocator, format, err);
 }
 
-isosurf_status isosurf_read_volume(const char *path, const isosurf_read_options *options,
-                                   isosurf_volume_data *out, isosurf_error *err)
+static isosurf_status read_volume(const char *path, const isosurf_read_options *options,
+                                  isosurf_volume_data *out, isosurf_error *err)
 {
     ISOSURF_REQUIRE(out != NULL, err);
     memset(out, 0, sizeof *out);
@@ -137,4 +137,20 @@ isosurf_status isosurf_read_volume(const char *path, const isosurf_read_options 
     if ((st = fmt->layout(path, o, &layout, err)))
         return st;
     return isosurf__vol_load(&layout, o->allocator, o->max_bytes, o->flags, out, err);
+}
+
+/* Every reader's geometry passes the one check of the library
+ * (grid_geometry.c), as a FORMAT error naming the file. */
+isosurf_status isosurf_read_volume(const char *path, const isosurf_read_options *options,
+                                   isosurf_volume_data *out, isosurf_error *err)
+{
+    isosurf_status st = read_volume(path, options, out, err);
+    if (st != ISOSURF_OK)
+        return st;
+    const isosurf_volume *v = &out->view;
+    char why[200];
+    if (!isosurf__grid_geometry_problem(v->dims, v->spacing, v->origin, why, sizeof why))
+        return ISOSURF_OK;
+    isosurf_volume_data_free(out);
+    return isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: %s", path, why);
 }
