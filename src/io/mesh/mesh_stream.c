@@ -34,6 +34,7 @@
 #include <threads.h>
 #include <unistd.h>
 #include <sys/mman.h>
+#include <sys/stat.h>
 
 #define STREAM_PAGE ((uint64_t)4096)
 #define STREAM_CHUNK ((size_t)4 << 20)
@@ -379,6 +380,13 @@ isosurf_status isosurf_mesh_stream_open(const char *path, isosurf_mesh_format fo
     ISOSURF_RETURN_IF(flags & (ISOSURF_WRITE_ASCII | ISOSURF_WRITE_GZIP), err,
                       ISOSURF_ERR_UNSUPPORTED,
                       "%s: only binary PLY is written while extracting (not ASCII or gzip)", path);
+    /* A FIFO or device is written whole after the extraction, and opened
+     * once only: a reader of a FIFO sees end of file at the first close. */
+    struct stat target;
+    ISOSURF_RETURN_IF(stat(path, &target) == 0 && !S_ISREG(target.st_mode) &&
+                          !S_ISDIR(target.st_mode),
+                      err, ISOSURF_ERR_UNSUPPORTED,
+                      "%s: not a regular file; it is written whole, not while extracting", path);
     isosurf_mesh_stream *s = calloc(1, sizeof *s);
     unsigned char *stage = malloc(STREAM_STAGE);
     if (!s || !stage || mtx_init(&s->lock, mtx_plain) != thrd_success) {
@@ -394,7 +402,7 @@ isosurf_status isosurf_mesh_stream_open(const char *path, isosurf_mesh_format fo
         return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
     }
     isosurf_status st = isosurf__atomic_open(&s->file, path, flags, err);
-    if (st == ISOSURF_OK && s->file.direct) {
+    if (st == ISOSURF_OK && s->file.direct) { /* it became one since the stat */
         isosurf__atomic_abort(&s->file);
         st = isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED,
                           "%s: not a regular file; it is written whole, not while extracting",

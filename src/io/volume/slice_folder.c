@@ -125,9 +125,23 @@ isosurf_status isosurf__slice_folder_list(const char *folder, const isosurf_allo
         if (st)
             break;
         struct stat sb;
-        /* Subfolders (and anything that is not a regular file) are left out. */
-        if (stat(out->paths[out->count - 1], &sb) != 0 || !S_ISREG(sb.st_mode))
+        const char *entry = out->paths[out->count - 1];
+        /* Subfolders are left out; a FIFO or device is refused, never
+         * opened (it could block or never end). */
+        if (stat(entry, &sb) != 0) {
+            st = isosurf__fail(err, ISOSURF_ERR_IO, "%s: cannot read it: %s", entry,
+                              strerror(errno));
+        } else if (S_ISDIR(sb.st_mode)) {
             isosurf__free(&out->allocator, out->paths[--out->count]);
+        } else if (!S_ISREG(sb.st_mode)) {
+            st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
+                              "%s: not a regular file (%s): a slice folder holds only files",
+                              entry, S_ISFIFO(sb.st_mode)   ? "a FIFO"
+                                     : S_ISCHR(sb.st_mode) ? "a character device"
+                                     : S_ISBLK(sb.st_mode) ? "a block device"
+                                     : S_ISSOCK(sb.st_mode) ? "a socket"
+                                                           : "a special file");
+        }
     }
     closedir(d);
     if (!st && out->count == 0)
