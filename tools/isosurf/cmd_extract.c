@@ -10,6 +10,7 @@
 #include "extract_command.h"
 #include "extract_stream.h"
 #include "memory_limit.h"
+#include "outputs.h"
 #include "progress.h"
 #include "render_opts.h"
 #include "view_page.h"
@@ -123,7 +124,10 @@ static int run_write(const extract_args *c, extract_run *r, cli_extract_stream *
         return rc;
     }
     isosurf_error err = {0};
-    if (isosurf_write_mesh(r->out, &r->mesh, c->format, c->write_flags, &err) != ISOSURF_OK)
+    const char *path = cli_output_pending(r->out);
+    if (!path)
+        return CLI_FAIL;
+    if (isosurf_write_mesh(path, &r->mesh, c->format, c->write_flags, &err) != ISOSURF_OK)
         return cli_fail_error(r->out, &err);
     r->t_write = cli_now() - t0;
     return 0;
@@ -153,10 +157,12 @@ static int make_mesh(const extract_args *c, extract_run *r, cli_extract_stream *
     unsigned flags = c->write_flags;
     if (!c->check && !c->preview && !c->view_html)
         flags |= ISOSURF_WRITE_RELEASE_MESH;
+    const char *path = NULL;
     if (!cli_mesh_steps_any(&c->steps) &&
-        (rc = cli_extract_stream_open(stream, r->out, c->format, flags, &c->world,
-                                      &r->in.data)) != 0)
-        return rc;
+        (!(path = cli_output_pending(r->out)) ||
+         (rc = cli_extract_stream_open(stream, path, c->format, flags, &c->world,
+                                       &r->in.data)) != 0))
+        return path ? rc : CLI_FAIL;
     if ((rc = run_extract(c, r, stream->writer ? &stream->hooks : NULL)) != 0 ||
         (rc = warn_if_empty(c, r)) != 0)
         return rc;
@@ -199,11 +205,15 @@ static int run_level(const extract_args *c, extract_run *r)
     if (c->preview) {
         if (!(file = level_file(c, r, c->preview, "preview", name, sizeof name)))
             return CLI_FAIL;
+        if (!(file = cli_output_pending(file)))
+            return CLI_FAIL;
         if ((rc = cli_render_png(&r->mesh, &c->render, file)) != 0)
             return rc;
     }
     if (c->view_html) {
         if (!(file = level_file(c, r, c->view_html, "page", name, sizeof name)))
+            return CLI_FAIL;
+        if (!(file = cli_output_pending(file)))
             return CLI_FAIL;
         return cli_write_view_html(&r->mesh, r->out, &c->render, file);
     }

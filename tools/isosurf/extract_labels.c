@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "outputs.h"
 #include "render_opts.h"
 
 #define LABELS_PATH_MAX 4096
@@ -85,8 +86,12 @@ static int write_split(const cli_labels_args *a, const isosurf_label_mesh *m)
         isosurf_mesh s;
         if (isosurf_label_surface(&m->mesh, m->triangle_labels, m->labels[i], NULL, &s, &err))
             return cli_fail_error(a->input, &err);
-        isosurf_status st = isosurf_write_mesh(path, &s, a->format, flags, &err);
+        const char *pending = cli_output_pending(path);
+        isosurf_status st = pending ? isosurf_write_mesh(pending, &s, a->format, flags, &err)
+                                    : ISOSURF_ERR_NO_MEMORY;
         isosurf_mesh_free(&s);
+        if (!pending)
+            return CLI_FAIL;
         if (st != ISOSURF_OK)
             return cli_fail_error(path, &err);
     }
@@ -225,14 +230,18 @@ int cli_extract_labels(const cli_labels_args *a, const isosurf_volume_data *volu
             cli_note(a->quiet || a->json,
                      "%s: .%s holds the geometry only; the label pairs need .ply or .vtp",
                      a->out, isosurf_mesh_format_name(a->format));
-        if (isosurf_write_label_mesh(a->out, &m, a->format, flags, &err) != ISOSURF_OK)
+        const char *pending = cli_output_pending(a->out);
+        if (!pending)
+            rc = CLI_FAIL;
+        else if (isosurf_write_label_mesh(pending, &m, a->format, flags, &err) != ISOSURF_OK)
             rc = cli_fail_error(a->out, &err);
     }
     t[3] = cli_now() - t0;
     if (!rc && a->preview) {
         isosurf_render_options ro = a->render;
         ro.triangle_labels = m.triangle_labels;
-        rc = cli_render_png(&m.mesh, &ro, a->preview);
+        const char *pending = cli_output_pending(a->preview);
+        rc = pending ? cli_render_png(&m.mesh, &ro, pending) : CLI_FAIL;
     }
     if (!rc) {
         if (a->json)

@@ -5,6 +5,7 @@
 
 #include "extract_command.h"
 #include "memory_limit.h"
+#include "outputs.h"
 #include "render_opts.h"
 #include "view_page.h"
 
@@ -260,5 +261,12 @@ int extract_parse_args(extract_args *c, int argc, char **argv)
         return rc;
     if (cli_mesh_output_format("extract", c->out, &c->format))
         return CLI_USAGE;
-    return check_level_paths(c);
+    if ((rc = check_level_paths(c)) >= 0)
+        return rc;
+    /* Every output's folder before any work: a missing one fails now. */
+    const char *outputs[] = {c->out, c->preview, c->view_html};
+    for (size_t i = 0; i < sizeof outputs / sizeof outputs[0]; i++)
+        if (outputs[i] && cli_output_check_folder(outputs[i]))
+            return CLI_FAIL;
+    return -1;
 }

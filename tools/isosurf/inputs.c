@@ -1,5 +1,6 @@
 /* inputs.c - opening INPUT: a volume file or gen:NAME[:N] (see inputs.h). */
 #include "inputs.h"
+#include "mapped_guard.h"
 #include "memory_limit.h"
 
 #include "cli.h"
@@ -306,6 +307,8 @@ int cli_input_open(const char *spec, const cli_input_options *o, cli_input *in)
         cli_input_close(in);
         return rc;
     }
+    if (in->data.mapping)
+        cli_guard_mapped_input(spec);
     if (o->have_spacing) {
         memcpy(in->data.view.spacing, o->spacing, sizeof o->spacing);
         in->spacing_overridden = 1;

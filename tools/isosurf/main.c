@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "inputs.h"
 #include "mesh_steps.h"
+#include "outputs.h"
 #include "world_opts.h"
 
 typedef struct cli_command {
@@ -286,8 +287,13 @@ int cli_help(const char *cmd, FILE *fp)
 
 int cli_fail_error(const char *what, const isosurf_error *err)
 {
-    const char *msg = err && err->message[0] ? err->message
-                                             : isosurf_status_name(err ? err->status : 0);
+    char buf[sizeof err->message + 512];
+    const char *msg = err && err->message[0]
+                          ? cli_outputs_final_names(err->message, buf, sizeof buf)
+                          : isosurf_status_name(err ? err->status : 0);
+    char what_buf[4096];
+    if (what)
+        what = cli_outputs_final_names(what, what_buf, sizeof what_buf);
     if (what && !strstr(msg, what))
         return cli_fail("%s: %s", what, msg);
     return cli_fail("%s", msg);
@@ -330,7 +336,8 @@ int main(int argc, char **argv)
             return cli_usage_error(NULL, "unknown option '%s'", cmd);
         return cli_usage_error(NULL, "unknown command '%s'", cmd);
     }
-    return c->run(argc - 1, argv + 1);
+    /* Every file the command wrote goes into place now, or none does. */
+    return cli_outputs_finish(c->run(argc - 1, argv + 1));
 }
 
 int cli_mesh_output_format(const char *cmd, const char *path, isosurf_mesh_format *format)
