@@ -75,7 +75,8 @@ def _as_view(volume):
     if arr.ndim != 3:
         raise ValueError(f"volume: expected a 3-D array, got {arr.ndim} dimensions")
     if not arr.flags.aligned or any(s == 0 and n > 1 for s, n in zip(arr.strides, arr.shape)):
-        arr = np.ascontiguousarray(arr)
+        # np.ascontiguousarray keeps a contiguous unaligned array as it is.
+        arr = np.require(arr, requirements=("C", "A"))
     return arr
 
 
@@ -156,6 +157,15 @@ def load_volume(path, *, dims=None, dtype=None, big_endian=False, offset=0):
                   direction)
 
 
+def _integer_faces(faces):
+    """`faces` as an integer array; TypeError for any other dtype (a float
+    index would be truncated without a word)."""
+    f = faces if isinstance(faces, np.ndarray) else np.asarray(faces)
+    if f.dtype.kind not in "iu" and not (f.dtype.kind == "f" and f.size == 0):
+        raise TypeError(f"mesh: faces must be integers, got {f.dtype}")
+    return f
+
+
 class Mesh:
     """An indexed triangle mesh: ``vertices`` (N, 3) float32 ``(x, y, z)``,
     ``faces`` (M, 3) uint32, ``normals`` (N, 3) float32 or None. Arrays from
@@ -165,13 +175,14 @@ class Mesh:
     __slots__ = ("vertices", "faces", "normals")
 
     def __init__(self, vertices, faces, normals=None):
+        _integer_faces(faces)
         self.vertices = vertices
         self.faces = faces
         self.normals = normals
 
     def _arrays(self, with_normals):
         v = np.ascontiguousarray(self.vertices, dtype=np.float32)
-        f = self.faces
+        f = _integer_faces(self.faces)
         if f.dtype != np.uint32:
             if f.size and (f.min() < 0 or f.max() > 0xFFFFFFFF):
                 raise ValueError("mesh: face indices must be in [0, 2**32 - 1]")

@@ -348,3 +348,28 @@ def test_cap_closes_the_gyroid():
     assert abs(report["volume"] - 4.0) < 0.04  # half of the [-1, 1]^3 box
     with pytest.raises(ValueError, match="capping works with mc and mc33, not sn"):
         isosurf.extract(g, 0.0, method="sn", cap=True)
+
+
+def test_unaligned_arrays_are_read_like_aligned_ones():
+    # np.frombuffer at an odd offset gives an unaligned view (skimage accepts
+    # it); the result is the aligned array's mesh.
+    f = np.random.default_rng(7).random((9, 10, 11)).astype(np.float32)
+    raw = bytearray(f.nbytes + 1)
+    odd = np.frombuffer(raw, dtype=np.float32, count=f.size, offset=1).reshape(f.shape)
+    odd[...] = f
+    assert not odd.flags.aligned
+    for method in ("mc33", "mc", "sn", "mt"):
+        a, b = isosurf.extract(f, 0.5, method=method), isosurf.extract(odd, 0.5, method=method)
+        assert np.array_equal(a.vertices, b.vertices) and np.array_equal(a.faces, b.faces)
+    sk = isosurf.marching_cubes(odd, 0.5)
+    assert np.array_equal(sk[1], isosurf.marching_cubes(f, 0.5)[1])
+
+
+def test_mesh_with_float_faces_is_refused():
+    v = np.zeros((3, 3), np.float32)
+    with pytest.raises(TypeError, match="^mesh: faces must be integers, got float64$"):
+        isosurf.Mesh(v, np.array([[0, 1, 2.5]]))
+    m = isosurf.Mesh(v, np.array([[0, 1, 2]]))
+    m.faces = np.array([[0.0, 1.0, 2.0]], np.float32)
+    with pytest.raises(TypeError, match="float32"):
+        m.check()

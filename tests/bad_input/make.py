@@ -339,3 +339,9 @@ put('huge_spacing.vti', vti((0, 3, 0, 3, 0, 3), array(
     attrs=zlib_attrs).replace(b'Spacing="1 1 1"', b'Spacing="1 1 1e300"'))
 dicom_folder('dicom_huge_positions', [('s%d.dcm' % k, dicom_slice(k * 1e30, pixels=[100] * 16))
                                       for k in range(3)])
+
+# A .npy header with a key twice: which shape would be meant? (issue 34)
+d = "{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2, 2), 'shape': (4, 4, 4), }"
+pad = (64 - (10 + len(d) + 1) % 64) % 64
+head = (d + ' ' * pad + '\n').encode()
+put('duplicate_key.npy', b'\x93NUMPY\x01\x00' + struct.pack('<H', len(head)) + head + f32(sphere))

@@ -147,6 +147,11 @@ static isosurf_status parse_entry(npy_cursor *c, npy_dict *d, isosurf_error *err
         st = expect(c, ':', err);
     if (st)
         return st;
+    int twice = (strcmp(key, "descr") == 0 && d->have_descr) ||
+                (strcmp(key, "fortran_order") == 0 && d->have_fortran) ||
+                (strcmp(key, "shape") == 0 && d->have_shape);
+    ISOSURF_RETURN_IF(twice, err, ISOSURF_ERR_FORMAT, "%s: header: the key '%s' appears twice",
+                      c->path, key);
     if (strcmp(key, "descr") == 0) {
         ISOSURF_RETURN_IF(peek(c) == '[', err, ISOSURF_ERR_UNSUPPORTED,
                           "%s: descr: structured dtypes are not supported", c->path);
