@@ -95,6 +95,7 @@
  *     isosurf_extract_labels            every interface of a label volume
  *     isosurf_label_mesh_free           free a label mesh
  *     isosurf_label_surface             one label's closed surface
+ *     isosurf_label_surfaces            every label's, in one pass
  *     isosurf_write_label_mesh          a mesh with per-triangle label pairs
  *     isosurf_read_label_mesh           read one back
  *   Rendering
@@ -1291,6 +1292,22 @@ void isosurf_label_mesh_free(isosurf_label_mesh *mesh);
 isosurf_status isosurf_label_surface(const isosurf_mesh *mesh, const int32_t *triangle_labels,
                                      int32_t label, const isosurf_allocator *allocator,
                                      isosurf_mesh *out, isosurf_error *err);
+
+/* isosurf_label_surfaces hands each surface to this; it may take the
+ * surface's arrays over (then zero *surface), else they are freed after the
+ * call. A status other than ISOSURF_OK stops the walk and is returned. */
+typedef isosurf_status (*isosurf_label_surface_fn)(void *user, size_t index, int32_t label,
+                                                   isosurf_mesh *surface, isosurf_error *err);
+
+/* The surfaces of labels[0, label_count), each exactly as
+ * isosurf_label_surface gives it, handed to `each` in that order: one pass
+ * buckets the triangles by label, so all of them cost about one pass over
+ * the mesh (not one per label). Errors as isosurf_label_surface, and those
+ * of `each`. */
+isosurf_status isosurf_label_surfaces(const isosurf_mesh *mesh, const int32_t *triangle_labels,
+                                      const int32_t *labels, size_t label_count,
+                                      isosurf_label_surface_fn each, void *user,
+                                      const isosurf_allocator *allocator, isosurf_error *err);
 
 /* Writes a label mesh: PLY (binary or ASCII with ISOSURF_WRITE_ASCII) with
  * face properties "int label_front" and "int label_back" after the indices;

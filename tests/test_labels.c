@@ -48,6 +48,31 @@ typedef struct label_facts {
  * (for the report of non-manifold vertices). */
 static size_t label_vertices_seen = 0;
 
+/* isosurf_label_surfaces' surfaces are isosurf_label_surface's, byte for byte. */
+typedef struct walk_check {
+    const isosurf_mesh *mesh;
+    const int32_t *triangle_labels;
+    const char *what;
+    size_t seen;
+} walk_check;
+
+static isosurf_status same_as_one(void *user, size_t index, int32_t label, isosurf_mesh *got,
+                                  isosurf_error *err)
+{
+    walk_check *w = user;
+    isosurf_mesh one;
+    CHECK_OK(isosurf_label_surface(w->mesh, w->triangle_labels, label, NULL, &one, err), err);
+    int same = one.vertex_count == got->vertex_count && one.triangle_count == got->triangle_count &&
+               !memcmp(one.positions, got->positions, 3 * one.vertex_count * sizeof(float)) &&
+               !memcmp(one.indices, got->indices, 3 * one.triangle_count * sizeof(uint32_t));
+    CHECK_MSG(same, "%s: label %d (#%zu): the one-pass surface differs", w->what, (int)label,
+              index);
+    CHECK_MSG(index == w->seen, "%s: surface %zu handed out as #%zu", w->what, w->seen, index);
+    w->seen++;
+    isosurf_mesh_free(&one);
+    return ISOSURF_OK;
+}
+
 static void check_invariants(const char *what, const isosurf_label_mesh *m, int32_t background,
                              label_facts *facts, size_t max, size_t *nonmanifold_vertices)
 {
@@ -106,6 +131,18 @@ static void check_invariants(const char *what, const isosurf_label_mesh *m, int3
     }
     CHECK_MSG(fabs(sum) <= 1e-9 * (scale + 1), "%s: signed volumes sum to %g (of %g)", what, sum,
               scale);
+    /* Every label at once, the background first and a label that is absent
+     * (an empty surface) last. */
+    int32_t *all = malloc((m->label_count + 2) * sizeof *all);
+    all[0] = background;
+    memcpy(all + 1, m->labels, m->label_count * sizeof *all);
+    all[m->label_count + 1] = 2000000000;
+    walk_check w = {mesh, m->triangle_labels, what, 0};
+    CHECK_OK(isosurf_label_surfaces(mesh, m->triangle_labels, all, m->label_count + 2,
+                                    same_as_one, &w, NULL, &err),
+             &err);
+    CHECK_MSG(w.seen == m->label_count + 2, "%s: %zu surfaces handed out", what, w.seen);
+    free(all);
     if (nonmanifold_vertices)
         *nonmanifold_vertices = nmv;
 }

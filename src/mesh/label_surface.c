@@ -1,57 +1,164 @@
-/* label_surface.c - the surface of one label out of a mesh whose triangles
- * carry label pairs (isosurf_extract_labels, or a PLY read back). */
+/*
+ * label_surface.c - the surfaces of labels out of a mesh whose triangles
+ * carry label pairs (isosurf_extract_labels, or a PLY read back).
+ *
+ * The triangles are put in one bucket per asked-for label in a single pass
+ * (a triangle between labels A and B is in both buckets), so all L surfaces
+ * cost O(T log T) together instead of L passes over the whole mesh: with a
+ * thousand labels the per-label passes took minutes.
+ */
 #include "common.h"
 #include "index_check.h"
+#include "sort.h"
 
+#include <stdlib.h>
 #include <string.h>
+
+/* A label and where it is in the caller's list. */
+typedef struct label_slot {
+    int32_t label;
+    uint32_t index;
+} label_slot;
+
+static int cmp_slot(const void *a, const void *b)
+{
+    const label_slot *x = a, *y = b;
+    return (x->label > y->label) - (x->label < y->label);
+}
+
+/* The caller's index of `label`, or -1 when it was not asked for. */
+static long find_slot(const label_slot *slots, size_t n, int32_t label)
+{
+    size_t lo = 0, hi = n;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (slots[mid].label < label)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < n && slots[lo].label == label ? (long)slots[lo].index : -1;
+}
+
+/* One label's surface from its triangles `tris` (ascending): vertices in
+ * their order in `mesh`, triangles flipped where the label is in front. */
+static isosurf_status build_surface(const isosurf_mesh *mesh, const int32_t *triangle_labels,
+                                    int32_t label, const uint32_t *tris, size_t nt,
+                                    uint32_t *verts, uint32_t *remap,
+                                    const isosurf_allocator *a, isosurf_mesh *out,
+                                    isosurf_error *err)
+{
+    size_t nv = 0;
+    for (size_t i = 0; i < nt; i++)
+        for (int c = 0; c < 3; c++)
+            verts[nv++] = mesh->indices[3 * (size_t)tris[i] + c];
+    qsort(verts, nv, sizeof *verts, isosurf_cmp_u32);
+    size_t unique = 0;
+    for (size_t i = 0; i < nv; i++)
+        if (unique == 0 || verts[unique - 1] != verts[i])
+            verts[unique++] = verts[i];
+    isosurf_status st = isosurf_mesh_alloc(out, unique, nt, 0, a, err);
+    if (st != ISOSURF_OK)
+        return st;
+    for (size_t i = 0; i < unique; i++) {
+        remap[verts[i]] = (uint32_t)i;
+        memcpy(out->positions + 3 * i, mesh->positions + 3 * (size_t)verts[i], 3 * sizeof(float));
+    }
+    for (size_t i = 0; i < nt; i++) {
+        size_t t = tris[i];
+        int front = triangle_labels[2 * t] == label, back = triangle_labels[2 * t + 1] == label;
+        const uint32_t *tri = mesh->indices + 3 * t;
+        uint32_t *dst = out->indices + 3 * i;
+        dst[0] = remap[tri[0]];
+        dst[1] = remap[front && !back ? tri[2] : tri[1]];
+        dst[2] = remap[front && !back ? tri[1] : tri[2]];
+    }
+    return ISOSURF_OK;
+}
+
+isosurf_status isosurf_label_surfaces(const isosurf_mesh *mesh, const int32_t *triangle_labels,
+                                      const int32_t *labels, size_t label_count,
+                                      isosurf_label_surface_fn each, void *user,
+                                      const isosurf_allocator *allocator, isosurf_error *err)
+{
+    ISOSURF_REQUIRE(mesh != NULL && each != NULL, err);
+    ISOSURF_REQUIRE(triangle_labels != NULL || mesh->triangle_count == 0, err);
+    ISOSURF_REQUIRE(labels != NULL || label_count == 0, err);
+    ISOSURF_RETURN_IF(label_count > UINT32_MAX, err, ISOSURF_ERR_TOO_LARGE,
+                      "label surfaces: %zu labels", label_count);
+    isosurf_allocator a = isosurf__allocator_resolve(allocator);
+    isosurf_status st = isosurf__check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
+    if (st != ISOSURF_OK)
+        return st;
+    size_t nt = mesh->triangle_count;
+    label_slot *slots = isosurf__alloc(&a, (label_count + 1) * sizeof *slots);
+    size_t *start = isosurf__calloc(&a, label_count + 1, sizeof *start);
+    uint32_t *tris = isosurf__alloc(&a, (2 * nt + 1) * sizeof *tris);
+    uint32_t *verts = isosurf__alloc(&a, (3 * nt + 1) * sizeof *verts);
+    uint32_t *remap = isosurf__alloc(&a, (mesh->vertex_count + 1) * sizeof *remap);
+    if (!slots || !start || !tris || !verts || !remap) {
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "label surfaces: out of memory");
+        goto done;
+    }
+    for (size_t i = 0; i < label_count; i++)
+        slots[i] = (label_slot){labels[i], (uint32_t)i};
+    qsort(slots, label_count, sizeof *slots, cmp_slot);
+    /* Counts, then offsets, then the triangles of each bucket in order. */
+    for (int pass = 0; pass < 2; pass++) {
+        for (size_t t = 0; t < nt; t++) {
+            int32_t f = triangle_labels[2 * t], b = triangle_labels[2 * t + 1];
+            long sf = find_slot(slots, label_count, f);
+            long sb = b == f ? -1 : find_slot(slots, label_count, b);
+            for (int side = 0; side < 2; side++) {
+                long s = side ? sb : sf;
+                if (s < 0)
+                    continue;
+                if (pass == 0)
+                    start[s + 1]++;
+                else
+                    tris[start[s]++] = (uint32_t)t;
+            }
+        }
+        if (pass == 0)
+            for (size_t i = 0; i < label_count; i++)
+                start[i + 1] += start[i];
+        else /* the fill moved each start to the next bucket's: back by one */
+            memmove(start + 1, start, label_count * sizeof *start), start[0] = 0;
+    }
+    for (size_t i = 0; i < label_count && st == ISOSURF_OK; i++) {
+        isosurf_mesh s;
+        memset(&s, 0, sizeof s);
+        st = build_surface(mesh, triangle_labels, labels[i], tris + start[i],
+                           start[i + 1] - start[i], verts, remap, &a, &s, err);
+        if (st == ISOSURF_OK)
+            st = each(user, i, labels[i], &s, err);
+        isosurf_mesh_free(&s);
+    }
+done:
+    isosurf__free(&a, slots);
+    isosurf__free(&a, start);
+    isosurf__free(&a, tris);
+    isosurf__free(&a, verts);
+    isosurf__free(&a, remap);
+    return st;
+}
+
+/* isosurf_label_surface's callback: takes the surface over. */
+static isosurf_status take_surface(void *user, size_t index, int32_t label,
+                                   isosurf_mesh *surface, isosurf_error *err)
+{
+    (void)index, (void)label, (void)err;
+    *(isosurf_mesh *)user = *surface;
+    memset(surface, 0, sizeof *surface);
+    return ISOSURF_OK;
+}
 
 isosurf_status isosurf_label_surface(const isosurf_mesh *mesh, const int32_t *triangle_labels,
                                      int32_t label, const isosurf_allocator *allocator,
                                      isosurf_mesh *out, isosurf_error *err)
 {
     ISOSURF_REQUIRE(mesh != NULL && out != NULL, err);
-    ISOSURF_REQUIRE(triangle_labels != NULL || mesh->triangle_count == 0, err);
     memset(out, 0, sizeof *out);
-    isosurf_allocator a = isosurf__allocator_resolve(allocator);
-    isosurf_status valid = isosurf__check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
-    if (valid != ISOSURF_OK)
-        return valid;
-    size_t nt = 0;
-    for (size_t t = 0; t < mesh->triangle_count; t++)
-        nt += triangle_labels[2 * t] == label || triangle_labels[2 * t + 1] == label;
-    uint32_t *remap = isosurf__alloc(&a, (mesh->vertex_count ? mesh->vertex_count : 1) *
-                                            sizeof *remap);
-    ISOSURF_RETURN_IF(!remap, err, ISOSURF_ERR_NO_MEMORY, "label surface: out of memory");
-    for (size_t v = 0; v < mesh->vertex_count; v++)
-        remap[v] = UINT32_MAX;
-    for (size_t t = 0; t < mesh->triangle_count; t++)
-        if (triangle_labels[2 * t] == label || triangle_labels[2 * t + 1] == label)
-            for (int c = 0; c < 3; c++)
-                remap[mesh->indices[3 * t + c]] = 0;
-    size_t nv = 0;
-    for (size_t v = 0; v < mesh->vertex_count; v++)
-        if (remap[v] == 0)
-            remap[v] = (uint32_t)nv++;
-    isosurf_status st = isosurf_mesh_alloc(out, nv, nt, 0, &a, err);
-    if (st != ISOSURF_OK) {
-        isosurf__free(&a, remap);
-        return st;
-    }
-    for (size_t v = 0; v < mesh->vertex_count; v++)
-        if (remap[v] != UINT32_MAX)
-            memcpy(out->positions + 3 * (size_t)remap[v], mesh->positions + 3 * v,
-                   3 * sizeof(float));
-    size_t o = 0;
-    for (size_t t = 0; t < mesh->triangle_count; t++) {
-        int front = triangle_labels[2 * t] == label, back = triangle_labels[2 * t + 1] == label;
-        if (!front && !back)
-            continue;
-        const uint32_t *tri = mesh->indices + 3 * t;
-        uint32_t *dst = out->indices + 3 * o++;
-        dst[0] = remap[tri[0]];
-        dst[1] = remap[front && !back ? tri[2] : tri[1]];
-        dst[2] = remap[front && !back ? tri[1] : tri[2]];
-    }
-    isosurf__free(&a, remap);
-    return ISOSURF_OK;
+    return isosurf_label_surfaces(mesh, triangle_labels, &label, 1, take_surface, out, allocator,
+                                  err);
 }

@@ -55,47 +55,65 @@ typedef struct label_result {
     isosurf_mesh_report report;
 } label_result;
 
+/* What check_labels and write_split need in isosurf_label_surfaces' walk. */
+typedef struct label_walk {
+    const cli_labels_args *args;
+    label_result *results; /* check_labels */
+    const char *failed;    /* write_split: the file a write failed for */
+    char path[LABELS_PATH_MAX];
+} label_walk;
+
+static isosurf_status check_one(void *user, size_t i, int32_t label, isosurf_mesh *s,
+                                isosurf_error *err)
+{
+    label_walk *w = user;
+    w->results[i].label = label;
+    w->results[i].triangles = s->triangle_count;
+    return isosurf_mesh_check(s, &w->results[i].report, NULL, err);
+}
+
 static int check_labels(const cli_labels_args *a, const isosurf_label_mesh *m,
                         label_result *res)
 {
     isosurf_error err = {0};
-    for (size_t i = 0; i < m->label_count; i++) {
-        isosurf_mesh s;
-        if (isosurf_label_surface(&m->mesh, m->triangle_labels, m->labels[i], NULL, &s, &err) ||
-            isosurf_mesh_check(&s, &res[i].report, NULL, &err)) {
-            isosurf_mesh_free(&s);
-            return cli_fail_error(a->input, &err);
-        }
-        res[i].label = m->labels[i];
-        res[i].triangles = s.triangle_count;
-        isosurf_mesh_free(&s);
-    }
+    label_walk w = {.args = a, .results = res};
+    if (isosurf_label_surfaces(&m->mesh, m->triangle_labels, m->labels, m->label_count,
+                               check_one, &w, NULL, &err) != ISOSURF_OK)
+        return cli_fail_error(a->input, &err);
     return 0;
+}
+
+static isosurf_status write_one(void *user, size_t i, int32_t label, isosurf_mesh *s,
+                                isosurf_error *err)
+{
+    (void)i;
+    label_walk *w = user;
+    const cli_labels_args *a = w->args;
+    if (!label_path(a->out, label, w->path, sizeof w->path)) {
+        cli_fail("extract: %s: the output name for label %d is too long", a->out, (int)label);
+        w->failed = "";
+        return ISOSURF_ERR_INVALID_ARGUMENT;
+    }
+    const char *pending = cli_output_pending(w->path);
+    if (!pending) {
+        w->failed = ""; /* said */
+        return ISOSURF_ERR_NO_MEMORY;
+    }
+    w->failed = w->path;
+    return isosurf_write_mesh(pending, s, a->format, a->write_flags, err);
 }
 
 /* --split-labels: one closed surface per label, OUT-LABEL.EXT. */
 static int write_split(const cli_labels_args *a, const isosurf_label_mesh *m)
 {
-    char path[LABELS_PATH_MAX];
     isosurf_error err = {0};
-    unsigned flags = a->write_flags;
-    for (size_t i = 0; i < m->label_count; i++) {
-        if (!label_path(a->out, m->labels[i], path, sizeof path))
-            return cli_fail("extract: %s: the output name for label %d is too long", a->out,
-                            (int)m->labels[i]);
-        isosurf_mesh s;
-        if (isosurf_label_surface(&m->mesh, m->triangle_labels, m->labels[i], NULL, &s, &err))
-            return cli_fail_error(a->input, &err);
-        const char *pending = cli_output_pending(path);
-        isosurf_status st = pending ? isosurf_write_mesh(pending, &s, a->format, flags, &err)
-                                    : ISOSURF_ERR_NO_MEMORY;
-        isosurf_mesh_free(&s);
-        if (!pending)
-            return CLI_FAIL;
-        if (st != ISOSURF_OK)
-            return cli_fail_error(path, &err);
-    }
-    return 0;
+    label_walk w = {.args = a};
+    if (isosurf_label_surfaces(&m->mesh, m->triangle_labels, m->labels, m->label_count,
+                               write_one, &w, NULL, &err) == ISOSURF_OK)
+        return 0;
+    if (w.failed && !w.failed[0])
+        return CLI_FAIL; /* already said */
+    return cli_fail_error(w.failed ? w.failed : a->input, &err);
 }
 
 static void print_json(const cli_labels_args *a, const isosurf_volume *v,
