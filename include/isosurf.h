@@ -29,6 +29,7 @@
  *     isosurf_status_name               a status's short name
  *     isosurf_set_mapping_cache         limit (0: off) the cache of freed mappings
  *     isosurf_release_cached_memory     unmap every cached mapping now
+ *     isosurf_memory_budget_init        an allocator that keeps a limit
  *   Volume view
  *     isosurf_dtype_size                bytes per sample of a dtype
  *     isosurf_dtype_name                "u8", "f32", ...
@@ -201,6 +202,26 @@ typedef struct isosurf_allocator {
  */
 size_t isosurf_set_mapping_cache(size_t max_bytes);
 size_t isosurf_release_cached_memory(void);
+
+/*
+ * A memory budget: an allocator over the default one that counts the bytes
+ * it holds and refuses (returns NULL, so the call fails with NO_MEMORY) a
+ * request that would take them past `limit`. Pass &budget.allocator to
+ * every call of a pipeline (a mesh remembers its allocator, so the steps
+ * after the extraction count too) to keep the whole pipeline within one
+ * limit; afterwards `refused` says whether the budget was what failed.
+ * Thread safe. The fields are read after the calls, not during them.
+ */
+typedef struct isosurf_memory_budget {
+    isosurf_allocator allocator; /* hands out and takes back; user = the budget */
+    size_t limit;                /* bytes it may hold at once; 0: no limit */
+    size_t used;                 /* bytes held now */
+    size_t peak;                 /* the most held at once */
+    size_t refused;              /* the first refused request's size; 0: none */
+    size_t refused_used;         /* bytes held when it was refused */
+} isosurf_memory_budget;
+
+void isosurf_memory_budget_init(isosurf_memory_budget *budget, size_t limit);
 
 /* ------------------------------------------------------------------------ */
 /* Volume view                                                              */

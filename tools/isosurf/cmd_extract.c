@@ -48,6 +48,7 @@ static int run_extract(const extract_args *c, extract_run *r, const isosurf_extr
     size_t volume_bytes = r->in.data.data_size;
     if (c->max_memory)
         opts.max_memory = c->max_memory > volume_bytes ? c->max_memory - volume_bytes : 1;
+    opts.allocator = cli_memory_allocator();
     opts.dc.threshold = c->dc_threshold;
     opts.dc.clamp = c->dc_clamp;
     opts.dc.adaptive_tolerance = c->adaptive;
@@ -278,6 +279,7 @@ static int run(const extract_args *c, extract_run *r)
     int rc = cli_input_open(c->input, &in, &r->in);
     if (rc)
         return rc;
+    cli_memory_budget_start(c->max_memory, c->max_memory_given, r->in.data.data_size);
     r->t_load = cli_now() - r->t_start;
     if (c->labels) {
         cli_labels_args la = c->label_args;

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "memory_limit.h"
 #include "outputs.h"
 #include "render_opts.h"
 
@@ -206,6 +207,7 @@ int cli_extract_labels(const cli_labels_args *a, const isosurf_volume_data *volu
     o.threads = a->threads;
     o.background = a->background;
     o.relax_iterations = a->relax;
+    o.allocator = cli_memory_allocator();
     if (a->only_count) {
         o.labels = a->only;
         o.label_count = a->only_count;

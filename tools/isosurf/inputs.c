@@ -228,6 +228,17 @@ static int open_gen(const char *spec, const cli_input_options *o, cli_input *in)
 {
     if (cli_parse_field_spec(NULL, spec, &in->kind, &in->gen_n) != 0)
         return CLI_USAGE; /* cli_input_check has ruled this out already */
+    /* The field is made in memory: the limit refuses it before it is. */
+    size_t n = in->gen_n, bytes = n * n * n * sizeof(float);
+    if (o->max_bytes && bytes > o->max_bytes) {
+        char need[32], limit[32];
+        cli_fail("%s: dims %zu x %zu x %zu f32: the samples need %s, more than the memory "
+                 "limit of %s",
+                 spec, n, n, n, isosurf_format_bytes(bytes, need),
+                 isosurf_format_bytes(o->max_bytes, limit));
+        cli_memory_hint(o->max_bytes, o->max_bytes_given, 0);
+        return CLI_FAIL;
+    }
     isosurf_error err = {0};
     if (isosurf_field_generate(in->kind, in->gen_n, o->seed, &in->data, NULL, &err) != ISOSURF_OK)
         return cli_fail_error(spec, &err);

@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "inputs.h"
+#include "memory_limit.h"
 #include "mesh_steps.h"
 #include "outputs.h"
 #include "world_opts.h"
@@ -294,6 +295,8 @@ int cli_fail_error(const char *what, const isosurf_error *err)
     char what_buf[4096];
     if (what)
         what = cli_outputs_final_names(what, what_buf, sizeof what_buf);
+    if (err && err->status == ISOSURF_ERR_NO_MEMORY && cli_memory_budget_refused(what ? what : "isosurf", msg))
+        return CLI_FAIL;
     if (what && !strstr(msg, what))
         return cli_fail("%s: %s", what, msg);
     return cli_fail("%s", msg);

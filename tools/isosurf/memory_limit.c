@@ -60,3 +60,38 @@ void cli_memory_hint(size_t limit, int from_option, size_t volume_bytes)
                 isosurf_format_bytes(volume_bytes, v));
     fprintf(stderr, "; set it with --max-memory SIZE (e.g. 16G)\n");
 }
+
+static isosurf_memory_budget budget;
+static int budget_started, budget_from_option;
+static size_t budget_limit, budget_volume;
+
+void cli_memory_budget_start(size_t limit, int from_option, size_t volume_bytes)
+{
+    isosurf_memory_budget_init(&budget, !limit ? 0 : limit > volume_bytes ? limit - volume_bytes : 1);
+    /* Freed mappings the library keeps for reuse are memory the budget no
+     * longer counts: under a limit the user set, keep none. */
+    if (from_option)
+        isosurf_set_mapping_cache(0);
+    budget_started = 1;
+    budget_from_option = from_option;
+    budget_limit = limit;
+    budget_volume = volume_bytes;
+}
+
+const isosurf_allocator *cli_memory_allocator(void)
+{
+    return budget_started ? &budget.allocator : NULL;
+}
+
+int cli_memory_budget_refused(const char *what, const char *message)
+{
+    if (!budget_started || !budget.refused)
+        return 0;
+    char held[32], asked[32];
+    fprintf(stderr, "isosurf: %s: %s: the memory limit is reached: %s held and %s more asked for\n",
+            what, message, isosurf_format_bytes(budget.refused_used, held),
+            isosurf_format_bytes(budget.refused, asked));
+    cli_memory_hint(budget_limit, budget_from_option, budget_volume);
+    budget.refused = 0;
+    return 1;
+}
