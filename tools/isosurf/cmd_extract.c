@@ -65,7 +65,9 @@ static int run_extract(const extract_args *c, extract_run *r, const isosurf_extr
     isosurf_error err = {0};
     double t0 = cli_now();
     cli_progress_start(&progress, !c->quiet && !c->json);
+    cli_memory_budget_enforce(0);
     isosurf_status st = isosurf_extract(&r->in.data.view, r->level, &opts, &r->mesh, &err);
+    cli_memory_budget_enforce(1);
     cli_progress_finish(&progress);
     r->t_extract = cli_now() - t0;
     if (st != ISOSURF_OK) {
@@ -109,7 +111,7 @@ static int run_check(const extract_args *c, extract_run *r)
 {
     double t0 = cli_now();
     isosurf_error err = {0};
-    if (isosurf_mesh_check(&r->mesh, &r->report, NULL, &err) != ISOSURF_OK)
+    if (isosurf_mesh_check(&r->mesh, &r->report, cli_memory_allocator(), &err) != ISOSURF_OK)
         return cli_fail_error(r->out, &err);
     r->t_check = cli_now() - t0;
     return 0;

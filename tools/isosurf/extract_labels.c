@@ -70,7 +70,7 @@ static isosurf_status check_one(void *user, size_t i, int32_t label, isosurf_mes
     label_walk *w = user;
     w->results[i].label = label;
     w->results[i].triangles = s->triangle_count;
-    return isosurf_mesh_check(s, &w->results[i].report, NULL, err);
+    return isosurf_mesh_check(s, &w->results[i].report, cli_memory_allocator(), err);
 }
 
 static int check_labels(const cli_labels_args *a, const isosurf_label_mesh *m,
@@ -235,7 +235,7 @@ int cli_extract_labels(const cli_labels_args *a, const isosurf_volume_data *volu
         rc = cli_fail("extract: out of memory");
     t0 = cli_now();
     if (!rc && a->check) {
-        if (isosurf_mesh_check(&m.mesh, &whole, NULL, &err) != ISOSURF_OK)
+        if (isosurf_mesh_check(&m.mesh, &whole, cli_memory_allocator(), &err) != ISOSURF_OK)
             rc = cli_fail_error(a->input, &err);
         else
             rc = check_labels(a, &m, res);

@@ -78,6 +78,18 @@ void cli_memory_budget_start(size_t limit, int from_option, size_t volume_bytes)
     budget_volume = volume_bytes;
 }
 
+void cli_memory_budget_enforce(int on)
+{
+    static size_t kept;
+    if (!on && budget.limit) {
+        kept = budget.limit;
+        budget.limit = 0;
+    } else if (on && kept) {
+        budget.limit = kept;
+        kept = 0;
+    }
+}
+
 const isosurf_allocator *cli_memory_allocator(void)
 {
     return budget_started ? &budget.allocator : NULL;

@@ -27,6 +27,11 @@ void cli_memory_hint(size_t limit, int from_option, size_t volume_bytes);
  * available memory) less `volume_bytes` (already in memory). */
 void cli_memory_budget_start(size_t limit, int from_option, size_t volume_bytes);
 
+/* With 0, the budget counts without refusing, until called with 1: for the
+ * extraction, which checks its own estimate (mesh and working memory)
+ * against the limit before it allocates, with a better message. */
+void cli_memory_budget_enforce(int on);
+
 /* &budget.allocator once started, else NULL (the default allocator). */
 const isosurf_allocator *cli_memory_allocator(void);
 
