@@ -29,6 +29,7 @@
  *     isosurf_status_name               a status's short name
  *     isosurf_set_mapping_cache         limit (0: off) the cache of freed mappings
  *     isosurf_release_cached_memory     unmap every cached mapping now
+ *     isosurf_memory_budget_init        an allocator that keeps a limit
  *   Volume view
  *     isosurf_dtype_size                bytes per sample of a dtype
  *     isosurf_dtype_name                "u8", "f32", ...
@@ -95,6 +96,7 @@
  *     isosurf_extract_labels            every interface of a label volume
  *     isosurf_label_mesh_free           free a label mesh
  *     isosurf_label_surface             one label's closed surface
+ *     isosurf_label_surfaces            every label's, in one pass
  *     isosurf_write_label_mesh          a mesh with per-triangle label pairs
  *     isosurf_read_label_mesh           read one back
  *   Rendering
@@ -201,6 +203,26 @@ typedef struct isosurf_allocator {
 size_t isosurf_set_mapping_cache(size_t max_bytes);
 size_t isosurf_release_cached_memory(void);
 
+/*
+ * A memory budget: an allocator over the default one that counts the bytes
+ * it holds and refuses (returns NULL, so the call fails with NO_MEMORY) a
+ * request that would take them past `limit`. Pass &budget.allocator to
+ * every call of a pipeline (a mesh remembers its allocator, so the steps
+ * after the extraction count too) to keep the whole pipeline within one
+ * limit; afterwards `refused` says whether the budget was what failed.
+ * Thread safe. The fields are read after the calls, not during them.
+ */
+typedef struct isosurf_memory_budget {
+    isosurf_allocator allocator; /* hands out and takes back; user = the budget */
+    size_t limit;                /* bytes it may hold at once; 0: no limit */
+    size_t used;                 /* bytes held now */
+    size_t peak;                 /* the most held at once */
+    size_t refused;              /* the first refused request's size; 0: none */
+    size_t refused_used;         /* bytes held when it was refused */
+} isosurf_memory_budget;
+
+void isosurf_memory_budget_init(isosurf_memory_budget *budget, size_t limit);
+
 /* ------------------------------------------------------------------------ */
 /* Volume view                                                              */
 /* ------------------------------------------------------------------------ */
@@ -257,8 +279,16 @@ typedef struct isosurf_volume {
 void isosurf_volume_init(isosurf_volume *volume, const void *data, isosurf_dtype dtype,
                          size_t nx, size_t ny, size_t nz);
 
+/* The grid geometry the library accepts (isosurf_volume_validate): world
+ * coordinates at most ISOSURF_MAX_COORDINATE in magnitude, every spacing at
+ * least ISOSURF_MIN_SPACING and at least 2^-20 of the largest coordinate, so
+ * that vertices stay finite and distinct in the mesh's float32. */
+#define ISOSURF_MAX_COORDINATE 1e30
+#define ISOSURF_MIN_SPACING 1e-18
+
 /* Checks a view: data not NULL, known dtype, every dim >= 1, sample count
- * and byte extent representable, spacing finite and positive. */
+ * and byte extent representable, spacing finite and positive, and the
+ * geometry above (origin + (dims - 1) * spacing). */
 isosurf_status isosurf_volume_validate(const isosurf_volume *volume, isosurf_error *err);
 
 /* The physical value of sample (i, j, k) as a double (no bounds check). */
@@ -1284,6 +1314,22 @@ isosurf_status isosurf_label_surface(const isosurf_mesh *mesh, const int32_t *tr
                                      int32_t label, const isosurf_allocator *allocator,
                                      isosurf_mesh *out, isosurf_error *err);
 
+/* isosurf_label_surfaces hands each surface to this; it may take the
+ * surface's arrays over (then zero *surface), else they are freed after the
+ * call. A status other than ISOSURF_OK stops the walk and is returned. */
+typedef isosurf_status (*isosurf_label_surface_fn)(void *user, size_t index, int32_t label,
+                                                   isosurf_mesh *surface, isosurf_error *err);
+
+/* The surfaces of labels[0, label_count), each exactly as
+ * isosurf_label_surface gives it, handed to `each` in that order: one pass
+ * buckets the triangles by label, so all of them cost about one pass over
+ * the mesh (not one per label). Errors as isosurf_label_surface, and those
+ * of `each`. */
+isosurf_status isosurf_label_surfaces(const isosurf_mesh *mesh, const int32_t *triangle_labels,
+                                      const int32_t *labels, size_t label_count,
+                                      isosurf_label_surface_fn each, void *user,
+                                      const isosurf_allocator *allocator, isosurf_error *err);
+
 /* Writes a label mesh: PLY (binary or ASCII with ISOSURF_WRITE_ASCII) with
  * face properties "int label_front" and "int label_back" after the indices;
  * VTP with CellData Int32 arrays label_front and label_back; the other
@@ -1397,10 +1443,15 @@ isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mes
 /* Threads and small utilities                                              */
 /* ------------------------------------------------------------------------ */
 
+/* The most threads one call runs; a larger `threads` option runs this many
+ * (output is the same for every thread count, so nothing else changes). */
+#define ISOSURF_MAX_THREADS 1024
+
 /*
  * The number of threads the library runs for a `threads` option of
- * `requested`: `requested` itself when it is positive; for 0 or a negative
- * value, every processor OpenMP sees (omp_get_num_procs(), at least 1). A
+ * `requested`: `requested` itself when it is positive, at most
+ * ISOSURF_MAX_THREADS; for 0 or a negative value, every processor OpenMP
+ * sees (omp_get_num_procs(), at least 1, at most ISOSURF_MAX_THREADS). A
  * build without OpenMP always runs one thread and returns 1. Thread safe.
  */
 int isosurf_thread_count(int requested);

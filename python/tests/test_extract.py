@@ -285,6 +285,22 @@ def test_argument_errors():
         isosurf.extract(f[0], 0.0)
     with pytest.raises(ValueError, match="threads"):
         isosurf.extract(f, 0.0, threads=-1)
+    with pytest.raises(ValueError, match=r"^threads must be in 0\.\.1024 \(0: all cores\), got 65536$"):
+        isosurf.extract(f, 0.0, threads=65536)
+
+
+@pytest.mark.parametrize("geometry, message", [
+    (dict(spacing=(1e300, 1, 1)), "spacing[0] = 1e+300 puts world coordinates at"),
+    (dict(origin=(0, -1e38, 0)), "origin[1] = -1e+38 puts world coordinates at 1e+38, beyond 1e+30"),
+    (dict(spacing=(1, 1, 1e-45)), "spacing[2] = 1e-45 is below 1e-18"),
+    (dict(origin=(1e7, 0, 0)), "spacing[0] = 1 is too fine for coordinates as large as"),
+])
+def test_geometry_float32_cannot_hold_is_refused(geometry, message):
+    # Infinite or collapsed vertices are never written: the call refuses.
+    f = np.random.default_rng(3).random((6, 6, 6)).astype(np.float32)
+    with pytest.raises(ValueError) as e:
+        isosurf.extract(f, 0.5, **geometry)
+    assert message in str(e.value)
 
 
 def test_empty_result():
@@ -332,3 +348,28 @@ def test_cap_closes_the_gyroid():
     assert abs(report["volume"] - 4.0) < 0.04  # half of the [-1, 1]^3 box
     with pytest.raises(ValueError, match="capping works with mc and mc33, not sn"):
         isosurf.extract(g, 0.0, method="sn", cap=True)
+
+
+def test_unaligned_arrays_are_read_like_aligned_ones():
+    # np.frombuffer at an odd offset gives an unaligned view (skimage accepts
+    # it); the result is the aligned array's mesh.
+    f = np.random.default_rng(7).random((9, 10, 11)).astype(np.float32)
+    raw = bytearray(f.nbytes + 1)
+    odd = np.frombuffer(raw, dtype=np.float32, count=f.size, offset=1).reshape(f.shape)
+    odd[...] = f
+    assert not odd.flags.aligned
+    for method in ("mc33", "mc", "sn", "mt"):
+        a, b = isosurf.extract(f, 0.5, method=method), isosurf.extract(odd, 0.5, method=method)
+        assert np.array_equal(a.vertices, b.vertices) and np.array_equal(a.faces, b.faces)
+    sk = isosurf.marching_cubes(odd, 0.5)
+    assert np.array_equal(sk[1], isosurf.marching_cubes(f, 0.5)[1])
+
+
+def test_mesh_with_float_faces_is_refused():
+    v = np.zeros((3, 3), np.float32)
+    with pytest.raises(TypeError, match="^mesh: faces must be integers, got float64$"):
+        isosurf.Mesh(v, np.array([[0, 1, 2.5]]))
+    m = isosurf.Mesh(v, np.array([[0, 1, 2]]))
+    m.faces = np.array([[0.0, 1.0, 2.0]], np.float32)
+    with pytest.raises(TypeError, match="float32"):
+        m.check()

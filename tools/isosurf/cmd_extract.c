@@ -10,6 +10,7 @@
 #include "extract_command.h"
 #include "extract_stream.h"
 #include "memory_limit.h"
+#include "outputs.h"
 #include "progress.h"
 #include "render_opts.h"
 #include "view_page.h"
@@ -47,6 +48,7 @@ static int run_extract(const extract_args *c, extract_run *r, const isosurf_extr
     size_t volume_bytes = r->in.data.data_size;
     if (c->max_memory)
         opts.max_memory = c->max_memory > volume_bytes ? c->max_memory - volume_bytes : 1;
+    opts.allocator = cli_memory_allocator();
     opts.dc.threshold = c->dc_threshold;
     opts.dc.clamp = c->dc_clamp;
     opts.dc.adaptive_tolerance = c->adaptive;
@@ -63,7 +65,9 @@ static int run_extract(const extract_args *c, extract_run *r, const isosurf_extr
     isosurf_error err = {0};
     double t0 = cli_now();
     cli_progress_start(&progress, !c->quiet && !c->json);
+    cli_memory_budget_enforce(0);
     isosurf_status st = isosurf_extract(&r->in.data.view, r->level, &opts, &r->mesh, &err);
+    cli_memory_budget_enforce(1);
     cli_progress_finish(&progress);
     r->t_extract = cli_now() - t0;
     if (st != ISOSURF_OK) {
@@ -107,7 +111,7 @@ static int run_check(const extract_args *c, extract_run *r)
 {
     double t0 = cli_now();
     isosurf_error err = {0};
-    if (isosurf_mesh_check(&r->mesh, &r->report, NULL, &err) != ISOSURF_OK)
+    if (isosurf_mesh_check(&r->mesh, &r->report, cli_memory_allocator(), &err) != ISOSURF_OK)
         return cli_fail_error(r->out, &err);
     r->t_check = cli_now() - t0;
     return 0;
@@ -123,7 +127,10 @@ static int run_write(const extract_args *c, extract_run *r, cli_extract_stream *
         return rc;
     }
     isosurf_error err = {0};
-    if (isosurf_write_mesh(r->out, &r->mesh, c->format, c->write_flags, &err) != ISOSURF_OK)
+    const char *path = cli_output_pending(r->out);
+    if (!path)
+        return CLI_FAIL;
+    if (isosurf_write_mesh(path, &r->mesh, c->format, c->write_flags, &err) != ISOSURF_OK)
         return cli_fail_error(r->out, &err);
     r->t_write = cli_now() - t0;
     return 0;
@@ -153,10 +160,12 @@ static int make_mesh(const extract_args *c, extract_run *r, cli_extract_stream *
     unsigned flags = c->write_flags;
     if (!c->check && !c->preview && !c->view_html)
         flags |= ISOSURF_WRITE_RELEASE_MESH;
+    const char *path = NULL;
     if (!cli_mesh_steps_any(&c->steps) &&
-        (rc = cli_extract_stream_open(stream, r->out, c->format, flags, &c->world,
-                                      &r->in.data)) != 0)
-        return rc;
+        (!(path = cli_output_pending(r->out)) ||
+         (rc = cli_extract_stream_open(stream, path, c->format, flags, &c->world,
+                                       &r->in.data)) != 0))
+        return path ? rc : CLI_FAIL;
     if ((rc = run_extract(c, r, stream->writer ? &stream->hooks : NULL)) != 0 ||
         (rc = warn_if_empty(c, r)) != 0)
         return rc;
@@ -199,11 +208,15 @@ static int run_level(const extract_args *c, extract_run *r)
     if (c->preview) {
         if (!(file = level_file(c, r, c->preview, "preview", name, sizeof name)))
             return CLI_FAIL;
+        if (!(file = cli_output_pending(file)))
+            return CLI_FAIL;
         if ((rc = cli_render_png(&r->mesh, &c->render, file)) != 0)
             return rc;
     }
     if (c->view_html) {
         if (!(file = level_file(c, r, c->view_html, "page", name, sizeof name)))
+            return CLI_FAIL;
+        if (!(file = cli_output_pending(file)))
             return CLI_FAIL;
         return cli_write_view_html(&r->mesh, r->out, &c->render, file);
     }
@@ -268,6 +281,7 @@ static int run(const extract_args *c, extract_run *r)
     int rc = cli_input_open(c->input, &in, &r->in);
     if (rc)
         return rc;
+    cli_memory_budget_start(c->max_memory, c->max_memory_given, r->in.data.data_size);
     r->t_load = cli_now() - r->t_start;
     if (c->labels) {
         cli_labels_args la = c->label_args;

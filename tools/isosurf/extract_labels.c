@@ -6,6 +6,8 @@
 #include <string.h>
 
 #include "cli.h"
+#include "memory_limit.h"
+#include "outputs.h"
 #include "render_opts.h"
 
 #define LABELS_PATH_MAX 4096
@@ -54,43 +56,65 @@ typedef struct label_result {
     isosurf_mesh_report report;
 } label_result;
 
+/* What check_labels and write_split need in isosurf_label_surfaces' walk. */
+typedef struct label_walk {
+    const cli_labels_args *args;
+    label_result *results; /* check_labels */
+    const char *failed;    /* write_split: the file a write failed for */
+    char path[LABELS_PATH_MAX];
+} label_walk;
+
+static isosurf_status check_one(void *user, size_t i, int32_t label, isosurf_mesh *s,
+                                isosurf_error *err)
+{
+    label_walk *w = user;
+    w->results[i].label = label;
+    w->results[i].triangles = s->triangle_count;
+    return isosurf_mesh_check(s, &w->results[i].report, cli_memory_allocator(), err);
+}
+
 static int check_labels(const cli_labels_args *a, const isosurf_label_mesh *m,
                         label_result *res)
 {
     isosurf_error err = {0};
-    for (size_t i = 0; i < m->label_count; i++) {
-        isosurf_mesh s;
-        if (isosurf_label_surface(&m->mesh, m->triangle_labels, m->labels[i], NULL, &s, &err) ||
-            isosurf_mesh_check(&s, &res[i].report, NULL, &err)) {
-            isosurf_mesh_free(&s);
-            return cli_fail_error(a->input, &err);
-        }
-        res[i].label = m->labels[i];
-        res[i].triangles = s.triangle_count;
-        isosurf_mesh_free(&s);
-    }
+    label_walk w = {.args = a, .results = res};
+    if (isosurf_label_surfaces(&m->mesh, m->triangle_labels, m->labels, m->label_count,
+                               check_one, &w, NULL, &err) != ISOSURF_OK)
+        return cli_fail_error(a->input, &err);
     return 0;
+}
+
+static isosurf_status write_one(void *user, size_t i, int32_t label, isosurf_mesh *s,
+                                isosurf_error *err)
+{
+    (void)i;
+    label_walk *w = user;
+    const cli_labels_args *a = w->args;
+    if (!label_path(a->out, label, w->path, sizeof w->path)) {
+        cli_fail("extract: %s: the output name for label %d is too long", a->out, (int)label);
+        w->failed = "";
+        return ISOSURF_ERR_INVALID_ARGUMENT;
+    }
+    const char *pending = cli_output_pending(w->path);
+    if (!pending) {
+        w->failed = ""; /* said */
+        return ISOSURF_ERR_NO_MEMORY;
+    }
+    w->failed = w->path;
+    return isosurf_write_mesh(pending, s, a->format, a->write_flags, err);
 }
 
 /* --split-labels: one closed surface per label, OUT-LABEL.EXT. */
 static int write_split(const cli_labels_args *a, const isosurf_label_mesh *m)
 {
-    char path[LABELS_PATH_MAX];
     isosurf_error err = {0};
-    unsigned flags = a->write_flags;
-    for (size_t i = 0; i < m->label_count; i++) {
-        if (!label_path(a->out, m->labels[i], path, sizeof path))
-            return cli_fail("extract: %s: the output name for label %d is too long", a->out,
-                            (int)m->labels[i]);
-        isosurf_mesh s;
-        if (isosurf_label_surface(&m->mesh, m->triangle_labels, m->labels[i], NULL, &s, &err))
-            return cli_fail_error(a->input, &err);
-        isosurf_status st = isosurf_write_mesh(path, &s, a->format, flags, &err);
-        isosurf_mesh_free(&s);
-        if (st != ISOSURF_OK)
-            return cli_fail_error(path, &err);
-    }
-    return 0;
+    label_walk w = {.args = a};
+    if (isosurf_label_surfaces(&m->mesh, m->triangle_labels, m->labels, m->label_count,
+                               write_one, &w, NULL, &err) == ISOSURF_OK)
+        return 0;
+    if (w.failed && !w.failed[0])
+        return CLI_FAIL; /* already said */
+    return cli_fail_error(w.failed ? w.failed : a->input, &err);
 }
 
 static void print_json(const cli_labels_args *a, const isosurf_volume *v,
@@ -183,6 +207,7 @@ int cli_extract_labels(const cli_labels_args *a, const isosurf_volume_data *volu
     o.threads = a->threads;
     o.background = a->background;
     o.relax_iterations = a->relax;
+    o.allocator = cli_memory_allocator();
     if (a->only_count) {
         o.labels = a->only;
         o.label_count = a->only_count;
@@ -210,7 +235,7 @@ int cli_extract_labels(const cli_labels_args *a, const isosurf_volume_data *volu
         rc = cli_fail("extract: out of memory");
     t0 = cli_now();
     if (!rc && a->check) {
-        if (isosurf_mesh_check(&m.mesh, &whole, NULL, &err) != ISOSURF_OK)
+        if (isosurf_mesh_check(&m.mesh, &whole, cli_memory_allocator(), &err) != ISOSURF_OK)
             rc = cli_fail_error(a->input, &err);
         else
             rc = check_labels(a, &m, res);
@@ -225,14 +250,18 @@ int cli_extract_labels(const cli_labels_args *a, const isosurf_volume_data *volu
             cli_note(a->quiet || a->json,
                      "%s: .%s holds the geometry only; the label pairs need .ply or .vtp",
                      a->out, isosurf_mesh_format_name(a->format));
-        if (isosurf_write_label_mesh(a->out, &m, a->format, flags, &err) != ISOSURF_OK)
+        const char *pending = cli_output_pending(a->out);
+        if (!pending)
+            rc = CLI_FAIL;
+        else if (isosurf_write_label_mesh(pending, &m, a->format, flags, &err) != ISOSURF_OK)
             rc = cli_fail_error(a->out, &err);
     }
     t[3] = cli_now() - t0;
     if (!rc && a->preview) {
         isosurf_render_options ro = a->render;
         ro.triangle_labels = m.triangle_labels;
-        rc = cli_render_png(&m.mesh, &ro, a->preview);
+        const char *pending = cli_output_pending(a->preview);
+        rc = pending ? cli_render_png(&m.mesh, &ro, pending) : CLI_FAIL;
     }
     if (!rc) {
         if (a->json)

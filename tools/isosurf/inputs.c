@@ -1,5 +1,6 @@
 /* inputs.c - opening INPUT: a volume file or gen:NAME[:N] (see inputs.h). */
 #include "inputs.h"
+#include "mapped_guard.h"
 #include "memory_limit.h"
 
 #include "cli.h"
@@ -227,6 +228,17 @@ static int open_gen(const char *spec, const cli_input_options *o, cli_input *in)
 {
     if (cli_parse_field_spec(NULL, spec, &in->kind, &in->gen_n) != 0)
         return CLI_USAGE; /* cli_input_check has ruled this out already */
+    /* The field is made in memory: the limit refuses it before it is. */
+    size_t n = in->gen_n, bytes = n * n * n * sizeof(float);
+    if (o->max_bytes && bytes > o->max_bytes) {
+        char need[32], limit[32];
+        cli_fail("%s: dims %zu x %zu x %zu f32: the samples need %s, more than the memory "
+                 "limit of %s",
+                 spec, n, n, n, isosurf_format_bytes(bytes, need),
+                 isosurf_format_bytes(o->max_bytes, limit));
+        cli_memory_hint(o->max_bytes, o->max_bytes_given, 0);
+        return CLI_FAIL;
+    }
     isosurf_error err = {0};
     if (isosurf_field_generate(in->kind, in->gen_n, o->seed, &in->data, NULL, &err) != ISOSURF_OK)
         return cli_fail_error(spec, &err);
@@ -306,9 +318,19 @@ int cli_input_open(const char *spec, const cli_input_options *o, cli_input *in)
         cli_input_close(in);
         return rc;
     }
+    if (in->data.mapping)
+        cli_guard_mapped_input(spec);
     if (o->have_spacing) {
         memcpy(in->data.view.spacing, o->spacing, sizeof o->spacing);
         in->spacing_overridden = 1;
+        isosurf_error err = {0};
+        if (isosurf_volume_validate(&in->data.view, &err) != ISOSURF_OK) {
+            const char *why = strncmp(err.message, "volume: ", 8) ? err.message : err.message + 8;
+            fprintf(stderr, "isosurf: --spacing %g,%g,%g: %s\n", o->spacing[0], o->spacing[1],
+                    o->spacing[2], why);
+            cli_input_close(in);
+            return CLI_USAGE;
+        }
     }
     if ((o->have_roi || o->step > 1) && (rc = apply_roi_step(spec, o, &in->data)) != 0) {
         cli_input_close(in);
