@@ -7,6 +7,8 @@
 #   lib/cmake/isosurf/                find_package(isosurf): isosurf::isosurf
 #                                     (static) and isosurf::isosurf_shared
 #   bin/isosurf
+#   share/man/man1/isosurf.1, share/bash-completion/completions/isosurf
+#                                     made from the CLI's help (cli_docs.cmake)
 # (lib being GNUInstallDirs' CMAKE_INSTALL_LIBDIR). Included at the end of
 # the top CMakeLists.txt, once the targets are complete.
 include(GNUInstallDirs)
@@ -143,3 +145,6 @@ if(ISOSURF_BUILD_TESTS)
     set_tests_properties(install PROPERTIES TIMEOUT 600)
   endif()
 endif()
+
+# The man page and the bash completion, made from the CLI's help.
+include(${CMAKE_CURRENT_LIST_DIR}/cli_docs.cmake)

@@ -3,7 +3,7 @@
 cmake_minimum_required(VERSION 3.18)
 project(isosurf_examples LANGUAGES C)
 find_package(isosurf 0.1 REQUIRED)
-foreach(example nifti_to_ply smooth_decimate)
+foreach(example nifti_to_ply smooth_decimate stream_raw)
   add_executable(${example} ${example}.c)
   target_link_libraries(${example} PRIVATE isosurf::isosurf)
 endforeach()

@@ -9,8 +9,11 @@
 #     isosurf::isosurf (static) and isosurf::isosurf_shared;
 #   - the installed CLI runs (--version; extract gen:sphere:32 writes the
 #     same bytes as the build's CLI) and loads the installed DICOM module;
+#   - the man page and the bash completion are installed;
 #   - the examples (examples/) build both ways and write the bytes of
-#     `isosurf extract` and `isosurf process`.
+#     `isosurf extract` (nifti_to_ply, stream_raw) and `isosurf process`;
+#   - moved to another folder, the prefix still works: its CLI, its DICOM
+#     module and a program built through its (relocatable) isosurf.pc.
 set -euo pipefail
 build=$(cd "$1" && pwd) src=$(cd "$2" && pwd) tmp=$3
 rm -rf "$tmp"
@@ -26,7 +29,8 @@ pc=$(find "$prefix" -name isosurf.pc)
 [ -n "$pc" ] || fail "no isosurf.pc under $prefix"
 libdir=$(dirname "$(dirname "$pc")")
 version=$(sed -n 's/^Version: //p' "$pc")
-for f in include/isosurf.h bin/isosurf; do
+for f in include/isosurf.h bin/isosurf share/man/man1/isosurf.1 \
+         share/bash-completion/completions/isosurf share/doc/isosurf/LICENSE; do
     [ -f "$prefix/$f" ] || fail "$f not installed"
 done
 for f in libisosurf.a libisosurf.so "libisosurf.so.${version%%.*}" "libisosurf.so.$version" \
@@ -86,7 +90,7 @@ fi
 # The examples (examples/), through pkg-config and through find_package: the
 # NIfTI one writes the CLI's bytes, the smoothing one those of `process`.
 cp -r "$src/examples" "$user/examples"
-for example in nifti_to_ply smooth_decimate; do
+for example in nifti_to_ply smooth_decimate stream_raw; do
     bare sh -c "cc -Wall -Wextra -Werror examples/$example.c \$(pkg-config --cflags --libs isosurf) \
                 -Wl,-rpath,$libdir -o $example" || fail "examples/$example.c: pkg-config build failed"
 done
@@ -97,7 +101,15 @@ bare "$cli" field torus:40 -o torus.nii.gz -q || fail "isosurf field failed"
 bare "$cli" extract torus.nii.gz -l 0.1 -o torus_cli.ply -q || fail "isosurf extract torus.nii.gz failed"
 bare "$cli" process torus_cli.ply --smooth taubin --decimate 0.5 -o torus_cli_small.ply -q ||
     fail "isosurf process failed"
+bare "$cli" field torus:40 -o torus.raw -q || fail "isosurf field torus.raw failed"
+bare "$cli" extract torus.raw --dims 40,40,40 --type f32 -l 0.1 -o torus_raw_cli.ply -q ||
+    fail "isosurf extract torus.raw failed"
 for built in . examples_build; do
+    # Slabs of 7 layers: six parts, the last one shorter.
+    bare "$built/stream_raw" torus.raw 40,40,40 f32 0.1 torus_raw.ply 7 >/dev/null ||
+        fail "$built/stream_raw failed"
+    cmp "$user/torus_raw.ply" "$user/torus_raw_cli.ply" ||
+        fail "$built/stream_raw writes other bytes than the CLI"
     bare "$built/nifti_to_ply" torus.nii.gz 0.1 torus.ply >/dev/null || fail "$built/nifti_to_ply failed"
     cmp "$user/torus.ply" "$user/torus_cli.ply" || fail "$built/nifti_to_ply writes other bytes than the CLI"
     bare "$built/smooth_decimate" torus_cli.ply torus_small.ply >/dev/null ||
@@ -106,4 +118,28 @@ for built in . examples_build; do
         fail "$built/smooth_decimate writes other bytes than isosurf process"
 done
 
-echo "install: $prefix works through pkg-config (shared, static), find_package and the CLI"
+# The prefix moved elsewhere: nothing may point back to where it was
+# installed (the shared consumer above has that path as its rpath, so a
+# fresh one is built through the moved isosurf.pc).
+moved=$tmp/moved/prefix
+mkdir -p "$tmp/moved"
+mv "$prefix" "$moved"
+libdir=${libdir/#$prefix/$moved} cli=$moved/bin/isosurf
+pc_prefix=$(bare pkg-config --variable=prefix isosurf)
+[ "$(realpath "$pc_prefix")" = "$(realpath "$moved")" ] ||
+    fail "the moved isosurf.pc gives prefix $pc_prefix"
+bare sh -c 'cc -Wall -Werror consumer.c $(pkg-config --cflags --libs isosurf) \
+            -Wl,-rpath,'"$libdir"' -o consumer_moved' || fail "consumer_moved: build failed"
+bare ./consumer_moved || fail "consumer_moved failed"
+bare "$cli" extract gen:sphere:32 -o sphere_moved.ply >/dev/null || fail "the moved CLI failed"
+cmp "$user/sphere_moved.ply" "$tmp/sphere_build.ply" || fail "the moved CLI writes other bytes"
+if [ -f "$libdir/isosurf/libisosurf_dicom.so" ]; then
+    loaded=$(bare env LD_DEBUG=files "$cli" info fake.dcm 2>&1 |
+             sed -n 's/.*file=\([^ ]*libisosurf_dicom\.so\) .*/\1/p' | head -1) || true
+    [ "$(realpath "${loaded:-/nonexistent}" 2>/dev/null)" = "$(realpath "$libdir/isosurf/libisosurf_dicom.so")" ] ||
+        fail "the moved CLI loads the DICOM module from '${loaded:-nowhere}'"
+fi
+bare env MANPATH="$moved/share/man" MANPAGER=cat man isosurf 2>/dev/null | grep -q '^SYNOPSIS' ||
+    ! command -v man >/dev/null || fail "man isosurf does not find the moved prefix's page"
+
+echo "install: $prefix works through pkg-config (shared, static), find_package and the CLI, also moved"
