@@ -137,6 +137,17 @@ if(ISOSURF_BUILD_TESTS)
   # The header as C++ (g++ -Wall -Wextra -Werror).
   add_test(NAME header_cxx COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/header_cxx.sh
            ${PROJECT_SOURCE_DIR})
+  # The C and Python snippets of the README and the docs are the examples' code.
+  add_test(NAME doc_snippets COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/doc_snippets.sh
+           ${PROJECT_SOURCE_DIR})
+  # `pip wheel ./python`, installed into a fresh venv, passes the Python tests
+  # there (once: the sanitizer build would make the same wheel again).
+  if(_isosurf_python AND ISOSURF_BUILD_CLI AND NOT ISOSURF_SANITIZE)
+    add_test(NAME python_wheel COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/python_wheel.sh
+             ${_isosurf_python} ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/tmp_python_wheel
+             $<TARGET_FILE:isosurf_cli>)
+    set_tests_properties(python_wheel PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  endif()
   # Install into a temporary prefix and use it from another folder (not in
   # sanitizer builds, whose library needs the sanitizer runtime linked first).
   if(ISOSURF_INSTALL AND ISOSURF_BUILD_CLI AND NOT ISOSURF_SANITIZE)

@@ -12,8 +12,11 @@ import glob
 import os
 import re
 
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy
 from setuptools import Extension, setup
+from setuptools.command.build_ext import build_ext
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -56,8 +59,31 @@ extension = Extension(
     libraries=["z", "png", "m"],
 )
 
+class ParallelBuildExt(build_ext):
+    """Compiles the extension's sources (the whole C library) on every core
+    this process may use; setuptools compiles one extension's files one
+    after another (its -j runs whole extensions in parallel, and there is
+    one)."""
+
+    def build_extension(self, ext):
+        one_by_one = self.compiler.compile
+        jobs = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 1
+
+        def compile_all(sources, **kwargs):
+            with ThreadPoolExecutor(max(1, jobs)) as pool:
+                return [obj for objs in pool.map(lambda s: one_by_one([s], **kwargs), sources)
+                        for obj in objs]
+
+        self.compiler.compile = compile_all
+        try:
+            super().build_extension(ext)
+        finally:
+            self.compiler.compile = one_by_one
+
+
 setup(
     name="isosurf",
+    cmdclass={"build_ext": ParallelBuildExt},
     version=header_version(),
     description="Isosurface extraction (marching cubes, MC33, surface nets, marching "
                 "tetrahedra) from numpy volumes; a drop-in for skimage.measure.marching_cubes",
