@@ -1,16 +1,21 @@
 # The two set-up commands (README): `make demo` and `make test`. Both install
-# what is missing (scripts/setup-deps), configure with CMake and build.
+# what is missing (scripts/setup-deps: the demo only a compiler, CMake, zlib
+# and libpng; the tests and benches everything), configure with CMake and build.
+MAKEFLAGS += --no-print-directory
 BUILD ?= build
 SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps configure build install sanitize-build demo test oracle bench bench-mpi \
+.PHONY: all deps deps-demo configure build install sanitize-build demo test oracle bench bench-mpi \
         bench-peers bench-scaling fuzz fuzz-build clean
 
 all: build
 
 deps:
 	@scripts/setup-deps
+
+deps-demo:
+	@scripts/setup-deps demo
 
 configure: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
@@ -24,9 +29,18 @@ PREFIX ?= /usr/local
 install: build
 	@DESTDIR=$(DESTDIR) cmake --install $(BUILD) --prefix $(PREFIX)
 
-demo: build
-	@mkdir -p out
-	$(BUILD)/isosurf extract gen:torus:96 -o out/demo.ply --check --preview out/demo.png
+# The library and the CLI only (no tests, no Python module), their CMake and
+# compiler output in $(BUILD)/demo-*.log; a few lines on the terminal.
+demo: deps-demo
+	@mkdir -p $(BUILD) out
+	@echo "demo: cmake -S . -B $(BUILD)   (log: $(BUILD)/demo-configure.log)"
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo >$(BUILD)/demo-configure.log 2>&1 || \
+	  { cat $(BUILD)/demo-configure.log; exit 1; }
+	@echo "demo: cmake --build $(BUILD) --target isosurf_cli   (log: $(BUILD)/demo-build.log)"
+	@cmake --build $(BUILD) -j $(JOBS) --target isosurf_cli >$(BUILD)/demo-build.log 2>&1 || \
+	  { tail -n 40 $(BUILD)/demo-build.log; exit 1; }
+	@echo "demo: $(BUILD)/isosurf extract gen:torus:96 -o out/demo.ply --check --preview out/demo.png"
+	@$(BUILD)/isosurf extract gen:torus:96 -o out/demo.ply --check --preview out/demo.png
 
 # The suite runs twice: in the normal build, then built with AddressSanitizer
 # and UBSan (leaks reported) in a second build directory, where the slow
@@ -47,14 +61,15 @@ oracle: build
 	ISOSURF_ORACLE_GRIDS=$(ORACLE_GRIDS) $(BUILD)/tests/test_mc33_oracle
 
 # isosurf mc/mc33 against VTK's Flying Edges (issue 4); not part of `make test`.
-# bench/setup.sh installs VTK, g++ and the ch2 MRI; writes bench/results.md.
+# bench/setup.sh installs VTK, g++ and the ch2 MRI; writes /tmp/isosurf-bench/results.md
+# (UPDATE=1: the tracked bench/results.md; the same for every bench target).
 # BENCH_RUNS, BENCH_REPEAT, BENCH_THREADS, BENCH_VOLUMES: see bench/run.sh.
 bench: deps
 	BENCH_BUILD=$(abspath $(BUILD))/bench bench/run.sh
 
 # isosurf against VTK (Flying Edges, vtkMarchingCubes) and scikit-image from
 # Debian's python3-vtk9 / python3-skimage, on the same volumes; writes
-# bench/peers.md. PEERS_ARGS: see bench/peers.py (e.g. --volumes gyroid256).
+# /tmp/isosurf-bench/peers.md (UPDATE=1: bench/peers.md). PEERS_ARGS: see bench/peers.py (e.g. --volumes gyroid256).
 # isosurf-mpi against isosurf extract on the gyroid 512^3 (bench/mpi.sh):
 # 1 and 2 ranks, time and per-rank peak memory. Not a test.
 bench-mpi: build
@@ -68,7 +83,7 @@ bench-peers: deps
 	    /usr/bin/python3 bench/peers.py --build $(abspath $(BUILD))/bench $(PEERS_ARGS)
 
 # Time against grid size (fitted exponent) and scratch memory; writes
-# bench/scaling.md. SCALING_ARGS: see bench/scaling.py.
+# /tmp/isosurf-bench/scaling.md (UPDATE=1: bench/scaling.md). SCALING_ARGS: see bench/scaling.py.
 bench-scaling: deps
 	bench/setup.sh
 	cmake -S bench -B $(BUILD)/bench -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null

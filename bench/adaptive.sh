@@ -3,7 +3,8 @@
 # src/extract/dc_octree.c) against uniform dc: triangles, time (best of
 # BENCH_RUNS, BENCH_THREADS threads), sampled symmetric Hausdorff distance
 # and mean distance to the uniform mesh, closed and Euler characteristic,
-# at several tolerances. Writes bench/adaptive.md. No peer libraries needed.
+# at several tolerances. Writes its table to /tmp/isosurf-bench/adaptive.md (bench/adaptive.md
+# with UPDATE=1: bench/bench_out.sh). No peer libraries needed.
 # Environment: BENCH_BUILD (build/bench), BENCH_RUNS (3), BENCH_THREADS (1),
 # BENCH_SAMPLES (200000 points each way), BENCH_TOLERANCES
 # (1e-6,1e-5,1e-4,1e-3), BENCH_FIELDS (sphere:128 box:128 csg:128
@@ -11,7 +12,8 @@
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BUILD=${BENCH_BUILD:-$ROOT/build/bench}
-OUT=${BENCH_OUT:-$ROOT/bench/adaptive.md}
+. "$ROOT/bench/bench_out.sh" # UPDATE=1: bench/adaptive.md, else /tmp/isosurf-bench
+OUT=${BENCH_OUT:-$(bench_out adaptive)}
 cmake -S "$ROOT/bench" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null 2>&1
 cmake --build "$BUILD" -j 2 --target bench_adaptive >/dev/null
 # shellcheck disable=SC2086

@@ -2,14 +2,16 @@
 # bench/decimate.sh - isosurf_mesh_decimate against meshoptimizer's
 # meshopt_simplify (issue 6) on extracted meshes at the same triangle counts:
 # CPU time (best of BENCH_RUNS), sampled symmetric Hausdorff distance and
-# mean distance to the original, topology kept. Writes bench/decimate.md.
+# mean distance to the original, topology kept. Writes /tmp/isosurf-bench/decimate.md
+# (bench/decimate.md with UPDATE=1: bench/bench_out.sh).
 # Environment: BENCH_BUILD (build/bench), BENCH_RUNS (5), BENCH_SAMPLES
 # (200000 points each way), BENCH_MESHES (sphere:128 torus:128
 # metaballs:128 gyroid:96), BENCH_OUT.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BUILD=${BENCH_BUILD:-$ROOT/build/bench}
-OUT=${BENCH_OUT:-$ROOT/bench/decimate.md}
+. "$ROOT/bench/bench_out.sh" # UPDATE=1: bench/decimate.md, else /tmp/isosurf-bench
+OUT=${BENCH_OUT:-$(bench_out decimate)}
 "$ROOT/bench/setup.sh"
 cmake -S "$ROOT/bench" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build "$BUILD" -j 2 --target bench_decimate >/dev/null

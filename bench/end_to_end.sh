@@ -8,7 +8,7 @@
 # run, so no run pays for deleting the previous one (a user who overwrites an
 # output pays that too: printed apart as "overwrite").
 # Environment: BENCH_BUILD (build/bench), BENCH_REPEAT (7), BENCH_THREADS (2),
-# BENCH_N (512), BENCH_METHOD (mc), BENCH_OUT (bench/end_to_end.md),
+# BENCH_N (512), BENCH_METHOD (mc), BENCH_OUT (/tmp/isosurf-bench/end_to_end.md; UPDATE=1: bench/end_to_end.md),
 # BENCH_BASELINE (another isosurf binary, say an older commit's: its
 # `extract` to a new file joins the rotation as a row of its own).
 set -euo pipefail
@@ -18,7 +18,8 @@ REPEAT=${BENCH_REPEAT:-7}
 THREADS=${BENCH_THREADS:-2}
 N=${BENCH_N:-512}
 METHOD=${BENCH_METHOD:-mc}
-OUT=${BENCH_OUT:-$ROOT/bench/end_to_end.md}
+. "$ROOT/bench/bench_out.sh" # UPDATE=1: bench/end_to_end.md, else /tmp/isosurf-bench
+OUT=${BENCH_OUT:-$(bench_out end_to_end)}
 DATA=$BUILD/data
 cmake -S "$ROOT/bench" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build "$BUILD" -j "$(nproc)" >/dev/null

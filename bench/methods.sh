@@ -6,14 +6,15 @@
 # metaballs256, ch2 at its two otsu2 levels): triangles, time, closed,
 # non-manifold edges and vertices, and, for the fields, the distance of the
 # vertices to the analytic surface (bench/methods.c says how). Writes
-# bench/methods.md. Environment: METHODS_BUILD (build/bench), METHODS_N (128),
+# /tmp/isosurf-bench/methods.md (UPDATE=1: bench/methods.md). Environment: METHODS_BUILD (build/bench), METHODS_N (128),
 # METHODS_RUNS (3), METHODS_THREADS (1), METHODS_BENCH_VOLUMES (1; 0 skips the 256^3 volumes and
 # ch2), METHODS_OUT.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BUILD=${METHODS_BUILD:-$ROOT/build/bench}
 N=${METHODS_N:-128}
-OUT=${METHODS_OUT:-$ROOT/bench/methods.md}
+. "$ROOT/bench/bench_out.sh" # UPDATE=1: bench/methods.md, else /tmp/isosurf-bench
+OUT=${METHODS_OUT:-$(bench_out methods)}
 export METHODS_RUNS=${METHODS_RUNS:-3} METHODS_THREADS=${METHODS_THREADS:-1}
 BIG=${METHODS_BENCH_VOLUMES:-1}
 

@@ -6,7 +6,7 @@ lorensen) through python3-skimage, on the same raw volumes as bench/run.sh,
 in one run. isosurf is timed by `isosurf bench` on the same bytes.
 
 usage: bench/peers.py --build DIR [--volumes V ...] [--threads 1 2] [--runs N]
-                      [--peer-runs N] [--repeat N] [--out FILE.md]
+                      [--peer-runs N] [--repeat N] [--out FILE.md | --update]
   DIR is the bench build (bench/CMakeLists.txt: isosurf/isosurf and
   bench_volume). Needs Debian's /usr/bin/python3 with numpy, vtk and skimage
   (bench/setup.sh installs them). `make bench-peers` runs it.
@@ -31,6 +31,8 @@ import statistics
 import subprocess
 import sys
 import time
+
+import bench_out
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DTYPES = {"u8": "uint8", "i16": "<i2", "f32": "<f4"}
@@ -234,9 +236,10 @@ def driver(args):
         "## Triangles", "",
         "| volume | thr | normals | mc | mc33 | FE | vtkMC | lorensen | lewiner |",
         "|---|---:|---|---:|---:|---:|---:|---:|---:|", *triangles, ""]
-    with open(args.out, "w") as f:
+    out = bench_out.table_path(args, "peers")
+    with open(out, "w") as f:
         f.write("\n".join(lines))
-    print(f"peers: wrote {args.out}", file=sys.stderr)
+    print(f"peers: wrote {out}", file=sys.stderr)
 
 
 def main():
@@ -254,7 +257,7 @@ def main():
     p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--skip-skimage", nargs="*", default=["gyroid512"],
                    help="volumes too slow for skimage (default: gyroid512)")
-    p.add_argument("--out", default=os.path.join(ROOT, "bench", "peers.md"))
+    bench_out.add_arguments(p, "peers")
     driver(p.parse_args())
 
 

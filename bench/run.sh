@@ -5,7 +5,8 @@
 # timing its first extraction and the median of BENCH_RUNS more; the table
 # shows the median over the processes. Both tools run with the same
 # GLIBC_TUNABLES, which keep freed memory in the heap, so the repeated runs
-# are warm and the first ones pay for fresh pages. Writes bench/results.md.
+# are warm and the first ones pay for fresh pages. Writes /tmp/isosurf-bench/results.md
+# (bench/results.md with UPDATE=1, e.g. `make bench UPDATE=1`: bench/bench_out.sh).
 # Environment: BENCH_BUILD (build/bench), BENCH_RUNS (5), BENCH_REPEAT (3),
 # BENCH_THREADS ("1 2"), BENCH_VOLUMES (all: see VOLUMES), BENCH_OUT.
 set -euo pipefail
@@ -14,7 +15,8 @@ BUILD=${BENCH_BUILD:-$ROOT/build/bench}
 RUNS=${BENCH_RUNS:-5}
 REPEAT=${BENCH_REPEAT:-3}
 THREADS=${BENCH_THREADS:-1 2}
-OUT=${BENCH_OUT:-$ROOT/bench/results.md}
+. "$ROOT/bench/bench_out.sh" # UPDATE=1: bench/results.md, else /tmp/isosurf-bench
+OUT=${BENCH_OUT:-$(bench_out results)}
 DATA=$BUILD/data
 export GLIBC_TUNABLES=glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=68719476736
 

@@ -4,7 +4,7 @@
 time against cells fitted by least squares on the logarithms.
 
 usage: bench/scaling.py --build DIR [--sizes 64 96 ...] [--dense-sizes ...]
-                        [--methods mc mc33] [--threads N] [--runs N] [--out FILE.md]
+                        [--methods mc mc33] [--threads N] [--runs N] [--out FILE.md | --update]
   DIR is the bench build (bench/CMakeLists.txt). `make bench-scaling` runs it.
 
 Two volumes: `gyroid` (bench_volume field gyroid: 4 periods across the grid,
@@ -23,6 +23,8 @@ import os
 import subprocess
 import sys
 import time
+
+import bench_out
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -57,7 +59,7 @@ def main():
     p.add_argument("--methods", nargs="+", default=["mc", "mc33"])
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--runs", type=int, default=7)
-    p.add_argument("--out", default=os.path.join(ROOT, "bench", "scaling.md"))
+    bench_out.add_arguments(p, "scaling")
     a = p.parse_args()
     data = os.path.join(a.build, "scaling-data")
     os.makedirs(data, exist_ok=True)
@@ -93,9 +95,10 @@ def main():
            "## Runs", "",
            "| volume | n | method | cells | triangles | ms | ns/cell | mesh MiB | scratch MiB |",
            "|---|---:|---|---:|---:|---:|---:|---:|---:|", *rows, ""]
-    with open(a.out, "w") as f:
+    path = bench_out.table_path(a, "scaling")
+    with open(path, "w") as f:
         f.write("\n".join(out))
-    print(f"scaling: wrote {a.out}", file=sys.stderr)
+    print(f"scaling: wrote {path}", file=sys.stderr)
 
 
 if __name__ == "__main__":
