@@ -148,6 +148,13 @@ if(ISOSURF_BUILD_TESTS)
              $<TARGET_FILE:isosurf_cli>)
     set_tests_properties(python_wheel PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
   endif()
+  # docs/recipes.md runs as written (its sh and python blocks).
+  if(_isosurf_python AND ISOSURF_BUILD_CLI)
+    add_test(NAME recipes COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/recipes.sh
+             ${PROJECT_SOURCE_DIR} $<TARGET_FILE:isosurf_cli> ${_isosurf_python}
+             ${_isosurf_pythonpath} ${CMAKE_BINARY_DIR}/tests/tmp_recipes)
+    set_tests_properties(recipes PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endif()
   # Install into a temporary prefix and use it from another folder (not in
   # sanitizer builds, whose library needs the sanitizer runtime linked first).
   if(ISOSURF_INSTALL AND ISOSURF_BUILD_CLI AND NOT ISOSURF_SANITIZE)
