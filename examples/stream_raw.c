@@ -12,9 +12,11 @@
  */
 #define _FILE_OFFSET_BITS 64
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <isosurf.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 enum { CHUNK = 4096,      /* records per write */
        VERTEX_BYTES = 24 }; /* a vertex record: x y z nx ny nz, float32 */
@@ -55,9 +57,10 @@ int main(int argc, char **argv)
     isosurf_read_options read = {0};
     isosurf_extract_options options = {0}; /* all zero: MC33, all cores, normals */
     isosurf_error err = {0};
+    size_t per_slab = argc == 7 ? strtoul(argv[6], NULL, 10) : 64;
     if (argc < 6 || argc > 7 || sscanf(argv[2], "%zu,%zu,%zu", &read.raw_dims[0],
                                        &read.raw_dims[1], &read.raw_dims[2]) != 3 ||
-        !isosurf_dtype_parse(argv[3], &read.raw_dtype)) {
+        !isosurf_dtype_parse(argv[3], &read.raw_dtype) || per_slab == 0) {
         fprintf(stderr, "usage: %s RAW NX,NY,NZ TYPE LEVEL OUT.ply [LAYERS_PER_SLAB]\n", argv[0]);
         return 2;
     }
@@ -65,8 +68,7 @@ int main(int argc, char **argv)
     read.flags = ISOSURF_READ_MAP;
     double level = atof(argv[4]);
     size_t nz = read.raw_dims[2], layers = nz > 1 ? nz - 1 : 0;
-    size_t per_slab = argc == 7 ? strtoul(argv[6], NULL, 10) : 64;
-    size_t slabs = per_slab ? (layers + per_slab - 1) / per_slab : 0;
+    size_t slabs = (layers + per_slab - 1) / per_slab;
     size_t *counts = calloc(2 * slabs + 2, sizeof *counts); /* per slab: vertices, triangles */
     isosurf_mesh mesh = {0};
     isosurf_volume_data planes = {0};
@@ -120,8 +122,7 @@ int main(int argc, char **argv)
         printf("%s: %zu vertices, %zu triangles, %zu slabs of %zu layers\n", argv[5], vertices,
                triangles, slabs, per_slab);
     } else {
-        fprintf(stderr, "%s: %s\n", argv[5],
-                st != ISOSURF_OK ? err.message : "cannot write the file");
+        fprintf(stderr, "%s: %s\n", argv[5], st != ISOSURF_OK ? err.message : strerror(errno));
         if (f)
             remove(tmp);
     }
