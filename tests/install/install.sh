@@ -43,6 +43,17 @@ if [ -f "$build/libisosurf_dicom.so" ]; then
     [ -f "$libdir/isosurf/libisosurf_dicom.so" ] || fail "the DICOM module is not in $libdir/isosurf"
 fi
 
+# Nothing installed points into the build or source tree: no RPATH/RUNPATH
+# of a binary, no path in the .pc file, the CMake package, the man page or
+# the completion.
+for f in "$prefix/bin/isosurf" "$libdir"/libisosurf.so.*.*.* "$libdir"/isosurf/*.so; do
+    [ -f "$f" ] || continue
+    ! readelf -d "$f" | grep -E 'R(UN)?PATH' | grep -qF -e "$build" -e "$src" ||
+        fail "$f has a run path into the build tree: $(readelf -d "$f" | grep -E 'R(UN)?PATH')"
+done
+leaks=$(grep -rlF -e "$build" -e "$src" "$libdir/pkgconfig" "$libdir/cmake" "$prefix/share" "$prefix/include" || true)
+[ -z "$leaks" ] || fail "installed files name the build or source tree: $leaks"
+
 # From here on nothing of the build tree: a bare environment in another folder.
 cp "$src/tests/install/consumer.c" "$user/"
 cp -r "$src/tests/install/consumer" "$user/cmake_project"
