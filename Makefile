@@ -24,7 +24,8 @@ build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
 # The header, libisosurf.a and .so, the CLI, the DICOM module, isosurf.pc and
-# the CMake package into PREFIX (cmake/install.cmake); DESTDIR for staging.
+# the CMake package, the man page and the bash completion into PREFIX
+# (cmake/install.cmake); DESTDIR for staging.
 PREFIX ?= /usr/local
 install: build
 	@DESTDIR=$(DESTDIR) cmake --install $(BUILD) --prefix $(PREFIX)
