@@ -7,6 +7,8 @@
 #   lib/cmake/isosurf/                find_package(isosurf): isosurf::isosurf
 #                                     (static) and isosurf::isosurf_shared
 #   bin/isosurf
+#   share/man/man1/isosurf.1, share/bash-completion/completions/isosurf
+#                                     made from the CLI's help (cli_docs.cmake)
 # (lib being GNUInstallDirs' CMAKE_INSTALL_LIBDIR). Included at the end of
 # the top CMakeLists.txt, once the targets are complete.
 include(GNUInstallDirs)
@@ -135,6 +137,24 @@ if(ISOSURF_BUILD_TESTS)
   # The header as C++ (g++ -Wall -Wextra -Werror).
   add_test(NAME header_cxx COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/header_cxx.sh
            ${PROJECT_SOURCE_DIR})
+  # The C and Python snippets of the README and the docs are the examples' code.
+  add_test(NAME doc_snippets COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/doc_snippets.sh
+           ${PROJECT_SOURCE_DIR})
+  # `pip wheel ./python`, installed into a fresh venv, passes the Python tests
+  # there (once: the sanitizer build would make the same wheel again).
+  if(_isosurf_python AND ISOSURF_BUILD_CLI AND NOT ISOSURF_SANITIZE)
+    add_test(NAME python_wheel COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/python_wheel.sh
+             ${_isosurf_python} ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/tmp_python_wheel
+             $<TARGET_FILE:isosurf_cli>)
+    set_tests_properties(python_wheel PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  endif()
+  # docs/recipes.md runs as written (its sh and python blocks).
+  if(_isosurf_python AND ISOSURF_BUILD_CLI)
+    add_test(NAME recipes COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/recipes.sh
+             ${PROJECT_SOURCE_DIR} $<TARGET_FILE:isosurf_cli> ${_isosurf_python}
+             ${_isosurf_pythonpath} ${CMAKE_BINARY_DIR}/tests/tmp_recipes)
+    set_tests_properties(recipes PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endif()
   # Install into a temporary prefix and use it from another folder (not in
   # sanitizer builds, whose library needs the sanitizer runtime linked first).
   if(ISOSURF_INSTALL AND ISOSURF_BUILD_CLI AND NOT ISOSURF_SANITIZE)
@@ -143,3 +163,6 @@ if(ISOSURF_BUILD_TESTS)
     set_tests_properties(install PROPERTIES TIMEOUT 600)
   endif()
 endif()
+
+# The man page and the bash completion, made from the CLI's help.
+include(${CMAKE_CURRENT_LIST_DIR}/cli_docs.cmake)
