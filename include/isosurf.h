@@ -50,6 +50,11 @@
  *     isosurf_volume_index_range        the smallest and largest sample
  *     isosurf_volume_index_bytes        the index's size
  *     isosurf_volume_index_free         free it
+ *     isosurf_extractor_new             one volume, indexed once, many levels
+ *     isosurf_extractor_extract         its mesh at one level
+ *     isosurf_extractor_extract_with    the same with other options
+ *     isosurf_extractor_range           its sample range
+ *     isosurf_extractor_free            free it
  *   Analysis
  *     isosurf_mesh_check                topology, area, volume, bounding box
  *     isosurf_volume_stats_compute      count, min, max, mean of a volume
@@ -581,6 +586,50 @@ void isosurf_volume_index_range(const isosurf_volume_index *index, double *min, 
 size_t isosurf_volume_index_bytes(const isosurf_volume_index *index);
 /* Frees the index; NULL is fine. */
 void isosurf_volume_index_free(isosurf_volume_index *index);
+
+/* ---- Extractor: one volume, many levels -------------------------------- */
+
+/*
+ * An extractor is built once per volume and asked for many levels (a level
+ * slider, `isosurf extract -l L1,L2,...`): it builds the volume index
+ * (isosurf_volume_index) when it is made and hands it to every extraction,
+ * so that a level visits only the blocks whose sample range contains it;
+ * the working buffers of successive extractions are reused through the
+ * allocator's cache of freed mappings. Every extraction's mesh is
+ * byte-identical with isosurf_extract(volume, level, options) for the same
+ * level and options.
+ *
+ * The extractor keeps `volume` (the view, not a copy of the samples: they
+ * must stay valid and unchanged while it is used) and a copy of `options`
+ * (NULL: the defaults): its method, threads, flags and allocator are used
+ * for every isosurf_extractor_extract, and its threads and allocator build
+ * the index. options->index must be NULL (the extractor makes its own).
+ * Pointers in the options (allocator, progress, stream) must outlive the
+ * extractor. Errors: INVALID_ARGUMENT (a bad view, negative threads, an
+ * index given), NO_MEMORY.
+ *
+ * An extractor is not changed by extracting: several threads may extract
+ * from one extractor at once.
+ */
+typedef struct isosurf_extractor isosurf_extractor;
+
+isosurf_status isosurf_extractor_new(const isosurf_volume *volume,
+                                     const isosurf_extract_options *options,
+                                     isosurf_extractor **out, isosurf_error *err);
+/* The level set f = level as isosurf_extract with the extractor's options
+ * (out: as isosurf_extract's; the caller frees it). Errors: isosurf_extract's. */
+isosurf_status isosurf_extractor_extract(const isosurf_extractor *extractor, double level,
+                                         isosurf_mesh *out, isosurf_error *err);
+/* The same with `options` for this call (NULL: the extractor's), its index
+ * replaced by the extractor's (a method change, a stream per level). */
+isosurf_status isosurf_extractor_extract_with(const isosurf_extractor *extractor, double level,
+                                              const isosurf_extract_options *options,
+                                              isosurf_mesh *out, isosurf_error *err);
+/* The smallest and largest non-NaN raw sample (isosurf_volume_index_range);
+ * NaN for a NULL extractor. */
+void isosurf_extractor_range(const isosurf_extractor *extractor, double *min, double *max);
+/* Frees the extractor and its index; NULL is fine. */
+void isosurf_extractor_free(isosurf_extractor *extractor);
 
 /* ------------------------------------------------------------------------ */
 /* Analysis                                                                 */

@@ -37,7 +37,7 @@ import numpy as np
 
 from . import _isosurf
 
-__all__ = ["Mesh", "Volume", "VolumeIndex", "extract", "marching_cubes", "load_volume",
+__all__ = ["Mesh", "Volume", "VolumeIndex", "Extractor", "extract", "marching_cubes", "load_volume",
            "load_mesh", "__version__"]
 
 __version__ = _isosurf.version()
@@ -316,6 +316,42 @@ class VolumeIndex:
                 f"range=[{self.min}, {self.max}], nbytes={self.nbytes})")
 
 
+class Extractor:
+    """One volume extracted at many levels (``isosurf_extractor``): the volume
+    is indexed once (as :class:`VolumeIndex`), so each :meth:`extract` at a
+    new level visits only the blocks whose sample range contains it. Every
+    mesh is the one :func:`extract` gives for the same level and options.
+    `volume`: a numpy array indexed ``[z, y, x]`` or a :class:`Volume`, whose
+    geometry (spacing, origin, value scale, orientation) every extraction
+    uses; do not change its samples while using the extractor. ``min`` and
+    ``max``: the raw sample range (NaN left out)."""
+
+    __slots__ = ("_volume", "_array", "_capsule", "min", "max")
+
+    def __init__(self, volume, *, threads=0):
+        self._volume = volume
+        is_volume = isinstance(volume, Volume)
+        self._array = _as_view(volume.data if is_volume else volume)
+        spacing = _triple(volume.spacing, "spacing") if is_volume else (1.0, 1.0, 1.0)
+        origin = _triple(volume.origin, "origin") if is_volume else (0.0, 0.0, 0.0)
+        scale = float(volume.value_scale) if is_volume else 1.0
+        offset = float(volume.value_offset) if is_volume else 0.0
+        self._capsule, self.min, self.max = _isosurf.extractor_new(
+            self._array, spacing, origin, scale, offset, int(threads))
+
+    def extract(self, level, *, method="mc33", invert=False, threads=0, normals=True,
+                cap=False, space="world", convention="LPS"):
+        """The mesh of ``f = level``: :func:`extract`'s, with its options
+        (less spacing and origin, which are the volume's)."""
+        return extract(self._volume, level, method=method, invert=invert, threads=threads,
+                       normals=normals, index=self, cap=cap, space=space,
+                       convention=convention)
+
+    def __repr__(self):
+        return (f"Extractor(shape={self._array.shape}, dtype={self._array.dtype}, "
+                f"range=[{self.min}, {self.max}])")
+
+
 def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=False,
             threads=0, normals=True, index=None, cap=False, space="world", convention="LPS"):
     """Extracts the level set ``f = level`` of `volume` (a numpy array indexed
@@ -331,7 +367,8 @@ def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=F
     normals   compute outward vertex normals (else ``Mesh.normals`` is None)
     index     a :class:`VolumeIndex` of this volume's array: skips the blocks
               the level does not cross (same mesh); ValueError if it was
-              built from another array
+              built from another array (an :class:`Extractor` of this very
+              volume object also goes here: :meth:`Extractor.extract`)
     cap       'mc' and 'mc33' only: close the surface where it leaves the grid
               (caps on the grid's faces), so the mesh is watertight
     space     'world' (default): a :class:`Volume` with an orientation gives
@@ -348,6 +385,10 @@ def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=F
     spacing.
     """
     scale, offset = 1.0, 0.0
+    extractor = index if isinstance(index, Extractor) else None
+    if extractor is not None and volume is not extractor._volume and \
+            volume is not extractor._array:
+        raise ValueError("index: this Extractor was made for another volume")
     if space not in ("world", "index"):
         raise ValueError(f"space must be 'world' or 'index'; got {space!r}")
     if convention not in ("LPS", "RAS"):
@@ -365,8 +406,8 @@ def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=F
     origin = (0.0, 0.0, 0.0) if origin is None else _triple(origin, "origin")
     if method not in _METHODS:
         raise ValueError(f"method must be one of {', '.join(_METHODS)}; got {method!r}")
-    arr = _as_view(volume)
-    if index is not None and not isinstance(index, VolumeIndex):
+    arr = _as_view(volume) if extractor is None else extractor._array
+    if index is not None and not isinstance(index, (VolumeIndex, Extractor)):
         raise TypeError(f"index must be a VolumeIndex, not {type(index).__name__}")
     v, f, n = _isosurf.extract(arr, float(level), method, spacing, origin, scale, offset,
                                bool(invert), int(threads), bool(normals),

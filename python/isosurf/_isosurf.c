@@ -327,6 +327,48 @@ static PyObject *py_volume_index_range(PyObject *self, PyObject *args)
     return Py_BuildValue("(ddn)", lo, hi, (Py_ssize_t)isosurf_volume_index_bytes(index));
 }
 
+/* An isosurf_extractor (issue 30) over the array and geometry of
+ * isosurf.Extractor, which keeps the array referenced. */
+#define EXTRACTOR_CAPSULE "isosurf_extractor"
+
+static void free_extractor_capsule(PyObject *capsule)
+{
+    isosurf_extractor_free(PyCapsule_GetPointer(capsule, EXTRACTOR_CAPSULE));
+}
+
+static PyObject *py_extractor_new(PyObject *self, PyObject *args)
+{
+    PyObject *vol_obj, *spacing_obj, *origin_obj;
+    double scale, offset;
+    int threads;
+    if (!PyArg_ParseTuple(args, "OOOddi", &vol_obj, &spacing_obj, &origin_obj, &scale, &offset,
+                          &threads))
+        return NULL;
+    isosurf_volume v;
+    if (!view_of(vol_obj, &v) || !read_triple(spacing_obj, v.spacing, "spacing") ||
+        !read_triple(origin_obj, v.origin, "origin") || !threads_ok(threads))
+        return NULL;
+    v.value_scale = scale;
+    v.value_offset = offset;
+    isosurf_extract_options o = {.threads = threads};
+    isosurf_extractor *x = NULL;
+    isosurf_error err;
+    isosurf_status st;
+    Py_BEGIN_ALLOW_THREADS
+    st = isosurf_extractor_new(&v, &o, &x, &err);
+    Py_END_ALLOW_THREADS
+    if (st != ISOSURF_OK)
+        return raise_status(&err);
+    double lo, hi;
+    isosurf_extractor_range(x, &lo, &hi);
+    PyObject *capsule = PyCapsule_New(x, EXTRACTOR_CAPSULE, free_extractor_capsule);
+    if (!capsule) {
+        isosurf_extractor_free(x);
+        return NULL;
+    }
+    return Py_BuildValue("(Ndd)", capsule, lo, hi);
+}
+
 static PyObject *py_extract(PyObject *self, PyObject *args)
 {
     PyObject *vol_obj, *spacing_obj, *origin_obj, *index_obj = Py_None, *world_obj = Py_None;
@@ -362,7 +404,12 @@ static PyObject *py_extract(PyObject *self, PyObject *args)
     opt.threads = threads;
     opt.flags = (invert ? ISOSURF_EXTRACT_INVERT : 0u) | (normals ? 0u : ISOSURF_EXTRACT_NO_NORMALS) |
                 (cap ? ISOSURF_EXTRACT_CAP : 0u);
-    if (index_obj != Py_None && !(opt.index = PyCapsule_GetPointer(index_obj, INDEX_CAPSULE)))
+    /* index_obj: a volume index, or an extractor (which has its own) */
+    const isosurf_extractor *ex = NULL;
+    if (index_obj != Py_None && PyCapsule_IsValid(index_obj, EXTRACTOR_CAPSULE))
+        ex = PyCapsule_GetPointer(index_obj, EXTRACTOR_CAPSULE);
+    else if (index_obj != Py_None &&
+             !(opt.index = PyCapsule_GetPointer(index_obj, INDEX_CAPSULE)))
         return NULL;
 
     isosurf_mesh *mesh = new_mesh();
@@ -372,7 +419,8 @@ static PyObject *py_extract(PyObject *self, PyObject *args)
     isosurf_status st;
     /* The array stays referenced by the caller's arguments for the whole call. */
     Py_BEGIN_ALLOW_THREADS
-    st = isosurf_extract(&v, level, &opt, mesh, &err);
+    st = ex ? isosurf_extractor_extract_with(ex, level, &opt, mesh, &err)
+            : isosurf_extract(&v, level, &opt, mesh, &err);
     if (st == ISOSURF_OK && world_obj != Py_None) {
         world.view = v;
         st = isosurf_mesh_to_world(mesh, &world, (isosurf_space)target, &err);
@@ -821,6 +869,8 @@ static PyObject *py_version(PyObject *self, PyObject *args)
 static PyMethodDef methods[] = {
     {"extract", py_extract, METH_VARARGS, extract_doc},
     {"volume_index", py_volume_index, METH_VARARGS, volume_index_doc},
+    {"extractor_new", py_extractor_new, METH_VARARGS,
+     "extractor_new(array, spacing, origin, scale, offset, threads) -> (capsule, min, max)"},
     {"volume_index_range", py_volume_index_range, METH_VARARGS,
      "volume_index_range(capsule) -> (min, max, bytes)"},
     {"mesh_check", py_mesh_check, METH_VARARGS,

@@ -317,6 +317,25 @@ def test_volume_index_of_another_array_is_refused():
         isosurf.extract(a, 0.0, index="no")
 
 
+def test_extractor_gives_extracts_mesh_at_every_level():
+    vol = sphere(70)
+    vol[:20, :12, :12] = 0.5
+    ex = isosurf.Extractor(vol, threads=2)
+    assert ex.min == pytest.approx(float(vol.min())) and ex.max == float(vol.max())
+    for level in (0.25, -0.5, 2.0, 0.0, 0.25):
+        for method in ("mc", "mc33", "sn", "mt"):
+            same_mesh(isosurf.extract(vol, level, method=method),
+                      ex.extract(level, method=method))
+    # a Volume's geometry, value scale and orientation are the extractor's
+    v = isosurf.Volume(vol, spacing=(0.5, 1.0, 2.0), origin=(1.0, -2.0, 3.0), value_scale=2.0)
+    exv = isosurf.Extractor(v)
+    same_mesh(isosurf.extract(v, 0.3, normals=False), exv.extract(0.3, normals=False))
+    with pytest.raises(ValueError, match="made for another volume"):
+        isosurf.extract(sphere(70), 0.1, index=ex)
+    with pytest.raises(ValueError, match="level is NaN"):
+        ex.extract(float("nan"))
+
+
 def test_cap_closes_the_gyroid():
     n = 40
     z, y, x = np.meshgrid(*(np.linspace(-1, 1, n),) * 3, indexing="ij")

@@ -57,13 +57,14 @@ static int run_extract(const extract_args *c, extract_run *r, const isosurf_extr
     r->exact_hermite = dual && cli_input_exact_field(&r->in, &opts);
     opts.progress = cli_progress_callback;
     opts.progress_user = &progress;
-    opts.index = r->index;
     opts.cap_triangles = &r->cap_triangles;
     opts.stream = stream;
     isosurf_error err = {0};
     double t0 = cli_now();
     cli_progress_start(&progress, !c->quiet && !c->json);
-    isosurf_status st = isosurf_extract(&r->in.data.view, r->level, &opts, &r->mesh, &err);
+    isosurf_status st =
+        r->extractor ? isosurf_extractor_extract_with(r->extractor, r->level, &opts, &r->mesh, &err)
+                     : isosurf_extract(&r->in.data.view, r->level, &opts, &r->mesh, &err);
     cli_progress_finish(&progress);
     r->t_extract = cli_now() - t0;
     if (st != ISOSURF_OK) {
@@ -212,8 +213,8 @@ static int run_level(const extract_args *c, extract_run *r)
 
 /*
  * Several levels (-l L1,L2,...): one file per level, OUT with "-LEVEL"
- * before its extension. The volume is indexed once (isosurf_volume_index),
- * so each level after the first skips the blocks it does not cross.
+ * before its extension. One extractor (isosurf_extractor) indexes the volume
+ * once, so each level after the first skips the blocks it does not cross.
  */
 static int run_levels(const extract_args *c, extract_run *r)
 {
@@ -223,7 +224,8 @@ static int run_levels(const extract_args *c, extract_run *r)
     isosurf_error err = {0};
     double t0 = cli_now();
     int rc = 0;
-    if (isosurf_volume_index_build(&r->in.data.view, c->threads, NULL, &r->index, &err))
+    isosurf_extract_options eo = {.threads = c->threads};
+    if (isosurf_extractor_new(&r->in.data.view, &eo, &r->extractor, &err))
         rc = cli_fail_error(c->input, &err);
     r->t_index = cli_now() - t0;
     for (int i = 0; i < c->level_count && !rc; i++) {
@@ -316,7 +318,7 @@ int cli_cmd_extract(int argc, char **argv)
     memset(&r, 0, sizeof r);
     rc = run(&c, &r);
     isosurf_mesh_free(&r.mesh);
-    isosurf_volume_index_free(r.index);
+    isosurf_extractor_free(r.extractor);
     cli_input_close(&r.in);
     return cli_finish_stdout(rc);
 }

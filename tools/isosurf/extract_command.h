@@ -61,7 +61,7 @@ typedef struct extract_run {
     double t_start, t_load, t_extract, t_check, t_write, t_total;
     const char *out; /* this level's output file */
     char out_buf[EXTRACT_PATH_MAX];
-    isosurf_volume_index *index; /* several levels: built once, shared */
+    isosurf_extractor *extractor; /* several levels: built (indexed) once, shared */
     double t_index;
     size_t cap_triangles; /* --cap: the mesh's last ones (before processing) */
 } extract_run;
