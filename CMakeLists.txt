@@ -43,11 +43,16 @@ add_library(isosurf STATIC ${ISOSURF_SOURCES})
 # The browser viewer's page and script (src/view), compiled in as C arrays.
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/view_assets.c
   COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/view_assets.c
-          "-DINPUTS=${PROJECT_SOURCE_DIR}/src/view/viewer.html|${PROJECT_SOURCE_DIR}/src/view/viewer.js"
-          "-DSYMBOLS=isosurf__view_template|isosurf__view_script"
+          "-DINPUTS=${PROJECT_SOURCE_DIR}/src/view/viewer.html|${PROJECT_SOURCE_DIR}/src/view/viewer.js|${PROJECT_SOURCE_DIR}/src/view/volume_view.html|${PROJECT_SOURCE_DIR}/src/view/volume_view.js"
+          "-DSYMBOLS=isosurf__view_template|isosurf__view_script|isosurf__view_volume_template|isosurf__view_volume_script"
           -P ${PROJECT_SOURCE_DIR}/src/view/embed.cmake
-  DEPENDS src/view/embed.cmake src/view/viewer.html src/view/viewer.js VERBATIM)
+  DEPENDS src/view/embed.cmake src/view/viewer.html src/view/viewer.js src/view/volume_view.html
+          src/view/volume_view.js VERBATIM)
 target_sources(isosurf PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/view_assets.c)
+# The extraction core as WebAssembly for the page of a volume (wasm/wasm.cmake:
+# built with emcc where it is found, else an empty module and a message).
+include(wasm/wasm.cmake)
+target_sources(isosurf PRIVATE ${ISOSURF_VIEW_WASM_C})
 # The extraction loops are written to vectorise (mask and column-code passes);
 # -O3 lets gcc do it (and unrolls the quadric arithmetic of decimate.c);
 # -fno-math-errno -fno-trapping-math let it vectorise sqrt and selects

@@ -109,6 +109,7 @@
  *     isosurf_write_png                 write it as PNG
  *   Browser viewer
  *     isosurf_write_html_view           a self-contained WebGL page of a mesh
+ *     isosurf_write_html_volume_view    a page of a volume with a live level slider
  *   Threads and small utilities
  *     isosurf_thread_count              the threads a `threads` option runs
  *     isosurf_format_bytes              a byte count for a message ("1.5 GiB")
@@ -1441,6 +1442,56 @@ typedef struct isosurf_html_view_options {
 isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mesh,
                                        const isosurf_html_view_options *options,
                                        isosurf_error *err);
+
+/* A level the page of a volume marks over its histogram (a suggestion). */
+typedef struct isosurf_html_level_mark {
+    const char *name; /* "otsu", "bone", ... */
+    double level;     /* a physical value */
+} isosurf_html_level_mark;
+
+/* The samples a volume page holds at most unless max_samples says more:
+ * 2^25 (a 322^3 grid), whose mesh the browser re-extracts in well under a
+ * second. */
+#define ISOSURF_HTML_VOLUME_MAX_SAMPLES ((size_t)1 << 25)
+/* The most samples max_samples may allow: 2^28 (1 GiB of float samples in
+ * the page's WebAssembly memory of at most 4 GiB, beside the mesh). */
+#define ISOSURF_HTML_VOLUME_HARD_MAX_SAMPLES ((size_t)1 << 28)
+
+/* All-zero means the defaults. */
+typedef struct isosurf_html_volume_options {
+    isosurf_view view;      /* the first (and reset) view */
+    const char *title;      /* the page title, e.g. the file name; NULL: "volume" */
+    isosurf_method method;  /* the first method: mc33 (0), mc or sn */
+    int have_level;         /* nonzero: `level` is the first level; else the first
+                               mark's, else the middle of the value range */
+    double level;           /* a physical value */
+    size_t max_samples;     /* 0: ISOSURF_HTML_VOLUME_MAX_SAMPLES */
+    const uint64_t *histogram; /* histogram_bins counts over [histogram_min,
+                               histogram_max] drawn under the slider; NULL: none */
+    size_t histogram_bins;
+    double histogram_min, histogram_max;
+    const isosurf_html_level_mark *marks; /* mark_count marks; NULL: none */
+    size_t mark_count;
+} isosurf_html_volume_options;
+
+/*
+ * Writes one self-contained HTML page that re-extracts the volume's
+ * isosurface in the browser as a level slider moves: the samples (their
+ * type, deflate-compressed), the extraction core compiled to WebAssembly
+ * (wasm/), and the viewer of isosurf_write_html_view (orbit, zoom, pan,
+ * reset); a method choice (mc33, mc, sn), the counts and the time of each
+ * extraction, and PLY and GLB downloads of the mesh as isosurf_extract
+ * followed by isosurf_mesh_to_world (LPS) and isosurf_write_mesh give it.
+ * docs/browser.md describes the page and its scripting hook
+ * (window.isosurfView). The page goes through an atomic file.
+ * Errors: UNSUPPORTED (this library was built without emscripten, so it has
+ * no WebAssembly core), TOO_LARGE (more samples than max_samples, or a
+ * max_samples above ISOSURF_HTML_VOLUME_HARD_MAX_SAMPLES), INVALID_ARGUMENT
+ * (a bad view, method or level; a non-finite mark), NO_MEMORY, IO.
+ */
+isosurf_status isosurf_write_html_volume_view(const char *path, const isosurf_volume_data *volume,
+                                              const isosurf_html_volume_options *options,
+                                              isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
 /* Threads and small utilities                                              */

@@ -56,3 +56,18 @@ isosurf_status isosurf__base64_write_words(isosurf_atomic_file *f, const void *w
     }
     return ISOSURF_OK;
 }
+
+isosurf_status isosurf__base64_write_bytes(isosurf_atomic_file *f, const void *bytes, size_t size,
+                                          isosurf_error *err)
+{
+    enum { CHUNK = 12288 }; /* a multiple of 3: only the last chunk is padded */
+    char text[CHUNK / 3 * 4];
+    for (size_t start = 0; start < size; start += CHUNK) {
+        size_t n = size - start < CHUNK ? size - start : CHUNK;
+        isosurf_status st =
+            isosurf__atomic_write(f, text, encode((const uint8_t *)bytes + start, n, text), err);
+        if (st)
+            return st;
+    }
+    return ISOSURF_OK;
+}

@@ -9,9 +9,9 @@
  * by src/view/embed.cmake, so nothing is read at run time. The page goes
  * through an atomic file: a failed write leaves nothing behind.
  */
-#include "../io/common/file_io.h"
 #include "base64.h"
 #include "index_check.h"
+#include "view_page.h"
 
 #include <math.h>
 #include <string.h>
@@ -28,8 +28,7 @@ extern const size_t isosurf__view_script_size;
 
 static const char *const view_names[] = {"iso", "front", "side", "top"};
 
-/* Text for an HTML element or attribute. */
-static isosurf_status write_html_text(isosurf_atomic_file *f, const char *s, isosurf_error *err)
+isosurf_status isosurf__view_html_text(isosurf_atomic_file *f, const char *s, isosurf_error *err)
 {
     for (; *s; s++) {
         const char *entity = *s == '&' ? "&amp;" : *s == '<' ? "&lt;" : *s == '>' ? "&gt;"
@@ -42,9 +41,7 @@ static isosurf_status write_html_text(isosurf_atomic_file *f, const char *s, iso
     return ISOSURF_OK;
 }
 
-/* A JSON string that is also safe inside <script>: '<' as \u003c, so no
- * "</script>" can end the element. */
-static isosurf_status write_json_string(isosurf_atomic_file *f, const char *s,
+isosurf_status isosurf__view_json_string(isosurf_atomic_file *f, const char *s,
                                         isosurf_error *err)
 {
     isosurf_status st = isosurf__atomic_write(f, "\"", 1, err);
@@ -66,7 +63,7 @@ static isosurf_status write_mesh_info(isosurf_atomic_file *f, const isosurf_mesh
 {
     isosurf_status st = isosurf__atomic_write(f, "{\"name\": ", 9, err);
     if (!st)
-        st = write_json_string(f, title, err);
+        st = isosurf__view_json_string(f, title, err);
     if (!st)
         st = isosurf__atomic_printf(
             f, err, ", \"vertices\": %zu, \"triangles\": %zu, \"normals\": %s, "
@@ -76,18 +73,26 @@ static isosurf_status write_mesh_info(isosurf_atomic_file *f, const isosurf_mesh
     return st;
 }
 
+/* What a mesh page's fields are filled from. */
+typedef struct mesh_page {
+    const isosurf_mesh *mesh;
+    const isosurf_html_view_options *options;
+    const char *title;
+} mesh_page;
+
 /* Writes the value of the field `name` (the text between two '@'). */
-static isosurf_status write_field(isosurf_atomic_file *f, const char *name, size_t len,
-                                  const isosurf_mesh *mesh, const isosurf_html_view_options *o,
-                                  const char *title, isosurf_error *err)
+static isosurf_status write_field(isosurf_atomic_file *f, const char *name, size_t len, void *user,
+                                  int *known, isosurf_error *err)
 {
+    const mesh_page *p = user;
+    const isosurf_mesh *mesh = p->mesh;
 #define IS(field) (len == sizeof field - 1 && memcmp(name, field, len) == 0)
     if (IS("TITLE"))
-        return write_html_text(f, title, err);
+        return isosurf__view_html_text(f, p->title, err);
     if (IS("VERSION"))
-        return write_html_text(f, isosurf_version(), err);
+        return isosurf__view_html_text(f, isosurf_version(), err);
     if (IS("MESH_INFO"))
-        return write_mesh_info(f, mesh, o, title, err);
+        return write_mesh_info(f, mesh, p->options, p->title, err);
     if (IS("POSITIONS"))
         return isosurf__base64_write_words(f, mesh->positions, 3 * mesh->vertex_count, err);
     if (IS("NORMALS"))
@@ -99,11 +104,8 @@ static isosurf_status write_field(isosurf_atomic_file *f, const char *name, size
     if (IS("VIEWER_JS"))
         return isosurf__atomic_write(f, isosurf__view_script, isosurf__view_script_size, err);
 #undef IS
-    /* Not a field: the text is written as it is. */
-    isosurf_status st = isosurf__atomic_write(f, "@", 1, err);
-    if (!st)
-        st = isosurf__atomic_write(f, name, len, err);
-    return st ? st : isosurf__atomic_write(f, "@", 1, err);
+    *known = 0;
+    return ISOSURF_OK;
 }
 
 static isosurf_status check_mesh(const char *path, const isosurf_mesh *mesh, isosurf_error *err)
@@ -145,11 +147,21 @@ isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mes
         return st;
     const char *title = o.title ? o.title : "mesh";
 
+    mesh_page page = {mesh, &o, title};
+    return isosurf__view_write_page(path, isosurf__view_template, isosurf__view_template_size,
+                                    write_field, &page, err);
+}
+
+isosurf_status isosurf__view_write_page(const char *path, const unsigned char *page_template,
+                                        size_t size, isosurf__view_field_fn field, void *user,
+                                        isosurf_error *err)
+{
+    isosurf_status st;
     isosurf_atomic_file f;
     if ((st = isosurf__atomic_open(&f, path, 0, err)) != ISOSURF_OK)
         return st;
     /* Copy the template, replacing each @NAME@ (a name of capitals and '_'). */
-    const char *t = (const char *)isosurf__view_template, *end = t + isosurf__view_template_size;
+    const char *t = (const char *)page_template, *end = t + size;
     while (!st && t < end) {
         const char *at = memchr(t, '@', (size_t)(end - t));
         if (!at) {
@@ -163,7 +175,12 @@ isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mes
         if (st)
             break;
         if (close < end && *close == '@' && close > name) {
-            st = write_field(&f, name, (size_t)(close - name), mesh, &o, title, err);
+            int known = 1;
+            size_t len = (size_t)(close - name);
+            st = field(&f, name, len, user, &known, err);
+            if (!st && !known) { /* not a field: the text is written as it is */
+                st = isosurf__atomic_write(&f, at, len + 2, err);
+            }
             t = close + 1;
         } else {
             st = isosurf__atomic_write(&f, "@", 1, err);

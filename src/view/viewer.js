@@ -20,32 +20,13 @@
     iso: [[-1, 1, -1], [0, 0, 1]], front: [[0, 1, 0], [0, 0, 1]],
     side: [[-1, 0, 0], [0, 0, 1]], top: [[0, 0, -1], [0, 1, 0]]
   };
-  var body = document.body, infoLine = document.getElementById('info');
-  var canvas = document.getElementById('view');
+  var body = document.body;
   var frames = 0;
 
-  function fail(message) {
+  function fail(infoLine, message) {
     body.dataset.error = message;
-    infoLine.textContent = 'isosurf view: ' + message;
+    if (infoLine) infoLine.textContent = 'isosurf view: ' + message;
     console.error('isosurf view: ' + message);
-  }
-
-  // ---- the embedded mesh -------------------------------------------------
-  var littleEndian = new Uint8Array(new Uint32Array([1]).buffer)[0] === 1;
-
-  // base64 of little-endian 32-bit words into a Float32Array or Uint32Array.
-  function decode(id, Type) {
-    var text = document.getElementById(id).textContent.trim();
-    if (!text) return null;
-    var bin = atob(text), n = bin.length, bytes = new Uint8Array(n);
-    for (var i = 0; i < n; i++) bytes[i] = bin.charCodeAt(i);
-    if (!littleEndian)
-      for (var j = 0; j + 3 < n; j += 4) {
-        var b0 = bytes[j], b1 = bytes[j + 1];
-        bytes[j] = bytes[j + 3]; bytes[j + 1] = bytes[j + 2];
-        bytes[j + 2] = b1; bytes[j + 3] = b0;
-      }
-    return new Type(bytes.buffer, 0, n >> 2);
   }
 
   // Area-weighted vertex normals (the cross products summed, then scaled).
@@ -68,31 +49,6 @@
     return nrm;
   }
 
-  var mesh = JSON.parse(document.getElementById('isosurf-mesh').textContent);
-  var positions = decode('isosurf-positions', Float32Array) || new Float32Array(0);
-  var indices = decode('isosurf-indices', Uint32Array) || new Uint32Array(0);
-  var normals = decode('isosurf-normals', Float32Array) || computeNormals(positions, indices);
-  var help = 'drag: orbit \u00b7 wheel: zoom \u00b7 right- or shift-drag: pan \u00b7 ' +
-             'double-click or R: reset';
-  infoLine.textContent = '';
-  infoLine.appendChild(document.createTextNode(
-    mesh.name + ': ' + mesh.vertices + ' vertices, ' + mesh.triangles + ' triangles  '));
-  var helpSpan = document.createElement('span');
-  helpSpan.className = 'help';
-  helpSpan.textContent = help;
-  infoLine.appendChild(helpSpan);
-
-  // ---- the bounding box and the camera -----------------------------------
-  var lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
-  for (var p = 0; p < positions.length; p += 3)
-    for (var a = 0; a < 3; a++) {
-      lo[a] = Math.min(lo[a], positions[p + a]);
-      hi[a] = Math.max(hi[a], positions[p + a]);
-    }
-  if (positions.length === 0) lo = hi = [0, 0, 0];
-  var centre = [0, 1, 2].map(function (k) { return 0.5 * (lo[k] + hi[k]); });
-  var radius = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / 2 || 1;
-
   function normalise(v) {
     var len = Math.hypot(v[0], v[1], v[2]);
     return [v[0] / len, v[1] / len, v[2] / len];
@@ -109,30 +65,6 @@
     var up = normalise(cross(right, dir));
     return [right, up, [-dir[0], -dir[1], -dir[2]]];
   }
-  var startView = VIEWS[mesh.view] ? mesh.view : 'iso';
-  var rot, zoom, pan;
-  function reset() {
-    rot = viewRotation(startView);
-    zoom = 1;
-    pan = [0, 0];
-    redraw();
-  }
-
-  // Pixels per world unit that frame the box in the first view.
-  function fitScale(w, h) {
-    var r0 = viewRotation(startView), ex = 0, ey = 0;
-    for (var corner = 0; corner < 8; corner++) {
-      var d = [0, 1, 2].map(function (k) {
-        return ((corner >> k) & 1 ? hi[k] : lo[k]) - centre[k];
-      });
-      ex = Math.max(ex, Math.abs(dot(d, r0[0])));
-      ey = Math.max(ey, Math.abs(dot(d, r0[1])));
-    }
-    var sx = ex > 0 ? (1 - 2 * MARGIN) * w / (2 * ex) : Infinity;
-    var sy = ey > 0 ? (1 - 2 * MARGIN) * h / (2 * ey) : Infinity;
-    var s = Math.min(sx, sy);
-    return isFinite(s) ? s : 1;
-  }
 
   // Rotation by `angle` about the unit axis `k` (Rodrigues), as rows.
   function axisRotation(k, angle) {
@@ -148,29 +80,6 @@
       });
     });
   }
-
-  // ---- WebGL --------------------------------------------------------------
-  var attributes = { antialias: true, depth: true };
-  var gl = canvas.getContext('webgl2', attributes);
-  var wideIndices = !!gl;
-  if (!gl) {
-    gl = canvas.getContext('webgl', attributes) ||
-         canvas.getContext('experimental-webgl', attributes);
-    wideIndices = !!(gl && gl.getExtension('OES_element_index_uint'));
-  }
-  if (!gl) {
-    fail('WebGL is not available in this browser');
-    return;
-  }
-  if (positions.length / 3 > 65536 && !wideIndices) {
-    fail('this mesh has ' + positions.length / 3 + ' vertices; drawing more than 65536 ' +
-         'needs WebGL 2 or OES_element_index_uint, which this browser lacks');
-    return;
-  }
-  canvas.addEventListener('webglcontextlost', function (e) {
-    e.preventDefault();
-    fail('the WebGL context was lost');
-  });
 
   var VERTEX_SHADER = [
     'attribute vec3 position;',
@@ -206,162 +115,289 @@
     '  gl_FragColor = vec4(shade * base, 1.0);',
     '}'].join('\n');
 
-  function compile(type, source) {
-    var shader = gl.createShader(type);
-    gl.shaderSource(shader, source);
-    gl.compileShader(shader);
-    if (!gl.getShaderParameter(shader, gl.COMPILE_STATUS) && !gl.isContextLost())
-      throw new Error('shader: ' + gl.getShaderInfoLog(shader));
-    return shader;
-  }
-  var program = gl.createProgram();
-  try {
-    gl.attachShader(program, compile(gl.VERTEX_SHADER, VERTEX_SHADER));
-    gl.attachShader(program, compile(gl.FRAGMENT_SHADER, FRAGMENT_SHADER));
-    gl.bindAttribLocation(program, 0, 'position');
-    gl.bindAttribLocation(program, 1, 'normal');
-    gl.linkProgram(program);
-    if (!gl.getProgramParameter(program, gl.LINK_STATUS) && !gl.isContextLost())
-      throw new Error('program: ' + gl.getProgramInfoLog(program));
-  } catch (e) {
-    fail(e.message);
-    return;
-  }
-  var uniform = {};
-  ['rot', 'centre', 'pan', 'scale', 'depth', 'ambient', 'byNormal', 'plain'].forEach(
-    function (name) { uniform[name] = gl.getUniformLocation(program, name); });
+  // One viewer on `canvas`; options: view (iso, front, side, top), color
+  // (plain, normal). Returns null after fail() where WebGL is missing.
+  function createViewer(canvas, infoLine, options) {
+    var startView = VIEWS[options.view] ? options.view : 'iso';
+    var byNormal = options.color === 'normal';
+    var lo = [0, 0, 0], hi = [0, 0, 0], centre = [0, 0, 0], radius = 1, fixedBounds = false;
+    var rot = viewRotation(startView), zoom = 1, pan = [0, 0];
+    var indexCount = 0, indexType;
 
-  function upload(target, data, slot) {
-    var buffer = gl.createBuffer();
-    gl.bindBuffer(target, buffer);
-    gl.bufferData(target, data, gl.STATIC_DRAW);
-    if (slot !== undefined) {
-      gl.enableVertexAttribArray(slot);
-      gl.vertexAttribPointer(slot, 3, gl.FLOAT, false, 0, 0);
+    function setBox(l, h) {
+      lo = l;
+      hi = h;
+      centre = [0, 1, 2].map(function (k) { return 0.5 * (lo[k] + hi[k]); });
+      radius = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / 2 || 1;
     }
-  }
-  upload(gl.ARRAY_BUFFER, positions, 0);
-  upload(gl.ARRAY_BUFFER, normals, 1);
-  var indexType = gl.UNSIGNED_INT;
-  if (!wideIndices) { // WebGL 1 without the extension: at most 65536 vertices
-    indices = new Uint16Array(indices);
-    indexType = gl.UNSIGNED_SHORT;
-  }
-  upload(gl.ELEMENT_ARRAY_BUFFER, indices);
-  positions = normals = null; // the GPU has them now
-
-  // ---- drawing ------------------------------------------------------------
-  var pending = false;
-  function redraw() {
-    if (!pending) {
-      pending = true;
-      requestAnimationFrame(draw);
+    function boxOf(positions) {
+      var l = [Infinity, Infinity, Infinity], h = [-Infinity, -Infinity, -Infinity];
+      for (var p = 0; p < positions.length; p += 3)
+        for (var a = 0; a < 3; a++) {
+          l[a] = Math.min(l[a], positions[p + a]);
+          h[a] = Math.max(h[a], positions[p + a]);
+        }
+      return positions.length === 0 ? [[0, 0, 0], [0, 0, 0]] : [l, h];
     }
-  }
 
-  // The canvas size in device pixels, following the layout.
-  function fitCanvas() {
-    var dpr = window.devicePixelRatio || 1;
-    var w = Math.max(1, Math.round(canvas.clientWidth * dpr));
-    var h = Math.max(1, Math.round(canvas.clientHeight * dpr));
-    if (canvas.width !== w || canvas.height !== h) {
-      canvas.width = w;
-      canvas.height = h;
+    function reset() {
+      rot = viewRotation(startView);
+      zoom = 1;
+      pan = [0, 0];
+      redraw();
     }
-  }
 
-  function currentScale() { return fitScale(canvas.width, canvas.height) * zoom; }
-
-  function draw() {
-    pending = false;
-    if (gl.isContextLost()) return;
-    fitCanvas();
-    var w = canvas.width, h = canvas.height, s = currentScale();
-    gl.viewport(0, 0, w, h);
-    gl.clearColor(1, 1, 1, 1);
-    gl.clearDepth(1);
-    gl.enable(gl.DEPTH_TEST);
-    gl.depthFunc(gl.LESS);
-    gl.disable(gl.CULL_FACE); // two-sided
-    gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
-    gl.useProgram(program);
-    // GLSL matrices are column-major: the columns of `rot` as uploaded are
-    // the rows of the world-to-view rotation transposed, i.e. pass rot^T.
-    var m = new Float32Array(9);
-    for (var i = 0; i < 3; i++)
-      for (var j = 0; j < 3; j++) m[3 * j + i] = rot[i][j];
-    gl.uniformMatrix3fv(uniform.rot, false, m);
-    gl.uniform3fv(uniform.centre, centre);
-    gl.uniform2f(uniform.pan, pan[0], pan[1]);
-    gl.uniform2f(uniform.scale, 2 * s / w, 2 * s / h);
-    gl.uniform1f(uniform.depth, 1 / (radius * 1.01));
-    gl.uniform1f(uniform.ambient, AMBIENT);
-    gl.uniform1i(uniform.byNormal, mesh.color === 'normal' ? 1 : 0);
-    gl.uniform3fv(uniform.plain, PLAIN);
-    if (indices.length) gl.drawElements(gl.TRIANGLES, indices.length, indexType, 0);
-    var error = gl.getError();
-    if (error !== gl.NO_ERROR && !gl.isContextLost()) {
-      fail('WebGL error 0x' + error.toString(16) + ' while drawing');
-      return;
+    // Pixels per world unit that frame the box in the first view.
+    function fitScale(w, h) {
+      var r0 = viewRotation(startView), ex = 0, ey = 0;
+      for (var corner = 0; corner < 8; corner++) {
+        var d = [0, 1, 2].map(function (k) {
+          return ((corner >> k) & 1 ? hi[k] : lo[k]) - centre[k];
+        });
+        ex = Math.max(ex, Math.abs(dot(d, r0[0])));
+        ey = Math.max(ey, Math.abs(dot(d, r0[1])));
+      }
+      var sx = ex > 0 ? (1 - 2 * MARGIN) * w / (2 * ex) : Infinity;
+      var sy = ey > 0 ? (1 - 2 * MARGIN) * h / (2 * ey) : Infinity;
+      var s = Math.min(sx, sy);
+      return isFinite(s) ? s : 1;
     }
-    body.dataset.frames = String(++frames);
-  }
 
-  // ---- controls ------------------------------------------------------------
-  var drag = null; // {x, y, pan}
-  canvas.addEventListener('pointerdown', function (e) {
-    drag = { x: e.clientX, y: e.clientY, pan: e.button === 2 || e.button === 1 || e.shiftKey };
-    canvas.setPointerCapture(e.pointerId);
-    canvas.style.cursor = 'grabbing';
-  });
-  canvas.addEventListener('pointermove', function (e) {
-    if (!drag) return;
-    var dpr = window.devicePixelRatio || 1;
-    var dx = (e.clientX - drag.x) * dpr, dy = (e.clientY - drag.y) * dpr;
-    drag.x = e.clientX;
-    drag.y = e.clientY;
-    if (dx === 0 && dy === 0) return;
-    if (drag.pan) {
-      var s = currentScale();
-      pan[0] += dx / s;
-      pan[1] -= dy / s;
-    } else {
-      // Turn about the screen axis perpendicular to the drag: the near
-      // side of the surface follows the pointer. 180 degrees per canvas
-      // height.
-      var len = Math.hypot(dx, dy);
-      var angle = Math.PI * len / Math.max(1, canvas.height);
-      rot = multiply(axisRotation([dy / len, dx / len, 0], angle), rot);
+    // ---- WebGL --------------------------------------------------------------
+    var attributes = { antialias: true, depth: true, preserveDrawingBuffer: !!options.preserve };
+    var gl = canvas.getContext('webgl2', attributes);
+    var wideIndices = !!gl;
+    if (!gl) {
+      gl = canvas.getContext('webgl', attributes) ||
+           canvas.getContext('experimental-webgl', attributes);
+      wideIndices = !!(gl && gl.getExtension('OES_element_index_uint'));
     }
-    redraw();
-  });
-  function endDrag() {
-    drag = null;
-    canvas.style.cursor = '';
-  }
-  canvas.addEventListener('pointerup', endDrag);
-  canvas.addEventListener('pointercancel', endDrag);
-  canvas.addEventListener('contextmenu', function (e) { e.preventDefault(); });
-  canvas.addEventListener('wheel', function (e) {
-    e.preventDefault();
-    var unit = e.deltaMode === 1 ? 16 : e.deltaMode === 2 ? 400 : 1; // lines, pages
-    var factor = Math.exp(-e.deltaY * unit * 0.0015);
-    // Zoom about the pointer: the world point under it stays under it.
-    var rect = canvas.getBoundingClientRect(), dpr = window.devicePixelRatio || 1;
-    var px = (e.clientX - rect.left) * dpr - canvas.width / 2;
-    var py = canvas.height / 2 - (e.clientY - rect.top) * dpr;
-    var s0 = currentScale();
-    zoom = Math.min(1e4, Math.max(1e-3, zoom * factor));
-    var s1 = currentScale();
-    pan[0] += px / s1 - px / s0;
-    pan[1] += py / s1 - py / s0;
-    redraw();
-  }, { passive: false });
-  canvas.addEventListener('dblclick', reset);
-  window.addEventListener('keydown', function (e) {
-    if ((e.key === 'r' || e.key === 'R') && !e.ctrlKey && !e.metaKey && !e.altKey) reset();
-  });
-  window.addEventListener('resize', redraw);
+    if (!gl) {
+      fail(infoLine, 'WebGL is not available in this browser');
+      return null;
+    }
+    canvas.addEventListener('webglcontextlost', function (e) {
+      e.preventDefault();
+      fail(infoLine, 'the WebGL context was lost');
+    });
 
-  reset();
+    function compile(type, source) {
+      var shader = gl.createShader(type);
+      gl.shaderSource(shader, source);
+      gl.compileShader(shader);
+      if (!gl.getShaderParameter(shader, gl.COMPILE_STATUS) && !gl.isContextLost())
+        throw new Error('shader: ' + gl.getShaderInfoLog(shader));
+      return shader;
+    }
+    var program = gl.createProgram();
+    try {
+      gl.attachShader(program, compile(gl.VERTEX_SHADER, VERTEX_SHADER));
+      gl.attachShader(program, compile(gl.FRAGMENT_SHADER, FRAGMENT_SHADER));
+      gl.bindAttribLocation(program, 0, 'position');
+      gl.bindAttribLocation(program, 1, 'normal');
+      gl.linkProgram(program);
+      if (!gl.getProgramParameter(program, gl.LINK_STATUS) && !gl.isContextLost())
+        throw new Error('program: ' + gl.getProgramInfoLog(program));
+    } catch (e) {
+      fail(infoLine, e.message);
+      return null;
+    }
+    var uniform = {};
+    ['rot', 'centre', 'pan', 'scale', 'depth', 'ambient', 'byNormal', 'plain'].forEach(
+      function (name) { uniform[name] = gl.getUniformLocation(program, name); });
+
+    var buffers = [gl.createBuffer(), gl.createBuffer(), gl.createBuffer()];
+    function upload(target, buffer, data, slot) {
+      gl.bindBuffer(target, buffer);
+      gl.bufferData(target, data, gl.STATIC_DRAW);
+      if (slot !== undefined) {
+        gl.enableVertexAttribArray(slot);
+        gl.vertexAttribPointer(slot, 3, gl.FLOAT, false, 0, 0);
+      }
+    }
+
+    // Uploads a mesh (the GPU keeps it; the arrays may be reused after).
+    // Returns false after fail() where this WebGL cannot draw it.
+    function setMesh(positions, normals, indices) {
+      if (positions.length / 3 > 65536 && !wideIndices) {
+        fail(infoLine, 'this mesh has ' + positions.length / 3 + ' vertices; drawing more ' +
+             'than 65536 needs WebGL 2 or OES_element_index_uint, which this browser lacks');
+        return false;
+      }
+      if (!fixedBounds) {
+        var box = boxOf(positions);
+        setBox(box[0], box[1]);
+      }
+      upload(gl.ARRAY_BUFFER, buffers[0], positions, 0);
+      upload(gl.ARRAY_BUFFER, buffers[1], normals || computeNormals(positions, indices), 1);
+      indexType = gl.UNSIGNED_INT;
+      if (!wideIndices) { // WebGL 1 without the extension: at most 65536 vertices
+        indices = new Uint16Array(indices);
+        indexType = gl.UNSIGNED_SHORT;
+      }
+      upload(gl.ELEMENT_ARRAY_BUFFER, buffers[2], indices);
+      indexCount = indices.length;
+      redraw();
+      return true;
+    }
+
+    // ---- drawing ------------------------------------------------------------
+    var pending = false;
+    function redraw() {
+      if (!pending) {
+        pending = true;
+        requestAnimationFrame(draw);
+      }
+    }
+
+    // The canvas size in device pixels, following the layout.
+    function fitCanvas() {
+      var dpr = window.devicePixelRatio || 1;
+      var w = Math.max(1, Math.round(canvas.clientWidth * dpr));
+      var h = Math.max(1, Math.round(canvas.clientHeight * dpr));
+      if (canvas.width !== w || canvas.height !== h) {
+        canvas.width = w;
+        canvas.height = h;
+      }
+    }
+
+    function currentScale() { return fitScale(canvas.width, canvas.height) * zoom; }
+
+    function draw() {
+      pending = false;
+      if (gl.isContextLost()) return;
+      fitCanvas();
+      var w = canvas.width, h = canvas.height, s = currentScale();
+      gl.viewport(0, 0, w, h);
+      gl.clearColor(1, 1, 1, 1);
+      gl.clearDepth(1);
+      gl.enable(gl.DEPTH_TEST);
+      gl.depthFunc(gl.LESS);
+      gl.disable(gl.CULL_FACE); // two-sided
+      gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+      gl.useProgram(program);
+      // GLSL matrices are column-major: the columns of `rot` as uploaded are
+      // the rows of the world-to-view rotation transposed, i.e. pass rot^T.
+      var m = new Float32Array(9);
+      for (var i = 0; i < 3; i++)
+        for (var j = 0; j < 3; j++) m[3 * j + i] = rot[i][j];
+      gl.uniformMatrix3fv(uniform.rot, false, m);
+      gl.uniform3fv(uniform.centre, centre);
+      gl.uniform2f(uniform.pan, pan[0], pan[1]);
+      gl.uniform2f(uniform.scale, 2 * s / w, 2 * s / h);
+      gl.uniform1f(uniform.depth, 1 / (radius * 1.01));
+      gl.uniform1f(uniform.ambient, AMBIENT);
+      gl.uniform1i(uniform.byNormal, byNormal ? 1 : 0);
+      gl.uniform3fv(uniform.plain, PLAIN);
+      if (indexCount) gl.drawElements(gl.TRIANGLES, indexCount, indexType, 0);
+      var error = gl.getError();
+      if (error !== gl.NO_ERROR && !gl.isContextLost()) {
+        fail(infoLine, 'WebGL error 0x' + error.toString(16) + ' while drawing');
+        return;
+      }
+      body.dataset.frames = String(++frames);
+    }
+
+    // ---- controls ------------------------------------------------------------
+    var drag = null; // {x, y, pan}
+    canvas.addEventListener('pointerdown', function (e) {
+      drag = { x: e.clientX, y: e.clientY, pan: e.button === 2 || e.button === 1 || e.shiftKey };
+      canvas.setPointerCapture(e.pointerId);
+      canvas.style.cursor = 'grabbing';
+    });
+    canvas.addEventListener('pointermove', function (e) {
+      if (!drag) return;
+      var dpr = window.devicePixelRatio || 1;
+      var dx = (e.clientX - drag.x) * dpr, dy = (e.clientY - drag.y) * dpr;
+      drag.x = e.clientX;
+      drag.y = e.clientY;
+      if (dx === 0 && dy === 0) return;
+      if (drag.pan) {
+        var s = currentScale();
+        pan[0] += dx / s;
+        pan[1] -= dy / s;
+      } else {
+        // Turn about the screen axis perpendicular to the drag: the near
+        // side of the surface follows the pointer. 180 degrees per canvas
+        // height.
+        var len = Math.hypot(dx, dy);
+        var angle = Math.PI * len / Math.max(1, canvas.height);
+        rot = multiply(axisRotation([dy / len, dx / len, 0], angle), rot);
+      }
+      redraw();
+    });
+    function endDrag() {
+      drag = null;
+      canvas.style.cursor = '';
+    }
+    canvas.addEventListener('pointerup', endDrag);
+    canvas.addEventListener('pointercancel', endDrag);
+    canvas.addEventListener('contextmenu', function (e) { e.preventDefault(); });
+    canvas.addEventListener('wheel', function (e) {
+      e.preventDefault();
+      var unit = e.deltaMode === 1 ? 16 : e.deltaMode === 2 ? 400 : 1; // lines, pages
+      var factor = Math.exp(-e.deltaY * unit * 0.0015);
+      // Zoom about the pointer: the world point under it stays under it.
+      var rect = canvas.getBoundingClientRect(), dpr = window.devicePixelRatio || 1;
+      var px = (e.clientX - rect.left) * dpr - canvas.width / 2;
+      var py = canvas.height / 2 - (e.clientY - rect.top) * dpr;
+      var s0 = currentScale();
+      zoom = Math.min(1e4, Math.max(1e-3, zoom * factor));
+      var s1 = currentScale();
+      pan[0] += px / s1 - px / s0;
+      pan[1] += py / s1 - py / s0;
+      redraw();
+    }, { passive: false });
+    canvas.addEventListener('dblclick', reset);
+    window.addEventListener('keydown', function (e) {
+      if (e.target && (e.target.tagName === 'INPUT' || e.target.tagName === 'SELECT')) return;
+      if ((e.key === 'r' || e.key === 'R') && !e.ctrlKey && !e.metaKey && !e.altKey) reset();
+    });
+    window.addEventListener('resize', redraw);
+
+    return {
+      setMesh: setMesh,
+      setBounds: function (l, h) { fixedBounds = true; setBox(l, h); redraw(); },
+      reset: reset,
+      fail: function (message) { fail(infoLine, message); }
+    };
+  }
+  window.isosurfViewer = createViewer;
+
+  // ---- the page of a mesh: its embedded arrays ------------------------------
+  var meshInfo = document.getElementById('isosurf-mesh');
+  if (!meshInfo) return; // the page of a volume: volume_view.js drives a viewer
+  var infoLine = document.getElementById('info');
+  var littleEndian = new Uint8Array(new Uint32Array([1]).buffer)[0] === 1;
+
+  // base64 of little-endian 32-bit words into a Float32Array or Uint32Array.
+  function decode(id, Type) {
+    var text = document.getElementById(id).textContent.trim();
+    if (!text) return null;
+    var bin = atob(text), n = bin.length, bytes = new Uint8Array(n);
+    for (var i = 0; i < n; i++) bytes[i] = bin.charCodeAt(i);
+    if (!littleEndian)
+      for (var j = 0; j + 3 < n; j += 4) {
+        var b0 = bytes[j], b1 = bytes[j + 1];
+        bytes[j] = bytes[j + 3]; bytes[j + 1] = bytes[j + 2];
+        bytes[j + 2] = b1; bytes[j + 3] = b0;
+      }
+    return new Type(bytes.buffer, 0, n >> 2);
+  }
+
+  var mesh = JSON.parse(meshInfo.textContent);
+  var positions = decode('isosurf-positions', Float32Array) || new Float32Array(0);
+  var indices = decode('isosurf-indices', Uint32Array) || new Uint32Array(0);
+  var normals = decode('isosurf-normals', Float32Array);
+  var help = 'drag: orbit \u00b7 wheel: zoom \u00b7 right- or shift-drag: pan \u00b7 ' +
+             'double-click or R: reset';
+  infoLine.textContent = '';
+  infoLine.appendChild(document.createTextNode(
+    mesh.name + ': ' + mesh.vertices + ' vertices, ' + mesh.triangles + ' triangles  '));
+  var helpSpan = document.createElement('span');
+  helpSpan.className = 'help';
+  helpSpan.textContent = help;
+  infoLine.appendChild(helpSpan);
+  var viewer = createViewer(document.getElementById('view'), infoLine, mesh);
+  if (viewer) viewer.setMesh(positions, normals, indices);
 })();

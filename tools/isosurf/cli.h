@@ -67,6 +67,11 @@ typedef struct cli_volume_summary {
 int cli_summarize_volume(const char *what, const isosurf_volume *v, int levels,
                          cli_volume_summary *s);
 
+/* The CT levels (skin, soft tissue, bone, in Hounsfield units) that `info`
+ * suggests where the summary looks like CT: their count (0 or 3), names and
+ * levels (arrays of 3). (cmd_info.c) */
+size_t cli_ct_levels(const cli_volume_summary *s, const char **names, double *levels);
+
 /* The mesh check report as one JSON object (the value of "check" in
  * extract --json and the whole output of check --json). (cmd_check.c) */
 void cli_json_report(cli_json *j, const isosurf_mesh_report *r);

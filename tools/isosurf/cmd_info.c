@@ -84,6 +84,18 @@ static int looks_like_hounsfield(const cli_volume_summary *s)
            s->stats.max >= 300 && s->stats.max <= 31743;
 }
 
+size_t cli_ct_levels(const cli_volume_summary *s, const char **names, double *levels)
+{
+    if (!looks_like_hounsfield(s))
+        return 0;
+    size_t n = sizeof ct_levels / sizeof ct_levels[0];
+    for (size_t i = 0; i < n; i++) {
+        names[i] = ct_levels[i].name;
+        levels[i] = ct_levels[i].level;
+    }
+    return n;
+}
+
 static void json_levels(cli_json *j, const cli_volume_summary *s)
 {
     cli_json_key(j, "suggested_levels");

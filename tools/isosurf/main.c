@@ -183,13 +183,23 @@ static const cli_command commands[] = {
      "  --color C            plain (default) or normal (the world normal as RGB)\n"
      "  -q, --quiet          no note on stderr\n",
      0},
-    {"view", cli_cmd_view, "write a mesh file into an HTML page that shows it in a browser",
-     "view MESH -o PAGE.html [--view iso|front|side|top] [--color plain|normal] [--quiet]\n",
+    {"view", cli_cmd_view, "write a mesh or a volume into an HTML page for a browser",
+     "view MESH -o PAGE.html [--view iso|front|side|top] [--color plain|normal] [--quiet]\n"
+     "  isosurf view VOLUME -o PAGE.html [-l LEVEL] [-m mc33|mc|sn] [--max-samples N]\n"
+     "               [--roi X0:X1,Y0:Y1,Z0:Z1] [--step N] [--view V] [--quiet]\n"
+     "               [raw: --dims NX,NY,NZ --type T ...]\n",
      "  One self-contained page (no server, no network): the mesh embedded, drawn with\n"
      "  WebGL, framed and shaded like `isosurf render`. Drag: orbit; wheel: zoom;\n"
      "  right- or shift-drag: pan; double-click or R: back to the first view.\n"
      "  MESH                 an .stl, .obj or .ply file\n"
+     "  VOLUME               any input of extract: the page embeds the samples and the\n"
+     "                       extractor compiled to WebAssembly, and re-extracts as its\n"
+     "                       level slider moves (histogram, Otsu and CT levels marked,\n"
+     "                       method choice, counts and time, PLY/GLB download)\n"
      "  -o, --output PAGE.html the page\n"
+     "  -l, --level L        the first level (default: extract's default level)\n"
+     "  -m, --method M       the first method: mc33 (default), mc or sn\n"
+     "  --max-samples N      the most samples the page takes (default 33554432)\n"
      "  --view V             the first view: iso (default), front, side or top\n"
      "  --color C            plain (default) or normal (the world normal as RGB)\n"
      "  -q, --quiet          no note on stderr\n",
