@@ -60,6 +60,19 @@ if(ISOSURF_BUILD_CLI)
                                      $<TARGET_FILE:isosurf_cli>
                                      ${CMAKE_CURRENT_BINARY_DIR}/tmp_browser_view)
   set_tests_properties(browser_view PROPERTIES SKIP_RETURN_CODE 77)
+  # The page of a volume (isosurf view VOLUME) against the CLI's meshes: it
+  # needs the WebAssembly core, built where emcc was found (wasm/wasm.cmake).
+  if(ISOSURF_HAVE_WASM)
+    add_test(NAME browser_volume_view COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh
+                                              $<TARGET_FILE:isosurf_cli>
+                                              ${CMAKE_CURRENT_BINARY_DIR}/tmp_browser_volume_view)
+    set_tests_properties(browser_volume_view PROPERTIES SKIP_RETURN_CODE 77
+                         ENVIRONMENT "ISOSURF_BROWSER_TEST=test_volume_view.js")
+  else()
+    add_test(NAME browser_volume_view
+             COMMAND sh -c "echo 'SKIP: no emcc when this tree was configured: no WebAssembly core for isosurf view VOLUME (scripts/setup-deps installs emscripten)'; exit 77")
+    set_tests_properties(browser_volume_view PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
 endif()
 
 # Fuzz replays: every fuzz target (fuzz/fuzz_*.c), built without libFuzzer,

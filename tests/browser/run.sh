@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# run.sh - the ctest browser_view: checks the set-up, then runs
-# test_view.js (node test_view.js PATH_TO_ISOSURF TMPDIR). It needs node,
+# run.sh - the ctests browser_view and browser_volume_view: checks the
+# set-up, then runs test_view.js (node test_view.js PATH_TO_ISOSURF TMPDIR),
+# or the script ISOSURF_BROWSER_TEST names (test_volume_view.js). It needs node,
 # Debian's chromium and playwright-core (npm ci here), which
 # scripts/setup-deps installs. A missing part fails the test when run as
 # root (CI, where setup-deps has run), else skips it (exit 77) saying what
@@ -22,4 +23,4 @@ if [ ${#missing[@]} -gt 0 ]; then
   echo "SKIP: $msg" >&2
   exit 77
 fi
-ISOSURF_CHROMIUM=$chromium exec node "$here/test_view.js" "$@"
+ISOSURF_CHROMIUM=$chromium exec node "$here/${ISOSURF_BROWSER_TEST:-test_view.js}" "$@"
