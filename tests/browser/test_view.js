@@ -15,6 +15,7 @@ const path = require('path');
 const { execFileSync } = require('child_process');
 const { chromium } = require('playwright-core');
 const { decodePng } = require('./png.js');
+const { openPage } = require('./page.js');
 
 const [bin, tmp] = process.argv.slice(2);
 const CHROMIUM = process.env.ISOSURF_CHROMIUM || '/usr/bin/chromium';
@@ -73,21 +74,8 @@ function bboxOf(mesh) { return JSON.parse(isosurf('check', mesh, '--json')).bbox
 
 // Opens a page; returns {page, problems, requests, shot(), frames(), nextFrame()}.
 async function open(browser, html) {
-  const page = await browser.newPage({ viewport: VIEWPORT, deviceScaleFactor: 1 });
-  const problems = [], requests = [];
-  const url = 'file://' + path.resolve(html);
-  page.on('console', m => { if (m.type() === 'error') problems.push('console: ' + m.text()); });
-  page.on('pageerror', e => problems.push('exception: ' + e.message));
-  await page.route('**/*', route => {
-    if (route.request().url() === url) return route.continue();
-    requests.push(route.request().url());
-    return route.abort();
-  });
-  await page.goto(url);
-  await page.waitForFunction(() => document.body.dataset.frames || document.body.dataset.error,
-                             null, { timeout: 60000 });
-  const error = await page.evaluate(() => document.body.dataset.error);
-  if (error) problems.push('data-error: ' + error);
+  const { page, problems, requests } =
+    await openPage(browser, html, { viewport: VIEWPORT, ready: 'frames', timeout: 60000 });
   const frames = () => page.evaluate(() => Number(document.body.dataset.frames || 0));
   const canvas = page.locator('#view');
   return {

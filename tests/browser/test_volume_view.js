@@ -18,6 +18,7 @@ const path = require('path');
 const { execFileSync, spawnSync } = require('child_process');
 const { chromium } = require('playwright-core');
 const { decodePng } = require('./png.js');
+const { openPage } = require('./page.js');
 
 const [bin, tmp] = process.argv.slice(2);
 const CHROMIUM = process.env.ISOSURF_CHROMIUM || '/usr/bin/chromium';
@@ -47,23 +48,9 @@ const TO_BASE64 = `function (u) {
   return btoa(s);
 }`;
 
-async function open(browser, html) {
-  const page = await browser.newPage({ viewport: { width: 800, height: 600 }, deviceScaleFactor: 1 });
-  const problems = [], requests = [];
-  const url = 'file://' + path.resolve(html);
-  page.on('console', m => { if (m.type() === 'error') problems.push('console: ' + m.text()); });
-  page.on('pageerror', e => problems.push('exception: ' + e.message));
-  await page.route('**/*', route => {
-    if (route.request().url() === url) return route.continue();
-    requests.push(route.request().url());
-    return route.abort();
-  });
-  await page.goto(url);
-  await page.waitForFunction(() => document.body.dataset.ready || document.body.dataset.error,
-                             null, { timeout: 120000 });
-  const error = await page.evaluate(() => document.body.dataset.error);
-  if (error) problems.push('data-error: ' + error);
-  return { page, problems, requests };
+function open(browser, html) {
+  return openPage(browser, html, { viewport: { width: 800, height: 600 }, ready: 'ready',
+                                   timeout: 120000 });
 }
 
 function checkClean(v, what) {
