@@ -16,6 +16,10 @@ target_link_libraries(bench_volume PRIVATE isosurf)
 add_executable(bench_render bench_render.c)
 target_link_libraries(bench_render PRIVATE isosurf)
 
+# isosurf_extractor's second level against its first: bench/extractor.sh (issue 30).
+add_executable(bench_extractor bench_extractor.c)
+target_link_libraries(bench_extractor PRIVATE isosurf)
+
 # One row per extraction method on one volume: bench/methods.sh (issue 5).
 add_executable(methods methods.c)
 target_link_libraries(methods PRIVATE isosurf m)
