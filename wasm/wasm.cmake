@@ -43,7 +43,7 @@ if(ISOSURF_EMCC)
   add_custom_command(OUTPUT ${ISOSURF_WASM_JS}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/wasm
     COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=/usr/share/nodejs
-            ${ISOSURF_EMCC} -O3 -msimd128 -std=c11 -fno-math-errno
+            ${ISOSURF_EMCC} -O3 -DNDEBUG -msimd128 -std=c11 -fno-math-errno
             -I${wasm_dir}/include -I${wasm_dir}/src/core -I${wasm_dir}/src/extract
             -I${wasm_dir}/src/io/common -I${wasm_dir}/src/io/mesh -I${wasm_dir}/src/io/volume -I${wasm_zlib}
             ${ISOSURF_WASM_SOURCES} -o ${ISOSURF_WASM_JS}

@@ -89,6 +89,13 @@ async function testVolume(browser, input, name, levels) {
   const v = await open(browser, html);
   const ready = await v.page.evaluate(() => window.isosurfView.ready);
   check(ready === true, `${name}: window.isosurfView.ready is ${ready}`);
+  // the page marks `isosurf info`'s suggestions
+  const marks = await v.page.evaluate(() =>
+    JSON.parse(document.getElementById('isosurf-volume-info').textContent).marks);
+  const sug = JSON.parse(isosurf('info', ...input, '--json')).suggested_levels;
+  const want = [...sug.otsu1, ...sug.otsu2, ...Object.values(sug.ct || {})];
+  check(JSON.stringify(marks.map(m => m.level)) === JSON.stringify(want),
+        `${name}: marks ${JSON.stringify(marks)}, info suggests ${JSON.stringify(want)}`);
   for (const level of levels) await compareLevel(v, input, name, level, 'mc33');
   await compareLevel(v, input, name, levels[2], 'mc');
   await compareLevel(v, input, name, levels[3], 'sn');

@@ -128,8 +128,9 @@ static int view_volume(const view_args *c)
     cli_volume_summary s;
     double level = c->level;
     const char *source = "option";
-    if ((rc = cli_summarize_volume(c->input, v, 2, &s)) != 0 ||
-        (!c->have_level && (rc = cli_default_level(c->input, &in, &s, &level, &source)) != 0)) {
+    /* the default level first: it fills the summary with one Otsu level only */
+    if ((!c->have_level && (rc = cli_default_level(c->input, &in, &s, &level, &source)) != 0) ||
+        (rc = cli_summarize_volume(c->input, v, 2, &s)) != 0) {
         cli_input_close(&in);
         return rc;
     }
