@@ -51,6 +51,11 @@
  *     isosurf_volume_index_range        the smallest and largest sample
  *     isosurf_volume_index_bytes        the index's size
  *     isosurf_volume_index_free         free it
+ *     isosurf_extractor_new             one volume, indexed once, many levels
+ *     isosurf_extractor_extract         its mesh at one level
+ *     isosurf_extractor_extract_with    the same with other options
+ *     isosurf_extractor_range           its sample range
+ *     isosurf_extractor_free            free it
  *   Analysis
  *     isosurf_mesh_check                topology, area, volume, bounding box
  *     isosurf_volume_stats_compute      count, min, max, mean of a volume
@@ -106,6 +111,7 @@
  *     isosurf_write_png                 write it as PNG
  *   Browser viewer
  *     isosurf_write_html_view           a self-contained WebGL page of a mesh
+ *     isosurf_write_html_volume_view    a page of a volume with a live level slider
  *   Threads and small utilities
  *     isosurf_thread_count              the threads a `threads` option runs
  *     isosurf_format_bytes              a byte count for a message ("1.5 GiB")
@@ -611,6 +617,50 @@ void isosurf_volume_index_range(const isosurf_volume_index *index, double *min, 
 size_t isosurf_volume_index_bytes(const isosurf_volume_index *index);
 /* Frees the index; NULL is fine. */
 void isosurf_volume_index_free(isosurf_volume_index *index);
+
+/* ---- Extractor: one volume, many levels -------------------------------- */
+
+/*
+ * An extractor is built once per volume and asked for many levels (a level
+ * slider, `isosurf extract -l L1,L2,...`): it builds the volume index
+ * (isosurf_volume_index) when it is made and hands it to every extraction,
+ * so that a level visits only the blocks whose sample range contains it;
+ * the working buffers of successive extractions are reused through the
+ * allocator's cache of freed mappings. Every extraction's mesh is
+ * byte-identical with isosurf_extract(volume, level, options) for the same
+ * level and options.
+ *
+ * The extractor keeps `volume` (the view, not a copy of the samples: they
+ * must stay valid and unchanged while it is used) and a copy of `options`
+ * (NULL: the defaults): its method, threads, flags and allocator are used
+ * for every isosurf_extractor_extract, and its threads and allocator build
+ * the index. options->index must be NULL (the extractor makes its own).
+ * Pointers in the options (allocator, progress, stream) must outlive the
+ * extractor. Errors: INVALID_ARGUMENT (a bad view, negative threads, an
+ * index given), NO_MEMORY.
+ *
+ * An extractor is not changed by extracting: several threads may extract
+ * from one extractor at once.
+ */
+typedef struct isosurf_extractor isosurf_extractor;
+
+isosurf_status isosurf_extractor_new(const isosurf_volume *volume,
+                                     const isosurf_extract_options *options,
+                                     isosurf_extractor **out, isosurf_error *err);
+/* The level set f = level as isosurf_extract with the extractor's options
+ * (out: as isosurf_extract's; the caller frees it). Errors: isosurf_extract's. */
+isosurf_status isosurf_extractor_extract(const isosurf_extractor *extractor, double level,
+                                         isosurf_mesh *out, isosurf_error *err);
+/* The same with `options` for this call (NULL: the extractor's), its index
+ * replaced by the extractor's (a method change, a stream per level). */
+isosurf_status isosurf_extractor_extract_with(const isosurf_extractor *extractor, double level,
+                                              const isosurf_extract_options *options,
+                                              isosurf_mesh *out, isosurf_error *err);
+/* The smallest and largest non-NaN raw sample (isosurf_volume_index_range);
+ * NaN for a NULL extractor. */
+void isosurf_extractor_range(const isosurf_extractor *extractor, double *min, double *max);
+/* Frees the extractor and its index; NULL is fine. */
+void isosurf_extractor_free(isosurf_extractor *extractor);
 
 /* ------------------------------------------------------------------------ */
 /* Analysis                                                                 */
@@ -1438,6 +1488,56 @@ typedef struct isosurf_html_view_options {
 isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mesh,
                                        const isosurf_html_view_options *options,
                                        isosurf_error *err);
+
+/* A level the page of a volume marks over its histogram (a suggestion). */
+typedef struct isosurf_html_level_mark {
+    const char *name; /* "otsu", "bone", ... */
+    double level;     /* a physical value */
+} isosurf_html_level_mark;
+
+/* The samples a volume page holds at most unless max_samples says more:
+ * 2^25 (a 322^3 grid), whose mesh the browser re-extracts in well under a
+ * second. */
+#define ISOSURF_HTML_VOLUME_MAX_SAMPLES ((size_t)1 << 25)
+/* The most samples max_samples may allow: 2^28 (1 GiB of float samples in
+ * the page's WebAssembly memory of at most 4 GiB, beside the mesh). */
+#define ISOSURF_HTML_VOLUME_HARD_MAX_SAMPLES ((size_t)1 << 28)
+
+/* All-zero means the defaults. */
+typedef struct isosurf_html_volume_options {
+    isosurf_view view;      /* the first (and reset) view */
+    const char *title;      /* the page title, e.g. the file name; NULL: "volume" */
+    isosurf_method method;  /* the first method: mc33 (0), mc or sn */
+    int have_level;         /* nonzero: `level` is the first level; else the first
+                               mark's, else the middle of the value range */
+    double level;           /* a physical value */
+    size_t max_samples;     /* 0: ISOSURF_HTML_VOLUME_MAX_SAMPLES */
+    const uint64_t *histogram; /* histogram_bins counts over [histogram_min,
+                               histogram_max] drawn under the slider; NULL: none */
+    size_t histogram_bins;
+    double histogram_min, histogram_max;
+    const isosurf_html_level_mark *marks; /* mark_count marks; NULL: none */
+    size_t mark_count;
+} isosurf_html_volume_options;
+
+/*
+ * Writes one self-contained HTML page that re-extracts the volume's
+ * isosurface in the browser as a level slider moves: the samples (their
+ * type, deflate-compressed), the extraction core compiled to WebAssembly
+ * (wasm/), and the viewer of isosurf_write_html_view (orbit, zoom, pan,
+ * reset); a method choice (mc33, mc, sn), the counts and the time of each
+ * extraction, and PLY and GLB downloads of the mesh as isosurf_extract
+ * followed by isosurf_mesh_to_world (LPS) and isosurf_write_mesh give it.
+ * docs/browser.md describes the page and its scripting hook
+ * (window.isosurfView). The page goes through an atomic file.
+ * Errors: UNSUPPORTED (this library was built without emscripten, so it has
+ * no WebAssembly core), TOO_LARGE (more samples than max_samples, or a
+ * max_samples above ISOSURF_HTML_VOLUME_HARD_MAX_SAMPLES), INVALID_ARGUMENT
+ * (a bad view, method or level; a non-finite mark), NO_MEMORY, IO.
+ */
+isosurf_status isosurf_write_html_volume_view(const char *path, const isosurf_volume_data *volume,
+                                              const isosurf_html_volume_options *options,
+                                              isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
 /* Threads and small utilities                                              */
