@@ -52,6 +52,8 @@
  *     isosurf_volume_index_free         free it
  *   Analysis
  *     isosurf_mesh_check                topology, area, volume, bounding box
+ *     isosurf_mesh_check_part           the same for a piece of a split mesh
+ *     isosurf_mesh_triangle_terms       the check's area and volume terms
  *     isosurf_volume_stats_compute      count, min, max, mean of a volume
  *     isosurf_volume_histogram          a histogram of physical values
  *     isosurf_otsu_levels               isovalues by multi-level Otsu
@@ -621,6 +623,44 @@ typedef struct isosurf_mesh_report {
  * triangles, NO_MEMORY. */
 isosurf_status isosurf_mesh_check(const isosurf_mesh *mesh, isosurf_mesh_report *report,
                                   const isosurf_allocator *allocator, isosurf_error *err);
+
+/* A piece of a mesh split across processes (isosurf-mpi's --check): the
+ * piece owns the vertices [vertex_begin, vertex_end) and the triangles
+ * [triangle_begin, triangle_end) of `mesh`, which holds besides them every
+ * other triangle that uses an owned vertex and the vertices those use,
+ * numbered in the whole mesh's order (a piece's part of a larger mesh
+ * renumbered monotonically). */
+typedef struct isosurf_mesh_check_range {
+    size_t vertex_begin, vertex_end;
+    size_t triangle_begin, triangle_end;
+    uint32_t *components; /* NULL, or vertex_count entries: each vertex's
+                             component among the owned triangles (a vertex
+                             index, the same for the whole component),
+                             UINT32_MAX where no owned triangle uses it */
+} isosurf_mesh_check_range;
+
+/* isosurf_mesh_check's counts that belong to a piece, so that the pieces'
+ * sums are the whole mesh's: vertices, unreferenced_vertices,
+ * nonmanifold_vertices and bbox over the owned vertices (referenced by any
+ * triangle of `mesh`); edges, boundary_edges, nonmanifold_edges, oriented
+ * and closed over the edges whose smaller end is owned (every use of them
+ * is in `mesh`); triangles and components over the owned triangles. The
+ * rest (degenerate_triangles, area, volume, euler, genus) is 0: see
+ * isosurf_mesh_triangle_terms. Errors: those of isosurf_mesh_check, and
+ * INVALID_ARGUMENT for a range outside the mesh. */
+isosurf_status isosurf_mesh_check_part(const isosurf_mesh *mesh,
+                                       const isosurf_mesh_check_range *range,
+                                       isosurf_mesh_report *report,
+                                       const isosurf_allocator *allocator, isosurf_error *err);
+
+/* The terms isosurf_mesh_check sums for triangles [t0, t1): area[t - t0] =
+ * the triangle's area, volume[t - t0] = six times its signed volume
+ * relative to `centre` (the check uses the bbox's centre, and reports the
+ * volume sum / 6). Adding them in triangle order from 0 gives the check's
+ * area and volume to the bit. Returns the number of degenerate triangles
+ * among them. The indices must be valid (not checked). */
+size_t isosurf_mesh_triangle_terms(const isosurf_mesh *mesh, size_t t0, size_t t1,
+                                   const double centre[3], double *area, double *volume);
 
 /* Summary statistics of a volume's physical values, NaN samples skipped. */
 typedef struct isosurf_volume_stats {

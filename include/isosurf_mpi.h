@@ -78,6 +78,10 @@ isosurf_status isosurf_mpi_write_ply(MPI_Comm comm, const char *path, const isos
  * level below MPI_THREAD_SERIALIZED (the writes come from the extraction's
  * threads) it extracts first and then writes. `counts` gets this rank's
  * vertex and triangle counts, `placed` (may be NULL) the placement.
+ * `kept` NULL: the mesh's pages are given back as they are written; else
+ * the part's whole mesh, mapped, is kept and returned there (the caller
+ * frees it with isosurf_mesh_free; its indices as isosurf_extract_part's
+ * with vertex_offset 0), e.g. for isosurf_mpi_check.
  * Errors: those of isosurf_extract_part and isosurf_mpi_write_ply, agreed
  * on every rank.
  */
@@ -86,7 +90,21 @@ isosurf_status isosurf_mpi_extract_ply(MPI_Comm comm, const isosurf_volume *view
                                        const isosurf_part *part, const isosurf_world_map *map,
                                        const char *path, unsigned flags,
                                        isosurf_mpi_placement *placed, size_t counts[2],
-                                       isosurf_error *err);
+                                       isosurf_mesh *kept, isosurf_error *err);
+
+/*
+ * isosurf_mesh_check's report of the whole mesh made of every rank's part
+ * (ranks in layer order; each part's indices relative to its own first
+ * vertex, modulo 2^32, as isosurf_extract_part makes them with
+ * vertex_offset 0), on every rank: the same values, to the bit, as
+ * isosurf_mesh_check of the whole mesh on one process. Computed from
+ * per-rank partial reports (isosurf_mesh_check_part) and small exchanges
+ * between the ranks whose parts share vertices (mpi_check.c); no rank
+ * gathers the mesh. Errors: TOO_LARGE (past 2^32 - 1 vertices), NO_MEMORY,
+ * agreed on every rank.
+ */
+isosurf_status isosurf_mpi_check(MPI_Comm comm, const isosurf_mesh *part,
+                                 isosurf_mesh_report *report, isosurf_error *err);
 
 #ifdef __cplusplus
 }

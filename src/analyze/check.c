@@ -87,12 +87,12 @@ static uint32_t build_vertex_corners(const isosurf_mesh *mesh, uint32_t *offsets
     return max_degree;
 }
 
-static void measure_bbox(const isosurf_mesh *mesh, const uint32_t *offsets,
+static void measure_bbox(const isosurf_mesh *mesh, const uint32_t *offsets, size_t v0, size_t v1,
                          isosurf_mesh_report *r)
 {
     const float *pos = mesh->positions;
     int first = 1;
-    for (size_t v = 0; v < mesh->vertex_count; v++) {
+    for (size_t v = v0; v < v1; v++) {
         if (offsets[v + 1] == offsets[v])
             continue;
         r->vertices++;
@@ -105,42 +105,63 @@ static void measure_bbox(const isosurf_mesh *mesh, const uint32_t *offsets,
         }
         first = 0;
     }
-    r->unreferenced_vertices = mesh->vertex_count - r->vertices;
+    r->unreferenced_vertices = (v1 - v0) - r->vertices;
+}
+
+/* Triangle t's area and six times its signed volume relative to `centre`
+ * (the triple product), in double; 1 if it is degenerate. The check sums
+ * these in triangle order, so isosurf_mesh_triangle_terms' callers that add
+ * them in that order get the check's bits. */
+static int triangle_terms(const float *pos, const uint32_t *idx, size_t t, const double centre[3],
+                          double *area, double *volume)
+{
+    uint32_t i0 = idx[3 * t], i1 = idx[3 * t + 1], i2 = idx[3 * t + 2];
+    double q[3][3];
+    for (int a = 0; a < 3; a++) {
+        q[0][a] = pos[3 * (size_t)i0 + (size_t)a] - centre[a];
+        q[1][a] = pos[3 * (size_t)i1 + (size_t)a] - centre[a];
+        q[2][a] = pos[3 * (size_t)i2 + (size_t)a] - centre[a];
+    }
+    double e1[3] = {q[1][0] - q[0][0], q[1][1] - q[0][1], q[1][2] - q[0][2]};
+    double e2[3] = {q[2][0] - q[0][0], q[2][1] - q[0][1], q[2][2] - q[0][2]};
+    double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                   e1[0] * e2[1] - e1[1] * e2[0]};
+    double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    *area = 0.5 * len;
+    /* dot(q0, cross(q1, q2)) */
+    *volume = q[0][0] * (q[1][1] * q[2][2] - q[1][2] * q[2][1]) +
+              q[0][1] * (q[1][2] * q[2][0] - q[1][0] * q[2][2]) +
+              q[0][2] * (q[1][0] * q[2][1] - q[1][1] * q[2][0]);
+    return i0 == i1 || i1 == i2 || i2 == i0 || len == 0;
 }
 
 /* Area, signed volume (relative to the bbox centre, to keep the triple
  * products small) and degenerate triangles, all in double. */
 static void measure_triangles(const isosurf_mesh *mesh, isosurf_mesh_report *r)
 {
-    const float *pos = mesh->positions;
-    const uint32_t *idx = mesh->indices;
     double centre[3];
     for (int a = 0; a < 3; a++)
         centre[a] = 0.5 * (r->bbox_min[a] + r->bbox_max[a]);
     double area = 0, volume = 0;
     for (size_t t = 0; t < mesh->triangle_count; t++) {
-        uint32_t i0 = idx[3 * t], i1 = idx[3 * t + 1], i2 = idx[3 * t + 2];
-        double q[3][3];
-        for (int a = 0; a < 3; a++) {
-            q[0][a] = pos[3 * (size_t)i0 + (size_t)a] - centre[a];
-            q[1][a] = pos[3 * (size_t)i1 + (size_t)a] - centre[a];
-            q[2][a] = pos[3 * (size_t)i2 + (size_t)a] - centre[a];
-        }
-        double e1[3] = {q[1][0] - q[0][0], q[1][1] - q[0][1], q[1][2] - q[0][2]};
-        double e2[3] = {q[2][0] - q[0][0], q[2][1] - q[0][1], q[2][2] - q[0][2]};
-        double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                       e1[0] * e2[1] - e1[1] * e2[0]};
-        double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        if (i0 == i1 || i1 == i2 || i2 == i0 || len == 0)
-            r->degenerate_triangles++;
-        area += 0.5 * len;
-        /* dot(q0, cross(q1, q2)) */
-        volume += q[0][0] * (q[1][1] * q[2][2] - q[1][2] * q[2][1]) +
-                  q[0][1] * (q[1][2] * q[2][0] - q[1][0] * q[2][2]) +
-                  q[0][2] * (q[1][0] * q[2][1] - q[1][1] * q[2][0]);
+        double a, v;
+        r->degenerate_triangles +=
+            (size_t)triangle_terms(mesh->positions, mesh->indices, t, centre, &a, &v);
+        area += a;
+        volume += v;
     }
     r->area = area;
     r->volume = volume / 6.0;
+}
+
+size_t isosurf_mesh_triangle_terms(const isosurf_mesh *mesh, size_t t0, size_t t1,
+                                   const double centre[3], double *area, double *volume)
+{
+    size_t degenerate = 0;
+    for (size_t t = t0; t < t1; t++)
+        degenerate += (size_t)triangle_terms(mesh->positions, mesh->indices, t, centre,
+                                             &area[t - t0], &volume[t - t0]);
+    return degenerate;
 }
 
 /* Link entry: other vertex w in the high 32 bits, then the corner's position
@@ -203,29 +224,42 @@ static int analyse_vertex(const isosurf_mesh *mesh, check_work *w, uint32_t v,
     return nonmanifold || fans > 1;
 }
 
-static void analyse_vertices(const isosurf_mesh *mesh, check_work *w, isosurf_mesh_report *r)
+static void analyse_vertices(const isosurf_mesh *mesh, check_work *w, size_t v0, size_t v1,
+                             isosurf_mesh_report *r)
 {
-    for (size_t v = 0; v < mesh->vertex_count; v++) {
+    for (size_t v = v0; v < v1; v++) {
         if (w->offsets[v + 1] == w->offsets[v])
             continue;
         r->nonmanifold_vertices += (size_t)analyse_vertex(mesh, w, (uint32_t)v, r);
     }
 }
 
-/* Step 3: components of triangles connected through shared vertices. */
-static size_t count_components(const isosurf_mesh *mesh, check_work *w)
+/* Step 3: components of the triangles [t0, t1), connected through shared
+ * vertices. `label` (vertex_count entries, or NULL; filled with UINT32_MAX
+ * by the caller): each vertex's component (its root), left UINT32_MAX where
+ * none of those triangles uses it. */
+static size_t count_components(const isosurf_mesh *mesh, check_work *w, size_t t0, size_t t1,
+                               uint32_t *label)
 {
     uint32_t *parent = w->parent;
     const uint32_t *idx = mesh->indices;
     for (size_t v = 0; v < mesh->vertex_count; v++)
         parent[v] = (uint32_t)v;
-    for (size_t t = 0; t < mesh->triangle_count; t++) {
+    for (size_t t = t0; t < t1; t++) {
         isosurf_uf_union(parent, idx[3 * t], idx[3 * t + 1]);
         isosurf_uf_union(parent, idx[3 * t], idx[3 * t + 2]);
     }
     size_t components = 0;
-    for (size_t v = 0; v < mesh->vertex_count; v++)
-        components += w->offsets[v + 1] != w->offsets[v] && parent[v] == v;
+    if (!label) { /* the whole mesh's triangles: every referenced vertex */
+        for (size_t v = 0; v < mesh->vertex_count; v++)
+            components += w->offsets[v + 1] != w->offsets[v] && parent[v] == v;
+        return components;
+    }
+    for (size_t h = 3 * t0; h < 3 * t1; h++) {
+        uint32_t v = idx[h], root = isosurf_uf_find(parent, v);
+        components += label[v] == UINT32_MAX && v == root;
+        label[v] = root;
+    }
     return components;
 }
 
@@ -239,8 +273,10 @@ static void finish_report(isosurf_mesh_report *r)
         r->genus = -1;
 }
 
-isosurf_status isosurf_mesh_check(const isosurf_mesh *mesh, isosurf_mesh_report *report,
-                                  const isosurf_allocator *allocator, isosurf_error *err)
+/* isosurf_mesh_check, or with `range` isosurf_mesh_check_part. */
+static isosurf_status check(const isosurf_mesh *mesh, const isosurf_mesh_check_range *range,
+                            isosurf_mesh_report *report, const isosurf_allocator *allocator,
+                            isosurf_error *err)
 {
     ISOSURF_REQUIRE(mesh != NULL && report != NULL, err);
     memset(report, 0, sizeof *report);
@@ -251,19 +287,28 @@ isosurf_status isosurf_mesh_check(const isosurf_mesh *mesh, isosurf_mesh_report 
     ISOSURF_RETURN_IF(mesh->triangle_count > CHECK_MAX_TRIANGLES, err, ISOSURF_ERR_TOO_LARGE,
                       "mesh: %zu triangles exceed the checker's limit of %zu",
                       mesh->triangle_count, CHECK_MAX_TRIANGLES);
+    size_t n = mesh->vertex_count, m = mesh->triangle_count;
+    size_t v0 = range ? range->vertex_begin : 0, v1 = range ? range->vertex_end : n;
+    size_t t0 = range ? range->triangle_begin : 0, t1 = range ? range->triangle_end : m;
+    ISOSURF_RETURN_IF(v0 > v1 || v1 > n || t0 > t1 || t1 > m, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "mesh check: vertices [%zu, %zu) and triangles [%zu, %zu) are not within "
+                      "the mesh's %zu and %zu",
+                      v0, v1, t0, t1, n, m);
     isosurf_status st = isosurf__check_indices(mesh, ISOSURF_ERR_FORMAT, "mesh", err);
     if (st != ISOSURF_OK)
         return st;
 
-    report->triangles = mesh->triangle_count;
-    report->unreferenced_vertices = mesh->vertex_count;
+    report->triangles = t1 - t0;
+    report->unreferenced_vertices = v1 - v0;
     report->oriented = 1;
     report->closed = 1;
+    if (range && range->components)
+        for (size_t v = 0; v < n; v++)
+            range->components[v] = UINT32_MAX;
     if (mesh->triangle_count == 0)
         return ISOSURF_OK;
 
     check_work w = {.alloc = isosurf__allocator_resolve(allocator)};
-    size_t n = mesh->vertex_count, m = mesh->triangle_count;
     w.offsets = isosurf__alloc(&w.alloc, (n + 1) * sizeof *w.offsets);
     w.corners = isosurf__alloc(&w.alloc, 3 * m * sizeof *w.corners);
     w.parent = isosurf__alloc(&w.alloc, n * sizeof *w.parent);
@@ -275,11 +320,15 @@ isosurf_status isosurf_mesh_check(const isosurf_mesh *mesh, isosurf_mesh_report 
     if (!w.links || !w.local)
         goto no_memory;
 
-    measure_bbox(mesh, w.offsets, report);
-    measure_triangles(mesh, report);
-    analyse_vertices(mesh, &w, report);
-    report->components = count_components(mesh, &w);
-    finish_report(report);
+    measure_bbox(mesh, w.offsets, v0, v1, report);
+    if (!range)
+        measure_triangles(mesh, report);
+    analyse_vertices(mesh, &w, v0, v1, report);
+    report->components = count_components(mesh, &w, t0, t1, range ? range->components : NULL);
+    if (range)
+        report->closed = report->boundary_edges == 0 && report->nonmanifold_edges == 0;
+    else
+        finish_report(report);
     work_free(&w);
     return ISOSURF_OK;
 
@@ -289,4 +338,19 @@ no_memory:
     return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                         "mesh check: cannot allocate work space for %zu vertices, %zu triangles",
                         n, m);
+}
+
+isosurf_status isosurf_mesh_check(const isosurf_mesh *mesh, isosurf_mesh_report *report,
+                                  const isosurf_allocator *allocator, isosurf_error *err)
+{
+    return check(mesh, NULL, report, allocator, err);
+}
+
+isosurf_status isosurf_mesh_check_part(const isosurf_mesh *mesh,
+                                       const isosurf_mesh_check_range *range,
+                                       isosurf_mesh_report *report,
+                                       const isosurf_allocator *allocator, isosurf_error *err)
+{
+    ISOSURF_REQUIRE(range != NULL, err);
+    return check(mesh, range, report, allocator, err);
 }

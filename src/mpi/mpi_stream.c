@@ -37,6 +37,7 @@ typedef struct stream_state {
     mpi_out out;
     pthread_mutex_t lock;
     int begun, opened, peer_failed, write_failed;
+    int keep;          /* the caller keeps the mesh: no pages given back */
     isosurf_error err; /* what begin agreed on */
 } stream_state;
 
@@ -100,6 +101,8 @@ static void on_ready(void *user, isosurf_mesh *mesh, size_t v0, size_t v1, size_
         pthread_mutex_unlock(&s->lock);
     }
     free(buf);
+    if (s->keep)
+        return;
     release(mesh->positions + 3 * v0, 12 * (v1 - v0));
     if (mesh->normals)
         release(mesh->normals + 3 * v0, 12 * (v1 - v0));
@@ -111,12 +114,32 @@ static void on_abandon(void *user)
     (void)user; /* the writes are independent: nothing waits on them */
 }
 
+/* The stream's end: the agreement a rank that failed before begin still
+ * owes, or the file closed (and committed or removed). */
+static isosurf_status finish_stream(stream_state *ss, MPI_Comm comm, isosurf_status st,
+                                    const char *path, unsigned flags, isosurf_mpi_placement *placed,
+                                    isosurf_error *err)
+{
+    if (!ss->begun) /* failed before begin: the agreement the others made there */
+        return isosurf_mpi_agree(comm, st, err, NULL);
+    if (ss->peer_failed) { /* begin agreed on another rank's failure */
+        if (err)
+            *err = ss->err;
+        return ss->err.status;
+    }
+    if (placed)
+        *placed = ss->out.placed;
+    if (st == ISOSURF_OK && ss->write_failed)
+        st = mpi_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate the write buffer", path);
+    return mpi_out_close(&ss->out, st, flags, err);
+}
+
 isosurf_status isosurf_mpi_extract_ply(MPI_Comm comm, const isosurf_volume *view, double level,
                                        const isosurf_extract_options *options,
                                        const isosurf_part *part, const isosurf_world_map *map,
                                        const char *path, unsigned flags,
                                        isosurf_mpi_placement *placed, size_t counts[2],
-                                       isosurf_error *err)
+                                       isosurf_mesh *kept, isosurf_error *err)
 {
     int provided = MPI_THREAD_SINGLE;
     MPI_Query_thread(&provided);
@@ -140,7 +163,10 @@ isosurf_status isosurf_mpi_extract_ply(MPI_Comm comm, const isosurf_volume *view
         counts[0] = mesh.vertex_count;
         counts[1] = mesh.triangle_count;
         st = isosurf_mpi_write_ply(comm, path, &mesh, space, flags, placed, err);
-        isosurf_mesh_free(&mesh);
+        if (kept && st == ISOSURF_OK)
+            *kept = mesh;
+        else
+            isosurf_mesh_free(&mesh);
         return st;
     }
     stream_state s;
@@ -149,24 +175,20 @@ isosurf_status isosurf_mpi_extract_ply(MPI_Comm comm, const isosurf_volume *view
     s.path = path;
     s.space = space;
     s.map = map;
+    s.keep = kept != NULL;
     pthread_mutex_init(&s.lock, NULL);
     isosurf_extract_stream hooks = {on_begin, on_ready, on_abandon, &s};
     o.stream = &hooks;
     st = isosurf_extract_part(view, level, &o, &p, &mesh, err);
     counts[0] = mesh.vertex_count;
     counts[1] = mesh.triangle_count;
-    isosurf_mesh_free(&mesh);
+    if (!kept)
+        isosurf_mesh_free(&mesh);
     pthread_mutex_destroy(&s.lock);
-    if (!s.begun) /* failed before begin: the agreement the others made there */
-        return isosurf_mpi_agree(comm, st, err, NULL);
-    if (s.peer_failed) { /* begin agreed on another rank's failure */
-        if (err)
-            *err = s.err;
-        return s.err.status;
-    }
-    if (placed)
-        *placed = s.out.placed;
-    if (st == ISOSURF_OK && s.write_failed)
-        st = mpi_fail(err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate the write buffer", path);
-    return mpi_out_close(&s.out, st, flags, err);
+    st = finish_stream(&s, comm, st, path, flags, placed, err);
+    if (kept && st == ISOSURF_OK)
+        *kept = mesh;
+    else if (kept)
+        isosurf_mesh_free(&mesh);
+    return st;
 }

@@ -10,6 +10,8 @@ endif()
 file(GLOB ISOSURF_MPI_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/mpi/*.c)
 add_library(isosurf_mpi STATIC ${ISOSURF_MPI_LIB_SOURCES})
 target_include_directories(isosurf_mpi PUBLIC ${PROJECT_SOURCE_DIR}/include)
+# union_find.h (header-only, static inline): mpi_check.c's join count
+target_include_directories(isosurf_mpi PRIVATE ${PROJECT_SOURCE_DIR}/src/core)
 target_link_libraries(isosurf_mpi PUBLIC isosurf MPI::MPI_C)
 
 file(GLOB ISOSURF_MPI_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)

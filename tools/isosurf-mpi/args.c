@@ -37,12 +37,15 @@ void mpi_cli_usage(FILE *fp)
           "         ranks each read their own planes, or gen:NAME[:N] (each rank generates its\n"
           "         planes)\n"
           "  -o, --output OUT.ply   binary PLY, the bytes `isosurf extract` writes\n"
-          "  -l, --level L          the level (required for files; gen: the field's)\n"
+          "  -l, --level L          the level (default: the field's for gen:, else the Otsu\n"
+          "                         level of the whole volume, from the ranks' histograms)\n"
           "  -m, --method M         mc33 (default), mc, mt, sn, dc or mdc (no sn --relax,\n"
           "                         no dc --adaptive: they work on the whole mesh)\n"
           "  --dc-threshold X, --dc-clamp   dc and mdc\n"
           "  --threads T            threads per rank (0: all cores)\n"
           "  --max-memory SIZE      per rank, its planes included (512M, 8G); 0: none\n"
+          "  --check                the whole mesh's topology, area and volume (as `isosurf\n"
+          "                         extract --check`), reduced from the ranks' parts\n"
           "  --no-normals, --invert, --no-sync, --json, --quiet (-q)\n"
           "  --space world|index, --world-convention lps|ras\n"
           "  --dims NX,NY,NZ --type T [--endian little|big] [--offset BYTES]   raw files\n"
@@ -232,6 +235,8 @@ static int parse_flag(mpi_extract_args *a, const char *opt)
         a->write_flags |= ISOSURF_WRITE_NO_SYNC;
     else if (strcmp(opt, "--json") == 0)
         a->json = 1;
+    else if (strcmp(opt, "--check") == 0)
+        a->check = 1;
     else if (strcmp(opt, "--quiet") == 0 || strcmp(opt, "-q") == 0)
         a->quiet = 1;
     else
@@ -262,9 +267,6 @@ static int check(mpi_extract_args *a)
                            "with --dims");
     if (ends_with(a->input, ".raw") && !(a->have_raw & 1))
         return usage_error("a raw file needs --dims NX,NY,NZ and --type T: %s", a->input);
-    if (!a->have_level)
-        return usage_error("-l is required for files: the automatic (Otsu) level is not "
-                           "computed across ranks");
     return -1;
 }
 

@@ -36,7 +36,10 @@ typedef struct mpi_run {
     size_t counts[2]; /* this rank's vertices and triangles */
     int space;
     isosurf_mpi_placement placed;
-    double t0;
+    const char *level_source; /* "option", "field" or "otsu", as isosurf extract */
+    isosurf_mesh mesh;        /* this rank's part, kept for --check */
+    isosurf_mesh_report report;
+    double t0, t_check;
 } mpi_run;
 
 static unsigned long long peak_bytes(void)
@@ -99,6 +102,23 @@ static isosurf_status read_planes(mpi_run *r, const mpi_extract_args *a, isosurf
     return isosurf_read_volume_planes(a->input, &ro, p0, p1, dims, &r->planes, err);
 }
 
+/* The level: -l's, the field's, or the whole volume's Otsu level. */
+static isosurf_status pick_level(mpi_run *r, const mpi_extract_args *a, isosurf_error *err)
+{
+    if (a->have_level || a->is_gen) {
+        r->level = a->have_level ? a->level : isosurf_field_get_info(a->kind)->level;
+        r->level_source = a->have_level ? "option" : "field";
+        return ISOSURF_OK;
+    }
+    r->level_source = "otsu";
+    const isosurf_volume *v = r->part.z0 < r->part.z1 ? &r->planes.view : NULL;
+    isosurf_status st = mpi_cli_otsu_level(r->comm, v, r->part.view_z, r->part.z0, r->part.z1,
+                                           r->dims[2], &r->level, err);
+    if (st == ISOSURF_OK && r->rank == 0 && !a->quiet && !a->json)
+        fprintf(stderr, "isosurf-mpi: level not given; using Otsu level %.6g\n", r->level);
+    return st;
+}
+
 /* dc and mdc on gen:box and gen:csg take the exact field's Hermite data,
  * as `isosurf extract` does (its inputs.c). */
 static double exact_field(void *user, const double p[3], double gradient[3])
@@ -115,7 +135,6 @@ static double exact_field(void *user, const double p[3], double gradient[3])
  * its mesh (PLY: LPS unless told; --space index: not at all). */
 static isosurf_status extract_write(mpi_run *r, const mpi_extract_args *a, isosurf_error *err)
 {
-    r->level = a->is_gen && !a->have_level ? isosurf_field_get_info(a->kind)->level : a->level;
     isosurf_extract_options o = {0};
     o.method = a->method;
     o.threads = a->threads;
@@ -144,20 +163,29 @@ static isosurf_status extract_write(mpi_run *r, const mpi_extract_args *a, isosu
     const isosurf_volume *view = r->part.z0 < r->part.z1 ? &r->planes.view : NULL;
     return isosurf_mpi_extract_ply(r->comm, view, r->level, &o, &r->part,
                                    a->space_index ? NULL : &map, a->out, a->write_flags, &r->placed,
-                                   r->counts, err);
+                                   r->counts, a->check ? &r->mesh : NULL, err);
 }
 
 static void print_json(const mpi_run *r, const mpi_extract_args *a, const rank_report *all,
                        double total)
 {
-    printf("{\"input\": \"%s\", \"dims\": [%zu, %zu, %zu], \"level\": %.17g, \"method\": \"%s\", "
+    printf("{\"input\": \"%s\", \"dims\": [%zu, %zu, %zu], \"level\": %.17g, "
+           "\"level_source\": \"%s\", \"method\": \"%s\", "
            "\"ranks_count\": %d, \"threads\": %d, \"normals\": %s, \"space\": \"%s\", "
            "\"vertices\": %zu, \"triangles\": %zu, \"output\": \"%s\", \"format\": \"ply\", "
-           "\"seconds\": {\"total\": %.6f}, \"ranks\": [",
-           a->input, r->dims[0], r->dims[1], r->dims[2], r->level, isosurf_method_name(a->method),
-           r->size, a->threads, (a->flags & ISOSURF_EXTRACT_NO_NORMALS) ? "false" : "true",
+           "\"seconds\": {\"total\": %.6f",
+           a->input, r->dims[0], r->dims[1], r->dims[2], r->level, r->level_source,
+           isosurf_method_name(a->method), r->size, a->threads,
+           (a->flags & ISOSURF_EXTRACT_NO_NORMALS) ? "false" : "true",
            a->space_index ? "index" : isosurf_space_name((isosurf_space)r->space),
            r->placed.vertices, r->placed.triangles, a->out, total);
+    if (a->check) {
+        printf(", \"check\": %.6f}, \"check\": ", r->t_check);
+        mpi_cli_json_check(stdout, &r->report);
+        printf(", \"ranks\": [");
+    } else {
+        printf("}, \"ranks\": [");
+    }
     for (int i = 0; i < r->size; i++)
         printf("%s{\"rank\": %d, \"layers\": [%llu, %llu], \"vertices\": %llu, \"triangles\": "
                "%llu, \"peak_bytes\": %llu, \"seconds\": %.6f}",
@@ -184,6 +212,8 @@ static void report(mpi_run *r, const mpi_extract_args *a)
                 a->input, a->out, r->placed.vertices, r->placed.triangles, r->level,
                 isosurf_method_name(a->method), r->size, a->threads, a->threads == 1 ? "" : "s",
                 total);
+    if (a->check && !a->json)
+        mpi_cli_print_check(stdout, &r->report);
     free(all);
 }
 
@@ -193,9 +223,18 @@ static int run(mpi_run *r, const mpi_extract_args *a)
     int rc;
     if ((rc = agree(r, a, grid_dims(r, a, &err), &err)) != 0 ||
         (rc = agree(r, a, read_planes(r, a, &err), &err)) != 0 ||
+        (rc = agree(r, a, pick_level(r, a, &err), &err)) != 0 ||
         (rc = agree(r, a, extract_write(r, a, &err), &err)) != 0)
         return rc;
     isosurf_volume_data_free(&r->planes);
+    if (a->check) {
+        double t = MPI_Wtime();
+        rc = agree(r, a, isosurf_mpi_check(r->comm, &r->mesh, &r->report, &err), &err);
+        r->t_check = MPI_Wtime() - t;
+        isosurf_mesh_free(&r->mesh);
+        if (rc)
+            return rc;
+    }
     report(r, a);
     return MPI_CLI_OK;
 }
@@ -229,6 +268,7 @@ int main(int argc, char **argv)
             rc = run(&r, &a);
     }
     isosurf_volume_data_free(&r.planes);
+    isosurf_mesh_free(&r.mesh);
     fflush(stdout);
     MPI_Finalize();
     return rc;

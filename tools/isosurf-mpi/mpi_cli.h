@@ -7,6 +7,8 @@
 
 #include "isosurf.h"
 
+#include <mpi.h>
+
 #include <stdint.h>
 #include <stdio.h>
 
@@ -25,7 +27,7 @@ typedef struct mpi_extract_args {
     size_t max_memory;    /* --max-memory: per rank, its planes included; 0: no limit */
     unsigned flags;       /* ISOSURF_EXTRACT_* */
     unsigned write_flags; /* ISOSURF_WRITE_NO_SYNC */
-    int json, quiet;
+    int json, quiet, check;
     int space_index;          /* --space index */
     isosurf_space convention; /* --world-convention; UNKNOWN: LPS (PLY's default) */
     /* gen:NAME[:N] */
@@ -41,6 +43,19 @@ typedef struct mpi_extract_args {
 /* Parses `isosurf-mpi extract ...` (argv[0] is "extract"). Returns -1 to
  * go on, else the exit code; messages only where `loud` (rank 0). */
 int mpi_cli_parse(mpi_extract_args *a, int argc, char **argv, int loud);
+
+/* Collective: the Otsu level of the whole grid (nz planes) from every
+ * rank's planes (planes: its view of the planes from view_z on; NULL
+ * where it has none; layers [z0, z1)), as `isosurf extract` picks it
+ * (level.c). */
+isosurf_status mpi_cli_otsu_level(MPI_Comm comm, const isosurf_volume *planes, size_t view_z,
+                                  size_t z0, size_t z1, size_t nz, double *level,
+                                  isosurf_error *err);
+
+/* The check line `isosurf extract --check` prints, and the check object
+ * of its --json (report.c). */
+void mpi_cli_print_check(FILE *fp, const isosurf_mesh_report *r);
+void mpi_cli_json_check(FILE *fp, const isosurf_mesh_report *r);
 
 /* The usage text. */
 void mpi_cli_usage(FILE *fp);
