@@ -20,6 +20,7 @@ typedef struct mpi_out {
     isosurf_mpi_placement placed;
     size_t header_bytes, vertex_bytes;
     int rc; /* the first MPI-IO error of this rank's writes, or MPI_SUCCESS */
+    int short_write; /* a write wrote fewer bytes than asked (rc is MPI_ERR_IO) */
 } mpi_out;
 
 /* Collective: places this rank's vertices and triangles (Exscan, Allreduce),

@@ -134,6 +134,17 @@ MPI_Offset mpi_out_face_at(const mpi_out *o, size_t t)
                         ISOSURF_PLY_PART_FACE_BYTES * (o->placed.triangle_offset + t));
 }
 
+/* A write's outcome into o->rc: its error, or a short write (Open MPI's
+ * posix component reports a full disk only by the count it wrote). */
+static void note_write(mpi_out *o, int e, MPI_Status *status, int wanted)
+{
+    int got = 0;
+    if (e == MPI_SUCCESS && MPI_Get_count(status, MPI_BYTE, &got) == MPI_SUCCESS && got != wanted)
+        o->short_write = 1, e = MPI_ERR_IO;
+    if (e != MPI_SUCCESS && o->rc == MPI_SUCCESS)
+        o->rc = e;
+}
+
 void mpi_out_write_at(mpi_out *o, MPI_Offset at, const void *buf, size_t n)
 {
     const char *p = buf;
@@ -141,8 +152,7 @@ void mpi_out_write_at(mpi_out *o, MPI_Offset at, const void *buf, size_t n)
         int k = n > ((size_t)1 << 30) ? 1 << 30 : (int)n;
         MPI_Status status;
         int e = MPI_File_write_at(o->fh, at, p, k, MPI_BYTE, &status);
-        if (e != MPI_SUCCESS)
-            o->rc = e;
+        note_write(o, e, &status, k);
         at += k;
         p += k;
         n -= (size_t)k;
@@ -180,7 +190,12 @@ isosurf_status mpi_out_close(mpi_out *o, isosurf_status status, unsigned flags, 
     if (e != MPI_SUCCESS && o->rc == MPI_SUCCESS)
         o->rc = e;
     if (st == ISOSURF_OK) {
-        st = o->rc == MPI_SUCCESS ? ISOSURF_OK : mpi_io_fail(err, o->path, "write", o->rc);
+        if (o->short_write)
+            st = mpi_fail(err, ISOSURF_ERR_IO,
+                          "%s: write: fewer bytes written than asked (is the disk full?)",
+                          o->path);
+        else if (o->rc != MPI_SUCCESS)
+            st = mpi_io_fail(err, o->path, "write", o->rc);
         st = isosurf_mpi_agree(o->comm, st, err, NULL);
     }
     isosurf_status last = ISOSURF_OK;
@@ -224,10 +239,10 @@ static void write_records(mpi_out *o, const isosurf_mesh *m, records_fn fn, size
         if (r1 > r0)
             fn(m, r0, r1, add, buf);
         MPI_Status status;
-        int e = MPI_File_write_at_all(o->fh, at + (MPI_Offset)(r0 * record), buf,
-                                      (int)((r1 - r0) * record), MPI_BYTE, &status);
-        if (e != MPI_SUCCESS && o->rc == MPI_SUCCESS)
-            o->rc = e;
+        int k = (int)((r1 - r0) * record);
+        int e = MPI_File_write_at_all(o->fh, at + (MPI_Offset)(r0 * record), buf, k, MPI_BYTE,
+                                      &status);
+        note_write(o, e, &status, k);
     }
 }
 

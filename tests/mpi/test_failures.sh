@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# isosurf-mpi's failures: a bad input or a rank that cannot read its planes
-# exits 1 on every rank with one message (from rank 0) naming the file and
-# the failing rank, and leaves no output and no temporary file; a usage
-# error exits 2 before anything is read. Every run is under a timeout: a
+# isosurf-mpi's failures: a bad input, a rank that cannot read its planes,
+# a memory limit on one rank or a full disk exits 1 on every rank with one
+# message (from rank 0) naming the file and the failing rank, and leaves no
+# output and no temporary file; a usage error exits 2 before anything is
+# read. Every run is under a timeout: a
 # rank left waiting for a failed one would fail the test, not hang it.
 . "$(dirname "$0")/lib.sh"
 
@@ -67,9 +68,48 @@ expect 2 "not .ply" "binary PLY" gen:sphere:20 -o out.stl
 expect 2 "unknown method" "-m: unknown method 'marching'" gen:sphere:20 -m marching -o out.ply
 expect 2 "sn's relaxation" "unknown option '--relax'" gen:sphere:20 -m sn --relax 2 -o out.ply
 expect 2 "bad threads" "--threads: expected" gen:sphere:20 --threads x -o out.ply
-expect 2 "no level for a file" "-l is required" torus.raw --dims 33,33,33 --type f32 -o out.ply
+# a usage error wins over a missing input: nothing is read before the
+# options are checked
+expect 2 "usage error before reading" "binary PLY" missing.nii -l 0 -o out.stl
 expect 2 "raw without type" "needs --type" torus.raw --dims 33,33,33 -l 0 -o out.ply
 expect 2 "unknown option" "unknown option '--frobnicate'" gen:sphere:20 --frobnicate -o out.ply
+
+# A memory limit on one rank only (rank 2 of 4, by MPMD: its own
+# --max-memory): every rank exits 1, rank 0 names rank 2, nothing is left.
+checks=$((checks + 1))
+rm -f out.ply
+timeout 120 "$MPIEXEC" --oversubscribe -n 2 "$MPI_TOOL" extract gen:gyroid:40 -o out.ply -q \
+    : -n 1 "$MPI_TOOL" extract gen:gyroid:40 -o out.ply -q --max-memory 100K \
+    : -n 1 "$MPI_TOOL" extract gen:gyroid:40 -o out.ply -q 2>err.txt
+rc=$?
+if [ "$rc" -ne 1 ] || [ "$(grep -c '^isosurf-mpi:' err.txt)" -ne 1 ] ||
+    ! grep -q '^isosurf-mpi: gen:gyroid:40: rank 2: extract: .*memory limit' err.txt ||
+    [ -e out.ply ] || ls -a | grep -q -- '\.mpi-'; then
+    echo "FAIL: memory limit on rank 2: exit $rc (124: it hung)"
+    cat err.txt
+    fails=$((fails + 1))
+fi
+
+# A full disk: a 64 KiB tmpfs (root only: mount), the file does not fit.
+# Open MPI reports it as a short write; every rank exits 1, nothing is left.
+mkdir -p tiny
+if [ "$(id -u)" -eq 0 ] && mount -t tmpfs -o size=64k tmpfs tiny 2>/dev/null; then
+    trap 'umount "$TMP/tiny" 2>/dev/null' EXIT
+    checks=$((checks + 1))
+    mpi 3 extract gen:gyroid:40 -o tiny/out.ply -q 2>err.txt
+    rc=$?
+    if [ "$rc" -ne 1 ] || [ "$(grep -c '^isosurf-mpi:' err.txt)" -ne 1 ] ||
+        ! grep -q '^isosurf-mpi: rank .: tiny/out.ply: write: .*disk full' err.txt ||
+        [ -n "$(ls -A tiny)" ]; then
+        echo "FAIL: full disk: exit $rc (124: it hung)"
+        cat err.txt
+        ls -la tiny
+        fails=$((fails + 1))
+    fi
+    umount tiny
+else
+    echo "skip: the full-disk case needs root to mount a small tmpfs"
+fi
 
 # --json: one object from rank 0, every rank's layers, counts and memory.
 checks=$((checks + 1))
