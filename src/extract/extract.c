@@ -7,31 +7,35 @@
 #include <stdio.h>
 #include <string.h>
 
-typedef isosurf_status (*extract_fn)(const isosurf_volume *, double, const extract_call *,
-                                     isosurf_mesh *, isosurf_error *);
+/* Parts: sn's relaxation and dc's adaptive octree work on the whole mesh. */
+static int sn_whole_mesh(const isosurf_extract_options *o)
+{
+    return o->sn.relax_iterations > 0;
+}
 
-/* One row per method. What the dispatcher needs to know of a method is a
- * column here, never its name in code. */
-typedef struct method_row {
-    isosurf_method method;
-    const char *name;
-    extract_fn fn;
-    /* Its mesh is final as isosurf__slab_run's slabs finish (nothing runs after the
-     * driver unless it caps), so a stream can take it slab by slab. */
-    unsigned final_in_slabs : 1;
-    /* It closes the mesh at the grid's faces (ISOSURF_EXTRACT_CAP). */
-    unsigned caps : 1;
-} method_row;
+static int dc_whole_mesh(const isosurf_extract_options *o)
+{
+    return o->dc.adaptive_tolerance != 0;
+}
 
+/* One row per method (methods.h's method_row). The cube methods read one
+ * plane below a part and two beyond it (a vertex's normal reads one plane
+ * beyond its edge's ends); the dual methods' vertices and normals come from
+ * gradients at their cells' corners, which dc takes from up to two samples
+ * on each side (kink-aware differences): three planes each way. */
 static const method_row methods[] = {
     {.method = ISOSURF_METHOD_MC, .name = "mc", .fn = isosurf__extract_mc, .final_in_slabs = 1,
-     .caps = 1},
+     .caps = 1, .part_below = 1, .part_above = 2},
     {.method = ISOSURF_METHOD_MC33, .name = "mc33", .fn = isosurf__extract_mc33,
-     .final_in_slabs = 1, .caps = 1},
-    {.method = ISOSURF_METHOD_SN, .name = "sn", .fn = isosurf__extract_sn},
-    {.method = ISOSURF_METHOD_MT, .name = "mt", .fn = isosurf__extract_mt, .final_in_slabs = 1},
-    {.method = ISOSURF_METHOD_DC, .name = "dc", .fn = isosurf__extract_dc},
-    {.method = ISOSURF_METHOD_MDC, .name = "mdc", .fn = isosurf__extract_mdc},
+     .final_in_slabs = 1, .caps = 1, .part_below = 1, .part_above = 2},
+    {.method = ISOSURF_METHOD_SN, .name = "sn", .fn = isosurf__extract_sn, .refers_back = 1,
+     .part_below = 3, .part_above = 3, .whole_mesh = sn_whole_mesh},
+    {.method = ISOSURF_METHOD_MT, .name = "mt", .fn = isosurf__extract_mt, .final_in_slabs = 1,
+     .part_below = 1, .part_above = 2},
+    {.method = ISOSURF_METHOD_DC, .name = "dc", .fn = isosurf__extract_dc, .refers_back = 1,
+     .part_below = 3, .part_above = 3, .whole_mesh = dc_whole_mesh},
+    {.method = ISOSURF_METHOD_MDC, .name = "mdc", .fn = isosurf__extract_mdc, .refers_back = 1,
+     .part_below = 3, .part_above = 3},
 };
 
 #define METHOD_COUNT (sizeof methods / sizeof methods[0])
@@ -44,6 +48,11 @@ static const method_row *method_row_of(isosurf_method method)
         if (methods[i].method == method)
             return &methods[i];
     return NULL;
+}
+
+const method_row *isosurf__method_row(isosurf_method method)
+{
+    return method_row_of(method == ISOSURF_METHOD_DEFAULT ? DEFAULT_METHOD : method);
 }
 
 const char *isosurf_method_name(isosurf_method method)

@@ -40,6 +40,39 @@ typedef struct extract_part {
     size_t lead;
 } extract_part;
 
+typedef isosurf_status (*extract_fn)(const isosurf_volume *, double, const extract_call *,
+                                     isosurf_mesh *, isosurf_error *);
+
+/* One row of extract.c's method table. What the dispatcher and
+ * isosurf_extract_part (part.c) need to know of a method is a column here,
+ * never its name in code. */
+typedef struct method_row {
+    isosurf_method method;
+    const char *name;
+    extract_fn fn;
+    /* Its mesh is final as isosurf__slab_run's slabs finish (nothing runs
+     * after the driver unless it caps), so a stream can take it slab by
+     * slab. */
+    unsigned final_in_slabs : 1;
+    /* It closes the mesh at the grid's faces (ISOSURF_EXTRACT_CAP). */
+    unsigned caps : 1;
+    /* Parts (isosurf_extract_part): its triangles refer to its own layer's
+     * vertices and the previous layer's (the dual methods), not the next
+     * layer's (the cube methods); see extract_part. */
+    unsigned refers_back : 1;
+    /* Parts: the planes below a part's first layer and beyond its last
+     * that the method reads (its cells, the vertices' normals and
+     * gradients); part_above 0: the method does not run in parts. */
+    unsigned char part_below, part_above;
+    /* Parts: whether these options make it work on the whole mesh after
+     * the slab driver (NULL: never), which parts cannot. */
+    int (*whole_mesh)(const isosurf_extract_options *o);
+} method_row;
+
+/* The row of `method` (ISOSURF_METHOD_DEFAULT: the default method's), or
+ * NULL (extract.c). */
+const method_row *isosurf__method_row(isosurf_method method);
+
 #define ISOSURF_METHOD_FN(name)                                                                    \
     isosurf_status name(const isosurf_volume *v, double level, const extract_call *call,          \
                         isosurf_mesh *out, isosurf_error *err)

@@ -19,27 +19,21 @@
 #include <math.h>
 #include <string.h>
 
-/* The methods on the slab driver: every one but dc's adaptive octree.
- * The cube methods' triangles refer to their own layer's vertices and the
- * next layer's; the dual methods' (sn, dc, mdc) to their own and the
- * previous layer's. */
-static int part_method(isosurf_method m)
+/* The method's row where it runs in parts (methods.h: its halo, which
+ * layer its triangles refer to), else NULL. */
+static const method_row *part_row(isosurf_method m)
 {
-    return m >= ISOSURF_METHOD_DEFAULT && m <= ISOSURF_METHOD_MDC;
-}
-
-static int refers_back(isosurf_method m)
-{
-    return m == ISOSURF_METHOD_SN || m == ISOSURF_METHOD_DC || m == ISOSURF_METHOD_MDC;
+    const method_row *row = isosurf__method_row(m);
+    return row && row->part_above ? row : NULL;
 }
 
 isosurf_status isosurf_part_planes(isosurf_method method, const isosurf_part *part, size_t *p0,
                                    size_t *p1, isosurf_error *err)
 {
     ISOSURF_REQUIRE(part != NULL && p0 != NULL && p1 != NULL, err);
-    ISOSURF_RETURN_IF(!part_method(method), err, ISOSURF_ERR_UNSUPPORTED,
-                      "extract part: unknown method %d (%s)", (int)method,
-                      isosurf_method_name(method) ? isosurf_method_name(method) : "?");
+    const method_row *row = part_row(method);
+    ISOSURF_RETURN_IF(!row, err, ISOSURF_ERR_UNSUPPORTED, "extract part: unknown method %d (%s)",
+                      (int)method, isosurf_method_name(method) ? isosurf_method_name(method) : "?");
     size_t layers = part->nz > 0 ? part->nz - 1 : 0;
     ISOSURF_RETURN_IF(part->z0 > part->z1 || part->z1 > layers, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract part: layers [%zu, %zu) are not within the %zu layers of a grid "
@@ -49,12 +43,10 @@ isosurf_status isosurf_part_planes(isosurf_method method, const isosurf_part *pa
         *p0 = *p1 = part->z0;
         return ISOSURF_OK;
     }
-    /* Cube methods: layers z0 .. z1 read planes z0 .. z1 + 1 (pass 1
-     * counts layer z1 too); a vertex's normal reads one plane beyond its
-     * edge's ends. Dual methods: layers z0 - 1 .. z1 - 1, whose vertices
-     * and normals come from gradients at their cells' corners, which dc
-     * takes from up to two samples on each side (kink-aware differences). */
-    size_t below = refers_back(method) ? 3 : 1, above = refers_back(method) ? 3 : 2;
+    /* The cube methods' layers z0 .. z1 (pass 1 counts layer z1 too), the
+     * dual methods' z0 - 1 .. z1 - 1, with the planes around them their
+     * cells and gradients read (extract.c's table). */
+    size_t below = row->part_below, above = row->part_above;
     *p0 = part->z0 > below ? part->z0 - below : 0;
     *p1 = part->z1 + above < part->nz ? part->z1 + above : part->nz;
     return ISOSURF_OK;
@@ -78,8 +70,11 @@ static isosurf_status part_setup(const isosurf_volume *view, double level,
         *o = *options;
     if (o->cap_triangles)
         *o->cap_triangles = 0;
-    if (o->method == ISOSURF_METHOD_DEFAULT)
-        o->method = ISOSURF_METHOD_MC33;
+    const method_row *row = part_row(o->method);
+    ISOSURF_RETURN_IF(!row, err, ISOSURF_ERR_UNSUPPORTED, "extract part: unknown method %d (%s)",
+                      (int)o->method,
+                      isosurf_method_name(o->method) ? isosurf_method_name(o->method) : "?");
+    o->method = row->method;
     ISOSURF_RETURN_IF(o->threads < 0, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: threads = %d must be 0 (all cores) or positive", o->threads);
     ISOSURF_RETURN_IF(o->index || (o->flags & ISOSURF_EXTRACT_CAP), err,
@@ -89,17 +84,13 @@ static isosurf_status part_setup(const isosurf_volume *view, double level,
     ISOSURF_RETURN_IF(o->stream && part->vertex_offset, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract part: with a stream, vertex_offset must be 0 (the stream places "
                       "the part)");
-    /* mc, mc33 and mt: the stream sees each slab as it is emitted (their
-     * parts' meshes are final there); the others, the finished part. */
-    int cube = o->method == ISOSURF_METHOD_MC || o->method == ISOSURF_METHOD_MC33 ||
-               o->method == ISOSURF_METHOD_MT;
-    call->slab_stream = cube && !call->estimate ? o->stream : NULL;
-    /* Both work on the whole mesh after the slab driver. */
-    ISOSURF_RETURN_IF((o->method == ISOSURF_METHOD_SN && o->sn.relax_iterations > 0) ||
-                          (o->method == ISOSURF_METHOD_DC && o->dc.adaptive_tolerance != 0),
-                      err, ISOSURF_ERR_UNSUPPORTED,
-                      "extract part: sn's relaxation and dc's adaptive octree work on the whole "
-                      "mesh, not on parts");
+    /* A method whose parts' meshes are final as slabs finish: the stream
+     * sees each slab as it is emitted; the others, the finished part. */
+    call->slab_stream = row->final_in_slabs && !call->estimate ? o->stream : NULL;
+    ISOSURF_RETURN_IF(row->whole_mesh && row->whole_mesh(o), err, ISOSURF_ERR_UNSUPPORTED,
+                      "extract part: %s with these options works on the whole mesh after "
+                      "extraction, not on parts",
+                      row->name);
     size_t p0, p1;
     if ((st = isosurf_part_planes(o->method, part, &p0, &p1, err)) != ISOSURF_OK)
         return st;
@@ -110,7 +101,7 @@ static isosurf_status part_setup(const isosurf_volume *view, double level,
                       "[%zu, %zu) need planes [%zu, %zu)",
                       part->view_z, part->view_z + view->dims[2], part->z0, part->z1, p0, p1);
     xp->part = *part;
-    xp->refers_back = refers_back(o->method);
+    xp->refers_back = row->refers_back;
     xp->lead = 0;
     call->part = xp;
     return ISOSURF_OK;
@@ -126,20 +117,7 @@ static isosurf_status part_run(const isosurf_volume *view, double level, const e
     if (part->z0 == part->z1 || view->dims[0] < 2 || view->dims[1] < 2 || part->nz < 2)
         return isosurf_mesh_alloc(out, 0, 0, !(o->flags & ISOSURF_EXTRACT_NO_NORMALS), o->allocator,
                                   err);
-    switch (o->method) {
-    case ISOSURF_METHOD_MC:
-        return isosurf__extract_mc(view, level, call, out, err);
-    case ISOSURF_METHOD_MT:
-        return isosurf__extract_mt(view, level, call, out, err);
-    case ISOSURF_METHOD_SN:
-        return isosurf__extract_sn(view, level, call, out, err);
-    case ISOSURF_METHOD_DC:
-        return isosurf__extract_dc(view, level, call, out, err);
-    case ISOSURF_METHOD_MDC:
-        return isosurf__extract_mdc(view, level, call, out, err);
-    default:
-        return isosurf__extract_mc33(view, level, call, out, err);
-    }
+    return isosurf__method_row(o->method)->fn(view, level, call, out, err);
 }
 
 /* The part's indices to the whole mesh's: slab_run numbered them from the
