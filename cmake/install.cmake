@@ -7,6 +7,8 @@
 #   lib/cmake/isosurf/                find_package(isosurf): isosurf::isosurf
 #                                     (static) and isosurf::isosurf_shared
 #   bin/isosurf
+#   with MPI: include/isosurf_mpi.h, lib/libisosurf_mpi.a, bin/isosurf-mpi,
+#   lib/pkgconfig/isosurf_mpi.pc (the MPI block below)
 # (lib being GNUInstallDirs' CMAKE_INSTALL_LIBDIR). Included at the end of
 # the top CMakeLists.txt, once the targets are complete.
 include(GNUInstallDirs)
@@ -114,6 +116,30 @@ if(ISOSURF_INSTALL)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/isosurfConfig.cmake
                 ${CMAKE_CURRENT_BINARY_DIR}/isosurfConfigVersion.cmake
           DESTINATION ${ISOSURF_INSTALL_CMAKEDIR})
+endif()
+
+# MPI (issue 25), where tools/isosurf-mpi found MPI: include/isosurf_mpi.h,
+# lib/libisosurf_mpi.a, bin/isosurf-mpi and lib/pkgconfig/isosurf_mpi.pc
+# (Requires: isosurf; MPI itself comes from the caller's mpicc).
+if(ISOSURF_INSTALL AND TARGET isosurf_mpi)
+  install(FILES include/isosurf_mpi.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS isosurf_mpi ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(TARGETS isosurf_mpi_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/isosurf_mpi.pc @ONLY CONTENT
+       "prefix=\${pcfiledir}/@ISOSURF_PC_TO_PREFIX@
+includedir=\${prefix}/@CMAKE_INSTALL_INCLUDEDIR@
+libdir=\${prefix}/@CMAKE_INSTALL_LIBDIR@
+
+Name: isosurf_mpi
+Description: Distributed isosurface extraction on MPI (compile and link with mpicc)
+Version: @PROJECT_VERSION@
+Requires: isosurf
+Cflags: -I\${includedir}
+Libs: -L\${libdir} -lisosurf_mpi
+Libs.private: -lpthread
+")
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/isosurf_mpi.pc
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endif()
 
 if(ISOSURF_BUILD_TESTS)
