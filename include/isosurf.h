@@ -54,6 +54,7 @@
  *     isosurf_mesh_check                topology, area, volume, bounding box
  *     isosurf_mesh_check_part           the same for a piece of a split mesh
  *     isosurf_mesh_triangle_terms       the check's area and volume terms
+ *     isosurf_mesh_report_finish        closed, euler, genus from the counts
  *     isosurf_volume_stats_compute      count, min, max, mean of a volume
  *     isosurf_volume_histogram          a histogram of physical values
  *     isosurf_otsu_levels               isovalues by multi-level Otsu
@@ -661,6 +662,10 @@ isosurf_status isosurf_mesh_check_part(const isosurf_mesh *mesh,
  * among them. The indices must be valid (not checked). */
 size_t isosurf_mesh_triangle_terms(const isosurf_mesh *mesh, size_t t0, size_t t1,
                                    const double centre[3], double *area, double *volume);
+
+/* Sets closed, euler and genus from a report's counts as isosurf_mesh_check
+ * does (for a report summed from isosurf_mesh_check_part's pieces). */
+void isosurf_mesh_report_finish(isosurf_mesh_report *report);
 
 /* Summary statistics of a volume's physical values, NaN samples skipped. */
 typedef struct isosurf_volume_stats {

@@ -263,7 +263,7 @@ static size_t count_components(const isosurf_mesh *mesh, check_work *w, size_t t
     return components;
 }
 
-static void finish_report(isosurf_mesh_report *r)
+void isosurf_mesh_report_finish(isosurf_mesh_report *r)
 {
     r->closed = r->boundary_edges == 0 && r->nonmanifold_edges == 0;
     r->euler = (long long)r->vertices - (long long)r->edges + (long long)r->triangles;
@@ -328,7 +328,7 @@ static isosurf_status check(const isosurf_mesh *mesh, const isosurf_mesh_check_r
     if (range)
         report->closed = report->boundary_edges == 0 && report->nonmanifold_edges == 0;
     else
-        finish_report(report);
+        isosurf_mesh_report_finish(report);
     work_free(&w);
     return ISOSURF_OK;
 

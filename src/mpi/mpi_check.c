@@ -492,12 +492,7 @@ static void reduce_reports(check_run *c, unsigned long long joins, isosurf_mesh_
         r->bbox_min[a] = box[a];
         r->bbox_max[a] = -box[3 + a];
     }
-    r->closed = r->boundary_edges == 0 && r->nonmanifold_edges == 0;
-    r->euler = (long long)r->vertices - (long long)r->edges + (long long)r->triangles;
-    if (r->closed && r->oriented && r->nonmanifold_vertices == 0)
-        r->genus = (2 * (long long)r->components - r->euler) / 2;
-    else
-        r->genus = -1;
+    isosurf_mesh_report_finish(r);
 }
 
 static void run_free(check_run *c)

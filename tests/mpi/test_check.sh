@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # isosurf-mpi --check --json: the same "check" object as `isosurf extract
 # --check --json` (every key, the doubles to the bit), reduced from the
-# ranks' partial reports, for every method and 1, 2, 3, 4 and 7 ranks: on
-# the gyroid (closed within the grid's faces: boundary edges where it is
-# cut), seeded noise (many components, some cut by the planes between
-# ranks) and a torus of few layers (ranks without layers). Also the
+# ranks' partial reports, for every method and 1, 2, 3, 4 and 7 ranks on
+# seeded noise (several components, some closed, some cut by the planes
+# between ranks, some open at the grid's faces: boundary edges), and on
+# the gyroid (one component across every rank) and a torus of few layers
+# (ranks without layers). Also the
 # automatic level of files (-l omitted): the Otsu level of the whole
 # volume from the ranks' histograms, so the same level and the same bytes.
 . "$(dirname "$0")/lib.sh"
@@ -22,8 +23,10 @@ check_same() {
         checks=$((checks + 1))
         rm -f many.ply
         # shellcheck disable=SC2086
-        if ! mpi "$n" extract $args -o many.ply --check --json >many.json 2>err.txt; then
-            echo "FAIL: -n $n isosurf-mpi extract $args --check: exit $?"
+        mpi "$n" extract $args -o many.ply --check --json >many.json 2>err.txt
+        local rc=$?
+        if [ "$rc" -ne 0 ]; then
+            echo "FAIL: -n $n isosurf-mpi extract $args --check: exit $rc"
             cat err.txt
             fails=$((fails + 1))
         elif ! cmp -s one.ply many.ply; then
@@ -51,9 +54,10 @@ PY
 }
 
 for m in mc33 mc mt sn dc mdc; do
-    check_same "gen:gyroid:30 -m $m --threads 1" "1 2 3 4 7"
-    check_same "gen:noise:25 -m $m --threads 2 --seed 3" "3 7"
+    check_same "gen:noise:25 -m $m --threads 1 --seed 3" "1 2 3 4 7"
 done
+check_same "gen:gyroid:30 -m mc33 --threads 2" "2 7"
+check_same "gen:gyroid:30 -m sn" "3"
 check_same "gen:torus:6 -m mc" "7"
 check_same "gen:sphere:20 --space index --no-normals" "3"
 

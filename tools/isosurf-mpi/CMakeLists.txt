@@ -15,7 +15,11 @@ target_include_directories(isosurf_mpi PRIVATE ${PROJECT_SOURCE_DIR}/src/core)
 target_link_libraries(isosurf_mpi PUBLIC isosurf MPI::MPI_C)
 
 file(GLOB ISOSURF_MPI_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
-add_executable(isosurf_mpi_cli ${ISOSURF_MPI_CLI_SOURCES})
+# --check prints the report as `isosurf extract --check` does: its files.
+add_executable(isosurf_mpi_cli ${ISOSURF_MPI_CLI_SOURCES}
+               ${PROJECT_SOURCE_DIR}/tools/isosurf/check_report.c
+               ${PROJECT_SOURCE_DIR}/tools/isosurf/json.c)
+target_include_directories(isosurf_mpi_cli PRIVATE ${PROJECT_SOURCE_DIR}/tools/isosurf)
 # No build RPATH of CMake's: Open MPI's link flags carry their own RUNPATH
 # (its lib folder), which `cmake --install` could not rewrite; the program
 # links nothing else from the build tree (libisosurf is static).

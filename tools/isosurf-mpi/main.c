@@ -12,6 +12,7 @@
  * the failing rank), 2 (usage, before anything is read). Every stage ends
  * in isosurf_mpi_agree, so no rank waits for one that failed.
  */
+#include "cli.h" /* tools/isosurf: the check report's line and JSON (check_report.c) */
 #include "isosurf_mpi.h"
 #include "mpi_cli.h"
 
@@ -181,7 +182,9 @@ static void print_json(const mpi_run *r, const mpi_extract_args *a, const rank_r
            r->placed.vertices, r->placed.triangles, a->out, total);
     if (a->check) {
         printf(", \"check\": %.6f}, \"check\": ", r->t_check);
-        mpi_cli_json_check(stdout, &r->report);
+        cli_json j;
+        cli_json_init(&j, stdout);
+        cli_json_report(&j, &r->report);
         printf(", \"ranks\": [");
     } else {
         printf("}, \"ranks\": [");
@@ -213,7 +216,7 @@ static void report(mpi_run *r, const mpi_extract_args *a)
                 isosurf_method_name(a->method), r->size, a->threads, a->threads == 1 ? "" : "s",
                 total);
     if (a->check && !a->json)
-        mpi_cli_print_check(stdout, &r->report);
+        cli_print_report_line(stdout, &r->report);
     free(all);
 }
 

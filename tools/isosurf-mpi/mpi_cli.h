@@ -52,11 +52,6 @@ isosurf_status mpi_cli_otsu_level(MPI_Comm comm, const isosurf_volume *planes, s
                                   size_t z0, size_t z1, size_t nz, double *level,
                                   isosurf_error *err);
 
-/* The check line `isosurf extract --check` prints, and the check object
- * of its --json (report.c). */
-void mpi_cli_print_check(FILE *fp, const isosurf_mesh_report *r);
-void mpi_cli_json_check(FILE *fp, const isosurf_mesh_report *r);
-
 /* The usage text. */
 void mpi_cli_usage(FILE *fp);
 

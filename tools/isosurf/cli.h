@@ -68,9 +68,11 @@ int cli_summarize_volume(const char *what, const isosurf_volume *v, int levels,
                          cli_volume_summary *s);
 
 /* The mesh check report as one JSON object (the value of "check" in
- * extract --json and the whole output of check --json). (cmd_check.c) */
+ * extract --json and the whole output of check --json). (check_report.c) */
 void cli_json_report(cli_json *j, const isosurf_mesh_report *r);
-/* One human line summarising a report. (cmd_check.c) */
+/* The report's keys inside an object the caller opened (check_report.c). */
+void cli_json_report_fields(cli_json *j, const isosurf_mesh_report *r);
+/* One human line summarising a report. (check_report.c) */
 void cli_print_report_line(FILE *fp, const isosurf_mesh_report *r);
 
 #endif /* ISOSURF_CLI_H */

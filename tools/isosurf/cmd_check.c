@@ -1,46 +1,10 @@
 /* cmd_check.c - `isosurf check MESH [--json] [--self-intersections]`:
  * topology and measures of a mesh file, optionally the pairs of triangles
- * that cross, and the report formats extract --check shares. */
+ * that cross (the report's line and JSON keys: check_report.c). */
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
-
-/* The keys of a report, inside an object the caller opened. */
-static void json_report_fields(cli_json *j, const isosurf_mesh_report *r)
-{
-    cli_json_kv_uint(j, "vertices", r->vertices);
-    cli_json_kv_uint(j, "unreferenced_vertices", r->unreferenced_vertices);
-    cli_json_kv_uint(j, "triangles", r->triangles);
-    cli_json_kv_uint(j, "edges", r->edges);
-    cli_json_kv_uint(j, "boundary_edges", r->boundary_edges);
-    cli_json_kv_uint(j, "nonmanifold_edges", r->nonmanifold_edges);
-    cli_json_kv_uint(j, "nonmanifold_vertices", r->nonmanifold_vertices);
-    cli_json_kv_uint(j, "components", r->components);
-    cli_json_kv_bool(j, "oriented", r->oriented);
-    cli_json_kv_bool(j, "closed", r->closed);
-    cli_json_kv_int(j, "euler", r->euler);
-    cli_json_key(j, "genus");
-    if (r->genus < 0)
-        cli_json_null(j);
-    else
-        cli_json_int(j, r->genus);
-    cli_json_kv_uint(j, "degenerate_triangles", r->degenerate_triangles);
-    cli_json_kv_double(j, "area", r->area);
-    cli_json_kv_double(j, "volume", r->volume);
-    cli_json_key(j, "bbox");
-    cli_json_begin_object(j);
-    cli_json_kv_double3(j, "min", r->bbox_min);
-    cli_json_kv_double3(j, "max", r->bbox_max);
-    cli_json_end_object(j);
-}
-
-void cli_json_report(cli_json *j, const isosurf_mesh_report *r)
-{
-    cli_json_begin_object(j);
-    json_report_fields(j, r);
-    cli_json_end_object(j);
-}
 
 static void json_self_intersections(cli_json *j, const isosurf_self_intersection_report *s,
                                     double seconds)
@@ -64,25 +28,6 @@ static void print_self_intersections(const isosurf_self_intersection_report *s, 
     for (size_t i = 0; i < s->example_count; i++)
         printf("%-22s triangles %u and %u\n", i == 0 ? "  e.g." : "", (unsigned)s->examples[i][0],
                (unsigned)s->examples[i][1]);
-}
-
-static int is_manifold(const isosurf_mesh_report *r)
-{
-    return r->nonmanifold_edges == 0 && r->nonmanifold_vertices == 0;
-}
-
-void cli_print_report_line(FILE *fp, const isosurf_mesh_report *r)
-{
-    fprintf(fp, "check: %s, %s, %s; %zu component%s, euler %lld", r->closed ? "closed" : "open",
-            is_manifold(r) ? "manifold" : "non-manifold",
-            r->oriented ? "oriented" : "not oriented", r->components,
-            r->components == 1 ? "" : "s", r->euler);
-    if (r->genus >= 0)
-        fprintf(fp, ", genus %lld", r->genus);
-    fprintf(fp, "; area %.6g, volume %.6g", r->area, r->volume);
-    if (r->degenerate_triangles)
-        fprintf(fp, "; %zu degenerate triangles", r->degenerate_triangles);
-    fputc('\n', fp);
 }
 
 static void print_table(const char *path, const isosurf_mesh_report *r)
@@ -163,7 +108,7 @@ int cli_cmd_check(int argc, char **argv)
         cli_json j;
         cli_json_init(&j, stdout);
         cli_json_begin_object(&j);
-        json_report_fields(&j, &report);
+        cli_json_report_fields(&j, &report);
         if (c.self_intersections)
             json_self_intersections(&j, &si, si_seconds);
         cli_json_end_object(&j);
