@@ -9,6 +9,9 @@
 # process (isosurf: /usr/bin/time; isosurf-mpi: its ranks' peak_bytes), and
 # a cmp of the files. Not a test: the figures go to bench/README.md. BUILD
 # (default build) holds both tools; DIR the files (a 1024^3 input is 4 GiB).
+# MPI_BIND (default --bind-to none): Open MPI binds each of up to 2 ranks to
+# one core by default, so 1 rank x 2 threads would run its threads on one
+# core; unbound, the ranks' threads move like the single process's.
 set -euo pipefail
 BUILD=${BUILD:-build}
 ONE=$(realpath "$BUILD/isosurf")
@@ -17,6 +20,7 @@ RUNS=${RUNS:-3}
 DIR=${DIR:-$(mktemp -d)}
 mkdir -p "$DIR"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+read -r -a BIND <<<"${MPI_BIND:---bind-to none}"
 sizes=("$@")
 [ ${#sizes[@]} -eq 0 ] && sizes=(512 1024)
 
@@ -61,7 +65,7 @@ for n in "${sizes[@]}"; do
     for cfg in "1 2" "2 1"; do
         set -- $cfg
         ranks=$1 threads=$2
-        read -r wall own peaks < <(measure mpirun -n "$ranks" --oversubscribe "$MPI" extract \
+        read -r wall own peaks < <(measure mpirun -n "$ranks" --oversubscribe "${BIND[@]}" "$MPI" extract \
             "$vol" -l 0 --threads "$threads" -o "$DIR/many.ply" --json -q)
         same=$(cmp -s "$DIR/one.ply" "$DIR/many.ply" && echo yes || echo NO)
         printf '| %s^3 | isosurf-mpi, %s rank(s) x %s thread(s) | %s | %s | %s | %s |\n' "$n" \
