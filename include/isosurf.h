@@ -117,6 +117,14 @@
  *     isosurf_ply_part_vertex_bytes     bytes per vertex record
  *     isosurf_ply_part_vertices         a part's vertex records
  *     isosurf_ply_part_faces            a part's face records, indices offset
+ *   Volumes larger than memory (issue 26; docs/formats.md)
+ *     isosurf_volume_source_open        a volume file read a range of planes at a time
+ *     isosurf_volume_source_geometry    its whole grid (no samples)
+ *     isosurf_volume_source_reader      its planes as an isosurf_plane_reader
+ *     isosurf_volume_source_close       close it
+ *     isosurf_extract_planes            extract from a plane reader, slab by slab
+ *     isosurf_list_datasets             the datasets of an HDF5 file
+ *     isosurf_dataset_list_free         free that list
  */
 #ifndef ISOSURF_H
 #define ISOSURF_H
@@ -1006,8 +1014,10 @@ typedef enum isosurf_volume_format {
     ISOSURF_VOLUME_FORMAT_VTI = 7,       /* .vti (VTK XML ImageData) */
     ISOSURF_VOLUME_FORMAT_TIFF = 8,      /* .tif, .tiff (multi-page stack, or a folder of
                                             slices; needs libtiff) */
-    ISOSURF_VOLUME_FORMAT_DICOM = 9      /* a folder of DICOM slices, or one .dcm file
+    ISOSURF_VOLUME_FORMAT_DICOM = 9,     /* a folder of DICOM slices, or one .dcm file
                                             (needs DCMTK) */
+    ISOSURF_VOLUME_FORMAT_HDF5 = 10      /* .h5, .hdf5: one 3-D dataset (needs libhdf5,
+                                            loaded on first use) */
 } isosurf_volume_format;
 
 /* Options for raw files (ignored by self-describing formats unless noted).
@@ -1022,6 +1032,10 @@ typedef struct isosurf_read_options {
     size_t max_bytes;           /* 0: no limit; else a file whose samples need more
                                    fails with TOO_LARGE before anything is allocated */
     unsigned flags;             /* ISOSURF_READ_* */
+    /* HDF5: the dataset's path in the file ("/group/data"). NULL: the part
+     * of `path` after "FILE.h5:" ("scan.h5:/group/data"), else the file's
+     * only 3-D numeric dataset. */
+    const char *dataset;
 } isosurf_read_options;
 
 /* ISOSURF_READ_MAP: where a file stores its samples uncompressed, in the
@@ -1550,6 +1564,92 @@ size_t isosurf_ply_part_vertex_bytes(const isosurf_mesh *mesh);
 void isosurf_ply_part_vertices(const isosurf_mesh *mesh, size_t v0, size_t v1, void *out);
 void isosurf_ply_part_faces(const isosurf_mesh *mesh, size_t t0, size_t t1, uint32_t index_offset,
                             void *out);
+
+/* ------------------------------------------------------------------------ */
+/* Volumes larger than memory (issue 26)                                    */
+/* ------------------------------------------------------------------------ */
+
+/*
+ * A source of z-planes: the whole grid's geometry and a callback that reads
+ * planes [p0, p1) of it. `geometry` is the whole grid's view with data NULL
+ * (dims, dtype, spacing, origin, value scale and offset; its strides are
+ * ignored). read() writes nx * ny * (p1 - p0) samples of `geometry.dtype`,
+ * x fastest, in the host's byte order, into dst; it is called with
+ * increasing, non-overlapping ranges within one pass, and again from plane 0
+ * for the next pass. `align` (0: none) is the plane count the source reads
+ * best in multiples of (an HDF5 dataset's chunk depth); requests then start
+ * at multiples of it where they can.
+ */
+typedef struct isosurf_plane_reader {
+    isosurf_volume geometry;
+    size_t align;
+    isosurf_status (*read)(void *user, size_t p0, size_t p1, void *dst, isosurf_error *err);
+    void *user;
+} isosurf_plane_reader;
+
+/*
+ * Extracts the level set of a grid that need not fit in memory: layer
+ * ranges of about `slab_layers` layers (0: 64) are extracted one after
+ * another with isosurf_extract_part, each from the planes it needs
+ * (isosurf_part_planes) and no others, so the samples held at once are one
+ * slab's planes plus the few planes either side, kept from one slab to the
+ * next and never read twice within a pass. Two passes, each reading the
+ * planes once: the first counts every part (isosurf_extract_part_estimate),
+ * so the mesh is allocated once at its final size; the second extracts each
+ * part into its place. `out` is byte for byte the mesh isosurf_extract gives
+ * for the whole grid. With options->stream, begin is called once with the
+ * allocated mesh and ready for each part in order (so a PLY is written, and
+ * with ISOSURF_WRITE_RELEASE_MESH its memory given back, while the next part
+ * is extracted). options->max_memory applies to each part's extraction (the
+ * caller accounts for the slab's planes). Options as for
+ * isosurf_extract_part (no index, no caps, no sn relaxation, no adaptive
+ * dc: INVALID_ARGUMENT or UNSUPPORTED). Errors also those of read(), with
+ * its message.
+ */
+isosurf_status isosurf_extract_planes(const isosurf_plane_reader *reader, double level,
+                                      const isosurf_extract_options *options, size_t slab_layers,
+                                      isosurf_mesh *out, isosurf_error *err);
+
+/*
+ * A volume file read a range of z-planes at a time, for isosurf_extract_planes
+ * on volumes larger than memory: HDF5 datasets (hyperslab reads, chunk by
+ * chunk), the formats isosurf_read_volume_planes reads (raw, NRRD raw, .nii,
+ * .npy: only the planes' bytes) and gzip-compressed NIfTI and NRRD (.nii.gz,
+ * NRRD gzip encoding: inflated layer by layer, from the start again for a
+ * second pass). The header is checked on open as isosurf_read_volume checks
+ * it (same messages); options->max_bytes does not apply. Other formats:
+ * UNSUPPORTED naming those that are. Not thread safe: one thread reads a
+ * source at a time. Close with isosurf_volume_source_close (NULL: no-op).
+ */
+typedef struct isosurf_volume_source isosurf_volume_source;
+isosurf_status isosurf_volume_source_open(const char *path, const isosurf_read_options *options,
+                                          isosurf_volume_source **out, isosurf_error *err);
+/* The whole grid: view (data NULL), space and direction as
+ * isosurf_read_volume gives them; data and data_size 0. */
+const isosurf_volume_data *isosurf_volume_source_geometry(const isosurf_volume_source *source);
+/* The source's planes as a plane reader (valid while the source is open). */
+isosurf_plane_reader isosurf_volume_source_reader(isosurf_volume_source *source);
+void isosurf_volume_source_close(isosurf_volume_source *source);
+
+/* One dataset of an HDF5 file, as isosurf_list_datasets describes it. */
+typedef struct isosurf_dataset_info {
+    char path[256];         /* "/group/data" */
+    int rank;               /* dimensions (at most 8 are described) */
+    size_t dims[8];         /* HDF5's order: the first is the slowest (z for a volume) */
+    char dtype[16];         /* "u8" ... "f64" as read, "i64", "u64", "f16", "string",
+                               "compound", "enum", "other" */
+    int readable;           /* 1: a volume isosurf_read_volume reads (3-D, numeric) */
+    size_t chunk[8];        /* chunk dims, rank of them; all 0: contiguous */
+    char compression[64];   /* the filters, e.g. "shuffle+gzip"; "" for none */
+    double element_size[3]; /* element_size_um (z, y, x) when present, else 0 */
+} isosurf_dataset_info;
+
+/* Every dataset of an HDF5 file (in link-name order), in a list the caller
+ * frees with isosurf_dataset_list_free. UNSUPPORTED when libhdf5 cannot be
+ * loaded (the message says why), FORMAT for a file HDF5 cannot open. */
+isosurf_status isosurf_list_datasets(const char *path, isosurf_dataset_info **list,
+                                     size_t *count, isosurf_error *err);
+void isosurf_dataset_list_free(isosurf_dataset_info *list);
 
 #ifdef __cplusplus
 }

@@ -63,7 +63,13 @@ static int run_extract(const extract_args *c, extract_run *r, const isosurf_extr
     isosurf_error err = {0};
     double t0 = cli_now();
     cli_progress_start(&progress, !c->quiet && !c->json);
-    isosurf_status st = isosurf_extract(&r->in.data.view, r->level, &opts, &r->mesh, &err);
+    isosurf_status st;
+    if (r->in.source) { /* slab by slab (input_source.c) */
+        isosurf_plane_reader reader = isosurf_volume_source_reader(r->in.source);
+        reader.geometry = r->in.data.view; /* with --spacing */
+        st = isosurf_extract_planes(&reader, r->level, &opts, r->in.slab_layers, &r->mesh, &err);
+    } else
+        st = isosurf_extract(&r->in.data.view, r->level, &opts, &r->mesh, &err);
     cli_progress_finish(&progress);
     r->t_extract = cli_now() - t0;
     if (st != ISOSURF_OK) {
@@ -84,6 +90,10 @@ static int warn_if_empty(const extract_args *c, extract_run *r)
     if (d[0] < 2 || d[1] < 2 || d[2] < 2) {
         cli_warn("%s: dims %zu x %zu x %zu: a surface needs at least 2 samples along every "
                  "axis; the mesh is empty", c->input, d[0], d[1], d[2]);
+        return 0;
+    }
+    if (r->in.source) { /* the samples are not in memory */
+        cli_warn("the mesh at level %.6g is empty", r->level);
         return 0;
     }
     if (!r->have_summary) {
@@ -265,10 +275,17 @@ static int run(const extract_args *c, extract_run *r)
     r->t_start = cli_now();
     cli_input_options in = c->in;
     in.map = 1;
+    in.slab_ok = 1;
     int rc = cli_input_open(c->input, &in, &r->in);
     if (rc)
         return rc;
     r->t_load = cli_now() - r->t_start;
+    if (r->in.source && (c->labels || c->level_count > 1 || !c->have_level))
+        return cli_fail("%s: read slab by slab (--slab, or larger than half the memory limit): "
+                        "give one level with -l (%s)",
+                        c->input, c->labels ? "--labels needs the whole volume"
+                                  : c->level_count > 1 ? "several levels are not read slab by slab"
+                                                       : "the Otsu level needs the whole volume");
     if (c->labels) {
         cli_labels_args la = c->label_args;
         la.input = c->input;

@@ -10,7 +10,7 @@
 
 const char cli_input_help[] =
     "  INPUT is a volume file (.nrrd .nhdr .nii .nii.gz .npy .mha .mhd .vtk .vti\n"
-    "  .tif, or raw) or\n"
+    "  .tif .h5, or raw) or\n"
     "  gen:NAME[:N], a synthetic field on an N^3 grid (N in 2..2048, default 64;\n"
     "  NAME: sphere torus gyroid metaballs saddle noise box csg).\n"
     "  --dims NX,NY,NZ      raw files: the grid size (x fastest)\n"
@@ -22,7 +22,11 @@ const char cli_input_help[] =
     "  --roi X0:X1,Y0:Y1,Z0:Z1  only samples X0 <= i < X1, ... (a view: no copy; world\n"
     "                       coordinates kept)\n"
     "  --step N             every Nth sample along each axis (like scikit-image's\n"
-    "                       step_size; for quick previews of big volumes)\n";
+    "                       step_size; for quick previews of big volumes)\n"
+    "  --dataset PATH       HDF5: the dataset (also FILE.h5:/PATH)\n"
+    "  --slab N             extract: read the volume N layers at a time (HDF5, gzip\n"
+    "                       NIfTI/NRRD, raw, .npy; automatic for HDF5 and gzip inputs\n"
+    "                       larger than half the memory limit)\n";
 
 static int parse_dims(void *target, cli_args *a, const char *v)
 {
@@ -121,7 +125,23 @@ static int parse_seed(void *target, cli_args *a, const char *v)
     o->have_seed = 1;
     return cli_parse_seed(a, v, &o->seed);
 }
+static int parse_dataset(void *target, cli_args *a, const char *v)
+{
+    ((cli_input_options *)target)->dataset = v;
+    return 0;
+}
+static int parse_slab(void *target, cli_args *a, const char *v)
+{
+    long long n;
+    if (!cli_parse_int(v, 2, 1 << 24, &n))
+        return cli_usage_error(a->cmd, "--slab: expected a layer count in 2..%d, got '%s'",
+                               1 << 24, v);
+    ((cli_input_options *)target)->slab_layers = (size_t)n;
+    return 0;
+}
 static const cli_option input_options[] = {
+    CLI_OPT_VALUE("--dataset", NULL, parse_dataset),
+    CLI_OPT_VALUE("--slab", NULL, parse_slab),
     CLI_OPT_VALUE("--dims", NULL, parse_dims),
     CLI_OPT_VALUE("--type", NULL, parse_type),
     CLI_OPT_VALUE("--endian", NULL, parse_endian),
@@ -201,8 +221,8 @@ int cli_input_check(const char *cmd, const char *spec, const cli_input_options *
     return 0;
 }
 
-/* The format name from the extension, or NULL when the reader must look. */
-static const char *format_of(const char *path, const cli_input_options *o)
+/* inputs.h */
+const char *cli_input_format_name(const char *path, const cli_input_options *o)
 {
     if (cli_ends_with(path, ".nrrd") || cli_ends_with(path, ".nhdr"))
         return "nrrd";
@@ -218,6 +238,9 @@ static const char *format_of(const char *path, const cli_input_options *o)
         return "vti";
     if (cli_ends_with(path, ".tif") || cli_ends_with(path, ".tiff"))
         return "tiff";
+    if (cli_ends_with(path, ".h5") || cli_ends_with(path, ".hdf5") || strstr(path, ".h5:") ||
+        strstr(path, ".hdf5:"))
+        return "hdf5";
     if (o->have_dims || cli_ends_with(path, ".raw"))
         return "raw";
     return NULL;
@@ -240,7 +263,7 @@ static int open_file(const char *path, const cli_input_options *o, cli_input *in
 {
     isosurf_read_options ro;
     memset(&ro, 0, sizeof ro);
-    in->format = format_of(path, o);
+    in->format = cli_input_format_name(path, o);
     if (o->have_dims) {
         int self_describing = in->format && strcmp(in->format, "raw") != 0;
         ro.format = self_describing ? ISOSURF_VOLUME_FORMAT_AUTO : ISOSURF_VOLUME_FORMAT_RAW;
@@ -251,6 +274,7 @@ static int open_file(const char *path, const cli_input_options *o, cli_input *in
     }
     ro.max_bytes = o->max_bytes;
     ro.flags = o->map ? ISOSURF_READ_MAP : 0;
+    ro.dataset = o->dataset;
     isosurf_error err = {0};
     if (isosurf_read_volume(path, &ro, &in->data, &err) != ISOSURF_OK) {
         int rc = cli_fail_error(path, &err);
@@ -301,7 +325,12 @@ static int apply_roi_step(const char *spec, const cli_input_options *o, isosurf_
 int cli_input_open(const char *spec, const cli_input_options *o, cli_input *in)
 {
     memset(in, 0, sizeof *in);
-    int rc = is_gen(spec) ? open_gen(spec, o, in) : open_file(spec, o, in);
+    int opened = 0, rc = 0;
+    if (!is_gen(spec) && o->slab_ok && (rc = cli_input_open_source(spec, o, in, &opened)) != 0)
+        return rc;
+    if (opened)
+        return 0;
+    rc = is_gen(spec) ? open_gen(spec, o, in) : open_file(spec, o, in);
     if (rc != 0) {
         cli_input_close(in);
         return rc;
@@ -319,7 +348,9 @@ int cli_input_open(const char *spec, const cli_input_options *o, cli_input *in)
 
 void cli_input_close(cli_input *in)
 {
-    isosurf_volume_data_free(&in->data);
+    isosurf_volume_source_close(in->source);
+    if (!in->source)
+        isosurf_volume_data_free(&in->data);
     memset(in, 0, sizeof *in);
 }
 

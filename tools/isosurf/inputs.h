@@ -35,6 +35,10 @@ typedef struct cli_input_options {
     int map;                 /* map raw samples from the file (ISOSURF_READ_MAP):
                                 extract and info; bench copies, to time extraction
                                 from memory */
+    const char *dataset;     /* --dataset PATH: the HDF5 dataset (else FILE.h5:PATH) */
+    size_t slab_layers;      /* --slab N: read the volume N layers at a time (0: only
+                                when it needs more than half the memory limit) */
+    int slab_ok;             /* set by extract: the input may be read slab by slab */
 } cli_input_options;
 
 /* The input options above as an option table writing into `o`. */
@@ -56,7 +60,22 @@ typedef struct cli_input {
     uint64_t seed;           /* when is_gen */
     int spacing_overridden;  /* --spacing replaced the input's spacing */
     const char *format;      /* "generated", "raw", "nrrd", "nifti", "npy", or NULL */
+    /* Non-NULL: the samples are read slab by slab from here (input_source.c);
+     * data.view has the whole grid's geometry and data NULL. */
+    isosurf_volume_source *source;
+    size_t slab_layers;      /* the slab isosurf_extract_planes is given */
 } cli_input;
+
+/* The format name from the extension ("nrrd", "nifti", "npy", "hdf5", ...),
+ * or NULL when the reader must look. */
+const char *cli_input_format_name(const char *path, const cli_input_options *o);
+
+/* Opens INPUT as a volume source when extract may and should read it slab
+ * by slab (input_source.c): with --slab, or when the samples of an HDF5 or
+ * gzip input need more than half of o->max_bytes. *opened 0: read it
+ * whole as usual. Returns 0, or CLI_FAIL after printing. */
+int cli_input_open_source(const char *spec, const cli_input_options *o, cli_input *in,
+                          int *opened);
 
 /* Parses NAME[:N] (a leading "gen:" is allowed). Returns 0, or CLI_USAGE
  * after printing a usage error (unknown name: the known names are listed;

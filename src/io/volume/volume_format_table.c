@@ -63,6 +63,11 @@ static int sniff_tiff(const isosurf_vol_head *h)
     return isosurf__tiff_sniff(h->head, h->got);
 }
 
+static int sniff_hdf5(const isosurf_vol_head *h)
+{
+    return isosurf__hdf5_sniff(h->head, h->got);
+}
+
 static int sniff_dicom(const isosurf_vol_head *h)
 {
     return isosurf__dicom_sniff(h->head, h->got);
@@ -118,6 +123,8 @@ const isosurf_volume_format_entry isosurf__volume_formats[] = {
      .sniff = sniff_tiff, .read = isosurf__tiff_read, .folders = true},
     {.format = ISOSURF_VOLUME_FORMAT_DICOM, .name = "DICOM", .extensions = {".dcm"},
      .sniff = sniff_dicom, .read = isosurf__dicom_read, .folders = true},
+    {.format = ISOSURF_VOLUME_FORMAT_HDF5, .name = "HDF5", .extensions = {".h5", ".hdf5"},
+     .sniff = sniff_hdf5, .read = isosurf__hdf5_read},
     /* raw samples have no magic: picked by extension or by raw_dims */
     {.format = ISOSURF_VOLUME_FORMAT_RAW, .name = "raw", .extensions = {".raw"},
      .layout = isosurf__raw_layout, .write = write_raw},

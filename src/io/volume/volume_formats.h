@@ -146,6 +146,20 @@ isosurf_status isosurf__dicom_read(const char *path, const isosurf_read_options 
                                   isosurf_volume_data *out, isosurf_error *err);
 int isosurf__dicom_sniff(const unsigned char *head, size_t n);
 
+/* HDF5 (hdf5.c): one 3-D dataset, through libhdf5 loaded on first use;
+ * UNSUPPORTED where it cannot be loaded. _sniff: the HDF5 signature at
+ * byte 0. */
+isosurf_status isosurf__hdf5_read(const char *path, const isosurf_read_options *options,
+                                 isosurf_volume_data *out, isosurf_error *err);
+int isosurf__hdf5_sniff(const unsigned char *head, size_t n);
+
+/* "FILE:MEMBER" (an HDF5 dataset path after the file's name): when `path`
+ * names no file but its part before a ':' does, that part goes to file
+ * (file_size bytes) and *member points at the rest; else 0 and file is
+ * path itself. */
+int isosurf__vol_split_member(const char *path, char *file, size_t file_size,
+                             const char **member);
+
 /* VTK XML binary arrays (ISOSURF_VOL_ENC_VTK), for the loader: _check reads
  * the array's header at `pos` and checks it against `bytes` (the samples'
  * size) and the file before anything large is allocated; _read fills buf. */

@@ -86,7 +86,7 @@ static isosurf_status sniff_format(const char *path, const isosurf_allocator *al
     if (!st && !*format)
         st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
                           "%s: unknown volume format: the extension is none of .nrrd .nhdr "
-                          ".nii .nii.gz .npy .mha .mhd .vtk .vti .tif .dcm .raw and the first bytes "
+                          ".nii .nii.gz .npy .mha .mhd .vtk .vti .tif .dcm .h5 .raw and the first bytes "
                           "match no known format "
                           "(raw samples need their dims: raw_dims, --dims on the command "
                           "line)",
@@ -95,9 +95,13 @@ static isosurf_status sniff_format(const char *path, const isosurf_allocator *al
     return st;
 }
 
-static isosurf_status detect_format(const char *path, const isosurf_read_options *o,
+static isosurf_status detect_format(const char *whole, const isosurf_read_options *o,
                                     isosurf_volume_format *format, isosurf_error *err)
 {
+    /* "FILE.h5:/dataset": the format is FILE's */
+    char path[ISOSURF_VOL_PATH_MAX];
+    const char *member;
+    isosurf__vol_split_member(whole, path, sizeof path, &member);
     *format = isosurf__vol_format_from_path(path);
     const isosurf_volume_format_entry *e = isosurf__volume_format_find(*format);
     /* A folder is slices, unless its name says it is a one-file format
