@@ -52,6 +52,18 @@ if(ISOSURF_BUILD_CLI)
   endforeach()
 endif()
 
+# Readers of scientific containers (issue 26): shell scripts with files written
+# at test time by h5py, netCDF4, zarr, segyio; skipped (77) where Python lacks them.
+if(ISOSURF_BUILD_CLI)
+  file(GLOB ISOSURF_FORMATS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/formats/test_*.sh)
+  foreach(script ${ISOSURF_FORMATS_TESTS})
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME formats_${name} COMMAND bash ${script} $<TARGET_FILE:isosurf_cli>
+                                         ${CMAKE_CURRENT_BINARY_DIR}/tmp_formats_${name})
+    set_tests_properties(formats_${name} PROPERTIES SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
+
 # The browser viewer (isosurf view) in headless Chromium (tests/browser/):
 # skipped with a message, not as root, when node, chromium or playwright-core
 # is missing (scripts/setup-deps installs them).

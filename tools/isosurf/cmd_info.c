@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "info_datasets.h"
 #include "inputs.h"
 #include "world_opts.h"
 
@@ -110,7 +111,8 @@ static void json_levels(cli_json *j, const cli_volume_summary *s)
     cli_json_end_object(j);
 }
 
-static void print_json(const char *spec, const cli_input *in, const cli_volume_summary *s)
+static void print_json(const char *spec, const cli_input *in, const cli_volume_summary *s,
+                       const cli_dataset_list *datasets)
 {
     const isosurf_volume *v = &in->data.view;
     uint64_t counts[INFO_BINS];
@@ -120,6 +122,8 @@ static void print_json(const char *spec, const cli_input *in, const cli_volume_s
     cli_json_begin_object(&j);
     cli_json_kv_string(&j, "input", spec);
     cli_json_kv_string(&j, "format", in->format);
+    if (datasets->count)
+        cli_datasets_json(&j, datasets);
     cli_json_kv_size3(&j, "dims", v->dims);
     cli_json_kv_string(&j, "dtype", isosurf_dtype_name(v->dtype));
     cli_json_kv_double3(&j, "spacing", v->spacing);
@@ -223,24 +227,55 @@ static int parse_args(info_args *c, int argc, char **argv)
     return cli_input_check("info", c->input, &c->in) ? CLI_USAGE : -1;
 }
 
+/* An HDF5 file with no one volume to describe: its datasets alone. */
+static int info_datasets_only(const char *spec, int json, cli_dataset_list *datasets)
+{
+    if (json) {
+        cli_json j;
+        cli_json_init(&j, stdout);
+        cli_json_begin_object(&j);
+        cli_json_kv_string(&j, "input", spec);
+        cli_json_kv_string(&j, "format", "hdf5");
+        cli_datasets_json(&j, datasets);
+        cli_json_end_object(&j);
+        cli_json_finish(&j);
+    } else {
+        printf("%-14s %s (hdf5)\n", "input", spec);
+        cli_datasets_print(datasets);
+    }
+    cli_datasets_free(datasets);
+    return 0;
+}
+
 int cli_cmd_info(int argc, char **argv)
 {
     info_args c;
     int rc = parse_args(&c, argc, argv);
     if (rc >= 0)
         return rc;
+    cli_dataset_list datasets;
+    if ((rc = cli_datasets_load(c.input, &c.in, &datasets)) != 0)
+        return rc;
+    if (datasets.count && !datasets.named && datasets.readable != 1)
+        return cli_finish_stdout(info_datasets_only(c.input, c.json, &datasets));
     cli_input in;
     c.in.map = 1;
-    if ((rc = cli_input_open(c.input, &c.in, &in)) != 0)
+    if ((rc = cli_input_open(c.input, &c.in, &in)) != 0) {
+        cli_datasets_free(&datasets);
         return rc;
+    }
     cli_volume_summary s;
     rc = cli_summarize_volume(c.input, &in.data.view, 2, &s);
     if (rc == 0) {
         if (c.json)
-            print_json(c.input, &in, &s);
-        else
+            print_json(c.input, &in, &s, &datasets);
+        else {
             print_human(c.input, &in, &s);
+            if (datasets.count)
+                cli_datasets_print(&datasets);
+        }
     }
+    cli_datasets_free(&datasets);
     cli_input_close(&in);
     return cli_finish_stdout(rc);
 }

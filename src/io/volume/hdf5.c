@@ -57,22 +57,35 @@ int isosurf__vol_split_member(const char *path, char *file, size_t file_size,
 
 /* ---- errors ------------------------------------------------------------------ */
 
-/* The innermost description on HDF5's error stack. */
-static herr_t last_desc(unsigned n, const isosurf_h5_error *e, void *user)
+/* The two innermost descriptions on HDF5's error stack, "OUTER: INNER",
+ * leaving out the plugin search that follows a missing filter. */
+typedef struct why_text {
+    char desc[2][160];
+    unsigned count;
+} why_text;
+
+static herr_t collect_desc(unsigned n, const isosurf_h5_error *e, void *user)
 {
+    why_text *w = user;
     (void)n;
-    if (e->desc && e->desc[0])
-        snprintf(user, 160, "%s", e->desc);
+    if (e->desc && e->desc[0] && strncmp(e->desc, "search in path", 14) != 0 &&
+        strncmp(e->desc, "can't open directory", 20) != 0)
+        snprintf(w->desc[w->count++ % 2], sizeof w->desc[0], "%s", e->desc);
     return 0;
 }
 
-static const char *h5_why(char buf[160])
+static const char *h5_why(char buf[320])
 {
-    buf[0] = '\0';
-    H.ewalk2(ISOSURF_H5E_DEFAULT, ISOSURF_H5E_WALK_DOWNWARD, last_desc, buf);
+    why_text w;
+    w.count = 0;
+    H.ewalk2(ISOSURF_H5E_DEFAULT, ISOSURF_H5E_WALK_DOWNWARD, collect_desc, &w);
     H.eclear2(ISOSURF_H5E_DEFAULT);
-    if (!buf[0])
-        snprintf(buf, 160, "no reason given");
+    if (w.count >= 2)
+        snprintf(buf, 320, "%s: %s", w.desc[w.count % 2], w.desc[(w.count - 1) % 2]);
+    else if (w.count)
+        snprintf(buf, 320, "%s", w.desc[0]);
+    else
+        snprintf(buf, 320, "no reason given");
     return buf;
 }
 
@@ -264,7 +277,7 @@ static void read_chunk_depth(h5_volume *v)
 static isosurf_status h5_open(const char *path, const isosurf_read_options *o, h5_volume *v,
                               isosurf_error *err)
 {
-    char file[ISOSURF_VOL_PATH_MAX], why[160];
+    char file[ISOSURF_VOL_PATH_MAX], why[320];
     const char *member = NULL;
     memset(v, 0, sizeof *v);
     isosurf__vol_split_member(path, file, sizeof file, &member);
@@ -315,7 +328,7 @@ static isosurf_status h5_open(const char *path, const isosurf_read_options *o, h
 static isosurf_status h5_read_planes(h5_volume *v, size_t p0, size_t p1, void *dst,
                                      isosurf_error *err)
 {
-    char why[160];
+    char why[320];
     hsize_t start[3] = {p0, 0, 0}, count[3] = {p1 - p0, v->dims[1], v->dims[0]};
     hid_t file_space = H.dget_space(v->dset);
     hid_t mem_space = H.screate_simple(3, count, NULL);
@@ -370,8 +383,12 @@ isosurf_status isosurf__hdf5_read(const char *path, const isosurf_read_options *
     if (!st && !(buf = isosurf__alloc(&a, bytes)))
         st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
                            "%s: cannot allocate %zu bytes for the samples", path, bytes);
-    if (!st)
-        st = h5_read_planes(&v, 0, v.dims[2], buf, err);
+    /* a chunk row (or 64 planes) at a time: one read of the whole dataset
+     * makes HDF5 hold far more than the samples meanwhile */
+    size_t step = v.chunk_z ? v.chunk_z : 64, plane = v.dims[2] ? bytes / v.dims[2] : 0;
+    for (size_t p0 = 0; !st && p0 < v.dims[2]; p0 += step)
+        st = h5_read_planes(&v, p0, p0 + step < v.dims[2] ? p0 + step : v.dims[2],
+                            (unsigned char *)buf + p0 * plane, err);
     h5_close(&v);
     isosurf__hdf5_unlock();
     if (st) {
@@ -549,7 +566,7 @@ isosurf_status isosurf_list_datasets(const char *path, isosurf_dataset_info **li
     isosurf_status st = load_library(path, err);
     if (st)
         return st;
-    char file[ISOSURF_VOL_PATH_MAX], why[160];
+    char file[ISOSURF_VOL_PATH_MAX], why[320];
     const char *member;
     isosurf__vol_split_member(path, file, sizeof file, &member);
     info_list l = {0};

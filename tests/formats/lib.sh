@@ -1,0 +1,24 @@
+# lib.sh - the preamble of tests/formats/test_*.sh: tests/cli/lib.sh's checks,
+# and need_python MODULE, which sets $PY to a python3 that has MODULE (h5py,
+# netCDF4, zarr, segyio: the Debian packages scripts/setup-deps installs) or
+# skips the test (exit 77, SKIP_RETURN_CODE in CMake).
+# Usage, as tests/cli: bash test_X.sh PATH_TO_ISOSURF TMPDIR
+. "$(dirname "${BASH_SOURCE[0]}")/../cli/lib.sh"
+need_python() {
+    PY=
+    for p in python3 /usr/bin/python3; do
+        if command -v "$p" >/dev/null && "$p" -c "import numpy, $1" 2>/dev/null; then PY=$p; break; fi
+    done
+    if [ -z "$PY" ]; then
+        echo "SKIP: no python3 with $1 (apt-get install python3-$(echo "$1" | tr 'A-Z' 'a-z'))"
+        exit 77
+    fi
+}
+# same_file A B DESC: the two files are byte-identical.
+same_file() { if cmp -s "$1" "$2"; then pass; else fail "$3: $1 and $2 differ"; fi; }
+# err_is DESC TEXT: stderr of the last run is exactly TEXT (one line).
+err_is() {
+    local got
+    got=$(cat "$T/err")
+    if [ "$got" = "$2" ]; then pass; else fail "$1: stderr '$got', want '$2'"; fi
+}
