@@ -1016,8 +1016,11 @@ typedef enum isosurf_volume_format {
                                             slices; needs libtiff) */
     ISOSURF_VOLUME_FORMAT_DICOM = 9,     /* a folder of DICOM slices, or one .dcm file
                                             (needs DCMTK) */
-    ISOSURF_VOLUME_FORMAT_HDF5 = 10      /* .h5, .hdf5: one 3-D dataset (needs libhdf5,
+    ISOSURF_VOLUME_FORMAT_HDF5 = 10,     /* .h5, .hdf5: one 3-D dataset (needs libhdf5,
                                             loaded on first use) */
+    ISOSURF_VOLUME_FORMAT_NETCDF = 11    /* .nc (NetCDF-3/4), a .zarr folder (Zarr v2): one
+                                            3-D variable (needs libnetcdf, loaded on first
+                                            use) */
 } isosurf_volume_format;
 
 /* Options for raw files (ignored by self-describing formats unless noted).
@@ -1034,7 +1037,8 @@ typedef struct isosurf_read_options {
     unsigned flags;             /* ISOSURF_READ_* */
     /* HDF5: the dataset's path in the file ("/group/data"). NULL: the part
      * of `path` after "FILE.h5:" ("scan.h5:/group/data"), else the file's
-     * only 3-D numeric dataset. */
+     * only 3-D numeric dataset. NetCDF and Zarr: the variable's name (NULL:
+     * the only 3-D variable that is not a coordinate variable). */
     const char *dataset;
 } isosurf_read_options;
 
@@ -1613,7 +1617,8 @@ isosurf_status isosurf_extract_planes(const isosurf_plane_reader *reader, double
 /*
  * A volume file read a range of z-planes at a time, for isosurf_extract_planes
  * on volumes larger than memory: HDF5 datasets (hyperslab reads, chunk by
- * chunk), the formats isosurf_read_volume_planes reads (raw, NRRD raw, .nii,
+ * chunk), NetCDF variables and Zarr arrays (nc_get_vara), the formats
+ * isosurf_read_volume_planes reads (raw, NRRD raw, .nii,
  * .npy: only the planes' bytes) and gzip-compressed NIfTI and NRRD (.nii.gz,
  * NRRD gzip encoding: inflated layer by layer, from the start again for a
  * second pass). The header is checked on open as isosurf_read_volume checks

@@ -9,8 +9,9 @@
  * takes their size in memory. */
 static int needs_memory(const char *path, const cli_input *in)
 {
-    return (in->format && strcmp(in->format, "hdf5") == 0) || cli_ends_with(path, ".gz") ||
-           (in->format && strcmp(in->format, "nrrd") == 0 && !cli_ends_with(path, ".nhdr"));
+    return (in->format && (strcmp(in->format, "hdf5") == 0 || strcmp(in->format, "netcdf") == 0 ||
+                           strcmp(in->format, "zarr") == 0)) ||
+           cli_ends_with(path, ".gz");
 }
 
 int cli_input_open_source(const char *spec, const cli_input_options *o, cli_input *in,
@@ -45,7 +46,10 @@ int cli_input_open_source(const char *spec, const cli_input_options *o, cli_inpu
     const isosurf_volume *g = &isosurf_volume_source_geometry(src)->view;
     size_t plane = g->dims[0] * g->dims[1] * isosurf_dtype_size(g->dtype);
     double bytes = (double)plane * (double)g->dims[2];
-    if (!o->slab_layers && !(o->max_bytes && bytes > 0.5 * (double)o->max_bytes)) {
+    /* by itself only for volumes of some size: a small one and a tiny limit
+     * fail as they always have */
+    if (!o->slab_layers &&
+        !(o->max_bytes && bytes > 0.5 * (double)o->max_bytes && bytes >= (double)(64u << 20))) {
         isosurf_volume_source_close(src);
         return 0;
     }

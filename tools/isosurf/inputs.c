@@ -24,9 +24,10 @@ const char cli_input_help[] =
     "  --step N             every Nth sample along each axis (like scikit-image's\n"
     "                       step_size; for quick previews of big volumes)\n"
     "  --dataset PATH       HDF5: the dataset (also FILE.h5:/PATH)\n"
-    "  --slab N             extract: read the volume N layers at a time (HDF5, gzip\n"
-    "                       NIfTI/NRRD, raw, .npy; automatic for HDF5 and gzip inputs\n"
-    "                       larger than half the memory limit)\n";
+    "  --var NAME           NetCDF (.nc) and Zarr (.zarr): the variable\n"
+    "  --slab N             extract: read the volume N layers at a time (HDF5, NetCDF,\n"
+    "                       Zarr, gzip NIfTI/NRRD, raw, .npy; by itself for HDF5,\n"
+    "                       NetCDF, Zarr and .nii.gz over half the memory limit)\n";
 
 static int parse_dims(void *target, cli_args *a, const char *v)
 {
@@ -141,6 +142,7 @@ static int parse_slab(void *target, cli_args *a, const char *v)
 }
 static const cli_option input_options[] = {
     CLI_OPT_VALUE("--dataset", NULL, parse_dataset),
+    CLI_OPT_VALUE("--var", NULL, parse_dataset),
     CLI_OPT_VALUE("--slab", NULL, parse_slab),
     CLI_OPT_VALUE("--dims", NULL, parse_dims),
     CLI_OPT_VALUE("--type", NULL, parse_type),
@@ -241,6 +243,10 @@ const char *cli_input_format_name(const char *path, const cli_input_options *o)
     if (cli_ends_with(path, ".h5") || cli_ends_with(path, ".hdf5") || strstr(path, ".h5:") ||
         strstr(path, ".hdf5:"))
         return "hdf5";
+    if (cli_ends_with(path, ".nc") || cli_ends_with(path, ".nc4"))
+        return "netcdf";
+    if (cli_ends_with(path, ".zarr") || cli_ends_with(path, ".zarr/"))
+        return "zarr";
     if (o->have_dims || cli_ends_with(path, ".raw"))
         return "raw";
     return NULL;

@@ -68,6 +68,11 @@ static int sniff_hdf5(const isosurf_vol_head *h)
     return isosurf__hdf5_sniff(h->head, h->got);
 }
 
+static int sniff_netcdf(const isosurf_vol_head *h)
+{
+    return isosurf__netcdf_sniff(h->head, h->got);
+}
+
 static int sniff_dicom(const isosurf_vol_head *h)
 {
     return isosurf__dicom_sniff(h->head, h->got);
@@ -125,6 +130,8 @@ const isosurf_volume_format_entry isosurf__volume_formats[] = {
      .sniff = sniff_dicom, .read = isosurf__dicom_read, .folders = true},
     {.format = ISOSURF_VOLUME_FORMAT_HDF5, .name = "HDF5", .extensions = {".h5", ".hdf5"},
      .sniff = sniff_hdf5, .read = isosurf__hdf5_read},
+    {.format = ISOSURF_VOLUME_FORMAT_NETCDF, .name = "NetCDF", .extensions = {".nc", ".zarr"},
+     .sniff = sniff_netcdf, .read = isosurf__netcdf_read},
     /* raw samples have no magic: picked by extension or by raw_dims */
     {.format = ISOSURF_VOLUME_FORMAT_RAW, .name = "raw", .extensions = {".raw"},
      .layout = isosurf__raw_layout, .write = write_raw},

@@ -153,6 +153,12 @@ isosurf_status isosurf__hdf5_read(const char *path, const isosurf_read_options *
                                  isosurf_volume_data *out, isosurf_error *err);
 int isosurf__hdf5_sniff(const unsigned char *head, size_t n);
 
+/* NetCDF-3/4 and Zarr (netcdf.c), through libnetcdf loaded on first use.
+ * _sniff: the NetCDF-3 signature "CDF" 1/2/5 at byte 0. */
+isosurf_status isosurf__netcdf_read(const char *path, const isosurf_read_options *options,
+                                   isosurf_volume_data *out, isosurf_error *err);
+int isosurf__netcdf_sniff(const unsigned char *head, size_t n);
+
 /* "FILE:MEMBER" (an HDF5 dataset path after the file's name): when `path`
  * names no file but its part before a ':' does, that part goes to file
  * (file_size bytes) and *member points at the rest; else 0 and file is

@@ -17,7 +17,7 @@
 #include <string.h>
 
 #define SOURCE_FORMATS                                                                             \
-    "HDF5, raw, NRRD (raw or gzip), NIfTI (.nii, .nii.gz) and .npy"
+    "HDF5, NetCDF, Zarr, raw, NRRD (raw or gzip), NIfTI (.nii, .nii.gz) and .npy"
 
 /* ---- uncompressed files: isosurf_read_volume_planes ----------------------------- */
 
@@ -217,6 +217,9 @@ isosurf_status isosurf_volume_source_open(const char *path, const isosurf_read_o
     switch (source_format(path, o)) {
     case ISOSURF_VOLUME_FORMAT_HDF5:
         st = isosurf__hdf5_source_open(path, o, s, err);
+        break;
+    case ISOSURF_VOLUME_FORMAT_NETCDF:
+        st = isosurf__netcdf_source_open(path, o, s, err);
         break;
     case ISOSURF_VOLUME_FORMAT_NIFTI:
         st = gzip_open(path, o, isosurf__nifti_layout, s, &taken, err);

@@ -26,4 +26,8 @@ struct isosurf_volume_source {
 isosurf_status isosurf__hdf5_source_open(const char *path, const isosurf_read_options *options,
                                         isosurf_volume_source *s, isosurf_error *err);
 
+/* netcdf.c: a NetCDF variable or Zarr array as a source. */
+isosurf_status isosurf__netcdf_source_open(const char *path, const isosurf_read_options *options,
+                                          isosurf_volume_source *s, isosurf_error *err);
+
 #endif /* ISOSURF_VOLUME_SOURCE_H */
