@@ -198,6 +198,66 @@ static void open_name(const char *path, char *out, size_t size)
     snprintf(out, size, "%s", path);
 }
 
+/* NetCDF-3 (classic, 64-bit offset, CDF-5) reads past the end of a file
+ * cut short as fill values, without an error: such a file must at least
+ * hold the variable's stored bytes (a lower bound; the header's own offsets
+ * are not exposed by the library). */
+static isosurf_status classic_size_check(const nc_volume *v, isosurf_error *err)
+{
+    FILE *fp = fopen(v->path, "rb");
+    if (!fp)
+        return ISOSURF_OK; /* a Zarr folder, or a URL */
+    unsigned char magic[4] = {0};
+    size_t got = fread(magic, 1, 4, fp);
+    long long size = fseeko(fp, 0, SEEK_END) == 0 ? (long long)ftello(fp) : -1;
+    fclose(fp);
+    if (got < 4 || !isosurf__netcdf_sniff(magic, got) || size < 0)
+        return ISOSURF_OK;
+    static const size_t bytes_of[] = {0, 1, 1, 2, 4, 4, 8, 1, 2, 4, 8, 8};
+    double need = (double)v->dims[0] * (double)v->dims[1] * (double)v->dims[2] *
+                  (double)bytes_of[v->nctype <= ISOSURF_NC_UINT64 ? v->nctype : 0];
+    ISOSURF_RETURN_IF(need + 32 > (double)size, err, ISOSURF_ERR_FORMAT,
+                      "%s: variable %s needs %.0f bytes but the file has %lld (cut short?)",
+                      v->path, v->name, need, size);
+    return ISOSURF_OK;
+}
+
+/* Zarr: the array's codec, from its .zarray. libnetcdf decodes compressed
+ * Zarr chunks only through NCZarr's filter plugins (HDF5_PLUGIN_PATH), and
+ * 4.9.0 without them reads garbage or crashes: such an array is refused
+ * unless HDF5_PLUGIN_PATH is set. */
+static isosurf_status zarr_codec_check(const nc_volume *v, isosurf_error *err)
+{
+    if (!isosurf__vol_ends_with(v->path, ".zarr") || getenv("HDF5_PLUGIN_PATH"))
+        return ISOSURF_OK;
+    char meta[PATH_MAX + 300], text[8192];
+    snprintf(meta, sizeof meta, "%s/%s/.zarray", v->path, v->name);
+    FILE *fp = fopen(meta, "rb");
+    if (!fp)
+        return ISOSURF_OK;
+    size_t n = fread(text, 1, sizeof text - 1, fp);
+    fclose(fp);
+    text[n] = '\0';
+    for (const char *key = text; (key = strstr(key, "\"compressor\"")) != NULL; key++) {
+        const char *c = key + strlen("\"compressor\"");
+        while (*c == ' ' || *c == '\t' || *c == '\n' || *c == '\r' || *c == ':')
+            c++;
+        if (strncmp(c, "null", 4) == 0)
+            return ISOSURF_OK;
+        const char *id = strstr(c, "\"id\"");
+        char codec[32] = "?";
+        if (id && sscanf(id, "\"id\"%*[ \t\r\n:]\"%31[^\"]\"", codec) != 1)
+            snprintf(codec, sizeof codec, "?");
+        return isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED,
+                             "%s: variable %s: Zarr compressor %s: this libnetcdf decodes "
+                             "compressed Zarr chunks only with NCZarr's filter plugins "
+                             "(HDF5_PLUGIN_PATH); write the store uncompressed, or as NetCDF-4 "
+                             "or HDF5",
+                             v->path, v->name, codec);
+    }
+    return ISOSURF_OK;
+}
+
 /* Opens the file and its variable and checks it (lock held). */
 static isosurf_status nc_open_volume(const char *path, const isosurf_read_options *o,
                                      nc_volume *v, isosurf_error *err)
@@ -211,6 +271,8 @@ static isosurf_status nc_open_volume(const char *path, const isosurf_read_option
                       "store (%s)", path, N.strerror(rc));
     v->open = 1;
     isosurf_status st = pick_variable(v, o->dataset, err);
+    if (!st)
+        st = zarr_codec_check(v, err);
     if (st)
         return st;
     int nd = 0, dimids[ISOSURF_NC_MAX_DIMS];
@@ -247,6 +309,8 @@ static isosurf_status nc_open_volume(const char *path, const isosurf_read_option
                       ISOSURF_ERR_FORMAT,
                       "%s: variable %s: scale_factor %g / add_offset %g are not usable", path,
                       v->name, v->scale, v->offset);
+    if ((st = classic_size_check(v, err)) != ISOSURF_OK)
+        return st;
     int storage = -1;
     size_t chunks[ISOSURF_NC_MAX_DIMS];
     if (N.inq_var_chunking(v->ncid, v->varid, &storage, chunks) == 0 &&
