@@ -33,6 +33,8 @@ Returned arrays share the library's buffers. The GIL is released while the
 library works, so several threads can extract at once.
 """
 
+import os
+
 import numpy as np
 
 from . import _isosurf
@@ -135,9 +137,18 @@ class Volume:
                 f"spacing={self.spacing}, origin={self.origin})")
 
 
-def load_volume(path, *, dims=None, dtype=None, big_endian=False, offset=0):
+def _with_member(path, member):
+    """PATH:MEMBER for an HDF5 dataset; NetCDF and Zarr variables go the same
+    way (the readers take what follows the file's name as the variable)."""
+    return path + ":" + member
+
+
+def load_volume(path, *, dims=None, dtype=None, big_endian=False, offset=0, dataset=None):
     """Reads a volume file (NRRD, NIfTI-1/2 with or without gzip, NumPy .npy,
-    or raw with ``dims=(nx, ny, nz)`` and ``dtype``) into a :class:`Volume`
+    HDF5 ``.h5`` (``dataset="/group/data"``, or ``"FILE.h5:/group/data"`` as the
+    path), NetCDF ``.nc`` and Zarr ``.zarr`` (``dataset="VARIABLE"``: the
+    libraries are loaded on first use, docs/formats.md), or raw with
+    ``dims=(nx, ny, nz)`` and ``dtype``) into a :class:`Volume`
     whose ``data`` array (shape ``(nz, ny, nx)``) owns the library's buffer.
     Axes are the library's (and the CLI's): x is the fastest axis in memory,
     so a C-order .npy comes back as ``np.load`` gives it and a Fortran-order
@@ -149,6 +160,8 @@ def load_volume(path, *, dims=None, dtype=None, big_endian=False, offset=0):
         raise ValueError("dtype is only for raw files; give dims=(nx, ny, nz) as well")
     if dtype is not None:
         dtype = np.dtype(dtype).name
+    if dataset is not None:  # the library's FILE:MEMBER form (HDF5) or a variable
+        path = _with_member(os.fspath(path), str(dataset))
     data, spacing, origin, scale, offs, space, direction = _isosurf.read_volume(
         path, None if dims is None else tuple(int(d) for d in dims), dtype, bool(big_endian),
         int(offset))

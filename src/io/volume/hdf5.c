@@ -46,7 +46,8 @@ int isosurf__vol_split_member(const char *path, char *file, size_t file_size,
             continue;
         memcpy(file, path, n);
         file[n] = '\0';
-        if (stat(file, &st) == 0 && S_ISREG(st.st_mode)) {
+        if (stat(file, &st) == 0 &&
+            (S_ISREG(st.st_mode) || (S_ISDIR(st.st_mode) && isosurf__vol_ends_with(file, ".zarr")))) {
             *member = path + n + 1;
             return 1;
         }

@@ -36,6 +36,7 @@ typedef struct nc_volume {
     int ncid, open;
     int varid;
     const char *path;
+    char file[ISOSURF_VOL_PATH_MAX]; /* the file or store without ":VARIABLE" */
     char name[ISOSURF_NC_MAX_NAME + 1];
     int nctype;
     size_t dims[3]; /* x, y, z */
@@ -204,7 +205,7 @@ static void open_name(const char *path, char *out, size_t size)
  * are not exposed by the library). */
 static isosurf_status classic_size_check(const nc_volume *v, isosurf_error *err)
 {
-    FILE *fp = fopen(v->path, "rb");
+    FILE *fp = fopen(v->file, "rb");
     if (!fp)
         return ISOSURF_OK; /* a Zarr folder, or a URL */
     unsigned char magic[4] = {0};
@@ -228,10 +229,10 @@ static isosurf_status classic_size_check(const nc_volume *v, isosurf_error *err)
  * unless HDF5_PLUGIN_PATH is set. */
 static isosurf_status zarr_codec_check(const nc_volume *v, isosurf_error *err)
 {
-    if (!isosurf__vol_ends_with(v->path, ".zarr") || getenv("HDF5_PLUGIN_PATH"))
+    if (!isosurf__vol_ends_with(v->file, ".zarr") || getenv("HDF5_PLUGIN_PATH"))
         return ISOSURF_OK;
     char meta[PATH_MAX + 300], text[8192];
-    snprintf(meta, sizeof meta, "%s/%s/.zarray", v->path, v->name);
+    snprintf(meta, sizeof meta, "%s/%s/.zarray", v->file, v->name);
     FILE *fp = fopen(meta, "rb");
     if (!fp)
         return ISOSURF_OK;
@@ -263,14 +264,16 @@ static isosurf_status nc_open_volume(const char *path, const isosurf_read_option
                                      nc_volume *v, isosurf_error *err)
 {
     char name[PATH_MAX + 64];
+    const char *member = NULL;
     memset(v, 0, sizeof *v);
     v->path = path;
-    open_name(path, name, sizeof name);
+    isosurf__vol_split_member(path, v->file, sizeof v->file, &member);
+    open_name(v->file, name, sizeof name);
     int rc = N.open(name, ISOSURF_NC_NOWRITE, &v->ncid);
     ISOSURF_RETURN_IF(rc != 0, err, ISOSURF_ERR_FORMAT, "%s: not a readable NetCDF file or Zarr "
                       "store (%s)", path, N.strerror(rc));
     v->open = 1;
-    isosurf_status st = pick_variable(v, o->dataset, err);
+    isosurf_status st = pick_variable(v, o->dataset ? o->dataset : member, err);
     if (!st)
         st = zarr_codec_check(v, err);
     if (st)

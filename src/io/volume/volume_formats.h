@@ -159,8 +159,9 @@ isosurf_status isosurf__netcdf_read(const char *path, const isosurf_read_options
                                    isosurf_volume_data *out, isosurf_error *err);
 int isosurf__netcdf_sniff(const unsigned char *head, size_t n);
 
-/* "FILE:MEMBER" (an HDF5 dataset path after the file's name): when `path`
- * names no file but its part before a ':' does, that part goes to file
+/* "FILE:MEMBER" (an HDF5 dataset path or a NetCDF/Zarr variable after the
+ * file's name): when `path` names no file but its part before a ':' does (a
+ * regular file, or a folder ending in .zarr), that part goes to file
  * (file_size bytes) and *member points at the rest; else 0 and file is
  * path itself. */
 int isosurf__vol_split_member(const char *path, char *file, size_t file_size,
