@@ -94,6 +94,9 @@ if(TIFF_FOUND)
     target_link_libraries(isosurf PUBLIC TIFF::TIFF)
   endif()
 endif()
+# libhdf5 and libnetcdf are loaded on the first HDF5, NetCDF or Zarr read
+# (src/io/volume/hdf5_lib.c, netcdf_lib.c): nothing to find at build time.
+target_link_libraries(isosurf PUBLIC ${CMAKE_DL_LIBS})
 if(ISOSURF_DICOM_FOUND)
   # DCMTK lives in a module of its own, loaded on the first DICOM read
   # (src/io/volume/dicom_module.c), so that other runs never load it (about 5 ms

@@ -66,6 +66,10 @@ int cli_input_open_source(const char *spec, const cli_input_options *o, cli_inpu
     in->source = src;
     in->slab_layers = slab;
     in->data = *isosurf_volume_source_geometry(src);
+    /* what the window of planes holds, for extract's memory limit (no
+     * samples are owned: cli_input_close closes the source instead) */
+    size_t align = isosurf_volume_source_reader(src).align;
+    in->data.data_size = (slab + (align <= 4 * slab ? align : 0) + 8) * plane;
     in->format = fmt;
     *opened = 1;
     return 0;

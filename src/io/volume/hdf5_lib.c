@@ -3,6 +3,7 @@
  * loaded with dlopen on the first HDF5 read and kept for the process.
  */
 #include "hdf5_lib.h"
+#include "dl_symbols.h"
 
 #include <dlfcn.h>
 #include <stdio.h>
@@ -14,21 +15,15 @@ isosurf_hdf5_api isosurf__hdf5;
 static once_flag load_once = ONCE_FLAG_INIT;
 static int loaded;
 static char load_error[512];
-static mtx_t lock;
 
 static const char *const sonames[] = {"libhdf5_serial.so.103", "libhdf5.so.103",
                                       "libhdf5_serial.so.200", "libhdf5.so.200",
                                       "libhdf5_serial.so.310", "libhdf5.so.310"};
 
 /* One symbol of the library into its slot; 0 (and why) when it has none. */
-static int take(void *lib, const char *soname, const char *name, void *slot)
+static int take(void *lib, const char *so, const char *name, void *slot)
 {
-    void *f = dlsym(lib, name);
-    if (!f)
-        snprintf(load_error, sizeof load_error, "%s has no %s", soname, name);
-    else
-        *(void **)slot = f;
-    return f != NULL;
+    return isosurf__dl_take(lib, so, name, slot, load_error, sizeof load_error);
 }
 
 static int take_all(void *lib, const char *so, isosurf_hdf5_api *f)
@@ -124,10 +119,6 @@ static void load(void)
         return;
     }
     f.eset_auto2(ISOSURF_H5E_DEFAULT, NULL, NULL); /* errors are reported by isosurf */
-    if (mtx_init(&lock, mtx_plain) != thrd_success) {
-        snprintf(load_error, sizeof load_error, "cannot create a lock");
-        return;
-    }
     isosurf__hdf5 = f; /* the library stays loaded for the rest of the process */
     loaded = 1;
 }
@@ -142,10 +133,10 @@ int isosurf__hdf5_load(char *why, size_t why_size)
 
 void isosurf__hdf5_lock(void)
 {
-    mtx_lock(&lock);
+    isosurf__hdf_lock();
 }
 
 void isosurf__hdf5_unlock(void)
 {
-    mtx_unlock(&lock);
+    isosurf__hdf_unlock();
 }

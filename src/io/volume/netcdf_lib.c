@@ -1,5 +1,6 @@
 /* netcdf_lib.c - isosurf__netcdf_load (netcdf_lib.h). */
 #include "netcdf_lib.h"
+#include "dl_symbols.h"
 
 #include <dlfcn.h>
 #include <stdio.h>
@@ -11,18 +12,12 @@ isosurf_netcdf_api isosurf__netcdf;
 static once_flag load_once = ONCE_FLAG_INIT;
 static int loaded;
 static char load_error[512];
-static mtx_t lock;
 
 static const char *const sonames[] = {"libnetcdf.so.19", "libnetcdf.so.18", "libnetcdf.so.15"};
 
 static int take(void *lib, const char *so, const char *name, void *slot)
 {
-    void *f = dlsym(lib, name);
-    if (!f)
-        snprintf(load_error, sizeof load_error, "%s has no %s", so, name);
-    else
-        *(void **)slot = f;
-    return f != NULL;
+    return isosurf__dl_take(lib, so, name, slot, load_error, sizeof load_error);
 }
 
 static void load(void)
@@ -61,7 +56,7 @@ static void load(void)
              take(lib, so, "nc_get_vara", &f.get_vara) &&
              take(lib, so, "nc_get_vara_float", &f.get_vara_float) &&
              take(lib, so, "nc_get_vara_double", &f.get_vara_double);
-    if (!ok || mtx_init(&lock, mtx_plain) != thrd_success) {
+    if (!ok) {
         dlclose(lib);
         return;
     }
@@ -79,10 +74,10 @@ int isosurf__netcdf_load(char *why, size_t why_size)
 
 void isosurf__netcdf_lock(void)
 {
-    mtx_lock(&lock);
+    isosurf__hdf_lock();
 }
 
 void isosurf__netcdf_unlock(void)
 {
-    mtx_unlock(&lock);
+    isosurf__hdf_unlock();
 }

@@ -11,6 +11,8 @@
 #include <threads.h>
 
 #ifndef ISOSURF_TIFF_LINKED
+#include "dl_symbols.h"
+
 #include <dlfcn.h>
 #endif
 
@@ -38,12 +40,7 @@ static void load(void)
 /* One function of the library into its slot; 0 (and why) when it has none. */
 static int take(void *lib, const char *name, void *slot)
 {
-    void *f = dlsym(lib, name);
-    if (!f)
-        snprintf(load_error, sizeof load_error, "%s has no %s", ISOSURF_TIFF_SONAME, name);
-    else
-        *(void **)slot = f;
-    return f != NULL;
+    return isosurf__dl_take(lib, ISOSURF_TIFF_SONAME, name, slot, load_error, sizeof load_error);
 }
 
 static void load(void)
