@@ -886,7 +886,7 @@ typedef struct isosurf_decimate_options {
 isosurf_status isosurf_mesh_decimate(isosurf_mesh *mesh, const isosurf_decimate_options *options,
                                      isosurf_error *err);
 
-/* Pairs of triangles that intersect although they share no vertex. */
+/* Pairs of triangles that intersect beyond what they share. */
 #define ISOSURF_SELF_INTERSECTION_EXAMPLES 8
 typedef struct isosurf_self_intersection_report {
     size_t count;          /* intersecting pairs */
@@ -896,15 +896,21 @@ typedef struct isosurf_self_intersection_report {
 } isosurf_self_intersection_report;
 
 /*
- * Counts the pairs of triangles that share no vertex and intersect (touching
- * counts), using a uniform grid over the mesh's bounding box (cell size from
- * the mean triangle extent) and the triangle-triangle test of Moeller 1997
- * with double-precision plane tests and a separate 2-D test for coplanar
- * pairs. Degenerate triangles (zero area) are skipped. The count and the
- * examples do not depend on `threads` (0: all cores, 1: serial). Scratch
- * from `allocator` (NULL: the default allocator). Errors: FORMAT (an index
- * out of range), TOO_LARGE past 2^31-1 triangles or 2^32-1 triangle-cell
- * entries of the grid, NO_MEMORY.
+ * Counts the pairs of triangles that intersect beyond what they share: the
+ * pairs CGAL's Polygon_mesh_processing::self_intersections reports. Two
+ * triangles with no common vertex index count when they touch at all; two
+ * with one common vertex when the edge of either opposite it meets the
+ * other (they meet elsewhere too); two with a common edge when they are
+ * coplanar and fold onto each other; the same three indices twice always.
+ * Every decision is exact (filtered orientation signs with an exact
+ * fallback; coordinates are floats). Broad phase: a uniform grid over the
+ * mesh's bounding box (cell size from the mean triangle extent).
+ * Degenerate triangles (zero area, exactly) and triangles with a
+ * non-finite coordinate are skipped (CGAL reports a degenerate face as a
+ * pair with itself). The count and the examples do not depend on `threads`
+ * (0: all cores, 1: serial). Scratch from `allocator` (NULL: the default
+ * allocator). Errors: FORMAT (an index out of range), TOO_LARGE past
+ * 2^31-1 triangles or 2^32-1 triangle-cell entries of the grid, NO_MEMORY.
  */
 isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int threads,
                                                const isosurf_allocator *allocator,

@@ -78,3 +78,5 @@ foreach(src ${ISOSURF_FUZZ_SOURCES})
                                        ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions/${target})
   set_tests_properties(replay_${name} PROPERTIES ENVIRONMENT "TMPDIR=${CMAKE_CURRENT_BINARY_DIR}")
 endforeach()
+# CGAL counts the same self-intersections as `isosurf check` (issue 28).
+add_subdirectory(cgal)

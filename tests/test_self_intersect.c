@@ -6,8 +6,88 @@
  * interpenetrating spheres; clean extracted meshes report 0; the same
  * report for every thread count.
  */
-#include "../src/analyze/tri_tri.h"
+#include "../src/core/tri_tri.h"
 #include "mesh_util.h"
+
+/* Exact orientation of integer points (|coordinate| < 2^20) in 128 bits. */
+static int orient3d_int(const int64_t a[3], const int64_t b[3], const int64_t c[3],
+                        const int64_t d[3])
+{
+    __int128 u[3], v[3], w[3];
+    for (int k = 0; k < 3; k++) {
+        u[k] = b[k] - a[k];
+        v[k] = c[k] - a[k];
+        w[k] = d[k] - a[k];
+    }
+    __int128 det = u[0] * (v[1] * w[2] - v[2] * w[1]) + u[1] * (v[2] * w[0] - v[0] * w[2]) +
+                   u[2] * (v[0] * w[1] - v[1] * w[0]);
+    return (det > 0) - (det < 0);
+}
+
+/* The filtered signs against exact integer arithmetic where the double
+ * determinant cannot tell; the plane form must agree. */
+static void test_predicates(void)
+{
+    /* Points a, b, c and d = a + s (b - a) + t (c - a) for small integers s, t,
+     * some nudged by one grid step. */
+    uint64_t seed = 2026;
+    int zeros = 0, mismatches = 0, mismatches2 = 0;
+    for (int trial = 0; trial < 200000; trial++) {
+        int64_t ip[4][3];
+        double p[4][3];
+        int64_t s = (int64_t)(rng_next(&seed) % 4) - 1, t = (int64_t)(rng_next(&seed) % 4) - 1;
+        for (int i = 0; i < 3; i++)
+            for (int k = 0; k < 3; k++)
+                ip[i][k] = (int64_t)(rng_next(&seed) % (1u << 20)) - (1 << 19);
+        for (int k = 0; k < 3; k++) {
+            int64_t nudge = (int64_t)(rng_next(&seed) % 7) - 3;
+            ip[3][k] = ip[0][k] + s * (ip[1][k] - ip[0][k]) + t * (ip[2][k] - ip[0][k]) +
+                       (nudge == 1 || nudge == -1 ? nudge : 0);
+        }
+        /* |coordinate| < 2^23 times 2^-12: floats; the double determinant
+         * rounds (products of 2^73), so near zero only the exact stage can
+         * tell the sign. */
+        for (int i = 0; i < 4; i++)
+            for (int k = 0; k < 3; k++)
+                p[i][k] = ldexp((double)ip[i][k], -12);
+        int want = orient3d_int(ip[0], ip[1], ip[2], ip[3]);
+        int got = isosurf__orient3d(p[0], p[1], p[2], p[3]);
+        isosurf__plane pl;
+        isosurf__plane_of(p, &pl);
+        zeros += want == 0;
+        mismatches += got != want;
+        mismatches2 += isosurf__plane_side(&pl, p, p[3]) != want;
+        /* orient2d on the xy projection against the same integers. */
+        __int128 l = (__int128)(ip[1][0] - ip[0][0]) * (ip[3][1] - ip[0][1]),
+                 r = (__int128)(ip[1][1] - ip[0][1]) * (ip[3][0] - ip[0][0]);
+        int want2 = (l > r) - (l < r);
+        mismatches2 += isosurf__orient2d(p[0][0], p[0][1], p[1][0], p[1][1], p[3][0], p[3][1]) !=
+                       want2;
+    }
+    printf("predicates: %d exact zeros of 200000, %d + %d mismatches\n", zeros, mismatches,
+           mismatches2);
+    CHECK(zeros > 10000);
+    CHECK(mismatches == 0 && mismatches2 == 0);
+    /* Huge and tiny float coordinates together (the exact stage's range):
+     * d = a moved by one ulp along x, either way. */
+    const float fa[3] = {1e38f, 1e-38f, 0}, fb[3] = {-1e38f, 3e-39f, 1},
+                fc[3] = {1e-45f, 1e38f, -1e38f};
+    double a[3], b[3], c[3], dm[3], dp[3];
+    for (int k = 0; k < 3; k++) {
+        a[k] = fa[k];
+        b[k] = fb[k];
+        c[k] = fc[k];
+        dm[k] = dp[k] = fa[k];
+    }
+    dm[0] = nextafterf(fa[0], 0);
+    dp[0] = nextafterf(fa[0], 3e38f);
+    int sm = isosurf__orient3d(a, b, c, dm), sp = isosurf__orient3d(a, b, c, dp);
+    CHECK(isosurf__orient3d(a, b, c, a) == 0);
+    CHECK(sm != 0 && sm == -sp);
+    /* d on the line through a and b is coplanar with any c. */
+    double e[3] = {(double)-1e38f, (double)3e-39f, 1}; /* = b */
+    CHECK(isosurf__orient3d(a, b, e, c) == 0);
+}
 
 static int tt(const double p[3][3], const double q[3][3])
 {
@@ -121,6 +201,43 @@ static isosurf_self_intersection_report self_x(const isosurf_mesh *m, int thread
     return r;
 }
 
+static size_t pair_count(const float *pos, size_t nv, const uint32_t *idx, size_t nt)
+{
+    isosurf_mesh m = mesh_from(pos, nv, idx, nt);
+    isosurf_self_intersection_report r = self_x(&m, 1);
+    isosurf_mesh_free(&m);
+    return r.count;
+}
+
+/* Neighbours through a vertex or an edge: only what they share, or more. */
+static void test_neighbours(void)
+{
+    /* Vertex 0 = (0,0,0) shared; triangle 1 leaves the plane z = 0. */
+    const float v[] = {0, 0, 0, 2, 0, 0, 0, 2, 0, 1, 1, 1, 1, 1, -1, 0, -1, 0, -1, -1, 0,
+                       -1, 0, 1};
+    const uint32_t touch_only[] = {0, 1, 2, 0, 3, 7}; /* above z = 0 but at vertex 0 */
+    const uint32_t pierce[] = {0, 1, 2, 0, 3, 4};     /* edge 3-4 touches (1,1,0) */
+    const uint32_t coplanar_out[] = {0, 1, 2, 0, 6, 5}; /* in z = 0, y < 0 */
+    CHECK(pair_count(v, 8, touch_only, 2) == 0);
+    CHECK(pair_count(v, 8, pierce, 2) == 1);
+    CHECK(pair_count(v, 8, coplanar_out, 2) == 0);
+    /* Coplanar, sharing vertex 0, the second's wedge inside the first's. */
+    const float w[] = {0, 0, 0, 4, 0, 0, 0, 4, 0, 1, 1, 0, 2, 1, 0};
+    const uint32_t wedge[] = {0, 1, 2, 0, 3, 4};
+    CHECK(pair_count(w, 5, wedge, 2) == 1);
+    /* A common edge 0-1: folded onto each other in one plane, opened flat,
+     * bent out of the plane, and the same triangle twice (reversed). */
+    const float e[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.5f, 2, 0, 0.5f, -1, 0, 0.5f, 1, 1};
+    const uint32_t folded[] = {0, 1, 2, 1, 0, 3};
+    const uint32_t flat[] = {0, 1, 2, 1, 0, 4};
+    const uint32_t bent[] = {0, 1, 2, 1, 0, 5};
+    const uint32_t twice[] = {0, 1, 2, 0, 2, 1};
+    CHECK(pair_count(e, 6, folded, 2) == 1);
+    CHECK(pair_count(e, 6, flat, 2) == 0);
+    CHECK(pair_count(e, 6, bent, 2) == 0);
+    CHECK(pair_count(e, 6, twice, 2) == 1);
+}
+
 /* O(m^2) count with the same narrow phase. */
 static size_t brute_force(const isosurf_mesh *m)
 {
@@ -128,18 +245,13 @@ static size_t brute_force(const isosurf_mesh *m)
     for (uint32_t a = 0; a < m->triangle_count; a++)
         for (uint32_t b = a + 1; b < m->triangle_count; b++) {
             const uint32_t *ta = m->indices + 3 * (size_t)a, *tb = m->indices + 3 * (size_t)b;
-            int shared = 0;
-            for (int i = 0; i < 3; i++)
-                shared |= ta[i] == tb[0] || ta[i] == tb[1] || ta[i] == tb[2];
-            if (shared)
-                continue;
             double p[3][3], q[3][3];
             for (int c = 0; c < 3; c++)
                 for (int k = 0; k < 3; k++) {
                     p[c][k] = m->positions[3 * (size_t)ta[c] + k];
                     q[c][k] = m->positions[3 * (size_t)tb[c] + k];
                 }
-            count += (size_t)isosurf__tri_tri_intersect(p, q);
+            count += (size_t)isosurf__tri_pair_intersect(p, ta, q, tb);
         }
     return count;
 }
@@ -165,11 +277,13 @@ static void test_meshes(void)
     isosurf_self_intersection_report r = self_x(&two, 1);
     CHECK(r.count == 1 && r.example_count == 1 && r.examples[0][0] == 0 &&
           r.examples[0][1] == 1);
-    /* Sharing a vertex excludes the pair. */
+    /* Sharing vertex 0, the second still pierces the first elsewhere (its
+     * far edge ends at (1.5, 0.2, 0), inside the first): a pair. */
     two.indices[3] = 0;
     r = self_x(&two, 1);
-    CHECK(r.count == 0);
+    CHECK(r.count == 1);
     isosurf_mesh_free(&two);
+    test_neighbours();
 
     /* Two interpenetrating spheres, and two apart. */
     isosurf_mesh s = field_mesh(ISOSURF_FIELD_SPHERE, 14);
@@ -214,6 +328,7 @@ static void test_meshes(void)
 
 int main(void)
 {
+    test_predicates();
     test_pairs();
     test_random_pairs();
     test_meshes();

@@ -612,8 +612,9 @@ static PyObject *py_mesh_decimate(PyObject *self, PyObject *args)
 
 PyDoc_STRVAR(mesh_self_intersections_doc,
              "mesh_self_intersections(vertices, faces, threads) -> (count, examples (K, 2) uint32)\n\n"
-             "isosurf_mesh_self_intersections: pairs of triangles that share no vertex and\n"
-             "intersect; examples are the smallest pairs (a < b) in lexicographic order.");
+             "isosurf_mesh_self_intersections: pairs of triangles that intersect beyond what\n"
+             "they share (CGAL's rule, exact predicates); examples are the smallest pairs\n"
+             "(a < b) in lexicographic order.");
 
 static PyObject *py_mesh_self_intersections(PyObject *self, PyObject *args)
 {

@@ -1,6 +1,7 @@
 /*
- * self_intersect.c - pairs of triangles that intersect although they share
- * no vertex (isosurf_mesh_self_intersections).
+ * self_intersect.c - pairs of triangles that intersect beyond what they
+ * share (isosurf_mesh_self_intersections): the pairs CGAL's
+ * Polygon_mesh_processing::self_intersections reports.
  *
  * Broad phase: a uniform grid over the mesh's bounding box. The cell size is
  * the mean of the triangles' largest bounding-box extents, grown until the
@@ -9,7 +10,9 @@
  * list is in increasing triangle order). A pair is tested only in the cell
  * holding the low corner of the intersection of the two boxes, so each pair
  * is tested once however many cells the two share. Narrow phase: boxes
- * overlap, no shared vertex, then tri_tri.c.
+ * overlap, then tri_tri.c's exact rule for two triangles of one mesh
+ * (isosurf__tri_pair_intersect: disjoint triangles that touch, neighbours
+ * through a vertex or an edge that cross or fold beyond it).
  *
  * Threads take cells in chunks; the count is a sum and every thread keeps
  * its smallest pairs, merged at the end, so the report does not depend on
@@ -64,18 +67,15 @@ static double triangle_boxes(const isosurf_mesh *mesh, float *box, double lo[3],
     for (size_t t = 0; t < mesh->triangle_count; t++) {
         const float *p[3] = {pos + 3 * (size_t)idx[3 * t], pos + 3 * (size_t)idx[3 * t + 1],
                              pos + 3 * (size_t)idx[3 * t + 2]};
-        double e1[3], e2[3];
-        for (int a = 0; a < 3; a++) {
-            e1[a] = (double)p[1][a] - p[0][a];
-            e2[a] = (double)p[2][a] - p[0][a];
-        }
-        double nx = e1[1] * e2[2] - e1[2] * e2[1], ny = e1[2] * e2[0] - e1[0] * e2[2],
-               nz = e1[0] * e2[1] - e1[1] * e2[0];
-        float *b = box + 6 * t;
+        double t3[3][3];
         int finite = 1;
-        for (int a = 0; a < 3; a++)
-            finite &= isfinite(p[0][a]) && isfinite(p[1][a]) && isfinite(p[2][a]);
-        if ((nx == 0 && ny == 0 && nz == 0) || !finite) {
+        for (int c = 0; c < 3; c++)
+            for (int a = 0; a < 3; a++) {
+                t3[c][a] = p[c][a];
+                finite &= isfinite(p[c][a]);
+            }
+        float *b = box + 6 * t;
+        if (!finite || isosurf__tri_degenerate(t3)) {
             b[0] = b[1] = b[2] = 1;
             b[3] = b[4] = b[5] = 0;
             continue;
@@ -198,14 +198,6 @@ static isosurf_status fill_grid(const isosurf_mesh *mesh, const float *box, si_g
     return ISOSURF_OK;
 }
 
-static int share_vertex(const uint32_t *a, const uint32_t *b)
-{
-    for (int i = 0; i < 3; i++)
-        if (a[i] == b[0] || a[i] == b[1] || a[i] == b[2])
-            return 1;
-    return 0;
-}
-
 static int boxes_overlap(const float *a, const float *b)
 {
     return a[0] <= b[3] && b[0] <= a[3] && a[1] <= b[4] && b[1] <= a[4] && a[2] <= b[5] &&
@@ -246,6 +238,9 @@ static size_t test_cell(const isosurf_mesh *mesh, const float *box, const si_gri
         uint32_t a = list[x];
         const float *ba = box + 6 * (size_t)a;
         const uint32_t *ta = mesh->indices + 3 * (size_t)a;
+        double p[3][3];
+        isosurf__plane pp;
+        int loaded = 0;
         for (size_t y = x + 1; y < len; y++) {
             uint32_t b = list[y];
             const float *bb = box + 6 * (size_t)b;
@@ -256,12 +251,14 @@ static size_t test_cell(const isosurf_mesh *mesh, const float *box, const si_gri
                 cell_coord(gr, 1, max_f(ba[1], bb[1])) != cj ||
                 cell_coord(gr, 2, max_f(ba[2], bb[2])) != ck)
                 continue;
-            if (share_vertex(ta, mesh->indices + 3 * (size_t)b))
-                continue;
-            double p[3][3], q[3][3];
-            load_triangle(mesh, a, p);
+            if (!loaded) {
+                load_triangle(mesh, a, p);
+                isosurf__plane_of(p, &pp);
+                loaded = 1;
+            }
+            double q[3][3];
             load_triangle(mesh, b, q);
-            if (isosurf__tri_tri_intersect(p, q)) {
+            if (isosurf__tri_pair_intersect_plane(p, ta, &pp, q, mesh->indices + 3 * (size_t)b)) {
                 hits++;
                 keep_example(ex, nex, (uint64_t)a << 32 | b);
             }

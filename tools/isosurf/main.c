@@ -126,8 +126,9 @@ static const cli_command commands[] = {
     {"check", cli_cmd_check, "check a mesh file: manifold, closed, oriented, Euler, genus",
      "check MESH [--json] [--self-intersections]\n",
      "  MESH is an .stl, .obj or .ply file (STL triangles are welded by exact position).\n"
-     "  --self-intersections also count the pairs of triangles that share no vertex but\n"
-     "                       intersect, and print up to 8 of them (the smallest pairs)\n"
+     "  --self-intersections also count the pairs of triangles that intersect beyond\n"
+     "                       what they share (CGAL's rule, exact), and print up to 8\n"
+     "                       of them (the smallest pairs)\n"
      "  --json               print one JSON object on stdout: vertices,\n"
      "                       unreferenced_vertices, triangles, edges, boundary_edges,\n"
      "                       nonmanifold_edges, nonmanifold_vertices, components,\n"
