@@ -23,6 +23,17 @@
  * Triangulation: each cycle is split into triangles without any diagonal that
  * lies in a cube face (see isosurf__mc_triangulate_polygon()), so no triangle edge can coincide
  * with one of the neighbouring cell.
+ *
+ * No two triangles of a cell cross (issue 28): with the first triangulation
+ * found, the hexagon of cases 229 and 230 (five inside corners) folds three
+ * of its five triangles through each other for about one value set in ten;
+ * those two cases take instead the triangulation of their first rotated
+ * image that is not one of them, rotated back (use_rotated_image). Every
+ * case's triangles are tested against each other with exact predicates for
+ * random edge crossings anywhere in the clamped range [margin, 1 - margin]
+ * of each crossed edge, linearly interpolated or not
+ * (tests/test_mc_cell_intersections.c): 0 crossing pairs; that is sampling,
+ * not a proof.
  */
 #include "mc_table.h"
 
@@ -162,6 +173,56 @@ int isosurf__mc_triangulate_polygon(const uint8_t *p, int m, uint8_t *out)
     return n;
 }
 
+/* The cases whose first triangulation can cross itself (see the top). */
+static int folds(unsigned code)
+{
+    return code == 229 || code == 230;
+}
+
+static int rotate_corner(int c, const int perm[3], int flip)
+{
+    int q[3];
+    for (int a = 0; a < 3; a++)
+        q[perm[a]] = corner_bit(c, a) ^ ((flip >> a) & 1);
+    return q[0] | q[1] << 1 | q[2] << 2;
+}
+
+/* Gives `code` the triangles of its image under the first rotation of the
+ * cube (permutations and flips of the axes with determinant +1, in a fixed
+ * order) whose image does not fold, mapped back to code's edges. A rotation
+ * keeps the winding, the crossed edges and the faces (so no face diagonal
+ * appears), and the geometry is congruent. */
+static void use_rotated_image(mc_table *table, unsigned code)
+{
+    static const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
+                                    {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    static const int odd[6] = {0, 1, 1, 0, 0, 1};
+    for (int p = 0; p < 6; p++)
+        for (int flip = 0; flip < 8; flip++) {
+            int mirror = odd[p] ^ (flip & 1) ^ ((flip >> 1) & 1) ^ ((flip >> 2) & 1);
+            if (mirror || (p == 0 && flip == 0))
+                continue;
+            unsigned image = 0;
+            for (int c = 0; c < 8; c++)
+                if ((code >> c) & 1)
+                    image |= 1u << rotate_corner(c, perms[p], flip);
+            if (folds(image))
+                continue;
+            int back[12]; /* image's edge -> code's edge */
+            for (int e = 0; e < 12; e++) {
+                int c0, c1;
+                mc_edge_corners(e, &c0, &c1);
+                back[isosurf__mc_edge_between(rotate_corner(c0, perms[p], flip),
+                                              rotate_corner(c1, perms[p], flip))] = e;
+            }
+            int n = table->triangle_count[image];
+            for (int v = 0; v < 3 * n; v++)
+                table->triangles[code][v] = (uint8_t)back[table->triangles[image][v]];
+            table->triangle_count[code] = (uint8_t)n;
+            return;
+        }
+}
+
 void isosurf__mc_table_build(mc_table *table)
 {
     memset(table, 0, sizeof *table);
@@ -179,4 +240,7 @@ void isosurf__mc_table_build(mc_table *table)
         table->triangle_count[code] = (uint8_t)n;
         table->crossed_edges[code] = crossed;
     }
+    for (unsigned code = 0; code < 256; code++)
+        if (folds(code))
+            use_rotated_image(table, code);
 }
