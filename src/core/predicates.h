@@ -26,6 +26,23 @@ int isosurf__orient3d_exact(const double a[3], const double b[3], const double c
                             const double d[3]);
 int isosurf__orient2d_exact(double ax, double ay, double bx, double by, double cx, double cy);
 
+/* The sign of a 3x3 determinant of coordinate differences computed in
+ * double (three differences, 2x2 minors, their dot product with the third
+ * row) when its forward error bound decides it, else 2. perm: the same sum
+ * with every product and difference taken by magnitude. Shewchuk's
+ * o3derrboundA is (7 + 56 eps) eps, eps = 2^-53; 1e-15 is a little more.
+ * perm == 0 means every product has an exactly zero factor (float inputs
+ * neither underflow nor round a nonzero difference to zero). */
+static inline int isosurf__orient3d_filter(double det, double perm)
+{
+    double bound = 1e-15 * perm;
+    if (det > bound)
+        return 1;
+    if (-det > bound)
+        return -1;
+    return perm == 0 ? 0 : 2;
+}
+
 /* Sign (-1, 0, 1) of det[b - a; c - a; d - a] = ((b - a) x (c - a)) . (d - a):
  * positive when d lies on the side of the plane abc that the right-hand
  * normal of a, b, c points to. */
@@ -39,15 +56,8 @@ static inline int isosurf__orient3d(const double a[3], const double b[3], const 
     double det = ux * (m1 - m2) + uy * (m3 - m4) + uz * (m5 - m6);
     double perm = fabs(ux) * (fabs(m1) + fabs(m2)) + fabs(uy) * (fabs(m3) + fabs(m4)) +
                   fabs(uz) * (fabs(m5) + fabs(m6));
-    /* Shewchuk's o3derrboundA is (7 + 56 eps) eps, eps = 2^-53; a little more. */
-    double bound = 1e-15 * perm;
-    if (det > bound)
-        return 1;
-    if (-det > bound)
-        return -1;
-    if (perm == 0)
-        return 0; /* every product has an exactly zero factor */
-    return isosurf__orient3d_exact(a, b, c, d);
+    int sign = isosurf__orient3d_filter(det, perm);
+    return sign != 2 ? sign : isosurf__orient3d_exact(a, b, c, d);
 }
 
 /* Sign of (b - a) x (c - a) in the plane: positive when a, b, c turn
@@ -96,14 +106,8 @@ static inline int isosurf__plane_side(const isosurf__plane *pl, const double t[3
     double wx = d[0] - pl->o[0], wy = d[1] - pl->o[1], wz = d[2] - pl->o[2];
     double det = pl->n[0] * wx + pl->n[1] * wy + pl->n[2] * wz;
     double perm = pl->m[0] * fabs(wx) + pl->m[1] * fabs(wy) + pl->m[2] * fabs(wz);
-    double bound = 1e-15 * perm;
-    if (det > bound)
-        return 1;
-    if (-det > bound)
-        return -1;
-    if (perm == 0)
-        return 0;
-    return isosurf__orient3d_exact(t[0], t[1], t[2], d);
+    int sign = isosurf__orient3d_filter(det, perm);
+    return sign != 2 ? sign : isosurf__orient3d_exact(t[0], t[1], t[2], d);
 }
 
 #endif /* ISOSURF_CORE_PREDICATES_H */

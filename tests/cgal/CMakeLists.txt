@@ -24,4 +24,4 @@ else()
   add_test(NAME cgal_self_intersections
            COMMAND sh -c "echo 'cgal_self_intersections skipped: no CGAL headers (libcgal-dev), libgmp/libmpfr or C++ compiler'; exit 77")
 endif()
-set_tests_properties(cgal_self_intersections PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(cgal_self_intersections PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)

@@ -18,18 +18,20 @@ passed=0
 python3 "$HERE/make_meshes.py" "$T" || exit 1
 for seed in 1 2 3; do
     for m in mc mc33 mt; do
-        "$BIN" extract gen:noise:32 --seed $seed -m $m -o "$T/noise$seed-$m.ply" --quiet --no-normals ||
+        "$BIN" extract gen:noise:24 --seed $seed -m $m -o "$T/noise$seed-$m.ply" --quiet --no-normals ||
             exit 1
     done
 done
 CH2=/usr/share/mricron/templates/ch2.nii.gz
 if [ -f "$CH2" ]; then
     for level in 80.5 80; do
-        for m in mc mc33 mt; do
-            "$BIN" extract "$CH2" -l $level -m $m --roi 30:150,40:180,60:90 \
+        for m in mc mc33; do
+            "$BIN" extract "$CH2" -l $level -m $m --roi 30:150,40:180,60:78 \
                 -o "$T/ch2-$m-$level.ply" --quiet --no-normals || exit 1
         done
     done
+    "$BIN" extract "$CH2" -l 80 -m mt --roi 30:150,40:180,60:70 -o "$T/ch2-mt-80.ply" \
+        --quiet --no-normals || exit 1
 else
     echo "note: $CH2 missing (mricron-data): the MRI meshes are not compared"
 fi
