@@ -38,7 +38,7 @@ find_package(Threads REQUIRED)
 # The library: one source file per algorithm, grouped by stage (DESIGN.md).
 file(GLOB ISOSURF_SOURCES CONFIGURE_DEPENDS
   src/core/*.c src/extract/*.c src/mesh/*.c src/analyze/*.c src/io/*/*.c src/fields/*.c
-  src/render/*.c src/view/*.c)
+  src/render/*.c src/view/*.c src/unstructured/*.c)
 add_library(isosurf STATIC ${ISOSURF_SOURCES})
 # The browser viewer's page and script (src/view), compiled in as C arrays.
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/view_assets.c

@@ -117,6 +117,14 @@
  *     isosurf_ply_part_vertex_bytes     bytes per vertex record
  *     isosurf_ply_part_vertices         a part's vertex records
  *     isosurf_ply_part_faces            a part's face records, indices offset
+ *   Unstructured grids (tetrahedra, hexahedra, wedges, pyramids; docs/unstructured.md)
+ *     isosurf_unstructured_validate     check ids, cell types, points and cell shapes
+ *     isosurf_extract_unstructured      the level set of point values on such a grid
+ *     isosurf_unstructured_sniff        is a file a .vtu, legacy VTK UNSTRUCTURED_GRID or .msh?
+ *     isosurf_read_unstructured         read one, with its point and cell arrays
+ *     isosurf_unstructured_find_array   an array by name (NULL: the first point scalar)
+ *     isosurf_unstructured_cell_to_point  a cell array averaged to the points
+ *     isosurf_unstructured_data_free    free what the reader returned
  */
 #ifndef ISOSURF_H
 #define ISOSURF_H
@@ -1550,6 +1558,145 @@ size_t isosurf_ply_part_vertex_bytes(const isosurf_mesh *mesh);
 void isosurf_ply_part_vertices(const isosurf_mesh *mesh, size_t v0, size_t v1, void *out);
 void isosurf_ply_part_faces(const isosurf_mesh *mesh, size_t t0, size_t t1, uint32_t index_offset,
                             void *out);
+
+/* ------------------------------------------------------------------------ */
+/* Unstructured grids (issue 27; docs/unstructured.md)                      */
+/* ------------------------------------------------------------------------ */
+
+/* Cell types, numbered and ordered as VTK's linear cells (vtkCellType.h):
+ *   TETRA       4 nodes; (0, 1, 2) counter-clockwise seen from node 3
+ *   HEXAHEDRON  8 nodes; bottom 0-3 counter-clockwise seen from the top 4-7,
+ *               node 4 + q above node q
+ *   WEDGE       6 nodes; (0, 1, 2) clockwise seen from the top (3, 4, 5),
+ *               node 3 + q above node q (VTK's order; Gmsh's prism is
+ *               (0, 2, 1, 3, 5, 4) of it, and the .msh reader reorders it)
+ *   PYRAMID     5 nodes; base 0-3 counter-clockwise seen from the apex 4 */
+typedef enum isosurf_cell_type {
+    ISOSURF_CELL_TETRA = 10,
+    ISOSURF_CELL_HEXAHEDRON = 12,
+    ISOSURF_CELL_WEDGE = 13,
+    ISOSURF_CELL_PYRAMID = 14
+} isosurf_cell_type;
+
+/*
+ * A view of an unstructured grid the caller owns (nothing is copied):
+ *   points        3 * point_count doubles, x y z of each point, world units
+ *   cell_types    cell_count isosurf_cell_type values
+ *   offsets       cell_count + 1 entries, offsets[0] = 0: cell c's nodes are
+ *                 connectivity[offsets[c] .. offsets[c + 1]) (point indices)
+ */
+typedef struct isosurf_unstructured_grid {
+    const double *points;
+    size_t point_count;
+    const uint8_t *cell_types;
+    const int64_t *offsets;
+    const int64_t *connectivity;
+    size_t cell_count;
+} isosurf_unstructured_grid;
+
+/* Checks a grid: offsets start at 0 and grow by the node count of each
+ * cell's type, every index is a point, every point is finite, and every
+ * cell has a positive volume (the sum of its corner tetrahedra; a cell
+ * whose volume is below 1e-12 of its longest edge cubed is degenerate, one
+ * with a negative volume inverted). Errors: FORMAT, with a message naming
+ * the cell or point and the value ("cell 12 (hexahedron) is inverted: volume
+ * -0.125"), UNSUPPORTED for another cell type ("cell 3 has type 42: only
+ * tetra (10), hexahedron (12), wedge (13) and pyramid (14) are read"),
+ * INVALID_ARGUMENT for NULL arrays. */
+isosurf_status isosurf_unstructured_validate(const isosurf_unstructured_grid *grid,
+                                             isosurf_error *err);
+
+/*
+ * Extracts the level set values = level of point values on an unstructured
+ * grid (linear cells; values[p] belongs to point p; inside is values >=
+ * level, NaN outside; ISOSURF_EXTRACT_INVERT swaps the sides). Tetrahedra
+ * by marching tetrahedra; hexahedra as mc33 cuts a grid cell (each cell has
+ * the topology of its trilinear interpolant; ambiguous faces by the
+ * asymptotic decider), so a hexahedral grid that is a regular grid gives
+ * mc33's grid mesh; wedges and pyramids as hexahedra with collapsed edges,
+ * their quadrilateral faces decided as the hexahedra's and each surface
+ * polygon of the cell triangulated. Every shared face is cut alike by both
+ * cells, so the mesh is closed and manifold wherever the level set does not
+ * reach the grid's boundary.
+ *
+ * Vertices: one per crossed grid edge (numbered in the order of the sorted
+ * pair of its point indices), at the linear crossing kept
+ * ISOSURF_EDGE_MARGIN off the points, then mc33's vertices inside
+ * hexahedra, by cell. Triangles by cell, in cell order; wound
+ * counter-clockwise seen from outside; normals area-weighted, pointing to
+ * decreasing values. Positions are the grid's coordinates, rounded to float.
+ * The same bytes for every thread count.
+ *
+ * Options: threads, flags (NO_NORMALS, INVERT), allocator; method must be
+ * DEFAULT or MC33 and ISOSURF_EXTRACT_CAP is not supported (UNSUPPORTED);
+ * the others are ignored. The grid is validated first
+ * (isosurf_unstructured_validate). Errors: those of the validation,
+ * INVALID_ARGUMENT (NULL values, NaN level), TOO_LARGE (more than 2^32 - 1
+ * vertices), NO_MEMORY.
+ */
+isosurf_status isosurf_extract_unstructured(const isosurf_unstructured_grid *grid,
+                                            const double *values, double level,
+                                            const isosurf_extract_options *options,
+                                            isosurf_mesh *out, isosurf_error *err);
+
+/* A named array of a file's points or cells, converted to double:
+ * tuple_count * components values, tuple after tuple. */
+typedef struct isosurf_unstructured_array {
+    char name[128];
+    size_t components;
+    size_t tuple_count; /* point_count or cell_count */
+    int cell_data;      /* 1: one tuple per cell; 0: per point */
+    double *data;
+} isosurf_unstructured_array;
+
+/* What isosurf_read_unstructured returns: `grid` points into the arrays
+ * below, which the library owns. */
+typedef struct isosurf_unstructured_data {
+    isosurf_unstructured_grid grid;
+    double *points;
+    uint8_t *cell_types;
+    int64_t *offsets;
+    int64_t *connectivity;
+    isosurf_unstructured_array *arrays; /* point arrays first, in file order */
+    size_t array_count;
+    const char *format; /* "vtu", "vtk" or "msh" */
+    isosurf_allocator allocator;
+} isosurf_unstructured_data;
+
+/* 1 when `path` names an unstructured grid file: a .vtu or .msh name, or a
+ * .vtk file whose DATASET is UNSTRUCTURED_GRID; else 0 (no error). */
+int isosurf_unstructured_sniff(const char *path);
+
+/*
+ * Reads an unstructured grid: VTK XML UnstructuredGrid (.vtu: ascii,
+ * binary (base64) and appended (raw or base64) arrays, vtkZLibDataCompressor
+ * blocks, UInt32 or UInt64 headers, either byte order), legacy VTK
+ * UNSTRUCTURED_GRID (.vtk, ASCII or BINARY, versions 2 to 5.1) and Gmsh
+ * .msh 4.1 (ascii or binary; $NodeData views become point arrays,
+ * $ElementData cell arrays). Cells other than tetra, hexahedron, wedge and
+ * pyramid are UNSUPPORTED, naming the first. The grid is validated
+ * (isosurf_unstructured_validate) and every message names the file.
+ * Errors: IO, FORMAT, UNSUPPORTED, TOO_LARGE, NO_MEMORY. Free with
+ * isosurf_unstructured_data_free (also after an error).
+ */
+isosurf_status isosurf_read_unstructured(const char *path, const isosurf_allocator *allocator,
+                                         isosurf_unstructured_data *out, isosurf_error *err);
+
+/* The array called `name` (NULL: the first one-component point array), or
+ * NULL when there is none. */
+const isosurf_unstructured_array *
+isosurf_unstructured_find_array(const isosurf_unstructured_data *data, const char *name);
+
+/* The mean of cell array `cells` (one component) over the cells around
+ * each point, into values[point_count] (caller-owned); NaN at points no
+ * cell uses. Errors: INVALID_ARGUMENT (not a one-component cell array),
+ * NO_MEMORY. */
+isosurf_status isosurf_unstructured_cell_to_point(const isosurf_unstructured_data *data,
+                                                  const isosurf_unstructured_array *cells,
+                                                  double *values, isosurf_error *err);
+
+/* Frees the arrays and zeroes the struct; NULL and zeroed structs are fine. */
+void isosurf_unstructured_data_free(isosurf_unstructured_data *data);
 
 #ifdef __cplusplus
 }

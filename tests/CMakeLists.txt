@@ -78,3 +78,26 @@ foreach(src ${ISOSURF_FUZZ_SOURCES})
                                        ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions/${target})
   set_tests_properties(replay_${name} PROPERTIES ENVIRONMENT "TMPDIR=${CMAKE_CURRENT_BINARY_DIR}")
 endforeach()
+
+# Unstructured grids (issue 27): C tests in tests/unstructured/, and its CLI
+# scripts, which make meshes with gmsh and meshio and compare with VTK
+# (skipped with a message where python3 lacks them; scripts/setup-deps
+# installs them).
+file(GLOB ISOSURF_UNSTRUCTURED_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unstructured/test_*.c)
+foreach(src ${ISOSURF_UNSTRUCTURED_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/core ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE isosurf)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "ISOSURF_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp_${name}")
+endforeach()
+if(ISOSURF_BUILD_CLI)
+  file(GLOB ISOSURF_UNSTRUCTURED_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unstructured/test_*.sh)
+  foreach(script ${ISOSURF_UNSTRUCTURED_CLI_TESTS})
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:isosurf_cli>
+                                     ${CMAKE_CURRENT_BINARY_DIR}/tmp_cli_${name})
+  endforeach()
+endif()
