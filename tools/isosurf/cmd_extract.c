@@ -263,6 +263,8 @@ static int run_levels(const extract_args *c, extract_run *r)
 static int run(const extract_args *c, extract_run *r)
 {
     r->t_start = cli_now();
+    if (isosurf_unstructured_sniff(c->input))
+        return extract_run_unstructured(c, r);
     cli_input_options in = c->in;
     in.map = 1;
     int rc = cli_input_open(c->input, &in, &r->in);

@@ -44,6 +44,8 @@ typedef struct extract_args {
     cli_world_options world;       /* --space, --world-convention */
     int labels;                    /* --labels (or --labels-only, --split-labels): a label map */
     cli_labels_args label_args;    /* --labels-only, --split-labels, --background */
+    const char *var;               /* --var NAME: an unstructured grid's point array */
+    int cell_to_point;             /* --cell-to-point: a cell array averaged to the points */
 } extract_args;
 
 /* One run of the command: the input, and the current level's mesh. */
@@ -90,5 +92,10 @@ void extract_print_human(const extract_args *c, const extract_run *r);
 void extract_print_json(const extract_args *c, const extract_run *r);
 void extract_print_json_levels(const extract_args *c, const extract_run *r,
                                const level_result *levels, int count);
+
+/* An unstructured grid (.vtu, legacy VTK UNSTRUCTURED_GRID, .msh): read,
+ * extract, process, check, write and report it; the exit code.
+ * (extract_unstructured.c) */
+int extract_run_unstructured(const extract_args *c, extract_run *r);
 
 #endif /* ISOSURF_CLI_EXTRACT_COMMAND_H */

@@ -173,6 +173,8 @@ static const cli_option extract_options[] = {
     CLI_OPT_SET("--labels", NULL, extract_args, labels),
     CLI_OPT_FLAG("--split-labels", NULL, set_split_labels),
     CLI_OPT_BITS("--no-sync", NULL, extract_args, write_flags, ISOSURF_WRITE_NO_SYNC),
+    CLI_OPT_STRING("--var", NULL, extract_args, var),
+    CLI_OPT_SET("--cell-to-point", NULL, extract_args, cell_to_point),
 };
 
 static int check_label_args(const extract_args *c)

@@ -22,142 +22,10 @@
  * neither in these attributes).
  */
 #include "text_values.h"
+#include "xml_tags.h"
 
 #include <math.h>
 #include <string.h>
-
-#define VTI_TAG_MAX ((size_t)1 << 16)
-
-typedef struct xml_tag {
-    char name[64];
-    const char *attrs; /* inside the tag buffer, NUL-terminated */
-    int closing;       /* </name> */
-    uint64_t end;      /* file offset just after '>' */
-} xml_tag;
-
-typedef struct vti_scan {
-    isosurf_vol_file f;
-    char *buf; /* VTI_TAG_MAX + 1 bytes */
-    uint64_t pos;
-} vti_scan;
-
-/* Offset of the next `c` at or after *pos, or the file size if none. */
-static isosurf_status find_char(vti_scan *s, char c, uint64_t *at, isosurf_error *err)
-{
-    uint64_t p = s->pos;
-    for (;;) {
-        size_t got;
-        isosurf_status st = isosurf__vol_file_read_at(&s->f, p, s->buf, 4096, &got, err);
-        if (st)
-            return st;
-        if (got == 0) {
-            *at = s->f.size;
-            return ISOSURF_OK;
-        }
-        const char *hit = memchr(s->buf, c, got);
-        if (hit) {
-            *at = p + (uint64_t)(hit - s->buf);
-            return ISOSURF_OK;
-        }
-        p += got;
-    }
-}
-
-/* The next element tag from s->pos (declarations and comments skipped);
- * t->name is empty at the end of the file. */
-static isosurf_status next_tag(vti_scan *s, xml_tag *t, isosurf_error *err)
-{
-    const char *path = s->f.path;
-    for (;;) {
-        memset(t, 0, sizeof *t);
-        uint64_t at;
-        isosurf_status st = find_char(s, '<', &at, err);
-        if (st)
-            return st;
-        if (at >= s->f.size)
-            return ISOSURF_OK;
-        size_t got;
-        if ((st = isosurf__vol_file_read_at(&s->f, at, s->buf, VTI_TAG_MAX, &got, err)))
-            return st;
-        s->buf[got] = '\0';
-        const char *close_seq = strncmp(s->buf, "<!--", 4) == 0 ? "-->"
-                                : s->buf[1] == '?' || s->buf[1] == '!' ? ">"
-                                                                      : NULL;
-        const char *gt = close_seq ? strstr(s->buf + 2, close_seq) : memchr(s->buf, '>', got);
-        ISOSURF_RETURN_IF(!gt || memchr(s->buf, '\0', (size_t)(gt - s->buf)), err,
-                          ISOSURF_ERR_FORMAT,
-                          "%s: XML: the tag at byte %llu has no '>' within %zu bytes", path,
-                          (unsigned long long)at, VTI_TAG_MAX);
-        if (close_seq) {
-            s->pos = at + (uint64_t)(gt - s->buf) + strlen(close_seq);
-            continue;
-        }
-        s->pos = at + (uint64_t)(gt - s->buf) + 1;
-        t->end = s->pos;
-        char *p = s->buf + 1;
-        *(char *)gt = '\0';
-        if (gt > p && gt[-1] == '/')
-            ((char *)gt)[-1] = '\0'; /* <name ... /> */
-        if (*p == '/') {
-            t->closing = 1;
-            p++;
-        }
-        size_t n = strcspn(p, " \t\r\n");
-        ISOSURF_RETURN_IF(n == 0 || n >= sizeof t->name, err, ISOSURF_ERR_FORMAT,
-                          "%s: XML: bad tag name at byte %llu", path, (unsigned long long)at);
-        memcpy(t->name, p, n);
-        t->attrs = p + n;
-        return ISOSURF_OK;
-    }
-}
-
-/* Copies attribute `name`'s value into out; returns 1 if present, 0 if
- * not, -1 when the attribute list is malformed or the value too long. */
-static int get_attr(const char *attrs, const char *name, char *out, size_t cap)
-{
-    const char *p = attrs;
-    size_t want = strlen(name);
-    for (;;) {
-        p += strspn(p, " \t\r\n");
-        if (!*p)
-            return 0;
-        size_t n = strcspn(p, "= \t\r\n");
-        const char *q = p + n;
-        q += strspn(q, " \t\r\n");
-        if (*q != '=')
-            return -1;
-        q++;
-        q += strspn(q, " \t\r\n");
-        if (*q != '"' && *q != '\'')
-            return -1;
-        const char *end = strchr(q + 1, *q);
-        if (!end)
-            return -1;
-        if (n == want && strncmp(p, name, n) == 0) {
-            size_t len = (size_t)(end - q - 1);
-            if (len >= cap)
-                return -1;
-            memcpy(out, q + 1, len);
-            out[len] = '\0';
-            return 1;
-        }
-        p = end + 1;
-    }
-}
-
-/* An attribute that must be well formed when present. */
-static isosurf_status attr(const char *path, const xml_tag *t, const char *name, char *out,
-                           size_t cap, int *present, isosurf_error *err)
-{
-    int r = get_attr(t->attrs, name, out, cap);
-    ISOSURF_RETURN_IF(r < 0, err, ISOSURF_ERR_FORMAT,
-                      "%s: <%s>: the attributes are malformed or %s is too long", path, t->name,
-                      name);
-    *present = r;
-    if (!r)
-        out[0] = '\0';
-    return ISOSURF_OK;
-}
 
 typedef struct vti_info {
     int big_endian, header_size, zlib;
@@ -166,12 +34,12 @@ typedef struct vti_info {
     double direction[9]; /* row major; NaN when the file has none */
 } vti_info;
 
-static isosurf_status parse_vtkfile(const char *path, const xml_tag *t, vti_info *v,
+static isosurf_status parse_vtkfile(const char *path, const isosurf_xml_tag *t, vti_info *v,
                                     isosurf_error *err)
 {
     char val[128];
     int have;
-    isosurf_status st = attr(path, t, "type", val, sizeof val, &have, err);
+    isosurf_status st = isosurf__xml_attr(path, t, "type", val, sizeof val, &have, err);
     if (st)
         return st;
     ISOSURF_RETURN_IF(have && strcmp(val, "PImageData") == 0, err, ISOSURF_ERR_UNSUPPORTED,
@@ -180,19 +48,19 @@ static isosurf_status parse_vtkfile(const char *path, const xml_tag *t, vti_info
                       path);
     ISOSURF_RETURN_IF(!have || strcmp(val, "ImageData") != 0, err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: VTKFile type '%s': only ImageData is a volume", path, val);
-    if ((st = attr(path, t, "byte_order", val, sizeof val, &have, err)))
+    if ((st = isosurf__xml_attr(path, t, "byte_order", val, sizeof val, &have, err)))
         return st;
     v->big_endian = have && strcmp(val, "BigEndian") == 0;
     ISOSURF_RETURN_IF(have && !v->big_endian && strcmp(val, "LittleEndian") != 0, err,
                       ISOSURF_ERR_FORMAT,
                       "%s: byte_order '%s' is not LittleEndian or BigEndian", path, val);
-    if ((st = attr(path, t, "header_type", val, sizeof val, &have, err)))
+    if ((st = isosurf__xml_attr(path, t, "header_type", val, sizeof val, &have, err)))
         return st;
     v->header_size = have && strcmp(val, "UInt64") == 0 ? 8 : 4;
     ISOSURF_RETURN_IF(have && v->header_size == 4 && strcmp(val, "UInt32") != 0, err,
                       ISOSURF_ERR_FORMAT, "%s: header_type '%s' is not UInt32 or UInt64", path,
                       val);
-    if ((st = attr(path, t, "compressor", val, sizeof val, &have, err)))
+    if ((st = isosurf__xml_attr(path, t, "compressor", val, sizeof val, &have, err)))
         return st;
     v->zlib = have && val[0];
     ISOSURF_RETURN_IF(v->zlib && strcmp(val, "vtkZLibDataCompressor") != 0, err,
@@ -201,12 +69,12 @@ static isosurf_status parse_vtkfile(const char *path, const xml_tag *t, vti_info
     return ISOSURF_OK;
 }
 
-static isosurf_status parse_extent(const char *path, const xml_tag *t, const char *name,
+static isosurf_status parse_extent(const char *path, const isosurf_xml_tag *t, const char *name,
                                    int64_t e[6], isosurf_error *err)
 {
     char val[512];
     int have;
-    isosurf_status st = attr(path, t, name, val, sizeof val, &have, err);
+    isosurf_status st = isosurf__xml_attr(path, t, name, val, sizeof val, &have, err);
     if (st)
         return st;
     ISOSURF_RETURN_IF(!have, err, ISOSURF_ERR_FORMAT, "%s: <%s> has no %s", path, t->name, name);
@@ -223,12 +91,12 @@ static isosurf_status parse_extent(const char *path, const xml_tag *t, const cha
     return ISOSURF_OK;
 }
 
-static isosurf_status parse_reals_attr(const char *path, const xml_tag *t, const char *name, int n,
+static isosurf_status parse_reals_attr(const char *path, const isosurf_xml_tag *t, const char *name, int n,
                                        double *out, isosurf_error *err)
 {
     char val[1024];
     int have;
-    isosurf_status st = attr(path, t, name, val, sizeof val, &have, err);
+    isosurf_status st = isosurf__xml_attr(path, t, name, val, sizeof val, &have, err);
     if (st || !have)
         return st;
     double tmp[9];
@@ -243,7 +111,7 @@ static isosurf_status parse_reals_attr(const char *path, const xml_tag *t, const
     return ISOSURF_OK;
 }
 
-static isosurf_status parse_imagedata(const char *path, const xml_tag *t, vti_info *v,
+static isosurf_status parse_imagedata(const char *path, const isosurf_xml_tag *t, vti_info *v,
                                       isosurf_error *err)
 {
     isosurf_status st;
@@ -279,15 +147,15 @@ static const struct {
 
 /* Fills the layout from the chosen DataArray; *appended_offset is set for
  * format="appended" (the loader's offset comes later, from AppendedData). */
-static isosurf_status parse_array(const char *path, const xml_tag *t, const vti_info *v,
+static isosurf_status parse_array(const char *path, const isosurf_xml_tag *t, const vti_info *v,
                                   isosurf_vol_layout *L, int *appended, uint64_t *offset,
                                   isosurf_error *err)
 {
     char type[64], name[256], fmt[64], val[64];
     int have;
     isosurf_status st;
-    if ((st = attr(path, t, "Name", name, sizeof name, &have, err)) ||
-        (st = attr(path, t, "type", type, sizeof type, &have, err)))
+    if ((st = isosurf__xml_attr(path, t, "Name", name, sizeof name, &have, err)) ||
+        (st = isosurf__xml_attr(path, t, "type", type, sizeof type, &have, err)))
         return st;
     ISOSURF_RETURN_IF(!have, err, ISOSURF_ERR_FORMAT, "%s: DataArray '%s' has no type", path,
                       name);
@@ -302,7 +170,7 @@ static isosurf_status parse_array(const char *path, const xml_tag *t, const vti_
                       "integers, Float32 and Float64 are)",
                       path, name, type);
     L->dtype = (isosurf_dtype)dtype;
-    if ((st = attr(path, t, "NumberOfComponents", val, sizeof val, &have, err)))
+    if ((st = isosurf__xml_attr(path, t, "NumberOfComponents", val, sizeof val, &have, err)))
         return st;
     int64_t comps = 1;
     ISOSURF_RETURN_IF(have && (isosurf__text_ints(val, &comps, 1) != 1 || comps < 1), err,
@@ -312,7 +180,7 @@ static isosurf_status parse_array(const char *path, const xml_tag *t, const vti_
                       "%s: DataArray '%s' has %lld components: only single-component scalars are "
                       "read",
                       path, name, (long long)comps);
-    if ((st = attr(path, t, "format", fmt, sizeof fmt, &have, err)))
+    if ((st = isosurf__xml_attr(path, t, "format", fmt, sizeof fmt, &have, err)))
         return st;
     ISOSURF_RETURN_IF(!have, err, ISOSURF_ERR_FORMAT, "%s: DataArray '%s' has no format", path,
                       name);
@@ -329,7 +197,7 @@ static isosurf_status parse_array(const char *path, const xml_tag *t, const vti_
     } else if (strcmp(fmt, "appended") == 0) {
         L->encoding = ISOSURF_VOL_ENC_VTK;
         *appended = 1;
-        if ((st = attr(path, t, "offset", val, sizeof val, &have, err)))
+        if ((st = isosurf__xml_attr(path, t, "offset", val, sizeof val, &have, err)))
             return st;
         int64_t off;
         ISOSURF_RETURN_IF(!have || isosurf__text_ints(val, &off, 1) != 1 || off < 0, err,
@@ -347,10 +215,10 @@ static isosurf_status parse_array(const char *path, const xml_tag *t, const vti_
 }
 
 /* Expects the next element to be <name ...>. */
-static isosurf_status expect(vti_scan *s, xml_tag *t, const char *name, const char *inside,
+static isosurf_status expect(isosurf_xml_scan *s, isosurf_xml_tag *t, const char *name, const char *inside,
                              isosurf_error *err)
 {
-    isosurf_status st = next_tag(s, t, err);
+    isosurf_status st = isosurf__xml_next_tag(s, t, err);
     if (st)
         return st;
     ISOSURF_RETURN_IF(t->closing || strcmp(t->name, name) != 0, err, ISOSURF_ERR_FORMAT,
@@ -361,23 +229,23 @@ static isosurf_status expect(vti_scan *s, xml_tag *t, const char *name, const ch
 }
 
 /* From inside <Piece>: finds the chosen point-data array. */
-static isosurf_status find_array(vti_scan *s, const vti_info *v, isosurf_vol_layout *L,
+static isosurf_status find_array(isosurf_xml_scan *s, const vti_info *v, isosurf_vol_layout *L,
                                  int *appended, uint64_t *offset, isosurf_error *err)
 {
     const char *path = s->f.path;
-    xml_tag t;
+    isosurf_xml_tag t;
     char scalars[256] = "";
     int in_point = 0, have_scalars = 0;
     isosurf_status st;
     for (;;) {
-        if ((st = next_tag(s, &t, err)))
+        if ((st = isosurf__xml_next_tag(s, &t, err)))
             return st;
         ISOSURF_RETURN_IF(!t.name[0], err, ISOSURF_ERR_FORMAT,
                           "%s: the file ends inside <Piece>", path);
         if (!in_point && strcmp(t.name, "Piece") == 0 && t.closing)
             return isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: the Piece has no PointData", path);
         if (!in_point && !t.closing && strcmp(t.name, "PointData") == 0) {
-            if ((st = attr(path, &t, "Scalars", scalars, sizeof scalars, &have_scalars, err)))
+            if ((st = isosurf__xml_attr(path, &t, "Scalars", scalars, sizeof scalars, &have_scalars, err)))
                 return st;
             in_point = 1;
             continue;
@@ -394,7 +262,7 @@ static isosurf_status find_array(vti_scan *s, const vti_info *v, isosurf_vol_lay
             continue;
         char name[256];
         int have_name;
-        if ((st = attr(path, &t, "Name", name, sizeof name, &have_name, err)))
+        if ((st = isosurf__xml_attr(path, &t, "Name", name, sizeof name, &have_name, err)))
             return st;
         if (have_scalars && strcmp(name, scalars) != 0)
             continue;
@@ -403,21 +271,21 @@ static isosurf_status find_array(vti_scan *s, const vti_info *v, isosurf_vol_lay
 }
 
 /* Finds <AppendedData>'s '_' marker; *base is the offset just after it. */
-static isosurf_status find_appended(vti_scan *s, isosurf_vol_layout *L, uint64_t *base,
+static isosurf_status find_appended(isosurf_xml_scan *s, isosurf_vol_layout *L, uint64_t *base,
                                     isosurf_error *err)
 {
     const char *path = s->f.path;
-    xml_tag t;
+    isosurf_xml_tag t;
     isosurf_status st;
     do {
-        if ((st = next_tag(s, &t, err)))
+        if ((st = isosurf__xml_next_tag(s, &t, err)))
             return st;
         ISOSURF_RETURN_IF(!t.name[0], err, ISOSURF_ERR_FORMAT,
                           "%s: a DataArray is appended but the file has no <AppendedData>", path);
     } while (t.closing || strcmp(t.name, "AppendedData") != 0);
     char enc[64];
     int have;
-    if ((st = attr(path, &t, "encoding", enc, sizeof enc, &have, err)))
+    if ((st = isosurf__xml_attr(path, &t, "encoding", enc, sizeof enc, &have, err)))
         return st;
     L->vtk_base64 = have && strcmp(enc, "base64") == 0;
     ISOSURF_RETURN_IF(have && !L->vtk_base64 && strcmp(enc, "raw") != 0, err, ISOSURF_ERR_FORMAT,
@@ -435,11 +303,11 @@ static isosurf_status find_appended(vti_scan *s, isosurf_vol_layout *L, uint64_t
     return ISOSURF_OK;
 }
 
-static isosurf_status scan(vti_scan *s, isosurf_vol_layout *L, vti_info *v, isosurf_error *err)
+static isosurf_status scan(isosurf_xml_scan *s, isosurf_vol_layout *L, vti_info *v, isosurf_error *err)
 {
     const char *path = s->f.path;
-    xml_tag t;
-    isosurf_status st = next_tag(s, &t, err);
+    isosurf_xml_tag t;
+    isosurf_status st = isosurf__xml_next_tag(s, &t, err);
     if (st)
         return st;
     ISOSURF_RETURN_IF(t.closing || strcmp(t.name, "VTKFile") != 0, err, ISOSURF_ERR_FORMAT,
@@ -476,12 +344,12 @@ isosurf_status isosurf__vti_layout(const char *path, const isosurf_read_options 
 {
     const isosurf_allocator *allocator = options->allocator;
     isosurf_allocator a = isosurf__allocator_resolve(allocator);
-    vti_scan s;
+    isosurf_xml_scan s;
     memset(&s, 0, sizeof s);
     isosurf_status st = isosurf__vol_file_open(&s.f, path, err);
     if (st)
         return st;
-    s.buf = isosurf__alloc(&a, VTI_TAG_MAX + 1);
+    s.buf = isosurf__alloc(&a, ISOSURF_XML_TAG_MAX + 1);
     vti_info v;
     memset(&v, 0, sizeof v);
     if (!s.buf)

@@ -1,0 +1,126 @@
+/*
+ * xml_tags.c - the tag-by-tag XML scan of the VTK XML readers (vti.c,
+ * vtu.c): xml_tags.h.
+ */
+#include "xml_tags.h"
+
+#include <string.h>
+
+/* Offset of the next `c` at or after *pos, or the file size if none. */
+static isosurf_status find_char(isosurf_xml_scan *s, char c, uint64_t *at, isosurf_error *err)
+{
+    uint64_t p = s->pos;
+    for (;;) {
+        size_t got;
+        isosurf_status st = isosurf__vol_file_read_at(&s->f, p, s->buf, 4096, &got, err);
+        if (st)
+            return st;
+        if (got == 0) {
+            *at = s->f.size;
+            return ISOSURF_OK;
+        }
+        const char *hit = memchr(s->buf, c, got);
+        if (hit) {
+            *at = p + (uint64_t)(hit - s->buf);
+            return ISOSURF_OK;
+        }
+        p += got;
+    }
+}
+
+/* The next element tag from s->pos (declarations and comments skipped);
+ * t->name is empty at the end of the file. */
+isosurf_status isosurf__xml_next_tag(isosurf_xml_scan *s, isosurf_xml_tag *t, isosurf_error *err)
+{
+    const char *path = s->f.path;
+    for (;;) {
+        memset(t, 0, sizeof *t);
+        uint64_t at;
+        isosurf_status st = find_char(s, '<', &at, err);
+        if (st)
+            return st;
+        if (at >= s->f.size)
+            return ISOSURF_OK;
+        size_t got;
+        if ((st = isosurf__vol_file_read_at(&s->f, at, s->buf, ISOSURF_XML_TAG_MAX, &got, err)))
+            return st;
+        s->buf[got] = '\0';
+        const char *close_seq = strncmp(s->buf, "<!--", 4) == 0 ? "-->"
+                                : s->buf[1] == '?' || s->buf[1] == '!' ? ">"
+                                                                      : NULL;
+        const char *gt = close_seq ? strstr(s->buf + 2, close_seq) : memchr(s->buf, '>', got);
+        ISOSURF_RETURN_IF(!gt || memchr(s->buf, '\0', (size_t)(gt - s->buf)), err,
+                          ISOSURF_ERR_FORMAT,
+                          "%s: XML: the tag at byte %llu has no '>' within %zu bytes", path,
+                          (unsigned long long)at, ISOSURF_XML_TAG_MAX);
+        if (close_seq) {
+            s->pos = at + (uint64_t)(gt - s->buf) + strlen(close_seq);
+            continue;
+        }
+        s->pos = at + (uint64_t)(gt - s->buf) + 1;
+        t->end = s->pos;
+        char *p = s->buf + 1;
+        *(char *)gt = '\0';
+        if (gt > p && gt[-1] == '/')
+            ((char *)gt)[-1] = '\0'; /* <name ... /> */
+        if (*p == '/') {
+            t->closing = 1;
+            p++;
+        }
+        size_t n = strcspn(p, " \t\r\n");
+        ISOSURF_RETURN_IF(n == 0 || n >= sizeof t->name, err, ISOSURF_ERR_FORMAT,
+                          "%s: XML: bad tag name at byte %llu", path, (unsigned long long)at);
+        memcpy(t->name, p, n);
+        t->attrs = p + n;
+        return ISOSURF_OK;
+    }
+}
+
+/* Copies attribute `name`'s value into out; returns 1 if present, 0 if
+ * not, -1 when the attribute list is malformed or the value too long. */
+int isosurf__xml_get_attr(const char *attrs, const char *name, char *out, size_t cap)
+{
+    const char *p = attrs;
+    size_t want = strlen(name);
+    for (;;) {
+        p += strspn(p, " \t\r\n");
+        if (!*p)
+            return 0;
+        size_t n = strcspn(p, "= \t\r\n");
+        const char *q = p + n;
+        q += strspn(q, " \t\r\n");
+        if (*q != '=')
+            return -1;
+        q++;
+        q += strspn(q, " \t\r\n");
+        if (*q != '"' && *q != '\'')
+            return -1;
+        const char *end = strchr(q + 1, *q);
+        if (!end)
+            return -1;
+        if (n == want && strncmp(p, name, n) == 0) {
+            size_t len = (size_t)(end - q - 1);
+            if (len >= cap)
+                return -1;
+            memcpy(out, q + 1, len);
+            out[len] = '\0';
+            return 1;
+        }
+        p = end + 1;
+    }
+}
+
+/* An attribute that must be well formed when present. */
+isosurf_status isosurf__xml_attr(const char *path, const isosurf_xml_tag *t, const char *name, char *out,
+                           size_t cap, int *present, isosurf_error *err)
+{
+    int r = isosurf__xml_get_attr(t->attrs, name, out, cap);
+    ISOSURF_RETURN_IF(r < 0, err, ISOSURF_ERR_FORMAT,
+                      "%s: <%s>: the attributes are malformed or %s is too long", path, t->name,
+                      name);
+    *present = r;
+    if (!r)
+        out[0] = '\0';
+    return ISOSURF_OK;
+}
+

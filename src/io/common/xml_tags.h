@@ -1,0 +1,43 @@
+/*
+ * xml_tags.h - the VTK XML readers' scan of a file tag by tag (vti.c for
+ * ImageData, src/io/unstructured/vtu.c for UnstructuredGrid), with bounded
+ * reads: text between tags (inline data) is skipped by looking for the
+ * next '<', declarations and comments are skipped, and the caller stops at
+ * the AppendedData marker, so raw appended bytes are never taken for
+ * markup. Entities and CDATA are not expanded (VTK writes neither in the
+ * attributes these readers use).
+ */
+#ifndef ISOSURF_XML_TAGS_H
+#define ISOSURF_XML_TAGS_H
+
+#include "volume_formats.h"
+
+#define ISOSURF_XML_TAG_MAX ((size_t)1 << 16)
+
+typedef struct isosurf_xml_tag {
+    char name[64];
+    const char *attrs; /* inside the tag buffer, NUL-terminated */
+    int closing;       /* </name> */
+    uint64_t end;      /* file offset just after '>' */
+} isosurf_xml_tag;
+
+typedef struct isosurf_xml_scan {
+    isosurf_vol_file f;
+    char *buf; /* ISOSURF_XML_TAG_MAX + 1 bytes */
+    uint64_t pos;
+} isosurf_xml_scan;
+
+/* The next element tag from s->pos (declarations and comments skipped);
+ * t->name is empty at the end of the file. */
+isosurf_status isosurf__xml_next_tag(isosurf_xml_scan *s, isosurf_xml_tag *t, isosurf_error *err);
+
+/* Copies attribute `name`'s value into out; returns 1 if present, 0 if
+ * not, -1 when the attribute list is malformed or the value too long. */
+int isosurf__xml_get_attr(const char *attrs, const char *name, char *out, size_t cap);
+
+/* An attribute that must be well formed when present (FORMAT otherwise,
+ * naming `path` and the tag); *present says whether it is. */
+isosurf_status isosurf__xml_attr(const char *path, const isosurf_xml_tag *t, const char *name,
+                                 char *out, size_t cap, int *present, isosurf_error *err);
+
+#endif /* ISOSURF_XML_TAGS_H */
