@@ -73,4 +73,8 @@ void cli_json_report(cli_json *j, const isosurf_mesh_report *r);
 /* One human line summarising a report. (cmd_check.c) */
 void cli_print_report_line(FILE *fp, const isosurf_mesh_report *r);
 
+/* `isosurf info` of an unstructured grid: counts, cell types, bounds and
+ * its arrays; the exit code. (info_unstructured.c) */
+int cli_info_unstructured(const char *path, int json);
+
 #endif /* ISOSURF_CLI_H */

@@ -229,6 +229,8 @@ int cli_cmd_info(int argc, char **argv)
     int rc = parse_args(&c, argc, argv);
     if (rc >= 0)
         return rc;
+    if (isosurf_unstructured_sniff(c.input))
+        return cli_finish_stdout(cli_info_unstructured(c.input, c.json));
     cli_input in;
     c.in.map = 1;
     if ((rc = cli_input_open(c.input, &c.in, &in)) != 0)
