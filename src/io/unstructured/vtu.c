@@ -127,6 +127,9 @@ static isosurf_status parse_array(vtu_file *v, const isosurf_xml_tag *t, int sec
     if ((st = isosurf__xml_attr(path, t, "Name", A->name, sizeof A->name, &have, err)) ||
         (st = isosurf__xml_attr(path, t, "type", type, sizeof type, &have, err)))
         return st;
+    if (!A->name[0]) /* a DataArray without a Name: called after its section */
+        snprintf(A->name, sizeof A->name, "%s",
+                 section == SEC_POINTS ? "Points" : section == SEC_CELLS ? "Cells" : "unnamed");
     ISOSURF_RETURN_IF(!have, err, ISOSURF_ERR_FORMAT, "%s: DataArray '%s' has no type", path,
                       A->name);
     A->type = -1;
