@@ -30,7 +30,8 @@ include(${ISOSURF_ROOT}/cmake/dcmtk.cmake)
 # The library, serial (no OpenMP), with coverage hooks but no fuzzer main.
 file(GLOB ISOSURF_SOURCES CONFIGURE_DEPENDS
   ${ISOSURF_ROOT}/src/core/*.c ${ISOSURF_ROOT}/src/extract/*.c ${ISOSURF_ROOT}/src/mesh/*.c
-  ${ISOSURF_ROOT}/src/analyze/*.c ${ISOSURF_ROOT}/src/io/*/*.c ${ISOSURF_ROOT}/src/fields/*.c)
+  ${ISOSURF_ROOT}/src/analyze/*.c ${ISOSURF_ROOT}/src/io/*/*.c ${ISOSURF_ROOT}/src/fields/*.c
+  ${ISOSURF_ROOT}/src/unstructured/*.c)
 add_library(isosurf_fuzzlib STATIC ${ISOSURF_SOURCES})
 target_compile_options(isosurf_fuzzlib PRIVATE -fsanitize=fuzzer-no-link)
 target_include_directories(isosurf_fuzzlib PUBLIC ${ISOSURF_ROOT}/include
