@@ -15,7 +15,8 @@ endif()
 set(ISOSURF_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
 # _cell_values.c: the marching_cubes values/mask algorithm, beside the
 # thin wrappers of _isosurf.c (setup.py compiles the same two files).
-Python3_add_library(isosurf_python MODULE WITH_SOABI isosurf/_isosurf.c isosurf/_cell_values.c)
+Python3_add_library(isosurf_python MODULE WITH_SOABI isosurf/_isosurf.c isosurf/_cell_values.c
+                    isosurf/_unstructured.c)
 set_target_properties(isosurf_python PROPERTIES
   OUTPUT_NAME _isosurf
   LIBRARY_OUTPUT_DIRECTORY ${ISOSURF_PYTHON_DIR}/isosurf)

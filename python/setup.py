@@ -45,7 +45,8 @@ if not library_sources:
 extension = Extension(
     "isosurf._isosurf",
     # The thin wrappers, and the marching_cubes values/mask algorithm beside them.
-    sources=[os.path.join("isosurf", "_isosurf.c"), os.path.join("isosurf", "_cell_values.c")] +
+    sources=[os.path.join("isosurf", "_isosurf.c"), os.path.join("isosurf", "_cell_values.c"),
+             os.path.join("isosurf", "_unstructured.c")] +
     library_sources,
     include_dirs=[os.path.join(ROOT, "include"), os.path.join(ROOT, "src", "core")]
     + [os.path.join(ROOT, "src", "io", d) for d in ("common", "volume", "mesh")]

@@ -39,6 +39,7 @@ from . import _isosurf
 
 __all__ = ["Mesh", "Volume", "VolumeIndex", "extract", "marching_cubes", "load_volume",
            "load_mesh", "__version__"]
+__all__ += ["UnstructuredGrid", "extract_unstructured", "load_unstructured"]
 
 __version__ = _isosurf.version()
 
@@ -478,3 +479,137 @@ def marching_cubes(volume, level=None, *, spacing=(1.0, 1.0, 1.0), gradient_dire
         verts = np.ascontiguousarray(verts, dtype=np.float32)
         faces = faces.astype(np.intp)
     return verts, faces, normals, values
+
+
+# ---- unstructured grids (docs/unstructured.md) --------------------------------
+
+# meshio's cell type names and VTK's numbers (isosurf_cell_type), and the
+# order of each type's nodes in VTK's numbering: meshio's wedge is Gmsh's
+# prism, whose (0, 1, 2) winds the other way.
+_CELL_TYPES = {"tetra": (10, None), "hexahedron": (12, None), "wedge": (13, [0, 2, 1, 3, 5, 4]),
+               "pyramid": (14, None)}
+_CELL_NAMES = {v[0]: k for k, v in _CELL_TYPES.items()}
+_LOWER_CELLS = {"vertex", "line", "triangle", "quad", "polygon", "line3", "triangle6", "quad8",
+                "quad9"}
+
+
+def _cell_blocks(cells):
+    """(type name, (n, k) int array) pairs from meshio-style cells: a list of
+    CellBlocks or (type, array) pairs, or a dict {type: array}."""
+    if isinstance(cells, dict):
+        cells = list(cells.items())
+    for block in cells:
+        if hasattr(block, "type") and hasattr(block, "data"):
+            yield block.type, np.asarray(block.data)
+        else:
+            kind, data = block
+            yield kind, np.asarray(data)
+
+
+def extract_unstructured(points, cells, values, level, *, invert=False, threads=0, normals=True):
+    """The level set ``values == level`` of point values on an unstructured grid.
+
+    ``points``: (n, 3) coordinates; ``cells``: meshio-style cell blocks
+    (``mesh.cells`` of a ``meshio.Mesh``, a list of ``(type, array)``
+    pairs, or a dict ``{type: array}``) of "tetra", "hexahedron", "wedge"
+    (meshio's node order) and "pyramid"; blocks of lower dimension (vertex,
+    line, triangle, quad) are skipped, other types raise ValueError;
+    ``values``: one per point. Inside is ``values >= level``. Tetrahedra are
+    cut by marching tetrahedra, hexahedra as mc33 cuts grid cells, wedges
+    and pyramids as collapsed hexahedra: welded, closed and manifold away
+    from the grid's boundary, the same for every thread count. Returns a
+    :class:`Mesh` in the points' coordinates.
+    """
+    pts = np.ascontiguousarray(points, dtype=np.float64)
+    if pts.ndim != 2 or pts.shape[1] != 3:
+        raise ValueError(f"points must have shape (n, 3), not {pts.shape}")
+    vals = np.ascontiguousarray(values, dtype=np.float64).ravel()
+    if vals.shape[0] != pts.shape[0]:
+        raise ValueError(f"values has {vals.shape[0]} entries for {pts.shape[0]} points")
+    types, conns, counts = [], [], []
+    for kind, data in _cell_blocks(cells):
+        if kind in _LOWER_CELLS:
+            continue
+        if kind not in _CELL_TYPES:
+            raise ValueError(f"cell type '{kind}' is not supported (tetra, hexahedron, wedge, "
+                             "pyramid are)")
+        number, order = _CELL_TYPES[kind]
+        data = np.asarray(data, dtype=np.int64)
+        if data.ndim != 2:
+            raise ValueError(f"the '{kind}' block must be a 2-D array of node indices")
+        if order is not None:
+            data = data[:, order]
+        types.append(np.full(data.shape[0], number, dtype=np.uint8))
+        conns.append(data.ravel())
+        counts.append(np.full(data.shape[0], data.shape[1], dtype=np.int64))
+    t = np.concatenate(types) if types else np.zeros(0, np.uint8)
+    c = np.ascontiguousarray(np.concatenate(conns) if conns else np.zeros(0, np.int64))
+    off = np.zeros(t.shape[0] + 1, dtype=np.int64)
+    if counts:
+        np.cumsum(np.concatenate(counts), out=off[1:])
+    p, f, n = _isosurf.extract_unstructured(pts.tobytes(), t.tobytes(), off.tobytes(),
+                                            c.tobytes(), vals.tobytes(), float(level),
+                                            bool(invert), int(threads), bool(normals))
+    v = np.frombuffer(p, dtype=np.float32).reshape(-1, 3)
+    tri = np.frombuffer(f, dtype=np.uint32).reshape(-1, 3)
+    nrm = np.frombuffer(n, dtype=np.float32).reshape(-1, 3) if n is not None else None
+    return Mesh(v, tri, nrm)
+
+
+class UnstructuredGrid:
+    """An unstructured grid read by :func:`load_unstructured`: ``points``
+    (n, 3), ``cells`` meshio-style ``(type, array)`` blocks (wedges in
+    meshio's node order), ``point_data`` and ``cell_data`` dicts of arrays
+    ((n,) or (n, components); cell data in the order of the blocks' cells)."""
+
+    def __init__(self, points, cells, point_data, cell_data, file_format):
+        self.points = points
+        self.cells = cells
+        self.point_data = point_data
+        self.cell_data = cell_data
+        self.format = file_format
+
+    def extract(self, level, var=None, **kwargs):
+        """extract_unstructured on this grid's point array ``var`` (None:
+        the first one-component point array)."""
+        if var is None:
+            names = [k for k, a in self.point_data.items() if a.ndim == 1]
+            if not names:
+                raise ValueError("the grid has no one-component point array")
+            var = names[0]
+        return extract_unstructured(self.points, self.cells, self.point_data[var], level,
+                                    **kwargs)
+
+    def __repr__(self):
+        blocks = ", ".join(f"{len(d)} {k}" for k, d in self.cells)
+        return (f"UnstructuredGrid({self.points.shape[0]} points; {blocks}; point data "
+                f"{list(self.point_data)}; cell data {list(self.cell_data)})")
+
+
+def load_unstructured(path):
+    """Reads a .vtu, legacy VTK UNSTRUCTURED_GRID or Gmsh .msh 4.1 file
+    (docs/unstructured.md) into an :class:`UnstructuredGrid`."""
+    pts, types, offsets, conn, fmt, arrays = _isosurf.read_unstructured(str(path))
+    points = np.frombuffer(pts, dtype=np.float64).reshape(-1, 3)
+    t = np.frombuffer(types, dtype=np.uint8)
+    off = np.frombuffer(offsets, dtype=np.int64)
+    c = np.frombuffer(conn, dtype=np.int64)
+    cells, order = [], []
+    start = 0
+    for end in list(np.flatnonzero(np.diff(t)) + 1) + [t.shape[0]]:
+        if end == start:
+            continue
+        kind = _CELL_NAMES[int(t[start])]
+        k = int(off[start + 1] - off[start])
+        block = c[off[start]:off[end]].reshape(-1, k)
+        perm = _CELL_TYPES[kind][1]
+        if perm is not None:
+            block = block[:, np.argsort(perm)]
+        cells.append((kind, block))
+        start = end
+    point_data, cell_data = {}, {}
+    for name, comps, is_cell, data in arrays:
+        a = np.frombuffer(data, dtype=np.float64)
+        a = a.reshape(-1, comps) if comps > 1 else a
+        (cell_data if is_cell else point_data)[name] = a
+    return UnstructuredGrid(points, cells, point_data, cell_data, fmt)

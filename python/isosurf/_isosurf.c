@@ -25,6 +25,7 @@
 
 #include "isosurf.h"
 #include "_cell_values.h"
+#include "_unstructured.h"
 #include "index_check.h"
 
 /* ------------------------------------------------------------------------ */
@@ -836,6 +837,7 @@ static PyMethodDef methods[] = {
     {"read_volume", py_read_volume, METH_VARARGS, read_volume_doc},
     {"cell_values", py_cell_values, METH_VARARGS, cell_values_doc},
     {"version", py_version, METH_NOARGS, "the C library's version string"},
+    PY_UNSTRUCTURED_METHODS,
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_isosurf",
