@@ -168,15 +168,20 @@ void isosurf__ucell_load(const isosurf_unstructured_grid *g, const double *value
     }
 }
 
+void isosurf__ucell_edge_corners(const ucell *cell, int e, int *c0, int *c1)
+{
+    if (cell->is_tet) {
+        *c0 = isosurf__tet_edges[e][0];
+        *c1 = isosurf__tet_edges[e][1];
+    } else {
+        mc_edge_corners(e, c0, c1);
+    }
+}
+
 void isosurf__ucell_edge_nodes(const ucell *cell, int e, int64_t *a, int64_t *b)
 {
     int c0, c1;
-    if (cell->is_tet) {
-        c0 = isosurf__tet_edges[e][0];
-        c1 = isosurf__tet_edges[e][1];
-    } else {
-        mc_edge_corners(e, &c0, &c1);
-    }
+    isosurf__ucell_edge_corners(cell, e, &c0, &c1);
     *a = cell->node[c0];
     *b = cell->node[c1];
 }

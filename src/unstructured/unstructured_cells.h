@@ -52,7 +52,9 @@ typedef struct ucell_plan {
 void isosurf__ucell_load(const isosurf_unstructured_grid *g, const double *values, size_t c,
                          double level, int invert, ucell *cell);
 
-/* The two nodes of edge `e` of a cell (the ref space of ucell_plan). */
+/* The two corners of edge `e` of a cell (the ref space of ucell_plan). */
+void isosurf__ucell_edge_corners(const ucell *cell, int e, int *c0, int *c1);
+/* The two nodes of edge `e` of a cell. */
 void isosurf__ucell_edge_nodes(const ucell *cell, int e, int64_t *a, int64_t *b);
 
 /* The cell's triangles. `points` gives the geometry mc33 needs (the

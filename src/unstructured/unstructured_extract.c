@@ -53,12 +53,7 @@ static uint64_t edge_key(int64_t a, int64_t b)
 static int edge_crossed(const ucell *cell, int e)
 {
     int c0, c1;
-    if (cell->is_tet) {
-        c0 = isosurf__tet_edges[e][0];
-        c1 = isosurf__tet_edges[e][1];
-    } else {
-        mc_edge_corners(e, &c0, &c1);
-    }
+    isosurf__ucell_edge_corners(cell, e, &c0, &c1);
     return ((cell->code >> c0) ^ (cell->code >> c1)) & 1u;
 }
 
@@ -68,15 +63,29 @@ static int cell_active(const ucell *cell)
     return cell->code != 0 && cell->code != all;
 }
 
+/* The end of block b's cells. */
+static size_t block_end(const ux_ctx *x, size_t b)
+{
+    return (b + 1) * BLOCK < x->g->cell_count ? (b + 1) * BLOCK : x->g->cell_count;
+}
+
+/* Loads the first cell from *c on (below end) that the level crosses;
+ * 0 when there is none. */
+static int next_active(const ux_ctx *x, size_t *c, size_t end, ucell *cell)
+{
+    for (; *c < end; (*c)++) {
+        isosurf__ucell_load(x->g, x->values, *c, x->level, x->invert, cell);
+        if (cell_active(cell))
+            return 1;
+    }
+    return 0;
+}
+
 static void block_count(const ux_ctx *x, size_t b)
 {
     ux_counts n = {0, 0, 0};
-    size_t c1 = (b + 1) * BLOCK < x->g->cell_count ? (b + 1) * BLOCK : x->g->cell_count;
-    for (size_t c = b * BLOCK; c < c1; c++) {
-        ucell cell;
-        isosurf__ucell_load(x->g, x->values, c, x->level, x->invert, &cell);
-        if (!cell_active(&cell))
-            continue;
+    ucell cell;
+    for (size_t c = b * BLOCK, end = block_end(x, b); next_active(x, &c, end, &cell); c++) {
         int edges = cell.is_tet ? 6 : 12;
         for (int e = 0; e < edges; e++)
             n.keys += (size_t)edge_crossed(&cell, e);
@@ -91,12 +100,8 @@ static void block_count(const ux_ctx *x, size_t b)
 static void block_keys(const ux_ctx *x, size_t b)
 {
     uint64_t *out = x->keys + x->count[b].keys;
-    size_t c1 = (b + 1) * BLOCK < x->g->cell_count ? (b + 1) * BLOCK : x->g->cell_count;
-    for (size_t c = b * BLOCK; c < c1; c++) {
-        ucell cell;
-        isosurf__ucell_load(x->g, x->values, c, x->level, x->invert, &cell);
-        if (!cell_active(&cell))
-            continue;
+    ucell cell;
+    for (size_t c = b * BLOCK, end = block_end(x, b); next_active(x, &c, end, &cell); c++) {
         int edges = cell.is_tet ? 6 : 12;
         for (int e = 0; e < edges; e++) {
             if (!edge_crossed(&cell, e))
@@ -137,12 +142,8 @@ static void block_emit(const ux_ctx *x, size_t b, isosurf_mesh *mesh)
 {
     uint32_t *out = mesh->indices + 3 * x->count[b].triangles;
     size_t interior = x->key_count + x->count[b].interior;
-    size_t c1 = (b + 1) * BLOCK < x->g->cell_count ? (b + 1) * BLOCK : x->g->cell_count;
-    for (size_t c = b * BLOCK; c < c1; c++) {
-        ucell cell;
-        isosurf__ucell_load(x->g, x->values, c, x->level, x->invert, &cell);
-        if (!cell_active(&cell))
-            continue;
+    ucell cell;
+    for (size_t c = b * BLOCK, end = block_end(x, b); next_active(x, &c, end, &cell); c++) {
         ucell_plan plan;
         isosurf__ucell_plan(x->tables, x->g, &cell, x->level, x->invert, &plan);
         uint32_t ids[12];

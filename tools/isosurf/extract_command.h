@@ -89,6 +89,10 @@ int extract_level_path(const char *out, double level, char *buf, size_t size);
 /* The report of one level (human line on stderr, or the JSON object), and
  * of several levels in one JSON object. (extract_report.c) */
 void extract_print_human(const extract_args *c, const extract_run *r);
+/* The end of one level's JSON object: "seconds", then "check" and
+ * "process" where they ran. (extract_report.c) */
+struct cli_json;
+void extract_json_tail(struct cli_json *j, const extract_args *c, const extract_run *r);
 void extract_print_json(const extract_args *c, const extract_run *r);
 void extract_print_json_levels(const extract_args *c, const extract_run *r,
                                const level_result *levels, int count);

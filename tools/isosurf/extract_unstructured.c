@@ -70,23 +70,7 @@ static void print_json(const extract_args *c, const extract_run *r,
     cli_json_kv_uint(&j, "vertices", r->mesh.vertex_count);
     cli_json_kv_uint(&j, "triangles", r->mesh.triangle_count);
     cli_json_kv_string(&j, "output", r->out);
-    cli_json_key(&j, "seconds");
-    cli_json_begin_object(&j);
-    cli_json_kv_double(&j, "load", r->t_load);
-    cli_json_kv_double(&j, "extract", r->t_extract);
-    if (c->check)
-        cli_json_kv_double(&j, "check", r->t_check);
-    cli_json_kv_double(&j, "write", r->t_write);
-    cli_json_kv_double(&j, "total", r->t_total);
-    cli_json_end_object(&j);
-    if (c->check) {
-        cli_json_key(&j, "check");
-        cli_json_report(&j, &r->report);
-    }
-    if (cli_mesh_steps_any(&c->steps)) {
-        cli_json_key(&j, "process");
-        cli_mesh_steps_json(&j, &c->steps, &r->steps, &r->mesh);
-    }
+    extract_json_tail(&j, c, r);
     cli_json_end_object(&j);
     cli_json_finish(&j);
 }

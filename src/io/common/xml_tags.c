@@ -124,3 +124,56 @@ isosurf_status isosurf__xml_attr(const char *path, const isosurf_xml_tag *t, con
     return ISOSURF_OK;
 }
 
+
+isosurf_status isosurf__xml_vtkfile_encoding(const char *path, const isosurf_xml_tag *t,
+                                             int *big_endian, int *header_size, int *zlib,
+                                             isosurf_error *err)
+{
+    char val[128];
+    int have;
+    isosurf_status st;
+    if ((st = isosurf__xml_attr(path, t, "byte_order", val, sizeof val, &have, err)))
+        return st;
+    *big_endian = have && strcmp(val, "BigEndian") == 0;
+    ISOSURF_RETURN_IF(have && !*big_endian && strcmp(val, "LittleEndian") != 0, err,
+                      ISOSURF_ERR_FORMAT,
+                      "%s: byte_order '%s' is not LittleEndian or BigEndian", path, val);
+    if ((st = isosurf__xml_attr(path, t, "header_type", val, sizeof val, &have, err)))
+        return st;
+    *header_size = have && strcmp(val, "UInt64") == 0 ? 8 : 4;
+    ISOSURF_RETURN_IF(have && *header_size == 4 && strcmp(val, "UInt32") != 0, err,
+                      ISOSURF_ERR_FORMAT, "%s: header_type '%s' is not UInt32 or UInt64", path,
+                      val);
+    if ((st = isosurf__xml_attr(path, t, "compressor", val, sizeof val, &have, err)))
+        return st;
+    *zlib = have && val[0];
+    ISOSURF_RETURN_IF(*zlib && strcmp(val, "vtkZLibDataCompressor") != 0, err,
+                      ISOSURF_ERR_UNSUPPORTED,
+                      "%s: compressor '%s' is not supported (vtkZLibDataCompressor is)", path, val);
+    return ISOSURF_OK;
+}
+
+isosurf_status isosurf__xml_appended_start(isosurf_xml_scan *s, const isosurf_xml_tag *t,
+                                           int *base64, uint64_t *base, isosurf_error *err)
+{
+    const char *path = s->f.path;
+    char enc[64];
+    int have;
+    isosurf_status st = isosurf__xml_attr(path, t, "encoding", enc, sizeof enc, &have, err);
+    if (st)
+        return st;
+    *base64 = have && strcmp(enc, "base64") == 0;
+    ISOSURF_RETURN_IF(have && !*base64 && strcmp(enc, "raw") != 0, err, ISOSURF_ERR_FORMAT,
+                      "%s: AppendedData encoding '%s' is not raw or base64", path, enc);
+    unsigned char c[64];
+    size_t got;
+    if ((st = isosurf__vol_file_read_at(&s->f, t->end, c, sizeof c, &got, err)))
+        return st;
+    size_t i = 0;
+    while (i < got && (c[i] == ' ' || c[i] == '\t' || c[i] == '\r' || c[i] == '\n'))
+        i++;
+    ISOSURF_RETURN_IF(i == got || c[i] != '_', err, ISOSURF_ERR_FORMAT,
+                      "%s: <AppendedData> is not followed by its '_' marker", path);
+    *base = t->end + i + 1;
+    return ISOSURF_OK;
+}

@@ -40,4 +40,16 @@ int isosurf__xml_get_attr(const char *attrs, const char *name, char *out, size_t
 isosurf_status isosurf__xml_attr(const char *path, const isosurf_xml_tag *t, const char *name,
                                  char *out, size_t cap, int *present, isosurf_error *err);
 
+/* <VTKFile>'s byte_order (LittleEndian by default), header_type (UInt32
+ * or UInt64: *header_size 4 or 8) and compressor (none, or
+ * vtkZLibDataCompressor: *zlib 1); FORMAT or UNSUPPORTED naming `path`. */
+isosurf_status isosurf__xml_vtkfile_encoding(const char *path, const isosurf_xml_tag *t,
+                                             int *big_endian, int *header_size, int *zlib,
+                                             isosurf_error *err);
+
+/* For the tag <AppendedData> just read: its encoding (raw, or base64:
+ * *base64 1) and the file offset just after its '_' marker. */
+isosurf_status isosurf__xml_appended_start(isosurf_xml_scan *s, const isosurf_xml_tag *t,
+                                           int *base64, uint64_t *base, isosurf_error *err);
+
 #endif /* ISOSURF_XML_TAGS_H */

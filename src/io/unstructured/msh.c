@@ -33,7 +33,6 @@ typedef struct msh_reader {
     size_t node_tags;    /* entries of node_index */
     int64_t *cell_index; /* by element tag: cell index, or -1 */
     size_t cell_tags;
-    size_t conn_count, conn_cap, cell_cap;
 } msh_reader;
 
 /* An unsigned count (size_t in binary, of data-size bytes) or a plain

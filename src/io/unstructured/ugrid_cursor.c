@@ -30,13 +30,23 @@ int isosurf__ucur_token(ugrid_cursor *c, const char **tok, size_t *len)
     return isosurf__next_token(c->data, c->n, &c->pos, tok, len);
 }
 
+/* The next token, or FORMAT "the file ends before <what>". */
+static isosurf_status next_or_end(ugrid_cursor *c, const char **tok, size_t *len,
+                                  const char *what, isosurf_error *err)
+{
+    ISOSURF_RETURN_IF(!isosurf__ucur_token(c, tok, len), err, ISOSURF_ERR_FORMAT,
+                      "%s: the file ends before %s", c->path, what);
+    return ISOSURF_OK;
+}
+
 isosurf_status isosurf__ucur_word(ugrid_cursor *c, char *buf, size_t cap, const char *what,
                                   isosurf_error *err)
 {
     const char *tok;
     size_t len;
-    ISOSURF_RETURN_IF(!isosurf__ucur_token(c, &tok, &len), err, ISOSURF_ERR_FORMAT,
-                      "%s: the file ends before %s", c->path, what);
+    isosurf_status st = next_or_end(c, &tok, &len, what, err);
+    if (st)
+        return st;
     ISOSURF_RETURN_IF(len >= cap, err, ISOSURF_ERR_FORMAT, "%s: %s: '%.40s' is too long", c->path,
                       what, tok);
     memcpy(buf, tok, len);
@@ -50,8 +60,9 @@ isosurf_status isosurf__ucur_int(ugrid_cursor *c, int64_t *v, const char *what,
     const char *tok;
     size_t len;
     char q[48];
-    ISOSURF_RETURN_IF(!isosurf__ucur_token(c, &tok, &len), err, ISOSURF_ERR_FORMAT,
-                      "%s: the file ends before %s", c->path, what);
+    isosurf_status st = next_or_end(c, &tok, &len, what, err);
+    if (st)
+        return st;
     ISOSURF_RETURN_IF(!isosurf__parse_int64(tok, len, v), err, ISOSURF_ERR_FORMAT,
                       "%s: %s: '%s' is not an integer", c->path, what,
                       isosurf__token_quote(tok, len, q));
@@ -64,8 +75,9 @@ isosurf_status isosurf__ucur_real(ugrid_cursor *c, double *v, const char *what,
     const char *tok;
     size_t len;
     char q[48];
-    ISOSURF_RETURN_IF(!isosurf__ucur_token(c, &tok, &len), err, ISOSURF_ERR_FORMAT,
-                      "%s: the file ends before %s", c->path, what);
+    isosurf_status st = next_or_end(c, &tok, &len, what, err);
+    if (st)
+        return st;
     ISOSURF_RETURN_IF(!isosurf__parse_double(tok, len, v), err, ISOSURF_ERR_FORMAT,
                       "%s: %s: '%s' is not a number", c->path, what,
                       isosurf__token_quote(tok, len, q));

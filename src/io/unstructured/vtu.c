@@ -91,25 +91,8 @@ static isosurf_status parse_vtkfile(vtu_file *v, const isosurf_xml_tag *t, isosu
                       "%s: VTKFile type '%s': only UnstructuredGrid is an unstructured grid "
                       "(.pvtu: read one of its pieces)",
                       path, val);
-    if ((st = isosurf__xml_attr(path, t, "byte_order", val, sizeof val, &have, err)))
-        return st;
-    v->big_endian = have && strcmp(val, "BigEndian") == 0;
-    ISOSURF_RETURN_IF(have && !v->big_endian && strcmp(val, "LittleEndian") != 0, err,
-                      ISOSURF_ERR_FORMAT, "%s: byte_order '%s' is not LittleEndian or BigEndian",
-                      path, val);
-    if ((st = isosurf__xml_attr(path, t, "header_type", val, sizeof val, &have, err)))
-        return st;
-    v->header_size = have && strcmp(val, "UInt64") == 0 ? 8 : 4;
-    ISOSURF_RETURN_IF(have && v->header_size == 4 && strcmp(val, "UInt32") != 0, err,
-                      ISOSURF_ERR_FORMAT, "%s: header_type '%s' is not UInt32 or UInt64", path,
-                      val);
-    if ((st = isosurf__xml_attr(path, t, "compressor", val, sizeof val, &have, err)))
-        return st;
-    v->zlib = have && val[0];
-    ISOSURF_RETURN_IF(v->zlib && strcmp(val, "vtkZLibDataCompressor") != 0, err,
-                      ISOSURF_ERR_UNSUPPORTED,
-                      "%s: compressor '%s' is not supported (vtkZLibDataCompressor is)", path, val);
-    return ISOSURF_OK;
+    return isosurf__xml_vtkfile_encoding(path, t, &v->big_endian, &v->header_size, &v->zlib,
+                                         err);
 }
 
 static isosurf_status parse_array(vtu_file *v, const isosurf_xml_tag *t, int section,
@@ -176,32 +159,6 @@ static isosurf_status parse_array(vtu_file *v, const isosurf_xml_tag *t, int sec
     return ISOSURF_OK;
 }
 
-/* After <AppendedData>: its encoding and the offset after its '_'. */
-static isosurf_status parse_appended(vtu_file *v, isosurf_xml_scan *s, const isosurf_xml_tag *t,
-                                     isosurf_error *err)
-{
-    char enc[64];
-    int have;
-    isosurf_status st = isosurf__xml_attr(v->path, t, "encoding", enc, sizeof enc, &have, err);
-    if (st)
-        return st;
-    v->appended_base64 = have && strcmp(enc, "base64") == 0;
-    ISOSURF_RETURN_IF(have && !v->appended_base64 && strcmp(enc, "raw") != 0, err,
-                      ISOSURF_ERR_FORMAT, "%s: AppendedData encoding '%s' is not raw or base64",
-                      v->path, enc);
-    unsigned char c[64];
-    size_t got;
-    if ((st = isosurf__vol_file_read_at(&s->f, t->end, c, sizeof c, &got, err)))
-        return st;
-    size_t i = 0;
-    while (i < got && (c[i] == ' ' || c[i] == '\t' || c[i] == '\r' || c[i] == '\n'))
-        i++;
-    ISOSURF_RETURN_IF(i == got || c[i] != '_', err, ISOSURF_ERR_FORMAT,
-                      "%s: <AppendedData> is not followed by its '_' marker", v->path);
-    v->appended_base = t->end + i + 1;
-    return ISOSURF_OK;
-}
-
 static isosurf_status scan(vtu_file *v, isosurf_xml_scan *s, isosurf_error *err)
 {
     const char *path = v->path;
@@ -220,7 +177,8 @@ static isosurf_status scan(vtu_file *v, isosurf_xml_scan *s, isosurf_error *err)
         if (!t.name[0])
             break;
         if (strcmp(t.name, "AppendedData") == 0 && !t.closing)
-            return parse_appended(v, s, &t, err);
+            return isosurf__xml_appended_start(s, &t, &v->appended_base64, &v->appended_base,
+                                               err);
         if (strcmp(t.name, "Piece") == 0 && !t.closing) {
             ISOSURF_RETURN_IF(++pieces > 1, err, ISOSURF_ERR_UNSUPPORTED,
                               "%s: more than one Piece: files of several pieces are not "
@@ -353,14 +311,14 @@ static isosurf_status read_grid(vtu_file *v, isosurf_unstructured_data *out, iso
     if (!st && v->cells)
         st = load(v, typ, v->cells, NULL, types64, a, err);
     for (size_t c = 0; !st && c < v->cells; c++) {
-        ISOSURF_RETURN_IF(types64[c] < 0 || types64[c] > 255 ||
-                              out->offsets[c + 1] < out->offsets[c],
-                          (isosurf__free(a, types64), err), ISOSURF_ERR_FORMAT,
-                          types64[c] < 0 || types64[c] > 255
-                              ? "%s: types: cell %zu has type %lld"
-                              : "%s: offsets: cell %zu ends before it starts",
-                          path, c, (long long)types64[c]);
-        out->cell_types[c] = (uint8_t)types64[c];
+        if (types64[c] < 0 || types64[c] > 255)
+            st = isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: types: cell %zu has type %lld", path,
+                               c, (long long)types64[c]);
+        else if (out->offsets[c + 1] < out->offsets[c])
+            st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
+                               "%s: offsets: cell %zu ends before it starts", path, c);
+        else
+            out->cell_types[c] = (uint8_t)types64[c];
     }
     isosurf__free(a, types64);
     if (st)
@@ -412,8 +370,10 @@ isosurf_status isosurf__vtu_read(const char *path, isosurf_unstructured_data *ou
     /* point arrays first (the reader's promise), in file order */
     if (!st && out->array_count > 1) {
         isosurf_unstructured_array *sorted = isosurf__alloc(a, out->array_count * sizeof *sorted);
-        ISOSURF_RETURN_IF(!sorted, (isosurf__free(a, v), err), ISOSURF_ERR_NO_MEMORY,
-                          "%s: out of memory", path);
+        if (!sorted) {
+            isosurf__free(a, v);
+            return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", path);
+        }
         size_t n = 0;
         for (int cell = 0; cell < 2; cell++)
             for (size_t k = 0; k < out->array_count; k++)

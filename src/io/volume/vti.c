@@ -48,25 +48,8 @@ static isosurf_status parse_vtkfile(const char *path, const isosurf_xml_tag *t, 
                       path);
     ISOSURF_RETURN_IF(!have || strcmp(val, "ImageData") != 0, err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: VTKFile type '%s': only ImageData is a volume", path, val);
-    if ((st = isosurf__xml_attr(path, t, "byte_order", val, sizeof val, &have, err)))
-        return st;
-    v->big_endian = have && strcmp(val, "BigEndian") == 0;
-    ISOSURF_RETURN_IF(have && !v->big_endian && strcmp(val, "LittleEndian") != 0, err,
-                      ISOSURF_ERR_FORMAT,
-                      "%s: byte_order '%s' is not LittleEndian or BigEndian", path, val);
-    if ((st = isosurf__xml_attr(path, t, "header_type", val, sizeof val, &have, err)))
-        return st;
-    v->header_size = have && strcmp(val, "UInt64") == 0 ? 8 : 4;
-    ISOSURF_RETURN_IF(have && v->header_size == 4 && strcmp(val, "UInt32") != 0, err,
-                      ISOSURF_ERR_FORMAT, "%s: header_type '%s' is not UInt32 or UInt64", path,
-                      val);
-    if ((st = isosurf__xml_attr(path, t, "compressor", val, sizeof val, &have, err)))
-        return st;
-    v->zlib = have && val[0];
-    ISOSURF_RETURN_IF(v->zlib && strcmp(val, "vtkZLibDataCompressor") != 0, err,
-                      ISOSURF_ERR_UNSUPPORTED,
-                      "%s: compressor '%s' is not supported (vtkZLibDataCompressor is)", path, val);
-    return ISOSURF_OK;
+    return isosurf__xml_vtkfile_encoding(path, t, &v->big_endian, &v->header_size, &v->zlib,
+                                         err);
 }
 
 static isosurf_status parse_extent(const char *path, const isosurf_xml_tag *t, const char *name,
@@ -283,24 +266,7 @@ static isosurf_status find_appended(isosurf_xml_scan *s, isosurf_vol_layout *L, 
         ISOSURF_RETURN_IF(!t.name[0], err, ISOSURF_ERR_FORMAT,
                           "%s: a DataArray is appended but the file has no <AppendedData>", path);
     } while (t.closing || strcmp(t.name, "AppendedData") != 0);
-    char enc[64];
-    int have;
-    if ((st = isosurf__xml_attr(path, &t, "encoding", enc, sizeof enc, &have, err)))
-        return st;
-    L->vtk_base64 = have && strcmp(enc, "base64") == 0;
-    ISOSURF_RETURN_IF(have && !L->vtk_base64 && strcmp(enc, "raw") != 0, err, ISOSURF_ERR_FORMAT,
-                      "%s: AppendedData encoding '%s' is not raw or base64", path, enc);
-    unsigned char c[64];
-    size_t got;
-    if ((st = isosurf__vol_file_read_at(&s->f, t.end, c, sizeof c, &got, err)))
-        return st;
-    size_t i = 0;
-    while (i < got && (c[i] == ' ' || c[i] == '\t' || c[i] == '\r' || c[i] == '\n'))
-        i++;
-    ISOSURF_RETURN_IF(i == got || c[i] != '_', err, ISOSURF_ERR_FORMAT,
-                      "%s: <AppendedData> is not followed by its '_' marker", path);
-    *base = t.end + i + 1;
-    return ISOSURF_OK;
+    return isosurf__xml_appended_start(s, &t, &L->vtk_base64, base, err);
 }
 
 static isosurf_status scan(isosurf_xml_scan *s, isosurf_vol_layout *L, vti_info *v, isosurf_error *err)
