@@ -9,7 +9,9 @@
  * block writing only its own range, the ranges fixed by prefix sums of the
  * counts, so the output does not depend on the thread count:
  *   PASS 1  per block: the crossed-edge incidences, triangles and interior
- *           vertices of its cells (each cell's plan worked out);
+ *           vertices of its cells (each cell's plan worked out), and a bit
+ *           per cell the level crosses, so that the later passes read only
+ *           those cells (a few percent of a large grid);
  *   PASS 2  per block: its cells' crossed edges' keys, at the block's range;
  *           then all keys sorted (radix) and made unique: vertex v is the
  *           v-th smallest key, so the numbering is that of the sorted pairs;
@@ -40,6 +42,7 @@ typedef struct ux_ctx {
     ucell_tables *tables;
     size_t blocks;
     ux_counts *count;  /* per block, then exclusive prefix sums */
+    uint64_t *active;  /* pass 1: bit c of the cells the level crosses (BLOCK / 64 words a block) */
     uint64_t *keys;    /* pass 2: every incidence; then unique */
     size_t key_count;  /* unique keys (edge vertices) */
 } ux_ctx;
@@ -70,13 +73,29 @@ static size_t block_end(const ux_ctx *x, size_t b)
 }
 
 /* Loads the first cell from *c on (below end) that the level crosses;
- * 0 when there is none. */
-static int next_active(const ux_ctx *x, size_t *c, size_t end, ucell *cell)
+ * 0 when there is none. Pass 1 (mark set) tests every cell and marks the
+ * ones it finds; passes 2 and 3 visit only the marked ones. */
+static int next_active(const ux_ctx *x, size_t *c, size_t end, ucell *cell, int mark)
 {
     for (; *c < end; (*c)++) {
+        uint64_t *word = &x->active[*c / 64], bit = (uint64_t)1 << (*c % 64);
+        if (!mark) {
+            uint64_t left = *word & ~(bit - 1);
+            if (!left) { /* on to the next word */
+                *c = (*c | 63);
+                continue;
+            }
+            *c = (*c & ~(size_t)63) + (size_t)__builtin_ctzll(left);
+            if (*c >= end)
+                return 0;
+        }
         isosurf__ucell_load(x->g, x->values, *c, x->level, x->invert, cell);
-        if (cell_active(cell))
+        if (!mark)
             return 1;
+        if (cell_active(cell)) {
+            *word |= bit;
+            return 1;
+        }
     }
     return 0;
 }
@@ -85,7 +104,7 @@ static void block_count(const ux_ctx *x, size_t b)
 {
     ux_counts n = {0, 0, 0};
     ucell cell;
-    for (size_t c = b * BLOCK, end = block_end(x, b); next_active(x, &c, end, &cell); c++) {
+    for (size_t c = b * BLOCK, end = block_end(x, b); next_active(x, &c, end, &cell, 1); c++) {
         int edges = cell.is_tet ? 6 : 12;
         for (int e = 0; e < edges; e++)
             n.keys += (size_t)edge_crossed(&cell, e);
@@ -101,7 +120,7 @@ static void block_keys(const ux_ctx *x, size_t b)
 {
     uint64_t *out = x->keys + x->count[b].keys;
     ucell cell;
-    for (size_t c = b * BLOCK, end = block_end(x, b); next_active(x, &c, end, &cell); c++) {
+    for (size_t c = b * BLOCK, end = block_end(x, b); next_active(x, &c, end, &cell, 0); c++) {
         int edges = cell.is_tet ? 6 : 12;
         for (int e = 0; e < edges; e++) {
             if (!edge_crossed(&cell, e))
@@ -143,7 +162,7 @@ static void block_emit(const ux_ctx *x, size_t b, isosurf_mesh *mesh)
     uint32_t *out = mesh->indices + 3 * x->count[b].triangles;
     size_t interior = x->key_count + x->count[b].interior;
     ucell cell;
-    for (size_t c = b * BLOCK, end = block_end(x, b); next_active(x, &c, end, &cell); c++) {
+    for (size_t c = b * BLOCK, end = block_end(x, b); next_active(x, &c, end, &cell, 0); c++) {
         ucell_plan plan;
         isosurf__ucell_plan(x->tables, x->g, &cell, x->level, x->invert, &plan);
         uint32_t ids[12];
@@ -267,7 +286,8 @@ isosurf_status isosurf_extract_unstructured(const isosurf_unstructured_grid *gri
     x.blocks = (grid->cell_count + BLOCK - 1) / BLOCK;
     x.tables = isosurf__alloc(&alloc, sizeof *x.tables);
     x.count = isosurf__calloc(&alloc, x.blocks ? x.blocks : 1, sizeof *x.count);
-    if (!x.tables || !x.count) {
+    x.active = isosurf__calloc(&alloc, x.blocks ? x.blocks * (BLOCK / 64) : 1, sizeof *x.active);
+    if (!x.tables || !x.count || !x.active) {
         st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "extract_unstructured: out of memory");
     } else {
         isosurf__ucell_tables_build(x.tables);
@@ -275,6 +295,7 @@ isosurf_status isosurf_extract_unstructured(const isosurf_unstructured_grid *gri
     }
     isosurf__free(&alloc, x.keys);
     isosurf__free(&alloc, x.count);
+    isosurf__free(&alloc, x.active);
     isosurf__free(&alloc, x.tables);
     if (st)
         isosurf_mesh_free(out);

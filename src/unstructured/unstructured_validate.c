@@ -94,8 +94,21 @@ isosurf_status isosurf_unstructured_validate(const isosurf_unstructured_grid *g,
                               c, isosurf__ucell_type_name(type), q, (long long)nodes[q],
                               g->point_count);
     }
-    /* The shapes, once every index is known to be good. */
-    for (size_t c = 0; c < g->cell_count; c++) {
+    /* The shapes, once every index is known to be good: the first bad cell
+     * found on all cores (the smallest index, whatever the threads), then
+     * its message. */
+    long long cells = (long long)g->cell_count, first = cells;
+#pragma omp parallel for schedule(static) reduction(min : first)
+    for (long long c = 0; c < cells; c++) {
+        ucell cell = {0};
+        isosurf__ucell_load(g, NULL, (size_t)c, 0, 0, &cell);
+        double vol, longest;
+        cell_measure(g, &cell, &vol, &longest);
+        if (!(fabs(vol) > 1e-12 * longest * longest * longest) || vol < 0)
+            first = c < first ? c : first;
+    }
+    if (first < cells) {
+        size_t c = (size_t)first;
         ucell cell = {0};
         isosurf__ucell_load(g, NULL, c, 0, 0, &cell);
         double vol, longest;
@@ -104,8 +117,8 @@ isosurf_status isosurf_unstructured_validate(const isosurf_unstructured_grid *g,
         ISOSURF_RETURN_IF(!(fabs(vol) > 1e-12 * longest * longest * longest), err,
                           ISOSURF_ERR_FORMAT, "cell %zu (%s) is degenerate: volume %g", c, name,
                           vol);
-        ISOSURF_RETURN_IF(vol < 0, err, ISOSURF_ERR_FORMAT, "cell %zu (%s) is inverted: volume %g",
-                          c, name, vol);
+        return isosurf__fail(err, ISOSURF_ERR_FORMAT, "cell %zu (%s) is inverted: volume %g", c,
+                             name, vol);
     }
     return ISOSURF_OK;
 }
