@@ -38,8 +38,9 @@ PyObject *py_extract_unstructured(PyObject *self, PyObject *args)
     }
     const int64_t *o = off.buf;
     if (o[0] != 0 || (size_t)o[cells] != (size_t)conn.len / sizeof(int64_t)) {
-        PyErr_SetString(PyExc_ValueError,
-                        "extract_unstructured: offsets must run from 0 to the connectivity's length");
+        PyErr_SetString(
+            PyExc_ValueError,
+            "extract_unstructured: offsets must run from 0 to the connectivity's length");
         goto done;
     }
     isosurf_unstructured_grid g = {pts.buf, points, typ.buf, off.buf, conn.buf, cells};
@@ -50,19 +51,17 @@ PyObject *py_extract_unstructured(PyObject *self, PyObject *args)
     isosurf_mesh m;
     isosurf_error err = {0};
     isosurf_status st;
-    Py_BEGIN_ALLOW_THREADS
-    st = isosurf_extract_unstructured(&g, val.buf, level, &opt, &m, &err);
-    Py_END_ALLOW_THREADS
-    if (st) {
+    Py_BEGIN_ALLOW_THREADS st = isosurf_extract_unstructured(&g, val.buf, level, &opt, &m, &err);
+    Py_END_ALLOW_THREADS if (st)
+    {
         raise_error(&err);
         goto done;
     }
-    result = Py_BuildValue(
-        "(y#y#N)", (const char *)m.positions, (Py_ssize_t)(12 * m.vertex_count),
-        (const char *)m.indices, (Py_ssize_t)(12 * m.triangle_count),
-        m.normals ? PyBytes_FromStringAndSize((const char *)m.normals,
-                                              (Py_ssize_t)(12 * m.vertex_count))
-                  : Py_NewRef(Py_None));
+    result = Py_BuildValue("(y#y#N)", (const char *)m.positions, (Py_ssize_t)(12 * m.vertex_count),
+                           (const char *)m.indices, (Py_ssize_t)(12 * m.triangle_count),
+                           m.normals ? PyBytes_FromStringAndSize((const char *)m.normals,
+                                                                 (Py_ssize_t)(12 * m.vertex_count))
+                                     : Py_NewRef(Py_None));
     isosurf_mesh_free(&m);
 done:
     PyBuffer_Release(&pts);
@@ -82,10 +81,9 @@ PyObject *py_read_unstructured(PyObject *self, PyObject *args)
     isosurf_unstructured_data d;
     isosurf_error err = {0};
     isosurf_status st;
-    Py_BEGIN_ALLOW_THREADS
-    st = isosurf_read_unstructured(path, NULL, &d, &err);
-    Py_END_ALLOW_THREADS
-    if (st) {
+    Py_BEGIN_ALLOW_THREADS st = isosurf_read_unstructured(path, NULL, &d, &err);
+    Py_END_ALLOW_THREADS if (st)
+    {
         isosurf_unstructured_data_free(&d);
         return raise_error(&err);
     }
@@ -101,14 +99,14 @@ PyObject *py_read_unstructured(PyObject *self, PyObject *args)
         Py_XDECREF(item);
     }
     PyObject *result =
-        arrays ? Py_BuildValue(
-                     "(y#y#y#y#sN)", (const char *)d.points,
-                     (Py_ssize_t)(3 * g->point_count * sizeof(double)), (const char *)d.cell_types,
-                     (Py_ssize_t)g->cell_count, (const char *)d.offsets,
-                     (Py_ssize_t)((g->cell_count + 1) * sizeof(int64_t)),
-                     (const char *)d.connectivity,
-                     (Py_ssize_t)((size_t)d.offsets[g->cell_count] * sizeof(int64_t)), d.format,
-                     arrays)
+        arrays ? Py_BuildValue("(y#y#y#y#sN)", (const char *)d.points,
+                               (Py_ssize_t)(3 * g->point_count * sizeof(double)),
+                               (const char *)d.cell_types, (Py_ssize_t)g->cell_count,
+                               (const char *)d.offsets,
+                               (Py_ssize_t)((g->cell_count + 1) * sizeof(int64_t)),
+                               (const char *)d.connectivity,
+                               (Py_ssize_t)((size_t)d.offsets[g->cell_count] * sizeof(int64_t)),
+                               d.format, arrays)
                : NULL;
     isosurf_unstructured_data_free(&d);
     return result;

@@ -15,9 +15,11 @@ PyObject *py_read_unstructured(PyObject *self, PyObject *args);
 
 #define PY_UNSTRUCTURED_METHODS                                                                    \
     {"extract_unstructured", py_extract_unstructured, METH_VARARGS,                                \
-     "extract_unstructured(points, types, offsets, connectivity, values, level, invert, "         \
+     "extract_unstructured(points, types, offsets, connectivity, values, level, invert, "          \
      "threads, normals) -> (positions, indices, normals or None) as bytes"},                       \
-        {"read_unstructured", py_read_unstructured, METH_VARARGS,                                  \
-         "read_unstructured(path) -> (points, types, offsets, connectivity, format, arrays)"}
+    {                                                                                              \
+        "read_unstructured", py_read_unstructured, METH_VARARGS,                                   \
+            "read_unstructured(path) -> (points, types, offsets, connectivity, format, arrays)"    \
+    }
 
 #endif /* ISOSURF_PY_UNSTRUCTURED_H */

@@ -48,22 +48,32 @@ static const uint8_t pyramid_corners[8] = {0, 1, 3, 2, 4, 4, 4, 4};
 int isosurf__ucell_node_count(unsigned type)
 {
     switch (type) {
-    case ISOSURF_CELL_TETRA: return 4;
-    case ISOSURF_CELL_HEXAHEDRON: return 8;
-    case ISOSURF_CELL_WEDGE: return 6;
-    case ISOSURF_CELL_PYRAMID: return 5;
-    default: return 0;
+    case ISOSURF_CELL_TETRA:
+        return 4;
+    case ISOSURF_CELL_HEXAHEDRON:
+        return 8;
+    case ISOSURF_CELL_WEDGE:
+        return 6;
+    case ISOSURF_CELL_PYRAMID:
+        return 5;
+    default:
+        return 0;
     }
 }
 
 const char *isosurf__ucell_type_name(unsigned type)
 {
     switch (type) {
-    case ISOSURF_CELL_TETRA: return "tetra";
-    case ISOSURF_CELL_HEXAHEDRON: return "hexahedron";
-    case ISOSURF_CELL_WEDGE: return "wedge";
-    case ISOSURF_CELL_PYRAMID: return "pyramid";
-    default: return "unknown";
+    case ISOSURF_CELL_TETRA:
+        return "tetra";
+    case ISOSURF_CELL_HEXAHEDRON:
+        return "hexahedron";
+    case ISOSURF_CELL_WEDGE:
+        return "wedge";
+    case ISOSURF_CELL_PYRAMID:
+        return "pyramid";
+    default:
+        return "unknown";
     }
 }
 

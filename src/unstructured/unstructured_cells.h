@@ -31,9 +31,9 @@ extern const uint8_t isosurf__tet_edges[6][2];
 /* One cell, ready to triangulate. */
 typedef struct ucell {
     int is_tet;
-    int64_t node[8];   /* tetra: 4 nodes; else the 8 mc corners */
+    int64_t node[8]; /* tetra: 4 nodes; else the 8 mc corners */
     double value[8];
-    unsigned code;     /* bit c: corner c inside */
+    unsigned code; /* bit c: corner c inside */
 } ucell;
 
 /* The triangles of one cell: refs below 12 are edges (tetra: 0..5; else mc

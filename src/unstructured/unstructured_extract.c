@@ -41,10 +41,10 @@ typedef struct ux_ctx {
     int invert;
     ucell_tables *tables;
     size_t blocks;
-    ux_counts *count;  /* per block, then exclusive prefix sums */
-    uint64_t *active;  /* pass 1: bit c of the cells the level crosses (BLOCK / 64 words a block) */
-    uint64_t *keys;    /* pass 2: every incidence; then unique */
-    size_t key_count;  /* unique keys (edge vertices) */
+    ux_counts *count; /* per block, then exclusive prefix sums */
+    uint64_t *active; /* pass 1: bit c of the cells the level crosses (BLOCK / 64 words a block) */
+    uint64_t *keys;   /* pass 2: every incidence; then unique */
+    size_t key_count; /* unique keys (edge vertices) */
 } ux_ctx;
 
 static uint64_t edge_key(int64_t a, int64_t b)

@@ -58,8 +58,7 @@ static void cell_measure(const isosurf_unstructured_grid *g, const ucell *cell, 
     *longest = sqrt(l2);
 }
 
-isosurf_status isosurf_unstructured_validate(const isosurf_unstructured_grid *g,
-                                             isosurf_error *err)
+isosurf_status isosurf_unstructured_validate(const isosurf_unstructured_grid *g, isosurf_error *err)
 {
     ISOSURF_REQUIRE(g, err);
     ISOSURF_RETURN_IF((g->point_count && !g->points) ||
@@ -73,8 +72,8 @@ isosurf_status isosurf_unstructured_validate(const isosurf_unstructured_grid *g,
             ISOSURF_RETURN_IF(!isfinite(g->points[3 * p + k]), err, ISOSURF_ERR_FORMAT,
                               "point %zu has a coordinate that is not finite (%g)", p,
                               g->points[3 * p + k]);
-    ISOSURF_RETURN_IF(g->offsets[0] != 0, err, ISOSURF_ERR_FORMAT,
-                      "offsets[0] is %lld, not 0", (long long)g->offsets[0]);
+    ISOSURF_RETURN_IF(g->offsets[0] != 0, err, ISOSURF_ERR_FORMAT, "offsets[0] is %lld, not 0",
+                      (long long)g->offsets[0]);
     for (size_t c = 0; c < g->cell_count; c++) {
         unsigned type = g->cell_types[c];
         int n = isosurf__ucell_node_count(type);
@@ -83,16 +82,14 @@ isosurf_status isosurf_unstructured_validate(const isosurf_unstructured_grid *g,
                           "and pyramid (14) are read",
                           c, type);
         ISOSURF_RETURN_IF(g->offsets[c + 1] - g->offsets[c] != n, err, ISOSURF_ERR_FORMAT,
-                          "cell %zu (%s) has %lld nodes, not %d", c,
-                          isosurf__ucell_type_name(type),
+                          "cell %zu (%s) has %lld nodes, not %d", c, isosurf__ucell_type_name(type),
                           (long long)(g->offsets[c + 1] - g->offsets[c]), n);
         const int64_t *nodes = g->connectivity + g->offsets[c];
         for (int q = 0; q < n; q++)
-            ISOSURF_RETURN_IF(nodes[q] < 0 || (uint64_t)nodes[q] >= g->point_count, err,
-                              ISOSURF_ERR_FORMAT,
-                              "cell %zu (%s): node %d is point %lld, out of range (%zu points)",
-                              c, isosurf__ucell_type_name(type), q, (long long)nodes[q],
-                              g->point_count);
+            ISOSURF_RETURN_IF(
+                nodes[q] < 0 || (uint64_t)nodes[q] >= g->point_count, err, ISOSURF_ERR_FORMAT,
+                "cell %zu (%s): node %d is point %lld, out of range (%zu points)", c,
+                isosurf__ucell_type_name(type), q, (long long)nodes[q], g->point_count);
     }
     /* The shapes, once every index is known to be good: the first bad cell
      * found on all cores (the smallest index, whatever the threads), then

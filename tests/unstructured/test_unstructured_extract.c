@@ -53,9 +53,22 @@ static void add_cell(grid_builder *b, uint8_t type, const int64_t *nodes, int n)
     memcpy(v, nodes, (size_t)n * sizeof *v);
     if (volume_sign(b, v, n) < 0) {
         int64_t t;
-        if (n == 4) { t = v[1]; v[1] = v[2]; v[2] = t; }
-        else if (n == 5) { t = v[1]; v[1] = v[3]; v[3] = t; }
-        else if (n == 6) { t = v[1]; v[1] = v[2]; v[2] = t; t = v[4]; v[4] = v[5]; v[5] = t; }
+        if (n == 4) {
+            t = v[1];
+            v[1] = v[2];
+            v[2] = t;
+        } else if (n == 5) {
+            t = v[1];
+            v[1] = v[3];
+            v[3] = t;
+        } else if (n == 6) {
+            t = v[1];
+            v[1] = v[2];
+            v[2] = t;
+            t = v[4];
+            v[4] = v[5];
+            v[5] = t;
+        }
     }
     if (b->cell_count + 1 >= b->cell_cap) {
         b->cell_cap = b->cell_cap ? 2 * b->cell_cap : 1024;
@@ -83,8 +96,10 @@ static double volume_sign(const grid_builder *b, const int64_t *n, int count)
         memcpy(pts + 3 * q, b->points + 3 * n[q], 3 * sizeof(double));
         local[q] = q;
     }
-    uint8_t type = count == 4 ? ISOSURF_CELL_TETRA : count == 5 ? ISOSURF_CELL_PYRAMID
-                   : count == 6 ? ISOSURF_CELL_WEDGE : ISOSURF_CELL_HEXAHEDRON;
+    uint8_t type = count == 4   ? ISOSURF_CELL_TETRA
+                   : count == 5 ? ISOSURF_CELL_PYRAMID
+                   : count == 6 ? ISOSURF_CELL_WEDGE
+                                : ISOSURF_CELL_HEXAHEDRON;
     isosurf_unstructured_grid g = {pts, (size_t)count, &type, off, local, 1};
     isosurf_error err = {0};
     isosurf_status st = isosurf_unstructured_validate(&g, &err);
@@ -93,8 +108,8 @@ static double volume_sign(const grid_builder *b, const int64_t *n, int count)
 
 static isosurf_unstructured_grid grid_of(const grid_builder *b)
 {
-    isosurf_unstructured_grid g = {b->points, b->point_count, b->types, b->offsets, b->conn,
-                                   b->cell_count};
+    isosurf_unstructured_grid g = {b->points,  b->point_count, b->types,
+                                   b->offsets, b->conn,        b->cell_count};
     return g;
 }
 
@@ -120,7 +135,7 @@ static void hex_grid(grid_builder *b, size_t n)
             for (size_t i = 0; i + 1 < n; i++) {
                 int64_t p = (int64_t)(i + n * (j + n * k)), dx = 1, dy = (int64_t)n,
                         dz = (int64_t)(n * n);
-                int64_t h[8] = {p, p + dx, p + dx + dy, p + dy,
+                int64_t h[8] = {p,      p + dx,      p + dx + dy,      p + dy,
                                 p + dz, p + dx + dz, p + dx + dy + dz, p + dy + dz};
                 add_cell(b, ISOSURF_CELL_HEXAHEDRON, h, 8);
             }
@@ -172,7 +187,8 @@ static void test_hex_grid_is_mc33(void)
 /* A per-face flag for the mixed grid: 1 when the face is two triangles. */
 static int face_split(size_t n, int axis, size_t i, size_t j, size_t k)
 {
-    uint64_t h = (uint64_t)axis * 0x9E3779B97F4A7C15ull ^ (i + 131 * (j + 131 * k)) * 0xBF58476D1CE4E5B9ull;
+    uint64_t h =
+        (uint64_t)axis * 0x9E3779B97F4A7C15ull ^ (i + 131 * (j + 131 * k)) * 0xBF58476D1CE4E5B9ull;
     h ^= h >> 31;
     h *= 0x94D049BB133111EBull;
     h ^= h >> 29;
@@ -198,7 +214,8 @@ static void mixed_grid(grid_builder *b, size_t n, uint64_t seed)
             for (size_t i = 0; i + 1 < n; i++) {
                 int64_t c[8]; /* mc corners x + 2y + 4z */
                 for (int q = 0; q < 8; q++)
-                    c[q] = (int64_t)((i + (q & 1)) + n * ((j + ((q >> 1) & 1)) + n * (k + (q >> 2))));
+                    c[q] =
+                        (int64_t)((i + (q & 1)) + n * ((j + ((q >> 1) & 1)) + n * (k + (q >> 2))));
                 /* faces (axis, side): split flags */
                 int split[3][2];
                 size_t at[3] = {i, j, k};
@@ -335,8 +352,8 @@ static void test_tet_sphere(void)
                         int64_t v[4];
                         for (int q = 0; q < 4; q++) {
                             int c = kuhn[t][q];
-                            v[q] = (int64_t)((i + (c & 1)) + n * ((j + ((c >> 1) & 1)) +
-                                                                   n * (k + (c >> 2))));
+                            v[q] = (int64_t)((i + (c & 1)) +
+                                             n * ((j + ((c >> 1) & 1)) + n * (k + (c >> 2))));
                         }
                         add_cell(&b, ISOSURF_CELL_TETRA, v, 4);
                     }
@@ -353,8 +370,7 @@ static void test_tet_sphere(void)
         double exact = 4 * M_PI * 0.49, rel = fabs(r.area - exact) / exact;
         CHECK_MSG(r.closed && r.oriented && r.genus == 0 && r.components == 1 &&
                       r.degenerate_triangles == 0,
-                  "n %zu: closed %d genus %lld components %zu", n, r.closed, r.genus,
-                  r.components);
+                  "n %zu: closed %d genus %lld components %zu", n, r.closed, r.genus, r.components);
         CHECK_MSG(rel < prev && rel < 0.03, "n %zu: area %g, exact %g", n, r.area, exact);
         prev = rel;
         /* normals point outward, away from the center (decreasing values) */

@@ -31,7 +31,8 @@ static int pick_values(const extract_args *c, const isosurf_unstructured_data *d
         return cli_fail("%s: the file has no one-component point array to contour", c->input);
     if (A->components != 1)
         return cli_fail("%s: --var: array '%s' has %zu components; only one-component arrays "
-                        "are contoured", c->input, A->name, A->components);
+                        "are contoured",
+                        c->input, A->name, A->components);
     if (A->cell_data && !c->cell_to_point)
         return cli_fail("%s: array '%s' is cell data; --cell-to-point averages it to the points",
                         c->input, A->name);
@@ -93,13 +94,14 @@ static double mean_edge(const isosurf_unstructured_grid *g)
     return n && sum > 0 ? sum / (double)n : 1.0;
 }
 
-static int run(const extract_args *c, extract_run *r, isosurf_unstructured_data *d,
-               double **owned)
+static int run(const extract_args *c, extract_run *r, isosurf_unstructured_data *d, double **owned)
 {
     if (c->labels || c->level_count > 1 || (c->flags & ISOSURF_EXTRACT_CAP) || c->preview ||
         c->view_html)
-        return cli_usage_error("extract", "%s: an unstructured grid takes one level; --labels, "
-                               "--cap, --preview and --view-html are for volumes", c->input);
+        return cli_usage_error("extract",
+                               "%s: an unstructured grid takes one level; --labels, "
+                               "--cap, --preview and --view-html are for volumes",
+                               c->input);
     isosurf_error err = {0};
     if (isosurf_read_unstructured(c->input, NULL, d, &err))
         return cli_fail_error(c->input, &err);

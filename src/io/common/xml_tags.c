@@ -45,9 +45,9 @@ isosurf_status isosurf__xml_next_tag(isosurf_xml_scan *s, isosurf_xml_tag *t, is
         if ((st = isosurf__vol_file_read_at(&s->f, at, s->buf, ISOSURF_XML_TAG_MAX, &got, err)))
             return st;
         s->buf[got] = '\0';
-        const char *close_seq = strncmp(s->buf, "<!--", 4) == 0 ? "-->"
+        const char *close_seq = strncmp(s->buf, "<!--", 4) == 0        ? "-->"
                                 : s->buf[1] == '?' || s->buf[1] == '!' ? ">"
-                                                                      : NULL;
+                                                                       : NULL;
         const char *gt = close_seq ? strstr(s->buf + 2, close_seq) : memchr(s->buf, '>', got);
         ISOSURF_RETURN_IF(!gt || memchr(s->buf, '\0', (size_t)(gt - s->buf)), err,
                           ISOSURF_ERR_FORMAT,
@@ -111,8 +111,8 @@ int isosurf__xml_get_attr(const char *attrs, const char *name, char *out, size_t
 }
 
 /* An attribute that must be well formed when present. */
-isosurf_status isosurf__xml_attr(const char *path, const isosurf_xml_tag *t, const char *name, char *out,
-                           size_t cap, int *present, isosurf_error *err)
+isosurf_status isosurf__xml_attr(const char *path, const isosurf_xml_tag *t, const char *name,
+                                 char *out, size_t cap, int *present, isosurf_error *err)
 {
     int r = isosurf__xml_get_attr(t->attrs, name, out, cap);
     ISOSURF_RETURN_IF(r < 0, err, ISOSURF_ERR_FORMAT,
@@ -123,7 +123,6 @@ isosurf_status isosurf__xml_attr(const char *path, const isosurf_xml_tag *t, con
         out[0] = '\0';
     return ISOSURF_OK;
 }
-
 
 isosurf_status isosurf__xml_vtkfile_encoding(const char *path, const isosurf_xml_tag *t,
                                              int *big_endian, int *header_size, int *zlib,
@@ -136,8 +135,8 @@ isosurf_status isosurf__xml_vtkfile_encoding(const char *path, const isosurf_xml
         return st;
     *big_endian = have && strcmp(val, "BigEndian") == 0;
     ISOSURF_RETURN_IF(have && !*big_endian && strcmp(val, "LittleEndian") != 0, err,
-                      ISOSURF_ERR_FORMAT,
-                      "%s: byte_order '%s' is not LittleEndian or BigEndian", path, val);
+                      ISOSURF_ERR_FORMAT, "%s: byte_order '%s' is not LittleEndian or BigEndian",
+                      path, val);
     if ((st = isosurf__xml_attr(path, t, "header_type", val, sizeof val, &have, err)))
         return st;
     *header_size = have && strcmp(val, "UInt64") == 0 ? 8 : 4;

@@ -70,8 +70,8 @@ static isosurf_status tag_table(msh_reader *r, int64_t max_tag, size_t count, in
 {
     ISOSURF_RETURN_IF(max_tag < 0 || (uint64_t)max_tag > 16 * (uint64_t)count + (1u << 20), err,
                       ISOSURF_ERR_UNSUPPORTED,
-                      "%s: %s: the largest tag %lld is too sparse for %zu entries", r->c.path,
-                      what, (long long)max_tag, count);
+                      "%s: %s: the largest tag %lld is too sparse for %zu entries", r->c.path, what,
+                      (long long)max_tag, count);
     *entries = (size_t)max_tag + 1;
     *table = isosurf__alloc(r->a, *entries * sizeof(int64_t));
     ISOSURF_RETURN_IF(!*table, err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory", r->c.path);
@@ -113,8 +113,8 @@ static isosurf_status nodes(msh_reader *r, isosurf_error *err)
                 return st;
             ISOSURF_RETURN_IF(tag < 0 || (uint64_t)tag >= r->node_tags || r->node_index[tag] >= 0,
                               err, ISOSURF_ERR_FORMAT,
-                              "%s: $Nodes: node tag %lld is out of range or repeated",
-                              r->c.path, (long long)tag);
+                              "%s: $Nodes: node tag %lld is out of range or repeated", r->c.path,
+                              (long long)tag);
             r->node_index[tag] = (int64_t)(at + (size_t)i);
         }
         int extra = parametric ? (int)(dim > 0 ? dim : 0) : 0;
@@ -141,8 +141,8 @@ static isosurf_status nodes(msh_reader *r, isosurf_error *err)
 /* Nodes of Gmsh's element types 1..31; 0: unknown here. */
 static int element_nodes(int64_t type)
 {
-    static const int n[32] = {0, 2, 3, 4, 4, 8, 6, 5, 3, 6, 9, 10, 27, 18, 14, 1,
-                              8, 20, 15, 13, 9, 10, 12, 15, 15, 21, 4, 5, 6, 20, 28, 35};
+    static const int n[32] = {0, 2,  3,  4,  4, 8,  6,  5,  3,  6,  9, 10, 27, 18, 14, 1,
+                              8, 20, 15, 13, 9, 10, 12, 15, 15, 21, 4, 5,  6,  20, 28, 35};
     return type >= 1 && type < 32 ? n[type] : 0;
 }
 
@@ -161,16 +161,15 @@ static isosurf_status elements(msh_reader *r, isosurf_error *err)
                       "%s: $Elements: %lld elements (before $Nodes, a second $Elements, or more "
                       "than the file holds)",
                       r->c.path, (long long)count);
-    if ((st = tag_table(r, max_tag, (size_t)count, &r->cell_index, &r->cell_tags, "$Elements",
-                        err)))
+    if ((st =
+             tag_table(r, max_tag, (size_t)count, &r->cell_index, &r->cell_tags, "$Elements", err)))
         return st;
     size_t cells = (size_t)count;
     d->offsets = isosurf__alloc(r->a, (cells + 1) * sizeof(int64_t));
     d->cell_types = isosurf__alloc(r->a, cells + 1);
     d->connectivity = isosurf__alloc(r->a, (8 * cells + 1) * sizeof(int64_t));
-    ISOSURF_RETURN_IF(!d->offsets || !d->cell_types || !d->connectivity, err,
-                      ISOSURF_ERR_NO_MEMORY, "%s: out of memory for %zu elements", r->c.path,
-                      cells);
+    ISOSURF_RETURN_IF(!d->offsets || !d->cell_types || !d->connectivity, err, ISOSURF_ERR_NO_MEMORY,
+                      "%s: out of memory for %zu elements", r->c.path, cells);
     d->offsets[0] = 0;
     size_t c = 0, k = 0, seen = 0;
     for (int64_t b = 0; b < blocks; b++) {
@@ -184,8 +183,13 @@ static isosurf_status elements(msh_reader *r, isosurf_error *err)
         ISOSURF_RETURN_IF(!nodes_per, err, ISOSURF_ERR_UNSUPPORTED,
                           "%s: $Elements: element type %lld is not supported", r->c.path,
                           (long long)type);
-        static const uint8_t vtk_type[8] = {0, 0, 0, 0, ISOSURF_CELL_TETRA,
-                                            ISOSURF_CELL_HEXAHEDRON, ISOSURF_CELL_WEDGE,
+        static const uint8_t vtk_type[8] = {0,
+                                            0,
+                                            0,
+                                            0,
+                                            ISOSURF_CELL_TETRA,
+                                            ISOSURF_CELL_HEXAHEDRON,
+                                            ISOSURF_CELL_WEDGE,
                                             ISOSURF_CELL_PYRAMID};
         int keep = type >= 4 && type <= 7;
         ISOSURF_RETURN_IF(!keep && dim == 3, err, ISOSURF_ERR_UNSUPPORTED,
@@ -208,8 +212,8 @@ static isosurf_status elements(msh_reader *r, isosurf_error *err)
                     return st;
                 if (!keep)
                     continue;
-                ISOSURF_RETURN_IF(t < 0 || (uint64_t)t >= r->node_tags || r->node_index[t] < 0,
-                                  err, ISOSURF_ERR_FORMAT,
+                ISOSURF_RETURN_IF(t < 0 || (uint64_t)t >= r->node_tags || r->node_index[t] < 0, err,
+                                  ISOSURF_ERR_FORMAT,
                                   "%s: $Elements: element %lld names node %lld, which $Nodes "
                                   "does not have",
                                   r->c.path, (long long)tag, (long long)t);
@@ -356,9 +360,9 @@ static isosurf_status header(msh_reader *r, isosurf_error *err)
     ISOSURF_RETURN_IF(version < 4.1 || version >= 5, err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: $MeshFormat version %g: only 4.1 is read (gmsh -format msh41)",
                       r->c.path, version);
-    ISOSURF_RETURN_IF((type != 0 && type != 1) || (size != 4 && size != 8), err,
-                      ISOSURF_ERR_FORMAT, "%s: $MeshFormat: file type %lld, data size %lld",
-                      r->c.path, (long long)type, (long long)size);
+    ISOSURF_RETURN_IF((type != 0 && type != 1) || (size != 4 && size != 8), err, ISOSURF_ERR_FORMAT,
+                      "%s: $MeshFormat: file type %lld, data size %lld", r->c.path, (long long)type,
+                      (long long)size);
     r->binary = (int)type;
     r->size_t_bytes = (int)size;
     if (r->binary) {
@@ -368,10 +372,9 @@ static isosurf_status header(msh_reader *r, isosurf_error *err)
         unsigned char b[4];
         memcpy(b, r->c.data + r->c.pos, 4);
         r->c.big_endian = b[3] == 1;
-        ISOSURF_RETURN_IF(!(b[0] == 1 && !b[1] && !b[2] && !b[3]) &&
-                              !(b[3] == 1 && !b[0] && !b[1] && !b[2]),
-                          err, ISOSURF_ERR_FORMAT,
-                          "%s: $MeshFormat: the byte order word is not 1", r->c.path);
+        ISOSURF_RETURN_IF(
+            !(b[0] == 1 && !b[1] && !b[2] && !b[3]) && !(b[3] == 1 && !b[0] && !b[1] && !b[2]), err,
+            ISOSURF_ERR_FORMAT, "%s: $MeshFormat: the byte order word is not 1", r->c.path);
         r->c.pos += 4;
     }
     return end_of(r, "MeshFormat", err);

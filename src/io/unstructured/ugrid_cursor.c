@@ -31,8 +31,8 @@ int isosurf__ucur_token(ugrid_cursor *c, const char **tok, size_t *len)
 }
 
 /* The next token, or FORMAT "the file ends before <what>". */
-static isosurf_status next_or_end(ugrid_cursor *c, const char **tok, size_t *len,
-                                  const char *what, isosurf_error *err)
+static isosurf_status next_or_end(ugrid_cursor *c, const char **tok, size_t *len, const char *what,
+                                  isosurf_error *err)
 {
     ISOSURF_RETURN_IF(!isosurf__ucur_token(c, tok, len), err, ISOSURF_ERR_FORMAT,
                       "%s: the file ends before %s", c->path, what);
@@ -54,8 +54,7 @@ isosurf_status isosurf__ucur_word(ugrid_cursor *c, char *buf, size_t cap, const 
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf__ucur_int(ugrid_cursor *c, int64_t *v, const char *what,
-                                 isosurf_error *err)
+isosurf_status isosurf__ucur_int(ugrid_cursor *c, int64_t *v, const char *what, isosurf_error *err)
 {
     const char *tok;
     size_t len;
@@ -69,8 +68,7 @@ isosurf_status isosurf__ucur_int(ugrid_cursor *c, int64_t *v, const char *what,
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf__ucur_real(ugrid_cursor *c, double *v, const char *what,
-                                  isosurf_error *err)
+isosurf_status isosurf__ucur_real(ugrid_cursor *c, double *v, const char *what, isosurf_error *err)
 {
     const char *tok;
     size_t len;
@@ -106,14 +104,22 @@ static double binary_value(const unsigned char *p, ugrid_type t, int big_endian)
     for (size_t i = 0; i < n; i++)
         u |= (uint64_t)b[i] << (8 * i);
     switch (t) {
-    case UG_I8: return (double)(int8_t)u;
-    case UG_U8: return (double)(uint8_t)u;
-    case UG_I16: return (double)(int16_t)u;
-    case UG_U16: return (double)(uint16_t)u;
-    case UG_I32: return (double)(int32_t)u;
-    case UG_U32: return (double)(uint32_t)u;
-    case UG_I64: return (double)(int64_t)u;
-    case UG_U64: return (double)u;
+    case UG_I8:
+        return (double)(int8_t)u;
+    case UG_U8:
+        return (double)(uint8_t)u;
+    case UG_I16:
+        return (double)(int16_t)u;
+    case UG_U16:
+        return (double)(uint16_t)u;
+    case UG_I32:
+        return (double)(int32_t)u;
+    case UG_U32:
+        return (double)(uint32_t)u;
+    case UG_I64:
+        return (double)(int64_t)u;
+    case UG_U64:
+        return (double)u;
     case UG_F32: {
         uint32_t w = (uint32_t)u;
         float f;
@@ -141,8 +147,8 @@ isosurf_status isosurf__ucur_values(ugrid_cursor *c, int binary, ugrid_type t, s
     }
     size_t size = isosurf__ucur_type_size(t);
     ISOSURF_RETURN_IF(count > (c->n - c->pos) / size, err, ISOSURF_ERR_FORMAT,
-                      "%s: %s: %zu values of %zu bytes, but the file has %zu bytes left",
-                      c->path, what, count, size, c->n - c->pos);
+                      "%s: %s: %zu values of %zu bytes, but the file has %zu bytes left", c->path,
+                      what, count, size, c->n - c->pos);
     const unsigned char *p = (const unsigned char *)c->data + c->pos;
     for (size_t i = 0; i < count; i++)
         out[i] = binary_value(p + i * size, t, c->big_endian);

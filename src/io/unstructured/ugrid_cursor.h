@@ -13,7 +13,7 @@ typedef struct ugrid_cursor {
     const char *path;
     const char *data; /* NUL-terminated */
     size_t n, pos;
-    int big_endian;   /* of binary values */
+    int big_endian; /* of binary values */
 } ugrid_cursor;
 
 /* Reads the whole file (from `a`) into c->data; free it with isosurf__free. */
@@ -26,16 +26,23 @@ int isosurf__ucur_token(ugrid_cursor *c, const char **tok, size_t *len);
  * end of the file or when it is cap bytes or longer. */
 isosurf_status isosurf__ucur_word(ugrid_cursor *c, char *buf, size_t cap, const char *what,
                                   isosurf_error *err);
-isosurf_status isosurf__ucur_int(ugrid_cursor *c, int64_t *v, const char *what,
-                                 isosurf_error *err);
-isosurf_status isosurf__ucur_real(ugrid_cursor *c, double *v, const char *what,
-                                  isosurf_error *err);
+isosurf_status isosurf__ucur_int(ugrid_cursor *c, int64_t *v, const char *what, isosurf_error *err);
+isosurf_status isosurf__ucur_real(ugrid_cursor *c, double *v, const char *what, isosurf_error *err);
 /* Moves past the end of the current line. */
 void isosurf__ucur_next_line(ugrid_cursor *c);
 
 /* A binary value type: its size in bytes and how it converts to double. */
 typedef enum ugrid_type {
-    UG_I8, UG_U8, UG_I16, UG_U16, UG_I32, UG_U32, UG_I64, UG_U64, UG_F32, UG_F64
+    UG_I8,
+    UG_U8,
+    UG_I16,
+    UG_U16,
+    UG_I32,
+    UG_U32,
+    UG_I64,
+    UG_U64,
+    UG_F32,
+    UG_F64
 } ugrid_type;
 size_t isosurf__ucur_type_size(ugrid_type t);
 

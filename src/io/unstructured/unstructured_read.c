@@ -27,8 +27,7 @@ isosurf_unstructured_array *isosurf__ugrid_add_array(isosurf_unstructured_data *
     const isosurf_allocator *a = &out->allocator;
     if (components && tuples > SIZE_MAX / sizeof(double) / components)
         return NULL;
-    isosurf_unstructured_array *arrays =
-        isosurf__alloc(a, (out->array_count + 1) * sizeof *arrays);
+    isosurf_unstructured_array *arrays = isosurf__alloc(a, (out->array_count + 1) * sizeof *arrays);
     if (!arrays)
         return NULL;
     if (out->array_count)
@@ -87,7 +86,10 @@ static const char *kind_of(const char *path)
     return NULL;
 }
 
-int isosurf_unstructured_sniff(const char *path) { return path && kind_of(path) != NULL; }
+int isosurf_unstructured_sniff(const char *path)
+{
+    return path && kind_of(path) != NULL;
+}
 
 isosurf_status isosurf_read_unstructured(const char *path, const isosurf_allocator *allocator,
                                          isosurf_unstructured_data *out, isosurf_error *err)
@@ -140,8 +142,8 @@ isosurf_status isosurf_unstructured_cell_to_point(const isosurf_unstructured_dat
                       ISOSURF_ERR_INVALID_ARGUMENT,
                       "cell_to_point: '%s' is not a one-component cell array", cells->name);
     const isosurf_unstructured_grid *g = &data->grid;
-    uint32_t *count = isosurf__calloc(&data->allocator, g->point_count ? g->point_count : 1,
-                                      sizeof *count);
+    uint32_t *count =
+        isosurf__calloc(&data->allocator, g->point_count ? g->point_count : 1, sizeof *count);
     ISOSURF_RETURN_IF(!count, err, ISOSURF_ERR_NO_MEMORY, "cell_to_point: out of memory");
     for (size_t p = 0; p < g->point_count; p++)
         values[p] = 0;

@@ -40,10 +40,12 @@ static const struct {
     const char *name;
     ugrid_type type;
 } vtk_types[] = {
-    {"char", UG_I8},           {"unsigned_char", UG_U8},  {"short", UG_I16},
-    {"unsigned_short", UG_U16}, {"int", UG_I32},          {"unsigned_int", UG_U32},
-    {"long", UG_I64},          {"unsigned_long", UG_U64}, {"vtktypeint64", UG_I64},
-    {"vtktypeuint64", UG_U64}, {"float", UG_F32},         {"double", UG_F64},
+    {"char", UG_I8},          {"unsigned_char", UG_U8},
+    {"short", UG_I16},        {"unsigned_short", UG_U16},
+    {"int", UG_I32},          {"unsigned_int", UG_U32},
+    {"long", UG_I64},         {"unsigned_long", UG_U64},
+    {"vtktypeint64", UG_I64}, {"vtktypeuint64", UG_U64},
+    {"float", UG_F32},        {"double", UG_F64},
 };
 
 typedef struct vtk_reader {
@@ -108,8 +110,8 @@ static isosurf_status to_ints(vtk_reader *r, const double *v, size_t n, int64_t 
 {
     for (size_t i = 0; i < n; i++) {
         ISOSURF_RETURN_IF(!(v[i] >= -9e18 && v[i] <= 9e18) || v[i] != floor(v[i]), err,
-                          ISOSURF_ERR_FORMAT, "%s: %s: value %zu (%g) is not an integer",
-                          r->c.path, what, i, v[i]);
+                          ISOSURF_ERR_FORMAT, "%s: %s: value %zu (%g) is not an integer", r->c.path,
+                          what, i, v[i]);
         out[i] = (int64_t)v[i];
     }
     return ISOSURF_OK;
@@ -138,8 +140,7 @@ static isosurf_status read_cells(vtk_reader *r, isosurf_error *err)
                 return st;
             ISOSURF_RETURN_IF(!isosurf__text_ieq(kw, want), err, ISOSURF_ERR_FORMAT,
                               "%s: CELLS: expected %s, found '%s'", r->c.path, want, kw);
-            if ((st = type_of(r, &t, err)) ||
-                (st = block(r, t, part ? b : a, &tmp, want, err)) ||
+            if ((st = type_of(r, &t, err)) || (st = block(r, t, part ? b : a, &tmp, want, err)) ||
                 (st = to_ints(r, tmp, part ? b : a, part ? d->connectivity : d->offsets, want,
                               err))) {
                 isosurf__free(r->a, tmp);
@@ -171,8 +172,8 @@ static isosurf_status read_cells(vtk_reader *r, isosurf_error *err)
     for (size_t c = 0; !st && c < a; c++) {
         if (at >= b || all[at] < 0 || (uint64_t)all[at] > b - at - 1) {
             st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
-                               "%s: CELLS: cell %zu's node count runs past the %zu ints",
-                               r->c.path, c, b);
+                               "%s: CELLS: cell %zu's node count runs past the %zu ints", r->c.path,
+                               c, b);
             break;
         }
         d->offsets[c] = (int64_t)k;
@@ -230,9 +231,9 @@ static isosurf_status section(vtk_reader *r, const char *kw, isosurf_error *err)
         if ((st = block(r, UG_I32, n, &tmp, "CELL_TYPES", err)) == ISOSURF_OK)
             for (size_t c = 0; c < n; c++) {
                 if (!(tmp[c] >= 0 && tmp[c] <= 255)) {
-                    st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
-                                       "%s: CELL_TYPES: cell %zu has type %g", r->c.path, c,
-                                       tmp[c]);
+                    st =
+                        isosurf__fail(err, ISOSURF_ERR_FORMAT,
+                                      "%s: CELL_TYPES: cell %zu has type %g", r->c.path, c, tmp[c]);
                     break;
                 }
                 d->cell_types[c] = (uint8_t)tmp[c];
@@ -348,8 +349,8 @@ isosurf_status isosurf__vtk_ugrid_read(const char *path, isosurf_unstructured_da
         isosurf__text_trim_copy(mode, sizeof mode, line, n < 0 ? 0 : (size_t)n);
         r.binary = isosurf__text_ieq(mode, "BINARY");
         if (n < 0 || (!r.binary && !isosurf__text_ieq(mode, "ASCII")))
-            st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
-                               "%s: line 3 is '%s', not ASCII or BINARY", path, mode);
+            st = isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: line 3 is '%s', not ASCII or BINARY",
+                               path, mode);
         r.c.pos = pos;
     }
     char kw[64];
@@ -357,8 +358,8 @@ isosurf_status isosurf__vtk_ugrid_read(const char *path, isosurf_unstructured_da
         !(st = isosurf__ucur_word(&r.c, line, sizeof line, "the DATASET type", err)) &&
         (!isosurf__text_ieq(kw, "DATASET") || !isosurf__text_ieq(line, "UNSTRUCTURED_GRID")))
         st = isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED,
-                           "%s: DATASET %s: only UNSTRUCTURED_GRID is an unstructured grid",
-                           path, line);
+                           "%s: DATASET %s: only UNSTRUCTURED_GRID is an unstructured grid", path,
+                           line);
     while (!st) {
         const char *tok;
         size_t len;
@@ -372,7 +373,9 @@ isosurf_status isosurf__vtk_ugrid_read(const char *path, isosurf_unstructured_da
     }
     if (!st && (!out->points || !out->offsets || !out->cell_types))
         st = isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: the file lacks %s", path,
-                           !out->points ? "POINTS" : !out->offsets ? "CELLS" : "CELL_TYPES");
+                           !out->points    ? "POINTS"
+                           : !out->offsets ? "CELLS"
+                                           : "CELL_TYPES");
     isosurf__free(r.a, (void *)r.c.data);
     return st;
 }

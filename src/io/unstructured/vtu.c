@@ -34,7 +34,7 @@ typedef struct vtu_array {
     char name[128];
     int type; /* index into types[] */
     size_t components;
-    int format; /* 0 ascii, 1 binary, 2 appended */
+    int format;      /* 0 ascii, 1 binary, 2 appended */
     uint64_t offset; /* ascii and binary: the tag's end; appended: the attribute */
     int section;
 } vtu_array;
@@ -44,9 +44,9 @@ static const struct {
     isosurf_dtype load; /* the volume loader's type */
     int int64;          /* 1: signed 64-bit, 2: unsigned */
 } types[] = {
-    {"Int8", ISOSURF_I8, 0},      {"UInt8", ISOSURF_U8, 0},    {"Int16", ISOSURF_I16, 0},
-    {"UInt16", ISOSURF_U16, 0},   {"Int32", ISOSURF_I32, 0},   {"UInt32", ISOSURF_U32, 0},
-    {"Int64", ISOSURF_F64, 1},    {"UInt64", ISOSURF_F64, 2},  {"Float32", ISOSURF_F32, 0},
+    {"Int8", ISOSURF_I8, 0},     {"UInt8", ISOSURF_U8, 0},   {"Int16", ISOSURF_I16, 0},
+    {"UInt16", ISOSURF_U16, 0},  {"Int32", ISOSURF_I32, 0},  {"UInt32", ISOSURF_U32, 0},
+    {"Int64", ISOSURF_F64, 1},   {"UInt64", ISOSURF_F64, 2}, {"Float32", ISOSURF_F32, 0},
     {"Float64", ISOSURF_F64, 0},
 };
 
@@ -86,13 +86,11 @@ static isosurf_status parse_vtkfile(vtu_file *v, const isosurf_xml_tag *t, isosu
     isosurf_status st = isosurf__xml_attr(path, t, "type", val, sizeof val, &have, err);
     if (st)
         return st;
-    ISOSURF_RETURN_IF(!have || strcmp(val, "UnstructuredGrid") != 0, err,
-                      ISOSURF_ERR_UNSUPPORTED,
+    ISOSURF_RETURN_IF(!have || strcmp(val, "UnstructuredGrid") != 0, err, ISOSURF_ERR_UNSUPPORTED,
                       "%s: VTKFile type '%s': only UnstructuredGrid is an unstructured grid "
                       "(.pvtu: read one of its pieces)",
                       path, val);
-    return isosurf__xml_vtkfile_encoding(path, t, &v->big_endian, &v->header_size, &v->zlib,
-                                         err);
+    return isosurf__xml_vtkfile_encoding(path, t, &v->big_endian, &v->header_size, &v->zlib, err);
 }
 
 static isosurf_status parse_array(vtu_file *v, const isosurf_xml_tag *t, int section,
@@ -112,7 +110,9 @@ static isosurf_status parse_array(vtu_file *v, const isosurf_xml_tag *t, int sec
         return st;
     if (!A->name[0]) /* a DataArray without a Name: called after its section */
         snprintf(A->name, sizeof A->name, "%s",
-                 section == SEC_POINTS ? "Points" : section == SEC_CELLS ? "Cells" : "unnamed");
+                 section == SEC_POINTS  ? "Points"
+                 : section == SEC_CELLS ? "Cells"
+                                        : "unnamed");
     ISOSURF_RETURN_IF(!have, err, ISOSURF_ERR_FORMAT, "%s: DataArray '%s' has no type", path,
                       A->name);
     A->type = -1;
@@ -126,8 +126,8 @@ static isosurf_status parse_array(vtu_file *v, const isosurf_xml_tag *t, int sec
     if ((st = isosurf__xml_attr(path, t, "NumberOfComponents", val, sizeof val, &have, err)))
         return st;
     int64_t comps = 1;
-    ISOSURF_RETURN_IF(have && (isosurf__text_ints(val, &comps, 1) != 1 || comps < 1 ||
-                               comps > 1024),
+    ISOSURF_RETURN_IF(have &&
+                          (isosurf__text_ints(val, &comps, 1) != 1 || comps < 1 || comps > 1024),
                       err, ISOSURF_ERR_FORMAT,
                       "%s: DataArray '%s': NumberOfComponents '%s' is not a count from 1 to 1024",
                       path, A->name, val);
@@ -177,8 +177,7 @@ static isosurf_status scan(vtu_file *v, isosurf_xml_scan *s, isosurf_error *err)
         if (!t.name[0])
             break;
         if (strcmp(t.name, "AppendedData") == 0 && !t.closing)
-            return isosurf__xml_appended_start(s, &t, &v->appended_base64, &v->appended_base,
-                                               err);
+            return isosurf__xml_appended_start(s, &t, &v->appended_base64, &v->appended_base, err);
         if (strcmp(t.name, "Piece") == 0 && !t.closing) {
             ISOSURF_RETURN_IF(++pieces > 1, err, ISOSURF_ERR_UNSUPPORTED,
                               "%s: more than one Piece: files of several pieces are not "
@@ -293,7 +292,9 @@ static isosurf_status read_grid(vtu_file *v, isosurf_unstructured_data *out, iso
                       pts->components);
     ISOSURF_RETURN_IF(v->cells && (!conn || !offs || !typ), err, ISOSURF_ERR_FORMAT,
                       "%s: <Cells> lacks the DataArray '%s'", path,
-                      !conn ? "connectivity" : !offs ? "offsets" : "types");
+                      !conn   ? "connectivity"
+                      : !offs ? "offsets"
+                              : "types");
     out->grid.point_count = v->points;
     out->grid.cell_count = v->cells;
     out->points = isosurf__alloc(a, (3 * v->points + 1) * sizeof(double));
@@ -347,9 +348,9 @@ isosurf_status isosurf__vtu_read(const char *path, isosurf_unstructured_data *ou
     isosurf_status st = isosurf__vol_file_open(&s.f, path, err);
     if (!st) {
         s.buf = isosurf__alloc(a, ISOSURF_XML_TAG_MAX + 1);
-        st = s.buf ? scan(v, &s, err)
-                   : isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for the XML",
-                                   path);
+        st = s.buf
+                 ? scan(v, &s, err)
+                 : isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory for the XML", path);
         isosurf__free(a, s.buf);
         isosurf__vol_file_close(&s.f);
     }
