@@ -265,6 +265,8 @@ int cli_cmd_info(int argc, char **argv)
     int rc = parse_args(&c, argc, argv);
     if (rc >= 0)
         return rc;
+    if (isosurf_unstructured_sniff(c.input))
+        return cli_finish_stdout(cli_info_unstructured(c.input, c.json));
     cli_dataset_list datasets;
     if ((rc = cli_datasets_load(c.input, &c.in, &datasets)) != 0)
         return rc;

@@ -44,6 +44,7 @@ typedef struct extract_args {
     cli_world_options world;       /* --space, --world-convention */
     int labels;                    /* --labels (or --labels-only, --split-labels): a label map */
     cli_labels_args label_args;    /* --labels-only, --split-labels, --background */
+    int cell_to_point;             /* --cell-to-point: a cell array averaged to the points */
 } extract_args;
 
 /* One run of the command: the input, and the current level's mesh. */
@@ -87,8 +88,17 @@ int extract_level_path(const char *out, double level, char *buf, size_t size);
 /* The report of one level (human line on stderr, or the JSON object), and
  * of several levels in one JSON object. (extract_report.c) */
 void extract_print_human(const extract_args *c, const extract_run *r);
+/* The end of one level's JSON object: "seconds", then "check" and
+ * "process" where they ran. (extract_report.c) */
+struct cli_json;
+void extract_json_tail(struct cli_json *j, const extract_args *c, const extract_run *r);
 void extract_print_json(const extract_args *c, const extract_run *r);
 void extract_print_json_levels(const extract_args *c, const extract_run *r,
                                const level_result *levels, int count);
+
+/* An unstructured grid (.vtu, legacy VTK UNSTRUCTURED_GRID, .msh): read,
+ * extract, process, check, write and report it; the exit code.
+ * (extract_unstructured.c) */
+int extract_run_unstructured(const extract_args *c, extract_run *r);
 
 #endif /* ISOSURF_CLI_EXTRACT_COMMAND_H */

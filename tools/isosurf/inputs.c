@@ -25,7 +25,9 @@ const char cli_input_help[] =
     "  --step N             every Nth sample along each axis (like scikit-image's\n"
     "                       step_size; for quick previews of big volumes)\n"
     "  --dataset PATH       HDF5: the dataset (also FILE.h5:/PATH)\n"
-    "  --var NAME           NetCDF (.nc) and Zarr (.zarr): the variable\n"
+    "  --var NAME           NetCDF (.nc) and Zarr (.zarr): the variable; an unstructured\n"
+    "                       grid (.vtu, .vtk, .msh): the point array to contour\n"
+    "                       (default: the first; docs/unstructured.md)\n"
     "  --slab N             extract: read the volume N layers at a time (HDF5, NetCDF,\n"
     "                       Zarr, gzip NIfTI/NRRD, raw, .npy; by itself for HDF5,\n"
     "                       NetCDF, Zarr and .nii.gz over half the memory limit)\n";

@@ -64,6 +64,8 @@ static const cli_command commands[] = {
      "  --background N       the label that is no object (default 0)\n"
      "  --cap                mc, mc33: close the surface where it leaves the grid\n"
      "                       (caps on the grid's faces), so the mesh is watertight\n"
+     "  --cell-to-point      an unstructured grid's (.vtu, .vtk, .msh) cell array named\n"
+     "                       by --var, averaged to the points\n"
      "  -m, --method METHOD  mc33 (the default): marching cubes with the topology of the\n"
      "                       trilinear interpolant in every cell; mc: classic marching\n"
      "                       cubes with a face-consistent table; sn: surface nets, one\n"
