@@ -449,6 +449,29 @@ typedef struct isosurf_dc_options {
     void *field_user;          /* passed to `field` */
 } isosurf_dc_options;
 
+/*
+ * Where the level crosses a grid edge (every method on the grid: mc, mc33 and
+ * mt place their vertices there, sn, dc and mdc take those crossings for
+ * their cells' vertices). Only positions and normals depend on it: the same
+ * edges are crossed, and the triangles and indices are the same.
+ *   LINEAR  the root of the line through the edge's two samples; normals from
+ *           central-difference gradients at its ends, interpolated.
+ *   CUBIC   the root inside the edge of the cubic through four samples along
+ *           the grid line (the edge's and one beyond each end; one-sided at
+ *           the grid border, a quadratic with three samples, linear with two),
+ *           the one nearest the linear root where the cubic has several; kept
+ *           ISOSURF_EDGE_MARGIN off the samples like the linear one. Normals:
+ *           the cubic's derivative along the edge and fourth-order differences
+ *           across it. About h^4 instead of h^2 from the level set on smooth
+ *           fields (docs/methods.md); mc33's vertices inside cells stay where
+ *           the trilinear interpolant puts them. An edge with a NaN or
+ *           infinite sample among the four keeps the linear vertex.
+ */
+typedef enum isosurf_interp {
+    ISOSURF_INTERP_LINEAR = 0,
+    ISOSURF_INTERP_CUBIC = 1
+} isosurf_interp;
+
 /* All-zero means the defaults. */
 typedef struct isosurf_extract_options {
     isosurf_method method;             /* 0: default method */
@@ -469,6 +492,7 @@ typedef struct isosurf_extract_options {
     const isosurf_extract_stream *stream; /* NULL: none */
     isosurf_sn_options sn;             /* sn only */
     isosurf_dc_options dc;             /* dc and mdc only */
+    isosurf_interp interp;             /* where a crossed edge's vertex goes; 0: linear */
 } isosurf_extract_options;
 
 /*

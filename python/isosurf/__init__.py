@@ -316,8 +316,12 @@ class VolumeIndex:
                 f"range=[{self.min}, {self.max}], nbytes={self.nbytes})")
 
 
+_INTERPS = {"linear": 0, "cubic": 1}  # isosurf_interp
+
+
 def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=False,
-            threads=0, normals=True, index=None, cap=False, space="world", convention="LPS"):
+            threads=0, normals=True, index=None, cap=False, space="world", convention="LPS",
+            interp="linear"):
     """Extracts the level set ``f = level`` of `volume` (a numpy array indexed
     ``[z, y, x]``, or a :class:`Volume`) as a :class:`Mesh` in world
     coordinates ``(x, y, z)``.
@@ -341,6 +345,10 @@ def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=F
               Arrays and unoriented volumes give the same mesh either way.
     convention  'LPS' (default) or 'RAS': the world convention of the output
               (x and y negated when the volume's is the other one)
+    interp    'linear' (default) or 'cubic': where a crossed edge's vertex goes;
+              'cubic' takes the root of the cubic through four samples along
+              the grid line and fourth-order normals (about h^4 instead of h^2
+              off the level set on smooth data; the same triangles)
 
     The volume is read in place through its strides (no copy) for every
     supported dtype; other dtypes raise TypeError (convert with astype).
@@ -365,12 +373,15 @@ def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=F
     origin = (0.0, 0.0, 0.0) if origin is None else _triple(origin, "origin")
     if method not in _METHODS:
         raise ValueError(f"method must be one of {', '.join(_METHODS)}; got {method!r}")
+    if interp not in _INTERPS:
+        raise ValueError(f"interp must be 'linear' or 'cubic'; got {interp!r}")
     arr = _as_view(volume)
     if index is not None and not isinstance(index, VolumeIndex):
         raise TypeError(f"index must be a VolumeIndex, not {type(index).__name__}")
     v, f, n = _isosurf.extract(arr, float(level), method, spacing, origin, scale, offset,
                                bool(invert), int(threads), bool(normals),
-                               None if index is None else index._capsule, bool(cap), world)
+                               None if index is None else index._capsule, bool(cap), world,
+                               _INTERPS[interp])
     return Mesh(v, f, n)
 
 

@@ -271,7 +271,7 @@ static int read_triple(PyObject *seq, double out[3], const char *name)
 
 PyDoc_STRVAR(extract_doc,
              "extract(volume, level, method, spacing_xyz, origin_xyz, value_scale, value_offset,\n"
-             "        invert, threads, normals[, index, cap, world])\n"
+             "        invert, threads, normals[, index, cap, world, interp])\n"
              "  -> (positions, indices, normals or None)\n\n"
              "isosurf_extract on a volume[z, y, x] array; spacing and origin in x, y, z order.\n"
              "world: None, or (space, direction rows (9 numbers), target): the mesh is then\n"
@@ -332,10 +332,10 @@ static PyObject *py_extract(PyObject *self, PyObject *args)
     PyObject *vol_obj, *spacing_obj, *origin_obj, *index_obj = Py_None, *world_obj = Py_None;
     double level, scale, offset;
     const char *method_name;
-    int invert, threads, normals, cap = 0;
-    if (!PyArg_ParseTuple(args, "OdsOOddpip|OpO", &vol_obj, &level, &method_name, &spacing_obj,
+    int invert, threads, normals, cap = 0, interp = 0;
+    if (!PyArg_ParseTuple(args, "OdsOOddpip|OpOi", &vol_obj, &level, &method_name, &spacing_obj,
                           &origin_obj, &scale, &offset, &invert, &threads, &normals, &index_obj,
-                          &cap, &world_obj))
+                          &cap, &world_obj, &interp))
         return NULL;
     isosurf_volume_data world = {0};
     int target = 0, space = 0;
@@ -360,6 +360,7 @@ static PyObject *py_extract(PyObject *self, PyObject *args)
     if (!threads_ok(threads))
         return NULL;
     opt.threads = threads;
+    opt.interp = (isosurf_interp)interp;
     opt.flags = (invert ? ISOSURF_EXTRACT_INVERT : 0u) | (normals ? 0u : ISOSURF_EXTRACT_NO_NORMALS) |
                 (cap ? ISOSURF_EXTRACT_CAP : 0u);
     if (index_obj != Py_None && !(opt.index = PyCapsule_GetPointer(index_obj, INDEX_CAPSULE)))

@@ -253,6 +253,10 @@ static int sampled_crossing(const dual_ctx *c, corner_gradients *cg, const size_
             side = 1;
         }
     }
+    /* ISOSURF_INTERP_CUBIC away from kinks: the cubic kernel's crossing and
+     * normal (cubic_kernel.h) */
+    if (side == 0 && c->mc.kernel->edge_crossing)
+        return c->mc.kernel->edge_crossing(&c->mc, at[0], at[1], at[2], axis, t, n);
     const double *ga = side <= 0 ? corner_gradient(c, cg, cell, q0) : NULL;
     const double *gb = side >= 0 ? corner_gradient(c, cg, cell, q1) : NULL;
     for (int q = 0; q < 3; q++) {

@@ -131,6 +131,9 @@ static isosurf_status dispatch(const isosurf_volume *volume, double level,
         *o->cap_triangles = 0;
     ISOSURF_RETURN_IF(o->threads < 0, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: threads = %d must be 0 (all cores) or positive", o->threads);
+    ISOSURF_RETURN_IF(o->interp != ISOSURF_INTERP_LINEAR && o->interp != ISOSURF_INTERP_CUBIC, err,
+                      ISOSURF_ERR_INVALID_ARGUMENT, "extract: interp = %d is not linear (0) or "
+                      "cubic (1)", (int)o->interp);
     ISOSURF_RETURN_IF(o->index && !isosurf__volume_index_matches(o->index, volume), err,
                       ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: the volume index was built for another view (data, dims, "

@@ -71,7 +71,8 @@ int isosurf__grid_setup(mc_ctx *c, const isosurf_volume *v, double level, const 
     c->normal_sign = low ? 1.0 : -1.0;
     c->with_normals = !(o->flags & ISOSURF_EXTRACT_NO_NORMALS);
     c->ties_inside = !invert;
-    c->kernel = &isosurf__mc_kernels[v->dtype];
+    c->kernel = o->interp == ISOSURF_INTERP_CUBIC ? &isosurf__mc_cubic_kernels[v->dtype]
+                                                  : &isosurf__mc_kernels[v->dtype];
     c->index = o->index;
     c->band_class = c->slab_class = NULL; /* mc and mc33 fill them */
     if (!isfinite(c->level) || isosurf__mc_set_threshold(c, v->dtype, c->level, low, invert))

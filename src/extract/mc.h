@@ -66,6 +66,8 @@ void isosurf__mc_edge_batch_write(const mc_ctx *c, int axis, size_t k, const uin
 
 /* Kernels for each sample type, defined in mc_kernels.c. */
 extern const mc_kernel isosurf__mc_kernels[ISOSURF_DTYPE_COUNT];
+/* With ISOSURF_INTERP_CUBIC (cubic_kernel.h). */
+extern const mc_kernel isosurf__mc_cubic_kernels[ISOSURF_DTYPE_COUNT];
 
 /* Sets ctx->thr and ctx->flip for `raw_level` and the side convention.
  * Returns 0 when samples can be on both sides, or nonzero when every sample

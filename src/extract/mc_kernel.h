@@ -394,6 +394,8 @@ static void KNAME(cell_values)(const mc_ctx *c, size_t i, size_t j, size_t k, do
         r[q] = sign * (KNAME(at)(c, i + (q & 1), j + ((q >> 1) & 1), k + (q >> 2)) - c->level);
 }
 
+#include "cubic_kernel.h"
+
 #undef SAMPLE_T
 #undef SAMPLE_IS_INTEGER
 #undef THR

@@ -1,6 +1,7 @@
 /* mc_kernels.c - instantiates mc_kernel.h for every sample type, and the
  * per-type threshold that turns `f >= level` into one native comparison. */
 #include "bit_rows.h"
+#include "cubic.h"
 #include "mc.h"
 
 #include <math.h>
@@ -64,6 +65,27 @@ const mc_kernel isosurf__mc_kernels[ISOSURF_DTYPE_COUNT] = {
                     edge_vertices_f32, cell_values_f32, gradient_f32, vertex_dir_f32},
     [ISOSURF_F64] = {mask_plane_f64, mask_bits_f64,
                     edge_vertices_f64, cell_values_f64, gradient_f64, vertex_dir_f64},
+};
+
+/* The same with cubic edge placement (ISOSURF_INTERP_CUBIC, cubic_kernel.h):
+ * the masks and cell values are the linear kernels'. */
+const mc_kernel isosurf__mc_cubic_kernels[ISOSURF_DTYPE_COUNT] = {
+    [ISOSURF_U8] = {mask_plane_u8, mask_bits_u8, cubic_edge_vertices_u8, cell_values_u8,
+                    cubic_gradient_u8, cubic_vertex_dir_u8, cubic_edge_crossing_u8},
+    [ISOSURF_I8] = {mask_plane_i8, mask_bits_i8, cubic_edge_vertices_i8, cell_values_i8,
+                    cubic_gradient_i8, cubic_vertex_dir_i8, cubic_edge_crossing_i8},
+    [ISOSURF_U16] = {mask_plane_u16, mask_bits_u16, cubic_edge_vertices_u16, cell_values_u16,
+                    cubic_gradient_u16, cubic_vertex_dir_u16, cubic_edge_crossing_u16},
+    [ISOSURF_I16] = {mask_plane_i16, mask_bits_i16, cubic_edge_vertices_i16, cell_values_i16,
+                    cubic_gradient_i16, cubic_vertex_dir_i16, cubic_edge_crossing_i16},
+    [ISOSURF_U32] = {mask_plane_u32, mask_bits_u32, cubic_edge_vertices_u32, cell_values_u32,
+                    cubic_gradient_u32, cubic_vertex_dir_u32, cubic_edge_crossing_u32},
+    [ISOSURF_I32] = {mask_plane_i32, mask_bits_i32, cubic_edge_vertices_i32, cell_values_i32,
+                    cubic_gradient_i32, cubic_vertex_dir_i32, cubic_edge_crossing_i32},
+    [ISOSURF_F32] = {mask_plane_f32, mask_bits_f32, cubic_edge_vertices_f32, cell_values_f32,
+                    cubic_gradient_f32, cubic_vertex_dir_f32, cubic_edge_crossing_f32},
+    [ISOSURF_F64] = {mask_plane_f64, mask_bits_f64, cubic_edge_vertices_f64, cell_values_f64,
+                    cubic_gradient_f64, cubic_vertex_dir_f64, cubic_edge_crossing_f64},
 };
 
 /*

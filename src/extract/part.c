@@ -51,10 +51,12 @@ isosurf_status isosurf_part_planes(isosurf_method method, const isosurf_part *pa
     }
     /* Cube methods: layers z0 .. z1 read planes z0 .. z1 + 1 (pass 1
      * counts layer z1 too); a vertex's normal reads one plane beyond its
-     * edge's ends. Dual methods: layers z0 - 1 .. z1 - 1, whose vertices
-     * and normals come from gradients at their cells' corners, which dc
-     * takes from up to two samples on each side (kink-aware differences). */
-    size_t below = refers_back(method) ? 3 : 1, above = refers_back(method) ? 3 : 2;
+     * edge's ends, two with ISOSURF_INTERP_CUBIC (fourth-order differences;
+     * its cubic reads one plane beyond each end), one rule for both. Dual
+     * methods: layers z0 - 1 .. z1 - 1, whose vertices and normals come from
+     * gradients at their cells' corners, which dc takes from up to two
+     * samples on each side (kink-aware differences), as cubic does. */
+    size_t below = refers_back(method) ? 3 : 2, above = 3;
     *p0 = part->z0 > below ? part->z0 - below : 0;
     *p1 = part->z1 + above < part->nz ? part->z1 + above : part->nz;
     return ISOSURF_OK;
@@ -82,6 +84,9 @@ static isosurf_status part_setup(const isosurf_volume *view, double level,
         o->method = ISOSURF_METHOD_MC33;
     ISOSURF_RETURN_IF(o->threads < 0, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: threads = %d must be 0 (all cores) or positive", o->threads);
+    ISOSURF_RETURN_IF(o->interp != ISOSURF_INTERP_LINEAR && o->interp != ISOSURF_INTERP_CUBIC, err,
+                      ISOSURF_ERR_INVALID_ARGUMENT, "extract: interp = %d is not linear (0) or "
+                      "cubic (1)", (int)o->interp);
     ISOSURF_RETURN_IF(o->index || (o->flags & ISOSURF_EXTRACT_CAP), err,
                       ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract part: a volume index and ISOSURF_EXTRACT_CAP are not available "

@@ -49,9 +49,10 @@
  * edge crossings, as a point p in [0, 1]^3 of the cell. The crossings are
  * strictly inside the cell's box, and so is their mean: if every crossed edge
  * lay on one face, the opposite face's corners and this face's would all be
- * on one side. */
-static void cell_point(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned code,
-                       double p[3])
+ * on one side. `cubic` (a constant where inlined): the crossings of
+ * ISOSURF_INTERP_CUBIC (the kernel's edge_crossing), else linear. */
+static ISOSURF_ALWAYS_INLINE void cell_point(const dual_ctx *c, size_t i, size_t j, size_t k,
+                                             unsigned code, int cubic, double p[3])
 {
     double r[8], sum[3] = {0, 0, 0};
     int n = 0;
@@ -61,7 +62,12 @@ static void cell_point(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned
             int q1 = q | 1 << a;
             if (q1 == q || ((code >> q) & 1) == ((code >> q1) & 1))
                 continue;
-            double t = grid_edge_clamp(r[q] / (r[q] - r[q1]));
+            double t, n_unused[3];
+            if (cubic)
+                c->mc.kernel->edge_crossing(&c->mc, i + (size_t)(q & 1), j + (size_t)((q >> 1) & 1),
+                                            k + (size_t)(q >> 2), a, &t, n_unused);
+            else
+                t = grid_edge_clamp(r[q] / (r[q] - r[q1]));
             for (int b = 0; b < 3; b++)
                 sum[b] += b == a ? t : (double)((q >> b) & 1);
             n++;
@@ -248,7 +254,18 @@ static void sn_place(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned c
                      unsigned edges, double p[3], float normal[3])
 {
     (void)edges; /* one vertex per cell: all of them */
-    cell_point(c, i, j, k, code, p);
+    cell_point(c, i, j, k, code, 0, p);
+    if (normal)
+        isosurf__grid_cell_normal(&c->mc, i, j, k, p, normal);
+}
+
+/* The same with ISOSURF_INTERP_CUBIC's crossings (and, through the cubic
+ * kernel's gradient, fourth-order corner gradients for the normal). */
+static void sn_place_cubic(const dual_ctx *c, size_t i, size_t j, size_t k, unsigned code,
+                           unsigned edges, double p[3], float normal[3])
+{
+    (void)edges;
+    cell_point(c, i, j, k, code, 1, p);
     if (normal)
         isosurf__grid_cell_normal(&c->mc, i, j, k, p, normal);
 }
@@ -260,7 +277,7 @@ isosurf_status isosurf__extract_sn(const isosurf_volume *v, double level, const 
     isosurf_allocator alloc = isosurf__allocator_resolve(o->allocator);
     dual_ctx *sc = isosurf__calloc(&alloc, 1, sizeof *sc);
     ISOSURF_RETURN_IF(!sc, err, ISOSURF_ERR_NO_MEMORY, "extract: out of memory");
-    sc->place = sn_place;
+    sc->place = o->interp == ISOSURF_INTERP_CUBIC ? sn_place_cubic : sn_place;
     isosurf_status st = isosurf__dual_grid_run(sc, v, level, call, out, err);
     if (st == ISOSURF_OK && out->vertex_count > 0 && o->sn.relax_iterations > 0) {
         st = sn_relax(sc, o->sn.relax_iterations, isosurf_thread_count(o->threads), &alloc, out,

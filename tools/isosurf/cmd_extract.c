@@ -50,6 +50,7 @@ static int run_extract(const extract_args *c, extract_run *r, const isosurf_extr
     opts.dc.threshold = c->dc_threshold;
     opts.dc.clamp = c->dc_clamp;
     opts.dc.adaptive_tolerance = c->adaptive;
+    opts.interp = c->interp;
     int dual = c->method == ISOSURF_METHOD_DC || c->method == ISOSURF_METHOD_MDC;
     if ((c->dc_clamp || c->dc_threshold > 0) && !dual)
         cli_note(c->quiet,

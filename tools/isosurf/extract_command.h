@@ -30,6 +30,7 @@ typedef struct extract_args {
     double dc_threshold; /* --dc-threshold (0: the library's default) */
     int dc_clamp;        /* --dc-clamp */
     double adaptive;     /* --adaptive TOL (dc; 0: the uniform grid) */
+    isosurf_interp interp; /* --interp linear|cubic */
     unsigned flags;      /* ISOSURF_EXTRACT_* */
     size_t max_memory;   /* --max-memory, else MemAvailable; 0: unknown, no limit */
     int max_memory_given;

@@ -134,6 +134,19 @@ static int parse_relax(void *target, cli_args *a, const char *v)
     return 0;
 }
 
+static int parse_interp(void *target, cli_args *a, const char *v)
+{
+    extract_args *c = target;
+    (void)a;
+    if (strcmp(v, "linear") == 0)
+        c->interp = ISOSURF_INTERP_LINEAR;
+    else if (strcmp(v, "cubic") == 0)
+        c->interp = ISOSURF_INTERP_CUBIC;
+    else
+        return cli_usage_error("extract", "--interp: expected linear or cubic, got '%s'", v);
+    return 0;
+}
+
 static int parse_threads(void *target, cli_args *a, const char *v)
 {
     extract_args *c = target;
@@ -173,6 +186,7 @@ static const cli_option extract_options[] = {
     CLI_OPT_SET("--labels", NULL, extract_args, labels),
     CLI_OPT_FLAG("--split-labels", NULL, set_split_labels),
     CLI_OPT_BITS("--no-sync", NULL, extract_args, write_flags, ISOSURF_WRITE_NO_SYNC),
+    CLI_OPT_VALUE("--interp", NULL, parse_interp),
 };
 
 static int check_label_args(const extract_args *c)

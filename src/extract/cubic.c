@@ -1,0 +1,178 @@
+/*
+ * cubic.c - the arithmetic of cubic edge placement (cubic.h): the root of
+ * the Lagrange interpolant of up to four samples along a grid line inside
+ * one edge, and the derivative stencils of the normals.
+ *
+ * The root: the interpolant's critical points split [0, 1] into at most
+ * three monotone pieces; each piece whose ends straddle the level holds one
+ * root, found by Newton steps kept inside the piece's bracket (bisection
+ * where a step leaves it), and the root nearest the linear estimate is
+ * taken, so the vertex stays on the edge's crossing the linear placement
+ * sees when the cubic wiggles. Plain IEEE arithmetic in a fixed order: the
+ * same bits on every thread and in every part.
+ */
+#include "cubic.h"
+
+#include <math.h>
+
+#define CUBIC_NEWTON_STEPS 64
+
+typedef struct poly3 {
+    double c[4]; /* c[0] + c[1] u + c[2] u^2 + c[3] u^3 */
+} poly3;
+
+static double poly_value(const poly3 *p, double u)
+{
+    return ((p->c[3] * u + p->c[2]) * u + p->c[1]) * u + p->c[0];
+}
+
+static double poly_slope(const poly3 *p, double u)
+{
+    return (3.0 * p->c[3] * u + 2.0 * p->c[2]) * u + p->c[1];
+}
+
+/* The interpolant through g at nodes w.first + q in monomial form: Newton's
+ * divided differences (unit node steps), expanded. */
+static poly3 interpolant(const double *g, cubic_window w)
+{
+    double dd[4];
+    int m = w.count;
+    for (int q = 0; q < m; q++)
+        dd[q] = g[q];
+    for (int l = 1; l < m; l++)
+        for (int q = m - 1; q >= l; q--)
+            dd[q] = (dd[q] - dd[q - 1]) / (double)l;
+    poly3 p = {{dd[m - 1], 0, 0, 0}};
+    for (int q = m - 2; q >= 0; q--) {
+        double x = (double)(w.first + q);
+        /* p = p * (u - x) + dd[q] */
+        for (int e = 3; e >= 1; e--)
+            p.c[e] = p.c[e - 1] - x * p.c[e];
+        p.c[0] = dd[q] - x * p.c[0];
+    }
+    return p;
+}
+
+/* The root of p in (lo, hi), where p(lo) = flo and p(hi) = fhi have
+ * opposite signs and p is monotone. */
+static double bracketed_root(const poly3 *p, double lo, double hi, double flo, double fhi)
+{
+    double u = lo + (hi - lo) * (flo / (flo - fhi)); /* regula falsi start */
+    if (!(u > lo && u < hi))
+        u = 0.5 * (lo + hi);
+    for (int it = 0; it < CUBIC_NEWTON_STEPS; it++) {
+        double f = poly_value(p, u);
+        if (f == 0)
+            break;
+        if ((f < 0) == (flo < 0))
+            lo = u;
+        else
+            hi = u;
+        double d = poly_slope(p, u), next = u - f / d;
+        if (!(next > lo && next < hi))
+            next = 0.5 * (lo + hi);
+        if (next == u || hi - lo <= 1e-15)
+            break;
+        double step = next - u;
+        u = next;
+        if (fabs(step) <= 1e-15)
+            break;
+    }
+    return u;
+}
+
+double isosurf__cubic_root(const double *g, cubic_window w, double t_linear, double *slope)
+{
+    double g0 = g[-w.first], g1 = g[1 - w.first];
+    *slope = g1 - g0;
+    if (w.count < 3)
+        return t_linear;
+    for (int q = 0; q < w.count; q++)
+        if (!isfinite(g[q]))
+            return t_linear;
+    poly3 p = interpolant(g, w);
+    double t;
+    if (g0 == 0) {
+        t = 0;
+    } else if (g1 == 0) {
+        t = 1;
+    } else {
+        /* the critical points inside (0, 1): roots of 3 c3 u^2 + 2 c2 u + c1 */
+        double breaks[4] = {0, 0, 0, 1}, a = 3.0 * p.c[3], b = 2.0 * p.c[2], cc = p.c[1];
+        int nb = 1;
+        double r[2];
+        int nr = 0;
+        if (a == 0) {
+            if (b != 0)
+                r[nr++] = -cc / b;
+        } else {
+            double disc = b * b - 4.0 * a * cc;
+            if (disc > 0) {
+                double q = -0.5 * (b + copysign(sqrt(disc), b));
+                r[nr++] = q / a;
+                if (q != 0)
+                    r[nr++] = cc / q;
+            }
+        }
+        if (nr == 2 && r[1] < r[0]) {
+            double x = r[0];
+            r[0] = r[1];
+            r[1] = x;
+        }
+        for (int q = 0; q < nr; q++)
+            if (r[q] > 0 && r[q] < 1)
+                breaks[nb++] = r[q];
+        breaks[nb] = 1;
+        double best = t_linear, best_gap = INFINITY, vl = g0;
+        for (int q = 0; q < nb; q++) {
+            double lo = breaks[q], hi = breaks[q + 1];
+            double vr = q + 1 == nb ? g1 : poly_value(&p, hi), root = NAN;
+            if (vl == 0)
+                root = lo;
+            else if (vr != 0 && (vl < 0) != (vr < 0))
+                root = bracketed_root(&p, lo, hi, vl, vr);
+            if (root == root && fabs(root - t_linear) < best_gap) {
+                best_gap = fabs(root - t_linear);
+                best = root;
+            }
+            vl = vr;
+        }
+        t = best;
+    }
+    double s = poly_slope(&p, t);
+    if (isfinite(s))
+        *slope = s;
+    return t;
+}
+
+void isosurf__cubic_weights(cubic_window w, double u, double *weight)
+{
+    for (int q = 0; q < w.count; q++) {
+        double x = (double)(w.first + q), v = 1.0;
+        for (int r = 0; r < w.count; r++)
+            if (r != q)
+                v *= (u - (double)(w.first + r)) / (x - (double)(w.first + r));
+        weight[q] = v;
+    }
+}
+
+double isosurf__cubic_node_slope(const double *f, cubic_window w)
+{
+    if (w.count == 5) /* nodes -2 .. 2 */
+        return (f[0] - 8.0 * f[1] + 8.0 * f[3] - f[4]) * (1.0 / 12.0);
+    double sum = 0;
+    for (int q = 0; q < w.count; q++) {
+        double xq = (double)(w.first + q), d = 0;
+        for (int r = 0; r < w.count; r++) {
+            if (r == q)
+                continue;
+            double xr = (double)(w.first + r), v = 1.0 / (xq - xr);
+            for (int s = 0; s < w.count; s++)
+                if (s != q && s != r)
+                    v *= (0.0 - (double)(w.first + s)) / (xq - (double)(w.first + s));
+            d += v;
+        }
+        sum += f[q] * d;
+    }
+    return sum;
+}

@@ -1,0 +1,186 @@
+/*
+ * cubic_kernel.h - the per-sample-type half of cubic edge placement
+ * (ISOSURF_INTERP_CUBIC): included by mc_kernel.h at its end, once per type,
+ * with its SAMPLE_T and KNAME; the arithmetic is cubic.c's. These functions
+ * fill the cubic kernels (isosurf__mc_cubic_kernels, mc_kernels.c), which
+ * isosurf__grid_setup picks instead of the linear ones, so the linear
+ * kernels do not test for the option anywhere.
+ *
+ * A crossed grid edge's vertex: the root of the interpolant through the
+ * samples -1 .. 2 of its line (cubic_window_of at the border) nearest the
+ * linear root, clamped as the linear one (grid_edge_clamp). Its gradient:
+ * along the edge, the interpolant's derivative there; across it, the
+ * fourth-order central differences (cubic_slope_window at the border) at
+ * the window's samples, interpolated with the same Lagrange weights. Reads
+ * samples up to two planes from the edge's own: part.c's plane rule counts
+ * them. Marching tetrahedra's diagonal edges: the root along the diagonal
+ * line, the gradient blended linearly between the ends' fourth-order
+ * gradients (their lines are not grid lines).
+ */
+
+/* The derivative along `axis` at sample `at` (at p), per world unit. */
+static inline double KNAME(cubic_slope)(const mc_ctx *c, const char *p, int axis,
+                                        const size_t at[3])
+{
+    const size_t n[3] = {c->nx, c->ny, c->nz};
+    cubic_window w = cubic_slope_window(at[axis], n[axis]);
+    double f[5];
+    const ptrdiff_t s = c->stride[axis];
+    for (int q = 0; q < w.count; q++)
+        f[q] = (double)KNAME(load)(p + (ptrdiff_t)(w.first + q) * s);
+    return isosurf__cubic_node_slope(f, w) * c->inv_spacing[axis];
+}
+
+/* Fourth-order gradient at sample (i, j, k), raw units per world unit. */
+static void KNAME(cubic_gradient)(const mc_ctx *c, size_t i, size_t j, size_t k, double g[3])
+{
+    const size_t at[3] = {i, j, k};
+    const char *p = c->base + (ptrdiff_t)i * c->stride[0] + (ptrdiff_t)j * c->stride[1] +
+                    (ptrdiff_t)k * c->stride[2];
+    for (int a = 0; a < 3; a++)
+        g[a] = KNAME(cubic_slope)(c, p, a, at);
+}
+
+/* The samples minus the level of the window of the line from node 0 at p,
+ * `step` bytes a node, `back` nodes before it and `ahead` after it. */
+static inline cubic_window KNAME(cubic_line)(const mc_ctx *c, const char *p, ptrdiff_t step,
+                                             size_t back, size_t ahead, double g[4])
+{
+    cubic_window w = cubic_window_of(back, ahead);
+    for (int q = 0; q < w.count; q++)
+        g[q] = (double)KNAME(load)(p + (ptrdiff_t)(w.first + q) * step) - c->level;
+    return w;
+}
+
+/* The crossing of the grid edge (i, j, k) -> +axis: *t (clamped) and, when
+ * g is not NULL, the gradient there (raw units per world unit); *a gets
+ * the first sample. */
+static void KNAME(cubic_grid_point)(const mc_ctx *c, size_t i, size_t j, size_t k, int axis,
+                                    double *t, double *g, double *a)
+{
+    const size_t at[3] = {i, j, k};
+    const size_t n[3] = {c->nx, c->ny, c->nz};
+    const char *p = c->base + (ptrdiff_t)i * c->stride[0] + (ptrdiff_t)j * c->stride[1] +
+                    (ptrdiff_t)k * c->stride[2];
+    const ptrdiff_t step = c->stride[axis];
+    double v[4];
+    cubic_window w = KNAME(cubic_line)(c, p, step, at[axis], n[axis] - 1 - at[axis], v);
+    double a0 = v[-w.first] + c->level, b0 = v[1 - w.first] + c->level;
+    *a = a0;
+    /* the linear root, as vertex_at computes it */
+    double lin = (c->level - a0) / (b0 - a0), slope;
+    double u = isosurf__cubic_root(v, w, lin, &slope);
+    *t = grid_edge_clamp(u);
+    if (!g)
+        return;
+    double weight[4];
+    isosurf__cubic_weights(w, *t, weight);
+    g[axis] = slope * c->inv_spacing[axis];
+    for (int o = 0; o < 3; o++) {
+        if (o == axis)
+            continue;
+        double sum = 0;
+        for (int q = 0; q < w.count; q++) {
+            size_t node[3] = {at[0], at[1], at[2]};
+            node[axis] = at[axis] + (size_t)(ptrdiff_t)(w.first + q);
+            sum += weight[q] * KNAME(cubic_slope)(c, p + (ptrdiff_t)(w.first + q) * step, o, node);
+        }
+        g[o] = sum;
+    }
+}
+
+/* The outward unit normal from gradient g (raw units) of the edge along d
+ * from a sample of value a: as edge_normal, and its fallback. */
+static inline void KNAME(cubic_normal)(const mc_ctx *c, const double g[3], const size_t d[3],
+                                       double a, float *nout)
+{
+    double n[3], len2 = 0;
+    for (int q = 0; q < 3; q++) {
+        n[q] = c->normal_sign * g[q];
+        len2 += n[q] * n[q];
+    }
+    if (len2 > 0 && isfinite(len2)) {
+        double inv = 1.0 / sqrt(len2);
+        for (int q = 0; q < 3; q++)
+            nout[q] = (float)(n[q] * inv);
+    } else {
+        int first_inside = c->flip ? a <= c->thr_value : a >= c->thr_value;
+        float u = (float)(1.0 / sqrt((double)(d[0] + d[1] + d[2])));
+        for (int q = 0; q < 3; q++)
+            nout[q] = d[q] ? (first_inside ? u : -u) : 0.0f;
+    }
+}
+
+/* Vertex `v` of the edge from (i, j, k) along d (dir as vertex_at). */
+static void KNAME(cubic_vertex_dir)(const mc_ctx *c, size_t i, size_t j, size_t k, unsigned dir,
+                                    size_t v, isosurf_mesh *mesh)
+{
+    const size_t d[3] = {dir & 1u, (dir >> 1) & 1u, (dir >> 2) & 1u};
+    double t, a, g[3];
+    double *gp = c->with_normals ? g : NULL;
+    if (dir == 1u || dir == 2u || dir == 4u) {
+        KNAME(cubic_grid_point)(c, i, j, k, dir == 1u ? 0 : dir == 2u ? 1 : 2, &t, gp, &a);
+    } else {
+        /* a diagonal: its line's samples, as far as every axis it moves
+         * along allows */
+        const size_t at[3] = {i, j, k}, n[3] = {c->nx, c->ny, c->nz};
+        size_t back = SIZE_MAX, ahead = SIZE_MAX;
+        for (int q = 0; q < 3; q++)
+            if (d[q]) {
+                back = at[q] < back ? at[q] : back;
+                ahead = n[q] - 1 - at[q] < ahead ? n[q] - 1 - at[q] : ahead;
+            }
+        const char *p = c->base + (ptrdiff_t)i * c->stride[0] + (ptrdiff_t)j * c->stride[1] +
+                        (ptrdiff_t)k * c->stride[2];
+        ptrdiff_t step = (ptrdiff_t)d[0] * c->stride[0] + (ptrdiff_t)d[1] * c->stride[1] +
+                         (ptrdiff_t)d[2] * c->stride[2];
+        double val[4], slope;
+        cubic_window w = KNAME(cubic_line)(c, p, step, back, ahead, val);
+        a = val[-w.first] + c->level;
+        double b = val[1 - w.first] + c->level;
+        t = grid_edge_clamp(isosurf__cubic_root(val, w, (c->level - a) / (b - a), &slope));
+        if (gp) {
+            double g0[3], g1[3];
+            KNAME(cubic_gradient)(c, i, j, k, g0);
+            KNAME(cubic_gradient)(c, i + d[0], j + d[1], k + d[2], g1);
+            for (int q = 0; q < 3; q++)
+                g[q] = g0[q] + t * (g1[q] - g0[q]);
+        }
+    }
+    const ptrdiff_t at[3] = {(ptrdiff_t)i, (ptrdiff_t)j, (ptrdiff_t)k};
+    float *out = mesh->positions + 3 * v;
+    for (int q = 0; q < 3; q++)
+        out[q] = (float)(c->origin[q] + ((double)at[q] + (d[q] ? t : 0.0)) * c->spacing[q]);
+    if (gp)
+        KNAME(cubic_normal)(c, g, d, a, mesh->normals + 3 * v);
+}
+
+/* The vertices of the crossed grid edges (is[q], js[q], k) -> +axis into
+ * slots first + q (edge_vertices' contract). */
+static void KNAME(cubic_edge_vertices)(const mc_ctx *c, int axis, size_t k, const uint32_t *is,
+                                       const uint32_t *js, size_t first, size_t n,
+                                       isosurf_mesh *mesh)
+{
+    const unsigned dir = 1u << axis;
+    for (size_t q = 0; q < n; q++)
+        KNAME(cubic_vertex_dir)(c, is[q], js[q], k, dir, first + q, mesh);
+}
+
+/* The dual methods' crossing of a grid edge: *t (clamped) and the outward
+ * unit normal; returns 0 where the gradient gives none. */
+static int KNAME(cubic_edge_crossing)(const mc_ctx *c, size_t i, size_t j, size_t k, int axis,
+                                      double *t, double n[3])
+{
+    double g[3], a, len2 = 0;
+    KNAME(cubic_grid_point)(c, i, j, k, axis, t, g, &a);
+    for (int q = 0; q < 3; q++) {
+        n[q] = c->normal_sign * g[q];
+        len2 += n[q] * n[q];
+    }
+    if (!(len2 > 0) || !isfinite(len2))
+        return 0;
+    double inv = 1.0 / sqrt(len2);
+    for (int q = 0; q < 3; q++)
+        n[q] *= inv;
+    return 1;
+}
