@@ -9,7 +9,8 @@
  * noise, random {0, 1, 2} grids (mc33's ambiguous faces and ties
  * everywhere), random floats (tunnels and interior vertices in most cells,
  * cut by every part border), an integer type, a scaled and inverted grid,
- * non-unit spacing and origin, and a view with a negative z stride.
+ * non-unit spacing and origin, and a view with a negative z stride; and
+ * some of them again with ISOSURF_INTERP_CUBIC (issue 31).
  */
 #include "extract_util.h"
 
@@ -120,6 +121,8 @@ static void split(size_t layers, size_t parts, uint64_t seed, size_t *bounds)
 static int compared = 0;
 /* Two threads for a few volumes only (the split is what is tested). */
 static int max_threads = 2;
+/* The edge placement of every check (main runs some with cubic too). */
+static isosurf_interp interp = ISOSURF_INTERP_LINEAR;
 
 static void check_volume(const char *what, const isosurf_volume *v, double level, unsigned flags,
                          int copy)
@@ -134,6 +137,7 @@ static void check_volume(const char *what, const isosurf_volume *v, double level
                 isosurf_extract_options o = {0};
                 o.method = methods[mi];
                 o.threads = threads;
+                o.interp = interp;
                 o.flags = flags | (normals ? 0 : ISOSURF_EXTRACT_NO_NORMALS);
                 isosurf_mesh whole;
                 isosurf_error err = {0};
@@ -153,9 +157,10 @@ static void check_volume(const char *what, const isosurf_volume *v, double level
                     int ok = extract_split(v, level, &o, bounds, parts, copy, &joined);
                     int same = ok && meshes_identical(&whole, &joined);
                     CHECK_MSG(same,
-                              "%s %s normals %d threads %d: %zu parts (split %zu): %zu/%zu "
+                              "%s %s%s normals %d threads %d: %zu parts (split %zu): %zu/%zu "
                               "vertices %zu/%zu triangles",
-                              what, isosurf_method_name(o.method), normals, threads, parts, trial,
+                              what, isosurf_method_name(o.method), interp ? " cubic" : "",
+                              normals, threads, parts, trial,
                               joined.vertex_count, whole.vertex_count, joined.triangle_count,
                               whole.triangle_count);
                     compared++;
@@ -189,7 +194,7 @@ static void check_contract(void)
     isosurf_extract_options o = {0};
     size_t p0, p1;
     CHECK_OK(isosurf_part_planes(ISOSURF_METHOD_DEFAULT, &part, &p0, &p1, &err), &err);
-    CHECK(p0 == 1 && p1 == 7);
+    CHECK(p0 == 0 && p1 == 8); /* two planes below, three above (cubic, issue 31) */
     part.z0 = 0;
     part.z1 = 15;
     CHECK_OK(isosurf_part_planes(ISOSURF_METHOD_MT, &part, &p0, &p1, &err), &err);
@@ -302,6 +307,33 @@ int main(void)
     isosurf_volume_data thin = make_random_floats(6, 5, 2, 9);
     check_volume("two planes", &thin.view, 0.0, 0, 1);
     isosurf_volume_data_free(&thin);
+
+    /* cubic edge placement (issue 31): reads two planes beyond an edge's
+     * ends; the parts' copies hold only the planes isosurf_part_planes
+     * names, so a read past them shows here (and under the sanitizers) */
+    interp = ISOSURF_INTERP_CUBIC;
+    max_threads = 2;
+    isosurf_volume_data gc = make_field(ISOSURF_FIELD_GYROID, 20, 0);
+    check_volume("gyroid", &gc.view, 0.0, 0, 1);
+    isosurf_volume_data_free(&gc);
+    max_threads = 1;
+    isosurf_volume_data nc = make_field(ISOSURF_FIELD_NOISE, 17, 5);
+    check_volume("noise", &nc.view, 0.0, 0, 1);
+    isosurf_volume flipped_c = nc.view;
+    plane = nc.view.dims[0] * nc.view.dims[1] * sizeof(float);
+    flipped_c.data = (const char *)nc.data + (nc.view.dims[2] - 1) * plane;
+    flipped_c.strides[0] = 4;
+    flipped_c.strides[1] = (ptrdiff_t)(4 * nc.view.dims[0]);
+    flipped_c.strides[2] = -(ptrdiff_t)plane;
+    check_volume("noise flipped", &flipped_c, 0.0, 0, 0);
+    isosurf_volume_data_free(&nc);
+    isosurf_volume_data rc = make_random_floats(7, 6, 13, 11);
+    check_volume("random floats", &rc.view, 0.0, 0, 1);
+    isosurf_volume_data_free(&rc);
+    s = 31;
+    isosurf_volume_data tc = make_ternary(&s, 1);
+    check_volume("ternary", &tc.view, 1.0, 0, 1);
+    isosurf_volume_data_free(&tc);
 
     fprintf(stderr, "%d splits compared\n", compared);
     return test_finish("test_extract_parts");
