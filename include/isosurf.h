@@ -1470,8 +1470,9 @@ typedef struct isosurf_part {
  * The sample planes [*p0, *p1) of the whole grid that the view of a part
  * must hold (with or without normals: one rule). mc, mc33, mt: the part's
  * planes, those of the layer after it (whose vertex numbers its triangles
- * refer to), and one more on each side for the normals' central
- * differences: [z0 - 1, z1 + 2). sn, dc, mdc: the layer before the part
+ * refer to), and two below and three above for the normals' differences
+ * and ISOSURF_INTERP_CUBIC's samples beyond the edges (one rule for every
+ * interp): [z0 - 2, z1 + 3). sn, dc, mdc: the layer before the part
  * too (its triangles join the previous part's vertices), and the planes
  * dc's gradients reach: [z0 - 3, z1 + 3). Clamped to [0, nz). An unknown
  * method: UNSUPPORTED.

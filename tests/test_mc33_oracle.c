@@ -10,7 +10,7 @@
  * next to samples exactly at the level, and at thin necks away from saddles,
  * where a feature thinner than 1/32 of a cell appears). A disagreement with
  * 32x = 64x = 128x is a mismatch. The same run on plain mc shows that the test can
- * fail: mc mismatches.
+ * fail: mc mismatches. mc33 with ISOSURF_INTERP_CUBIC (issue 31) must match too.
  *
  * Covered: every one of the 256 sign patterns with random magnitudes, random
  * grids of every size, and near-degenerate grids (samples exactly at the
@@ -21,7 +21,7 @@
 #include "mc33_oracle.h"
 
 typedef struct oracle_stats {
-    long grids, skipped, mismatch_mc33, mismatch_mc;
+    long grids, skipped, mismatch_mc33, mismatch_mc, mismatch_cubic;
 } oracle_stats;
 
 static uint64_t rng(uint64_t *s)
@@ -35,7 +35,8 @@ static uint64_t rng(uint64_t *s)
 static double uniform(uint64_t *s) { return (double)(rng(s) >> 11) * (1.0 / 9007199254740992.0); }
 
 /* Topology of one method's mesh of the padded grid. */
-static oracle_topology mesh_topology(const double *v, const int n[3], isosurf_method method)
+static oracle_topology mesh_topology(const double *v, const int n[3], isosurf_method method,
+                                     isosurf_interp interp)
 {
     size_t count = (size_t)n[0] * n[1] * n[2];
     float *f = malloc(sizeof(float) * count);
@@ -44,7 +45,7 @@ static oracle_topology mesh_topology(const double *v, const int n[3], isosurf_me
     isosurf_volume vol;
     isosurf_volume_init(&vol, f, ISOSURF_F32, (size_t)n[0], (size_t)n[1], (size_t)n[2]);
     isosurf_extract_options o = {.method = method, .threads = 1,
-                                 .flags = ISOSURF_EXTRACT_NO_NORMALS};
+                                 .flags = ISOSURF_EXTRACT_NO_NORMALS, .interp = interp};
     isosurf_mesh m;
     isosurf_mesh_report r;
     isosurf_error err;
@@ -83,11 +84,13 @@ static void run_grid(const double *interior, const int m[3], const mc_table *tab
     oracle_topology r16 = oracle_refined(v, n, 16, table);
     oracle_topology r32 = oracle_refined(v, n, 32, table);
     st->grids++;
-    oracle_topology a = {0, 0}, b = {0, 0};
+    oracle_topology a = {0, 0}, b = {0, 0}, c3 = {0, 0};
     int converged = r16.chi == r32.chi && r16.components == r32.components;
     if (converged) {
-        a = mesh_topology(v, n, ISOSURF_METHOD_MC33);
-        b = mesh_topology(v, n, ISOSURF_METHOD_MC);
+        a = mesh_topology(v, n, ISOSURF_METHOD_MC33, ISOSURF_INTERP_LINEAR);
+        b = mesh_topology(v, n, ISOSURF_METHOD_MC, ISOSURF_INTERP_LINEAR);
+        /* cubic edge placement (issue 31) moves only vertices */
+        c3 = mesh_topology(v, n, ISOSURF_METHOD_MC33, ISOSURF_INTERP_CUBIC);
         if (a.chi != r32.chi || a.components != r32.components) {
             /* rare: a few seconds at 128x for a 7^3 grid */
             oracle_topology r64 = oracle_refined(v, n, 64, table);
@@ -113,6 +116,8 @@ static void run_grid(const double *interior, const int m[3], const mc_table *tab
         }
         if (b.chi != r32.chi || b.components != r32.components)
             st->mismatch_mc++;
+        if (c3.chi != r32.chi || c3.components != r32.components)
+            st->mismatch_cubic++;
     }
     free(v);
 }
@@ -123,6 +128,7 @@ static void merge(oracle_stats *into, const oracle_stats *s)
     into->skipped += s->skipped;
     into->mismatch_mc33 += s->mismatch_mc33;
     into->mismatch_mc += s->mismatch_mc;
+    into->mismatch_cubic += s->mismatch_cubic;
 }
 
 enum { SET_SIGN_PATTERNS, SET_RANDOM, SET_SAMPLES_AT_LEVEL, SET_SADDLES_AT_LEVEL };
@@ -167,8 +173,8 @@ static void make_grid(int set, long job, int m[3], double v[125])
 
 static void run_set(int set, long count, const mc_table *t, oracle_stats *total)
 {
-    long grids = 0, skipped = 0, bad33 = 0, bad = 0;
-#pragma omp parallel for schedule(dynamic, 8) reduction(+ : grids, skipped, bad33, bad)
+    long grids = 0, skipped = 0, bad33 = 0, bad = 0, bad_cubic = 0;
+#pragma omp parallel for schedule(dynamic, 8) reduction(+ : grids, skipped, bad33, bad, bad_cubic)
     for (long job = 0; job < count; job++) {
         int m[3];
         double v[125];
@@ -179,12 +185,13 @@ static void run_set(int set, long count, const mc_table *t, oracle_stats *total)
         skipped += one.skipped;
         bad33 += one.mismatch_mc33;
         bad += one.mismatch_mc;
+        bad_cubic += one.mismatch_cubic;
     }
     static const char *names[] = {"sign patterns", "random", "samples at the level",
                                   "saddles at the level"};
-    printf("%s: %ld grids, %ld skipped, mc33 mismatches %ld, mc mismatches %ld\n", names[set],
-           grids, skipped, bad33, bad);
-    oracle_stats st = {grids, skipped, bad33, bad};
+    printf("%s: %ld grids, %ld skipped, mc33 mismatches %ld (cubic %ld), mc mismatches %ld\n",
+           names[set], grids, skipped, bad33, bad_cubic, bad);
+    oracle_stats st = {grids, skipped, bad33, bad, bad_cubic};
     merge(total, &st);
 }
 
@@ -207,6 +214,8 @@ int main(void)
            total.mismatch_mc33, 100.0 * total.mismatch_mc33 / compared, total.mismatch_mc,
            100.0 * total.mismatch_mc / compared);
     CHECK_MSG(total.mismatch_mc33 == 0, "mc33 differs from the trilinear interpolant's topology");
+    CHECK_MSG(total.mismatch_cubic == 0,
+              "mc33 with cubic edges differs from the trilinear interpolant's topology");
     CHECK_MSG(total.mismatch_mc > 0, "mc never mismatches: the oracle cannot tell them apart");
     CHECK(total.skipped * 20 < total.grids);
     return test_finish("test_mc33_oracle");
