@@ -12,7 +12,9 @@
  * same bits on every thread and in every part.
  */
 #include "cubic.h"
+#include "common.h"
 
+#include <float.h>
 #include <math.h>
 
 #define CUBIC_NEWTON_STEPS 64
@@ -156,23 +158,78 @@ void isosurf__cubic_weights(cubic_window w, double u, double *weight)
     }
 }
 
+/* Derivative weights at node 0 of the interpolants through nodes first ..
+ * first + count - 1 (count 2..4), first = 0, -1, .. : row [count][-first]. */
+static const double node_slope_weights[5][4][4] = {
+    [2] = {{-1, 1}, {-1, 1}},
+    [3] = {{-1.5, 2, -0.5}, {-0.5, 0, 0.5}, {0.5, -2, 1.5}},
+    [4] = {{-11.0 / 6, 3, -1.5, 1.0 / 3},
+           {-1.0 / 3, -0.5, 1, -1.0 / 6},
+           {1.0 / 6, -1, 0.5, 1.0 / 3},
+           {-1.0 / 3, 1.5, -3, 11.0 / 6}},
+};
+
 double isosurf__cubic_node_slope(const double *f, cubic_window w)
 {
     if (w.count == 5) /* nodes -2 .. 2 */
         return (f[0] - 8.0 * f[1] + 8.0 * f[3] - f[4]) * (1.0 / 12.0);
+    const double *wt = node_slope_weights[w.count][-w.first];
     double sum = 0;
-    for (int q = 0; q < w.count; q++) {
-        double xq = (double)(w.first + q), d = 0;
-        for (int r = 0; r < w.count; r++) {
-            if (r == q)
-                continue;
-            double xr = (double)(w.first + r), v = 1.0 / (xq - xr);
-            for (int s = 0; s < w.count; s++)
-                if (s != q && s != r)
-                    v *= (0.0 - (double)(w.first + s)) / (xq - (double)(w.first + s));
-            d += v;
-        }
-        sum += f[q] * d;
-    }
+    for (int q = 0; q < w.count; q++)
+        sum += f[q] * wt[q];
     return sum;
+}
+
+/* isosurf__cubic_batch_roots (cubic.h). */
+ISOSURF_HOT void isosurf__cubic_batch_roots(const double (*v)[CUBIC_BATCH], size_t n, double *t,
+                                            double *slope, uint8_t *slow)
+{
+    for (size_t q = 0; q < n; q++) {
+        double A = v[0][q], B = v[1][q], C = v[2][q], D = v[3][q];
+        /* the Lagrange cubic through nodes -1, 0, 1, 2 */
+        double c0 = B, c1 = (C - A / 3.0) - (B / 2.0 + D / 6.0);
+        double c2 = (A + C) / 2.0 - B, c3 = (D - A) / 6.0 + (B - C) / 2.0;
+        double u = -B / (C - B), last = 1.0;
+        for (int it = 0; it < 4; it++) {
+            double f = ((c3 * u + c2) * u + c1) * u + c0;
+            double d = (3.0 * c3 * u + 2.0 * c2) * u + c1;
+            last = f / d;
+            u -= last;
+        }
+        /* monotone on [0, 1]: the derivative keeps its sign at both ends
+         * and at its own extremum between them */
+        double d0 = c1, d1 = c1 + 2.0 * c2 + 3.0 * c3;
+        /* fmax and fmin drop a NaN (c3 = 0): the extremum is then 0 */
+        double um = fmin(fmax(-c2 / (3.0 * c3), 0.0), 1.0);
+        double dm = (3.0 * c3 * um + 2.0 * c2) * um + c1;
+        double lo = fmin(fmin(d0, d1), dm), hi = fmax(fmax(d0, d1), dm);
+        int ok = ((lo > 0) | (hi < 0)) & (u >= 0.0) & (u <= 1.0) & (fabs(last) <= 1e-9);
+        slow[q] = (uint8_t)(slow[q] | !ok);
+        t[q] = ok ? u : 0.5;
+        slope[q] = (3.0 * c3 * u + 2.0 * c2) * u + c1;
+    }
+}
+
+/* isosurf__cubic_batch_normals (cubic.h). */
+ISOSURF_HOT void isosurf__cubic_batch_normals(const double (*dx)[4][CUBIC_BATCH], const double *t,
+                                              const double *slope, size_t n, const double scale[3],
+                                              double (*g)[CUBIC_BATCH], uint8_t *slow)
+{
+    for (size_t q = 0; q < n; q++) {
+        double u = t[q];
+        double wm = -u * (u - 1.0) * (u - 2.0) / 6.0, w0 = (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0;
+        double w1 = -(u + 1.0) * u * (u - 2.0) / 2.0, w2 = (u + 1.0) * u * (u - 1.0) / 6.0;
+        double ga = slope[q] * scale[0];
+        double g0 = (wm * dx[0][0][q] + w0 * dx[0][1][q] + w1 * dx[0][2][q] + w2 * dx[0][3][q]) *
+                    scale[1];
+        double g1 = (wm * dx[1][0][q] + w0 * dx[1][1][q] + w1 * dx[1][2][q] + w2 * dx[1][3][q]) *
+                    scale[2];
+        double len2 = ga * ga + g0 * g0 + g1 * g1;
+        int usable = (len2 > 0) & (len2 <= DBL_MAX);
+        double inv = 1.0 / sqrt(usable ? len2 : 1.0);
+        g[0][q] = ga * inv;
+        g[1][q] = g0 * inv;
+        g[2][q] = g1 * inv;
+        slow[q] = (uint8_t)(slow[q] | !usable);
+    }
 }

@@ -8,6 +8,10 @@
 #define ISOSURF_CUBIC_H
 
 #include <stddef.h>
+#include <stdint.h>
+
+/* Edges per batch (MC_EDGE_BATCH, mc.h). */
+#define CUBIC_BATCH 64
 
 /* The samples of a line used for an edge from node 0 to node 1: nodes
  * first .. first + count - 1 (count 2..4), as centred as the line allows:
@@ -46,6 +50,24 @@ void isosurf__cubic_weights(cubic_window w, double u, double *weight);
  * w.first + q: the fourth-order central difference where w is -2 .. 2 (five
  * nodes, count 5), else the derivative of the interpolant through them. */
 double isosurf__cubic_node_slope(const double *f, cubic_window w);
+
+/* The fast route of a batch of n <= CUBIC_BATCH inner edges
+ * (cubic_kernel.h): from v[r][q], sample r - 1 of edge q's line minus the
+ * level, the root t[q] (raw, unclamped) of the cubic through them and its
+ * slope there, by four Newton steps from the linear root; slow[q] is set
+ * where the cubic is not monotone on the edge or the steps did not
+ * converge (the edge then takes the robust route). */
+void isosurf__cubic_batch_roots(const double (*v)[CUBIC_BATCH], size_t n, double *t,
+                                double *slope, uint8_t *slow);
+
+/* The unit gradient directions of the batch at t[q] (clamped): along the
+ * edge slope[q] * scale[0]; across it (axes o0, o1) dx[o][r][q], 12 times
+ * the fourth-order difference at sample r - 1 of the line, blended with the
+ * Lagrange weights at t[q], times scale[1 + o]. Into g[0] (along), g[1],
+ * g[2] (o0, o1); slow[q] set where there is none. */
+void isosurf__cubic_batch_normals(const double (*dx)[4][CUBIC_BATCH], const double *t,
+                                  const double *slope, size_t n, const double scale[3],
+                                  double (*g)[CUBIC_BATCH], uint8_t *slow);
 
 /* The derivative stencil's window at a sample `i` of `n` along an axis:
  * -2 .. 2 where the line has them, else the cubic_window_of around it

@@ -155,15 +155,101 @@ static void KNAME(cubic_vertex_dir)(const mc_ctx *c, size_t i, size_t j, size_t 
         KNAME(cubic_normal)(c, g, d, a, mesh->normals + 3 * v);
 }
 
-/* The vertices of the crossed grid edges (is[q], js[q], k) -> +axis into
- * slots first + q (edge_vertices' contract). */
+/*
+ * The vertices of the crossed grid edges (is[q], js[q], k) -> +axis into
+ * slots first + q (edge_vertices' contract), MC_EDGE_BATCH at a time as the
+ * linear batch does: a gather loop loads each inner edge's line samples -1
+ * .. 2 and, with normals, the fourth-order differences across the line at
+ * those four samples; the arithmetic then runs as loops over the batch
+ * without branches (vector code): the cubic's coefficients, four Newton
+ * steps from the linear root, the check that the cubic is monotone on the
+ * edge (its one root is then the one nearest the linear root) and that the
+ * steps converged, the position and the normal. Edges near the border
+ * (one-sided windows) and the few that fail the check take
+ * cubic_vertex_dir, whose answer is the same root: the batch is a faster
+ * route to it, and each edge takes one route whatever batch it is in.
+ */
+static void KNAME(cubic_batch)(const mc_ctx *c, int axis, size_t k, const uint32_t *is,
+                               const uint32_t *js, size_t first, size_t n, isosurf_mesh *mesh)
+{
+    double v[4][MC_EDGE_BATCH], dx[2][4][MC_EDGE_BATCH];
+    uint8_t slow[MC_EDGE_BATCH], inner[MC_EDGE_BATCH];
+    const int with_normals = c->with_normals;
+    const int o0 = axis == 0 ? 1 : 0, o1 = axis == 2 ? 1 : 2;
+    const size_t n3[3] = {c->nx, c->ny, c->nz};
+    const ptrdiff_t step = c->stride[axis], so[2] = {c->stride[o0], c->stride[o1]};
+    const char *plane = c->base + (ptrdiff_t)k * c->stride[2];
+    const double level = c->level;
+    /* inner: samples -1 .. 2 along the axis, and -2 .. 2 across it (with
+     * normals) at each of them */
+    const size_t lo_o = with_normals ? 2 : 0;
+    for (size_t q = 0; q < n; q++) {
+        const size_t at[3] = {is[q], js[q], k};
+        int in = at[axis] >= 1 && at[axis] + 2 < n3[axis] && at[o0] >= lo_o &&
+                 at[o0] + lo_o < n3[o0] && at[o1] >= lo_o && at[o1] + lo_o < n3[o1];
+        inner[q] = (uint8_t)in;
+        if (!in) {
+            for (int r = 0; r < 4; r++)
+                v[r][q] = 0;
+            continue;
+        }
+        const char *p = plane + (ptrdiff_t)js[q] * c->stride[1] + (ptrdiff_t)is[q] * c->stride[0];
+        for (int r = 0; r < 4; r++)
+            v[r][q] = (double)KNAME(load)(p + (ptrdiff_t)(r - 1) * step) - level;
+        if (!with_normals)
+            continue;
+        for (int r = 0; r < 4; r++) {
+            const char *pr = p + (ptrdiff_t)(r - 1) * step;
+            for (int o = 0; o < 2; o++) {
+                ptrdiff_t s = so[o];
+                dx[o][r][q] = ((double)KNAME(load)(pr - 2 * s) - (double)KNAME(load)(pr + 2 * s)) +
+                              8.0 * ((double)KNAME(load)(pr + s) - (double)KNAME(load)(pr - s));
+            }
+        }
+    }
+    double t[MC_EDGE_BATCH], slope[MC_EDGE_BATCH];
+    for (size_t q = 0; q < n; q++)
+        slow[q] = (uint8_t)!inner[q];
+    isosurf__cubic_batch_roots((const double(*)[CUBIC_BATCH])v, n, t, slope, slow);
+    for (size_t q = 0; q < n; q++)
+        t[q] = grid_edge_clamp(t[q]);
+    const ptrdiff_t at_k = (ptrdiff_t)k;
+    float *pos = mesh->positions + 3 * first;
+    for (size_t q = 0; q < n; q++) {
+        const double at[3] = {(double)is[q], (double)js[q], (double)at_k};
+        float *pq = pos + 3 * q;
+        for (int a = 0; a < 3; a++)
+            pq[a] = (float)(c->origin[a] + (at[a] + (a == axis ? t[q] : 0.0)) * c->spacing[a]);
+    }
+    if (with_normals) {
+        double g[3][MC_EDGE_BATCH];
+        const double scale[3] = {c->inv_spacing[axis] * c->normal_sign,
+                                 c->inv_spacing[o0] / 12.0 * c->normal_sign,
+                                 c->inv_spacing[o1] / 12.0 * c->normal_sign};
+        isosurf__cubic_batch_normals((const double(*)[4][CUBIC_BATCH])dx, t, slope, n, scale, g,
+                                     slow);
+        float *nrm = mesh->normals + 3 * first;
+        for (size_t q = 0; q < n; q++) {
+            float *nq = nrm + 3 * q;
+            nq[axis] = (float)g[0][q];
+            nq[o0] = (float)g[1][q];
+            nq[o1] = (float)g[2][q];
+        }
+    }
+    const unsigned dir = 1u << axis;
+    for (size_t q = 0; q < n; q++)
+        if (slow[q])
+            KNAME(cubic_vertex_dir)(c, is[q], js[q], k, dir, first + q, mesh);
+}
+
 static void KNAME(cubic_edge_vertices)(const mc_ctx *c, int axis, size_t k, const uint32_t *is,
                                        const uint32_t *js, size_t first, size_t n,
                                        isosurf_mesh *mesh)
 {
-    const unsigned dir = 1u << axis;
-    for (size_t q = 0; q < n; q++)
-        KNAME(cubic_vertex_dir)(c, is[q], js[q], k, dir, first + q, mesh);
+    for (size_t q = 0; q < n; q += MC_EDGE_BATCH) {
+        size_t m = n - q < MC_EDGE_BATCH ? n - q : MC_EDGE_BATCH;
+        KNAME(cubic_batch)(c, axis, k, is + q, js + q, first + q, m, mesh);
+    }
 }
 
 /* The dual methods' crossing of a grid edge: *t (clamped) and the outward

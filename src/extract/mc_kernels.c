@@ -4,6 +4,7 @@
 #include "cubic.h"
 #include "mc.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
