@@ -20,6 +20,13 @@ target_link_libraries(bench_render PRIVATE isosurf)
 add_executable(methods methods.c)
 target_link_libraries(methods PRIVATE isosurf m)
 
+# Linear against cubic edge placement (issue 31): bench/accuracy.c's tables
+# and bench/cubic_cost.sh's times.
+add_executable(accuracy accuracy.c)
+target_link_libraries(accuracy PRIVATE isosurf m)
+add_executable(cubic_cost cubic_cost.c)
+target_link_libraries(cubic_cost PRIVATE isosurf)
+
 # Adaptive dual contouring against uniform dc (bench/adaptive.sh).
 add_executable(bench_adaptive bench_adaptive.c hausdorff.c)
 target_link_libraries(bench_adaptive PRIVATE isosurf m)

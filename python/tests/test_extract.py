@@ -332,3 +332,23 @@ def test_cap_closes_the_gyroid():
     assert abs(report["volume"] - 4.0) < 0.04  # half of the [-1, 1]^3 box
     with pytest.raises(ValueError, match="capping works with mc and mc33, not sn"):
         isosurf.extract(g, 0.0, method="sn", cap=True)
+
+
+def test_cubic_interp_moves_only_vertices():
+    """interp='cubic' (issue 31): the same faces, vertices closer to the sphere."""
+    n = 24
+    v = sphere(n).astype(np.float64)
+    h = 2.0 / (n - 1)
+    kw = dict(spacing=(h, h, h), origin=(-1.0, -1.0, -1.0))
+    for method in ("mc33", "mc", "mt"):
+        lin = isosurf.extract(v, 0.0, method=method, **kw)
+        cub = isosurf.extract(v, 0.0, method=method, interp="cubic", **kw)
+        assert np.array_equal(lin.faces, cub.faces)
+        assert not np.array_equal(lin.vertices, cub.vertices)
+        err_lin = np.abs(np.linalg.norm(lin.vertices, axis=1) - 0.75).max()
+        err_cub = np.abs(np.linalg.norm(cub.vertices, axis=1) - 0.75).max()
+        assert err_cub * 4 < err_lin
+        assert np.allclose(np.linalg.norm(cub.normals, axis=1), 1, atol=1e-5)
+    same_mesh(isosurf.extract(v, 0.0, **kw), isosurf.extract(v, 0.0, interp="linear", **kw))
+    with pytest.raises(ValueError, match="interp"):
+        isosurf.extract(v, 0.0, interp="quintic")
