@@ -161,5 +161,18 @@ grep_err "all-NaN message" "give one with -l"
 run extract "$T/nan.raw" --dims 2,2,2 --type f32 -o "$T/nan.ply" -l 0
 expect_rc 0 "all-NaN volume with -l"
 
+# --interp cubic (issue 31): the same triangles, reported in the JSON; a bad value is a usage error.
+run extract gen:torus:20 -o "$T/lin.ply" --json
+tl=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["triangles"])' "$T/out")
+run extract gen:torus:20 -o "$T/cub.ply" --interp cubic --json --check
+expect_rc 0 "--interp cubic"
+jcheck "--interp cubic JSON" "d['interp'] == 'cubic' and d['triangles'] == $tl"
+run extract gen:torus:20 -o "$T/lin.ply" --interp linear --json
+jcheck "--interp linear JSON" "'interp' not in d and d['triangles'] == $tl"
+run extract gen:torus:20 -o "$T/bad.ply" --interp quintic
+expect_rc 2 "--interp quintic"
+grep_err "--interp message" "expected linear or cubic"
+no_file "$T/bad.ply" "--interp quintic"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

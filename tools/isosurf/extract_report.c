@@ -34,6 +34,8 @@ static void json_method(cli_json *j, const extract_args *c, const extract_run *r
         if (c->method == ISOSURF_METHOD_DC)
             cli_json_kv_double(j, "adaptive", c->adaptive);
     }
+    if (c->interp == ISOSURF_INTERP_CUBIC) /* only when asked: linear reports stay as they were */
+        cli_json_kv_string(j, "interp", "cubic");
     cli_json_kv_int(j, "threads", isosurf_thread_count(c->threads));
     cli_json_kv_string(j, "space", cli_mesh_space_name(&r->mesh, c->world.index));
     cli_json_kv_bool(j, "normals", normals);
