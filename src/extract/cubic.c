@@ -182,7 +182,7 @@ double isosurf__cubic_node_slope(const double *f, cubic_window w)
 
 /* isosurf__cubic_batch_roots (cubic.h). */
 ISOSURF_HOT void isosurf__cubic_batch_roots(const double (*v)[CUBIC_BATCH], size_t n, double *t,
-                                            double *slope, uint8_t *slow)
+                                            double *slope, double *fail)
 {
     for (size_t q = 0; q < n; q++) {
         double A = v[0][q], B = v[1][q], C = v[2][q], D = v[3][q];
@@ -199,12 +199,15 @@ ISOSURF_HOT void isosurf__cubic_batch_roots(const double (*v)[CUBIC_BATCH], size
         /* monotone on [0, 1]: the derivative keeps its sign at both ends
          * and at its own extremum between them */
         double d0 = c1, d1 = c1 + 2.0 * c2 + 3.0 * c3;
-        /* fmax and fmin drop a NaN (c3 = 0): the extremum is then 0 */
-        double um = fmin(fmax(-c2 / (3.0 * c3), 0.0), 1.0);
+        /* selects, not fmin/fmax (which do not vectorise); a NaN (c3 = 0)
+         * fails the first compare: the extremum is then 0 */
+        double um = -c2 / (3.0 * c3);
+        um = um > 0 ? um : 0.0;
+        um = um < 1 ? um : 1.0;
         double dm = (3.0 * c3 * um + 2.0 * c2) * um + c1;
-        double lo = fmin(fmin(d0, d1), dm), hi = fmax(fmax(d0, d1), dm);
-        int ok = ((lo > 0) | (hi < 0)) & (u >= 0.0) & (u <= 1.0) & (fabs(last) <= 1e-9);
-        slow[q] = (uint8_t)(slow[q] | !ok);
+        int mono = ((d0 > 0) & (d1 > 0) & (dm > 0)) | ((d0 < 0) & (d1 < 0) & (dm < 0));
+        int ok = mono & (u >= 0.0) & (u <= 1.0) & (fabs(last) <= 1e-9);
+        fail[q] = ok ? 0.0 : 1.0;
         t[q] = ok ? u : 0.5;
         slope[q] = (3.0 * c3 * u + 2.0 * c2) * u + c1;
     }
@@ -213,23 +216,22 @@ ISOSURF_HOT void isosurf__cubic_batch_roots(const double (*v)[CUBIC_BATCH], size
 /* isosurf__cubic_batch_normals (cubic.h). */
 ISOSURF_HOT void isosurf__cubic_batch_normals(const double (*dx)[4][CUBIC_BATCH], const double *t,
                                               const double *slope, size_t n, const double scale[3],
-                                              double (*g)[CUBIC_BATCH], uint8_t *slow)
+                                              double (*g)[CUBIC_BATCH], double *fail)
 {
+    const double s0 = scale[0], s1 = scale[1], s2 = scale[2];
     for (size_t q = 0; q < n; q++) {
         double u = t[q];
         double wm = -u * (u - 1.0) * (u - 2.0) / 6.0, w0 = (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0;
         double w1 = -(u + 1.0) * u * (u - 2.0) / 2.0, w2 = (u + 1.0) * u * (u - 1.0) / 6.0;
-        double ga = slope[q] * scale[0];
-        double g0 = (wm * dx[0][0][q] + w0 * dx[0][1][q] + w1 * dx[0][2][q] + w2 * dx[0][3][q]) *
-                    scale[1];
-        double g1 = (wm * dx[1][0][q] + w0 * dx[1][1][q] + w1 * dx[1][2][q] + w2 * dx[1][3][q]) *
-                    scale[2];
+        double ga = slope[q] * s0;
+        double g0 = (wm * dx[0][0][q] + w0 * dx[0][1][q] + w1 * dx[0][2][q] + w2 * dx[0][3][q]) * s1;
+        double g1 = (wm * dx[1][0][q] + w0 * dx[1][1][q] + w1 * dx[1][2][q] + w2 * dx[1][3][q]) * s2;
         double len2 = ga * ga + g0 * g0 + g1 * g1;
         int usable = (len2 > 0) & (len2 <= DBL_MAX);
         double inv = 1.0 / sqrt(usable ? len2 : 1.0);
         g[0][q] = ga * inv;
         g[1][q] = g0 * inv;
         g[2][q] = g1 * inv;
-        slow[q] = (uint8_t)(slow[q] | !usable);
+        fail[q] = usable ? 0.0 : 1.0;
     }
 }

@@ -54,20 +54,21 @@ double isosurf__cubic_node_slope(const double *f, cubic_window w);
 /* The fast route of a batch of n <= CUBIC_BATCH inner edges
  * (cubic_kernel.h): from v[r][q], sample r - 1 of edge q's line minus the
  * level, the root t[q] (raw, unclamped) of the cubic through them and its
- * slope there, by four Newton steps from the linear root; slow[q] is set
+ * slope there, by four Newton steps from the linear root; fail[q] is 1
  * where the cubic is not monotone on the edge or the steps did not
- * converge (the edge then takes the robust route). */
+ * converge (the edge then takes the robust route), else 0 (doubles, so
+ * that the loop is one vector type). */
 void isosurf__cubic_batch_roots(const double (*v)[CUBIC_BATCH], size_t n, double *t,
-                                double *slope, uint8_t *slow);
+                                double *slope, double *fail);
 
 /* The unit gradient directions of the batch at t[q] (clamped): along the
  * edge slope[q] * scale[0]; across it (axes o0, o1) dx[o][r][q], 12 times
  * the fourth-order difference at sample r - 1 of the line, blended with the
  * Lagrange weights at t[q], times scale[1 + o]. Into g[0] (along), g[1],
- * g[2] (o0, o1); slow[q] set where there is none. */
+ * g[2] (o0, o1); fail[q] 1 where there is none, else 0. */
 void isosurf__cubic_batch_normals(const double (*dx)[4][CUBIC_BATCH], const double *t,
                                   const double *slope, size_t n, const double scale[3],
-                                  double (*g)[CUBIC_BATCH], uint8_t *slow);
+                                  double (*g)[CUBIC_BATCH], double *fail);
 
 /* The derivative stencil's window at a sample `i` of `n` along an axis:
  * -2 .. 2 where the line has them, else the cubic_window_of around it

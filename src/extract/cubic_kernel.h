@@ -207,12 +207,12 @@ static void KNAME(cubic_batch)(const mc_ctx *c, int axis, size_t k, const uint32
             }
         }
     }
-    double t[MC_EDGE_BATCH], slope[MC_EDGE_BATCH];
-    for (size_t q = 0; q < n; q++)
-        slow[q] = (uint8_t)!inner[q];
-    isosurf__cubic_batch_roots((const double(*)[CUBIC_BATCH])v, n, t, slope, slow);
-    for (size_t q = 0; q < n; q++)
+    double t[MC_EDGE_BATCH], slope[MC_EDGE_BATCH], fail[MC_EDGE_BATCH];
+    isosurf__cubic_batch_roots((const double(*)[CUBIC_BATCH])v, n, t, slope, fail);
+    for (size_t q = 0; q < n; q++) {
+        slow[q] = (uint8_t)(!inner[q] | (fail[q] != 0));
         t[q] = grid_edge_clamp(t[q]);
+    }
     const ptrdiff_t at_k = (ptrdiff_t)k;
     float *pos = mesh->positions + 3 * first;
     for (size_t q = 0; q < n; q++) {
@@ -227,9 +227,10 @@ static void KNAME(cubic_batch)(const mc_ctx *c, int axis, size_t k, const uint32
                                  c->inv_spacing[o0] / 12.0 * c->normal_sign,
                                  c->inv_spacing[o1] / 12.0 * c->normal_sign};
         isosurf__cubic_batch_normals((const double(*)[4][CUBIC_BATCH])dx, t, slope, n, scale, g,
-                                     slow);
+                                     fail);
         float *nrm = mesh->normals + 3 * first;
         for (size_t q = 0; q < n; q++) {
+            slow[q] |= (uint8_t)(fail[q] != 0);
             float *nq = nrm + 3 * q;
             nq[axis] = (float)g[0][q];
             nq[o0] = (float)g[1][q];
