@@ -37,6 +37,17 @@ static void KNAME(cubic_gradient)(const mc_ctx *c, size_t i, size_t j, size_t k,
     const size_t at[3] = {i, j, k};
     const char *p = c->base + (ptrdiff_t)i * c->stride[0] + (ptrdiff_t)j * c->stride[1] +
                     (ptrdiff_t)k * c->stride[2];
+    /* two samples from every border (i - 2 wraps below 2): the central
+     * stencil inline, as isosurf__cubic_node_slope computes it */
+    if (likely(i - 2 < c->nx - 4 && j - 2 < c->ny - 4 && k - 2 < c->nz - 4)) {
+        for (int a = 0; a < 3; a++) {
+            const ptrdiff_t s = c->stride[a];
+            double f0 = (double)KNAME(load)(p - 2 * s), f1 = (double)KNAME(load)(p - s);
+            double f3 = (double)KNAME(load)(p + s), f4 = (double)KNAME(load)(p + 2 * s);
+            g[a] = (f0 - 8.0 * f1 + 8.0 * f3 - f4) * (1.0 / 12.0) * c->inv_spacing[a];
+        }
+        return;
+    }
     for (int a = 0; a < 3; a++)
         g[a] = KNAME(cubic_slope)(c, p, a, at);
 }
@@ -111,9 +122,10 @@ static inline void KNAME(cubic_normal)(const mc_ctx *c, const double g[3], const
     }
 }
 
-/* Vertex `v` of the edge from (i, j, k) along d (dir as vertex_at). */
-static void KNAME(cubic_vertex_dir)(const mc_ctx *c, size_t i, size_t j, size_t k, unsigned dir,
-                                    size_t v, isosurf_mesh *mesh)
+/* Vertex `v` of the edge from (i, j, k) along d (dir as vertex_at), by the
+ * robust route. */
+static void KNAME(cubic_vertex_robust)(const mc_ctx *c, size_t i, size_t j, size_t k,
+                                       unsigned dir, size_t v, isosurf_mesh *mesh)
 {
     const size_t d[3] = {dir & 1u, (dir >> 1) & 1u, (dir >> 2) & 1u};
     double t, a, g[3];
@@ -166,7 +178,7 @@ static void KNAME(cubic_vertex_dir)(const mc_ctx *c, size_t i, size_t j, size_t 
  * edge (its one root is then the one nearest the linear root) and that the
  * steps converged, the position and the normal. Edges near the border
  * (one-sided windows) and the few that fail the check take
- * cubic_vertex_dir, whose answer is the same root: the batch is a faster
+ * cubic_vertex_robust, whose answer is the same root: the batch is a faster
  * route to it, and each edge takes one route whatever batch it is in.
  */
 static void KNAME(cubic_batch)(const mc_ctx *c, int axis, size_t k, const uint32_t *is,
@@ -240,7 +252,20 @@ static void KNAME(cubic_batch)(const mc_ctx *c, int axis, size_t k, const uint32
     const unsigned dir = 1u << axis;
     for (size_t q = 0; q < n; q++)
         if (slow[q])
-            KNAME(cubic_vertex_dir)(c, is[q], js[q], k, dir, first + q, mesh);
+            KNAME(cubic_vertex_robust)(c, is[q], js[q], k, dir, first + q, mesh);
+}
+
+/* Vertex `v` of the edge from (i, j, k) along d (marching tetrahedra): a
+ * grid edge as mc's (a batch of one), a diagonal by the robust route. */
+static void KNAME(cubic_vertex_dir)(const mc_ctx *c, size_t i, size_t j, size_t k, unsigned dir,
+                                    size_t v, isosurf_mesh *mesh)
+{
+    if (dir == 1u || dir == 2u || dir == 4u) {
+        const uint32_t i32 = (uint32_t)i, j32 = (uint32_t)j;
+        KNAME(cubic_batch)(c, dir == 1u ? 0 : dir == 2u ? 1 : 2, k, &i32, &j32, v, 1, mesh);
+    } else {
+        KNAME(cubic_vertex_robust)(c, i, j, k, dir, v, mesh);
+    }
 }
 
 static void KNAME(cubic_edge_vertices)(const mc_ctx *c, int axis, size_t k, const uint32_t *is,

@@ -17,6 +17,11 @@ done
 same "gen:csg:33 -m dc --threads 1" "2 4"
 same "gen:box:30 -m mdc --threads 1 --dc-clamp --dc-threshold 0.05" "3"
 same "gen:gyroid:40 --threads 2 --invert -l 0.2" "2 7"
+# cubic edge placement (issue 31): two planes beyond each edge, across ranks
+for m in mc33 mt sn dc; do
+    same "gen:gyroid:40 -m $m --threads 1 --interp cubic" "2 3 7"
+done
+same "gen:noise:33 -m mc --threads 2 --interp cubic --seed 5" "4"
 # more ranks than layers: most ranks own nothing
 same "gen:torus:5 -m mc" "7"
 finish

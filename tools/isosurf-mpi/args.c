@@ -41,6 +41,7 @@ void mpi_cli_usage(FILE *fp)
           "  -m, --method M         mc33 (default), mc, mt, sn, dc or mdc (no sn --relax,\n"
           "                         no dc --adaptive: they work on the whole mesh)\n"
           "  --dc-threshold X, --dc-clamp   dc and mdc\n"
+          "  --interp linear|cubic  where a crossed edge's vertex goes (as isosurf extract)\n"
           "  --threads T            threads per rank (0: all cores)\n"
           "  --max-memory SIZE      per rank, its planes included (512M, 8G); 0: none\n"
           "  --no-normals, --invert, --no-sync, --json, --quiet (-q)\n"
@@ -119,7 +120,7 @@ static int parse_value(mpi_extract_args *a, const char *opt, const char *v)
                                         "--threads",   "--space",  "--world-convention",
                                         "--dims",      "--type",   "--endian",
                                         "--offset",    "--seed",   "--dc-threshold",
-                                        "--max-memory"};
+                                        "--max-memory", "--interp"};
     size_t which = 0, n = sizeof names / sizeof names[0];
     while (which < n && strcmp(opt, names[which]) != 0)
         which++;
@@ -210,6 +211,14 @@ static int parse_value(mpi_extract_args *a, const char *opt, const char *v)
         a->max_memory = (size_t)(size * unit);
         return -1;
     }
+    case 16: /* --interp (issue 31) */
+        if (strcmp(v, "linear") == 0)
+            a->interp = ISOSURF_INTERP_LINEAR;
+        else if (strcmp(v, "cubic") == 0)
+            a->interp = ISOSURF_INTERP_CUBIC;
+        else
+            return usage_error("--interp: expected linear or cubic, got '%s'", v);
+        return -1;
     default:
         a->dc_threshold = strtod(v, &end);
         if (!*v || *end || !(a->dc_threshold > 0) || a->dc_threshold > 1)

@@ -127,6 +127,7 @@ static isosurf_status extract_write(mpi_run *r, const mpi_extract_args *a, isosu
             a->max_memory > r->planes.data_size ? a->max_memory - r->planes.data_size : 1;
     o.dc.threshold = a->dc_threshold;
     o.dc.clamp = a->dc_clamp;
+    o.interp = a->interp;
     int dual = a->method == ISOSURF_METHOD_DC || a->method == ISOSURF_METHOD_MDC;
     if (dual && a->is_gen && (a->kind == ISOSURF_FIELD_BOX || a->kind == ISOSURF_FIELD_CSG)) {
         o.dc.field = exact_field;

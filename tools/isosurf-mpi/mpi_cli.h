@@ -22,6 +22,7 @@ typedef struct mpi_extract_args {
     int threads;
     double dc_threshold;  /* --dc-threshold (0: the library's default) */
     int dc_clamp;         /* --dc-clamp */
+    isosurf_interp interp; /* --interp linear|cubic */
     size_t max_memory;    /* --max-memory: per rank, its planes included; 0: no limit */
     unsigned flags;       /* ISOSURF_EXTRACT_* */
     unsigned write_flags; /* ISOSURF_WRITE_NO_SYNC */
