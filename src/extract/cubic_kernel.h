@@ -279,11 +279,16 @@ static void KNAME(cubic_edge_vertices)(const mc_ctx *c, int axis, size_t k, cons
 }
 
 /* The dual methods' crossing of a grid edge: *t (clamped) and the outward
- * unit normal; returns 0 where the gradient gives none. */
+ * unit normal; returns 0 where the gradient gives none (or n is NULL: the
+ * crossing only). */
 static int KNAME(cubic_edge_crossing)(const mc_ctx *c, size_t i, size_t j, size_t k, int axis,
                                       double *t, double n[3])
 {
     double g[3], a, len2 = 0;
+    if (!n) { /* the crossing only (surface nets) */
+        KNAME(cubic_grid_point)(c, i, j, k, axis, t, NULL, &a);
+        return 0;
+    }
     KNAME(cubic_grid_point)(c, i, j, k, axis, t, g, &a);
     for (int q = 0; q < 3; q++) {
         n[q] = c->normal_sign * g[q];

@@ -47,8 +47,8 @@ typedef struct mc_kernel {
                        size_t v, isosurf_mesh *mesh);
     /* The cubic kernels only (NULL in the linear ones): the crossing of the
      * grid edge (i, j, k) -> +axis as a clamped fraction *t, and its outward
-     * unit normal in n; returns 0 where the gradient gives no normal (the
-     * dual methods' edge crossings, cubic_kernel.h). */
+     * unit normal in n (n NULL: none); returns 0 where the gradient gives no
+     * normal (the dual methods' edge crossings, cubic_kernel.h). */
     int (*edge_crossing)(const struct mc_ctx *c, size_t i, size_t j, size_t k, int axis,
                          double *t, double n[3]);
 } mc_kernel;

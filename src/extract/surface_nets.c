@@ -62,10 +62,10 @@ static ISOSURF_ALWAYS_INLINE void cell_point(const dual_ctx *c, size_t i, size_t
             int q1 = q | 1 << a;
             if (q1 == q || ((code >> q) & 1) == ((code >> q1) & 1))
                 continue;
-            double t, n_unused[3];
+            double t;
             if (cubic)
                 c->mc.kernel->edge_crossing(&c->mc, i + (size_t)(q & 1), j + (size_t)((q >> 1) & 1),
-                                            k + (size_t)(q >> 2), a, &t, n_unused);
+                                            k + (size_t)(q >> 2), a, &t, NULL);
             else
                 t = grid_edge_clamp(r[q] / (r[q] - r[q1]));
             for (int b = 0; b < 3; b++)
