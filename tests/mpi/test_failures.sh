@@ -43,9 +43,10 @@ expect 1 "compressed NIfTI" "not read in parts; raw, NRRD" gyroid.nii.gz -l 0 -o
 expect 1 "MetaImage" "mha: this format is not read in parts" gyroid.mha -l 0 -o out.ply
 expect 1 "raw shorter than its dims" "rank 0: cut.raw: raw data needs 143748 bytes" \
     cut.raw --dims 33,33,33 --type f32 -l 0 -o out.ply
-# The data file ends inside rank 4's planes: ranks 4..6 fail, ranks 0..3
-# do not; the message names the lowest failing rank.
-expect 1 "detached NRRD cut in rank 4's planes" "rank 4: cut.nhdr: planes 19..25" \
+# The data file ends inside rank 3's planes (mc33's parts hold two planes
+# below and three above, issue 31): ranks 3..6 fail, ranks 0..2 do not; the
+# message names the lowest failing rank.
+expect 1 "detached NRRD cut in rank 3's planes" "rank 3: cut.nhdr: planes 13..22" \
     cut.nhdr -l 0 -o out.ply
 expect 1 "output folder missing" "cannot create a temporary file in nofolder" \
     gen:sphere:20 -o nofolder/out.ply
