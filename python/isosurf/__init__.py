@@ -365,20 +365,24 @@ class Extractor:
             self._array, spacing, origin, scale, offset, int(threads))
 
     def extract(self, level, *, method="mc33", invert=False, threads=0, normals=True,
-                cap=False, space="world", convention="LPS"):
+                cap=False, space="world", convention="LPS", interp="linear"):
         """The mesh of ``f = level``: :func:`extract`'s, with its options
         (less spacing and origin, which are the volume's)."""
         return extract(self._volume, level, method=method, invert=invert, threads=threads,
                        normals=normals, index=self, cap=cap, space=space,
-                       convention=convention)
+                       convention=convention, interp=interp)
 
     def __repr__(self):
         return (f"Extractor(shape={self._array.shape}, dtype={self._array.dtype}, "
                 f"range=[{self.min}, {self.max}])")
 
 
+_INTERPS = {"linear": 0, "cubic": 1}  # isosurf_interp
+
+
 def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=False,
-            threads=0, normals=True, index=None, cap=False, space="world", convention="LPS"):
+            threads=0, normals=True, index=None, cap=False, space="world", convention="LPS",
+            interp="linear"):
     """Extracts the level set ``f = level`` of `volume` (a numpy array indexed
     ``[z, y, x]``, or a :class:`Volume`) as a :class:`Mesh` in world
     coordinates ``(x, y, z)``.
@@ -403,6 +407,10 @@ def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=F
               Arrays and unoriented volumes give the same mesh either way.
     convention  'LPS' (default) or 'RAS': the world convention of the output
               (x and y negated when the volume's is the other one)
+    interp    'linear' (default) or 'cubic': where a crossed edge's vertex goes;
+              'cubic' takes the root of the cubic through four samples along
+              the grid line and fourth-order normals (about h^4 instead of h^2
+              off the level set on smooth data; the same triangles)
 
     The volume is read in place through its strides (no copy) for every
     supported dtype; other dtypes raise TypeError (convert with astype).
@@ -431,12 +439,15 @@ def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=F
     origin = (0.0, 0.0, 0.0) if origin is None else _triple(origin, "origin")
     if method not in _METHODS:
         raise ValueError(f"method must be one of {', '.join(_METHODS)}; got {method!r}")
+    if interp not in _INTERPS:
+        raise ValueError(f"interp must be 'linear' or 'cubic'; got {interp!r}")
     arr = _as_view(volume) if extractor is None else extractor._array
     if index is not None and not isinstance(index, (VolumeIndex, Extractor)):
         raise TypeError(f"index must be a VolumeIndex, not {type(index).__name__}")
     v, f, n = _isosurf.extract(arr, float(level), method, spacing, origin, scale, offset,
                                bool(invert), int(threads), bool(normals),
-                               None if index is None else index._capsule, bool(cap), world)
+                               None if index is None else index._capsule, bool(cap), world,
+                               _INTERPS[interp])
     return Mesh(v, f, n)
 
 

@@ -18,20 +18,22 @@ static int dc_whole_mesh(const isosurf_extract_options *o)
     return o->dc.adaptive_tolerance != 0;
 }
 
-/* One row per method (methods.h's method_row). The cube methods read one
- * plane below a part and two beyond it (a vertex's normal reads one plane
- * beyond its edge's ends); the dual methods' vertices and normals come from
- * gradients at their cells' corners, which dc takes from up to two samples
- * on each side (kink-aware differences): three planes each way. */
+/* One row per method (methods.h's method_row). The cube methods read two
+ * planes below a part and three beyond it: a vertex's normal reads one
+ * plane beyond its edge's ends, two with ISOSURF_INTERP_CUBIC (fourth-order
+ * differences; its cubic reads one plane beyond each end), one rule for
+ * both. The dual methods' vertices and normals come from gradients at their
+ * cells' corners, which dc takes from up to two samples on each side
+ * (kink-aware differences), as cubic does: three planes each way. */
 static const method_row methods[] = {
     {.method = ISOSURF_METHOD_MC, .name = "mc", .fn = isosurf__extract_mc, .final_in_slabs = 1,
-     .caps = 1, .part_below = 1, .part_above = 2},
+     .caps = 1, .part_below = 2, .part_above = 3},
     {.method = ISOSURF_METHOD_MC33, .name = "mc33", .fn = isosurf__extract_mc33,
-     .final_in_slabs = 1, .caps = 1, .part_below = 1, .part_above = 2},
+     .final_in_slabs = 1, .caps = 1, .part_below = 2, .part_above = 3},
     {.method = ISOSURF_METHOD_SN, .name = "sn", .fn = isosurf__extract_sn, .refers_back = 1,
      .part_below = 3, .part_above = 3, .whole_mesh = sn_whole_mesh},
     {.method = ISOSURF_METHOD_MT, .name = "mt", .fn = isosurf__extract_mt, .final_in_slabs = 1,
-     .part_below = 1, .part_above = 2},
+     .part_below = 2, .part_above = 3},
     {.method = ISOSURF_METHOD_DC, .name = "dc", .fn = isosurf__extract_dc, .refers_back = 1,
      .part_below = 3, .part_above = 3, .whole_mesh = dc_whole_mesh},
     {.method = ISOSURF_METHOD_MDC, .name = "mdc", .fn = isosurf__extract_mdc, .refers_back = 1,
@@ -140,6 +142,9 @@ static isosurf_status dispatch(const isosurf_volume *volume, double level,
         *o->cap_triangles = 0;
     ISOSURF_RETURN_IF(o->threads < 0, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: threads = %d must be 0 (all cores) or positive", o->threads);
+    ISOSURF_RETURN_IF(o->interp != ISOSURF_INTERP_LINEAR && o->interp != ISOSURF_INTERP_CUBIC, err,
+                      ISOSURF_ERR_INVALID_ARGUMENT, "extract: interp = %d is not linear (0) or "
+                      "cubic (1)", (int)o->interp);
     ISOSURF_RETURN_IF(o->index && !isosurf__volume_index_matches(o->index, volume), err,
                       ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: the volume index was built for another view (data, dims, "

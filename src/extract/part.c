@@ -77,6 +77,9 @@ static isosurf_status part_setup(const isosurf_volume *view, double level,
     o->method = row->method;
     ISOSURF_RETURN_IF(o->threads < 0, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract: threads = %d must be 0 (all cores) or positive", o->threads);
+    ISOSURF_RETURN_IF(o->interp != ISOSURF_INTERP_LINEAR && o->interp != ISOSURF_INTERP_CUBIC, err,
+                      ISOSURF_ERR_INVALID_ARGUMENT, "extract: interp = %d is not linear (0) or "
+                      "cubic (1)", (int)o->interp);
     ISOSURF_RETURN_IF(o->index || (o->flags & ISOSURF_EXTRACT_CAP), err,
                       ISOSURF_ERR_INVALID_ARGUMENT,
                       "extract part: a volume index and ISOSURF_EXTRACT_CAP are not available "
