@@ -154,7 +154,7 @@ err_is "garbled chunk" "isosurf: $T/corrupt.h5: dataset /vol: cannot read planes
 no_file "$T/bad.ply" "garbled chunk"
 run extract "$T/corrupt.h5" -l 30 -o "$T/bad.ply" --slab 4 --quiet
 expect_rc 1 "a garbled chunk, slab by slab"
-err_is "garbled chunk, slab" "isosurf: $T/corrupt.h5: dataset /vol: cannot read planes 0..5 (filter returned failure during read: inflate() failed)"
+err_is "garbled chunk, slab" "isosurf: $T/corrupt.h5: dataset /vol: cannot read planes 0..6 (filter returned failure during read: inflate() failed)"
 no_file "$T/bad.ply" "garbled chunk, slab"
 head -c 3000 "$A" > "$T/cut.h5"
 run extract "$T/cut.h5:/grp/vol" -l 30 -o "$T/bad.ply" --quiet
