@@ -27,6 +27,9 @@ sys.exit(0 if eval(sys.argv[2]) else 1)' "$T/out" "$2" 2>"$T/py"; then pass
 }
 # grep_err DESC PATTERN: stderr of the last run must match PATTERN.
 grep_err() { if grep -q -- "$2" "$T/err"; then pass; else fail "$1: stderr lacks '$2': $(head -c 300 "$T/err")"; fi; }
+# sanitized: the tool is an AddressSanitizer build (its shadow memory and
+# quarantine are not the program's own, so memory measurements do not apply).
+sanitized() { ldd "$BIN" 2>/dev/null | grep -q libasan; }
 # no_file PATH DESC: PATH must not exist.
 no_file() { if [ -e "$1" ]; then fail "$2: $1 exists"; else pass; fi; }
 # no_temp_files DIR: no temporary output file is left in DIR.

@@ -44,6 +44,7 @@ check_stage() { # DESC LIMIT OUT ARGS...
         fail "$what: exit $rc: $(head -c 300 "$T/err")"
     fi
     local max=$(($(limit_kb "$limit") + OVERHEAD_KB))
+    sanitized && return # ASan's own memory is in the peak
     if [ "$peak_kb" -le "$max" ]; then pass; else fail "$what: peak $peak_kb KiB > $max KiB"; fi
 }
 for limit in 40M 80M 160M; do

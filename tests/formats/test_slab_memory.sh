@@ -9,6 +9,10 @@
 #   ctest: N 512 (128 MiB of samples) in 96 MiB; bench/slab_memory.sh: 1024 in 256.
 . "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 need_python h5py
+if sanitized; then
+    echo "SKIP: an AddressSanitizer build: its shadow memory does not fit the cgroup"
+    exit 77
+fi
 N=${3:-512}
 LIMIT=${4:-96}
 
