@@ -180,9 +180,11 @@ double isosurf__cubic_node_slope(const double *f, cubic_window w)
     return sum;
 }
 
-/* isosurf__cubic_batch_roots (cubic.h). */
-ISOSURF_HOT void isosurf__cubic_batch_roots(const double (*v)[CUBIC_BATCH], size_t n, double *t,
-                                            double *slope, double *fail)
+/* The two batch kernels are static clones called through plain functions
+ * below: clang does not resolve a call from another file to a function with
+ * target_clones (fuzz/ builds with it), as in mc_edges.c. */
+ISOSURF_HOT static void batch_roots(const double (*v)[CUBIC_BATCH], size_t n, double *t,
+                                    double *slope, double *fail)
 {
     for (size_t q = 0; q < n; q++) {
         double A = v[0][q], B = v[1][q], C = v[2][q], D = v[3][q];
@@ -213,10 +215,9 @@ ISOSURF_HOT void isosurf__cubic_batch_roots(const double (*v)[CUBIC_BATCH], size
     }
 }
 
-/* isosurf__cubic_batch_normals (cubic.h). */
-ISOSURF_HOT void isosurf__cubic_batch_normals(const double (*dx)[4][CUBIC_BATCH], const double *t,
-                                              const double *slope, size_t n, const double scale[3],
-                                              double (*g)[CUBIC_BATCH], double *fail)
+ISOSURF_HOT static void batch_normals(const double (*dx)[4][CUBIC_BATCH], const double *t,
+                                      const double *slope, size_t n, const double scale[3],
+                                      double (*g)[CUBIC_BATCH], double *fail)
 {
     const double s0 = scale[0], s1 = scale[1], s2 = scale[2];
     for (size_t q = 0; q < n; q++) {
@@ -234,4 +235,19 @@ ISOSURF_HOT void isosurf__cubic_batch_normals(const double (*dx)[4][CUBIC_BATCH]
         g[2][q] = g1 * inv;
         fail[q] = usable ? 0.0 : 1.0;
     }
+}
+
+/* isosurf__cubic_batch_roots (cubic.h). */
+void isosurf__cubic_batch_roots(const double (*v)[CUBIC_BATCH], size_t n, double *t, double *slope,
+                                double *fail)
+{
+    batch_roots(v, n, t, slope, fail);
+}
+
+/* isosurf__cubic_batch_normals (cubic.h). */
+void isosurf__cubic_batch_normals(const double (*dx)[4][CUBIC_BATCH], const double *t,
+                                  const double *slope, size_t n, const double scale[3],
+                                  double (*g)[CUBIC_BATCH], double *fail)
+{
+    batch_normals(dx, t, slope, n, scale, g, fail);
 }
