@@ -13,10 +13,10 @@ if(NOT Python3_NumPy_FOUND OR NOT Python3_Development.Module_FOUND)
 endif()
 
 set(ISOSURF_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
-# _cell_values.c: the marching_cubes values/mask algorithm, beside the
-# thin wrappers of _isosurf.c (setup.py compiles the same two files).
+# The extension's wrappers, split by subject (see _isosurf.c's header);
+# setup.py compiles the same files.
 Python3_add_library(isosurf_python MODULE WITH_SOABI isosurf/_isosurf.c isosurf/_cell_values.c
-                    isosurf/_unstructured.c)
+                    isosurf/_unstructured.c isosurf/_common.c isosurf/_mesh.c)
 set_target_properties(isosurf_python PROPERTIES
   OUTPUT_NAME _isosurf
   LIBRARY_OUTPUT_DIRECTORY ${ISOSURF_PYTHON_DIR}/isosurf)
