@@ -386,6 +386,16 @@ void isosurf_volume_data_free(isosurf_volume_data *volume);
  * 2^31 - 1, binary STL 2^32 - 1 (TOO_LARGE past them).
  * Free with isosurf_mesh_free.
  */
+/* Named values per vertex carried with a mesh: the point arrays interpolated
+ * onto an isosurface (--attribute), a PLY's vertex colours. `components`
+ * floats per vertex, vertex-major (values[v * components + c]), allocated
+ * with the mesh's allocator and freed by isosurf_mesh_free. */
+typedef struct isosurf_vertex_attribute {
+    char name[64];       /* NUL-terminated */
+    unsigned components; /* 1 to 4 */
+    float *values;
+} isosurf_vertex_attribute;
+
 typedef struct isosurf_mesh {
     float *positions;
     float *normals;
@@ -397,6 +407,11 @@ typedef struct isosurf_mesh {
      * UNKNOWN (zero) is the extraction frame. The writers name RAS and LPS
      * in the file where the format allows (isosurf_write_mesh). */
     isosurf_space space;
+    /* attribute_count named per-vertex arrays (NULL and 0: none); a mesh
+     * operation that cannot carry them drops them and says so. The array
+     * and each values buffer come from the mesh's allocator. */
+    isosurf_vertex_attribute *attributes;
+    size_t attribute_count;
 } isosurf_mesh;
 
 /* Allocates positions, indices and (if with_normals) normals for the given

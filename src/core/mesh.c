@@ -41,5 +41,8 @@ void isosurf_mesh_free(isosurf_mesh *mesh)
     isosurf__free(&a, mesh->positions);
     isosurf__free(&a, mesh->normals);
     isosurf__free(&a, mesh->indices);
+    for (size_t i = 0; i < mesh->attribute_count; i++)
+        isosurf__free(&a, mesh->attributes[i].values);
+    isosurf__free(&a, mesh->attributes);
     memset(mesh, 0, sizeof *mesh);
 }
