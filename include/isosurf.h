@@ -133,6 +133,8 @@
  *     isosurf_volume_source_geometry    its whole grid (no samples)
  *     isosurf_volume_source_reader      its planes as an isosurf_plane_reader
  *     isosurf_volume_source_close       close it
+ *     isosurf_volume_source_time_steps  a 4-D source's steps
+ *     isosurf_volume_source_set_time    read another step
  *     isosurf_extract_planes            extract from a plane reader, slab by slab
  *     isosurf_list_datasets             the datasets of an HDF5 file
  *     isosurf_dataset_list_free         free that list
@@ -1196,9 +1198,11 @@ typedef enum isosurf_volume_format {
                                             (needs DCMTK) */
     ISOSURF_VOLUME_FORMAT_HDF5 = 10,     /* .h5, .hdf5: one 3-D dataset (needs libhdf5,
                                             loaded on first use) */
-    ISOSURF_VOLUME_FORMAT_NETCDF = 11    /* .nc (NetCDF-3/4), a .zarr folder (Zarr v2): one
+    ISOSURF_VOLUME_FORMAT_NETCDF = 11,   /* .nc (NetCDF-3/4), a .zarr folder (Zarr v2): one
                                             3-D variable (needs libnetcdf, loaded on first
                                             use) */
+    ISOSURF_VOLUME_FORMAT_SEGY = 12      /* .sgy, .segy: a post-stack cube, inline x crossline
+                                            x sample (needs libsegyio, loaded on first use) */
 } isosurf_volume_format;
 
 /* Options for raw files (ignored by self-describing formats unless noted).
@@ -1218,6 +1222,12 @@ typedef struct isosurf_read_options {
      * only 3-D numeric dataset. NetCDF and Zarr: the variable's name (NULL:
      * the only 3-D variable that is not a coordinate variable). */
     const char *dataset;
+    /* With ISOSURF_READ_TIME in flags: the step read from a 4-D input (a
+     * NetCDF/Zarr variable or HDF5 dataset of dims (t, z, y, x), a NIfTI
+     * with dim[4] > 1); 0-based. Without the flag a 4-D input with more
+     * than one step is an error naming its step count; with it, a 3-D input
+     * is one (no time axis). */
+    size_t time;
 } isosurf_read_options;
 
 /* ISOSURF_READ_MAP: where a file stores its samples uncompressed, in the
@@ -1229,6 +1239,8 @@ typedef struct isosurf_read_options {
  * by another process while mapped makes the next access fault (SIGBUS), so
  * map only files nobody rewrites meanwhile (the CLI maps its inputs). */
 enum { ISOSURF_READ_MAP = 1u << 0 };
+/* ISOSURF_READ_TIME: read step isosurf_read_options.time of a 4-D input. */
+enum { ISOSURF_READ_TIME = 1u << 1 };
 
 /* Reads a volume file into library-owned samples converted to native byte
  * order. Every header field is checked against the file size and against
@@ -1885,6 +1897,13 @@ const isosurf_volume_data *isosurf_volume_source_geometry(const isosurf_volume_s
 /* The source's planes as a plane reader (valid while the source is open). */
 isosurf_plane_reader isosurf_volume_source_reader(isosurf_volume_source *source);
 void isosurf_volume_source_close(isosurf_volume_source *source);
+/* The time steps of a source opened with ISOSURF_READ_TIME (a 4-D input),
+ * else 1; and the step its reads return from now on (the one opened with at
+ * first): the next time series step without opening the file again.
+ * INVALID_ARGUMENT for a step past the last. */
+size_t isosurf_volume_source_time_steps(const isosurf_volume_source *source);
+isosurf_status isosurf_volume_source_set_time(isosurf_volume_source *source, size_t step,
+                                              isosurf_error *err);
 
 /* One dataset of an HDF5 file, as isosurf_list_datasets describes it. */
 typedef struct isosurf_dataset_info {

@@ -636,7 +636,7 @@ static void test_raw(void)
     for (int n = 0; n < 8; n++)
         b_f32(&b, (float)n * -0.75f, 1);
     test_write_file(test_path("hand_be_f32.dat"), b.p, b.n);
-    isosurf_read_options o2 = {ISOSURF_VOLUME_FORMAT_RAW, {2, 2, 2}, ISOSURF_F32, 1, 0, NULL, 0, 0, NULL};
+    isosurf_read_options o2 = {ISOSURF_VOLUME_FORMAT_RAW, {2, 2, 2}, ISOSURF_F32, 1, 0, NULL, 0, 0, NULL, 0};
     CHECK_OK(isosurf_read_volume(test_path("hand_be_f32.dat"), &o2, &d, e), e);
     if (d.data)
         CHECK_NEAR(raw_sample(&d.view, 1, 1, 1), 7 * -0.75, 0);

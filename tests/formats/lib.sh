@@ -22,3 +22,14 @@ err_is() {
     got=$(cat "$T/err")
     if [ "$got" = "$2" ]; then pass; else fail "$1: stderr '$got', want '$2'"; fi
 }
+# bad DESC EXPECTED_STDERR ARGS...: `extract ARGS -l 30 -o $T/bad.ply` exits 1
+# with exactly that message, writing neither bad.ply nor a --time all step of it.
+bad() {
+    local desc=$1 want=$2
+    shift 2
+    run extract "$@" -l 30 -o "$T/bad.ply" --quiet
+    expect_rc 1 "$desc"
+    err_is "$desc" "$want"
+    no_file "$T/bad.ply" "$desc"
+    no_file "$T/bad-t000.ply" "$desc"
+}

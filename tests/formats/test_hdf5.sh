@@ -121,14 +121,6 @@ expect_rc 0 "info human"
 if grep -q '^  /grp/vol  23 x 19 x 21 f32, chunks 5 x 8 x 7, shuffle+gzip$' "$T/out"; then pass; else fail "info human listing: $(head -c 400 "$T/out")"; fi
 
 # Bad input: exit 1, the file and the field named, no output left.
-bad() { # DESC EXPECTED_STDERR ARGS...
-    local desc=$1 want=$2
-    shift 2
-    run extract "$@" -l 30 -o "$T/bad.ply" --quiet
-    expect_rc 1 "$desc"
-    err_is "$desc" "$want"
-    no_file "$T/bad.ply" "$desc"
-}
 A=$T/a.h5
 LIST="/compact, /contiguous, /fletcher, /five, /flat, /grp/vol, /lzf, /names, /pairs, ..."
 LIST=$("$PY" -c "
@@ -139,8 +131,8 @@ print(', '.join(n[:8]) + (', ...' if len(n) > 8 else ''))" "$A")
 bad "no such dataset" "isosurf: $A:/nope: no dataset /nope (datasets: $LIST)" "$A:/nope"
 bad "no such dataset (--dataset)" "isosurf: $A: no dataset /grp/nope (datasets: $LIST)" "$A" --dataset /grp/nope
 bad "a group" "isosurf: $A:/grp: /grp is a group, not a dataset" "$A:/grp"
-bad "2-D" "isosurf: $A:/flat: dataset /flat has 2 dimensions; a volume needs 3 (z, y, x)" "$A:/flat"
-bad "5-D" "isosurf: $A:/five: dataset /five has 5 dimensions; a volume needs 3 (z, y, x)" "$A:/five"
+bad "2-D" "isosurf: $A:/flat: dataset /flat has 2 dimensions; a volume needs 3 (z, y, x), or 4 (t, z, y, x) with a time step" "$A:/flat"
+bad "5-D" "isosurf: $A:/five: dataset /five has 5 dimensions; a volume needs 3 (z, y, x), or 4 (t, z, y, x) with a time step" "$A:/five"
 bad "string" "isosurf: $A:/names: dataset /names: its type is string, not numbers" "$A:/names"
 bad "compound" "isosurf: $A:/pairs: dataset /pairs: its type is compound, not numbers" "$A:/pairs"
 bad "several volumes" "isosurf: $A: 14 3-D datasets; name one as $A:/PATH or with --dataset (datasets: $LIST)" "$A"

@@ -124,18 +124,10 @@ else
     echo "note: python3-zarr missing; the Zarr checks were skipped"
 fi
 
-bad() { # DESC EXPECTED_STDERR ARGS...
-    local desc=$1 want=$2
-    shift 2
-    run extract "$@" -l 30 -o "$T/bad.ply" --quiet
-    expect_rc 1 "$desc"
-    err_is "$desc" "$want"
-    no_file "$T/bad.ply" "$desc"
-}
 bad "no such variable" "isosurf: $T/a.nc: no variable nope (variables: temp, x, y, z, holed, packed, flat)" "$T/a.nc" --var nope
 bad "several variables" "isosurf: $T/a.nc: 3 3-D variables; name one with --var (variables: temp, x, y, z, holed, packed, flat)" "$T/a.nc"
-bad "2-D variable" "isosurf: $T/a.nc: variable flat has 2 dimensions; a volume needs 3 (z, y, x)" "$T/a.nc" --var flat
-bad "4-D variable" "isosurf: $T/time.nc: variable temp has 4 dimensions; a volume needs 3 (z, y, x)" "$T/time.nc"
+bad "2-D variable" "isosurf: $T/a.nc: variable flat has 2 dimensions; a volume needs 3 (z, y, x), or 4 (t, z, y, x) with a time step" "$T/a.nc" --var flat
+bad "4-D variable without --time" "isosurf: $T/time.nc: variable temp has 2 time steps (dims t, z, y, x); choose one with --time T (0..1) or --time all" "$T/time.nc"
 bad "non-uniform coordinates" "isosurf: $T/uneven.nc: coordinate variable x is not uniform: step 1.25 between 14 and 15, 1 on average; isosurf reads regular grids only" "$T/uneven.nc"
 bad "decreasing coordinates" "isosurf: $T/down.nc: coordinate variable y does not increase (90 to 72); isosurf reads increasing coordinates only" "$T/down.nc"
 head -c 2000 "$T/a.nc" > "$T/cut.nc"

@@ -236,6 +236,21 @@ static int run_level(const extract_args *c, extract_run *r)
     return 0;
 }
 
+/* What the JSON report of several levels (or steps) keeps of this one. */
+static void keep_result(const extract_run *r, level_result *l)
+{
+    l->level = r->level;
+    snprintf(l->out, sizeof l->out, "%s", r->out);
+    l->vertices = r->mesh.vertex_count;
+    l->triangles = r->mesh.triangle_count;
+    l->cap_triangles = r->cap_triangles;
+    l->report = r->report;
+    l->steps = r->steps;
+    l->t_extract = r->t_extract;
+    l->t_check = r->t_check;
+    l->t_write = r->t_write;
+}
+
 /*
  * Several levels (-l L1,L2,...): one file per level, OUT with "-LEVEL"
  * before its extension. One extractor (isosurf_extractor) indexes the volume
@@ -265,17 +280,7 @@ static int run_levels(const extract_args *c, extract_run *r)
         memset(&r->steps, 0, sizeof r->steps);
         if ((rc = run_level(c, r)) != 0)
             break;
-        level_result *l = &levels[i];
-        l->level = r->level;
-        snprintf(l->out, sizeof l->out, "%s", r->out);
-        l->vertices = r->mesh.vertex_count;
-        l->triangles = r->mesh.triangle_count;
-        l->cap_triangles = r->cap_triangles;
-        l->report = r->report;
-        l->steps = r->steps;
-        l->t_extract = r->t_extract;
-        l->t_check = r->t_check;
-        l->t_write = r->t_write;
+        keep_result(r, &levels[i]);
         r->t_total = cli_now() - r->t_start;
         if (!c->json)
             extract_print_human(c, r);
@@ -287,11 +292,88 @@ static int run_levels(const extract_args *c, extract_run *r)
     return rc;
 }
 
+/* OUT with "-tNNN" before its extension (three digits, more past 999):
+ * 1, or 0 when it does not fit. */
+static int time_path(const char *out, size_t step, char *buf, size_t size)
+{
+    const char *slash = strrchr(out, '/');
+    const char *dot = strrchr(slash ? slash + 1 : out, '.');
+    int stem = dot ? (int)(dot - out) : (int)strlen(out);
+    int n = snprintf(buf, size, "%.*s-t%03zu%s", stem, out, step, dot ? dot : "");
+    return n > 0 && (size_t)n < size;
+}
+
+/*
+ * --time all: every step of a 4-D input, from one open of the file; one
+ * output per step, OUT-tNNN.EXT, each the mesh of that step alone (as
+ * --time N gives it). The JSON report has the several-levels form, one entry
+ * per step in step order.
+ */
+static int run_time_steps(const extract_args *c, extract_run *r)
+{
+    cli_input_options in = c->in;
+    in.map = 1;
+    in.slab_ok = 1;
+    isosurf_volume_source *src = NULL;
+    int rc = cli_input_open_steps(c->input, &in, &src);
+    if (rc)
+        return rc;
+    size_t steps = isosurf_volume_source_time_steps(src);
+    level_result *results = calloc(steps, sizeof *results);
+    if (!results)
+        rc = cli_fail("extract: out of memory");
+    for (size_t t = 0; t < steps && !rc; t++) {
+        double t0 = cli_now();
+        cli_input_close(&r->in); /* the step before (the last one stays for the report) */
+        if ((rc = cli_input_step(c->input, &in, src, t, &r->in)) != 0)
+            break;
+        cli_memory_budget_start(c->max_memory, c->max_memory_given, r->in.data.data_size);
+        r->t_load = cli_now() - t0;
+        if (r->in.source && !c->have_level) {
+            rc = cli_fail("%s: read slab by slab (--slab, or larger than half the memory "
+                          "limit): give one level with -l (the Otsu level needs the whole "
+                          "volume)",
+                          c->input);
+            break;
+        }
+        if (!time_path(c->out, t, r->out_buf, sizeof r->out_buf)) {
+            rc = cli_fail("extract: %s: the output name for time step %zu is too long", c->out,
+                          t);
+            break;
+        }
+        r->out = r->out_buf;
+        r->level = c->level;
+        r->level_source = "option";
+        r->have_summary = 0;
+        isosurf_mesh_free(&r->mesh);
+        memset(&r->steps, 0, sizeof r->steps);
+        if ((!c->have_level && (rc = default_level(c, r)) != 0) || (rc = run_level(c, r)) != 0)
+            break;
+        keep_result(r, &results[t]);
+        r->t_total = cli_now() - r->t_start;
+        if (!c->json)
+            extract_print_human(c, r);
+    }
+    r->t_total = cli_now() - r->t_start;
+    if (!rc && c->json)
+        extract_print_json_levels(c, r, results, (int)steps);
+    free(results);
+    cli_input_close(&r->in);
+    isosurf_volume_source_close(src);
+    return rc;
+}
+
 static int run(const extract_args *c, extract_run *r)
 {
     r->t_start = cli_now();
     if (isosurf_unstructured_sniff(c->input))
         return extract_run_unstructured(c, r);
+    if (c->in.time_all) {
+        if (c->labels || c->level_count > 1)
+            return cli_fail("%s: --time all extracts one level per step (%s)", c->input,
+                            c->labels ? "not --labels" : "not several levels");
+        return run_time_steps(c, r);
+    }
     cli_input_options in = c->in;
     in.map = 1;
     in.slab_ok = 1;

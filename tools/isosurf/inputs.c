@@ -11,7 +11,7 @@
 
 const char cli_input_help[] =
     "  INPUT is a volume file (.nrrd .nhdr .nii .nii.gz .npy .mha .mhd .vtk .vti\n"
-    "  .tif .h5, or raw) or\n"
+    "  .tif .h5 .nc .zarr .sgy, or raw) or\n"
     "  gen:NAME[:N], a synthetic field on an N^3 grid (N in 2..2048, default 64;\n"
     "  NAME: sphere torus gyroid metaballs saddle noise box csg).\n"
     "  --dims NX,NY,NZ      raw files: the grid size (x fastest)\n"
@@ -30,7 +30,10 @@ const char cli_input_help[] =
     "                       (default: the first; docs/unstructured.md)\n"
     "  --slab N             extract: read the volume N layers at a time (HDF5, NetCDF,\n"
     "                       Zarr, gzip NIfTI/NRRD, raw, .npy; by itself for HDF5,\n"
-    "                       NetCDF, Zarr and .nii.gz over half the memory limit)\n";
+    "                       NetCDF, Zarr and .nii.gz over half the memory limit)\n"
+    "  --time T|all         4-D NetCDF/Zarr variables, HDF5 datasets (t, z, y, x) and\n"
+    "                       NIfTI: the time step (from 0); all: extract writes one file\n"
+    "                       per step, OUT-tNNN.EXT\n";
 
 static int parse_dims(void *target, cli_args *a, const char *v)
 {
@@ -143,7 +146,21 @@ static int parse_slab(void *target, cli_args *a, const char *v)
     ((cli_input_options *)target)->slab_layers = (size_t)n;
     return 0;
 }
+static int parse_time(void *target, cli_args *a, const char *v)
+{
+    cli_input_options *o = target;
+    long long n;
+    o->have_time = 1;
+    o->time_all = strcmp(v, "all") == 0;
+    if (o->time_all)
+        return 0;
+    if (!cli_parse_int(v, 0, 1LL << 40, &n))
+        return cli_usage_error(a->cmd, "--time: expected a step (0, 1, ...) or all, got '%s'", v);
+    o->time = (size_t)n;
+    return 0;
+}
 static const cli_option input_options[] = {
+    CLI_OPT_VALUE("--time", NULL, parse_time),
     CLI_OPT_VALUE("--dataset", NULL, parse_dataset),
     CLI_OPT_VALUE("--var", NULL, parse_dataset),
     CLI_OPT_VALUE("--slab", NULL, parse_slab),
@@ -250,6 +267,8 @@ const char *cli_input_format_name(const char *path, const cli_input_options *o)
         return "netcdf";
     if (cli_ends_with(path, ".zarr") || cli_ends_with(path, ".zarr/"))
         return "zarr";
+    if (cli_ends_with(path, ".sgy") || cli_ends_with(path, ".segy"))
+        return "segy";
     if (o->have_dims || cli_ends_with(path, ".raw"))
         return "raw";
     return NULL;
@@ -295,6 +314,7 @@ static int open_file(const char *path, const cli_input_options *o, cli_input *in
     ro.max_bytes = o->max_bytes;
     ro.flags = o->map ? ISOSURF_READ_MAP : 0;
     ro.dataset = o->dataset;
+    cli_input_time(o, &ro);
     isosurf_error err = {0};
     if (isosurf_read_volume(path, &ro, &in->data, &err) != ISOSURF_OK) {
         int rc = cli_fail_error(path, &err);
@@ -378,7 +398,8 @@ int cli_input_open(const char *spec, const cli_input_options *o, cli_input *in)
 
 void cli_input_close(cli_input *in)
 {
-    isosurf_volume_source_close(in->source);
+    if (!in->source_borrowed)
+        isosurf_volume_source_close(in->source);
     if (!in->source)
         isosurf_volume_data_free(&in->data);
     memset(in, 0, sizeof *in);
@@ -401,4 +422,13 @@ int cli_input_exact_field(const cli_input *in, isosurf_extract_options *options)
     options->dc.field = exact_field;
     options->dc.field_user = (void *)in;
     return 1;
+}
+
+/* inputs.h */
+void cli_input_time(const cli_input_options *o, isosurf_read_options *ro)
+{
+    if (o->have_time) {
+        ro->flags |= ISOSURF_READ_TIME;
+        ro->time = o->time_all ? 0 : o->time;
+    }
 }

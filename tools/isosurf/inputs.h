@@ -39,6 +39,9 @@ typedef struct cli_input_options {
     size_t slab_layers;      /* --slab N: read the volume N layers at a time (0: only
                                 when it needs more than half the memory limit) */
     int slab_ok;             /* set by extract: the input may be read slab by slab */
+    int have_time;           /* --time T|all: a 4-D input's step */
+    int time_all;            /* --time all (extract: every step; time is then 0) */
+    size_t time;
 } cli_input_options;
 
 /* The input options above as an option table writing into `o`. */
@@ -64,6 +67,7 @@ typedef struct cli_input {
      * data.view has the whole grid's geometry and data NULL. */
     isosurf_volume_source *source;
     size_t slab_layers;      /* the slab isosurf_extract_planes is given */
+    int source_borrowed;     /* `source` is not this input's: close leaves it open */
 } cli_input;
 
 /* The format name from the extension ("nrrd", "nifti", "npy", "hdf5", ...),
@@ -76,6 +80,16 @@ const char *cli_input_format_name(const char *path, const cli_input_options *o);
  * whole as usual. Returns 0, or CLI_FAIL after printing. */
 int cli_input_open_source(const char *spec, const cli_input_options *o, cli_input *in,
                           int *opened);
+
+/* --time all (input_source.c): opens INPUT once as a source of its time
+ * steps (*src, which the caller closes); then cli_input_step makes `in` the
+ * step `step` of it, read slab by slab as cli_input_open_source would (the
+ * source borrowed), else whole into memory. Both return 0, or CLI_FAIL after
+ * printing. */
+int cli_input_open_steps(const char *spec, const cli_input_options *o,
+                         isosurf_volume_source **src);
+int cli_input_step(const char *spec, const cli_input_options *o, isosurf_volume_source *src,
+                   size_t step, cli_input *in);
 
 /* Parses NAME[:N] (a leading "gen:" is allowed). Returns 0, or CLI_USAGE
  * after printing a usage error (unknown name: the known names are listed;
@@ -91,6 +105,9 @@ int cli_input_check(const char *cmd, const char *spec, const cli_input_options *
 int cli_input_open(const char *spec, const cli_input_options *o, cli_input *in);
 
 void cli_input_close(cli_input *in);
+
+/* --time into read options (ISOSURF_READ_TIME and the step; step 0 for all). */
+void cli_input_time(const cli_input_options *o, isosurf_read_options *ro);
 
 /* Sets options->dc.field to the exact field (isosurf_field_eval) for gen:box
  * and gen:csg, the fields with sharp features, where dual contouring needs

@@ -23,37 +23,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #define H isosurf__hdf5
 
 int isosurf__hdf5_sniff(const unsigned char *head, size_t n)
 {
     return n >= 8 && memcmp(head, "\x89HDF\r\n\x1a\n", 8) == 0;
-}
-
-/* volume_formats.h */
-int isosurf__vol_split_member(const char *path, char *file, size_t file_size,
-                             const char **member)
-{
-    struct stat st;
-    *member = NULL;
-    snprintf(file, file_size, "%s", path);
-    if (stat(path, &st) == 0)
-        return 0;
-    for (size_t n = strlen(path); n-- > 1;) {
-        if (path[n] != ':' || n >= file_size)
-            continue;
-        memcpy(file, path, n);
-        file[n] = '\0';
-        if (stat(file, &st) == 0 &&
-            (S_ISREG(st.st_mode) || (S_ISDIR(st.st_mode) && isosurf__vol_ends_with(file, ".zarr")))) {
-            *member = path + n + 1;
-            return 1;
-        }
-    }
-    snprintf(file, file_size, "%s", path);
-    return 0;
 }
 
 /* ---- errors ------------------------------------------------------------------ */
@@ -141,6 +116,8 @@ typedef struct h5_volume {
     isosurf_dtype dtype;
     double spacing[3];
     size_t chunk_z; /* chunk depth along z; 0 contiguous */
+    int four_d;     /* dims (t, z, y, x) */
+    size_t steps;   /* time steps (1 for 3-D) */
 } h5_volume;
 
 static void h5_close(h5_volume *v)
@@ -265,9 +242,11 @@ static isosurf_status read_spacing(h5_volume *v, isosurf_error *err)
 static void read_chunk_depth(h5_volume *v)
 {
     hid_t dcpl = H.dget_create_plist(v->dset);
-    hsize_t chunk[3] = {0, 0, 0};
-    if (dcpl >= 0 && H.pget_layout(dcpl) == ISOSURF_H5D_CHUNKED && H.pget_chunk(dcpl, 3, chunk) == 3)
-        v->chunk_z = (size_t)chunk[0];
+    hsize_t chunk[4] = {0, 0, 0, 0};
+    int rank = 3 + v->four_d;
+    if (dcpl >= 0 && H.pget_layout(dcpl) == ISOSURF_H5D_CHUNKED &&
+        H.pget_chunk(dcpl, rank, chunk) == rank)
+        v->chunk_z = (size_t)chunk[v->four_d];
     if (dcpl >= 0)
         H.pclose(dcpl);
     H.eclear2(ISOSURF_H5E_DEFAULT);
@@ -312,27 +291,37 @@ static isosurf_status h5_open(const char *path, const isosurf_read_options *o, h
     H.eclear2(ISOSURF_H5E_DEFAULT);
     ISOSURF_RETURN_IF(dtype < 0, err, ISOSURF_ERR_FORMAT,
                       "%s: dataset %s: its type is %s, not numbers", path, v->name, dt);
-    ISOSURF_RETURN_IF(rank != 3, err, ISOSURF_ERR_FORMAT,
-                      "%s: dataset %s has %d dimensions; a volume needs 3 (z, y, x)", path,
-                      v->name, rank);
+    ISOSURF_RETURN_IF(rank != 3 && rank != 4, err, ISOSURF_ERR_FORMAT,
+                      "%s: dataset %s has %d dimensions; a volume needs 3 (z, y, x), or 4 (t, z, "
+                      "y, x) with a time step",
+                      path, v->name, rank);
+    v->four_d = rank == 4;
+    v->steps = v->four_d ? (size_t)d[0] : 1;
+    char label[300];
+    snprintf(label, sizeof label, "dataset %s", v->name);
+    if ((st = isosurf__vol_time_check(path, label, v->four_d, v->steps, o, err)))
+        return st;
     for (int a = 0; a < 3; a++) {
-        ISOSURF_RETURN_IF(d[a] == 0 || d[a] > SIZE_MAX, err, ISOSURF_ERR_FORMAT,
-                          "%s: dataset %s: dimension %d is %llu", path, v->name, a, d[a]);
-        v->dims[2 - a] = (size_t)d[a];
+        hsize_t n = d[a + v->four_d];
+        ISOSURF_RETURN_IF(n == 0 || n > SIZE_MAX, err, ISOSURF_ERR_FORMAT,
+                          "%s: dataset %s: dimension %d is %llu", path, v->name, a + v->four_d,
+                          n);
+        v->dims[2 - a] = (size_t)n;
     }
     v->dtype = (isosurf_dtype)dtype;
     read_chunk_depth(v);
     return read_spacing(v, err);
 }
 
-/* Planes [p0, p1) into dst (one hyperslab read). */
-static isosurf_status h5_read_planes(h5_volume *v, size_t p0, size_t p1, void *dst,
+/* Planes [p0, p1) of step t into dst (one hyperslab read). */
+static isosurf_status h5_read_planes(h5_volume *v, size_t t, size_t p0, size_t p1, void *dst,
                                      isosurf_error *err)
 {
     char why[320];
-    hsize_t start[3] = {p0, 0, 0}, count[3] = {p1 - p0, v->dims[1], v->dims[0]};
+    hsize_t start4[4] = {t, p0, 0, 0}, count4[4] = {1, p1 - p0, v->dims[1], v->dims[0]};
+    hsize_t *start = v->four_d ? start4 : start4 + 1, *count = v->four_d ? count4 : count4 + 1;
     hid_t file_space = H.dget_space(v->dset);
-    hid_t mem_space = H.screate_simple(3, count, NULL);
+    hid_t mem_space = H.screate_simple(3 + v->four_d, count, NULL);
     herr_t rc = file_space >= 0 && mem_space >= 0
                     ? H.sselect_hyperslab(file_space, ISOSURF_H5S_SELECT_SET, start, NULL, count,
                                           NULL)
@@ -364,43 +353,7 @@ static void set_geometry(const h5_volume *v, isosurf_volume_data *out)
 isosurf_status isosurf__hdf5_read(const char *path, const isosurf_read_options *o,
                                  isosurf_volume_data *out, isosurf_error *err)
 {
-    isosurf_status st = load_library(path, err);
-    if (st)
-        return st;
-    h5_volume v;
-    size_t bytes = 0;
-    isosurf__hdf5_lock();
-    st = h5_open(path, o, &v, err);
-    if (!st)
-        st = isosurf__vol_byte_count(path, "dims", v.dims, v.dtype, &bytes, err);
-    if (!st && o->max_bytes && bytes > o->max_bytes)
-        st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
-                           "%s: dataset %s: dims %zu x %zu x %zu %s: the samples need %zu bytes, "
-                           "more than the memory limit of %zu bytes",
-                           path, v.name, v.dims[0], v.dims[1], v.dims[2],
-                           isosurf_dtype_name(v.dtype), bytes, o->max_bytes);
-    isosurf_allocator a = isosurf__allocator_resolve(o->allocator);
-    void *buf = NULL;
-    if (!st && !(buf = isosurf__alloc(&a, bytes)))
-        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
-                           "%s: cannot allocate %zu bytes for the samples", path, bytes);
-    /* a chunk row (or 64 planes) at a time: one read of the whole dataset
-     * makes HDF5 hold far more than the samples meanwhile */
-    size_t step = v.chunk_z ? v.chunk_z : 64, plane = v.dims[2] ? bytes / v.dims[2] : 0;
-    for (size_t p0 = 0; !st && p0 < v.dims[2]; p0 += step)
-        st = h5_read_planes(&v, p0, p0 + step < v.dims[2] ? p0 + step : v.dims[2],
-                            (unsigned char *)buf + p0 * plane, err);
-    h5_close(&v);
-    isosurf__hdf5_unlock();
-    if (st) {
-        isosurf__free(&a, buf);
-        return st;
-    }
-    out->data = buf;
-    out->data_size = bytes;
-    out->allocator = a;
-    set_geometry(&v, out);
-    return ISOSURF_OK;
+    return isosurf__vol_read_through_source(path, o, isosurf__hdf5_source_open, out, err);
 }
 
 /* ---- the source ------------------------------------------------------------------- */
@@ -409,7 +362,7 @@ static isosurf_status source_read(isosurf_volume_source *s, size_t p0, size_t p1
                                   isosurf_error *err)
 {
     isosurf__hdf5_lock();
-    isosurf_status st = h5_read_planes(s->impl, p0, p1, dst, err);
+    isosurf_status st = h5_read_planes(s->impl, s->time, p0, p1, dst, err);
     isosurf__hdf5_unlock();
     return st;
 }
@@ -443,6 +396,8 @@ isosurf_status isosurf__hdf5_source_open(const char *path, const isosurf_read_op
     set_geometry(v, &s->geometry);
     s->geometry.view.data = NULL;
     s->align = v->chunk_z;
+    snprintf(s->label, sizeof s->label, "dataset %s", v->name);
+    s->time_steps = v->four_d ? v->steps : 0;
     s->read = source_read;
     s->close = source_close;
     s->impl = v;

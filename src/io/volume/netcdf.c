@@ -46,6 +46,8 @@ typedef struct nc_volume {
     int has_fill[2];
     double fill[2]; /* _FillValue, missing_value */
     size_t chunk_z;
+    int four_d;   /* dims (t, z, y, x) */
+    size_t steps; /* time steps (1 for 3-D) */
 } nc_volume;
 
 static isosurf_status nc_fail(const nc_volume *v, int rc, const char *what, isosurf_error *err)
@@ -215,7 +217,7 @@ static isosurf_status classic_size_check(const nc_volume *v, isosurf_error *err)
     if (got < 4 || !isosurf__netcdf_sniff(magic, got) || size < 0)
         return ISOSURF_OK;
     static const size_t bytes_of[] = {0, 1, 1, 2, 4, 4, 8, 1, 2, 4, 8, 8};
-    double need = (double)v->dims[0] * (double)v->dims[1] * (double)v->dims[2] *
+    double need = (double)v->steps * (double)v->dims[0] * (double)v->dims[1] * (double)v->dims[2] *
                   (double)bytes_of[v->nctype <= ISOSURF_NC_UINT64 ? v->nctype : 0];
     ISOSURF_RETURN_IF(need + 32 > (double)size, err, ISOSURF_ERR_FORMAT,
                       "%s: variable %s needs %.0f bytes but the file has %lld (cut short?)",
@@ -284,21 +286,32 @@ static isosurf_status nc_open_volume(const char *path, const isosurf_read_option
         return nc_fail(v, rc, "", err);
     ISOSURF_RETURN_IF(read_type(v->nctype, 0) < 0, err, ISOSURF_ERR_FORMAT,
                       "%s: variable %s: its type is text, not numbers", path, v->name);
-    ISOSURF_RETURN_IF(nd != 3, err, ISOSURF_ERR_FORMAT,
-                      "%s: variable %s has %d dimensions; a volume needs 3 (z, y, x)", path,
-                      v->name, nd);
+    ISOSURF_RETURN_IF(nd != 3 && nd != 4, err, ISOSURF_ERR_FORMAT,
+                      "%s: variable %s has %d dimensions; a volume needs 3 (z, y, x), or 4 (t, "
+                      "z, y, x) with a time step",
+                      path, v->name, nd);
     if ((rc = N.inq_vardimid(v->ncid, v->varid, dimids)))
         return nc_fail(v, rc, "", err);
+    v->four_d = nd == 4;
+    v->steps = 1;
+    if (v->four_d && (rc = N.inq_dimlen(v->ncid, dimids[0], &v->steps)))
+        return nc_fail(v, rc, "", err);
+    char label[ISOSURF_NC_MAX_NAME + 16];
+    snprintf(label, sizeof label, "variable %s", v->name);
+    if ((st = isosurf__vol_time_check(path, label, v->four_d, v->steps, o, err)))
+        return st;
+    int *spatial = dimids + v->four_d;
     for (int a = 0; a < 3; a++) {
         size_t len = 0;
-        if ((rc = N.inq_dimlen(v->ncid, dimids[2 - a], &len)))
+        if ((rc = N.inq_dimlen(v->ncid, spatial[2 - a], &len)))
             return nc_fail(v, rc, "", err);
         ISOSURF_RETURN_IF(len == 0, err, ISOSURF_ERR_FORMAT,
-                          "%s: variable %s: dimension %d has length 0", path, v->name, 2 - a);
+                          "%s: variable %s: dimension %d has length 0", path, v->name,
+                          2 - a + v->four_d);
         v->dims[a] = len;
     }
     for (int a = 0; a < 3 && !st; a++)
-        st = read_coordinate(v, dimids[2 - a], a, err);
+        st = read_coordinate(v, spatial[2 - a], a, err);
     if (st)
         return st;
     v->has_fill[0] = att_double(v->ncid, v->varid, "_FillValue", &v->fill[0]);
@@ -318,16 +331,17 @@ static isosurf_status nc_open_volume(const char *path, const isosurf_read_option
     size_t chunks[ISOSURF_NC_MAX_DIMS];
     if (N.inq_var_chunking(v->ncid, v->varid, &storage, chunks) == 0 &&
         storage == ISOSURF_NC_CHUNKED)
-        v->chunk_z = chunks[0];
+        v->chunk_z = chunks[v->four_d];
     return ISOSURF_OK;
 }
 
-/* Planes [p0, p1) into dst, fill values as NaN (lock held). */
-static isosurf_status nc_read_planes(nc_volume *v, size_t p0, size_t p1, void *dst,
+/* Planes [p0, p1) of step t into dst, fill values as NaN (lock held). */
+static isosurf_status nc_read_planes(nc_volume *v, size_t t, size_t p0, size_t p1, void *dst,
                                      isosurf_error *err)
 {
-    size_t start[3] = {p0, 0, 0}, count[3] = {p1 - p0, v->dims[1], v->dims[0]};
-    size_t n = count[0] * count[1] * count[2];
+    size_t start4[4] = {t, p0, 0, 0}, count4[4] = {1, p1 - p0, v->dims[1], v->dims[0]};
+    size_t *start = v->four_d ? start4 : start4 + 1, *count = v->four_d ? count4 : count4 + 1;
+    size_t n = (p1 - p0) * v->dims[1] * v->dims[0];
     int rc;
     if (v->dtype == ISOSURF_F32 && (v->has_fill[0] || v->has_fill[1]))
         rc = N.get_vara_float(v->ncid, v->varid, start, count, dst);
@@ -337,7 +351,8 @@ static isosurf_status nc_read_planes(nc_volume *v, size_t p0, size_t p1, void *d
         rc = N.get_vara(v->ncid, v->varid, start, count, dst); /* the stored type */
     if (rc)
         return isosurf__fail(err, ISOSURF_ERR_FORMAT, "%s: variable %s: cannot read planes "
-                             "%zu..%zu (%s)", v->path, v->name, p0, p1 - 1, N.strerror(rc));
+                             "%zu..%zu%s (%s)", v->path, v->name, p0, p1 - 1,
+                             v->four_d ? " of a time step" : "", N.strerror(rc));
     for (int k = 0; k < 2; k++) {
         if (!v->has_fill[k])
             continue;
@@ -378,45 +393,14 @@ static isosurf_status load_library(const char *path, isosurf_error *err)
 isosurf_status isosurf__netcdf_read(const char *path, const isosurf_read_options *o,
                                    isosurf_volume_data *out, isosurf_error *err)
 {
-    isosurf_status st = load_library(path, err);
-    if (st)
-        return st;
-    nc_volume v;
-    size_t bytes = 0;
-    void *buf = NULL;
-    isosurf_allocator a = isosurf__allocator_resolve(o->allocator);
-    isosurf__netcdf_lock();
-    st = nc_open_volume(path, o, &v, err);
-    if (!st)
-        st = isosurf__vol_byte_count(path, "dims", v.dims, v.dtype, &bytes, err);
-    if (!st && o->max_bytes && bytes > o->max_bytes)
-        st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
-                           "%s: variable %s: the samples need %zu bytes, more than the memory "
-                           "limit of %zu bytes",
-                           path, v.name, bytes, o->max_bytes);
-    if (!st && !(buf = isosurf__alloc(&a, bytes)))
-        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
-                           "%s: cannot allocate %zu bytes for the samples", path, bytes);
-    if (!st)
-        st = nc_read_planes(&v, 0, v.dims[2], buf, err);
-    nc_close_volume(&v);
-    isosurf__netcdf_unlock();
-    if (st) {
-        isosurf__free(&a, buf);
-        return st;
-    }
-    out->data = buf;
-    out->data_size = bytes;
-    out->allocator = a;
-    set_geometry(&v, out);
-    return ISOSURF_OK;
+    return isosurf__vol_read_through_source(path, o, isosurf__netcdf_source_open, out, err);
 }
 
 static isosurf_status source_read(isosurf_volume_source *s, size_t p0, size_t p1, void *dst,
                                   isosurf_error *err)
 {
     isosurf__netcdf_lock();
-    isosurf_status st = nc_read_planes(s->impl, p0, p1, dst, err);
+    isosurf_status st = nc_read_planes(s->impl, s->time, p0, p1, dst, err);
     isosurf__netcdf_unlock();
     return st;
 }
@@ -450,6 +434,8 @@ isosurf_status isosurf__netcdf_source_open(const char *path, const isosurf_read_
     set_geometry(v, &s->geometry);
     s->geometry.view.data = NULL;
     s->align = v->chunk_z;
+    snprintf(s->label, sizeof s->label, "variable %s", v->name);
+    s->time_steps = v->four_d ? v->steps : 0;
     s->read = source_read;
     s->close = source_close;
     s->impl = v;

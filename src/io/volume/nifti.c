@@ -225,7 +225,8 @@ static isosurf_status map_datatype(const char *path, int code, isosurf_dtype *dt
                         path, code);
 }
 
-static isosurf_status check_dims(const char *path, const nifti_header *x, isosurf_vol_layout *L,
+static isosurf_status check_dims(const char *path, const nifti_header *x,
+                                 const isosurf_read_options *o, isosurf_vol_layout *L,
                                  isosurf_error *err)
 {
     int64_t nd = x->dim[0];
@@ -234,9 +235,15 @@ static isosurf_status check_dims(const char *path, const nifti_header *x, isosur
     for (int i = 1; i <= nd; i++)
         ISOSURF_RETURN_IF(x->dim[i] < 1, err, ISOSURF_ERR_FORMAT,
                           "%s: dim[%d] = %lld is not positive", path, i, (long long)x->dim[i]);
-    ISOSURF_RETURN_IF(nd >= 4 && x->dim[4] > 1, err, ISOSURF_ERR_UNSUPPORTED,
-                      "%s: 4-D volume with %lld time points (dim[4]); only 3-D volumes are read",
-                      path, (long long)x->dim[4]);
+    ISOSURF_RETURN_IF(nd >= 4 && x->dim[4] > 1 && !(o->flags & ISOSURF_READ_TIME), err,
+                      ISOSURF_ERR_UNSUPPORTED,
+                      "%s: 4-D volume with %lld time points (dim[4]); choose one with --time T "
+                      "(0..%lld) or --time all",
+                      path, (long long)x->dim[4], (long long)x->dim[4] - 1);
+    L->time_steps = nd >= 4 ? (size_t)x->dim[4] : 0;
+    isosurf_status st = isosurf__vol_time_check(path, "the image", nd >= 4, L->time_steps, o, err);
+    if (st)
+        return st;
     for (int i = 5; i <= nd; i++)
         ISOSURF_RETURN_IF(x->dim[i] > 1, err, ISOSURF_ERR_UNSUPPORTED,
                           "%s: %lld-D volume with dim[%d] = %lld; only 3-D volumes are read", path,
@@ -400,7 +407,7 @@ isosurf_status isosurf__nifti_layout(const char *path, const isosurf_read_option
     if (st)
         return st;
     nifti_header x;
-    if ((st = decode(path, h, n, &x, err)) || (st = check_dims(path, &x, L, err)) ||
+    if ((st = decode(path, h, n, &x, err)) || (st = check_dims(path, &x, options, L, err)) ||
         (st = map_datatype(path, x.datatype, &L->dtype, err)) ||
         (st = isosurf__vol_byte_count(path, "dim", L->dims, L->dtype, &bytes, err)) ||
         (st = check_geometry(path, &x, L, err)))
@@ -410,7 +417,28 @@ isosurf_status isosurf__nifti_layout(const char *path, const isosurf_read_option
     if (x.detached && (st = detached_path(path, L, err)) != ISOSURF_OK)
         return st;
     L->big_endian = x.big_endian;
-    return check_offset(path, &x, gz, file_size, bytes, L, err);
+    /* a time step: the steps before it lie ahead of its samples */
+    size_t t = L->time_steps && (options->flags & ISOSURF_READ_TIME) ? options->time : 0;
+    uint64_t before = (uint64_t)t * bytes;
+    ISOSURF_RETURN_IF(t && before / t != bytes, err, ISOSURF_ERR_TOO_LARGE,
+                      "%s: time step %zu lies past 2^64 bytes", path, t);
+    L->step_bytes = bytes;
+    if ((st = check_offset(path, &x, gz, file_size, bytes, L, err)) != ISOSURF_OK)
+        return st;
+    if (gz) {
+        L->skip_after_decode += before;
+        L->after_samples = L->time_steps > t + 1 ? (uint64_t)(L->time_steps - t - 1) * bytes : 0;
+        return ISOSURF_OK;
+    }
+    L->data_offset += before;
+    ISOSURF_RETURN_IF(!x.detached && (L->data_offset > file_size ||
+                                      file_size - L->data_offset < bytes),
+                      err, ISOSURF_ERR_FORMAT,
+                      "%s: time step %zu needs %zu bytes at byte %llu but the file has %llu "
+                      "bytes",
+                      path, t, bytes, (unsigned long long)L->data_offset,
+                      (unsigned long long)file_size);
+    return ISOSURF_OK;
 }
 
 /* ---- writing -------------------------------------------------------------- */

@@ -117,3 +117,51 @@ int isosurf__vol_ends_with(const char *path, const char *suffix)
     size_t n = strlen(path), m = strlen(suffix);
     return n >= m && strcasecmp(path + n - m, suffix) == 0;
 }
+
+isosurf_status isosurf__vol_time_check(const char *path, const char *label, int four_d,
+                                      size_t steps, const isosurf_read_options *o,
+                                      isosurf_error *err)
+{
+    int asked = (o->flags & ISOSURF_READ_TIME) != 0;
+    if (!four_d) {
+        ISOSURF_RETURN_IF(asked, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                          "%s: %s has no time axis (3-D); a time step needs 4 dimensions (t, z, "
+                          "y, x)",
+                          path, label);
+        return ISOSURF_OK;
+    }
+    ISOSURF_RETURN_IF(steps == 0, err, ISOSURF_ERR_FORMAT, "%s: %s has 0 time steps", path,
+                      label);
+    ISOSURF_RETURN_IF(!asked && steps > 1, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "%s: %s has %zu time steps (dims t, z, y, x); choose one with --time T "
+                      "(0..%zu) or --time all",
+                      path, label, steps, steps - 1);
+    ISOSURF_RETURN_IF(asked && o->time >= steps, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "%s: %s: time step %zu is past its %zu steps (0..%zu)", path, label,
+                      o->time, steps, steps - 1);
+    return ISOSURF_OK;
+}
+
+/* volume_formats.h: FILE:MEMBER */
+int isosurf__vol_split_member(const char *path, char *file, size_t file_size,
+                             const char **member)
+{
+    struct stat st;
+    *member = NULL;
+    snprintf(file, file_size, "%s", path);
+    if (stat(path, &st) == 0)
+        return 0;
+    for (size_t n = strlen(path); n-- > 1;) {
+        if (path[n] != ':' || n >= file_size)
+            continue;
+        memcpy(file, path, n);
+        file[n] = '\0';
+        if (stat(file, &st) == 0 &&
+            (S_ISREG(st.st_mode) || (S_ISDIR(st.st_mode) && isosurf__vol_ends_with(file, ".zarr")))) {
+            *member = path + n + 1;
+            return 1;
+        }
+    }
+    snprintf(file, file_size, "%s", path);
+    return 0;
+}

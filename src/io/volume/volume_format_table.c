@@ -132,6 +132,9 @@ const isosurf_volume_format_entry isosurf__volume_formats[] = {
      .sniff = sniff_hdf5, .read = isosurf__hdf5_read},
     {.format = ISOSURF_VOLUME_FORMAT_NETCDF, .name = "NetCDF", .extensions = {".nc", ".zarr"},
      .sniff = sniff_netcdf, .read = isosurf__netcdf_read},
+    /* SEG-Y has no magic bytes (an EBCDIC or ASCII text header): by extension */
+    {.format = ISOSURF_VOLUME_FORMAT_SEGY, .name = "SEG-Y", .extensions = {".sgy", ".segy"},
+     .read = isosurf__segy_read},
     /* raw samples have no magic: picked by extension or by raw_dims */
     {.format = ISOSURF_VOLUME_FORMAT_RAW, .name = "raw", .extensions = {".raw"},
      .layout = isosurf__raw_layout, .write = write_raw},

@@ -65,6 +65,10 @@ typedef struct isosurf_vol_layout {
     int vtk_base64;             /* vtk: the array is base64 text */
     int vtk_header_size;        /* vtk: 4 (UInt32) or 8 (UInt64) bytes per header word */
     int vtk_zlib;               /* vtk: vtkZLibDataCompressor blocks */
+    size_t time_steps;          /* NIfTI: dim[4] of a 4-D image; 0: no time axis */
+    uint64_t step_bytes;        /* NIfTI: the bytes of one time step's samples */
+    uint64_t after_samples;     /* gzip: decompressed bytes declared after the samples
+                                   (the later time steps of a 4-D NIfTI) */
 } isosurf_vol_layout;
 
 /* 1 if `path` ends with `suffix`, ignoring ASCII case. */
@@ -158,6 +162,18 @@ int isosurf__hdf5_sniff(const unsigned char *head, size_t n);
 isosurf_status isosurf__netcdf_read(const char *path, const isosurf_read_options *options,
                                    isosurf_volume_data *out, isosurf_error *err);
 int isosurf__netcdf_sniff(const unsigned char *head, size_t n);
+
+/* SEG-Y (segy.c): a post-stack cube through segyio, loaded on first use. */
+isosurf_status isosurf__segy_read(const char *path, const isosurf_read_options *options,
+                                 isosurf_volume_data *out, isosurf_error *err);
+
+/* volume_file.c: the rules of isosurf_read_options.time for `label` ("variable
+ * temp", "dataset /a") of `path`, 4-D (dims t, z, y, x: `steps` along t) or
+ * not: a 4-D input of several steps needs ISOSURF_READ_TIME and a step before
+ * the last; a 3-D one must not have the flag. */
+isosurf_status isosurf__vol_time_check(const char *path, const char *label, int four_d,
+                                      size_t steps, const isosurf_read_options *options,
+                                      isosurf_error *err);
 
 /* "FILE:MEMBER" (an HDF5 dataset path or a NetCDF/Zarr variable after the
  * file's name): when `path` names no file but its part before a ':' does (a

@@ -74,14 +74,14 @@ static isosurf_status read_gzip(isosurf_vol_file *f, const isosurf_vol_layout *L
                                 void *buf, size_t bytes, const isosurf_allocator *allocator,
                                 isosurf_error *err)
 {
-    uint64_t declared = L->skip_after_decode + bytes;
+    uint64_t declared = L->skip_after_decode + bytes + L->after_samples;
     isosurf_gzip_reader r;
     isosurf_status st = isosurf__gzip_reader_open(&r, f->fp, pos, f->path, allocator, err);
     if (!st)
         st = isosurf__gzip_skip(&r, L->skip_after_decode, declared, err);
     if (!st)
         st = isosurf__gzip_read_exact(&r, buf, bytes, declared, err);
-    if (!st)
+    if (!st && !L->after_samples) /* later time steps are not inflated to check the end */
         st = isosurf__gzip_expect_end(&r, declared, err);
     isosurf__gzip_reader_close(&r);
     return st;
@@ -186,7 +186,7 @@ static isosurf_status check_fits(const isosurf_vol_layout *L, isosurf_vol_file *
     case ISOSURF_VOL_ENC_RAW:
         return raw_start(L, f, pos, bytes, &start, err);
     case ISOSURF_VOL_ENC_GZIP: {
-        uint64_t declared = L->skip_after_decode + bytes;
+        uint64_t declared = L->skip_after_decode + bytes + L->after_samples;
         ISOSURF_RETURN_IF(declared < bytes || declared > isosurf__gzip_max_inflated(left), err,
                           ISOSURF_ERR_FORMAT,
                           "%s: the header declares %llu bytes, far more than %llu bytes of gzip "

@@ -86,7 +86,8 @@ static isosurf_status sniff_format(const char *path, const isosurf_allocator *al
     if (!st && !*format)
         st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
                           "%s: unknown volume format: the extension is none of .nrrd .nhdr "
-                          ".nii .nii.gz .npy .mha .mhd .vtk .vti .tif .dcm .h5 .raw and the first bytes "
+                          ".nii .nii.gz .npy .mha .mhd .vtk .vti .tif .dcm .h5 .nc .sgy .raw and "
+                          "the first bytes "
                           "match no known format "
                           "(raw samples need their dims: raw_dims, --dims on the command "
                           "line)",
@@ -134,6 +135,13 @@ static isosurf_status read_volume(const char *path, const isosurf_read_options *
                       "%.200s...: path longer than %d bytes", path, ISOSURF_VOL_PATH_MAX - 1);
     ISOSURF_RETURN_IF(fmt == NULL, err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "%s: unknown volume format %d", path, (int)format);
+    ISOSURF_RETURN_IF((o->flags & ISOSURF_READ_TIME) && format != ISOSURF_VOLUME_FORMAT_NETCDF &&
+                          format != ISOSURF_VOLUME_FORMAT_HDF5 &&
+                          format != ISOSURF_VOLUME_FORMAT_NIFTI,
+                      err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "%s: a time step was asked for, but %s files have no time axis (NetCDF, "
+                      "Zarr, HDF5 and NIfTI inputs do)",
+                      path, fmt->name);
     if (fmt->read)
         return fmt->read(path, o, out, err);
     isosurf_vol_layout layout;

@@ -17,7 +17,7 @@
 #include <string.h>
 
 #define SOURCE_FORMATS                                                                             \
-    "HDF5, NetCDF, Zarr, raw, NRRD (raw or gzip), NIfTI (.nii, .nii.gz) and .npy"
+    "HDF5, NetCDF, Zarr, SEG-Y, raw, NRRD (raw or gzip), NIfTI (.nii, .nii.gz) and .npy"
 
 /* ---- uncompressed files: isosurf_read_volume_planes ----------------------------- */
 
@@ -30,6 +30,7 @@ static isosurf_status planes_read(isosurf_volume_source *s, size_t p0, size_t p1
                                   isosurf_error *err)
 {
     planes_impl *p = s->impl;
+    p->options.time = s->time; /* a NIfTI's time step */
     isosurf_volume_data part;
     size_t dims[3];
     isosurf_status st = isosurf_read_volume_planes(p->path, &p->options, p0, p1, dims, &part, err);
@@ -78,7 +79,9 @@ typedef struct gzip_impl {
     int reading;      /* reader open */
     uint64_t at;      /* sample bytes inflated so far */
     size_t plane;     /* bytes per plane */
-    uint64_t total;   /* skip_after_decode + all the samples' bytes */
+    uint64_t total;   /* skip + all the samples' bytes (every time step) */
+    uint64_t skip;    /* inflated bytes before the first step's samples */
+    uint64_t step;    /* bytes of one time step (a 4-D NIfTI) */
 } gzip_impl;
 
 static isosurf_status gzip_restart(isosurf_volume_source *s, gzip_impl *g, isosurf_error *err)
@@ -92,14 +95,14 @@ static isosurf_status gzip_restart(isosurf_volume_source *s, gzip_impl *g, isosu
     if (st)
         return st;
     g->reading = 1;
-    return isosurf__gzip_skip(&g->reader, g->layout.skip_after_decode, g->total, err);
+    return isosurf__gzip_skip(&g->reader, g->skip, g->total, err);
 }
 
 static isosurf_status gzip_read(isosurf_volume_source *s, size_t p0, size_t p1, void *dst,
                                 isosurf_error *err)
 {
     gzip_impl *g = s->impl;
-    uint64_t from = (uint64_t)p0 * g->plane;
+    uint64_t from = (uint64_t)s->time * g->step + (uint64_t)p0 * g->plane;
     size_t bytes = (p1 - p0) * g->plane;
     isosurf_status st = ISOSURF_OK;
     if (!g->reading || from < g->at)
@@ -141,6 +144,8 @@ static isosurf_status gzip_open(const char *path, const isosurf_read_options *o,
     isosurf__vol_layout_init(L, path);
     size_t bytes = 0;
     isosurf_status st = parse(path, o, L, err);
+    if (!st && (o->flags & ISOSURF_READ_TIME))
+        s->time_steps = L->time_steps;
     *taken = !st && L->encoding == ISOSURF_VOL_ENC_GZIP;
     if (st || !*taken)
         goto fail;
@@ -149,7 +154,17 @@ static isosurf_status gzip_open(const char *path, const isosurf_read_options *o,
     if ((st = isosurf__vol_file_open(&g->file, L->data_path, err)) != ISOSURF_OK)
         goto fail;
     g->plane = bytes / L->dims[2];
-    g->total = L->skip_after_decode + bytes;
+    size_t steps = L->time_steps ? L->time_steps : 1;
+    size_t t = L->time_steps && (o->flags & ISOSURF_READ_TIME) ? o->time : 0;
+    g->step = bytes;
+    g->skip = L->skip_after_decode - (uint64_t)t * bytes;
+    g->total = g->skip + (uint64_t)steps * bytes;
+    if (steps > 1 && g->total / steps < bytes) {
+        st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE, "%s: %zu time steps of %zu bytes are "
+                           "more than 2^64 bytes", path, steps, bytes);
+        isosurf__vol_file_close(&g->file);
+        goto fail;
+    }
     uint64_t left = g->file.size > L->data_offset ? g->file.size - L->data_offset : 0;
     if (g->total > isosurf__gzip_max_inflated(left)) {
         st = isosurf__fail(err, ISOSURF_ERR_FORMAT,
@@ -169,6 +184,50 @@ static isosurf_status gzip_open(const char *path, const isosurf_read_options *o,
 fail:
     isosurf__free(&s->allocator, g);
     return st;
+}
+
+/* ---- a whole read through a source ---------------------------------------------- */
+
+isosurf_status isosurf__vol_read_through_source(const char *path, const isosurf_read_options *o,
+                                               isosurf_vol_source_open_fn *open,
+                                               isosurf_volume_data *out, isosurf_error *err)
+{
+    isosurf_volume_source s;
+    memset(&s, 0, sizeof s);
+    s.allocator = isosurf__allocator_resolve(o->allocator);
+    isosurf_status st = open(path, o, &s, err);
+    if (st)
+        return st;
+    if (s.time_steps && (o->flags & ISOSURF_READ_TIME))
+        s.time = o->time;
+    const isosurf_volume *g = &s.geometry.view;
+    size_t bytes = 0;
+    void *buf = NULL;
+    st = isosurf__vol_byte_count(path, "dims", g->dims, g->dtype, &bytes, err);
+    if (!st && o->max_bytes && bytes > o->max_bytes)
+        st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
+                           "%s: %s%sdims %zu x %zu x %zu %s: the samples need %zu bytes, more "
+                           "than the memory limit of %zu bytes",
+                           path, s.label, s.label[0] ? ": " : "", g->dims[0], g->dims[1],
+                           g->dims[2], isosurf_dtype_name(g->dtype), bytes, o->max_bytes);
+    if (!st && !(buf = isosurf__alloc(&s.allocator, bytes)))
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
+                           "%s: cannot allocate %zu bytes for the samples", path, bytes);
+    size_t nz = g->dims[2], run = s.align ? s.align : 64, plane = nz ? bytes / nz : 0;
+    for (size_t p0 = 0; !st && p0 < nz; p0 += run)
+        st = s.read(&s, p0, p0 + run < nz ? p0 + run : nz, (unsigned char *)buf + p0 * plane, err);
+    if (s.close)
+        s.close(&s);
+    if (st) {
+        isosurf__free(&s.allocator, buf);
+        return st;
+    }
+    *out = s.geometry;
+    out->data = buf;
+    out->data_size = bytes;
+    out->allocator = s.allocator;
+    out->view.data = buf;
+    return ISOSURF_OK;
 }
 
 /* ---- the public entry points ---------------------------------------------------- */
@@ -221,6 +280,9 @@ isosurf_status isosurf_volume_source_open(const char *path, const isosurf_read_o
     case ISOSURF_VOLUME_FORMAT_NETCDF:
         st = isosurf__netcdf_source_open(path, o, s, err);
         break;
+    case ISOSURF_VOLUME_FORMAT_SEGY:
+        st = isosurf__segy_source_open(path, o, s, err);
+        break;
     case ISOSURF_VOLUME_FORMAT_NIFTI:
         st = gzip_open(path, o, isosurf__nifti_layout, s, &taken, err);
         if (!st && !taken)
@@ -244,6 +306,19 @@ isosurf_status isosurf_volume_source_open(const char *path, const isosurf_read_o
         isosurf__free(&a, s);
         return st;
     }
+    if (!s->time_steps && (o->flags & ISOSURF_READ_TIME)) {
+        if (s->close)
+            s->close(s);
+        isosurf__free(&a, s);
+        return isosurf__fail(err, ISOSURF_ERR_INVALID_ARGUMENT,
+                             "%s: a time step was asked for, but this format has no time axis "
+                             "(NetCDF, Zarr, HDF5 and NIfTI inputs do)",
+                             path);
+    }
+    if (!s->time_steps)
+        s->time_steps = 1;
+    if (o->flags & ISOSURF_READ_TIME)
+        s->time = o->time;
     *out = s;
     return ISOSURF_OK;
 }
@@ -266,6 +341,22 @@ isosurf_plane_reader isosurf_volume_source_reader(isosurf_volume_source *s)
 {
     isosurf_plane_reader r = {s->geometry.view, s->align, reader_read, s};
     return r;
+}
+
+size_t isosurf_volume_source_time_steps(const isosurf_volume_source *s)
+{
+    return s ? s->time_steps : 0;
+}
+
+isosurf_status isosurf_volume_source_set_time(isosurf_volume_source *s, size_t step,
+                                              isosurf_error *err)
+{
+    ISOSURF_REQUIRE(s != NULL, err);
+    ISOSURF_RETURN_IF(step >= s->time_steps, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "volume source: time step %zu is past its %zu steps (0..%zu)", step,
+                      s->time_steps, s->time_steps - 1);
+    s->time = step;
+    return ISOSURF_OK;
 }
 
 void isosurf_volume_source_close(isosurf_volume_source *s)
