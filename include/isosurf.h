@@ -138,6 +138,8 @@
  *     isosurf_extract_planes            extract from a plane reader, slab by slab
  *     isosurf_list_datasets             the datasets of an HDF5 file
  *     isosurf_dataset_list_free         free that list
+ *     isosurf_list_variables            the variables of a NetCDF file or Zarr store
+ *     isosurf_variable_list_free        free that list
  *   Unstructured grids (tetrahedra, hexahedra, wedges, pyramids; docs/unstructured.md)
  *     isosurf_unstructured_validate     check ids, cell types, points and cell shapes
  *     isosurf_extract_unstructured      the level set of point values on such a grid
@@ -1924,6 +1926,36 @@ typedef struct isosurf_dataset_info {
 isosurf_status isosurf_list_datasets(const char *path, isosurf_dataset_info **list,
                                      size_t *count, isosurf_error *err);
 void isosurf_dataset_list_free(isosurf_dataset_info *list);
+
+/* One variable of a NetCDF file or Zarr store, as isosurf_list_variables
+ * describes it (the fields past their counts are zero). */
+#define ISOSURF_VARIABLE_MAX_ATTRIBUTES 16
+typedef struct isosurf_variable_info {
+    char name[256];
+    int rank;               /* dimensions (at most 8 are described) */
+    size_t dims[8];         /* the variable's order: the first is the slowest */
+    char dim_names[8][64];
+    char dtype[16];         /* "u8" ... "f64", "i64", "u64" as stored; "text", "string" */
+    int readable;           /* 1: a volume (3-D numeric); 2: a time series (4-D
+                               numeric, t z y x: --time); 0: neither */
+    int coordinate;         /* 1-D and named as its dimension (CF) */
+    size_t time_steps;      /* readable 2: dims[0]; else 0 */
+    size_t chunk[8];        /* chunk dims, rank of them; all 0: contiguous */
+    char compression[64];   /* "shuffle+zlib(4)", a Zarr compressor's id ("blosc"); "" none */
+    int attribute_count;    /* at most ISOSURF_VARIABLE_MAX_ATTRIBUTES kept */
+    char attribute_names[ISOSURF_VARIABLE_MAX_ATTRIBUTES][64];
+    /* text attributes as they are (cut at 159 bytes); numbers as %.17g
+     * separated by ", " (at most 8 of them) */
+    char attribute_values[ISOSURF_VARIABLE_MAX_ATTRIBUTES][160];
+    int attribute_numeric[ISOSURF_VARIABLE_MAX_ATTRIBUTES];
+} isosurf_variable_info;
+
+/* Every variable of a NetCDF-3/4 file or Zarr v2 store (netCDF-C's order),
+ * in a list the caller frees with isosurf_variable_list_free. UNSUPPORTED
+ * when libnetcdf cannot be loaded, FORMAT for a file it cannot open. */
+isosurf_status isosurf_list_variables(const char *path, isosurf_variable_info **list,
+                                      size_t *count, isosurf_error *err);
+void isosurf_variable_list_free(isosurf_variable_info *list);
 
 /* ------------------------------------------------------------------------ */
 /* Unstructured grids (issue 27; docs/unstructured.md)                      */

@@ -33,3 +33,12 @@ bad() {
     no_file "$T/bad.ply" "$desc"
     no_file "$T/bad-t000.ply" "$desc"
 }
+# need_netcdf: need_python netCDF4; in the sanitizer build libnetcdf's own
+# leaks are not isosurf's (lsan.supp); HAVE_ZARR 1 when zarr-python is there.
+need_netcdf() {
+    need_python netCDF4
+    LSAN_OPTIONS=${LSAN_OPTIONS:+$LSAN_OPTIONS:}print_suppressions=0:suppressions=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lsan.supp
+    export LSAN_OPTIONS
+    HAVE_ZARR=1
+    "$PY" -c "import zarr, numcodecs" 2>/dev/null || HAVE_ZARR=0
+}

@@ -7,11 +7,7 @@
 # the variable.
 # Usage: bash test_netcdf.sh PATH_TO_ISOSURF TMPDIR
 . "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-need_python netCDF4
-# In the sanitizer build: libnetcdf's own leaks are not isosurf's.
-export LSAN_OPTIONS=${LSAN_OPTIONS:+$LSAN_OPTIONS:}print_suppressions=0:suppressions=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lsan.supp
-HAVE_ZARR=1
-"$PY" -c "import zarr, numcodecs" 2>/dev/null || HAVE_ZARR=0
+need_netcdf
 
 "$PY" - "$T" "$HAVE_ZARR" <<'PY'
 import sys, numpy as np, netCDF4

@@ -8,7 +8,7 @@
 # fail with exit 1 and a message naming the file.
 # Usage: bash test_time.sh PATH_TO_ISOSURF TMPDIR
 . "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-need_python netCDF4
+need_netcdf
 HAVE=$("$PY" - <<'PY'
 have = []
 for m in ('h5py', 'zarr', 'nibabel'):

@@ -239,7 +239,8 @@ static int parse_args(info_args *c, int argc, char **argv)
     return cli_input_check("info", c->input, &c->in) ? CLI_USAGE : -1;
 }
 
-/* An HDF5 file with no one volume to describe: its datasets alone. */
+/* An HDF5 file or NetCDF/Zarr store with no one volume to describe: its
+ * datasets or variables alone. */
 static int info_datasets_only(const char *spec, int json, cli_dataset_list *datasets)
 {
     if (json) {
@@ -247,12 +248,12 @@ static int info_datasets_only(const char *spec, int json, cli_dataset_list *data
         cli_json_init(&j, stdout);
         cli_json_begin_object(&j);
         cli_json_kv_string(&j, "input", spec);
-        cli_json_kv_string(&j, "format", "hdf5");
+        cli_json_kv_string(&j, "format", datasets->format);
         cli_datasets_json(&j, datasets);
         cli_json_end_object(&j);
         cli_json_finish(&j);
     } else {
-        printf("%-14s %s (hdf5)\n", "input", spec);
+        printf("%-14s %s (%s)\n", "input", spec, datasets->format);
         cli_datasets_print(datasets);
     }
     cli_datasets_free(datasets);
@@ -270,7 +271,7 @@ int cli_cmd_info(int argc, char **argv)
     cli_dataset_list datasets;
     if ((rc = cli_datasets_load(c.input, &c.in, &datasets)) != 0)
         return rc;
-    if (datasets.count && !datasets.named && datasets.readable != 1)
+    if (datasets.only_list)
         return cli_finish_stdout(info_datasets_only(c.input, c.json, &datasets));
     cli_input in;
     c.in.map = 1;

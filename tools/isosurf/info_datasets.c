@@ -10,14 +10,18 @@ int cli_datasets_load(const char *spec, const cli_input_options *o, cli_dataset_
 {
     memset(l, 0, sizeof *l);
     const char *fmt = cli_input_format_name(spec, o);
+    if (fmt && (strcmp(fmt, "netcdf") == 0 || strcmp(fmt, "zarr") == 0))
+        return cli_variables_load(spec, o, l);
     if (!fmt || strcmp(fmt, "hdf5") != 0)
         return 0;
+    l->format = "hdf5";
     isosurf_error err = {0};
     if (isosurf_list_datasets(spec, &l->items, &l->count, &err) != ISOSURF_OK)
         return cli_fail_error(spec, &err);
     for (size_t i = 0; i < l->count; i++)
         l->readable += l->items[i].readable != 0;
     l->named = o->dataset != NULL || strstr(spec, ".h5:") || strstr(spec, ".hdf5:");
+    l->only_list = l->count && !l->named && l->readable != 1;
     return 0;
 }
 
@@ -34,6 +38,10 @@ static void dims_text(const size_t *d, int rank, char *buf, size_t size)
 
 void cli_datasets_print(const cli_dataset_list *l)
 {
+    if (l->vars) {
+        cli_variables_print(l);
+        return;
+    }
     printf("%-14s %zu (%zu readable as volumes)\n", "datasets", l->count, l->readable);
     for (size_t i = 0; i < l->count; i++) {
         const isosurf_dataset_info *d = &l->items[i];
@@ -51,6 +59,10 @@ void cli_datasets_print(const cli_dataset_list *l)
 
 void cli_datasets_json(cli_json *j, const cli_dataset_list *l)
 {
+    if (l->vars) {
+        cli_variables_json(j, l);
+        return;
+    }
     cli_json_key(j, "datasets");
     cli_json_begin_array(j);
     for (size_t i = 0; i < l->count; i++) {
@@ -86,5 +98,6 @@ void cli_datasets_json(cli_json *j, const cli_dataset_list *l)
 void cli_datasets_free(cli_dataset_list *l)
 {
     isosurf_dataset_list_free(l->items);
+    isosurf_variable_list_free(l->vars);
     memset(l, 0, sizeof *l);
 }

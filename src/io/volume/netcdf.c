@@ -188,8 +188,8 @@ static void nc_close_volume(nc_volume *v)
     v->open = 0;
 }
 
-/* The name nc_open takes: a Zarr folder as an NCZarr URL. */
-static void open_name(const char *path, char *out, size_t size)
+/* netcdf_lib.h */
+void isosurf__netcdf_open_name(const char *path, char *out, size_t size)
 {
     if (isosurf__vol_ends_with(path, ".zarr") || isosurf__vol_ends_with(path, ".zarr/")) {
         char abs[PATH_MAX];
@@ -225,40 +225,50 @@ static isosurf_status classic_size_check(const nc_volume *v, isosurf_error *err)
     return ISOSURF_OK;
 }
 
-/* Zarr: the array's codec, from its .zarray. libnetcdf decodes compressed
- * Zarr chunks only through NCZarr's filter plugins (HDF5_PLUGIN_PATH), and
- * 4.9.0 without them reads garbage or crashes: such an array is refused
- * unless HDF5_PLUGIN_PATH is set. */
-static isosurf_status zarr_codec_check(const nc_volume *v, isosurf_error *err)
+/* netcdf_lib.h */
+int isosurf__zarr_compressor(const char *file, const char *var, char *codec, size_t size)
 {
-    if (!isosurf__vol_ends_with(v->file, ".zarr") || getenv("HDF5_PLUGIN_PATH"))
-        return ISOSURF_OK;
+    if (!isosurf__vol_ends_with(file, ".zarr"))
+        return 0;
     char meta[PATH_MAX + 300], text[8192];
-    snprintf(meta, sizeof meta, "%s/%s/.zarray", v->file, v->name);
+    snprintf(meta, sizeof meta, "%s/%s/.zarray", file, var);
     FILE *fp = fopen(meta, "rb");
     if (!fp)
-        return ISOSURF_OK;
+        return 0;
     size_t n = fread(text, 1, sizeof text - 1, fp);
     fclose(fp);
     text[n] = '\0';
-    for (const char *key = text; (key = strstr(key, "\"compressor\"")) != NULL; key++) {
-        const char *c = key + strlen("\"compressor\"");
-        while (*c == ' ' || *c == '\t' || *c == '\n' || *c == '\r' || *c == ':')
-            c++;
-        if (strncmp(c, "null", 4) == 0)
-            return ISOSURF_OK;
-        const char *id = strstr(c, "\"id\"");
-        char codec[32] = "?";
-        if (id && sscanf(id, "\"id\"%*[ \t\r\n:]\"%31[^\"]\"", codec) != 1)
-            snprintf(codec, sizeof codec, "?");
-        return isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED,
-                             "%s: variable %s: Zarr compressor %s: this libnetcdf decodes "
-                             "compressed Zarr chunks only with NCZarr's filter plugins "
-                             "(HDF5_PLUGIN_PATH); write the store uncompressed, or as NetCDF-4 "
-                             "or HDF5",
-                             v->path, v->name, codec);
-    }
-    return ISOSURF_OK;
+    const char *key = strstr(text, "\"compressor\"");
+    if (!key)
+        return 0;
+    const char *c = key + strlen("\"compressor\"");
+    while (*c == ' ' || *c == '\t' || *c == '\n' || *c == '\r' || *c == ':')
+        c++;
+    if (strncmp(c, "null", 4) == 0)
+        return 0;
+    const char *id = strstr(c, "\"id\"");
+    char found[32] = "?";
+    if (id && sscanf(id, "\"id\"%*[ \t\r\n:]\"%31[^\"]\"", found) != 1)
+        snprintf(found, sizeof found, "?");
+    snprintf(codec, size, "%s", found);
+    return 1;
+}
+
+/* Zarr: libnetcdf decodes compressed Zarr chunks only through NCZarr's
+ * filter plugins (HDF5_PLUGIN_PATH), and 4.9.0 without them reads garbage
+ * or crashes: such an array is refused unless HDF5_PLUGIN_PATH is set. */
+static isosurf_status zarr_codec_check(const nc_volume *v, isosurf_error *err)
+{
+    char codec[32];
+    if (getenv("HDF5_PLUGIN_PATH") || !isosurf__zarr_compressor(v->file, v->name, codec,
+                                                                  sizeof codec))
+        return ISOSURF_OK;
+    return isosurf__fail(err, ISOSURF_ERR_UNSUPPORTED,
+                         "%s: variable %s: Zarr compressor %s: this libnetcdf decodes "
+                         "compressed Zarr chunks only with NCZarr's filter plugins "
+                         "(HDF5_PLUGIN_PATH); write the store uncompressed, or as NetCDF-4 "
+                         "or HDF5",
+                         v->path, v->name, codec);
 }
 
 /* Opens the file and its variable and checks it (lock held). */
@@ -270,7 +280,7 @@ static isosurf_status nc_open_volume(const char *path, const isosurf_read_option
     memset(v, 0, sizeof *v);
     v->path = path;
     isosurf__vol_split_member(path, v->file, sizeof v->file, &member);
-    open_name(v->file, name, sizeof name);
+    isosurf__netcdf_open_name(v->file, name, sizeof name);
     int rc = N.open(name, ISOSURF_NC_NOWRITE, &v->ncid);
     ISOSURF_RETURN_IF(rc != 0, err, ISOSURF_ERR_FORMAT, "%s: not a readable NetCDF file or Zarr "
                       "store (%s)", path, N.strerror(rc));

@@ -55,7 +55,11 @@ static void load(void)
              take(lib, so, "nc_get_att_double", &f.get_att_double) &&
              take(lib, so, "nc_get_vara", &f.get_vara) &&
              take(lib, so, "nc_get_vara_float", &f.get_vara_float) &&
-             take(lib, so, "nc_get_vara_double", &f.get_vara_double);
+             take(lib, so, "nc_get_vara_double", &f.get_vara_double) &&
+             take(lib, so, "nc_inq_varnatts", &f.inq_varnatts) &&
+             take(lib, so, "nc_inq_attname", &f.inq_attname) &&
+             take(lib, so, "nc_get_att_text", &f.get_att_text) &&
+             take(lib, so, "nc_inq_var_deflate", &f.inq_var_deflate);
     if (!ok) {
         dlclose(lib);
         return;

@@ -41,7 +41,18 @@ typedef struct isosurf_netcdf_api {
                           float *out);
     int (*get_vara_double)(int ncid, int varid, const size_t *start, const size_t *count,
                            double *out);
+    /* for isosurf_list_variables (netcdf_info.c) */
+    int (*inq_varnatts)(int ncid, int varid, int *natts);
+    int (*inq_attname)(int ncid, int varid, int attnum, char *name);
+    int (*get_att_text)(int ncid, int varid, const char *name, char *out);
+    int (*inq_var_deflate)(int ncid, int varid, int *shuffle, int *deflate, int *level);
 } isosurf_netcdf_api;
+
+/* netcdf.c, for netcdf_info.c: the name nc_open takes (a Zarr folder as an
+ * NCZarr URL); and a Zarr array's compressor id from its .zarray into codec
+ * (1), or 0 when the array is stored uncompressed or `file` is no store. */
+void isosurf__netcdf_open_name(const char *path, char *out, size_t size);
+int isosurf__zarr_compressor(const char *file, const char *var, char *codec, size_t size);
 
 extern isosurf_netcdf_api isosurf__netcdf;
 
