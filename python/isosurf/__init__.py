@@ -145,19 +145,29 @@ def _with_member(path, member):
     return path + ":" + member
 
 
-def load_volume(path, *, dims=None, dtype=None, big_endian=False, offset=0, dataset=None):
+def load_volume(path, *, dims=None, dtype=None, big_endian=False, offset=0, dataset=None,
+                variable=None, time=None):
     """Reads a volume file (NRRD, NIfTI-1/2 with or without gzip, NumPy .npy,
     HDF5 ``.h5`` (``dataset="/group/data"``, or ``"FILE.h5:/group/data"`` as the
-    path), NetCDF ``.nc`` and Zarr ``.zarr`` (``dataset="VARIABLE"``: the
-    libraries are loaded on first use, docs/formats.md), or raw with
+    path), NetCDF ``.nc`` and Zarr ``.zarr`` (``variable="NAME"``, or
+    ``dataset=``), SEG-Y ``.sgy`` (a post-stack cube, inline x crossline x
+    sample): the libraries are loaded on first use, docs/formats.md), or raw with
     ``dims=(nx, ny, nz)`` and ``dtype``) into a :class:`Volume`
     whose ``data`` array (shape ``(nz, ny, nx)``) owns the library's buffer.
     Axes are the library's (and the CLI's): x is the fastest axis in memory,
     so a C-order .npy comes back as ``np.load`` gives it and a Fortran-order
     one transposed, and ``extract(load_volume(p), l)`` is the mesh that
-    ``isosurf extract p -l l`` writes.
+    ``isosurf extract p -l l`` writes. ``time=T``: step T (from 0) of a 4-D
+    NetCDF/Zarr variable or HDF5 dataset (t, z, y, x) or of a 4-D NIfTI, as
+    ``--time T``; a 4-D input of several steps needs it.
     Raises OSError (cannot read) or ValueError (malformed file) with the
     library's message, which names the file and the field."""
+    if variable is not None:
+        if dataset is not None:
+            raise ValueError("give variable= or dataset=, not both")
+        dataset = variable
+    if time is not None and (isinstance(time, bool) or int(time) != time or time < 0):
+        raise ValueError(f"time must be a step number (0, 1, ...), got {time!r}")
     if dims is None and dtype is not None:
         raise ValueError("dtype is only for raw files; give dims=(nx, ny, nz) as well")
     if dtype is not None:
@@ -166,7 +176,7 @@ def load_volume(path, *, dims=None, dtype=None, big_endian=False, offset=0, data
         path = _with_member(os.fspath(path), str(dataset))
     data, spacing, origin, scale, offs, space, direction = _isosurf.read_volume(
         path, None if dims is None else tuple(int(d) for d in dims), dtype, bool(big_endian),
-        int(offset))
+        int(offset), -1 if time is None else int(time))
     return Volume(data, spacing, origin, scale, offs, _SPACE_NAMES.get(space, "unknown"),
                   direction)
 

@@ -216,7 +216,8 @@ static int numpy_type_of(isosurf_dtype d)
 }
 
 PyDoc_STRVAR(read_volume_doc,
-             "read_volume(path, raw_dims_xyz or None, raw_dtype or None, big_endian, offset)\n"
+             "read_volume(path, raw_dims_xyz or None, raw_dtype or None, big_endian, offset,\n"
+             "            time=-1 (a 4-D input's step; -1: none))\n"
              "  -> (array[z, y, x], spacing_xyz, origin_xyz, value_scale, value_offset,\n"
              "      space (isosurf_space), direction (3 rows of 3: column a is axis a's\n"
              "      world vector))");
@@ -227,10 +228,15 @@ static PyObject *py_read_volume(PyObject *self, PyObject *args)
     const char *dtype_name;
     int big_endian;
     unsigned long long offset;
-    if (!PyArg_ParseTuple(args, "O&OzpK", PyUnicode_FSConverter, &path_obj, &dims_obj, &dtype_name,
-                          &big_endian, &offset))
+    long long time = -1;
+    if (!PyArg_ParseTuple(args, "O&OzpK|L", PyUnicode_FSConverter, &path_obj, &dims_obj,
+                          &dtype_name, &big_endian, &offset, &time))
         return NULL;
     isosurf_read_options ro = {0};
+    if (time >= 0) {
+        ro.flags |= ISOSURF_READ_TIME;
+        ro.time = (size_t)time;
+    }
     if (dims_obj != Py_None) {
         double d[3];
         if (!py_read_triple(dims_obj, d, "dims")) {

@@ -1,6 +1,7 @@
-"""load_volume for HDF5, NetCDF and Zarr (issue 26): the arrays h5py,
-netCDF4 and zarr wrote come back as they wrote them, with the geometry the
-CLI reads, and extract() gives the mesh the CLI writes."""
+"""load_volume for HDF5, NetCDF, Zarr and SEG-Y (issue 26): the arrays h5py,
+netCDF4, zarr and segyio wrote come back as they wrote them, with the geometry
+the CLI reads, and extract() gives the mesh the CLI writes; time=T picks a 4-D
+input's step."""
 
 import numpy as np
 import pytest
@@ -54,3 +55,32 @@ def test_zarr_array(tmp_path):
     a.attrs["_ARRAY_DIMENSIONS"] = ["z", "y", "x"]
     vol = isosurf.load_volume(tmp_path / "s.zarr", dataset="t")
     assert np.array_equal(vol.data, v)
+
+
+def test_netcdf_time_steps(tmp_path):
+    netCDF4 = pytest.importorskip("netCDF4")
+    v = field()
+    series = np.stack([v, v + 1, v + 2])
+    with netCDF4.Dataset(tmp_path / "ts.nc", "w") as d:
+        for n, k in zip(("time", "z", "y", "x"), series.shape):
+            d.createDimension(n, k)
+        d.createVariable("t", "f4", ("time", "z", "y", "x"))[:] = series
+    for k in range(3):
+        vol = isosurf.load_volume(tmp_path / "ts.nc", variable="t", time=k)
+        assert np.array_equal(vol.data, series[k])
+    with pytest.raises(ValueError) as e:
+        isosurf.load_volume(tmp_path / "ts.nc", variable="t")
+    assert "3 time steps" in str(e.value) and "ts.nc" in str(e.value)
+    with pytest.raises(ValueError) as e:
+        isosurf.load_volume(tmp_path / "ts.nc", variable="t", time=3)
+    assert "time step 3 is past its 3 steps" in str(e.value)
+    with pytest.raises(ValueError):
+        isosurf.load_volume(tmp_path / "ts.nc", variable="t", time=-1)
+
+
+def test_segy_cube(tmp_path):
+    segyio = pytest.importorskip("segyio")
+    v = np.round(field()).astype(np.float32)  # (inline, crossline, sample)
+    segyio.tools.from_array(str(tmp_path / "c.sgy"), v, format=5, dt=4000)
+    vol = isosurf.load_volume(tmp_path / "c.sgy")
+    assert np.array_equal(vol.data, v) and vol.spacing == (4.0, 1.0, 1.0)
