@@ -133,9 +133,13 @@
  *     isosurf_volume_source_geometry    its whole grid (no samples)
  *     isosurf_volume_source_reader      its planes as an isosurf_plane_reader
  *     isosurf_volume_source_close       close it
+ *     isosurf_volume_source_time_steps  a 4-D source's steps
+ *     isosurf_volume_source_set_time    read another step
  *     isosurf_extract_planes            extract from a plane reader, slab by slab
  *     isosurf_list_datasets             the datasets of an HDF5 file
  *     isosurf_dataset_list_free         free that list
+ *     isosurf_list_variables            the variables of a NetCDF file or Zarr store
+ *     isosurf_variable_list_free        free that list
  *   Unstructured grids (tetrahedra, hexahedra, wedges, pyramids; docs/unstructured.md)
  *     isosurf_unstructured_validate     check ids, cell types, points and cell shapes
  *     isosurf_extract_unstructured      the level set of point values on such a grid
@@ -1196,9 +1200,11 @@ typedef enum isosurf_volume_format {
                                             (needs DCMTK) */
     ISOSURF_VOLUME_FORMAT_HDF5 = 10,     /* .h5, .hdf5: one 3-D dataset (needs libhdf5,
                                             loaded on first use) */
-    ISOSURF_VOLUME_FORMAT_NETCDF = 11    /* .nc (NetCDF-3/4), a .zarr folder (Zarr v2): one
+    ISOSURF_VOLUME_FORMAT_NETCDF = 11,   /* .nc (NetCDF-3/4), a .zarr folder (Zarr v2): one
                                             3-D variable (needs libnetcdf, loaded on first
                                             use) */
+    ISOSURF_VOLUME_FORMAT_SEGY = 12      /* .sgy, .segy: a post-stack cube, inline x crossline
+                                            x sample (needs libsegyio, loaded on first use) */
 } isosurf_volume_format;
 
 /* Options for raw files (ignored by self-describing formats unless noted).
@@ -1218,6 +1224,12 @@ typedef struct isosurf_read_options {
      * only 3-D numeric dataset. NetCDF and Zarr: the variable's name (NULL:
      * the only 3-D variable that is not a coordinate variable). */
     const char *dataset;
+    /* With ISOSURF_READ_TIME in flags: the step read from a 4-D input (a
+     * NetCDF/Zarr variable or HDF5 dataset of dims (t, z, y, x), a NIfTI
+     * with dim[4] > 1); 0-based. Without the flag a 4-D input with more
+     * than one step is an error naming its step count; with it, a 3-D input
+     * is one (no time axis). */
+    size_t time;
 } isosurf_read_options;
 
 /* ISOSURF_READ_MAP: where a file stores its samples uncompressed, in the
@@ -1229,6 +1241,8 @@ typedef struct isosurf_read_options {
  * by another process while mapped makes the next access fault (SIGBUS), so
  * map only files nobody rewrites meanwhile (the CLI maps its inputs). */
 enum { ISOSURF_READ_MAP = 1u << 0 };
+/* ISOSURF_READ_TIME: read step isosurf_read_options.time of a 4-D input. */
+enum { ISOSURF_READ_TIME = 1u << 1 };
 
 /* Reads a volume file into library-owned samples converted to native byte
  * order. Every header field is checked against the file size and against
@@ -1885,6 +1899,13 @@ const isosurf_volume_data *isosurf_volume_source_geometry(const isosurf_volume_s
 /* The source's planes as a plane reader (valid while the source is open). */
 isosurf_plane_reader isosurf_volume_source_reader(isosurf_volume_source *source);
 void isosurf_volume_source_close(isosurf_volume_source *source);
+/* The time steps of a source opened with ISOSURF_READ_TIME (a 4-D input),
+ * else 1; and the step its reads return from now on (the one opened with at
+ * first): the next time series step without opening the file again.
+ * INVALID_ARGUMENT for a step past the last. */
+size_t isosurf_volume_source_time_steps(const isosurf_volume_source *source);
+isosurf_status isosurf_volume_source_set_time(isosurf_volume_source *source, size_t step,
+                                              isosurf_error *err);
 
 /* One dataset of an HDF5 file, as isosurf_list_datasets describes it. */
 typedef struct isosurf_dataset_info {
@@ -1905,6 +1926,36 @@ typedef struct isosurf_dataset_info {
 isosurf_status isosurf_list_datasets(const char *path, isosurf_dataset_info **list,
                                      size_t *count, isosurf_error *err);
 void isosurf_dataset_list_free(isosurf_dataset_info *list);
+
+/* One variable of a NetCDF file or Zarr store, as isosurf_list_variables
+ * describes it (the fields past their counts are zero). */
+#define ISOSURF_VARIABLE_MAX_ATTRIBUTES 16
+typedef struct isosurf_variable_info {
+    char name[256];
+    int rank;               /* dimensions (at most 8 are described) */
+    size_t dims[8];         /* the variable's order: the first is the slowest */
+    char dim_names[8][64];
+    char dtype[16];         /* "u8" ... "f64", "i64", "u64" as stored; "text", "string" */
+    int readable;           /* 1: a volume (3-D numeric); 2: a time series (4-D
+                               numeric, t z y x: --time); 0: neither */
+    int coordinate;         /* 1-D and named as its dimension (CF) */
+    size_t time_steps;      /* readable 2: dims[0]; else 0 */
+    size_t chunk[8];        /* chunk dims, rank of them; all 0: contiguous */
+    char compression[64];   /* "shuffle+zlib(4)", a Zarr compressor's id ("blosc"); "" none */
+    int attribute_count;    /* at most ISOSURF_VARIABLE_MAX_ATTRIBUTES kept */
+    char attribute_names[ISOSURF_VARIABLE_MAX_ATTRIBUTES][64];
+    /* text attributes as they are (cut at 159 bytes); numbers as %.17g
+     * separated by ", " (at most 8 of them) */
+    char attribute_values[ISOSURF_VARIABLE_MAX_ATTRIBUTES][160];
+    int attribute_numeric[ISOSURF_VARIABLE_MAX_ATTRIBUTES];
+} isosurf_variable_info;
+
+/* Every variable of a NetCDF-3/4 file or Zarr v2 store (netCDF-C's order),
+ * in a list the caller frees with isosurf_variable_list_free. UNSUPPORTED
+ * when libnetcdf cannot be loaded, FORMAT for a file it cannot open. */
+isosurf_status isosurf_list_variables(const char *path, isosurf_variable_info **list,
+                                      size_t *count, isosurf_error *err);
+void isosurf_variable_list_free(isosurf_variable_info *list);
 
 /* ------------------------------------------------------------------------ */
 /* Unstructured grids (issue 27; docs/unstructured.md)                      */

@@ -22,3 +22,23 @@ err_is() {
     got=$(cat "$T/err")
     if [ "$got" = "$2" ]; then pass; else fail "$1: stderr '$got', want '$2'"; fi
 }
+# bad DESC EXPECTED_STDERR ARGS...: `extract ARGS -l 30 -o $T/bad.ply` exits 1
+# with exactly that message, writing neither bad.ply nor a --time all step of it.
+bad() {
+    local desc=$1 want=$2
+    shift 2
+    run extract "$@" -l 30 -o "$T/bad.ply" --quiet
+    expect_rc 1 "$desc"
+    err_is "$desc" "$want"
+    no_file "$T/bad.ply" "$desc"
+    no_file "$T/bad-t000.ply" "$desc"
+}
+# need_netcdf: need_python netCDF4; in the sanitizer build libnetcdf's own
+# leaks are not isosurf's (lsan.supp); HAVE_ZARR 1 when zarr-python is there.
+need_netcdf() {
+    need_python netCDF4
+    LSAN_OPTIONS=${LSAN_OPTIONS:+$LSAN_OPTIONS:}print_suppressions=0:suppressions=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lsan.supp
+    export LSAN_OPTIONS
+    HAVE_ZARR=1
+    "$PY" -c "import zarr, numcodecs" 2>/dev/null || HAVE_ZARR=0
+}
