@@ -72,6 +72,7 @@
  *     isosurf_space_name                "RAS", "LPS", "other", "unknown"
  *   Mesh processing
  *     isosurf_mesh_compute_normals      area-weighted vertex normals
+ *     isosurf_mesh_add_volume_attribute a second volume sampled at the vertices
  *     isosurf_mesh_smooth               Taubin or Laplacian smoothing
  *     isosurf_mesh_weld                 merge vertices within a tolerance
  *     isosurf_mesh_remove_degenerate    drop degenerate and duplicate triangles
@@ -563,6 +564,10 @@ typedef struct isosurf_extract_options {
     isosurf_sn_options sn;             /* sn only */
     isosurf_dc_options dc;             /* dc and mdc only */
     isosurf_interp interp;             /* where a crossed edge's vertex goes; 0: linear */
+    /* isosurf_extract_unstructured only: point arrays carried onto the surface
+     * as mesh attributes (isosurf_point_attribute); NULL and 0: none. */
+    const struct isosurf_point_attribute *point_attributes;
+    size_t point_attribute_count;
 } isosurf_extract_options;
 
 /*
@@ -921,6 +926,21 @@ const char *isosurf_space_name(isosurf_space space);
 isosurf_status isosurf_mesh_compute_normals(isosurf_mesh *mesh, int threads,
                                             const isosurf_allocator *allocator,
                                             isosurf_error *err);
+
+/* Adds to the mesh's attributes one named `name` (1 to 63 bytes, a name it
+ * does not have yet): `values`, a volume of the same dims, spacing and
+ * origin as `grid` (the view the mesh was extracted from), sampled at each
+ * vertex, whose positions must be in the extraction's frame (origin +
+ * index * spacing: before isosurf_mesh_to_world). A vertex on a grid edge
+ * (mc, mc33, mt up to float rounding) gets the two samples mixed with the
+ * weight of its position along the edge, any other the trilinear mix of
+ * its cell. Physical values (value_scale and value_offset), rounded to
+ * float. `threads`: 0 all cores, 1 serial; the same bytes for any.
+ * Errors: INVALID_ARGUMENT (another grid, naming both; a bad name), those
+ * of isosurf_volume_validate, NO_MEMORY. */
+isosurf_status isosurf_mesh_add_volume_attribute(isosurf_mesh *mesh, const isosurf_volume *grid,
+                                                 const isosurf_volume *values, const char *name,
+                                                 int threads, isosurf_error *err);
 
 typedef enum isosurf_smooth_method {
     ISOSURF_SMOOTH_TAUBIN = 0,   /* Taubin 1995 lambda|mu: nearly volume-preserving */
@@ -1974,13 +1994,30 @@ isosurf_status isosurf_unstructured_validate(const isosurf_unstructured_grid *gr
  * decreasing values. Positions are the grid's coordinates, rounded to float.
  * The same bytes for every thread count.
  *
- * Options: threads, flags (NO_NORMALS, INVERT), allocator; method must be
+ * Options: threads, flags (NO_NORMALS, INVERT), allocator,
+ * point_attributes (the mesh's attributes, in that order); method must be
  * DEFAULT or MC33 and ISOSURF_EXTRACT_CAP is not supported (UNSUPPORTED);
- * the others are ignored. The grid is validated first
+ * the others are ignored. A point attribute with no name, a name of 64
+ * bytes or more, NULL values or components outside 1..4 is
+ * INVALID_ARGUMENT. The grid is validated first
  * (isosurf_unstructured_validate). Errors: those of the validation,
  * INVALID_ARGUMENT (NULL values, NaN level), TOO_LARGE (more than 2^32 - 1
  * vertices), NO_MEMORY.
  */
+/* A point array to carry onto an unstructured grid's surface
+ * (isosurf_extract_options.point_attributes): `components` doubles per
+ * point, point after point. The mesh's attribute of the same name and
+ * components holds, at each edge vertex, the array at the edge's two points
+ * mixed with the weight of the vertex's position (a + t (b - a), t the same
+ * as the position's), and at mc33's vertices inside a hexahedron the
+ * trilinear mix of its corners; so a linear field is reproduced at every
+ * vertex up to float rounding. */
+typedef struct isosurf_point_attribute {
+    const char *name;     /* 1 to 63 bytes */
+    const double *values; /* point_count * components */
+    unsigned components;  /* 1 to 4 */
+} isosurf_point_attribute;
+
 isosurf_status isosurf_extract_unstructured(const isosurf_unstructured_grid *grid,
                                             const double *values, double level,
                                             const isosurf_extract_options *options,

@@ -306,16 +306,23 @@ void isosurf__ucell_plan(const ucell_tables *t, const isosurf_unstructured_grid 
         hex_plan(g, cell, r, !invert, plan);
 }
 
-void isosurf__ucell_interior_point(const isosurf_unstructured_grid *g, const ucell *cell,
-                                   const double p[3], double out[3])
+void isosurf__ucell_interior_mix(const double *data, unsigned comps, const ucell *cell,
+                                 const double p[3], double *out)
 {
-    out[0] = out[1] = out[2] = 0;
+    for (unsigned k = 0; k < comps; k++)
+        out[k] = 0;
     for (int c = 0; c < 8; c++) {
         double w = 1;
         for (int a = 0; a < 3; a++)
             w *= ((c >> a) & 1) ? p[a] : 1 - p[a];
-        const double *x = g->points + 3 * cell->node[c];
-        for (int a = 0; a < 3; a++)
-            out[a] += w * x[a];
+        const double *x = data + (size_t)comps * (size_t)cell->node[c];
+        for (unsigned k = 0; k < comps; k++)
+            out[k] += w * x[k];
     }
+}
+
+void isosurf__ucell_interior_point(const isosurf_unstructured_grid *g, const ucell *cell,
+                                   const double p[3], double out[3])
+{
+    isosurf__ucell_interior_mix(g->points, 3, cell, p, out);
 }

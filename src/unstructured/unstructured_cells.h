@@ -66,6 +66,11 @@ void isosurf__ucell_plan(const ucell_tables *t, const isosurf_unstructured_grid 
 void isosurf__ucell_interior_point(const isosurf_unstructured_grid *g, const ucell *cell,
                                    const double p[3], double out[3]);
 
+/* The trilinear mix at local point p of a hexahedral cell of `comps`
+ * values per point (data[comps * node + k]) into out[comps]. */
+void isosurf__ucell_interior_mix(const double *data, unsigned comps, const ucell *cell,
+                                 const double p[3], double *out);
+
 /* The nodes of a cell type (0: not a type the extraction knows) and its name. */
 int isosurf__ucell_node_count(unsigned type);
 const char *isosurf__ucell_type_name(unsigned type);

@@ -45,6 +45,8 @@ typedef struct ux_ctx {
     uint64_t *active; /* pass 1: bit c of the cells the level crosses (BLOCK / 64 words a block) */
     uint64_t *keys;   /* pass 2: every incidence; then unique */
     size_t key_count; /* unique keys (edge vertices) */
+    const isosurf_point_attribute *attr; /* carried onto the surface */
+    size_t attr_count;
 } ux_ctx;
 
 static uint64_t edge_key(int64_t a, int64_t b)
@@ -146,15 +148,37 @@ static uint32_t key_vertex(const ux_ctx *x, uint64_t key)
     return (uint32_t)lo;
 }
 
-static void edge_vertex(const ux_ctx *x, size_t v, float *out)
+/* Vertex v's position, and its attributes mixed with the same weight. */
+static void edge_vertex(const ux_ctx *x, size_t v, isosurf_mesh *mesh)
 {
     uint64_t key = x->keys[v];
     size_t a = (size_t)(key >> 32), b = (size_t)(key & 0xffffffffu);
     double va = x->values[a], vb = x->values[b];
     double t = grid_edge_clamp((x->level - va) / (vb - va));
     const double *pa = x->g->points + 3 * a, *pb = x->g->points + 3 * b;
+    float *out = mesh->positions + 3 * v;
     for (int k = 0; k < 3; k++)
         out[k] = (float)(pa[k] + t * (pb[k] - pa[k]));
+    for (size_t i = 0; i < x->attr_count; i++) {
+        unsigned n = x->attr[i].components;
+        const double *fa = x->attr[i].values + n * a, *fb = x->attr[i].values + n * b;
+        float *o = mesh->attributes[i].values + n * v;
+        for (unsigned k = 0; k < n; k++)
+            o[k] = (float)(fa[k] + t * (fb[k] - fa[k]));
+    }
+}
+
+/* The attributes of interior vertex v, at local point p of `cell`. */
+static void interior_attributes(const ux_ctx *x, const ucell *cell, const double p[3], size_t v,
+                                isosurf_mesh *mesh)
+{
+    for (size_t i = 0; i < x->attr_count; i++) {
+        unsigned n = x->attr[i].components;
+        double w[4];
+        isosurf__ucell_interior_mix(x->attr[i].values, n, cell, p, w);
+        for (unsigned k = 0; k < n; k++)
+            mesh->attributes[i].values[n * v + k] = (float)w[k];
+    }
 }
 
 static void block_emit(const ux_ctx *x, size_t b, isosurf_mesh *mesh)
@@ -178,6 +202,7 @@ static void block_emit(const ux_ctx *x, size_t b, isosurf_mesh *mesh)
         for (int i = 0; i < plan.interior_count; i++) {
             double w[3];
             isosurf__ucell_interior_point(x->g, &cell, plan.interior[i], w);
+            interior_attributes(x, &cell, plan.interior[i], interior, mesh);
             float *pos = mesh->positions + 3 * interior++;
             for (int k = 0; k < 3; k++)
                 pos[k] = (float)w[k];
@@ -205,6 +230,56 @@ static int prefix_sums(ux_counts *count, size_t blocks, ux_counts *total)
     }
     *total = s;
     return 1;
+}
+
+/* The mesh's attributes, one per point attribute, named and sized. */
+static isosurf_status alloc_attributes(const ux_ctx *x, const isosurf_allocator *alloc,
+                                       isosurf_mesh *out, isosurf_error *err)
+{
+    if (!x->attr_count)
+        return ISOSURF_OK;
+    out->attributes = isosurf__calloc(alloc, x->attr_count, sizeof *out->attributes);
+    ISOSURF_RETURN_IF(!out->attributes, err, ISOSURF_ERR_NO_MEMORY,
+                      "extract_unstructured: out of memory for the attributes");
+    out->attribute_count = x->attr_count;
+    size_t n = out->vertex_count ? out->vertex_count : 1;
+    for (size_t i = 0; i < x->attr_count; i++) {
+        isosurf_vertex_attribute *a = &out->attributes[i];
+        memcpy(a->name, x->attr[i].name, strlen(x->attr[i].name) + 1);
+        a->components = x->attr[i].components;
+        ISOSURF_RETURN_IF(n > SIZE_MAX / sizeof(float) / a->components, err,
+                          ISOSURF_ERR_TOO_LARGE, "extract_unstructured: attribute '%s' too large",
+                          a->name);
+        a->values = isosurf__alloc(alloc, n * a->components * sizeof(float));
+        ISOSURF_RETURN_IF(!a->values, err, ISOSURF_ERR_NO_MEMORY,
+                          "extract_unstructured: out of memory for attribute '%s'", a->name);
+    }
+    return ISOSURF_OK;
+}
+
+/* INVALID_ARGUMENT unless every point attribute is well formed. */
+static isosurf_status check_attributes(const isosurf_extract_options *o, size_t points,
+                                       isosurf_error *err)
+{
+    ISOSURF_RETURN_IF(o->point_attribute_count && !o->point_attributes, err,
+                      ISOSURF_ERR_INVALID_ARGUMENT,
+                      "extract_unstructured: point_attributes is NULL");
+    for (size_t i = 0; i < o->point_attribute_count; i++) {
+        const isosurf_point_attribute *a = &o->point_attributes[i];
+        size_t len = a->name ? strlen(a->name) : 0;
+        ISOSURF_RETURN_IF(len == 0 || len >= 64, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                          "extract_unstructured: point attribute %zu: the name must have 1 to "
+                          "63 bytes",
+                          i);
+        ISOSURF_RETURN_IF(a->components < 1 || a->components > 4, err,
+                          ISOSURF_ERR_INVALID_ARGUMENT,
+                          "extract_unstructured: point attribute '%s' has %u components (1 to "
+                          "4 are carried)",
+                          a->name, a->components);
+        ISOSURF_RETURN_IF(!a->values && points, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                          "extract_unstructured: point attribute '%s': values is NULL", a->name);
+    }
+    return ISOSURF_OK;
 }
 
 static isosurf_status run(ux_ctx *x, int threads, const isosurf_extract_options *o,
@@ -237,10 +312,12 @@ static isosurf_status run(ux_ctx *x, int threads, const isosurf_extract_options 
                       vertices);
     if ((st = isosurf_mesh_alloc(out, vertices, total.triangles, 0, alloc, err)))
         return st;
+    if ((st = alloc_attributes(x, alloc, out, err)))
+        return st;
     long long nv = (long long)unique;
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (long long v = 0; v < nv; v++)
-        edge_vertex(x, (size_t)v, out->positions + 3 * v);
+        edge_vertex(x, (size_t)v, out);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (long long b = 0; b < nb; b++)
         block_emit(x, (size_t)b, out);
@@ -273,8 +350,10 @@ isosurf_status isosurf_extract_unstructured(const isosurf_unstructured_grid *gri
                       isosurf_method_name(o->method) ? isosurf_method_name(o->method) : "?");
     ISOSURF_RETURN_IF(o->flags & ISOSURF_EXTRACT_CAP, err, ISOSURF_ERR_UNSUPPORTED,
                       "extract_unstructured: capping at the grid's boundary is not supported");
-    isosurf_status st = isosurf_unstructured_validate(grid, err);
+    isosurf_status st = check_attributes(o, grid->point_count, err);
     if (st)
+        return st;
+    if ((st = isosurf_unstructured_validate(grid, err)))
         return st;
     isosurf_allocator alloc = isosurf__allocator_resolve(o->allocator);
     ux_ctx x;
@@ -283,6 +362,8 @@ isosurf_status isosurf_extract_unstructured(const isosurf_unstructured_grid *gri
     x.values = values;
     x.level = level;
     x.invert = (o->flags & ISOSURF_EXTRACT_INVERT) != 0;
+    x.attr = o->point_attributes;
+    x.attr_count = o->point_attribute_count;
     x.blocks = (grid->cell_count + BLOCK - 1) / BLOCK;
     x.tables = isosurf__alloc(&alloc, sizeof *x.tables);
     x.count = isosurf__calloc(&alloc, x.blocks ? x.blocks : 1, sizeof *x.count);

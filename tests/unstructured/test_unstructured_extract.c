@@ -9,11 +9,13 @@
  *     smallest node) with the level set inside: closed, manifold, oriented,
  *     no degenerate triangle, the same bytes for 1 to 4 threads;
  *   - a sphere in a grid of tetrahedra: closed, genus 0, area near 4 pi r^2;
+ *   - linear point fields carried as attributes: exact at every vertex;
  *   - bad grids: the validation's messages.
  */
 #include "mesh_util.h"
 #include "test_util.h"
 
+#include <float.h>
 #include <stdint.h>
 
 static uint64_t rng_state = 12345;
@@ -386,6 +388,98 @@ static void test_tet_sphere(void)
     }
 }
 
+/* Linear fields carried as attributes are the field at every vertex, up to
+ * float rounding: edge vertices (tetrahedra, wedges, pyramids, hexahedra)
+ * and mc33's vertices inside hexahedra; the same bytes for 1 and 3
+ * threads; bad attributes are INVALID_ARGUMENT. */
+static double lin_scalar(const double *x)
+{
+    return 2 * x[0] - 3 * x[1] + 0.5 * x[2] + 1;
+}
+
+static void test_attributes(void)
+{
+    grid_builder b = {0};
+    const size_t n = 12;
+    mixed_grid(&b, n, 7);
+    double *values = malloc(b.point_count * sizeof *values);
+    double *scalar = malloc(b.point_count * sizeof *scalar);
+    double *vec = malloc(3 * b.point_count * sizeof *vec);
+    for (size_t p = 0; p < b.point_count; p++) {
+        const double *x = b.points + 3 * p;
+        double d = 0;
+        for (int a = 0; a < 3; a++)
+            d += (x[a] - 5.5) * (x[a] - 5.5);
+        values[p] = sqrt(d) > 4.5 ? -1.0 : urand() - 0.45;
+        scalar[p] = lin_scalar(x);
+        vec[3 * p] = x[0];
+        vec[3 * p + 1] = x[1] + x[2];
+        vec[3 * p + 2] = -4 * x[2];
+    }
+    isosurf_point_attribute attrs[2] = {{"pressure", scalar, 1}, {"velocity", vec, 3}};
+    isosurf_unstructured_grid g = grid_of(&b);
+    isosurf_extract_options o = {0};
+    o.point_attributes = attrs;
+    o.point_attribute_count = 2;
+    isosurf_mesh m = {0}, m3 = {0}, plain = {0};
+    isosurf_error err = {0};
+    o.threads = 1;
+    CHECK_OK(isosurf_extract_unstructured(&g, values, 0.0, &o, &m, &err), &err);
+    o.threads = 3;
+    CHECK_OK(isosurf_extract_unstructured(&g, values, 0.0, &o, &m3, &err), &err);
+    CHECK_OK(isosurf_extract_unstructured(&g, values, 0.0, NULL, &plain, &err), &err);
+    CHECK(plain.attribute_count == 0 && plain.attributes == NULL);
+    CHECK(m.attribute_count == 2 && m.vertex_count == plain.vertex_count);
+    CHECK(!memcmp(m.positions, plain.positions, 12 * m.vertex_count));
+    CHECK(!memcmp(m.indices, plain.indices, 12 * m.triangle_count));
+    CHECK(!strcmp(m.attributes[0].name, "pressure") && m.attributes[0].components == 1);
+    CHECK(!strcmp(m.attributes[1].name, "velocity") && m.attributes[1].components == 3);
+    CHECK(m3.attribute_count == 2 && m3.vertex_count == m.vertex_count);
+    for (int i = 0; i < 2 && m3.vertex_count == m.vertex_count; i++)
+        CHECK(!memcmp(m.attributes[i].values, m3.attributes[i].values,
+                      4 * m.attributes[i].components * m.vertex_count));
+    /* the vertices inside hexahedra come after those on edges: count them */
+    size_t bad = 0, interior = 0;
+    double worst = 0;
+    for (size_t v = 0; v < m.vertex_count; v++) {
+        const float *pf = m.positions + 3 * v;
+        double x[3] = {pf[0], pf[1], pf[2]};
+        double want[4] = {lin_scalar(x), x[0], x[1] + x[2], -4 * x[2]};
+        /* |error| <= |grad| |position rounding| + the value's rounding */
+        double scale[4] = {2 * fabs(x[0]) + 3 * fabs(x[1]) + 0.5 * fabs(x[2]) + 1, fabs(x[0]),
+                           fabs(x[1]) + fabs(x[2]), 4 * fabs(x[2])};
+        float got[4] = {m.attributes[0].values[v], m.attributes[1].values[3 * v],
+                        m.attributes[1].values[3 * v + 1], m.attributes[1].values[3 * v + 2]};
+        for (int k = 0; k < 4; k++) {
+            double e = fabs(got[k] - want[k]) / (scale[k] * FLT_EPSILON);
+            worst = e > worst ? e : worst;
+            bad += e > 4;
+        }
+    }
+    for (size_t c = 0; c < b.cell_count; c++)
+        interior += b.types[c] == ISOSURF_CELL_HEXAHEDRON;
+    CHECK_MSG(bad == 0, "%zu attribute values off the linear field (worst %.2f float epsilons)",
+              bad, worst);
+    CHECK(interior > 0 && m.vertex_count > 500);
+    isosurf_mesh_free(&m);
+    isosurf_mesh_free(&m3);
+    isosurf_mesh_free(&plain);
+    /* bad attributes */
+    isosurf_point_attribute wide = {"t", vec, 5}, noname = {"", vec, 1}, novalues = {"u", NULL, 1};
+    const isosurf_point_attribute *badlist[3] = {&wide, &noname, &novalues};
+    for (int i = 0; i < 3; i++) {
+        o.point_attributes = badlist[i];
+        o.point_attribute_count = 1;
+        CHECK(isosurf_extract_unstructured(&g, values, 0.0, &o, &m, &err) ==
+              ISOSURF_ERR_INVALID_ARGUMENT);
+        CHECK(m.vertex_count == 0 && m.attributes == NULL);
+    }
+    free(values);
+    free(scalar);
+    free(vec);
+    builder_free(&b);
+}
+
 static void expect_error(isosurf_unstructured_grid *g, const char *message)
 {
     isosurf_error err = {0};
@@ -429,6 +523,7 @@ int main(void)
     test_hex_grid_is_mc33();
     test_mixed();
     test_tet_sphere();
+    test_attributes();
     test_bad();
     return test_finish("test_unstructured_extract");
 }

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "extract_attributes.h"
 #include "extract_command.h"
 #include "extract_stream.h"
 #include "memory_limit.h"
@@ -143,6 +144,7 @@ static int run_write(const extract_args *c, extract_run *r, cli_extract_stream *
     const char *path = cli_output_pending(r->out);
     if (!path)
         return CLI_FAIL;
+    cli_attributes_before_write(c->format, r->out, c->quiet || c->json, &r->mesh);
     if (isosurf_write_mesh(path, &r->mesh, c->format, c->write_flags, &err) != ISOSURF_OK)
         return cli_fail_error(r->out, &err);
     r->t_write = cli_now() - t0;
@@ -174,7 +176,7 @@ static int make_mesh(const extract_args *c, extract_run *r, cli_extract_stream *
     if (!c->check && !c->preview && !c->view_html)
         flags |= ISOSURF_WRITE_RELEASE_MESH;
     const char *path = NULL;
-    if (!cli_mesh_steps_any(&c->steps) &&
+    if (!cli_mesh_steps_any(&c->steps) && !c->attribute_volume &&
         (!(path = cli_output_pending(r->out)) ||
          (rc = cli_extract_stream_open(stream, path, c->format, flags, &c->world,
                                        &r->in.data)) != 0))
@@ -182,6 +184,12 @@ static int make_mesh(const extract_args *c, extract_run *r, cli_extract_stream *
     if ((rc = run_extract(c, r, stream->writer ? &stream->hooks : NULL)) != 0 ||
         (rc = warn_if_empty(c, r)) != 0)
         return rc;
+    if (c->attribute_volume && !stream->writer &&
+        (rc = cli_attribute_volume_add(c->attribute_volume, &c->in, &r->in.data.view, c->threads,
+                                       &r->mesh)) != 0)
+        return rc;
+    if (c->attribute_volume)
+        cli_attributes_before_steps(&c->steps, c->quiet || c->json, &r->mesh);
     if (stream->writer)
         cli_extract_stream_finished(stream, &r->mesh);
     else if ((rc = cli_world_apply(&c->world, c->format, &r->in.data, c->input, &r->mesh)) !=
@@ -292,6 +300,13 @@ static int run(const extract_args *c, extract_run *r)
     r->t_start = cli_now();
     if (isosurf_unstructured_sniff(c->input))
         return extract_run_unstructured(c, r);
+    if (c->attributes)
+        return cli_usage_error("extract", "%s: --attribute names an unstructured grid's point "
+                               "arrays (.vtu, .vtk, .msh); --attribute-volume FILE[:NAME] "
+                               "samples a volume", c->input);
+    if (c->attribute_volume && c->labels)
+        return cli_usage_error("extract", "--attribute-volume: --labels meshes carry no "
+                               "attributes");
     cli_input_options in = c->in;
     in.map = 1;
     in.slab_ok = 1;
@@ -300,6 +315,9 @@ static int run(const extract_args *c, extract_run *r)
         return rc;
     cli_memory_budget_start(c->max_memory, c->max_memory_given, r->in.data.data_size);
     r->t_load = cli_now() - r->t_start;
+    if (r->in.source && c->attribute_volume)
+        return cli_fail("%s: read slab by slab (--slab, or larger than half the memory limit): "
+                        "--attribute-volume needs the whole volume", c->input);
     if (r->in.source && (c->labels || c->level_count > 1 || !c->have_level))
         return cli_fail("%s: read slab by slab (--slab, or larger than half the memory limit): "
                         "give one level with -l (%s)",

@@ -46,6 +46,8 @@ typedef struct extract_args {
     int labels;                    /* --labels (or --labels-only, --split-labels): a label map */
     cli_labels_args label_args;    /* --labels-only, --split-labels, --background */
     int cell_to_point;             /* --cell-to-point: a cell array averaged to the points */
+    const char *attributes;        /* --attribute NAME[,NAME...]: point arrays onto the mesh */
+    const char *attribute_volume;  /* --attribute-volume FILE[:NAME]: a volume onto the mesh */
 } extract_args;
 
 /* One run of the command: the input, and the current level's mesh. */

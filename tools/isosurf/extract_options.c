@@ -189,6 +189,8 @@ static const cli_option extract_options[] = {
     CLI_OPT_BITS("--no-sync", NULL, extract_args, write_flags, ISOSURF_WRITE_NO_SYNC),
     CLI_OPT_SET("--cell-to-point", NULL, extract_args, cell_to_point),
     CLI_OPT_VALUE("--interp", NULL, parse_interp),
+    CLI_OPT_STRING("--attribute", NULL, extract_args, attributes), /* unstructured grids */
+    CLI_OPT_STRING("--attribute-volume", NULL, extract_args, attribute_volume), /* volumes */
 };
 
 static int check_label_args(const extract_args *c)

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "extract_attributes.h"
 #include "extract_command.h"
 #include "json.h"
 
@@ -65,6 +66,13 @@ static void print_json(const extract_args *c, const extract_run *r,
     cli_json_kv_uint(&j, "cells", d->grid.cell_count);
     cli_json_kv_string(&j, "array", array);
     cli_json_kv_bool(&j, "cell_to_point", c->cell_to_point);
+    if (c->attributes) { /* the attributes written */
+        cli_json_key(&j, "attributes");
+        cli_json_begin_array(&j);
+        for (size_t i = 0; i < r->mesh.attribute_count; i++)
+            cli_json_string(&j, r->mesh.attributes[i].name);
+        cli_json_end_array(&j);
+    }
     cli_json_kv_double(&j, "level", r->level);
     cli_json_kv_string(&j, "level_source", r->level_source);
     cli_json_kv_int(&j, "threads", isosurf_thread_count(c->threads));
@@ -135,12 +143,20 @@ static int run(const extract_args *c, extract_run *r, isosurf_unstructured_data 
     o.method = c->method;
     o.threads = c->threads;
     o.flags = c->flags;
+    cli_attributes attrs;
+    memset(&attrs, 0, sizeof attrs);
+    if (c->attributes && (rc = cli_attributes_pick(c->input, c->attributes, d, &attrs)) != 0)
+        return rc;
+    o.point_attributes = attrs.list;
+    o.point_attribute_count = attrs.count;
     double t0 = cli_now();
     if (isosurf_extract_unstructured(&d->grid, values, r->level, &o, &r->mesh, &err))
         return cli_fail_error(c->input, &err);
     r->t_extract = cli_now() - t0;
+    cli_attributes_finish(&attrs, &r->mesh);
     if (!r->mesh.triangle_count)
         cli_warn("the mesh at level %.6g is empty", r->level);
+    cli_attributes_before_steps(&c->steps, c->quiet || c->json, &r->mesh);
     if (cli_mesh_steps_any(&c->steps) &&
         (rc = cli_mesh_steps_run(&c->steps, c->input, mean_edge(&d->grid), c->threads, &r->mesh,
                                  &r->steps)) != 0)
@@ -151,6 +167,7 @@ static int run(const extract_args *c, extract_run *r, isosurf_unstructured_data 
             return cli_fail_error(c->out, &err);
         r->t_check = cli_now() - t0;
     }
+    cli_attributes_before_write(c->format, c->out, c->quiet || c->json, &r->mesh);
     t0 = cli_now();
     if (isosurf_write_mesh(c->out, &r->mesh, c->format, c->write_flags, &err))
         return cli_fail_error(c->out, &err);

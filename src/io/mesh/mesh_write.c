@@ -32,6 +32,21 @@ static isosurf_status resolve_format(const char *path, isosurf_mesh_format forma
     return ISOSURF_OK;
 }
 
+/* 1 when an attribute's name can be a PLY property, an XML attribute value
+ * and a JSON key as it is: 1 to 63 letters, digits, '_', '-' or '.'. */
+static int attribute_name_ok(const char *name)
+{
+    size_t n = 0;
+    for (; n < 64 && name[n]; n++) {
+        char ch = name[n];
+        int ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
+                 ch == '_' || ch == '-' || ch == '.';
+        if (!ok)
+            return 0;
+    }
+    return n > 0 && n < 64;
+}
+
 /* Everything a writer relies on, checked before a file is created. */
 static isosurf_status validate_mesh(const char *path, const isosurf_mesh *mesh, isosurf_error *err)
 {
@@ -43,6 +58,18 @@ static isosurf_status validate_mesh(const char *path, const isosurf_mesh *mesh, 
     size_t n;
     ISOSURF_RETURN_IF(!isosurf_mul_size(mesh->triangle_count, 3, &n), err, ISOSURF_ERR_TOO_LARGE,
                       "%s: %zu triangles overflow", path, mesh->triangle_count);
+    for (size_t i = 0; i < mesh->attribute_count; i++) {
+        const isosurf_vertex_attribute *a = &mesh->attributes[i];
+        ISOSURF_REQUIRE(mesh->attributes != NULL, err);
+        ISOSURF_REQUIRE(a->values != NULL || mesh->vertex_count == 0, err);
+        ISOSURF_RETURN_IF(a->components < 1 || a->components > 4, err, ISOSURF_ERR_INVALID_ARGUMENT,
+                          "%s: attribute '%.63s' has %u components (1 to 4 are written)", path,
+                          a->name, a->components);
+        ISOSURF_RETURN_IF(!attribute_name_ok(a->name), err, ISOSURF_ERR_INVALID_ARGUMENT,
+                          "%s: attribute name '%.63s': only letters, digits, '_', '-' and '.' "
+                          "are written (1 to 63 of them)",
+                          path, a->name);
+    }
     return isosurf__check_indices(mesh, ISOSURF_ERR_FORMAT, path, err);
 }
 

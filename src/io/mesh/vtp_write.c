@@ -7,6 +7,8 @@
  * marker. Little endian; connectivity and offsets are Int64, so any vertex
  * and triangle count fits. A label mesh (isosurf_write_label_mesh) adds
  * CellData: Int32 arrays label_front and label_back, one value per triangle.
+ * A mesh's attributes are PointData Float32 arrays of their names, after
+ * everything else in the appended block.
  */
 #include "mesh_formats.h"
 
@@ -38,6 +40,35 @@ static isosurf_status put_labels(isosurf_out *o, const int32_t *labels, size_t n
     return ISOSURF_OK;
 }
 
+/* PointData with the normals (when the mesh has them, at at_normals) and
+ * the attributes, Float32 arrays of their names, appended from at_attr on
+ * in the mesh's order; the first one-component attribute is the Scalars. */
+static isosurf_status point_data(isosurf_out *o, const isosurf_mesh *mesh, uint64_t at_normals,
+                                 uint64_t at_attr)
+{
+    const char *scalars = NULL;
+    for (size_t i = 0; i < mesh->attribute_count && !scalars; i++)
+        if (mesh->attributes[i].components == 1)
+            scalars = mesh->attributes[i].name;
+    isosurf_status st = isosurf__out_printf(
+        o, "      <PointData%s%s%s%s>\n", mesh->normals ? " Normals=\"Normals\"" : "",
+        scalars ? " Scalars=\"" : "", scalars ? scalars : "", scalars ? "\"" : "");
+    if (!st && mesh->normals)
+        st = isosurf__out_printf(o,
+                                "        <DataArray type=\"Float32\" Name=\"Normals\" "
+                                "NumberOfComponents=\"3\" format=\"appended\" offset=\"%llu\"/>\n",
+                                (unsigned long long)at_normals);
+    for (size_t i = 0; i < mesh->attribute_count && !st; i++) {
+        const isosurf_vertex_attribute *a = &mesh->attributes[i];
+        st = isosurf__out_printf(o,
+                                "        <DataArray type=\"Float32\" Name=\"%s\" "
+                                "NumberOfComponents=\"%u\" format=\"appended\" offset=\"%llu\"/>\n",
+                                a->name, a->components, (unsigned long long)at_attr);
+        at_attr += 8 + 4 * (uint64_t)a->components * mesh->vertex_count;
+    }
+    return st ? st : isosurf__out_printf(o, "      </PointData>\n");
+}
+
 isosurf_status isosurf__vtp_write_labeled(isosurf_out *o, const char *path,
                                          const isosurf_mesh *mesh, const int32_t *labels)
 {
@@ -48,6 +79,7 @@ isosurf_status isosurf__vtp_write_labeled(isosurf_out *o, const char *path,
     uint64_t at_normals = 8 + points, at_conn = at_normals + (mesh->normals ? 8 + normals : 0);
     uint64_t at_offs = at_conn + 8 + conn, at_front = at_offs + 8 + offs;
     uint64_t at_back = at_front + 8 + 4 * nt;
+    uint64_t at_attr = labels ? at_back + 8 + 4 * nt : at_front; /* the attributes' first */
     /* The convention as Slicer writes it: a one-string array "SPACE" in the
      * field data (VTK's ascii strings: the character codes, then 0). */
     const char *space = isosurf_mesh_space_tag(mesh);
@@ -75,13 +107,15 @@ isosurf_status isosurf__vtp_write_labeled(isosurf_out *o, const char *path,
         "format=\"appended\" offset=\"0\"/>\n"
         "      </Points>\n",
         field_data, (unsigned long long)nv, (unsigned long long)nt);
-    if (!st && mesh->normals)
+    if (!st && mesh->normals && !mesh->attribute_count)
         st = isosurf__out_printf(o,
                                 "      <PointData Normals=\"Normals\">\n"
                                 "        <DataArray type=\"Float32\" Name=\"Normals\" "
                                 "NumberOfComponents=\"3\" format=\"appended\" offset=\"%llu\"/>\n"
                                 "      </PointData>\n",
                                 (unsigned long long)at_normals);
+    if (!st && mesh->attribute_count)
+        st = point_data(o, mesh, at_normals, at_attr);
     if (!st)
         st = isosurf__out_printf(o,
                                 "      <Polys>\n"
@@ -120,6 +154,12 @@ isosurf_status isosurf__vtp_write_labeled(isosurf_out *o, const char *path,
         st = isosurf_out_u64le(o, 4 * nt);
         if (!st)
             st = put_labels(o, labels, mesh->triangle_count, which);
+    }
+    for (size_t i = 0; i < mesh->attribute_count && !st; i++) {
+        const isosurf_vertex_attribute *a = &mesh->attributes[i];
+        st = isosurf_out_u64le(o, 4 * (uint64_t)a->components * nv);
+        if (!st)
+            st = isosurf__out_le32(o, a->values, (size_t)a->components * mesh->vertex_count);
     }
     if (!st)
         st = isosurf__out_printf(o, "\n  </AppendedData>\n</VTKFile>\n");
