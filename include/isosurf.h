@@ -1549,9 +1549,13 @@ typedef enum isosurf_view {
 typedef enum isosurf_color {
     ISOSURF_COLOR_PLAIN = 0, /* one color, shaded */
     ISOSURF_COLOR_NORMAL = 1, /* the world normal as RGB (0.5 + 0.5 n), shaded */
-    ISOSURF_COLOR_LABEL = 2   /* each triangle in the color of the label behind it
+    ISOSURF_COLOR_LABEL = 2,  /* each triangle in the color of the label behind it
                                  (triangle_labels[2t + 1]; isosurf_label_color), shaded
                                  flat with the face normal */
+    ISOSURF_COLOR_ATTRIBUTE = 3 /* the mesh's attribute color_attribute (a vector's
+                                 length) through the viridis map, its finite range
+                                 from end to end, shaded; a colour bar at the right
+                                 with the range written (isosurf_render only) */
 } isosurf_color;
 
 typedef struct isosurf_render_options {
@@ -1561,6 +1565,7 @@ typedef struct isosurf_render_options {
     const isosurf_allocator *allocator; /* NULL: the default allocator */
     const int32_t *triangle_labels;     /* 2 per triangle, [front, back] (isosurf_label_mesh);
                                            needed by ISOSURF_COLOR_LABEL; NULL: none */
+    const char *color_attribute;        /* ISOSURF_COLOR_ATTRIBUTE: the attribute's name */
 } isosurf_render_options;
 
 /* The color ISOSURF_COLOR_LABEL gives a label, before shading: a fixed
@@ -1579,6 +1584,7 @@ typedef struct isosurf_image {
     double scale;      /* pixels per world unit */
     double center[2];  /* pixel coordinates of the bounding box's center */
     isosurf_allocator allocator;
+    double color_min, color_max; /* ISOSURF_COLOR_ATTRIBUTE: the bar's range; else 0 */
 } isosurf_image;
 
 /*
@@ -1588,7 +1594,8 @@ typedef struct isosurf_image {
  * them (else face normals), 2x2 supersampling, white background. The same
  * mesh and options give the same bytes. Errors: INVALID_ARGUMENT (sizes
  * outside 16..16384, bad enums, ISOSURF_COLOR_LABEL without
- * triangle_labels), NO_MEMORY.
+ * triangle_labels, ISOSURF_COLOR_ATTRIBUTE naming no attribute of the
+ * mesh), NO_MEMORY.
  */
 isosurf_status isosurf_render(const isosurf_mesh *mesh, const isosurf_render_options *options,
                               isosurf_image *out, isosurf_error *err);

@@ -11,6 +11,7 @@
  * the vertices (Lambert with a headlight, two-sided, plus ambient) and
  * interpolated across the triangle (Gouraud), averaged 2x2 into the output.
  */
+#include "colorbar.h"
 #include "common.h"
 #include "index_check.h"
 #include "vec3.h"
@@ -60,6 +61,8 @@ typedef struct projection {
     double scale;     /* supersampled pixels per world unit */
     double cx, cy;    /* supersampled pixel of the centre */
     const int32_t *labels; /* ISOSURF_COLOR_LABEL: the triangles' label pairs */
+    const float *values;   /* ISOSURF_COLOR_ATTRIBUTE: one a vertex */
+    double vlo, vspan;     /* their range: t = (value - vlo) / vspan */
 } projection;
 
 static void project(const projection *p, const float *v, double out[3])
@@ -73,7 +76,7 @@ static void project(const projection *p, const float *v, double out[3])
 
 static projection frame(const isosurf_mesh *m, camera cam, int w, int h)
 {
-    projection p = {cam, {0, 0, 0}, 1.0, w / 2.0, h / 2.0, NULL};
+    projection p = {cam, {0, 0, 0}, 1.0, w / 2.0, h / 2.0, NULL, NULL, 0, 0};
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t v = 0; v < m->vertex_count; v++)
         for (int a = 0; a < 3; a++) {
@@ -115,8 +118,13 @@ static int top_left(const double a[3], const double b[3])
     return (dy == 0 && dx < 0) || dy > 0;
 }
 
-static void base_colour(isosurf_color mode, const double n[3], double rgb[3])
+static void base_colour(const projection *p, isosurf_color mode, const double n[3],
+                        double value, double rgb[3])
 {
+    if (mode == ISOSURF_COLOR_ATTRIBUTE) {
+        isosurf__colormap(p->vspan > 0 ? (value - p->vlo) / p->vspan : 0.5, rgb);
+        return;
+    }
     if (mode == ISOSURF_COLOR_NORMAL) {
         for (int a = 0; a < 3; a++)
             rgb[a] = 0.5 + 0.5 * n[a];
@@ -149,11 +157,11 @@ void isosurf_label_color(int32_t label, uint8_t rgb[3])
 
 /* The shaded colour of a vertex (Gouraud: colours are interpolated). */
 static void vertex_colour(const projection *p, isosurf_color mode, const double n[3],
-                          float out[3])
+                          double value, float out[3])
 {
     double lambert = fabs(vec3_dot(n, p->cam.dir));
     double shade = AMBIENT + (1 - AMBIENT) * lambert, rgb[3];
-    base_colour(mode, n, rgb);
+    base_colour(p, mode, n, value, rgb);
     for (int q = 0; q < 3; q++)
         out[q] = (float)(255.0 * shade * rgb[q]);
 }
@@ -173,7 +181,7 @@ static void cache_vertices(const projection *p, const isosurf_mesh *m, isosurf_c
         if (vc->rgb) {
             const float *f = m->normals + 3 * v;
             double n[3] = {f[0], f[1], f[2]};
-            vertex_colour(p, mode, n, vc->rgb + 3 * v);
+            vertex_colour(p, mode, n, p->values ? p->values[v] : 0, vc->rgb + 3 * v);
         }
     }
 }
@@ -252,7 +260,10 @@ static void shade_sample(const projection *p, const isosurf_mesh *m, const verte
         float col[3];
         vec3_cross(e1, e2, n);
         vec3_normalise(n);
-        vertex_colour(p, mode, n, col);
+        double value = p->values ? ((double)p->values[idx[0]] + p->values[idx[1]] +
+                                    p->values[idx[2]]) / 3
+                                 : 0;
+        vertex_colour(p, mode, n, value, col);
         for (int q = 0; q < 3; q++)
             rgb[q] = col[q];
         return;
@@ -267,7 +278,7 @@ static void shade_sample(const projection *p, const isosurf_mesh *m, const verte
 }
 
 /* Renders one view into the w x h block of `out` at (ox, oy). */
-static void render_view(const isosurf_mesh *m, const int32_t *labels, isosurf_view view,
+static void render_view(const isosurf_mesh *m, const projection *colours, isosurf_view view,
                         isosurf_color mode, raster *r, isosurf_image *out, int ox, int oy, int w,
                         int h)
 {
@@ -279,7 +290,10 @@ static void render_view(const isosurf_mesh *m, const int32_t *labels, isosurf_vi
         r->tri[i] = NO_TRIANGLE;
     }
     projection p = frame(m, camera_for(view), r->w, r->h);
-    p.labels = labels;
+    p.labels = colours->labels;
+    p.values = colours->values;
+    p.vlo = colours->vlo;
+    p.vspan = colours->vspan;
     vertex_cache vc = {r->xyz, m->normals ? r->vrgb : NULL};
     cache_vertices(&p, m, mode, &vc);
     for (size_t t = 0; t < m->triangle_count; t++)
@@ -327,7 +341,7 @@ isosurf_status isosurf_render(const isosurf_mesh *mesh, const isosurf_render_opt
     ISOSURF_RETURN_IF(o.view < ISOSURF_VIEW_ISO || o.view > ISOSURF_VIEW_ALL, err,
                       ISOSURF_ERR_INVALID_ARGUMENT, "render: unknown view %d", (int)o.view);
     ISOSURF_RETURN_IF(o.color != ISOSURF_COLOR_PLAIN && o.color != ISOSURF_COLOR_NORMAL &&
-                          o.color != ISOSURF_COLOR_LABEL,
+                          o.color != ISOSURF_COLOR_LABEL && o.color != ISOSURF_COLOR_ATTRIBUTE,
                       err, ISOSURF_ERR_INVALID_ARGUMENT, "render: unknown colour mode %d",
                       (int)o.color);
     ISOSURF_RETURN_IF(o.color == ISOSURF_COLOR_LABEL && !o.triangle_labels &&
@@ -340,8 +354,23 @@ isosurf_status isosurf_render(const isosurf_mesh *mesh, const isosurf_render_opt
     if (valid != ISOSURF_OK)
         return valid;
     isosurf_allocator a = isosurf__allocator_resolve(o.allocator);
+    projection colours = {0};
+    colours.labels = o.triangle_labels;
+    double lo = 0, hi = 0;
+    float *values = NULL;
+    int bar = 0; /* the colour bar's columns at the right */
+    if (o.color == ISOSURF_COLOR_ATTRIBUTE) {
+        isosurf_status st =
+            isosurf__attribute_scalars(mesh, o.color_attribute, &a, &values, &lo, &hi, err);
+        if (st != ISOSURF_OK)
+            return st;
+        colours.values = values;
+        colours.vlo = lo;
+        colours.vspan = hi - lo;
+        bar = isosurf__colorbar_width(w);
+    }
     int sheet = o.view == ISOSURF_VIEW_ALL;
-    int vw = sheet ? w / 2 : w, vh = sheet ? h / 2 : h;
+    int vw = sheet ? (w - bar) / 2 : w - bar, vh = sheet ? h / 2 : h;
     size_t samples = (size_t)(SUPERSAMPLE * vw) * (size_t)(SUPERSAMPLE * vh);
     size_t nv = mesh->vertex_count ? mesh->vertex_count : 1;
     raster r = {0, 0, isosurf__alloc(&a, samples * sizeof(float)),
@@ -354,6 +383,7 @@ isosurf_status isosurf_render(const isosurf_mesh *mesh, const isosurf_render_opt
         isosurf__free(&a, r.xyz);
         isosurf__free(&a, r.vrgb);
         isosurf__free(&a, out->rgb);
+        isosurf__free(&a, values);
         memset(out, 0, sizeof *out);
         return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "render: cannot allocate %d x %d", w, h);
     }
@@ -365,11 +395,17 @@ isosurf_status isosurf_render(const isosurf_mesh *mesh, const isosurf_render_opt
         static const isosurf_view views[4] = {ISOSURF_VIEW_ISO, ISOSURF_VIEW_FRONT,
                                               ISOSURF_VIEW_SIDE, ISOSURF_VIEW_TOP};
         for (int v = 0; v < 4; v++)
-            render_view(mesh, o.triangle_labels, views[v], o.color, &r, out, (v % 2) * vw,
+            render_view(mesh, &colours, views[v], o.color, &r, out, (v % 2) * vw,
                         (v / 2) * vh, vw, vh);
     } else {
-        render_view(mesh, o.triangle_labels, o.view, o.color, &r, out, 0, 0, w, h);
+        render_view(mesh, &colours, o.view, o.color, &r, out, 0, 0, vw, h);
     }
+    if (o.color == ISOSURF_COLOR_ATTRIBUTE) {
+        isosurf__colorbar_draw(out, w - bar, lo, hi);
+        out->color_min = lo;
+        out->color_max = hi;
+    }
+    isosurf__free(&a, values);
     isosurf__free(&a, r.depth);
     isosurf__free(&a, r.tri);
     isosurf__free(&a, r.xyz);

@@ -11,16 +11,7 @@
 # Needs python3 with gmsh, meshio, numpy (and vtk): skipped where missing.
 . "$(dirname "${BASH_SOURCE[0]}")/../cli/lib.sh"
 
-PY=
-for p in python3 /usr/bin/python3; do
-    if "$p" -c 'import gmsh, meshio, numpy' 2>/dev/null; then PY=$p; break; fi
-done
-if [ -z "$PY" ]; then
-    echo "SKIP: no python3 with gmsh, meshio and numpy (scripts/setup-deps installs them)"
-    exit 0
-fi
-HAVE_VTK=0
-"$PY" -c 'import vtk' 2>/dev/null && HAVE_VTK=1
+. "$(dirname "${BASH_SOURCE[0]}")/python.sh"
 
 "$PY" - "$T" <<'PY' || { echo "FAIL: making the mesh"; exit 1; }
 import sys, gmsh, meshio, numpy as np
@@ -146,6 +137,14 @@ else:
     print("note: python3 has no vtk; the VTP and vtkContourGrid checks are skipped")
 PY
 grep -h "^note" "$T/py" || true
+
+# a preview coloured by an attribute, with its colour bar
+run extract "$T/g.vtu" --var dist -l 0 --attribute vel -o "$T/c.ply" --preview "$T/c.png" --color attribute:vel
+expect_rc 0 "--preview --color attribute:vel"
+if [ -s "$T/c.png" ]; then pass; else fail "no preview written"; fi
+run extract "$T/g.vtu" --var dist -l 0 --attribute vel -o "$T/c.ply" --preview "$T/c2.png" --color attribute:lin
+expect_rc 1 "--color attribute: of another name"
+grep_err "names the attributes" "render: colour by attribute 'lin': the mesh has 'vel'"
 
 # formats without attributes, and bad requests
 run extract "$T/g.vtu" --var dist -l 0 --attribute lin -o "$T/s.stl"

@@ -15,16 +15,7 @@
 # installs python3-gmsh, python3-meshio, python3-vtk9).
 . "$(dirname "${BASH_SOURCE[0]}")/../cli/lib.sh"
 
-PY=
-for p in python3 /usr/bin/python3; do
-    if "$p" -c 'import gmsh, meshio, numpy' 2>/dev/null; then PY=$p; break; fi
-done
-if [ -z "$PY" ]; then
-    echo "SKIP: no python3 with gmsh, meshio and numpy (scripts/setup-deps installs them)"
-    exit 0
-fi
-HAVE_VTK=0
-"$PY" -c 'import vtk' 2>/dev/null && HAVE_VTK=1
+. "$(dirname "${BASH_SOURCE[0]}")/python.sh"
 
 # ---- the meshes -------------------------------------------------------------
 "$PY" - "$T" <<'PY' || { echo "FAIL: making the meshes"; exit 1; }

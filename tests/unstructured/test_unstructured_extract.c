@@ -10,6 +10,7 @@
  *     no degenerate triangle, the same bytes for 1 to 4 threads;
  *   - a sphere in a grid of tetrahedra: closed, genus 0, area near 4 pi r^2;
  *   - linear point fields carried as attributes: exact at every vertex;
+ *     rendered by attribute with a colour bar over their range;
  *   - bad grids: the validation's messages.
  */
 #include "mesh_util.h"
@@ -461,6 +462,41 @@ static void test_attributes(void)
     CHECK_MSG(bad == 0, "%zu attribute values off the linear field (worst %.2f float epsilons)",
               bad, worst);
     CHECK(interior > 0 && m.vertex_count > 500);
+    /* coloured by an attribute: the bar spans its range, viridis from dark
+     * purple (bottom) to yellow (top), in the 112 columns at the right */
+    float lo = INFINITY, hi = -INFINITY;
+    for (size_t v = 0; v < m.vertex_count; v++) {
+        float x = m.attributes[0].values[v];
+        lo = x < lo ? x : lo;
+        hi = x > hi ? x : hi;
+    }
+    isosurf_render_options ro = {0};
+    ro.width = 512;
+    ro.height = 384;
+    ro.color = ISOSURF_COLOR_ATTRIBUTE;
+    ro.color_attribute = "pressure";
+    isosurf_image img = {0};
+    CHECK_OK(isosurf_render(&m, &ro, &img, &err), &err);
+    CHECK(img.color_min == lo && img.color_max == hi && lo < hi);
+    if (img.rgb) {
+        const uint8_t *top = img.rgb + 3 * (50 * 512 + 419), *bottom = img.rgb + 3 * (335 * 512 + 419);
+        CHECK_MSG(top[0] > 200 && top[1] > 180 && top[2] < 100, "bar top %d %d %d", top[0], top[1],
+                  top[2]);
+        CHECK_MSG(bottom[0] < 100 && bottom[1] < 40 && bottom[2] > 60, "bar bottom %d %d %d",
+                  bottom[0], bottom[1], bottom[2]);
+        size_t coloured = 0; /* the mesh's pixels, left of the bar: not grey */
+        for (size_t i = 0; i < (size_t)384 * 512; i++) {
+            const uint8_t *q = img.rgb + 3 * i;
+            coloured += (i % 512) < 400 && (abs(q[0] - q[1]) > 30 || abs(q[1] - q[2]) > 30);
+        }
+        CHECK(coloured > 1000);
+    }
+    isosurf_image_free(&img);
+    ro.color_attribute = "nosuch";
+    CHECK(isosurf_render(&m, &ro, &img, &err) == ISOSURF_ERR_INVALID_ARGUMENT);
+    CHECK_MSG(strcmp(err.message, "render: colour by attribute 'nosuch': the mesh has "
+                                  "'pressure', 'velocity'") == 0,
+              "%s", err.message);
     isosurf_mesh_free(&m);
     isosurf_mesh_free(&m3);
     isosurf_mesh_free(&plain);

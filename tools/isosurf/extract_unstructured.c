@@ -13,6 +13,7 @@
 #include "extract_attributes.h"
 #include "extract_command.h"
 #include "json.h"
+#include "render_opts.h"
 
 /* The values to contour: a point array's, or a cell array's averaged. */
 static int pick_values(const extract_args *c, const isosurf_unstructured_data *d,
@@ -104,11 +105,10 @@ static double mean_edge(const isosurf_unstructured_grid *g)
 
 static int run(const extract_args *c, extract_run *r, isosurf_unstructured_data *d, double **owned)
 {
-    if (c->labels || c->level_count > 1 || (c->flags & ISOSURF_EXTRACT_CAP) || c->preview ||
-        c->view_html)
+    if (c->labels || c->level_count > 1 || (c->flags & ISOSURF_EXTRACT_CAP) || c->view_html)
         return cli_usage_error("extract",
                                "%s: an unstructured grid takes one level; --labels, "
-                               "--cap, --preview and --view-html are for volumes",
+                               "--cap and --view-html are for volumes",
                                c->input);
     isosurf_error err = {0};
     if (isosurf_read_unstructured(c->input, NULL, d, &err))
@@ -173,6 +173,8 @@ static int run(const extract_args *c, extract_run *r, isosurf_unstructured_data 
         return cli_fail_error(c->out, &err);
     r->out = c->out;
     r->t_write = cli_now() - t0;
+    if (c->preview && (rc = cli_render_png(&r->mesh, &c->render, c->preview)) != 0)
+        return rc;
     r->t_total = cli_now() - r->t_start;
     if (c->json) {
         print_json(c, r, d, A->name);

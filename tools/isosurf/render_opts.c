@@ -11,7 +11,9 @@ const char cli_render_help[] =
     "  --view V             iso (default), front, side, top, or all (a 2x2 sheet)\n"
     "  --color C            plain (default), normal (the world normal as RGB) or label\n"
     "                       (each label its own colour, by the label inside each\n"
-    "                       triangle: extract --labels, or a PLY it wrote)\n";
+    "                       triangle: extract --labels, or a PLY it wrote), or\n"
+    "                       attribute:NAME (a vertex attribute, extract --attribute;\n"
+    "                       a vector's length; viridis, with a colour bar)\n";
 
 static int parse_size(void *target, cli_args *a, const char *v)
 {
@@ -46,8 +48,12 @@ static int parse_color(void *target, cli_args *a, const char *v)
         o->color = ISOSURF_COLOR_NORMAL;
     else if (strcmp(v, "label") == 0)
         o->color = ISOSURF_COLOR_LABEL;
-    else
-        return cli_usage_error(a->cmd, "--color: expected plain, normal or label, got '%s'", v);
+    else if (strncmp(v, "attribute:", 10) == 0 && v[10]) {
+        o->color = ISOSURF_COLOR_ATTRIBUTE; /* the mesh's attribute (extract --attribute) */
+        o->color_attribute = v + 10;
+    } else
+        return cli_usage_error(a->cmd, "--color: expected plain, normal, label or "
+                               "attribute:NAME, got '%s'", v);
     return 0;
 }
 

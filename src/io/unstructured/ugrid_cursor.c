@@ -54,7 +54,9 @@ isosurf_status isosurf__ucur_word(ugrid_cursor *c, char *buf, size_t cap, const 
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf__ucur_int(ugrid_cursor *c, int64_t *v, const char *what, isosurf_error *err)
+/* The next token as an integer (iv) or a number (dv): one of them NULL. */
+static isosurf_status next_number(ugrid_cursor *c, int64_t *iv, double *dv, const char *what,
+                                  isosurf_error *err)
 {
     const char *tok;
     size_t len;
@@ -62,24 +64,20 @@ isosurf_status isosurf__ucur_int(ugrid_cursor *c, int64_t *v, const char *what, 
     isosurf_status st = next_or_end(c, &tok, &len, what, err);
     if (st)
         return st;
-    ISOSURF_RETURN_IF(!isosurf__parse_int64(tok, len, v), err, ISOSURF_ERR_FORMAT,
-                      "%s: %s: '%s' is not an integer", c->path, what,
-                      isosurf__token_quote(tok, len, q));
+    int ok = iv ? isosurf__parse_int64(tok, len, iv) : isosurf__parse_double(tok, len, dv);
+    ISOSURF_RETURN_IF(!ok, err, ISOSURF_ERR_FORMAT, "%s: %s: '%s' is not %s", c->path, what,
+                      isosurf__token_quote(tok, len, q), iv ? "an integer" : "a number");
     return ISOSURF_OK;
+}
+
+isosurf_status isosurf__ucur_int(ugrid_cursor *c, int64_t *v, const char *what, isosurf_error *err)
+{
+    return next_number(c, v, NULL, what, err);
 }
 
 isosurf_status isosurf__ucur_real(ugrid_cursor *c, double *v, const char *what, isosurf_error *err)
 {
-    const char *tok;
-    size_t len;
-    char q[48];
-    isosurf_status st = next_or_end(c, &tok, &len, what, err);
-    if (st)
-        return st;
-    ISOSURF_RETURN_IF(!isosurf__parse_double(tok, len, v), err, ISOSURF_ERR_FORMAT,
-                      "%s: %s: '%s' is not a number", c->path, what,
-                      isosurf__token_quote(tok, len, q));
-    return ISOSURF_OK;
+    return next_number(c, NULL, v, what, err);
 }
 
 void isosurf__ucur_next_line(ugrid_cursor *c)
