@@ -25,7 +25,7 @@ static double sample_at(const isosurf_volume *values, const double u[3])
     double f[3];
     for (int a = 0; a < 3; a++) {
         double hi = (double)(values->dims[a] - 1), x = u[a];
-        x = x < 0 ? 0 : x > hi ? hi : x;
+        x = !(x >= 0) ? 0 : x > hi ? hi : x; /* NaN too: no index from it */
         double r = floor(x + 0.5);
         if (fabs(x - r) < SNAP)
             x = r;
