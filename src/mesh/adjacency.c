@@ -159,6 +159,11 @@ size_t isosurf__mesh_drop_unreferenced(isosurf_mesh *mesh, uint32_t *remap)
             memcpy(mesh->positions + 3 * (size_t)kept, mesh->positions + 3 * v, 3 * sizeof(float));
             if (mesh->normals)
                 memcpy(mesh->normals + 3 * (size_t)kept, mesh->normals + 3 * v, 3 * sizeof(float));
+            for (size_t a = 0; a < mesh->attribute_count; a++) { /* they follow their vertex */
+                size_t c = mesh->attributes[a].components;
+                float *val = mesh->attributes[a].values;
+                memmove(val + c * (size_t)kept, val + c * v, c * sizeof(float));
+            }
         }
         kept++;
     }

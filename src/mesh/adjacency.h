@@ -51,7 +51,8 @@ void isosurf__mesh_normals_from_adjacency(isosurf_mesh *mesh, const mesh_vertex_
 
 /* Removes the vertices no triangle uses, keeping the order of the others,
  * and renumbers the triangles; `scratch` holds vertex_count entries. Returns
- * the number removed. The buffers are compacted in place (not reallocated). */
+ * the number removed. The buffers (positions, normals, the attributes' values)
+ * are compacted in place (not reallocated), so attributes follow their vertex. */
 size_t isosurf__mesh_drop_unreferenced(isosurf_mesh *mesh, uint32_t *scratch);
 
 /* Sorts n uint64 keys ascending (LSD radix sort, scratch of n keys). */

@@ -1,5 +1,8 @@
 /* cmd_process.c - `isosurf process IN -o OUT [steps]`: read a mesh file,
- * run the mesh processing steps (mesh_steps.c), optionally check, write. */
+ * run the mesh processing steps (mesh_steps.c), optionally check, write.
+ * What the input holds besides the geometry goes through too: its SPACE
+ * tag (RAS/LPS), a label mesh's label_front/label_back and its vertex
+ * colours (mesh_carry.c), or a note says what was dropped and why. */
 #include <stdio.h>
 #include <string.h>
 
@@ -56,6 +59,9 @@ static int parse_args(process_args *c, int argc, char **argv)
 }
 
 typedef struct process_run {
+    isosurf_label_mesh input; /* the mesh and, from a label mesh's PLY, its pairs */
+    cli_carry carry;
+    int labels_written, attributes_written;
     isosurf_mesh mesh;
     isosurf_mesh_report report;
     cli_mesh_steps_result steps;
@@ -72,6 +78,10 @@ static void print_json(const process_args *c, const process_run *r)
     cli_json_kv_uint(&j, "vertices", r->mesh.vertex_count);
     cli_json_kv_uint(&j, "triangles", r->mesh.triangle_count);
     cli_json_kv_bool(&j, "normals", r->mesh.normals != NULL && !c->no_normals);
+    if (r->mesh.space)
+        cli_json_kv_string(&j, "space", isosurf_space_name(r->mesh.space));
+    cli_carry_json(&j, &r->carry, r->labels_written, r->attributes_written,
+                   isosurf_mesh_format_name(c->format));
     cli_json_key(&j, "process");
     cli_mesh_steps_json(&j, &c->steps, &r->steps, &r->mesh);
     cli_json_key(&j, "seconds");
@@ -93,11 +103,16 @@ static int run(const process_args *c, process_run *r)
 {
     double t0 = cli_now();
     isosurf_error err = {0};
-    if (isosurf_read_mesh(c->input, ISOSURF_MESH_FORMAT_AUTO, NULL, &r->mesh, &err) !=
-        ISOSURF_OK)
+    if (isosurf_read_label_mesh(c->input, NULL, &r->input, &err) != ISOSURF_OK)
         return cli_fail_error(c->input, &err);
+    r->mesh = r->input.mesh; /* r->mesh owns the geometry from here */
+    memset(&r->input.mesh, 0, sizeof r->input.mesh);
+    r->carry.labels = r->input.triangle_labels;
+    r->carry.had_labels = r->carry.labels != NULL;
+    r->carry.had_attributes = r->mesh.attribute_count > 0;
     r->t_read = cli_now() - t0;
-    int rc = cli_mesh_steps_run(&c->steps, c->input, 0, c->threads, &r->mesh, &r->steps);
+    int rc = cli_mesh_steps_run_carry(&c->steps, c->input, 0, c->threads, &r->mesh, &r->carry,
+                                      &r->steps);
     if (rc)
         return rc;
     if (c->normals && isosurf_mesh_compute_normals(&r->mesh, c->threads, NULL, &err))
@@ -110,10 +125,26 @@ static int run(const process_args *c, process_run *r)
     isosurf_mesh view = r->mesh;
     if (c->no_normals)
         view.normals = NULL;
-    if (isosurf_write_mesh(c->out, &view, c->format, flags, &err) != ISOSURF_OK)
+    isosurf_mesh_format fmt = c->format ? c->format : isosurf_mesh_format_from_path(c->out);
+    r->labels_written = r->carry.labels && (fmt == ISOSURF_MESH_FORMAT_PLY ||
+                                            fmt == ISOSURF_MESH_FORMAT_VTP);
+    r->attributes_written = view.attribute_count && fmt == ISOSURF_MESH_FORMAT_PLY;
+    isosurf_status st;
+    if (r->carry.labels) {
+        isosurf_label_mesh lm;
+        memset(&lm, 0, sizeof lm);
+        lm.mesh = view;
+        lm.triangle_labels = r->carry.labels;
+        st = isosurf_write_label_mesh(c->out, &lm, c->format, flags, &err);
+    } else {
+        st = isosurf_write_mesh(c->out, &view, c->format, flags, &err);
+    }
+    if (st != ISOSURF_OK)
         return cli_fail_error(c->out, &err);
     r->t_write = cli_now() - tw;
     r->t_total = cli_now() - t0;
+    cli_carry_note(c->quiet, &r->carry, r->labels_written, r->attributes_written,
+                   isosurf_mesh_format_name(fmt));
     if (c->json) {
         print_json(c, r);
         return CLI_OK;
@@ -134,5 +165,7 @@ int cli_cmd_process(int argc, char **argv)
     memset(&r, 0, sizeof r);
     rc = run(&c, &r);
     isosurf_mesh_free(&r.mesh);
+    isosurf_label_mesh_free(&r.input);
+    cli_carry_free(&r.carry);
     return cli_finish_stdout(rc);
 }

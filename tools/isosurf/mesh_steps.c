@@ -129,6 +129,35 @@ int cli_mesh_steps_check(const cli_mesh_steps *s, const char *cmd, int have_voxe
 int cli_mesh_steps_run(const cli_mesh_steps *s, const char *what, double voxel, int threads,
                        isosurf_mesh *mesh, cli_mesh_steps_result *res)
 {
+    return cli_mesh_steps_run_carry(s, what, voxel, threads, mesh, NULL, res);
+}
+
+/* isosurf_mesh_orient, with the label pairs of `carry` following the flips. */
+static isosurf_status orient_carry(isosurf_mesh *mesh, cli_carry *carry,
+                                   isosurf_clean_report *clean, isosurf_error *err)
+{
+    uint32_t *before = NULL;
+    if (carry && carry->labels) {
+        size_t n = 3 * mesh->triangle_count;
+        before = malloc((n ? n : 1) * sizeof *before);
+        if (!before) {
+            err->status = ISOSURF_ERR_NO_MEMORY;
+            snprintf(err->message, sizeof err->message, "orient: cannot copy %zu triangles",
+                     mesh->triangle_count);
+            return err->status;
+        }
+        memcpy(before, mesh->indices, n * sizeof *before);
+    }
+    isosurf_status st = isosurf_mesh_orient(mesh, NULL, clean, err);
+    if (st == ISOSURF_OK)
+        cli_carry_flipped(carry, before, mesh);
+    free(before);
+    return st;
+}
+
+int cli_mesh_steps_run_carry(const cli_mesh_steps *s, const char *what, double voxel, int threads,
+                             isosurf_mesh *mesh, cli_carry *carry, cli_mesh_steps_result *res)
+{
     memset(res, 0, sizeof *res);
     res->vertices_before = mesh->vertex_count;
     res->triangles_before = mesh->triangle_count;
@@ -136,16 +165,26 @@ int cli_mesh_steps_run(const cli_mesh_steps *s, const char *what, double voxel, 
     isosurf_error err = {0};
     isosurf_status st = ISOSURF_OK;
     if (s->weld) {
+        /* welding keeps every triangle in its place: the labels stay */
         st = isosurf_mesh_weld(mesh, s->weld_tolerance, NULL, &res->clean, &err);
+        if (st == ISOSURF_OK && cli_carry_before(carry, mesh))
+            return CLI_FAIL;
         if (st == ISOSURF_OK)
             st = isosurf_mesh_remove_degenerate(mesh, NULL, &res->clean, &err);
+        if (st == ISOSURF_OK)
+            cli_carry_after(carry, mesh);
     }
-    if (st == ISOSURF_OK && (s->min_component_triangles || s->largest_component))
+    if (st == ISOSURF_OK && (s->min_component_triangles || s->largest_component)) {
+        if (cli_carry_before(carry, mesh))
+            return CLI_FAIL;
         st = isosurf_mesh_filter_components(mesh, s->min_component_triangles,
                                             s->largest_component ? 1 : 0, NULL, &res->clean,
                                             &err);
+        if (st == ISOSURF_OK)
+            cli_carry_after(carry, mesh);
+    }
     if (st == ISOSURF_OK && s->orient)
-        st = isosurf_mesh_orient(mesh, NULL, &res->clean, &err);
+        st = orient_carry(mesh, carry, &res->clean, &err);
     if (st == ISOSURF_OK && s->smooth) {
         isosurf_smooth_options o;
         memset(&o, 0, sizeof o);
@@ -162,6 +201,7 @@ int cli_mesh_steps_run(const cli_mesh_steps *s, const char *what, double voxel, 
         o.target_ratio = s->decimate_ratio;
         o.max_error = s->decimate_error;
         o.collapse_boundary = s->decimate_boundary;
+        cli_carry_drop_for_decimation(carry, mesh);
         st = isosurf_mesh_decimate(mesh, &o, &err);
     }
     res->seconds = cli_now() - t0;

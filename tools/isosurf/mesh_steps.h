@@ -9,6 +9,7 @@
 #define ISOSURF_CLI_MESH_STEPS_H
 
 #include "cli.h"
+#include "mesh_carry.h"
 
 typedef struct cli_mesh_steps {
     int weld;                 /* --weld TOL given */
@@ -47,6 +48,11 @@ int cli_mesh_steps_any(const cli_mesh_steps *s);
  * naming `what`. */
 int cli_mesh_steps_run(const cli_mesh_steps *s, const char *what, double voxel, int threads,
                        isosurf_mesh *mesh, cli_mesh_steps_result *res);
+
+/* cli_mesh_steps_run carrying the label pairs of `carry` (NULL: none; the
+ * vertex attributes ride in the mesh) through the steps (mesh_carry.h). */
+int cli_mesh_steps_run_carry(const cli_mesh_steps *s, const char *what, double voxel, int threads,
+                             isosurf_mesh *mesh, cli_carry *carry, cli_mesh_steps_result *res);
 
 /* Usage checks that depend on the command: CLI_USAGE after a message, or 0. */
 int cli_mesh_steps_check(const cli_mesh_steps *s, const char *cmd, int have_voxel);

@@ -29,6 +29,15 @@ static inline const char *isosurf_mesh_space_tag(const isosurf_mesh *mesh)
                                               : NULL;
 }
 
+/* The convention "SPACE=RAS" or "SPACE=LPS" in text[0, len) names (the
+ * first such token), else ISOSURF_SPACE_UNKNOWN (mesh_space.c); the readers
+ * set mesh->space from it. */
+int isosurf__mesh_space_scan(const char *text, size_t len);
+
+/* The mesh attribute "color" (3 or 4 components) when the mesh has one,
+ * else NULL: what the PLY writer stores as vertex colours (ply_write.c). */
+const isosurf_vertex_attribute *isosurf__mesh_color(const isosurf_mesh *mesh);
+
 /* The writers. The mesh was validated by isosurf_write_mesh (indices in
  * range, buffers present); `path` is used in messages. */
 isosurf_status isosurf__stl_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh,

@@ -68,6 +68,7 @@ typedef struct obj_reader {
     isosurf_growbuf cvn;   /* uint32 normal index per corner of idx, while normals_ok */
     size_t vt_count;
     bool normals_ok;
+    int space; /* the first comment's SPACE= (isosurf_space) */
     forward_ref fwd_v, fwd_vt, fwd_vn;
 } obj_reader;
 
@@ -228,8 +229,13 @@ static isosurf_status read_line(obj_reader *r, size_t start)
     size_t pos = start;
     const char *tok;
     size_t len;
-    if (!isosurf__next_token(r->data, r->line_end, &pos, &tok, &len) || tok[0] == '#')
+    if (!isosurf__next_token(r->data, r->line_end, &pos, &tok, &len))
         return ISOSURF_OK;
+    if (tok[0] == '#') { /* "# SPACE=RAS", as Slicer and the writer put it */
+        if (!r->space)
+            r->space = isosurf__mesh_space_scan(tok, r->line_end - (size_t)(tok - r->data));
+        return ISOSURF_OK;
+    }
     if (isosurf__token_is(tok, len, "v"))
         return read_vector(r, &pos, &r->v, "vertex");
     if (isosurf__token_is(tok, len, "vn"))
@@ -335,6 +341,7 @@ static isosurf_status build_mesh(obj_reader *r, isosurf_mesh *out)
     }
     out->vertex_count = nv;
     out->triangle_count = nt;
+    out->space = (isosurf_space)r->space;
     return ISOSURF_OK;
 }
 

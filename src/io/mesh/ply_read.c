@@ -12,7 +12,9 @@
  * vertex_index list (any integer count and index type), polygons
  * fan-triangulated (0, i, i+1), and, for isosurf__ply_read_labeled, the face
  * element's scalar label_front and label_back (a label mesh's pairs, given
- * to every triangle of the face). Every other property and element is walked
+ * to every triangle of the face). Vertex colours (scalar red green blue and
+ * optionally alpha, any type) become the mesh attribute "color" (3 or 4
+ * components in [0, 1]: integer channels divided by 255, ushort by 65535). Every other property and element is walked
  * past: by size in binary files (lists by their counts), by tokens in ASCII.
  * Each element's count is checked against the bytes left before anything is
  * allocated for it, each list's length before it is read.
@@ -50,6 +52,10 @@ enum {
     ROLE_INDICES,
     ROLE_LABEL_FRONT,
     ROLE_LABEL_BACK,
+    ROLE_RED, /* vertex colours: red green blue [alpha] */
+    ROLE_GREEN,
+    ROLE_BLUE,
+    ROLE_ALPHA,
     ROLE_COUNT
 };
 enum { KIND_OTHER, KIND_VERTEX, KIND_FACE };
@@ -75,6 +81,7 @@ typedef struct ply_reader {
     size_t line;
     ply_encoding encoding;
     bool has_format;
+    int space; /* the header's SPACE= comment (isosurf_space) */
     isosurf_error *err;
     const isosurf_allocator *allocator;
     isosurf_growbuf elements, properties;
@@ -82,6 +89,9 @@ typedef struct ply_reader {
     bool with_normals;
     float *positions, *normals;
     isosurf_growbuf indices;
+    unsigned color_components; /* 3 (red green blue) or 4 (and alpha); 0: none */
+    double color_scale[4];     /* to [0, 1]: 1/255 for uchar channels, ... */
+    float *colors;
     bool with_labels;       /* asked for, and both label properties present */
     isosurf_growbuf labels;        /* int32 pairs, one per triangle */
 } ply_reader;
@@ -107,6 +117,13 @@ static const char *type_name(ply_type t)
     static const char *names[] = {"?",   "char", "uchar", "short", "ushort",
                                   "int", "uint", "float", "double"};
     return names[t];
+}
+
+/* A colour channel of type t to [0, 1]: integers by their largest value
+ * (uchar 255, ushort 65535, other integers as uchar), floats as they are. */
+static double color_scale(ply_type t)
+{
+    return t == PLY_F32 || t == PLY_F64 ? 1.0 : t == PLY_U16 ? 1.0 / 65535 : 1.0 / 255;
 }
 
 static bool type_is_integer(ply_type t)
@@ -222,10 +239,15 @@ static isosurf_status parse_element(ply_reader *r, const char *line, size_t end,
 static int property_role(int kind, const char *name, size_t len)
 {
     static const char *vertex_names[] = {"x", "y", "z", "nx", "ny", "nz"};
+    static const char *color_names[] = {"red", "green", "blue", "alpha"};
     if (kind == KIND_VERTEX)
         for (int i = 0; i < 6; i++)
             if (isosurf__token_is(name, len, vertex_names[i]))
                 return ROLE_X + i;
+    if (kind == KIND_VERTEX)
+        for (int i = 0; i < 4; i++)
+            if (isosurf__token_is(name, len, color_names[i]))
+                return ROLE_RED + i;
     if (kind == KIND_FACE && (isosurf__token_is(name, len, "vertex_indices") ||
                               isosurf__token_is(name, len, "vertex_index")))
         return ROLE_INDICES;
@@ -272,6 +294,8 @@ static isosurf_status parse_property(ply_reader *r, const char *line, size_t end
     if ((p.role == ROLE_LABEL_FRONT || p.role == ROLE_LABEL_BACK) &&
         (p.count_type != PLY_NONE || !type_is_integer(p.type)))
         p.role = ROLE_OTHER; /* not a label mesh's: walked past like any other */
+    if (p.role >= ROLE_RED && p.count_type != PLY_NONE)
+        p.role = ROLE_OTHER; /* a list is no colour channel */
     if (p.role != ROLE_OTHER && p.role != ROLE_INDICES && p.count_type != PLY_NONE)
         return header_fail(r, ISOSURF_ERR_FORMAT, "vertex property %s is a list", q);
     for (size_t i = 0; p.role != ROLE_OTHER && i < e->prop_count; i++)
@@ -293,8 +317,11 @@ static isosurf_status parse_header_line(ply_reader *r, size_t start, size_t end,
     char q[48];
     if (!isosurf__next_token(line, end, &pos, &kw, &len))
         return ISOSURF_OK; /* blank line */
-    if (isosurf__token_is(kw, len, "comment") || isosurf__token_is(kw, len, "obj_info"))
+    if (isosurf__token_is(kw, len, "comment") || isosurf__token_is(kw, len, "obj_info")) {
+        if (!r->space) /* "comment SPACE=RAS", as Slicer and ply_write.c write it */
+            r->space = isosurf__mesh_space_scan(line + pos, end - pos);
         return ISOSURF_OK;
+    }
     if (isosurf__token_is(kw, len, "format"))
         return parse_format(r, line, end, &pos);
     if (isosurf__token_is(kw, len, "element"))
@@ -355,6 +382,8 @@ static isosurf_status check_roles(ply_reader *r)
     ISOSURF_RETURN_IF(r->face_elem != SIZE_MAX && !seen[ROLE_INDICES], r->err, ISOSURF_ERR_FORMAT,
                       "%s: the face element has no vertex_indices list", r->name);
     r->with_normals = seen[ROLE_NX] && seen[ROLE_NY] && seen[ROLE_NZ];
+    if (seen[ROLE_RED] && seen[ROLE_GREEN] && seen[ROLE_BLUE])
+        r->color_components = seen[ROLE_ALPHA] ? 4 : 3;
     return ISOSURF_OK;
 }
 
@@ -594,6 +623,9 @@ static isosurf_status read_item(ply_reader *r, const ply_where *w)
             r->positions[3 * w->item + k] = (float)value[ROLE_X + k];
         for (int k = 0; r->normals && k < 3; k++)
             r->normals[3 * w->item + k] = (float)value[ROLE_NX + k];
+        for (unsigned k = 0; r->colors && k < r->color_components; k++)
+            r->colors[r->color_components * w->item + k] =
+                (float)(value[ROLE_RED + k] * r->color_scale[k]);
     }
     if (e->kind == KIND_FACE && r->with_labels) {
         int32_t pair[2];
@@ -635,8 +667,18 @@ static isosurf_status alloc_vertices(ply_reader *r)
     r->positions = isosurf__alloc(r->allocator, bytes);
     if (r->positions && r->with_normals)
         r->normals = isosurf__alloc(r->allocator, bytes);
-    ISOSURF_RETURN_IF(!r->positions || (r->with_normals && !r->normals), r->err,
-                      ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %zu vertices", r->name, nv);
+    if (r->positions && r->color_components)
+        r->colors = isosurf__alloc(r->allocator, (nv ? nv : 1) * r->color_components * sizeof(float));
+    ISOSURF_RETURN_IF(!r->positions || (r->with_normals && !r->normals) ||
+                          (r->color_components && !r->colors),
+                      r->err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %zu vertices", r->name,
+                      nv);
+    const ply_element *ve = element_at(r, r->vertex_elem);
+    for (size_t i = 0; r->color_components && i < ve->prop_count; i++) {
+        const ply_property *p = property_at(r, ve->first_prop + i);
+        if (p->role >= ROLE_RED)
+            r->color_scale[p->role - ROLE_RED] = color_scale(p->type);
+    }
     /* Room for one triangle per face, the common case, so the index buffer
      * is not copied as it grows. A face takes at least 4 bytes in any
      * encoding, which bounds the reservation by the file size. */
@@ -647,6 +689,23 @@ static isosurf_status alloc_vertices(ply_reader *r)
                           r->err, ISOSURF_ERR_NO_MEMORY, "%s: cannot allocate %zu faces", r->name,
                           faces);
     }
+    return ISOSURF_OK;
+}
+
+/* The vertex colours as the mesh attribute "color" (isosurf.h). */
+static isosurf_status attach_colors(ply_reader *r, isosurf_mesh *out)
+{
+    if (!r->color_components)
+        return ISOSURF_OK;
+    out->attributes = isosurf__alloc(r->allocator, sizeof *out->attributes);
+    ISOSURF_RETURN_IF(!out->attributes, r->err, ISOSURF_ERR_NO_MEMORY, "%s: out of memory",
+                      r->name);
+    memset(out->attributes, 0, sizeof *out->attributes);
+    memcpy(out->attributes->name, "color", 6);
+    out->attributes->components = r->color_components;
+    out->attributes->values = r->colors;
+    out->attribute_count = 1;
+    r->colors = NULL;
     return ISOSURF_OK;
 }
 
@@ -661,7 +720,11 @@ static isosurf_status build_mesh(ply_reader *r, isosurf_mesh *out)
     r->positions = r->normals = NULL;
     out->vertex_count = element_at(r, r->vertex_elem)->count;
     out->triangle_count = triangles;
-    return ISOSURF_OK;
+    out->space = (isosurf_space)r->space;
+    isosurf_status st = attach_colors(r, out);
+    if (st != ISOSURF_OK)
+        isosurf_mesh_free(out);
+    return st;
 }
 
 /* Whether the face element has both label properties. */
@@ -725,6 +788,7 @@ isosurf_status isosurf__ply_read_labeled(const char *name, const unsigned char *
     isosurf__growbuf_free(&r.labels);
     isosurf__free(allocator, r.positions);
     isosurf__free(allocator, r.normals);
+    isosurf__free(allocator, r.colors);
     isosurf__growbuf_free(&r.elements);
     isosurf__growbuf_free(&r.properties);
     isosurf__growbuf_free(&r.indices);

@@ -360,9 +360,20 @@ static isosurf_status size_mismatch(const char *name, const unsigned char *data,
                         (unsigned)declared, held);
 }
 
-isosurf_status isosurf__stl_read(const char *name, const unsigned char *data, size_t size,
-                                const isosurf_allocator *allocator, isosurf_mesh *out,
-                                isosurf_error *err)
+/* The convention the header names (binary: its 80 bytes; ASCII: the
+ * "solid NAME" line), as the writer puts it there. */
+static int header_space(const unsigned char *data, size_t size, bool binary)
+{
+    size_t n = binary ? STL_HEADER - 4 : 0;
+    if (!binary)
+        while (n < size && data[n] != '\n')
+            n++;
+    return isosurf__mesh_space_scan((const char *)data, n);
+}
+
+static isosurf_status read_any(const char *name, const unsigned char *data, size_t size,
+                               const isosurf_allocator *allocator, isosurf_mesh *out,
+                               isosurf_error *err)
 {
     if (binary_size_matches(data, size))
         return read_binary(name, data, size, allocator, out, err);
@@ -379,4 +390,14 @@ isosurf_status isosurf__stl_read(const char *name, const unsigned char *data, si
                       "is not ASCII STL (no 'solid')",
                       name, size);
     return size_mismatch(name, data, size, err);
+}
+
+isosurf_status isosurf__stl_read(const char *name, const unsigned char *data, size_t size,
+                                const isosurf_allocator *allocator, isosurf_mesh *out,
+                                isosurf_error *err)
+{
+    isosurf_status st = read_any(name, data, size, allocator, out, err);
+    if (st == ISOSURF_OK)
+        out->space = (isosurf_space)header_space(data, size, binary_size_matches(data, size));
+    return st;
 }
