@@ -182,17 +182,25 @@ def _integer_faces(faces):
 
 class Mesh:
     """An indexed triangle mesh: ``vertices`` (N, 3) float32 ``(x, y, z)``,
-    ``faces`` (M, 3) uint32, ``normals`` (N, 3) float32 or None. Arrays from
-    ``extract``, ``load_mesh``, ``smooth`` and ``decimate`` share the library's
-    buffers. Processing returns a new Mesh and never changes this one."""
+    ``faces`` (M, 3) uint32, ``normals`` (N, 3) float32 or None, and
+    ``space``, the world convention of the coordinates: 'RAS' or 'LPS'
+    (written into every file format that can name it, read back by
+    :func:`load_mesh`), 'other' (oriented, in no named convention) or
+    'unknown' (the default: the extraction frame, or a file that names
+    none). Arrays from ``extract``, ``load_mesh``, ``smooth`` and ``decimate``
+    share the library's buffers. Processing returns a new Mesh (in the same
+    space) and never changes this one."""
 
-    __slots__ = ("vertices", "faces", "normals")
+    __slots__ = ("vertices", "faces", "normals", "space")
 
-    def __init__(self, vertices, faces, normals=None):
+    def __init__(self, vertices, faces, normals=None, space="unknown"):
         _integer_faces(faces)
+        if space not in _SPACES:
+            raise ValueError(f"space must be one of {', '.join(_SPACES)}; got {space!r}")
         self.vertices = vertices
         self.faces = faces
         self.normals = normals
+        self.space = space
 
     def _arrays(self, with_normals):
         v = np.ascontiguousarray(self.vertices, dtype=np.float32)
@@ -255,7 +263,7 @@ class Mesh:
         v, f, _ = self._arrays(False)
         return Mesh(*_isosurf.mesh_smooth(v, f, _SMOOTH_METHODS[method], iterations, lam,
                                           mu if method == "taubin" else -0.53, max_move,
-                                          int(threads)))
+                                          int(threads)), space=self.space)
 
     def decimate(self, ratio=None, *, triangles=None, max_error=None, boundary=False,
                  threads=0):
@@ -289,7 +297,7 @@ class Mesh:
         err = _unset_or_nonzero(max_error, "decimate: max_error must be a distance > 0, or None")
         v, f, _ = self._arrays(False)
         return Mesh(*_isosurf.mesh_decimate(v, f, ratio, tri, err, int(threads),
-                                            bool(boundary)))
+                                            bool(boundary)), space=self.space)
 
     def self_intersections(self, threads=0):
         """``(count, examples)``: the number of pairs of triangles that share
@@ -303,19 +311,27 @@ class Mesh:
     def save(self, path, *, ascii=False):
         """Writes STL, OBJ, PLY, GLB (binary glTF), VTP (VTK XML PolyData) or
         GIfTI (.gii), chosen by the extension of `path` (binary unless
-        ``ascii``, which applies to STL and PLY). The file is written to a
+        ``ascii``, which applies to STL and PLY). A mesh in 'RAS' or 'LPS'
+        names it in the file as Slicer does (``SPACE=RAS`` in the STL
+        header, a PLY or OBJ comment, the VTP's field data, the GLB's
+        extras, the GIfTI's coordinate system). The file is written to a
         temporary name and renamed, so a failed write leaves nothing behind."""
         v, f, n = self._arrays(True)
-        _isosurf.write_mesh(path, v, f, n, bool(ascii))
+        _isosurf.write_mesh(path, v, f, n, bool(ascii), _SPACES.get(self.space, 0))
 
     def __repr__(self):
+        space = f", space={self.space}" if self.space != "unknown" else ""
         return (f"Mesh({len(self.vertices)} vertices, {len(self.faces)} faces, "
-                f"normals={'yes' if self.normals is not None else 'no'})")
+                f"normals={'yes' if self.normals is not None else 'no'}{space})")
 
 
 def load_mesh(path):
-    """Reads an STL, OBJ or PLY file into a :class:`Mesh`."""
-    return Mesh(*_isosurf.read_mesh(path))
+    """Reads an STL (binary or ASCII), OBJ or PLY file into a :class:`Mesh`,
+    with the world convention the file names (``SPACE=RAS`` or
+    ``SPACE=LPS``, as Slicer and :meth:`Mesh.save` write it) in
+    ``Mesh.space``, 'unknown' when it names none."""
+    arrays, space = _isosurf.read_mesh(path)
+    return Mesh(*arrays, space=_SPACE_NAMES.get(space, "unknown"))
 
 
 class VolumeIndex:
@@ -406,7 +422,8 @@ def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=F
               'index': the axis-aligned frame ``origin + (i*sx, j*sy, k*sz)``.
               Arrays and unoriented volumes give the same mesh either way.
     convention  'LPS' (default) or 'RAS': the world convention of the output
-              (x and y negated when the volume's is the other one)
+              (x and y negated when the volume's is the other one); the
+              Mesh's ``space`` names it, and ``save`` writes it into the file
     interp    'linear' (default) or 'cubic': where a crossed edge's vertex goes;
               'cubic' takes the root of the cubic through four samples along
               the grid line and fourth-order normals (about h^4 instead of h^2
@@ -426,8 +443,9 @@ def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=F
         raise ValueError(f"space must be 'world' or 'index'; got {space!r}")
     if convention not in ("LPS", "RAS"):
         raise ValueError(f"convention must be 'LPS' or 'RAS'; got {convention!r}")
-    world = None
+    world = world_space = None
     if isinstance(volume, Volume) and space == "world" and volume.space != "unknown":
+        world_space = volume.space
         world = (_SPACES[volume.space], tuple(float(x) for x in volume.direction.ravel()),
                  _SPACES[convention])
     if isinstance(volume, Volume):
@@ -448,7 +466,12 @@ def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=F
                                bool(invert), int(threads), bool(normals),
                                None if index is None else index._capsule, bool(cap), world,
                                _INTERPS[interp])
-    return Mesh(v, f, n)
+    # The space the library puts the mesh in (isosurf_mesh_to_world): the
+    # convention asked for from a RAS or LPS volume, 'other' stays 'other'.
+    space = "unknown"
+    if world is not None:
+        space = convention if world_space in ("RAS", "LPS") else world_space
+    return Mesh(v, f, n, space=space)
 
 
 # Only dtypes that the library reads natively skip skimage's float32 copy.

@@ -39,15 +39,16 @@ static PyObject *py_mesh_check(PyObject *self, PyObject *args)
 static PyObject *py_write_mesh(PyObject *self, PyObject *args)
 {
     PyObject *path_obj, *pos, *idx, *nrm;
-    int ascii;
-    if (!PyArg_ParseTuple(args, "O&OOOp", PyUnicode_FSConverter, &path_obj, &pos, &idx, &nrm,
-                          &ascii))
+    int ascii, space = 0; /* isosurf_space: the writers name RAS and LPS */
+    if (!PyArg_ParseTuple(args, "O&OOOp|i", PyUnicode_FSConverter, &path_obj, &pos, &idx, &nrm,
+                          &ascii, &space))
         return NULL;
     isosurf_mesh m;
     if (!py_mesh_view(pos, idx, nrm, &m)) {
         Py_DECREF(path_obj);
         return NULL;
     }
+    m.space = (isosurf_space)space;
     isosurf_error err;
     isosurf_status st;
     const char *path = PyBytes_AS_STRING(path_obj);
@@ -74,7 +75,14 @@ static PyObject *py_read_mesh(PyObject *self, PyObject *args)
     const char *path = PyBytes_AS_STRING(path_obj);
     Py_BEGIN_ALLOW_THREADS st = isosurf_read_mesh(path, ISOSURF_MESH_FORMAT_AUTO, NULL, mesh, &err);
     Py_END_ALLOW_THREADS Py_DECREF(path_obj);
-    return py_mesh_result(mesh, st, &err);
+    /* ((positions, indices, normals), space): the file's SPACE tag too */
+    int space = st == ISOSURF_OK ? (int)mesh->space : 0;
+    PyObject *arrays = py_mesh_result(mesh, st, &err);
+    if (!arrays)
+        return NULL;
+    PyObject *out = Py_BuildValue("(Oi)", arrays, space);
+    Py_DECREF(arrays);
+    return out;
 }
 
 /* ------------------------------------------------------------------------ */
