@@ -10,7 +10,7 @@ C=fuzz/corpus
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 rm -rf "$C"
-mkdir -p "$C"/{raw,nrrd,nifti,npy,metaimage,vtk,vti,tiff,dicom,dicom_series,ply,obj,stl,extract}
+mkdir -p "$C"/{raw,nrrd,nifti,npy,metaimage,vtk,vti,tiff,dicom,dicom_series,ply,obj,stl,off,extract}
 
 # prefix FILE BYTE...: writes the given bytes (printf escapes), then FILE.
 prefix() { local out=$1 file=$2; shift 2; { printf "$@"; cat "$file"; } >"$out"; }
@@ -177,6 +177,14 @@ cp "$T/m.obj" "$C/obj/with_normals"
 printf 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1 4/1\nf -1 -2 -3\n' >"$C/obj/quad_negative"
 cp "$T/m.stl" "$C/stl/binary"
 cp "$T/ma.stl" "$C/stl/ascii"
+# OFF (issue 33): the writer's, tagged; a NOFF quad with a face colour;
+# counts on the keyword line; no keyword at all.
+"$BIN" extract gen:sphere:5 -l 0 -o "$T/m.off" --quiet
+cp "$T/m.off" "$C/off/writer"
+printf 'OFF\n# SPACE=RAS\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' >"$C/off/tetra_tagged"
+printf 'NOFF\n# c\n4 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n1 1 0 0 0 1\n0 1 0 0 0 1\n4 0 1 2 3 255 0 0\n' >"$C/off/noff_quad_colour"
+printf 'OFF 3 1 0\n0 0 0 # c\n1 0 0\n0 1 0\n5 0 1 2 1 0\n' >"$C/off/counts_on_keyword_line"
+printf '3 1\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' >"$C/off/no_keyword"
 
 # extract: 8 parameter bytes, then samples (see fuzz_extract.c).
 printf '\2\2\2\0\0\0\0\0\0\200\0\377\200\0\377\200' >"$C/extract/u8_ambiguous"

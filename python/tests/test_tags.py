@@ -40,7 +40,7 @@ def test_extract_names_its_space(tmp_path, volume_space, convention):
 
 
 @pytest.mark.parametrize("ext,ascii", [("stl", False), ("stl", True), ("ply", False),
-                                       ("ply", True), ("obj", False)])
+                                       ("ply", True), ("obj", False), ("off", False)])
 @pytest.mark.parametrize("convention", ["RAS", "LPS"])
 def test_round_trip(tmp_path, ext, ascii, convention):
     vol = isosurf.load_volume(str(tagged_volume(tmp_path, "RAS")))
@@ -57,7 +57,7 @@ def test_round_trip(tmp_path, ext, ascii, convention):
     assert b"SPACE" not in open(path, "rb").read()
 
 
-@pytest.mark.parametrize("ext", ["stl", "ply", "obj", "vtp", "glb", "gii"])
+@pytest.mark.parametrize("ext", ["stl", "ply", "obj", "vtp", "glb", "gii", "off"])
 def test_same_bytes_as_the_cli(tmp_path, ext):
     src = tagged_volume(tmp_path, "LPS")
     out = tmp_path / f"cli.{ext}"

@@ -27,9 +27,9 @@ for sp in RAS LPS; do
     run extract "$T/$lo.nrrd" -l 0 --world-convention $lo -o "$T/$lo.ply" --quiet
     expect_rc 0 "extract $sp"
     # through each readable format and back: the tag survives the read
-    for f in ply stl obj; do
+    for f in ply stl obj off; do
         for a in "" --ascii; do
-            [ "$f" = obj ] && [ -n "$a" ] && continue
+            { [ "$f" = obj ] || [ "$f" = off ]; } && [ -n "$a" ] && continue
             run process "$T/$lo.ply" -o "$T/$lo-mid.$f" $a --quiet
             expect_rc 0 "process $sp to $f $a"
             run process "$T/$lo-mid.$f" -o "$T/$lo-back.ply" --json --quiet
@@ -39,7 +39,7 @@ for sp in RAS LPS; do
         done
     done
     # process with steps writes the tag into every format that names one
-    for f in ply stl obj vtp glb; do
+    for f in ply stl obj vtp glb off; do
         run process "$T/$lo.ply" -o "$T/$lo-steps.$f" --weld 0 --orient --smooth taubin:3 --quiet
         expect_rc 0 "process $sp steps to $f"
         want="SPACE.\{0,60\}$sp"
@@ -193,6 +193,37 @@ expect_rc 0 "decimate"
 jcheck "decimate drops" "d['dropped'] == {'labels': 'decimation does not carry them', 'vertex_colors': 'decimation does not carry them'}"
 grep_err "decimate note" "dropped the input's vertex colours: decimation"
 if grep -a -q "label_front\|property uchar red" "$T/lab-dec.ply"; then fail "decimated PLY still has labels or colours"; else pass; fi
+
+# OFF: the geometry round trips exactly; files by meshio read, ours read by
+# meshio; bad files fail naming the file and the line.
+run process "$T/plain.ply" -o "$T/plain.off" --quiet
+run process "$T/plain.off" -o "$T/plain-back.ply" --quiet
+run process "$T/plain.ply" -o "$T/plain-nn.ply" --no-normals --quiet
+if cmp -s "$T/plain-nn.ply" "$T/plain-back.ply"; then pass; else fail "OFF round trip changed the mesh"; fi
+if /usr/bin/python3 -c 'import meshio' 2>/dev/null; then
+    if /usr/bin/python3 - "$T/plain.off" "$T/mio.off" <<'PY' 2>"$T/py"
+import sys, meshio
+m = meshio.read(sys.argv[1])
+assert m.points.shape[0] > 100 and m.cells[0].data.shape[1] == 3
+meshio.write(sys.argv[2], meshio.Mesh(m.points, [("triangle", m.cells[0].data)]))
+PY
+    then pass; else fail "meshio and our OFF: $(tail -c 300 "$T/py")"; fi
+    run process "$T/mio.off" -o "$T/mio.ply" --quiet
+    expect_rc 0 "meshio's OFF"
+    run check "$T/mio.off" --json
+    jcheck "meshio's OFF is the sphere" "d['closed'] and d['genus'] == 0 and d['triangles'] > 100"
+else
+    echo "SKIP: meshio checks (no python3-meshio)"
+fi
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 9\n' > "$T/bad.off"
+run process "$T/bad.off" -o "$T/bad-out.ply"
+expect_rc 1 "bad OFF"
+grep_err "bad OFF message" "bad.off: OFF line 6: face 0: vertex index 9 is out of range"
+no_file "$T/bad-out.ply" "bad OFF output"
+printf 'OFF\n1000000 1 0\n' > "$T/big.off"
+run check "$T/big.off"
+expect_rc 1 "OFF counts past the file"
+grep_err "OFF counts message" "big.off: OFF line 2: 1000000 vertices and 1 faces do not fit"
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

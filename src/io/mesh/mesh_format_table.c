@@ -53,6 +53,13 @@ static isosurf_status write_gifti(isosurf_out *o, const char *path, const isosur
     return isosurf__gifti_write(o, path, mesh);
 }
 
+static isosurf_status write_off(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
+                                int ascii, const int32_t *labels)
+{
+    (void)ascii, (void)labels;
+    return isosurf__off_write(o, path, mesh);
+}
+
 const isosurf_mesh_format_entry isosurf__mesh_formats[] = {
     {.format = ISOSURF_MESH_FORMAT_PLY, .name = "ply", .extension = ".ply",
      .sniff = isosurf__ply_sniff, .read = isosurf__ply_read, .write = isosurf__ply_write_labeled,
@@ -67,6 +74,8 @@ const isosurf_mesh_format_entry isosurf__mesh_formats[] = {
      .stores_labels = true},
     {.format = ISOSURF_MESH_FORMAT_GIFTI, .name = "gii", .extension = ".gii",
      .write = write_gifti},
+    {.format = ISOSURF_MESH_FORMAT_OFF, .name = "off", .extension = ".off",
+     .sniff = isosurf__off_sniff, .read = isosurf__off_read, .write = write_off},
 };
 const size_t isosurf__mesh_format_count =
     sizeof isosurf__mesh_formats / sizeof isosurf__mesh_formats[0];
