@@ -10,7 +10,7 @@ C=fuzz/corpus
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 rm -rf "$C"
-mkdir -p "$C"/{raw,nrrd,nifti,npy,metaimage,vtk,vti,tiff,dicom,dicom_series,ply,obj,stl,off,extract}
+mkdir -p "$C"/{raw,nrrd,nifti,npy,metaimage,vtk,vti,tiff,dicom,dicom_series,ply,obj,stl,off,vtk_poly,extract}
 
 # prefix FILE BYTE...: writes the given bytes (printf escapes), then FILE.
 prefix() { local out=$1 file=$2; shift 2; { printf "$@"; cat "$file"; } >"$out"; }
@@ -185,6 +185,13 @@ printf 'OFF\n# SPACE=RAS\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3
 printf 'NOFF\n# c\n4 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n1 1 0 0 0 1\n0 1 0 0 0 1\n4 0 1 2 3 255 0 0\n' >"$C/off/noff_quad_colour"
 printf 'OFF 3 1 0\n0 0 0 # c\n1 0 0\n0 1 0\n5 0 1 2 1 0\n' >"$C/off/counts_on_keyword_line"
 printf '3 1\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' >"$C/off/no_keyword"
+# legacy VTK PolyData (issue 33): the writer's, binary and ASCII; vtk51_*
+# (VTK 9.1's vtkPolyDataWriter: OFFSETS/CONNECTIVITY, strips) are kept as committed.
+"$BIN" extract gen:sphere:5 -l 0 -o "$T/m.vtk" --quiet
+"$BIN" extract gen:sphere:4 -l 0 -o "$T/ma.vtk" --ascii --quiet
+cp "$T/m.vtk" "$C/vtk_poly/writer_binary"
+cp "$T/ma.vtk" "$C/vtk_poly/writer_ascii"
+printf '# vtk DataFile Version 2.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 4 double\n0 0 0 1 0 0 1 1 0 0 1 0\nPOLYGONS 1 5\n4 0 1 2 3\nLINES 1 3\n2 0 1\n' >"$C/vtk_poly/classic_quad_lines"
 
 # extract: 8 parameter bytes, then samples (see fuzz_extract.c).
 printf '\2\2\2\0\0\0\0\0\0\200\0\377\200\0\377\200' >"$C/extract/u8_ambiguous"

@@ -91,7 +91,7 @@
  *   Mesh files
  *     isosurf_mesh_format_from_path     a mesh format from an extension
  *     isosurf_mesh_format_name          "stl", "obj", "ply", ...
- *     isosurf_write_mesh                STL, OBJ, PLY, GLB, VTP, GIfTI, OFF
+ *     isosurf_write_mesh                STL, OBJ, PLY, GLB, VTP, GIfTI, OFF, VTK
  *     isosurf_mesh_stream_open          a PLY written while the mesh is extracted
  *     isosurf_mesh_stream_begin         its writer starts on a mesh
  *     isosurf_mesh_stream_ready         vertex and triangle ranges are final
@@ -99,7 +99,7 @@
  *     isosurf_mesh_stream_hooks         the hooks for isosurf_extract_options
  *     isosurf_mesh_stream_commit        wait, sync, rename into place
  *     isosurf_mesh_stream_abort         discard the file
- *     isosurf_read_mesh                 STL, OBJ, PLY, OFF
+ *     isosurf_read_mesh                 STL, OBJ, PLY, OFF, VTK
  *   Label maps
  *     isosurf_extract_labels            every interface of a label volume
  *     isosurf_label_mesh_free           free a label mesh
@@ -1316,13 +1316,14 @@ typedef enum isosurf_mesh_format {
     ISOSURF_MESH_FORMAT_GLB = 4,  /* binary glTF 2.0 (write only) */
     ISOSURF_MESH_FORMAT_VTP = 5,  /* VTK XML PolyData (write only) */
     ISOSURF_MESH_FORMAT_GIFTI = 6, /* GIfTI surface .gii (write only) */
-    ISOSURF_MESH_FORMAT_OFF = 7    /* Geomview OFF, ASCII (read and write) */
+    ISOSURF_MESH_FORMAT_OFF = 7,   /* Geomview OFF, ASCII (read and write) */
+    ISOSURF_MESH_FORMAT_VTK = 8    /* legacy VTK PolyData .vtk (read and write) */
 } isosurf_mesh_format;
 
 /* The format named by a path's extension (.stl .obj .ply .glb .vtp .gii,
  * any case); ISOSURF_MESH_FORMAT_AUTO when it is none of them. */
 isosurf_mesh_format isosurf_mesh_format_from_path(const char *path);
-/* "stl", "obj", "ply", "glb", "vtp", "gii", "off"; NULL for others. */
+/* "stl", "obj", "ply", "glb", "vtp", "gii", "off", "vtk"; NULL for others. */
 const char *isosurf_mesh_format_name(isosurf_mesh_format format);
 
 /* Writes a mesh: STL (binary, or ASCII with ISOSURF_WRITE_ASCII; facet
@@ -1339,6 +1340,8 @@ const char *isosurf_mesh_format_name(isosurf_mesh_format format);
  * other meshes are written exactly as before. A mesh attribute "color" (3
  * or 4 components in [0, 1]) is written to PLY as uchar red green blue
  * [alpha]. OFF: "OFF", the counts, "x y z" lines, "3 a b c" lines.
+ * Legacy VTK PolyData (.vtk): version 3.0, BINARY (big-endian) or ASCII,
+ * POINTS float, POLYGONS, POINT_DATA NORMALS; "SPACE=LPS" in the title.
  * Errors: UNSUPPORTED (unknown extension with FORMAT_AUTO, or
  * ISOSURF_WRITE_GZIP), FORMAT (an index >= vertex_count; checked before any
  * file is created), TOO_LARGE (STL with more than 2^32-1 triangles), IO,
@@ -1395,7 +1398,10 @@ void isosurf_mesh_stream_abort(isosurf_mesh_stream *stream);
  * TOO_LARGE, NO_MEMORY. Text numbers are parsed in the "C" locale's
  * format, so keep LC_NUMERIC at "C".
  * Also read: OFF (ASCII, [ST][C][N]OFF keyword optional, polygons
- * fan-triangulated, per-vertex normals and colours read past). The SPACE
+ * fan-triangulated, per-vertex normals and colours read past) and legacy
+ * VTK PolyData (ASCII or BINARY, POINTS float or double, POLYGONS and
+ * TRIANGLE_STRIPS in the classic or version-5 OFFSETS/CONNECTIVITY layout,
+ * POINT_DATA NORMALS; other datasets are FORMAT errors). The SPACE
  * tag the writers put in the file (isosurf_write_mesh: RAS or LPS, as 3D
  * Slicer writes it) sets out->space; files without one read as UNKNOWN.
  * A PLY's vertex colours (red green blue [alpha]) become the attribute

@@ -40,7 +40,8 @@ def test_extract_names_its_space(tmp_path, volume_space, convention):
 
 
 @pytest.mark.parametrize("ext,ascii", [("stl", False), ("stl", True), ("ply", False),
-                                       ("ply", True), ("obj", False), ("off", False)])
+                                       ("ply", True), ("obj", False), ("off", False),
+                                       ("vtk", False), ("vtk", True)])
 @pytest.mark.parametrize("convention", ["RAS", "LPS"])
 def test_round_trip(tmp_path, ext, ascii, convention):
     vol = isosurf.load_volume(str(tagged_volume(tmp_path, "RAS")))
@@ -57,7 +58,7 @@ def test_round_trip(tmp_path, ext, ascii, convention):
     assert b"SPACE" not in open(path, "rb").read()
 
 
-@pytest.mark.parametrize("ext", ["stl", "ply", "obj", "vtp", "glb", "gii", "off"])
+@pytest.mark.parametrize("ext", ["stl", "ply", "obj", "vtp", "glb", "gii", "off", "vtk"])
 def test_same_bytes_as_the_cli(tmp_path, ext):
     src = tagged_volume(tmp_path, "LPS")
     out = tmp_path / f"cli.{ext}"

@@ -27,7 +27,7 @@ for sp in RAS LPS; do
     run extract "$T/$lo.nrrd" -l 0 --world-convention $lo -o "$T/$lo.ply" --quiet
     expect_rc 0 "extract $sp"
     # through each readable format and back: the tag survives the read
-    for f in ply stl obj off; do
+    for f in ply stl obj off vtk; do
         for a in "" --ascii; do
             { [ "$f" = obj ] || [ "$f" = off ]; } && [ -n "$a" ] && continue
             run process "$T/$lo.ply" -o "$T/$lo-mid.$f" $a --quiet
@@ -39,7 +39,7 @@ for sp in RAS LPS; do
         done
     done
     # process with steps writes the tag into every format that names one
-    for f in ply stl obj vtp glb off; do
+    for f in ply stl obj vtp glb off vtk; do
         run process "$T/$lo.ply" -o "$T/$lo-steps.$f" --weld 0 --orient --smooth taubin:3 --quiet
         expect_rc 0 "process $sp steps to $f"
         want="SPACE.\{0,60\}$sp"
@@ -224,6 +224,53 @@ printf 'OFF\n1000000 1 0\n' > "$T/big.off"
 run check "$T/big.off"
 expect_rc 1 "OFF counts past the file"
 grep_err "OFF counts message" "big.off: OFF line 2: 1000000 vertices and 1 faces do not fit"
+
+# Legacy VTK PolyData: our binary and ASCII files round trip exactly (with
+# normals); VTK reads them with the same counts; VTK's own files (version
+# 5.1 OFFSETS/CONNECTIVITY, binary and ASCII, triangle strips) read as the
+# same closed sphere; a volume .vtk fails naming what it is.
+for a in "" --ascii; do
+    run process "$T/plain.ply" -o "$T/plain$a.vtk" $a --quiet
+    run process "$T/plain$a.vtk" -o "$T/plain-vtk.ply" --quiet
+    if cmp -s "$T/plain.ply" "$T/plain-vtk.ply"; then pass; else fail "VTK $a round trip changed the mesh"; fi
+done
+if /usr/bin/python3 -c 'import vtk' 2>/dev/null; then
+    if /usr/bin/python3 - "$T" <<'PY' 2>"$T/py"
+import sys, vtk
+t = sys.argv[1]
+for f in ('plain.vtk', 'plain--ascii.vtk'):
+    r = vtk.vtkPolyDataReader(); r.SetFileName(t + '/' + f); r.Update(); o = r.GetOutput()
+    assert o.GetNumberOfPolys() > 100 and o.GetPointData().GetNormals() is not None, f
+    data = o
+w = vtk.vtkPolyDataWriter(); w.SetInputData(data); w.SetFileName(t + '/vtk-asc.vtk'); w.Write()
+w = vtk.vtkPolyDataWriter(); w.SetInputData(data); w.SetFileName(t + '/vtk-bin.vtk'); w.SetFileTypeToBinary(); w.Write()
+s = vtk.vtkStripper(); s.SetInputData(data); s.Update()
+assert s.GetOutput().GetNumberOfStrips() > 0
+w = vtk.vtkPolyDataWriter(); w.SetInputData(s.GetOutput()); w.SetFileName(t + '/vtk-strips.vtk'); w.SetFileTypeToBinary(); w.Write()
+
+PY
+    then pass; else fail "VTK and our .vtk: $(tail -c 300 "$T/py")"; fi
+    run check "$T/plain.ply" --json
+    TRI=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["triangles"])' "$T/out")
+    for f in vtk-asc vtk-bin vtk-strips; do
+        run check "$T/$f.vtk" --json
+        expect_rc 0 "VTK's $f"
+        jcheck "VTK's $f is the sphere" "d['closed'] and d['oriented'] and d['genus'] == 0 and ('$f' == 'vtk-strips' or d['triangles'] == $TRI)"
+    done
+    run process "$T/vtk-bin.vtk" -o "$T/vtk-bin.ply" --quiet
+    run process "$T/plain.ply" -o "$T/plain-nn2.ply" --quiet
+    if cmp -s "$T/vtk-bin.ply" "$T/plain-nn2.ply"; then pass; else fail "VTK's binary file is not our mesh"; fi
+else
+    echo "SKIP: VTK checks (no python3-vtk)"
+fi
+printf '# vtk DataFile Version 3.0\nv\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\n' > "$T/vol.vtk"
+run check "$T/vol.vtk"
+expect_rc 1 "a volume .vtk"
+grep_err "a volume .vtk message" "vol.vtk: legacy VTK DATASET STRUCTURED_POINTS is not POLYDATA (a mesh): it is a volume"
+printf '# vtk DataFile Version 3.0\nv\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 1 4\n3 0 1 5\n' > "$T/badid.vtk"
+run check "$T/badid.vtk"
+expect_rc 1 "a bad point id"
+grep_err "bad point id message" "badid.vtk: legacy VTK point id 5 is out of range (3 points)"
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

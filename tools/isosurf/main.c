@@ -38,7 +38,7 @@ static const cli_command commands[] = {
      "                --weld TOL --orient --min-component-triangles N --largest-component\n"
      "                --decimate RATIO --decimate-error D --decimate-boundary]\n",
      "  -o, --output OUT     the mesh file; its format from the extension: .stl .obj .ply\n"
-     "                       .off (read back too), .glb .vtp .gii (written only)\n"
+     "                       .off .vtk (read back too), .glb .vtp .gii (written only)\n"
      "  -l, --level LEVEL    the isovalue; inside is f >= LEVEL. Default: the field's\n"
      "                       natural level for gen: inputs, else the Otsu level of a\n"
      "                       256-bin histogram over [min, max]. Several levels (up to\n"
@@ -151,8 +151,8 @@ static const cli_command commands[] = {
     {"process", cli_cmd_process, "process a mesh file: weld, clean, orient, smooth, decimate",
      "process IN -o OUT [mesh processing options] [--threads N] [--normals|--no-normals]\n"
      "               [--ascii] [--no-sync] [--check] [--json] [--quiet]\n",
-     "  IN, OUT              .stl .obj .ply .off files; OUT also .glb .vtp .gii (formats from\n"
-     "                       the extensions)\n"
+     "  IN, OUT              .stl .obj .ply .off .vtk files; OUT also .glb .vtp .gii (formats\n"
+     "                       from the extensions)\n"
      "  --threads N          0 (the default): all cores; output is identical for every N\n"
      "  --normals            compute area-weighted normals (else kept only if IN has them)\n"
      "  --no-normals         write no normals\n"
@@ -367,5 +367,5 @@ int cli_mesh_output_format(const char *cmd, const char *path, isosurf_mesh_forma
     if (*format != ISOSURF_MESH_FORMAT_AUTO)
         return 0;
     return cli_usage_error(cmd, "cannot tell the format of '%s' from its extension (.stl .obj "
-                           ".ply .glb .vtp .gii .off)", path);
+                           ".ply .glb .vtp .gii .off .vtk)", path);
 }

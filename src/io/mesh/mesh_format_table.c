@@ -60,6 +60,13 @@ static isosurf_status write_off(isosurf_out *o, const char *path, const isosurf_
     return isosurf__off_write(o, path, mesh);
 }
 
+static isosurf_status write_vtk(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
+                                int ascii, const int32_t *labels)
+{
+    (void)labels;
+    return isosurf__vtk_poly_write(o, path, mesh, ascii);
+}
+
 const isosurf_mesh_format_entry isosurf__mesh_formats[] = {
     {.format = ISOSURF_MESH_FORMAT_PLY, .name = "ply", .extension = ".ply",
      .sniff = isosurf__ply_sniff, .read = isosurf__ply_read, .write = isosurf__ply_write_labeled,
@@ -76,6 +83,8 @@ const isosurf_mesh_format_entry isosurf__mesh_formats[] = {
      .write = write_gifti},
     {.format = ISOSURF_MESH_FORMAT_OFF, .name = "off", .extension = ".off",
      .sniff = isosurf__off_sniff, .read = isosurf__off_read, .write = write_off},
+    {.format = ISOSURF_MESH_FORMAT_VTK, .name = "vtk", .extension = ".vtk",
+     .sniff = isosurf__vtk_poly_sniff, .read = isosurf__vtk_poly_read, .write = write_vtk},
 };
 const size_t isosurf__mesh_format_count =
     sizeof isosurf__mesh_formats / sizeof isosurf__mesh_formats[0];

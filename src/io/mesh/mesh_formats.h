@@ -15,8 +15,8 @@
 #include "text_tokens.h"
 
 /* Extensions read, and written (isosurf_mesh_format_from_path, isosurf.h). */
-#define ISOSURF_MESH_EXTENSIONS ".stl, .obj, .ply or .off"
-#define ISOSURF_MESH_WRITE_EXTENSIONS ".stl, .obj, .ply, .glb, .vtp, .gii or .off"
+#define ISOSURF_MESH_EXTENSIONS ".stl, .obj, .ply, .off or .vtk"
+#define ISOSURF_MESH_WRITE_EXTENSIONS ".stl, .obj, .ply, .glb, .vtp, .gii, .off or .vtk"
 
 /* "RAS" or "LPS" when the mesh is in that world convention (mesh->space),
  * else NULL: the writers then name none. Written as Slicer writes and
@@ -46,6 +46,8 @@ isosurf_status isosurf__obj_write(isosurf_out *o, const char *path, const isosur
 isosurf_status isosurf__glb_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh);
 isosurf_status isosurf__gifti_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh);
 isosurf_status isosurf__off_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh);
+isosurf_status isosurf__vtk_poly_write(isosurf_out *o, const char *path, const isosurf_mesh *mesh,
+                                      int ascii);
 /* The PLY header of `mesh` (format, vertex and face elements with the
  * properties the writer gives them, labels when not NULL) into buf, NUL
  * ended; returns its length, which is less than ISOSURF_PLY_HEADER_MAX. */
@@ -83,6 +85,10 @@ isosurf_status isosurf__off_read(const char *name, const unsigned char *data, si
                                 const isosurf_allocator *allocator, isosurf_mesh *out,
                                 isosurf_error *err);
 
+isosurf_status isosurf__vtk_poly_read(const char *name, const unsigned char *data, size_t size,
+                                     const isosurf_allocator *allocator, isosurf_mesh *out,
+                                     isosurf_error *err);
+
 /* isosurf__ply_read that also returns, when the face element has int-like
  * scalar properties label_front and label_back, their values (2 per
  * triangle, a polygon's pair copied to each of its triangles) in *labels
@@ -97,6 +103,8 @@ int isosurf__stl_sniff(const unsigned char *data, size_t size);
 int isosurf__ply_sniff(const unsigned char *data, size_t size);
 /* "OFF" (with its C, N, ST prefixes) as the first word. */
 int isosurf__off_sniff(const unsigned char *data, size_t size);
+/* A legacy VTK file whose DATASET is POLYDATA. */
+int isosurf__vtk_poly_sniff(const unsigned char *data, size_t size);
 
 /* ---- the format table (mesh_format_table.c) ------------------------------ */
 
