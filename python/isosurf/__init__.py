@@ -220,11 +220,15 @@ class Mesh:
     def check(self):
         """The library's mesh report as a dict: vertices, triangles, edges,
         boundary_edges, nonmanifold_edges, nonmanifold_vertices, components,
-        degenerate_triangles, oriented, closed, euler, genus (-1 unless closed,
-        oriented and manifold), area, volume (signed; positive for outward
-        winding), bbox_min, bbox_max, unreferenced_vertices."""
+        degenerate_triangles, oriented, closed, euler, genus (None unless
+        closed, oriented and manifold, as ``null`` in the CLI's ``check
+        --json``), area, volume (signed; positive for outward winding),
+        bbox_min, bbox_max, unreferenced_vertices."""
         v, f, _ = self._arrays(False)
-        return _isosurf.mesh_check(v, f)
+        report = _isosurf.mesh_check(v, f)
+        if report["genus"] < 0:  # the library's -1: undefined
+            report["genus"] = None
+        return report
 
     def smooth(self, method="taubin", iterations=10, lam=0.5, mu=-0.53, max_move=None,
                threads=0):

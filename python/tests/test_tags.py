@@ -73,3 +73,17 @@ def test_same_bytes_as_the_cli(tmp_path, ext):
 def test_bad_space():
     with pytest.raises(ValueError, match="space must be one of"):
         isosurf.Mesh(np.zeros((3, 3), np.float32), np.array([[0, 1, 2]]), space="XYZ")
+
+
+def test_genus_none_where_undefined(tmp_path):
+    """An open mesh has no genus: None in Python, null in the CLI's JSON."""
+    import json
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32)
+    mesh = isosurf.Mesh(v, np.array([[0, 1, 2]], np.uint32))
+    assert mesh.check()["genus"] is None
+    path = str(tmp_path / "tri.ply")
+    mesh.save(path)
+    out = subprocess.run([cli(), "check", path, "--json"], check=True, capture_output=True)
+    assert json.loads(out.stdout)["genus"] is None
+    closed = isosurf.extract(sphere(16), 0.0)
+    assert closed.check()["genus"] == 0
