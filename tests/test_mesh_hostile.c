@@ -264,7 +264,7 @@ static const hostile_case cases[] = {
      0, ISOSURF_ERR_FORMAT, "binary STL declares"},
     /* dispatch */
     {"mystery.xyz", "hello", 0, ISOSURF_ERR_UNSUPPORTED,
-     "mystery.xyz: unknown mesh file extension and contents (supported: .stl, .obj or .ply)"},
+     "mystery.xyz: unknown mesh file extension and contents (supported: .stl, .obj, .ply, .off or .vtk)"},
 };
 
 static void test_table(void)
@@ -463,7 +463,7 @@ static void test_failed_writes(const isosurf_mesh *oct)
 
     /* Extension and flag errors name the path. */
     CHECK(isosurf_write_mesh(test_path("m.gltf"), oct, 0, 0, err) == ISOSURF_ERR_UNSUPPORTED);
-    CHECK(strstr(err->message, "m.gltf") && strstr(err->message, ".stl, .obj, .ply, .glb, .vtp or .gii"));
+    CHECK(strstr(err->message, "m.gltf") && strstr(err->message, ".stl, .obj, .ply, .glb, .vtp, .gii, .off or .vtk"));
     CHECK(!test_file_exists(test_path("m.gltf")));
     CHECK(isosurf_write_mesh(test_path("noext"), oct, 0, 0, err) == ISOSURF_ERR_UNSUPPORTED);
     CHECK(isosurf_write_mesh(test_path("m.ply"), oct, 0, ISOSURF_WRITE_GZIP, err) ==
