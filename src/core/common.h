@@ -82,6 +82,14 @@ int isosurf__grid_geometry_problem(const size_t dims[3], const double spacing[3]
 /* The allocator actually used: the caller's, completed with malloc/free. */
 isosurf_allocator isosurf__allocator_resolve(const isosurf_allocator *allocator);
 
+/* isosurf_mesh_alloc with room for spare_vertices and spare_triangles more
+ * past the counts (not counted in them): scratch a writer may overrun
+ * before it checks (the extraction's emit pass, slab.h). */
+isosurf_status isosurf__mesh_alloc_spare(isosurf_mesh *out, size_t vertex_count,
+                                         size_t triangle_count, int with_normals,
+                                         const isosurf_allocator *allocator, size_t spare_vertices,
+                                         size_t spare_triangles, isosurf_error *err);
+
 /* Allocation through a resolved allocator. A zero size allocates 1 byte so
  * that NULL always means failure. */
 void *isosurf__alloc(const isosurf_allocator *allocator, size_t size);

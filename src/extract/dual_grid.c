@@ -109,10 +109,12 @@ static void *dual_scratch_new(void *vctx, const isosurf_allocator *a)
     for (int p = 0; p < 3; p++)
         ok &= (s->mask[p] = isosurf__alloc(a, plane)) != NULL;
     for (int p = 0; p < 2; p++) {
-        ok &= (s->layer[p].id = isosurf__alloc(a, slots * sizeof(uint32_t))) != NULL;
-        ok &= (s->layer[p].pos = isosurf__alloc(a, slots * 3 * sizeof(float))) != NULL;
+        /* zeroed: a cell a quad reads is a vertex of the mesh even where the
+         * input changed under pass 2 (slab.h's emit) */
+        ok &= (s->layer[p].id = isosurf__calloc(a, slots, sizeof(uint32_t))) != NULL;
+        ok &= (s->layer[p].pos = isosurf__calloc(a, slots * 3, sizeof(float))) != NULL;
         if (c->components)
-            ok &= (s->layer[p].code = isosurf__alloc(a, cells)) != NULL;
+            ok &= (s->layer[p].code = isosurf__calloc(a, cells, 1)) != NULL;
     }
     if (!ok) { /* the struct was zeroed, so freeing the NULLs is fine */
         dual_scratch_free(vctx, s, a);
@@ -208,12 +210,14 @@ static void dual_count(void *vctx, void *vs, size_t k0, size_t k1, slab_counts *
  * positions are computed, so a layer recomputed by the slab above it gets
  * the same floats as its owner.
  */
-static void layer_cells(const dual_ctx *c, size_t k, const uint8_t *m0, const uint8_t *m1,
-                        uint8_t *col, size_t first, dual_layer *l, isosurf_mesh *mesh)
+static int layer_cells(const dual_ctx *c, size_t k, const uint8_t *m0, const uint8_t *m1,
+                       uint8_t *col, size_t first, size_t end, dual_layer *l, isosurf_mesh *mesh)
 {
     size_t nx = c->mc.nx, ny = c->mc.ny, cx = nx - 1, v = first, per = slots_per_cell(c);
     l->k = k;
     for (size_t j = 0; j + 1 < ny; j++) {
+        if (v > end) /* more than pass 1 counted: at most a row past (dual_spare) */
+            return 0;
         column_codes(m0, m1, j, nx, col);
         for (size_t i = next_active_cell(col, 0, cx); i < cx; i = next_active_cell(col, i + 1, cx)) {
             unsigned code = column_pair_code(col, i);
@@ -251,6 +255,7 @@ static void layer_cells(const dual_ctx *c, size_t k, const uint8_t *m0, const ui
             }
         }
     }
+    return v == end;
 }
 
 /* Writes the two triangles of quad (q0, q1, q2, q3), counter-clockwise seen
@@ -352,10 +357,10 @@ static uint32_t *emit_ring(const dual_ctx *c, const dual_layer *const l[4], cons
  * sample is inside.
  */
 static uint32_t *plane_quads(const dual_ctx *c, const uint8_t *m, const dual_layer *l0,
-                             const dual_layer *l1, uint32_t *out)
+                             const dual_layer *l1, uint32_t *out, const uint32_t *end)
 {
     size_t nx = c->mc.nx, ny = c->mc.ny, cx = nx - 1;
-    for (size_t j = 0; j < ny; j++) {
+    for (size_t j = 0; j < ny && out <= end; j++) {
         const uint8_t *r = m + j * nx;
         int has_next_row = j + 1 < ny;
         for (size_t i = 0; i + 1 < nx; i++) {
@@ -390,10 +395,10 @@ static uint32_t *plane_quads(const dual_ctx *c, const uint8_t *m, const dual_lay
 /* The quads of the z edges between planes k (m0) and k+1 (m1), cells of
  * layer k: (dx, dy) -> (i-1, j-1), (i, j-1), (i, j), (i-1, j). */
 static uint32_t *z_quads(const dual_ctx *c, const uint8_t *m0, const uint8_t *m1,
-                         const dual_layer *l, uint32_t *out)
+                         const dual_layer *l, uint32_t *out, const uint32_t *end)
 {
     size_t nx = c->mc.nx, ny = c->mc.ny, cx = nx - 1;
-    for (size_t j = 1; j + 1 < ny; j++)
+    for (size_t j = 1; j + 1 < ny && out <= end; j++)
         for (size_t i = 1; i + 1 < nx; i++) {
             size_t at = j * nx + i;
             if (i + 9 <= nx && !differ8(m0 + at, m1 + at)) {
@@ -412,8 +417,20 @@ static uint32_t *z_quads(const dual_ctx *c, const uint8_t *m0, const uint8_t *m1
     return out;
 }
 
-static void dual_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
-                    const size_t *toff, isosurf_mesh *mesh)
+/* slab.h's spare: the checks above are once a row, in which a cell has at
+ * most DUAL_MAX_SLOTS vertices and a sample's x, y and z edges six
+ * triangles each (a fan of up to eight slots). */
+static void dual_spare(const void *vctx, size_t *vertices, size_t *triangles)
+{
+    const dual_ctx *c = vctx;
+    *vertices = c->mc.nx * DUAL_MAX_SLOTS;
+    *triangles = c->mc.nx * 3 * 6;
+}
+
+/* Emits layers [k0, k1); returns nonzero where a layer is not what pass 1
+ * counted (slab.h). */
+static int dual_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
+                     const size_t *toff, isosurf_mesh *mesh)
 {
     const dual_ctx *c = vctx;
     dual_scratch *s = vs;
@@ -424,21 +441,24 @@ static void dual_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *
     c->mc.kernel->mask_plane(&c->mc, k0, m[1]);
     if (k0 > 0) { /* the layer below belongs to the previous slab: recompute it */
         c->mc.kernel->mask_plane(&c->mc, k0 - 1, m[0]);
-        if (voff[k0] > voff[k0 - 1])
-            layer_cells(c, k0 - 1, m[0], m[1], s->col, voff[k0 - 1], l[0], NULL);
+        if (voff[k0] > voff[k0 - 1] &&
+            !layer_cells(c, k0 - 1, m[0], m[1], s->col, voff[k0 - 1], voff[k0], l[0], NULL))
+            return 1;
     }
     for (size_t k = k0; k < k1; k++) {
         c->mc.kernel->mask_plane(&c->mc, k + 1, m[2]);
         /* Pass 1's counts say which layers are empty: no quad of an empty
          * layer's triangles can refer to a cell of an empty layer. */
-        if (voff[k + 1] > voff[k])
-            layer_cells(c, k, m[1], m[2], s->col, voff[k], l[1], mesh);
+        if (voff[k + 1] > voff[k] &&
+            !layer_cells(c, k, m[1], m[2], s->col, voff[k], voff[k + 1], l[1], mesh))
+            return 1;
         if (toff[k + 1] > toff[k]) {
-            uint32_t *out = mesh->indices + 3 * toff[k];
+            uint32_t *out = mesh->indices + 3 * toff[k], *end = mesh->indices + 3 * toff[k + 1];
             if (k >= 1)
-                out = plane_quads(c, m[1], l[0], l[1], out);
-            out = z_quads(c, m[1], m[2], l[1], out);
-            ISOSURF_ASSERT(out == mesh->indices + 3 * toff[k + 1]);
+                out = plane_quads(c, m[1], l[0], l[1], out, end);
+            out = z_quads(c, m[1], m[2], l[1], out, end);
+            if (out != end) /* not pass 1's count: the input changed */
+                return 1;
         }
         uint8_t *tm = m[0];
         m[0] = m[1];
@@ -448,6 +468,7 @@ static void dual_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *
         l[0] = l[1];
         l[1] = tl;
     }
+    return 0;
 }
 
 static const slab_method dual_slab_method = {
@@ -455,6 +476,7 @@ static const slab_method dual_slab_method = {
     .scratch_free = dual_scratch_free,
     .count = dual_count,
     .emit = dual_emit,
+    .spare = dual_spare,
     .scratch_per_plane_sample = 35,
     .ctx_size = sizeof(dual_ctx),
     /* surface nets' relaxation, where the options ask for it (dc and mdc

@@ -167,10 +167,10 @@ static void *mt_scratch_new(void *vctx, const isosurf_allocator *a)
     for (int p = 0; p < 2; p++) {
         ok &= (s->mask[p] = isosurf__alloc(a, plane)) != NULL;
         for (int d = 0; d < 3; d++)
-            ok &= (s->in_id[p][d] = isosurf__alloc(a, plane * sizeof(uint32_t))) != NULL;
+            ok &= (s->in_id[p][d] = isosurf__calloc(a, plane, sizeof(uint32_t))) != NULL;
     }
     for (int d = 0; d < 4; d++)
-        ok &= (s->up_id[d] = isosurf__alloc(a, plane * sizeof(uint32_t))) != NULL;
+        ok &= (s->up_id[d] = isosurf__calloc(a, plane, sizeof(uint32_t))) != NULL;
     if (!ok) { /* the struct was zeroed, so freeing the NULLs is fine */
         mt_scratch_free(vctx, s, a);
         return NULL;
@@ -239,12 +239,17 @@ static void mt_count(void *vctx, void *vs, size_t k0, size_t k1, slab_counts *co
 
 /* Numbers the crossed x, y and xy edges of plane k from `first` in output
  * order, writing their vertices if `write`. Stretches of eight samples with
- * no crossing are skipped with three word compares. */
-static void plane_ids(const mt_ctx *c, size_t k, const uint8_t *m, uint32_t *const id[3],
-                      size_t first, int write, isosurf_mesh *mesh)
+ * no crossing are skipped with three word compares. Returns 0 where they
+ * are not the `count` of pass 1 (the input changed: slab.h's emit; it then
+ * stops within a row past them, mt_spare), else 1. The ids are zeroed
+ * (mt_scratch_new), so that those it did not number are vertices too. */
+static int plane_ids(const mt_ctx *c, size_t k, const uint8_t *m, uint32_t *const id[3],
+                     size_t first, size_t count, int write, isosurf_mesh *mesh)
 {
-    size_t nx = c->mc.nx, ny = c->mc.ny, v = first;
+    size_t nx = c->mc.nx, ny = c->mc.ny, v = first, end = first + count;
     for (size_t j = 0; j < ny; j++) {
+        if (v > end)
+            return 0;
         const uint8_t *r = m + j * nx;
         int has_next_row = j + 1 < ny;
         for (size_t i = 0; i < nx; i++) {
@@ -273,15 +278,18 @@ static void plane_ids(const mt_ctx *c, size_t k, const uint8_t *m, uint32_t *con
             }
         }
     }
+    return v == end;
 }
 
 /* Numbers and writes the crossed z, xz, yz and xyz edges between planes k
- * (m0) and k+1 (m1) from `first`, in output order. */
-static void up_ids(const mt_ctx *c, size_t k, const uint8_t *m0, const uint8_t *m1,
-                   uint32_t *const id[4], size_t first, isosurf_mesh *mesh)
+ * (m0) and k+1 (m1) from `first`, in output order; returns as plane_ids. */
+static int up_ids(const mt_ctx *c, size_t k, const uint8_t *m0, const uint8_t *m1,
+                  uint32_t *const id[4], size_t first, size_t count, isosurf_mesh *mesh)
 {
-    size_t nx = c->mc.nx, ny = c->mc.ny, v = first;
+    size_t nx = c->mc.nx, ny = c->mc.ny, v = first, end = first + count;
     for (size_t j = 0; j < ny; j++) {
+        if (v > end)
+            return 0;
         int has_next_row = j + 1 < ny;
         for (size_t i = 0; i < nx; i++) {
             size_t at = j * nx + i;
@@ -311,17 +319,19 @@ static void up_ids(const mt_ctx *c, size_t k, const uint8_t *m0, const uint8_t *
             }
         }
     }
+    return v == end;
 }
 
 /* Emits the triangles of layer k from the edge ids of its planes. Per cell
  * row, base[e] points at the id array of cell edge e shifted to the edge's
- * first sample, so a cell's edge ids are plain reads base[e][i]. */
+ * first sample, so a cell's edge ids are plain reads base[e][i]. Stops
+ * within a row past `end` where there are more than pass 1 counted. */
 static uint32_t *layer_triangles(const mt_ctx *c, const uint8_t *m0, const uint8_t *m1,
                                  uint32_t *const in_id[2][3], uint32_t *const up_id[4],
-                                 uint8_t *col, uint32_t *out)
+                                 uint8_t *col, uint32_t *out, const uint32_t *end)
 {
     size_t nx = c->mc.nx, ny = c->mc.ny;
-    for (size_t j = 0; j + 1 < ny; j++) {
+    for (size_t j = 0; j + 1 < ny && out <= end; j++) {
         const uint32_t *base[MT_EDGES];
         for (int e = 0; e < MT_EDGES; e++) {
             unsigned a = cell_edges[e][0], d = a ^ cell_edges[e][1];
@@ -344,8 +354,16 @@ static uint32_t *layer_triangles(const mt_ctx *c, const uint8_t *m0, const uint8
     return out;
 }
 
-static void mt_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
-                    const size_t *toff, isosurf_mesh *mesh)
+/* slab.h's spare: the checks above are once a row. */
+static void mt_spare(const void *vctx, size_t *vertices, size_t *triangles)
+{
+    const mt_ctx *c = vctx;
+    *vertices = 4 * c->mc.nx;
+    *triangles = (c->mc.nx - 1) * MT_MAX_TRIANGLES;
+}
+
+static int mt_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
+                   const size_t *toff, isosurf_mesh *mesh)
 {
     const mt_ctx *c = vctx;
     mt_scratch *s = vs;
@@ -356,22 +374,25 @@ static void mt_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *vo
     /* Pass 1's counts say which planes and layers are empty: their scans are
      * skipped (no triangle can refer to an edge of an empty plane). */
     c->mc.kernel->mask_plane(&c->mc, k0, m[0]);
-    if (c->mc.plane_xy[k0])
-        plane_ids(c, k0, m[0], in_id[0], voff[k0], 1, mesh);
+    if (c->mc.plane_xy[k0] &&
+        !plane_ids(c, k0, m[0], in_id[0], voff[k0], c->mc.plane_xy[k0], 1, mesh))
+        return 1;
     for (size_t k = k0; k < k1; k++) {
         size_t top = k + 1;
         c->mc.kernel->mask_plane(&c->mc, top, m[1]);
-        if (c->mc.layer_z[k])
-            up_ids(c, k, m[0], m[1], s->up_id, voff[k] + c->mc.plane_xy[k], mesh);
+        if (c->mc.layer_z[k] && !up_ids(c, k, m[0], m[1], s->up_id, voff[k] + c->mc.plane_xy[k],
+                                        c->mc.layer_z[k], mesh))
+            return 1;
         /* Plane k+1 belongs to layer k+1, or to this layer if it is the last. */
         int last = top + 1 == c->mc.nz;
         size_t first = last ? voff[k] + c->mc.plane_xy[k] + c->mc.layer_z[k] : voff[top];
-        if (c->mc.plane_xy[top])
-            plane_ids(c, top, m[1], in_id[1], first, last || top < k1, mesh);
+        if (c->mc.plane_xy[top] && !plane_ids(c, top, m[1], in_id[1], first,
+                                              c->mc.plane_xy[top], last || top < k1, mesh))
+            return 1;
         if (toff[k + 1] > toff[k]) {
-            uint32_t *out = mesh->indices + 3 * toff[k];
-            out = layer_triangles(c, m[0], m[1], in_id, s->up_id, s->col, out);
-            ISOSURF_ASSERT(out == mesh->indices + 3 * toff[k + 1]);
+            uint32_t *out = mesh->indices + 3 * toff[k], *end = mesh->indices + 3 * toff[k + 1];
+            if (layer_triangles(c, m[0], m[1], in_id, s->up_id, s->col, out, end) != end)
+                return 1; /* not pass 1's count: the input changed */
         }
         uint8_t *tm = m[0];
         m[0] = m[1];
@@ -382,6 +403,7 @@ static void mt_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *vo
             in_id[1][d] = t;
         }
     }
+    return 0;
 }
 
 static const slab_method mt_slab_method = {
@@ -389,6 +411,7 @@ static const slab_method mt_slab_method = {
     .scratch_free = mt_scratch_free,
     .count = mt_count,
     .emit = mt_emit,
+    .spare = mt_spare,
     .scratch_per_plane_sample = 42,
     .ctx_size = sizeof(mt_ctx),
 };

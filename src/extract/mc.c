@@ -136,8 +136,10 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
         ok &= (s->own_kind[p] = isosurf__alloc(a, c->ny)) != NULL;
     }
     ok &= (s->live = isosurf__alloc(a, c->ny)) != NULL;
-    /* emit_avx512.c loads 16 ids from a cell's sample in row j + 1 */
-    ok &= (s->ids = isosurf__alloc(a, (MC_ID_STRIDE * plane + 16) * sizeof(uint32_t))) != NULL;
+    /* emit_avx512.c loads 16 ids from a cell's sample in row j + 1; zeroed,
+     * so that an id the cells read is a vertex of the mesh even where the
+     * input changed under pass 2 (slab.h) */
+    ok &= (s->ids = isosurf__calloc(a, MC_ID_STRIDE * plane + 16, sizeof(uint32_t))) != NULL;
     ok &= (s->active = isosurf__alloc(a, words * sizeof(uint64_t))) != NULL;
     ok &= (s->slow = isosurf__alloc(a, words * sizeof(uint64_t))) != NULL;
     if (c->topological)
@@ -524,14 +526,34 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
     }
 }
 
+/* Whether a whole record of pass 1 (mc33_record_read) lies at rec, before
+ * `end`, with counts a plan can have: pass 2 may find more slow cells than
+ * pass 1 kept where the input changed. */
+static int record_fits(const uint8_t *rec, const uint8_t *end)
+{
+    if (end - rec < 2 || rec[0] > MC33_MAX_TRIANGLES || rec[1] > MC33_MAX_INTERIOR)
+        return 0;
+    size_t bytes = 2 + 3 * (size_t)rec[0] + 3 * sizeof(double) * rec[1];
+    if ((size_t)(end - rec) < bytes)
+        return 0;
+    for (unsigned t = 0; t < 3u * rec[0]; t++)
+        if (rec[2 + t] >= 12u + rec[1])
+            return 0;
+    return 1;
+}
+
 /* Emits the triangles of layer k (planes in buffers below and below ^ 1)
  * from the id block from `out` on, up to `end` (the layer's last), and
  * returns the end of what it wrote. `flags`: LOOP_PAIR_ROWS, LOOP_AVX512
- * and LOOP_TOPOLOGICAL. */
+ * and LOOP_TOPOLOGICAL. Where the input changed under pass 2 (slab.h) it
+ * stops within a cell row past `end` (mc_spare), or returns NULL where mc33's
+ * interior vertices would pass the layer's (`vertex_end`) or pass 1's
+ * records run out. */
 static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch *s, size_t k,
                                                   int below, unsigned flags,
-                                                  size_t interior_first, isosurf_mesh *mesh,
-                                                  uint32_t *out, const uint32_t *end)
+                                                  size_t interior_first, size_t vertex_end,
+                                                  isosurf_mesh *mesh, uint32_t *out,
+                                                  const uint32_t *end)
 {
     const int pairs = (flags & LOOP_PAIR_ROWS) != 0, simd = (flags & LOOP_AVX512) != 0;
     const int topological = (flags & LOOP_TOPOLOGICAL) != 0;
@@ -542,6 +564,7 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
     const ptrdiff_t *edge = x->cells.edge[k & 1];
     /* pass 1's plans of this layer's slow cells, if kept (slow_cache) */
     const uint8_t *rec = topological ? mc33_kept_records(&x->slow, k) : NULL;
+    const uint8_t *rec_end = rec ? x->slow.block + x->slow.capacity : NULL;
     for (size_t j = s->span.first; j < s->span.end; j++) {
         if (!s->live[j])
             continue;
@@ -592,6 +615,9 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
                 const uint8_t *tri; /* 3 refs a triangle */
                 unsigned nt, ni;
                 if (rec) {
+                    /* past pass 1's records, or not one of them: the input changed */
+                    if (!record_fits(rec, rec_end))
+                        return NULL;
                     rec = mc33_record_read(rec, &plan, &nt, &ni, &tri);
                 } else {
                     isosurf__mc33_cell_plan(c, x->cases, s->memo, i, j, k, mc_pair_order(code), &plan);
@@ -600,6 +626,8 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
                     tri = plan.triangles[0];
                 }
                 size_t first = interior_first;
+                if (ni > vertex_end - interior_first) /* more than pass 1 counted */
+                    return NULL;
                 for (unsigned t = 0; t < ni; t++)
                     isosurf__mc33_interior_vertex(c, i, j, k, plan.interior[t], interior_first++, mesh);
                 for (unsigned t = 0; t < 3 * nt; t++) {
@@ -609,13 +637,15 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
                 act &= act - 1;
             }
         }
+        if (out > end) /* more than pass 1 counted: at most a row past end (mc_spare) */
+            return out;
     }
     return out;
 }
 
 ISOSURF_HOT static uint32_t *layer_triangles(const cube_ctx *x, mc_scratch *s, size_t k, int below,
                                              row_range made[2], size_t interior_first,
-                                             isosurf_mesh *mesh, uint32_t *out,
+                                             size_t vertex_end, isosurf_mesh *mesh, uint32_t *out,
                                              const uint32_t *end)
 {
     s->span = layer_live(&x->mc, s->kind[below], s->kind[below ^ 1], s->live);
@@ -629,19 +659,19 @@ ISOSURF_HOT static uint32_t *layer_triangles(const cube_ctx *x, mc_scratch *s, s
         if (x->emit_avx512)
             return topological
                        ? emit_cells(x, s, k, below, avx512 | LOOP_TOPOLOGICAL, interior_first,
-                                    mesh, out, end)
-                       : emit_cells(x, s, k, below, avx512, interior_first, mesh, out, end);
+                                    vertex_end, mesh, out, end)
+                       : emit_cells(x, s, k, below, avx512, interior_first, vertex_end, mesh, out, end);
         return topological ? emit_cells(x, s, k, below, pairs | LOOP_TOPOLOGICAL, interior_first,
-                                        mesh, out, end)
-                           : emit_cells(x, s, k, below, pairs, interior_first, mesh, out, end);
+                                        vertex_end, mesh, out, end)
+                           : emit_cells(x, s, k, below, pairs, interior_first, vertex_end, mesh, out, end);
     }
     return topological
-               ? emit_cells(x, s, k, below, LOOP_TOPOLOGICAL, interior_first, mesh, out, end)
-               : emit_cells(x, s, k, below, 0, interior_first, mesh, out, end);
+               ? emit_cells(x, s, k, below, LOOP_TOPOLOGICAL, interior_first, vertex_end, mesh, out, end)
+               : emit_cells(x, s, k, below, 0, interior_first, vertex_end, mesh, out, end);
 }
 
-ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
-                                const size_t *toff, isosurf_mesh *mesh)
+ISOSURF_HOT static int mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
+                               const size_t *toff, isosurf_mesh *mesh)
 {
     const cube_ctx *x = vctx;
     const mc_ctx *c = &x->mc;
@@ -658,8 +688,10 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
     if (c->plane_xy[k0]) {
         mask_known_plane(c, s, k0, below);
         held[below] = k0;
-        isosurf__mc_plane_edge_ids(c, s->bits[below], s->kind[below], s->pending, k0,
-                          ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0], 1, mesh);
+        if (!isosurf__mc_plane_edge_ids(c, s->bits[below], s->kind[below], s->pending, k0,
+                                        ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0],
+                                        1, mesh))
+            return 1;
     }
     for (size_t k = k0; k < k1; k++) {
         size_t top = k + 1;
@@ -674,28 +706,48 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
         mask_known_plane(c, s, top, above);
         held[above] = top;
         made[above].first = made[above].end = 0;
-        if (c->layer_z[k])
-            isosurf__mc_layer_edge_ids(c, s->bits[below], s->bits[above], s->kind[below], s->kind[above],
-                              &s->pending[0], k, ids + MC_ID_Z, voff[k] + c->plane_xy[k], mesh);
+        /* Each scan's crossings must be the ones pass 1 counted (slab.h's
+         * emit). Planes pass 1 found uncrossed are not scanned: ids the
+         * cells might read there are stale but vertices of the mesh (the
+         * block is zeroed). */
+        if (c->layer_z[k] &&
+            !isosurf__mc_layer_edge_ids(c, s->bits[below], s->bits[above], s->kind[below],
+                                        s->kind[above], &s->pending[0], k, ids + MC_ID_Z,
+                                        voff[k] + c->plane_xy[k], mesh))
+            return 1;
         /* Plane k+1 belongs to layer k+1, or to this layer if it is the last. */
         int last = top + 1 == c->nz;
         size_t first = last ? voff[k] + c->plane_xy[k] + c->layer_z[k] : voff[top];
-        if (c->plane_xy[top])
-            isosurf__mc_plane_edge_ids(c, s->bits[above], s->kind[above], s->pending, top,
-                              ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1), first,
-                              last || top < k1, mesh);
+        if (c->plane_xy[top] &&
+            !isosurf__mc_plane_edge_ids(c, s->bits[above], s->kind[above], s->pending, top,
+                                        ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1), first,
+                                        last || top < k1, mesh))
+            return 1;
         size_t interior_first =
             voff[k] + c->plane_xy[k] + c->layer_z[k] + (last ? c->plane_xy[top] : 0);
         if (toff[k + 1] > toff[k]) {
             uint32_t *first_tri = mesh->indices + 3 * toff[k];
             uint32_t *end = mesh->indices + 3 * toff[k + 1];
-            uint32_t *done =
-                layer_triangles(x, s, k, below, made, interior_first, mesh, first_tri, end);
-            ISOSURF_ASSERT(done == end); /* pass 1's count */
-            (void)done;
+            uint32_t *done = layer_triangles(x, s, k, below, made, interior_first, voff[k + 1],
+                                             mesh, first_tri, end);
+            if (done != end) /* not pass 1's count */
+                return 1;
+        } else if (interior_first != voff[k + 1]) {
+            return 1; /* interior vertices counted where now are no triangles */
         }
         below = above;
     }
+    return 0;
+}
+
+/* slab.h's spare: emit_cells checks its triangles once a cell row, so it
+ * may write one row's worth (and AVX-512's 16 ids) past a layer's end. */
+static void mc_spare(const void *vctx, size_t *vertices, size_t *triangles)
+{
+    const cube_ctx *x = vctx;
+    size_t per_cell = MC33_MAX_TRIANGLES; /* mc: 5 */
+    *vertices = 0;
+    *triangles = (x->mc.nx - 1) * per_cell + 6;
 }
 
 /* What mc_scratch_new allocates, with 16 bytes of allocator overhead per
@@ -731,6 +783,7 @@ static const slab_method mc_slab_method = {
     .scratch_free = mc_scratch_free,
     .count = mc_count,
     .emit = mc_emit,
+    .spare = mc_spare,
     .scratch_per_plane_sample = 24,
     .ctx_size = sizeof(cube_ctx),
     .after_bytes = mc_after_bytes,

@@ -18,7 +18,7 @@ enum edge_loop_flags {
 static void edge_list_flush(const mc_ctx *c, edge_list *l, int axis, size_t k,
                             isosurf_mesh *mesh)
 {
-    if (l->n)
+    if (l->n && l->next <= l->limit) /* past it: more crossings than counted */
         c->kernel->edge_vertices(c, axis, k, l->i, l->j, l->next - l->n, l->n, mesh);
     l->n = 0;
 }
@@ -85,13 +85,14 @@ static ISOSURF_ALWAYS_INLINE void number_plane_edges(const mc_ctx *c, edge_list 
 /* The clones below are static and called through the plain functions at
  * the end of the file: clang does not resolve a call from another file to a
  * function with target_clones (fuzz/ builds with it). */
-ISOSURF_HOT static void plane_edge_ids(const mc_ctx *c, const uint64_t *m, const uint8_t *kind,
-                                       edge_list pending[2], size_t k, uint32_t *xid,
-                                       uint32_t *yid, size_t first, int write, isosurf_mesh *mesh)
+ISOSURF_HOT static int plane_edge_ids(const mc_ctx *c, const uint64_t *m, const uint8_t *kind,
+                                      edge_list pending[2], size_t k, uint32_t *xid,
+                                      uint32_t *yid, size_t first, int write, isosurf_mesh *mesh)
 {
     edge_list *xs = &pending[0], *ys = &pending[1];
     xs->next = first;
-    ys->next = first + c->plane_x[k];
+    ys->next = xs->limit = first + c->plane_x[k];
+    ys->limit = first + c->plane_xy[k];
     if (!write) {
         number_plane_edges(c, xs, 0, k, m, kind, xid, 0, mesh);
         number_plane_edges(c, ys, 1, k, m, kind, yid, 0, mesh);
@@ -102,6 +103,7 @@ ISOSURF_HOT static void plane_edge_ids(const mc_ctx *c, const uint64_t *m, const
         number_plane_edges(c, xs, 0, k, m, kind, xid, LOOP_WRITE, mesh);
         number_plane_edges(c, ys, 1, k, m, kind, yid, LOOP_WRITE, mesh);
     }
+    return xs->next == xs->limit && ys->next == ys->limit;
 }
 
 /* The z edges of layer k (samples that differ between planes k and k + 1)
@@ -127,29 +129,31 @@ static ISOSURF_ALWAYS_INLINE void number_layer_z(const mc_ctx *c, edge_list *out
     edge_list_flush(c, out, 2, k, mesh);
 }
 
-ISOSURF_HOT static void layer_edge_ids(const mc_ctx *c, const uint64_t *m0, const uint64_t *m1,
-                                       const uint8_t *k0, const uint8_t *k1, edge_list *out,
-                                       size_t k, uint32_t *zid, size_t first, isosurf_mesh *mesh)
+ISOSURF_HOT static int layer_edge_ids(const mc_ctx *c, const uint64_t *m0, const uint64_t *m1,
+                                      const uint8_t *k0, const uint8_t *k1, edge_list *out,
+                                      size_t k, uint32_t *zid, size_t first, isosurf_mesh *mesh)
 {
     out->next = first;
+    out->limit = first + c->layer_z[k];
     if (c->with_normals)
         number_layer_z(c, out, k, m0, m1, k0, k1, zid, LOOP_NORMALS, mesh);
     else
         number_layer_z(c, out, k, m0, m1, k0, k1, zid, 0, mesh);
+    return out->next == out->limit;
 }
 
 /* isosurf__mc_plane_edge_ids (mc_edges.h). */
-void isosurf__mc_plane_edge_ids(const mc_ctx *c, const uint64_t *m, const uint8_t *kind,
-                                edge_list pending[2], size_t k, uint32_t *xid, uint32_t *yid,
-                                size_t first, int write, isosurf_mesh *mesh)
+int isosurf__mc_plane_edge_ids(const mc_ctx *c, const uint64_t *m, const uint8_t *kind,
+                               edge_list pending[2], size_t k, uint32_t *xid, uint32_t *yid,
+                               size_t first, int write, isosurf_mesh *mesh)
 {
-    plane_edge_ids(c, m, kind, pending, k, xid, yid, first, write, mesh);
+    return plane_edge_ids(c, m, kind, pending, k, xid, yid, first, write, mesh);
 }
 
 /* isosurf__mc_layer_edge_ids (mc_edges.h). */
-void isosurf__mc_layer_edge_ids(const mc_ctx *c, const uint64_t *m0, const uint64_t *m1,
-                                const uint8_t *k0, const uint8_t *k1, edge_list *out, size_t k,
-                                uint32_t *zid, size_t first, isosurf_mesh *mesh)
+int isosurf__mc_layer_edge_ids(const mc_ctx *c, const uint64_t *m0, const uint64_t *m1,
+                               const uint8_t *k0, const uint8_t *k1, edge_list *out, size_t k,
+                               uint32_t *zid, size_t first, isosurf_mesh *mesh)
 {
-    layer_edge_ids(c, m0, m1, k0, k1, out, k, zid, first, mesh);
+    return layer_edge_ids(c, m0, m1, k0, k1, out, k, zid, first, mesh);
 }

@@ -114,12 +114,23 @@ typedef struct pass_args {
     const size_t *vertex_offset, *triangle_offset; /* pass 2 input */
     isosurf_mesh *out;          /* pass 2 output; NULL in pass 1 */
     const isosurf_extract_stream *stream; /* pass 2: told of each finished slab; NULL: none */
+    int changed; /* pass 2: a slab disagreed with pass 1's counts (slab.h's emit) */
 } pass_args;
+
+static int pass_changed(const pass_args *p)
+{
+    int c;
+#ifdef _OPENMP
+#pragma omp atomic read
+#endif
+    c = p->changed;
+    return c;
+}
 
 /* One pass over all slabs. Every thread must reach the worksharing loop
  * (OpenMP requires it), so a thread whose scratch allocation failed still
  * takes part and skips its slabs. Returns nonzero if any scratch failed. */
-static int run_pass(const pass_args *p)
+static int run_pass(pass_args *p)
 {
     int failed = 0;
 #ifdef _OPENMP
@@ -143,8 +154,15 @@ static int run_pass(const pass_args *p)
             if (usable && !progress_step(p->progress, 0)) {
                 if (p->out) {
                     const size_t *voff = p->vertex_offset, *toff = p->triangle_offset;
-                    m->emit(p->ctx, scratch, k0, k1, voff, toff, p->out);
-                    if (p->stream)
+                    /* once a slab disagreed, the mesh is abandoned: no more
+                     * slabs, and none handed to the stream */
+                    if (pass_changed(p)) {
+                    } else if (m->emit(p->ctx, scratch, k0, k1, voff, toff, p->out)) {
+#ifdef _OPENMP
+#pragma omp atomic write
+#endif
+                        p->changed = 1;
+                    } else if (p->stream)
                         p->stream->ready(p->stream->user, p->out, voff[k0], voff[k1], toff[k0],
                                          toff[k1]);
                 } else
@@ -306,7 +324,11 @@ isosurf_status isosurf__slab_run(const slab_method *m, void *ctx, size_t layers,
         st = over_limit(err, isosurf_add_size_sat(mesh, work), limit, own, toff[hi], mesh);
         goto done;
     }
-    st = isosurf_mesh_alloc(out, own, toff[hi], with_normals, &alloc, err);
+    /* emit's spare vertices and triangles past the end (slab.h) */
+    size_t spare_v = 0, spare_t = 0;
+    if (m->spare)
+        m->spare(ctx, &spare_v, &spare_t);
+    st = isosurf__mesh_alloc_spare(out, own, toff[hi], with_normals, &alloc, spare_v, spare_t, err);
     if (st != ISOSURF_OK)
         goto done;
     /* The mesh has its final size: a stream can place every slab's part. */
@@ -342,13 +364,17 @@ isosurf_status isosurf__slab_run(const slab_method *m, void *ctx, size_t layers,
     pass.out = lead ? &shifted : out;
     pass.stream = stream && stream->ready ? stream : NULL;
     int failed = run_pass(&pass);
-    if (failed || prog.cancelled) {
+    if (failed || prog.cancelled || pass.changed) {
         if (stream && stream->abandon)
             stream->abandon(stream->user);
         isosurf_mesh_free(out);
-        st = failed ? isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
-                                   "extract: cannot allocate thread scratch")
-                    : isosurf__fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled");
+        st = failed         ? isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
+                                           "extract: cannot allocate thread scratch")
+             : pass.changed ? isosurf__fail(err, ISOSURF_ERR_FORMAT,
+                                           "extract: the volume changed while it was read (the "
+                                           "second pass found other crossings than the first "
+                                           "counted)")
+                            : isosurf__fail(err, ISOSURF_ERR_CANCELLED, "extract: cancelled");
     }
 
 done:

@@ -27,9 +27,19 @@ typedef struct slab_method {
     /* Counts layers [k0, k1) into counts[k0 .. k1-1] (k0 < k1). */
     void (*count)(void *ctx, void *scratch, size_t k0, size_t k1, slab_counts *counts);
     /* Emits layers [k0, k1). vertex_offset[k] / triangle_offset[k] give the
-     * first output vertex / triangle of layer k (arrays of layers + 1). */
-    void (*emit)(void *ctx, void *scratch, size_t k0, size_t k1, const size_t *vertex_offset,
-                 const size_t *triangle_offset, isosurf_mesh *mesh);
+     * first output vertex / triangle of layer k (arrays of layers + 1).
+     * Returns nonzero where what it found disagrees with pass 1's counts
+     * (the input changed between the passes: a file rewritten under its
+     * mapping, an array written by another thread): it then stops. It
+     * never writes a vertex or triangle past `spare` beyond the mesh's
+     * end, and the ids it writes are vertices of the mesh. */
+    int (*emit)(void *ctx, void *scratch, size_t k0, size_t k1, const size_t *vertex_offset,
+                const size_t *triangle_offset, isosurf_mesh *mesh);
+    /* The vertices and triangles past a layer's counted end that emit may
+     * write before it checks (a row's worth: its checks are per row, not
+     * per cell); slab_run allocates them beyond the mesh's end. NULL:
+     * none. */
+    void (*spare)(const void *ctx, size_t *vertices, size_t *triangles);
     /* For the memory estimate: scratch bytes per sample of one z-plane (an
      * upper bound, per thread), and bytes the method holds besides it for
      * the whole run (mc33's kept plans) or allocates after the mesh is built
