@@ -136,10 +136,8 @@ static void *mc_scratch_new(void *vctx, const isosurf_allocator *a)
         ok &= (s->own_kind[p] = isosurf__alloc(a, c->ny)) != NULL;
     }
     ok &= (s->live = isosurf__alloc(a, c->ny)) != NULL;
-    /* emit_avx512.c loads 16 ids from a cell's sample in row j + 1; zeroed,
-     * so that an id the cells read is a vertex of the mesh even where the
-     * input changed under pass 2 (slab.h) */
-    ok &= (s->ids = isosurf__calloc(a, MC_ID_STRIDE * plane + 16, sizeof(uint32_t))) != NULL;
+    /* emit_avx512.c loads 16 ids from a cell's sample in row j + 1 */
+    ok &= (s->ids = isosurf__alloc(a, (MC_ID_STRIDE * plane + 16) * sizeof(uint32_t))) != NULL;
     ok &= (s->active = isosurf__alloc(a, words * sizeof(uint64_t))) != NULL;
     ok &= (s->slow = isosurf__alloc(a, words * sizeof(uint64_t))) != NULL;
     if (c->topological)
@@ -534,12 +532,51 @@ static int record_fits(const uint8_t *rec, const uint8_t *end)
     if (end - rec < 2 || rec[0] > MC33_MAX_TRIANGLES || rec[1] > MC33_MAX_INTERIOR)
         return 0;
     size_t bytes = 2 + 3 * (size_t)rec[0] + 3 * sizeof(double) * rec[1];
-    if ((size_t)(end - rec) < bytes)
-        return 0;
-    for (unsigned t = 0; t < 3u * rec[0]; t++)
-        if (rec[2 + t] >= 12u + rec[1])
-            return 0;
-    return 1;
+    return (size_t)(end - rec) >= bytes;
+}
+
+/* mc33's slow cell (64 w + b, j) of layer k with pair-order case `code`
+ * and its word's edge ids from `word_ids`: its plan (pass 1's record at *rec where kept, else worked out
+ * again), interior vertices from *interior_first and triangles at `out`.
+ * Returns the end of its triangles, or NULL where it disagrees with pass 1
+ * (its interior vertices past `vertex_end`, or no record of pass 1's left):
+ * the input changed. Out of line: slow cells are few, and the table cells'
+ * loop keeps its registers. */
+static __attribute__((noinline)) uint32_t *
+slow_cell(const cube_ctx *x, mc_scratch *s, size_t w, unsigned b, size_t j, size_t k,
+          unsigned code, const uint32_t *word_ids, const uint8_t **rec, const uint8_t *rec_end,
+          size_t *interior_first, size_t vertex_end, isosurf_mesh *mesh, uint32_t *out)
+{
+    size_t i = 64 * w + b;
+    const uint32_t *at = word_ids + MC_ID_STRIDE * b;
+    const mc_ctx *c = &x->mc;
+    const ptrdiff_t *edge = x->cells.edge[k & 1];
+    mc33_plan plan;
+    const uint8_t *tri; /* 3 refs a triangle */
+    unsigned nt, ni;
+    if (*rec) {
+        if (!record_fits(*rec, rec_end))
+            return NULL;
+        *rec = mc33_record_read(*rec, &plan, &nt, &ni, &tri);
+    } else {
+        isosurf__mc33_cell_plan(c, x->cases, s->memo, i, j, k, mc_pair_order(code), &plan);
+        nt = (unsigned)plan.triangle_count;
+        ni = (unsigned)plan.interior_count;
+        tri = plan.triangles[0];
+    }
+    size_t first = *interior_first;
+    if (ni > vertex_end - first) /* more than pass 1 counted */
+        return NULL;
+    for (unsigned t = 0; t < ni; t++)
+        isosurf__mc33_interior_vertex(c, i, j, k, plan.interior[t], first + t, mesh);
+    *interior_first = first + ni;
+    for (unsigned t = 0; t < 3 * nt; t++) {
+        unsigned ref = tri[t];
+        if (ref >= 12 + ni) /* not a plan: past pass 1's records */
+            return NULL;
+        *out++ = ref < 12 ? at[edge[ref]] : (uint32_t)(first + (ref - 12));
+    }
+    return out;
 }
 
 /* Emits the triangles of layer k (planes in buffers below and below ^ 1)
@@ -561,7 +598,6 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
     size_t nx = c->nx, rw = bit_row_words(nx), pw = bit_pair_words(nx);
     const uint64_t *m0 = s->bits[below], *m1 = s->bits[below ^ 1];
     const mc_cell_ids *table = x->cells.ids[k & 1];
-    const ptrdiff_t *edge = x->cells.edge[k & 1];
     /* pass 1's plans of this layer's slow cells, if kept (slow_cache) */
     const uint8_t *rec = topological ? mc33_kept_records(&x->slow, k) : NULL;
     const uint8_t *rec_end = rec ? x->slow.block + x->slow.capacity : NULL;
@@ -609,31 +645,10 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
                     break;
                 /* a slow cell (mc33) */
                 unsigned b = bit_lowest(act), code = cell_code(pairs, &q, pw0, pw1, w, b);
-                const uint32_t *at = word_ids + MC_ID_STRIDE * b;
-                size_t i = 64 * w + b;
-                mc33_plan plan;
-                const uint8_t *tri; /* 3 refs a triangle */
-                unsigned nt, ni;
-                if (rec) {
-                    /* past pass 1's records, or not one of them: the input changed */
-                    if (!record_fits(rec, rec_end))
-                        return NULL;
-                    rec = mc33_record_read(rec, &plan, &nt, &ni, &tri);
-                } else {
-                    isosurf__mc33_cell_plan(c, x->cases, s->memo, i, j, k, mc_pair_order(code), &plan);
-                    nt = (unsigned)plan.triangle_count;
-                    ni = (unsigned)plan.interior_count;
-                    tri = plan.triangles[0];
-                }
-                size_t first = interior_first;
-                if (ni > vertex_end - interior_first) /* more than pass 1 counted */
+                out = slow_cell(x, s, w, b, j, k, code, word_ids, &rec, rec_end, &interior_first,
+                                vertex_end, mesh, out);
+                if (!out)
                     return NULL;
-                for (unsigned t = 0; t < ni; t++)
-                    isosurf__mc33_interior_vertex(c, i, j, k, plan.interior[t], interior_first++, mesh);
-                for (unsigned t = 0; t < 3 * nt; t++) {
-                    unsigned ref = tri[t];
-                    *out++ = ref < 12 ? at[edge[ref]] : (uint32_t)(first + (ref - 12));
-                }
                 act &= act - 1;
             }
         }
@@ -707,10 +722,12 @@ ISOSURF_HOT static int mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const
         held[above] = top;
         made[above].first = made[above].end = 0;
         /* Each scan's crossings must be the ones pass 1 counted (slab.h's
-         * emit). Planes pass 1 found uncrossed are not scanned: ids the
-         * cells might read there are stale but vertices of the mesh (the
-         * block is zeroed). */
-        if (c->layer_z[k] &&
+         * emit), so that every id the cells read is one of this pass's. A
+         * plane pass 1 found uncrossed is not scanned: its rows are all of
+         * one kind, which pass 2 takes from pass 1 (mask_known_plane), so
+         * it is uncrossed here too. Its z edges are scanned where the layer
+         * has cells, as their rows may be read again. */
+        if ((c->layer_z[k] || toff[k + 1] > toff[k]) &&
             !isosurf__mc_layer_edge_ids(c, s->bits[below], s->bits[above], s->kind[below],
                                         s->kind[above], &s->pending[0], k, ids + MC_ID_Z,
                                         voff[k] + c->plane_xy[k], mesh))
