@@ -345,3 +345,8 @@ d = "{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2, 2), 'shape': (4, 4
 pad = (64 - (10 + len(d) + 1) % 64) % 64
 head = (d + ' ' * pad + '\n').encode()
 put('duplicate_key.npy', b'\x93NUMPY\x01\x00' + struct.pack('<H', len(head)) + head + f32(sphere))
+# Meshes `view` cannot frame (issue 34: its message named the page, not the input).
+ply3 = ('ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n'
+        'property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n')
+put('nan_coordinate.ply', ply3 + '0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n')
+put('huge_coordinates.ply', ply3 + '-3e38 0 0\n3e38 0 0\n0 1 0\n3 0 1 2\n')

@@ -68,6 +68,18 @@ done <"$DIR/expected.txt"
 if [ "$cases" -ge 30 ]; then pass; else fail "only $cases cases read from expected.txt"; fi
 no_temp_files "$T"
 
+# view of a mesh it cannot frame names the input, not the page, and writes
+# no page (issue 34).
+for c in "nan_coordinate.ply|nan_coordinate.ply: vertex 1 has a non-finite coordinate (y = nan): the page cannot show it" \
+         "huge_coordinates.ply|huge_coordinates.ply: the x coordinates span -3e+38 to 3e+38, wider than float32 holds: the page cannot show them"; do
+    f=${c%%|*}
+    (cd "$DIR" && timeout 60 "$BIN" view "$f" -o "$T/page.html" >"$T/out" 2>"$T/err")
+    rc=$?
+    expect_rc 1 "view $f"
+    if [ "$(cat "$T/err")" = "isosurf: ${c#*|}" ]; then pass; else fail "view $f: $(cat "$T/err")"; fi
+    no_file "$T/page.html" "view $f"
+done
+
 # A sparse file of 8 GiB of (zero) samples: the limit refuses it before any
 # read or allocation, with the sizes in the message.
 if truncate -s 8G "$T/huge.raw" 2>/dev/null; then

@@ -6,6 +6,7 @@
  * -l, -m mc33|mc|sn, --max-samples and the input options (--roi, --step,
  * raw layout, --spacing). */
 #include <stdio.h>
+#include <math.h>
 #include <string.h>
 
 #include "cli.h"
@@ -82,6 +83,32 @@ static int is_mesh_path(const char *path)
            cli_ends_with(path, ".obj");
 }
 
+/* The page frames the mesh by its bounds in float32: a coordinate that is
+ * not finite, or bounds whose extent is not (1e38 and -3e38), cannot be
+ * shown. Fails naming the input (the page is not written), else 0. */
+static int check_mesh_coordinates(const char *input, const isosurf_mesh *m)
+{
+    static const char axis[3] = {'x', 'y', 'z'};
+    float lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    for (size_t v = 0; v < m->vertex_count; v++) {
+        for (int a = 0; a < 3; a++) {
+            float x = m->positions[3 * v + (size_t)a];
+            if (!isfinite(x))
+                return cli_fail("%s: vertex %zu has a non-finite coordinate (%c = %g): the page "
+                                "cannot show it",
+                                input, v, axis[a], (double)x);
+            lo[a] = v == 0 || x < lo[a] ? x : lo[a];
+            hi[a] = v == 0 || x > hi[a] ? x : hi[a];
+        }
+    }
+    for (int a = 0; a < 3; a++)
+        if (!isfinite(hi[a] - lo[a]))
+            return cli_fail("%s: the %c coordinates span %g to %g, wider than float32 holds: "
+                            "the page cannot show them",
+                            input, axis[a], (double)lo[a], (double)hi[a]);
+    return 0;
+}
+
 static int view_mesh(const view_args *c)
 {
     if (c->have_level || c->have_method || c->have_max_samples)
@@ -92,7 +119,9 @@ static int view_mesh(const view_args *c)
     double t0 = cli_now();
     if (isosurf_read_mesh(c->input, ISOSURF_MESH_FORMAT_AUTO, NULL, &mesh, &err) != ISOSURF_OK)
         return cli_fail_error(c->input, &err);
-    int rc = cli_write_view_html(&mesh, c->input, &c->render, c->out);
+    int rc = check_mesh_coordinates(c->input, &mesh);
+    if (!rc)
+        rc = cli_write_view_html(&mesh, c->input, &c->render, c->out);
     if (!rc && !c->quiet)
         fprintf(stderr, "isosurf: %s -> %s: %zu vertices, %zu triangles, %.3f s\n", c->input,
                 c->out, mesh.vertex_count, mesh.triangle_count, cli_now() - t0);
