@@ -273,12 +273,12 @@ def dicom_element(group, elem, vr, value):
 
 
 def dicom_slice(z, rows=4, cols=4, series='1.2.826.0.1.3680043.8.498.9', pixels=None,
-                cut=0):
+                cut=0, xfer='1.2.840.10008.1.2.1'):
     us = lambda v: struct.pack('<H', v)
     meta = (dicom_element(2, 1, 'OB', b'\0\1') +
             dicom_element(2, 2, 'UI', '1.2.840.10008.5.1.4.1.1.2') +
             dicom_element(2, 3, 'UI', '1.2.3.%d' % int(z * 10)) +
-            dicom_element(2, 0x10, 'UI', '1.2.840.10008.1.2.1'))
+            dicom_element(2, 0x10, 'UI', xfer))
     if pixels is None:  # a ball of value 100 in 0, its centre at z = 1.5
         pixels = [100 if (i - 1.5) ** 2 + (j - 1.5) ** 2 + (z - 1.5) ** 2 < 2.5 else 0
                   for j in range(rows) for i in range(cols)]
@@ -350,3 +350,17 @@ ply3 = ('ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty flo
         'property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n')
 put('nan_coordinate.ply', ply3 + '0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n')
 put('huge_coordinates.ply', ply3 + '-3e38 0 0\n3e38 0 0\n0 1 0\n3 0 1 2\n')
+# A deflated data set (1.2.840.10008.1.2.1.99) of a 4 x 4 slice plus 32 MiB of a
+# private value: a deflate bomb of 33 KiB, which DCMTK inflates whole (issue 34).
+def dicom_deflated(extra):
+    import zlib
+    plain = dicom_slice(0, xfer='1.2.840.10008.1.2.1.99')
+    head = 144 + struct.unpack('<I', plain[140:144])[0]
+    data = plain[head:]
+    at = data.index(struct.pack('<HH', 0x20, 0xE))
+    data = data[:at] + dicom_element(9, 0x1010, 'OB', bytes(extra)) + data[at:]
+    z = zlib.compressobj(9, zlib.DEFLATED, -15)
+    return plain[:head] + z.compress(data) + z.flush()
+
+
+put('dicom_deflate_bomb.dcm', dicom_deflated(32 << 20))

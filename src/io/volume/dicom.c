@@ -18,6 +18,7 @@
 #include "volume_formats.h"
 
 #include "dicom_adapter.h"
+#include "dicom_deflate.h"
 #include "dicom_series.h"
 #include "slice_folder.h"
 
@@ -137,7 +138,8 @@ static isosurf_status list_files(const char *path, const isosurf_allocator *allo
 }
 
 /* Reads every header; drops DICOMDIR files found by their content. */
-static isosurf_status read_headers(const char *path, dicom_files *f, isosurf_error *err)
+static isosurf_status read_headers(const char *path, size_t max_bytes, dicom_files *f,
+                                   isosurf_error *err)
 {
     int in_folder = isosurf__is_directory(path);
     isosurf_slice_list *l = &f->list;
@@ -150,6 +152,9 @@ static isosurf_status read_headers(const char *path, dicom_files *f, isosurf_err
         unsigned long long size = 0;
         isosurf_status st = check_magic(l->paths[i], in_folder, &size, err);
         if (st)
+            return st;
+        /* a deflated data set DCMTK would hold whole: within the limit */
+        if ((st = isosurf__dicom_check_deflated(l->paths[i], max_bytes, err)) != ISOSURF_OK)
             return st;
         char msg[384];
         st = isosurf__dicom_read_header(l->paths[i], &f->headers[kept], msg, sizeof msg);
@@ -245,7 +250,7 @@ isosurf_status isosurf__dicom_read(const char *path, const isosurf_read_options 
     if (st)
         return st;
     isosurf_dicom_geometry g;
-    st = read_headers(path, &f, err);
+    st = read_headers(path, o->max_bytes, &f, err);
     if (!st)
         st = isosurf__dicom_assemble(f.headers, (const char *const *)f.list.paths, f.list.count,
                                     o->allocator, f.order, &g, err);
