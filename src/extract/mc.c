@@ -535,13 +535,10 @@ static int record_fits(const uint8_t *rec, const uint8_t *end)
     return (size_t)(end - rec) >= bytes;
 }
 
-/* mc33's slow cell (64 w + b, j) of layer k with pair-order case `code`
- * and its word's edge ids from `word_ids`: its plan (pass 1's record at *rec where kept, else worked out
- * again), interior vertices from *interior_first and triangles at `out`.
- * Returns the end of its triangles, or NULL where it disagrees with pass 1
- * (its interior vertices past `vertex_end`, or no record of pass 1's left):
- * the input changed. Out of line: slow cells are few, and the table cells'
- * loop keeps its registers. */
+/* mc33's slow cell (64 w + b, j) of layer k, case `code`: its plan (pass 1's
+ * record at *rec, else worked out again), interior vertices and triangles.
+ * NULL where it disagrees with pass 1 (the input changed). Out of line: slow
+ * cells are few, and the table cells' loop keeps its registers. */
 static __attribute__((noinline)) uint32_t *
 slow_cell(const cube_ctx *x, mc_scratch *s, size_t w, unsigned b, size_t j, size_t k,
           unsigned code, const uint32_t *word_ids, const uint8_t **rec, const uint8_t *rec_end,
