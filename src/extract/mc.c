@@ -759,7 +759,7 @@ ISOSURF_HOT static int mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const
 static void mc_spare(const void *vctx, size_t *vertices, size_t *triangles)
 {
     const cube_ctx *x = vctx;
-    size_t per_cell = MC33_MAX_TRIANGLES; /* mc: 5 */
+    size_t per_cell = x->mc.topological ? MC33_MAX_TRIANGLES : 5;
     *vertices = 0;
     *triangles = (x->mc.nx - 1) * per_cell + 6;
 }

@@ -182,6 +182,12 @@ static size_t sat_mul(size_t a, size_t b)
     return isosurf_mul_size(a, b, &r) ? r : SIZE_MAX;
 }
 
+static size_t mesh_bytes(size_t vertices, size_t triangles, int with_normals)
+{
+    size_t v = sat_mul(vertices, 3 * sizeof(float) * (with_normals ? 2 : 1));
+    return isosurf_add_size_sat(v, sat_mul(triangles, 3 * sizeof(uint32_t)));
+}
+
 /* Working memory apart from the mesh: every thread's plane buffers, the
  * per-layer counts, offsets, weights and slab bounds here and in the
  * method's context (at most 8 words a layer in all), and what the method
@@ -196,15 +202,14 @@ static size_t work_bytes(const slab_method *m, const void *ctx, const isosurf_ex
     size_t w = isosurf_add_size_sat(sat_mul((size_t)threads, per_thread),
                                     sat_mul(layers + 2, 8 * sizeof(size_t)));
     w = isosurf_add_size_sat(w, m->ctx_size);
+    if (m->spare) { /* emit's spare past the mesh (slab.h) */
+        size_t sv = 0, st = 0;
+        m->spare(ctx, &sv, &st);
+        w = isosurf_add_size_sat(w, mesh_bytes(sv, st, 1));
+    }
     if (m->after_bytes)
         w = isosurf_add_size_sat(w, m->after_bytes(ctx, o, vertices, triangles));
     return w;
-}
-
-static size_t mesh_bytes(size_t vertices, size_t triangles, int with_normals)
-{
-    size_t v = sat_mul(vertices, 3 * sizeof(float) * (with_normals ? 2 : 1));
-    return isosurf_add_size_sat(v, sat_mul(triangles, 3 * sizeof(uint32_t)));
 }
 
 static isosurf_status over_limit(isosurf_error *err, size_t need, size_t limit, size_t vertices,

@@ -114,7 +114,7 @@ grep_err "truncated mesh message" "trunc.ply"
 printf 'v 0 0 0\nv 1 0 0\nv nan 0 1\nf 1 2 3\n' >"$T/nan.obj"
 run view "$T/nan.obj" -o "$T/keep.html"
 expect_rc 1 "non-finite vertex"
-grep_err "non-finite vertex message" "keep.html: vertex 2 has a non-finite coordinate"
+grep_err "non-finite vertex message" "nan.obj: vertex 2 has a non-finite coordinate" # the input, not the page (issue 34)
 if [ "$(cat "$T/keep.html")" = "old page" ]; then pass; else fail "a failed run changed keep.html"; fi
 run view "$T/torus.obj" -o "$T/no/such/dir/p.html"
 expect_rc 1 "missing folder"
