@@ -524,14 +524,70 @@ ISOSURF_HOT static void mc_count(void *vctx, void *vs, size_t k0, size_t k1, sla
     }
 }
 
+/* Whether a whole record of pass 1 (mc33_record_read) lies at rec, before
+ * `end`, with counts a plan can have: pass 2 may find more slow cells than
+ * pass 1 kept where the input changed. */
+static int record_fits(const uint8_t *rec, const uint8_t *end)
+{
+    if (end - rec < 2 || rec[0] > MC33_MAX_TRIANGLES || rec[1] > MC33_MAX_INTERIOR)
+        return 0;
+    size_t bytes = 2 + 3 * (size_t)rec[0] + 3 * sizeof(double) * rec[1];
+    return (size_t)(end - rec) >= bytes;
+}
+
+/* mc33's slow cell (64 w + b, j) of layer k, case `code`: its plan (pass 1's
+ * record at *rec, else worked out again), interior vertices and triangles.
+ * NULL where it disagrees with pass 1 (the input changed). Out of line: slow
+ * cells are few, and the table cells' loop keeps its registers. */
+static __attribute__((noinline)) uint32_t *
+slow_cell(const cube_ctx *x, mc_scratch *s, size_t w, unsigned b, size_t j, size_t k,
+          unsigned code, const uint32_t *word_ids, const uint8_t **rec, const uint8_t *rec_end,
+          size_t *interior_first, size_t vertex_end, isosurf_mesh *mesh, uint32_t *out)
+{
+    size_t i = 64 * w + b;
+    const uint32_t *at = word_ids + MC_ID_STRIDE * b;
+    const mc_ctx *c = &x->mc;
+    const ptrdiff_t *edge = x->cells.edge[k & 1];
+    mc33_plan plan;
+    const uint8_t *tri; /* 3 refs a triangle */
+    unsigned nt, ni;
+    if (*rec) {
+        if (!record_fits(*rec, rec_end))
+            return NULL;
+        *rec = mc33_record_read(*rec, &plan, &nt, &ni, &tri);
+    } else {
+        isosurf__mc33_cell_plan(c, x->cases, s->memo, i, j, k, mc_pair_order(code), &plan);
+        nt = (unsigned)plan.triangle_count;
+        ni = (unsigned)plan.interior_count;
+        tri = plan.triangles[0];
+    }
+    size_t first = *interior_first;
+    if (ni > vertex_end - first) /* more than pass 1 counted */
+        return NULL;
+    for (unsigned t = 0; t < ni; t++)
+        isosurf__mc33_interior_vertex(c, i, j, k, plan.interior[t], first + t, mesh);
+    *interior_first = first + ni;
+    for (unsigned t = 0; t < 3 * nt; t++) {
+        unsigned ref = tri[t];
+        if (ref >= 12 + ni) /* not a plan: past pass 1's records */
+            return NULL;
+        *out++ = ref < 12 ? at[edge[ref]] : (uint32_t)(first + (ref - 12));
+    }
+    return out;
+}
+
 /* Emits the triangles of layer k (planes in buffers below and below ^ 1)
  * from the id block from `out` on, up to `end` (the layer's last), and
  * returns the end of what it wrote. `flags`: LOOP_PAIR_ROWS, LOOP_AVX512
- * and LOOP_TOPOLOGICAL. */
+ * and LOOP_TOPOLOGICAL. Where the input changed under pass 2 (slab.h) it
+ * stops within a cell row past `end` (mc_spare), or returns NULL where mc33's
+ * interior vertices would pass the layer's (`vertex_end`) or pass 1's
+ * records run out. */
 static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch *s, size_t k,
                                                   int below, unsigned flags,
-                                                  size_t interior_first, isosurf_mesh *mesh,
-                                                  uint32_t *out, const uint32_t *end)
+                                                  size_t interior_first, size_t vertex_end,
+                                                  isosurf_mesh *mesh, uint32_t *out,
+                                                  const uint32_t *end)
 {
     const int pairs = (flags & LOOP_PAIR_ROWS) != 0, simd = (flags & LOOP_AVX512) != 0;
     const int topological = (flags & LOOP_TOPOLOGICAL) != 0;
@@ -539,9 +595,9 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
     size_t nx = c->nx, rw = bit_row_words(nx), pw = bit_pair_words(nx);
     const uint64_t *m0 = s->bits[below], *m1 = s->bits[below ^ 1];
     const mc_cell_ids *table = x->cells.ids[k & 1];
-    const ptrdiff_t *edge = x->cells.edge[k & 1];
     /* pass 1's plans of this layer's slow cells, if kept (slow_cache) */
     const uint8_t *rec = topological ? mc33_kept_records(&x->slow, k) : NULL;
+    const uint8_t *rec_end = rec ? x->slow.block + x->slow.capacity : NULL;
     for (size_t j = s->span.first; j < s->span.end; j++) {
         if (!s->live[j])
             continue;
@@ -586,36 +642,22 @@ static ISOSURF_ALWAYS_INLINE uint32_t *emit_cells(const cube_ctx *x, mc_scratch 
                     break;
                 /* a slow cell (mc33) */
                 unsigned b = bit_lowest(act), code = cell_code(pairs, &q, pw0, pw1, w, b);
-                const uint32_t *at = word_ids + MC_ID_STRIDE * b;
-                size_t i = 64 * w + b;
-                mc33_plan plan;
-                const uint8_t *tri; /* 3 refs a triangle */
-                unsigned nt, ni;
-                if (rec) {
-                    rec = mc33_record_read(rec, &plan, &nt, &ni, &tri);
-                } else {
-                    isosurf__mc33_cell_plan(c, x->cases, s->memo, i, j, k, mc_pair_order(code), &plan);
-                    nt = (unsigned)plan.triangle_count;
-                    ni = (unsigned)plan.interior_count;
-                    tri = plan.triangles[0];
-                }
-                size_t first = interior_first;
-                for (unsigned t = 0; t < ni; t++)
-                    isosurf__mc33_interior_vertex(c, i, j, k, plan.interior[t], interior_first++, mesh);
-                for (unsigned t = 0; t < 3 * nt; t++) {
-                    unsigned ref = tri[t];
-                    *out++ = ref < 12 ? at[edge[ref]] : (uint32_t)(first + (ref - 12));
-                }
+                out = slow_cell(x, s, w, b, j, k, code, word_ids, &rec, rec_end, &interior_first,
+                                vertex_end, mesh, out);
+                if (!out)
+                    return NULL;
                 act &= act - 1;
             }
         }
+        if (out > end) /* more than pass 1 counted: at most a row past end (mc_spare) */
+            return out;
     }
     return out;
 }
 
 ISOSURF_HOT static uint32_t *layer_triangles(const cube_ctx *x, mc_scratch *s, size_t k, int below,
                                              row_range made[2], size_t interior_first,
-                                             isosurf_mesh *mesh, uint32_t *out,
+                                             size_t vertex_end, isosurf_mesh *mesh, uint32_t *out,
                                              const uint32_t *end)
 {
     s->span = layer_live(&x->mc, s->kind[below], s->kind[below ^ 1], s->live);
@@ -629,19 +671,19 @@ ISOSURF_HOT static uint32_t *layer_triangles(const cube_ctx *x, mc_scratch *s, s
         if (x->emit_avx512)
             return topological
                        ? emit_cells(x, s, k, below, avx512 | LOOP_TOPOLOGICAL, interior_first,
-                                    mesh, out, end)
-                       : emit_cells(x, s, k, below, avx512, interior_first, mesh, out, end);
+                                    vertex_end, mesh, out, end)
+                       : emit_cells(x, s, k, below, avx512, interior_first, vertex_end, mesh, out, end);
         return topological ? emit_cells(x, s, k, below, pairs | LOOP_TOPOLOGICAL, interior_first,
-                                        mesh, out, end)
-                           : emit_cells(x, s, k, below, pairs, interior_first, mesh, out, end);
+                                        vertex_end, mesh, out, end)
+                           : emit_cells(x, s, k, below, pairs, interior_first, vertex_end, mesh, out, end);
     }
     return topological
-               ? emit_cells(x, s, k, below, LOOP_TOPOLOGICAL, interior_first, mesh, out, end)
-               : emit_cells(x, s, k, below, 0, interior_first, mesh, out, end);
+               ? emit_cells(x, s, k, below, LOOP_TOPOLOGICAL, interior_first, vertex_end, mesh, out, end)
+               : emit_cells(x, s, k, below, 0, interior_first, vertex_end, mesh, out, end);
 }
 
-ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
-                                const size_t *toff, isosurf_mesh *mesh)
+ISOSURF_HOT static int mc_emit(void *vctx, void *vs, size_t k0, size_t k1, const size_t *voff,
+                               const size_t *toff, isosurf_mesh *mesh)
 {
     const cube_ctx *x = vctx;
     const mc_ctx *c = &x->mc;
@@ -658,8 +700,10 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
     if (c->plane_xy[k0]) {
         mask_known_plane(c, s, k0, below);
         held[below] = k0;
-        isosurf__mc_plane_edge_ids(c, s->bits[below], s->kind[below], s->pending, k0,
-                          ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0], 1, mesh);
+        if (!isosurf__mc_plane_edge_ids(c, s->bits[below], s->kind[below], s->pending, k0,
+                                        ids + MC_ID_X(k0 & 1), ids + MC_ID_Y(k0 & 1), voff[k0],
+                                        1, mesh))
+            return 1;
     }
     for (size_t k = k0; k < k1; k++) {
         size_t top = k + 1;
@@ -674,28 +718,50 @@ ISOSURF_HOT static void mc_emit(void *vctx, void *vs, size_t k0, size_t k1, cons
         mask_known_plane(c, s, top, above);
         held[above] = top;
         made[above].first = made[above].end = 0;
-        if (c->layer_z[k])
-            isosurf__mc_layer_edge_ids(c, s->bits[below], s->bits[above], s->kind[below], s->kind[above],
-                              &s->pending[0], k, ids + MC_ID_Z, voff[k] + c->plane_xy[k], mesh);
+        /* Each scan's crossings must be the ones pass 1 counted (slab.h's
+         * emit), so that every id the cells read is one of this pass's. A
+         * plane pass 1 found uncrossed is not scanned: its rows are all of
+         * one kind, which pass 2 takes from pass 1 (mask_known_plane), so
+         * it is uncrossed here too. Its z edges are scanned where the layer
+         * has cells, as their rows may be read again. */
+        if ((c->layer_z[k] || toff[k + 1] > toff[k]) &&
+            !isosurf__mc_layer_edge_ids(c, s->bits[below], s->bits[above], s->kind[below],
+                                        s->kind[above], &s->pending[0], k, ids + MC_ID_Z,
+                                        voff[k] + c->plane_xy[k], mesh))
+            return 1;
         /* Plane k+1 belongs to layer k+1, or to this layer if it is the last. */
         int last = top + 1 == c->nz;
         size_t first = last ? voff[k] + c->plane_xy[k] + c->layer_z[k] : voff[top];
-        if (c->plane_xy[top])
-            isosurf__mc_plane_edge_ids(c, s->bits[above], s->kind[above], s->pending, top,
-                              ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1), first,
-                              last || top < k1, mesh);
+        if (c->plane_xy[top] &&
+            !isosurf__mc_plane_edge_ids(c, s->bits[above], s->kind[above], s->pending, top,
+                                        ids + MC_ID_X(top & 1), ids + MC_ID_Y(top & 1), first,
+                                        last || top < k1, mesh))
+            return 1;
         size_t interior_first =
             voff[k] + c->plane_xy[k] + c->layer_z[k] + (last ? c->plane_xy[top] : 0);
         if (toff[k + 1] > toff[k]) {
             uint32_t *first_tri = mesh->indices + 3 * toff[k];
             uint32_t *end = mesh->indices + 3 * toff[k + 1];
-            uint32_t *done =
-                layer_triangles(x, s, k, below, made, interior_first, mesh, first_tri, end);
-            ISOSURF_ASSERT(done == end); /* pass 1's count */
-            (void)done;
+            uint32_t *done = layer_triangles(x, s, k, below, made, interior_first, voff[k + 1],
+                                             mesh, first_tri, end);
+            if (done != end) /* not pass 1's count */
+                return 1;
+        } else if (interior_first != voff[k + 1]) {
+            return 1; /* interior vertices counted where now are no triangles */
         }
         below = above;
     }
+    return 0;
+}
+
+/* slab.h's spare: emit_cells checks its triangles once a cell row, so it
+ * may write one row's worth (and AVX-512's 16 ids) past a layer's end. */
+static void mc_spare(const void *vctx, size_t *vertices, size_t *triangles)
+{
+    const cube_ctx *x = vctx;
+    size_t per_cell = x->mc.topological ? MC33_MAX_TRIANGLES : 5;
+    *vertices = 0;
+    *triangles = (x->mc.nx - 1) * per_cell + 6;
 }
 
 /* What mc_scratch_new allocates, with 16 bytes of allocator overhead per
@@ -731,6 +797,7 @@ static const slab_method mc_slab_method = {
     .scratch_free = mc_scratch_free,
     .count = mc_count,
     .emit = mc_emit,
+    .spare = mc_spare,
     .scratch_per_plane_sample = 24,
     .ctx_size = sizeof(cube_ctx),
     .after_bytes = mc_after_bytes,
