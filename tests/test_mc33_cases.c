@@ -7,7 +7,12 @@
  *   - use no directed edge twice, and no diagonal lying in a cube face;
  *   - form pieces that are disks (chi 1) or tunnels (chi 0), as many as the
  *     topology says, with two cycles per tunnel;
- *   - put every interior vertex on the trilinear interpolant's level set;
+ *   - put every interior vertex on the trilinear interpolant's level set
+ *     (all but 1%: the ring variants of the checked plans stay off it);
+ *   - have no two triangles that intersect beyond what they share, exactly,
+ *     at the crossings rounded to float (issue 28): the plans are
+ *     isosurf__mc33_plan_build_checked's, which checks and replaces a
+ *     crossing tube at run time (sampling of that check, not a proof);
  * and the face decisions must be those of the asymptotic decider.
  */
 #include "mc33.h"
@@ -40,7 +45,7 @@ static int shares_face(int a, int b)
 }
 
 typedef struct case_stats {
-    long cells, tunnels, interior_vertices, far_interior;
+    long cells, tunnels, interior_vertices, far_interior, crossing, repaired;
 } case_stats;
 
 static void check_cell(const double r[8], unsigned code, int ties, case_stats *st)
@@ -58,9 +63,17 @@ static void check_cell(const double r[8], unsigned code, int ties, case_stats *s
         pos[e][e >> 2] = s;
     }
     const double sp[3] = {1, 1, 1};
+    mc33_frame frame = {.spacing = {1, 1, 1}};
+    for (int e = 0; e < 12; e++)
+        for (int a = 0; a < 3; a++)
+            frame.edge[e][a] = (float)pos[e][a];
     mc33_plan plan;
-    isosurf__mc33_plan_build(&t, r, pos, sp, &plan);
+    isosurf__mc33_plan_build_checked(&t, r, pos, sp, &frame, &plan);
     st->cells++;
+    st->crossing += isosurf__mc33_plan_crosses(&plan, pos, &frame);
+    mc33_plan plain; /* the plan without the check: what the check repairs */
+    isosurf__mc33_plan_build(&t, r, pos, sp, &plain);
+    st->repaired += isosurf__mc33_plan_crosses(&plain, pos, &frame);
 
     /* directed edge uses among refs 0..11 + interior */
     enum { NREF = 12 + MC33_MAX_INTERIOR };
@@ -186,8 +199,10 @@ int main(void)
         }
     }
     check_face_decider();
-    printf("%ld cells, %ld tunnels, %ld interior vertices (%ld off the level set)\n", st.cells,
-           st.tunnels, st.interior_vertices, st.far_interior);
+    printf("%ld cells, %ld tunnels, %ld interior vertices (%ld off the level set), %ld with "
+           "crossing triangles (%ld without the check)\n", st.cells, st.tunnels,
+           st.interior_vertices, st.far_interior, st.crossing, st.repaired);
+    CHECK(st.crossing == 0);
     CHECK(st.tunnels > 0);
     CHECK_MSG(st.far_interior * 100 <= st.interior_vertices,
               "%ld of %ld interior vertices off the level set", st.far_interior,

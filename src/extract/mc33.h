@@ -92,4 +92,27 @@ int isosurf__mc33_case_is_simple(unsigned code);
 void isosurf__mc33_plan_build(const mc33_topology *t, const double r[8], const double edge_pos[12][3],
                      const double spacing[3], mc33_plan *out);
 
+/* Where a cell's vertices will be in the mesh: the crossed edges' vertices
+ * as the mesh's floats (in doubles), and what maps an interior vertex p
+ * (local) there: (float)(origin + (cell + p) * spacing), as
+ * isosurf__mc33_interior_vertex writes it. */
+typedef struct mc33_frame {
+    double edge[12][3];
+    double origin[3], cell[3], spacing[3];
+} mc33_frame;
+
+/* 1 if two triangles of plan p intersect beyond what they share
+ * (isosurf__tri_pair_intersect, exact) at the positions of frame f, or one
+ * has zero area; f NULL: at the local positions (edge_pos and the interior
+ * vertices, unrounded). */
+int isosurf__mc33_plan_crosses(const mc33_plan *p, const double edge_pos[12][3],
+                               const mc33_frame *f);
+
+/* isosurf__mc33_plan_build, but a plan with a tube whose triangles cross at
+ * `frame`'s positions (NULL: the local ones) is built again with other
+ * triangulations of the same cycles (mc33_plan.c). Deterministic. */
+void isosurf__mc33_plan_build_checked(const mc33_topology *t, const double r[8],
+                                      const double edge_pos[12][3], const double spacing[3],
+                                      const mc33_frame *frame, mc33_plan *out);
+
 #endif /* ISOSURF_MC33_H */

@@ -99,7 +99,11 @@ void isosurf__mc33_cell_plan(const mc_ctx *c, const mc33_case *cases, plan_memo 
             pos[q][a] = (double)((c0 >> a) & 1);
         pos[q][q >> 2] = t;
     }
-    isosurf__mc33_plan_build(&e->topo, r, pos, c->spacing, plan);
+    /* A tube's triangles are checked for crossings in the cell's local
+     * coordinates (mc33_plan.c): the world map, origin + (cell + p) *
+     * spacing, scales each axis by a positive factor, so it keeps which
+     * triangles meet (up to the rounding to float). */
+    isosurf__mc33_plan_build_checked(&e->topo, r, pos, c->spacing, NULL, plan);
     if (!hit && plan->interior_count == 0 && e->topo.piece_count == e->topo.cycles.count) {
         /* disks only, each triangulated from its cycle alone */
         e->reusable = 1;

@@ -16,6 +16,7 @@
  */
 #include "mc33.h"
 #include "mc_table.h"
+#include "../core/tri_tri.h"
 
 #include <math.h>
 #include <string.h>
@@ -255,16 +256,91 @@ static int build_band(const int *A, int m, const int *B, int n, const double pos
     return 1;
 }
 
+/* A band chosen other than by build_band: shift s and its steps (bit k
+ * set: step k advances on B), with its cost (the sum of its rungs). */
+typedef struct band_choice {
+    double cost;
+    uint32_t steps;
+    uint8_t s, count;
+} band_choice;
+
+static void emit_band(const int *A, int m, const int *B, int n, const band_choice *c,
+                      mc33_plan *out)
+{
+    int i = 0, j = 0;
+    for (int k = 0; k < c->count; k++) {
+        int bj = ((c->s - j) % n + n) % n;
+        if (!((c->steps >> k) & 1)) {
+            add_triangle(out, A[i % m], A[(i + 1) % m], B[bj]);
+            i++;
+        } else {
+            int bprev = ((c->s - j - 1) % n + n) % n;
+            add_triangle(out, B[bprev], B[bj], A[i % m]);
+            j++;
+        }
+    }
+}
+
+/* Which tube to build otherwise, and how (isosurf__mc33_plan_build_checked). */
+typedef struct tube_override {
+    int tube;                /* the tube's number in the plan's order */
+    int ring;                /* 1: through a ring of interior vertices */
+    const band_choice *band; /* the band A -> B (or R -> B with ring); NULL: build_band's */
+    /* filled by plan_build_ex: the tube's cycles and ring */
+    int A[12], m, B[12], n, R[12];
+} tube_override;
+
+/* Ring variants tried by isosurf__mc33_plan_build_checked: where on the
+ * way from each vertex of the first cycle to the other's centroid the ring
+ * starts, and whether it is moved onto the level set. */
+static const double ring_at[3] = {0.5, 0.3, 0.7};
+#define RING_VARIANTS 12 /* 3 places, projected or not, from either cycle */
+
 static void build_tube(const uint8_t *ca, int m, const uint8_t *cb, int n, const double r[8],
-                       const double pos[12][3], const double sp[3], mc33_plan *out)
+                       const double pos[12][3], const double sp[3], tube_override *ov,
+                       mc33_plan *out)
 {
     int A[12], B[12];
     for (int i = 0; i < m; i++)
         A[i] = ca[i];
     for (int j = 0; j < n; j++)
         B[j] = cb[j];
-    if (build_band(A, m, B, n, pos, sp, out))
+    if (ov) {
+        memcpy(ov->A, A, sizeof(int) * (size_t)m);
+        memcpy(ov->B, B, sizeof(int) * (size_t)n);
+        ov->m = m;
+        ov->n = n;
+        if (!ov->ring && ov->band) {
+            emit_band(A, m, B, n, ov->band, out);
+            return;
+        }
+    }
+    if ((!ov || !ov->ring) && build_band(A, m, B, n, pos, sp, out))
         return;
+    int variant = ov && ov->ring ? ov->ring - 1 : 0;
+    int first_triangle = out->triangle_count;
+    if (variant >= 6) {
+        /* the ring from B: the tube built from B forwards to A backwards,
+         * every triangle turned over (the same boundary, the same winding) */
+        const uint8_t *cx = ca;
+        ca = cb;
+        cb = cx;
+        int x = m;
+        m = n;
+        n = x;
+        for (int i = 0; i < m; i++)
+            A[i] = ca[i];
+        for (int j = 0; j < n; j++)
+            B[j] = cb[j];
+        if (ov) {
+            memcpy(ov->A, A, sizeof(int) * (size_t)m);
+            memcpy(ov->B, B, sizeof(int) * (size_t)n);
+            ov->m = m;
+            ov->n = n;
+        }
+    }
+    double lambda = ring_at[variant % 3];
+    int project = (variant / 3) % 2 == 0;
     /* A ring R of interior vertices between the cycles: a band A -> R of
      * quads, then the band R -> B, whose rungs are all allowed. */
     double cb_c[3];
@@ -273,25 +349,45 @@ static void build_tube(const uint8_t *ca, int m, const uint8_t *cb, int n, const
     for (int i = 0; i < m; i++) {
         double p[3];
         for (int a = 0; a < 3; a++)
-            p[a] = 0.5 * (pos[A[i]][a] + cb_c[a]);
-        R[i] = add_interior(out, p, r);
+            p[a] = (1 - lambda) * pos[A[i]][a] + lambda * cb_c[a];
+        if (project) {
+            R[i] = add_interior(out, p, r);
+        } else if (out->interior_count < MC33_MAX_INTERIOR) {
+            memcpy(out->interior[out->interior_count], p, sizeof p);
+            R[i] = 12 + out->interior_count++;
+        } else {
+            R[i] = -1;
+        }
         if (R[i] < 0)
             return;
     }
+    if (ov)
+        memcpy(ov->R, R, sizeof(int) * (size_t)m);
     for (int i = 0; i < m; i++) {
         int i1 = (i + 1) % m;
         add_triangle(out, A[i], A[i1], R[i1]);
         add_triangle(out, A[i], R[i1], R[i]);
     }
-    build_band(R, m, B, n, pos, sp, out);
+    if (ov && ov->band)
+        emit_band(R, m, B, n, ov->band, out);
+    else
+        build_band(R, m, B, n, pos, sp, out);
+    if (variant >= 6)
+        for (int q = first_triangle; q < out->triangle_count; q++) {
+            uint8_t x = out->triangles[q][1];
+            out->triangles[q][1] = out->triangles[q][2];
+            out->triangles[q][2] = x;
+        }
 }
 
-void isosurf__mc33_plan_build(const mc33_topology *t, const double r[8], const double pos[12][3],
-                     const double sp[3], mc33_plan *out)
+/* The plan, with tube number ov->tube built as ov says (ov NULL: none);
+ * returns the number of tubes. */
+static int plan_build_ex(const mc33_topology *t, const double r[8], const double pos[12][3],
+                         const double sp[3], tube_override *ov, mc33_plan *out)
 {
     memset(out, 0, sizeof *out);
     const mc_cycles *cy = &t->cycles;
-    int done[MC_MAX_CYCLES] = {0};
+    int done[MC_MAX_CYCLES] = {0}, tubes = 0;
     for (int c = 0; c < cy->count; c++) {
         if (done[c])
             continue;
@@ -309,7 +405,183 @@ void isosurf__mc33_plan_build(const mc33_topology *t, const double r[8], const d
              * (possible only through rounding) is given its own disk. */
             done[partner] = 1;
             build_tube(cy->edges[c], cy->length[c], cy->edges[partner], cy->length[partner], r,
-                       pos, sp, out);
+                       pos, sp, ov && ov->tube == tubes ? ov : NULL, out);
+            tubes++;
         }
     }
+    return tubes;
+}
+
+void isosurf__mc33_plan_build(const mc33_topology *t, const double r[8], const double pos[12][3],
+                     const double sp[3], mc33_plan *out)
+{
+    plan_build_ex(t, r, pos, sp, NULL, out);
+}
+
+/* At most this many bands of one tube are tried (the cheapest first). */
+#define BAND_CHOICES 512
+#define RING_BANDS 64 /* ... and of each ring variant */
+
+typedef struct band_walk {
+    const int *A, *B;
+    int m, n, s;
+    const double (*pos)[3];
+    const double *sp;
+    const mc33_plan *out;
+    band_choice *list;
+    int count;
+} band_walk;
+
+static double rung_cost(const band_walk *w, int i, int j)
+{
+    int a = w->A[i % w->m], b = w->B[((w->s - j) % w->n + w->n) % w->n];
+    if (a < 12 && b < 12 && isosurf__mc_edges_share_face(a, b))
+        return -1;
+    return dist(ref_pos(a, w->pos, w->out), ref_pos(b, w->pos, w->out), w->sp);
+}
+
+/* Every monotone path from (i, j) to (m, n) over allowed rungs, without a
+ * run of m steps on A or n on B (band_wrap), depth first. */
+static void band_walk_from(band_walk *w, int i, int j, int k, uint32_t steps, double cost,
+                           int run_a, int run_b)
+{
+    if (w->count >= BAND_CHOICES)
+        return;
+    if (i == w->m && j == w->n) {
+        band_choice *c = &w->list[w->count++];
+        c->cost = cost;
+        c->steps = steps;
+        c->s = (uint8_t)w->s;
+        c->count = (uint8_t)k;
+        return;
+    }
+    if (i < w->m && run_a + 1 < w->m) {
+        double h = rung_cost(w, i + 1, j);
+        if (h >= 0)
+            band_walk_from(w, i + 1, j, k + 1, steps, cost + h, run_a + 1, 0);
+    }
+    if (j < w->n && run_b + 1 < w->n) {
+        double h = rung_cost(w, i, j + 1);
+        if (h >= 0)
+            band_walk_from(w, i, j + 1, k + 1, steps | 1u << k, cost + h, 0, run_b + 1);
+    }
+}
+
+static int band_choice_order(const band_choice *a, const band_choice *b)
+{
+    if (a->cost != b->cost)
+        return a->cost < b->cost ? -1 : 1;
+    if (a->s != b->s)
+        return a->s < b->s ? -1 : 1;
+    return a->steps < b->steps ? -1 : a->steps > b->steps;
+}
+
+/* The bands from A to B, cheapest first (ties in a fixed order). */
+static int band_choices(const int *A, int m, const int *B, int n, const double pos[12][3],
+                        const double sp[3], const mc33_plan *out, band_choice *list)
+{
+    band_walk w = {A, B, m, n, 0, pos, sp, out, list, 0};
+    if (m + n > 32)
+        return 0;
+    for (w.s = 0; w.s < n; w.s++) {
+        double h = rung_cost(&w, 0, 0);
+        if (h >= 0)
+            band_walk_from(&w, 0, 0, 0, 0, h, 0, 0);
+    }
+    /* insertion sort: a few hundred at most, and stable */
+    for (int q = 1; q < w.count; q++) {
+        band_choice x = list[q];
+        int p = q;
+        while (p > 0 && band_choice_order(&x, &list[p - 1]) < 0) {
+            list[p] = list[p - 1];
+            p--;
+        }
+        list[p] = x;
+    }
+    return w.count;
+}
+
+/* The position of ref v as the mesh will hold it (f), or in the cell's
+ * local coordinates (f NULL). */
+static void frame_pos(const mc33_frame *f, const double pos[12][3], const mc33_plan *p, int v,
+                      double out[3])
+{
+    const double *local = v < 12 ? pos[v] : p->interior[v - 12];
+    if (!f) {
+        memcpy(out, local, sizeof(double) * 3);
+    } else if (v < 12) {
+        memcpy(out, f->edge[v], sizeof(double) * 3);
+    } else {
+        for (int a = 0; a < 3; a++)
+            out[a] = (float)(f->origin[a] + (f->cell[a] + local[a]) * f->spacing[a]);
+    }
+}
+
+int isosurf__mc33_plan_crosses(const mc33_plan *p, const double pos[12][3], const mc33_frame *f)
+{
+    double w[12 + MC33_MAX_INTERIOR][3];
+    for (int v = 0; v < 12 + p->interior_count; v++)
+        frame_pos(f, pos, p, v, w[v]);
+    double t[MC33_MAX_TRIANGLES][3][3];
+    uint32_t id[MC33_MAX_TRIANGLES][3];
+    for (int q = 0; q < p->triangle_count; q++) {
+        for (int c = 0; c < 3; c++) {
+            id[q][c] = p->triangles[q][c];
+            memcpy(t[q][c], w[id[q][c]], sizeof(double) * 3);
+        }
+        if (isosurf__tri_degenerate(t[q]))
+            return 1;
+    }
+    for (int a = 0; a < p->triangle_count; a++)
+        for (int b = a + 1; b < p->triangle_count; b++)
+            if (isosurf__tri_pair_intersect(t[a], id[a], t[b], id[b]))
+                return 1;
+    return 0;
+}
+
+/*
+ * The plan of isosurf__mc33_plan_build where its triangles do not cross at
+ * the positions of `frame` (NULL: the local ones, pos and the interior
+ * vertices as they are); else, tube by tube, the other bands of the
+ * tube (cheapest first), the ring of interior vertices, and the ring with
+ * the other bands from it, until one does not cross. Only cells with a
+ * tube are checked: disks are the mc table's triangulations of their
+ * cycles (test_mc33_plan_intersections.c). If nothing helps, the first
+ * plan stays.
+ */
+void isosurf__mc33_plan_build_checked(const mc33_topology *t, const double r[8],
+                                      const double pos[12][3], const double sp[3],
+                                      const mc33_frame *frame, mc33_plan *out)
+{
+    int tubes = plan_build_ex(t, r, pos, sp, NULL, out);
+    if (!tubes || !isosurf__mc33_plan_crosses(out, pos, frame))
+        return;
+    mc33_plan first = *out;
+    band_choice list[BAND_CHOICES];
+    for (int tube = 0; tube < tubes; tube++) {
+        tube_override ov = {.tube = tube};
+        plan_build_ex(t, r, pos, sp, &ov, out); /* the cycles */
+        int count = band_choices(ov.A, ov.m, ov.B, ov.n, pos, sp, out, list);
+        for (int q = 0; q < count; q++) {
+            ov.band = &list[q];
+            plan_build_ex(t, r, pos, sp, &ov, out);
+            if (!isosurf__mc33_plan_crosses(out, pos, frame))
+                return;
+        }
+        for (int ring = 1; ring <= RING_VARIANTS; ring++) {
+            ov.ring = ring;
+            ov.band = NULL;
+            plan_build_ex(t, r, pos, sp, &ov, out);
+            if (!isosurf__mc33_plan_crosses(out, pos, frame))
+                return;
+            count = band_choices(ov.R, ov.m, ov.B, ov.n, pos, sp, out, list);
+            for (int q = 0; q < count && q < RING_BANDS; q++) {
+                ov.band = &list[q];
+                plan_build_ex(t, r, pos, sp, &ov, out);
+                if (!isosurf__mc33_plan_crosses(out, pos, frame))
+                    return;
+            }
+        }
+    }
+    *out = first;
 }

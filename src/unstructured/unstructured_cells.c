@@ -228,7 +228,7 @@ static void hex_plan(const isosurf_unstructured_grid *g, const ucell *cell, cons
     mc33_topology topo;
     mc33_plan mp;
     isosurf__mc33_topology_compute(r, cell->code, ties, &topo);
-    isosurf__mc33_plan_build(&topo, r, pos, spacing, &mp);
+    isosurf__mc33_plan_build_checked(&topo, r, pos, spacing, NULL, &mp); /* issue 28 */
     plan->triangle_count = mp.triangle_count;
     memcpy(plan->triangles, mp.triangles, 3 * (size_t)mp.triangle_count);
     plan->interior_count = mp.interior_count;

@@ -6,7 +6,8 @@
 # interpenetrating spheres, a folded strip, a crumpled grid with exact
 # coplanarities and degenerate triangles), and the mc, mc33 and mt meshes of
 # noise fields and of the ch2 MRI (a block of it, at a level between the
-# integers and at an integer one, where samples tie).
+# integers and at an integer one, where samples tie). The extracted meshes
+# must have none.
 set -u
 BIN=$1
 CGAL=$2
@@ -53,6 +54,16 @@ for name in two_spheres folded_strip crumpled; do
     n=$("$CGAL" "$T/$name.ply" | sed -n 's/^pairs //p')
     if [ "${n:-0}" -gt 0 ]; then passed=$((passed + 1)); else
         echo "FAIL: $name.ply has no intersecting pair" >&2
+        failed=$((failed + 1))
+    fi
+done
+# The extracted meshes must not cross themselves (issue 28: mc's table,
+# mc33's checked tubes, mt's tetrahedra), as CGAL counts it.
+for f in "$T"/noise*.ply "$T"/ch2-*.ply; do
+    [ -f "$f" ] || continue
+    n=$("$CGAL" "$f" | sed -n 's/^pairs //p')
+    if [ "$n" = 0 ]; then passed=$((passed + 1)); else
+        echo "FAIL: $(basename "$f"): CGAL counts '$n' intersecting pairs" >&2
         failed=$((failed + 1))
     fi
 done
