@@ -14,7 +14,9 @@
  *
  * Covered: every one of the 256 sign patterns with random magnitudes, random
  * grids of every size, and near-degenerate grids (samples exactly at the
- * level, face saddles exactly at the level). ISOSURF_ORACLE_GRIDS sets the
+ * level, face saddles exactly at the level). The mc33 and mc meshes must
+ * have no self-intersecting pair (issue 28; exact, isosurf_mesh_self_intersections).
+ * ISOSURF_ORACLE_GRIDS sets the
  * number of random grids (default 2000; `make oracle` runs 100000).
  */
 #include "extract_util.h"
@@ -22,6 +24,7 @@
 
 typedef struct oracle_stats {
     long grids, skipped, mismatch_mc33, mismatch_mc, mismatch_cubic;
+    long pairs[3]; /* self-intersecting pairs: mc33, mc, mc33 cubic (issue 28) */
 } oracle_stats;
 
 static uint64_t rng(uint64_t *s)
@@ -36,7 +39,7 @@ static double uniform(uint64_t *s) { return (double)(rng(s) >> 11) * (1.0 / 9007
 
 /* Topology of one method's mesh of the padded grid. */
 static oracle_topology mesh_topology(const double *v, const int n[3], isosurf_method method,
-                                     isosurf_interp interp)
+                                     isosurf_interp interp, long *pairs)
 {
     size_t count = (size_t)n[0] * n[1] * n[2];
     float *f = malloc(sizeof(float) * count);
@@ -53,6 +56,12 @@ static oracle_topology mesh_topology(const double *v, const int n[3], isosurf_me
         fprintf(stderr, "mesh_topology: %s\n", err.message);
         exit(2);
     }
+    isosurf_self_intersection_report si;
+    if (isosurf_mesh_self_intersections(&m, 1, NULL, &si, &err)) {
+        fprintf(stderr, "mesh_topology: %s\n", err.message);
+        exit(2);
+    }
+    *pairs += (long)si.count;
     int sound = r.closed && r.oriented && r.nonmanifold_vertices == 0 &&
                 r.degenerate_triangles == 0;
     if (!sound)
@@ -87,10 +96,10 @@ static void run_grid(const double *interior, const int m[3], const mc_table *tab
     oracle_topology a = {0, 0}, b = {0, 0}, c3 = {0, 0};
     int converged = r16.chi == r32.chi && r16.components == r32.components;
     if (converged) {
-        a = mesh_topology(v, n, ISOSURF_METHOD_MC33, ISOSURF_INTERP_LINEAR);
-        b = mesh_topology(v, n, ISOSURF_METHOD_MC, ISOSURF_INTERP_LINEAR);
+        a = mesh_topology(v, n, ISOSURF_METHOD_MC33, ISOSURF_INTERP_LINEAR, &st->pairs[0]);
+        b = mesh_topology(v, n, ISOSURF_METHOD_MC, ISOSURF_INTERP_LINEAR, &st->pairs[1]);
         /* cubic edge placement (issue 31) moves only vertices */
-        c3 = mesh_topology(v, n, ISOSURF_METHOD_MC33, ISOSURF_INTERP_CUBIC);
+        c3 = mesh_topology(v, n, ISOSURF_METHOD_MC33, ISOSURF_INTERP_CUBIC, &st->pairs[2]);
         if (a.chi != r32.chi || a.components != r32.components) {
             /* rare: a few seconds at 128x for a 7^3 grid */
             oracle_topology r64 = oracle_refined(v, n, 64, table);
@@ -129,6 +138,8 @@ static void merge(oracle_stats *into, const oracle_stats *s)
     into->mismatch_mc33 += s->mismatch_mc33;
     into->mismatch_mc += s->mismatch_mc;
     into->mismatch_cubic += s->mismatch_cubic;
+    for (int q = 0; q < 3; q++)
+        into->pairs[q] += s->pairs[q];
 }
 
 enum { SET_SIGN_PATTERNS, SET_RANDOM, SET_SAMPLES_AT_LEVEL, SET_SADDLES_AT_LEVEL };
@@ -173,8 +184,9 @@ static void make_grid(int set, long job, int m[3], double v[125])
 
 static void run_set(int set, long count, const mc_table *t, oracle_stats *total)
 {
-    long grids = 0, skipped = 0, bad33 = 0, bad = 0, bad_cubic = 0;
-#pragma omp parallel for schedule(dynamic, 8) reduction(+ : grids, skipped, bad33, bad, bad_cubic)
+    long grids = 0, skipped = 0, bad33 = 0, bad = 0, bad_cubic = 0, p33 = 0, pmc = 0, pcubic = 0;
+#pragma omp parallel for schedule(dynamic, 8) \
+    reduction(+ : grids, skipped, bad33, bad, bad_cubic, p33, pmc, pcubic)
     for (long job = 0; job < count; job++) {
         int m[3];
         double v[125];
@@ -186,12 +198,15 @@ static void run_set(int set, long count, const mc_table *t, oracle_stats *total)
         bad33 += one.mismatch_mc33;
         bad += one.mismatch_mc;
         bad_cubic += one.mismatch_cubic;
+        p33 += one.pairs[0];
+        pmc += one.pairs[1];
+        pcubic += one.pairs[2];
     }
     static const char *names[] = {"sign patterns", "random", "samples at the level",
                                   "saddles at the level"};
     printf("%s: %ld grids, %ld skipped, mc33 mismatches %ld (cubic %ld), mc mismatches %ld\n",
            names[set], grids, skipped, bad33, bad_cubic, bad);
-    oracle_stats st = {grids, skipped, bad33, bad, bad_cubic};
+    oracle_stats st = {grids, skipped, bad33, bad, bad_cubic, {p33, pmc, pcubic}};
     merge(total, &st);
 }
 
@@ -213,6 +228,10 @@ int main(void)
            total.grids, total.skipped, 100.0 * total.skipped / total.grids, compared,
            total.mismatch_mc33, 100.0 * total.mismatch_mc33 / compared, total.mismatch_mc,
            100.0 * total.mismatch_mc / compared);
+    printf("self-intersecting pairs: mc33 %ld, mc %ld, mc33 cubic %ld (not checked: the "
+           "plans are checked at the linear crossings)\n",
+           total.pairs[0], total.pairs[1], total.pairs[2]);
+    CHECK_MSG(total.pairs[0] == 0 && total.pairs[1] == 0, "mc33 or mc mesh crosses itself");
     CHECK_MSG(total.mismatch_mc33 == 0, "mc33 differs from the trilinear interpolant's topology");
     CHECK_MSG(total.mismatch_cubic == 0,
               "mc33 with cubic edges differs from the trilinear interpolant's topology");
