@@ -532,10 +532,21 @@ int isosurf__mc33_plan_crosses(const mc33_plan *p, const double pos[12][3], cons
         if (isosurf__tri_degenerate(t[q]))
             return 1;
     }
+    /* boxes first: most pairs of a cell are apart */
+    double lo[MC33_MAX_TRIANGLES][3], hi[MC33_MAX_TRIANGLES][3];
+    for (int q = 0; q < p->triangle_count; q++)
+        for (int a = 0; a < 3; a++) {
+            lo[q][a] = fmin(t[q][0][a], fmin(t[q][1][a], t[q][2][a]));
+            hi[q][a] = fmax(t[q][0][a], fmax(t[q][1][a], t[q][2][a]));
+        }
     for (int a = 0; a < p->triangle_count; a++)
-        for (int b = a + 1; b < p->triangle_count; b++)
+        for (int b = a + 1; b < p->triangle_count; b++) {
+            if (lo[a][0] > hi[b][0] || lo[b][0] > hi[a][0] || lo[a][1] > hi[b][1] ||
+                lo[b][1] > hi[a][1] || lo[a][2] > hi[b][2] || lo[b][2] > hi[a][2])
+                continue;
             if (isosurf__tri_pair_intersect(t[a], id[a], t[b], id[b]))
                 return 1;
+        }
     return 0;
 }
 
