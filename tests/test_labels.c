@@ -326,8 +326,8 @@ static uint64_t splitmix(uint64_t *s)
 }
 
 /* Random maps, 3 to 5 labels, small grids, sometimes a nonzero background
- * or a labels-only list: the invariants, and the same bytes for 1, 2 and 4
- * threads. */
+ * or a labels-only list: the invariants (every label's surface free of
+ * non-manifold vertices among them), and the same bytes for 1 to 4 threads. */
 static void test_random(void)
 {
     size_t nmv_total = 0, triangles = 0, seen_before = label_vertices_seen;
@@ -358,9 +358,10 @@ static void test_random(void)
         isosurf_label_mesh m = extract(&v, &o);
         size_t nmv = 0;
         check_invariants(what, &m, o.background, NULL, 0, &nmv);
+        CHECK_MSG(nmv == 0, "%s: %zu non-manifold vertices in the labels' surfaces", what, nmv);
         nmv_total += nmv;
         triangles += m.mesh.triangle_count;
-        for (int threads = 2; threads <= 4; threads *= 2) {
+        for (int threads = 2; threads <= 4; threads++) {
             o.threads = threads;
             isosurf_label_mesh t = extract(&v, &o);
             CHECK_MSG(same_mesh(&m, &t), "%s: %d threads differ", what, threads);
@@ -371,6 +372,47 @@ static void test_random(void)
     }
     printf("random maps: %zu triangles, %zu non-manifold vertices of %zu over all labels\n",
            triangles, nmv_total, label_vertices_seen - seen_before);
+}
+
+/* Larger random maps (many cell layers: several slabs on each thread count;
+ * voxel noise, so labels touch themselves at single vertices often): no
+ * non-manifold vertex in any label's surface, the same bytes for 1 to 4
+ * threads. */
+static void test_random_large(void)
+{
+    size_t nmv_total = 0, vertices = 0;
+    for (uint64_t seed = 1; seed <= 6; seed++) {
+        uint64_t s = seed * 7919;
+        labels_vol v = vol_new(23 + seed, 17, 40 + 3 * seed);
+        int labels = 3 + (int)(seed % 4);
+        size_t n = v.n[0] * v.n[1] * v.n[2];
+        for (size_t x = 0; x < n; x++)
+            v.l[x] = (int32_t)(splitmix(&s) % (uint64_t)labels);
+        if (seed % 2)
+            for (size_t x = 1; x < n; x++)
+                if (splitmix(&s) % 2)
+                    v.l[x] = v.l[x - 1];
+        isosurf_label_options o = {.threads = 1, .relax_iterations = (unsigned)(seed % 3)};
+        char what[64];
+        snprintf(what, sizeof what, "large random seed %llu", (unsigned long long)seed);
+        isosurf_label_mesh m = extract(&v, &o);
+        size_t nmv = 0;
+        size_t before = label_vertices_seen;
+        check_invariants(what, &m, 0, NULL, 0, &nmv);
+        CHECK_MSG(nmv == 0, "%s: %zu non-manifold vertices in the labels' surfaces", what, nmv);
+        nmv_total += nmv;
+        vertices += label_vertices_seen - before;
+        for (int threads = 2; threads <= 4; threads++) {
+            o.threads = threads;
+            isosurf_label_mesh t = extract(&v, &o);
+            CHECK_MSG(same_mesh(&m, &t), "%s: %d threads differ", what, threads);
+            isosurf_label_mesh_free(&t);
+        }
+        isosurf_label_mesh_free(&m);
+        free(v.l);
+    }
+    printf("large random maps: %zu non-manifold vertices of %zu over all labels\n", nmv_total,
+           vertices);
 }
 
 /* Each sample type gives the same mesh; floats and oversized u32 labels are
@@ -498,6 +540,7 @@ static void test_aal(void)
     label_facts *f = calloc(116, sizeof *f);
     size_t nmv = 0, seen_before = label_vertices_seen;
     check_invariants("AAL", &m, 0, f, 116, &nmv);
+    CHECK_MSG(nmv == 0, "AAL: %zu non-manifold vertices in the labels' surfaces", nmv);
     size_t shared = 0;
     for (size_t t = 0; t < m.mesh.triangle_count; t++)
         shared += m.triangle_labels[2 * t] != 0;
@@ -517,6 +560,7 @@ int main(void)
     test_shapes();
     test_checkerboard();
     test_random();
+    test_random_large();
     test_types_and_errors();
     test_files();
     test_aal();

@@ -26,7 +26,7 @@
  * the order of vertices and triangles is fixed, so the output does not depend
  * on any thread count.
  */
-#include "common.h"
+#include "labels.h"
 #include "tri_quality.h"
 
 #include <math.h>
@@ -34,10 +34,6 @@
 #include <string.h>
 
 #define NO_VERTEX UINT32_MAX
-
-/* Where a vertex may go when relaxed: anywhere in its cell; on its face
- * (normal to axis a); on its grid edge (along axis a). */
-enum { VERTEX_CELL = 0, VERTEX_FACE = 1, VERTEX_EDGE = 4 };
 
 /* Corner c of a cell is at offset (c & 1, c >> 1 & 1, c >> 2). Edge numbers:
  * 4 * axis + u + 2 v, (u, v) the offsets along the two other axes in
@@ -83,21 +79,7 @@ static int split_group(int split, int t)
     return split == 1 ? t >> 1 : (t == 1 || t == 2);
 }
 
-typedef struct cell_rec {
-    uint32_t vbase;    /* first vertex of the cell; NO_VERTEX when none */
-    uint32_t fbase[3]; /* first of the two vertices of the lower face normal to each
-                          axis, when split */
-    uint64_t comp;     /* vertex of crossed edge e (relative to vbase) at bits 4e */
-    uint8_t split[3];  /* face_split of the lower faces */
-} cell_rec;
-
-/* A growable array from the call's allocator. */
-typedef struct vec {
-    void *data;
-    size_t count, capacity, item;
-} vec;
-
-static int vec_reserve(vec *v, const isosurf_allocator *a, size_t extra)
+static int vec_reserve(label_vec *v, const isosurf_allocator *a, size_t extra)
 {
     if (v->count + extra <= v->capacity)
         return 1;
@@ -119,21 +101,6 @@ static int vec_reserve(vec *v, const isosurf_allocator *a, size_t extra)
     v->capacity = cap;
     return 1;
 }
-
-typedef struct label_ctx {
-    const isosurf_allocator *alloc;
-    int32_t *labels;  /* padded labels, (nx + 2) (ny + 2) (nz + 2) */
-    size_t padded[3]; /* padded dims */
-    int32_t background;
-    double origin[3], spacing[3];
-    cell_rec *ring;   /* two layers of (p0 - 1) (p1 - 1) cells */
-    vec pos;          /* float x 3 */
-    vec tri;          /* uint32 x 3 */
-    vec triangle_labels; /* int32 x 2: the labels in front of and behind each triangle */
-    vec kind;         /* uint8 per vertex: VERTEX_CELL, VERTEX_FACE + a, VERTEX_EDGE + a */
-    size_t vertices;
-    int too_large;
-} label_ctx;
 
 static inline int32_t lab_at(const label_ctx *c, size_t i, size_t j, size_t k)
 {
@@ -404,331 +371,67 @@ static int emit_polygon(label_ctx *c, int a, const size_t g[3], int32_t la, int3
  * to k + 1. */
 static int emit_layer(label_ctx *c, size_t k)
 {
+    size_t px = c->padded[0], py = c->padded[1];
     for (int a = 0; a < 3; a++) {
         if (a < 2 && k == 0)
             continue; /* sample layer 0 is padding */
         /* along a from the padding (its far end may be a sample), across it
          * only over samples (an edge in the padding is never crossed) */
         size_t i0 = a == 0 ? 0 : 1, j0 = a == 1 ? 0 : 1;
-        for (size_t j = j0; j + 1 < c->padded[1]; j++)
-            for (size_t i = i0; i + 1 < c->padded[0]; i++) {
-                size_t g[3] = {i, j, k}, h[3] = {i, j, k};
-                h[a]++;
-                int32_t la = lab_at(c, i, j, k), lb = lab_at(c, h[0], h[1], h[2]);
-                if (la != lb && !emit_polygon(c, a, g, la, lb))
+        size_t step = a == 0 ? 1 : a == 1 ? px : px * py;
+        for (size_t j = j0; j + 1 < py; j++) {
+            const int32_t *p = c->labels + px * (j + py * k);
+            for (size_t i = i0; i + 1 < px; i++) {
+                int32_t la = p[i], lb = p[i + step];
+                if (la == lb)
+                    continue;
+                size_t g[3] = {i, j, k};
+                if (!emit_polygon(c, a, g, la, lb))
                     return 0;
             }
+        }
     }
     return 1;
 }
 
-/*
- * Constrained relaxation (Gibson 1998, as sn's): each iteration moves every
- * vertex to the mean of its neighbours along triangle edges (an edge of k
- * triangles counted k times), all from the previous iteration's positions,
- * then clamps it back: a cell vertex into its cell shrunk by
- * ISOSURF_EDGE_MARGIN on each side, a face vertex onto its face (inside the
- * face, shrunk alike), an edge midpoint onto its grid edge. Triangles stay
- * those of the unrelaxed mesh. Works in padded grid coordinates, in double,
- * serially: the same bytes every time.
- */
-static int relax(label_ctx *c, unsigned iterations)
+/* Builds the cells of layer k; 0 on no memory. A uniform cell gets no
+ * record: no polygon reads one (the four cells around a crossed edge hold
+ * both its labels). */
+static int build_layer(label_ctx *c, size_t k)
 {
-    size_t nv = c->vertices;
-    if (iterations == 0 || nv == 0)
-        return 1;
-    double *g = isosurf__alloc(c->alloc, nv * 3 * sizeof(double));
-    double *sum = isosurf__alloc(c->alloc, nv * 3 * sizeof(double));
-    double *lo = isosurf__alloc(c->alloc, nv * 3 * sizeof(double));
-    uint32_t *count = isosurf__alloc(c->alloc, nv * sizeof(uint32_t));
-    if (!g || !sum || !lo || !count) {
-        isosurf__free(c->alloc, g);
-        isosurf__free(c->alloc, sum);
-        isosurf__free(c->alloc, lo);
-        isosurf__free(c->alloc, count);
-        return 0;
-    }
-    float *pos = c->pos.data;
-    const uint8_t *kind = c->kind.data;
-    const uint32_t *tri = c->tri.data;
-    /* the cell (face, edge) of each vertex: its lowest corner; NAN along an
-     * axis the vertex may not leave */
-    for (size_t v = 0; v < nv; v++)
-        for (int a = 0; a < 3; a++) {
-            g[3 * v + a] = ((double)pos[3 * v + a] - c->origin[a]) / c->spacing[a] + 1.0;
-            int fixed = kind[v] >= VERTEX_EDGE ? a != kind[v] - VERTEX_EDGE
-                                               : kind[v] >= VERTEX_FACE && a == kind[v] - 1;
-            lo[3 * v + a] = fixed ? NAN : floor(g[3 * v + a]);
-            if (fixed)
-                g[3 * v + a] = round(g[3 * v + a]);
-        }
-    const double m = ISOSURF_EDGE_MARGIN;
-    for (unsigned it = 0; it < iterations; it++) {
-        memset(sum, 0, nv * 3 * sizeof(double));
-        memset(count, 0, nv * sizeof(uint32_t));
-        for (size_t t = 0; t < c->tri.count; t++)
-            for (int e = 0; e < 3; e++) {
-                uint32_t a = tri[3 * t + e], b = tri[3 * t + (e + 1) % 3];
-                for (int x = 0; x < 3; x++) {
-                    sum[3 * (size_t)a + x] += g[3 * (size_t)b + x];
-                    sum[3 * (size_t)b + x] += g[3 * (size_t)a + x];
-                }
-                count[a]++;
-                count[b]++;
-            }
-        for (size_t v = 0; v < nv; v++) {
-            if (!count[v])
+    size_t px = c->padded[0], py = c->padded[1], pxy = px * py;
+    for (size_t j = 0; j + 1 < py; j++) {
+        const int32_t *p = c->labels + px * (j + py * k);
+        for (size_t i = 0; i + 1 < px; i++) {
+            const int32_t *q = p + i;
+            int32_t l0 = q[0];
+            if (q[1] == l0 && q[px] == l0 && q[px + 1] == l0 && q[pxy] == l0 &&
+                q[pxy + 1] == l0 && q[pxy + px] == l0 && q[pxy + px + 1] == l0)
                 continue;
-            for (int a = 0; a < 3; a++) {
-                double l = lo[3 * v + a];
-                if (isnan(l))
-                    continue;
-                double x = sum[3 * v + a] / count[v];
-                sum[3 * v + a] = x < l + m ? l + m : x > l + 1 - m ? l + 1 - m : x;
-            }
+            if (!build_cell(c, i, j, k))
+                return 0;
         }
-        for (size_t v = 0; v < nv; v++)
-            for (int a = 0; a < 3; a++)
-                if (count[v] && !isnan(lo[3 * v + a]))
-                    g[3 * v + a] = sum[3 * v + a];
     }
-    for (size_t v = 0; v < nv; v++)
-        for (int a = 0; a < 3; a++)
-            pos[3 * v + a] = (float)(c->origin[a] + (g[3 * v + a] - 1.0) * c->spacing[a]);
-    isosurf__free(c->alloc, g);
-    isosurf__free(c->alloc, sum);
-    isosurf__free(c->alloc, lo);
-    isosurf__free(c->alloc, count);
     return 1;
 }
 
-static int cmp_i32(const void *x, const void *y)
+int isosurf__labels_slab(label_ctx *c, size_t k0, size_t k1)
 {
-    int32_t a = *(const int32_t *)x, b = *(const int32_t *)y;
-    return (a > b) - (a < b);
-}
-
-/* Reads sample (i, j, k) as a label; 0 and sets *over for a u32 above
- * INT32_MAX. */
-static int32_t read_label(const isosurf_volume *v, size_t i, size_t j, size_t k, int *over)
-{
-    const char *p = (const char *)v->data + (ptrdiff_t)i * v->strides[0] +
-                    (ptrdiff_t)j * v->strides[1] + (ptrdiff_t)k * v->strides[2];
-    switch (v->dtype) {
-    case ISOSURF_U8: return *(const uint8_t *)p;
-    case ISOSURF_I8: return *(const int8_t *)p;
-    case ISOSURF_U16: { uint16_t x; memcpy(&x, p, 2); return x; }
-    case ISOSURF_I16: { int16_t x; memcpy(&x, p, 2); return x; }
-    case ISOSURF_U32: {
-        uint32_t x;
-        memcpy(&x, p, 4);
-        if (x > (uint32_t)INT32_MAX) {
-            *over = 1;
+    if (k0 > 0) {
+        if (!build_layer(c, k0 - 1)) {
+            c->failed_layer = k0 - 1;
             return 0;
         }
-        return (int32_t)x;
+        c->ghosts = c->vertices;
     }
-    default: { int32_t x; memcpy(&x, p, 4); return x; }
-    }
-}
-
-/* Copies the labels into the padded grid, mapping labels outside the wanted
- * list to the background. */
-static isosurf_status fill_padded(label_ctx *c, const isosurf_volume *v,
-                                  const isosurf_label_options *o, isosurf_error *err)
-{
-    int32_t *wanted = NULL;
-    size_t n_wanted = 0;
-    if (o->labels) {
-        wanted = isosurf__alloc(c->alloc, (o->label_count ? o->label_count : 1) * sizeof *wanted);
-        ISOSURF_RETURN_IF(!wanted, err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
-        memcpy(wanted, o->labels, o->label_count * sizeof *wanted);
-        n_wanted = o->label_count;
-        qsort(wanted, n_wanted, sizeof *wanted, cmp_i32);
-    }
-    size_t n = c->padded[0] * c->padded[1] * c->padded[2];
-    for (size_t x = 0; x < n; x++)
-        c->labels[x] = c->background;
-    int32_t last = c->background, last_mapped = c->background;
-    for (size_t k = 0; k < v->dims[2]; k++)
-        for (size_t j = 0; j < v->dims[1]; j++)
-            for (size_t i = 0; i < v->dims[0]; i++) {
-                int over = 0;
-                int32_t l = read_label(v, i, j, k, &over);
-                if (over) {
-                    isosurf__free(c->alloc, wanted);
-                    uint32_t raw;
-                    memcpy(&raw,
-                           (const char *)v->data + (ptrdiff_t)i * v->strides[0] +
-                               (ptrdiff_t)j * v->strides[1] + (ptrdiff_t)k * v->strides[2],
-                           4);
-                    return isosurf__fail(err, ISOSURF_ERR_INVALID_ARGUMENT,
-                                        "labels: sample (%zu, %zu, %zu) has label %u, above "
-                                        "the largest supported label 2147483647",
-                                        i, j, k, raw);
-                }
-                if (wanted && l != c->background) {
-                    if (l != last) { /* labels come in runs: look each run up once */
-                        last = l;
-                        last_mapped = bsearch(&l, wanted, n_wanted, sizeof *wanted, cmp_i32)
-                                          ? l
-                                          : c->background;
-                    }
-                    l = last_mapped;
-                }
-                c->labels[(i + 1) + c->padded[0] * ((j + 1) + c->padded[1] * (k + 1))] = l;
-            }
-    isosurf__free(c->alloc, wanted);
-    return ISOSURF_OK;
-}
-
-/* The labels that have a surface: every label of a triangle but the
- * background, ascending, each once. */
-static isosurf_status list_labels(label_ctx *c, isosurf_label_mesh *out, isosurf_error *err)
-{
-    size_t n = 2 * c->triangle_labels.count;
-    const int32_t *tl = c->triangle_labels.data;
-    int32_t *all = isosurf__alloc(c->alloc, (n ? n : 1) * sizeof *all);
-    ISOSURF_RETURN_IF(!all, err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
-    size_t m = 0;
-    for (size_t x = 0; x < n; x++)
-        if (tl[x] != c->background && (m == 0 || all[m - 1] != tl[x]))
-            all[m++] = tl[x];
-    qsort(all, m, sizeof *all, cmp_i32);
-    size_t u = 0;
-    for (size_t x = 0; x < m; x++)
-        if (u == 0 || all[u - 1] != all[x])
-            all[u++] = all[x];
-    out->labels = all;
-    out->label_count = u;
-    return ISOSURF_OK;
-}
-
-isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
-                                      const isosurf_label_options *options,
-                                      isosurf_label_mesh *out, isosurf_error *err)
-{
-    ISOSURF_REQUIRE(volume != NULL && out != NULL, err);
-    memset(out, 0, sizeof *out);
-    isosurf_status st = isosurf_volume_validate(volume, err);
-    if (st != ISOSURF_OK)
-        return st;
-    isosurf_label_options o;
-    memset(&o, 0, sizeof o);
-    if (options)
-        o = *options;
-    ISOSURF_RETURN_IF(o.labels == NULL && o.label_count != 0, err, ISOSURF_ERR_INVALID_ARGUMENT,
-                      "labels: label_count is %zu but labels is NULL", o.label_count);
-    ISOSURF_RETURN_IF(volume->dtype == ISOSURF_F32 || volume->dtype == ISOSURF_F64, err,
-                      ISOSURF_ERR_INVALID_ARGUMENT,
-                      "labels: a label map needs integer samples (u8, i8, u16, i16, u32, "
-                      "i32), not %s",
-                      isosurf_dtype_name(volume->dtype));
-    isosurf_volume v = *volume;
-    size_t size = isosurf_dtype_size(v.dtype);
-    if (!v.strides[0] && !v.strides[1] && !v.strides[2]) {
-        v.strides[0] = (ptrdiff_t)size;
-        v.strides[1] = (ptrdiff_t)(size * v.dims[0]);
-        v.strides[2] = (ptrdiff_t)(size * v.dims[0] * v.dims[1]);
-    }
-
-    isosurf_allocator alloc = isosurf__allocator_resolve(o.allocator);
-    label_ctx c;
-    memset(&c, 0, sizeof c);
-    c.alloc = &alloc;
-    c.background = o.background;
-    for (int a = 0; a < 3; a++) {
-        c.padded[a] = v.dims[a] + 2;
-        c.origin[a] = v.origin[a];
-        c.spacing[a] = v.spacing[a] != 0 ? v.spacing[a] : 1.0;
-    }
-    c.pos.item = 3 * sizeof(float);
-    c.tri.item = 3 * sizeof(uint32_t);
-    c.triangle_labels.item = 2 * sizeof(int32_t);
-    c.kind.item = 1;
-    size_t n_pad, n_ring;
-    ISOSURF_RETURN_IF(!isosurf_mul_size(c.padded[0], c.padded[1], &n_pad) ||
-                          !isosurf_mul_size(n_pad, c.padded[2], &n_pad) ||
-                          !isosurf_mul_size(n_pad, sizeof(int32_t), &n_pad) ||
-                          !isosurf_mul_size((c.padded[0] - 1) * (c.padded[1] - 1), 2 * sizeof(cell_rec),
-                                            &n_ring),
-                      err, ISOSURF_ERR_TOO_LARGE, "labels: %zu x %zu x %zu samples overflow",
-                      v.dims[0], v.dims[1], v.dims[2]);
-    c.labels = isosurf__alloc(&alloc, n_pad);
-    c.ring = isosurf__alloc(&alloc, n_ring);
-    if (!c.labels || !c.ring) {
-        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
-                          "labels: cannot allocate the padded labels of %zu x %zu x %zu samples",
-                          v.dims[0], v.dims[1], v.dims[2]);
-        goto done;
-    }
-    st = fill_padded(&c, &v, &o, err);
-    if (st != ISOSURF_OK)
-        goto done;
-
-    for (size_t k = 0; k + 1 < c.padded[2]; k++) {
-        int ok = 1;
-        for (size_t j = 0; ok && j + 1 < c.padded[1]; j++)
-            for (size_t i = 0; ok && i + 1 < c.padded[0]; i++)
-                ok = build_cell(&c, i, j, k);
-        if (ok)
-            ok = emit_layer(&c, k);
-        if (c.too_large) {
-            st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
-                              "labels: more than 2^32 - 1 vertices");
-            goto done;
+    for (size_t k = k0; k < k1; k++) {
+        c->last_layer_start = c->vertices;
+        if (!build_layer(c, k) || !emit_layer(c, k)) {
+            c->failed_layer = k;
+            return 0;
         }
-        if (!ok) {
-            st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory at layer %zu",
-                              k);
-            goto done;
-        }
+        if (c->too_large)
+            return 0;
     }
-
-    if (!relax(&c, o.relax_iterations)) {
-        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory for relaxation");
-        goto done;
-    }
-    st = list_labels(&c, out, err);
-    if (st != ISOSURF_OK)
-        goto done;
-    st = isosurf_mesh_alloc(&out->mesh, c.vertices, c.tri.count, 0, &alloc, err);
-    if (st != ISOSURF_OK)
-        goto done;
-    out->triangle_labels = isosurf__alloc(&alloc, (c.triangle_labels.count ? c.triangle_labels.count : 1) * c.triangle_labels.item);
-    if (!out->triangle_labels) {
-        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
-        goto done;
-    }
-    if (c.vertices)
-        memcpy(out->mesh.positions, c.pos.data, c.vertices * c.pos.item);
-    if (c.tri.count) {
-        memcpy(out->mesh.indices, c.tri.data, c.tri.count * c.tri.item);
-        memcpy(out->triangle_labels, c.triangle_labels.data, c.triangle_labels.count * c.triangle_labels.item);
-    }
-done:
-    if (st != ISOSURF_OK) { /* the mesh's allocator may be unset yet: free with the call's */
-        isosurf__free(&alloc, out->triangle_labels);
-        isosurf__free(&alloc, out->labels);
-        isosurf_mesh_free(&out->mesh);
-        memset(out, 0, sizeof *out);
-    }
-    isosurf__free(&alloc, c.labels);
-    isosurf__free(&alloc, c.ring);
-    isosurf__free(&alloc, c.pos.data);
-    isosurf__free(&alloc, c.tri.data);
-    isosurf__free(&alloc, c.triangle_labels.data);
-    isosurf__free(&alloc, c.kind.data);
-    return st;
-}
-
-void isosurf_label_mesh_free(isosurf_label_mesh *mesh)
-{
-    if (!mesh)
-        return;
-    isosurf_allocator a = isosurf__allocator_resolve(&mesh->mesh.allocator);
-    isosurf__free(&a, mesh->triangle_labels);
-    isosurf__free(&a, mesh->labels);
-    isosurf_mesh_free(&mesh->mesh);
-    memset(mesh, 0, sizeof *mesh);
+    return !c->too_large;
 }

@@ -6,10 +6,19 @@
  * (a triangle between labels A and B is in both buckets), so all L surfaces
  * cost O(T log T) together instead of L passes over the whole mesh: with a
  * thousand labels the per-label passes took minutes.
+ *
+ * Where a label touches itself at a single vertex (two fans of its
+ * triangles meeting only there: a vertex of the extraction's cell shared by
+ * two pieces of the label that its neighbours' labels keep apart), the
+ * label's surface gets one copy of that vertex per fan, at the same place:
+ * every surface is a manifold, its Euler characteristic and components those
+ * of the label's own pieces. The copies come after the other vertices, in
+ * the order of the vertices they copy.
  */
 #include "common.h"
 #include "index_check.h"
 #include "sort.h"
+#include "union_find.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -38,6 +47,96 @@ static long find_slot(const label_slot *slots, size_t n, int32_t label)
             hi = mid;
     }
     return lo < n && slots[lo].label == label ? (long)slots[lo].index : -1;
+}
+
+/* Whether corners x and y (at the same vertex) lie on a common edge: their
+ * triangles share a second vertex. */
+static int share_edge(const uint32_t *idx, uint32_t x, uint32_t y)
+{
+    uint32_t tx = x / 3, cx = x % 3, ty = y / 3, cy = y % 3;
+    uint32_t a0 = idx[3 * tx + (cx + 1) % 3], a1 = idx[3 * tx + (cx + 2) % 3];
+    uint32_t b0 = idx[3 * ty + (cy + 1) % 3], b1 = idx[3 * ty + (cy + 2) % 3];
+    return a0 == b0 || a0 == b1 || a1 == b0 || a1 == b1;
+}
+
+/* Gives each fan of a pinched vertex but its first (the one with the lowest
+ * triangle) a copy of the vertex (see the top). */
+static isosurf_status split_pinches(isosurf_mesh *s, const isosurf_allocator *a,
+                                    isosurf_error *err)
+{
+    size_t nv = s->vertex_count, nc = 3 * s->triangle_count;
+    if (nc == 0)
+        return ISOSURF_OK;
+    uint32_t *start = isosurf__calloc(a, nv + 1, sizeof *start);
+    uint32_t *corner = isosurf__alloc(a, nc * sizeof *corner);
+    uint32_t *parent = isosurf__alloc(a, nc * sizeof *parent);
+    uint32_t *to = isosurf__alloc(a, nc * sizeof *to);
+    isosurf_status st = ISOSURF_OK;
+    if (!start || !corner || !parent || !to) {
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "label surfaces: out of memory");
+        goto done;
+    }
+    const uint32_t *idx = s->indices;
+    for (size_t x = 0; x < nc; x++)
+        start[idx[x] + 1]++;
+    for (size_t v = 0; v < nv; v++)
+        start[v + 1] += start[v];
+    for (size_t x = 0; x < nc; x++) /* each vertex's corners by triangle */
+        corner[start[idx[x]]++] = (uint32_t)x;
+    memmove(start + 1, start, nv * sizeof *start);
+    start[0] = 0;
+    size_t extra = 0;
+    for (size_t v = 0; v < nv; v++) {
+        uint32_t lo = start[v], hi = start[v + 1];
+        for (uint32_t e = lo; e < hi; e++) {
+            parent[e] = e;
+            for (uint32_t f = lo; f < e; f++)
+                if (share_edge(idx, corner[e], corner[f]))
+                    isosurf_uf_union(parent, e, f);
+        }
+        for (uint32_t e = lo; e < hi; e++) {
+            uint32_t r = isosurf_uf_find(parent, e);
+            if (r == e && e != lo) /* a further fan: roots are their fans' lowest entries */
+                to[e] = (uint32_t)(nv + extra++);
+        }
+        for (uint32_t e = lo; e < hi; e++) {
+            uint32_t r = isosurf_uf_find(parent, e);
+            parent[e] = r;
+        }
+    }
+    if (extra == 0)
+        goto done;
+    if (nv + extra > UINT32_MAX) {
+        st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE,
+                          "label surfaces: more than 2^32 - 1 vertices");
+        goto done;
+    }
+    isosurf_mesh m;
+    memset(&m, 0, sizeof m);
+    st = isosurf_mesh_alloc(&m, nv + extra, s->triangle_count, 0, a, err);
+    if (st != ISOSURF_OK)
+        goto done;
+    memcpy(m.positions, s->positions, 3 * nv * sizeof(float));
+    memcpy(m.indices, s->indices, nc * sizeof(uint32_t));
+    for (size_t v = 0; v < nv; v++) {
+        uint32_t lo = start[v], hi = start[v + 1];
+        for (uint32_t e = lo; e < hi; e++) {
+            uint32_t r = parent[e];
+            if (r == lo)
+                continue;
+            uint32_t id = to[r];
+            m.indices[corner[e]] = id;
+            memcpy(m.positions + 3 * (size_t)id, s->positions + 3 * v, 3 * sizeof(float));
+        }
+    }
+    isosurf_mesh_free(s);
+    *s = m;
+done:
+    isosurf__free(a, start);
+    isosurf__free(a, corner);
+    isosurf__free(a, parent);
+    isosurf__free(a, to);
+    return st;
 }
 
 /* One label's surface from its triangles `tris` (ascending): vertices in
@@ -73,7 +172,7 @@ static isosurf_status build_surface(const isosurf_mesh *mesh, const int32_t *tri
         dst[1] = remap[front && !back ? tri[2] : tri[1]];
         dst[2] = remap[front && !back ? tri[1] : tri[2]];
     }
-    return ISOSURF_OK;
+    return split_pinches(out, a, err);
 }
 
 isosurf_status isosurf_label_surfaces(const isosurf_mesh *mesh, const int32_t *triangle_labels,
