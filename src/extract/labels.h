@@ -46,6 +46,9 @@ typedef struct label_ctx {
     size_t ghosts;
     size_t last_layer_start; /* local number of the first vertex of the last layer's cells */
     size_t failed_layer;   /* where the slab ran out of memory */
+    int32_t *found;        /* labels_run.c: the labels of the slab's triangles but the
+                              background, ascending, each once */
+    size_t found_count;
     int too_large;
 } label_ctx;
 

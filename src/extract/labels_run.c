@@ -251,14 +251,13 @@ static isosurf_status fill_padded(int32_t *labels, const size_t padded[3], int32
     return ISOSURF_OK;
 }
 
-/* The labels that have a surface: every label of a triangle but the
- * background, ascending, each once (a hash set of the distinct ones, then
- * a sort of those). */
-static isosurf_status list_labels(const int32_t *tl, size_t triangles, int32_t background,
-                                  const isosurf_allocator *alloc, isosurf_label_mesh *out,
-                                  isosurf_error *err)
+/* The labels of n triangle labels but the background, ascending, each once
+ * (a hash set of the distinct ones, then a sort of those), into *found;
+ * 0 on no memory. */
+static int distinct_labels(const int32_t *tl, size_t n, int32_t background,
+                           const isosurf_allocator *alloc, int32_t **found, size_t *count)
 {
-    size_t n = 2 * triangles, cap = 1024, used = 0;
+    size_t cap = 1024, used = 0;
     int32_t *set = NULL, *all = NULL;
     uint8_t *full = NULL;
     int32_t last = background;
@@ -296,7 +295,7 @@ static isosurf_status list_labels(const int32_t *tl, size_t triangles, int32_t b
     if (!all) {
         isosurf__free(alloc, set);
         isosurf__free(alloc, full);
-        return isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
+        return 0;
     }
     size_t u = 0;
     for (size_t h = 0; h < cap; h++)
@@ -305,8 +304,29 @@ static isosurf_status list_labels(const int32_t *tl, size_t triangles, int32_t b
     qsort(all, u, sizeof *all, cmp_i32);
     isosurf__free(alloc, set);
     isosurf__free(alloc, full);
-    out->labels = all;
-    out->label_count = u;
+    *found = all;
+    *count = u;
+    return 1;
+}
+
+/* The labels that have a surface: the union of the slabs' (see label_ctx). */
+static isosurf_status list_labels(const label_ctx *sl, size_t n_slabs, int32_t background,
+                                  const isosurf_allocator *alloc, isosurf_label_mesh *out,
+                                  isosurf_error *err)
+{
+    size_t n = 0;
+    for (size_t s = 0; s < n_slabs; s++)
+        n += sl[s].found_count;
+    int32_t *all = isosurf__alloc(alloc, (n ? n : 1) * sizeof *all);
+    ISOSURF_RETURN_IF(!all, err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
+    n = 0;
+    for (size_t s = 0; s < n_slabs; s++) {
+        memcpy(all + n, sl[s].found, sl[s].found_count * sizeof *all);
+        n += sl[s].found_count;
+    }
+    int ok = distinct_labels(all, n, background, alloc, &out->labels, &out->label_count);
+    isosurf__free(alloc, all);
+    ISOSURF_RETURN_IF(!ok, err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
     return ISOSURF_OK;
 }
 
@@ -358,6 +378,7 @@ static size_t plan_slabs(const int32_t *labels, const size_t padded[3], size_t w
     return n;
 }
 
+/* Frees a slab's buffers but its list of labels. */
 static void free_slab(label_ctx *s)
 {
     isosurf__free(s->alloc, s->ring);
@@ -472,9 +493,10 @@ isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
     if (st != ISOSURF_OK)
         goto done;
 
-    /* a few slabs per thread, so uneven ones even out */
-    n_slabs = plan_slabs(labels, c.padded, threads > 1 ? (4 * (size_t)threads < MAX_SLABS ? 4 * (size_t)threads : MAX_SLABS) : 1, &alloc,
-                         threads, bounds);
+    /* two slabs per thread, so uneven ones even out (each costs a ghost layer) */
+    size_t want = threads > 1 ? 2 * (size_t)threads : 1;
+    n_slabs = plan_slabs(labels, c.padded, want < MAX_SLABS ? want : MAX_SLABS, &alloc, threads,
+                         bounds);
     sl = isosurf__calloc(&alloc, n_slabs, sizeof *sl);
     if (!sl) {
         st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
@@ -497,7 +519,9 @@ isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
 #endif
     for (ptrdiff_t s = 0; s < ns; s++) {
-        if (isosurf__labels_slab(&sl[s], bounds[s], bounds[s + 1]))
+        if (isosurf__labels_slab(&sl[s], bounds[s], bounds[s + 1]) &&
+            distinct_labels(sl[s].triangle_labels.data, 2 * sl[s].tri.count, sl[s].background,
+                            &alloc, &sl[s].found, &sl[s].found_count))
             continue;
         isosurf__free(&alloc, sl[s].ring); /* memory for the slabs still at work */
         sl[s].ring = NULL;
@@ -541,7 +565,7 @@ isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
         st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory for relaxation");
         goto done;
     }
-    st = list_labels(out->triangle_labels, nt, c.background, &alloc, out, err);
+    st = list_labels(sl, n_slabs, c.background, &alloc, out, err);
 done:
     if (st != ISOSURF_OK) { /* the mesh's allocator may be unset yet: free with the call's */
         isosurf__free(&alloc, out->triangle_labels);
@@ -549,8 +573,10 @@ done:
         isosurf_mesh_free(&out->mesh);
         memset(out, 0, sizeof *out);
     }
-    for (size_t s = 0; sl && s < n_slabs; s++)
+    for (size_t s = 0; sl && s < n_slabs; s++) {
         free_slab(&sl[s]);
+        isosurf__free(&alloc, sl[s].found);
+    }
     isosurf__free(&alloc, sl);
     isosurf__free(&alloc, kind);
     isosurf__free(&alloc, labels);
