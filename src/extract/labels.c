@@ -369,6 +369,10 @@ static int emit_polygon(label_ctx *c, int a, const size_t g[3], int32_t la, int3
 /* Emits the polygons of the crossed edges whose cells are all built once cell
  * layer k is: the x and y edges of sample layer k, the z edges from layer k
  * to k + 1. */
+/* Runs of BLOCK edges or cells are tested at once (the loops vectorise):
+ * most of a label map is uniform. */
+#define BLOCK 16
+
 static int emit_layer(label_ctx *c, size_t k)
 {
     size_t px = c->padded[0], py = c->padded[1];
@@ -381,17 +385,38 @@ static int emit_layer(label_ctx *c, size_t k)
         size_t step = a == 0 ? 1 : a == 1 ? px : px * py;
         for (size_t j = j0; j + 1 < py; j++) {
             const int32_t *p = c->labels + px * (j + py * k);
-            for (size_t i = i0; i + 1 < px; i++) {
-                int32_t la = p[i], lb = p[i + step];
-                if (la == lb)
-                    continue;
-                size_t g[3] = {i, j, k};
-                if (!emit_polygon(c, a, g, la, lb))
-                    return 0;
+            for (size_t i = i0; i + 1 < px;) {
+                size_t end = i + 1;
+                if (i + BLOCK < px) {
+                    uint32_t d = 0;
+                    for (int b = 0; b < BLOCK; b++)
+                        d |= (uint32_t)(p[i + b] ^ p[i + b + step]);
+                    if (!d) {
+                        i += BLOCK;
+                        continue;
+                    }
+                    end = i + BLOCK;
+                }
+                for (; i < end; i++) {
+                    int32_t la = p[i], lb = p[i + step];
+                    if (la == lb)
+                        continue;
+                    size_t g[3] = {i, j, k};
+                    if (!emit_polygon(c, a, g, la, lb))
+                        return 0;
+                }
             }
         }
     }
     return 1;
+}
+
+/* Whether the cell whose lowest corner is q holds one label. */
+static inline uint32_t cell_differs(const int32_t *q, size_t px, size_t pxy)
+{
+    int32_t l0 = q[0];
+    return (uint32_t)((q[1] ^ l0) | (q[px] ^ l0) | (q[px + 1] ^ l0) | (q[pxy] ^ l0) |
+                      (q[pxy + 1] ^ l0) | (q[pxy + px] ^ l0) | (q[pxy + px + 1] ^ l0));
 }
 
 /* Builds the cells of layer k; 0 on no memory. A uniform cell gets no
@@ -402,14 +427,21 @@ static int build_layer(label_ctx *c, size_t k)
     size_t px = c->padded[0], py = c->padded[1], pxy = px * py;
     for (size_t j = 0; j + 1 < py; j++) {
         const int32_t *p = c->labels + px * (j + py * k);
-        for (size_t i = 0; i + 1 < px; i++) {
-            const int32_t *q = p + i;
-            int32_t l0 = q[0];
-            if (q[1] == l0 && q[px] == l0 && q[px + 1] == l0 && q[pxy] == l0 &&
-                q[pxy + 1] == l0 && q[pxy + px] == l0 && q[pxy + px + 1] == l0)
-                continue;
-            if (!build_cell(c, i, j, k))
-                return 0;
+        for (size_t i = 0; i + 1 < px;) {
+            size_t end = i + 1;
+            if (i + BLOCK < px) {
+                uint32_t d = 0;
+                for (int b = 0; b < BLOCK; b++)
+                    d |= cell_differs(p + i + b, px, pxy);
+                if (!d) {
+                    i += BLOCK;
+                    continue;
+                }
+                end = i + BLOCK;
+            }
+            for (; i < end; i++)
+                if (cell_differs(p + i, px, pxy) && !build_cell(c, i, j, k))
+                    return 0;
         }
     }
     return 1;
