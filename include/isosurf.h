@@ -1400,7 +1400,7 @@ isosurf_status isosurf_read_mesh(const char *path, isosurf_mesh_format format,
 
 /* All-zero means the defaults. */
 typedef struct isosurf_label_options {
-    int threads;                        /* accepted; the extraction is serial */
+    int threads;                        /* <= 0: every processor; the same bytes for any */
     const isosurf_allocator *allocator; /* NULL: the default allocator */
     int32_t background;                 /* the label that is no object; 0 by default */
     const int32_t *labels;              /* only these labels (others count as background);

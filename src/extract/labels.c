@@ -23,8 +23,9 @@
  * as background), so surfaces touching the border close there. Cells are
  * processed layer by layer in z (two layers of cell records kept), and the
  * polygons of the edges whose cells are done are emitted after each layer;
- * the order of vertices and triangles is fixed, so the output does not depend
- * on any thread count.
+ * a slab of layers (isosurf__labels_slab) does this on its own, and
+ * labels_run.c merges the slabs in order, so the vertices and triangles come
+ * in one fixed order for any thread count.
  */
 #include "labels.h"
 #include "tri_quality.h"
