@@ -1586,6 +1586,8 @@ typedef struct isosurf_html_view_options {
     isosurf_view view;   /* the first (and reset) view: iso, front, side or top */
     isosurf_color color; /* plain or normal, as in isosurf_render */
     const char *title;   /* the page title and info line, e.g. the file name; NULL: "mesh" */
+    const int32_t *triangle_labels; /* 2 per triangle, [front, back]; needed by
+                                       ISOSURF_COLOR_LABEL (as in isosurf_render) */
 } isosurf_html_view_options;
 
 /*
@@ -1598,7 +1600,7 @@ typedef struct isosurf_html_view_options {
  * isosurf_render, headlight Lambert plus ambient shading, two-sided.
  * Written atomically (a temporary file renamed on success). Errors:
  * INVALID_ARGUMENT (an index out of range, a non-finite position, a bad
- * enum or ISOSURF_VIEW_ALL), TOO_LARGE (a buffer longer than a browser
+ * enum or ISOSURF_VIEW_ALL, ISOSURF_COLOR_LABEL without triangle_labels), TOO_LARGE (a buffer longer than a browser
  * string holds: more than 33 554 430 vertices or triangles), IO.
  */
 isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mesh,

@@ -234,7 +234,7 @@ static isosurf_status fill_padded(int32_t *labels, const size_t padded[3], int32
         }
         if (over) {
 #ifdef _OPENMP
-#pragma omp critical(isosurf_labels_over)
+#pragma omp critical
 #endif
             if ((ptrdiff_t)k < bad)
                 bad = (ptrdiff_t)k;

@@ -69,7 +69,31 @@ static isosurf_status write_mesh_info(isosurf_atomic_file *f, const isosurf_mesh
             f, err, ", \"vertices\": %zu, \"triangles\": %zu, \"normals\": %s, "
                     "\"color\": \"%s\", \"view\": \"%s\"}",
             mesh->vertex_count, mesh->triangle_count, mesh->normals ? "true" : "false",
-            o->color == ISOSURF_COLOR_NORMAL ? "normal" : "plain", view_names[o->view]);
+            o->color == ISOSURF_COLOR_NORMAL  ? "normal"
+            : o->color == ISOSURF_COLOR_LABEL ? "label"
+                                              : "plain",
+            view_names[o->view]);
+    return st;
+}
+
+/* The colour of each triangle's label behind it (isosurf_label_color), one
+ * word per triangle: r | g << 8 | b << 16 | 255 << 24. In chunks of 3,072
+ * words (a multiple of 3 bytes: no padding but at the end). */
+static isosurf_status write_label_colors(isosurf_atomic_file *f, const isosurf_mesh *mesh,
+                                         const int32_t *labels, isosurf_error *err)
+{
+    uint32_t chunk[3072];
+    isosurf_status st = ISOSURF_OK;
+    for (size_t t0 = 0; !st && t0 < mesh->triangle_count; t0 += 3072) {
+        size_t n = mesh->triangle_count - t0 < 3072 ? mesh->triangle_count - t0 : 3072;
+        for (size_t i = 0; i < n; i++) {
+            uint8_t rgb[3];
+            isosurf_label_color(labels[2 * (t0 + i) + 1], rgb);
+            chunk[i] = (uint32_t)rgb[0] | (uint32_t)rgb[1] << 8 | (uint32_t)rgb[2] << 16 |
+                       (uint32_t)255 << 24;
+        }
+        st = isosurf__base64_write_words(f, chunk, n, err);
+    }
     return st;
 }
 
@@ -101,6 +125,16 @@ static isosurf_status write_field(isosurf_atomic_file *f, const char *name, size
                    : ISOSURF_OK;
     if (IS("INDICES"))
         return isosurf__base64_write_words(f, mesh->indices, 3 * mesh->triangle_count, err);
+    if (IS("COLORS")) { /* only in a page coloured by label: other pages stay as they were */
+        if (p->options->color != ISOSURF_COLOR_LABEL)
+            return ISOSURF_OK;
+        static const char open_tag[] =
+            "\n<script type=\"application/octet-stream\" id=\"isosurf-colors\">";
+        isosurf_status st = isosurf__atomic_write(f, open_tag, sizeof open_tag - 1, err);
+        if (!st)
+            st = write_label_colors(f, mesh, p->options->triangle_labels, err);
+        return st ? st : isosurf__atomic_write(f, "</script>", 9, err);
+    }
     if (IS("VIEWER_JS"))
         return isosurf__atomic_write(f, isosurf__view_script, isosurf__view_script_size, err);
 #undef IS
@@ -139,9 +173,14 @@ isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mes
                       ISOSURF_ERR_INVALID_ARGUMENT,
                       "%s: the page starts from one view (iso, front, side or top), not view %d",
                       path, (int)o.view);
-    ISOSURF_RETURN_IF(o.color != ISOSURF_COLOR_PLAIN && o.color != ISOSURF_COLOR_NORMAL, err,
-                      ISOSURF_ERR_INVALID_ARGUMENT, "%s: unknown colour mode %d", path,
+    ISOSURF_RETURN_IF(o.color != ISOSURF_COLOR_PLAIN && o.color != ISOSURF_COLOR_NORMAL &&
+                          o.color != ISOSURF_COLOR_LABEL,
+                      err, ISOSURF_ERR_INVALID_ARGUMENT, "%s: unknown colour mode %d", path,
                       (int)o.color);
+    ISOSURF_RETURN_IF(o.color == ISOSURF_COLOR_LABEL && !o.triangle_labels &&
+                          mesh->triangle_count,
+                      err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "%s: colouring by label needs the triangles' label pairs", path);
     isosurf_status st = check_mesh(path, mesh, err);
     if (st)
         return st;

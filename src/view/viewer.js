@@ -84,6 +84,7 @@
   var VERTEX_SHADER = [
     'attribute vec3 position;',
     'attribute vec3 normal;',
+    'attribute vec3 color;', // per vertex of a triangle, colouring by label
     'uniform mat3 rot;',
     'uniform vec3 centre;',
     'uniform vec2 pan;',
@@ -91,8 +92,10 @@
     'uniform float depth;', // 1 / the box's half diagonal
     'varying vec3 viewNormal;',
     'varying vec3 worldNormal;',
+    'varying vec3 labelColor;',
     'void main() {',
     '  vec3 v = rot * (position - centre);',
+    '  labelColor = color;',
     '  gl_Position = vec4((v.xy + pan) * scale, -v.z * depth, 1.0);',
     '  viewNormal = rot * normal;',
     '  worldNormal = normal;',
@@ -101,7 +104,9 @@
     'precision mediump float;',
     'uniform float ambient;',
     'uniform bool byNormal;',
+    'uniform bool byLabel;',
     'uniform vec3 plain;',
+    'varying vec3 labelColor;',
     'varying vec3 viewNormal;',
     'varying vec3 worldNormal;',
     'vec3 unit(vec3 n) {',
@@ -111,15 +116,15 @@
     'void main() {',
     '  float lambert = abs(unit(viewNormal).z);', // the headlight looks along -z
     '  float shade = ambient + (1.0 - ambient) * lambert;',
-    '  vec3 base = byNormal ? 0.5 + 0.5 * unit(worldNormal) : plain;',
+    '  vec3 base = byLabel ? labelColor : byNormal ? 0.5 + 0.5 * unit(worldNormal) : plain;',
     '  gl_FragColor = vec4(shade * base, 1.0);',
     '}'].join('\n');
 
   // One viewer on `canvas`; options: view (iso, front, side, top), color
-  // (plain, normal). Returns null after fail() where WebGL is missing.
+  // (plain, normal, label). Returns null after fail() where WebGL is missing.
   function createViewer(canvas, infoLine, options) {
     var startView = VIEWS[options.view] ? options.view : 'iso';
-    var byNormal = options.color === 'normal';
+    var byNormal = options.color === 'normal', byLabel = options.color === 'label';
     var lo = [0, 0, 0], hi = [0, 0, 0], centre = [0, 0, 0], radius = 1, fixedBounds = false;
     var rot = viewRotation(startView), zoom = 1, pan = [0, 0];
     var indexCount = 0, indexType;
@@ -195,6 +200,7 @@
       gl.attachShader(program, compile(gl.FRAGMENT_SHADER, FRAGMENT_SHADER));
       gl.bindAttribLocation(program, 0, 'position');
       gl.bindAttribLocation(program, 1, 'normal');
+      gl.bindAttribLocation(program, 2, 'color');
       gl.linkProgram(program);
       if (!gl.getProgramParameter(program, gl.LINK_STATUS) && !gl.isContextLost())
         throw new Error('program: ' + gl.getProgramInfoLog(program));
@@ -203,10 +209,10 @@
       return null;
     }
     var uniform = {};
-    ['rot', 'centre', 'pan', 'scale', 'depth', 'ambient', 'byNormal', 'plain'].forEach(
+    ['rot', 'centre', 'pan', 'scale', 'depth', 'ambient', 'byNormal', 'byLabel', 'plain'].forEach(
       function (name) { uniform[name] = gl.getUniformLocation(program, name); });
 
-    var buffers = [gl.createBuffer(), gl.createBuffer(), gl.createBuffer()];
+    var buffers = [gl.createBuffer(), gl.createBuffer(), gl.createBuffer(), gl.createBuffer()];
     function upload(target, buffer, data, slot) {
       gl.bindBuffer(target, buffer);
       gl.bufferData(target, data, gl.STATIC_DRAW);
@@ -218,7 +224,31 @@
 
     // Uploads a mesh (the GPU keeps it; the arrays may be reused after).
     // Returns false after fail() where this WebGL cannot draw it.
-    function setMesh(positions, normals, indices) {
+    // `colors` (colouring by label): one word per triangle, r | g << 8 | b << 16;
+    // the triangles then get vertices of their own, so each is one colour.
+    function setMesh(positions, normals, indices, colors) {
+      if (byLabel && colors) {
+        var n = normals || computeNormals(positions, indices), nt = indices.length / 3;
+        var p3 = new Float32Array(9 * nt), n3 = new Float32Array(9 * nt);
+        var c3 = new Float32Array(9 * nt), i3 = new Uint32Array(3 * nt);
+        for (var t = 0; t < nt; t++) {
+          var w = colors[t], rgb = [(w & 255) / 255, ((w >>> 8) & 255) / 255,
+                                    ((w >>> 16) & 255) / 255];
+          for (var c = 0; c < 3; c++) {
+            var v = indices[3 * t + c], o = 9 * t + 3 * c;
+            for (var a = 0; a < 3; a++) {
+              p3[o + a] = positions[3 * v + a];
+              n3[o + a] = n[3 * v + a];
+              c3[o + a] = rgb[a];
+            }
+            i3[3 * t + c] = 3 * t + c;
+          }
+        }
+        positions = p3;
+        normals = n3;
+        indices = i3;
+        upload(gl.ARRAY_BUFFER, buffers[3], c3, 2);
+      }
       if (positions.length / 3 > 65536 && !wideIndices) {
         fail(infoLine, 'this mesh has ' + positions.length / 3 + ' vertices; drawing more ' +
              'than 65536 needs WebGL 2 or OES_element_index_uint, which this browser lacks');
@@ -288,6 +318,7 @@
       gl.uniform1f(uniform.depth, 1 / (radius * 1.01));
       gl.uniform1f(uniform.ambient, AMBIENT);
       gl.uniform1i(uniform.byNormal, byNormal ? 1 : 0);
+      gl.uniform1i(uniform.byLabel, byLabel ? 1 : 0);
       gl.uniform3fv(uniform.plain, PLAIN);
       if (indexCount) gl.drawElements(gl.TRIANGLES, indexCount, indexType, 0);
       var error = gl.getError();
@@ -389,6 +420,8 @@
   var positions = decode('isosurf-positions', Float32Array) || new Float32Array(0);
   var indices = decode('isosurf-indices', Uint32Array) || new Uint32Array(0);
   var normals = decode('isosurf-normals', Float32Array);
+  var colorsTag = document.getElementById('isosurf-colors');
+  var colors = colorsTag ? decode('isosurf-colors', Uint32Array) : null;
   var help = 'drag: orbit \u00b7 wheel: zoom \u00b7 right- or shift-drag: pan \u00b7 ' +
              'double-click or R: reset';
   infoLine.textContent = '';
@@ -399,5 +432,5 @@
   helpSpan.textContent = help;
   infoLine.appendChild(helpSpan);
   var viewer = createViewer(document.getElementById('view'), infoLine, mesh);
-  if (viewer) viewer.setMesh(positions, normals, indices);
+  if (viewer) viewer.setMesh(positions, normals, indices, colors);
 })();

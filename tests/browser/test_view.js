@@ -279,6 +279,43 @@ async function testWideIndices(browser) {
   await v.page.close();
 }
 
+// Two boxes of labels 1 and 2 side by side along x, front view, coloured by
+// label: the left and the right half of the drawn pixels have different
+// colours, each that of its label (isosurf_label_color, shaded: the same
+// channel order); plain, both halves are alike.
+async function testLabelColors(browser) {
+  const nx = 24, ny = 12, nz = 12, v = Buffer.alloc(nx * ny * nz);
+  for (let k = 2; k < nz - 2; k++)
+    for (let j = 2; j < ny - 2; j++)
+      for (let i = 2; i < nx - 2; i++) v[i + nx * (j + ny * k)] = i < nx / 2 ? 1 : 2;
+  const raw = file('boxes.raw'), mesh = file('boxes.ply');
+  fs.writeFileSync(raw, v);
+  isosurf('extract', raw, '--dims', `${nx},${ny},${nz}`, '--type', 'u8', '--labels', '-o', mesh,
+          '-q');
+  const halves = async (color) => {
+    const html = file(`boxes_${color}.html`);
+    isosurf('view', mesh, '-o', html, '--view', 'front', '--color', color, '-q');
+    const p = await open(browser, html);
+    checkClean(p, `boxes ${color}`);
+    const img = await p.shot(), mask = drawnMask(img);
+    const sum = [[0, 0, 0, 0], [0, 0, 0, 0]];
+    for (let y = 0; y < img.height; y++)
+      for (let x = 0; x < img.width; x++) {
+        if (!mask[y * img.width + x] || Math.abs(x - img.width / 2) < 8) continue;
+        const h = sum[x < img.width / 2 ? 0 : 1], i = 3 * (y * img.width + x);
+        h[0] += img.rgb[i]; h[1] += img.rgb[i + 1]; h[2] += img.rgb[i + 2]; h[3]++;
+      }
+    await p.page.close();
+    return sum.map(h => [h[0] / h[3], h[1] / h[3], h[2] / h[3]]);
+  };
+  const lab = await halves('label'), plain = await halves('plain');
+  const apart = (a, b) => Math.max(...[0, 1, 2].map(c => Math.abs(a[c] - b[c])));
+  check(apart(lab[0], lab[1]) > 40,
+        `boxes by label: both halves ${lab[0].map(Math.round)} / ${lab[1].map(Math.round)}`);
+  check(apart(plain[0], plain[1]) < 10,
+        `boxes plain: halves differ ${plain[0].map(Math.round)} / ${plain[1].map(Math.round)}`);
+}
+
 (async () => {
   fs.rmSync(tmp, { recursive: true, force: true });
   fs.mkdirSync(tmp, { recursive: true });
@@ -289,7 +326,7 @@ async function testWideIndices(browser) {
     args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
   });
   try {
-    for (const t of [testSphere, testTorusTop, testDragReset, testWideIndices]) {
+    for (const t of [testSphere, testTorusTop, testDragReset, testWideIndices, testLabelColors]) {
       try {
         await t(browser);
       } catch (e) {

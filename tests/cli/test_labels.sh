@@ -118,5 +118,18 @@ run extract "$T/boxes.raw" "${RAW[@]}" --labels -o "$T/v.ply" --view-html "$T/v.
 expect_rc 2 "--labels with --view-html"
 if grep -q "view-html shows plain meshes" "$T/err" && [ ! -e "$T/v.ply" ] && [ ! -e "$T/v.html" ]; then pass; else fail "--labels --view-html: $(cat "$T/err")"; fi
 
+# view --color label: the page carries one colour per triangle (the label
+# behind it); a mesh without label pairs is refused with its name.
+run view "$T/boxes.ply" --color label -o "$T/boxes.html"
+expect_rc 0 "view --color label"
+if grep -q '"color": "label"' "$T/boxes.html" && grep -q 'id="isosurf-colors">[A-Za-z0-9+/]' "$T/boxes.html"; then pass; else fail "view --color label: no label colours in the page"; fi
+run view "$T/boxes.ply" -o "$T/plain.html"
+expect_rc 0 "view plain"
+if ! grep -q 'id="isosurf-colors"' "$T/plain.html"; then pass; else fail "a plain page carries label colours"; fi
+run extract "$T/boxes.raw" "${RAW[@]}" -l 0.5 -o "$T/nolabels.ply" --quiet
+run view "$T/nolabels.ply" --color label -o "$T/nolabels.html"
+expect_rc 1 "view --color label without labels"
+if grep -q "nolabels.ply: --color label" "$T/err" && [ ! -e "$T/nolabels.html" ]; then pass; else fail "view --color label without labels: $(cat "$T/err")"; fi
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -87,16 +87,24 @@ static int view_mesh(const view_args *c)
     if (c->have_level || c->have_method || c->have_max_samples)
         return cli_usage_error("view", "-l, -m and --max-samples are for a volume; %s is a mesh",
                                c->input);
-    isosurf_mesh mesh;
+    isosurf_label_mesh lm; /* the label pairs of a label PLY, if any */
     isosurf_error err = {0};
     double t0 = cli_now();
-    if (isosurf_read_mesh(c->input, ISOSURF_MESH_FORMAT_AUTO, NULL, &mesh, &err) != ISOSURF_OK)
+    if (isosurf_read_label_mesh(c->input, NULL, &lm, &err) != ISOSURF_OK)
         return cli_fail_error(c->input, &err);
-    int rc = cli_write_view_html(&mesh, c->input, &c->render, c->out);
+    if (c->render.color == ISOSURF_COLOR_LABEL && !lm.triangle_labels) {
+        isosurf_label_mesh_free(&lm);
+        return cli_fail("%s: --color label: the mesh has no per-triangle labels (write one "
+                        "with `isosurf extract LABELS --labels -o OUT.ply`)", c->input);
+    }
+    isosurf_render_options ro = c->render;
+    ro.triangle_labels = lm.triangle_labels;
+    const isosurf_mesh *mesh = &lm.mesh;
+    int rc = cli_write_view_html(mesh, c->input, &ro, c->out);
     if (!rc && !c->quiet)
         fprintf(stderr, "isosurf: %s -> %s: %zu vertices, %zu triangles, %.3f s\n", c->input,
-                c->out, mesh.vertex_count, mesh.triangle_count, cli_now() - t0);
-    isosurf_mesh_free(&mesh);
+                c->out, mesh->vertex_count, mesh->triangle_count, cli_now() - t0);
+    isosurf_label_mesh_free(&lm);
     return rc;
 }
 

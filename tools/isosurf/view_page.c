@@ -22,7 +22,8 @@ int cli_write_view_html(const isosurf_mesh *mesh, const char *mesh_path,
                         const isosurf_render_options *o, const char *page)
 {
     const char *slash = strrchr(mesh_path, '/');
-    isosurf_html_view_options v = {o->view, o->color, slash ? slash + 1 : mesh_path};
+    isosurf_html_view_options v = {o->view, o->color, slash ? slash + 1 : mesh_path,
+                                   o->triangle_labels};
     isosurf_error err = {0};
     if (isosurf_write_html_view(page, mesh, &v, &err) != ISOSURF_OK)
         return cli_fail_error(page, &err);
