@@ -92,12 +92,13 @@ grep_err "bad labels-only" "'x' is not a label"
 no_file "$T/bad.ply" "bad input"
 no_temp_files "$T"
 
-# The AAL atlas: 116 labels, each closed and manifold; same bytes for 1 and 2 threads.
+# The AAL atlas: 116 labels, each closed and manifold; same bytes for 1 to 4 threads.
 if [ -r "$AAL" ]; then
     run extract "$AAL" --labels -o "$T/aal1.ply" --check --json --threads 1
     expect_rc 0 "AAL"
     jcheck "AAL labels" 'len(d["labels"]) == 116 and [l["label"] for l in d["labels"]] == list(range(1, 117))'
     jcheck "AAL closed manifold" 'all(l["closed"] and l["nonmanifold_edges"] == 0 and l["oriented"] for l in d["labels"])'
+    jcheck "AAL no non-manifold vertex" 'all(l["nonmanifold_vertices"] == 0 for l in d["labels"])'
     # The atlas has an sform: world (LPS) by default, tagged; the index-space
     # mesh (below) has the same labels, triangles and per-label volumes.
     jcheck "AAL world" 'd["space"] == "LPS"'
@@ -106,6 +107,11 @@ if [ -r "$AAL" ]; then
     run extract "$AAL" --labels -o "$T/aal2.ply" --threads 2 --quiet
     expect_rc 0 "AAL 2 threads"
     if cmp -s "$T/aal1.ply" "$T/aal2.ply"; then pass; else fail "AAL: 1 and 2 threads differ"; fi
+    for n in 3 4; do
+        run extract "$AAL" --labels -o "$T/aal$n.ply" --threads $n --quiet
+        expect_rc 0 "AAL $n threads"
+        if cmp -s "$T/aal1.ply" "$T/aal$n.ply"; then pass; else fail "AAL: 1 and $n threads differ"; fi
+    done
     if grep -aq "comment SPACE=LPS" "$T/aal1.ply"; then pass; else fail "aal1.ply lacks SPACE=LPS"; fi
     run extract "$AAL" --labels --space index -o "$T/aal_index.ply" --check --json
     expect_rc 0 "AAL index space"
