@@ -502,41 +502,41 @@ isosurf_status isosurf_extract_labels(const isosurf_volume *volume,
         st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
         goto done;
     }
-    int no_ring = 0;
-    for (size_t s = 0; s < n_slabs; s++) {
+    for (size_t s = 0; s < n_slabs; s++)
         sl[s] = c;
-        sl[s].ring = isosurf__alloc(&alloc, n_ring);
-        no_ring |= !sl[s].ring;
-    }
-    if (no_ring) {
-        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY,
-                          "labels: cannot allocate the padded labels of %zu x %zu x %zu samples",
-                          v.dims[0], v.dims[1], v.dims[2]);
+    /* each slab's two layers of cell records live while it runs: at most one
+     * per thread at a time */
+    ptrdiff_t ns = (ptrdiff_t)n_slabs;
+    uint8_t *failed = isosurf__calloc(&alloc, n_slabs, 1);
+    if (!failed) {
+        st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
         goto done;
     }
-    ptrdiff_t ns = (ptrdiff_t)n_slabs;
 #ifdef _OPENMP
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
 #endif
     for (ptrdiff_t s = 0; s < ns; s++) {
-        if (isosurf__labels_slab(&sl[s], bounds[s], bounds[s + 1]) &&
-            distinct_labels(sl[s].triangle_labels.data, 2 * sl[s].tri.count, sl[s].background,
-                            &alloc, &sl[s].found, &sl[s].found_count))
-            continue;
-        isosurf__free(&alloc, sl[s].ring); /* memory for the slabs still at work */
-        sl[s].ring = NULL;
+        label_ctx *slab = &sl[s];
+        slab->ring = isosurf__alloc(&alloc, n_ring);
+        if (!slab->ring)
+            slab->failed_layer = bounds[s];
+        failed[s] = !slab->ring || !isosurf__labels_slab(slab, bounds[s], bounds[s + 1]) ||
+                    !distinct_labels(slab->triangle_labels.data, 2 * slab->tri.count,
+                                     slab->background, &alloc, &slab->found,
+                                     &slab->found_count);
+        isosurf__free(&alloc, slab->ring);
+        slab->ring = NULL;
     }
-    for (size_t s = 0; s < n_slabs; s++) {
-        if (sl[s].too_large) {
+    for (size_t s = 0; s < n_slabs && st == ISOSURF_OK; s++) {
+        if (sl[s].too_large)
             st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE, "labels: more than 2^32 - 1 vertices");
-            goto done;
-        }
-        if (!sl[s].ring) {
+        else if (failed[s])
             st = isosurf__fail(err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory at layer %zu",
                               sl[s].failed_layer);
-            goto done;
-        }
     }
+    isosurf__free(&alloc, failed);
+    if (st != ISOSURF_OK)
+        goto done;
     if (!slab_offsets(sl, n_slabs, voff, toff)) {
         st = isosurf__fail(err, ISOSURF_ERR_TOO_LARGE, "labels: more than 2^32 - 1 vertices");
         goto done;
