@@ -1451,7 +1451,7 @@ isosurf_status isosurf_read_mesh(const char *path, isosurf_mesh_format format,
 
 /* All-zero means the defaults. */
 typedef struct isosurf_label_options {
-    int threads;                        /* accepted; the extraction is serial */
+    int threads;                        /* <= 0: every processor; the same bytes for any */
     const isosurf_allocator *allocator; /* NULL: the default allocator */
     int32_t background;                 /* the label that is no object; 0 by default */
     const int32_t *labels;              /* only these labels (others count as background);
@@ -1644,6 +1644,8 @@ typedef struct isosurf_html_view_options {
     isosurf_view view;   /* the first (and reset) view: iso, front, side or top */
     isosurf_color color; /* plain or normal, as in isosurf_render */
     const char *title;   /* the page title and info line, e.g. the file name; NULL: "mesh" */
+    const int32_t *triangle_labels; /* 2 per triangle, [front, back]; needed by
+                                       ISOSURF_COLOR_LABEL (as in isosurf_render) */
 } isosurf_html_view_options;
 
 /*
@@ -1656,7 +1658,7 @@ typedef struct isosurf_html_view_options {
  * isosurf_render, headlight Lambert plus ambient shading, two-sided.
  * Written atomically (a temporary file renamed on success). Errors:
  * INVALID_ARGUMENT (an index out of range, a non-finite position, a bad
- * enum or ISOSURF_VIEW_ALL), TOO_LARGE (a buffer longer than a browser
+ * enum or ISOSURF_VIEW_ALL, ISOSURF_COLOR_LABEL without triangle_labels), TOO_LARGE (a buffer longer than a browser
  * string holds: more than 33 554 430 vertices or triangles), IO.
  */
 isosurf_status isosurf_write_html_view(const char *path, const isosurf_mesh *mesh,
