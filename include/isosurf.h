@@ -88,6 +88,8 @@
  *     isosurf_read_volume               raw, NRRD, NIfTI, NumPy, MetaImage, VTK,
  *                                       TIFF, DICOM
  *     isosurf_write_volume              raw, NRRD, NIfTI, NumPy, MetaImage
+ *     isosurf_write_volume_level        the same, with the level stored (NRRD)
+ *     isosurf_read_volume_level         the level a NRRD file stores
  *   Mesh files
  *     isosurf_mesh_format_from_path     a mesh format from an extension
  *     isosurf_mesh_format_name          "stl", "obj", "ply", ...
@@ -448,7 +450,8 @@ typedef enum isosurf_method {
 
 /* "mc", "mc33", "sn", "mt", "dc", "mdc"; NULL for an unknown method. */
 const char *isosurf_method_name(isosurf_method method);
-/* Parses a method name. Returns 1 on success, 0 if unknown. */
+/* Parses a method name, ignoring ASCII case ("MC33" is mc33). Returns 1 on
+ * success, 0 if unknown. */
 int isosurf_method_parse(const char *name, isosurf_method *out);
 
 enum {
@@ -938,6 +941,11 @@ typedef struct isosurf_smooth_options {
                                     units) from where it started; 0: unbounded */
     int threads;                 /* 0: all cores; 1: serial */
     const isosurf_allocator *allocator; /* scratch; NULL: the mesh's */
+    /* NULL: none. Called from the calling thread with the fraction of the
+     * iterations done, at most ~257 times; nonzero cancels (CANCELLED, the
+     * mesh unchanged). */
+    isosurf_progress_fn progress;
+    void *progress_user;
 } isosurf_smooth_options;
 
 /*
@@ -955,7 +963,8 @@ typedef struct isosurf_smooth_options {
  * changed. If mesh->normals is not NULL they are recomputed afterwards
  * (isosurf_mesh_compute_normals). Errors: INVALID_ARGUMENT (unknown
  * method, lambda not in (0, 1], mu not in [-1, -lambda), max_displacement
- * negative or not finite), and the common ones.
+ * negative or not finite), CANCELLED (by the progress callback), and the
+ * common ones.
  */
 isosurf_status isosurf_mesh_smooth(isosurf_mesh *mesh, const isosurf_smooth_options *options,
                                    isosurf_error *err);
@@ -1303,6 +1312,21 @@ enum {
 isosurf_status isosurf_write_volume(const char *path, const isosurf_volume *volume,
                                     isosurf_volume_format format, unsigned flags,
                                     isosurf_error *err);
+
+/* As isosurf_write_volume, and stores `level` (the isovalue the volume is
+ * meant for, e.g. a synthetic field's natural level) with the samples where
+ * the format has a place for it: NRRD, as the key/value line
+ * "isosurf level:=LEVEL" (%.17g; other readers skip key/value lines). Other
+ * formats are written exactly as by isosurf_write_volume, without it.
+ * Errors: those of isosurf_write_volume; INVALID_ARGUMENT for a level that
+ * is not finite. */
+isosurf_status isosurf_write_volume_level(const char *path, const isosurf_volume *volume,
+                                          isosurf_volume_format format, unsigned flags,
+                                          double level, isosurf_error *err);
+/* The level isosurf_write_volume_level stored in the NRRD file `path`: 1 with
+ * *level set, or 0 when there is none (not a NRRD file, no such line in its
+ * header, unreadable). Reads only the header. */
+int isosurf_read_volume_level(const char *path, double *level);
 
 /* ------------------------------------------------------------------------ */
 /* Mesh files                                                               */

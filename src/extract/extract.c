@@ -86,7 +86,12 @@ static const char *capping_methods(char buf[64])
 int isosurf_method_parse(const char *name, isosurf_method *out)
 {
     for (size_t i = 0; name && i < METHOD_COUNT; i++) {
-        if (strcmp(methods[i].name, name) == 0) {
+        const char *m = methods[i].name, *n = name; /* ASCII case ignored: MC33 is mc33 */
+        while (*m && (*n == *m || (*n >= 'A' && *n <= 'Z' && *n - 'A' + 'a' == *m))) {
+            m++;
+            n++;
+        }
+        if (*m == '\0' && *n == '\0') {
             *out = methods[i].method;
             return 1;
         }

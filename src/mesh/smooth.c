@@ -126,7 +126,15 @@ isosurf_status isosurf_mesh_smooth(isosurf_mesh *mesh, const isosurf_smooth_opti
         goto done;
     for (size_t i = 0; i < 3 * n; i++)
         x[i] = mesh->positions[i];
+    /* Progress at most ~256 times; a cancel leaves the mesh as it was. */
+    isosurf_progress_fn progress = options ? options->progress : NULL;
+    unsigned every = p.iterations / 256 + 1;
     for (unsigned it = 0; it < p.iterations; it++) {
+        if (progress && it % every == 0 &&
+            progress(options->progress_user, (double)it / (double)p.iterations)) {
+            st = isosurf__fail(err, ISOSURF_ERR_CANCELLED, "smooth: cancelled");
+            goto done;
+        }
         smooth_step(&nb, mesh->positions, x, y, (long long)n, p.lambda, p.bound, p.threads);
         double *t = x;
         x = y;
@@ -137,6 +145,10 @@ isosurf_status isosurf_mesh_smooth(isosurf_mesh *mesh, const isosurf_smooth_opti
             x = y;
             y = t;
         }
+    }
+    if (progress && progress(options->progress_user, 1.0)) {
+        st = isosurf__fail(err, ISOSURF_ERR_CANCELLED, "smooth: cancelled");
+        goto done;
     }
     for (size_t i = 0; i < 3 * n; i++)
         mesh->positions[i] = (float)x[i];

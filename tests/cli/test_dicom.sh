@@ -38,6 +38,9 @@ run info "$T/series/ct" --json
 expect_rc 0 "info ct"
 jcheck "info spacing" 'abs(d["spacing"][0] - 0.6) < 1e-9 and abs(d["spacing"][1] - 0.8) < 1e-9 and abs(d["spacing"][2] - 1.5) < 1e-6'
 jcheck "info HU" 'd["min"] == -1000 and d["max"] > 700'
+jcheck "info format" 'd["format"] == "dicom"'
+run info "$T/series/ct"
+if grep -q "(dicom)" "$T/out"; then pass; else fail "info names no format: $(head -c 300 "$T/out")"; fi
 run info "$T/series/ct"
 if grep -qi "bone" "$T/out"; then pass; else fail "info suggests no CT levels: $(head -c 600 "$T/out")"; fi
 

@@ -286,3 +286,80 @@ int cli_options_apply(const cli_option_table *tables, size_t count, cli_args *a,
                 return apply_row(&tables[t].options[i], tables[t].target, a);
     return 1;
 }
+
+/* Levenshtein distance of a and b, capped at 9 (names are short). */
+static int edit_distance(const char *a, const char *b)
+{
+    size_t n = strlen(b);
+    if (strlen(a) > 63 || n > 63)
+        return 9;
+    int row[64];
+    for (size_t j = 0; j <= n; j++)
+        row[j] = (int)j;
+    for (size_t i = 1; a[i - 1]; i++) {
+        int diag = row[0];
+        row[0] = (int)i;
+        for (size_t j = 1; j <= n; j++) {
+            int up = row[j];
+            int best = diag + (a[i - 1] != b[j - 1]);
+            if (row[j] + 1 < best)
+                best = row[j] + 1;
+            if (row[j - 1] + 1 < best)
+                best = row[j - 1] + 1;
+            row[j] = best;
+            diag = up;
+        }
+    }
+    return row[n] < 9 ? row[n] : 9;
+}
+
+const char *cli_closest_name(const char *word, const char *const *names, size_t count)
+{
+    const char *best = NULL;
+    int best_d = 9;
+    size_t len = strlen(word);
+    /* Up to 2 edits, and fewer than a third of the word's letters. */
+    int limit = len >= 9 ? 2 : len >= 4 ? 1 : 0;
+    for (size_t i = 0; i < count; i++) {
+        if (!names[i])
+            continue;
+        int d = edit_distance(word, names[i]);
+        if (d <= limit && d < best_d) {
+            best_d = d;
+            best = names[i];
+        }
+    }
+    return best;
+}
+
+const char *cli_options_closest(const cli_option_table *tables, size_t count, const char *opt)
+{
+    const char *names[256];
+    size_t n = 0;
+    for (size_t t = 0; t < count; t++)
+        for (size_t i = 0; i < tables[t].count && n < 256; i++)
+            names[n++] = tables[t].options[i].name;
+    if (n < 256)
+        names[n++] = "--help";
+    return cli_closest_name(opt, names, n);
+}
+
+int cli_options_apply_attached(const cli_option_table *tables, size_t count, cli_args *a)
+{
+    const char *arg = a->argv[a->pos - 1];
+    if (arg[0] != '-' || arg[1] == '-' || arg[1] == '\0' || arg[2] == '\0' || a->inline_val)
+        return 1;
+    char name[3] = {'-', arg[1], '\0'};
+    for (size_t t = 0; t < count; t++)
+        for (size_t i = 0; i < tables[t].count; i++) {
+            const cli_option *o = &tables[t].options[i];
+            if (!o->short_name || strcmp(o->short_name, name) != 0)
+                continue;
+            if (o->kind != CLI_OPTION_STRING && o->kind != CLI_OPTION_VALUE)
+                return 1; /* a flag: "-qx" is not "-q x" */
+            memcpy(a->name, name, sizeof name);
+            a->inline_val = arg + 2;
+            return apply_row(o, tables[t].target, a);
+        }
+    return 1;
+}

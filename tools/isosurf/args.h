@@ -100,6 +100,17 @@ typedef struct cli_option_table {
 /* Looks `opt` up in `tables` (in order) and applies its row: 0 when taken,
  * 1 when no table has it, else the exit code after printing. */
 int cli_options_apply(const cli_option_table *tables, size_t count, cli_args *a, const char *opt);
+/* The current argument as a short option with its value attached ("-l50" is
+ * "-l 50"): 0 when taken, 1 when it is not such an option (no table has
+ * its first two characters as a short option that takes a value), else the
+ * exit code after printing. */
+int cli_options_apply_attached(const cli_option_table *tables, size_t count, cli_args *a);
+/* The name among `names` (NULLs skipped) a mistyped `word` most likely
+ * meant: at most 1 edit for 4..8 letters, 2 from 9, none below 4; NULL
+ * when none is that close. */
+const char *cli_closest_name(const char *word, const char *const *names, size_t count);
+/* cli_closest_name over the long names of `tables` and --help. */
+const char *cli_options_closest(const cli_option_table *tables, size_t count, const char *opt);
 
 /* The -o/--output FILE and -q/--quiet options of the writing commands, for
  * a target struct that has `const char *out` and `int quiet`. */

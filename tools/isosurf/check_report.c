@@ -17,11 +17,13 @@ void cli_json_report_fields(cli_json *j, const isosurf_mesh_report *r)
     cli_json_kv_uint(j, "nonmanifold_edges", r->nonmanifold_edges);
     cli_json_kv_uint(j, "nonmanifold_vertices", r->nonmanifold_vertices);
     cli_json_kv_uint(j, "components", r->components);
-    cli_json_kv_bool(j, "oriented", r->oriented);
-    cli_json_kv_bool(j, "closed", r->closed);
+    /* An empty mesh is neither closed nor oriented (the library's report
+     * says both, vacuously). */
+    cli_json_kv_bool(j, "oriented", r->oriented && r->triangles > 0);
+    cli_json_kv_bool(j, "closed", r->closed && r->triangles > 0);
     cli_json_kv_int(j, "euler", r->euler);
     cli_json_key(j, "genus");
-    if (r->genus < 0)
+    if (r->genus < 0 || r->triangles == 0)
         cli_json_null(j);
     else
         cli_json_int(j, r->genus);
@@ -49,6 +51,10 @@ static int is_manifold(const isosurf_mesh_report *r)
 
 void cli_print_report_line(FILE *fp, const isosurf_mesh_report *r)
 {
+    if (r->triangles == 0) {
+        fprintf(fp, "check: empty mesh (no triangles, %zu vertices)\n", r->vertices);
+        return;
+    }
     fprintf(fp, "check: %s, %s, %s; %zu component%s, euler %lld", r->closed ? "closed" : "open",
             is_manifold(r) ? "manifold" : "non-manifold",
             r->oriented ? "oriented" : "not oriented", r->components,

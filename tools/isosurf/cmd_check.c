@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "progress.h"
 
 static void json_self_intersections(cli_json *j, const isosurf_self_intersection_report *s,
                                     double seconds)
@@ -42,10 +43,13 @@ static void print_table(const char *path, const isosurf_mesh_report *r)
     printf("%-22s %zu\n", "non-manifold vertices", r->nonmanifold_vertices);
     printf("%-22s %zu\n", "components", r->components);
     printf("%-22s %zu\n", "degenerate triangles", r->degenerate_triangles);
-    printf("%-22s %s\n", "oriented", r->oriented ? "yes" : "no");
-    printf("%-22s %s\n", "closed", r->closed ? "yes" : "no");
+    int empty = r->triangles == 0; /* neither closed nor oriented */
+    printf("%-22s %s\n", "oriented", r->oriented && !empty ? "yes" : empty ? "no (empty)" : "no");
+    printf("%-22s %s\n", "closed", r->closed && !empty ? "yes" : empty ? "no (empty)" : "no");
     printf("%-22s %lld\n", "euler characteristic", r->euler);
-    if (r->genus >= 0)
+    if (empty)
+        printf("%-22s %s\n", "genus", "n/a (empty)");
+    else if (r->genus >= 0)
         printf("%-22s %lld\n", "genus", r->genus);
     else
         printf("%-22s %s\n", "genus", "n/a (not closed, oriented and manifold)");
@@ -90,16 +94,25 @@ int cli_cmd_check(int argc, char **argv)
     isosurf_mesh mesh;
     memset(&mesh, 0, sizeof mesh);
     isosurf_error err = {0};
-    if (isosurf_read_mesh(c.mesh, ISOSURF_MESH_FORMAT_AUTO, NULL, &mesh, &err) != ISOSURF_OK)
+    cli_progress progress;
+    cli_progress_stage(&progress, "reading", !c.json);
+    isosurf_status st = isosurf_read_mesh(c.mesh, ISOSURF_MESH_FORMAT_AUTO, NULL, &mesh, &err);
+    cli_progress_finish(&progress);
+    if (st != ISOSURF_OK)
         return cli_fail_error(c.mesh, &err);
     isosurf_mesh_report report;
     memset(&report, 0, sizeof report);
-    isosurf_status st = isosurf_mesh_check(&mesh, &report, NULL, &err);
+    cli_progress_stage(&progress, "checking", !c.json);
+    st = isosurf_mesh_check(&mesh, &report, NULL, &err);
+    cli_progress_finish(&progress);
     isosurf_self_intersection_report si;
     memset(&si, 0, sizeof si);
     double t0 = cli_now();
-    if (st == ISOSURF_OK && c.self_intersections)
+    if (st == ISOSURF_OK && c.self_intersections) {
+        cli_progress_stage(&progress, "self-intersections", !c.json);
         st = isosurf_mesh_self_intersections(&mesh, 0, NULL, &si, &err);
+        cli_progress_finish(&progress);
+    }
     double si_seconds = cli_now() - t0;
     isosurf_mesh_free(&mesh);
     if (st != ISOSURF_OK)

@@ -18,11 +18,17 @@
 /* The level when -l is absent: the field's own, or Otsu over the data. */
 static int default_level(const extract_args *c, extract_run *r)
 {
+    cli_progress progress;
+    cli_progress_stage(&progress, "choosing the level", !c->quiet && !c->json);
     int rc = cli_default_level(c->input, &r->in, &r->summary, &r->level, &r->level_source);
+    cli_progress_finish(&progress);
     if (rc)
         return rc;
-    r->have_summary = !r->in.is_gen;
-    if (r->in.is_gen) {
+    r->have_summary = !r->in.is_gen && strcmp(r->level_source, "file") != 0;
+    if (strcmp(r->level_source, "file") == 0) {
+        cli_note(c->quiet, "level not given; using the level %.6g stored in %s", r->level,
+                 c->input);
+    } else if (r->in.is_gen) {
         const isosurf_field_info *info = isosurf_field_get_info(r->in.kind);
         cli_note(c->quiet, "level not given; using the %s field's level %.6g",
                  info && info->name ? info->name : "generated", r->level);
@@ -80,6 +86,18 @@ static int run_extract(const extract_args *c, extract_run *r, const isosurf_extr
     cli_progress_finish(&progress);
     r->t_extract = cli_now() - t0;
     if (st != ISOSURF_OK) {
+        /* The library compares with what the limit leaves after the volume;
+         * say so in words, so that only the limit itself is printed (by the
+         * hint below) as a number. */
+        char *tail = st == ISOSURF_ERR_TOO_LARGE && opts.max_memory && volume_bytes
+                         ? strstr(err.message, ", more than the memory limit of ")
+                         : NULL;
+        if (tail) {
+            char vb[32];
+            snprintf(tail, sizeof err.message - (size_t)(tail - err.message),
+                     "; with the volume's samples (%s) that is more than the memory limit",
+                     isosurf_format_bytes(volume_bytes, vb));
+        }
         int rc = cli_fail_error(c->input, &err);
         if (st == ISOSURF_ERR_TOO_LARGE && opts.max_memory && strstr(err.message, "limit"))
             cli_memory_hint(c->max_memory, c->max_memory_given, volume_bytes);
@@ -124,7 +142,11 @@ static int run_check(const extract_args *c, extract_run *r)
 {
     double t0 = cli_now();
     isosurf_error err = {0};
-    if (isosurf_mesh_check(&r->mesh, &r->report, cli_memory_allocator(), &err) != ISOSURF_OK)
+    cli_progress progress;
+    cli_progress_stage(&progress, "checking", !c->quiet && !c->json);
+    isosurf_status st = isosurf_mesh_check(&r->mesh, &r->report, cli_memory_allocator(), &err);
+    cli_progress_finish(&progress);
+    if (st != ISOSURF_OK)
         return cli_fail_error(r->out, &err);
     r->t_check = cli_now() - t0;
     return 0;
@@ -134,16 +156,23 @@ static int run_check(const extract_args *c, extract_run *r)
 static int run_write(const extract_args *c, extract_run *r, cli_extract_stream *stream)
 {
     double t0 = cli_now();
+    cli_progress progress;
+    cli_progress_stage(&progress, "writing", !c->quiet && !c->json);
     if (stream->writer) {
         int rc = cli_extract_stream_commit(stream, r->out);
+        cli_progress_finish(&progress);
         r->t_write = cli_now() - t0;
         return rc;
     }
     isosurf_error err = {0};
     const char *path = cli_output_pending(r->out);
-    if (!path)
+    if (!path) {
+        cli_progress_finish(&progress);
         return CLI_FAIL;
-    if (isosurf_write_mesh(path, &r->mesh, c->format, c->write_flags, &err) != ISOSURF_OK)
+    }
+    isosurf_status st = isosurf_write_mesh(path, &r->mesh, c->format, c->write_flags, &err);
+    cli_progress_finish(&progress);
+    if (st != ISOSURF_OK)
         return cli_fail_error(r->out, &err);
     r->t_write = cli_now() - t0;
     return 0;
@@ -295,7 +324,11 @@ static int run(const extract_args *c, extract_run *r)
     cli_input_options in = c->in;
     in.map = 1;
     in.slab_ok = 1;
+    cli_progress progress;
+    cli_progress_stage(&progress, strncmp(c->input, "gen:", 4) == 0 ? "generating" : "loading",
+                       !c->quiet && !c->json);
     int rc = cli_input_open(c->input, &in, &r->in);
+    cli_progress_finish(&progress);
     if (rc)
         return rc;
     cli_memory_budget_start(c->max_memory, c->max_memory_given, r->in.data.data_size);
@@ -347,6 +380,7 @@ int cli_cmd_extract(int argc, char **argv)
         return rc;
     if (!c.max_memory_given)
         c.max_memory = cli_available_memory();
+    c.steps.progress = !c.quiet && !c.json;
     c.in.max_bytes = c.max_memory;
     c.in.max_bytes_given = c.max_memory_given;
     extract_run r;

@@ -5,6 +5,7 @@
 
 #include "cli.h"
 #include "inputs.h"
+#include "progress.h"
 
 typedef struct field_args {
     const char *spec;
@@ -71,11 +72,21 @@ int cli_cmd_field(int argc, char **argv)
     isosurf_volume_data data;
     memset(&data, 0, sizeof data);
     isosurf_error err = {0};
-    if (isosurf_field_generate(kind, n, c.seed, &data, NULL, &err) != ISOSURF_OK)
+    cli_progress progress;
+    cli_progress_stage(&progress, "generating", !c.quiet);
+    isosurf_status st = isosurf_field_generate(kind, n, c.seed, &data, NULL, &err);
+    cli_progress_finish(&progress);
+    if (st != ISOSURF_OK)
         return cli_fail_error(c.spec, &err);
     unsigned flags = c.gzip ? ISOSURF_WRITE_GZIP : 0;
-    if (isosurf_write_volume(c.out, &data.view, ISOSURF_VOLUME_FORMAT_AUTO, flags, &err) !=
-        ISOSURF_OK)
+    cli_progress_stage(&progress, "writing", !c.quiet);
+    /* The field's natural level goes with it (NRRD), for extract's default. */
+    const isosurf_field_info *info = isosurf_field_get_info(kind);
+    st = info ? isosurf_write_volume_level(c.out, &data.view, ISOSURF_VOLUME_FORMAT_AUTO, flags,
+                                           info->level, &err)
+              : isosurf_write_volume(c.out, &data.view, ISOSURF_VOLUME_FORMAT_AUTO, flags, &err);
+    cli_progress_finish(&progress);
+    if (st != ISOSURF_OK)
         rc = cli_fail_error(c.out, &err);
     else
         rc = CLI_OK;

@@ -303,6 +303,11 @@ int cli_default_level(const char *input, const cli_input *in, cli_volume_summary
         *source = "field";
         return 0;
     }
+    /* A level stored with the samples (isosurf field writes it into NRRD). */
+    if (isosurf_read_volume_level(input, level)) {
+        *source = "file";
+        return 0;
+    }
     int rc = cli_summarize_volume(input, &in->data.view, 1, summary);
     if (rc)
         return rc;

@@ -5,6 +5,7 @@
 
 #include "cli.h"
 #include "mesh_steps.h"
+#include "progress.h"
 
 typedef struct process_args {
     const char *input, *out;
@@ -59,7 +60,7 @@ typedef struct process_run {
     isosurf_mesh mesh;
     isosurf_mesh_report report;
     cli_mesh_steps_result steps;
-    double t_read, t_write, t_total;
+    double t_read, t_check, t_write, t_total;
 } process_run;
 
 static void print_json(const process_args *c, const process_run *r)
@@ -78,6 +79,8 @@ static void print_json(const process_args *c, const process_run *r)
     cli_json_begin_object(&j);
     cli_json_kv_double(&j, "read", r->t_read);
     cli_json_kv_double(&j, "process", r->steps.seconds);
+    if (c->check)
+        cli_json_kv_double(&j, "check", r->t_check);
     cli_json_kv_double(&j, "write", r->t_write);
     cli_json_kv_double(&j, "total", r->t_total);
     cli_json_end_object(&j);
@@ -93,8 +96,12 @@ static int run(const process_args *c, process_run *r)
 {
     double t0 = cli_now();
     isosurf_error err = {0};
-    if (isosurf_read_mesh(c->input, ISOSURF_MESH_FORMAT_AUTO, NULL, &r->mesh, &err) !=
-        ISOSURF_OK)
+    int show = !c->quiet && !c->json;
+    cli_progress progress;
+    cli_progress_stage(&progress, "reading", show);
+    isosurf_status st = isosurf_read_mesh(c->input, ISOSURF_MESH_FORMAT_AUTO, NULL, &r->mesh, &err);
+    cli_progress_finish(&progress);
+    if (st != ISOSURF_OK)
         return cli_fail_error(c->input, &err);
     r->t_read = cli_now() - t0;
     int rc = cli_mesh_steps_run(&c->steps, c->input, 0, c->threads, &r->mesh, &r->steps);
@@ -102,15 +109,25 @@ static int run(const process_args *c, process_run *r)
         return rc;
     if (c->normals && isosurf_mesh_compute_normals(&r->mesh, c->threads, NULL, &err))
         return cli_fail_error(c->input, &err);
-    if (c->check && isosurf_mesh_check(&r->mesh, &r->report, NULL, &err) != ISOSURF_OK)
-        return cli_fail_error(c->input, &err);
+    if (c->check) {
+        double tc = cli_now();
+        cli_progress_stage(&progress, "checking", show);
+        st = isosurf_mesh_check(&r->mesh, &r->report, NULL, &err);
+        cli_progress_finish(&progress);
+        if (st != ISOSURF_OK)
+            return cli_fail_error(c->input, &err);
+        r->t_check = cli_now() - tc;
+    }
     double tw = cli_now();
     unsigned flags = c->write_flags;
     /* --no-normals: write a view without them (the mesh still frees them). */
     isosurf_mesh view = r->mesh;
     if (c->no_normals)
         view.normals = NULL;
-    if (isosurf_write_mesh(c->out, &view, c->format, flags, &err) != ISOSURF_OK)
+    cli_progress_stage(&progress, "writing", show);
+    st = isosurf_write_mesh(c->out, &view, c->format, flags, &err);
+    cli_progress_finish(&progress);
+    if (st != ISOSURF_OK)
         return cli_fail_error(c->out, &err);
     r->t_write = cli_now() - tw;
     r->t_total = cli_now() - t0;
@@ -119,6 +136,12 @@ static int run(const process_args *c, process_run *r)
         return CLI_OK;
     }
     cli_mesh_steps_note(c->quiet, &c->steps, &r->steps, &r->mesh);
+    char check[32] = "";
+    if (c->check)
+        snprintf(check, sizeof check, ", check %.3f", r->t_check);
+    cli_note(c->quiet, "%s -> %s: %zu vertices, %zu triangles; %.3f s (read %.3f, process %.3f%s, "
+             "write %.3f)", c->input, c->out, r->mesh.vertex_count, r->mesh.triangle_count,
+             r->t_total, r->t_read, r->steps.seconds, check, r->t_write);
     if (c->check)
         cli_print_report_line(stdout, &r->report);
     return CLI_OK;
@@ -130,6 +153,7 @@ int cli_cmd_process(int argc, char **argv)
     int rc = parse_args(&c, argc, argv);
     if (rc >= 0)
         return rc;
+    c.steps.progress = !c.quiet && !c.json;
     process_run r;
     memset(&r, 0, sizeof r);
     rc = run(&c, &r);

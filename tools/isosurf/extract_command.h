@@ -82,7 +82,8 @@ typedef struct level_result {
  * (after printing, or 0 after --help). (extract_options.c) */
 int extract_parse_args(extract_args *c, int argc, char **argv);
 
-/* OUT with "-LEVEL" before its extension: bone.ply at 80 is bone-80.ply.
+/* OUT with "-LEVEL" before its extension: bone.ply at 80 is bone-80.ply,
+ * at -300 bone-m300.ply (a minus sign becomes 'm').
  * 1, or 0 when it does not fit in `size`. (extract_options.c) */
 int extract_level_path(const char *out, double level, char *buf, size_t size);
 

@@ -235,7 +235,11 @@ int extract_level_path(const char *out, double level, char *buf, size_t size)
     const char *slash = strrchr(out, '/');
     const char *dot = strrchr(slash ? slash + 1 : out, '.');
     int stem = (int)(dot - out);
-    int n = snprintf(buf, size, "%.*s-%.6g%s", stem, out, level, dot);
+    /* A negative level's minus sign is an 'm': bone-m300.ply, not bone--300.ply. */
+    char value[40];
+    snprintf(value, sizeof value, "%.6g", level);
+    int n = snprintf(buf, size, "%.*s-%s%s%s", stem, out, value[0] == '-' ? "m" : "",
+                     value[0] == '-' ? value + 1 : value, dot);
     return n > 0 && (size_t)n < size;
 }
 

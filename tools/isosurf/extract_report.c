@@ -140,12 +140,18 @@ void extract_print_human(const extract_args *c, const extract_run *r)
     if (!c->quiet) {
         const char *method = isosurf_method_name(c->method);
         int threads = isosurf_thread_count(c->threads);
+        char extra[96] = "";
+        int n = 0;
+        if (cli_mesh_steps_any(&c->steps))
+            n = snprintf(extra, sizeof extra, ", process %.3f", r->steps.seconds);
+        if (c->check && n >= 0 && (size_t)n < sizeof extra)
+            snprintf(extra + n, sizeof extra - (size_t)n, ", check %.3f", r->t_check);
         fprintf(stderr,
                 "isosurf: %s -> %s: %zu vertices, %zu triangles (level %.6g, %s, %d thread%s); "
-                "%.3f s (load %.3f, extract %.3f, write %.3f)\n",
+                "%.3f s (load %.3f, extract %.3f%s, write %.3f)\n",
                 c->input, r->out, r->mesh.vertex_count, r->mesh.triangle_count, r->level,
                 method ? method : "?", threads, threads == 1 ? "" : "s", r->t_total, r->t_load,
-                r->t_extract, r->t_write);
+                r->t_extract, extra, r->t_write);
     }
     if (cli_mesh_steps_any(&c->steps))
         cli_mesh_steps_note(c->quiet, &c->steps, &r->steps, &r->mesh);

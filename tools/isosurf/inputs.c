@@ -5,13 +5,17 @@
 
 #include "cli.h"
 
+#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 const char cli_input_help[] =
     "  INPUT is a volume file (.nrrd .nhdr .nii .nii.gz .npy .mha .mhd .vtk .vti\n"
-    "  .tif .h5, or raw) or\n"
+    "  .tif .tiff .dcm .h5 .hdf5 .nc, or raw), a folder of DICOM slices or of TIFF\n"
+    "  slices (one per z, in name order), a .zarr folder, an unstructured grid\n"
+    "  (.vtu, .vtk UNSTRUCTURED_GRID, .msh; docs/unstructured.md) or\n"
     "  gen:NAME[:N], a synthetic field on an N^3 grid (N in 2..2048, default 64;\n"
     "  NAME: sphere torus gyroid metaballs saddle noise box csg).\n"
     "  --dims NX,NY,NZ      raw files: the grid size (x fastest)\n"
@@ -227,8 +231,46 @@ int cli_input_check(const char *cmd, const char *spec, const cli_input_options *
 }
 
 /* inputs.h */
+/* A folder of slices: "dicom" or "tiff" by the magic bytes of its first
+ * regular file in readdir order (the library sorts and checks them all);
+ * NULL when it is not a folder or the file is neither. */
+static const char *folder_format(const char *path)
+{
+    struct stat st;
+    if (stat(path, &st) != 0 || !S_ISDIR(st.st_mode))
+        return NULL;
+    DIR *dir = opendir(path);
+    if (!dir)
+        return NULL;
+    const char *name = NULL;
+    struct dirent *e;
+    char file[4096];
+    while (!name && (e = readdir(dir)) != NULL) {
+        if (e->d_name[0] == '.')
+            continue;
+        int n = snprintf(file, sizeof file, "%s/%s", path, e->d_name);
+        if (n < 0 || (size_t)n >= sizeof file || stat(file, &st) != 0 || !S_ISREG(st.st_mode))
+            continue;
+        unsigned char head[132] = {0};
+        FILE *fp = fopen(file, "rb");
+        size_t got = fp ? fread(head, 1, sizeof head, fp) : 0;
+        if (fp)
+            fclose(fp);
+        if (got == sizeof head && memcmp(head + 128, "DICM", 4) == 0)
+            name = "dicom";
+        else if (got >= 4 && (memcmp(head, "II*", 4) == 0 || memcmp(head, "MM\0*", 4) == 0))
+            name = "tiff";
+        else
+            break; /* the first file decides */
+    }
+    closedir(dir);
+    return name;
+}
+
 const char *cli_input_format_name(const char *path, const cli_input_options *o)
 {
+    if (cli_ends_with(path, ".dcm"))
+        return "dicom";
     if (cli_ends_with(path, ".nrrd") || cli_ends_with(path, ".nhdr"))
         return "nrrd";
     if (cli_ends_with(path, ".nii") || cli_ends_with(path, ".nii.gz"))
@@ -252,7 +294,7 @@ const char *cli_input_format_name(const char *path, const cli_input_options *o)
         return "zarr";
     if (o->have_dims || cli_ends_with(path, ".raw"))
         return "raw";
-    return NULL;
+    return folder_format(path);
 }
 
 static int open_gen(const char *spec, const cli_input_options *o, cli_input *in)

@@ -140,15 +140,30 @@ void cli_json_string(cli_json *j, const char *s)
         fputs("null", j->fp);
 }
 
-/* Writes the shortest %.Ng (N <= max_digits) that reads back as v. */
+/* Writes the shortest %.Ng (N <= max_digits) that reads back as v, in full
+ * (-300, 0.0001) where %g chose an exponent for a number whose exponent is
+ * in -7..20 (JavaScript's rule): the same significant digits either way. */
 static void write_number(FILE *fp, double v, int max_digits, int is_float)
 {
-    char buf[40];
-    for (int digits = 1; digits <= max_digits; digits++) {
+    char buf[64];
+    int digits = 1;
+    for (; digits <= max_digits; digits++) {
         snprintf(buf, sizeof buf, "%.*g", digits, v);
         double back = strtod(buf, NULL);
         if (is_float ? (float)back == (float)v : back == v)
             break;
+    }
+    const char *e = strchr(buf, 'e');
+    if (e) {
+        int exp = atoi(e + 1);
+        /* The significant digits %g printed (it drops trailing zeros). */
+        int sig = 0;
+        for (const char *p = buf; p < e; p++)
+            sig += *p >= '0' && *p <= '9';
+        if (exp >= -7 && exp <= 20) {
+            int decimals = sig - 1 - exp;
+            snprintf(buf, sizeof buf, "%.*f", decimals > 0 ? decimals : 0, v);
+        }
     }
     fputs(buf, fp);
 }

@@ -40,11 +40,13 @@ static const cli_command commands[] = {
      "  -o, --output OUT     the mesh file; its format from the extension: .stl .obj .ply\n"
      "                       (read back too), .glb .vtp .gii (written only)\n"
      "  -l, --level LEVEL    the isovalue; inside is f >= LEVEL. Default: the field's\n"
-     "                       natural level for gen: inputs, else the Otsu level of a\n"
+     "                       natural level for gen: inputs, the level a NRRD written\n"
+     "                       by `isosurf field` stores, else the Otsu level of a\n"
      "                       256-bin histogram over [min, max]. Several levels (up to\n"
      "                       64, comma-separated) write one file per level, OUT with\n"
-     "                       -LEVEL before its extension (bone.ply: bone-80.ply, ...),\n"
-     "                       from one load and one volume index; --json then gives a\n"
+     "                       -LEVEL before its extension (bone.ply: bone-80.ply, ...;\n"
+     "                       a negative level's minus is an m: bone-m300.ply), from\n"
+     "                       one load and one volume index; --json then gives a\n"
      "                       \"levels\" array (level, vertices, triangles, output, ...)\n"
      CLI_WORLD_HELP
      "  --preview OUT.png    also draw the mesh into a PNG (see `isosurf help render`;\n"
@@ -102,7 +104,7 @@ static const cli_command commands[] = {
      "                       loss. For output that can be made again\n"
      "  --check              run the mesh check on the result and print it\n"
      "  --json               print one JSON object on stdout: input, dims, dtype, spacing,\n"
-     "                       origin, level, level_source (option|field|otsu), method,\n"
+     "                       origin, level, level_source (option|field|file|otsu), method,\n"
      "                       relax, [dc: hermite (exact|samples), dc_clamp,\n"
      "                       dc_threshold, adaptive (dc; 0: uniform),] threads,\n"
      "                       space (index, LPS, RAS, other: oriented in no named\n"
@@ -175,7 +177,9 @@ static const cli_command commands[] = {
      "  NAME: sphere torus gyroid metaballs saddle noise box csg; N^3 samples (2..2048,\n"
      "  default 64) over [-1, 1]^3.\n"
      "  -o, --output OUT     the volume file; format from the extension:\n"
-     "                       .nrrd .nii .nii.gz .npy .mha .raw (raw: f32 samples only)\n"
+     "                       .nrrd .nii .nii.gz .npy .mha .raw (raw: f32 samples only);\n"
+     "                       a .nrrd stores the field's level (isosurf level:=L), which\n"
+     "                       extract then uses when -l is not given\n"
      "  --seed S             seed for metaballs and noise (default 0)\n"
      "  --gzip               gzip-encoded .nrrd\n"
      "  -q, --quiet          no note on stderr\n",
@@ -190,7 +194,8 @@ static const cli_command commands[] = {
      "  -o, --output OUT.png the picture\n"
      "  --size WxH           image size in pixels (default 1024x768; 16..16384 each)\n"
      "  --view V             iso (default), front, side, top, or all (a 2x2 sheet)\n"
-     "  --color C            plain (default) or normal (the world normal as RGB)\n"
+     "  --color C            plain (default), normal (the world normal as RGB) or label\n"
+     "                       (each label its own colour: a PLY extract --labels wrote)\n"
      "  -q, --quiet          no note on stderr\n",
      0},
     {"view", cli_cmd_view, "write a mesh or a volume into an HTML page for a browser",
@@ -281,7 +286,14 @@ int cli_parse_command(cli_args *a, const char *what, const char **positional,
         } else {
             int rc = cli_options_apply(tables, count, a, arg);
             if (rc == 1)
+                rc = cli_options_apply_attached(tables, count, a);
+            if (rc == 1) {
+                const char *near = cli_options_closest(tables, count, arg);
+                if (near)
+                    return cli_usage_error(a->cmd, "unknown option '%s'; did you mean %s?", arg,
+                                           near);
                 return cli_usage_error(a->cmd, "unknown option '%s'", arg);
+            }
             if (rc)
                 return rc;
         }
@@ -355,6 +367,13 @@ int main(int argc, char **argv)
     if (!c) {
         if (cmd[0] == '-')
             return cli_usage_error(NULL, "unknown option '%s'", cmd);
+        const char *names[COMMAND_COUNT + 1];
+        for (size_t i = 0; i < COMMAND_COUNT; i++)
+            names[i] = commands[i].name;
+        names[COMMAND_COUNT] = "help";
+        const char *near = cli_closest_name(cmd, names, COMMAND_COUNT + 1);
+        if (near)
+            return cli_usage_error(NULL, "unknown command '%s'; did you mean %s?", cmd, near);
         return cli_usage_error(NULL, "unknown command '%s'", cmd);
     }
     /* Every file the command wrote goes into place now, or none does. */

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "mesh_steps.h"
+#include "progress.h"
 
 #define STEPS_MAX_ITERATIONS 100000
 
@@ -126,6 +127,26 @@ int cli_mesh_steps_check(const cli_mesh_steps *s, const char *cmd, int have_voxe
     return 0;
 }
 
+/* The decimation's progress callback: isosurf_decimate_options gets its
+ * `progress` fields from issue 32's decimation work (meshspeed); until that
+ * is merged the line shows the label and the elapsed time only. */
+static void decimate_progress(isosurf_decimate_options *o, cli_progress *p)
+{
+    (void)o;
+    (void)p;
+}
+
+/* Each step between a progress stage's start and end, timed into *t. */
+#define STEP(label, t, call)                                                                   \
+    do {                                                                                       \
+        cli_progress pr_;                                                                      \
+        double t0_ = cli_now();                                                                \
+        cli_progress_stage(&pr_, label, s->progress);                                          \
+        call;                                                                                  \
+        cli_progress_finish(&pr_);                                                             \
+        *(t) = cli_now() - t0_;                                                                \
+    } while (0)
+
 int cli_mesh_steps_run(const cli_mesh_steps *s, const char *what, double voxel, int threads,
                        isosurf_mesh *mesh, cli_mesh_steps_result *res)
 {
@@ -135,17 +156,20 @@ int cli_mesh_steps_run(const cli_mesh_steps *s, const char *what, double voxel, 
     double t0 = cli_now();
     isosurf_error err = {0};
     isosurf_status st = ISOSURF_OK;
-    if (s->weld) {
-        st = isosurf_mesh_weld(mesh, s->weld_tolerance, NULL, &res->clean, &err);
-        if (st == ISOSURF_OK)
-            st = isosurf_mesh_remove_degenerate(mesh, NULL, &res->clean, &err);
-    }
+    if (s->weld)
+        STEP("welding", &res->t_weld, {
+            st = isosurf_mesh_weld(mesh, s->weld_tolerance, NULL, &res->clean, &err);
+            if (st == ISOSURF_OK)
+                st = isosurf_mesh_remove_degenerate(mesh, NULL, &res->clean, &err);
+        });
     if (st == ISOSURF_OK && (s->min_component_triangles || s->largest_component))
-        st = isosurf_mesh_filter_components(mesh, s->min_component_triangles,
-                                            s->largest_component ? 1 : 0, NULL, &res->clean,
-                                            &err);
+        STEP("filtering components", &res->t_components,
+             st = isosurf_mesh_filter_components(mesh, s->min_component_triangles,
+                                                 s->largest_component ? 1 : 0, NULL,
+                                                 &res->clean, &err));
     if (st == ISOSURF_OK && s->orient)
-        st = isosurf_mesh_orient(mesh, NULL, &res->clean, &err);
+        STEP("orienting", &res->t_orient,
+             st = isosurf_mesh_orient(mesh, NULL, &res->clean, &err));
     if (st == ISOSURF_OK && s->smooth) {
         isosurf_smooth_options o;
         memset(&o, 0, sizeof o);
@@ -154,7 +178,11 @@ int cli_mesh_steps_run(const cli_mesh_steps *s, const char *what, double voxel, 
         o.threads = threads;
         o.max_displacement = s->smooth_bound * (s->smooth_bound_voxels ? voxel : 1.0);
         res->smooth_bound_world = o.max_displacement;
-        st = isosurf_mesh_smooth(mesh, &o, &err);
+        o.progress = cli_progress_callback;
+        STEP("smoothing", &res->t_smooth, {
+            o.progress_user = &pr_;
+            st = isosurf_mesh_smooth(mesh, &o, &err);
+        });
     }
     if (st == ISOSURF_OK && (s->decimate_ratio > 0 || s->decimate_error > 0)) {
         isosurf_decimate_options o;
@@ -162,7 +190,10 @@ int cli_mesh_steps_run(const cli_mesh_steps *s, const char *what, double voxel, 
         o.target_ratio = s->decimate_ratio;
         o.max_error = s->decimate_error;
         o.collapse_boundary = s->decimate_boundary;
-        st = isosurf_mesh_decimate(mesh, &o, &err);
+        STEP("decimating", &res->t_decimate, {
+            decimate_progress(&o, &pr_);
+            st = isosurf_mesh_decimate(mesh, &o, &err);
+        });
     }
     res->seconds = cli_now() - t0;
     if (st != ISOSURF_OK)
@@ -220,10 +251,29 @@ void cli_mesh_steps_note(int quiet, const cli_mesh_steps *s, const cli_mesh_step
         snprintf(smooth, sizeof smooth, "; %s x%u",
                  s->smooth_method == ISOSURF_SMOOTH_TAUBIN ? "taubin" : "laplacian",
                  s->smooth_iterations);
+    /* Every step that ran, with its own time. */
+    char steps[256] = "";
+    size_t n = 0;
+    const struct {
+        int ran;
+        const char *name;
+        double t;
+    } list[] = {{s->weld, "weld", r->t_weld},
+                {s->min_component_triangles || s->largest_component, "components",
+                 r->t_components},
+                {s->orient, "orient", r->t_orient},
+                {s->smooth, "smooth", r->t_smooth},
+                {s->decimate_ratio > 0 || s->decimate_error > 0, "decimate", r->t_decimate}};
+    for (size_t i = 0; i < sizeof list / sizeof list[0]; i++)
+        if (list[i].ran && n < sizeof steps)
+            n += (size_t)snprintf(steps + n, sizeof steps - n, "%s%s %.3f", n ? ", " : " (",
+                                  list[i].name, list[i].t);
+    if (n && n < sizeof steps)
+        snprintf(steps + n, sizeof steps - n, ")");
     cli_note(quiet,
              "processed: %zu -> %zu vertices, %zu -> %zu triangles (welded %zu, degenerate %zu, "
-             "duplicate %zu, components removed %zu, flipped %zu%s); %.3f s",
+             "duplicate %zu, components removed %zu, flipped %zu%s); %.3f s%s",
              r->vertices_before, mesh->vertex_count, r->triangles_before, mesh->triangle_count,
              c->welded_vertices, c->degenerate_triangles, c->duplicate_triangles,
-             c->removed_components, c->flipped_triangles, smooth, r->seconds);
+             c->removed_components, c->flipped_triangles, smooth, r->seconds, steps);
 }

@@ -24,6 +24,7 @@ typedef struct cli_mesh_steps {
     double decimate_ratio;    /* --decimate RATIO (0: none) */
     double decimate_error;    /* --decimate-error D (0: none) */
     int decimate_boundary;    /* --decimate-boundary: boundary edges may collapse */
+    int progress;             /* set by the command: show the progress line (progress.h) */
 } cli_mesh_steps;
 
 /* What a run did, for the summaries. */
@@ -32,6 +33,8 @@ typedef struct cli_mesh_steps_result {
     size_t vertices_before, triangles_before;
     double smooth_bound_world; /* the bound actually used (world units) */
     double seconds;
+    /* Each step's own seconds (0 where it did not run). */
+    double t_weld, t_components, t_orient, t_smooth, t_decimate;
 } cli_mesh_steps_result;
 
 /* The options above as an option table writing into `s`. */

@@ -699,28 +699,38 @@ static const char *nrrd_type_name(isosurf_dtype dtype)
     return names[dtype];
 }
 
+/* `level`: NULL, or the "isosurf level:=" key/value line to add. */
 static isosurf_status write_header(isosurf_atomic_file *f, const isosurf_volume *v,
-                                   const char *encoding, isosurf_error *err)
+                                   const char *encoding, const double *level, isosurf_error *err)
 {
     double s[3];
     for (int a = 0; a < 3; a++)
         s[a] = v->spacing[a] == 0 ? 1.0 : v->spacing[a];
+    char kv[64] = "";
+    if (level)
+        snprintf(kv, sizeof kv, "isosurf level:=%.17g\n", *level);
     return isosurf__atomic_printf(
         f, err,
         "NRRD0004\n# written by isosurf %s\ntype: %s\ndimension: 3\nspace dimension: 3\n"
         "sizes: %zu %zu %zu\nspace directions: (%.17g,0,0) (0,%.17g,0) (0,0,%.17g)\n"
-        "space origin: (%.17g,%.17g,%.17g)\nendian: little\nencoding: %s\n\n",
+        "space origin: (%.17g,%.17g,%.17g)\nendian: little\nencoding: %s\n%s\n",
         ISOSURF_VERSION_STRING, nrrd_type_name(v->dtype), v->dims[0], v->dims[1], v->dims[2], s[0],
-        s[1], s[2], v->origin[0], v->origin[1], v->origin[2], encoding);
+        s[1], s[2], v->origin[0], v->origin[1], v->origin[2], encoding, kv);
 }
 
 isosurf_status isosurf__nrrd_write(isosurf_atomic_file *f, const isosurf_volume *v, unsigned flags,
                                   isosurf_error *err)
 {
+    return isosurf__nrrd_write_level(f, v, flags, NULL, err);
+}
+
+isosurf_status isosurf__nrrd_write_level(isosurf_atomic_file *f, const isosurf_volume *v,
+                                        unsigned flags, const double *level, isosurf_error *err)
+{
     const char *encoding = (flags & ISOSURF_WRITE_GZIP)    ? "gzip"
                            : (flags & ISOSURF_WRITE_ASCII) ? "ascii"
                                                            : "raw";
-    isosurf_status st = write_header(f, v, encoding, err);
+    isosurf_status st = write_header(f, v, encoding, level, err);
     if (st)
         return st;
     if (flags & ISOSURF_WRITE_ASCII)

@@ -201,6 +201,10 @@ isosurf_status isosurf__raw_write(isosurf_atomic_file *f, const isosurf_volume *
                                  isosurf_error *err);
 isosurf_status isosurf__nrrd_write(isosurf_atomic_file *f, const isosurf_volume *volume,
                                   unsigned flags, isosurf_error *err);
+/* isosurf__nrrd_write with an "isosurf level:=LEVEL" line when `level` is not
+ * NULL (isosurf_write_volume_level). */
+isosurf_status isosurf__nrrd_write_level(isosurf_atomic_file *f, const isosurf_volume *volume,
+                                        unsigned flags, const double *level, isosurf_error *err);
 isosurf_status isosurf__nifti_write(isosurf_atomic_file *f, const isosurf_volume *volume,
                                    unsigned flags, isosurf_error *err);
 isosurf_status isosurf__npy_write(isosurf_atomic_file *f, const isosurf_volume *volume,

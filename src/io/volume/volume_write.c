@@ -13,6 +13,7 @@
  */
 #include "volume_formats.h"
 
+#include <math.h>
 #include <string.h>
 
 /* Refuses combinations the format cannot store, before any file is touched. */
@@ -45,9 +46,10 @@ static isosurf_status check_writable(const char *path, const isosurf_volume *v,
     return ISOSURF_OK;
 }
 
-isosurf_status isosurf_write_volume(const char *path, const isosurf_volume *volume,
-                                    isosurf_volume_format format, unsigned flags,
-                                    isosurf_error *err)
+/* `level`: NULL, or the level to store (NRRD only). */
+static isosurf_status write_volume(const char *path, const isosurf_volume *volume,
+                                   isosurf_volume_format format, unsigned flags,
+                                   const double *level, isosurf_error *err)
 {
     ISOSURF_REQUIRE(path != NULL, err);
     ISOSURF_REQUIRE(volume != NULL, err);
@@ -70,10 +72,29 @@ isosurf_status isosurf_write_volume(const char *path, const isosurf_volume *volu
     isosurf_atomic_file f;
     if ((st = isosurf__atomic_open(&f, path, flags, err)) != ISOSURF_OK)
         return st;
-    st = fmt->write(&f, volume, flags, err);
+    if (level && fmt->write == isosurf__nrrd_write)
+        st = isosurf__nrrd_write_level(&f, volume, flags, level, err);
+    else
+        st = fmt->write(&f, volume, flags, err);
     if (st) {
         isosurf__atomic_abort(&f);
         return st;
     }
     return isosurf__atomic_commit(&f, err);
+}
+
+isosurf_status isosurf_write_volume(const char *path, const isosurf_volume *volume,
+                                    isosurf_volume_format format, unsigned flags,
+                                    isosurf_error *err)
+{
+    return write_volume(path, volume, format, flags, NULL, err);
+}
+
+isosurf_status isosurf_write_volume_level(const char *path, const isosurf_volume *volume,
+                                          isosurf_volume_format format, unsigned flags,
+                                          double level, isosurf_error *err)
+{
+    ISOSURF_RETURN_IF(!isfinite(level), err, ISOSURF_ERR_INVALID_ARGUMENT,
+                      "%s: the level to store is not finite", path ? path : "(null)");
+    return write_volume(path, volume, format, flags, &level, err);
 }
