@@ -219,7 +219,7 @@ class Mesh:
         return _isosurf.mesh_check(v, f)
 
     def smooth(self, method="taubin", iterations=10, lam=0.5, mu=-0.53, max_move=None,
-               threads=0):
+               threads=0, progress=None):
         """A smoothed copy (a new :class:`Mesh`; this one is not changed),
         with recomputed normals: ``isosurf_mesh_smooth``. Each step moves every
         vertex by a factor times (mean of its edge neighbours - itself).
@@ -234,6 +234,10 @@ class Mesh:
                     than this (world units) from where it started
         threads     0: all cores; 1: serial. The result is the same for every
                     count.
+        progress    None, or a callable(fraction) called now and then with the
+                    fraction done (0..1), with the GIL held; a true result or
+                    an exception cancels (the exception is raised; a true
+                    result raises ValueError "smooth: cancelled").
 
         Vertices on a boundary or non-manifold edge stay fixed; faces are
         not changed. Raises ValueError with the library's message for bad
@@ -255,7 +259,7 @@ class Mesh:
         v, f, _ = self._arrays(False)
         return Mesh(*_isosurf.mesh_smooth(v, f, _SMOOTH_METHODS[method], iterations, lam,
                                           mu if method == "taubin" else -0.53, max_move,
-                                          int(threads)))
+                                          int(threads), progress))
 
     def decimate(self, ratio=None, *, triangles=None, max_error=None, boundary=False,
                  threads=0):

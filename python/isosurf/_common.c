@@ -138,6 +138,36 @@ PyObject *py_mesh_result(isosurf_mesh *mesh, isosurf_status st, const isosurf_er
     return py_mesh_to_arrays(mesh);
 }
 
+int py_progress_call(void *user, double fraction)
+{
+    py_progress *p = user;
+    if (!p || !p->fn || p->fn == Py_None || p->failed)
+        return p && p->failed;
+    PyGILState_STATE g = PyGILState_Ensure();
+    PyObject *r = PyObject_CallFunction(p->fn, "d", fraction);
+    int cancel = 1;
+    if (!r) {
+        p->failed = 1; /* the exception stays set for the caller */
+    } else {
+        cancel = PyObject_IsTrue(r);
+        Py_DECREF(r);
+        if (cancel < 0) {
+            p->failed = 1;
+            cancel = 1;
+        }
+    }
+    PyGILState_Release(g);
+    return cancel;
+}
+
+int py_progress_ok(PyObject *obj)
+{
+    if (!obj || obj == Py_None || PyCallable_Check(obj))
+        return 1;
+    PyErr_SetString(PyExc_TypeError, "progress must be a callable (fraction) -> bool, or None");
+    return 0;
+}
+
 /* 1 if `threads` is a valid thread count (0: all cores), else 0 with a
  * ValueError set. */
 int py_threads_ok(int threads)

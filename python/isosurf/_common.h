@@ -58,4 +58,17 @@ int py_read_triple(PyObject *seq, double out[3], const char *name);
  * optional (V, 3) float32 normals, or Py_None); 0 with an exception. */
 int py_mesh_view(PyObject *pos_obj, PyObject *idx_obj, PyObject *nrm_obj, isosurf_mesh *m);
 
+/* A Python progress callable for a library call made with the GIL released:
+ * give py_progress_call and &p as the options' progress / progress_user
+ * (the library calls it from the calling thread). The callable gets the
+ * fraction done (0..1); a true result cancels, and so does an exception,
+ * which stays set (failed = 1) for the caller to raise after the call. */
+typedef struct py_progress {
+    PyObject *fn; /* NULL or Py_None: no callback */
+    int failed;   /* the callable raised */
+} py_progress;
+int py_progress_call(void *user, double fraction);
+/* 1 if `obj` is None or callable, else 0 with a TypeError. */
+int py_progress_ok(PyObject *obj);
+
 #endif /* ISOSURF_PY_COMMON_H */

@@ -100,7 +100,7 @@ static isosurf_status op_decimate(isosurf_mesh *mesh, const void *opt, isosurf_e
  * new mesh. The caller's arrays, and any numpy view of an older mesh, are
  * never touched: the result is always a new buffer. */
 static PyObject *process_copy(PyObject *pos, PyObject *idx, mesh_op op, const void *opt,
-                              int threads)
+                              int threads, const py_progress *progress)
 {
     if (!py_threads_ok(threads))
         return NULL;
@@ -124,14 +124,20 @@ static PyObject *process_copy(PyObject *pos, PyObject *idx, mesh_op op, const vo
         st = isosurf_mesh_compute_normals(mesh, threads, NULL, &err);
     if (st != ISOSURF_OK)
         isosurf_mesh_free(mesh);
-    Py_END_ALLOW_THREADS return py_mesh_result(mesh, st, &err);
+    Py_END_ALLOW_THREADS if (st != ISOSURF_OK && progress && progress->failed &&
+                             PyErr_Occurred()) {
+        free(mesh); /* the progress callable's exception */
+        return NULL;
+    }
+    return py_mesh_result(mesh, st, &err);
 }
 
 PyDoc_STRVAR(mesh_smooth_doc,
              "mesh_smooth(vertices, faces, method, iterations, lambda, mu, max_displacement,\n"
-             "            threads) -> (vertices, faces, normals)\n\n"
+             "            threads[, progress]) -> (vertices, faces, normals)\n\n"
              "isosurf_mesh_smooth on a copy; method 0 Taubin, 1 Laplacian; zeros mean the\n"
-             "library's defaults. Normals are recomputed.");
+             "library's defaults. Normals are recomputed. progress: None or a callable\n"
+             "(fraction) -> bool, called with the GIL held; true cancels.");
 
 static PyObject *py_mesh_smooth(PyObject *self, PyObject *args)
 {
@@ -139,8 +145,10 @@ static PyObject *py_mesh_smooth(PyObject *self, PyObject *args)
     int method, threads;
     Py_ssize_t iterations;
     double lambda, mu, max_displacement;
-    if (!PyArg_ParseTuple(args, "OOindddi", &pos, &idx, &method, &iterations, &lambda, &mu,
-                          &max_displacement, &threads))
+    PyObject *progress_fn = Py_None;
+    if (!PyArg_ParseTuple(args, "OOindddi|O", &pos, &idx, &method, &iterations, &lambda, &mu,
+                          &max_displacement, &threads, &progress_fn) ||
+        !py_progress_ok(progress_fn))
         return NULL;
     if (iterations < 0 || (size_t)iterations > UINT_MAX) {
         PyErr_Format(PyExc_ValueError, "smooth: iterations %zd is not in [1, %u]", iterations,
@@ -154,7 +162,12 @@ static PyObject *py_mesh_smooth(PyObject *self, PyObject *args)
     opt.mu = mu;
     opt.max_displacement = max_displacement;
     opt.threads = threads;
-    return process_copy(pos, idx, op_smooth, &opt, threads);
+    py_progress progress = {progress_fn, 0};
+    if (progress_fn != Py_None) {
+        opt.progress = py_progress_call;
+        opt.progress_user = &progress;
+    }
+    return process_copy(pos, idx, op_smooth, &opt, threads, &progress);
 }
 
 PyDoc_STRVAR(mesh_decimate_doc,
@@ -182,7 +195,9 @@ static PyObject *py_mesh_decimate(PyObject *self, PyObject *args)
     opt.target_triangles = (size_t)triangles;
     opt.max_error = max_error;
     opt.collapse_boundary = collapse_boundary;
-    return process_copy(pos, idx, op_decimate, &opt, threads);
+    /* Decimation's progress callback arrives with issue 32's decimate
+     * options (meshspeed); wire it here as for smooth. */
+    return process_copy(pos, idx, op_decimate, &opt, threads, NULL);
 }
 
 PyDoc_STRVAR(

@@ -12,12 +12,16 @@
  * (VmHWM, reset through /proc/self/clear_refs). Each run frees its mesh. */
 #define _DEFAULT_SOURCE /* MAP_ANONYMOUS with _POSIX_C_SOURCE */
 
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
+#ifdef __GLIBC__
+#include <malloc.h> /* mallopt */
+#endif
 #include <sys/resource.h>
 
 #include "cli.h"
@@ -151,6 +155,9 @@ static int cmp_double(const void *a, const void *b)
 }
 
 /* Sorts `v` in place; the mean of the two middle values when n is even. */
+/* How the allocator keeps freed memory (keep_freed_memory). */
+static const char *bench_malloc = "default";
+
 static double median_of(double *v, int n)
 {
     qsort(v, (size_t)n, sizeof *v, cmp_double);
@@ -354,6 +361,7 @@ static void print_json(const bench_args *c, const bench_result *r)
     json_pair(&j, "triangles_per_second", "first", per_second((double)r->triangles, r->first),
               "median", per_second((double)r->triangles, r->median));
     cli_json_kv_double(&j, "peak_rss_mib", r->peak_rss_mib >= 0 ? r->peak_rss_mib : NAN);
+    cli_json_kv_string(&j, "malloc", bench_malloc);
     cli_json_kv_double(&j, "extract_rss_delta_mib", r->rss_delta_mib >= 0 ? r->rss_delta_mib : NAN);
     cli_json_key(&j, "floor");
     cli_json_begin_object(&j);
@@ -408,6 +416,12 @@ static void print_human(const bench_args *c, const bench_result *r)
     if (r->rss_delta_mib >= 0)
         printf(" (extraction: %.1f MiB above the loaded input)", r->rss_delta_mib);
     printf("\n");
+    printf("malloc: %s\n", strcmp(bench_malloc, "mallopt") == 0
+                               ? "freed memory kept for the next run (mallopt, as "
+                                 "GLIBC_TUNABLES=glibc.malloc.mmap_max=0:...)"
+                           : strcmp(bench_malloc, "GLIBC_TUNABLES") == 0
+                               ? "as GLIBC_TUNABLES sets it"
+                               : "the system's default");
 }
 
 /* ---- arguments --------------------------------------------------------- */
@@ -479,12 +493,30 @@ static int parse_args(bench_args *c, int argc, char **argv)
     return -1;
 }
 
+/* Warm runs need the allocator to keep what a run frees (else every run
+ * maps and faults in fresh pages): what GLIBC_TUNABLES=glibc.malloc.mmap_max=0:
+ * glibc.malloc.trim_threshold=68719476736 sets, here through mallopt unless
+ * the user set GLIBC_TUNABLES. Returns how: "mallopt", "GLIBC_TUNABLES" (the
+ * user's) or "default" (not glibc). */
+static const char *keep_freed_memory(void)
+{
+    if (getenv("GLIBC_TUNABLES"))
+        return "GLIBC_TUNABLES";
+#ifdef __GLIBC__
+    if (mallopt(M_MMAP_MAX, 0) == 1 && mallopt(M_TRIM_THRESHOLD, INT_MAX) == 1)
+        return "mallopt";
+#endif
+    return "default";
+}
+
+
 int cli_cmd_bench(int argc, char **argv)
 {
     bench_args c;
     int rc = parse_args(&c, argc, argv);
     if (rc >= 0)
         return rc;
+    bench_malloc = keep_freed_memory();
     bench_result r;
     memset(&r, 0, sizeof r);
     rc = run(&c, &r);

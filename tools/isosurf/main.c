@@ -242,8 +242,10 @@ static const cli_command commands[] = {
      "                       floor {read, write, total, cold_read, cold_write, cold_total},\n"
      "                       index {seconds, bytes} (with --index, else null),\n"
      "                       ratio_to_floor {first: first / cold_total, median: median / total}\n"
-     "  Times are seconds on CLOCK_MONOTONIC. For warm repeated runs, keep freed memory\n"
-     "  with GLIBC_TUNABLES=glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=68719476736.\n",
+     "  Times are seconds on CLOCK_MONOTONIC. For warm repeated runs bench keeps freed\n"
+     "  memory itself (mallopt: no mmap, no trim; what GLIBC_TUNABLES=glibc.malloc.\n"
+     "  mmap_max=0:glibc.malloc.trim_threshold=68719476736 sets) unless GLIBC_TUNABLES is\n"
+     "  set; JSON \"malloc\": \"mallopt\", \"GLIBC_TUNABLES\" or \"default\" says which.\n",
      1},
 };
 
