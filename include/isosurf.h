@@ -84,6 +84,9 @@
  *     isosurf_field_get_info            a field's analytic facts
  *     isosurf_field_generate            sample a field on an n^3 grid
  *     isosurf_field_eval                a field's exact value and gradient
+ *   Volume pre-processing
+ *     isosurf_volume_gaussian           Gaussian blur in voxels (--presmooth)
+ *     isosurf_volume_fill_holes         fill cavities at a level (--fill-holes)
  *   Volume files
  *     isosurf_read_volume               raw, NRRD, NIfTI, NumPy, MetaImage, VTK,
  *                                       TIFF, DICOM
@@ -1105,6 +1108,53 @@ isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int thr
                                                const isosurf_allocator *allocator,
                                                isosurf_self_intersection_report *report,
                                                isosurf_error *err);
+
+/* ------------------------------------------------------------------------ */
+/* Volume pre-processing (before extraction; issue 33)                      */
+/* ------------------------------------------------------------------------ */
+
+/* Options of isosurf_volume_gaussian; all-zero except sigma means defaults. */
+typedef struct isosurf_gaussian_options {
+    double sigma;                       /* the standard deviation in voxels, (0, 64] */
+    int threads;                        /* 0: all cores; 1: serial (same bytes) */
+    const isosurf_allocator *allocator; /* the output and the scratch; NULL: default */
+    /* NULL: none. Called from one thread with the fraction done (a few times
+     * per thread); nonzero cancels (CANCELLED, nothing allocated is left). */
+    isosurf_progress_fn progress;
+    void *progress_user;
+} isosurf_gaussian_options;
+
+/*
+ * A separable Gaussian blur of `in` (sigma in voxels along every axis, the
+ * same whatever the spacing) into a new f32 volume `out` (free with
+ * isosurf_volume_data_free): kernel exp(-x^2 / (2 sigma^2)) over
+ * |x| <= floor(4 sigma + 0.5), normalised; edges reflected (the edge sample
+ * repeats), as scipy.ndimage.gaussian_filter(a, sigma) computes it. The
+ * output holds the blurred stored values with in's spacing, origin,
+ * value_scale and value_offset, so a level means the same as before. Streamed
+ * in z-slabs: the scratch is (2 r + 2) planes of doubles per thread, r the
+ * kernel radius. The bytes do not depend on `threads`. Errors:
+ * INVALID_ARGUMENT (sigma), TOO_LARGE, NO_MEMORY, CANCELLED.
+ */
+isosurf_status isosurf_volume_gaussian(const isosurf_volume *in,
+                                       const isosurf_gaussian_options *options,
+                                       isosurf_volume_data *out, isosurf_error *err);
+
+/*
+ * Fills cavities: the samples outside the surface at `level` (physical
+ * values below it; with invert, at or above it) that no 6-connected path of
+ * outside samples joins to the border of the grid are set to the largest
+ * finite sample (the smallest with invert), so the surface at `level` has no
+ * inner shells. `out` is a contiguous copy of `in` (same dtype, spacing,
+ * origin, scale; free with isosurf_volume_data_free); `filled` (may be NULL)
+ * gets the number of samples changed. NaN samples count as outside. Serial;
+ * scratch: 1 + sizeof(size_t) bytes per sample. Errors: INVALID_ARGUMENT (a
+ * level that is not finite), TOO_LARGE, NO_MEMORY.
+ */
+isosurf_status isosurf_volume_fill_holes(const isosurf_volume *in, double level, int invert,
+                                         const isosurf_allocator *allocator,
+                                         isosurf_volume_data *out, size_t *filled,
+                                         isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
 /* Synthetic fields                                                         */

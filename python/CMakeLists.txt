@@ -16,7 +16,8 @@ set(ISOSURF_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
 # The extension's wrappers, split by subject (see _isosurf.c's header);
 # setup.py compiles the same files.
 Python3_add_library(isosurf_python MODULE WITH_SOABI isosurf/_isosurf.c isosurf/_cell_values.c
-                    isosurf/_unstructured.c isosurf/_common.c isosurf/_mesh.c)
+                    isosurf/_unstructured.c isosurf/_common.c isosurf/_mesh.c
+                    isosurf/_preprocess.c)
 set_target_properties(isosurf_python PROPERTIES
   OUTPUT_NAME _isosurf
   LIBRARY_OUTPUT_DIRECTORY ${ISOSURF_PYTHON_DIR}/isosurf)

@@ -50,7 +50,7 @@ extension = Extension(
     # The extension's wrappers, split by subject (see _isosurf.c's header).
     sources=[os.path.join("isosurf", "_isosurf.c"), os.path.join("isosurf", "_cell_values.c"),
              os.path.join("isosurf", "_unstructured.c"), os.path.join("isosurf", "_common.c"),
-             os.path.join("isosurf", "_mesh.c")] +
+             os.path.join("isosurf", "_mesh.c"), os.path.join("isosurf", "_preprocess.c")] +
     library_sources,
     include_dirs=[os.path.join(ROOT, "include"), os.path.join(ROOT, "src", "core")]
     + [os.path.join(ROOT, "src", "io", d) for d in ("common", "volume", "mesh")]

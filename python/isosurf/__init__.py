@@ -42,6 +42,7 @@ from . import _isosurf
 __all__ = ["Mesh", "Volume", "VolumeIndex", "Extractor", "extract", "marching_cubes", "load_volume",
            "load_mesh", "__version__"]
 __all__ += ["UnstructuredGrid", "extract_unstructured", "load_unstructured"]
+__all__ += ["presmooth", "fill_holes"]
 
 __version__ = _isosurf.version()
 
@@ -693,3 +694,33 @@ def load_unstructured(path):
         a = a.reshape(-1, comps) if comps > 1 else a
         (cell_data if is_cell else point_data)[name] = a
     return UnstructuredGrid(points, cells, point_data, cell_data, fmt)
+
+
+def presmooth(volume, sigma, *, threads=0, progress=None):
+    """A Gaussian blur of `volume` (numpy ``[z, y, x]``, any sample type) as a
+    new float32 array: ``isosurf_volume_gaussian``, what ``extract
+    --presmooth SIGMA`` does. `sigma` in voxels, (0, 64]; kernel radius
+    ``floor(4 sigma + 0.5)``, edges reflected, as
+    ``scipy.ndimage.gaussian_filter(volume, sigma)``. The same bytes for any
+    `threads`; `progress` as in :meth:`Mesh.smooth`. The GIL is released."""
+    if isinstance(volume, Volume):
+        volume = volume.data  # the stored values (the blur commutes with the scale)
+    return _isosurf.volume_gaussian(np.asarray(volume), float(sigma), int(threads), progress)
+
+
+def fill_holes(volume, level, *, invert=False):
+    """`volume` with its cavities at `level` filled: outside samples (below
+    `level`; with invert, at or above it) that no 6-connected path of outside
+    samples joins to the border become the largest sample (the smallest with
+    invert): ``isosurf_volume_fill_holes``, what ``extract --fill-holes``
+    does. Returns (array of the same dtype, number of samples filled). For a
+    :class:`Volume`, `level` is a physical value (value_scale, value_offset)
+    and the array returned holds stored values."""
+    level = float(level)
+    if isinstance(volume, Volume):
+        scale = volume.value_scale or 1.0
+        level = (level - volume.value_offset) / scale
+        if scale < 0:
+            invert = not invert
+        volume = volume.data
+    return _isosurf.volume_fill_holes(np.asarray(volume), level, bool(invert))

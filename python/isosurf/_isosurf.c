@@ -27,6 +27,7 @@
 
 #include "_cell_values.h"
 #include "_mesh.h"
+#include "_preprocess.h"
 #include "_unstructured.h"
 #include "index_check.h"
 
@@ -397,6 +398,8 @@ PyMODINIT_FUNC PyInit__isosurf(void)
     import_array();
     PyObject *m = PyModule_Create(&module);
     if (m && PyModule_AddFunctions(m, py_mesh_methods) < 0)
+        Py_CLEAR(m);
+    if (m && PyModule_AddFunctions(m, py_preprocess_methods) < 0)
         Py_CLEAR(m);
     return m;
 }

@@ -67,13 +67,14 @@ grep_err "warning despite --quiet" "outside the data range"
 run extract gen:sphere:24 -o "$T/d.ply"
 expect_rc 0 "default level (gen)"
 grep_err "default level note" "level not given"
-run field sphere:24 -o "$T/s24.nrrd" --quiet
+# (a .nii: a .nrrd from `field` stores the field's level, test_manners.sh)
+run field sphere:24 -o "$T/s24.nii" --quiet
 expect_rc 0 "field for Otsu"
-run extract "$T/s24.nrrd" -o "$T/otsu.ply" --json
+run extract "$T/s24.nii" -o "$T/otsu.ply" --json
 expect_rc 0 "default level (file)"
 grep_err "Otsu note" "level not given; using Otsu level"
 jcheck "Otsu level in range" 'd["level_source"] == "otsu" and -1 < d["level"] < 0.75 and d["triangles"] > 0'
-run extract "$T/s24.nrrd" -o "$T/otsu2.ply" --quiet
+run extract "$T/s24.nii" -o "$T/otsu2.ply" --quiet
 if [ -s "$T/err" ]; then fail "--quiet still printed: $(head -c 200 "$T/err")"; else pass; fi
 
 # --json: one object on stdout, nothing else; human summary goes to stderr.

@@ -32,8 +32,10 @@ jcheck "otsu2" 'len(d["suggested_levels"]["otsu2"]) == 2 and d["min"] < d["sugge
 jcheck "input and format" 'd["input"].endswith("x.nrrd") and d["format"] == "nrrd"'
 otsu=$(python3 -c 'import json,sys; print(repr(json.load(open(sys.argv[1]))["suggested_levels"]["otsu1"][0]))' "$T/out" 2>/dev/null)
 
-# extract's default level is info's otsu1.
-run extract "$T/x.nrrd" -o "$T/x.ply" --json --quiet
+# extract's default level is info's otsu1 (for a file that stores no level:
+# the one `field` wrote into x.nrrd taken out).
+python3 -c 'import sys; p = sys.argv[1]; b = open(p, "rb").read(); open(p + ".plain.nrrd", "wb").write(b.replace(b"isosurf level:=0\n", b"", 1))' "$T/x.nrrd"
+run extract "$T/x.nrrd.plain.nrrd" -o "$T/x.ply" --json --quiet
 expect_rc 0 "extract with the default level"
 jcheck "default level is otsu1" "d['level'] == ${otsu:-None}"
 

@@ -9,16 +9,17 @@
 run extract gen:sphere:48 -l -0.2,0,0.3 -o "$T/s.ply" --check --json --threads 2
 expect_rc 0 "three levels"
 jcheck "levels array" '[l["level"] for l in d["levels"]] == [-0.2, 0, 0.3]'
-jcheck "level outputs" '[l["output"].rsplit("/", 1)[-1] for l in d["levels"]] == ["s--0.2.ply", "s-0.ply", "s-0.3.ply"]'
+jcheck "level outputs" '[l["output"].rsplit("/", 1)[-1] for l in d["levels"]] == ["s-m0.2.ply", "s-0.ply", "s-0.3.ply"]'
 jcheck "levels closed" 'all(l["check"]["closed"] and l["check"]["euler"] == 2 for l in d["levels"])'
 # f = 0.75 - r: the sphere at level L has radius 0.75 - L.
 jcheck "levels areas" 'all(abs(l["check"]["area"] - 4 * math.pi * (0.75 - l["level"]) ** 2) < 0.03 * 4 * math.pi * (0.75 - l["level"]) ** 2 for l in d["levels"])'
 jcheck "index timed" 'd["seconds"]["index"] >= 0 and d["method"] == "mc33" and "level" not in d'
 for level in -0.2 0 0.3; do
-    if [ -s "$T/s-$level.ply" ]; then pass; else fail "s-$level.ply not written"; fi
+    name=s-${level/#-/m} # a negative level's minus is an m: s-m0.2.ply
+    if [ -s "$T/$name.ply" ]; then pass; else fail "$name.ply not written"; fi
     run extract gen:sphere:48 -l "$level" -o "$T/one.ply" --quiet --threads 1
     expect_rc 0 "level $level alone"
-    if cmp -s "$T/one.ply" "$T/s-$level.ply"; then pass; else fail "level $level: differs from a one-level call"; fi
+    if cmp -s "$T/one.ply" "$T/$name.ply"; then pass; else fail "level $level: differs from a one-level call"; fi
 done
 
 # Every method, with processing steps, and the human report (one line per level).

@@ -13,16 +13,16 @@ unchanged() { # FILE DESC: FILE still holds "old"
 no_temp() { if ls -A | grep -q '\.tmp'; then fail "$1: temporary files left: $(ls -A)"; else pass; fi; }
 
 # -l L1,L2: the second level is over the memory limit, the first is not.
-echo old >lv--1.4.ply
+echo old >lv-m1.4.ply
 run extract gen:gyroid:64 -l -1.4,0 -o lv.ply --max-memory 3M
 expect_rc 1 "-l with a failing second level"
 grep_err "-l with a failing second level" "more than the memory limit"
-unchanged lv--1.4.ply "-l with a failing second level"
+unchanged lv-m1.4.ply "-l with a failing second level"
 no_file lv-0.ply "-l with a failing second level"
 no_temp "-l with a failing second level"
 run extract gen:gyroid:32 -l -1.4,0 -o lv.ply -q
 expect_rc 0 "-l L1,L2"
-if [ "$(head -c 3 lv--1.4.ply)" = ply ] && [ -s lv-0.ply ]; then pass
+if [ "$(head -c 3 lv-m1.4.ply)" = ply ] && [ -s lv-0.ply ]; then pass
 else fail "-l L1,L2: the files are not both there"; fi
 no_temp "-l L1,L2"
 

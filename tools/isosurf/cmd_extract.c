@@ -63,7 +63,9 @@ static int run_extract(const extract_args *c, extract_run *r, const isosurf_extr
     if ((c->dc_clamp || c->dc_threshold > 0) && !dual)
         cli_note(c->quiet,
                  "--dc-clamp and --dc-threshold apply to -m dc and mdc only; ignored");
-    r->exact_hermite = dual && cli_input_exact_field(&r->in, &opts);
+    /* The exact field no longer describes presmoothed or filled samples. */
+    r->exact_hermite = dual && !(c->presmooth > 0) && !c->fill_holes &&
+                       cli_input_exact_field(&r->in, &opts);
     opts.progress = cli_progress_callback;
     opts.progress_user = &progress;
     opts.cap_triangles = &r->cap_triangles;
@@ -319,8 +321,12 @@ static int run_levels(const extract_args *c, extract_run *r)
 static int run(const extract_args *c, extract_run *r)
 {
     r->t_start = cli_now();
-    if (isosurf_unstructured_sniff(c->input))
+    if (isosurf_unstructured_sniff(c->input)) {
+        if (c->presmooth > 0 || c->fill_holes)
+            return cli_fail("%s: an unstructured grid: --presmooth and --fill-holes apply to "
+                            "volumes on a grid", c->input);
         return extract_run_unstructured(c, r);
+    }
     cli_input_options in = c->in;
     in.map = 1;
     in.slab_ok = 1;
@@ -339,6 +345,11 @@ static int run(const extract_args *c, extract_run *r)
                         c->input, c->labels ? "--labels needs the whole volume"
                                   : c->level_count > 1 ? "several levels are not read slab by slab"
                                                        : "the Otsu level needs the whole volume");
+    if ((c->presmooth > 0 || c->fill_holes) && r->in.source)
+        return cli_fail("%s: read slab by slab (--slab, or larger than half the memory limit): "
+                        "--presmooth and --fill-holes need the whole volume", c->input);
+    if ((rc = extract_presmooth(c, r)) != 0)
+        return rc;
     if (c->labels) {
         cli_labels_args la = c->label_args;
         la.input = c->input;
@@ -361,6 +372,8 @@ static int run(const extract_args *c, extract_run *r)
     r->level_source = "option";
     r->out = c->out;
     if (!c->have_level && (rc = default_level(c, r)) != 0)
+        return rc;
+    if ((rc = extract_fill_holes(c, r)) != 0)
         return rc;
     if ((rc = run_level(c, r)) != 0)
         return rc;

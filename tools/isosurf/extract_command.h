@@ -46,6 +46,8 @@ typedef struct extract_args {
     int labels;                    /* --labels (or --labels-only, --split-labels): a label map */
     cli_labels_args label_args;    /* --labels-only, --split-labels, --background */
     int cell_to_point;             /* --cell-to-point: a cell array averaged to the points */
+    double presmooth;              /* --presmooth SIGMA (voxels; 0: none) */
+    int fill_holes;                /* --fill-holes */
 } extract_args;
 
 /* One run of the command: the input, and the current level's mesh. */
@@ -66,7 +68,15 @@ typedef struct extract_run {
     isosurf_extractor *extractor; /* several levels: built (indexed) once, shared */
     double t_index;
     size_t cap_triangles; /* --cap: the mesh's last ones (before processing) */
+    double t_presmooth, t_fill; /* --presmooth, --fill-holes (extract_preprocess.c) */
+    size_t filled_samples;      /* --fill-holes: samples set inside */
 } extract_run;
+
+/* --presmooth: the loaded samples replaced by their Gaussian blur. 0, or
+ * CLI_FAIL after a message. (extract_preprocess.c) */
+int extract_presmooth(const extract_args *c, extract_run *r);
+/* --fill-holes at r->level: cavities filled. 0, or CLI_FAIL after a message. */
+int extract_fill_holes(const extract_args *c, extract_run *r);
 
 /* What the JSON report keeps of each level when there are several. */
 typedef struct level_result {

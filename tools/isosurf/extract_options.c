@@ -163,6 +163,16 @@ static int set_split_labels(void *target, cli_args *a, const char *v)
     return 0;
 }
 
+static int parse_presmooth(void *target, cli_args *a, const char *v)
+{
+    extract_args *c = target;
+    (void)a;
+    if (!cli_parse_double(v, &c->presmooth) || !(c->presmooth > 0) || c->presmooth > 64)
+        return cli_usage_error("extract", "--presmooth: expected a sigma in (0, 64] voxels, got "
+                               "'%s'", v);
+    return 0;
+}
+
 static const cli_option extract_options[] = {
     CLI_OPT_OUTPUT(extract_args),
     CLI_OPT_VALUE("--level", "-l", parse_levels),
@@ -189,6 +199,8 @@ static const cli_option extract_options[] = {
     CLI_OPT_BITS("--no-sync", NULL, extract_args, write_flags, ISOSURF_WRITE_NO_SYNC),
     CLI_OPT_SET("--cell-to-point", NULL, extract_args, cell_to_point),
     CLI_OPT_VALUE("--interp", NULL, parse_interp),
+    CLI_OPT_VALUE("--presmooth", NULL, parse_presmooth),
+    CLI_OPT_SET("--fill-holes", NULL, extract_args, fill_holes),
 };
 
 static int check_label_args(const extract_args *c)
@@ -211,6 +223,12 @@ static int check_args(const extract_args *c)
 {
     if (c->labels && check_label_args(c) >= 0)
         return CLI_USAGE;
+    if (c->labels && (c->presmooth > 0 || c->fill_holes))
+        return cli_usage_error("extract", "--labels: --presmooth and --fill-holes would mix the "
+                               "labels; they apply to scalar volumes");
+    if (c->fill_holes && c->level_count > 1)
+        return cli_usage_error("extract", "--fill-holes fills the cavities of one level; give "
+                               "one -l");
     if (!c->labels && (c->label_args.background || c->label_args.split))
         return cli_usage_error("extract", "--background applies to --labels only");
     if (c->adaptive > 0 && c->method != ISOSURF_METHOD_DC)

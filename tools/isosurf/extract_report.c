@@ -99,6 +99,10 @@ void extract_json_tail(cli_json *j, const extract_args *c, const extract_run *r)
     cli_json_key(j, "seconds");
     cli_json_begin_object(j);
     cli_json_kv_double(j, "load", r->t_load);
+    if (c->presmooth > 0)
+        cli_json_kv_double(j, "presmooth", r->t_presmooth);
+    if (c->fill_holes)
+        cli_json_kv_double(j, "fill_holes", r->t_fill);
     cli_json_kv_double(j, "extract", r->t_extract);
     if (c->check)
         cli_json_kv_double(j, "check", r->t_check);
@@ -123,6 +127,10 @@ void extract_print_json(const extract_args *c, const extract_run *r)
     json_input(&j, c, r);
     cli_json_kv_double(&j, "level", r->level);
     cli_json_kv_string(&j, "level_source", r->level_source);
+    if (c->presmooth > 0) /* only when asked: other reports stay as they were */
+        cli_json_kv_double(&j, "presmooth", c->presmooth);
+    if (c->fill_holes)
+        cli_json_kv_uint(&j, "filled_samples", r->filled_samples);
     json_method(&j, c, r, r->mesh.normals != NULL);
     cli_json_kv_uint(&j, "vertices", r->mesh.vertex_count);
     cli_json_kv_uint(&j, "triangles", r->mesh.triangle_count);
@@ -140,18 +148,24 @@ void extract_print_human(const extract_args *c, const extract_run *r)
     if (!c->quiet) {
         const char *method = isosurf_method_name(c->method);
         int threads = isosurf_thread_count(c->threads);
-        char extra[96] = "";
+        char pre[96] = "", extra[96] = "";
         int n = 0;
+        if (c->presmooth > 0)
+            n += snprintf(pre + n, sizeof pre - (size_t)n, ", presmooth %.3f", r->t_presmooth);
+        if (c->fill_holes && n >= 0 && (size_t)n < sizeof pre)
+            snprintf(pre + n, sizeof pre - (size_t)n, ", fill holes %.3f (%zu samples)",
+                     r->t_fill, r->filled_samples);
+        n = 0;
         if (cli_mesh_steps_any(&c->steps))
-            n = snprintf(extra, sizeof extra, ", process %.3f", r->steps.seconds);
+            n += snprintf(extra + n, sizeof extra - (size_t)n, ", process %.3f", r->steps.seconds);
         if (c->check && n >= 0 && (size_t)n < sizeof extra)
             snprintf(extra + n, sizeof extra - (size_t)n, ", check %.3f", r->t_check);
         fprintf(stderr,
                 "isosurf: %s -> %s: %zu vertices, %zu triangles (level %.6g, %s, %d thread%s); "
-                "%.3f s (load %.3f, extract %.3f%s, write %.3f)\n",
+                "%.3f s (load %.3f%s, extract %.3f%s, write %.3f)\n",
                 c->input, r->out, r->mesh.vertex_count, r->mesh.triangle_count, r->level,
                 method ? method : "?", threads, threads == 1 ? "" : "s", r->t_total, r->t_load,
-                r->t_extract, extra, r->t_write);
+                pre, r->t_extract, extra, r->t_write);
     }
     if (cli_mesh_steps_any(&c->steps))
         cli_mesh_steps_note(c->quiet, &c->steps, &r->steps, &r->mesh);
