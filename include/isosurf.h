@@ -1109,6 +1109,23 @@ isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int thr
                                                isosurf_self_intersection_report *report,
                                                isosurf_error *err);
 
+/* Options of isosurf_mesh_self_intersections_with; all-zero means defaults. */
+typedef struct isosurf_self_intersection_options {
+    int threads;                        /* 0: all cores, 1: serial */
+    const isosurf_allocator *allocator; /* scratch; NULL: the default allocator */
+    /* NULL: none. Called from one thread with the fraction of the grid's
+     * cells scanned, at most ~257 times; nonzero cancels (CANCELLED, the
+     * report zeroed). */
+    isosurf_progress_fn progress;
+    void *progress_user;
+} isosurf_self_intersection_options;
+
+/* isosurf_mesh_self_intersections with options (a progress callback). */
+isosurf_status isosurf_mesh_self_intersections_with(const isosurf_mesh *mesh,
+                                                    const isosurf_self_intersection_options *o,
+                                                    isosurf_self_intersection_report *report,
+                                                    isosurf_error *err);
+
 /* ------------------------------------------------------------------------ */
 /* Volume pre-processing (before extraction; issue 33)                      */
 /* ------------------------------------------------------------------------ */

@@ -267,11 +267,21 @@ static size_t test_cell(const isosurf_mesh *mesh, const float *box, const si_gri
     return hits;
 }
 
+/* The progress callback (NULL: none) and whether it cancelled. */
+typedef struct si_progress {
+    isosurf_progress_fn fn;
+    void *user;
+    int cancelled;
+} si_progress;
+
 static size_t scan_cells(const isosurf_mesh *mesh, const float *box, const si_grid *gr,
-                         int threads, uint64_t *ex_all, size_t *nex_all)
+                         int threads, uint64_t *ex_all, size_t *nex_all, si_progress *pr)
 {
     size_t total = 0;
     const long long cells = (long long)(gr->g[0] * gr->g[1] * gr->g[2]);
+    /* Thread 0 reports where the cells it takes are, ~256 times at most;
+     * after a cancel every thread skips its remaining chunks. */
+    const long long every = cells / 256 + 1;
     (void)threads;
 #pragma omp parallel num_threads(threads) reduction(+ : total)
     {
@@ -283,6 +293,18 @@ static size_t scan_cells(const isosurf_mesh *mesh, const float *box, const si_gr
         size_t nex = 0;
 #pragma omp for schedule(dynamic, 256)
         for (long long c = 0; c < cells; c++) {
+            if (pr->fn && c % 256 == 0) {
+                int stop;
+#pragma omp atomic read
+                stop = pr->cancelled;
+                if (stop)
+                    continue;
+                if (tid == 0 && c / every != (c + 256) / every &&
+                    pr->fn(pr->user, (double)c / (double)cells)) {
+#pragma omp atomic write
+                    pr->cancelled = 1;
+                }
+            }
             size_t ci = (size_t)c % gr->g[0], cj = (size_t)c / gr->g[0] % gr->g[1],
                    ck = (size_t)c / gr->g[0] / gr->g[1];
             total += test_cell(mesh, box, gr, (size_t)c, ci, cj, ck, ex, &nex);
@@ -307,7 +329,21 @@ isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int thr
                                                isosurf_self_intersection_report *report,
                                                isosurf_error *err)
 {
-    ISOSURF_REQUIRE(mesh != NULL && report != NULL, err);
+    isosurf_self_intersection_options o = {0};
+    o.threads = threads;
+    o.allocator = allocator;
+    return isosurf_mesh_self_intersections_with(mesh, &o, report, err);
+}
+
+isosurf_status isosurf_mesh_self_intersections_with(const isosurf_mesh *mesh,
+                                                    const isosurf_self_intersection_options *o,
+                                                    isosurf_self_intersection_report *report,
+                                                    isosurf_error *err)
+{
+    ISOSURF_REQUIRE(mesh != NULL && report != NULL && o != NULL, err);
+    int threads = o->threads;
+    const isosurf_allocator *allocator = o->allocator;
+    si_progress pr = {o->progress, o->progress_user, 0};
     memset(report, 0, sizeof *report);
     isosurf_status st = validate(mesh, err);
     if (st != ISOSURF_OK || mesh->triangle_count < 2)
@@ -332,7 +368,12 @@ isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int thr
     choose_cells(&gr, lo, hi, sum / (double)live, live);
     if ((st = fill_grid(mesh, box, &gr, &al, err)) != ISOSURF_OK)
         goto done;
-    report->count = scan_cells(mesh, box, &gr, nthreads, ex, nex);
+    report->count = scan_cells(mesh, box, &gr, nthreads, ex, nex, &pr);
+    if (pr.cancelled || (pr.fn && pr.fn(pr.user, 1.0))) {
+        memset(report, 0, sizeof *report);
+        st = isosurf__fail(err, ISOSURF_ERR_CANCELLED, "self-intersections: cancelled");
+        goto done;
+    }
     /* Merge the per-thread smallest pairs. */
     uint64_t best[K];
     size_t nbest = 0;

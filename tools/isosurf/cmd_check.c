@@ -110,7 +110,10 @@ int cli_cmd_check(int argc, char **argv)
     double t0 = cli_now();
     if (st == ISOSURF_OK && c.self_intersections) {
         cli_progress_stage(&progress, "self-intersections", !c.json);
-        st = isosurf_mesh_self_intersections(&mesh, 0, NULL, &si, &err);
+        isosurf_self_intersection_options so = {0};
+        so.progress = cli_progress_callback;
+        so.progress_user = &progress;
+        st = isosurf_mesh_self_intersections_with(&mesh, &so, &si, &err);
         cli_progress_finish(&progress);
     }
     double si_seconds = cli_now() - t0;
