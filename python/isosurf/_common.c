@@ -160,6 +160,11 @@ int py_progress_call(void *user, double fraction)
     return cancel;
 }
 
+isosurf_progress_fn py_progress_fn(const py_progress *p)
+{
+    return p->fn && p->fn != Py_None ? py_progress_call : NULL;
+}
+
 int py_progress_ok(PyObject *obj)
 {
     if (!obj || obj == Py_None || PyCallable_Check(obj))

@@ -68,6 +68,8 @@ typedef struct py_progress {
     int failed;   /* the callable raised */
 } py_progress;
 int py_progress_call(void *user, double fraction);
+/* py_progress_call when p has a callable, else NULL (no callback at all). */
+isosurf_progress_fn py_progress_fn(const py_progress *p);
 /* 1 if `obj` is None or callable, else 0 with a TypeError. */
 int py_progress_ok(PyObject *obj);
 

@@ -163,10 +163,8 @@ static PyObject *py_mesh_smooth(PyObject *self, PyObject *args)
     opt.max_displacement = max_displacement;
     opt.threads = threads;
     py_progress progress = {progress_fn, 0};
-    if (progress_fn != Py_None) {
-        opt.progress = py_progress_call;
-        opt.progress_user = &progress;
-    }
+    opt.progress = py_progress_fn(&progress);
+    opt.progress_user = &progress;
     return process_copy(pos, idx, op_smooth, &opt, threads, &progress);
 }
 

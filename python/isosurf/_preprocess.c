@@ -34,10 +34,8 @@ static PyObject *py_volume_gaussian(PyObject *self, PyObject *args)
     o.sigma = sigma;
     o.threads = threads;
     py_progress progress = {progress_fn, 0};
-    if (progress_fn != Py_None) {
-        o.progress = py_progress_call;
-        o.progress_user = &progress;
-    }
+    o.progress = py_progress_fn(&progress);
+    o.progress_user = &progress;
     isosurf_volume_data out;
     isosurf_error err;
     isosurf_status st;

@@ -69,6 +69,8 @@ no_file "$T/m.ply" "--max-memory 10M output"
 run field torus:48 -o "$T/torus.nrrd"
 expect_rc 0 "field torus"
 if grep -aq '^isosurf level:=0$' "$T/torus.nrrd"; then pass; else fail "torus.nrrd stores no level"; fi
+# The header stays a multiple of 8 bytes (the samples can be mapped).
+if [ $(( $(grep -abm1 '^$' "$T/torus.nrrd" | cut -d: -f1) % 8 )) -eq 7 ]; then pass; else fail "torus.nrrd: header not padded"; fi
 run extract "$T/torus.nrrd" -o "$T/torus.ply"
 expect_rc 0 "extract torus.nrrd"
 exact_err "extract torus.nrrd" "isosurf: level not given; using the level 0 stored in $T/torus.nrrd

@@ -699,6 +699,11 @@ static const char *nrrd_type_name(isosurf_dtype dtype)
     return names[dtype];
 }
 
+#define NRRD_HEADER_FMT                                                                        \
+    "NRRD0004\n# written by isosurf %s\ntype: %s\ndimension: 3\nspace dimension: 3\n"            \
+    "sizes: %zu %zu %zu\nspace directions: (%.17g,0,0) (0,%.17g,0) (0,0,%.17g)\n"              \
+    "space origin: (%.17g,%.17g,%.17g)\nendian: little\nencoding: %s\n%s\n"
+
 /* `level`: NULL, or the "isosurf level:=" key/value line to add. */
 static isosurf_status write_header(isosurf_atomic_file *f, const isosurf_volume *v,
                                    const char *encoding, const double *level, isosurf_error *err)
@@ -706,16 +711,23 @@ static isosurf_status write_header(isosurf_atomic_file *f, const isosurf_volume 
     double s[3];
     for (int a = 0; a < 3; a++)
         s[a] = v->spacing[a] == 0 ? 1.0 : v->spacing[a];
-    char kv[64] = "";
-    if (level)
-        snprintf(kv, sizeof kv, "isosurf level:=%.17g\n", *level);
-    return isosurf__atomic_printf(
-        f, err,
-        "NRRD0004\n# written by isosurf %s\ntype: %s\ndimension: 3\nspace dimension: 3\n"
-        "sizes: %zu %zu %zu\nspace directions: (%.17g,0,0) (0,%.17g,0) (0,0,%.17g)\n"
-        "space origin: (%.17g,%.17g,%.17g)\nendian: little\nencoding: %s\n%s\n",
-        ISOSURF_VERSION_STRING, nrrd_type_name(v->dtype), v->dims[0], v->dims[1], v->dims[2], s[0],
-        s[1], s[2], v->origin[0], v->origin[1], v->origin[2], encoding, kv);
+    char kv[128] = "";
+    if (level) {
+        /* The key/value line, then a comment that pads the header to a
+         * multiple of 8 bytes, so the samples stay aligned for mapping
+         * (ISOSURF_READ_MAP) as without the line. */
+        int base = snprintf(NULL, 0, NRRD_HEADER_FMT, ISOSURF_VERSION_STRING,
+                            nrrd_type_name(v->dtype), v->dims[0], v->dims[1], v->dims[2], s[0],
+                            s[1], s[2], v->origin[0], v->origin[1], v->origin[2], encoding, "");
+        int n = snprintf(kv, sizeof kv, "isosurf level:=%.17g\n", *level);
+        int pad = (8 - (base + n + 2) % 8) % 8; /* "#" + pad spaces + "\n" */
+        if (base > 0 && n > 0)
+            snprintf(kv + n, sizeof kv - (size_t)n, "#%*s\n", pad, "");
+    }
+    return isosurf__atomic_printf(f, err, NRRD_HEADER_FMT, ISOSURF_VERSION_STRING,
+                                  nrrd_type_name(v->dtype), v->dims[0], v->dims[1], v->dims[2],
+                                  s[0], s[1], s[2], v->origin[0], v->origin[1], v->origin[2],
+                                  encoding, kv);
 }
 
 isosurf_status isosurf__nrrd_write(isosurf_atomic_file *f, const isosurf_volume *v, unsigned flags,
