@@ -41,7 +41,7 @@ closed() { # MESH: closed, manifold and oriented
     done
 }
 closed head.stl
-closed ct--300.stl
+closed ct-m300.stl
 closed ct-700.stl
 closed bone.stl
 closed brain_paraview.stl

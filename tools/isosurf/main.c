@@ -186,7 +186,7 @@ static const cli_command commands[] = {
      "  -o, --output OUT     the volume file; format from the extension:\n"
      "                       .nrrd .nii .nii.gz .npy .mha .raw (raw: f32 samples only);\n"
      "                       a .nrrd stores the field's level (isosurf level:=L), which\n"
-     "                       extract then uses when -l is not given\n"
+     "                       extract then takes as its default level\n"
      "  --seed S             seed for metaballs and noise (default 0)\n"
      "  --gzip               gzip-encoded .nrrd\n"
      "  -q, --quiet          no note on stderr\n",
@@ -202,7 +202,7 @@ static const cli_command commands[] = {
      "  --size WxH           image size in pixels (default 1024x768; 16..16384 each)\n"
      "  --view V             iso (default), front, side, top, or all (a 2x2 sheet)\n"
      "  --color C            plain (default), normal (the world normal as RGB) or label\n"
-     "                       (each label its own colour: a PLY extract --labels wrote)\n"
+     "                       (each label its own colour, from a label map's PLY)\n"
      "  -q, --quiet          no note on stderr\n",
      0},
     {"view", cli_cmd_view, "write a mesh or a volume into an HTML page for a browser",
