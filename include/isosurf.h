@@ -85,10 +85,15 @@
  *     isosurf_field_get_info            a field's analytic facts
  *     isosurf_field_generate            sample a field on an n^3 grid
  *     isosurf_field_eval                a field's exact value and gradient
+ *   Volume pre-processing
+ *     isosurf_volume_gaussian           Gaussian blur in voxels (--presmooth)
+ *     isosurf_volume_fill_holes         fill cavities at a level (--fill-holes)
  *   Volume files
  *     isosurf_read_volume               raw, NRRD, NIfTI, NumPy, MetaImage, VTK,
  *                                       TIFF, DICOM
  *     isosurf_write_volume              raw, NRRD, NIfTI, NumPy, MetaImage
+ *     isosurf_write_volume_level        the same, with the level stored (NRRD)
+ *     isosurf_read_volume_level         the level a NRRD file stores
  *   Mesh files
  *     isosurf_mesh_format_from_path     a mesh format from an extension
  *     isosurf_mesh_format_name          "stl", "obj", "ply", ...
@@ -453,7 +458,8 @@ typedef enum isosurf_method {
 
 /* "mc", "mc33", "sn", "mt", "dc", "mdc"; NULL for an unknown method. */
 const char *isosurf_method_name(isosurf_method method);
-/* Parses a method name. Returns 1 on success, 0 if unknown. */
+/* Parses a method name, ignoring ASCII case ("MC33" is mc33). Returns 1 on
+ * success, 0 if unknown. */
 int isosurf_method_parse(const char *name, isosurf_method *out);
 
 enum {
@@ -962,6 +968,11 @@ typedef struct isosurf_smooth_options {
                                     units) from where it started; 0: unbounded */
     int threads;                 /* 0: all cores; 1: serial */
     const isosurf_allocator *allocator; /* scratch; NULL: the mesh's */
+    /* NULL: none. Called from the calling thread with the fraction of the
+     * iterations done, at most ~257 times; nonzero cancels (CANCELLED, the
+     * mesh unchanged). */
+    isosurf_progress_fn progress;
+    void *progress_user;
 } isosurf_smooth_options;
 
 /*
@@ -979,7 +990,8 @@ typedef struct isosurf_smooth_options {
  * changed. If mesh->normals is not NULL they are recomputed afterwards
  * (isosurf_mesh_compute_normals). Errors: INVALID_ARGUMENT (unknown
  * method, lambda not in (0, 1], mu not in [-1, -lambda), max_displacement
- * negative or not finite), and the common ones.
+ * negative or not finite), CANCELLED (by the progress callback), and the
+ * common ones.
  */
 isosurf_status isosurf_mesh_smooth(isosurf_mesh *mesh, const isosurf_smooth_options *options,
                                    isosurf_error *err);
@@ -1120,6 +1132,70 @@ isosurf_status isosurf_mesh_self_intersections(const isosurf_mesh *mesh, int thr
                                                const isosurf_allocator *allocator,
                                                isosurf_self_intersection_report *report,
                                                isosurf_error *err);
+
+/* Options of isosurf_mesh_self_intersections_with; all-zero means defaults. */
+typedef struct isosurf_self_intersection_options {
+    int threads;                        /* 0: all cores, 1: serial */
+    const isosurf_allocator *allocator; /* scratch; NULL: the default allocator */
+    /* NULL: none. Called from one thread with the fraction of the grid's
+     * cells scanned, at most ~257 times; nonzero cancels (CANCELLED, the
+     * report zeroed). */
+    isosurf_progress_fn progress;
+    void *progress_user;
+} isosurf_self_intersection_options;
+
+/* isosurf_mesh_self_intersections with options (a progress callback). */
+isosurf_status isosurf_mesh_self_intersections_with(const isosurf_mesh *mesh,
+                                                    const isosurf_self_intersection_options *o,
+                                                    isosurf_self_intersection_report *report,
+                                                    isosurf_error *err);
+
+/* ------------------------------------------------------------------------ */
+/* Volume pre-processing (before extraction; issue 33)                      */
+/* ------------------------------------------------------------------------ */
+
+/* Options of isosurf_volume_gaussian; all-zero except sigma means defaults. */
+typedef struct isosurf_gaussian_options {
+    double sigma;                       /* the standard deviation in voxels, (0, 64] */
+    int threads;                        /* 0: all cores; 1: serial (same bytes) */
+    const isosurf_allocator *allocator; /* the output and the scratch; NULL: default */
+    /* NULL: none. Called from one thread with the fraction done (a few times
+     * per thread); nonzero cancels (CANCELLED, nothing allocated is left). */
+    isosurf_progress_fn progress;
+    void *progress_user;
+} isosurf_gaussian_options;
+
+/*
+ * A separable Gaussian blur of `in` (sigma in voxels along every axis, the
+ * same whatever the spacing) into a new f32 volume `out` (free with
+ * isosurf_volume_data_free): kernel exp(-x^2 / (2 sigma^2)) over
+ * |x| <= floor(4 sigma + 0.5), normalised; edges reflected (the edge sample
+ * repeats), as scipy.ndimage.gaussian_filter(a, sigma) computes it. The
+ * output holds the blurred stored values with in's spacing, origin,
+ * value_scale and value_offset, so a level means the same as before. Streamed
+ * in z-slabs: the scratch is (2 r + 2) planes of doubles per thread, r the
+ * kernel radius. The bytes do not depend on `threads`. Errors:
+ * INVALID_ARGUMENT (sigma), TOO_LARGE, NO_MEMORY, CANCELLED.
+ */
+isosurf_status isosurf_volume_gaussian(const isosurf_volume *in,
+                                       const isosurf_gaussian_options *options,
+                                       isosurf_volume_data *out, isosurf_error *err);
+
+/*
+ * Fills cavities: the samples outside the surface at `level` (physical
+ * values below it; with invert, at or above it) that no 6-connected path of
+ * outside samples joins to the border of the grid are set to the largest
+ * finite sample (the smallest with invert), so the surface at `level` has no
+ * inner shells. `out` is a contiguous copy of `in` (same dtype, spacing,
+ * origin, scale; free with isosurf_volume_data_free); `filled` (may be NULL)
+ * gets the number of samples changed. NaN samples count as outside. Serial;
+ * scratch: 1 + sizeof(size_t) bytes per sample. Errors: INVALID_ARGUMENT (a
+ * level that is not finite), TOO_LARGE, NO_MEMORY.
+ */
+isosurf_status isosurf_volume_fill_holes(const isosurf_volume *in, double level, int invert,
+                                         const isosurf_allocator *allocator,
+                                         isosurf_volume_data *out, size_t *filled,
+                                         isosurf_error *err);
 
 /* ------------------------------------------------------------------------ */
 /* Synthetic fields                                                         */
@@ -1337,6 +1413,21 @@ enum {
 isosurf_status isosurf_write_volume(const char *path, const isosurf_volume *volume,
                                     isosurf_volume_format format, unsigned flags,
                                     isosurf_error *err);
+
+/* As isosurf_write_volume, and stores `level` (the isovalue the volume is
+ * meant for, e.g. a synthetic field's natural level) with the samples where
+ * the format has a place for it: NRRD, as the key/value line
+ * "isosurf level:=LEVEL" (%.17g; other readers skip key/value lines). Other
+ * formats are written exactly as by isosurf_write_volume, without it.
+ * Errors: those of isosurf_write_volume; INVALID_ARGUMENT for a level that
+ * is not finite. */
+isosurf_status isosurf_write_volume_level(const char *path, const isosurf_volume *volume,
+                                          isosurf_volume_format format, unsigned flags,
+                                          double level, isosurf_error *err);
+/* The level isosurf_write_volume_level stored in the NRRD file `path`: 1 with
+ * *level set, or 0 when there is none (not a NRRD file, no such line in its
+ * header, unreadable). Reads only the header. */
+int isosurf_read_volume_level(const char *path, double *level);
 
 /* ------------------------------------------------------------------------ */
 /* Mesh files                                                               */

@@ -42,6 +42,7 @@ from . import _isosurf
 __all__ = ["Mesh", "Volume", "VolumeIndex", "Extractor", "extract", "marching_cubes", "load_volume",
            "load_mesh", "__version__"]
 __all__ += ["UnstructuredGrid", "extract_unstructured", "load_unstructured"]
+__all__ += ["presmooth", "fill_holes"]
 
 __version__ = _isosurf.version()
 
@@ -241,7 +242,7 @@ class Mesh:
         return report
 
     def smooth(self, method="taubin", iterations=10, lam=0.5, mu=-0.53, max_move=None,
-               threads=0):
+               threads=0, progress=None):
         """A smoothed copy (a new :class:`Mesh`; this one is not changed),
         with recomputed normals: ``isosurf_mesh_smooth``. Each step moves every
         vertex by a factor times (mean of its edge neighbours - itself).
@@ -256,6 +257,10 @@ class Mesh:
                     than this (world units) from where it started
         threads     0: all cores; 1: serial. The result is the same for every
                     count.
+        progress    None, or a callable(fraction) called now and then with the
+                    fraction done (0..1), with the GIL held; a true result or
+                    an exception cancels (the exception is raised; a true
+                    result raises ValueError "smooth: cancelled").
 
         Vertices on a boundary or non-manifold edge stay fixed; faces are
         not changed. Raises ValueError with the library's message for bad
@@ -277,7 +282,7 @@ class Mesh:
         v, f, _ = self._arrays(False)
         return Mesh(*_isosurf.mesh_smooth(v, f, _SMOOTH_METHODS[method], iterations, lam,
                                           mu if method == "taubin" else -0.53, max_move,
-                                          int(threads)), space=self.space)
+                                          int(threads), progress), space=self.space)
 
     def decimate(self, ratio=None, *, triangles=None, max_error=None, boundary=False,
                  threads=0):
@@ -726,3 +731,33 @@ def load_unstructured(path):
         a = a.reshape(-1, comps) if comps > 1 else a
         (cell_data if is_cell else point_data)[name] = a
     return UnstructuredGrid(points, cells, point_data, cell_data, fmt)
+
+
+def presmooth(volume, sigma, *, threads=0, progress=None):
+    """A Gaussian blur of `volume` (numpy ``[z, y, x]``, any sample type) as a
+    new float32 array: ``isosurf_volume_gaussian``, what ``extract
+    --presmooth SIGMA`` does. `sigma` in voxels, (0, 64]; kernel radius
+    ``floor(4 sigma + 0.5)``, edges reflected, as
+    ``scipy.ndimage.gaussian_filter(volume, sigma)``. The same bytes for any
+    `threads`; `progress` as in :meth:`Mesh.smooth`. The GIL is released."""
+    if isinstance(volume, Volume):
+        volume = volume.data  # the stored values (the blur commutes with the scale)
+    return _isosurf.volume_gaussian(np.asarray(volume), float(sigma), int(threads), progress)
+
+
+def fill_holes(volume, level, *, invert=False):
+    """`volume` with its cavities at `level` filled: outside samples (below
+    `level`; with invert, at or above it) that no 6-connected path of outside
+    samples joins to the border become the largest sample (the smallest with
+    invert): ``isosurf_volume_fill_holes``, what ``extract --fill-holes``
+    does. Returns (array of the same dtype, number of samples filled). For a
+    :class:`Volume`, `level` is a physical value (value_scale, value_offset)
+    and the array returned holds stored values."""
+    level = float(level)
+    if isinstance(volume, Volume):
+        scale = volume.value_scale or 1.0
+        level = (level - volume.value_offset) / scale
+        if scale < 0:
+            invert = not invert
+        volume = volume.data
+    return _isosurf.volume_fill_holes(np.asarray(volume), level, bool(invert))

@@ -19,11 +19,17 @@
 /* The level when -l is absent: the field's own, or Otsu over the data. */
 static int default_level(const extract_args *c, extract_run *r)
 {
+    cli_progress progress;
+    cli_progress_stage(&progress, "choosing the level", !c->quiet && !c->json);
     int rc = cli_default_level(c->input, &r->in, &r->summary, &r->level, &r->level_source);
+    cli_progress_finish(&progress);
     if (rc)
         return rc;
-    r->have_summary = !r->in.is_gen;
-    if (r->in.is_gen) {
+    r->have_summary = !r->in.is_gen && strcmp(r->level_source, "file") != 0;
+    if (strcmp(r->level_source, "file") == 0) {
+        cli_note(c->quiet, "level not given; using the level %.6g stored in %s", r->level,
+                 c->input);
+    } else if (r->in.is_gen) {
         const isosurf_field_info *info = isosurf_field_get_info(r->in.kind);
         cli_note(c->quiet, "level not given; using the %s field's level %.6g",
                  info && info->name ? info->name : "generated", r->level);
@@ -58,7 +64,9 @@ static int run_extract(const extract_args *c, extract_run *r, const isosurf_extr
     if ((c->dc_clamp || c->dc_threshold > 0) && !dual)
         cli_note(c->quiet,
                  "--dc-clamp and --dc-threshold apply to -m dc and mdc only; ignored");
-    r->exact_hermite = dual && cli_input_exact_field(&r->in, &opts);
+    /* The exact field no longer describes presmoothed or filled samples. */
+    r->exact_hermite = dual && !(c->presmooth > 0) && !c->fill_holes &&
+                       cli_input_exact_field(&r->in, &opts);
     opts.progress = cli_progress_callback;
     opts.progress_user = &progress;
     opts.cap_triangles = &r->cap_triangles;
@@ -81,6 +89,18 @@ static int run_extract(const extract_args *c, extract_run *r, const isosurf_extr
     cli_progress_finish(&progress);
     r->t_extract = cli_now() - t0;
     if (st != ISOSURF_OK) {
+        /* The library compares with what the limit leaves after the volume;
+         * say so in words, so that only the limit itself is printed (by the
+         * hint below) as a number. */
+        char *tail = st == ISOSURF_ERR_TOO_LARGE && opts.max_memory && volume_bytes
+                         ? strstr(err.message, ", more than the memory limit of ")
+                         : NULL;
+        if (tail) {
+            char vb[32];
+            snprintf(tail, sizeof err.message - (size_t)(tail - err.message),
+                     "; with the volume's samples (%s) that is more than the memory limit",
+                     isosurf_format_bytes(volume_bytes, vb));
+        }
         int rc = cli_fail_error(c->input, &err);
         if (st == ISOSURF_ERR_TOO_LARGE && opts.max_memory && strstr(err.message, "limit"))
             cli_memory_hint(c->max_memory, c->max_memory_given, volume_bytes);
@@ -125,7 +145,11 @@ static int run_check(const extract_args *c, extract_run *r)
 {
     double t0 = cli_now();
     isosurf_error err = {0};
-    if (isosurf_mesh_check(&r->mesh, &r->report, cli_memory_allocator(), &err) != ISOSURF_OK)
+    cli_progress progress;
+    cli_progress_stage(&progress, "checking", !c->quiet && !c->json);
+    isosurf_status st = isosurf_mesh_check(&r->mesh, &r->report, cli_memory_allocator(), &err);
+    cli_progress_finish(&progress);
+    if (st != ISOSURF_OK)
         return cli_fail_error(r->out, &err);
     r->t_check = cli_now() - t0;
     return 0;
@@ -135,17 +159,24 @@ static int run_check(const extract_args *c, extract_run *r)
 static int run_write(const extract_args *c, extract_run *r, cli_extract_stream *stream)
 {
     double t0 = cli_now();
+    cli_progress progress;
+    cli_progress_stage(&progress, "writing", !c->quiet && !c->json);
     if (stream->writer) {
         int rc = cli_extract_stream_commit(stream, r->out);
+        cli_progress_finish(&progress);
         r->t_write = cli_now() - t0;
         return rc;
     }
     isosurf_error err = {0};
     const char *path = cli_output_pending(r->out);
-    if (!path)
+    if (!path) {
+        cli_progress_finish(&progress);
         return CLI_FAIL;
+    }
     cli_attributes_before_write(c->format, r->out, c->quiet || c->json, &r->mesh);
-    if (isosurf_write_mesh(path, &r->mesh, c->format, c->write_flags, &err) != ISOSURF_OK)
+    isosurf_status st = isosurf_write_mesh(path, &r->mesh, c->format, c->write_flags, &err);
+    cli_progress_finish(&progress);
+    if (st != ISOSURF_OK)
         return cli_fail_error(r->out, &err);
     r->t_write = cli_now() - t0;
     return 0;
@@ -374,8 +405,12 @@ static int run_time_steps(const extract_args *c, extract_run *r)
 static int run(const extract_args *c, extract_run *r)
 {
     r->t_start = cli_now();
-    if (isosurf_unstructured_sniff(c->input))
+    if (isosurf_unstructured_sniff(c->input)) {
+        if (c->presmooth > 0 || c->fill_holes)
+            return cli_fail("%s: an unstructured grid: --presmooth and --fill-holes apply to "
+                            "volumes on a grid", c->input);
         return extract_run_unstructured(c, r);
+    }
     if (c->attributes)
         return cli_usage_error("extract", "%s: --attribute names an unstructured grid's point "
                                "arrays (.vtu, .vtk, .msh); --attribute-volume FILE[:NAME] "
@@ -387,12 +422,19 @@ static int run(const extract_args *c, extract_run *r)
         if (c->labels || c->level_count > 1)
             return cli_fail("%s: --time all extracts one level per step (%s)", c->input,
                             c->labels ? "not --labels" : "not several levels");
+        if (c->presmooth > 0 || c->fill_holes)
+            return cli_fail("%s: --time all: --presmooth and --fill-holes apply to one step "
+                            "(--time T)", c->input);
         return run_time_steps(c, r);
     }
     cli_input_options in = c->in;
     in.map = 1;
     in.slab_ok = 1;
+    cli_progress progress;
+    cli_progress_stage(&progress, strncmp(c->input, "gen:", 4) == 0 ? "generating" : "loading",
+                       !c->quiet && !c->json);
     int rc = cli_input_open(c->input, &in, &r->in);
+    cli_progress_finish(&progress);
     if (rc)
         return rc;
     cli_memory_budget_start(c->max_memory, c->max_memory_given, r->in.data.data_size);
@@ -406,6 +448,11 @@ static int run(const extract_args *c, extract_run *r)
                         c->input, c->labels ? "--labels needs the whole volume"
                                   : c->level_count > 1 ? "several levels are not read slab by slab"
                                                        : "the Otsu level needs the whole volume");
+    if ((c->presmooth > 0 || c->fill_holes) && r->in.source)
+        return cli_fail("%s: read slab by slab (--slab, or larger than half the memory limit): "
+                        "--presmooth and --fill-holes need the whole volume", c->input);
+    if ((rc = extract_presmooth(c, r)) != 0)
+        return rc;
     if (c->labels) {
         cli_labels_args la = c->label_args;
         la.input = c->input;
@@ -429,6 +476,8 @@ static int run(const extract_args *c, extract_run *r)
     r->out = c->out;
     if (!c->have_level && (rc = default_level(c, r)) != 0)
         return rc;
+    if ((rc = extract_fill_holes(c, r)) != 0)
+        return rc;
     if ((rc = run_level(c, r)) != 0)
         return rc;
     r->t_total = cli_now() - r->t_start;
@@ -447,6 +496,7 @@ int cli_cmd_extract(int argc, char **argv)
         return rc;
     if (!c.max_memory_given)
         c.max_memory = cli_available_memory();
+    c.steps.progress = !c.quiet && !c.json;
     c.in.max_bytes = c.max_memory;
     c.in.max_bytes_given = c.max_memory_given;
     extract_run r;

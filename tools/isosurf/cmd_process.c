@@ -8,6 +8,7 @@
 
 #include "cli.h"
 #include "mesh_steps.h"
+#include "progress.h"
 
 typedef struct process_args {
     const char *input, *out;
@@ -65,7 +66,7 @@ typedef struct process_run {
     isosurf_mesh mesh;
     isosurf_mesh_report report;
     cli_mesh_steps_result steps;
-    double t_read, t_write, t_total;
+    double t_read, t_check, t_write, t_total;
 } process_run;
 
 static void print_json(const process_args *c, const process_run *r)
@@ -88,6 +89,8 @@ static void print_json(const process_args *c, const process_run *r)
     cli_json_begin_object(&j);
     cli_json_kv_double(&j, "read", r->t_read);
     cli_json_kv_double(&j, "process", r->steps.seconds);
+    if (c->check)
+        cli_json_kv_double(&j, "check", r->t_check);
     cli_json_kv_double(&j, "write", r->t_write);
     cli_json_kv_double(&j, "total", r->t_total);
     cli_json_end_object(&j);
@@ -103,7 +106,12 @@ static int run(const process_args *c, process_run *r)
 {
     double t0 = cli_now();
     isosurf_error err = {0};
-    if (isosurf_read_label_mesh(c->input, NULL, &r->input, &err) != ISOSURF_OK)
+    int show = !c->quiet && !c->json;
+    cli_progress progress;
+    cli_progress_stage(&progress, "reading", show);
+    isosurf_status st = isosurf_read_label_mesh(c->input, NULL, &r->input, &err);
+    cli_progress_finish(&progress);
+    if (st != ISOSURF_OK)
         return cli_fail_error(c->input, &err);
     r->mesh = r->input.mesh; /* r->mesh owns the geometry from here */
     memset(&r->input.mesh, 0, sizeof r->input.mesh);
@@ -117,8 +125,15 @@ static int run(const process_args *c, process_run *r)
         return rc;
     if (c->normals && isosurf_mesh_compute_normals(&r->mesh, c->threads, NULL, &err))
         return cli_fail_error(c->input, &err);
-    if (c->check && isosurf_mesh_check(&r->mesh, &r->report, NULL, &err) != ISOSURF_OK)
-        return cli_fail_error(c->input, &err);
+    if (c->check) {
+        double tc = cli_now();
+        cli_progress_stage(&progress, "checking", show);
+        st = isosurf_mesh_check(&r->mesh, &r->report, NULL, &err);
+        cli_progress_finish(&progress);
+        if (st != ISOSURF_OK)
+            return cli_fail_error(c->input, &err);
+        r->t_check = cli_now() - tc;
+    }
     double tw = cli_now();
     unsigned flags = c->write_flags;
     /* --no-normals: write a view without them (the mesh still frees them). */
@@ -129,7 +144,11 @@ static int run(const process_args *c, process_run *r)
     r->labels_written = r->carry.labels && (fmt == ISOSURF_MESH_FORMAT_PLY ||
                                             fmt == ISOSURF_MESH_FORMAT_VTP);
     r->attributes_written = view.attribute_count && fmt == ISOSURF_MESH_FORMAT_PLY;
-    isosurf_status st;
+    if (!r->attributes_written) { /* what the note says is dropped is not written */
+        view.attributes = NULL;
+        view.attribute_count = 0;
+    }
+    cli_progress_stage(&progress, "writing", show);
     if (r->carry.labels) {
         isosurf_label_mesh lm;
         memset(&lm, 0, sizeof lm);
@@ -139,6 +158,7 @@ static int run(const process_args *c, process_run *r)
     } else {
         st = isosurf_write_mesh(c->out, &view, c->format, flags, &err);
     }
+    cli_progress_finish(&progress);
     if (st != ISOSURF_OK)
         return cli_fail_error(c->out, &err);
     r->t_write = cli_now() - tw;
@@ -150,6 +170,12 @@ static int run(const process_args *c, process_run *r)
         return CLI_OK;
     }
     cli_mesh_steps_note(c->quiet, &c->steps, &r->steps, &r->mesh);
+    char check[32] = "";
+    if (c->check)
+        snprintf(check, sizeof check, ", check %.3f", r->t_check);
+    cli_note(c->quiet, "%s -> %s: %zu vertices, %zu triangles; %.3f s (read %.3f, process %.3f%s, "
+             "write %.3f)", c->input, c->out, r->mesh.vertex_count, r->mesh.triangle_count,
+             r->t_total, r->t_read, r->steps.seconds, check, r->t_write);
     if (c->check)
         cli_print_report_line(stdout, &r->report);
     return CLI_OK;
@@ -161,6 +187,7 @@ int cli_cmd_process(int argc, char **argv)
     int rc = parse_args(&c, argc, argv);
     if (rc >= 0)
         return rc;
+    c.steps.progress = !c.quiet && !c.json;
     process_run r;
     memset(&r, 0, sizeof r);
     rc = run(&c, &r);

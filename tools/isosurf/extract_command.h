@@ -48,6 +48,8 @@ typedef struct extract_args {
     int cell_to_point;             /* --cell-to-point: a cell array averaged to the points */
     const char *attributes;        /* --attribute NAME[,NAME...]: point arrays onto the mesh */
     const char *attribute_volume;  /* --attribute-volume FILE[:NAME]: a volume onto the mesh */
+    double presmooth;              /* --presmooth SIGMA (voxels; 0: none) */
+    int fill_holes;                /* --fill-holes */
 } extract_args;
 
 /* One run of the command: the input, and the current level's mesh. */
@@ -68,7 +70,15 @@ typedef struct extract_run {
     isosurf_extractor *extractor; /* several levels: built (indexed) once, shared */
     double t_index;
     size_t cap_triangles; /* --cap: the mesh's last ones (before processing) */
+    double t_presmooth, t_fill; /* --presmooth, --fill-holes (extract_preprocess.c) */
+    size_t filled_samples;      /* --fill-holes: samples set inside */
 } extract_run;
+
+/* --presmooth: the loaded samples replaced by their Gaussian blur. 0, or
+ * CLI_FAIL after a message. (extract_preprocess.c) */
+int extract_presmooth(const extract_args *c, extract_run *r);
+/* --fill-holes at r->level: cavities filled. 0, or CLI_FAIL after a message. */
+int extract_fill_holes(const extract_args *c, extract_run *r);
 
 /* What the JSON report keeps of each level when there are several. */
 typedef struct level_result {
@@ -84,7 +94,8 @@ typedef struct level_result {
  * (after printing, or 0 after --help). (extract_options.c) */
 int extract_parse_args(extract_args *c, int argc, char **argv);
 
-/* OUT with "-LEVEL" before its extension: bone.ply at 80 is bone-80.ply.
+/* OUT with "-LEVEL" before its extension: bone.ply at 80 is bone-80.ply,
+ * at -300 bone-m300.ply (a minus sign becomes 'm').
  * 1, or 0 when it does not fit in `size`. (extract_options.c) */
 int extract_level_path(const char *out, double level, char *buf, size_t size);
 

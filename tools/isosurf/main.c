@@ -31,6 +31,7 @@ static const cli_command commands[] = {
      "               [--view-html PAGE.html]\n"
      "               [sn: --relax N] [dc, mdc: --dc-clamp --dc-threshold T]\n"
      "               [dc: --adaptive TOL] [--interp linear|cubic]\n"
+     "               [--presmooth SIGMA] [--fill-holes]\n"
      "               [label maps: --labels [--labels-only L1,L2,...] [--split-labels]\n"
      "                [--background N] [--relax N]]\n"
      "               [raw: --dims NX,NY,NZ --type T [--endian little|big] [--offset BYTES]]\n"
@@ -40,11 +41,13 @@ static const cli_command commands[] = {
      "  -o, --output OUT     the mesh file; its format from the extension: .stl .obj .ply\n"
      "                       .off .vtk (read back too), .glb .vtp .gii (written only)\n"
      "  -l, --level LEVEL    the isovalue; inside is f >= LEVEL. Default: the field's\n"
-     "                       natural level for gen: inputs, else the Otsu level of a\n"
+     "                       natural level for gen: inputs, the level a NRRD written\n"
+     "                       by `isosurf field` stores, else the Otsu level of a\n"
      "                       256-bin histogram over [min, max]. Several levels (up to\n"
      "                       64, comma-separated) write one file per level, OUT with\n"
-     "                       -LEVEL before its extension (bone.ply: bone-80.ply, ...),\n"
-     "                       from one load and one volume index; --json then gives a\n"
+     "                       -LEVEL before its extension (bone.ply: bone-80.ply, ...;\n"
+     "                       a negative level's minus is an m: bone-m300.ply), from\n"
+     "                       one load and one volume index; --json then gives a\n"
      "                       \"levels\" array (level, vertices, triangles, output, ...)\n"
      CLI_WORLD_HELP
      "  --preview OUT.png    also draw the mesh into a PNG (see `isosurf help render`;\n"
@@ -98,6 +101,12 @@ static const cli_command commands[] = {
      "                       through four samples along the grid line, normals from\n"
      "                       fourth-order differences (about h^4 instead of h^2 off\n"
      "                       the level set on smooth data; same triangles)\n"
+     "  --presmooth SIGMA    blur the volume first: a Gaussian of SIGMA voxels (0..64],\n"
+     "                       separable, edges reflected, as scipy.ndimage's\n"
+     "                       gaussian_filter; the default level is then the blur's\n"
+     "  --fill-holes         before extracting, fill the cavities at the level: outside\n"
+     "                       samples no 6-connected path joins to the grid's border\n"
+     "                       become inside (one level only)\n"
      "  --no-normals         write no vertex normals\n"
      "  --invert             inside is f < LEVEL (e.g. signed distance, negative inside)\n"
      "  --ascii              ASCII STL or PLY instead of binary (OBJ is always text)\n"
@@ -107,7 +116,7 @@ static const cli_command commands[] = {
      "                       loss. For output that can be made again\n"
      "  --check              run the mesh check on the result and print it\n"
      "  --json               print one JSON object on stdout: input, dims, dtype, spacing,\n"
-     "                       origin, level, level_source (option|field|otsu), method,\n"
+     "                       origin, level, level_source (option|field|file|otsu), method,\n"
      "                       relax, [dc: hermite (exact|samples), dc_clamp,\n"
      "                       dc_threshold, adaptive (dc; 0: uniform),] threads,\n"
      "                       space (index, LPS, RAS, other: oriented in no named\n"
@@ -180,7 +189,9 @@ static const cli_command commands[] = {
      "  NAME: sphere torus gyroid metaballs saddle noise box csg; N^3 samples (2..2048,\n"
      "  default 64) over [-1, 1]^3.\n"
      "  -o, --output OUT     the volume file; format from the extension:\n"
-     "                       .nrrd .nii .nii.gz .npy .mha .raw (raw: f32 samples only)\n"
+     "                       .nrrd .nii .nii.gz .npy .mha .raw (raw: f32 samples only);\n"
+     "                       a .nrrd stores the field's level (isosurf level:=L), which\n"
+     "                       extract then takes as its default level\n"
      "  --seed S             seed for metaballs and noise (default 0)\n"
      "  --gzip               gzip-encoded .nrrd\n"
      "  -q, --quiet          no note on stderr\n",
@@ -195,7 +206,8 @@ static const cli_command commands[] = {
      "  -o, --output OUT.png the picture\n"
      "  --size WxH           image size in pixels (default 1024x768; 16..16384 each)\n"
      "  --view V             iso (default), front, side, top, or all (a 2x2 sheet)\n"
-     "  --color C            plain (default) or normal (the world normal as RGB)\n"
+     "  --color C            plain (default), normal (the world normal as RGB) or label\n"
+     "                       (each label its own colour, from a label map's PLY)\n"
      "  -q, --quiet          no note on stderr\n",
      0},
     {"view", cli_cmd_view, "write a mesh or a volume into an HTML page for a browser",
@@ -242,8 +254,10 @@ static const cli_command commands[] = {
      "                       floor {read, write, total, cold_read, cold_write, cold_total},\n"
      "                       index {seconds, bytes} (with --index, else null),\n"
      "                       ratio_to_floor {first: first / cold_total, median: median / total}\n"
-     "  Times are seconds on CLOCK_MONOTONIC. For warm repeated runs, keep freed memory\n"
-     "  with GLIBC_TUNABLES=glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=68719476736.\n",
+     "  Times are seconds on CLOCK_MONOTONIC. For warm repeated runs bench keeps freed\n"
+     "  memory itself (mallopt: no mmap, no trim; what GLIBC_TUNABLES=glibc.malloc.\n"
+     "  mmap_max=0:glibc.malloc.trim_threshold=68719476736 sets) unless GLIBC_TUNABLES is\n"
+     "  set; JSON \"malloc\": \"mallopt\", \"GLIBC_TUNABLES\" or \"default\" says which.\n",
      1},
 };
 
@@ -286,7 +300,14 @@ int cli_parse_command(cli_args *a, const char *what, const char **positional,
         } else {
             int rc = cli_options_apply(tables, count, a, arg);
             if (rc == 1)
+                rc = cli_options_apply_attached(tables, count, a);
+            if (rc == 1) {
+                const char *near = cli_options_closest(tables, count, arg);
+                if (near)
+                    return cli_usage_error(a->cmd, "unknown option '%s'; did you mean %s?", arg,
+                                           near);
                 return cli_usage_error(a->cmd, "unknown option '%s'", arg);
+            }
             if (rc)
                 return rc;
         }
@@ -360,6 +381,13 @@ int main(int argc, char **argv)
     if (!c) {
         if (cmd[0] == '-')
             return cli_usage_error(NULL, "unknown option '%s'", cmd);
+        const char *names[COMMAND_COUNT + 1];
+        for (size_t i = 0; i < COMMAND_COUNT; i++)
+            names[i] = commands[i].name;
+        names[COMMAND_COUNT] = "help";
+        const char *near = cli_closest_name(cmd, names, COMMAND_COUNT + 1);
+        if (near)
+            return cli_usage_error(NULL, "unknown command '%s'; did you mean %s?", cmd, near);
         return cli_usage_error(NULL, "unknown command '%s'", cmd);
     }
     /* Every file the command wrote goes into place now, or none does. */
