@@ -10,8 +10,10 @@
  * and target_error 1 (no error limit), with meshopt_SimplifyLockBorder for
  * meshes with a boundary, as isosurf keeps boundaries.
  *
- * usage: bench_decimate [--runs N] [--samples N] [FIELD:N ...] (default
- * sphere:128 torus:128 metaballs:128 gyroid:96) with ratios 0.1 and 0.02.
+ * usage: bench_decimate [--runs N] [--samples N] [--threads N] [--ratios R,R]
+ * [FIELD:N ...] (default sphere:128 torus:128 metaballs:128 gyroid:96, ratios
+ * 0.1 and 0.02). With --threads N > 1 (isosurf's threads; meshopt_simplify
+ * is serial) every time is wall-clock time instead of CPU time.
  */
 #include <math.h>
 #include <meshoptimizer.h>
@@ -25,10 +27,12 @@
 
 /* CPU time of this thread: both simplifiers are serial, and the machine
  * may be shared, so this is steadier than wall time. */
+static int bench_threads = 1;
+
 static double now(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    clock_gettime(bench_threads > 1 ? CLOCK_MONOTONIC : CLOCK_THREAD_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -79,7 +83,7 @@ static void run_isosurf(const isosurf_mesh *orig, double ratio, int runs, size_t
     r->seconds = INFINITY;
     for (int i = 0; i < runs; i++) {
         isosurf_mesh m = copy_mesh(orig);
-        isosurf_decimate_options o = {.target_ratio = ratio};
+        isosurf_decimate_options o = {.target_ratio = ratio, .threads = bench_threads};
         isosurf_error err;
         double t0 = now();
         if (isosurf_mesh_decimate(&m, &o, &err))
@@ -124,11 +128,20 @@ int main(int argc, char **argv)
     int nspecs = 4;
     const char *list[64];
     int nl = 0;
+    double ratios[8] = {0.1, 0.02};
+    size_t nratios = 2;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--runs") == 0 && i + 1 < argc)
             runs = atoi(argv[++i]);
         else if (strcmp(argv[i], "--samples") == 0 && i + 1 < argc)
             samples = (size_t)atol(argv[++i]);
+        else if (strcmp(argv[i], "--threads") == 0 && i + 1 < argc)
+            bench_threads = atoi(argv[++i]);
+        else if (strcmp(argv[i], "--ratios") == 0 && i + 1 < argc) {
+            nratios = 0;
+            for (char *r = strtok(argv[++i], ","); r && nratios < 8; r = strtok(NULL, ","))
+                ratios[nratios++] = atof(r);
+        }
         else if (nl < 64)
             list[nl++] = argv[i];
     }
@@ -136,9 +149,9 @@ int main(int argc, char **argv)
         specs = list;
         nspecs = nl;
     }
-    const double ratios[] = {0.1, 0.02};
-    printf("| mesh | triangles | ratio | tool | triangles out | CPU time (s) | Hausdorff max | "
-           "mean distance | closed+manifold, same Euler |\n");
+    printf("| mesh | triangles | ratio | tool | triangles out | %s | Hausdorff max | "
+           "mean distance | closed+manifold, same Euler |\n",
+           bench_threads > 1 ? "wall time (s)" : "CPU time (s)");
     printf("|---|---|---|---|---|---|---|---|---|\n");
     for (int s = 0; s < nspecs; s++) {
         char name[64];
@@ -164,14 +177,17 @@ int main(int argc, char **argv)
         if (isosurf_mesh_check(&orig, &r0, NULL, &err))
             die("check", &err);
         int open = r0.boundary_edges > 0;
-        for (size_t k = 0; k < sizeof ratios / sizeof ratios[0]; k++) {
+        for (size_t k = 0; k < nratios; k++) {
             result ri, rm;
             isosurf_mesh simp;
             run_isosurf(&orig, ratios[k], runs, samples, &ri, &simp);
             isosurf_mesh_free(&simp);
             run_meshopt(&orig, ri.triangles, open, runs, samples, &rm);
             const result *rs[2] = {&ri, &rm};
-            const char *tools[2] = {"isosurf", "meshopt_simplify"};
+            char tool0[32];
+            snprintf(tool0, sizeof tool0, bench_threads > 1 ? "isosurf, %d threads" : "isosurf",
+                     bench_threads);
+            const char *tools[2] = {tool0, "meshopt_simplify"};
             for (int t = 0; t < 2; t++)
                 printf("| %s | %zu | %g | %s | %zu | %.4f | %.4g | %.3g | %s |\n", specs[s],
                        orig.triangle_count, ratios[k], tools[t], rs[t]->triangles,

@@ -1030,7 +1030,34 @@ typedef struct isosurf_decimate_options {
                                 this distance, in world units */
     const isosurf_allocator *allocator; /* scratch; NULL: the mesh's */
     int collapse_boundary;   /* nonzero: boundary edges may collapse too (below) */
+    int threads;             /* 0: all cores; 1: serial. The result is the same for every
+                                thread count (the parallel steps only cost edges) */
+    struct isosurf_decimate_report *report; /* not NULL: filled with what happened (below),
+                                also when the mesh is already at or under the target */
+    isosurf_progress_fn progress; /* NULL: none; called from the calling thread with the
+                                fraction of the collapses to the target done */
+    void *progress_user;
 } isosurf_decimate_options;
+
+/* Why isosurf_mesh_decimate stopped. */
+typedef enum isosurf_decimate_stop {
+    ISOSURF_DECIMATE_STOP_TARGET = 0,      /* the target triangle count was reached */
+    ISOSURF_DECIMATE_STOP_NO_COLLAPSE = 1, /* no allowed collapse is left: each would break
+                                              the topology (genus, manifoldness, boundary
+                                              loops), flip a triangle or move a locked
+                                              vertex */
+    ISOSURF_DECIMATE_STOP_MAX_ERROR = 2    /* the next collapse would exceed max_error */
+} isosurf_decimate_stop;
+
+/* What isosurf_mesh_decimate did (isosurf_decimate_options.report). */
+typedef struct isosurf_decimate_report {
+    size_t triangles_before;  /* the input's triangle count */
+    size_t target_triangles;  /* from target_ratio / target_triangles; 0: max_error only */
+    size_t triangles;         /* the result's triangle count */
+    size_t collapses;         /* edge collapses done (each removes two triangles, one on a
+                                 boundary) */
+    isosurf_decimate_stop stopped;
+} isosurf_decimate_report;
 
 /*
  * Simplifies a mesh in place by quadric-error edge collapse (Garland &
@@ -1056,10 +1083,18 @@ typedef struct isosurf_decimate_options {
  * never collapses, no boundary loop shrinks below three edges, and the
  * number of boundary loops stays the same (vertices where two boundary
  * loops touch stay locked). Triangle winding is kept. The result is
- * deterministic (serial). Unreferenced vertices are removed; positions are
+ * deterministic. Unreferenced vertices are removed; positions are
  * rounded to float once at the end; normals, if present, are recomputed
  * (isosurf_mesh_compute_normals). The target may not be reached when no
- * allowed collapse is left.
+ * allowed collapse is left (a closed mesh of high genus cannot go below
+ * about 4 * genus triangles, and a noisy one stops where every cheap
+ * collapse would fold a triangle): options->report says why it stopped
+ * (smoothing first, dropping small components or filling handles reaches
+ * further). Edges are costed in parallel on options->threads threads; the
+ * collapses themselves are serial, so the result is byte-identical for
+ * every thread count. options->progress is called a few hundred times at
+ * most; when it returns nonzero the call returns ISOSURF_ERR_CANCELLED and
+ * the mesh is unchanged.
  * Errors: INVALID_ARGUMENT (no target, target_ratio not in (0, 1],
  * max_error negative or not finite), and the common ones.
  */

@@ -100,6 +100,14 @@ typedef struct dec_work {
     uint32_t stamp;
     uint32_t *neighbours;        /* neighbour scratch of classify_vertices */
     size_t neighbour_capacity;
+    int threads;                 /* for the costing (gather_costs) and init_quadrics */
+    int hit_max_error;           /* the last pass met a candidate dearer than max_error */
+    size_t collapses;            /* so far */
+    size_t progress_step, progress_next; /* collapses between progress calls, the next call */
+    size_t progress_total;       /* collapses to the target */
+    isosurf_progress_fn progress;
+    void *progress_user;
+    int cancelled;
 } dec_work;
 
 /* Adds w * the plane's products (xx xy xz xw yy yz yw zz zw ww) and `area`. */
@@ -412,6 +420,41 @@ static void do_collapse(dec_work *w, uint32_t keep, uint32_t gone, const double 
         prune(w, opp[k]);
 }
 
+/* The costing of gather_candidates, done first on w->threads threads: the
+ * stale costs of the live corners that gather_candidates will emit (the
+ * same tests), each written to its own corner, so the result does not
+ * depend on the thread count. Reads only what no thread writes. */
+static void gather_costs(dec_work *w)
+{
+    long long count = (long long)w->live_triangle_count;
+    (void)count;
+#pragma omp parallel for schedule(dynamic, 4096) num_threads(w->threads) if (count > 65536)
+    for (long long i = 0; i < count; i++) {
+        uint32_t t = w->live_triangles[i];
+        if (w->dead_t[t])
+            continue;
+        const uint32_t *tri = w->idx + 4 * (size_t)t;
+        for (int e = 0; e < 3; e++) {
+            uint32_t a = tri[e], b = tri[e + 1];
+            if (a > b && !w->boundary)
+                continue;
+            unsigned fa = w->flags[a], fb = w->flags[b];
+            if ((fa | fb) & (FLAG_LOCKED | FLAG_DEAD))
+                continue;
+            if (a > b && !((fa & fb & FLAG_BORDER) && edge_is_boundary(w, a, b)))
+                continue;
+            size_t c = 4 * (size_t)t + (size_t)e;
+            uint32_t ct = w->corner_cost_time[c];
+            if (!(ct > w->changed[a] && ct > w->changed[b])) {
+                double p[3];
+                w->corner_cost[c] =
+                    cost_bits(a < b ? edge_cost(w, a, b, p) : edge_cost(w, b, a, p));
+                w->corner_cost_time[c] = w->clock + 1;
+            }
+        }
+    }
+}
+
 /* The candidates of a pass into keys: every live edge between unlocked
  * vertices, from the triangles' directed edges a -> b with a < b (once per
  * edge on a consistently wound mesh; on an inconsistent one an edge may
@@ -420,6 +463,8 @@ static void do_collapse(dec_work *w, uint32_t keep, uint32_t gone, const double 
  * while neither endpoint changed since it was computed. Returns the count. */
 static size_t gather_candidates(dec_work *w)
 {
+    if (w->threads > 1)
+        gather_costs(w); /* then every cost below is fresh */
     size_t count = 0, kept = 0;
     for (size_t i = 0; i < w->live_triangle_count; i++) {
         uint32_t t = w->live_triangles[i];
@@ -508,17 +553,48 @@ static size_t sort_cheapest(dec_work *w, size_t count, size_t want)
     return n;
 }
 
+#define PREFETCH_FAR 16
+#define PREFETCH_NEAR 6
+
+static void prefetch_vertex(const dec_work *w, uint32_t v)
+{
+    __builtin_prefetch(w->flags + v);
+    __builtin_prefetch(w->changed + v);
+    __builtin_prefetch(w->head + v);
+    __builtin_prefetch(w->quadrics + v);
+    __builtin_prefetch((const char *)(w->quadrics + v) + 64);
+    __builtin_prefetch(w->pos + 3 * (size_t)v);
+}
+
+static void prefetch_edge(const dec_work *w, uint32_t c)
+{
+    __builtin_prefetch(w->corner_cost_time + c);
+    __builtin_prefetch(w->dead_t + TRI_OF(c));
+    prefetch_vertex(w, w->idx[c]);
+    prefetch_vertex(w, w->idx[c + 1]);
+}
+
 /* One pass: the cheapest third of the candidates in order of cost, each
  * applied if allowed; one whose endpoint an earlier collapse of the pass
  * moved only if its new cost is still no dearer than the next in line.
  * Returns the number of collapses. */
 static size_t run_pass(dec_work *w, size_t target, double max_cost)
 {
+    w->hit_max_error = 0;
     size_t count = gather_candidates(w);
     size_t limit = count / 3 + 1;
     size_t sorted = sort_cheapest(w, count, limit + 1);
     size_t collapses = 0;
+    /* The candidates come in cost order, so each touches memory far from the
+     * last: the walk is bound by cache misses, not arithmetic. Prefetch the
+     * triangle of the candidate PREFETCH_FAR ahead and the endpoint data
+     * (flags, clocks, quadrics, positions, list heads) of the one
+     * PREFETCH_NEAR ahead, whose triangle arrived meanwhile. */
     for (size_t i = 0; i < sorted && i < limit && w->live > target; i++) {
+        if (i + PREFETCH_FAR < sorted)
+            __builtin_prefetch(w->idx + ((uint32_t)w->keys[i + PREFETCH_FAR] & ~3u));
+        if (i + PREFETCH_NEAR < sorted)
+            prefetch_edge(w, (uint32_t)w->keys[i + PREFETCH_NEAR]);
         uint32_t c = (uint32_t)w->keys[i];
         if (w->dead_t[TRI_OF(c)])
             continue;
@@ -534,24 +610,38 @@ static size_t run_pass(dec_work *w, size_t target, double max_cost)
             w->corner_cost[c] = cost_bits(cost);
             w->corner_cost_time[c] = w->clock + 1;
             double next = i + 1 < sorted ? key_cost(w->keys[i + 1]) : INFINITY;
+            if (cost > max_cost)
+                w->hit_max_error = 1;
             if (cost > next || cost > max_cost || !link_ok(w, u, v))
                 continue;
         } else {
             /* The cost is exact (to float rounding); the position is
              * computed again (it is not kept per candidate) once the link
              * condition holds. */
-            if (key_cost(w->keys[i]) > max_cost)
+            if (key_cost(w->keys[i]) > max_cost) {
+                w->hit_max_error = 1;
                 break;
+            }
             if (!link_ok(w, u, v))
                 continue;
             cost = edge_cost(w, u, v, p);
-            if (cost > max_cost)
+            if (cost > max_cost) {
+                w->hit_max_error = 1;
                 break;
+            }
         }
         if (!fan_ok(w, u, v, p) || !fan_ok(w, v, u, p))
             continue;
         do_collapse(w, u, v, p);
         collapses++;
+        if (++w->collapses >= w->progress_next && w->progress) {
+            w->progress_next += w->progress_step;
+            double f = (double)w->collapses / (double)w->progress_total;
+            if (w->progress(w->progress_user, f < 1 ? f : 1)) {
+                w->cancelled = 1;
+                break;
+            }
+        }
     }
     return collapses;
 }
@@ -791,6 +881,13 @@ isosurf_status isosurf_mesh_decimate(isosurf_mesh *mesh, const isosurf_decimate_
     double max_cost = 0;
     if ((st = check_options(options, mesh->triangle_count, &target, &max_cost, err)))
         return st;
+    isosurf_decimate_report *report = options->report;
+    if (report) {
+        memset(report, 0, sizeof *report);
+        report->triangles_before = report->triangles = mesh->triangle_count;
+        report->target_triangles = target;
+        report->stopped = ISOSURF_DECIMATE_STOP_TARGET;
+    }
     if (mesh->triangle_count <= target)
         return ISOSURF_OK;
     dec_work w;
@@ -799,6 +896,13 @@ isosurf_status isosurf_mesh_decimate(isosurf_mesh *mesh, const isosurf_decimate_
     w.vertex_count = mesh->vertex_count;
     w.triangle_count = mesh->triangle_count;
     w.boundary = options->collapse_boundary != 0;
+    w.threads = isosurf_thread_count(options->threads);
+    w.progress = options->progress;
+    w.progress_user = options->progress_user;
+    /* Each collapse removes about two triangles. */
+    w.progress_total = (mesh->triangle_count - target) / 2 + 1;
+    w.progress_step = w.progress_total / 200 + 1;
+    w.progress_next = w.progress_step;
     mesh_vertex_triangles vt = {0};
     if (!work_alloc(&w) ||
         (mesh->normals && isosurf__mesh_vertex_triangles_build(mesh, &w.alloc, &vt, err)) ||
@@ -808,10 +912,22 @@ isosurf_status isosurf_mesh_decimate(isosurf_mesh *mesh, const isosurf_decimate_
                           w.vertex_count, w.triangle_count);
         goto done;
     }
-    while (w.live > target)
+    while (w.live > target && !w.cancelled)
         if (run_pass(&w, target, max_cost) == 0)
             break;
+    if (w.cancelled) {
+        st = isosurf__fail(err, ISOSURF_ERR_CANCELLED, "decimate: cancelled");
+        goto done;
+    }
+    if (report) {
+        report->collapses = w.collapses;
+        report->stopped = w.live <= target     ? ISOSURF_DECIMATE_STOP_TARGET
+                          : w.hit_max_error ? ISOSURF_DECIMATE_STOP_MAX_ERROR
+                                            : ISOSURF_DECIMATE_STOP_NO_COLLAPSE;
+    }
     write_back(&w, mesh, w.mark);
+    if (report)
+        report->triangles = mesh->triangle_count;
     if (mesh->normals) {
         isosurf__mesh_vertex_triangles_fill(mesh, &vt);
         isosurf__mesh_normals_from_adjacency(mesh, &vt, 1);

@@ -90,7 +90,15 @@ expect_rc 0 "extract --decimate"
 jcheck "decimated torus" 'd["check"]["closed"] and d["check"]["genus"] == 1 and d["check"]["nonmanifold_vertices"] == 0'
 jcheck "decimated count" "d['triangles'] <= math.ceil(0.1 * ${A0#* }) and d['triangles'] >= math.ceil(0.1 * ${A0#* }) - 2"
 jcheck "decimated area" "abs(d['check']['area'] - ${A0% *}) < 0.03 * ${A0% *}"
-jcheck "decimate json" 'd["process"]["decimate"] == {"ratio": 0.1, "max_error": 0, "boundary": False}'
+jcheck "decimate json" 'd["process"]["decimate"] == {"ratio": 0.1, "max_error": 0, "boundary": False, "target": math.ceil(0.1 * d["process"]["triangles_before"]), "reached": d["triangles"], "stopped": "target"}'
+# Short of the target (issue 33): the gyroid's handles stop it; --json and stderr say so.
+run extract gen:gyroid:32 -o "$T/gyr_dec.ply" --decimate 0.001 --json
+expect_rc 0 "extract --decimate 0.001"
+jcheck "decimate short json" 'd["process"]["decimate"]["stopped"] == "no allowed collapse" and d["process"]["decimate"]["reached"] == d["triangles"] > d["process"]["decimate"]["target"] > 0'
+grep_err "decimate short note" "short of the target"
+run extract gen:gyroid:32 -o "$T/gyr_dec.ply" --decimate 0.01 --decimate-error 0.0001 --json --quiet
+jcheck "decimate max error json" 'd["process"]["decimate"]["stopped"] == "max error"'
+if grep -q "short of the target" "$T/err"; then fail "--quiet printed the note"; else pass; fi
 run process "$T/torus_full.ply" -o "$T/torus_dec2.ply" --decimate 0.1 --json --quiet
 expect_rc 0 "process --decimate"
 if cmp -s "$T/torus_dec.ply" "$T/torus_dec2.ply"; then pass; else fail "process and extract --decimate differ"; fi

@@ -159,7 +159,10 @@ static int run_steps(const extract_args *c, extract_run *r)
     voxel = sp[2] < voxel ? sp[2] : voxel;
     if (!(voxel > 0))
         voxel = 1; /* a zero spacing means 1 (isosurf_volume) */
-    return cli_mesh_steps_run(&c->steps, c->input, voxel, c->threads, &r->mesh, &r->steps);
+    int rc = cli_mesh_steps_run(&c->steps, c->input, voxel, c->threads, &r->mesh, &r->steps);
+    if (rc == 0)
+        cli_mesh_steps_warn(c->quiet, &c->steps, &r->steps);
+    return rc;
 }
 
 /* Extract, map to world, process and check the mesh of one level. A mesh

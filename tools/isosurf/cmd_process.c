@@ -100,6 +100,7 @@ static int run(const process_args *c, process_run *r)
     int rc = cli_mesh_steps_run(&c->steps, c->input, 0, c->threads, &r->mesh, &r->steps);
     if (rc)
         return rc;
+    cli_mesh_steps_warn(c->quiet, &c->steps, &r->steps);
     if (c->normals && isosurf_mesh_compute_normals(&r->mesh, c->threads, NULL, &err))
         return cli_fail_error(c->input, &err);
     if (c->check && isosurf_mesh_check(&r->mesh, &r->report, NULL, &err) != ISOSURF_OK)

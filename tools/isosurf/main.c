@@ -165,8 +165,10 @@ static const cli_command commands[] = {
      "                       duplicate_triangles, removed_components, removed_triangles,\n"
      "                       flipped_triangles, nonorientable_components, smooth {method,\n"
      "                       iterations, bound} or null, decimate {ratio, max_error,\n"
-     "                       boundary} or null, seconds}, seconds {read, process,\n"
-     "                       write, total} and, with --check, check\n"
+     "                       boundary, target, reached, stopped: \"target\", \"no\n"
+     "                       allowed collapse\" or \"max error\"} or null, seconds},\n"
+     "                       seconds {read, process, write, total} and, with --check,\n"
+     "                       check\n"
      "  -q, --quiet          no summary on stderr\n"
      CLI_MESH_STEPS_HELP,
      0},

@@ -162,12 +162,21 @@ int cli_mesh_steps_run(const cli_mesh_steps *s, const char *what, double voxel, 
         o.target_ratio = s->decimate_ratio;
         o.max_error = s->decimate_error;
         o.collapse_boundary = s->decimate_boundary;
+        o.threads = threads;
+        o.report = &res->decimate;
         st = isosurf_mesh_decimate(mesh, &o, &err);
     }
     res->seconds = cli_now() - t0;
     if (st != ISOSURF_OK)
         return cli_fail_error(what, &err);
     return 0;
+}
+
+static const char *decimate_stop_name(isosurf_decimate_stop s)
+{
+    return s == ISOSURF_DECIMATE_STOP_NO_COLLAPSE ? "no allowed collapse"
+           : s == ISOSURF_DECIMATE_STOP_MAX_ERROR ? "max error"
+                                                  : "target";
 }
 
 void cli_mesh_steps_json(cli_json *j, const cli_mesh_steps *s, const cli_mesh_steps_result *r,
@@ -203,6 +212,9 @@ void cli_mesh_steps_json(cli_json *j, const cli_mesh_steps *s, const cli_mesh_st
         cli_json_kv_double(j, "ratio", s->decimate_ratio);
         cli_json_kv_double(j, "max_error", s->decimate_error);
         cli_json_kv_bool(j, "boundary", s->decimate_boundary);
+        cli_json_kv_uint(j, "target", r->decimate.target_triangles);
+        cli_json_kv_uint(j, "reached", r->decimate.triangles);
+        cli_json_kv_string(j, "stopped", decimate_stop_name(r->decimate.stopped));
         cli_json_end_object(j);
     } else {
         cli_json_null(j);
@@ -226,4 +238,20 @@ void cli_mesh_steps_note(int quiet, const cli_mesh_steps *s, const cli_mesh_step
              r->vertices_before, mesh->vertex_count, r->triangles_before, mesh->triangle_count,
              c->welded_vertices, c->degenerate_triangles, c->duplicate_triangles,
              c->removed_components, c->flipped_triangles, smooth, r->seconds);
+}
+
+void cli_mesh_steps_warn(int quiet, const cli_mesh_steps *s, const cli_mesh_steps_result *r)
+{
+    const isosurf_decimate_report *d = &r->decimate;
+    if ((s->decimate_ratio > 0 || s->decimate_error > 0) && d->target_triangles > 0 &&
+        d->triangles > d->target_triangles)
+        cli_note(quiet,
+                 "decimate: stopped at %zu triangles, short of the target %zu: %s; smoothing "
+                 "first (--presmooth, --smooth), --largest-component or a level with fewer "
+                 "handles reaches further (docs/cli.md)",
+                 d->triangles, d->target_triangles,
+                 d->stopped == ISOSURF_DECIMATE_STOP_MAX_ERROR
+                     ? "the next collapse would exceed --decimate-error"
+                     : "no allowed collapse is left (each would change the topology, fold a "
+                       "triangle or move a locked vertex)");
 }

@@ -32,6 +32,7 @@ typedef struct cli_mesh_steps_result {
     size_t vertices_before, triangles_before;
     double smooth_bound_world; /* the bound actually used (world units) */
     double seconds;
+    isosurf_decimate_report decimate; /* when decimation ran */
 } cli_mesh_steps_result;
 
 /* The options above as an option table writing into `s`. */
@@ -57,6 +58,10 @@ void cli_mesh_steps_json(cli_json *j, const cli_mesh_steps *s, const cli_mesh_st
 /* One human line, to stderr unless quiet. */
 void cli_mesh_steps_note(int quiet, const cli_mesh_steps *s, const cli_mesh_steps_result *r,
                          const isosurf_mesh *mesh);
+
+/* A note on stderr (unless quiet), also with --json, when decimation stopped
+ * short of its target, saying why and what reaches further. */
+void cli_mesh_steps_warn(int quiet, const cli_mesh_steps *s, const cli_mesh_steps_result *r);
 
 /* The help text of these options (a literal, for main.c's command table). */
 #define CLI_MESH_STEPS_HELP                                                                     \
