@@ -59,7 +59,7 @@ target_sources(isosurf PRIVATE ${ISOSURF_VIEW_WASM_C})
 # (nothing here reads errno or the FP flags; no value changes).
 # Sanitizer builds keep their own flags.
 if(NOT ISOSURF_SANITIZE)
-  file(GLOB ISOSURF_HOT_SOURCES CONFIGURE_DEPENDS src/extract/*.c src/mesh/decimate.c)
+  file(GLOB ISOSURF_HOT_SOURCES CONFIGURE_DEPENDS src/extract/*.c src/mesh/decimate*.c)
   set_source_files_properties(${ISOSURF_HOT_SOURCES} PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
 endif()
 target_include_directories(isosurf PUBLIC include

@@ -6,7 +6,10 @@
 # (bench/decimate.md with UPDATE=1: bench/bench_out.sh).
 # Environment: BENCH_BUILD (build/bench), BENCH_RUNS (5), BENCH_SAMPLES
 # (200000 points each way), BENCH_MESHES (sphere:128 torus:128
-# metaballs:128 gyroid:96), BENCH_OUT.
+# metaballs:128 gyroid:96), BENCH_RATIOS (0.1,0.02), BENCH_THREADS (1: CPU time;
+# N > 1: isosurf on N threads, every time wall-clock), BENCH_OUT.
+# The big meshes of issue 32: BENCH_MESHES="gyroid:256 sphere:400" BENCH_RATIOS=0.1,
+# once with BENCH_THREADS=1 and once with BENCH_THREADS=$(nproc).
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BUILD=${BENCH_BUILD:-$ROOT/build/bench}
@@ -17,6 +20,7 @@ cmake -S "$ROOT/bench" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build "$BUILD" -j 2 --target bench_decimate >/dev/null
 # shellcheck disable=SC2086
 TABLE=$("$BUILD/bench_decimate" --runs "${BENCH_RUNS:-5}" --samples "${BENCH_SAMPLES:-200000}" \
+    --ratios "${BENCH_RATIOS:-0.1,0.02}" --threads "${BENCH_THREADS:-1}" \
     ${BENCH_MESHES:-sphere:128 torus:128 metaballs:128 gyroid:96})
 {
     echo "# Decimation: isosurf vs meshoptimizer"

@@ -43,6 +43,7 @@
  * walked.
  */
 #include "adjacency.h"
+#include "decimate_sort.h"
 #include "sort.h"
 
 #include <float.h>
@@ -61,10 +62,6 @@
 /* The weight of a boundary edge's perpendicular plane, per squared length,
  * against the surface planes' weight of one per unit area. */
 #define BOUNDARY_WEIGHT 10.0
-
-/* The radix sort: digits of 11 bits, three of them over the 32 cost bits. */
-#define DIGIT_BITS 11
-#define DIGITS (1u << DIGIT_BITS)
 
 /* xx xy xz xw yy yz yw zz zw ww, and the summed area. */
 typedef struct quadric {
@@ -89,7 +86,7 @@ typedef struct dec_work {
     double *normal_sums;         /* per vertex: summed area normals of the original triangles
                                     merged in */
     uint64_t *keys, *keys_tmp;   /* cost bits << 32 | corner, 3m each */
-    uint32_t *histogram;         /* 3 * DIGITS counters */
+    uint32_t *histogram;         /* ISOSURF__DECIMATE_HISTOGRAM counters */
     uint32_t clock;              /* collapses so far */
     uint32_t *corner_cost;       /* per corner: its edge's cost bits, computed at clock
                                     corner_cost_time - 1 */
@@ -420,39 +417,46 @@ static void do_collapse(dec_work *w, uint32_t keep, uint32_t gone, const double 
         prune(w, opp[k]);
 }
 
-/* The costing of gather_candidates, done first on w->threads threads: the
- * stale costs of the live corners that gather_candidates will emit (the
- * same tests), each written to its own corner, so the result does not
- * depend on the thread count. Reads only what no thread writes. */
+/* Brings the costs of triangle t's candidate corners up to date (a corner's
+ * cost is reused while neither endpoint changed since it was computed) and
+ * returns them as bits 0..2 of a mask. Writes only t's corners, so
+ * gather_costs may run it on threads. */
+static unsigned cost_triangle(dec_work *w, uint32_t t)
+{
+    const uint32_t *tri = w->idx + 4 * (size_t)t;
+    unsigned emit = 0;
+    for (int e = 0; e < 3; e++) {
+        uint32_t a = tri[e], b = tri[e + 1];
+        if (a > b && !w->boundary)
+            continue;
+        unsigned fa = w->flags[a], fb = w->flags[b];
+        if ((fa | fb) & (FLAG_LOCKED | FLAG_DEAD))
+            continue;
+        if (a > b && !((fa & fb & FLAG_BORDER) && edge_is_boundary(w, a, b)))
+            continue;
+        size_t c = 4 * (size_t)t + (size_t)e;
+        uint32_t ct = w->corner_cost_time[c];
+        if (!(ct > w->changed[a] && ct > w->changed[b])) {
+            double p[3];
+            w->corner_cost[c] = cost_bits(a < b ? edge_cost(w, a, b, p) : edge_cost(w, b, a, p));
+            w->corner_cost_time[c] = w->clock + 1;
+        }
+        emit |= 1u << e;
+    }
+    return emit;
+}
+
+/* The costing of gather_candidates first, on w->threads threads: each
+ * triangle's corners are its own, so the costs do not depend on the thread
+ * count, and gather_candidates then finds them all fresh. */
 static void gather_costs(dec_work *w)
 {
     long long count = (long long)w->live_triangle_count;
     (void)count;
 #pragma omp parallel for schedule(dynamic, 4096) num_threads(w->threads) if (count > 65536)
-    for (long long i = 0; i < count; i++) {
-        uint32_t t = w->live_triangles[i];
-        if (w->dead_t[t])
-            continue;
-        const uint32_t *tri = w->idx + 4 * (size_t)t;
-        for (int e = 0; e < 3; e++) {
-            uint32_t a = tri[e], b = tri[e + 1];
-            if (a > b && !w->boundary)
-                continue;
-            unsigned fa = w->flags[a], fb = w->flags[b];
-            if ((fa | fb) & (FLAG_LOCKED | FLAG_DEAD))
-                continue;
-            if (a > b && !((fa & fb & FLAG_BORDER) && edge_is_boundary(w, a, b)))
-                continue;
-            size_t c = 4 * (size_t)t + (size_t)e;
-            uint32_t ct = w->corner_cost_time[c];
-            if (!(ct > w->changed[a] && ct > w->changed[b])) {
-                double p[3];
-                w->corner_cost[c] =
-                    cost_bits(a < b ? edge_cost(w, a, b, p) : edge_cost(w, b, a, p));
-                w->corner_cost_time[c] = w->clock + 1;
-            }
-        }
-    }
+    for (long long i = 0; i < count; i++)
+        if (!w->dead_t[w->live_triangles[i]])
+            cost_triangle(w, w->live_triangles[i]);
 }
 
 /* The candidates of a pass into keys: every live edge between unlocked
@@ -471,86 +475,15 @@ static size_t gather_candidates(dec_work *w)
         if (w->dead_t[t])
             continue;
         w->live_triangles[kept++] = t;
-        const uint32_t *tri = w->idx + 4 * (size_t)t;
-        for (int e = 0; e < 3; e++) {
-            uint32_t a = tri[e], b = tri[e + 1];
-            if (a > b && !w->boundary)
-                continue;
-            unsigned fa = w->flags[a], fb = w->flags[b];
-            if ((fa | fb) & (FLAG_LOCKED | FLAG_DEAD))
-                continue;
-            if (a > b && !((fa & fb & FLAG_BORDER) && edge_is_boundary(w, a, b)))
-                continue;
-            size_t c = 4 * (size_t)t + (size_t)e;
-            uint32_t ct = w->corner_cost_time[c];
-            if (!(ct > w->changed[a] && ct > w->changed[b])) {
-                double p[3];
-                w->corner_cost[c] =
-                    cost_bits(a < b ? edge_cost(w, a, b, p) : edge_cost(w, b, a, p));
-                w->corner_cost_time[c] = w->clock + 1;
+        unsigned emit = cost_triangle(w, t);
+        for (unsigned e = 0; e < 3; e++)
+            if (emit >> e & 1) {
+                size_t c = 4 * (size_t)t + e;
+                w->keys[count++] = (uint64_t)w->corner_cost[c] << 32 | (uint64_t)c;
             }
-            w->keys[count++] = (uint64_t)w->corner_cost[c] << 32 | (uint64_t)c;
-        }
     }
     w->live_triangle_count = kept;
     return count;
-}
-
-/* Sorts at least the `want` smallest of keys[0, count) to the front of
- * w->keys and returns how many are sorted there. The keys come in corner
- * order and every step is stable, so equal costs stay in corner order. */
-static size_t sort_cheapest(dec_work *w, size_t count, size_t want)
-{
-    uint64_t *src = w->keys, *dst = w->keys_tmp;
-    size_t n = count;
-    uint32_t *h = w->histogram;
-    if (want < count) {
-        /* Keep the keys whose top digit (cost bits 20..30) is at most that
-         * of the want-th smallest. */
-        memset(h, 0, DIGITS * sizeof *h);
-        for (size_t i = 0; i < count; i++)
-            h[(src[i] >> 52) & (DIGITS - 1)]++;
-        size_t sum = 0, top = 0;
-        while (sum + h[top] < want)
-            sum += h[top++];
-        n = 0;
-        for (size_t i = 0; i < count; i++)
-            if (((src[i] >> 52) & (DIGITS - 1)) <= top)
-                dst[n++] = src[i];
-        src = dst;
-        dst = w->keys;
-    }
-    /* LSD radix sort of src[0, n) by the cost bits 32..63. */
-    memset(h, 0, 3 * DIGITS * sizeof *h);
-    for (size_t i = 0; i < n; i++) {
-        uint64_t k = src[i];
-        h[(k >> 32) & (DIGITS - 1)]++;
-        h[DIGITS + ((k >> (32 + DIGIT_BITS)) & (DIGITS - 1))]++;
-        h[2 * DIGITS + (k >> (32 + 2 * DIGIT_BITS))]++;
-    }
-    for (int d = 0; d < 3; d++) {
-        uint32_t *hd = h + d * DIGITS;
-        int shift = 32 + d * DIGIT_BITS;
-        if (n == 0 || hd[(src[0] >> shift) & (DIGITS - 1)] == n)
-            continue; /* one digit value: nothing to move */
-        uint32_t sum = 0;
-        for (size_t b = 0; b < DIGITS; b++) {
-            uint32_t x = hd[b];
-            hd[b] = sum;
-            sum += x;
-        }
-        for (size_t i = 0; i < n; i++)
-            dst[hd[(src[i] >> shift) & (DIGITS - 1)]++] = src[i];
-        uint64_t *t = src;
-        src = dst;
-        dst = t;
-    }
-    /* Both buffers are the same size: the sorted one becomes w->keys. */
-    if (src != w->keys) {
-        w->keys_tmp = w->keys;
-        w->keys = src;
-    }
-    return n;
 }
 
 #define PREFETCH_FAR 16
@@ -583,7 +516,8 @@ static size_t run_pass(dec_work *w, size_t target, double max_cost)
     w->hit_max_error = 0;
     size_t count = gather_candidates(w);
     size_t limit = count / 3 + 1;
-    size_t sorted = sort_cheapest(w, count, limit + 1);
+    size_t sorted =
+        isosurf__decimate_sort_cheapest(&w->keys, &w->keys_tmp, w->histogram, count, limit + 1);
     size_t collapses = 0;
     /* The candidates come in cost order, so each touches memory far from the
      * last: the walk is bound by cache misses, not arithmetic. Prefetch the
@@ -704,7 +638,7 @@ static size_t work_layout(dec_work *w, char *base, size_t *zeroed)
     TAKE(next, 4 * m);
     TAKE(keys, 3 * m);
     TAKE(keys_tmp, 3 * m);
-    TAKE(histogram, 3 * DIGITS);
+    TAKE(histogram, ISOSURF__DECIMATE_HISTOGRAM);
     TAKE(corner_cost, 4 * m);
 #undef TAKE
     return at;
