@@ -123,6 +123,7 @@ static int run(const process_args *c, process_run *r)
                                       &r->steps);
     if (rc)
         return rc;
+    cli_mesh_steps_warn(c->quiet, &c->steps, &r->steps);
     if (c->normals && isosurf_mesh_compute_normals(&r->mesh, c->threads, NULL, &err))
         return cli_fail_error(c->input, &err);
     if (c->check) {

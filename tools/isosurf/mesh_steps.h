@@ -36,6 +36,7 @@ typedef struct cli_mesh_steps_result {
     double seconds;
     /* Each step's own seconds (0 where it did not run). */
     double t_weld, t_components, t_orient, t_smooth, t_decimate;
+    isosurf_decimate_report decimate; /* when decimation ran */
 } cli_mesh_steps_result;
 
 /* The options above as an option table writing into `s`. */
@@ -66,6 +67,10 @@ void cli_mesh_steps_json(cli_json *j, const cli_mesh_steps *s, const cli_mesh_st
 /* One human line, to stderr unless quiet. */
 void cli_mesh_steps_note(int quiet, const cli_mesh_steps *s, const cli_mesh_steps_result *r,
                          const isosurf_mesh *mesh);
+
+/* A note on stderr (unless quiet), also with --json, when decimation stopped
+ * short of its target, saying why and what reaches further. */
+void cli_mesh_steps_warn(int quiet, const cli_mesh_steps *s, const cli_mesh_steps_result *r);
 
 /* The help text of these options (a literal, for main.c's command table). */
 #define CLI_MESH_STEPS_HELP                                                                     \
