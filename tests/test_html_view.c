@@ -131,7 +131,7 @@ static void test_page_carries_the_mesh(void)
 {
     /* 1100 vertices: 3300 words per array, past the encoder's 3072-word chunk. */
     isosurf_mesh m = make_mesh(1100, 1);
-    isosurf_html_view_options o = {ISOSURF_VIEW_SIDE, ISOSURF_COLOR_NORMAL, "part.ply"};
+    isosurf_html_view_options o = {ISOSURF_VIEW_SIDE, ISOSURF_COLOR_NORMAL, "part.ply", NULL};
     const char *path = test_path("part.html");
     isosurf_error err;
     CHECK_OK(isosurf_write_html_view(path, &m, &o, &err), &err);
@@ -176,7 +176,7 @@ static void test_defaults_and_escaping(void)
     free(page);
 
     isosurf_html_view_options o = {ISOSURF_VIEW_ISO, ISOSURF_COLOR_PLAIN,
-                                   "</script><b a='1'>&\"\\\n"};
+                                   "</script><b a='1'>&\"\\\n", NULL};
     CHECK_OK(isosurf_write_html_view(path, &m, &o, &err), &err);
     page = read_text(path);
     CHECK(page && strstr(page, "<title>&lt;/script&gt;&lt;b a=&#39;1&#39;&gt;&amp;&quot;\\\n"
@@ -219,7 +219,7 @@ static void test_errors(void)
     expect_error("nan.html", &m, NULL, ISOSURF_ERR_INVALID_ARGUMENT,
                  "vertex 2 has a non-finite coordinate");
     m.positions[7] = 1;
-    isosurf_html_view_options o = {ISOSURF_VIEW_ALL, ISOSURF_COLOR_PLAIN, NULL};
+    isosurf_html_view_options o = {ISOSURF_VIEW_ALL, ISOSURF_COLOR_PLAIN, NULL, NULL};
     expect_error("all.html", &m, &o, ISOSURF_ERR_INVALID_ARGUMENT,
                  "the page starts from one view (iso, front, side or top), not view 4");
     o.view = ISOSURF_VIEW_TOP;
