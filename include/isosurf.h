@@ -1144,7 +1144,20 @@ typedef struct isosurf_self_intersection_report {
     size_t example_count;  /* min(count, ISOSURF_SELF_INTERSECTION_EXAMPLES) */
     uint32_t examples[ISOSURF_SELF_INTERSECTION_EXAMPLES][2]; /* the smallest
                               pairs (a < b) in lexicographic order */
+    int capped;            /* 1: a cell of the broad phase held so many overlapping
+                              triangles (e.g. thousands stacked in one plane) that
+                              its scan stopped at ISOSURF_SELF_INTERSECTION_CELL_HITS
+                              intersecting pairs or ISOSURF_SELF_INTERSECTION_CELL_TESTS
+                              pair tests: `count` is then a lower bound (the same
+                              for any thread count) and the examples the smallest
+                              pairs found */
 } isosurf_self_intersection_report;
+
+/* The per-cell limits behind isosurf_self_intersection_report.capped: they
+ * bound the time on meshes whose triangles pile up, where the exact count
+ * has no use beyond "very many". */
+#define ISOSURF_SELF_INTERSECTION_CELL_HITS 1000000u
+#define ISOSURF_SELF_INTERSECTION_CELL_TESTS 100000000u
 
 /*
  * Counts the pairs of triangles that intersect beyond what they share: the

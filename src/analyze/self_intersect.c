@@ -16,7 +16,10 @@
  *
  * Threads take cells in chunks; the count is a sum and every thread keeps
  * its smallest pairs, merged at the end, so the report does not depend on
- * the thread count. Memory: 24 bytes a triangle for boxes, 4 bytes a cell,
+ * the thread count. A cell stops its scan at a number of hits or pair tests
+ * (a pile of overlapping triangles is quadratic in its size): which pairs a
+ * cell tests depends on that cell alone, so a capped report is the same for
+ * any thread count too. Memory: 24 bytes a triangle for boxes, 4 bytes a cell,
  * 4 bytes a (triangle, cell) entry.
  */
 #include "common.h"
@@ -228,13 +231,20 @@ static void keep_example(uint64_t *ex, size_t *n, uint64_t pair)
     ex[i] = pair;
 }
 
-/* Tests the pairs of one cell; returns how many intersect. */
+/* Tests the pairs of one cell; returns how many intersect, and sets
+ * *capped when the cell's scan stopped at a limit. */
 static size_t test_cell(const isosurf_mesh *mesh, const float *box, const si_grid *gr, size_t c,
-                        size_t ci, size_t cj, size_t ck, uint64_t *ex, size_t *nex)
+                        size_t ci, size_t cj, size_t ck, uint64_t *ex, size_t *nex, int *capped)
 {
     const uint32_t *list = gr->items + gr->offsets[c];
-    size_t len = gr->offsets[c + 1] - gr->offsets[c], hits = 0;
+    size_t len = gr->offsets[c + 1] - gr->offsets[c], hits = 0, tests = 0;
     for (size_t x = 0; x < len; x++) {
+        /* Checked per row x, so the cap falls at the same pair on every run. */
+        if (hits >= ISOSURF_SELF_INTERSECTION_CELL_HITS ||
+            tests >= ISOSURF_SELF_INTERSECTION_CELL_TESTS) {
+            *capped = 1;
+            break;
+        }
         uint32_t a = list[x];
         const float *ba = box + 6 * (size_t)a;
         const uint32_t *ta = mesh->indices + 3 * (size_t)a;
@@ -257,6 +267,7 @@ static size_t test_cell(const isosurf_mesh *mesh, const float *box, const si_gri
                 loaded = 1;
             }
             double q[3][3];
+            tests++;
             load_triangle(mesh, b, q);
             if (isosurf__tri_pair_intersect_plane(p, ta, &pp, q, mesh->indices + 3 * (size_t)b)) {
                 hits++;
@@ -275,15 +286,17 @@ typedef struct si_progress {
 } si_progress;
 
 static size_t scan_cells(const isosurf_mesh *mesh, const float *box, const si_grid *gr,
-                         int threads, uint64_t *ex_all, size_t *nex_all, si_progress *pr)
+                         int threads, uint64_t *ex_all, size_t *nex_all, si_progress *pr,
+                         int *capped_out)
 {
     size_t total = 0;
+    int capped = 0;
     const long long cells = (long long)(gr->g[0] * gr->g[1] * gr->g[2]);
     /* Thread 0 reports where the cells it takes are, ~256 times at most;
      * after a cancel every thread skips its remaining chunks. */
     const long long every = cells / 256 + 1;
     (void)threads;
-#pragma omp parallel num_threads(threads) reduction(+ : total)
+#pragma omp parallel num_threads(threads) reduction(+ : total) reduction(| : capped)
     {
         int tid = 0;
 #ifdef _OPENMP
@@ -307,10 +320,11 @@ static size_t scan_cells(const isosurf_mesh *mesh, const float *box, const si_gr
             }
             size_t ci = (size_t)c % gr->g[0], cj = (size_t)c / gr->g[0] % gr->g[1],
                    ck = (size_t)c / gr->g[0] / gr->g[1];
-            total += test_cell(mesh, box, gr, (size_t)c, ci, cj, ck, ex, &nex);
+            total += test_cell(mesh, box, gr, (size_t)c, ci, cj, ck, ex, &nex, &capped);
         }
         nex_all[tid] = nex;
     }
+    *capped_out = capped;
     return total;
 }
 
@@ -368,7 +382,7 @@ isosurf_status isosurf_mesh_self_intersections_with(const isosurf_mesh *mesh,
     choose_cells(&gr, lo, hi, sum / (double)live, live);
     if ((st = fill_grid(mesh, box, &gr, &al, err)) != ISOSURF_OK)
         goto done;
-    report->count = scan_cells(mesh, box, &gr, nthreads, ex, nex, &pr);
+    report->count = scan_cells(mesh, box, &gr, nthreads, ex, nex, &pr, &report->capped);
     if (pr.cancelled || (pr.fn && pr.fn(pr.user, 1.0))) {
         memset(report, 0, sizeof *report);
         st = isosurf__fail(err, ISOSURF_ERR_CANCELLED, "self-intersections: cancelled");

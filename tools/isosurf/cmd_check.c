@@ -11,6 +11,8 @@ static void json_self_intersections(cli_json *j, const isosurf_self_intersection
                                     double seconds)
 {
     cli_json_kv_uint(j, "self_intersections", s->count);
+    if (s->capped) /* a lower bound: see isosurf_self_intersection_report */
+        cli_json_kv_bool(j, "self_intersections_capped", 1);
     cli_json_key(j, "self_intersection_examples");
     cli_json_begin_array(j);
     for (size_t i = 0; i < s->example_count; i++) {
@@ -25,7 +27,10 @@ static void json_self_intersections(cli_json *j, const isosurf_self_intersection
 
 static void print_self_intersections(const isosurf_self_intersection_report *s, double seconds)
 {
-    printf("%-22s %zu (%.3f s)\n", "self-intersections", s->count, seconds);
+    printf("%-22s %s%zu (%.3f s)\n", "self-intersections", s->capped ? "at least " : "", s->count,
+           seconds);
+    if (s->capped)
+        printf("%-22s %s\n", "", "(the scan stopped where triangles pile up: docs/cli.md)");
     for (size_t i = 0; i < s->example_count; i++)
         printf("%-22s triangles %u and %u\n", i == 0 ? "  e.g." : "", (unsigned)s->examples[i][0],
                (unsigned)s->examples[i][1]);
