@@ -61,7 +61,7 @@ else fail "help render: --color lacks label"; fi
 # --max-memory: one limit in the messages.
 run extract gen:gyroid:128 -l 0 -o "$T/m.ply" --max-memory 10M
 expect_rc 1 "--max-memory 10M"
-exact_err "--max-memory 10M" "isosurf: gen:gyroid:128: extract: the mesh of 316989 vertices and 625839 triangles needs 14.4 MiB (16.4 MiB with working memory); with the volume's samples (8.0 MiB) that is more than the memory limit
+exact_err "--max-memory 10M" "isosurf: gen:gyroid:128: extract: the working memory alone needs 2.0 MiB; with the volume's samples (8.0 MiB) that is more than the memory limit
 isosurf: the memory limit is 10.0 MiB (--max-memory), of which the volume's samples take 8.0 MiB; set it with --max-memory SIZE (e.g. 16G)"
 no_file "$T/m.ply" "--max-memory 10M output"
 
