@@ -6,13 +6,43 @@
 
 #include <string.h>
 
+/* Short reads come from the scan's window: a read of ISOSURF_XML_TAG_MAX
+ * per tag went to the kernel every time, and a file of millions of tags
+ * took minutes (issue 34). A tag longer than the first read is read again
+ * whole. */
+#define XML_SMALL_READ ((size_t)1024)
+
+/* Up to n bytes at `at` into dst (fewer only at the end of the file). */
+static isosurf_status scan_read(isosurf_xml_scan *s, uint64_t at, char *dst, size_t n, size_t *got,
+                                isosurf_error *err)
+{
+    if (n > sizeof s->window)
+        return isosurf__vol_file_read_at(&s->f, at, dst, n, got, err);
+    uint64_t end = s->window_at + s->window_len;
+    int at_eof = s->window_len < sizeof s->window; /* the window holds the file's end */
+    if (at < s->window_at || at > end || (at + n > end && !at_eof) || s->window_len == 0) {
+        isosurf_status st =
+            isosurf__vol_file_read_at(&s->f, at, s->window, sizeof s->window, &s->window_len, err);
+        if (st) {
+            s->window_len = 0;
+            return st;
+        }
+        s->window_at = at;
+        end = at + s->window_len;
+    }
+    size_t have = (size_t)(end - at);
+    *got = n < have ? n : have;
+    memcpy(dst, s->window + (at - s->window_at), *got);
+    return ISOSURF_OK;
+}
+
 /* Offset of the next `c` at or after *pos, or the file size if none. */
 static isosurf_status find_char(isosurf_xml_scan *s, char c, uint64_t *at, isosurf_error *err)
 {
     uint64_t p = s->pos;
     for (;;) {
         size_t got;
-        isosurf_status st = isosurf__vol_file_read_at(&s->f, p, s->buf, 4096, &got, err);
+        isosurf_status st = scan_read(s, p, s->buf, XML_SMALL_READ, &got, err);
         if (st)
             return st;
         if (got == 0) {
@@ -41,14 +71,20 @@ isosurf_status isosurf__xml_next_tag(isosurf_xml_scan *s, isosurf_xml_tag *t, is
             return st;
         if (at >= s->f.size)
             return ISOSURF_OK;
-        size_t got;
-        if ((st = isosurf__vol_file_read_at(&s->f, at, s->buf, ISOSURF_XML_TAG_MAX, &got, err)))
-            return st;
-        s->buf[got] = '\0';
-        const char *close_seq = strncmp(s->buf, "<!--", 4) == 0        ? "-->"
-                                : s->buf[1] == '?' || s->buf[1] == '!' ? ">"
-                                                                       : NULL;
-        const char *gt = close_seq ? strstr(s->buf + 2, close_seq) : memchr(s->buf, '>', got);
+        size_t got, want = XML_SMALL_READ;
+        const char *close_seq, *gt;
+        for (;;) {
+            if ((st = scan_read(s, at, s->buf, want, &got, err)))
+                return st;
+            s->buf[got] = '\0';
+            close_seq = strncmp(s->buf, "<!--", 4) == 0        ? "-->"
+                        : s->buf[1] == '?' || s->buf[1] == '!' ? ">"
+                                                               : NULL;
+            gt = close_seq ? strstr(s->buf + 2, close_seq) : memchr(s->buf, '>', got);
+            if (gt || got < want || want == ISOSURF_XML_TAG_MAX)
+                break;
+            want = ISOSURF_XML_TAG_MAX; /* a long tag: read it whole */
+        }
         ISOSURF_RETURN_IF(!gt || memchr(s->buf, '\0', (size_t)(gt - s->buf)), err,
                           ISOSURF_ERR_FORMAT,
                           "%s: XML: the tag at byte %llu has no '>' within %zu bytes", path,

@@ -25,6 +25,11 @@ typedef struct isosurf_xml_scan {
     isosurf_vol_file f;
     char *buf; /* ISOSURF_XML_TAG_MAX + 1 bytes */
     uint64_t pos;
+    /* The bytes [window_at, window_at + window_len) of the file: short reads
+     * are served from here (zeroed with the struct: empty). */
+    char window[16384];
+    uint64_t window_at;
+    size_t window_len;
 } isosurf_xml_scan;
 
 /* The next element tag from s->pos (declarations and comments skipped);
