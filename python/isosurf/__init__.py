@@ -33,9 +33,9 @@ Returned arrays share the library's buffers. The GIL is released while the
 library works, so several threads can extract at once.
 """
 
-import os
+import os as _os
 
-import numpy as np
+import numpy as _np  # private names: `isosurf.np` and `isosurf.os` are not API
 
 from . import _isosurf
 
@@ -75,12 +75,12 @@ def _as_view(volume):
     """The array the library reads: `volume` itself whenever the library can
     read it in place; a copy only for broadcast (zero-stride) or unaligned
     arrays, which the library cannot address."""
-    arr = volume if isinstance(volume, np.ndarray) else np.asarray(volume)
+    arr = volume if isinstance(volume, _np.ndarray) else _np.asarray(volume)
     if arr.ndim != 3:
         raise ValueError(f"volume: expected a 3-D array, got {arr.ndim} dimensions")
     if not arr.flags.aligned or any(s == 0 and n > 1 for s, n in zip(arr.strides, arr.shape)):
-        # np.ascontiguousarray keeps a contiguous unaligned array as it is.
-        arr = np.require(arr, requirements=("C", "A"))
+        # _np.ascontiguousarray keeps a contiguous unaligned array as it is.
+        arr = _np.require(arr, requirements=("C", "A"))
     return arr
 
 
@@ -112,15 +112,15 @@ class Volume:
         if space not in _SPACES:
             raise ValueError(f"space must be one of {', '.join(_SPACES)}; got {space!r}")
         self.space = space
-        self.direction = np.eye(3) if direction is None else np.array(direction, dtype=float)
+        self.direction = _np.eye(3) if direction is None else _np.array(direction, dtype=float)
         if self.direction.shape != (3, 3):
             raise ValueError("direction must be a 3x3 matrix")
 
     @property
     def affine(self):
-        a = np.eye(4)
-        d = self.direction if self.space != "unknown" else np.eye(3)
-        a[:3, :3] = d * np.asarray(self.spacing)
+        a = _np.eye(4)
+        d = self.direction if self.space != "unknown" else _np.eye(3)
+        a[:3, :3] = d * _np.asarray(self.spacing)
         a[:3, 3] = self.origin
         return a
 
@@ -156,7 +156,7 @@ def load_volume(path, *, dims=None, dtype=None, big_endian=False, offset=0, data
     ``dims=(nx, ny, nz)`` and ``dtype``) into a :class:`Volume`
     whose ``data`` array (shape ``(nz, ny, nx)``) owns the library's buffer.
     Axes are the library's (and the CLI's): x is the fastest axis in memory,
-    so a C-order .npy comes back as ``np.load`` gives it and a Fortran-order
+    so a C-order .npy comes back as ``_np.load`` gives it and a Fortran-order
     one transposed, and ``extract(load_volume(p), l)`` is the mesh that
     ``isosurf extract p -l l`` writes. ``time=T``: step T (from 0) of a 4-D
     NetCDF/Zarr variable or HDF5 dataset (t, z, y, x) or of a 4-D NIfTI, as
@@ -172,9 +172,9 @@ def load_volume(path, *, dims=None, dtype=None, big_endian=False, offset=0, data
     if dims is None and dtype is not None:
         raise ValueError("dtype is only for raw files; give dims=(nx, ny, nz) as well")
     if dtype is not None:
-        dtype = np.dtype(dtype).name
+        dtype = _np.dtype(dtype).name
     if dataset is not None:  # the library's FILE:MEMBER form (HDF5) or a variable
-        path = _with_member(os.fspath(path), str(dataset))
+        path = _with_member(_os.fspath(path), str(dataset))
     data, spacing, origin, scale, offs, space, direction = _isosurf.read_volume(
         path, None if dims is None else tuple(int(d) for d in dims), dtype, bool(big_endian),
         int(offset), -1 if time is None else int(time))
@@ -185,7 +185,7 @@ def load_volume(path, *, dims=None, dtype=None, big_endian=False, offset=0, data
 def _integer_faces(faces):
     """`faces` as an integer array; TypeError for any other dtype (a float
     index would be truncated without a word)."""
-    f = faces if isinstance(faces, np.ndarray) else np.asarray(faces)
+    f = faces if isinstance(faces, _np.ndarray) else _np.asarray(faces)
     if f.dtype.kind not in "iu" and not (f.dtype.kind == "f" and f.size == 0):
         raise TypeError(f"mesh: faces must be integers, got {f.dtype}")
     return f
@@ -214,18 +214,18 @@ class Mesh:
         self.space = space
 
     def _arrays(self, with_normals):
-        v = np.ascontiguousarray(self.vertices, dtype=np.float32)
+        v = _np.ascontiguousarray(self.vertices, dtype=_np.float32)
         f = _integer_faces(self.faces)
-        if f.dtype != np.uint32:
+        if f.dtype != _np.uint32:
             if f.size and (f.min() < 0 or f.max() > 0xFFFFFFFF):
                 raise ValueError("mesh: face indices must be in [0, 2**32 - 1]")
-            f = f.astype(np.uint32)
-        f = np.ascontiguousarray(f)
+            f = f.astype(_np.uint32)
+        f = _np.ascontiguousarray(f)
         if v.ndim != 2 or v.shape[1:] != (3,) or f.ndim != 2 or f.shape[1:] != (3,):
             raise ValueError("mesh: vertices must be (N, 3) and faces (M, 3)")
         n = None
         if with_normals and self.normals is not None:
-            n = np.ascontiguousarray(self.normals, dtype=np.float32)
+            n = _np.ascontiguousarray(self.normals, dtype=_np.float32)
         return v, f, n
 
     def check(self):
@@ -494,8 +494,8 @@ def extract(volume, level, *, method="mc33", spacing=None, origin=None, invert=F
 
 
 # Only dtypes that the library reads natively skip skimage's float32 copy.
-_NATIVE_DTYPES = {np.dtype(t) for t in (np.uint8, np.int8, np.uint16, np.int16, np.uint32,
-                                        np.int32, np.float32, np.float64, np.bool_)}
+_NATIVE_DTYPES = {_np.dtype(t) for t in (_np.uint8, _np.int8, _np.uint16, _np.int16, _np.uint32,
+                                        _np.int32, _np.float32, _np.float64, _np.bool_)}
 
 
 def marching_cubes(volume, level=None, *, spacing=(1.0, 1.0, 1.0), gradient_direction="descent",
@@ -526,15 +526,15 @@ def marching_cubes(volume, level=None, *, spacing=(1.0, 1.0, 1.0), gradient_dire
     not skimage's per-cell differences, so they agree in direction but not
     bit for bit.
     """
-    if not isinstance(volume, np.ndarray) or volume.ndim != 3:
+    if not isinstance(volume, _np.ndarray) or volume.ndim != 3:
         raise ValueError("Input volume should be a 3D numpy array.")
     if volume.shape[0] < 2 or volume.shape[1] < 2 or volume.shape[2] < 2:
         raise ValueError("Input array must be at least 2x2x2.")
     if volume.dtype not in _NATIVE_DTYPES or not volume.dtype.isnative:
-        volume = np.ascontiguousarray(volume, np.float32)
+        volume = _np.ascontiguousarray(volume, _np.float32)
     # skimage compares against the float32 copy of the volume; the float32
     # minimum and maximum are the float32 roundings of the native ones.
-    vmin, vmax = np.float32(volume.min()), np.float32(volume.max())
+    vmin, vmax = _np.float32(volume.min()), _np.float32(volume.max())
     if level is None:
         level = 0.5 * (vmin + vmax)
     else:
@@ -558,7 +558,7 @@ def marching_cubes(volume, level=None, *, spacing=(1.0, 1.0, 1.0), gradient_dire
     if mask is not None:
         if not mask.shape == volume.shape:
             raise ValueError("volume and mask must have the same shape.")
-        mask = _as_view(mask if mask.dtype == np.bool_ else mask.astype(bool))
+        mask = _as_view(mask if mask.dtype == _np.bool_ else mask.astype(bool))
 
     s = step_size
     view = _as_view(volume if s == 1 else volume[::s, ::s, ::s])
@@ -570,10 +570,10 @@ def marching_cubes(volume, level=None, *, spacing=(1.0, 1.0, 1.0), gradient_dire
     values, keep = _isosurf.cell_values(view, float(level), pos, idx, mview, int(threads))
     if keep is not None:
         idx = idx[keep]
-        used = np.zeros(len(pos), dtype=bool)
+        used = _np.zeros(len(pos), dtype=bool)
         used[idx] = True
-        remap = np.cumsum(used, dtype=np.int64) - 1
-        idx = remap[idx].astype(np.uint32)
+        remap = _np.cumsum(used, dtype=_np.int64) - 1
+        idx = remap[idx].astype(_np.uint32)
         pos, nrm, values = pos[used], nrm[used], values[used]
     if not len(pos):
         raise RuntimeError("No surface found at the given iso value.")
@@ -584,18 +584,18 @@ def marching_cubes(volume, level=None, *, spacing=(1.0, 1.0, 1.0), gradient_dire
     # skimage's 'descent' winding, and its 'ascent' is the reverse.
     verts = pos[:, ::-1]
     normals = nrm[:, ::-1]
-    faces = idx.view(np.int32) if len(pos) < 2**31 else idx.astype(np.int64)
+    faces = idx.view(_np.int32) if len(pos) < 2**31 else idx.astype(_np.int64)
     if gradient_direction == "ascent":
         faces = faces[:, ::-1]
     if s != 1:
-        verts = verts * np.float32(s)
-    if not np.array_equal(spacing, (1, 1, 1)):
-        verts = verts * np.r_[spacing]
+        verts = verts * _np.float32(s)
+    if not _np.array_equal(spacing, (1, 1, 1)):
+        verts = verts * _np.r_[spacing]
     if not allow_degenerate:
         # skimage's remove_degenerate_faces returns these dtypes; there is
         # nothing to remove (see above).
-        verts = np.ascontiguousarray(verts, dtype=np.float32)
-        faces = faces.astype(np.intp)
+        verts = _np.ascontiguousarray(verts, dtype=_np.float32)
+        faces = faces.astype(_np.intp)
     return verts, faces, normals, values
 
 
@@ -618,10 +618,10 @@ def _cell_blocks(cells):
         cells = list(cells.items())
     for block in cells:
         if hasattr(block, "type") and hasattr(block, "data"):
-            yield block.type, np.asarray(block.data)
+            yield block.type, _np.asarray(block.data)
         else:
             kind, data = block
-            yield kind, np.asarray(data)
+            yield kind, _np.asarray(data)
 
 
 def extract_unstructured(points, cells, values, level, *, invert=False, threads=0, normals=True):
@@ -638,10 +638,10 @@ def extract_unstructured(points, cells, values, level, *, invert=False, threads=
     from the grid's boundary, the same for every thread count. Returns a
     :class:`Mesh` in the points' coordinates.
     """
-    pts = np.ascontiguousarray(points, dtype=np.float64)
+    pts = _np.ascontiguousarray(points, dtype=_np.float64)
     if pts.ndim != 2 or pts.shape[1] != 3:
         raise ValueError(f"points must have shape (n, 3), not {pts.shape}")
-    vals = np.ascontiguousarray(values, dtype=np.float64).ravel()
+    vals = _np.ascontiguousarray(values, dtype=_np.float64).ravel()
     if vals.shape[0] != pts.shape[0]:
         raise ValueError(f"values has {vals.shape[0]} entries for {pts.shape[0]} points")
     types, conns, counts = [], [], []
@@ -652,25 +652,25 @@ def extract_unstructured(points, cells, values, level, *, invert=False, threads=
             raise ValueError(f"cell type '{kind}' is not supported (tetra, hexahedron, wedge, "
                              "pyramid are)")
         number, order = _CELL_TYPES[kind]
-        data = np.asarray(data, dtype=np.int64)
+        data = _np.asarray(data, dtype=_np.int64)
         if data.ndim != 2:
             raise ValueError(f"the '{kind}' block must be a 2-D array of node indices")
         if order is not None:
             data = data[:, order]
-        types.append(np.full(data.shape[0], number, dtype=np.uint8))
+        types.append(_np.full(data.shape[0], number, dtype=_np.uint8))
         conns.append(data.ravel())
-        counts.append(np.full(data.shape[0], data.shape[1], dtype=np.int64))
-    t = np.concatenate(types) if types else np.zeros(0, np.uint8)
-    c = np.ascontiguousarray(np.concatenate(conns) if conns else np.zeros(0, np.int64))
-    off = np.zeros(t.shape[0] + 1, dtype=np.int64)
+        counts.append(_np.full(data.shape[0], data.shape[1], dtype=_np.int64))
+    t = _np.concatenate(types) if types else _np.zeros(0, _np.uint8)
+    c = _np.ascontiguousarray(_np.concatenate(conns) if conns else _np.zeros(0, _np.int64))
+    off = _np.zeros(t.shape[0] + 1, dtype=_np.int64)
     if counts:
-        np.cumsum(np.concatenate(counts), out=off[1:])
+        _np.cumsum(_np.concatenate(counts), out=off[1:])
     p, f, n = _isosurf.extract_unstructured(pts.tobytes(), t.tobytes(), off.tobytes(),
                                             c.tobytes(), vals.tobytes(), float(level),
                                             bool(invert), int(threads), bool(normals))
-    v = np.frombuffer(p, dtype=np.float32).reshape(-1, 3)
-    tri = np.frombuffer(f, dtype=np.uint32).reshape(-1, 3)
-    nrm = np.frombuffer(n, dtype=np.float32).reshape(-1, 3) if n is not None else None
+    v = _np.frombuffer(p, dtype=_np.float32).reshape(-1, 3)
+    tri = _np.frombuffer(f, dtype=_np.uint32).reshape(-1, 3)
+    nrm = _np.frombuffer(n, dtype=_np.float32).reshape(-1, 3) if n is not None else None
     return Mesh(v, tri, nrm)
 
 
@@ -708,13 +708,13 @@ def load_unstructured(path):
     """Reads a .vtu, legacy VTK UNSTRUCTURED_GRID or Gmsh .msh 4.1 file
     (docs/unstructured.md) into an :class:`UnstructuredGrid`."""
     pts, types, offsets, conn, fmt, arrays = _isosurf.read_unstructured(str(path))
-    points = np.frombuffer(pts, dtype=np.float64).reshape(-1, 3)
-    t = np.frombuffer(types, dtype=np.uint8)
-    off = np.frombuffer(offsets, dtype=np.int64)
-    c = np.frombuffer(conn, dtype=np.int64)
+    points = _np.frombuffer(pts, dtype=_np.float64).reshape(-1, 3)
+    t = _np.frombuffer(types, dtype=_np.uint8)
+    off = _np.frombuffer(offsets, dtype=_np.int64)
+    c = _np.frombuffer(conn, dtype=_np.int64)
     cells, order = [], []
     start = 0
-    for end in list(np.flatnonzero(np.diff(t)) + 1) + [t.shape[0]]:
+    for end in list(_np.flatnonzero(_np.diff(t)) + 1) + [t.shape[0]]:
         if end == start:
             continue
         kind = _CELL_NAMES[int(t[start])]
@@ -722,12 +722,12 @@ def load_unstructured(path):
         block = c[off[start]:off[end]].reshape(-1, k)
         perm = _CELL_TYPES[kind][1]
         if perm is not None:
-            block = block[:, np.argsort(perm)]
+            block = block[:, _np.argsort(perm)]
         cells.append((kind, block))
         start = end
     point_data, cell_data = {}, {}
     for name, comps, is_cell, data in arrays:
-        a = np.frombuffer(data, dtype=np.float64)
+        a = _np.frombuffer(data, dtype=_np.float64)
         a = a.reshape(-1, comps) if comps > 1 else a
         (cell_data if is_cell else point_data)[name] = a
     return UnstructuredGrid(points, cells, point_data, cell_data, fmt)
@@ -742,7 +742,7 @@ def presmooth(volume, sigma, *, threads=0, progress=None):
     `threads`; `progress` as in :meth:`Mesh.smooth`. The GIL is released."""
     if isinstance(volume, Volume):
         volume = volume.data  # the stored values (the blur commutes with the scale)
-    return _isosurf.volume_gaussian(np.asarray(volume), float(sigma), int(threads), progress)
+    return _isosurf.volume_gaussian(_np.asarray(volume), float(sigma), int(threads), progress)
 
 
 def fill_holes(volume, level, *, invert=False):
@@ -760,4 +760,4 @@ def fill_holes(volume, level, *, invert=False):
         if scale < 0:
             invert = not invert
         volume = volume.data
-    return _isosurf.volume_fill_holes(np.asarray(volume), level, bool(invert))
+    return _isosurf.volume_fill_holes(_np.asarray(volume), level, bool(invert))

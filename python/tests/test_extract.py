@@ -412,3 +412,10 @@ def test_cubic_interp_moves_only_vertices():
     same_mesh(isosurf.extract(v, 0.0, **kw), isosurf.extract(v, 0.0, interp="linear", **kw))
     with pytest.raises(ValueError, match="interp"):
         isosurf.extract(v, 0.0, interp="quintic")
+
+
+def test_namespace_holds_only_the_api():
+    # numpy and os are imported privately: no `isosurf.np` beside the API.
+    public = {n for n in dir(isosurf) if not n.startswith("_")}
+    assert "np" not in public and "os" not in public
+    assert {n for n in isosurf.__all__ if not n.startswith("_")} <= public
