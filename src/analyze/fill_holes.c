@@ -14,7 +14,6 @@
 #include "common.h"
 #include "sample.h"
 
-
 isosurf_status isosurf_volume_fill_holes(const isosurf_volume *in, double level, int invert,
                                          const isosurf_allocator *allocator,
                                          isosurf_volume_data *out, size_t *filled,
@@ -28,14 +27,8 @@ isosurf_status isosurf_volume_fill_holes(const isosurf_volume *in, double level,
     ISOSURF_RETURN_IF(!isfinite(level), err, ISOSURF_ERR_INVALID_ARGUMENT,
                       "fill holes: the level is not finite");
     size_t nx = in->dims[0], ny = in->dims[1], nz = in->dims[2], n = nx * ny * nz;
-    if ((st = isosurf_volume_data_alloc(out, in->dtype, nx, ny, nz, allocator, err)) != ISOSURF_OK)
+    if ((st = isosurf__volume_data_alloc_like(out, in->dtype, in, allocator, err)) != ISOSURF_OK)
         return st;
-    out->view.spacing[0] = in->spacing[0];
-    out->view.spacing[1] = in->spacing[1];
-    out->view.spacing[2] = in->spacing[2];
-    memcpy(out->view.origin, in->origin, sizeof out->view.origin);
-    out->view.value_scale = in->value_scale;
-    out->view.value_offset = in->value_offset;
     const isosurf_allocator *a = &out->allocator;
     unsigned char *mark = isosurf__calloc(a, n, 1); /* 1 outside, 2 reached from the border */
     size_t *queue = isosurf__alloc(a, n * sizeof *queue);

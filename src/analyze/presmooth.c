@@ -122,8 +122,8 @@ isosurf_status isosurf_volume_gaussian(const isosurf_volume *in,
         return st;
     double sigma = options->sigma;
     ISOSURF_RETURN_IF(!(sigma > 0) || sigma > PRESMOOTH_MAX_SIGMA, err,
-                      ISOSURF_ERR_INVALID_ARGUMENT,
-                      "presmooth: sigma %g is not in (0, %g] voxels", sigma, PRESMOOTH_MAX_SIGMA);
+                      ISOSURF_ERR_INVALID_ARGUMENT, "presmooth: sigma %g is not in (0, %g] voxels",
+                      sigma, PRESMOOTH_MAX_SIGMA);
     int r = (int)floor(4.0 * sigma + 0.5);
     if (r < 1)
         r = 1;
@@ -132,16 +132,10 @@ isosurf_status isosurf_volume_gaussian(const isosurf_volume *in,
         total += w[k + r] = exp(-0.5 * (double)k * (double)k / (sigma * sigma));
     for (int k = 0; k <= 2 * r; k++)
         w[k] /= total;
-    size_t nx = in->dims[0], ny = in->dims[1], nz = in->dims[2];
-    if ((st = isosurf_volume_data_alloc(out, ISOSURF_F32, nx, ny, nz, options->allocator, err)) !=
+    size_t nz = in->dims[2];
+    if ((st = isosurf__volume_data_alloc_like(out, ISOSURF_F32, in, options->allocator, err)) !=
         ISOSURF_OK)
         return st;
-    out->view.spacing[0] = in->spacing[0];
-    out->view.spacing[1] = in->spacing[1];
-    out->view.spacing[2] = in->spacing[2];
-    memcpy(out->view.origin, in->origin, sizeof out->view.origin);
-    out->view.value_scale = in->value_scale;
-    out->view.value_offset = in->value_offset;
     float *dst = out->data;
     const isosurf_allocator *a = &out->allocator;
     int threads = isosurf_thread_count(options->threads);

@@ -123,4 +123,11 @@ static inline size_t isosurf_add_size_sat(size_t a, size_t b)
     return b > SIZE_MAX - a ? SIZE_MAX : a + b;
 }
 
+/* isosurf_volume_data_alloc with the dims, spacing, origin and value
+ * mapping of `like` (zeroed samples of type dtype). */
+isosurf_status isosurf__volume_data_alloc_like(isosurf_volume_data *out, isosurf_dtype dtype,
+                                              const isosurf_volume *like,
+                                              const isosurf_allocator *allocator,
+                                              isosurf_error *err);
+
 #endif /* ISOSURF_COMMON_H */

@@ -34,14 +34,14 @@ int isosurf_dtype_parse(const char *name, isosurf_dtype *out)
         const char *alias;
         isosurf_dtype dtype;
     } aliases[] = {
-        {"u8", ISOSURF_U8},     {"uint8", ISOSURF_U8},    {"uchar", ISOSURF_U8},
-        {"i8", ISOSURF_I8},     {"int8", ISOSURF_I8},     {"char", ISOSURF_I8},
-        {"u16", ISOSURF_U16},   {"uint16", ISOSURF_U16},  {"ushort", ISOSURF_U16},
-        {"i16", ISOSURF_I16},   {"int16", ISOSURF_I16},   {"short", ISOSURF_I16},
-        {"u32", ISOSURF_U32},   {"uint32", ISOSURF_U32},  {"uint", ISOSURF_U32},
-        {"i32", ISOSURF_I32},   {"int32", ISOSURF_I32},   {"int", ISOSURF_I32},
-        {"f32", ISOSURF_F32},   {"float32", ISOSURF_F32}, {"float", ISOSURF_F32},
-        {"f64", ISOSURF_F64},   {"float64", ISOSURF_F64}, {"double", ISOSURF_F64},
+        {"u8", ISOSURF_U8},   {"uint8", ISOSURF_U8},    {"uchar", ISOSURF_U8},
+        {"i8", ISOSURF_I8},   {"int8", ISOSURF_I8},     {"char", ISOSURF_I8},
+        {"u16", ISOSURF_U16}, {"uint16", ISOSURF_U16},  {"ushort", ISOSURF_U16},
+        {"i16", ISOSURF_I16}, {"int16", ISOSURF_I16},   {"short", ISOSURF_I16},
+        {"u32", ISOSURF_U32}, {"uint32", ISOSURF_U32},  {"uint", ISOSURF_U32},
+        {"i32", ISOSURF_I32}, {"int32", ISOSURF_I32},   {"int", ISOSURF_I32},
+        {"f32", ISOSURF_F32}, {"float32", ISOSURF_F32}, {"float", ISOSURF_F32},
+        {"f64", ISOSURF_F64}, {"float64", ISOSURF_F64}, {"double", ISOSURF_F64},
     };
     if (!name)
         return 0;
@@ -97,17 +97,17 @@ isosurf_status isosurf_volume_validate(const isosurf_volume *v, isosurf_error *e
     ISOSURF_RETURN_IF(!isfinite(v->value_scale) || !isfinite(v->value_offset), err,
                       ISOSURF_ERR_INVALID_ARGUMENT, "volume: value_scale/value_offset not finite");
     char why[200];
-    ISOSURF_RETURN_IF(isosurf__grid_geometry_problem(v->dims, v->spacing, v->origin, why, sizeof why),
-                      err, ISOSURF_ERR_INVALID_ARGUMENT, "volume: %s", why);
+    ISOSURF_RETURN_IF(
+        isosurf__grid_geometry_problem(v->dims, v->spacing, v->origin, why, sizeof why), err,
+        ISOSURF_ERR_INVALID_ARGUMENT, "volume: %s", why);
     /* The byte extent along each axis must be representable. */
     for (int a = 0; a < 3; a++) {
         ptrdiff_t st = v->strides[a];
         size_t mag = (size_t)(st < 0 ? -(st + 1) + 1 : st);
         size_t extent;
-        ISOSURF_RETURN_IF(!isosurf_mul_size(mag, v->dims[a] - 1, &extent) ||
-                              extent > (size_t)PTRDIFF_MAX / 2,
-                          err, ISOSURF_ERR_TOO_LARGE, "volume: stride %td along axis %d overflows",
-                          st, a);
+        ISOSURF_RETURN_IF(
+            !isosurf_mul_size(mag, v->dims[a] - 1, &extent) || extent > (size_t)PTRDIFF_MAX / 2,
+            err, ISOSURF_ERR_TOO_LARGE, "volume: stride %td along axis %d overflows", st, a);
     }
     return ISOSURF_OK;
 }
@@ -121,8 +121,8 @@ double isosurf_volume_sample(const isosurf_volume *v, size_t i, size_t j, size_t
         s1 = (ptrdiff_t)(s * v->dims[0]);
         s2 = (ptrdiff_t)(s * v->dims[0] * v->dims[1]);
     }
-    const char *p = (const char *)v->data + (ptrdiff_t)i * s0 + (ptrdiff_t)j * s1 +
-                    (ptrdiff_t)k * s2;
+    const char *p =
+        (const char *)v->data + (ptrdiff_t)i * s0 + (ptrdiff_t)j * s1 + (ptrdiff_t)k * s2;
     double raw = isosurf_load_sample(v->dtype, p);
     double scale = v->value_scale == 0 ? 1.0 : v->value_scale;
     return scale * raw + v->value_offset;
@@ -150,6 +150,22 @@ isosurf_status isosurf_volume_data_alloc(isosurf_volume_data *out, isosurf_dtype
                       "cannot allocate %zu bytes for a %zu x %zu x %zu volume", bytes, nx, ny, nz);
     out->data_size = bytes;
     isosurf_volume_init(&out->view, out->data, dtype, nx, ny, nz);
+    return ISOSURF_OK;
+}
+
+isosurf_status isosurf__volume_data_alloc_like(isosurf_volume_data *out, isosurf_dtype dtype,
+                                               const isosurf_volume *like,
+                                               const isosurf_allocator *allocator,
+                                               isosurf_error *err)
+{
+    isosurf_status st = isosurf_volume_data_alloc(out, dtype, like->dims[0], like->dims[1],
+                                                  like->dims[2], allocator, err);
+    if (st != ISOSURF_OK)
+        return st;
+    memcpy(out->view.spacing, like->spacing, sizeof out->view.spacing);
+    memcpy(out->view.origin, like->origin, sizeof out->view.origin);
+    out->view.value_scale = like->value_scale;
+    out->view.value_offset = like->value_offset;
     return ISOSURF_OK;
 }
 
