@@ -321,7 +321,8 @@ static isosurf_status list_labels(const label_ctx *sl, size_t n_slabs, int32_t b
     ISOSURF_RETURN_IF(!all, err, ISOSURF_ERR_NO_MEMORY, "labels: out of memory");
     n = 0;
     for (size_t s = 0; s < n_slabs; s++) {
-        memcpy(all + n, sl[s].found, sl[s].found_count * sizeof *all);
+        if (sl[s].found_count) /* found may be NULL when empty */
+            memcpy(all + n, sl[s].found, sl[s].found_count * sizeof *all);
         n += sl[s].found_count;
     }
     int ok = distinct_labels(all, n, background, alloc, &out->labels, &out->label_count);
@@ -400,9 +401,14 @@ static void merge_slab(const label_ctx *sl, size_t s, const size_t *voff, const 
 {
     const label_ctx *c = &sl[s];
     size_t own = c->vertices - c->ghosts;
-    memcpy(pos + 3 * voff[s], (const float *)c->pos.data + 3 * c->ghosts, 3 * own * sizeof(float));
-    memcpy(kind + voff[s], (const uint8_t *)c->kind.data + c->ghosts, own);
-    memcpy(tl + 2 * toff[s], c->triangle_labels.data, 2 * c->tri.count * sizeof(int32_t));
+    /* an empty slab's buffers may be NULL, which memcpy may not be given */
+    if (own) {
+        memcpy(pos + 3 * voff[s], (const float *)c->pos.data + 3 * c->ghosts,
+               3 * own * sizeof(float));
+        memcpy(kind + voff[s], (const uint8_t *)c->kind.data + c->ghosts, own);
+    }
+    if (c->tri.count)
+        memcpy(tl + 2 * toff[s], c->triangle_labels.data, 2 * c->tri.count * sizeof(int32_t));
     /* ghost g is the slab before's vertex last_layer_start + g (its local
      * numbering, which starts with its own ghosts) */
     uint32_t own_shift = (uint32_t)(voff[s] - c->ghosts);

@@ -116,8 +116,10 @@ static isosurf_status split_pinches(isosurf_mesh *s, const isosurf_allocator *a,
     st = isosurf_mesh_alloc(&m, nv + extra, s->triangle_count, 0, a, err);
     if (st != ISOSURF_OK)
         goto done;
-    memcpy(m.positions, s->positions, 3 * nv * sizeof(float));
-    memcpy(m.indices, s->indices, nc * sizeof(uint32_t));
+    if (nv) /* an empty surface's buffers may be NULL */
+        memcpy(m.positions, s->positions, 3 * nv * sizeof(float));
+    if (nc)
+        memcpy(m.indices, s->indices, nc * sizeof(uint32_t));
     for (size_t v = 0; v < nv; v++) {
         uint32_t lo = start[v], hi = start[v + 1];
         for (uint32_t e = lo; e < hi; e++) {
