@@ -21,9 +21,13 @@ expect_rc 0 "extract on a tty"
 for stage in generating extracting smoothing decimating checking writing; do
     has_line "extract" "$stage"
 done
-# The smoothing reports its fraction: a bar and an ETA.
+# The smoothing reports its fraction: a bar and an ETA. (The line is redrawn
+# every 0.1 s: a long smoothing makes sure some redraws fall mid-way.)
+tty extract gen:gyroid:128 --smooth taubin:150 -o "$T/long.ply"
+expect_rc 0 "long smoothing on a tty"
 if grep -q '^isosurf: smoothing  \[#*  *\] *[0-9]*%  [0-9.]* s, ETA [0-9.]* s' "$T/tty"; then pass
 else fail "no smoothing bar with an ETA: $(grep smoothing "$T/tty" | head -3)"; fi
+tty "${ARGS[@]}" -o "$T/tty.ply"
 # The summary names every step with its time.
 if grep -q 'extract [0-9.]*, process [0-9.]*, check [0-9.]*, write' "$T/tty"; then pass
 else fail "summary lacks process/check times: $(grep -- '->' "$T/tty")"; fi

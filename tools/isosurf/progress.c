@@ -69,13 +69,17 @@ static void *ticker(void *arg)
 {
     cli_progress *p = arg;
     pthread_mutex_lock(&p->lock);
-    while (!p->stop) {
+    /* The first pass draws even when the stage has already finished (stop
+     * set before this thread ran): a stage past its delay shows once. */
+    for (;;) {
         double now = cli_now();
         double wait = CLI_PROGRESS_INTERVAL;
         if (now - p->start >= p->delay)
             draw(p, now);
         else
             wait = p->start + p->delay - now;
+        if (p->stop)
+            break;
         struct timespec ts;
         clock_gettime(CLOCK_MONOTONIC, &ts);
         long ns = ts.tv_nsec + (long)(wait * 1e9);
